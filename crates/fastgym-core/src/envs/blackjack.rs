@@ -1,0 +1,313 @@
+//! Blackjack-v1, as Gymnasium 1.4 plays it (Sutton & Barto, Example 5.1).
+//!
+//! Cards come from an infinite deck. The dealer gets two cards (one face up), the player
+//! two; the player hits until sticking or going bust; the dealer then draws until reaching
+//! [`DEALER_STANDS_AT`]. Randomness is consumed exactly as Gymnasium consumes it from
+//! `np_random`: at reset the dealer's two cards, the player's two, the suit of the dealer's
+//! face-up card and, when that card counts ten, which picture it is; one card per hit; the
+//! dealer's cards after a stick.
+
+use super::{DiscreteEnv, Transition};
+use crate::rng::Generator;
+
+/// The infinite deck Gymnasium draws from with `np_random.choice(deck)`: ace (1), 2 to 9,
+/// and four cards that count ten (10, jack, queen, king).
+pub const DECK: [u8; 13] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10, 10];
+/// The probability of each card value: 1/13 for 1..=9, 4/13 for 10.
+pub const CARD_PROBS: [f64; 11] =
+    [0.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 4.0 / 13.0];
+/// The best total a hand can have without going bust.
+pub const BLACKJACK: u8 = 21;
+/// What an ace adds on top of its 1 when it is counted as 11.
+pub const ACE_BONUS: u8 = 10;
+/// The dealer draws while the hand totals less than this (and so stands on a soft 17).
+pub const DEALER_STANDS_AT: u8 = 17;
+/// The suits Gymnasium draws for the picture of the dealer's face-up card, in its order.
+pub const SUITS: [char; 4] = ['C', 'D', 'H', 'S'];
+/// The pictures Gymnasium draws for a face-up card that counts ten.
+pub const FACES: [char; 3] = ['J', 'Q', 'K'];
+/// Observation space: `Tuple(Discrete(32), Discrete(11), Discrete(2))`.
+pub const OBS_SUMS: usize = 32;
+pub const OBS_DEALER: usize = 11;
+pub const OBS_ACE: usize = 2;
+/// Number of distinct observation indices (`32 * 11 * 2`).
+pub const N_OBS: usize = OBS_SUMS * OBS_DEALER * OBS_ACE;
+/// Action 0 sticks, action 1 hits.
+pub const STICK: usize = 0;
+pub const HIT: usize = 1;
+pub const N_ACTIONS: usize = 2;
+/// More cards than any hand can hold: 21 aces and the card that busts them.
+pub const MAX_CARDS: usize = 24;
+
+/// The scoring rules Gymnasium's `natural` and `sab` keywords choose.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Rules {
+    /// Pay 1.5 for a winning natural (ignored when `sab` is set).
+    pub natural: bool,
+    /// Sutton & Barto's rules: a natural wins outright unless the dealer has one too.
+    pub sab: bool,
+}
+
+/// A hand of cards, with its raw total (aces counted as 1) kept as it grows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Hand {
+    cards: [u8; MAX_CARDS],
+    len: u8,
+    raw: u8,
+    has_ace: bool,
+}
+
+impl Hand {
+    pub const EMPTY: Hand = Hand { cards: [0; MAX_CARDS], len: 0, raw: 0, has_ace: false };
+
+    pub fn from_cards(cards: &[u8]) -> Hand {
+        let mut hand = Hand::EMPTY;
+        for &c in cards {
+            hand.push(c);
+        }
+        hand
+    }
+
+    #[inline(always)]
+    pub fn push(&mut self, card: u8) {
+        if (self.len as usize) < MAX_CARDS {
+            self.cards[self.len as usize] = card;
+            self.len += 1;
+        }
+        self.raw = self.raw.saturating_add(card);
+        self.has_ace |= card == 1;
+    }
+
+    pub fn cards(&self) -> &[u8] {
+        &self.cards[..self.len as usize]
+    }
+
+    /// An ace that can count as 11 without going bust.
+    #[inline(always)]
+    pub fn usable_ace(&self) -> bool {
+        self.has_ace && self.raw + ACE_BONUS <= BLACKJACK
+    }
+
+    /// The hand's total, counting a usable ace as 11.
+    #[inline(always)]
+    pub fn sum(&self) -> u8 {
+        if self.usable_ace() {
+            self.raw + ACE_BONUS
+        } else {
+            self.raw
+        }
+    }
+
+    #[inline(always)]
+    pub fn is_bust(&self) -> bool {
+        self.sum() > BLACKJACK
+    }
+
+    /// 0 for a bust hand, else its total.
+    #[inline(always)]
+    pub fn score(&self) -> u8 {
+        if self.is_bust() {
+            0
+        } else {
+            self.sum()
+        }
+    }
+
+    /// An ace and a ten-count card, and nothing else.
+    #[inline(always)]
+    pub fn is_natural(&self) -> bool {
+        self.len == 2 && self.has_ace && self.raw == 11
+    }
+}
+
+/// Everything a game of Blackjack is: both hands and the picture of the face-up card.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct State {
+    pub player: Hand,
+    pub dealer: Hand,
+    /// Index into [`SUITS`] of the dealer's face-up card.
+    pub suit: u8,
+    /// Index into [`FACES`] when the face-up card counts ten.
+    pub face: u8,
+}
+
+impl State {
+    /// The observation `(player sum, dealer's face-up card, usable ace)`.
+    #[inline(always)]
+    pub fn obs(&self) -> (u8, u8, bool) {
+        (self.player.sum(), self.dealer.cards[0], self.player.usable_ace())
+    }
+
+    /// The face-up card as Gymnasium names its picture, e.g. `"KS"` or `"7H"`.
+    pub fn dealer_card_name(&self) -> String {
+        let value = self.dealer.cards[0];
+        let rank = match value {
+            1 => "A".to_string(),
+            10 => FACES[self.face as usize].to_string(),
+            v => v.to_string(),
+        };
+        format!("{rank}{}", SUITS[self.suit as usize])
+    }
+}
+
+/// One card from the infinite deck, drawn as `int(np_random.choice(deck))`.
+#[inline(always)]
+pub fn draw_card(rng: &mut Generator) -> u8 {
+    rng.choice(&DECK)
+}
+
+/// `float(a > b) - float(a < b)`.
+#[inline(always)]
+fn cmp(a: u8, b: u8) -> f64 {
+    f64::from(u8::from(a > b)) - f64::from(u8::from(a < b))
+}
+
+/// The game under one set of [`Rules`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Blackjack {
+    pub rules: Rules,
+}
+
+impl Blackjack {
+    pub fn new(natural: bool, sab: bool) -> Self {
+        Blackjack { rules: Rules { natural, sab } }
+    }
+
+    /// Deals a new game: dealer's two cards, player's two, then the face-up card's picture.
+    #[inline(always)]
+    pub fn reset(&self, rng: &mut Generator) -> State {
+        let mut dealer = Hand::EMPTY;
+        dealer.push(draw_card(rng));
+        dealer.push(draw_card(rng));
+        let mut player = Hand::EMPTY;
+        player.push(draw_card(rng));
+        player.push(draw_card(rng));
+        let suit = rng.choice_index(SUITS.len()) as u8;
+        let face = if dealer.cards[0] == 10 { rng.choice_index(FACES.len()) as u8 } else { 0 };
+        State { player, dealer, suit, face }
+    }
+
+    /// The reward for sticking with `player` once the dealer has finished `dealer`.
+    #[inline(always)]
+    pub fn stick_reward(&self, player: &Hand, dealer: &Hand) -> f64 {
+        let reward = cmp(player.score(), dealer.score());
+        if self.rules.sab && player.is_natural() && !dealer.is_natural() {
+            1.0
+        } else if !self.rules.sab && self.rules.natural && player.is_natural() && reward == 1.0 {
+            1.5
+        } else {
+            reward
+        }
+    }
+
+    /// The pure step: `action` 1 hits, 0 sticks (any other value is the caller's error).
+    #[inline(always)]
+    pub fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
+        let mut next = *state;
+        if action == HIT {
+            next.player.push(draw_card(rng));
+            let bust = next.player.is_bust();
+            Transition { state: next, reward: if bust { -1.0 } else { 0.0 }, terminated: bust, truncated: false }
+        } else {
+            while next.dealer.sum() < DEALER_STANDS_AT {
+                next.dealer.push(draw_card(rng));
+            }
+            let reward = self.stick_reward(&next.player, &next.dealer);
+            Transition { state: next, reward, terminated: true, truncated: false }
+        }
+    }
+}
+
+/// The flat index of an observation `(sum, dealer, usable)` in `0..N_OBS`.
+#[inline(always)]
+pub fn obs_index(sum: u8, dealer: u8, usable: bool) -> usize {
+    ((sum as usize).min(OBS_SUMS - 1) * OBS_DEALER + dealer as usize) * OBS_ACE + usize::from(usable)
+}
+
+/// The observation `(sum, dealer, usable)` at a flat index.
+pub fn obs_from_index(index: usize) -> (u8, u8, bool) {
+    let usable = index % OBS_ACE == 1;
+    let rest = index / OBS_ACE;
+    ((rest / OBS_DEALER) as u8, (rest % OBS_DEALER) as u8, usable)
+}
+
+impl DiscreteEnv for Blackjack {
+    type State = State;
+
+    fn n_obs(&self) -> usize {
+        N_OBS
+    }
+
+    fn n_actions(&self) -> usize {
+        N_ACTIONS
+    }
+
+    #[inline(always)]
+    fn reset(&self, rng: &mut Generator) -> State {
+        Blackjack::reset(self, rng)
+    }
+
+    #[inline(always)]
+    fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
+        Blackjack::step(self, state, action, rng)
+    }
+
+    #[inline(always)]
+    fn obs_index(&self, state: &State) -> usize {
+        let (s, d, u) = state.obs();
+        obs_index(s, d, u)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn usable_ace_counts_eleven_until_it_would_bust() {
+        let soft = Hand::from_cards(&[1, 6]);
+        assert!(soft.usable_ace());
+        assert_eq!(soft.sum(), 17);
+        let hard = Hand::from_cards(&[1, 6, 9]);
+        assert!(!hard.usable_ace());
+        assert_eq!(hard.sum(), 16);
+    }
+
+    #[test]
+    fn natural_is_two_cards_ace_and_ten() {
+        assert!(Hand::from_cards(&[10, 1]).is_natural());
+        assert!(!Hand::from_cards(&[5, 5, 1]).is_natural());
+    }
+
+    #[test]
+    fn sab_natural_beats_a_three_card_21_and_draws_with_a_natural() {
+        let sab = Blackjack::new(false, true);
+        let natural = Hand::from_cards(&[1, 10]);
+        assert_eq!(sab.stick_reward(&natural, &Hand::from_cards(&[7, 4, 10])), 1.0);
+        assert_eq!(sab.stick_reward(&natural, &Hand::from_cards(&[10, 1])), 0.0);
+        let plain = Blackjack::new(false, false);
+        assert_eq!(plain.stick_reward(&natural, &Hand::from_cards(&[7, 4, 10])), 0.0);
+        let paid = Blackjack::new(true, false);
+        assert_eq!(paid.stick_reward(&natural, &Hand::from_cards(&[10, 9])), 1.5);
+    }
+
+    #[test]
+    fn dealer_draws_to_seventeen() {
+        let game = Blackjack::default();
+        let mut rng = Generator::from_seed(1);
+        for _ in 0..1000 {
+            let s = game.reset(&mut rng);
+            let t = game.step(&s, STICK, &mut rng);
+            assert!(t.terminated);
+            assert!(t.state.dealer.sum() >= DEALER_STANDS_AT);
+        }
+    }
+
+    #[test]
+    fn obs_index_round_trips() {
+        for i in 0..N_OBS {
+            let (s, d, u) = obs_from_index(i);
+            assert_eq!(obs_index(s, d, u), i);
+        }
+    }
+}

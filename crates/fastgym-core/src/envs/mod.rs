@@ -1,0 +1,26 @@
+//! The environments, one file each: constants named, and a pure step that the single env,
+//! the batch and the tabular algorithms all share.
+
+pub mod blackjack;
+
+use crate::rng::Generator;
+
+/// What one step of an environment gives back besides the next state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transition<S> {
+    pub state: S,
+    pub reward: f64,
+    pub terminated: bool,
+    pub truncated: bool,
+}
+
+/// An environment whose observations and actions are small integers: what the tabular
+/// algorithms need. `obs_index` numbers every observation the env can emit in `0..n_obs()`.
+pub trait DiscreteEnv {
+    type State: Copy;
+    fn n_obs(&self) -> usize;
+    fn n_actions(&self) -> usize;
+    fn reset(&self, rng: &mut Generator) -> Self::State;
+    fn step(&self, state: &Self::State, action: usize, rng: &mut Generator) -> Transition<Self::State>;
+    fn obs_index(&self, state: &Self::State) -> usize;
+}

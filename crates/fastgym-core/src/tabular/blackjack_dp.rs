@@ -1,0 +1,1 @@
+//! Exact dynamic programming for Blackjack (filled in below).
