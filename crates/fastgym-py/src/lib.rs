@@ -3,12 +3,21 @@
 
 use pyo3::prelude::*;
 
+mod action;
+mod blackjack;
 mod dp;
+mod errors;
+mod mc;
 mod render;
+mod rng;
+mod slot;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    rng::register(m)?;
+    m.add_class::<blackjack::PyBlackjack>()?;
+    mc::register(m)?;
     dp::register(m)?;
     render::register(m)?;
     Ok(())

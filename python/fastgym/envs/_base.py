@@ -1,0 +1,148 @@
+"""What every fastgym env shares: a Rust core that owns the state and the random stream,
+seeding exactly as Gymnasium seeds, ``np_random`` as a real NumPy Generator, pickling, and
+the human window."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.error import DependencyNotInstalled
+
+
+def seed_bytes(seed: Any) -> bytes:
+    """Checks a seed as ``gymnasium.utils.seeding.np_random`` does and returns its
+    little-endian bytes for the core's ``SeedSequence``."""
+    if not (isinstance(seed, int) and not isinstance(seed, bool)) or seed < 0:
+        if not isinstance(seed, int) or isinstance(seed, bool):
+            raise gym.error.Error(f"Seed must be a python integer, actual type: {type(seed)}")
+        raise gym.error.Error(f"Seed must be greater or equal to zero, actual value: {seed}")
+    return seed.to_bytes(max(1, (seed.bit_length() + 7) // 8), "little")
+
+
+class CoreEnv(gym.Env):
+    """A ``gymnasium.Env`` whose state and randomness live in ``self._core``.
+
+    ``np_random`` is a NumPy ``Generator(PCG64)`` whose state is always the state Gymnasium's
+    env would have: the core links it and keeps both in step until the next seeded reset,
+    which, as in Gymnasium, replaces it with a new Generator.
+    """
+
+    _core: Any
+    _window: Any = None
+
+    # -- seeding -----------------------------------------------------------------------
+    def _seed(self, seed: int | None) -> None:
+        """Seeds as ``super().reset(seed=seed)`` would, without touching the game."""
+        if seed is not None:
+            self._core.seed(seed_bytes(seed))
+            self._np_random_seed = seed
+        elif not self._core.seeded:
+            self._np_random_seed = self._core.seed_from_entropy()
+
+    @property
+    def _np_random(self) -> np.random.Generator | None:
+        if not self._core.seeded:
+            return None
+        gen = self._core.linked_generator()
+        if gen is None:
+            gen = np.random.Generator(np.random.PCG64(0))
+            self._core.link_generator(gen)
+        return gen
+
+    @_np_random.setter
+    def _np_random(self, value: np.random.Generator | None) -> None:
+        if value is not None:
+            self._core.adopt_generator(value)
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """The env's random number generator, seeded from OS entropy if never seeded."""
+        self._seed(None)
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value: np.random.Generator) -> None:
+        if not isinstance(value, np.random.Generator):
+            raise TypeError(f"np_random must be a numpy.random.Generator, got {type(value).__name__}")
+        self._core.adopt_generator(value)
+        self._np_random_seed = -1
+
+    @property
+    def np_random_seed(self) -> int:
+        """The seed of ``np_random``: the reset seed, the OS entropy, or -1 if set directly."""
+        self._seed(None)
+        return self._np_random_seed
+
+    # -- pickling ----------------------------------------------------------------------
+    _UNPICKLED = ("_window", "step")
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_step()
+
+    # -- stepping ----------------------------------------------------------------------
+    def step(self, action):
+        """Takes ``action``; returns ``(observation, reward, terminated, truncated, info)``."""
+        result = self._core.step(action)
+        if self.render_mode == "human":
+            self.render()
+        return result
+
+    def _bind_step(self) -> None:
+        """Lets ``env.step`` be the core's own method when nothing needs to run around it
+        (no human window, no override in a subclass): one call across the boundary."""
+        if self.render_mode != "human" and type(self).step is CoreEnv.step:
+            self.__dict__["step"] = self._core.step
+
+    # -- the human window --------------------------------------------------------------
+    def _show(self, frame: np.ndarray) -> None:
+        if self._window is None:
+            self._window = HumanWindow(frame.shape[1], frame.shape[0], self.metadata.get("render_fps", 30))
+        self._window.show(frame)
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+
+class HumanWindow:
+    """A pygame window that shows RGB frames at a frame rate (the ``human`` render mode)."""
+
+    def __init__(self, width: int, height: int, fps: float, title: str = "fastgym"):
+        try:
+            import pygame
+        except ImportError as e:
+            raise DependencyNotInstalled(
+                'render_mode="human" needs pygame: pip install "fastgym[human]"'
+            ) from e
+        self.pygame = pygame
+        try:
+            pygame.display.init()
+            self.screen = pygame.display.set_mode((width, height))
+        except pygame.error as e:
+            pygame.display.quit()
+            raise RuntimeError(
+                f'render_mode="human" could not open a window ({e}). It needs a display: '
+                "run it where DISPLAY is set, set SDL_VIDEODRIVER=dummy for an invisible window, "
+                'or use render_mode="rgb_array".'
+            ) from e
+        pygame.display.set_caption(title)
+        self.clock = pygame.time.Clock()
+        self.fps = fps
+
+    def show(self, frame: np.ndarray) -> None:
+        pg = self.pygame
+        surface = pg.surfarray.make_surface(np.ascontiguousarray(frame.transpose(1, 0, 2)))
+        self.screen.blit(surface, (0, 0))
+        pg.event.pump()
+        pg.display.update()
+        self.clock.tick(self.fps)
+
+    def close(self) -> None:
+        self.pygame.display.quit()

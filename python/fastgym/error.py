@@ -1,0 +1,46 @@
+"""The exceptions fastgym raises. Each is also the ordinary Python or Gymnasium exception a
+caller would catch for the same mistake, so existing ``except`` clauses keep working."""
+
+from __future__ import annotations
+
+import difflib
+
+import gymnasium.error
+
+
+class FastgymError(Exception):
+    """Base class of fastgym's own exceptions."""
+
+
+class InvalidAction(FastgymError, ValueError):
+    """An action outside the action space, or of the wrong type, dtype or shape."""
+
+
+class ResetNeeded(FastgymError, gymnasium.error.ResetNeeded):
+    """``step`` before ``reset``, or after the episode ended."""
+
+
+class UnknownEnv(FastgymError, gymnasium.error.NameNotFound):
+    """An env id that is not registered."""
+
+
+class BadKeyword(FastgymError, TypeError):
+    """A keyword argument the env does not take."""
+
+
+def nearest(word: str, choices, n: int = 3) -> list[str]:
+    """The registered names closest to ``word``, best first."""
+    choices = list(choices)
+    close = difflib.get_close_matches(word, choices, n=n, cutoff=0.5)
+    if not close:
+        lowered = {c.lower(): c for c in choices}
+        close = [lowered[c] for c in difflib.get_close_matches(word.lower(), list(lowered), n=n, cutoff=0.4)]
+    return close
+
+
+def suggestion(word: str, choices) -> str:
+    """`` Did you mean 'x'?`` or the empty string."""
+    close = nearest(word, choices)
+    if not close:
+        return ""
+    return " Did you mean " + " or ".join(repr(c) for c in close) + "?"

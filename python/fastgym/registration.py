@@ -1,0 +1,108 @@
+"""fastgym's registry: ``make``, ``register``, ``spec`` and ``pprint_registry``, working as
+Gymnasium's do, over fastgym's own envs.
+
+Each fastgym env is registered twice: here under its plain id (``"Blackjack-v1"``), and with
+Gymnasium under the namespace ``fastgym`` (``gymnasium.make("fastgym/Blackjack-v1")``).
+``fastgym.make`` checks the id and the keywords first, suggesting the nearest valid ones,
+then hands the spec to ``gymnasium.make``, so the wrappers (env checker, order enforcing,
+time limit, render modes) are exactly Gymnasium's.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Any
+
+import gymnasium
+from gymnasium.envs.registration import EnvSpec, load_env_creator
+
+from fastgym.error import BadKeyword, UnknownEnv, suggestion
+
+NAMESPACE = "fastgym"
+
+#: Every fastgym env spec, by id.
+registry: dict[str, EnvSpec] = {}
+
+#: Ids of the Gym era and where they live now.
+_OLD_IDS = {
+    "Blackjack-v0": "Blackjack-v1",
+    "CartPole-v0": "CartPole-v1",
+    "MountainCar-v0": "MountainCar-v0",
+}
+
+#: The keywords ``gymnasium.make`` itself takes, beside the env's own.
+_MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")
+
+
+def register(id: str, entry_point: Any, **kwargs: Any) -> None:
+    """Registers an env with fastgym and, under ``fastgym/``, with Gymnasium.
+
+    Takes the arguments of ``gymnasium.register``.
+    """
+    spec = EnvSpec(id=id, entry_point=entry_point, **kwargs)
+    registry[id] = spec
+    if spec.namespace is None:
+        gymnasium.register(id=f"{NAMESPACE}/{id}", entry_point=entry_point, **kwargs)
+
+
+def spec(id: str) -> EnvSpec:
+    """The spec registered under ``id`` (with or without the ``fastgym/`` prefix)."""
+    if not isinstance(id, str):
+        raise TypeError(f"an env id is a string such as 'Blackjack-v1', got {type(id).__name__}")
+    key = id[len(NAMESPACE) + 1 :] if id.startswith(NAMESPACE + "/") else id
+    found = registry.get(key)
+    if found is not None:
+        return found
+    message = f"fastgym has no environment {id!r}."
+    if key in _OLD_IDS:
+        message += (
+            f" {key} is a Gym 0.21 id: use fastgym.make({_OLD_IDS[key]!r}) for the current "
+            f"version, or fastgym.legacy.make({key!r}) for the old API."
+        )
+    else:
+        message += suggestion(key, registry)
+        if key in gymnasium.registry:
+            message += f" Gymnasium has it: gymnasium.make({key!r})."
+    message += " fastgym.pprint_registry() lists them all."
+    raise UnknownEnv(message)
+
+
+def _accepted_keywords(env_spec: EnvSpec) -> tuple[list[str], bool]:
+    creator = env_spec.entry_point
+    if isinstance(creator, str):
+        creator = load_env_creator(creator)
+    target = creator.__init__ if inspect.isclass(creator) else creator
+    params = inspect.signature(target).parameters
+    takes_any = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+    names = [n for n, p in params.items() if n != "self" and p.kind is not inspect.Parameter.VAR_KEYWORD]
+    return names, takes_any
+
+
+def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
+    """Makes a registered env, wrapped as ``gymnasium.make`` wraps it.
+
+    Args:
+        id: an id such as ``"Blackjack-v1"`` (see ``fastgym.pprint_registry()``), or an EnvSpec.
+        kwargs: the env's keyword arguments, ``render_mode``, and ``gymnasium.make``'s own
+            (``max_episode_steps``, ``disable_env_checker``).
+
+    Raises:
+        fastgym.error.UnknownEnv: for an unregistered id, suggesting the nearest.
+        fastgym.error.BadKeyword: for a keyword the env does not take, suggesting the nearest.
+    """
+    env_spec = id if isinstance(id, EnvSpec) else spec(id)
+    names, takes_any = _accepted_keywords(env_spec)
+    if not takes_any:
+        allowed = list(names) + list(_MAKE_KEYWORDS)
+        for key in kwargs:
+            if key not in allowed:
+                raise BadKeyword(
+                    f"{env_spec.id} takes no keyword {key!r}.{suggestion(key, allowed)} "
+                    f"It takes: {', '.join(allowed)}."
+                )
+    return gymnasium.make(env_spec, **kwargs)
+
+
+def pprint_registry(*, num_cols: int = 3, disable_print: bool = False) -> str | None:
+    """Prints fastgym's env ids grouped by family, as ``gymnasium.pprint_registry`` does."""
+    return gymnasium.pprint_registry(registry, num_cols=num_cols, disable_print=disable_print)
