@@ -14,7 +14,7 @@ __version__ = _core.__version__
 register(
     id="Blackjack-v1",
     entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv",
-    kwargs={"sab": False, "natural": False},
+    kwargs={"sab": True, "natural": False},
 )
 
 __all__ = ["make", "register", "spec", "pprint_registry", "registry", "spaces", "error", "__version__"]

@@ -28,6 +28,10 @@ class BadKeyword(FastgymError, TypeError):
     """A keyword argument the env does not take."""
 
 
+class NoDisplay(FastgymError, RuntimeError):
+    """``render_mode="human"`` with no display to show the window on."""
+
+
 def nearest(word: str, choices, n: int = 3) -> list[str]:
     """The registered names closest to ``word``, best first."""
     choices = list(choices)

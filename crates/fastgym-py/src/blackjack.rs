@@ -132,8 +132,9 @@ impl PyBlackjack {
 
     /// `(player cards, dealer cards, face-up card name)`, e.g. `([10, 6], [13, 7], "KS")`
     /// with cards as values 1..=10; None before the first reset.
-    fn hands(&self) -> Option<(Vec<u8>, Vec<u8>, String)> {
-        self.state.map(|s| (s.player.cards().to_vec(), s.dealer.cards().to_vec(), s.dealer_card_name()))
+    fn hands(&self) -> Option<(Vec<i64>, Vec<i64>, String)> {
+        let ints = |h: &Hand| h.cards().iter().map(|&c| i64::from(c)).collect();
+        self.state.map(|s| (ints(&s.player), ints(&s.dealer), s.dealer_card_name()))
     }
 
     #[getter]

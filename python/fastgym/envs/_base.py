@@ -4,11 +4,14 @@ the human window."""
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium.error import DependencyNotInstalled
+
+from fastgym.error import NoDisplay
 
 
 def seed_bytes(seed: Any) -> bytes:
@@ -111,6 +114,9 @@ class CoreEnv(gym.Env):
             self._window = None
 
 
+_HEADLESS_DRIVERS = ("dummy", "offscreen")
+
+
 class HumanWindow:
     """A pygame window that shows RGB frames at a frame rate (the ``human`` render mode)."""
 
@@ -122,16 +128,21 @@ class HumanWindow:
                 'render_mode="human" needs pygame: pip install "fastgym[human]"'
             ) from e
         self.pygame = pygame
+        advice = (
+            "It needs a display: run it where DISPLAY (or WAYLAND_DISPLAY) is set, set "
+            'SDL_VIDEODRIVER=dummy for an invisible window, or use render_mode="rgb_array".'
+        )
         try:
             pygame.display.init()
             self.screen = pygame.display.set_mode((width, height))
         except pygame.error as e:
             pygame.display.quit()
-            raise RuntimeError(
-                f'render_mode="human" could not open a window ({e}). It needs a display: '
-                "run it where DISPLAY is set, set SDL_VIDEODRIVER=dummy for an invisible window, "
-                'or use render_mode="rgb_array".'
-            ) from e
+            raise NoDisplay(f'render_mode="human" could not open a window ({e}). {advice}') from e
+        driver = pygame.display.get_driver()
+        if driver in _HEADLESS_DRIVERS and os.environ.get("SDL_VIDEODRIVER", "").lower() not in _HEADLESS_DRIVERS:
+            # SDL fell back to an invisible window on its own: nobody would see it.
+            pygame.display.quit()
+            raise NoDisplay(f'render_mode="human" found no display (SDL chose its {driver!r} driver). {advice}')
         pygame.display.set_caption(title)
         self.clock = pygame.time.Clock()
         self.fps = fps

@@ -68,11 +68,12 @@ class BlackjackEnv(CoreEnv):
     ## Arguments
     ```python
     import fastgym
-    fastgym.make("Blackjack-v1", natural=False, sab=False, render_mode=None)
+    fastgym.make("Blackjack-v1", natural=False, sab=True, render_mode=None)
     ```
     - `natural=False`: pay +1.5 for a winning natural.
-    - `sab=False`: Sutton & Barto's rules: a natural wins (+1) unless the dealer also has
-      one (a draw); overrides `natural`.
+    - `sab`: Sutton & Barto's rules: a natural wins (+1) unless the dealer also has one (a
+      draw); overrides `natural`. `Blackjack-v1` is registered with `sab=True`, as in
+      Gymnasium; the class itself defaults to `sab=False`.
     - `render_mode`: `"ansi"` (a text table of both hands), `"rgb_array"` (a 376x384 picture
       of the table, drawn by fastgym's core) or `"human"` (that picture in a pygame window:
       `pip install "fastgym[human]"`).

@@ -1,0 +1,210 @@
+"""The ``fastgym`` command line.
+
+    fastgym learn            learn Blackjack with constant-alpha MC control, compare with the
+                             exact optimum, and write the plots
+    fastgym solve            print Blackjack's exact optimal policy
+    fastgym envs             list the registered environments
+
+``fastgym COMMAND --help`` lists every option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+#: The main job's defaults: enough episodes, a small enough step size and a low enough
+#: exploration floor that the greedy policy lands close to the exact optimum.
+LEARN_DEFAULTS = {
+    "episodes": 50_000_000,
+    "alpha": 0.001,
+    "epsilon": 1.0,
+    "epsilon_decay": 0.9999995,
+    "epsilon_min": 0.05,
+    "gamma": 1.0,
+    "seed": 0,
+}
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(float(text)) if "e" in text.lower() else int(text.replace("_", ""))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _unit_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
+    return value
+
+
+def _rules(args: argparse.Namespace) -> dict:
+    return {"sab": args.rules == "sab", "natural": args.rules == "natural"}
+
+
+def _add_rules(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--rules",
+        choices=["sab", "natural", "plain"],
+        default="sab",
+        help="Blackjack's scoring: 'sab' (Sutton & Barto, Blackjack-v1's default), "
+        "'natural' (a winning natural pays 1.5) or 'plain' (a natural is just 21). Default: sab.",
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fastgym",
+        description="fastgym: Gymnasium's environments, exact and fast, with tabular RL and its pictures.",
+    )
+    parser.add_argument("--version", action="version", version=f"fastgym {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    d = LEARN_DEFAULTS
+    learn = sub.add_parser(
+        "learn",
+        help="learn Blackjack with constant-alpha MC control and compare with the exact optimum",
+        description="Learns Blackjack-v1 with the lecture's every-visit constant-alpha Monte Carlo control "
+        "(natively, in Rust), then prints how often the learned policy agrees with the exact optimal "
+        "policy, the learned policy's exact value beside the optimal value, and writes plots.",
+    )
+    learn.add_argument("--episodes", type=_positive_int, default=d["episodes"], help=f"episodes to play (default {d['episodes']:,})")
+    learn.add_argument("--alpha", type=_unit_float, default=d["alpha"], help=f"step size (default {d['alpha']})")
+    learn.add_argument("--gamma", type=_unit_float, default=d["gamma"], help=f"discount rate (default {d['gamma']})")
+    learn.add_argument("--epsilon", type=_unit_float, default=d["epsilon"], help=f"initial epsilon (default {d['epsilon']})")
+    learn.add_argument(
+        "--epsilon-decay", type=_unit_float, default=d["epsilon_decay"],
+        help=f"epsilon is multiplied by this before each episode (default {d['epsilon_decay']})",
+    )
+    learn.add_argument("--epsilon-min", type=_unit_float, default=d["epsilon_min"], help=f"epsilon's floor (default {d['epsilon_min']})")
+    learn.add_argument("--seed", type=int, default=d["seed"], help=f"seed for the env and the agent (default {d['seed']})")
+    _add_rules(learn)
+    learn.add_argument("--out", type=Path, default=Path("results/blackjack"), help="folder for the plots and summary (default results/blackjack)")
+    learn.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    learn.add_argument("--no-plots", action="store_true", help="skip the plots (no matplotlib needed)")
+
+    solve = sub.add_parser("solve", help="print Blackjack's exact optimal policy", description="Prints the exact optimal policy of Blackjack-v1 computed by dynamic programming.")
+    _add_rules(solve)
+
+    sub.add_parser("envs", help="list the registered environments", description="Lists fastgym's registered environment ids.")
+    return parser
+
+
+def _version() -> str:
+    from fastgym import __version__
+
+    return __version__
+
+
+def _policy_chart(policy: dict, usable: int) -> str:
+    """A text chart: rows are player sums 21..12, columns dealer A..10; S sticks, H hits."""
+    head = "      " + " ".join(f"{'A' if d == 1 else d:>2}" for d in range(1, 11))
+    rows = [head]
+    for s in range(21, 11, -1):
+        cells = " ".join(f"{'S' if policy.get((s, d, usable), 0) == 0 else 'H':>2}" for d in range(1, 11))
+        rows.append(f"  {s:>2}  {cells}")
+    return "\n".join(rows)
+
+
+def cmd_learn(args: argparse.Namespace) -> int:
+    import fastgym
+    from fastgym import dp, mc
+
+    rules = _rules(args)
+    env = fastgym.make("Blackjack-v1", **rules)
+    print(
+        f"Learning Blackjack-v1 ({args.rules} rules) with every-visit constant-alpha MC control: "
+        f"{args.episodes:,} episodes, alpha={args.alpha}, epsilon {args.epsilon} x {args.epsilon_decay} "
+        f"per episode down to {args.epsilon_min}, seed {args.seed}"
+    )
+    start = time.perf_counter()
+    Q = mc.every_visit_mc_control(
+        env, args.episodes, alpha=args.alpha, gamma=args.gamma, epsilon=args.epsilon,
+        epsilon_decay=args.epsilon_decay, epsilon_min=args.epsilon_min, seed=args.seed,
+        progress=not args.no_progress,
+    )
+    seconds = time.perf_counter() - start
+    best = dp.optimal(env)
+    learned = Q.greedy_policy()
+    exact_of_learned = dp.evaluate(env, learned)
+    agreement = best.agreement(learned)
+    disagree = best.disagreements(learned)
+    error = best.value_error(Q.state_values())
+
+    print(f"\nplayed {args.episodes:,} episodes in {seconds:.2f} s ({args.episodes / seconds / 1e6:.1f} million per second)")
+    print(f"policy agreement with the exact optimal policy: {agreement:.1%} of the {len(dp.BOOK_STATES)} states of Figure 5.2")
+    if disagree:
+        margins = {s: abs(float(best.q[s][0] - best.q[s][1])) for s in disagree}
+        listed = ", ".join(f"{s} (margin {margins[s]:.4f})" for s in sorted(disagree, key=margins.get))
+        print(f"  disagreements: {listed}")
+    print(f"expected return per game, exact: learned policy {exact_of_learned.start_value:+.5f}, optimal policy {best.start_value:+.5f}")
+    print(f"learned state values vs exact optimal values: RMSE {error.rmse:.4f}, max error {error.max_abs:.4f}")
+
+    for usable, name in ((0, "no usable ace"), (1, "usable ace")):
+        print(f"\nlearned policy, {name} (S = stick, H = hit; rows: player sum, columns: dealer card)")
+        print(_policy_chart(learned, usable))
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    summary = {
+        "env": "Blackjack-v1", **rules, "episodes": args.episodes, "alpha": args.alpha, "gamma": args.gamma,
+        "epsilon": args.epsilon, "epsilon_decay": args.epsilon_decay, "epsilon_min": args.epsilon_min,
+        "seed": args.seed, "seconds": seconds, "agreement": agreement,
+        "disagreements": [list(s) for s in disagree],
+        "learned_policy_value": exact_of_learned.start_value, "optimal_value": best.start_value,
+        "value_rmse": error.rmse, "value_max_error": error.max_abs,
+    }
+    (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from fastgym import plot
+
+        plot.plot_policy(learned, reference=best.policy).savefig(args.out / "policy.png", dpi=120, bbox_inches="tight")
+        plot.plot_v(Q.state_values(), reference=best.v).savefig(args.out / "values.png", dpi=120, bbox_inches="tight")
+        print(f"\nwrote {args.out / 'policy.png'}, {args.out / 'values.png'} and {args.out / 'summary.json'}")
+    else:
+        print(f"\nwrote {args.out / 'summary.json'}")
+    return 0
+
+
+def cmd_solve(args: argparse.Namespace) -> int:
+    from fastgym import dp
+
+    best = dp.optimal(**_rules(args))
+    print(f"Blackjack-v1 ({args.rules} rules): exact optimal policy, expected return {best.start_value:+.5f} per game")
+    for usable, name in ((0, "no usable ace"), (1, "usable ace")):
+        print(f"\n{name} (S = stick, H = hit)")
+        print(_policy_chart(best.policy, usable))
+    return 0
+
+
+def cmd_envs(args: argparse.Namespace) -> int:
+    import fastgym
+
+    fastgym.pprint_registry()
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    return {"learn": cmd_learn, "solve": cmd_solve, "envs": cmd_envs}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
