@@ -179,13 +179,17 @@ def _n_actions(env: Any) -> int:
 
 
 def _seed_env(env: Any, seed: int | None) -> None:
-    """Seeds ``env`` before the first episode when the caller's generator resets it."""
+    """Seeds ``env`` before the first episode of a caller's generator, as the seeding half of
+    ``env.reset(seed=seed)`` does, without dealing an episode the generator would not see."""
     if seed is None:
         return
-    if hasattr(env, "seed") and getattr(env, "_legacy_api", False):
-        env.seed(seed)
+    base = env.unwrapped
+    if hasattr(base, "_seed"):
+        base._seed(seed)
     else:
-        env.reset(seed=seed)
+        from gymnasium.utils import seeding
+
+        base._np_random, base._np_random_seed = seeding.np_random(seed)
 
 
 def _check_common(num_of_episodes: Any, gamma: Any) -> int:

@@ -1,0 +1,78 @@
+"""fastgym.make, register, spec and pprint_registry, as Gymnasium's behave."""
+
+import gymnasium as gym
+import pytest
+
+import fastgym
+from fastgym import spaces
+from fastgym.error import BadKeyword, UnknownEnv
+
+
+def test_make_wraps_as_gymnasium_does():
+    ours, theirs = fastgym.make("Blackjack-v1"), gym.make("Blackjack-v1")
+    def chain(env):
+        names = []
+        while hasattr(env, "env"):
+            names.append(type(env).__name__)
+            env = env.env
+        return names
+    assert chain(ours) == chain(theirs) == ["OrderEnforcing", "PassiveEnvChecker"]
+    assert ours.spec.id == "Blackjack-v1"
+    assert ours.spec.kwargs == {"sab": True, "natural": False}
+    assert fastgym.make("Blackjack-v1", disable_env_checker=True).env.__class__.__name__ == "BlackjackEnv"
+    assert chain(fastgym.make("Blackjack-v1", max_episode_steps=3)) == chain(gym.make("Blackjack-v1", max_episode_steps=3))
+    assert "TimeLimit" in chain(fastgym.make("Blackjack-v1", max_episode_steps=3))
+
+
+def test_order_enforcing_refuses_step_before_reset():
+    env = fastgym.make("Blackjack-v1")
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(0)
+
+
+def test_keywords_reach_the_env():
+    env = fastgym.make("Blackjack-v1", natural=True, sab=False, render_mode="ansi")
+    assert env.unwrapped.natural is True and env.unwrapped.sab is False
+    assert env.render_mode == "ansi"
+
+
+def test_unknown_id_suggests_the_nearest():
+    with pytest.raises(UnknownEnv, match="Did you mean 'Blackjack-v1'"):
+        fastgym.make("Blackjak-v1")
+    with pytest.raises(UnknownEnv, match=r"Gym 0.21 id.*fastgym.legacy"):
+        fastgym.make("Blackjack-v0")
+    with pytest.raises(gym.error.NameNotFound):
+        fastgym.make("NoSuchThing-v9")
+    with pytest.raises(TypeError):
+        fastgym.make(42)
+
+
+def test_bad_keyword_suggests_the_nearest():
+    with pytest.raises(BadKeyword, match="'naturl'.*Did you mean 'natural'"):
+        fastgym.make("Blackjack-v1", naturl=True)
+    with pytest.raises(TypeError, match="render_mod"):
+        fastgym.make("Blackjack-v1", render_mod="ansi")
+
+
+def test_spec_and_namespaced_ids():
+    assert fastgym.spec("Blackjack-v1") is fastgym.spec("fastgym/Blackjack-v1")
+    assert gym.spec("fastgym/Blackjack-v1").entry_point == fastgym.spec("Blackjack-v1").entry_point
+
+
+def test_register_a_new_env_and_make_it():
+    fastgym.register(id="MyBlackjack-v0", entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv", kwargs={"natural": True})
+    env = fastgym.make("MyBlackjack-v0")
+    assert env.unwrapped.natural is True
+    assert isinstance(gym.make("fastgym/MyBlackjack-v0").unwrapped, fastgym.envs.BlackjackEnv)
+
+
+def test_pprint_registry_lists_blackjack():
+    text = fastgym.pprint_registry(disable_print=True)
+    assert "Blackjack-v1" in text and "toy_text" in text
+
+
+def test_spaces_are_gymnasiums():
+    assert spaces.Discrete is gym.spaces.Discrete and spaces.Box is gym.spaces.Box
+    env = fastgym.make("Blackjack-v1")
+    assert env.observation_space == spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2)))
+    assert env.action_space == spaces.Discrete(2)
