@@ -20,7 +20,7 @@ from pathlib import Path
 #: exploration floor that the greedy policy lands close to the exact optimum.
 LEARN_DEFAULTS = {
     "episodes": 50_000_000,
-    "alpha": 0.001,
+    "alpha": 0.0005,
     "epsilon": 1.0,
     "epsilon_decay": 0.9999995,
     "epsilon_min": 0.05,
@@ -149,7 +149,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         listed = ", ".join(f"{s} (margin {margins[s]:.4f})" for s in sorted(disagree, key=margins.get))
         print(f"  disagreements: {listed}")
     print(f"expected return per game, exact: learned policy {exact_of_learned.start_value:+.5f}, optimal policy {best.start_value:+.5f}")
-    print(f"learned state values vs exact optimal values: RMSE {error.rmse:.4f}, max error {error.max_abs:.4f}")
+    print(f"learned state values vs exact optimal values: RMSE {error.rmse:.4f}, max error {error.max_abs_error:.4f}")
 
     for usable, name in ((0, "no usable ace"), (1, "usable ace")):
         print(f"\nlearned policy, {name} (S = stick, H = hit; rows: player sum, columns: dealer card)")
@@ -162,7 +162,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         "seed": args.seed, "seconds": seconds, "agreement": agreement,
         "disagreements": [list(s) for s in disagree],
         "learned_policy_value": exact_of_learned.start_value, "optimal_value": best.start_value,
-        "value_rmse": error.rmse, "value_max_error": error.max_abs,
+        "value_rmse": error.rmse, "value_max_error": error.max_abs_error,
     }
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if not args.no_plots:

@@ -2,5 +2,6 @@
 //! the tabular algorithms that run on them, and the pictures they draw. No Python here.
 
 pub mod envs;
+pub mod render;
 pub mod rng;
 pub mod tabular;

@@ -7,7 +7,7 @@
 //! face-up card and, when that card counts ten, which picture it is; one card per hit; the
 //! dealer's cards after a stick.
 
-use super::{DiscreteEnv, Transition};
+use super::{DiscreteEnv, Outcome, Transition};
 use crate::rng::Generator;
 
 /// The infinite deck Gymnasium draws from with `np_random.choice(deck)`: ace (1), 2 to 9,
@@ -36,8 +36,9 @@ pub const N_OBS: usize = OBS_SUMS * OBS_DEALER * OBS_ACE;
 pub const STICK: usize = 0;
 pub const HIT: usize = 1;
 pub const N_ACTIONS: usize = 2;
-/// More cards than any hand can hold: 21 aces and the card that busts them.
-pub const MAX_CARDS: usize = 24;
+/// More cards than any hand can hold (21 aces and the card that busts them), chosen so a
+/// [`Hand`] fills 32 bytes.
+pub const MAX_CARDS: usize = 29;
 
 /// The scoring rules Gymnasium's `natural` and `sab` keywords choose.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -50,15 +51,16 @@ pub struct Rules {
 
 /// A hand of cards, with its raw total (aces counted as 1) kept as it grows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(8))]
 pub struct Hand {
-    cards: [u8; MAX_CARDS],
-    len: u8,
     raw: u8,
+    len: u8,
     has_ace: bool,
+    cards: [u8; MAX_CARDS],
 }
 
 impl Hand {
-    pub const EMPTY: Hand = Hand { cards: [0; MAX_CARDS], len: 0, raw: 0, has_ace: false };
+    pub const EMPTY: Hand = Hand { raw: 0, len: 0, has_ace: false, cards: [0; MAX_CARDS] };
 
     pub fn from_cards(cards: &[u8]) -> Hand {
         let mut hand = Hand::EMPTY;
@@ -85,17 +87,13 @@ impl Hand {
     /// An ace that can count as 11 without going bust.
     #[inline(always)]
     pub fn usable_ace(&self) -> bool {
-        self.has_ace && self.raw + ACE_BONUS <= BLACKJACK
+        self.has_ace & (self.raw + ACE_BONUS <= BLACKJACK)
     }
 
     /// The hand's total, counting a usable ace as 11.
     #[inline(always)]
     pub fn sum(&self) -> u8 {
-        if self.usable_ace() {
-            self.raw + ACE_BONUS
-        } else {
-            self.raw
-        }
+        self.raw + ACE_BONUS * u8::from(self.usable_ace())
     }
 
     #[inline(always)]
@@ -204,16 +202,24 @@ impl Blackjack {
     #[inline(always)]
     pub fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
         let mut next = *state;
+        let o = self.step_in_place(&mut next, action, rng);
+        Transition { state: next, reward: o.reward, terminated: o.terminated, truncated: false }
+    }
+
+    /// [`Blackjack::step`] writing the next state over `state`, for loops that keep one
+    /// state and should not copy it.
+    #[inline(always)]
+    pub fn step_in_place(&self, state: &mut State, action: usize, rng: &mut Generator) -> Outcome {
         if action == HIT {
-            next.player.push(draw_card(rng));
-            let bust = next.player.is_bust();
-            Transition { state: next, reward: if bust { -1.0 } else { 0.0 }, terminated: bust, truncated: false }
+            state.player.push(draw_card(rng));
+            let bust = state.player.is_bust();
+            Outcome { reward: if bust { -1.0 } else { 0.0 }, terminated: bust, truncated: false }
         } else {
-            while next.dealer.sum() < DEALER_STANDS_AT {
-                next.dealer.push(draw_card(rng));
+            while state.dealer.sum() < DEALER_STANDS_AT {
+                state.dealer.push(draw_card(rng));
             }
-            let reward = self.stick_reward(&next.player, &next.dealer);
-            Transition { state: next, reward, terminated: true, truncated: false }
+            let reward = self.stick_reward(&state.player, &state.dealer);
+            Outcome { reward, terminated: true, truncated: false }
         }
     }
 }
@@ -248,8 +254,8 @@ impl DiscreteEnv for Blackjack {
     }
 
     #[inline(always)]
-    fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
-        Blackjack::step(self, state, action, rng)
+    fn step_in_place(&self, state: &mut State, action: usize, rng: &mut Generator) -> Outcome {
+        Blackjack::step_in_place(self, state, action, rng)
     }
 
     #[inline(always)]

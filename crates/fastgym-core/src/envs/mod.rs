@@ -14,6 +14,14 @@ pub struct Transition<S> {
     pub truncated: bool,
 }
 
+/// A step's reward and flags, for steps that write the next state in place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    pub reward: f64,
+    pub terminated: bool,
+    pub truncated: bool,
+}
+
 /// An environment whose observations and actions are small integers: what the tabular
 /// algorithms need. `obs_index` numbers every observation the env can emit in `0..n_obs()`.
 pub trait DiscreteEnv {
@@ -21,6 +29,7 @@ pub trait DiscreteEnv {
     fn n_obs(&self) -> usize;
     fn n_actions(&self) -> usize;
     fn reset(&self, rng: &mut Generator) -> Self::State;
-    fn step(&self, state: &Self::State, action: usize, rng: &mut Generator) -> Transition<Self::State>;
+    /// The pure step, writing the next state over `state`.
+    fn step_in_place(&self, state: &mut Self::State, action: usize, rng: &mut Generator) -> Outcome;
     fn obs_index(&self, state: &Self::State) -> usize;
 }

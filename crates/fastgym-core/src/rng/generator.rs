@@ -139,39 +139,38 @@ impl Generator {
     }
 
     /// `choice(n, p=p)` without NumPy's checks, for weights the caller built itself:
-    /// the cumulative sums, normalised by their last entry, searched (side right) with one
-    /// `random()` draw.
+    /// NumPy takes the cumulative sums, divides them by the last one and searches them
+    /// (side right) for one `random()` draw. The same partial sums, in the same order, are
+    /// formed here on the fly, so the result is NumPy's without building the arrays.
     #[inline(always)]
     pub fn choice_index_weighted_unchecked(&mut self, p: &[f64]) -> usize {
-        let mut cdf = [0.0f64; 64];
-        let cdf: &mut [f64] = if p.len() <= 64 { &mut cdf[..p.len()] } else { return self.choice_index_weighted_large(p) };
-        let mut acc = 0.0;
-        for (c, &w) in cdf.iter_mut().zip(p) {
-            acc += w;
-            *c = acc;
-        }
-        let total = acc;
-        for c in cdf.iter_mut() {
-            *c /= total;
-        }
-        let u = self.random();
-        cdf.partition_point(|&c| c <= u)
+        self.choice_index_weighted_by(p.len(), |i| p[i])
     }
 
-    fn choice_index_weighted_large(&mut self, p: &[f64]) -> usize {
-        let mut cdf: Vec<f64> = p
-            .iter()
-            .scan(0.0, |acc, &w| {
-                *acc += w;
-                Some(*acc)
-            })
-            .collect();
-        let total = *cdf.last().unwrap();
-        for c in cdf.iter_mut() {
-            *c /= total;
+    /// As [`Generator::choice_index_weighted_unchecked`], with weight `i` given by `weight(i)`.
+    #[inline(always)]
+    pub fn choice_index_weighted_by(&mut self, n: usize, weight: impl Fn(usize) -> f64) -> usize {
+        let mut total = 0.0;
+        for i in 0..n {
+            total += weight(i);
         }
         let u = self.random();
-        cdf.partition_point(|&c| c <= u)
+        let mut acc = 0.0;
+        for i in 0..n.saturating_sub(1) {
+            acc += weight(i);
+            if acc / total > u {
+                return i;
+            }
+        }
+        // The last normalised sum is total / total, exactly 1.0 for any positive finite
+        // total, which every draw in [0, 1) is below; NaN or zero totals land here as in
+        // NumPy's search, which also returns the last index or past it.
+        if total > 0.0 && total.is_finite() {
+            n - 1
+        } else {
+            acc += weight(n - 1);
+            if acc / total > u { n - 1 } else { n }
+        }
     }
 
     /// `choice(n, p=p)` with NumPy's checks on the weights: non-empty, finite, non-negative,

@@ -34,16 +34,10 @@ impl Policy {
 #[inline(always)]
 pub fn epsilon_greedy_action(epsilon: f64, q: &[f64], rng: &mut Generator) -> usize {
     let n = q.len();
-    let mut p = [0.0f64; 64];
-    if n > p.len() {
-        let mut p = vec![epsilon / n as f64; n];
-        p[argmax(q)] = 1.0 - epsilon + epsilon / n as f64;
-        return rng.choice_index_weighted_unchecked(&p);
-    }
-    let p = &mut p[..n];
-    p.fill(epsilon / n as f64);
-    p[argmax(q)] = 1.0 - epsilon + epsilon / n as f64;
-    rng.choice_index_weighted_unchecked(p)
+    let base = epsilon / n as f64;
+    let greedy = 1.0 - epsilon + base;
+    let best = argmax(q);
+    rng.choice_index_weighted_by(n, |i| if i == best { greedy } else { base })
 }
 
 /// One step of an episode: the observation index, the action taken and the reward after it.
@@ -69,9 +63,8 @@ pub fn play_episode<E: DiscreteEnv>(
     loop {
         let obs = env.obs_index(&state);
         let action = choose(obs);
-        let t = env.step(&state, action, env_rng);
+        let t = env.step_in_place(&mut state, action, env_rng);
         episode.push(Visit { obs, action, reward: t.reward });
-        state = t.state;
         if t.terminated || t.truncated || max_steps.is_some_and(|m| episode.len() >= m) {
             break;
         }

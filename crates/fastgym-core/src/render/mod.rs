@@ -1,0 +1,10 @@
+//! The pictures the environments draw, with no dependencies: an RGB [`Canvas`] with
+//! filled shapes and thick lines (hard or anti-aliased edges), a bitmap [`font`], and the
+//! scenes themselves ([`blackjack`]).
+
+pub mod blackjack;
+pub mod canvas;
+pub mod font;
+
+pub use blackjack::{blackjack_frame, blackjack_frame_for_card, Card, CardNameError, Rank, Suit};
+pub use canvas::{Canvas, Edges, FillRule, Point, Rgb};

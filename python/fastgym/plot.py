@@ -1,0 +1,574 @@
+"""Pictures for the Blackjack lecture: value heatmaps, policy charts and learning curves.
+
+The functions take the plain dictionaries a tabular Monte Carlo algorithm produces, keyed by
+Blackjack observations ``(player_sum, dealer_card, usable_ace)``::
+
+    V = {(13, 10, False): -0.29, ...}          # state -> value
+    policy = {(13, 10, False): 1, ...}         # state -> action (0 = STICK, 1 = HIT)
+
+``usable_ace`` may be ``0``/``1`` or ``False``/``True`` (they hash equal); sums, cards and actions
+may be Python or NumPy integers. Every function returns a :class:`matplotlib.figure.Figure` and
+never calls ``plt.show()`` or changes the matplotlib backend.
+
+matplotlib and seaborn are an optional extra: ``pip install "fastgym[plot]"``. They are imported
+when a function is first called, so ``import fastgym.plot`` works without them. This module does not
+need the compiled ``fastgym._core`` extension.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "plot_v",
+    "plot_policy",
+    "plot_learning_curve",
+    "DEALER_CARDS",
+    "DEALER_LABELS",
+    "STICK",
+    "HIT",
+]
+
+#: Dealer showing card, in column order. ``1`` is the ace.
+DEALER_CARDS: tuple[int, ...] = tuple(range(1, 11))
+#: Tick labels for :data:`DEALER_CARDS`.
+DEALER_LABELS: tuple[str, ...] = ("A",) + tuple(str(card) for card in DEALER_CARDS[1:])
+#: Blackjack actions.
+STICK, HIT = 0, 1
+#: Player sums shown by default: the range of Sutton & Barto's Figures 5.1 and 5.2.
+DEFAULT_SUMS = range(12, 22)
+
+# Panels, left to right: the usable-ace value of the observation and the panel title.
+_ACE_PANELS: tuple[tuple[int, str], ...] = ((1, "Usable ace"), (0, "No usable ace"))
+
+# Colours. Values are drawn red (lose) .. white (0) .. blue (win), a colour-blind-safe diverging
+# map; differences use a second diverging map so they are not mistaken for values.
+_VALUE_CMAP = "RdBu"
+_DIFF_CMAP = "PuOr_r"
+_VALUE_LIMIT = 1.0  # Blackjack returns, hence values, lie in [-1, 1] (no natural-blackjack bonus).
+_STICK_COLOUR = "#3b6ea5"
+_HIT_COLOUR = "#f2b56b"
+_MISSING_FACE = "#f4f4f4"
+_MISSING_HATCH_COLOUR = "#c8c8c8"
+_CELL_INCHES = 0.42  # side of one heatmap cell in the default figure size
+
+# Two-sided 95% quantiles of Student's t for 1..30 degrees of freedom (any statistics table);
+# above 30 the Cornish-Fisher expansion around the normal quantile is accurate to 1e-3.
+_T975 = (
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+    2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+)  # fmt: skip
+_Z975 = 1.959964
+
+_INSTALL_HINT = (
+    'fastgym.plot needs matplotlib and seaborn, the optional "plot" extra: '
+    'pip install "fastgym[plot]"'
+)
+
+
+# --------------------------------------------------------------------------- lazy imports
+
+
+def _pyplot():
+    """Import pyplot and seaborn on first use, with an install hint if they are missing."""
+    try:
+        import matplotlib.pyplot as plt
+        import seaborn as sns
+    except ImportError as exc:
+        raise ImportError(f"{_INSTALL_HINT} ({exc})") from exc
+    return plt, sns
+
+
+_FIGURE_CLASS = None
+
+
+def _figure_class():
+    """A Figure subclass that Jupyter shows exactly once, also when it is a cell's value.
+
+    The notebook's inline backend draws every open pyplot figure when a cell ends, and a plain
+    Figure returned as the cell's value is drawn a second time. This subclass draws itself as PNG
+    when displayed and, under the inline backend, leaves pyplot (as the inline backend does after
+    drawing), so it is drawn once however the cell uses it. Under other backends (Qt, ipympl, ...)
+    a figure that pyplot still shows in its window is not drawn again in the cell.
+    """
+    global _FIGURE_CLASS
+    if _FIGURE_CLASS is None:
+        from matplotlib.figure import Figure
+
+        class LectureFigure(Figure):
+            """A :class:`matplotlib.figure.Figure` that Jupyter displays once."""
+
+            def _ipython_display_(self) -> None:
+                import io
+
+                import matplotlib
+                import matplotlib.pyplot as plt
+                from IPython.display import display
+                from matplotlib import _pylab_helpers
+
+                manager = getattr(self.canvas, "manager", None)
+                managed = (
+                    manager is not None and _pylab_helpers.Gcf.figs.get(manager.num) is manager
+                )
+                if managed:
+                    if "inline" in str(matplotlib.get_backend()):
+                        plt.close(self)  # else the end-of-cell flush would draw it again
+                    elif matplotlib.is_interactive():
+                        return  # shown in its own window already
+                buffer = io.BytesIO()
+                self.savefig(buffer, format="png", bbox_inches="tight")
+                # PNG for notebooks, the usual repr for terminals.
+                display({"image/png": buffer.getvalue(), "text/plain": repr(self)}, raw=True)
+
+        LectureFigure.__module__ = __name__
+        LectureFigure.__qualname__ = "LectureFigure"
+        _FIGURE_CLASS = LectureFigure
+    return _FIGURE_CLASS
+
+
+def __getattr__(name: str):
+    # Lets pickle find the lazily defined figure class as ``fastgym.plot.LectureFigure``.
+    if name == "LectureFigure":
+        return _figure_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _new_figure(figsize: tuple[float, float]):
+    plt, _ = _pyplot()
+    return plt.figure(FigureClass=_figure_class(), figsize=figsize, layout="constrained")
+
+
+def _root_figure(artist):
+    """The top-level Figure of an Axes, Figure or SubFigure (matplotlib 3.7 .. 3.11)."""
+    try:
+        return artist.get_figure(root=True)
+    except TypeError:  # matplotlib < 3.10: no ``root`` argument, ``.figure`` is the root
+        return artist.figure
+
+
+# --------------------------------------------------------------------------- tables -> grids
+
+
+def _state_key(key: Any, what: str) -> tuple[int, int, int]:
+    """``(player_sum, dealer_card, usable_ace)`` with plain ints, ace as 0/1."""
+    try:
+        player_sum, dealer_card, usable_ace = key
+        player_sum, dealer_card = int(player_sum), int(dealer_card)
+        ace = int(usable_ace)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{what} keys must be Blackjack observations (player_sum, dealer_card, usable_ace); "
+            f"got {key!r}"
+        ) from None
+    if ace not in (0, 1):
+        raise ValueError(
+            f"usable_ace in {what} key {key!r} must be 0/1 or False/True, got {usable_ace!r}"
+        )
+    return player_sum, dealer_card, ace
+
+
+def _as_value(value: Any, key: Any) -> float:
+    array = np.asarray(value)
+    if array.size != 1:
+        raise ValueError(
+            f"V[{key!r}] must be one number, got an array of shape {array.shape}; "
+            "for action values Q use e.g. {s: max(q) for s, q in Q.items()}"
+        )
+    return float(array.reshape(()))
+
+
+def _as_action(value: Any, key: Any) -> float:
+    array = np.asarray(value)
+    if array.size == 1:
+        action = array.reshape(()).item()
+        if action in (STICK, HIT):  # also accepts True/False and 0.0/1.0
+            return float(action)
+    raise ValueError(
+        f"policy[{key!r}] must be an action, {STICK} (STICK) or {HIT} (HIT); got {value!r}"
+    )
+
+
+def _check_sums(sums: Any) -> list[int]:
+    rows = [int(s) for s in sums]
+    if not rows:
+        raise ValueError("sums must contain at least one player sum")
+    if rows != sorted(set(rows)):
+        raise ValueError(f"sums must be increasing and distinct, got {list(sums)!r}")
+    return rows
+
+
+def _grids(table: Mapping, sums: list[int], convert, what: str) -> dict[int, np.ndarray]:
+    """One ``len(sums) x 10`` array per usable-ace value; row i is ``sums[i]``; NaN = missing."""
+    if not isinstance(table, Mapping):
+        raise TypeError(
+            f"{what} must be a dict keyed by Blackjack observations, got {type(table).__name__}"
+        )
+    row_of = {s: i for i, s in enumerate(sums)}
+    grids = {ace: np.full((len(sums), len(DEALER_CARDS)), np.nan) for ace, _ in _ACE_PANELS}
+    for key, value in table.items():
+        player_sum, dealer_card, ace = _state_key(key, what)
+        row = row_of.get(player_sum)
+        if row is None or not 1 <= dealer_card <= len(DEALER_CARDS):
+            continue  # outside the chart (e.g. sums below 12, or terminal sums above 21)
+        grids[ace][row, dealer_card - 1] = convert(value, key)
+    return grids
+
+
+# --------------------------------------------------------------------------- drawing helpers
+
+
+def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, fmt, title):
+    """One seaborn heatmap: dealer card across, player sum increasing upwards, missing hatched."""
+    _, sns = _pyplot()
+    sns.heatmap(
+        data,
+        ax=ax,
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        annot=annot,
+        fmt=fmt,
+        annot_kws={"fontsize": 7.5},
+        cbar=False,
+        square=True,
+        linewidths=0.5,
+        linecolor="white",
+        xticklabels=DEALER_LABELS,
+        yticklabels=sums,
+    )
+    ax.invert_yaxis()  # row 0 (smallest sum) at the bottom, as in the book's figures
+    for text in ax.texts:  # "-0.00" and "+0.00" read as a sign that is not there
+        if text.get_text().lstrip("+-") == f"{0:{fmt.lstrip('+')}}":
+            text.set_text(text.get_text().lstrip("+-"))
+    ax.set_xlabel("Dealer showing")
+    ax.set_ylabel("Player sum")
+    ax.tick_params(axis="both", length=0, labelsize=9)
+    ax.tick_params(axis="y", labelrotation=0)
+    missing = int(np.isnan(data).sum())
+    if missing:
+        # Missing cells are not drawn by seaborn; the hatched background shows through.
+        ax.patch.set_facecolor(_MISSING_FACE)
+        ax.patch.set_hatch("///")
+        ax.patch.set_edgecolor(_MISSING_HATCH_COLOUR)
+        if hasattr(ax.patch, "set_hatchcolor"):  # matplotlib >= 3.10
+            ax.patch.set_hatchcolor(_MISSING_HATCH_COLOUR)
+        title = f"{title}\n({missing} state{'s' if missing != 1 else ''} missing, hatched)"
+    ax.set_title(title, fontsize=11)
+    return ax.collections[0]
+
+
+def _nice_limit(x: float) -> float:
+    """The smallest of 1, 2, 5 times a power of ten that is >= x (0.1 for no data)."""
+    if not np.isfinite(x) or x <= 0:
+        return 0.1
+    exponent = math.floor(math.log10(x))
+    for step in (1, 2, 5, 10):
+        limit = step * 10.0**exponent
+        if limit >= x * (1 - 1e-12):
+            return limit
+    return 10.0 ** (exponent + 1)  # pragma: no cover
+
+
+def _grid_size(n_rows: int, n_sums: int) -> tuple[float, float]:
+    width = 2 * len(DEALER_CARDS) * _CELL_INCHES + 2.6
+    height = n_rows * (n_sums * _CELL_INCHES + 1.3) + 0.5
+    return width, height
+
+
+# --------------------------------------------------------------------------- public API
+
+
+def plot_v(
+    V: Mapping,
+    reference: Mapping | None = None,
+    *,
+    title: str | None = None,
+    sums: Sequence[int] = DEFAULT_SUMS,
+    annot: bool = True,
+    fig=None,
+    figsize: tuple[float, float] | None = None,
+):
+    """Heatmaps of a Blackjack state-value function, with and without a usable ace.
+
+    Parameters
+    ----------
+    V : dict
+        State values ``{(player_sum, dealer_card, usable_ace): value}``. States absent from ``V``
+        are drawn hatched (not as 0), and the panel title says how many are missing.
+    reference : dict, optional
+        Values to compare with, e.g. the exact values from dynamic programming. Adds a second row
+        with ``reference`` and a third with the difference ``V - reference``.
+    title : str, optional
+        Figure title.
+    sums : sequence of int, default ``range(12, 22)``
+        Player sums to show, as rows increasing upwards (Sutton & Barto, Figure 5.1, show 12..21;
+        below 12 hitting is always safe).
+    annot : bool, default True
+        Write each value in its cell.
+    fig : Figure or SubFigure, optional
+        Draw into this (empty) figure instead of a new pyplot figure.
+    figsize : (float, float), optional
+        Size of the new figure in inches; by default it fits the number of rows.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Columns "Usable ace" and "No usable ace"; dealer card A..10 across, player sum up. Values
+        share one diverging colour scale from -1 (red) to 1 (blue) and one colour bar; the
+        difference row has its own symmetric scale. Axes: 2 heatmaps + 1 colour bar, or with
+        ``reference`` 6 heatmaps + 2 colour bars.
+
+    Examples
+    --------
+    >>> V = {(s, d, a): (s - 16) / 6 for s in range(12, 22) for d in range(1, 11) for a in (0, 1)}
+    >>> fig = plot_v(V, title="Stick on 20 or 21")
+    >>> fig.savefig("v.png")  # doctest: +SKIP
+    """
+    plt, _ = _pyplot()
+    rows = _check_sums(sums)
+    learned = _grids(V, rows, _as_value, "V")
+    row_specs = [("", learned, _VALUE_CMAP, -_VALUE_LIMIT, _VALUE_LIMIT, ".2f")]
+    if reference is not None:
+        exact = _grids(reference, rows, _as_value, "reference")
+        diff = {ace: learned[ace] - exact[ace] for ace, _ in _ACE_PANELS}
+        gaps = np.abs(np.stack(list(diff.values())))
+        limit = _nice_limit(float(np.nanmax(gaps)) if np.isfinite(gaps).any() else 0.0)
+        row_specs = [
+            ("Learned: ", learned, _VALUE_CMAP, -_VALUE_LIMIT, _VALUE_LIMIT, ".2f"),
+            ("Reference: ", exact, _VALUE_CMAP, -_VALUE_LIMIT, _VALUE_LIMIT, ".2f"),
+            ("Learned \u2212 reference: ", diff, _DIFF_CMAP, -limit, limit, "+.2f"),
+        ]
+
+    if fig is None:
+        fig = _new_figure(figsize or _grid_size(len(row_specs), len(rows)))
+    axes = np.asarray(fig.subplots(len(row_specs), len(_ACE_PANELS), squeeze=False))
+    meshes = []
+    for (prefix, grids, cmap, vmin, vmax, fmt), row_axes in zip(row_specs, axes):
+        for (ace, name), ax in zip(_ACE_PANELS, row_axes):
+            mesh = _heatmap(
+                ax, grids[ace], rows, cmap=cmap, vmin=vmin, vmax=vmax, annot=annot, fmt=fmt,
+                title=f"{prefix}{name.lower() if prefix else name}",
+            )
+        meshes.append(mesh)
+    # One colour bar for the value rows, one for the difference row.
+    value_rows = 1 if reference is None else 2
+    bar = fig.colorbar(meshes[0], ax=list(axes[:value_rows].ravel()), shrink=0.8, aspect=25)
+    bar.set_label("State value")
+    if reference is not None:
+        bar = fig.colorbar(meshes[2], ax=list(axes[2]), shrink=0.8, aspect=12)
+        bar.set_label("Difference")
+    if title:
+        fig.suptitle(title, fontsize=13)
+    return _root_figure(fig)
+
+
+def plot_policy(
+    policy: Mapping,
+    reference: Mapping | None = None,
+    *,
+    title: str | None = None,
+    sums: Sequence[int] = DEFAULT_SUMS,
+    fig=None,
+    figsize: tuple[float, float] | None = None,
+):
+    """The STICK/HIT chart of a Blackjack policy, with and without a usable ace.
+
+    Parameters
+    ----------
+    policy : dict
+        Actions ``{(player_sum, dealer_card, usable_ace): action}`` with action ``0`` (STICK) or
+        ``1`` (HIT), e.g. ``{s: np.argmax(q) for s, q in Q.items()}``. Missing states are hatched.
+    reference : dict, optional
+        The policy to compare with, e.g. the exact optimal policy. It is drawn beside ``policy``;
+        states where both are defined and differ get an ``X`` on the learned panel, and the number
+        of such states is added to the title.
+    title : str, optional
+        Figure title (default "Policy", or "Learned policy vs reference" with ``reference``).
+    sums : sequence of int, default ``range(12, 22)``
+        Player sums to show, as rows increasing upwards (Sutton & Barto, Figure 5.2). Only the
+        states shown are compared with ``reference``.
+    fig : Figure or SubFigure, optional
+        Draw into this (empty) figure instead of a new pyplot figure.
+    figsize : (float, float), optional
+        Size of the new figure in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Without ``reference``: columns "Usable ace", "No usable ace" and a colour bar (3 axes).
+        With ``reference``: rows "Usable ace", "No usable ace", columns learned and reference, and a
+        colour bar (5 axes). The ``X`` markers are one scatter collection per learned panel with
+        ``gid="disagreements"``.
+
+    Examples
+    --------
+    >>> states = [(s, d, a) for s in range(12, 22) for d in range(1, 11) for a in (0, 1)]
+    >>> policy = {state: int(state[0] < 20) for state in states}  # stick on 20 or 21
+    >>> fig = plot_policy(policy, title="Stick on 20 or 21")
+    >>> fig = plot_policy(policy, reference=optimal)  # doctest: +SKIP
+    """
+    plt, _ = _pyplot()
+    from matplotlib.colors import LinearSegmentedColormap
+    from matplotlib.lines import Line2D
+
+    rows = _check_sums(sums)
+    cmap = LinearSegmentedColormap.from_list("stick_hit", [_STICK_COLOUR, _HIT_COLOUR], N=2)
+    learned = _grids(policy, rows, _as_action, "policy")
+    exact = None if reference is None else _grids(reference, rows, _as_action, "reference")
+
+    if fig is None:
+        if figsize is None:
+            figsize = (
+                _grid_size(1, len(rows)) if exact is None else _grid_size(2, len(rows))
+            )
+        fig = _new_figure(figsize)
+    if exact is None:
+        axes = np.asarray(fig.subplots(1, len(_ACE_PANELS), squeeze=False))
+        for (ace, name), ax in zip(_ACE_PANELS, axes[0]):
+            mesh = _heatmap(ax, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
+                            annot=False, fmt="", title=name)
+        heading = title or "Policy"
+    else:
+        axes = np.asarray(fig.subplots(len(_ACE_PANELS), 2, squeeze=False))
+        disagreements = compared = 0
+        for (ace, name), (ax_learned, ax_exact) in zip(_ACE_PANELS, axes):
+            mesh = _heatmap(ax_learned, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
+                            annot=False, fmt="", title=f"Learned: {name.lower()}")
+            _heatmap(ax_exact, exact[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
+                     annot=False, fmt="", title=f"Reference: {name.lower()}")
+            both = ~np.isnan(learned[ace]) & ~np.isnan(exact[ace])
+            differ = both & (learned[ace] != exact[ace])
+            compared += int(both.sum())
+            disagreements += int(differ.sum())
+            row_idx, col_idx = np.nonzero(differ)
+            # Cell (row i, column j) spans [j, j+1] x [i, i+1] in heatmap coordinates.
+            ax_learned.scatter(
+                col_idx + 0.5, row_idx + 0.5, marker="X", s=120, c="black",
+                edgecolors="white", linewidths=1.0, zorder=3, gid="disagreements",
+            )
+        heading = (
+            f"{title or 'Learned policy vs reference'}: {disagreements} "
+            f"disagreement{'s' if disagreements != 1 else ''} in {compared} states"
+        )
+        marker = Line2D([], [], linestyle="none", marker="X", markersize=11, color="black",
+                        markeredgecolor="white", label="differs from reference")
+        fig.legend(handles=[marker], loc="outside lower center", frameon=False)
+
+    bar = fig.colorbar(mesh, ax=list(axes.ravel()), shrink=0.5 if exact is None else 0.3,
+                       aspect=6, ticks=[0.25, 0.75])
+    bar.set_ticklabels(["STICK", "HIT"])
+    bar.ax.tick_params(length=0, labelsize=10)
+    bar.outline.set_visible(False)
+    fig.suptitle(heading, fontsize=13)
+    return _root_figure(fig)
+
+
+_BAND_ERROR = 'band must be "ci", "percentile", False or (lower, upper); got {band!r}'
+
+
+def _t975(dof: int) -> float:
+    """Two-sided 95% quantile of Student's t with ``dof`` degrees of freedom."""
+    if dof <= len(_T975):
+        return _T975[dof - 1]
+    z = _Z975
+    return z + (z**3 + z) / (4 * dof) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * dof**2)
+
+
+def plot_learning_curve(
+    x: Sequence[float],
+    y,
+    *,
+    label: str | None = None,
+    ax=None,
+    band: str | bool | tuple | None = None,
+    xlabel: str | None = "Episodes",
+    ylabel: str | None = None,
+    color=None,
+):
+    """A learning curve: a line, with an optional band across independent runs.
+
+    Parameters
+    ----------
+    x : sequence of float, length n
+        Checkpoints, e.g. episodes played.
+    y : array, shape (n,) or (runs, n)
+        The metric at each checkpoint; with several runs the line is their mean.
+    label : str, optional
+        Legend entry (a legend is drawn when given).
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes, e.g. to put several curves on one plot; a new figure otherwise.
+    band : {None, "ci", "percentile", False} or (lower, upper), optional
+        The shaded band. ``"ci"`` (the default for 2-D ``y`` with >= 2 runs): 95% confidence
+        interval of the mean, ``mean +- t * std / sqrt(runs)``. ``"percentile"``: the 2.5th to
+        97.5th percentile of the runs. ``False``: no band. A pair of arrays of length n: draw
+        exactly that band.
+    xlabel, ylabel : str, optional
+        Axis labels.
+    color : matplotlib colour, optional
+        Line and band colour (the next colour of the axes' cycle by default).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> episodes = np.arange(1, 11) * 1000
+    >>> runs = -0.1 - 0.5 / np.sqrt(episodes) + 0.02 * np.random.default_rng(0).normal(size=(8, 10))
+    >>> fig = plot_learning_curve(episodes, runs, label="constant-alpha MC", ylabel="Mean return")
+    """
+    plt, _ = _pyplot()
+    xs = np.asarray(x, dtype=float)
+    ys = np.asarray(y, dtype=float)
+    if ys.ndim not in (1, 2) or ys.shape[-1] != xs.shape[0] or xs.ndim != 1:
+        raise ValueError(
+            f"y must have shape (n,) or (runs, n) with n = len(x) = {xs.shape[0]}; got {ys.shape}"
+        )
+    runs = ys.reshape(-1, xs.shape[0])
+    mean = np.nanmean(runs, axis=0) if runs.shape[0] > 1 else runs[0]
+
+    lower = upper = None
+    if band is None:
+        band = "ci" if runs.shape[0] > 1 else False
+    if isinstance(band, str):
+        if runs.shape[0] < 2:
+            raise ValueError(f"band={band!r} needs y with at least 2 runs, got shape {ys.shape}")
+        if band == "ci":
+            count = np.sum(~np.isnan(runs), axis=0)
+            sem = np.nanstd(runs, axis=0, ddof=1) / np.sqrt(count)
+            half = np.array([_t975(int(c) - 1) if c >= 2 else np.nan for c in count]) * sem
+            lower, upper = mean - half, mean + half
+        elif band == "percentile":
+            lower, upper = np.nanpercentile(runs, [2.5, 97.5], axis=0)
+        else:
+            raise ValueError(_BAND_ERROR.format(band=band))
+    elif band is not False and band is not None:
+        try:
+            lower, upper = (np.asarray(b, dtype=float) for b in band)
+        except (TypeError, ValueError):
+            raise ValueError(_BAND_ERROR.format(band=band)) from None
+        if lower.shape != xs.shape or upper.shape != xs.shape:
+            raise ValueError(
+                f"band arrays must have shape {xs.shape}, got {lower.shape} and {upper.shape}"
+            )
+
+    if ax is None:
+        fig = _new_figure((6.4, 4.0))
+        ax = fig.subplots()
+    (line,) = ax.plot(xs, mean, label=label, color=color, linewidth=1.8)
+    if lower is not None:
+        ax.fill_between(xs, lower, upper, color=line.get_color(), alpha=0.25, linewidth=0,
+                        label="_nolegend_")
+    if xlabel:
+        ax.set_xlabel(xlabel)
+    if ylabel:
+        ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if label is not None:
+        ax.legend(frameon=False)
+    return _root_figure(ax)

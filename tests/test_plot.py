@@ -1,0 +1,365 @@
+"""Tests for fastgym.plot: figures built from Blackjack value and policy dicts (Agg backend)."""
+
+import os
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import pickle
+import re
+
+import numpy as np
+import pytest
+
+matplotlib = pytest.importorskip("matplotlib")
+pytest.importorskip("seaborn")
+matplotlib.use("Agg")  # before pyplot is imported anywhere below
+
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from fastgym.plot import DEALER_LABELS, plot_learning_curve, plot_policy, plot_v  # noqa: E402
+
+SUMS = range(12, 22)
+STATES = [(s, d, a) for s in range(4, 22) for d in range(1, 11) for a in (False, True)]
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+def value(s, d, a):
+    """A smooth, recognisable value: each cell is distinct."""
+    return round((s - 16) / 6 + (d - 5) / 50 + 0.01 * a, 4)
+
+
+def optimal(s, d, a):
+    """Sutton & Barto's Figure 5.2 policy (1 = HIT)."""
+    if a:
+        return int(s < (19 if d in (1, 9, 10) else 18))
+    if s >= 17:
+        return 0
+    if 2 <= d <= 6:
+        return int(s == 12 and d in (2, 3))
+    return 1
+
+
+def heatmap_axes(fig):
+    """The heatmap panels (the axes holding a QuadMesh), in drawing order."""
+    return [ax for ax in fig.axes if ax.collections and ax.get_title()]
+
+
+def panel(fig, title):
+    (ax,) = [ax for ax in heatmap_axes(fig) if ax.get_title().split("\n")[0] == title]
+    return ax
+
+
+def cell(ax, player_sum, dealer_card, sums=SUMS):
+    """The colour-mapped value of one heatmap cell (masked if missing)."""
+    data = ax.collections[0].get_array()
+    assert data.shape == (len(sums), 10)
+    return data[list(sums).index(player_sum), dealer_card - 1]
+
+
+# --------------------------------------------------------------------------- plot_v
+
+
+def test_plot_v_returns_figure_with_two_panels_and_colour_bar():
+    V = {k: value(*k) for k in STATES}
+    fig = plot_v(V, title="Test")
+    assert isinstance(fig, Figure)
+    assert len(fig.axes) == 3  # 2 heatmaps + 1 colour bar
+    assert [ax.get_title() for ax in heatmap_axes(fig)] == ["Usable ace", "No usable ace"]
+    assert fig.get_suptitle() == "Test"
+
+
+def test_plot_v_cells_reflect_V_and_missing_is_masked():
+    V = {k: value(*k) for k in STATES}
+    del V[(13, 7, True)]
+    fig = plot_v(V)
+    usable = panel(fig, "Usable ace")
+    no_ace = panel(fig, "No usable ace")
+    assert cell(usable, 15, 4) == pytest.approx(V[(15, 4, 1)])
+    assert cell(usable, 21, 1) == pytest.approx(V[(21, 1, True)])
+    assert cell(no_ace, 12, 10) == pytest.approx(V[(12, 10, 0)])
+    assert np.ma.is_masked(cell(usable, 13, 7))
+    assert not np.ma.is_masked(cell(no_ace, 13, 7))
+    assert "1 state missing" in usable.get_title()
+    # The shared colour scale is -1..1 for both panels.
+    for ax in (usable, no_ace):
+        assert ax.collections[0].get_clim() == (-1.0, 1.0)
+
+
+def test_plot_v_axes_dealer_a_to_10_and_sums_increasing_upwards():
+    fig = plot_v({k: value(*k) for k in STATES})
+    ax = panel(fig, "Usable ace")
+    assert [t.get_text() for t in ax.get_xticklabels()] == list(DEALER_LABELS)
+    assert DEALER_LABELS == ("A", "2", "3", "4", "5", "6", "7", "8", "9", "10")
+    labels = [int(t.get_text()) for t in ax.get_yticklabels()]
+    positions = list(ax.get_yticks())
+    # Higher sums sit higher on the screen: y increases upward and with the sum.
+    bottom, top = ax.get_ylim()
+    assert bottom < top
+    assert labels == sorted(labels) and positions == sorted(positions)
+    assert labels == list(SUMS)
+
+
+def test_plot_v_annotations_show_values():
+    V = {k: value(*k) for k in STATES}
+    fig = plot_v(V)
+    texts = {t.get_text() for t in panel(fig, "No usable ace").texts}
+    assert f"{V[(20, 6, False)]:.2f}" in texts
+    assert len(panel(fig, "No usable ace").texts) == 100
+    fig = plot_v(V, annot=False)
+    assert not panel(fig, "No usable ace").texts
+
+
+@pytest.mark.parametrize("ace_true, ace_false", [(True, False), (1, 0), (np.int64(1), np.int64(0))])
+def test_plot_v_bool_and_int_usable_ace_keys(ace_true, ace_false):
+    V = {(np.int64(s), d, ace_true if a else ace_false): value(s, d, a) for s, d, a in STATES}
+    fig = plot_v(V)
+    assert cell(panel(fig, "Usable ace"), 17, 3) == pytest.approx(value(17, 3, 1))
+    assert cell(panel(fig, "No usable ace"), 17, 3) == pytest.approx(value(17, 3, 0))
+
+
+def test_plot_v_accepts_numpy_scalar_values_and_other_sums():
+    V = {k: np.float32(value(*k)) for k in STATES}
+    fig = plot_v(V, sums=range(4, 22))
+    ax = panel(fig, "No usable ace")
+    assert cell(ax, 5, 2, sums=range(4, 22)) == pytest.approx(value(5, 2, 0), abs=1e-6)
+
+
+def test_plot_v_with_reference_has_difference_row():
+    exact = {k: value(*k) for k in STATES}
+    V = {k: v + 0.03 for k, v in exact.items()}
+    V[(18, 10, False)] = exact[(18, 10, False)] - 0.2
+    del V[(12, 1, True)]
+    fig = plot_v(V, exact)
+    assert len(fig.axes) == 8  # 3 rows x 2 heatmaps + 2 colour bars
+    assert len(heatmap_axes(fig)) == 6
+    diff = panel(fig, "Learned \u2212 reference: no usable ace")
+    assert cell(diff, 18, 10) == pytest.approx(-0.2)
+    assert cell(diff, 15, 5) == pytest.approx(0.03)
+    assert np.ma.is_masked(cell(panel(fig, "Learned \u2212 reference: usable ace"), 12, 1))
+    assert cell(panel(fig, "Reference: usable ace"), 12, 1) == pytest.approx(exact[(12, 1, True)])
+    assert diff.collections[0].get_clim() == pytest.approx((-0.2, 0.2))
+
+
+def test_plot_v_rejects_action_values_with_a_hint():
+    Q = {(15, 3, False): np.array([0.1, -0.2])}
+    with pytest.raises(ValueError, match=r"shape \(2,\)"):
+        plot_v(Q)
+    with pytest.raises(ValueError, match="Blackjack observations"):
+        plot_v({(15, 3): 0.5})
+
+
+# --------------------------------------------------------------------------- plot_policy
+
+
+def disagreement_markers(fig):
+    return sum(
+        len(c.get_offsets())
+        for ax in fig.axes
+        for c in ax.collections
+        if c.get_gid() == "disagreements"
+    )
+
+
+def test_plot_policy_returns_figure_with_stick_hit_colour_bar():
+    policy = {k: int(k[0] < 20) for k in STATES}
+    fig = plot_policy(policy, title="Stick on 20")
+    assert isinstance(fig, Figure)
+    assert len(fig.axes) == 3  # 2 panels + colour bar
+    bar = [ax for ax in fig.axes if ax not in heatmap_axes(fig)][0]
+    assert [t.get_text() for t in bar.get_yticklabels()] == ["STICK", "HIT"]
+    usable = panel(fig, "Usable ace")
+    assert cell(usable, 20, 5) == 0 and cell(usable, 19, 5) == 1
+    assert usable.collections[0].get_cmap().N == 2
+    assert fig.get_suptitle() == "Stick on 20"
+
+
+def test_plot_policy_numpy_actions_and_missing_states():
+    policy = {k: np.int64(optimal(*k)) for k in STATES}
+    del policy[(16, 10, False)]
+    fig = plot_policy(policy)
+    no_ace = panel(fig, "No usable ace")
+    assert np.ma.is_masked(cell(no_ace, 16, 10))
+    assert cell(no_ace, 16, 9) == 1 and cell(no_ace, 16, 6) == 0
+
+
+@pytest.mark.parametrize("as_bool", [True, False])
+def test_plot_policy_marks_exactly_the_disagreements(as_bool):
+    reference = {k: optimal(*k) for k in STATES}
+    changed = [(16, 10, False), (13, 2, False), (18, 9, True)]
+    ace = bool if as_bool else int
+    policy = {(s, d, ace(a)): np.int64(v) for (s, d, a), v in reference.items()}
+    for s, d, a in changed:
+        policy[(s, d, a)] = np.int64(1 - reference[(s, d, a)])
+    # A state outside the chart and a missing state are not disagreements.
+    policy[(8, 3, False)] = 1 - reference[(8, 3, False)]
+    del policy[(12, 5, True)]
+
+    fig = plot_policy(policy, reference, title="MC control")
+    assert len(fig.axes) == 5  # 2 x 2 panels + colour bar
+    assert disagreement_markers(fig) == 3
+    assert re.search(r"\b3 disagreements\b", fig.get_suptitle())
+    assert fig.get_suptitle().startswith("MC control")
+
+    # The markers sit on the centres of the changed cells of the learned panels.
+    for name, ace in (("Learned: usable ace", 1), ("Learned: no usable ace", 0)):
+        ax = panel(fig, name)
+        (markers,) = [c for c in ax.collections if c.get_gid() == "disagreements"]
+        got = {(int(y - 0.5) + 12, int(x - 0.5) + 1) for x, y in markers.get_offsets()}
+        assert got == {(s, d) for s, d, a in changed if a == ace}
+
+
+def test_plot_policy_identical_reference_has_no_markers():
+    reference = {k: optimal(*k) for k in STATES}
+    fig = plot_policy(dict(reference), reference)
+    assert disagreement_markers(fig) == 0
+    assert "0 disagreements" in fig.get_suptitle()
+
+
+def test_plot_policy_rejects_non_actions():
+    with pytest.raises(ValueError, match="STICK"):
+        plot_policy({(15, 3, False): 2})
+    with pytest.raises(ValueError, match="STICK"):
+        plot_policy({(15, 3, False): np.array([0.5, 0.5])})
+
+
+# --------------------------------------------------------------------------- plot_learning_curve
+
+
+def test_learning_curve_single_run_line_only():
+    x = np.arange(1, 11) * 100
+    y = np.linspace(-0.5, -0.1, 10)
+    fig = plot_learning_curve(x, y, label="MC")
+    assert isinstance(fig, Figure) and len(fig.axes) == 1
+    ax = fig.axes[0]
+    (line,) = ax.lines
+    np.testing.assert_allclose(line.get_ydata(), y)
+    assert not ax.collections  # no band
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["MC"]
+
+
+def band_limits(ax):
+    """Lower and upper edge of the (single) fill_between band."""
+    (poly,) = ax.collections
+    vertices = poly.get_paths()[0].vertices
+    return vertices[:, 1].min(), vertices[:, 1].max()
+
+
+def test_learning_curve_runs_mean_and_95_band():
+    rng = np.random.default_rng(0)
+    x = np.arange(5)
+    runs = rng.normal(size=(4, 5))
+    fig = plot_learning_curve(x, runs)
+    ax = fig.axes[0]
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), runs.mean(axis=0))
+    half = 3.182 * runs.std(axis=0, ddof=1) / 2  # t(0.975, 3 dof) * sem with 4 runs
+    low, high = band_limits(ax)
+    assert low == pytest.approx((runs.mean(axis=0) - half).min())
+    assert high == pytest.approx((runs.mean(axis=0) + half).max())
+
+
+def test_learning_curve_band_options_and_shared_axes():
+    x = np.arange(3)
+    runs = np.array([[0.0, 1.0, 2.0], [1.0, 2.0, 3.0], [2.0, 3.0, 4.0]])
+    fig = plot_learning_curve(x, runs, band="percentile", label="a")
+    ax = fig.axes[0]
+    assert band_limits(ax) == pytest.approx((0.05, 3.95))
+    again = plot_learning_curve(x, runs[0], ax=ax, band=(runs[0] - 1, runs[0] + 1), label="b")
+    assert again is fig and len(ax.lines) == 2 and len(ax.collections) == 2
+    plot_learning_curve(x, runs, ax=ax, band=False)
+    assert len(ax.collections) == 2
+    with pytest.raises(ValueError, match="n = len"):
+        plot_learning_curve(x, np.zeros(4))
+    with pytest.raises(ValueError, match="band"):
+        plot_learning_curve(x, runs, band="sideways")
+
+
+# --------------------------------------------------------------------------- all figures
+
+
+def _all_figures():
+    exact = {k: value(*k) for k in STATES}
+    reference = {k: optimal(*k) for k in STATES}
+    return [
+        plot_v(exact),
+        plot_v(exact, exact),
+        plot_policy(reference),
+        plot_policy(reference, reference),
+        plot_learning_curve([1, 2, 3], [[1, 2, 3], [2, 3, 4]]),
+    ]
+
+
+def test_figures_save_to_png(tmp_path):
+    for i, fig in enumerate(_all_figures()):
+        path = tmp_path / f"figure{i}.png"
+        fig.savefig(path)
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_figures_are_pyplot_figures_that_pickle():
+    for fig in _all_figures():
+        assert plt.fignum_exists(fig.number)  # so plt.show() shows them in a script
+        clone = pickle.loads(pickle.dumps(fig))
+        assert len(clone.axes) == len(fig.axes)
+
+
+def test_draws_into_given_figure():
+    fig = Figure()
+    sub_v, sub_policy = fig.subfigures(1, 2)
+    assert plot_v({k: value(*k) for k in STATES}, fig=sub_v) is fig
+    assert plot_policy({k: optimal(*k) for k in STATES}, fig=sub_policy) is fig
+    assert len(fig.axes) == 6
+
+
+def test_module_does_not_change_the_backend():
+    import importlib
+
+    import fastgym.plot
+
+    before = matplotlib.get_backend()
+    importlib.reload(fastgym.plot)
+    assert matplotlib.get_backend() == before
+
+
+NOTEBOOK_CHECK = r"""
+from IPython.core.interactiveshell import InteractiveShell
+from IPython.utils.capture import capture_output
+
+class Shell(InteractiveShell):
+    def enable_gui(self, gui=None):
+        pass
+
+shell = Shell.instance()
+shell.run_cell("%matplotlib inline")
+shell.run_cell("from fastgym.plot import plot_v")
+shell.run_cell("V = {(s, d, 1): 0.5 for s in range(12, 22) for d in range(1, 11)}")
+for code in ["plot_v(V)", "fig = plot_v(V)", "fig = plot_v(V); fig"]:
+    with capture_output() as cap:
+        result = shell.run_cell(code)
+    assert result.success
+    shown = sum("image/png" in out.data for out in cap.outputs)
+    # A notebook also renders the cell's value; the base shell only prints its text, so ask the
+    # formatter what a notebook would show (our figure shows itself instead, returning nothing).
+    with capture_output():
+        shown += "image/png" in shell.display_formatter.format(result.result)[0]
+    print(shown)
+"""
+
+
+def test_notebook_shows_a_returned_figure_once():
+    """With the inline backend, `plot_v(V)` as a cell's last line draws one picture, not two."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("IPython")
+    pytest.importorskip("matplotlib_inline")
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    out = subprocess.run(
+        [sys.executable, "-c", NOTEBOOK_CHECK], capture_output=True, text=True, env=env, check=True
+    )
+    assert out.stdout.split() == ["1", "1", "1"], out.stdout + out.stderr
