@@ -32,3 +32,67 @@ pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
         ))),
     }
 }
+
+/// The precision NumPy would compute a continuous action in: Gymnasium's envs do their
+/// arithmetic on the action as given, so a float32 action keeps float32 arithmetic where
+/// NumPy 2's promotion rules keep it (a float32 times a Python float stays float32).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoxDtype {
+    F32,
+    F64,
+    /// An integer array: NumPy promotes it to float64 in arithmetic with Python floats.
+    Int,
+}
+
+/// A continuous action: its values (exactly, as f64) and the dtype it came in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxAction {
+    pub values: Vec<f64>,
+    pub dtype: BoxDtype,
+}
+
+/// Reads an action for a `Box` of shape `(n,)`: a NumPy array, or anything `np.asarray`
+/// turns into one (a list of floats, say), of float32, float64 or integer dtype, with
+/// exactly `n` finite values. Range is not checked: the envs clip as Gymnasium does.
+pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
+    let py = obj.py();
+    let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    let array = if obj.hasattr("dtype")? && obj.hasattr("shape")? {
+        obj.clone()
+    } else {
+        py.import("numpy")?.call_method1("asarray", (obj,)).map_err(|_| {
+            InvalidAction::new_err(format!("invalid action {}: expected an array of {n} float(s)", describe()))
+        })?
+    };
+    let dtype = array.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+    let tag = match (kind.as_str(), itemsize) {
+        ("f", 4) => BoxDtype::F32,
+        ("f", 8) => BoxDtype::F64,
+        ("i", _) | ("u", _) => BoxDtype::Int,
+        _ => {
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {}: dtype {} is not supported; expected float32, float64 or an integer dtype",
+                describe(),
+                dtype.str()?
+            )))
+        }
+    };
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape != [n] {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: shape {:?} but the action space has shape ({n},)",
+            describe(),
+            shape
+        )));
+    }
+    let values: Vec<f64> = array.call_method0("tolist")?.extract()?;
+    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: {bad} is not a finite number",
+            describe()
+        )));
+    }
+    Ok(BoxAction { values, dtype: tag })
+}

@@ -75,22 +75,6 @@ impl PyBlackjack {
         self.game.rules.sab
     }
 
-    /// Whether the generator has been seeded (by a seed or by OS entropy).
-    #[getter]
-    fn seeded(&self) -> bool {
-        self.slot.rng.is_some()
-    }
-
-    /// Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes.
-    fn seed(&mut self, seed: &[u8]) {
-        self.slot.seed(seed);
-    }
-
-    /// Seeds from OS entropy and returns it.
-    fn seed_from_entropy(&mut self) -> PyResult<u128> {
-        self.slot.seed_from_entropy()
-    }
-
     /// Deals a new game and returns its observation. Seeds from OS entropy if never seeded.
     fn reset<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         if self.slot.rng.is_none() {
@@ -141,28 +125,6 @@ impl PyBlackjack {
     fn done(&self) -> bool {
         self.done
     }
-
-    /// The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded.
-    fn rng_state(&mut self, py: Python<'_>) -> PyResult<Option<RngState>> {
-        self.rng_state_now(py)
-    }
-
-    fn set_rng_state(&mut self, py: Python<'_>, state: RngState) -> PyResult<()> {
-        self.slot.rng = Some(from_state(state));
-        self.slot.after(py)
-    }
-
-    /// Links a NumPy Generator as `np_random`, giving it the core's state.
-    fn link_generator(&mut self, py: Python<'_>, generator: Bound<'_, PyAny>) -> PyResult<()> {
-        self.slot.link_pushing(py, generator)
-    }
-
-    /// Adopts a NumPy Generator as `np_random`, taking its state.
-    fn adopt_generator(&mut self, generator: Bound<'_, PyAny>) -> PyResult<()> {
-        self.slot.link_pulling(generator)
-    }
-
-    fn linked_generator(&self, py: Python<'_>) -> Option<Py<PyAny>> {
-        self.slot.linked_object(py)
-    }
 }
+
+crate::rng_slot_methods!(PyBlackjack);

@@ -3,11 +3,15 @@
 
 use pyo3::prelude::*;
 
+mod acrobot;
 mod action;
 mod blackjack;
+mod cartpole;
 mod dp;
 mod errors;
 mod mc;
+mod mountain_car;
+mod pendulum;
 mod render;
 mod rng;
 mod slot;
@@ -20,5 +24,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     mc::register(m)?;
     dp::register(m)?;
     render::register(m)?;
+    cartpole::register(m)?;
+    mountain_car::register(m)?;
+    acrobot::register(m)?;
+    pendulum::register(m)?;
     Ok(())
 }

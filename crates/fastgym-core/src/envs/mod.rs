@@ -1,7 +1,12 @@
 //! The environments, one file each: constants named, and a pure step that the single env,
 //! the batch and the tabular algorithms all share.
 
+pub mod acrobot;
 pub mod blackjack;
+pub mod cartpole;
+pub mod continuous_mountain_car;
+pub mod mountain_car;
+pub mod pendulum;
 
 use crate::rng::Generator;
 

@@ -2,9 +2,13 @@
 //! filled shapes and thick lines (hard or anti-aliased edges), a bitmap [`font`], and the
 //! scenes themselves ([`blackjack`]).
 
+pub mod acrobot;
 pub mod blackjack;
 pub mod canvas;
+pub mod cartpole;
 pub mod font;
+pub mod mountain_car;
+pub mod pendulum;
 
 pub use blackjack::{blackjack_frame, blackjack_frame_for_card, Card, CardNameError, Rank, Suit};
 pub use canvas::{Canvas, Edges, FillRule, Point, Rgb};

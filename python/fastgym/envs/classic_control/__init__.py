@@ -1,0 +1,1 @@
+"""Classic control: small continuous-state tasks from the RL literature."""
