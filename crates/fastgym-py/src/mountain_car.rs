@@ -1,5 +1,380 @@
-use pyo3::prelude::*;
+//! `MountainCarCore` and `ContinuousMountainCarCore`, for
+//! `fastgym.envs.classic_control.mountain_car.MountainCarEnv` and
+//! `...continuous_mountain_car.Continuous_MountainCarEnv`, and `render_mountain_car`, the
+//! picture both draw.
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::action::{self, BoxDtype};
+use crate::cartpole::{bounds_error, discrete_action, frame_array};
+use crate::errors::{InvalidAction, ResetNeeded};
+use crate::rng::{from_state, to_state, RngState};
+use crate::slot::RngSlot;
+use fastgym_core::envs::continuous_mountain_car::{self as cmc, ContinuousMountainCar, Num, Ty};
+use fastgym_core::envs::mountain_car::{self as mc, MountainCar, N_ACTIONS};
+use fastgym_core::render::mountain_car::mountain_car_frame;
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyTuple};
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyMountainCar>()?;
+    m.add_class::<PyContinuousMountainCar>()?;
+    m.add_function(wrap_pyfunction!(render_mountain_car, m)?)?;
     Ok(())
 }
+
+/// MountainCar-v0's ``rgb_array`` picture of the car at ``position`` with the flag at
+/// ``goal_position`` (0.5 for MountainCar-v0, 0.45 for MountainCarContinuous-v0). Returns a
+/// ``numpy.uint8`` array of shape ``(400, 600, 3)``.
+#[pyfunction]
+#[pyo3(signature = (position, goal_position=mc::GOAL_POSITION))]
+fn render_mountain_car<'py>(py: Python<'py>, position: f64, goal_position: f64) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let canvas = py.detach(|| mountain_car_frame(position, goal_position));
+    frame_array(py, canvas)
+}
+
+fn no_episode() -> PyErr {
+    ResetNeeded::new_err("cannot call step() before reset()")
+}
+
+// ---------------------------------------------------------------------------------------
+// MountainCar-v0
+
+#[pyclass(module = "fastgym._core", name = "MountainCarCore")]
+pub struct PyMountainCar {
+    pub env: MountainCar,
+    state: Option<mc::State>,
+    /// Whether the state came from a step (Gymnasium then holds a tuple, not an array).
+    from_step: bool,
+    pub slot: RngSlot,
+}
+
+/// The pickled form: goal velocity, state and where it came from, generator state.
+type SavedCar = (f64, Option<(f64, f64)>, bool, Option<RngState>);
+
+/// `float(action - 1)` for a NumPy unsigned integer action, computed by NumPy itself: a
+/// zero wraps round (with NumPy's overflow warning), as it does in Gymnasium's step.
+fn unsigned_push(action: &Bound<'_, PyAny>) -> PyResult<f64> {
+    action.call_method1("__sub__", (1,))?.call_method0("__float__")?.extract()
+}
+
+#[pymethods]
+impl PyMountainCar {
+    #[new]
+    #[pyo3(signature = (goal_velocity=0.0))]
+    fn new(goal_velocity: f64) -> Self {
+        PyMountainCar { env: MountainCar::new(goal_velocity), state: None, from_step: false, slot: RngSlot::default() }
+    }
+
+    fn __getnewargs__(&self) -> (f64,) {
+        (self.env.goal_velocity,)
+    }
+
+    fn __getstate__(&mut self, py: Python<'_>) -> PyResult<SavedCar> {
+        let state = self.state.map(|s| (s.position, s.velocity));
+        Ok((self.env.goal_velocity, state, self.from_step, self.slot.current(py)?.as_ref().map(to_state)))
+    }
+
+    fn __setstate__(&mut self, saved: SavedCar) {
+        let (goal_velocity, state, from_step, rng) = saved;
+        self.env = MountainCar::new(goal_velocity);
+        self.state = state.map(|(position, velocity)| mc::State { position, velocity });
+        self.from_step = from_step;
+        self.slot = RngSlot { rng: rng.map(from_state), linked: None };
+    }
+
+    #[getter]
+    fn goal_velocity(&self) -> f64 {
+        self.env.goal_velocity
+    }
+
+    #[setter]
+    fn set_goal_velocity(&mut self, value: f64) {
+        self.env.goal_velocity = value;
+    }
+
+    /// Starts an episode at a position uniform in `[low, high)`, at rest, and returns the
+    /// observation. Seeds from OS entropy if never seeded.
+    #[pyo3(signature = (low=mc::RESET_LOW, high=mc::RESET_HIGH))]
+    fn reset<'py>(&mut self, py: Python<'py>, low: f64, high: f64) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        if self.slot.rng.is_none() {
+            self.slot.seed_from_entropy()?;
+        }
+        self.slot.before(py)?;
+        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
+        self.slot.after(py)?;
+        self.state = Some(s);
+        self.from_step = false;
+        Ok(PyArray1::from_slice(py, &s.obs()))
+    }
+
+    /// `(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 none, 2 right).
+    fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let (a, dtype) = discrete_action(action, N_ACTIONS)?;
+        let s = self.state.ok_or_else(no_episode)?;
+        let t = match dtype {
+            Some(('u', _)) => self.env.step_push(&s, unsigned_push(action)?),
+            _ => self.env.step(&s, a),
+        };
+        self.state = Some(t.state);
+        self.from_step = true;
+        (PyArray1::from_slice(py, &t.state.obs()), t.reward, t.terminated, false, PyDict::new(py)).into_pyobject(py)
+    }
+
+    fn obs<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f32>>> {
+        self.state.map(|s| PyArray1::from_slice(py, &s.obs()))
+    }
+
+    /// `(position, velocity, from_step)`, or None before the first reset.
+    fn state_parts(&self) -> Option<(f64, f64, bool)> {
+        self.state.map(|s| (s.position, s.velocity, self.from_step))
+    }
+
+    /// Sets `(position, velocity)`, stored in float64.
+    fn set_state(&mut self, position: f64, velocity: f64) {
+        self.state = Some(mc::State { position, velocity });
+        self.from_step = false;
+    }
+
+    /// The `rgb_array` frame of the current state (None before the first reset).
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        let Some(s) = self.state else { return Ok(None) };
+        let canvas = py.detach(|| mountain_car_frame(s.position, mc::GOAL_POSITION));
+        frame_array(py, canvas).map(Some)
+    }
+}
+
+crate::rng_slot_methods!(PyMountainCar);
+
+// ---------------------------------------------------------------------------------------
+// MountainCarContinuous-v0
+
+#[pyclass(module = "fastgym._core", name = "ContinuousMountainCarCore")]
+pub struct PyContinuousMountainCar {
+    pub env: ContinuousMountainCar,
+    state: Option<cmc::State>,
+    pub slot: RngSlot,
+}
+
+/// A [`Num`] across the boundary: its value and the code of its type.
+type SavedNum = (f64, u8);
+type SavedContinuous = (SavedNum, Option<(SavedNum, SavedNum)>, Option<RngState>);
+
+const TYPES: [Ty; 5] = [Ty::PyInt, Ty::PyFloat, Ty::Int, Ty::F32, Ty::F64];
+/// A number and the name of its type, as Python sees them.
+type NamedNum = (f64, &'static str);
+/// The names Python sees for [`TYPES`].
+const TYPE_NAMES: [&str; 5] = ["int", "float", "int64", "float32", "float64"];
+
+fn ty_code(ty: Ty) -> u8 {
+    TYPES.iter().position(|&t| t == ty).unwrap_or(1) as u8
+}
+
+fn saved(n: Num) -> SavedNum {
+    (n.value, ty_code(n.ty))
+}
+
+fn restored((value, code): SavedNum) -> PyResult<Num> {
+    let ty =
+        *TYPES.get(code as usize).ok_or_else(|| PyValueError::new_err(format!("corrupt number type code {code}")))?;
+    Ok(Num::new(value, ty))
+}
+
+/// A Python or NumPy number with the type Gymnasium's arithmetic would give it.
+fn typed_number(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Num> {
+    if obj.is_exact_instance_of::<PyFloat>() {
+        return Ok(Num::new(obj.extract()?, Ty::PyFloat));
+    }
+    if obj.is_instance_of::<PyInt>() || obj.is_instance_of::<PyBool>() {
+        let value: f64 = obj.extract().or_else(|_| obj.call_method0("__float__")?.extract())?;
+        return Ok(Num::new(value, Ty::PyInt));
+    }
+    if let Ok(dtype) = obj.getattr("dtype") {
+        let kind: char = dtype.getattr("kind")?.extract()?;
+        let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+        let ty = match (kind, itemsize) {
+            ('f', 4) => Some(Ty::F32),
+            ('f', 8) => Some(Ty::F64),
+            ('i' | 'u', _) => Some(Ty::Int),
+            _ => None,
+        };
+        if let Some(ty) = ty {
+            let value: f64 = obj.call_method0("__float__")?.extract()?;
+            return Ok(Num::new(value, ty));
+        }
+    }
+    let value: f64 = obj.call_method0("__float__").and_then(|v| v.extract()).map_err(|_| {
+        PyValueError::new_err(format!(
+            "{what} must be a real number, got {}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
+    Ok(Num::new(value, Ty::PyFloat))
+}
+
+/// The action's `action[0]` with its type: a NumPy array (or anything `np.asarray` reads)
+/// of shape (1,) and float32, float64 or integer dtype, or a list or tuple holding one
+/// Python float or int (which Gymnasium's arithmetic treats as Python numbers).
+fn continuous_action(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
+    // The common case first: a float32 or float64 array of one finite value.
+    let fast = if let Ok(a) = obj.cast::<PyArray1<f32>>() {
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(f64::from(v), Ty::F32))
+    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(v, Ty::F64))
+    } else {
+        None
+    };
+    if let Some(n) = fast.filter(|n| n.value.is_finite()) {
+        return Ok(n);
+    }
+    let item = if let Ok(list) = obj.cast::<PyList>() {
+        if list.len() == 1 {
+            Some(list.get_item(0)?)
+        } else {
+            None
+        }
+    } else if let Ok(tuple) = obj.cast::<PyTuple>() {
+        if tuple.len() == 1 {
+            Some(tuple.get_item(0)?)
+        } else {
+            None
+        }
+    } else {
+        None
+    };
+    if let Some(item) = item {
+        {
+            let ty = if item.is_exact_instance_of::<PyFloat>() {
+                Some(Ty::PyFloat)
+            } else if item.is_exact_instance_of::<PyInt>() {
+                Some(Ty::PyInt)
+            } else {
+                None
+            };
+            if let (Some(ty), Ok(value)) = (ty, item.extract::<f64>()) {
+                if !value.is_finite() {
+                    return Err(InvalidAction::new_err(format!(
+                        "invalid action {}: {value} is not a finite number",
+                        obj.repr()?
+                    )));
+                }
+                return Ok(Num::new(value, ty));
+            }
+        }
+    }
+    let a = action::box_action(obj, 1)?;
+    let ty = match a.dtype {
+        BoxDtype::F32 => Ty::F32,
+        BoxDtype::F64 => Ty::F64,
+        BoxDtype::Int => Ty::Int,
+    };
+    Ok(Num::new(a.values[0], ty))
+}
+
+#[pymethods]
+impl PyContinuousMountainCar {
+    /// `goal_velocity` is a Python or NumPy number; its type decides how Gymnasium compares
+    /// the velocity with it (a Python float is rounded to float32 against a float32).
+    #[new]
+    #[pyo3(signature = (goal_velocity=None))]
+    fn new(goal_velocity: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let goal = match goal_velocity {
+            Some(g) => typed_number(g, "goal_velocity")?,
+            None => ContinuousMountainCar::default().goal_velocity,
+        };
+        Ok(PyContinuousMountainCar { env: ContinuousMountainCar::new(goal), state: None, slot: RngSlot::default() })
+    }
+
+    fn __getnewargs__(&self) -> (Option<f64>,) {
+        (None,)
+    }
+
+    fn __getstate__(&mut self, py: Python<'_>) -> PyResult<SavedContinuous> {
+        let state = self.state.map(|s| (saved(s.position), saved(s.velocity)));
+        Ok((saved(self.env.goal_velocity), state, self.slot.current(py)?.as_ref().map(to_state)))
+    }
+
+    fn __setstate__(&mut self, s: SavedContinuous) -> PyResult<()> {
+        let (goal, state, rng) = s;
+        self.env = ContinuousMountainCar::new(restored(goal)?);
+        self.state = match state {
+            Some((p, v)) => Some(cmc::State { position: restored(p)?, velocity: restored(v)? }),
+            None => None,
+        };
+        self.slot = RngSlot { rng: rng.map(from_state), linked: None };
+        Ok(())
+    }
+
+    /// `(value, type name)` of the goal velocity.
+    #[getter]
+    fn goal_velocity(&self) -> (f64, &'static str) {
+        let g = self.env.goal_velocity;
+        (g.value, TYPE_NAMES[ty_code(g.ty) as usize])
+    }
+
+    #[setter]
+    fn set_goal_velocity(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.env.goal_velocity = typed_number(value, "goal_velocity")?;
+        Ok(())
+    }
+
+    /// Starts an episode at a position uniform in `[low, high)`, at rest, and returns the
+    /// observation. Seeds from OS entropy if never seeded.
+    #[pyo3(signature = (low=cmc::RESET_LOW, high=cmc::RESET_HIGH))]
+    fn reset<'py>(&mut self, py: Python<'py>, low: f64, high: f64) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        if self.slot.rng.is_none() {
+            self.slot.seed_from_entropy()?;
+        }
+        self.slot.before(py)?;
+        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
+        self.slot.after(py)?;
+        self.state = Some(s);
+        Ok(PyArray1::from_slice(py, &s.obs()))
+    }
+
+    /// `(obs, reward, terminated, truncated, info)` after `action`, an array of one force
+    /// (clipped to [-1, 1] for the push; its cost is 0.1 * action**2 unclipped).
+    fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let a = continuous_action(action)?;
+        let s = self.state.ok_or_else(no_episode)?;
+        let t = self.env.step(&s, a).map_err(|e| {
+            InvalidAction::new_err(format!(
+                "invalid action {}: {e}",
+                action.repr().map(|r| r.to_string()).unwrap_or_default()
+            ))
+        })?;
+        self.state = Some(t.state);
+        (PyArray1::from_slice(py, &t.state.obs()), t.reward, t.terminated, false, PyDict::new(py)).into_pyobject(py)
+    }
+
+    fn obs<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f32>>> {
+        self.state.map(|s| PyArray1::from_slice(py, &s.obs()))
+    }
+
+    /// `((position, type name), (velocity, type name))`, or None before the first reset.
+    fn state_parts(&self) -> Option<(NamedNum, NamedNum)> {
+        let named = |n: Num| (n.value, TYPE_NAMES[ty_code(n.ty) as usize]);
+        self.state.map(|s| (named(s.position), named(s.velocity)))
+    }
+
+    /// Sets `(position, velocity)`, each a Python or NumPy number keeping its type (a
+    /// float32 state makes the next step's arithmetic float32, as in Gymnasium).
+    fn set_state(&mut self, position: &Bound<'_, PyAny>, velocity: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.state = Some(cmc::State {
+            position: typed_number(position, "position")?,
+            velocity: typed_number(velocity, "velocity")?,
+        });
+        Ok(())
+    }
+
+    /// The `rgb_array` frame of the current state (None before the first reset).
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        let Some(s) = self.state else { return Ok(None) };
+        let canvas = py.detach(|| mountain_car_frame(s.position.value, cmc::GOAL_POSITION));
+        frame_array(py, canvas).map(Some)
+    }
+}
+
+crate::rng_slot_methods!(PyContinuousMountainCar);

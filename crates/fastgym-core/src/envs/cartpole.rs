@@ -1,1 +1,300 @@
-//! (being written)
+//! CartPole-v0/v1, as Gymnasium 1.4 computes it (Barto, Sutton & Anderson, 1983).
+//!
+//! A pole is hinged on a cart that a force of [`FORCE_MAG`] pushes left or right along a
+//! frictionless track. The dynamics are Florian's corrected equations (2007), integrated by
+//! one Euler step of [`TAU`] seconds. Gymnasium keeps the state as a float64 array and does
+//! the arithmetic on NumPy float64 scalars in the order written below, with no fused
+//! multiply-adds; the observation is that state cast to float32. `np.cos`/`np.sin` of a
+//! float64 scalar give exactly the C library's `cos`/`sin` (measured: no difference on
+//! millions of inputs), which is what [`f64::cos`] and [`f64::sin`] call.
+//!
+//! Randomness: `reset` draws the four state variables with one
+//! `np_random.uniform(low, high, size=(4,))`; `step` draws nothing.
+
+use super::Transition;
+use crate::rng::Generator;
+
+/// Gravitational acceleration, m/s².
+pub const GRAVITY: f64 = 9.8;
+/// Mass of the cart, kg.
+pub const MASS_CART: f64 = 1.0;
+/// Mass of the pole, kg.
+pub const MASS_POLE: f64 = 0.1;
+/// Mass of cart and pole together (Gymnasium's `masspole + masscart`, in that order).
+pub const TOTAL_MASS: f64 = MASS_POLE + MASS_CART;
+/// Half the pole's length, m (Gymnasium's `length`).
+pub const HALF_LENGTH: f64 = 0.5;
+/// The pole's mass times its half length (Gymnasium's `polemass_length`).
+pub const POLE_MASS_LENGTH: f64 = MASS_POLE * HALF_LENGTH;
+/// The force an action pushes the cart with, N.
+pub const FORCE_MAG: f64 = 10.0;
+/// Seconds between state updates.
+pub const TAU: f64 = 0.02;
+/// Twelve degrees: the episode terminates once the pole leans further
+/// (Gymnasium computes `12 * 2 * math.pi / 360`, in that order).
+pub const THETA_THRESHOLD_RADIANS: f64 = 12.0 * 2.0 * std::f64::consts::PI / 360.0;
+/// The episode terminates once the cart's centre is further than this from the middle, m.
+pub const X_THRESHOLD: f64 = 2.4;
+/// Default bounds of the uniform draw of each state variable at reset.
+pub const RESET_LOW: f64 = -0.05;
+pub const RESET_HIGH: f64 = 0.05;
+/// Action 0 pushes the cart left, action 1 right.
+pub const PUSH_LEFT: usize = 0;
+pub const PUSH_RIGHT: usize = 1;
+pub const N_ACTIONS: usize = 2;
+
+/// The observation bounds Gymnasium gives its `Box`: twice the termination thresholds, so
+/// the observation at termination is still inside; velocities unbounded.
+pub fn observation_high() -> [f32; 4] {
+    [(X_THRESHOLD * 2.0) as f32, f32::INFINITY, (THETA_THRESHOLD_RADIANS * 2.0) as f32, f32::INFINITY]
+}
+
+/// How the state is advanced (Gymnasium's `kinematics_integrator`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Positions move with the old velocities (`"euler"`, the default).
+    #[default]
+    Euler,
+    /// Velocities first, then positions with the new velocities (any other string).
+    SemiImplicitEuler,
+}
+
+/// The physical parameters, one field per attribute of Gymnasium's env. They are separate
+/// fields, derived ones included: as in Gymnasium, changing `masspole` after construction
+/// does not change `total_mass` or `polemass_length`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    pub gravity: f64,
+    pub masscart: f64,
+    pub masspole: f64,
+    pub total_mass: f64,
+    pub length: f64,
+    pub polemass_length: f64,
+    pub force_mag: f64,
+    pub tau: f64,
+    pub kinematics_integrator: Integrator,
+    pub theta_threshold_radians: f64,
+    pub x_threshold: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            gravity: GRAVITY,
+            masscart: MASS_CART,
+            masspole: MASS_POLE,
+            total_mass: TOTAL_MASS,
+            length: HALF_LENGTH,
+            polemass_length: POLE_MASS_LENGTH,
+            force_mag: FORCE_MAG,
+            tau: TAU,
+            kinematics_integrator: Integrator::Euler,
+            theta_threshold_radians: THETA_THRESHOLD_RADIANS,
+            x_threshold: X_THRESHOLD,
+        }
+    }
+}
+
+/// An episode's state: `(x, x_dot, theta, theta_dot)` in float64, and how many steps have
+/// been taken since the episode terminated (`None` until it does), which decides the reward
+/// and the warning of steps taken after the end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    pub physics: [f64; 4],
+    pub steps_beyond_terminated: Option<u64>,
+}
+
+impl State {
+    /// The observation: the state cast to float32 (`np.array(state, dtype=np.float32)`).
+    #[inline(always)]
+    pub fn obs(&self) -> [f32; 4] {
+        self.physics.map(|v| v as f32)
+    }
+
+    /// Whether stepping from this state makes Gymnasium warn that `step()` is being called
+    /// after `terminated = True` (once, on the first step after the terminating one, if
+    /// that step ends terminated too).
+    #[inline(always)]
+    pub fn warns_if_terminated(&self) -> bool {
+        self.steps_beyond_terminated == Some(0)
+    }
+}
+
+/// Why reset bounds were refused: NumPy's `uniform` raises `OverflowError` when
+/// `high - low` is not finite (NaN or infinite bounds, or a range beyond float64).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundsError {
+    pub low: f64,
+    pub high: f64,
+}
+
+impl std::fmt::Display for BoundsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "high - low range exceeds valid bounds (low={}, high={})", self.low, self.high)
+    }
+}
+
+impl std::error::Error for BoundsError {}
+
+/// The message Gymnasium's `logger.warn` gives on the first step after termination.
+pub const STEP_AFTER_TERMINATED_WARNING: &str = "You are calling 'step()' even though this environment has already returned terminated = True. You should always call 'reset()' once you receive 'terminated = True' -- any further steps are undefined behavior.";
+
+/// The task: parameters and reward scheme.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CartPole {
+    pub params: Params,
+    /// Sutton & Barto's rewards: 0 per step, -1 on termination (instead of +1 per step).
+    pub sutton_barto_reward: bool,
+}
+
+impl CartPole {
+    pub fn new(sutton_barto_reward: bool) -> Self {
+        CartPole { params: Params::default(), sutton_barto_reward }
+    }
+
+    /// A new episode: each state variable uniform in `[low, high)`, drawn in one
+    /// `uniform(low, high, size=(4,))`. Refuses (drawing nothing) when `high - low` is not
+    /// finite, as NumPy does; `low <= high` is the caller's check (Gymnasium's
+    /// `maybe_parse_reset_bounds`).
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State, BoundsError> {
+        if !(high - low).is_finite() {
+            return Err(BoundsError { low, high });
+        }
+        let mut physics = [0.0; 4];
+        rng.uniform_fill(low, high, &mut physics);
+        Ok(State { physics, steps_beyond_terminated: None })
+    }
+
+    /// One integration step of the physics with the cart pushed right (action 1) or left
+    /// (any other action).
+    #[inline(always)]
+    pub fn physics_step(&self, s: [f64; 4], action: usize) -> [f64; 4] {
+        let p = &self.params;
+        let [x, x_dot, theta, theta_dot] = s;
+        let force = if action == PUSH_RIGHT { p.force_mag } else { -p.force_mag };
+        let costheta = theta.cos();
+        let sintheta = theta.sin();
+        let temp = (force + p.polemass_length * (theta_dot * theta_dot) * sintheta) / p.total_mass;
+        let thetaacc = (p.gravity * sintheta - costheta * temp)
+            / (p.length * (4.0 / 3.0 - p.masspole * (costheta * costheta) / p.total_mass));
+        let xacc = temp - p.polemass_length * thetaacc * costheta / p.total_mass;
+        match p.kinematics_integrator {
+            Integrator::Euler => {
+                [x + p.tau * x_dot, x_dot + p.tau * xacc, theta + p.tau * theta_dot, theta_dot + p.tau * thetaacc]
+            }
+            Integrator::SemiImplicitEuler => {
+                let x_dot = x_dot + p.tau * xacc;
+                let theta_dot = theta_dot + p.tau * thetaacc;
+                [x + p.tau * x_dot, x_dot, theta + p.tau * theta_dot, theta_dot]
+            }
+        }
+    }
+
+    /// Whether the cart has left the track or the pole has fallen (NaN counts as neither,
+    /// as in Gymnasium's comparisons).
+    #[inline(always)]
+    pub fn is_terminal(&self, s: &[f64; 4]) -> bool {
+        let p = &self.params;
+        let [x, _, theta, _] = *s;
+        x < -p.x_threshold
+            || x > p.x_threshold
+            || theta < -p.theta_threshold_radians
+            || theta > p.theta_threshold_radians
+    }
+
+    /// The pure step. Stepping on after termination goes on integrating, as Gymnasium does:
+    /// the reward is then 0 (-1 with Sutton & Barto's rewards) and
+    /// [`State::warns_if_terminated`] tells when Gymnasium would warn.
+    #[inline(always)]
+    pub fn step(&self, state: &State, action: usize) -> Transition<State> {
+        let physics = self.physics_step(state.physics, action);
+        let terminated = self.is_terminal(&physics);
+        let sb = self.sutton_barto_reward;
+        let mut steps_beyond_terminated = state.steps_beyond_terminated;
+        let reward = if !terminated {
+            if sb {
+                0.0
+            } else {
+                1.0
+            }
+        } else if let Some(n) = steps_beyond_terminated {
+            steps_beyond_terminated = Some(n.saturating_add(1));
+            if sb {
+                -1.0
+            } else {
+                0.0
+            }
+        } else {
+            steps_beyond_terminated = Some(0);
+            if sb {
+                -1.0
+            } else {
+                1.0
+            }
+        };
+        Transition { state: State { physics, steps_beyond_terminated }, reward, terminated, truncated: false }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derived_constants_come_from_their_parts() {
+        assert_eq!(TOTAL_MASS, 0.1 + 1.0);
+        assert_eq!(POLE_MASS_LENGTH, 0.1 * 0.5);
+        assert_eq!(THETA_THRESHOLD_RADIANS, 24.0 * std::f64::consts::PI / 360.0);
+        assert_eq!(observation_high()[0], 4.8f32);
+    }
+
+    #[test]
+    fn reset_draws_inside_the_bounds_and_refuses_infinite_ranges() {
+        let env = CartPole::default();
+        let mut rng = Generator::from_seed(0);
+        for _ in 0..100 {
+            let s = env.reset(&mut rng, RESET_LOW, RESET_HIGH).unwrap();
+            assert!(s.physics.iter().all(|v| (RESET_LOW..RESET_HIGH).contains(v)));
+        }
+        let before = rng;
+        assert!(env.reset(&mut rng, f64::NAN, 1.0).is_err());
+        assert!(env.reset(&mut rng, -f64::MAX, f64::MAX).is_err());
+        assert_eq!(rng, before);
+    }
+
+    #[test]
+    fn pushing_right_accelerates_right() {
+        let env = CartPole::default();
+        let s = State { physics: [0.0; 4], steps_beyond_terminated: None };
+        let right = env.step(&s, PUSH_RIGHT);
+        let right2 = env.step(&right.state, PUSH_RIGHT);
+        assert!(right2.state.physics[1] > 0.0 && right2.state.physics[0] > 0.0);
+        assert!(right2.state.physics[3] < 0.0, "the pole falls back as the cart pushes right");
+        assert_eq!(right.reward, 1.0);
+    }
+
+    #[test]
+    fn steps_after_termination_count_and_pay_nothing() {
+        let env = CartPole::default();
+        let mut s = State { physics: [0.0, 0.0, 0.3, 0.0], steps_beyond_terminated: None };
+        let mut rewards = vec![];
+        for _ in 0..4 {
+            let t = env.step(&s, PUSH_LEFT);
+            assert!(t.terminated);
+            rewards.push(t.reward);
+            s = t.state;
+        }
+        assert_eq!(rewards, [1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(s.steps_beyond_terminated, Some(3));
+        let sb = CartPole::new(true);
+        let t = sb.step(&State { physics: [0.0, 0.0, 0.3, 0.0], steps_beyond_terminated: None }, 0);
+        assert_eq!(t.reward, -1.0);
+        assert!(t.state.warns_if_terminated());
+    }
+
+    #[test]
+    fn nan_state_is_not_terminal() {
+        let env = CartPole::default();
+        assert!(!env.is_terminal(&[f64::NAN; 4]));
+    }
+}

@@ -1,1 +1,186 @@
-"""(being written)"""
+"""MountainCarContinuous-v0 with a Rust core, identical to Gymnasium's for the same seed and
+actions, whatever the action's dtype."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
+
+from fastgym import _core
+from fastgym.envs._base import CoreEnv
+from fastgym.envs.classic_control.cartpole import _check_render_mode, _warn_no_render_mode
+from fastgym.envs.classic_control.mountain_car import MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW, _constant
+from fastgym.error import ResetNeeded
+
+_NUMPY_TYPES = {"float32": np.float32, "float64": np.float64, "int64": np.int64}
+_PYTHON_TYPES = {"int": int, "float": float}
+
+
+def _typed(value: float, type_name: str):
+    if type_name in _NUMPY_TYPES:
+        return _NUMPY_TYPES[type_name](value)
+    return _PYTHON_TYPES[type_name](value)
+
+
+class Continuous_MountainCarEnv(CoreEnv):
+    """
+    Continuous mountain car: drive an underpowered car up a hill with as little force as
+    possible.
+
+    ## Description
+    The valley of `MountainCar-v0`, with a continuous force instead of three actions: the
+    car starts at the bottom of a sinusoidal valley and must reach the flag on top of the
+    right hill, which its engine is too weak to climb directly, so it has to build up
+    momentum. Every step costs the square of the force applied. This MDP first appeared in
+    Andrew Moore's PhD thesis, [Efficient Memory-based Learning for Robot Control](https://www.cl.cam.ac.uk/techreports/UCAM-CL-TR-209.pdf)
+    (1990).
+
+    The physics runs in fastgym's Rust core and the start comes from a NumPy-identical
+    PCG64: a seeded episode is bit for bit the episode Gymnasium 1.4 plays. That includes
+    the precision of each operation, which in Gymnasium follows NumPy 2's promotion rules:
+    the state is float32 after every step, so a float32 action keeps the velocity update
+    in float32, while a float64 or integer action makes it float64, and a clipped action
+    (a Python float) takes the state's precision. fastgym reproduces each case.
+
+    ## Action Space
+    `Box(-1.0, 1.0, (1,), float32)`: the force applied to the car. It is clipped to
+    `[-1, 1]` and multiplied by a power of 0.0015. Accepted: a NumPy array (or anything
+    `np.asarray` reads) of shape `(1,)` and float32, float64 or integer dtype, with a
+    finite value; anything else raises `fastgym.error.InvalidAction`.
+
+    ## Transition Dynamics
+    *velocity<sub>t+1</sub> = velocity<sub>t</sub> + force * power - 0.0025 * cos(3 * position<sub>t</sub>)*
+
+    *position<sub>t+1</sub> = position<sub>t</sub> + velocity<sub>t+1</sub>*
+
+    with force the action clipped to `[-1, 1]` and power 0.0015. The velocity is clipped to
+    `[-0.07, 0.07]` and the position to `[-1.2, 0.6]`; hitting the left wall is inelastic
+    (the velocity becomes 0).
+
+    ## Observation Space
+    A float32 `ndarray` of shape `(2,)` (a new array each step):
+
+    | Num | Observation                          | Min   | Max  | Unit         |
+    |-----|--------------------------------------|-------|------|--------------|
+    | 0   | position of the car along the x-axis | -1.2  | 0.6  | position (m) |
+    | 1   | velocity of the car                  | -0.07 | 0.07 | velocity (v) |
+
+    ## Rewards
+    `-0.1 * action²` every step (the action unclipped), plus 100 on the step that reaches
+    the flag. An action whose square overflows float64 (|action| > ~1.3e154, where
+    Gymnasium's `math.pow` raises `OverflowError`) raises `InvalidAction`.
+
+    ## Starting State
+    Position uniform in `[-0.6, -0.4)` (see the `low`/`high` reset options), velocity 0.
+
+    ## Episode End
+    1. Termination: the position reaches 0.45 (the flag) with a velocity of at least
+       `goal_velocity`.
+    2. Truncation: 999 steps (the `TimeLimit` of `make`).
+
+    ## Information
+    An empty dict.
+
+    ## Arguments
+    ```python
+    import fastgym
+    env = fastgym.make("MountainCarContinuous-v0", render_mode="rgb_array", goal_velocity=0.1)
+    obs, info = env.reset(seed=123, options={"low": -0.7, "high": -0.5})
+    ```
+    - `goal_velocity=0`: the velocity the car must have at the flag for the episode to end
+      (compared as Gymnasium compares it: a Python float is rounded to float32 against the
+      float32 velocity).
+    - `render_mode`: `"rgb_array"` (a 600x400 picture drawn by fastgym's core) or `"human"`
+      (that picture in a pygame window at 30 frames per second).
+    - reset `options`: `low` and `high`, the bounds of the uniform start position (defaults
+      -0.6 and -0.4), read by Gymnasium's `maybe_parse_reset_bounds`.
+
+    `state` is `(position, velocity)`: float64 after `reset`, float32 after a step, as in
+    Gymnasium. A state assigned to it keeps the type of its values (a float32 array makes
+    the next step float32 arithmetic, a float64 one float64).
+
+    ## Version History
+    - v0: Initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+
+    min_action = _constant(-1.0, "The smallest force")
+    max_action = _constant(1.0, "The largest force")
+    min_position = _constant(MIN_POSITION, "The left wall")
+    max_position = _constant(MAX_POSITION, "The right end of the track")
+    max_speed = _constant(MAX_SPEED, "The speed limit")
+    goal_position = _constant(0.45, "Where the flag is")
+    power = _constant(0.0015, "What a unit of force adds to the velocity")
+
+    def __init__(self, render_mode: str | None = None, goal_velocity=0):
+        _check_render_mode(self, render_mode)
+        self._core = _core.ContinuousMountainCarCore(goal_velocity)
+        self._goal_velocity = goal_velocity
+        self.low_state = np.array([MIN_POSITION, -MAX_SPEED], dtype=np.float32)
+        self.high_state = np.array([MAX_POSITION, MAX_SPEED], dtype=np.float32)
+        self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(1,), dtype=np.float32)
+        self.observation_space = spaces.Box(low=self.low_state, high=self.high_state, dtype=np.float32)
+        self.render_mode = render_mode
+        self.screen_width = 600
+        self.screen_height = 400
+        self.isopen = True
+        self._bind_step()
+
+    @property
+    def goal_velocity(self):
+        """The velocity the car must have at the flag for the episode to end."""
+        return self._goal_velocity
+
+    @goal_velocity.setter
+    def goal_velocity(self, value) -> None:
+        self._core.goal_velocity = value
+        self._goal_velocity = value
+
+    @property
+    def state(self):
+        """``(position, velocity)``: a float64 array after reset, a float32 array after a
+        step, as Gymnasium holds it (a copy). Absent before the first reset."""
+        parts = self._core.state_parts()
+        if parts is None:
+            raise AttributeError("'Continuous_MountainCarEnv' has no state before the first reset()")
+        (position, p_type), (velocity, v_type) = parts
+        if p_type == v_type and p_type in ("float32", "float64"):
+            return np.array([position, velocity], dtype=p_type)
+        return (_typed(position, p_type), _typed(velocity, v_type))
+
+    @state.setter
+    def state(self, value) -> None:
+        position, velocity = value
+        self._core.set_state(position, velocity)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
+        ``options`` may give the ``low`` and ``high`` of the uniform start position."""
+        self._seed(seed)
+        low, high = maybe_parse_reset_bounds(options, RESET_LOW, RESET_HIGH)
+        obs = self._core.reset(low, high)
+        if self.render_mode == "human":
+            self.render()
+        return obs, {}
+
+    def render(self):
+        """Draws the valley, the car and the flag as ``render_mode`` asks."""
+        if self.render_mode is None:
+            _warn_no_render_mode(self, "MountainCarContinuous-v0")
+            return None
+        frame = self._core.render()
+        if frame is None:
+            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
+        if self.render_mode == "human":
+            self._show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        super().close()
+        self.isopen = False
+
+
+__all__ = ["Continuous_MountainCarEnv"]

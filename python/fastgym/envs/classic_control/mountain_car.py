@@ -1,1 +1,185 @@
-"""(being written)"""
+"""MountainCar-v0 with a Rust core, identical to Gymnasium's for the same seed and actions."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
+
+from fastgym import _core
+from fastgym.envs._base import CoreEnv
+from fastgym.envs.classic_control.cartpole import _check_render_mode, _warn_no_render_mode
+from fastgym.error import ResetNeeded
+
+#: The valley and the car, as Gymnasium 1.4 sets them.
+MIN_POSITION = -1.2
+MAX_POSITION = 0.6
+MAX_SPEED = 0.07
+RESET_LOW, RESET_HIGH = -0.6, -0.4
+
+
+def _constant(value, doc: str) -> property:
+    return property(lambda self: value, doc=doc + " (fixed in fastgym's core)")
+
+
+class MountainCarEnv(CoreEnv):
+    """
+    Mountain car: drive an underpowered car up a hill by rocking it back and forth.
+
+    ## Description
+    A car starts at the bottom of a sinusoidal valley; the only actions are accelerations
+    left or right, and the engine is too weak to climb the right hill directly. The goal is
+    to reach the flag on top of the right hill as fast as possible, which takes building up
+    momentum by driving up the left hill first. This MDP first appeared in Andrew Moore's
+    PhD thesis, [Efficient Memory-based Learning for Robot Control](https://www.cl.cam.ac.uk/techreports/UCAM-CL-TR-209.pdf)
+    (1990). This is the version with discrete actions; `MountainCarContinuous-v0` has a
+    continuous force.
+
+    The physics runs in fastgym's Rust core in float64, in Gymnasium 1.4's order of
+    operations, and the start comes from a NumPy-identical PCG64: a seeded episode is bit
+    for bit the episode Gymnasium plays.
+
+    ## Action Space
+    `Discrete(3)`:
+
+    | Num | Action                  |
+    |-----|-------------------------|
+    | 0   | Accelerate to the left  |
+    | 1   | Don't accelerate        |
+    | 2   | Accelerate to the right |
+
+    ## Transition Dynamics
+    *velocity<sub>t+1</sub> = velocity<sub>t</sub> + (action - 1) * force - cos(3 * position<sub>t</sub>) * gravity*
+
+    *position<sub>t+1</sub> = position<sub>t</sub> + velocity<sub>t+1</sub>*
+
+    with force = 0.001 and gravity = 0.0025. The velocity is clipped to `[-0.07, 0.07]` and
+    the position to `[-1.2, 0.6]`; hitting the left wall is inelastic (the velocity becomes
+    0). As in Gymnasium, `action - 1` is computed in the action's own type: a NumPy unsigned
+    zero (`np.uint8(0)`) wraps round to a large push to the right, with NumPy's overflow
+    warning.
+
+    ## Observation Space
+    A float32 `ndarray` of shape `(2,)` (a new array each step):
+
+    | Num | Observation                          | Min   | Max  | Unit         |
+    |-----|--------------------------------------|-------|------|--------------|
+    | 0   | position of the car along the x-axis | -1.2  | 0.6  | position (m) |
+    | 1   | velocity of the car                  | -0.07 | 0.07 | velocity (v) |
+
+    ## Rewards
+    -1 for every step: the agent is penalised until it reaches the flag.
+
+    ## Starting State
+    Position uniform in `[-0.6, -0.4)` (see the `low`/`high` reset options), velocity 0.
+
+    ## Episode End
+    1. Termination: the position reaches 0.5 (the flag) with a velocity of at least
+       `goal_velocity`.
+    2. Truncation: 200 steps (the `TimeLimit` of `make`).
+
+    ## Information
+    An empty dict.
+
+    ## Arguments
+    ```python
+    import fastgym
+    env = fastgym.make("MountainCar-v0", render_mode="rgb_array", goal_velocity=0.05)
+    obs, info = env.reset(seed=123, options={"low": -0.7, "high": -0.5})
+    ```
+    - `goal_velocity=0`: the velocity the car must have at the flag for the episode to end.
+    - `render_mode`: `"rgb_array"` (a 600x400 picture drawn by fastgym's core) or `"human"`
+      (that picture in a pygame window at 30 frames per second).
+    - reset `options`: `low` and `high`, the bounds of the uniform start position (defaults
+      -0.6 and -0.4), read by Gymnasium's `maybe_parse_reset_bounds`.
+
+    `state` is `(position, velocity)` in float64 (an array after `reset`, a tuple after a
+    step, as in Gymnasium); a state assigned to it is stored in float64.
+
+    ## Version History
+    - v0: Initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+
+    min_position = _constant(MIN_POSITION, "The left wall")
+    max_position = _constant(MAX_POSITION, "The right end of the track")
+    max_speed = _constant(MAX_SPEED, "The speed limit")
+    goal_position = _constant(0.5, "Where the flag is")
+    force = _constant(0.001, "What one unit of push adds to the velocity")
+    gravity = _constant(0.0025, "Gravity's pull along the slope, per unit of slope")
+
+    def __init__(self, render_mode: str | None = None, goal_velocity=0):
+        _check_render_mode(self, render_mode)
+        self._core = _core.MountainCarCore(float(goal_velocity))
+        self._goal_velocity = goal_velocity
+        self.low = np.array([MIN_POSITION, -MAX_SPEED], dtype=np.float32)
+        self.high = np.array([MAX_POSITION, MAX_SPEED], dtype=np.float32)
+        self.action_space = spaces.Discrete(3)
+        self.observation_space = spaces.Box(self.low, self.high, dtype=np.float32)
+        self.render_mode = render_mode
+        self.screen_width = 600
+        self.screen_height = 400
+        self.isopen = True
+        self._bind_step()
+
+    @property
+    def goal_velocity(self):
+        """The velocity the car must have at the flag for the episode to end."""
+        return self._goal_velocity
+
+    @goal_velocity.setter
+    def goal_velocity(self, value) -> None:
+        self._core.goal_velocity = float(value)
+        self._goal_velocity = value
+
+    @property
+    def state(self):
+        """``(position, velocity)``: a float64 array after reset, a tuple of NumPy float64
+        after a step, as Gymnasium holds it. Absent before the first reset."""
+        parts = self._core.state_parts()
+        if parts is None:
+            raise AttributeError("'MountainCarEnv' has no state before the first reset()")
+        position, velocity, from_step = parts
+        if from_step:
+            return (np.float64(position), np.float64(velocity))
+        return np.array([position, velocity], dtype=np.float64)
+
+    @state.setter
+    def state(self, value) -> None:
+        position, velocity = (float(v) for v in np.asarray(value, dtype=np.float64).reshape(2))
+        self._core.set_state(position, velocity)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
+        ``options`` may give the ``low`` and ``high`` of the uniform start position."""
+        self._seed(seed)
+        low, high = maybe_parse_reset_bounds(options, RESET_LOW, RESET_HIGH)
+        obs = self._core.reset(low, high)
+        if self.render_mode == "human":
+            self.render()
+        return obs, {}
+
+    def render(self):
+        """Draws the valley, the car and the flag as ``render_mode`` asks."""
+        if self.render_mode is None:
+            _warn_no_render_mode(self, "MountainCar-v0")
+            return None
+        frame = self._core.render()
+        if frame is None:
+            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
+        if self.render_mode == "human":
+            self._show(frame)
+            return None
+        return frame
+
+    def get_keys_to_action(self):
+        """Left and right arrow keys (pygame key codes 276 and 275), as in Gymnasium."""
+        return {(): 1, (276,): 0, (275,): 2, (275, 276): 1}
+
+    def close(self) -> None:
+        super().close()
+        self.isopen = False
+
+
+__all__ = ["MountainCarEnv"]
