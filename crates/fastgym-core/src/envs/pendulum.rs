@@ -1,1 +1,317 @@
-//! (being written)
+//! Pendulum-v1, as Gymnasium 1.4 computes it: swing a pendulum up and keep it upright.
+//!
+//! The state is the angle `th` (0 upright, counter-clockwise positive) and the angular
+//! velocity `thdot`; the action is a torque clipped to `[-max_torque, max_torque]`. Each
+//! step costs `angle_normalize(th)² + 0.1 thdot² + 0.001 u²` (the reward is minus that) and
+//! integrates `thdot += (3g/(2l) sin th + 3/(m l²) u) dt`, clipped to `±max_speed`, then
+//! `th += thdot dt` (semi-implicit Euler). There is no termination: the registered id
+//! truncates after 200 steps.
+//!
+//! ## Precision
+//! The state is a float64 array (`np_random.uniform` with array bounds, then
+//! `np.array([newth, newthdot])`), so everything that touches only the state is float64.
+//! The torque keeps the action's dtype through `np.clip(u, -max_torque, max_torque)[0]`:
+//! - a float32 action stays float32, and under NumPy 2's promotion rules (NEP 50) a Python
+//!   float meeting it is rounded to float32 first, so `0.001 * (u**2)` and
+//!   `3.0 / (m * l**2) * u` are float32 arithmetic (with float32 `powf(u, 2)`), promoted to
+//!   float64 only when they meet the float64 terms;
+//! - a float64 action, and an integer one (which `np.clip` with float bounds makes
+//!   float64), is float64 throughout.
+//!
+//! `np.sin`/`np.cos` on float64 scalars, `x**2` and Python's `l**2` are the C library's
+//! `sin`, `cos` and `pow(x, 2.0)`, which [`f64::sin`], [`f64::cos`] and [`py_square`] call
+//! too. `angle_normalize` is NumPy's floored remainder ([`np_remainder`]).
+//!
+//! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
+
+use super::Transition;
+use crate::rng::Generator;
+use std::f64::consts::{PI, TAU};
+
+/// Largest angular speed, in rad/s (`max_speed = 8`, an int in Gymnasium).
+pub const MAX_SPEED: f64 = 8.0;
+/// Largest torque, in N m: actions are clipped to `[-MAX_TORQUE, MAX_TORQUE]`.
+pub const MAX_TORQUE: f64 = 2.0;
+/// Time step, in seconds.
+pub const DT: f64 = 0.05;
+/// Default gravity, in m/s² (the `g` keyword).
+pub const GRAVITY: f64 = 10.0;
+/// Mass of the pendulum, in kg, and its length, in m.
+pub const MASS: f64 = 1.0;
+pub const LENGTH: f64 = 1.0;
+/// Weight of the squared angular velocity in the cost.
+pub const SPEED_COST: f64 = 0.1;
+/// Weight of the squared torque in the cost.
+pub const TORQUE_COST: f64 = 0.001;
+/// Default half-widths of the uniform reset draws: angle in `[-pi, pi]`, velocity in
+/// `[-1, 1]` (the `x_init` and `y_init` reset options).
+pub const DEFAULT_X: f64 = PI;
+pub const DEFAULT_Y: f64 = 1.0;
+/// Observation length: `cos th, sin th, thdot`.
+pub const OBS_DIM: usize = 3;
+
+/// `x**2` as Python and NumPy compute it: the C library's `pow(x, 2.0)`, which is not
+/// always `x * x` (the exponent is hidden from the optimiser so the call stays a call).
+#[inline(always)]
+pub fn py_square(x: f64) -> f64 {
+    x.powf(std::hint::black_box(2.0))
+}
+
+/// `np.float32 ** 2`: the C library's `powf(x, 2.0f)`.
+#[inline(always)]
+pub fn py_square_f32(x: f32) -> f32 {
+    x.powf(std::hint::black_box(2.0))
+}
+
+/// NumPy's `a % b` on floats: the C `fmod`, moved into the sign of `b` (a zero takes the
+/// sign of `b`).
+#[inline(always)]
+pub fn np_remainder(a: f64, b: f64) -> f64 {
+    let m = a % b;
+    if b == 0.0 {
+        m
+    } else if m != 0.0 {
+        if (b < 0.0) != (m < 0.0) {
+            m + b
+        } else {
+            m
+        }
+    } else {
+        0.0f64.copysign(b)
+    }
+}
+
+/// Gymnasium's `angle_normalize`: `((x + pi) % (2 pi)) - pi`, in `[-pi, pi)`.
+#[inline(always)]
+pub fn angle_normalize(x: f64) -> f64 {
+    np_remainder(x + PI, TAU) - PI
+}
+
+/// `np.clip(x, low, high)` on one value, as NumPy's float loop computes it:
+/// `min(max(x, low), high)` where `max(a, b)` is `a` if `a` is NaN or `a > b`, else `b`
+/// (and `min` likewise), so NaN passes through and `high` wins when `low > high`.
+#[inline(always)]
+pub fn np_clip(x: f64, low: f64, high: f64) -> f64 {
+    let v = if x.is_nan() || x > low { x } else { low };
+    if v.is_nan() || v < high {
+        v
+    } else {
+        high
+    }
+}
+
+/// The torque in the precision Gymnasium computes with it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Torque {
+    /// From a float32 action: `np.float32`.
+    F32(f32),
+    /// From a float64 or integer action: `np.float64`.
+    F64(f64),
+}
+
+impl Torque {
+    /// The value, exactly.
+    pub fn value(self) -> f64 {
+        match self {
+            Torque::F32(u) => f64::from(u),
+            Torque::F64(u) => u,
+        }
+    }
+}
+
+/// `[th, thdot]`, a float64 array in Gymnasium.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    pub th: f64,
+    pub thdot: f64,
+}
+
+impl State {
+    /// `np.array([np.cos(th), np.sin(th), thdot], dtype=np.float32)`.
+    #[inline]
+    pub fn obs(&self) -> [f32; OBS_DIM] {
+        [self.th.cos() as f32, self.th.sin() as f32, self.thdot as f32]
+    }
+}
+
+/// Why NumPy's `uniform` refuses the reset bounds (it raises before drawing anything).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum UniformError {
+    /// Some `high - low` is infinite or NaN: NumPy's `OverflowError`.
+    NotFinite { x: f64, y: f64 },
+    /// Some `high - low` is negative (or -0.0): NumPy's `ValueError`.
+    Negative { x: f64, y: f64 },
+}
+
+impl std::fmt::Display for UniformError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            UniformError::NotFinite { x, y } => {
+                write!(f, "Range exceeds valid bounds (x_init={x}, y_init={y}: high - low = 2 * bound must be finite)")
+            }
+            UniformError::Negative { x, y } => {
+                write!(f, "high - low < 0 (x_init={x}, y_init={y}: the bounds must not be negative)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for UniformError {}
+
+/// What Gymnasium lets a user change on a `PendulumEnv` (its instance attributes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    pub max_speed: f64,
+    pub max_torque: f64,
+    pub dt: f64,
+    pub g: f64,
+    pub m: f64,
+    pub l: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params { max_speed: MAX_SPEED, max_torque: MAX_TORQUE, dt: DT, g: GRAVITY, m: MASS, l: LENGTH }
+    }
+}
+
+/// The pendulum under one set of [`Params`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pendulum {
+    pub params: Params,
+}
+
+impl Pendulum {
+    pub fn new(params: Params) -> Self {
+        Pendulum { params }
+    }
+
+    /// A new episode: `np_random.uniform(low=-high, high=high)` with `high = [x, y]`, so the
+    /// angle is uniform in `[-x, x)` and the velocity in `[-y, y)`. Refuses (drawing
+    /// nothing) the bounds NumPy refuses: an infinite or NaN range first, then a negative
+    /// one.
+    pub fn reset(&self, rng: &mut Generator, x: f64, y: f64) -> Result<State, UniformError> {
+        let high = [x, y];
+        let low = [-x, -y];
+        let range = [high[0] - low[0], high[1] - low[1]];
+        if !range.iter().all(|r| r.is_finite()) {
+            return Err(UniformError::NotFinite { x, y });
+        }
+        if range.iter().any(|r| r.is_sign_negative()) {
+            return Err(UniformError::Negative { x, y });
+        }
+        let th = low[0] + range[0] * rng.random();
+        let thdot = low[1] + range[1] * rng.random();
+        Ok(State { th, thdot })
+    }
+
+    /// `np.clip(u, -max_torque, max_torque)[0]` for an action of one value: a float32
+    /// action is clipped in float32 against the bounds rounded to float32.
+    #[inline(always)]
+    pub fn clip(&self, u: f64, float32: bool) -> Torque {
+        let bound = self.params.max_torque;
+        if float32 {
+            let (low, high) = ((-bound) as f32, bound as f32);
+            Torque::F32(np_clip(u, f64::from(low), f64::from(high)) as f32)
+        } else {
+            Torque::F64(np_clip(u, -bound, bound))
+        }
+    }
+
+    /// The pure step for a torque already clipped by [`Pendulum::clip`].
+    #[inline(always)]
+    pub fn step_clipped(&self, state: &State, u: Torque) -> Transition<State> {
+        let p = &self.params;
+        let State { th, thdot } = *state;
+        let (g, m, l, dt) = (p.g, p.m, p.l, p.dt);
+        let gravity_coef = 3.0 * g / (2.0 * l);
+        let torque_coef = 3.0 / (m * py_square(l));
+        // `0.001 * (u**2)` and `3.0 / (m * l**2) * u` in the torque's precision.
+        let (torque_cost, torque_term) = match u {
+            Torque::F32(u) => (f64::from(TORQUE_COST as f32 * py_square_f32(u)), f64::from(torque_coef as f32 * u)),
+            Torque::F64(u) => (TORQUE_COST * py_square(u), torque_coef * u),
+        };
+        let costs = py_square(angle_normalize(th)) + SPEED_COST * py_square(thdot) + torque_cost;
+        let newthdot = thdot + (gravity_coef * th.sin() + torque_term) * dt;
+        let newthdot = np_clip(newthdot, -p.max_speed, p.max_speed);
+        let newth = th + newthdot * dt;
+        Transition { state: State { th: newth, thdot: newthdot }, reward: -costs, terminated: false, truncated: false }
+    }
+
+    /// The pure step: the action `u` (one value; `float32` if it came as a float32 array)
+    /// clipped as Gymnasium clips it, then [`Pendulum::step_clipped`]. Returns the clipped
+    /// torque too: Gymnasium keeps it as `last_u` for the picture.
+    #[inline(always)]
+    pub fn step(&self, state: &State, u: f64, float32: bool) -> (Transition<State>, Torque) {
+        let torque = self.clip(u, float32);
+        (self.step_clipped(state, torque), torque)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angle_normalize_lands_in_minus_pi_to_pi() {
+        for i in -1000..1000 {
+            let x = f64::from(i) * 0.037;
+            let a = angle_normalize(x);
+            assert!((-PI..PI).contains(&a), "{x} -> {a}");
+            assert!(((x - a) / TAU - ((x - a) / TAU).round()).abs() < 1e-9);
+        }
+        assert_eq!(np_remainder(-1.0, 3.0), 2.0);
+        assert_eq!(np_remainder(1.0, -3.0), -2.0);
+        assert_eq!(np_remainder(-3.0, 3.0).to_bits(), 0.0f64.to_bits());
+    }
+
+    #[test]
+    fn clip_keeps_the_precision() {
+        let env = Pendulum::default();
+        assert_eq!(env.clip(3.5, true), Torque::F32(2.0));
+        assert_eq!(env.clip(-3.5, false), Torque::F64(-2.0));
+        assert_eq!(env.clip(0.5, false), Torque::F64(0.5));
+        let odd = Pendulum::new(Params { max_torque: 0.1, ..Params::default() });
+        assert_eq!(odd.clip(1.0, true), Torque::F32(0.1f32));
+    }
+
+    #[test]
+    fn upright_and_still_costs_nothing_and_stays() {
+        let env = Pendulum::default();
+        let (t, _) = env.step(&State { th: 0.0, thdot: 0.0 }, 0.0, true);
+        assert_eq!(t.reward, 0.0);
+        assert_eq!(t.state, State { th: 0.0, thdot: 0.0 });
+        assert!(!t.terminated && !t.truncated);
+    }
+
+    #[test]
+    fn worst_cost_is_gymnasiums_bound() {
+        let env = Pendulum::default();
+        let (t, _) = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED }, 2.0, false);
+        assert!((t.reward + 16.273_604_4).abs() < 1e-6, "{}", t.reward);
+    }
+
+    #[test]
+    fn velocity_is_clipped() {
+        let env = Pendulum::default();
+        let (t, _) = env.step(&State { th: 1.0, thdot: 7.9 }, 2.0, false);
+        assert_eq!(t.state.thdot, MAX_SPEED);
+        assert_eq!(t.state.th, 1.0 + MAX_SPEED * DT);
+    }
+
+    #[test]
+    fn reset_draws_within_bounds_and_refuses_what_numpy_refuses() {
+        let env = Pendulum::default();
+        let mut rng = Generator::from_seed(3);
+        for _ in 0..100 {
+            let s = env.reset(&mut rng, DEFAULT_X, DEFAULT_Y).unwrap();
+            assert!(s.th.abs() <= PI && s.thdot.abs() <= 1.0);
+        }
+        let before = rng;
+        assert!(matches!(env.reset(&mut rng, f64::INFINITY, 1.0), Err(UniformError::NotFinite { .. })));
+        assert!(matches!(env.reset(&mut rng, -1.0, f64::NAN), Err(UniformError::NotFinite { .. })));
+        assert!(matches!(env.reset(&mut rng, -1.0, 1.0), Err(UniformError::Negative { .. })));
+        assert!(matches!(env.reset(&mut rng, -0.0, 1.0), Err(UniformError::Negative { .. })));
+        assert_eq!(rng, before);
+    }
+}

@@ -1,1 +1,311 @@
-"""(being written)"""
+"""Acrobot-v1 with a Rust core, identical to Gymnasium's for the same seed and actions."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy import pi
+
+from fastgym import _core
+from fastgym.envs._base import CoreEnv
+from fastgym.error import ResetNeeded
+
+_MISSING = object()
+
+
+def _option_float(x: Any) -> float:
+    """A reset option as a float, refused as Gymnasium refuses it."""
+    try:
+        return float(x)
+    except (ValueError, TypeError) as e:
+        raise ValueError(f"An option ({x}) could not be converted to a float.") from e
+
+
+def _reset_bounds(options: dict | None, default_low: float, default_high: float) -> tuple[float, float]:
+    """The ``low`` and ``high`` reset options, with Gymnasium's defaults and checks."""
+    if options is None:
+        return default_low, default_high
+    low = _option_float(options.get("low") if "low" in options else default_low)
+    high = _option_float(options.get("high") if "high" in options else default_high)
+    if low > high:
+        raise ValueError(f"Lower bound ({low}) must be lower than higher bound ({high}).")
+    return low, high
+
+
+class AcrobotEnv(CoreEnv):
+    """
+    Acrobot: swing the free end of a two-link chain above a line by torquing its middle joint.
+
+    ## Description
+    Two links are joined end to end; the top of the first hangs from a fixed pivot, and the
+    joint between them is actuated. Starting from hanging (almost) straight down, apply
+    torques at that joint to swing the free end of the second link above the target height,
+    one link length above the pivot. The system is from Sutton, *Generalization in
+    Reinforcement Learning: Successful Examples Using Sparse Coarse Coding* (NeurIPS 1995),
+    and Sutton & Barto, *Reinforcement Learning: An Introduction* (2nd ed., 2018).
+
+    The dynamics run in fastgym's Rust core, operation for operation as Gymnasium 1.4
+    computes them with NumPy (fourth-order Runge-Kutta over `dt = 0.2` s), so a seeded
+    episode gives the observations, rewards and flags Gymnasium's gives, bit for bit.
+
+    ## Action Space
+    `Discrete(3)`: the torque on the joint between the links.
+
+    | Num | Action                                | Unit         |
+    |-----|---------------------------------------|--------------|
+    | 0   | apply -1 torque to the actuated joint | torque (N m) |
+    | 1   | apply 0 torque to the actuated joint  | torque (N m) |
+    | 2   | apply 1 torque to the actuated joint  | torque (N m) |
+
+    ## Observation Space
+    `Box(low, high, (6,), float32)`:
+
+    | Num | Observation                  | Min                 | Max               |
+    |-----|------------------------------|---------------------|-------------------|
+    | 0   | Cosine of `theta1`           | -1                  | 1                 |
+    | 1   | Sine of `theta1`             | -1                  | 1                 |
+    | 2   | Cosine of `theta2`           | -1                  | 1                 |
+    | 3   | Sine of `theta2`             | -1                  | 1                 |
+    | 4   | Angular velocity of `theta1` | ~ -12.567 (-4 * pi) | ~ 12.567 (4 * pi) |
+    | 5   | Angular velocity of `theta2` | ~ -28.274 (-9 * pi) | ~ 28.274 (9 * pi) |
+
+    `theta1` is the angle of the first link, 0 pointing straight down; `theta2` is the angle
+    of the second link *relative to the first* (0: the links in line). Both are wrapped to
+    `[-pi, pi]`; the velocities are bounded at `±4 pi` and `±9 pi` rad/s. `[1, 0, 1, 0, 0,
+    0]` is hanging straight down at rest. The underlying state `[theta1, theta2, dtheta1,
+    dtheta2]` is `env.unwrapped.state` (a float32 array straight after `reset`, float64
+    after a step, as in Gymnasium; here it is a copy, set it by assignment).
+
+    ## Rewards
+    -1 for every step that does not reach the target, 0 for the one that does (a Python
+    float). The reward threshold is -100.
+
+    ## Starting State
+    Each of `theta1`, `theta2` and the two angular velocities uniform in `[-0.1, 0.1]`
+    (hanging down, slightly perturbed), drawn as one `np_random.uniform(low, high, size=4)`
+    and cast to float32.
+
+    ## Episode End
+    1. Termination: the free end is above the target, `-cos(theta1) - cos(theta2 + theta1)
+       > 1.0`.
+    2. Truncation: 500 steps (the `TimeLimit` of `make("Acrobot-v1")`).
+
+    Stepping after termination goes on (as in Gymnasium). Stepping before `reset` raises
+    `fastgym.error.ResetNeeded`; an action outside `Discrete(3)` raises
+    `fastgym.error.InvalidAction`.
+
+    ## Information
+    An empty dict, at reset and at each step.
+
+    ## Arguments
+    ```python
+    import fastgym
+    env = fastgym.make("Acrobot-v1", render_mode="rgb_array")
+    env.reset(seed=123, options={"low": -0.2, "high": 0.2})  # default low=-0.1, high=0.1
+    ```
+    - `render_mode`: `"rgb_array"` (a 500x500 picture of the links, their joints and the
+      target line, drawn by fastgym's core) or `"human"` (that picture in a pygame window at
+      15 frames per second: `pip install "fastgym[human]"`).
+    - reset `options`: `low` and `high`, the bounds of the starting state's uniform draw
+      (`low <= high`; custom bounds may start outside the observation space).
+
+    As in Gymnasium, the dynamics are class attributes that can be changed on the env
+    (`env.unwrapped.dt = 0.05`) or on the class (seen from the next `reset`):
+    - `book_or_nips = "book"`: `"nips"` uses the equations of the NeurIPS paper, which lack
+      a term of the book's (Sutton confirmed the paper's results used the book's).
+    - `dt = 0.2`: the integration time step, in seconds.
+    - `torque_noise_max = 0.0`: if positive, each step adds a torque drawn uniformly from
+      `[-torque_noise_max, torque_noise_max]` (one `np_random.uniform` per step).
+    - `AVAIL_TORQUE = [-1.0, 0.0, +1]`: the torque of each action.
+    - `LINK_LENGTH_1`, `LINK_LENGTH_2`, `LINK_MASS_1`, `LINK_MASS_2`, `LINK_COM_POS_1`,
+      `LINK_COM_POS_2`, `LINK_MOI` (1, 1, 1, 1, 0.5, 0.5, 1), `MAX_VEL_1 = 4 pi`,
+      `MAX_VEL_2 = 9 pi`, and `SCREEN_DIM = 500` for the picture.
+
+    ## Version History
+    - v1: Maximum number of steps increased from 200 to 500. The observation gives the
+      sine and cosine of each angle instead of the angles (`[-pi, pi]`) of v0.
+    - v0: Initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
+
+    dt = 0.2  #: integration time step [s]
+
+    LINK_LENGTH_1 = 1.0  #: [m]
+    LINK_LENGTH_2 = 1.0  #: [m]
+    LINK_MASS_1 = 1.0  #: [kg] mass of link 1
+    LINK_MASS_2 = 1.0  #: [kg] mass of link 2
+    LINK_COM_POS_1 = 0.5  #: [m] position of the centre of mass of link 1
+    LINK_COM_POS_2 = 0.5  #: [m] position of the centre of mass of link 2
+    LINK_MOI = 1.0  #: moment of inertia of each link
+
+    MAX_VEL_1 = 4 * pi
+    MAX_VEL_2 = 9 * pi
+
+    AVAIL_TORQUE = [-1.0, 0.0, +1]
+
+    torque_noise_max = 0.0
+
+    SCREEN_DIM = 500
+
+    #: use the dynamics equations of the NeurIPS paper ("nips") or of the book ("book")
+    book_or_nips = "book"
+    action_arrow = None
+    domain_fig = None
+    actions_num = 3
+
+    #: The attributes the core's dynamics depend on.
+    _PARAMS = frozenset(
+        {
+            "dt",
+            "LINK_LENGTH_1",
+            "LINK_LENGTH_2",
+            "LINK_MASS_1",
+            "LINK_MASS_2",
+            "LINK_COM_POS_1",
+            "LINK_COM_POS_2",
+            "LINK_MOI",
+            "MAX_VEL_1",
+            "MAX_VEL_2",
+            "AVAIL_TORQUE",
+            "torque_noise_max",
+            "book_or_nips",
+        }
+    )
+
+    def __init__(self, render_mode: str | None = None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
+            )
+        self.render_mode = render_mode
+        self.isopen = True
+        high = np.array([1.0, 1.0, 1.0, 1.0, self.MAX_VEL_1, self.MAX_VEL_2], dtype=np.float32)
+        self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
+        self.action_space = spaces.Discrete(3)
+        self._core = _core.AcrobotCore()
+        self._push_params()
+        self._bind_step()
+
+    # -- the dynamics' attributes --------------------------------------------------------
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name not in self._PARAMS or "_core" not in self.__dict__:
+            super().__setattr__(name, value)
+            return
+        old = self.__dict__.get(name, _MISSING)
+        super().__setattr__(name, value)
+        try:
+            self._push_params()
+        except Exception:
+            if old is _MISSING:
+                del self.__dict__[name]
+            else:
+                self.__dict__[name] = old
+            raise
+
+    def _float(self, name: str) -> float:
+        value = getattr(self, name)
+        try:
+            return float(value)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"AcrobotEnv.{name}={value!r}: expected a number") from e
+
+    def _push_params(self) -> None:
+        """Gives the core the current dynamics attributes (instance or class)."""
+        torques = self.AVAIL_TORQUE
+        try:
+            torques = [float(t) for t in torques]
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"AcrobotEnv.AVAIL_TORQUE={torques!r}: expected 3 numbers") from e
+        self._core.set_params(
+            dt=self._float("dt"),
+            link_length_1=self._float("LINK_LENGTH_1"),
+            link_length_2=self._float("LINK_LENGTH_2"),
+            link_mass_1=self._float("LINK_MASS_1"),
+            link_mass_2=self._float("LINK_MASS_2"),
+            link_com_pos_1=self._float("LINK_COM_POS_1"),
+            link_com_pos_2=self._float("LINK_COM_POS_2"),
+            link_moi=self._float("LINK_MOI"),
+            max_vel_1=self._float("MAX_VEL_1"),
+            max_vel_2=self._float("MAX_VEL_2"),
+            avail_torque=torques,
+            torque_noise_max=self._float("torque_noise_max"),
+            nips=self.book_or_nips == "nips",
+        )
+
+    # -- the episode ---------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
+        ``options`` may give the ``low`` and ``high`` of the starting state's draw."""
+        self._seed(seed)
+        low, high = _reset_bounds(options, -0.1, 0.1)
+        self._push_params()
+        obs = self._core.reset(low, high)
+        if self.render_mode == "human":
+            self.render()
+        return obs, {}
+
+    @property
+    def state(self) -> np.ndarray | None:
+        """``[theta1, theta2, dtheta1, dtheta2]`` (a copy): float32 straight after
+        ``reset``, float64 after a step, None before the first reset."""
+        got = self._core.get_state()
+        if got is None:
+            return None
+        values, float32 = got
+        return np.array(values, dtype=np.float32 if float32 else np.float64)
+
+    @state.setter
+    def state(self, value: Any) -> None:
+        if value is None:
+            self._core.set_state(None)
+            return
+        array = np.asarray(value)
+        if array.shape != (4,) or array.dtype.kind not in "fiu":
+            raise ValueError(
+                f"state={value!r}: expected 4 numbers [theta1, theta2, dtheta1, dtheta2]"
+            )
+        self._core.set_state([float(v) for v in array.astype(np.float64)], array.dtype == np.float32)
+
+    def _get_ob(self) -> np.ndarray:
+        obs = self._core.obs()
+        if obs is None:
+            raise ResetNeeded("Call reset before using AcrobotEnv object.")
+        return obs
+
+    def _terminal(self) -> bool:
+        terminal = self._core.terminal()
+        if terminal is None:
+            raise ResetNeeded("Call reset before using AcrobotEnv object.")
+        return terminal
+
+    # -- the picture ---------------------------------------------------------------------
+    def render(self):
+        """The picture of the state as ``render_mode`` asks (see the class docstring);
+        None before the first reset."""
+        if self.render_mode is None:
+            env_id = self.spec.id if self.spec is not None else "Acrobot-v1"
+            gym.logger.warn(
+                "You are calling render method without specifying any render mode. "
+                "You can specify the render_mode at initialization, "
+                f'e.g. gym.make("{env_id}", render_mode="rgb_array")'
+            )
+            return None
+        frame = self._core.render(int(self.SCREEN_DIM))
+        if frame is None:
+            return None
+        if self.render_mode == "human":
+            self._show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        if self._window is not None:
+            self.isopen = False
+        super().close()
+
+
+__all__ = ["AcrobotEnv"]
