@@ -248,9 +248,9 @@ def test_value_error():
 # --------------------------------------------------------------------------- bad inputs
 
 
-def test_not_blackjack_is_a_type_error():
-    with pytest.raises(TypeError, match="FrozenLake"):
-        dp.optimal(gym.make("FrozenLake-v1"))
+def test_an_env_without_a_model_is_a_type_error():
+    with pytest.raises(TypeError, match="CartPole"):
+        dp.optimal(gym.make("CartPole-v1"))
     with pytest.raises(TypeError, match="not both"):
         dp.optimal(gym.make("Blackjack-v1"), sab=True)
 

@@ -1,6 +1,28 @@
-"""Exact dynamic programming for fastgym's environments: for now, Blackjack-v1.
+"""Exact dynamic programming for fastgym's environments: Blackjack-v1 solved exactly, and
+policy evaluation, policy iteration and value iteration for any finite MDP.
 
-Blackjack is played from an infinite deck, so every card is an independent draw and the
+**Any env with a tabular model.** FrozenLake, Taxi and CliffWalking (fastgym's or
+Gymnasium's), or an env of your own, expose Gymnasium's model
+``P[s][a] = [(prob, next_state, reward, terminated), ...]``; the algorithms of Sutton &
+Barto's chapter 4 run on it in Rust (milliseconds for Taxi's 500 states)::
+
+    import fastgym
+    from fastgym import dp
+
+    env = fastgym.make("Taxi-v4")
+    best = dp.optimal(env)               # value iteration, gamma=1.0 (undiscounted)
+    best.v[s], best.q[s, a], best.policy[s]
+    best.start_value                     # 7.93: the best expected return of an episode
+    dp.policy_iteration(env, gamma=0.9)  # or dp.value_iteration(env.unwrapped.P, ...)
+    dp.evaluate(env, random_policy)      # = dp.policy_evaluation(env, policy)
+    best.agreement(learned_policy)       # share of states where it picks a best action
+
+They return a :class:`TabularSolution`. Terminal transitions add no future value. The
+default ``gamma`` is 1.0, the return an episodic env's reward threshold measures; with it,
+a policy that can go on forever while earning rewards has no finite value, and
+:class:`NotConverged` says where.
+
+**Blackjack** is played from an infinite deck, so every card is an independent draw and the
 whole game can be solved exactly, with no sampling, by one backward pass over the player's
 observations (``fastgym._core.blackjack_optimal`` / ``blackjack_evaluate``, in Rust).
 This gives the ground truth that Monte Carlo estimates can be checked against::
@@ -33,6 +55,7 @@ applies to it too).
 from __future__ import annotations
 
 import math
+import numbers
 import operator
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, NamedTuple, Union
@@ -45,9 +68,16 @@ __all__ = [
     "BOOK_STATES",
     "DECISION_STATES",
     "BlackjackSolution",
+    "NotConverged",
+    "TabularModel",
+    "TabularSolution",
     "ValueErrorSummary",
     "evaluate",
     "optimal",
+    "policy_evaluation",
+    "policy_iteration",
+    "tabular_model",
+    "value_iteration",
 ]
 
 Obs = tuple[int, int, int]
@@ -118,7 +148,7 @@ def _rules(env: Any, natural: bool | None, sab: bool | None) -> tuple[bool, bool
     base = getattr(env, "unwrapped", env)
     if not _is_blackjack(base):
         raise TypeError(
-            f"fastgym.dp solves Blackjack only for now, got {_env_name(base)}"
+            f"natural= and sab= are Blackjack's rules, got {_env_name(base)}"
         )
     return bool(base.natural), bool(base.sab)
 
@@ -354,39 +384,502 @@ def _solution(q_table: np.ndarray, start_value: float, natural: bool, sab: bool,
     return BlackjackSolution(q, v, policy, float(start_value), natural, sab, q_table)
 
 
-def optimal(env: Any = None, *, natural: bool | None = None, sab: bool | None = None) -> BlackjackSolution:
-    """The optimal values and policy of Blackjack, solved exactly.
-
-    ``env`` is a fastgym or Gymnasium Blackjack env (wrappers are looked through with
-    ``env.unwrapped``); its ``natural`` and ``sab`` attributes give the rules. Without an
-    env, give the rules as keywords, e.g. ``optimal(sab=True)`` (both default to False).
-    Raises ``TypeError`` for an env that is not Blackjack.
-    """
+def _blackjack_optimal(env: Any, natural: bool | None, sab: bool | None) -> BlackjackSolution:
     natural, sab = _rules(env, natural, sab)
     q_table, start_value = _core.blackjack_optimal(natural, sab)
     return _solution(q_table, start_value, natural, sab, None)
 
 
-def evaluate(
+def _blackjack_evaluate(env: Any, policy: PolicyLike, natural: bool | None, sab: bool | None) -> BlackjackSolution:
+    natural, sab = _rules(env, natural, sab)
+    probs = _policy_array(policy)
+    q_table, start_value = _core.blackjack_evaluate(natural, sab, probs)
+    return _solution(q_table, start_value, natural, sab, probs)
+
+
+def _no_discount_for_blackjack(gamma: float | None, theta: float | None, max_iter: int | None) -> None:
+    if gamma is not None and gamma != 1.0:
+        raise ValueError(
+            f"Blackjack is solved exactly and undiscounted (gamma=1); got gamma={gamma!r}"
+        )
+    if theta is not None or max_iter is not None:
+        raise TypeError("Blackjack is solved exactly, in one backward pass: theta and max_iter do not apply")
+
+
+def optimal(
     env: Any = None,
-    policy: PolicyLike | None = None,
     *,
     natural: bool | None = None,
     sab: bool | None = None,
-) -> BlackjackSolution:
-    """The exact values of ``policy`` in Blackjack.
+    gamma: float | None = None,
+    theta: float | None = None,
+    max_iter: int | None = None,
+) -> BlackjackSolution | TabularSolution:
+    """The optimal values and policy of ``env``, solved exactly.
 
-    ``policy`` is a callable ``obs -> action``, a dict ``obs -> action`` (observations
-    missing from it take action 0, as ``np.argmax`` of an all-zero row would), a dict
-    ``obs -> [p(stick), p(hit)]``, or an array of actions ``(32, 11, 2)`` or probabilities
-    ``(32, 11, 2, 2)``. Actions are 0 (stick) and 1 (hit). Only the decision observations
-    are asked for. The rules come from ``env`` or the keywords, as in :func:`optimal`.
+    - Blackjack (fastgym's or Gymnasium's; wrappers are looked through with
+      ``env.unwrapped``): the exact backward pass, a :class:`BlackjackSolution`. Its
+      ``natural`` and ``sab`` attributes give the rules; without an env, give the rules as
+      keywords, e.g. ``optimal(sab=True)`` (both default to False).
+    - Any env with a tabular model ``P`` (FrozenLake, Taxi, CliffWalking, fastgym's or
+      Gymnasium's, or your own), a ``P`` itself or a :class:`TabularModel`:
+      :func:`value_iteration` with ``gamma`` (default 1.0, the undiscounted return),
+      ``theta`` and ``max_iter``, a :class:`TabularSolution`.
+
+    Raises ``TypeError`` for an env that is neither.
+    """
+    if env is None or _is_blackjack(getattr(env, "unwrapped", env)):
+        _no_discount_for_blackjack(gamma, theta, max_iter)
+        return _blackjack_optimal(env, natural, sab)
+    _no_rules(natural, sab)
+    return value_iteration(env, **_settings(gamma, theta, max_iter))
+
+
+def evaluate(
+    env: Any = None,
+    policy: Any = None,
+    *,
+    natural: bool | None = None,
+    sab: bool | None = None,
+    gamma: float | None = None,
+    theta: float | None = None,
+    max_iter: int | None = None,
+) -> BlackjackSolution | TabularSolution:
+    """The exact values of ``policy`` in ``env``.
+
+    For Blackjack, ``policy`` is a callable ``obs -> action``, a dict ``obs -> action``
+    (observations missing from it take action 0, as ``np.argmax`` of an all-zero row
+    would), a dict ``obs -> [p(stick), p(hit)]``, or an array of actions ``(32, 11, 2)`` or
+    probabilities ``(32, 11, 2, 2)``. Actions are 0 (stick) and 1 (hit). Only the decision
+    observations are asked for. The rules come from ``env`` or the keywords, as in
+    :func:`optimal`.
+
+    For an env with a tabular model ``P``, this is :func:`policy_evaluation` (``policy`` as
+    it takes it, ``gamma`` 1.0 unless given).
     """
     if policy is None:
         raise TypeError(
             "evaluate() needs a policy: evaluate(env, policy) or evaluate(policy=..., sab=...)"
         )
-    natural, sab = _rules(env, natural, sab)
-    probs = _policy_array(policy)
-    q_table, start_value = _core.blackjack_evaluate(natural, sab, probs)
-    return _solution(q_table, start_value, natural, sab, probs)
+    if env is None or _is_blackjack(getattr(env, "unwrapped", env)):
+        _no_discount_for_blackjack(gamma, theta, max_iter)
+        return _blackjack_evaluate(env, policy, natural, sab)
+    _no_rules(natural, sab)
+    return policy_evaluation(env, policy, **_settings(gamma, theta, max_iter))
+
+
+def _no_rules(natural: bool | None, sab: bool | None) -> None:
+    if natural is not None or sab is not None:
+        raise TypeError("natural= and sab= are Blackjack's rules; this env is not Blackjack")
+
+
+def _settings(gamma: float | None, theta: float | None, max_iter: int | None) -> dict:
+    return dict(
+        gamma=DEFAULT_GAMMA if gamma is None else gamma,
+        theta=DEFAULT_THETA if theta is None else theta,
+        max_iter=max_iter,
+    )
+
+
+# ----------------------------------------------------------------------------- any finite MDP
+
+#: The default discount: 1.0, the undiscounted return (what an episodic env's reward
+#: threshold measures, and what Sutton & Barto's episodic examples use).
+DEFAULT_GAMMA = 1.0
+#: The default tolerance: sweeps stop once none changes a value by this much.
+DEFAULT_THETA = 1e-10
+#: Sweeps (of value iteration or one policy evaluation) before giving up, when
+#: ``max_iter`` is not given.
+DEFAULT_MAX_SWEEPS = 100_000
+#: Evaluations of policy iteration before giving up, when ``max_iter`` is not given.
+DEFAULT_MAX_ROUNDS = 10_000
+#: How close to the best an action's value must be to count as a best action, by default.
+DEFAULT_WITHIN = 1e-6
+
+TabularModel = _core.TabularModel
+
+
+class NotConverged(RuntimeError):
+    """Dynamic programming ran out of sweeps without converging: usually returns that are
+    unbounded (``gamma=1`` with states that never end an episode)."""
+
+
+def _base(env_or_P: Any) -> Any:
+    return getattr(env_or_P, "unwrapped", env_or_P)
+
+
+def tabular_model(env_or_P: Any) -> TabularModel:
+    """The checked tabular model of an env with ``P``, of a ``P`` itself (Gymnasium's
+    ``P[s][a] = [(prob, next_state, reward, terminated), ...]``, dicts or lists), or a
+    :class:`TabularModel` as it is.
+
+    Raises ``TypeError`` if there is no model, ``ValueError`` naming the entry if the model
+    is wrong: probabilities negative, not finite or not summing to 1, next states that are
+    not states, rewards that are not finite; or if it disagrees with the env's spaces.
+    """
+    if isinstance(env_or_P, TabularModel):
+        return env_or_P
+    base = _base(env_or_P)
+    if isinstance(base, (Mapping, list, tuple)):
+        return TabularModel(base)
+    P = getattr(base, "P", None)
+    if P is None:
+        raise TypeError(
+            "fastgym.dp solves Blackjack and finite envs with a tabular model P "
+            "(P[s][a] = [(prob, next_state, reward, terminated), ...]); "
+            f"{_env_name(base)} has no P"
+        )
+    model = TabularModel(P)
+    for space, n, what in (
+        (getattr(base, "observation_space", None), model.n_states, "states"),
+        (getattr(base, "action_space", None), model.n_actions, "actions"),
+    ):
+        space_n = getattr(space, "n", None)
+        if space_n is not None and int(space_n) != n:
+            raise ValueError(f"{_env_name(base)}'s P has {n} {what} but its space has {int(space_n)}")
+    return model
+
+
+def _initial_distribution(env_or_P: Any, n_states: int) -> np.ndarray | None:
+    mu = getattr(_base(env_or_P), "initial_state_distrib", None)
+    if mu is None:
+        return None
+    mu = np.asarray(mu, dtype=np.float64)
+    return mu if mu.shape == (n_states,) else None
+
+
+def _check_settings(gamma: Any, theta: Any, max_iter: Any) -> tuple[float, float, int | None]:
+    for name, value in (("gamma", gamma), ("theta", theta)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(f"{name} must be a number, got {value!r}")
+    if max_iter is not None:
+        if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral) or max_iter < 0:
+            raise ValueError(f"max_iter must be a whole number >= 0 or None, got {max_iter!r}")
+        max_iter = int(max_iter)
+    return float(gamma), float(theta), max_iter
+
+
+def _row(value: Any, s: int, n_actions: int) -> np.ndarray:
+    """An action or a row of action probabilities as a row of probabilities."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"policy at state {s}: an action is an int, got {value!r}")
+    if np.ndim(value) == 0:
+        try:
+            a = operator.index(value)
+        except TypeError:
+            raise TypeError(
+                f"policy at state {s}: an action is an int 0 to {n_actions - 1}, got {value!r}"
+            ) from None
+        if not 0 <= a < n_actions:
+            raise ValueError(f"policy at state {s}: action {a} is not an action (expected 0 to {n_actions - 1})")
+        row = np.zeros(n_actions)
+        row[a] = 1.0
+        return row
+    row = np.asarray(value, dtype=np.float64)
+    if row.shape != (n_actions,):
+        raise ValueError(
+            f"policy at state {s}: action probabilities must have shape ({n_actions},), got {row.shape}"
+        )
+    return row
+
+
+def _probability_table(policy: Any, n_states: int, n_actions: int) -> np.ndarray:
+    """Any accepted policy as an ``(S, A)`` float64 table of action probabilities."""
+    if isinstance(policy, TabularSolution):
+        policy = policy.policy
+    if isinstance(policy, (np.ndarray, list, tuple)):
+        array = np.asarray(policy)
+        if array.shape == (n_states,):
+            if not np.issubdtype(array.dtype, np.integer):
+                raise ValueError(
+                    f"a policy array of shape ({n_states},) holds actions and must be of integers, got dtype {array.dtype}"
+                )
+            if array.size and (array.min() < 0 or array.max() >= n_actions):
+                s = int(np.flatnonzero((array < 0) | (array >= n_actions))[0])
+                raise ValueError(f"policy at state {s}: action {array[s]} is not an action (expected 0 to {n_actions - 1})")
+            table = np.zeros((n_states, n_actions))
+            table[np.arange(n_states), array] = 1.0
+            return table
+        if array.shape == (n_states, n_actions):
+            return np.ascontiguousarray(array, dtype=np.float64)
+        raise ValueError(
+            f"a policy array must have shape ({n_states},) (actions) or ({n_states}, {n_actions}) "
+            f"(action probabilities), got {array.shape}"
+        )
+    if isinstance(policy, Mapping):
+        get = lambda s: policy.get(s, 0)  # noqa: E731
+    elif callable(policy):
+        get = policy
+    else:
+        raise TypeError(
+            "policy must be an array of actions (S,) or of action probabilities (S, A), a dict "
+            f"state -> action, a callable state -> action, or a TabularSolution; got {type(policy).__name__}"
+        )
+    return np.stack([_row(get(s), s, n_actions) for s in range(n_states)])
+
+
+def _actions(policy: Any, n_states: int, n_actions: int) -> np.ndarray:
+    """Any accepted policy (or an (S, A) table of values) as one action per state: the
+    argmax of each row of probabilities or values."""
+    if isinstance(policy, (np.ndarray, list, tuple)) and np.ndim(policy) == 2:
+        table = np.asarray(policy, dtype=np.float64)
+        if table.shape != (n_states, n_actions):
+            raise ValueError(f"a policy table must have shape ({n_states}, {n_actions}), got {table.shape}")
+        return np.argmax(table, axis=1)
+    return np.argmax(_probability_table(policy, n_states, n_actions), axis=1)
+
+
+def _values(V: Any, n_states: int) -> np.ndarray:
+    if isinstance(V, TabularSolution):
+        V = V.v
+    if isinstance(V, (np.ndarray, list, tuple)):
+        array = np.asarray(V, dtype=np.float64)
+        if array.shape != (n_states,):
+            raise ValueError(f"a value array must have shape ({n_states},), got {array.shape}")
+        return array
+    if isinstance(V, Mapping):
+        return np.array([float(V.get(s, 0.0)) for s in range(n_states)])
+    if callable(V):
+        return np.array([float(V(s)) for s in range(n_states)])
+    raise TypeError(f"V must be an array, a dict state -> value or a callable, got {type(V).__name__}")
+
+
+@dataclass(frozen=True, eq=False)
+class TabularSolution:
+    """What dynamic programming found for a finite MDP.
+
+    Attributes:
+        v: ``v[s]``, the value of each state (read-only float64 array).
+        q: ``q[s, a]``, the value of each action (read-only float64 array, states x actions),
+            computed from ``v`` by one backup.
+        policy: ``policy[s]``, the greedy action of ``q`` (read-only int64 array; ties go to
+            the lowest action, as ``np.argmax``). After value or policy iteration, an optimal
+            policy.
+        gamma, theta: the discount and the tolerance solved with.
+        algorithm: ``"value_iteration"``, ``"policy_iteration"`` or ``"policy_evaluation"``.
+        iterations: sweeps (value iteration, policy evaluation) or policy evaluations
+            (policy iteration).
+        sweeps: sweeps over the states in all.
+        converged: whether it stopped by the tolerance (and, for policy iteration, a stable
+            policy) rather than by ``max_iter``.
+        start_value: ``sum(mu[s] * v[s])`` over the env's initial state distribution ``mu``
+            (its ``initial_state_distrib``), the expected return of an episode; None when
+            the model came without one.
+    """
+
+    v: np.ndarray
+    q: np.ndarray
+    policy: np.ndarray
+    gamma: float
+    theta: float
+    algorithm: str
+    iterations: int
+    sweeps: int
+    converged: bool
+    start_value: float | None = None
+
+    def __repr__(self) -> str:
+        start = "" if self.start_value is None else f", start_value={self.start_value:.6f}"
+        return (
+            f"TabularSolution({self.algorithm}, states={self.n_states}, actions={self.n_actions}, "
+            f"gamma={self.gamma}, iterations={self.iterations}, converged={self.converged}{start})"
+        )
+
+    @property
+    def n_states(self) -> int:
+        return self.q.shape[0]
+
+    @property
+    def n_actions(self) -> int:
+        return self.q.shape[1]
+
+    def _states(self, states: Any) -> np.ndarray:
+        if states is None:
+            return np.arange(self.n_states)
+        out = np.array([operator.index(s) for s in states], dtype=np.int64)
+        bad = out[(out < 0) | (out >= self.n_states)]
+        if bad.size:
+            raise ValueError(f"{int(bad[0])} is not a state: expected 0 to {self.n_states - 1}")
+        return out
+
+    def optimal_actions(self, state: int, within: float = DEFAULT_WITHIN) -> tuple[int, ...]:
+        """The actions at ``state`` whose value is within ``within`` of the best, in order
+        (for a policy evaluation: the greedy actions of its ``q``)."""
+        (s,) = self._states([state])
+        row = self.q[s]
+        return tuple(int(a) for a in np.flatnonzero(row >= row.max() - within))
+
+    def margin(self, state: int) -> float:
+        """How much better the best action at ``state`` is than the next best (0 for a tie,
+        and for a single action)."""
+        (s,) = self._states([state])
+        row = np.sort(self.q[s])
+        return float(row[-1] - row[-2]) if row.size > 1 else 0.0
+
+    def _agrees(self, policy: Any, states: Any, within: float) -> tuple[np.ndarray, np.ndarray]:
+        chosen = _actions(policy, self.n_states, self.n_actions)
+        kept = self._states(states)
+        best = self.q[kept].max(axis=1)
+        return kept, self.q[kept, chosen[kept]] >= best - within
+
+    def agreement(self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN) -> float:
+        """The share of ``states`` (default: all) where ``policy`` picks a best action, one
+        whose value is within ``within`` of the best: where several actions are equally
+        good, any of them agrees.
+
+        ``policy`` is an array of actions ``(S,)``, an array ``(S, A)`` of action
+        probabilities or action values (its argmax counts), a dict ``state -> action``
+        (missing states: 0), a callable or another :class:`TabularSolution`.
+        """
+        kept, ok = self._agrees(policy, states, within)
+        if kept.size == 0:
+            raise ValueError("no states to compare")
+        return float(ok.mean())
+
+    def disagreements(self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN) -> list[int]:
+        """The states (default: all) where ``policy`` picks an action worse than the best by
+        more than ``within``, in order."""
+        kept, ok = self._agrees(policy, states, within)
+        return [int(s) for s in kept[~ok]]
+
+    def value_error(self, V: Any, states: Any = None) -> ValueErrorSummary:
+        """RMSE and largest absolute error of the estimate ``V`` against ``self.v`` over
+        ``states`` (default: all). ``V`` is an array ``(S,)``, a dict ``state -> value``
+        (missing states count as 0), a callable or another :class:`TabularSolution`."""
+        kept = self._states(states)
+        if kept.size == 0:
+            raise ValueError("no states to compare")
+        errors = _values(V, self.n_states)[kept] - self.v[kept]
+        return ValueErrorSummary(float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors))))
+
+    def ties(self, within: float = DEFAULT_WITHIN, states: Any = None) -> list[tuple[int, tuple[int, ...]]]:
+        """The states (default: all) where more than one action is within ``within`` of the
+        best, as ``(state, actions)`` pairs."""
+        found = [(int(s), self.optimal_actions(int(s), within)) for s in self._states(states)]
+        return [pair for pair in found if len(pair[1]) > 1]
+
+
+def _tabular_solution(env_or_P: Any, model: TabularModel, out: tuple, gamma: float, theta: float,
+                      algorithm: str) -> TabularSolution:
+    v, q, policy, iterations, sweeps, converged, _delta = out
+    mu = _initial_distribution(env_or_P, model.n_states)
+    start = None if mu is None else float(mu @ v)
+    return TabularSolution(
+        _readonly(v), _readonly(q), _readonly(policy), gamma, theta, algorithm,
+        int(iterations), int(sweeps), bool(converged), start,
+    )
+
+
+def _not_converged(what: str, model: TabularModel, out: tuple, gamma: float, policy_table: np.ndarray | None) -> NotConverged:
+    v, q, policy, iterations, sweeps, converged, delta = out
+    message = f"{what} did not converge in {sweeps} sweeps (the last changed a value by {delta:.3g})"
+    if gamma == 1.0:
+        table = policy_table
+        if table is None:
+            table = np.zeros((model.n_states, model.n_actions))
+            table[np.arange(model.n_states), policy] = 1.0
+        stuck = _core.tabular_never_ending_states(model, table)
+        message += ": with gamma=1 the returns are unbounded where episodes can go on forever"
+        if stuck:
+            shown = ", ".join(str(s) for s in stuck[:8]) + (", ..." if len(stuck) > 8 else "")
+            message += f" (the policy never ends an episode from states {shown})"
+        message += "; use gamma < 1"
+    else:
+        message += "; raise max_iter or theta"
+    return NotConverged(message)
+
+
+def value_iteration(
+    env_or_P: Any,
+    gamma: float = DEFAULT_GAMMA,
+    theta: float = DEFAULT_THETA,
+    max_iter: int | None = None,
+) -> TabularSolution:
+    """Value iteration (Sutton & Barto, section 4.4): the optimal values, action values and
+    an optimal policy of a finite MDP.
+
+    ``env_or_P`` is an env with a tabular model ``P`` (wrappers are looked through), a ``P``
+    in Gymnasium's format ``P[s][a] = [(prob, next_state, reward, terminated), ...]`` or a
+    :class:`TabularModel`. Sweeps ``V[s] = max_a sum(prob * (reward + gamma * V[next]))``
+    in place from ``V = 0``, with no future value after a terminal entry, until a sweep
+    changes no value by ``theta`` or more.
+
+    ``P`` has no time limit (``make``'s ``TimeLimit`` is not part of it), so these are the
+    values of episodes that run until they end: FrozenLake's best success rate is 14/17
+    (0.82), not the 0.74 Gymnasium quotes for 100 steps.
+
+    ``gamma`` defaults to 1.0 (undiscounted). ``max_iter`` bounds the sweeps: when given,
+    the values after at most that many are returned (``converged`` says whether they
+    settled); when not, :class:`NotConverged` is raised after
+    ``DEFAULT_MAX_SWEEPS`` (returns that do not settle are usually unbounded: use
+    ``gamma < 1``). Runs in Rust without the GIL.
+    """
+    gamma, theta, max_iter = _check_settings(gamma, theta, max_iter)
+    model = tabular_model(env_or_P)
+    out = _core.tabular_value_iteration(model, gamma, theta, DEFAULT_MAX_SWEEPS if max_iter is None else max_iter)
+    if max_iter is None and not out[5]:
+        raise _not_converged("value iteration", model, out, gamma, None)
+    return _tabular_solution(env_or_P, model, out, gamma, theta, "value_iteration")
+
+
+def policy_iteration(
+    env_or_P: Any,
+    gamma: float = DEFAULT_GAMMA,
+    theta: float = DEFAULT_THETA,
+    max_iter: int | None = None,
+) -> TabularSolution:
+    """Policy iteration (Sutton & Barto, section 4.3): evaluate the policy, make it greedy,
+    repeat until no action changes.
+
+    Takes ``env_or_P``, ``gamma`` and ``theta`` as :func:`value_iteration`. Each evaluation
+    sweeps in place (starting from the last one's values) until no value changes by
+    ``theta``. It starts from a policy that ends the episode from every state that can end
+    it, so that with ``gamma=1`` its values are finite, and changes an action only for one
+    better by more than ``theta``, so it cannot cycle between equally good policies. The
+    returned ``policy`` is greedy in the final ``q`` (ties to the lowest action), so it is
+    the policy value iteration returns, up to ties.
+
+    ``max_iter`` bounds the evaluations (``converged`` says whether the policy was stable);
+    without it, :class:`NotConverged` is raised after ``DEFAULT_MAX_ROUNDS``. An evaluation
+    that does not settle in ``DEFAULT_MAX_SWEEPS`` sweeps always raises it.
+    """
+    gamma, theta, max_iter = _check_settings(gamma, theta, max_iter)
+    model = tabular_model(env_or_P)
+    rounds = DEFAULT_MAX_ROUNDS if max_iter is None else max_iter
+    out = _core.tabular_policy_iteration(model, gamma, theta, DEFAULT_MAX_SWEEPS, rounds)
+    converged, delta = out[5], out[6]
+    # Stopped with the last evaluation unsettled (an error whatever max_iter), or out of rounds.
+    evaluation_stalled = not (delta < theta or delta == 0.0)
+    if not converged and (evaluation_stalled or max_iter is None):
+        raise _not_converged("policy iteration", model, out, gamma, None)
+    return _tabular_solution(env_or_P, model, out, gamma, theta, "policy_iteration")
+
+
+def policy_evaluation(
+    env_or_P: Any,
+    policy: Any,
+    gamma: float = DEFAULT_GAMMA,
+    theta: float = DEFAULT_THETA,
+    max_iter: int | None = None,
+) -> TabularSolution:
+    """Iterative policy evaluation (Sutton & Barto, section 4.1): the values of ``policy``.
+
+    ``policy`` is an array of actions ``(S,)``, an array ``(S, A)`` of action
+    probabilities (each row summing to 1), a dict ``state -> action`` or ``state ->
+    probabilities`` (missing states take action 0), a callable ``state -> action`` (or
+    probabilities), or a :class:`TabularSolution` (its policy). Sweeps
+    ``V[s] = sum_a pi(a|s) sum(prob * (reward + gamma * V[next]))`` in place from ``V = 0``
+    until no value changes by ``theta``. The solution's ``q`` holds the policy's action
+    values and its ``policy`` the greedy policy of those (one step of policy improvement).
+
+    ``gamma``, ``theta`` and ``max_iter`` (sweeps) work as in :func:`value_iteration`: with
+    ``gamma=1``, a policy that can go on forever from a state where it earns rewards has
+    no finite value there, and :class:`NotConverged` names such states.
+    """
+    gamma, theta, max_iter = _check_settings(gamma, theta, max_iter)
+    model = tabular_model(env_or_P)
+    table = _probability_table(policy, model.n_states, model.n_actions)
+    out = _core.tabular_policy_evaluation(model, table, gamma, theta, DEFAULT_MAX_SWEEPS if max_iter is None else max_iter)
+    if max_iter is None and not out[5]:
+        raise _not_converged("policy evaluation", model, out, gamma, table)
+    return _tabular_solution(env_or_P, model, out, gamma, theta, "policy_evaluation")
