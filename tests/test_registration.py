@@ -39,7 +39,7 @@ def test_keywords_reach_the_env():
 def test_unknown_id_suggests_the_nearest():
     with pytest.raises(UnknownEnv, match="Did you mean 'Blackjack-v1'"):
         fastgym.make("Blackjak-v1")
-    with pytest.raises(UnknownEnv, match=r"Gym 0.21 id.*fastgym.legacy"):
+    with pytest.raises(UnknownEnv, match=r"old id.*Blackjack-v1.*fastgym.legacy"):
         fastgym.make("Blackjack-v0")
     with pytest.raises(gym.error.NameNotFound):
         fastgym.make("NoSuchThing-v9")

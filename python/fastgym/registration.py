@@ -5,7 +5,8 @@ Each fastgym env is registered twice: here under its plain id (``"Blackjack-v1"`
 Gymnasium under the namespace ``fastgym`` (``gymnasium.make("fastgym/Blackjack-v1")``).
 ``fastgym.make`` checks the id and the keywords first, suggesting the nearest valid ones,
 then hands the spec to ``gymnasium.make``, so the wrappers (env checker, order enforcing,
-time limit, render modes) are exactly Gymnasium's.
+time limit, render modes) are exactly Gymnasium's; their steps are then fused into one call
+into the extension (see ``fastgym.wrappers``).
 """
 
 from __future__ import annotations
@@ -23,12 +24,14 @@ NAMESPACE = "fastgym"
 #: Every fastgym env spec, by id.
 registry: dict[str, EnvSpec] = {}
 
-#: Ids of the Gym era and where they live now.
+#: Ids of the Gym era (or retired by Gymnasium 1.4) and where they live now.
 _OLD_IDS = {
     "Blackjack-v0": "Blackjack-v1",
-    "CartPole-v0": "CartPole-v1",
-    "MountainCar-v0": "MountainCar-v0",
+    "Taxi-v3": "Taxi-v4",
 }
+
+#: Old ids that ``fastgym.legacy`` still makes.
+_LEGACY_IDS = ("Blackjack-v0",)
 
 #: The keywords ``gymnasium.make`` itself takes, beside the env's own.
 _MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")
@@ -55,10 +58,8 @@ def spec(id: str) -> EnvSpec:
         return found
     message = f"fastgym has no environment {id!r}."
     if key in _OLD_IDS:
-        message += (
-            f" {key} is a Gym 0.21 id: use fastgym.make({_OLD_IDS[key]!r}) for the current "
-            f"version, or fastgym.legacy.make({key!r}) for the old API."
-        )
+        message += f" {key} is an old id: use fastgym.make({_OLD_IDS[key]!r}) for the current version"
+        message += f", or fastgym.legacy.make({key!r}) for the Gym 0.21 API." if key in _LEGACY_IDS else "."
     else:
         message += suggestion(key, registry)
         if key in gymnasium.registry:
@@ -100,7 +101,9 @@ def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
                     f"{env_spec.id} takes no keyword {key!r}.{suggestion(key, allowed)} "
                     f"It takes: {', '.join(allowed)}."
                 )
-    return gymnasium.make(env_spec, **kwargs)
+    from fastgym.wrappers import fuse
+
+    return fuse(gymnasium.make(env_spec, **kwargs))
 
 
 def pprint_registry(*, num_cols: int = 3, disable_print: bool = False) -> str | None:

@@ -1,0 +1,88 @@
+"""fastgym.make's fused step: the same results and wrapper state as Gymnasium's wrappers."""
+
+import copy
+import pickle
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import fastgym
+from fastgym import _core
+
+
+def _chain(env):
+    out = []
+    while isinstance(env, gym.Wrapper):
+        out.append(type(env).__name__)
+        env = env.env
+    return out
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "MountainCar-v0", "Pendulum-v1", "Blackjack-v1"])
+def test_fused_step_is_installed_and_equals_gymnasiums_wrappers(env_id):
+    ours, theirs = fastgym.make(env_id), gym.make(env_id)
+    assert isinstance(ours.__dict__.get("step"), _core.FusedStep)
+    assert _chain(ours) == _chain(theirs)
+    assert isinstance(ours, type(theirs))
+    theirs.action_space.seed(3)
+    for episode in range(6):
+        seed = 100 + episode if episode % 2 == 0 else None
+        o1, _ = ours.reset(seed=seed)
+        o2, _ = theirs.reset(seed=seed)
+        assert np.array_equal(o1, o2)
+        while True:
+            a = theirs.action_space.sample()
+            r1, r2 = ours.step(a), theirs.step(a)
+            assert np.array_equal(r1[0], r2[0]) and r1[1:4] == r2[1:4]
+            if env_id != "Blackjack-v1":
+                assert ours._elapsed_steps == theirs._elapsed_steps
+            if r1[2] or r1[3]:
+                break
+
+
+def test_time_limit_truncates_and_follows_the_attribute():
+    env = fastgym.make("MountainCar-v0", max_episode_steps=5)
+    env.reset(seed=0)
+    flags = [env.step(1)[3] for _ in range(5)]
+    assert flags == [False, False, False, False, True]
+    env.reset(seed=0)
+    env._max_episode_steps = 2
+    assert [env.step(1)[3] for _ in range(2)] == [False, True]
+
+
+def test_first_step_runs_the_env_checker_and_order_is_enforced():
+    env = fastgym.make("CartPole-v1")
+    with pytest.raises(gym.error.ResetNeeded, match="Cannot call env.step\\(\\) before calling env.reset\\(\\)"):
+        env.step(0)
+    checker = env.env.env
+    assert type(checker).__name__ == "PassiveEnvChecker" and checker.checked_step is False
+    env.reset(seed=0)
+    env.step(0)
+    assert checker.checked_step is True
+
+
+@pytest.mark.parametrize("clone", [lambda e: pickle.loads(pickle.dumps(e)), copy.deepcopy])
+def test_fused_envs_pickle_and_stay_fused(clone):
+    env = fastgym.make("CartPole-v1")
+    env.reset(seed=4)
+    env.step(1)
+    twin = clone(env)
+    assert isinstance(twin.__dict__.get("step"), _core.FusedStep)
+    for _ in range(30):
+        a, b = env.step(0), twin.step(0)
+        assert np.array_equal(a[0], b[0]) and a[1:4] == b[1:4]
+        if a[2] or a[3]:
+            env.reset(seed=1)
+            twin.reset(seed=1)
+    assert env._elapsed_steps == twin._elapsed_steps
+
+
+def test_other_wrappers_and_human_mode_are_left_alone():
+    human = fastgym.make("CartPole-v1", render_mode="human")
+    assert "step" not in human.__dict__
+    human.close()
+    wrapped = gym.wrappers.RecordEpisodeStatistics(fastgym.make("CartPole-v1"))
+    assert "step" not in wrapped.__dict__
+    wrapped.reset(seed=0)
+    wrapped.step(0)
