@@ -269,3 +269,32 @@ def test_classic_control_episode_to_mp4(tmp_path):
     assert frames.fps == 50 and 2 <= len(frames) <= 21 and frames[0].shape == (400, 600, 3)
     back, meta = mp4_frames(video.save_episode(frames, tmp_path / "cartpole.mp4"))
     assert len(back) == len(frames) and meta["size"] == (600, 400) and meta["fps"] == 50.0
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "Pendulum-v1"])
+def test_gymnasium_record_video_and_human_rendering_on_classic_control(env_id, tmp_path):
+    pytest.importorskip("pygame")
+    from gymnasium.wrappers import HumanRendering, RecordVideo
+
+    import fastgym
+
+    folder = tmp_path / "videos"
+    env = RecordVideo(fastgym.make(env_id, render_mode="rgb_array"), video_folder=str(folder),
+                      episode_trigger=lambda e: True, disable_logger=True)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    steps = 0
+    while steps < 10:
+        steps += 1
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            break
+    env.close()
+    files = list(folder.glob("*.mp4"))
+    assert len(files) == 1
+    frames, _ = mp4_frames(files[0])
+    assert len(frames) == steps + 1
+    shown = HumanRendering(fastgym.make(env_id, render_mode="rgb_array"))
+    shown.reset(seed=0)
+    shown.step(shown.action_space.sample())
+    shown.close()
