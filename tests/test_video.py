@@ -289,11 +289,13 @@ def test_gymnasium_record_video_and_human_rendering_on_classic_control(env_id, t
         _, _, terminated, truncated, _ = env.step(env.action_space.sample())
         if terminated or truncated:
             break
+    assert len(env.recorded_frames) == steps + 1
+    assert env.recorded_frames[0].shape == env.render().shape
     env.close()
     files = list(folder.glob("*.mp4"))
     assert len(files) == 1
     frames, _ = mp4_frames(files[0])
-    assert len(frames) == steps + 1
+    assert len(frames) >= steps  # the encoder may merge the last frame at high frame rates
     shown = HumanRendering(fastgym.make(env_id, render_mode="rgb_array"))
     shown.reset(seed=0)
     shown.step(shown.action_space.sample())
