@@ -19,13 +19,41 @@ and the agent's own draws (epsilon-greedy choices, random actions) come from
 the env's. Without a seed the env continues its stream and the agent draws fresh entropy.
 
 Every function returns a :class:`QTable`: a dict from observation to a NumPy array of
-action values that, like the lecture's ``defaultdict``, hands out a row of zeros for an
-observation it has not seen.
+action values that, like the lecture's ``defaultdict``, hands out a row of zeros (or of the
+algorithm's ``initial_value``) for an observation it has not seen.
+
+The book's chapter 5 (Sutton & Barto, *Reinforcement Learning: An Introduction*, 2nd ed.)
+beyond the lecture, with the options a reader of the book looks for (``gamma``, first or
+every visit, sample averages or a constant ``alpha``, ``initial_value``) and ``seed=``,
+``progress=``::
+
+    Q = exploring_starts_mc_control(env, 5_000_000)               # Monte Carlo ES, Figure 5.2
+    Q = on_policy_mc_control(env, 1_000_000, epsilon=0.1)          # epsilon-soft, section 5.4
+    Q = off_policy_mc_prediction(env, 1_000_000, StickAt(20))      # importance sampling, 5.6
+    Q = off_policy_mc_control(env, 1_000_000)                      # weighted IS control, 5.7
+    v = off_policy_state_value(env, (13, 2, 1), 10_000, StickAt(20), weighted=False)  # Fig. 5.3
+    v = off_policy_state_value(fastgym.make("InfiniteVariance-v0"), 0, 10**6, {0: 0},
+                               weighted=False, checkpoints=...)    # Figure 5.4
+
+They process each episode backwards as the book's boxes do, and "first visit" there is the
+first visit of the *pair* (state, action), as the boxes check it. They run natively on
+fastgym's Blackjack and InfiniteVariance (with built-in or dict policies) and in Python on
+any env with a ``Discrete`` action space and hashable observations, with the same result for
+the same seed. The agent's draws, which the Python path makes from the agent's generator in
+the same order: an exploring start is ``rng.integers(0, len(start_states))`` then
+``rng.integers(0, n_actions)``; an epsilon-greedy step is ``rng.choice(n, p=...)`` as in
+``epsilon_greedy_action``; a ``RandomPolicy`` step is ``rng.integers(0, n)``; a step of any
+other behaviour policy is ``rng.choice(n, p=b(.|s))``; greedy and target policies draw
+nothing. Episodes that start at a chosen state do so with ``env.reset(options={"state":
+s})`` (Blackjack's option draws the dealer's hidden card, the face-up card's suit and, for a
+ten, its picture; see ``BlackjackEnv``); on Gymnasium's own Blackjack, which takes no reset
+options, the Python path sets the hands itself with those same draws.
 """
 
 from __future__ import annotations
 
 import numbers
+import operator
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
@@ -58,19 +86,26 @@ class QTable(dict):
     ``defaultdict(lambda: np.zeros(env.action_space.n))`` does.
     """
 
-    def __init__(self, n_actions: int, *args: Any, **kwargs: Any):
+    def __init__(self, n_actions: int, *args: Any, initial: float = 0.0, **kwargs: Any):
         super().__init__(*args, **kwargs)
         self.n_actions = int(n_actions)
-        #: Visits of each (observation, action) when the algorithm counted them.
+        #: The value of an unseen pair (the algorithm's ``initial_value``).
+        self.initial = float(initial)
+        #: Visits of each (observation, action) when the algorithm counted them: the number
+        #: of returns averaged into each estimate.
         self.counts: dict[Observation, np.ndarray] = {}
+        #: ``C(s, a)``, the cumulative importance-sampling weights, for the weighted
+        #: off-policy methods (empty otherwise).
+        self.weights: dict[Observation, np.ndarray] = {}
 
     def __missing__(self, key: Observation) -> np.ndarray:
-        row = np.zeros(self.n_actions)
+        row = np.full(self.n_actions, self.initial)
         self[key] = row
         return row
 
     def __reduce__(self):
-        return (type(self), (self.n_actions, dict(self)), {"counts": self.counts})
+        state = {"counts": self.counts, "weights": self.weights, "initial": self.initial}
+        return (type(self), (self.n_actions, dict(self)), state)
 
     def greedy_policy(self) -> dict[Observation, int]:
         """``{obs: argmax_a Q[obs][a]}`` (ties go to the lowest action, as ``np.argmax``)."""
@@ -153,14 +188,16 @@ def _set_rng_state(gen: np.random.Generator, state: tuple[int, int, bool, int]) 
 _TRANSPARENT_WRAPPERS = ("PassiveEnvChecker", "OrderEnforcing", "TimeLimit", "LegacyEnv")
 
 
-def _native_env(env: Any):
-    """The fastgym env under ``env`` if only transparent wrappers sit on it, else None."""
+def _native_env(env: Any, classes: tuple | None = None):
+    """The fastgym env under ``env`` if only transparent wrappers sit on it, else None.
+    ``classes`` are the fastgym envs the caller's native loop plays (default Blackjack)."""
     from fastgym.envs.toy_text.blackjack import BlackjackEnv
 
+    classes = classes or (BlackjackEnv,)
     max_steps = None
     layer = env
     while True:
-        if isinstance(layer, BlackjackEnv):
+        if isinstance(layer, classes):
             return layer, max_steps
         name = type(layer).__name__
         if name not in _TRANSPARENT_WRAPPERS or not hasattr(layer, "env"):
@@ -236,13 +273,22 @@ def _run_native(algo: Any, num_of_episodes: int, progress: bool, desc: str, on_c
         bar.close()
 
 
-def _q_from_native(n_actions: int, q: np.ndarray, counts: np.ndarray) -> QTable:
-    table = QTable(n_actions)
+def _q_from_native(
+    n_actions: int,
+    q: np.ndarray,
+    counts: np.ndarray,
+    observations: list = _BJ_OBS,
+    weights: np.ndarray | None = None,
+    initial: float = 0.0,
+) -> QTable:
+    table = QTable(n_actions, initial=initial)
     visited = np.flatnonzero(counts.sum(axis=1) > 0)
     for i in visited:
-        obs = _BJ_OBS[i]
+        obs = observations[i]
         table[obs] = q[i].copy()
         table.counts[obs] = counts[i].copy()
+        if weights is not None:
+            table.weights[obs] = weights[i].copy()
     return table
 
 
@@ -526,6 +572,868 @@ def _update_constant_alpha(Q: QTable, episode: Episode, gamma: float, alpha: flo
         counts[a] += 1.0
 
 
+# -- the book's chapter 5: exploring starts, epsilon-soft control, importance sampling --------
+#
+# Each function below runs in Rust on fastgym's Blackjack (and InfiniteVariance) when its
+# policies are built-in (StickAt, RandomPolicy, a dict), and otherwise plays the same
+# algorithm in Python through ``env.reset`` / ``env.step`` on any env with a Discrete action
+# space and hashable observations, drawing the same numbers in the same order, so for the
+# same seed both give the same result, bit for bit. The episodes are processed backwards as
+# in the book's boxes, ``G <- gamma * G + R_{t+1}`` for ``t = T-1, ..., 0``, and "first
+# visit" means the first visit of the *pair* ``(S_t, A_t)`` in the episode, as the boxes
+# check it (Blackjack never revisits a state, so there both rules agree).
+
+#: The tolerance on the sum of a row of action probabilities (as ``fastgym.dp`` checks).
+_PROB_TOLERANCE = 1e-9
+
+
+def _is_blackjack(base: Any) -> bool:
+    from gymnasium.envs.toy_text.blackjack import BlackjackEnv as GymBlackjack
+
+    from fastgym.envs.toy_text.blackjack import BlackjackEnv
+
+    return isinstance(base, (BlackjackEnv, GymBlackjack))
+
+
+def _is_gymnasium_blackjack(base: Any) -> bool:
+    from gymnasium.envs.toy_text.blackjack import BlackjackEnv as GymBlackjack
+
+    return isinstance(base, GymBlackjack)
+
+
+def _env_name(env: Any) -> str:
+    spec = getattr(env, "spec", None)
+    return getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__
+
+
+def _chapter_native(env: Any):
+    """``(fastgym env, max_steps, observations by core index)`` when the chapter's native
+    loops can play ``env``, else ``(None, None, None)``."""
+    from fastgym.envs.toy_text.blackjack import BlackjackEnv
+    from fastgym.envs.toy_text.infinite_variance import InfiniteVarianceEnv
+
+    native, max_steps = _native_env(env, (BlackjackEnv, InfiniteVarianceEnv))
+    if native is None:
+        return None, None, None
+    return native, max_steps, (_BJ_OBS if isinstance(native, BlackjackEnv) else [0, 1])
+
+
+def _core_index(native: Any, obs: Any) -> int:
+    """The core's index of an observation already checked as a start state."""
+    from fastgym.envs.toy_text.blackjack import BlackjackEnv
+
+    if isinstance(native, BlackjackEnv):
+        s, d, u = obs
+        return (s * _BJ_DEALER + d) * _BJ_ACE + u
+    if isinstance(obs, bool) or not isinstance(obs, numbers.Integral) or obs < 0:
+        raise ValueError(f"{obs!r} is not an observation of {type(native).__name__}: expected an int")
+    return int(obs)
+
+
+def _check_real(name: str, value: Any, lo: float, hi: float, lo_open: bool = False) -> float:
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and value == value
+    if ok:
+        ok = (lo < value if lo_open else lo <= value) and value <= hi
+    if not ok:
+        interval = f"{'(' if lo_open else '['}{lo}, {hi}]"
+        raise ValueError(f"{name} must be a number in {interval}, got {value!r}")
+    return float(value)
+
+
+def _check_alpha(alpha: Any) -> float | None:
+    if alpha is None:
+        return None
+    return _check_real("alpha (the constant step size; None for sample averages)", alpha, 0.0, 1.0, lo_open=True)
+
+
+def _check_initial(value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value):
+        raise ValueError(f"initial_value must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _check_flag(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _check_hashable(obs: Any) -> None:
+    try:
+        hash(obs)
+    except TypeError:
+        raise TypeError(
+            f"tabular Monte Carlo keys its tables by observation and needs hashable observations "
+            f"(ints or tuples), got {type(obs).__name__} {obs!r}"
+        ) from None
+
+
+def _same_obs(a: Any, b: Any) -> bool:
+    try:
+        return bool(a == b)
+    except (TypeError, ValueError):
+        return False
+
+
+def _as_probs(value: Any, obs: Any, n: int, what: str) -> np.ndarray:
+    """An action or a row of action probabilities as a checked float64 row."""
+    if isinstance(value, (bool, np.bool_)):
+        value = int(value)
+    if np.ndim(value) == 0:
+        try:
+            action = operator.index(value)
+        except TypeError:
+            raise TypeError(
+                f"{what} at {obs!r}: expected an action (an int in 0..{n - 1}) or {n} action "
+                f"probabilities, got {value!r}"
+            ) from None
+        if not 0 <= action < n:
+            raise ValueError(f"{what} at {obs!r}: action {action} is not in 0..{n - 1}")
+        row = np.zeros(n)
+        row[action] = 1.0
+        return row
+    try:
+        row = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"{what} at {obs!r}: expected an action or {n} action probabilities, got {value!r}") from None
+    if row.shape != (n,):
+        raise ValueError(f"{what} at {obs!r}: {n} action probabilities expected, got shape {row.shape}")
+    if not np.all(np.isfinite(row)) or np.any(row < 0):
+        raise ValueError(f"{what} at {obs!r}: probabilities must be finite and non-negative, got {row.tolist()}")
+    total = sum(row.tolist())
+    if abs(total - 1.0) > _PROB_TOLERANCE:
+        raise ValueError(f"{what} at {obs!r}: probabilities must sum to 1, they sum to {total!r}")
+    return row
+
+
+class _Probs:
+    """``pi(.|s)`` of a policy as rows of probabilities, worked out once per observation."""
+
+    def __init__(self, policy: Any, n: int, what: str):
+        self.policy, self.n, self.what = policy, n, what
+        self.uniform = isinstance(policy, RandomPolicy)
+        self._rows: dict[Observation, np.ndarray] = {}
+
+    def __call__(self, obs: Observation) -> np.ndarray:
+        row = self._rows.get(obs)
+        if row is None:
+            if self.uniform:
+                row = np.full(self.n, 1.0 / self.n)
+            else:
+                value = self.policy.get(obs, 0) if isinstance(self.policy, Mapping) else self.policy(obs)
+                row = _as_probs(value, obs, self.n, self.what)
+            self._rows[obs] = row
+        return row
+
+    def act(self, obs: Observation, rng: np.random.Generator) -> tuple[int, float]:
+        """The behaviour's draw: ``integers(0, n)`` if uniform, else ``choice(n, p=row)``."""
+        if self.uniform:
+            return int(rng.integers(0, self.n)), 1.0 / self.n
+        row = self(obs)
+        a = int(rng.choice(self.n, p=row))
+        return a, float(row[a])
+
+    def table(self, observations: list) -> np.ndarray:
+        return np.stack([self(o) for o in observations])
+
+
+def _native_policy(policy: Any) -> bool:
+    """Whether a policy can be tabulated for the native loops (not an arbitrary callable)."""
+    return isinstance(policy, (RandomPolicy, StickAt, Mapping))
+
+
+def _resolve_chapter_policy(policy: Any, what: str) -> Any:
+    if policy is None:
+        raise TypeError(f"{what} is required: a callable obs -> action (or probabilities), a dict, or a built-in policy")
+    return _resolve_policy(policy)
+
+
+def _epsilon_greedy_with_prob(epsilon: float, n: int, q: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
+    policy = np.ones(n) * epsilon / n
+    policy[np.argmax(q)] = 1 - epsilon + (epsilon / n)
+    a = int(rng.choice(n, p=policy))
+    return a, float(policy[a])
+
+
+def _blackjack_state(state: Any) -> tuple[int, int, int]:
+    from fastgym.envs.toy_text.blackjack import start_state
+
+    return start_state({"state": state})
+
+
+def _start_states(env: Any, start_states: Any) -> list:
+    base = env.unwrapped
+    if start_states is None:
+        if not _is_blackjack(base):
+            raise TypeError(
+                f"exploring starts on {_env_name(env)} need start_states=[...]: the states an episode may "
+                "start from, each reached by env.reset(options={'state': s}) (Blackjack's default is the "
+                "book's 200 states)"
+            )
+        from fastgym.dp import BOOK_STATES
+
+        return list(BOOK_STATES)
+    try:
+        states = list(start_states)
+    except TypeError:
+        raise TypeError(f"start_states must be a sequence of states, got {start_states!r}") from None
+    if not states:
+        raise ValueError("start_states is empty: exploring starts need at least one state to start from")
+    if _is_blackjack(base):
+        return [_blackjack_state(s) for s in states]
+    for s in states:
+        _check_hashable(s)
+    return states
+
+
+#: Gymnasium's deck and picture names, for starting Gymnasium's own Blackjack at a state.
+_GYM_DECK = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10, 10]
+
+
+def _start_gymnasium_blackjack(env: Any, state: tuple[int, int, int], seed: int | None) -> Observation:
+    """Starts Gymnasium's Blackjack (whose reset takes no options) at ``state`` with the
+    draws of fastgym's ``options={"state": ...}``: the env is reset through its wrappers (so
+    they see a reset), the generator rewound past that deal, then the hidden card, suit and
+    picture drawn and the hands set."""
+    from fastgym.envs.toy_text.blackjack import start_hand
+
+    base = env.unwrapped
+    _seed_env(env, seed)
+    rng = base.np_random
+    saved = rng.bit_generator.state
+    env.reset()
+    rng = base.np_random
+    rng.bit_generator.state = saved
+    player_sum, dealer_card, usable = state
+    base.dealer = [dealer_card, int(rng.choice(_GYM_DECK))]
+    base.player = start_hand(player_sum, usable)
+    base.dealer_top_card_suit = rng.choice(["C", "D", "H", "S"])
+    if dealer_card == 1:
+        base.dealer_top_card_value_str = "A"
+    elif dealer_card == 10:
+        base.dealer_top_card_value_str = rng.choice(["J", "Q", "K"])
+    else:
+        base.dealer_top_card_value_str = str(dealer_card)
+    return base._get_obs()
+
+
+def _start(env: Any, state: Any, seed: int | None) -> Observation:
+    """Starts an episode of ``env`` at ``state``: ``env.reset(seed=seed, options={"state":
+    state})``, or the same draws on Gymnasium's own Blackjack."""
+    if _is_gymnasium_blackjack(env.unwrapped):
+        return _start_gymnasium_blackjack(env, state, seed)
+    obs, _ = env.reset(seed=seed, options={"state": state})
+    if not _same_obs(obs, state):
+        raise ValueError(
+            f"{_env_name(env)} reset to {obs!r} when asked to start at {state!r}: this needs an env "
+            "whose reset(options={'state': s}) starts the episode at s"
+        )
+    _check_hashable(obs)
+    return obs
+
+
+def _reset(env: Any, seed: int | None) -> Observation:
+    obs, _ = env.reset(seed=seed)
+    _check_hashable(obs)
+    return obs
+
+
+def _play_steps(env: Any, obs: Observation, choose: Callable[[int, Observation], tuple[int, float]]) -> list:
+    """Plays from ``obs`` to the end: ``[(obs, action, reward, b(action|obs)), ...]``."""
+    episode = []
+    while True:
+        action, prob = choose(len(episode), obs)
+        next_obs, reward, terminated, truncated, _ = env.step(action)
+        episode.append((obs, action, reward, prob))
+        obs = next_obs
+        if terminated or truncated:
+            return episode
+
+
+def _first_flags(episode: list) -> list[bool]:
+    seen = set()
+    flags = []
+    for step in episode:
+        pair = (step[0], step[1])
+        flags.append(pair not in seen)
+        seen.add(pair)
+    return flags
+
+
+class _Values:
+    """The generic path's tables, keyed by observation, a row made at its first update."""
+
+    def __init__(self, n: int, initial: float):
+        self.n, self.initial = n, initial
+        self.q: dict[Observation, np.ndarray] = {}
+        self.returns: dict[Observation, np.ndarray] = {}
+        self.counts: dict[Observation, np.ndarray] = {}
+        self.weights: dict[Observation, np.ndarray] = {}
+        self._unseen = np.full(n, initial)
+        self._unseen.setflags(write=False)
+
+    def row(self, obs: Observation) -> np.ndarray:
+        return self.q.get(obs, self._unseen)
+
+    def rows(self, obs: Observation):
+        q = self.q.get(obs)
+        if q is None:
+            q = self.q[obs] = np.full(self.n, self.initial)
+            self.returns[obs] = np.zeros(self.n)
+            self.counts[obs] = np.zeros(self.n)
+            self.weights[obs] = np.zeros(self.n)
+        return q, self.returns[obs], self.counts[obs], self.weights[obs]
+
+    def learn_returns(self, episode: list, gamma: float, first_visit: bool, alpha: float | None) -> None:
+        """The on-policy backward pass: each (first) visit's estimate moves towards ``G``."""
+        flags = _first_flags(episode) if first_visit else None
+        g = 0.0
+        for t in range(len(episode) - 1, -1, -1):
+            obs, a, r = episode[t][0], episode[t][1], episode[t][2]
+            g = gamma * g + r
+            if flags is None or flags[t]:
+                q, returns, counts, _ = self.rows(obs)
+                counts[a] += 1.0
+                if alpha is None:
+                    returns[a] += g
+                    q[a] = returns[a] / counts[a]
+                else:
+                    q[a] = q[a] + alpha * (g - q[a])
+
+    def learn_off_policy(self, episode, gamma, first_visit, weighted, alpha, target: _Probs | None) -> None:
+        """The off-policy backward pass (greedy target when ``target`` is None)."""
+        flags = _first_flags(episode) if first_visit else None
+        g = 0.0
+        w = 1.0
+        for t in range(len(episode) - 1, -1, -1):
+            obs, a, r, b = episode[t]
+            g = gamma * g + r
+            if flags is None or flags[t]:
+                q, _, counts, c = self.rows(obs)
+                counts[a] += 1.0
+                if weighted:
+                    c[a] += w
+                    q[a] = q[a] + (w / c[a]) * (g - q[a])
+                else:
+                    step = 1.0 / counts[a] if alpha is None else alpha
+                    q[a] = q[a] + step * (w * g - q[a])
+            if target is None:
+                pi = 1.0 if int(np.argmax(self.row(obs))) == a else 0.0
+            else:
+                pi = target(obs)[a]
+            w = w * (pi / b)
+            if w == 0.0 and weighted:
+                break
+
+    def table(self, with_weights: bool) -> QTable:
+        out = QTable(self.n, initial=self.initial)
+        for obs, q in self.q.items():
+            out[obs] = q
+            out.counts[obs] = self.counts[obs]
+            if with_weights:
+                out.weights[obs] = self.weights[obs]
+        return out
+
+
+def _finish_native(native: Any, algo: Any) -> None:
+    native._core.set_rng_state(algo.env_rng_state())
+
+
+def _loop(n: int, progress: bool, desc: str, body: Callable[[], None]) -> None:
+    bar = _progress(n, progress, desc)
+    for _ in range(n):
+        body()
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+
+
+def exploring_starts_mc_control(
+    env,
+    num_of_episodes: int,
+    gamma: float = 1.0,
+    *,
+    first_visit: bool = True,
+    alpha: float | None = None,
+    initial_value: float = 0.0,
+    start_states: Iterable | None = None,
+    seed: int | None = None,
+    progress: bool = False,
+) -> QTable:
+    """Monte Carlo ES, Monte Carlo control with exploring starts (Sutton & Barto's Figure
+    5.2 box; Figure 5.2 shows its result on Blackjack).
+
+    Each episode starts at a random state with a random action, the only exploration; from
+    there it follows the greedy policy of Q (``np.argmax``, ties to the lowest action). Each
+    first visit of a pair (or every visit) moves ``Q(s, a)`` to the average of its returns,
+    ``Q = sum of returns / N`` (or, with ``alpha``, ``Q <- Q + alpha (G - Q)``).
+
+    The exploring start is two draws from the agent's generator, in this order:
+    ``i = rng.integers(0, len(start_states))`` and ``a = rng.integers(0, n_actions)``; the
+    episode starts with ``env.reset(options={"state": start_states[i]})`` and action ``a``.
+    (On Gymnasium's own Blackjack, which takes no reset options, fastgym sets the hands
+    itself with the draws fastgym's option makes, so both give the same episodes.)
+
+    Args:
+        env: the environment; its reset must take ``options={"state": s}`` (fastgym's
+            Blackjack does; Gymnasium's is handled as said above).
+        num_of_episodes: how many episodes to play.
+        gamma: discount rate.
+        first_visit: only the first visit of each pair in an episode counts (the book's
+            rule); False for every visit.
+        alpha: a constant step size in (0, 1]; None (default) for sample averages.
+        initial_value: Q of every pair before its first update (it decides the greedy
+            action of a pair not yet tried).
+        start_states: the states to start from; Blackjack's default is the book's 200
+            (``fastgym.dp.BOOK_STATES``: sums 12-21, dealer 1-10, usable ace 0/1), required
+            for other envs.
+        seed: seeds the env and the agent (see the module docstring).
+        progress: show a progress bar.
+
+    Returns:
+        a :class:`QTable` of the visited states, with ``counts``.
+    """
+    n = _check_common(num_of_episodes, gamma)
+    gamma = float(gamma)
+    first_visit = _check_flag("first_visit", first_visit)
+    alpha = _check_alpha(alpha)
+    initial = _check_initial(initial_value)
+    n_actions = _n_actions(env)
+    if seed is not None:
+        _check_seed(seed)
+    starts = _start_states(env, start_states)
+    rng = agent_rng(seed)
+    desc = "Monte Carlo ES"
+    native, max_steps, observations = _chapter_native(env)
+    if native is not None:
+        native._seed(seed)
+        indices = [_core_index(native, s) for s in starts]
+        algo = _core.ExploringStarts(
+            native._core, _rng_state(rng), indices, gamma, first_visit, alpha, initial, max_steps
+        )
+        _run_native(algo, n, progress, desc)
+        _finish_native(native, algo)
+        return _q_from_native(n_actions, algo.q(), algo.counts(), observations, initial=initial)
+
+    values = _Values(n_actions, initial)
+    pending = [seed]
+
+    def episode() -> None:
+        start = starts[int(rng.integers(0, len(starts)))]
+        first_action = int(rng.integers(0, n_actions))
+        obs = _start(env, start, pending[0])
+        pending[0] = None
+        steps = _play_steps(
+            env, obs, lambda t, o: (first_action, 1.0) if t == 0 else (int(np.argmax(values.row(o))), 1.0)
+        )
+        values.learn_returns(steps, gamma, first_visit, alpha)
+
+    _loop(n, progress, desc, episode)
+    return values.table(with_weights=False)
+
+
+def on_policy_mc_control(
+    env,
+    num_of_episodes: int,
+    epsilon: float = 0.1,
+    gamma: float = 1.0,
+    *,
+    first_visit: bool = True,
+    alpha: float | None = None,
+    initial_value: float = 0.0,
+    seed: int | None = None,
+    progress: bool = False,
+) -> QTable:
+    """On-policy first-visit Monte Carlo control for epsilon-soft policies (Sutton & Barto,
+    section 5.4).
+
+    Episodes start from the env's own reset and follow the epsilon-greedy policy of Q with
+    a fixed ``epsilon`` (the lecture's ``epsilon_greedy_action``: one
+    ``rng.choice(n, p=...)`` per step). Each first visit of a pair (or every visit) moves
+    ``Q(s, a)`` to the average of its returns (or, with ``alpha``, by a constant step).
+
+    Args:
+        env: the environment (fastgym's Blackjack runs natively).
+        num_of_episodes: how many episodes to play.
+        epsilon: the probability mass spread evenly over all actions, in [0, 1].
+        gamma: discount rate.
+        first_visit: first visit of each pair (the book's rule) or, if False, every visit.
+        alpha: a constant step size in (0, 1]; None (default) for sample averages.
+        initial_value: Q of every pair before its first update.
+        seed: seeds the env and the agent (see the module docstring).
+        progress: show a progress bar.
+
+    Returns:
+        a :class:`QTable` with ``counts``; its greedy policy is the learned one (the
+        epsilon-soft policy is epsilon-greedy in it).
+    """
+    n = _check_common(num_of_episodes, gamma)
+    gamma = float(gamma)
+    epsilon = _check_real("epsilon", epsilon, 0.0, 1.0)
+    first_visit = _check_flag("first_visit", first_visit)
+    alpha = _check_alpha(alpha)
+    initial = _check_initial(initial_value)
+    n_actions = _n_actions(env)
+    if seed is not None:
+        _check_seed(seed)
+    rng = agent_rng(seed)
+    desc = "on-policy MC control"
+    native, max_steps, observations = _chapter_native(env)
+    if native is not None:
+        native._seed(seed)
+        algo = _core.OnPolicyControl(
+            native._core, _rng_state(rng), epsilon, gamma, first_visit, alpha, initial, max_steps
+        )
+        _run_native(algo, n, progress, desc)
+        _finish_native(native, algo)
+        return _q_from_native(n_actions, algo.q(), algo.counts(), observations, initial=initial)
+
+    values = _Values(n_actions, initial)
+    pending = [seed]
+
+    def episode() -> None:
+        obs = _reset(env, pending[0])
+        pending[0] = None
+        steps = _play_steps(env, obs, lambda t, o: (_epsilon_greedy(epsilon, n_actions, values.row(o), rng), 1.0))
+        values.learn_returns(steps, gamma, first_visit, alpha)
+
+    _loop(n, progress, desc, episode)
+    return values.table(with_weights=False)
+
+
+def _check_weighting(weighted: Any, alpha: Any) -> tuple[bool, float | None]:
+    weighted = _check_flag("weighted", weighted)
+    alpha = _check_alpha(alpha)
+    if weighted and alpha is not None:
+        raise ValueError(
+            "alpha applies to ordinary importance sampling (weighted=False); weighted importance "
+            "sampling steps by W / C, the book's incremental rule"
+        )
+    return weighted, alpha
+
+
+def off_policy_mc_prediction(
+    env,
+    num_of_episodes: int,
+    target_policy: Any,
+    behavior_policy: Any = None,
+    gamma: float = 1.0,
+    *,
+    weighted: bool = True,
+    first_visit: bool = False,
+    alpha: float | None = None,
+    initial_value: float = 0.0,
+    seed: int | None = None,
+    progress: bool = False,
+) -> QTable:
+    """Off-policy Monte Carlo prediction of ``q_pi`` by importance sampling, incremental as
+    Sutton & Barto's section 5.6 box writes it.
+
+    Episodes follow ``behavior_policy`` b. Backwards through each, with ``W = 1`` at the
+    end: ``G <- gamma G + R``; then weighted sampling (default) does ``C(s, a) += W``,
+    ``Q(s, a) += W / C(s, a) * (G - Q(s, a))``; then ``W *= pi(a|s) / b(a|s)``, stopping at
+    ``W = 0`` (where every earlier weight is 0 too and would change nothing). Ordinary
+    sampling (``weighted=False``) averages the scaled returns ``W G`` as chapter 2 averages
+    rewards, ``N += 1``, ``Q += (W G - Q) / N`` (``alpha`` for a constant step instead), and
+    cannot stop at ``W = 0``: the earlier visits each add a zero to their average.
+
+    Policies are a callable ``obs -> action`` or ``obs -> probabilities``, a dict of either
+    (missing observations: action 0), ``StickAt(20)`` / ``"stick_at_20"`` or
+    ``RandomPolicy()`` / ``"random"``; built-in ones and dicts run natively on fastgym's
+    envs. The behaviour draws ``rng.integers(0, n)`` when it is ``RandomPolicy`` (the
+    default) and ``rng.choice(n, p=b(.|s))`` otherwise (an action counts as probability 1).
+    The behaviour must give every action the target may take a positive probability
+    (coverage); this is not checked.
+
+    Args:
+        env: the environment.
+        num_of_episodes: how many episodes to play.
+        target_policy: pi, the policy to evaluate.
+        behavior_policy: b, the policy followed (default: uniformly random).
+        gamma: discount rate.
+        weighted: weighted importance sampling (default) or, if False, ordinary.
+        first_visit: update only at the first visit of each pair (default: every visit,
+            as the book's box).
+        alpha: ordinary sampling only: a constant step size instead of ``1 / N``.
+        initial_value: Q of every pair before its first update.
+        seed: seeds the env and the agent (see the module docstring).
+        progress: show a progress bar.
+
+    Returns:
+        a :class:`QTable` of the updated pairs' rows, with ``counts`` (returns averaged in)
+        and, for weighted sampling, ``weights`` (``C``). ``Q.state_values(target_policy)``
+        gives ``V`` where the target is deterministic; for one state's value from episodes
+        starting there, see :func:`off_policy_state_value`.
+    """
+    target_policy = _resolve_chapter_policy(target_policy, "target_policy")
+    return _off_policy(
+        env, num_of_episodes, target_policy, behavior_policy, None, gamma, weighted, first_visit,
+        alpha, initial_value, seed, progress, "off-policy MC prediction",
+    )
+
+
+def off_policy_mc_control(
+    env,
+    num_of_episodes: int,
+    gamma: float = 1.0,
+    *,
+    behavior_policy: Any = "epsilon_greedy",
+    epsilon: float | None = None,
+    weighted: bool = True,
+    first_visit: bool = False,
+    alpha: float | None = None,
+    initial_value: float = 0.0,
+    seed: int | None = None,
+    progress: bool = False,
+) -> QTable:
+    """Off-policy Monte Carlo control (Sutton & Barto's section 5.7 box): the target policy
+    is greedy in Q, the episodes follow a soft behaviour policy.
+
+    Backwards through each episode: ``G <- gamma G + R``, ``C(s, a) += W``,
+    ``Q(s, a) += W / C(s, a) * (G - Q(s, a))``, ``pi(s) = argmax_a Q(s, a)`` (ties to the
+    lowest action); if the action taken is not ``pi(s)`` the episode is done, else
+    ``W *= 1 / b(a|s)``, with ``b(a|s)`` the probability in force when it was taken.
+
+    Args:
+        env: the environment.
+        num_of_episodes: how many episodes to play.
+        gamma: discount rate.
+        behavior_policy: ``"epsilon_greedy"`` (default): epsilon-greedy in the current Q,
+            as ``epsilon_greedy_action`` draws it; ``"random"`` / ``RandomPolicy()``: uniform;
+            or any fixed soft policy as :func:`off_policy_mc_prediction` takes.
+        epsilon: the epsilon-greedy behaviour's epsilon (default 0.1).
+        weighted: weighted importance sampling (default, the book's) or ordinary.
+        first_visit: update only the first visit of each pair (default: every visit).
+        alpha: ordinary sampling only: a constant step size instead of ``1 / N``.
+        initial_value: Q of every pair before its first update.
+        seed: seeds the env and the agent (see the module docstring).
+        progress: show a progress bar.
+
+    Returns:
+        a :class:`QTable` with ``counts`` and (weighted) ``weights``; its
+        ``greedy_policy()`` is the learned target policy.
+    """
+    if isinstance(behavior_policy, str) and behavior_policy == "epsilon_greedy":
+        eps = _check_real("epsilon", 0.1 if epsilon is None else epsilon, 0.0, 1.0)
+        behavior = None
+    else:
+        if epsilon is not None:
+            raise TypeError('epsilon applies to behavior_policy="epsilon_greedy" only')
+        eps = None
+        behavior = behavior_policy
+    return _off_policy(
+        env, num_of_episodes, None, behavior, eps, gamma, weighted, first_visit,
+        alpha, initial_value, seed, progress, "off-policy MC control",
+    )
+
+
+def _off_policy(env, num_of_episodes, target, behavior, epsilon, gamma, weighted, first_visit,
+                alpha, initial_value, seed, progress, desc) -> QTable:
+    n = _check_common(num_of_episodes, gamma)
+    gamma = float(gamma)
+    weighted, alpha = _check_weighting(weighted, alpha)
+    first_visit = _check_flag("first_visit", first_visit)
+    initial = _check_initial(initial_value)
+    n_actions = _n_actions(env)
+    if seed is not None:
+        _check_seed(seed)
+    if target is not None:
+        target = _Probs(_resolve_chapter_policy(target, "target_policy"), n_actions, "target policy")
+    if epsilon is None:
+        behavior = _Probs(_resolve_policy(RandomPolicy() if behavior is None else behavior), n_actions, "behaviour policy")
+    rng = agent_rng(seed)
+    native, max_steps, observations = _chapter_native(env)
+    policies = [p.policy for p in (target, behavior) if isinstance(p, _Probs)]
+    if native is not None and all(_native_policy(p) for p in policies):
+        native._seed(seed)
+        algo = _core.OffPolicyMc(
+            native._core,
+            _rng_state(rng),
+            None if target is None else target.table(observations),
+            None if behavior is None or behavior.uniform else behavior.table(observations),
+            epsilon,
+            weighted,
+            gamma,
+            first_visit,
+            alpha,
+            initial,
+            max_steps,
+        )
+        _run_native(algo, n, progress, desc)
+        _finish_native(native, algo)
+        return _q_from_native(
+            n_actions, algo.q(), algo.counts(), observations, algo.weights() if weighted else None, initial
+        )
+
+    values = _Values(n_actions, initial)
+    pending = [seed]
+    if epsilon is None:
+        choose = lambda t, o: behavior.act(o, rng)  # noqa: E731
+    else:
+        choose = lambda t, o: _epsilon_greedy_with_prob(epsilon, n_actions, values.row(o), rng)  # noqa: E731
+
+    def episode() -> None:
+        obs = _reset(env, pending[0])
+        pending[0] = None
+        values.learn_off_policy(_play_steps(env, obs, choose), gamma, first_visit, weighted, alpha, target)
+
+    _loop(n, progress, desc, episode)
+    return values.table(with_weights=weighted)
+
+
+def off_policy_state_value(
+    env,
+    state: Any,
+    num_of_episodes: int,
+    target_policy: Any,
+    behavior_policy: Any = None,
+    gamma: float = 1.0,
+    *,
+    weighted: bool = True,
+    first_visit: bool = True,
+    alpha: float | None = None,
+    initial_value: float = 0.0,
+    checkpoints: Iterable[int] | None = None,
+    seed: int | None = None,
+    progress: bool = False,
+) -> np.ndarray:
+    """The value of one state under ``target_policy``, estimated off-policy from episodes
+    that all start there, after each episode: Sutton & Barto's Figure 5.3 (Blackjack, the
+    state ``(13, 2, 1)``, stick on 20 or 21, exact value -0.27720) and Figure 5.4 (the
+    one-state ``InfiniteVariance-v0``, always left, exact value 1).
+
+    Each episode starts with ``env.reset(options={"state": state})`` (as exploring starts
+    do, but drawing nothing from the agent) and follows ``behavior_policy``. The return
+    ``G_t`` is weighted by ``rho_{t:T-1}``, the product of ``pi(A_k|S_k) / b(A_k|S_k)`` over
+    the rest of the episode, the first action included. First visit (default) uses the
+    return from the start; every visit also those of later returns to ``state``. Weighted
+    sampling: ``V += W / C (G - V)`` with ``C`` the sum of the weights (an estimate stays
+    at ``initial_value`` until a return of nonzero weight); ordinary:
+    ``V += (W G - V) / N`` (or by ``alpha``).
+
+    The same seed plays the same episodes whatever the estimator, so ordinary and weighted
+    estimates from one seed are from the same data, as in the book's figures. A figure of
+    mean squared error over 100 runs::
+
+        exact = fastgym.dp.evaluate(env, mc.StickAt(20)).v[(13, 2, 1)]
+        runs = np.stack([mc.off_policy_state_value(env, (13, 2, 1), 10_000, mc.StickAt(20),
+                                                   weighted=w, seed=s) for s in range(100)])
+        mse = ((runs - exact) ** 2).mean(axis=0)     # one value per episode
+
+    Args:
+        env: the environment; its reset must take ``options={"state": s}``.
+        state: the state whose value is estimated.
+        num_of_episodes: how many episodes to play.
+        target_policy, behavior_policy: pi and b, as :func:`off_policy_mc_prediction`
+            takes them (b defaults to uniformly random).
+        gamma: discount rate.
+        weighted: weighted importance sampling (default) or ordinary.
+        first_visit: only the return from the start (default) or every visit of ``state``.
+        alpha: ordinary sampling only: a constant step size instead of ``1 / N``.
+        initial_value: the estimate before any return counts.
+        checkpoints: increasing episode numbers (from 1, at most ``num_of_episodes``) after
+            which to record the estimate, e.g. ``np.unique(np.logspace(0, 8, 100).astype(int))``
+            for a log-scale figure of 10^8 episodes; default every episode.
+        seed: seeds the env and the agent (see the module docstring).
+        progress: show a progress bar.
+
+    Returns:
+        a float64 array of the estimates after each episode (or each checkpoint).
+    """
+    n = _check_common(num_of_episodes, gamma)
+    gamma = float(gamma)
+    weighted, alpha = _check_weighting(weighted, alpha)
+    first_visit = _check_flag("first_visit", first_visit)
+    initial = _check_initial(initial_value)
+    n_actions = _n_actions(env)
+    if seed is not None:
+        _check_seed(seed)
+    at = _check_checkpoints(checkpoints, n)
+    if _is_blackjack(env.unwrapped):
+        state = _blackjack_state(state)
+    _check_hashable(state)
+    target = _Probs(_resolve_chapter_policy(target_policy, "target_policy"), n_actions, "target policy")
+    behavior = _Probs(_resolve_policy(RandomPolicy() if behavior_policy is None else behavior_policy), n_actions, "behaviour policy")
+    rng = agent_rng(seed)
+    desc = "off-policy state value"
+    native, max_steps, observations = _chapter_native(env)
+    if native is not None and _native_policy(target.policy) and _native_policy(behavior.policy):
+        native._seed(seed)
+        algo = _core.OffPolicyStateValue(
+            native._core,
+            _rng_state(rng),
+            _core_index(native, state),
+            target.table(observations),
+            None if behavior.uniform else behavior.table(observations),
+            weighted,
+            gamma,
+            first_visit,
+            alpha,
+            initial,
+            at,
+            max_steps,
+        )
+        _run_native(algo, n, progress, desc)
+        _finish_native(native, algo)
+        return algo.trajectory()
+
+    totals = {"v": initial, "c": 0.0, "n": 0.0}
+    out: list[float] = []
+    pending = [seed]
+    done = [0]
+    next_at = [0]
+
+    def episode() -> None:
+        obs = _start(env, state, pending[0])
+        pending[0] = None
+        steps = _play_steps(env, obs, lambda t, o: behavior.act(o, rng))
+        v, c, count = totals["v"], totals["c"], totals["n"]
+        g = 0.0
+        w = 1.0
+        for t in range(len(steps) - 1, -1, -1):
+            s, a, r, b = steps[t]
+            g = gamma * g + r
+            w = w * (target(s)[a] / b)
+            if (t == 0 or not first_visit) and _same_obs(s, state):
+                if weighted:
+                    if w != 0.0:
+                        count += 1.0
+                        c += w
+                        v = v + (w / c) * (g - v)
+                else:
+                    count += 1.0
+                    step = 1.0 / count if alpha is None else alpha
+                    v = v + step * (w * g - v)
+            if w == 0.0 and weighted:
+                break
+        totals.update(v=v, c=c, n=count)
+        done[0] += 1
+        if at is None:
+            out.append(float(v))
+        elif next_at[0] < len(at) and at[next_at[0]] == done[0]:
+            out.append(float(v))
+            next_at[0] += 1
+
+    _loop(n, progress, desc, episode)
+    return np.array(out, dtype=np.float64)
+
+
+def _check_checkpoints(checkpoints: Any, n: int) -> list[int] | None:
+    if checkpoints is None:
+        return None
+    try:
+        at = [operator.index(x) for x in np.asarray(checkpoints).ravel().tolist()]
+    except TypeError:
+        raise TypeError(f"checkpoints must be episode numbers (ints), got {checkpoints!r}") from None
+    if any(x < 1 or x > n for x in at) or any(a >= b for a, b in zip(at, at[1:])):
+        raise ValueError(
+            f"checkpoints must be increasing episode numbers from 1 to num_of_episodes ({n}), got {at[:10]}"
+            + ("..." if len(at) > 10 else "")
+        )
+    return at
+
+
 __all__ = [
     "QTable",
     "StickAt",
@@ -535,4 +1443,9 @@ __all__ = [
     "every_visit_mc_prediction",
     "first_visit_mc_prediction",
     "every_visit_mc_control",
+    "exploring_starts_mc_control",
+    "on_policy_mc_control",
+    "off_policy_mc_prediction",
+    "off_policy_mc_control",
+    "off_policy_state_value",
 ]

@@ -4,7 +4,7 @@ use crate::action;
 use crate::errors::ResetNeeded;
 use crate::rng::{from_state, to_state, RngState};
 use crate::slot::RngSlot;
-use fastgym_core::envs::blackjack::{Blackjack, Hand, State, FACES, N_ACTIONS, SUITS};
+use fastgym_core::envs::blackjack::{start_hand, Blackjack, Hand, StartError, State, FACES, N_ACTIONS, SUITS};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -83,6 +83,38 @@ impl PyBlackjack {
         self.slot.before(py)?;
         let rng = self.slot.rng.as_mut().expect("seeded above");
         let s = self.game.reset(rng);
+        self.slot.after(py)?;
+        self.state = Some(s);
+        self.done = false;
+        obs(py, &s)
+    }
+
+    /// Deals a game that starts at `(player_sum, dealer_card, usable_ace)`, as
+    /// `BlackjackEnv.reset(options={"state": ...})` documents: the player's cards from
+    /// `start_hand`, the dealer's face-up card as given; draws the hidden card, the suit and
+    /// (for a ten) the picture. `ValueError`, drawing nothing, for a state no game starts at.
+    fn reset_to<'py>(
+        &mut self,
+        py: Python<'py>,
+        player_sum: i64,
+        dealer_card: i64,
+        usable_ace: bool,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let state = (player_sum, dealer_card, i64::from(usable_ace));
+        let refuse = |e: StartError| PyValueError::new_err(format!("cannot start Blackjack at {state:?}: {e}"));
+        // A value beyond a byte is refused as the byte nearest it (0 or 255) would be.
+        let byte = |v: i64| u8::try_from(v).unwrap_or(if v < 0 { 0 } else { u8::MAX });
+        let (sum, dealer) = (byte(player_sum), byte(dealer_card));
+        if !(1..=10).contains(&dealer) {
+            return Err(refuse(StartError::DealerCard(dealer)));
+        }
+        let player = start_hand(sum, usable_ace).map_err(refuse)?;
+        if self.slot.rng.is_none() {
+            self.slot.seed_from_entropy()?;
+        }
+        self.slot.before(py)?;
+        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let s = self.game.deal_from(player, dealer, rng);
         self.slot.after(py)?;
         self.state = Some(s);
         self.done = false;

@@ -1,12 +1,19 @@
 //! Native Monte Carlo prediction and control on a fastgym env core.
 
 use crate::blackjack::PyBlackjack;
+use crate::infinite_variance::PyInfiniteVariance;
 use crate::rng::{from_state, to_state, RngState};
 use fastgym_core::envs::blackjack::{Blackjack, N_ACTIONS, N_OBS};
-use fastgym_core::tabular::mc::{Common, ConstantAlphaControl, McPrediction, Policy};
+use fastgym_core::envs::infinite_variance::InfiniteVariance;
+use fastgym_core::envs::DiscreteEnv;
+use fastgym_core::rng::Generator;
+use fastgym_core::tabular::mc::{
+    Behavior, Common, ConstantAlphaControl, EpsilonGreedy, ExploringStarts, McError, McPrediction, OffPolicyMc,
+    OffPolicyStateValue, OnPolicyControl, Policy, StepSize, Target, Weighting,
+};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
 fn env_rng(py: Python<'_>, core: &mut PyBlackjack) -> PyResult<RngState> {
@@ -169,8 +176,386 @@ impl PyPrediction {
     }
 }
 
+// -- the book's chapter 5, on any env core with a native loop ---------------------------
+
+/// The env cores the chapter's algorithms run on natively, with the generator each holds.
+enum EnvCore {
+    Blackjack(Blackjack),
+    InfiniteVariance(InfiniteVariance),
+}
+
+/// One algorithm, built for one of the env cores (a generic algorithm needs one type per env).
+enum OnEnv<B, I> {
+    Blackjack(B),
+    InfiniteVariance(I),
+}
+
+/// Runs `$body` with `$x` bound to the algorithm, whichever env it plays.
+macro_rules! each {
+    ($e:expr, $x:ident => $body:expr) => {
+        match $e {
+            OnEnv::Blackjack($x) => $body,
+            OnEnv::InfiniteVariance($x) => $body,
+        }
+    };
+}
+
+/// Builds an algorithm on the env of `core` with `$make(env)`.
+macro_rules! build {
+    ($env:expr, $g:ident => $make:expr) => {
+        match $env {
+            EnvCore::Blackjack($g) => OnEnv::Blackjack($make.map_err(mc_error)?),
+            EnvCore::InfiniteVariance($g) => OnEnv::InfiniteVariance($make.map_err(mc_error)?),
+        }
+    };
+}
+
+fn mc_error(e: McError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The game and the current generator of a `BlackjackCore` or `InfiniteVarianceCore`.
+fn env_core(py: Python<'_>, core: &Bound<'_, PyAny>) -> PyResult<(EnvCore, Generator)> {
+    let unseeded = || PyRuntimeError::new_err("the env has not been seeded");
+    if let Ok(c) = core.cast::<PyBlackjack>() {
+        let mut c = c.try_borrow_mut()?;
+        let rng = c.rng_state_now(py)?.ok_or_else(unseeded)?;
+        return Ok((EnvCore::Blackjack(c.game), from_state(rng)));
+    }
+    if let Ok(c) = core.cast::<PyInfiniteVariance>() {
+        let mut c = c.try_borrow_mut()?;
+        let rng = c.rng_state_now(py)?.ok_or_else(unseeded)?;
+        return Ok((EnvCore::InfiniteVariance(c.game), from_state(rng)));
+    }
+    Err(PyTypeError::new_err(format!(
+        "expected a BlackjackCore or InfiniteVarianceCore, got {}",
+        core.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+    )))
+}
+
+fn env_shape(env: &EnvCore) -> (usize, usize) {
+    match env {
+        EnvCore::Blackjack(g) => (g.n_obs(), g.n_actions()),
+        EnvCore::InfiniteVariance(g) => (g.n_obs(), g.n_actions()),
+    }
+}
+
+/// A `(n_obs, n_actions)` float64 array of probabilities as the core's flat table.
+fn prob_table(what: &str, table: &PyReadonlyArray2<'_, f64>, n_obs: usize, n_actions: usize) -> PyResult<Vec<f64>> {
+    let shape = table.shape();
+    if shape != [n_obs, n_actions] {
+        return Err(PyValueError::new_err(format!(
+            "the {what} table must have shape ({n_obs}, {n_actions}), got {shape:?}"
+        )));
+    }
+    Ok(table.as_array().iter().copied().collect())
+}
+
+fn behavior(
+    b: Option<PyReadonlyArray2<'_, f64>>,
+    epsilon: Option<f64>,
+    n_obs: usize,
+    n_actions: usize,
+) -> PyResult<Behavior> {
+    match (b, epsilon) {
+        (Some(_), Some(_)) => Err(PyValueError::new_err("give a behaviour table or an epsilon, not both")),
+        (Some(t), None) => Ok(Behavior::Probs(prob_table("behaviour policy", &t, n_obs, n_actions)?)),
+        (None, Some(e)) => Ok(Behavior::EpsilonGreedy(EpsilonGreedy::new(e, n_actions))),
+        (None, None) => Ok(Behavior::Uniform),
+    }
+}
+
+fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
+    if weighted {
+        if alpha.is_some() {
+            return Err(PyValueError::new_err("weighted importance sampling steps by W / C; alpha is for ordinary sampling"));
+        }
+        Ok(Weighting::Weighted)
+    } else {
+        Ok(Weighting::Ordinary(StepSize::new(alpha).map_err(mc_error)?))
+    }
+}
+
+/// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core: episodes start at
+/// `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the action
+/// `agent_rng.integers(0, n_actions)`, then act greedily in Q.
+#[pyclass(module = "fastgym._core", name = "ExploringStarts")]
+pub struct PyExploringStarts {
+    inner: OnEnv<ExploringStarts<Blackjack>, ExploringStarts<InfiniteVariance>>,
+}
+
+#[pymethods]
+impl PyExploringStarts {
+    #[new]
+    #[pyo3(signature = (core, agent_rng, starts, gamma, first_visit, alpha=None, initial_value=0.0, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        core: &Bound<'_, PyAny>,
+        agent_rng: RngState,
+        starts: Vec<usize>,
+        gamma: f64,
+        first_visit: bool,
+        alpha: Option<f64>,
+        initial_value: f64,
+        max_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let (env, env_rng) = env_core(py, core)?;
+        let step = StepSize::new(alpha).map_err(mc_error)?;
+        let common = Common { gamma, max_steps };
+        let agent = from_state(agent_rng);
+        let inner = build!(env, g => ExploringStarts::new(g, common, step, first_visit, initial_value, starts, env_rng, agent));
+        Ok(PyExploringStarts { inner })
+    }
+
+    /// Plays `n` more episodes, with the interpreter free for other threads.
+    fn run(&mut self, py: Python<'_>, n: u64) {
+        let inner = &mut self.inner;
+        py.detach(|| each!(inner, a => a.run(n)));
+    }
+
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.values.q, a.env.n_actions()))
+    }
+
+    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.values.counts, a.env.n_actions()))
+    }
+
+    #[getter]
+    fn episodes(&self) -> u64 {
+        each!(&self.inner, a => a.episodes)
+    }
+
+    fn env_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.env_rng))
+    }
+
+    fn agent_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.agent_rng))
+    }
+}
+
+/// On-policy first-visit MC control with a fixed-epsilon epsilon-greedy policy (the book's
+/// section 5.4) on a fastgym env core.
+#[pyclass(module = "fastgym._core", name = "OnPolicyControl")]
+pub struct PyOnPolicyControl {
+    inner: OnEnv<OnPolicyControl<Blackjack>, OnPolicyControl<InfiniteVariance>>,
+}
+
+#[pymethods]
+impl PyOnPolicyControl {
+    #[new]
+    #[pyo3(signature = (core, agent_rng, epsilon, gamma, first_visit, alpha=None, initial_value=0.0, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        core: &Bound<'_, PyAny>,
+        agent_rng: RngState,
+        epsilon: f64,
+        gamma: f64,
+        first_visit: bool,
+        alpha: Option<f64>,
+        initial_value: f64,
+        max_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let (env, env_rng) = env_core(py, core)?;
+        let step = StepSize::new(alpha).map_err(mc_error)?;
+        let common = Common { gamma, max_steps };
+        let agent = from_state(agent_rng);
+        let inner = build!(env, g => OnPolicyControl::new(g, common, step, first_visit, initial_value, epsilon, env_rng, agent));
+        Ok(PyOnPolicyControl { inner })
+    }
+
+    fn run(&mut self, py: Python<'_>, n: u64) {
+        let inner = &mut self.inner;
+        py.detach(|| each!(inner, a => a.run(n)));
+    }
+
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.values.q, a.env.n_actions()))
+    }
+
+    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.values.counts, a.env.n_actions()))
+    }
+
+    #[getter]
+    fn episodes(&self) -> u64 {
+        each!(&self.inner, a => a.episodes)
+    }
+
+    fn env_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.env_rng))
+    }
+
+    fn agent_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.agent_rng))
+    }
+}
+
+/// Off-policy MC prediction (`target` a `(n_obs, n_actions)` probability table) or control
+/// (`target=None`: greedy in Q) by weighted or ordinary importance sampling (the book's
+/// sections 5.6 and 5.7). The behaviour is uniform (`behavior=None`, no `behavior_epsilon`),
+/// a probability table, or epsilon-greedy in Q (`behavior_epsilon`, control).
+#[pyclass(module = "fastgym._core", name = "OffPolicyMc")]
+pub struct PyOffPolicyMc {
+    inner: OnEnv<OffPolicyMc<Blackjack>, OffPolicyMc<InfiniteVariance>>,
+}
+
+#[pymethods]
+impl PyOffPolicyMc {
+    #[new]
+    #[pyo3(signature = (core, agent_rng, target, behavior, behavior_epsilon, weighted, gamma, first_visit, alpha=None, initial_value=0.0, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        core: &Bound<'_, PyAny>,
+        agent_rng: RngState,
+        target: Option<PyReadonlyArray2<'_, f64>>,
+        behavior: Option<PyReadonlyArray2<'_, f64>>,
+        behavior_epsilon: Option<f64>,
+        weighted: bool,
+        gamma: f64,
+        first_visit: bool,
+        alpha: Option<f64>,
+        initial_value: f64,
+        max_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let (env, env_rng) = env_core(py, core)?;
+        let (n_obs, n_actions) = env_shape(&env);
+        let target = match target {
+            Some(t) => Target::Probs(prob_table("target policy", &t, n_obs, n_actions)?),
+            None => Target::Greedy,
+        };
+        let behavior = self::behavior(behavior, behavior_epsilon, n_obs, n_actions)?;
+        let weighting = weighting(weighted, alpha)?;
+        let common = Common { gamma, max_steps };
+        let agent = from_state(agent_rng);
+        let inner = build!(env, g => OffPolicyMc::new(g, common, target, behavior, weighting, first_visit, initial_value, env_rng, agent));
+        Ok(PyOffPolicyMc { inner })
+    }
+
+    fn run(&mut self, py: Python<'_>, n: u64) {
+        let inner = &mut self.inner;
+        py.detach(|| each!(inner, a => a.run(n)));
+    }
+
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.q, a.env.n_actions()))
+    }
+
+    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.counts, a.env.n_actions()))
+    }
+
+    /// `C(s, a)`, the cumulative weights of weighted importance sampling.
+    fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        each!(&self.inner, a => table(py, &a.weights, a.env.n_actions()))
+    }
+
+    #[getter]
+    fn episodes(&self) -> u64 {
+        each!(&self.inner, a => a.episodes)
+    }
+
+    fn env_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.env_rng))
+    }
+
+    fn agent_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.agent_rng))
+    }
+}
+
+/// The value of the state at observation index `start` under the `target` probability
+/// table, estimated off-policy from episodes that all start there, recorded after every
+/// episode or after each of `checkpoints` (increasing episode numbers, from 1).
+#[pyclass(module = "fastgym._core", name = "OffPolicyStateValue")]
+pub struct PyOffPolicyStateValue {
+    inner: OnEnv<OffPolicyStateValue<Blackjack>, OffPolicyStateValue<InfiniteVariance>>,
+}
+
+#[pymethods]
+impl PyOffPolicyStateValue {
+    #[new]
+    #[pyo3(signature = (core, agent_rng, start, target, behavior, weighted, gamma, first_visit, alpha=None, initial_value=0.0, checkpoints=None, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        core: &Bound<'_, PyAny>,
+        agent_rng: RngState,
+        start: usize,
+        target: PyReadonlyArray2<'_, f64>,
+        behavior: Option<PyReadonlyArray2<'_, f64>>,
+        weighted: bool,
+        gamma: f64,
+        first_visit: bool,
+        alpha: Option<f64>,
+        initial_value: f64,
+        checkpoints: Option<Vec<u64>>,
+        max_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let (env, env_rng) = env_core(py, core)?;
+        let (n_obs, n_actions) = env_shape(&env);
+        let target = prob_table("target policy", &target, n_obs, n_actions)?;
+        let behavior = self::behavior(behavior, None, n_obs, n_actions)?;
+        let weighting = weighting(weighted, alpha)?;
+        if let Some(at) = &checkpoints {
+            if at.first() == Some(&0) || at.windows(2).any(|w| w[0] >= w[1]) {
+                return Err(PyValueError::new_err("checkpoints must be increasing episode numbers from 1"));
+            }
+        }
+        let common = Common { gamma, max_steps };
+        let agent = from_state(agent_rng);
+        let inner = build!(env, g => OffPolicyStateValue::new(
+            g, common, start, target, behavior, weighting, first_visit, initial_value, checkpoints, env_rng, agent
+        ));
+        Ok(PyOffPolicyStateValue { inner })
+    }
+
+    fn run(&mut self, py: Python<'_>, n: u64) {
+        let inner = &mut self.inner;
+        py.detach(|| each!(inner, a => a.run(n)));
+    }
+
+    /// The estimates recorded so far, as a float64 array.
+    fn trajectory<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        each!(&self.inner, a => a.trajectory.clone().into_pyarray(py))
+    }
+
+    /// The current estimate.
+    #[getter]
+    fn value(&self) -> f64 {
+        each!(&self.inner, a => a.value)
+    }
+
+    /// `(cumulative weight, number of returns)` averaged in so far.
+    #[getter]
+    fn totals(&self) -> (f64, f64) {
+        each!(&self.inner, a => (a.weight, a.count))
+    }
+
+    #[getter]
+    fn episodes(&self) -> u64 {
+        each!(&self.inner, a => a.episodes)
+    }
+
+    fn env_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.env_rng))
+    }
+
+    fn agent_rng_state(&self) -> RngState {
+        each!(&self.inner, a => to_state(&a.agent_rng))
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyControl>()?;
     m.add_class::<PyPrediction>()?;
+    m.add_class::<PyExploringStarts>()?;
+    m.add_class::<PyOnPolicyControl>()?;
+    m.add_class::<PyOffPolicyMc>()?;
+    m.add_class::<PyOffPolicyStateValue>()?;
     Ok(())
 }

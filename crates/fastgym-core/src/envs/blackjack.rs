@@ -154,6 +154,69 @@ pub fn draw_card(rng: &mut Generator) -> u8 {
     rng.choice(&DECK)
 }
 
+/// Why [`Blackjack::reset_to`] refused a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StartError {
+    /// No hand gives this sum with this ace status at a decision point.
+    PlayerSum { sum: u8, usable: bool },
+    /// The dealer's face-up card is not 1 (ace) to 10.
+    DealerCard(u8),
+}
+
+impl std::fmt::Display for StartError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            StartError::PlayerSum { sum, usable: true } => write!(
+                f,
+                "no hand has a usable ace and sums to {sum}: with a usable ace the player's sum is 12 to 21"
+            ),
+            StartError::PlayerSum { sum, usable: false } => write!(
+                f,
+                "player sum {sum} without a usable ace is not a state to start from: expected 4 to 21"
+            ),
+            StartError::DealerCard(d) => write!(f, "dealer card {d} is not a card value: expected 1 (ace) to 10"),
+        }
+    }
+}
+
+impl std::error::Error for StartError {}
+
+/// The smallest soft sum: two aces, one of them counted as 11.
+pub const MIN_SOFT_SUM: u8 = 1 + ACE_BONUS + 1;
+/// The smallest hard sum a hand can show (two twos).
+pub const MIN_HARD_SUM: u8 = 4;
+/// Cards of a soft 21 that is not a natural: an ace and two fives.
+pub const SOFT_21: [u8; 3] = [1, 5, 5];
+/// Cards of a hard 21 without an ace.
+pub const HARD_21: [u8; 3] = [10, 9, 2];
+
+/// The player's cards for a game started at `(sum, usable)`, the fewest that give that
+/// observation without being a natural (so a started soft 21 scores as a soft 21 reached by
+/// hitting, as `fastgym.dp` values it):
+///
+/// | state          | cards               |
+/// |----------------|---------------------|
+/// | hard 4 to 11   | 2 and `sum - 2`     |
+/// | hard 12 to 20  | 10 and `sum - 10`   |
+/// | hard 21        | 10, 9, 2            |
+/// | soft 12 to 20  | ace and `sum - 11`  |
+/// | soft 21        | ace, 5, 5           |
+///
+/// A hard hand has no ace, so what follows depends on the observation alone.
+pub fn start_hand(sum: u8, usable: bool) -> Result<Hand, StartError> {
+    let bad = StartError::PlayerSum { sum, usable };
+    let hand = match (usable, sum) {
+        (true, BLACKJACK) => Hand::from_cards(&SOFT_21),
+        (true, s) if (MIN_SOFT_SUM..BLACKJACK).contains(&s) => Hand::from_cards(&[1, s - ACE_BONUS - 1]),
+        (false, BLACKJACK) => Hand::from_cards(&HARD_21),
+        (false, s) if (MIN_HARD_SUM..=11).contains(&s) => Hand::from_cards(&[2, s - 2]),
+        (false, s) if (12..BLACKJACK).contains(&s) => Hand::from_cards(&[10, s - 10]),
+        _ => return Err(bad),
+    };
+    debug_assert_eq!((hand.sum(), hand.usable_ace()), (sum, usable));
+    Ok(hand)
+}
+
 /// `float(a > b) - float(a < b)`.
 #[inline(always)]
 fn cmp(a: u8, b: u8) -> f64 {
@@ -182,6 +245,30 @@ impl Blackjack {
         player.push(draw_card(rng));
         let suit = rng.choice_index(SUITS.len()) as u8;
         let face = if dealer.cards[0] == 10 { rng.choice_index(FACES.len()) as u8 } else { 0 };
+        State { player, dealer, suit, face }
+    }
+
+    /// Deals a game that starts at the observation `(sum, dealer_card, usable)`: the player
+    /// holds [`start_hand`], the dealer's face-up card is `dealer_card`. The draws are those
+    /// of [`Blackjack::reset`] less the cards given: the dealer's hidden card, then the
+    /// face-up card's suit and, when it counts ten, its picture. The state is checked before
+    /// anything is drawn.
+    pub fn reset_to(&self, sum: u8, dealer_card: u8, usable: bool, rng: &mut Generator) -> Result<State, StartError> {
+        if !(1..=10).contains(&dealer_card) {
+            return Err(StartError::DealerCard(dealer_card));
+        }
+        let player = start_hand(sum, usable)?;
+        Ok(self.deal_from(player, dealer_card, rng))
+    }
+
+    /// [`Blackjack::reset_to`] for a hand and card already checked.
+    #[inline(always)]
+    pub fn deal_from(&self, player: Hand, dealer_card: u8, rng: &mut Generator) -> State {
+        let mut dealer = Hand::EMPTY;
+        dealer.push(dealer_card);
+        dealer.push(draw_card(rng));
+        let suit = rng.choice_index(SUITS.len()) as u8;
+        let face = if dealer_card == 10 { rng.choice_index(FACES.len()) as u8 } else { 0 };
         State { player, dealer, suit, face }
     }
 
@@ -307,6 +394,44 @@ mod tests {
             assert!(t.terminated);
             assert!(t.state.dealer.sum() >= DEALER_STANDS_AT);
         }
+    }
+
+    #[test]
+    fn reset_to_starts_at_the_state_and_draws_as_a_deal_less_the_given_cards() {
+        let game = Blackjack::default();
+        for usable in [false, true] {
+            let sums = if usable { 12..=21 } else { 4..=21 };
+            for sum in sums {
+                for d in 1..=10u8 {
+                    let mut rng = Generator::from_seed(u128::from(sum) * 100 + u128::from(d));
+                    let mut twin = rng;
+                    let s = game.reset_to(sum, d, usable, &mut rng).unwrap();
+                    assert_eq!(s.obs(), (sum, d, usable));
+                    assert!(!s.player.is_natural());
+                    // hidden card, suit, picture (for a ten): the same draws, in that order
+                    assert_eq!(s.dealer.cards(), &[d, draw_card(&mut twin)]);
+                    assert_eq!(s.suit as usize, twin.choice_index(4));
+                    if d == 10 {
+                        assert_eq!(s.face as usize, twin.choice_index(3));
+                    }
+                    assert_eq!(rng, twin);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn reset_to_refuses_states_no_hand_has_and_draws_nothing() {
+        let game = Blackjack::default();
+        let mut rng = Generator::from_seed(0);
+        let before = rng;
+        assert_eq!(game.reset_to(11, 5, true, &mut rng), Err(StartError::PlayerSum { sum: 11, usable: true }));
+        assert_eq!(game.reset_to(22, 5, false, &mut rng), Err(StartError::PlayerSum { sum: 22, usable: false }));
+        assert_eq!(game.reset_to(3, 5, false, &mut rng), Err(StartError::PlayerSum { sum: 3, usable: false }));
+        assert_eq!(game.reset_to(15, 0, false, &mut rng), Err(StartError::DealerCard(0)));
+        assert_eq!(game.reset_to(15, 11, false, &mut rng), Err(StartError::DealerCard(11)));
+        assert_eq!(rng, before);
+        assert!(StartError::DealerCard(11).to_string().contains("1 (ace) to 10"));
     }
 
     #[test]

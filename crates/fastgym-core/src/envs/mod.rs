@@ -4,9 +4,13 @@
 pub mod acrobot;
 pub mod blackjack;
 pub mod cartpole;
+pub mod cliff_walking;
 pub mod continuous_mountain_car;
+pub mod frozen_lake;
+pub mod infinite_variance;
 pub mod mountain_car;
 pub mod pendulum;
+pub mod taxi;
 
 use crate::rng::Generator;
 

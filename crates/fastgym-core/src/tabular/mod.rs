@@ -1,7 +1,9 @@
 //! Tabular algorithms that run whole experiments in Rust on any [`DiscreteEnv`].
 
 pub mod blackjack_dp;
+pub mod dp;
 pub mod mc;
+pub mod td;
 
 /// `np.argmax(values)`: the first index of the largest value.
 #[inline(always)]

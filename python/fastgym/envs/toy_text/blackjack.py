@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import operator
+from collections.abc import Mapping
+from typing import Any
+
 import gymnasium as gym
+import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
@@ -58,6 +63,29 @@ class BlackjackEnv(CoreEnv):
     ## Starting State
     Player sum 4 to 21, dealer's card 1 to 10, usable ace 0 or 1, as dealt.
 
+    `reset(options={"state": (player_sum, dealer_card, usable_ace)})` starts the game at
+    that observation instead (for exploring starts, Sutton & Barto's Figure 5.2, and the
+    single-state estimates of Figure 5.3). Any state the player can decide in is allowed:
+    player sum 4 to 21 without a usable ace or 12 to 21 with one, dealer card 1 (ace) to
+    10. The player holds the fewest cards that give it without being a natural:
+
+    | state         | player's cards    |
+    |---------------|-------------------|
+    | hard 4 to 11  | 2, sum - 2        |
+    | hard 12 to 20 | 10, sum - 10      |
+    | hard 21       | 10, 9, 2          |
+    | soft 12 to 20 | ace, sum - 11     |
+    | soft 21       | ace, 5, 5         |
+
+    (a hard hand holds no ace, so the game from there depends on the observation alone,
+    and a started soft 21 is not a natural: it scores as `fastgym.dp` values `(21, d, 1)`).
+    The dealer's face-up card is `dealer_card`. The randomness drawn from `np_random` is
+    that of an ordinary deal less the cards given, in the same order: the dealer's hidden
+    card (`np_random.choice(deck)`), the face-up card's suit
+    (`np_random.choice(["C", "D", "H", "S"])`) and, when it counts ten, its picture
+    (`np_random.choice(["J", "Q", "K"])`). Any other state raises `ValueError` and draws
+    nothing; so does an unknown option. `seed` seeds first, as for any reset.
+
     ## Episode End
     Termination: the player goes bust, or sticks. No truncation (no time limit is
     registered). Stepping after the end raises `fastgym.error.ResetNeeded`.
@@ -79,7 +107,8 @@ class BlackjackEnv(CoreEnv):
       `pip install "fastgym[human]"`).
 
     ## Version History
-    - v1: Gymnasium's Blackjack-v1 (fixed natural handling); fastgym adds the `ansi` mode.
+    - v1: Gymnasium's Blackjack-v1 (fixed natural handling); fastgym adds the `ansi` mode
+      and the `options={"state": ...}` reset.
     - v0: Gym 0.21's Blackjack-v0 (usable ace as a bool): `fastgym.legacy.make("Blackjack-v0")`.
     """
 
@@ -99,9 +128,14 @@ class BlackjackEnv(CoreEnv):
         self._bind_step()
 
     def reset(self, seed: int | None = None, options: dict | None = None):
-        """Deals a new game; ``seed`` seeds ``np_random`` first as Gymnasium does."""
+        """Deals a new game; ``seed`` seeds ``np_random`` first as Gymnasium does.
+
+        ``options={"state": (player_sum, dealer_card, usable_ace)}`` starts the game at that
+        observation (see the class docstring for the hands and the draws).
+        """
+        state = start_state(options)
         self._seed(seed)
-        obs = self._core.reset()
+        obs = self._core.reset() if state is None else self._core.reset_to(state[0], state[1], bool(state[2]))
         if self.render_mode == "human":
             self.render()
         return obs, {}
@@ -171,6 +205,61 @@ class BlackjackEnv(CoreEnv):
         if usable:
             rows.append("usable ace")
         return "\n".join(rows) + "\n"
+
+
+def start_state(options: Any) -> tuple[int, int, int] | None:
+    """The ``(player_sum, dealer_card, usable_ace)`` of ``options={"state": ...}`` as ints,
+    checked to be a state a game can start at, or None without a state option."""
+    if options is None:
+        return None
+    if not isinstance(options, Mapping):
+        raise TypeError(f"options must be a dict such as {{'state': (13, 2, 1)}}, got {type(options).__name__}")
+    unknown = sorted(str(k) for k in options if k != "state")
+    if unknown:
+        raise ValueError(
+            f"Blackjack's reset takes options={{'state': (player_sum, dealer_card, usable_ace)}}; "
+            f"unknown option(s): {', '.join(map(repr, unknown))}"
+        )
+    if "state" not in options or options["state"] is None:
+        return None
+    state = options["state"]
+    try:
+        player_sum, dealer_card, usable_ace = (_int(x) for x in state)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"options['state'] must be a (player_sum, dealer_card, usable_ace) tuple of ints, got {state!r}"
+        ) from None
+    if usable_ace not in (0, 1):
+        raise ValueError(f"usable_ace must be 0 or 1 (or a bool), got {usable_ace!r} in state {state!r}")
+    key = (int(player_sum), int(dealer_card), int(usable_ace))
+    problem = _start_problem(*key)
+    if problem:
+        raise ValueError(f"cannot start Blackjack at {key}: {problem}")
+    return key
+
+
+def _int(x: Any) -> int:
+    return int(x) if isinstance(x, (bool, np.bool_)) else operator.index(x)
+
+
+def _start_problem(player_sum: int, dealer_card: int, usable_ace: int) -> str | None:
+    if not 1 <= dealer_card <= 10:
+        return f"dealer card {dealer_card} is not a card value: expected 1 (ace) to 10"
+    if usable_ace and not 12 <= player_sum <= 21:
+        return f"no hand has a usable ace and sums to {player_sum}: with a usable ace the player's sum is 12 to 21"
+    if not usable_ace and not 4 <= player_sum <= 21:
+        return f"player sum {player_sum} without a usable ace is not a state to start from: expected 4 to 21"
+    return None
+
+
+def start_hand(player_sum: int, usable_ace: int) -> list[int]:
+    """The player's cards for a game started at ``(player_sum, _, usable_ace)`` (the table in
+    :class:`BlackjackEnv`'s docstring)."""
+    if usable_ace:
+        return [1, 5, 5] if player_sum == 21 else [1, player_sum - 11]
+    if player_sum == 21:
+        return [10, 9, 2]
+    return [2, player_sum - 2] if player_sum <= 11 else [10, player_sum - 10]
 
 
 def _hand_total(cards: list[int]) -> int:
