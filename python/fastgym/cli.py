@@ -4,6 +4,8 @@
                              exact optimum, and write the plots
     fastgym solve            print Blackjack's exact optimal policy
     fastgym envs             list the registered environments
+    fastgym experiment       run algorithms x hyperparameters x seeds on every core and
+                             write learning curves (resumable)
 
 ``fastgym COMMAND --help`` lists every option.
 """
@@ -98,6 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_rules(solve)
 
     sub.add_parser("envs", help="list the registered environments", description="Lists fastgym's registered environment ids.")
+    _add_experiment_parser(sub)
     return parser
 
 
@@ -197,13 +200,152 @@ def cmd_envs(args: argparse.Namespace) -> int:
     return 0
 
 
+def _comma_list(convert):
+    def parse(text: str) -> list:
+        items = [t.strip() for t in text.split(",") if t.strip()]
+        if not items:
+            raise argparse.ArgumentTypeError(f"expected a comma-separated list, got {text!r}")
+        return [convert(t) for t in items]
+
+    return parse
+
+
+def _number(text: str):
+    """An int if the text is a whole number without a point or exponent, else a float;
+    ``none``, ``true`` and ``false`` (any case) are None, True and False; else the text."""
+    words = {"none": None, "true": True, "false": False}
+    if text.lower() in words:
+        return words[text.lower()]
+    try:
+        return int(text.replace("_", ""))
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _seeds(text: str) -> list[int]:
+    """``0-9``, ``0,3,7`` or a mix (``0-4,10``)."""
+    seeds: list[int] = []
+    for part in (p.strip() for p in text.split(",")):
+        try:
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-", 1))
+                if hi < lo:
+                    raise ValueError
+                seeds.extend(range(lo, hi + 1))
+            elif part:
+                seeds.append(int(part))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected seeds such as 0-9 or 0,3,7, got {text!r}") from None
+    if not seeds or min(seeds) < 0:
+        raise argparse.ArgumentTypeError(f"expected non-negative seeds such as 0-9 or 0,3,7, got {text!r}")
+    return seeds
+
+
+def _add_experiment_parser(sub) -> None:
+    from fastgym.experiment import ALGORITHMS
+
+    exp = sub.add_parser(
+        "experiment",
+        help="run algorithms x hyperparameters x seeds and write learning curves",
+        description="Runs every combination of the algorithms, their hyperparameter values and the seeds on "
+        "Blackjack-v1, on all cores, recording learning curves against the exact optimum (policy agreement, "
+        "value RMSE, exact return of the greedy policy, wall time). Writes OUT/config.json, OUT/units/*.csv "
+        "(one file per finished unit), OUT/results.csv (the tidy table) and plots. An interrupted run "
+        "continues with --resume, without running finished units again.",
+    )
+    names = ", ".join(f"{n} ({', '.join(a.params) or 'no hyperparameters'})" for n, a in ALGORITHMS.items())
+    exp.add_argument("--algorithms", type=_comma_list(str), default=["constant_alpha"],
+                     help=f"comma-separated algorithms, with the hyperparameters each takes: {names} (default constant_alpha)")
+    params: list[str] = []
+    for algo in ALGORITHMS.values():
+        params += [p for p in algo.params if p not in params]
+    for name in params:
+        defaults = {a.name: a.params[name] for a in ALGORITHMS.values() if name in a.params}
+        shown = ", ".join(f"{v} for {k}" for k, v in defaults.items())
+        exp.add_argument(f"--{name.replace('_', '-')}", dest=f"param_{name}", type=_comma_list(_number), default=None,
+                         metavar="V1,V2,...", help=f"values of {name} to try (default {shown})")
+    exp.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2",
+                     help="values of a hyperparameter; ALGORITHM.KEYWORD=V1,V2 varies a keyword of one "
+                     "algorithm's function only, e.g. exploring_starts.alpha=0.01 (repeatable)")
+    exp.add_argument("--seeds", type=_seeds, default=list(range(5)), help="seeds, e.g. 0-9 or 0,3,7 (default 0-4)")
+    exp.add_argument("--episodes", type=_positive_int, default=1_000_000, help="episodes per run (default 1e6)")
+    exp.add_argument("--checkpoints", type=_positive_int, default=20, help="points per learning curve (default 20)")
+    exp.add_argument("--spacing", choices=["linear", "log"], default="linear", help="checkpoint spacing (default linear)")
+    exp.add_argument("--ties-within", type=float, default=0.01,
+                     help="states whose two actions' exact values differ by less are near ties, left out of "
+                     "agreement_no_ties (default 0.01)")
+    _add_rules(exp)
+    exp.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: one per CPU)")
+    exp.add_argument("--out", type=Path, default=Path("results/experiment"), help="output folder (default results/experiment)")
+    exp.add_argument("--resume", action="store_true", help="continue the experiment in --out, skipping finished runs")
+    exp.add_argument("--plots", type=_comma_list(str), default=["agreement", "value_rmse", "greedy_return"],
+                     help="metrics to plot, one PNG each (default agreement,value_rmse,greedy_return)")
+    exp.add_argument("--no-plots", action="store_true", help="skip the plots (no matplotlib needed)")
+    exp.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from fastgym import experiment as ex
+
+    params: dict[str, list] = {}
+    for key, value in vars(args).items():
+        if key.startswith("param_") and value is not None:
+            params[key[len("param_"):]] = value
+    for item in args.param:
+        name, sep, values = item.partition("=")
+        if not sep or not name.strip():
+            print(f"fastgym experiment: --param expects NAME=V1,V2, got {item!r}", file=sys.stderr)
+            return 2
+        params[name.strip().replace("-", "_")] = _comma_list(_number)(values)
+    rules = _rules(args)
+    try:
+        config = ex.ExperimentConfig(
+            algorithms=args.algorithms, params=params, seeds=args.seeds, episodes=args.episodes,
+            checkpoints=args.checkpoints, spacing=args.spacing, env_kwargs=rules, ties_within=args.ties_within,
+        )
+        done, pending = ex.plan(config, args.out) if args.resume else ([], config.units())
+        print(f"experiment: {len(config.units())} runs ({len(done)} already done) of {args.episodes:,} episodes, "
+              f"{args.checkpoints} checkpoints, output in {args.out}")
+        table = ex.run_experiment(config, args.out, workers=args.workers, resume=args.resume,
+                                  progress=not args.no_progress)
+    except (ValueError, FileExistsError, ex.AlgorithmUnavailable) as exc:
+        print(f"fastgym experiment: {exc}", file=sys.stderr)
+        return 2
+
+    last = table[table["episodes"] == args.episodes]
+    summary = last.groupby("label", sort=False)[["agreement", "value_rmse", "greedy_return", "wall_time"]].mean()
+    print(f"\nat {args.episodes:,} episodes, mean over {len(args.seeds)} seeds "
+          f"(optimal return {table['optimal_return'].iloc[0]:+.5f}):")
+    print(summary.to_string(float_format=lambda v: f"{v:.4f}"))
+    written = [args.out / "results.csv", args.out / "config.json"]
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        for metric in args.plots:
+            try:
+                fig = ex.plot_experiment(table, metric=metric)
+            except ValueError as exc:
+                print(f"fastgym experiment: cannot plot {metric!r}: {exc}", file=sys.stderr)
+                return 2
+            path = args.out / f"{metric}.png"
+            fig.savefig(path, dpi=120, bbox_inches="tight")
+            written.append(path)
+    print("\nwrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help()
         return 0
-    return {"learn": cmd_learn, "solve": cmd_solve, "envs": cmd_envs}[args.command](args)
+    return {"learn": cmd_learn, "solve": cmd_solve, "envs": cmd_envs, "experiment": cmd_experiment}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,764 @@
+"""Experiments: algorithms x hyperparameters x seeds on Blackjack, on every core, resumable.
+
+An experiment is a grid. Every combination of an algorithm, its hyperparameters and a seed is
+one *unit*; a unit plays ``episodes`` episodes and records a learning curve at checkpoints,
+measured against the exact solution from :mod:`fastgym.dp`::
+
+    from fastgym import experiment as ex
+
+    config = ex.ExperimentConfig(
+        algorithms=["constant_alpha", "exploring_starts"],
+        params={"alpha": [0.01, 0.001]},       # constant_alpha's step size (ES averages)
+        seeds=range(10),
+        episodes=1_000_000,
+        checkpoints=20,
+    )
+    table = ex.run_experiment(config, "results/exp1")      # a pandas DataFrame
+    ex.plot_experiment(table, metric="agreement").savefig("agreement.png")
+
+The algorithms (:data:`ALGORITHMS`, the control methods of :mod:`fastgym.mc`):
+``constant_alpha`` (the lecture's every-visit constant-alpha control), ``exploring_starts``
+(Monte Carlo ES), ``on_policy`` (first-visit epsilon-soft control) and ``off_policy``
+(weighted importance-sampling control). Or from the command line::
+
+    fastgym experiment --algorithms constant_alpha,exploring_starts --alpha 0.01,0.001 \\
+        --seeds 0-9 --episodes 1e6 --checkpoints 20 --out results/exp1
+
+The table is tidy: one row per (unit, checkpoint), with the columns
+
+==================  ===================================================================
+``algorithm``       the algorithm's name (a key of :data:`ALGORITHMS`)
+``label``           algorithm and the hyperparameters the grid varies, e.g.
+                    ``constant_alpha(alpha=0.01)``:
+                    the curves to compare (seeds are the runs behind one curve)
+one column each     the hyperparameters of the grid (``alpha``, ``epsilon``, ...); empty
+                    (NaN) where an algorithm does not take that hyperparameter
+``seed``            the unit's seed (env and agent, see :mod:`fastgym.mc`)
+``episodes``        episodes played at the checkpoint
+``wall_time``       seconds of learning up to the checkpoint (measuring is not counted)
+``agreement``       share of the 200 states of Sutton & Barto's Figure 5.2 where the
+                    greedy policy of Q picks the exact optimal action
+``agreement_no_ties``  the same without the near ties, states whose two actions' exact
+                    values differ by less than ``ties_within``
+``value_rmse``      RMSE of ``max_a Q(s, a)`` against the exact optimal values ``v*(s)``
+                    over those 200 states (unvisited states count as 0)
+``value_max_error`` the largest absolute error of the same
+``greedy_return``   the exact expected return per game of the greedy policy of Q
+                    (``dp.evaluate(env, policy).start_value``, naturals included); states
+                    Q never saw stick, but sums below 12 hit (see :func:`greedy_policy`)
+``optimal_return``  the same for the optimal policy, the ceiling of ``greedy_return``
+==================  ===================================================================
+
+Files in the output folder:
+
+- ``config.json``: the configuration, the list of units and the exact optimal return;
+- ``units/<unit>.csv``: the learning curve of one unit, written atomically (to a temporary
+  file, then renamed) when the unit finishes;
+- ``results.csv``: all units' rows, rewritten at the end of every run.
+
+An interrupted run loses only the units that were running: run it again with
+``resume=True`` (``--resume``) and the units whose file exists are read back, not run again.
+The grid may grow on resume (more seeds, more values); what every unit's curve depends on
+(``episodes``, ``checkpoints``, the env, ...) must stay the same.
+
+Checkpoints: an algorithm with ``on_chunk`` (constant-alpha control, see
+:func:`fastgym.mc.every_visit_mc_control`) plays one run and reports progress in chunks of
+about a hundredth of it; a checkpoint is recorded at the first chunk boundary at or after it,
+so ``episodes`` may be a little above the requested checkpoint and at most about a hundred
+distinct checkpoints are recorded. Checkpoints before the first boundary (log spacing), and
+every checkpoint of an algorithm without ``on_chunk``, are runs afresh of that many episodes
+with the same seed: the same episodes a longer run begins with, as each run is reproducible,
+at the cost of playing them again; their ``wall_time`` is the time of that run.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import dataclasses
+import inspect
+import itertools
+import json
+import numbers
+import os
+import re
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "ALGORITHMS",
+    "METRICS",
+    "Algorithm",
+    "AlgorithmUnavailable",
+    "ExperimentConfig",
+    "Unit",
+    "available_algorithms",
+    "greedy_policy",
+    "load_results",
+    "plan",
+    "plot_experiment",
+    "run_experiment",
+    "run_unit",
+]
+
+#: The metric columns of the table, and what each measures (see the module docstring).
+METRICS: dict[str, str] = {
+    "agreement": "policy agreement with the exact optimum",
+    "agreement_no_ties": "policy agreement with the exact optimum, near ties left out",
+    "value_rmse": "RMSE of max_a Q against the exact optimal values",
+    "value_max_error": "largest error of max_a Q against the exact optimal values",
+    "greedy_return": "exact expected return of the greedy policy",
+}
+_ROW_COLUMNS = ("episodes", "wall_time", *METRICS, "optimal_return")
+
+
+class AlgorithmUnavailable(RuntimeError):
+    """An algorithm of :data:`ALGORITHMS` whose function this build of fastgym.mc lacks."""
+
+
+# ------------------------------------------------------------------------------ algorithms
+
+
+@dataclasses.dataclass(frozen=True)
+class Algorithm:
+    """A control algorithm of :mod:`fastgym.mc` as the experiments run it.
+
+    ``function`` names the function in ``fastgym.mc``, called as
+    ``function(env, episodes, seed=seed, **params)`` (plus ``on_chunk=`` where it has it) and
+    returning a :class:`fastgym.mc.QTable`. ``params`` are the hyperparameters a grid may vary,
+    with their defaults; ``fixed`` are keywords always passed.
+    """
+
+    name: str
+    function: str
+    params: Mapping[str, Any]
+    description: str
+    fixed: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+
+    def resolve(self) -> Callable[..., Any]:
+        """The function in ``fastgym.mc``; :class:`AlgorithmUnavailable` if it is missing."""
+        from fastgym import mc
+
+        fn = getattr(mc, self.function, None)
+        if fn is None:
+            raise AlgorithmUnavailable(
+                f"algorithm {self.name!r} needs fastgym.mc.{self.function}, which this build of "
+                f"fastgym does not have (available: {', '.join(available_algorithms())})"
+            )
+        return fn
+
+    @property
+    def available(self) -> bool:
+        try:
+            self.resolve()
+        except AlgorithmUnavailable:
+            return False
+        return True
+
+
+#: The algorithms by name. Each takes the hyperparameters listed, with these defaults; any
+#: other keyword of its function can be varied as ``"<algorithm>.<keyword>"`` (e.g.
+#: ``"exploring_starts.alpha"`` for a constant step size instead of sample averages).
+ALGORITHMS: dict[str, Algorithm] = {
+    a.name: a
+    for a in (
+        Algorithm(
+            "constant_alpha",
+            "every_visit_mc_control",
+            {"alpha": 0.01, "gamma": 1.0, "epsilon": 1.0, "epsilon_decay": 0.99999, "epsilon_min": 0.05},
+            "the lecture's every-visit constant-alpha MC control, epsilon-greedy with decay",
+        ),
+        Algorithm(
+            "exploring_starts",
+            "exploring_starts_mc_control",
+            {"gamma": 1.0, "first_visit": True, "initial_value": 0.0},
+            "Monte Carlo ES: exploring starts, greedy episodes, sample averages (Figure 5.2)",
+        ),
+        Algorithm(
+            "on_policy",
+            "on_policy_mc_control",
+            {"epsilon": 0.1, "gamma": 1.0, "first_visit": True, "initial_value": 0.0},
+            "on-policy first-visit MC control of an epsilon-soft policy, sample averages (section 5.4)",
+        ),
+        Algorithm(
+            "off_policy",
+            "off_policy_mc_control",
+            {"epsilon": 0.1, "gamma": 1.0, "weighted": True, "first_visit": False, "initial_value": 0.0},
+            "off-policy MC control by weighted importance sampling, epsilon-greedy behaviour (section 5.7)",
+        ),
+    )
+}
+
+#: Keywords of the algorithms' functions that an experiment sets itself.
+_RESERVED = frozenset({"env", "num_of_episodes", "seed", "on_chunk", "progress", "episode_generator"})
+
+
+def available_algorithms() -> list[str]:
+    """The names in :data:`ALGORITHMS` that this build of fastgym can run."""
+    return [name for name, algo in ALGORITHMS.items() if algo.available]
+
+
+def _algorithm(name: str) -> Algorithm:
+    if name not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {name!r}: expected one of {', '.join(ALGORITHMS)}")
+    return ALGORITHMS[name]
+
+
+# ------------------------------------------------------------------------------ configuration
+
+
+@dataclasses.dataclass
+class ExperimentConfig:
+    """What to run. Every field is saved in ``config.json``.
+
+    Attributes:
+        algorithms: names from :data:`ALGORITHMS`.
+        params: hyperparameter name -> the values to try. Each algorithm gets the product of
+            the values of the hyperparameters it takes (others keep its defaults); a name no
+            chosen algorithm takes is an error. ``"<algorithm>.<keyword>"`` varies a keyword
+            of that algorithm's function only, e.g. ``{"exploring_starts.alpha": [0.01]}``.
+            Values are numbers, strings, booleans or None.
+        seeds: the seeds; every (algorithm, hyperparameters) runs once per seed.
+        episodes: episodes per unit.
+        checkpoints: how many points of each learning curve to record.
+        spacing: ``"linear"`` (evenly spaced checkpoints) or ``"log"`` (evenly spaced in log
+            scale, from ``episodes / 1000``).
+        env: the env id (Blackjack, for the exact reference of :mod:`fastgym.dp`).
+        env_kwargs: keywords for ``fastgym.make`` (e.g. ``{"sab": False, "natural": True}``).
+        ties_within: states where the exact values of sticking and hitting differ by less
+            than this are near ties, left out of ``agreement_no_ties``.
+    """
+
+    algorithms: Sequence[str] = ("constant_alpha",)
+    params: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=dict)
+    seeds: Sequence[int] = (0,)
+    episodes: int = 1_000_000
+    checkpoints: int = 20
+    spacing: str = "linear"
+    env: str = "Blackjack-v1"
+    env_kwargs: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    ties_within: float = 0.01
+
+    def __post_init__(self) -> None:
+        self.algorithms = [str(a) for a in self.algorithms]
+        if not self.algorithms:
+            raise ValueError("algorithms must name at least one algorithm")
+        for name in self.algorithms:
+            _algorithm(name)
+        if len(set(self.algorithms)) != len(self.algorithms):
+            raise ValueError(f"algorithms must be distinct, got {self.algorithms}")
+        self.params = {str(k): _values(k, v) for k, v in dict(self.params).items()}
+        taken = {p for name in self.algorithms for p in ALGORITHMS[name].params}
+        for key in self.params:
+            algo_name, dot, param = key.rpartition(".")
+            if dot:
+                if algo_name not in self.algorithms:
+                    raise ValueError(
+                        f"hyperparameter {key!r} names the algorithm {algo_name!r}, which is not among "
+                        f"the chosen ones ({', '.join(self.algorithms)})"
+                    )
+                _check_keyword(ALGORITHMS[algo_name], param, key)
+            elif key not in taken:
+                raise ValueError(
+                    f"no chosen algorithm takes the hyperparameter {key!r} "
+                    f"(they take: {', '.join(sorted(taken)) or 'none'}; for another keyword of one "
+                    f"algorithm's function write '<algorithm>.{key}')"
+                )
+        self.seeds = [_seed(s) for s in self.seeds]
+        if not self.seeds:
+            raise ValueError("seeds must hold at least one seed")
+        if len(set(self.seeds)) != len(self.seeds):
+            raise ValueError(f"seeds must be distinct, got {self.seeds}")
+        if isinstance(self.episodes, float) and self.episodes.is_integer():
+            self.episodes = int(self.episodes)
+        if isinstance(self.episodes, bool) or not isinstance(self.episodes, numbers.Integral) or self.episodes < 1:
+            raise ValueError(f"episodes must be a positive int, got {self.episodes!r}")
+        self.episodes = int(self.episodes)
+        if isinstance(self.checkpoints, bool) or not isinstance(self.checkpoints, numbers.Integral) or self.checkpoints < 1:
+            raise ValueError(f"checkpoints must be a positive int, got {self.checkpoints!r}")
+        self.checkpoints = int(self.checkpoints)
+        if self.spacing not in ("linear", "log"):
+            raise ValueError(f"spacing must be 'linear' or 'log', got {self.spacing!r}")
+        self.env = str(self.env)
+        self.env_kwargs = dict(self.env_kwargs)
+        self.ties_within = float(self.ties_within)
+
+    def checkpoint_episodes(self) -> list[int]:
+        """The episode counts at which each unit's learning curve is recorded."""
+        n, k = self.episodes, self.checkpoints
+        if self.spacing == "linear":
+            points = [round(n * (i + 1) / k) for i in range(k)]
+        else:
+            low = max(1.0, n / 1000.0)
+            points = [round(x) for x in np.geomspace(low, n, k)] if k > 1 else [n]
+        return sorted({max(1, min(n, int(p))) for p in points} | {n})
+
+    def units(self) -> list[Unit]:
+        """Every unit of the grid, in a fixed order (algorithm, hyperparameters, seed)."""
+        out = []
+        for name in self.algorithms:
+            grid = self._grid(name)
+            for combo in itertools.product(*grid.values()):
+                params = dict(ALGORITHMS[name].params)
+                params.update(zip(grid, combo))
+                for seed in self.seeds:
+                    out.append(Unit(name, tuple(params.items()), seed))
+        return out
+
+    def _grid(self, name: str) -> dict[str, list[Any]]:
+        """The values each varied keyword of algorithm ``name`` takes: its hyperparameters
+        named plainly in ``params``, then its own ``"<name>.<keyword>"`` entries."""
+        grid = {k: self.params[k] for k in ALGORITHMS[name].params if k in self.params}
+        for key, values in self.params.items():
+            algo_name, dot, param = key.rpartition(".")
+            if dot and algo_name == name:
+                grid[param] = values
+        return grid
+
+    def varied(self) -> set[str]:
+        """The keywords some algorithm varies (what the labels show)."""
+        return {key.rpartition(".")[2] for key in self.params}
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "algorithms": list(self.algorithms),
+            "params": {k: list(v) for k, v in self.params.items()},
+            "seeds": list(self.seeds),
+            "episodes": self.episodes,
+            "checkpoints": self.checkpoints,
+            "spacing": self.spacing,
+            "env": self.env,
+            "env_kwargs": dict(self.env_kwargs),
+            "ties_within": self.ties_within,
+        }
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> ExperimentConfig:
+        fields = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in data.items() if k in fields})
+
+    def _curve_settings(self) -> dict[str, Any]:
+        """What every unit's curve depends on besides its own algorithm, params and seed."""
+        data = self.to_json()
+        return {k: data[k] for k in ("episodes", "checkpoints", "spacing", "env", "env_kwargs", "ties_within")}
+
+
+def _check_keyword(algo: Algorithm, param: str, key: str) -> None:
+    if param in _RESERVED:
+        raise ValueError(f"{key!r}: the experiment sets {param!r} itself")
+    if param in algo.params:
+        return
+    try:
+        fn = algo.resolve()
+    except AlgorithmUnavailable:
+        return  # the run will say so
+    names = inspect.signature(fn).parameters
+    if param not in names:
+        keywords = ", ".join(n for n in names if n not in _RESERVED)
+        raise ValueError(f"{key!r}: fastgym.mc.{algo.function} has no keyword {param!r} (it takes {keywords})")
+
+
+def _values(key: str, values: Any) -> list[Any]:
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        values = [values]
+    out = []
+    for v in values:
+        if isinstance(v, np.generic):
+            v = v.item()
+        if not isinstance(v, (bool, int, float, str)) and v is not None:
+            raise TypeError(f"values of {key!r} must be numbers or strings, got {v!r}")
+        out.append(v)
+    if not out:
+        raise ValueError(f"params[{key!r}] must hold at least one value")
+    if len(set(map(repr, out))) != len(out):
+        raise ValueError(f"values of {key!r} must be distinct, got {out}")
+    return out
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    return repr(value) if isinstance(value, str) else str(value)
+
+
+def _seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"a seed must be a non-negative int, got {seed!r}")
+    return int(seed)
+
+
+@dataclasses.dataclass(frozen=True)
+class Unit:
+    """One run: an algorithm with all its hyperparameters, and a seed."""
+
+    algorithm: str
+    params: tuple[tuple[str, Any], ...]
+    seed: int
+
+    def label(self, shown: Iterable[str] | None = None) -> str:
+        """``algorithm(p=v, ...)`` with the hyperparameters named in ``shown`` (default: all),
+        e.g. ``constant_alpha(alpha=0.01)``."""
+        shown = None if shown is None else set(shown)
+        inner = ", ".join(f"{k}={_fmt(v)}" for k, v in self.params if shown is None or k in shown)
+        return f"{self.algorithm}({inner})" if inner else self.algorithm
+
+    @property
+    def key(self) -> str:
+        """The file name of the unit's results (without ``.csv``): readable and unique."""
+        parts = [self.algorithm] + [f"{k}={v!r}" for k, v in self.params] + [f"seed={self.seed}"]
+        return re.sub(r"[^A-Za-z0-9_.=+-]", "_", "__".join(parts))
+
+
+# ------------------------------------------------------------------------------ one unit
+
+
+def greedy_policy(Q: Any) -> dict:
+    """The greedy policy of ``Q`` over every decision state of Blackjack. A state Q never
+    saw sticks (``argmax`` of a row of zeros), except that a sum below 12 hits, as the book's
+    player does automatically: exploring starts begin at sums 12-21 only and never see them."""
+    from fastgym import dp
+
+    policy = Q.greedy_policy()
+    for obs in dp.DECISION_STATES:
+        if obs not in policy:
+            policy[obs] = dp.HIT if obs[0] < 12 else dp.STICK
+    return policy
+
+
+class _Judge:
+    """Measures a Q table against the exact solution."""
+
+    def __init__(self, env: Any, ties_within: float):
+        from fastgym import dp
+
+        self.dp = dp
+        self.env = env
+        self.best = dp.optimal(env)
+        self.ties_within = ties_within
+
+    def __call__(self, Q: Any) -> dict[str, float]:
+        policy = greedy_policy(Q)
+        error = self.best.value_error(Q.state_values())
+        return {
+            "agreement": self.best.agreement(policy),
+            "agreement_no_ties": self.best.agreement(policy, exclude_ties_within=self.ties_within),
+            "value_rmse": error.rmse,
+            "value_max_error": error.max_abs_error,
+            "greedy_return": self.dp.evaluate(self.env, policy).start_value,
+            "optimal_return": self.best.start_value,
+        }
+
+
+def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
+    """Runs one unit and returns its learning curve: one dict per checkpoint with the
+    columns ``episodes``, ``wall_time``, the :data:`METRICS` and ``optimal_return``."""
+    import fastgym
+
+    algo = _algorithm(unit.algorithm)
+    fn = algo.resolve()
+    params = {**dict(unit.params), **dict(algo.fixed)}
+    targets = config.checkpoint_episodes()
+    env = fastgym.make(config.env, **config.env_kwargs)
+    judge = _Judge(env, config.ties_within)
+    rows: list[dict[str, Any]] = []
+
+    def afresh(n: int) -> dict[str, Any]:
+        """A run of ``n`` episodes from the start: the same episodes a longer run begins with."""
+        start = time.perf_counter()
+        Q = fn(fastgym.make(config.env, **config.env_kwargs), n, seed=unit.seed, **params)
+        return {"episodes": n, "wall_time": time.perf_counter() - start, **judge(Q)}
+
+    if "on_chunk" not in inspect.signature(fn).parameters:
+        return [afresh(n) for n in targets]
+
+    pending = list(targets)
+    measuring = [0.0]
+    first_chunk: list[int] = []
+    start = time.perf_counter()
+
+    def on_chunk(done: int, Q: Any) -> None:
+        if not first_chunk:  # checkpoints before the first boundary are run afresh below
+            first_chunk.append(int(done))
+            while pending and pending[0] < done:
+                pending.pop(0)
+        if not pending or done < pending[0]:
+            return
+        t0 = time.perf_counter()
+        while pending and pending[0] <= done:
+            pending.pop(0)
+        rows.append({"episodes": int(done), "wall_time": t0 - start - measuring[0], **judge(Q)})
+        measuring[0] += time.perf_counter() - t0
+
+    Q = fn(env, config.episodes, seed=unit.seed, on_chunk=on_chunk, **params)
+    if not rows or rows[-1]["episodes"] != config.episodes:
+        rows.append({"episodes": config.episodes, "wall_time": time.perf_counter() - start - measuring[0],
+                     **judge(Q)})
+    # Checkpoints before the first chunk boundary (log spacing) would all land on it: run them afresh.
+    early = [n for n in targets if first_chunk and n < first_chunk[0]]
+    if early:
+        rows = [afresh(n) for n in early] + rows
+    return rows
+
+
+def _unit_frame(unit: Unit, rows: list[dict[str, Any]], param_names: Sequence[str]):
+    import pandas as pd
+
+    frame = pd.DataFrame(rows, columns=list(_ROW_COLUMNS))
+    params = dict(unit.params)
+    frame.insert(0, "seed", unit.seed)
+    for i, name in enumerate(param_names):
+        frame.insert(i, name, params.get(name, np.nan))
+    frame.insert(0, "algorithm", unit.algorithm)
+    return frame
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _worker(unit: Unit, config_json: dict[str, Any], units_dir: str) -> str:
+    """Runs ``unit`` and writes its rows to ``units_dir/<key>.csv``, atomically."""
+    config = ExperimentConfig.from_json(config_json)
+    rows = run_unit(unit, config)
+    frame = _unit_frame(unit, rows, [k for k, _ in unit.params])
+    _write_atomic(Path(units_dir) / f"{unit.key}.csv", frame.to_csv(index=False))
+    return unit.key
+
+
+# ------------------------------------------------------------------------------ the grid
+
+
+def _param_columns(config: ExperimentConfig) -> list[str]:
+    """Every hyperparameter of the chosen algorithms, in a stable order."""
+    names: list[str] = []
+    for name in config.algorithms:
+        for p in [*ALGORITHMS[name].params, *config._grid(name)]:
+            if p not in names:
+                names.append(p)
+    return names
+
+
+def plan(config: ExperimentConfig, out: str | os.PathLike) -> tuple[list[Unit], list[Unit]]:
+    """``(done, pending)``: the units of ``config`` whose results are in ``out``, and the rest."""
+    units_dir = Path(out) / "units"
+    done, pending = [], []
+    for unit in config.units():
+        (done if (units_dir / f"{unit.key}.csv").is_file() else pending).append(unit)
+    return done, pending
+
+
+def _check_resume(config: ExperimentConfig, out: Path, resume: bool) -> None:
+    saved_path = out / "config.json"
+    if not saved_path.is_file():
+        if (out / "units").is_dir() and any((out / "units").glob("*.csv")) and not resume:
+            raise FileExistsError(f"{out} holds results of another run: pass resume=True (--resume) or another folder")
+        return
+    if not resume:
+        raise FileExistsError(
+            f"{out} already holds an experiment (config.json): pass resume=True (--resume) to "
+            "continue it, or choose another output folder"
+        )
+    saved = json.loads(saved_path.read_text())
+    old = ExperimentConfig.from_json(saved["config"])._curve_settings()
+    new = config._curve_settings()
+    changed = {k: (old[k], new[k]) for k in new if old[k] != new[k]}
+    if changed:
+        listed = ", ".join(f"{k}: {a!r} -> {b!r}" for k, (a, b) in changed.items())
+        raise ValueError(
+            f"cannot resume {out}: the saved curves were recorded with other settings ({listed}); "
+            "use another output folder"
+        )
+
+
+def run_experiment(
+    config: ExperimentConfig,
+    out: str | os.PathLike,
+    *,
+    workers: int | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    executor: str = "process",
+):
+    """Runs every unit of ``config`` not yet in ``out`` and returns the whole tidy table.
+
+    Args:
+        config: the grid.
+        out: the output folder (made if missing): ``config.json``, ``units/``, ``results.csv``.
+        workers: parallel workers (default: the CPUs this process may use); ``0`` or ``1``
+            runs the units one after another in this process.
+        resume: continue the experiment already in ``out``: units with a result file are
+            skipped. Without it, a folder that holds an experiment is an error.
+        progress: show a progress bar over the units.
+        executor: ``"process"`` (a process pool) or ``"thread"`` (a thread pool: the native
+            algorithms release the interpreter lock while they play).
+
+    Returns:
+        A :class:`pandas.DataFrame`, one row per (unit, checkpoint) (see the module docstring),
+        also saved as ``out/results.csv``.
+    """
+    import pandas as pd  # noqa: F401  (fail early if the "experiments" extra is missing)
+
+    out = Path(out)
+    if executor not in ("process", "thread"):
+        raise ValueError(f"executor must be 'process' or 'thread', got {executor!r}")
+    for name in config.algorithms:
+        ALGORITHMS[name].resolve()
+    _check_resume(config, out, resume)
+    units_dir = out / "units"
+    units_dir.mkdir(parents=True, exist_ok=True)
+    for stale in units_dir.glob(".*.tmp-*"):  # a unit interrupted while being written
+        stale.unlink(missing_ok=True)
+
+    from fastgym import dp
+    import fastgym
+
+    env = fastgym.make(config.env, **config.env_kwargs)
+    done, pending = plan(config, out)
+    meta = {
+        "config": config.to_json(),
+        "checkpoint_episodes": config.checkpoint_episodes(),
+        "optimal_return": dp.optimal(env).start_value,
+        "units": [u.key for u in config.units()],
+        "fastgym": fastgym.__version__,
+    }
+    _write_atomic(out / "config.json", json.dumps(meta, indent=2) + "\n")
+
+    if workers is None:
+        workers = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    workers = max(0, int(workers))
+    bar = None
+    if progress and pending:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(pending), desc="experiment units", unit="unit")
+    cfg = config.to_json()
+    try:
+        if workers <= 1 or len(pending) <= 1:
+            for unit in pending:
+                _worker(unit, cfg, str(units_dir))
+                if bar is not None:
+                    bar.update(1)
+        else:
+            pool_cls = (concurrent.futures.ProcessPoolExecutor if executor == "process"
+                        else concurrent.futures.ThreadPoolExecutor)
+            with pool_cls(max_workers=min(workers, len(pending))) as pool:
+                futures = [pool.submit(_worker, unit, cfg, str(units_dir)) for unit in pending]
+                try:
+                    for future in concurrent.futures.as_completed(futures):
+                        future.result()
+                        if bar is not None:
+                            bar.update(1)
+                except BaseException:
+                    for f in futures:
+                        f.cancel()
+                    raise
+    finally:
+        if bar is not None:
+            bar.close()
+
+    table = load_results(out, config)
+    _write_atomic(out / "results.csv", table.to_csv(index=False))
+    table.attrs["ran"] = [u.key for u in pending]
+    table.attrs["skipped"] = [u.key for u in done]
+    return table
+
+
+def load_results(out: str | os.PathLike, config: ExperimentConfig | None = None):
+    """The tidy table of the units in ``out`` (of ``config``'s grid, by default the saved
+    configuration's), read from their files; units not run yet are simply absent."""
+    import pandas as pd
+
+    out = Path(out)
+    if config is None:
+        config = ExperimentConfig.from_json(json.loads((out / "config.json").read_text())["config"])
+    columns = _param_columns(config)
+    frames = []
+    for unit in config.units():
+        path = out / "units" / f"{unit.key}.csv"
+        if path.is_file():
+            frame = pd.read_csv(path)
+            frame.insert(1, "label", unit.label(config.varied()))
+            frames.append(frame)
+    head = ["algorithm", "label", *columns, "seed"]
+    if not frames:
+        return pd.DataFrame(columns=head + list(_ROW_COLUMNS))
+    table = pd.concat(frames, ignore_index=True)
+    for name in columns:
+        if name not in table:
+            table[name] = np.nan
+    return table[head + list(_ROW_COLUMNS)]
+
+
+# ------------------------------------------------------------------------------ pictures
+
+
+def plot_experiment(
+    table,
+    metric: str = "agreement",
+    *,
+    x: str = "episodes",
+    by: str = "label",
+    ax=None,
+    band: Any = None,
+    logx: bool | None = None,
+    title: str | None = None,
+):
+    """Learning curves from an experiment's table: one line per ``by`` group (default: each
+    algorithm with its hyperparameters), the mean over seeds with a 95% confidence band
+    (:func:`fastgym.plot.plot_learning_curve`).
+
+    Args:
+        table: the DataFrame of :func:`run_experiment` / :func:`load_results`.
+        metric: a column, e.g. ``"agreement"``, ``"value_rmse"``, ``"greedy_return"``,
+            ``"wall_time"``.
+        x: the x-axis column, ``"episodes"`` or ``"wall_time"`` (then each curve's x is the
+            mean wall time over seeds at each checkpoint).
+        by: the column that names the curves.
+        ax: draw into these axes; a new figure otherwise.
+        band: as in ``plot_learning_curve`` (default: a 95% CI with two or more seeds).
+        logx: log x-axis (default: when the checkpoints span more than two decades).
+        title: the axes' title.
+
+    Returns:
+        The :class:`matplotlib.figure.Figure`. For ``greedy_return`` the exact optimal return
+        is drawn as a dashed line.
+    """
+    from fastgym import plot
+
+    for col in (metric, x, by, "seed", "episodes"):
+        if col not in table.columns:
+            raise ValueError(f"the table has no column {col!r} (columns: {', '.join(map(str, table.columns))})")
+    if len(table) == 0:
+        raise ValueError("the table is empty: no unit has finished yet")
+    fig = None
+    for name, group in table.groupby(by, sort=False, dropna=False):
+        wide = group.pivot_table(index="seed", columns="episodes", values=metric, aggfunc="mean")
+        if x == "episodes":
+            xs = wide.columns.to_numpy(dtype=float)
+        else:
+            xs = (group.pivot_table(index="seed", columns="episodes", values=x, aggfunc="mean")
+                  .mean(axis=0).to_numpy(dtype=float))
+        fig = plot.plot_learning_curve(
+            xs, wide.to_numpy(dtype=float), label=str(name), ax=ax, band=band,
+            xlabel="Episodes" if x == "episodes" else "Wall time (s)" if x == "wall_time" else x,
+            ylabel=METRICS.get(metric, metric).capitalize(),
+        )
+        ax = fig.axes[0] if ax is None else ax
+    if metric == "greedy_return" and "optimal_return" in table:
+        ax.axhline(float(table["optimal_return"].iloc[0]), color="black", linestyle="--",
+                   linewidth=1, label="optimal policy (exact)")
+        ax.legend(frameon=False)
+    xs_all = table[x].to_numpy(dtype=float)
+    positive = xs_all[xs_all > 0]
+    if logx is None:
+        logx = positive.size > 0 and positive.max() / positive.min() > 100
+    if logx:
+        ax.set_xscale("log")
+    if title:
+        ax.set_title(title)
+    return fig

@@ -1,0 +1,277 @@
+"""fastgym.experiment: grids of algorithms x hyperparameters x seeds, their tidy table,
+resuming without repeating finished units, and reproducibility."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pd = pytest.importorskip("pandas")
+
+from fastgym import dp, experiment as ex, mc  # noqa: E402
+
+COLUMNS_AFTER_PARAMS = ["seed", "episodes", "wall_time", "agreement", "agreement_no_ties",
+                        "value_rmse", "value_max_error", "greedy_return", "optimal_return"]
+#: Everything but the wall time is a function of the configuration and the seed.
+DETERMINISTIC = [c for c in COLUMNS_AFTER_PARAMS if c != "wall_time"]
+
+
+def small(**kw):
+    base = dict(algorithms=["constant_alpha"], params={"alpha": [0.02, 0.005]}, seeds=[0, 1],
+                episodes=20_000, checkpoints=4)
+    base.update(kw)
+    return ex.ExperimentConfig(**base)
+
+
+def mtimes(folder):
+    return {p.name: p.stat().st_mtime_ns for p in (folder / "units").glob("*.csv")}
+
+
+def test_grid_is_the_product_of_values_and_seeds():
+    config = small(seeds=[0, 1, 2])
+    units = config.units()
+    assert len(units) == 2 * 3
+    assert [dict(u.params)["alpha"] for u in units] == [0.02] * 3 + [0.005] * 3
+    assert [u.seed for u in units] == [0, 1, 2] * 2
+    # the defaults of the other hyperparameters are filled in, and keys are unique file names
+    assert dict(units[0].params)["epsilon_min"] == ex.ALGORITHMS["constant_alpha"].params["epsilon_min"]
+    assert len({u.key for u in units}) == len(units)
+    assert all("/" not in u.key and " " not in u.key for u in units)
+    assert units[0].label(config.params) == "constant_alpha(alpha=0.02)"
+    assert config.checkpoint_episodes() == [5_000, 10_000, 15_000, 20_000]
+    log = small(episodes=100_000, checkpoints=4, spacing="log").checkpoint_episodes()
+    assert log[0] == 100 and log[-1] == 100_000 and log == sorted(log)
+
+
+@pytest.mark.parametrize("kw,message", [
+    (dict(algorithms=["nope"]), "unknown algorithm 'nope'"),
+    (dict(params={"beta": [1]}), "no chosen algorithm takes the hyperparameter 'beta'"),
+    (dict(seeds=[0, 0]), "seeds must be distinct"),
+    (dict(seeds=[-1]), "non-negative"),
+    (dict(episodes=0), "episodes must be a positive int"),
+    (dict(spacing="cubic"), "spacing must be"),
+    (dict(params={"alpha": []}), "at least one value"),
+])
+def test_bad_configurations_are_refused(kw, message):
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        small(**kw)
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """One small experiment, run on a process pool."""
+    out = tmp_path_factory.mktemp("exp")
+    config = small()
+    table = ex.run_experiment(config, out, workers=2, progress=False)
+    return config, out, table
+
+
+def test_tidy_table(finished):
+    config, out, table = finished
+    params = list(ex.ALGORITHMS["constant_alpha"].params)
+    assert list(table.columns) == ["algorithm", "label", *params, *COLUMNS_AFTER_PARAMS]
+    assert len(table) == len(config.units()) * len(config.checkpoint_episodes())
+    assert not table.duplicated(["label", "seed", "episodes"]).any()
+    assert set(table["label"]) == {"constant_alpha(alpha=0.02)", "constant_alpha(alpha=0.005)"}
+    for _, curve in table.groupby(["label", "seed"]):
+        assert list(curve["episodes"]) == config.checkpoint_episodes()
+        assert curve["wall_time"].is_monotonic_increasing and (curve["wall_time"] >= 0).all()
+    assert table["agreement"].between(0, 1).all() and table["agreement_no_ties"].between(0, 1).all()
+    best = dp.optimal(sab=True)
+    assert (table["optimal_return"] == best.start_value).all()
+    assert (table["greedy_return"] <= best.start_value + 1e-12).all()
+    assert (table["value_rmse"] <= table["value_max_error"] + 1e-12).all()
+    # learning happens: the last checkpoint beats the first, on average
+    first = table[table["episodes"] == 5_000]["agreement"].mean()
+    last = table[table["episodes"] == 20_000]["agreement"].mean()
+    assert last > first
+    # saved beside it: the same table, and the configuration
+    saved = pd.read_csv(out / "results.csv")
+    pd.testing.assert_frame_equal(saved, table, check_dtype=False)
+    meta = json.loads((out / "config.json").read_text())
+    assert meta["config"]["episodes"] == 20_000 and meta["config"]["params"] == {"alpha": [0.02, 0.005]}
+    assert meta["units"] == [u.key for u in config.units()]
+    assert meta["optimal_return"] == best.start_value
+    pd.testing.assert_frame_equal(ex.load_results(out), table, check_dtype=False)
+
+
+def test_results_match_the_library_for_the_same_seed(finished):
+    config, out, table = finished
+    unit = config.units()[1]
+    import fastgym
+
+    env = fastgym.make("Blackjack-v1")
+    Q = mc.every_visit_mc_control(env, config.episodes, seed=unit.seed, **dict(unit.params))
+    best = dp.optimal(env)
+    row = table[(table["label"] == unit.label(config.params)) & (table["seed"] == unit.seed)].iloc[-1]
+    assert row["agreement"] == best.agreement(Q.greedy_policy())
+    assert row["greedy_return"] == pytest.approx(dp.evaluate(env, Q.greedy_policy()).start_value, abs=1e-15)
+    assert row["value_rmse"] == pytest.approx(best.value_error(Q.state_values()).rmse, abs=1e-15)
+
+
+def test_same_seed_same_results_in_process_and_in_threads(finished, tmp_path):
+    config, _, table = finished
+    serial = ex.run_experiment(config, tmp_path / "serial", workers=0, progress=False)
+    threads = ex.run_experiment(config, tmp_path / "threads", workers=2, executor="thread", progress=False)
+    for other in (serial, threads):
+        pd.testing.assert_frame_equal(other[DETERMINISTIC], table[DETERMINISTIC])
+
+
+def test_resume_skips_finished_units_and_runs_the_rest(finished, tmp_path):
+    config, out, table = finished
+    import shutil
+
+    copy = tmp_path / "exp"
+    shutil.copytree(out, copy)
+    before = mtimes(copy)
+
+    # everything done: nothing runs, nothing is rewritten
+    again = ex.run_experiment(config, copy, resume=True, workers=2, progress=False)
+    assert again.attrs["ran"] == [] and len(again.attrs["skipped"]) == len(config.units())
+    assert mtimes(copy) == before
+    pd.testing.assert_frame_equal(again, table, check_dtype=False)
+
+    # an interrupted run: one unit never finished, another was being written
+    lost = config.units()[2]
+    (copy / "units" / f"{lost.key}.csv").unlink()
+    stale = copy / "units" / f".{config.units()[3].key}.csv.tmp-12345"
+    stale.write_text("half a fil")
+    done, pending = ex.plan(config, copy)
+    assert pending == [lost] and len(done) == len(config.units()) - 1
+    resumed = ex.run_experiment(config, copy, resume=True, workers=2, progress=False)
+    assert resumed.attrs["ran"] == [lost.key]
+    assert not stale.exists()
+    after = mtimes(copy)
+    assert {k: v for k, v in after.items() if k != f"{lost.key}.csv"} == {
+        k: v for k, v in before.items() if k != f"{lost.key}.csv"}
+    assert len(resumed) == len(table) and not resumed.duplicated(["label", "seed", "episodes"]).any()
+    pd.testing.assert_frame_equal(resumed[DETERMINISTIC], table[DETERMINISTIC])
+
+    # the grid may grow: only the new seed runs
+    grown = small(seeds=[0, 1, 2])
+    more = ex.run_experiment(grown, copy, resume=True, workers=2, progress=False)
+    assert sorted(more.attrs["ran"]) == sorted(u.key for u in grown.units() if u.seed == 2)
+    assert len(more) == len(grown.units()) * 4
+
+
+def test_an_existing_experiment_needs_resume_and_the_same_curve_settings(finished):
+    config, out, _ = finished
+    with pytest.raises(FileExistsError, match="resume"):
+        ex.run_experiment(config, out, progress=False)
+    with pytest.raises(ValueError, match="episodes: 20000 -> 40000"):
+        ex.run_experiment(small(episodes=40_000), out, resume=True, progress=False)
+
+
+def test_an_algorithm_without_on_chunk_is_run_afresh_to_each_checkpoint(finished, tmp_path, monkeypatch):
+    config, _, table = finished
+
+    def no_chunks(env, num_of_episodes, alpha, gamma, epsilon, epsilon_decay, epsilon_min, *, seed):
+        return mc.every_visit_mc_control(env, num_of_episodes, alpha=alpha, gamma=gamma, epsilon=epsilon,
+                                         epsilon_decay=epsilon_decay, epsilon_min=epsilon_min, seed=seed)
+
+    monkeypatch.setattr(mc, "constant_alpha_without_chunks", no_chunks, raising=False)
+    algo = ex.ALGORITHMS["constant_alpha"]
+    monkeypatch.setitem(ex.ALGORITHMS, "plain", ex.Algorithm("plain", "constant_alpha_without_chunks",
+                                                             algo.params, "the same, without on_chunk"))
+    plain = ex.run_experiment(small(algorithms=["plain"]), tmp_path, workers=0, progress=False)
+    # checkpoints fall on chunk boundaries here, so both ways see exactly the same episodes
+    pd.testing.assert_frame_equal(plain[DETERMINISTIC], table[DETERMINISTIC])
+
+
+def test_unavailable_algorithms_are_named():
+    missing = ex.Algorithm("future", "no_such_function", {}, "not written yet")
+    with pytest.raises(ex.AlgorithmUnavailable, match="fastgym.mc.no_such_function"):
+        missing.resolve()
+    assert "constant_alpha" in ex.available_algorithms()
+
+
+@pytest.mark.parametrize("name", [n for n in ex.ALGORITHMS if n != "constant_alpha"])
+def test_every_registered_algorithm_runs(name, tmp_path):
+    algo = ex.ALGORITHMS[name]
+    if not algo.available:
+        pytest.skip(f"fastgym.mc.{algo.function} is not in this build (part 1 of the Monte Carlo chapter)")
+    config = ex.ExperimentConfig(algorithms=[name], seeds=[0, 1], episodes=20_000, checkpoints=2)
+    table = ex.run_experiment(config, tmp_path, workers=2, progress=False)
+    assert len(table) == 2 * 2 and table["agreement"].between(0, 1).all()
+    again = ex.run_experiment(config, tmp_path / "again", workers=0, progress=False)
+    pd.testing.assert_frame_equal(again[DETERMINISTIC], table[DETERMINISTIC])
+
+
+def test_plot_experiment(finished):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    _, _, table = finished
+    fig = ex.plot_experiment(table, metric="agreement")
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == list(dict.fromkeys(table["label"]))
+    assert len(ax.lines) == 2 and len(ax.collections) == 2  # a line and a CI band per label
+    fig = ex.plot_experiment(table, metric="greedy_return", x="wall_time")
+    assert fig.axes[0].get_xlabel() == "Wall time (s)"
+    assert any(line.get_linestyle() == "--" for line in fig.axes[0].lines)  # the optimum
+    with pytest.raises(ValueError, match="no column 'speed'"):
+        ex.plot_experiment(table, metric="speed")
+
+
+def test_command_line(tmp_path, capsys):
+    from fastgym import cli
+
+    out = tmp_path / "cli"
+    args = ["experiment", "--alpha", "0.02,0.005", "--seeds", "0-1", "--episodes", "2e4", "--checkpoints", "4",
+            "--out", str(out), "--no-progress", "--workers", "2"]
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    first = subprocess.run([sys.executable, "-m", "fastgym", *args], capture_output=True, text=True,
+                           timeout=120, env=env)
+    assert first.returncode == 0, first.stderr
+    assert "4 runs (0 already done)" in first.stdout and "constant_alpha(alpha=0.02)" in first.stdout
+    for name in ("results.csv", "config.json", "agreement.png", "value_rmse.png", "greedy_return.png"):
+        assert (out / name).stat().st_size > 0
+    assert len(pd.read_csv(out / "results.csv")) == 4 * 4
+
+    assert cli.main(args) == 2
+    assert "--resume" in capsys.readouterr().err
+    before = mtimes(out)
+    assert cli.main(args + ["--resume", "--seeds", "0-2", "--no-plots"]) == 0
+    assert "6 runs (4 already done)" in capsys.readouterr().out
+    after = mtimes(out)
+    assert all(after[k] == v for k, v in before.items()) and len(after) == 6
+
+    # other algorithms' keywords, scoped to one algorithm; None and booleans from the text
+    assert cli.main(["experiment", "--algorithms", "constant_alpha,exploring_starts", "--alpha", "0.02",
+                     "--param", "exploring_starts.alpha=none,0.05", "--first-visit", "true", "--seeds", "0",
+                     "--episodes", "2e4", "--checkpoints", "2", "--out", str(tmp_path / "scoped"),
+                     "--no-progress", "--no-plots", "--workers", "0"]) == 0
+    table = pd.read_csv(tmp_path / "scoped" / "results.csv")
+    assert sorted(set(table["label"])) == [
+        "constant_alpha(alpha=0.02)", "exploring_starts(first_visit=True, alpha=0.05)",
+        "exploring_starts(first_visit=True, alpha=None)"]
+
+    with pytest.raises(SystemExit):
+        cli.main(["experiment", "--seeds", "3-1"])
+    assert "expected seeds such as 0-9" in capsys.readouterr().err
+    assert cli.main(["experiment", "--param", "beta=1", "--out", str(tmp_path / "x")]) == 2
+    assert "no chosen algorithm takes the hyperparameter 'beta'" in capsys.readouterr().err
+
+
+def test_log_spacing_records_the_early_checkpoints_exactly(tmp_path):
+    config = small(params={}, seeds=[0], episodes=100_000, checkpoints=6, spacing="log")
+    targets = config.checkpoint_episodes()
+    assert targets == [100, 398, 1585, 6310, 25119, 100_000]
+    table = ex.run_experiment(config, tmp_path, workers=0, progress=False)
+    recorded = list(table["episodes"])
+    # before the first chunk of on_chunk (1,000 episodes here): runs afresh, exactly on target;
+    # later: the first chunk boundary at or after each target
+    assert recorded[:2] == [100, 398] and recorded[-1] == 100_000
+    assert all(r >= t and r - t < 1000 for r, t in zip(recorded, targets))
+
+
+def test_greedy_policy_completes_the_states_q_never_saw():
+    import fastgym
+
+    Q = mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1"), 1000, seed=0)
+    policy = ex.greedy_policy(Q)
+    assert set(policy) == set(dp.DECISION_STATES)
+    assert all(policy[s] == dp.HIT for s in dp.DECISION_STATES if s[0] < 12)  # ES never starts there
+    assert all(policy[s] == a for s, a in Q.greedy_policy().items() if s in policy)
