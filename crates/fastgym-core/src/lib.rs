@@ -5,3 +5,4 @@ pub mod envs;
 pub mod render;
 pub mod rng;
 pub mod tabular;
+pub mod vector;

@@ -7,26 +7,40 @@ mod acrobot;
 mod action;
 mod blackjack;
 mod cartpole;
+mod cliff_walking;
 mod dp;
 mod errors;
+mod fused;
+mod frozen_lake;
+mod infinite_variance;
 mod mc;
 mod mountain_car;
 mod pendulum;
 mod render;
 mod rng;
 mod slot;
+mod taxi;
+mod td;
+mod vector;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     rng::register(m)?;
     m.add_class::<blackjack::PyBlackjack>()?;
+    infinite_variance::register(m)?;
     mc::register(m)?;
+    fused::register(m)?;
     dp::register(m)?;
     render::register(m)?;
     cartpole::register(m)?;
     mountain_car::register(m)?;
     acrobot::register(m)?;
     pendulum::register(m)?;
+    frozen_lake::register(m)?;
+    cliff_walking::register(m)?;
+    taxi::register(m)?;
+    td::register(m)?;
+    vector::register(m)?;
     Ok(())
 }
