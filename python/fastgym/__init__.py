@@ -6,8 +6,10 @@ pictures a course on them needs.
 >>> obs, info = env.reset(seed=0)
 """
 
-from fastgym import _core, error, spaces
+from fastgym import _core, atari, error, spaces
 from fastgym.registration import make, pprint_registry, register, registry, spec
+from fastgym import vector as _vector
+from fastgym.vector import make_vec
 
 __version__ = _core.__version__
 
@@ -17,21 +19,29 @@ register(
     entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv",
     kwargs={"sab": True, "natural": False},
 )
+# fastgym's own: the one-state MDP of Sutton & Barto's Example 5.5 (no time limit).
+register(
+    id="InfiniteVariance-v0",
+    entry_point="fastgym.envs.toy_text.infinite_variance:InfiniteVarianceEnv",
+)
 register(
     id="CartPole-v0",
     entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
+    vector_entry_point=_vector.entry_point("CartPole-v0"),
     max_episode_steps=200,
     reward_threshold=195.0,
 )
 register(
     id="CartPole-v1",
     entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
+    vector_entry_point=_vector.entry_point("CartPole-v1"),
     max_episode_steps=500,
     reward_threshold=475.0,
 )
 register(
     id="MountainCar-v0",
     entry_point="fastgym.envs.classic_control.mountain_car:MountainCarEnv",
+    vector_entry_point=_vector.entry_point("MountainCar-v0"),
     max_episode_steps=200,
     reward_threshold=-110.0,
 )
@@ -49,8 +59,45 @@ register(
 register(
     id="Acrobot-v1",
     entry_point="fastgym.envs.classic_control.acrobot:AcrobotEnv",
+    vector_entry_point=_vector.entry_point("Acrobot-v1"),
     reward_threshold=-100.0,
     max_episode_steps=500,
 )
+# Toy text: FrozenLake and CliffWalking, with Gymnasium 1.4's ids, keywords and limits.
+register(
+    id="FrozenLake-v1",
+    entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
+    vector_entry_point=_vector.entry_point("FrozenLake-v1"),
+    kwargs={"map_name": "4x4"},
+    max_episode_steps=100,
+    reward_threshold=0.70,
+)
+register(
+    id="FrozenLake8x8-v1",
+    entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
+    vector_entry_point=_vector.entry_point("FrozenLake8x8-v1"),
+    kwargs={"map_name": "8x8"},
+    max_episode_steps=200,
+    reward_threshold=0.85,
+)
+register(
+    id="CliffWalking-v1",
+    entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
+    vector_entry_point=_vector.entry_point("CliffWalking-v1"),
+)
+register(
+    id="CliffWalkingSlippery-v1",
+    entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
+    vector_entry_point=_vector.entry_point("CliffWalkingSlippery-v1"),
+    kwargs={"is_slippery": True},
+)
+# Taxi: Gymnasium 1.4 registers only Taxi-v4 (its Taxi-v3 is deprecated).
+register(
+    id="Taxi-v4",
+    entry_point="fastgym.envs.toy_text.taxi:TaxiEnv",
+    vector_entry_point=_vector.entry_point("Taxi-v4"),
+    reward_threshold=8,
+    max_episode_steps=200,
+)
 
-__all__ = ["make", "register", "spec", "pprint_registry", "registry", "spaces", "error", "__version__"]
+__all__ = ["make", "make_vec", "register", "spec", "pprint_registry", "registry", "spaces", "error", "__version__"]

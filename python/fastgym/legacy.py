@@ -174,6 +174,9 @@ class LegacyEnv:
         base = self.env.unwrapped
         if hasattr(base, "_seed"):  # a fastgym env: its core owns the generator
             base._seed(seed)
+        elif hasattr(base, "seed_game"):  # ale-py's AtariEnv: seeds its emulator and generator
+            base.seed_game(seed)
+            base.load_game()
         else:
             from gymnasium.utils import seeding
 
@@ -326,7 +329,7 @@ def make(id: str, **kwargs: Any) -> LegacyEnv:
         )
     old = _OLD_IDS.get(id)
     if old is None:
-        if id not in registration.registry:
+        if id not in registration.registry and not registration.lazy_register(id):  # Atari: on demand
             message = f"fastgym.legacy has no environment {id!r}.{suggestion(id, env_ids())}"
             raise UnknownEnv(message + " fastgym.legacy.env_ids() lists them all.")
         old = _OldId(id)

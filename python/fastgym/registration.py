@@ -54,6 +54,8 @@ def spec(id: str) -> EnvSpec:
         raise TypeError(f"an env id is a string such as 'Blackjack-v1', got {type(id).__name__}")
     key = id[len(NAMESPACE) + 1 :] if id.startswith(NAMESPACE + "/") else id
     found = registry.get(key)
+    if found is None and lazy_register(key):
+        found = registry.get(key)
     if found is not None:
         return found
     message = f"fastgym has no environment {id!r}."
@@ -106,6 +108,30 @@ def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
     return fuse(gymnasium.make(env_spec, **kwargs))
 
 
+def lazy_register(id: str) -> bool:
+    """Registers the family of envs ``id`` belongs to if it is one registered on demand (the
+    Atari games: their registration imports ale-py). Returns whether it did.
+
+    Raises:
+        fastgym.atari.AtariNotInstalled: an Atari id without the ``atari`` extra.
+    """
+    from fastgym import atari
+
+    if not atari.is_atari_id(id):
+        return False
+    atari.register_envs(id)
+    return True
+
+
 def pprint_registry(*, num_cols: int = 3, disable_print: bool = False) -> str | None:
-    """Prints fastgym's env ids grouped by family, as ``gymnasium.pprint_registry`` does."""
-    return gymnasium.pprint_registry(registry, num_cols=num_cols, disable_print=disable_print)
+    """Prints fastgym's env ids grouped by family, as ``gymnasium.pprint_registry`` does, and
+    then the Atari games (a summary: there are hundreds of ids)."""
+    from fastgym import atari
+
+    own = {key: s for key, s in registry.items() if not atari._is_atari_spec(s)}
+    text = gymnasium.pprint_registry(own, num_cols=num_cols, disable_print=True)
+    text += "\n" + atari.pprint_section(num_cols)
+    if disable_print:
+        return text
+    print(text)
+    return None
