@@ -102,6 +102,36 @@ class CoreEnv(gym.Env):
         if self.render_mode != "human" and type(self).step is CoreEnv.step:
             self.__dict__["step"] = self._core.step
 
+    # -- rendering ---------------------------------------------------------------------
+    def render(self):
+        """Draws the env as ``render_mode`` asks: ``"rgb_array"`` returns a frame (an
+        ``(height, width, 3)`` uint8 array drawn by the core), ``"human"`` shows it in a
+        window, ``"ansi"`` returns text where the env has it. With no render mode it warns
+        and returns None, as Gymnasium's envs do."""
+        if self.render_mode is None:
+            env_id = self.spec.id if self.spec is not None else type(self).__name__
+            gym.logger.warn(
+                "You are calling render method without specifying any render mode. "
+                "You can specify the render_mode at initialization, "
+                f'e.g. fastgym.make("{env_id}", render_mode="rgb_array")'
+            )
+            return None
+        if self.render_mode == "ansi":
+            return self._ansi()
+        frame = self._frame()
+        if frame is None or self.render_mode != "human":
+            return frame
+        self._show(frame)
+        return None
+
+    def _frame(self) -> np.ndarray | None:
+        """The ``rgb_array`` frame of the current state (each env's core draws it)."""
+        return self._core.render()
+
+    def _ansi(self) -> str:
+        """The ``ansi`` text of the current state, for envs that have one."""
+        raise NotImplementedError(f"{type(self).__name__} has no ansi rendering")
+
     # -- the human window --------------------------------------------------------------
     def _show(self, frame: np.ndarray) -> None:
         if self._window is None:

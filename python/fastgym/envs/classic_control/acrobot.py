@@ -283,24 +283,8 @@ class AcrobotEnv(CoreEnv):
         return terminal
 
     # -- the picture ---------------------------------------------------------------------
-    def render(self):
-        """The picture of the state as ``render_mode`` asks (see the class docstring);
-        None before the first reset."""
-        if self.render_mode is None:
-            env_id = self.spec.id if self.spec is not None else "Acrobot-v1"
-            gym.logger.warn(
-                "You are calling render method without specifying any render mode. "
-                "You can specify the render_mode at initialization, "
-                f'e.g. gym.make("{env_id}", render_mode="rgb_array")'
-            )
-            return None
-        frame = self._core.render(int(self.SCREEN_DIM))
-        if frame is None:
-            return None
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
-        return frame
+    def _frame(self):
+        return self._core.render(int(self.SCREEN_DIM))
 
     def close(self) -> None:
         if self._window is not None:

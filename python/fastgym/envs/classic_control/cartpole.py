@@ -33,15 +33,6 @@ def _check_render_mode(env: gym.Env, render_mode: str | None) -> None:
         raise ValueError(f"render_mode={render_mode!r} is not one of {env.metadata['render_modes']} or None")
 
 
-def _warn_no_render_mode(env: gym.Env, default_id: str) -> None:
-    env_id = env.spec.id if env.spec is not None else default_id
-    gym.logger.warn(
-        "You are calling render method without specifying any render mode. "
-        "You can specify the render_mode at initialization, "
-        f'e.g. fastgym.make("{env_id}", render_mode="rgb_array")'
-    )
-
-
 class CartPoleEnv(CoreEnv):
     """
     Cart-pole: balance a pole on a cart by pushing the cart left or right.
@@ -196,18 +187,6 @@ class CartPoleEnv(CoreEnv):
             self.render()
         return obs, {}
 
-    def render(self):
-        """Draws the cart and pole as ``render_mode`` asks (None before the first reset)."""
-        if self.render_mode is None:
-            _warn_no_render_mode(self, "CartPole-v1")
-            return None
-        frame = self._core.render()
-        if frame is None:
-            return None
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
-        return frame
 
     def close(self) -> None:
         super().close()

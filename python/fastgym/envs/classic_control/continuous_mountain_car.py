@@ -9,7 +9,7 @@ from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv
-from fastgym.envs.classic_control.cartpole import _check_render_mode, _warn_no_render_mode
+from fastgym.envs.classic_control.cartpole import _check_render_mode
 from fastgym.envs.classic_control.mountain_car import MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW, _constant
 from fastgym.error import ResetNeeded
 
@@ -165,17 +165,10 @@ class Continuous_MountainCarEnv(CoreEnv):
             self.render()
         return obs, {}
 
-    def render(self):
-        """Draws the valley, the car and the flag as ``render_mode`` asks."""
-        if self.render_mode is None:
-            _warn_no_render_mode(self, "MountainCarContinuous-v0")
-            return None
+    def _frame(self):
         frame = self._core.render()
         if frame is None:
             raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
         return frame
 
     def close(self) -> None:

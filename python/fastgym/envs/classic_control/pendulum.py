@@ -213,22 +213,10 @@ class PendulumEnv(CoreEnv):
         return obs
 
     # -- the picture ---------------------------------------------------------------------
-    def render(self):
-        """The picture of the state as ``render_mode`` asks (see the class docstring)."""
-        if self.render_mode is None:
-            env_id = self.spec.id if self.spec is not None else "Pendulum-v1"
-            gym.logger.warn(
-                "You are calling render method without specifying any render mode. "
-                "You can specify the render_mode at initialization, "
-                f'e.g. gym.make("{env_id}", render_mode="rgb_array")'
-            )
-            return None
+    def _frame(self):
         frame = self._core.render(int(self.screen_dim))
         if frame is None:
             raise ResetNeeded("Call reset before rendering PendulumEnv.")
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
         return frame
 
     def close(self) -> None:

@@ -165,26 +165,17 @@ class BlackjackEnv(CoreEnv):
             raise gym.error.ResetNeeded("the game has not been dealt yet: call reset() first")
         return hands
 
-    def render(self):
-        """Draws the table as ``render_mode`` asks (see the class docstring)."""
-        if self.render_mode is None:
-            gym.logger.warn(
-                "You are calling render method without specifying any render mode. "
-                'You can specify the render_mode at initialization, e.g. fastgym.make("Blackjack-v1", '
-                'render_mode="rgb_array")'
-            )
-            return None
-        player, dealer, card = self._hands()
+    def _frame(self):
+        card = self._hands()[2]  # raises ResetNeeded before the first deal
         player_sum, dealer_value, usable = self._core.obs()
-        if self.render_mode == "ansi":
-            return self._ansi(player, dealer, card, player_sum, usable)
-        frame = _core.render_blackjack(player_sum, dealer_value, bool(usable), card)
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
-        return frame
+        return _core.render_blackjack(player_sum, dealer_value, bool(usable), card)
 
-    def _ansi(self, player, dealer, card, player_sum, usable) -> str:
+    def _ansi(self) -> str:
+        player, dealer, card = self._hands()
+        player_sum, _, usable = self._core.obs()
+        return self._table(player, dealer, card, player_sum, usable)
+
+    def _table(self, player, dealer, card, player_sum, usable) -> str:
         if self._core.done:
             dealer_cards = " ".join([card] + [_card(c) for c in dealer[1:]])
             dealer_total = _hand_total(dealer)

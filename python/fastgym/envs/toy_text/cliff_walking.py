@@ -149,22 +149,11 @@ class CliffWalkingEnv(CoreEnv):
         self._core.last_action = None if value is None else int(value)
 
     # -- what the grid looks like -------------------------------------------------------
-    def render(self):
-        """Draws the grid as ``render_mode`` asks (see the class docstring)."""
-        if self.render_mode is None:
-            logger.warn(
-                "You are calling render method without specifying any render mode. "
-                "You can specify the render_mode at initialization, "
-                f'e.g. fastgym.make("{self.spec.id if self.spec else "CliffWalking-v1"}", render_mode="rgb_array")'
-            )
-            return None
-        if self.render_mode == "ansi":
-            return self._core.ansi()
-        frame = self._core.rgb()
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
-        return frame
+    def _frame(self):
+        return self._core.rgb()
+
+    def _ansi(self) -> str:
+        return self._core.ansi()
 
 
 __all__ = ["CliffWalkingEnv", "UP", "RIGHT", "DOWN", "LEFT"]

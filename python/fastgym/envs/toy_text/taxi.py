@@ -259,22 +259,11 @@ class TaxiEnv(CoreEnv):
         return self._core.action_mask(int(state))
 
     # -- what the taxi looks like ------------------------------------------------------
-    def render(self):
-        """Draws the grid as ``render_mode`` asks (see the class docstring)."""
-        if self.render_mode is None:
-            gym.logger.warn(
-                "You are calling render method without specifying any render mode. "
-                "You can specify the render_mode at initialization, "
-                f'e.g. fastgym.make("{self.spec.id if self.spec else "Taxi-v4"}", render_mode="rgb_array")'
-            )
-            return None
-        if self.render_mode == "ansi":
-            return self._core.ansi()
-        frame = self._core.rgb()
-        if self.render_mode == "human":
-            self._show(frame)
-            return None
-        return frame
+    def _frame(self):
+        return self._core.rgb()
+
+    def _ansi(self) -> str:
+        return self._core.ansi()
 
 
 __all__ = ["TaxiEnv", "MAP", "SOUTH", "NORTH", "EAST", "WEST", "PICKUP", "DROPOFF"]

@@ -1,0 +1,106 @@
+"""A single ``env.step`` through ``make``, fastgym against Gymnasium, for every env.
+
+Both envs are made the same way (``fastgym.make(id)`` / ``gymnasium.make(id)``: the same
+wrappers, time limits included) and stepped with the same pre-drawn actions, resetting at
+each episode end. The resets are timed on their own and left out of the step time, and
+reported beside it. Prints a table and writes ``benchmarks/out/step.json``.
+
+Run: ``python benchmarks/bench_step.py [--repeats 5] [--steps 100000] [ids ...]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import fastgym
+
+from _common import median, save
+
+IDS = [
+    "Blackjack-v1",
+    "CartPole-v1",
+    "MountainCar-v0",
+    "MountainCarContinuous-v0",
+    "Acrobot-v1",
+    "Pendulum-v1",
+    "FrozenLake-v1",
+    "FrozenLake8x8-v1",
+    "Taxi-v3",
+    "CliffWalking-v1",
+]
+
+
+def actions_for(env, n: int) -> list:
+    env.action_space.seed(0)
+    return [env.action_space.sample() for _ in range(n)]
+
+
+def run(env, actions) -> tuple[float, float, int]:
+    """Seconds spent in ``step``, seconds spent in ``reset``, number of resets."""
+    clock = time.perf_counter
+    env.reset(seed=0)
+    step, reset = env.step, env.reset
+    in_reset = 0.0
+    resets = 0
+    start = clock()
+    for a in actions:
+        _, _, terminated, truncated, _ = step(a)
+        if terminated or truncated:
+            t = clock()
+            reset()
+            in_reset += clock() - t
+            resets += 1
+    total = clock() - start
+    return total - in_reset, in_reset, resets
+
+
+def measure(env, actions, repeats: int) -> tuple[list[float], list[float]]:
+    """Steps per second and resets per second over ``repeats`` runs."""
+    steps, resets = [], []
+    for _ in range(repeats):
+        step_s, reset_s, n_resets = run(env, actions)
+        steps.append(len(actions) / step_s)
+        if n_resets:
+            resets.append(n_resets / reset_s)
+    return steps, resets
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("ids", nargs="*", default=IDS, help="env ids (default: all)")
+    parser.add_argument("--repeats", type=int, default=5, help="runs per env (the median is reported)")
+    parser.add_argument("--steps", type=int, default=100_000, help="fastgym steps per run (Gymnasium gets a tenth)")
+    args = parser.parse_args()
+    rows = {}
+    for env_id in args.ids:
+        try:
+            ours = fastgym.make(env_id)
+        except Exception as e:  # an env not built yet
+            print(f"{env_id:26s} skipped: {e}")
+            continue
+        theirs = gym.make(env_id)
+        acts = actions_for(theirs, args.steps)
+        ours_step, ours_reset = measure(ours, acts, args.repeats)
+        theirs_step, theirs_reset = measure(theirs, acts[: args.steps // 10], args.repeats)
+        rows[env_id] = r = {
+            "fastgym_steps_per_s": median(ours_step),
+            "gymnasium_steps_per_s": median(theirs_step),
+            "ratio": median(ours_step) / median(theirs_step),
+            "fastgym_resets_per_s": median(ours_reset) if ours_reset else None,
+            "gymnasium_resets_per_s": median(theirs_reset) if theirs_reset else None,
+            "raw": {"fastgym": ours_step, "gymnasium": theirs_step},
+        }
+        reset_note = ""
+        if r["fastgym_resets_per_s"] and r["gymnasium_resets_per_s"]:
+            reset_note = (f"   reset {1e9 / r['fastgym_resets_per_s']:6.0f} vs {1e9 / r['gymnasium_resets_per_s']:6.0f} ns")
+        print(f"{env_id:26s} step: fastgym {1e9 / r['fastgym_steps_per_s']:6.0f} ns, "
+              f"gymnasium {1e9 / r['gymnasium_steps_per_s']:6.0f} ns, {r['ratio']:5.1f}x{reset_note}")
+    print(f"wrote {save('step', {'repeats': args.repeats, 'envs': rows})}")
+
+
+if __name__ == "__main__":
+    main()
