@@ -134,7 +134,10 @@ CONTROL_POLICY_PLOT = _find("# obtain the corresponding best policy")
 # ----------------------------------------------------------------------------- reading
 def lecture_lines() -> list[str]:
     if not LECTURE.is_file():
-        pytest.skip(f"the lecture is not at {LECTURE} (shared/ beside the repository root)")
+        message = f"the lecture is not at {LECTURE} (shared/ beside the repository root)"
+        if os.environ.get("CI"):
+            pytest.fail(message)  # CI lays shared/ beside the clone: its absence is an error there
+        pytest.skip(message)
     return LECTURE.read_text(encoding="utf-8").splitlines()
 
 
