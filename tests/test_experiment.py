@@ -10,10 +10,13 @@ import pytest
 
 pd = pytest.importorskip("pandas")
 
-from fastgym import dp, experiment as ex, mc  # noqa: E402
+import numpy as np  # noqa: E402
+
+import fastgym  # noqa: E402
+from fastgym import dp, experiment as ex, mc, td  # noqa: E402
 
 COLUMNS_AFTER_PARAMS = ["seed", "episodes", "wall_time", "agreement", "agreement_no_ties",
-                        "value_rmse", "value_max_error", "greedy_return", "optimal_return"]
+                        "value_rmse", "value_max_error", "greedy_return", "online_return", "optimal_return"]
 #: Everything but the wall time is a function of the configuration and the seed.
 DETERMINISTIC = [c for c in COLUMNS_AFTER_PARAMS if c != "wall_time"]
 
@@ -275,3 +278,208 @@ def test_greedy_policy_completes_the_states_q_never_saw():
     assert set(policy) == set(dp.DECISION_STATES)
     assert all(policy[s] == dp.HIT for s in dp.DECISION_STATES if s[0] < 12)  # ES never starts there
     assert all(policy[s] == a for s, a in Q.greedy_policy().items() if s in policy)
+
+
+# -- TD algorithms on the tabular envs -----------------------------------------------------------
+TD_PARAMS = list(ex._TD_PARAMS)
+#: CliffWalking's states the agent acts in: all but the cliff (37-46) and the goal (47).
+CLIFF_STATES = list(range(37))
+
+
+def cliff(**kw):
+    base = dict(algorithms=["sarsa", "q_learning"], params={"alpha": [0.5]}, seeds=[0, 1, 2],
+                episodes=500, checkpoints=5, env="CliffWalking-v1")
+    base.update(kw)
+    return ex.ExperimentConfig(**base)
+
+
+def walk(policy):
+    """The return of a deterministic policy on CliffWalking from the start, -inf if endless."""
+    env = fastgym.make("CliffWalking-v1")
+    obs, _ = env.reset(seed=0)
+    total, seen = 0.0, set()
+    while obs not in seen:
+        seen.add(obs)
+        obs, reward, terminated, _, _ = env.step(int(policy[obs]))
+        total += reward
+        if terminated:
+            return total
+    return -np.inf
+
+
+@pytest.fixture(scope="module")
+def cliff_finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cliff")
+    config = cliff()
+    return config, out, ex.run_experiment(config, out, workers=2, progress=False)
+
+
+def test_td_table_on_cliff_walking(cliff_finished):
+    config, out, table = cliff_finished
+    assert list(table.columns) == ["algorithm", "label", *TD_PARAMS, *COLUMNS_AFTER_PARAMS]
+    assert len(table) == 2 * 3 * 5 and not table.duplicated(["label", "seed", "episodes"]).any()
+    assert set(table["label"]) == {"sarsa(alpha=0.5)", "q_learning(alpha=0.5)"}
+    for _, curve in table.groupby(["label", "seed"]):
+        assert list(curve["episodes"]) == [100, 200, 300, 400, 500]
+        assert curve["wall_time"].is_monotonic_increasing
+    best = dp.value_iteration(fastgym.make("CliffWalking-v1"))
+    assert (table["optimal_return"] == best.start_value).all() and best.start_value == -13
+    assert table["agreement"].between(0, 1).all() and table["online_return"].notna().all()
+    assert (table["greedy_return"] <= -13).all()  # -inf where the greedy policy loops for ever
+    # Example 6.6: Q-learning's greedy policy takes the optimal path along the cliff, while SARSA
+    # plays more safely and so earns more online, exploration included
+    q = table[table["algorithm"] == "q_learning"]
+    sarsa = table[table["algorithm"] == "sarsa"]
+    assert (q[q["episodes"] == 500]["greedy_return"] == -13).all()
+    assert sarsa["online_return"].mean() > q["online_return"].mean()
+    meta = json.loads((out / "config.json").read_text())
+    assert meta["optimal_return"] == -13 and meta["config"]["env"] == "CliffWalking-v1"
+
+
+def test_td_results_match_the_library_for_the_same_seed(cliff_finished):
+    config, _, table = cliff_finished
+    env = fastgym.make("CliffWalking-v1")
+    best = dp.value_iteration(env)
+    for algorithm, fn in (("q_learning", td.q_learning), ("sarsa", td.sarsa)):
+        result = fn(fastgym.make("CliffWalking-v1"), 500, alpha=0.5, epsilon=0.1, seed=1)
+        curve = table[(table["algorithm"] == algorithm) & (table["seed"] == 1)]
+        row = curve.iloc[-1]
+        policy = result.greedy_policy()
+        assert row["agreement"] == best.agreement(policy, CLIFF_STATES)
+        assert row["value_rmse"] == pytest.approx(best.value_error(result.Q.max(axis=1), CLIFF_STATES).rmse, abs=1e-12)
+        assert row["value_max_error"] == pytest.approx(
+            best.value_error(result.Q.max(axis=1), CLIFF_STATES).max_abs_error, abs=1e-12)
+        # CliffWalking is deterministic: the greedy policy's return is that of its one path,
+        # -inf if the path never ends (the states the path does not visit may loop for ever too,
+        # and do not count)
+        assert row["greedy_return"] == walk(policy)
+        # the online return of each chunk: the mean of the run's returns since the checkpoint before
+        edges = [0, *curve["episodes"]]
+        means = [result.returns[a:b].mean() for a, b in zip(edges, edges[1:])]
+        np.testing.assert_allclose(curve["online_return"], means, rtol=0, atol=1e-12)
+
+
+def test_td_same_seed_same_results_serial_and_in_threads(cliff_finished, tmp_path):
+    config, _, table = cliff_finished
+    serial = ex.run_experiment(config, tmp_path / "serial", workers=0, progress=False)
+    threads = ex.run_experiment(config, tmp_path / "threads", workers=2, executor="thread", progress=False)
+    for other in (serial, threads):
+        pd.testing.assert_frame_equal(other[DETERMINISTIC], table[DETERMINISTIC])
+
+
+def test_td_resume(cliff_finished, tmp_path):
+    config, out, table = cliff_finished
+    import shutil
+
+    copy = tmp_path / "cliff"
+    shutil.copytree(out, copy)
+    before = mtimes(copy)
+    lost = config.units()[4]
+    (copy / "units" / f"{lost.key}.csv").unlink()
+    resumed = ex.run_experiment(config, copy, resume=True, workers=2, progress=False)
+    assert resumed.attrs["ran"] == [lost.key]
+    after = mtimes(copy)
+    assert all(after[k] == v for k, v in before.items() if k != f"{lost.key}.csv")
+    pd.testing.assert_frame_equal(resumed[DETERMINISTIC], table[DETERMINISTIC])
+    # another env is another experiment
+    with pytest.raises(ValueError, match="env: 'CliffWalking-v1' -> 'FrozenLake-v1'"):
+        ex.run_experiment(cliff(env="FrozenLake-v1"), copy, resume=True, progress=False)
+
+
+def test_td_grid_on_frozen_lake_with_a_discount(tmp_path):
+    config = ex.ExperimentConfig(
+        algorithms=["sarsa", "q_learning", "expected_sarsa"],
+        params={"alpha": [0.1, 0.5], "gamma": [0.95], "epsilon": [0.5]},
+        seeds=[0, 1], episodes=3000, checkpoints=3, env="FrozenLake-v1",
+    )
+    table = ex.run_experiment(config, tmp_path, workers=2, progress=False)
+    assert len(table) == 3 * 2 * 2 * 3
+    assert set(table["label"]) == {f"{a}(alpha={x}, gamma=0.95, epsilon=0.5)"
+                                   for a in ("sarsa", "q_learning", "expected_sarsa") for x in (0.1, 0.5)}
+    env = fastgym.make("FrozenLake-v1")
+    best = dp.value_iteration(env, gamma=0.95)
+    assert (table["optimal_return"] == best.start_value).all()
+    assert np.isfinite(table["greedy_return"]).all()  # discounted: every policy has a value
+    assert (table["greedy_return"] <= best.start_value + 1e-9).all()
+    assert table["online_return"].between(0, 1).all() and table["agreement"].between(0, 1).all()
+    # the same numbers as the library, the greedy policy evaluated with the run's discount
+    result = td.expected_sarsa(fastgym.make("FrozenLake-v1"), 3000, alpha=0.5, gamma=0.95, epsilon=0.5, seed=1)
+    curve = table[(table["label"] == "expected_sarsa(alpha=0.5, gamma=0.95, epsilon=0.5)") & (table["seed"] == 1)]
+    # chunks of 30 episodes: the checkpoints land on the first boundary at or after 1000, 2000
+    assert list(curve["episodes"]) == [1020, 2010, 3000]
+    row = curve.iloc[-1]
+    assert row["greedy_return"] == pytest.approx(
+        dp.policy_evaluation(env, result.greedy_policy(), gamma=0.95).start_value, abs=1e-9)
+    # the agent acts in the 10 states that are neither holes nor the goal
+    acting = [s for s in range(16) if s not in (5, 7, 11, 12, 15)]
+    assert row["agreement"] == best.agreement(result.greedy_policy(), acting)
+    assert row["online_return"] == pytest.approx(result.returns[2010:].mean(), abs=1e-12)
+
+
+@pytest.mark.parametrize("env_id", ["FrozenLake8x8-v1", "Taxi-v4"])
+def test_td_on_the_other_tabular_envs(env_id, tmp_path):
+    config = ex.ExperimentConfig(algorithms=["q_learning"], params={"alpha": [0.5]}, seeds=[0],
+                                 episodes=2000, checkpoints=2, env=env_id)
+    table = ex.run_experiment(config, tmp_path, workers=0, progress=False)
+    assert len(table) == 2 and table["agreement"].between(0, 1).all()
+    assert (table["optimal_return"] == dp.value_iteration(fastgym.make(env_id)).start_value).all()
+
+
+def test_greedy_return_of_a_policy_that_never_ends():
+    # always "up" (action 0): CliffWalking's agent pushes into the top wall for ever at -1 a step;
+    # FrozenLake's always "left" stays in the corner earning nothing: a finite value, 0
+    judge = ex._TabularJudge(fastgym.make("CliffWalking-v1"), 0.01, 1.0)
+    assert judge.greedy_return(np.zeros(48, dtype=np.int64)) == -np.inf
+    assert judge.greedy_return(dp.value_iteration(fastgym.make("CliffWalking-v1")).policy) == -13
+    lake = ex._TabularJudge(fastgym.make("FrozenLake-v1"), 0.01, 1.0)
+    assert lake.greedy_return(np.zeros(16, dtype=np.int64)) == 0.0
+    taxi = ex._TabularJudge(fastgym.make("Taxi-v4"), 0.01, 1.0)
+    assert taxi.greedy_return(np.zeros(500, dtype=np.int64)) == -np.inf
+    # discounted, every policy has its value from dp
+    cliff95 = ex._TabularJudge(fastgym.make("CliffWalking-v1"), 0.01, 0.95)
+    assert cliff95.greedy_return(np.zeros(48, dtype=np.int64)) == pytest.approx(-1 / (1 - 0.95), rel=1e-6)
+
+
+def test_monte_carlo_algorithms_stay_on_blackjack():
+    with pytest.raises(ValueError, match="constant_alpha run on Blackjack-v1 only, not CliffWalking-v1"):
+        ex.ExperimentConfig(algorithms=["constant_alpha", "q_learning"], env="CliffWalking-v1")
+    assert {"sarsa", "q_learning", "expected_sarsa"} <= set(ex.available_algorithms())
+
+
+def test_command_line_td(tmp_path, capsys):
+    from fastgym import cli
+
+    out = tmp_path / "cliff"
+    args = ["experiment", "--env", "CliffWalking-v1", "--algorithms", "sarsa,q_learning", "--alpha", "0.5",
+            "--epsilon", "0.1", "--seeds", "0-4", "--episodes", "500", "--checkpoints", "10", "--out", str(out),
+            "--no-progress", "--workers", "2"]
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    first = subprocess.run([sys.executable, "-m", "fastgym", *args], capture_output=True, text=True,
+                           timeout=120, env=env)
+    assert first.returncode == 0, first.stderr
+    assert "10 runs (0 already done)" in first.stdout and "on CliffWalking-v1" in first.stdout
+    assert "q_learning(alpha=0.5, epsilon=0.1)" in first.stdout and "online_return" in first.stdout
+    assert "-13.00000" in first.stdout  # the exact optimum
+    table = pd.read_csv(out / "results.csv")
+    assert len(table) == 2 * 5 * 10 and list(table.columns)[-len(COLUMNS_AFTER_PARAMS):] == COLUMNS_AFTER_PARAMS
+    for name in ("agreement.png", "value_rmse.png", "greedy_return.png"):
+        assert (out / name).stat().st_size > 0
+    assert cli.main(args + ["--resume", "--no-plots"]) == 0
+    assert "10 runs (10 already done)" in capsys.readouterr().out
+
+    # env keywords; Blackjack's rules and the Monte Carlo algorithms are refused elsewhere
+    assert cli.main(["experiment", "--env", "FrozenLake-v1", "--env-arg", "is_slippery=false", "--algorithms",
+                     "q_learning", "--epsilon", "0.5", "--seeds", "0", "--episodes", "300", "--checkpoints", "2",
+                     "--out", str(tmp_path / "lake"), "--no-progress", "--no-plots", "--workers", "0"]) == 0
+    assert json.loads((tmp_path / "lake" / "config.json").read_text())["config"]["env_kwargs"] == {"is_slippery": False}
+    assert pd.read_csv(tmp_path / "lake" / "results.csv")["optimal_return"].eq(1.0).all()
+    capsys.readouterr()
+    assert cli.main(["experiment", "--env", "Taxi-v4", "--algorithms", "sarsa", "--rules", "natural",
+                     "--out", str(tmp_path / "x")]) == 2
+    assert "--rules are Blackjack's" in capsys.readouterr().err
+    assert cli.main(["experiment", "--env", "Taxi-v4", "--out", str(tmp_path / "y")]) == 2
+    assert "constant_alpha run on Blackjack-v1 only" in capsys.readouterr().err
+    assert cli.main(["experiment", "--env", "MountainCar-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
+    assert "has no P" in capsys.readouterr().err and not (tmp_path / "z").exists()
+    assert cli.main(["experiment", "--env", "Nope-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
+    assert "no environment 'Nope-v0'" in capsys.readouterr().err

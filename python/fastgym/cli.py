@@ -252,12 +252,20 @@ def _add_experiment_parser(sub) -> None:
         "experiment",
         help="run algorithms x hyperparameters x seeds and write learning curves",
         description="Runs every combination of the algorithms, their hyperparameter values and the seeds on "
-        "Blackjack-v1, on all cores, recording learning curves against the exact optimum (policy agreement, "
-        "value RMSE, exact return of the greedy policy, wall time). Writes OUT/config.json, OUT/units/*.csv "
+        "an env (Blackjack-v1 by default; the TD algorithms also on FrozenLake-v1, FrozenLake8x8-v1, "
+        "CliffWalking-v1 and Taxi-v4), on all cores, recording learning curves against the exact optimum "
+        "(policy agreement, value RMSE, exact return of the greedy policy, mean return while learning, "
+        "wall time). Writes OUT/config.json, OUT/units/*.csv "
         "(one file per finished unit), OUT/results.csv (the tidy table) and plots. An interrupted run "
         "continues with --resume, without running finished units again.",
     )
     names = ", ".join(f"{n} ({', '.join(a.params) or 'no hyperparameters'})" for n, a in ALGORITHMS.items())
+    exp.add_argument("--env", default="Blackjack-v1",
+                     help="the env id: Blackjack-v1 (default; every algorithm), or FrozenLake-v1, "
+                     "FrozenLake8x8-v1, CliffWalking-v1, Taxi-v4 (the TD algorithms: sarsa, q_learning, "
+                     "expected_sarsa)")
+    exp.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE",
+                     help="a keyword for fastgym.make, e.g. is_slippery=false or map_name=8x8 (repeatable)")
     exp.add_argument("--algorithms", type=_comma_list(str), default=["constant_alpha"],
                      help=f"comma-separated algorithms, with the hyperparameters each takes: {names} (default constant_alpha)")
     params: list[str] = []
@@ -279,6 +287,7 @@ def _add_experiment_parser(sub) -> None:
                      help="states whose two actions' exact values differ by less are near ties, left out of "
                      "agreement_no_ties (default 0.01)")
     _add_rules(exp)
+    exp.set_defaults(rules=None)  # Blackjack's rules, sab unless given; not for other envs
     exp.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: one per CPU)")
     exp.add_argument("--out", type=Path, default=Path("results/experiment"), help="output folder (default results/experiment)")
     exp.add_argument("--resume", action="store_true", help="continue the experiment in --out, skipping finished runs")
@@ -290,6 +299,7 @@ def _add_experiment_parser(sub) -> None:
 
 def cmd_experiment(args: argparse.Namespace) -> int:
     from fastgym import experiment as ex
+    from fastgym.error import UnknownEnv
 
     params: dict[str, list] = {}
     for key, value in vars(args).items():
@@ -301,25 +311,42 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             print(f"fastgym experiment: --param expects NAME=V1,V2, got {item!r}", file=sys.stderr)
             return 2
         params[name.strip().replace("-", "_")] = _comma_list(_number)(values)
-    rules = _rules(args)
+    env_kwargs: dict = {}
+    if ex._is_blackjack_id(args.env):
+        args.rules = args.rules or "sab"
+        env_kwargs.update(_rules(args))
+    elif args.rules is not None:
+        print(f"fastgym experiment: --rules are Blackjack's, not {args.env}'s", file=sys.stderr)
+        return 2
+    for item in args.env_arg:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            print(f"fastgym experiment: --env-arg expects KEY=VALUE, got {item!r}", file=sys.stderr)
+            return 2
+        env_kwargs[key.strip()] = _number(value.strip())
     try:
         config = ex.ExperimentConfig(
             algorithms=args.algorithms, params=params, seeds=args.seeds, episodes=args.episodes,
-            checkpoints=args.checkpoints, spacing=args.spacing, env_kwargs=rules, ties_within=args.ties_within,
+            checkpoints=args.checkpoints, spacing=args.spacing, env=args.env, env_kwargs=env_kwargs,
+            ties_within=args.ties_within,
         )
         done, pending = ex.plan(config, args.out) if args.resume else ([], config.units())
         print(f"experiment: {len(config.units())} runs ({len(done)} already done) of {args.episodes:,} episodes, "
               f"{args.checkpoints} checkpoints, output in {args.out}")
         table = ex.run_experiment(config, args.out, workers=args.workers, resume=args.resume,
                                   progress=not args.no_progress)
-    except (ValueError, FileExistsError, ex.AlgorithmUnavailable) as exc:
+    except (ValueError, TypeError, FileExistsError, ex.AlgorithmUnavailable, UnknownEnv) as exc:
         print(f"fastgym experiment: {exc}", file=sys.stderr)
         return 2
 
     last = table[table["episodes"] == args.episodes]
-    summary = last.groupby("label", sort=False)[["agreement", "value_rmse", "greedy_return", "wall_time"]].mean()
-    print(f"\nat {args.episodes:,} episodes, mean over {len(args.seeds)} seeds "
-          f"(optimal return {table['optimal_return'].iloc[0]:+.5f}):")
+    shown = ["agreement", "value_rmse", "greedy_return", "online_return", "wall_time"]
+    if last["online_return"].isna().all():
+        shown.remove("online_return")
+    summary = last.groupby("label", sort=False)[shown].mean()
+    optimum = ", ".join(f"{v:+.5f}" for v in dict.fromkeys(table["optimal_return"]))
+    print(f"\nat {args.episodes:,} episodes on {args.env}, mean over {len(args.seeds)} seeds "
+          f"(optimal return {optimum}):")
     print(summary.to_string(float_format=lambda v: f"{v:.4f}"))
     written = [args.out / "results.csv", args.out / "config.json"]
     if not args.no_plots:

@@ -1,4 +1,4 @@
-"""Experiments: algorithms x hyperparameters x seeds on Blackjack, on every core, resumable.
+"""Experiments: algorithms x hyperparameters x seeds, on every core, resumable.
 
 An experiment is a grid. Every combination of an algorithm, its hyperparameters and a seed is
 one *unit*; a unit plays ``episodes`` episodes and records a learning curve at checkpoints,
@@ -16,13 +16,23 @@ measured against the exact solution from :mod:`fastgym.dp`::
     table = ex.run_experiment(config, "results/exp1")      # a pandas DataFrame
     ex.plot_experiment(table, metric="agreement").savefig("agreement.png")
 
-The algorithms (:data:`ALGORITHMS`, the control methods of :mod:`fastgym.mc`):
-``constant_alpha`` (the lecture's every-visit constant-alpha control), ``exploring_starts``
-(Monte Carlo ES), ``on_policy`` (first-visit epsilon-soft control) and ``off_policy``
-(weighted importance-sampling control). Or from the command line::
+The algorithms (:data:`ALGORITHMS`): the control methods of :mod:`fastgym.mc`, on
+Blackjack-v1 only: ``constant_alpha`` (the lecture's every-visit constant-alpha control),
+``exploring_starts`` (Monte Carlo ES), ``on_policy`` (first-visit epsilon-soft control) and
+``off_policy`` (weighted importance-sampling control); and the TD control methods of
+:mod:`fastgym.td`, ``sarsa``, ``q_learning`` and ``expected_sarsa`` (hyperparameters
+``alpha``, ``gamma``, ``epsilon``, ``initial_value``), on Blackjack-v1 and on any env with a
+tabular model: FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1, Taxi-v4 (``env=``). (TD(0)
+is prediction, with no policy to compare, so it is not among them.) Or from the command line::
 
     fastgym experiment --algorithms constant_alpha,exploring_starts --alpha 0.01,0.001 \\
         --seeds 0-9 --episodes 1e6 --checkpoints 20 --out results/exp1
+    fastgym experiment --env CliffWalking-v1 --algorithms sarsa,q_learning --alpha 0.5 \\
+        --epsilon 0.1 --seeds 0-4 --episodes 500 --checkpoints 10 --out results/cliff
+
+The exact reference: on Blackjack, the exact solution of :func:`fastgym.dp.optimal`
+(undiscounted); on a tabular env, :func:`fastgym.dp.value_iteration` with the unit's
+``gamma``. Neither knows the env's time limit (see :func:`fastgym.dp.value_iteration`).
 
 The table is tidy: one row per (unit, checkpoint), with the columns
 
@@ -36,22 +46,35 @@ one column each     the hyperparameters of the grid (``alpha``, ``epsilon``, ...
 ``seed``            the unit's seed (env and agent, see :mod:`fastgym.mc`)
 ``episodes``        episodes played at the checkpoint
 ``wall_time``       seconds of learning up to the checkpoint (measuring is not counted)
-``agreement``       share of the 200 states of Sutton & Barto's Figure 5.2 where the
-                    greedy policy of Q picks the exact optimal action
-``agreement_no_ties``  the same without the near ties, states whose two actions' exact
-                    values differ by less than ``ties_within``
+``agreement``       share of the states where the greedy policy of Q picks an exact
+                    optimal action: on Blackjack the 200 states of Sutton & Barto's
+                    Figure 5.2; on a tabular env the states the agent acts in (the
+                    start states and those non-terminal transitions reach), where any of
+                    several equally good actions agrees (``argmax`` ties go to the
+                    lowest action)
+``agreement_no_ties``  the same without the near ties, states whose best two actions'
+                    exact values differ by less than ``ties_within``
 ``value_rmse``      RMSE of ``max_a Q(s, a)`` against the exact optimal values ``v*(s)``
-                    over those 200 states (unvisited states count as 0)
+                    over those states (unvisited states count as 0, or ``initial_value``)
 ``value_max_error`` the largest absolute error of the same
-``greedy_return``   the exact expected return per game of the greedy policy of Q
-                    (``dp.evaluate(env, policy).start_value``, naturals included); states
-                    Q never saw stick, but sums below 12 hit (see :func:`greedy_policy`)
-``optimal_return``  the same for the optimal policy, the ceiling of ``greedy_return``
+``greedy_return``   the exact expected return of an episode under the greedy policy of Q
+                    (``dp.evaluate(env, policy).start_value``), from the env's start
+                    distribution. Blackjack: naturals included; states Q never saw stick,
+                    but sums below 12 hit (see :func:`greedy_policy`). Tabular, with
+                    ``gamma=1``: ``-inf`` if the policy can fall into a loop that never
+                    ends the episode while paying penalties (the early greedy policies on
+                    CliffWalking and Taxi walk into a wall for ever); a mean over seeds
+                    is then ``-inf`` too
+``online_return``   the mean (undiscounted) return per episode of the episodes since the
+                    previous checkpoint, as the agent played them, exploration included
+                    (TD algorithms; NaN for the Monte Carlo ones, which do not report it)
+``optimal_return``  the exact return of the optimal policy, the ceiling of ``greedy_return``
 ==================  ===================================================================
 
 Files in the output folder:
 
-- ``config.json``: the configuration, the list of units and the exact optimal return;
+- ``config.json``: the configuration, the list of units and the exact optimal return (a
+  dict by ``gamma`` when the units' discounts give different ones);
 - ``units/<unit>.csv``: the learning curve of one unit, written atomically (to a temporary
   file, then renamed) when the unit finishes;
 - ``results.csv``: all units' rows, rewritten at the end of every run.
@@ -62,7 +85,7 @@ The grid may grow on resume (more seeds, more values); what every unit's curve d
 (``episodes``, ``checkpoints``, the env, ...) must stay the same.
 
 Checkpoints: an algorithm with ``on_chunk`` (constant-alpha control, see
-:func:`fastgym.mc.every_visit_mc_control`) plays one run and reports progress in chunks of
+:func:`fastgym.mc.every_visit_mc_control`, and the TD algorithms) plays one run and reports progress in chunks of
 about a hundredth of it; a checkpoint is recorded at the first chunk boundary at or after it,
 so ``episodes`` may be a little above the requested checkpoint and at most about a hundred
 distinct checkpoints are recorded. Checkpoints before the first boundary (log spacing), and
@@ -111,6 +134,7 @@ METRICS: dict[str, str] = {
     "value_rmse": "RMSE of max_a Q against the exact optimal values",
     "value_max_error": "largest error of max_a Q against the exact optimal values",
     "greedy_return": "exact expected return of the greedy policy",
+    "online_return": "mean return per episode while learning",
 }
 _ROW_COLUMNS = ("episodes", "wall_time", *METRICS, "optimal_return")
 
@@ -124,12 +148,14 @@ class AlgorithmUnavailable(RuntimeError):
 
 @dataclasses.dataclass(frozen=True)
 class Algorithm:
-    """A control algorithm of :mod:`fastgym.mc` as the experiments run it.
+    """A control algorithm of :mod:`fastgym.mc` or :mod:`fastgym.td` as the experiments run it.
 
-    ``function`` names the function in ``fastgym.mc``, called as
+    ``function`` names the function in ``fastgym.<module>``, called as
     ``function(env, episodes, seed=seed, **params)`` (plus ``on_chunk=`` where it has it) and
-    returning a :class:`fastgym.mc.QTable`. ``params`` are the hyperparameters a grid may vary,
-    with their defaults; ``fixed`` are keywords always passed.
+    returning a :class:`fastgym.mc.QTable` (Monte Carlo) or a
+    :class:`fastgym.td.TDControlResult` (TD, whose ``returns`` give ``online_return``).
+    ``params`` are the hyperparameters a grid may vary, with their defaults; ``fixed`` are
+    keywords always passed. ``blackjack_only``: the algorithm runs on Blackjack only.
     """
 
     name: str
@@ -137,15 +163,17 @@ class Algorithm:
     params: Mapping[str, Any]
     description: str
     fixed: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    module: str = "mc"
+    blackjack_only: bool = True
 
     def resolve(self) -> Callable[..., Any]:
-        """The function in ``fastgym.mc``; :class:`AlgorithmUnavailable` if it is missing."""
-        from fastgym import mc
+        """The function in ``fastgym.<module>``; :class:`AlgorithmUnavailable` if it is missing."""
+        import importlib
 
-        fn = getattr(mc, self.function, None)
+        fn = getattr(importlib.import_module(f"fastgym.{self.module}"), self.function, None)
         if fn is None:
             raise AlgorithmUnavailable(
-                f"algorithm {self.name!r} needs fastgym.mc.{self.function}, which this build of "
+                f"algorithm {self.name!r} needs fastgym.{self.module}.{self.function}, which this build of "
                 f"fastgym does not have (available: {', '.join(available_algorithms())})"
             )
         return fn
@@ -158,6 +186,9 @@ class Algorithm:
             return False
         return True
 
+
+#: The hyperparameters of the TD control algorithms and their defaults (those of fastgym.td).
+_TD_PARAMS = {"alpha": 0.1, "gamma": 1.0, "epsilon": 0.1, "initial_value": 0.0}
 
 #: The algorithms by name. Each takes the hyperparameters listed, with these defaults; any
 #: other keyword of its function can be varied as ``"<algorithm>.<keyword>"`` (e.g.
@@ -188,6 +219,14 @@ ALGORITHMS: dict[str, Algorithm] = {
             "off_policy_mc_control",
             {"epsilon": 0.1, "gamma": 1.0, "weighted": True, "first_visit": False, "initial_value": 0.0},
             "off-policy MC control by weighted importance sampling, epsilon-greedy behaviour (section 5.7)",
+        ),
+        *(
+            Algorithm(name, name, dict(_TD_PARAMS), description, module="td", blackjack_only=False)
+            for name, description in (
+                ("sarsa", "SARSA, on-policy TD control, fixed epsilon-greedy (section 6.4)"),
+                ("q_learning", "Q-learning, off-policy TD control, fixed epsilon-greedy behaviour (section 6.5)"),
+                ("expected_sarsa", "Expected SARSA, TD control on the expectation over the next action (section 6.6)"),
+            )
         ),
     )
 }
@@ -226,9 +265,11 @@ class ExperimentConfig:
         checkpoints: how many points of each learning curve to record.
         spacing: ``"linear"`` (evenly spaced checkpoints) or ``"log"`` (evenly spaced in log
             scale, from ``episodes / 1000``).
-        env: the env id (Blackjack, for the exact reference of :mod:`fastgym.dp`).
-        env_kwargs: keywords for ``fastgym.make`` (e.g. ``{"sab": False, "natural": True}``).
-        ties_within: states where the exact values of sticking and hitting differ by less
+        env: the env id: Blackjack-v1 (every algorithm), or an env with a tabular model ``P``
+            (FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1, Taxi-v4: the TD algorithms).
+        env_kwargs: keywords for ``fastgym.make`` (e.g. ``{"sab": False, "natural": True}``,
+            ``{"is_slippery": False}``).
+        ties_within: states where the exact values of the best two actions differ by less
             than this are near ties, left out of ``agreement_no_ties``.
     """
 
@@ -285,6 +326,13 @@ class ExperimentConfig:
         self.env = str(self.env)
         self.env_kwargs = dict(self.env_kwargs)
         self.ties_within = float(self.ties_within)
+        if not _is_blackjack_id(self.env):
+            only = [name for name in self.algorithms if ALGORITHMS[name].blackjack_only]
+            if only:
+                raise ValueError(
+                    f"{', '.join(only)} run on Blackjack-v1 only, not {self.env}; the algorithms for "
+                    f"other envs are {', '.join(n for n, a in ALGORITHMS.items() if not a.blackjack_only)}"
+                )
 
     def checkpoint_episodes(self) -> list[int]:
         """The episode counts at which each unit's learning curve is recorded."""
@@ -346,6 +394,10 @@ class ExperimentConfig:
         return {k: data[k] for k in ("episodes", "checkpoints", "spacing", "env", "env_kwargs", "ties_within")}
 
 
+def _is_blackjack_id(env_id: str) -> bool:
+    return env_id.split("/")[-1].split("-")[0] == "Blackjack"
+
+
 def _check_keyword(algo: Algorithm, param: str, key: str) -> None:
     if param in _RESERVED:
         raise ValueError(f"{key!r}: the experiment sets {param!r} itself")
@@ -358,7 +410,7 @@ def _check_keyword(algo: Algorithm, param: str, key: str) -> None:
     names = inspect.signature(fn).parameters
     if param not in names:
         keywords = ", ".join(n for n in names if n not in _RESERVED)
-        raise ValueError(f"{key!r}: fastgym.mc.{algo.function} has no keyword {param!r} (it takes {keywords})")
+        raise ValueError(f"{key!r}: fastgym.{algo.module}.{algo.function} has no keyword {param!r} (it takes {keywords})")
 
 
 def _values(key: str, values: Any) -> list[Any]:
@@ -429,7 +481,8 @@ def greedy_policy(Q: Any) -> dict:
 
 
 class _Judge:
-    """Measures a Q table against the exact solution."""
+    """Measures a Blackjack Q table against the exact solution (undiscounted, whatever the
+    unit's gamma: Blackjack is solved exactly with gamma=1)."""
 
     def __init__(self, env: Any, ties_within: float):
         from fastgym import dp
@@ -438,6 +491,10 @@ class _Judge:
         self.env = env
         self.best = dp.optimal(env)
         self.ties_within = ties_within
+
+    @property
+    def optimal_return(self) -> float:
+        return self.best.start_value
 
     def __call__(self, Q: Any) -> dict[str, float]:
         policy = greedy_policy(Q)
@@ -452,6 +509,116 @@ class _Judge:
         }
 
 
+class _TabularJudge:
+    """Measures a dense ``Q[s, a]`` against value iteration with the unit's ``gamma``.
+
+    The states compared are those the agent acts in: the states of the initial
+    distribution and every state a non-terminal transition can lead to from them, by any
+    action (so FrozenLake's holes and goal, entered only by ending the episode, and
+    CliffWalking's cliff cells, never occupied, are left out). A best action counts
+    whichever of several equally good ones the greedy policy picks (``dp``'s default
+    tolerance of 1e-6).
+    """
+
+    def __init__(self, env: Any, ties_within: float, gamma: float):
+        from fastgym import dp
+
+        self.dp = dp
+        self.env = env
+        self.gamma = float(gamma)
+        self.best = dp.value_iteration(env, gamma=self.gamma)
+        self.model = dp.tabular_model(env)
+        base = env.unwrapped
+        self.P = base.P
+        self.n_states, self.n_actions = self.model.n_states, self.model.n_actions
+        self.mu = np.asarray(base.initial_state_distrib, dtype=np.float64)
+        # successors[s][a]: the states a non-terminal transition of (s, a) can lead to
+        self.successors = [
+            [sorted({int(nxt) for p, nxt, _r, done in self.P[s][a] if p > 0 and not done})
+             for a in range(self.n_actions)]
+            for s in range(self.n_states)
+        ]
+        self.states = np.flatnonzero(self._reachable(None))
+        self.clear = [int(s) for s in self.states if self.best.margin(int(s)) >= ties_within]
+
+    @property
+    def optimal_return(self) -> float:
+        return self.best.start_value
+
+    def _reachable(self, policy: np.ndarray | None) -> np.ndarray:
+        """The states reachable from the start by ``policy`` (by any action if None)."""
+        seen = self.mu > 0
+        stack = [int(s) for s in np.flatnonzero(seen)]
+        while stack:
+            s = stack.pop()
+            actions = range(self.n_actions) if policy is None else (int(policy[s]),)
+            for a in actions:
+                for t in self.successors[s][a]:
+                    if not seen[t]:
+                        seen[t] = True
+                        stack.append(t)
+        return seen
+
+    def greedy_return(self, policy: np.ndarray) -> float:
+        """The exact expected return of ``policy`` from the initial distribution
+        (``dp.policy_evaluation(...).start_value``). With ``gamma=1`` a policy that, from
+        the start, can reach states where it never ends an episode has no finite value
+        if it earns rewards there: ``-inf`` when they are all penalties (a greedy policy
+        walking into a wall for ever on CliffWalking or Taxi), ``+inf`` when all gains,
+        NaN when mixed. States the policy never reaches do not change the value: there
+        the optimal actions are evaluated instead, so that the evaluation converges."""
+        dp = self.dp
+        if self.gamma < 1.0:
+            return float(dp.policy_evaluation(self.env, policy, gamma=self.gamma).start_value)
+        reach = self._reachable(policy)
+        mixed = np.where(reach, policy, self.best.policy).astype(np.int64)
+        table = np.zeros((self.n_states, self.n_actions))
+        table[np.arange(self.n_states), mixed] = 1.0
+        from fastgym import _core
+
+        stuck = [s for s in _core.tabular_never_ending_states(self.model, table) if reach[s]]
+        rewards = [float(r) for s in stuck for p, _n, r, _d in self.P[s][int(mixed[s])] if p > 0]
+        if any(r != 0.0 for r in rewards):
+            if all(r <= 0.0 for r in rewards):
+                return -np.inf
+            return np.inf if all(r >= 0.0 for r in rewards) else np.nan
+        try:
+            return float(dp.policy_evaluation(self.env, mixed, gamma=self.gamma).start_value)
+        except dp.NotConverged:
+            return np.nan
+
+    def __call__(self, Q: Any) -> dict[str, float]:
+        Q = np.asarray(Q, dtype=np.float64)
+        policy = np.argmax(Q, axis=1)
+        error = self.best.value_error(Q.max(axis=1), self.states)
+        return {
+            "agreement": self.best.agreement(policy, self.states),
+            "agreement_no_ties": self.best.agreement(policy, self.clear) if self.clear else np.nan,
+            "value_rmse": error.rmse,
+            "value_max_error": error.max_abs_error,
+            "greedy_return": self.greedy_return(policy),
+            "optimal_return": self.best.start_value,
+        }
+
+
+def _judge(env: Any, ties_within: float, gamma: float) -> _Judge | _TabularJudge:
+    """The judge for ``env``: Blackjack's exact solution, or value iteration with ``gamma``."""
+    from fastgym import dp
+
+    if dp._is_blackjack(env.unwrapped):
+        return _Judge(env, ties_within)
+    return _TabularJudge(env, ties_within, gamma)
+
+
+def _split(result: Any) -> tuple[Any, np.ndarray | None]:
+    """``(Q, returns)`` of what an algorithm returned: a TD result carries the returns of
+    its episodes, a Monte Carlo ``QTable`` does not."""
+    returns = getattr(result, "returns", None)
+    if returns is not None and hasattr(result, "Q"):
+        return result.Q, np.asarray(returns, dtype=np.float64)
+    return result, None
+
+
 def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
     """Runs one unit and returns its learning curve: one dict per checkpoint with the
     columns ``episodes``, ``wall_time``, the :data:`METRICS` and ``optimal_return``."""
@@ -462,17 +629,18 @@ def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
     params = {**dict(unit.params), **dict(algo.fixed)}
     targets = config.checkpoint_episodes()
     env = fastgym.make(config.env, **config.env_kwargs)
-    judge = _Judge(env, config.ties_within)
+    judge = _judge(env, config.ties_within, float(params.get("gamma", 1.0)))
     rows: list[dict[str, Any]] = []
 
-    def afresh(n: int) -> dict[str, Any]:
+    def afresh(n: int) -> tuple[dict[str, Any], np.ndarray | None]:
         """A run of ``n`` episodes from the start: the same episodes a longer run begins with."""
         start = time.perf_counter()
-        Q = fn(fastgym.make(config.env, **config.env_kwargs), n, seed=unit.seed, **params)
-        return {"episodes": n, "wall_time": time.perf_counter() - start, **judge(Q)}
+        Q, returns = _split(fn(fastgym.make(config.env, **config.env_kwargs), n, seed=unit.seed, **params))
+        return {"episodes": n, "wall_time": time.perf_counter() - start, **judge(Q)}, returns
 
     if "on_chunk" not in inspect.signature(fn).parameters:
-        return [afresh(n) for n in targets]
+        runs = [afresh(n) for n in targets]
+        return _with_online_returns([row for row, _ in runs], runs[-1][1])
 
     pending = list(targets)
     measuring = [0.0]
@@ -492,14 +660,25 @@ def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
         rows.append({"episodes": int(done), "wall_time": t0 - start - measuring[0], **judge(Q)})
         measuring[0] += time.perf_counter() - t0
 
-    Q = fn(env, config.episodes, seed=unit.seed, on_chunk=on_chunk, **params)
+    Q, returns = _split(fn(env, config.episodes, seed=unit.seed, on_chunk=on_chunk, **params))
     if not rows or rows[-1]["episodes"] != config.episodes:
         rows.append({"episodes": config.episodes, "wall_time": time.perf_counter() - start - measuring[0],
                      **judge(Q)})
     # Checkpoints before the first chunk boundary (log spacing) would all land on it: run them afresh.
     early = [n for n in targets if first_chunk and n < first_chunk[0]]
     if early:
-        rows = [afresh(n) for n in early] + rows
+        rows = [afresh(n)[0] for n in early] + rows
+    return _with_online_returns(rows, returns)
+
+
+def _with_online_returns(rows: list[dict[str, Any]], returns: np.ndarray | None) -> list[dict[str, Any]]:
+    """Adds ``online_return``, the mean return of the episodes since the previous checkpoint
+    (those of the full run: a run afresh plays the same first episodes); NaN without returns."""
+    previous = 0
+    for row in rows:
+        n = row["episodes"]
+        row["online_return"] = float(np.mean(returns[previous:n])) if returns is not None and n > previous else np.nan
+        previous = n
     return rows
 
 
@@ -609,20 +788,23 @@ def run_experiment(
     for name in config.algorithms:
         ALGORITHMS[name].resolve()
     _check_resume(config, out, resume)
+    import fastgym
+
+    # the env and its exact solutions first: an env without one fails before anything is written
+    env = fastgym.make(config.env, **config.env_kwargs)
+    gammas = sorted({float(dict(u.params).get("gamma", 1.0)) for u in config.units()})
+    optimal = {g: _judge(env, config.ties_within, g).optimal_return for g in gammas}
     units_dir = out / "units"
     units_dir.mkdir(parents=True, exist_ok=True)
     for stale in units_dir.glob(".*.tmp-*"):  # a unit interrupted while being written
         stale.unlink(missing_ok=True)
 
-    from fastgym import dp
-    import fastgym
-
-    env = fastgym.make(config.env, **config.env_kwargs)
     done, pending = plan(config, out)
     meta = {
         "config": config.to_json(),
         "checkpoint_episodes": config.checkpoint_episodes(),
-        "optimal_return": dp.optimal(env).start_value,
+        # the exact optimal return of the units' discount (one number when they share it)
+        "optimal_return": optimal[gammas[0]] if len(set(optimal.values())) == 1 else {repr(g): v for g, v in optimal.items()},
         "units": [u.key for u in config.units()],
         "fastgym": fastgym.__version__,
     }
@@ -743,11 +925,12 @@ def plot_experiment(
         else:
             xs = (group.pivot_table(index="seed", columns="episodes", values=x, aggfunc="mean")
                   .mean(axis=0).to_numpy(dtype=float))
-        fig = plot.plot_learning_curve(
-            xs, wide.to_numpy(dtype=float), label=str(name), ax=ax, band=band,
-            xlabel="Episodes" if x == "episodes" else "Wall time (s)" if x == "wall_time" else x,
-            ylabel=METRICS.get(metric, metric).capitalize(),
-        )
+        with np.errstate(invalid="ignore"):  # -inf greedy returns: no point drawn there
+            fig = plot.plot_learning_curve(
+                xs, wide.to_numpy(dtype=float), label=str(name), ax=ax, band=band,
+                xlabel="Episodes" if x == "episodes" else "Wall time (s)" if x == "wall_time" else x,
+                ylabel=METRICS.get(metric, metric).capitalize(),
+            )
         ax = fig.axes[0] if ax is None else ax
     if metric == "greedy_return" and "optimal_return" in table:
         ax.axhline(float(table["optimal_return"].iloc[0]), color="black", linestyle="--",

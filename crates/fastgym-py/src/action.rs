@@ -2,13 +2,48 @@
 
 use crate::errors::InvalidAction;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyInt};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyInt, PyType};
+
+static NUMPY_INTEGER: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static NUMPY_UNSIGNED: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// Whether `obj` is a NumPy integer scalar (`np.int64(3)`, `np.uint8(1)`, ...).
+#[inline(always)]
+pub fn is_numpy_integer(obj: &Bound<'_, PyAny>) -> bool {
+    NUMPY_INTEGER
+        .import(obj.py(), "numpy", "integer")
+        .and_then(|t| obj.is_instance(t))
+        .unwrap_or(false)
+}
+
+/// The byte size of a NumPy unsigned integer (a scalar or a 0-d array), or None for
+/// anything else.
+pub fn numpy_unsigned_itemsize(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if is_numpy_integer(obj) {
+        let unsigned = NUMPY_UNSIGNED.import(obj.py(), "numpy", "unsignedinteger")?;
+        if !obj.is_instance(unsigned)? {
+            return Ok(None);
+        }
+    } else if !obj.hasattr("dtype")? {
+        return Ok(None);
+    }
+    let dtype = obj.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    if kind != "u" {
+        return Ok(None);
+    }
+    Ok(Some(dtype.getattr("itemsize")?.extract()?))
+}
 
 /// An action for `Discrete(n)`: a Python int (bools included, as `Discrete.contains`
 /// allows) or a NumPy integer scalar or 0-d integer array, in `0..n`.
 #[inline(always)]
 pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
     let value: Option<i64> = if obj.is_exact_instance_of::<PyInt>() || obj.is_instance_of::<PyBool>() {
+        obj.extract::<i64>().ok()
+    } else if is_numpy_integer(obj) {
+        // NumPy integer scalars convert through `__index__`.
         obj.extract::<i64>().ok()
     } else if let Ok(dtype) = obj.getattr("dtype") {
         let kind: String = dtype.getattr("kind").and_then(|k| k.extract()).unwrap_or_default();

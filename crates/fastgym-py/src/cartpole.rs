@@ -38,24 +38,24 @@ pub(crate) fn bounds_error(e: BoundsError) -> PyErr {
     ))
 }
 
-/// An action for `Discrete(n)` as Gymnasium's `Discrete.contains` takes it, with the NumPy
-/// dtype of a NumPy action (None for a Python int). As there, an unsigned 64-bit integer is
-/// refused: it cannot be cast safely to the space's int64.
+/// An action for `Discrete(n)` as Gymnasium's `Discrete.contains` takes it, and, for a NumPy
+/// unsigned integer, its kind and size (arithmetic on those wraps around in NumPy, which
+/// MountainCar's dynamics see; signed integers and Python ints behave as plain integers).
+/// As in Gymnasium, an unsigned 64-bit integer is refused: it cannot be cast safely to the
+/// space's int64.
 pub(crate) fn discrete_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<(usize, Option<(char, usize)>)> {
     let a = action::discrete(obj, n)?;
     if obj.is_instance_of::<PyInt>() {
         return Ok((a, None));
     }
-    let dtype = obj.getattr("dtype")?;
-    let kind: char = dtype.getattr("kind")?.extract()?;
-    let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
-    if kind == 'u' && itemsize == 8 {
-        return Err(InvalidAction::new_err(format!(
+    match action::numpy_unsigned_itemsize(obj)? {
+        Some(8) => Err(InvalidAction::new_err(format!(
             "invalid action {}: uint64 cannot be cast safely to the int64 of Discrete({n}); use a signed integer",
             obj.repr()?
-        )));
+        ))),
+        Some(itemsize) => Ok((a, Some(('u', itemsize)))),
+        None => Ok((a, None)),
     }
-    Ok((a, Some((kind, itemsize))))
 }
 
 #[pyclass(module = "fastgym._core", name = "CartPoleCore")]
