@@ -248,13 +248,31 @@ def test_missing_extra_says_what_to_install(monkeypatch):
 
 
 @needs_ale
-def test_make_vec_sketch_runs_ale_py_batches():
-    envs = atari.make_vec("ALE/Pong-v5", 2, num_threads=1)
+@pytest.mark.parametrize("mode", [None, "NEXT_STEP", "SAME_STEP"])
+def test_make_vec_runs_ale_pys_vector_engine(mode):
+    from gymnasium.vector import AutoresetMode, VectorEnv
+
+    vector_kwargs = {} if mode is None else {"autoreset_mode": AutoresetMode[mode]}
+    envs = fastgym.make_vec("ALE/Pong-v5", 2, vector_kwargs=vector_kwargs, num_threads=1)
+    assert isinstance(envs, VectorEnv)
+    assert envs.metadata["autoreset_mode"] == AutoresetMode[mode or "NEXT_STEP"]
     obs, _ = envs.reset(seed=0)
     assert obs.shape == (2, 4, 84, 84)
-    obs, reward, *_ = envs.step(np.array([0, 1]))
-    assert reward.shape == (2,)
+    obs, reward, terminated, truncated, _ = envs.step(np.array([0, 1]))
+    assert reward.shape == terminated.shape == truncated.shape == (2,)
     envs.close()
+    # The same seed gives the same batch.
+    again = fastgym.make_vec("ALE/Pong-v5", 2, vector_kwargs=vector_kwargs, num_threads=1)
+    assert np.array_equal(again.reset(seed=0)[0], fastgym.make_vec("ALE/Pong-v5", 2, num_threads=1).reset(seed=0)[0])
+    again.close()
+
+
+@needs_ale
+def test_make_vec_disabled_autoreset_points_to_sync():
+    from gymnasium.vector import AutoresetMode
+
+    with pytest.raises(ValueError, match="no DISABLED autoreset mode.*sync"):
+        fastgym.make_vec("ALE/Pong-v5", 2, vector_kwargs={"autoreset_mode": AutoresetMode.DISABLED})
 
 
 @needs_ale

@@ -389,8 +389,17 @@ def make_vec(id: str, num_envs: int, **kwargs: Any):
     The spec's ``game``, ``repeat_action_probability``, ``full_action_space``, ``frameskip`` and
     ``max_num_frames_per_episode`` are passed on, then ``kwargs`` (``AtariVectorEnv``'s own:
     ``num_threads``, ``img_height``, ``stack_num``, ``reward_clipping``, ``autoreset_mode``...).
-    Not yet wired into ``fastgym.make_vec``.
+    ``fastgym.make_vec(id, num_envs)`` calls this for Atari ids. ale-py's engine autoresets
+    in the ``NEXT_STEP`` (default) and ``SAME_STEP`` modes; it has no ``DISABLED`` mode, so
+    that one is refused with a pointer to ``vectorization_mode="sync"``.
     """
+    mode = kwargs.get("autoreset_mode")
+    if mode is not None and str(getattr(mode, "value", mode)).lower() == "disabled":
+        raise ValueError(
+            "ale-py's vector engine has no DISABLED autoreset mode; use "
+            f'fastgym.make_vec({id!r}, {num_envs}, vectorization_mode="sync", '
+            'vector_kwargs={"autoreset_mode": AutoresetMode.DISABLED}) for Gymnasium\'s sync vector env'
+        )
     from fastgym.registration import spec
 
     env_spec = spec(id)

@@ -298,8 +298,13 @@ def make_vec(
     ``autoreset_mode`` (and, for Gymnasium's modes, their other arguments).
     """
     key = id[len(NAMESPACE) + 1 :] if id.startswith(NAMESPACE + "/") else id
-    _spec(key)
     vector_kwargs = dict(vector_kwargs or {})
+    from fastgym import atari
+
+    if atari.is_atari_id(key) and vectorization_mode in (None, "vector_entry_point"):
+        # ale-py's own multithreaded engine (with its built-in preprocessing).
+        return atari.make_vec(key, num_envs, **vector_kwargs, **env_kwargs)
+    _spec(key)
     if vectorization_mode in (None, "vector_entry_point"):
         unknown = set(vector_kwargs) - {"autoreset_mode"}
         if unknown:
