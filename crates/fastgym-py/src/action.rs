@@ -1,6 +1,7 @@
 //! Reading actions the way Gymnasium's spaces accept them, with clear errors otherwise.
 
 use crate::errors::InvalidAction;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyInt, PyType};
@@ -90,6 +91,11 @@ pub struct BoxAction {
 /// turns into one (a list of floats, say), of float32, float64 or integer dtype, with
 /// exactly `n` finite values. Range is not checked: the envs clip as Gymnasium does.
 pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
+    // The common case first: a float32 or float64 array of the right length (what
+    // `action_space.sample()` and most agents give), read without Python calls.
+    if let Some(action) = box_action_fast(obj, n) {
+        return Ok(action);
+    }
     let py = obj.py();
     let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
     let array = if obj.hasattr("dtype")? && obj.hasattr("shape")? {
@@ -130,4 +136,20 @@ pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
         )));
     }
     Ok(BoxAction { values, dtype: tag })
+}
+
+/// [`box_action`] for a 1-d float32 or float64 NumPy array of length `n` with finite
+/// values; None sends anything else (other dtypes, shapes, non-finite values, lists)
+/// through the general path and its messages.
+fn box_action_fast(obj: &Bound<'_, PyAny>, n: usize) -> Option<BoxAction> {
+    let (values, dtype) = if let Ok(a) = obj.cast::<PyArray1<f32>>() {
+        let a = a.try_readonly().ok()?;
+        (a.as_array().iter().map(|&v| f64::from(v)).collect::<Vec<f64>>(), BoxDtype::F32)
+    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        let a = a.try_readonly().ok()?;
+        (a.as_array().to_vec(), BoxDtype::F64)
+    } else {
+        return None;
+    };
+    (values.len() == n && values.iter().all(|v| v.is_finite())).then_some(BoxAction { values, dtype })
 }
