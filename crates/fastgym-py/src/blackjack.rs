@@ -81,7 +81,7 @@ impl PyBlackjack {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.game.reset(rng);
         self.slot.after(py)?;
         self.state = Some(s);
@@ -113,7 +113,7 @@ impl PyBlackjack {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.game.deal_from(player, dealer, rng);
         self.slot.after(py)?;
         self.state = Some(s);
@@ -133,7 +133,7 @@ impl PyBlackjack {
             ));
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("a reset state implies a seeded generator");
+        let rng = self.slot.generator()?;
         let t = self.game.step(&s, a, rng);
         self.slot.after(py)?;
         self.state = Some(t.state);

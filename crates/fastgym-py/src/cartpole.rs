@@ -181,7 +181,7 @@ impl PyCartPole {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
         self.slot.after(py)?;
         self.state = Some(s);

@@ -76,7 +76,7 @@ impl PyCliffWalking {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.env.reset(rng);
         self.slot.after(py)?;
         self.state = Some(s);
@@ -93,7 +93,7 @@ impl PyCliffWalking {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("a reset state implies a seeded generator");
+        let rng = self.slot.generator()?;
         let b = self.env.step(&mut s, a, rng);
         self.slot.after(py)?;
         self.state = Some(s);

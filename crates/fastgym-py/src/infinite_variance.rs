@@ -73,7 +73,7 @@ impl PyInfiniteVariance {
             ));
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("a reset state implies a seeded generator");
+        let rng = self.slot.generator()?;
         let t = self.game.step(s, a, rng);
         self.slot.after(py)?;
         self.state = Some(t.state);

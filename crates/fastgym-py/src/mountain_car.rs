@@ -101,7 +101,7 @@ impl PyMountainCar {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
         self.slot.after(py)?;
         self.state = Some(s);
@@ -327,7 +327,7 @@ impl PyContinuousMountainCar {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
         self.slot.after(py)?;
         self.state = Some(s);

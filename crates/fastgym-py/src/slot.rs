@@ -34,6 +34,15 @@ impl RngSlot {
         Ok(entropy)
     }
 
+    /// The generator to draw from; a clear `ResetNeeded` if it was never seeded (a state
+    /// set by hand before the first reset, or a corrupt pickle), never a panic.
+    #[inline(always)]
+    pub fn generator(&mut self) -> PyResult<&mut Generator> {
+        self.rng.as_mut().ok_or_else(|| {
+            crate::errors::ResetNeeded::new_err("the env has no random generator yet: call reset() first")
+        })
+    }
+
     /// Takes the linked object's state, if linked. Call before drawing.
     #[inline(always)]
     pub fn before(&mut self, py: Python<'_>) -> PyResult<()> {

@@ -127,7 +127,7 @@ impl PyTaxi {
             self.slot.seed_from_entropy()?;
         }
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("seeded above");
+        let rng = self.slot.generator()?;
         let s = self.env.reset(rng);
         self.slot.after(py)?;
         self.state = Some(s);
@@ -144,7 +144,7 @@ impl PyTaxi {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
         self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().expect("a reset state implies a seeded generator");
+        let rng = self.slot.generator()?;
         let t = self.env.step_taxi(&mut s, a, rng);
         self.slot.after(py)?;
         self.state = Some(s);
