@@ -1,6 +1,7 @@
 //! Episodes per second, on one core, of the book's chapter-5 algorithms on Blackjack:
 //! Monte Carlo ES, on-policy first-visit control, off-policy prediction and control.
-//! `cargo run --release -p fastgym-core --example mc_chapter_speed [episodes] [repeats]`
+//! `cargo run --release -p fastgym-core --example mc_chapter_speed [episodes] [repeats] [only]`
+//! (`only`: run just the algorithms whose name contains it, e.g. `on-policy`, for profiling).
 
 use fastgym_core::envs::blackjack::{self, Blackjack};
 use fastgym_core::rng::{Generator, SeedSequence};
@@ -16,6 +17,8 @@ struct Settings {
     episodes: u64,
     /// Timed runs per algorithm; the median is reported.
     repeats: usize,
+    /// Run only the algorithms whose name contains this (all when empty).
+    only: String,
 }
 
 /// The 200 states of the book's figures, as exploring starts draw them.
@@ -38,7 +41,7 @@ fn cpu_ns() -> Option<u64> {
 }
 
 /// The median rates (wall clock, on-CPU) of `repeats` runs of `episodes` each.
-fn median_rate(s: &Settings, mut run: impl FnMut(u128, u64)) -> (f64, Option<f64>) {
+fn median_rate(s: &Settings, run: &mut dyn FnMut(u128, u64)) -> (f64, Option<f64>) {
     let mut wall = Vec::new();
     let mut cpu = Vec::new();
     for r in 0..s.repeats {
@@ -67,58 +70,50 @@ fn main() {
     let settings = Settings {
         episodes: args.next().and_then(|a| a.parse().ok()).unwrap_or(20_000_000),
         repeats: args.next().and_then(|a| a.parse().ok()).unwrap_or(5),
+        only: args.next().unwrap_or_default(),
     };
     let game = Blackjack::new(false, true);
     let common = Common { gamma: 1.0, max_steps: None };
     println!("{:<46} {:>10} {:>10}   (million episodes/s, median of {})", "", "wall", "on-CPU", settings.repeats);
-    let report = |name: &str, (wall, cpu): (f64, Option<f64>)| {
+    let bench = |name: &str, run: &mut dyn FnMut(u128, u64)| {
+        if !name.contains(settings.only.as_str()) {
+            return;
+        }
+        let (wall, cpu) = median_rate(&settings, run);
         let cpu = cpu.map_or("-".to_string(), |c| format!("{:.1}", c / 1e6));
         println!("{name:<46} {:>10.1} {cpu:>10}", wall / 1e6);
     };
 
     for (name, first_visit) in [("exploring starts (first visit)", true), ("exploring starts (every visit)", false)] {
-        report(
-            name,
-            median_rate(&settings, |seed, n| {
-                let (e, a) = rngs(seed);
-                let mut algo =
-                    ExploringStarts::new(game, common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
-                        .expect("valid settings");
-                algo.run(n);
-                std::hint::black_box(&algo.values);
-            }),
-        );
-    }
-    report(
-        "on-policy control (first visit, epsilon 0.1)",
-        median_rate(&settings, |seed, n| {
+        bench(name, &mut |seed, n| {
             let (e, a) = rngs(seed);
-            let mut algo = OnPolicyControl::new(game, common, StepSize::SampleAverage, true, 0.0, 0.1, e, a)
+            let mut algo = ExploringStarts::new(game, common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
                 .expect("valid settings");
             algo.run(n);
             std::hint::black_box(&algo.values);
-        }),
-    );
-    report(
-        "off-policy prediction (weighted, stick at 20)",
-        median_rate(&settings, |seed, n| {
-            let (e, a) = rngs(seed);
-            let target = Target::Probs(blackjack_dp::stick_at(20));
-            let mut algo = OffPolicyMc::new(game, common, target, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a)
-                .expect("valid settings");
-            algo.run(n);
-            std::hint::black_box(&algo.q);
-        }),
-    );
-    report(
-        "off-policy control (weighted, epsilon 0.1)",
-        median_rate(&settings, |seed, n| {
-            let (e, a) = rngs(seed);
-            let behavior = Behavior::EpsilonGreedy(EpsilonGreedy::new(0.1, 2));
-            let mut algo = OffPolicyMc::new(game, common, Target::Greedy, behavior, Weighting::Weighted, false, 0.0, e, a)
-                .expect("valid settings");
-            algo.run(n);
-            std::hint::black_box(&algo.q);
-        }),
-    );
+        });
+    }
+    bench("on-policy control (first visit, epsilon 0.1)", &mut |seed, n| {
+        let (e, a) = rngs(seed);
+        let mut algo =
+            OnPolicyControl::new(game, common, StepSize::SampleAverage, true, 0.0, 0.1, e, a).expect("valid settings");
+        algo.run(n);
+        std::hint::black_box(&algo.values);
+    });
+    bench("off-policy prediction (weighted, stick at 20)", &mut |seed, n| {
+        let (e, a) = rngs(seed);
+        let target = Target::Probs(blackjack_dp::stick_at(20));
+        let mut algo = OffPolicyMc::new(game, common, target, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a)
+            .expect("valid settings");
+        algo.run(n);
+        std::hint::black_box(&algo.q);
+    });
+    bench("off-policy control (weighted, epsilon 0.1)", &mut |seed, n| {
+        let (e, a) = rngs(seed);
+        let behavior = Behavior::EpsilonGreedy(EpsilonGreedy::new(0.1, 2));
+        let mut algo = OffPolicyMc::new(game, common, Target::Greedy, behavior, Weighting::Weighted, false, 0.0, e, a)
+            .expect("valid settings");
+        algo.run(n);
+        std::hint::black_box(&algo.q);
+    });
 }

@@ -217,10 +217,12 @@ pub fn start_hand(sum: u8, usable: bool) -> Result<Hand, StartError> {
     Ok(hand)
 }
 
-/// `float(a > b) - float(a < b)`.
+/// `float(a > b) - float(a < b)`, worked out in integers and converted once (the same -1,
+/// 0 or 1) so the compiler has no constant to pick with a jump: who wins a hand is as good
+/// as random, and a jump on it is mispredicted often.
 #[inline(always)]
 fn cmp(a: u8, b: u8) -> f64 {
-    f64::from(u8::from(a > b)) - f64::from(u8::from(a < b))
+    f64::from(i32::from(a > b) - i32::from(a < b))
 }
 
 /// The game under one set of [`Rules`].

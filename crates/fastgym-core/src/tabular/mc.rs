@@ -12,6 +12,17 @@ use crate::envs::infinite_variance::{self, InfiniteVariance};
 use crate::envs::DiscreteEnv;
 use crate::rng::Generator;
 
+/// [`argmax`] (ties to the lowest action), with two actions (Blackjack's stick and hit)
+/// worked out without a loop: the second only when strictly greater than the first.
+#[inline(always)]
+fn greedy(q: &[f64]) -> usize {
+    if q.len() == 2 {
+        usize::from(q[1] > q[0])
+    } else {
+        argmax(q)
+    }
+}
+
 /// A behaviour the prediction algorithms follow.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Policy {
@@ -134,10 +145,12 @@ impl<E: DiscreteEnv> McPrediction<E> {
 
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
             let policy = &self.policy;
-            let agent_rng = &mut self.agent_rng;
-            play_episode(&self.env, &mut self.env_rng, self.common.max_steps, &mut self.episode, |obs| {
+            let agent_rng = &mut agent_rng;
+            play_episode(&self.env, &mut env_rng, self.common.max_steps, &mut self.episode, |obs| {
                 policy.act(obs, n_actions, agent_rng)
             });
             returns_into(&self.episode, self.common.gamma, &mut self.g);
@@ -155,6 +168,7 @@ impl<E: DiscreteEnv> McPrediction<E> {
             }
             self.episodes += 1;
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 
     /// `Returns / N`, zero where a pair was never visited.
@@ -214,12 +228,14 @@ impl<E: DiscreteEnv> ConstantAlphaControl<E> {
 
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
             self.epsilon = (self.epsilon * self.epsilon_decay).max(self.epsilon_min);
             let epsilon = self.epsilon;
             let q = &self.q;
-            let agent_rng = &mut self.agent_rng;
-            play_episode(&self.env, &mut self.env_rng, self.common.max_steps, &mut self.episode, |obs| {
+            let agent_rng = &mut agent_rng;
+            play_episode(&self.env, &mut env_rng, self.common.max_steps, &mut self.episode, |obs| {
                 epsilon_greedy_action(epsilon, &q[obs * n_actions..(obs + 1) * n_actions], agent_rng)
             });
             returns_into(&self.episode, self.common.gamma, &mut self.g);
@@ -230,6 +246,7 @@ impl<E: DiscreteEnv> ConstantAlphaControl<E> {
             }
             self.episodes += 1;
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 }
 
@@ -494,12 +511,23 @@ impl EpsilonGreedy {
     /// The action for the row `q` of action values, and its probability.
     #[inline(always)]
     pub fn act(&self, q: &[f64], rng: &mut Generator) -> (usize, f64) {
+        let n = self.n;
+        if n == 2 {
+            // Two actions (Blackjack's stick and hit): the search is one comparison.
+            let best = greedy(&q[..2]);
+            let a = usize::from(self.cdf[best * 2] <= rng.random());
+            return (a, if a == best { self.greedy } else { self.base });
+        }
         let best = argmax(q);
         let u = rng.random();
-        let row = &self.cdf[best * self.n..(best + 1) * self.n];
-        // The last cumulative sum is total / total = 1 (epsilon in [0, 1] keeps the total
-        // positive and finite), above every draw, as in NumPy's search.
-        let a = row[..self.n - 1].iter().position(|&c| c > u).unwrap_or(self.n - 1);
+        let row = &self.cdf[best * n..(best + 1) * n - 1];
+        // NumPy's search (side right) gives the first index whose cumulative sum is above
+        // `u`. The sums never decrease (non-negative weights added in order, divided by
+        // the same positive total), so that index is the number of sums at or below `u`:
+        // counted without a jump, the same action. The last sum is total / total = 1
+        // (epsilon in [0, 1] keeps the total positive and finite), above every draw, so
+        // it is left out and the count stops at `n - 1`.
+        let a = row.iter().map(|&c| usize::from(c <= u)).sum::<usize>();
         (a, if a == best { self.greedy } else { self.base })
     }
 }
@@ -606,19 +634,22 @@ impl<E: StartFrom> ExploringStarts<E> {
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
         let n_starts = self.prepared.len() as i64;
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
-            let start = self.prepared[self.agent_rng.integers(0, n_starts) as usize];
-            let first_action = self.agent_rng.integers(0, n_actions as i64) as usize;
-            let state = self.env.start_from(&start, &mut self.env_rng);
+            let start = self.prepared[agent_rng.integers(0, n_starts) as usize];
+            let first_action = agent_rng.integers(0, n_actions as i64) as usize;
+            let state = self.env.start_from(&start, &mut env_rng);
             let q = &self.values.q;
             let visits = self.first_visit.then(|| Visits { seen: &mut self.seen, stamp: self.episodes, n_actions });
-            play_from(&self.env, state, &mut self.env_rng, self.common.max_steps, &mut self.episode, visits, |t, obs| {
-                let a = if t == 0 { first_action } else { argmax(&q[obs * n_actions..(obs + 1) * n_actions]) };
+            play_from(&self.env, state, &mut env_rng, self.common.max_steps, &mut self.episode, visits, |t, obs| {
+                let a = if t == 0 { first_action } else { greedy(&q[obs * n_actions..(obs + 1) * n_actions]) };
                 (a, 1.0)
             });
             self.values.learn(&self.episode, n_actions, self.common.gamma, self.step);
             self.episodes += 1;
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 }
 
@@ -674,16 +705,19 @@ impl<E: DiscreteEnv> OnPolicyControl<E> {
 
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
-            let state = self.env.reset(&mut self.env_rng);
-            let (q, policy, agent_rng) = (&self.values.q, &self.policy, &mut self.agent_rng);
+            let state = self.env.reset(&mut env_rng);
+            let (q, policy, agent_rng) = (&self.values.q, &self.policy, &mut agent_rng);
             let visits = self.first_visit.then(|| Visits { seen: &mut self.seen, stamp: self.episodes, n_actions });
-            play_from(&self.env, state, &mut self.env_rng, self.common.max_steps, &mut self.episode, visits, |_, obs| {
+            play_from(&self.env, state, &mut env_rng, self.common.max_steps, &mut self.episode, visits, |_, obs| {
                 (policy.act(&q[obs * n_actions..(obs + 1) * n_actions], agent_rng).0, 1.0)
             });
             self.values.learn(&self.episode, n_actions, self.common.gamma, self.step);
             self.episodes += 1;
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 }
 
@@ -819,16 +853,19 @@ impl<E: DiscreteEnv> OffPolicyMc<E> {
 
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
-            let state = self.env.reset(&mut self.env_rng);
-            let (q, behavior, agent_rng) = (&self.q, &self.behavior, &mut self.agent_rng);
+            let state = self.env.reset(&mut env_rng);
+            let (q, behavior, agent_rng) = (&self.q, &self.behavior, &mut agent_rng);
             let visits = self.first_visit.then(|| Visits { seen: &mut self.seen, stamp: self.episodes, n_actions });
-            play_from(&self.env, state, &mut self.env_rng, self.common.max_steps, &mut self.episode, visits, |_, obs| {
+            play_from(&self.env, state, &mut env_rng, self.common.max_steps, &mut self.episode, visits, |_, obs| {
                 behavior.act(obs, q, n_actions, agent_rng)
             });
             self.learn(n_actions);
             self.episodes += 1;
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 
     #[inline(always)]
@@ -858,7 +895,7 @@ impl<E: DiscreteEnv> OffPolicyMc<E> {
             let pi = match &self.target {
                 Target::Probs(p) => p[k],
                 Target::Greedy => {
-                    if argmax(&self.q[st.obs * n_actions..(st.obs + 1) * n_actions]) == st.action {
+                    if greedy(&self.q[st.obs * n_actions..(st.obs + 1) * n_actions]) == st.action {
                         1.0
                     } else {
                         0.0
@@ -956,10 +993,12 @@ impl<E: StartFrom> OffPolicyStateValue<E> {
 
     pub fn run(&mut self, n: u64) {
         let n_actions = self.env.n_actions();
+        // The generators as locals for the loop, so they can stay in registers.
+        let (mut env_rng, mut agent_rng) = (self.env_rng, self.agent_rng);
         for _ in 0..n {
-            let state = self.env.start_from(&self.prepared, &mut self.env_rng);
-            let (behavior, agent_rng) = (&self.behavior, &mut self.agent_rng);
-            play_from(&self.env, state, &mut self.env_rng, self.common.max_steps, &mut self.episode, None, |_, obs| {
+            let state = self.env.start_from(&self.prepared, &mut env_rng);
+            let (behavior, agent_rng) = (&self.behavior, &mut agent_rng);
+            play_from(&self.env, state, &mut env_rng, self.common.max_steps, &mut self.episode, None, |_, obs| {
                 behavior.act(obs, &[], n_actions, agent_rng)
             });
             self.learn(n_actions);
@@ -976,6 +1015,7 @@ impl<E: StartFrom> OffPolicyStateValue<E> {
                 }
             }
         }
+        (self.env_rng, self.agent_rng) = (env_rng, agent_rng);
     }
 
     #[inline(always)]
