@@ -116,6 +116,13 @@ class CartPoleEnv(CoreEnv):
     `polemass_length` as they were. `state` is the float64 state `(x, x_dot, theta,
     theta_dot)`; a state assigned to it is stored in float64.
 
+    The one case that is not bit for bit: if you assign a float32 array to Gymnasium's
+    `env.unwrapped.state` (an observation, say), Gymnasium's next steps run in float32, with
+    NumPy's own float32 `cos`/`sin`. Those are not correctly rounded: measured over 2 million
+    inputs they differ from the correctly rounded value by 1 ulp on 33,642 of them (never
+    more). fastgym keeps such a state in float64 instead. Seeded resets and steps, the normal
+    use, are exact.
+
     ## Version History
     - v1: `max_episode_steps` raised to 500; Gymnasium 1.0.0a2 added `sutton_barto_reward`.
     - v0: Initial version.
