@@ -276,6 +276,42 @@ fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
     }
 }
 
+/// The methods the chapter's algorithm classes share: `run`, `q`, `counts` (read, for an
+/// algorithm `$a`, from the given expressions), `episodes` and the two generators' states.
+macro_rules! chapter_methods {
+    ($ty:ty, $a:ident => $q:expr, $counts:expr) => {
+        #[pymethods]
+        impl $ty {
+            /// Plays `n` more episodes, with the interpreter free for other threads.
+            fn run(&mut self, py: Python<'_>, n: u64) {
+                let inner = &mut self.inner;
+                py.detach(|| each!(inner, a => a.run(n)));
+            }
+
+            fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+                each!(&self.inner, $a => table(py, $q, $a.env.n_actions()))
+            }
+
+            fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+                each!(&self.inner, $a => table(py, $counts, $a.env.n_actions()))
+            }
+
+            #[getter]
+            fn episodes(&self) -> u64 {
+                each!(&self.inner, a => a.episodes)
+            }
+
+            fn env_rng_state(&self) -> RngState {
+                each!(&self.inner, a => to_state(&a.env_rng))
+            }
+
+            fn agent_rng_state(&self) -> RngState {
+                each!(&self.inner, a => to_state(&a.agent_rng))
+            }
+        }
+    };
+}
+
 /// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core: episodes start at
 /// `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the action
 /// `agent_rng.integers(0, n_actions)`, then act greedily in Q.
@@ -308,33 +344,9 @@ impl PyExploringStarts {
         Ok(PyExploringStarts { inner })
     }
 
-    /// Plays `n` more episodes, with the interpreter free for other threads.
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| each!(inner, a => a.run(n)));
-    }
-
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.values.q, a.env.n_actions()))
-    }
-
-    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.values.counts, a.env.n_actions()))
-    }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        each!(&self.inner, a => a.episodes)
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.env_rng))
-    }
-
-    fn agent_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.agent_rng))
-    }
 }
+
+chapter_methods!(PyExploringStarts, a => &a.values.q, &a.values.counts);
 
 /// On-policy first-visit MC control with a fixed-epsilon epsilon-greedy policy (the book's
 /// section 5.4) on a fastgym env core.
@@ -367,32 +379,9 @@ impl PyOnPolicyControl {
         Ok(PyOnPolicyControl { inner })
     }
 
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| each!(inner, a => a.run(n)));
-    }
-
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.values.q, a.env.n_actions()))
-    }
-
-    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.values.counts, a.env.n_actions()))
-    }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        each!(&self.inner, a => a.episodes)
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.env_rng))
-    }
-
-    fn agent_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.agent_rng))
-    }
 }
+
+chapter_methods!(PyOnPolicyControl, a => &a.values.q, &a.values.counts);
 
 /// Off-policy MC prediction (`target` a `(n_obs, n_actions)` probability table) or control
 /// (`target=None`: greedy in Q) by weighted or ordinary importance sampling (the book's
@@ -436,37 +425,13 @@ impl PyOffPolicyMc {
         Ok(PyOffPolicyMc { inner })
     }
 
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| each!(inner, a => a.run(n)));
-    }
-
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.q, a.env.n_actions()))
-    }
-
-    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.counts, a.env.n_actions()))
-    }
-
     /// `C(s, a)`, the cumulative weights of weighted importance sampling.
     fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         each!(&self.inner, a => table(py, &a.weights, a.env.n_actions()))
     }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        each!(&self.inner, a => a.episodes)
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.env_rng))
-    }
-
-    fn agent_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.agent_rng))
-    }
 }
+
+chapter_methods!(PyOffPolicyMc, a => &a.q, &a.counts);
 
 /// The value of the state at observation index `start` under the `target` probability
 /// table, estimated off-policy from episodes that all start there, recorded after every
