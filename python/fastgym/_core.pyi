@@ -1,0 +1,898 @@
+"""Type stubs for `fastgym._core`, the pyo3 extension (crates/fastgym-py)."""
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, ClassVar, Literal, final
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "__version__", "Generator", "seed_sequence_state", "os_entropy", "BlackjackCore",
+    "InfiniteVarianceCore", "BlackjackConstantAlphaControl", "BlackjackMcPrediction",
+    "ExploringStarts", "OnPolicyControl", "OffPolicyMc", "OffPolicyStateValue", "FusedStep",
+    "blackjack_optimal", "blackjack_evaluate", "TabularModel", "tabular_value_iteration",
+    "tabular_policy_iteration", "tabular_policy_evaluation", "tabular_never_ending_states",
+    "render_blackjack", "CartPoleCore", "render_cartpole", "MountainCarCore",
+    "ContinuousMountainCarCore", "render_mountain_car", "AcrobotCore", "render_acrobot",
+    "PendulumCore", "render_pendulum", "FrozenLakeCore", "frozen_lake_random_map",
+    "frozen_lake_maps", "CliffWalkingCore", "TaxiCore", "TdControl", "TdPrediction", "VecCore",
+    "noop",
+]
+
+__version__: str
+
+# Private type aliases (stub-only; not present at runtime).
+_RngState = tuple[int, int, bool, int]
+"""A PCG64 generator state: `(state, inc, has_uint32, uinteger)`."""
+_Frame = NDArray[np.uint8]
+"""An `rgb_array` picture, `(height, width, 3)` uint8."""
+_Info = dict[str, Any]
+_TransitionModel = dict[int, dict[int, list[tuple[float, int, float, bool]]]]
+"""Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
+_TabularOutput = tuple[
+    NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int, int, bool, float
+]
+_EnvCore = BlackjackCore | InfiniteVarianceCore | CartPoleCore | MountainCarCore | ContinuousMountainCarCore | AcrobotCore | PendulumCore | FrozenLakeCore | CliffWalkingCore | TaxiCore
+
+# --- rng.rs ---------------------------------------------------------------------------
+
+@final
+class Generator:
+    """NumPy's `Generator(PCG64(SeedSequence(seed, spawn_key)))`, drawing as NumPy does."""
+    def __new__(cls, seed: bytes, spawn_key: Sequence[int] = ...) -> Generator: ...
+    def state(self) -> _RngState: ...
+    def random(self, n: int) -> NDArray[np.float64]: ...
+    def uniform(self, low: float, high: float, n: int) -> NDArray[np.float64]: ...
+    def integers(self, low: int, high: int, n: int) -> NDArray[np.int64]: ...
+    def choice(self, k: int, n: int, p: Sequence[float] | None = None) -> NDArray[np.int64]:
+        """`choice(k, size=n)` or, with `p`, `choice(len(p), size=n, p=p)`."""
+
+def seed_sequence_state(seed: bytes, n_words: int, spawn_key: Sequence[int] = ...) -> list[int]:
+    """`SeedSequence(seed, spawn_key=...).generate_state(n_words, uint32)`."""
+
+def os_entropy() -> int:
+    """128 bits of OS entropy, as NumPy draws for `SeedSequence()`."""
+
+# --- blackjack.rs ---------------------------------------------------------------------
+
+_BlackjackObs = tuple[int, int, int]
+
+@final
+class BlackjackCore:
+    def __new__(cls, natural: bool = False, sab: bool = False) -> BlackjackCore: ...
+    @property
+    def natural(self) -> bool: ...
+    @property
+    def sab(self) -> bool: ...
+    @property
+    def done(self) -> bool: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[bool, bool]: ...
+    def __getstate__(self) -> tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None], /) -> None: ...
+
+    def reset(self) -> _BlackjackObs:
+        """Deals a new game and returns its observation. Seeds from OS entropy if never seeded."""
+    def reset_to(self, player_sum: int, dealer_card: int, usable_ace: bool) -> _BlackjackObs:
+        """Deals a game that starts at `(player_sum, dealer_card, usable_ace)`."""
+    def step(self, action: Any) -> tuple[_BlackjackObs, float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0 stick, 1 hit)."""
+    def obs(self) -> _BlackjackObs | None:
+        """The current observation, or None before the first reset."""
+    def hands(self) -> tuple[list[int], list[int], str] | None:
+        """`(player cards, dealer cards, face-up card name)`, or None before the first reset."""
+
+# --- infinite_variance.rs -------------------------------------------------------------
+
+@final
+class InfiniteVarianceCore:
+    """Sutton & Barto's one-state MDP of Example 5.5 (infinite-variance ordinary importance sampling)."""
+    start_state: ClassVar[int]
+    """The nonterminal state's observation."""
+    def __new__(cls) -> InfiniteVarianceCore: ...
+    @property
+    def done(self) -> bool: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getstate__(self) -> tuple[int | None, bool, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[int | None, bool, _RngState | None], /) -> None: ...
+
+    def reset(self) -> int:
+        """Starts an episode in `s` (observation 0)."""
+    def step(self, action: Any) -> tuple[int, float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 right)."""
+    def obs(self) -> int | None:
+        """The current observation, or None before the first reset."""
+    def transitions(self, state: int, action: int) -> list[tuple[float, int, float, bool]]:
+        """`[(prob, next_state, reward, terminated), ...]` for `action` in `state`."""
+
+# --- mc.rs ----------------------------------------------------------------------------
+
+@final
+class BlackjackConstantAlphaControl:
+    """Every-visit constant-alpha MC control with decaying epsilon, on Blackjack."""
+    def __new__(
+        cls,
+        core: BlackjackCore,
+        agent_rng: _RngState,
+        alpha: float,
+        gamma: float,
+        epsilon: float,
+        epsilon_decay: float,
+        epsilon_min: float,
+        max_steps: int | None = None,
+    ) -> BlackjackConstantAlphaControl: ...
+    def run(self, n: int) -> None:
+        """Plays `n` more episodes, with the interpreter free for other threads."""
+    def q(self) -> NDArray[np.float64]: ...
+    def counts(self) -> NDArray[np.float64]: ...
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+    @property
+    def epsilon(self) -> float: ...
+
+@final
+class BlackjackMcPrediction:
+    """First- or every-visit MC prediction of action values, on Blackjack."""
+    def __new__(
+        cls,
+        core: BlackjackCore,
+        agent_rng: _RngState,
+        policy: NDArray[np.int64] | None,
+        gamma: float,
+        first_visit: bool,
+        max_steps: int | None = None,
+    ) -> BlackjackMcPrediction: ...
+    def run(self, n: int) -> None: ...
+    def q(self) -> NDArray[np.float64]: ...
+    def counts(self) -> NDArray[np.float64]: ...
+    def env_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+
+@final
+class ExploringStarts:
+    """Monte Carlo ES (the book's Figure 5.2) on a fastgym env core."""
+    def __new__(
+        cls,
+        core: BlackjackCore | InfiniteVarianceCore,
+        agent_rng: _RngState,
+        starts: Sequence[int],
+        gamma: float,
+        first_visit: bool,
+        alpha: float | None = None,
+        initial_value: float = 0.0,
+        max_steps: int | None = None,
+    ) -> ExploringStarts: ...
+    def run(self, n: int) -> None:
+        """Plays `n` more episodes, with the interpreter free for other threads."""
+    def q(self) -> NDArray[np.float64]: ...
+    def counts(self) -> NDArray[np.float64]: ...
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+
+@final
+class OnPolicyControl:
+    """On-policy first-visit MC control with a fixed-epsilon epsilon-greedy policy."""
+    def __new__(
+        cls,
+        core: BlackjackCore | InfiniteVarianceCore,
+        agent_rng: _RngState,
+        epsilon: float,
+        gamma: float,
+        first_visit: bool,
+        alpha: float | None = None,
+        initial_value: float = 0.0,
+        max_steps: int | None = None,
+    ) -> OnPolicyControl: ...
+    def run(self, n: int) -> None: ...
+    def q(self) -> NDArray[np.float64]: ...
+    def counts(self) -> NDArray[np.float64]: ...
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+
+@final
+class OffPolicyMc:
+    """Off-policy MC prediction (`target` a probability table) or control (`target` None)."""
+    def __new__(
+        cls,
+        core: BlackjackCore | InfiniteVarianceCore,
+        agent_rng: _RngState,
+        target: NDArray[np.float64] | None,
+        behavior: NDArray[np.float64] | None,
+        behavior_epsilon: float | None,
+        weighted: bool,
+        gamma: float,
+        first_visit: bool,
+        alpha: float | None = None,
+        initial_value: float = 0.0,
+        max_steps: int | None = None,
+    ) -> OffPolicyMc: ...
+    def run(self, n: int) -> None: ...
+    def q(self) -> NDArray[np.float64]: ...
+    def counts(self) -> NDArray[np.float64]: ...
+    def weights(self) -> NDArray[np.float64]:
+        """`C(s, a)`, the cumulative weights of weighted importance sampling."""
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+
+@final
+class OffPolicyStateValue:
+    """The value of the state at observation index `start` under the `target` probabilities."""
+    def __new__(
+        cls,
+        core: BlackjackCore | InfiniteVarianceCore,
+        agent_rng: _RngState,
+        start: int,
+        target: NDArray[np.float64],
+        behavior: NDArray[np.float64] | None,
+        weighted: bool,
+        gamma: float,
+        first_visit: bool,
+        alpha: float | None = None,
+        initial_value: float = 0.0,
+        checkpoints: Sequence[int] | None = None,
+        max_steps: int | None = None,
+    ) -> OffPolicyStateValue: ...
+    def run(self, n: int) -> None: ...
+    def trajectory(self) -> NDArray[np.float64]:
+        """The estimates recorded so far, as a float64 array."""
+    @property
+    def value(self) -> float:
+        """The current estimate."""
+    @property
+    def totals(self) -> tuple[float, float]:
+        """`(cumulative weight, number of returns)` averaged in so far."""
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+
+# --- fused.rs -------------------------------------------------------------------------
+
+@final
+class FusedStep:
+    """A wrapper stack's `step` fused into one call."""
+    def __new__(
+        cls,
+        outer: Any,
+        outer_step: Callable[..., Any],
+        env_step: Callable[[Any], tuple[Any, Any, Any, Any, Any]],
+        checker: Any | None = None,
+        order: Any | None = None,
+        limit: Any | None = None,
+    ) -> FusedStep: ...
+    def __call__(self, action: Any) -> Any: ...
+
+# --- dp.rs ----------------------------------------------------------------------------
+
+def blackjack_optimal(natural: bool, sab: bool) -> tuple[NDArray[np.float64], float]:
+    """The optimal action values of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
+
+def blackjack_evaluate(
+    natural: bool, sab: bool, policy: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], float]:
+    """The exact action values of a policy of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
+
+@final
+class TabularModel:
+    """A finite MDP read from Gymnasium's tabular model `P`, checked once and kept in Rust."""
+    def __new__(
+        cls, p: Mapping[int, Mapping[int, Sequence[tuple[float, int, float, bool]]]] | Sequence[Any]
+    ) -> TabularModel: ...
+    @property
+    def n_states(self) -> int: ...
+    @property
+    def n_actions(self) -> int: ...
+
+def tabular_value_iteration(
+    model: TabularModel, gamma: float, theta: float, max_sweeps: int
+) -> _TabularOutput:
+    """Value iteration on `model` (Sutton & Barto, section 4.4)."""
+
+def tabular_policy_iteration(
+    model: TabularModel, gamma: float, theta: float, max_sweeps: int, max_rounds: int
+) -> _TabularOutput:
+    """Policy iteration on `model` (Sutton & Barto, section 4.3)."""
+
+def tabular_policy_evaluation(
+    model: TabularModel, policy: NDArray[np.float64], gamma: float, theta: float, max_sweeps: int
+) -> _TabularOutput:
+    """Iterative policy evaluation (Sutton & Barto, section 4.1) of `policy`, a float64 array."""
+
+def tabular_never_ending_states(model: TabularModel, policy: NDArray[np.float64]) -> list[int]:
+    """The states from which `policy` (a `(S, A)` probability array) never reaches a terminal."""
+
+# --- render.rs ------------------------------------------------------------------------
+
+def render_blackjack(player_sum: int, dealer_value: int, usable_ace: bool, dealer_card: str) -> _Frame:
+    """Blackjack-v1's ``rgb_array`` picture for an observation."""
+
+# --- cartpole.rs ----------------------------------------------------------------------
+
+@final
+class CartPoleCore:
+    def __new__(cls, sutton_barto_reward: bool = False) -> CartPoleCore: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[bool]: ...
+    def __getstate__(self) -> tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None], /) -> None: ...
+
+    def param(self, name: str) -> float:
+        """The parameter called `name` (one of Gymnasium's attribute names, e.g. "gravity")."""
+    def set_param(self, name: str, value: float) -> None:
+        """Sets a parameter. Derived ones are not recomputed, as in Gymnasium."""
+    def reset(self, low: float = ..., high: float = 0.05) -> NDArray[np.float32]:
+        """Starts an episode with each state variable uniform in `[low, high)`; returns the observation."""
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 right)."""
+    def obs(self) -> NDArray[np.float32] | None:
+        """The current observation, or None before the first reset."""
+    def render(self) -> _Frame | None:
+        """The `rgb_array` frame of the current state (None before the first reset)."""
+    @property
+    def state(self) -> list[float] | None:
+        """`(x, x_dot, theta, theta_dot)` in float64, or None before the first reset."""
+    @state.setter
+    def state(self, physics: Sequence[float], /) -> None: ...
+    @property
+    def steps_beyond_terminated(self) -> int | None:
+        """Steps taken since the episode terminated (0 on the terminating step), or None."""
+    @steps_beyond_terminated.setter
+    def steps_beyond_terminated(self, value: int | None, /) -> None: ...
+    @property
+    def sutton_barto_reward(self) -> bool: ...
+    @property
+    def semi_implicit(self) -> bool:
+        """Whether positions move with the new velocities (any `kinematics_integrator` but "euler")."""
+    @semi_implicit.setter
+    def semi_implicit(self, value: bool, /) -> None: ...
+
+def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
+    """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
+
+# --- mountain_car.rs ------------------------------------------------------------------
+
+def render_mountain_car(position: float, goal_position: float = ...) -> _Frame:
+    """MountainCar-v0's ``rgb_array`` picture of the car at ``position``."""
+
+@final
+class MountainCarCore:
+    def __new__(cls, goal_velocity: float = 0.0) -> MountainCarCore: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[float]: ...
+    def __getstate__(self) -> tuple[float, tuple[float, float] | None, bool, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[float, tuple[float, float] | None, bool, _RngState | None], /) -> None: ...
+
+    def reset(self, low: float = ..., high: float = ...) -> NDArray[np.float32]:
+        """Starts an episode at a position uniform in `[low, high)`, at rest; returns the observation."""
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 none, 2 right)."""
+    def obs(self) -> NDArray[np.float32] | None: ...
+    def state_parts(self) -> tuple[float, float, bool] | None:
+        """`(position, velocity, from_step)`, or None before the first reset."""
+    def set_state(self, position: float, velocity: float) -> None:
+        """Sets `(position, velocity)`, stored in float64."""
+    def render(self) -> _Frame | None:
+        """The `rgb_array` frame of the current state (None before the first reset)."""
+    @property
+    def goal_velocity(self) -> float: ...
+    @goal_velocity.setter
+    def goal_velocity(self, value: float, /) -> None: ...
+
+@final
+class ContinuousMountainCarCore:
+    def __new__(cls, goal_velocity: float | np.number[Any] | None = None) -> ContinuousMountainCarCore: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[float | None]: ...
+    def __getstate__(self) -> tuple[tuple[float, int], tuple[tuple[float, int], tuple[float, int]] | None, _RngState | None]: ...
+    def __setstate__(self, s: tuple[tuple[float, int], tuple[tuple[float, int], tuple[float, int]] | None, _RngState | None], /) -> None: ...
+
+    def reset(self, low: float = ..., high: float = ...) -> NDArray[np.float32]:
+        """Starts an episode at a position uniform in `[low, high)`, at rest; returns the observation."""
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action`, an array of one force."""
+    def obs(self) -> NDArray[np.float32] | None: ...
+    def state_parts(self) -> tuple[tuple[float, str], tuple[float, str]] | None:
+        """`((position, type name), (velocity, type name))`, or None before the first reset."""
+    def set_state(self, position: float | np.number[Any], velocity: float | np.number[Any]) -> None:
+        """Sets `(position, velocity)`, each a Python or NumPy number keeping its type."""
+    def render(self) -> _Frame | None:
+        """The `rgb_array` frame of the current state (None before the first reset)."""
+    @property
+    def goal_velocity(self) -> tuple[float, str]:
+        """`(value, type name)` of the goal velocity."""
+    @goal_velocity.setter
+    def goal_velocity(self, value: float | np.number[Any], /) -> None: ...
+
+# --- acrobot.rs -----------------------------------------------------------------------
+
+@final
+class AcrobotCore:
+    def __new__(cls) -> AcrobotCore: ...
+    def __getnewargs__(self) -> tuple[()]: ...
+    def __getstate__(self) -> tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None], /) -> None: ...
+
+    def set_params(
+        self,
+        *,
+        dt: float,
+        link_length_1: float,
+        link_length_2: float,
+        link_mass_1: float,
+        link_mass_2: float,
+        link_com_pos_1: float,
+        link_com_pos_2: float,
+        link_moi: float,
+        max_vel_1: float,
+        max_vel_2: float,
+        avail_torque: Sequence[float],
+        torque_noise_max: float,
+        nips: bool,
+    ) -> None:
+        """Sets the dynamics: the `AcrobotEnv` attributes, as floats (and `nips` for the book's dynamics)."""
+    def params(self) -> dict[str, Any]:
+        """The dynamics as `set_params` takes them, as a dict."""
+    def reset(self, low: float, high: float) -> NDArray[np.float32]:
+        """Starts an episode with each state variable uniform in `[low, high)`; returns the observation."""
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0, 1 or 2: torque -1, 0 or 1)."""
+    def obs(self) -> NDArray[np.float32] | None:
+        """The current observation, or None before the first reset."""
+    def get_state(self) -> tuple[list[float], bool] | None:
+        """`([theta1, theta2, dtheta1, dtheta2], float32)`, or None before the first reset."""
+    def set_state(self, values: Sequence[float] | None, float32: bool = False) -> None:
+        """Sets the state (None forgets it, as before the first reset)."""
+    def terminal(self) -> bool | None:
+        """Whether the free end is above the target line now."""
+    def render(self, screen_dim: int = ...) -> _Frame | None:
+        """The picture of the current state (see `render_acrobot`), or None before a reset."""
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+def render_acrobot(
+    theta1: float,
+    theta2: float,
+    link_length_1: float = 1.0,
+    link_length_2: float = 1.0,
+    screen_dim: int = ...,
+) -> _Frame:
+    """Acrobot-v1's ``rgb_array`` picture of the state with angles ``theta1`` and ``theta2``."""
+
+# --- pendulum.rs ----------------------------------------------------------------------
+
+@final
+class PendulumCore:
+    def __new__(cls) -> PendulumCore: ...
+    def __getnewargs__(self) -> tuple[()]: ...
+    def __getstate__(self) -> tuple[tuple[float, float, float, float, float, float], tuple[float, float] | None, tuple[float, bool] | None, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[tuple[float, float, float, float, float, float], tuple[float, float] | None, tuple[float, bool] | None, _RngState | None], /) -> None: ...
+
+    def set_params(
+        self, *, max_speed: float, max_torque: float, dt: float, g: float, m: float, l: float
+    ) -> None:
+        """Sets the dynamics: the `PendulumEnv` attributes, as floats."""
+    def params(self) -> dict[str, float]:
+        """The dynamics as `set_params` takes them, as a dict."""
+    def reset(self, x: float, y: float) -> NDArray[np.float32]:
+        """Starts an episode with the angle uniform in `[-x, x)` and the velocity in `[-y, y)`."""
+    def step(self, action: Any) -> tuple[NDArray[np.float32], np.float32 | np.float64, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after the torque `action`."""
+    def obs(self) -> NDArray[np.float32] | None:
+        """The current observation, or None before the first reset."""
+    def get_state(self) -> tuple[float, float] | None:
+        """`(th, thdot)`, or None before the first reset."""
+    def set_state(self, state: tuple[float, float] | None) -> None:
+        """Sets the state (None forgets it, as before the first reset)."""
+    def last_u(self) -> np.float32 | np.float64 | None:
+        """The last clipped torque as Gymnasium keeps it (`np.float32` for a float32 action, ...)."""
+    def set_last_u(self, value: float | None, float32: bool = False) -> None:
+        """Sets `last_u` (None after a reset; `float32` as for a float32 action)."""
+    def render(self, screen_dim: int = ...) -> _Frame | None:
+        """The picture of the current state (see `render_pendulum`), or None before a reset."""
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+def render_pendulum(theta: float, last_u: float | None = None, screen_dim: int = ...) -> _Frame:
+    """Pendulum-v1's ``rgb_array`` picture of the pendulum at angle ``theta`` (0 upright)."""
+
+# --- frozen_lake.rs -------------------------------------------------------------------
+
+def frozen_lake_maps() -> list[tuple[str, list[str]]]:
+    """Gymnasium's predefined maps by name."""
+
+def frozen_lake_random_map(size: int, p: float, seed: bytes | None = None) -> list[str]:
+    """Gymnasium's ``generate_random_map(size, p, seed)``: the same map for the same seed."""
+
+@final
+class FrozenLakeCore:
+    def __new__(
+        cls, desc: Sequence[str], is_slippery: bool, success_rate: float, reward_schedule: Sequence[Any]
+    ) -> FrozenLakeCore:
+        """A lake from its rows of `S`, `F`, `H` and `G`."""
+    def __getnewargs__(self) -> tuple[list[str], bool, Any, list[Any]]: ...
+    def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
+
+    def reset(self) -> int:
+        """Puts the agent on a start tile (drawn as Gymnasium draws it) and returns the state."""
+    def step(self, action: Any) -> tuple[int, Any, bool, bool, dict[str, float]]:
+        """`(obs, reward, terminated, truncated, {"prob": p})` after `action` (0 left, 1 down, 2 right, 3 up)."""
+    def rows(self) -> list[str]:
+        """The map's rows."""
+    def initial_state_distrib(self) -> list[float]:
+        """Gymnasium's `initial_state_distrib`."""
+    @property
+    def s(self) -> int | None:
+        """The agent's state, or None before the first reset."""
+    @s.setter
+    def s(self, state: int, /) -> None: ...
+    def transition_model(self) -> _TransitionModel:
+        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
+    def ansi(self) -> str:
+        """Gymnasium's `ansi` text."""
+    def rgb(self) -> _Frame:
+        """The `rgb_array` picture, `(height, width, 3)` uint8."""
+    @property
+    def last_action(self) -> int | None:
+        """The last action taken, or None since the last reset."""
+    @last_action.setter
+    def last_action(self, action: int | None, /) -> None: ...
+    @property
+    def is_slippery(self) -> bool: ...
+    @property
+    def nrow(self) -> int: ...
+    @property
+    def ncol(self) -> int: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+# --- cliff_walking.rs -----------------------------------------------------------------
+
+@final
+class CliffWalkingCore:
+    def __new__(cls, is_slippery: bool = False) -> CliffWalkingCore: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[bool]: ...
+    def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
+
+    def reset(self) -> int:
+        """Puts the agent on the start (drawing once, as Gymnasium does) and returns the state."""
+    def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, float]]:
+        """`(obs, reward, terminated, truncated, {"prob": p})` after `action` (0 up, 1 right, 2 down, 3 left)."""
+    @property
+    def s(self) -> int | None:
+        """The agent's state, or None before the first reset."""
+    @s.setter
+    def s(self, state: int, /) -> None: ...
+    def transition_model(self) -> _TransitionModel:
+        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
+    def ansi(self) -> str:
+        """Gymnasium's `ansi` text."""
+    def rgb(self) -> _Frame:
+        """The `rgb_array` picture, `(256, 768, 3)` uint8."""
+    @property
+    def last_action(self) -> int | None:
+        """The last action taken, or None since the last reset."""
+    @last_action.setter
+    def last_action(self, action: int | None, /) -> None: ...
+    @property
+    def is_slippery(self) -> bool: ...
+
+# --- taxi.rs --------------------------------------------------------------------------
+
+@final
+class TaxiCore:
+    def __new__(
+        cls,
+        is_rainy: bool = False,
+        fickle_passenger: bool = False,
+        rainy_probability: float = 0.8,
+        fickle_probability: float = 0.3,
+    ) -> TaxiCore: ...
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
+
+    def __getnewargs__(self) -> tuple[bool, bool, float, float]: ...
+    def __getstate__(self) -> tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None]: ...
+    def __setstate__(self, saved: tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None], /) -> None: ...
+
+    def reset(self) -> tuple[int, _Info]:
+        """Starts an episode: `(obs, {"prob": 1.0, "action_mask": ...})`."""
+    def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action` (0 south, 1 north, 2 east, 3 west, 4 pickup, 5 dropoff)."""
+    def initial_state_distrib(self) -> NDArray[np.float64]:
+        """Gymnasium's `initial_state_distrib`, float64."""
+    @staticmethod
+    def action_mask(state: int) -> NDArray[np.int8]:
+        """Gymnasium's `action_mask(state)`: int8, 1 for each action that changes the state."""
+    @property
+    def s(self) -> int | None:
+        """The encoded state (Gymnasium's `s`), or None before the first reset."""
+    @s.setter
+    def s(self, state: int, /) -> None: ...
+    def transition_model(self) -> _TransitionModel:
+        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
+    def ansi(self) -> str:
+        """The `ansi` text of the current state."""
+    def rgb(self) -> _Frame:
+        """The `rgb_array` frame of the current state, `(456, 536, 3)` uint8."""
+    @property
+    def lastaction(self) -> int | None: ...
+    @lastaction.setter
+    def lastaction(self, action: int | None, /) -> None: ...
+    @property
+    def fickle_step(self) -> bool: ...
+    @fickle_step.setter
+    def fickle_step(self, value: bool, /) -> None: ...
+    @property
+    def is_rainy(self) -> bool: ...
+    @property
+    def fickle_passenger(self) -> bool: ...
+    @property
+    def rainy_probability(self) -> float: ...
+    @property
+    def fickle_probability(self) -> float: ...
+    @property
+    def taxi_orientation(self) -> int:
+        """Gymnasium's `taxi_orientation`: 0 south, 1 north, 2 east, 3 west."""
+
+# --- td.rs ----------------------------------------------------------------------------
+
+@final
+class TdControl:
+    """SARSA, Q-learning or Expected SARSA on a fastgym env core."""
+    def __new__(
+        cls,
+        core: _EnvCore,
+        agent_rng: _RngState,
+        method: Literal["sarsa", "q_learning", "expected_sarsa"],
+        alpha: float,
+        gamma: float,
+        epsilon: float,
+        initial_value: float = 0.0,
+        max_steps: int | None = None,
+    ) -> TdControl: ...
+    def run(self, n: int) -> None:
+        """Plays `n` more episodes with the interpreter free for other threads."""
+    def q(self) -> NDArray[np.float64]:
+        """`Q[obs, action]`, float64."""
+    def counts(self) -> NDArray[np.float64]:
+        """How many updates each pair has had, float64 `(n_obs, n_actions)`."""
+    def curves(self) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """`(returns, lengths)` of the finished episodes: float64 sums of rewards, int64 steps."""
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def episodes(self) -> int: ...
+    @property
+    def steps(self) -> int: ...
+
+@final
+class TdPrediction:
+    """TD(0) prediction of the state values of a fixed policy on a fastgym env core."""
+    def __new__(
+        cls,
+        core: _EnvCore,
+        agent_rng: _RngState,
+        actions: Sequence[int] | None,
+        probs: NDArray[np.float64] | None,
+        alpha: float,
+        gamma: float,
+        initial_value: float = 0.0,
+        max_steps: int | None = None,
+    ) -> TdPrediction: ...
+    def run(self, n: int) -> None:
+        """Plays `n` more episodes with the interpreter free for other threads."""
+    def v(self) -> NDArray[np.float64]:
+        """`V[obs]`, float64."""
+    def counts(self) -> NDArray[np.float64]:
+        """How many updates each observation has had, float64."""
+    def curves(self) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """`(returns, lengths)` of the finished episodes."""
+    def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
+    @property
+    def episodes(self) -> int: ...
+    @property
+    def steps(self) -> int: ...
+
+# --- vector.rs ------------------------------------------------------------------------
+
+def noop() -> None:
+    """Does nothing: the cheapest call into the extension, for measuring the call floor."""
+
+@final
+class VecCore:
+    """N sub-envs of one env core, with Gymnasium's time limit and autoreset mode."""
+    def __new__(
+        cls,
+        template: _EnvCore,
+        n: int,
+        mode: Literal["next_step", "same_step", "disabled"],
+        max_episode_steps: int | None = None,
+    ) -> VecCore:
+        """A batch of `n` copies of the env core `template`."""
+    @property
+    def num_envs(self) -> int: ...
+    def seed(
+        self, seeds: Sequence[bytes | None], mask: Sequence[bool] | None
+    ) -> list[int | None]:
+        """Seeds the sub-envs: `seeds[i]` is a seed's little-endian bytes, or None to keep the generator."""
+    def reset(
+        self, mask: Sequence[bool] | None = None, bounds: tuple[float, float] | None = None
+    ) -> NDArray[Any]:
+        """Resets the sub-envs where `mask` is true (all if None), with the start bounds `bounds`."""
+    def step(
+        self, actions: Any
+    ) -> tuple[NDArray[Any], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]]:
+        """Steps every sub-env; returns `(obs, rewards, terminated, truncated)`."""
+    def final_obs(self) -> NDArray[Any]:
+        """The final observations of the last step (SameStep; rows where an episode ended)."""
+    def info_from_reset(self) -> NDArray[np.bool_]:
+        """Whether each sub-env's info came from a reset rather than a step."""
+    def ended(self) -> NDArray[np.bool_]:
+        """Whether each sub-env ended on its last step (and, NextStep, resets on the next)."""
+    def info_prob(self, final_: bool = False) -> NDArray[np.float64]:
+        """The `prob` of each sub-env's info (toy-text envs; `final_` for the final infos)."""
+    def info_action_mask(self, final_: bool = False) -> NDArray[np.int8]:
+        """Taxi's `action_mask` of each sub-env's info, `(n, 6)` int8."""
+    def rng_state(self, i: int) -> _RngState | None:
+        """The generator state of sub-env `i`, as `CoreEnv.rng_state` gives it."""
+    def cartpole_positions(self) -> list[tuple[float, float] | None]:
+        """CartPole's `(x, theta)` of every sub-env, for drawing frames (None before reset)."""
+    def cartpole_set_param(self, name: str, value: float) -> None:
+        """Sets a CartPole parameter (by Gymnasium's attribute name) on every sub-env."""
