@@ -6,13 +6,12 @@ import numpy as np
 from gymnasium import logger, spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
-from fastgym.error import ResetNeeded
+from fastgym.envs.toy_text._model import ModelEnv
 
 UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 
 
-class CliffWalkingEnv(CoreEnv):
+class CliffWalkingEnv(ModelEnv):
     """
     Cliff walking: cross a grid world from start to goal without falling off the cliff.
 
@@ -86,8 +85,6 @@ class CliffWalkingEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
-    _UNPICKLED = CoreEnv._UNPICKLED + ("_P",)
-    _P = None
 
     def __init__(self, render_mode: str | None = None, is_slippery: bool = False):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -119,41 +116,6 @@ class CliffWalkingEnv(CoreEnv):
             self.render()
         return s, {"prob": 1}
 
-    # -- the model and the state -------------------------------------------------------
-    @property
-    def P(self) -> dict[int, dict[int, list[tuple]]]:
-        """Gymnasium's transition model: ``P[s][a] = [(prob, next_state, reward, terminated), ...]``."""
-        if self._P is None:
-            self._P = self._core.transition_model()
-        return self._P
-
-    @property
-    def s(self) -> int:
-        """The agent's state (``row * 12 + col``)."""
-        s = self._core.s
-        if s is None:
-            raise ResetNeeded("the agent is nowhere yet: call reset() first")
-        return s
-
-    @s.setter
-    def s(self, value: int) -> None:
-        self._core.s = int(value)
-
-    @property
-    def lastaction(self) -> int | None:
-        """The last action taken since the last reset, or None."""
-        return self._core.last_action
-
-    @lastaction.setter
-    def lastaction(self, value: int | None) -> None:
-        self._core.last_action = None if value is None else int(value)
-
-    # -- what the grid looks like -------------------------------------------------------
-    def _frame(self):
-        return self._core.rgb()
-
-    def _ansi(self) -> str:
-        return self._core.ansi()
 
 
 __all__ = ["CliffWalkingEnv", "UP", "RIGHT", "DOWN", "LEFT"]

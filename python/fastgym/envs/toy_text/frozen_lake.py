@@ -10,8 +10,8 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, seed_bytes
-from fastgym.error import ResetNeeded
+from fastgym.envs._base import seed_bytes
+from fastgym.envs.toy_text._model import ModelEnv
 
 LEFT, DOWN, RIGHT, UP = 0, 1, 2, 3
 
@@ -72,7 +72,7 @@ def _rows(desc: Any) -> list[str]:
     return rows
 
 
-class FrozenLakeEnv(CoreEnv):
+class FrozenLakeEnv(ModelEnv):
     """
     Frozen lake: cross a frozen lake from start to goal without falling into a hole.
 
@@ -164,8 +164,6 @@ class FrozenLakeEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
-    _UNPICKLED = CoreEnv._UNPICKLED + ("_P",)
-    _P = None
 
     def __init__(
         self,
@@ -214,41 +212,6 @@ class FrozenLakeEnv(CoreEnv):
             self.render()
         return s, {"prob": 1}
 
-    # -- the model and the state -------------------------------------------------------
-    @property
-    def P(self) -> dict[int, dict[int, list[tuple]]]:
-        """Gymnasium's transition model: ``P[s][a] = [(prob, next_state, reward, terminated), ...]``."""
-        if self._P is None:
-            self._P = self._core.transition_model()
-        return self._P
-
-    @property
-    def s(self) -> int:
-        """The agent's state (``row * ncol + col``)."""
-        s = self._core.s
-        if s is None:
-            raise ResetNeeded("the agent is nowhere yet: call reset() first")
-        return s
-
-    @s.setter
-    def s(self, value: int) -> None:
-        self._core.s = int(value)
-
-    @property
-    def lastaction(self) -> int | None:
-        """The last action taken since the last reset, or None."""
-        return self._core.last_action
-
-    @lastaction.setter
-    def lastaction(self, value: int | None) -> None:
-        self._core.last_action = None if value is None else int(value)
-
-    # -- what the lake looks like -------------------------------------------------------
-    def _frame(self):
-        return self._core.rgb()
-
-    def _ansi(self) -> str:
-        return self._core.ansi()
 
 
 __all__ = ["FrozenLakeEnv", "generate_random_map", "MAPS", "LEFT", "DOWN", "RIGHT", "UP"]

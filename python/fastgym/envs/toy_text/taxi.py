@@ -10,8 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
-from fastgym.error import ResetNeeded
+from fastgym.envs.toy_text._model import ModelEnv
 
 MAP = [
     "+---------+",
@@ -42,7 +41,7 @@ def _probability(value: Any, name: str) -> float:
     return float(value)
 
 
-class TaxiEnv(CoreEnv):
+class TaxiEnv(ModelEnv):
     """
     The Taxi Problem: navigate a 5x5 grid to the passenger, pick them up, drive them to
     their destination and drop them off.
@@ -152,8 +151,7 @@ class TaxiEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
-    _UNPICKLED = CoreEnv._UNPICKLED + ("_P",)
-    _P = None
+    _last_action_attr = "lastaction"
 
     def __init__(
         self,
@@ -194,35 +192,6 @@ class TaxiEnv(CoreEnv):
             self.render()
         return result
 
-    # -- the model and the state -------------------------------------------------------
-    @property
-    def P(self) -> dict[int, dict[int, list[tuple]]]:
-        """Gymnasium's transition model: ``P[s][a] = [(prob, next_state, reward, terminated), ...]``."""
-        if self._P is None:
-            self._P = self._core.transition_model()
-        return self._P
-
-    @property
-    def s(self) -> int:
-        """The encoded state (see ``encode``)."""
-        s = self._core.s
-        if s is None:
-            raise ResetNeeded("the taxi is nowhere yet: call reset() first")
-        return s
-
-    @s.setter
-    def s(self, value: int) -> None:
-        self._core.s = int(value)
-
-    @property
-    def lastaction(self) -> int | None:
-        """The last action taken since the last reset, or None."""
-        return self._core.lastaction
-
-    @lastaction.setter
-    def lastaction(self, value: int | None) -> None:
-        self._core.lastaction = None if value is None else int(value)
-
     @property
     def fickle_step(self) -> bool:
         """Whether the passenger will change destination on the next move with them aboard."""
@@ -258,12 +227,6 @@ class TaxiEnv(CoreEnv):
         """An ``int8`` array of 6: 1 for each action that changes ``state``."""
         return self._core.action_mask(int(state))
 
-    # -- what the taxi looks like ------------------------------------------------------
-    def _frame(self):
-        return self._core.rgb()
-
-    def _ansi(self) -> str:
-        return self._core.ansi()
 
 
 __all__ = ["TaxiEnv", "MAP", "SOUTH", "NORTH", "EAST", "WEST", "PICKUP", "DROPOFF"]
