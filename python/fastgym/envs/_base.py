@@ -147,6 +147,43 @@ class CoreEnv(gym.Env):
 _HEADLESS_DRIVERS = ("dummy", "offscreen")
 
 
+_MISSING = object()
+
+
+class TunableEnv(CoreEnv):
+    """A :class:`CoreEnv` whose dynamics are plain attributes, as in Gymnasium (``env.dt =
+    0.1``), mirrored in the core: setting one of ``_PARAMS`` calls ``_push_params``, and a
+    value the core refuses is rolled back with the error."""
+
+    _PARAMS: frozenset[str] = frozenset()
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name not in self._PARAMS or "_core" not in self.__dict__:
+            super().__setattr__(name, value)
+            return
+        old = self.__dict__.get(name, _MISSING)
+        super().__setattr__(name, value)
+        try:
+            self._push_params()
+        except Exception:
+            if old is _MISSING:
+                del self.__dict__[name]
+            else:
+                self.__dict__[name] = old
+            raise
+
+    def _float(self, name: str) -> float:
+        value = getattr(self, name)
+        try:
+            return float(value)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{type(self).__name__}.{name}={value!r}: expected a number") from e
+
+    def _push_params(self) -> None:
+        """Gives the core the current values of ``_PARAMS``."""
+        raise NotImplementedError
+
+
 class HumanWindow:
     """A pygame window that shows RGB frames at a frame rate (the ``human`` render mode)."""
 

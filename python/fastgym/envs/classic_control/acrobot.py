@@ -7,35 +7,14 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 from numpy import pi
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
+from fastgym.envs._base import TunableEnv
 from fastgym.error import ResetNeeded
 
-_MISSING = object()
-
-
-def _option_float(x: Any) -> float:
-    """A reset option as a float, refused as Gymnasium refuses it."""
-    try:
-        return float(x)
-    except (ValueError, TypeError) as e:
-        raise ValueError(f"An option ({x}) could not be converted to a float.") from e
-
-
-def _reset_bounds(options: dict | None, default_low: float, default_high: float) -> tuple[float, float]:
-    """The ``low`` and ``high`` reset options, with Gymnasium's defaults and checks."""
-    if options is None:
-        return default_low, default_high
-    low = _option_float(options.get("low") if "low" in options else default_low)
-    high = _option_float(options.get("high") if "high" in options else default_high)
-    if low > high:
-        raise ValueError(f"Lower bound ({low}) must be lower than higher bound ({high}).")
-    return low, high
-
-
-class AcrobotEnv(CoreEnv):
+class AcrobotEnv(TunableEnv):
     """
     Acrobot: swing the free end of a two-link chain above a line by torquing its middle joint.
 
@@ -191,28 +170,6 @@ class AcrobotEnv(CoreEnv):
         self._bind_step()
 
     # -- the dynamics' attributes --------------------------------------------------------
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name not in self._PARAMS or "_core" not in self.__dict__:
-            super().__setattr__(name, value)
-            return
-        old = self.__dict__.get(name, _MISSING)
-        super().__setattr__(name, value)
-        try:
-            self._push_params()
-        except Exception:
-            if old is _MISSING:
-                del self.__dict__[name]
-            else:
-                self.__dict__[name] = old
-            raise
-
-    def _float(self, name: str) -> float:
-        value = getattr(self, name)
-        try:
-            return float(value)
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"AcrobotEnv.{name}={value!r}: expected a number") from e
-
     def _push_params(self) -> None:
         """Gives the core the current dynamics attributes (instance or class)."""
         torques = self.AVAIL_TORQUE
@@ -241,7 +198,7 @@ class AcrobotEnv(CoreEnv):
         """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
         ``options`` may give the ``low`` and ``high`` of the starting state's draw."""
         self._seed(seed)
-        low, high = _reset_bounds(options, -0.1, 0.1)
+        low, high = maybe_parse_reset_bounds(options, -0.1, 0.1)
         self._push_params()
         obs = self._core.reset(low, high)
         if self.render_mode == "human":

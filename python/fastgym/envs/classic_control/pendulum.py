@@ -7,27 +7,17 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.classic_control.utils import verify_number_and_cast
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
+from fastgym.envs._base import TunableEnv
 from fastgym.error import ResetNeeded
 
 #: Default half-widths of the starting angle's and velocity's uniform draws.
 DEFAULT_X = np.pi
 DEFAULT_Y = 1.0
 
-_MISSING = object()
-
-
-def _option_float(x: Any) -> float:
-    """A reset option as a float, refused as Gymnasium refuses it."""
-    try:
-        return float(x)
-    except (ValueError, TypeError) as e:
-        raise ValueError(f"An option ({x}) could not be converted to a float.") from e
-
-
-class PendulumEnv(CoreEnv):
+class PendulumEnv(TunableEnv):
     """
     Pendulum: swing a pendulum up and keep it upright with a limited torque.
 
@@ -136,28 +126,6 @@ class PendulumEnv(CoreEnv):
         self._bind_step()
 
     # -- the dynamics' attributes --------------------------------------------------------
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name not in self._PARAMS or "_core" not in self.__dict__:
-            super().__setattr__(name, value)
-            return
-        old = self.__dict__.get(name, _MISSING)
-        super().__setattr__(name, value)
-        try:
-            self._push_params()
-        except Exception:
-            if old is _MISSING:
-                del self.__dict__[name]
-            else:
-                self.__dict__[name] = old
-            raise
-
-    def _float(self, name: str) -> float:
-        value = getattr(self, name)
-        try:
-            return float(value)
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"PendulumEnv.{name}={value!r}: expected a number") from e
-
     def _push_params(self) -> None:
         self._core.set_params(**{name: self._float(name) for name in self._PARAMS})
 
@@ -169,8 +137,8 @@ class PendulumEnv(CoreEnv):
         if options is None:
             x, y = DEFAULT_X, DEFAULT_Y
         else:
-            x = _option_float(options.get("x_init") if "x_init" in options else DEFAULT_X)
-            y = _option_float(options.get("y_init") if "y_init" in options else DEFAULT_Y)
+            x = verify_number_and_cast(options.get("x_init") if "x_init" in options else DEFAULT_X)
+            y = verify_number_and_cast(options.get("y_init") if "y_init" in options else DEFAULT_Y)
         obs = self._core.reset(x, y)
         if self.render_mode == "human":
             self.render()
