@@ -201,11 +201,7 @@ impl PyAcrobot {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().ok_or_else(|| PyRuntimeError::new_err("generator missing after seeding"))?;
-        let result = self.game.reset(rng, low, high);
-        self.slot.after(py)?;
-        let s = result.map_err(uniform_error)?;
+        let s = self.slot.draw(py, |rng| self.game.reset(rng, low, high))?.map_err(uniform_error)?;
         self.state = Some(s);
         Ok(PyArray1::from_slice(py, &s.obs()))
     }
@@ -223,12 +219,7 @@ impl PyAcrobot {
             if self.slot.rng.is_none() {
                 self.slot.seed_from_entropy()?;
             }
-            self.slot.before(py)?;
-            let rng =
-                self.slot.rng.as_mut().ok_or_else(|| PyRuntimeError::new_err("generator missing after seeding"))?;
-            let t = self.game.step(&s, a, rng);
-            self.slot.after(py)?;
-            t
+            self.slot.draw(py, |rng| self.game.step(&s, a, rng))?
         } else {
             // Nothing is drawn: any generator will do, and the env's is not touched.
             let mut unused = from_state((0, 1, false, 0));

@@ -80,10 +80,7 @@ impl PyBlackjack {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.game.reset(rng);
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.game.reset(rng))?;
         self.state = Some(s);
         self.done = false;
         obs(py, &s)
@@ -112,10 +109,7 @@ impl PyBlackjack {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.game.deal_from(player, dealer, rng);
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.game.deal_from(player, dealer, rng))?;
         self.state = Some(s);
         self.done = false;
         obs(py, &s)
@@ -132,10 +126,7 @@ impl PyBlackjack {
                 "the episode has ended (terminated is True); call reset() before step()",
             ));
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let t = self.game.step(&s, a, rng);
-        self.slot.after(py)?;
+        let t = self.slot.draw(py, |rng| self.game.step(&s, a, rng))?;
         self.state = Some(t.state);
         self.done = t.terminated;
         (obs(py, &t.state)?, t.reward, t.terminated, false, PyDict::new(py)).into_pyobject(py)

@@ -180,10 +180,7 @@ impl PyCartPole {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(bounds_error)?;
         self.state = Some(s);
         Ok(obs(py, &s))
     }

@@ -197,10 +197,7 @@ impl PyFrozenLake {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.env.reset(rng);
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng))?;
         self.state = Some(s);
         self.last_action = None;
         Ok(s)
@@ -214,10 +211,7 @@ impl PyFrozenLake {
         let Some(mut s) = self.state else {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let b = self.env.step(&mut s, a, rng);
-        self.slot.after(py)?;
+        let b = self.slot.draw(py, |rng| self.env.step(&mut s, a, rng))?;
         self.state = Some(s);
         self.last_action = Some(a as u8);
         let info = PyDict::new(py);

@@ -72,10 +72,7 @@ impl PyInfiniteVariance {
                 "the episode has ended (terminated is True); call reset() before step()",
             ));
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let t = self.game.step(s, a, rng);
-        self.slot.after(py)?;
+        let t = self.slot.draw(py, |rng| self.game.step(s, a, rng))?;
         self.state = Some(t.state);
         self.done = t.terminated;
         (t.state, t.reward, t.terminated, false, PyDict::new(py)).into_pyobject(py)

@@ -100,10 +100,7 @@ impl PyMountainCar {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(bounds_error)?;
         self.state = Some(s);
         self.from_step = false;
         Ok(PyArray1::from_slice(py, &s.obs()))
@@ -326,10 +323,7 @@ impl PyContinuousMountainCar {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.env.reset(rng, low, high).map_err(bounds_error)?;
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(bounds_error)?;
         self.state = Some(s);
         Ok(PyArray1::from_slice(py, &s.obs()))
     }

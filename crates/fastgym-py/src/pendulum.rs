@@ -10,7 +10,7 @@ use fastgym_core::envs::pendulum::{Params, Pendulum, State, Torque, UniformError
 use fastgym_core::render::pendulum::{frame, SCREEN_DIM};
 use numpy::npyffi::PY_ARRAY_API;
 use numpy::{Element, PyArray1, PyArray3, PyArrayDescrMethods, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyOverflowError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyOverflowError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -145,11 +145,7 @@ impl PyPendulum {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.rng.as_mut().ok_or_else(|| PyRuntimeError::new_err("generator missing after seeding"))?;
-        let result = self.game.reset(rng, x, y);
-        self.slot.after(py)?;
-        let s = result.map_err(|e| match e {
+        let s = self.slot.draw(py, |rng| self.game.reset(rng, x, y))?.map_err(|e| match e {
             UniformError::NotFinite { .. } => PyOverflowError::new_err(e.to_string()),
             UniformError::Negative { .. } => PyValueError::new_err(e.to_string()),
         })?;

@@ -43,6 +43,16 @@ impl RngSlot {
         })
     }
 
+    /// Runs `f` with the generator, in step with the linked NumPy object: its state is taken
+    /// first and given back after. A `ResetNeeded` if the generator was never seeded.
+    #[inline(always)]
+    pub fn draw<T>(&mut self, py: Python<'_>, f: impl FnOnce(&mut Generator) -> T) -> PyResult<T> {
+        self.before(py)?;
+        let out = f(self.generator()?);
+        self.after(py)?;
+        Ok(out)
+    }
+
     /// Takes the linked object's state, if linked. Call before drawing.
     #[inline(always)]
     pub fn before(&mut self, py: Python<'_>) -> PyResult<()> {

@@ -126,10 +126,7 @@ impl PyTaxi {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let s = self.env.reset(rng);
-        self.slot.after(py)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng))?;
         self.state = Some(s);
         self.heading = Heading::default();
         (i64::from(s.s), info(py, 1.0, s.s)?).into_pyobject(py)
@@ -143,10 +140,7 @@ impl PyTaxi {
         let Some(mut s) = self.state else {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
-        self.slot.before(py)?;
-        let rng = self.slot.generator()?;
-        let t = self.env.step_taxi(&mut s, a, rng);
-        self.slot.after(py)?;
+        let t = self.slot.draw(py, |rng| self.env.step_taxi(&mut s, a, rng))?;
         self.state = Some(s);
         (i64::from(s.s), i64::from(t.reward), t.terminated, false, info(py, t.prob, s.s)?).into_pyobject(py)
     }
