@@ -10,9 +10,9 @@ import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
+from collections.abc import Callable
 from functools import cache
-from typing import Callable
+from pathlib import Path
 
 OUT = Path(__file__).parent / "out"
 
@@ -56,8 +56,8 @@ def machine() -> str:
                 break
     except OSError:
         pass
-    import numpy
     import gymnasium
+    import numpy
 
     rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
     return (

@@ -136,7 +136,9 @@ def main(argv=None) -> dict:
         add("batched envpool", note=f"envpool does not import: {type(e).__name__}: {e}")
     else:
         name = ale_py.registration.rom_id_to_name(s.game) + "-v5"
-        env = envpool.make(name, env_type="gymnasium", num_envs=s.num_envs, num_threads=s.num_threads or s.num_envs, seed=s.seed)
+        env = envpool.make(
+            name, env_type="gymnasium", num_envs=s.num_envs, num_threads=s.num_threads or s.num_envs, seed=s.seed
+        )
         n = int(env.action_space.n)
         # envpool's reset takes no seed keyword: it was seeded at make.
         env.reset = lambda seed=None, _reset=env.reset: _reset()

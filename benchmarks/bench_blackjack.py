@@ -19,11 +19,10 @@ from collections import defaultdict
 
 import gymnasium as gym
 import numpy as np
+from _common import median, rate, save
 
 import fastgym
 from fastgym import mc
-
-from _common import median, rate, save
 
 
 # -- the lecture's code, as written (old Gym API) ---------------------------------------
@@ -48,13 +47,14 @@ def play_single_episode(env, Q, epsilon):
     return episode
 
 
-def every_visit_mc_control(env, num_of_episodes, episode_generator, alpha, gamma=1.0, epsilon=1.0,
-                           epsilon_decay=0.99999, epsilon_min=0.05):
+def every_visit_mc_control(
+    env, num_of_episodes, episode_generator, alpha, gamma=1.0, epsilon=1.0, epsilon_decay=0.99999, epsilon_min=0.05
+):
     Q = defaultdict(lambda: np.zeros(env.action_space.n))
     for i in range(1, num_of_episodes + 1):
         epsilon = max(epsilon * epsilon_decay, epsilon_min)
         episode = episode_generator(env, Q, epsilon)
-        for i, (s, a, r) in enumerate(episode):
+        for i, (s, a, _r) in enumerate(episode):
             G = sum([x[2] * (gamma**i) for i, x in enumerate(episode[i:])])
             Q[s][a] = Q[s][a] + alpha * (G - Q[s][a])
     return Q
@@ -99,11 +99,37 @@ def main() -> None:
     ours_step = rate(lambda: step_rate(ours_env, args.steps), r)
     theirs_step = rate(lambda: step_rate(theirs_env, args.steps // 10), r)
 
-    native = rate(lambda: (mc.every_visit_mc_control(fastgym.make("Blackjack-v1"), args.native_episodes, alpha=0.01,
-                                                     epsilon_decay=0.9999, epsilon_min=0.09, seed=0), args.native_episodes)[1], r)
+    native = rate(
+        lambda: (
+            mc.every_visit_mc_control(
+                fastgym.make("Blackjack-v1"),
+                args.native_episodes,
+                alpha=0.01,
+                epsilon_decay=0.9999,
+                epsilon_min=0.09,
+                seed=0,
+            ),
+            args.native_episodes,
+        )[1],
+        r,
+    )
     np.random.seed(0)
-    lecture_gym = rate(lambda: (every_visit_mc_control(OldApi(gym.make("Blackjack-v1")), args.lecture_episodes,
-                                                       play_single_episode, 0.01, 1.0, 1.0, 0.9999, 0.09), args.lecture_episodes)[1], r)
+    lecture_gym = rate(
+        lambda: (
+            every_visit_mc_control(
+                OldApi(gym.make("Blackjack-v1")),
+                args.lecture_episodes,
+                play_single_episode,
+                0.01,
+                1.0,
+                1.0,
+                0.9999,
+                0.09,
+            ),
+            args.lecture_episodes,
+        )[1],
+        r,
+    )
     results = {
         "step_fastgym_per_s": median(ours_step),
         "step_gymnasium_per_s": median(theirs_step),
@@ -114,8 +140,22 @@ def main() -> None:
     try:
         import fastgym.legacy as legacy
 
-        lecture_fast = rate(lambda: (every_visit_mc_control(legacy.make("Blackjack-v1"), args.lecture_episodes,
-                                                            play_single_episode, 0.01, 1.0, 1.0, 0.9999, 0.09), args.lecture_episodes)[1], r)
+        lecture_fast = rate(
+            lambda: (
+                every_visit_mc_control(
+                    legacy.make("Blackjack-v1"),
+                    args.lecture_episodes,
+                    play_single_episode,
+                    0.01,
+                    1.0,
+                    1.0,
+                    0.9999,
+                    0.09,
+                ),
+                args.lecture_episodes,
+            )[1],
+            r,
+        )
         results["mc_control_lecture_python_on_fastgym_legacy_episodes_per_s"] = median(lecture_fast)
         results["raw"]["lecture_fastgym"] = lecture_fast
     except ImportError:
@@ -123,14 +163,20 @@ def main() -> None:
 
     s = results
     print(f"Blackjack-v1, median of {r} runs")
-    print(f"  single step through make: fastgym {s['step_fastgym_per_s'] / 1e6:.2f} M/s "
-          f"({1e9 / s['step_fastgym_per_s']:.0f} ns), gymnasium {s['step_gymnasium_per_s'] / 1e3:.0f} k/s "
-          f"({1e9 / s['step_gymnasium_per_s']:.0f} ns): {s['step_fastgym_per_s'] / s['step_gymnasium_per_s']:.1f}x")
-    print(f"  constant-alpha MC control: native {s['mc_control_native_episodes_per_s'] / 1e6:.1f} M episodes/s, "
-          f"lecture's Python on gymnasium {s['mc_control_lecture_python_on_gymnasium_episodes_per_s'] / 1e3:.1f} k episodes/s: "
-          f"{s['mc_control_native_episodes_per_s'] / s['mc_control_lecture_python_on_gymnasium_episodes_per_s']:.0f}x")
+    print(
+        f"  single step through make: fastgym {s['step_fastgym_per_s'] / 1e6:.2f} M/s "
+        f"({1e9 / s['step_fastgym_per_s']:.0f} ns), gymnasium {s['step_gymnasium_per_s'] / 1e3:.0f} k/s "
+        f"({1e9 / s['step_gymnasium_per_s']:.0f} ns): {s['step_fastgym_per_s'] / s['step_gymnasium_per_s']:.1f}x"
+    )
+    print(
+        f"  constant-alpha MC control: native {s['mc_control_native_episodes_per_s'] / 1e6:.1f} M episodes/s, "
+        f"lecture's Python on gymnasium {s['mc_control_lecture_python_on_gymnasium_episodes_per_s'] / 1e3:.1f} k episodes/s: "
+        f"{s['mc_control_native_episodes_per_s'] / s['mc_control_lecture_python_on_gymnasium_episodes_per_s']:.0f}x"
+    )
     if "mc_control_lecture_python_on_fastgym_legacy_episodes_per_s" in s:
-        print(f"  lecture's Python on fastgym.legacy {s['mc_control_lecture_python_on_fastgym_legacy_episodes_per_s'] / 1e3:.1f} k episodes/s")
+        print(
+            f"  lecture's Python on fastgym.legacy {s['mc_control_lecture_python_on_fastgym_legacy_episodes_per_s'] / 1e3:.1f} k episodes/s"
+        )
     print(f"wrote {save('blackjack', results)}")
 
 

@@ -32,12 +32,11 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from _common import median, rate, save
 
 import fastgym
 from fastgym import dp, mc
 from fastgym._tabular import rng_state
-
-from _common import median, rate, save
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ROOT / "examples" / "sutton_barto"
@@ -218,31 +217,46 @@ def bj():
 
 #: (name, native run of n episodes, Python run of n episodes on an env with a generator)
 ALGORITHMS = [
-    ("constant-alpha control (every visit)",
-     lambda n: mc.every_visit_mc_control(bj(), n, alpha=ALPHA, epsilon=EPSILON_START, epsilon_decay=EPSILON_DECAY,
-                                         epsilon_min=EPSILON_MIN, seed=0),
-     py_constant_alpha),
-    ("first-visit prediction (stick on 20)",
-     lambda n: mc.first_visit_mc_prediction(bj(), n, policy=mc.StickAt(THRESHOLD), seed=0),
-     lambda env, n, rng: py_prediction(env, n, rng, first_visit=True)),
-    ("every-visit prediction (stick on 20)",
-     lambda n: mc.every_visit_mc_prediction(bj(), n, policy=mc.StickAt(THRESHOLD), seed=0),
-     lambda env, n, rng: py_prediction(env, n, rng, first_visit=False)),
-    ("exploring starts (first visit)",
-     lambda n: mc.exploring_starts_mc_control(bj(), n, seed=0),
-     py_exploring_starts),
-    ("on-policy control (first visit, epsilon 0.1)",
-     lambda n: mc.on_policy_mc_control(bj(), n, epsilon=EPSILON, seed=0),
-     py_on_policy),
-    ("off-policy prediction, ordinary IS",
-     lambda n: mc.off_policy_mc_prediction(bj(), n, mc.StickAt(THRESHOLD), mc.RandomPolicy(), weighted=False, seed=0),
-     lambda env, n, rng: py_off_policy_prediction(env, n, rng, weighted=False)),
-    ("off-policy prediction, weighted IS",
-     lambda n: mc.off_policy_mc_prediction(bj(), n, mc.StickAt(THRESHOLD), mc.RandomPolicy(), weighted=True, seed=0),
-     lambda env, n, rng: py_off_policy_prediction(env, n, rng, weighted=True)),
-    ("off-policy control (weighted, epsilon 0.1)",
-     lambda n: mc.off_policy_mc_control(bj(), n, epsilon=EPSILON, seed=0),
-     py_off_policy_control),
+    (
+        "constant-alpha control (every visit)",
+        lambda n: mc.every_visit_mc_control(
+            bj(), n, alpha=ALPHA, epsilon=EPSILON_START, epsilon_decay=EPSILON_DECAY, epsilon_min=EPSILON_MIN, seed=0
+        ),
+        py_constant_alpha,
+    ),
+    (
+        "first-visit prediction (stick on 20)",
+        lambda n: mc.first_visit_mc_prediction(bj(), n, policy=mc.StickAt(THRESHOLD), seed=0),
+        lambda env, n, rng: py_prediction(env, n, rng, first_visit=True),
+    ),
+    (
+        "every-visit prediction (stick on 20)",
+        lambda n: mc.every_visit_mc_prediction(bj(), n, policy=mc.StickAt(THRESHOLD), seed=0),
+        lambda env, n, rng: py_prediction(env, n, rng, first_visit=False),
+    ),
+    ("exploring starts (first visit)", lambda n: mc.exploring_starts_mc_control(bj(), n, seed=0), py_exploring_starts),
+    (
+        "on-policy control (first visit, epsilon 0.1)",
+        lambda n: mc.on_policy_mc_control(bj(), n, epsilon=EPSILON, seed=0),
+        py_on_policy,
+    ),
+    (
+        "off-policy prediction, ordinary IS",
+        lambda n: mc.off_policy_mc_prediction(
+            bj(), n, mc.StickAt(THRESHOLD), mc.RandomPolicy(), weighted=False, seed=0
+        ),
+        lambda env, n, rng: py_off_policy_prediction(env, n, rng, weighted=False),
+    ),
+    (
+        "off-policy prediction, weighted IS",
+        lambda n: mc.off_policy_mc_prediction(bj(), n, mc.StickAt(THRESHOLD), mc.RandomPolicy(), weighted=True, seed=0),
+        lambda env, n, rng: py_off_policy_prediction(env, n, rng, weighted=True),
+    ),
+    (
+        "off-policy control (weighted, epsilon 0.1)",
+        lambda n: mc.off_policy_mc_control(bj(), n, epsilon=EPSILON, seed=0),
+        py_off_policy_control,
+    ),
 ]
 
 
@@ -263,8 +277,11 @@ def speed(native_episodes: int, python_episodes: int, repeats: int) -> list[dict
         }
         row["ratio"] = row["native_episodes_per_s"] / row["python_gymnasium_episodes_per_s"]
         rows.append(row)
-        print(f"  {name:<46} native {row['native_episodes_per_s'] / 1e6:6.2f} M/s   "
-              f"python {row['python_gymnasium_episodes_per_s'] / 1e3:6.1f} k/s   {row['ratio']:8.0f}x", flush=True)
+        print(
+            f"  {name:<46} native {row['native_episodes_per_s'] / 1e6:6.2f} M/s   "
+            f"python {row['python_gymnasium_episodes_per_s'] / 1e3:6.1f} k/s   {row['ratio']:8.0f}x",
+            flush=True,
+        )
     return rows
 
 
@@ -276,8 +293,9 @@ def native_exploring_starts(seed: int):
     native, max_steps, _ = mc._chapter_native(bj())
     native._seed(seed)
     starts = [mc._core_index(native, s) for s in dp.BOOK_STATES]
-    return mc._core.ExploringStarts(native._core, rng_state(mc.agent_rng(seed)), starts, GAMMA, True, None, 0.0,
-                                    max_steps)
+    return mc._core.ExploringStarts(
+        native._core, rng_state(mc.agent_rng(seed)), starts, GAMMA, True, None, 0.0, max_steps
+    )
 
 
 def check_native_exploring_starts(chunks: int = 3, chunk: int = 2_000) -> None:
@@ -315,12 +333,14 @@ def time_to_optimal(seeds: int, chunk: int, max_episodes: int) -> dict:
                 since = None
             elif since is None:
                 since = (done, seconds)
-        runs.append({
-            "seed": seed,
-            "episodes": None if since is None else since[0],
-            "seconds": None if since is None else since[1],
-            "rate_episodes_per_s": done / seconds,
-        })
+        runs.append(
+            {
+                "seed": seed,
+                "episodes": None if since is None else since[0],
+                "seconds": None if since is None else since[1],
+                "rate_episodes_per_s": done / seconds,
+            }
+        )
     reached = [r for r in runs if r["seconds"] is not None]
     return {
         "ties_within": 0.01,
@@ -363,20 +383,29 @@ def main() -> None:
     parser.add_argument("--es-chunk", type=int, default=100_000, help="episodes between policy checks")
     parser.add_argument("--es-max", type=int, default=10_000_000, help="episodes of each time-to-optimal run")
     parser.add_argument("--no-figures", action="store_true", help="skip the figure scripts")
-    parser.add_argument("--no-book-5-4", action="store_true",
-                        help="skip Figure 5.4 at the book's 100 million episodes per run")
-    parser.add_argument("--cpu", type=int, default=None, help="the CPU the rates are measured on (default: the first allowed)")
+    parser.add_argument(
+        "--no-book-5-4", action="store_true", help="skip Figure 5.4 at the book's 100 million episodes per run"
+    )
+    parser.add_argument(
+        "--cpu", type=int, default=None, help="the CPU the rates are measured on (default: the first allowed)"
+    )
     args = parser.parse_args()
 
     allowed = os.sched_getaffinity(0)
     cpu = min(allowed) if args.cpu is None else args.cpu
     os.sched_setaffinity(0, {cpu})
     try:
-        print(f"episodes per second on CPU {cpu}, median of {args.repeats} runs "
-              f"(native {args.native_episodes:,} episodes a run, Python {args.python_episodes:,})", flush=True)
+        print(
+            f"episodes per second on CPU {cpu}, median of {args.repeats} runs "
+            f"(native {args.native_episodes:,} episodes a run, Python {args.python_episodes:,})",
+            flush=True,
+        )
         rows = speed(args.native_episodes, args.python_episodes, args.repeats)
-        print(f"Monte Carlo ES to the optimal policy off the near ties ({args.es_seeds} seeds, checked every "
-              f"{args.es_chunk:,} episodes up to {args.es_max:,})", flush=True)
+        print(
+            f"Monte Carlo ES to the optimal policy off the near ties ({args.es_seeds} seeds, checked every "
+            f"{args.es_chunk:,} episodes up to {args.es_max:,})",
+            flush=True,
+        )
         es = time_to_optimal(args.es_seeds, args.es_chunk, args.es_max)
     finally:
         os.sched_setaffinity(0, allowed)
@@ -403,11 +432,15 @@ def main() -> None:
     print()
     print(f"{'algorithm (Blackjack, one core)':<46} {'native M/s':>11} {'Python k/s':>11} {'ratio':>8}")
     for r in rows:
-        print(f"{r['algorithm']:<46} {r['native_episodes_per_s'] / 1e6:>11.2f} "
-              f"{r['python_gymnasium_episodes_per_s'] / 1e3:>11.1f} {r['ratio']:>7.0f}x")
+        print(
+            f"{r['algorithm']:<46} {r['native_episodes_per_s'] / 1e6:>11.2f} "
+            f"{r['python_gymnasium_episodes_per_s'] / 1e3:>11.1f} {r['ratio']:>7.0f}x"
+        )
     if es["median_seconds"] is not None:
-        print(f"exploring starts to the optimal policy (all but {len(es['near_ties'])} near ties): median "
-              f"{es['median_seconds']:.2f} s, {es['median_episodes']:,.0f} episodes over {len(es['runs'])} seeds")
+        print(
+            f"exploring starts to the optimal policy (all but {len(es['near_ties'])} near ties): median "
+            f"{es['median_seconds']:.2f} s, {es['median_episodes']:,.0f} episodes over {len(es['runs'])} seeds"
+        )
     else:
         print("exploring starts: not every seed reached the optimal policy; see the runs above")
     for f in figure_rows:

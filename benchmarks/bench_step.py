@@ -19,13 +19,11 @@ import argparse
 import time
 
 import gymnasium as gym
-import numpy as np
+from _common import ENV_IDS as IDS
+from _common import median, save
 
 import fastgym
 from fastgym import _core
-
-from _common import ENV_IDS as IDS, median, save
-
 
 
 def actions_for(env, n: int) -> list:
@@ -60,7 +58,7 @@ def floors(n: int, repeats: int) -> dict[str, float]:
 
     def noop_loop() -> float:
         start = clock()
-        for a in actions:
+        for _a in actions:
             noop()
         return clock() - start
 
@@ -121,11 +119,15 @@ def main() -> None:
         }
         reset_note = ""
         if r["fastgym_resets_per_s"] and r["gymnasium_resets_per_s"]:
-            reset_note = (f"   reset {1e9 / r['fastgym_resets_per_s']:6.0f} vs {1e9 / r['gymnasium_resets_per_s']:6.0f} ns")
-        print(f"{env_id:26s} step: fastgym {1e9 / r['fastgym_steps_per_s']:6.0f} ns "
-              f"({r['vs_noop']:4.1f}x noop {floor['noop_ns']:.0f} ns, {r['vs_step_floor']:4.2f}x step_floor "
-              f"{floor['step_floor_ns']:.0f} ns), "
-              f"gymnasium {1e9 / r['gymnasium_steps_per_s']:6.0f} ns, {r['ratio']:5.1f}x{reset_note}")
+            reset_note = (
+                f"   reset {1e9 / r['fastgym_resets_per_s']:6.0f} vs {1e9 / r['gymnasium_resets_per_s']:6.0f} ns"
+            )
+        print(
+            f"{env_id:26s} step: fastgym {1e9 / r['fastgym_steps_per_s']:6.0f} ns "
+            f"({r['vs_noop']:4.1f}x noop {floor['noop_ns']:.0f} ns, {r['vs_step_floor']:4.2f}x step_floor "
+            f"{floor['step_floor_ns']:.0f} ns), "
+            f"gymnasium {1e9 / r['gymnasium_steps_per_s']:6.0f} ns, {r['ratio']:5.1f}x{reset_note}"
+        )
     print(f"wrote {save('step', {'repeats': args.repeats, 'envs': rows})}")
 
 

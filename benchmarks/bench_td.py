@@ -25,11 +25,10 @@ import time
 
 import gymnasium as gym
 import numpy as np
+from _common import median, save
 
 import fastgym
 from fastgym import td
-
-from _common import median, save
 
 ENVS = ("FrozenLake-v1", "FrozenLake8x8-v1", "Taxi-v4", "CliffWalking-v1")
 
@@ -69,7 +68,9 @@ def measure_python(env_id: str, episodes: int, settings: dict, seed: int) -> tup
     return episodes / seconds, steps / seconds
 
 
-def measure_native(env_id: str, episodes: int, settings: dict, min_seconds: float, first_seed: int) -> tuple[float, float]:
+def measure_native(
+    env_id: str, episodes: int, settings: dict, min_seconds: float, first_seed: int
+) -> tuple[float, float]:
     """(episodes/s, steps/s) of native runs of ``episodes`` each, repeated for ``min_seconds``."""
     done_episodes = done_steps = 0
     seed = first_seed
@@ -99,7 +100,9 @@ def main() -> None:
     results: dict = {"settings": {**settings, "episodes": args.episodes, "repeats": args.repeats}, "envs": {}}
     for env_id in (e.strip() for e in args.envs.split(",") if e.strip()):
         td.q_learning(fastgym.make(env_id), args.episodes, seed=0, **settings)  # warm up
-        native = [measure_native(env_id, args.episodes, settings, args.native_seconds, 1000 * i) for i in range(args.repeats)]
+        native = [
+            measure_native(env_id, args.episodes, settings, args.native_seconds, 1000 * i) for i in range(args.repeats)
+        ]
         python = [measure_python(env_id, args.episodes, settings, i) for i in range(args.repeats)]
         row = {
             "native_episodes_per_s": median([e for e, _ in native]),
@@ -112,17 +115,23 @@ def main() -> None:
         row["ratio_steps"] = row["native_steps_per_s"] / row["python_gymnasium_steps_per_s"]
         results["envs"][env_id] = row
 
-    print(f"Q-learning, {args.episodes:,} episodes a run from scratch (alpha={args.alpha}, gamma={args.gamma}, "
-          f"epsilon={args.epsilon}), median of {args.repeats} measurements")
+    print(
+        f"Q-learning, {args.episodes:,} episodes a run from scratch (alpha={args.alpha}, gamma={args.gamma}, "
+        f"epsilon={args.epsilon}), median of {args.repeats} measurements"
+    )
     head = f"{'env':<18} {'native ep/s':>12} {'native steps/s':>15} {'Python ep/s':>12} {'Python steps/s':>15} {'ratio':>8}"
     print(head)
     print("-" * len(head))
     for env_id, row in results["envs"].items():
-        print(f"{env_id:<18} {row['native_episodes_per_s']:>12,.0f} {row['native_steps_per_s']:>15,.0f} "
-              f"{row['python_gymnasium_episodes_per_s']:>12,.0f} {row['python_gymnasium_steps_per_s']:>15,.0f} "
-              f"{row['ratio_steps']:>7.0f}x")
-    print("native: fastgym.td.q_learning on fastgym.make(id); Python: the plain loop on gymnasium.make(id); "
-          "ratio of steps/s")
+        print(
+            f"{env_id:<18} {row['native_episodes_per_s']:>12,.0f} {row['native_steps_per_s']:>15,.0f} "
+            f"{row['python_gymnasium_episodes_per_s']:>12,.0f} {row['python_gymnasium_steps_per_s']:>15,.0f} "
+            f"{row['ratio_steps']:>7.0f}x"
+        )
+    print(
+        "native: fastgym.td.q_learning on fastgym.make(id); Python: the plain loop on gymnasium.make(id); "
+        "ratio of steps/s"
+    )
     print(f"wrote {save('td', results)}")
 
 

@@ -44,17 +44,18 @@ import itertools
 import os
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import gymnasium
 import numpy as np
+from _common import ENV_IDS as ENVS
+from _common import machine, median, rate, save
 from gymnasium.vector.utils import batch_space
 
 import fastgym
-
-from _common import ENV_IDS as ENVS, machine, median, rate, save
 
 NS = [1, 4, 16, 64, 256, 1024, 4096, 16384, 65536]
 
@@ -282,8 +283,11 @@ def markdown(env_id: str, result: dict, s: Settings, unavailable: dict[str, str]
     for name, why in result["skipped"].items():
         if name not in unavailable:  # those are said once, above the tables
             lines.append(f"- {name}: skipped: {why}")
-    ratios = [f"fastgym / {peer} {times(ratio(result, FASTGYM, peer, s.ratio_n))}"
-              for peer in (GYM_VECTOR, ENVPOOL) if peer in result["libraries"]]
+    ratios = [
+        f"fastgym / {peer} {times(ratio(result, FASTGYM, peer, s.ratio_n))}"
+        for peer in (GYM_VECTOR, ENVPOOL)
+        if peer in result["libraries"]
+    ]
     if ratios:
         lines.append(f"- at N={s.ratio_n:,}: " + ", ".join(ratios))
     return "\n".join(lines) + "\n"
@@ -331,8 +335,15 @@ def plot(results: dict, s: Settings, path: Path, cpu: str, notes: list[str]) -> 
             # fastgym's line is dashed where make_vec falls back to Gymnasium's SyncVectorEnv.
             dashed = name == FASTGYM and any(points[n]["class"] != "FastVectorEnv" for n in ns)
             fallback |= dashed
-            ax.plot(ns, [points[n]["median"] for n in ns], color=COLORS[name], marker="o", markersize=3.5,
-                    linewidth=1.8, linestyle="--" if dashed else "-")
+            ax.plot(
+                ns,
+                [points[n]["median"] for n in ns],
+                color=COLORS[name],
+                marker="o",
+                markersize=3.5,
+                linewidth=1.8,
+                linestyle="--" if dashed else "-",
+            )
             used.add(name)
         title = env_id if env_id not in ENVPOOL_IDS else f"{env_id} (EnvPool: {ENVPOOL_IDS[env_id]})"
         ax.set_title(title, fontsize=11)
@@ -342,7 +353,7 @@ def plot(results: dict, s: Settings, path: Path, cpu: str, notes: list[str]) -> 
         ax.minorticks_off()
         ax.grid(True, which="major", alpha=0.3)
         ax.tick_params(axis="y", labelleft=True, labelsize=8)
-    for ax in axes.flat[len(results):]:
+    for ax in axes.flat[len(results) :]:
         ax.axis("off")
     for ax in axes[:, 0]:
         ax.set_ylabel("sub-env steps / s")
@@ -350,15 +361,22 @@ def plot(results: dict, s: Settings, path: Path, cpu: str, notes: list[str]) -> 
         ax.set_xlabel("number of sub-envs N")
     handles = [Line2D([], [], color=COLORS[name], marker="o", label=name) for name in COLORS if name in used]
     if fallback:
-        handles.append(Line2D([], [], color=COLORS[FASTGYM], linestyle="--",
-                              label="fastgym via SyncVectorEnv (no core batch yet)"))
+        handles.append(
+            Line2D([], [], color=COLORS[FASTGYM], linestyle="--", label="fastgym via SyncVectorEnv (no core batch yet)")
+        )
     fig.suptitle(
         "Vector env throughput against the number of sub-envs (log-log; higher is better)\n"
         f"median of {s.repeats} runs of {s.seconds:g} s each; {cpu}",
         fontsize=13,
     )
-    fig.legend(handles=handles, loc="upper center", ncol=len(handles), frameon=False, fontsize=10,
-               bbox_to_anchor=(0.5, 1 - 0.75 / fig.get_figheight()))
+    fig.legend(
+        handles=handles,
+        loc="upper center",
+        ncol=len(handles),
+        frameon=False,
+        fontsize=10,
+        bbox_to_anchor=(0.5, 1 - 0.75 / fig.get_figheight()),
+    )
     fig.text(0.01, 0.01, "\n".join(notes), fontsize=8, va="bottom", ha="left")
     top = 1 - 0.55 / fig.get_figheight()
     bottom = (0.25 + 0.14 * len(notes)) / fig.get_figheight()
@@ -375,13 +393,21 @@ def main() -> None:
     p.add_argument("--seconds", type=float, default=s.seconds, help="rough seconds per run")
     p.add_argument("--repeats", type=int, default=s.repeats, help="runs per point (the median is reported)")
     p.add_argument("--sync-max", type=int, default=s.sync_max, help="largest N for Gymnasium's SyncVectorEnv")
-    p.add_argument("--envpool-threads", type=int, default=s.envpool_threads,
-                   help="EnvPool's num_threads (0: min(N, cores))")
+    p.add_argument(
+        "--envpool-threads", type=int, default=s.envpool_threads, help="EnvPool's num_threads (0: min(N, cores))"
+    )
     p.add_argument("--ratio-n", type=int, default=s.ratio_n, help="the N at which ratios are printed")
     p.add_argument("--name", default="vector", help="writes benchmarks/out/NAME.json and benchmarks/NAME.png")
     a = p.parse_args()
-    s = Settings(a.envs.split(","), sorted({int(x) for x in a.ns.split(",")}), a.seconds, a.repeats, a.sync_max,
-                 a.envpool_threads, a.ratio_n)
+    s = Settings(
+        a.envs.split(","),
+        sorted({int(x) for x in a.ns.split(",")}),
+        a.seconds,
+        a.repeats,
+        a.sync_max,
+        a.envpool_threads,
+        a.ratio_n,
+    )
     warnings.filterwarnings("ignore", message=".*precision lowered by casting.*")  # EnvPool's Box spaces
 
     unavailable = {}
@@ -394,7 +420,8 @@ def main() -> None:
     notes = [
         f"fastgym: fastgym.make_vec(id, N); its core batch splits large batches over the {cores} cores.",
         f"EnvPool: make_gymnasium(task, num_envs=N, batch_size=N, num_threads={threads}); "
-        + ", ".join(f"{k} runs as {v}" for k, v in ENVPOOL_IDS.items()) + ".",
+        + ", ".join(f"{k} runs as {v}" for k, v in ENVPOOL_IDS.items())
+        + ".",
         f"Gymnasium sync: make_vec(id, N, vectorization_mode='sync'), measured up to N={s.sync_max:,}.",
     ]
     notes += [f"{name}: not measured: {why}" for name, why in unavailable.items()]
@@ -406,8 +433,11 @@ def main() -> None:
 
     results = {env_id: measure_env(env_id, s, unavailable) for env_id in s.envs}
     with_vector = [env_id for env_id, r in results.items() if GYM_VECTOR in r["libraries"]]
-    notes.insert(2, f"Gymnasium vector_entry_point: make_vec(id, N, vectorization_mode='vector_entry_point'), "
-                    f"registered for {', '.join(with_vector) or 'none of these ids'} only.")
+    notes.insert(
+        2,
+        f"Gymnasium vector_entry_point: make_vec(id, N, vectorization_mode='vector_entry_point'), "
+        f"registered for {', '.join(with_vector) or 'none of these ids'} only.",
+    )
 
     print()
     for name, why in unavailable.items():

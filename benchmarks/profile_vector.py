@@ -33,11 +33,10 @@ import timeit
 from pathlib import Path
 
 import numpy as np
+from _common import median, save
 
 import fastgym
 from fastgym import _core
-
-from _common import median, save
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -51,7 +50,18 @@ def core_alone(n: int, repeats: int, threads: int | None) -> dict[str, float]:
     env = dict(os.environ)
     if threads is not None:
         env["FASTGYM_NUM_THREADS"] = str(threads)
-    cmd = ["cargo", "run", "--quiet", "--release", "-p", "fastgym-core", "--example", "vector_speed", "--", str(repeats)]
+    cmd = [
+        "cargo",
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "fastgym-core",
+        "--example",
+        "vector_speed",
+        "--",
+        str(repeats),
+    ]
     out = {}
     text = subprocess.run(cmd + [str(n)], cwd=ROOT, env=env, capture_output=True, text=True, check=True).stdout
     out["batch_ns"] = float(re.search(r"batch N=\s*\d+:\s*([\d.]+)", text).group(1))
@@ -108,13 +118,19 @@ def main() -> None:
     for name, us in rows:
         print(f"| {name} | {us:.2f} | {1e3 * us / n:.2f} |")
     print()
-    print(f"core in a Rust process of its own: one thread {one_thread['batch_ns']:.2f} ns per sub-env step, "
-          f"all threads {all_threads['batch_ns']:.2f}")
-    print(f"hardware pieces (one thread): sin+cos {one_thread['sincos_ns']:.2f} ns, "
-          f"8 lanes {one_thread['sincos_lanes_ns']:.2f} ns per angle, "
-          f"the physics of one step as a dependent chain {one_thread['physics_alone_ns']:.2f} ns")
+    print(
+        f"core in a Rust process of its own: one thread {one_thread['batch_ns']:.2f} ns per sub-env step, "
+        f"all threads {all_threads['batch_ns']:.2f}"
+    )
+    print(
+        f"hardware pieces (one thread): sin+cos {one_thread['sincos_ns']:.2f} ns, "
+        f"8 lanes {one_thread['sincos_lanes_ns']:.2f} ns per angle, "
+        f"the physics of one step as a dependent chain {one_thread['physics_alone_ns']:.2f} ns"
+    )
     print(f"floors: noop() {noop_ns:.1f} ns, step_floor(action) {floor_ns:.1f} ns")
-    print(f"wrote {save('profile_vector', {'n': n, 'repeats': repeats, 'rows': dict(rows), 'core_one_thread': one_thread, 'core_all_threads': all_threads, 'noop_ns': noop_ns, 'step_floor_ns': floor_ns})}")
+    print(
+        f"wrote {save('profile_vector', {'n': n, 'repeats': repeats, 'rows': dict(rows), 'core_one_thread': one_thread, 'core_all_threads': all_threads, 'noop_ns': noop_ns, 'step_floor_ns': floor_ns})}"
+    )
 
 
 if __name__ == "__main__":

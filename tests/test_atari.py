@@ -19,7 +19,7 @@ from fastgym.error import BadKeyword, InvalidAction, UnknownEnv
 HAVE_ALE = importlib.util.find_spec("ale_py") is not None
 needs_ale = pytest.mark.skipif(not HAVE_ALE, reason='ale-py is not installed (pip install "fastgym[atari]")')
 needs_cv2 = pytest.mark.skipif(
-    importlib.util.find_spec("cv2") is None, reason="AtariPreprocessing needs opencv (pip install \"fastgym[atari]\")"
+    importlib.util.find_spec("cv2") is None, reason='AtariPreprocessing needs opencv (pip install "fastgym[atari]")'
 )
 if HAVE_ALE:
     import ale_py  # noqa: F401  (registers ale-py's ids with Gymnasium)
@@ -83,7 +83,10 @@ def test_every_ale_py_id_and_setting_is_registered():
             assert ours.kwargs == theirs.kwargs, key
             assert ours.max_episode_steps == theirs.max_episode_steps, key
         else:  # a Gym-era id: the same game and keywords, with Gym 0.21's limits
-            expected = {"obs_type": "rgb", **{k: v for k, v in theirs.kwargs.items() if k != "max_num_frames_per_episode"}}
+            expected = {
+                "obs_type": "rgb",
+                **{k: v for k, v in theirs.kwargs.items() if k != "max_num_frames_per_episode"},
+            }
             assert ours.kwargs == expected, key
             assert ours.max_episode_steps in (10_000, 100_000, 300_000, 400_000), key
     assert fastgym.spec("ALE/Pong-v5").vector_entry_point == "ale_py.vector_env:AtariVectorEnv"

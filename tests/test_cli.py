@@ -19,8 +19,19 @@ def run(*args, check=True):
 def test_help_names_every_option():
     assert "learn" in run("--help").stdout
     text = run("learn", "--help").stdout
-    for option in ("--episodes", "--alpha", "--gamma", "--epsilon", "--epsilon-decay", "--epsilon-min",
-                   "--seed", "--rules", "--out", "--no-progress", "--no-plots"):
+    for option in (
+        "--episodes",
+        "--alpha",
+        "--gamma",
+        "--epsilon",
+        "--epsilon-decay",
+        "--epsilon-min",
+        "--seed",
+        "--rules",
+        "--out",
+        "--no-progress",
+        "--no-plots",
+    ):
         assert option in text
     assert "--rules" in run("solve", "--help").stdout
     run("envs", "--help")
@@ -43,14 +54,17 @@ def test_learn_shows_progress_on_stderr(tmp_path):
     assert "constant-alpha MC control" in out.stderr and "100%" in out.stderr
 
 
-@pytest.mark.parametrize("args,message", [
-    (["learn", "--episodes", "ten"], "expected a whole number"),
-    (["learn", "--alpha", "2"], "expected a number in [0, 1]"),
-    (["learn", "--alpha", "0"], "expected a step size in (0, 1]"),
-    (["learn", "--seed", "-1"], "expected a non-negative seed"),
-    (["learn", "--rules", "casino"], "invalid choice"),
-    (["lern"], "invalid choice"),
-])
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["learn", "--episodes", "ten"], "expected a whole number"),
+        (["learn", "--alpha", "2"], "expected a number in [0, 1]"),
+        (["learn", "--alpha", "0"], "expected a step size in (0, 1]"),
+        (["learn", "--seed", "-1"], "expected a non-negative seed"),
+        (["learn", "--rules", "casino"], "invalid choice"),
+        (["lern"], "invalid choice"),
+    ],
+)
 def test_bad_options_are_refused_clearly(args, message):
     out = run(*args, check=False)
     assert out.returncode == 2

@@ -216,8 +216,14 @@ def test_a_users_own_env_and_p_in_any_form():
     np.testing.assert_array_equal(waiting.v, [0.0, 0.0, 0.0])
     assert waiting.converged
     # The same policy, in every form a policy can take.
-    forms = [np.array([1, 0, 1]), [1, 0, 1], {0: 1, 2: 1}, lambda s: 1 - s % 2,
-             np.array([[0, 1], [1, 0], [0, 1]], dtype=float), {0: [0.0, 1.0], 2: 1}]
+    forms = [
+        np.array([1, 0, 1]),
+        [1, 0, 1],
+        {0: 1, 2: 1},
+        lambda s: 1 - s % 2,
+        np.array([[0, 1], [1, 0], [0, 1]], dtype=float),
+        {0: [0.0, 1.0], 2: 1},
+    ]
     values = [dp.policy_evaluation(env, f).v for f in forms]
     for v in values:
         np.testing.assert_array_equal(v, values[0])
@@ -274,7 +280,11 @@ def p_with(entry):
     "P, error, match",
     [
         (p_with([(0.5, 1, 0.0, False), (0.4, 0, 0.0, False)]), ValueError, r"P\[0\]\[0\]: probabilities sum to 0.9"),
-        (p_with([(1.0, 2, 0.0, False)]), ValueError, r"P\[0\]\[0\]\[0\]: next state 2 is not a state \(expected 0 to 1\)"),
+        (
+            p_with([(1.0, 2, 0.0, False)]),
+            ValueError,
+            r"P\[0\]\[0\]\[0\]: next state 2 is not a state \(expected 0 to 1\)",
+        ),
         (p_with([(1.0, -1, 0.0, False)]), ValueError, r"next state -1 is not a state"),
         (p_with([(float("nan"), 1, 0.0, False)]), ValueError, r"P\[0\]\[0\]\[0\]: probability NaN"),
         (p_with([(1.5, 1, 0.0, False), (-0.5, 0, 0.0, False)]), ValueError, r"P\[0\]\[0\]\[1\]: probability -0.5"),
@@ -283,8 +293,11 @@ def p_with(entry):
         (p_with([(1.0, 1, 0.0)]), TypeError, r"must be a \(prob, next_state, reward, terminated\) tuple"),
         (p_with([(1.0, 1.5, 0.0, False)]), TypeError, r"next_state must be an int"),
         (p_with([("1", 1, 0.0, False)]), TypeError, r"the probability must be a number"),
-        ({0: {0: [(1.0, 0, 0.0, True)], 1: [(1.0, 0, 0.0, True)]}, 1: {0: [(1.0, 0, 0.0, True)]}},
-         ValueError, r"P\[1\] has 1 actions but P\[0\] has 2"),
+        (
+            {0: {0: [(1.0, 0, 0.0, True)], 1: [(1.0, 0, 0.0, True)]}, 1: {0: [(1.0, 0, 0.0, True)]}},
+            ValueError,
+            r"P\[1\] has 1 actions but P\[0\] has 2",
+        ),
         ({1: {0: [(1.0, 0, 0.0, True)]}}, ValueError, r"P has no entry 0"),
         ({}, ValueError, "no states"),
         (42, TypeError, r"finite envs with a tabular model P.*int has no P"),

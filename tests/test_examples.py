@@ -53,8 +53,9 @@ def test_readme_lists_every_script():
 @pytest.mark.parametrize("name", SCRIPTS)
 def test_help_documents_every_setting(name):
     module = load(name)
-    out = subprocess.run([sys.executable, str(EXAMPLES / f"{name}.py"), "--help"], capture_output=True,
-                         text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / f"{name}.py"), "--help"], capture_output=True, text=True, timeout=60
+    )
     assert out.returncode == 0, out.stderr
     for f in module.dataclasses.fields(module.Settings):
         assert f"--{f.name.replace('_', '-')}" in out.stdout and f.metadata["help"]
@@ -64,8 +65,13 @@ def test_help_documents_every_setting(name):
 def test_figure_5_1_runs_as_a_script(tmp_path):
     load("figure_5_1")
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    out = subprocess.run([sys.executable, str(EXAMPLES / "figure_5_1.py"), "--budget", "0.02", "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120, env=env)
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "figure_5_1.py"), "--budget", "0.02", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
     assert out.returncode == 0, out.stderr
     assert "After 200 episodes" in out.stdout and "After 10,000 episodes" in out.stdout
     assert (tmp_path / "figure_5_1.png").stat().st_size > 20_000

@@ -13,17 +13,29 @@ pd = pytest.importorskip("pandas")
 import numpy as np  # noqa: E402
 
 import fastgym  # noqa: E402
-from fastgym import dp, experiment as ex, mc, td  # noqa: E402
+from fastgym import dp, mc, td  # noqa: E402
+from fastgym import experiment as ex  # noqa: E402
 
-COLUMNS_AFTER_PARAMS = ["seed", "episodes", "wall_time", "agreement", "agreement_no_ties",
-                        "value_rmse", "value_max_error", "greedy_return", "online_return", "optimal_return"]
+COLUMNS_AFTER_PARAMS = [
+    "seed",
+    "episodes",
+    "wall_time",
+    "agreement",
+    "agreement_no_ties",
+    "value_rmse",
+    "value_max_error",
+    "greedy_return",
+    "online_return",
+    "optimal_return",
+]
 #: Everything but the wall time is a function of the configuration and the seed.
 DETERMINISTIC = [c for c in COLUMNS_AFTER_PARAMS if c != "wall_time"]
 
 
 def small(**kw):
-    base = dict(algorithms=["constant_alpha"], params={"alpha": [0.02, 0.005]}, seeds=[0, 1],
-                episodes=20_000, checkpoints=4)
+    base = dict(
+        algorithms=["constant_alpha"], params={"alpha": [0.02, 0.005]}, seeds=[0, 1], episodes=20_000, checkpoints=4
+    )
     base.update(kw)
     return ex.ExperimentConfig(**base)
 
@@ -48,15 +60,18 @@ def test_grid_is_the_product_of_values_and_seeds():
     assert log[0] == 100 and log[-1] == 100_000 and log == sorted(log)
 
 
-@pytest.mark.parametrize("kw,message", [
-    (dict(algorithms=["nope"]), "unknown algorithm 'nope'"),
-    (dict(params={"beta": [1]}), "no chosen algorithm takes the hyperparameter 'beta'"),
-    (dict(seeds=[0, 0]), "seeds must be distinct"),
-    (dict(seeds=[-1]), "non-negative"),
-    (dict(episodes=0), "episodes must be a positive int"),
-    (dict(spacing="cubic"), "spacing must be"),
-    (dict(params={"alpha": []}), "at least one value"),
-])
+@pytest.mark.parametrize(
+    "kw,message",
+    [
+        (dict(algorithms=["nope"]), "unknown algorithm 'nope'"),
+        (dict(params={"beta": [1]}), "no chosen algorithm takes the hyperparameter 'beta'"),
+        (dict(seeds=[0, 0]), "seeds must be distinct"),
+        (dict(seeds=[-1]), "non-negative"),
+        (dict(episodes=0), "episodes must be a positive int"),
+        (dict(spacing="cubic"), "spacing must be"),
+        (dict(params={"alpha": []}), "at least one value"),
+    ],
+)
 def test_bad_configurations_are_refused(kw, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
         small(**kw)
@@ -148,7 +163,8 @@ def test_resume_skips_finished_units_and_runs_the_rest(finished, tmp_path):
     assert not stale.exists()
     after = mtimes(copy)
     assert {k: v for k, v in after.items() if k != f"{lost.key}.csv"} == {
-        k: v for k, v in before.items() if k != f"{lost.key}.csv"}
+        k: v for k, v in before.items() if k != f"{lost.key}.csv"
+    }
     assert len(resumed) == len(table) and not resumed.duplicated(["label", "seed", "episodes"]).any()
     pd.testing.assert_frame_equal(resumed[DETERMINISTIC], table[DETERMINISTIC])
 
@@ -171,13 +187,24 @@ def test_an_algorithm_without_on_chunk_is_run_afresh_to_each_checkpoint(finished
     config, _, table = finished
 
     def no_chunks(env, num_of_episodes, alpha, gamma, epsilon, epsilon_decay, epsilon_min, *, seed):
-        return mc.every_visit_mc_control(env, num_of_episodes, alpha=alpha, gamma=gamma, epsilon=epsilon,
-                                         epsilon_decay=epsilon_decay, epsilon_min=epsilon_min, seed=seed)
+        return mc.every_visit_mc_control(
+            env,
+            num_of_episodes,
+            alpha=alpha,
+            gamma=gamma,
+            epsilon=epsilon,
+            epsilon_decay=epsilon_decay,
+            epsilon_min=epsilon_min,
+            seed=seed,
+        )
 
     monkeypatch.setattr(mc, "constant_alpha_without_chunks", no_chunks, raising=False)
     algo = ex.ALGORITHMS["constant_alpha"]
-    monkeypatch.setitem(ex.ALGORITHMS, "plain", ex.Algorithm("plain", "constant_alpha_without_chunks",
-                                                             algo.params, "the same, without on_chunk"))
+    monkeypatch.setitem(
+        ex.ALGORITHMS,
+        "plain",
+        ex.Algorithm("plain", "constant_alpha_without_chunks", algo.params, "the same, without on_chunk"),
+    )
     plain = ex.run_experiment(small(algorithms=["plain"]), tmp_path, workers=0, progress=False)
     # checkpoints fall on chunk boundaries here, so both ways see exactly the same episodes
     pd.testing.assert_frame_equal(plain[DETERMINISTIC], table[DETERMINISTIC])
@@ -222,11 +249,26 @@ def test_command_line(tmp_path, capsys):
     from fastgym import cli
 
     out = tmp_path / "cli"
-    args = ["experiment", "--alpha", "0.02,0.005", "--seeds", "0-1", "--episodes", "2e4", "--checkpoints", "4",
-            "--out", str(out), "--no-progress", "--workers", "2"]
+    args = [
+        "experiment",
+        "--alpha",
+        "0.02,0.005",
+        "--seeds",
+        "0-1",
+        "--episodes",
+        "2e4",
+        "--checkpoints",
+        "4",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--workers",
+        "2",
+    ]
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    first = subprocess.run([sys.executable, "-m", "fastgym", *args], capture_output=True, text=True,
-                           timeout=120, env=env)
+    first = subprocess.run(
+        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=120, env=env
+    )
     assert first.returncode == 0, first.stderr
     assert "4 runs (0 already done)" in first.stdout and "constant_alpha(alpha=0.02)" in first.stdout
     for name in ("results.csv", "config.json", "agreement.png", "value_rmse.png", "greedy_return.png"):
@@ -242,14 +284,40 @@ def test_command_line(tmp_path, capsys):
     assert all(after[k] == v for k, v in before.items()) and len(after) == 6
 
     # other algorithms' keywords, scoped to one algorithm; None and booleans from the text
-    assert cli.main(["experiment", "--algorithms", "constant_alpha,exploring_starts", "--alpha", "0.02",
-                     "--param", "exploring_starts.alpha=none,0.05", "--first-visit", "true", "--seeds", "0",
-                     "--episodes", "2e4", "--checkpoints", "2", "--out", str(tmp_path / "scoped"),
-                     "--no-progress", "--no-plots", "--workers", "0"]) == 0
+    assert (
+        cli.main(
+            [
+                "experiment",
+                "--algorithms",
+                "constant_alpha,exploring_starts",
+                "--alpha",
+                "0.02",
+                "--param",
+                "exploring_starts.alpha=none,0.05",
+                "--first-visit",
+                "true",
+                "--seeds",
+                "0",
+                "--episodes",
+                "2e4",
+                "--checkpoints",
+                "2",
+                "--out",
+                str(tmp_path / "scoped"),
+                "--no-progress",
+                "--no-plots",
+                "--workers",
+                "0",
+            ]
+        )
+        == 0
+    )
     table = pd.read_csv(tmp_path / "scoped" / "results.csv")
     assert sorted(set(table["label"])) == [
-        "constant_alpha(alpha=0.02)", "exploring_starts(first_visit=True, alpha=0.05)",
-        "exploring_starts(first_visit=True, alpha=None)"]
+        "constant_alpha(alpha=0.02)",
+        "exploring_starts(first_visit=True, alpha=0.05)",
+        "exploring_starts(first_visit=True, alpha=None)",
+    ]
 
     with pytest.raises(SystemExit):
         cli.main(["experiment", "--seeds", "3-1"])
@@ -287,8 +355,14 @@ CLIFF_STATES = list(range(37))
 
 
 def cliff(**kw):
-    base = dict(algorithms=["sarsa", "q_learning"], params={"alpha": [0.5]}, seeds=[0, 1, 2],
-                episodes=500, checkpoints=5, env="CliffWalking-v1")
+    base = dict(
+        algorithms=["sarsa", "q_learning"],
+        params={"alpha": [0.5]},
+        seeds=[0, 1, 2],
+        episodes=500,
+        checkpoints=5,
+        env="CliffWalking-v1",
+    )
     base.update(kw)
     return ex.ExperimentConfig(**base)
 
@@ -348,7 +422,8 @@ def test_td_results_match_the_library_for_the_same_seed(cliff_finished):
         assert row["agreement"] == best.agreement(policy, CLIFF_STATES)
         assert row["value_rmse"] == pytest.approx(best.value_error(result.Q.max(axis=1), CLIFF_STATES).rmse, abs=1e-12)
         assert row["value_max_error"] == pytest.approx(
-            best.value_error(result.Q.max(axis=1), CLIFF_STATES).max_abs_error, abs=1e-12)
+            best.value_error(result.Q.max(axis=1), CLIFF_STATES).max_abs_error, abs=1e-12
+        )
         # CliffWalking is deterministic: the greedy policy's return is that of its one path,
         # -inf if the path never ends (the states the path does not visit may loop for ever too,
         # and do not count)
@@ -390,12 +465,18 @@ def test_td_grid_on_frozen_lake_with_a_discount(tmp_path):
     config = ex.ExperimentConfig(
         algorithms=["sarsa", "q_learning", "expected_sarsa"],
         params={"alpha": [0.1, 0.5], "gamma": [0.95], "epsilon": [0.5]},
-        seeds=[0, 1], episodes=3000, checkpoints=3, env="FrozenLake-v1",
+        seeds=[0, 1],
+        episodes=3000,
+        checkpoints=3,
+        env="FrozenLake-v1",
     )
     table = ex.run_experiment(config, tmp_path, workers=2, progress=False)
     assert len(table) == 3 * 2 * 2 * 3
-    assert set(table["label"]) == {f"{a}(alpha={x}, gamma=0.95, epsilon=0.5)"
-                                   for a in ("sarsa", "q_learning", "expected_sarsa") for x in (0.1, 0.5)}
+    assert set(table["label"]) == {
+        f"{a}(alpha={x}, gamma=0.95, epsilon=0.5)"
+        for a in ("sarsa", "q_learning", "expected_sarsa")
+        for x in (0.1, 0.5)
+    }
     env = fastgym.make("FrozenLake-v1")
     best = dp.value_iteration(env, gamma=0.95)
     assert (table["optimal_return"] == best.start_value).all()
@@ -409,7 +490,8 @@ def test_td_grid_on_frozen_lake_with_a_discount(tmp_path):
     assert list(curve["episodes"]) == [1020, 2010, 3000]
     row = curve.iloc[-1]
     assert row["greedy_return"] == pytest.approx(
-        dp.policy_evaluation(env, result.greedy_policy(), gamma=0.95).start_value, abs=1e-9)
+        dp.policy_evaluation(env, result.greedy_policy(), gamma=0.95).start_value, abs=1e-9
+    )
     # the agent acts in the 10 states that are neither holes nor the goal
     acting = [s for s in range(16) if s not in (5, 7, 11, 12, 15)]
     assert row["agreement"] == best.agreement(result.greedy_policy(), acting)
@@ -418,8 +500,9 @@ def test_td_grid_on_frozen_lake_with_a_discount(tmp_path):
 
 @pytest.mark.parametrize("env_id", ["FrozenLake8x8-v1", "Taxi-v4"])
 def test_td_on_the_other_tabular_envs(env_id, tmp_path):
-    config = ex.ExperimentConfig(algorithms=["q_learning"], params={"alpha": [0.5]}, seeds=[0],
-                                 episodes=2000, checkpoints=2, env=env_id)
+    config = ex.ExperimentConfig(
+        algorithms=["q_learning"], params={"alpha": [0.5]}, seeds=[0], episodes=2000, checkpoints=2, env=env_id
+    )
     table = ex.run_experiment(config, tmp_path, workers=0, progress=False)
     assert len(table) == 2 and table["agreement"].between(0, 1).all()
     assert (table["optimal_return"] == dp.value_iteration(fastgym.make(env_id)).start_value).all()
@@ -450,36 +533,97 @@ def test_command_line_td(tmp_path, capsys):
     from fastgym import cli
 
     out = tmp_path / "cliff"
-    args = ["experiment", "--env", "CliffWalking-v1", "--algorithms", "sarsa,q_learning", "--alpha", "0.5",
-            "--epsilon", "0.1", "--seeds", "0-4", "--episodes", "500", "--checkpoints", "10", "--out", str(out),
-            "--no-progress", "--workers", "2"]
+    args = [
+        "experiment",
+        "--env",
+        "CliffWalking-v1",
+        "--algorithms",
+        "sarsa,q_learning",
+        "--alpha",
+        "0.5",
+        "--epsilon",
+        "0.1",
+        "--seeds",
+        "0-4",
+        "--episodes",
+        "500",
+        "--checkpoints",
+        "10",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--workers",
+        "2",
+    ]
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    first = subprocess.run([sys.executable, "-m", "fastgym", *args], capture_output=True, text=True,
-                           timeout=120, env=env)
+    first = subprocess.run(
+        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=120, env=env
+    )
     assert first.returncode == 0, first.stderr
     assert "10 runs (0 already done)" in first.stdout and "on CliffWalking-v1" in first.stdout
     assert "q_learning(alpha=0.5, epsilon=0.1)" in first.stdout and "online_return" in first.stdout
     assert "-13.00000" in first.stdout  # the exact optimum
     table = pd.read_csv(out / "results.csv")
-    assert len(table) == 2 * 5 * 10 and list(table.columns)[-len(COLUMNS_AFTER_PARAMS):] == COLUMNS_AFTER_PARAMS
+    assert len(table) == 2 * 5 * 10 and list(table.columns)[-len(COLUMNS_AFTER_PARAMS) :] == COLUMNS_AFTER_PARAMS
     for name in ("agreement.png", "value_rmse.png", "greedy_return.png"):
         assert (out / name).stat().st_size > 0
     assert cli.main(args + ["--resume", "--no-plots"]) == 0
     assert "10 runs (10 already done)" in capsys.readouterr().out
 
     # env keywords; Blackjack's rules and the Monte Carlo algorithms are refused elsewhere
-    assert cli.main(["experiment", "--env", "FrozenLake-v1", "--env-arg", "is_slippery=false", "--algorithms",
-                     "q_learning", "--epsilon", "0.5", "--seeds", "0", "--episodes", "300", "--checkpoints", "2",
-                     "--out", str(tmp_path / "lake"), "--no-progress", "--no-plots", "--workers", "0"]) == 0
+    assert (
+        cli.main(
+            [
+                "experiment",
+                "--env",
+                "FrozenLake-v1",
+                "--env-arg",
+                "is_slippery=false",
+                "--algorithms",
+                "q_learning",
+                "--epsilon",
+                "0.5",
+                "--seeds",
+                "0",
+                "--episodes",
+                "300",
+                "--checkpoints",
+                "2",
+                "--out",
+                str(tmp_path / "lake"),
+                "--no-progress",
+                "--no-plots",
+                "--workers",
+                "0",
+            ]
+        )
+        == 0
+    )
     assert json.loads((tmp_path / "lake" / "config.json").read_text())["config"]["env_kwargs"] == {"is_slippery": False}
     assert pd.read_csv(tmp_path / "lake" / "results.csv")["optimal_return"].eq(1.0).all()
     capsys.readouterr()
-    assert cli.main(["experiment", "--env", "Taxi-v4", "--algorithms", "sarsa", "--rules", "natural",
-                     "--out", str(tmp_path / "x")]) == 2
+    assert (
+        cli.main(
+            [
+                "experiment",
+                "--env",
+                "Taxi-v4",
+                "--algorithms",
+                "sarsa",
+                "--rules",
+                "natural",
+                "--out",
+                str(tmp_path / "x"),
+            ]
+        )
+        == 2
+    )
     assert "--rules are Blackjack's" in capsys.readouterr().err
     assert cli.main(["experiment", "--env", "Taxi-v4", "--out", str(tmp_path / "y")]) == 2
     assert "constant_alpha run on Blackjack-v1 only" in capsys.readouterr().err
-    assert cli.main(["experiment", "--env", "MountainCar-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
+    assert (
+        cli.main(["experiment", "--env", "MountainCar-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
+    )
     assert "has no P" in capsys.readouterr().err and not (tmp_path / "z").exists()
     assert cli.main(["experiment", "--env", "Nope-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
     assert "no environment 'Nope-v0'" in capsys.readouterr().err

@@ -387,8 +387,13 @@ def test_blackjack_spaces(lecture, lines):
 
 def _is_state(x) -> bool:
     return (
-        isinstance(x, tuple) and len(x) == 3 and type(x[0]) is int and type(x[1]) is int
-        and type(x[2]) is bool and 4 <= x[0] <= 31 and 1 <= x[1] <= 10
+        isinstance(x, tuple)
+        and len(x) == 3
+        and type(x[0]) is int
+        and type(x[1]) is int
+        and type(x[2]) is bool
+        and 4 <= x[0] <= 31
+        and 1 <= x[1] <= 10
     )
 
 

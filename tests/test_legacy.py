@@ -343,7 +343,7 @@ def test_old_ids_keep_their_time_limits():
     env.seed(0)
     env.reset()
     env.action_space.seed(0)
-    for t in range(1, 201):
+    for t in range(1, 201):  # noqa: B007 (t is read after the loop)
         obs, reward, done, info = env.step(env.action_space.sample())
         assert reward == -1.0
         if done:

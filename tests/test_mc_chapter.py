@@ -265,16 +265,22 @@ def test_exploring_starts_native_equals_generic_on_gymnasiums_blackjack(kwargs):
 def test_exploring_starts_other_rules_start_states_and_wrappers():
     starts = [(12, 1, 0), (20, 10, 0), (21, 5, 1), (6, 6, 0)]
     for rules in (dict(sab=False), dict(sab=False, natural=True)):
-        native = mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1", **rules), 1500, start_states=starts, seed=9)
+        native = mc.exploring_starts_mc_control(
+            fastgym.make("Blackjack-v1", **rules), 1500, start_states=starts, seed=9
+        )
         generic = mc.exploring_starts_mc_control(gym.make("Blackjack-v1", **rules), 1500, start_states=starts, seed=9)
         _equal(native, generic)
     # A wrapper the native path cannot see through: the generic path through fastgym's reset option.
     wrapped = gym.wrappers.TransformReward(fastgym.make("Blackjack-v1"), lambda r: r)
-    _equal(mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1"), 1500, seed=2),
-           mc.exploring_starts_mc_control(wrapped, 1500, seed=2))
+    _equal(
+        mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1"), 1500, seed=2),
+        mc.exploring_starts_mc_control(wrapped, 1500, seed=2),
+    )
     # A time limit is seen by both paths.
-    _equal(mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1", max_episode_steps=1), 1500, seed=2),
-           mc.exploring_starts_mc_control(gym.make("Blackjack-v1", max_episode_steps=1), 1500, seed=2))
+    _equal(
+        mc.exploring_starts_mc_control(fastgym.make("Blackjack-v1", max_episode_steps=1), 1500, seed=2),
+        mc.exploring_starts_mc_control(gym.make("Blackjack-v1", max_episode_steps=1), 1500, seed=2),
+    )
 
 
 @pytest.mark.parametrize("kwargs", [dict(), dict(epsilon=0.3, first_visit=False), dict(alpha=0.02, initial_value=1.0)])
@@ -310,7 +316,13 @@ def test_off_policy_prediction_of_a_stochastic_target_given_as_a_dict():
 
 @pytest.mark.parametrize(
     "kwargs",
-    [dict(), dict(epsilon=0.5), dict(behavior_policy="random"), dict(weighted=False), dict(first_visit=True, initial_value=-1.0)],
+    [
+        dict(),
+        dict(epsilon=0.5),
+        dict(behavior_policy="random"),
+        dict(weighted=False),
+        dict(first_visit=True, initial_value=-1.0),
+    ],
 )
 def test_off_policy_control_native_equals_generic(kwargs):
     native = mc.off_policy_mc_control(fastgym.make("Blackjack-v1"), 2000, seed=7, **kwargs)
@@ -326,7 +338,9 @@ def test_state_value_native_equals_generic(weighted):
     assert native.dtype == np.float64 and native.shape == (3000,)
     assert np.array_equal(native, generic)
     at = [1, 10, 100, 2999]
-    sampled = mc.off_policy_state_value(env, BOOK_STATE, 3000, mc.StickAt(20), weighted=weighted, checkpoints=at, seed=8)
+    sampled = mc.off_policy_state_value(
+        env, BOOK_STATE, 3000, mc.StickAt(20), weighted=weighted, checkpoints=at, seed=8
+    )
     assert np.array_equal(sampled, native[np.array(at) - 1])
 
 
@@ -339,11 +353,18 @@ def test_infinite_variance_native_equals_generic_on_a_python_env():
             generic = mc.off_policy_state_value(PyInfiniteVariance(), 0, 3000, lambda s: 0, **kw)
             assert np.array_equal(native, generic)
         kw = dict(weighted=weighted, seed=11)
-        _equal(mc.off_policy_mc_prediction(env, 3000, {0: 0}, **kw),
-               mc.off_policy_mc_prediction(PyInfiniteVariance(), 3000, lambda s: 0, **kw))
-    _equal(mc.on_policy_mc_control(env, 2000, epsilon=0.5, seed=12), mc.on_policy_mc_control(PyInfiniteVariance(), 2000, epsilon=0.5, seed=12))
-    _equal(mc.exploring_starts_mc_control(env, 2000, start_states=[0], seed=13),
-           mc.exploring_starts_mc_control(PyInfiniteVariance(), 2000, start_states=[0], seed=13))
+        _equal(
+            mc.off_policy_mc_prediction(env, 3000, {0: 0}, **kw),
+            mc.off_policy_mc_prediction(PyInfiniteVariance(), 3000, lambda s: 0, **kw),
+        )
+    _equal(
+        mc.on_policy_mc_control(env, 2000, epsilon=0.5, seed=12),
+        mc.on_policy_mc_control(PyInfiniteVariance(), 2000, epsilon=0.5, seed=12),
+    )
+    _equal(
+        mc.exploring_starts_mc_control(env, 2000, start_states=[0], seed=13),
+        mc.exploring_starts_mc_control(PyInfiniteVariance(), 2000, start_states=[0], seed=13),
+    )
     _equal(mc.off_policy_mc_control(env, 2000, seed=14), mc.off_policy_mc_control(PyInfiniteVariance(), 2000, seed=14))
 
 
@@ -395,7 +416,9 @@ def test_figure_5_3_weighted_and_ordinary_estimates_of_the_book_state():
     exact = dp.evaluate(env, mc.StickAt(20)).v[BOOK_STATE]
     assert exact == pytest.approx(-0.2772, abs=1e-4)  # the book: -0.27726, from 100 million returns
     runs = {
-        w: np.stack([mc.off_policy_state_value(env, BOOK_STATE, 10_000, mc.StickAt(20), weighted=w, seed=s) for s in range(100)])
+        w: np.stack(
+            [mc.off_policy_state_value(env, BOOK_STATE, 10_000, mc.StickAt(20), weighted=w, seed=s) for s in range(100)]
+        )
         for w in (True, False)
     }
     for w, estimates in runs.items():
@@ -421,7 +444,9 @@ def test_off_policy_q_of_stick_at_20_approaches_dp():
 def test_figure_5_4_ordinary_sampling_does_not_settle_weighted_is_exact():
     env = fastgym.make("InfiniteVariance-v0")
     at = np.unique(np.logspace(0, 5, 20).astype(int))
-    ordinary = np.stack([mc.off_policy_state_value(env, 0, 100_000, {0: 0}, weighted=False, checkpoints=at, seed=s) for s in range(10)])
+    ordinary = np.stack(
+        [mc.off_policy_state_value(env, 0, 100_000, {0: 0}, weighted=False, checkpoints=at, seed=s) for s in range(10)]
+    )
     weighted = np.stack([mc.off_policy_state_value(env, 0, 100_000, {0: 0}, checkpoints=at, seed=s) for s in range(10)])
     assert ordinary.shape == weighted.shape == (10, len(at))
     assert np.all(weighted[:, -1] == 1.0) and set(np.unique(weighted)) <= {0.0, 1.0}
@@ -447,16 +472,40 @@ def test_figure_5_4_ordinary_sampling_does_not_settle_weighted_is_exact():
         (lambda env: mc.on_policy_mc_control(env, 10, seed=-1), ValueError, "seed"),
         (lambda env: mc.off_policy_mc_prediction(env, 10, None), TypeError, "target_policy is required"),
         (lambda env: mc.off_policy_mc_prediction(env, 10, "stick"), ValueError, "unknown policy"),
-        (lambda env: mc.off_policy_mc_prediction(env, 10, mc.StickAt(20), alpha=0.1), ValueError, "ordinary importance"),
-        (lambda env: mc.off_policy_mc_prediction(env, 10, {(13, 2, 1): [0.5, 0.6]}), ValueError, r"\(13, 2, 1\).*sum to 1"),
+        (
+            lambda env: mc.off_policy_mc_prediction(env, 10, mc.StickAt(20), alpha=0.1),
+            ValueError,
+            "ordinary importance",
+        ),
+        (
+            lambda env: mc.off_policy_mc_prediction(env, 10, {(13, 2, 1): [0.5, 0.6]}),
+            ValueError,
+            r"\(13, 2, 1\).*sum to 1",
+        ),
         (lambda env: mc.off_policy_mc_prediction(env, 10, {(13, 2, 1): 2}), ValueError, "action 2"),
         (lambda env: mc.off_policy_mc_prediction(env, 10, {(13, 2, 1): "hit"}), TypeError, "expected an action"),
-        (lambda env: mc.off_policy_mc_prediction(env, 10, mc.StickAt(20), behavior_policy={(13, 2, 1): [-1, 2]}), ValueError, "non-negative"),
-        (lambda env: mc.off_policy_mc_control(env, 10, behavior_policy="random", epsilon=0.2), TypeError, "epsilon applies"),
+        (
+            lambda env: mc.off_policy_mc_prediction(env, 10, mc.StickAt(20), behavior_policy={(13, 2, 1): [-1, 2]}),
+            ValueError,
+            "non-negative",
+        ),
+        (
+            lambda env: mc.off_policy_mc_control(env, 10, behavior_policy="random", epsilon=0.2),
+            TypeError,
+            "epsilon applies",
+        ),
         (lambda env: mc.off_policy_mc_control(env, 10, epsilon=-0.1), ValueError, "epsilon"),
         (lambda env: mc.off_policy_state_value(env, (22, 2, 0), 10, mc.StickAt(20)), ValueError, "player sum 22"),
-        (lambda env: mc.off_policy_state_value(env, BOOK_STATE, 10, mc.StickAt(20), checkpoints=[5, 3]), ValueError, "increasing"),
-        (lambda env: mc.off_policy_state_value(env, BOOK_STATE, 10, mc.StickAt(20), checkpoints=[11]), ValueError, "checkpoints"),
+        (
+            lambda env: mc.off_policy_state_value(env, BOOK_STATE, 10, mc.StickAt(20), checkpoints=[5, 3]),
+            ValueError,
+            "increasing",
+        ),
+        (
+            lambda env: mc.off_policy_state_value(env, BOOK_STATE, 10, mc.StickAt(20), checkpoints=[11]),
+            ValueError,
+            "checkpoints",
+        ),
         (lambda env: mc.off_policy_state_value(env, BOOK_STATE, 10, mc.StickAt(20), weighted=1), TypeError, "weighted"),
     ],
 )
@@ -499,6 +548,8 @@ def test_the_core_refuses_bad_tables_without_panicking():
     with pytest.raises(ValueError, match="index 5 is not a state"):
         fastgym._core.ExploringStarts(core._core, rng, [5], 1.0, True)
     with pytest.raises(ValueError, match="increasing"):
-        fastgym._core.OffPolicyStateValue(core._core, rng, 600, np.full((704, 2), 0.5), None, True, 1.0, True, checkpoints=[0])
+        fastgym._core.OffPolicyStateValue(
+            core._core, rng, 600, np.full((704, 2), 0.5), None, True, 1.0, True, checkpoints=[0]
+        )
     with pytest.raises(TypeError, match="BlackjackCore or InfiniteVarianceCore"):
         fastgym._core.OnPolicyControl(object(), rng, 0.1, 1.0, True)

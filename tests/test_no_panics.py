@@ -8,13 +8,42 @@ import pytest
 import fastgym
 from fastgym import envs
 
-BAD_ACTIONS = [None, "x", 1.5, -1, 10**30, np.nan, np.array([np.inf]), np.array([[1.0]]), [1, 2], (),
-               object(), np.array([], dtype=np.float32), np.array([1e300]), np.uint64(2**63),
-               np.array(3, dtype=np.uint8), np.array(["a"]), 1j]
-BAD_OPTIONS = [{"low": np.nan}, {"low": 1e308, "high": -1e308}, {"state": (99, 99, 9)}, {"x_init": "a"},
-               {"reset_mask": 3}, "options"]
-IDS = [i for i in fastgym.registry if "/" not in i and "-ram" not in i and "Deterministic" not in i
-       and "NoFrameskip" not in i and not fastgym.registry[i].entry_point.startswith("fastgym.atari")]
+BAD_ACTIONS = [
+    None,
+    "x",
+    1.5,
+    -1,
+    10**30,
+    np.nan,
+    np.array([np.inf]),
+    np.array([[1.0]]),
+    [1, 2],
+    (),
+    object(),
+    np.array([], dtype=np.float32),
+    np.array([1e300]),
+    np.uint64(2**63),
+    np.array(3, dtype=np.uint8),
+    np.array(["a"]),
+    1j,
+]
+BAD_OPTIONS = [
+    {"low": np.nan},
+    {"low": 1e308, "high": -1e308},
+    {"state": (99, 99, 9)},
+    {"x_init": "a"},
+    {"reset_mask": 3},
+    "options",
+]
+IDS = [
+    i
+    for i in fastgym.registry
+    if "/" not in i
+    and "-ram" not in i
+    and "Deterministic" not in i
+    and "NoFrameskip" not in i
+    and not fastgym.registry[i].entry_point.startswith("fastgym.atari")
+]
 
 
 def _is_panic(e: BaseException) -> bool:

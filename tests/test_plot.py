@@ -158,12 +158,7 @@ def test_plot_v_rejects_action_values_with_a_hint():
 
 
 def disagreement_markers(fig):
-    return sum(
-        len(c.get_offsets())
-        for ax in fig.axes
-        for c in ax.collections
-        if c.get_gid() == "disagreements"
-    )
+    return sum(len(c.get_offsets()) for ax in fig.axes for c in ax.collections if c.get_gid() == "disagreements")
 
 
 def test_plot_policy_returns_figure_with_stick_hit_colour_bar():
@@ -359,7 +354,5 @@ def test_notebook_shows_a_returned_figure_once():
     pytest.importorskip("IPython")
     pytest.importorskip("matplotlib_inline")
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    out = subprocess.run(
-        [sys.executable, "-c", NOTEBOOK_CHECK], capture_output=True, text=True, env=env, check=True
-    )
+    out = subprocess.run([sys.executable, "-c", NOTEBOOK_CHECK], capture_output=True, text=True, env=env, check=True)
     assert out.stdout.split() == ["1", "1", "1"], out.stdout + out.stderr

@@ -10,17 +10,21 @@ from fastgym.error import BadKeyword, UnknownEnv
 
 def test_make_wraps_as_gymnasium_does():
     ours, theirs = fastgym.make("Blackjack-v1"), gym.make("Blackjack-v1")
+
     def chain(env):
         names = []
         while hasattr(env, "env"):
             names.append(type(env).__name__)
             env = env.env
         return names
+
     assert chain(ours) == chain(theirs) == ["OrderEnforcing", "PassiveEnvChecker"]
     assert ours.spec.id == "Blackjack-v1"
     assert ours.spec.kwargs == {"sab": True, "natural": False}
     assert fastgym.make("Blackjack-v1", disable_env_checker=True).env.__class__.__name__ == "BlackjackEnv"
-    assert chain(fastgym.make("Blackjack-v1", max_episode_steps=3)) == chain(gym.make("Blackjack-v1", max_episode_steps=3))
+    assert chain(fastgym.make("Blackjack-v1", max_episode_steps=3)) == chain(
+        gym.make("Blackjack-v1", max_episode_steps=3)
+    )
     assert "TimeLimit" in chain(fastgym.make("Blackjack-v1", max_episode_steps=3))
 
 
@@ -60,7 +64,9 @@ def test_spec_and_namespaced_ids():
 
 
 def test_register_a_new_env_and_make_it():
-    fastgym.register(id="MyBlackjack-v0", entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv", kwargs={"natural": True})
+    fastgym.register(
+        id="MyBlackjack-v0", entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv", kwargs={"natural": True}
+    )
     env = fastgym.make("MyBlackjack-v0")
     assert env.unwrapped.natural is True
     assert isinstance(gym.make("fastgym/MyBlackjack-v0").unwrapped, fastgym.envs.BlackjackEnv)
@@ -86,7 +92,9 @@ def test_specs_round_trip_through_json_as_gymnasiums_do():
         again = EnvSpec.from_json(spec.to_json())
         assert again == spec, key
     env = gym.make_vec("fastgym/Taxi-v4", 2, vectorization_mode="vector_entry_point")
-    assert type(env).__name__ == "FastVectorEnv" and fastgym.spec("Taxi-v4").vector_entry_point.startswith("fastgym.vector:")
+    assert type(env).__name__ == "FastVectorEnv" and fastgym.spec("Taxi-v4").vector_entry_point.startswith(
+        "fastgym.vector:"
+    )
 
 
 def test_pprint_registry_lists_blackjack():

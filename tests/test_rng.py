@@ -56,19 +56,40 @@ def test_random_matches(seed):
 
 @pytest.mark.parametrize(
     "low,high",
-    [(0, 1), (0, 2), (0, 3), (0, 4), (0, 13), (-5, 5), (1, 11), (0, 1000), (-(2**31), 2**31 - 1),
-     (0, 2**32 - 1), (0, 2**32), (0, 2**32 + 1), (0, 2**40 + 3), (-(2**62), 2**62), (0, 2**63 - 1),
-     (-(2**63), 2**63 - 1)],
+    [
+        (0, 1),
+        (0, 2),
+        (0, 3),
+        (0, 4),
+        (0, 13),
+        (-5, 5),
+        (1, 11),
+        (0, 1000),
+        (-(2**31), 2**31 - 1),
+        (0, 2**32 - 1),
+        (0, 2**32),
+        (0, 2**32 + 1),
+        (0, 2**40 + 3),
+        (-(2**62), 2**62),
+        (0, 2**63 - 1),
+        (-(2**63), 2**63 - 1),
+    ],
 )
 def test_integers_match_across_bounds(low, high):
     for seed in (0, 3, 99, 2**33):
         ours, theirs = _pair(seed)
         for size in (1, 2, 7, 500):
-            assert np.array_equal(ours.integers(low, high, size), theirs.integers(low, high, size=size)), (low, high, size)
+            assert np.array_equal(ours.integers(low, high, size), theirs.integers(low, high, size=size)), (
+                low,
+                high,
+                size,
+            )
         assert ours.state() == _state(theirs)
 
 
-@pytest.mark.parametrize("low,high", [(0.0, 1.0), (-0.05, 0.05), (-0.6, -0.4), (-np.pi, np.pi), (-1.0, 1.0), (5.0, 1e6)])
+@pytest.mark.parametrize(
+    "low,high", [(0.0, 1.0), (-0.05, 0.05), (-0.6, -0.4), (-np.pi, np.pi), (-1.0, 1.0), (5.0, 1e6)]
+)
 def test_uniform_matches(low, high):
     for seed in (1, 8, 2**50):
         ours, theirs = _pair(seed)
@@ -85,8 +106,16 @@ def test_uniform_choice_matches(k):
 
 @pytest.mark.parametrize(
     "p",
-    [[0.5, 0.5], [0.95, 0.05], [0.1, 0.2, 0.3, 0.4], [1.0, 0.0], [0.0, 1.0], [1 / 3] * 3,
-     list(np.random.default_rng(5).dirichlet(np.ones(17))), [0.25, 0.25, 0.25, 0.25]],
+    [
+        [0.5, 0.5],
+        [0.95, 0.05],
+        [0.1, 0.2, 0.3, 0.4],
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [1 / 3] * 3,
+        list(np.random.default_rng(5).dirichlet(np.ones(17))),
+        [0.25, 0.25, 0.25, 0.25],
+    ],
 )
 def test_weighted_choice_matches(p):
     for seed in (0, 4, 2**45 + 1):

@@ -2,9 +2,6 @@
 package, which ships `py.typed`, type-checks with its own annotations and that stub."""
 
 import ast
-import importlib.util
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -54,9 +51,7 @@ def _class_members(cls: ast.ClassDef) -> set[str]:
 
 def _stub_all(tree: ast.Module) -> list[str]:
     for node in tree.body:
-        if isinstance(node, ast.Assign) and any(
-            isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
-        ):
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
             return ast.literal_eval(node.value)
     raise AssertionError("the stub has no __all__")
 
@@ -69,9 +64,7 @@ def test_stub_exists_with_py_typed():
 def test_public_names_match_runtime():
     stub = {n for n in _top_level_names(_stub_tree()) if _public(n)}
     runtime = {n for n in dir(core) if _public(n)}
-    assert stub == runtime, (
-        f"missing from stub: {sorted(runtime - stub)}; not at runtime: {sorted(stub - runtime)}"
-    )
+    assert stub == runtime, f"missing from stub: {sorted(runtime - stub)}; not at runtime: {sorted(stub - runtime)}"
 
 
 def test_all_matches_runtime():
@@ -97,29 +90,5 @@ def test_class_members_match_runtime(name):
     assert members & CHECKED_DUNDERS == set(runtime_dict) & CHECKED_DUNDERS
 
 
-@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy is not installed")
-def test_stubtest(tmp_path):
-    # Run from a scratch directory so mypy's cache stays out of the repository.
-    result = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "fastgym._core", "--allowlist", str(ALLOWLIST)],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert result.returncode == 0, result.stdout + result.stderr
-
-
-@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy is not installed")
-def test_the_package_type_checks(tmp_path):
-    """``mypy`` with the project's settings (pyproject.toml) finds no error in the package."""
-    root = Path(__file__).resolve().parent.parent
-    result = subprocess.run(
-        [sys.executable, "-m", "mypy", "--config-file", str(root / "pyproject.toml"), "--cache-dir", str(tmp_path),
-         str(root / "python" / "fastgym")],
-        cwd=root,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert result.returncode == 0, result.stdout + result.stderr
+# stubtest and mypy over the package run in scripts/lint (which CI runs), with a cache that
+# persists between runs instead of one rebuilt from scratch inside every test run.

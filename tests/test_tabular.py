@@ -28,8 +28,9 @@ def test_rng_state_is_the_generator_s_pcg64_state():
 
 
 def test_native_env_sees_through_make_s_wrappers_only():
-    import fastgym
     from gymnasium.wrappers import TransformReward
+
+    import fastgym
 
     env = fastgym.make("Blackjack-v1")
     native, max_steps = _tabular.native_env(env)

@@ -56,8 +56,15 @@ def test_fastgym_envs_run_natively(fn, monkeypatch):
     # With the Python tables gone, only the native loop can run.
     monkeypatch.setattr(td, "_Dense", None)
     monkeypatch.setattr(td, "_Sparse", None)
-    for env_id in ("FrozenLake-v1", "FrozenLake8x8-v1", "CliffWalking-v1", "CliffWalkingSlippery-v1", "Taxi-v4",
-                   "Blackjack-v1", "InfiniteVariance-v0"):
+    for env_id in (
+        "FrozenLake-v1",
+        "FrozenLake8x8-v1",
+        "CliffWalking-v1",
+        "CliffWalkingSlippery-v1",
+        "Taxi-v4",
+        "Blackjack-v1",
+        "InfiniteVariance-v0",
+    ):
         result = fn(fastgym.make(env_id), 20, seed=0)
         assert len(result.returns) == 20, env_id
     assert len(td.td0_prediction(fastgym.make("Taxi-v4"), 5, "random", seed=0).returns) == 5
@@ -88,7 +95,12 @@ def test_blackjack_q_is_a_qtable_of_the_updated_observations():
 
 @pytest.mark.parametrize(
     "policy",
-    ["random", np.array([1, 2, 1, 0] * 4), np.full((16, 4), 0.25), {s: (2 if s % 2 else [0.1, 0.4, 0.4, 0.1]) for s in range(16)}],
+    [
+        "random",
+        np.array([1, 2, 1, 0] * 4),
+        np.full((16, 4), 0.25),
+        {s: (2 if s % 2 else [0.1, 0.4, 0.4, 0.1]) for s in range(16)},
+    ],
     ids=["random", "actions", "probabilities", "mixed dict"],
 )
 def test_td0_native_equals_generic(policy):

@@ -55,7 +55,9 @@ def discrete_actions(rng, env, t):
 
 def make_both(env_id, n, mode=AutoresetMode.NEXT_STEP, **kw):
     fast = fastgym.make_vec(env_id, n, vector_kwargs={"autoreset_mode": mode}, **kw)
-    ref = gymnasium.make_vec(f"fastgym/{env_id}", n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, **kw)
+    ref = gymnasium.make_vec(
+        f"fastgym/{env_id}", n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, **kw
+    )
     assert isinstance(fast, FastVectorEnv)
     return fast, ref
 
@@ -63,7 +65,9 @@ def make_both(env_id, n, mode=AutoresetMode.NEXT_STEP, **kw):
 def run_both(env_id, n, mode, seed, steps, max_episode_steps=None, actions=discrete_actions, **env_kwargs):
     kw = dict(env_kwargs) if max_episode_steps is None else {"max_episode_steps": max_episode_steps, **env_kwargs}
     fast = fastgym.make_vec(env_id, n, vector_kwargs={"autoreset_mode": mode}, **kw)
-    ref = gymnasium.make_vec(f"fastgym/{env_id}", n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, **kw)
+    ref = gymnasium.make_vec(
+        f"fastgym/{env_id}", n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, **kw
+    )
     assert isinstance(fast, FastVectorEnv)
     assert fast.observation_space == ref.observation_space and fast.action_space == ref.action_space
     assert fast.metadata["autoreset_mode"] == mode
@@ -152,13 +156,18 @@ def test_the_number_of_threads_does_not_change_the_results(threads):
         "    print(digest(fastgym.make_vec('CartPole-v1', 2500, vector_kwargs=kwargs, max_episode_steps=40)))\n"
     )
     env = {**os.environ, "FASTGYM_NUM_THREADS": threads}
-    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     local: dict = {}
     exec(_DIGEST, local)
     expected = [
         local["digest"](
             gymnasium.make_vec(
-                "fastgym/CartPole-v1", 2500, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode},
+                "fastgym/CartPole-v1",
+                2500,
+                vectorization_mode="sync",
+                vector_kwargs={"autoreset_mode": mode},
                 max_episode_steps=40,
             )
         )
@@ -192,14 +201,27 @@ def test_gymnasium_make_vec_finds_the_vector_entry_point():
     same(env.reset(seed=1), ref.reset(seed=1), "reset")
     for _ in range(600):
         same(env.step(np.ones(8, dtype=np.int64)), ref.step(np.ones(8, dtype=np.int64)), "step")
-    env = gymnasium.make_vec("fastgym/Taxi-v4", num_envs=2, vectorization_mode="vector_entry_point", autoreset_mode="SameStep")
+    env = gymnasium.make_vec(
+        "fastgym/Taxi-v4", num_envs=2, vectorization_mode="vector_entry_point", autoreset_mode="SameStep"
+    )
     assert env.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
 
 
 @pytest.mark.parametrize(
     "env_id",
-    ["CartPole-v0", "MountainCar-v0", "MountainCarContinuous-v0", "Acrobot-v1", "Pendulum-v1", "FrozenLake-v1",
-     "FrozenLake8x8-v1", "CliffWalking-v1", "CliffWalkingSlippery-v1", "Taxi-v4", "Blackjack-v1"],
+    [
+        "CartPole-v0",
+        "MountainCar-v0",
+        "MountainCarContinuous-v0",
+        "Acrobot-v1",
+        "Pendulum-v1",
+        "FrozenLake-v1",
+        "FrozenLake8x8-v1",
+        "CliffWalking-v1",
+        "CliffWalkingSlippery-v1",
+        "Taxi-v4",
+        "Blackjack-v1",
+    ],
 )
 def test_every_batched_env_is_gymnasiums_vector_entry_point(env_id):
     env = gymnasium.make_vec(f"fastgym/{env_id}", num_envs=3, vectorization_mode="vector_entry_point")
@@ -261,7 +283,10 @@ def test_integer_action_dtypes_equal_the_sync_env(env_id, dtype):
             assert isinstance(a, InvalidAction) and "uint64" in str(a), (t, a, b)
             return
         same(a, b, f"step {t}")
-        overflow = lambda ws: sum("overflow" in str(w.message) for w in ws)
+
+        def overflow(ws):
+            return sum("overflow" in str(w.message) for w in ws)
+
         assert overflow(ours) == overflow(theirs), t
 
 
@@ -415,8 +440,11 @@ def test_box_reset_options_equal_sync(env_id, bound):
     same(fast.reset(seed=4, options=opts), ref.reset(seed=4, options=dict(opts)), "reset with options")
     act = np.full((3, 1), 0.3, dtype=np.float32)
     same(fast.step(act), ref.step(act), "step")
-    bad = [{"x_init": np.inf}, {"x_init": -1.0}, {"y_init": "a"}] if env_id.startswith("Pendulum") else [
-        {"low": 1.0, "high": 0.0}, {"low": -1e308, "high": 1e308}, {"low": "a"}]
+    bad = (
+        [{"x_init": np.inf}, {"x_init": -1.0}, {"y_init": "a"}]
+        if env_id.startswith("Pendulum")
+        else [{"low": 1.0, "high": 0.0}, {"low": -1e308, "high": 1e308}, {"low": "a"}]
+    )
     for options in bad:
         with pytest.raises(Exception) as want:
             ref.reset(seed=1, options=dict(options))
@@ -471,8 +499,9 @@ def test_bad_box_actions_name_the_sub_env_and_step_nothing(env_id, bound):
 
 
 @pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
-@pytest.mark.parametrize("rules", [{}, {"sab": False, "natural": True}, {"sab": False, "natural": False}],
-                         ids=["sab", "natural", "plain"])
+@pytest.mark.parametrize(
+    "rules", [{}, {"sab": False, "natural": True}, {"sab": False, "natural": False}], ids=["sab", "natural", "plain"]
+)
 def test_blackjack_rules_equal_sync(rules, mode):
     for seed in (3, 11):
         run_both("Blackjack-v1", 6, mode, seed, 80, **rules)
@@ -622,15 +651,18 @@ def test_call_methods_equal_sync(mode):
 
 
 @pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
-@pytest.mark.parametrize("env_id,name,values", [
-    ("CartPole-v1", "gravity", [9.8, 1.62, 24.79, 3.7]),
-    ("CartPole-v1", "force_mag", [10.0, 5.0, 10.0, 20.0]),
-    ("CartPole-v1", "kinematics_integrator", ["euler", "semi-implicit", "semi-implicit", "euler"]),
-    ("Pendulum-v1", "g", [10.0, 9.81, 1.62, 3.7]),
-    ("Acrobot-v1", "LINK_MASS_2", [1.0, 2.0, 0.5, 1.0]),
-    ("MountainCar-v0", "goal_velocity", [0, 0.01, 0.02, -0.5]),
-    ("MountainCarContinuous-v0", "goal_velocity", [0, 0.01, np.float32(0.02), -0.5]),
-])
+@pytest.mark.parametrize(
+    "env_id,name,values",
+    [
+        ("CartPole-v1", "gravity", [9.8, 1.62, 24.79, 3.7]),
+        ("CartPole-v1", "force_mag", [10.0, 5.0, 10.0, 20.0]),
+        ("CartPole-v1", "kinematics_integrator", ["euler", "semi-implicit", "semi-implicit", "euler"]),
+        ("Pendulum-v1", "g", [10.0, 9.81, 1.62, 3.7]),
+        ("Acrobot-v1", "LINK_MASS_2", [1.0, 2.0, 0.5, 1.0]),
+        ("MountainCar-v0", "goal_velocity", [0, 0.01, 0.02, -0.5]),
+        ("MountainCarContinuous-v0", "goal_velocity", [0, 0.01, np.float32(0.02), -0.5]),
+    ],
+)
 def test_set_attr_per_sub_env_parameters_equals_sync(env_id, name, values, mode):
     fast, ref = make_both(env_id, 4, mode, max_episode_steps=40)
     same(fast.reset(seed=2), ref.reset(seed=2), "reset")
@@ -715,11 +747,36 @@ def test_disabled_sub_env_that_ended_stays_refused_after_regrouping():
     same(fast.step(one), ref.step(one), "step")
 
 
-BATCHED = ["CartPole-v1", "MountainCar-v0", "MountainCarContinuous-v0", "Acrobot-v1", "Pendulum-v1", "FrozenLake-v1",
-           "CliffWalking-v1", "Taxi-v4", "Blackjack-v1"]
-BAD_BATCH_ACTIONS = [None, "x", 1.5, -1, np.nan, [1, 2], (), object(), np.array([[np.inf]] * 3), np.zeros((3, 0)),
-                     np.array([1e300] * 3), np.array([2**63] * 3, dtype=np.uint64), np.array(["a"] * 3), 1j,
-                     [[1.0], [2.0], ["a"]], [[np.nan]] * 3, np.zeros((3, 1), dtype=np.float16)]
+BATCHED = [
+    "CartPole-v1",
+    "MountainCar-v0",
+    "MountainCarContinuous-v0",
+    "Acrobot-v1",
+    "Pendulum-v1",
+    "FrozenLake-v1",
+    "CliffWalking-v1",
+    "Taxi-v4",
+    "Blackjack-v1",
+]
+BAD_BATCH_ACTIONS = [
+    None,
+    "x",
+    1.5,
+    -1,
+    np.nan,
+    [1, 2],
+    (),
+    object(),
+    np.array([[np.inf]] * 3),
+    np.zeros((3, 0)),
+    np.array([1e300] * 3),
+    np.array([2**63] * 3, dtype=np.uint64),
+    np.array(["a"] * 3),
+    1j,
+    [[1.0], [2.0], ["a"]],
+    [[np.nan]] * 3,
+    np.zeros((3, 1), dtype=np.float16),
+]
 
 
 @pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
@@ -727,12 +784,22 @@ BAD_BATCH_ACTIONS = [None, "x", 1.5, -1, np.nan, [1, 2], (), object(), np.array(
 def test_odd_inputs_raise_ordinary_exceptions(env_id, mode):
     env = fastgym.make_vec(env_id, 3, vector_kwargs={"autoreset_mode": mode})
     core = env._core
-    calls = [lambda: core.final_obs(), lambda: core.rng_state(3), lambda: core.info_prob(True),
-             lambda: core.info_action_mask(), lambda: core.cartpole_frames(), lambda: core.reset([True]),
-             lambda: core.seed([None]), lambda: core.seed([None] * 3, [True]), lambda: core.export([]),
-             lambda: core.export([object()] * 3), lambda: core.import_([object()] * 3, [True] * 3, [0] * 3),
-             lambda: core.import_([fastgym.make("Taxi-v4").unwrapped._core] * 3, [True] * 3, [0] * 3),
-             lambda: core.reset(None, (np.inf, 1.0), None), lambda: core.reset(None, None, (99, 99, True))]
+    calls = [
+        lambda: core.final_obs(),
+        lambda: core.rng_state(3),
+        lambda: core.info_prob(True),
+        lambda: core.info_action_mask(),
+        lambda: core.cartpole_frames(),
+        lambda: core.reset([True]),
+        lambda: core.seed([None]),
+        lambda: core.seed([None] * 3, [True]),
+        lambda: core.export([]),
+        lambda: core.export([object()] * 3),
+        lambda: core.import_([object()] * 3, [True] * 3, [0] * 3),
+        lambda: core.import_([fastgym.make("Taxi-v4").unwrapped._core] * 3, [True] * 3, [0] * 3),
+        lambda: core.reset(None, (np.inf, 1.0), None),
+        lambda: core.reset(None, None, (99, 99, True)),
+    ]
     for when in ("before reset", "after reset"):
         for a in BAD_BATCH_ACTIONS:
             try:

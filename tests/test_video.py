@@ -12,7 +12,6 @@ import base64
 import re
 import sys
 
-import gymnasium
 import numpy as np
 import pytest
 
@@ -227,8 +226,7 @@ def test_gymnasium_record_video_on_blackjack(tmp_path):
     from gymnasium.wrappers import RecordVideo
 
     folder = tmp_path / "videos"
-    env = RecordVideo(blackjack(), video_folder=str(folder), episode_trigger=lambda e: True,
-                      disable_logger=True)
+    env = RecordVideo(blackjack(), video_folder=str(folder), episode_trigger=lambda e: True, disable_logger=True)
     lengths = []
     for seed in (0, 1):
         env.reset(seed=seed)
@@ -279,8 +277,12 @@ def test_gymnasium_record_video_and_human_rendering_on_classic_control(env_id, t
     import fastgym
 
     folder = tmp_path / "videos"
-    env = RecordVideo(fastgym.make(env_id, render_mode="rgb_array"), video_folder=str(folder),
-                      episode_trigger=lambda e: True, disable_logger=True)
+    env = RecordVideo(
+        fastgym.make(env_id, render_mode="rgb_array"),
+        video_folder=str(folder),
+        episode_trigger=lambda e: True,
+        disable_logger=True,
+    )
     env.reset(seed=0)
     env.action_space.seed(0)
     steps = 0

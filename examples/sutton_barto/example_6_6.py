@@ -38,9 +38,13 @@ class Settings:
     episodes: int = field(default=500, metadata={"help": "episodes per run (the book: 500)"})
     budget: float = field(default=1.0, metadata={"help": "multiplies the number of runs (e.g. 0.05 for a quick run)"})
     alpha: float = field(default=0.5, metadata={"help": "the step size (the book: 0.5)"})
-    epsilon: float = field(default=0.1, metadata={"help": "the exploration rate of the epsilon-greedy policy (the book: 0.1)"})
+    epsilon: float = field(
+        default=0.1, metadata={"help": "the exploration rate of the epsilon-greedy policy (the book: 0.1)"}
+    )
     gamma: float = field(default=1.0, metadata={"help": "the discount (the book: undiscounted, 1)"})
-    smooth: int = field(default=10, metadata={"help": "episodes in the moving average drawn over the mean curve (1: none)"})
+    smooth: int = field(
+        default=10, metadata={"help": "episodes in the moving average drawn over the mean curve (1: none)"}
+    )
     y_min: float = field(default=-100.0, metadata={"help": "the bottom of the reward axis (the book: -100)"})
     expected_sarsa: bool = field(default=False, metadata={"help": "also run Expected SARSA (section 6.6)"})
     seed: int = field(default=0, metadata={"help": "seed of the first run (run i uses seed + i)"})
@@ -49,8 +53,9 @@ class Settings:
 
 def parse_settings(argv: list[str] | None = None) -> Settings:
     """Every field of ``Settings`` as a command-line flag, with its help text."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     for f in dataclasses.fields(Settings):
         flag, help_text = f"--{f.name.replace('_', '-')}", f.metadata["help"]
         if f.type == "bool":
@@ -108,8 +113,14 @@ def main(settings: Settings) -> dict:
     for name, learn in methods.items():
         returns, qs = [], []
         for i in range(runs):
-            result = learn(env, settings.episodes, alpha=settings.alpha, gamma=settings.gamma,
-                           epsilon=settings.epsilon, seed=settings.seed + i)
+            result = learn(
+                env,
+                settings.episodes,
+                alpha=settings.alpha,
+                gamma=settings.gamma,
+                epsilon=settings.epsilon,
+                seed=settings.seed + i,
+            )
             returns.append(result.returns)
             qs.append(result.Q)
         curves[name] = np.mean(returns, axis=0)
@@ -122,19 +133,19 @@ def main(settings: Settings) -> dict:
     window = max(1, min(settings.smooth, settings.episodes))
     episodes = np.arange(1, settings.episodes + 1)
     for name, curve in curves.items():
-        line, = ax.plot(episodes, curve, alpha=0.25 if window > 1 else 1.0, lw=0.8)
+        (line,) = ax.plot(episodes, curve, alpha=0.25 if window > 1 else 1.0, lw=0.8)
         if window > 1:
             smooth = np.convolve(curve, np.ones(window) / window, mode="valid")
-            ax.plot(episodes[window - 1:], smooth, color=line.get_color(), lw=2,
-                    label=f"{name} (mean {online[name]:.1f})")
+            ax.plot(
+                episodes[window - 1 :], smooth, color=line.get_color(), lw=2, label=f"{name} (mean {online[name]:.1f})"
+            )
         else:
             line.set_label(f"{name} (mean {online[name]:.1f})")
     ax.axhline(best.v[START], color="k", ls=":", lw=1, label=f"optimal return {best.v[START]:.0f}")
     ax.set_ylim(settings.y_min, max(-10.0, best.v[START] + 5))
     ax.set_xlabel("Episodes")
     ax.set_ylabel("Sum of rewards during episode")
-    ax.set_title(f"Example 6.6: cliff walking, epsilon={settings.epsilon}, alpha={settings.alpha}, "
-                 f"mean of {runs} runs")
+    ax.set_title(f"Example 6.6: cliff walking, epsilon={settings.epsilon}, alpha={settings.alpha}, mean of {runs} runs")
     ax.legend(loc="lower right")
     settings.out.mkdir(parents=True, exist_ok=True)
     curve_path = settings.out / "example_6_6.png"
@@ -146,8 +157,11 @@ def main(settings: Settings) -> dict:
     for r in range(N_ROWS):
         for c in range(N_COLS):
             cliff = r == N_ROWS - 1 and 0 < c < N_COLS - 1
-            ax.add_patch(plt.Rectangle((c - 0.5, r - 0.5), 1, 1, facecolor="#b0b0b0" if cliff else "white",
-                                       edgecolor="#808080", lw=0.8))
+            ax.add_patch(
+                plt.Rectangle(
+                    (c - 0.5, r - 0.5), 1, 1, facecolor="#b0b0b0" if cliff else "white", edgecolor="#808080", lw=0.8
+                )
+            )
     ax.text(N_COLS / 2 - 0.5, N_ROWS - 1, "The Cliff", ha="center", va="center", fontsize=12)
     for s, label in ((START, "S"), (GOAL, "G")):
         ax.text(s % N_COLS, s // N_COLS, label, ha="center", va="center", fontsize=14, weight="bold")
@@ -168,12 +182,21 @@ def main(settings: Settings) -> dict:
     plt.close(fig)
 
     for name in methods:
-        print(f"{name:>14}: mean sum of rewards per episode {online[name]:7.2f}; "
-              f"greedy path {len(paths[name]) - 1} steps, return {path_return(paths[name]):.0f}")
+        print(
+            f"{name:>14}: mean sum of rewards per episode {online[name]:7.2f}; "
+            f"greedy path {len(paths[name]) - 1} steps, return {path_return(paths[name]):.0f}"
+        )
     print(f"optimal return from the start (fastgym.dp): {best.v[START]:.0f}")
     print(f"wrote {curve_path} and {grid_path}")
-    return {"path": curve_path, "paths_png": grid_path, "online": online, "paths": paths, "curves": curves,
-            "runs": runs, "optimal": float(best.v[START])}
+    return {
+        "path": curve_path,
+        "paths_png": grid_path,
+        "online": online,
+        "paths": paths,
+        "curves": curves,
+        "runs": runs,
+        "optimal": float(best.v[START]),
+    }
 
 
 if __name__ == "__main__":

@@ -29,32 +29,37 @@ os.environ.setdefault("MPLBACKEND", "Agg")  # headless unless a backend is chose
 class Settings:
     episodes: tuple[int, ...] = field(
         default=(10_000, 500_000),
-        metadata={"help": "episode counts to show, one column each (the book: 10,000 and 500,000)"})
-    budget: float = field(
-        default=1.0, metadata={"help": "multiplies every episode count (e.g. 0.01 for a quick run)"})
-    threshold: int = field(
-        default=20, metadata={"help": "the policy sticks on this sum or more and hits below it"})
+        metadata={"help": "episode counts to show, one column each (the book: 10,000 and 500,000)"},
+    )
+    budget: float = field(default=1.0, metadata={"help": "multiplies every episode count (e.g. 0.01 for a quick run)"})
+    threshold: int = field(default=20, metadata={"help": "the policy sticks on this sum or more and hits below it"})
     seed: int = field(default=0, metadata={"help": "seed of the env and the agent"})
     sab: bool = field(
-        default=True, metadata={"help": "Sutton & Barto's rules (Blackjack-v1's default); --no-sab for Gym's old ones"})
-    out: Path = field(
-        default=Path("results/sutton_barto"), metadata={"help": "folder the picture is written to"})
+        default=True, metadata={"help": "Sutton & Barto's rules (Blackjack-v1's default); --no-sab for Gym's old ones"}
+    )
+    out: Path = field(default=Path("results/sutton_barto"), metadata={"help": "folder the picture is written to"})
 
 
 def parse_settings(argv: list[str] | None = None) -> Settings:
     """Every field of ``Settings`` as a command-line flag, with its help text."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     for f in dataclasses.fields(Settings):
         flag, kind, help_text = f"--{f.name.replace('_', '-')}", f.type, f.metadata["help"]
         if kind == "bool":
             parser.add_argument(flag, action=argparse.BooleanOptionalAction, default=f.default, help=help_text)
         elif kind.startswith("tuple"):
-            parser.add_argument(flag, type=lambda s: tuple(int(float(x)) for x in s.split(",")),
-                                default=f.default, help=help_text + " (comma-separated)")
+            parser.add_argument(
+                flag,
+                type=lambda s: tuple(int(float(x)) for x in s.split(",")),
+                default=f.default,
+                help=help_text + " (comma-separated)",
+            )
         else:
-            parser.add_argument(flag, type={"int": int, "float": float, "Path": Path}[kind],
-                                default=f.default, help=help_text)
+            parser.add_argument(
+                flag, type={"int": int, "float": float, "Path": Path}[kind], default=f.default, help=help_text
+            )
     return Settings(**vars(parser.parse_args(argv)))
 
 
@@ -79,8 +84,9 @@ def main(settings: Settings) -> dict:
 
     # Layout as the book: one column per budget (and the exact values), a row per ace.
     columns = [(f"After {n:,} episodes", estimates[n]) for n in counts] + [("Exact (fastgym.dp)", exact.v)]
-    fig, axes = plt.subplots(2, len(columns), figsize=(3.6 * len(columns) + 1, 7.2), layout="constrained",
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        2, len(columns), figsize=(3.6 * len(columns) + 1, 7.2), layout="constrained", squeeze=False
+    )
     sums = np.arange(12, 22)
     rmse = {}
     for col, (title, V) in enumerate(columns):
@@ -89,8 +95,9 @@ def main(settings: Settings) -> dict:
         for row, (usable, name) in enumerate(((1, "Usable ace"), (0, "No usable ace"))):
             grid = np.array([[V.get((s, d, usable), np.nan) for d in range(1, 11)] for s in sums])
             ax = axes[row, col]
-            image = ax.imshow(grid, origin="lower", cmap="RdBu", vmin=-1, vmax=1,
-                              extent=(0.5, 10.5, 11.5, 21.5), aspect="auto")
+            image = ax.imshow(
+                grid, origin="lower", cmap="RdBu", vmin=-1, vmax=1, extent=(0.5, 10.5, 11.5, 21.5), aspect="auto"
+            )
             ax.set_xticks(range(1, 11), DEALER_LABELS)
             ax.set_yticks(sums)
             ax.set_xlabel("Dealer showing")
@@ -99,7 +106,9 @@ def main(settings: Settings) -> dict:
             if row == 0:
                 ax.set_title(title if title not in rmse else f"{title}\nRMSE vs exact {rmse[title]:.3f}")
     fig.colorbar(image, ax=axes, shrink=0.6, label="State value under the policy")
-    fig.suptitle(f"Figure 5.1: first-visit MC prediction of the stick-on-{settings.threshold} policy (seed {settings.seed})")
+    fig.suptitle(
+        f"Figure 5.1: first-visit MC prediction of the stick-on-{settings.threshold} policy (seed {settings.seed})"
+    )
 
     settings.out.mkdir(parents=True, exist_ok=True)
     path = settings.out / "figure_5_1.png"

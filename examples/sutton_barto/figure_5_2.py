@@ -37,24 +37,24 @@ os.environ.setdefault("MPLBACKEND", "Agg")  # headless unless a backend is chose
 class Settings:
     episodes: int = field(default=5_000_000, metadata={"help": "episodes of the longest run"})
     first_checkpoint: int = field(default=10_000, metadata={"help": "episodes of the shortest run"})
-    checkpoints: int = field(
-        default=30, metadata={"help": "runs per seed, their lengths evenly spaced in log scale"})
-    budget: float = field(
-        default=1.0, metadata={"help": "multiplies the episode counts (e.g. 0.01 for a quick run)"})
+    checkpoints: int = field(default=30, metadata={"help": "runs per seed, their lengths evenly spaced in log scale"})
+    budget: float = field(default=1.0, metadata={"help": "multiplies the episode counts (e.g. 0.01 for a quick run)"})
     seeds: int = field(default=3, metadata={"help": "independent runs (seeds 0, 1, ...); the picture shows seed 0"})
     ties_within: float = field(
-        default=0.01,
-        metadata={"help": "states whose two actions' exact values differ by at most this are near ties"})
+        default=0.01, metadata={"help": "states whose two actions' exact values differ by at most this are near ties"}
+    )
     workers: int = field(
         default=os.cpu_count() or 1,
-        metadata={"help": "threads playing runs at once (the native runs release the interpreter lock)"})
+        metadata={"help": "threads playing runs at once (the native runs release the interpreter lock)"},
+    )
     out: Path = field(default=Path("results/sutton_barto"), metadata={"help": "folder the picture is written to"})
 
 
 def parse_settings(argv: list[str] | None = None) -> Settings:
     """Every field of ``Settings`` as a command-line flag, with its help text."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     for f in dataclasses.fields(Settings):
         convert = {"int": lambda s: int(float(s)), "float": float, "Path": Path}[f.type]
         parser.add_argument(f"--{f.name.replace('_', '-')}", type=convert, default=f.default, help=f.metadata["help"])
@@ -99,33 +99,51 @@ def main(settings: Settings) -> dict:
     fig = plt.figure(figsize=(20, 15), layout="constrained")
     top, bottom = fig.subfigures(2, 1, height_ratios=[2.3, 1])
     left, right = top.subfigures(1, 2, width_ratios=[1.15, 1])
-    plot.plot_policy(learned, reference=best.policy, fig=left,
-                     title=f"Monte Carlo ES, {last:,} episodes (seed 0) vs the exact optimal policy")
+    plot.plot_policy(
+        learned,
+        reference=best.policy,
+        fig=left,
+        title=f"Monte Carlo ES, {last:,} episodes (seed 0) vs the exact optimal policy",
+    )
     # The values: learned max_a Q beside the exact v*, one row per ace (as the book's figure).
     axes = right.subplots(2, 2)
     for row, (usable, name) in enumerate(((1, "usable ace"), (0, "no usable ace"))):
         for col, (what, values) in enumerate((("Learned max_a Q", V), ("Exact v*", best.v))):
             grid = np.array([[values.get((s, d, usable), np.nan) for d in range(1, 11)] for s in range(12, 22)])
-            image = axes[row, col].imshow(grid, origin="lower", cmap="RdBu", vmin=-1, vmax=1,
-                                          extent=(0.5, 10.5, 11.5, 21.5), aspect="auto")
-            axes[row, col].set(title=f"{what}: {name}", xlabel="Dealer showing", ylabel="Player sum",
-                               xticks=range(1, 11), yticks=range(12, 22))
+            image = axes[row, col].imshow(
+                grid, origin="lower", cmap="RdBu", vmin=-1, vmax=1, extent=(0.5, 10.5, 11.5, 21.5), aspect="auto"
+            )
+            axes[row, col].set(
+                title=f"{what}: {name}",
+                xlabel="Dealer showing",
+                ylabel="Player sum",
+                xticks=range(1, 11),
+                yticks=range(12, 22),
+            )
             axes[row, col].set_xticklabels(plot.DEALER_LABELS)
     right.colorbar(image, ax=axes, shrink=0.6, label="State value")
     right.suptitle(f"Values: RMSE of the learned against v* {best.value_error(V).rmse:.4f}", fontsize=13)
     ax = bottom.subplots()
     for seed in range(settings.seeds):
-        line, = ax.step(lengths, [results[(seed, n)][2] for n in lengths], where="post", label=f"seed {seed}")
-        ax.step(lengths, [results[(seed, n)][1] for n in lengths], where="post", color=line.get_color(),
-                linestyle=":", alpha=0.7)
+        (line,) = ax.step(lengths, [results[(seed, n)][2] for n in lengths], where="post", label=f"seed {seed}")
+        ax.step(
+            lengths,
+            [results[(seed, n)][1] for n in lengths],
+            where="post",
+            color=line.get_color(),
+            linestyle=":",
+            alpha=0.7,
+        )
         if agreed_from[seed] is not None:
             ax.axvline(agreed_from[seed], color=line.get_color(), linestyle="--", linewidth=1)
     ax.set_xscale("log")
     ax.set_xlabel("Episodes")
     ax.set_ylabel("States that disagree")
     tie_text = ", ".join(f"{s} by {m:.4f}" for s, m in ties) or "none"
-    ax.set_title(f"Disagreements with the optimum outside the near ties (solid; dotted: all 200 states); "
-                 f"dashed: agreed from then on. Near ties within {settings.ties_within}: {tie_text}")
+    ax.set_title(
+        f"Disagreements with the optimum outside the near ties (solid; dotted: all 200 states); "
+        f"dashed: agreed from then on. Near ties within {settings.ties_within}: {tie_text}"
+    )
     ax.legend(frameon=False)
     ax.grid(True, alpha=0.3)
 
@@ -136,19 +154,30 @@ def main(settings: Settings) -> dict:
 
     print(f"near ties of the optimum (margin <= {settings.ties_within}):")
     for s, m in ties:
-        print(f"  {s}: |q*(stick) - q*(hit)| = {m:.5f}, optimal {'HIT' if best.policy[s] else 'STICK'}, "
-              f"ES (seed 0) {'HIT' if learned.get(s, 0) else 'STICK'}")
+        print(
+            f"  {s}: |q*(stick) - q*(hit)| = {m:.5f}, optimal {'HIT' if best.policy[s] else 'STICK'}, "
+            f"ES (seed 0) {'HIT' if learned.get(s, 0) else 'STICK'}"
+        )
     for seed, n in agreed_from.items():
         when = f"from {n:,} episodes on" if n is not None else f"not by {last:,} episodes"
         print(f"seed {seed}: agrees with the optimum outside the near ties {when}")
     # ES starts at sums 12-21 only; below 12 the player hits, as the book's does automatically.
     complete = {obs: learned.get(obs, dp.HIT if obs[0] < 12 else dp.STICK) for obs in dp.DECISION_STATES}
     value = dp.evaluate(policy=complete, sab=True).start_value
-    print(f"seed 0 after {last:,} episodes: {best.agreement(learned):.1%} of the 200 states agree; "
-          f"exact return of its greedy policy (hitting below 12) {value:+.5f} (optimal {best.start_value:+.5f})")
+    print(
+        f"seed 0 after {last:,} episodes: {best.agreement(learned):.1%} of the 200 states agree; "
+        f"exact return of its greedy policy (hitting below 12) {value:+.5f} (optimal {best.start_value:+.5f})"
+    )
     print(f"wrote {path}")
-    return {"path": path, "agreed_from": agreed_from, "ties": ties, "lengths": lengths,
-            "agreement": best.agreement(learned), "greedy_return": value, "optimal_return": best.start_value}
+    return {
+        "path": path,
+        "agreed_from": agreed_from,
+        "ties": ties,
+        "lengths": lengths,
+        "agreement": best.agreement(learned),
+        "greedy_return": value,
+        "optimal_return": best.start_value,
+    }
 
 
 if __name__ == "__main__":

@@ -40,8 +40,9 @@ class Settings:
 
 def parse_settings(argv: list[str] | None = None) -> Settings:
     """Every field of ``Settings`` as a command-line flag, with its help text."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     for f in dataclasses.fields(Settings):
         convert = {"int": lambda s: int(float(s)), "float": float, "Path": Path}[f.type]
         parser.add_argument(f"--{f.name.replace('_', '-')}", type=convert, default=f.default, help=f.metadata["help"])
@@ -63,17 +64,20 @@ def main(settings: Settings) -> dict:
 
     # One row per run: the estimate after each episode. Same seed, same episodes for both.
     estimates = {
-        name: np.stack([
-            mc.off_policy_state_value(env, state, n, target, mc.RandomPolicy(), weighted=weighted, seed=seed)
-            for seed in range(settings.runs)
-        ])
+        name: np.stack(
+            [
+                mc.off_policy_state_value(env, state, n, target, mc.RandomPolicy(), weighted=weighted, seed=seed)
+                for seed in range(settings.runs)
+            ]
+        )
         for name, weighted in (("Ordinary importance sampling", False), ("Weighted importance sampling", True))
     }
     mse = {name: ((runs - exact) ** 2).mean(axis=0) for name, runs in estimates.items()}
     episodes = np.arange(1, n + 1)
 
-    fig, (ax, ax_runs) = plt.subplots(1, 2, figsize=(13, 4.8), layout="constrained",
-                                      gridspec_kw={"width_ratios": [1.3, 1]})
+    fig, (ax, ax_runs) = plt.subplots(
+        1, 2, figsize=(13, 4.8), layout="constrained", gridspec_kw={"width_ratios": [1.3, 1]}
+    )
     colors = {"Ordinary importance sampling": "#c0392b", "Weighted importance sampling": "#2e86c1"}
     for name, curve in mse.items():
         ax.plot(episodes, curve, label=name, color=colors[name], linewidth=1.6)

@@ -36,14 +36,16 @@ class Settings:
     points: int = field(default=400, metadata={"help": "checkpoints per run, evenly spaced in log scale"})
     workers: int = field(
         default=os.cpu_count() or 1,
-        metadata={"help": "threads playing runs at once (the native runs release the interpreter lock)"})
+        metadata={"help": "threads playing runs at once (the native runs release the interpreter lock)"},
+    )
     out: Path = field(default=Path("results/sutton_barto"), metadata={"help": "folder the picture is written to"})
 
 
 def parse_settings(argv: list[str] | None = None) -> Settings:
     """Every field of ``Settings`` as a command-line flag, with its help text."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
     for f in dataclasses.fields(Settings):
         convert = {"int": lambda s: int(float(s)), "float": float, "Path": Path}[f.type]
         parser.add_argument(f"--{f.name.replace('_', '-')}", type=convert, default=f.default, help=f.metadata["help"])
@@ -69,8 +71,9 @@ def main(settings: Settings) -> dict:
     def run(job: tuple[int, bool]) -> np.ndarray:
         seed, weighted = job
         env = fastgym.make("InfiniteVariance-v0")
-        return mc.off_policy_state_value(env, S, n, ALWAYS_LEFT, mc.RandomPolicy(), weighted=weighted,
-                                         checkpoints=at, seed=seed)
+        return mc.off_policy_state_value(
+            env, S, n, ALWAYS_LEFT, mc.RandomPolicy(), weighted=weighted, checkpoints=at, seed=seed
+        )
 
     jobs = [(seed, weighted) for weighted in (False, True) for seed in range(settings.runs)]
     with ThreadPoolExecutor(max_workers=max(1, settings.workers)) as pool:
@@ -80,7 +83,7 @@ def main(settings: Settings) -> dict:
 
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True, layout="constrained")
     for ax, runs, name in ((axes[0], ordinary, "Ordinary"), (axes[1], weighted, "Weighted")):
-        for seed, curve in enumerate(runs):
+        for _seed, curve in enumerate(runs):
             ax.plot(at, curve, linewidth=1, alpha=0.85)
         ax.axhline(exact, color="black", linestyle="--", linewidth=1, label=f"v(s) = {exact:g} (fastgym.dp)")
         ax.set_xscale("log")
@@ -100,12 +103,13 @@ def main(settings: Settings) -> dict:
 
     final_o, final_w = ordinary[:, -1], weighted[:, -1]
     print(f"exact v(s) = {exact:g}; after {n:,} episodes, over {settings.runs} runs:")
-    print(f"  ordinary IS: estimates {np.min(final_o):.3f} .. {np.max(final_o):.3f} "
-          f"(mean {final_o.mean():.3f}, spread sd {final_o.std():.3f})")
+    print(
+        f"  ordinary IS: estimates {np.min(final_o):.3f} .. {np.max(final_o):.3f} "
+        f"(mean {final_o.mean():.3f}, spread sd {final_o.std():.3f})"
+    )
     print(f"  weighted IS: estimates {np.min(final_w):.3f} .. {np.max(final_w):.3f}")
     print(f"wrote {path}")
-    return {"path": path, "exact": exact, "episodes": n, "checkpoints": at,
-            "ordinary": ordinary, "weighted": weighted}
+    return {"path": path, "exact": exact, "episodes": n, "checkpoints": at, "ordinary": ordinary, "weighted": weighted}
 
 
 if __name__ == "__main__":

@@ -6,9 +6,9 @@ pictures a course on them needs.
 >>> obs, info = env.reset(seed=0)
 """
 
-from fastgym import _core, atari, error, spaces
-from fastgym.registration import make, pprint_registry, register, registry, spec
+from fastgym import _core, atari, error, spaces  # noqa: F401 (atari: its ids register on import)
 from fastgym import vector as _vector
+from fastgym.registration import make, pprint_registry, register, registry, spec
 from fastgym.vector import make_vec
 
 __version__ = _core.__version__

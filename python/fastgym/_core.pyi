@@ -7,16 +7,46 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
-    "__version__", "Generator", "seed_sequence_state", "os_entropy", "BlackjackCore",
-    "InfiniteVarianceCore", "BlackjackConstantAlphaControl", "BlackjackMcPrediction",
-    "ExploringStarts", "OnPolicyControl", "OffPolicyMc", "OffPolicyStateValue", "FusedStep",
-    "blackjack_optimal", "blackjack_evaluate", "TabularModel", "tabular_value_iteration",
-    "tabular_policy_iteration", "tabular_policy_evaluation", "tabular_never_ending_states",
-    "render_blackjack", "CartPoleCore", "render_cartpole", "MountainCarCore",
-    "ContinuousMountainCarCore", "render_mountain_car", "AcrobotCore", "render_acrobot",
-    "PendulumCore", "render_pendulum", "FrozenLakeCore", "frozen_lake_random_map",
-    "frozen_lake_maps", "CliffWalkingCore", "TaxiCore", "TdControl", "TdPrediction", "VecCore",
-    "noop", "step_floor",
+    "__version__",
+    "Generator",
+    "seed_sequence_state",
+    "os_entropy",
+    "BlackjackCore",
+    "InfiniteVarianceCore",
+    "BlackjackConstantAlphaControl",
+    "BlackjackMcPrediction",
+    "ExploringStarts",
+    "OnPolicyControl",
+    "OffPolicyMc",
+    "OffPolicyStateValue",
+    "FusedStep",
+    "blackjack_optimal",
+    "blackjack_evaluate",
+    "TabularModel",
+    "tabular_value_iteration",
+    "tabular_policy_iteration",
+    "tabular_policy_evaluation",
+    "tabular_never_ending_states",
+    "render_blackjack",
+    "CartPoleCore",
+    "render_cartpole",
+    "MountainCarCore",
+    "ContinuousMountainCarCore",
+    "render_mountain_car",
+    "AcrobotCore",
+    "render_acrobot",
+    "PendulumCore",
+    "render_pendulum",
+    "FrozenLakeCore",
+    "frozen_lake_random_map",
+    "frozen_lake_maps",
+    "CliffWalkingCore",
+    "TaxiCore",
+    "TdControl",
+    "TdPrediction",
+    "VecCore",
+    "noop",
+    "step_floor",
 ]
 
 __version__: str
@@ -29,10 +59,19 @@ _Frame = NDArray[np.uint8]
 _Info = dict[str, Any]
 _TransitionModel = dict[int, dict[int, list[tuple[float, int, float, bool]]]]
 """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
-_TabularOutput = tuple[
-    NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int, int, bool, float
-]
-_EnvCore = BlackjackCore | InfiniteVarianceCore | CartPoleCore | MountainCarCore | ContinuousMountainCarCore | AcrobotCore | PendulumCore | FrozenLakeCore | CliffWalkingCore | TaxiCore
+_TabularOutput = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int, int, bool, float]
+_EnvCore = (
+    BlackjackCore
+    | InfiniteVarianceCore
+    | CartPoleCore
+    | MountainCarCore
+    | ContinuousMountainCarCore
+    | AcrobotCore
+    | PendulumCore
+    | FrozenLakeCore
+    | CliffWalkingCore
+    | TaxiCore
+)
 
 # --- rng.rs ---------------------------------------------------------------------------
 
@@ -81,11 +120,11 @@ class BlackjackCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[bool, bool]: ...
     def __getstate__(self) -> tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None], /) -> None: ...
-
+    def __setstate__(
+        self, saved: tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None], /
+    ) -> None: ...
     def reset(self) -> _BlackjackObs:
         """Deals a new game and returns its observation. Seeds from OS entropy if never seeded."""
     def reset_to(self, player_sum: int, dealer_card: int, usable_ace: bool) -> _BlackjackObs:
@@ -102,6 +141,7 @@ class BlackjackCore:
 @final
 class InfiniteVarianceCore:
     """Sutton & Barto's one-state MDP of Example 5.5 (infinite-variance ordinary importance sampling)."""
+
     start_state: ClassVar[int]
     """The nonterminal state's observation."""
     def __new__(cls) -> InfiniteVarianceCore: ...
@@ -122,10 +162,8 @@ class InfiniteVarianceCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getstate__(self) -> tuple[int | None, bool, _RngState | None]: ...
     def __setstate__(self, saved: tuple[int | None, bool, _RngState | None], /) -> None: ...
-
     def reset(self) -> int:
         """Starts an episode in `s` (observation 0)."""
     def step(self, action: Any) -> tuple[int, float, bool, bool, dict[str, Any]]:
@@ -319,9 +357,7 @@ def step_floor(action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dic
 def blackjack_optimal(natural: bool, sab: bool) -> tuple[NDArray[np.float64], float]:
     """The optimal action values of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
 
-def blackjack_evaluate(
-    natural: bool, sab: bool, policy: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], float]:
+def blackjack_evaluate(natural: bool, sab: bool, policy: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
     """The exact action values of a policy of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
 
 @final
@@ -335,9 +371,7 @@ class TabularModel:
     @property
     def n_actions(self) -> int: ...
 
-def tabular_value_iteration(
-    model: TabularModel, gamma: float, theta: float, max_sweeps: int
-) -> _TabularOutput:
+def tabular_value_iteration(model: TabularModel, gamma: float, theta: float, max_sweeps: int) -> _TabularOutput:
     """Value iteration on `model` (Sutton & Barto, section 4.4)."""
 
 def tabular_policy_iteration(
@@ -378,11 +412,13 @@ class CartPoleCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[bool]: ...
-    def __getstate__(self) -> tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None], /) -> None: ...
-
+    def __getstate__(
+        self,
+    ) -> tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None]: ...
+    def __setstate__(
+        self, saved: tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None], /
+    ) -> None: ...
     def param(self, name: str) -> float:
         """The parameter called `name` (one of Gymnasium's attribute names, e.g. "gravity")."""
     def set_param(self, name: str, value: float) -> None:
@@ -439,11 +475,12 @@ class MountainCarCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[float]: ...
     def __getstate__(
         self,
-    ) -> tuple[float, tuple[float, float] | None, bool, _RngState | None, tuple[float, float, float, float, float, float]]: ...
+    ) -> tuple[
+        float, tuple[float, float] | None, bool, _RngState | None, tuple[float, float, float, float, float, float]
+    ]: ...
     def __setstate__(
         self,
         saved: tuple[
@@ -490,12 +527,14 @@ class ContinuousMountainCarCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[float | None]: ...
     def __getstate__(
         self,
     ) -> tuple[
-        tuple[float, int], tuple[tuple[float, int], tuple[float, int]] | None, _RngState | None, tuple[tuple[float, int], ...]
+        tuple[float, int],
+        tuple[tuple[float, int], tuple[float, int]] | None,
+        _RngState | None,
+        tuple[tuple[float, int], ...],
     ]: ...
     def __setstate__(
         self,
@@ -535,9 +574,14 @@ class ContinuousMountainCarCore:
 class AcrobotCore:
     def __new__(cls) -> AcrobotCore: ...
     def __getnewargs__(self) -> tuple[()]: ...
-    def __getstate__(self) -> tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None], /) -> None: ...
-
+    def __getstate__(
+        self,
+    ) -> tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None]: ...
+    def __setstate__(
+        self,
+        saved: tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None],
+        /,
+    ) -> None: ...
     def set_params(
         self,
         *,
@@ -603,12 +647,25 @@ def render_acrobot(
 class PendulumCore:
     def __new__(cls) -> PendulumCore: ...
     def __getnewargs__(self) -> tuple[()]: ...
-    def __getstate__(self) -> tuple[tuple[float, float, float, float, float, float], tuple[float, float] | None, tuple[float, bool] | None, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[tuple[float, float, float, float, float, float], tuple[float, float] | None, tuple[float, bool] | None, _RngState | None], /) -> None: ...
-
-    def set_params(
-        self, *, max_speed: float, max_torque: float, dt: float, g: float, m: float, l: float
-    ) -> None:
+    def __getstate__(
+        self,
+    ) -> tuple[
+        tuple[float, float, float, float, float, float],
+        tuple[float, float] | None,
+        tuple[float, bool] | None,
+        _RngState | None,
+    ]: ...
+    def __setstate__(
+        self,
+        saved: tuple[
+            tuple[float, float, float, float, float, float],
+            tuple[float, float] | None,
+            tuple[float, bool] | None,
+            _RngState | None,
+        ],
+        /,
+    ) -> None: ...
+    def set_params(self, *, max_speed: float, max_torque: float, dt: float, g: float, m: float, l: float) -> None:
         """Sets the dynamics: the `PendulumEnv` attributes, as floats."""
     def params(self) -> dict[str, float]:
         """The dynamics as `set_params` takes them, as a dict."""
@@ -664,7 +721,6 @@ class FrozenLakeCore:
     def __getnewargs__(self) -> tuple[list[str], bool, Any, list[Any]]: ...
     def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
     def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
-
     def reset(self) -> int:
         """Puts the agent on a start tile (drawn as Gymnasium draws it) and returns the state."""
     def step(self, action: Any) -> tuple[int, Any, bool, bool, dict[str, float]]:
@@ -731,11 +787,9 @@ class CliffWalkingCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[bool]: ...
     def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
     def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
-
     def reset(self) -> int:
         """Puts the agent on the start (drawing once, as Gymnasium does) and returns the state."""
     def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, float]]:
@@ -785,11 +839,15 @@ class TaxiCore:
     def adopt_generator(self, generator: np.random.Generator) -> None:
         """Adopts a NumPy Generator as `np_random`, taking its state."""
     def linked_generator(self) -> np.random.Generator | None: ...
-
     def __getnewargs__(self) -> tuple[bool, bool, float, float]: ...
-    def __getstate__(self) -> tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None], /) -> None: ...
-
+    def __getstate__(
+        self,
+    ) -> tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None]: ...
+    def __setstate__(
+        self,
+        saved: tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None],
+        /,
+    ) -> None: ...
     def reset(self) -> tuple[int, _Info]:
         """Starts an episode: `(obs, {"prob": 1.0, "action_mask": ...})`."""
     def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, Any]]:
@@ -913,9 +971,7 @@ class VecCore:
     @property
     def num_groups(self) -> int:
         """How many distinct sets of parameters the sub-envs have (each is stepped as one batch)."""
-    def seed(
-        self, seeds: Sequence[bytes | None], mask: Sequence[bool] | None = None
-    ) -> list[int | None]:
+    def seed(self, seeds: Sequence[bytes | None], mask: Sequence[bool] | None = None) -> list[int | None]:
         """Seeds the sub-envs: `seeds[i]` is a seed's little-endian bytes, or None to keep the generator."""
     def check_reset(
         self, bounds: tuple[float, float] | None = None, start: tuple[int, int, bool] | None = None
@@ -932,9 +988,7 @@ class VecCore:
     def _time_core_steps(self, actions: Any, k: int) -> float: ...
     def step(
         self, actions: Any
-    ) -> tuple[
-        NDArray[Any] | tuple[NDArray[np.int64], ...], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]
-    ]:
+    ) -> tuple[NDArray[Any] | tuple[NDArray[np.int64], ...], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]]:
         """Steps every sub-env; returns `(obs, rewards, terminated, truncated)`."""
     def final_obs(self) -> NDArray[Any] | tuple[NDArray[np.int64], ...]:
         """The final observations of the last step (SameStep; rows where an episode ended)."""

@@ -11,7 +11,6 @@ from typing import Any
 
 import numpy as np
 
-
 #: Observations of Blackjack are laid out as ``(sum * 11 + dealer) * 2 + usable`` in the core.
 _BJ_SUMS, _BJ_DEALER, _BJ_ACE = 32, 11, 2
 _BJ_N_OBS = _BJ_SUMS * _BJ_DEALER * _BJ_ACE

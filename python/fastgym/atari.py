@@ -104,7 +104,7 @@ import gymnasium
 from fastgym.error import FastgymError, InvalidAction
 
 __all__ = [
-    "AtariEnv",
+    "AtariEnv",  # noqa: F822 (made on first use, by __getattr__)
     "AtariNotInstalled",
     "GYM_ERA_GAMES",
     "make_preprocessed",
@@ -186,7 +186,8 @@ def _make_env_class():
     class AtariEnv(ale_env.AtariEnv):
         __doc__ = (
             "ale-py's ``AtariEnv`` (see its docstring below), whose ``step`` refuses an action "
-            "outside ``action_space`` with ``fastgym.error.InvalidAction``.\n\n" + (ale_env.AtariEnv.__init__.__doc__ or "")
+            "outside ``action_space`` with ``fastgym.error.InvalidAction``.\n\n"
+            + (ale_env.AtariEnv.__init__.__doc__ or "")
         )
 
         def step(self, action):
@@ -289,7 +290,12 @@ def _gym_era_ids() -> dict[str, tuple[dict, int]]:
         for obs_type, tag in (("rgb", ""), ("ram", "-ram")):
             name = _game_name(game) + tag
             for version, sticky in REPEAT_ACTION_PROBABILITY.items():
-                base = {"game": game, "obs_type": obs_type, "repeat_action_probability": sticky, "full_action_space": False}
+                base = {
+                    "game": game,
+                    "obs_type": obs_type,
+                    "repeat_action_probability": sticky,
+                    "full_action_space": False,
+                }
                 plain_steps = V0_MAX_EPISODE_STEPS if version == "v0" else MAX_EPISODE_STEPS
                 ids[f"{name}-{version}"] = ({**base, "frameskip": STOCHASTIC_FRAMESKIP}, plain_steps)
                 ids[f"{name}Deterministic-{version}"] = ({**base, "frameskip": skip}, MAX_EPISODE_STEPS)
@@ -412,8 +418,11 @@ def make_vec(id: str, num_envs: int, **kwargs: Any):
     if not env_spec.vector_entry_point:
         raise ValueError(f"{id} has no batched form; ale-py batches the ALE/{{Game}}-v5 ids.")
     ale_py = _import_ale(id)
-    base = {k: v for k, v in env_spec.kwargs.items() if k in {"game", "repeat_action_probability", "full_action_space", "frameskip", "max_num_frames_per_episode"}}
+    base = {
+        k: v
+        for k, v in env_spec.kwargs.items()
+        if k in {"game", "repeat_action_probability", "full_action_space", "frameskip", "max_num_frames_per_episode"}
+    }
     if isinstance(base.get("frameskip"), tuple):
         raise ValueError("AtariVectorEnv takes a fixed frameskip")
     return ale_py.vector_env.AtariVectorEnv(num_envs=num_envs, **{**base, **kwargs})
-

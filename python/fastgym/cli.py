@@ -99,25 +99,51 @@ def build_parser() -> argparse.ArgumentParser:
         "(natively, in Rust), then prints how often the learned policy agrees with the exact optimal "
         "policy, the learned policy's exact value beside the optimal value, and writes plots.",
     )
-    learn.add_argument("--episodes", type=_positive_int, default=d["episodes"], help=f"episodes to play (default {d['episodes']:,})")
-    learn.add_argument("--alpha", type=_step_size, default=d["alpha"], help=f"step size in (0, 1] (default {d['alpha']})")
-    learn.add_argument("--gamma", type=_unit_float, default=d["gamma"], help=f"discount rate (default {d['gamma']})")
-    learn.add_argument("--epsilon", type=_unit_float, default=d["epsilon"], help=f"initial epsilon (default {d['epsilon']})")
     learn.add_argument(
-        "--epsilon-decay", type=_unit_float, default=d["epsilon_decay"],
+        "--episodes", type=_positive_int, default=d["episodes"], help=f"episodes to play (default {d['episodes']:,})"
+    )
+    learn.add_argument(
+        "--alpha", type=_step_size, default=d["alpha"], help=f"step size in (0, 1] (default {d['alpha']})"
+    )
+    learn.add_argument("--gamma", type=_unit_float, default=d["gamma"], help=f"discount rate (default {d['gamma']})")
+    learn.add_argument(
+        "--epsilon", type=_unit_float, default=d["epsilon"], help=f"initial epsilon (default {d['epsilon']})"
+    )
+    learn.add_argument(
+        "--epsilon-decay",
+        type=_unit_float,
+        default=d["epsilon_decay"],
         help=f"epsilon is multiplied by this before each episode (default {d['epsilon_decay']})",
     )
-    learn.add_argument("--epsilon-min", type=_unit_float, default=d["epsilon_min"], help=f"epsilon's floor (default {d['epsilon_min']})")
-    learn.add_argument("--seed", type=_seed, default=d["seed"], help=f"seed for the env and the agent (default {d['seed']})")
+    learn.add_argument(
+        "--epsilon-min",
+        type=_unit_float,
+        default=d["epsilon_min"],
+        help=f"epsilon's floor (default {d['epsilon_min']})",
+    )
+    learn.add_argument(
+        "--seed", type=_seed, default=d["seed"], help=f"seed for the env and the agent (default {d['seed']})"
+    )
     _add_rules(learn)
-    learn.add_argument("--out", type=Path, default=Path("results/blackjack"), help="folder for the plots and summary (default results/blackjack)")
+    learn.add_argument(
+        "--out",
+        type=Path,
+        default=Path("results/blackjack"),
+        help="folder for the plots and summary (default results/blackjack)",
+    )
     learn.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     learn.add_argument("--no-plots", action="store_true", help="skip the plots (no matplotlib needed)")
 
-    solve = sub.add_parser("solve", help="print Blackjack's exact optimal policy", description="Prints the exact optimal policy of Blackjack-v1 computed by dynamic programming.")
+    solve = sub.add_parser(
+        "solve",
+        help="print Blackjack's exact optimal policy",
+        description="Prints the exact optimal policy of Blackjack-v1 computed by dynamic programming.",
+    )
     _add_rules(solve)
 
-    sub.add_parser("envs", help="list the registered environments", description="Lists fastgym's registered environment ids.")
+    sub.add_parser(
+        "envs", help="list the registered environments", description="Lists fastgym's registered environment ids."
+    )
     _add_experiment_parser(sub)
     return parser
 
@@ -151,8 +177,14 @@ def cmd_learn(args: argparse.Namespace) -> int:
     )
     start = time.perf_counter()
     Q = mc.every_visit_mc_control(
-        env, args.episodes, alpha=args.alpha, gamma=args.gamma, epsilon=args.epsilon,
-        epsilon_decay=args.epsilon_decay, epsilon_min=args.epsilon_min, seed=args.seed,
+        env,
+        args.episodes,
+        alpha=args.alpha,
+        gamma=args.gamma,
+        epsilon=args.epsilon,
+        epsilon_decay=args.epsilon_decay,
+        epsilon_min=args.epsilon_min,
+        seed=args.seed,
         progress=not args.no_progress,
     )
     seconds = time.perf_counter() - start
@@ -163,13 +195,19 @@ def cmd_learn(args: argparse.Namespace) -> int:
     disagree = best.disagreements(learned)
     error = best.value_error(Q.state_values())
 
-    print(f"\nplayed {args.episodes:,} episodes in {seconds:.2f} s ({args.episodes / seconds / 1e6:.1f} million per second)")
-    print(f"policy agreement with the exact optimal policy: {agreement:.1%} of the {len(dp.BOOK_STATES)} states of Figure 5.2")
+    print(
+        f"\nplayed {args.episodes:,} episodes in {seconds:.2f} s ({args.episodes / seconds / 1e6:.1f} million per second)"
+    )
+    print(
+        f"policy agreement with the exact optimal policy: {agreement:.1%} of the {len(dp.BOOK_STATES)} states of Figure 5.2"
+    )
     if disagree:
         margins = {s: abs(float(best.q[s][0] - best.q[s][1])) for s in disagree}
         listed = ", ".join(f"{s} (margin {margins[s]:.4f})" for s in sorted(disagree, key=margins.__getitem__))
         print(f"  disagreements: {listed}")
-    print(f"expected return per game, exact: learned policy {exact_of_learned.start_value:+.5f}, optimal policy {best.start_value:+.5f}")
+    print(
+        f"expected return per game, exact: learned policy {exact_of_learned.start_value:+.5f}, optimal policy {best.start_value:+.5f}"
+    )
     print(f"learned state values vs exact optimal values: RMSE {error.rmse:.4f}, max error {error.max_abs_error:.4f}")
 
     for usable, name in ((0, "no usable ace"), (1, "usable ace")):
@@ -178,12 +216,22 @@ def cmd_learn(args: argparse.Namespace) -> int:
 
     args.out.mkdir(parents=True, exist_ok=True)
     summary = {
-        "env": "Blackjack-v1", **rules, "episodes": args.episodes, "alpha": args.alpha, "gamma": args.gamma,
-        "epsilon": args.epsilon, "epsilon_decay": args.epsilon_decay, "epsilon_min": args.epsilon_min,
-        "seed": args.seed, "seconds": seconds, "agreement": agreement,
+        "env": "Blackjack-v1",
+        **rules,
+        "episodes": args.episodes,
+        "alpha": args.alpha,
+        "gamma": args.gamma,
+        "epsilon": args.epsilon,
+        "epsilon_decay": args.epsilon_decay,
+        "epsilon_min": args.epsilon_min,
+        "seed": args.seed,
+        "seconds": seconds,
+        "agreement": agreement,
         "disagreements": [list(s) for s in disagree],
-        "learned_policy_value": exact_of_learned.start_value, "optimal_value": best.start_value,
-        "value_rmse": error.rmse, "value_max_error": error.max_abs_error,
+        "learned_policy_value": exact_of_learned.start_value,
+        "optimal_value": best.start_value,
+        "value_rmse": error.rmse,
+        "value_max_error": error.max_abs_error,
     }
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if not args.no_plots:
@@ -278,39 +326,74 @@ def _add_experiment_parser(sub) -> None:
         "continues with --resume, without running finished units again.",
     )
     names = ", ".join(f"{n} ({', '.join(a.params) or 'no hyperparameters'})" for n, a in ALGORITHMS.items())
-    exp.add_argument("--env", default="Blackjack-v1",
-                     help="the env id: Blackjack-v1 (default; every algorithm), or FrozenLake-v1, "
-                     "FrozenLake8x8-v1, CliffWalking-v1, Taxi-v4 (the TD algorithms: sarsa, q_learning, "
-                     "expected_sarsa)")
-    exp.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE",
-                     help="a keyword for fastgym.make, e.g. is_slippery=false or map_name=8x8 (repeatable)")
-    exp.add_argument("--algorithms", type=_comma_list(str), default=["constant_alpha"],
-                     help=f"comma-separated algorithms, with the hyperparameters each takes: {names} (default constant_alpha)")
+    exp.add_argument(
+        "--env",
+        default="Blackjack-v1",
+        help="the env id: Blackjack-v1 (default; every algorithm), or FrozenLake-v1, "
+        "FrozenLake8x8-v1, CliffWalking-v1, Taxi-v4 (the TD algorithms: sarsa, q_learning, "
+        "expected_sarsa)",
+    )
+    exp.add_argument(
+        "--env-arg",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a keyword for fastgym.make, e.g. is_slippery=false or map_name=8x8 (repeatable)",
+    )
+    exp.add_argument(
+        "--algorithms",
+        type=_comma_list(str),
+        default=["constant_alpha"],
+        help=f"comma-separated algorithms, with the hyperparameters each takes: {names} (default constant_alpha)",
+    )
     params: list[str] = []
     for algo in ALGORITHMS.values():
         params += [p for p in algo.params if p not in params]
     for name in params:
         defaults = {a.name: a.params[name] for a in ALGORITHMS.values() if name in a.params}
         shown = ", ".join(f"{v} for {k}" for k, v in defaults.items())
-        exp.add_argument(f"--{name.replace('_', '-')}", dest=f"param_{name}", type=_comma_list(_number), default=None,
-                         metavar="V1,V2,...", help=f"values of {name} to try (default {shown})")
-    exp.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2",
-                     help="values of a hyperparameter; ALGORITHM.KEYWORD=V1,V2 varies a keyword of one "
-                     "algorithm's function only, e.g. exploring_starts.alpha=0.01 (repeatable)")
+        exp.add_argument(
+            f"--{name.replace('_', '-')}",
+            dest=f"param_{name}",
+            type=_comma_list(_number),
+            default=None,
+            metavar="V1,V2,...",
+            help=f"values of {name} to try (default {shown})",
+        )
+    exp.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=V1,V2",
+        help="values of a hyperparameter; ALGORITHM.KEYWORD=V1,V2 varies a keyword of one "
+        "algorithm's function only, e.g. exploring_starts.alpha=0.01 (repeatable)",
+    )
     exp.add_argument("--seeds", type=_seeds, default=list(range(5)), help="seeds, e.g. 0-9 or 0,3,7 (default 0-4)")
     exp.add_argument("--episodes", type=_positive_int, default=1_000_000, help="episodes per run (default 1e6)")
     exp.add_argument("--checkpoints", type=_positive_int, default=20, help="points per learning curve (default 20)")
-    exp.add_argument("--spacing", choices=["linear", "log"], default="linear", help="checkpoint spacing (default linear)")
-    exp.add_argument("--ties-within", type=float, default=0.01,
-                     help="states whose two actions' exact values differ by less are near ties, left out of "
-                     "agreement_no_ties (default 0.01)")
+    exp.add_argument(
+        "--spacing", choices=["linear", "log"], default="linear", help="checkpoint spacing (default linear)"
+    )
+    exp.add_argument(
+        "--ties-within",
+        type=float,
+        default=0.01,
+        help="states whose two actions' exact values differ by less are near ties, left out of "
+        "agreement_no_ties (default 0.01)",
+    )
     _add_rules(exp)
     exp.set_defaults(rules=None)  # Blackjack's rules, sab unless given; not for other envs
     exp.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: one per CPU)")
-    exp.add_argument("--out", type=Path, default=Path("results/experiment"), help="output folder (default results/experiment)")
+    exp.add_argument(
+        "--out", type=Path, default=Path("results/experiment"), help="output folder (default results/experiment)"
+    )
     exp.add_argument("--resume", action="store_true", help="continue the experiment in --out, skipping finished runs")
-    exp.add_argument("--plots", type=_comma_list(str), default=["agreement", "value_rmse", "greedy_return"],
-                     help="metrics to plot, one PNG each (default agreement,value_rmse,greedy_return)")
+    exp.add_argument(
+        "--plots",
+        type=_comma_list(str),
+        default=["agreement", "value_rmse", "greedy_return"],
+        help="metrics to plot, one PNG each (default agreement,value_rmse,greedy_return)",
+    )
     exp.add_argument("--no-plots", action="store_true", help="skip the plots (no matplotlib needed)")
     exp.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
@@ -322,7 +405,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     params: dict[str, list] = {}
     for key, value in vars(args).items():
         if key.startswith("param_") and value is not None:
-            params[key[len("param_"):]] = value
+            params[key[len("param_") :]] = value
     for item in args.param:
         name, sep, values = item.partition("=")
         if not sep or not name.strip():
@@ -333,8 +416,11 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         plottable = (*ex.METRICS, "wall_time")
         unknown = [m for m in args.plots if m not in plottable]
         if unknown:  # before the runs, not after them
-            print(f"fastgym experiment: cannot plot {', '.join(map(repr, unknown))}: --plots takes "
-                  f"{', '.join(plottable)}", file=sys.stderr)
+            print(
+                f"fastgym experiment: cannot plot {', '.join(map(repr, unknown))}: --plots takes "
+                f"{', '.join(plottable)}",
+                file=sys.stderr,
+            )
             return 2
     env_kwargs: dict = {}
     if ex._is_blackjack_id(args.env):
@@ -351,15 +437,24 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         env_kwargs[key.strip()] = _number(value.strip())
     try:
         config = ex.ExperimentConfig(
-            algorithms=args.algorithms, params=params, seeds=args.seeds, episodes=args.episodes,
-            checkpoints=args.checkpoints, spacing=args.spacing, env=args.env, env_kwargs=env_kwargs,
+            algorithms=args.algorithms,
+            params=params,
+            seeds=args.seeds,
+            episodes=args.episodes,
+            checkpoints=args.checkpoints,
+            spacing=args.spacing,
+            env=args.env,
+            env_kwargs=env_kwargs,
             ties_within=args.ties_within,
         )
         done, pending = ex.plan(config, args.out) if args.resume else ([], config.units())
-        print(f"experiment: {len(config.units())} runs ({len(done)} already done) of {args.episodes:,} episodes, "
-              f"{args.checkpoints} checkpoints, output in {args.out}")
-        table = ex.run_experiment(config, args.out, workers=args.workers, resume=args.resume,
-                                  progress=not args.no_progress)
+        print(
+            f"experiment: {len(config.units())} runs ({len(done)} already done) of {args.episodes:,} episodes, "
+            f"{args.checkpoints} checkpoints, output in {args.out}"
+        )
+        table = ex.run_experiment(
+            config, args.out, workers=args.workers, resume=args.resume, progress=not args.no_progress
+        )
     except (ValueError, TypeError, FileExistsError, ex.AlgorithmUnavailable, UnknownEnv) as exc:
         print(f"fastgym experiment: {exc}", file=sys.stderr)
         return 2
@@ -370,8 +465,9 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         shown.remove("online_return")
     summary = last.groupby("label", sort=False)[shown].mean()
     optimum = ", ".join(f"{v:+.5f}" for v in dict.fromkeys(table["optimal_return"]))
-    print(f"\nat {args.episodes:,} episodes on {args.env}, mean over {len(args.seeds)} seeds "
-          f"(optimal return {optimum}):")
+    print(
+        f"\nat {args.episodes:,} episodes on {args.env}, mean over {len(args.seeds)} seeds (optimal return {optimum}):"
+    )
     print(summary.to_string(float_format=lambda v: f"{v:.4f}"))
     written = [args.out / "results.csv", args.out / "config.json"]
     if not args.no_plots:

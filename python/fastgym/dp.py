@@ -57,8 +57,9 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, NamedTuple, Union
+from typing import Any, NamedTuple, Union
 
 import numpy as np
 
@@ -84,7 +85,7 @@ Obs = tuple[int, int, int]
 #: A policy: a callable ``obs -> action`` (or ``obs -> probabilities``), a dict of either
 #: (missing observations take action 0), or an array of actions shaped ``(32, 11, 2)`` or
 #: of probabilities shaped ``(32, 11, 2, 2)``.
-PolicyLike = Union[Callable[[Obs], Any], Mapping[Obs, Any], np.ndarray]
+PolicyLike = Union[Callable[[Obs], Any], Mapping[Obs, Any], np.ndarray]  # noqa: UP007 (a runtime alias)
 
 #: The shape of Blackjack's observation space, ``Tuple(Discrete(32), Discrete(11), Discrete(2))``.
 OBS_SHAPE = (32, 11, 2)
@@ -94,16 +95,11 @@ STICK, HIT = 0, 1
 #: Every observation the player can have to decide at: hard sums 4-21 and soft sums 12-21,
 #: against dealer cards 1 (ace) to 10.
 DECISION_STATES: tuple[Obs, ...] = tuple(
-    (s, d, u)
-    for u in (0, 1)
-    for s in (range(4, 22) if u == 0 else range(12, 22))
-    for d in range(1, 11)
+    (s, d, u) for u in (0, 1) for s in (range(4, 22) if u == 0 else range(12, 22)) for d in range(1, 11)
 )
 #: The 200 observations of Sutton & Barto's Blackjack figures: player sum 12-21, dealer
 #: card 1-10, usable ace 0/1. The default ``states`` of the comparison helpers.
-BOOK_STATES: tuple[Obs, ...] = tuple(
-    (s, d, u) for u in (0, 1) for s in range(12, 22) for d in range(1, 11)
-)
+BOOK_STATES: tuple[Obs, ...] = tuple((s, d, u) for u in (0, 1) for s in range(12, 22) for d in range(1, 11))
 _DECISION_SET = frozenset(DECISION_STATES)
 
 
@@ -147,9 +143,7 @@ def _rules(env: Any, natural: bool | None, sab: bool | None) -> tuple[bool, bool
         )
     base = getattr(env, "unwrapped", env)
     if not _is_blackjack(base):
-        raise TypeError(
-            f"natural= and sab= are Blackjack's rules, got {_env_name(base)}"
-        )
+        raise TypeError(f"natural= and sab= are Blackjack's rules, got {_env_name(base)}")
     return bool(base.natural), bool(base.sab)
 
 
@@ -189,13 +183,9 @@ def _probs(value: Any, obs: Obs, what: str = "policy") -> np.ndarray:
     try:
         row = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise TypeError(
-            f"{what} at {obs!r}: expected an action or 2 action probabilities, got {value!r}"
-        ) from None
+        raise TypeError(f"{what} at {obs!r}: expected an action or 2 action probabilities, got {value!r}") from None
     if row.shape != (N_ACTIONS,):
-        raise ValueError(
-            f"{what} at {obs!r}: action probabilities must have shape (2,), got shape {row.shape}"
-        )
+        raise ValueError(f"{what} at {obs!r}: action probabilities must have shape (2,), got shape {row.shape}")
     return row
 
 
@@ -207,8 +197,7 @@ def _policy_array(policy: PolicyLike) -> np.ndarray:
         if policy.shape == OBS_SHAPE:
             if not np.issubdtype(policy.dtype, np.integer) and policy.dtype != np.bool_:
                 raise ValueError(
-                    f"a policy array shaped (32, 11, 2) holds actions and must be of integers, "
-                    f"got dtype {policy.dtype}"
+                    f"a policy array shaped (32, 11, 2) holds actions and must be of integers, got dtype {policy.dtype}"
                 )
             table = np.zeros(OBS_SHAPE + (N_ACTIONS,))
             for obs in DECISION_STATES:
@@ -255,17 +244,13 @@ def _value_getter(V: Any) -> Callable[[Obs], float]:
         if V.shape == (math.prod(OBS_SHAPE),):
             V = V.reshape(OBS_SHAPE)
         if V.shape != OBS_SHAPE:
-            raise ValueError(
-                f"a value array must have shape (32, 11, 2) or (704,), got {V.shape}"
-            )
+            raise ValueError(f"a value array must have shape (32, 11, 2) or (704,), got {V.shape}")
         return lambda obs: float(V[obs])
     if isinstance(V, Mapping):
         return lambda obs: float(V.get(obs, 0.0))
     if callable(V):
         return lambda obs: float(V(obs))
-    raise TypeError(
-        f"V must be a dict obs -> value, a callable or a (32, 11, 2) array, got {type(V).__name__}"
-    )
+    raise TypeError(f"V must be a dict obs -> value, a callable or a (32, 11, 2) array, got {type(V).__name__}")
 
 
 # ----------------------------------------------------------------------------- results
@@ -318,9 +303,7 @@ class BlackjackSolution:
         q = self.q[_check_obs(obs)]
         return float(abs(q[STICK] - q[HIT]))
 
-    def agreement(
-        self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0
-    ) -> float:
+    def agreement(self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0) -> float:
         """The share of ``states`` where ``policy`` picks the same action as ``self.policy``.
 
         ``policy`` is a dict ``obs -> action`` (missing observations: 0), a dict of action
@@ -332,14 +315,10 @@ class BlackjackSolution:
         act = _action_getter(policy)
         kept = [obs for obs in self._states(states) if self.margin(obs) >= exclude_ties_within]
         if not kept:
-            raise ValueError(
-                f"no states left to compare (exclude_ties_within={exclude_ties_within})"
-            )
+            raise ValueError(f"no states left to compare (exclude_ties_within={exclude_ties_within})")
         return sum(act(obs) == self.policy[obs] for obs in kept) / len(kept)
 
-    def disagreements(
-        self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0
-    ) -> list[Obs]:
+    def disagreements(self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0) -> list[Obs]:
         """The states (default ``BOOK_STATES``) where ``policy`` picks another action than
         ``self.policy``, in the order of ``states``; ties as in :meth:`agreement`."""
         act = _action_getter(policy)
@@ -360,9 +339,7 @@ class BlackjackSolution:
         errors = np.array([get(obs) - self.v[obs] for obs in self._states(states)])
         if errors.size == 0:
             raise ValueError("no states to compare")
-        return ValueErrorSummary(
-            float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors)))
-        )
+        return ValueErrorSummary(float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors))))
 
     def ties(self, within: float, states: Any = None) -> list[tuple[Obs, float]]:
         """The states (default ``BOOK_STATES``) whose margin ``|q(stick) - q(hit)|`` is at
@@ -371,8 +348,9 @@ class BlackjackSolution:
         return sorted((pair for pair in found if pair[1] <= within), key=lambda p: p[1])
 
 
-def _solution(q_table: np.ndarray, start_value: float, natural: bool, sab: bool,
-              probs: np.ndarray | None) -> BlackjackSolution:
+def _solution(
+    q_table: np.ndarray, start_value: float, natural: bool, sab: bool, probs: np.ndarray | None
+) -> BlackjackSolution:
     q_table = _readonly(q_table)
     if probs is None:
         v_table = q_table.max(axis=-1)
@@ -399,9 +377,7 @@ def _blackjack_evaluate(env: Any, policy: PolicyLike, natural: bool | None, sab:
 
 def _no_discount_for_blackjack(gamma: float | None, theta: float | None, max_iter: int | None) -> None:
     if gamma is not None and gamma != 1.0:
-        raise ValueError(
-            f"Blackjack is solved exactly and undiscounted (gamma=1); got gamma={gamma!r}"
-        )
+        raise ValueError(f"Blackjack is solved exactly and undiscounted (gamma=1); got gamma={gamma!r}")
     if theta is not None or max_iter is not None:
         raise TypeError("Blackjack is solved exactly, in one backward pass: theta and max_iter do not apply")
 
@@ -458,9 +434,7 @@ def evaluate(
     it takes it, ``gamma`` 1.0 unless given).
     """
     if policy is None:
-        raise TypeError(
-            "evaluate() needs a policy: evaluate(env, policy) or evaluate(policy=..., sab=...)"
-        )
+        raise TypeError("evaluate() needs a policy: evaluate(env, policy) or evaluate(policy=..., sab=...)")
     if env is None or _is_blackjack(getattr(env, "unwrapped", env)):
         _no_discount_for_blackjack(gamma, theta, max_iter)
         return _blackjack_evaluate(env, policy, natural, sab)
@@ -567,9 +541,7 @@ def _row(value: Any, s: int, n_actions: int) -> np.ndarray:
         try:
             a = operator.index(value)
         except TypeError:
-            raise TypeError(
-                f"policy at state {s}: an action is an int 0 to {n_actions - 1}, got {value!r}"
-            ) from None
+            raise TypeError(f"policy at state {s}: an action is an int 0 to {n_actions - 1}, got {value!r}") from None
         if not 0 <= a < n_actions:
             raise ValueError(f"policy at state {s}: action {a} is not an action (expected 0 to {n_actions - 1})")
         row = np.zeros(n_actions)
@@ -577,9 +549,7 @@ def _row(value: Any, s: int, n_actions: int) -> np.ndarray:
         return row
     row = np.asarray(value, dtype=np.float64)
     if row.shape != (n_actions,):
-        raise ValueError(
-            f"policy at state {s}: action probabilities must have shape ({n_actions},), got {row.shape}"
-        )
+        raise ValueError(f"policy at state {s}: action probabilities must have shape ({n_actions},), got {row.shape}")
     return row
 
 
@@ -596,7 +566,9 @@ def _probability_table(policy: Any, n_states: int, n_actions: int) -> np.ndarray
                 )
             if array.size and (array.min() < 0 or array.max() >= n_actions):
                 s = int(np.flatnonzero((array < 0) | (array >= n_actions))[0])
-                raise ValueError(f"policy at state {s}: action {array[s]} is not an action (expected 0 to {n_actions - 1})")
+                raise ValueError(
+                    f"policy at state {s}: action {array[s]} is not an action (expected 0 to {n_actions - 1})"
+                )
             table = np.zeros((n_states, n_actions))
             table[np.arange(n_states), array] = 1.0
             return table
@@ -759,18 +731,29 @@ class TabularSolution:
         return [pair for pair in found if len(pair[1]) > 1]
 
 
-def _tabular_solution(env_or_P: Any, model: TabularModel, out: tuple, gamma: float, theta: float,
-                      algorithm: str) -> TabularSolution:
+def _tabular_solution(
+    env_or_P: Any, model: TabularModel, out: tuple, gamma: float, theta: float, algorithm: str
+) -> TabularSolution:
     v, q, policy, iterations, sweeps, converged, _delta = out
     mu = _initial_distribution(env_or_P, model.n_states)
     start = None if mu is None else float(mu @ v)
     return TabularSolution(
-        _readonly(v), _readonly(q), _readonly(policy), gamma, theta, algorithm,
-        int(iterations), int(sweeps), bool(converged), start,
+        _readonly(v),
+        _readonly(q),
+        _readonly(policy),
+        gamma,
+        theta,
+        algorithm,
+        int(iterations),
+        int(sweeps),
+        bool(converged),
+        start,
     )
 
 
-def _not_converged(what: str, model: TabularModel, out: tuple, gamma: float, policy_table: np.ndarray | None) -> NotConverged:
+def _not_converged(
+    what: str, model: TabularModel, out: tuple, gamma: float, policy_table: np.ndarray | None
+) -> NotConverged:
     v, q, policy, iterations, sweeps, converged, delta = out
     message = f"{what} did not converge in {sweeps} sweeps (the last changed a value by {delta:.3g})"
     if gamma == 1.0:
@@ -879,7 +862,9 @@ def policy_evaluation(
     gamma, theta, max_iter = _check_settings(gamma, theta, max_iter)
     model = tabular_model(env_or_P)
     table = _probability_table(policy, model.n_states, model.n_actions)
-    out = _core.tabular_policy_evaluation(model, table, gamma, theta, DEFAULT_MAX_SWEEPS if max_iter is None else max_iter)
+    out = _core.tabular_policy_evaluation(
+        model, table, gamma, theta, DEFAULT_MAX_SWEEPS if max_iter is None else max_iter
+    )
     if max_iter is None and not out[5]:
         raise _not_converged("policy evaluation", model, out, gamma, table)
     return _tabular_solution(env_or_P, model, out, gamma, theta, "policy_evaluation")

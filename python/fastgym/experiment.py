@@ -321,7 +321,11 @@ class ExperimentConfig:
         if isinstance(self.episodes, bool) or not isinstance(self.episodes, numbers.Integral) or self.episodes < 1:
             raise ValueError(f"episodes must be a positive int, got {self.episodes!r}")
         self.episodes = int(self.episodes)
-        if isinstance(self.checkpoints, bool) or not isinstance(self.checkpoints, numbers.Integral) or self.checkpoints < 1:
+        if (
+            isinstance(self.checkpoints, bool)
+            or not isinstance(self.checkpoints, numbers.Integral)
+            or self.checkpoints < 1
+        ):
             raise ValueError(f"checkpoints must be a positive int, got {self.checkpoints!r}")
         self.checkpoints = int(self.checkpoints)
         if self.spacing not in ("linear", "log"):
@@ -413,7 +417,9 @@ def _check_keyword(algo: Algorithm, param: str, key: str) -> None:
     names = inspect.signature(fn).parameters
     if param not in names:
         keywords = ", ".join(n for n in names if n not in _RESERVED)
-        raise ValueError(f"{key!r}: fastgym.{algo.module}.{algo.function} has no keyword {param!r} (it takes {keywords})")
+        raise ValueError(
+            f"{key!r}: fastgym.{algo.module}.{algo.function} has no keyword {param!r} (it takes {keywords})"
+        )
 
 
 def _values(key: str, values: Any) -> list[Any]:
@@ -537,8 +543,10 @@ class _TabularJudge:
         self.mu = np.asarray(base.initial_state_distrib, dtype=np.float64)
         # successors[s][a]: the states a non-terminal transition of (s, a) can lead to
         self.successors = [
-            [sorted({int(nxt) for p, nxt, _r, done in self.P[s][a] if p > 0 and not done})
-             for a in range(self.n_actions)]
+            [
+                sorted({int(nxt) for p, nxt, _r, done in self.P[s][a] if p > 0 and not done})
+                for a in range(self.n_actions)
+            ]
             for s in range(self.n_states)
         ]
         self.states = np.flatnonzero(self._reachable(None))
@@ -665,8 +673,7 @@ def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
 
     Q, returns = _split(fn(env, config.episodes, seed=unit.seed, on_chunk=on_chunk, **params))
     if not rows or rows[-1]["episodes"] != config.episodes:
-        rows.append({"episodes": config.episodes, "wall_time": time.perf_counter() - start - measuring[0],
-                     **judge(Q)})
+        rows.append({"episodes": config.episodes, "wall_time": time.perf_counter() - start - measuring[0], **judge(Q)})
     # Checkpoints before the first chunk boundary (log spacing) would all land on it: run them afresh.
     early = [n for n in targets if first_chunk and n < first_chunk[0]]
     if early:
@@ -808,7 +815,9 @@ def run_experiment(
         "config": config.to_json(),
         "checkpoint_episodes": config.checkpoint_episodes(),
         # the exact optimal return of the units' discount (one number when they share it)
-        "optimal_return": optimal[gammas[0]] if len(set(optimal.values())) == 1 else {repr(g): v for g, v in optimal.items()},
+        "optimal_return": optimal[gammas[0]]
+        if len(set(optimal.values())) == 1
+        else {repr(g): v for g, v in optimal.items()},
         "units": [u.key for u in config.units()],
         "fastgym": fastgym.__version__,
     }
@@ -830,8 +839,11 @@ def run_experiment(
                 if bar is not None:
                     bar.update(1)
         else:
-            pool_cls = (concurrent.futures.ProcessPoolExecutor if executor == "process"
-                        else concurrent.futures.ThreadPoolExecutor)
+            pool_cls = (
+                concurrent.futures.ProcessPoolExecutor
+                if executor == "process"
+                else concurrent.futures.ThreadPoolExecutor
+            )
             with pool_cls(max_workers=min(workers, len(pending))) as pool:
                 futures = [pool.submit(_worker, unit, cfg, str(units_dir)) for unit in pending]
                 try:
@@ -927,18 +939,30 @@ def plot_experiment(
         if x == "episodes":
             xs = wide.columns.to_numpy(dtype=float)
         else:
-            xs = (group.pivot_table(index="seed", columns="episodes", values=x, aggfunc="mean")
-                  .mean(axis=0).to_numpy(dtype=float))
+            xs = (
+                group.pivot_table(index="seed", columns="episodes", values=x, aggfunc="mean")
+                .mean(axis=0)
+                .to_numpy(dtype=float)
+            )
         with np.errstate(invalid="ignore"):  # -inf greedy returns: no point drawn there
             fig = plot.plot_learning_curve(
-                xs, wide.to_numpy(dtype=float), label=str(name), ax=ax, band=band,
+                xs,
+                wide.to_numpy(dtype=float),
+                label=str(name),
+                ax=ax,
+                band=band,
                 xlabel="Episodes" if x == "episodes" else "Wall time (s)" if x == "wall_time" else x,
                 ylabel=METRICS.get(metric, metric).capitalize(),
             )
         ax = fig.axes[0] if ax is None else ax
     if metric == "greedy_return" and "optimal_return" in table:
-        ax.axhline(float(table["optimal_return"].iloc[0]), color="black", linestyle="--",
-                   linewidth=1, label="optimal policy (exact)")
+        ax.axhline(
+            float(table["optimal_return"].iloc[0]),
+            color="black",
+            linestyle="--",
+            linewidth=1,
+            label="optimal policy (exact)",
+        )
         ax.legend(frameon=False)
     xs_all = table[x].to_numpy(dtype=float)
     positive = xs_all[xs_all > 0]

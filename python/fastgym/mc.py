@@ -77,6 +77,7 @@ from fastgym._tabular import (
 Observation = Any
 Episode = list  # [(state, action, reward), ...]
 
+
 class QTable(dict):
     """Action values: ``Q[obs]`` is a NumPy array with one value per action.
 
@@ -267,7 +268,11 @@ def epsilon_greedy_action(epsilon: float, number_of_actions: int, Q: Iterable[fl
     """
     if not isinstance(epsilon, numbers.Real) or not 0.0 <= epsilon <= 1.0:
         raise ValueError(f"epsilon must be a number in [0, 1], got {epsilon!r}")
-    if isinstance(number_of_actions, bool) or not isinstance(number_of_actions, numbers.Integral) or number_of_actions < 1:
+    if (
+        isinstance(number_of_actions, bool)
+        or not isinstance(number_of_actions, numbers.Integral)
+        or number_of_actions < 1
+    ):
         raise ValueError(f"number_of_actions must be a positive int, got {number_of_actions!r}")
     q = np.asarray(Q, dtype=float)
     if q.shape != (number_of_actions,):
@@ -474,13 +479,21 @@ def every_visit_mc_control(
     if native is not None:
         native._seed(seed)
         algo = _core.BlackjackConstantAlphaControl(
-            native._core, rng_state(rng), float(alpha), float(gamma), float(epsilon),
-            float(epsilon_decay), float(epsilon_min), max_steps,
+            native._core,
+            rng_state(rng),
+            float(alpha),
+            float(gamma),
+            float(epsilon),
+            float(epsilon_decay),
+            float(epsilon_min),
+            max_steps,
         )
         callback = None
         if on_chunk is not None:
+
             def callback(done: int) -> None:
                 on_chunk(done, _q_from_native(n_actions, algo.q(), algo.counts()))
+
         _run_native(algo, n, progress, desc, callback)
         native._core.set_rng_state(algo.env_rng_state())
         return _q_from_native(n_actions, algo.q(), algo.counts())
@@ -666,7 +679,9 @@ def _native_policy(policy: Any) -> bool:
 
 def _resolve_chapter_policy(policy: Any, what: str) -> Any:
     if policy is None:
-        raise TypeError(f"{what} is required: a callable obs -> action (or probabilities), a dict, or a built-in policy")
+        raise TypeError(
+            f"{what} is required: a callable obs -> action (or probabilities), a dict, or a built-in policy"
+        )
     return _resolve_policy(policy)
 
 
@@ -1090,8 +1105,19 @@ def off_policy_mc_prediction(
     """
     target_policy = _resolve_chapter_policy(target_policy, "target_policy")
     return _off_policy(
-        env, num_of_episodes, target_policy, behavior_policy, None, gamma, weighted, first_visit,
-        alpha, initial_value, seed, progress, "off-policy MC prediction",
+        env,
+        num_of_episodes,
+        target_policy,
+        behavior_policy,
+        None,
+        gamma,
+        weighted,
+        first_visit,
+        alpha,
+        initial_value,
+        seed,
+        progress,
+        "off-policy MC prediction",
     )
 
 
@@ -1145,13 +1171,37 @@ def off_policy_mc_control(
         eps = None
         behavior = behavior_policy
     return _off_policy(
-        env, num_of_episodes, None, behavior, eps, gamma, weighted, first_visit,
-        alpha, initial_value, seed, progress, "off-policy MC control",
+        env,
+        num_of_episodes,
+        None,
+        behavior,
+        eps,
+        gamma,
+        weighted,
+        first_visit,
+        alpha,
+        initial_value,
+        seed,
+        progress,
+        "off-policy MC control",
     )
 
 
-def _off_policy(env, num_of_episodes, target, behavior, epsilon, gamma, weighted, first_visit,
-                alpha, initial_value, seed, progress, desc) -> QTable:
+def _off_policy(
+    env,
+    num_of_episodes,
+    target,
+    behavior,
+    epsilon,
+    gamma,
+    weighted,
+    first_visit,
+    alpha,
+    initial_value,
+    seed,
+    progress,
+    desc,
+) -> QTable:
     n = _check_common(num_of_episodes, gamma)
     gamma = float(gamma)
     weighted, alpha = _check_weighting(weighted, alpha)
@@ -1163,7 +1213,9 @@ def _off_policy(env, num_of_episodes, target, behavior, epsilon, gamma, weighted
     if target is not None:
         target = _Probs(_resolve_chapter_policy(target, "target_policy"), n_actions, "target policy")
     if epsilon is None:
-        behavior = _Probs(_resolve_policy(RandomPolicy() if behavior is None else behavior), n_actions, "behaviour policy")
+        behavior = _Probs(
+            _resolve_policy(RandomPolicy() if behavior is None else behavior), n_actions, "behaviour policy"
+        )
     rng = agent_rng(seed)
     native, max_steps, observations = _chapter_native(env)
     policies = [p.policy for p in (target, behavior) if isinstance(p, _Probs)]
@@ -1276,7 +1328,9 @@ def off_policy_state_value(
         state = _blackjack_state(state)
     _check_hashable(state)
     target = _Probs(_resolve_chapter_policy(target_policy, "target_policy"), n_actions, "target policy")
-    behavior = _Probs(_resolve_policy(RandomPolicy() if behavior_policy is None else behavior_policy), n_actions, "behaviour policy")
+    behavior = _Probs(
+        _resolve_policy(RandomPolicy() if behavior_policy is None else behavior_policy), n_actions, "behaviour policy"
+    )
     rng = agent_rng(seed)
     desc = "off-policy state value"
     native, max_steps, observations = _chapter_native(env)

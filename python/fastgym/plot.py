@@ -65,10 +65,7 @@ _T975 = (
 )  # fmt: skip
 _Z975 = 1.959964
 
-_INSTALL_HINT = (
-    'fastgym.plot needs matplotlib and seaborn, the optional "plot" extra: '
-    'pip install "fastgym[plot]"'
-)
+_INSTALL_HINT = 'fastgym.plot needs matplotlib and seaborn, the optional "plot" extra: pip install "fastgym[plot]"'
 
 
 # --------------------------------------------------------------------------- lazy imports
@@ -112,9 +109,7 @@ def _figure_class():
                 from matplotlib import _pylab_helpers
 
                 manager = getattr(self.canvas, "manager", None)
-                managed = (
-                    manager is not None and _pylab_helpers.Gcf.figs.get(manager.num) is manager
-                )
+                managed = manager is not None and _pylab_helpers.Gcf.figs.get(manager.num) is manager
                 if managed:
                     if "inline" in str(matplotlib.get_backend()):
                         plt.close(self)  # else the end-of-cell flush would draw it again
@@ -162,13 +157,10 @@ def _state_key(key: Any, what: str) -> tuple[int, int, int]:
         ace = int(usable_ace)
     except (TypeError, ValueError):
         raise ValueError(
-            f"{what} keys must be Blackjack observations (player_sum, dealer_card, usable_ace); "
-            f"got {key!r}"
+            f"{what} keys must be Blackjack observations (player_sum, dealer_card, usable_ace); got {key!r}"
         ) from None
     if ace not in (0, 1):
-        raise ValueError(
-            f"usable_ace in {what} key {key!r} must be 0/1 or False/True, got {usable_ace!r}"
-        )
+        raise ValueError(f"usable_ace in {what} key {key!r} must be 0/1 or False/True, got {usable_ace!r}")
     return player_sum, dealer_card, ace
 
 
@@ -188,9 +180,7 @@ def _as_action(value: Any, key: Any) -> float:
         action = array.reshape(()).item()
         if action in (STICK, HIT):  # also accepts True/False and 0.0/1.0
             return float(action)
-    raise ValueError(
-        f"policy[{key!r}] must be an action, {STICK} (STICK) or {HIT} (HIT); got {value!r}"
-    )
+    raise ValueError(f"policy[{key!r}] must be an action, {STICK} (STICK) or {HIT} (HIT); got {value!r}")
 
 
 def _check_sums(sums: Any) -> list[int]:
@@ -205,9 +195,7 @@ def _check_sums(sums: Any) -> list[int]:
 def _grids(table: Mapping, sums: list[int], convert, what: str) -> dict[int, np.ndarray]:
     """One ``len(sums) x 10`` array per usable-ace value; row i is ``sums[i]``; NaN = missing."""
     if not isinstance(table, Mapping):
-        raise TypeError(
-            f"{what} must be a dict keyed by Blackjack observations, got {type(table).__name__}"
-        )
+        raise TypeError(f"{what} must be a dict keyed by Blackjack observations, got {type(table).__name__}")
     row_of = {s: i for i, s in enumerate(sums)}
     grids = {ace: np.full((len(sums), len(DEALER_CARDS)), np.nan) for ace, _ in _ACE_PANELS}
     for key, value in table.items():
@@ -351,7 +339,14 @@ def plot_v(
     for (prefix, grids, cmap, vmin, vmax, fmt), row_axes in zip(row_specs, axes):
         for (ace, name), ax in zip(_ACE_PANELS, row_axes):
             mesh = _heatmap(
-                ax, grids[ace], rows, cmap=cmap, vmin=vmin, vmax=vmax, annot=annot, fmt=fmt,
+                ax,
+                grids[ace],
+                rows,
+                cmap=cmap,
+                vmin=vmin,
+                vmax=vmax,
+                annot=annot,
+                fmt=fmt,
                 title=f"{prefix}{name.lower() if prefix else name}",
             )
         meshes.append(mesh)
@@ -423,24 +418,39 @@ def plot_policy(
 
     if fig is None:
         if figsize is None:
-            figsize = (
-                _grid_size(1, len(rows)) if exact is None else _grid_size(2, len(rows))
-            )
+            figsize = _grid_size(1, len(rows)) if exact is None else _grid_size(2, len(rows))
         fig = _new_figure(figsize)
     if exact is None:
         axes = np.asarray(fig.subplots(1, len(_ACE_PANELS), squeeze=False))
         for (ace, name), ax in zip(_ACE_PANELS, axes[0]):
-            mesh = _heatmap(ax, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
-                            annot=False, fmt="", title=name)
+            mesh = _heatmap(ax, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT, annot=False, fmt="", title=name)
         heading = title or "Policy"
     else:
         axes = np.asarray(fig.subplots(len(_ACE_PANELS), 2, squeeze=False))
         disagreements = compared = 0
         for (ace, name), (ax_learned, ax_exact) in zip(_ACE_PANELS, axes):
-            mesh = _heatmap(ax_learned, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
-                            annot=False, fmt="", title=f"Learned: {name.lower()}")
-            _heatmap(ax_exact, exact[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT,
-                     annot=False, fmt="", title=f"Reference: {name.lower()}")
+            mesh = _heatmap(
+                ax_learned,
+                learned[ace],
+                rows,
+                cmap=cmap,
+                vmin=STICK,
+                vmax=HIT,
+                annot=False,
+                fmt="",
+                title=f"Learned: {name.lower()}",
+            )
+            _heatmap(
+                ax_exact,
+                exact[ace],
+                rows,
+                cmap=cmap,
+                vmin=STICK,
+                vmax=HIT,
+                annot=False,
+                fmt="",
+                title=f"Reference: {name.lower()}",
+            )
             both = ~np.isnan(learned[ace]) & ~np.isnan(exact[ace])
             differ = both & (learned[ace] != exact[ace])
             compared += int(both.sum())
@@ -448,19 +458,33 @@ def plot_policy(
             row_idx, col_idx = np.nonzero(differ)
             # Cell (row i, column j) spans [j, j+1] x [i, i+1] in heatmap coordinates.
             ax_learned.scatter(
-                col_idx + 0.5, row_idx + 0.5, marker="X", s=120, c="black",
-                edgecolors="white", linewidths=1.0, zorder=3, gid="disagreements",
+                col_idx + 0.5,
+                row_idx + 0.5,
+                marker="X",
+                s=120,
+                c="black",
+                edgecolors="white",
+                linewidths=1.0,
+                zorder=3,
+                gid="disagreements",
             )
         heading = (
             f"{title or 'Learned policy vs reference'}: {disagreements} "
             f"disagreement{'s' if disagreements != 1 else ''} in {compared} states"
         )
-        marker = Line2D([], [], linestyle="none", marker="X", markersize=11, color="black",
-                        markeredgecolor="white", label="differs from reference")
+        marker = Line2D(
+            [],
+            [],
+            linestyle="none",
+            marker="X",
+            markersize=11,
+            color="black",
+            markeredgecolor="white",
+            label="differs from reference",
+        )
         fig.legend(handles=[marker], loc="outside lower center", frameon=False)
 
-    bar = fig.colorbar(mesh, ax=list(axes.ravel()), shrink=0.5 if exact is None else 0.3,
-                       aspect=6, ticks=[0.25, 0.75])
+    bar = fig.colorbar(mesh, ax=list(axes.ravel()), shrink=0.5 if exact is None else 0.3, aspect=6, ticks=[0.25, 0.75])
     bar.set_ticklabels(["STICK", "HIT"])
     bar.ax.tick_params(length=0, labelsize=10)
     bar.outline.set_visible(False)
@@ -526,9 +550,7 @@ def plot_learning_curve(
     xs = np.asarray(x, dtype=float)
     ys = np.asarray(y, dtype=float)
     if ys.ndim not in (1, 2) or ys.shape[-1] != xs.shape[0] or xs.ndim != 1:
-        raise ValueError(
-            f"y must have shape (n,) or (runs, n) with n = len(x) = {xs.shape[0]}; got {ys.shape}"
-        )
+        raise ValueError(f"y must have shape (n,) or (runs, n) with n = len(x) = {xs.shape[0]}; got {ys.shape}")
     runs = ys.reshape(-1, xs.shape[0])
     mean = np.nanmean(runs, axis=0) if runs.shape[0] > 1 else runs[0]
 
@@ -553,17 +575,14 @@ def plot_learning_curve(
         except (TypeError, ValueError):
             raise ValueError(_BAND_ERROR.format(band=band)) from None
         if lower.shape != xs.shape or upper.shape != xs.shape:
-            raise ValueError(
-                f"band arrays must have shape {xs.shape}, got {lower.shape} and {upper.shape}"
-            )
+            raise ValueError(f"band arrays must have shape {xs.shape}, got {lower.shape} and {upper.shape}")
 
     if ax is None:
         fig = _new_figure((6.4, 4.0))
         ax = fig.subplots()
     (line,) = ax.plot(xs, mean, label=label, color=color, linewidth=1.8)
     if lower is not None:
-        ax.fill_between(xs, lower, upper, color=line.get_color(), alpha=0.25, linewidth=0,
-                        label="_nolegend_")
+        ax.fill_between(xs, lower, upper, color=line.get_color(), alpha=0.25, linewidth=0, label="_nolegend_")
     if xlabel:
         ax.set_xlabel(xlabel)
     if ylabel:

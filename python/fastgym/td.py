@@ -77,7 +77,6 @@ table of zeros on FrozenLake walks left into the corner. Ctrl-C stops a native r
 
 from __future__ import annotations
 
-import numbers
 import operator
 from collections.abc import Callable, Mapping
 from typing import Any, Literal, NamedTuple, cast
@@ -374,14 +373,14 @@ def _control(method: Method, env, num_of_episodes, alpha, gamma, epsilon, initia
             episode()
 
     def snapshot() -> TDControlResult:
-        r, l = np.array(returns, dtype=np.float64), np.array(lengths, dtype=np.int64)
+        r, n = np.array(returns, dtype=np.float64), np.array(lengths, dtype=np.int64)
         if isinstance(table, _Dense):
-            return TDControlResult(table.values.copy(), r, l, table.counts.copy())
+            return TDControlResult(table.values.copy(), r, n, table.counts.copy())
         out = QTable(n_actions, initial=initial)
         for key, row in table.values.items():
             out[key] = row.copy()
             out.counts[key] = table.counts[key].copy()
-        return TDControlResult(out, r, l, out.counts)
+        return TDControlResult(out, r, n, out.counts)
 
     callback = None if on_chunk is None else (lambda done: on_chunk(done, snapshot().Q))
     _in_chunks(n, progress, desc, run, callback)
@@ -474,7 +473,9 @@ def expected_sarsa(
 
     Takes the arguments of :func:`sarsa` and returns a :class:`TDControlResult`.
     """
-    return _control("expected_sarsa", env, num_of_episodes, alpha, gamma, epsilon, initial_value, seed, progress, on_chunk)
+    return _control(
+        "expected_sarsa", env, num_of_episodes, alpha, gamma, epsilon, initial_value, seed, progress, on_chunk
+    )
 
 
 # -- TD(0) prediction ---------------------------------------------------------------------
@@ -512,7 +513,9 @@ def _resolve_policy(policy: Any, n_actions: int, dense_n: int | None):
     native loop (built-in policies, dicts and arrays, not arbitrary callables)."""
     if isinstance(policy, str):
         if policy != "random":
-            raise ValueError(f"unknown policy {policy!r}: the named policy is 'random'; or give a callable, dict or array")
+            raise ValueError(
+                f"unknown policy {policy!r}: the named policy is 'random'; or give a callable, dict or array"
+            )
         policy = RandomPolicy()
     if isinstance(policy, RandomPolicy):
         return None, True
@@ -522,7 +525,9 @@ def _resolve_policy(policy: Any, n_actions: int, dense_n: int | None):
             raise TypeError("a policy array needs an env whose observations are 0..n-1 (a Discrete observation space)")
         if array.shape == (dense_n,):
             if not np.issubdtype(array.dtype, np.integer):
-                raise ValueError(f"a policy array of shape ({dense_n},) holds actions and must be of integers, got {array.dtype}")
+                raise ValueError(
+                    f"a policy array of shape ({dense_n},) holds actions and must be of integers, got {array.dtype}"
+                )
             return (lambda obs: int(array[obs])), True
         if array.shape == (dense_n, n_actions):
             probs = np.ascontiguousarray(array, dtype=np.float64)
@@ -605,7 +610,9 @@ def td0_prediction(
                 return TDPredictionResult(v, returns, lengths, counts)
             seen = np.flatnonzero(counts > 0)
             return TDPredictionResult(
-                {observations[i]: float(v[i]) for i in seen}, returns, lengths,
+                {observations[i]: float(v[i]) for i in seen},
+                returns,
+                lengths,
                 {observations[i]: float(counts[i]) for i in seen},
             )
 
@@ -661,10 +668,10 @@ def td0_prediction(
             episode()
 
     def snapshot() -> TDPredictionResult:
-        r, l = np.array(returns, dtype=np.float64), np.array(lengths, dtype=np.int64)
+        r, n = np.array(returns, dtype=np.float64), np.array(lengths, dtype=np.int64)
         if isinstance(table, _Dense):
-            return TDPredictionResult(table.values.copy(), r, l, table.counts.copy())
-        return TDPredictionResult({k: float(v) for k, v in table.values.items()}, r, l, dict(table.counts))
+            return TDPredictionResult(table.values.copy(), r, n, table.counts.copy())
+        return TDPredictionResult({k: float(v) for k, v in table.values.items()}, r, n, dict(table.counts))
 
     callback = None if on_chunk is None else (lambda done: on_chunk(done, snapshot().V))
     _in_chunks(n, progress, desc, run, callback)

@@ -28,13 +28,14 @@ from typing import Any, Literal
 import gymnasium
 import numpy as np
 from gymnasium.envs.registration import EnvSpec
-from gymnasium.vector import AutoresetMode, SyncVectorEnv, VectorEnv
+from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, TimeLimit
 
 from fastgym import _core
 from fastgym.envs._base import seed_bytes
-from fastgym.registration import NAMESPACE, check_keywords, spec as _spec
+from fastgym.registration import NAMESPACE, check_keywords
+from fastgym.registration import spec as _spec
 
 __all__ = ["make_vec", "FastVectorEnv", "entry_point"]
 
@@ -146,11 +147,16 @@ class FastVectorEnv(VectorEnv):
         if max_episode_steps is not None:
             make_kwargs["max_episode_steps"] = max_episode_steps
         check_keywords(env_spec, {**make_kwargs, "render_mode": render_mode})
-        self._make_args: tuple[str, dict[str, Any]] = (f"{NAMESPACE}/{key}", dict(render_mode=render_mode, **make_kwargs))
+        self._make_args: tuple[str, dict[str, Any]] = (
+            f"{NAMESPACE}/{key}",
+            dict(render_mode=render_mode, **make_kwargs),
+        )
         self._template: gymnasium.Env = gymnasium.make(self._make_args[0], **self._make_args[1])
         if not _core_batchable(self._template):
             self._template.close()
-            raise TypeError(f"fastgym has no core batch for {key} with these arguments; use make_vec, which falls back to SyncVectorEnv")
+            raise TypeError(
+                f"fastgym has no core batch for {key} with these arguments; use make_vec, which falls back to SyncVectorEnv"
+            )
         base = _base(self._template)
         self._kind: str = type(base._core).__name__
         self.autoreset_mode = _mode(autoreset_mode)
@@ -195,7 +201,9 @@ class FastVectorEnv(VectorEnv):
             try:
                 seeds = list(seed)
             except TypeError:
-                raise TypeError(f"seed must be an int, a list of {n} seeds (ints or None), or None; got {seed!r}") from None
+                raise TypeError(
+                    f"seed must be an int, a list of {n} seeds (ints or None), or None; got {seed!r}"
+                ) from None
         if len(seeds) != n:
             raise ValueError(
                 f"If seeds are passed as a list the length must match num_envs={n} but got length={len(seeds)}."
@@ -285,7 +293,6 @@ class FastVectorEnv(VectorEnv):
         kind = self._kind
         if kind in _NO_INFO or not sel.any():
             return {}
-        n = self.num_envs
         prob = self._core.info_prob(final)
         if kind in ("FrozenLakeCore", "CliffWalkingCore"):
             present = sel
@@ -312,7 +319,12 @@ class FastVectorEnv(VectorEnv):
             else:
                 final_obs[i] = final[i].copy() if final.ndim > 1 else int(final[i])
         final_info = self._infos(ended, np.zeros(self.num_envs, dtype=np.bool_), final=True)
-        out = {"final_obs": final_obs, "_final_obs": ended.copy(), "final_info": final_info, "_final_info": ended.copy()}
+        out = {
+            "final_obs": final_obs,
+            "_final_obs": ended.copy(),
+            "final_info": final_info,
+            "_final_info": ended.copy(),
+        }
         if ended[0]:
             out.update(infos)
             return out

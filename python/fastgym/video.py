@@ -86,6 +86,7 @@ def record_episode(
         raise ValueError(f"max_steps must be a non-negative int or None, got {max_steps!r}")
     legacy = getattr(env, "_legacy_api", False)
     if legacy:
+
         def render():
             return env.render(mode="rgb_array")
 
@@ -186,8 +187,14 @@ def _write_mp4(stack: np.ndarray, path: Path, fps: float) -> None:
     stack = _even(stack)
     _, h, w, _ = stack.shape
     writer = imageio_ffmpeg.write_frames(
-        str(path), (w, h), fps=fps, codec="libx264", pix_fmt_out="yuv420p", macro_block_size=1,
-        quality=8, ffmpeg_log_level="error",
+        str(path),
+        (w, h),
+        fps=fps,
+        codec="libx264",
+        pix_fmt_out="yuv420p",
+        macro_block_size=1,
+        quality=8,
+        ffmpeg_log_level="error",
     )
     writer.send(None)  # start ffmpeg
     try:

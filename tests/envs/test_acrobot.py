@@ -78,7 +78,11 @@ def test_big_seeds_and_the_registration():
     for seed in (2**32, 2**64 + 1, 2**127):
         play(fastgym.make("Acrobot-v1"), gym.make("Acrobot-v1"), seed, 2, np.random.default_rng(1), pump)
     ours, theirs = fastgym.spec("Acrobot-v1"), gym.spec("Acrobot-v1")
-    assert (ours.max_episode_steps, ours.reward_threshold) == (theirs.max_episode_steps, theirs.reward_threshold) == (500, -100.0)
+    assert (
+        (ours.max_episode_steps, ours.reward_threshold)
+        == (theirs.max_episode_steps, theirs.reward_threshold)
+        == (500, -100.0)
+    )
     env = gym.make("fastgym/Acrobot-v1")
     assert isinstance(env.unwrapped, AcrobotEnv)
     play(env, gym.make("Acrobot-v1"), 3, 1, np.random.default_rng(2), pump)
@@ -90,9 +94,25 @@ def test_spaces_and_metadata_are_gymnasiums():
     assert ours.observation_space.dtype == np.float32
     assert ours.action_space == theirs.action_space == gym.spaces.Discrete(3)
     assert ours.metadata == theirs.metadata
-    for name in ("dt", "LINK_LENGTH_1", "LINK_LENGTH_2", "LINK_MASS_1", "LINK_MASS_2", "LINK_COM_POS_1",
-                 "LINK_COM_POS_2", "LINK_MOI", "MAX_VEL_1", "MAX_VEL_2", "AVAIL_TORQUE", "torque_noise_max",
-                 "SCREEN_DIM", "book_or_nips", "action_arrow", "domain_fig", "actions_num"):
+    for name in (
+        "dt",
+        "LINK_LENGTH_1",
+        "LINK_LENGTH_2",
+        "LINK_MASS_1",
+        "LINK_MASS_2",
+        "LINK_COM_POS_1",
+        "LINK_COM_POS_2",
+        "LINK_MOI",
+        "MAX_VEL_1",
+        "MAX_VEL_2",
+        "AVAIL_TORQUE",
+        "torque_noise_max",
+        "SCREEN_DIM",
+        "book_or_nips",
+        "action_arrow",
+        "domain_fig",
+        "actions_num",
+    ):
         assert getattr(AcrobotEnv, name) == getattr(GymAcrobot, name), name
         assert type(getattr(AcrobotEnv, name)) is type(getattr(GymAcrobot, name)), name
     assert ours.state is None
@@ -122,7 +142,15 @@ def test_reset_observations_use_numpys_float32_trig():
 
 @pytest.mark.parametrize(
     "options",
-    [None, {}, {"low": -0.2, "high": 0.2}, {"low": -1}, {"high": 0.5}, {"low": 0, "high": 0}, {"low": "-0.3", "high": np.float32(0.3)}],
+    [
+        None,
+        {},
+        {"low": -0.2, "high": 0.2},
+        {"low": -1},
+        {"high": 0.5},
+        {"low": 0, "high": 0},
+        {"low": "-0.3", "high": np.float32(0.3)},
+    ],
 )
 def test_reset_options(options):
     play(fastgym.make("Acrobot-v1"), gym.make("Acrobot-v1"), 5, 3, np.random.default_rng(3), pump, options)
@@ -130,8 +158,15 @@ def test_reset_options(options):
 
 @pytest.mark.parametrize(
     "options",
-    [{"low": 1.0, "high": 0.0}, {"low": "x"}, {"high": None}, {"low": -np.inf}, {"low": np.nan}, {"low": 0.0, "high": -0.0},
-     {"low": -1e308, "high": 1e308}],
+    [
+        {"low": 1.0, "high": 0.0},
+        {"low": "x"},
+        {"high": None},
+        {"low": -np.inf},
+        {"low": np.nan},
+        {"low": 0.0, "high": -0.0},
+        {"low": -1e308, "high": 1e308},
+    ],
 )
 def test_bad_reset_options_raise_what_gymnasium_raises(options):
     ours, theirs = AcrobotEnv(), GymAcrobot()

@@ -86,8 +86,14 @@ def test_a_toy_text_pickle_from_before_the_read_only_start_distribution_loads():
 
 
 @pytest.mark.parametrize(
-    "env_id, name", [("CartPole-v1", "screen_width"), ("MountainCar-v0", "screen_height"), ("FrozenLake-v1", "window_size"),
-                     ("CliffWalking-v1", "cell_size"), ("Taxi-v4", "cell_size")]
+    "env_id, name",
+    [
+        ("CartPole-v1", "screen_width"),
+        ("MountainCar-v0", "screen_height"),
+        ("FrozenLake-v1", "window_size"),
+        ("CliffWalking-v1", "cell_size"),
+        ("Taxi-v4", "cell_size"),
+    ],
 )
 def test_picture_sizes_refuse_a_new_value_the_core_would_not_draw_at(env_id, name):
     base = fastgym.make(env_id, render_mode="rgb_array").unwrapped

@@ -15,7 +15,12 @@ import fastgym
 from fastgym.envs import BlackjackEnv
 from fastgym.error import InvalidAction, ResetNeeded
 
-RULES = [dict(natural=False, sab=False), dict(natural=True, sab=False), dict(natural=False, sab=True), dict(natural=True, sab=True)]
+RULES = [
+    dict(natural=False, sab=False),
+    dict(natural=True, sab=False),
+    dict(natural=False, sab=True),
+    dict(natural=True, sab=True),
+]
 
 
 def _rng_state(env):
@@ -57,7 +62,9 @@ def test_trajectories_equal_gymnasiums(rules):
 
 def test_big_seeds_and_registered_defaults():
     for seed in (2**32, 2**64 + 1, 2**127, 2**300 + 5):
-        _play_side_by_side(fastgym.make("Blackjack-v1"), gym.make("Blackjack-v1"), seed, 20, np.random.default_rng(seed % 97))
+        _play_side_by_side(
+            fastgym.make("Blackjack-v1"), gym.make("Blackjack-v1"), seed, 20, np.random.default_rng(seed % 97)
+        )
     assert fastgym.spec("Blackjack-v1").kwargs == gym.spec("Blackjack-v1").kwargs
 
 
@@ -172,7 +179,7 @@ def test_ansi_render_shows_both_hands():
     env = BlackjackEnv(render_mode="ansi")
     env.reset(seed=3)
     text = env.render()
-    player, dealer = env.player, env.dealer
+    player, _dealer = env.player, env.dealer
     assert "dealer" in text and "player" in text and "??" in text
     assert f"{env.dealer_top_card_value_str}{env.dealer_top_card_suit}" in text
     assert f"{sum(player) + (10 if 1 in player and sum(player) + 10 <= 21 else 0):>3} |" in text
@@ -206,7 +213,9 @@ def test_human_render_without_a_display_fails_clearly():
         "try:\n    env.reset(seed=0)\nexcept fastgym.error.NoDisplay as e:\n    print('NoDisplay:', e); sys.exit(0)\n"
         "sys.exit(1)\n"
     )
-    env = {k: v for k, v in __import__("os").environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
+    env = {
+        k: v for k, v in __import__("os").environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")
+    }
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "needs a display" in out.stdout

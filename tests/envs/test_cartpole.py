@@ -92,8 +92,21 @@ def test_spaces_and_metadata_are_gymnasiums():
     assert np.array_equal(ours.observation_space.high, theirs.observation_space.high)
     assert ours.action_space == theirs.action_space
     assert ours.metadata == theirs.metadata
-    for name in ("gravity", "masscart", "masspole", "total_mass", "length", "polemass_length", "force_mag", "tau",
-                 "kinematics_integrator", "theta_threshold_radians", "x_threshold", "screen_width", "screen_height"):
+    for name in (
+        "gravity",
+        "masscart",
+        "masspole",
+        "total_mass",
+        "length",
+        "polemass_length",
+        "force_mag",
+        "tau",
+        "kinematics_integrator",
+        "theta_threshold_radians",
+        "x_threshold",
+        "screen_width",
+        "screen_height",
+    ):
         assert getattr(ours, name) == getattr(theirs, name), name
     assert ours._sutton_barto_reward is theirs._sutton_barto_reward is False
     assert ours.state is theirs.state is None and ours.steps_beyond_terminated is None
@@ -121,8 +134,16 @@ def test_stepping_after_termination_goes_on_as_in_gymnasium():
 
 def test_reset_options_are_gymnasiums():
     ours, theirs = CartPoleEnv(), gym.make("CartPole-v1").unwrapped
-    for options in ({"low": -0.1, "high": 0.1}, {"low": -0.01}, {"high": 0.2}, {"low": 0.03, "high": 0.03},
-                    {"low": -3, "high": 3}, {}, None, {"other": 1}):
+    for options in (
+        {"low": -0.1, "high": 0.1},
+        {"low": -0.01},
+        {"high": 0.2},
+        {"low": 0.03, "high": 0.03},
+        {"low": -3, "high": 3},
+        {},
+        None,
+        {"other": 1},
+    ):
         o1, _ = ours.reset(seed=4, options=options)
         o2, _ = theirs.reset(seed=4, options=options)
         assert np.array_equal(o1, o2), options
@@ -131,8 +152,13 @@ def test_reset_options_are_gymnasiums():
         o1, _ = ours.reset(options=options)
         o2, _ = theirs.reset(options=options)
         assert np.array_equal(o1, o2), options
-    for options, error in (({"low": 0.2}, ValueError), ({"high": "x"}, ValueError), ({"low": None}, ValueError),
-                           ({"low": float("nan")}, OverflowError), ({"low": -1e308, "high": 1e308}, OverflowError)):
+    for options, error in (
+        ({"low": 0.2}, ValueError),
+        ({"high": "x"}, ValueError),
+        ({"low": None}, ValueError),
+        ({"low": float("nan")}, OverflowError),
+        ({"low": -1e308, "high": 1e308}, OverflowError),
+    ):
         for env in (ours, theirs):
             with pytest.raises(error):
                 env.reset(seed=1, options=options)
@@ -165,9 +191,15 @@ def test_unseeded_reset_draws_os_entropy_and_reports_it():
 
 
 def test_changed_physics_match_gymnasiums():
-    changes = [dict(gravity=3.7), dict(length=1.0), dict(masspole=0.5), dict(force_mag=5, tau=0.01),
-               dict(kinematics_integrator="semi-implicit euler"), dict(x_threshold=1.0, theta_threshold_radians=0.1),
-               dict(total_mass=2.0, polemass_length=0.2)]
+    changes = [
+        dict(gravity=3.7),
+        dict(length=1.0),
+        dict(masspole=0.5),
+        dict(force_mag=5, tau=0.01),
+        dict(kinematics_integrator="semi-implicit euler"),
+        dict(x_threshold=1.0, theta_threshold_radians=0.1),
+        dict(total_mass=2.0, polemass_length=0.2),
+    ]
     for change in changes:
         ours, theirs = CartPoleEnv(), gym.make("CartPole-v1").unwrapped
         for name, value in change.items():
@@ -248,7 +280,9 @@ def test_pickle_and_deepcopy_continue_the_same_trajectory(clone):
         copied.step(0)
 
 
-@pytest.mark.parametrize("bad", [2, -1, 0.5, "left", None, 1.0, np.float64(1.0), np.array([1]), [0], np.uint64(1), np.bool_(True)])
+@pytest.mark.parametrize(
+    "bad", [2, -1, 0.5, "left", None, 1.0, np.float64(1.0), np.array([1]), [0], np.uint64(1), np.bool_(True)]
+)
 def test_invalid_actions_are_refused_clearly(bad):
     env = CartPoleEnv()
     env.reset(seed=0)
@@ -286,7 +320,13 @@ def test_bad_render_mode_is_refused():
 # about 0.015 levels; a blank frame is 1.8 levels or more away, one upside down or mirrored
 # 2.3 or more, a cart 6 pixels off 0.3 or more, a pole leaning 0.05 rad off about 0.28.
 MAX_MEAN_ABS_DIFF = 0.1
-STATES = [(0.0, 0.0, 0.0, 0.0), (1.0, 0.0, 0.2, 0.0), (-2.0, 0.5, -0.35, 0.0), (0.3, 0.0, -0.1, 0.0), (-0.7, 0.0, 0.05, 1.0)]
+STATES = [
+    (0.0, 0.0, 0.0, 0.0),
+    (1.0, 0.0, 0.2, 0.0),
+    (-2.0, 0.5, -0.35, 0.0),
+    (0.3, 0.0, -0.1, 0.0),
+    (-0.7, 0.0, 0.05, 1.0),
+]
 
 
 def gray(frame):
@@ -322,8 +362,12 @@ def test_frames_are_close_to_gymnasiums(frames):
 def test_threshold_rejects_broken_frames(frames):
     for theirs, ours, state in frames:
         x, _, theta, _ = state
-        broken = [np.full_like(ours, 255), ours[::-1], _core.render_cartpole(x + 0.05, theta),
-                  _core.render_cartpole(x, theta + 0.05)]
+        broken = [
+            np.full_like(ours, 255),
+            ours[::-1],
+            _core.render_cartpole(x + 0.05, theta),
+            _core.render_cartpole(x, theta + 0.05),
+        ]
         if x != 0 or theta != 0:
             broken.append(ours[:, ::-1])
         for frame in broken:

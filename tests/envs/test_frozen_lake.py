@@ -158,7 +158,7 @@ def test_registrations_are_gymnasiums():
         )
     env = fastgym.make("FrozenLake-v1", is_slippery=False)
     env.reset(seed=0)
-    for t in range(100):
+    for _t in range(100):
         obs, reward, terminated, truncated, info = env.step(0)  # walk into the left wall forever
     assert (terminated, truncated) == (False, True)
     assert isinstance(gym.make("fastgym/FrozenLake8x8-v1").unwrapped, FrozenLakeEnv)

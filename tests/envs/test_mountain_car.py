@@ -184,7 +184,10 @@ def test_continuous_goal_velocity_compares_as_in_gymnasium(goal_velocity):
     rng = np.random.default_rng(4)
     ends = []
     for seed in range(8):
-        ours, theirs = fastgym.make(CONTINUOUS, goal_velocity=goal_velocity), gym.make(CONTINUOUS, goal_velocity=goal_velocity)
+        ours, theirs = (
+            fastgym.make(CONTINUOUS, goal_velocity=goal_velocity),
+            gym.make(CONTINUOUS, goal_velocity=goal_velocity),
+        )
         ends += play(ours, theirs, seed, 2, continuous_policy("float32", rng))
     assert "terminated" in ends
     assert fastgym.make(CONTINUOUS, goal_velocity=goal_velocity).unwrapped.goal_velocity is goal_velocity
@@ -217,7 +220,9 @@ def test_continuous_long_runs_with_wild_actions():
         ours, theirs = Continuous_MountainCarEnv(), gym.make(CONTINUOUS).unwrapped
         ours.reset(seed=9)
         theirs.reset(seed=9)
-        actions = np.concatenate([rng.uniform(-1, 1, 3000), rng.standard_normal(1000) * 100, rng.uniform(-1e30, 1e30, 100)])
+        actions = np.concatenate(
+            [rng.uniform(-1, 1, 3000), rng.standard_normal(1000) * 100, rng.uniform(-1e30, 1e30, 100)]
+        )
         for t, v in enumerate(actions.astype(dtype)):
             a = np.array([v], dtype=dtype)
             assert_same_step(ours.step(a), theirs.step(a), (dtype, t, v))
@@ -274,7 +279,15 @@ def test_spaces_metadata_and_specs_are_gymnasiums(env_id):
     assert ours.observation_space == theirs.observation_space and ours.observation_space.dtype == np.float32
     assert ours.action_space == theirs.action_space
     assert ours.metadata == theirs.metadata
-    names = ["min_position", "max_position", "max_speed", "goal_position", "goal_velocity", "screen_width", "screen_height"]
+    names = [
+        "min_position",
+        "max_position",
+        "max_speed",
+        "goal_position",
+        "goal_velocity",
+        "screen_width",
+        "screen_height",
+    ]
     names += ["force", "gravity"] if env_id == DISCRETE else ["min_action", "max_action", "power"]
     for name in names:
         assert getattr(ours, name) == getattr(theirs, name), name
@@ -298,8 +311,12 @@ def test_reset_options_are_gymnasiums(env_id):
             assert_same_step(r1, theirs.step(a), options)
             o1 = r1[0]
         assert np.array_equal(ours.reset(options=options)[0], theirs.reset(options=options)[0])
-    for options, error in (({"low": 0.2, "high": 0.1}, ValueError), ({"high": "x"}, ValueError),
-                           ({"low": float("nan")}, OverflowError), ({"high": float("inf")}, OverflowError)):
+    for options, error in (
+        ({"low": 0.2, "high": 0.1}, ValueError),
+        ({"high": "x"}, ValueError),
+        ({"low": float("nan")}, OverflowError),
+        ({"high": float("inf")}, OverflowError),
+    ):
         for env in (ours, theirs):
             with pytest.raises(error):
                 env.reset(seed=1, options=options)
@@ -425,8 +442,14 @@ def test_threshold_rejects_broken_frames(frames):
     for theirs, ours, (env_id, p) in frames:
         goal = 0.5 if env_id == DISCRETE else 0.45
         other_goal = 0.45 if env_id == DISCRETE else 0.5
-        broken = [np.full_like(ours, 255), ours[::-1], ours[:, ::-1], _core.render_mountain_car(p + 0.02, goal),
-                  _core.render_mountain_car(p - 0.02, goal), _core.render_mountain_car(p, other_goal)]
+        broken = [
+            np.full_like(ours, 255),
+            ours[::-1],
+            ours[:, ::-1],
+            _core.render_mountain_car(p + 0.02, goal),
+            _core.render_mountain_car(p - 0.02, goal),
+            _core.render_mountain_car(p, other_goal),
+        ]
         for frame in broken:
             assert mean_abs_diff(theirs, frame) > MAX_MEAN_ABS_DIFF, (env_id, p)
 

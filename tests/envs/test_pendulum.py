@@ -88,7 +88,11 @@ def test_big_seeds_and_the_registration():
     for seed in (2**32, 2**64 + 1, 2**127):
         play(fastgym.make("Pendulum-v1"), gym.make("Pendulum-v1"), seed, 1, np.random.default_rng(1), MAKERS["float32"])
     ours, theirs = fastgym.spec("Pendulum-v1"), gym.spec("Pendulum-v1")
-    assert (ours.max_episode_steps, ours.reward_threshold) == (theirs.max_episode_steps, theirs.reward_threshold) == (200, None)
+    assert (
+        (ours.max_episode_steps, ours.reward_threshold)
+        == (theirs.max_episode_steps, theirs.reward_threshold)
+        == (200, None)
+    )
     env = gym.make("fastgym/Pendulum-v1")
     assert isinstance(env.unwrapped, PendulumEnv)
     play(env, gym.make("Pendulum-v1"), 3, 1, np.random.default_rng(2), MAKERS["float64"])
@@ -132,7 +136,8 @@ OUT_OF_RANGE = [5.0, -5.0, 2.0000002, 1e30, -1e30, 3.4e38, 100, -7]
 
 @pytest.mark.parametrize(
     "value, maker",
-    [(v, m) for v in OUT_OF_RANGE for m in ("float32", "float64", "list")] + [(v, "int64") for v in (5, -5, 100, -7, 2**62, -(2**63))],
+    [(v, m) for v in OUT_OF_RANGE for m in ("float32", "float64", "list")]
+    + [(v, "int64") for v in (5, -5, 100, -7, 2**62, -(2**63))],
 )
 def test_out_of_range_actions_are_clipped_as_gymnasium_clips(value, maker):
     action = np.array([value], dtype=np.int64) if maker == "int64" else MAKERS[maker](value)
@@ -181,17 +186,36 @@ def test_bad_attributes_are_refused_clearly():
 
 @pytest.mark.parametrize(
     "options",
-    [None, {}, {"x_init": np.pi / 2, "y_init": 0.5}, {"x_init": 1}, {"y_init": 0}, {"x_init": "2.5"}, {"x_init": 0.0, "y_init": 8},
-     {"x_init": np.float32(7.5), "y_init": 3}],
+    [
+        None,
+        {},
+        {"x_init": np.pi / 2, "y_init": 0.5},
+        {"x_init": 1},
+        {"y_init": 0},
+        {"x_init": "2.5"},
+        {"x_init": 0.0, "y_init": 8},
+        {"x_init": np.float32(7.5), "y_init": 3},
+    ],
 )
 def test_reset_options(options):
-    play(fastgym.make("Pendulum-v1"), gym.make("Pendulum-v1"), 7, 2, np.random.default_rng(7), MAKERS["float32"], options)
+    play(
+        fastgym.make("Pendulum-v1"), gym.make("Pendulum-v1"), 7, 2, np.random.default_rng(7), MAKERS["float32"], options
+    )
 
 
 @pytest.mark.parametrize(
     "options",
-    [{"x_init": "abc"}, {"x_init": None}, {"y_init": [1.0]}, {"x_init": -1.0}, {"y_init": -0.0}, {"y_init": np.inf}, {"x_init": np.nan},
-     {"x_init": 1e308}, {"x_init": -np.inf}],
+    [
+        {"x_init": "abc"},
+        {"x_init": None},
+        {"y_init": [1.0]},
+        {"x_init": -1.0},
+        {"y_init": -0.0},
+        {"y_init": np.inf},
+        {"x_init": np.nan},
+        {"x_init": 1e308},
+        {"x_init": -np.inf},
+    ],
 )
 def test_bad_reset_options_raise_what_gymnasium_raises(options):
     ours, theirs = PendulumEnv(), GymPendulum()

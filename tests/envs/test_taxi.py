@@ -311,9 +311,14 @@ def test_rgb_array_looks_like_gymnasiums():
             assert mine.shape == ref.shape == (456, 536, 3) and ours.render().dtype == np.uint8
             # The whole picture is close: the same background, pads and walls.
             assert np.abs(mine - ref).mean() < 3.0, (s, heading)
-            nearby = [(u.encode(min(r + 1, 4), c, p, d), heading), (u.encode(r, (c + 1) % 5, p, d), heading),
-                      (u.encode(r, c, 4 if p < 4 else 0, d), heading), (u.encode(r, c, p, (d + 1) % 4), heading),
-                      (int(s), (heading + 1) % 4), (int(s), (heading + 2) % 4)]
+            nearby = [
+                (u.encode(min(r + 1, 4), c, p, d), heading),
+                (u.encode(r, (c + 1) % 5, p, d), heading),
+                (u.encode(r, c, 4 if p < 4 else 0, d), heading),
+                (u.encode(r, c, p, (d + 1) % 4), heading),
+                (int(s), (heading + 1) % 4),
+                (int(s), (heading + 2) % 4),
+            ]
             for s2, h2 in nearby:
                 other = _frame(theirs, s2, h2)
                 region = np.any(other != ref, axis=-1)

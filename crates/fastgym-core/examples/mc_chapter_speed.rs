@@ -87,8 +87,9 @@ fn main() {
     for (name, first_visit) in [("exploring starts (first visit)", true), ("exploring starts (every visit)", false)] {
         bench(name, &mut |seed, n| {
             let (e, a) = rngs(seed);
-            let mut algo = ExploringStarts::new(game, common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
-                .expect("valid settings");
+            let mut algo =
+                ExploringStarts::new(game, common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
+                    .expect("valid settings");
             algo.run(n);
             std::hint::black_box(&algo.values);
         });

@@ -12,10 +12,7 @@ static NUMPY_UNSIGNED: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 /// Whether `obj` is a NumPy integer scalar (`np.int64(3)`, `np.uint8(1)`, ...).
 #[inline(always)]
 pub fn is_numpy_integer(obj: &Bound<'_, PyAny>) -> bool {
-    NUMPY_INTEGER
-        .import(obj.py(), "numpy", "integer")
-        .and_then(|t| obj.is_instance(t))
-        .unwrap_or(false)
+    NUMPY_INTEGER.import(obj.py(), "numpy", "integer").and_then(|t| obj.is_instance(t)).unwrap_or(false)
 }
 
 /// The byte size of a NumPy unsigned integer (a scalar or a 0-d array), or None for
@@ -138,10 +135,7 @@ pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
     }
     let values: Vec<f64> = array.call_method0("tolist")?.extract()?;
     if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
-        return Err(InvalidAction::new_err(format!(
-            "invalid action {}: {bad} is not a finite number",
-            describe()
-        )));
+        return Err(InvalidAction::new_err(format!("invalid action {}: {bad} is not a finite number", describe())));
     }
     Ok(BoxAction { values, dtype: tag })
 }

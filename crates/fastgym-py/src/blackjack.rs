@@ -122,9 +122,7 @@ impl PyBlackjack {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
         if self.done {
-            return Err(ResetNeeded::new_err(
-                "the episode has ended (terminated is True); call reset() before step()",
-            ));
+            return Err(ResetNeeded::new_err("the episode has ended (terminated is True); call reset() before step()"));
         }
         let t = self.slot.draw(py, |rng| self.game.step(&s, a, rng))?;
         self.state = Some(t.state);

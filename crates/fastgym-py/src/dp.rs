@@ -83,8 +83,8 @@ fn blackjack_evaluate<'py>(
     policy: &Bound<'py, PyAny>,
 ) -> PyResult<Output<'py>> {
     let table = policy_table(py, policy)?;
-    let sol = blackjack_dp::try_evaluate(Rules { natural, sab }, &table)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let sol =
+        blackjack_dp::try_evaluate(Rules { natural, sab }, &table).map_err(|e| PyValueError::new_err(e.to_string()))?;
     output(py, sol)
 }
 
@@ -153,7 +153,10 @@ fn entry(t: &Bound<'_, PyAny>, where_: &str) -> PyResult<Entry> {
     let prob = number(0, "the probability")?;
     let next_obj = field(1)?;
     let next: i64 = next_obj.extract().map_err(|_| {
-        PyTypeError::new_err(format!("{where_}: next_state must be an int, got {}", next_obj.repr().map(|r| r.to_string()).unwrap_or_default()))
+        PyTypeError::new_err(format!(
+            "{where_}: next_state must be an int, got {}",
+            next_obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
     })?;
     let reward = number(2, "the reward")?;
     let terminated = field(3)?.is_truthy()?;
@@ -215,7 +218,8 @@ impl PyTabularModel {
             }
         }
         let lookup = |s: usize, a: usize, i: usize| raw_next[offsets[s * n_actions + a] + i];
-        let model = TabularModel::new(n_states, n_actions, offsets.clone(), entries).map_err(|e| model_error(e, &lookup))?;
+        let model =
+            TabularModel::new(n_states, n_actions, offsets.clone(), entries).map_err(|e| model_error(e, &lookup))?;
         Ok(PyTabularModel { model })
     }
 
@@ -235,14 +239,23 @@ impl PyTabularModel {
 }
 
 /// `(v, q, policy, iterations, sweeps, converged, delta)`.
-type TabularOutput<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>, u64, u64, bool, f64);
+type TabularOutput<'py> =
+    (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>, u64, u64, bool, f64);
 
 fn tabular_output<'py>(py: Python<'py>, n_actions: usize, sol: Solution) -> PyResult<TabularOutput<'py>> {
     let n = sol.v.len();
     let q = Array2::from_shape_vec((n, n_actions), sol.q)
         .map_err(|e| PyRuntimeError::new_err(format!("internal error shaping q: {e}")))?;
     let policy: Vec<i64> = sol.policy.iter().map(|&a| a as i64).collect();
-    Ok((sol.v.into_pyarray(py), q.into_pyarray(py), policy.into_pyarray(py), sol.iterations, sol.sweeps, sol.converged, sol.delta))
+    Ok((
+        sol.v.into_pyarray(py),
+        q.into_pyarray(py),
+        policy.into_pyarray(py),
+        sol.iterations,
+        sol.sweeps,
+        sol.converged,
+        sol.delta,
+    ))
 }
 
 fn solve_error(e: SolveError) -> PyErr {
@@ -318,7 +331,10 @@ fn tabular_policy_evaluation<'py>(
 /// The states from which `policy` (a `(S, A)` probability array) never reaches a terminal
 /// entry of `model`.
 #[pyfunction]
-fn tabular_never_ending_states(model: PyRef<'_, PyTabularModel>, policy: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<usize>> {
+fn tabular_never_ending_states(
+    model: PyRef<'_, PyTabularModel>,
+    policy: PyReadonlyArray2<'_, f64>,
+) -> PyResult<Vec<usize>> {
     let table = probability_table(&model.model, policy)?;
     Ok(dp::never_ending_states(&model.model, &table))
 }

@@ -18,8 +18,8 @@ use crate::{
 };
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::{PyTraverseError, PyVisit};
 use pyo3::types::{PyBool, PyInt, PyTuple};
+use pyo3::{PyTraverseError, PyVisit};
 
 /// A core's step called from Rust: `(core, action) -> (obs, reward, terminated, truncated, info)`.
 type StepFn = for<'py> fn(&Bound<'py, PyAny>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>>;
@@ -185,8 +185,17 @@ impl FusedStep {
         }
         drop(this);
         let t = result;
-        Ok(PyTuple::new(py, [t.get_item(0)?, t.get_item(1)?, t.get_item(2)?, PyBool::new(py, true).to_owned().into_any(), t.get_item(4)?])?
-            .into_any())
+        Ok(PyTuple::new(
+            py,
+            [
+                t.get_item(0)?,
+                t.get_item(1)?,
+                t.get_item(2)?,
+                PyBool::new(py, true).to_owned().into_any(),
+                t.get_item(4)?,
+            ],
+        )?
+        .into_any())
     }
 
     /// The references this object holds, for Python's cycle collector (the outermost

@@ -268,7 +268,9 @@ fn behavior(
 fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
     if weighted {
         if alpha.is_some() {
-            return Err(PyValueError::new_err("weighted importance sampling steps by W / C; alpha is for ordinary sampling"));
+            return Err(PyValueError::new_err(
+                "weighted importance sampling steps by W / C; alpha is for ordinary sampling",
+            ));
         }
         Ok(Weighting::Weighted)
     } else {
@@ -340,10 +342,10 @@ impl PyExploringStarts {
         let step = StepSize::new(alpha).map_err(mc_error)?;
         let common = Common { gamma, max_steps };
         let agent = from_state(agent_rng);
-        let inner = build!(env, g => ExploringStarts::new(g, common, step, first_visit, initial_value, starts, env_rng, agent));
+        let inner =
+            build!(env, g => ExploringStarts::new(g, common, step, first_visit, initial_value, starts, env_rng, agent));
         Ok(PyExploringStarts { inner })
     }
-
 }
 
 chapter_methods!(PyExploringStarts, a => &a.values.q, &a.values.counts);
@@ -378,7 +380,6 @@ impl PyOnPolicyControl {
         let inner = build!(env, g => OnPolicyControl::new(g, common, step, first_visit, initial_value, epsilon, env_rng, agent));
         Ok(PyOnPolicyControl { inner })
     }
-
 }
 
 chapter_methods!(PyOnPolicyControl, a => &a.values.q, &a.values.counts);

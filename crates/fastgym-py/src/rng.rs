@@ -98,7 +98,13 @@ impl PyGenerator {
 
     /// `choice(k, size=n)` or, with `p`, `choice(len(p), size=n, p=p)`.
     #[pyo3(signature = (k, n, p=None))]
-    fn choice<'py>(&mut self, py: Python<'py>, k: usize, n: usize, p: Option<Vec<f64>>) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    fn choice<'py>(
+        &mut self,
+        py: Python<'py>,
+        k: usize,
+        n: usize,
+        p: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
         if k == 0 {
             return Err(PyValueError::new_err("cannot choose from an empty population"));
         }

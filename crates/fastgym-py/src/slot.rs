@@ -132,7 +132,11 @@ macro_rules! rng_slot_methods {
             }
 
             /// Links a NumPy Generator as `np_random`, giving it the core's state.
-            fn link_generator(&mut self, py: pyo3::Python<'_>, generator: pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
+            fn link_generator(
+                &mut self,
+                py: pyo3::Python<'_>,
+                generator: pyo3::Bound<'_, pyo3::PyAny>,
+            ) -> pyo3::PyResult<()> {
                 self.slot.link_pushing(py, generator)
             }
 

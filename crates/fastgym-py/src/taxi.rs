@@ -40,7 +40,10 @@ fn build(args: Args) -> PyResult<Taxi> {
 
 fn check_state(state: i64) -> PyResult<u16> {
     if state < 0 || state as u64 >= N_STATES as u64 {
-        return Err(PyValueError::new_err(format!("state {state} is not a Taxi state: expected 0 to {}", N_STATES - 1)));
+        return Err(PyValueError::new_err(format!(
+            "state {state} is not a Taxi state: expected 0 to {}",
+            N_STATES - 1
+        )));
     }
     Ok(state as u16)
 }

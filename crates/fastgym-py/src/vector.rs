@@ -30,12 +30,14 @@ use fastgym_core::envs::{acrobot, blackjack, cartpole, cliff_walking, frozen_lak
 use fastgym_core::render::cartpole::cartpole_frame;
 use fastgym_core::render::taxi::Heading;
 use fastgym_core::rng::{Generator, SeedSequence};
-use fastgym_core::vector::{AutoresetMode, Batch, BatchError, Groups, Outputs, Row, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
+use fastgym_core::vector::{
+    AutoresetMode, Batch, BatchError, Groups, Outputs, Row, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO,
+};
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArray};
 use pyo3::exceptions::{PyOSError, PyOverflowError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::BoundObject;
 use pyo3::types::PyTuple;
+use pyo3::BoundObject;
 use std::mem::MaybeUninit;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -418,12 +420,18 @@ fn run<E: VecEnv + Clone + PartialEq + Send>(py: Python<'_>, g: &mut Groups<E>, 
 }
 
 /// What a step returns: `(obs, rewards, terminated, truncated)`.
-type StepArrays<'py> = (Bound<'py, PyAny>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
+type StepArrays<'py> =
+    (Bound<'py, PyAny>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
 
 /// [`run`] into fresh arrays that the step fills itself, each part of a parallel step its
 /// own rows (so no result crosses from a helper's core to be copied here); None where the
 /// observation is a tuple (Blackjack), whose arrays are built afterwards.
-fn run_out<'py, E>(py: Python<'py>, g: &mut Groups<E>, actions: &[E::Action], layout: ObsLayout) -> PyResult<Option<StepArrays<'py>>>
+fn run_out<'py, E>(
+    py: Python<'py>,
+    g: &mut Groups<E>,
+    actions: &[E::Action],
+    layout: ObsLayout,
+) -> PyResult<Option<StepArrays<'py>>>
 where
     E: VecEnv + Clone + PartialEq + Send,
     E::Obs: numpy::Element,
@@ -437,8 +445,12 @@ where
     // writes every element (through `MaybeUninit`) before they are returned, and a failed
     // step drops them unread.
     let (obs, rw, te, tr) = unsafe {
-        (PyArray1::<E::Obs>::new(py, [n * l], false), PyArray1::<f64>::new(py, [n], false),
-         PyArray1::<bool>::new(py, [n], false), PyArray1::<bool>::new(py, [n], false))
+        (
+            PyArray1::<E::Obs>::new(py, [n * l], false),
+            PyArray1::<f64>::new(py, [n], false),
+            PyArray1::<bool>::new(py, [n], false),
+            PyArray1::<bool>::new(py, [n], false),
+        )
     };
     {
         /// The uninitialised elements of a fresh array of `len` elements.
@@ -446,7 +458,12 @@ where
             std::slice::from_raw_parts_mut(a.data() as *mut MaybeUninit<T>, len)
         }
         let out = unsafe {
-            Outputs { obs: uninit(&obs, n * l), rewards: uninit(&rw, n), terminated: uninit(&te, n), truncated: uninit(&tr, n) }
+            Outputs {
+                obs: uninit(&obs, n * l),
+                rewards: uninit(&rw, n),
+                terminated: uninit(&te, n),
+                truncated: uninit(&tr, n),
+            }
         };
         let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| g.step_into(actions, out))));
         match r {
@@ -480,9 +497,8 @@ fn obs_out<'py, T: numpy::Element + Copy>(
         ObsLayout::Flat => Ok(PyArray1::from_slice(py, buf).into_any()),
         ObsLayout::Rows => Ok(PyArray1::from_slice(py, buf).reshape([n, len])?.into_any()),
         ObsLayout::Columns => {
-            let columns: Vec<Bound<'py, PyArray1<T>>> = (0..len)
-                .map(|k| PyArray1::from_iter(py, buf.chunks_exact(len).map(|row| row[k])))
-                .collect();
+            let columns: Vec<Bound<'py, PyArray1<T>>> =
+                (0..len).map(|k| PyArray1::from_iter(py, buf.chunks_exact(len).map(|row| row[k]))).collect();
             Ok(PyTuple::new(py, columns)?.into_any())
         }
     }
@@ -934,11 +950,7 @@ impl PyVecCore {
     /// Steps every sub-env; returns `(obs, rewards, terminated, truncated)`. Discrete envs
     /// take `n` integers; MountainCarContinuous and Pendulum an array of shape `(n, 1)`,
     /// row `i` going to sub-env `i` with the array's dtype (which decides the precision).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        actions: &Bound<'py, PyAny>,
-    ) -> PyResult<StepArrays<'py>> {
+    fn step<'py>(&mut self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<StepArrays<'py>> {
         let n = self.n;
         if self.any_pinned {
             fn check<E: Single>(g: &Groups<E>, pinned: &[Option<Extra>]) -> PyResult<()> {
@@ -1161,4 +1173,3 @@ impl PyVecCore {
         Ok(())
     }
 }
-

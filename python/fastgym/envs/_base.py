@@ -226,8 +226,6 @@ class CoreEnv(gym.Env):
 _HEADLESS_DRIVERS = ("dummy", "offscreen")
 
 
-
-
 def _unfuse(env: Any) -> None:
     """``env``'s ``step`` is being replaced: every fused step over it (``fastgym.wrappers``;
     a copy of the wrappers makes another) steps through Python from now on, so that the
@@ -277,9 +275,7 @@ class HumanWindow:
         try:
             import pygame
         except ImportError as e:
-            raise DependencyNotInstalled(
-                'render_mode="human" needs pygame: pip install "fastgym[human]"'
-            ) from e
+            raise DependencyNotInstalled('render_mode="human" needs pygame: pip install "fastgym[human]"') from e
         self.pygame = pygame
         advice = (
             "It needs a display: run it where DISPLAY (or WAYLAND_DISPLAY) is set, set "

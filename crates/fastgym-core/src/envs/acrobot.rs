@@ -178,7 +178,6 @@ pub fn check_uniform(low: f64, high: f64) -> Result<(), UniformError> {
     }
 }
 
-
 /// The most additions or subtractions [`wrap`] makes: far more than any state the
 /// dynamics reach from Gymnasium's starting states needs (about 10 s of Gymnasium's Python
 /// loop, a tenth of a second here).
@@ -439,7 +438,6 @@ pub fn np_sin_f32(x: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
 
     /// `m * 2^e` for an integer mantissa, exactly.
     fn hex(m: u32, e: i32) -> f32 {

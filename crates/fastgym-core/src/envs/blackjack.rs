@@ -14,8 +14,19 @@ use crate::rng::Generator;
 /// and four cards that count ten (10, jack, queen, king).
 pub const DECK: [u8; 13] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10, 10];
 /// The probability of each card value: 1/13 for 1..=9, 4/13 for 10.
-pub const CARD_PROBS: [f64; 11] =
-    [0.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 1.0 / 13.0, 4.0 / 13.0];
+pub const CARD_PROBS: [f64; 11] = [
+    0.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    1.0 / 13.0,
+    4.0 / 13.0,
+];
 /// The best total a hand can have without going bust.
 pub const BLACKJACK: u8 = 21;
 /// What an ace adds on top of its 1 when it is counted as 11.
@@ -166,14 +177,12 @@ pub enum StartError {
 impl std::fmt::Display for StartError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match *self {
-            StartError::PlayerSum { sum, usable: true } => write!(
-                f,
-                "no hand has a usable ace and sums to {sum}: with a usable ace the player's sum is 12 to 21"
-            ),
-            StartError::PlayerSum { sum, usable: false } => write!(
-                f,
-                "player sum {sum} without a usable ace is not a state to start from: expected 4 to 21"
-            ),
+            StartError::PlayerSum { sum, usable: true } => {
+                write!(f, "no hand has a usable ace and sums to {sum}: with a usable ace the player's sum is 12 to 21")
+            }
+            StartError::PlayerSum { sum, usable: false } => {
+                write!(f, "player sum {sum} without a usable ace is not a state to start from: expected 4 to 21")
+            }
             StartError::DealerCard(d) => write!(f, "dealer card {d} is not a card value: expected 1 (ace) to 10"),
         }
     }

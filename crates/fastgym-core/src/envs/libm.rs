@@ -47,7 +47,8 @@ mod tests {
     fn py_square_is_the_c_librarys_pow_bit_for_bit() {
         let mut rng = Generator::from_seed(11);
         let mut through_pow = 0;
-        let specials = [0.0, -0.0, 1.0, -1.0, 2.0, 0.5, 1e-101, 1e101, f64::MIN_POSITIVE, f64::MAX, f64::INFINITY, f64::NAN];
+        let specials =
+            [0.0, -0.0, 1.0, -1.0, 2.0, 0.5, 1e-101, 1e101, f64::MIN_POSITIVE, f64::MAX, f64::INFINITY, f64::NAN];
         for &x in &specials {
             let want = x.powf(std::hint::black_box(2.0));
             assert!(py_square(x).to_bits() == want.to_bits() || (want.is_nan() && py_square(x).is_nan()), "{x}");

@@ -18,15 +18,8 @@ use crate::rng::Generator;
 use crate::tabular::dp::{Entry, ModelError, TabularModel};
 
 /// The map Gymnasium draws and reads the walls from: `|` is a wall, `:` an opening.
-pub const MAP: [&str; 7] = [
-    "+---------+",
-    "|R: | : :G|",
-    "| : | : : |",
-    "| : : : : |",
-    "| | : | : |",
-    "|Y| : |B: |",
-    "+---------+",
-];
+pub const MAP: [&str; 7] =
+    ["+---------+", "|R: | : :G|", "| : | : : |", "| : : : : |", "| | : | : |", "|Y| : |B: |", "+---------+"];
 pub const N_ROWS: usize = 5;
 pub const N_COLS: usize = 5;
 pub const MAX_ROW: usize = N_ROWS - 1;
@@ -119,8 +112,7 @@ pub fn action_mask(state: usize) -> [i8; N_ACTIONS] {
     mask[EAST] = i8::from(col < MAX_COL && open_east(row, col));
     mask[WEST] = i8::from(col > 0 && open_west(row, col));
     mask[PICKUP] = i8::from(passenger < N_LOCS && LOCS[passenger] == (row, col));
-    mask[DROPOFF] =
-        i8::from(passenger == IN_TAXI && (LOCS[destination] == (row, col) || pad_at(row, col).is_some()));
+    mask[DROPOFF] = i8::from(passenger == IN_TAXI && (LOCS[destination] == (row, col) || pad_at(row, col).is_some()));
     mask
 }
 
@@ -156,8 +148,12 @@ pub enum ParamError {
 impl std::fmt::Display for ParamError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match *self {
-            ParamError::RainyProbability(p) => write!(f, "rainy_probability={p} is not a probability: expected a number in [0, 1]"),
-            ParamError::FickleProbability(p) => write!(f, "fickle_probability={p} is not a probability: expected a number in [0, 1]"),
+            ParamError::RainyProbability(p) => {
+                write!(f, "rainy_probability={p} is not a probability: expected a number in [0, 1]")
+            }
+            ParamError::FickleProbability(p) => {
+                write!(f, "fickle_probability={p} is not a probability: expected a number in [0, 1]")
+            }
         }
     }
 }
@@ -183,8 +179,11 @@ pub struct Branches {
 }
 
 impl Branches {
-    const EMPTY: Branches =
-        Branches { len: 0, probs: [0.0; MAX_BRANCHES], entries: [Branch { prob: 0.0, next: 0, reward: 0, terminated: false }; MAX_BRANCHES] };
+    const EMPTY: Branches = Branches {
+        len: 0,
+        probs: [0.0; MAX_BRANCHES],
+        entries: [Branch { prob: 0.0, next: 0, reward: 0, terminated: false }; MAX_BRANCHES],
+    };
 
     fn push(&mut self, prob: f64, next: usize, reward: i32, terminated: bool) {
         let i = self.len as usize;
@@ -351,11 +350,7 @@ impl Taxi {
         let (row0, col0, passenger0, destination0) = decode(state.s as usize);
         let (row, col, passenger, _) = decode(b.next as usize);
         let mut next = b.next as usize;
-        if self.params.fickle_passenger
-            && state.fickle_step
-            && passenger0 == IN_TAXI
-            && (row != row0 || col != col0)
-        {
+        if self.params.fickle_passenger && state.fickle_step && passenger0 == IN_TAXI && (row != row0 || col != col0) {
             state.fickle_step = false;
             // np_random.choice([d for d in range(4) if d != old destination])
             let k = rng.choice_index(N_DESTINATIONS - 1);
@@ -380,7 +375,12 @@ impl Taxi {
             self.transitions(s, a)
                 .as_slice()
                 .iter()
-                .map(|b| Entry { prob: b.prob, next: b.next as usize, reward: f64::from(b.reward), terminated: b.terminated })
+                .map(|b| Entry {
+                    prob: b.prob,
+                    next: b.next as usize,
+                    reward: f64::from(b.reward),
+                    terminated: b.terminated,
+                })
                 .collect()
         })
     }
@@ -404,7 +404,15 @@ fn dry_transitions(row: usize, col: usize, passenger: usize, destination: usize,
 }
 
 /// `_build_rainy_transitions`.
-fn rainy_transitions(p: &Params, row: usize, col: usize, passenger: usize, destination: usize, a: usize, out: &mut Branches) {
+fn rainy_transitions(
+    p: &Params,
+    row: usize,
+    col: usize,
+    passenger: usize,
+    destination: usize,
+    a: usize,
+    out: &mut Branches,
+) {
     let (mut new_row, mut new_col, mut new_passenger) = (row, col, passenger);
     let (mut left, mut right) = ((row, col), (row, col));
     let mut reward = STEP_REWARD;

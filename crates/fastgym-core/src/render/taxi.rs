@@ -307,7 +307,8 @@ mod tests {
         assert_eq!((empty.width, empty.height), (SCREEN_WIDTH, SCREEN_HEIGHT));
         let (x, y) = square_origin(2, 2);
         let paint = |c: &Canvas, color: Rgb| {
-            (0..CELL_SIZE.1).flat_map(|j| (0..CELL_SIZE.0).map(move |i| (i, j)))
+            (0..CELL_SIZE.1)
+                .flat_map(|j| (0..CELL_SIZE.0).map(move |i| (i, j)))
                 .filter(|&(i, j)| c.pixel((x + i) as usize, (y + j) as usize) == Some(color))
                 .count()
         };

@@ -22,10 +22,9 @@ impl std::fmt::Display for ChoiceError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ChoiceError::Empty => write!(f, "cannot choose from an empty population"),
-            ChoiceError::LengthMismatch { population, weights } => write!(
-                f,
-                "probabilities have {weights} entries but the population has {population}"
-            ),
+            ChoiceError::LengthMismatch { population, weights } => {
+                write!(f, "probabilities have {weights} entries but the population has {population}")
+            }
             ChoiceError::Negative(p) => write!(f, "probabilities must be non-negative, got {p}"),
             ChoiceError::NotFinite(p) => write!(f, "probabilities must be finite, got {p}"),
             ChoiceError::SumNotOne(s) => write!(f, "probabilities must sum to 1, they sum to {s}"),
@@ -169,7 +168,11 @@ impl Generator {
             n - 1
         } else {
             acc += weight(n - 1);
-            if acc / total > u { n - 1 } else { n }
+            if acc / total > u {
+                n - 1
+            } else {
+                n
+            }
         }
     }
 

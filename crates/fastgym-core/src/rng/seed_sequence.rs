@@ -143,10 +143,7 @@ impl SeedSequence {
 
     /// `generate_state(n_words, dtype=np.uint64)`: pairs of 32-bit words, low word first.
     pub fn generate_state_u64(&self, n_words: usize) -> Vec<u64> {
-        self.generate_state_u32(2 * n_words)
-            .chunks(2)
-            .map(|p| u64::from(p[0]) | (u64::from(p[1]) << 32))
-            .collect()
+        self.generate_state_u32(2 * n_words).chunks(2).map(|p| u64::from(p[0]) | (u64::from(p[1]) << 32)).collect()
     }
 }
 

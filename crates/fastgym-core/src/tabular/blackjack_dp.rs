@@ -28,8 +28,8 @@
 
 use super::argmax;
 use crate::envs::blackjack::{
-    self, obs_index, Blackjack, Hand, Rules, ACE_BONUS, BLACKJACK, CARD_PROBS, DEALER_STANDS_AT, HIT, N_ACTIONS,
-    N_OBS, STICK,
+    self, obs_index, Blackjack, Hand, Rules, ACE_BONUS, BLACKJACK, CARD_PROBS, DEALER_STANDS_AT, HIT, N_ACTIONS, N_OBS,
+    STICK,
 };
 
 /// The smallest and largest dealer face-up card (ace counts 1).
@@ -381,8 +381,11 @@ mod tests {
     use crate::envs::blackjack::{obs_from_index, N_OBS};
     use crate::rng::Generator;
 
-    const ALL_RULES: [Rules; 3] =
-        [Rules { natural: false, sab: false }, Rules { natural: true, sab: false }, Rules { natural: false, sab: true }];
+    const ALL_RULES: [Rules; 3] = [
+        Rules { natural: false, sab: false },
+        Rules { natural: true, sab: false },
+        Rules { natural: false, sab: true },
+    ];
 
     #[test]
     fn dealer_outcomes_sum_to_one() {
@@ -585,7 +588,11 @@ mod tests {
             assert!((mean - exact).abs() < 4.0 * se, "{rules:?} stick at 20: {mean} ± {se} vs {exact}");
             let best = optimal(rules);
             let (mean, se) = simulate(rules, &best.policy, n / 2, 200 + k as u128);
-            assert!((mean - best.start_value).abs() < 4.0 * se, "{rules:?} optimal: {mean} ± {se} vs {}", best.start_value);
+            assert!(
+                (mean - best.start_value).abs() < 4.0 * se,
+                "{rules:?} optimal: {mean} ± {se} vs {}",
+                best.start_value
+            );
         }
     }
 }

@@ -35,12 +35,38 @@ pub enum ModelError {
     NoStates,
     NoActions,
     /// `offsets` does not describe `n_states * n_actions` lists of `entries`.
-    Layout { expected_offsets: usize, offsets: usize },
-    Empty { state: usize, action: usize },
-    Probability { state: usize, action: usize, index: usize, prob: f64 },
-    Sum { state: usize, action: usize, sum: f64 },
-    NextState { state: usize, action: usize, index: usize, next: usize, n_states: usize },
-    Reward { state: usize, action: usize, index: usize, reward: f64 },
+    Layout {
+        expected_offsets: usize,
+        offsets: usize,
+    },
+    Empty {
+        state: usize,
+        action: usize,
+    },
+    Probability {
+        state: usize,
+        action: usize,
+        index: usize,
+        prob: f64,
+    },
+    Sum {
+        state: usize,
+        action: usize,
+        sum: f64,
+    },
+    NextState {
+        state: usize,
+        action: usize,
+        index: usize,
+        next: usize,
+        n_states: usize,
+    },
+    Reward {
+        state: usize,
+        action: usize,
+        index: usize,
+        reward: f64,
+    },
 }
 
 impl std::fmt::Display for ModelError {
@@ -49,7 +75,10 @@ impl std::fmt::Display for ModelError {
             ModelError::NoStates => write!(f, "the model has no states"),
             ModelError::NoActions => write!(f, "the model has no actions"),
             ModelError::Layout { expected_offsets, offsets } => {
-                write!(f, "the model's offsets have {offsets} entries, expected {expected_offsets} (states * actions + 1)")
+                write!(
+                    f,
+                    "the model's offsets have {offsets} entries, expected {expected_offsets} (states * actions + 1)"
+                )
             }
             ModelError::Empty { state, action } => {
                 write!(f, "P[{state}][{action}] is empty: each action needs at least one (prob, next_state, reward, terminated)")
@@ -58,10 +87,9 @@ impl std::fmt::Display for ModelError {
                 f,
                 "P[{state}][{action}][{index}]: probability {prob} is not a probability (expected a finite number >= 0)"
             ),
-            ModelError::Sum { state, action, sum } => write!(
-                f,
-                "P[{state}][{action}]: probabilities sum to {sum}, not 1 (within {PROB_SUM_TOLERANCE:e})"
-            ),
+            ModelError::Sum { state, action, sum } => {
+                write!(f, "P[{state}][{action}]: probabilities sum to {sum}, not 1 (within {PROB_SUM_TOLERANCE:e})")
+            }
             ModelError::NextState { state, action, index, next, n_states } => write!(
                 f,
                 "P[{state}][{action}][{index}]: next state {next} is not a state (expected 0 to {})",
@@ -90,7 +118,12 @@ impl TabularModel {
     /// A model from its lists laid end to end, checked: every list non-empty, every
     /// probability finite and non-negative, each list's summing to 1 within
     /// [`PROB_SUM_TOLERANCE`], every next state a state, every reward finite.
-    pub fn new(n_states: usize, n_actions: usize, offsets: Vec<usize>, entries: Vec<Entry>) -> Result<Self, ModelError> {
+    pub fn new(
+        n_states: usize,
+        n_actions: usize,
+        offsets: Vec<usize>,
+        entries: Vec<Entry>,
+    ) -> Result<Self, ModelError> {
         if n_states == 0 {
             return Err(ModelError::NoStates);
         }
@@ -134,7 +167,11 @@ impl TabularModel {
     }
 
     /// A model from `entries(s, a)`, the list `P[s][a]`, checked as [`TabularModel::new`].
-    pub fn from_fn(n_states: usize, n_actions: usize, mut entries: impl FnMut(usize, usize) -> Vec<Entry>) -> Result<Self, ModelError> {
+    pub fn from_fn(
+        n_states: usize,
+        n_actions: usize,
+        mut entries: impl FnMut(usize, usize) -> Vec<Entry>,
+    ) -> Result<Self, ModelError> {
         let mut offsets = Vec::with_capacity(n_states * n_actions + 1);
         let mut all = Vec::new();
         offsets.push(0);
@@ -201,11 +238,19 @@ pub enum SolveError {
     Gamma(f64),
     Theta(f64),
     /// A policy table that is not `n_states * n_actions` long.
-    PolicyShape { expected: usize, got: usize },
+    PolicyShape {
+        expected: usize,
+        got: usize,
+    },
     /// A row of a policy table that is not a probability distribution.
-    PolicyRow { state: usize, detail: String },
+    PolicyRow {
+        state: usize,
+        detail: String,
+    },
     /// The values stopped being finite numbers.
-    Diverged { sweeps: u64 },
+    Diverged {
+        sweeps: u64,
+    },
 }
 
 impl std::fmt::Display for SolveError {
@@ -265,7 +310,15 @@ pub fn greedy(q: &[f64], n_actions: usize) -> Vec<usize> {
     q.chunks(n_actions).map(argmax).collect()
 }
 
-fn finish(model: &TabularModel, v: Vec<f64>, gamma: f64, iterations: u64, sweeps: u64, converged: bool, delta: f64) -> Solution {
+fn finish(
+    model: &TabularModel,
+    v: Vec<f64>,
+    gamma: f64,
+    iterations: u64,
+    sweeps: u64,
+    converged: bool,
+    delta: f64,
+) -> Solution {
     let q = model.q_from_v(&v, gamma);
     let policy = greedy(&q, model.n_actions);
     Solution { v, q, policy, iterations, sweeps, converged, delta }
@@ -313,7 +366,10 @@ pub fn check_policy(model: &TabularModel, policy: &[f64]) -> Result<(), SolveErr
     }
     for (state, row) in policy.chunks(na).enumerate() {
         if let Some(p) = row.iter().find(|p| !(p.is_finite() && **p >= 0.0)) {
-            return Err(SolveError::PolicyRow { state, detail: format!("probability {p} is not a finite number >= 0") });
+            return Err(SolveError::PolicyRow {
+                state,
+                detail: format!("probability {p} is not a finite number >= 0"),
+            });
         }
         let sum: f64 = row.iter().sum();
         if (sum - 1.0).abs() > PROB_SUM_TOLERANCE {
@@ -607,7 +663,9 @@ mod tests {
 
     #[test]
     fn diverging_values_are_an_error() {
-        let m = TabularModel::from_fn(1, 1, |_, _| vec![Entry { prob: 1.0, next: 0, reward: 1e308, terminated: false }]).unwrap();
+        let m =
+            TabularModel::from_fn(1, 1, |_, _| vec![Entry { prob: 1.0, next: 0, reward: 1e308, terminated: false }])
+                .unwrap();
         assert!(matches!(value_iteration(&m, &settings(1.0)), Err(SolveError::Diverged { .. })));
     }
 }

@@ -124,7 +124,14 @@ pub struct McPrediction<E: DiscreteEnv> {
 }
 
 impl<E: DiscreteEnv> McPrediction<E> {
-    pub fn new(env: E, policy: Policy, common: Common, first_visit: bool, env_rng: Generator, agent_rng: Generator) -> Self {
+    pub fn new(
+        env: E,
+        policy: Policy,
+        common: Common,
+        first_visit: bool,
+        env_rng: Generator,
+        agent_rng: Generator,
+    ) -> Self {
         let size = env.n_obs() * env.n_actions();
         let n_obs = env.n_obs();
         McPrediction {
@@ -264,9 +271,17 @@ pub enum McError {
     Epsilon(f64),
     InitialValue(f64),
     /// A table given for every observation has the wrong length.
-    TableLength { what: &'static str, expected: usize, got: usize },
+    TableLength {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
     /// A row of probabilities is not a distribution.
-    Probabilities { what: &'static str, obs: usize, reason: String },
+    Probabilities {
+        what: &'static str,
+        obs: usize,
+        reason: String,
+    },
     NoStartStates,
     /// An observation index the env cannot start an episode from.
     Start(usize),
@@ -290,7 +305,10 @@ impl std::fmt::Display for McError {
             McError::NoStartStates => write!(f, "exploring starts need at least one start state"),
             McError::Start(obs) => write!(f, "observation index {obs} is not a state an episode can start from"),
             McError::LearningBehavior => {
-                write!(f, "the value of one state is estimated under a fixed behaviour policy, not an epsilon-greedy one")
+                write!(
+                    f,
+                    "the value of one state is estimated under a fixed behaviour policy, not an epsilon-greedy one"
+                )
             }
         }
     }
@@ -327,7 +345,12 @@ fn check_epsilon(e: f64) -> Result<(), McError> {
 
 /// Checks a table of `n_obs` rows of `n_actions` probabilities: finite, non-negative, each
 /// row summing to 1 within [`PROB_TOLERANCE`].
-pub fn check_probability_table(what: &'static str, table: &[f64], n_obs: usize, n_actions: usize) -> Result<(), McError> {
+pub fn check_probability_table(
+    what: &'static str,
+    table: &[f64],
+    n_obs: usize,
+    n_actions: usize,
+) -> Result<(), McError> {
     let expected = n_obs * n_actions;
     if table.len() != expected {
         return Err(McError::TableLength { what, expected, got: table.len() });
@@ -1057,16 +1080,23 @@ mod tests {
     use super::*;
 
     fn stick_at_20() -> Policy {
-        Policy::Table(
-            (0..blackjack::N_OBS).map(|i| if blackjack::obs_from_index(i).0 >= 20 { 0 } else { 1 }).collect(),
-        )
+        Policy::Table((0..blackjack::N_OBS).map(|i| if blackjack::obs_from_index(i).0 >= 20 { 0 } else { 1 }).collect())
     }
 
     #[test]
     fn chunked_runs_equal_one_run() {
         let common = Common { gamma: 1.0, max_steps: None };
         let mk = || {
-            ConstantAlphaControl::new(Blackjack::default(), common, 0.01, 1.0, 0.9999, 0.05, Generator::from_seed(1), Generator::from_seed(2))
+            ConstantAlphaControl::new(
+                Blackjack::default(),
+                common,
+                0.01,
+                1.0,
+                0.9999,
+                0.05,
+                Generator::from_seed(1),
+                Generator::from_seed(2),
+            )
         };
         let mut a = mk();
         a.run(5000);
@@ -1081,7 +1111,14 @@ mod tests {
     #[test]
     fn prediction_of_stick_at_20_is_a_sample_average_in_range() {
         let common = Common { gamma: 1.0, max_steps: None };
-        let mut p = McPrediction::new(Blackjack::default(), stick_at_20(), common, false, Generator::from_seed(3), Generator::from_seed(4));
+        let mut p = McPrediction::new(
+            Blackjack::default(),
+            stick_at_20(),
+            common,
+            false,
+            Generator::from_seed(3),
+            Generator::from_seed(4),
+        );
         p.run(20_000);
         let q = p.q();
         assert!(q.iter().all(|v| (-1.0..=1.0).contains(v)));
@@ -1094,7 +1131,13 @@ mod tests {
 
     #[test]
     fn the_precomputed_epsilon_greedy_choice_is_the_lectures() {
-        for (epsilon, q) in [(0.1, vec![0.0, 1.0]), (0.3, vec![2.0, 1.0, 0.5]), (1.0, vec![0.0; 4]), (0.0, vec![0.0, 3.0]), (0.7, vec![1.0, 2.0, 3.0, 4.0, 5.0])] {
+        for (epsilon, q) in [
+            (0.1, vec![0.0, 1.0]),
+            (0.3, vec![2.0, 1.0, 0.5]),
+            (1.0, vec![0.0; 4]),
+            (0.0, vec![0.0, 3.0]),
+            (0.7, vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+        ] {
             let table = EpsilonGreedy::new(epsilon, q.len());
             let (mut a, mut b) = (Generator::from_seed(21), Generator::from_seed(21));
             for _ in 0..20_000 {
@@ -1204,8 +1247,20 @@ mod tests {
         let value = |seed| {
             let (e, g) = rngs(seed);
             let start = blackjack::obs_index(13, 2, true);
-            OffPolicyStateValue::new(SAB, common(), start, blackjack_dp::stick_at(20), Behavior::Uniform, Weighting::Weighted, true, 0.0, None, e, g)
-                .unwrap()
+            OffPolicyStateValue::new(
+                SAB,
+                common(),
+                start,
+                blackjack_dp::stick_at(20),
+                Behavior::Uniform,
+                Weighting::Weighted,
+                true,
+                0.0,
+                None,
+                e,
+                g,
+            )
+            .unwrap()
         };
         let (mut a, mut b) = (value(5), value(5));
         a.run(3_000);
@@ -1221,10 +1276,8 @@ mod tests {
         let mut algo = OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, 0.0, 0.1, e, a).unwrap();
         algo.run(300_000);
         let best = blackjack_dp::optimal(SAB.rules);
-        let agree = book_states()
-            .iter()
-            .filter(|&&o| argmax(&algo.values.q[o * 2..o * 2 + 2]) == best.policy[o])
-            .count();
+        let agree =
+            book_states().iter().filter(|&&o| argmax(&algo.values.q[o * 2..o * 2 + 2]) == best.policy[o]).count();
         assert!(agree >= 170, "{agree} of 200");
     }
 
@@ -1262,12 +1315,19 @@ mod tests {
         for weighting in [Weighting::Weighted, Weighting::Ordinary(StepSize::SampleAverage)] {
             let (e, a) = rngs(8);
             let target = Target::Probs(blackjack_dp::stick_at(20));
-            let mut algo = OffPolicyMc::new(SAB, common(), target, Behavior::Uniform, weighting, false, 0.0, e, a).unwrap();
+            let mut algo =
+                OffPolicyMc::new(SAB, common(), target, Behavior::Uniform, weighting, false, 0.0, e, a).unwrap();
             algo.run(300_000);
             // Pairs seen often: sticking on 20 against a 10, hitting 15 against a 7.
             for (s, d, u, act) in [(20, 10, false, 0), (15, 7, false, 1)] {
                 let k = blackjack::obs_index(s, d, u) * 2 + act;
-                assert!((algo.q[k] - exact.q[k]).abs() < 0.05, "{weighting:?} {:?}: {} vs {}", (s, d, u, act), algo.q[k], exact.q[k]);
+                assert!(
+                    (algo.q[k] - exact.q[k]).abs() < 0.05,
+                    "{weighting:?} {:?}: {} vs {}",
+                    (s, d, u, act),
+                    algo.q[k],
+                    exact.q[k]
+                );
             }
         }
     }
@@ -1296,8 +1356,18 @@ mod tests {
         let best = blackjack_dp::optimal(SAB.rules);
         for behavior in [Behavior::EpsilonGreedy(EpsilonGreedy::new(0.3, 2)), Behavior::Uniform] {
             let (e, a) = rngs(10);
-            let mut algo =
-                OffPolicyMc::new(SAB, common(), Target::Greedy, behavior.clone(), Weighting::Weighted, false, 0.0, e, a).unwrap();
+            let mut algo = OffPolicyMc::new(
+                SAB,
+                common(),
+                Target::Greedy,
+                behavior.clone(),
+                Weighting::Weighted,
+                false,
+                0.0,
+                e,
+                a,
+            )
+            .unwrap();
             algo.run(300_000);
             let agree = book_states().iter().filter(|&&o| argmax(&algo.q[o * 2..o * 2 + 2]) == best.policy[o]).count();
             assert!(agree >= 170, "{behavior:?}: {agree} of 200");
@@ -1309,8 +1379,20 @@ mod tests {
         let iv = InfiniteVariance;
         let left = vec![1.0, 0.0, 1.0, 0.0];
         let (e, a) = rngs(11);
-        let mut w = OffPolicyStateValue::new(iv, common(), 0, left.clone(), Behavior::Uniform, Weighting::Weighted, true, 0.0, None, e, a)
-            .unwrap();
+        let mut w = OffPolicyStateValue::new(
+            iv,
+            common(),
+            0,
+            left.clone(),
+            Behavior::Uniform,
+            Weighting::Weighted,
+            true,
+            0.0,
+            None,
+            e,
+            a,
+        )
+        .unwrap();
         w.run(2_000);
         let first = w.trajectory.iter().position(|&v| v != 0.0).unwrap();
         assert!(w.trajectory[first..].iter().all(|&v| v == 1.0));
@@ -1359,7 +1441,18 @@ mod tests {
         ));
         let mut skewed = blackjack_dp::stick_at(20);
         skewed[7] = 0.7;
-        let err = OffPolicyMc::new(SAB, common(), Target::Greedy, Behavior::Probs(skewed), Weighting::Weighted, false, 0.0, e, a).err();
+        let err = OffPolicyMc::new(
+            SAB,
+            common(),
+            Target::Greedy,
+            Behavior::Probs(skewed),
+            Weighting::Weighted,
+            false,
+            0.0,
+            e,
+            a,
+        )
+        .err();
         assert!(matches!(err, Some(McError::Probabilities { obs: 3, .. })), "{err:?}");
         assert!(OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, f64::NAN, 0.1, e, a).is_err());
         assert!(OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, 0.0, 1.1, e, a).is_err());

@@ -260,7 +260,8 @@ impl<E: DiscreteEnv> TdControl<E> {
                 None => {
                     let state = self.env.reset(&mut self.env_rng);
                     let obs = self.env.obs_index(&state);
-                    let action = self.policy.act(&self.q[obs * n_actions..(obs + 1) * n_actions], &mut self.agent_rng).0;
+                    let action =
+                        self.policy.act(&self.q[obs * n_actions..(obs + 1) * n_actions], &mut self.agent_rng).0;
                     Ongoing { state, obs, action, ret: 0.0, len: 0 }
                 }
             };
@@ -353,7 +354,10 @@ impl Policy {
     pub fn check(&self, n_obs: usize, n_actions: usize) -> Result<(), TdError> {
         let Policy::Rows(rows) = self else { return Ok(()) };
         if rows.len() != n_obs {
-            return Err(TdError::Policy(format!("the policy needs a row for each of the {n_obs} observations, got {}", rows.len())));
+            return Err(TdError::Policy(format!(
+                "the policy needs a row for each of the {n_obs} observations, got {}",
+                rows.len()
+            )));
         }
         for (obs, row) in rows.iter().enumerate() {
             match row {
@@ -372,7 +376,9 @@ impl Policy {
                         )));
                     }
                     if let Some(bad) = p.iter().find(|x| !x.is_finite() || **x < 0.0) {
-                        return Err(TdError::Policy(format!("the policy at observation {obs}: {bad} is not a probability")));
+                        return Err(TdError::Policy(format!(
+                            "the policy at observation {obs}: {bad} is not a probability"
+                        )));
                     }
                     let total: f64 = p.iter().sum();
                     if (total - 1.0).abs() > PROB_TOLERANCE {
@@ -417,7 +423,13 @@ pub struct TdPrediction<E: DiscreteEnv> {
 }
 
 impl<E: DiscreteEnv> TdPrediction<E> {
-    pub fn new(env: E, policy: Policy, settings: Settings, env_rng: Generator, agent_rng: Generator) -> Result<Self, TdError> {
+    pub fn new(
+        env: E,
+        policy: Policy,
+        settings: Settings,
+        env_rng: Generator,
+        agent_rng: Generator,
+    ) -> Result<Self, TdError> {
         settings.check()?;
         check_env(&env)?;
         policy.check(env.n_obs(), env.n_actions())?;
@@ -553,7 +565,14 @@ mod tests {
             assert_eq!((one.episodes, one.steps), (cut.episodes, cut.steps));
             assert_eq!(one.curves.lengths.iter().sum::<u64>(), one.steps);
         }
-        let mut one = TdPrediction::new(lake(true), Policy::Uniform, settings(0.05, 1.0, Some(100)), Generator::from_seed(2), Generator::from_seed(3)).unwrap();
+        let mut one = TdPrediction::new(
+            lake(true),
+            Policy::Uniform,
+            settings(0.05, 1.0, Some(100)),
+            Generator::from_seed(2),
+            Generator::from_seed(3),
+        )
+        .unwrap();
         let mut cut = one.clone();
         one.run(500);
         cut.run(123);
@@ -579,7 +598,12 @@ mod tests {
         let model = algo.env.model().clone();
         let (mut s, mut steps) = (0usize, 0);
         loop {
-            assert!((algo.q[s * 4 + policy[s]] - best.v[s]).abs() < 1e-9, "state {s}: {} vs {}", algo.q[s * 4 + policy[s]], best.v[s]);
+            assert!(
+                (algo.q[s * 4 + policy[s]] - best.v[s]).abs() < 1e-9,
+                "state {s}: {} vs {}",
+                algo.q[s * 4 + policy[s]],
+                best.v[s]
+            );
             let b = model.branches(s, policy[s])[0];
             if b.terminated {
                 assert_eq!((b.reward, steps), (1.0, 5));
@@ -628,7 +652,10 @@ mod tests {
             assert_eq!(path.last(), Some(&cliff_walking::GOAL), "{method:?}: {path:?}");
             // It keeps a row between itself and the cliff until the last column.
             let edge_row = cliff_walking::CLIFF_ROW - 1;
-            let beside = |p: usize| p / cliff_walking::N_COLS == edge_row && cliff_walking::CLIFF_COLS.contains(&(p % cliff_walking::N_COLS));
+            let beside = |p: usize| {
+                p / cliff_walking::N_COLS == edge_row
+                    && cliff_walking::CLIFF_COLS.contains(&(p % cliff_walking::N_COLS))
+            };
             assert!(!path.iter().any(|&p| beside(p)), "{method:?}: {path:?}");
         }
         // Example 6.6: with epsilon 0.1 and alpha 0.5, SARSA's online rewards beat Q-learning's.
@@ -681,9 +708,17 @@ mod tests {
         let env = lake(false);
         let model = lake_model(&env);
         let uniform = vec![0.25; 16 * 4];
-        let exact = dp::policy_evaluation(&model, &uniform, &dp::Settings { gamma: 0.9, theta: 1e-12, max_sweeps: 100_000 }).unwrap();
-        let mut algo =
-            TdPrediction::new(env, Policy::Uniform, settings(0.001, 0.9, None), Generator::from_seed(8), Generator::from_seed(9)).unwrap();
+        let exact =
+            dp::policy_evaluation(&model, &uniform, &dp::Settings { gamma: 0.9, theta: 1e-12, max_sweeps: 100_000 })
+                .unwrap();
+        let mut algo = TdPrediction::new(
+            env,
+            Policy::Uniform,
+            settings(0.001, 0.9, None),
+            Generator::from_seed(8),
+            Generator::from_seed(9),
+        )
+        .unwrap();
         algo.run(500_000);
         for s in 0..16 {
             assert!((algo.v[s] - exact.v[s]).abs() < 0.01, "state {s}: {} vs {}", algo.v[s], exact.v[s]);
@@ -692,8 +727,14 @@ mod tests {
         // nothing from the agent.
         let path = [(0, 1), (4, 1), (8, 2), (9, 2), (10, 1), (14, 2)];
         let rows = (0..16).map(|s| Row::Action(path.iter().find(|p| p.0 == s).map_or(0, |p| p.1))).collect();
-        let mut fixed =
-            TdPrediction::new(lake(false), Policy::Rows(rows), settings(0.5, 1.0, None), Generator::from_seed(8), Generator::from_seed(9)).unwrap();
+        let mut fixed = TdPrediction::new(
+            lake(false),
+            Policy::Rows(rows),
+            settings(0.5, 1.0, None),
+            Generator::from_seed(8),
+            Generator::from_seed(9),
+        )
+        .unwrap();
         fixed.run(200);
         assert_eq!(fixed.agent_rng, Generator::from_seed(9));
         assert!((fixed.v[0] - 1.0).abs() < 1e-9);

@@ -276,7 +276,6 @@ pub fn globalize(e: BatchError, members: &[usize]) -> BatchError {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

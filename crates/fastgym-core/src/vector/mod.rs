@@ -198,7 +198,10 @@ impl<'a, E: VecEnv> Outputs<'a, E> {
     }
 
     fn len_ok(&self, n: usize) -> bool {
-        self.obs.len() == n * E::OBS_LEN && self.rewards.len() == n && self.terminated.len() == n && self.truncated.len() == n
+        self.obs.len() == n * E::OBS_LEN
+            && self.rewards.len() == n
+            && self.terminated.len() == n
+            && self.truncated.len() == n
     }
 }
 
@@ -301,13 +304,22 @@ impl<E: VecEnv> Batch<E> {
 
     /// [`Batch::step_in`] that also writes the observations, rewards and flags into `out`
     /// (every row of it, once the step succeeds).
-    pub fn step_into(&mut self, actions: &[E::Action], pool: &Pool, out: Option<Outputs<'_, E>>) -> Result<(), BatchError> {
+    pub fn step_into(
+        &mut self,
+        actions: &[E::Action],
+        pool: &Pool,
+        out: Option<Outputs<'_, E>>,
+    ) -> Result<(), BatchError> {
         let n = self.len();
         if actions.len() != n {
             return Err(BatchError::Length { what: "actions", expected: n, got: actions.len() });
         }
         if out.as_ref().is_some_and(|o| !o.len_ok(n)) {
-            return Err(BatchError::Length { what: "outputs", expected: n, got: out.as_ref().map_or(0, |o| o.rewards.len()) });
+            return Err(BatchError::Length {
+                what: "outputs",
+                expected: n,
+                got: out.as_ref().map_or(0, |o| o.rewards.len()),
+            });
         }
         if self.unstarted > 0 || self.ended > 0 {
             for (index, s) in self.slots.iter().enumerate() {
@@ -333,7 +345,8 @@ impl<E: VecEnv> Batch<E> {
         // that core's cache) from one step to the next.
         let parts = threads.min(n / MIN_CHUNK).clamp(1, pool::MAX_PARTS);
         let chunk = n.div_ceil(parts).next_multiple_of(BLOCK);
-        let pieces: Vec<Mutex<Option<Rows<'_, E>>>> = rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();
+        let pieces: Vec<Mutex<Option<Rows<'_, E>>>> =
+            rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();
         let ended = AtomicUsize::new(0);
         pool.run(pieces.len(), &|i| {
             let rows = pieces[i].lock().unwrap_or_else(|e| e.into_inner()).take();
@@ -605,7 +618,10 @@ mod tests {
                 batches[1].ended += ended1;
                 let [p, q] = &batches[..] else { unreachable!() };
                 let show = |b: &Batch<E>| {
-                    format!("{:?} {:?} {:?} {:?} {:?} {:?}", b.obs, b.rewards, b.terminated, b.truncated, b.infos, b.final_obs)
+                    format!(
+                        "{:?} {:?} {:?} {:?} {:?} {:?}",
+                        b.obs, b.rewards, b.terminated, b.truncated, b.infos, b.final_obs
+                    )
                 };
                 assert_eq!(show(p), show(q), "{mode:?}, step {step}");
                 if mode == AutoresetMode::Disabled {

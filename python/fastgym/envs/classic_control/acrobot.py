@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
@@ -13,6 +12,7 @@ from numpy import pi
 from fastgym import _core
 from fastgym.envs._base import TunableEnv, read_only
 from fastgym.error import ResetNeeded
+
 
 class AcrobotEnv(TunableEnv):
     """
@@ -157,9 +157,7 @@ class AcrobotEnv(TunableEnv):
 
     def __init__(self, render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.render_mode = render_mode
         self.isopen = True
         high = np.array([1.0, 1.0, 1.0, 1.0, self.MAX_VEL_1, self.MAX_VEL_2], dtype=np.float32)
@@ -223,9 +221,7 @@ class AcrobotEnv(TunableEnv):
             return
         array = np.asarray(value)
         if array.shape != (4,) or array.dtype.kind not in "fiu":
-            raise ValueError(
-                f"state={value!r}: expected 4 numbers [theta1, theta2, dtheta1, dtheta2]"
-            )
+            raise ValueError(f"state={value!r}: expected 4 numbers [theta1, theta2, dtheta1, dtheta2]")
         self._core.set_state([float(v) for v in array.astype(np.float64)], array.dtype == np.float32)
 
     def _get_ob(self) -> np.ndarray:

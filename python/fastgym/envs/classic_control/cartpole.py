@@ -197,7 +197,6 @@ class CartPoleEnv(CoreEnv):
             self.render()
         return obs, {}
 
-
     def close(self) -> None:
         super().close()
         self.isopen = False

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.classic_control.utils import verify_number_and_cast
@@ -16,6 +15,7 @@ from fastgym.error import ResetNeeded
 #: Default half-widths of the starting angle's and velocity's uniform draws.
 DEFAULT_X = np.pi
 DEFAULT_Y = 1.0
+
 
 class PendulumEnv(TunableEnv):
     """
@@ -106,9 +106,7 @@ class PendulumEnv(TunableEnv):
 
     def __init__(self, render_mode: str | None = None, g: float = 10.0):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.max_speed = 8
         self.max_torque = 2.0
         self.dt = 0.05

@@ -116,9 +116,7 @@ class BlackjackEnv(CoreEnv):
 
     def __init__(self, render_mode: str | None = None, natural: bool = False, sab: bool = False):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.action_space = spaces.Discrete(2)
         self.observation_space = spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2)))
         self.natural = bool(natural)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from gymnasium import logger, spaces
+from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import fixed_size
@@ -91,9 +91,7 @@ class CliffWalkingEnv(ModelEnv):
 
     def __init__(self, render_mode: str | None = None, is_slippery: bool = False):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.shape = (4, 12)
         self.start_state_index = np.int64(36)
         self.nS = np.int64(48)
@@ -118,7 +116,6 @@ class CliffWalkingEnv(ModelEnv):
         if self.render_mode == "human":
             self.render()
         return s, {"prob": 1}
-
 
 
 __all__ = ["CliffWalkingEnv", "UP", "RIGHT", "DOWN", "LEFT"]

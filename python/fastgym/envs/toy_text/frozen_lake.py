@@ -5,7 +5,6 @@ from __future__ import annotations
 import numbers
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
@@ -177,9 +176,7 @@ class FrozenLakeEnv(ModelEnv):
         reward_schedule: tuple[int, int, int] = (1, 0, 0),
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         if desc is None and map_name is None:
             rows = generate_random_map()
         elif desc is None:
@@ -213,7 +210,6 @@ class FrozenLakeEnv(ModelEnv):
         if self.render_mode == "human":
             self.render()
         return s, {"prob": 1}
-
 
 
 __all__ = ["FrozenLakeEnv", "generate_random_map", "MAPS", "LEFT", "DOWN", "RIGHT", "UP"]

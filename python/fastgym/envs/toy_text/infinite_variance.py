@@ -99,9 +99,7 @@ class InfiniteVarianceEnv(CoreEnv):
 
     def __init__(self, render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.action_space = spaces.Discrete(2)
         self.observation_space = spaces.Discrete(2)
         self.render_mode = render_mode

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numbers
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
@@ -164,9 +163,7 @@ class TaxiEnv(ModelEnv):
         fickle_probability: float = 0.3,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None"
-            )
+            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
         self.is_rainy = _flag(is_rainy, "is_rainy")
         self.fickle_passenger = _flag(fickle_passenger, "fickle_passenger")
         self.rainy_probability = _probability(rainy_probability, "rainy_probability")
@@ -228,7 +225,6 @@ class TaxiEnv(ModelEnv):
     def action_mask(self, state: int) -> np.ndarray:
         """An ``int8`` array of 6: 1 for each action that changes ``state``."""
         return self._core.action_mask(int(state))
-
 
 
 __all__ = ["TaxiEnv", "MAP", "SOUTH", "NORTH", "EAST", "WEST", "PICKUP", "DROPOFF"]
