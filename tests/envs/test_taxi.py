@@ -1,10 +1,8 @@
-"""Taxi-v4: fastgym's env against Gymnasium's, bit for bit, and its Python face."""
-
-import copy
-import pickle
-import warnings
+"""Taxi-v4: what is particular to fastgym's Taxi against Gymnasium's (the checks every env gets
+are in test_every_env.py)."""
 
 import gymnasium as gym
+import harness as h
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -12,7 +10,7 @@ from gymnasium.utils.env_checker import check_env
 import fastgym
 from fastgym import dp
 from fastgym.envs.toy_text.taxi import TaxiEnv
-from fastgym.error import BadKeyword, InvalidAction, ResetNeeded, UnknownEnv
+from fastgym.error import BadKeyword, ResetNeeded, UnknownEnv
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*Taxi-v3 is out of date:DeprecationWarning")
 
@@ -28,48 +26,20 @@ VARIANTS = [
 ]
 
 
-def _rng_state(env):
-    return env.unwrapped.np_random.bit_generator.state
+def masked_policy(rng, masked):
+    """Random actions; with ``masked``, nine in ten of them among those the info's action mask
+    allows."""
+
+    def policy(obs, t, info):
+        if masked and info["action_mask"].any() and rng.random() < 0.9:
+            return int(rng.choice(np.flatnonzero(info["action_mask"])))
+        return int(rng.integers(6))
+
+    return policy
 
 
-def assert_same_info(i1, i2, where):
-    assert i1.keys() == i2.keys() == {"prob", "action_mask"}, where
-    assert i1["prob"] == i2["prob"] and type(i1["prob"]) is type(i2["prob"]) is float, (where, i1, i2)
-    m1, m2 = i1["action_mask"], i2["action_mask"]
-    assert m1.dtype == m2.dtype == np.int8 and m1.shape == (6,) and np.array_equal(m1, m2), (where, m1, m2)
-
-
-def assert_same_step(r1, r2, where):
-    assert r1[0] == r2[0] and type(r1[0]) is type(r2[0]) is int, (where, r1, r2)
-    assert r1[1] == r2[1] and type(r1[1]) is type(r2[1]) is int, (where, r1, r2)
-    assert r1[2:4] == r2[2:4] and all(type(x) is bool for x in r1[2:4]), (where, r1, r2)
-    assert_same_info(r1[4], r2[4], where)
-
-
-def play(ours, theirs, seed, episodes, action_rng, masked=False):
-    """Plays ``episodes`` through make's wrappers (TimeLimit included), seeding only the
-    first reset, and asserts every step is identical. Returns how the episodes ended."""
-    ends = []
-    for ep in range(episodes):
-        s = seed if ep == 0 else None
-        (o1, i1), (o2, i2) = ours.reset(seed=s), theirs.reset(seed=s)
-        assert o1 == o2 and type(o1) is type(o2) is int, (seed, ep)
-        assert_same_info(i1, i2, (seed, ep))
-        assert ours.unwrapped.fickle_step == theirs.unwrapped.fickle_step
-        for t in range(250):
-            mask = i1["action_mask"]
-            if masked and mask.any() and action_rng.random() < 0.9:
-                a = int(action_rng.choice(np.flatnonzero(mask)))
-            else:
-                a = int(action_rng.integers(6))
-            r1, r2 = ours.step(a), theirs.step(a)
-            assert_same_step(r1, r2, (seed, ep, t))
-            i1 = r1[4]
-            if r1[2] or r1[3]:
-                ends.append("terminated" if r1[2] else "truncated")
-                break
-    assert _rng_state(ours) == _rng_state(theirs)
-    return ends
+def same_fickle_step(ours, theirs, where):
+    assert ours.unwrapped.fickle_step == theirs.unwrapped.fickle_step, where
 
 
 @pytest.mark.parametrize("kwargs", VARIANTS)
@@ -77,15 +47,15 @@ def test_trajectories_equal_gymnasiums(kwargs):
     action_rng = np.random.default_rng(7)
     ends = []
     for seed in range(0, 36, 3):
-        ours, theirs = fastgym.make("Taxi-v4", **kwargs), gym.make("Taxi-v4", **kwargs)
-        ends += play(ours, theirs, seed, 6, action_rng, masked=seed % 2 == 0)
+        policy = masked_policy(action_rng, masked=seed % 2 == 0)
+        ends += h.play(*h.pair("Taxi-v4", **kwargs), seed, 6, policy, check=same_fickle_step)
     # Both ways an episode ends are exercised: deliveries and the 200-step time limit.
     assert "terminated" in ends and "truncated" in ends
 
 
 def test_fickle_passengers_change_their_minds_as_gymnasiums_do():
     kwargs = {"fickle_passenger": True, "fickle_probability": 1.0}
-    ours, theirs = fastgym.make("Taxi-v4", **kwargs), gym.make("Taxi-v4", **kwargs)
+    ours, theirs = h.pair("Taxi-v4", **kwargs)
     solution = dp.optimal(ours)
     changed = 0
     for seed in range(40):
@@ -95,7 +65,7 @@ def test_fickle_passengers_change_their_minds_as_gymnasiums_do():
         for t in range(200):
             a = int(solution.policy[o1])
             r1, r2 = ours.step(a), theirs.step(a)
-            assert_same_step(r1, r2, (seed, t))
+            h.assert_same_step(r1, r2, (seed, t))
             o1 = r1[0]
             changed += ours.unwrapped.decode(o1)[3] != goal
             goal = ours.unwrapped.decode(o1)[3]
@@ -105,14 +75,17 @@ def test_fickle_passengers_change_their_minds_as_gymnasiums_do():
     assert changed == 40  # with probability 1, every passenger changes their mind once
 
 
-def test_big_seeds_and_registration():
-    for seed in (2**32, 2**64 + 1, 2**127, 2**300 + 5):
-        play(fastgym.make("Taxi-v4"), gym.make("Taxi-v4"), seed, 3, np.random.default_rng(seed % 97))
-    ours, theirs = fastgym.spec("Taxi-v4"), gym.spec("Taxi-v4")
-    assert ours.max_episode_steps == theirs.max_episode_steps == 200
-    assert ours.reward_threshold == theirs.reward_threshold == 8
-    assert ours.kwargs == theirs.kwargs == {}
-    assert isinstance(gym.make("fastgym/Taxi-v4").unwrapped, TaxiEnv)
+def test_infos_hold_the_probability_and_the_action_mask():
+    env = fastgym.make("Taxi-v4")
+    for info in (env.reset(seed=0)[1], env.step(0)[4]):
+        assert info.keys() == {"prob", "action_mask"} and type(info["prob"]) is float
+        mask = info["action_mask"]
+        assert mask.dtype == np.int8 and mask.shape == (6,)
+
+
+def test_the_registration():
+    ours = fastgym.spec("Taxi-v4")
+    assert (ours.max_episode_steps, ours.reward_threshold, ours.kwargs) == (200, 8, {})
 
 
 def test_taxi_v3_is_refused_as_gymnasium_refuses_it():
@@ -127,10 +100,7 @@ def test_taxi_v3_is_refused_as_gymnasium_refuses_it():
 def test_model_equals_gymnasiums_entry_for_entry(kwargs):
     ours, theirs = TaxiEnv(**kwargs), gym.make("Taxi-v4", **kwargs).unwrapped
     assert ours.P == theirs.P
-    for s in (0, 123, 499):
-        for a in range(6):
-            for e1, e2 in zip(ours.P[s][a], theirs.P[s][a]):
-                assert [type(x) for x in e1] == [type(x) for x in e2]
+    h.assert_same_value(ours.P, theirs.P)
     assert ours.initial_state_distrib.dtype == np.float64
     assert np.array_equal(ours.initial_state_distrib, theirs.initial_state_distrib)
     assert ours._rainy_lateral_probability == theirs._rainy_lateral_probability
@@ -156,87 +126,47 @@ def test_setting_the_state_as_tutorials_do():
     ours.reset(seed=1)
     theirs.reset(seed=1)
     ours.unwrapped.s = theirs.unwrapped.s = 328
-    for a in (1, 1, 3, 0, 4, 2, 5):
-        assert_same_step(ours.step(a), theirs.step(a), a)
+    h.play_actions(ours, theirs, (1, 1, 3, 0, 4, 2, 5))
     assert ours.unwrapped.s == theirs.unwrapped.s and ours.unwrapped.lastaction == theirs.unwrapped.lastaction
     with pytest.raises(ValueError, match="not a Taxi state"):
         ours.unwrapped.s = 500
 
 
 def test_stepping_on_after_a_delivery_follows_p_as_gymnasium_does():
-    ours, theirs = TaxiEnv(), gym.make("Taxi-v4").unwrapped
+    ours, theirs = h.unwrapped_pair("Taxi-v4")
     for env in (ours, theirs):
         env.reset(seed=0)
         env.s = env.encode(4, 3, 4, 3)  # at Blue with the passenger, who wants Blue
     r1, r2 = ours.step(5), theirs.step(5)
     assert r1[1:3] == (20, True)
-    assert_same_step(r1, r2, "delivery")
-    for a in (4, 5, 0, 1, 4):
-        assert_same_step(ours.step(a), theirs.step(a), a)
+    h.assert_same_step(r1, r2, "delivery")
+    h.play_actions(ours, theirs, (4, 5, 0, 1, 4))
 
 
-def test_np_random_is_a_shared_numpy_generator():
-    ours, theirs = fastgym.make("Taxi-v4", is_rainy=True), gym.make("Taxi-v4", is_rainy=True)
-    ours.reset(seed=5)
-    theirs.reset(seed=5)
-    g1, g2 = ours.unwrapped.np_random, theirs.unwrapped.np_random
-    for t in range(60):
-        assert g1.random() == g2.random()
-        assert_same_step(ours.step(t % 6), theirs.step(t % 6), t)
-    assert g1.bit_generator.state == g2.bit_generator.state
+def test_np_random_is_shared_in_the_rain():
+    actions = iter(range(10**6))
+    h.assert_np_random_shared(*h.pair("Taxi-v4", is_rainy=True), lambda: next(actions) % 6, rounds=60)
 
 
-def test_check_env_passes_without_warnings():
-    for kwargs in ({}, {"is_rainy": True, "fickle_passenger": True}):
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            check_env(fastgym.make("Taxi-v4", **kwargs).unwrapped)
-        assert [str(w.message) for w in caught] == []
+def test_check_env_passes_without_warnings_in_the_rain_with_a_fickle_passenger():
+    kwargs = {"is_rainy": True, "fickle_passenger": True}
+    assert h.warnings_of(lambda: check_env(fastgym.make("Taxi-v4", **kwargs).unwrapped)) == []
 
 
-@pytest.mark.parametrize("clone", [lambda e: pickle.loads(pickle.dumps(e)), copy.deepcopy])
-def test_pickle_and_deepcopy_continue_the_same_trajectory(clone):
+@pytest.mark.parametrize("clone", h.CLONES)
+def test_pickles_and_copies_keep_the_rules_and_the_fickle_step(clone):
     env = fastgym.make("Taxi-v4", is_rainy=True, fickle_passenger=True, fickle_probability=0.7)
     env.reset(seed=11)
     for a in (0, 1, 2):
         env.step(a)
-    twin = clone(env)
-    assert twin.unwrapped.P == env.unwrapped.P
-    assert twin.unwrapped.fickle_step == env.unwrapped.fickle_step
-    rng = np.random.default_rng(0)
-    for t in range(300):
-        a = int(rng.integers(6))
-        r1, r2 = env.step(a), twin.step(a)
-        assert_same_step(r1, r2, t)
-        if r1[2] or r1[3]:
-            assert env.reset()[0] == twin.reset()[0]
-    assert _rng_state(env) == _rng_state(twin)
+    copied = clone(env)
+    assert copied.unwrapped.P == env.unwrapped.P
+    assert copied.unwrapped.fickle_step == env.unwrapped.fickle_step
+    h.assert_clone_continues(env, clone, 300, masked_policy(np.random.default_rng(0), masked=False))
 
 
-@pytest.mark.parametrize("bad", [6, -1, 0.5, "north", None, 1.0, np.float64(1.0), np.array([1]), [0]])
-def test_invalid_actions_are_refused_clearly(bad):
-    env = TaxiEnv()
-    env.reset(seed=0)
-    with pytest.raises(InvalidAction, match=r"invalid action .*Discrete\(6\)"):
-        env.step(bad)
-
-
-@pytest.mark.parametrize("good", [0, 5, True, np.int64(3), np.uint8(4), np.array(2)])
-def test_actions_the_space_accepts_work(good):
-    env = TaxiEnv()
-    env.reset(seed=0)
-    assert good in env.action_space
-    env.step(good)
-
-
-def test_step_and_render_before_reset():
+def test_setting_the_state_before_reset():
     env = TaxiEnv(render_mode="ansi")
-    with pytest.raises(ResetNeeded, match="before reset"):
-        env.step(0)
-    with pytest.raises(ResetNeeded):
-        env.render()
-    with pytest.raises(ResetNeeded):
-        env.s
     with pytest.raises(ResetNeeded, match="cannot set the state before reset"):
         env.s = 3
     assert env.lastaction is None and env.fickle_step is False
@@ -253,8 +183,6 @@ def test_bad_keywords_are_refused_clearly():
         TaxiEnv(rainy_probability="0.8")
     with pytest.raises(TypeError, match="is_rainy must be True or False"):
         TaxiEnv(is_rainy="yes")
-    with pytest.raises(ValueError, match="render_mode='video'"):
-        TaxiEnv(render_mode="video")
 
 
 # --------------------------------------------------------------------------- pictures
@@ -345,17 +273,3 @@ def test_rgb_array_turns_the_taxi_when_drawn_as_gymnasium_does():
             ours.render()
             theirs.render()
         assert ours.unwrapped.taxi_orientation == theirs.unwrapped.taxi_orientation
-
-
-def test_human_render_with_the_dummy_driver():
-    env = TaxiEnv(render_mode="human")
-    env.reset(seed=0)
-    env.step(1)
-    env.close()
-
-
-def test_render_without_a_mode_warns_like_gymnasium():
-    env = fastgym.make("Taxi-v4")
-    env.reset(seed=0)
-    with pytest.warns(UserWarning, match="without specifying any render mode"):
-        assert env.unwrapped.render() is None

@@ -1,0 +1,451 @@
+"""The checks every registered env gets, parametrised from ``fastgym.registry`` as Gymnasium's own
+env tests are from its registry: random play against Gymnasium 1.4's env bit for bit, seeds, the
+NumPy generator, the registration, ``check_env``, pickling and copying mid-episode, rendering in
+each mode and refusing bad actions. Each env's own file tests what is particular to it."""
+
+import re
+import warnings
+
+import gymnasium as gym
+import harness as h
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import fastgym
+from fastgym.error import InvalidAction, ResetNeeded
+
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:.*is out of date:DeprecationWarning"),
+    pytest.mark.filterwarnings("ignore:.*already returned terminated = True:UserWarning"),
+    pytest.mark.filterwarnings("ignore:.*overflow encountered:RuntimeWarning"),
+]
+
+#: The Python types of a step's observation and reward, as Gymnasium's env gives them.
+STEP_TYPES = {
+    "Acrobot-v1": (np.ndarray, float),
+    "Blackjack-v1": (tuple, float),
+    "CartPole-v0": (np.ndarray, float),
+    "CartPole-v1": (np.ndarray, float),
+    "CliffWalking-v1": (int, int),
+    "CliffWalkingSlippery-v1": (int, int),
+    "FrozenLake-v1": (int, int),
+    "FrozenLake8x8-v1": (int, int),
+    "InfiniteVariance-v0": (int, float),
+    "MountainCar-v0": (np.ndarray, float),
+    "MountainCarContinuous-v0": (np.ndarray, float),
+    "Pendulum-v1": (np.ndarray, np.float64),
+    "Taxi-v4": (int, int),
+}
+
+#: What ``check_env`` warns about for Gymnasium's own env too (fastgym's warns the same and only
+#: that): CartPole's infinite velocity bounds, Pendulum's unnormalised action space.
+CHECK_ENV_WARNS = {
+    "CartPole-v0": (2, "infinity"),
+    "CartPole-v1": (2, "infinity"),
+    "Pendulum-v1": (1, "symmetric and normalized"),
+}
+
+# Actions a Discrete(n) space refuses, and ones it takes, each made from n.
+BAD_DISCRETE = {
+    "n": lambda n: n,
+    "-1": lambda n: -1,
+    "0.5": lambda n: 0.5,
+    "str": lambda n: "left",
+    "None": lambda n: None,
+    "1.0": lambda n: 1.0,
+    "float64": lambda n: np.float64(1.0),
+    "float32": lambda n: np.float32(1),
+    "array([1])": lambda n: np.array([1]),
+    "[0]": lambda n: [0],
+    "2**70": lambda n: 2**70,
+    "bool_": lambda n: np.bool_(True),
+}
+GOOD_DISCRETE = {
+    "0": lambda n: 0,
+    "1": lambda n: 1,
+    "n-1": lambda n: n - 1,
+    "True": lambda n: True,
+    "False": lambda n: False,
+    "int64(n-1)": lambda n: np.int64(n - 1),
+    "int8": lambda n: np.int8(0),
+    "int32": lambda n: np.int32(1),
+    "uint8": lambda n: np.uint8(1),
+    "uint8(n-1)": lambda n: np.uint8(n - 1),
+    "uint16": lambda n: np.uint16(1),
+    "uint32": lambda n: np.uint32(0),
+    "array(1)": lambda n: np.array(1),
+    "array(0)": lambda n: np.array(0),
+}
+# Actions a Box of shape (1,) refuses, with what the error says.
+BAD_BOX = [
+    (np.array([np.nan], dtype=np.float32), "NaN is not a finite number"),
+    (np.array([np.inf]), "inf is not a finite number"),
+    ([-np.inf], "inf is not a finite number"),
+    (np.array([1.0, 2.0]), r"shape \[2\] but the action space has shape \(1,\)"),
+    (np.array([0.1, 0.2], np.float32), r"shape \[2\] but the action space has shape \(1,\)"),
+    (np.array([[1.0]]), r"shape \[1, 1\] but the action space has shape \(1,\)"),
+    (np.array(1.0), r"shape \[\] but the action space has shape \(1,\)"),
+    (np.float32(0.5), r"shape \[\] but the action space has shape \(1,\)"),
+    (0.5, r"shape \[\] but the action space has shape \(1,\)"),
+    ([[1.0], [2.0]], r"shape \[2, 1\]"),
+    ("torque", "dtype <U6 is not supported"),
+    (None, "dtype object is not supported"),
+    (np.array([1 + 2j]), "dtype complex128 is not supported"),
+    (np.array(["x"]), "dtype <U1 is not supported"),
+    (np.array([True]), "dtype bool is not supported"),
+    (np.array([1.0], dtype=np.float16), "dtype float16 is not supported"),
+]
+
+
+def _gymnasium_metadata(env_id):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (an old id's deprecation)
+        return gym.make(env_id).metadata
+
+
+DISCRETE_IDS = [i for i in h.OWN_IDS if isinstance(fastgym.make(i).action_space, gym.spaces.Discrete)]
+BOX_IDS = [i for i in h.OWN_IDS if i not in DISCRETE_IDS]
+
+
+def render_modes(env_id):
+    return fastgym.make(env_id).metadata["render_modes"]
+
+
+#: Gymnasium's Acrobot and Pendulum set ``isopen = False`` on close in every mode; fastgym's only
+#: in human mode (a fidelity bug outside the tests, reported to the lead).
+ISOPEN_AFTER_CLOSE_DIFFERS = {("Acrobot-v1", "rgb_array"), ("Pendulum-v1", "rgb_array")}
+#: Each env id with each render mode it offers.
+RENDER_CASES = [
+    pytest.param(
+        i,
+        mode,
+        marks=[pytest.mark.xfail(strict=True, reason="isopen stays True after close")]
+        if (i, mode) in ISOPEN_AFTER_CLOSE_DIFFERS
+        else [],
+    )
+    for i in h.OWN_IDS
+    for mode in render_modes(i)
+]
+
+
+def test_the_registry_is_covered():
+    assert set(STEP_TYPES) == set(h.OWN_IDS), "a newly registered env needs its step types here"
+    assert set(h.OWN_IDS) - set(h.REFERENCE_IDS) == {"InfiniteVariance-v0"}, "an env with no Gymnasium twin"
+    assert len(DISCRETE_IDS) >= 9 and BOX_IDS == ["MountainCarContinuous-v0", "Pendulum-v1"]
+
+
+# -- play against Gymnasium -----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_random_play_equals_gymnasiums(env_id):
+    """Uniform random actions (for a Box, also beyond its bounds), over several seeds, each seeding
+    only the first of several episodes."""
+    ours, theirs = h.pair(env_id)
+    rng = np.random.default_rng(12)
+    for seed in range(8):
+        h.play(ours, theirs, seed, 3, h.random_policy(ours.action_space, rng, spread=1.5), max_episode_steps=300)
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_big_seeds(env_id):
+    for seed in h.BIG_SEEDS:
+        h.play(*h.pair(env_id), seed, 2, rng=np.random.default_rng(seed % 97), max_episode_steps=200)
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+def test_step_types(env_id):
+    obs_type, reward_type = STEP_TYPES[env_id]
+    env = fastgym.make(env_id)
+    obs, info = env.reset(seed=0)
+    assert type(obs) is obs_type and type(info) is dict
+    if obs_type is tuple:
+        assert all(type(x) is int for x in obs)
+    result = env.step(env.action_space.sample())
+    assert type(result[0]) is obs_type and type(result[1]) is reward_type
+    assert type(result[2]) is bool and type(result[3]) is bool and type(result[4]) is dict
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_unseeded_reset_draws_os_entropy_and_reports_it(env_id):
+    ours = fastgym.make(env_id)
+    first = ours.reset()
+    seed = ours.unwrapped.np_random_seed
+    assert isinstance(seed, int) and 0 <= seed < 2**128
+    replay = gym.make(env_id)
+    h.assert_same_reset(first, replay.reset(seed=seed))
+    policy = h.random_policy(ours.action_space, np.random.default_rng(0))
+    for t in range(6):
+        a = policy(None, t, {})
+        r1, r2 = ours.step(a), replay.step(a)
+        h.assert_same_step(r1, r2, t)
+        if r1[2] or r1[3]:
+            break
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+def test_bad_seeds_are_refused_like_gymnasium(env_id):
+    for bad in (-1, 1.5, "3"):
+        with pytest.raises(gym.error.Error, match="Seed must be"):
+            fastgym.make(env_id).unwrapped.reset(seed=bad)
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_np_random_is_a_shared_numpy_generator(env_id):
+    ours, theirs = h.pair(env_id)
+    policy = h.random_policy(ours.action_space, np.random.default_rng(1))
+    h.assert_np_random_shared(ours, theirs, lambda: policy(None, 0, {}), rounds=40)
+
+
+# -- the registration ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_the_registration_is_gymnasiums(env_id):
+    ours, theirs = fastgym.spec(env_id), gym.spec(env_id)
+    assert (ours.max_episode_steps, ours.reward_threshold, ours.kwargs) == (
+        theirs.max_episode_steps,
+        theirs.reward_threshold,
+        theirs.kwargs,
+    )
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_gymnasium_make_with_the_namespace(env_id):
+    env = gym.make(f"fastgym/{env_id}")
+    assert isinstance(env.unwrapped, type(fastgym.make(env_id).unwrapped))
+    h.play(env, gym.make(env_id), 3, 2, rng=np.random.default_rng(0), max_episode_steps=300)
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_spaces_and_metadata_are_gymnasiums(env_id):
+    ours, theirs = h.pair(env_id)
+    assert ours.observation_space == theirs.observation_space
+    assert ours.action_space == theirs.action_space
+    assert ours.observation_space.dtype == theirs.observation_space.dtype
+    assert ours.action_space.dtype == theirs.action_space.dtype
+    # (fastgym's Blackjack also draws itself as text.)
+    extra = {"Blackjack-v1": ["ansi"]}.get(env_id, [])
+    theirs_metadata = dict(theirs.metadata, render_modes=theirs.metadata["render_modes"] + extra)
+    assert ours.metadata == ours.unwrapped.metadata == theirs_metadata
+
+
+#: Each env id with None and "rgb_array" where it offers it.
+CHECK_ENV_CASES = [(i, mode) for i in h.OWN_IDS for mode in (None, "rgb_array") if mode in [None, *render_modes(i)]]
+
+
+@pytest.mark.parametrize("env_id, render_mode", CHECK_ENV_CASES)
+def test_check_env_warns_only_what_it_warns_for_gymnasiums_own(env_id, render_mode):
+    env = fastgym.make(env_id, render_mode=render_mode).unwrapped
+    ours = h.warnings_of(lambda: check_env(env))
+    count, about = CHECK_ENV_WARNS.get(env_id, (0, ""))
+    assert len(ours) == count and all(about in m for m in ours), ours
+    if env_id in h.REFERENCE_IDS:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # (an old id's deprecation, at make)
+            theirs = gym.make(env_id, render_mode=render_mode).unwrapped
+        assert ours == h.warnings_of(lambda: check_env(theirs))
+
+
+# -- copies --------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+@pytest.mark.parametrize("clone", h.CLONES)
+@pytest.mark.parametrize("where", ["after_reset", "mid_episode"])
+def test_pickle_and_deepcopy_continue_the_same_trajectory(env_id, clone, where):
+    env = fastgym.make(env_id)
+    policy = h.random_policy(env.action_space, np.random.default_rng(3))
+    env.reset(seed=11)
+    if where == "mid_episode":
+        taken = 0
+        while taken < 5:
+            r = env.step(policy(None, taken, {}))
+            taken += 1
+            if r[2] or r[3]:
+                env.reset()
+                taken = 0
+    h.assert_clone_continues(env, clone, 300, policy)
+
+
+# -- rendering -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id, render_mode", RENDER_CASES)
+def test_render_in_each_mode(env_id, render_mode):
+    """Frames (or text) after reset and after steps, of Gymnasium's size; ``close`` leaves the env
+    as Gymnasium's (``isopen``)."""
+    env = fastgym.make(env_id, render_mode=render_mode)
+    assert env.render_mode == env.unwrapped.render_mode == render_mode
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    frames = [env.render()]
+    for _ in range(2):
+        result = env.step(env.action_space.sample())
+        if result[2] or result[3]:
+            env.reset()
+        frames.append(env.render())
+    env.close()
+    if render_mode == "rgb_array":
+        for frame in frames:
+            assert isinstance(frame, np.ndarray) and frame.dtype == np.uint8 and frame.ndim == 3
+            assert frame.shape == frames[0].shape and frame.shape[2] == 3
+    elif render_mode == "ansi":
+        assert all(isinstance(text, str) and text for text in frames)
+    else:
+        assert render_mode == "human" and frames == [None, None, None]
+        assert getattr(env.unwrapped, "isopen", False) is False
+    if env_id in h.REFERENCE_IDS and render_mode in gym.make(env_id).metadata["render_modes"]:
+        theirs = gym.make(env_id, render_mode=render_mode)
+        theirs.reset(seed=0)
+        frame = theirs.render()
+        theirs.close()
+        if render_mode == "rgb_array":
+            assert frame.shape == frames[0].shape
+        assert getattr(env.unwrapped, "isopen", None) == getattr(theirs.unwrapped, "isopen", None)
+
+
+@pytest.mark.parametrize("env_id", [i for i in h.REFERENCE_IDS if "ansi" in _gymnasium_metadata(i)["render_modes"]])
+def test_ansi_text_is_gymnasiums(env_id):
+    ours, theirs = h.pair(env_id, render_mode="ansi")
+    h.play(ours, theirs, 2, 3, rng=np.random.default_rng(3), max_episode_steps=100, check=h.same_render)
+
+
+@pytest.mark.parametrize(
+    "env_id, render_mode",
+    [(i, m) for i in h.REFERENCE_IDS for m in _gymnasium_metadata(i)["render_modes"] if m != "human"],
+)
+def test_render_before_reset_is_none_or_a_clear_error_as_in_gymnasium(env_id, render_mode):
+    """Where Gymnasium's env draws nothing before reset, fastgym's returns None too; where
+    Gymnasium's fails (reading a state it has not got), fastgym's raises ResetNeeded saying so."""
+    ours = fastgym.make(env_id, render_mode=render_mode).unwrapped
+    try:
+        expected = gym.make(env_id, render_mode=render_mode).unwrapped.render()
+    except Exception:
+        with pytest.raises(gym.error.ResetNeeded, match="reset"):
+            ours.render()
+    else:
+        assert expected is None and ours.render() is None
+
+
+@pytest.mark.parametrize(
+    "env_id", [i for i in h.OWN_IDS if isinstance(getattr(type(fastgym.make(i).unwrapped), "s", None), property)]
+)
+def test_the_state_before_reset_is_a_clear_error(env_id):
+    with pytest.raises(ResetNeeded):
+        fastgym.make(env_id).unwrapped.s
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+def test_render_without_a_mode_warns_like_gymnasium(env_id):
+    env = fastgym.make(env_id)
+    with pytest.warns(UserWarning, match="without specifying any render mode"):
+        assert env.unwrapped.render() is None
+    env.reset(seed=0)
+    with pytest.warns(UserWarning, match="without specifying any render mode"):
+        assert env.unwrapped.render() is None
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+def test_bad_render_mode_is_refused(env_id):
+    cls = type(fastgym.make(env_id).unwrapped)
+    with pytest.raises(ValueError, match="render_mode='video'"):
+        cls(render_mode="video")
+
+
+# -- bad input -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id", h.OWN_IDS)
+def test_step_before_reset(env_id):
+    env = fastgym.make(env_id)
+    with pytest.raises(ResetNeeded, match="before reset"):
+        env.unwrapped.step(env.action_space.sample())
+    assert isinstance(ResetNeeded("x"), gym.error.ResetNeeded)
+
+
+def _twins(env_id):
+    """Two fastgym envs in the same state."""
+    a, b = fastgym.make(env_id).unwrapped, fastgym.make(env_id).unwrapped
+    h.assert_same_reset(a.reset(seed=0), b.reset(seed=0))
+    return a, b
+
+
+def _refused_and_untouched(env_id, bad, pattern):
+    env, twin = _twins(env_id)
+    with pytest.raises(InvalidAction, match="invalid action") as info:
+        env.step(bad)
+    assert isinstance(info.value, ValueError)
+    assert re.search(pattern, str(info.value)), str(info.value)
+    # The refused action changed nothing: the env goes on as its twin that never saw it.
+    good = env.action_space.sample()
+    h.assert_same_step(env.step(good), twin.step(good))
+    assert h.rng_state(env) == h.rng_state(twin)
+
+
+@pytest.mark.parametrize("env_id", DISCRETE_IDS)
+@pytest.mark.parametrize("bad", BAD_DISCRETE)
+def test_invalid_discrete_actions_are_refused_clearly(env_id, bad):
+    n = int(fastgym.make(env_id).action_space.n)
+    bad = BAD_DISCRETE[bad](n)
+    assert bad not in fastgym.make(env_id).action_space
+    _refused_and_untouched(env_id, bad, rf"invalid action .*(Discrete\({n}\)|uint64)")
+
+
+@pytest.mark.parametrize("env_id", DISCRETE_IDS)
+@pytest.mark.parametrize("good", GOOD_DISCRETE)
+def test_actions_the_space_accepts_work_as_in_gymnasium(env_id, good):
+    """Each is stepped (up to three times) as Gymnasium steps it, or where Gymnasium's env cannot
+    take it (its toy text index their model with the action), as the same action as an int."""
+    ours, twin = _twins(env_id)
+    good = GOOD_DISCRETE[good](int(ours.action_space.n))
+    assert good in ours.action_space
+    if env_id in h.REFERENCE_IDS:
+        twin = gym.make(env_id).unwrapped
+        twin.reset(seed=0)
+    for k in range(3):
+        result = ours.step(good)
+        try:
+            expected = twin.step(good if env_id in h.REFERENCE_IDS else int(good))
+        except (TypeError, IndexError):
+            expected = twin.step(int(good))
+        h.assert_same_step(result, expected, (good, k))
+        if result[2] or result[3]:
+            break
+
+
+@pytest.mark.parametrize("env_id", BOX_IDS)
+@pytest.mark.parametrize("bad, pattern", BAD_BOX, ids=[repr(b) for b, _ in BAD_BOX])
+def test_invalid_box_actions_are_refused_clearly(env_id, bad, pattern):
+    _refused_and_untouched(env_id, bad, pattern)
+
+
+@pytest.mark.parametrize(
+    "env_id",
+    [
+        pytest.param(
+            i,
+            marks=[pytest.mark.xfail(strict=True, reason="Gymnasium's Blackjack refuses np.uint64, fastgym's takes it")]
+            if i == "Blackjack-v1"
+            else [],
+        )
+        for i in DISCRETE_IDS
+        if i in h.REFERENCE_IDS
+    ],
+)
+def test_an_unsigned_64_bit_action_is_refused_where_gymnasium_refuses_it(env_id):
+    """``np.uint64`` does not cast to the space's int64, so it is not in the space. Gymnasium's envs
+    that check their action refuse it, and fastgym's with a clear error naming it; where
+    Gymnasium's takes it, fastgym's steps as Gymnasium's."""
+    action = np.uint64(1)
+    assert action not in fastgym.make(env_id).action_space
+    theirs = gym.make(env_id).unwrapped
+    theirs.reset(seed=0)
+    try:
+        expected = theirs.step(action)
+    except AssertionError:
+        _refused_and_untouched(env_id, action, r"invalid action .*uint64")
+    else:
+        ours, _ = _twins(env_id)
+        h.assert_same_step(ours.step(action), expected)
