@@ -356,3 +356,118 @@ def test_notebook_shows_a_returned_figure_once():
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
     out = subprocess.run([sys.executable, "-c", NOTEBOOK_CHECK], capture_output=True, text=True, env=env, check=True)
     assert out.stdout.split() == ["1", "1", "1"], out.stdout + out.stderr
+
+
+# --------------------------------------------------------------------------- what is missing
+
+
+def test_empty_or_off_chart_tables_are_refused_with_what_is_missing():
+    with pytest.raises(ValueError, match=r"V is empty: there is no state value to draw"):
+        plot_v({})
+    with pytest.raises(ValueError, match=r"policy is empty: there is no state action to draw"):
+        plot_policy({})
+    with pytest.raises(ValueError, match=r"reference is empty"):
+        plot_v({k: value(*k) for k in STATES}, {})
+    low = {(s, d, a): 0.1 for s in range(4, 12) for d in range(1, 11) for a in (0, 1)}
+    with pytest.raises(ValueError, match=r"none of the 160 states of V is on the chart .*sums run 4\.\.11; pass sums="):
+        plot_v(low)
+    fig = plot_v(low, sums=range(4, 12))  # shown when asked for
+    assert cell(panel(fig, "No usable ace"), 7, 3, sums=range(4, 12)) == pytest.approx(0.1)
+
+
+def test_a_partial_table_warns_naming_the_missing_states():
+    from fastgym.plot import MissingStates
+
+    V = {k: value(*k) for k in STATES if not (k[0] == 13 and k[2])}  # no usable-ace 13s
+    with pytest.warns(MissingStates, match=r"V has no value for 10 of the 200 states on the chart") as caught:
+        fig = plot_v(V)
+    message = str(caught[0].message)
+    assert "(13, 1, 1), (13, 2, 1)" in message and "and 2 more" in message
+    assert caught[0].filename == __file__  # points at the caller's line
+    assert "10 states missing" in panel(fig, "Usable ace").get_title()
+    policy = {k: optimal(*k) for k in STATES}
+    del policy[(16, 10, False)]
+    with pytest.warns(
+        MissingStates, match=r"policy has no action for 1 of the 200 states on the chart, drawn hatched: \(16, 10, 0\)$"
+    ):
+        plot_policy(policy)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a complete table draws silently
+        plot_v({k: value(*k) for k in STATES})
+        plot_policy({k: optimal(*k) for k in STATES})
+
+
+# --------------------------------------------------------------------------- seaborn's picture
+
+
+def _seaborn_panel(ax, data, sums, *, cmap, vmin, vmax, annot, fmt):
+    """What fastgym.plot drew with seaborn before it drew its heatmaps itself."""
+    import seaborn as sns
+
+    sns.heatmap(
+        data,
+        ax=ax,
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        annot=annot,
+        fmt=fmt,
+        annot_kws={"fontsize": 7.5},
+        cbar=False,
+        square=True,
+        linewidths=0.5,
+        linecolor="white",
+        xticklabels=DEALER_LABELS,
+        yticklabels=list(sums),
+    )
+    ax.invert_yaxis()
+    for text in ax.texts:
+        if text.get_text().lstrip("+-") == f"{0:{fmt.lstrip('+')}}":
+            text.set_text(text.get_text().lstrip("+-"))
+    ax.set_xlabel("Dealer showing")
+    ax.set_ylabel("Player sum")
+    ax.tick_params(axis="both", length=0, labelsize=9)
+    ax.tick_params(axis="y", labelrotation=0)
+    ax.patch.set_facecolor("#f4f4f4")  # the missing cells' hatched background
+    ax.patch.set_hatch("///")
+    ax.patch.set_edgecolor("#c8c8c8")
+    if hasattr(ax.patch, "set_hatchcolor"):
+        ax.patch.set_hatchcolor("#c8c8c8")
+    ax.set_title("T\n(1 state missing, hatched)", fontsize=11)
+
+
+@pytest.mark.parametrize(
+    "cmap, vmin, vmax, annot, fmt",
+    [("RdBu", -1.0, 1.0, True, ".2f"), ("PuOr_r", -0.2, 0.2, True, "+.2f"), ("RdBu", -1.0, 1.0, False, "")],
+)
+def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
+    """Differential: a panel drawn by fastgym.plot is, pixel for pixel, seaborn.heatmap's."""
+    pytest.importorskip("seaborn")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from fastgym.plot import _heatmap
+
+    rng = np.random.default_rng(3)
+    data = rng.uniform(vmin, vmax, size=(10, 10)).round(3)
+    data[2, 3] = np.nan
+    data[5, 5] = -0.001  # written "0.00" / "+0.00" without a sign
+    pictures = []
+    for draw in ("seaborn", "fastgym"):
+        fig = Figure(figsize=(5, 5), dpi=100)
+        FigureCanvasAgg(fig)
+        ax = fig.add_axes((0.15, 0.15, 0.8, 0.8))
+        kw = dict(cmap=cmap, vmin=vmin, vmax=vmax, annot=annot, fmt=fmt)
+        if draw == "seaborn":
+            _seaborn_panel(ax, data, SUMS, **kw)
+        else:
+            _heatmap(ax, data, list(SUMS), title="T", **kw)
+        fig.canvas.draw()
+        pictures.append(np.asarray(fig.canvas.buffer_rgba()).copy())
+        if annot:
+            texts = sorted((t.get_position(), t.get_text(), t.get_color()) for t in ax.texts)
+            pictures.append(texts)
+    if annot:
+        assert pictures[1] == pictures[3]  # the same texts, at the same places, in the same colours
+    np.testing.assert_array_equal(pictures[0], pictures[2] if annot else pictures[1])

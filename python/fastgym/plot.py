@@ -10,14 +10,16 @@ Blackjack observations ``(player_sum, dealer_card, usable_ace)``::
 may be Python or NumPy integers. Every function returns a :class:`matplotlib.figure.Figure` and
 never calls ``plt.show()`` or changes the matplotlib backend.
 
-matplotlib and seaborn are an optional extra: ``pip install "fastgym[plot]"``. They are imported
-when a function is first called, so ``import fastgym.plot`` works without them. This module does not
-need the compiled ``fastgym._core`` extension.
+matplotlib is an optional extra, ``pip install "fastgym[plot]"`` (which also brings seaborn, the
+lecture's own import; this module draws its heatmaps with matplotlib alone). It is imported when a
+function is first called, so ``import fastgym.plot`` works without it. This module does not need
+the compiled ``fastgym._core`` extension.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
@@ -27,6 +29,7 @@ __all__ = [
     "plot_v",
     "plot_policy",
     "plot_learning_curve",
+    "MissingStates",
     "DEALER_CARDS",
     "DEALER_LABELS",
     "STICK",
@@ -55,6 +58,7 @@ _HIT_COLOUR = "#f2b56b"
 _MISSING_FACE = "#f4f4f4"
 _MISSING_HATCH_COLOUR = "#c8c8c8"
 _CELL_INCHES = 0.42  # side of one heatmap cell in the default figure size
+_MISSING_LISTED = 8  # missing states named in the warning
 
 # Two-sided 95% quantiles of Student's t for 1..30 degrees of freedom (any statistics table);
 # above 30 the Cornish-Fisher expansion around the normal quantile is accurate to 1e-3.
@@ -65,20 +69,23 @@ _T975 = (
 )  # fmt: skip
 _Z975 = 1.959964
 
-_INSTALL_HINT = 'fastgym.plot needs matplotlib and seaborn, the optional "plot" extra: pip install "fastgym[plot]"'
+_INSTALL_HINT = 'fastgym.plot needs matplotlib, in the optional "plot" extra: pip install "fastgym[plot]"'
+
+
+class MissingStates(UserWarning):
+    """A value or policy dict lacks some of the chart's states (they are drawn hatched)."""
 
 
 # --------------------------------------------------------------------------- lazy imports
 
 
 def _pyplot():
-    """Import pyplot and seaborn on first use, with an install hint if they are missing."""
+    """Import pyplot on first use, with an install hint if matplotlib is missing."""
     try:
         import matplotlib.pyplot as plt
-        import seaborn as sns
     except ImportError as exc:
         raise ImportError(f"{_INSTALL_HINT} ({exc})") from exc
-    return plt, sns
+    return plt
 
 
 _FIGURE_CLASS = None
@@ -134,7 +141,7 @@ def __getattr__(name: str):
 
 
 def _new_figure(figsize: tuple[float, float]):
-    plt, _ = _pyplot()
+    plt = _pyplot()
     return plt.figure(FigureClass=_figure_class(), figsize=figsize, layout="constrained")
 
 
@@ -193,53 +200,119 @@ def _check_sums(sums: Any) -> list[int]:
 
 
 def _grids(table: Mapping, sums: list[int], convert, what: str) -> dict[int, np.ndarray]:
-    """One ``len(sums) x 10`` array per usable-ace value; row i is ``sums[i]``; NaN = missing."""
+    """One ``len(sums) x 10`` array per usable-ace value; row i is ``sums[i]``; NaN = missing.
+
+    An empty table, or one with no state on the chart, is an error (there is nothing to draw);
+    a table that lacks some of the chart's states draws them hatched and warns, naming them.
+    """
     if not isinstance(table, Mapping):
         raise TypeError(f"{what} must be a dict keyed by Blackjack observations, got {type(table).__name__}")
+    noun = "action" if what == "policy" or what.endswith("policy") else "value"
+    chart = f"player sums {sums[0]}..{sums[-1]} by dealer cards A..10, with and without a usable ace"
+    if not table:
+        raise ValueError(
+            f"{what} is empty: there is no state {noun} to draw "
+            f"(expected a dict {{(player_sum, dealer_card, usable_ace): {noun}}} over the {chart})"
+        )
     row_of = {s: i for i, s in enumerate(sums)}
     grids = {ace: np.full((len(sums), len(DEALER_CARDS)), np.nan) for ace, _ in _ACE_PANELS}
+    off_chart: list[int] = []
     for key, value in table.items():
         player_sum, dealer_card, ace = _state_key(key, what)
         row = row_of.get(player_sum)
         if row is None or not 1 <= dealer_card <= len(DEALER_CARDS):
-            continue  # outside the chart (e.g. sums below 12, or terminal sums above 21)
+            off_chart.append(player_sum)  # outside the chart (e.g. sums below 12, or terminal sums above 21)
+            continue
         grids[ace][row, dealer_card - 1] = convert(value, key)
+    if len(off_chart) == len(table):
+        raise ValueError(
+            f"none of the {len(table)} states of {what} is on the chart ({chart}): its player sums run "
+            f"{min(off_chart)}..{max(off_chart)}; pass sums= to show those"
+        )
+    missing = [
+        (sums[int(row)], int(col) + 1, ace)
+        for ace, _ in _ACE_PANELS
+        for row, col in zip(*np.nonzero(np.isnan(grids[ace])))
+    ]
+    if missing:
+        shown = ", ".join(str(state) for state in sorted(missing)[:_MISSING_LISTED])
+        more = f" and {len(missing) - _MISSING_LISTED} more" if len(missing) > _MISSING_LISTED else ""
+        warnings.warn(
+            f"{what} has no {noun} for {len(missing)} of the {2 * len(sums) * len(DEALER_CARDS)} states on "
+            f"the chart, drawn hatched: {shown}{more}",
+            MissingStates,
+            stacklevel=3,
+        )
     return grids
 
 
 # --------------------------------------------------------------------------- drawing helpers
 
 
+def _relative_luminance(rgba: np.ndarray) -> np.ndarray:
+    """W3C relative luminance of RGBA rows (sRGB channels linearised, then weighted)."""
+    rgb = np.asarray(rgba, dtype=float)[:, :3]
+    linear = np.where(rgb <= 0.03928, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+    return linear @ np.array([0.2126, 0.7152, 0.0722])
+
+
 def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, fmt, title):
-    """One seaborn heatmap: dealer card across, player sum increasing upwards, missing hatched."""
-    _, sns = _pyplot()
-    sns.heatmap(
-        data,
-        ax=ax,
-        cmap=cmap,
+    """One heatmap panel: dealer card across, player sum increasing upwards, missing hatched.
+
+    The picture is the one ``seaborn.heatmap(..., square=True, linewidths=0.5)`` draws (cells
+    with white edges, no spines, ticks at the cell centres, each value written in dark grey or
+    white, whichever reads better on its colour), drawn directly with matplotlib: seaborn
+    draws the whole figure once per heatmap to see whether tick labels overlap, which makes a
+    figure of six annotated heatmaps take tens of seconds.
+    """
+    from matplotlib import colormaps
+
+    n_rows, n_cols = data.shape
+    for spine in ax.spines.values():
+        spine.set_visible(False)
+    mesh = ax.pcolormesh(
+        np.ma.masked_where(np.isnan(data), data),
+        cmap=colormaps[cmap] if isinstance(cmap, str) else cmap,
         vmin=vmin,
         vmax=vmax,
-        annot=annot,
-        fmt=fmt,
-        annot_kws={"fontsize": 7.5},
-        cbar=False,
-        square=True,
         linewidths=0.5,
-        linecolor="white",
-        xticklabels=DEALER_LABELS,
-        yticklabels=sums,
+        edgecolor="white",
     )
-    ax.invert_yaxis()  # row 0 (smallest sum) at the bottom, as in the book's figures
-    for text in ax.texts:  # "-0.00" and "+0.00" read as a sign that is not there
-        if text.get_text().lstrip("+-") == f"{0:{fmt.lstrip('+')}}":
-            text.set_text(text.get_text().lstrip("+-"))
+    ax.set(xlim=(0, n_cols), ylim=(0, n_rows))  # row 0 (smallest sum) at the bottom, as in the book
+    ax.set_aspect("equal")
+    ax.set_xticks(np.arange(n_cols) + 0.5, labels=list(DEALER_LABELS))
+    ax.set_yticks(np.arange(n_rows) + 0.5, labels=[str(s) for s in sums])
+    for label in ax.get_yticklabels():
+        label.set_verticalalignment("center")
     ax.set_xlabel("Dealer showing")
     ax.set_ylabel("Player sum")
     ax.tick_params(axis="both", length=0, labelsize=9)
     ax.tick_params(axis="y", labelrotation=0)
+    if annot:
+        mesh.update_scalarmappable()
+        dark = _relative_luminance(mesh.get_facecolors()) > 0.408
+        zero = f"{0:{fmt.lstrip('+')}}"
+        for (row, col), value in np.ndenumerate(data):
+            if np.isnan(value):
+                continue
+            text = f"{value:{fmt}}"
+            if text.lstrip("+-") == zero:  # "-0.00" and "+0.00" read as a sign that is not there
+                text = zero
+            label = ax.text(
+                col + 0.5,
+                row + 0.5,
+                text,
+                color=".15" if dark[row * n_cols + col] else "w",
+                ha="center",
+                va="center",
+                fontsize=7.5,
+            )
+            # Inside its cell, so it cannot change the layout: leaving it out of the layout
+            # spares constrained layout measuring every one of them.
+            label.set_in_layout(False)
     missing = int(np.isnan(data).sum())
     if missing:
-        # Missing cells are not drawn by seaborn; the hatched background shows through.
+        # Missing cells are not drawn; the hatched background shows through.
         ax.patch.set_facecolor(_MISSING_FACE)
         ax.patch.set_hatch("///")
         ax.patch.set_edgecolor(_MISSING_HATCH_COLOUR)
@@ -247,7 +320,7 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
             ax.patch.set_hatchcolor(_MISSING_HATCH_COLOUR)
         title = f"{title}\n({missing} state{'s' if missing != 1 else ''} missing, hatched)"
     ax.set_title(title, fontsize=11)
-    return ax.collections[0]
+    return mesh
 
 
 def _nice_limit(x: float) -> float:
@@ -287,7 +360,9 @@ def plot_v(
     ----------
     V : dict
         State values ``{(player_sum, dealer_card, usable_ace): value}``. States absent from ``V``
-        are drawn hatched (not as 0), and the panel title says how many are missing.
+        are drawn hatched (not as 0), the panel title says how many are missing and a
+        :class:`MissingStates` warning names them. An empty ``V``, or one with no state on the
+        chart, raises ValueError.
     reference : dict, optional
         Values to compare with, e.g. the exact values from dynamic programming. Adds a second row
         with ``reference`` and a third with the difference ``V - reference``.
@@ -317,7 +392,7 @@ def plot_v(
     >>> fig = plot_v(V, title="Stick on 20 or 21")
     >>> fig.savefig("v.png")  # doctest: +SKIP
     """
-    plt, _ = _pyplot()
+    _pyplot()  # the install hint first, if matplotlib is missing
     rows = _check_sums(sums)
     learned = _grids(V, rows, _as_value, "V")
     row_specs = [("", learned, _VALUE_CMAP, -_VALUE_LIMIT, _VALUE_LIMIT, ".2f")]
@@ -377,7 +452,8 @@ def plot_policy(
     ----------
     policy : dict
         Actions ``{(player_sum, dealer_card, usable_ace): action}`` with action ``0`` (STICK) or
-        ``1`` (HIT), e.g. ``{s: np.argmax(q) for s, q in Q.items()}``. Missing states are hatched.
+        ``1`` (HIT), e.g. ``{s: np.argmax(q) for s, q in Q.items()}``. Missing states are hatched
+        and named in a :class:`MissingStates` warning; an empty policy raises ValueError.
     reference : dict, optional
         The policy to compare with, e.g. the exact optimal policy. It is drawn beside ``policy``;
         states where both are defined and differ get an ``X`` on the learned panel, and the number
@@ -407,7 +483,7 @@ def plot_policy(
     >>> fig = plot_policy(policy, title="Stick on 20 or 21")
     >>> fig = plot_policy(policy, reference=optimal)  # doctest: +SKIP
     """
-    plt, _ = _pyplot()
+    _pyplot()
     from matplotlib.colors import LinearSegmentedColormap
     from matplotlib.lines import Line2D
 
@@ -546,7 +622,7 @@ def plot_learning_curve(
     >>> runs = -0.1 - 0.5 / np.sqrt(episodes) + 0.02 * np.random.default_rng(0).normal(size=(8, 10))
     >>> fig = plot_learning_curve(episodes, runs, label="constant-alpha MC", ylabel="Mean return")
     """
-    plt, _ = _pyplot()
+    _pyplot()
     xs = np.asarray(x, dtype=float)
     ys = np.asarray(y, dtype=float)
     if ys.ndim not in (1, 2) or ys.shape[-1] != xs.shape[0] or xs.ndim != 1:
