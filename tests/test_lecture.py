@@ -38,12 +38,23 @@ from typing import Any
 import numpy as np
 import pytest
 
-LECTURE = Path(__file__).resolve().parents[2] / "shared" / "lecture-notebook.txt"
+
+def _lecture_path() -> Path:
+    """``$FASTGYM_LECTURE``, else ``shared/lecture-notebook.txt`` beside the repository root or
+    beside any folder above it (a git worktree may sit a level deeper than the clone)."""
+    if os.environ.get("FASTGYM_LECTURE"):
+        return Path(os.environ["FASTGYM_LECTURE"])
+    root = Path(__file__).resolve().parents[1]
+    candidates = [folder / "shared" / "lecture-notebook.txt" for folder in root.parents]
+    return next((path for path in candidates if path.is_file()), candidates[0])
+
+
+LECTURE = _lecture_path()
 
 #: The lecture's import lines and what they become (whole lines, compared stripped).
 IMPORTS = {
     "import gym": "import fastgym.legacy as gym",
-    "from gym import spaces": "from fastgym import spaces",
+    "from gym import spaces": "from fastgym.legacy import spaces",
     "from utilities import plot_v, plot_policy": "from fastgym.plot import plot_v, plot_policy",
 }
 
@@ -326,6 +337,116 @@ def test_every_cell_runs(lecture):
         pytest.skip(f"cells at lines {[first for first, _ in skipped]} skipped: {skipped[0][1]}")
 
 
+# ----------------------------------------------------------------------------- cell for cell
+EXACT, FORMAT = "exact", "format"
+
+#: Every cell whose output the lecture shows, and how ours is compared with it: EXACT, the
+#: same text; FORMAT (random values), the same text once each value is replaced by its kind.
+COMPARE = {
+    SPACE: EXACT,
+    SAMPLE: FORMAT,
+    BOX: EXACT,
+    BOX_LOW: EXACT,
+    BOX_HIGH: EXACT,
+    CARTPOLE: EXACT,
+    CARTPOLE_LOW: EXACT,
+    CARTPOLE_HIGH: EXACT,
+    BJ_OBS_SPACE: EXACT,
+    BJ_ACTION_SPACE: EXACT,
+    RANDOM_GAMES: FORMAT,
+    STICK_AT_20_GAMES: FORMAT,
+    INITIAL_POLICY: EXACT,
+    EPSILON_POLICY: EXACT,
+    MAX_ACTION_POLICY: EXACT,
+    CHOICE: FORMAT,
+}
+
+#: Lines a random cell may print that its shown output happens not to contain: the other
+#: branch of the lecture's own ``print('You won :)\n') if reward > 0 else print('You lost :(\n')``.
+OTHER_BRANCHES = {RANDOM_GAMES: {"You won :)"}}
+
+_NUMPY_SCALAR = re.compile(r"np\.(?:u?int|float|bool_?)\d*\(([^()]*)\)")
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+
+
+def notebook_output(result: Result) -> str:
+    """What a notebook shows under the cell: its stdout, then its value's repr (``Out[n]``)."""
+    out = result.stdout
+    if result.has_value and result.value is not None:
+        out += repr(result.value) + "\n"
+    return out.rstrip()
+
+
+def _kind(value) -> str:
+    """The type structure of a literal: ``(int, int, bool)``; a list by its elements' kinds."""
+    if isinstance(value, tuple):
+        return "(" + ", ".join(_kind(v) for v in value) + ")"
+    if isinstance(value, list):
+        return "[" + " | ".join(sorted({_kind(v) for v in value})) + "]"
+    return type(value).__name__
+
+
+def line_format(line: str) -> str:
+    """A printed line with its values replaced by their kinds: a Python literal by its type
+    structure, other text with each number replaced by ``<number>``. NumPy 2 writes a NumPy
+    integer as ``np.int64(3)`` where the lecture's NumPy 1 wrote ``3`` (NEP 51): the same value."""
+    line = _NUMPY_SCALAR.sub(r"\1", line)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return _kind(ast.literal_eval(line))
+    except (ValueError, SyntaxError, TypeError, MemoryError, RecursionError):
+        return _NUMBER.sub("<number>", line)
+
+
+def _blocks(text: str) -> list[str]:
+    """The output's blank-line-separated blocks (one per game, for the games cells)."""
+    return [b for b in re.split(r"\n\s*\n", text) if b.strip()]
+
+
+def test_every_shown_output_is_compared():
+    assert set(COMPARE) == {i for i, cell in enumerate(CELLS) if cell.output}
+
+
+def test_cells_without_shown_output_show_nothing_but_pictures(lecture):
+    """A cell the lecture shows no text for prints none here either (its value, if any, is a
+    figure, which the lecture shows as a picture)."""
+    from matplotlib.figure import Figure
+
+    for i, cell in enumerate(CELLS):
+        if cell.output or cell.shell or lecture[i].skipped:
+            continue
+        result = lecture[i]
+        assert result.stdout == "", f"lines {cell.first}-{cell.last} printed {result.stdout!r}"
+        assert not result.has_value or result.value is None or isinstance(result.value, Figure)
+
+
+@pytest.mark.parametrize("index", sorted(COMPARE), ids=lambda i: f"line-{CELLS[i].first}-{COMPARE[i]}")
+def test_cell_output_as_the_lecture_shows(lecture, lines, index):
+    shown = "\n".join(output_lines(lines, CELLS[index])).rstrip()
+    ours = notebook_output(ran(lecture, index))
+    if COMPARE[index] == EXACT:
+        assert ours == shown
+        return
+    formats = {line_format(line) for line in shown.splitlines()}
+    allowed = formats | {line_format(line) for line in OTHER_BRANCHES.get(index, ())}
+    printed = [line_format(line) for line in ours.splitlines()]
+    assert set(printed) <= allowed, f"lines unlike the lecture's: {sorted(set(printed) - allowed)}"
+    assert len(_blocks(ours)) == len(_blocks(shown))
+
+
+def test_line_format_sees_values_as_kinds():
+    assert line_format("(12, 1, False)") == line_format("(21, 10, True)") == "(int, int, bool)"
+    assert line_format("(12, 1, 0)") != line_format("(12, 1, False)")  # Gymnasium's int ace is not Gym's bool
+    assert line_format("End game! Reward:  -1.0") == line_format("End game! Reward:  1.0")
+    assert line_format("3") == line_format("np.int64(3)") == "int"
+    assert line_format("np.float64(-1.0)") == "float"
+    episode = "[((15, 3, False), 1, 0.0), ((17, 3, False), 1, 0.0), ((18, 3, False), 1, -1.0)]"
+    assert line_format(episode) == line_format("[((16, 10, False), 1, -1.0)]") == "[((int, int, bool), int, float)]"
+    assert line_format("[((16, 10, False), 1, np.float64(-1.0))]") == "[((int, int, bool), int, float)]"
+    assert line_format("[((16, 10, 0), 1, -1)]") != line_format(episode)
+
+
 def test_mountain_car_renders_200_frames_and_closes(lecture):
     result = ran(lecture, MOUNTAIN_CAR)
     assert result.stdout == "" and result.value is None  # env.close(): nothing to show
@@ -333,15 +454,15 @@ def test_mountain_car_renders_200_frames_and_closes(lecture):
     env = result.names["env"]
     assert type(env).__name__ == "LegacyEnv" and env.spec.id == "MountainCar-v0"
     assert env._window is None  # closed by env.close()
-    # The window ticks at MountainCar's 30 frames per second, as Gymnasium's human mode does.
-    assert result.seconds > 0.9 * 199 / 30
+    # Its pace (MountainCar's 30 frames per second, as Gymnasium's human mode keeps it) is
+    # measured by benchmarks/bench_lecture.py, not asserted here: no test asserts a duration.
 
 
 def test_discrete_space(lecture, lines):
     space = ran(lecture, SPACE)
     assert repr(space.value) == output_lines(lines, CELLS[SPACE])[0] == "Discrete(8)"
     sample = ran(lecture, SAMPLE).value
-    assert sample in range(8)  # the lecture drew 4
+    assert type(sample) is int and sample in range(8)  # the lecture drew 4, a Python int as here
     assert int(output_lines(lines, CELLS[SAMPLE])[0]) in range(8)
 
 
@@ -349,13 +470,9 @@ def test_box_space(lecture, lines):
     from gymnasium import spaces
 
     box = ran(lecture, BOX).value
-    # Gym 0.21 printed Box(low.min(), high.max(), shape, dtype); Gymnasium prints the bounds.
-    shown = re.fullmatch(r"Box\((\S+), (\S+), \((\d+),\), (\w+)\)", output_lines(lines, CELLS[BOX])[0])
-    low_min, high_max, size, dtype = shown.groups()
-    assert float(box.low.min()) == float(low_min) and float(box.high.max()) == float(high_max)
-    assert box.shape == (int(size),) and box.dtype == np.dtype(dtype)
-    assert repr(box) == repr(spaces.Box(np.array([0, 0, -1]), np.array([1, 1, 1])))
-    assert repr(box) == "Box([ 0.  0. -1.], 1.0, (3,), float32)"
+    # Gym 0.21 printed Box(low.min(), high.max(), shape, dtype), and so does fastgym.legacy.spaces.
+    assert repr(box) == output_lines(lines, CELLS[BOX])[0] == "Box(-1.0, 1.0, (3,), float32)"
+    assert isinstance(box, spaces.Box) and box == spaces.Box(np.array([0, 0, -1]), np.array([1, 1, 1]))
     assert repr(ran(lecture, BOX_LOW).value) == "\n".join(output_lines(lines, CELLS[BOX_LOW]))
     assert repr(ran(lecture, BOX_HIGH).value) == "\n".join(output_lines(lines, CELLS[BOX_HIGH]))
     np.testing.assert_array_equal(box.low, np.array([0, 0, -1], dtype=np.float32))
@@ -366,17 +483,14 @@ def test_cartpole_spaces(lecture, lines):
 
     printed = ran(lecture, CARTPOLE).stdout.splitlines()
     shown = output_lines(lines, CELLS[CARTPOLE])
-    assert printed[0] == shown[0] == "Discrete(2)"
+    assert printed == shown == ["Discrete(2)", "Box(-3.4028234663852886e+38, 3.4028234663852886e+38, (4,), float32)"]
     low = ran(lecture, CARTPOLE_LOW).value
     high = ran(lecture, CARTPOLE_HIGH).value
     # The bounds themselves are the lecture's, to the digit.
     assert repr(low) == "\n".join(output_lines(lines, CELLS[CARTPOLE_LOW]))
     assert repr(high) == "\n".join(output_lines(lines, CELLS[CARTPOLE_HIGH]))
-    # Gym 0.21 printed Box(low.min(), high.max(), ...); we print what Gymnasium prints.
-    low_min, high_max = re.fullmatch(r"Box\((\S+), (\S+), \(4,\), float32\)", shown[1]).groups()
-    assert float(low.min()) == float(low_min) and float(high.max()) == float(high_max)
-    assert printed[1] == repr(spaces.Box(low, high, dtype=np.float32))
-    assert len(printed) == 2
+    space = ran(lecture, CARTPOLE_HIGH).names["env"].observation_space
+    assert isinstance(space, spaces.Box) and space == spaces.Box(low, high, dtype=np.float32)
 
 
 def test_blackjack_spaces(lecture, lines):

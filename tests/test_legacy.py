@@ -55,12 +55,115 @@ def _v0_obs(obs):
 
 # ----------------------------------------------------------------------------- make
 def test_module_gives_the_old_names():
-    assert gym.spaces is gymnasium.spaces
     from fastgym.legacy import spaces
 
+    assert gym.spaces is spaces  # import gym; gym.spaces.Box(...) and from gym import spaces
     assert repr(spaces.Discrete(8)) == "Discrete(8)"
     assert repr(gym.spaces.Discrete(8)) == "Discrete(8)"
     assert gym.LegacyEnv.__doc__ and gym.make.__doc__ and "reset(seed=" in gym.__doc__
+    for name in gymnasium.spaces.__all__:  # everything gym.spaces had, and Gymnasium's additions
+        assert getattr(spaces, name) is getattr(gymnasium.spaces, name) or issubclass(
+            getattr(spaces, name), getattr(gymnasium.spaces, name)
+        )
+    assert spaces.utils.flatten is gymnasium.spaces.utils.flatten
+
+
+# ----------------------------------------------------------------------------- spaces
+def test_spaces_print_as_gym_021():
+    from fastgym.legacy import spaces
+
+    # The lecture's cells and what Gym 0.21 printed for them.
+    assert repr(spaces.Box(np.array([0, 0, -1]), np.array([1, 1, 1]))) == "Box(-1.0, 1.0, (3,), float32)"
+    big = np.finfo(np.float32).max
+    high = np.array([4.8, big, 0.41887903, big], dtype=np.float32)
+    assert (
+        repr(spaces.Box(-high, high, dtype=np.float32))
+        == "Box(-3.4028234663852886e+38, 3.4028234663852886e+38, (4,), float32)"
+    )
+    assert repr(spaces.Box(0, 255, (210, 160, 3), np.uint8)) == "Box(0, 255, (210, 160, 3), uint8)"
+    assert repr(spaces.Box(-1.0, 2.0, (0,))) == repr(gymnasium.spaces.Box(-1.0, 2.0, (0,)))  # no minimum
+    assert repr(spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2)))) == (
+        "Tuple(Discrete(32), Discrete(11), Discrete(2))"
+    )
+    assert repr(spaces.Dict({"a": spaces.Discrete(3), "b": spaces.Box(0, 1, (2,))})) == (
+        "Dict(a:Discrete(3), b:Box(0.0, 1.0, (2,), float32))"
+    )
+    assert repr(spaces.MultiDiscrete([3, 2])) == "MultiDiscrete([3 2])"
+    assert repr(spaces.MultiBinary(4)) == "MultiBinary(4)"
+    # Gymnasium's own reprs are untouched.
+    assert (
+        repr(gymnasium.spaces.Box(np.array([0, 0, -1]), np.array([1, 1, 1])))
+        == "Box([ 0.  0. -1.], 1.0, (3,), float32)"
+    )
+
+
+@pytest.mark.parametrize("seed", [0, 1, 7, 12345])
+def test_spaces_are_gymnasium_spaces_with_gymnasiums_streams(seed):
+    from fastgym.legacy import spaces
+
+    pairs = [
+        (spaces.Discrete(8), gymnasium.spaces.Discrete(8)),
+        (spaces.Discrete(5, start=-2), gymnasium.spaces.Discrete(5, start=-2)),
+        (spaces.Box(-1.0, 1.0, (3,)), gymnasium.spaces.Box(-1.0, 1.0, (3,))),
+        (spaces.MultiDiscrete([3, 4]), gymnasium.spaces.MultiDiscrete([3, 4])),
+        (spaces.MultiBinary(5), gymnasium.spaces.MultiBinary(5)),
+        (
+            spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11))),
+            gymnasium.spaces.Tuple((gymnasium.spaces.Discrete(32), gymnasium.spaces.Discrete(11))),
+        ),
+    ]
+    for old, new in pairs:
+        assert isinstance(old, type(new)) and old == new and new == old
+        assert old.seed(seed) == new.seed(seed)
+        for _ in range(20):
+            a, b = old.sample(), new.sample()
+            assert old.contains(a) and new.contains(a) and a in old
+            if isinstance(new, gymnasium.spaces.Discrete):
+                assert type(a) is int and a == b  # Gym 0.21's int, Gymnasium's draw
+            elif isinstance(new, gymnasium.spaces.Tuple):
+                assert a == tuple(int(x) for x in b) and all(type(x) is int for x in a)
+            else:
+                np.testing.assert_array_equal(a, b)
+        clone = pickle.loads(pickle.dumps(old))
+        assert type(clone) is type(old) and repr(clone) == repr(old)
+    masked = spaces.Discrete(4)
+    masked.seed(seed)
+    assert masked.sample(mask=np.array([0, 0, 1, 0], dtype=np.int8)) == 2
+
+
+def test_from_gymnasium_shares_the_generator():
+    from fastgym.legacy import spaces
+
+    original = gymnasium.spaces.Tuple((gymnasium.spaces.Discrete(3), gymnasium.spaces.Box(0.0, 1.0, (2,))))
+    view = spaces.from_gymnasium(original)
+    assert type(view) is spaces.Tuple and type(view[0]) is spaces.Discrete and type(view[1]) is spaces.Box
+    assert repr(original) == "Tuple(Discrete(3), Box(0.0, 1.0, (2,), float32))" == repr(view)
+    assert type(original[0]) is gymnasium.spaces.Discrete  # the original is left as it was
+    original.seed(5)
+    reference = gymnasium.spaces.Tuple((gymnasium.spaces.Discrete(3), gymnasium.spaces.Box(0.0, 1.0, (2,))))
+    reference.seed(5)
+    draws = [view.sample(), original.sample(), view.sample()]  # one stream, shared
+    expected = [reference.sample() for _ in range(3)]
+    for got, want in zip(draws, expected):
+        assert int(got[0]) == int(want[0])
+        np.testing.assert_array_equal(got[1], want[1])
+    text = gymnasium.spaces.Text(5)
+    assert spaces.from_gymnasium(text) is text  # no Gym 0.21 counterpart: unchanged
+    assert spaces.from_gymnasium(view) is view
+
+
+def test_env_spaces_print_as_gym_021_and_sample_the_envs_stream():
+    env = gym.make("Blackjack-v0")
+    assert type(env.action_space).__module__ == "fastgym.legacy.spaces"
+    assert env.action_space == env.env.action_space
+    env.action_space.seed(3)
+    reference = gymnasium.spaces.Discrete(2)
+    reference.seed(3)
+    draws = [env.action_space.sample(), env.env.action_space.sample(), env.action_space.sample()]
+    assert draws == [int(reference.sample()) for _ in range(3)]
+    assert all(type(a) is int for a in draws[::2])
+    sample = env.observation_space.sample()
+    assert all(type(x) is int for x in sample) and env.observation_space.contains(sample)
 
 
 def test_blackjack_v0_is_gym_021s():
@@ -362,6 +465,8 @@ def test_cartpole_v0_has_gym_021s_bounds():
     assert repr(space.low) == (
         "array([-4.8000002e+00, -3.4028235e+38, -4.1887903e-01, -3.4028235e+38],\n      dtype=float32)"
     )
+    assert repr(space) == "Box(-3.4028234663852886e+38, 3.4028234663852886e+38, (4,), float32)"
+    assert isinstance(space, gymnasium.spaces.Box) and space.contains(space.sample())
     # Gymnasium's current CartPole-v1 keeps its own (inf) bounds.
     current = gym.make("CartPole-v1").observation_space
     np.testing.assert_array_equal(current.high, _reference("CartPole-v1").observation_space.high)

@@ -31,7 +31,8 @@ Gym 0.21 (``fastgym.legacy``)        Gymnasium / ``fastgym.make``
                                      ``"rgb_array"`` (a frame) or ``"ansi"`` (text, where
                                      the env has it) at each call
 ``env._max_episode_steps``           the ``TimeLimit``'s, as Gym 0.21's ``TimeLimit`` had
-``gym.spaces``                       ``gymnasium.spaces``
+``gym.spaces``, ``from gym import``  ``fastgym.legacy.spaces``: Gymnasium's spaces (their
+``spaces``                           subclasses) that print as Gym 0.21's did
 ===================================  =====================================================
 
 Old ids are Gym 0.21's envs as that version registered them:
@@ -51,9 +52,13 @@ What stays modern:
 - The random streams are Gymnasium's (``numpy.random.Generator``), not Gym 0.21's
   ``RandomState``: a seeded episode is the one ``gymnasium.make(id).reset(seed=n)`` plays,
   not the one Gym 0.21 played with the same seed.
-- The spaces are Gymnasium's: ``Discrete.sample()`` returns ``np.int64`` (Gym 0.21: ``int``),
-  and ``Box`` prints its bounds, ``Box([ 0.  0. -1.], 1.0, (3,), float32)``, where Gym 0.21
-  printed ``Box(-1.0, 1.0, (3,), float32)`` (their minimum and maximum).
+- The spaces are Gymnasium's, seen through :mod:`fastgym.legacy.spaces`: every env's
+  ``action_space`` and ``observation_space`` is an instance of a subclass of the Gymnasium
+  space (``isinstance``, ``==``, ``seed``, ``contains`` and the random stream of ``sample``
+  are Gymnasium's) that prints as Gym 0.21 printed it, ``Box(-1.0, 1.0, (3,), float32)``
+  (the lowest and highest bound) where Gymnasium prints ``Box([ 0.  0. -1.], 1.0, (3,),
+  float32)``, and whose ``Discrete.sample()`` is a Python ``int``, as in Gym 0.21. The
+  space shares its generator with the Gymnasium env's own (``env.env.action_space``).
 - ``render(mode="human")`` returns None (Gym 0.21's classic-control viewer returned True),
   and its window keeps the env's ``render_fps``, as Gymnasium's human mode does.
 """
@@ -68,11 +73,11 @@ from typing import TYPE_CHECKING, Any, Literal, SupportsFloat, cast
 
 import gymnasium
 import numpy as np
-from gymnasium import spaces
 from gymnasium.envs.registration import EnvSpec
 
 from fastgym import registration
 from fastgym.error import UnknownEnv, suggestion
+from fastgym.legacy import spaces
 
 if TYPE_CHECKING:
     from fastgym.envs._base import HumanWindow
@@ -135,7 +140,8 @@ class LegacyEnv:
         env: the wrapped Gymnasium env, as ``fastgym.make`` returns it (with its time limit
             and checks); use it for anything modern.
         unwrapped: the fastgym env at the bottom.
-        action_space, observation_space: the spaces (Gym 0.21's bounds for old ids).
+        action_space, observation_space: the spaces (Gym 0.21's bounds for old ids), as
+            :mod:`fastgym.legacy.spaces` classes: they print as Gym 0.21's did.
         spec: the spec, under the id it was made with (``Blackjack-v0``).
         metadata: the env's metadata, plus Gym 0.21's ``render.modes`` and
             ``video.frames_per_second`` keys.
@@ -158,8 +164,10 @@ class LegacyEnv:
         self.env = env
         self.spec = spec if spec is not None else env.spec
         self._observation = observation
-        self.action_space = env.action_space
-        self.observation_space = observation_space if observation_space is not None else env.observation_space
+        self.action_space = spaces.from_gymnasium(env.action_space)
+        self.observation_space = spaces.from_gymnasium(
+            observation_space if observation_space is not None else env.observation_space
+        )
         self._window: HumanWindow | None = None
         base_metadata = dict(getattr(env.unwrapped, "metadata", {}) or {})
         self.metadata = {
