@@ -6,10 +6,30 @@ pictures a course on them needs.
 >>> obs, info = env.reset(seed=0)
 """
 
+import importlib as _importlib
+from typing import TYPE_CHECKING
+
 from fastgym import _core, atari, error, spaces  # noqa: F401 (atari: its ids register on import)
 from fastgym import vector as _vector
 from fastgym.registration import make, pprint_registry, register, registry, spec
 from fastgym.vector import make_vec
+
+if TYPE_CHECKING:  # imported on first use (see __getattr__), so that `import fastgym` stays quick
+    from fastgym import dp, experiment, legacy, mc, plot, td, video  # noqa: F401
+
+#: Submodules reachable as attributes, ``fastgym.dp.optimal(...)``, each imported on first use.
+_LAZY_SUBMODULES = ("dp", "mc", "td", "plot", "video", "experiment", "legacy")
+
+
+def __getattr__(name: str):
+    if name in _LAZY_SUBMODULES:
+        return _importlib.import_module(f"fastgym.{name}")  # the import also sets the attribute
+    raise AttributeError(f"module 'fastgym' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY_SUBMODULES))
+
 
 __version__ = _core.__version__
 
