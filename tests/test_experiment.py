@@ -236,7 +236,8 @@ def test_plot_experiment(finished):
     _, _, table = finished
     fig = ex.plot_experiment(table, metric="agreement")
     ax = fig.axes[0]
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == list(dict.fromkeys(table["label"]))
+    band = "95% CI of the mean over 2 seeds (Student's t), cut to [0, 1]"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [*dict.fromkeys(table["label"]), band]
     assert len(ax.lines) == 2 and len(ax.collections) == 2  # a line and a CI band per label
     fig = ex.plot_experiment(table, metric="greedy_return", x="wall_time")
     assert fig.axes[0].get_xlabel() == "Wall time (s)"
@@ -329,13 +330,11 @@ def test_command_line(tmp_path, capsys):
 def test_log_spacing_records_the_early_checkpoints_exactly(tmp_path):
     config = small(params={}, seeds=[0], episodes=100_000, checkpoints=6, spacing="log")
     targets = config.checkpoint_episodes()
-    assert targets == [100, 398, 1585, 6310, 25119, 100_000]
+    # log-spaced 100, 398, 1585, 6310, 25119, 100000: before the first chunk of on_chunk (1,000
+    # episodes here) as they are, run afresh; later, moved up to the next chunk boundary
+    assert targets == [100, 398, 2000, 7000, 26000, 100_000]
     table = ex.run_experiment(config, tmp_path, workers=0, progress=False)
-    recorded = list(table["episodes"])
-    # before the first chunk of on_chunk (1,000 episodes here): runs afresh, exactly on target;
-    # later: the first chunk boundary at or after each target
-    assert recorded[:2] == [100, 398] and recorded[-1] == 100_000
-    assert all(r >= t and r - t < 1000 for r, t in zip(recorded, targets))
+    assert list(table["episodes"]) == targets
 
 
 def test_greedy_policy_completes_the_states_q_never_saw():
@@ -627,3 +626,117 @@ def test_command_line_td(tmp_path, capsys):
     assert "has no P" in capsys.readouterr().err and not (tmp_path / "z").exists()
     assert cli.main(["experiment", "--env", "Nope-v0", "--algorithms", "sarsa", "--out", str(tmp_path / "z")]) == 2
     assert "no environment 'Nope-v0'" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------ what a newcomer trips on
+
+
+def _band_edges(collection):
+    vertices = np.concatenate([path.vertices for path in collection.get_paths()])
+    return vertices[:, 1].min(), vertices[:, 1].max()
+
+
+def test_plot_bands_are_labelled_and_cut_to_what_is_possible():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    # Two seeds far apart near the top: the t-interval of their mean runs far past 1 (and 0).
+    rows = []
+    for seed, agreement in ((0, 0.999), (1, 0.2)):
+        for episodes in (100, 200):
+            rows.append(
+                {
+                    "algorithm": "a",
+                    "label": "a",
+                    "seed": seed,
+                    "episodes": episodes,
+                    "wall_time": 0.01 * seed,
+                    "agreement": agreement,
+                    "value_rmse": 0.001 + agreement / 10,
+                    "greedy_return": -0.05 + agreement / 20,
+                    "optimal_return": -0.04,
+                }
+            )
+    table = pd.DataFrame(rows)
+    for metric, low, high in (("agreement", 0, 1), ("value_rmse", 0, None), ("greedy_return", None, -0.04)):
+        ax = ex.plot_experiment(table, metric=metric).axes[0]
+        (collection,) = ax.collections
+        bottom, top = _band_edges(collection)
+        assert low is None or bottom == pytest.approx(low)  # cut, where the t-interval went below
+        assert high is None or top == pytest.approx(high)
+        texts = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert texts[-1].startswith("95% CI of the mean over 2 seeds (Student's t), cut ")
+    unclipped = fastgym.plot.plot_learning_curve([1, 2], [[0.999, 0.999], [0.2, 0.2]], band="ci").axes[0]
+    assert _band_edges(unclipped.collections[0])[1] > 1  # without clip the interval is what it is
+    assert [t.get_text() for t in unclipped.get_legend().get_texts()] == ["95% CI of the mean (Student's t, 2 runs)"]
+
+
+def test_every_algorithm_is_recorded_at_the_same_checkpoints(tmp_path):
+    if not ex.ALGORITHMS["exploring_starts"].available:
+        pytest.skip("exploring_starts is not in this build")
+    config = small(
+        algorithms=["constant_alpha", "exploring_starts"], params={}, seeds=[0], episodes=30_000,
+        checkpoints=7, spacing="log",
+    )  # fmt: skip
+    targets = config.checkpoint_episodes()
+    chunk = ex.chunk_size(30_000)
+    assert targets[-1] == 30_000 and all(t < chunk or t % chunk == 0 or t == 30_000 for t in targets)
+    table = ex.run_experiment(config, tmp_path, workers=0, progress=False)
+    by_algorithm = {name: list(group["episodes"]) for name, group in table.groupby("algorithm")}
+    assert by_algorithm["constant_alpha"] == by_algorithm["exploring_starts"] == targets
+    # A checkpoint between chunk boundaries is recorded by a run afresh, at exactly that count.
+    alpha_rows = table[table["algorithm"] == "constant_alpha"]
+    q_at = dict(zip(alpha_rows["episodes"], alpha_rows["value_rmse"]))
+    Q = mc.every_visit_mc_control(
+        fastgym.make("Blackjack-v1"), targets[1], seed=0, **ex.ALGORITHMS["constant_alpha"].params
+    )
+    assert dp.optimal(fastgym.make("Blackjack-v1")).value_error(Q.state_values()).rmse == pytest.approx(
+        q_at[targets[1]]
+    )
+
+
+def test_a_mistyped_env_gets_the_nearest_id_not_blame_for_the_algorithm(tmp_path, capsys):
+    from fastgym import cli
+    from fastgym.error import UnknownEnv
+
+    with pytest.raises(UnknownEnv, match="Did you mean 'FrozenLake-v1'"):
+        ex.ExperimentConfig(env="FrozenLak-v1")
+    assert cli.main(["experiment", "--env", "FrozenLak-v1", "--out", str(tmp_path / "x"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "FrozenLake-v1" in err and "Blackjack-v1 only" not in err
+    assert not (tmp_path / "x").exists()
+
+
+def test_bad_values_are_refused_before_anything_is_written(tmp_path, capsys):
+    from fastgym import cli
+
+    out = tmp_path / "bad"
+    base = ["experiment", "--seeds", "0", "--episodes", "2000", "--checkpoints", "2", "--out", str(out)]
+    base += ["--no-progress", "--no-plots", "--workers", "0"]
+    for bad in ("0.1,abc", "0.1,2"):
+        assert cli.main([*base, "--alpha", bad]) == 2
+        err = capsys.readouterr().err
+        assert "constant_alpha(" in err and "alpha" in err
+        assert not (out / "config.json").exists() and not (out / "units").exists()
+    assert cli.main([*base, "--alpha", "0.1,0.05"]) == 0  # the corrected run is not refused
+    assert "2 runs (0 already done)" in capsys.readouterr().out
+    # the same on a tabular env, where a one-step episode checks the TD algorithms' arguments
+    lake = tmp_path / "lake"
+    args = ["experiment", "--env", "FrozenLake-v1", "--algorithms", "q_learning", "--epsilon", "0.1,-1"]
+    args += ["--seeds", "0", "--episodes", "200", "--checkpoints", "2", "--out", str(lake), "--no-progress"]
+    assert cli.main([*args, "--no-plots", "--workers", "0"]) == 2
+    assert "q_learning(" in capsys.readouterr().err and not lake.exists()
+
+
+def test_without_pandas_the_extra_to_install_is_named(tmp_path):
+    """A real run of the command in a Python where pandas cannot be imported."""
+    script = (
+        "import sys\n"
+        "sys.modules['pandas'] = None  # import pandas now raises ImportError, as if not installed\n"
+        "from fastgym.cli import main\n"
+        f"sys.exit(main(['experiment', '--episodes', '100', '--out', {str(tmp_path / 'x')!r}, '--no-progress']))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2, out.stderr
+    assert 'pip install "fastgym[experiments]"' in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "x").exists()

@@ -259,10 +259,30 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_envs(args: argparse.Namespace) -> int:
-    import fastgym
+def _columns(names: list[str], width: int, columns: int = 3) -> list[str]:
+    """``names`` in rows of ``columns``, each column ``width`` characters wide."""
+    return ["".join(n.ljust(width) for n in names[i : i + columns]).rstrip() for i in range(0, len(names), columns)]
 
-    fastgym.pprint_registry()
+
+def cmd_envs(args: argparse.Namespace) -> int:
+    """The registered ids by family (the module of the entry point), aligned in columns, then
+    the Atari games (a summary: there are hundreds of ids)."""
+    from fastgym import atari
+    from fastgym.registration import registry
+
+    families: dict[str, list[str]] = {}
+    for env_id, env_spec in registry.items():
+        if atari._is_atari_spec(env_spec):
+            continue
+        entry = env_spec.entry_point if isinstance(env_spec.entry_point, str) else ""
+        parts = entry.split(":")[0].split(".")
+        family = parts[-2] if entry.startswith("fastgym.envs.") and len(parts) >= 2 else "other"
+        families.setdefault(family, []).append(env_id)
+    width = max(len(env_id) for ids in families.values() for env_id in ids) + 2  # one grid for all
+    for family, ids in families.items():
+        print(f"{'=' * 5} {family} {'=' * 5}")
+        print("\n".join(_columns(sorted(ids), width)))
+    print(atari.pprint_section())
     return 0
 
 
@@ -455,7 +475,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         table = ex.run_experiment(
             config, args.out, workers=args.workers, resume=args.resume, progress=not args.no_progress
         )
-    except (ValueError, TypeError, FileExistsError, ex.AlgorithmUnavailable, UnknownEnv) as exc:
+    except (ValueError, TypeError, FileExistsError, ImportError, ex.AlgorithmUnavailable, UnknownEnv) as exc:
         print(f"fastgym experiment: {exc}", file=sys.stderr)
         return 2
 

@@ -84,14 +84,16 @@ An interrupted run loses only the units that were running: run it again with
 The grid may grow on resume (more seeds, more values); what every unit's curve depends on
 (``episodes``, ``checkpoints``, the env, ...) must stay the same.
 
-Checkpoints: an algorithm with ``on_chunk`` (constant-alpha control, see
-:func:`fastgym.mc.every_visit_mc_control`, and the TD algorithms) plays one run and reports progress in chunks of
-about a hundredth of it; a checkpoint is recorded at the first chunk boundary at or after it,
-so ``episodes`` may be a little above the requested checkpoint and at most about a hundred
-distinct checkpoints are recorded. Checkpoints before the first boundary (log spacing), and
-every checkpoint of an algorithm without ``on_chunk``, are runs afresh of that many episodes
-with the same seed: the same episodes a longer run begins with, as each run is reproducible,
-at the cost of playing them again; their ``wall_time`` is the time of that run.
+Checkpoints are the same for every algorithm, so that all curves share their x values
+(:meth:`ExperimentConfig.checkpoint_episodes`). An algorithm with ``on_chunk`` (constant-alpha
+control, see :func:`fastgym.mc.every_visit_mc_control`, and the TD algorithms) plays one run
+and reports progress in chunks of about a hundredth of it (:func:`chunk_size`): each
+checkpoint is moved up to the next chunk boundary, so ``episodes`` may be a little above the
+requested point and at most about a hundred distinct checkpoints are recorded. Checkpoints
+before the first boundary (log spacing), and every checkpoint of an algorithm without
+``on_chunk``, are runs afresh of that many episodes with the same seed: the same episodes a
+longer run begins with, as each run is reproducible, at the cost of playing them again; their
+``wall_time`` is the time of that run.
 """
 
 from __future__ import annotations
@@ -122,6 +124,7 @@ __all__ = [
     "ExperimentConfig",
     "Unit",
     "available_algorithms",
+    "chunk_size",
     "greedy_policy",
     "load_results",
     "plan",
@@ -333,6 +336,9 @@ class ExperimentConfig:
         self.env = str(self.env)
         self.env_kwargs = dict(self.env_kwargs)
         self.ties_within = float(self.ties_within)
+        from fastgym import registration
+
+        registration.spec(self.env)  # an unknown id is that, with the nearest one suggested
         if not _is_blackjack_id(self.env):
             only = [name for name in self.algorithms if ALGORITHMS[name].blackjack_only]
             if only:
@@ -342,14 +348,19 @@ class ExperimentConfig:
                 )
 
     def checkpoint_episodes(self) -> list[int]:
-        """The episode counts at which each unit's learning curve is recorded."""
+        """The episode counts at which every unit's learning curve is recorded, the same for
+        every algorithm: evenly spaced (or log-spaced) points, each at or after its place
+        rounded up to the next boundary of the chunks in which the algorithms report progress
+        (:func:`chunk_size`), except the points before the first boundary, kept as they are."""
         n, k = self.episodes, self.checkpoints
         if self.spacing == "linear":
             points = [round(n * (i + 1) / k) for i in range(k)]
         else:
             low = max(1.0, n / 1000.0)
             points = [round(x) for x in np.geomspace(low, n, k)] if k > 1 else [n]
-        return sorted({max(1, min(n, int(p))) for p in points} | {n})
+        chunk = chunk_size(n)
+        aligned = {p if p < chunk else -(-p // chunk) * chunk for p in (max(1, min(n, int(p))) for p in points)}
+        return sorted({min(n, p) for p in aligned} | {n})
 
     def units(self) -> list[Unit]:
         """Every unit of the grid, in a fixed order (algorithm, hyperparameters, seed)."""
@@ -399,6 +410,13 @@ class ExperimentConfig:
         """What every unit's curve depends on besides its own algorithm, params and seed."""
         data = self.to_json()
         return {k: data[k] for k in ("episodes", "checkpoints", "spacing", "env", "env_kwargs", "ties_within")}
+
+
+def chunk_size(episodes: int) -> int:
+    """Episodes per chunk of a run of ``episodes`` that reports progress (``on_chunk``): about a
+    hundredth of it, as :mod:`fastgym.mc` and :mod:`fastgym.td` chunk their native runs. A
+    checkpoint that is not a chunk boundary is recorded by a run afresh (see :func:`run_unit`)."""
+    return max(1, min(1 << 18, episodes // 100 or 1))
 
 
 def _is_blackjack_id(env_id: str) -> bool:
@@ -654,30 +672,27 @@ def run_unit(unit: Unit, config: ExperimentConfig) -> list[dict[str, Any]]:
         return _with_online_returns([row for row, _ in runs], runs[-1][1])
 
     pending = list(targets)
+    missed: list[int] = []  # checkpoints between chunk boundaries: run afresh below
     measuring = [0.0]
-    first_chunk: list[int] = []
     start = time.perf_counter()
 
     def on_chunk(done: int, Q: Any) -> None:
-        if not first_chunk:  # checkpoints before the first boundary are run afresh below
-            first_chunk.append(int(done))
-            while pending and pending[0] < done:
-                pending.pop(0)
-        if not pending or done < pending[0]:
+        while pending and pending[0] < done:
+            missed.append(pending.pop(0))
+        if not pending or done != pending[0]:
             return
         t0 = time.perf_counter()
-        while pending and pending[0] <= done:
-            pending.pop(0)
+        pending.pop(0)
         rows.append({"episodes": int(done), "wall_time": t0 - start - measuring[0], **judge(Q)})
         measuring[0] += time.perf_counter() - t0
 
     Q, returns = _split(fn(env, config.episodes, seed=unit.seed, on_chunk=on_chunk, **params))
     if not rows or rows[-1]["episodes"] != config.episodes:
         rows.append({"episodes": config.episodes, "wall_time": time.perf_counter() - start - measuring[0], **judge(Q)})
-    # Checkpoints before the first chunk boundary (log spacing) would all land on it: run them afresh.
-    early = [n for n in targets if first_chunk and n < first_chunk[0]]
-    if early:
-        rows = [afresh(n)[0] for n in early] + rows
+    # Checkpoints that are not chunk boundaries (those before the first one, with log spacing) are
+    # recorded by runs afresh, so that every algorithm's curve has exactly the same x values.
+    if missed:
+        rows = sorted(rows + [afresh(n)[0] for n in missed], key=lambda row: row["episodes"])
     return _with_online_returns(rows, returns)
 
 
@@ -692,8 +707,22 @@ def _with_online_returns(rows: list[dict[str, Any]], returns: np.ndarray | None)
     return rows
 
 
+_PANDAS_HINT = (
+    'fastgym.experiment needs pandas, in the optional "experiments" extra: pip install "fastgym[experiments]"'
+)
+
+
+def _pandas():
+    """pandas, or an ImportError that names the extra to install."""
+    try:
+        import pandas
+    except ImportError as exc:
+        raise ImportError(f"{_PANDAS_HINT} ({exc})") from exc
+    return pandas
+
+
 def _unit_frame(unit: Unit, rows: list[dict[str, Any]], param_names: Sequence[str]):
-    import pandas as pd
+    pd = _pandas()
 
     frame = pd.DataFrame(rows, columns=list(_ROW_COLUMNS))
     params = dict(unit.params)
@@ -765,6 +794,28 @@ def _check_resume(config: ExperimentConfig, out: Path, resume: bool) -> None:
         )
 
 
+def _check_arguments(config: ExperimentConfig) -> None:
+    """Calls every algorithm of the grid once with each of its hyperparameter combinations on
+    a one-episode run (on a tabular env, an episode cut to one step), so that the functions'
+    own argument checks refuse a bad value (``--alpha abc``, ``--epsilon 2``) before anything is
+    written. Raises ValueError naming the run and what its function said."""
+    import fastgym
+    from fastgym.error import FastgymError
+
+    limit = {} if _is_blackjack_id(config.env) else {"max_episode_steps": 1}
+    seen: set[tuple[str, tuple]] = set()
+    for unit in config.units():
+        if (unit.algorithm, unit.params) in seen:
+            continue
+        seen.add((unit.algorithm, unit.params))
+        algo = _algorithm(unit.algorithm)
+        params = {**dict(unit.params), **dict(algo.fixed)}
+        try:
+            algo.resolve()(fastgym.make(config.env, **{**config.env_kwargs, **limit}), 1, seed=unit.seed, **params)
+        except (ValueError, TypeError, OverflowError, FastgymError) as exc:
+            raise ValueError(f"{unit.label()}: {exc}") from exc
+
+
 def run_experiment(
     config: ExperimentConfig,
     out: str | os.PathLike,
@@ -791,7 +842,7 @@ def run_experiment(
         A :class:`pandas.DataFrame`, one row per (unit, checkpoint) (see the module docstring),
         also saved as ``out/results.csv``.
     """
-    import pandas as pd  # noqa: F401  (fail early if the "experiments" extra is missing)
+    _pandas()  # fail early, naming the extra, if pandas is missing
 
     out = Path(out)
     if executor not in ("process", "thread"):
@@ -805,6 +856,7 @@ def run_experiment(
     env = fastgym.make(config.env, **config.env_kwargs)
     gammas = sorted({float(dict(u.params).get("gamma", 1.0)) for u in config.units()})
     optimal = {g: _judge(env, config.ties_within, g).optimal_return for g in gammas}
+    _check_arguments(config)  # bad hyperparameter values fail here, before config.json is written
     units_dir = out / "units"
     units_dir.mkdir(parents=True, exist_ok=True)
     for stale in units_dir.glob(".*.tmp-*"):  # a unit interrupted while being written
@@ -869,7 +921,7 @@ def run_experiment(
 def load_results(out: str | os.PathLike, config: ExperimentConfig | None = None):
     """The tidy table of the units in ``out`` (of ``config``'s grid, by default the saved
     configuration's), read from their files; units not run yet are simply absent."""
-    import pandas as pd
+    pd = _pandas()
 
     out = Path(out)
     if config is None:
@@ -895,6 +947,29 @@ def load_results(out: str | os.PathLike, config: ExperimentConfig | None = None)
 # ------------------------------------------------------------------------------ pictures
 
 
+#: The range each metric cannot leave (greedy_return: at most the optimal return, per curve).
+_FEASIBLE: dict[str, tuple[float | None, float | None]] = {
+    "agreement": (0.0, 1.0),
+    "agreement_no_ties": (0.0, 1.0),
+    "value_rmse": (0.0, None),
+    "value_max_error": (0.0, None),
+    "wall_time": (0.0, None),
+}
+
+
+def band_label(seeds: int, clip: tuple[float | None, float | None] | None, metric: str | None = None) -> str:
+    """The legend entry of :func:`plot_experiment`'s default band: what interval it is, and
+    where it was cut to the metric's feasible range."""
+    from fastgym import plot
+
+    text = f"95% CI of the mean over {seeds} seeds (Student's t)"
+    if clip is None:
+        return text
+    if metric == "greedy_return":
+        return text + ", cut at the optimal return"
+    return text + f", cut to {plot._interval(*clip)}"
+
+
 def plot_experiment(
     table,
     metric: str = "agreement",
@@ -907,8 +982,10 @@ def plot_experiment(
     title: str | None = None,
 ):
     """Learning curves from an experiment's table: one line per ``by`` group (default: each
-    algorithm with its hyperparameters), the mean over seeds with a 95% confidence band
-    (:func:`fastgym.plot.plot_learning_curve`).
+    algorithm with its hyperparameters), the mean over seeds with a band, by default the 95%
+    confidence interval of that mean (Student's t), labelled in the legend and cut to what
+    the metric can be: agreement in [0, 1], errors and wall time at least 0, the greedy
+    return at most the optimal return (:func:`fastgym.plot.plot_learning_curve`).
 
     Args:
         table: the DataFrame of :func:`run_experiment` / :func:`load_results`.
@@ -944,6 +1021,9 @@ def plot_experiment(
                 .mean(axis=0)
                 .to_numpy(dtype=float)
             )
+        clip = _FEASIBLE.get(metric)
+        if metric == "greedy_return" and "optimal_return" in group:
+            clip = (None, float(group["optimal_return"].max()))  # no policy does better than the optimum
         with np.errstate(invalid="ignore"):  # -inf greedy returns: no point drawn there
             fig = plot.plot_learning_curve(
                 xs,
@@ -953,6 +1033,8 @@ def plot_experiment(
                 band=band,
                 xlabel="Episodes" if x == "episodes" else "Wall time (s)" if x == "wall_time" else x,
                 ylabel=METRICS.get(metric, metric).capitalize(),
+                clip=clip,
+                band_label=band_label(len(wide), clip, metric) if band is None and len(wide) > 1 else None,
             )
         ax = fig.axes[0] if ax is None else ax
     if metric == "greedy_return" and "optimal_return" in table:
@@ -963,7 +1045,7 @@ def plot_experiment(
             linewidth=1,
             label="optimal policy (exact)",
         )
-        ax.legend(frameon=False)
+        plot._legend(ax)
     xs_all = table[x].to_numpy(dtype=float)
     positive = xs_all[xs_all > 0]
     if logx is None:

@@ -589,6 +589,8 @@ def plot_learning_curve(
     xlabel: str | None = "Episodes",
     ylabel: str | None = None,
     color=None,
+    clip: tuple[float | None, float | None] | None = None,
+    band_label: str | None = None,
 ):
     """A learning curve: a line, with an optional band across independent runs.
 
@@ -611,6 +613,14 @@ def plot_learning_curve(
         Axis labels.
     color : matplotlib colour, optional
         Line and band colour (the next colour of the axes' cycle by default).
+    clip : (low, high), optional
+        The feasible range of the metric (``None`` for no bound on that side), e.g. ``(0, 1)``
+        for an agreement or ``(0, None)`` for an error: the band is cut to it, as no run can
+        lie outside it.
+    band_label : str, optional
+        The band's legend entry (one grey swatch for all the bands of the axes that share
+        it). By default it says what the band is: "95% CI of the mean (Student's t, 5 runs)",
+        "2.5-97.5th percentile of 5 runs", with ", clipped to [0, 1]" when ``clip`` cut it.
 
     Returns
     -------
@@ -653,17 +663,60 @@ def plot_learning_curve(
         if lower.shape != xs.shape or upper.shape != xs.shape:
             raise ValueError(f"band arrays must have shape {xs.shape}, got {lower.shape} and {upper.shape}")
 
+    if lower is not None:
+        description = band_label
+        if description is None:
+            n_runs = runs.shape[0]
+            description = {
+                "ci": f"95% CI of the mean (Student's t, {n_runs} runs)",
+                "percentile": f"2.5-97.5th percentile of {n_runs} runs",
+            }.get(band if isinstance(band, str) else "", "band")
+        if clip is not None:
+            low, high = clip
+            lower, upper = np.clip(lower, low, high), np.clip(upper, low, high)
+            if band_label is None:
+                description += f", clipped to {_interval(low, high)}"
+
     if ax is None:
         fig = _new_figure((6.4, 4.0))
         ax = fig.subplots()
     (line,) = ax.plot(xs, mean, label=label, color=color, linewidth=1.8)
     if lower is not None:
-        ax.fill_between(xs, lower, upper, color=line.get_color(), alpha=0.25, linewidth=0, label="_nolegend_")
+        ax.fill_between(
+            xs, lower, upper, color=line.get_color(), alpha=0.25, linewidth=0, label=description, gid=_BAND_GID
+        )
     if xlabel:
         ax.set_xlabel(xlabel)
     if ylabel:
         ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    if label is not None:
-        ax.legend(frameon=False)
+    if label is not None or lower is not None:
+        _legend(ax)
     return _root_figure(ax)
+
+
+_BAND_GID = "fastgym-band"
+
+
+def _interval(low: float | None, high: float | None) -> str:
+    left = "(-inf" if low is None else f"[{low:g}"
+    right = "inf)" if high is None else f"{high:g}]"
+    return f"{left}, {right}"
+
+
+def _legend(ax) -> None:
+    """The axes' legend: its labelled lines, then one neutral swatch per kind of band."""
+    from matplotlib.patches import Patch
+
+    handles, labels, seen = [], [], set()
+    for handle, text in zip(*ax.get_legend_handles_labels()):
+        if text in seen:
+            continue
+        seen.add(text)
+        if getattr(handle, "get_gid", lambda: None)() == _BAND_GID:
+            handle = Patch(facecolor="0.5", alpha=0.25, linewidth=0)
+        handles.append(handle)
+        labels.append(text)
+    bands = [i for i, h in enumerate(handles) if isinstance(h, Patch)]
+    order = [i for i in range(len(handles)) if i not in bands] + bands  # the lines first
+    ax.legend([handles[i] for i in order], [labels[i] for i in order], frameon=False)
