@@ -116,3 +116,27 @@ def test_figure_5_4_ordinary_wanders_weighted_is_exact(tmp_path):
     assert ordinary.shape == weighted.shape == (4, len(result["checkpoints"]))
     np.testing.assert_array_equal(weighted[:, -1], 1.0)
     assert not np.allclose(ordinary[:, -1], 1.0)  # still off after 20,000 episodes
+
+
+@pytest.mark.parametrize(
+    "name, args, bar",
+    [
+        ("figure_5_2", ["--budget", "0.004", "--seeds", "1", "--checkpoints", "4"], "Monte Carlo ES runs"),
+        ("figure_5_4", ["--budget", "0.0005", "--runs", "2", "--points", "20"], "importance-sampling runs"),
+    ],
+)
+def test_long_scripts_show_progress_then_say_they_are_plotting(name, args, bar, tmp_path):
+    load(name)  # skips if this build lacks what the script needs
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / f"{name}.py"), *args, "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=env,
+    )
+    assert out.returncode == 0, out.stderr
+    assert bar in out.stderr and "100%" in out.stderr  # tqdm's bar, on stderr as learn's
+    lines = out.stdout.splitlines()
+    assert lines[0] == "plotting ..."  # said before the drawing, first thing on stdout
+    assert (tmp_path / f"{name}.png").stat().st_size > 20_000

@@ -129,6 +129,7 @@ def main(settings: Settings) -> dict:
         online[name] = float(curves[name].mean())
 
     # The learning curves: the sum of rewards in each episode, averaged over the runs.
+    print("plotting ...", flush=True)
     fig, ax = plt.subplots(figsize=(7.5, 5), layout="constrained")
     window = max(1, min(settings.smooth, settings.episodes))
     episodes = np.arange(1, settings.episodes + 1)

@@ -26,7 +26,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,6 +64,7 @@ def parse_settings(argv: list[str] | None = None) -> Settings:
 def main(settings: Settings) -> dict:
     import matplotlib.pyplot as plt
     import numpy as np
+    from tqdm.auto import tqdm
 
     import fastgym
     from fastgym import dp, mc, plot
@@ -82,8 +83,17 @@ def main(settings: Settings) -> dict:
         return Q, len(best.disagreements(policy)), len([s for s in best.disagreements(policy) if s not in near])
 
     jobs = [(seed, n) for seed in range(settings.seeds) for n in lengths]
-    with ThreadPoolExecutor(max_workers=max(1, settings.workers)) as pool:
-        results = dict(zip(jobs, pool.map(run, jobs)))
+    results = {}
+    # Progress as `fastgym learn` shows it: episodes played, over all runs (each run counts when it ends).
+    total = sum(n for _, n in jobs)
+    with (
+        ThreadPoolExecutor(max_workers=max(1, settings.workers)) as pool,
+        tqdm(total=total, desc="Monte Carlo ES runs", unit="ep", unit_scale=True) as bar,
+    ):
+        futures = {pool.submit(run, job): job for job in jobs}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            bar.update(futures[future][1])
 
     # Per seed: the first checkpoint from which no state outside the near ties disagrees.
     agreed_from: dict[int, int | None] = {}
@@ -96,6 +106,7 @@ def main(settings: Settings) -> dict:
     learned = Q.greedy_policy()
     V = Q.state_values()
 
+    print("plotting ...", flush=True)
     fig = plt.figure(figsize=(20, 15), layout="constrained")
     top, bottom = fig.subfigures(2, 1, height_ratios=[2.3, 1])
     left, right = top.subfigures(1, 2, width_ratios=[1.15, 1])

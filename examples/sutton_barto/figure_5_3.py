@@ -75,6 +75,7 @@ def main(settings: Settings) -> dict:
     mse = {name: ((runs - exact) ** 2).mean(axis=0) for name, runs in estimates.items()}
     episodes = np.arange(1, n + 1)
 
+    print("plotting ...", flush=True)
     fig, (ax, ax_runs) = plt.subplots(
         1, 2, figsize=(13, 4.8), layout="constrained", gridspec_kw={"width_ratios": [1.3, 1]}
     )

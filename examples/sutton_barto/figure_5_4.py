@@ -10,7 +10,7 @@ scale of episodes, while weighted importance sampling from the same episodes is 
 the first episode that ends by going left. The exact value comes from ``fastgym.dp.evaluate``.
 
     python examples/sutton_barto/figure_5_4.py                  # 10 runs of 10 million episodes
-    python examples/sutton_barto/figure_5_4.py --episodes 1e8   # the book's range (a minute or so)
+    python examples/sutton_barto/figure_5_4.py --episodes 1e8   # the book's range (ten times as long)
     python examples/sutton_barto/figure_5_4.py --budget 0.001   # a smoke test
 
 Writes ``figure_5_4.png`` into ``--out``.
@@ -21,7 +21,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -60,6 +60,7 @@ ALWAYS_LEFT = {0: LEFT, 1: LEFT}
 def main(settings: Settings) -> dict:
     import matplotlib.pyplot as plt
     import numpy as np
+    from tqdm.auto import tqdm
 
     import fastgym
     from fastgym import dp, mc
@@ -76,11 +77,20 @@ def main(settings: Settings) -> dict:
         )
 
     jobs = [(seed, weighted) for weighted in (False, True) for seed in range(settings.runs)]
-    with ThreadPoolExecutor(max_workers=max(1, settings.workers)) as pool:
-        results = dict(zip(jobs, pool.map(run, jobs)))
+    results = {}
+    # Progress as `fastgym learn` shows it: the episodes of all runs (each counted when its run ends).
+    with (
+        ThreadPoolExecutor(max_workers=max(1, settings.workers)) as pool,
+        tqdm(total=n * len(jobs), desc="importance-sampling runs", unit="ep", unit_scale=True) as bar,
+    ):
+        futures = {pool.submit(run, job): job for job in jobs}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            bar.update(n)
     ordinary = np.stack([results[(s, False)] for s in range(settings.runs)])
     weighted = np.stack([results[(s, True)] for s in range(settings.runs)])
 
+    print("plotting ...", flush=True)
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True, layout="constrained")
     for ax, runs, name in ((axes[0], ordinary, "Ordinary"), (axes[1], weighted, "Weighted")):
         for _seed, curve in enumerate(runs):

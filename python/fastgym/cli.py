@@ -235,6 +235,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     }
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if not args.no_plots:
+        print("\nplotting ...", flush=True)
         import matplotlib
 
         matplotlib.use("Agg")
@@ -491,6 +492,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     print(summary.to_string(float_format=lambda v: f"{v:.4f}"))
     written = [args.out / "results.csv", args.out / "config.json"]
     if not args.no_plots:
+        print("\nplotting ...", flush=True)
         import matplotlib
 
         matplotlib.use("Agg")
