@@ -673,7 +673,9 @@ def plot_learning_curve(
             }.get(band if isinstance(band, str) else "", "band")
         if clip is not None:
             low, high = clip
-            lower, upper = np.clip(lower, low, high), np.clip(upper, low, high)
+            floor = -np.inf if low is None else float(low)
+            ceiling = np.inf if high is None else float(high)
+            lower, upper = (np.clip(np.asarray(edge, dtype=float), floor, ceiling) for edge in (lower, upper))
             if band_label is None:
                 description += f", clipped to {_interval(low, high)}"
 

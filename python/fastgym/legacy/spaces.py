@@ -124,7 +124,7 @@ class Dict(_gymnasium.Dict):
         return "Dict(" + ", ".join(f"{key}:{space}" for key, space in self.spaces.items()) + ")"
 
 
-_LEGACY: dict[type, type] = {
+_LEGACY: dict[type, type[Space]] = {
     _gymnasium.Box: Box,
     _gymnasium.Discrete: Discrete,
     _gymnasium.MultiDiscrete: MultiDiscrete,
@@ -146,6 +146,6 @@ def from_gymnasium(space: Space) -> Space:
     legacy = _LEGACY.get(type(space))
     if legacy is None:
         return space
-    view = legacy.__new__(legacy)
+    view: Space = object.__new__(legacy)  # no __init__: the state is the original's
     view.__dict__ = space.__dict__  # one state, two ways of printing it
     return view
