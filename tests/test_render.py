@@ -1,168 +1,213 @@
-"""fastgym's Blackjack picture (`_core.render_blackjack`) against Gymnasium's own frames.
+"""Every ``rgb_array`` frame against Gymnasium 1.4's, pixel for pixel.
 
-The drawing is fastgym's own (font, cards, suits), so the frames cannot match pixel for
-pixel; what must match is the structure: the same felt, the cards and the text in the same
-places. The comparison runs on states Gymnasium itself deals, rendered by both.
+fastgym's env and Gymnasium's are driven through the same long random episodes (the same
+seeds, the same actions, resets when an episode ends) and every frame of every state is
+compared with ``np.array_equal``. Where a frame differs, the failure says how many pixels
+differ and where (the box holding them, the first of them and both colours there), so a
+regression cannot hide behind a looser comparison.
 """
+
+from __future__ import annotations
 
 import os
 
 import numpy as np
 import pytest
 
+import fastgym
 from fastgym import _core
 
 gym = pytest.importorskip("gymnasium")
 pytest.importorskip("pygame")
 
-HEIGHT, WIDTH = 376, 384
-FELT = np.array([196, 216, 158], dtype=np.uint8)
-# Gymnasium's face-up card: top-left (96, 72), 80 x 112.
-FACE_UP = (slice(72, 72 + 112), slice(96, 96 + 80))
-DOWNSAMPLE = 8
-# Mean absolute difference, in grey levels, of the two frames downsampled 8x. The two
-# drawings differ in their fonts and card details, which costs about 5-6.5 levels on the
-# states below; a frame without cards or text (plain felt) is 9 or more away, and one with
-# the right parts in the wrong places (upside down, or the cards swapped) 13 or more.
-# Between the two sits the threshold; `test_threshold_rejects_broken_frames` checks that
-# these broken frames do fail it.
-MAX_MEAN_ABS_DIFF = 8.0
-# (seed, hits): states dealt at reset, and a few after the player hits once.
-STATES = [(seed, 0) for seed in range(6)] + [(seed, 1) for seed in range(6, 9)]
-OUT_PNG = "/tmp/blackjack_compare.png"
+from gymnasium.envs.toy_text.frozen_lake import generate_random_map  # noqa: E402
+
+# States per (env, keyword set, seed): resets start a new episode inside the same run.
+STEPS = int(os.environ.get("FASTGYM_RENDER_STEPS", "100"))
+SEEDS = (0, 1, 2)
 
 
-def gray(frame):
-    return frame.astype(np.float64) @ np.array([0.299, 0.587, 0.114])
+def frame_difference(ours: np.ndarray, theirs: np.ndarray) -> str | None:
+    """None when the frames are equal; otherwise what differs, and where."""
+    if ours.shape != theirs.shape or ours.dtype != theirs.dtype:
+        return f"shape/dtype {ours.shape} {ours.dtype} vs Gymnasium's {theirs.shape} {theirs.dtype}"
+    if np.array_equal(ours, theirs):
+        return None
+    differ = (ours != theirs).any(axis=-1)
+    ys, xs = np.nonzero(differ)
+    y, x = int(ys[0]), int(xs[0])
+    return (
+        f"{len(ys)} of {differ.size} pixels differ, within x {xs.min()}..{xs.max()}, "
+        f"y {ys.min()}..{ys.max()}; first at (x={x}, y={y}): ours {ours[y, x].tolist()}, "
+        f"Gymnasium's {theirs[y, x].tolist()}"
+    )
 
 
-def downsampled(frame, k=DOWNSAMPLE):
-    g = gray(frame)
-    h, w = g.shape[0] // k * k, g.shape[1] // k * k
-    return g[:h, :w].reshape(h // k, k, w // k, k).mean(axis=(1, 3))
+def assert_same_frame(ours, theirs, context: str) -> None:
+    assert isinstance(ours, np.ndarray) and ours.dtype == np.uint8 and ours.ndim == 3, context
+    problem = frame_difference(ours, theirs)
+    assert problem is None, f"{context}: {problem}"
 
 
-def mean_abs_diff(a, b):
-    return float(np.abs(downsampled(a) - downsampled(b)).mean())
+def drive(env_id: str, kwargs: dict, seed: int, steps: int = STEPS, setup=None) -> int:
+    """Steps fastgym's and Gymnasium's env through the same random episodes, comparing
+    the frame of every state; returns how many frames were compared."""
+    ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
+    theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
+    if setup is not None:
+        setup(ours.unwrapped)
+        setup(theirs.unwrapped)
+    theirs.action_space.seed(seed)
+    episode = 0
+    ours.reset(seed=seed)
+    theirs.reset(seed=seed)
+    compared = 0
+    for t in range(steps):
+        context = f"{env_id} {kwargs} seed {seed}, step {t} (episode {episode})"
+        assert_same_frame(ours.render(), theirs.render(), context)
+        compared += 1
+        action = theirs.action_space.sample()
+        _, _, term_o, trunc_o, _ = ours.step(action)
+        _, _, term_t, trunc_t, _ = theirs.step(action)
+        assert (term_o, trunc_o) == (term_t, trunc_t), context
+        if term_t or trunc_t:
+            assert_same_frame(ours.render(), theirs.render(), context + ", last state")
+            compared += 1
+            episode += 1
+            ours.reset(seed=seed * 1000 + episode)
+            theirs.reset(seed=seed * 1000 + episode)
+    ours.close()
+    theirs.close()
+    return compared
 
 
-def felt_share(frame):
-    return float((frame == FELT).all(axis=-1).mean())
+CLASSIC = [
+    ("CartPole-v0", {}),
+    ("CartPole-v1", {}),
+    ("CartPole-v1", {"sutton_barto_reward": True}),
+    ("MountainCar-v0", {}),
+    ("MountainCarContinuous-v0", {}),
+    ("Acrobot-v1", {}),
+    ("Pendulum-v1", {}),
+    ("Pendulum-v1", {"g": 9.81}),
+]
+
+TOY_TEXT = [
+    ("FrozenLake-v1", {}),
+    ("FrozenLake-v1", {"is_slippery": False}),
+    ("FrozenLake-v1", {"map_name": "8x8"}),
+    ("FrozenLake8x8-v1", {}),
+    ("FrozenLake-v1", {"desc": ["SFH", "FFG"]}),
+    ("FrozenLake-v1", {"desc": ["SFFFFFFFFH", "FFFFFFFFFG"]}),
+    ("FrozenLake-v1", {"desc": generate_random_map(size=10, seed=3)}),
+    ("FrozenLake-v1", {"desc": generate_random_map(size=11, seed=4), "is_slippery": False}),
+    ("FrozenLake-v1", {"desc": generate_random_map(size=16, seed=5)}),
+    ("FrozenLake-v1", {"desc": ["S" + "F" * 8 + "G"] * 3}),
+    ("Taxi-v4", {}),
+    ("Taxi-v4", {"is_rainy": True}),
+    ("Taxi-v4", {"fickle_passenger": True}),
+    ("CliffWalking-v1", {}),
+    ("CliffWalking-v1", {"is_slippery": True}),
+    ("CliffWalkingSlippery-v1", {}),
+    ("Blackjack-v1", {}),
+    ("Blackjack-v1", {"natural": True}),
+    ("Blackjack-v1", {"sab": True}),
+]
 
 
-def light_share(frame):
-    return float((gray(frame[FACE_UP]) >= 200).mean())
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize(("env_id", "kwargs"), CLASSIC + TOY_TEXT, ids=lambda v: str(v))
+def test_frames_equal_gymnasiums_through_random_episodes(env_id, kwargs, seed):
+    assert drive(env_id, kwargs, seed) >= STEPS
 
 
-def hand_value(cards):
-    """The player's sum and usable ace, as Blackjack scores a hand."""
-    total = sum(cards)
-    usable = 1 in cards and total + 10 <= 21
-    return (total + 10 if usable else total), usable
+@pytest.mark.parametrize(
+    ("env_id", "attrs"),
+    [
+        ("CartPole-v1", {"x_threshold": 3.0}),
+        ("CartPole-v1", {"x_threshold": 1.5, "length": 0.9}),
+        ("CartPole-v1", {"length": 0.25}),
+    ],
+)
+def test_cartpole_frames_follow_its_changed_attributes(env_id, attrs):
+    def setup(env):
+        for name, value in attrs.items():
+            setattr(env, name, value)
+
+    assert drive(env_id, {}, 7, setup=setup) >= STEPS
 
 
-def gymnasium_state(seed, hits=0):
-    """Gymnasium's frame for a dealt state, and the arguments that draw it in fastgym."""
-    env = gym.make("Blackjack-v1", render_mode="rgb_array")
-    obs, _ = env.reset(seed=seed)
-    for _ in range(hits):
-        obs, _, terminated, _, _ = env.step(1)
-        if terminated:
-            break
-    u = env.unwrapped
-    player_sum, usable_ace = hand_value(u.player)
-    args = (player_sum, int(u.dealer[0]), usable_ace, u.dealer_top_card_value_str + u.dealer_top_card_suit)
-    assert args[:3] == (int(obs[0]), int(obs[1]), bool(obs[2]))
-    frame = env.render()
-    env.close()
-    return frame, args
-
-
-@pytest.fixture(scope="module")
-def pairs():
-    """(Gymnasium's frame, fastgym's frame, arguments) for states dealt from several seeds,
-    with at least one usable ace among them."""
-    out = []
-    for seed, hits in STATES:
-        theirs, args = gymnasium_state(seed, hits)
-        out.append((theirs, _core.render_blackjack(*args), args))
-    seed = 0
-    while not any(args[2] for _, _, args in out):
-        theirs, args = gymnasium_state(100 + seed)
-        if args[2]:
-            out.append((theirs, _core.render_blackjack(*args), args))
-        seed += 1
-    return out
-
-
-def test_shape_and_dtype():
-    frame = _core.render_blackjack(15, 10, True, "KS")
-    assert isinstance(frame, np.ndarray)
-    assert frame.shape == (HEIGHT, WIDTH, 3)
-    assert frame.dtype == np.uint8
-    assert frame.flags.c_contiguous
-
-
-def test_every_card_name_gymnasium_uses_draws():
-    for rank in "A23456789JQK":
+def test_blackjack_frames_for_every_card_and_sum():
+    """Every card Gymnasium can show face up, every dealer value and every player sum,
+    with and without a usable ace, through the env's own ``render``."""
+    theirs = gym.make("Blackjack-v1", render_mode="rgb_array").unwrapped
+    ours = fastgym.make("Blackjack-v1", render_mode="rgb_array").unwrapped
+    theirs.reset(seed=0)
+    for rank, value in zip("A23456789JQK", [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10], strict=True):
         for suit in "CDHS":
-            frame = _core.render_blackjack(20, 10, False, rank + suit)
-            assert frame.shape == (HEIGHT, WIDTH, 3)
+            for player_sum, usable in [(4, False), (13, True), (21, True), (30, False)]:
+                theirs.dealer_top_card_value_str, theirs.dealer_top_card_suit = rank, suit
+                theirs.dealer = [value, 5]
+                theirs.player = [1, player_sum - 11] if usable else [10, player_sum - 10]
+                obs = theirs._get_obs()
+                frame = _core.render_blackjack(int(obs[0]), int(obs[1]), bool(obs[2]), rank + suit)
+                assert_same_frame(frame, theirs.render(), f"{rank}{suit} {obs}")
+    assert ours.render_mode == "rgb_array"
 
 
-@pytest.mark.parametrize("bad", ["", "K", "10H", "TH", "KX", "ks", "KSS", "1S", "🂡"])
-def test_bad_card_name_raises_value_error(bad):
-    with pytest.raises(ValueError, match="dealer_card") as info:
-        _core.render_blackjack(15, 10, False, bad)
-    assert repr(bad) in str(info.value) or f'"{bad}"' in str(info.value)
-    assert "rank" in str(info.value) and "suit" in str(info.value)
+@pytest.mark.parametrize("seed", [0, 5])
+def test_vector_cartpole_frames_equal_gymnasiums(seed):
+    """The core batch's frames against Gymnasium's sync vector env (whose sub-envs it
+    reproduces, seeds and autoresets included)."""
+    n = 3
+    ours = fastgym.make_vec("CartPole-v1", n, render_mode="rgb_array")
+    theirs = gym.make_vec("CartPole-v1", n, vectorization_mode="sync", render_mode="rgb_array")
+    ours.reset(seed=seed)
+    theirs.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for t in range(60):
+        for k, (a, b) in enumerate(zip(ours.render(), theirs.render(), strict=True)):
+            assert_same_frame(a, b, f"sub-env {k}, step {t}")
+        actions = rng.integers(0, 2, size=n)
+        ours.step(actions)
+        theirs.step(actions)
+    ours.close()
+    theirs.close()
 
 
-@pytest.mark.parametrize("args", [(256, 10, False, "KS"), (15, -1, False, "KS")])
-def test_out_of_range_numbers_raise(args):
-    with pytest.raises(OverflowError):
-        _core.render_blackjack(*args)
+def test_hand_set_states_far_off_the_picture_clip_as_gymnasium():
+    """States Gymnasium never reaches by stepping, far outside the track, still clip as
+    pygame clips."""
+    for x, theta in [(2.6, 0.3), (-2.55, -1.4), (2.45, 3.0), (-3.0, 0.0), (0.0, np.pi), (1.0, -2.9)]:
+        ours = fastgym.make("CartPole-v1", render_mode="rgb_array").unwrapped
+        theirs = gym.make("CartPole-v1", render_mode="rgb_array").unwrapped
+        ours.reset(seed=0)
+        theirs.reset(seed=0)
+        state = np.array([x, 0.0, theta, 0.0])
+        ours.state = state
+        theirs.state = state
+        assert_same_frame(ours.render(), theirs.render(), f"x={x}, theta={theta}")
 
 
-def test_deterministic_and_state_dependent():
-    a = _core.render_blackjack(14, 4, False, "4C")
-    assert np.array_equal(a, _core.render_blackjack(14, 4, False, "4C"))
-    assert not np.array_equal(a, _core.render_blackjack(15, 4, False, "4C"))
-    assert not np.array_equal(a, _core.render_blackjack(14, 5, False, "4C"))
-    assert not np.array_equal(a, _core.render_blackjack(14, 4, True, "4C"))
-    assert not np.array_equal(a, _core.render_blackjack(14, 4, False, "4S"))
+def test_frame_difference_names_the_pixels():
+    a = np.zeros((4, 5, 3), dtype=np.uint8)
+    b = a.copy()
+    assert frame_difference(a, b) is None
+    b[1, 3] = (9, 8, 7)
+    b[2, 4, 0] = 1
+    message = frame_difference(a, b)
+    assert message.startswith("2 of 20 pixels differ, within x 3..4, y 1..2")
+    assert "(x=3, y=1): ours [0, 0, 0], Gymnasium's [9, 8, 7]" in message
+    assert "shape" in frame_difference(a, b[:, :4])
 
 
-def test_felt_share_matches_gymnasium(pairs):
-    for theirs, ours, args in pairs:
-        assert abs(felt_share(theirs) - felt_share(ours)) < 0.10, args
-
-
-def test_face_up_card_is_light_in_both(pairs):
-    for theirs, ours, args in pairs:
-        assert light_share(theirs) > 0.6, args
-        assert light_share(ours) > 0.6, args
-
-
-def test_downsampled_frames_are_close(pairs):
-    for theirs, ours, args in pairs:
-        assert mean_abs_diff(theirs, ours) < MAX_MEAN_ABS_DIFF, args
-
-
-def test_threshold_rejects_broken_frames(pairs):
-    for theirs, ours, args in pairs:
-        blank = np.broadcast_to(FELT, ours.shape)
-        swapped = ours.copy()
-        swapped[:, 96:176], swapped[:, 208:288] = ours[:, 208:288], ours[:, 96:176]
-        for broken in (blank, ours[::-1], swapped):
-            assert mean_abs_diff(theirs, broken) > MAX_MEAN_ABS_DIFF, args
-
-
-def test_save_side_by_side(pairs):
-    pygame = pytest.importorskip("pygame")
-    theirs, ours, _ = next(p for p in pairs if p[2][2])
-    gap = np.full((HEIGHT, 8, 3), 255, dtype=np.uint8)
-    side_by_side = np.ascontiguousarray(np.concatenate([theirs, gap, ours], axis=1))
-    surface = pygame.surfarray.make_surface(side_by_side.transpose(1, 0, 2))
-    pygame.image.save(surface, OUT_PNG)
-    assert os.path.getsize(OUT_PNG) > 0
+def test_render_blackjack_shape_dtype_and_errors():
+    frame = _core.render_blackjack(15, 10, True, "KS")
+    assert frame.shape == (376, 384, 3) and frame.dtype == np.uint8 and frame.flags.c_contiguous
+    for bad in ["", "K", "10H", "TH", "KX", "ks", "KSS", "1S", "🂡"]:
+        with pytest.raises(ValueError, match="dealer_card") as info:
+            _core.render_blackjack(15, 10, False, bad)
+        assert repr(bad) in str(info.value) or f'"{bad}"' in str(info.value)
+    for args in [(256, 10, False, "KS"), (15, -1, False, "KS")]:
+        with pytest.raises(OverflowError):
+            _core.render_blackjack(*args)

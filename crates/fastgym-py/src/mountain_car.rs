@@ -10,7 +10,7 @@ use crate::rng::{from_state, to_state, RngState};
 use crate::slot::RngSlot;
 use fastgym_core::envs::continuous_mountain_car::{self as cmc, ContinuousMountainCar, Num, Ty};
 use fastgym_core::envs::mountain_car::{self as mc, MountainCar, N_ACTIONS};
-use fastgym_core::render::mountain_car::mountain_car_frame;
+use fastgym_core::render::mountain_car::{mountain_car_frame, mountain_car_frame_f32};
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -458,7 +458,10 @@ impl PyContinuousMountainCar {
     fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
         let Some(s) = self.state else { return Ok(None) };
         let goal = self.env.goal_position.value;
-        let canvas = py.detach(|| mountain_car_frame(s.position.value, goal));
+        let canvas = py.detach(|| match s.position.ty {
+            Ty::F32 => mountain_car_frame_f32(s.position.value as f32, goal),
+            _ => mountain_car_frame(s.position.value, goal),
+        });
         frame_array(py, canvas).map(Some)
     }
 }

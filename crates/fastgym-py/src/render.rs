@@ -1,14 +1,29 @@
 //! Pictures as NumPy arrays: `(height, width, 3)` uint8, as Gymnasium's `rgb_array` renders.
+//!
+//! The frames are drawn with Gymnasium's own sprite pictures, read from the installed
+//! gymnasium package: when the module loads, [`register`] finds that package (without
+//! importing it) and hands its directory to the core.
 
-use fastgym_core::render::{blackjack_frame_for_card, Canvas, Card};
+use fastgym_core::render::blackjack::try_blackjack_frame;
+use fastgym_core::render::{set_asset_root, Canvas, Card};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    if let Some(root) = gymnasium_dir(m.py()) {
+        set_asset_root(root);
+    }
     m.add_function(wrap_pyfunction!(render_blackjack, m)?)?;
     Ok(())
+}
+
+/// The directory of the gymnasium package, as `importlib.util.find_spec` locates it.
+fn gymnasium_dir(py: Python<'_>) -> Option<String> {
+    let spec = py.import("importlib.util").ok()?.call_method1("find_spec", ("gymnasium",)).ok()?;
+    let locations = spec.getattr("submodule_search_locations").ok()?;
+    locations.get_item(0).ok()?.extract::<String>().ok()
 }
 
 /// A canvas as a `(height, width, 3)` uint8 array, handing its buffer over without a copy.
@@ -23,10 +38,12 @@ fn to_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, PyArray
 /// usable_ace)`` and the dealer's face-up card ``dealer_card``, named as Gymnasium names it
 /// (``env.unwrapped.dealer_top_card_value_str + env.unwrapped.dealer_top_card_suit``): a
 /// rank ``A``, ``2``-``9``, ``J``, ``Q`` or ``K`` followed by a suit ``C``, ``D``, ``H`` or
-/// ``S``, e.g. ``"KS"``.
+/// ``S``, e.g. ``"KS"``. The picture is Gymnasium's, pixel for pixel, drawn with the card,
+/// label and digit pictures of the installed gymnasium package.
 ///
 /// Returns a ``numpy.uint8`` array of shape ``(376, 384, 3)``. Raises ``ValueError`` when
-/// ``dealer_card`` does not name a card.
+/// ``dealer_card`` does not name a card, ``RuntimeError`` when Gymnasium's pictures cannot
+/// be read.
 #[pyfunction]
 fn render_blackjack<'py>(
     py: Python<'py>,
@@ -36,6 +53,8 @@ fn render_blackjack<'py>(
     dealer_card: &str,
 ) -> PyResult<Bound<'py, PyArray3<u8>>> {
     let card = Card::parse(dealer_card).map_err(|e| PyValueError::new_err(format!("dealer_card: {e}")))?;
-    let canvas = py.detach(|| blackjack_frame_for_card(player_sum, dealer_value, usable_ace, card));
+    let canvas = py
+        .detach(|| try_blackjack_frame(player_sum, dealer_value, usable_ace, card))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     to_array(py, canvas)
 }

@@ -1,12 +1,17 @@
 //! Acrobot-v1's picture: the two links hanging from the pivot, a joint at the top of each,
-//! and the line the free end must swing above.
+//! and the line the free end must swing above, pixel for pixel as Gymnasium 1.4's
+//! `AcrobotEnv.render` draws them.
 //!
-//! The scene, its scale and its colours are Gymnasium 1.4's `AcrobotEnv.render`: the world
-//! spans `±(l1 + l2 + 0.2)` across the square picture, y up (drawn y down, then flipped, as
-//! Gymnasium does); each link is a bar 0.2 wide, each joint a disc of radius 0.1, and the
-//! target line is one pixel thick at height 1 (in world units) above the pivot.
+//! The world spans `±(l1 + l2 + 0.2)` across the square picture, y up (drawn y down, then
+//! flipped, as Gymnasium does); each link is a bar 0.2 wide (turned by
+//! `pygame.math.Vector2.rotate_rad`, outlined with `gfxdraw.aapolygon` and filled with
+//! `gfxdraw.filled_polygon`), each joint a disc of radius 0.1 (`aacircle`, `filled_circle`)
+//! and the target line `pygame.draw.line` at height 1 (in world units) above the pivot.
+//! The primitives are [`super::gfx`]'s, fed the numbers Gymnasium computes, in its order.
 
-use super::canvas::{Canvas, Edges, FillRule, Point, Rgb};
+use super::canvas::{Canvas, Rgb};
+use super::gfx::{c_int, circle_pair, draw_line, polygon_pair, sint16, turned_rect};
+use std::f64::consts::PI;
 
 /// Side of the square picture, in pixels (`AcrobotEnv.SCREEN_DIM`).
 pub const SCREEN_DIM: usize = 500;
@@ -36,31 +41,25 @@ pub fn frame(theta1: f64, theta2: f64, link_length_1: f64, link_length_2: f64, s
     let scale = dim as f64 / (bound * 2.0);
     let offset = dim as f64 / 2.0;
 
-    // The target line, one pixel row (Gymnasium's `pygame.draw.line`, which truncates).
-    let row = (TARGET_LINE_HEIGHT * scale + offset).floor();
-    let x0 = (-TARGET_LINE_HALF_LENGTH * scale + offset).floor();
-    let x1 = (TARGET_LINE_HALF_LENGTH * scale + offset).floor();
-    if row.is_finite() && x0.is_finite() && x1.is_finite() {
-        canvas.fill_rect(x0 as i64, row as i64, (x1 - x0) as i64 + 1, 1, TARGET_LINE_COLOR);
+    // xys = np.array([[0, 0], p1])[:, ::-1], p1 = [-l1 cos(t1) scale, l1 sin(t1) scale].
+    let p1 = (-link_length_1 * theta1.cos() * scale, link_length_1 * theta1.sin() * scale);
+    let joints = [(0.0, 0.0), (p1.1, p1.0)];
+    let thetas = [theta1 - PI / 2.0, theta1 + theta2 - PI / 2.0];
+    let lengths = [link_length_1 * scale, link_length_2 * scale];
+
+    let line_y = TARGET_LINE_HEIGHT * scale + offset;
+    let ends = (c_int(-TARGET_LINE_HALF_LENGTH * scale + offset), c_int(TARGET_LINE_HALF_LENGTH * scale + offset));
+    if let (Some(x0), Some(x1), Some(y)) = (ends.0, ends.1, c_int(line_y)) {
+        draw_line(&mut canvas, (x0, y), (x1, y), TARGET_LINE_COLOR);
     }
 
-    // Each link starts at its joint and points along its angle from straight down.
-    let elbow = (link_length_1 * theta1.sin() * scale, -link_length_1 * theta1.cos() * scale);
-    let links = [
-        ((0.0, 0.0), theta1 - std::f64::consts::FRAC_PI_2, link_length_1 * scale),
-        (elbow, theta1 + theta2 - std::f64::consts::FRAC_PI_2, link_length_2 * scale),
-    ];
-    let half = LINK_HALF_WIDTH * scale;
-    // Gymnasium's circles are centred on a whole pixel, `r` pixels out from its centre.
-    let joint_radius = (JOINT_RADIUS * scale).trunc() + 0.5;
-    for ((x, y), angle, length) in links {
+    for (((x, y), th), llen) in joints.into_iter().zip(thetas).zip(lengths) {
         let (x, y) = (x + offset, y + offset);
-        let (c, s) = (angle.cos(), angle.sin());
-        let corner = |u: f64, v: f64| -> Point { (u * c - v * s + x, u * s + v * c + y) };
-        let bar = [corner(0.0, -half), corner(0.0, half), corner(length, half), corner(length, -half)];
-        canvas.fill_polygon(&bar, LINK_COLOR, FillRule::NonZero, Edges::Smooth);
-        if x.is_finite() && y.is_finite() {
-            canvas.fill_circle(x.trunc() + 0.5, y.trunc() + 0.5, joint_radius, JOINT_COLOR, Edges::Smooth);
+        let sides = (0.0, llen, LINK_HALF_WIDTH * scale, -LINK_HALF_WIDTH * scale);
+        let bar = turned_rect(sides, th, |(u, v)| (u + x, v + y));
+        polygon_pair(&mut canvas, &bar, LINK_COLOR);
+        if let (Some(jx), Some(jy), Some(r)) = (sint16(x), sint16(y), sint16(JOINT_RADIUS * scale)) {
+            circle_pair(&mut canvas, jx, jy, r, JOINT_COLOR);
         }
     }
     canvas.flip_vertical();

@@ -1,14 +1,16 @@
-//! CartPole's picture: the track, the cart, the pole and its axle, laid out as Gymnasium 1.4
-//! lays them out (600 x 400 pixels, the track 100 pixels above the bottom, the world
-//! `2 * x_threshold` metres wide).
+//! CartPole's picture: the track, the cart, the pole and its axle, drawn as Gymnasium 1.4's
+//! `CartPoleEnv.render` draws them (600 x 400 pixels, the track 100 pixels above the
+//! bottom, the world `2 * x_threshold` metres wide), pixel for pixel.
 //!
-//! Gymnasium draws with pygame's `gfxdraw` on integer pixel coordinates (it truncates the
-//! vertices), filling each shape and tracing its outline with a one-pixel anti-aliased
-//! line, y pointing up, and flips the picture at the end. Here each shape is drawn from the
-//! same truncated vertices, taken as pixel centres, grown by half a pixel (what the outline
-//! adds) and filled with anti-aliased edges, on a canvas flipped the same way.
+//! Gymnasium computes each shape's corners in doubles (the pole's turned by
+//! `pygame.math.Vector2.rotate_rad`), hands them to `pygame.gfxdraw` (which truncates them
+//! to integers), outlines each shape with `aapolygon` and fills it with `filled_polygon`,
+//! draws the axle with `aacircle` and `filled_circle` and the track with `hline`, y
+//! pointing up, and flips the picture at the end. [`super::gfx`] draws each of those
+//! primitives exactly as pygame does, from the same numbers computed in the same order.
 
-use super::canvas::{Canvas, Edges, FillRule, Point, Rgb};
+use super::canvas::{Canvas, Rgb};
+use super::gfx::{circle_pair, hline, polygon_pair, sint16, turned_rect};
 
 /// Size of the picture, in pixels.
 pub const SCREEN_WIDTH: usize = 600;
@@ -28,74 +30,11 @@ pub const CART_Y: f64 = 100.0;
 /// How far above the cart's centre the pole's axle is.
 pub const AXLE_OFFSET: f64 = CART_HEIGHT / 4.0;
 
-/// The pixel-centre point of pygame's pixel `(x, y)` after it truncates the coordinates.
-pub(crate) fn pixel_centre((x, y): Point) -> Point {
-    ((x as i64) as f64 + 0.5, (y as i64) as f64 + 0.5)
-}
-
-/// A convex polygon grown outwards by `d` pixels (each edge moved out by `d`, the vertices
-/// where the moved edges meet). Vertices may run either way round; a degenerate polygon
-/// comes back unchanged.
-pub(crate) fn grow_convex(points: &[Point], d: f64) -> Vec<Point> {
-    let n = points.len();
-    let area: f64 = (0..n)
-        .map(|k| {
-            let (a, b) = (points[k], points[(k + 1) % n]);
-            a.0 * b.1 - b.0 * a.1
-        })
-        .sum();
-    if n < 3 || area == 0.0 || !area.is_finite() {
-        return points.to_vec();
-    }
-    let turn = area.signum();
-    // The outward normal of the edge from point k to point k + 1.
-    let normal = |k: usize| {
-        let (a, b) = (points[k % n], points[(k + 1) % n]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let len = (dx * dx + dy * dy).sqrt();
-        if len == 0.0 {
-            (0.0, 0.0)
-        } else {
-            (turn * dy / len, -turn * dx / len)
-        }
-    };
-    (0..n)
-        .map(|k| {
-            let (n1, n2) = (normal(k + n - 1), normal(k));
-            let (sx, sy) = (n1.0 + n2.0, n1.1 + n2.1);
-            let dot = 1.0 + n1.0 * n2.0 + n1.1 * n2.1;
-            let p = points[k];
-            if dot < 1e-9 {
-                (p.0 + n2.0 * d, p.1 + n2.1 * d)
-            } else {
-                (p.0 + sx * d / dot, p.1 + sy * d / dot)
-            }
-        })
-        .collect()
-}
-
-/// A polygon as `gfxdraw.filled_polygon` and `gfxdraw.aapolygon` draw it together.
-pub(crate) fn gfx_polygon(canvas: &mut Canvas, points: &[Point], color: Rgb) {
-    let centres: Vec<Point> = points.iter().map(|&p| pixel_centre(p)).collect();
-    canvas.fill_polygon(&grow_convex(&centres, 0.5), color, FillRule::NonZero, Edges::Smooth);
-}
-
-/// A disc as `gfxdraw.filled_circle` and `gfxdraw.aacircle` draw it together about pixel
-/// `(x, y)` with radius `r` (integers, as pygame takes them).
-pub(crate) fn gfx_circle(canvas: &mut Canvas, x: i64, y: i64, r: i64, color: Rgb) {
-    canvas.fill_circle(x as f64 + 0.5, y as f64 + 0.5, r as f64 + 0.5, color, Edges::Smooth);
-}
-
-/// `pygame.math.Vector2(p).rotate_rad(angle)`: anticlockwise with y up.
-pub(crate) fn rotate((x, y): Point, angle: f64) -> Point {
-    let (s, c) = angle.sin_cos();
-    (x * c - y * s, x * s + y * c)
-}
-
 /// CartPole's `rgb_array` frame for cart position `x` and pole angle `theta` (radians,
 /// positive leaning right), with Gymnasium's `x_threshold` (half the width of the world
-/// shown) and `length` (half the pole's length). Positions off the picture and NaN draw
-/// what falls inside it, without panicking.
+/// shown) and `length` (half the pole's length). Positions off the picture are clipped as
+/// pygame clips them; a shape whose corners are not finite numbers is left out (Gymnasium
+/// raises on it). Nothing here panics.
 pub fn cartpole_frame(x: f64, theta: f64, x_threshold: f64, length: f64) -> Canvas {
     let mut canvas = Canvas::filled(SCREEN_WIDTH, SCREEN_HEIGHT, BACKGROUND);
     let width = SCREEN_WIDTH as f64;
@@ -105,24 +44,20 @@ pub fn cartpole_frame(x: f64, theta: f64, x_threshold: f64, length: f64) -> Canv
 
     let cart_x = x * scale + width / 2.0;
     let (l, r, t, b) = (-CART_WIDTH / 2.0, CART_WIDTH / 2.0, CART_HEIGHT / 2.0, -CART_HEIGHT / 2.0);
-    let cart: Vec<Point> =
+    let cart: Vec<(f64, f64)> =
         [(l, b), (l, t), (r, t), (r, b)].iter().map(|&(px, py)| (px + cart_x, py + CART_Y)).collect();
-    gfx_polygon(&mut canvas, &cart, CART_COLOR);
+    polygon_pair(&mut canvas, &cart, CART_COLOR);
 
-    let (l, r, t, b) = (-POLE_WIDTH / 2.0, POLE_WIDTH / 2.0, pole_len - POLE_WIDTH / 2.0, -POLE_WIDTH / 2.0);
-    let pole: Vec<Point> = [(l, b), (l, t), (r, t), (r, b)]
-        .iter()
-        .map(|&p| {
-            let (px, py) = rotate(p, -theta);
-            (px + cart_x, py + CART_Y + AXLE_OFFSET)
-        })
-        .collect();
-    gfx_polygon(&mut canvas, &pole, POLE_COLOR);
+    let sides = (-POLE_WIDTH / 2.0, POLE_WIDTH / 2.0, pole_len - POLE_WIDTH / 2.0, -POLE_WIDTH / 2.0);
+    let pole = turned_rect(sides, -theta, |(px, py)| (px + cart_x, py + CART_Y + AXLE_OFFSET));
+    polygon_pair(&mut canvas, &pole, POLE_COLOR);
 
-    let axle_r = (POLE_WIDTH / 2.0) as i64;
-    gfx_circle(&mut canvas, cart_x as i64, (CART_Y + AXLE_OFFSET) as i64, axle_r, AXLE_COLOR);
+    if let Some(axle_x) = sint16(cart_x) {
+        let axle_y = (CART_Y + AXLE_OFFSET) as i16;
+        circle_pair(&mut canvas, axle_x, axle_y, (POLE_WIDTH / 2.0) as i16, AXLE_COLOR);
+    }
 
-    canvas.fill_rect(0, CART_Y as i64, SCREEN_WIDTH as i64, 1, CART_COLOR);
+    hline(&mut canvas, 0, SCREEN_WIDTH as i16, CART_Y as i16, CART_COLOR);
     canvas.flip_vertical();
     canvas
 }
@@ -163,13 +98,5 @@ mod tests {
             assert_eq!(c.pixels.len(), SCREEN_WIDTH * SCREEN_HEIGHT * 3);
         }
         cartpole_frame(0.0, 0.0, 0.0, 0.5);
-    }
-
-    #[test]
-    fn growing_a_square_by_half_a_pixel() {
-        let g = grow_convex(&[(0.0, 0.0), (0.0, 2.0), (2.0, 2.0), (2.0, 0.0)], 0.5);
-        assert_eq!(g, vec![(-0.5, -0.5), (-0.5, 2.5), (2.5, 2.5), (2.5, -0.5)]);
-        let g = grow_convex(&[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)], 0.5);
-        assert_eq!(g, vec![(-0.5, -0.5), (2.5, -0.5), (2.5, 2.5), (-0.5, 2.5)]);
     }
 }

@@ -1,13 +1,18 @@
 //! The picture of both mountain cars (MountainCar-v0 and MountainCarContinuous-v0): the
-//! valley's curve, the car tilted along it with its two wheels, and the flag, laid out as
-//! Gymnasium 1.4 lays them out (600 x 400 pixels, the track from `MIN_POSITION` to
-//! `MAX_POSITION` across the width, y pointing up and the picture flipped at the end).
+//! valley's curve, the car tilted along it with its two wheels, and the flag, pixel for
+//! pixel as Gymnasium 1.4's `render` draws them (600 x 400 pixels, the track from
+//! `MIN_POSITION` to `MAX_POSITION` across the width, y pointing up and the picture
+//! flipped at the end).
 //!
-//! Gymnasium draws the curve with `pygame.draw.aalines` through 100 points and the shapes
-//! with `gfxdraw`; see [`super::cartpole`] for how those are drawn here.
+//! Gymnasium draws the curve with `pygame.draw.aalines` through 100 points, the car with
+//! `gfxdraw.aapolygon` + `filled_polygon` (its corners turned by
+//! `pygame.math.Vector2.rotate_rad`), the wheels with `aacircle` + `filled_circle`, the
+//! flagpole with `vline` and the flag as a polygon; [`super::gfx`] draws each primitive
+//! as pygame does. MountainCarContinuous keeps its state in float32, and NumPy 2 then
+//! computes the car's place in float32 too: [`mountain_car_frame_f32`] does the same.
 
-use super::canvas::{Canvas, Edges, FillRule, Point, Rgb};
-use super::cartpole::{gfx_circle, gfx_polygon, rotate};
+use super::canvas::{Canvas, Rgb};
+use super::gfx::{circle_pair, draw_aalines, polygon_pair, rotate_rad, sint16, turned_rect, vline};
 use crate::envs::mountain_car::{height, HILL_FREQUENCY, MAX_POSITION, MIN_POSITION};
 
 /// Size of the picture, in pixels.
@@ -20,21 +25,19 @@ pub const WHEEL_COLOR: Rgb = Rgb(128, 128, 128);
 pub const FLAG_COLOR: Rgb = Rgb(204, 204, 0);
 /// How many points the curve is drawn through (`np.linspace(min, max, 100)`).
 pub const CURVE_POINTS: usize = 100;
-/// Width of the curve's line, in pixels.
-pub const CURVE_WIDTH: f64 = 1.0;
 /// The car's size, in pixels, and how far above the curve its bottom rides.
 pub const CAR_WIDTH: f64 = 40.0;
 pub const CAR_HEIGHT: f64 = 20.0;
 pub const CLEARANCE: f64 = 10.0;
 /// The wheels' radius (`int(carheight / 2.5)`) and their distance from the car's centre.
-pub const WHEEL_RADIUS: i64 = (CAR_HEIGHT / 2.5) as i64;
+pub const WHEEL_RADIUS: i16 = (CAR_HEIGHT / 2.5) as i16;
 pub const WHEEL_OFFSET: f64 = CAR_WIDTH / 4.0;
 /// The flagpole's height, and the flag's length and height, in pixels.
 pub const FLAGPOLE_HEIGHT: i64 = 50;
 pub const FLAG_LENGTH: i64 = 25;
 pub const FLAG_HEIGHT: i64 = 10;
 
-/// `np.linspace(start, stop, n)`, computed as NumPy computes it (`start + i * step`, the
+/// `np.linspace(start, stop, n)`, computed as NumPy computes it (`i * step + start`, the
 /// last point set to `stop`).
 fn linspace(start: f64, stop: f64, n: usize) -> Vec<f64> {
     let div = (n - 1) as f64;
@@ -46,76 +49,71 @@ fn linspace(start: f64, stop: f64, n: usize) -> Vec<f64> {
     out
 }
 
-/// The outline of the curve through `points` as pygame's anti-aliased lines ink it.
-/// Wu's algorithm spreads one pixel's worth of ink over each step along the line's major
-/// axis, so a line at angle `a` to that axis is `cos(a)` pixels thick, not one: the ribbon
-/// is [`CURVE_WIDTH`] times that wide about each point, with flat ends.
-fn wu_ribbon(points: &[Point]) -> Vec<Point> {
-    let n = points.len();
-    if n < 2 {
-        return Vec::new();
-    }
-    let mut left = Vec::with_capacity(n);
-    let mut right = Vec::with_capacity(n);
-    for i in 0..n {
-        let (a, b) = (points[i.saturating_sub(1)], points[(i + 1).min(n - 1)]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let len = (dx * dx + dy * dy).sqrt();
-        if !(len > 0.0 && len.is_finite()) {
-            continue;
-        }
-        let (tx, ty) = (dx / len, dy / len);
-        let half = CURVE_WIDTH * tx.abs().max(ty.abs()) / 2.0;
-        let p = points[i];
-        left.push((p.0 - ty * half, p.1 + tx * half));
-        right.push((p.0 + ty * half, p.1 - tx * half));
-    }
-    left.extend(right.into_iter().rev());
-    left
+fn scale() -> f64 {
+    SCREEN_WIDTH as f64 / (MAX_POSITION - MIN_POSITION)
 }
 
-/// The `rgb_array` frame of a mountain car at `position` with the flag at `goal_position`
-/// (0.5 for MountainCar-v0, 0.45 for MountainCarContinuous-v0). Positions off the picture
-/// and NaN draw what falls inside it, without panicking.
+/// The `rgb_array` frame of a mountain car at `position` (a float64, as MountainCar-v0
+/// keeps it) with the flag at `goal_position` (0.5 for MountainCar-v0, 0.45 for
+/// MountainCarContinuous-v0). Positions off the picture are clipped as pygame clips them;
+/// a NaN position leaves the car out (Gymnasium raises on it).
 pub fn mountain_car_frame(position: f64, goal_position: f64) -> Canvas {
-    let mut canvas = Canvas::filled(SCREEN_WIDTH, SCREEN_HEIGHT, BACKGROUND);
-    let world_width = MAX_POSITION - MIN_POSITION;
-    let scale = SCREEN_WIDTH as f64 / world_width;
-
-    // pygame's anti-aliased lines run through pixel centres.
-    let curve: Vec<Point> = linspace(MIN_POSITION, MAX_POSITION, CURVE_POINTS)
-        .into_iter()
-        .map(|x| ((x - MIN_POSITION) * scale + 0.5, height(x) * scale + 0.5))
-        .collect();
-    canvas.fill_polygon(&wu_ribbon(&curve), CAR_COLOR, FillRule::NonZero, Edges::Smooth);
-
+    let scale = scale();
     let tilt = (HILL_FREQUENCY * position).cos();
-    let base = ((position - MIN_POSITION) * scale, CLEARANCE + height(position) * scale);
-    let (l, r, t, b) = (-CAR_WIDTH / 2.0, CAR_WIDTH / 2.0, CAR_HEIGHT, 0.0);
-    let car: Vec<Point> = [(l, b), (l, t), (r, t), (r, b)]
-        .iter()
-        .map(|&p| {
-            let (x, y) = rotate(p, tilt);
-            (x + base.0, y + base.1)
-        })
+    let x = (position - MIN_POSITION) * scale;
+    let y = height(position) * scale;
+    draw(tilt, goal_position, |(cx, cy)| (cx + x, cy + CLEARANCE + y))
+}
+
+/// [`mountain_car_frame`] for a float32 `position`, as MountainCarContinuous-v0 keeps it
+/// after a step: Gymnasium's `math.cos(3 * pos)`, `(pos - min_position) * scale` and
+/// `np.sin(3 * pos) * 0.45 + 0.55` then run in single precision (NumPy 2 keeps the type
+/// of the float32 against Python's floats), and so does adding them to the corners.
+pub fn mountain_car_frame_f32(position: f32, goal_position: f64) -> Canvas {
+    let scale = scale() as f32;
+    let three_pos = HILL_FREQUENCY as f32 * position;
+    let tilt = (three_pos as f64).cos();
+    let x = (position - MIN_POSITION as f32) * scale;
+    // NumPy's float32 sine, taken here as the float64 sine rounded to float32.
+    let h = ((three_pos as f64).sin() as f32) * 0.45f32 + 0.55f32;
+    let y = h * scale;
+    draw(tilt, goal_position, |(cx, cy)| ((cx as f32 + x) as f64, ((cy + CLEARANCE) as f32 + y) as f64))
+}
+
+fn draw(tilt: f64, goal_position: f64, place: impl Fn((f64, f64)) -> (f64, f64)) -> Canvas {
+    let mut canvas = Canvas::filled(SCREEN_WIDTH, SCREEN_HEIGHT, BACKGROUND);
+    let scale = scale();
+
+    // pygame reads each point of the curve as two floats (single precision).
+    let curve: Vec<(f32, f32)> = linspace(MIN_POSITION, MAX_POSITION, CURVE_POINTS)
+        .into_iter()
+        .map(|x| (((x - MIN_POSITION) * scale) as f32, (height(x) * scale) as f32))
         .collect();
-    gfx_polygon(&mut canvas, &car, CAR_COLOR);
+    draw_aalines(&mut canvas, &curve, CAR_COLOR);
+
+    let car = turned_rect((-CAR_WIDTH / 2.0, CAR_WIDTH / 2.0, CAR_HEIGHT, 0.0), tilt, &place);
+    polygon_pair(&mut canvas, &car, CAR_COLOR);
 
     for offset in [WHEEL_OFFSET, -WHEEL_OFFSET] {
-        let (x, y) = rotate((offset, 0.0), tilt);
-        gfx_circle(&mut canvas, (x + base.0) as i64, (y + base.1) as i64, WHEEL_RADIUS, WHEEL_COLOR);
+        let (x, y) = place(rotate_rad((offset, 0.0), tilt));
+        if let (Some(x), Some(y)) = (sint16(x), sint16(y)) {
+            circle_pair(&mut canvas, x, y, WHEEL_RADIUS, WHEEL_COLOR);
+        }
     }
 
-    let flag_x = ((goal_position - MIN_POSITION) * scale) as i64;
-    let flag_y1 = (height(goal_position) * scale) as i64;
-    let flag_y2 = flag_y1.saturating_add(FLAGPOLE_HEIGHT);
-    canvas.fill_rect(flag_x, flag_y1, 1, FLAGPOLE_HEIGHT + 1, CAR_COLOR);
-    let flag = [
-        (flag_x as f64, flag_y2 as f64),
-        (flag_x as f64, flag_y2.saturating_sub(FLAG_HEIGHT) as f64),
-        (flag_x.saturating_add(FLAG_LENGTH) as f64, flag_y2.saturating_sub(FLAG_HEIGHT / 2) as f64),
-    ];
-    gfx_polygon(&mut canvas, &flag, FLAG_COLOR);
+    let flag_x = sint16((goal_position - MIN_POSITION) * scale);
+    let flag_y1 = sint16(height(goal_position) * scale);
+    if let (Some(fx), Some(fy1)) = (flag_x, flag_y1) {
+        let (fx, fy1) = (fx as i64, fy1 as i64);
+        let fy2 = fy1 + FLAGPOLE_HEIGHT;
+        vline(&mut canvas, fx as i16, fy1 as i16, fy2 as i16, CAR_COLOR);
+        let flag = [
+            (fx as f64, fy2 as f64),
+            (fx as f64, (fy2 - FLAG_HEIGHT) as f64),
+            ((fx + FLAG_LENGTH) as f64, (fy2 - FLAG_HEIGHT / 2) as f64),
+        ];
+        polygon_pair(&mut canvas, &flag, FLAG_COLOR);
+    }
 
     canvas.flip_vertical();
     canvas

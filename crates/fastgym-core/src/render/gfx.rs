@@ -1,0 +1,932 @@
+//! The drawing primitives Gymnasium 1.4 draws its classic-control frames with, computing
+//! exactly what pygame 2.6 computes: `pygame.gfxdraw`'s (SDL_gfx 2.0's `aapolygon`,
+//! `filled_polygon`, `aacircle`, `filled_circle`, `hline` and `vline`) and `pygame.draw`'s
+//! `line` (one pixel wide), `aalines` and `rect` (an outline one pixel wide).
+//!
+//! A [`Canvas`] stands for the 32-bit `XRGB8888` surface `pygame.Surface((w, h))` makes,
+//! with its clip rectangle the whole surface. Every primitive takes the integer (or, for
+//! `aalines`, `f32`) coordinates pygame hands the C code, and reproduces its integer and
+//! single-precision arithmetic step by step, including SDL_gfx's blending of a weighted
+//! pixel (`d + ((c - d) * a >> 8)` on the packed pixel) and its quirks (a weight of 255
+//! blends with alpha 254; a polygon's outline skips each edge's last pixel). Every colour
+//! Gymnasium draws with is opaque, and so is every colour here.
+//!
+//! Nothing here panics: coordinates are clipped as SDL_gfx and pygame clip them.
+
+use super::canvas::{Canvas, Rgb};
+
+/// `int(v)` in Python followed by C's `(Sint16)` cast, as `pygame.gfxdraw` turns a
+/// coordinate into the `Sint16` SDL_gfx takes: truncation toward zero, then the low 16
+/// bits. `None` for NaN, infinities and values beyond `i64` (where Python's `int` or
+/// pygame's `PyLong_AsLong` raises, so Gymnasium draws nothing either).
+pub fn sint16(v: f64) -> Option<i16> {
+    if !v.is_finite() || v.abs() >= 9.223_372_036_854_775e18 {
+        return None;
+    }
+    Some(v.trunc() as i64 as i16)
+}
+
+/// `(int)v` in C for a Python float pygame reads as a C `int` (`pg_IntFromObj`):
+/// truncation toward zero. `None` where C's conversion would be undefined.
+pub fn c_int(v: f64) -> Option<i32> {
+    if !(v.is_finite() && v > -2_147_483_649.0 && v < 2_147_483_648.0) {
+        return None;
+    }
+    Some(v.trunc() as i32)
+}
+
+fn pack(c: Rgb) -> u32 {
+    (c.0 as u32) << 16 | (c.1 as u32) << 8 | c.2 as u32
+}
+
+fn in_bounds(c: &Canvas, x: i32, y: i32) -> bool {
+    x >= 0 && y >= 0 && (x as usize) < c.width && (y as usize) < c.height
+}
+
+/// Sets pixel `(x, y)` if it is on the canvas.
+pub fn set_pixel(c: &mut Canvas, x: i32, y: i32, color: Rgb) {
+    if in_bounds(c, x, y) {
+        let i = (y as usize * c.width + x as usize) * 3;
+        c.pixels[i..i + 3].copy_from_slice(&[color.0, color.1, color.2]);
+    }
+}
+
+fn get_pixel(c: &Canvas, x: i32, y: i32) -> Rgb {
+    let i = (y as usize * c.width + x as usize) * 3;
+    Rgb(c.pixels[i], c.pixels[i + 1], c.pixels[i + 2])
+}
+
+/// SDL_gfx's `_putPixelAlpha` on a 32-bit surface: alpha 255 stores the colour, anything
+/// less blends each channel of the packed pixel in unsigned 32-bit arithmetic.
+fn put_pixel_alpha(c: &mut Canvas, x: i32, y: i32, color: Rgb, alpha: u8) {
+    if !in_bounds(c, x, y) {
+        return;
+    }
+    if alpha == 255 {
+        set_pixel(c, x, y, color);
+        return;
+    }
+    let (dc, col, a) = (pack(get_pixel(c, x, y)), pack(color), alpha as u32);
+    let mut out = 0u32;
+    for (mask, shift) in [(0xff_0000u32, 16u32), (0xff00, 8), (0xff, 0)] {
+        let diff = (col & mask).wrapping_sub(dc & mask) >> shift;
+        out |= (dc & mask).wrapping_add((diff.wrapping_mul(a) >> 8) << shift) & mask;
+    }
+    set_pixel(c, x, y, Rgb((out >> 16) as u8, (out >> 8) as u8, out as u8));
+}
+
+/// SDL_gfx's `pixelColorWeightNolock` for an opaque colour: alpha `(255 * weight) >> 8`.
+fn pixel_weight(c: &mut Canvas, x: i32, y: i32, color: Rgb, weight: u32) {
+    put_pixel_alpha(c, x, y, color, ((255 * weight) >> 8) as u8);
+}
+
+/// `gfxdraw.hline`: the pixels from `x1` to `x2` (either order, both included) on row `y`.
+pub fn hline(c: &mut Canvas, x1: i16, x2: i16, y: i16, color: Rgb) {
+    for x in span(x1, x2, c.width, y, c.height) {
+        set_pixel(c, x, y as i32, color);
+    }
+}
+
+/// `gfxdraw.vline`: the pixels from `y1` to `y2` (either order, both included) in column `x`.
+pub fn vline(c: &mut Canvas, x: i16, y1: i16, y2: i16, color: Rgb) {
+    for y in span(y1, y2, c.height, x, c.width) {
+        set_pixel(c, x as i32, y, color);
+    }
+}
+
+/// The part of the line from `a` to `b` (either order) on a canvas `len` long, when the
+/// line's other coordinate `at` is on the canvas (`across` wide); empty otherwise.
+fn span(a: i16, b: i16, len: usize, at: i16, across: usize) -> std::ops::Range<i32> {
+    let (lo, hi) = if a > b { (b as i32, a as i32) } else { (a as i32, b as i32) };
+    if at < 0 || at as i32 >= across as i32 {
+        return 0..0;
+    }
+    lo.max(0)..(hi + 1).min(len as i32)
+}
+
+const CLIP_LEFT: u8 = 1;
+const CLIP_RIGHT: u8 = 2;
+const CLIP_BOTTOM: u8 = 4;
+const CLIP_TOP: u8 = 8;
+
+fn clip_code(x: i16, y: i16, right: i16, bottom: i16) -> u8 {
+    let mut code = 0;
+    if x < 0 {
+        code |= CLIP_LEFT;
+    } else if x > right {
+        code |= CLIP_RIGHT;
+    }
+    if y < 0 {
+        code |= CLIP_TOP;
+    } else if y > bottom {
+        code |= CLIP_BOTTOM;
+    }
+    code
+}
+
+/// C's conversion of a float to `Sint16` as x86-64 does it (through a 32-bit integer).
+fn f32_to_i16(v: f32) -> i16 {
+    (if v.is_finite() && v.abs() < 2_147_483_648.0 { v as i32 } else { i32::MIN }) as i16
+}
+
+/// SDL_gfx's `_clipLine`: Cohen-Sutherland clipping in `Sint16` with a `float` slope.
+fn gfx_clip_line(c: &Canvas, p: &mut [i16; 4]) -> bool {
+    let (right, bottom) = (c.width as i32 - 1, c.height as i32 - 1);
+    let (right, bottom) = (right as i16, bottom as i16);
+    // A canvas far bigger than Sint16 cannot be clipped this way; nothing here is.
+    for _ in 0..64 {
+        let [mut x1, mut y1, mut x2, mut y2] = *p;
+        let mut code1 = clip_code(x1, y1, right, bottom);
+        let mut code2 = clip_code(x2, y2, right, bottom);
+        if code1 | code2 == 0 {
+            return true;
+        }
+        if code1 & code2 != 0 {
+            return false;
+        }
+        if code1 == 0 {
+            std::mem::swap(&mut x1, &mut x2);
+            std::mem::swap(&mut y1, &mut y2);
+            std::mem::swap(&mut code1, &mut code2);
+        }
+        let m = if x2 != x1 { (y2 as i32 - y1 as i32) as f32 / (x2 as i32 - x1 as i32) as f32 } else { 1.0f32 };
+        if code1 & CLIP_LEFT != 0 {
+            y1 = y1.wrapping_add(f32_to_i16((0 - x1 as i32) as f32 * m));
+            x1 = 0;
+        } else if code1 & CLIP_RIGHT != 0 {
+            y1 = y1.wrapping_add(f32_to_i16((right as i32 - x1 as i32) as f32 * m));
+            x1 = right;
+        } else if code1 & CLIP_BOTTOM != 0 {
+            if x2 != x1 {
+                x1 = x1.wrapping_add(f32_to_i16((bottom as i32 - y1 as i32) as f32 / m));
+            }
+            y1 = bottom;
+        } else if code1 & CLIP_TOP != 0 {
+            if x2 != x1 {
+                x1 = x1.wrapping_add(f32_to_i16((0 - y1 as i32) as f32 / m));
+            }
+            y1 = 0;
+        }
+        *p = [x1, y1, x2, y2];
+    }
+    false
+}
+
+/// SDL_gfx's `_aalineColor` without its end point (as `aapolygon` draws each edge): Wu's
+/// line with an 8-bit error accumulator, after clipping.
+fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb) {
+    if c.width == 0 || c.height == 0 {
+        return;
+    }
+    let mut p = [x1, y1, x2, y2];
+    if !gfx_clip_line(c, &mut p) {
+        return;
+    }
+    let [x1, y1, x2, y2] = p;
+    let (mut xx0, mut yy0, mut xx1, mut yy1) = (x1 as i32, y1 as i32, x2 as i32, y2 as i32);
+    if yy0 > yy1 {
+        std::mem::swap(&mut yy0, &mut yy1);
+        std::mem::swap(&mut xx0, &mut xx1);
+    }
+    let mut dx = xx1 - xx0;
+    let dy = yy1 - yy0;
+    if dx == 0 {
+        if dy > 0 {
+            vline(c, x1, yy0 as i16, (yy0 + dy) as i16, color);
+        } else {
+            set_pixel(c, x1 as i32, y1 as i32, color);
+        }
+        return;
+    }
+    if dy == 0 {
+        hline(c, xx0 as i16, (xx0 + dx) as i16, y1, color);
+        return;
+    }
+    let xdir = if dx >= 0 { 1 } else { -1 };
+    dx = dx.abs();
+    set_pixel(c, x1 as i32, y1 as i32, color);
+    // Along the major axis one pixel a step; along the minor one, a pixel each time the
+    // 32-bit error accumulator rolls over, the paired pixel beyond taking the remainder.
+    let y_major = dy > dx;
+    let (mut steps, minor_delta) = if y_major { (dy, dx) } else { (dx, dy) };
+    let erradj = (((minor_delta << 16) / steps) as u32) << 16;
+    let (major_dir, minor_dir) = if y_major { (1, xdir) } else { (xdir, 1) };
+    let (mut major, mut minor) = if y_major { (yy0, xx0) } else { (xx0, yy0) };
+    let mut minor_next = minor + minor_dir;
+    let mut erracc: u32 = 0;
+    let at = |major: i32, minor: i32| {
+        let (x, y) = if y_major { (minor, major) } else { (major, minor) };
+        (x as i16 as i32, y as i16 as i32)
+    };
+    loop {
+        steps -= 1;
+        if steps == 0 {
+            break;
+        }
+        let before = erracc;
+        erracc = erracc.wrapping_add(erradj);
+        if erracc <= before {
+            minor = minor_next;
+            minor_next += minor_dir;
+        }
+        major += major_dir;
+        let wgt = (erracc >> 24) & 255;
+        let (x, y) = at(major, minor);
+        pixel_weight(c, x, y, color, 255 - wgt);
+        let (x, y) = at(major, minor_next);
+        pixel_weight(c, x, y, color, wgt);
+    }
+}
+
+/// `gfxdraw.aapolygon`: each edge as an anti-aliased line without its last pixel, the
+/// closing edge last. Fewer than three points draw nothing, as in SDL_gfx.
+pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    let n = points.len();
+    if n < 3 || c.width == 0 || c.height == 0 {
+        return;
+    }
+    for k in 1..n {
+        let (a, b) = (points[k - 1], points[k]);
+        aaline_open(c, a.0, a.1, b.0, b.1, color);
+    }
+    let (a, b) = (points[n - 1], points[0]);
+    aaline_open(c, a.0, a.1, b.0, b.1, color);
+}
+
+/// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
+/// and each span rounded inwards.
+pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    let n = points.len();
+    if n < 3 || c.width == 0 || c.height == 0 {
+        return;
+    }
+    let mut miny = points[0].1 as i32;
+    let mut maxy = miny;
+    for p in &points[1..] {
+        let y = p.1 as i32;
+        if y < miny {
+            miny = y;
+        } else if y > maxy {
+            maxy = y;
+        }
+    }
+    // Rows off the canvas draw nothing: skip them (the crossings of a row do not depend
+    // on the rows before it).
+    let first = miny.max(0);
+    let last = maxy.min(c.height as i32 - 1);
+    let mut ints: Vec<i32> = Vec::with_capacity(n);
+    for y in first..=last {
+        ints.clear();
+        for i in 0..n {
+            let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
+            let (mut y1, mut y2) = (points[ind1].1 as i32, points[ind2].1 as i32);
+            let (x1, x2);
+            if y1 < y2 {
+                x1 = points[ind1].0 as i32;
+                x2 = points[ind2].0 as i32;
+            } else if y1 > y2 {
+                y2 = points[ind1].1 as i32;
+                y1 = points[ind2].1 as i32;
+                x2 = points[ind1].0 as i32;
+                x1 = points[ind2].0 as i32;
+            } else {
+                continue;
+            }
+            if (y >= y1 && y < y2) || (y == maxy && y > y1 && y <= y2) {
+                let v = ((65536i32.wrapping_mul(y - y1)) / (y2 - y1))
+                    .wrapping_mul(x2 - x1)
+                    .wrapping_add(65536i32.wrapping_mul(x1));
+                ints.push(v);
+            }
+        }
+        ints.sort_unstable();
+        for pair in ints.chunks_exact(2) {
+            let xa = pair[0].wrapping_add(1);
+            let xa = (xa >> 16) + ((xa & 32768) >> 15);
+            let xb = pair[1].wrapping_sub(1);
+            let xb = (xb >> 16) + ((xb & 32768) >> 15);
+            hline(c, xa as i16, xb as i16, y as i16, color);
+        }
+    }
+}
+
+/// Whether the box `x - rx ..= x + rx` by `y - ry ..= y + ry` (in `Sint16`, as SDL_gfx
+/// computes it) touches the canvas.
+fn box_visible(c: &Canvas, x: i16, y: i16, rx: i16, ry: i16) -> bool {
+    let (right, bottom) = (c.width as i32 - 1, c.height as i32 - 1);
+    x.wrapping_add(rx) as i32 >= 0
+        && x.wrapping_sub(rx) as i32 <= right
+        && y.wrapping_add(ry) as i32 >= 0
+        && y.wrapping_sub(ry) as i32 <= bottom
+}
+
+/// `gfxdraw.aacircle`: SDL_gfx's anti-aliased ellipse with both radii `r`.
+pub fn aacircle(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
+    aaellipse(c, x, y, r, r, color);
+}
+
+/// SDL_gfx's `aaellipseColor`, pixel for pixel and in its order (pixels are blended, and
+/// some are visited more than once).
+fn aaellipse(c: &mut Canvas, x: i16, y: i16, rx: i16, ry: i16, color: Rgb) {
+    if c.width == 0 || c.height == 0 || rx < 0 || ry < 0 {
+        return;
+    }
+    if rx == 0 {
+        vline(c, x, y.wrapping_sub(ry), y.wrapping_add(ry), color);
+        return;
+    }
+    if ry == 0 {
+        hline(c, x.wrapping_sub(rx), x.wrapping_add(rx), y, color);
+        return;
+    }
+    if !box_visible(c, x, y, rx, ry) {
+        return;
+    }
+    let (rx, ry) = (rx as i32, ry as i32);
+    let a2 = rx * rx;
+    let b2 = ry * ry;
+    let ds = 2 * a2;
+    let dt = 2 * b2;
+    let xc2 = (2 * x as i32) as i16;
+    let yc2 = (2 * y as i32) as i16;
+    let sab = ((a2 + b2) as f64).sqrt();
+    let dxt = lrint(a2 as f64 / sab) as i16;
+    let mut t: i32 = 0;
+    let mut s: i32 = -2 * a2 * ry;
+    let mut d: i32 = 0;
+    let mut xp: i16 = x;
+    let mut yp: i16 = y.wrapping_sub(ry as i16);
+    let px = |v: i16| v as i32;
+    set_pixel(c, px(xp), px(yp), color);
+    set_pixel(c, px(xc2.wrapping_sub(xp)), px(yp), color);
+    set_pixel(c, px(xp), px(yc2.wrapping_sub(yp)), color);
+    set_pixel(c, px(xc2.wrapping_sub(xp)), px(yc2.wrapping_sub(yp)), color);
+    let weights = |num: i32, den: i32| -> (u32, u32) {
+        let cp = if den != 0 { (num.unsigned_abs() as f32 / den.unsigned_abs() as f32).min(1.0) } else { 1.0 };
+        let weight = (cp * 255.0) as u8 as u32;
+        (weight, 255 - weight)
+    };
+    // A weighted pixel and its mirror image across the centre column, in that order.
+    let pair = |c: &mut Canvas, x: i16, y: i16, w: u32| {
+        pixel_weight(c, px(x), px(y), color, w);
+        pixel_weight(c, px(xc2.wrapping_sub(x)), px(y), color, w);
+    };
+    for _ in 1..=dxt as i32 {
+        xp = xp.wrapping_sub(1);
+        d += t - b2;
+        let ys: i16;
+        if d >= 0 {
+            ys = yp.wrapping_sub(1);
+        } else if (d - s - a2) > 0 {
+            if (2 * d - s - a2) >= 0 {
+                ys = yp.wrapping_add(1);
+            } else {
+                ys = yp;
+                yp = yp.wrapping_add(1);
+                d -= s + a2;
+                s += ds;
+            }
+        } else {
+            yp = yp.wrapping_add(1);
+            ys = yp.wrapping_add(1);
+            d -= s + a2;
+            s += ds;
+        }
+        t -= dt;
+        let (weight, iweight) = weights(d, s);
+        pair(c, xp, yp, iweight);
+        pair(c, xp, ys, weight);
+        pair(c, xp, yc2.wrapping_sub(yp), iweight);
+        pair(c, xp, yc2.wrapping_sub(ys), weight);
+    }
+    let dyt = lrint(b2 as f64 / sab) as i16;
+    for _ in 1..=dyt as i32 {
+        yp = yp.wrapping_add(1);
+        d -= s + a2;
+        let xs: i16;
+        if d <= 0 {
+            xs = xp.wrapping_add(1);
+        } else if (d + t - b2) < 0 {
+            if (2 * d + t - b2) <= 0 {
+                xs = xp.wrapping_sub(1);
+            } else {
+                xs = xp;
+                xp = xp.wrapping_sub(1);
+                d += t - b2;
+                t -= dt;
+            }
+        } else {
+            xp = xp.wrapping_sub(1);
+            xs = xp.wrapping_sub(1);
+            d += t - b2;
+            t -= dt;
+        }
+        s += ds;
+        let (weight, iweight) = weights(d, t);
+        let yy = yc2.wrapping_sub(yp);
+        pair(c, xp, yp, iweight);
+        pair(c, xp, yy, iweight);
+        pair(c, xs, yp, weight);
+        pair(c, xs, yy, weight);
+    }
+}
+
+/// C's `lrint` in the default rounding mode: to the nearest integer, ties to even.
+fn lrint(v: f64) -> i64 {
+    v.round_ties_even() as i64
+}
+
+/// `gfxdraw.filled_circle`: SDL_gfx's midpoint circle, filled with horizontal lines.
+pub fn filled_circle(c: &mut Canvas, x: i16, y: i16, rad: i16, color: Rgb) {
+    if c.width == 0 || c.height == 0 || rad < 0 {
+        return;
+    }
+    if rad == 0 {
+        set_pixel(c, x as i32, y as i32, color);
+        return;
+    }
+    if !box_visible(c, x, y, rad, rad) {
+        return;
+    }
+    let mut cx: i16 = 0;
+    let mut cy: i16 = rad;
+    let mut ocx: i16 = -1;
+    let mut ocy: i16 = -1;
+    let mut df: i16 = 1i16.wrapping_sub(rad);
+    let mut d_e: i16 = 3;
+    let mut d_se: i16 = (-2i16).wrapping_mul(rad).wrapping_add(5);
+    // The row `dy` above and below the centre (once at `dy = 0`), `half` to each side; the
+    // colour is opaque, so the order of the lines does not matter.
+    let rows = |c: &mut Canvas, half: i16, dy: i16| {
+        let (left, right) = (x.wrapping_sub(half), x.wrapping_add(half));
+        if dy > 0 {
+            hline(c, left, right, y.wrapping_add(dy), color);
+            hline(c, left, right, y.wrapping_sub(dy), color);
+        } else {
+            hline(c, left, right, y, color);
+        }
+    };
+    loop {
+        if ocy != cy {
+            rows(c, cx, cy);
+            ocy = cy;
+        }
+        if ocx != cx {
+            if cx != cy {
+                rows(c, cy, cx);
+            }
+            ocx = cx;
+        }
+        if df < 0 {
+            df = df.wrapping_add(d_e);
+            d_e = d_e.wrapping_add(2);
+            d_se = d_se.wrapping_add(2);
+        } else {
+            df = df.wrapping_add(d_se);
+            d_e = d_e.wrapping_add(2);
+            d_se = d_se.wrapping_add(4);
+            cy = cy.wrapping_sub(1);
+        }
+        cx = cx.wrapping_add(1);
+        if cx > cy {
+            break;
+        }
+    }
+}
+
+/// pygame's `clip_line` (Liang-Barsky in doubles) for `pygame.draw.line`.
+fn draw_clip_line(c: &Canvas, p: &mut [i32; 4]) -> bool {
+    let [x1, y1, x2, y2] = *p;
+    let p1 = x1.wrapping_sub(x2);
+    let p2 = p1.wrapping_neg();
+    let p3 = y1.wrapping_sub(y2);
+    let p4 = p3.wrapping_neg();
+    let q1 = x1;
+    let q2 = (c.width as i32).wrapping_sub(x1);
+    let q3 = y1;
+    let q4 = (c.height as i32).wrapping_sub(y1);
+    if (p1 == 0 && q1 < 0) || (p2 == 0 && q2 < 0) || (p3 == 0 && q3 < 0) || (p4 == 0 && q4 < 0) {
+        return false;
+    }
+    let mut nmax = 0.0f64;
+    let mut pmin = 1.0f64;
+    for (pa, pb, qa, qb) in [(p1, p2, q1, q2), (p3, p4, q3, q4)] {
+        if pa != 0 {
+            let r1 = qa as f64 / pa as f64;
+            let r2 = qb as f64 / pb as f64;
+            if pa < 0 {
+                if r1 > nmax {
+                    nmax = r1;
+                }
+                if r2 < pmin {
+                    pmin = r2;
+                }
+            } else {
+                if r2 > nmax {
+                    nmax = r2;
+                }
+                if r1 < pmin {
+                    pmin = r1;
+                }
+            }
+        }
+    }
+    if nmax > pmin {
+        return false;
+    }
+    let round = |v: f64| -> i32 { (if v < 0.0 { v - 0.5 } else { v + 0.5 }) as i32 };
+    *p = [
+        x1.wrapping_add(round(p2 as f64 * nmax)),
+        y1.wrapping_add(round(p4 as f64 * nmax)),
+        x1.wrapping_add(round(p2 as f64 * pmin)),
+        y1.wrapping_add(round(p4 as f64 * pmin)),
+    ];
+    true
+}
+
+/// `pygame.draw.line(surface, color, start, end)` (width 1): Bresenham's line between the
+/// clipped end points, both included.
+pub fn draw_line(c: &mut Canvas, start: (i32, i32), end: (i32, i32), color: Rgb) {
+    let mut p = [start.0, start.1, end.0, end.1];
+    if !draw_clip_line(c, &mut p) {
+        return;
+    }
+    let [mut x1, mut y1, x2, y2] = p;
+    if x1 == x2 && y1 == y2 {
+        set_pixel(c, x1, y1, color);
+        return;
+    }
+    if y1 == y2 {
+        let dx = if x1 < x2 { 1 } else { -1 };
+        for s in 0..=(x1 - x2).abs() {
+            set_pixel(c, x1 + dx * s, y1, color);
+        }
+        return;
+    }
+    if x1 == x2 {
+        let dy = if y1 < y2 { 1 } else { -1 };
+        for s in 0..=(y1 - y2).abs() {
+            set_pixel(c, x1, y1 + dy * s, color);
+        }
+        return;
+    }
+    let (dx, sx) = ((x2 - x1).abs(), if x1 < x2 { 1 } else { -1 });
+    let (dy, sy) = ((y2 - y1).abs(), if y1 < y2 { 1 } else { -1 });
+    let mut err = (if dx > dy { dx } else { -dy }) / 2;
+    while x1 != x2 || y1 != y2 {
+        set_pixel(c, x1, y1, color);
+        let e2 = err;
+        if e2 > -dx {
+            err -= dy;
+            x1 += sx;
+        }
+        if e2 < dy {
+            err += dx;
+            y1 += sy;
+        }
+    }
+    set_pixel(c, x2, y2, color);
+}
+
+/// pygame's `get_antialiased_color` with blending: `brightness` of the colour over what
+/// the pixel holds, each channel truncated.
+fn aa_set(c: &mut Canvas, x: i32, y: i32, color: Rgb, brightness: f32) {
+    if !in_bounds(c, x, y) {
+        return;
+    }
+    let bg = get_pixel(c, x, y);
+    let mix = |s: u8, d: u8| -> u8 { (brightness * s as f32 + (1.0 - brightness) * d as f32) as u8 };
+    set_pixel(c, x, y, Rgb(mix(color.0, bg.0), mix(color.1, bg.1), mix(color.2, bg.2)));
+}
+
+/// `pygame.draw.aalines(surface, color, False, points)`: each segment drawn by pygame's
+/// `draw_aaline` in single precision, the points already `f32` as pygame reads them.
+pub fn draw_aalines(c: &mut Canvas, points: &[(f32, f32)], color: Rgb) {
+    for pair in points.windows(2) {
+        draw_aaline(c, pair[0], pair[1], color);
+    }
+}
+
+fn draw_aaline(c: &mut Canvas, from: (f32, f32), to: (f32, f32), color: Rgb) {
+    let (mut from_x, mut from_y, mut to_x, mut to_y) = (from.0, from.1, to.0, to.1);
+    let mut dx = to_x - from_x;
+    let mut dy = to_y - from_y;
+    if (dx.abs() as f64) < 0.0001 && (dy.abs() as f64) < 0.0001 {
+        let x = (from_x as f64 + 0.5).floor();
+        let y = (from_y as f64 + 0.5).floor();
+        if let (Some(x), Some(y)) = (c_int(x), c_int(y)) {
+            aa_set(c, x, y, color, 1.0);
+        }
+        return;
+    }
+    if !(from_x.is_finite() && from_y.is_finite() && to_x.is_finite() && to_y.is_finite()) {
+        return;
+    }
+    let mut clip_left = -1.0f32;
+    let mut clip_right = clip_left + c.width as f32 + 1.0;
+    let mut clip_top = -1.0f32;
+    let mut clip_bottom = clip_top + c.height as f32 + 1.0;
+    let steep = dx.abs() < dy.abs();
+    if steep {
+        std::mem::swap(&mut from_x, &mut from_y);
+        std::mem::swap(&mut to_x, &mut to_y);
+        std::mem::swap(&mut dx, &mut dy);
+        std::mem::swap(&mut clip_left, &mut clip_top);
+        std::mem::swap(&mut clip_right, &mut clip_bottom);
+    }
+    if dx < 0.0 {
+        std::mem::swap(&mut from_x, &mut to_x);
+        std::mem::swap(&mut from_y, &mut to_y);
+        dx = -dx;
+        dy = -dy;
+    }
+    if to_x <= clip_left || from_x >= clip_right {
+        return;
+    }
+    let gradient = dy / dx;
+    if from_x < clip_left {
+        from_y += gradient * (clip_left - from_x);
+        from_x = clip_left;
+    }
+    if to_x > clip_right {
+        to_y += gradient * (clip_right - to_x);
+        to_x = clip_right;
+    }
+    // The topmost end is `from` for a rising gradient, `to` otherwise.
+    let ((top_x, top_y), (bottom_x, bottom_y)) = if gradient > 0.0 {
+        ((&mut from_x, &mut from_y), (&mut to_x, &mut to_y))
+    } else {
+        ((&mut to_x, &mut to_y), (&mut from_x, &mut from_y))
+    };
+    if *bottom_y <= clip_top || *top_y >= clip_bottom {
+        return;
+    }
+    if *top_y < clip_top {
+        *top_x += (clip_top - *top_y) / gradient;
+        *top_y = clip_top;
+    }
+    if *bottom_y > clip_bottom {
+        *bottom_x += (clip_bottom - *bottom_y) / gradient;
+        *bottom_y = clip_bottom;
+    }
+    from_y += 1.0;
+    to_y += 1.0;
+    // Every coordinate is now within a pixel of the canvas, so the conversions to int
+    // below are exact truncations, as in C.
+    let put = |c: &mut Canvas, a: i32, b: i32, brightness: f32| {
+        if steep {
+            aa_set(c, b, a, color, brightness);
+        } else {
+            aa_set(c, a, b, color, brightness);
+        }
+    };
+    let mut x_pixel_start = from_x as i32;
+    let y_endpoint = from_y + gradient * (x_pixel_start as f32 - from_x);
+    let mut intersect_y = y_endpoint;
+    if to_x > clip_left + 1.0 {
+        let x_gap = (1 + x_pixel_start) as f32 - from_x;
+        let brightness = y_endpoint - (y_endpoint as i32) as f32;
+        let (a, b) = (x_pixel_start, y_endpoint as i32);
+        if ((y_endpoint as i32) as f32) < y_endpoint {
+            put(c, a, b, brightness * x_gap);
+        }
+        put(c, a, b - 1, (1.0 - brightness) * x_gap);
+        intersect_y += gradient;
+        x_pixel_start += 1;
+    }
+    let x_pixel_end = (to_x as f64).ceil() as i32;
+    if from_x < clip_right - 1.0 {
+        let y_endpoint = to_y + gradient * (x_pixel_end as f32 - to_x);
+        let x_gap = (1 - x_pixel_end) as f32 + to_x;
+        let brightness = y_endpoint - (y_endpoint as i32) as f32;
+        let (a, b) = (x_pixel_end, y_endpoint as i32);
+        if ((y_endpoint as i32) as f32) < y_endpoint {
+            put(c, a, b, brightness * x_gap);
+        }
+        put(c, a, b - 1, (1.0 - brightness) * x_gap);
+    }
+    for x in x_pixel_start..x_pixel_end {
+        let y = intersect_y as i32;
+        let brightness = 1.0 - intersect_y + y as f32;
+        put(c, x, y - 1, brightness);
+        if (y as f32) < intersect_y {
+            put(c, x, y, 1.0 - brightness);
+        }
+        intersect_y += gradient;
+    }
+}
+
+/// `pygame.draw.rect(surface, color, (x, y, w, h), 1)`: the rectangle's outline, one pixel
+/// wide (a rectangle too thin for an outline is filled, as pygame fills it).
+pub fn draw_rect_outline(c: &mut Canvas, x: i32, y: i32, w: i32, h: i32, color: Rgb) {
+    let (x0, y0) = (x.max(0), y.max(0));
+    let (x1, y1) = (x.saturating_add(w).min(c.width as i32), y.saturating_add(h).min(c.height as i32));
+    if x1 <= x0 || y1 <= y0 {
+        return;
+    }
+    if 2 >= x1 - x0 || 2 >= y1 - y0 {
+        c.fill_rect(x0 as i64, y0 as i64, (x1 - x0) as i64, (y1 - y0) as i64, color);
+        return;
+    }
+    let (right, bottom) = (x + w - 1, y + h - 1);
+    for yy in [y, bottom] {
+        for xx in x..=right {
+            set_pixel(c, xx, yy, color);
+        }
+    }
+    for yy in y + 1..bottom {
+        set_pixel(c, x, yy, color);
+        set_pixel(c, right, yy, color);
+    }
+}
+
+/// `pygame.math.Vector2(p).rotate_rad(angle)`: anticlockwise with y up, the angle first
+/// brought into `[0, 2 pi)`, and turns within 1e-6 of a quarter turn made exactly.
+pub fn rotate_rad((x, y): (f64, f64), angle: f64) -> (f64, f64) {
+    const EPSILON: f64 = 1e-6;
+    let tau = 2.0 * std::f64::consts::PI;
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let mut angle = angle % tau;
+    if angle < 0.0 {
+        angle += tau;
+    }
+    if (angle + EPSILON) % quarter < 2.0 * EPSILON {
+        match ((angle + EPSILON) / quarter) as i32 {
+            1 => (-y, x),
+            2 => (-x, -y),
+            3 => (y, -x),
+            _ => (x, y),
+        }
+    } else {
+        let (s, c) = (angle.sin(), angle.cos());
+        (c * x - s * y, s * x + c * y)
+    }
+}
+
+/// The corners `(l, b), (l, t), (r, t), (r, b)` of a rectangle, in the order Gymnasium
+/// lists them, each turned by [`rotate_rad`] and then moved by `place`.
+pub fn turned_rect(
+    (l, r, t, b): (f64, f64, f64, f64),
+    angle: f64,
+    place: impl Fn((f64, f64)) -> (f64, f64),
+) -> Vec<(f64, f64)> {
+    [(l, b), (l, t), (r, t), (r, b)].into_iter().map(|p| place(rotate_rad(p, angle))).collect()
+}
+
+/// Points as `pygame.gfxdraw` reads them (see [`sint16`]); `None` if any cannot be read,
+/// where Gymnasium's own call would raise.
+pub fn sint16_points(points: &[(f64, f64)]) -> Option<Vec<(i16, i16)>> {
+    points.iter().map(|&(x, y)| Some((sint16(x)?, sint16(y)?))).collect()
+}
+
+/// `gfxdraw.aapolygon` then `gfxdraw.filled_polygon` with the same points and colour, as
+/// every Gymnasium scene draws its shapes.
+pub fn polygon_pair(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    if let Some(p) = sint16_points(points) {
+        aapolygon(c, &p, color);
+        filled_polygon(c, &p, color);
+    }
+}
+
+/// `gfxdraw.aacircle` then `gfxdraw.filled_circle` about `(x, y)` with radius `r`.
+pub fn circle_pair(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
+    aacircle(c, x, y, r, color);
+    filled_circle(c, x, y, r, color);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RED: Rgb = Rgb(255, 0, 0);
+
+    fn painted(c: &Canvas, background: Rgb) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for y in 0..c.height {
+            for x in 0..c.width {
+                if c.pixel(x, y) != Some(background) {
+                    out.push((x, y));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn coordinates_convert_as_python_and_c_convert_them() {
+        assert_eq!(sint16(3.99), Some(3));
+        assert_eq!(sint16(-3.99), Some(-3));
+        assert_eq!(sint16(65536.0 + 7.5), Some(7));
+        assert_eq!(sint16(32768.0), Some(-32768));
+        assert_eq!(sint16(f64::NAN), None);
+        assert_eq!(sint16(1e300), None);
+        assert_eq!(c_int(-0.5), Some(0));
+        assert_eq!(c_int(3e9), None);
+    }
+
+    #[test]
+    fn weighted_pixels_blend_as_sdl_gfx_does() {
+        let mut c = Canvas::filled(3, 1, Rgb(200, 100, 50));
+        // Full weight blends with alpha 254: d + ((c - d) * 254 >> 8), floored.
+        pixel_weight(&mut c, 0, 0, Rgb(0, 255, 51), 255);
+        assert_eq!(c.pixel(0, 0), Some(Rgb(1, 253, 50)));
+        pixel_weight(&mut c, 1, 0, Rgb(0, 0, 0), 0);
+        assert_eq!(c.pixel(1, 0), Some(Rgb(200, 100, 50)));
+        pixel_weight(&mut c, 2, 0, Rgb(255, 255, 255), 128);
+        assert_eq!(c.pixel(2, 0), Some(Rgb(227, 176, 151)));
+        pixel_weight(&mut c, -1, 0, RED, 255);
+        pixel_weight(&mut c, 3, 0, RED, 255);
+    }
+
+    #[test]
+    fn lines_clip_and_include_their_ends() {
+        let mut c = Canvas::new(10, 5);
+        hline(&mut c, 12, -3, 2, RED);
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 10);
+        vline(&mut c, 4, -100, 100, RED);
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 14);
+        hline(&mut c, 0, 9, 5, RED);
+        vline(&mut c, 10, 0, 4, RED);
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 14);
+        let mut c = Canvas::new(10, 5);
+        draw_line(&mut c, (-5, 1), (20, 1), RED);
+        assert_eq!(painted(&c, Rgb::BLACK), (0..10).map(|x| (x, 1)).collect::<Vec<_>>());
+        let mut c = Canvas::new(10, 10);
+        draw_line(&mut c, (0, 0), (9, 9), RED);
+        assert_eq!(painted(&c, Rgb::BLACK), (0..10).map(|x| (x, x)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn a_filled_rectangle_covers_its_rows_and_its_outline_skips_each_last_pixel() {
+        let rect = [(2, 1), (6, 1), (6, 4), (2, 4)];
+        let mut c = Canvas::new(10, 6);
+        filled_polygon(&mut c, &rect, RED);
+        let filled = painted(&c, Rgb::BLACK);
+        assert_eq!(filled.len(), 5 * 4);
+        let mut c = Canvas::new(10, 6);
+        aapolygon(&mut c, &rect, RED);
+        // Horizontal and vertical edges are whole lines, so the outline is closed.
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 2 * 5 + 2 * 2);
+        // A diagonal edge starts at its first point and stops short of its last.
+        let mut c = Canvas::new(10, 10);
+        aaline_open(&mut c, 1, 1, 7, 4, RED);
+        assert_eq!(c.pixel(1, 1), Some(RED));
+        assert_eq!(c.pixel(7, 4), Some(Rgb::BLACK));
+    }
+
+    #[test]
+    fn circles_are_symmetric_and_radius_zero_is_a_point() {
+        let mut c = Canvas::new(21, 21);
+        filled_circle(&mut c, 10, 10, 6, RED);
+        aacircle(&mut c, 10, 10, 6, RED);
+        for (x, y) in painted(&c, Rgb::BLACK) {
+            assert_eq!(c.pixel(20 - x, y), c.pixel(x, y));
+            assert_eq!(c.pixel(x, 20 - y), c.pixel(x, y));
+        }
+        assert_eq!(c.pixel(10, 4), Some(RED));
+        assert_eq!(c.pixel(10, 2), Some(Rgb::BLACK));
+        let mut c = Canvas::new(5, 5);
+        filled_circle(&mut c, 2, 2, 0, RED);
+        assert_eq!(painted(&c, Rgb::BLACK), vec![(2, 2)]);
+        filled_circle(&mut c, 2, 2, -1, RED);
+        filled_circle(&mut c, -100, 2, 3, RED);
+        aacircle(&mut c, 200, 2, 3, RED);
+        assert_eq!(painted(&c, Rgb::BLACK), vec![(2, 2)]);
+    }
+
+    #[test]
+    fn aalines_blend_along_a_slope_and_skip_nothing_on_the_canvas() {
+        let mut c = Canvas::filled(20, 10, Rgb::WHITE);
+        draw_aalines(&mut c, &[(0.5, 1.5), (19.5, 8.25)], Rgb::BLACK);
+        // Every column the line crosses gets ink, some of it partial.
+        for x in 1..19 {
+            assert!((0..10).any(|y| c.pixel(x, y) != Some(Rgb::WHITE)), "column {x}");
+        }
+        assert!(c.iter_pixels().any(|p| p.0 > 0 && p.0 < 255));
+        // Far off the canvas, or NaN, draws nothing.
+        let before = c.clone();
+        draw_aalines(&mut c, &[(-100.0, -100.0), (-50.0, -80.0)], Rgb::BLACK);
+        draw_aalines(&mut c, &[(f32::NAN, 1.0), (5.0, 5.0)], Rgb::BLACK);
+        assert_eq!(c, before);
+    }
+
+    #[test]
+    fn rotation_is_pygames() {
+        assert_eq!(rotate_rad((1.0, 2.0), 0.0), (1.0, 2.0));
+        assert_eq!(rotate_rad((1.0, 2.0), std::f64::consts::FRAC_PI_2), (-2.0, 1.0));
+        assert_eq!(rotate_rad((1.0, 2.0), -std::f64::consts::PI), (-1.0, -2.0));
+        let (x, y) = rotate_rad((1.0, 0.0), 0.5);
+        assert_eq!((x, y), (0.5f64.cos(), 0.5f64.sin()));
+    }
+
+    #[test]
+    fn rect_outline_is_one_pixel_inside_and_thin_rects_fill() {
+        let mut c = Canvas::new(8, 8);
+        draw_rect_outline(&mut c, 1, 1, 5, 4, RED);
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 2 * 5 + 2 * 2);
+        assert_eq!(c.pixel(3, 2), Some(Rgb::BLACK));
+        let mut c = Canvas::new(8, 8);
+        draw_rect_outline(&mut c, 1, 1, 2, 4, RED);
+        assert_eq!(painted(&c, Rgb::BLACK).len(), 8);
+    }
+}

@@ -1,0 +1,429 @@
+//! Gymnasium's own pictures, and what pygame 2.6 does with them: the PNG sprites shipped
+//! inside the installed gymnasium package (`gymnasium/envs/toy_text/img/...` and
+//! `gymnasium/envs/classic_control/assets/clockwise.png`), decoded here and handled as
+//! pygame handles the surfaces `pygame.image.load` makes of them (32-bit, straight
+//! alpha): `pygame.transform.scale` (its nearest-neighbour stretch), `smoothscale` (its
+//! SSE area-averaging shrink and bilinear expand), `flip`, and `Surface.blit` onto an
+//! opaque surface (pygame's own blend, `d + (((s - d) * a + s) >> 8)`).
+//!
+//! Nothing is copied into fastgym: [`set_asset_root`] names the installed gymnasium
+//! package (the bindings do this when the module loads) and each picture is read and
+//! decoded once, on first use, then kept.
+
+use super::canvas::{Canvas, Rgb};
+use std::collections::HashMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, RwLock};
+
+/// A picture with straight (not premultiplied) alpha: `height` rows of `width` pixels,
+/// 4 bytes (R, G, B, A) each, top row first.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Sprite {
+    pub width: usize,
+    pub height: usize,
+    pub rgba: Vec<u8>,
+}
+
+/// Why a picture could not be had.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SpriteError {
+    /// No gymnasium package was named (see [`set_asset_root`]).
+    NoRoot,
+    /// The file could not be read.
+    Read { path: String, reason: String },
+    /// The file is not a PNG this decoder reads.
+    Decode { path: String, reason: String },
+}
+
+impl fmt::Display for SpriteError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SpriteError::NoRoot => {
+                write!(f, "the gymnasium package whose pictures fastgym draws was not found")
+            }
+            SpriteError::Read { path, reason } => {
+                write!(f, "cannot read Gymnasium's picture {path}: {reason} (reinstall gymnasium)")
+            }
+            SpriteError::Decode { path, reason } => {
+                write!(f, "cannot decode Gymnasium's picture {path}: {reason} (reinstall gymnasium)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SpriteError {}
+
+impl Sprite {
+    /// A fully transparent picture.
+    pub fn new(width: usize, height: usize) -> Sprite {
+        Sprite { width, height, rgba: vec![0; width * height * 4] }
+    }
+
+    /// Decodes a PNG into 8-bit RGBA (palettes and grey expanded, 16-bit channels cut to
+    /// their high byte, an opaque alpha added where the file has none).
+    pub fn decode_png(bytes: &[u8]) -> Result<Sprite, String> {
+        let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        decoder.set_transformations(png::Transformations::normalize_to_color8() | png::Transformations::ALPHA);
+        let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+        let size = reader.output_buffer_size().ok_or("the picture is too large")?;
+        let mut buf = vec![0; size];
+        let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+        let (width, height) = (info.width as usize, info.height as usize);
+        buf.truncate(info.buffer_size());
+        let rgba = match info.color_type {
+            png::ColorType::Rgba => buf,
+            png::ColorType::GrayscaleAlpha => buf.chunks_exact(2).flat_map(|p| [p[0], p[0], p[0], p[1]]).collect(),
+            other => return Err(format!("unexpected colour type {other:?} after expansion")),
+        };
+        if rgba.len() != width * height * 4 {
+            return Err(format!("decoded {} bytes for a {width}x{height} picture", rgba.len()));
+        }
+        Ok(Sprite { width, height, rgba })
+    }
+
+    fn at(&self, x: usize, y: usize) -> [u8; 4] {
+        let i = (y * self.width + x) * 4;
+        [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
+    }
+
+    /// `pygame.transform.scale(surface, (width, height))`: pygame's `stretch`, which
+    /// steps through the source with integer error terms (an exact doubling, which pygame
+    /// hands to `scale2xraw`, gives the same pixels).
+    pub fn scaled(&self, width: usize, height: usize) -> Sprite {
+        let mut out = Sprite::new(width, height);
+        if width == 0 || height == 0 || self.width == 0 || self.height == 0 {
+            return out;
+        }
+        let (sw2, sh2) = (2 * self.width as i64, 2 * self.height as i64);
+        let (dw2, dh2) = (2 * width as i64, 2 * height as i64);
+        let mut h_err = sh2 - dh2;
+        let mut sy = 0usize;
+        for y in 0..height {
+            let mut w_err = sw2 - dw2;
+            let mut sx = 0usize;
+            for x in 0..width {
+                let p = self.at(sx.min(self.width - 1), sy.min(self.height - 1));
+                let o = (y * width + x) * 4;
+                out.rgba[o..o + 4].copy_from_slice(&p);
+                while w_err >= 0 {
+                    sx += 1;
+                    w_err -= dw2;
+                }
+                w_err += sw2;
+            }
+            while h_err >= 0 {
+                sy += 1;
+                h_err -= dh2;
+            }
+            h_err += sh2;
+        }
+        out
+    }
+
+    /// `pygame.transform.flip(surface, flip_x, flip_y)`.
+    pub fn flipped(&self, flip_x: bool, flip_y: bool) -> Sprite {
+        let mut out = Sprite::new(self.width, self.height);
+        for y in 0..self.height {
+            let sy = if flip_y { self.height - 1 - y } else { y };
+            for x in 0..self.width {
+                let sx = if flip_x { self.width - 1 - x } else { x };
+                let o = (y * self.width + x) * 4;
+                out.rgba[o..o + 4].copy_from_slice(&self.at(sx, sy));
+            }
+        }
+        out
+    }
+
+    /// `pygame.transform.smoothscale(surface, (width, height))` with the SSE filters
+    /// pygame 2.6 picks on x86-64: rows first, then columns, each shrunk by averaging
+    /// areas in 2^-14 fixed point or expanded by bilinear interpolation.
+    pub fn smoothscaled(&self, width: usize, height: usize) -> Sprite {
+        if width == 0 || height == 0 {
+            return Sprite::new(width, height);
+        }
+        if width == self.width && height == self.height {
+            return self.clone();
+        }
+        let rows = if width < self.width {
+            shrink(&self.rgba, self.width, width, self.height, true)
+        } else if width > self.width {
+            expand(&self.rgba, self.width, width, self.height, true)
+        } else {
+            self.rgba.clone()
+        };
+        let rgba = if height < self.height {
+            shrink(&rows, self.height, height, width, false)
+        } else if height > self.height {
+            expand(&rows, self.height, height, width, false)
+        } else {
+            rows
+        };
+        Sprite { width, height, rgba }
+    }
+}
+
+/// pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` over `lines` lines of a
+/// 4-channel buffer, from `src_len` to `dst_len` pixels along the lines (`along_x`: the
+/// lines are rows; otherwise columns). The arithmetic is the MMX code's, in 16-bit lanes.
+fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
+    let space = (0x4000 * src_len / dst_len) as u32;
+    let recip = (0x4000_0000 / space) as u16;
+    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
+    let mut out = vec![0u8; width * height * 4];
+    let src_width = if along_x { src_len } else { lines };
+    let index = |line: usize, k: usize, w: usize| if along_x { (line * w + k) * 4 } else { (k * w + line) * 4 };
+    let mulhi = |a: u16, b: u16| ((a as u32 * b as u32) >> 16) as u16;
+    let pack = |v: u16| -> u8 { (v as i16).clamp(0, 255) as u8 };
+    for line in 0..lines {
+        let mut counter = space;
+        let mut acc = [0u16; 4];
+        let mut k_out = 0;
+        for k in 0..src_len {
+            let s = &src[index(line, k, src_width)..][..4];
+            if counter > 0x4000 {
+                for ch in 0..4 {
+                    acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
+                }
+                counter -= 0x4000;
+            } else {
+                let c = counter as u16;
+                let frac = 0x4000u16.wrapping_sub(c);
+                if k_out < dst_len {
+                    let o = index(line, k_out, width);
+                    for ch in 0..4 {
+                        let v = (s[ch] as u16) << 2;
+                        let here = mulhi(v, c).wrapping_add(acc[ch]);
+                        acc[ch] = mulhi(v, frac);
+                        out[o + ch] = pack(mulhi(here, recip));
+                    }
+                }
+                k_out += 1;
+                counter = counter.wrapping_add(space).wrapping_sub(0x4000);
+            }
+        }
+    }
+    out
+}
+
+/// pygame's `filter_expand_X` / `filter_expand_Y` (bilinear, 16.16 fixed point).
+fn expand(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
+    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
+    let mut out = vec![0u8; width * height * 4];
+    let src_width = if along_x { src_len } else { lines };
+    let index = |line: usize, k: usize, w: usize| if along_x { (line * w + k) * 4 } else { (k * w + line) * 4 };
+    for k in 0..dst_len {
+        let i0 = k * (src_len - 1) / dst_len;
+        let m1 = (0x10000 * ((k * (src_len - 1)) % dst_len) / dst_len) as u32;
+        let m0 = 0x10000 - m1;
+        let i1 = (i0 + 1).min(src_len - 1);
+        for line in 0..lines {
+            let (a, b) = (index(line, i0, src_width), index(line, i1, src_width));
+            let o = index(line, k, width);
+            for ch in 0..4 {
+                out[o + ch] = ((src[a + ch] as u32 * m0 + src[b + ch] as u32 * m1) >> 16) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// `surface.blit(sprite, (x, y))` onto an opaque surface, as pygame blends a 32-bit
+/// picture with per-pixel alpha: each channel `d + (((s - d) * a + s) >> 8)`. Whatever
+/// falls off the canvas is clipped.
+pub fn blit(canvas: &mut Canvas, sprite: &Sprite, x: i64, y: i64) {
+    let (cw, ch) = (canvas.width as i64, canvas.height as i64);
+    let x0 = x.max(0);
+    let y0 = y.max(0);
+    let x1 = x.saturating_add(sprite.width as i64).min(cw);
+    let y1 = y.saturating_add(sprite.height as i64).min(ch);
+    for dy in y0..y1 {
+        let sy = (dy - y) as usize;
+        for dx in x0..x1 {
+            let sx = (dx - x) as usize;
+            let [r, g, b, a] = sprite.at(sx, sy);
+            let i = (dy as usize * canvas.width + dx as usize) * 3;
+            let d = &mut canvas.pixels[i..i + 3];
+            let a = a as i32;
+            for (dc, sc) in d.iter_mut().zip([r, g, b]) {
+                let (s, dv) = (sc as i32, *dc as i32);
+                *dc = ((((s - dv) * a + s) >> 8) + dv) as u8;
+            }
+        }
+    }
+}
+
+/// Where the installed gymnasium package is, and the pictures read from it so far.
+static ROOT: RwLock<Option<PathBuf>> = RwLock::new(None);
+type Cache = HashMap<(String, usize, usize), Arc<Sprite>>;
+static CACHE: Mutex<Option<Cache>> = Mutex::new(None);
+
+/// Names the directory of the installed gymnasium package (the one holding `envs/`),
+/// whose pictures the frames are drawn with. Pictures already read are forgotten.
+pub fn set_asset_root(root: impl AsRef<Path>) {
+    let mut guard = ROOT.write().unwrap_or_else(|e| e.into_inner());
+    *guard = Some(root.as_ref().to_path_buf());
+    drop(guard);
+    *CACHE.lock().unwrap_or_else(|e| e.into_inner()) = None;
+}
+
+/// The directory named by [`set_asset_root`], if any.
+pub fn asset_root() -> Option<PathBuf> {
+    ROOT.read().unwrap_or_else(|e| e.into_inner()).clone()
+}
+
+fn cached(key: (String, usize, usize)) -> Option<Arc<Sprite>> {
+    CACHE.lock().unwrap_or_else(|e| e.into_inner()).as_ref().and_then(|m| m.get(&key).cloned())
+}
+
+fn remember(key: (String, usize, usize), sprite: Sprite) -> Arc<Sprite> {
+    let sprite = Arc::new(sprite);
+    let mut guard = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    guard.get_or_insert_with(HashMap::new).insert(key, sprite.clone());
+    sprite
+}
+
+/// Gymnasium's picture at `path` inside the gymnasium package (e.g.
+/// `"envs/toy_text/img/agent.png"`), as `pygame.image.load` gives it.
+pub fn asset(path: &str) -> Result<Arc<Sprite>, SpriteError> {
+    let key = (path.to_string(), usize::MAX, usize::MAX);
+    if let Some(s) = cached(key.clone()) {
+        return Ok(s);
+    }
+    let root = asset_root().ok_or(SpriteError::NoRoot)?;
+    let full = root.join(path);
+    let shown = full.display().to_string();
+    let bytes = std::fs::read(&full).map_err(|e| SpriteError::Read { path: shown.clone(), reason: e.to_string() })?;
+    let sprite = Sprite::decode_png(&bytes).map_err(|reason| SpriteError::Decode { path: shown, reason })?;
+    Ok(remember(key, sprite))
+}
+
+/// [`asset`] passed through `pygame.transform.scale` to `width` x `height` (kept too).
+pub fn scaled_asset(path: &str, width: usize, height: usize) -> Result<Arc<Sprite>, SpriteError> {
+    let key = (path.to_string(), width, height);
+    if let Some(s) = cached(key.clone()) {
+        return Ok(s);
+    }
+    let base = asset(path)?;
+    if base.width == width && base.height == height {
+        return Ok(base);
+    }
+    Ok(remember(key, base.scaled(width, height)))
+}
+
+/// The frame drawn instead of a scene whose pictures cannot be had: magenta, so that the
+/// failure cannot pass for a picture (the error itself is raised by the bindings).
+pub fn missing_picture_frame(width: usize, height: usize) -> Canvas {
+    Canvas::filled(width, height, Rgb(255, 0, 255))
+}
+
+/// For the core's own tests: names the gymnasium package of the project's `.venv` (made
+/// by `scripts/test` before `cargo test` runs) or of `FASTGYM_GYMNASIUM_DIR`, once.
+/// False (with a note on stderr) when there is none, so that the tests needing
+/// Gymnasium's pictures can say they did not run.
+#[cfg(test)]
+pub(crate) fn use_installed_gymnasium() -> bool {
+    static FOUND: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FOUND.get_or_init(|| {
+        let from_env = std::env::var_os("FASTGYM_GYMNASIUM_DIR").map(PathBuf::from);
+        let venv_lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.venv/lib");
+        let from_venv = std::fs::read_dir(venv_lib).ok().and_then(|entries| {
+            entries.flatten().map(|e| e.path().join("site-packages/gymnasium")).find(|p| p.join("envs").is_dir())
+        });
+        match from_env.or(from_venv) {
+            Some(dir) => {
+                set_asset_root(dir);
+                true
+            }
+            None => {
+                eprintln!("no gymnasium package found (.venv or FASTGYM_GYMNASIUM_DIR): frame tests skipped");
+                false
+            }
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sprite(w: usize, h: usize) -> Sprite {
+        let mut s = Sprite::new(w, h);
+        for (i, p) in s.rgba.chunks_exact_mut(4).enumerate() {
+            p.copy_from_slice(&[(i * 7) as u8, (i * 13) as u8, (i * 29) as u8, (i * 31) as u8]);
+        }
+        s
+    }
+
+    #[test]
+    fn same_size_scale_is_a_copy_and_doubling_repeats_pixels() {
+        let s = sprite(5, 3);
+        assert_eq!(s.scaled(5, 3), s);
+        let d = s.scaled(10, 6);
+        for y in 0..6 {
+            for x in 0..10 {
+                assert_eq!(d.at(x, y), s.at(x / 2, y / 2));
+            }
+        }
+        assert_eq!(s.scaled(0, 4).rgba.len(), 0);
+    }
+
+    #[test]
+    fn flips_reverse_rows_and_columns() {
+        let s = sprite(4, 3);
+        let f = s.flipped(true, true);
+        assert_eq!(f.at(0, 0), s.at(3, 2));
+        assert_eq!(f.flipped(true, true), s);
+        assert_eq!(s.flipped(false, false), s);
+    }
+
+    #[test]
+    fn smoothscale_of_a_flat_picture_stays_flat() {
+        let mut s = Sprite::new(329, 312);
+        for p in s.rgba.chunks_exact_mut(4) {
+            p.copy_from_slice(&[200, 100, 50, 255]);
+        }
+        let t = s.smoothscaled(57, 57);
+        assert_eq!((t.width, t.height), (57, 57));
+        // Area averaging in 2^-14 fixed point loses at most a grey level or two.
+        assert!(t.rgba.chunks_exact(4).all(|p| (p[0] as i32 - 200).abs() <= 2 && p[3] >= 253));
+    }
+
+    #[test]
+    fn blit_blends_by_alpha_and_clips() {
+        let mut c = Canvas::filled(3, 2, Rgb(100, 100, 100));
+        let mut s = Sprite::new(2, 2);
+        s.rgba.copy_from_slice(&[255, 0, 0, 255, 255, 0, 0, 0, 0, 0, 255, 128, 9, 9, 9, 255]);
+        blit(&mut c, &s, 2, 0);
+        assert_eq!(c.pixel(2, 0), Some(Rgb(255, 0, 0)));
+        assert_eq!(c.pixel(2, 1), Some(Rgb(50, 50, 178)));
+        blit(&mut c, &s, -1, -1);
+        assert_eq!(c.pixel(0, 0), Some(Rgb(9, 9, 9)));
+        blit(&mut c, &s, i64::MAX, i64::MIN);
+    }
+
+    #[test]
+    fn gymnasiums_pictures_decode_to_their_sizes() {
+        if !use_installed_gymnasium() {
+            return;
+        }
+        let agent = asset("envs/toy_text/img/agent.png").unwrap();
+        assert_eq!((agent.width, agent.height, agent.rgba.len()), (40, 36, 40 * 36 * 4));
+        // Transparent round the figure, opaque in it.
+        assert_eq!(agent.at(0, 0)[3], 0);
+        assert!(agent.rgba.chunks_exact(4).any(|p| p[3] == 255));
+        assert!(Arc::ptr_eq(&agent, &asset("envs/toy_text/img/agent.png").unwrap()));
+        let small = scaled_asset("envs/toy_text/img/agent.png", 20, 18).unwrap();
+        assert_eq!(*small, agent.scaled(20, 18));
+        match asset("envs/toy_text/img/no_such_picture.png") {
+            Err(SpriteError::Read { path, .. }) => assert!(path.ends_with("no_such_picture.png")),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn decoding_rejects_what_is_not_a_png() {
+        assert!(Sprite::decode_png(b"not a png").is_err());
+        assert!(Sprite::decode_png(&[]).is_err());
+    }
+}
