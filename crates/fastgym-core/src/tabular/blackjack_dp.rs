@@ -18,13 +18,24 @@
 //!
 //! A natural (an ace and a ten-count card, as the first two cards) is observed as
 //! `(21, d, usable=1)`, the same observation as a soft 21 reached by hitting. Under
-//! `natural` or `sab` rules the two score differently when sticking. The tables here
+//! `natural` or `sab` rules the two score differently when sticking. The hand tables
 //! (`q`, `v`, `policy`) describe the **non-natural** soft 21 at that observation: it is the
-//! only kind of hand that can arrive there after a hit. The natural is dealt only at the
-//! start, so it is handled inside [`Solution::start_value`]: the policy's action
-//! probabilities at `(21, d, 1)` apply to it too, sticking scores it as a natural, and
-//! hitting it continues exactly as hitting a non-natural soft 21 does (the hand becomes a
-//! three-card hand of hard 12..=21).
+//! only kind of hand that can arrive there after a hit. The natural's own action values are
+//! [`Solution::natural_q`]: sticking scores it as a natural, and hitting it continues exactly
+//! as hitting a non-natural soft 21 does (the hand becomes a three-card hand of hard
+//! 12..=21). The policy's action probabilities at `(21, d, 1)` apply to both.
+//!
+//! # What Monte Carlo estimates
+//!
+//! Every-visit Monte Carlo averages the return over every visit to an observation (or to an
+//! observation and action), so at `(21, d, 1)` it estimates a mixture of the natural and the
+//! soft 21, each weighted by how often the policy visits it. [`Solution::visits`] holds the
+//! expected number of visits per game to each observation (exactly, by a forward pass from
+//! the deal distribution through the policy's own hits), [`Solution::natural_visits`] the
+//! part of them that are naturals, and [`Solution::observed_q`] / [`Solution::observed_v`]
+//! the visit-weighted values: the limits of every-visit (and first-visit: no observation is
+//! visited twice in a game) Monte Carlo prediction under the policy. They equal the hand
+//! tables everywhere but at `(21, d, 1)`.
 
 use super::argmax;
 use crate::envs::blackjack::{
@@ -228,6 +239,24 @@ pub struct Solution {
     /// The expected return of a whole game from the deal under the policy: player's two
     /// cards and the dealer's face-up card independent draws, a natural scored as one.
     pub start_value: f64,
+    /// `natural_q[d][action]`: the action values of a natural against dealer card `d`
+    /// (entry 0 is zero). Hitting a natural is worth what hitting a soft 21 is.
+    pub natural_q: [[f64; N_ACTIONS]; 11],
+    /// `visits[obs_index(...)]`: the expected number of visits per game to the observation
+    /// under the policy, naturals included (each game visits an observation at most once, so
+    /// this is also the probability of visiting it).
+    pub visits: Vec<f64>,
+    /// `natural_visits[d]`: the probability of being dealt a natural against dealer card `d`,
+    /// the natural part of `visits` at `(21, d, 1)` (entry 0 is zero).
+    pub natural_visits: [f64; 11],
+    /// The action values every-visit Monte Carlo estimates under the policy: the hand values
+    /// `q`, except at `(21, d, 1)`, where they are the natural's and the soft 21's weighted by
+    /// their visits (a pair's visits are its observation's times the action's probability,
+    /// which is the same for both kinds of hand).
+    pub observed_q: Vec<f64>,
+    /// The state values every-visit Monte Carlo estimates under the policy: `v`, except at
+    /// `(21, d, 1)`, the visit-weighted average of the natural's and the soft 21's values.
+    pub observed_v: Vec<f64>,
 }
 
 /// Why [`try_evaluate`] refused a policy.
@@ -263,8 +292,10 @@ impl std::fmt::Display for PolicyError {
 
 impl std::error::Error for PolicyError {}
 
-/// The backward pass: `value(obs, q)` turns an observation's action values into its value.
-fn solve(rules: Rules, value: impl Fn(usize, &[f64; N_ACTIONS]) -> f64) -> Solution {
+/// The backward pass: `value(obs, q)` turns an observation's action values into its value;
+/// `probs` are the policy's action probabilities (`None`: the greedy policy of `q`), for the
+/// visits.
+fn solve(rules: Rules, value: impl Fn(usize, &[f64; N_ACTIONS]) -> f64, probs: Option<&[f64]>) -> Solution {
     let model = Model::new(rules);
     let mut q = vec![0.0; N_OBS * N_ACTIONS];
     let mut v = vec![0.0; N_OBS];
@@ -291,9 +322,90 @@ fn solve(rules: Rules, value: impl Fn(usize, &[f64; N_ACTIONS]) -> f64) -> Solut
             policy[i] = argmax(&qs);
         }
     }
-    let mut sol = Solution { rules, q, v, policy, start_value: 0.0 };
+    let mut natural_q = [[0.0; N_ACTIONS]; 11];
+    for d in DEALER_CARDS {
+        let i = obs_index(BLACKJACK, d, true);
+        natural_q[d as usize] = [model.natural_stick[d as usize], q[i * N_ACTIONS + HIT]];
+    }
+    let mut sol = Solution {
+        rules,
+        q,
+        v,
+        policy,
+        start_value: 0.0,
+        natural_q,
+        visits: vec![0.0; N_OBS],
+        natural_visits: [0.0; 11],
+        observed_q: Vec::new(),
+        observed_v: Vec::new(),
+    };
     sol.start_value = start_value(&sol, &model, |i, qs| value(i, qs));
+    let natural_v: [f64; 11] =
+        std::array::from_fn(|d| if d == 0 { 0.0 } else { value(obs_index(BLACKJACK, d as u8, true), &natural_q[d]) });
+    (sol.visits, sol.natural_visits) = match probs {
+        Some(p) => visits(|i| p[i * N_ACTIONS + HIT]),
+        None => visits(|i| if sol.policy[i] == HIT { 1.0 } else { 0.0 }),
+    };
+    observe(&mut sol, &natural_v);
     sol
+}
+
+/// The expected visits per game to every observation when `hit(obs_index)` is the
+/// probability of hitting there, and the natural part of them at `(21, d, 1)`: the deal
+/// distribution (two player cards and the dealer's face-up card, independent draws), carried
+/// forward through the hits in the reverse of the backward pass's order, so each
+/// observation's visits are complete before it passes them on.
+fn visits(hit: impl Fn(usize) -> f64) -> (Vec<f64>, [f64; 11]) {
+    let mut n = vec![0.0; N_OBS];
+    let mut natural = [0.0; 11];
+    for d in DEALER_CARDS {
+        for c1 in DEALER_CARDS {
+            for c2 in DEALER_CARDS {
+                let hand = Hand::from_cards(&[c1, c2]);
+                let p = CARD_PROBS[d as usize] * CARD_PROBS[c1 as usize] * CARD_PROBS[c2 as usize];
+                n[obs_index(hand.sum(), d, hand.usable_ace())] += p;
+                if hand.is_natural() {
+                    natural[d as usize] += p;
+                }
+            }
+        }
+    }
+    let order: Vec<(u8, bool)> = backward_order().collect();
+    for &(s, u) in order.iter().rev() {
+        let hand = player_hand(s, u);
+        for d in DEALER_CARDS {
+            let i = obs_index(s, d, u);
+            let flow = n[i] * hit(i);
+            if flow == 0.0 {
+                continue;
+            }
+            for card in DEALER_CARDS {
+                let mut h = hand;
+                h.push(card);
+                if !h.is_bust() {
+                    n[obs_index(h.sum(), d, h.usable_ace())] += flow * CARD_PROBS[card as usize];
+                }
+            }
+        }
+    }
+    (n, natural)
+}
+
+/// Fills `observed_q` and `observed_v` from the hand tables, the natural's values and the visits.
+fn observe(sol: &mut Solution, natural_v: &[f64; 11]) {
+    sol.observed_q = sol.q.clone();
+    sol.observed_v = sol.v.clone();
+    for d in DEALER_CARDS {
+        let i = obs_index(BLACKJACK, d, true);
+        let (all, nat) = (sol.visits[i], sol.natural_visits[d as usize]);
+        // A natural is dealt with positive probability against every card, so `all > 0`.
+        let w = nat / all;
+        for a in 0..N_ACTIONS {
+            let k = i * N_ACTIONS + a;
+            sol.observed_q[k] = w * sol.natural_q[d as usize][a] + (1.0 - w) * sol.q[k];
+        }
+        sol.observed_v[i] = w * natural_v[d as usize] + (1.0 - w) * sol.v[i];
+    }
 }
 
 /// The expected return from the deal, `value` scoring a natural's two action values.
@@ -350,14 +462,14 @@ pub fn try_evaluate(rules: Rules, policy: &[f64]) -> Result<Solution, PolicyErro
             return Err(PolicyError::RowSum { obs: (s, d, u), sum });
         }
     }
-    Ok(solve(rules, |i, qs| policy[i * N_ACTIONS] * qs[STICK] + policy[i * N_ACTIONS + 1] * qs[HIT]))
+    Ok(solve(rules, |i, qs| policy[i * N_ACTIONS] * qs[STICK] + policy[i * N_ACTIONS + 1] * qs[HIT], Some(policy)))
 }
 
 /// The optimal action values (the Bellman optimality equation, solved by the same backward
 /// pass with a maximum), and the greedy policy, ties going to stick. At `(21, d, 1)` sticking
 /// is optimal for a natural as for any soft 21, so the policy's action there serves both.
 pub fn optimal(rules: Rules) -> Solution {
-    solve(rules, |_, qs| qs[argmax(qs)])
+    solve(rules, |_, qs| qs[argmax(qs)], None)
 }
 
 /// A deterministic policy as the probabilities [`evaluate`] takes: one action per
@@ -593,6 +705,108 @@ mod tests {
                 "{rules:?} optimal: {mean} ± {se} vs {}",
                 best.start_value
             );
+        }
+    }
+
+    /// Plays `n` games of `actions` and returns, per observation, the visits, the sum of the
+    /// returns that followed them and the sum of their squares (every visit).
+    fn simulate_visits(rules: Rules, actions: &[usize], n: usize, seed: u128) -> Vec<(f64, f64, f64)> {
+        let game = Blackjack { rules };
+        let mut rng = Generator::from_seed(seed);
+        let mut out = vec![(0.0, 0.0, 0.0); N_OBS];
+        let mut seen = Vec::new();
+        for _ in 0..n {
+            let mut state = game.reset(&mut rng);
+            seen.clear();
+            let g = loop {
+                let (s, d, u) = state.obs();
+                let i = obs_index(s, d, u);
+                seen.push(i);
+                let t = game.step(&state, actions[i], &mut rng);
+                if t.terminated {
+                    break t.reward;
+                }
+                state = t.state;
+            };
+            // Blackjack's rewards come at the end, so every visit's return is the game's.
+            for &i in &seen {
+                out[i].0 += 1.0;
+                out[i].1 += g;
+                out[i].2 += g * g;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn visits_start_from_the_deal_and_follow_the_hits() {
+        for rules in ALL_RULES {
+            // A policy that always sticks visits exactly the deal: one observation per game.
+            let sol = evaluate(rules, &stick_at(0));
+            assert!((sol.visits.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            for d in DEALER_CARDS {
+                let nat = sol.natural_visits[d as usize];
+                assert!((nat - CARD_PROBS[d as usize] * 2.0 * (1.0 / 13.0) * (4.0 / 13.0)).abs() < 1e-15);
+                // Always sticking, a soft 21 only comes from the deal: it is all natural.
+                let i = obs_index(21, d, true);
+                assert!((sol.visits[i] - nat).abs() < 1e-15);
+                assert_eq!(sol.observed_v[i], sol.natural_q[d as usize][STICK]);
+            }
+            // The observed tables differ from the hand tables only at (21, d, 1).
+            let sol = optimal(rules);
+            for i in 0..N_OBS {
+                let (s, _, u) = obs_from_index(i);
+                if !(s == 21 && u) {
+                    assert_eq!(sol.observed_v[i], sol.v[i]);
+                    assert_eq!(sol.observed_q[2 * i..2 * i + 2], sol.q[2 * i..2 * i + 2]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn observed_values_are_what_every_visit_monte_carlo_averages() {
+        let n = 1_000_000;
+        // Tolerances: z standard errors, z the two-sided Bonferroni bound for a 1e-4 chance
+        // of any false alarm over the observations checked (z = 5.3 for 2 x 280 checks).
+        let z = 5.3;
+        for (k, rules) in
+            [Rules { natural: false, sab: true }, Rules { natural: true, sab: false }].into_iter().enumerate()
+        {
+            let stick_at_20: Vec<usize> = (0..N_OBS).map(|i| usize::from(obs_from_index(i).0 < 20)).collect();
+            let best = optimal(rules);
+            for (actions, sol) in [(stick_at_20.clone(), evaluate(rules, &stick_at(20))), (best.policy.clone(), best)] {
+                let sim = simulate_visits(rules, &actions, n, 300 + k as u128);
+                for (s, d, u) in decision_observations() {
+                    let i = obs_index(s, d, u);
+                    let (count, total, squares) = sim[i];
+                    let p = sol.visits[i];
+                    let se = (p * (1.0 - p) / n as f64).sqrt();
+                    assert!((count / n as f64 - p).abs() <= z * se + 1e-12, "{rules:?} visits at {:?}", (s, d, u));
+                    if count < 100.0 {
+                        continue;
+                    }
+                    let mean = total / count;
+                    let se = ((squares / count - mean * mean) / count).sqrt();
+                    assert!(
+                        (mean - sol.observed_v[i]).abs() <= z * se + 1e-12,
+                        "{rules:?} at {:?}: MC {mean} ± {se} vs exact {}",
+                        (s, d, u),
+                        sol.observed_v[i]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_natural_makes_the_observed_soft_21_worth_more_under_sab() {
+        let sol = optimal(Rules { natural: false, sab: true });
+        for d in DEALER_CARDS {
+            let i = obs_index(21, d, true);
+            assert!(sol.natural_visits[d as usize] > 0.0 && sol.visits[i] > sol.natural_visits[d as usize]);
+            assert!(sol.observed_v[i] > sol.v[i]);
+            assert!(sol.observed_v[i] < sol.natural_q[d as usize][STICK]);
         }
     }
 }
