@@ -111,11 +111,16 @@ def test_rules_are_read_from_a_wrapped_gymnasium_env():
     assert both.start_value == dp.optimal(sab=True).start_value
 
 
-def test_naturals_only_change_the_start_value():
+def test_naturals_change_only_the_start_value_and_the_naturals_states():
     plain, natural, sab = (dp.optimal(natural=n, sab=s) for n, s in [(0, 0), (1, 0), (0, 1)])
-    # No hand reached by hitting is a natural, so every table is the same...
-    np.testing.assert_array_equal(plain.q_table, natural.q_table)
-    np.testing.assert_array_equal(plain.q_table, sab.q_table)
+    # No hand reached by hitting is a natural, so every non-natural hand's value is the same...
+    for sol in (natural, sab):
+        assert all(np.array_equal(sol.q_non_natural[o], plain.q_non_natural[o]) for o in dp.DECISION_STATES)
+    # ...and so is what MC sees everywhere but where a natural is observed, (21, d, 1)...
+    others = [o for o in dp.DECISION_STATES if o not in dp.NATURAL_STATES]
+    for sol in (natural, sab):
+        assert all(np.array_equal(sol.q[o], plain.q[o]) for o in others)
+        assert all(sol.v[o] > plain.v[o] for o in dp.NATURAL_STATES)
     # ...but a natural is worth more at the deal: 1.5 for a win under `natural`, and under
     # `sab` a win even against a dealer's three-card 21.
     assert natural.start_value > sab.start_value > plain.start_value
@@ -146,7 +151,13 @@ def test_optimal_is_at_least_as_good_as_other_policies(natural, sab):
     for policy in others:
         sol = dp.evaluate(None, policy, natural=natural, sab=sab)
         assert best.start_value >= sol.start_value
-        assert all(best.v[obs] >= sol.v[obs] - 1e-12 for obs in dp.DECISION_STATES)
+        # Each kind of hand is worth most under the optimal policy...
+        assert all(best.v_non_natural[obs] >= sol.v_non_natural[obs] - 1e-12 for obs in dp.DECISION_STATES)
+        assert all(best.v_natural[obs] >= sol.v_natural[obs] - 1e-12 for obs in dp.NATURAL_STATES)
+        # ...and so is every observation but (21, d, 1), where what MC sees mixes the two
+        # kinds in proportions that depend on the policy.
+        others = [obs for obs in dp.DECISION_STATES if obs not in dp.NATURAL_STATES]
+        assert all(best.v[obs] >= sol.v[obs] - 1e-12 for obs in others)
 
 
 def test_sticking_everywhere_is_one_dealer_draw():
@@ -219,14 +230,14 @@ def test_agreement_disagreements_and_ties():
     assert best.agreement(stick_at_20, states=some) == 0.5
 
     ties = best.ties(0.01)
-    margins = [m for _, m in ties]
-    assert margins == sorted(margins) and all(m <= 0.01 for m in margins)
-    for obs, m in ties:
-        assert m == abs(best.q[obs][0] - best.q[obs][1])
+    assert ties and all(len(actions) == 2 and best.margin(obs) <= 0.01 for obs, actions in ties)
+    assert [obs for obs, _ in ties] == [obs for obs in dp.BOOK_STATES if best.margin(obs) <= 0.01]
     assert len(best.ties(math.inf)) == 200
-    # Leaving out the near-ties leaves out exactly the states below the threshold.
+    # An action within `within` of the best agrees.
     flipped = {obs: 1 - a for obs, a in best.policy.items()}
-    close = {obs for obs, m in best.ties(0.01) if m < 0.01}
+    assert best.agreement(flipped, within=0.01) == len(ties) / 200
+    # Leaving out the near-ties leaves out exactly the states below the threshold.
+    close = {obs for obs in dp.BOOK_STATES if best.margin(obs) < 0.01}
     assert best.agreement(flipped, exclude_ties_within=0.01) == 0.0
     assert set(best.disagreements(flipped, exclude_ties_within=0.01)) == set(dp.BOOK_STATES) - close
     with pytest.raises(ValueError, match="no states left"):
@@ -288,9 +299,9 @@ def test_core_rejects_bad_policy_arrays():
 
 
 def test_evaluate_rejects_bad_policies():
-    with pytest.raises(ValueError, match=r"at \(4, 1, 0\).*0 \(stick\) or 1 \(hit\), got 2"):
+    with pytest.raises(ValueError, match=r"at observation \(4, 1, 0\) gave action 2, outside the action space"):
         dp.evaluate(None, lambda obs: 2)
-    with pytest.raises(TypeError, match="int 0"):
+    with pytest.raises(TypeError, match="expected an action"):
         dp.evaluate(None, lambda obs: "hit")
     with pytest.raises(ValueError, match=r"shape \(2,\)"):
         dp.evaluate(None, {(12, 1, 0): [1.0, 0.0, 0.0]})

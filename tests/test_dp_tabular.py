@@ -2,8 +2,6 @@
 checked against a plain NumPy implementation on random MDPs and on Gymnasium's own
 FrozenLake, Taxi and CliffWalking models."""
 
-import time
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -160,16 +158,14 @@ def test_fastgym_and_gymnasium_taxi_solve_alike():
     np.testing.assert_array_equal(ours.policy, theirs.policy)
 
 
-def test_solving_takes_milliseconds():
+def test_solvers_agree_on_the_large_models():
+    # How long they take is benchmarks/bench_dp.py's business (BENCHMARKS.md); here, that
+    # both solvers finish, converged, with the same values, on the models it times.
     for env in (gym.make("FrozenLake8x8-v1"), fastgym.make("Taxi-v4"), gym.make("Taxi-v4", is_rainy=True)):
-        env.unwrapped.P  # built once, as envs do
-        for solve in (dp.value_iteration, dp.policy_iteration):
-            best = np.inf
-            for _ in range(3):
-                t = time.perf_counter()
-                solve(env)
-                best = min(best, time.perf_counter() - t)
-            assert best < 0.05, (env, solve.__name__, best)  # typically 1-6 ms
+        vi, pi = dp.value_iteration(env), dp.policy_iteration(env)
+        assert vi.converged and pi.converged
+        np.testing.assert_allclose(vi.v, pi.v, atol=1e-8)
+        assert vi.agreement(pi.policy) == 1.0
 
 
 # --------------------------------------------------------------------------- the API
@@ -311,19 +307,19 @@ def test_bad_models_are_refused_clearly(P, error, match):
 
 def test_bad_settings_and_policies():
     env = CorridorEnv()
-    with pytest.raises(ValueError, match=r"gamma=1.5 is not a discount"):
+    with pytest.raises(ValueError, match=r"gamma must be a number in \[0.0, 1.0\], got 1.5"):
         dp.value_iteration(env, gamma=1.5)
-    with pytest.raises(ValueError, match=r"theta=-1 is not a tolerance"):
+    with pytest.raises(ValueError, match=r"theta must be a number in \[0.0, inf\], got -1.0"):
         dp.policy_iteration(env, theta=-1.0)
-    with pytest.raises(TypeError, match="gamma must be a number"):
+    with pytest.raises(ValueError, match="gamma must be a number"):
         dp.value_iteration(env, gamma="0.9")
     with pytest.raises(ValueError, match="max_iter must be a whole number"):
         dp.value_iteration(env, max_iter=-3)
-    with pytest.raises(ValueError, match=r"policy at state 1: action 2 is not an action"):
+    with pytest.raises(ValueError, match=r"policy at observation 1 gave action 2, outside the action space"):
         dp.policy_evaluation(env, [0, 2, 0])
-    with pytest.raises(ValueError, match=r"policy at state 0: action probabilities sum to 0.5"):
+    with pytest.raises(ValueError, match=r"policy at observation 0: probabilities must sum to 1, they sum to 0.5"):
         dp.policy_evaluation(env, np.array([[0.25, 0.25], [1, 0], [1, 0]]))
-    with pytest.raises(ValueError, match=r"shape \(3,\) \(actions\) or \(3, 2\)"):
+    with pytest.raises(ValueError, match=r"shape \(3,\) \(an action per observation\) or \(3, 2\)"):
         dp.policy_evaluation(env, np.zeros(4, dtype=int))
     with pytest.raises(ValueError, match="must be of integers"):
         dp.policy_evaluation(env, np.zeros(3))

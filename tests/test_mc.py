@@ -92,8 +92,8 @@ def test_qtable_acts_like_the_lectures_defaultdict():
     assert Q.state_values()[(20, 5, 0)] == 0.6
     assert Q.state_values(lambda s: 1)[(20, 5, 0)] == -0.8
     assert Q.state_values({(13, 2, 1): 0, (20, 5, 0): 1}) == {(13, 2, 1): 0.0, (20, 5, 0): -0.8}
-    with pytest.raises(KeyError, match=r"\(20, 5, 0\)"):
-        Q.state_values({(13, 2, 1): 0})
+    # A dict policy without an observation takes action 0 there, as every policy reader does.
+    assert Q.state_values({(13, 2, 1): 1}) == {(13, 2, 1): 0.0, (20, 5, 0): 0.6}
 
 
 def test_epsilon_greedy_action_probabilities():
@@ -130,7 +130,7 @@ def test_control_learns_close_to_the_exact_optimum():
     [
         (dict(alpha=None), "needs alpha"),
         (dict(alpha=1.5), "alpha must be"),
-        (dict(alpha=0.0), "greater than 0"),
+        (dict(alpha=0.0), r"alpha must be a number in \(0.0, 1.0\], got 0.0 \(the step size; 0 would never learn\)"),
         (dict(alpha=0.1, epsilon=float("nan")), "epsilon must be"),
         (dict(alpha=0.1, epsilon_decay=2), "epsilon_decay must be"),
         (dict(alpha=0.1, gamma=-0.1), "gamma must be"),

@@ -279,7 +279,7 @@ def test_bad_envs_policies_and_counts_raise_clear_errors():
         td.td0_prediction(lake, 1, {0: [0.5, 0.6, 0.0, 0.0]})
     with pytest.raises(ValueError, match="shape"):
         td.td0_prediction(lake, 1, np.zeros((16, 3)))
-    with pytest.raises(ValueError, match="not in 0..3"):
+    with pytest.raises(ValueError, match="policy at observation 0 gave action 7, outside the action space"):
         td.td0_prediction(gym.make("FrozenLake-v1"), 1, lambda s: 7)
     with pytest.raises(TypeError, match="policy must be"):
         td.td0_prediction(lake, 1, 3)

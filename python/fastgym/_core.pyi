@@ -354,10 +354,14 @@ def step_floor(action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dic
 
 # --- dp.rs ----------------------------------------------------------------------------
 
-def blackjack_optimal(natural: bool, sab: bool) -> tuple[NDArray[np.float64], float]:
+_BlackjackOutput = tuple[
+    NDArray[np.float64], float, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
+]
+
+def blackjack_optimal(natural: bool, sab: bool) -> _BlackjackOutput:
     """The optimal action values of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
 
-def blackjack_evaluate(natural: bool, sab: bool, policy: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
+def blackjack_evaluate(natural: bool, sab: bool, policy: NDArray[np.float64]) -> _BlackjackOutput:
     """The exact action values of a policy of Blackjack-v1 under Gymnasium's `natural`/`sab` rules."""
 
 @final

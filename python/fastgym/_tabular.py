@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from fastgym.error import ArgumentTypeError, InvalidArgument
+
 #: Observations of Blackjack are laid out as ``(sum * 11 + dealer) * 2 + usable`` in the core.
 _BJ_SUMS, _BJ_DEALER, _BJ_ACE = 32, 11, 2
 _BJ_N_OBS = _BJ_SUMS * _BJ_DEALER * _BJ_ACE
@@ -34,25 +36,26 @@ BJ_OBS = [_bj_obs(i) for i in range(_BJ_N_OBS)]
 
 def check_seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed must be a non-negative int or None, got {seed!r}")
+        raise InvalidArgument(f"seed must be a non-negative int or None, got {seed!r}")
     return int(seed)
 
 
 def check_episodes(num_of_episodes: Any) -> int:
     if isinstance(num_of_episodes, bool) or not isinstance(num_of_episodes, numbers.Integral) or num_of_episodes < 0:
-        raise ValueError(f"num_of_episodes must be a non-negative int, got {num_of_episodes!r}")
+        raise InvalidArgument(f"num_of_episodes must be a non-negative int, got {num_of_episodes!r}")
     return int(num_of_episodes)
 
 
 def check_number(name: str, value: Any, lo: float, hi: float, lo_open: bool = False, hint: str = "") -> float:
     """``value`` as a float, if it is a real number (not a bool, not NaN) in ``[lo, hi]``
-    (``(lo, hi]`` with ``lo_open``); otherwise a ValueError naming it and the interval."""
+    (``(lo, hi]`` with ``lo_open``); otherwise an :class:`~fastgym.error.InvalidArgument`
+    naming it and the interval."""
     ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and value == value
     if ok:
         ok = (lo < value if lo_open else lo <= value) and value <= hi
     if not ok:
         interval = f"{'(' if lo_open else '['}{lo}, {hi}]"
-        raise ValueError(f"{name} must be a number in {interval}, got {value!r}{hint}")
+        raise InvalidArgument(f"{name} must be a number in {interval}, got {value!r}{hint}")
     return float(value)
 
 
@@ -63,8 +66,60 @@ def check_initial(value: Any) -> float:
     except OverflowError:  # an int beyond float64
         finite = False
     if not finite:
-        raise ValueError(f"initial_value must be a finite number, got {value!r}")
+        raise InvalidArgument(f"initial_value must be a finite number, got {value!r}")
     return float(value)
+
+
+def check_flag(name: str, value: Any) -> bool:
+    """``value`` as a bool if it is True or False (NumPy's too), else an
+    :class:`~fastgym.error.ArgumentTypeError` naming it."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ArgumentTypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def check_callback(name: str, value: Any) -> None:
+    if value is not None and not callable(value):
+        raise ArgumentTypeError(f"{name} must be a callable (episodes_done, table) or None, got {value!r}")
+
+
+def discrete_actions(env: Any, what: str) -> tuple[int, int]:
+    """``(n, start)`` of ``env``'s ``Discrete`` action space, or an
+    :class:`~fastgym.error.ArgumentTypeError` saying that ``what`` needs one."""
+    import gymnasium as gym
+
+    space = getattr(env, "action_space", None)
+    if not isinstance(space, gym.spaces.Discrete):
+        raise ArgumentTypeError(f"{what} needs an env with a Discrete action space, got {space}")
+    return int(space.n), int(space.start)
+
+
+def obs_shape(env: Any) -> tuple[int, ...] | None:
+    """The shape of a policy array indexed by ``env``'s observations: ``(n,)`` for a
+    ``Discrete(n)`` observation space starting at 0, ``(32, 11, 2)`` for Blackjack, else None."""
+    import gymnasium as gym
+
+    if is_blackjack(getattr(env, "unwrapped", env)):
+        return (_BJ_SUMS, _BJ_DEALER, _BJ_ACE)
+    space = getattr(env, "observation_space", None)
+    if isinstance(space, gym.spaces.Discrete) and int(space.start) == 0:
+        return (int(space.n),)
+    return None
+
+
+def is_blackjack(base: Any) -> bool:
+    """Whether ``base`` (an unwrapped env) is Blackjack: fastgym's or Gymnasium's
+    ``BlackjackEnv`` (or a subclass), or an env named Blackjack (by class or spec id) with
+    Blackjack's ``natural`` and ``sab`` rules."""
+    from gymnasium.envs.toy_text.blackjack import BlackjackEnv as GymBlackjack
+
+    from fastgym.envs.toy_text.blackjack import BlackjackEnv
+
+    if isinstance(base, (BlackjackEnv, GymBlackjack)):
+        return True
+    spec_id = str(getattr(getattr(base, "spec", None), "id", "") or "")
+    named = "blackjack" in type(base).__name__.lower() or "blackjack" in spec_id.lower()
+    return named and hasattr(base, "natural") and hasattr(base, "sab")
 
 
 def rng_state(gen: np.random.Generator) -> tuple[int, int, bool, int]:

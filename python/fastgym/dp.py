@@ -45,11 +45,25 @@ The decision observations are hard sums 4-21 and soft sums 12-21 against dealer 
 (``DECISION_STATES``); the tables of a solution are keyed by those. ``BOOK_STATES`` are the
 200 of Sutton & Barto's figures (sums 12-21), the default for the comparison helpers.
 
-A natural (ace and ten as the first two cards) is observed as ``(21, d, 1)``, like a soft
-21 reached by hitting, but under ``natural=True`` or ``sab=True`` it scores differently
-when sticking. ``q``/``v`` at ``(21, d, 1)`` are those of the soft 21 reached by hitting;
-the natural is accounted for in ``start_value`` (the policy's action at ``(21, d, 1)``
-applies to it too).
+**Solutions, one interface.** Both kinds of solution, :class:`BlackjackSolution` and
+:class:`TabularSolution`, compare a policy or a value estimate with themselves the same way:
+``agreement(policy, states=None, within=DEFAULT_WITHIN, exclude_ties_within=0.0)``,
+``disagreements(...)`` with the same arguments, ``value_error(V, states=None)`` (a
+:class:`ValueErrorSummary`), ``ties(within=DEFAULT_WITHIN, states=None)`` (``(state,
+actions)`` pairs), ``optimal_actions(state, within)`` and ``margin(state)``. ``states``
+defaults to the solution's ``default_states`` (Blackjack: the book's 200; otherwise every
+state). Policies are read by :mod:`fastgym.policy`.
+
+**What the values mean, at Blackjack's naturals.** A natural (ace and ten as the first two
+cards) is observed as ``(21, d, 1)``, like a soft 21 reached by hitting, but under
+``natural=True`` or ``sab=True`` it scores differently when sticking. ``q`` and ``v`` are,
+at every observation, the values Monte Carlo estimates: the average return over every
+visit to the observation (and action) under the policy, so at ``(21, d, 1)`` the natural's
+and the soft 21's values weighted by how often the policy visits each (the weights are
+exact: the deal distribution carried through the policy's own hits, in Rust; ``visits``).
+The split stays available: ``q_natural``/``v_natural`` are a natural's values and
+``q_non_natural``/``v_non_natural`` a non-natural hand's, at every observation. Under the
+plain rules a natural is just 21 and all of them agree.
 """
 
 from __future__ import annotations
@@ -64,10 +78,14 @@ from typing import Any, NamedTuple, Union
 import numpy as np
 
 from fastgym import _core
+from fastgym._tabular import check_number, is_blackjack
+from fastgym.error import ArgumentTypeError, InvalidArgument, NotConverged
+from fastgym.policy import read_policy
 
 __all__ = [
     "BOOK_STATES",
     "DECISION_STATES",
+    "DEFAULT_WITHIN",
     "BlackjackSolution",
     "NotConverged",
     "TabularModel",
@@ -82,10 +100,9 @@ __all__ = [
 ]
 
 Obs = tuple[int, int, int]
-#: A policy: a callable ``obs -> action`` (or ``obs -> probabilities``), a dict of either
-#: (missing observations take action 0), or an array of actions shaped ``(32, 11, 2)`` or
-#: of probabilities shaped ``(32, 11, 2, 2)``.
-PolicyLike = Union[Callable[[Obs], Any], Mapping[Obs, Any], np.ndarray]  # noqa: UP007 (a runtime alias)
+#: A policy: any form :mod:`fastgym.policy` reads (a callable, a dict, an array, a name, a
+#: ``QTable``, a solution).
+PolicyLike = Union[Callable[[Obs], Any], Mapping[Obs, Any], np.ndarray, str]  # noqa: UP007 (a runtime alias)
 
 #: The shape of Blackjack's observation space, ``Tuple(Discrete(32), Discrete(11), Discrete(2))``.
 OBS_SHAPE = (32, 11, 2)
@@ -100,7 +117,24 @@ DECISION_STATES: tuple[Obs, ...] = tuple(
 #: The 200 observations of Sutton & Barto's Blackjack figures: player sum 12-21, dealer
 #: card 1-10, usable ace 0/1. The default ``states`` of the comparison helpers.
 BOOK_STATES: tuple[Obs, ...] = tuple((s, d, u) for u in (0, 1) for s in range(12, 22) for d in range(1, 11))
+#: Where a natural is observed: ``(21, d, 1)`` for every dealer card ``d``.
+NATURAL_STATES: tuple[Obs, ...] = tuple((21, d, 1) for d in range(1, 11))
 _DECISION_SET = frozenset(DECISION_STATES)
+
+#: The default discount: 1.0, the undiscounted return (what an episodic env's reward
+#: threshold measures, and what Sutton & Barto's episodic examples use).
+DEFAULT_GAMMA = 1.0
+#: The default tolerance: sweeps stop once none changes a value by this much.
+DEFAULT_THETA = 1e-10
+#: Sweeps (of value iteration or one policy evaluation) before giving up, when
+#: ``max_iter`` is not given.
+DEFAULT_MAX_SWEEPS = 100_000
+#: Evaluations of policy iteration before giving up, when ``max_iter`` is not given.
+DEFAULT_MAX_ROUNDS = 10_000
+#: How close to the best an action's value must be to count as a best action, by default.
+DEFAULT_WITHIN = 1e-6
+
+TabularModel = _core.TabularModel
 
 
 class ValueErrorSummary(NamedTuple):
@@ -120,16 +154,8 @@ def _env_name(env: Any) -> str:
     return f"{name} ({spec_id})" if spec_id else name
 
 
-def _is_blackjack(base: Any) -> bool:
-    try:
-        from gymnasium.envs.toy_text.blackjack import BlackjackEnv
-    except ImportError:  # pragma: no cover - gymnasium is a dependency
-        BlackjackEnv = ()  # type: ignore[assignment, misc]
-    if isinstance(base, BlackjackEnv):
-        return True
-    spec_id = str(getattr(getattr(base, "spec", None), "id", "") or "")
-    named = "blackjack" in type(base).__name__.lower() or "blackjack" in spec_id.lower()
-    return named and hasattr(base, "natural") and hasattr(base, "sab")
+#: Whether an unwrapped env is Blackjack (one test for the whole package).
+_is_blackjack = is_blackjack
 
 
 def _rules(env: Any, natural: bool | None, sab: bool | None) -> tuple[bool, bool]:
@@ -137,13 +163,13 @@ def _rules(env: Any, natural: bool | None, sab: bool | None) -> tuple[bool, bool
     if env is None:
         return bool(natural), bool(sab)
     if natural is not None or sab is not None:
-        raise TypeError(
+        raise ArgumentTypeError(
             "give either an env or the natural=/sab= keywords, not both "
             f"(the env's own rules are used; got natural={natural!r}, sab={sab!r})"
         )
     base = getattr(env, "unwrapped", env)
     if not _is_blackjack(base):
-        raise TypeError(f"natural= and sab= are Blackjack's rules, got {_env_name(base)}")
+        raise ArgumentTypeError(f"natural= and sab= are Blackjack's rules, got {_env_name(base)}")
     return bool(base.natural), bool(base.sab)
 
 
@@ -151,106 +177,42 @@ def _check_obs(obs: Any) -> Obs:
     try:
         s, d, u = (operator.index(x) for x in obs)
     except (TypeError, ValueError):
-        raise ValueError(
+        raise InvalidArgument(
             f"an observation is a (player_sum, dealer_card, usable_ace) tuple of ints, got {obs!r}"
         ) from None
     key = (s, d, u)
     if key not in _DECISION_SET:
-        raise ValueError(
+        raise InvalidArgument(
             f"{key!r} is not a decision observation of Blackjack "
             "(hard sums 4-21 and soft sums 12-21, dealer cards 1-10, usable_ace 0 or 1)"
         )
     return key
 
 
-def _probs(value: Any, obs: Obs, what: str = "policy") -> np.ndarray:
-    """An action (0/1) or a length-2 probability vector as a length-2 float array."""
-    if isinstance(value, (bool, np.bool_)):
-        value = int(value)
-    if np.ndim(value) == 0:
-        try:
-            action = operator.index(value)
-        except TypeError:
-            raise TypeError(
-                f"{what} at {obs!r}: an action must be the int 0 (stick) or 1 (hit), "
-                f"got {value!r} of type {type(value).__name__}"
-            ) from None
-        if action not in (STICK, HIT):
-            raise ValueError(f"{what} at {obs!r}: an action must be 0 (stick) or 1 (hit), got {action}")
-        row = np.zeros(N_ACTIONS)
-        row[action] = 1.0
-        return row
-    try:
-        row = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(f"{what} at {obs!r}: expected an action or 2 action probabilities, got {value!r}") from None
-    if row.shape != (N_ACTIONS,):
-        raise ValueError(f"{what} at {obs!r}: action probabilities must have shape (2,), got shape {row.shape}")
-    return row
-
-
-def _policy_array(policy: PolicyLike) -> np.ndarray:
-    """Any accepted policy as the ``(32, 11, 2, 2)`` float64 probability table."""
-    if isinstance(policy, np.ndarray):
-        if policy.shape == OBS_SHAPE + (N_ACTIONS,):
-            return np.ascontiguousarray(policy, dtype=np.float64)
-        if policy.shape == OBS_SHAPE:
-            if not np.issubdtype(policy.dtype, np.integer) and policy.dtype != np.bool_:
-                raise ValueError(
-                    f"a policy array shaped (32, 11, 2) holds actions and must be of integers, got dtype {policy.dtype}"
-                )
-            table = np.zeros(OBS_SHAPE + (N_ACTIONS,))
-            for obs in DECISION_STATES:
-                table[obs] = _probs(int(policy[obs]), obs)
-            return table
-        raise ValueError(
-            "a policy array must have shape (32, 11, 2) (actions) or (32, 11, 2, 2) "
-            f"(action probabilities), got {policy.shape}"
-        )
-    if isinstance(policy, Mapping):
-        get = lambda obs: policy.get(obs, STICK)  # noqa: E731
-    elif callable(policy):
-        get = policy
-    else:
-        raise TypeError(
-            "policy must be a callable obs -> action, a dict obs -> action (or probabilities), "
-            f"or a numpy array, got {type(policy).__name__}"
-        )
+def _policy_array(policy: Any) -> np.ndarray:
+    """Any policy :mod:`fastgym.policy` reads, as Blackjack's ``(32, 11, 2, 2)`` float64
+    table of action probabilities (zero off the decision observations)."""
+    read = read_policy(policy, N_ACTIONS, obs_shape=OBS_SHAPE)
     table = np.zeros(OBS_SHAPE + (N_ACTIONS,))
     for obs in DECISION_STATES:
-        table[obs] = _probs(get(obs), obs)
+        table[obs] = read.row(obs)
     return table
 
 
-def _action_getter(policy: PolicyLike) -> Callable[[Obs], int]:
-    """``obs -> action`` for any accepted policy; probabilities give their argmax (ties to stick)."""
-    if isinstance(policy, np.ndarray):
-        table = _policy_array(policy)
-        return lambda obs: int(np.argmax(table[obs]))
-    if isinstance(policy, Mapping):
-        get = lambda obs: policy.get(obs, STICK)  # noqa: E731
-    elif callable(policy):
-        get = policy
-    else:
-        raise TypeError(
-            "policy must be a callable obs -> action, a dict obs -> action (or probabilities), "
-            f"or a numpy array, got {type(policy).__name__}"
-        )
-    return lambda obs: int(np.argmax(_probs(get(obs), obs)))
-
-
 def _value_getter(V: Any) -> Callable[[Obs], float]:
+    if isinstance(V, BlackjackSolution):
+        V = V.v
     if isinstance(V, np.ndarray):
         if V.shape == (math.prod(OBS_SHAPE),):
             V = V.reshape(OBS_SHAPE)
         if V.shape != OBS_SHAPE:
-            raise ValueError(f"a value array must have shape (32, 11, 2) or (704,), got {V.shape}")
+            raise InvalidArgument(f"a value array must have shape (32, 11, 2) or (704,), got {V.shape}")
         return lambda obs: float(V[obs])
     if isinstance(V, Mapping):
         return lambda obs: float(V.get(obs, 0.0))
     if callable(V):
         return lambda obs: float(V(obs))
-    raise TypeError(f"V must be a dict obs -> value, a callable or a (32, 11, 2) array, got {type(V).__name__}")
+    raise ArgumentTypeError(f"V must be a dict obs -> value, a callable or a (32, 11, 2) array, got {type(V).__name__}")
 
 
 # ----------------------------------------------------------------------------- results
@@ -261,22 +223,145 @@ def _readonly(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def _check_within(name: str, value: Any) -> float:
+    return check_number(name, value, 0.0, math.inf)
+
+
+class _Comparisons:
+    """The comparisons both kinds of solution make, with one meaning. A subclass says what
+    its states are (``default_states``, ``_state``), how to read a policy (``_chooser``)
+    and a value estimate (``_estimates``), and gives ``_q_row(state)`` and ``_v(state)``."""
+
+    def _state(self, state: Any) -> Any:
+        raise NotImplementedError
+
+    def _q_row(self, state: Any) -> np.ndarray:
+        raise NotImplementedError
+
+    def _v(self, state: Any) -> float:
+        raise NotImplementedError
+
+    def _chooser(self, policy: Any) -> Callable[[Any], int]:
+        raise NotImplementedError
+
+    def _estimates(self, V: Any) -> Callable[[Any], float]:
+        raise NotImplementedError
+
+    @property
+    def default_states(self) -> tuple:
+        """The states the comparisons use when ``states`` is not given."""
+        raise NotImplementedError
+
+    def _states(self, states: Any) -> list:
+        if states is None:
+            return list(self.default_states)
+        if isinstance(states, (str, bytes)) or not hasattr(states, "__iter__"):
+            raise ArgumentTypeError(f"states must be a sequence of states, got {states!r}")
+        return [self._state(s) for s in states]
+
+    def optimal_actions(self, state: Any, within: float = DEFAULT_WITHIN) -> tuple[int, ...]:
+        """The actions at ``state`` whose value is within ``within`` of the best, in order
+        (for a policy evaluation: the greedy actions of its ``q``)."""
+        within = _check_within("within", within)
+        row = np.asarray(self._q_row(self._state(state)))
+        return tuple(int(a) for a in np.flatnonzero(row >= row.max() - within))
+
+    def margin(self, state: Any) -> float:
+        """How much better the best action at ``state`` is than the next best (0 for a tie
+        and for a single action); for Blackjack ``|q(stick) - q(hit)|``."""
+        row = np.sort(np.asarray(self._q_row(self._state(state))))
+        return float(row[-1] - row[-2]) if row.size > 1 else 0.0
+
+    def _compared(self, policy: Any, states: Any, within: Any, exclude_ties_within: Any) -> list[tuple[Any, bool]]:
+        within = _check_within("within", within)
+        exclude = _check_within("exclude_ties_within", exclude_ties_within)
+        choose = self._chooser(policy)
+        out = []
+        for s in self._states(states):
+            if exclude > 0.0 and self.margin(s) < exclude:
+                continue
+            row = np.asarray(self._q_row(s))
+            out.append((s, bool(row[choose(s)] >= row.max() - within)))
+        return out
+
+    def agreement(
+        self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN, exclude_ties_within: float = 0.0
+    ) -> float:
+        """The share of ``states`` (default ``default_states``) where ``policy`` picks a best
+        action: one whose value is within ``within`` of the best (where several actions are
+        equally good, any of them agrees).
+
+        ``policy`` is any form :mod:`fastgym.policy` reads, read for its greedy action: a
+        row of action probabilities or of action values counts by its argmax, so a
+        ``QTable``, a TD result's ``Q`` or another solution can be compared directly. With
+        ``exclude_ties_within > 0``, states whose :meth:`margin` is below it are left out,
+        so near-indifferent choices count neither way. Raises
+        :class:`~fastgym.error.InvalidArgument` if no state is left.
+        """
+        compared = self._compared(policy, states, within, exclude_ties_within)
+        if not compared:
+            raise InvalidArgument(f"no states left to compare (exclude_ties_within={exclude_ties_within})")
+        return sum(ok for _, ok in compared) / len(compared)
+
+    def disagreements(
+        self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN, exclude_ties_within: float = 0.0
+    ) -> list:
+        """The states (default ``default_states``) where ``policy`` picks an action worse
+        than the best by more than ``within``, in the order of ``states``; arguments as in
+        :meth:`agreement`."""
+        return [s for s, ok in self._compared(policy, states, within, exclude_ties_within) if not ok]
+
+    def value_error(self, V: Any, states: Any = None) -> ValueErrorSummary:
+        """RMSE and largest absolute error of the estimate ``V`` against ``self.v`` over
+        ``states`` (default ``default_states``). ``V`` is a dict ``state -> value`` (missing
+        states count as 0, as in a ``defaultdict(float)``), a callable, an array indexed by
+        state, or another solution."""
+        get = self._estimates(V)
+        kept = self._states(states)
+        if not kept:
+            raise InvalidArgument("no states to compare")
+        errors = np.array([get(s) - self._v(s) for s in kept])
+        return ValueErrorSummary(float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors))))
+
+    def ties(self, within: float = DEFAULT_WITHIN, states: Any = None) -> list[tuple[Any, tuple[int, ...]]]:
+        """The states (default ``default_states``) where more than one action is within
+        ``within`` of the best (for two actions: whose :meth:`margin` is at most
+        ``within``), as ``(state, actions)`` pairs in the order of ``states``."""
+        found = [(s, self.optimal_actions(s, within)) for s in self._states(states)]
+        return [pair for pair in found if len(pair[1]) > 1]
+
+
 @dataclass(frozen=True, eq=False)
-class BlackjackSolution:
+class BlackjackSolution(_Comparisons):
     """The exact values of a Blackjack policy (or of the optimal one).
 
     Attributes:
-        q: ``q[obs]`` is ``array([q(stick), q(hit)])``, the expected return of each action
-            at ``obs`` followed by the policy, for every decision observation.
-        v: ``v[obs]``, the expected return of following the policy from ``obs``.
+        q: ``q[obs]`` is ``array([q(stick), q(hit)])`` for every decision observation: the
+            expected return of each action at ``obs``, followed by the policy, averaged
+            over the policy's visits to ``obs``, which is what every-visit Monte Carlo
+            estimates (see the module docstring for ``(21, d, 1)``).
+        v: ``v[obs]``, the value of ``obs`` under the policy in the same sense.
         policy: ``policy[obs]``, the greedy action of ``q`` (ties go to stick, 0). For
             :func:`optimal` this is an optimal policy.
         start_value: the expected return of a whole game from the deal, naturals included.
         natural, sab: the rules solved under (``sab`` overrides ``natural``).
-        q_table: the same values as a read-only ``(32, 11, 2, 2)`` array indexed
+        q_table: ``q`` as a read-only ``(32, 11, 2, 2)`` array indexed
             ``[player_sum, dealer_card, usable_ace, action]``; zero off the decision observations.
+        q_non_natural, v_non_natural: the values of a hand that is not a natural, at every
+            decision observation (they differ from ``q``/``v`` only at ``(21, d, 1)``, a
+            soft 21 reached by hitting).
+        q_natural, v_natural: the values of a natural, at its observations ``(21, d, 1)``
+            (``NATURAL_STATES``).
+        visits: ``visits[obs]``, the expected visits to ``obs`` per game under the policy
+            (no game visits an observation twice, so also the chance of visiting it).
+        natural_visits: ``natural_visits[(21, d, 1)]``, the chance of being dealt a natural
+            against ``d``; the weight of ``v_natural`` in ``v`` is ``natural_visits[obs] /
+            visits[obs]``.
 
-    At ``(21, d, 1)`` the tables describe a soft 21 reached by hitting, not a natural.
+    The optimal policy maximises ``v_non_natural`` and ``v_natural`` (and ``v`` everywhere
+    but ``(21, d, 1)``); at ``(21, d, 1)``, ``v`` mixes the two kinds of hand in proportions
+    that depend on the policy, so another policy that reaches soft 21 less often by hitting
+    (always sticking, say) can have a larger ``v`` there, though not a larger ``start_value``.
     """
 
     q: dict[Obs, np.ndarray]
@@ -286,6 +371,12 @@ class BlackjackSolution:
     natural: bool
     sab: bool
     q_table: np.ndarray = field(repr=False)
+    q_non_natural: dict[Obs, np.ndarray] = field(repr=False, default_factory=dict)
+    v_non_natural: dict[Obs, float] = field(repr=False, default_factory=dict)
+    q_natural: dict[Obs, np.ndarray] = field(repr=False, default_factory=dict)
+    v_natural: dict[Obs, float] = field(repr=False, default_factory=dict)
+    visits: dict[Obs, float] = field(repr=False, default_factory=dict)
+    natural_visits: dict[Obs, float] = field(repr=False, default_factory=dict)
 
     def __repr__(self) -> str:
         return (
@@ -293,93 +384,73 @@ class BlackjackSolution:
             f"start_value={self.start_value:.6f}, states={len(self.q)})"
         )
 
-    def _states(self, states: Any) -> list[Obs]:
-        if states is None:
-            return list(BOOK_STATES)
-        return [_check_obs(obs) for obs in states]
+    @property
+    def default_states(self) -> tuple[Obs, ...]:
+        """``BOOK_STATES``, the 200 observations of the book's figures."""
+        return BOOK_STATES
 
-    def margin(self, obs: Obs) -> float:
-        """``|q(stick) - q(hit)|`` at ``obs``: how much the choice there matters."""
-        q = self.q[_check_obs(obs)]
-        return float(abs(q[STICK] - q[HIT]))
+    def _state(self, state: Any) -> Obs:
+        return _check_obs(state)
 
-    def agreement(self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0) -> float:
-        """The share of ``states`` where ``policy`` picks the same action as ``self.policy``.
+    def _q_row(self, state: Obs) -> np.ndarray:
+        return self.q[state]
 
-        ``policy`` is a dict ``obs -> action`` (missing observations: 0), a dict of action
-        probabilities (their argmax counts), a callable or an array (see ``PolicyLike``).
-        ``states`` defaults to ``BOOK_STATES``. With ``exclude_ties_within > 0``, states whose
-        margin ``|q(stick) - q(hit)|`` is below it are left out, so near-indifferent choices
-        do not count either way. Raises ``ValueError`` if no state is left.
-        """
-        act = _action_getter(policy)
-        kept = [obs for obs in self._states(states) if self.margin(obs) >= exclude_ties_within]
-        if not kept:
-            raise ValueError(f"no states left to compare (exclude_ties_within={exclude_ties_within})")
-        return sum(act(obs) == self.policy[obs] for obs in kept) / len(kept)
+    def _v(self, state: Obs) -> float:
+        return self.v[state]
 
-    def disagreements(self, policy: PolicyLike, states: Any = None, exclude_ties_within: float = 0.0) -> list[Obs]:
-        """The states (default ``BOOK_STATES``) where ``policy`` picks another action than
-        ``self.policy``, in the order of ``states``; ties as in :meth:`agreement`."""
-        act = _action_getter(policy)
-        return [
-            obs
-            for obs in self._states(states)
-            if self.margin(obs) >= exclude_ties_within and act(obs) != self.policy[obs]
-        ]
+    def _chooser(self, policy: Any) -> Callable[[Obs], int]:
+        return read_policy(policy, N_ACTIONS, obs_shape=OBS_SHAPE, greedy=True).action
 
-    def value_error(self, V: Any, states: Any = None) -> ValueErrorSummary:
-        """RMSE and largest absolute error of the estimate ``V`` against ``self.v``.
-
-        ``V`` is a dict ``obs -> value`` (missing observations count as 0, as in a
-        ``defaultdict(float)``), a callable, or an array shaped ``(32, 11, 2)``. ``states``
-        defaults to ``BOOK_STATES``.
-        """
-        get = _value_getter(V)
-        errors = np.array([get(obs) - self.v[obs] for obs in self._states(states)])
-        if errors.size == 0:
-            raise ValueError("no states to compare")
-        return ValueErrorSummary(float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors))))
-
-    def ties(self, within: float, states: Any = None) -> list[tuple[Obs, float]]:
-        """The states (default ``BOOK_STATES``) whose margin ``|q(stick) - q(hit)|`` is at
-        most ``within``, as ``(obs, margin)`` pairs, smallest margin first."""
-        found = [(obs, self.margin(obs)) for obs in self._states(states)]
-        return sorted((pair for pair in found if pair[1] <= within), key=lambda p: p[1])
+    def _estimates(self, V: Any) -> Callable[[Obs], float]:
+        return _value_getter(V)
 
 
-def _solution(
-    q_table: np.ndarray, start_value: float, natural: bool, sab: bool, probs: np.ndarray | None
-) -> BlackjackSolution:
+def _solution(out: tuple, natural: bool, sab: bool, probs: np.ndarray | None) -> BlackjackSolution:
+    q_table, start_value, hand_q, natural_q, visits, natural_visits = out
     q_table = _readonly(q_table)
-    if probs is None:
-        v_table = q_table.max(axis=-1)
-    else:
-        v_table = (probs * q_table).sum(axis=-1)
+
+    def values(table: np.ndarray) -> np.ndarray:
+        return table.max(axis=-1) if probs is None else (probs * table).sum(axis=-1)
+
+    v_table, hand_v = values(q_table), values(hand_q)
     q = {obs: q_table[obs] for obs in DECISION_STATES}
     v = {obs: float(v_table[obs]) for obs in DECISION_STATES}
     policy = {obs: int(np.argmax(q_table[obs])) for obs in DECISION_STATES}
-    return BlackjackSolution(q, v, policy, float(start_value), natural, sab, q_table)
+    q_nat = {obs: _readonly(natural_q[obs[1]].copy()) for obs in NATURAL_STATES}
+    v_nat = {obs: float(row.max() if probs is None else probs[obs] @ row) for obs, row in q_nat.items()}
+    return BlackjackSolution(
+        q,
+        v,
+        policy,
+        float(start_value),
+        natural,
+        sab,
+        q_table,
+        q_non_natural={obs: _readonly(hand_q[obs].copy()) for obs in DECISION_STATES},
+        v_non_natural={obs: float(hand_v[obs]) for obs in DECISION_STATES},
+        q_natural=q_nat,
+        v_natural=v_nat,
+        visits={obs: float(visits[obs]) for obs in DECISION_STATES},
+        natural_visits={obs: float(natural_visits[obs[1]]) for obs in NATURAL_STATES},
+    )
 
 
 def _blackjack_optimal(env: Any, natural: bool | None, sab: bool | None) -> BlackjackSolution:
     natural, sab = _rules(env, natural, sab)
-    q_table, start_value = _core.blackjack_optimal(natural, sab)
-    return _solution(q_table, start_value, natural, sab, None)
+    return _solution(_core.blackjack_optimal(natural, sab), natural, sab, None)
 
 
-def _blackjack_evaluate(env: Any, policy: PolicyLike, natural: bool | None, sab: bool | None) -> BlackjackSolution:
+def _blackjack_evaluate(env: Any, policy: Any, natural: bool | None, sab: bool | None) -> BlackjackSolution:
     natural, sab = _rules(env, natural, sab)
     probs = _policy_array(policy)
-    q_table, start_value = _core.blackjack_evaluate(natural, sab, probs)
-    return _solution(q_table, start_value, natural, sab, probs)
+    return _solution(_core.blackjack_evaluate(natural, sab, probs), natural, sab, probs)
 
 
 def _no_discount_for_blackjack(gamma: float | None, theta: float | None, max_iter: int | None) -> None:
     if gamma is not None and gamma != 1.0:
-        raise ValueError(f"Blackjack is solved exactly and undiscounted (gamma=1); got gamma={gamma!r}")
+        raise InvalidArgument(f"Blackjack is solved exactly and undiscounted (gamma=1); got gamma={gamma!r}")
     if theta is not None or max_iter is not None:
-        raise TypeError("Blackjack is solved exactly, in one backward pass: theta and max_iter do not apply")
+        raise ArgumentTypeError("Blackjack is solved exactly, in one backward pass: theta and max_iter do not apply")
 
 
 def optimal(
@@ -394,15 +465,17 @@ def optimal(
     """The optimal values and policy of ``env``, solved exactly.
 
     - Blackjack (fastgym's or Gymnasium's; wrappers are looked through with
-      ``env.unwrapped``): the exact backward pass, a :class:`BlackjackSolution`. Its
-      ``natural`` and ``sab`` attributes give the rules; without an env, give the rules as
-      keywords, e.g. ``optimal(sab=True)`` (both default to False).
+      ``env.unwrapped``): the exact backward pass, a :class:`BlackjackSolution` whose
+      ``q``/``v`` are what Monte Carlo estimates under the optimal policy (naturals
+      included, see the module docstring). Its ``natural`` and ``sab`` attributes give the
+      rules; without an env, give the rules as keywords, e.g. ``optimal(sab=True)`` (both
+      default to False).
     - Any env with a tabular model ``P`` (FrozenLake, Taxi, CliffWalking, fastgym's or
       Gymnasium's, or your own), a ``P`` itself or a :class:`TabularModel`:
       :func:`value_iteration` with ``gamma`` (default 1.0, the undiscounted return),
       ``theta`` and ``max_iter``, a :class:`TabularSolution`.
 
-    Raises ``TypeError`` for an env that is neither.
+    Raises :class:`~fastgym.error.ArgumentTypeError` for an env that is neither.
     """
     if env is None or _is_blackjack(getattr(env, "unwrapped", env)):
         _no_discount_for_blackjack(gamma, theta, max_iter)
@@ -423,18 +496,21 @@ def evaluate(
 ) -> BlackjackSolution | TabularSolution:
     """The exact values of ``policy`` in ``env``.
 
-    For Blackjack, ``policy`` is a callable ``obs -> action``, a dict ``obs -> action``
-    (observations missing from it take action 0, as ``np.argmax`` of an all-zero row
-    would), a dict ``obs -> [p(stick), p(hit)]``, or an array of actions ``(32, 11, 2)`` or
-    probabilities ``(32, 11, 2, 2)``. Actions are 0 (stick) and 1 (hit). Only the decision
-    observations are asked for. The rules come from ``env`` or the keywords, as in
-    :func:`optimal`.
+    ``policy`` is any form :mod:`fastgym.policy` reads: a callable ``obs -> action`` (any
+    integral or bool type) or ``obs -> probabilities``, a dict of either (observations
+    missing from it take action 0), an array of actions or probabilities indexed by
+    observation, ``"random"``, ``mc.StickAt(k)``, a ``QTable`` (its greedy policy) or a
+    solution.
 
-    For an env with a tabular model ``P``, this is :func:`policy_evaluation` (``policy`` as
-    it takes it, ``gamma`` 1.0 unless given).
+    For Blackjack, actions are 0 (stick) and 1 (hit), only the decision observations are
+    asked for, and the rules come from ``env`` or the keywords, as in :func:`optimal`;
+    ``q``/``v`` are what every-visit Monte Carlo estimates under the policy.
+
+    For an env with a tabular model ``P``, this is :func:`policy_evaluation` (``gamma`` 1.0
+    unless given).
     """
     if policy is None:
-        raise TypeError("evaluate() needs a policy: evaluate(env, policy) or evaluate(policy=..., sab=...)")
+        raise ArgumentTypeError("evaluate() needs a policy: evaluate(env, policy) or evaluate(policy=..., sab=...)")
     if env is None or _is_blackjack(getattr(env, "unwrapped", env)):
         _no_discount_for_blackjack(gamma, theta, max_iter)
         return _blackjack_evaluate(env, policy, natural, sab)
@@ -444,7 +520,7 @@ def evaluate(
 
 def _no_rules(natural: bool | None, sab: bool | None) -> None:
     if natural is not None or sab is not None:
-        raise TypeError("natural= and sab= are Blackjack's rules; this env is not Blackjack")
+        raise ArgumentTypeError("natural= and sab= are Blackjack's rules; this env is not Blackjack")
 
 
 def _settings(gamma: float | None, theta: float | None, max_iter: int | None) -> dict:
@@ -457,29 +533,19 @@ def _settings(gamma: float | None, theta: float | None, max_iter: int | None) ->
 
 # ----------------------------------------------------------------------------- any finite MDP
 
-#: The default discount: 1.0, the undiscounted return (what an episodic env's reward
-#: threshold measures, and what Sutton & Barto's episodic examples use).
-DEFAULT_GAMMA = 1.0
-#: The default tolerance: sweeps stop once none changes a value by this much.
-DEFAULT_THETA = 1e-10
-#: Sweeps (of value iteration or one policy evaluation) before giving up, when
-#: ``max_iter`` is not given.
-DEFAULT_MAX_SWEEPS = 100_000
-#: Evaluations of policy iteration before giving up, when ``max_iter`` is not given.
-DEFAULT_MAX_ROUNDS = 10_000
-#: How close to the best an action's value must be to count as a best action, by default.
-DEFAULT_WITHIN = 1e-6
-
-TabularModel = _core.TabularModel
-
-
-class NotConverged(RuntimeError):
-    """Dynamic programming ran out of sweeps without converging: usually returns that are
-    unbounded (``gamma=1`` with states that never end an episode)."""
-
 
 def _base(env_or_P: Any) -> Any:
     return getattr(env_or_P, "unwrapped", env_or_P)
+
+
+def _model(P: Any) -> TabularModel:
+    """The core's checked model of ``P``, its complaints as fastgym's argument errors."""
+    try:
+        return TabularModel(P)
+    except TypeError as exc:
+        raise ArgumentTypeError(str(exc)) from None
+    except ValueError as exc:
+        raise InvalidArgument(str(exc)) from None
 
 
 def tabular_model(env_or_P: Any) -> TabularModel:
@@ -487,7 +553,8 @@ def tabular_model(env_or_P: Any) -> TabularModel:
     ``P[s][a] = [(prob, next_state, reward, terminated), ...]``, dicts or lists), or a
     :class:`TabularModel` as it is.
 
-    Raises ``TypeError`` if there is no model, ``ValueError`` naming the entry if the model
+    Raises :class:`~fastgym.error.ArgumentTypeError` (a ``TypeError``) if there is no
+    model, :class:`~fastgym.error.InvalidArgument` (a ``ValueError``) naming the entry if the model
     is wrong: probabilities negative, not finite or not summing to 1, next states that are
     not states, rewards that are not finite; or if it disagrees with the env's spaces.
     """
@@ -495,22 +562,22 @@ def tabular_model(env_or_P: Any) -> TabularModel:
         return env_or_P
     base = _base(env_or_P)
     if isinstance(base, (Mapping, list, tuple)):
-        return TabularModel(base)
+        return _model(base)
     P = getattr(base, "P", None)
     if P is None:
-        raise TypeError(
+        raise ArgumentTypeError(
             "fastgym.dp solves Blackjack and finite envs with a tabular model P "
             "(P[s][a] = [(prob, next_state, reward, terminated), ...]); "
             f"{_env_name(base)} has no P"
         )
-    model = TabularModel(P)
+    model = _model(P)
     for space, n, what in (
         (getattr(base, "observation_space", None), model.n_states, "states"),
         (getattr(base, "action_space", None), model.n_actions, "actions"),
     ):
         space_n = getattr(space, "n", None)
         if space_n is not None and int(space_n) != n:
-            raise ValueError(f"{_env_name(base)}'s P has {n} {what} but its space has {int(space_n)}")
+            raise InvalidArgument(f"{_env_name(base)}'s P has {n} {what} but its space has {int(space_n)}")
     return model
 
 
@@ -523,82 +590,19 @@ def _initial_distribution(env_or_P: Any, n_states: int) -> np.ndarray | None:
 
 
 def _check_settings(gamma: Any, theta: Any, max_iter: Any) -> tuple[float, float, int | None]:
-    for name, value in (("gamma", gamma), ("theta", theta)):
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise TypeError(f"{name} must be a number, got {value!r}")
+    gamma = check_number("gamma", gamma, 0.0, 1.0)
+    theta = check_number("theta", theta, 0.0, math.inf)
     if max_iter is not None:
         if isinstance(max_iter, bool) or not isinstance(max_iter, numbers.Integral) or max_iter < 0:
-            raise ValueError(f"max_iter must be a whole number >= 0 or None, got {max_iter!r}")
+            raise InvalidArgument(f"max_iter must be a whole number >= 0 or None, got {max_iter!r}")
         max_iter = int(max_iter)
-    return float(gamma), float(theta), max_iter
-
-
-def _row(value: Any, s: int, n_actions: int) -> np.ndarray:
-    """An action or a row of action probabilities as a row of probabilities."""
-    if isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"policy at state {s}: an action is an int, got {value!r}")
-    if np.ndim(value) == 0:
-        try:
-            a = operator.index(value)
-        except TypeError:
-            raise TypeError(f"policy at state {s}: an action is an int 0 to {n_actions - 1}, got {value!r}") from None
-        if not 0 <= a < n_actions:
-            raise ValueError(f"policy at state {s}: action {a} is not an action (expected 0 to {n_actions - 1})")
-        row = np.zeros(n_actions)
-        row[a] = 1.0
-        return row
-    row = np.asarray(value, dtype=np.float64)
-    if row.shape != (n_actions,):
-        raise ValueError(f"policy at state {s}: action probabilities must have shape ({n_actions},), got {row.shape}")
-    return row
+    return gamma, theta, max_iter
 
 
 def _probability_table(policy: Any, n_states: int, n_actions: int) -> np.ndarray:
-    """Any accepted policy as an ``(S, A)`` float64 table of action probabilities."""
-    if isinstance(policy, TabularSolution):
-        policy = policy.policy
-    if isinstance(policy, (np.ndarray, list, tuple)):
-        array = np.asarray(policy)
-        if array.shape == (n_states,):
-            if not np.issubdtype(array.dtype, np.integer):
-                raise ValueError(
-                    f"a policy array of shape ({n_states},) holds actions and must be of integers, got dtype {array.dtype}"
-                )
-            if array.size and (array.min() < 0 or array.max() >= n_actions):
-                s = int(np.flatnonzero((array < 0) | (array >= n_actions))[0])
-                raise ValueError(
-                    f"policy at state {s}: action {array[s]} is not an action (expected 0 to {n_actions - 1})"
-                )
-            table = np.zeros((n_states, n_actions))
-            table[np.arange(n_states), array] = 1.0
-            return table
-        if array.shape == (n_states, n_actions):
-            return np.ascontiguousarray(array, dtype=np.float64)
-        raise ValueError(
-            f"a policy array must have shape ({n_states},) (actions) or ({n_states}, {n_actions}) "
-            f"(action probabilities), got {array.shape}"
-        )
-    if isinstance(policy, Mapping):
-        get = lambda s: policy.get(s, 0)  # noqa: E731
-    elif callable(policy):
-        get = policy
-    else:
-        raise TypeError(
-            "policy must be an array of actions (S,) or of action probabilities (S, A), a dict "
-            f"state -> action, a callable state -> action, or a TabularSolution; got {type(policy).__name__}"
-        )
-    return np.stack([_row(get(s), s, n_actions) for s in range(n_states)])
-
-
-def _actions(policy: Any, n_states: int, n_actions: int) -> np.ndarray:
-    """Any accepted policy (or an (S, A) table of values) as one action per state: the
-    argmax of each row of probabilities or values."""
-    if isinstance(policy, (np.ndarray, list, tuple)) and np.ndim(policy) == 2:
-        table = np.asarray(policy, dtype=np.float64)
-        if table.shape != (n_states, n_actions):
-            raise ValueError(f"a policy table must have shape ({n_states}, {n_actions}), got {table.shape}")
-        return np.argmax(table, axis=1)
-    return np.argmax(_probability_table(policy, n_states, n_actions), axis=1)
+    """Any policy :mod:`fastgym.policy` reads as an ``(S, A)`` float64 table of action
+    probabilities."""
+    return read_policy(policy, n_actions, obs_shape=(n_states,)).rows(range(n_states))
 
 
 def _values(V: Any, n_states: int) -> np.ndarray:
@@ -607,17 +611,17 @@ def _values(V: Any, n_states: int) -> np.ndarray:
     if isinstance(V, (np.ndarray, list, tuple)):
         array = np.asarray(V, dtype=np.float64)
         if array.shape != (n_states,):
-            raise ValueError(f"a value array must have shape ({n_states},), got {array.shape}")
+            raise InvalidArgument(f"a value array must have shape ({n_states},), got {array.shape}")
         return array
     if isinstance(V, Mapping):
         return np.array([float(V.get(s, 0.0)) for s in range(n_states)])
     if callable(V):
         return np.array([float(V(s)) for s in range(n_states)])
-    raise TypeError(f"V must be an array, a dict state -> value or a callable, got {type(V).__name__}")
+    raise ArgumentTypeError(f"V must be an array, a dict state -> value or a callable, got {type(V).__name__}")
 
 
 @dataclass(frozen=True, eq=False)
-class TabularSolution:
+class TabularSolution(_Comparisons):
     """What dynamic programming found for a finite MDP.
 
     Attributes:
@@ -665,70 +669,32 @@ class TabularSolution:
     def n_actions(self) -> int:
         return self.q.shape[1]
 
-    def _states(self, states: Any) -> np.ndarray:
-        if states is None:
-            return np.arange(self.n_states)
-        out = np.array([operator.index(s) for s in states], dtype=np.int64)
-        bad = out[(out < 0) | (out >= self.n_states)]
-        if bad.size:
-            raise ValueError(f"{int(bad[0])} is not a state: expected 0 to {self.n_states - 1}")
-        return out
+    @property
+    def default_states(self) -> tuple[int, ...]:
+        """Every state, ``0`` to ``n_states - 1``."""
+        return tuple(range(self.n_states))
 
-    def optimal_actions(self, state: int, within: float = DEFAULT_WITHIN) -> tuple[int, ...]:
-        """The actions at ``state`` whose value is within ``within`` of the best, in order
-        (for a policy evaluation: the greedy actions of its ``q``)."""
-        (s,) = self._states([state])
-        row = self.q[s]
-        return tuple(int(a) for a in np.flatnonzero(row >= row.max() - within))
+    def _state(self, state: Any) -> int:
+        try:
+            s = operator.index(state)
+        except TypeError:
+            raise ArgumentTypeError(f"a state is an int 0 to {self.n_states - 1}, got {state!r}") from None
+        if not 0 <= s < self.n_states:
+            raise InvalidArgument(f"{s} is not a state: expected 0 to {self.n_states - 1}")
+        return s
 
-    def margin(self, state: int) -> float:
-        """How much better the best action at ``state`` is than the next best (0 for a tie,
-        and for a single action)."""
-        (s,) = self._states([state])
-        row = np.sort(self.q[s])
-        return float(row[-1] - row[-2]) if row.size > 1 else 0.0
+    def _q_row(self, state: int) -> np.ndarray:
+        return self.q[state]
 
-    def _agrees(self, policy: Any, states: Any, within: float) -> tuple[np.ndarray, np.ndarray]:
-        chosen = _actions(policy, self.n_states, self.n_actions)
-        kept = self._states(states)
-        best = self.q[kept].max(axis=1)
-        return kept, self.q[kept, chosen[kept]] >= best - within
+    def _v(self, state: int) -> float:
+        return float(self.v[state])
 
-    def agreement(self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN) -> float:
-        """The share of ``states`` (default: all) where ``policy`` picks a best action, one
-        whose value is within ``within`` of the best: where several actions are equally
-        good, any of them agrees.
+    def _chooser(self, policy: Any) -> Callable[[int], int]:
+        return read_policy(policy, self.n_actions, obs_shape=(self.n_states,), greedy=True).action
 
-        ``policy`` is an array of actions ``(S,)``, an array ``(S, A)`` of action
-        probabilities or action values (its argmax counts), a dict ``state -> action``
-        (missing states: 0), a callable or another :class:`TabularSolution`.
-        """
-        kept, ok = self._agrees(policy, states, within)
-        if kept.size == 0:
-            raise ValueError("no states to compare")
-        return float(ok.mean())
-
-    def disagreements(self, policy: Any, states: Any = None, within: float = DEFAULT_WITHIN) -> list[int]:
-        """The states (default: all) where ``policy`` picks an action worse than the best by
-        more than ``within``, in order."""
-        kept, ok = self._agrees(policy, states, within)
-        return [int(s) for s in kept[~ok]]
-
-    def value_error(self, V: Any, states: Any = None) -> ValueErrorSummary:
-        """RMSE and largest absolute error of the estimate ``V`` against ``self.v`` over
-        ``states`` (default: all). ``V`` is an array ``(S,)``, a dict ``state -> value``
-        (missing states count as 0), a callable or another :class:`TabularSolution`."""
-        kept = self._states(states)
-        if kept.size == 0:
-            raise ValueError("no states to compare")
-        errors = _values(V, self.n_states)[kept] - self.v[kept]
-        return ValueErrorSummary(float(np.sqrt(np.mean(errors**2))), float(np.max(np.abs(errors))))
-
-    def ties(self, within: float = DEFAULT_WITHIN, states: Any = None) -> list[tuple[int, tuple[int, ...]]]:
-        """The states (default: all) where more than one action is within ``within`` of the
-        best, as ``(state, actions)`` pairs."""
-        found = [(int(s), self.optimal_actions(int(s), within)) for s in self._states(states)]
-        return [pair for pair in found if len(pair[1]) > 1]
+    def _estimates(self, V: Any) -> Callable[[int], float]:
+        values = _values(V, self.n_states)
+        return lambda s: float(values[s])
 
 
 def _tabular_solution(

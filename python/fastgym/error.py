@@ -48,3 +48,29 @@ def suggestion(word: str, choices) -> str:
     if not close:
         return ""
     return " Did you mean " + " or ".join(repr(c) for c in close) + "?"
+
+
+class InvalidArgument(FastgymError, ValueError):
+    """An argument of a tabular algorithm (``fastgym.mc``, ``td``, ``dp``) out of its range
+    or ill-formed: the message names it, its value and what was expected."""
+
+
+class ArgumentTypeError(InvalidArgument, TypeError):
+    """An argument of the wrong type (also a ``TypeError``), e.g. an env without a
+    ``Discrete`` action space, or a flag that is not True or False."""
+
+
+class InvalidPolicy(InvalidArgument, TypeError):
+    """A policy that cannot be read (``fastgym.policy``): of no accepted form, or giving at
+    some observation something that is neither an action nor a row of action probabilities.
+    Both a ``ValueError`` and a ``TypeError``, as the mistakes it stands for were before."""
+
+
+class InvalidPolicyAction(InvalidPolicy, InvalidAction):
+    """A policy that gives, at some observation (the message names it), an action outside
+    the env's action space."""
+
+
+class NotConverged(FastgymError, RuntimeError):
+    """Dynamic programming ran out of sweeps without converging: usually returns that are
+    unbounded (``gamma=1`` with states that never end an episode)."""

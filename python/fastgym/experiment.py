@@ -111,6 +111,8 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from fastgym.error import FastgymError
+
 if TYPE_CHECKING:
     from fastgym import dp
 
@@ -142,7 +144,7 @@ METRICS: dict[str, str] = {
 _ROW_COLUMNS = ("episodes", "wall_time", *METRICS, "optimal_return")
 
 
-class AlgorithmUnavailable(RuntimeError):
+class AlgorithmUnavailable(FastgymError, RuntimeError):
     """An algorithm of :data:`ALGORITHMS` whose function this build of fastgym.mc lacks."""
 
 

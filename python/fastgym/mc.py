@@ -54,10 +54,9 @@ from __future__ import annotations
 
 import numbers
 import operator
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable
 from typing import Any, Literal, cast
 
-import gymnasium as gym
 import numpy as np
 
 from fastgym import _core
@@ -65,14 +64,20 @@ from fastgym._tabular import (
     BJ_OBS,
     blackjack_index,
     check_episodes,
+    check_flag,
     check_initial,
     check_number,
     check_seed,
+    discrete_actions,
     epsilon_greedy,
+    is_blackjack,
     native_env,
+    obs_shape,
     progress_bar,
     rng_state,
 )
+from fastgym.error import ArgumentTypeError, InvalidArgument
+from fastgym.policy import Policy, RandomPolicy, StickAt, read_policy
 
 Observation = Any
 Episode = list  # [(state, action, reward), ...]
@@ -110,50 +115,23 @@ class QTable(dict):
         """``{obs: argmax_a Q[obs][a]}`` (ties go to the lowest action, as ``np.argmax``)."""
         return {k: int(np.argmax(v)) for k, v in self.items()}
 
-    def state_values(self, policy: Callable[[Observation], int] | Mapping | None = None) -> dict[Observation, float]:
-        """``V(s) = max_a Q(s, a)``, or ``Q(s, policy(s))`` for a given policy."""
+    def state_values(self, policy: Any = None) -> dict[Observation, float]:
+        """``V(s) = max_a Q(s, a)``, or, for a given policy (any form
+        :mod:`fastgym.policy` reads), ``V(s) = sum_a pi(a|s) Q(s, a)``: ``Q(s, policy(s))``
+        for a deterministic one (observations a dict policy lacks take action 0)."""
         if policy is None:
             return {k: float(np.max(v)) for k, v in self.items()}
-        # A dict policy without an action for some observation raises KeyError naming it.
-        act = policy.__getitem__ if isinstance(policy, Mapping) else policy
-        return {k: float(v[int(act(k))]) for k, v in self.items()}
+        read = read_policy(policy, self.n_actions)
+        return {k: float(read.row(k) @ v) for k, v in self.items()}
 
 
-# -- built-in policies ------------------------------------------------------------------
-class StickAt:
-    """Blackjack's "stick on ``threshold`` or more, otherwise hit" (the book's Example 5.1
-    uses 20). Runs natively on fastgym's Blackjack."""
-
-    def __init__(self, threshold: int = 20):
-        if not isinstance(threshold, numbers.Integral):
-            raise TypeError(f"threshold must be an int, got {threshold!r}")
-        self.threshold: int = int(threshold)
-
-    def __call__(self, obs: Observation) -> int:
-        return 0 if obs[0] >= self.threshold else 1
-
-    def __repr__(self) -> str:
-        return f"StickAt({self.threshold})"
+# -- policies ---------------------------------------------------------------------------
+# StickAt and RandomPolicy live in fastgym.policy, which reads every policy; they are
+# imported above and stay importable from here.
 
 
-class RandomPolicy:
-    """Every action equally likely: the agent draws ``rng.integers(0, n_actions)``."""
-
-    def __repr__(self) -> str:
-        return "RandomPolicy()"
-
-
-_POLICY_NAMES = {"stick_at_20": StickAt(20), "random": RandomPolicy()}
-
-
-def _resolve_policy(policy: Any) -> Any:
-    if isinstance(policy, str):
-        if policy not in _POLICY_NAMES:
-            raise ValueError(f"unknown policy {policy!r}: expected one of {sorted(_POLICY_NAMES)} or a callable")
-        return _POLICY_NAMES[policy]
-    if not (callable(policy) or isinstance(policy, (Mapping, RandomPolicy))):
-        raise TypeError(f"policy must be a callable obs -> action, a dict, or a built-in policy; got {policy!r}")
-    return policy
+def _read(policy: Any, env: Any, n_actions: int, what: str = "policy") -> Policy:
+    return read_policy(policy, n_actions, obs_shape=obs_shape(env), what=what)
 
 
 # -- seeds and envs ---------------------------------------------------------------------
@@ -165,10 +143,7 @@ def agent_rng(seed: int | None) -> np.random.Generator:
 
 
 def _n_actions(env: Any) -> int:
-    space = env.action_space
-    if not isinstance(space, gym.spaces.Discrete):
-        raise TypeError(f"Monte Carlo control needs a Discrete action space, got {space}")
-    return int(space.n)
+    return discrete_actions(env, "tabular Monte Carlo")[0]
 
 
 def _seed_env(env: Any, seed: int | None) -> None:
@@ -238,24 +213,27 @@ def _q_from_native(
     return table
 
 
-def _policy_table(policy: Any) -> np.ndarray | None | Literal[False]:
-    """The native form of a built-in policy: an action per observation index (None for
-    the random policy), or False when the policy can only run in Python."""
-    if isinstance(policy, RandomPolicy):
+def _policy_table(policy: Policy) -> np.ndarray | None | Literal[False]:
+    """The native form of a policy on Blackjack: an action per observation index (None
+    for the random policy), or False when it can only run in Python (a callable that is
+    not built in, or rows of probabilities)."""
+    if policy.random:
         return None
-    if isinstance(policy, StickAt):
-        return np.array([policy(o) for o in BJ_OBS], dtype=np.int64)
-    if isinstance(policy, Mapping):
-        return np.array([int(policy.get(o, 0)) for o in BJ_OBS], dtype=np.int64)
-    return False
+    if not policy.tabulable:
+        return False
+    actions = policy.actions(BJ_OBS)
+    return False if actions is None else actions
 
 
-def _act(policy: Any, obs: Observation, n_actions: int, rng: np.random.Generator) -> int:
-    if isinstance(policy, RandomPolicy):
+def _act(policy: Policy, obs: Observation, n_actions: int, rng: np.random.Generator) -> int:
+    """Prediction's draw: ``rng.integers(0, n)`` for the random policy, ``rng.choice(n,
+    p=row)`` for a row of probabilities, nothing for an action."""
+    if policy.random:
         return int(rng.integers(0, n_actions))
-    if isinstance(policy, Mapping):
-        return int(policy.get(obs, 0))
-    return policy(obs)
+    answer = policy.answer(obs)
+    if isinstance(answer, np.ndarray):
+        return int(rng.choice(n_actions, p=answer))
+    return cast(int, answer)
 
 
 # -- the lecture's functions --------------------------------------------------------------
@@ -266,17 +244,16 @@ def epsilon_greedy_action(epsilon: float, number_of_actions: int, Q: Iterable[fl
     ``seed`` is an int (a fresh generator), a ``numpy.random.Generator`` to draw from, or
     None for fastgym's module-wide generator.
     """
-    if not isinstance(epsilon, numbers.Real) or not 0.0 <= epsilon <= 1.0:
-        raise ValueError(f"epsilon must be a number in [0, 1], got {epsilon!r}")
+    check_number("epsilon", epsilon, 0.0, 1.0)
     if (
         isinstance(number_of_actions, bool)
         or not isinstance(number_of_actions, numbers.Integral)
         or number_of_actions < 1
     ):
-        raise ValueError(f"number_of_actions must be a positive int, got {number_of_actions!r}")
+        raise InvalidArgument(f"number_of_actions must be a positive int, got {number_of_actions!r}")
     q = np.asarray(Q, dtype=float)
     if q.shape != (number_of_actions,):
-        raise ValueError(f"Q must hold {number_of_actions} action values, got shape {q.shape}")
+        raise InvalidArgument(f"Q must hold {number_of_actions} action values, got shape {q.shape}")
     if isinstance(seed, np.random.Generator):
         rng = seed
     elif seed is None:
@@ -308,8 +285,11 @@ def every_visit_mc_prediction(
         episode_generator: the lecture's ``play_single_episode(env)``, returning
             ``[(state, action, reward), ...]``; or None to play ``policy``.
         gamma: discount rate.
-        policy: with no generator, the policy to follow: a callable ``obs -> action``, a
-            dict, ``StickAt(20)`` / ``"stick_at_20"``, or ``RandomPolicy()`` / ``"random"``.
+        policy: with no generator, the policy to follow, in any form
+            :mod:`fastgym.policy` reads: a callable ``obs -> action`` (any integral or bool
+            type) or ``obs -> probabilities``, a dict, an array, ``StickAt(20)`` /
+            ``"stick_at_20"``, ``RandomPolicy()`` / ``"random"`` or a ``QTable`` (its greedy
+            policy). A row of probabilities draws ``rng.choice(n, p=row)``.
         seed: seeds the env and the agent (see the module docstring).
         progress: show a progress bar.
     """
@@ -339,15 +319,15 @@ def _prediction(env, num_of_episodes, episode_generator, gamma, policy, seed, pr
     desc = "first-visit MC prediction" if first_visit else "every-visit MC prediction"
     if episode_generator is not None:
         if policy is not None:
-            raise TypeError("give either episode_generator or policy=, not both")
+            raise ArgumentTypeError("give either episode_generator or policy=, not both")
         _seed_env(env, seed)
         return _generic_prediction(n, n_actions, lambda: episode_generator(env), gamma, first_visit, progress, desc)
     if policy is None:
-        raise TypeError(
+        raise ArgumentTypeError(
             "prediction needs an episode_generator (as in the lecture) or policy= "
             "(e.g. fastgym.mc.StickAt(20), 'random', or a callable obs -> action)"
         )
-    policy = _resolve_policy(policy)
+    policy = _read(policy, env, n_actions)
     rng = agent_rng(seed)
     native, max_steps = native_env(env)
     table = _policy_table(policy) if native is not None else False
@@ -444,17 +424,10 @@ def every_visit_mc_control(
     """
     n = _check_common(num_of_episodes, gamma)
     if alpha is None:
-        raise TypeError("every_visit_mc_control needs alpha, the step size (the lecture uses 0.01)")
-    for name, value, lo, hi in (
-        ("alpha", alpha, 0.0, 1.0),
-        ("epsilon", epsilon, 0.0, 1.0),
-        ("epsilon_decay", epsilon_decay, 0.0, 1.0),
-        ("epsilon_min", epsilon_min, 0.0, 1.0),
-    ):
-        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not lo <= value <= hi or value != value:
-            raise ValueError(f"{name} must be a number in [{lo}, {hi}], got {value!r}")
-    if alpha == 0.0:
-        raise ValueError("alpha must be greater than 0 (an alpha of 0 never learns)")
+        raise ArgumentTypeError("every_visit_mc_control needs alpha, the step size (the lecture uses 0.01)")
+    alpha = check_number("alpha", alpha, 0.0, 1.0, lo_open=True, hint=" (the step size; 0 would never learn)")
+    for name, value in (("epsilon", epsilon), ("epsilon_decay", epsilon_decay), ("epsilon_min", epsilon_min)):
+        check_number(name, value, 0.0, 1.0)
     n_actions = _n_actions(env)
     if seed is not None:
         check_seed(seed)
@@ -535,16 +508,9 @@ def _update_constant_alpha(Q: QTable, episode: Episode, gamma: float, alpha: flo
 # visit" means the first visit of the *pair* ``(S_t, A_t)`` in the episode, as the boxes
 # check it (Blackjack never revisits a state, so there both rules agree).
 
-#: The tolerance on the sum of a row of action probabilities (as ``fastgym.dp`` checks).
-_PROB_TOLERANCE = 1e-9
 
-
-def _is_blackjack(base: Any) -> bool:
-    from gymnasium.envs.toy_text.blackjack import BlackjackEnv as GymBlackjack
-
-    from fastgym.envs.toy_text.blackjack import BlackjackEnv
-
-    return isinstance(base, (BlackjackEnv, GymBlackjack))
+#: Whether an unwrapped env is Blackjack (one test for the whole package).
+_is_blackjack = is_blackjack
 
 
 def _is_gymnasium_blackjack(base: Any) -> bool:
@@ -577,7 +543,7 @@ def _core_index(native: Any, obs: Any) -> int:
     if isinstance(native, BlackjackEnv):
         return blackjack_index(obs)
     if isinstance(obs, bool) or not isinstance(obs, numbers.Integral) or obs < 0:
-        raise ValueError(f"{obs!r} is not an observation of {type(native).__name__}: expected an int")
+        raise InvalidArgument(f"{obs!r} is not an observation of {type(native).__name__}: expected an int")
     return int(obs)
 
 
@@ -587,17 +553,14 @@ def _check_alpha(alpha: Any) -> float | None:
     return check_number("alpha (the constant step size; None for sample averages)", alpha, 0.0, 1.0, lo_open=True)
 
 
-def _check_flag(name: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
+_check_flag = check_flag
 
 
 def _check_hashable(obs: Any) -> None:
     try:
         hash(obs)
     except TypeError:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"tabular Monte Carlo keys its tables by observation and needs hashable observations "
             f"(ints or tuples), got {type(obs).__name__} {obs!r}"
         ) from None
@@ -610,79 +573,15 @@ def _same_obs(a: Any, b: Any) -> bool:
         return False
 
 
-def _as_probs(value: Any, obs: Any, n: int, what: str) -> np.ndarray:
-    """An action or a row of action probabilities as a checked float64 row."""
-    if isinstance(value, (bool, np.bool_)):
-        value = int(value)
-    if np.ndim(value) == 0:
-        try:
-            action = operator.index(value)
-        except TypeError:
-            raise TypeError(
-                f"{what} at {obs!r}: expected an action (an int in 0..{n - 1}) or {n} action "
-                f"probabilities, got {value!r}"
-            ) from None
-        if not 0 <= action < n:
-            raise ValueError(f"{what} at {obs!r}: action {action} is not in 0..{n - 1}")
-        row = np.zeros(n)
-        row[action] = 1.0
-        return row
-    try:
-        row = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(f"{what} at {obs!r}: expected an action or {n} action probabilities, got {value!r}") from None
-    if row.shape != (n,):
-        raise ValueError(f"{what} at {obs!r}: {n} action probabilities expected, got shape {row.shape}")
-    if not np.all(np.isfinite(row)) or np.any(row < 0):
-        raise ValueError(f"{what} at {obs!r}: probabilities must be finite and non-negative, got {row.tolist()}")
-    total = sum(row.tolist())
-    if abs(total - 1.0) > _PROB_TOLERANCE:
-        raise ValueError(f"{what} at {obs!r}: probabilities must sum to 1, they sum to {total!r}")
-    return row
-
-
-class _Probs:
-    """``pi(.|s)`` of a policy as rows of probabilities, worked out once per observation."""
-
-    def __init__(self, policy: Any, n: int, what: str):
-        self.policy, self.n, self.what = policy, n, what
-        self.uniform = isinstance(policy, RandomPolicy)
-        self._rows: dict[Observation, np.ndarray] = {}
-
-    def __call__(self, obs: Observation) -> np.ndarray:
-        row = self._rows.get(obs)
-        if row is None:
-            if self.uniform:
-                row = np.full(self.n, 1.0 / self.n)
-            else:
-                value = self.policy.get(obs, 0) if isinstance(self.policy, Mapping) else self.policy(obs)
-                row = _as_probs(value, obs, self.n, self.what)
-            self._rows[obs] = row
-        return row
-
-    def act(self, obs: Observation, rng: np.random.Generator) -> tuple[int, float]:
-        """The behaviour's draw: ``integers(0, n)`` if uniform, else ``choice(n, p=row)``."""
-        if self.uniform:
-            return int(rng.integers(0, self.n)), 1.0 / self.n
-        row = self(obs)
-        a = int(rng.choice(self.n, p=row))
-        return a, float(row[a])
-
-    def table(self, observations: list) -> np.ndarray:
-        return np.stack([self(o) for o in observations])
-
-
-def _native_policy(policy: Any) -> bool:
-    """Whether a policy can be tabulated for the native loops (not an arbitrary callable)."""
-    return isinstance(policy, (RandomPolicy, StickAt, Mapping))
-
-
-def _resolve_chapter_policy(policy: Any, what: str) -> Any:
-    if policy is None:
-        raise TypeError(
-            f"{what} is required: a callable obs -> action (or probabilities), a dict, or a built-in policy"
-        )
-    return _resolve_policy(policy)
+def _behaviour_act(policy: Policy, obs: Observation, rng: np.random.Generator) -> tuple[int, float]:
+    """A behaviour policy's draw: ``integers(0, n)`` if uniform, else ``choice(n, p=row)``
+    (an action given outright counts as a row with probability 1 on it)."""
+    n = policy.n_actions
+    if policy.random:
+        return int(rng.integers(0, n)), 1.0 / n
+    row = policy.row(obs)
+    a = int(rng.choice(n, p=row))
+    return a, float(row[a])
 
 
 def _epsilon_greedy_with_prob(epsilon: float, n: int, q: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
@@ -702,7 +601,7 @@ def _start_states(env: Any, start_states: Any) -> list:
     base = env.unwrapped
     if start_states is None:
         if not _is_blackjack(base):
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"exploring starts on {_env_name(env)} need start_states=[...]: the states an episode may "
                 "start from, each reached by env.reset(options={'state': s}) (Blackjack's default is the "
                 "book's 200 states)"
@@ -713,9 +612,9 @@ def _start_states(env: Any, start_states: Any) -> list:
     try:
         states = list(start_states)
     except TypeError:
-        raise TypeError(f"start_states must be a sequence of states, got {start_states!r}") from None
+        raise ArgumentTypeError(f"start_states must be a sequence of states, got {start_states!r}") from None
     if not states:
-        raise ValueError("start_states is empty: exploring starts need at least one state to start from")
+        raise InvalidArgument("start_states is empty: exploring starts need at least one state to start from")
     if _is_blackjack(base):
         return [_blackjack_state(s) for s in states]
     for s in states:
@@ -761,7 +660,7 @@ def _start(env: Any, state: Any, seed: int | None) -> Observation:
         return _start_gymnasium_blackjack(env, state, seed)
     obs, _ = env.reset(seed=seed, options={"state": state})
     if not _same_obs(obs, state):
-        raise ValueError(
+        raise InvalidArgument(
             f"{_env_name(env)} reset to {obs!r} when asked to start at {state!r}: this needs an env "
             "whose reset(options={'state': s}) starts the episode at s"
         )
@@ -837,7 +736,7 @@ class _Values:
                 else:
                     q[a] = q[a] + alpha * (g - q[a])
 
-    def learn_off_policy(self, episode, gamma, first_visit, weighted, alpha, target: _Probs | None) -> None:
+    def learn_off_policy(self, episode, gamma, first_visit, weighted, alpha, target: Policy | None) -> None:
         """The off-policy backward pass (greedy target when ``target`` is None)."""
         flags = _first_flags(episode) if first_visit else None
         g = 0.0
@@ -857,7 +756,7 @@ class _Values:
             if target is None:
                 pi = 1.0 if int(np.argmax(self.row(obs))) == a else 0.0
             else:
-                pi = target(obs)[a]
+                pi = target.row(obs)[a]
             w = w * (pi / b)
             if w == 0.0 and weighted:
                 break
@@ -1043,7 +942,7 @@ def _check_weighting(weighted: Any, alpha: Any) -> tuple[bool, float | None]:
     weighted = _check_flag("weighted", weighted)
     alpha = _check_alpha(alpha)
     if weighted and alpha is not None:
-        raise ValueError(
+        raise InvalidArgument(
             "alpha applies to ordinary importance sampling (weighted=False); weighted importance "
             "sampling steps by W / C, the book's incremental rule"
         )
@@ -1075,10 +974,10 @@ def off_policy_mc_prediction(
     rewards, ``N += 1``, ``Q += (W G - Q) / N`` (``alpha`` for a constant step instead), and
     cannot stop at ``W = 0``: the earlier visits each add a zero to their average.
 
-    Policies are a callable ``obs -> action`` or ``obs -> probabilities``, a dict of either
-    (missing observations: action 0), ``StickAt(20)`` / ``"stick_at_20"`` or
-    ``RandomPolicy()`` / ``"random"``; built-in ones and dicts run natively on fastgym's
-    envs. The behaviour draws ``rng.integers(0, n)`` when it is ``RandomPolicy`` (the
+    Policies are any form :mod:`fastgym.policy` reads: a callable ``obs -> action`` or
+    ``obs -> probabilities``, a dict of either (missing observations: action 0), an array,
+    ``StickAt(20)`` / ``"stick_at_20"``, ``RandomPolicy()`` / ``"random"``, a ``QTable``;
+    built-in ones, dicts and arrays run natively on fastgym's envs. The behaviour draws ``rng.integers(0, n)`` when it is ``RandomPolicy`` (the
     default) and ``rng.choice(n, p=b(.|s))`` otherwise (an action counts as probability 1).
     The behaviour must give every action the target may take a positive probability
     (coverage); this is not checked.
@@ -1103,7 +1002,8 @@ def off_policy_mc_prediction(
         gives ``V`` where the target is deterministic; for one state's value from episodes
         starting there, see :func:`off_policy_state_value`.
     """
-    target_policy = _resolve_chapter_policy(target_policy, "target_policy")
+    if target_policy is None:
+        read_policy(None, 1, what="target_policy")  # raises, naming what a policy can be
     return _off_policy(
         env,
         num_of_episodes,
@@ -1167,7 +1067,7 @@ def off_policy_mc_control(
         behavior = None
     else:
         if epsilon is not None:
-            raise TypeError('epsilon applies to behavior_policy="epsilon_greedy" only')
+            raise ArgumentTypeError('epsilon applies to behavior_policy="epsilon_greedy" only')
         eps = None
         behavior = behavior_policy
     return _off_policy(
@@ -1211,21 +1111,19 @@ def _off_policy(
     if seed is not None:
         check_seed(seed)
     if target is not None:
-        target = _Probs(_resolve_chapter_policy(target, "target_policy"), n_actions, "target policy")
+        target = _read(target, env, n_actions, "target policy")
     if epsilon is None:
-        behavior = _Probs(
-            _resolve_policy(RandomPolicy() if behavior is None else behavior), n_actions, "behaviour policy"
-        )
+        behavior = _read(RandomPolicy() if behavior is None else behavior, env, n_actions, "behaviour policy")
     rng = agent_rng(seed)
     native, max_steps, observations = _chapter_native(env)
-    policies = [p.policy for p in (target, behavior) if isinstance(p, _Probs)]
-    if native is not None and all(_native_policy(p) for p in policies):
+    policies = [p for p in (target, behavior) if isinstance(p, Policy)]
+    if native is not None and all(p.tabulable for p in policies):
         native._seed(seed)
         algo = _core.OffPolicyMc(
             native._core,
             rng_state(rng),
-            None if target is None else target.table(observations),
-            None if behavior is None or behavior.uniform else behavior.table(observations),
+            None if target is None else target.rows(observations),
+            None if behavior is None or behavior.random else behavior.rows(observations),
             epsilon,
             weighted,
             gamma,
@@ -1243,7 +1141,7 @@ def _off_policy(
     values = _Values(n_actions, initial)
     pending = [seed]
     if epsilon is None:
-        choose = lambda t, o: behavior.act(o, rng)  # noqa: E731
+        choose = lambda t, o: _behaviour_act(behavior, o, rng)  # noqa: E731
     else:
         choose = lambda t, o: _epsilon_greedy_with_prob(epsilon, n_actions, values.row(o), rng)  # noqa: E731
 
@@ -1327,21 +1225,19 @@ def off_policy_state_value(
     if _is_blackjack(env.unwrapped):
         state = _blackjack_state(state)
     _check_hashable(state)
-    target = _Probs(_resolve_chapter_policy(target_policy, "target_policy"), n_actions, "target policy")
-    behavior = _Probs(
-        _resolve_policy(RandomPolicy() if behavior_policy is None else behavior_policy), n_actions, "behaviour policy"
-    )
+    target = _read(target_policy, env, n_actions, "target policy")
+    behavior = _read(RandomPolicy() if behavior_policy is None else behavior_policy, env, n_actions, "behaviour policy")
     rng = agent_rng(seed)
     desc = "off-policy state value"
     native, max_steps, observations = _chapter_native(env)
-    if native is not None and _native_policy(target.policy) and _native_policy(behavior.policy):
+    if native is not None and target.tabulable and behavior.tabulable:
         native._seed(seed)
         algo = _core.OffPolicyStateValue(
             native._core,
             rng_state(rng),
             _core_index(native, state),
-            target.table(observations),
-            None if behavior.uniform else behavior.table(observations),
+            target.rows(observations),
+            None if behavior.random else behavior.rows(observations),
             weighted,
             gamma,
             first_visit,
@@ -1363,14 +1259,14 @@ def off_policy_state_value(
     def episode() -> None:
         obs = _start(env, state, pending[0])
         pending[0] = None
-        steps = _play_steps(env, obs, lambda t, o: behavior.act(o, rng))
+        steps = _play_steps(env, obs, lambda t, o: _behaviour_act(behavior, o, rng))
         v, c, count = totals["v"], totals["c"], totals["n"]
         g = 0.0
         w = 1.0
         for t in range(len(steps) - 1, -1, -1):
             s, a, r, b = steps[t]
             g = gamma * g + r
-            w = w * (target(s)[a] / b)
+            w = w * (target.row(s)[a] / b)
             if (t == 0 or not first_visit) and _same_obs(s, state):
                 if weighted:
                     if w != 0.0:
@@ -1401,9 +1297,9 @@ def _check_checkpoints(checkpoints: Any, n: int) -> list[int] | None:
     try:
         at = [operator.index(x) for x in np.asarray(checkpoints).ravel().tolist()]
     except TypeError:
-        raise TypeError(f"checkpoints must be episode numbers (ints), got {checkpoints!r}") from None
+        raise ArgumentTypeError(f"checkpoints must be episode numbers (ints), got {checkpoints!r}") from None
     if any(x < 1 or x > n for x in at) or any(a >= b for a, b in zip(at, at[1:])):
-        raise ValueError(
+        raise InvalidArgument(
             f"checkpoints must be increasing episode numbers from 1 to num_of_episodes ({n}), got {at[:10]}"
             + ("..." if len(at) > 10 else "")
         )

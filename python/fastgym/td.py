@@ -78,25 +78,29 @@ table of zeros on FrozenLake walks left into the corner. Ctrl-C stops a native r
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from typing import Any, Literal, NamedTuple, cast
 
-import gymnasium as gym
 import numpy as np
 
 from fastgym import _core
 from fastgym._tabular import (
     BJ_OBS,
+    check_callback,
     check_episodes,
     check_initial,
     check_number,
     check_seed,
+    discrete_actions,
     epsilon_greedy,
     native_env,
+    obs_shape,
     progress_bar,
     rng_state,
 )
-from fastgym.mc import QTable, RandomPolicy, StickAt, agent_rng
+from fastgym.error import ArgumentTypeError, InvalidArgument
+from fastgym.mc import QTable, agent_rng
+from fastgym.policy import Policy, read_policy
 
 #: The TD control methods, as the core names them.
 Method = Literal["sarsa", "q_learning", "expected_sarsa"]
@@ -111,10 +115,6 @@ __all__ = [
 ]
 
 Observation = Any
-
-#: The tolerance on the sum of a row of action probabilities (as ``fastgym.dp`` and
-#: ``fastgym.mc`` check).
-_PROB_TOLERANCE = 1e-9
 
 
 class TDControlResult(NamedTuple):
@@ -156,26 +156,20 @@ def _check_settings(num_of_episodes, alpha, gamma, initial_value, seed, on_chunk
     initial = check_initial(initial_value)
     if seed is not None:
         check_seed(seed)
-    if on_chunk is not None and not callable(on_chunk):
-        raise TypeError(f"on_chunk must be a callable (episodes_done, table) or None, got {on_chunk!r}")
+    check_callback("on_chunk", on_chunk)
     return n, alpha, gamma, initial
 
 
 def _action_space(env: Any) -> tuple[int, int]:
     """``(n, start)`` of the env's ``Discrete`` action space."""
-    space = getattr(env, "action_space", None)
-    if not isinstance(space, gym.spaces.Discrete):
-        raise TypeError(f"tabular TD needs a Discrete action space, got {space}")
-    return int(space.n), int(space.start)
+    return discrete_actions(env, "tabular TD")
 
 
 def _dense_size(env: Any) -> int | None:
     """The number of observations when they are the integers ``0..n-1`` (a ``Discrete(n)``
     observation space), else None."""
-    space = getattr(env, "observation_space", None)
-    if isinstance(space, gym.spaces.Discrete) and int(space.start) == 0:
-        return int(space.n)
-    return None
+    shape = obs_shape(env)
+    return shape[0] if shape is not None and len(shape) == 1 else None
 
 
 def _native_classes() -> tuple:
@@ -198,9 +192,11 @@ class _Dense:
         try:
             i = operator.index(obs)
         except TypeError:
-            raise TypeError(f"the observation space is Discrete({self.n_obs}) but the env gave {obs!r}") from None
+            raise ArgumentTypeError(
+                f"the observation space is Discrete({self.n_obs}) but the env gave {obs!r}"
+            ) from None
         if not 0 <= i < self.n_obs:
-            raise ValueError(f"observation {i} is outside the env's Discrete({self.n_obs}) observation space")
+            raise InvalidArgument(f"observation {i} is outside the env's Discrete({self.n_obs}) observation space")
         return i
 
     def row(self, key: int) -> np.ndarray:
@@ -225,7 +221,7 @@ class _Sparse:
         try:
             hash(obs)
         except TypeError:
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"tabular TD keys its tables by observation and needs hashable observations (ints or "
                 f"tuples), got {type(obs).__name__} {obs!r}"
             ) from None
@@ -479,71 +475,12 @@ def expected_sarsa(
 
 
 # -- TD(0) prediction ---------------------------------------------------------------------
-def _policy_value(value: Any, obs: Observation, n: int) -> tuple[int | None, np.ndarray | None]:
-    """A policy's answer at ``obs`` as ``(action, None)`` or ``(None, probabilities)``."""
-    if isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"the policy at {obs!r} gave {value!r}: expected an action (an int) or {n} probabilities")
-    if np.ndim(value) == 0:
-        try:
-            a = operator.index(value)
-        except TypeError:
-            raise TypeError(
-                f"the policy at {obs!r} gave {value!r}: expected an action (an int in 0..{n - 1}) or {n} probabilities"
-            ) from None
-        if not 0 <= a < n:
-            raise ValueError(f"the policy at {obs!r} gave action {a}, not in 0..{n - 1}")
-        return a, None
-    try:
-        row = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(f"the policy at {obs!r} gave {value!r}: expected an action or {n} probabilities") from None
-    if row.shape != (n,):
-        raise ValueError(f"the policy at {obs!r} gave probabilities of shape {row.shape}, expected ({n},)")
-    if not np.all(np.isfinite(row)) or np.any(row < 0):
-        raise ValueError(f"the policy at {obs!r}: probabilities must be finite and non-negative, got {row.tolist()}")
-    total = sum(row.tolist())
-    if abs(total - 1.0) > _PROB_TOLERANCE:
-        raise ValueError(f"the policy at {obs!r}: probabilities must sum to 1, they sum to {total!r}")
-    return None, row
-
-
-def _resolve_policy(policy: Any, n_actions: int, dense_n: int | None):
-    """The policy as ``(lookup, tabulable)``: ``lookup(obs)`` gives its raw answer (None
-    for the random policy) and ``tabulable`` says whether it can be tabulated for the
-    native loop (built-in policies, dicts and arrays, not arbitrary callables)."""
-    if isinstance(policy, str):
-        if policy != "random":
-            raise ValueError(
-                f"unknown policy {policy!r}: the named policy is 'random'; or give a callable, dict or array"
-            )
-        policy = RandomPolicy()
-    if isinstance(policy, RandomPolicy):
-        return None, True
-    if isinstance(policy, np.ndarray) or (isinstance(policy, (list, tuple)) and dense_n is not None):
-        array = np.asarray(policy)
-        if dense_n is None:
-            raise TypeError("a policy array needs an env whose observations are 0..n-1 (a Discrete observation space)")
-        if array.shape == (dense_n,):
-            if not np.issubdtype(array.dtype, np.integer):
-                raise ValueError(
-                    f"a policy array of shape ({dense_n},) holds actions and must be of integers, got {array.dtype}"
-                )
-            return (lambda obs: int(array[obs])), True
-        if array.shape == (dense_n, n_actions):
-            probs = np.ascontiguousarray(array, dtype=np.float64)
-            return (lambda obs: probs[obs]), True
-        raise ValueError(
-            f"a policy array must have shape ({dense_n},) (an action per state) or ({dense_n}, {n_actions}) "
-            f"(action probabilities), got {array.shape}"
+def _resolve_policy(policy: Any, env: Any, n_actions: int) -> Policy:
+    if policy is None:
+        raise ArgumentTypeError(
+            "td0_prediction needs the policy to evaluate, e.g. 'random' or a callable obs -> action"
         )
-    if isinstance(policy, Mapping):
-        return (lambda obs: policy.get(obs, 0)), True
-    if callable(policy):
-        return policy, isinstance(policy, StickAt)
-    raise TypeError(
-        f"policy must be 'random' / RandomPolicy(), a callable obs -> action (or probabilities), a dict, "
-        f"or an array of actions or probabilities; got {policy!r}"
-    )
+    return read_policy(policy, n_actions, obs_shape=obs_shape(env))
 
 
 def td0_prediction(
@@ -564,14 +501,16 @@ def td0_prediction(
     Args:
         env: the environment (see :func:`sarsa`).
         num_of_episodes: how many episodes to play.
-        policy: the policy to evaluate: ``"random"`` / ``RandomPolicy()`` (each action
-            equally likely, ``rng.integers(0, n)``); a callable ``obs -> action`` or
-            ``obs -> probabilities``; a dict of either (missing observations take action
-            0); for an env whose observations are ``0..n-1``, an array of actions ``(n,)``
-            or of probabilities ``(n, n_actions)``. An action draws nothing, a row of
-            probabilities draws ``rng.choice(n, p=row)``. Built-in policies, dicts and
-            arrays run natively on fastgym's envs; other callables run in Python (called
-            at every step).
+        policy: the policy to evaluate, in any form :mod:`fastgym.policy` reads:
+            ``"random"`` / ``RandomPolicy()`` (each action equally likely,
+            ``rng.integers(0, n)``); a callable ``obs -> action`` (any integral or bool
+            type) or ``obs -> probabilities``; a dict of either (missing observations take
+            action 0); an array of actions or probabilities indexed by observation
+            (``(n,)``/``(n, n_actions)`` for ``Discrete(n)`` observations, ``(32, 11, 2)``/
+            ``(32, 11, 2, 2)`` for Blackjack); ``StickAt(k)``; a ``QTable`` (its greedy
+            policy). An action draws nothing, a row of probabilities draws
+            ``rng.choice(n, p=row)``. Built-in policies, dicts and arrays run natively on
+            fastgym's envs; other callables run in Python (called at every step).
         alpha: the step size, in (0, 1].
         gamma: the discount, in [0, 1].
         initial_value: every ``V(s)`` before its first update (terminal states count 0).
@@ -584,22 +523,22 @@ def td0_prediction(
     n, alpha, gamma, initial = _check_settings(num_of_episodes, alpha, gamma, initial_value, seed, on_chunk)
     n_actions, first_action = _action_space(env)
     dense_n = _dense_size(env)
-    lookup, tabulable = _resolve_policy(policy, n_actions, dense_n)
+    read = _resolve_policy(policy, env, n_actions)
     rng = agent_rng(seed)
     desc = "TD(0) prediction"
 
-    native, max_steps = native_env(env, _native_classes()) if tabulable else (None, None)
+    native, max_steps = native_env(env, _native_classes()) if read.tabulable else (None, None)
     if native is not None:
         from fastgym.envs.toy_text import BlackjackEnv
 
         n_obs = len(BJ_OBS) if isinstance(native, BlackjackEnv) else cast(int, dense_n)  # a toy-text env is dense
         observations = _native_observations(native, n_obs)
         actions = probs = None
-        if lookup is not None:
-            rows = [_policy_value(lookup(o), o, n_actions) for o in observations]
-            actions = [-1 if a is None else a for a, _ in rows]
-            if any(p is not None for _, p in rows):
-                probs = np.stack([np.zeros(n_actions) if p is None else p for _, p in rows])
+        if not read.random:
+            answers = [read.answer(o) for o in observations]
+            actions = [-1 if isinstance(a, np.ndarray) else cast(int, a) for a in answers]
+            if any(isinstance(a, np.ndarray) for a in answers):
+                probs = np.stack([a if isinstance(a, np.ndarray) else np.zeros(n_actions) for a in answers])
         native._seed(seed)
         algo = _core.TdPrediction(native._core, rng_state(rng), actions, probs, alpha, gamma, initial, max_steps)
 
@@ -629,10 +568,12 @@ def td0_prediction(
     pending = [seed]
 
     def act(obs: Observation) -> int:
-        if lookup is None:
+        if read.random:
             return int(rng.integers(0, n_actions))
-        a, row = _policy_value(lookup(obs), obs, n_actions)
-        return cast(int, a) if row is None else int(rng.choice(n_actions, p=row))  # an action or a row
+        answer = read.answer(obs)
+        if isinstance(answer, np.ndarray):
+            return int(rng.choice(n_actions, p=answer))
+        return cast(int, answer)
 
     def value(key: Any) -> float:
         return table.values[key] if isinstance(table, _Dense) else table.value(key)

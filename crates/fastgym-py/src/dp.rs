@@ -9,9 +9,9 @@
 use fastgym_core::envs::blackjack::{Rules, N_ACTIONS, N_OBS, OBS_ACE, OBS_DEALER, OBS_SUMS};
 use fastgym_core::tabular::blackjack_dp::{self, Solution as BlackjackSolution};
 use fastgym_core::tabular::dp::{self, Entry, ModelError, Settings, Solution, SolveError, TabularModel};
-use numpy::ndarray::{Array2, Array4};
+use numpy::ndarray::{Array2, Array3, Array4};
 use numpy::{
-    dtype, IntoPyArray, PyArray1, PyArray2, PyArray4, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray2,
+    dtype, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArray4, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray2,
     PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -21,12 +21,35 @@ use pyo3::types::PyString;
 /// The shape of a policy or action-value table.
 const TABLE_SHAPE: [usize; 4] = [OBS_SUMS, OBS_DEALER, OBS_ACE, N_ACTIONS];
 
-type Output<'py> = (Bound<'py, PyArray4<f64>>, f64);
+/// `(q, start_value, hand_q, natural_q, visits, natural_visits)`; see `blackjack_optimal`.
+type Output<'py> = (
+    Bound<'py, PyArray4<f64>>,
+    f64,
+    Bound<'py, PyArray4<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray3<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
+fn shaping_error(what: &str, e: impl std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(format!("internal error shaping {what}: {e}"))
+}
 
 fn output<'py>(py: Python<'py>, sol: BlackjackSolution) -> PyResult<Output<'py>> {
-    let q = Array4::from_shape_vec(TABLE_SHAPE, sol.q)
-        .map_err(|e| PyRuntimeError::new_err(format!("internal error shaping q: {e}")))?;
-    Ok((q.into_pyarray(py), sol.start_value))
+    let q = Array4::from_shape_vec(TABLE_SHAPE, sol.observed_q).map_err(|e| shaping_error("q", e))?;
+    let hand_q = Array4::from_shape_vec(TABLE_SHAPE, sol.q).map_err(|e| shaping_error("hand_q", e))?;
+    let natural_q = Array2::from_shape_vec((OBS_DEALER, N_ACTIONS), sol.natural_q.iter().flatten().copied().collect())
+        .map_err(|e| shaping_error("natural_q", e))?;
+    let visits =
+        Array3::from_shape_vec((OBS_SUMS, OBS_DEALER, OBS_ACE), sol.visits).map_err(|e| shaping_error("visits", e))?;
+    Ok((
+        q.into_pyarray(py),
+        sol.start_value,
+        hand_q.into_pyarray(py),
+        natural_q.into_pyarray(py),
+        visits.into_pyarray(py),
+        sol.natural_visits.to_vec().into_pyarray(py),
+    ))
 }
 
 /// Copies a `(32, 11, 2, 2)` float64 array into the core's flat layout, or says what is wrong with it.
@@ -56,11 +79,19 @@ fn policy_table(py: Python<'_>, policy: &Bound<'_, PyAny>) -> PyResult<Vec<f64>>
 /// The optimal action values of Blackjack-v1 under Gymnasium's `natural`/`sab` rules
 /// (`sab` overrides `natural`), solved exactly by a backward pass.
 ///
-/// Returns `(q, start_value)`: `q` a float64 array shaped `(32, 11, 2, 2)` indexed
-/// `[player_sum, dealer_card, usable_ace, action]` (action 0 sticks, 1 hits), zero outside
-/// the decision observations (hard 4-21, soft 12-21, dealer 1-10); at `(21, d, 1)` it holds
-/// the values of a soft 21 reached by hitting. `start_value` is the expected return of a
-/// whole game from the deal under the greedy policy (ties to stick), a natural scored as one.
+/// Returns `(q, start_value, hand_q, natural_q, visits, natural_visits)`:
+/// - `q`, float64 `(32, 11, 2, 2)` indexed `[player_sum, dealer_card, usable_ace, action]`
+///   (action 0 sticks, 1 hits), zero outside the decision observations (hard 4-21, soft
+///   12-21, dealer 1-10): the action values every-visit Monte Carlo estimates under the
+///   policy, which at `(21, d, 1)` weight a natural and a soft 21 reached by hitting by
+///   their visits;
+/// - `start_value`, the expected return of a whole game from the deal under the greedy
+///   policy (ties to stick), a natural scored as one;
+/// - `hand_q`, like `q`, the values of a non-natural hand (`q` and `hand_q` differ only at
+///   `(21, d, 1)`);
+/// - `natural_q`, `(11, 2)`, a natural's action values by dealer card (row 0 zero);
+/// - `visits`, `(32, 11, 2)`, the expected visits per game to each observation under the
+///   policy, naturals included; `natural_visits`, `(11,)`, the naturals among them by dealer card.
 #[pyfunction]
 fn blackjack_optimal(py: Python<'_>, natural: bool, sab: bool) -> PyResult<Output<'_>> {
     output(py, blackjack_dp::optimal(Rules { natural, sab }))
@@ -73,7 +104,7 @@ fn blackjack_optimal(py: Python<'_>, natural: bool, sab: bool) -> PyResult<Outpu
 /// (hard 4-21, soft 12-21, dealer 1-10) are read; each of their rows must be finite numbers
 /// in [0, 1] summing to 1 within 1e-9. The row at `(21, d, 1)` applies to a natural too.
 ///
-/// Returns `(q, start_value)` as `blackjack_optimal` does. Raises `TypeError` if `policy` is
+/// Returns what `blackjack_optimal` does, for this policy. Raises `TypeError` if `policy` is
 /// not an array and `ValueError` naming the problem if its dtype, shape or values are wrong.
 #[pyfunction]
 fn blackjack_evaluate<'py>(

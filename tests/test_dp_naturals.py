@@ -1,0 +1,166 @@
+"""fastgym.dp's Blackjack values are what Monte Carlo estimates, naturals included: at
+(21, d, 1), the visit-weighted average of a natural and a soft 21 reached by hitting.
+
+Checked against every-visit Monte Carlo on Gymnasium's own Blackjack-v1, at tolerances
+derived from the standard errors of the estimates (a Bonferroni bound over the states
+checked), and by fastgym's native MC prediction converging to them on all 200 states."""
+
+import math
+from statistics import NormalDist
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import fastgym
+from fastgym import dp, mc
+
+RULES = [
+    pytest.param(False, False, id="plain"),
+    pytest.param(True, False, id="natural"),
+    pytest.param(False, True, id="sab"),
+]
+
+
+def bonferroni_z(checks: int, alpha: float = 1e-3) -> float:
+    """The two-sided z bound that keeps the chance of any false alarm over ``checks``
+    independent-ish comparisons below ``alpha``."""
+    return NormalDist().inv_cdf(1 - alpha / (2 * checks))
+
+
+def gymnasium_every_visit(policy, n: int, seed: int, **rules):
+    """Every-visit MC on Gymnasium's Blackjack-v1: per observation, the visits, the mean
+    return that followed them and its standard error."""
+    env = gym.make("Blackjack-v1", **rules).unwrapped  # Gymnasium's own env, its checks skipped for speed
+    env.reset(seed=seed)
+    count: dict = {}
+    total: dict = {}
+    squares: dict = {}
+    for _ in range(n):
+        obs, _ = env.reset()
+        seen = []
+        while True:
+            seen.append(obs)
+            obs, reward, terminated, truncated, _ = env.step(policy(obs))
+            if terminated or truncated:
+                break
+        for o in seen:  # Blackjack pays at the end: every visit's return is the game's
+            count[o] = count.get(o, 0) + 1
+            total[o] = total.get(o, 0.0) + reward
+            squares[o] = squares.get(o, 0.0) + reward * reward
+    out = {}
+    for o, k in count.items():
+        mean = total[o] / k
+        var = max(squares[o] / k - mean * mean, 0.0)
+        out[o] = (k, mean, math.sqrt(var / k))
+    return out
+
+
+@pytest.mark.parametrize("natural, sab", RULES[1:])
+def test_values_are_every_visit_mc_on_gymnasium(natural, sab):
+    stick_at_20 = mc.StickAt(20)
+    exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
+    n = 150_000
+    estimates = gymnasium_every_visit(stick_at_20, n, seed=7 + sab, natural=natural, sab=sab)
+    checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= 20]
+    assert len(checked) == 200  # every state of the book is visited often enough
+    z = bonferroni_z(len(checked))
+    for obs in checked:
+        k, mean, se = estimates[obs]
+        assert abs(mean - exact.v[obs]) <= z * se, (obs, k, mean, se, exact.v[obs])
+        # The visits are the exact ones too: a binomial count out of n games.
+        p = exact.visits[obs]
+        assert abs(k / n - p) <= z * math.sqrt(p * (1 - p) / n), (obs, k / n, p)
+    # The values of a non-natural hand alone are not what MC sees at the naturals' states.
+    off = [
+        obs for obs in dp.NATURAL_STATES if abs(estimates[obs][1] - exact.v_non_natural[obs]) > z * estimates[obs][2]
+    ]
+    assert len(off) >= 8
+
+
+def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
+    best = dp.optimal(sab=True)
+    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], 150_000, seed=11, sab=True)
+    z = bonferroni_z(200)
+    for obs in dp.BOOK_STATES:
+        k, mean, se = estimates[obs]
+        assert k >= 20 and abs(mean - best.v[obs]) <= z * se, (obs, k, mean, se, best.v[obs])
+    # A natural makes (21, d, 1) worth more than a soft 21 reached by hitting, less than a natural.
+    assert all(best.v_non_natural[o] < best.v[o] < best.v_natural[o] for o in dp.NATURAL_STATES)
+
+
+def test_mc_prediction_converges_to_the_values_on_all_200_states():
+    env = fastgym.make("Blackjack-v1", sab=True)
+    policy = mc.StickAt(20)
+    exact = dp.evaluate(env, policy)
+    rmse = []
+    sizes = [10**5, 10**6, 10**7]
+    for n in sizes:
+        Q = mc.every_visit_mc_prediction(env, n, policy=policy, seed=3)
+        V = Q.state_values(policy)
+        assert set(dp.BOOK_STATES) <= set(V)
+        rmse.append(exact.value_error(V).rmse)
+    assert rmse[0] > rmse[1] > rmse[2]
+    # |G| <= 1, so a state's estimate from k visits has a standard error of at most
+    # 1/sqrt(k), with k about n * visits: the RMSE of unbiased estimates is at most this.
+    for n, r in zip(sizes, rmse):
+        bound = math.sqrt(np.mean([1.0 / (n * exact.visits[obs]) for obs in dp.BOOK_STATES]))
+        assert r <= bound, (n, r, bound)
+    # Against the values of non-natural hands alone, the RMSE stops at a floor instead.
+    floor = exact.value_error(exact.v_non_natural).rmse
+    stuck = math.sqrt(np.mean([(V[obs] - exact.v_non_natural[obs]) ** 2 for obs in dp.BOOK_STATES]))
+    assert stuck > 0.9 * floor and stuck > 2 * rmse[-1]
+
+
+def test_native_mc_under_the_optimal_policy_agrees_on_all_200_states():
+    env = fastgym.make("Blackjack-v1", sab=True)
+    best = dp.optimal(env)
+    Q = mc.every_visit_mc_prediction(env, 10**7, policy=best.policy, seed=5)
+    z = bonferroni_z(200)
+    for obs in dp.BOOK_STATES:
+        a = best.policy[obs]
+        k = Q.counts[obs][a]
+        assert abs(Q[obs][a] - best.v[obs]) <= z / math.sqrt(k), (obs, Q[obs][a], best.v[obs], k)
+
+
+@pytest.mark.parametrize("natural, sab", RULES)
+def test_the_split_is_kept_and_weighted_by_the_visits(natural, sab):
+    for sol in (dp.optimal(natural=natural, sab=sab), dp.evaluate(None, mc.StickAt(18), natural=natural, sab=sab)):
+        assert set(sol.v_natural) == set(sol.q_natural) == set(sol.natural_visits) == set(dp.NATURAL_STATES)
+        for obs in dp.DECISION_STATES:
+            if obs in sol.v_natural:
+                w = sol.natural_visits[obs] / sol.visits[obs]
+                assert 0 < w <= 1
+                expected = w * sol.v_natural[obs] + (1 - w) * sol.v_non_natural[obs]
+                assert sol.v[obs] == pytest.approx(expected, abs=1e-12)
+                np.testing.assert_allclose(
+                    sol.q[obs], w * sol.q_natural[obs] + (1 - w) * sol.q_non_natural[obs], atol=1e-12
+                )
+                # Hitting a natural continues as hitting a soft 21 does.
+                assert sol.q_natural[obs][1] == sol.q_non_natural[obs][1]
+            else:
+                assert sol.v[obs] == sol.v_non_natural[obs]
+                np.testing.assert_array_equal(sol.q[obs], sol.q_non_natural[obs])
+        if not (natural or sab):  # a natural is just 21: no difference anywhere (up to rounding)
+            assert all(sol.v[o] == pytest.approx(sol.v_non_natural[o], abs=1e-15) for o in dp.DECISION_STATES)
+        else:
+            assert all(sol.v[obs] > sol.v_non_natural[obs] for obs in dp.NATURAL_STATES)
+
+
+def test_visits_are_the_deal_for_a_policy_that_always_sticks():
+    sol = dp.evaluate(None, lambda obs: 0, sab=True)
+    deal = {}
+    cards = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    p = {c: (4 / 13 if c == 10 else 1 / 13) for c in cards}
+    for d in cards:
+        for c1 in cards:
+            for c2 in cards:
+                usable = 1 in (c1, c2) and c1 + c2 + 10 <= 21
+                obs = (c1 + c2 + 10 * usable, d, int(usable))
+                deal[obs] = deal.get(obs, 0.0) + p[d] * p[c1] * p[c2]
+    for obs in dp.DECISION_STATES:
+        assert sol.visits[obs] == pytest.approx(deal.get(obs, 0.0), abs=1e-15)
+    # Always sticking, a soft 21 is always a natural.
+    for obs in dp.NATURAL_STATES:
+        assert sol.natural_visits[obs] == pytest.approx(sol.visits[obs], abs=1e-15)
+        assert sol.v[obs] == pytest.approx(sol.v_natural[obs], abs=1e-15)
