@@ -6,12 +6,17 @@ otherwise (Example 5.1) and shows it after 10,000 episodes (noisy, especially wi
 ace, which is rare) and after 500,000 (smooth). Here the episodes are played natively
 (``fastgym.mc.first_visit_mc_prediction`` with the built-in ``StickAt(20)`` policy, a few
 milliseconds), and a third column shows the exact values from ``fastgym.dp.evaluate``, which
-the book could only approximate.
+the book could only approximate. They are exactly what Monte Carlo estimates, naturals
+included: at ``(21, d, 1)`` a natural and a soft 21 reached by hitting, weighted by how often
+the policy visits each. So the estimates' RMSE against them falls towards zero as episodes
+grow, on all 200 states; a second picture shows it falling as ``1/sqrt(episodes)``, beside
+the RMSE against the values of non-natural hands alone, which stops at a floor.
 
     python examples/sutton_barto/figure_5_1.py                 # the book's budget
     python examples/sutton_barto/figure_5_1.py --budget 0.01   # a smoke test
 
-Writes ``figure_5_1.png`` into ``--out`` and prints each estimate's RMSE against the exact values.
+Writes ``figure_5_1.png`` and ``figure_5_1_rmse.png`` into ``--out`` and prints each
+estimate's RMSE against the exact values.
 """
 
 from __future__ import annotations
@@ -32,6 +37,10 @@ class Settings:
         metadata={"help": "episode counts to show, one column each (the book: 10,000 and 500,000)"},
     )
     budget: float = field(default=1.0, metadata={"help": "multiplies every episode count (e.g. 0.01 for a quick run)"})
+    rmse_episodes: tuple[int, ...] = field(
+        default=(1_000, 10_000, 100_000, 1_000_000, 10_000_000),
+        metadata={"help": "episode counts of the RMSE curve against the exact values"},
+    )
     threshold: int = field(default=20, metadata={"help": "the policy sticks on this sum or more and hits below it"})
     seed: int = field(default=0, metadata={"help": "seed of the env and the agent"})
     sab: bool = field(
@@ -116,9 +125,48 @@ def main(settings: Settings) -> dict:
     plt.close(fig)
     for title, value in rmse.items():
         print(f"{title}: RMSE {value:.4f} against the exact values over the book's 200 states")
+
+    # The RMSE against the truth as episodes grow, and against non-natural hands alone.
+    curve_counts = [max(1, round(n * settings.budget)) for n in settings.rmse_episodes]
+    curve, floor = [], []
+    for n in curve_counts:
+        V = mc.every_visit_mc_prediction(env, n, policy=policy, seed=settings.seed).state_values(policy)
+        curve.append(exact.value_error(V).rmse)
+        floor.append(_rmse(V, exact.v_non_natural))
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    ax.loglog(curve_counts, curve, "o-", label="against the exact values (naturals included)")
+    ax.loglog(curve_counts, floor, "s--", label="against non-natural hands' values alone")
+    ax.loglog(
+        curve_counts, [curve[0] * (curve_counts[0] / n) ** 0.5 for n in curve_counts], ":", label="1/sqrt(episodes)"
+    )
+    ax.set_xlabel("episodes")
+    ax.set_ylabel("RMSE over the 200 states")
+    ax.set_title(f"Every-visit MC prediction of stick-on-{settings.threshold}")
+    ax.legend()
+    rmse_path = settings.out / "figure_5_1_rmse.png"
+    fig.savefig(rmse_path, dpi=110)
+    plt.close(fig)
+    print("every-visit MC prediction, RMSE over the 200 states against the exact values (and non-natural hands alone):")
+    for n, r, f in zip(curve_counts, curve, floor):
+        print(f"  {n:>12,} episodes: {r:.5f}  ({f:.5f})")
     print(f"exact value of a whole game under this policy: {exact.start_value:+.5f}")
-    print(f"wrote {path}")
-    return {"path": path, "rmse": rmse, "episodes": counts, "start_value": exact.start_value}
+    print(f"wrote {path} and {rmse_path}")
+    return {
+        "path": path,
+        "rmse_path": rmse_path,
+        "rmse": rmse,
+        "episodes": counts,
+        "rmse_curve": dict(zip(curve_counts, curve)),
+        "rmse_non_natural": dict(zip(curve_counts, floor)),
+        "start_value": exact.start_value,
+    }
+
+
+def _rmse(V: dict, truth: dict) -> float:
+    from fastgym import dp
+
+    errors = [V.get(obs, 0.0) - truth[obs] for obs in dp.BOOK_STATES]
+    return (sum(e * e for e in errors) / len(errors)) ** 0.5
 
 
 if __name__ == "__main__":
