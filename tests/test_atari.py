@@ -93,6 +93,7 @@ def test_every_ale_py_id_and_setting_is_registered():
 
 
 @needs_ale
+@pytest.mark.slow
 def test_registering_the_atari_ids_overrides_none_twice():
     """ale-py registers the Gym-era ids too; fastgym registers each of its own once (in a
     fresh process, since registering happens once per process)."""
@@ -254,6 +255,7 @@ def test_pprint_registry_shows_the_games_in_one_section(capsys):
     assert "===== atari =====" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_import_fastgym_does_not_import_ale_py():
     code = "import sys, fastgym; fastgym.spec('CartPole-v1'); assert 'ale_py' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -317,6 +319,7 @@ def test_make_vec_with_sub_env_wrappers_gives_the_sync_env():
 
 
 @needs_ale
+@pytest.mark.slow
 def test_benchmark_smoke(tmp_path):
     import importlib.util as iu
     from pathlib import Path

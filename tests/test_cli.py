@@ -16,6 +16,7 @@ def run(*args, check=True):
     return out
 
 
+@pytest.mark.slow
 def test_help_names_every_option():
     assert "learn" in run("--help").stdout
     text = run("learn", "--help").stdout
@@ -37,6 +38,7 @@ def test_help_names_every_option():
     run("envs", "--help")
 
 
+@pytest.mark.slow
 def test_learn_writes_summary_and_plots(tmp_path):
     out = run("learn", "--episodes", "300000", "--out", str(tmp_path), "--no-progress")
     summary = json.loads((tmp_path / "summary.json").read_text())
@@ -49,6 +51,7 @@ def test_learn_writes_summary_and_plots(tmp_path):
     assert (tmp_path / "values.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_learn_shows_progress_on_stderr(tmp_path):
     out = run("learn", "--episodes", "200000", "--out", str(tmp_path), "--no-plots")
     assert "constant-alpha MC control" in out.stderr and "100%" in out.stderr

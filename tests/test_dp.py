@@ -78,6 +78,7 @@ def _hit_probability(obs):
 
 
 @pytest.mark.parametrize("natural, sab", RULES)
+@pytest.mark.slow
 def test_evaluate_matches_gymnasium_games(natural, sab):
     env = gym.make("Blackjack-v1", natural=natural, sab=sab)
     policy = {obs: [1 - _hit_probability(obs), _hit_probability(obs)] for obs in dp.DECISION_STATES}

@@ -51,6 +51,7 @@ def test_readme_lists_every_script():
 
 
 @pytest.mark.parametrize("name", SCRIPTS)
+@pytest.mark.slow
 def test_help_documents_every_setting(name):
     module = load(name)
     out = subprocess.run(
@@ -62,6 +63,7 @@ def test_help_documents_every_setting(name):
     assert "--out" in out.stdout
 
 
+@pytest.mark.slow
 def test_figure_5_1_runs_as_a_script(tmp_path):
     load("figure_5_1")
     env = {**os.environ, "MPLBACKEND": "Agg"}
@@ -77,6 +79,7 @@ def test_figure_5_1_runs_as_a_script(tmp_path):
     assert (tmp_path / "figure_5_1.png").stat().st_size > 20_000
 
 
+@pytest.mark.slow
 def test_figure_5_1_more_episodes_come_closer_to_the_exact_values(tmp_path):
     result = run("figure_5_1", tmp_path, "--episodes", "2000,100000")
     small, large = result["rmse"].values()
@@ -84,6 +87,7 @@ def test_figure_5_1_more_episodes_come_closer_to_the_exact_values(tmp_path):
     assert result["start_value"] == pytest.approx(dp.evaluate(policy=mc.StickAt(20), sab=True).start_value)
 
 
+@pytest.mark.slow
 def test_figure_5_2_reports_the_near_ties_and_when_es_agrees(tmp_path):
     result = run("figure_5_2", tmp_path, "--budget", "0.04", "--seeds", "2", "--checkpoints", "8")
     best = dp.optimal(sab=True)
@@ -97,6 +101,7 @@ def test_figure_5_2_reports_the_near_ties_and_when_es_agrees(tmp_path):
     assert result["greedy_return"] > result["optimal_return"] - 0.01
 
 
+@pytest.mark.slow
 def test_figure_5_3_weighted_beats_ordinary_early_and_both_converge(tmp_path):
     result = run("figure_5_3", tmp_path, "--runs", "30", "--episodes", "2000")
     assert result["exact"] == pytest.approx(-0.27720, abs=1e-5)  # the book: -0.27726 by simulation
@@ -108,6 +113,7 @@ def test_figure_5_3_weighted_beats_ordinary_early_and_both_converge(tmp_path):
     assert ordinary[-1] < ordinary[9] and weighted[-1] < weighted[9]
 
 
+@pytest.mark.slow
 def test_figure_5_4_ordinary_wanders_weighted_is_exact(tmp_path):
     result = run("figure_5_4", tmp_path, "--budget", "0.002", "--runs", "4", "--points", "50")
     assert result["exact"] == pytest.approx(1.0)

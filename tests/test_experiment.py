@@ -245,6 +245,7 @@ def test_plot_experiment(finished):
         ex.plot_experiment(table, metric="speed")
 
 
+@pytest.mark.slow
 def test_command_line(tmp_path, capsys):
     from fastgym import cli
 
@@ -529,6 +530,7 @@ def test_monte_carlo_algorithms_stay_on_blackjack():
     assert {"sarsa", "q_learning", "expected_sarsa"} <= set(ex.available_algorithms())
 
 
+@pytest.mark.slow
 def test_command_line_td(tmp_path, capsys):
     from fastgym import cli
 

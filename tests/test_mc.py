@@ -20,6 +20,7 @@ def _stick20(obs):
 
 @pytest.mark.parametrize("fn", [mc.every_visit_mc_prediction, mc.first_visit_mc_prediction])
 @pytest.mark.parametrize("rules", [dict(sab=True), dict(sab=False), dict(sab=False, natural=True)])
+@pytest.mark.slow
 def test_native_prediction_equals_python_on_gymnasiums_env(fn, rules):
     for seed in (0, 1, 99):
         native = fn(fastgym.make("Blackjack-v1", **rules), 2000, policy=mc.StickAt(20), seed=seed)
@@ -114,6 +115,7 @@ def test_chunked_native_runs_match_one_run():
     _equal(whole, mc.every_visit_mc_control(fastgym.make("Blackjack-v1"), 10_000, alpha=0.02, seed=1))
 
 
+@pytest.mark.slow
 def test_control_learns_close_to_the_exact_optimum():
     from fastgym import dp
 

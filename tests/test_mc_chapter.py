@@ -392,6 +392,7 @@ def test_qtable_keeps_weights_and_initial_value_through_pickle():
 # -- results approach the exact values ---------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_exploring_starts_finds_the_optimal_policy_but_for_near_ties():
     env = fastgym.make("Blackjack-v1")
     best = dp.optimal(env)
@@ -402,6 +403,7 @@ def test_exploring_starts_finds_the_optimal_policy_but_for_near_ties():
         assert best.agreement(Q.greedy_policy(), exclude_ties_within=0.02) == 1.0
 
 
+@pytest.mark.slow
 def test_epsilon_soft_and_off_policy_control_are_near_optimal():
     env = fastgym.make("Blackjack-v1")
     best = dp.optimal(env)
@@ -429,6 +431,7 @@ def test_figure_5_3_weighted_and_ordinary_estimates_of_the_book_state():
     assert early[True] < early[False] / 3  # weighted sampling's error is far lower at first
 
 
+@pytest.mark.slow
 def test_off_policy_q_of_stick_at_20_approaches_dp():
     env = fastgym.make("Blackjack-v1")
     exact = dp.evaluate(env, mc.StickAt(20))

@@ -69,17 +69,20 @@ def images(cell) -> int:
     return sum("image/png" in o.get("data", {}) for o in cell.outputs)
 
 
+@pytest.mark.slow
 def test_every_cell_runs_without_error(executed):
     for cell in executed:
         assert not [o for o in cell.outputs if o.output_type == "error"], cell.source
 
 
+@pytest.mark.slow
 def test_kernel_is_this_interpreter(executed):
     # fastgym in the kernel is the one under test: the native and lecture paths agree
     out = text(find(executed, "identical Q"))
     assert "identical Q: True" in out
 
 
+@pytest.mark.slow
 def test_modern_api_cells(executed):
     out = text(find(executed, 'fastgym.make("MountainCar-v0")'))
     assert "terminated:" in out and "truncated:" in out
@@ -89,6 +92,7 @@ def test_modern_api_cells(executed):
     assert games.count("End game! Reward:") == 2
 
 
+@pytest.mark.slow
 def test_prediction_is_close_to_the_exact_values(executed):
     out = text(find(executed, "Q = mc.first_visit_mc_prediction(env, 500_000"))
     rmse = float(re.search(r"RMSE ([0-9.]+)", out).group(1))
@@ -97,6 +101,7 @@ def test_prediction_is_close_to_the_exact_values(executed):
     assert images(find(executed, "reference=exact.v")) == 1
 
 
+@pytest.mark.slow
 def test_legacy_cell_runs_the_lecture_code(executed):
     out = text(find(executed, "import fastgym.legacy as gym"))
     try:
@@ -108,6 +113,7 @@ def test_legacy_cell_runs_the_lecture_code(executed):
     assert float(re.search(r"RMSE ([0-9.]+)", out).group(1)) < 0.4
 
 
+@pytest.mark.slow
 def test_ends_with_the_learned_policy_beside_the_optimum(executed):
     last = executed[-1]
     out = text(last)

@@ -130,6 +130,7 @@ def test_plot_v_accepts_numpy_scalar_values_and_other_sums():
     assert cell(ax, 5, 2, sums=range(4, 22)) == pytest.approx(value(5, 2, 0), abs=1e-6)
 
 
+@pytest.mark.slow
 def test_plot_v_with_reference_has_difference_row():
     exact = {k: value(*k) for k in STATES}
     V = {k: v + 0.03 for k, v in exact.items()}
@@ -289,6 +290,7 @@ def _all_figures():
     ]
 
 
+@pytest.mark.slow
 def test_figures_save_to_png(tmp_path):
     for i, fig in enumerate(_all_figures()):
         path = tmp_path / f"figure{i}.png"
@@ -296,6 +298,7 @@ def test_figures_save_to_png(tmp_path):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_figures_are_pyplot_figures_that_pickle():
     for fig in _all_figures():
         assert plt.fignum_exists(fig.number)  # so plt.show() shows them in a script
@@ -346,6 +349,7 @@ for code in ["plot_v(V)", "fig = plot_v(V)", "fig = plot_v(V); fig"]:
 """
 
 
+@pytest.mark.slow
 def test_notebook_shows_a_returned_figure_once():
     """With the inline backend, `plot_v(V)` as a cell's last line draws one picture, not two."""
     import subprocess

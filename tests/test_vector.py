@@ -108,6 +108,7 @@ def test_cartpole_many_seeds_short_limit(mode):
         run_both("CartPole-v1", 3, mode, seed * 1000, 60, max_episode_steps=17)
 
 
+@pytest.mark.slow
 def test_large_batch_is_thread_count_independent_and_matches_sync():
     # Above the parallel threshold the core splits the batch across threads.
     n = 3000
@@ -141,6 +142,7 @@ def digest(env):
 
 
 @pytest.mark.parametrize("threads", ["1", "4"])
+@pytest.mark.slow
 def test_the_number_of_threads_does_not_change_the_results(threads):
     """FASTGYM_NUM_THREADS sets the batch's threads (read once per process, so each count
     runs in a process of its own); any count gives the sync env's results."""
