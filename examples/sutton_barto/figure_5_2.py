@@ -139,7 +139,7 @@ def main(settings: Settings) -> dict:
     ax.set_xscale("log")
     ax.set_xlabel("Episodes")
     ax.set_ylabel("States that disagree")
-    tie_text = ", ".join(f"{s} by {m:.4f}" for s, m in ties) or "none"
+    tie_text = ", ".join(f"{s} by {best.margin(s):.4f}" for s, _ in ties) or "none"
     ax.set_title(
         f"Disagreements with the optimum outside the near ties (solid; dotted: all 200 states); "
         f"dashed: agreed from then on. Near ties within {settings.ties_within}: {tie_text}"
@@ -153,9 +153,9 @@ def main(settings: Settings) -> dict:
     plt.close(fig)
 
     print(f"near ties of the optimum (margin <= {settings.ties_within}):")
-    for s, m in ties:
+    for s, _ in ties:
         print(
-            f"  {s}: |q*(stick) - q*(hit)| = {m:.5f}, optimal {'HIT' if best.policy[s] else 'STICK'}, "
+            f"  {s}: |q*(stick) - q*(hit)| = {best.margin(s):.5f}, optimal {'HIT' if best.policy[s] else 'STICK'}, "
             f"ES (seed 0) {'HIT' if learned.get(s, 0) else 'STICK'}"
         )
     for seed, n in agreed_from.items():
