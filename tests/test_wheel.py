@@ -1,0 +1,214 @@
+"""The distributions: one abi3 wheel (cp310-abi3) that every CPython from 3.10 on installs
+without Rust, and an sdist that holds everything a build needs.
+
+``scripts/wheel`` builds both once per source state: the fixture keeps them in
+``target/dist-cache/<hash of the sources>/`` and builds only when that folder is missing, so
+a rerun on the same sources packs nothing. The install test makes a fresh virtualenv with
+``python -m venv``, takes every directory holding ``cargo`` or ``rustc`` off ``PATH``,
+installs the wheel from the file with pip and runs the README's tour and the lecture's import
+lines in it: once with this interpreter and once with another CPython version when one is
+installed here (pyenv's or ``python3.X`` on ``PATH``).
+"""
+
+from __future__ import annotations
+
+import ast
+import glob
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tarfile
+import zipfile
+from pathlib import Path
+
+import pytest
+
+import fastgym
+
+try:
+    import tomllib
+except ImportError:  # Python 3.10
+    import tomli as tomllib
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCES = ["Cargo.toml", "Cargo.lock", "pyproject.toml", "README.md", "crates", "python"]
+pytestmark = pytest.mark.slow
+
+
+def source_hash() -> str:
+    digest = hashlib.sha256()
+    for name in SOURCES:
+        path = ROOT / name
+        files = [path] if path.is_file() else sorted(p for p in path.rglob("*") if p.is_file())
+        for f in files:
+            if "__pycache__" in f.parts or f.suffix in (".so", ".pyd", ".pyc"):
+                continue
+            digest.update(f.relative_to(ROOT).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+@pytest.fixture(scope="session")
+def dist() -> Path:
+    out = ROOT / "target" / "dist-cache" / source_hash()
+    if not (list(out.glob("*.whl")) and list(out.glob("*.tar.gz"))):
+        partial = out.with_name(out.name + ".partial")
+        shutil.rmtree(partial, ignore_errors=True)
+        result = subprocess.run(
+            ["bash", str(ROOT / "scripts" / "wheel"), "--no-bootstrap", "--out", str(partial)],
+            capture_output=True,
+            text=True,
+            timeout=1800,
+            env=dict(os.environ, PATH=os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")])),
+        )
+        assert result.returncode == 0, f"scripts/wheel failed:\n{result.stdout[-2000:]}\n{result.stderr[-4000:]}"
+        shutil.rmtree(out, ignore_errors=True)
+        partial.rename(out)
+    return out
+
+
+def cargo_version() -> str:
+    return tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
+
+
+def only(paths: list[Path]) -> Path:
+    assert len(paths) == 1, paths
+    return paths[0]
+
+
+def test_one_abi3_wheel_with_the_single_sourced_version(dist):
+    version = cargo_version()
+    assert fastgym.__version__ == version
+    wheel = only(list(dist.glob("*.whl")))
+    assert re.fullmatch(rf"fastgym-{re.escape(version)}-cp310-abi3-[a-z0-9_.]+\.whl", wheel.name), wheel.name
+    with zipfile.ZipFile(wheel) as z:
+        names = z.namelist()
+        metadata = z.read(f"fastgym-{version}.dist-info/METADATA").decode()
+        tags = z.read(f"fastgym-{version}.dist-info/WHEEL").decode()
+    assert [n for n in names if re.fullmatch(r"fastgym/_core\.abi3\.so|fastgym/_core\.pyd", n)], names
+    for needed in (
+        "fastgym/__init__.py",
+        "fastgym/_core.pyi",
+        "fastgym/py.typed",
+        "fastgym/envs/toy_text/blackjack.py",
+    ):
+        assert needed in names
+    assert "Tag: cp310-abi3-" in tags
+    assert f"Version: {version}" in metadata and "Requires-Python: >=3.10" in metadata
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    for extra in extras:
+        assert f"Provides-Extra: {extra}" in metadata
+
+
+def test_the_sdist_holds_the_workspace_and_compiles(dist, tmp_path):
+    version = cargo_version()
+    sdist = only(list(dist.glob("*.tar.gz")))
+    assert sdist.name == f"fastgym-{version}.tar.gz"
+    with tarfile.open(sdist) as tar:
+        tar.extractall(tmp_path, filter="data")
+    src = tmp_path / f"fastgym-{version}"
+    for needed in ("pyproject.toml", "Cargo.toml", "Cargo.lock", "README.md", "python/fastgym/__init__.py"):
+        assert (src / needed).is_file(), needed
+    for crate in ("fastgym-core", "fastgym-py"):
+        assert (src / "crates" / crate / "Cargo.toml").is_file() and (src / "crates" / crate / "src").is_dir()
+    # It compiles from the unpacked sources alone, with the lock file, from crates already
+    # fetched (a shared target folder keeps the dependencies' check results between runs).
+    result = subprocess.run(
+        ["cargo", "check", "--offline", "--locked", "--quiet", "-p", "fastgym-py"],
+        cwd=src,
+        capture_output=True,
+        text=True,
+        timeout=1200,
+        env=dict(os.environ, CARGO_TARGET_DIR=str(ROOT / "target" / "sdist-check")),
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+
+
+def other_python() -> str | None:
+    """A CPython 3.10+ of another minor version than this one, if one is installed here."""
+    here = sys.version_info[:2]
+    pyenv = os.environ.get("PYENV_ROOT", os.path.expanduser("~/.pyenv"))
+    candidates = sorted(glob.glob(os.path.join(pyenv, "versions", "3.*", "bin", "python3")), reverse=True)
+    candidates += [p for m in range(14, 9, -1) if (p := shutil.which(f"python3.{m}"))]
+    for candidate in candidates:
+        try:
+            out = subprocess.run([candidate, "-c", "import sys; print(*sys.version_info[:2])"], capture_output=True, text=True, timeout=30)  # fmt: skip
+        except (OSError, subprocess.TimeoutExpired):
+            continue
+        if out.returncode == 0:
+            version = tuple(int(x) for x in out.stdout.split())
+            if version >= (3, 10) and version != here:
+                return candidate
+    return None
+
+
+def without_rust() -> dict[str, str]:
+    """This environment with no directory on PATH that holds cargo or rustc, and no Rust variables."""
+    path = [d for d in os.environ.get("PATH", "").split(os.pathsep) if d and not any(os.path.exists(os.path.join(d, t)) for t in ("cargo", "rustc"))]  # fmt: skip
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if not k.startswith(("CARGO", "RUSTUP", "RUSTC", "VIRTUAL_ENV", "PYTHONPATH"))
+    }
+    env["PATH"] = os.pathsep.join(path)
+    return env
+
+
+def lecture_import_lines() -> list[str]:
+    """The fastgym import lines that replace the lecture's (``IMPORTS`` in tests/test_lecture.py)."""
+    for node in ast.parse((ROOT / "tests" / "test_lecture.py").read_text()).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "IMPORTS" for t in node.targets):
+            return list(ast.literal_eval(node.value).values())
+    raise AssertionError("tests/test_lecture.py has no IMPORTS table")
+
+
+LEGACY_RUN = """
+env = gym.make("CartPole-v0")
+env.seed(0)
+obs = env.reset()
+obs, reward, done, info = env.step(env.action_space.sample())
+assert reward == 1.0 and isinstance(done, bool) and callable(plot_v) and callable(plot_policy)
+print("lecture imports ok", spaces.Discrete(8))
+"""
+
+
+@pytest.mark.parametrize("which", ["this-python", "another-python"])
+def test_the_wheel_installs_and_runs_without_rust(dist, tmp_path, which):
+    python = getattr(sys, "_base_executable", sys.executable) if which == "this-python" else other_python()
+    if python is None:
+        pytest.skip("no second CPython 3.10+ is installed here (pyenv or python3.X on PATH)")
+    env = without_rust()
+    assert shutil.which("cargo", path=env["PATH"]) is None and shutil.which("rustc", path=env["PATH"]) is None
+    venv = tmp_path / "venv"
+    subprocess.run([python, "-m", "venv", str(venv)], check=True, env=env, timeout=300)
+    py = str(venv / "bin" / "python")
+    wheel = only(list(dist.glob("*.whl")))
+    install = subprocess.run(
+        [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", f"{wheel}[plot]"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
+    assert install.returncode == 0, install.stderr[-4000:]
+
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
+    tour = (
+        blocks[0]
+        + "\nimport fastgym, sys\nprint('FASTGYM', fastgym.__file__, fastgym.__version__, sys.version_info[:2])\n"
+    )
+    (tmp_path / "tour.py").write_text(tour)
+    (tmp_path / "lecture.py").write_text("\n".join(lecture_import_lines()) + "\n" + LEGACY_RUN)
+    run_env = dict(env, MPLBACKEND="Agg", SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy")
+    outputs = {}
+    for script, expected in (("tour.py", "FASTGYM"), ("lecture.py", "lecture imports ok Discrete(8)")):
+        result = subprocess.run([py, script], cwd=tmp_path, capture_output=True, text=True, env=run_env, timeout=600)
+        assert result.returncode == 0, f"{script}:\n{result.stderr[-4000:]}"
+        assert expected in result.stdout, result.stdout
+        outputs[script] = result.stdout
+    agreement = float(outputs["tour.py"].splitlines()[0])  # the tour's first print
+    assert 0.9 < agreement <= 1.0
+    where = next(line for line in outputs["tour.py"].splitlines() if line.startswith("FASTGYM")).split()[1]
+    assert Path(where).is_relative_to(venv), f"fastgym came from {where}, not the fresh venv"
