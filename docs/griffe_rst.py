@@ -12,8 +12,8 @@ from typing import Any
 import griffe
 
 _ROLE = re.compile(r":(?:py:)?(?:func|class|meth|attr|mod|data|exc|obj|const):`~?([^`]+)`")
-_LITERAL_BLOCK = re.compile(r"(\S)::\s*$", re.M)
-_BARE_LITERAL_BLOCK = re.compile(r"^(\s*)::\s*$", re.M)
+_LITERAL_BLOCK = re.compile(r"(\S)::[ \t]*$", re.M)
+_BARE_LITERAL_BLOCK = re.compile(r"^[ \t]*::[ \t]*$", re.M)
 
 
 def markdown_of(text: str) -> str:
