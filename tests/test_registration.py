@@ -1,6 +1,7 @@
 """fastgym.make, register, spec and pprint_registry, as Gymnasium's behave."""
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import fastgym
@@ -26,6 +27,37 @@ def test_make_wraps_as_gymnasium_does():
         gym.make("Blackjack-v1", max_episode_steps=3)
     )
     assert "TimeLimit" in chain(fastgym.make("Blackjack-v1", max_episode_steps=3))
+
+
+def _chain(env):
+    names = []
+    while isinstance(env, gym.Wrapper):
+        names.append(type(env).__name__)
+        env = env.env
+    return names
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {},
+        {"disable_env_checker": True},
+        {"max_episode_steps": 7},
+        {"max_episode_steps": -1},
+        {"render_mode": "rgb_array"},
+    ],
+)
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "Blackjack-v1", "Taxi-v4"])
+def test_make_builds_the_chain_and_spec_gymnasium_make_builds(env_id, kwargs):
+    ours, theirs = fastgym.make(env_id, **kwargs), gym.make(fastgym.spec(env_id), **kwargs)
+    assert _chain(ours) == _chain(theirs)
+    assert ours.spec == theirs.spec and ours.unwrapped.spec == theirs.unwrapped.spec
+    assert ours.render_mode == theirs.render_mode
+    assert _chain(gym.make(ours.spec)) == _chain(theirs)  # the spec remakes the chain
+    ours.reset(seed=1)
+    theirs.reset(seed=1)
+    a, b = ours.step(0), theirs.step(0)
+    assert np.array_equal(a[0], b[0]) and a[1:4] == b[1:4]
 
 
 def test_order_enforcing_refuses_step_before_reset():

@@ -1,10 +1,11 @@
 """Type stubs for `fastgym._core`, the pyo3 extension (crates/fastgym-py)."""
 
-from collections.abc import Callable, Mapping, Sequence
-from typing import Any, ClassVar, Literal, final
+from collections.abc import Mapping, Sequence
+from typing import Any, ClassVar, Literal, SupportsFloat, final
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import disjoint_base
 
 __all__ = [
     "__version__",
@@ -19,7 +20,9 @@ __all__ = [
     "OnPolicyControl",
     "OffPolicyMc",
     "OffPolicyStateValue",
-    "FusedStep",
+    "TimeLimitStep",
+    "OrderEnforcingStep",
+    "PassiveEnvCheckerStep",
     "blackjack_optimal",
     "blackjack_evaluate",
     "TabularModel",
@@ -325,29 +328,36 @@ class OffPolicyStateValue:
 
 # --- fused.rs -------------------------------------------------------------------------
 
-@final
-class FusedStep:
-    """A wrapper stack's `step` fused into one call, holding the wrappers' step state."""
-    def __new__(
-        cls,
-        outer: Any,
-        outer_step: Callable[..., Any],
-        core: Any,
-        limit: bool,
-        checked_step: Any,
-        has_reset: Any,
-        elapsed_steps: Any,
-        max_episode_steps: Any,
-    ) -> FusedStep: ...
-    def step(self, action: Any) -> Any: ...
-    def unfuse(self) -> None:
-        """From now on every step goes through the wrappers' and the env's Python `step`."""
-    @property
-    def unfused(self) -> bool: ...
-    checked_step: bool
-    has_reset: bool
-    elapsed_steps: Any
-    max_episode_steps: Any
+_StepResult = tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]
+
+@disjoint_base
+class TimeLimitStep:
+    """The base of `fastgym.wrappers.TimeLimit`: its step state, and the chain's step."""
+    def __new__(cls, *_args: Any, **_kwargs: Any) -> TimeLimitStep: ...
+    def step(self, action: Any) -> _StepResult: ...
+    _elapsed_steps: Any
+    _max_episode_steps: Any
+    def __getstate__(self) -> dict[str, Any]: ...
+    def __setstate__(self, state: dict[str, Any]) -> None: ...
+
+@disjoint_base
+class OrderEnforcingStep:
+    """The base of `fastgym.wrappers.OrderEnforcing`: its step state, and the chain's step."""
+    def __new__(cls, *_args: Any, **_kwargs: Any) -> OrderEnforcingStep: ...
+    def step(self, action: Any) -> _StepResult: ...
+    _has_reset: Any
+    def __getstate__(self) -> dict[str, Any]: ...
+    def __setstate__(self, state: dict[str, Any]) -> None: ...
+
+@disjoint_base
+class PassiveEnvCheckerStep:
+    """The base of `fastgym.wrappers.PassiveEnvChecker`: its step state, and the chain's step."""
+    def __new__(cls, *_args: Any, **_kwargs: Any) -> PassiveEnvCheckerStep: ...
+    def step(self, action: Any) -> _StepResult: ...
+    checked_step: Any
+    checked_data_reuse: Any
+    def __getstate__(self) -> dict[str, Any]: ...
+    def __setstate__(self, state: dict[str, Any]) -> None: ...
 
 def step_floor(action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
     """The floor of a step with Gymnasium's return value (nothing is stepped)."""

@@ -4,9 +4,9 @@ Gymnasium's do, over fastgym's own envs.
 Each fastgym env is registered twice: here under its plain id (``"Blackjack-v1"``), and with
 Gymnasium under the namespace ``fastgym`` (``gymnasium.make("fastgym/Blackjack-v1")``).
 ``fastgym.make`` checks the id and the keywords first, suggesting the nearest valid ones,
-then hands the spec to ``gymnasium.make``, so the wrappers (env checker, order enforcing,
-time limit, render modes) are exactly Gymnasium's; their steps are then fused into one call
-into the extension (see ``fastgym.wrappers``).
+then makes the env with ``gymnasium.make`` and wraps it as ``gymnasium.make`` does (env
+checker, order enforcing, time limit, under Gymnasium's rules), with ``fastgym.wrappers``'
+subclasses of those three, whose step is one call into the extension.
 """
 
 from __future__ import annotations
@@ -102,7 +102,8 @@ def check_keywords(env_spec: EnvSpec, kwargs: dict[str, Any]) -> None:
 
 
 def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
-    """Makes a registered env, wrapped as ``gymnasium.make`` wraps it.
+    """Makes a registered env, wrapped as ``gymnasium.make`` wraps it (with the wrapper
+    classes of ``fastgym.wrappers``, Gymnasium's own with a faster step).
 
     Args:
         id: an id such as ``"Blackjack-v1"`` (see ``fastgym.pprint_registry()``), or an EnvSpec.
@@ -115,9 +116,9 @@ def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
     """
     env_spec = id if isinstance(id, EnvSpec) else spec(id)
     check_keywords(env_spec, kwargs)
-    from fastgym.wrappers import fuse
+    from fastgym import wrappers
 
-    return fuse(gymnasium.make(env_spec, **kwargs))
+    return wrappers.make(env_spec, **kwargs)
 
 
 def lazy_register(id: str) -> bool:

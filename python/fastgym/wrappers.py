@@ -1,145 +1,100 @@
-"""The wrappers ``fastgym.make`` leaves on an env, with their step fused into one call.
+"""The wrappers ``fastgym.make`` puts on an env: Gymnasium's, with their step in one call.
 
 ``gymnasium.make`` puts ``PassiveEnvChecker``, ``OrderEnforcing`` and ``TimeLimit`` around an
 env; each costs a Python call per step, several times the cost of a fastgym env's own step.
-:func:`fuse` gives the outermost of them a ``step`` that does what the three do in one call
-into the extension (``fastgym._core.FusedStep``), which calls the env core's step directly.
+:func:`make` builds the same chain out of the classes below, each a subclass of Gymnasium's
+wrapper of the same name, made as such (nothing is changed after construction). Gymnasium's
+own code runs their ``__init__``, ``reset``, ``render``, ``close``, ``spec`` and the steps the
+fast path leaves to it. Each class's base in the extension (``fastgym._core.TimeLimitStep``,
+...) holds the attributes that the wrapper's step uses (``env``, ``_elapsed_steps`` and
+``_max_episode_steps``, ``_has_reset``, ``checked_step`` and ``checked_data_reuse``), read
+and written by name as on Gymnasium's wrappers, and gives the class a ``step`` that does, in
+one call, what Gymnasium's steps of that wrapper and of the fastgym wrappers right below it
+do, then calls the ``step`` of what lies below them as Python would (the env's core step, a
+Python ``step`` of a subclass or of the human render mode, or one a user assigned).
 
-The wrappers stay Gymnasium's: each becomes the subclass of the same name defined here,
-which only moves the state their steps use (``checked_step``, ``_has_reset``,
-``_elapsed_steps``, ``_max_episode_steps``) into the fused step, behind properties, so that
-anything reading or writing those attributes (``reset``, the first step through
-Gymnasium's env checker, a user) works on the same values. The first step, and a step
-before ``reset``, still go through the wrappers' own Python code. Pickling and copying
-drop the fused step and fuse again on the way back.
+Each call looks at the chain as it is: a wrapper that is not one of these classes, a class
+that overrides ``step``, or a ``step`` assigned to a wrapper is called through Python, and a
+wrapper whose state the fast path does not cover (before ``reset``, the env checker's first
+and second steps, a time-limit counter that is not an int) runs Gymnasium's own ``step``.
+So a user's wrappers, an assigned ``step`` and any change to the wrappers' attributes behave
+exactly as they do on Gymnasium's wrappers. (Replacing a method of Gymnasium's wrapper
+classes themselves, ``gymnasium.wrappers.TimeLimit.step = ...``, is not followed.)
 """
 
 from __future__ import annotations
 
-import weakref
+import dataclasses
 from typing import Any
 
 import gymnasium
-from gymnasium.wrappers import OrderEnforcing as _OrderEnforcing
-from gymnasium.wrappers import PassiveEnvChecker as _PassiveEnvChecker
-from gymnasium.wrappers import TimeLimit as _TimeLimit
+from gymnasium.envs.registration import EnvSpec, load_env_creator
 
 from fastgym import _core
 
 
-def _fused_attribute(name: str, fused_name: str) -> property:
-    """A property that keeps the attribute ``name`` in the fused step when there is one
-    (as its ``fused_name``), and in the instance dict otherwise."""
-
-    def get(self: Any) -> Any:
-        fused = self.__dict__.get("_fused")
-        if fused is None:
-            try:
-                return self.__dict__[name]
-            except KeyError:
-                raise AttributeError(name) from None
-        return getattr(fused, fused_name)
-
-    def set(self: Any, value: Any) -> None:
-        fused = self.__dict__.get("_fused")
-        if fused is None:
-            self.__dict__[name] = value
-        else:
-            setattr(fused, fused_name, value)
-
-    return property(get, set, doc=f"Gymnasium's ``{name}``, kept in the fused step.")
+class TimeLimit(_core.TimeLimitStep, gymnasium.wrappers.TimeLimit):
+    """Gymnasium's ``TimeLimit``, whose step, with the fastgym wrappers below it, is one call."""
 
 
-def _getstate(self: Any) -> dict:
-    """Pickles a fused wrapper without its fused step (the fused attributes as values)."""
-    state = self.__dict__.copy()
-    state.pop("step", None)
-    state.pop("_fused", None)
-    for name in self._FUSED_ATTRIBUTES:
-        state[name] = getattr(self, name)
-    return state
+class OrderEnforcing(_core.OrderEnforcingStep, gymnasium.wrappers.OrderEnforcing):
+    """Gymnasium's ``OrderEnforcing``, whose step, with the fastgym wrappers below it, is one call."""
 
 
-def _setstate(self: Any, state: dict) -> None:
-    self.__dict__.update(state)
-    fuse(self)
+class PassiveEnvChecker(_core.PassiveEnvCheckerStep, gymnasium.wrappers.PassiveEnvChecker):
+    """Gymnasium's ``PassiveEnvChecker``, whose step, with the env below it, is one call."""
 
 
-class TimeLimit(_TimeLimit):
-    """Gymnasium's ``TimeLimit`` whose step, with the wrappers below it, is one call."""
-
-    _FUSED_ATTRIBUTES = ("_elapsed_steps", "_max_episode_steps")
-    _elapsed_steps = _fused_attribute("_elapsed_steps", "elapsed_steps")
-    _max_episode_steps = _fused_attribute("_max_episode_steps", "max_episode_steps")
-    __getstate__, __setstate__ = _getstate, _setstate
-
-
-class OrderEnforcing(_OrderEnforcing):
-    """Gymnasium's ``OrderEnforcing`` whose step, with the wrappers below it, is one call."""
-
-    _FUSED_ATTRIBUTES = ("_has_reset",)
-    _has_reset = _fused_attribute("_has_reset", "has_reset")
-    __getstate__, __setstate__ = _getstate, _setstate
+def _after_time_limit(limit: TimeLimit, result: Any) -> tuple:
+    """What ``TimeLimit.step`` does once its env has stepped, for the values the extension
+    leaves to Python (a counter that is no int, a result that is no 5-tuple)."""
+    obs, reward, terminated, truncated, info = result
+    limit._elapsed_steps += 1  # type: ignore[operator]  # None before a reset: Gymnasium's TypeError
+    if limit._elapsed_steps >= limit._max_episode_steps:
+        truncated = True
+    return obs, reward, terminated, truncated, info
 
 
-class PassiveEnvChecker(_PassiveEnvChecker):
-    """Gymnasium's ``PassiveEnvChecker`` whose step, with the env below it, is one call."""
-
-    _FUSED_ATTRIBUTES = ("checked_step",)
-    checked_step = _fused_attribute("checked_step", "checked_step")
-    __getstate__, __setstate__ = _getstate, _setstate
-
-
-_ROLES = {
-    _PassiveEnvChecker: "checker",
-    PassiveEnvChecker: "checker",
-    _OrderEnforcing: "order",
-    OrderEnforcing: "order",
-    _TimeLimit: "limit",
-    TimeLimit: "limit",
-}
-_FUSED_CLASS = {"checker": PassiveEnvChecker, "order": OrderEnforcing, "limit": TimeLimit}
+def _needs_gymnasium_render_handling(env_spec: EnvSpec, kwargs: dict[str, Any]) -> bool:
+    """Whether ``gymnasium.make`` would do something about the render mode (a mode the env
+    does not list: it adds ``HumanRendering`` or ``RenderCollection``, or warns)."""
+    render_mode = kwargs.get("render_mode", env_spec.kwargs.get("render_mode"))
+    if render_mode is None:
+        return False
+    entry_point = env_spec.entry_point
+    if entry_point is None:
+        return True  # gymnasium.make says what is wrong
+    creator: Any = entry_point if callable(entry_point) else load_env_creator(entry_point)
+    metadata = getattr(creator, "metadata", None)
+    if not isinstance(metadata, dict):
+        return False
+    render_modes = metadata.get("render_modes")
+    return render_modes is not None and render_mode not in render_modes
 
 
-def fuse(env: gymnasium.Env) -> gymnasium.Env:
-    """Fuses the step of ``make``'s wrappers over a fastgym env; leaves anything else as it is.
+def make(
+    env_spec: EnvSpec, max_episode_steps: int | None = None, disable_env_checker: bool | None = None, **kwargs: Any
+) -> gymnasium.Env:
+    """``gymnasium.make(env_spec, max_episode_steps, disable_env_checker, **kwargs)``, with the
+    classes above in place of Gymnasium's three wrappers.
 
-    Only a chain of those three wrappers (each at most once) over a fastgym env whose own
-    step is its core's (no human window) is fused. Returns ``env``.
+    ``gymnasium.make`` makes the env itself (its keywords, render mode and spec); the three
+    wrappers go on in Gymnasium's order, under Gymnasium's rules. A spec with additional
+    wrappers, or a render mode that ``gymnasium.make`` handles with a wrapper of its own, is
+    made by ``gymnasium.make`` whole, Gymnasium's classes and all.
     """
-    from fastgym.envs._base import CoreEnv
-
-    roles: dict[str, Any] = {}  # the wrappers, by role (their step state is read by name)
-    layer = env
-    while isinstance(layer, gymnasium.Wrapper):
-        role = _ROLES.get(type(layer))
-        if role is None or role in roles:
-            return env
-        roles[role] = layer
-        layer = layer.env
-    if not roles or not isinstance(layer, CoreEnv):
-        return env
-    if not layer._steps_in_core():
-        return env  # a human window, or a step assigned by a user
-    # Read the wrappers' state as it is now (through the properties if already fused).
-    checker, order, limit = roles.get("checker"), roles.get("order"), roles.get("limit")
-    fused = _core.FusedStep(
-        env,
-        type(env).step,
-        layer._core,
-        limit is not None,
-        checker.checked_step if checker is not None else True,
-        order._has_reset if order is not None else True,
-        limit._elapsed_steps if limit is not None else None,
-        limit._max_episode_steps if limit is not None else None,
-    )
-    for role, wrapper in roles.items():
-        wrapper.__class__ = _FUSED_CLASS[role]
-        for name in wrapper._FUSED_ATTRIBUTES:
-            wrapper.__dict__.pop(name, None)
-        wrapper.__dict__.pop("step", None)
-        wrapper.__dict__["_fused"] = fused
-    # So that assigning the env's step unfuses every chain over it (CoreEnv.__setattr__).
-    layer.__dict__.setdefault("_fused_steps", weakref.WeakSet()).add(fused)
-    env.__dict__["step"] = fused.step
+    if env_spec.additional_wrappers or _needs_gymnasium_render_handling(env_spec, kwargs):
+        return gymnasium.make(
+            env_spec, max_episode_steps=max_episode_steps, disable_env_checker=disable_env_checker, **kwargs
+        )
+    bare = dataclasses.replace(env_spec, max_episode_steps=None, order_enforce=False, disable_env_checker=True)
+    env = gymnasium.make(bare, **kwargs)
+    if disable_env_checker is False or (disable_env_checker is None and env_spec.disable_env_checker is False):
+        env = PassiveEnvChecker(env)
+    if env_spec.order_enforce:
+        env = OrderEnforcing(env)
+    if max_episode_steps != -1:
+        limit = max_episode_steps if max_episode_steps is not None else env_spec.max_episode_steps
+        if limit is not None:
+            env = TimeLimit(env, limit)
     return env

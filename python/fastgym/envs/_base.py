@@ -144,7 +144,7 @@ class CoreEnv(gym.Env):
         return cast(int, self._np_random_seed)  # set by the seeding just above
 
     # -- pickling ----------------------------------------------------------------------
-    _UNPICKLED: tuple[str, ...] = ("_window", "_fused_steps")
+    _UNPICKLED: tuple[str, ...] = ("_window",)
 
     def __getstate__(self) -> dict:
         state = {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED}
@@ -164,11 +164,6 @@ class CoreEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return result
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name == "step":
-            _unfuse(self)
-        super().__setattr__(name, value)
 
     def _steps_in_core(self) -> bool:
         """Whether ``env.step`` is the core's own method (bound by ``_bind_step``), not a
@@ -224,14 +219,6 @@ class CoreEnv(gym.Env):
 
 
 _HEADLESS_DRIVERS = ("dummy", "offscreen")
-
-
-def _unfuse(env: Any) -> None:
-    """``env``'s ``step`` is being replaced: every fused step over it (``fastgym.wrappers``;
-    a copy of the wrappers makes another) steps through Python from now on, so that the
-    replacement runs as it would in Gymnasium."""
-    for fused in env.__dict__.get("_fused_steps", ()):
-        fused.unfuse()
 
 
 class TunableEnv(CoreEnv):
