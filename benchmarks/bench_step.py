@@ -8,9 +8,13 @@ reported beside it. Prints a table and writes ``benchmarks/out/step.json``.
 Two floors are timed in the same loop, just before each env: ``fastgym._core.noop()``, the cheapest call into the
 extension, and ``fastgym._core.step_floor(action)``, a call that only builds Gymnasium's
 return value (a fresh float32 array of 4, a float, two bools and an empty dict). Each env's
-step is reported against both.
+step is reported against both, and beside the step of the same fastgym env without its
+wrappers (``env.unwrapped.step``), which shows what the wrappers add.
 
-Run: ``python benchmarks/bench_step.py [--repeats 5] [--steps 100000] [ids ...]``.
+``--clock cpu`` times with the thread's CPU time instead of the wall clock: on a machine
+shared with other jobs it leaves out the time the process waits for a core.
+
+Run: ``python benchmarks/bench_step.py [--repeats 5] [--steps 100000] [--clock wall|cpu] [ids ...]``.
 """
 
 from __future__ import annotations
@@ -31,11 +35,15 @@ def actions_for(env, n: int) -> list:
     return [env.action_space.sample() for _ in range(n)]
 
 
-def run(env, actions) -> tuple[float, float, int]:
-    """Seconds spent in ``step``, seconds spent in ``reset``, number of resets."""
-    clock = time.perf_counter
+#: The clock every timing reads (``--clock``).
+clock = time.perf_counter
+
+
+def run(env, actions, step=None) -> tuple[float, float, int]:
+    """Seconds spent in ``step`` (``env.step`` unless given), seconds spent in ``reset``,
+    number of resets."""
     env.reset(seed=0)
-    step, reset = env.step, env.reset
+    step, reset = step or env.step, env.reset
     in_reset = 0.0
     resets = 0
     start = clock()
@@ -54,7 +62,6 @@ def floors(n: int, repeats: int) -> dict[str, float]:
     """Nanoseconds per iteration of the step loop of :func:`run` around the two floors."""
     noop, step_floor = _core.noop, _core.step_floor
     actions = [0] * n
-    clock = time.perf_counter
 
     def noop_loop() -> float:
         start = clock()
@@ -76,11 +83,12 @@ def floors(n: int, repeats: int) -> dict[str, float]:
     }
 
 
-def measure(env, actions, repeats: int) -> tuple[list[float], list[float]]:
-    """Steps per second and resets per second over ``repeats`` runs."""
+def measure(env, actions, repeats: int, unwrapped: bool = False) -> tuple[list[float], list[float]]:
+    """Steps per second and resets per second over ``repeats`` runs (stepping
+    ``env.unwrapped`` directly if ``unwrapped``, resetting through the wrappers)."""
     steps, resets = [], []
     for _ in range(repeats):
-        step_s, reset_s, n_resets = run(env, actions)
+        step_s, reset_s, n_resets = run(env, actions, env.unwrapped.step if unwrapped else None)
         steps.append(len(actions) / step_s)
         if n_resets:
             resets.append(n_resets / reset_s)
@@ -92,7 +100,10 @@ def main() -> None:
     parser.add_argument("ids", nargs="*", default=IDS, help="env ids (default: all)")
     parser.add_argument("--repeats", type=int, default=5, help="runs per env (the median is reported)")
     parser.add_argument("--steps", type=int, default=100_000, help="fastgym steps per run (Gymnasium gets a tenth)")
+    parser.add_argument("--clock", choices=["wall", "cpu"], default="wall", help="wall clock, or the thread's CPU time")
     args = parser.parse_args()
+    global clock
+    clock = time.perf_counter if args.clock == "wall" else time.thread_time
     rows = {}
     for env_id in args.ids:
         try:
@@ -105,6 +116,7 @@ def main() -> None:
         # The floors just before this env's steps, so that both see the machine alike.
         floor = floors(args.steps, args.repeats)
         ours_step, ours_reset = measure(ours, acts, args.repeats)
+        bare_step, _ = measure(ours, acts, args.repeats, unwrapped=True)
         theirs_step, theirs_reset = measure(theirs, acts[: args.steps // 10], args.repeats)
         rows[env_id] = r = {
             "fastgym_steps_per_s": median(ours_step),
@@ -112,10 +124,12 @@ def main() -> None:
             "ratio": median(ours_step) / median(theirs_step),
             "vs_noop": 1e9 / median(ours_step) / floor["noop_ns"],
             "vs_step_floor": 1e9 / median(ours_step) / floor["step_floor_ns"],
+            "unwrapped_steps_per_s": median(bare_step),
+            "vs_unwrapped": median(bare_step) / median(ours_step),
             "floor": floor,
             "fastgym_resets_per_s": median(ours_reset) if ours_reset else None,
             "gymnasium_resets_per_s": median(theirs_reset) if theirs_reset else None,
-            "raw": {"fastgym": ours_step, "gymnasium": theirs_step},
+            "raw": {"fastgym": ours_step, "unwrapped": bare_step, "gymnasium": theirs_step},
         }
         reset_note = ""
         if r["fastgym_resets_per_s"] and r["gymnasium_resets_per_s"]:
@@ -125,10 +139,10 @@ def main() -> None:
         print(
             f"{env_id:26s} step: fastgym {1e9 / r['fastgym_steps_per_s']:6.0f} ns "
             f"({r['vs_noop']:4.1f}x noop {floor['noop_ns']:.0f} ns, {r['vs_step_floor']:4.2f}x step_floor "
-            f"{floor['step_floor_ns']:.0f} ns), "
+            f"{floor['step_floor_ns']:.0f} ns; unwrapped {1e9 / r['unwrapped_steps_per_s']:6.0f} ns), "
             f"gymnasium {1e9 / r['gymnasium_steps_per_s']:6.0f} ns, {r['ratio']:5.1f}x{reset_note}"
         )
-    print(f"wrote {save('step', {'repeats': args.repeats, 'envs': rows})}")
+    print(f"wrote {save('step', {'repeats': args.repeats, 'clock': args.clock, 'envs': rows})}")
 
 
 if __name__ == "__main__":
