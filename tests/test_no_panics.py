@@ -85,3 +85,33 @@ def test_a_corrupt_pickle_is_refused_not_a_panic(env_id):
         except BaseException as e:  # noqa: BLE001
             assert not _is_panic(e), (env_id, broken, e)
     pickle.loads(pickle.dumps(core)).__setstate__(state)
+
+
+ODD_VALUES = [*BAD_ACTIONS, np.inf, np.array([np.inf] * 4), [None] * 4, True]
+GENERIC = [i for i in IDS if hasattr(fastgym.make(i).unwrapped._core, "batch")]
+
+
+@pytest.mark.parametrize("env_id", GENERIC)
+def test_the_generic_cores_refuse_odd_values_and_dict_pickles_without_panics(env_id):
+    core = fastgym.make(env_id).unwrapped._core
+    names = [(core.set_param, n) for n in core.param_names] + [(core.set, n) for n in core.state_fields]
+    for when in ("before reset", "after reset"):
+        for setter, name in names:
+            for v in ODD_VALUES:
+                try:
+                    setter(name, v)
+                except BaseException as e:  # noqa: BLE001
+                    assert not _is_panic(e) and isinstance(e, Exception), (env_id, when, name, v, e)
+        for options in (None, (1.0,), ("a", "b"), (np.nan, 1.0), 3, [1.0, 2.0, 3.0]):
+            try:
+                core.reset(options)
+            except BaseException as e:  # noqa: BLE001
+                assert not _is_panic(e) and isinstance(e, Exception), (env_id, when, options, e)
+        core.seed(b"\x00")
+        core.reset()
+    state = core.__getstate__()
+    for part, broken in [("params", None), ("params", {}), ("state", 3), ("state", {}), ("rng", "x"), ("version", "1")]:
+        d = dict(state, **{part: broken})
+        with pytest.raises(Exception) as info:  # noqa: PT011 - which kind is the point
+            type(core)().__setstate__(d)
+        assert not _is_panic(info.value), (env_id, part, broken)

@@ -75,11 +75,35 @@ def _runtime_classes() -> list[str]:
     return sorted(n for n in dir(core) if _public(n) and isinstance(getattr(core, n), type))
 
 
+def _all_members(cls: ast.ClassDef, names: dict[str, ast.stmt]) -> set[str]:
+    """The members of a stub class with those of the stub classes it derives from (the
+    stub-only bases, such as `_Seeded`, that say once what many classes have)."""
+    members = _class_members(cls)
+    for base in cls.bases:
+        node = names.get(base.id) if isinstance(base, ast.Name) else None
+        if isinstance(node, ast.ClassDef):
+            members |= _all_members(node, names)
+    return members
+
+
+def test_the_seeding_methods_are_declared_once():
+    # Every env core has the same seeding methods: the stub says so in one base class.
+    tree = _stub_tree()
+    holders = [n.name for n in tree.body if isinstance(n, ast.ClassDef) and "link_generator" in _class_members(n)]
+    assert holders == ["_Seeded"]
+    names = _top_level_names(tree)
+    for name in _runtime_classes():
+        if "link_generator" in vars(getattr(core, name)):
+            node = names[name]
+            assert isinstance(node, ast.ClassDef) and "link_generator" in _all_members(node, names), name
+
+
 @pytest.mark.parametrize("name", _runtime_classes())
 def test_class_members_match_runtime(name):
-    node = _top_level_names(_stub_tree()).get(name)
+    names = _top_level_names(_stub_tree())
+    node = names.get(name)
     assert isinstance(node, ast.ClassDef), f"{name} is not a class in the stub"
-    members = _class_members(node)
+    members = _all_members(node, names)
     runtime_dict = vars(getattr(core, name))
     stub_public = {m for m in members if _public(m)}
     runtime_public = {m for m in runtime_dict if _public(m)}

@@ -799,6 +799,13 @@ def test_odd_inputs_raise_ordinary_exceptions(env_id, mode):
         lambda: core.import_([fastgym.make("Taxi-v4").unwrapped._core] * 3, [True] * 3, [0] * 3),
         lambda: core.reset(None, (np.inf, 1.0), None),
         lambda: core.reset(None, None, (99, 99, True)),
+        # The generic batches' own.
+        lambda: core.frames(),
+        lambda: core.infos(True),
+        lambda: core.check_reset((np.nan, 1.0)),
+        lambda: core.reset(None, (1.0, "a")),
+        lambda: core.reset(None, [1.0, 2.0, 3.0]),
+        lambda: core.import_([fastgym.make("CartPole-v1").unwrapped._core] * 3, [True] * 3, [0] * 3),
     ]
     for when in ("before reset", "after reset"):
         for a in BAD_BATCH_ACTIONS:

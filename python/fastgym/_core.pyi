@@ -1,10 +1,11 @@
 """Type stubs for `fastgym._core`, the pyo3 extension (crates/fastgym-py)."""
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any, ClassVar, Literal, final
+from typing import Any, ClassVar, Literal, final, type_check_only
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import Self
 
 __all__ = [
     "__version__",
@@ -29,6 +30,7 @@ __all__ = [
     "tabular_never_ending_states",
     "render_blackjack",
     "CartPoleCore",
+    "CartPoleBatch",
     "render_cartpole",
     "MountainCarCore",
     "ContinuousMountainCarCore",
@@ -59,6 +61,7 @@ _Frame = NDArray[np.uint8]
 _Info = dict[str, Any]
 _TransitionModel = dict[int, dict[int, list[tuple[float, int, float, bool]]]]
 """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
+_Mode = Literal["next_step", "same_step", "disabled"]
 _TabularOutput = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int, int, bool, float]
 _EnvCore = (
     BlackjackCore
@@ -72,6 +75,26 @@ _EnvCore = (
     | CliffWalkingCore
     | TaxiCore
 )
+
+@type_check_only
+class _Seeded:
+    """Seeding and the link with `np_random`, which every env core has (`slot.rs`)."""
+
+    @property
+    def seeded(self) -> bool:
+        """Whether the generator has been seeded (by a seed or by OS entropy)."""
+    def seed(self, seed: bytes) -> None:
+        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
+    def seed_from_entropy(self) -> int:
+        """Seeds from OS entropy and returns it."""
+    def rng_state(self) -> _RngState | None:
+        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
+    def set_rng_state(self, state: _RngState) -> None: ...
+    def link_generator(self, generator: np.random.Generator) -> None:
+        """Links a NumPy Generator as `np_random`, giving it the core's state."""
+    def adopt_generator(self, generator: np.random.Generator) -> None:
+        """Adopts a NumPy Generator as `np_random`, taking its state."""
+    def linked_generator(self) -> np.random.Generator | None: ...
 
 # --- rng.rs ---------------------------------------------------------------------------
 
@@ -97,7 +120,7 @@ def os_entropy() -> int:
 _BlackjackObs = tuple[int, int, int]
 
 @final
-class BlackjackCore:
+class BlackjackCore(_Seeded):
     def __new__(cls, natural: bool = False, sab: bool = False) -> BlackjackCore: ...
     @property
     def natural(self) -> bool: ...
@@ -105,21 +128,6 @@ class BlackjackCore:
     def sab(self) -> bool: ...
     @property
     def done(self) -> bool: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getnewargs__(self) -> tuple[bool, bool]: ...
     def __getstate__(self) -> tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None]: ...
     def __setstate__(
@@ -139,7 +147,7 @@ class BlackjackCore:
 # --- infinite_variance.rs -------------------------------------------------------------
 
 @final
-class InfiniteVarianceCore:
+class InfiniteVarianceCore(_Seeded):
     """Sutton & Barto's one-state MDP of Example 5.5 (infinite-variance ordinary importance sampling)."""
 
     start_state: ClassVar[int]
@@ -147,21 +155,6 @@ class InfiniteVarianceCore:
     def __new__(cls) -> InfiniteVarianceCore: ...
     @property
     def done(self) -> bool: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getstate__(self) -> tuple[int | None, bool, _RngState | None]: ...
     def __setstate__(self, saved: tuple[int | None, bool, _RngState | None], /) -> None: ...
     def reset(self) -> int:
@@ -394,60 +387,79 @@ def render_blackjack(player_sum: int, dealer_value: int, usable_ace: bool, deale
 
 # --- cartpole.rs ----------------------------------------------------------------------
 
-@final
-class CartPoleCore:
-    def __new__(cls, sutton_barto_reward: bool = False) -> CartPoleCore: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
-    def __getnewargs__(self) -> tuple[bool]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None]: ...
-    def __setstate__(
-        self, saved: tuple[bool, tuple[list[float], bool], tuple[list[float], int | None] | None, _RngState | None], /
-    ) -> None: ...
-    def param(self, name: str) -> float:
-        """The parameter called `name` (one of Gymnasium's attribute names, e.g. "gravity")."""
-    def set_param(self, name: str, value: float) -> None:
-        """Sets a parameter. Derived ones are not recomputed, as in Gymnasium."""
-    def reset(self, low: float = ..., high: float = 0.05) -> NDArray[np.float32]:
-        """Starts an episode with each state variable uniform in `[low, high)`; returns the observation."""
-    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 right)."""
-    def obs(self) -> NDArray[np.float32] | None:
+@type_check_only
+class _GenericCore(_Seeded):
+    """What every env core on the generic bindings (`env.rs`) has."""
+
+    state_fields: ClassVar[list[str]]
+    param_names: ClassVar[list[str]]
+    info_fields: ClassVar[list[str]]
+    def __new__(cls, *args: Any, **params: Any) -> Self: ...
+    def __getnewargs__(self) -> tuple[()]: ...
+    def __getstate__(self) -> dict[str, Any]: ...
+    def __setstate__(self, state: dict[str, Any], /) -> None: ...
+    def param(self, name: str) -> Any:
+        """The parameter `name` (one of Gymnasium's attribute names)."""
+    def set_param(self, name: str, value: Any) -> None:
+        """Sets the parameter `name`; derived ones are not recomputed, as in Gymnasium."""
+    def params(self) -> dict[str, Any]:
+        """Every parameter by name."""
+    def get(self, name: str) -> Any:
+        """The state field `name` (None before the first reset)."""
+    def set(self, name: str, value: Any) -> None:
+        """Sets the state field `name`."""
+    def reset(self, options: Any = None) -> tuple[Any, dict[str, Any]]:
+        """Starts an episode (`options` None: the defaults); returns `(obs, info)`."""
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        """`(obs, reward, terminated, truncated, info)` after `action`."""
+    def obs(self) -> Any:
         """The current observation, or None before the first reset."""
     def render(self) -> _Frame | None:
         """The `rgb_array` frame of the current state (None before the first reset)."""
+
+@type_check_only
+class _GenericBatch:
+    """What every batch on the generic bindings (`env.rs`) has."""
+
+    info_fields: ClassVar[list[str]]
     @property
-    def state(self) -> list[float] | None:
-        """`(x, x_dot, theta, theta_dot)` in float64, or None before the first reset."""
-    @state.setter
-    def state(self, physics: Sequence[float], /) -> None: ...
+    def num_envs(self) -> int: ...
+    def seed(self, seeds: Sequence[bytes | None], mask: Sequence[bool] | None = None) -> list[int | None]:
+        """Seeds the sub-envs where `mask` is true (None: keep, or seed from OS entropy)."""
+    def check_reset(self, options: Any = None) -> None:
+        """Checks the options of an explicit reset as `reset` would, changing nothing."""
+    def reset(self, mask: Sequence[bool] | None = None, options: Any = None) -> Any:
+        """Resets the sub-envs where `mask` is true (all if None); returns the observations."""
+    def step(self, actions: Any) -> tuple[Any, NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]]:
+        """Steps every sub-env; returns `(obs, rewards, terminated, truncated)`."""
+    def final_obs(self) -> Any:
+        """The final observations of the last step (SameStep; rows where an episode ended)."""
+    def info_from_reset(self) -> NDArray[np.bool_]:
+        """Whether each sub-env's info came from a reset rather than a step."""
+    def ended(self) -> NDArray[np.bool_]:
+        """Whether each sub-env ended on its last step."""
+    def infos(self, final_: bool = False) -> dict[str, list[Any]]:
+        """Each info field's values, one per sub-env, by name (`final_`: the final infos)."""
+    def rng_state(self, i: int) -> _RngState | None:
+        """The generator state of sub-env `i`."""
     @property
-    def steps_beyond_terminated(self) -> int | None:
-        """Steps taken since the episode terminated (0 on the terminating step), or None."""
-    @steps_beyond_terminated.setter
-    def steps_beyond_terminated(self, value: int | None, /) -> None: ...
-    @property
-    def sutton_barto_reward(self) -> bool: ...
-    @property
-    def semi_implicit(self) -> bool:
-        """Whether positions move with the new velocities (any `kinematics_integrator` but "euler")."""
-    @semi_implicit.setter
-    def semi_implicit(self, value: bool, /) -> None: ...
+    def num_groups(self) -> int:
+        """How many distinct sets of parameters the sub-envs have."""
+    def frames(self) -> list[_Frame | None]:
+        """The `rgb_array` frame of every sub-env (None before its first reset)."""
+    def export(self, cores: Sequence[Any]) -> list[tuple[bool, int]]:
+        """Puts each sub-env into the single env core `cores[i]`; returns `(started, elapsed)`."""
+    def import_(self, cores: Sequence[Any], started: Sequence[bool], elapsed: Sequence[int]) -> None:
+        """Takes each sub-env back from `cores[i]` (see `export`)."""
+
+# --- the envs on the generic bindings (registry.rs): one pair of classes each -------------
+
+@final
+class CartPoleCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CartPoleBatch: ...
+
+@final
+class CartPoleBatch(_GenericBatch): ...
 
 def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
     """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
@@ -458,23 +470,8 @@ def render_mountain_car(position: float, goal_position: float = ...) -> _Frame:
     """MountainCar-v0's ``rgb_array`` picture of the car at ``position``."""
 
 @final
-class MountainCarCore:
+class MountainCarCore(_Seeded):
     def __new__(cls, goal_velocity: float = 0.0) -> MountainCarCore: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getnewargs__(self) -> tuple[float]: ...
     def __getstate__(
         self,
@@ -510,23 +507,8 @@ class MountainCarCore:
     def goal_velocity(self, value: float, /) -> None: ...
 
 @final
-class ContinuousMountainCarCore:
+class ContinuousMountainCarCore(_Seeded):
     def __new__(cls, goal_velocity: float | np.number[Any] | None = None) -> ContinuousMountainCarCore: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getnewargs__(self) -> tuple[float | None]: ...
     def __getstate__(
         self,
@@ -571,7 +553,7 @@ class ContinuousMountainCarCore:
 # --- acrobot.rs -----------------------------------------------------------------------
 
 @final
-class AcrobotCore:
+class AcrobotCore(_Seeded):
     def __new__(cls) -> AcrobotCore: ...
     def __getnewargs__(self) -> tuple[()]: ...
     def __getstate__(
@@ -616,21 +598,6 @@ class AcrobotCore:
         """Whether the free end is above the target line now."""
     def render(self, screen_dim: int = ...) -> _Frame | None:
         """The picture of the current state (see `render_acrobot`), or None before a reset."""
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
 
 def render_acrobot(
     theta1: float,
@@ -644,7 +611,7 @@ def render_acrobot(
 # --- pendulum.rs ----------------------------------------------------------------------
 
 @final
-class PendulumCore:
+class PendulumCore(_Seeded):
     def __new__(cls) -> PendulumCore: ...
     def __getnewargs__(self) -> tuple[()]: ...
     def __getstate__(
@@ -685,21 +652,6 @@ class PendulumCore:
         """Sets `last_u` (None after a reset; `float32` as for a float32 action)."""
     def render(self, screen_dim: int = ...) -> _Frame | None:
         """The picture of the current state (see `render_pendulum`), or None before a reset."""
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
 
 def render_pendulum(theta: float, last_u: float | None = None, screen_dim: int = ...) -> _Frame:
     """Pendulum-v1's ``rgb_array`` picture of the pendulum at angle ``theta`` (0 upright)."""
@@ -713,7 +665,7 @@ def frozen_lake_random_map(size: int, p: float, seed: bytes | None = None) -> li
     """Gymnasium's ``generate_random_map(size, p, seed)``: the same map for the same seed."""
 
 @final
-class FrozenLakeCore:
+class FrozenLakeCore(_Seeded):
     def __new__(
         cls, desc: Sequence[str], is_slippery: bool, success_rate: float, reward_schedule: Sequence[Any]
     ) -> FrozenLakeCore:
@@ -751,42 +703,12 @@ class FrozenLakeCore:
     def nrow(self) -> int: ...
     @property
     def ncol(self) -> int: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
 
 # --- cliff_walking.rs -----------------------------------------------------------------
 
 @final
-class CliffWalkingCore:
+class CliffWalkingCore(_Seeded):
     def __new__(cls, is_slippery: bool = False) -> CliffWalkingCore: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getnewargs__(self) -> tuple[bool]: ...
     def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
     def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
@@ -816,7 +738,7 @@ class CliffWalkingCore:
 # --- taxi.rs --------------------------------------------------------------------------
 
 @final
-class TaxiCore:
+class TaxiCore(_Seeded):
     def __new__(
         cls,
         is_rainy: bool = False,
@@ -824,21 +746,6 @@ class TaxiCore:
         rainy_probability: float = 0.8,
         fickle_probability: float = 0.3,
     ) -> TaxiCore: ...
-    @property
-    def seeded(self) -> bool:
-        """Whether the generator has been seeded (by a seed or by OS entropy)."""
-    def seed(self, seed: bytes) -> None:
-        """Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes."""
-    def seed_from_entropy(self) -> int:
-        """Seeds from OS entropy and returns it."""
-    def rng_state(self) -> _RngState | None:
-        """The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded."""
-    def set_rng_state(self, state: _RngState) -> None: ...
-    def link_generator(self, generator: np.random.Generator) -> None:
-        """Links a NumPy Generator as `np_random`, giving it the core's state."""
-    def adopt_generator(self, generator: np.random.Generator) -> None:
-        """Adopts a NumPy Generator as `np_random`, taking its state."""
-    def linked_generator(self) -> np.random.Generator | None: ...
     def __getnewargs__(self) -> tuple[bool, bool, float, float]: ...
     def __getstate__(
         self,
@@ -1002,8 +909,6 @@ class VecCore:
         """Taxi's `action_mask` of each sub-env's info, `(n, 6)` int8."""
     def rng_state(self, i: int) -> _RngState | None:
         """The generator state of sub-env `i`, as `CoreEnv.rng_state` gives it."""
-    def cartpole_frames(self) -> list[NDArray[np.uint8] | None]:
-        """CartPole's `rgb_array` frame of every sub-env, with its own parameters (None before reset)."""
     def export(self, cores: Sequence[_EnvCore]) -> list[tuple[bool, int]]:
         """Puts each sub-env `i` into the single env core `cores[i]`; returns `(started, elapsed steps)`."""
     def import_(self, cores: Sequence[_EnvCore], started: Sequence[bool], elapsed: Sequence[int]) -> None:

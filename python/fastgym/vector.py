@@ -12,7 +12,8 @@ are ``SyncVectorEnv``'s; so are ``call``, ``get_attr`` and ``set_attr`` (see
 Envs with a batch in the core: CartPole-v0/v1, MountainCar-v0, MountainCarContinuous-v0,
 Acrobot-v1, Pendulum-v1, FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1,
 CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, with render modes ``rgb_array`` and ``ansi``
-(CartPole's frames are drawn in the core; the others' by the sub-envs as single envs). Any
+(the frames of the envs on the generic core classes are drawn by their batch in the core;
+the others' by the sub-envs as single envs). Any
 other env, and ``render_mode="human"``, is vectorized with Gymnasium's own ``SyncVectorEnv``
 over fastgym's single envs.
 """
@@ -44,9 +45,9 @@ _MODE_NAMES: dict[AutoresetMode, Literal["next_step", "same_step", "disabled"]] 
     AutoresetMode.SAME_STEP: "same_step",
     AutoresetMode.DISABLED: "disabled",
 }
-#: The cores whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
+#: The envs not yet on the generic core classes, whose batch is ``_core.VecCore``: the cores
+#: whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
 _BOUNDED = {
-    "CartPoleCore": (-0.05, 0.05),
     "MountainCarCore": (-0.6, -0.4),
     "ContinuousMountainCarCore": (-0.6, -0.4),
     "AcrobotCore": (-0.1, 0.1),
@@ -60,11 +61,17 @@ def _mode(value: Any) -> AutoresetMode:
     return value if isinstance(value, AutoresetMode) else AutoresetMode(value)
 
 
+def _generic(core: Any) -> bool:
+    """Whether ``core`` is one of the generic core classes, which make their own batch."""
+    return hasattr(core, "batch")
+
+
 def _core_batchable(env: gymnasium.Env) -> bool:
     """Whether the core has a batch for this (single) env as made."""
     base = env.unwrapped
-    name = type(getattr(base, "_core", None)).__name__
-    if name not in _BATCHED:
+    core = getattr(base, "_core", None)
+    name = type(core).__name__
+    if not _generic(core) and name not in _BATCHED:
         return False
     if env.render_mode not in (None, "rgb_array", "ansi"):
         return False  # a window per sub-env: Gymnasium's SyncVectorEnv over fastgym's envs
@@ -125,8 +132,10 @@ class FastVectorEnv(VectorEnv):
       is a ``Generator`` in the sub-env's state at the time: drawing from it later does
       not change the sub-env.
     - **Parameters per sub-env**: ``set_attr("gravity", [9.8, 1.6, ...])`` gives each
-      sub-env its own value. Sub-envs with equal parameters are stepped as one batch in the
-      core, so the cost is one batch per distinct set of parameters (``_core.num_groups``).
+      sub-env its own value. The parameters are a column of the core's batch, like the
+      states: while all sub-envs share them, blocks of sub-envs are stepped side by side;
+      otherwise each sub-env is stepped with its own (``_core.num_groups`` counts the
+      distinct sets).
     """
 
     def __init__(
@@ -169,7 +178,13 @@ class FastVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._limit = self._template.spec.max_episode_steps if self._template.spec else None
-        self._core: Any = _core.VecCore(base._core, num_envs, _MODE_NAMES[self.autoreset_mode], self._limit)
+        mode = _MODE_NAMES[self.autoreset_mode]
+        self._generic: bool = _generic(base._core)
+        self._core: Any = (
+            base._core.batch(num_envs, mode, self._limit)
+            if self._generic
+            else _core.VecCore(base._core, num_envs, mode, self._limit)
+        )
         self._np_random_seeds: list[int | None] = [None] * num_envs
         self._reset_once: bool = False
         self._singles: list[gymnasium.Env] | None = None
@@ -222,8 +237,12 @@ class FastVectorEnv(VectorEnv):
                 raise ValueError(
                     f"`options['reset_mask']` must contain a boolean array with at least one True value, got reset_mask={mask}"
                 )
-        bounds, start = self._reset_options(options)
-        self._core.check_reset(bounds, start)  # refuses before any sub-env is seeded
+        if self._generic:
+            core_options = _base(self._template)._core_options(options) if options else None
+            self._core.check_reset(core_options)  # refuses before any sub-env is seeded
+        else:
+            bounds, start = self._reset_options(options)
+            self._core.check_reset(bounds, start)
         byte_seeds = [None if s is None else seed_bytes(s) for s in seeds]
         mask_list = None if mask is None else [bool(m) for m in mask]
         entropy = self._core.seed(byte_seeds, mask_list)
@@ -234,7 +253,10 @@ class FastVectorEnv(VectorEnv):
                 self._np_random_seeds[i] = seeds[i]
             elif entropy[i] is not None:
                 self._np_random_seeds[i] = entropy[i]
-        obs = self._core.reset(mask_list, bounds, start)
+        if self._generic:
+            obs = self._core.reset(mask_list, core_options)
+        else:
+            obs = self._core.reset(mask_list, bounds, start)
         self._reset_once = True
         sel = np.ones(n, dtype=np.bool_) if mask is None else mask.copy()
         infos = self._infos(sel, np.ones(n, dtype=np.bool_), final=False)
@@ -278,7 +300,7 @@ class FastVectorEnv(VectorEnv):
             raise gymnasium.error.ResetNeeded("Cannot call `env.step()` before calling `env.reset()`")
         obs, rewards, terminated, truncated = self._core.step(actions)
         n = self.num_envs
-        if self._kind in _NO_INFO:
+        if self._no_info():
             infos: dict[str, Any] = {}
         else:
             infos = self._infos(np.ones(n, dtype=np.bool_), self._core.info_from_reset(), final=False)
@@ -291,7 +313,7 @@ class FastVectorEnv(VectorEnv):
     def _infos(self, sel: np.ndarray, from_reset: np.ndarray, final: bool) -> dict[str, Any]:
         """The infos ``SyncVectorEnv._add_info`` gathers from the sub-envs in ``sel``."""
         kind = self._kind
-        if kind in _NO_INFO or not sel.any():
+        if self._no_info() or not sel.any():
             return {}
         prob = self._core.info_prob(final)
         if kind in ("FrozenLakeCore", "CliffWalkingCore"):
@@ -309,6 +331,12 @@ class FastVectorEnv(VectorEnv):
             prob = np.where(present, prob, 0.0)
             masks = np.where(present[:, None], masks, np.int8(0))
         return {"prob": prob, "_prob": present.copy(), "action_mask": masks, "_action_mask": present.copy()}
+
+    def _no_info(self) -> bool:
+        """Whether the env's infos are empty dicts."""
+        if self._generic:
+            return not self._core.info_fields
+        return self._kind in _NO_INFO
 
     def _final_infos(self, infos: dict[str, Any], ended: np.ndarray) -> dict[str, Any]:
         final = self._core.final_obs()
@@ -374,8 +402,8 @@ class FastVectorEnv(VectorEnv):
         if self.render_mode is None:
             frame = self._template.render()  # Gymnasium's warning, once
             return tuple(frame for _ in range(self.num_envs))
-        if self._kind == "CartPoleCore" and self.render_mode == "rgb_array":
-            return tuple(self._core.cartpole_frames())  # drawn in the core, without single envs
+        if self._generic and self.render_mode == "rgb_array":
+            return tuple(self._core.frames())  # drawn in the core, without single envs
         return self.call("render")
 
     def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:

@@ -4,7 +4,7 @@
 //! at a time) for the hardware estimate.
 //! `cargo run --release -p fastgym-core --example vector_speed [repeats] [sizes, e.g. 1,1024]`
 
-use fastgym_core::envs::cartpole::{CartPole, State};
+use fastgym_core::envs::cartpole::{CartPole, CartPoleEnv, State};
 use fastgym_core::rng::Generator;
 use fastgym_core::vector::{AutoresetMode, Batch};
 use std::hint::black_box;
@@ -17,7 +17,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// The median ns per sub-env step of a CartPole batch of `n`, over `repeats` runs.
 fn batch_ns(n: usize, repeats: usize) -> f64 {
-    let mut b = Batch::new(CartPole::default(), n, AutoresetMode::NextStep, Some(500));
+    let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), n, AutoresetMode::NextStep, Some(500));
     for (i, r) in b.rngs.iter_mut().enumerate() {
         *r = Some(Generator::from_seed(i as u128));
     }

@@ -1,7 +1,7 @@
 //! Reading actions the way Gymnasium's spaces accept them, with clear errors otherwise.
 
 use crate::errors::InvalidAction;
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyInt, PyType};
@@ -64,6 +64,114 @@ pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
             n - 1
         ))),
     }
+}
+
+/// An action for `Discrete(n)` as [`discrete`] reads it, and, for a NumPy unsigned integer,
+/// its byte size (arithmetic on those wraps round in NumPy; signed integers and Python ints
+/// behave as plain integers). With `strict` (an env that asserts
+/// `action_space.contains(action)`), a NumPy uint64 is refused as Gymnasium refuses it: it
+/// cannot be cast safely to the space's int64.
+#[inline(always)]
+pub fn discrete_unsigned(obj: &Bound<'_, PyAny>, n: usize, strict: bool) -> PyResult<(usize, Option<u8>)> {
+    let a = discrete(obj, n)?;
+    if obj.is_instance_of::<PyInt>() {
+        return Ok((a, None));
+    }
+    match numpy_unsigned_itemsize(obj)? {
+        Some(8) if strict => Err(InvalidAction::new_err(format!(
+            "invalid action {}: uint64 cannot be cast safely to the int64 of Discrete({n}); use a signed integer",
+            obj.repr()?
+        ))),
+        Some(itemsize) => Ok((a, Some(itemsize as u8))),
+        None => Ok((a, None)),
+    }
+}
+
+/// A batch's discrete actions, and for an unsigned array its item size and the array.
+pub type DiscreteRows<'py> = (Vec<u8>, Option<(usize, Bound<'py, PyAny>)>);
+
+/// The actions of a batch of `n` sub-envs of `Discrete(k)`: `n` integers in `0..k`, the
+/// first bad sub-env named. For an unsigned array, also its item size and the array
+/// (`strict`: a uint64 array is refused, as [`discrete_unsigned`] refuses one action).
+pub fn discrete_batch<'py>(
+    actions: &Bound<'py, PyAny>,
+    n: usize,
+    k: usize,
+    strict: bool,
+) -> PyResult<DiscreteRows<'py>> {
+    let py = actions.py();
+    // The usual case, a contiguous int64 array: checked and narrowed in one pass.
+    if let Ok(a) = actions.cast::<PyArray1<i64>>() {
+        if let Ok(r) = a.try_readonly() {
+            if let Ok(values) = r.as_slice() {
+                if values.len() == n && values.iter().all(|&v| (0..k as i64).contains(&v)) {
+                    return Ok((values.iter().map(|&v| v as u8).collect(), None));
+                }
+            }
+        }
+    }
+    let mut unsigned = None;
+    let values: Vec<i64> = if let Ok(a) = actions.extract::<PyReadonlyArray1<i64>>() {
+        a.as_slice().map(|s| s.to_vec()).unwrap_or_else(|_| a.as_array().to_vec())
+    } else {
+        let np = py.import("numpy")?;
+        let a = np.call_method1("asarray", (actions,))?;
+        let dtype = a.getattr("dtype")?;
+        let kind: String = dtype.getattr("kind")?.extract()?;
+        if kind != "i" && kind != "u" && kind != "b" {
+            return Err(InvalidAction::new_err(format!(
+                "invalid actions: dtype {} but the action space is MultiDiscrete({k} x {n}); expected an integer array of shape ({n},)",
+                dtype.str()?
+            )));
+        }
+        let shape: Vec<usize> = a.getattr("shape")?.extract()?;
+        if shape != [n] {
+            return Err(InvalidAction::new_err(format!(
+                "invalid actions: shape {shape:?} but the batch has {n} sub-envs; expected an integer array of shape ({n},)"
+            )));
+        }
+        if kind == "b" && actions.is_instance(&np.getattr("ndarray")?)? {
+            // The sync env passes each sub-env an np.bool_, which no Discrete contains (a
+            // list of Python bools, on the other hand, passes ints).
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {} for sub-env 0: expected an integer in Discrete({k}), one of 0..{}; \
+                 a bool array is not an integer array",
+                a.get_item(0)?.repr()?,
+                k - 1
+            )));
+        }
+        if kind == "u" {
+            let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+            if itemsize == 8 && strict {
+                // As the single envs (and Gymnasium's `Discrete.contains`) refuse it.
+                return Err(InvalidAction::new_err(format!(
+                    "invalid action for sub-env 0: uint64 cannot be cast safely to the int64 of Discrete({k}); use a signed integer"
+                )));
+            }
+            let u: Vec<u64> = a.call_method0("tolist")?.extract()?;
+            unsigned = Some((itemsize, a));
+            u.into_iter().map(|v| i64::try_from(v).unwrap_or(i64::MAX)).collect()
+        } else {
+            a.call_method1("astype", ("int64",))?.call_method0("tolist")?.extract()?
+        }
+    };
+    if values.len() != n {
+        return Err(InvalidAction::new_err(format!(
+            "invalid actions: shape ({},) but the batch has {n} sub-envs; expected an integer array of shape ({n},)",
+            values.len()
+        )));
+    }
+    let mut out = Vec::with_capacity(n);
+    for (i, &v) in values.iter().enumerate() {
+        if v < 0 || v as u64 >= k as u64 {
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{}",
+                k - 1
+            )));
+        }
+        out.push(v as u8);
+    }
+    Ok((out, unsigned))
 }
 
 /// The precision NumPy would compute a continuous action in: Gymnasium's envs do their

@@ -6,9 +6,9 @@ use pyo3::prelude::*;
 mod acrobot;
 mod action;
 mod blackjack;
-mod cartpole;
 mod cliff_walking;
 mod dp;
+mod env;
 mod errors;
 mod frozen_lake;
 mod fused;
@@ -16,12 +16,19 @@ mod infinite_variance;
 mod mc;
 mod mountain_car;
 mod pendulum;
+mod registry;
 mod render;
 mod rng;
 mod slot;
 mod taxi;
 mod td;
+mod value;
 mod vector;
+
+/// The names `fused.rs` steps the cores by (until it takes them from the registry).
+mod cartpole {
+    pub use crate::registry::CartPoleCore as PyCartPole;
+}
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -33,7 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fused::register(m)?;
     dp::register(m)?;
     render::register(m)?;
-    cartpole::register(m)?;
+    registry::register(m)?;
     mountain_car::register(m)?;
     acrobot::register(m)?;
     pendulum::register(m)?;

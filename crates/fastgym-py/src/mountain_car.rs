@@ -3,8 +3,10 @@
 //! `...continuous_mountain_car.Continuous_MountainCarEnv`, and `render_mountain_car`, the
 //! picture both draw.
 
+use crate::action::discrete_unsigned;
 use crate::action::{self, BoxDtype};
-use crate::cartpole::{bounds_error, discrete_action, frame_array};
+use crate::env::frame_array;
+use crate::errors::to_py as core_error;
 use crate::errors::{InvalidAction, ResetNeeded};
 use crate::rng::{from_state, to_state, RngState};
 use crate::slot::RngSlot;
@@ -141,7 +143,7 @@ impl PyMountainCar {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(bounds_error)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(core_error)?;
         self.state = Some(s);
         self.from_step = false;
         Ok(PyArray1::from_slice(py, &s.obs()))
@@ -149,11 +151,11 @@ impl PyMountainCar {
 
     /// `(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 none, 2 right).
     pub(crate) fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
-        let (a, dtype) = discrete_action(action, N_ACTIONS)?;
+        let (a, unsigned) = discrete_unsigned(action, N_ACTIONS, true)?;
         let s = self.state.ok_or_else(no_episode)?;
-        let t = match dtype {
-            Some(('u', _)) => self.env.step_push(&s, unsigned_push(action)?),
-            _ => self.env.step(&s, a),
+        let t = match unsigned {
+            Some(_) => self.env.step_push(&s, unsigned_push(action)?),
+            None => self.env.step(&s, a),
         };
         self.state = Some(t.state);
         self.from_step = true;
@@ -414,7 +416,7 @@ impl PyContinuousMountainCar {
         if self.slot.rng.is_none() {
             self.slot.seed_from_entropy()?;
         }
-        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(bounds_error)?;
+        let s = self.slot.draw(py, |rng| self.env.reset(rng, low, high))?.map_err(core_error)?;
         self.state = Some(s);
         Ok(PyArray1::from_slice(py, &s.obs()))
     }

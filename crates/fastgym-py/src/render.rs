@@ -1,5 +1,6 @@
 //! Pictures as NumPy arrays: `(height, width, 3)` uint8, as Gymnasium's `rgb_array` renders.
 
+use fastgym_core::render::cartpole::cartpole_frame;
 use fastgym_core::render::{blackjack_frame_for_card, Canvas, Card};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
@@ -8,6 +9,7 @@ use pyo3::prelude::*;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(render_blackjack, m)?)?;
+    m.add_function(wrap_pyfunction!(render_cartpole, m)?)?;
     Ok(())
 }
 
@@ -37,5 +39,22 @@ fn render_blackjack<'py>(
 ) -> PyResult<Bound<'py, PyArray3<u8>>> {
     let card = Card::parse(dealer_card).map_err(|e| PyValueError::new_err(format!("dealer_card: {e}")))?;
     let canvas = py.detach(|| blackjack_frame_for_card(player_sum, dealer_value, usable_ace, card));
+    to_array(py, canvas)
+}
+
+/// CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``
+/// (radians), with Gymnasium's ``x_threshold`` (half the width shown, in metres) and
+/// ``length`` (half the pole's length). Returns a ``numpy.uint8`` array of shape
+/// ``(400, 600, 3)``.
+#[pyfunction]
+#[pyo3(signature = (x, theta, x_threshold=2.4, length=0.5))]
+fn render_cartpole<'py>(
+    py: Python<'py>,
+    x: f64,
+    theta: f64,
+    x_threshold: f64,
+    length: f64,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let canvas = py.detach(|| cartpole_frame(x, theta, x_threshold, length));
     to_array(py, canvas)
 }

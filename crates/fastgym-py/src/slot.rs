@@ -98,55 +98,61 @@ impl RngSlot {
     }
 }
 
-/// The Python methods every env core shares, for a pyclass with an `RngSlot` field `slot`:
-/// seeding, the generator's state, and linking it with `env.np_random`.
+/// The Python methods every env core shares, for a pyclass with an `RngSlot` field `slot`
+/// (or `$inner.slot`): seeding, the generator's state, and linking it with `env.np_random`.
 #[macro_export]
 macro_rules! rng_slot_methods {
     ($ty:ty) => {
+        $crate::rng_slot_methods!(@impl $ty, self => self);
+    };
+    ($ty:ty, $inner:tt) => {
+        $crate::rng_slot_methods!(@impl $ty, self => self.$inner);
+    };
+    (@impl $ty:ty, $self:ident => $owner:expr) => {
         #[pyo3::pymethods]
         impl $ty {
             /// Whether the generator has been seeded (by a seed or by OS entropy).
             #[getter]
-            fn seeded(&self) -> bool {
-                self.slot.rng.is_some()
+            fn seeded(&$self) -> bool {
+                $owner.slot.rng.is_some()
             }
 
             /// Seeds with `SeedSequence(seed)`, the seed given as little-endian bytes.
-            fn seed(&mut self, seed: &[u8]) {
-                self.slot.seed(seed);
+            fn seed(&mut $self, seed: &[u8]) {
+                $owner.slot.seed(seed);
             }
 
             /// Seeds from OS entropy and returns it.
-            fn seed_from_entropy(&mut self) -> pyo3::PyResult<u128> {
-                self.slot.seed_from_entropy()
+            fn seed_from_entropy(&mut $self) -> pyo3::PyResult<u128> {
+                $owner.slot.seed_from_entropy()
             }
 
             /// The generator state `(state, inc, has_uint32, uinteger)`, or None if never seeded.
-            fn rng_state(&mut self, py: pyo3::Python<'_>) -> pyo3::PyResult<Option<$crate::rng::RngState>> {
-                Ok(self.slot.current(py)?.as_ref().map($crate::rng::to_state))
+            fn rng_state(&mut $self, py: pyo3::Python<'_>) -> pyo3::PyResult<Option<$crate::rng::RngState>> {
+                Ok($owner.slot.current(py)?.as_ref().map($crate::rng::to_state))
             }
 
-            fn set_rng_state(&mut self, py: pyo3::Python<'_>, state: $crate::rng::RngState) -> pyo3::PyResult<()> {
-                self.slot.rng = Some($crate::rng::from_state(state));
-                self.slot.after(py)
+            fn set_rng_state(&mut $self, py: pyo3::Python<'_>, state: $crate::rng::RngState) -> pyo3::PyResult<()> {
+                $owner.slot.rng = Some($crate::rng::from_state(state));
+                $owner.slot.after(py)
             }
 
             /// Links a NumPy Generator as `np_random`, giving it the core's state.
             fn link_generator(
-                &mut self,
+                &mut $self,
                 py: pyo3::Python<'_>,
                 generator: pyo3::Bound<'_, pyo3::PyAny>,
             ) -> pyo3::PyResult<()> {
-                self.slot.link_pushing(py, generator)
+                $owner.slot.link_pushing(py, generator)
             }
 
             /// Adopts a NumPy Generator as `np_random`, taking its state.
-            fn adopt_generator(&mut self, generator: pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
-                self.slot.link_pulling(generator)
+            fn adopt_generator(&mut $self, generator: pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
+                $owner.slot.link_pulling(generator)
             }
 
-            fn linked_generator(&self, py: pyo3::Python<'_>) -> Option<pyo3::Py<pyo3::PyAny>> {
-                self.slot.linked_object(py)
+            fn linked_generator(&$self, py: pyo3::Python<'_>) -> Option<pyo3::Py<pyo3::PyAny>> {
+                $owner.slot.linked_object(py)
             }
         }
     };

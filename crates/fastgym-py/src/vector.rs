@@ -1,12 +1,10 @@
-//! `VecCore`: N copies of an env core stepped in one call (`fastgym.vector`'s engine).
+//! `VecCore`: N copies of an env core not yet on the generic bindings (`env.rs`) stepped in
+//! one call (`fastgym.vector`'s engine for them).
 //!
-//! The batch (fastgym-core's `vector::Batch`) owns every buffer; a step copies the caller's
-//! actions in, releases the interpreter lock for the stepping, and hands back copies of the
-//! observation, reward and flag buffers as NumPy arrays.
-//!
-//! The sub-envs are kept in fastgym-core's `vector::Groups` (one batch per distinct set of
-//! parameters), so that sub-envs can have parameters of their own (`set_attr("gravity",
-//! [...])`).
+//! The batch (fastgym-core's `vector::Batch` over `vector::Legacy`) owns every buffer; a
+//! step copies the caller's actions in, releases the interpreter lock for the stepping, and
+//! hands back the observation, reward and flag buffers as NumPy arrays. Each sub-env's
+//! parameters are a row of the batch (`set_attr("gravity", [...])`).
 //!
 //! A sub-env can be moved into a single env core (`CartPoleCore`, ...) and back
 //! (`export`/`import_`), state, generator, parameters and the little the single env keeps
@@ -16,29 +14,28 @@
 use crate::acrobot::PyAcrobot;
 use crate::action::{self, BoxDtype};
 use crate::blackjack::PyBlackjack;
-use crate::cartpole::{bounds_error, frame_array, PyCartPole};
 use crate::cliff_walking::PyCliffWalking;
-use crate::errors::{InvalidAction, ResetNeeded};
+use crate::env::{autoreset_mode, obs_out, run, run_out, seed_rows, ObsLayout, StepArrays};
+use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
 use crate::frozen_lake::PyFrozenLake;
 use crate::mountain_car::{self as mc, PyContinuousMountainCar, PyMountainCar};
 use crate::pendulum::{torque_from, torque_tuple, PyPendulum};
-use crate::rng::{from_state, seed_sequence, to_state, RngState};
+use crate::rng::{from_state, to_state, RngState};
 use crate::taxi::PyTaxi;
 use fastgym_core::envs::continuous_mountain_car::{self as cmc, Num};
 use fastgym_core::envs::pendulum::{self, UniformError};
-use fastgym_core::envs::{acrobot, blackjack, cartpole, cliff_walking, frozen_lake, mountain_car, taxi};
-use fastgym_core::render::cartpole::cartpole_frame;
+use fastgym_core::envs::{acrobot, blackjack, cliff_walking, frozen_lake, mountain_car, taxi, Env};
 use fastgym_core::render::taxi::Heading;
-use fastgym_core::rng::{Generator, SeedSequence};
-use fastgym_core::vector::{
-    AutoresetMode, Batch, BatchError, Groups, Outputs, Row, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO,
-};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArray};
-use pyo3::exceptions::{PyOSError, PyOverflowError, PyRuntimeError, PyTypeError, PyValueError};
+use fastgym_core::rng::Generator;
+use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArray};
+use pyo3::exceptions::{PyOverflowError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use pyo3::BoundObject;
-use std::mem::MaybeUninit;
+
+/// The batch of a legacy env.
+type Rows<E> = Batch<Legacy<E>>;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVecCore>()?;
@@ -75,7 +72,7 @@ impl Default for Extra {
 /// An env whose sub-envs move to and from its single env core through the core's pickled
 /// form (`__getstate__`/`__setstate__`: state, extras and generator at fixed places) and its
 /// public parameter field.
-trait Single: VecEnv + Clone + PartialEq {
+trait Single: VecEnv + Clone + PartialEq + Send + 'static {
     /// The place of the generator state in the pickled form.
     const RNG: usize;
     /// The core's parameters (its env).
@@ -92,7 +89,7 @@ trait Single: VecEnv + Clone + PartialEq {
     fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)>;
     /// The extras of sub-env `j` of `b` as its last step or reset left them, `last_action`
     /// being the action of the batch's last step.
-    fn extra(_b: &Batch<Self>, _j: usize, _last_action: Option<u8>) -> Extra {
+    fn extra(_b: &Rows<Self>, _j: usize, _last_action: Option<u8>) -> Extra {
         Extra::default()
     }
     /// Why the single env refuses to step with these extras, if it does (the batch never
@@ -139,30 +136,14 @@ macro_rules! params_in {
 }
 
 /// Whether sub-env `j`'s last operation was a step (not a reset).
-fn from_step<E: VecEnv>(b: &Batch<E>, j: usize) -> bool {
+fn from_step<E: Env>(b: &Batch<E>, j: usize) -> bool {
     b.slots[j].started && !b.info_from_reset[j]
 }
 
 /// The last action of a toy-text env: the batch's last action if its last operation was
 /// a step, None after a reset.
-fn stepped_action<E: VecEnv>(b: &Batch<E>, j: usize, last_action: Option<u8>) -> Option<u8> {
+fn stepped_action<E: Env>(b: &Batch<E>, j: usize, last_action: Option<u8>) -> Option<u8> {
     last_action.filter(|_| from_step(b, j))
-}
-
-/// CartPole: `(sutton_barto, params, (physics, steps_beyond_terminated), rng)`.
-impl Single for cartpole::CartPole {
-    const RNG: usize = 3;
-    params_in!(PyCartPole, env);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, _: &Extra) -> PyResult<()> {
-        set_item(py, saved, 2, s.map(|s| (s.physics, s.steps_beyond_terminated)))
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<([f64; 4], Option<u64>)> = item(saved, 2)?.extract()?;
-        let state = s.map(|(physics, steps_beyond_terminated)| cartpole::State { physics, steps_beyond_terminated });
-        Ok((state, Extra::default()))
-    }
 }
 
 /// MountainCar: `(goal_velocity, (position, velocity), from_step, rng)`.
@@ -182,7 +163,7 @@ impl Single for mountain_car::MountainCar {
         Ok((state, Extra { flag: from_step, ..Extra::default() }))
     }
 
-    fn extra(b: &Batch<Self>, j: usize, _: Option<u8>) -> Extra {
+    fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
         Extra { flag: from_step(b, j), ..Extra::default() }
     }
 }
@@ -259,7 +240,7 @@ macro_rules! toy_text_single {
                 Ok((s, Extra { last_action, ..Extra::default() }))
             }
 
-            fn extra(b: &Batch<Self>, j: usize, last_action: Option<u8>) -> Extra {
+            fn extra(b: &Rows<Self>, j: usize, last_action: Option<u8>) -> Extra {
                 Extra { last_action: stepped_action(b, j, last_action), ..Extra::default() }
             }
         }
@@ -309,7 +290,7 @@ impl Single for blackjack::Blackjack {
         Ok((state, Extra { flag: done, ..Extra::default() }))
     }
 
-    fn extra(b: &Batch<Self>, j: usize, _: Option<u8>) -> Extra {
+    fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
         let done = from_step(b, j) && b.terminated[j];
         Extra { flag: done, ..Extra::default() }
     }
@@ -328,19 +309,18 @@ fn pickled<'py>(core: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
 /// Puts sub-env `i` into `core`: state, extras, generator, parameters.
 fn export_one<E: Single>(
     py: Python<'_>,
-    g: &Groups<E>,
+    b: &Rows<E>,
     i: usize,
     extra: &Extra,
     core: &Bound<'_, PyAny>,
 ) -> PyResult<(bool, u64)> {
-    let (b, j) = g.at(i);
-    let slot = b.slots[j];
-    let state = (slot.started || g.has_state[i]).then_some(&b.states[j]);
+    let slot = b.slots[i];
+    let state = (slot.started || slot.has_state).then_some(&b.states[i]);
     let mut saved = pickled(core)?;
     E::put(py, &mut saved, state, extra)?;
-    set_item(py, &mut saved, E::RNG, b.rngs[j].as_ref().map(to_state))?;
+    set_item(py, &mut saved, E::RNG, b.rngs[i].as_ref().map(to_state))?;
     core.call_method1("__setstate__", (PyTuple::new(py, saved)?,))?;
-    E::set_params(core, &b.env)?;
+    E::set_params(core, b.params(i))?;
     Ok((slot.started, slot.elapsed))
 }
 
@@ -358,22 +338,20 @@ fn read_core<E: Single>(core: &Bound<'_, PyAny>) -> PyResult<Imported<E>> {
 // The batch of each env
 
 enum Inner {
-    CartPole(Groups<cartpole::CartPole>),
-    MountainCar(Groups<mountain_car::MountainCar>),
-    ContinuousMountainCar(Groups<cmc::ContinuousMountainCar>),
-    Acrobot(Groups<acrobot::Acrobot>),
-    Pendulum(Groups<pendulum::Pendulum>),
-    FrozenLake(Groups<frozen_lake::FrozenLake>),
-    CliffWalking(Groups<cliff_walking::CliffWalking>),
-    Taxi(Groups<taxi::Taxi>),
-    Blackjack(Groups<blackjack::Blackjack>),
+    MountainCar(Rows<mountain_car::MountainCar>),
+    ContinuousMountainCar(Rows<cmc::ContinuousMountainCar>),
+    Acrobot(Rows<acrobot::Acrobot>),
+    Pendulum(Rows<pendulum::Pendulum>),
+    FrozenLake(Rows<frozen_lake::FrozenLake>),
+    CliffWalking(Rows<cliff_walking::CliffWalking>),
+    Taxi(Rows<taxi::Taxi>),
+    Blackjack(Rows<blackjack::Blackjack>),
 }
 
 /// Runs `$body` with `$g` bound to the groups, whichever env it is.
 macro_rules! each {
     ($inner:expr, $g:ident => $body:expr) => {
         match $inner {
-            Inner::CartPole($g) => $body,
             Inner::MountainCar($g) => $body,
             Inner::ContinuousMountainCar($g) => $body,
             Inner::Acrobot($g) => $body,
@@ -390,7 +368,6 @@ macro_rules! each {
 macro_rules! each_discrete {
     ($inner:expr, $g:ident => $body:expr, $other:expr) => {
         match $inner {
-            Inner::CartPole($g) => $body,
             Inner::MountainCar($g) => $body,
             Inner::Acrobot($g) => $body,
             Inner::FrozenLake($g) => $body,
@@ -400,108 +377,6 @@ macro_rules! each_discrete {
             Inner::ContinuousMountainCar(_) | Inner::Pendulum(_) => $other,
         }
     };
-}
-
-fn batch_error(e: BatchError) -> PyErr {
-    match e {
-        BatchError::NotReset { .. } | BatchError::Ended { .. } => ResetNeeded::new_err(e.to_string()),
-        BatchError::Length { what: "actions", .. } => InvalidAction::new_err(e.to_string()),
-        e => PyValueError::new_err(e.to_string()),
-    }
-}
-
-/// Steps `g` with the interpreter lock released, a panic turned into an exception.
-fn run<E: VecEnv + Clone + PartialEq + Send>(py: Python<'_>, g: &mut Groups<E>, actions: &[E::Action]) -> PyResult<()> {
-    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| g.step(actions))));
-    match r {
-        Ok(r) => r.map_err(batch_error),
-        Err(_) => Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
-    }
-}
-
-/// What a step returns: `(obs, rewards, terminated, truncated)`.
-type StepArrays<'py> =
-    (Bound<'py, PyAny>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
-
-/// [`run`] into fresh arrays that the step fills itself, each part of a parallel step its
-/// own rows (so no result crosses from a helper's core to be copied here); None where the
-/// observation is a tuple (Blackjack), whose arrays are built afterwards.
-fn run_out<'py, E>(
-    py: Python<'py>,
-    g: &mut Groups<E>,
-    actions: &[E::Action],
-    layout: ObsLayout,
-) -> PyResult<Option<StepArrays<'py>>>
-where
-    E: VecEnv + Clone + PartialEq + Send,
-    E::Obs: numpy::Element,
-{
-    if layout == ObsLayout::Columns {
-        run(py, g, actions)?;
-        return Ok(None);
-    }
-    let (n, l) = (g.len(), E::OBS_LEN);
-    // SAFETY: the arrays are fresh, contiguous and not yet seen by Python code; the step
-    // writes every element (through `MaybeUninit`) before they are returned, and a failed
-    // step drops them unread.
-    let (obs, rw, te, tr) = unsafe {
-        (
-            PyArray1::<E::Obs>::new(py, [n * l], false),
-            PyArray1::<f64>::new(py, [n], false),
-            PyArray1::<bool>::new(py, [n], false),
-            PyArray1::<bool>::new(py, [n], false),
-        )
-    };
-    {
-        /// The uninitialised elements of a fresh array of `len` elements.
-        unsafe fn uninit<'a, T: numpy::Element>(a: &Bound<'_, PyArray1<T>>, len: usize) -> &'a mut [MaybeUninit<T>] {
-            std::slice::from_raw_parts_mut(a.data() as *mut MaybeUninit<T>, len)
-        }
-        let out = unsafe {
-            Outputs {
-                obs: uninit(&obs, n * l),
-                rewards: uninit(&rw, n),
-                terminated: uninit(&te, n),
-                truncated: uninit(&tr, n),
-            }
-        };
-        let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| g.step_into(actions, out))));
-        match r {
-            Ok(r) => r.map_err(batch_error)?,
-            Err(_) => return Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
-        }
-    }
-    let obs = if layout == ObsLayout::Rows { obs.reshape([n, l])?.into_any() } else { obs.into_any() };
-    Ok(Some((obs, rw, te, tr)))
-}
-
-/// How the observations are laid out for Python.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum ObsLayout {
-    /// A Box: an `(n, len)` array.
-    Rows,
-    /// A Discrete: an `(n,)` array.
-    Flat,
-    /// A Tuple of Discrete (Blackjack): a tuple of `len` arrays of shape `(n,)`.
-    Columns,
-}
-
-fn obs_out<'py, T: numpy::Element + Copy>(
-    py: Python<'py>,
-    buf: &[T],
-    n: usize,
-    len: usize,
-    layout: ObsLayout,
-) -> PyResult<Bound<'py, PyAny>> {
-    match layout {
-        ObsLayout::Flat => Ok(PyArray1::from_slice(py, buf).into_any()),
-        ObsLayout::Rows => Ok(PyArray1::from_slice(py, buf).reshape([n, len])?.into_any()),
-        ObsLayout::Columns => {
-            let columns: Vec<Bound<'py, PyArray1<T>>> =
-                (0..len).map(|k| PyArray1::from_iter(py, buf.chunks_exact(len).map(|row| row[k]))).collect();
-            Ok(PyTuple::new(py, columns)?.into_any())
-        }
-    }
 }
 
 /// N sub-envs of one env core, with Gymnasium's time limit and autoreset mode.
@@ -524,116 +399,32 @@ pub struct PyVecCore {
 impl PyVecCore {
     /// Reads the actions as `n` integers in `0..n_actions`, naming the first bad sub-env.
     fn discrete_actions(&self, actions: &Bound<'_, PyAny>) -> PyResult<Vec<u8>> {
-        let py = actions.py();
-        let n = self.n;
-        let k = self.n_actions;
-        // The usual case, a contiguous int64 array: checked and narrowed in one pass.
-        if let Ok(a) = actions.cast::<PyArray1<i64>>() {
-            if let Ok(r) = a.try_readonly() {
-                if let Ok(values) = r.as_slice() {
-                    if values.len() == n && values.iter().all(|&v| (0..k as i64).contains(&v)) {
-                        return Ok(values.iter().map(|&v| v as u8).collect());
-                    }
-                }
-            }
+        let car = matches!(self.inner, Inner::MountainCar(_));
+        let (values, unsigned) = action::discrete_batch(actions, self.n, self.n_actions, car)?;
+        match unsigned {
+            Some((itemsize, a)) if car && values.contains(&0) => self.mountain_car_unsigned(&a, itemsize, &values),
+            _ => Ok(values),
         }
-        let values: Vec<i64> = if let Ok(a) = actions.extract::<PyReadonlyArray1<i64>>() {
-            a.as_slice().map(|s| s.to_vec()).unwrap_or_else(|_| a.as_array().to_vec())
-        } else {
-            let np = py.import("numpy")?;
-            let a = np.call_method1("asarray", (actions,))?;
-            let dtype = a.getattr("dtype")?;
-            let kind: String = dtype.getattr("kind")?.extract()?;
-            if kind != "i" && kind != "u" && kind != "b" {
-                return Err(InvalidAction::new_err(format!(
-                    "invalid actions: dtype {} but the action space is MultiDiscrete({k} x {n}); expected an integer array of shape ({n},)",
-                    dtype.str()?
-                )));
-            }
-            let shape: Vec<usize> = a.getattr("shape")?.extract()?;
-            if shape != [n] {
-                return Err(InvalidAction::new_err(format!(
-                    "invalid actions: shape {shape:?} but the batch has {n} sub-envs; expected an integer array of shape ({n},)"
-                )));
-            }
-            if kind == "b" && actions.is_instance(&np.getattr("ndarray")?)? {
-                // The sync env passes each sub-env an np.bool_, which no Discrete contains (a
-                // list of Python bools, on the other hand, passes ints).
-                return Err(InvalidAction::new_err(format!(
-                    "invalid action {} for sub-env 0: expected an integer in Discrete({k}), one of 0..{}; \
-                     a bool array is not an integer array",
-                    a.get_item(0)?.repr()?,
-                    k - 1
-                )));
-            }
-            if kind == "u" {
-                let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
-                if itemsize == 8 && matches!(self.inner, Inner::CartPole(_) | Inner::MountainCar(_)) {
-                    // As the single envs (and Gymnasium's `Discrete.contains`) refuse it.
-                    return Err(InvalidAction::new_err(format!(
-                        "invalid action for sub-env 0: uint64 cannot be cast safely to the int64 of Discrete({k}); use a signed integer"
-                    )));
-                }
-                let u: Vec<u64> = a.call_method0("tolist")?.extract()?;
-                if matches!(self.inner, Inner::MountainCar(_)) && u.contains(&0) {
-                    return self.mountain_car_unsigned(&a, itemsize, &u);
-                }
-                u.into_iter().map(|v| i64::try_from(v).unwrap_or(i64::MAX)).collect()
-            } else {
-                a.call_method1("astype", ("int64",))?.call_method0("tolist")?.extract()?
-            }
-        };
-        if values.len() != n {
-            return Err(InvalidAction::new_err(format!(
-                "invalid actions: shape ({},) but the batch has {n} sub-envs; expected an integer array of shape ({n},)",
-                values.len()
-            )));
-        }
-        let mut out = Vec::with_capacity(n);
-        for (i, &v) in values.iter().enumerate() {
-            if v < 0 || v as u64 >= k as u64 {
-                return Err(InvalidAction::new_err(format!(
-                    "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{}",
-                    k - 1
-                )));
-            }
-            out.push(v as u8);
-        }
-        Ok(out)
     }
 
-    /// MountainCar's actions from an unsigned array `a` of `itemsize` bytes (as `u`) holding
-    /// a zero: Gymnasium computes `action - 1` in the action's type, so a zero wraps round (the codes of
-    /// `MOUNTAIN_CAR_UNSIGNED_ZERO`), with NumPy's overflow warning for each, which the same
-    /// subtraction in NumPy raises here.
-    fn mountain_car_unsigned(&self, a: &Bound<'_, PyAny>, itemsize: usize, u: &[u64]) -> PyResult<Vec<u8>> {
+    /// MountainCar's actions from an unsigned array `a` of `itemsize` bytes holding a zero:
+    /// Gymnasium computes `action - 1` in the action's type, so a zero wraps round (the
+    /// codes of `MOUNTAIN_CAR_UNSIGNED_ZERO`), with NumPy's overflow warning for each, which
+    /// the same subtraction in NumPy raises here.
+    fn mountain_car_unsigned(&self, a: &Bound<'_, PyAny>, itemsize: usize, values: &[u8]) -> PyResult<Vec<u8>> {
         let code = match itemsize {
             1 => MOUNTAIN_CAR_UNSIGNED_ZERO[0],
             2 => MOUNTAIN_CAR_UNSIGNED_ZERO[1],
             4 => MOUNTAIN_CAR_UNSIGNED_ZERO[2],
             _ => MOUNTAIN_CAR_UNSIGNED_ZERO[3],
         };
-        let mut out = Vec::with_capacity(u.len());
-        for (i, &v) in u.iter().enumerate() {
-            if v >= self.n_actions as u64 {
-                return Err(InvalidAction::new_err(format!(
-                    "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{}",
-                    self.n_actions - 1,
-                    k = self.n_actions
-                )));
-            }
-            out.push(if v == 0 { code } else { v as u8 });
-        }
         // Sub-envs that reset instead of stepping (NextStep) compute nothing.
-        let resets: Vec<bool> = each!(&self.inner, g => if g.mode == AutoresetMode::NextStep {
-            g.each(|b, j| b.slots[j].ended)
-        } else {
-            vec![false; u.len()]
-        });
-        for (i, _) in u.iter().enumerate().filter(|&(i, &v)| v == 0 && !resets[i]) {
+        let resets: Vec<bool> =
+            each!(&self.inner, g => g.slots.iter().map(|s| g.mode == AutoresetMode::NextStep && s.ended).collect());
+        for (i, _) in values.iter().enumerate().filter(|&(i, &v)| v == 0 && !resets[i]) {
             a.get_item(i)?.call_method1("__sub__", (1,))?;
         }
-        Ok(out)
+        Ok(values.iter().map(|&v| if v == 0 { code } else { v }).collect())
     }
 
     fn obs<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyAny>> {
@@ -642,22 +433,17 @@ impl PyVecCore {
             if final_ && g.mode != AutoresetMode::SameStep {
                 return Err(PyValueError::new_err("final observations are kept only with autoreset SameStep"));
             }
-            let buf = g.gather(l, |b| if final_ { b.final_obs.as_slice() } else { &b.obs });
-            obs_out(py, &buf, n, l, layout)
+            let buf = if final_ { &g.final_obs } else { &g.obs };
+            obs_out(py, buf, n, l, layout)
         })
     }
 
     /// The extras of every sub-env as the batch derives them, or those pinned by
     /// `import_` where there are some and `with_pinned`.
     fn extras(&self, with_pinned: bool) -> Vec<Extra> {
-        fn derive<E: Single>(g: &Groups<E>, last: &[u8], pinned: Option<&[Option<Extra>]>) -> Vec<Extra> {
+        fn derive<E: Single>(g: &Rows<E>, last: &[u8], pinned: Option<&[Option<Extra>]>) -> Vec<Extra> {
             (0..g.len())
-                .map(|i| {
-                    pinned.and_then(|p| p[i]).unwrap_or_else(|| {
-                        let (b, j) = g.at(i);
-                        E::extra(b, j, last.get(i).copied())
-                    })
-                })
+                .map(|i| pinned.and_then(|p| p[i]).unwrap_or_else(|| E::extra(g, i, last.get(i).copied())))
                 .collect()
         }
         each!(&self.inner, g => derive(g, &self.last_actions, with_pinned.then_some(&self.pinned[..])))
@@ -672,7 +458,7 @@ impl PyVecCore {
                 if let Some((x, y)) = bounds {
                     // Pendulum's own reset, on a scratch generator: NumPy's refusals.
                     let mut scratch = Generator::from_seed(0);
-                    g.batches[0].env.reset(&mut scratch, x, y).map_err(|e| match e {
+                    g.params(0).reset(&mut scratch, x, y).map_err(|e| match e {
                         UniformError::NotFinite { .. } => PyOverflowError::new_err(e.to_string()),
                         UniformError::Negative { .. } => PyValueError::new_err(e.to_string()),
                     })?;
@@ -681,7 +467,7 @@ impl PyVecCore {
             Inner::ContinuousMountainCar(g) => {
                 if let Some((low, high)) = bounds {
                     let mut scratch = Generator::from_seed(0);
-                    g.batches[0].env.reset(&mut scratch, low, high).map_err(bounds_error)?;
+                    g.params(0).reset(&mut scratch, low, high).map_err(core_error)?;
                 }
             }
             Inner::Blackjack(_) => {
@@ -812,39 +598,28 @@ impl PyVecCore {
     #[new]
     #[pyo3(signature = (template, n, mode, max_episode_steps=None))]
     fn new(template: &Bound<'_, PyAny>, n: usize, mode: &str, max_episode_steps: Option<u64>) -> PyResult<Self> {
-        let mode = match mode {
-            "next_step" => AutoresetMode::NextStep,
-            "same_step" => AutoresetMode::SameStep,
-            "disabled" => AutoresetMode::Disabled,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "unknown autoreset mode {mode:?}: expected 'next_step', 'same_step' or 'disabled'"
-                )))
-            }
-        };
+        let mode = autoreset_mode(mode)?;
         if n == 0 {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
         let limit = max_episode_steps;
-        use ObsLayout::*;
-        let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyCartPole>() {
-            (Inner::CartPole(Groups::new(c.try_borrow()?.env, n, mode, limit)), cartpole::N_ACTIONS, 4, Rows)
-        } else if let Ok(c) = template.cast::<PyMountainCar>() {
-            (Inner::MountainCar(Groups::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
+        use ObsLayout::{Columns, Flat, Rows};
+        let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyMountainCar>() {
+            (Inner::MountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
         } else if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
-            (Inner::ContinuousMountainCar(Groups::new(c.try_borrow()?.env, n, mode, limit)), 0, 2, Rows)
+            (Inner::ContinuousMountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 0, 2, Rows)
         } else if let Ok(c) = template.cast::<PyAcrobot>() {
-            (Inner::Acrobot(Groups::new(c.try_borrow()?.game, n, mode, limit)), 3, acrobot::OBS_DIM, Rows)
+            (Inner::Acrobot(Batch::new(c.try_borrow()?.game, n, mode, limit)), 3, acrobot::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyPendulum>() {
-            (Inner::Pendulum(Groups::new(c.try_borrow()?.game, n, mode, limit)), 0, pendulum::OBS_DIM, Rows)
+            (Inner::Pendulum(Batch::new(c.try_borrow()?.game, n, mode, limit)), 0, pendulum::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyFrozenLake>() {
-            (Inner::FrozenLake(Groups::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
+            (Inner::FrozenLake(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
         } else if let Ok(c) = template.cast::<PyCliffWalking>() {
-            (Inner::CliffWalking(Groups::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
+            (Inner::CliffWalking(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
         } else if let Ok(c) = template.cast::<PyTaxi>() {
-            (Inner::Taxi(Groups::new(c.try_borrow()?.env.clone(), n, mode, limit)), taxi::N_ACTIONS, 1, Flat)
+            (Inner::Taxi(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), taxi::N_ACTIONS, 1, Flat)
         } else if let Ok(c) = template.cast::<PyBlackjack>() {
-            (Inner::Blackjack(Groups::new(c.try_borrow()?.game, n, mode, limit)), blackjack::N_ACTIONS, 3, Columns)
+            (Inner::Blackjack(Batch::new(c.try_borrow()?.game, n, mode, limit)), blackjack::N_ACTIONS, 3, Columns)
         } else {
             return Err(PyTypeError::new_err(format!("VecCore has no batch for {}", template.get_type().name()?)));
         };
@@ -862,31 +637,7 @@ impl PyVecCore {
     /// sub-env, the OS entropy it was seeded from, if it was.
     #[pyo3(signature = (seeds, mask=None))]
     fn seed(&mut self, seeds: Vec<Option<Vec<u8>>>, mask: Option<Vec<bool>>) -> PyResult<Vec<Option<u128>>> {
-        let n = self.n;
-        if seeds.len() != n || mask.as_ref().is_some_and(|m| m.len() != n) {
-            let got = seeds.len();
-            return Err(PyValueError::new_err(format!("{got} seeds (and a mask of the same length) for {n} sub-envs")));
-        }
-        let mut entropy = vec![None; n];
-        each!(&mut self.inner, g => {
-            for (i, seed) in seeds.iter().enumerate() {
-                if mask.as_ref().is_some_and(|m| !m[i]) {
-                    continue;
-                }
-                let slot = g.rng_mut(i);
-                match seed {
-                    Some(bytes) => *slot = Some(Generator::from_seed_sequence(&seed_sequence(bytes, &[]))),
-                    None if slot.is_none() => {
-                        let (seq, e) = SeedSequence::from_os_entropy()
-                            .map_err(|e| PyOSError::new_err(format!("no OS entropy: {e}")))?;
-                        *slot = Some(Generator::from_seed_sequence(&seq));
-                        entropy[i] = Some(e);
-                    }
-                    None => {}
-                }
-            }
-        });
-        Ok(entropy)
+        each!(&mut self.inner, g => seed_rows(&mut g.rngs, &seeds, mask.as_deref()))
     }
 
     /// Checks the options of an explicit reset as `reset` would, changing nothing.
@@ -911,7 +662,6 @@ impl PyVecCore {
         let m = mask.as_deref();
         let b = options.bounds;
         let r = match &mut self.inner {
-            Inner::CartPole(g) => g.reset(m, &b),
             Inner::MountainCar(g) => g.reset(m, &b),
             Inner::ContinuousMountainCar(g) => g.reset(m, &b),
             Inner::Acrobot(g) => g.reset(m, &b),
@@ -921,7 +671,7 @@ impl PyVecCore {
             Inner::Taxi(g) => g.reset(m, &()),
             Inner::Blackjack(g) => g.reset(m, &options.start),
         };
-        r.map_err(batch_error)?;
+        r.map_err(core_error)?;
         if self.any_pinned {
             for (i, p) in self.pinned.iter_mut().enumerate() {
                 if m.is_none_or(|m| m[i]) {
@@ -953,10 +703,9 @@ impl PyVecCore {
     fn step<'py>(&mut self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<StepArrays<'py>> {
         let n = self.n;
         if self.any_pinned {
-            fn check<E: Single>(g: &Groups<E>, pinned: &[Option<Extra>]) -> PyResult<()> {
+            fn check<E: Single>(g: &Rows<E>, pinned: &[Option<Extra>]) -> PyResult<()> {
                 for (i, extra) in pinned.iter().enumerate() {
-                    let (b, j) = g.at(i);
-                    let slot = b.slots[j];
+                    let slot = g.slots[i];
                     let stepped = slot.started && !(g.mode == AutoresetMode::NextStep && slot.ended);
                     if let (true, Some(why)) = (stepped, extra.as_ref().and_then(E::refuses_step)) {
                         return Err(ResetNeeded::new_err(format!("sub-env {i}: {why}")));
@@ -1006,9 +755,9 @@ impl PyVecCore {
         }
         let obs = self.obs(py, false)?;
         let (rw, te, tr) = each!(&self.inner, g => (
-            PyArray1::from_slice(py, &g.gather(1, |b| b.rewards.as_slice())),
-            PyArray1::from_slice(py, &g.gather(1, |b| b.terminated.as_slice())),
-            PyArray1::from_slice(py, &g.gather(1, |b| b.truncated.as_slice())),
+            PyArray1::from_slice(py, &g.rewards),
+            PyArray1::from_slice(py, &g.terminated),
+            PyArray1::from_slice(py, &g.truncated),
         ));
         Ok((obs, rw, te, tr))
     }
@@ -1020,28 +769,34 @@ impl PyVecCore {
 
     /// Whether each sub-env's info came from a reset rather than a step.
     fn info_from_reset<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        each!(&self.inner, g => PyArray1::from_slice(py, &g.gather(1, |b| b.info_from_reset.as_slice())))
+        each!(&self.inner, g => PyArray1::from_slice(py, &g.info_from_reset))
     }
 
     /// Whether each sub-env ended on its last step (and, NextStep, resets on the next;
     /// Disabled, must be reset before it is stepped).
     fn ended<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        let v: Vec<bool> = each!(&self.inner, g => {
-            let ended = g.each(|b, j| b.slots[j].ended);
-            ended.iter().zip(&g.blocked).map(|(&e, &b)| e || b).collect()
-        });
-        PyArray1::from_vec(py, v)
+        each!(&self.inner, g => PyArray1::from_iter(py, g.slots.iter().map(|s| s.ended)))
     }
 
     /// The `prob` of each sub-env's info (toy-text envs; `final_` for the final infos).
     #[pyo3(signature = (final_=false))]
     fn info_prob<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v: Vec<f64> = match &self.inner {
-            Inner::FrozenLake(g) => g.gather(1, |b| if final_ { &b.final_infos[..] } else { &b.infos }).into_owned(),
-            Inner::CliffWalking(g) => g.gather(1, |b| if final_ { &b.final_infos[..] } else { &b.infos }).into_owned(),
-            Inner::Taxi(g) => {
-                g.gather(1, |b| if final_ { b.final_infos.as_slice() } else { &b.infos }).iter().map(|i| i.0).collect()
+            Inner::FrozenLake(g) => {
+                if final_ {
+                    g.final_infos.clone()
+                } else {
+                    g.infos.clone()
+                }
             }
+            Inner::CliffWalking(g) => {
+                if final_ {
+                    g.final_infos.clone()
+                } else {
+                    g.infos.clone()
+                }
+            }
+            Inner::Taxi(g) => (if final_ { &g.final_infos } else { &g.infos }).iter().map(|i| i.0).collect(),
             _ => return Err(PyTypeError::new_err("this env's infos have no prob")),
         };
         Ok(PyArray1::from_vec(py, v))
@@ -1053,7 +808,7 @@ impl PyVecCore {
         let Inner::Taxi(g) = &self.inner else {
             return Err(PyTypeError::new_err("only Taxi's infos have an action_mask"));
         };
-        let infos = g.gather(1, |b| if final_ { b.final_infos.as_slice() } else { &b.infos });
+        let infos = if final_ { &g.final_infos } else { &g.infos };
         let v: Vec<i8> = infos.iter().flat_map(|i| i.1).collect();
         Ok(PyArray1::from_vec(py, v).reshape([self.n, taxi::N_ACTIONS])?.into_any())
     }
@@ -1063,34 +818,14 @@ impl PyVecCore {
         if i >= self.n {
             return Err(PyValueError::new_err(format!("sub-env {i} of {}", self.n)));
         }
-        Ok(each!(&self.inner, g => {
-            let (b, j) = g.at(i);
-            b.rngs[j].as_ref().map(to_state)
-        }))
+        Ok(each!(&self.inner, g => g.rngs[i].as_ref().map(to_state)))
     }
 
     /// How many distinct sets of parameters the sub-envs have (each is stepped as one
     /// batch).
     #[getter]
     fn num_groups(&self) -> usize {
-        each!(&self.inner, g => g.batches.len())
-    }
-
-    /// CartPole's `rgb_array` frame of every sub-env, with its own `x_threshold` and
-    /// `length` (None before its first reset).
-    fn cartpole_frames<'py>(&self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyArray3<u8>>>>> {
-        let Inner::CartPole(g) = &self.inner else {
-            return Err(PyTypeError::new_err("cartpole_frames is for CartPole"));
-        };
-        (0..self.n)
-            .map(|i| {
-                let (b, j) = g.at(i);
-                let Some(s) = b.state(j) else { return Ok(None) };
-                let p = b.env.params;
-                let canvas = py.detach(|| cartpole_frame(s.physics[0], s.physics[2], p.x_threshold, p.length));
-                frame_array(py, canvas).map(Some)
-            })
-            .collect()
+        each!(&self.inner, g => g.distinct_params())
     }
 
     /// Puts each sub-env `i` into the single env core `cores[i]` (of the batch's kind, as
@@ -1121,49 +856,24 @@ impl PyVecCore {
         }
         let derived = self.extras(false);
         fn import<E: Single>(
-            g: &mut Groups<E>,
+            g: &mut Rows<E>,
             pinned: &mut [Option<Extra>],
             derived: &[Extra],
             cores: &[Bound<'_, PyAny>],
             started: &[bool],
             elapsed: &[u64],
         ) -> PyResult<()> {
-            let n = g.len();
             let read: Vec<Imported<E>> = cores.iter().map(read_core::<E>).collect::<PyResult<_>>()?;
-            let now: Vec<bool> =
-                read.iter().zip(started).map(|((_, s, _, rng), &st)| st && s.is_some() && rng.is_some()).collect();
-            let regroup = (0..n).any(|i| {
-                let (b, j) = g.at(i);
-                now[i] != b.slots[j].started || read[i].0 != b.env
-            });
-            if regroup {
-                let mut rows: Vec<Row<E>> = (0..n).map(|i| g.row(i)).collect();
-                for (i, (_, state, _, rng)) in read.iter().enumerate() {
-                    let r = &mut rows[i];
-                    if let Some(s) = state {
-                        r.state = *s;
-                    }
-                    r.rng = *rng;
-                    r.slot.elapsed = elapsed[i];
-                    r.slot.started = now[i];
-                    r.slot.ended &= now[i];
+            for (i, (params, state, extra, rng)) in read.into_iter().enumerate() {
+                let old = g.slots[i];
+                let now = started[i] && state.is_some() && rng.is_some();
+                let slot =
+                    Slot { started: now, ended: old.ended && now, elapsed: elapsed[i], has_state: state.is_some() };
+                if *g.params(i) != params {
+                    g.set_params(i, params);
                 }
-                let envs: Vec<E> = read.iter().map(|r| r.0.clone()).collect();
-                g.rebuild(&envs, &rows);
-            } else {
-                for (i, (_, state, _, rng)) in read.iter().enumerate() {
-                    let (gi, j) = g.place[i];
-                    let b = &mut g.batches[gi];
-                    if let Some(s) = state {
-                        b.states[j] = *s;
-                    }
-                    b.rngs[j] = *rng;
-                    b.slots[j].elapsed = elapsed[i];
-                }
-            }
-            for (i, (_, state, extra, _)) in read.iter().enumerate() {
-                g.has_state[i] = state.is_some();
-                pinned[i] = (*extra != derived[i]).then_some(*extra);
+                g.put(i, slot, rng, state);
+                pinned[i] = (extra != derived[i]).then_some(extra);
             }
             Ok(())
         }

@@ -1,6 +1,12 @@
 """What every fastgym env shares: a Rust core that owns the state and the random stream,
-seeding exactly as Gymnasium seeds, ``np_random`` as a real NumPy Generator, pickling, and
-the human window."""
+seeding exactly as Gymnasium seeds, ``np_random`` as a real NumPy Generator, pickling, the
+parameters as attributes, reset, rendering and the human window.
+
+An env on the generic core classes (``fastgym._core.<Name>Core``, one per env in the
+extension's registry) is a declaration: its docstring, ``metadata``, spaces, a ``_params``
+table of the core's parameters (attribute name: docstring), the ``_reset_bounds`` its reset
+options ``low``/``high`` default to, and the state fields it shows (``_shared.state_field``).
+Everything else is here."""
 
 from __future__ import annotations
 
@@ -11,6 +17,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.error import DependencyNotInstalled
 
+from fastgym.envs._shared import check_render_mode, param
+from fastgym.envs._shared import read_only as read_only
 from fastgym.error import NoDisplay
 
 
@@ -33,12 +41,6 @@ _MISSING = object()
 # ``env.unwrapped.P[5][0] = ...``) would change nothing the env does, so it raises instead.
 # Assigning a whole new value works where the env supports it (``env.unwrapped.state = s``).
 # Copies made with ``copy``, ``deepcopy`` or ``pickle`` are ordinary, writable lists and dicts.
-
-
-def read_only(array: np.ndarray) -> np.ndarray:
-    """``array``, flagged read-only (a fresh copy of the core's state)."""
-    array.flags.writeable = False
-    return array
 
 
 def _refuse(self: Any, *args: Any, **kwargs: Any):
@@ -99,6 +101,42 @@ class CoreEnv(gym.Env):
 
     _core: Any
     _window: Any = None
+    #: The core's parameters shown as attributes: Gymnasium's name and a docstring.
+    _params: dict[str, str] = {}
+    #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
+    _reset_bounds: tuple[float, float] | None = None
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        for name, doc in cls.__dict__.get("_params", {}).items():
+            if name not in cls.__dict__:
+                setattr(cls, name, param(name, doc))
+
+    def _init_core(self, core: Any, render_mode: str | None) -> None:
+        """Checks ``render_mode`` and takes ``core`` (the env's core, with its parameters)."""
+        check_render_mode(self, render_mode)
+        self._core = core
+        self.render_mode = render_mode
+
+    # -- reset -------------------------------------------------------------------------
+    def _core_options(self, options: dict | None) -> Any:
+        """The core's reset options of Gymnasium's ``options``: ``(low, high)`` as
+        ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``."""
+        if self._reset_bounds is None:
+            return None
+        from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
+
+        low, high = maybe_parse_reset_bounds(options, *self._reset_bounds)
+        return (float(low), float(high))
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
+        ``options`` are the env's reset options (for example ``low`` and ``high``)."""
+        self._seed(seed)
+        obs, info = self._core.reset(self._core_options(options))
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
 
     # -- seeding -----------------------------------------------------------------------
     def _seed(self, seed: int | None) -> None:
@@ -221,6 +259,8 @@ class CoreEnv(gym.Env):
         if self._window is not None:
             self._window.close()
             self._window = None
+        if "isopen" in self.__dict__:
+            self.isopen = False
 
 
 _HEADLESS_DRIVERS = ("dummy", "offscreen")

@@ -11,8 +11,13 @@
 //! Randomness: `reset` draws the four state variables with one
 //! `np_random.uniform(low, high, size=(4,))`; `step` draws nothing.
 
-use super::Transition;
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
+use crate::error::{Error, Result};
+use crate::render::cartpole::cartpole_frame;
+use crate::render::Canvas;
 use crate::rng::Generator;
+use crate::vector::BLOCK;
+use crate::{bool_field, float_field};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.8;
@@ -120,22 +125,6 @@ impl State {
     }
 }
 
-/// Why reset bounds were refused: NumPy's `uniform` raises `OverflowError` when
-/// `high - low` is not finite (NaN or infinite bounds, or a range beyond float64).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BoundsError {
-    pub low: f64,
-    pub high: f64,
-}
-
-impl std::fmt::Display for BoundsError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "high - low range exceeds valid bounds (low={}, high={})", self.low, self.high)
-    }
-}
-
-impl std::error::Error for BoundsError {}
-
 /// The message Gymnasium's `logger.warn` gives on the first step after termination.
 pub const STEP_AFTER_TERMINATED_WARNING: &str = "You are calling 'step()' even though this environment has already returned terminated = True. You should always call 'reset()' once you receive 'terminated = True' -- any further steps are undefined behavior.";
 
@@ -154,11 +143,11 @@ impl CartPole {
 
     /// A new episode: each state variable uniform in `[low, high)`, drawn in one
     /// `uniform(low, high, size=(4,))`. Refuses (drawing nothing) when `high - low` is not
-    /// finite, as NumPy does; `low <= high` is the caller's check (Gymnasium's
-    /// `maybe_parse_reset_bounds`).
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State, BoundsError> {
+    /// finite, as NumPy does ([`Error::Bounds`]); `low <= high` is the caller's check
+    /// (Gymnasium's `maybe_parse_reset_bounds`).
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State> {
         if !(high - low).is_finite() {
-            return Err(BoundsError { low, high });
+            return Err(Error::Bounds { low, high });
         }
         let mut physics = [0.0; 4];
         rng.uniform_fill(low, high, &mut physics);
@@ -261,6 +250,166 @@ impl CartPole {
             }
         };
         Transition { state: State { physics, steps_beyond_terminated }, reward, terminated, truncated: false }
+    }
+}
+
+/// CartPole as an [`Env`]: its parameters are a [`CartPole`], its reset options the
+/// `(low, high)` of the uniform start (None: Gymnasium's defaults).
+pub struct CartPoleEnv;
+
+impl Env for CartPoleEnv {
+    type Params = CartPole;
+    type State = State;
+    type Action = u8;
+    type Obs = f32;
+    type Info = ();
+    type Options = Option<(f64, f64)>;
+    const OBS_LEN: usize = 4;
+
+    fn check_options(_p: &CartPole, o: &Option<(f64, f64)>) -> Result<()> {
+        match *o {
+            Some((low, high)) if !(high - low).is_finite() => Err(Error::Bounds { low, high }),
+            _ => Ok(()),
+        }
+    }
+
+    #[inline(always)]
+    fn reset(p: &CartPole, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+        let (low, high) = o.unwrap_or((RESET_LOW, RESET_HIGH));
+        Ok((p.reset(rng, low, high)?, ()))
+    }
+
+    #[inline(always)]
+    fn step(p: &CartPole, state: &mut State, action: u8, _rng: &mut Generator) -> (Outcome, ()) {
+        let t = p.step(state, usize::from(action));
+        *state = t.state;
+        (t.outcome(), ())
+    }
+
+    /// The physics of a whole block at once ([`CartPole::physics_block`]) when the block's
+    /// sub-envs share their parameters; the step draws nothing, so sub-envs that are not
+    /// live are computed and thrown away.
+    #[inline(always)]
+    fn step_block(
+        params: &[CartPole],
+        uniform: bool,
+        states: &mut [State],
+        actions: &[u8],
+        live: &[bool],
+        _rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, ())],
+    ) {
+        let (true, Ok(actions)) = (uniform, <&[u8; BLOCK]>::try_from(actions)) else {
+            // A short last block, or sub-envs with parameters of their own: one by one.
+            for j in 0..states.len() {
+                if live[j] {
+                    let t = params[j].step(&states[j], usize::from(actions[j]));
+                    states[j] = t.state;
+                    out[j] = (t.outcome(), ());
+                }
+            }
+            return;
+        };
+        let p = &params[0];
+        let mut physics = [[0.0; 4]; BLOCK];
+        for j in 0..BLOCK {
+            physics[j] = states[j].physics;
+        }
+        p.physics_block(&mut physics, actions);
+        for j in 0..BLOCK {
+            if live[j] {
+                let t = p.finish(&states[j], physics[j]);
+                states[j] = t.state;
+                out[j] = (t.outcome(), ());
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &CartPole, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs());
+    }
+}
+
+impl Described for CartPoleEnv {
+    const NAME: &'static str = "CartPole";
+    const PARAMS: &'static [Field<CartPole>] = &[
+        float_field!(CartPole, "gravity", params.gravity),
+        float_field!(CartPole, "masscart", params.masscart),
+        float_field!(CartPole, "masspole", params.masspole),
+        float_field!(CartPole, "total_mass", params.total_mass),
+        float_field!(CartPole, "length", params.length),
+        float_field!(CartPole, "polemass_length", params.polemass_length),
+        float_field!(CartPole, "force_mag", params.force_mag),
+        float_field!(CartPole, "tau", params.tau),
+        float_field!(CartPole, "theta_threshold_radians", params.theta_threshold_radians),
+        float_field!(CartPole, "x_threshold", params.x_threshold),
+        bool_field!(CartPole, "sutton_barto_reward", sutton_barto_reward),
+        // Any `kinematics_integrator` other than "euler".
+        Field {
+            name: "semi_implicit",
+            get: |p| Value::Bool(p.params.kinematics_integrator == Integrator::SemiImplicitEuler),
+            set: |p, v| {
+                let semi = v.to_bool("semi_implicit")?;
+                p.params.kinematics_integrator = if semi { Integrator::SemiImplicitEuler } else { Integrator::Euler };
+                Ok(())
+            },
+        },
+    ];
+    const STATE: &'static [Field<State>] = &[
+        Field {
+            name: "state",
+            get: |s| Value::floats(&s.physics),
+            set: |s, v| {
+                s.physics = v.to_f64s("state")?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "steps_beyond_terminated",
+            get: |s| Value::opt_u64(s.steps_beyond_terminated),
+            set: |s, v| {
+                s.steps_beyond_terminated = v.to_opt_u64("steps_beyond_terminated")?;
+                Ok(())
+            },
+        },
+    ];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = false;
+
+    fn default_params() -> CartPole {
+        CartPole::default()
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    fn options(v: &Value) -> Result<Option<(f64, f64)>> {
+        match v {
+            Value::None => Ok(None),
+            v => {
+                let [low, high] = v.to_f64s("CartPole's reset bounds (low, high)")?;
+                Ok(Some((low, high)))
+            }
+        }
+    }
+
+    fn render(p: &CartPole, s: &State) -> Canvas {
+        cartpole_frame(s.physics[0], s.physics[2], p.params.x_threshold, p.params.length)
+    }
+
+    /// Gymnasium warns on the first step after the terminating one, if it ends terminated
+    /// too, having stored the new state but not yet counted the step.
+    fn step_warning(_p: &CartPole, before: &State, after: &State, terminated: bool) -> Option<(&'static str, State)> {
+        (terminated && before.warns_if_terminated()).then_some((
+            STEP_AFTER_TERMINATED_WARNING,
+            State { physics: after.physics, steps_beyond_terminated: before.steps_beyond_terminated },
+        ))
     }
 }
 

@@ -24,7 +24,6 @@
 //! Randomness: `reset` draws the position with one `np_random.uniform(low, high)`; `step`
 //! draws nothing.
 
-use super::cartpole::BoundsError;
 pub use super::mountain_car::{HILL_FREQUENCY, MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW};
 use super::Transition;
 use crate::rng::Generator;
@@ -250,9 +249,9 @@ impl ContinuousMountainCar {
 
     /// A new episode: position uniform in `[low, high)`, velocity 0, both float64. Refuses
     /// (drawing nothing) when `high - low` is not finite, as NumPy's `uniform` does.
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State, BoundsError> {
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> crate::Result<State> {
         if !(high - low).is_finite() {
-            return Err(BoundsError { low, high });
+            return Err(crate::Error::Bounds { low, high });
         }
         let position = rng.uniform(low, high);
         Ok(State { position: Num::new(position, Ty::F64), velocity: Num::new(0.0, Ty::F64) })

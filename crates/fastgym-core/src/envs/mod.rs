@@ -6,6 +6,7 @@ pub mod blackjack;
 pub mod cartpole;
 pub mod cliff_walking;
 pub mod continuous_mountain_car;
+pub mod describe;
 pub mod frozen_lake;
 pub mod infinite_variance;
 pub mod libm;
@@ -13,7 +14,10 @@ pub mod mountain_car;
 pub mod pendulum;
 pub mod taxi;
 
+use crate::error::Result;
 use crate::rng::Generator;
+
+pub use describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
 
 /// What one step of an environment gives back besides the next state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,4 +54,63 @@ pub trait DiscreteEnv {
     /// The pure step, writing the next state over `state`.
     fn step_in_place(&self, state: &mut Self::State, action: usize, rng: &mut Generator) -> Outcome;
     fn obs_index(&self, state: &Self::State) -> usize;
+}
+
+/// An environment as pure functions of its parameters, its state and a generator: what the
+/// single env, the batch and the tabular algorithms share. The type implementing it is a
+/// marker; [`Env::Params`] is the data (one value per sub-env in a batch).
+pub trait Env: 'static {
+    /// The task: physical constants, reward scheme, map, ... (`PartialEq` to tell whether
+    /// the sub-envs of a batch all share one).
+    type Params: Clone + PartialEq + Send + Sync;
+    /// The state of one episode (`Default` only fills the rows of sub-envs not yet reset).
+    type State: Copy + Default + Send + Sync;
+    /// The action of one step, already checked against the action space.
+    type Action: Copy + Send + Sync;
+    /// The element type of the observation (`f32` for boxes, `i64` for discrete).
+    type Obs: Copy + Default + Send + Sync;
+    /// What a step or reset reports besides the observation (Gymnasium's `info`).
+    type Info: Copy + Default + Send + Sync;
+    /// The options of an explicit reset (autoresets use the default).
+    type Options: Copy + Default + Send + Sync;
+    /// Number of observation elements.
+    const OBS_LEN: usize;
+
+    /// Whether `reset` would accept `options`, drawing nothing (the default options always pass).
+    fn check_options(_p: &Self::Params, _options: &Self::Options) -> Result<()> {
+        Ok(())
+    }
+    /// A new episode. Refuses (drawing nothing) what [`Env::check_options`] refuses.
+    fn reset(p: &Self::Params, rng: &mut Generator, options: &Self::Options) -> Result<(Self::State, Self::Info)>;
+    /// The pure step, writing the next state over `state`.
+    fn step(
+        p: &Self::Params,
+        state: &mut Self::State,
+        action: Self::Action,
+        rng: &mut Generator,
+    ) -> (Outcome, Self::Info);
+    /// Writes the observation of `state` into `out` (`OBS_LEN` elements).
+    fn write_obs(p: &Self::Params, state: &Self::State, out: &mut [Self::Obs]);
+
+    /// Steps the sub-envs of a block (at most [`crate::vector::BLOCK`]) where `live` is true,
+    /// `params[j]` being sub-env `j`'s (all equal when `uniform`), writing each one's outcome.
+    /// The default steps them one by one; an env whose step draws nothing can compute the
+    /// whole block at once, so that the arithmetic of several sub-envs runs side by side.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn step_block(
+        params: &[Self::Params],
+        _uniform: bool,
+        states: &mut [Self::State],
+        actions: &[Self::Action],
+        live: &[bool],
+        rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, Self::Info)],
+    ) {
+        for i in 0..states.len() {
+            if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
+                out[i] = Self::step(&params[i], &mut states[i], actions[i], rng);
+            }
+        }
+    }
 }

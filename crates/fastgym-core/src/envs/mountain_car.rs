@@ -9,7 +9,6 @@
 //! Randomness: `reset` draws the position with one `np_random.uniform(low, high)`; `step`
 //! draws nothing.
 
-use super::cartpole::BoundsError;
 use super::Transition;
 use crate::rng::Generator;
 
@@ -101,9 +100,9 @@ impl MountainCar {
 
     /// A new episode: position uniform in `[low, high)`, velocity 0. Refuses (drawing
     /// nothing) when `high - low` is not finite, as NumPy's `uniform` does.
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State, BoundsError> {
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> crate::Result<State> {
         if !(high - low).is_finite() {
-            return Err(BoundsError { low, high });
+            return Err(crate::Error::Bounds { low, high });
         }
         Ok(State { position: rng.uniform(low, high), velocity: 0.0 })
     }

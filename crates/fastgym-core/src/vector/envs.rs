@@ -1,76 +1,98 @@
-//! The [`VecEnv`] of each env that has a batch in the core.
+//! The envs not yet written as an [`Env`]: each a [`VecEnv`] (the env's own struct is its
+//! parameters), which [`Legacy`] makes an [`Env`] for the batch.
 
-use super::{VecEnv, BLOCK};
-use crate::envs::{self, Outcome};
+use crate::envs::{self, Env, Outcome};
+use crate::error::Result;
 use crate::rng::Generator;
+use std::marker::PhantomData;
 
-impl VecEnv for envs::cartpole::CartPole {
-    type State = envs::cartpole::State;
-    type Action = u8;
-    type Obs = f32;
-    type Info = ();
-    type Options = Option<(f64, f64)>;
-    const OBS_LEN: usize = 4;
+/// An environment as a batch needs it: a pure reset and step over a `Copy` state, and its
+/// observation written into a slice of `OBS_LEN` elements.
+pub trait VecEnv: Sync {
+    /// The state of one episode (`Default` only fills the rows of sub-envs not yet reset).
+    type State: Copy + Default + Send + Sync;
+    /// The action of one sub-env, already checked against the action space.
+    type Action: Copy + Send + Sync;
+    /// The element type of the observation array (`f32` for boxes, `i64` for discrete).
+    type Obs: Copy + Default + Send + Sync;
+    /// What a step or reset reports besides the observation (Gymnasium's `info`).
+    type Info: Copy + Default + Send + Sync;
+    /// Options of an explicit reset (e.g. the bounds of the uniform start); autoresets use
+    /// the default.
+    type Options: Copy + Default + Send + Sync;
+    /// Number of observation elements per sub-env.
+    const OBS_LEN: usize;
 
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator, o: &Option<(f64, f64)>) -> (Self::State, ()) {
-        let (low, high) = o.unwrap_or((envs::cartpole::RESET_LOW, envs::cartpole::RESET_HIGH));
-        let physics = {
-            let mut p = [0.0; 4];
-            rng.uniform_fill(low, high, &mut p);
-            p
-        };
-        (envs::cartpole::State { physics, steps_beyond_terminated: None }, ())
-    }
+    fn reset(&self, rng: &mut Generator, options: &Self::Options) -> (Self::State, Self::Info);
+    fn step(&self, state: &mut Self::State, action: Self::Action, rng: &mut Generator) -> (Outcome, Self::Info);
+    fn write_obs(&self, state: &Self::State, out: &mut [Self::Obs]);
 
-    #[inline(always)]
-    fn step(&self, state: &mut Self::State, action: u8, _rng: &mut Generator) -> (Outcome, ()) {
-        let t = envs::cartpole::CartPole::step(self, state, action as usize);
-        *state = t.state;
-        (t.outcome(), ())
-    }
-
-    /// The physics of the whole block at once ([`CartPole::physics_block`]); the step
-    /// draws nothing, so sub-envs that are not live are computed and thrown away.
-    ///
-    /// [`CartPole::physics_block`]: envs::cartpole::CartPole::physics_block
+    /// Steps the sub-envs of a block (at most [`super::BLOCK`]) where `live` is true, writing each
+    /// one's outcome; the others are left as they are. The default steps them one by one;
+    /// an env whose step draws nothing can instead compute the whole block at once, so
+    /// that the arithmetic of several sub-envs runs side by side.
     #[inline(always)]
     fn step_block(
         &self,
         states: &mut [Self::State],
-        actions: &[u8],
+        actions: &[Self::Action],
         live: &[bool],
-        _rngs: &mut [Option<Generator>],
-        out: &mut [(Outcome, ())],
+        rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, Self::Info)],
     ) {
-        let Ok(actions) = <&[u8; BLOCK]>::try_from(actions) else {
-            // A short last block: one by one.
-            for j in 0..states.len() {
-                if live[j] {
-                    let t = envs::cartpole::CartPole::step(self, &states[j], usize::from(actions[j]));
-                    states[j] = t.state;
-                    out[j] = (t.outcome(), ());
-                }
-            }
-            return;
-        };
-        let mut physics = [[0.0; 4]; BLOCK];
-        for j in 0..BLOCK {
-            physics[j] = states[j].physics;
-        }
-        self.physics_block(&mut physics, actions);
-        for j in 0..BLOCK {
-            if live[j] {
-                let t = self.finish(&states[j], physics[j]);
-                states[j] = t.state;
-                out[j] = (t.outcome(), ());
+        for i in 0..states.len() {
+            if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
+                out[i] = self.step(&mut states[i], actions[i], rng);
             }
         }
     }
+}
+
+/// A [`VecEnv`] as an [`Env`], with the env's struct as its parameters.
+pub struct Legacy<T>(PhantomData<T>);
+
+impl<T: VecEnv + Clone + PartialEq + Send + 'static> Env for Legacy<T> {
+    type Params = T;
+    type State = T::State;
+    type Action = T::Action;
+    type Obs = T::Obs;
+    type Info = T::Info;
+    type Options = T::Options;
+    const OBS_LEN: usize = T::OBS_LEN;
 
     #[inline(always)]
-    fn write_obs(&self, state: &Self::State, out: &mut [f32]) {
-        out.copy_from_slice(&state.obs());
+    fn reset(p: &T, rng: &mut Generator, options: &T::Options) -> Result<(T::State, T::Info)> {
+        Ok(p.reset(rng, options))
+    }
+
+    #[inline(always)]
+    fn step(p: &T, state: &mut T::State, action: T::Action, rng: &mut Generator) -> (Outcome, T::Info) {
+        p.step(state, action, rng)
+    }
+
+    #[inline(always)]
+    fn write_obs(p: &T, state: &T::State, out: &mut [T::Obs]) {
+        p.write_obs(state, out)
+    }
+
+    #[inline(always)]
+    fn step_block(
+        params: &[T],
+        uniform: bool,
+        states: &mut [T::State],
+        actions: &[T::Action],
+        live: &[bool],
+        rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, T::Info)],
+    ) {
+        if uniform {
+            return params[0].step_block(states, actions, live, rngs, out);
+        }
+        for i in 0..states.len() {
+            if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
+                out[i] = params[i].step(&mut states[i], actions[i], rng);
+            }
+        }
     }
 }
 
@@ -323,12 +345,14 @@ impl VecEnv for envs::blackjack::Blackjack {
 mod tests {
     use super::super::{AutoresetMode, Batch};
     use super::*;
+
+    type B<E> = Batch<Legacy<E>>;
     use envs::blackjack::Blackjack;
     use envs::continuous_mountain_car::{ContinuousMountainCar, Num, Ty, RESET_HIGH, RESET_LOW};
     use envs::pendulum::{Pendulum, Torque, DEFAULT_X, DEFAULT_Y};
 
     /// A batch of `n` sub-envs seeded `0..n`, reset.
-    fn batch<E: VecEnv>(env: E, n: usize, limit: Option<u64>) -> Batch<E> {
+    fn batch<E: VecEnv + Clone + PartialEq + Send + 'static>(env: E, n: usize, limit: Option<u64>) -> B<E> {
         let mut b = Batch::new(env, n, AutoresetMode::NextStep, limit);
         for (i, r) in b.rngs.iter_mut().enumerate() {
             *r = Some(Generator::from_seed(i as u128));

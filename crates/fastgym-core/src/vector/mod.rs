@@ -1,11 +1,13 @@
 //! Batches: N copies of an environment stepped in one call, over buffers the batch owns.
 //!
-//! Every env that implements [`VecEnv`] (a pure reset and step, and how to write its
-//! observation) gets the whole of [`Batch`]: per-sub-env generators, Gymnasium's
-//! `TimeLimit` per sub-env, the three autoreset modes of Gymnasium's vector API, and the
-//! split of large batches across threads ([`Pool`]). Each sub-env draws only from its own
-//! [`Generator`], so the results do not depend on the number of threads or on the order the
-//! sub-envs are stepped in.
+//! Every env that implements [`Env`] (a pure reset and step, and how to write its
+//! observation) gets the whole of [`Batch`]: per-sub-env parameters and generators,
+//! Gymnasium's `TimeLimit` per sub-env, the three autoreset modes of Gymnasium's vector API,
+//! and the split of large batches across threads ([`Pool`]). Each sub-env draws only from
+//! its own [`Generator`], so the results do not depend on the number of threads or on the
+//! order the sub-envs are stepped in. The parameters are a column like the states: sub-envs
+//! with parameters of their own (Gymnasium's `set_attr("gravity", [...])`) are stepped in
+//! the same batch, row by row where they differ.
 //!
 //! The semantics are those of Gymnasium 1.4's `SyncVectorEnv` over envs made with
 //! `gymnasium.make` (so each with a `TimeLimit`):
@@ -16,14 +18,13 @@
 //! - `Disabled`: nothing is reset; stepping a sub-env that has ended is refused.
 
 mod envs;
-mod groups;
 mod pool;
 
-pub use envs::MOUNTAIN_CAR_UNSIGNED_ZERO;
-pub use groups::{Groups, Row};
+pub use envs::{Legacy, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
 pub use pool::Pool;
 
-use crate::envs::Outcome;
+use crate::envs::{Env, Outcome};
+use crate::error::{Error, Result};
 use crate::rng::Generator;
 use std::mem::MaybeUninit;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -36,48 +37,6 @@ pub const MIN_CHUNK: usize = 256;
 /// How many sub-envs [`VecEnv::step_block`] is given at a time.
 pub const BLOCK: usize = 8;
 
-/// An environment as a batch needs it: a pure reset and step over a `Copy` state, and its
-/// observation written into a slice of `OBS_LEN` elements.
-pub trait VecEnv: Sync {
-    /// The state of one episode (`Default` only fills the rows of sub-envs not yet reset).
-    type State: Copy + Default + Send + Sync;
-    /// The action of one sub-env, already checked against the action space.
-    type Action: Copy + Send + Sync;
-    /// The element type of the observation array (`f32` for boxes, `i64` for discrete).
-    type Obs: Copy + Default + Send + Sync;
-    /// What a step or reset reports besides the observation (Gymnasium's `info`).
-    type Info: Copy + Default + Send + Sync;
-    /// Options of an explicit reset (e.g. the bounds of the uniform start); autoresets use
-    /// the default.
-    type Options: Copy + Default + Send + Sync;
-    /// Number of observation elements per sub-env.
-    const OBS_LEN: usize;
-
-    fn reset(&self, rng: &mut Generator, options: &Self::Options) -> (Self::State, Self::Info);
-    fn step(&self, state: &mut Self::State, action: Self::Action, rng: &mut Generator) -> (Outcome, Self::Info);
-    fn write_obs(&self, state: &Self::State, out: &mut [Self::Obs]);
-
-    /// Steps the sub-envs of a block (at most [`BLOCK`]) where `live` is true, writing each
-    /// one's outcome; the others are left as they are. The default steps them one by one;
-    /// an env whose step draws nothing can instead compute the whole block at once, so
-    /// that the arithmetic of several sub-envs runs side by side.
-    #[inline(always)]
-    fn step_block(
-        &self,
-        states: &mut [Self::State],
-        actions: &[Self::Action],
-        live: &[bool],
-        rngs: &mut [Option<Generator>],
-        out: &mut [(Outcome, Self::Info)],
-    ) {
-        for i in 0..states.len() {
-            if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
-                out[i] = self.step(&mut states[i], actions[i], rng);
-            }
-        }
-    }
-}
-
 /// Gymnasium's `AutoresetMode`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AutoresetMode {
@@ -86,51 +45,40 @@ pub enum AutoresetMode {
     Disabled,
 }
 
-/// Why a batch refused to step or reset.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum BatchError {
-    /// `step` before the sub-env was ever reset.
-    NotReset { index: usize },
-    /// `step` of a sub-env that has ended, with autoreset disabled.
-    Ended { index: usize },
-    /// A buffer given has the wrong length.
-    Length { what: &'static str, expected: usize, got: usize },
+/// Why a batch refused to step: the sub-env was never reset.
+fn not_reset(index: usize) -> Error {
+    Error::ResetNeeded(format!("sub-env {index} has not been reset: call reset() before step()"))
 }
 
-impl std::fmt::Display for BatchError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            BatchError::NotReset { index } => {
-                write!(f, "sub-env {index} has not been reset: call reset() before step()")
-            }
-            BatchError::Ended { index } => write!(
-                f,
-                "sub-env {index} has terminated or truncated and autoreset is disabled: \
-                 reset it with reset(options={{'reset_mask': mask}}) before stepping it"
-            ),
-            BatchError::Length { what, expected, got } => {
-                write!(f, "{what} has {got} entries but the batch has {expected} sub-envs")
-            }
-        }
-    }
+/// Why a batch refused to step: the sub-env has ended and autoreset is disabled.
+fn ended(index: usize) -> Error {
+    Error::ResetNeeded(format!(
+        "sub-env {index} has terminated or truncated and autoreset is disabled: \
+         reset it with reset(options={{'reset_mask': mask}}) before stepping it"
+    ))
 }
-
-impl std::error::Error for BatchError {}
 
 /// One sub-env's bookkeeping: whether it has been reset, the steps since reset, and
 /// whether it ended on its last step. Its generator and episode state are the matching
 /// rows of [`Batch::rngs`] and [`Batch::states`]: a step reads the slots and states of
 /// every sub-env, the generators only of those that reset or draw.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Slot {
     pub started: bool,
     pub ended: bool,
     pub elapsed: u64,
+    /// A state is held (from a reset, or given before the first one).
+    pub has_state: bool,
 }
 
 /// N copies of `E`, with the buffers of the last step or reset.
-pub struct Batch<E: VecEnv> {
-    pub env: E,
+pub struct Batch<E: Env> {
+    /// Each sub-env's parameters (see [`Batch::set_params`]).
+    params: Vec<E::Params>,
+    /// Whether every row of `params` is the same (then a block is stepped as one), and
+    /// whether `params` changed since that was last found out.
+    uniform: bool,
+    params_changed: bool,
     pub mode: AutoresetMode,
     /// The `TimeLimit` of every sub-env (None: no limit).
     pub max_episode_steps: Option<u64>,
@@ -162,7 +110,7 @@ pub struct Batch<E: VecEnv> {
 /// Python arrays a step returns), which may be uninitialised until the step succeeds. Each
 /// part of a parallel step writes its own rows, so the results of a part stepped on another
 /// core need not cross to the caller's core to be copied.
-pub struct Outputs<'a, E: VecEnv> {
+pub struct Outputs<'a, E: Env> {
     pub obs: &'a mut [MaybeUninit<E::Obs>],
     pub rewards: &'a mut [MaybeUninit<f64>],
     pub terminated: &'a mut [MaybeUninit<bool>],
@@ -176,7 +124,7 @@ fn write_rows<T: Copy>(dst: &mut [MaybeUninit<T>], src: &[T]) {
     }
 }
 
-impl<'a, E: VecEnv> Outputs<'a, E> {
+impl<'a, E: Env> Outputs<'a, E> {
     /// The first `k` rows, and the rest.
     fn split_at(self, k: usize) -> (Outputs<'a, E>, Outputs<'a, E>) {
         let (obs, obs_rest) = self.obs.split_at_mut(k * E::OBS_LEN);
@@ -206,7 +154,7 @@ impl<'a, E: VecEnv> Outputs<'a, E> {
 }
 
 /// The per-sub-env pieces of one step, borrowed from the batch.
-struct Rows<'a, E: VecEnv> {
+struct Rows<'a, E: Env> {
     slots: &'a mut [Slot],
     rngs: &'a mut [Option<Generator>],
     states: &'a mut [E::State],
@@ -219,14 +167,19 @@ struct Rows<'a, E: VecEnv> {
     final_obs: &'a mut [E::Obs],
     final_infos: &'a mut [E::Info],
     actions: &'a [E::Action],
+    params: &'a [E::Params],
+    uniform: bool,
     out: Option<Outputs<'a, E>>,
 }
 
-impl<E: VecEnv> Batch<E> {
-    pub fn new(env: E, n: usize, mode: AutoresetMode, max_episode_steps: Option<u64>) -> Self {
+impl<E: Env> Batch<E> {
+    /// `n` sub-envs with the parameters `params`, none reset yet.
+    pub fn new(params: E::Params, n: usize, mode: AutoresetMode, max_episode_steps: Option<u64>) -> Self {
         let l = E::OBS_LEN;
         Batch {
-            env,
+            params: vec![params; n],
+            uniform: true,
+            params_changed: false,
             mode,
             max_episode_steps,
             slots: vec![Slot::default(); n],
@@ -258,14 +211,83 @@ impl<E: VecEnv> Batch<E> {
         self.slots.get(i).filter(|s| s.started).map(|_| &self.states[i])
     }
 
+    /// Sub-env `i`'s parameters.
+    pub fn params(&self, i: usize) -> &E::Params {
+        &self.params[i]
+    }
+
+    /// Every sub-env's parameters.
+    pub fn all_params(&self) -> &[E::Params] {
+        &self.params
+    }
+
+    /// How many distinct sets of parameters the sub-envs have.
+    pub fn distinct_params(&self) -> usize {
+        if self.uniform && !self.params_changed {
+            return usize::from(!self.params.is_empty());
+        }
+        let mut seen: Vec<&E::Params> = Vec::new();
+        for p in &self.params {
+            if !seen.contains(&p) {
+                seen.push(p);
+            }
+        }
+        seen.len()
+    }
+
+    /// Gives sub-env `i` the parameters `p` (its state is kept).
+    pub fn set_params(&mut self, i: usize, p: E::Params) {
+        self.params[i] = p;
+        self.params_changed = true;
+    }
+
+    /// Finds out whether the parameters are uniform again, if they changed.
+    fn settle(&mut self) {
+        if self.params_changed {
+            self.uniform = self.params.iter().all(|q| *q == self.params[0]);
+            self.params_changed = false;
+        }
+    }
+
+    /// Puts a sub-env's bookkeeping, generator and (if given) state into row `i`, as a
+    /// single env moved into the batch had them; the counts `step` refuses by are kept.
+    pub fn put(&mut self, i: usize, slot: Slot, rng: Option<Generator>, state: Option<E::State>) {
+        let old = self.slots[i];
+        let disabled = self.mode == AutoresetMode::Disabled;
+        self.unstarted = self.unstarted + usize::from(!slot.started) - usize::from(!old.started);
+        self.ended = self.ended + usize::from(slot.ended && slot.started && disabled)
+            - usize::from(old.ended && old.started && disabled);
+        self.slots[i] = slot;
+        self.rngs[i] = rng;
+        if let Some(s) = state {
+            self.states[i] = s;
+        }
+    }
+
+    /// Rewrites sub-env `i`'s observation from its state (after [`Batch::put`]).
+    pub fn refresh_obs(&mut self, i: usize) {
+        let l = E::OBS_LEN;
+        E::write_obs(&self.params[i], &self.states[i], &mut self.obs[i * l..(i + 1) * l]);
+    }
+
     /// Resets the sub-envs where `mask` is true (all when None), each with the generator
     /// already in its row of [`Batch::rngs`] (one never seeded gets seed 0). Clears their
-    /// flags as `SyncVectorEnv` does (a full reset clears every sub-env's flags).
-    pub fn reset(&mut self, mask: Option<&[bool]>, options: &E::Options) -> Result<(), BatchError> {
+    /// flags as `SyncVectorEnv` does (a full reset clears every sub-env's flags). Options
+    /// any selected sub-env refuses reset none.
+    pub fn reset(&mut self, mask: Option<&[bool]>, options: &E::Options) -> Result<()> {
         let n = self.len();
         if let Some(m) = mask {
             if m.len() != n {
-                return Err(BatchError::Length { what: "reset_mask", expected: n, got: m.len() });
+                return Err(Error::Length { what: "reset_mask", expected: n, got: m.len() });
+            }
+        }
+        self.settle();
+        for i in 0..n {
+            if mask.is_none_or(|m| m[i]) {
+                E::check_options(&self.params[i], options)?;
+                if self.uniform {
+                    break;
+                }
             }
         }
         let l = E::OBS_LEN;
@@ -276,14 +298,15 @@ impl<E: VecEnv> Batch<E> {
             }
             let slot = &mut self.slots[i];
             let rng = self.rngs[i].get_or_insert_with(|| Generator::from_seed(0));
-            let (state, info) = self.env.reset(rng, options);
+            let (state, info) = E::reset(&self.params[i], rng, options)?;
             self.states[i] = state;
             self.unstarted -= usize::from(!slot.started);
             self.ended -= usize::from(slot.ended && self.mode == AutoresetMode::Disabled);
             slot.started = true;
+            slot.has_state = true;
             slot.elapsed = 0;
             slot.ended = false;
-            self.env.write_obs(&state, &mut self.obs[i * l..(i + 1) * l]);
+            E::write_obs(&self.params[i], &state, &mut self.obs[i * l..(i + 1) * l]);
             self.infos[i] = info;
             self.info_from_reset[i] = true;
             self.terminated[i] = false;
@@ -293,29 +316,24 @@ impl<E: VecEnv> Batch<E> {
     }
 
     /// Steps every sub-env with its action, in parallel when the batch is large.
-    pub fn step(&mut self, actions: &[E::Action]) -> Result<(), BatchError> {
+    pub fn step(&mut self, actions: &[E::Action]) -> Result<()> {
         self.step_in(actions, Pool::global())
     }
 
     /// [`Batch::step`] with the threads of `pool`.
-    pub fn step_in(&mut self, actions: &[E::Action], pool: &Pool) -> Result<(), BatchError> {
+    pub fn step_in(&mut self, actions: &[E::Action], pool: &Pool) -> Result<()> {
         self.step_into(actions, pool, None)
     }
 
     /// [`Batch::step_in`] that also writes the observations, rewards and flags into `out`
     /// (every row of it, once the step succeeds).
-    pub fn step_into(
-        &mut self,
-        actions: &[E::Action],
-        pool: &Pool,
-        out: Option<Outputs<'_, E>>,
-    ) -> Result<(), BatchError> {
+    pub fn step_into(&mut self, actions: &[E::Action], pool: &Pool, out: Option<Outputs<'_, E>>) -> Result<()> {
         let n = self.len();
         if actions.len() != n {
-            return Err(BatchError::Length { what: "actions", expected: n, got: actions.len() });
+            return Err(Error::Length { what: "actions", expected: n, got: actions.len() });
         }
         if out.as_ref().is_some_and(|o| !o.len_ok(n)) {
-            return Err(BatchError::Length {
+            return Err(Error::Length {
                 what: "outputs",
                 expected: n,
                 got: out.as_ref().map_or(0, |o| o.rewards.len()),
@@ -324,19 +342,20 @@ impl<E: VecEnv> Batch<E> {
         if self.unstarted > 0 || self.ended > 0 {
             for (index, s) in self.slots.iter().enumerate() {
                 if !s.started {
-                    return Err(BatchError::NotReset { index });
+                    return Err(not_reset(index));
                 }
                 if self.mode == AutoresetMode::Disabled && s.ended {
-                    return Err(BatchError::Ended { index });
+                    return Err(ended(index));
                 }
             }
         }
+        self.settle();
         let mode = self.mode;
         let limit = self.max_episode_steps;
-        let (env, rows) = self.rows(actions, out);
+        let rows = self.rows(actions, out);
         let threads = pool.threads();
         if n < PARALLEL_THRESHOLD || threads == 1 {
-            let ended = step_rows(env, mode, limit, rows);
+            let ended = step_rows(mode, limit, rows);
             self.ended += ended;
             return Ok(());
         }
@@ -351,7 +370,7 @@ impl<E: VecEnv> Batch<E> {
         pool.run(pieces.len(), &|i| {
             let rows = pieces[i].lock().unwrap_or_else(|e| e.into_inner()).take();
             if let Some(rows) = rows {
-                ended.fetch_add(step_rows(env, mode, limit, rows), Ordering::Relaxed);
+                ended.fetch_add(step_rows(mode, limit, rows), Ordering::Relaxed);
             }
         });
         drop(pieces);
@@ -359,9 +378,9 @@ impl<E: VecEnv> Batch<E> {
         Ok(())
     }
 
-    /// The env and every sub-env's rows for a step, borrowed apart.
-    fn rows<'a>(&'a mut self, actions: &'a [E::Action], out: Option<Outputs<'a, E>>) -> (&'a E, Rows<'a, E>) {
-        let rows = Rows::<E> {
+    /// Every sub-env's rows for a step, borrowed apart.
+    fn rows<'a>(&'a mut self, actions: &'a [E::Action], out: Option<Outputs<'a, E>>) -> Rows<'a, E> {
+        Rows::<E> {
             slots: &mut self.slots,
             rngs: &mut self.rngs,
             states: &mut self.states,
@@ -374,13 +393,14 @@ impl<E: VecEnv> Batch<E> {
             final_obs: &mut self.final_obs,
             final_infos: &mut self.final_infos,
             actions,
+            params: &self.params,
+            uniform: self.uniform,
             out,
-        };
-        (&self.env, rows)
+        }
     }
 }
 
-impl<'a, E: VecEnv> Rows<'a, E> {
+impl<'a, E: Env> Rows<'a, E> {
     /// Splits the rows into runs of `chunk` sub-envs. The final buffers (allocated in
     /// `SameStep` only) are split alike when they have rows; otherwise every run gets an
     /// empty one.
@@ -399,6 +419,8 @@ impl<'a, E: VecEnv> Rows<'a, E> {
             let fk = k.min(rest.final_infos.len());
             let (actions, actions_rest) = rest.actions.split_at(k);
             rest.actions = actions_rest;
+            let (params, params_rest) = rest.params.split_at(k);
+            rest.params = params_rest;
             let part_out = match rest.out.take() {
                 Some(o) => {
                     let (a, b) = o.split_at(k);
@@ -420,6 +442,8 @@ impl<'a, E: VecEnv> Rows<'a, E> {
                 final_obs: front(&mut rest.final_obs, fk * l),
                 final_infos: front(&mut rest.final_infos, fk),
                 actions,
+                params,
+                uniform: rest.uniform,
                 out: part_out,
             });
         }
@@ -435,23 +459,23 @@ impl<'a, E: VecEnv> Rows<'a, E> {
 /// On x86-64 with AVX2 and FMA it runs a copy compiled for them, whose arithmetic runs
 /// four doubles at a time. The results are the same bits: Rust never fuses a multiply and
 /// an add of its own accord, so the wider instructions change only the speed.
-fn step_rows<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
+fn step_rows<E: Env>(mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
     #[cfg(target_arch = "x86_64")]
     if crate::has_avx2_fma() {
         // SAFETY: the CPU has the features the copy is compiled for.
-        return unsafe { step_rows_avx2(env, mode, limit, r) };
+        return unsafe { step_rows_avx2(mode, limit, r) };
     }
-    step_rows_body(env, mode, limit, r)
+    step_rows_body(mode, limit, r)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn step_rows_avx2<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
-    step_rows_body(env, mode, limit, r)
+unsafe fn step_rows_avx2<E: Env>(mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
+    step_rows_body(mode, limit, r)
 }
 
 #[inline(always)]
-fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
+fn step_rows_body<E: Env>(mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E>) -> usize {
     let l = E::OBS_LEN;
     let default_options = E::Options::default();
     let n = r.slots.len();
@@ -465,7 +489,8 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
             && r.truncated.len() == n
             && r.infos.len() == n
             && r.info_from_reset.len() == n
-            && r.actions.len() == n,
+            && r.actions.len() == n
+            && r.params.len() == n,
         "a batch's buffers have one row per sub-env"
     );
     let next_step = mode == AutoresetMode::NextStep;
@@ -485,12 +510,13 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
         let truncated_rows = &mut r.truncated[start..end];
         let infos = &mut r.infos[start..end];
         let info_from_reset = &mut r.info_from_reset[start..end];
+        let params = &r.params[start..end];
         let mut live = [false; BLOCK];
         for j in 0..k {
             live[j] = slots[j].started && !(next_step && slots[j].ended);
         }
         let mut out = [(Outcome { reward: 0.0, terminated: false, truncated: false }, E::Info::default()); BLOCK];
-        env.step_block(states, &r.actions[start..end], &live[..k], rngs, &mut out[..k]);
+        E::step_block(params, r.uniform, states, &r.actions[start..end], &live[..k], rngs, &mut out[..k]);
         for j in 0..k {
             let slot = &mut slots[j];
             if !slot.started {
@@ -503,11 +529,14 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
                 let Some(rng) = rngs[j].as_mut() else {
                     continue;
                 };
-                let (s, info) = env.reset(rng, &default_options);
+                // The default options always pass (the contract of `Env::reset`).
+                let Ok((s, info)) = E::reset(&params[j], rng, &default_options) else {
+                    continue;
+                };
                 *state = s;
                 slot.elapsed = 0;
                 slot.ended = false;
-                env.write_obs(state, obs);
+                E::write_obs(&params[j], state, obs);
                 rewards[j] = 0.0;
                 terminated[j] = false;
                 truncated_rows[j] = false;
@@ -518,7 +547,7 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
             let (out, info) = out[j];
             slot.elapsed += 1;
             let truncated = out.truncated || limit.is_some_and(|m| slot.elapsed >= m);
-            env.write_obs(state, obs);
+            E::write_obs(&params[j], state, obs);
             rewards[j] = out.reward;
             terminated[j] = out.terminated;
             truncated_rows[j] = truncated;
@@ -533,10 +562,12 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
                     let Some(rng) = rngs[j].as_mut() else {
                         continue;
                     };
-                    let (s, info) = env.reset(rng, &default_options);
+                    let Ok((s, info)) = E::reset(&params[j], rng, &default_options) else {
+                        continue;
+                    };
                     *state = s;
                     slot.elapsed = 0;
-                    env.write_obs(state, obs);
+                    E::write_obs(&params[j], state, obs);
                     infos[j] = info;
                     info_from_reset[j] = true;
                 }
@@ -556,12 +587,12 @@ fn step_rows_body<E: VecEnv>(env: &E, mode: AutoresetMode, limit: Option<u64>, r
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::envs::cartpole::CartPole;
+    use crate::envs::cartpole::{CartPole, CartPoleEnv};
 
     fn run(n: usize, threads: usize, mode: AutoresetMode) -> (Vec<f32>, Vec<f64>, Vec<bool>, Vec<bool>) {
         let pool = Pool::new(threads - 1);
         {
-            let mut b = Batch::new(CartPole::default(), n, mode, Some(50));
+            let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), n, mode, Some(50));
             for (i, r) in b.rngs.iter_mut().enumerate() {
                 *r = Some(Generator::from_seed(i as u128));
             }
@@ -589,7 +620,7 @@ mod tests {
     /// Steps two copies of a batch 200 times with the same actions, one through the AVX2
     /// copy of the step loop and one through the portable one, and compares every buffer.
     #[cfg(target_arch = "x86_64")]
-    fn avx2_step_is_the_portable_step<E: VecEnv + Clone>(env: E, action: impl Fn(&mut Generator) -> E::Action)
+    fn avx2_step_is_the_portable_step<E: Env>(env: E::Params, action: impl Fn(&mut Generator) -> E::Action)
     where
         E::Obs: std::fmt::Debug,
         E::Info: std::fmt::Debug,
@@ -608,11 +639,11 @@ mod tests {
                 let actions: Vec<E::Action> = (0..n).map(|_| action(&mut a)).collect();
                 let mode = batches[0].mode;
                 let limit = batches[0].max_episode_steps;
-                let (env0, rows0) = batches[0].rows(&actions, None);
-                let ended0 = step_rows_body(env0, mode, limit, rows0);
-                let (env1, rows1) = batches[1].rows(&actions, None);
+                let rows0 = batches[0].rows(&actions, None);
+                let ended0 = step_rows_body(mode, limit, rows0);
+                let rows1 = batches[1].rows(&actions, None);
                 // SAFETY: the CPU has the features (checked by the caller).
-                let ended1 = unsafe { step_rows_avx2(env1, mode, limit, rows1) };
+                let ended1 = unsafe { step_rows_avx2(mode, limit, rows1) };
                 // The count `step_into` keeps, which the resets below take back.
                 batches[0].ended += ended0;
                 batches[1].ended += ended1;
@@ -642,18 +673,19 @@ mod tests {
             return;
         }
         let coin = |a: &mut Generator, k: u8| (a.uniform(0.0, f64::from(k)) as u8).min(k - 1);
-        avx2_step_is_the_portable_step(CartPole::default(), |a| coin(a, 2));
-        avx2_step_is_the_portable_step(envs::mountain_car::MountainCar::default(), |a| coin(a, 3));
-        avx2_step_is_the_portable_step(envs::acrobot::Acrobot::default(), |a| coin(a, 3));
-        avx2_step_is_the_portable_step(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
-        avx2_step_is_the_portable_step(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
-        avx2_step_is_the_portable_step(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
-        avx2_step_is_the_portable_step(envs::pendulum::Pendulum::default(), |a| {
+        avx2_step_is_the_portable_step::<CartPoleEnv>(CartPole::default(), |a| coin(a, 2));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::mountain_car::MountainCar::default(), |a| coin(a, 3));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::acrobot::Acrobot::default(), |a| coin(a, 3));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
+        avx2_step_is_the_portable_step::<Legacy<_>>(envs::pendulum::Pendulum::default(), |a| {
             envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))
         });
-        avx2_step_is_the_portable_step(envs::continuous_mountain_car::ContinuousMountainCar::default(), |a| {
-            envs::continuous_mountain_car::Num::new(a.uniform(-1.0, 1.0), envs::continuous_mountain_car::Ty::F64)
-        });
+        avx2_step_is_the_portable_step::<Legacy<_>>(
+            envs::continuous_mountain_car::ContinuousMountainCar::default(),
+            |a| envs::continuous_mountain_car::Num::new(a.uniform(-1.0, 1.0), envs::continuous_mountain_car::Ty::F64),
+        );
     }
 
     #[test]
@@ -669,7 +701,7 @@ mod tests {
     #[test]
     fn a_sub_env_of_a_batch_is_the_single_env() {
         let env = CartPole::default();
-        let mut b = Batch::new(env, 3, AutoresetMode::NextStep, Some(500));
+        let mut b = Batch::<CartPoleEnv>::new(env, 3, AutoresetMode::NextStep, Some(500));
         for (i, r) in b.rngs.iter_mut().enumerate() {
             *r = Some(Generator::from_seed(i as u128));
         }
@@ -686,14 +718,66 @@ mod tests {
 
     #[test]
     fn stepping_before_reset_or_after_an_end_is_refused() {
-        let mut b = Batch::new(CartPole::default(), 2, AutoresetMode::Disabled, Some(1));
-        assert_eq!(b.step(&[0, 0]), Err(BatchError::NotReset { index: 0 }));
+        let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), 2, AutoresetMode::Disabled, Some(1));
+        assert_eq!(b.step(&[0, 0]), Err(not_reset(0)));
         b.reset(None, &None).unwrap();
-        assert!(matches!(b.step(&[0]), Err(BatchError::Length { .. })));
+        assert!(matches!(b.step(&[0]), Err(Error::Length { .. })));
         b.step(&[0, 0]).unwrap();
         assert!(b.truncated.iter().all(|&t| t));
-        assert_eq!(b.step(&[0, 0]), Err(BatchError::Ended { index: 0 }));
+        assert_eq!(b.step(&[0, 0]), Err(ended(0)));
         b.reset(Some(&[false, true]), &None).unwrap();
-        assert_eq!(b.step(&[0, 0]), Err(BatchError::Ended { index: 0 }));
+        assert_eq!(b.step(&[0, 0]), Err(ended(0)));
+        // Options any sub-env refuses reset none of them.
+        let before = b.rngs.clone();
+        assert_eq!(b.reset(None, &Some((0.0, f64::INFINITY))), Err(Error::Bounds { low: 0.0, high: f64::INFINITY }));
+        assert_eq!(b.rngs, before);
+    }
+
+    #[test]
+    fn sub_envs_with_their_own_parameters_step_as_alone() {
+        let n = 21; // two full blocks and a short one
+        for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep, AutoresetMode::Disabled] {
+            let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), n, mode, Some(40));
+            for (i, r) in b.rngs.iter_mut().enumerate() {
+                *r = Some(Generator::from_seed(i as u128));
+            }
+            b.reset(None, &None).unwrap();
+            // Odd sub-envs get a lower gravity.
+            let mut moon = CartPole::default();
+            moon.params.gravity = 1.6;
+            for i in (1..n).step_by(2) {
+                b.set_params(i, moon);
+            }
+            assert_eq!(b.distinct_params(), 2);
+            let mut alone: Vec<Batch<CartPoleEnv>> = (0..n)
+                .map(|i| {
+                    let mut a = Batch::new(*b.params(i), 1, mode, Some(40));
+                    a.rngs[0] = Some(Generator::from_seed(i as u128));
+                    a.reset(None, &None).unwrap();
+                    a
+                })
+                .collect();
+            for t in 0..100 {
+                if mode == AutoresetMode::Disabled {
+                    let ended: Vec<bool> = b.slots.iter().map(|s| s.ended).collect();
+                    b.reset(Some(&ended), &None).unwrap();
+                    for (a, &e) in alone.iter_mut().zip(&ended) {
+                        a.reset(Some(&[e]), &None).unwrap();
+                    }
+                }
+                let actions: Vec<u8> = (0..n).map(|i| ((t + i) % 2) as u8).collect();
+                b.step(&actions).unwrap();
+                for (i, a) in alone.iter_mut().enumerate() {
+                    a.step(&actions[i..=i]).unwrap();
+                    assert_eq!(&b.obs[i * 4..(i + 1) * 4], &a.obs[..], "sub-env {i}, step {t}");
+                    assert_eq!(b.rewards[i], a.rewards[0]);
+                }
+            }
+            // Back to one set of parameters: the block step again.
+            for i in 0..n {
+                b.set_params(i, CartPole::default());
+            }
+            assert_eq!(b.distinct_params(), 1);
+        }
     }
 }

@@ -4,33 +4,17 @@ from __future__ import annotations
 
 import math
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, fixed_size, read_only
+from fastgym.envs._base import CoreEnv, fixed_size
+from fastgym.envs._shared import state_field
 
 #: Gymnasium's defaults, which the core starts from.
 X_THRESHOLD = 2.4
 THETA_THRESHOLD_RADIANS = 12 * 2 * math.pi / 360
 RESET_LOW, RESET_HIGH = -0.05, 0.05
-
-
-def _param(name: str, doc: str) -> property:
-    def get(self) -> float:
-        return self._core.param(name)
-
-    def set(self, value: float) -> None:
-        self._core.set_param(name, float(value))
-
-    return property(get, set, doc=doc)
-
-
-def _check_render_mode(env: gym.Env, render_mode: str | None) -> None:
-    if render_mode is not None and render_mode not in env.metadata["render_modes"]:
-        raise ValueError(f"render_mode={render_mode!r} is not one of {env.metadata['render_modes']} or None")
 
 
 class CartPoleEnv(CoreEnv):
@@ -131,31 +115,34 @@ class CartPoleEnv(CoreEnv):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
+    _params = {
+        "gravity": "Gravitational acceleration, m/s² (9.8).",
+        "masscart": "Mass of the cart, kg (1.0).",
+        "masspole": "Mass of the pole, kg (0.1).",
+        "total_mass": "masspole + masscart, as computed at construction.",
+        "length": "Half the pole's length, m (0.5).",
+        "polemass_length": "masspole * length, as computed at construction.",
+        "force_mag": "The force of a push, N (10.0).",
+        "tau": "Seconds between state updates (0.02).",
+        "theta_threshold_radians": "The pole angle that terminates (12°).",
+        "x_threshold": "The cart position that terminates (2.4).",
+    }
+    _reset_bounds = (RESET_LOW, RESET_HIGH)
 
     def __init__(self, sutton_barto_reward: bool = False, render_mode: str | None = None):
-        _check_render_mode(self, render_mode)
-        self._sutton_barto_reward = bool(sutton_barto_reward)
-        self._core = _core.CartPoleCore(self._sutton_barto_reward)
+        self._init_core(_core.CartPoleCore(sutton_barto_reward=bool(sutton_barto_reward)), render_mode)
         self._kinematics_integrator = "euler"
         high = np.array([X_THRESHOLD * 2, np.inf, THETA_THRESHOLD_RADIANS * 2, np.inf], dtype=np.float32)
         self.action_space = spaces.Discrete(2)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
-        self.render_mode = render_mode
         self.screen_width = 600
         self.screen_height = 400
         self.isopen = True
         self._bind_step()
 
-    gravity = _param("gravity", "Gravitational acceleration, m/s² (9.8).")
-    masscart = _param("masscart", "Mass of the cart, kg (1.0).")
-    masspole = _param("masspole", "Mass of the pole, kg (0.1).")
-    total_mass = _param("total_mass", "masspole + masscart, as computed at construction.")
-    length = _param("length", "Half the pole's length, m (0.5).")
-    polemass_length = _param("polemass_length", "masspole * length, as computed at construction.")
-    force_mag = _param("force_mag", "The force of a push, N (10.0).")
-    tau = _param("tau", "Seconds between state updates (0.02).")
-    theta_threshold_radians = _param("theta_threshold_radians", "The pole angle that terminates (12°).")
-    x_threshold = _param("x_threshold", "The cart position that terminates (2.4).")
+    @property
+    def _sutton_barto_reward(self) -> bool:
+        return self._core.param("sutton_barto_reward")
 
     @property
     def kinematics_integrator(self) -> str:
@@ -165,41 +152,17 @@ class CartPoleEnv(CoreEnv):
     @kinematics_integrator.setter
     def kinematics_integrator(self, value: str) -> None:
         self._kinematics_integrator = value
-        self._core.semi_implicit = value != "euler"
+        self._core.set_param("semi_implicit", value != "euler")
 
-    @property
-    def state(self) -> np.ndarray | None:
-        """The float64 state ``(x, x_dot, theta, theta_dot)`` (a read-only copy: assign a
-        new state to change it), None before reset."""
-        s = self._core.state
-        return None if s is None else read_only(np.array(s, dtype=np.float64))
-
-    @state.setter
-    def state(self, value) -> None:
-        self._core.state = tuple(float(v) for v in np.asarray(value, dtype=np.float64).reshape(4))
-
-    @property
-    def steps_beyond_terminated(self) -> int | None:
-        """Steps taken since the episode terminated (0 on the terminating step), or None."""
-        return self._core.steps_beyond_terminated
-
-    @steps_beyond_terminated.setter
-    def steps_beyond_terminated(self, value: int | None) -> None:
-        self._core.steps_beyond_terminated = value
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give the ``low`` and ``high`` of the uniform start state."""
-        self._seed(seed)
-        low, high = maybe_parse_reset_bounds(options, RESET_LOW, RESET_HIGH)
-        obs = self._core.reset(low, high)
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
-
-    def close(self) -> None:
-        super().close()
-        self.isopen = False
+    state = state_field(
+        "state",
+        "The float64 state ``(x, x_dot, theta, theta_dot)`` (a read-only copy: assign a new state "
+        "to change it), None before reset.",
+        np.float64,
+    )
+    steps_beyond_terminated = state_field(
+        "steps_beyond_terminated", "Steps taken since the episode terminated (0 on the terminating step), or None."
+    )
 
 
 __all__ = ["CartPoleEnv"]

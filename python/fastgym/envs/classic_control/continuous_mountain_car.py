@@ -11,7 +11,7 @@ from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, fixed_size, read_only
-from fastgym.envs.classic_control.cartpole import _check_render_mode
+from fastgym.envs._shared import check_render_mode as _check_render_mode
 from fastgym.envs.classic_control.mountain_car import MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW
 from fastgym.error import ResetNeeded
 

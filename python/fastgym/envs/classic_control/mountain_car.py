@@ -8,7 +8,8 @@ from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, fixed_size, read_only
-from fastgym.envs.classic_control.cartpole import _check_render_mode, _param
+from fastgym.envs._shared import check_render_mode as _check_render_mode
+from fastgym.envs._shared import param as _param
 from fastgym.error import ResetNeeded
 
 #: The valley and the car, as Gymnasium 1.4 sets them.

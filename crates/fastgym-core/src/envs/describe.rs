@@ -1,0 +1,238 @@
+//! What the generic bindings need to know of an env, given by the env as data: the names of
+//! its parameters and state fields (read and written as [`Value`]s, for attribute access and
+//! the named, versioned pickle), its action and observation spaces, its info fields, and how
+//! a reset's options and an action are read. With it, one generic single-env class and one
+//! generic batch class serve every env.
+
+use super::Env;
+use crate::error::{Error, Result};
+use crate::render::Canvas;
+
+/// A value crossing to the bindings: what Python's `None`, `bool`, `int`, `float`, `str` and
+/// lists (or tuples, or arrays) become.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    None,
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(String),
+    List(Vec<Value>),
+}
+
+impl Value {
+    /// The value as a float: a float, an int or a bool (as Python's `float()` takes them).
+    pub fn to_f64(&self, what: &str) -> Result<f64> {
+        match *self {
+            Value::Float(v) => Ok(v),
+            Value::Int(v) => Ok(v as f64),
+            Value::Bool(v) => Ok(f64::from(u8::from(v))),
+            _ => Err(Error::Type(format!("{what}: expected a number, got {self}"))),
+        }
+    }
+
+    /// The value as a bool (a bool, or an int 0 or 1).
+    pub fn to_bool(&self, what: &str) -> Result<bool> {
+        match *self {
+            Value::Bool(v) => Ok(v),
+            Value::Int(v @ (0 | 1)) => Ok(v == 1),
+            _ => Err(Error::Type(format!("{what}: expected a bool, got {self}"))),
+        }
+    }
+
+    /// The value as an integer in `0..=max`, or None for `Value::None`.
+    pub fn to_opt_u64(&self, what: &str) -> Result<Option<u64>> {
+        match *self {
+            Value::None => Ok(None),
+            Value::Int(v) if v >= 0 => Ok(Some(v as u64)),
+            _ => Err(Error::Value(format!("{what}: expected None or a non-negative integer, got {self}"))),
+        }
+    }
+
+    /// The value as `N` floats (a list of numbers of length `N`).
+    pub fn to_f64s<const N: usize>(&self, what: &str) -> Result<[f64; N]> {
+        match self {
+            Value::List(items) if items.len() == N => {
+                let mut out = [0.0; N];
+                for (o, v) in out.iter_mut().zip(items) {
+                    *o = v.to_f64(what)?;
+                }
+                Ok(out)
+            }
+            _ => Err(Error::Value(format!("{what}: expected {N} numbers, got {self}"))),
+        }
+    }
+
+    /// A list of floats.
+    pub fn floats(values: &[f64]) -> Value {
+        Value::List(values.iter().map(|&v| Value::Float(v)).collect())
+    }
+
+    /// `Some(v)` as an int, `None` as `Value::None`.
+    pub fn opt_u64(v: Option<u64>) -> Value {
+        v.map_or(Value::None, |v| Value::Int(i64::try_from(v).unwrap_or(i64::MAX)))
+    }
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::None => f.write_str("None"),
+            Value::Bool(b) => f.write_str(if *b { "True" } else { "False" }),
+            Value::Int(v) => write!(f, "{v}"),
+            Value::Float(v) => write!(f, "{v:?}"),
+            Value::Str(s) => write!(f, "{s:?}"),
+            Value::List(items) => {
+                f.write_str("[")?;
+                for (i, v) in items.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{v}")?;
+                }
+                f.write_str("]")
+            }
+        }
+    }
+}
+
+/// A named field of `T` (a parameter of an env's params, or a part of its state) that the
+/// bindings read and write by name.
+pub struct Field<T> {
+    pub name: &'static str,
+    pub get: fn(&T) -> Value,
+    pub set: fn(&mut T, &Value) -> Result<()>,
+}
+
+/// The field `name` of `fields`, or the error listing those there are.
+pub fn field<'a, T>(env: &'static str, what: &'static str, fields: &'a [Field<T>], name: &str) -> Result<&'a Field<T>> {
+    fields.iter().find(|f| f.name == name).ok_or_else(|| Error::NoField {
+        env,
+        what,
+        name: name.to_string(),
+        known: fields.iter().map(|f| f.name).collect(),
+    })
+}
+
+/// A field `$($path).+` of `$t`, named `$name`, held as the [`Value`] variant `$variant`
+/// and read back with `Value::$read`.
+#[macro_export]
+macro_rules! value_field {
+    ($t:ty, $name:literal, $variant:ident, $read:ident, $($path:ident).+) => {
+        $crate::envs::Field::<$t> {
+            name: $name,
+            get: |p| $crate::envs::Value::$variant(p.$($path).+),
+            set: |p, v| {
+                p.$($path).+ = v.$read($name)?;
+                Ok(())
+            },
+        }
+    };
+}
+
+/// A float field `$($path).+` of `$t`, named `$name`.
+#[macro_export]
+macro_rules! float_field {
+    ($t:ty, $name:literal, $($path:ident).+) => {
+        $crate::value_field!($t, $name, Float, to_f64, $($path).+)
+    };
+}
+
+/// A bool field `$($path).+` of `$t`, named `$name`.
+#[macro_export]
+macro_rules! bool_field {
+    ($t:ty, $name:literal, $($path:ident).+) => {
+        $crate::value_field!($t, $name, Bool, to_bool, $($path).+)
+    };
+}
+
+/// The action space as the bindings read an action for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActionSpace {
+    /// `Discrete(n)`. `strict`: the env asserts `action_space.contains(action)`, as
+    /// Gymnasium's classic-control envs do, so a NumPy uint64 (which cannot be cast safely
+    /// to the space's int64) is refused.
+    Discrete { n: usize, strict: bool },
+}
+
+/// An action as the bindings read it, before the env makes its own [`Env::Action`] of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RawAction {
+    /// An integer in `0..n`, and for a NumPy unsigned integer its byte size (arithmetic on
+    /// those wraps round in NumPy).
+    Discrete { value: usize, unsigned_bytes: Option<u8> },
+}
+
+/// How an observation is handed to Python.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObsSpace {
+    /// A `Box`: an array of `OBS_LEN` elements.
+    Box,
+    /// A `Discrete`: one int.
+    Discrete,
+    /// A `Tuple` of `Discrete`s: a tuple of `OBS_LEN` ints.
+    Tuple,
+}
+
+/// An env as the generic bindings describe it to Python.
+pub trait Described: Env {
+    /// The env's name in messages ("CartPole").
+    const NAME: &'static str;
+    /// The parameters Python reads and writes by name (Gymnasium's attribute names).
+    const PARAMS: &'static [Field<Self::Params>];
+    /// The state's parts, by name: what Python reads and assigns, and what is pickled.
+    const STATE: &'static [Field<Self::State>];
+    /// The info's fields, in the order of Gymnasium's info dict (empty: an empty dict).
+    const INFO: &'static [Field<Self::Info>];
+    const ACTIONS: ActionSpace;
+    const OBS: ObsSpace;
+    /// Whether a step draws from the generator (a step that does not needs no link with
+    /// `np_random` kept in step).
+    const STEP_DRAWS: bool;
+
+    /// Gymnasium's default parameters.
+    fn default_params() -> Self::Params;
+    /// The env's action of what the bindings read.
+    fn action(raw: RawAction) -> Result<Self::Action>;
+    /// The options of an explicit reset from their value (`Value::None`: the defaults).
+    fn options(v: &Value) -> Result<Self::Options>;
+    /// The `rgb_array` frame of `state`.
+    fn render(p: &Self::Params, state: &Self::State) -> Canvas;
+    /// A warning Gymnasium logs on the step from `before` to `after`, and the state the env
+    /// holds when it logs it, if it logs one.
+    fn step_warning(
+        _p: &Self::Params,
+        _before: &Self::State,
+        _after: &Self::State,
+        _terminated: bool,
+    ) -> Option<(&'static str, Self::State)> {
+        None
+    }
+
+    /// The value of parameter `name`.
+    fn param(p: &Self::Params, name: &str) -> Result<Value> {
+        Ok((field(Self::NAME, "parameter", Self::PARAMS, name)?.get)(p))
+    }
+
+    /// Sets parameter `name`.
+    fn set_param(p: &mut Self::Params, name: &str, v: &Value) -> Result<()> {
+        (field(Self::NAME, "parameter", Self::PARAMS, name)?.set)(p, v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_convert_as_python_does_and_name_what_is_refused() {
+        assert_eq!(Value::Int(3).to_f64("x"), Ok(3.0));
+        assert_eq!(Value::Bool(true).to_f64("x"), Ok(1.0));
+        let e = Value::Str("a".into()).to_f64("gravity").unwrap_err();
+        assert_eq!(e.to_string(), "gravity: expected a number, got \"a\"");
+        assert_eq!(Value::floats(&[1.0, 2.5]).to_f64s::<2>("s"), Ok([1.0, 2.5]));
+        assert!(Value::floats(&[1.0]).to_f64s::<2>("s").is_err());
+        assert_eq!(Value::opt_u64(None).to_opt_u64("n"), Ok(None));
+        assert!(Value::Int(-1).to_opt_u64("n").is_err());
+    }
+}

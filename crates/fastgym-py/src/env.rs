@@ -1,0 +1,867 @@
+//! The generic env classes: one single env ([`Single`]) and one batch ([`Many`]) over any
+//! env the core [`Described`]. Each env gets its pair of Python classes from one line of
+//! [`crate::register_env!`] (in `registry.rs`): everything else — seeding and the link with
+//! NumPy's generator, pickling as a named, versioned dict, parameters and state fields by
+//! name, the batch's autoreset and time limit, moving a sub-env into a single env and back —
+//! is written here once.
+
+use crate::action;
+use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
+use crate::rng::{from_state, seed_sequence, to_state, RngState};
+use crate::slot::RngSlot;
+use crate::value;
+use fastgym_core::envs::{ActionSpace, Described, Env, ObsSpace, RawAction, Value};
+use fastgym_core::render::Canvas;
+use fastgym_core::rng::{Generator, SeedSequence};
+use fastgym_core::vector::{AutoresetMode, Batch, Outputs, Pool, Slot};
+use fastgym_core::Error;
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::mem::MaybeUninit;
+
+/// The version of the pickled form of an env core (a dict naming its fields). Pickles made
+/// before it (version 0, fastgym 0.1.0) were tuples read by position.
+pub const PICKLE_VERSION: i64 = 1;
+/// The longest observation of any env (the single env's scratch buffer).
+const MAX_OBS: usize = 16;
+
+/// An observation element as Python gets it.
+pub trait PyObs: numpy::Element + Copy + Default {
+    fn to_object<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl PyObs for f32 {
+    fn to_object<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.into_pyobject(py)?.into_any())
+    }
+}
+
+impl PyObs for i64 {
+    fn to_object<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.into_pyobject(py)?.into_any())
+    }
+}
+
+/// A canvas as a `(height, width, 3)` uint8 array, handing its buffer over without a copy.
+pub fn frame_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let shape = (canvas.height, canvas.width, 3);
+    let array = Array3::from_shape_vec(shape, canvas.pixels)
+        .map_err(|e| PyRuntimeError::new_err(format!("canvas buffer does not match its size {shape:?}: {e}")))?;
+    Ok(array.into_pyarray(py))
+}
+
+/// An action of `E` read from Python as its action space takes it.
+#[inline(always)]
+fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
+    let raw = match E::ACTIONS {
+        ActionSpace::Discrete { n, strict } => {
+            let (value, unsigned_bytes) = action::discrete_unsigned(obj, n, strict)?;
+            RawAction::Discrete { value, unsigned_bytes }
+        }
+    };
+    E::action(raw).map_err(core_error)
+}
+
+/// The observation of `state` as Python gets it: a float32 (or int64) array for a Box, an
+/// int for a Discrete, a tuple of ints for a Tuple.
+fn obs_object<'py, E: Described>(py: Python<'py>, p: &E::Params, state: &E::State) -> PyResult<Bound<'py, PyAny>>
+where
+    E::Obs: PyObs,
+{
+    let mut buf = [E::Obs::default(); MAX_OBS];
+    let buf = &mut buf[..E::OBS_LEN];
+    E::write_obs(p, state, buf);
+    match E::OBS {
+        ObsSpace::Box => Ok(PyArray1::from_slice(py, buf).into_any()),
+        ObsSpace::Discrete => buf[0].to_object(py),
+        ObsSpace::Tuple => {
+            let items: Vec<Bound<'py, PyAny>> = buf.iter().map(|v| v.to_object(py)).collect::<PyResult<_>>()?;
+            Ok(PyTuple::new(py, items)?.into_any())
+        }
+    }
+}
+
+/// The info dict of `info`, from the env's info fields.
+fn info_dict<'py, E: Described>(py: Python<'py>, info: &E::Info) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for f in E::INFO {
+        d.set_item(f.name, value::to_py(py, &(f.get)(info))?)?;
+    }
+    Ok(d)
+}
+
+/// The fields of `fields` over `x` as a dict.
+fn fields_dict<'py, T>(
+    py: Python<'py>,
+    fields: &[fastgym_core::envs::Field<T>],
+    x: &T,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for f in fields {
+        d.set_item(f.name, value::to_py(py, &(f.get)(x))?)?;
+    }
+    Ok(d)
+}
+
+/// Reads the fields of `fields` named in `d` into `x`; every field must be there.
+fn read_fields<T>(
+    env: &str,
+    what: &str,
+    fields: &[fastgym_core::envs::Field<T>],
+    d: &Bound<'_, PyDict>,
+    x: &mut T,
+) -> PyResult<()> {
+    for f in fields {
+        let Some(v) = d.get_item(f.name)? else {
+            return Err(PyValueError::new_err(format!("the pickled {env} has no {what} {:?}", f.name)));
+        };
+        (f.set)(x, &value::from_py(&v)?).map_err(core_error)?;
+    }
+    Ok(())
+}
+
+/// One env: its parameters, its state (None before the first reset) and its generator.
+pub struct Single<E: Described> {
+    pub params: E::Params,
+    pub state: Option<E::State>,
+    pub slot: RngSlot,
+    /// What a step that draws nothing is given as its generator.
+    scratch: Generator,
+}
+
+impl<E: Described> Single<E>
+where
+    E::Obs: PyObs,
+{
+    /// The env with its default parameters, then those of `params` (by name). Positional
+    /// arguments are those of a pickle of version 0, whose state `__setstate__` refuses.
+    pub fn new(args: &Bound<'_, PyTuple>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut p = E::default_params();
+        if let Some(kw) = params {
+            for (name, v) in kw.iter() {
+                let name: String = name.extract()?;
+                E::set_param(&mut p, &name, &value::from_py(&v)?).map_err(core_error)?;
+            }
+        }
+        let _ = args;
+        Ok(Single { params: p, state: None, slot: RngSlot::default(), scratch: Generator::from_seed(0) })
+    }
+
+    /// The pickled form: `{"version", "env", "params", "state", "rng"}`, each part a dict of
+    /// named fields (the state None before the first reset, the generator None if never seeded).
+    pub fn getstate<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("version", PICKLE_VERSION)?;
+        d.set_item("env", E::NAME)?;
+        d.set_item("params", fields_dict(py, E::PARAMS, &self.params)?)?;
+        let state = match &self.state {
+            Some(s) => fields_dict(py, E::STATE, s)?.into_any(),
+            None => py.None().into_bound(py),
+        };
+        d.set_item("state", state)?;
+        d.set_item("rng", self.slot.current(py)?.as_ref().map(to_state))?;
+        Ok(d)
+    }
+
+    /// Loads a pickled form of [`Single::getstate`]; an older one fails naming its version.
+    pub fn setstate(&mut self, saved: &Bound<'_, PyAny>) -> PyResult<()> {
+        let Ok(d) = saved.cast::<PyDict>() else {
+            return Err(PyValueError::new_err(format!(
+                "this {} was pickled by fastgym 0.1.0 or earlier (pickle format version 0, a tuple read by \
+                 position), which this fastgym ({}) cannot read: it reads format version {PICKLE_VERSION}. \
+                 Make the env again instead of loading it",
+                E::NAME,
+                env!("CARGO_PKG_VERSION")
+            )));
+        };
+        let version: i64 = match d.get_item("version")? {
+            Some(v) => v.extract()?,
+            None => return Err(PyValueError::new_err(format!("the pickled {} has no format version", E::NAME))),
+        };
+        if version != PICKLE_VERSION {
+            return Err(PyValueError::new_err(format!(
+                "this {} was pickled in format version {version}; this fastgym ({}) reads version {PICKLE_VERSION}",
+                E::NAME,
+                env!("CARGO_PKG_VERSION")
+            )));
+        }
+        let part = |name: &str| -> PyResult<Bound<'_, PyAny>> {
+            d.get_item(name)?.ok_or_else(|| PyValueError::new_err(format!("the pickled {} has no {name:?}", E::NAME)))
+        };
+        let mut params = E::default_params();
+        read_fields(E::NAME, "parameter", E::PARAMS, part("params")?.cast::<PyDict>()?, &mut params)?;
+        let state = part("state")?;
+        let state = if state.is_none() {
+            None
+        } else {
+            let mut s = E::State::default();
+            read_fields(E::NAME, "state field", E::STATE, state.cast::<PyDict>()?, &mut s)?;
+            Some(s)
+        };
+        let rng: Option<RngState> = part("rng")?.extract()?;
+        self.params = params;
+        self.state = state;
+        self.slot = RngSlot { rng: rng.map(from_state), linked: None };
+        Ok(())
+    }
+
+    pub fn param<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        value::to_py(py, &E::param(&self.params, name).map_err(core_error)?)
+    }
+
+    pub fn set_param(&mut self, name: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        E::set_param(&mut self.params, name, &value::from_py(v)?).map_err(core_error)
+    }
+
+    /// Every parameter, by name.
+    pub fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        fields_dict(py, E::PARAMS, &self.params)
+    }
+
+    /// The state field `name`, or None before the first reset.
+    pub fn get<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let f = fastgym_core::envs::describe::field(E::NAME, "state field", E::STATE, name).map_err(core_error)?;
+        match &self.state {
+            Some(s) => value::to_py(py, &(f.get)(s)),
+            None => Ok(py.None().into_bound(py)),
+        }
+    }
+
+    /// Sets the state field `name`. Before the first reset only the first field (the
+    /// state itself) can be given, the others keeping their defaults.
+    pub fn set(&mut self, name: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        let f = fastgym_core::envs::describe::field(E::NAME, "state field", E::STATE, name).map_err(core_error)?;
+        let v = value::from_py(v)?;
+        let s = match &mut self.state {
+            Some(s) => s,
+            None if v == Value::None => return Ok(()),
+            None if E::STATE.first().is_some_and(|first| first.name == name) => self.state.insert(E::State::default()),
+            None => return Err(ResetNeeded::new_err("there is no episode yet: call reset() first")),
+        };
+        let mut next = *s;
+        (f.set)(&mut next, &v).map_err(core_error)?;
+        *s = next;
+        Ok(())
+    }
+
+    /// Starts an episode with the reset `options` (None: the defaults) and returns
+    /// `(obs, info)`. Seeds from OS entropy if never seeded.
+    pub fn reset<'py>(&mut self, py: Python<'py>, options: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let options = E::options(&value::from_py(options)?).map_err(core_error)?;
+        E::check_options(&self.params, &options).map_err(core_error)?;
+        if self.slot.rng.is_none() {
+            self.slot.seed_from_entropy()?;
+        }
+        let p = &self.params;
+        let (s, info) = self.slot.draw(py, |rng| E::reset(p, rng, &options))?.map_err(core_error)?;
+        self.state = Some(s);
+        (obs_object::<E>(py, &self.params, &s)?, info_dict::<E>(py, &info)?).into_pyobject(py)
+    }
+
+    /// `(obs, reward, terminated, truncated, info)` after `action`.
+    #[inline(always)]
+    pub fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let a = read_action::<E>(action)?;
+        let Some(before) = self.state else {
+            return Err(ResetNeeded::new_err("cannot call step() before reset()"));
+        };
+        let mut s = before;
+        let p = &self.params;
+        let (out, info) = if E::STEP_DRAWS {
+            self.slot.draw(py, |rng| E::step(p, &mut s, a, rng))?
+        } else {
+            E::step(p, &mut s, a, &mut self.scratch)
+        };
+        if let Some((message, during)) = E::step_warning(p, &before, &s, out.terminated) {
+            self.state = Some(during);
+            py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
+        }
+        self.state = Some(s);
+        let obs = obs_object::<E>(py, &self.params, &s)?;
+        (obs, out.reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
+    }
+
+    /// The current observation, or None before the first reset.
+    pub fn obs<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.state.as_ref().map(|s| obs_object::<E>(py, &self.params, s)).transpose()
+    }
+
+    /// The `rgb_array` frame of the current state (None before the first reset).
+    pub fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        let Some(s) = self.state else { return Ok(None) };
+        let p = self.params.clone();
+        let canvas = py.detach(|| E::render(&p, &s));
+        frame_array(py, canvas).map(Some)
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The batch
+
+/// What a batch step returns: `(obs, rewards, terminated, truncated)`.
+pub type StepArrays<'py> =
+    (Bound<'py, PyAny>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
+
+/// Gymnasium's autoreset mode of its name.
+pub fn autoreset_mode(mode: &str) -> PyResult<AutoresetMode> {
+    match mode {
+        "next_step" => Ok(AutoresetMode::NextStep),
+        "same_step" => Ok(AutoresetMode::SameStep),
+        "disabled" => Ok(AutoresetMode::Disabled),
+        _ => Err(PyValueError::new_err(format!(
+            "unknown autoreset mode {mode:?}: expected 'next_step', 'same_step' or 'disabled'"
+        ))),
+    }
+}
+
+/// Steps `b` with the interpreter lock released, a panic turned into an exception.
+pub fn run<E: Env>(py: Python<'_>, b: &mut Batch<E>, actions: &[E::Action]) -> PyResult<()>
+where
+    E::Params: Send,
+{
+    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| b.step(actions))));
+    match r {
+        Ok(r) => r.map_err(core_error),
+        Err(_) => Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
+    }
+}
+
+/// [`run`] into fresh arrays that the step fills itself, each part of a parallel step its
+/// own rows (so no result crosses from a helper's core to be copied here); None where the
+/// observation is a tuple, whose arrays are built afterwards.
+pub fn run_out<'py, E: Env>(
+    py: Python<'py>,
+    b: &mut Batch<E>,
+    actions: &[E::Action],
+    layout: ObsLayout,
+) -> PyResult<Option<StepArrays<'py>>>
+where
+    E::Obs: numpy::Element,
+{
+    if layout == ObsLayout::Columns {
+        run(py, b, actions)?;
+        return Ok(None);
+    }
+    let (n, l) = (b.len(), E::OBS_LEN);
+    // SAFETY: the arrays are fresh, contiguous and not yet seen by Python code; the step
+    // writes every element (through `MaybeUninit`) before they are returned, and a failed
+    // step drops them unread.
+    let (obs, rw, te, tr) = unsafe {
+        (
+            PyArray1::<E::Obs>::new(py, [n * l], false),
+            PyArray1::<f64>::new(py, [n], false),
+            PyArray1::<bool>::new(py, [n], false),
+            PyArray1::<bool>::new(py, [n], false),
+        )
+    };
+    {
+        /// The uninitialised elements of a fresh array of `len` elements.
+        unsafe fn uninit<'a, T: numpy::Element>(a: &Bound<'_, PyArray1<T>>, len: usize) -> &'a mut [MaybeUninit<T>] {
+            std::slice::from_raw_parts_mut(a.data() as *mut MaybeUninit<T>, len)
+        }
+        let out = unsafe {
+            Outputs {
+                obs: uninit(&obs, n * l),
+                rewards: uninit(&rw, n),
+                terminated: uninit(&te, n),
+                truncated: uninit(&tr, n),
+            }
+        };
+        let r = py.detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| b.step_into(actions, Pool::global(), Some(out))))
+        });
+        match r {
+            Ok(r) => r.map_err(core_error)?,
+            Err(_) => return Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
+        }
+    }
+    let obs = if layout == ObsLayout::Rows { obs.reshape([n, l])?.into_any() } else { obs.into_any() };
+    Ok(Some((obs, rw, te, tr)))
+}
+
+/// How a batch's observations are laid out for Python.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum ObsLayout {
+    /// A Box: an `(n, len)` array.
+    Rows,
+    /// A Discrete: an `(n,)` array.
+    Flat,
+    /// A Tuple of Discrete: a tuple of `len` arrays of shape `(n,)`.
+    Columns,
+}
+
+impl ObsLayout {
+    pub fn of(space: ObsSpace) -> ObsLayout {
+        match space {
+            ObsSpace::Box => ObsLayout::Rows,
+            ObsSpace::Discrete => ObsLayout::Flat,
+            ObsSpace::Tuple => ObsLayout::Columns,
+        }
+    }
+}
+
+pub fn obs_out<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    buf: &[T],
+    n: usize,
+    len: usize,
+    layout: ObsLayout,
+) -> PyResult<Bound<'py, PyAny>> {
+    match layout {
+        ObsLayout::Flat => Ok(PyArray1::from_slice(py, buf).into_any()),
+        ObsLayout::Rows => Ok(PyArray1::from_slice(py, buf).reshape([n, len])?.into_any()),
+        ObsLayout::Columns => {
+            let columns: Vec<Bound<'py, PyArray1<T>>> =
+                (0..len).map(|k| PyArray1::from_iter(py, buf.chunks_exact(len).map(|row| row[k]))).collect();
+            Ok(PyTuple::new(py, columns)?.into_any())
+        }
+    }
+}
+
+/// Seeds the rows of `rngs` where `mask` is true: `seeds[i]` is a seed's little-endian
+/// bytes, or None to keep the generator (seeding one that has none from OS entropy).
+/// Returns, for each row, the OS entropy it was seeded from, if it was.
+pub fn seed_rows(
+    rngs: &mut [Option<Generator>],
+    seeds: &[Option<Vec<u8>>],
+    mask: Option<&[bool]>,
+) -> PyResult<Vec<Option<u128>>> {
+    let n = rngs.len();
+    if seeds.len() != n || mask.is_some_and(|m| m.len() != n) {
+        let got = seeds.len();
+        return Err(PyValueError::new_err(format!("{got} seeds (and a mask of the same length) for {n} sub-envs")));
+    }
+    let mut entropy = vec![None; n];
+    for (i, seed) in seeds.iter().enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        let slot = &mut rngs[i];
+        match seed {
+            Some(bytes) => *slot = Some(Generator::from_seed_sequence(&seed_sequence(bytes, &[]))),
+            None if slot.is_none() => {
+                let (seq, e) =
+                    SeedSequence::from_os_entropy().map_err(|e| PyOSError::new_err(format!("no OS entropy: {e}")))?;
+                *slot = Some(Generator::from_seed_sequence(&seq));
+                entropy[i] = Some(e);
+            }
+            None => {}
+        }
+    }
+    Ok(entropy)
+}
+
+/// N sub-envs of one env, with Gymnasium's time limit and autoreset mode.
+pub struct Many<E: Described> {
+    pub batch: Batch<E>,
+}
+
+impl<E: Described> Many<E>
+where
+    E::Obs: PyObs,
+{
+    /// `n` copies of `template`'s parameters.
+    pub fn new(template: &Single<E>, n: usize, mode: &str, max_episode_steps: Option<u64>) -> PyResult<Self> {
+        if n == 0 {
+            return Err(PyValueError::new_err("num_envs must be at least 1"));
+        }
+        Ok(Many { batch: Batch::new(template.params.clone(), n, autoreset_mode(mode)?, max_episode_steps) })
+    }
+
+    pub fn seed(&mut self, seeds: Vec<Option<Vec<u8>>>, mask: Option<Vec<bool>>) -> PyResult<Vec<Option<u128>>> {
+        seed_rows(&mut self.batch.rngs, &seeds, mask.as_deref())
+    }
+
+    fn options(&self, options: &Bound<'_, PyAny>) -> PyResult<E::Options> {
+        let o = E::options(&value::from_py(options)?).map_err(core_error)?;
+        for p in self.batch.all_params() {
+            E::check_options(p, &o).map_err(core_error)?;
+        }
+        Ok(o)
+    }
+
+    /// Checks the options of an explicit reset as `reset` would, changing nothing.
+    pub fn check_reset(&self, options: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.options(options).map(|_| ())
+    }
+
+    pub fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        mask: Option<Vec<bool>>,
+        options: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = self.options(options)?;
+        self.batch.reset(mask.as_deref(), &o).map_err(core_error)?;
+        self.obs(py, false)
+    }
+
+    pub fn step<'py>(&mut self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<StepArrays<'py>> {
+        let n = self.batch.len();
+        let a: Vec<E::Action> = match E::ACTIONS {
+            ActionSpace::Discrete { n: k, strict } => {
+                let (values, unsigned) = action::discrete_batch(actions, n, k, strict)?;
+                let unsigned_bytes = unsigned.map(|(size, _)| size as u8);
+                values
+                    .iter()
+                    .map(|&value| E::action(RawAction::Discrete { value: usize::from(value), unsigned_bytes }))
+                    .collect::<Result<_, Error>>()
+                    .map_err(|e| InvalidAction::new_err(e.to_string()))?
+            }
+        };
+        let layout = ObsLayout::of(E::OBS);
+        if let Some(arrays) = run_out(py, &mut self.batch, &a, layout)? {
+            return Ok(arrays);
+        }
+        let b = &self.batch;
+        Ok((
+            self.obs(py, false)?,
+            PyArray1::from_slice(py, &b.rewards),
+            PyArray1::from_slice(py, &b.terminated),
+            PyArray1::from_slice(py, &b.truncated),
+        ))
+    }
+
+    pub fn obs<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyAny>> {
+        let b = &self.batch;
+        if final_ && b.mode != AutoresetMode::SameStep {
+            return Err(PyValueError::new_err("final observations are kept only with autoreset SameStep"));
+        }
+        let buf = if final_ { &b.final_obs } else { &b.obs };
+        obs_out(py, buf, b.len(), E::OBS_LEN, ObsLayout::of(E::OBS))
+    }
+
+    /// Whether each sub-env ended on its last step.
+    pub fn ended<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.batch.slots.iter().map(|s| s.ended))
+    }
+
+    /// Each info field's values, one per sub-env (`final_`: of the final infos), by name.
+    pub fn infos<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyDict>> {
+        let b = &self.batch;
+        let infos = if final_ { &b.final_infos } else { &b.infos };
+        let d = PyDict::new(py);
+        for f in E::INFO {
+            let column: Vec<Bound<'py, PyAny>> =
+                infos.iter().map(|i| value::to_py(py, &(f.get)(i))).collect::<PyResult<_>>()?;
+            d.set_item(f.name, column)?;
+        }
+        Ok(d)
+    }
+
+    pub fn rng_state(&self, i: usize) -> PyResult<Option<RngState>> {
+        let n = self.batch.len();
+        let rng = self.batch.rngs.get(i).ok_or_else(|| PyValueError::new_err(format!("sub-env {i} of {n}")))?;
+        Ok(rng.as_ref().map(to_state))
+    }
+
+    /// The `rgb_array` frame of every sub-env, with its own parameters (None before its
+    /// first reset).
+    pub fn frames<'py>(&self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyArray3<u8>>>>> {
+        let b = &self.batch;
+        (0..b.len())
+            .map(|i| {
+                let Some(s) = b.state(i).copied() else { return Ok(None) };
+                let p = b.params(i).clone();
+                let canvas = py.detach(|| E::render(&p, &s));
+                frame_array(py, canvas).map(Some)
+            })
+            .collect()
+    }
+
+    /// Puts sub-env `i` into `single`: its parameters, state and generator. Returns its
+    /// `(started, elapsed steps)`.
+    pub fn export_one(&self, i: usize, single: &mut Single<E>) -> (bool, u64) {
+        let b = &self.batch;
+        let slot = b.slots[i];
+        single.params = b.params(i).clone();
+        single.state = slot.has_state.then_some(b.states[i]);
+        single.slot = RngSlot { rng: b.rngs[i], linked: None };
+        (slot.started, slot.elapsed)
+    }
+
+    /// Takes sub-env `i` back from `single` (see [`Many::export_one`]), `started` saying
+    /// whether it has been reset (its `OrderEnforcing`) and `elapsed` its steps since (its
+    /// `TimeLimit`).
+    pub fn import_one(
+        &mut self,
+        py: Python<'_>,
+        i: usize,
+        single: &mut Single<E>,
+        started: bool,
+        elapsed: u64,
+    ) -> PyResult<()> {
+        let rng = single.slot.current(py)?;
+        let old = self.batch.slots[i];
+        let now = started && single.state.is_some() && rng.is_some();
+        let slot = Slot { started: now, ended: old.ended && now, elapsed, has_state: single.state.is_some() };
+        if *self.batch.params(i) != single.params {
+            self.batch.set_params(i, single.params.clone());
+        }
+        self.batch.put(i, slot, rng, single.state);
+        Ok(())
+    }
+}
+
+/// Checks the lengths of the arguments of `export` and `import_`.
+pub fn check_lengths(n: usize, cores: usize, started: Option<(usize, usize)>) -> PyResult<()> {
+    match started {
+        None if cores != n => Err(PyValueError::new_err(format!("{cores} cores for {n} sub-envs"))),
+        Some((s, e)) if cores != n || s != n || e != n => {
+            Err(PyValueError::new_err(format!("{cores} cores, {s} started flags and {e} step counts for {n} sub-envs")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The Python classes of one env: `$single` (named `$name` in Python) over [`Single`] and
+/// `$many` (named `$batch_name`) over [`Many`]. One line per env in `registry.rs`.
+#[macro_export]
+macro_rules! register_env {
+    ($env:ty, $single:ident, $name:literal, $many:ident, $batch_name:literal) => {
+        #[pyo3::pyclass(module = "fastgym._core", name = $name)]
+        pub struct $single(pub $crate::env::Single<$env>);
+
+        #[pyo3::pymethods]
+        impl $single {
+            #[new]
+            #[pyo3(signature = (*args, **params))]
+            fn new(
+                args: &pyo3::Bound<'_, pyo3::types::PyTuple>,
+                params: Option<&pyo3::Bound<'_, pyo3::types::PyDict>>,
+            ) -> pyo3::PyResult<Self> {
+                $crate::env::Single::new(args, params).map(Self)
+            }
+
+            fn __getnewargs__<'py>(&self, py: pyo3::Python<'py>) -> pyo3::Bound<'py, pyo3::types::PyTuple> {
+                pyo3::types::PyTuple::empty(py)
+            }
+
+            fn __getstate__<'py>(
+                &mut self,
+                py: pyo3::Python<'py>,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                self.0.getstate(py)
+            }
+
+            fn __setstate__(&mut self, state: &pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
+                self.0.setstate(state)
+            }
+
+            /// The parameter `name` (one of Gymnasium's attribute names).
+            fn param<'py>(&self, py: pyo3::Python<'py>, name: &str) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                self.0.param(py, name)
+            }
+
+            /// Sets the parameter `name`; derived ones are not recomputed, as in Gymnasium.
+            fn set_param(&mut self, name: &str, value: &pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
+                self.0.set_param(name, value)
+            }
+
+            /// Every parameter by name.
+            fn params<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                self.0.params(py)
+            }
+
+            /// The names of the state fields, of the parameters and of the info fields.
+            #[classattr]
+            fn state_fields() -> Vec<&'static str> {
+                <$env as fastgym_core::envs::Described>::STATE.iter().map(|f| f.name).collect()
+            }
+
+            #[classattr]
+            fn param_names() -> Vec<&'static str> {
+                <$env as fastgym_core::envs::Described>::PARAMS.iter().map(|f| f.name).collect()
+            }
+
+            #[classattr]
+            fn info_fields() -> Vec<&'static str> {
+                <$env as fastgym_core::envs::Described>::INFO.iter().map(|f| f.name).collect()
+            }
+
+            /// The state field `name` (None before the first reset).
+            fn get<'py>(&self, py: pyo3::Python<'py>, name: &str) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                self.0.get(py, name)
+            }
+
+            /// Sets the state field `name`.
+            fn set(&mut self, name: &str, value: &pyo3::Bound<'_, pyo3::PyAny>) -> pyo3::PyResult<()> {
+                self.0.set(name, value)
+            }
+
+            /// Starts an episode (`options` None: the defaults); returns `(obs, info)`.
+            #[pyo3(signature = (options=None))]
+            fn reset<'py>(
+                &mut self,
+                py: pyo3::Python<'py>,
+                options: Option<&pyo3::Bound<'py, pyo3::PyAny>>,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyTuple>> {
+                let none = py.None().into_bound(py);
+                self.0.reset(py, options.unwrap_or(&none))
+            }
+
+            /// `(obs, reward, terminated, truncated, info)` after `action`.
+            pub(crate) fn step<'py>(
+                &mut self,
+                py: pyo3::Python<'py>,
+                action: &pyo3::Bound<'py, pyo3::PyAny>,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyTuple>> {
+                self.0.step(py, action)
+            }
+
+            /// The current observation, or None before the first reset.
+            fn obs<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<Option<pyo3::Bound<'py, pyo3::PyAny>>> {
+                self.0.obs(py)
+            }
+
+            /// The `rgb_array` frame of the current state (None before the first reset).
+            fn render<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+            ) -> pyo3::PyResult<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>> {
+                self.0.render(py)
+            }
+
+            /// A batch of `n` copies of this env's parameters (see the batch class).
+            #[pyo3(signature = (n, mode, max_episode_steps=None))]
+            fn batch(&self, n: usize, mode: &str, max_episode_steps: Option<u64>) -> pyo3::PyResult<$many> {
+                $crate::env::Many::new(&self.0, n, mode, max_episode_steps).map($many)
+            }
+        }
+
+        $crate::rng_slot_methods!($single, 0);
+
+        #[pyo3::pyclass(module = "fastgym._core", name = $batch_name)]
+        pub struct $many(pub $crate::env::Many<$env>);
+
+        #[pyo3::pymethods]
+        impl $many {
+            #[getter]
+            fn num_envs(&self) -> usize {
+                self.0.batch.len()
+            }
+
+            #[classattr]
+            fn info_fields() -> Vec<&'static str> {
+                <$env as fastgym_core::envs::Described>::INFO.iter().map(|f| f.name).collect()
+            }
+
+            /// Seeds the sub-envs where `mask` is true: `seeds[i]` a seed's little-endian
+            /// bytes, or None to keep the generator (seeding from OS entropy if there is
+            /// none). Returns the OS entropy each sub-env was seeded from, if it was.
+            #[pyo3(signature = (seeds, mask=None))]
+            fn seed(
+                &mut self,
+                seeds: Vec<Option<Vec<u8>>>,
+                mask: Option<Vec<bool>>,
+            ) -> pyo3::PyResult<Vec<Option<u128>>> {
+                self.0.seed(seeds, mask)
+            }
+
+            /// Checks the options of an explicit reset as `reset` would, changing nothing.
+            #[pyo3(signature = (options=None))]
+            fn check_reset(
+                &self,
+                py: pyo3::Python<'_>,
+                options: Option<&pyo3::Bound<'_, pyo3::PyAny>>,
+            ) -> pyo3::PyResult<()> {
+                let none = py.None().into_bound(py);
+                self.0.check_reset(options.unwrap_or(&none))
+            }
+
+            /// Resets the sub-envs where `mask` is true (all if None) with the reset
+            /// `options` (None: the defaults) and returns the observations.
+            #[pyo3(signature = (mask=None, options=None))]
+            fn reset<'py>(
+                &mut self,
+                py: pyo3::Python<'py>,
+                mask: Option<Vec<bool>>,
+                options: Option<&pyo3::Bound<'py, pyo3::PyAny>>,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                let none = py.None().into_bound(py);
+                self.0.reset(py, mask, options.unwrap_or(&none))
+            }
+
+            /// Steps every sub-env; returns `(obs, rewards, terminated, truncated)`.
+            fn step<'py>(
+                &mut self,
+                py: pyo3::Python<'py>,
+                actions: &pyo3::Bound<'py, pyo3::PyAny>,
+            ) -> pyo3::PyResult<$crate::env::StepArrays<'py>> {
+                self.0.step(py, actions)
+            }
+
+            /// The final observations of the last step (SameStep; rows where an episode ended).
+            fn final_obs<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                self.0.obs(py, true)
+            }
+
+            /// Whether each sub-env's info came from a reset rather than a step.
+            fn info_from_reset<'py>(&self, py: pyo3::Python<'py>) -> pyo3::Bound<'py, numpy::PyArray1<bool>> {
+                numpy::PyArray1::from_slice(py, &self.0.batch.info_from_reset)
+            }
+
+            /// Whether each sub-env ended on its last step (NextStep: it resets on the
+            /// next; Disabled: it must be reset before it is stepped).
+            fn ended<'py>(&self, py: pyo3::Python<'py>) -> pyo3::Bound<'py, numpy::PyArray1<bool>> {
+                self.0.ended(py)
+            }
+
+            /// Each info field's values, one per sub-env, by name (`final_`: the final infos).
+            #[pyo3(signature = (final_=false))]
+            fn infos<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+                final_: bool,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                self.0.infos(py, final_)
+            }
+
+            /// The generator state of sub-env `i`.
+            fn rng_state(&self, i: usize) -> pyo3::PyResult<Option<$crate::rng::RngState>> {
+                self.0.rng_state(i)
+            }
+
+            /// How many distinct sets of parameters the sub-envs have.
+            #[getter]
+            fn num_groups(&self) -> usize {
+                self.0.batch.distinct_params()
+            }
+
+            /// The `rgb_array` frame of every sub-env (None before its first reset).
+            fn frames<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+            ) -> pyo3::PyResult<Vec<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>>> {
+                self.0.frames(py)
+            }
+
+            /// Puts each sub-env `i` into the single env core `cores[i]`: its parameters,
+            /// state and generator. Returns each sub-env's `(started, elapsed steps)`.
+            fn export(&self, cores: Vec<pyo3::PyRefMut<'_, $single>>) -> pyo3::PyResult<Vec<(bool, u64)>> {
+                $crate::env::check_lengths(self.0.batch.len(), cores.len(), None)?;
+                Ok(cores.into_iter().enumerate().map(|(i, mut c)| self.0.export_one(i, &mut c.0)).collect())
+            }
+
+            /// Takes each sub-env `i` back from `cores[i]` (see `export`), `started[i]`
+            /// saying whether it has been reset and `elapsed[i]` its steps since.
+            fn import_(
+                &mut self,
+                py: pyo3::Python<'_>,
+                cores: Vec<pyo3::PyRefMut<'_, $single>>,
+                started: Vec<bool>,
+                elapsed: Vec<u64>,
+            ) -> pyo3::PyResult<()> {
+                let n = self.0.batch.len();
+                $crate::env::check_lengths(n, cores.len(), Some((started.len(), elapsed.len())))?;
+                for (i, mut c) in cores.into_iter().enumerate() {
+                    self.0.import_one(py, i, &mut c.0, started[i], elapsed[i])?;
+                }
+                Ok(())
+            }
+        }
+    };
+}

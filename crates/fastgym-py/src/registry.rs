@@ -1,0 +1,23 @@
+//! Every env with the generic bindings of `env.rs`: one line each, naming the core's env,
+//! its single-env class and its batch class (as envpool's `REGISTER`).
+
+use pyo3::prelude::*;
+
+/// The classes of each env (`register_env!`) and the `register` that adds them all.
+macro_rules! registry {
+    ($($env:ty => $single:ident $name:literal, $many:ident $batch_name:literal;)*) => {
+        $(crate::register_env!($env, $single, $name, $many, $batch_name);)*
+
+        pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            $(
+                m.add_class::<$single>()?;
+                m.add_class::<$many>()?;
+            )*
+            Ok(())
+        }
+    };
+}
+
+registry! {
+    fastgym_core::envs::cartpole::CartPoleEnv => CartPoleCore "CartPoleCore", CartPoleBatch "CartPoleBatch";
+}
