@@ -251,12 +251,13 @@ impl<E: Env> Batch<E> {
 
     /// Puts a sub-env's bookkeeping, generator and (if given) state into row `i`, as a
     /// single env moved into the batch had them; the counts `step` refuses by are kept.
-    pub fn put(&mut self, i: usize, slot: Slot, rng: Option<Generator>, state: Option<E::State>) {
+    /// A sub-env never reset has not ended.
+    pub fn put(&mut self, i: usize, mut slot: Slot, rng: Option<Generator>, state: Option<E::State>) {
+        slot.ended &= slot.started;
         let old = self.slots[i];
         let disabled = self.mode == AutoresetMode::Disabled;
         self.unstarted = self.unstarted + usize::from(!slot.started) - usize::from(!old.started);
-        self.ended = self.ended + usize::from(slot.ended && slot.started && disabled)
-            - usize::from(old.ended && old.started && disabled);
+        self.ended = self.ended + usize::from(slot.ended && disabled) - usize::from(old.ended && disabled);
         self.slots[i] = slot;
         self.rngs[i] = rng;
         if let Some(s) = state {
