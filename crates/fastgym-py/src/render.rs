@@ -5,6 +5,7 @@
 //! importing it) and hands its directory to the core.
 
 use fastgym_core::render::blackjack::try_blackjack_frame;
+use fastgym_core::render::cartpole::cartpole_frame;
 use fastgym_core::render::{set_asset_root, Canvas, Card};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
@@ -16,6 +17,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         set_asset_root(root);
     }
     m.add_function(wrap_pyfunction!(render_blackjack, m)?)?;
+    m.add_function(wrap_pyfunction!(render_cartpole, m)?)?;
     Ok(())
 }
 
@@ -56,5 +58,22 @@ fn render_blackjack<'py>(
     let canvas = py
         .detach(|| try_blackjack_frame(player_sum, dealer_value, usable_ace, card))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    to_array(py, canvas)
+}
+
+/// CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``
+/// (radians), with Gymnasium's ``x_threshold`` (half the width shown, in metres) and
+/// ``length`` (half the pole's length). Returns a ``numpy.uint8`` array of shape
+/// ``(400, 600, 3)``.
+#[pyfunction]
+#[pyo3(signature = (x, theta, x_threshold=2.4, length=0.5))]
+fn render_cartpole<'py>(
+    py: Python<'py>,
+    x: f64,
+    theta: f64,
+    x_threshold: f64,
+    length: f64,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let canvas = py.detach(|| cartpole_frame(x, theta, x_threshold, length));
     to_array(py, canvas)
 }
