@@ -1,6 +1,6 @@
 """Type stubs for `fastgym._core`, the pyo3 extension (crates/fastgym-py)."""
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar, Literal, SupportsFloat, final, type_check_only
 
 import numpy as np
