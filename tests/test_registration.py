@@ -99,9 +99,14 @@ def test_register_a_new_env_and_make_it():
     fastgym.register(
         id="MyBlackjack-v0", entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv", kwargs={"natural": True}
     )
-    env = fastgym.make("MyBlackjack-v0")
-    assert env.unwrapped.natural is True
-    assert isinstance(gym.make("fastgym/MyBlackjack-v0").unwrapped, fastgym.envs.BlackjackEnv)
+    try:
+        env = fastgym.make("MyBlackjack-v0")
+        assert env.unwrapped.natural is True
+        assert isinstance(gym.make("fastgym/MyBlackjack-v0").unwrapped, fastgym.envs.BlackjackEnv)
+    finally:
+        # Registries are process-wide: leave them as found for the tests that list them.
+        fastgym.registry.pop("MyBlackjack-v0", None)
+        gym.registry.pop("fastgym/MyBlackjack-v0", None)
 
 
 def test_a_spec_without_entry_point_is_refused_as_gymnasium_refuses_it():

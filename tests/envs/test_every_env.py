@@ -112,21 +112,8 @@ def render_modes(env_id):
     return fastgym.make(env_id).metadata["render_modes"]
 
 
-#: Gymnasium's Acrobot and Pendulum set ``isopen = False`` on close in every mode; fastgym's only
-#: in human mode (a fidelity bug outside the tests, reported to the lead).
-ISOPEN_AFTER_CLOSE_DIFFERS = {("Acrobot-v1", "rgb_array"), ("Pendulum-v1", "rgb_array")}
 #: Each env id with each render mode it offers.
-RENDER_CASES = [
-    pytest.param(
-        i,
-        mode,
-        marks=[pytest.mark.xfail(strict=True, reason="isopen stays True after close")]
-        if (i, mode) in ISOPEN_AFTER_CLOSE_DIFFERS
-        else [],
-    )
-    for i in h.OWN_IDS
-    for mode in render_modes(i)
-]
+RENDER_CASES = [pytest.param(i, mode) for i in h.OWN_IDS for mode in render_modes(i)]
 
 
 def test_the_registry_is_covered():
