@@ -32,5 +32,8 @@ fi
 echo "[fastgym] installing dependencies"
 python -m pip install --quiet --disable-pip-version-check -r requirements/dev.txt
 echo "[fastgym] building the extension (release)"
+# The extension is one abi3 module (_core.abi3.so); an older per-version build left beside it
+# would be imported first (Python prefers the version-tagged name), so it goes.
+rm -f python/fastgym/_core.cpython-*.so python/fastgym/_core.cp3*-*.pyd
 maturin develop --release --quiet 2>&1 | grep -v -E '^(📦|✏️|🛠|🔗|🐍)' || true
 python -c "import fastgym" || { echo "[fastgym] the build did not produce an importable package" >&2; exit 1; }
