@@ -294,7 +294,6 @@ def _learn_blackjack(args: argparse.Namespace, env) -> int:
         matplotlib.use("Agg")
         from fastgym import plot
 
-        print("\nplotting ...", flush=True)
         plot.plot_policy(learned, reference=best.policy).savefig(args.out / "policy.png", dpi=120, bbox_inches="tight")
         plot.plot_v(Q.state_values(), reference=best.v).savefig(args.out / "values.png", dpi=120, bbox_inches="tight")
         print(f"wrote {args.out / 'policy.png'}, {args.out / 'values.png'} and {args.out / 'summary.json'}")

@@ -505,27 +505,19 @@ def plot_policy(
         axes = np.asarray(fig.subplots(len(_ACE_PANELS), 2, squeeze=False))
         disagreements = compared = 0
         for (ace, name), (ax_learned, ax_exact) in zip(_ACE_PANELS, axes):
-            mesh = _heatmap(
-                ax_learned,
-                learned[ace],
-                rows,
-                cmap=cmap,
-                vmin=STICK,
-                vmax=HIT,
-                annot=False,
-                fmt="",
-                title=f"Learned: {name.lower()}",
-            )
-            _heatmap(
-                ax_exact,
-                exact[ace],
-                rows,
-                cmap=cmap,
-                vmin=STICK,
-                vmax=HIT,
-                annot=False,
-                fmt="",
-                title=f"Reference: {name.lower()}",
+            mesh, _ = (
+                _heatmap(
+                    ax,
+                    grid[ace],
+                    rows,
+                    cmap=cmap,
+                    vmin=STICK,
+                    vmax=HIT,
+                    annot=False,
+                    fmt="",
+                    title=f"{side}: {name.lower()}",
+                )
+                for ax, grid, side in ((ax_learned, learned, "Learned"), (ax_exact, exact, "Reference"))
             )
             both = ~np.isnan(learned[ace]) & ~np.isnan(exact[ace])
             differ = both & (learned[ace] != exact[ace])
