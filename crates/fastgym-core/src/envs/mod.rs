@@ -56,6 +56,61 @@ pub trait DiscreteEnv {
     fn obs_index(&self, state: &Self::State) -> usize;
 }
 
+/// An [`Env`] whose observations and actions are small integers, as the tabular algorithms
+/// see it. An env moved to the [`Env`] shape implements this instead of [`DiscreteEnv`];
+/// [`Task`] then gives the algorithms their [`DiscreteEnv`].
+pub trait Tabular: Env {
+    /// The number of observations: [`Tabular::obs_index`] is below it.
+    fn n_obs(p: &Self::Params) -> usize;
+    /// The number of actions: the algorithms' actions are `0..n_actions`.
+    fn n_actions(p: &Self::Params) -> usize;
+    /// The number of the observation of `state`.
+    fn obs_index(p: &Self::Params, state: &Self::State) -> usize;
+    /// The env's action numbered `a` (below [`Tabular::n_actions`]).
+    fn action_of(a: usize) -> Self::Action;
+    /// A new episode with the default reset options (which every env accepts).
+    fn reset_default(p: &Self::Params, rng: &mut Generator) -> Self::State;
+}
+
+/// A [`Tabular`] env with its parameters: what the tabular algorithms take.
+pub struct Task<E: Tabular> {
+    pub params: E::Params,
+    env: std::marker::PhantomData<fn() -> E>,
+}
+
+impl<E: Tabular> Task<E> {
+    pub fn new(params: E::Params) -> Self {
+        Task { params, env: std::marker::PhantomData }
+    }
+}
+
+impl<E: Tabular> DiscreteEnv for Task<E> {
+    type State = E::State;
+
+    fn n_obs(&self) -> usize {
+        E::n_obs(&self.params)
+    }
+
+    fn n_actions(&self) -> usize {
+        E::n_actions(&self.params)
+    }
+
+    #[inline(always)]
+    fn reset(&self, rng: &mut Generator) -> E::State {
+        E::reset_default(&self.params, rng)
+    }
+
+    #[inline(always)]
+    fn step_in_place(&self, state: &mut E::State, action: usize, rng: &mut Generator) -> Outcome {
+        E::step(&self.params, state, E::action_of(action), rng).0
+    }
+
+    #[inline(always)]
+    fn obs_index(&self, state: &E::State) -> usize {
+        E::obs_index(&self.params, state)
+    }
+}
+
 /// An environment as pure functions of its parameters, its state and a generator: what the
 /// single env, the batch and the tabular algorithms share. The type implementing it is a
 /// marker; [`Env::Params`] is the data (one value per sub-env in a batch).
