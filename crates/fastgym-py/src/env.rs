@@ -606,6 +606,70 @@ where
     }
 }
 
+/// A generic core's `step` as the chain of `fastgym.make`'s wrappers calls it without going
+/// through Python: for an env whose `step` is its core's own bound method (as
+/// `CoreEnv._bind_step` binds it), calling the core directly does exactly what the Python
+/// call would, minus the method call and its argument parsing.
+pub struct DirectStep {
+    /// The core class (its type object's address).
+    class: usize,
+    /// The C function of the class's `step` (its address), as a bound method carries it.
+    function: usize,
+    step: for<'py> fn(&Bound<'py, PyAny>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>,
+}
+
+static DIRECT_STEPS: pyo3::sync::PyOnceLock<Vec<DirectStep>> = pyo3::sync::PyOnceLock::new();
+
+impl DirectStep {
+    /// The entry of core class `T`: `make` builds a core to read its `step`'s C function.
+    pub fn of<T: pyo3::PyClass + Into<pyo3::PyClassInitializer<T>>>(
+        py: Python<'_>,
+        make: impl FnOnce() -> PyResult<T>,
+        step: for<'py> fn(&Bound<'py, PyAny>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>,
+    ) -> PyResult<DirectStep> {
+        let core = Bound::new(py, make()?)?;
+        let method = core.as_any().getattr(pyo3::intern!(py, "step"))?;
+        // SAFETY: `method` is a live object; the two calls only read it (and check its type).
+        let function = unsafe {
+            if pyo3::ffi::PyCFunction_Check(method.as_ptr()) == 0 {
+                return Err(PyRuntimeError::new_err("a core's step is not a built-in method"));
+            }
+            pyo3::ffi::PyCFunction_GetFunction(method.as_ptr()).map_or(0, |f| f as usize)
+        };
+        Ok(DirectStep { class: py.get_type::<T>().as_type_ptr() as usize, function, step })
+    }
+
+    /// Records the entries of every core class (once, when the module is made).
+    pub fn register(py: Python<'_>, entries: Vec<DirectStep>) {
+        let _ = DIRECT_STEPS.set(py, entries);
+    }
+}
+
+/// `step(action)` called on the core directly if `step` is a generic core's own bound
+/// `step` method; None for anything else (which the caller calls as Python would).
+#[inline]
+pub fn step_direct<'py>(step: &Bound<'py, PyAny>, action: &Bound<'py, PyAny>) -> Option<PyResult<Bound<'py, PyAny>>> {
+    let py = step.py();
+    let entries = DIRECT_STEPS.get(py)?;
+    // SAFETY: `step` is a live object; the checks only read it, and `core` is its `__self__`
+    // (a borrowed reference that `step` keeps alive while it is used here).
+    unsafe {
+        let f = step.as_ptr();
+        if pyo3::ffi::PyCFunction_Check(f) == 0 {
+            return None;
+        }
+        let function = pyo3::ffi::PyCFunction_GetFunction(f).map_or(0, |f| f as usize);
+        let core = pyo3::ffi::PyCFunction_GetSelf(f);
+        if core.is_null() {
+            return None;
+        }
+        let class = pyo3::ffi::Py_TYPE(core) as usize;
+        let entry = entries.iter().find(|e| e.class == class && e.function == function)?;
+        let core = Bound::from_borrowed_ptr(py, core);
+        Some((entry.step)(&core, action))
+    }
+}
+
 /// Checks the lengths of the arguments of `export` and `import_`.
 pub fn check_lengths(n: usize, cores: usize, started: Option<(usize, usize)>) -> PyResult<()> {
     match started {
@@ -733,6 +797,20 @@ macro_rules! register_env {
         }
 
         $crate::rng_slot_methods!($single, 0);
+
+        impl $single {
+            /// The entry of this class for [`crate::env::step_direct`].
+            pub fn direct_step(py: pyo3::Python<'_>) -> pyo3::PyResult<$crate::env::DirectStep> {
+                $crate::env::DirectStep::of::<$single>(
+                    py,
+                    || Ok($single($crate::env::Single::new(&pyo3::types::PyTuple::empty(py), None)?)),
+                    |core, action| {
+                        let core = core.cast::<$single>()?;
+                        Ok(core.try_borrow_mut()?.0.step(core.py(), action)?.into_any())
+                    },
+                )
+            }
+        }
 
         #[pyo3::pyclass(module = "fastgym._core", name = $batch_name)]
         pub struct $many(pub $crate::env::Many<$env>);

@@ -361,10 +361,25 @@ fn chain_step<'py>(first: Layer<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bo
         }
         match Layer::of(&env)? {
             Some((below, below_dict)) => (layer, dict) = (below, below_dict),
-            None => break env.call_method1(intern!(py, "step"), (action,))?,
+            None => break env_step(&env, action)?,
         }
     };
     limits[..n_limits].iter().rev().flatten().try_fold(result, |result, limit| after_time_limit(limit, result))
+}
+
+/// `env.step(action)` as Python calls it; a generic core's own step (the env's instance
+/// attribute `step`, bound by `CoreEnv._bind_step`) is called directly, which is the same.
+#[inline]
+fn env_step<'py>(env: &Bound<'py, PyAny>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let py = env.py();
+    if let Ok(dict) = instance_dict(env) {
+        if let Some(step) = dict.get_item(intern!(py, "step"))? {
+            if let Some(result) = crate::env::step_direct(&step, action) {
+                return result;
+            }
+        }
+    }
+    env.call_method1(intern!(py, "step"), (action,))
 }
 
 /// What `TimeLimit.step` does once its env has stepped: count the step, and truncate at

@@ -13,6 +13,7 @@ macro_rules! registry {
                 m.add_class::<$single>()?;
                 m.add_class::<$many>()?;
             )*
+            crate::env::DirectStep::register(m.py(), vec![$($single::direct_step(m.py())?),*]);
             Ok(())
         }
     };
