@@ -809,6 +809,24 @@ def _add_experiment_parser(sub) -> None:
     exp.set_defaults(rules=None)  # Blackjack's rules, sab unless given; not for other envs
     exp.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: one per CPU)")
     exp.add_argument(
+        "--backend",
+        choices=["local", "ray"],
+        default="local",
+        help="where the runs go: this machine's cores (local, the default) or Ray tasks (ray: pip install "
+        "'fastgym[experiments-ray]'); both write the same files, so --resume works across them",
+    )
+    exp.add_argument(
+        "--address",
+        default=None,
+        help="with --backend ray: the Ray cluster to join (auto, HOST:PORT); default: a local Ray instance",
+    )
+    exp.add_argument(
+        "--batch",
+        type=int,
+        default=None,
+        help="with --backend ray: runs per Ray task (default: about four tasks per CPU)",
+    )
+    exp.add_argument(
         "--out", type=Path, default=Path("results/experiment"), help="output folder (default results/experiment)"
     )
     exp.add_argument("--resume", action="store_true", help="continue the experiment in --out, skipping finished runs")
@@ -877,7 +895,14 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             f"{args.checkpoints} checkpoints, output in {args.out}"
         )
         table = ex.run_experiment(
-            config, args.out, workers=args.workers, resume=args.resume, progress=not args.no_progress
+            config,
+            args.out,
+            workers=args.workers,
+            resume=args.resume,
+            progress=not args.no_progress,
+            backend=args.backend,
+            address=args.address,
+            batch=args.batch,
         )
     except (ValueError, TypeError, FileExistsError, ImportError, ex.AlgorithmUnavailable, UnknownEnv) as exc:
         print(f"fastgym experiment: {exc}", file=sys.stderr)

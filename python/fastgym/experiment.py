@@ -84,6 +84,18 @@ An interrupted run loses only the units that were running: run it again with
 The grid may grow on resume (more seeds, more values); what every unit's curve depends on
 (``episodes``, ``checkpoints``, the env, ...) must stay the same.
 
+On a Ray cluster (the extra ``experiments-ray``), the same grid runs as Ray tasks:
+``run_experiment(config, out, backend="ray", address="HOST:PORT")`` (``fastgym experiment
+--backend ray --address HOST:PORT``; no address starts a local Ray instance for the run). Each
+task runs a batch of units (``batch``, by default about four tasks per CPU of the cluster, so
+that a grid of many short runs does not pay Ray's per-task cost per run) and returns their rows
+to the driver, which writes the same unit files as the local backend: the workers need no
+shared file system, the two backends' folders are interchangeable (``resume`` works across
+them), and the tables are equal value for value, ``wall_time`` aside. A task whose worker
+process dies is run again by Ray (up to :data:`RAY_MAX_RETRIES` times); as its units are
+written only when it returns, no row is lost or written twice. A driver that dies loses the
+units in flight: ``resume=True`` runs only the missing ones.
+
 Checkpoints are the same for every algorithm, so that all curves share their x values
 (:meth:`ExperimentConfig.checkpoint_episodes`). An algorithm with ``on_chunk`` (constant-alpha
 control, see :func:`fastgym.mc.every_visit_mc_control`, and the TD algorithms) plays one run
@@ -741,13 +753,90 @@ def _write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _worker(unit: Unit, config_json: dict[str, Any], units_dir: str) -> str:
-    """Runs ``unit`` and writes its rows to ``units_dir/<key>.csv``, atomically."""
+def _unit_csv(unit: Unit, config_json: dict[str, Any]) -> str:
+    """Runs ``unit`` and returns its rows as the text of its CSV file."""
     config = ExperimentConfig.from_json(config_json)
     rows = run_unit(unit, config)
-    frame = _unit_frame(unit, rows, [k for k, _ in unit.params])
-    _write_atomic(Path(units_dir) / f"{unit.key}.csv", frame.to_csv(index=False))
+    return _unit_frame(unit, rows, [k for k, _ in unit.params]).to_csv(index=False)
+
+
+def _worker(unit: Unit, config_json: dict[str, Any], units_dir: str) -> str:
+    """Runs ``unit`` and writes its rows to ``units_dir/<key>.csv``, atomically."""
+    _write_atomic(Path(units_dir) / f"{unit.key}.csv", _unit_csv(unit, config_json))
     return unit.key
+
+
+def _run_batch(units: list[Unit], config_json: dict[str, Any]) -> list[tuple[str, str]]:
+    """A Ray task: runs ``units`` one after another and returns each one's ``(key, CSV
+    text)``, for the driver to write (so the workers need no shared file system)."""
+    return [(unit.key, _unit_csv(unit, config_json)) for unit in units]
+
+
+def _ray():
+    try:
+        import ray
+    except ImportError as exc:  # pragma: no cover - depends on the installed extras
+        raise ImportError(
+            "backend='ray' needs Ray: pip install 'fastgym[experiments-ray]' (or pip install ray)"
+        ) from exc
+    return ray
+
+
+#: Ray retries a task whose worker process died this many times before the run fails.
+RAY_MAX_RETRIES = 3
+
+
+def _batches(pending: list[Unit], cpus: int, batch: int | None) -> list[list[Unit]]:
+    """``pending`` cut into Ray tasks of ``batch`` units (default: about four tasks per CPU,
+    so that a grid of many short runs does not pay Ray's per-task cost per run, while the
+    tasks stay small enough to balance across the workers)."""
+    if batch is None:
+        batch = max(1, -(-len(pending) // (4 * max(1, cpus))))
+    if batch < 1:
+        raise ValueError(f"batch must be a positive number of runs per Ray task, got {batch}")
+    return [pending[i : i + batch] for i in range(0, len(pending), batch)]
+
+
+def _run_on_ray(
+    pending: list[Unit],
+    cfg: dict[str, Any],
+    units_dir: Path,
+    *,
+    address: str | None,
+    workers: int | None,
+    batch: int | None,
+    bar: Any,
+) -> None:
+    """Runs ``pending`` as Ray tasks and writes each unit's file as its task's result
+    arrives. With no ``address`` (and no Ray already initialised in this process) a local Ray
+    instance with ``workers`` CPUs is started and stopped again; with one, the driver joins
+    that cluster (``"auto"``, ``"HOST:PORT"`` or ``"ray://HOST:PORT"``)."""
+    ray = _ray()
+    started = False
+    if not ray.is_initialized():
+        if address is None:
+            ray.init(num_cpus=workers or None, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+        started = True
+    refs: dict[Any, list[Unit]] = {}
+    try:
+        cpus = int(ray.cluster_resources().get("CPU", 1))
+        task = ray.remote(max_retries=RAY_MAX_RETRIES)(_run_batch)
+        refs = {task.remote(units, cfg): units for units in _batches(pending, cpus, batch)}
+        while refs:
+            ready, _ = ray.wait(list(refs), num_returns=1)
+            for ref in ready:
+                refs.pop(ref)
+                for key, text in ray.get(ref):
+                    _write_atomic(units_dir / f"{key}.csv", text)
+                    if bar is not None:
+                        bar.update(1)
+    finally:
+        for ref in refs:
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
 
 
 # ------------------------------------------------------------------------------ the grid
@@ -826,6 +915,9 @@ def run_experiment(
     resume: bool = False,
     progress: bool = True,
     executor: str = "process",
+    backend: str = "local",
+    address: str | None = None,
+    batch: int | None = None,
 ):
     """Runs every unit of ``config`` not yet in ``out`` and returns the whole tidy table.
 
@@ -838,7 +930,16 @@ def run_experiment(
             skipped. Without it, a folder that holds an experiment is an error.
         progress: show a progress bar over the units.
         executor: ``"process"`` (a process pool) or ``"thread"`` (a thread pool: the native
-            algorithms release the interpreter lock while they play).
+            algorithms release the interpreter lock while they play); local backend only.
+        backend: ``"local"`` (this machine's cores) or ``"ray"`` (Ray tasks: the extra
+            ``experiments-ray``). Both write the same files and give the same table, value
+            for value (``wall_time`` aside), so ``resume`` works across them.
+        address: with ``backend="ray"``, the cluster to join (``"auto"``, ``"HOST:PORT"``,
+            ``"ray://HOST:PORT"``); None starts a local Ray instance with ``workers`` CPUs
+            for this run. The workers must be able to import fastgym (the same version).
+        batch: with ``backend="ray"``, runs per Ray task (default: about four tasks per CPU
+            of the cluster). A task whose worker dies is run again, up to
+            :data:`RAY_MAX_RETRIES` times; its units are written once, when it finishes.
 
     Returns:
         A :class:`pandas.DataFrame`, one row per (unit, checkpoint) (see the module docstring),
@@ -849,6 +950,12 @@ def run_experiment(
     out = Path(out)
     if executor not in ("process", "thread"):
         raise ValueError(f"executor must be 'process' or 'thread', got {executor!r}")
+    if backend not in ("local", "ray"):
+        raise ValueError(f"backend must be 'local' or 'ray', got {backend!r}")
+    if backend == "ray":
+        _ray()  # fail early, naming the extra, if Ray is missing
+    elif address is not None or batch is not None:
+        raise ValueError("address and batch are for backend='ray'")
     for name in config.algorithms:
         ALGORITHMS[name].resolve()
     _check_resume(config, out, resume)
@@ -887,7 +994,10 @@ def run_experiment(
         bar = tqdm(total=len(pending), desc="experiment units", unit="unit")
     cfg = config.to_json()
     try:
-        if workers <= 1 or len(pending) <= 1:
+        if backend == "ray":
+            if pending:
+                _run_on_ray(pending, cfg, units_dir, address=address, workers=workers or None, batch=batch, bar=bar)
+        elif workers <= 1 or len(pending) <= 1:
             for unit in pending:
                 _worker(unit, cfg, str(units_dir))
                 if bar is not None:
