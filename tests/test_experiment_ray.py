@@ -19,25 +19,14 @@ import pytest
 pd = pytest.importorskip("pandas")
 ray = pytest.importorskip("ray", reason="the ray package is missing (pip install 'fastgym[experiments-ray]')")
 
+from test_experiment import COLUMNS_AFTER_PARAMS  # noqa: E402
+
 from fastgym import experiment as ex  # noqa: E402
 
 pytestmark = pytest.mark.slow
 
-#: Everything but the wall time is a function of the configuration and the seed.
-DETERMINISTIC = [
-    "algorithm",
-    "label",
-    "alpha",
-    "seed",
-    "episodes",
-    "agreement",
-    "agreement_no_ties",
-    "value_rmse",
-    "value_max_error",
-    "greedy_return",
-    "online_return",
-    "optimal_return",
-]
+#: The columns that are a function of the configuration and the seed (all but the wall time).
+DETERMINISTIC = ["algorithm", "label", "alpha", *[c for c in COLUMNS_AFTER_PARAMS if c != "wall_time"]]
 RAY = str(Path(sys.executable).with_name("ray"))
 
 
