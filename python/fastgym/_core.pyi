@@ -35,10 +35,10 @@ __all__ = [
     "CartPoleBatch",
     "render_cartpole",
     "MountainCarCore",
+    "MountainCarBatch",
     "ContinuousMountainCarCore",
-    "render_mountain_car",
     "AcrobotCore",
-    "render_acrobot",
+    "AcrobotBatch",
     "PendulumCore",
     "render_pendulum",
     "FrozenLakeCore",
@@ -477,47 +477,21 @@ class CartPoleBatch(_GenericBatch): ...
 def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
     """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
 
-# --- mountain_car.rs ------------------------------------------------------------------
-
-def render_mountain_car(position: float, goal_position: float = ...) -> _Frame:
-    """MountainCar-v0's ``rgb_array`` picture of the car at ``position``."""
+@final
+class MountainCarCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> MountainCarBatch: ...
 
 @final
-class MountainCarCore(_Seeded):
-    def __new__(cls, goal_velocity: float = 0.0) -> MountainCarCore: ...
-    def __getnewargs__(self) -> tuple[float]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[
-        float, tuple[float, float] | None, bool, _RngState | None, tuple[float, float, float, float, float, float]
-    ]: ...
-    def __setstate__(
-        self,
-        saved: tuple[
-            float, tuple[float, float] | None, bool, _RngState | None, tuple[float, float, float, float, float, float]
-        ],
-        /,
-    ) -> None: ...
-    def param(self, name: str) -> float:
-        """The parameter called `name` (one of Gymnasium's attribute names, e.g. "force")."""
-    def set_param(self, name: str, value: float) -> None:
-        """Sets a parameter, used from the next step on."""
+class MountainCarBatch(_GenericBatch): ...
 
-    def reset(self, low: float = ..., high: float = ...) -> NDArray[np.float32]:
-        """Starts an episode at a position uniform in `[low, high)`, at rest; returns the observation."""
-    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 none, 2 right)."""
-    def obs(self) -> NDArray[np.float32] | None: ...
-    def state_parts(self) -> tuple[float, float, bool] | None:
-        """`(position, velocity, from_step)`, or None before the first reset."""
-    def set_state(self, position: float, velocity: float) -> None:
-        """Sets `(position, velocity)`, stored in float64."""
-    def render(self) -> _Frame | None:
-        """The `rgb_array` frame of the current state (None before the first reset)."""
-    @property
-    def goal_velocity(self) -> float: ...
-    @goal_velocity.setter
-    def goal_velocity(self, value: float, /) -> None: ...
+@final
+class AcrobotCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> AcrobotBatch: ...
+
+@final
+class AcrobotBatch(_GenericBatch): ...
+
+# --- mountain_car.rs ------------------------------------------------------------------
 
 @final
 class ContinuousMountainCarCore(_Seeded):
@@ -562,64 +536,6 @@ class ContinuousMountainCarCore(_Seeded):
         """`(value, type name)` of the goal velocity."""
     @goal_velocity.setter
     def goal_velocity(self, value: float | np.number[Any], /) -> None: ...
-
-# --- acrobot.rs -----------------------------------------------------------------------
-
-@final
-class AcrobotCore(_Seeded):
-    def __new__(cls) -> AcrobotCore: ...
-    def __getnewargs__(self) -> tuple[()]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None]: ...
-    def __setstate__(
-        self,
-        saved: tuple[tuple[list[float], list[float], float, bool], tuple[list[float], bool] | None, _RngState | None],
-        /,
-    ) -> None: ...
-    def set_params(
-        self,
-        *,
-        dt: float,
-        link_length_1: float,
-        link_length_2: float,
-        link_mass_1: float,
-        link_mass_2: float,
-        link_com_pos_1: float,
-        link_com_pos_2: float,
-        link_moi: float,
-        max_vel_1: float,
-        max_vel_2: float,
-        avail_torque: Sequence[float],
-        torque_noise_max: float,
-        nips: bool,
-    ) -> None:
-        """Sets the dynamics: the `AcrobotEnv` attributes, as floats (and `nips` for the book's dynamics)."""
-    def params(self) -> dict[str, Any]:
-        """The dynamics as `set_params` takes them, as a dict."""
-    def reset(self, low: float, high: float) -> NDArray[np.float32]:
-        """Starts an episode with each state variable uniform in `[low, high)`; returns the observation."""
-    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0, 1 or 2: torque -1, 0 or 1)."""
-    def obs(self) -> NDArray[np.float32] | None:
-        """The current observation, or None before the first reset."""
-    def get_state(self) -> tuple[list[float], bool] | None:
-        """`([theta1, theta2, dtheta1, dtheta2], float32)`, or None before the first reset."""
-    def set_state(self, values: Sequence[float] | None, float32: bool = False) -> None:
-        """Sets the state (None forgets it, as before the first reset)."""
-    def terminal(self) -> bool | None:
-        """Whether the free end is above the target line now."""
-    def render(self, screen_dim: int = ...) -> _Frame | None:
-        """The picture of the current state (see `render_acrobot`), or None before a reset."""
-
-def render_acrobot(
-    theta1: float,
-    theta2: float,
-    link_length_1: float = 1.0,
-    link_length_2: float = 1.0,
-    screen_dim: int = ...,
-) -> _Frame:
-    """Acrobot-v1's ``rgb_array`` picture of the state with angles ``theta1`` and ``theta2``."""
 
 # --- pendulum.rs ----------------------------------------------------------------------
 

@@ -48,9 +48,7 @@ _MODE_NAMES: dict[AutoresetMode, Literal["next_step", "same_step", "disabled"]] 
 #: The envs not yet on the generic core classes, whose batch is ``_core.VecCore``: the cores
 #: whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
 _BOUNDED = {
-    "MountainCarCore": (-0.6, -0.4),
     "ContinuousMountainCarCore": (-0.6, -0.4),
-    "AcrobotCore": (-0.1, 0.1),
 }
 #: The cores with a batch, and the cores whose infos are empty dicts.
 _BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}

@@ -1,14 +1,16 @@
 """Acrobot-v1: what is particular to fastgym's Acrobot against Gymnasium's (the checks every
 env gets are in test_every_env.py)."""
 
+import re
+
 import gymnasium as gym
 import harness as h
 import numpy as np
 import pytest
 
 import fastgym
-from fastgym import _core
 from fastgym.envs.classic_control import AcrobotEnv
+from fastgym.error import InvalidAction
 
 GymAcrobot = type(gym.make("Acrobot-v1").unwrapped)
 
@@ -203,6 +205,61 @@ def test_pickles_and_copies_keep_the_dynamics(clone, where):
     assert (twin.unwrapped.torque_noise_max, twin.unwrapped.book_or_nips) == (0.1, "nips")
 
 
+def test_negative_actions_index_the_torques_from_the_end_as_in_gymnasium():
+    """Gymnasium's step indexes ``AVAIL_TORQUE`` with the action unchecked, so -1, -2 and -3
+    are the torques of actions 2, 1 and 0: fastgym takes them too, single and batched (the
+    sync env passes them on unchecked); beyond them both refuse (Gymnasium with an
+    IndexError, fastgym with an InvalidAction naming the action)."""
+    ours, theirs = AcrobotEnv(), GymAcrobot()
+    ours.reset(seed=6)
+    theirs.reset(seed=6)
+    rng = np.random.default_rng(9)
+    forms = [int, np.int64, np.int8, lambda a: np.array(a, dtype=np.int32)]
+    actions = [forms[k % 4](int(a)) for k, a in enumerate(rng.integers(-3, 3, 300))]
+    h.play_actions(ours, theirs, actions)
+    for bad in (-4, 3, np.int64(-5)):
+        with pytest.raises(IndexError):
+            theirs.step(bad)
+        with pytest.raises(InvalidAction, match=re.escape(f"invalid action {bad!r}") + r".*-3\.\.-1"):
+            ours.step(bad)
+    n = 4
+    fast = fastgym.make_vec("Acrobot-v1", n)
+    ref = gym.make_vec("fastgym/Acrobot-v1", n, vectorization_mode="sync")
+    for v in (fast, ref):
+        v.reset(seed=2)
+    for t in range(60):
+        act = rng.integers(-3, 3, n)
+        a, b = fast.step(act), ref.step(act)
+        for x, y in zip(a[:4], b[:4]):
+            assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), t
+    with pytest.raises(InvalidAction, match="sub-env 1"):
+        fast.step(np.array([0, -4, 1, 2]))
+
+
+def test_old_pickles_fail_naming_the_version_they_came_from():
+    """fastgym 0.1.0 pickled AcrobotCore as a tuple read by position."""
+    params = ([0.2, 1.0, 1.0, 1.0, 1.0, 0.5, 0.5, 1.0, 4 * np.pi, 9 * np.pi], [-1.0, 0.0, 1.0], 0.0, False)
+    old = (params, ([0.0] * 4, True), None)
+    with pytest.raises(
+        ValueError, match=r"Acrobot was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        AcrobotEnv()._core.__setstate__(old)
+
+
+def test_an_infinite_torque_noise_is_refused_clearly():
+    """Gymnasium's step would raise NumPy's OverflowError for ``uniform(-inf, inf)``:
+    fastgym refuses the value when it is set, keeping the one before."""
+    theirs = GymAcrobot()
+    theirs.reset(seed=0)
+    theirs.torque_noise_max = np.inf
+    with pytest.raises(OverflowError):
+        theirs.step(1)
+    env = AcrobotEnv()
+    with pytest.raises(ValueError, match="torque_noise_max=inf"):
+        env.torque_noise_max = np.inf
+    assert env.torque_noise_max == 0.0
+
+
 def test_stepping_after_termination_goes_on_as_in_gymnasium():
     ours, theirs = AcrobotEnv(), GymAcrobot()
     o, _ = ours.reset(seed=2)
@@ -239,8 +296,12 @@ def frames():
 
 def test_frames_look_like_gymnasiums(frames):
     h.assert_frames_close(frames, h.mismatch, MAX_MISMATCH, shape=(500, 500, 3))
-    for _, ours, state in frames:
-        assert np.array_equal(ours, _core.render_acrobot(*state))
+    # The batch draws each sub-env as the single env does.
+    batch = fastgym.make_vec("Acrobot-v1", len(frames), render_mode="rgb_array")
+    batch.reset(seed=0)
+    batch.set_attr("state", [np.array([s[0], s[1], 0.0, 0.0]) for _, _, s in frames])
+    for (_, ours, state), drawn in zip(frames, batch.render()):
+        assert np.array_equal(ours, drawn), state
 
 
 def test_the_threshold_rejects_broken_frames(frames):

@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import fastgym
-from fastgym import _core
 from fastgym.envs.classic_control import Continuous_MountainCarEnv, MountainCarEnv
 from fastgym.error import InvalidAction
 
@@ -70,6 +69,78 @@ def test_unsigned_zero_wraps_round_as_in_gymnasium(zero):
     assert w1 == w2
     if isinstance(zero, np.generic):
         assert w1 and w1[0][0] is RuntimeWarning and "overflow" in w1[0][1]
+
+
+@pytest.mark.parametrize("mode", list(gym.vector.AutoresetMode))
+def test_unsigned_zero_wraps_round_in_the_batch_as_in_the_sync_env(mode):
+    """The batch's sub-envs wrap an unsigned zero round as the single env does, and warn of
+    it once per sub-env that steps (not for one that resets instead, NextStep)."""
+    n = 5
+    fast = fastgym.make_vec(DISCRETE, n, vector_kwargs={"autoreset_mode": mode}, max_episode_steps=3)
+    ref = gym.make_vec(
+        f"fastgym/{DISCRETE}", n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, max_episode_steps=3
+    )
+    for v in (fast, ref):
+        v.reset(seed=1)
+    rng = np.random.default_rng(2)
+    for t in range(12):
+        actions = rng.integers(0, 3, n).astype(np.uint8)
+        results, counts = [], []
+        for v in (fast, ref):
+            with warnings.catch_warnings(record=True) as warned:
+                warnings.simplefilter("always")
+                results.append(v.step(actions))
+            counts.append(sum("overflow" in str(w.message) for w in warned))
+        (a, b), (ca, cb) = results, counts
+        for x, y in zip(a[:4], b[:4]):
+            assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), (mode, t)
+        assert ca == cb, (mode, t)
+        if mode == gym.vector.AutoresetMode.DISABLED and (a[2] | a[3]).any():
+            mask = a[2] | a[3]
+            for v in (fast, ref):
+                v.reset(options={"reset_mask": mask})
+
+
+def test_old_pickles_fail_naming_the_version_they_came_from():
+    """fastgym 0.1.0 pickled MountainCarCore as a tuple read by position."""
+    old = (0.0, (-0.5, 0.0), False, None, (-1.2, 0.6, 0.07, 0.5, 0.001, 0.0025))
+    core = MountainCarEnv()._core
+    with pytest.raises(
+        ValueError, match=r"MountainCar was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        core.__setstate__(old)
+
+
+def test_start_bounds_too_far_out_for_the_step_are_refused_clearly():
+    """Gymnasium's reset takes ``high=1e308``, but from a position that far out its step's
+    ``math.cos(3 * position)`` raises ``ValueError: math domain error`` (fastgym's would give
+    NaN): fastgym's reset refuses such bounds with a ValueError naming them, drawing
+    nothing; bounds just inside still play as Gymnasium's."""
+    ours, theirs = MountainCarEnv(), gym.make(DISCRETE).unwrapped
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the float32 observation overflows, 3 * position too
+        theirs.reset(seed=0, options={"high": 1e308})  # draws 6.4e307
+        with pytest.raises(ValueError, match="math domain error"):
+            theirs.step(1)
+    # Bounds from which a draw can land beyond 3 * position's range.
+    for options in ({"high": 1e308}, {"low": -1e308, "high": -1e307}, {"low": 0.0, "high": 6.1e307}):
+        ours.reset(seed=3)
+        before = h.rng_state(ours)
+        with pytest.raises(ValueError, match=r"reset options low=.*high=.*cos\(3 \* position\)"):
+            ours.reset(options=options)
+        assert h.rng_state(ours) == before
+    # The batch refuses them before seeding any sub-env.
+    vec = fastgym.make_vec(DISCRETE, 3)
+    with pytest.raises(ValueError, match="math domain error"):
+        vec.reset(seed=0, options={"high": 1e308})
+    # An assigned state that far out is refused too (Gymnasium's step would raise).
+    with pytest.raises(ValueError, match="math domain error"):
+        ours.state = (1e308, 0.0)
+    for options in ({"high": 5e307}, {"low": -5.9e307, "high": -5e307}, {"high": 1e300}):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # the float32 observation overflows
+            h.assert_same_reset(ours.reset(seed=4, options=options), theirs.reset(seed=4, options=options), options)
+        h.play_actions(ours, theirs, [0, 1, 2, 2, 0], options)
 
 
 # -- MountainCarContinuous-v0 ------------------------------------------------------------
@@ -269,6 +340,15 @@ def frames():
     ]
 
 
+def fastgym_frame(env_id, position, goal_position):
+    """fastgym's frame of the car at ``position`` with the flag at ``goal_position``."""
+    env = fastgym.make(env_id, render_mode="rgb_array").unwrapped
+    env.reset(seed=0)
+    env.goal_position = goal_position
+    env.state = np.array([position, 0.0])
+    return env.render()
+
+
 def test_frames_are_close_to_gymnasiums(frames):
     h.assert_frames_close(frames, h.mean_abs_diff, MAX_MEAN_ABS_DIFF, shape=(400, 600, 3))
 
@@ -278,9 +358,9 @@ def test_threshold_rejects_broken_frames(frames):
         goal = 0.5 if env_id == DISCRETE else 0.45
         other_goal = 0.45 if env_id == DISCRETE else 0.5
         broken = h.mirrored_and_blank(ours) + [
-            _core.render_mountain_car(p + 0.02, goal),
-            _core.render_mountain_car(p - 0.02, goal),
-            _core.render_mountain_car(p, other_goal),
+            fastgym_frame(env_id, p + 0.02, goal),
+            fastgym_frame(env_id, p - 0.02, goal),
+            fastgym_frame(env_id, p, other_goal),
         ]
         # fastgym's frames are now Gymnasium's exactly (tests/test_render.py), so a frame
         # a flag's width away is no longer beyond the closeness threshold: it must differ.

@@ -34,11 +34,12 @@ pub fn numpy_unsigned_itemsize(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>
     Ok(Some(dtype.getattr("itemsize")?.extract()?))
 }
 
-/// An action for `Discrete(n)`: a Python int (bools included, as `Discrete.contains`
-/// allows) or a NumPy integer scalar or 0-d integer array, in `0..n`.
+/// The integer of an action for a `Discrete` space: a Python int (bools included, as
+/// `Discrete.contains` allows) or a NumPy integer scalar or 0-d integer array; None for
+/// anything else.
 #[inline(always)]
-pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
-    let value: Option<i64> = if obj.is_exact_instance_of::<PyInt>() || obj.is_instance_of::<PyBool>() {
+fn integer_action(obj: &Bound<'_, PyAny>) -> Option<i64> {
+    if obj.is_exact_instance_of::<PyInt>() || obj.is_instance_of::<PyBool>() {
         obj.extract::<i64>().ok()
     } else if is_numpy_integer(obj) {
         // NumPy integer scalars convert through `__index__`.
@@ -55,11 +56,32 @@ pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
         obj.extract::<i64>().ok()
     } else {
         None
-    };
-    match value {
+    }
+}
+
+/// An action for `Discrete(n)`: a Python int (bools included, as `Discrete.contains`
+/// allows) or a NumPy integer scalar or 0-d integer array, in `0..n`.
+#[inline(always)]
+pub fn discrete(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
+    match integer_action(obj) {
         Some(v) if v >= 0 && (v as u64) < n as u64 => Ok(v as usize),
         _ => Err(InvalidAction::new_err(format!(
             "invalid action {}: expected an integer in Discrete({n}), one of 0..{}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into()),
+            n - 1
+        ))),
+    }
+}
+
+/// [`discrete`] for an env that also takes `-n..-1`, Python's negative indices counted
+/// from the end (Gymnasium's env indexes a list with the action): those are read as `n + a`.
+#[inline(always)]
+pub fn discrete_index(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
+    match integer_action(obj) {
+        Some(v) if v >= 0 && (v as u64) < n as u64 => Ok(v as usize),
+        Some(v) if v < 0 && v.unsigned_abs() <= n as u64 => Ok(n - v.unsigned_abs() as usize),
+        _ => Err(InvalidAction::new_err(format!(
+            "invalid action {}: expected an integer in Discrete({n}), one of 0..{} (or -{n}..-1, counted from the end)",
             obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into()),
             n - 1
         ))),
@@ -98,6 +120,22 @@ pub fn discrete_batch<'py>(
     n: usize,
     k: usize,
     strict: bool,
+) -> PyResult<DiscreteRows<'py>> {
+    discrete_rows(actions, n, k, strict, false)
+}
+
+/// [`discrete_batch`] for an env that also takes `-k..-1` ([`discrete_index`]), each read
+/// as `k + a`.
+pub fn index_batch<'py>(actions: &Bound<'py, PyAny>, n: usize, k: usize) -> PyResult<DiscreteRows<'py>> {
+    discrete_rows(actions, n, k, false, true)
+}
+
+fn discrete_rows<'py>(
+    actions: &Bound<'py, PyAny>,
+    n: usize,
+    k: usize,
+    strict: bool,
+    negative: bool,
 ) -> PyResult<DiscreteRows<'py>> {
     let py = actions.py();
     // The usual case, a contiguous int64 array: checked and narrowed in one pass.
@@ -163,9 +201,14 @@ pub fn discrete_batch<'py>(
     }
     let mut out = Vec::with_capacity(n);
     for (i, &v) in values.iter().enumerate() {
+        if negative && v < 0 && v.unsigned_abs() <= k as u64 {
+            out.push((k as i64 + v) as u8);
+            continue;
+        }
         if v < 0 || v as u64 >= k as u64 {
+            let also = if negative { format!(" (or -{k}..-1, counted from the end)") } else { String::new() };
             return Err(InvalidAction::new_err(format!(
-                "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{}",
+                "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{}{also}",
                 k - 1
             )));
         }

@@ -57,8 +57,17 @@ pub fn frame_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, 
 #[inline(always)]
 fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
     let raw = match E::ACTIONS {
+        ActionSpace::Discrete { n, .. } if E::NEGATIVE_ACTIONS => {
+            RawAction::Discrete { value: action::discrete_index(obj, n)?, unsigned_bytes: None }
+        }
         ActionSpace::Discrete { n, strict } => {
             let (value, unsigned_bytes) = action::discrete_unsigned(obj, n, strict)?;
+            if let (Some(_), Some(k)) = (unsigned_bytes, E::ACTION_MINUS) {
+                if value < k {
+                    // NumPy's wrap-round, with its warning, as Gymnasium's step computes it.
+                    obj.call_method1("__sub__", (k,))?;
+                }
+            }
             RawAction::Discrete { value, unsigned_bytes }
         }
     };
@@ -270,7 +279,7 @@ where
         };
         let mut s = before;
         let p = &self.params;
-        let (out, info) = if E::STEP_DRAWS {
+        let (out, info) = if E::step_draws(p) {
             self.slot.draw(py, |rng| E::step(p, &mut s, a, rng))?
         } else {
             E::step(p, &mut s, a, &mut self.scratch)
@@ -503,7 +512,14 @@ where
         let n = self.batch.len();
         let a: Vec<E::Action> = match E::ACTIONS {
             ActionSpace::Discrete { n: k, strict } => {
-                let (values, unsigned) = action::discrete_batch(actions, n, k, strict)?;
+                let (values, unsigned) = if E::NEGATIVE_ACTIONS {
+                    action::index_batch(actions, n, k)?
+                } else {
+                    action::discrete_batch(actions, n, k, strict)?
+                };
+                if let (Some((_, array)), Some(minus)) = (&unsigned, E::ACTION_MINUS) {
+                    self.unsigned_arithmetic(array, &values, minus)?;
+                }
                 let unsigned_bytes = unsigned.map(|(size, _)| size as u8);
                 values
                     .iter()
@@ -523,6 +539,21 @@ where
             PyArray1::from_slice(py, &b.terminated),
             PyArray1::from_slice(py, &b.truncated),
         ))
+    }
+
+    /// For an unsigned action array: `array[i] - minus` in NumPy for each sub-env that steps
+    /// with an action below `minus` ([`Described::ACTION_MINUS`]), so that NumPy warns of
+    /// the wrap-round as Gymnasium's sub-envs make it warn (those that reset instead of
+    /// stepping, NextStep, compute nothing).
+    fn unsigned_arithmetic(&self, array: &Bound<'_, PyAny>, values: &[u8], minus: usize) -> PyResult<()> {
+        let b = &self.batch;
+        for (i, &v) in values.iter().enumerate() {
+            let resets = b.mode == AutoresetMode::NextStep && b.slots[i].ended;
+            if usize::from(v) < minus && !resets {
+                array.get_item(i)?.call_method1("__sub__", (minus,))?;
+            }
+        }
+        Ok(())
     }
 
     pub fn obs<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyAny>> {

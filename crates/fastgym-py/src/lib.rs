@@ -3,7 +3,6 @@
 
 use pyo3::prelude::*;
 
-mod acrobot;
 mod action;
 mod blackjack;
 mod cliff_walking;
@@ -37,7 +36,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     render::register(m)?;
     registry::register(m)?;
     mountain_car::register(m)?;
-    acrobot::register(m)?;
     pendulum::register(m)?;
     frozen_lake::register(m)?;
     cliff_walking::register(m)?;

@@ -1,13 +1,13 @@
 //! `PendulumCore`: one Pendulum for `fastgym.envs.classic_control.pendulum.PendulumEnv`,
 //! and `render_pendulum`, its picture.
 
-use crate::acrobot::{canvas_to_array, check_screen_dim};
 use crate::action::{self, BoxDtype};
+use crate::env::frame_array as canvas_to_array;
 use crate::errors::ResetNeeded;
 use crate::rng::{from_state, to_state, RngState};
 use crate::slot::RngSlot;
 use fastgym_core::envs::pendulum::{Params, Pendulum, State, Torque, UniformError};
-use fastgym_core::render::pendulum::{frame, SCREEN_DIM};
+use fastgym_core::render::pendulum::{frame, MAX_SCREEN_DIM, SCREEN_DIM};
 use numpy::npyffi::PY_ARRAY_API;
 use numpy::{Element, PyArray1, PyArray3, PyArrayDescrMethods, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOverflowError, PyValueError};
@@ -18,6 +18,16 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPendulum>()?;
     m.add_function(wrap_pyfunction!(render_pendulum, m)?)?;
     Ok(())
+}
+
+/// Checks a picture size.
+fn check_screen_dim(screen_dim: usize) -> PyResult<usize> {
+    if screen_dim == 0 || screen_dim > MAX_SCREEN_DIM {
+        return Err(PyValueError::new_err(format!(
+            "screen_dim={screen_dim}: expected a picture side of 1 to {MAX_SCREEN_DIM} pixels"
+        )));
+    }
+    Ok(screen_dim)
 }
 
 /// `(max_speed, max_torque, dt, g, m, l)`.

@@ -20,4 +20,6 @@ macro_rules! registry {
 
 registry! {
     fastgym_core::envs::cartpole::CartPoleEnv => CartPoleCore "CartPoleCore", CartPoleBatch "CartPoleBatch";
+    fastgym_core::envs::mountain_car::MountainCarEnv => MountainCarCore "MountainCarCore", MountainCarBatch "MountainCarBatch";
+    fastgym_core::envs::acrobot::AcrobotEnv => AcrobotCore "AcrobotCore", AcrobotBatch "AcrobotBatch";
 }

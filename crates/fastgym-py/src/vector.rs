@@ -11,23 +11,22 @@
 //! besides (the last action of the toy-text envs, ...): `fastgym.vector` uses it to run any
 //! attribute access or method on a real single env in the sub-env's state.
 
-use crate::acrobot::PyAcrobot;
 use crate::action::{self, BoxDtype};
 use crate::blackjack::PyBlackjack;
 use crate::cliff_walking::PyCliffWalking;
 use crate::env::{autoreset_mode, obs_out, run, run_out, seed_rows, ObsLayout, StepArrays};
 use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
 use crate::frozen_lake::PyFrozenLake;
-use crate::mountain_car::{self as mc, PyContinuousMountainCar, PyMountainCar};
+use crate::mountain_car::{self as mc, PyContinuousMountainCar};
 use crate::pendulum::{torque_from, torque_tuple, PyPendulum};
 use crate::rng::{from_state, to_state, RngState};
 use crate::taxi::PyTaxi;
 use fastgym_core::envs::continuous_mountain_car::{self as cmc, Num};
 use fastgym_core::envs::pendulum::{self, UniformError};
-use fastgym_core::envs::{acrobot, blackjack, cliff_walking, frozen_lake, mountain_car, taxi, Env};
+use fastgym_core::envs::{blackjack, cliff_walking, frozen_lake, taxi, Env};
 use fastgym_core::render::taxi::Heading;
 use fastgym_core::rng::Generator;
-use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
+use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArray};
 use pyo3::exceptions::{PyOverflowError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -57,7 +56,7 @@ fn noop() {}
 struct Extra {
     /// FrozenLake, CliffWalking: `lastaction`.
     last_action: Option<u8>,
-    /// MountainCar: the state came from a step. Blackjack: the game is over (`done`).
+    /// Blackjack: the game is over (`done`).
     flag: bool,
     /// Taxi: the taxi's heading in the picture (changed only by drawing one).
     heading: usize,
@@ -146,28 +145,6 @@ fn stepped_action<E: Env>(b: &Batch<E>, j: usize, last_action: Option<u8>) -> Op
     last_action.filter(|_| from_step(b, j))
 }
 
-/// MountainCar: `(goal_velocity, (position, velocity), from_step, rng)`.
-impl Single for mountain_car::MountainCar {
-    const RNG: usize = 3;
-    params_in!(PyMountainCar, env);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, e: &Extra) -> PyResult<()> {
-        set_item(py, saved, 1, s.map(|s| (s.position, s.velocity)))?;
-        set_item(py, saved, 2, e.flag)
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<(f64, f64)> = item(saved, 1)?.extract()?;
-        let from_step: bool = item(saved, 2)?.extract()?;
-        let state = s.map(|(position, velocity)| mountain_car::State { position, velocity });
-        Ok((state, Extra { flag: from_step, ..Extra::default() }))
-    }
-
-    fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
-        Extra { flag: from_step(b, j), ..Extra::default() }
-    }
-}
-
 /// MountainCarContinuous: `(goal_velocity, (position, velocity), rng)`, each number with its
 /// type code.
 impl Single for cmc::ContinuousMountainCar {
@@ -185,21 +162,6 @@ impl Single for cmc::ContinuousMountainCar {
             None => None,
         };
         Ok((state, Extra::default()))
-    }
-}
-
-/// Acrobot: `(params, (values, float32), rng)`.
-impl Single for acrobot::Acrobot {
-    const RNG: usize = 2;
-    params_in!(PyAcrobot, game);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, _: &Extra) -> PyResult<()> {
-        set_item(py, saved, 1, s.map(|s| (s.values, s.float32)))
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<([f64; 4], bool)> = item(saved, 1)?.extract()?;
-        Ok((s.map(|(values, float32)| acrobot::State { values, float32 }), Extra::default()))
     }
 }
 
@@ -338,9 +300,7 @@ fn read_core<E: Single>(core: &Bound<'_, PyAny>) -> PyResult<Imported<E>> {
 // The batch of each env
 
 enum Inner {
-    MountainCar(Rows<mountain_car::MountainCar>),
     ContinuousMountainCar(Rows<cmc::ContinuousMountainCar>),
-    Acrobot(Rows<acrobot::Acrobot>),
     Pendulum(Rows<pendulum::Pendulum>),
     FrozenLake(Rows<frozen_lake::FrozenLake>),
     CliffWalking(Rows<cliff_walking::CliffWalking>),
@@ -352,9 +312,7 @@ enum Inner {
 macro_rules! each {
     ($inner:expr, $g:ident => $body:expr) => {
         match $inner {
-            Inner::MountainCar($g) => $body,
             Inner::ContinuousMountainCar($g) => $body,
-            Inner::Acrobot($g) => $body,
             Inner::Pendulum($g) => $body,
             Inner::FrozenLake($g) => $body,
             Inner::CliffWalking($g) => $body,
@@ -368,8 +326,6 @@ macro_rules! each {
 macro_rules! each_discrete {
     ($inner:expr, $g:ident => $body:expr, $other:expr) => {
         match $inner {
-            Inner::MountainCar($g) => $body,
-            Inner::Acrobot($g) => $body,
             Inner::FrozenLake($g) => $body,
             Inner::CliffWalking($g) => $body,
             Inner::Taxi($g) => $body,
@@ -399,32 +355,7 @@ pub struct PyVecCore {
 impl PyVecCore {
     /// Reads the actions as `n` integers in `0..n_actions`, naming the first bad sub-env.
     fn discrete_actions(&self, actions: &Bound<'_, PyAny>) -> PyResult<Vec<u8>> {
-        let car = matches!(self.inner, Inner::MountainCar(_));
-        let (values, unsigned) = action::discrete_batch(actions, self.n, self.n_actions, car)?;
-        match unsigned {
-            Some((itemsize, a)) if car && values.contains(&0) => self.mountain_car_unsigned(&a, itemsize, &values),
-            _ => Ok(values),
-        }
-    }
-
-    /// MountainCar's actions from an unsigned array `a` of `itemsize` bytes holding a zero:
-    /// Gymnasium computes `action - 1` in the action's type, so a zero wraps round (the
-    /// codes of `MOUNTAIN_CAR_UNSIGNED_ZERO`), with NumPy's overflow warning for each, which
-    /// the same subtraction in NumPy raises here.
-    fn mountain_car_unsigned(&self, a: &Bound<'_, PyAny>, itemsize: usize, values: &[u8]) -> PyResult<Vec<u8>> {
-        let code = match itemsize {
-            1 => MOUNTAIN_CAR_UNSIGNED_ZERO[0],
-            2 => MOUNTAIN_CAR_UNSIGNED_ZERO[1],
-            4 => MOUNTAIN_CAR_UNSIGNED_ZERO[2],
-            _ => MOUNTAIN_CAR_UNSIGNED_ZERO[3],
-        };
-        // Sub-envs that reset instead of stepping (NextStep) compute nothing.
-        let resets: Vec<bool> =
-            each!(&self.inner, g => g.slots.iter().map(|s| g.mode == AutoresetMode::NextStep && s.ended).collect());
-        for (i, _) in values.iter().enumerate().filter(|&(i, &v)| v == 0 && !resets[i]) {
-            a.get_item(i)?.call_method1("__sub__", (1,))?;
-        }
-        Ok(values.iter().map(|&v| if v == 0 { code } else { v }).collect())
+        Ok(action::discrete_batch(actions, self.n, self.n_actions, false)?.0)
     }
 
     fn obs<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyAny>> {
@@ -604,12 +535,8 @@ impl PyVecCore {
         }
         let limit = max_episode_steps;
         use ObsLayout::{Columns, Flat, Rows};
-        let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyMountainCar>() {
-            (Inner::MountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
-        } else if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
+        let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
             (Inner::ContinuousMountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 0, 2, Rows)
-        } else if let Ok(c) = template.cast::<PyAcrobot>() {
-            (Inner::Acrobot(Batch::new(c.try_borrow()?.game, n, mode, limit)), 3, acrobot::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyPendulum>() {
             (Inner::Pendulum(Batch::new(c.try_borrow()?.game, n, mode, limit)), 0, pendulum::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyFrozenLake>() {
@@ -662,9 +589,7 @@ impl PyVecCore {
         let m = mask.as_deref();
         let b = options.bounds;
         let r = match &mut self.inner {
-            Inner::MountainCar(g) => g.reset(m, &b),
             Inner::ContinuousMountainCar(g) => g.reset(m, &b),
-            Inner::Acrobot(g) => g.reset(m, &b),
             Inner::Pendulum(g) => g.reset(m, &b),
             Inner::FrozenLake(g) => g.reset(m, &()),
             Inner::CliffWalking(g) => g.reset(m, &()),

@@ -21,8 +21,13 @@
 //! Randomness: `reset` draws four doubles; `step` draws one `uniform(-n, n)` per step only
 //! when the torque noise `n` is positive.
 
+use super::describe::{bounds, check_uniform};
 use super::libm::py_square;
-use super::Transition;
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
+use crate::error::{Error, Result};
+use crate::float_field;
+use crate::render::acrobot::{frame, MAX_SCREEN_DIM, SCREEN_DIM};
+use crate::render::Canvas;
 use crate::rng::Generator;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -90,6 +95,8 @@ pub struct Params {
     pub avail_torque: [f64; N_ACTIONS],
     pub torque_noise_max: f64,
     pub dynamics: Dynamics,
+    /// Side of the square picture, in pixels (`SCREEN_DIM`, `1..=MAX_SCREEN_DIM`).
+    pub screen_dim: usize,
 }
 
 impl Default for Params {
@@ -108,6 +115,7 @@ impl Default for Params {
             avail_torque: AVAIL_TORQUE,
             torque_noise_max: TORQUE_NOISE_MAX,
             dynamics: Dynamics::Book,
+            screen_dim: SCREEN_DIM,
         }
     }
 }
@@ -141,40 +149,6 @@ impl State {
     pub fn is_terminal(&self) -> bool {
         let [t1, t2, _, _] = self.values;
         -t1.cos() - (t2 + t1).cos() > TARGET_HEIGHT
-    }
-}
-
-/// Why NumPy's `uniform` refuses a range (it raises before drawing anything).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum UniformError {
-    /// `high - low` is infinite or NaN: NumPy's `OverflowError`.
-    NotFinite { low: f64, high: f64 },
-    /// `high - low` is negative (or -0.0): NumPy's `ValueError`.
-    Negative { low: f64, high: f64 },
-}
-
-impl std::fmt::Display for UniformError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            UniformError::NotFinite { low, high } => {
-                write!(f, "high - low range exceeds valid bounds (low={low}, high={high})")
-            }
-            UniformError::Negative { low, high } => write!(f, "high - low < 0 (low={low}, high={high})"),
-        }
-    }
-}
-
-impl std::error::Error for UniformError {}
-
-/// NumPy's checks in `Generator.uniform(low, high)`.
-pub fn check_uniform(low: f64, high: f64) -> Result<(), UniformError> {
-    let range = high - low;
-    if !range.is_finite() {
-        Err(UniformError::NotFinite { low, high })
-    } else if range.is_sign_negative() {
-        Err(UniformError::Negative { low, high })
-    } else {
-        Ok(())
     }
 }
 
@@ -237,7 +211,7 @@ impl Acrobot {
     /// `uniform(low, high, size=(4,))` and cast to float32. Refuses (drawing nothing) the
     /// ranges NumPy refuses; `low <= high` is the caller's check (Gymnasium's
     /// `maybe_parse_reset_bounds`).
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State, UniformError> {
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State> {
         check_uniform(low, high)?;
         let mut values = [0.0; 4];
         rng.uniform_fill(low, high, &mut values);
@@ -292,20 +266,11 @@ impl Acrobot {
         self.params.avail_torque[action]
     }
 
-    /// The range the torque noise is drawn from is one NumPy accepts (it is, unless the
-    /// noise is infinite); checked by callers before [`Acrobot::step`] when noise is on.
-    pub fn check_noise(&self) -> Result<(), UniformError> {
-        let n = self.params.torque_noise_max;
-        if n > 0.0 {
-            check_uniform(-n, n)
-        } else {
-            Ok(())
-        }
-    }
-
     /// The pure step: torque (plus noise, if any, drawn from `rng`), one RK4 step, angles
     /// wrapped to `[-pi, pi]`, velocities bounded. The caller guarantees
-    /// `action < N_ACTIONS`. Stepping after the episode ended goes on, as in Gymnasium.
+    /// `action < N_ACTIONS`, and that the noise is finite (NumPy refuses an infinite range:
+    /// the `torque_noise_max` parameter refuses it). Stepping after the episode ended goes
+    /// on, as in Gymnasium.
     #[inline(always)]
     pub fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
         let p = &self.params;
@@ -331,6 +296,170 @@ impl Acrobot {
             terminated,
             truncated: false,
         }
+    }
+}
+
+/// Acrobot-v1 as an [`Env`]: its parameters are an [`Acrobot`], its reset options the
+/// `(low, high)` of the uniform start (None: Gymnasium's defaults). Like Gymnasium's, it
+/// takes the actions -3..-1 too, indexing `AVAIL_TORQUE` from the end.
+pub struct AcrobotEnv;
+
+impl Env for AcrobotEnv {
+    type Params = Acrobot;
+    type State = State;
+    type Action = u8;
+    type Obs = f32;
+    type Info = ();
+    type Options = Option<(f64, f64)>;
+    const OBS_LEN: usize = OBS_DIM;
+
+    fn check_options(_p: &Acrobot, o: &Option<(f64, f64)>) -> Result<()> {
+        o.map_or(Ok(()), |(low, high)| check_uniform(low, high))
+    }
+
+    #[inline(always)]
+    fn reset(p: &Acrobot, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+        let (low, high) = o.unwrap_or((RESET_LOW, RESET_HIGH));
+        Ok((p.reset(rng, low, high)?, ()))
+    }
+
+    #[inline(always)]
+    fn step(p: &Acrobot, state: &mut State, action: u8, rng: &mut Generator) -> (Outcome, ()) {
+        let t = p.step(state, usize::from(action), rng);
+        *state = t.state;
+        (t.outcome(), ())
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Acrobot, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs());
+    }
+}
+
+/// A float parameter of [`Params`] by Gymnasium's attribute name.
+macro_rules! acrobot_param {
+    ($name:literal, $field:ident) => {
+        float_field!(Acrobot, $name, params.$field)
+    };
+}
+
+impl Described for AcrobotEnv {
+    const NAME: &'static str = "Acrobot";
+    const PARAMS: &'static [Field<Acrobot>] = &[
+        acrobot_param!("dt", dt),
+        acrobot_param!("LINK_LENGTH_1", link_length_1),
+        acrobot_param!("LINK_LENGTH_2", link_length_2),
+        acrobot_param!("LINK_MASS_1", link_mass_1),
+        acrobot_param!("LINK_MASS_2", link_mass_2),
+        acrobot_param!("LINK_COM_POS_1", link_com_pos_1),
+        acrobot_param!("LINK_COM_POS_2", link_com_pos_2),
+        acrobot_param!("LINK_MOI", link_moi),
+        acrobot_param!("MAX_VEL_1", max_vel_1),
+        acrobot_param!("MAX_VEL_2", max_vel_2),
+        Field {
+            name: "AVAIL_TORQUE",
+            get: |p| Value::floats(&p.params.avail_torque),
+            set: |p, v| {
+                p.params.avail_torque = v.to_f64s::<N_ACTIONS>("AVAIL_TORQUE").map_err(|_| {
+                    Error::Value(format!(
+                        "AVAIL_TORQUE={v}: expected {N_ACTIONS} torques, one per action of Discrete({N_ACTIONS})"
+                    ))
+                })?;
+                Ok(())
+            },
+        },
+        // NumPy's uniform(-n, n) refuses an infinite n (Gymnasium's step raises then).
+        Field {
+            name: "torque_noise_max",
+            get: |p| Value::Float(p.params.torque_noise_max),
+            set: |p, v| {
+                let n = v.to_f64("torque_noise_max")?;
+                if n == f64::INFINITY {
+                    return Err(Error::Value(format!(
+                        "torque_noise_max={n}: each step would draw uniform(-{n}, {n}), which NumPy refuses \
+                         (Gymnasium's step raises OverflowError); expected a finite number"
+                    )));
+                }
+                p.params.torque_noise_max = n;
+                Ok(())
+            },
+        },
+        // `book_or_nips == "nips"`.
+        Field {
+            name: "nips",
+            get: |p| Value::Bool(p.params.dynamics == Dynamics::Nips),
+            set: |p, v| {
+                let nips = v.to_bool("nips")?;
+                p.params.dynamics = if nips { Dynamics::Nips } else { Dynamics::Book };
+                Ok(())
+            },
+        },
+        Field {
+            name: "SCREEN_DIM",
+            get: |p| Value::Int(p.params.screen_dim as i64),
+            set: |p, v| match *v {
+                Value::Int(d) if (1..=MAX_SCREEN_DIM as i64).contains(&d) => {
+                    p.params.screen_dim = d as usize;
+                    Ok(())
+                }
+                _ => Err(Error::Value(format!(
+                    "screen_dim={v}: expected a picture side of 1 to {MAX_SCREEN_DIM} pixels"
+                ))),
+            },
+        },
+    ];
+    const STATE: &'static [Field<State>] = &[
+        // An assigned state is float64 until `float32` says otherwise.
+        Field {
+            name: "state",
+            get: |s| Value::floats(&s.values),
+            set: |s, v| {
+                *s = State { values: v.to_f64s("state")?, float32: false };
+                Ok(())
+            },
+        },
+        // Whether Gymnasium's state array is float32 (its values are then rounded to it).
+        Field {
+            name: "float32",
+            get: |s| Value::Bool(s.float32),
+            set: |s, v| {
+                s.float32 = v.to_bool("float32")?;
+                if s.float32 {
+                    s.values = s.values.map(|x| f64::from(x as f32));
+                }
+                Ok(())
+            },
+        },
+    ];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = true;
+    const NEGATIVE_ACTIONS: bool = true;
+
+    /// Only a positive torque noise draws.
+    #[inline(always)]
+    fn step_draws(p: &Acrobot) -> bool {
+        p.params.torque_noise_max > 0.0
+    }
+
+    fn default_params() -> Acrobot {
+        Acrobot::default()
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    fn options(v: &Value) -> Result<Option<(f64, f64)>> {
+        bounds(v, "Acrobot's reset bounds (low, high)")
+    }
+
+    fn render(p: &Acrobot, s: &State) -> Canvas {
+        let p = &p.params;
+        frame(s.values[0], s.values[1], p.link_length_1, p.link_length_2, p.screen_dim)
     }
 }
 
@@ -499,8 +628,8 @@ mod tests {
                 assert!((-0.1..=0.1).contains(&v));
             }
         }
-        assert!(matches!(env.reset(&mut rng, f64::NEG_INFINITY, 0.0), Err(UniformError::NotFinite { .. })));
-        assert!(matches!(env.reset(&mut rng, 0.0, -0.0), Err(UniformError::Negative { .. })));
+        assert!(matches!(env.reset(&mut rng, f64::NEG_INFINITY, 0.0), Err(Error::Bounds { .. })));
+        assert!(matches!(env.reset(&mut rng, 0.0, -0.0), Err(Error::Value(_))));
     }
 
     #[test]
@@ -528,6 +657,20 @@ mod tests {
             }
         }
         assert!(done);
+    }
+
+    #[test]
+    fn parameters_refuse_what_gymnasium_cannot_use() {
+        let mut p = Acrobot::default();
+        assert!(AcrobotEnv::set_param(&mut p, "torque_noise_max", &Value::Float(f64::INFINITY)).is_err());
+        assert!(AcrobotEnv::set_param(&mut p, "AVAIL_TORQUE", &Value::floats(&[1.0, 2.0])).is_err());
+        assert!(AcrobotEnv::set_param(&mut p, "SCREEN_DIM", &Value::Int(0)).is_err());
+        assert_eq!(p, Acrobot::default(), "nothing refused was kept");
+        AcrobotEnv::set_param(&mut p, "nips", &Value::Bool(true)).unwrap();
+        assert_eq!(p.params.dynamics, Dynamics::Nips);
+        assert!(!AcrobotEnv::step_draws(&p));
+        AcrobotEnv::set_param(&mut p, "torque_noise_max", &Value::Float(0.5)).unwrap();
+        assert!(AcrobotEnv::step_draws(&p));
     }
 
     #[test]

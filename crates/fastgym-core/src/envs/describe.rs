@@ -146,6 +146,32 @@ macro_rules! bool_field {
     };
 }
 
+/// The reset options `(low, high)` of the envs whose start is a uniform draw between two
+/// bounds: None for `Value::None` (the env's defaults), else the two numbers of `v`.
+pub fn bounds(v: &Value, what: &str) -> Result<Option<(f64, f64)>> {
+    match v {
+        Value::None => Ok(None),
+        v => {
+            let [low, high] = v.to_f64s(what)?;
+            Ok(Some((low, high)))
+        }
+    }
+}
+
+/// NumPy's checks of `Generator.uniform(low, high)`, which raises before drawing anything:
+/// `high - low` infinite or NaN ([`Error::Bounds`], NumPy's `OverflowError`), or negative,
+/// -0.0 included (NumPy's `ValueError: high - low < 0`).
+pub fn check_uniform(low: f64, high: f64) -> Result<()> {
+    let range = high - low;
+    if !range.is_finite() {
+        Err(Error::Bounds { low, high })
+    } else if range.is_sign_negative() {
+        Err(Error::Value(format!("high - low < 0 (reset options low={low}, high={high})")))
+    } else {
+        Ok(())
+    }
+}
+
 /// The action space as the bindings read an action for it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ActionSpace {
@@ -189,6 +215,23 @@ pub trait Described: Env {
     /// Whether a step draws from the generator (a step that does not needs no link with
     /// `np_random` kept in step).
     const STEP_DRAWS: bool;
+    /// Whether a `Discrete(n)` env also takes `-n..-1`, as Python's negative indices
+    /// counted from the end: Gymnasium's env indexes a list with the action without
+    /// checking it against the space (so its space is not `strict`). They reach
+    /// [`Described::action`] as `n + a`.
+    const NEGATIVE_ACTIONS: bool = false;
+    /// `Some(k)` if Gymnasium's step computes `action - k` in the action's own NumPy type:
+    /// for a NumPy unsigned action below `k` the bindings do that subtraction in NumPy, so
+    /// that its overflow warning (or error, under `np.errstate`) comes as in Gymnasium. The
+    /// env's arithmetic gets the wrapped value from [`RawAction::Discrete`]'s `unsigned_bytes`.
+    const ACTION_MINUS: Option<usize> = None;
+
+    /// Whether a step with these parameters draws from the generator ([`Described::STEP_DRAWS`]
+    /// unless the parameters decide it, such as a noise that is off at 0).
+    #[inline(always)]
+    fn step_draws(_p: &Self::Params) -> bool {
+        Self::STEP_DRAWS
+    }
 
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;
@@ -234,5 +277,16 @@ mod tests {
         assert!(Value::floats(&[1.0]).to_f64s::<2>("s").is_err());
         assert_eq!(Value::opt_u64(None).to_opt_u64("n"), Ok(None));
         assert!(Value::Int(-1).to_opt_u64("n").is_err());
+    }
+
+    #[test]
+    fn bounds_are_read_and_checked_as_numpy_checks_them() {
+        assert_eq!(bounds(&Value::None, "b"), Ok(None));
+        assert_eq!(bounds(&Value::floats(&[-1.0, 2.0]), "b"), Ok(Some((-1.0, 2.0))));
+        assert!(bounds(&Value::floats(&[1.0]), "b").is_err());
+        assert_eq!(check_uniform(1.0, 1.0), Ok(()));
+        assert_eq!(check_uniform(-f64::MAX, f64::MAX), Err(Error::Bounds { low: -f64::MAX, high: f64::MAX }));
+        assert!(matches!(check_uniform(0.0, -0.0), Err(Error::Value(m)) if m.starts_with("high - low < 0")));
+        assert!(check_uniform(f64::NAN, 0.0).is_err());
     }
 }

@@ -9,7 +9,12 @@
 //! Randomness: `reset` draws the position with one `np_random.uniform(low, high)`; `step`
 //! draws nothing.
 
-use super::Transition;
+use super::describe::{bounds, check_uniform};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
+use crate::error::{Error, Result};
+use crate::float_field;
+use crate::render::mountain_car::mountain_car_frame;
+use crate::render::Canvas;
 use crate::rng::Generator;
 
 /// The left wall of the valley (positions are clipped to it), m.
@@ -33,6 +38,13 @@ pub const RESET_HIGH: f64 = -0.4;
 pub const STEP_REWARD: f64 = -1.0;
 /// Action 0 accelerates left, 1 does nothing, 2 accelerates right.
 pub const N_ACTIONS: usize = 3;
+/// The action codes of [`MountainCarEnv`] beyond `0..=2`: a NumPy unsigned zero of 1, 2, 4
+/// or 8 bytes, whose `action - 1` Gymnasium computes in the action's own type, so that it
+/// wraps round to the type's largest value (a `np.uint8(0)` pushes 255 units right).
+pub const UNSIGNED_ZERO: [u8; 4] = [3, 4, 5, 6];
+/// The largest start position whose `3 * position` is finite: from further out Gymnasium's
+/// step fails (`math.cos` of an infinite argument: `ValueError: math domain error`).
+pub const MAX_START: f64 = f64::MAX / HILL_FREQUENCY;
 
 /// The valley's height at `x`, as Gymnasium draws it: `sin(3x) * 0.45 + 0.55`.
 #[inline]
@@ -40,11 +52,13 @@ pub fn height(x: f64) -> f64 {
     (HILL_FREQUENCY * x).sin() * 0.45 + 0.55
 }
 
-/// `(position, velocity)`, in float64.
+/// `(position, velocity)`, in float64, and whether it came from a step (Gymnasium then
+/// holds a tuple of NumPy floats, after a reset an array).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
     pub position: f64,
     pub velocity: f64,
+    pub from_step: bool,
 }
 
 impl State {
@@ -99,12 +113,12 @@ impl MountainCar {
     }
 
     /// A new episode: position uniform in `[low, high)`, velocity 0. Refuses (drawing
-    /// nothing) when `high - low` is not finite, as NumPy's `uniform` does.
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> crate::Result<State> {
-        if !(high - low).is_finite() {
-            return Err(crate::Error::Bounds { low, high });
-        }
-        Ok(State { position: rng.uniform(low, high), velocity: 0.0 })
+    /// nothing) the ranges NumPy's `uniform` refuses, and bounds beyond [`MAX_START`], from
+    /// which Gymnasium's first step may fail ([`check_start`]).
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State> {
+        check_uniform(low, high)?;
+        check_start(low, high)?;
+        Ok(State { position: rng.uniform(low, high), velocity: 0.0, from_step: false })
     }
 
     /// The pure step for `action` in `0..3`.
@@ -127,7 +141,141 @@ impl MountainCar {
             velocity = 0.0;
         }
         let terminated = position >= self.goal_position && velocity >= self.goal_velocity;
-        Transition { state: State { position, velocity }, reward: STEP_REWARD, terminated, truncated: false }
+        Transition {
+            state: State { position, velocity, from_step: true },
+            reward: STEP_REWARD,
+            terminated,
+            truncated: false,
+        }
+    }
+
+    /// The step for one of [`MountainCarEnv`]'s action codes.
+    #[inline(always)]
+    pub fn step_code(&self, state: &State, action: u8) -> Transition<State> {
+        let push = match action {
+            3 => f64::from(u8::MAX),
+            4 => f64::from(u16::MAX),
+            5 => f64::from(u32::MAX),
+            6 => u64::MAX as f64,
+            a => f64::from(a) - 1.0,
+        };
+        self.step_push(state, push)
+    }
+}
+
+/// Refuses start bounds beyond [`MAX_START`]: a position drawn there makes `3 * position`
+/// infinite, whose cosine Gymnasium's step cannot take (`math.cos` raises `ValueError: math
+/// domain error`) and fastgym's would give NaN.
+pub fn check_start(low: f64, high: f64) -> Result<()> {
+    if low.abs() > MAX_START || high.abs() > MAX_START {
+        return Err(Error::Value(format!(
+            "reset options low={low}, high={high}: a start position beyond ±{MAX_START:e} makes the step's \
+             cos(3 * position) undefined (Gymnasium's step raises ValueError: math domain error); \
+             expected bounds within ±{MAX_START:e}"
+        )));
+    }
+    Ok(())
+}
+
+/// MountainCar-v0 as an [`Env`]: its parameters are a [`MountainCar`], its actions `0..=2`
+/// or one of [`UNSIGNED_ZERO`], its reset options the `(low, high)` of the uniform start
+/// position (None: Gymnasium's defaults).
+pub struct MountainCarEnv;
+
+impl Env for MountainCarEnv {
+    type Params = MountainCar;
+    type State = State;
+    type Action = u8;
+    type Obs = f32;
+    type Info = ();
+    type Options = Option<(f64, f64)>;
+    const OBS_LEN: usize = 2;
+
+    fn check_options(_p: &MountainCar, o: &Option<(f64, f64)>) -> Result<()> {
+        match *o {
+            Some((low, high)) => check_uniform(low, high).and_then(|()| check_start(low, high)),
+            None => Ok(()),
+        }
+    }
+
+    #[inline(always)]
+    fn reset(p: &MountainCar, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+        let (low, high) = o.unwrap_or((RESET_LOW, RESET_HIGH));
+        Ok((p.reset(rng, low, high)?, ()))
+    }
+
+    #[inline(always)]
+    fn step(p: &MountainCar, state: &mut State, action: u8, _rng: &mut Generator) -> (Outcome, ()) {
+        let t = p.step_code(state, action);
+        *state = t.state;
+        (t.outcome(), ())
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &MountainCar, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs());
+    }
+}
+
+impl Described for MountainCarEnv {
+    const NAME: &'static str = "MountainCar";
+    const PARAMS: &'static [Field<MountainCar>] = &[
+        float_field!(MountainCar, "goal_velocity", goal_velocity),
+        float_field!(MountainCar, "min_position", min_position),
+        float_field!(MountainCar, "max_position", max_position),
+        float_field!(MountainCar, "max_speed", max_speed),
+        float_field!(MountainCar, "goal_position", goal_position),
+        float_field!(MountainCar, "force", force),
+        float_field!(MountainCar, "gravity", gravity),
+    ];
+    const STATE: &'static [Field<State>] = &[
+        // An assigned state is held as a float64 array, as after a reset.
+        Field {
+            name: "state",
+            get: |s| Value::floats(&[s.position, s.velocity]),
+            set: |s, v| {
+                let [position, velocity] = v.to_f64s("state")?;
+                if position.abs() > MAX_START {
+                    return Err(Error::Value(format!(
+                        "state position {position:e}: beyond ±{MAX_START:e} the step's cos(3 * position) is \
+                         undefined (Gymnasium's step raises ValueError: math domain error)"
+                    )));
+                }
+                *s = State { position, velocity, from_step: false };
+                Ok(())
+            },
+        },
+        crate::bool_field!(State, "from_step", from_step),
+    ];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = false;
+    const ACTION_MINUS: Option<usize> = Some(1);
+
+    fn default_params() -> MountainCar {
+        MountainCar::default()
+    }
+
+    /// The action, or for a NumPy unsigned zero the code of its wrapped-round push.
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, unsigned_bytes } = raw;
+        Ok(match (value, unsigned_bytes) {
+            (0, Some(1)) => UNSIGNED_ZERO[0],
+            (0, Some(2)) => UNSIGNED_ZERO[1],
+            (0, Some(4)) => UNSIGNED_ZERO[2],
+            (0, Some(_)) => UNSIGNED_ZERO[3],
+            (v, _) => v as u8,
+        })
+    }
+
+    fn options(v: &Value) -> Result<Option<(f64, f64)>> {
+        bounds(v, "MountainCar's reset bounds (low, high)")
+    }
+
+    fn render(p: &MountainCar, s: &State) -> Canvas {
+        mountain_car_frame(s.position, p.goal_position)
     }
 }
 
@@ -138,8 +286,8 @@ mod tests {
     #[test]
     fn the_left_wall_stops_the_car() {
         let env = MountainCar::default();
-        let t = env.step(&State { position: MIN_POSITION, velocity: -MAX_SPEED }, 0);
-        assert_eq!(t.state, State { position: MIN_POSITION, velocity: 0.0 });
+        let t = env.step(&State { position: MIN_POSITION, velocity: -MAX_SPEED, from_step: false }, 0);
+        assert_eq!(t.state, State { position: MIN_POSITION, velocity: 0.0, from_step: true });
         assert!(!t.terminated);
         assert_eq!(t.reward, -1.0);
     }
@@ -147,32 +295,32 @@ mod tests {
     #[test]
     fn speed_is_clipped_and_the_flag_ends_the_episode() {
         let env = MountainCar::default();
-        let t = env.step(&State { position: 0.45, velocity: 0.5 }, 2);
+        let t = env.step(&State { position: 0.45, velocity: 0.5, from_step: false }, 2);
         assert_eq!(t.state.velocity, MAX_SPEED);
         assert!(t.terminated);
         let picky = MountainCar::new(0.08);
-        assert!(!picky.step(&State { position: 0.45, velocity: 0.5 }, 2).terminated);
+        assert!(!picky.step(&State { position: 0.45, velocity: 0.5, from_step: false }, 2).terminated);
     }
 
     #[test]
     fn doing_nothing_at_the_bottom_stays_put() {
         // At the bottom of the valley (3x = -pi/2) gravity has no pull along the slope.
         let bottom = -std::f64::consts::FRAC_PI_6;
-        let t = MountainCar::default().step(&State { position: bottom, velocity: 0.0 }, 1);
+        let t = MountainCar::default().step(&State { position: bottom, velocity: 0.0, from_step: false }, 1);
         assert!(t.state.velocity.abs() < 1e-15);
     }
 
     #[test]
     fn the_physics_follow_the_parameters() {
-        let s = State { position: -0.5, velocity: 0.01 };
+        let s = State { position: -0.5, velocity: 0.01, from_step: false };
         let strong = MountainCar { force: 0.004, ..MountainCar::default() };
         let (weak, strong) = (MountainCar::default().step(&s, 2), strong.step(&s, 2));
         assert!((strong.state.velocity - weak.state.velocity - 0.003).abs() < 1e-15);
         let near = MountainCar { goal_position: -0.495, ..MountainCar::default() };
         assert!(near.step(&s, 2).terminated && !MountainCar::default().step(&s, 2).terminated);
         let walled = MountainCar { min_position: -0.4, ..MountainCar::default() };
-        let t = walled.step(&State { position: -0.4, velocity: -0.01 }, 0);
-        assert_eq!(t.state, State { position: -0.4, velocity: 0.0 });
+        let t = walled.step(&State { position: -0.4, velocity: -0.01, from_step: false }, 0);
+        assert_eq!(t.state, State { position: -0.4, velocity: 0.0, from_step: true });
     }
 
     #[test]
@@ -184,5 +332,27 @@ mod tests {
             assert!((RESET_LOW..RESET_HIGH).contains(&s.position) && s.velocity == 0.0);
         }
         assert!(env.reset(&mut rng, 0.0, f64::INFINITY).is_err());
+        let before = rng;
+        assert!(matches!(env.reset(&mut rng, 0.0, -0.0), Err(Error::Value(_))));
+        assert!(matches!(env.reset(&mut rng, -0.6, 1e308), Err(Error::Value(m)) if m.contains("math domain")));
+        assert_eq!(rng, before, "a refused reset draws nothing");
+        assert!(env.reset(&mut rng, -0.6, MAX_START).is_ok());
+    }
+
+    #[test]
+    fn unsigned_zeros_wrap_round_and_other_actions_push_by_one() {
+        let env = MountainCar::default();
+        let s = State { position: -0.5, velocity: 0.0, from_step: false };
+        for (bytes, push) in [(1, 255.0), (2, 65535.0), (4, 4294967295.0), (8, u64::MAX as f64)] {
+            let code = MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes) }).unwrap();
+            assert_eq!(env.step_code(&s, code), env.step_push(&s, push));
+        }
+        for a in 0..3u8 {
+            let unsigned = if a == 0 { None } else { Some(1) }; // an unsigned 1 or 2 does not wrap
+            let code =
+                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned }).unwrap();
+            assert_eq!(code, a);
+            assert_eq!(env.step_code(&s, a), env.step(&s, a.into()));
+        }
     }
 }

@@ -20,7 +20,7 @@
 mod envs;
 mod pool;
 
-pub use envs::{Legacy, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
+pub use envs::{Legacy, VecEnv};
 pub use pool::Pool;
 
 use crate::envs::{Env, Outcome};
@@ -675,8 +675,8 @@ mod tests {
         }
         let coin = |a: &mut Generator, k: u8| (a.uniform(0.0, f64::from(k)) as u8).min(k - 1);
         avx2_step_is_the_portable_step::<CartPoleEnv>(CartPole::default(), |a| coin(a, 2));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::mountain_car::MountainCar::default(), |a| coin(a, 3));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::acrobot::Acrobot::default(), |a| coin(a, 3));
+        avx2_step_is_the_portable_step::<envs::mountain_car::MountainCarEnv>(Default::default(), |a| coin(a, 3));
+        avx2_step_is_the_portable_step::<envs::acrobot::AcrobotEnv>(Default::default(), |a| coin(a, 3));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));

@@ -6,7 +6,6 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 from numpy import pi
 
 from fastgym import _core
@@ -73,8 +72,9 @@ class AcrobotEnv(TunableEnv):
     2. Truncation: 500 steps (the `TimeLimit` of `make("Acrobot-v1")`).
 
     Stepping after termination goes on (as in Gymnasium). Stepping before `reset` raises
-    `fastgym.error.ResetNeeded`; an action outside `Discrete(3)` raises
-    `fastgym.error.InvalidAction`.
+    `fastgym.error.ResetNeeded`. As in Gymnasium, which indexes `AVAIL_TORQUE` with the
+    action, -1, -2 and -3 are taken too (the torques of actions 2, 1 and 0); any other
+    action outside `Discrete(3)` raises `fastgym.error.InvalidAction`.
 
     ## Information
     An empty dict, at reset and at each step.
@@ -101,7 +101,11 @@ class AcrobotEnv(TunableEnv):
     - `AVAIL_TORQUE = [-1.0, 0.0, +1]`: the torque of each action.
     - `LINK_LENGTH_1`, `LINK_LENGTH_2`, `LINK_MASS_1`, `LINK_MASS_2`, `LINK_COM_POS_1`,
       `LINK_COM_POS_2`, `LINK_MOI` (1, 1, 1, 1, 0.5, 0.5, 1), `MAX_VEL_1 = 4 pi`,
-      `MAX_VEL_2 = 9 pi`, and `SCREEN_DIM = 500` for the picture.
+      `MAX_VEL_2 = 9 pi`, and `SCREEN_DIM = 500` for the picture (1 to 8192, checked when
+      a frame is drawn).
+
+    An infinite `torque_noise_max` is refused when it is set (or, set on the class, at the
+    next reset) with a `ValueError`: Gymnasium's steps would raise NumPy's `OverflowError`.
 
     ## Version History
     - v1: Maximum number of steps increased from 200 to 500. The observation gives the
@@ -136,7 +140,7 @@ class AcrobotEnv(TunableEnv):
     domain_fig = None
     actions_num = 3
 
-    #: The attributes the core's dynamics depend on.
+    #: The attributes the core's dynamics depend on (Gymnasium's names, the core's too).
     _PARAMS = frozenset(
         {
             "dt",
@@ -154,75 +158,55 @@ class AcrobotEnv(TunableEnv):
             "book_or_nips",
         }
     )
+    _reset_bounds = (-0.1, 0.1)
 
     def __init__(self, render_mode: str | None = None):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
-        self.render_mode = render_mode
+        self._init_core(_core.AcrobotCore(), render_mode)
         self.isopen = True
         high = np.array([1.0, 1.0, 1.0, 1.0, self.MAX_VEL_1, self.MAX_VEL_2], dtype=np.float32)
         self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
         self.action_space = spaces.Discrete(3)
-        self._core = _core.AcrobotCore()
         self._push_params()
         self._bind_step()
 
     # -- the dynamics' attributes --------------------------------------------------------
     def _push_params(self) -> None:
         """Gives the core the current dynamics attributes (instance or class)."""
+        for name in self._PARAMS - {"AVAIL_TORQUE", "book_or_nips"}:
+            self._core.set_param(name, self._float(name))
         torques = self.AVAIL_TORQUE
         try:
             torques = [float(t) for t in torques]
         except (TypeError, ValueError) as e:
             raise ValueError(f"AcrobotEnv.AVAIL_TORQUE={torques!r}: expected 3 numbers") from e
-        self._core.set_params(
-            dt=self._float("dt"),
-            link_length_1=self._float("LINK_LENGTH_1"),
-            link_length_2=self._float("LINK_LENGTH_2"),
-            link_mass_1=self._float("LINK_MASS_1"),
-            link_mass_2=self._float("LINK_MASS_2"),
-            link_com_pos_1=self._float("LINK_COM_POS_1"),
-            link_com_pos_2=self._float("LINK_COM_POS_2"),
-            link_moi=self._float("LINK_MOI"),
-            max_vel_1=self._float("MAX_VEL_1"),
-            max_vel_2=self._float("MAX_VEL_2"),
-            avail_torque=torques,
-            torque_noise_max=self._float("torque_noise_max"),
-            nips=self.book_or_nips == "nips",
-        )
+        self._core.set_param("AVAIL_TORQUE", torques)
+        self._core.set_param("nips", self.book_or_nips == "nips")
 
     # -- the episode ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give the ``low`` and ``high`` of the starting state's draw."""
-        self._seed(seed)
-        low, high = maybe_parse_reset_bounds(options, -0.1, 0.1)
+        ``options`` may give the ``low`` and ``high`` of the starting state's draw. The
+        dynamics attributes changed on the class are taken from here on."""
         self._push_params()
-        obs = self._core.reset(low, high)
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
+        return super().reset(seed=seed, options=options)
 
     @property
     def state(self) -> np.ndarray | None:
         """``[theta1, theta2, dtheta1, dtheta2]`` (a read-only copy: assign a new state to
         change it): float32 straight after ``reset``, float64 after a step, None before the
         first reset."""
-        got = self._core.get_state()
-        if got is None:
+        values = self._core.get("state")
+        if values is None:
             return None
-        values, float32 = got
-        return read_only(np.array(values, dtype=np.float32 if float32 else np.float64))
+        return read_only(np.array(values, dtype=np.float32 if self._core.get("float32") else np.float64))
 
     @state.setter
     def state(self, value: Any) -> None:
-        if value is None:
-            self._core.set_state(None)
-            return
         array = np.asarray(value)
         if array.shape != (4,) or array.dtype.kind not in "fiu":
             raise ValueError(f"state={value!r}: expected 4 numbers [theta1, theta2, dtheta1, dtheta2]")
-        self._core.set_state([float(v) for v in array.astype(np.float64)], array.dtype == np.float32)
+        self._core.set("state", [float(v) for v in array.astype(np.float64)])
+        self._core.set("float32", array.dtype == np.float32)
 
     def _get_ob(self) -> np.ndarray:
         obs = self._core.obs()
@@ -231,14 +215,17 @@ class AcrobotEnv(TunableEnv):
         return obs
 
     def _terminal(self) -> bool:
-        terminal = self._core.terminal()
-        if terminal is None:
+        """Whether the free end is above the target line, as Gymnasium's ``_terminal``
+        computes it in the state's own precision."""
+        s = self.state
+        if s is None:
             raise ResetNeeded("Call reset before using AcrobotEnv object.")
-        return terminal
+        return bool(-np.cos(s[0]) - np.cos(s[1] + s[0]) > 1.0)
 
     # -- the picture ---------------------------------------------------------------------
     def _frame(self):
-        return self._core.render(int(self.SCREEN_DIM))
+        self._core.set_param("SCREEN_DIM", int(self.SCREEN_DIM))
+        return self._core.render()
 
     def close(self) -> None:
         if self._window is not None:

@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 from gymnasium import spaces
-from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, fixed_size, read_only
-from fastgym.envs._shared import check_render_mode as _check_render_mode
-from fastgym.envs._shared import param as _param
 from fastgym.error import ResetNeeded
 
 #: The valley and the car, as Gymnasium 1.4 sets them.
@@ -88,7 +85,9 @@ class MountainCarEnv(CoreEnv):
     - `render_mode`: `"rgb_array"` (a 600x400 picture drawn by fastgym's core) or `"human"`
       (that picture in a pygame window at 30 frames per second).
     - reset `options`: `low` and `high`, the bounds of the uniform start position (defaults
-      -0.6 and -0.4), read by Gymnasium's `maybe_parse_reset_bounds`.
+      -0.6 and -0.4), read by Gymnasium's `maybe_parse_reset_bounds`. Bounds beyond
+      ±5.99e307 raise `ValueError`: from a start that far out `cos(3 * position)` is
+      undefined, and Gymnasium's first step raises instead (`math domain error`).
 
     `state` is `(position, velocity)` in float64 (an array after `reset`, a tuple after a
     step, as in Gymnasium); a state assigned to it is stored in float64.
@@ -105,23 +104,23 @@ class MountainCarEnv(CoreEnv):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
-
-    min_position = _param("min_position", "The left wall (-1.2)")
-    max_position = _param("max_position", "The right end of the track (0.6)")
-    max_speed = _param("max_speed", "The speed limit (0.07)")
-    goal_position = _param("goal_position", "Where the flag is (0.5)")
-    force = _param("force", "What one unit of push adds to the velocity (0.001)")
-    gravity = _param("gravity", "Gravity's pull along the slope, per unit of slope (0.0025)")
+    _params = {
+        "min_position": "The left wall (-1.2).",
+        "max_position": "The right end of the track (0.6).",
+        "max_speed": "The speed limit (0.07).",
+        "goal_position": "Where the flag is (0.5).",
+        "force": "What one unit of push adds to the velocity (0.001).",
+        "gravity": "Gravity's pull along the slope, per unit of slope (0.0025).",
+    }
+    _reset_bounds = (RESET_LOW, RESET_HIGH)
 
     def __init__(self, render_mode: str | None = None, goal_velocity=0):
-        _check_render_mode(self, render_mode)
-        self._core = _core.MountainCarCore(float(goal_velocity))
+        self._init_core(_core.MountainCarCore(goal_velocity=float(goal_velocity)), render_mode)
         self._goal_velocity = goal_velocity
         self.low = np.array([MIN_POSITION, -MAX_SPEED], dtype=np.float32)
         self.high = np.array([MAX_POSITION, MAX_SPEED], dtype=np.float32)
         self.action_space = spaces.Discrete(3)
         self.observation_space = spaces.Box(self.low, self.high, dtype=np.float32)
-        self.render_mode = render_mode
         self.screen_width = 600
         self.screen_height = 400
         self.isopen = True
@@ -129,12 +128,12 @@ class MountainCarEnv(CoreEnv):
 
     @property
     def goal_velocity(self):
-        """The velocity the car must have at the flag for the episode to end."""
+        """The velocity the car must have at the flag for the episode to end (as given)."""
         return self._goal_velocity
 
     @goal_velocity.setter
     def goal_velocity(self, value) -> None:
-        self._core.goal_velocity = float(value)
+        self._core.set_param("goal_velocity", float(value))
         self._goal_velocity = value
 
     @property
@@ -142,28 +141,17 @@ class MountainCarEnv(CoreEnv):
         """``(position, velocity)``: a float64 array after reset, a tuple of NumPy float64
         after a step, as Gymnasium holds it (a read-only copy: assign a new state to change
         it). Absent before the first reset."""
-        parts = self._core.state_parts()
-        if parts is None:
+        state = self._core.get("state")
+        if state is None:
             raise AttributeError("'MountainCarEnv' has no state before the first reset()")
-        position, velocity, from_step = parts
-        if from_step:
+        position, velocity = state
+        if self._core.get("from_step"):
             return (np.float64(position), np.float64(velocity))
         return read_only(np.array([position, velocity], dtype=np.float64))
 
     @state.setter
     def state(self, value) -> None:
-        position, velocity = (float(v) for v in np.asarray(value, dtype=np.float64).reshape(2))
-        self._core.set_state(position, velocity)
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give the ``low`` and ``high`` of the uniform start position."""
-        self._seed(seed)
-        low, high = maybe_parse_reset_bounds(options, RESET_LOW, RESET_HIGH)
-        obs = self._core.reset(low, high)
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
+        self._core.set("state", np.asarray(value, dtype=np.float64).reshape(2).tolist())
 
     def _frame(self):
         frame = self._core.render()
@@ -174,10 +162,6 @@ class MountainCarEnv(CoreEnv):
     def get_keys_to_action(self):
         """Left and right arrow keys (pygame key codes 276 and 275), as in Gymnasium."""
         return {(): 1, (276,): 0, (275,): 2, (275, 276): 1}
-
-    def close(self) -> None:
-        super().close()
-        self.isopen = False
 
 
 __all__ = ["MountainCarEnv"]
