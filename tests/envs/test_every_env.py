@@ -377,6 +377,8 @@ def test_invalid_discrete_actions_are_refused_clearly(env_id, bad):
     n = int(fastgym.make(env_id).action_space.n)
     bad = BAD_DISCRETE[bad](n)
     assert bad not in fastgym.make(env_id).action_space
+    if env_id == "Acrobot-v1" and bad == -1:
+        pytest.skip("Gymnasium's Acrobot indexes AVAIL_TORQUE with the action, so -1 is taken (test_acrobot.py)")
     _refused_and_untouched(env_id, bad, rf"invalid action .*(Discrete\({n}\)|uint64)")
 
 
