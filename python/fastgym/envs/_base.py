@@ -122,8 +122,8 @@ class CoreEnv(gym.Env):
     def _core_options(self, options: dict | None) -> Any:
         """The core's reset options of Gymnasium's ``options``: ``(low, high)`` as
         ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``."""
-        if self._reset_bounds is None:
-            return None
+        if self._reset_bounds is None or options is None or ("low" not in options and "high" not in options):
+            return None  # the core's defaults, which are Gymnasium's
         from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
         low, high = maybe_parse_reset_bounds(options, *self._reset_bounds)

@@ -12,6 +12,24 @@ from fastgym import _core
 from fastgym.envs._base import TunableEnv, read_only
 from fastgym.error import ResetNeeded
 
+#: The dynamics attributes, in a fixed order, and those that are plain numbers.
+_PARAM_ORDER = (
+    "dt",
+    "LINK_LENGTH_1",
+    "LINK_LENGTH_2",
+    "LINK_MASS_1",
+    "LINK_MASS_2",
+    "LINK_COM_POS_1",
+    "LINK_COM_POS_2",
+    "LINK_MOI",
+    "MAX_VEL_1",
+    "MAX_VEL_2",
+    "torque_noise_max",
+    "AVAIL_TORQUE",
+    "book_or_nips",
+)
+_FLOAT_PARAMS = _PARAM_ORDER[:-2]
+
 
 class AcrobotEnv(TunableEnv):
     """
@@ -141,23 +159,7 @@ class AcrobotEnv(TunableEnv):
     actions_num = 3
 
     #: The attributes the core's dynamics depend on (Gymnasium's names, the core's too).
-    _PARAMS = frozenset(
-        {
-            "dt",
-            "LINK_LENGTH_1",
-            "LINK_LENGTH_2",
-            "LINK_MASS_1",
-            "LINK_MASS_2",
-            "LINK_COM_POS_1",
-            "LINK_COM_POS_2",
-            "LINK_MOI",
-            "MAX_VEL_1",
-            "MAX_VEL_2",
-            "AVAIL_TORQUE",
-            "torque_noise_max",
-            "book_or_nips",
-        }
-    )
+    _PARAMS = frozenset(_PARAM_ORDER)
     _reset_bounds = (-0.1, 0.1)
 
     def __init__(self, render_mode: str | None = None):
@@ -170,9 +172,16 @@ class AcrobotEnv(TunableEnv):
         self._bind_step()
 
     # -- the dynamics' attributes --------------------------------------------------------
+    def _dynamics(self) -> list:
+        """The dynamics attributes as they are now (instance or class), lists copied."""
+        values = [getattr(self, n) for n in _PARAM_ORDER]
+        if type(values[-2]) is list:
+            values[-2] = values[-2].copy()  # so that a change in place is seen
+        return values
+
     def _push_params(self) -> None:
         """Gives the core the current dynamics attributes (instance or class)."""
-        for name in self._PARAMS - {"AVAIL_TORQUE", "book_or_nips"}:
+        for name in _FLOAT_PARAMS:
             self._core.set_param(name, self._float(name))
         torques = self.AVAIL_TORQUE
         try:
@@ -181,13 +190,19 @@ class AcrobotEnv(TunableEnv):
             raise ValueError(f"AcrobotEnv.AVAIL_TORQUE={torques!r}: expected 3 numbers") from e
         self._core.set_param("AVAIL_TORQUE", torques)
         self._core.set_param("nips", self.book_or_nips == "nips")
+        self.__dict__["_pushed"] = self._dynamics()
 
     # -- the episode ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
         ``options`` may give the ``low`` and ``high`` of the starting state's draw. The
         dynamics attributes changed on the class are taken from here on."""
-        self._push_params()
+        try:
+            unchanged = self._dynamics() == self.__dict__.get("_pushed")
+        except ValueError:  # an array among them: compare by pushing
+            unchanged = False
+        if not unchanged:
+            self._push_params()
         return super().reset(seed=seed, options=options)
 
     @property
