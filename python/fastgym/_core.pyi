@@ -33,14 +33,15 @@ __all__ = [
     "render_blackjack",
     "CartPoleCore",
     "CartPoleBatch",
+    "ContinuousMountainCarCore",
+    "ContinuousMountainCarBatch",
+    "PendulumCore",
+    "PendulumBatch",
     "render_cartpole",
     "MountainCarCore",
-    "ContinuousMountainCarCore",
     "render_mountain_car",
     "AcrobotCore",
     "render_acrobot",
-    "PendulumCore",
-    "render_pendulum",
     "FrozenLakeCore",
     "frozen_lake_random_map",
     "frozen_lake_maps",
@@ -407,6 +408,7 @@ class _GenericCore(_Seeded):
     state_fields: ClassVar[list[str]]
     param_names: ClassVar[list[str]]
     info_fields: ClassVar[list[str]]
+    typed: ClassVar[bool]
     def __new__(cls, *args: Any, **params: Any) -> Self: ...
     def __getnewargs__(self) -> tuple[()]: ...
     def __getstate__(self) -> dict[str, Any]: ...
@@ -474,6 +476,20 @@ class CartPoleCore(_GenericCore):
 @final
 class CartPoleBatch(_GenericBatch): ...
 
+@final
+class ContinuousMountainCarCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> ContinuousMountainCarBatch: ...
+
+@final
+class ContinuousMountainCarBatch(_GenericBatch): ...
+
+@final
+class PendulumCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> PendulumBatch: ...
+
+@final
+class PendulumBatch(_GenericBatch): ...
+
 def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
     """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
 
@@ -518,50 +534,6 @@ class MountainCarCore(_Seeded):
     def goal_velocity(self) -> float: ...
     @goal_velocity.setter
     def goal_velocity(self, value: float, /) -> None: ...
-
-@final
-class ContinuousMountainCarCore(_Seeded):
-    def __new__(cls, goal_velocity: float | np.number[Any] | None = None) -> ContinuousMountainCarCore: ...
-    def __getnewargs__(self) -> tuple[float | None]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[
-        tuple[float, int],
-        tuple[tuple[float, int], tuple[float, int]] | None,
-        _RngState | None,
-        tuple[tuple[float, int], ...],
-    ]: ...
-    def __setstate__(
-        self,
-        s: tuple[
-            tuple[float, int],
-            tuple[tuple[float, int], tuple[float, int]] | None,
-            _RngState | None,
-            tuple[tuple[float, int], ...],
-        ],
-        /,
-    ) -> None: ...
-    def param(self, name: str) -> tuple[float, str]:
-        """`(value, type name)` of the parameter called `name` (e.g. "power")."""
-    def set_param(self, name: str, value: float | np.number[Any]) -> None:
-        """Sets a parameter to a Python or NumPy number, kept with its type."""
-
-    def reset(self, low: float = ..., high: float = ...) -> NDArray[np.float32]:
-        """Starts an episode at a position uniform in `[low, high)`, at rest; returns the observation."""
-    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action`, an array of one force."""
-    def obs(self) -> NDArray[np.float32] | None: ...
-    def state_parts(self) -> tuple[tuple[float, str], tuple[float, str]] | None:
-        """`((position, type name), (velocity, type name))`, or None before the first reset."""
-    def set_state(self, position: float | np.number[Any], velocity: float | np.number[Any]) -> None:
-        """Sets `(position, velocity)`, each a Python or NumPy number keeping its type."""
-    def render(self) -> _Frame | None:
-        """The `rgb_array` frame of the current state (None before the first reset)."""
-    @property
-    def goal_velocity(self) -> tuple[float, str]:
-        """`(value, type name)` of the goal velocity."""
-    @goal_velocity.setter
-    def goal_velocity(self, value: float | np.number[Any], /) -> None: ...
 
 # --- acrobot.rs -----------------------------------------------------------------------
 
@@ -620,54 +592,6 @@ def render_acrobot(
     screen_dim: int = ...,
 ) -> _Frame:
     """Acrobot-v1's ``rgb_array`` picture of the state with angles ``theta1`` and ``theta2``."""
-
-# --- pendulum.rs ----------------------------------------------------------------------
-
-@final
-class PendulumCore(_Seeded):
-    def __new__(cls) -> PendulumCore: ...
-    def __getnewargs__(self) -> tuple[()]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[
-        tuple[float, float, float, float, float, float],
-        tuple[float, float] | None,
-        tuple[float, bool] | None,
-        _RngState | None,
-    ]: ...
-    def __setstate__(
-        self,
-        saved: tuple[
-            tuple[float, float, float, float, float, float],
-            tuple[float, float] | None,
-            tuple[float, bool] | None,
-            _RngState | None,
-        ],
-        /,
-    ) -> None: ...
-    def set_params(self, *, max_speed: float, max_torque: float, dt: float, g: float, m: float, l: float) -> None:
-        """Sets the dynamics: the `PendulumEnv` attributes, as floats."""
-    def params(self) -> dict[str, float]:
-        """The dynamics as `set_params` takes them, as a dict."""
-    def reset(self, x: float, y: float) -> NDArray[np.float32]:
-        """Starts an episode with the angle uniform in `[-x, x)` and the velocity in `[-y, y)`."""
-    def step(self, action: Any) -> tuple[NDArray[np.float32], np.float32 | np.float64, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after the torque `action`."""
-    def obs(self) -> NDArray[np.float32] | None:
-        """The current observation, or None before the first reset."""
-    def get_state(self) -> tuple[float, float] | None:
-        """`(th, thdot)`, or None before the first reset."""
-    def set_state(self, state: tuple[float, float] | None) -> None:
-        """Sets the state (None forgets it, as before the first reset)."""
-    def last_u(self) -> np.float32 | np.float64 | None:
-        """The last clipped torque as Gymnasium keeps it (`np.float32` for a float32 action, ...)."""
-    def set_last_u(self, value: float | None, float32: bool = False) -> None:
-        """Sets `last_u` (None after a reset; `float32` as for a float32 action)."""
-    def render(self, screen_dim: int = ...) -> _Frame | None:
-        """The picture of the current state (see `render_pendulum`), or None before a reset."""
-
-def render_pendulum(theta: float, last_u: float | None = None, screen_dim: int = ...) -> _Frame:
-    """Pendulum-v1's ``rgb_array`` picture of the pendulum at angle ``theta`` (0 upright)."""
 
 # --- frozen_lake.rs -------------------------------------------------------------------
 

@@ -49,12 +49,11 @@ _MODE_NAMES: dict[AutoresetMode, Literal["next_step", "same_step", "disabled"]] 
 #: whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
 _BOUNDED = {
     "MountainCarCore": (-0.6, -0.4),
-    "ContinuousMountainCarCore": (-0.6, -0.4),
     "AcrobotCore": (-0.1, 0.1),
 }
 #: The cores with a batch, and the cores whose infos are empty dicts.
-_BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}
-_NO_INFO = frozenset(_BOUNDED) | {"PendulumCore", "BlackjackCore"}
+_BATCHED = frozenset(_BOUNDED) | {"FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}
+_NO_INFO = frozenset(_BOUNDED) | {"BlackjackCore"}
 
 
 def _mode(value: Any) -> AutoresetMode:
@@ -201,8 +200,8 @@ class FastVectorEnv(VectorEnv):
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         """Resets every sub-env (or those of ``options["reset_mask"]``); sub-env ``i`` is
         seeded with ``seed + i``, or ``seed[i]`` for a list of seeds. The other options are
-        the env's own (``low``/``high``, Pendulum's ``x_init``/``y_init``, Blackjack's
-        ``state``), given to every sub-env reset."""
+        the env's own (``low``/``high``, ``x_init``/``y_init``, Blackjack's ``state``),
+        given to every sub-env reset."""
         n = self.num_envs
         seeds: list[int | None]
         if seed is None:
@@ -276,14 +275,6 @@ class FastVectorEnv(VectorEnv):
             if not np.isfinite(high - low):
                 raise OverflowError(f"high - low range exceeds valid bounds (reset options low={low}, high={high})")
             return (low, high), None
-        if kind == "PendulumCore":
-            from fastgym.envs.classic_control.pendulum import DEFAULT_X, DEFAULT_Y
-
-            if "x_init" not in options and "y_init" not in options:
-                return None, None
-            x = utils.verify_number_and_cast(options.get("x_init", DEFAULT_X))
-            y = utils.verify_number_and_cast(options.get("y_init", DEFAULT_Y))
-            return (x, y), None
         if kind == "BlackjackCore":
             from fastgym.envs.toy_text.blackjack import start_state
 

@@ -182,6 +182,19 @@ def test_continuous_actions_too_big_for_float32_are_refused_clearly():
     assert np.array_equal(env.state, before)
 
 
+def test_continuous_old_pickles_fail_naming_the_version_they_came_from():
+    """A MountainCarContinuous pickled by fastgym 0.1.0 (its core's state a tuple of numbers
+    with type codes, read by position) fails with the error naming that format."""
+
+    class Old:
+        def __reduce__(self):
+            state = ((0.0, 0), ((-0.5, 4), (0.0, 4)), None, [(-1.0, 1)] * 7)
+            return (_core.ContinuousMountainCarCore, (), state)
+
+    with pytest.raises(ValueError, match=r"MountainCarContinuous was pickled by fastgym 0\.1\.0 or earlier"):
+        pickle.loads(pickle.dumps(Old()))
+
+
 # -- both --------------------------------------------------------------------------------
 
 

@@ -1,6 +1,8 @@
 """Pendulum-v1: what is particular to fastgym's Pendulum against Gymnasium's (the checks every
 env gets are in test_every_env.py)."""
 
+import pickle
+
 import gymnasium as gym
 import harness as h
 import numpy as np
@@ -131,13 +133,37 @@ def test_changed_attributes(changes, maker):
     play_pendulum(ours, theirs, 13, 1, np.random.default_rng(6), MAKERS[maker], spread=4.0)
 
 
-def test_bad_attributes_are_refused_clearly():
+@pytest.mark.parametrize("g", ["10", "strong", [1], None])
+def test_a_g_that_is_not_a_number_is_refused_with_gymnasiums_error_type(g):
+    """Gymnasium stores ``g='10'`` and raises TypeError at the first step (``3 * '10' / 2.0``);
+    fastgym refuses it with the same error type at once, naming it."""
+    theirs = GymPendulum(g=g)
+    theirs.reset(seed=0)
+    with pytest.raises(TypeError):
+        theirs.step(np.array([0.5], dtype=np.float32))
+    with pytest.raises(TypeError, match=r"g: expected a number"):
+        PendulumEnv(g=g)
+    with pytest.raises(TypeError, match=r"g: expected a number"):
+        fastgym.make("Pendulum-v1", g=g)
     env = PendulumEnv()
-    with pytest.raises(ValueError, match=r"PendulumEnv\.g='strong': expected a number"):
-        env.g = "strong"
-    assert env.g == 10.0
-    with pytest.raises(ValueError, match=r"PendulumEnv\.g=\[1\]: expected a number"):
-        PendulumEnv(g=[1])
+    with pytest.raises(TypeError, match=r"g: expected a number"):
+        env.g = g
+    assert env.g == 10.0 and type(env.g) is float
+
+
+def test_old_pickles_fail_naming_the_version_they_came_from():
+    """A Pendulum pickled by fastgym 0.1.0 (its core's state a tuple read by position) fails
+    with the error naming that format, through ``pickle.loads`` as such a pickle is loaded."""
+
+    class Old:
+        def __reduce__(self):
+            params = (8.0, 2.0, 0.05, 10.0, 1.0, 1.0)
+            return (_core.PendulumCore, (), (params, (0.1, 0.2), (0.5, True), None))
+
+    with pytest.raises(
+        ValueError, match=r"Pendulum was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        pickle.loads(pickle.dumps(Old()))
 
 
 @pytest.mark.parametrize(
@@ -259,19 +285,29 @@ def frames():
     return [(*h.frame_pair("Pendulum-v1", set_scene(*state)), state) for state in STATES]
 
 
+def frame_of(theta, last_u):
+    """fastgym's frame of the pendulum at ``theta`` with the arrow of ``last_u`` (None: none)."""
+    env = PendulumEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    set_scene(theta, last_u)(env)
+    if last_u is None:
+        env.last_u = None
+    return env.render()
+
+
 def test_frames_look_like_gymnasiums(frames):
     h.assert_frames_close(frames, h.mismatch, MAX_MISMATCH, shape=(500, 500, 3))
     for _, ours, (theta, u) in frames:
-        assert np.array_equal(ours, _core.render_pendulum(theta, None if u is None else float(np.float32(u))))
+        assert np.array_equal(ours, frame_of(theta, u))
 
 
 def test_the_threshold_rejects_broken_frames(frames):
     for theirs, ours, (theta, u) in frames:
         broken = h.mirrored_and_blank(ours)
         if u is not None and abs(u) >= 1:
-            broken.append(_core.render_pendulum(theta, -u))
+            broken.append(frame_of(theta, -u))
         if u is not None and abs(u) >= 1.3:
-            broken.append(_core.render_pendulum(theta, None))
+            broken.append(frame_of(theta, None))
         h.assert_rejected(theirs, broken, h.mismatch, MAX_MISMATCH, (theta, u))
 
 

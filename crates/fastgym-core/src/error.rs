@@ -9,6 +9,9 @@ use std::fmt;
 pub enum Error {
     /// NumPy's `uniform(low, high)` refuses a range that is not finite (`OverflowError`).
     Bounds { low: f64, high: f64 },
+    /// Another range NumPy refuses as too large, or a result Python's math refuses
+    /// (`OverflowError`), with NumPy's or Python's message.
+    Overflow(String),
     /// A value outside what is accepted (`ValueError`).
     Value(String),
     /// A value of the wrong kind (`TypeError`).
@@ -31,9 +34,12 @@ impl fmt::Display for Error {
             Error::Bounds { low, high } => {
                 write!(f, "high - low range exceeds valid bounds (reset options low={low}, high={high})")
             }
-            Error::Value(m) | Error::Type(m) | Error::Action(m) | Error::ResetNeeded(m) | Error::Pickle(m) => {
-                f.write_str(m)
-            }
+            Error::Value(m)
+            | Error::Overflow(m)
+            | Error::Type(m)
+            | Error::Action(m)
+            | Error::ResetNeeded(m)
+            | Error::Pickle(m) => f.write_str(m),
             Error::NoField { env, what, name, known } => {
                 write!(f, "{env} has no {what} {name:?}; it has {known:?}")
             }

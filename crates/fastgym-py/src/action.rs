@@ -1,10 +1,11 @@
 //! Reading actions the way Gymnasium's spaces accept them, with clear errors otherwise.
 
 use crate::errors::InvalidAction;
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use fastgym_core::envs::num::{Num, Ty};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBool, PyInt, PyType};
+use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyTuple, PyType};
 
 static NUMPY_INTEGER: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static NUMPY_UNSIGNED: PyOnceLock<Py<PyType>> = PyOnceLock::new();
@@ -174,45 +175,69 @@ pub fn discrete_batch<'py>(
     Ok((out, unsigned))
 }
 
-/// The precision NumPy would compute a continuous action in: Gymnasium's envs do their
-/// arithmetic on the action as given, so a float32 action keeps float32 arithmetic where
-/// NumPy 2's promotion rules keep it (a float32 times a Python float stays float32).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BoxDtype {
-    F32,
-    F64,
-    /// An integer array: NumPy promotes it to float64 in arithmetic with Python floats.
-    Int,
-}
-
-impl BoxDtype {
-    /// The kind of an array's NumPy dtype (`dtype.kind`, `dtype.itemsize`), or None for a
-    /// dtype a box action cannot have.
-    pub fn of(kind: &str, itemsize: usize) -> Option<BoxDtype> {
-        match (kind, itemsize) {
-            ("f", 4) => Some(BoxDtype::F32),
-            ("f", 8) => Some(BoxDtype::F64),
-            ("i", _) | ("u", _) => Some(BoxDtype::Int),
-            _ => None,
-        }
+/// The type NumPy gives an element of an array of this dtype (`dtype.kind`,
+/// `dtype.itemsize`) in Gymnasium's arithmetic, or None for a dtype a Box action cannot have.
+fn element_ty(kind: &str, itemsize: usize) -> Option<Ty> {
+    match (kind, itemsize) {
+        ("f", 4) => Some(Ty::F32),
+        ("f", 8) => Some(Ty::F64),
+        ("i", _) | ("u", _) => Some(Ty::Int),
+        _ => None,
     }
 }
 
-/// A continuous action: its values (exactly, as f64) and the dtype it came in.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BoxAction {
-    pub values: Vec<f64>,
-    pub dtype: BoxDtype,
+/// A list or tuple of one Python float or int: its value with that Python type (which
+/// Gymnasium's arithmetic keeps, unlike an array's). None for anything else.
+fn python_number_item(obj: &Bound<'_, PyAny>) -> PyResult<Option<Num>> {
+    let item = if let Ok(list) = obj.cast::<PyList>() {
+        (list.len() == 1).then(|| list.get_item(0)).transpose()?
+    } else if let Ok(tuple) = obj.cast::<PyTuple>() {
+        (tuple.len() == 1).then(|| tuple.get_item(0)).transpose()?
+    } else {
+        None
+    };
+    let Some(item) = item else {
+        return Ok(None);
+    };
+    let ty = if item.is_exact_instance_of::<PyFloat>() {
+        Ty::PyFloat
+    } else if item.is_exact_instance_of::<PyInt>() {
+        Ty::PyInt
+    } else {
+        return Ok(None);
+    };
+    Ok(item.extract::<f64>().ok().map(|value| Num::new(value, ty)))
 }
 
-/// Reads an action for a `Box` of shape `(n,)`: a NumPy array, or anything `np.asarray`
-/// turns into one (a list of floats, say), of float32, float64 or integer dtype, with
-/// exactly `n` finite values. Range is not checked: the envs clip as Gymnasium does.
-pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
-    // The common case first: a float32 or float64 array of the right length (what
+fn refuse_non_finite(obj: &Bound<'_, PyAny>, n: Num) -> PyResult<Num> {
+    if n.value.is_finite() {
+        return Ok(n);
+    }
+    let shown = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    Err(InvalidAction::new_err(format!("invalid action {shown}: {} is not a finite number", n.value)))
+}
+
+/// Reads an action for a `Box` of shape `(1,)` as Gymnasium's envs read it, `action[0]`
+/// with the type it has in their arithmetic: a NumPy array (or anything `np.asarray` turns
+/// into one) of shape `(1,)` and float32, float64 or integer dtype gives its element in
+/// that dtype; a list or tuple of one Python float or int gives that Python number. The
+/// value must be finite. Range is not checked: the envs clip as Gymnasium does.
+#[inline(always)]
+pub fn box_value(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
+    // The common case first: a float32 or float64 array of one value (what
     // `action_space.sample()` and most agents give), read without Python calls.
-    if let Some(action) = box_action_fast(obj, n) {
-        return Ok(action);
+    let fast = if let Ok(a) = obj.cast::<PyArray1<f32>>() {
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(f64::from(v), Ty::F32))
+    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(v, Ty::F64))
+    } else {
+        None
+    };
+    if let Some(n) = fast {
+        return refuse_non_finite(obj, n);
+    }
+    if let Some(n) = python_number_item(obj)? {
+        return refuse_non_finite(obj, n);
     }
     let py = obj.py();
     let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
@@ -220,13 +245,13 @@ pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
         obj.clone()
     } else {
         py.import("numpy")?.call_method1("asarray", (obj,)).map_err(|_| {
-            InvalidAction::new_err(format!("invalid action {}: expected an array of {n} float(s)", describe()))
+            InvalidAction::new_err(format!("invalid action {}: expected an array of 1 float", describe()))
         })?
     };
     let dtype = array.getattr("dtype")?;
     let kind: String = dtype.getattr("kind")?.extract()?;
     let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
-    let Some(tag) = BoxDtype::of(&kind, itemsize) else {
+    let Some(ty) = element_ty(&kind, itemsize) else {
         return Err(InvalidAction::new_err(format!(
             "invalid action {}: dtype {} is not supported; expected float32, float64 or an integer dtype",
             describe(),
@@ -234,32 +259,81 @@ pub fn box_action(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<BoxAction> {
         )));
     };
     let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if shape != [n] {
+    if shape != [1] {
         return Err(InvalidAction::new_err(format!(
-            "invalid action {}: shape {:?} but the action space has shape ({n},)",
-            describe(),
-            shape
+            "invalid action {}: shape {shape:?} but the action space has shape (1,)",
+            describe()
         )));
     }
     let values: Vec<f64> = array.call_method0("tolist")?.extract()?;
-    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
-        return Err(InvalidAction::new_err(format!("invalid action {}: {bad} is not a finite number", describe())));
-    }
-    Ok(BoxAction { values, dtype: tag })
+    refuse_non_finite(obj, Num::new(values[0], ty))
 }
 
-/// [`box_action`] for a 1-d float32 or float64 NumPy array of length `n` with finite
-/// values; None sends anything else (other dtypes, shapes, non-finite values, lists)
-/// through the general path and its messages.
-fn box_action_fast(obj: &Bound<'_, PyAny>, n: usize) -> Option<BoxAction> {
-    let (values, dtype) = if let Ok(a) = obj.cast::<PyArray1<f32>>() {
-        let a = a.try_readonly().ok()?;
-        (a.as_array().iter().map(|&v| f64::from(v)).collect::<Vec<f64>>(), BoxDtype::F32)
-    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
-        let a = a.try_readonly().ok()?;
-        (a.as_array().to_vec(), BoxDtype::F64)
-    } else {
-        return None;
+/// Reads the actions of a batch of `n` sub-envs of `Box(shape=(1,))`: sub-env `i` gets row
+/// `i` as `SyncVectorEnv` gives it to its single env, with the array's dtype (which decides
+/// the precision of its step); anything but an array goes row by row through [`box_value`],
+/// as the single env reads each row. Errors name the first bad sub-env.
+pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
+    let expected = format!("expected an array of shape ({n}, 1) (one row of one value per sub-env)");
+    let checked = |i: usize, v: f64, ty: Ty| -> PyResult<Num> {
+        if !v.is_finite() {
+            return Err(InvalidAction::new_err(format!("invalid action for sub-env {i}: {v} is not a finite number")));
+        }
+        Ok(Num::new(v, ty))
     };
-    (values.len() == n && values.iter().all(|v| v.is_finite())).then_some(BoxAction { values, dtype })
+    // The common case: a float32 or float64 array of shape (n, 1).
+    if let Ok(a) = actions.cast::<PyArray2<f32>>() {
+        if let Ok(r) = a.try_readonly() {
+            let v = r.as_array();
+            if v.shape() == [n, 1] {
+                return v.iter().enumerate().map(|(i, &x)| checked(i, f64::from(x), Ty::F32)).collect();
+            }
+        }
+    } else if let Ok(a) = actions.cast::<PyArray2<f64>>() {
+        if let Ok(r) = a.try_readonly() {
+            let v = r.as_array();
+            if v.shape() == [n, 1] {
+                return v.iter().enumerate().map(|(i, &x)| checked(i, x, Ty::F64)).collect();
+            }
+        }
+    }
+    if actions.cast::<PyUntypedArray>().is_ok() {
+        let dtype = actions.getattr("dtype")?;
+        let kind: String = dtype.getattr("kind")?.extract()?;
+        let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+        let Some(ty) = element_ty(&kind, itemsize) else {
+            return Err(InvalidAction::new_err(format!(
+                "invalid actions: dtype {} is not supported; {expected} of float32, float64 or an integer dtype",
+                dtype.str()?
+            )));
+        };
+        let shape: Vec<usize> = actions.getattr("shape")?.extract()?;
+        if shape != [n, 1] {
+            return Err(InvalidAction::new_err(format!("invalid actions: shape {shape:?}; {expected}")));
+        }
+        let rows: Vec<Vec<f64>> = actions.call_method0("tolist")?.extract()?;
+        return rows.iter().enumerate().map(|(i, r)| checked(i, r[0], ty)).collect();
+    }
+    // Anything else (a list of rows, say) row by row, as SyncVectorEnv hands it over.
+    let describe = || actions.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    let items: Vec<Bound<'_, PyAny>> = match actions.try_iter() {
+        Ok(it) => it.collect::<PyResult<_>>()?,
+        Err(_) => return Err(InvalidAction::new_err(format!("invalid actions {}: {expected}", describe()))),
+    };
+    if items.len() != n {
+        return Err(InvalidAction::new_err(format!(
+            "invalid actions: {} rows but the batch has {n} sub-envs; {expected}",
+            items.len()
+        )));
+    }
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            box_value(x).map_err(|e| {
+                let msg = e.value(actions.py()).to_string();
+                InvalidAction::new_err(format!("sub-env {i}: {msg}"))
+            })
+        })
+        .collect()
 }

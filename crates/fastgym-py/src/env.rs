@@ -61,6 +61,7 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
             let (value, unsigned_bytes) = action::discrete_unsigned(obj, n, strict)?;
             RawAction::Discrete { value, unsigned_bytes }
         }
+        ActionSpace::Box => RawAction::Box { value: action::box_value(obj)? },
     };
     E::action(raw).map_err(core_error)
 }
@@ -106,19 +107,21 @@ fn fields_dict<'py, T>(
     Ok(d)
 }
 
-/// Reads the fields of `fields` named in `d` into `x`; every field must be there.
+/// Reads the fields of `fields` named in `d` into `x`; every field must be there (`typed`:
+/// numbers keep their NumPy types, see [`value::read`]).
 fn read_fields<T>(
     env: &str,
     what: &str,
     fields: &[fastgym_core::envs::Field<T>],
     d: &Bound<'_, PyDict>,
     x: &mut T,
+    typed: bool,
 ) -> PyResult<()> {
     for f in fields {
         let Some(v) = d.get_item(f.name)? else {
             return Err(PyValueError::new_err(format!("the pickled {env} has no {what} {:?}", f.name)));
         };
-        (f.set)(x, &value::from_py(&v)?).map_err(core_error)?;
+        (f.set)(x, &value::read(&v, typed)?).map_err(core_error)?;
     }
     Ok(())
 }
@@ -143,7 +146,7 @@ where
         if let Some(kw) = params {
             for (name, v) in kw.iter() {
                 let name: String = name.extract()?;
-                E::set_param(&mut p, &name, &value::from_py(&v)?).map_err(core_error)?;
+                E::set_param(&mut p, &name, &value::read(&v, E::TYPED)?).map_err(core_error)?;
             }
         }
         let _ = args;
@@ -192,13 +195,13 @@ where
             d.get_item(name)?.ok_or_else(|| PyValueError::new_err(format!("the pickled {} has no {name:?}", E::NAME)))
         };
         let mut params = E::default_params();
-        read_fields(E::NAME, "parameter", E::PARAMS, part("params")?.cast::<PyDict>()?, &mut params)?;
+        read_fields(E::NAME, "parameter", E::PARAMS, part("params")?.cast::<PyDict>()?, &mut params, E::TYPED)?;
         let state = part("state")?;
         let state = if state.is_none() {
             None
         } else {
             let mut s = E::State::default();
-            read_fields(E::NAME, "state field", E::STATE, state.cast::<PyDict>()?, &mut s)?;
+            read_fields(E::NAME, "state field", E::STATE, state.cast::<PyDict>()?, &mut s, E::TYPED)?;
             Some(s)
         };
         let rng: Option<RngState> = part("rng")?.extract()?;
@@ -213,7 +216,7 @@ where
     }
 
     pub fn set_param(&mut self, name: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        E::set_param(&mut self.params, name, &value::from_py(v)?).map_err(core_error)
+        E::set_param(&mut self.params, name, &value::read(v, E::TYPED)?).map_err(core_error)
     }
 
     /// Every parameter, by name.
@@ -234,7 +237,7 @@ where
     /// state itself) can be given, the others keeping their defaults.
     pub fn set(&mut self, name: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
         let f = fastgym_core::envs::describe::field(E::NAME, "state field", E::STATE, name).map_err(core_error)?;
-        let v = value::from_py(v)?;
+        let v = value::read(v, E::TYPED)?;
         let s = match &mut self.state {
             Some(s) => s,
             None if v == Value::None => return Ok(()),
@@ -281,7 +284,12 @@ where
         }
         self.state = Some(s);
         let obs = obs_object::<E>(py, &self.params, &s)?;
-        (obs, out.reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
+        let reward = if E::NUMPY_REWARD {
+            value::numpy_scalar(py, out.reward)?
+        } else {
+            out.reward.into_pyobject(py)?.into_any()
+        };
+        (obs, reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
     }
 
     /// The current observation, or None before the first reset.
@@ -511,6 +519,15 @@ where
                     .collect::<Result<_, Error>>()
                     .map_err(|e| InvalidAction::new_err(e.to_string()))?
             }
+            // Every sub-env's action is read and checked before any sub-env is stepped.
+            ActionSpace::Box => action::box_batch(actions, n)?
+                .into_iter()
+                .enumerate()
+                .map(|(i, value)| {
+                    E::action(RawAction::Box { value })
+                        .map_err(|e| InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")))
+                })
+                .collect::<PyResult<_>>()?,
         };
         let layout = ObsLayout::of(E::OBS);
         if let Some(arrays) = run_out(py, &mut self.batch, &a, layout)? {
@@ -680,6 +697,12 @@ macro_rules! register_env {
             #[classattr]
             fn info_fields() -> Vec<&'static str> {
                 <$env as fastgym_core::envs::Described>::INFO.iter().map(|f| f.name).collect()
+            }
+
+            /// Whether parameters and state keep the NumPy types of the numbers given.
+            #[classattr]
+            fn typed() -> bool {
+                <$env as fastgym_core::envs::Described>::TYPED
             }
 
             /// The state field `name` (None before the first reset).

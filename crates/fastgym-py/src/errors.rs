@@ -14,7 +14,7 @@ pyo3::import_exception!(fastgym.error, ResetNeeded);
 pub fn to_py(e: Error) -> PyErr {
     let msg = e.to_string();
     match e {
-        Error::Bounds { .. } => PyOverflowError::new_err(msg),
+        Error::Bounds { .. } | Error::Overflow(_) => PyOverflowError::new_err(msg),
         Error::Type(_) => PyTypeError::new_err(msg),
         Error::Action(_) | Error::Length { what: "actions", .. } => InvalidAction::new_err(msg),
         Error::ResetNeeded(_) => ResetNeeded::new_err(msg),

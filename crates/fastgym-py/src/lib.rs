@@ -15,7 +15,6 @@ mod fused;
 mod infinite_variance;
 mod mc;
 mod mountain_car;
-mod pendulum;
 mod registry;
 mod render;
 mod rng;
@@ -38,7 +37,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     registry::register(m)?;
     mountain_car::register(m)?;
     acrobot::register(m)?;
-    pendulum::register(m)?;
     frozen_lake::register(m)?;
     cliff_walking::register(m)?;
     taxi::register(m)?;

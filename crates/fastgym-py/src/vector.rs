@@ -12,24 +12,21 @@
 //! attribute access or method on a real single env in the sub-env's state.
 
 use crate::acrobot::PyAcrobot;
-use crate::action::{self, BoxDtype};
+use crate::action;
 use crate::blackjack::PyBlackjack;
 use crate::cliff_walking::PyCliffWalking;
 use crate::env::{autoreset_mode, obs_out, run, run_out, seed_rows, ObsLayout, StepArrays};
-use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
+use crate::errors::{to_py as core_error, ResetNeeded};
 use crate::frozen_lake::PyFrozenLake;
-use crate::mountain_car::{self as mc, PyContinuousMountainCar, PyMountainCar};
-use crate::pendulum::{torque_from, torque_tuple, PyPendulum};
+use crate::mountain_car::PyMountainCar;
 use crate::rng::{from_state, to_state, RngState};
 use crate::taxi::PyTaxi;
-use fastgym_core::envs::continuous_mountain_car::{self as cmc, Num};
-use fastgym_core::envs::pendulum::{self, UniformError};
 use fastgym_core::envs::{acrobot, blackjack, cliff_walking, frozen_lake, mountain_car, taxi, Env};
 use fastgym_core::render::taxi::Heading;
 use fastgym_core::rng::Generator;
 use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArray};
-use pyo3::exceptions::{PyOverflowError, PyRuntimeError, PyTypeError, PyValueError};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use pyo3::BoundObject;
@@ -168,26 +165,6 @@ impl Single for mountain_car::MountainCar {
     }
 }
 
-/// MountainCarContinuous: `(goal_velocity, (position, velocity), rng)`, each number with its
-/// type code.
-impl Single for cmc::ContinuousMountainCar {
-    const RNG: usize = 2;
-    params_in!(PyContinuousMountainCar, env);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, _: &Extra) -> PyResult<()> {
-        set_item(py, saved, 1, s.map(|s| (mc::saved(s.position), mc::saved(s.velocity))))
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<((f64, u8), (f64, u8))> = item(saved, 1)?.extract()?;
-        let state = match s {
-            Some((p, v)) => Some(cmc::State { position: mc::restored(p)?, velocity: mc::restored(v)? }),
-            None => None,
-        };
-        Ok((state, Extra::default()))
-    }
-}
-
 /// Acrobot: `(params, (values, float32), rng)`.
 impl Single for acrobot::Acrobot {
     const RNG: usize = 2;
@@ -200,25 +177,6 @@ impl Single for acrobot::Acrobot {
     fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
         let s: Option<([f64; 4], bool)> = item(saved, 1)?.extract()?;
         Ok((s.map(|(values, float32)| acrobot::State { values, float32 }), Extra::default()))
-    }
-}
-
-/// Pendulum: `(params, (th, thdot), last_u as (value, float32), rng)`.
-impl Single for pendulum::Pendulum {
-    const RNG: usize = 3;
-    params_in!(PyPendulum, game);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, _: &Extra) -> PyResult<()> {
-        set_item(py, saved, 1, s.map(|s| (s.0.th, s.0.thdot)))?;
-        let last_u = s.and_then(|s| s.1).map(torque_tuple);
-        set_item(py, saved, 2, last_u)
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<(f64, f64)> = item(saved, 1)?.extract()?;
-        let last_u: Option<(f64, bool)> = item(saved, 2)?.extract()?;
-        let torque = last_u.map(torque_from);
-        Ok((s.map(|(th, thdot)| (pendulum::State { th, thdot }, torque)), Extra::default()))
     }
 }
 
@@ -339,9 +297,7 @@ fn read_core<E: Single>(core: &Bound<'_, PyAny>) -> PyResult<Imported<E>> {
 
 enum Inner {
     MountainCar(Rows<mountain_car::MountainCar>),
-    ContinuousMountainCar(Rows<cmc::ContinuousMountainCar>),
     Acrobot(Rows<acrobot::Acrobot>),
-    Pendulum(Rows<pendulum::Pendulum>),
     FrozenLake(Rows<frozen_lake::FrozenLake>),
     CliffWalking(Rows<cliff_walking::CliffWalking>),
     Taxi(Rows<taxi::Taxi>),
@@ -353,9 +309,7 @@ macro_rules! each {
     ($inner:expr, $g:ident => $body:expr) => {
         match $inner {
             Inner::MountainCar($g) => $body,
-            Inner::ContinuousMountainCar($g) => $body,
             Inner::Acrobot($g) => $body,
-            Inner::Pendulum($g) => $body,
             Inner::FrozenLake($g) => $body,
             Inner::CliffWalking($g) => $body,
             Inner::Taxi($g) => $body,
@@ -364,7 +318,7 @@ macro_rules! each {
     };
 }
 
-/// [`each`] for the envs with discrete actions (`u8`); `$other` for the box ones.
+/// [`each`] for the envs with discrete actions (`u8`); `$other` for any other.
 macro_rules! each_discrete {
     ($inner:expr, $g:ident => $body:expr, $other:expr) => {
         match $inner {
@@ -374,7 +328,6 @@ macro_rules! each_discrete {
             Inner::CliffWalking($g) => $body,
             Inner::Taxi($g) => $body,
             Inner::Blackjack($g) => $body,
-            Inner::ContinuousMountainCar(_) | Inner::Pendulum(_) => $other,
         }
     };
 }
@@ -384,7 +337,7 @@ macro_rules! each_discrete {
 pub struct PyVecCore {
     inner: Inner,
     n: usize,
-    /// The size of the Discrete action space (0 for a Box).
+    /// The size of the Discrete action space.
     n_actions: usize,
     obs_len: usize,
     layout: ObsLayout,
@@ -450,26 +403,10 @@ impl PyVecCore {
     }
 
     /// Checks the options of an explicit reset, changing nothing: `bounds` for the envs that
-    /// take them (Pendulum's `(x_init, y_init)`, else `(low, high)`), `start` for Blackjack.
+    /// take them (`(low, high)`), `start` for Blackjack.
     fn reset_options(&self, bounds: Option<(f64, f64)>, start: Option<(i64, i64, bool)>) -> PyResult<Options> {
         let mut options = Options { bounds, start: None };
         match &self.inner {
-            Inner::Pendulum(g) => {
-                if let Some((x, y)) = bounds {
-                    // Pendulum's own reset, on a scratch generator: NumPy's refusals.
-                    let mut scratch = Generator::from_seed(0);
-                    g.params(0).reset(&mut scratch, x, y).map_err(|e| match e {
-                        UniformError::NotFinite { .. } => PyOverflowError::new_err(e.to_string()),
-                        UniformError::Negative { .. } => PyValueError::new_err(e.to_string()),
-                    })?;
-                }
-            }
-            Inner::ContinuousMountainCar(g) => {
-                if let Some((low, high)) = bounds {
-                    let mut scratch = Generator::from_seed(0);
-                    g.params(0).reset(&mut scratch, low, high).map_err(core_error)?;
-                }
-            }
             Inner::Blackjack(_) => {
                 if let Some((sum, dealer, usable)) = start {
                     let refuse = |e: blackjack::StartError| {
@@ -498,98 +435,6 @@ struct Options {
     start: Option<(blackjack::Hand, u8)>,
 }
 
-/// A Box action of one value, as a sub-env's single env reads the row it is given:
-/// `(value, dtype)` of a float32, float64 or integer array of shape `(1,)`.
-fn box_row(obj: &Bound<'_, PyAny>) -> PyResult<(f64, BoxDtype)> {
-    let a = action::box_action(obj, 1)?;
-    Ok((a.values[0], a.dtype))
-}
-
-/// A row as `ContinuousMountainCarCore.step` reads it: a list or tuple holding one Python
-/// float or int keeps that Python type (Gymnasium's arithmetic treats it as one), anything
-/// else is read as an array.
-fn cmc_row(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
-    if let Some(n) = mc::python_number_item(obj)? {
-        return Ok(n);
-    }
-    let (value, dtype) = box_row(obj)?;
-    Ok(Num::new(value, mc::ty_of(dtype)))
-}
-
-/// Reads the actions of a batch of `Box(shape=(1,))` sub-envs: sub-env `i` gets row `i`
-/// as `SyncVectorEnv` gives it to its single env, with the array's dtype (`convert` makes
-/// the batch's action of a value and dtype); anything but an array goes row by row through
-/// `row`, as the single env reads it. Errors name the first bad sub-env.
-fn box_actions<T>(
-    actions: &Bound<'_, PyAny>,
-    n: usize,
-    convert: impl Fn(f64, BoxDtype) -> T,
-    row: impl Fn(&Bound<'_, PyAny>) -> PyResult<T>,
-) -> PyResult<Vec<T>> {
-    let expected = format!("expected an array of shape ({n}, 1) (one row of one value per sub-env)");
-    let checked = |i: usize, v: f64, dtype: BoxDtype| -> PyResult<T> {
-        if !v.is_finite() {
-            return Err(InvalidAction::new_err(format!("invalid action for sub-env {i}: {v} is not a finite number")));
-        }
-        Ok(convert(v, dtype))
-    };
-    // The common case: a float32 or float64 array of shape (n, 1).
-    if let Ok(a) = actions.cast::<PyArray2<f32>>() {
-        if let Ok(r) = a.try_readonly() {
-            let v = r.as_array();
-            if v.shape() == [n, 1] {
-                return v.iter().enumerate().map(|(i, &x)| checked(i, f64::from(x), BoxDtype::F32)).collect();
-            }
-        }
-    } else if let Ok(a) = actions.cast::<PyArray2<f64>>() {
-        if let Ok(r) = a.try_readonly() {
-            let v = r.as_array();
-            if v.shape() == [n, 1] {
-                return v.iter().enumerate().map(|(i, &x)| checked(i, x, BoxDtype::F64)).collect();
-            }
-        }
-    }
-    if actions.cast::<PyUntypedArray>().is_ok() {
-        let dtype = actions.getattr("dtype")?;
-        let kind: String = dtype.getattr("kind")?.extract()?;
-        let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
-        let Some(tag) = BoxDtype::of(&kind, itemsize) else {
-            return Err(InvalidAction::new_err(format!(
-                "invalid actions: dtype {} is not supported; {expected} of float32, float64 or an integer dtype",
-                dtype.str()?
-            )));
-        };
-        let shape: Vec<usize> = actions.getattr("shape")?.extract()?;
-        if shape != [n, 1] {
-            return Err(InvalidAction::new_err(format!("invalid actions: shape {shape:?}; {expected}")));
-        }
-        let rows: Vec<Vec<f64>> = actions.call_method0("tolist")?.extract()?;
-        return rows.iter().enumerate().map(|(i, r)| checked(i, r[0], tag)).collect();
-    }
-    // Anything else (a list of rows, say) row by row, as SyncVectorEnv hands it over.
-    let describe = || actions.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
-    let items: Vec<Bound<'_, PyAny>> = match actions.try_iter() {
-        Ok(it) => it.collect::<PyResult<_>>()?,
-        Err(_) => return Err(InvalidAction::new_err(format!("invalid actions {}: {expected}", describe()))),
-    };
-    if items.len() != n {
-        return Err(InvalidAction::new_err(format!(
-            "invalid actions: {} rows but the batch has {n} sub-envs; {expected}",
-            items.len()
-        )));
-    }
-    items
-        .iter()
-        .enumerate()
-        .map(|(i, x)| {
-            row(x).map_err(|e| {
-                let msg = e.value(actions.py()).to_string();
-                InvalidAction::new_err(format!("sub-env {i}: {msg}"))
-            })
-        })
-        .collect()
-}
-
 #[pymethods]
 impl PyVecCore {
     /// A batch of `n` copies of the env core `template` (a `CartPoleCore`, ...: its
@@ -606,12 +451,8 @@ impl PyVecCore {
         use ObsLayout::{Columns, Flat, Rows};
         let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyMountainCar>() {
             (Inner::MountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
-        } else if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
-            (Inner::ContinuousMountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 0, 2, Rows)
         } else if let Ok(c) = template.cast::<PyAcrobot>() {
             (Inner::Acrobot(Batch::new(c.try_borrow()?.game, n, mode, limit)), 3, acrobot::OBS_DIM, Rows)
-        } else if let Ok(c) = template.cast::<PyPendulum>() {
-            (Inner::Pendulum(Batch::new(c.try_borrow()?.game, n, mode, limit)), 0, pendulum::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyFrozenLake>() {
             (Inner::FrozenLake(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
         } else if let Ok(c) = template.cast::<PyCliffWalking>() {
@@ -647,9 +488,8 @@ impl PyVecCore {
     }
 
     /// Resets the sub-envs where `mask` is true (all if None) and returns the observations.
-    /// `bounds` are the start bounds of the envs that take them (Pendulum's `(x_init,
-    /// y_init)`, else `(low, high)`); `start` is Blackjack's `(player_sum, dealer_card,
-    /// usable_ace)` to start at.
+    /// `bounds` are the start bounds `(low, high)` of the envs that take them; `start` is
+    /// Blackjack's `(player_sum, dealer_card, usable_ace)` to start at.
     #[pyo3(signature = (mask=None, bounds=None, start=None))]
     fn reset<'py>(
         &mut self,
@@ -663,9 +503,7 @@ impl PyVecCore {
         let b = options.bounds;
         let r = match &mut self.inner {
             Inner::MountainCar(g) => g.reset(m, &b),
-            Inner::ContinuousMountainCar(g) => g.reset(m, &b),
             Inner::Acrobot(g) => g.reset(m, &b),
-            Inner::Pendulum(g) => g.reset(m, &b),
             Inner::FrozenLake(g) => g.reset(m, &()),
             Inner::CliffWalking(g) => g.reset(m, &()),
             Inner::Taxi(g) => g.reset(m, &()),
@@ -697,11 +535,9 @@ impl PyVecCore {
         Ok(start.elapsed().as_secs_f64())
     }
 
-    /// Steps every sub-env; returns `(obs, rewards, terminated, truncated)`. Discrete envs
-    /// take `n` integers; MountainCarContinuous and Pendulum an array of shape `(n, 1)`,
-    /// row `i` going to sub-env `i` with the array's dtype (which decides the precision).
+    /// Steps every sub-env; returns `(obs, rewards, terminated, truncated)`: `actions` are
+    /// `n` integers.
     fn step<'py>(&mut self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<StepArrays<'py>> {
-        let n = self.n;
         if self.any_pinned {
             fn check<E: Single>(g: &Rows<E>, pinned: &[Option<Extra>]) -> PyResult<()> {
                 for (i, extra) in pinned.iter().enumerate() {
@@ -716,36 +552,9 @@ impl PyVecCore {
             each!(&self.inner, g => check(g, &self.pinned))?;
         }
         let layout = self.layout;
-        let fresh = match &mut self.inner {
-            Inner::Pendulum(g) => {
-                let convert = |v: f64, dtype: BoxDtype| torque_from((v, dtype == BoxDtype::F32));
-                let a = box_actions(actions, n, convert, |row| box_row(row).map(|(v, d)| convert(v, d)))?;
-                run_out(py, g, &a, layout)?
-            }
-            Inner::ContinuousMountainCar(g) => {
-                let a = box_actions(actions, n, |v, dtype| Num::new(v, mc::ty_of(dtype)), cmc_row)?;
-                // What the single env refuses: a non-finite value, and one whose cost
-                // overflows.
-                for (i, &u) in a.iter().enumerate() {
-                    if !u.value.is_finite() {
-                        return Err(InvalidAction::new_err(format!(
-                            "invalid action for sub-env {i}: {} is not a finite number",
-                            u.value
-                        )));
-                    }
-                    if let Err(e) = cmc::ContinuousMountainCar::action_cost(u) {
-                        return Err(InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")));
-                    }
-                }
-                run_out(py, g, &a, layout)?
-            }
-            _ => {
-                let a = self.discrete_actions(actions)?;
-                let fresh = each_discrete!(&mut self.inner, g => run_out(py, g, &a, layout)?, None);
-                self.last_actions = a;
-                fresh
-            }
-        };
+        let a = self.discrete_actions(actions)?;
+        let fresh = each_discrete!(&mut self.inner, g => run_out(py, g, &a, layout)?, None);
+        self.last_actions = a;
         if self.any_pinned {
             self.pinned.fill(None);
             self.any_pinned = false;

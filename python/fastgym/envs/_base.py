@@ -5,7 +5,8 @@ parameters as attributes, reset, rendering and the human window.
 An env on the generic core classes (``fastgym._core.<Name>Core``, one per env in the
 extension's registry) is a declaration: its docstring, ``metadata``, spaces, a ``_params``
 table of the core's parameters (attribute name: docstring), the ``_reset_bounds`` its reset
-options ``low``/``high`` default to, and the state fields it shows (``_shared.state_field``).
+options ``low``/``high`` default to (or the ``_reset_numbers`` it takes instead), and the
+state fields it shows (``_shared.state_field``).
 Everything else is here."""
 
 from __future__ import annotations
@@ -105,6 +106,9 @@ class CoreEnv(gym.Env):
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
     _reset_bounds: tuple[float, float] | None = None
+    #: Reset options that are numbers, by name, with their defaults (Pendulum's ``x_init``
+    #: and ``y_init``), read by Gymnasium's ``verify_number_and_cast`` (None: none).
+    _reset_numbers: dict[str, float] | None = None
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -121,7 +125,15 @@ class CoreEnv(gym.Env):
     # -- reset -------------------------------------------------------------------------
     def _core_options(self, options: dict | None) -> Any:
         """The core's reset options of Gymnasium's ``options``: ``(low, high)`` as
-        ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``."""
+        ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``; the
+        values of ``_reset_numbers`` (each option's or its default) as
+        ``verify_number_and_cast`` reads them, for an env with those, when there are options."""
+        if self._reset_numbers is not None:
+            if options is None:
+                return None
+            from gymnasium.envs.classic_control.utils import verify_number_and_cast
+
+            return tuple(verify_number_and_cast(options.get(k, v)) for k, v in self._reset_numbers.items())
         if self._reset_bounds is None:
             return None
         from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds

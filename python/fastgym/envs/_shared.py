@@ -22,13 +22,14 @@ def read_only(array: np.ndarray) -> np.ndarray:
 
 
 def param(name: str, doc: str) -> property:
-    """The core's parameter ``name`` as an attribute (Gymnasium's name for it), set as a float."""
+    """The core's parameter ``name`` as an attribute (Gymnasium's name for it), set as a float,
+    or as given for a core that keeps the types of numbers (``typed``)."""
 
     def get(self: Any) -> Any:
         return self._core.param(name)
 
     def set(self: Any, value: Any) -> None:
-        self._core.set_param(name, float(value))
+        self._core.set_param(name, value if getattr(self._core, "typed", False) else float(value))
 
     return property(get, set, doc=doc)
 

@@ -385,8 +385,10 @@ impl Described for CartPoleEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw;
-        Ok(value as u8)
+        match raw {
+            RawAction::Discrete { value, .. } => Ok(value as u8),
+            other => Err(Error::Action(format!("CartPole's actions are Discrete(2), got {other:?}"))),
+        }
     }
 
     fn options(v: &Value) -> Result<Option<(f64, f64)>> {

@@ -25,7 +25,12 @@
 //! draws nothing.
 
 pub use super::mountain_car::{HILL_FREQUENCY, MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW};
-use super::Transition;
+pub use super::num::{Num, Ty};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
+use crate::error::{Error, Result};
+use crate::num_field;
+use crate::render::mountain_car::{mountain_car_frame, mountain_car_frame_f32};
+use crate::render::Canvas;
 use crate::rng::Generator;
 
 /// The action is clipped to `[MIN_ACTION, MAX_ACTION]` before it pushes.
@@ -41,142 +46,6 @@ pub const GRAVITY: f64 = 0.0025;
 pub const GOAL_REWARD: f64 = 100.0;
 /// Each step costs `ACTION_COST * action²`, with the action unclipped.
 pub const ACTION_COST: f64 = 0.1;
-
-/// The type a value has in Gymnasium's step, which decides the precision of what it meets.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Ty {
-    /// A Python int: "weak", takes the other operand's type.
-    PyInt,
-    /// A Python float: weak, but makes a float of an integer.
-    PyFloat,
-    /// A NumPy integer scalar (an element of an integer array).
-    Int,
-    /// `np.float32`.
-    F32,
-    /// `np.float64`.
-    #[default]
-    F64,
-}
-
-impl Ty {
-    /// The type NumPy 2 computes `a op b` (and compares `a` with `b`) in.
-    pub fn promote(a: Ty, b: Ty) -> Ty {
-        use Ty::*;
-        match (a, b) {
-            _ if a == b => a,
-            (PyInt, PyFloat) | (PyFloat, PyInt) => PyFloat,
-            // An integer scalar with a Python float: NumPy's default float.
-            (PyFloat, Int) | (Int, PyFloat) => F64,
-            // A Python number takes the NumPy scalar's type.
-            (PyInt | PyFloat, strong) | (strong, PyInt | PyFloat) => strong,
-            // Two different NumPy types (int64, float32, float64): float64.
-            _ => F64,
-        }
-    }
-}
-
-/// A value as Gymnasium's step holds it: the number (exactly, as f64) and its type.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Num {
-    pub value: f64,
-    pub ty: Ty,
-}
-
-impl Num {
-    pub const fn new(value: f64, ty: Ty) -> Num {
-        Num { value, ty }
-    }
-
-    /// A Python float literal.
-    pub const fn py(value: f64) -> Num {
-        Num { value, ty: Ty::PyFloat }
-    }
-
-    /// The value rounded to the type: float32 values are rounded to float32.
-    #[inline(always)]
-    fn in_ty(value: f64, ty: Ty) -> f64 {
-        if ty == Ty::F32 {
-            value as f32 as f64
-        } else {
-            value
-        }
-    }
-
-    #[inline(always)]
-    fn binary(self, other: Num, f32_op: fn(f32, f32) -> f32, f64_op: fn(f64, f64) -> f64) -> Num {
-        let ty = Ty::promote(self.ty, other.ty);
-        let value = if ty == Ty::F32 {
-            f64::from(f32_op(self.value as f32, other.value as f32))
-        } else {
-            f64_op(self.value, other.value)
-        };
-        Num { value, ty }
-    }
-
-    /// Both operands in the type they are compared in.
-    #[inline(always)]
-    fn pair(self, other: Num) -> (f64, f64) {
-        let ty = Ty::promote(self.ty, other.ty);
-        (Num::in_ty(self.value, ty), Num::in_ty(other.value, ty))
-    }
-
-    #[inline(always)]
-    pub fn gt(self, other: Num) -> bool {
-        let (a, b) = self.pair(other);
-        a > b
-    }
-
-    #[inline(always)]
-    pub fn lt(self, other: Num) -> bool {
-        let (a, b) = self.pair(other);
-        a < b
-    }
-
-    #[inline(always)]
-    pub fn ge(self, other: Num) -> bool {
-        let (a, b) = self.pair(other);
-        a >= b
-    }
-
-    #[inline(always)]
-    pub fn equals(self, other: Num) -> bool {
-        let (a, b) = self.pair(other);
-        a == b
-    }
-}
-
-impl std::ops::Add for Num {
-    type Output = Num;
-    #[inline(always)]
-    fn add(self, other: Num) -> Num {
-        self.binary(other, |a, b| a + b, |a, b| a + b)
-    }
-}
-
-impl std::ops::Sub for Num {
-    type Output = Num;
-    #[inline(always)]
-    fn sub(self, other: Num) -> Num {
-        self.binary(other, |a, b| a - b, |a, b| a - b)
-    }
-}
-
-impl std::ops::Neg for Num {
-    type Output = Num;
-    /// Python's `-x`, which keeps the type.
-    #[inline(always)]
-    fn neg(self) -> Num {
-        Num { value: -self.value, ty: self.ty }
-    }
-}
-
-impl std::ops::Mul for Num {
-    type Output = Num;
-    #[inline(always)]
-    fn mul(self, other: Num) -> Num {
-        self.binary(other, |a, b| a * b, |a, b| a * b)
-    }
-}
 
 /// `(position, velocity)` as Gymnasium holds them: float64 after `reset`, float32 after a
 /// step (other types if a caller sets the state so).
@@ -249,9 +118,9 @@ impl ContinuousMountainCar {
 
     /// A new episode: position uniform in `[low, high)`, velocity 0, both float64. Refuses
     /// (drawing nothing) when `high - low` is not finite, as NumPy's `uniform` does.
-    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> crate::Result<State> {
+    pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State> {
         if !(high - low).is_finite() {
-            return Err(crate::Error::Bounds { low, high });
+            return Err(Error::Bounds { low, high });
         }
         let position = rng.uniform(low, high);
         Ok(State { position: Num::new(position, Ty::F64), velocity: Num::new(0.0, Ty::F64) })
@@ -260,7 +129,7 @@ impl ContinuousMountainCar {
     /// The cost the reward subtracts for `action` (`math.pow(action[0], 2) * 0.1`), refused
     /// where it overflows, as Python's `math.pow` raises.
     #[inline]
-    pub fn action_cost(action: Num) -> Result<f64, CostOverflow> {
+    pub fn action_cost(action: Num) -> std::result::Result<f64, CostOverflow> {
         let cost = py_square(action.value) * ACTION_COST;
         if cost.is_finite() {
             Ok(cost)
@@ -272,7 +141,7 @@ impl ContinuousMountainCar {
     /// The pure step for `action` (Gymnasium's `action[0]`, with its type). The next state
     /// is float32, as Gymnasium stores it.
     #[inline]
-    pub fn step(&self, state: &State, action: Num) -> Result<Transition<State>, CostOverflow> {
+    pub fn step(&self, state: &State, action: Num) -> std::result::Result<Transition<State>, CostOverflow> {
         let cost = Self::action_cost(action)?;
         let (min_action, max_action) = (self.min_action, self.max_action);
         // force = min(max(action[0], min_action), max_action): Python's max keeps its first
@@ -321,31 +190,122 @@ impl ContinuousMountainCar {
     }
 }
 
+/// MountainCarContinuous as an [`Env`]: its parameters are a [`ContinuousMountainCar`] (each
+/// physical constant with the type it was given), its action Gymnasium's `action[0]` with
+/// its type, its reset options the `(low, high)` of the uniform start (None: the defaults).
+pub struct ContinuousMountainCarEnv;
+
+impl Env for ContinuousMountainCarEnv {
+    type Params = ContinuousMountainCar;
+    type State = State;
+    type Action = Num;
+    type Obs = f32;
+    type Info = ();
+    type Options = Option<(f64, f64)>;
+    const OBS_LEN: usize = 2;
+
+    fn check_options(_p: &ContinuousMountainCar, o: &Option<(f64, f64)>) -> Result<()> {
+        match *o {
+            Some((low, high)) if !(high - low).is_finite() => Err(Error::Bounds { low, high }),
+            _ => Ok(()),
+        }
+    }
+
+    fn reset(p: &ContinuousMountainCar, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+        let (low, high) = o.unwrap_or((RESET_LOW, RESET_HIGH));
+        Ok((p.reset(rng, low, high)?, ()))
+    }
+
+    /// The action was checked by [`Described::action`] (a cost that overflows is refused
+    /// there), so the step cannot fail; if it did, the state would be left as it was.
+    #[inline(always)]
+    fn step(p: &ContinuousMountainCar, state: &mut State, action: Num, _rng: &mut Generator) -> (Outcome, ()) {
+        match p.step(state, action) {
+            Ok(t) => {
+                *state = t.state;
+                (t.outcome(), ())
+            }
+            Err(_) => (Outcome { reward: f64::NAN, terminated: false, truncated: false }, ()),
+        }
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &ContinuousMountainCar, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs());
+    }
+}
+
+impl Described for ContinuousMountainCarEnv {
+    const NAME: &'static str = "MountainCarContinuous";
+    const PARAMS: &'static [Field<ContinuousMountainCar>] = &[
+        num_field!(ContinuousMountainCar, "goal_velocity", goal_velocity),
+        num_field!(ContinuousMountainCar, "min_action", min_action),
+        num_field!(ContinuousMountainCar, "max_action", max_action),
+        num_field!(ContinuousMountainCar, "min_position", min_position),
+        num_field!(ContinuousMountainCar, "max_position", max_position),
+        num_field!(ContinuousMountainCar, "max_speed", max_speed),
+        num_field!(ContinuousMountainCar, "goal_position", goal_position),
+        num_field!(ContinuousMountainCar, "power", power),
+    ];
+    /// `(position, velocity)`, each with its type.
+    const STATE: &'static [Field<State>] = &[Field {
+        name: "state",
+        get: |s| Value::List(vec![s.position.to_value(), s.velocity.to_value()]),
+        set: |s, v| match v {
+            Value::List(items) if items.len() == 2 => {
+                s.position = Num::from_value(&items[0], "state")?;
+                s.velocity = Num::from_value(&items[1], "state")?;
+                Ok(())
+            }
+            _ => Err(Error::Value(format!("state: expected (position, velocity), got {v}"))),
+        },
+    }];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Box;
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = false;
+    const TYPED: bool = true;
+
+    fn default_params() -> ContinuousMountainCar {
+        ContinuousMountainCar::default()
+    }
+
+    /// Refuses an action whose cost overflows, as Gymnasium's `math.pow` raises.
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<Num> {
+        match raw {
+            RawAction::Box { value } => match ContinuousMountainCar::action_cost(value) {
+                Ok(_) => Ok(value),
+                Err(e) => Err(Error::Action(format!("invalid action {:?}: {e}", value.value))),
+            },
+            other => {
+                Err(Error::Action(format!("MountainCarContinuous's actions are a Box of shape (1,), got {other:?}")))
+            }
+        }
+    }
+
+    fn options(v: &Value) -> Result<Option<(f64, f64)>> {
+        match v {
+            Value::None => Ok(None),
+            v => {
+                let [low, high] = v.to_f64s("MountainCarContinuous's reset bounds (low, high)")?;
+                Ok(Some((low, high)))
+            }
+        }
+    }
+
+    /// Gymnasium computes the car's place in the state's precision.
+    fn render(p: &ContinuousMountainCar, s: &State) -> Canvas {
+        match s.position.ty {
+            Ty::F32 => mountain_car_frame_f32(s.position.value as f32, p.goal_position.value),
+            _ => mountain_car_frame(s.position.value, p.goal_position.value),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn promotion_follows_nep_50() {
-        use Ty::*;
-        assert_eq!(Ty::promote(F32, PyFloat), F32);
-        assert_eq!(Ty::promote(PyInt, F32), F32);
-        assert_eq!(Ty::promote(F32, F64), F64);
-        assert_eq!(Ty::promote(Int, PyFloat), F64);
-        assert_eq!(Ty::promote(PyInt, PyFloat), PyFloat);
-        assert_eq!(Ty::promote(Int, F32), F64);
-        // np.float32(0.1) == 0.1 holds: the Python float is rounded to float32 first.
-        assert!(Num::new(0.1f32 as f64, F32).equals(Num::py(0.1)));
-        assert!(!Num::new(0.1f32 as f64, F64).equals(Num::py(0.1)));
-    }
-
-    #[test]
-    fn float32_arithmetic_rounds_each_operation() {
-        let a = Num::new(3.0, Ty::F32);
-        let p = a * Num::py(0.1);
-        assert_eq!(p.ty, Ty::F32);
-        assert_eq!(p.value, f64::from(3.0f32 * 0.1f32));
-    }
 
     #[test]
     fn state_is_float32_after_a_step() {
@@ -386,5 +346,35 @@ mod tests {
         let t = env.step(&s, Num::new(-1.0, Ty::F32)).unwrap();
         assert_eq!(t.state.position.value, MIN_POSITION as f32 as f64);
         assert_eq!(t.state.velocity.value, 0.0);
+    }
+
+    #[test]
+    fn a_sub_env_of_a_batch_is_the_single_env() {
+        use crate::vector::{AutoresetMode, Batch};
+        let env = ContinuousMountainCar::default();
+        let mut b = Batch::<ContinuousMountainCarEnv>::new(env, 2, AutoresetMode::NextStep, Some(999));
+        for (i, r) in b.rngs.iter_mut().enumerate() {
+            *r = Some(Generator::from_seed(i as u128));
+        }
+        b.reset(None, &None).unwrap();
+        let mut rng = Generator::from_seed(1);
+        let mut s = env.reset(&mut rng, RESET_LOW, RESET_HIGH).unwrap();
+        for k in 0..200 {
+            let ty = [Ty::F32, Ty::F64, Ty::Int][k % 3];
+            let v = if ty == Ty::Int { 1.0 } else { ((k as f64 * 0.1).cos() * 1.5) as f32 as f64 };
+            let a = Num::new(v, ty);
+            b.step(&[a, a]).unwrap();
+            let t = env.step(&s, a).unwrap();
+            s = t.state;
+            assert_eq!(b.states[1], s);
+            assert_eq!(b.rewards[1].to_bits(), t.reward.to_bits());
+        }
+    }
+
+    #[test]
+    fn an_action_whose_cost_overflows_is_refused() {
+        let e = ContinuousMountainCarEnv::action(RawAction::Box { value: Num::new(1e200, Ty::F64) }).unwrap_err();
+        assert!(e.to_string().contains("overflows"), "{e}");
+        assert!(ContinuousMountainCarEnv::action(RawAction::Box { value: Num::new(0.5, Ty::F32) }).is_ok());
     }
 }

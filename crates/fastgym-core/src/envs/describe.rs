@@ -4,6 +4,7 @@
 //! a reset's options and an action are read. With it, one generic single-env class and one
 //! generic batch class serve every env.
 
+use super::num::Num;
 use super::Env;
 use crate::error::{Error, Result};
 use crate::render::Canvas;
@@ -18,6 +19,9 @@ pub enum Value {
     Float(f64),
     Str(String),
     List(Vec<Value>),
+    /// A NumPy scalar (`np.float32`, `np.float64`, a NumPy int), for the envs that keep the
+    /// types they are given ([`Described::TYPED`]); the others get its Python value.
+    Typed(Num),
 }
 
 impl Value {
@@ -25,6 +29,7 @@ impl Value {
     pub fn to_f64(&self, what: &str) -> Result<f64> {
         match *self {
             Value::Float(v) => Ok(v),
+            Value::Typed(n) => Ok(n.value),
             Value::Int(v) => Ok(v as f64),
             Value::Bool(v) => Ok(f64::from(u8::from(v))),
             _ => Err(Error::Type(format!("{what}: expected a number, got {self}"))),
@@ -82,6 +87,7 @@ impl std::fmt::Display for Value {
             Value::Int(v) => write!(f, "{v}"),
             Value::Float(v) => write!(f, "{v:?}"),
             Value::Str(s) => write!(f, "{s:?}"),
+            Value::Typed(n) => write!(f, "{:?}", n.value),
             Value::List(items) => {
                 f.write_str("[")?;
                 for (i, v) in items.iter().enumerate() {
@@ -153,14 +159,20 @@ pub enum ActionSpace {
     /// Gymnasium's classic-control envs do, so a NumPy uint64 (which cannot be cast safely
     /// to the space's int64) is refused.
     Discrete { n: usize, strict: bool },
+    /// `Box` of shape `(1,)`, read as Gymnasium's envs read it, `action[0]` with the type
+    /// it has in their arithmetic (an array's dtype, or a Python number in a list). A
+    /// NaN or infinite value is refused.
+    Box,
 }
 
 /// An action as the bindings read it, before the env makes its own [`Env::Action`] of it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RawAction {
     /// An integer in `0..n`, and for a NumPy unsigned integer its byte size (arithmetic on
     /// those wraps round in NumPy).
     Discrete { value: usize, unsigned_bytes: Option<u8> },
+    /// A finite number with its type ([`ActionSpace::Box`]).
+    Box { value: Num },
 }
 
 /// How an observation is handed to Python.
@@ -189,6 +201,13 @@ pub trait Described: Env {
     /// Whether a step draws from the generator (a step that does not needs no link with
     /// `np_random` kept in step).
     const STEP_DRAWS: bool;
+    /// Whether the env keeps the type of the numbers given to its parameters and state
+    /// (NumPy scalars arrive as [`Value::Typed`]), which decides its arithmetic as in
+    /// Gymnasium; the others are given Python values.
+    const TYPED: bool = false;
+    /// Whether the step's reward is a NumPy float64 (Gymnasium computes it with NumPy)
+    /// rather than a Python float.
+    const NUMPY_REWARD: bool = false;
 
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;

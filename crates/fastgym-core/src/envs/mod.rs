@@ -11,6 +11,7 @@ pub mod frozen_lake;
 pub mod infinite_variance;
 pub mod libm;
 pub mod mountain_car;
+pub mod num;
 pub mod pendulum;
 pub mod taxi;
 

@@ -24,7 +24,12 @@
 //!
 //! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
 
-use super::Transition;
+use super::num::{Num, Ty};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
+use crate::error::{Error, Result};
+use crate::num_field;
+use crate::render::pendulum::{frame, MAX_SCREEN_DIM, SCREEN_DIM};
+use crate::render::Canvas;
 use crate::rng::Generator;
 use std::f64::consts::{PI, TAU};
 
@@ -114,11 +119,13 @@ impl Torque {
     }
 }
 
-/// `[th, thdot]`, a float64 array in Gymnasium.
+/// `[th, thdot]`, a float64 array in Gymnasium, and the last clipped torque (Gymnasium's
+/// `last_u`, None after a reset), which the picture shows.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
     pub th: f64,
     pub thdot: f64,
+    pub last_u: Option<Torque>,
 }
 
 impl State {
@@ -153,20 +160,41 @@ impl std::fmt::Display for UniformError {
 
 impl std::error::Error for UniformError {}
 
-/// What Gymnasium lets a user change on a `PendulumEnv` (its instance attributes).
+impl From<UniformError> for Error {
+    /// NumPy's `OverflowError` and `ValueError`.
+    fn from(e: UniformError) -> Error {
+        match e {
+            UniformError::NotFinite { .. } => Error::Overflow(e.to_string()),
+            UniformError::Negative { .. } => Error::Value(e.to_string()),
+        }
+    }
+}
+
+/// What Gymnasium lets a user change on a `PendulumEnv` (its instance attributes), each
+/// with the type it was given (`max_speed` is an int in Gymnasium, the others floats), and
+/// the side of the picture.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    pub max_speed: f64,
-    pub max_torque: f64,
-    pub dt: f64,
-    pub g: f64,
-    pub m: f64,
-    pub l: f64,
+    pub max_speed: Num,
+    pub max_torque: Num,
+    pub dt: Num,
+    pub g: Num,
+    pub m: Num,
+    pub l: Num,
+    pub screen_dim: usize,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { max_speed: MAX_SPEED, max_torque: MAX_TORQUE, dt: DT, g: GRAVITY, m: MASS, l: LENGTH }
+        Params {
+            max_speed: Num::new(MAX_SPEED, Ty::PyInt),
+            max_torque: Num::py(MAX_TORQUE),
+            dt: Num::py(DT),
+            g: Num::py(GRAVITY),
+            m: Num::py(MASS),
+            l: Num::py(LENGTH),
+            screen_dim: SCREEN_DIM,
+        }
     }
 }
 
@@ -185,26 +213,30 @@ impl Pendulum {
     /// angle is uniform in `[-x, x)` and the velocity in `[-y, y)`. Refuses (drawing
     /// nothing) the bounds NumPy refuses: an infinite or NaN range first, then a negative
     /// one.
-    pub fn reset(&self, rng: &mut Generator, x: f64, y: f64) -> Result<State, UniformError> {
-        let high = [x, y];
-        let low = [-x, -y];
-        let range = [high[0] - low[0], high[1] - low[1]];
+    pub fn reset(&self, rng: &mut Generator, x: f64, y: f64) -> std::result::Result<State, UniformError> {
+        let range = Self::check_bounds(x, y)?;
+        let th = -x + range[0] * rng.random();
+        let thdot = -y + range[1] * rng.random();
+        Ok(State { th, thdot, last_u: None })
+    }
+
+    /// The ranges `high - low` of the reset's draws, or what NumPy refuses of them.
+    fn check_bounds(x: f64, y: f64) -> std::result::Result<[f64; 2], UniformError> {
+        let range = [x - -x, y - -y];
         if !range.iter().all(|r| r.is_finite()) {
             return Err(UniformError::NotFinite { x, y });
         }
         if range.iter().any(|r| r.is_sign_negative()) {
             return Err(UniformError::Negative { x, y });
         }
-        let th = low[0] + range[0] * rng.random();
-        let thdot = low[1] + range[1] * rng.random();
-        Ok(State { th, thdot })
+        Ok(range)
     }
 
     /// `np.clip(u, -max_torque, max_torque)[0]` for an action of one value: a float32
     /// action is clipped in float32 against the bounds rounded to float32.
     #[inline(always)]
     pub fn clip(&self, u: f64, float32: bool) -> Torque {
-        let bound = self.params.max_torque;
+        let bound = self.params.max_torque.value;
         if float32 {
             let (low, high) = ((-bound) as f32, bound as f32);
             Torque::F32(np_clip(u, f64::from(low), f64::from(high)) as f32)
@@ -217,8 +249,8 @@ impl Pendulum {
     #[inline(always)]
     pub fn step_clipped(&self, state: &State, u: Torque) -> Transition<State> {
         let p = &self.params;
-        let State { th, thdot } = *state;
-        let (g, m, l, dt) = (p.g, p.m, p.l, p.dt);
+        let State { th, thdot, .. } = *state;
+        let (g, m, l, dt) = (p.g.value, p.m.value, p.l.value, p.dt.value);
         let gravity_coef = 3.0 * g / (2.0 * l);
         let torque_coef = 3.0 / (m * py_square(l));
         // `0.001 * (u**2)` and `3.0 / (m * l**2) * u` in the torque's precision.
@@ -228,18 +260,149 @@ impl Pendulum {
         };
         let costs = py_square(angle_normalize(th)) + SPEED_COST * py_square(thdot) + torque_cost;
         let newthdot = thdot + (gravity_coef * th.sin() + torque_term) * dt;
-        let newthdot = np_clip(newthdot, -p.max_speed, p.max_speed);
+        let newthdot = np_clip(newthdot, -p.max_speed.value, p.max_speed.value);
         let newth = th + newthdot * dt;
-        Transition { state: State { th: newth, thdot: newthdot }, reward: -costs, terminated: false, truncated: false }
+        let state = State { th: newth, thdot: newthdot, last_u: Some(u) };
+        Transition { state, reward: -costs, terminated: false, truncated: false }
     }
 
-    /// The pure step: the action `u` (one value; `float32` if it came as a float32 array)
-    /// clipped as Gymnasium clips it, then [`Pendulum::step_clipped`]. Returns the clipped
-    /// torque too: Gymnasium keeps it as `last_u` for the picture.
+    /// The pure step: the action `u` (in the precision of its dtype) clipped as Gymnasium
+    /// clips it, then [`Pendulum::step_clipped`]. The next state keeps the clipped torque
+    /// as `last_u`, as Gymnasium does for the picture.
     #[inline(always)]
-    pub fn step(&self, state: &State, u: f64, float32: bool) -> (Transition<State>, Torque) {
-        let torque = self.clip(u, float32);
-        (self.step_clipped(state, torque), torque)
+    pub fn step(&self, state: &State, u: Torque) -> Transition<State> {
+        let torque = self.clip(u.value(), matches!(u, Torque::F32(_)));
+        self.step_clipped(state, torque)
+    }
+}
+
+/// Pendulum as an [`Env`]: its parameters are a [`Pendulum`], its action the torque in the
+/// precision of the action's dtype, its reset options `(x_init, y_init)` (None: pi and 1).
+pub struct PendulumEnv;
+
+impl Env for PendulumEnv {
+    type Params = Pendulum;
+    type State = State;
+    type Action = Torque;
+    type Obs = f32;
+    type Info = ();
+    type Options = Option<(f64, f64)>;
+    const OBS_LEN: usize = OBS_DIM;
+
+    fn check_options(_p: &Pendulum, o: &Option<(f64, f64)>) -> Result<()> {
+        match *o {
+            Some((x, y)) => Ok(Pendulum::check_bounds(x, y).map(|_| ())?),
+            None => Ok(()),
+        }
+    }
+
+    fn reset(p: &Pendulum, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+        let (x, y) = o.unwrap_or((DEFAULT_X, DEFAULT_Y));
+        Ok((p.reset(rng, x, y)?, ()))
+    }
+
+    #[inline(always)]
+    fn step(p: &Pendulum, state: &mut State, u: Torque, _rng: &mut Generator) -> (Outcome, ()) {
+        let t = p.step(state, u);
+        *state = t.state;
+        (t.outcome(), ())
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Pendulum, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs());
+    }
+}
+
+/// The torque of a value: `np.float32` stays float32, anything else is float64.
+fn torque_of(n: Num) -> Torque {
+    match n.ty {
+        Ty::F32 => Torque::F32(n.value as f32),
+        _ => Torque::F64(n.value),
+    }
+}
+
+impl Described for PendulumEnv {
+    const NAME: &'static str = "Pendulum";
+    const PARAMS: &'static [Field<Pendulum>] = &[
+        num_field!(Pendulum, "max_speed", params.max_speed),
+        num_field!(Pendulum, "max_torque", params.max_torque),
+        num_field!(Pendulum, "dt", params.dt),
+        num_field!(Pendulum, "g", params.g),
+        num_field!(Pendulum, "m", params.m),
+        num_field!(Pendulum, "l", params.l),
+        Field {
+            name: "screen_dim",
+            get: |p| Value::Int(p.params.screen_dim as i64),
+            set: |p, v| match v.to_opt_u64("screen_dim")? {
+                Some(d) if (1..=MAX_SCREEN_DIM as u64).contains(&d) => {
+                    p.params.screen_dim = d as usize;
+                    Ok(())
+                }
+                _ => Err(Error::Value(format!(
+                    "screen_dim={v}: expected a picture side of 1 to {MAX_SCREEN_DIM} pixels"
+                ))),
+            },
+        },
+    ];
+    const STATE: &'static [Field<State>] = &[
+        Field {
+            name: "state",
+            get: |s| Value::floats(&[s.th, s.thdot]),
+            set: |s, v| {
+                let [th, thdot] = v.to_f64s("state [theta, theta_dot]")?;
+                (s.th, s.thdot) = (th, thdot);
+                Ok(())
+            },
+        },
+        Field {
+            name: "last_u",
+            get: |s| match s.last_u {
+                None => Value::None,
+                Some(Torque::F32(u)) => Value::Typed(Num::new(f64::from(u), Ty::F32)),
+                Some(Torque::F64(u)) => Value::Typed(Num::new(u, Ty::F64)),
+            },
+            set: |s, v| {
+                s.last_u = match v {
+                    Value::None => None,
+                    v => Some(torque_of(Num::from_value(v, "last_u")?)),
+                };
+                Ok(())
+            },
+        },
+    ];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Box;
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = false;
+    const TYPED: bool = true;
+    const NUMPY_REWARD: bool = true;
+
+    fn default_params() -> Pendulum {
+        Pendulum::default()
+    }
+
+    /// `np.clip(u, ...)` keeps a float32 action float32 and makes anything else float64.
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<Torque> {
+        match raw {
+            RawAction::Box { value } => Ok(torque_of(value)),
+            other => Err(Error::Action(format!("Pendulum's actions are a Box of shape (1,), got {other:?}"))),
+        }
+    }
+
+    fn options(v: &Value) -> Result<Option<(f64, f64)>> {
+        match v {
+            Value::None => Ok(None),
+            v => {
+                let [x, y] = v.to_f64s("Pendulum's reset options (x_init, y_init)")?;
+                Ok(Some((x, y)))
+            }
+        }
+    }
+
+    fn render(p: &Pendulum, s: &State) -> Canvas {
+        frame(s.th, s.last_u.map(Torque::value), p.params.screen_dim)
     }
 }
 
@@ -266,30 +429,30 @@ mod tests {
         assert_eq!(env.clip(3.5, true), Torque::F32(2.0));
         assert_eq!(env.clip(-3.5, false), Torque::F64(-2.0));
         assert_eq!(env.clip(0.5, false), Torque::F64(0.5));
-        let odd = Pendulum::new(Params { max_torque: 0.1, ..Params::default() });
+        let odd = Pendulum::new(Params { max_torque: Num::py(0.1), ..Params::default() });
         assert_eq!(odd.clip(1.0, true), Torque::F32(0.1f32));
     }
 
     #[test]
     fn upright_and_still_costs_nothing_and_stays() {
         let env = Pendulum::default();
-        let (t, _) = env.step(&State { th: 0.0, thdot: 0.0 }, 0.0, true);
+        let t = env.step(&State { th: 0.0, thdot: 0.0, last_u: None }, Torque::F32(0.0));
         assert_eq!(t.reward, 0.0);
-        assert_eq!(t.state, State { th: 0.0, thdot: 0.0 });
+        assert_eq!(t.state, State { th: 0.0, thdot: 0.0, last_u: Some(Torque::F32(0.0)) });
         assert!(!t.terminated && !t.truncated);
     }
 
     #[test]
     fn worst_cost_is_gymnasiums_bound() {
         let env = Pendulum::default();
-        let (t, _) = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED }, 2.0, false);
+        let t = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED, last_u: None }, Torque::F64(2.0));
         assert!((t.reward + 16.273_604_4).abs() < 1e-6, "{}", t.reward);
     }
 
     #[test]
     fn velocity_is_clipped() {
         let env = Pendulum::default();
-        let (t, _) = env.step(&State { th: 1.0, thdot: 7.9 }, 2.0, false);
+        let t = env.step(&State { th: 1.0, thdot: 7.9, last_u: None }, Torque::F64(2.0));
         assert_eq!(t.state.thdot, MAX_SPEED);
         assert_eq!(t.state.th, 1.0 + MAX_SPEED * DT);
     }
@@ -308,5 +471,29 @@ mod tests {
         assert!(matches!(env.reset(&mut rng, -1.0, 1.0), Err(UniformError::Negative { .. })));
         assert!(matches!(env.reset(&mut rng, -0.0, 1.0), Err(UniformError::Negative { .. })));
         assert_eq!(rng, before);
+    }
+
+    #[test]
+    fn a_sub_env_of_a_batch_is_the_single_env_in_both_precisions() {
+        use crate::vector::{AutoresetMode, Batch};
+        let env = Pendulum::default();
+        let mut b = Batch::<PendulumEnv>::new(env, 2, AutoresetMode::NextStep, Some(200));
+        for (i, r) in b.rngs.iter_mut().enumerate() {
+            *r = Some(Generator::from_seed(i as u128));
+        }
+        b.reset(None, &None).unwrap();
+        let mut rng = Generator::from_seed(1);
+        let mut s = env.reset(&mut rng, DEFAULT_X, DEFAULT_Y).unwrap();
+        assert_eq!(b.states[1], s);
+        for k in 0..50 {
+            let u = (k as f64 * 0.37).sin() * 3.0;
+            let a = if k % 2 == 0 { Torque::F32(u as f32) } else { Torque::F64(u) };
+            b.step(&[a, a]).unwrap();
+            let t = env.step(&s, a);
+            s = t.state;
+            assert_eq!(b.states[1], s);
+            assert_eq!(b.rewards[1].to_bits(), t.reward.to_bits());
+            assert_eq!(&b.obs[3..6], &s.obs());
+        }
     }
 }

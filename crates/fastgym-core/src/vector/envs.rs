@@ -227,85 +227,6 @@ impl VecEnv for envs::taxi::Taxi {
     }
 }
 
-/// MountainCarContinuous: the action is Gymnasium's `action[0]` with the type it has there
-/// (float32, float64 or integer, from the dtype of the actions array), which decides the
-/// precision of the step. An explicit reset's options are `(low, high)` of the start.
-///
-/// The caller refuses what the single env refuses before stepping: a non-finite action,
-/// and one whose cost `0.1 * action**2` overflows (Gymnasium's `math.pow` raises).
-impl VecEnv for envs::continuous_mountain_car::ContinuousMountainCar {
-    type State = envs::continuous_mountain_car::State;
-    type Action = envs::continuous_mountain_car::Num;
-    type Obs = f32;
-    type Info = ();
-    type Options = Option<(f64, f64)>;
-    const OBS_LEN: usize = 2;
-
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator, o: &Option<(f64, f64)>) -> (Self::State, ()) {
-        use envs::continuous_mountain_car::{ContinuousMountainCar, RESET_HIGH, RESET_LOW};
-        let (low, high) = o.unwrap_or((RESET_LOW, RESET_HIGH));
-        // The default bounds always pass; the caller checks explicit ones (a finite range)
-        // before resetting, so the fallback (which draws nothing) is never taken.
-        (ContinuousMountainCar::reset(self, rng, low, high).unwrap_or_default(), ())
-    }
-
-    #[inline(always)]
-    fn step(&self, state: &mut Self::State, action: Self::Action, _rng: &mut Generator) -> (Outcome, ()) {
-        match envs::continuous_mountain_car::ContinuousMountainCar::step(self, state, action) {
-            Ok(t) => {
-                *state = t.state;
-                (t.outcome(), ())
-            }
-            // Refused by the caller beforehand (see above); the state is left as it was.
-            Err(_) => (Outcome { reward: f64::NAN, terminated: false, truncated: false }, ()),
-        }
-    }
-
-    #[inline(always)]
-    fn write_obs(&self, state: &Self::State, out: &mut [f32]) {
-        out.copy_from_slice(&state.obs());
-    }
-}
-
-/// Pendulum: the action is the torque as given, in the precision of the actions array's
-/// dtype ([`Torque::F32`] for float32, else [`Torque::F64`]), clipped by the step as
-/// Gymnasium clips it. The state keeps the last clipped torque (Gymnasium's `last_u`,
-/// None after a reset). An explicit reset's options are `(x_init, y_init)`.
-///
-/// [`Torque::F32`]: envs::pendulum::Torque::F32
-/// [`Torque::F64`]: envs::pendulum::Torque::F64
-impl VecEnv for envs::pendulum::Pendulum {
-    type State = (envs::pendulum::State, Option<envs::pendulum::Torque>);
-    type Action = envs::pendulum::Torque;
-    type Obs = f32;
-    type Info = ();
-    type Options = Option<(f64, f64)>;
-    const OBS_LEN: usize = envs::pendulum::OBS_DIM;
-
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator, o: &Option<(f64, f64)>) -> (Self::State, ()) {
-        use envs::pendulum::{Pendulum, DEFAULT_X, DEFAULT_Y};
-        let (x, y) = o.unwrap_or((DEFAULT_X, DEFAULT_Y));
-        // The default bounds always pass; the caller checks explicit ones (NumPy's refusals)
-        // before resetting, so the fallback (which draws nothing) is never taken.
-        ((Pendulum::reset(self, rng, x, y).unwrap_or_default(), None), ())
-    }
-
-    #[inline(always)]
-    fn step(&self, state: &mut Self::State, action: Self::Action, _rng: &mut Generator) -> (Outcome, ()) {
-        let float32 = matches!(action, envs::pendulum::Torque::F32(_));
-        let (t, torque) = envs::pendulum::Pendulum::step(self, &state.0, action.value(), float32);
-        *state = (t.state, Some(torque));
-        (t.outcome(), ())
-    }
-
-    #[inline(always)]
-    fn write_obs(&self, state: &Self::State, out: &mut [f32]) {
-        out.copy_from_slice(&state.0.obs());
-    }
-}
-
 /// Blackjack: the observation `(player sum, dealer's card, usable ace)` as three integers.
 /// An explicit reset may start at a given hand (`options={"state": ...}`): the player's
 /// cards and the dealer's face-up card, already checked ([`start_hand`]).
@@ -348,8 +269,6 @@ mod tests {
 
     type B<E> = Batch<Legacy<E>>;
     use envs::blackjack::Blackjack;
-    use envs::continuous_mountain_car::{ContinuousMountainCar, Num, Ty, RESET_HIGH, RESET_LOW};
-    use envs::pendulum::{Pendulum, Torque, DEFAULT_X, DEFAULT_Y};
 
     /// A batch of `n` sub-envs seeded `0..n`, reset.
     fn batch<E: VecEnv + Clone + PartialEq + Send + 'static>(env: E, n: usize, limit: Option<u64>) -> B<E> {
@@ -359,44 +278,6 @@ mod tests {
         }
         b.reset(None, &E::Options::default()).unwrap();
         b
-    }
-
-    #[test]
-    fn a_pendulum_sub_env_is_the_single_env_in_both_precisions() {
-        let env = Pendulum::default();
-        let mut b = batch(env, 2, Some(200));
-        let mut rng = Generator::from_seed(1);
-        let mut s = env.reset(&mut rng, DEFAULT_X, DEFAULT_Y).unwrap();
-        assert_eq!(b.states[1], (s, None));
-        for k in 0..50 {
-            let u = (k as f64 * 0.37).sin() * 3.0;
-            let float32 = k % 2 == 0;
-            let a = if float32 { Torque::F32(u as f32) } else { Torque::F64(u) };
-            b.step(&[a, a]).unwrap();
-            let (t, torque) = env.step(&s, a.value(), float32);
-            s = t.state;
-            assert_eq!(b.states[1], (s, Some(torque)));
-            assert_eq!(b.rewards[1].to_bits(), t.reward.to_bits());
-            assert_eq!(&b.obs[3..6], &s.obs());
-        }
-    }
-
-    #[test]
-    fn a_continuous_mountain_car_sub_env_is_the_single_env() {
-        let env = ContinuousMountainCar::default();
-        let mut b = batch(env, 2, Some(999));
-        let mut rng = Generator::from_seed(1);
-        let mut s = env.reset(&mut rng, RESET_LOW, RESET_HIGH).unwrap();
-        for k in 0..200 {
-            let ty = [Ty::F32, Ty::F64, Ty::Int][k % 3];
-            let v = if ty == Ty::Int { 1.0 } else { ((k as f64 * 0.1).cos() * 1.5) as f32 as f64 };
-            let a = Num::new(v, ty);
-            b.step(&[a, a]).unwrap();
-            let t = env.step(&s, a).unwrap();
-            s = t.state;
-            assert_eq!(b.states[1], s);
-            assert_eq!(b.rewards[1].to_bits(), t.reward.to_bits());
-        }
     }
 
     #[test]

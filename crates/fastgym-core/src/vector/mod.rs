@@ -680,12 +680,12 @@ mod tests {
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::pendulum::Pendulum::default(), |a| {
+        avx2_step_is_the_portable_step::<envs::pendulum::PendulumEnv>(Default::default(), |a| {
             envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))
         });
-        avx2_step_is_the_portable_step::<Legacy<_>>(
-            envs::continuous_mountain_car::ContinuousMountainCar::default(),
-            |a| envs::continuous_mountain_car::Num::new(a.uniform(-1.0, 1.0), envs::continuous_mountain_car::Ty::F64),
+        avx2_step_is_the_portable_step::<envs::continuous_mountain_car::ContinuousMountainCarEnv>(
+            Default::default(),
+            |a| envs::num::Num::new(a.uniform(-1.0, 1.0), envs::num::Ty::F64),
         );
     }
 

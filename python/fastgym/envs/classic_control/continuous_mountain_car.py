@@ -3,36 +3,16 @@ actions, whatever the action's dtype."""
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 from gymnasium import spaces
-from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, fixed_size, read_only
-from fastgym.envs._shared import check_render_mode as _check_render_mode
-from fastgym.envs.classic_control.mountain_car import MAX_POSITION, MAX_SPEED, MIN_POSITION, RESET_HIGH, RESET_LOW
 from fastgym.error import ResetNeeded
 
-_NUMPY_TYPES: dict[str, Any] = {"float32": np.float32, "float64": np.float64, "int64": np.int64}
-_PYTHON_TYPES = {"int": int, "float": float}
-
-
-def _typed(value: float, type_name: str):
-    if type_name in _NUMPY_TYPES:
-        return _NUMPY_TYPES[type_name](value)
-    return _PYTHON_TYPES[type_name](value)
-
-
-def _param(name: str, doc: str) -> property:
-    def get(self) -> Any:
-        return _typed(*self._core.param(name))
-
-    def set(self, value: Any) -> None:
-        self._core.set_param(name, value)
-
-    return property(get, set, doc=doc)
+#: Gymnasium's bounds (those of MountainCar-v0) and the default start.
+MIN_POSITION, MAX_POSITION, MAX_SPEED = -1.2, 0.6, 0.07
+RESET_LOW, RESET_HIGH = -0.6, -0.4
 
 
 class Continuous_MountainCarEnv(CoreEnv):
@@ -126,23 +106,24 @@ class Continuous_MountainCarEnv(CoreEnv):
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
 
-    min_action = _param("min_action", "The smallest force (-1.0)")
-    max_action = _param("max_action", "The largest force (1.0)")
-    min_position = _param("min_position", "The left wall (-1.2)")
-    max_position = _param("max_position", "The right end of the track (0.6)")
-    max_speed = _param("max_speed", "The speed limit (0.07)")
-    goal_position = _param("goal_position", "Where the flag is (0.45)")
-    power = _param("power", "What a unit of force adds to the velocity (0.0015)")
+    _params = {
+        "min_action": "The smallest force (-1.0).",
+        "max_action": "The largest force (1.0).",
+        "min_position": "The left wall (-1.2).",
+        "max_position": "The right end of the track (0.6).",
+        "max_speed": "The speed limit (0.07).",
+        "goal_position": "Where the flag is (0.45).",
+        "power": "What a unit of force adds to the velocity (0.0015).",
+    }
+    _reset_bounds = (RESET_LOW, RESET_HIGH)
 
     def __init__(self, render_mode: str | None = None, goal_velocity=0):
-        _check_render_mode(self, render_mode)
-        self._core = _core.ContinuousMountainCarCore(goal_velocity)
+        self._init_core(_core.ContinuousMountainCarCore(goal_velocity=goal_velocity), render_mode)
         self._goal_velocity = goal_velocity
         self.low_state = np.array([MIN_POSITION, -MAX_SPEED], dtype=np.float32)
         self.high_state = np.array([MAX_POSITION, MAX_SPEED], dtype=np.float32)
         self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(1,), dtype=np.float32)
         self.observation_space = spaces.Box(low=self.low_state, high=self.high_state, dtype=np.float32)
-        self.render_mode = render_mode
         self.screen_width = 600
         self.screen_height = 400
         self.isopen = True
@@ -155,7 +136,7 @@ class Continuous_MountainCarEnv(CoreEnv):
 
     @goal_velocity.setter
     def goal_velocity(self, value) -> None:
-        self._core.goal_velocity = value
+        self._core.set_param("goal_velocity", value)
         self._goal_velocity = value
 
     @property
@@ -163,28 +144,18 @@ class Continuous_MountainCarEnv(CoreEnv):
         """``(position, velocity)``: a float64 array after reset, a float32 array after a
         step, as Gymnasium holds it (a read-only copy: assign a new state to change it).
         Absent before the first reset."""
-        parts = self._core.state_parts()
+        parts = self._core.get("state")
         if parts is None:
             raise AttributeError("'Continuous_MountainCarEnv' has no state before the first reset()")
-        (position, p_type), (velocity, v_type) = parts
-        if p_type == v_type and p_type in ("float32", "float64"):
-            return read_only(np.array([position, velocity], dtype=p_type))
-        return (_typed(position, p_type), _typed(velocity, v_type))
+        types = {type(v) for v in parts}
+        if len(types) == 1 and types <= {np.float32, np.float64}:
+            return read_only(np.array(parts, dtype=types.pop()))
+        return parts
 
     @state.setter
     def state(self, value) -> None:
         position, velocity = value
-        self._core.set_state(position, velocity)
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give the ``low`` and ``high`` of the uniform start position."""
-        self._seed(seed)
-        low, high = maybe_parse_reset_bounds(options, RESET_LOW, RESET_HIGH)
-        obs = self._core.reset(low, high)
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
+        self._core.set("state", (position, velocity))
 
     def _frame(self):
         frame = self._core.render()

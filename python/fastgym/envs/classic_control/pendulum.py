@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 from gymnasium import spaces
-from gymnasium.envs.classic_control.utils import verify_number_and_cast
 
 from fastgym import _core
-from fastgym.envs._base import TunableEnv, read_only
+from fastgym.envs._base import CoreEnv
+from fastgym.envs._shared import state_field
 from fastgym.error import ResetNeeded
 
 #: Default half-widths of the starting angle's and velocity's uniform draws.
@@ -17,7 +15,7 @@ DEFAULT_X = np.pi
 DEFAULT_Y = 1.0
 
 
-class PendulumEnv(TunableEnv):
+class PendulumEnv(CoreEnv):
     """
     Pendulum: swing a pendulum up and keep it upright with a limited torque.
 
@@ -100,78 +98,37 @@ class PendulumEnv(TunableEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
-
-    #: The attributes the core's dynamics depend on.
-    _PARAMS = frozenset({"max_speed", "max_torque", "dt", "g", "m", "l"})
+    _params = {
+        "max_speed": "The largest angular speed, rad/s (8).",
+        "max_torque": "The largest torque, N m (2.0): actions are clipped to it.",
+        "dt": "Seconds between state updates (0.05).",
+        "g": "The acceleration of gravity, m/s² (10.0).",
+        "m": "The pendulum's mass, kg (1.0).",
+        "l": "The pendulum's length, m (1.0).",
+        "screen_dim": "The side of the picture, in pixels (500).",
+    }
+    #: The reset options ``x_init`` and ``y_init`` and their defaults.
+    _reset_numbers = {"x_init": DEFAULT_X, "y_init": DEFAULT_Y}
 
     def __init__(self, render_mode: str | None = None, g: float = 10.0):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
-        self.max_speed = 8
-        self.max_torque = 2.0
-        self.dt = 0.05
-        self.g = g
-        self.m = 1.0
-        self.l = 1.0
-        self.render_mode = render_mode
-        self.screen_dim = 500
+        self._init_core(_core.PendulumCore(g=g), render_mode)
         self.isopen = True
         high = np.array([1.0, 1.0, self.max_speed], dtype=np.float32)
         self.action_space = spaces.Box(low=-self.max_torque, high=self.max_torque, shape=(1,), dtype=np.float32)
         self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
-        self._core = _core.PendulumCore()
-        self._push_params()
         self._bind_step()
 
-    # -- the dynamics' attributes --------------------------------------------------------
-    def _push_params(self) -> None:
-        self._core.set_params(**{name: self._float(name) for name in self._PARAMS})
-
-    # -- the episode ---------------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give ``x_init`` and ``y_init``, the bounds of the starting draw."""
-        self._seed(seed)
-        if options is None:
-            x, y = DEFAULT_X, DEFAULT_Y
-        else:
-            x = verify_number_and_cast(options.get("x_init", DEFAULT_X))
-            y = verify_number_and_cast(options.get("y_init", DEFAULT_Y))
-        obs = self._core.reset(x, y)
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
-
-    @property
-    def state(self) -> np.ndarray | None:
-        """``[theta, theta_dot]`` as a float64 array (a read-only copy: assign a new state to
-        change it), None before the first reset."""
-        got = self._core.get_state()
-        return None if got is None else read_only(np.array(got, dtype=np.float64))
-
-    @state.setter
-    def state(self, value: Any) -> None:
-        if value is None:
-            self._core.set_state(None)
-            return
-        array = np.asarray(value)
-        if array.shape != (2,) or array.dtype.kind not in "fiu":
-            raise ValueError(f"state={value!r}: expected 2 numbers [theta, theta_dot]")
-        th, thdot = (float(v) for v in array.astype(np.float64))
-        self._core.set_state((th, thdot))
-
-    @property
-    def last_u(self) -> np.floating | None:
-        """The last clipped torque (``np.float32`` for a float32 action, else
-        ``np.float64``); None after a reset, as in Gymnasium."""
-        return self._core.last_u()
-
-    @last_u.setter
-    def last_u(self, value: Any) -> None:
-        if value is None:
-            self._core.set_last_u(None)
-            return
-        self._core.set_last_u(float(value), isinstance(value, np.float32))
+    state = state_field(
+        "state",
+        "``[theta, theta_dot]`` as a float64 array (a read-only copy: assign a new state to change it), "
+        "None before the first reset.",
+        np.float64,
+    )
+    last_u = state_field(
+        "last_u",
+        "The last clipped torque (``np.float32`` for a float32 action, else ``np.float64``); None after a "
+        "reset, as in Gymnasium.",
+    )
 
     def _get_obs(self) -> np.ndarray:
         obs = self._core.obs()
@@ -179,9 +136,8 @@ class PendulumEnv(TunableEnv):
             raise ResetNeeded("Call reset before using PendulumEnv object.")
         return obs
 
-    # -- the picture ---------------------------------------------------------------------
     def _frame(self):
-        frame = self._core.render(int(self.screen_dim))
+        frame = self._core.render()
         if frame is None:
             raise ResetNeeded("Call reset before rendering PendulumEnv.")
         return frame

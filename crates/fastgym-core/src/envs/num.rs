@@ -1,0 +1,220 @@
+//! Numbers as Gymnasium's Python steps hold them: a value and the type it has there (a
+//! Python int or float, or a NumPy int, float32 or float64 scalar). Under NumPy 2's
+//! promotion rules (NEP 50) the type decides the precision of every operation a value
+//! enters, so an env whose arithmetic depends on the types it is given (an action's dtype,
+//! a parameter set to a `np.float32`) computes with [`Num`]s, whose operations follow
+//! those rules, and the bindings carry the type across ([`super::Value::Typed`]).
+
+use super::Value;
+use crate::error::{Error, Result};
+
+/// The type a value has in Gymnasium's step, which decides the precision of what it meets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Ty {
+    /// A Python int: "weak", takes the other operand's type.
+    PyInt,
+    /// A Python float: weak, but makes a float of an integer.
+    PyFloat,
+    /// A NumPy integer scalar (an element of an integer array).
+    Int,
+    /// `np.float32`.
+    F32,
+    /// `np.float64`.
+    #[default]
+    F64,
+}
+
+impl Ty {
+    /// The type NumPy 2 computes `a op b` (and compares `a` with `b`) in.
+    pub fn promote(a: Ty, b: Ty) -> Ty {
+        use Ty::*;
+        match (a, b) {
+            _ if a == b => a,
+            (PyInt, PyFloat) | (PyFloat, PyInt) => PyFloat,
+            // An integer scalar with a Python float: NumPy's default float.
+            (PyFloat, Int) | (Int, PyFloat) => F64,
+            // A Python number takes the NumPy scalar's type.
+            (PyInt | PyFloat, strong) | (strong, PyInt | PyFloat) => strong,
+            // Two different NumPy types (int64, float32, float64): float64.
+            _ => F64,
+        }
+    }
+}
+
+/// A value as Gymnasium's step holds it: the number (exactly, as f64) and its type.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Num {
+    pub value: f64,
+    pub ty: Ty,
+}
+
+impl Num {
+    pub const fn new(value: f64, ty: Ty) -> Num {
+        Num { value, ty }
+    }
+
+    /// A Python float literal.
+    pub const fn py(value: f64) -> Num {
+        Num { value, ty: Ty::PyFloat }
+    }
+
+    /// The value rounded to the type: float32 values are rounded to float32.
+    #[inline(always)]
+    fn in_ty(value: f64, ty: Ty) -> f64 {
+        if ty == Ty::F32 {
+            value as f32 as f64
+        } else {
+            value
+        }
+    }
+
+    #[inline(always)]
+    fn binary(self, other: Num, f32_op: fn(f32, f32) -> f32, f64_op: fn(f64, f64) -> f64) -> Num {
+        let ty = Ty::promote(self.ty, other.ty);
+        let value = if ty == Ty::F32 {
+            f64::from(f32_op(self.value as f32, other.value as f32))
+        } else {
+            f64_op(self.value, other.value)
+        };
+        Num { value, ty }
+    }
+
+    /// Both operands in the type they are compared in.
+    #[inline(always)]
+    fn pair(self, other: Num) -> (f64, f64) {
+        let ty = Ty::promote(self.ty, other.ty);
+        (Num::in_ty(self.value, ty), Num::in_ty(other.value, ty))
+    }
+
+    #[inline(always)]
+    pub fn gt(self, other: Num) -> bool {
+        let (a, b) = self.pair(other);
+        a > b
+    }
+
+    #[inline(always)]
+    pub fn lt(self, other: Num) -> bool {
+        let (a, b) = self.pair(other);
+        a < b
+    }
+
+    #[inline(always)]
+    pub fn ge(self, other: Num) -> bool {
+        let (a, b) = self.pair(other);
+        a >= b
+    }
+
+    #[inline(always)]
+    pub fn equals(self, other: Num) -> bool {
+        let (a, b) = self.pair(other);
+        a == b
+    }
+}
+
+impl std::ops::Add for Num {
+    type Output = Num;
+    #[inline(always)]
+    fn add(self, other: Num) -> Num {
+        self.binary(other, |a, b| a + b, |a, b| a + b)
+    }
+}
+
+impl std::ops::Sub for Num {
+    type Output = Num;
+    #[inline(always)]
+    fn sub(self, other: Num) -> Num {
+        self.binary(other, |a, b| a - b, |a, b| a - b)
+    }
+}
+
+impl std::ops::Neg for Num {
+    type Output = Num;
+    /// Python's `-x`, which keeps the type.
+    #[inline(always)]
+    fn neg(self) -> Num {
+        Num { value: -self.value, ty: self.ty }
+    }
+}
+
+impl std::ops::Mul for Num {
+    type Output = Num;
+    #[inline(always)]
+    fn mul(self, other: Num) -> Num {
+        self.binary(other, |a, b| a * b, |a, b| a * b)
+    }
+}
+
+impl Num {
+    /// The number as the bindings carry it: a Python int or float as such, a NumPy
+    /// scalar as [`Value::Typed`].
+    pub fn to_value(self) -> Value {
+        match self.ty {
+            Ty::PyInt if self.value.fract() == 0.0 && self.value.abs() < 9.2e18 => Value::Int(self.value as i64),
+            Ty::PyInt | Ty::PyFloat => Value::Float(self.value),
+            _ => Value::Typed(self),
+        }
+    }
+
+    /// The number of a value: an int (or bool) is a Python int, a float a Python float, a
+    /// NumPy scalar keeps its type. Anything else is refused, naming `what`.
+    pub fn from_value(v: &Value, what: &str) -> Result<Num> {
+        match *v {
+            Value::Typed(n) => Ok(n),
+            Value::Int(i) => Ok(Num::new(i as f64, Ty::PyInt)),
+            Value::Bool(b) => Ok(Num::new(f64::from(u8::from(b)), Ty::PyInt)),
+            Value::Float(f) => Ok(Num::py(f)),
+            _ => Err(Error::Type(format!("{what}: expected a number, got {v}"))),
+        }
+    }
+}
+
+/// A [`Num`] field `$($path).+` of `$t`, named `$name`, keeping the type it is given.
+#[macro_export]
+macro_rules! num_field {
+    ($t:ty, $name:literal, $($path:ident).+) => {
+        $crate::envs::Field::<$t> {
+            name: $name,
+            get: |p| p.$($path).+.to_value(),
+            set: |p, v| {
+                p.$($path).+ = $crate::envs::num::Num::from_value(v, $name)?;
+                Ok(())
+            },
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn promotion_follows_nep_50() {
+        use Ty::*;
+        assert_eq!(Ty::promote(F32, PyFloat), F32);
+        assert_eq!(Ty::promote(PyInt, F32), F32);
+        assert_eq!(Ty::promote(F32, F64), F64);
+        assert_eq!(Ty::promote(Int, PyFloat), F64);
+        assert_eq!(Ty::promote(PyInt, PyFloat), PyFloat);
+        assert_eq!(Ty::promote(Int, F32), F64);
+        // np.float32(0.1) == 0.1 holds: the Python float is rounded to float32 first.
+        assert!(Num::new(0.1f32 as f64, F32).equals(Num::py(0.1)));
+        assert!(!Num::new(0.1f32 as f64, F64).equals(Num::py(0.1)));
+    }
+
+    #[test]
+    fn float32_arithmetic_rounds_each_operation() {
+        let a = Num::new(3.0, Ty::F32);
+        let p = a * Num::py(0.1);
+        assert_eq!(p.ty, Ty::F32);
+        assert_eq!(p.value, f64::from(3.0f32 * 0.1f32));
+    }
+
+    #[test]
+    fn numbers_cross_as_values_with_their_types() {
+        for n in [Num::new(2.0, Ty::PyInt), Num::py(0.5), Num::new(0.25, Ty::F32), Num::new(3.0, Ty::Int)] {
+            assert_eq!(Num::from_value(&n.to_value(), "x"), Ok(n));
+        }
+        assert_eq!(Num::new(2.0, Ty::PyInt).to_value(), Value::Int(2));
+        assert!(Num::from_value(&Value::Str("10".into()), "g").is_err());
+    }
+}
