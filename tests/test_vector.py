@@ -472,13 +472,13 @@ def test_bad_box_actions_name_the_sub_env_and_step_nothing(env_id, bound):
     with pytest.raises(InvalidAction, match="sub-env 3"):
         env.step([[0.0], [0.5], [1.0], [float("nan")]])
     with pytest.raises(InvalidAction, match="sub-env 1"):
-        env.step([[0.0], [0.5, 0.2], [1.0], [0.0]])
-    for shape in [(4,), (4, 2), (3, 1), (5, 1), (4, 1, 1)]:
+        env.step([[0.0], [], [1.0], [0.0]])
+    for shape in [(4,), (4, 0), (3, 1), (5, 1), (4, 1, 1)]:
         with pytest.raises(InvalidAction, match="shape"):
             env.step(np.zeros(shape, dtype=np.float32))
     with pytest.raises(InvalidAction, match="rows"):
         env.step([[0.0]] * 3)
-    for dtype in [np.bool_, np.complex64, object, np.float16]:
+    for dtype in [np.bool_, np.complex64, object, np.longdouble]:
         with pytest.raises(InvalidAction, match="dtype"):
             env.step(np.zeros((4, 1), dtype=dtype))
     with pytest.raises(InvalidAction):

@@ -82,8 +82,7 @@ BAD_BOX = [
     (np.array([np.nan], dtype=np.float32), "NaN is not a finite number"),
     (np.array([np.inf]), "inf is not a finite number"),
     ([-np.inf], "inf is not a finite number"),
-    (np.array([1.0, 2.0]), r"shape \[2\] but the action space has shape \(1,\)"),
-    (np.array([0.1, 0.2], np.float32), r"shape \[2\] but the action space has shape \(1,\)"),
+    (np.array([], np.float32), r"shape \[0\] but the action space has shape \(1,\)"),
     (np.array([[1.0]]), r"shape \[1, 1\] but the action space has shape \(1,\)"),
     (np.array(1.0), r"shape \[\] but the action space has shape \(1,\)"),
     (np.float32(0.5), r"shape \[\] but the action space has shape \(1,\)"),
@@ -94,7 +93,7 @@ BAD_BOX = [
     (np.array([1 + 2j]), "dtype complex128 is not supported"),
     (np.array(["x"]), "dtype <U1 is not supported"),
     (np.array([True]), "dtype bool is not supported"),
-    (np.array([1.0], dtype=np.float16), "dtype float16 is not supported"),
+    (np.array([1.0], dtype=np.longdouble), "dtype float128 is not supported"),
 ]
 
 

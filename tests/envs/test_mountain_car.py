@@ -182,6 +182,56 @@ def test_continuous_actions_too_big_for_float32_are_refused_clearly():
     assert np.array_equal(env.state, before)
 
 
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda v: np.array([v], dtype=np.float16),
+        lambda v: np.array([v, 9.0], dtype=np.float32),
+        lambda v: np.array([v, -3.0, 0.5]),
+        lambda v: np.array([round(v), 4], dtype=np.int64),
+        lambda v: [float(v), 2.0],
+        lambda v: (float(v), 1),
+    ],
+    ids=["float16", "float32_extra", "float64_extra", "int64_extra", "list_extra", "tuple_extra"],
+)
+def test_continuous_float16_and_wide_actions_are_gymnasiums(make):
+    """Gymnasium reads `action[0]` with its type: a float16 force makes `force * power` half
+    arithmetic (NEP 50), and elements after the first change nothing. fastgym gives the same
+    trajectories, single and batched."""
+    rng = np.random.default_rng(11)
+    ends = []
+    for seed in range(6):
+        policy = lambda obs, t, info: make(np.sign(obs[1] or 1.0) * rng.uniform(0.3, 1.4))  # noqa: E731
+        ends += h.play(*h.pair(CONTINUOUS), seed, 1, policy)
+    assert "terminated" in ends
+
+
+@pytest.mark.parametrize(
+    "action, why",
+    [
+        (np.array([0.5], dtype=np.longdouble), "extended precision"),
+        (np.array([[0.5]], dtype=np.float32), "shape"),
+        (np.array([np.nan], dtype=np.float16), "not a finite number"),
+    ],
+    ids=repr,
+)
+def test_continuous_actions_refused_on_purpose(action, why):
+    """Refused (README, "Differences from Gymnasium"): a (1, 1) action, on which Gymnasium's
+    step raises TypeError; NaN, which Gymnasium turns into a NaN state; float128, whose
+    extended precision fastgym's core does not have."""
+    env = Continuous_MountainCarEnv()
+    env.reset(seed=0)
+    before = env.state
+    with pytest.raises(InvalidAction, match=why):
+        env.step(action)
+    assert np.array_equal(env.state, before)
+    if action.shape == (1, 1):
+        theirs = gym.make(CONTINUOUS).unwrapped
+        theirs.reset(seed=0)
+        with pytest.raises(TypeError):
+            theirs.step(action)
+
+
 def test_continuous_old_pickles_fail_naming_the_version_they_came_from():
     """A MountainCarContinuous pickled by fastgym 0.1.0 (its core's state a tuple of numbers
     with type codes, read by position) fails with the error naming that format."""

@@ -11,6 +11,7 @@ import pytest
 import fastgym
 from fastgym import _core
 from fastgym.envs.classic_control import PendulumEnv
+from fastgym.error import InvalidAction
 
 GymPendulum = type(gym.make("Pendulum-v1").unwrapped)
 
@@ -318,3 +319,109 @@ def test_frames_through_an_episode_and_the_screen_size():
     env.reset(seed=0)
     env.screen_dim = 120
     assert env.render().shape == (120, 120, 3)
+
+
+# -- actions and parameters Gymnasium takes as they come (issue 17) ------------------------
+
+
+def test_float16_actions_keep_gymnasiums_half_precision_arithmetic():
+    """NumPy computes `0.001 * u**2` and `3/(m l²) * u` in float16 for a float16 action (each
+    operation in float32, rounded to half): the trajectories are Gymnasium's, and differ from
+    those of the same values as float32 actions."""
+    f16 = lambda v: np.array([v], dtype=np.float16)  # noqa: E731
+    for seed in range(12):
+        play_pendulum(*h.pair("Pendulum-v1"), seed, 1, np.random.default_rng(seed), f16)
+    ours, other = PendulumEnv(), PendulumEnv()
+    ours.reset(seed=0)
+    other.reset(seed=0)
+    rewards = [(ours.step(f16(v))[1], other.step(f16(v).astype(np.float32))[1]) for v in np.linspace(-1.9, 1.9, 40)]
+    assert any(a != b for a, b in rewards)
+    assert type(ours.last_u) is np.float16
+
+
+@pytest.mark.parametrize(
+    "action",
+    [
+        np.array([0.7, 5.0], dtype=np.float32),
+        np.array([-3.1, 0.2, 9.0]),
+        np.array([1, 2], dtype=np.int64),
+        np.array([1.3, -1.0], dtype=np.float16),
+        [0.4, 2.5],
+        (1, 7.5),
+    ],
+    ids=repr,
+)
+def test_actions_with_extra_elements_are_read_as_gymnasium_reads_them(action):
+    """Gymnasium clips the whole action and takes its first element: the others change
+    nothing, and fastgym reads the first element with the action's dtype the same way."""
+    ours, theirs = PendulumEnv(), GymPendulum()
+    ours.reset(seed=5)
+    theirs.reset(seed=5)
+    for _ in range(20):
+        h.assert_same_step(ours.step(action), theirs.step(action), action)
+        assert_same_last_u(ours, theirs)
+
+
+@pytest.mark.parametrize("env_id, spread, steps", [("Pendulum-v1", 3.0, 60), ("MountainCarContinuous-v0", 1.5, 200)])
+def test_a_batch_of_float16_or_wide_actions_equals_the_sync_vector_env(env_id, spread, steps):
+    """Both Box envs (MountainCarContinuous's single-env cases are in test_mountain_car.py):
+    each sub-env reads its row's first element with the array's dtype, float16 included."""
+    fast = fastgym.make_vec(env_id, 3)
+    ref = gym.make_vec(f"fastgym/{env_id}", 3, vectorization_mode="sync")
+    for env in (fast, ref):
+        env.reset(seed=2)
+    rng = np.random.default_rng(3)
+    for t in range(steps):
+        act = rng.uniform(-spread, spread, size=(3, 1 + t % 3)).astype(np.float16 if t % 2 else np.float32)
+        a, b = fast.step(act), ref.step(act)
+        for x, y in zip(a[:4], b[:4]):
+            assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), t
+
+
+@pytest.mark.parametrize(
+    "action, why",
+    [
+        (np.array([0.5], dtype=np.longdouble), "extended precision"),
+        (np.array([[0.5]], dtype=np.float32), "shape"),
+        (np.array([], dtype=np.float32), "shape"),
+        (np.array(0.5), "shape"),
+        (np.array([np.nan], dtype=np.float16), "not a finite number"),
+        (np.array([np.inf, 0.0]), "not a finite number"),
+    ],
+    ids=repr,
+)
+def test_actions_gymnasium_computes_garbage_with_are_refused(action, why):
+    """What stays refused on purpose (README, "Differences from Gymnasium"): NaN and infinite
+    torques, which Gymnasium turns into NaN states; a (1, 1) action, for which Gymnasium
+    returns observations of shape (3, 1) outside its space; float128, whose extended precision
+    fastgym's core does not have."""
+    env = fastgym.make("Pendulum-v1")
+    env.reset(seed=0)
+    before = env.unwrapped.state
+    with pytest.raises(InvalidAction, match=why):
+        env.step(action)
+    assert np.array_equal(env.unwrapped.state, before)
+
+
+@pytest.mark.parametrize("g", [np.float32(9.81), np.float32(10.0), np.float16(3.5), np.int64(12)])
+def test_a_numpy_g_keeps_its_type_and_gymnasiums_arithmetic(g):
+    """Gymnasium computes `3 * g / (2 * l)` in `g`'s type (NEP 50): a float32 `g` gives float32
+    arithmetic there, and other bits than the same value as a Python float."""
+    ours, theirs = fastgym.make("Pendulum-v1", g=g), gym.make("Pendulum-v1", g=g)
+    assert type(ours.unwrapped.g) is type(g) and ours.unwrapped.g == g
+    for maker in ("float32", "float64"):
+        play_pendulum(ours, theirs, 21, 1, np.random.default_rng(8), MAKERS[maker])
+    twin = pickle.loads(pickle.dumps(ours))
+    assert type(twin.unwrapped.g) is type(g)
+
+
+def test_a_float32_g_differs_from_the_same_python_float_in_gymnasium_too():
+    rewards = {}
+    for g in (np.float32(9.81), float(np.float32(9.81))):
+        env = GymPendulum(g=g)
+        env.reset(seed=1)
+        rewards[type(g)] = [env.step(np.array([0.3]))[0].tobytes() for _ in range(50)]
+        ours = PendulumEnv(g=g)
+        ours.reset(seed=1)
+        assert [ours.step(np.array([0.3]))[0].tobytes() for _ in range(50)] == rewards[type(g)]
+    assert rewards[np.float32] != rewards[float]

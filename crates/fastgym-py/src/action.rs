@@ -179,6 +179,7 @@ pub fn discrete_batch<'py>(
 /// `dtype.itemsize`) in Gymnasium's arithmetic, or None for a dtype a Box action cannot have.
 fn element_ty(kind: &str, itemsize: usize) -> Option<Ty> {
     match (kind, itemsize) {
+        ("f", 2) => Some(Ty::F16),
         ("f", 4) => Some(Ty::F32),
         ("f", 8) => Some(Ty::F64),
         ("i", _) | ("u", _) => Some(Ty::Int),
@@ -186,27 +187,43 @@ fn element_ty(kind: &str, itemsize: usize) -> Option<Ty> {
     }
 }
 
-/// A list or tuple of one Python float or int: its value with that Python type (which
-/// Gymnasium's arithmetic keeps, unlike an array's). None for anything else.
-fn python_number_item(obj: &Bound<'_, PyAny>) -> PyResult<Option<Num>> {
-    let item = if let Ok(list) = obj.cast::<PyList>() {
-        (list.len() == 1).then(|| list.get_item(0)).transpose()?
-    } else if let Ok(tuple) = obj.cast::<PyTuple>() {
-        (tuple.len() == 1).then(|| tuple.get_item(0)).transpose()?
+/// The type of a Python float or int (exactly those types), or None.
+fn python_number_ty(item: &Bound<'_, PyAny>) -> Option<Ty> {
+    if item.is_exact_instance_of::<PyFloat>() {
+        Some(Ty::PyFloat)
+    } else if item.is_exact_instance_of::<PyInt>() {
+        Some(Ty::PyInt)
     } else {
         None
-    };
-    let Some(item) = item else {
-        return Ok(None);
-    };
-    let ty = if item.is_exact_instance_of::<PyFloat>() {
-        Ty::PyFloat
-    } else if item.is_exact_instance_of::<PyInt>() {
-        Ty::PyInt
+    }
+}
+
+/// A list or tuple of Python floats and ints: its first value (Gymnasium's `action[0]`)
+/// with that Python type (which Gymnasium's arithmetic keeps, unlike an array's). None for
+/// anything else.
+fn python_number_item(obj: &Bound<'_, PyAny>) -> PyResult<Option<Num>> {
+    let items: Vec<Bound<'_, PyAny>> = if let Ok(list) = obj.cast::<PyList>() {
+        list.iter().collect()
+    } else if let Ok(tuple) = obj.cast::<PyTuple>() {
+        tuple.iter().collect()
     } else {
         return Ok(None);
     };
-    Ok(item.extract::<f64>().ok().map(|value| Num::new(value, ty)))
+    if items.is_empty() || !items.iter().all(|i| python_number_ty(i).is_some()) {
+        return Ok(None);
+    }
+    let Some(ty) = python_number_ty(&items[0]) else { return Ok(None) };
+    Ok(items[0].extract::<f64>().ok().map(|value| Num::new(value, ty)))
+}
+
+/// Why an array of this dtype kind and item size cannot be a Box action.
+fn unsupported_dtype(kind: &str, itemsize: usize) -> &'static str {
+    if kind == "f" && itemsize > 8 {
+        "Gymnasium computes with it in the C long double's extended precision, which fastgym's core \
+         does not have; expected float16, float32, float64 or an integer dtype"
+    } else {
+        "expected float16, float32, float64 or an integer dtype"
+    }
 }
 
 fn refuse_non_finite(obj: &Bound<'_, PyAny>, n: Num) -> PyResult<Num> {
@@ -219,8 +236,9 @@ fn refuse_non_finite(obj: &Bound<'_, PyAny>, n: Num) -> PyResult<Num> {
 
 /// Reads an action for a `Box` of shape `(1,)` as Gymnasium's envs read it, `action[0]`
 /// with the type it has in their arithmetic: a NumPy array (or anything `np.asarray` turns
-/// into one) of shape `(1,)` and float32, float64 or integer dtype gives its element in
-/// that dtype; a list or tuple of one Python float or int gives that Python number. The
+/// into one) of shape `(k,)`, `k >= 1` (Gymnasium reads the first element and ignores the
+/// others), of float16, float32, float64 or integer dtype gives its first element in that
+/// dtype; a list or tuple of Python floats and ints gives the first Python number. The
 /// value must be finite. Range is not checked: the envs clip as Gymnasium does.
 #[inline(always)]
 pub fn box_value(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
@@ -253,20 +271,22 @@ pub fn box_value(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
     let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
     let Some(ty) = element_ty(&kind, itemsize) else {
         return Err(InvalidAction::new_err(format!(
-            "invalid action {}: dtype {} is not supported; expected float32, float64 or an integer dtype",
+            "invalid action {}: dtype {} is not supported: {}",
             describe(),
-            dtype.str()?
+            dtype.str()?,
+            unsupported_dtype(&kind, itemsize)
         )));
     };
     let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if shape != [1] {
+    if shape.len() != 1 || shape[0] == 0 {
         return Err(InvalidAction::new_err(format!(
-            "invalid action {}: shape {shape:?} but the action space has shape (1,)",
+            "invalid action {}: shape {shape:?} but the action space has shape (1,) (an array of \
+             one dimension is read as Gymnasium reads it, its first element)",
             describe()
         )));
     }
-    let values: Vec<f64> = array.call_method0("tolist")?.extract()?;
-    refuse_non_finite(obj, Num::new(values[0], ty))
+    let first: f64 = array.get_item(0)?.call_method0("__float__")?.extract()?;
+    refuse_non_finite(obj, Num::new(first, ty))
 }
 
 /// Reads the actions of a batch of `n` sub-envs of `Box(shape=(1,))`: sub-env `i` gets row
@@ -303,16 +323,19 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
         let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
         let Some(ty) = element_ty(&kind, itemsize) else {
             return Err(InvalidAction::new_err(format!(
-                "invalid actions: dtype {} is not supported; {expected} of float32, float64 or an integer dtype",
-                dtype.str()?
+                "invalid actions: dtype {} is not supported: {}; {expected}",
+                dtype.str()?,
+                unsupported_dtype(&kind, itemsize)
             )));
         };
         let shape: Vec<usize> = actions.getattr("shape")?.extract()?;
-        if shape != [n, 1] {
+        if shape.len() != 2 || shape[0] != n || shape[1] == 0 {
             return Err(InvalidAction::new_err(format!("invalid actions: shape {shape:?}; {expected}")));
         }
-        let rows: Vec<Vec<f64>> = actions.call_method0("tolist")?.extract()?;
-        return rows.iter().enumerate().map(|(i, r)| checked(i, r[0], ty)).collect();
+        // Each sub-env reads its row's first element, as Gymnasium's envs read `action[0]`.
+        let first = actions.get_item((pyo3::types::PySlice::full(actions.py()), 0))?;
+        let values: Vec<f64> = first.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
+        return values.iter().enumerate().map(|(i, &v)| checked(i, v, ty)).collect();
     }
     // Anything else (a list of rows, say) row by row, as SyncVectorEnv hands it over.
     let describe = || actions.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());

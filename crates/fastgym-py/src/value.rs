@@ -25,6 +25,7 @@ fn numpy_ty(dtype: &Bound<'_, PyAny>) -> PyResult<Option<Ty>> {
     let kind: String = dtype.getattr("kind")?.extract()?;
     let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
     Ok(match (kind.as_str(), itemsize) {
+        ("f", 2) => Some(Ty::F16),
         ("f", 4) => Some(Ty::F32),
         ("f", 8) => Some(Ty::F64),
         ("i" | "u", _) => Some(Ty::Int),
@@ -115,6 +116,7 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
         Value::Int(i) => i.into_pyobject(py)?.into_any(),
         Value::Float(f) => f.into_pyobject(py)?.into_any(),
         Value::Typed(n) => match n.ty {
+            Ty::F16 => py.import("numpy")?.call_method1("float16", (n.value,))?,
             Ty::F32 => numpy_scalar(py, n.value as f32)?,
             Ty::F64 => numpy_scalar(py, n.value)?,
             Ty::Int => numpy_scalar(py, n.value as i64)?,

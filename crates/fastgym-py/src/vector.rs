@@ -406,24 +406,21 @@ impl PyVecCore {
     /// take them (`(low, high)`), `start` for Blackjack.
     fn reset_options(&self, bounds: Option<(f64, f64)>, start: Option<(i64, i64, bool)>) -> PyResult<Options> {
         let mut options = Options { bounds, start: None };
-        match &self.inner {
-            Inner::Blackjack(_) => {
-                if let Some((sum, dealer, usable)) = start {
-                    let refuse = |e: blackjack::StartError| {
-                        let state = (sum, dealer, i64::from(usable));
-                        PyValueError::new_err(format!("cannot start Blackjack at {state:?}: {e}"))
-                    };
-                    // A value beyond a byte is refused as the byte nearest it would be.
-                    let byte = |v: i64| u8::try_from(v).unwrap_or(if v < 0 { 0 } else { u8::MAX });
-                    let dealer = byte(dealer);
-                    if !(1..=10).contains(&dealer) {
-                        return Err(refuse(blackjack::StartError::DealerCard(dealer)));
-                    }
-                    let hand = blackjack::start_hand(byte(sum), usable).map_err(refuse)?;
-                    options.start = Some((hand, dealer));
+        if let Inner::Blackjack(_) = &self.inner {
+            if let Some((sum, dealer, usable)) = start {
+                let refuse = |e: blackjack::StartError| {
+                    let state = (sum, dealer, i64::from(usable));
+                    PyValueError::new_err(format!("cannot start Blackjack at {state:?}: {e}"))
+                };
+                // A value beyond a byte is refused as the byte nearest it would be.
+                let byte = |v: i64| u8::try_from(v).unwrap_or(if v < 0 { 0 } else { u8::MAX });
+                let dealer = byte(dealer);
+                if !(1..=10).contains(&dealer) {
+                    return Err(refuse(blackjack::StartError::DealerCard(dealer)));
                 }
+                let hand = blackjack::start_hand(byte(sum), usable).map_err(refuse)?;
+                options.start = Some((hand, dealer));
             }
-            _ => {}
         }
         Ok(options)
     }

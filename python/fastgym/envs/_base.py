@@ -106,8 +106,8 @@ class CoreEnv(gym.Env):
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
     _reset_bounds: tuple[float, float] | None = None
-    #: Reset options that are numbers, by name, with their defaults (Pendulum's ``x_init``
-    #: and ``y_init``), read by Gymnasium's ``verify_number_and_cast`` (None: none).
+    #: Reset options that are numbers, by name, with their defaults (``{"x_init": ...}``),
+    #: read by Gymnasium's ``verify_number_and_cast`` (None: none).
     _reset_numbers: dict[str, float] | None = None
 
     def __init_subclass__(cls, **kwargs: Any) -> None:

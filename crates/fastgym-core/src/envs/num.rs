@@ -17,6 +17,8 @@ pub enum Ty {
     PyFloat,
     /// A NumPy integer scalar (an element of an integer array).
     Int,
+    /// `np.float16`: NumPy computes each operation in float32 and rounds it to half.
+    F16,
     /// `np.float32`.
     F32,
     /// `np.float64`.
@@ -35,6 +37,7 @@ impl Ty {
             (PyFloat, Int) | (Int, PyFloat) => F64,
             // A Python number takes the NumPy scalar's type.
             (PyInt | PyFloat, strong) | (strong, PyInt | PyFloat) => strong,
+            (F16, F32) | (F32, F16) => F32,
             // Two different NumPy types (int64, float32, float64): float64.
             _ => F64,
         }
@@ -61,20 +64,23 @@ impl Num {
     /// The value rounded to the type: float32 values are rounded to float32.
     #[inline(always)]
     fn in_ty(value: f64, ty: Ty) -> f64 {
-        if ty == Ty::F32 {
-            value as f32 as f64
-        } else {
-            value
+        match ty {
+            Ty::F32 => value as f32 as f64,
+            Ty::F16 => f16_round(value),
+            _ => value,
         }
     }
 
     #[inline(always)]
     fn binary(self, other: Num, f32_op: fn(f32, f32) -> f32, f64_op: fn(f64, f64) -> f64) -> Num {
         let ty = Ty::promote(self.ty, other.ty);
-        let value = if ty == Ty::F32 {
-            f64::from(f32_op(self.value as f32, other.value as f32))
-        } else {
-            f64_op(self.value, other.value)
+        let value = match ty {
+            Ty::F32 => f64::from(f32_op(self.value as f32, other.value as f32)),
+            Ty::F16 => {
+                let (a, b) = (Num::in_ty(self.value, ty) as f32, Num::in_ty(other.value, ty) as f32);
+                f16_round(f64::from(f32_op(a, b)))
+            }
+            _ => f64_op(self.value, other.value),
         };
         Num { value, ty }
     }
@@ -136,12 +142,36 @@ impl std::ops::Neg for Num {
     }
 }
 
+impl std::ops::Div for Num {
+    type Output = Num;
+    #[inline(always)]
+    fn div(self, other: Num) -> Num {
+        self.binary(other, |a, b| a / b, |a, b| a / b)
+    }
+}
+
 impl std::ops::Mul for Num {
     type Output = Num;
     #[inline(always)]
     fn mul(self, other: Num) -> Num {
         self.binary(other, |a, b| a * b, |a, b| a * b)
     }
+}
+
+/// `x` rounded to the nearest IEEE half-precision value (ties to even; beyond the largest,
+/// 65504, infinite), as NumPy's `npy_double_to_half` rounds it; NaN stays NaN.
+pub fn f16_round(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    let a = x.abs();
+    if a >= 65520.0 {
+        return f64::INFINITY.copysign(x);
+    }
+    // The spacing of halves near `a`: 2^(e - 10) for normal halves, 2^-24 below 2^-14.
+    let e = ((a.to_bits() >> 52) as i32 - 1023).max(-14);
+    let quantum = f64::from_bits(((e - 10 + 1023) as u64) << 52);
+    ((a / quantum).round_ties_even() * quantum).copysign(x)
 }
 
 impl Num {
@@ -207,6 +237,23 @@ mod tests {
         let p = a * Num::py(0.1);
         assert_eq!(p.ty, Ty::F32);
         assert_eq!(p.value, f64::from(3.0f32 * 0.1f32));
+    }
+
+    #[test]
+    fn halves_round_as_numpy_rounds_them() {
+        assert_eq!(f16_round(1.0), 1.0);
+        assert_eq!(f16_round(0.1), 0.0999755859375);
+        assert_eq!(f16_round(65504.0), 65504.0);
+        assert_eq!(f16_round(65519.0), 65504.0);
+        assert_eq!(f16_round(65520.0), f64::INFINITY);
+        assert_eq!(f16_round(-1e-8), -0.0);
+        assert_eq!(f16_round(6e-8), 2f64.powi(-24));
+        // Ties go to even: 1 + 2^-11 lies halfway between 1 and 1 + 2^-10.
+        assert_eq!(f16_round(1.0 + 2f64.powi(-11)), 1.0);
+        assert_eq!(f16_round(1.0 + 3.0 * 2f64.powi(-11)), 1.0 + 2f64.powi(-9));
+        let h = Num::new(f16_round(0.7), Ty::F16) * Num::py(0.0015);
+        assert_eq!(h.ty, Ty::F16);
+        assert_eq!(h.value, f16_round(f64::from(f16_round(0.7) as f32 * f16_round(0.0015) as f32)));
     }
 
     #[test]

@@ -24,7 +24,7 @@
 //!
 //! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
 
-use super::num::{Num, Ty};
+use super::num::{f16_round, Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::num_field;
@@ -103,6 +103,8 @@ pub fn np_clip(x: f64, low: f64, high: f64) -> f64 {
 /// The torque in the precision Gymnasium computes with it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Torque {
+    /// From a float16 action: `np.float16` (held exactly in an `f32`).
+    F16(f32),
     /// From a float32 action: `np.float32`.
     F32(f32),
     /// From a float64 or integer action: `np.float64`.
@@ -113,7 +115,7 @@ impl Torque {
     /// The value, exactly.
     pub fn value(self) -> f64 {
         match self {
-            Torque::F32(u) => f64::from(u),
+            Torque::F16(u) | Torque::F32(u) => f64::from(u),
             Torque::F64(u) => u,
         }
     }
@@ -233,7 +235,8 @@ impl Pendulum {
     }
 
     /// `np.clip(u, -max_torque, max_torque)[0]` for an action of one value: a float32
-    /// action is clipped in float32 against the bounds rounded to float32.
+    /// action is clipped in float32 against the bounds rounded to float32 (a float16 one in
+    /// float16).
     #[inline(always)]
     pub fn clip(&self, u: f64, float32: bool) -> Torque {
         let bound = self.params.max_torque.value;
@@ -245,16 +248,39 @@ impl Pendulum {
         }
     }
 
+    /// [`Pendulum::clip`] of a torque, in its precision.
+    #[inline(always)]
+    pub fn clip_torque(&self, u: Torque) -> Torque {
+        match u {
+            Torque::F16(v) => {
+                let bound = self.params.max_torque.value;
+                Torque::F16(np_clip(f64::from(v), f16_round(-bound), f16_round(bound)) as f32)
+            }
+            Torque::F32(v) => self.clip(f64::from(v), true),
+            Torque::F64(v) => self.clip(v, false),
+        }
+    }
+
     /// The pure step for a torque already clipped by [`Pendulum::clip`].
     #[inline(always)]
     pub fn step_clipped(&self, state: &State, u: Torque) -> Transition<State> {
         let p = &self.params;
         let State { th, thdot, .. } = *state;
-        let (g, m, l, dt) = (p.g.value, p.m.value, p.l.value, p.dt.value);
-        let gravity_coef = 3.0 * g / (2.0 * l);
+        let (m, l, dt) = (p.m.value, p.l.value, p.dt.value);
+        // `3 * g / (2 * l)` in the precision of `g`'s type (a float32 `g` keeps it float32),
+        // promoted to float64 where it meets `np.sin(th)`.
+        let int = |v: f64| Num::new(v, Ty::PyInt);
+        let gravity_coef = ((int(3.0) * p.g) / (int(2.0) * p.l)).value;
         let torque_coef = 3.0 / (m * py_square(l));
         // `0.001 * (u**2)` and `3.0 / (m * l**2) * u` in the torque's precision.
         let (torque_cost, torque_term) = match u {
+            // NumPy's half arithmetic: each operation in float32, rounded to half.
+            Torque::F16(u) => {
+                let half = |x: f32| f16_round(f64::from(x)) as f32;
+                let square = half(py_square_f32(u));
+                let cost = half(f16_round(TORQUE_COST) as f32 * square);
+                (f64::from(cost), f64::from(half(f16_round(torque_coef) as f32 * u)))
+            }
             Torque::F32(u) => (f64::from(TORQUE_COST as f32 * py_square_f32(u)), f64::from(torque_coef as f32 * u)),
             Torque::F64(u) => (TORQUE_COST * py_square(u), torque_coef * u),
         };
@@ -271,8 +297,7 @@ impl Pendulum {
     /// as `last_u`, as Gymnasium does for the picture.
     #[inline(always)]
     pub fn step(&self, state: &State, u: Torque) -> Transition<State> {
-        let torque = self.clip(u.value(), matches!(u, Torque::F32(_)));
-        self.step_clipped(state, torque)
+        self.step_clipped(state, self.clip_torque(u))
     }
 }
 
@@ -317,6 +342,7 @@ impl Env for PendulumEnv {
 /// The torque of a value: `np.float32` stays float32, anything else is float64.
 fn torque_of(n: Num) -> Torque {
     match n.ty {
+        Ty::F16 => Torque::F16(f16_round(n.value) as f32),
         Ty::F32 => Torque::F32(n.value as f32),
         _ => Torque::F64(n.value),
     }
@@ -359,6 +385,7 @@ impl Described for PendulumEnv {
             name: "last_u",
             get: |s| match s.last_u {
                 None => Value::None,
+                Some(Torque::F16(u)) => Value::Typed(Num::new(f64::from(u), Ty::F16)),
                 Some(Torque::F32(u)) => Value::Typed(Num::new(f64::from(u), Ty::F32)),
                 Some(Torque::F64(u)) => Value::Typed(Num::new(u, Ty::F64)),
             },

@@ -10,6 +10,8 @@ from fastgym.envs._base import CoreEnv
 from fastgym.envs._shared import state_field
 from fastgym.error import ResetNeeded
 
+#: Gymnasium's defaults of ``max_speed`` and ``max_torque``, which the spaces are made from.
+MAX_SPEED, MAX_TORQUE = 8, 2.0
 #: Default half-widths of the starting angle's and velocity's uniform draws.
 DEFAULT_X = np.pi
 DEFAULT_Y = 1.0
@@ -113,8 +115,8 @@ class PendulumEnv(CoreEnv):
     def __init__(self, render_mode: str | None = None, g: float = 10.0):
         self._init_core(_core.PendulumCore(g=g), render_mode)
         self.isopen = True
-        high = np.array([1.0, 1.0, self.max_speed], dtype=np.float32)
-        self.action_space = spaces.Box(low=-self.max_torque, high=self.max_torque, shape=(1,), dtype=np.float32)
+        high = np.array([1.0, 1.0, MAX_SPEED], dtype=np.float32)
+        self.action_space = spaces.Box(low=-MAX_TORQUE, high=MAX_TORQUE, shape=(1,), dtype=np.float32)
         self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
         self._bind_step()
 
