@@ -13,8 +13,6 @@ mod frozen_lake;
 mod fused;
 mod infinite_variance;
 mod mc;
-mod mountain_car;
-mod pendulum;
 mod registry;
 mod render;
 mod rng;
@@ -35,8 +33,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dp::register(m)?;
     render::register(m)?;
     registry::register(m)?;
-    mountain_car::register(m)?;
-    pendulum::register(m)?;
     frozen_lake::register(m)?;
     cliff_walking::register(m)?;
     taxi::register(m)?;

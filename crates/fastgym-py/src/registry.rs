@@ -23,4 +23,6 @@ registry! {
     fastgym_core::envs::cartpole::CartPoleEnv => CartPoleCore "CartPoleCore", CartPoleBatch "CartPoleBatch";
     fastgym_core::envs::mountain_car::MountainCarEnv => MountainCarCore "MountainCarCore", MountainCarBatch "MountainCarBatch";
     fastgym_core::envs::acrobot::AcrobotEnv => AcrobotCore "AcrobotCore", AcrobotBatch "AcrobotBatch";
+    fastgym_core::envs::continuous_mountain_car::ContinuousMountainCarEnv => ContinuousMountainCarCore "ContinuousMountainCarCore", ContinuousMountainCarBatch "ContinuousMountainCarBatch";
+    fastgym_core::envs::pendulum::PendulumEnv => PendulumCore "PendulumCore", PendulumBatch "PendulumBatch";
 }

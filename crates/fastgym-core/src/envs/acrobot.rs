@@ -449,8 +449,10 @@ impl Described for AcrobotEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw;
-        Ok(value as u8)
+        match raw {
+            RawAction::Discrete { value, .. } => Ok(value as u8),
+            other => Err(Error::Action(format!("Acrobot's actions are Discrete(3), got {other:?}"))),
+        }
     }
 
     fn options(v: &Value) -> Result<Option<(f64, f64)>> {

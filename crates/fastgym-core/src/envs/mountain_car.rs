@@ -260,7 +260,9 @@ impl Described for MountainCarEnv {
     /// The action, or for a NumPy unsigned zero the code of its wrapped-round push.
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, unsigned_bytes } = raw;
+        let RawAction::Discrete { value, unsigned_bytes } = raw else {
+            return Err(Error::Action(format!("MountainCar's actions are Discrete(3), got {raw:?}")));
+        };
         Ok(match (value, unsigned_bytes) {
             (0, Some(1)) => UNSIGNED_ZERO[0],
             (0, Some(2)) => UNSIGNED_ZERO[1],
