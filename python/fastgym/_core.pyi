@@ -42,10 +42,13 @@ __all__ = [
     "PendulumCore",
     "render_pendulum",
     "FrozenLakeCore",
+    "FrozenLakeBatch",
     "frozen_lake_random_map",
     "frozen_lake_maps",
     "CliffWalkingCore",
+    "CliffWalkingBatch",
     "TaxiCore",
+    "TaxiBatch",
     "TdControl",
     "TdPrediction",
     "VecCore",
@@ -429,6 +432,10 @@ class _GenericCore(_Seeded):
         """The current observation, or None before the first reset."""
     def render(self) -> _Frame | None:
         """The `rgb_array` frame of the current state (None before the first reset)."""
+    def ansi(self) -> str:
+        """The `ansi` text of the current state."""
+    def transition_model(self) -> Any:
+        """The transition model, Gymnasium's `P`, as nested tuples."""
 
 @type_check_only
 class _GenericBatch:
@@ -453,6 +460,8 @@ class _GenericBatch:
         """Whether each sub-env ended on its last step."""
     def infos(self, final_: bool = False) -> dict[str, list[Any]]:
         """Each info field's values, one per sub-env, by name (`final_`: the final infos)."""
+    def sync_infos(self, sel: NDArray[np.bool_] | None = None, final_: bool = False) -> dict[str, Any]:
+        """The infos of the sub-envs where `sel` is true as `SyncVectorEnv` gathers them."""
     def rng_state(self, i: int) -> _RngState | None:
         """The generator state of sub-env `i`."""
     @property
@@ -473,6 +482,27 @@ class CartPoleCore(_GenericCore):
 
 @final
 class CartPoleBatch(_GenericBatch): ...
+
+@final
+class FrozenLakeCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> FrozenLakeBatch: ...
+
+@final
+class FrozenLakeBatch(_GenericBatch): ...
+
+@final
+class CliffWalkingCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CliffWalkingBatch: ...
+
+@final
+class CliffWalkingBatch(_GenericBatch): ...
+
+@final
+class TaxiCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> TaxiBatch: ...
+
+@final
+class TaxiBatch(_GenericBatch): ...
 
 def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
     """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
@@ -677,137 +707,6 @@ def frozen_lake_maps() -> list[tuple[str, list[str]]]:
 def frozen_lake_random_map(size: int, p: float, seed: bytes | None = None) -> list[str]:
     """Gymnasium's ``generate_random_map(size, p, seed)``: the same map for the same seed."""
 
-@final
-class FrozenLakeCore(_Seeded):
-    def __new__(
-        cls, desc: Sequence[str], is_slippery: bool, success_rate: float, reward_schedule: Sequence[Any]
-    ) -> FrozenLakeCore:
-        """A lake from its rows of `S`, `F`, `H` and `G`."""
-    def __getnewargs__(self) -> tuple[list[str], bool, Any, list[Any]]: ...
-    def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
-    def reset(self) -> int:
-        """Puts the agent on a start tile (drawn as Gymnasium draws it) and returns the state."""
-    def step(self, action: Any) -> tuple[int, Any, bool, bool, dict[str, float]]:
-        """`(obs, reward, terminated, truncated, {"prob": p})` after `action` (0 left, 1 down, 2 right, 3 up)."""
-    def rows(self) -> list[str]:
-        """The map's rows."""
-    def initial_state_distrib(self) -> list[float]:
-        """Gymnasium's `initial_state_distrib`."""
-    @property
-    def s(self) -> int | None:
-        """The agent's state, or None before the first reset."""
-    @s.setter
-    def s(self, state: int, /) -> None: ...
-    def transition_model(self) -> _TransitionModel:
-        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
-    def ansi(self) -> str:
-        """Gymnasium's `ansi` text."""
-    def rgb(self) -> _Frame:
-        """The `rgb_array` picture, `(height, width, 3)` uint8."""
-    @property
-    def last_action(self) -> int | None:
-        """The last action taken, or None since the last reset."""
-    @last_action.setter
-    def last_action(self, action: int | None, /) -> None: ...
-    @property
-    def is_slippery(self) -> bool: ...
-    @property
-    def nrow(self) -> int: ...
-    @property
-    def ncol(self) -> int: ...
-
-# --- cliff_walking.rs -----------------------------------------------------------------
-
-@final
-class CliffWalkingCore(_Seeded):
-    def __new__(cls, is_slippery: bool = False) -> CliffWalkingCore: ...
-    def __getnewargs__(self) -> tuple[bool]: ...
-    def __getstate__(self) -> tuple[int | None, int | None, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[int | None, int | None, _RngState | None], /) -> None: ...
-    def reset(self) -> int:
-        """Puts the agent on the start (drawing once, as Gymnasium does) and returns the state."""
-    def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, float]]:
-        """`(obs, reward, terminated, truncated, {"prob": p})` after `action` (0 up, 1 right, 2 down, 3 left)."""
-    @property
-    def s(self) -> int | None:
-        """The agent's state, or None before the first reset."""
-    @s.setter
-    def s(self, state: int, /) -> None: ...
-    def transition_model(self) -> _TransitionModel:
-        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
-    def ansi(self) -> str:
-        """Gymnasium's `ansi` text."""
-    def rgb(self) -> _Frame:
-        """The `rgb_array` picture, `(256, 768, 3)` uint8."""
-    @property
-    def last_action(self) -> int | None:
-        """The last action taken, or None since the last reset."""
-    @last_action.setter
-    def last_action(self, action: int | None, /) -> None: ...
-    @property
-    def is_slippery(self) -> bool: ...
-
-# --- taxi.rs --------------------------------------------------------------------------
-
-@final
-class TaxiCore(_Seeded):
-    def __new__(
-        cls,
-        is_rainy: bool = False,
-        fickle_passenger: bool = False,
-        rainy_probability: float = 0.8,
-        fickle_probability: float = 0.3,
-    ) -> TaxiCore: ...
-    def __getnewargs__(self) -> tuple[bool, bool, float, float]: ...
-    def __getstate__(
-        self,
-    ) -> tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None]: ...
-    def __setstate__(
-        self,
-        saved: tuple[tuple[bool, bool, float, float], tuple[int, bool, int | None] | None, int, _RngState | None],
-        /,
-    ) -> None: ...
-    def reset(self) -> tuple[int, _Info]:
-        """Starts an episode: `(obs, {"prob": 1.0, "action_mask": ...})`."""
-    def step(self, action: Any) -> tuple[int, int, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0 south, 1 north, 2 east, 3 west, 4 pickup, 5 dropoff)."""
-    def initial_state_distrib(self) -> NDArray[np.float64]:
-        """Gymnasium's `initial_state_distrib`, float64."""
-    @staticmethod
-    def action_mask(state: int) -> NDArray[np.int8]:
-        """Gymnasium's `action_mask(state)`: int8, 1 for each action that changes the state."""
-    @property
-    def s(self) -> int | None:
-        """The encoded state (Gymnasium's `s`), or None before the first reset."""
-    @s.setter
-    def s(self, state: int, /) -> None: ...
-    def transition_model(self) -> _TransitionModel:
-        """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
-    def ansi(self) -> str:
-        """The `ansi` text of the current state."""
-    def rgb(self) -> _Frame:
-        """The `rgb_array` frame of the current state, `(456, 536, 3)` uint8."""
-    @property
-    def lastaction(self) -> int | None: ...
-    @lastaction.setter
-    def lastaction(self, action: int | None, /) -> None: ...
-    @property
-    def fickle_step(self) -> bool: ...
-    @fickle_step.setter
-    def fickle_step(self, value: bool, /) -> None: ...
-    @property
-    def is_rainy(self) -> bool: ...
-    @property
-    def fickle_passenger(self) -> bool: ...
-    @property
-    def rainy_probability(self) -> float: ...
-    @property
-    def fickle_probability(self) -> float: ...
-    @property
-    def taxi_orientation(self) -> int:
-        """Gymnasium's `taxi_orientation`: 0 south, 1 north, 2 east, 3 west."""
-
 # --- td.rs ----------------------------------------------------------------------------
 
 @final
@@ -916,10 +815,6 @@ class VecCore:
         """Whether each sub-env's info came from a reset rather than a step."""
     def ended(self) -> NDArray[np.bool_]:
         """Whether each sub-env ended on its last step (and, NextStep, resets on the next)."""
-    def info_prob(self, final_: bool = False) -> NDArray[np.float64]:
-        """The `prob` of each sub-env's info (toy-text envs; `final_` for the final infos)."""
-    def info_action_mask(self, final_: bool = False) -> NDArray[np.int8]:
-        """Taxi's `action_mask` of each sub-env's info, `(n, 6)` int8."""
     def rng_state(self, i: int) -> _RngState | None:
         """The generator state of sub-env `i`, as `CoreEnv.rng_state` gives it."""
     def export(self, cores: Sequence[_EnvCore]) -> list[tuple[bool, int]]:

@@ -12,8 +12,9 @@ class FastgymError(Exception):
     """Base class of fastgym's own exceptions."""
 
 
-class InvalidAction(FastgymError, ValueError):
-    """An action outside the action space, or of the wrong type, dtype or shape."""
+class InvalidAction(FastgymError, ValueError, AssertionError):
+    """An action outside the action space, or of the wrong type, dtype or shape (also an
+    ``AssertionError``, which Gymnasium's envs raise for an action their space refuses)."""
 
 
 class ResetNeeded(FastgymError, gymnasium.error.ResetNeeded):

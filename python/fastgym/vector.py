@@ -53,7 +53,7 @@ _BOUNDED = {
     "AcrobotCore": (-0.1, 0.1),
 }
 #: The cores with a batch, and the cores whose infos are empty dicts.
-_BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}
+_BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "BlackjackCore"}
 _NO_INFO = frozenset(_BOUNDED) | {"PendulumCore", "BlackjackCore"}
 
 
@@ -75,11 +75,6 @@ def _core_batchable(env: gymnasium.Env) -> bool:
         return False
     if env.render_mode not in (None, "rgb_array", "ansi"):
         return False  # a window per sub-env: Gymnasium's SyncVectorEnv over fastgym's envs
-    if name == "FrozenLakeCore":
-        # Infos carry the success rate object as given: only floats batch exactly.
-        rate = (env.spec.kwargs if env.spec else {}).get("success_rate", 1.0 / 3.0)
-        if type(rate) is not float:
-            return False
     return True
 
 
@@ -258,8 +253,7 @@ class FastVectorEnv(VectorEnv):
         else:
             obs = self._core.reset(mask_list, bounds, start)
         self._reset_once = True
-        sel = np.ones(n, dtype=np.bool_) if mask is None else mask.copy()
-        infos = self._infos(sel, np.ones(n, dtype=np.bool_), final=False)
+        infos = self._infos(None if mask is None else mask.copy(), final=False)
         return obs, infos
 
     def _reset_options(self, options: dict) -> tuple[tuple[float, float] | None, tuple[int, int, bool] | None]:
@@ -299,38 +293,19 @@ class FastVectorEnv(VectorEnv):
         if not self._reset_once:
             raise gymnasium.error.ResetNeeded("Cannot call `env.step()` before calling `env.reset()`")
         obs, rewards, terminated, truncated = self._core.step(actions)
-        n = self.num_envs
-        if self._no_info():
-            infos: dict[str, Any] = {}
-        else:
-            infos = self._infos(np.ones(n, dtype=np.bool_), self._core.info_from_reset(), final=False)
+        infos = self._infos(None, final=False)
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             ended = terminated | truncated
             if ended.any():
                 infos = self._final_infos(infos, ended)
         return obs, rewards, terminated, truncated, infos
 
-    def _infos(self, sel: np.ndarray, from_reset: np.ndarray, final: bool) -> dict[str, Any]:
-        """The infos ``SyncVectorEnv._add_info`` gathers from the sub-envs in ``sel``."""
-        kind = self._kind
-        if self._no_info() or not sel.any():
+    def _infos(self, sel: np.ndarray | None, final: bool) -> dict[str, Any]:
+        """The infos ``SyncVectorEnv._add_info`` gathers from the sub-envs in ``sel`` (None:
+        all), built by the core from the env's info fields."""
+        if self._no_info():
             return {}
-        prob = self._core.info_prob(final)
-        if kind in ("FrozenLakeCore", "CliffWalkingCore"):
-            present = sel
-            first = int(np.argmax(present))
-            # The first sub-env's value sets the array's type: a reset's prob is the int 1.
-            dtype = np.int64 if from_reset[first] else np.float64
-            # Sub-envs without an info give zeros (fresh arrays either way).
-            values = np.where(present, prob, 0).astype(dtype, copy=False)
-            return {"prob": values, "_prob": present.copy()}
-        # Taxi
-        present = sel
-        masks = self._core.info_action_mask(final)
-        if not present.all():
-            prob = np.where(present, prob, 0.0)
-            masks = np.where(present[:, None], masks, np.int8(0))
-        return {"prob": prob, "_prob": present.copy(), "action_mask": masks, "_action_mask": present.copy()}
+        return self._core.sync_infos(sel, final)
 
     def _no_info(self) -> bool:
         """Whether the env's infos are empty dicts."""
@@ -346,7 +321,7 @@ class FastVectorEnv(VectorEnv):
                 final_obs[i] = tuple(int(column[i]) for column in final)
             else:
                 final_obs[i] = final[i].copy() if final.ndim > 1 else int(final[i])
-        final_info = self._infos(ended, np.zeros(self.num_envs, dtype=np.bool_), final=True)
+        final_info = self._infos(ended, final=True)
         out = {
             "final_obs": final_obs,
             "_final_obs": ended.copy(),

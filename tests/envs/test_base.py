@@ -73,18 +73,6 @@ def test_blackjack_hands_refuse_edits_and_point_to_the_state_option():
     assert writable == player + [1]
 
 
-def test_a_toy_text_pickle_from_before_the_read_only_start_distribution_loads():
-    env = fastgym.make("FrozenLake-v1").unwrapped
-    state = env.__getstate__()
-    state["initial_state_distrib"] = state.pop("_isd")  # as pickles made before held it
-    old = type(env).__new__(type(env))
-    old.__setstate__(state)
-    assert np.array_equal(old.initial_state_distrib, env.initial_state_distrib)
-    from fastgym import dp
-
-    assert dp.optimal(old).start_value == dp.optimal(env).start_value is not None
-
-
 @pytest.mark.parametrize(
     "env_id, name",
     [

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import fastgym
+from fastgym import _core
 from fastgym.envs.toy_text import CliffWalkingEnv
 
 IDS = ["CliffWalking-v1", "CliffWalkingSlippery-v1"]
@@ -102,3 +103,17 @@ def test_the_agent_is_drawn_where_it_is(frames):
 def test_save_side_by_side(frames, tmp_path):
     theirs, ours, _ = frames[0]
     h.save_side_by_side(theirs, ours, tmp_path / "cliff_walking_compare.png", axis=0)
+
+
+def test_an_old_pickle_fails_naming_the_version_it_came_from():
+    # fastgym 0.1.0's CliffWalkingCore pickled as CliffWalkingCore(is_slippery) and (s, lastaction, rng).
+    revived = _core.CliffWalkingCore(False)
+    with pytest.raises(
+        ValueError, match=r"CliffWalking was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        revived.__setstate__((36, None, None))
+    env = CliffWalkingEnv(is_slippery=True)
+    env.reset(seed=1)
+    env.step(1)
+    saved = env._core.__getstate__()
+    assert saved["params"] == {"is_slippery": True} and saved["state"] == {"s": env.s, "lastaction": 1}

@@ -134,6 +134,23 @@ def test_pickles_and_copies_keep_the_map_and_the_rules(clone):
     assert twin.unwrapped.P == env.unwrapped.P
 
 
+def test_an_old_pickle_fails_naming_the_version_it_came_from():
+    # fastgym 0.1.0's FrozenLakeCore pickled as FrozenLakeCore(rows, ...) and (s, lastaction, rng).
+    revived = _core.FrozenLakeCore(MAPS["4x4"], True, 1 / 3, (1, 0, 0))
+    with pytest.raises(
+        ValueError, match=r"FrozenLake was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        revived.__setstate__((3, 1, None))
+    saved = FrozenLakeEnv(desc=["SFH", "FFG"], success_rate=1, reward_schedule=(2.5, -1, 0))._core.__getstate__()
+    assert saved["version"] == 1 and saved["env"] == "FrozenLake"
+    assert saved["params"] == {
+        "desc": ("SFH", "FFG"),
+        "is_slippery": True,
+        "success_rate": 1,
+        "reward_schedule": (2.5, -1, 0),
+    }
+
+
 def test_setting_the_state_works_as_in_gymnasium():
     ours, theirs = FrozenLakeEnv(), gym.make("FrozenLake-v1").unwrapped
     ours.reset(seed=3)
@@ -250,3 +267,26 @@ def test_maps_are_gymnasiums():
     from gymnasium.envs.toy_text.frozen_lake import MAPS as GYM_MAPS
 
     assert MAPS == GYM_MAPS
+
+
+# -- what the three toy-text grid worlds share with Gymnasium's ------------------------------
+
+
+@pytest.mark.parametrize("env_id", ["FrozenLake-v1", "CliffWalkingSlippery-v1", "Taxi-v4"])
+def test_s_has_gymnasiums_type_and_a_bad_state_is_gymnasiums_key_error(env_id):
+    ours, theirs = h.unwrapped_pair(env_id)
+    h.assert_same_reset(ours.reset(seed=5), theirs.reset(seed=5))
+    assert type(ours.s) is type(theirs.s) and ours.s == theirs.s  # a NumPy int after a reset
+    for a in (1, 2, 0):
+        h.assert_same_step(ours.step(a), theirs.step(a))
+        assert type(ours.s) is type(theirs.s) and ours.s == theirs.s
+    ours.s = theirs.s = 3.0  # Gymnasium's P finds P[3.0] as P[3]
+    h.assert_same_step(ours.step(0), theirs.step(0))
+    before = ours.s
+    for bad in ("3", 2.7, None, 10**6):
+        theirs.s = bad
+        with pytest.raises(KeyError):
+            theirs.step(0)
+        with pytest.raises(KeyError, match="is not a"):
+            ours.s = bad
+    assert ours.s == before  # a refused state leaves the state as it was

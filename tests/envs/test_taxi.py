@@ -8,7 +8,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import fastgym
-from fastgym import dp
+from fastgym import _core, dp
 from fastgym.envs.toy_text.taxi import TaxiEnv
 from fastgym.error import BadKeyword, ResetNeeded, UnknownEnv
 
@@ -165,6 +165,24 @@ def test_pickles_and_copies_keep_the_rules_and_the_fickle_step(clone):
     h.assert_clone_continues(env, clone, 300, masked_policy(np.random.default_rng(0), masked=False))
 
 
+def test_an_old_pickle_fails_naming_the_version_it_came_from():
+    # fastgym 0.1.0's TaxiCore pickled as TaxiCore(*keywords) and (keywords, state, heading, rng).
+    revived = _core.TaxiCore(False, False, 0.8, 0.3)
+    with pytest.raises(ValueError, match=r"Taxi was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"):
+        revived.__setstate__(((False, False, 0.8, 0.3), (328, False, None), 0, None))
+    env = TaxiEnv(is_rainy=True, rainy_probability=0.6)
+    env.reset(seed=4)
+    env.step(2)
+    saved = env._core.__getstate__()
+    assert saved["params"] == {
+        "is_rainy": True,
+        "fickle_passenger": False,
+        "rainy_probability": 0.6,
+        "fickle_probability": 0.3,
+    }
+    assert saved["state"] == {"s": env.s, "fickle_step": False, "lastaction": 2, "taxi_orientation": 0}
+
+
 def test_setting_the_state_before_reset():
     env = TaxiEnv(render_mode="ansi")
     with pytest.raises(ResetNeeded, match="cannot set the state before reset"):
@@ -273,3 +291,23 @@ def test_rgb_array_turns_the_taxi_when_drawn_as_gymnasium_does():
             ours.render()
             theirs.render()
         assert ours.unwrapped.taxi_orientation == theirs.unwrapped.taxi_orientation
+
+
+def test_get_surf_loc_is_gymnasiums():
+    ours, theirs = h.unwrapped_pair("Taxi-v4")
+    for loc in [(0, 0), (4, 3), (2, 1), (1, 4)]:
+        assert ours.get_surf_loc(loc) == theirs.get_surf_loc(loc)
+
+
+@pytest.mark.parametrize("env_id", ["FrozenLake-v1", "CliffWalking-v1", "Taxi-v4"])
+def test_an_invalid_action_is_also_an_assertion_error(env_id):
+    """Code written for Gymnasium's envs, which assert that the action space contains the
+    action, catches fastgym's refusal with ``except AssertionError``."""
+    env = fastgym.make(env_id)
+    env.reset(seed=0)
+    with pytest.raises(AssertionError, match="invalid action"):
+        env.step(99)
+    vec = fastgym.make_vec(env_id, 2)
+    vec.reset(seed=0)
+    with pytest.raises(AssertionError, match="invalid action"):
+        vec.step(np.array([0, 99]))

@@ -3,12 +3,13 @@
 //! CliffWalking-v1, on one core.
 //! `cargo run --release -p fastgym-core --example td_speed [episodes] [repeats]`
 
-use fastgym_core::envs::cliff_walking::CliffWalking;
-use fastgym_core::envs::frozen_lake::{Config, FrozenLake, Map};
-use fastgym_core::envs::taxi::{Params, Taxi};
-use fastgym_core::envs::DiscreteEnv;
+use fastgym_core::envs::cliff_walking::{CliffWalking, CliffWalkingEnv};
+use fastgym_core::envs::frozen_lake::{Config, FrozenLake, FrozenLakeEnv, Map};
+use fastgym_core::envs::taxi::{Params, Taxi, TaxiEnv};
+use fastgym_core::envs::{DiscreteEnv, Task};
 use fastgym_core::rng::{Generator, SeedSequence};
 use fastgym_core::tabular::td::{Method, Settings, TdControl};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The median episodes/s and steps/s over `repeats` runs of `episodes` from fresh tables.
@@ -45,9 +46,11 @@ fn main() {
     let episodes: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(200_000);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5).max(1);
     let lake = FrozenLake::new(Map::named("4x4").expect("a predefined map"), Config::default()).expect("valid config");
-    let taxi = Taxi::new(Params::default()).expect("valid params");
+    let lake = Task::<FrozenLakeEnv>::new(Arc::new(lake));
+    let taxi = Task::<TaxiEnv>::new(Arc::new(Taxi::new(Params::default()).expect("valid params")));
+    let cliff = Task::<CliffWalkingEnv>::new(Arc::new(CliffWalking::new(false)));
     println!("Q-learning, {episodes} episodes, median of {repeats} runs");
     report("FrozenLake-v1", measure(&lake, Some(100), episodes, repeats));
     report("Taxi-v4", measure(&taxi, Some(200), episodes, repeats));
-    report("CliffWalking-v1", measure(&CliffWalking::new(false), None, episodes, repeats));
+    report("CliffWalking-v1", measure(&cliff, None, episodes, repeats));
 }

@@ -199,6 +199,7 @@ where
         } else {
             let mut s = E::State::default();
             read_fields(E::NAME, "state field", E::STATE, state.cast::<PyDict>()?, &mut s)?;
+            E::check_state(&params, &s).map_err(core_error)?;
             Some(s)
         };
         let rng: Option<RngState> = part("rng")?.extract()?;
@@ -212,8 +213,16 @@ where
         value::to_py(py, &E::param(&self.params, name).map_err(core_error)?)
     }
 
+    /// Sets parameter `name`, refused if the current state is not a state under the new
+    /// parameters.
     pub fn set_param(&mut self, name: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        E::set_param(&mut self.params, name, &value::from_py(v)?).map_err(core_error)
+        let mut p = self.params.clone();
+        E::set_param(&mut p, name, &value::from_py(v)?).map_err(core_error)?;
+        if let Some(s) = &self.state {
+            E::check_state(&p, s).map_err(core_error)?;
+        }
+        self.params = p;
+        Ok(())
     }
 
     /// Every parameter, by name.
@@ -243,6 +252,7 @@ where
         };
         let mut next = *s;
         (f.set)(&mut next, &v).map_err(core_error)?;
+        E::check_state(&self.params, &next).map_err(core_error)?;
         *s = next;
         Ok(())
     }
@@ -281,7 +291,8 @@ where
         }
         self.state = Some(s);
         let obs = obs_object::<E>(py, &self.params, &s)?;
-        (obs, out.reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
+        let reward = value::to_py(py, &E::reward_value(&self.params, &info, out.reward))?;
+        (obs, reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
     }
 
     /// The current observation, or None before the first reset.
@@ -290,11 +301,28 @@ where
     }
 
     /// The `rgb_array` frame of the current state (None before the first reset).
-    pub fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
-        let Some(s) = self.state else { return Ok(None) };
-        let p = self.params.clone();
+    pub fn render<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        let Some(s) = self.state.as_mut() else { return Ok(None) };
+        E::rendered(&self.params, s);
+        let (p, s) = (self.params.clone(), *s);
         let canvas = py.detach(|| E::render(&p, &s));
         frame_array(py, canvas).map(Some)
+    }
+
+    /// The `ansi` text of the current state.
+    pub fn ansi(&self) -> PyResult<String> {
+        let Some(s) = &self.state else {
+            return Err(ResetNeeded::new_err("cannot render before reset()"));
+        };
+        E::ansi(&self.params, s).ok_or_else(|| PyValueError::new_err(format!("{} has no ansi rendering", E::NAME)))
+    }
+
+    /// The transition model (Gymnasium's `P`) as nested tuples: `P[s][a]` is a tuple of
+    /// `(prob, next_state, reward, terminated)`.
+    pub fn transition_model<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let model = E::model(&self.params)
+            .ok_or_else(|| PyValueError::new_err(format!("{} has no transition model", E::NAME)))?;
+        value::to_py(py, &model)
     }
 }
 
@@ -539,6 +567,74 @@ where
         PyArray1::from_iter(py, self.batch.slots.iter().map(|s| s.ended))
     }
 
+    /// The infos of the sub-envs where `sel` is true, as Gymnasium's `SyncVectorEnv` gathers
+    /// them (`final_`: the final infos): for each info field an array whose type is that of
+    /// the first such sub-env's value (an int, a float, a bool, an int8 array; an object
+    /// array for others), zero where `sel` is false and each value cast to it as NumPy
+    /// casts it, and the mask `_<name>`.
+    pub fn sync_infos<'py>(&self, py: Python<'py>, final_: bool, sel: &[bool]) -> PyResult<Bound<'py, PyDict>> {
+        let b = &self.batch;
+        let infos = if final_ { &b.final_infos } else { &b.infos };
+        let n = infos.len();
+        if sel.len() != n {
+            return Err(PyValueError::new_err(format!("a mask of {} for {n} sub-envs", sel.len())));
+        }
+        let d = PyDict::new(py);
+        let Some(first) = sel.iter().position(|&x| x) else { return Ok(d) };
+        let on: Vec<usize> = (0..n).filter(|&k| sel[k]).collect();
+        for f in E::INFO {
+            let array = match (f.get)(&infos[first]) {
+                Value::Int(_) => {
+                    let mut out = vec![0i64; n];
+                    for &k in &on {
+                        out[k] = match (f.get)(&infos[k]) {
+                            Value::Int(v) => v,
+                            Value::Float(v) => v as i64,
+                            Value::Bool(v) => i64::from(v),
+                            _ => 0,
+                        };
+                    }
+                    PyArray1::from_vec(py, out).into_any()
+                }
+                Value::Float(_) => {
+                    let mut out = vec![0f64; n];
+                    for &k in &on {
+                        out[k] = (f.get)(&infos[k]).to_f64(f.name).unwrap_or(0.0);
+                    }
+                    PyArray1::from_vec(py, out).into_any()
+                }
+                Value::Bool(_) => {
+                    let mut out = vec![false; n];
+                    for &k in &on {
+                        out[k] = (f.get)(&infos[k]).to_bool(f.name).unwrap_or(true);
+                    }
+                    PyArray1::from_vec(py, out).into_any()
+                }
+                Value::Int8s { len, .. } => {
+                    let len = usize::from(len);
+                    let mut out = vec![0i8; n * len];
+                    for &k in &on {
+                        if let Value::Int8s { len: l, items } = (f.get)(&infos[k]) {
+                            let l = usize::from(l).min(len);
+                            out[k * len..k * len + l].copy_from_slice(&items[..l]);
+                        }
+                    }
+                    PyArray1::from_vec(py, out).reshape([n, len])?.into_any()
+                }
+                _ => {
+                    let out = py.import("numpy")?.call_method1("full", (n, py.None(), "object"))?;
+                    for &k in &on {
+                        out.set_item(k, value::to_py(py, &(f.get)(&infos[k]))?)?;
+                    }
+                    out
+                }
+            };
+            d.set_item(f.name, array)?;
+            d.set_item(format!("_{}", f.name), PyArray1::from_slice(py, sel))?;
+        }
+        Ok(d)
+    }
+
     /// Each info field's values, one per sub-env (`final_`: of the final infos), by name.
     pub fn infos<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyDict>> {
         let b = &self.batch;
@@ -560,12 +656,16 @@ where
 
     /// The `rgb_array` frame of every sub-env, with its own parameters (None before its
     /// first reset).
-    pub fn frames<'py>(&self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyArray3<u8>>>>> {
-        let b = &self.batch;
+    pub fn frames<'py>(&mut self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyArray3<u8>>>>> {
+        let b = &mut self.batch;
         (0..b.len())
             .map(|i| {
-                let Some(s) = b.state(i).copied() else { return Ok(None) };
+                if b.state(i).is_none() {
+                    return Ok(None);
+                }
                 let p = b.params(i).clone();
+                E::rendered(&p, &mut b.states[i]);
+                let s = b.states[i];
                 let canvas = py.detach(|| E::render(&p, &s));
                 frame_array(py, canvas).map(Some)
             })
@@ -719,10 +819,20 @@ macro_rules! register_env {
 
             /// The `rgb_array` frame of the current state (None before the first reset).
             fn render<'py>(
-                &self,
+                &mut self,
                 py: pyo3::Python<'py>,
             ) -> pyo3::PyResult<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>> {
                 self.0.render(py)
+            }
+
+            /// The `ansi` text of the current state.
+            fn ansi(&self) -> pyo3::PyResult<String> {
+                self.0.ansi()
+            }
+
+            /// The transition model, Gymnasium's `P`, as nested tuples.
+            fn transition_model<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                self.0.transition_model(py)
             }
 
             /// A batch of `n` copies of this env's parameters (see the batch class).
@@ -820,6 +930,21 @@ macro_rules! register_env {
                 self.0.infos(py, final_)
             }
 
+            /// The infos of the sub-envs where `sel` is true as `SyncVectorEnv` gathers
+            /// them: each field's array and its mask `_<name>` (`final_`: the final infos).
+            #[pyo3(signature = (sel=None, final_=false))]
+            fn sync_infos<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+                sel: Option<numpy::PyReadonlyArray1<'py, bool>>,
+                final_: bool,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                match sel {
+                    Some(sel) => self.0.sync_infos(py, final_, &sel.as_array().to_vec()),
+                    None => self.0.sync_infos(py, final_, &vec![true; self.0.batch.len()]),
+                }
+            }
+
             /// The generator state of sub-env `i`.
             fn rng_state(&self, i: usize) -> pyo3::PyResult<Option<$crate::rng::RngState>> {
                 self.0.rng_state(i)
@@ -833,7 +958,7 @@ macro_rules! register_env {
 
             /// The `rgb_array` frame of every sub-env (None before its first reset).
             fn frames<'py>(
-                &self,
+                &mut self,
                 py: pyo3::Python<'py>,
             ) -> pyo3::PyResult<Vec<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>>> {
                 self.0.frames(py)

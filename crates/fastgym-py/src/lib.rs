@@ -6,7 +6,6 @@ use pyo3::prelude::*;
 mod acrobot;
 mod action;
 mod blackjack;
-mod cliff_walking;
 mod dp;
 mod env;
 mod errors;
@@ -20,7 +19,6 @@ mod registry;
 mod render;
 mod rng;
 mod slot;
-mod taxi;
 mod td;
 mod value;
 mod vector;
@@ -40,8 +38,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     acrobot::register(m)?;
     pendulum::register(m)?;
     frozen_lake::register(m)?;
-    cliff_walking::register(m)?;
-    taxi::register(m)?;
     td::register(m)?;
     vector::register(m)?;
     Ok(())

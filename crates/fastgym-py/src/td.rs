@@ -3,18 +3,16 @@
 //! `fastgym_core::tabular::td` is instantiated once.
 
 use crate::blackjack::PyBlackjack;
-use crate::cliff_walking::PyCliffWalking;
-use crate::frozen_lake::PyFrozenLake;
 use crate::infinite_variance::PyInfiniteVariance;
+use crate::registry::{CliffWalkingCore, FrozenLakeCore, TaxiCore};
 use crate::rng::{from_state, to_state, RngState};
 use crate::slot::RngSlot;
-use crate::taxi::PyTaxi;
 use fastgym_core::envs::blackjack::{self, Blackjack};
-use fastgym_core::envs::cliff_walking::CliffWalking;
-use fastgym_core::envs::frozen_lake::FrozenLake;
+use fastgym_core::envs::cliff_walking::CliffWalkingEnv;
+use fastgym_core::envs::frozen_lake::{FrozenLakeEnv, GridState};
 use fastgym_core::envs::infinite_variance::InfiniteVariance;
-use fastgym_core::envs::taxi::{self, Taxi};
-use fastgym_core::envs::{DiscreteEnv, Outcome};
+use fastgym_core::envs::taxi::{self, TaxiEnv};
+use fastgym_core::envs::{DiscreteEnv, Outcome, Task};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::td::{Curves, Method, Policy, Row, Settings, TdControl, TdError, TdPrediction};
 use numpy::ndarray::{Array1, Array2};
@@ -26,11 +24,11 @@ use pyo3::prelude::*;
 const STEPS_PER_SIGNAL_CHECK: u64 = 1 << 22;
 
 /// The env cores TD runs on natively.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 enum AnyEnv {
-    FrozenLake(FrozenLake),
-    CliffWalking(CliffWalking),
-    Taxi(Taxi),
+    FrozenLake(Task<FrozenLakeEnv>),
+    CliffWalking(Task<CliffWalkingEnv>),
+    Taxi(Task<TaxiEnv>),
     Blackjack(Blackjack),
     InfiniteVariance(InfiniteVariance),
 }
@@ -39,7 +37,7 @@ enum AnyEnv {
 #[derive(Clone, Copy, Debug)]
 enum AnyState {
     /// FrozenLake's and CliffWalking's tile.
-    Cell(u32),
+    Cell(GridState),
     Taxi(taxi::State),
     Blackjack(blackjack::State),
     InfiniteVariance(usize),
@@ -119,17 +117,17 @@ fn seeded(py: Python<'_>, slot: &mut RngSlot) -> PyResult<Generator> {
 
 /// The env and the current generator of a fastgym env core.
 fn env_core(py: Python<'_>, core: &Bound<'_, PyAny>) -> PyResult<(AnyEnv, Generator)> {
-    if let Ok(c) = core.cast::<PyFrozenLake>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::FrozenLake(c.env.clone()), seeded(py, &mut c.slot)?));
+    if let Ok(c) = core.cast::<FrozenLakeCore>() {
+        let c = &mut c.try_borrow_mut()?.0;
+        return Ok((AnyEnv::FrozenLake(Task::new(c.params.clone())), seeded(py, &mut c.slot)?));
     }
-    if let Ok(c) = core.cast::<PyCliffWalking>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::CliffWalking(c.env.clone()), seeded(py, &mut c.slot)?));
+    if let Ok(c) = core.cast::<CliffWalkingCore>() {
+        let c = &mut c.try_borrow_mut()?.0;
+        return Ok((AnyEnv::CliffWalking(Task::new(c.params.clone())), seeded(py, &mut c.slot)?));
     }
-    if let Ok(c) = core.cast::<PyTaxi>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::Taxi(c.env.clone()), seeded(py, &mut c.slot)?));
+    if let Ok(c) = core.cast::<TaxiCore>() {
+        let c = &mut c.try_borrow_mut()?.0;
+        return Ok((AnyEnv::Taxi(Task::new(c.params.clone())), seeded(py, &mut c.slot)?));
     }
     if let Ok(c) = core.cast::<PyBlackjack>() {
         let mut c = c.try_borrow_mut()?;

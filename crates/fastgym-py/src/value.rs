@@ -43,7 +43,8 @@ pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
     )))
 }
 
-/// A value as a Python object (lists as tuples, so that a state read stays read-only).
+/// A value as a Python object (lists as tuples, so that a state read stays read-only; an
+/// int8 array as a NumPy array).
 pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
         Value::None => py.None().into_bound(py),
@@ -51,6 +52,7 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
         Value::Int(i) => i.into_pyobject(py)?.into_any(),
         Value::Float(f) => f.into_pyobject(py)?.into_any(),
         Value::Str(s) => s.into_pyobject(py)?.into_any(),
+        Value::Int8s { len, items } => numpy::PyArray1::from_slice(py, &items[..usize::from(*len)]).into_any(),
         Value::List(items) => {
             let items: Vec<Bound<'py, PyAny>> = items.iter().map(|v| to_py(py, v)).collect::<PyResult<_>>()?;
             PyTuple::new(py, items)?.into_any()

@@ -8,24 +8,20 @@
 //!
 //! A sub-env can be moved into a single env core (`CartPoleCore`, ...) and back
 //! (`export`/`import_`), state, generator, parameters and the little the single env keeps
-//! besides (the last action of the toy-text envs, ...): `fastgym.vector` uses it to run any
+//! besides (MountainCar's step flag, Blackjack's end of game): `fastgym.vector` uses it to run any
 //! attribute access or method on a real single env in the sub-env's state.
 
 use crate::acrobot::PyAcrobot;
 use crate::action::{self, BoxDtype};
 use crate::blackjack::PyBlackjack;
-use crate::cliff_walking::PyCliffWalking;
 use crate::env::{autoreset_mode, obs_out, run, run_out, seed_rows, ObsLayout, StepArrays};
 use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
-use crate::frozen_lake::PyFrozenLake;
 use crate::mountain_car::{self as mc, PyContinuousMountainCar, PyMountainCar};
 use crate::pendulum::{torque_from, torque_tuple, PyPendulum};
 use crate::rng::{from_state, to_state, RngState};
-use crate::taxi::PyTaxi;
 use fastgym_core::envs::continuous_mountain_car::{self as cmc, Num};
 use fastgym_core::envs::pendulum::{self, UniformError};
-use fastgym_core::envs::{acrobot, blackjack, cliff_walking, frozen_lake, mountain_car, taxi, Env};
-use fastgym_core::render::taxi::Heading;
+use fastgym_core::envs::{acrobot, blackjack, mountain_car, Env};
 use fastgym_core::rng::Generator;
 use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArray};
@@ -53,20 +49,10 @@ fn noop() {}
 /// What a single env core holds besides its state, which the batch does not keep but
 /// derives from its last step or reset (see [`Single::extra`]); only the fields the env
 /// has are used.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Extra {
-    /// FrozenLake, CliffWalking: `lastaction`.
-    last_action: Option<u8>,
     /// MountainCar: the state came from a step. Blackjack: the game is over (`done`).
     flag: bool,
-    /// Taxi: the taxi's heading in the picture (changed only by drawing one).
-    heading: usize,
-}
-
-impl Default for Extra {
-    fn default() -> Self {
-        Extra { last_action: None, flag: false, heading: Heading::default().index() }
-    }
 }
 
 /// An env whose sub-envs move to and from its single env core through the core's pickled
@@ -140,12 +126,6 @@ fn from_step<E: Env>(b: &Batch<E>, j: usize) -> bool {
     b.slots[j].started && !b.info_from_reset[j]
 }
 
-/// The last action of a toy-text env: the batch's last action if its last operation was
-/// a step, None after a reset.
-fn stepped_action<E: Env>(b: &Batch<E>, j: usize, last_action: Option<u8>) -> Option<u8> {
-    last_action.filter(|_| from_step(b, j))
-}
-
 /// MountainCar: `(goal_velocity, (position, velocity), from_step, rng)`.
 impl Single for mountain_car::MountainCar {
     const RNG: usize = 3;
@@ -160,11 +140,11 @@ impl Single for mountain_car::MountainCar {
         let s: Option<(f64, f64)> = item(saved, 1)?.extract()?;
         let from_step: bool = item(saved, 2)?.extract()?;
         let state = s.map(|(position, velocity)| mountain_car::State { position, velocity });
-        Ok((state, Extra { flag: from_step, ..Extra::default() }))
+        Ok((state, Extra { flag: from_step }))
     }
 
     fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
-        Extra { flag: from_step(b, j), ..Extra::default() }
+        Extra { flag: from_step(b, j) }
     }
 }
 
@@ -222,52 +202,6 @@ impl Single for pendulum::Pendulum {
     }
 }
 
-/// FrozenLake and CliffWalking: `(s, lastaction, rng)`.
-macro_rules! toy_text_single {
-    ($env:ty, $core:ty) => {
-        impl Single for $env {
-            const RNG: usize = 2;
-            params_in!($core, env);
-
-            fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&u32>, e: &Extra) -> PyResult<()> {
-                set_item(py, saved, 0, s.copied())?;
-                set_item(py, saved, 1, e.last_action)
-            }
-
-            fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<u32>, Extra)> {
-                let s: Option<u32> = item(saved, 0)?.extract()?;
-                let last_action: Option<u8> = item(saved, 1)?.extract()?;
-                Ok((s, Extra { last_action, ..Extra::default() }))
-            }
-
-            fn extra(b: &Rows<Self>, j: usize, last_action: Option<u8>) -> Extra {
-                Extra { last_action: stepped_action(b, j, last_action), ..Extra::default() }
-            }
-        }
-    };
-}
-
-toy_text_single!(frozen_lake::FrozenLake, PyFrozenLake);
-toy_text_single!(cliff_walking::CliffWalking, PyCliffWalking);
-
-/// Taxi: `(args, (s, fickle_step, lastaction), heading, rng)`.
-impl Single for taxi::Taxi {
-    const RNG: usize = 3;
-    params_in!(PyTaxi, env);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, e: &Extra) -> PyResult<()> {
-        set_item(py, saved, 1, s.map(|s| (s.s, s.fickle_step, s.lastaction)))?;
-        set_item(py, saved, 2, e.heading)
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<(u16, bool, Option<u8>)> = item(saved, 1)?.extract()?;
-        let heading: usize = item(saved, 2)?.extract()?;
-        let state = s.map(|(s, fickle_step, lastaction)| taxi::State { s, fickle_step, lastaction });
-        Ok((state, Extra { heading, ..Extra::default() }))
-    }
-}
-
 /// Blackjack: `(natural, sab, (player cards, dealer cards, suit, face), done, rng)`.
 impl Single for blackjack::Blackjack {
     const RNG: usize = 4;
@@ -287,12 +221,12 @@ impl Single for blackjack::Blackjack {
             suit,
             face,
         });
-        Ok((state, Extra { flag: done, ..Extra::default() }))
+        Ok((state, Extra { flag: done }))
     }
 
     fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
         let done = from_step(b, j) && b.terminated[j];
-        Extra { flag: done, ..Extra::default() }
+        Extra { flag: done }
     }
 
     fn refuses_step(extra: &Extra) -> Option<&'static str> {
@@ -342,9 +276,6 @@ enum Inner {
     ContinuousMountainCar(Rows<cmc::ContinuousMountainCar>),
     Acrobot(Rows<acrobot::Acrobot>),
     Pendulum(Rows<pendulum::Pendulum>),
-    FrozenLake(Rows<frozen_lake::FrozenLake>),
-    CliffWalking(Rows<cliff_walking::CliffWalking>),
-    Taxi(Rows<taxi::Taxi>),
     Blackjack(Rows<blackjack::Blackjack>),
 }
 
@@ -356,9 +287,6 @@ macro_rules! each {
             Inner::ContinuousMountainCar($g) => $body,
             Inner::Acrobot($g) => $body,
             Inner::Pendulum($g) => $body,
-            Inner::FrozenLake($g) => $body,
-            Inner::CliffWalking($g) => $body,
-            Inner::Taxi($g) => $body,
             Inner::Blackjack($g) => $body,
         }
     };
@@ -370,9 +298,6 @@ macro_rules! each_discrete {
         match $inner {
             Inner::MountainCar($g) => $body,
             Inner::Acrobot($g) => $body,
-            Inner::FrozenLake($g) => $body,
-            Inner::CliffWalking($g) => $body,
-            Inner::Taxi($g) => $body,
             Inner::Blackjack($g) => $body,
             Inner::ContinuousMountainCar(_) | Inner::Pendulum(_) => $other,
         }
@@ -388,7 +313,7 @@ pub struct PyVecCore {
     n_actions: usize,
     obs_len: usize,
     layout: ObsLayout,
-    /// The discrete actions of the last step (what the toy-text envs keep as `lastaction`).
+    /// The discrete actions of the last step.
     last_actions: Vec<u8>,
     /// Extras a single env core gave back on `import_` that differ from what the batch
     /// derives; dropped for a sub-env when it is next stepped or reset.
@@ -603,7 +528,7 @@ impl PyVecCore {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
         let limit = max_episode_steps;
-        use ObsLayout::{Columns, Flat, Rows};
+        use ObsLayout::{Columns, Rows};
         let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyMountainCar>() {
             (Inner::MountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
         } else if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
@@ -612,12 +537,6 @@ impl PyVecCore {
             (Inner::Acrobot(Batch::new(c.try_borrow()?.game, n, mode, limit)), 3, acrobot::OBS_DIM, Rows)
         } else if let Ok(c) = template.cast::<PyPendulum>() {
             (Inner::Pendulum(Batch::new(c.try_borrow()?.game, n, mode, limit)), 0, pendulum::OBS_DIM, Rows)
-        } else if let Ok(c) = template.cast::<PyFrozenLake>() {
-            (Inner::FrozenLake(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
-        } else if let Ok(c) = template.cast::<PyCliffWalking>() {
-            (Inner::CliffWalking(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
-        } else if let Ok(c) = template.cast::<PyTaxi>() {
-            (Inner::Taxi(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), taxi::N_ACTIONS, 1, Flat)
         } else if let Ok(c) = template.cast::<PyBlackjack>() {
             (Inner::Blackjack(Batch::new(c.try_borrow()?.game, n, mode, limit)), blackjack::N_ACTIONS, 3, Columns)
         } else {
@@ -666,9 +585,6 @@ impl PyVecCore {
             Inner::ContinuousMountainCar(g) => g.reset(m, &b),
             Inner::Acrobot(g) => g.reset(m, &b),
             Inner::Pendulum(g) => g.reset(m, &b),
-            Inner::FrozenLake(g) => g.reset(m, &()),
-            Inner::CliffWalking(g) => g.reset(m, &()),
-            Inner::Taxi(g) => g.reset(m, &()),
             Inner::Blackjack(g) => g.reset(m, &options.start),
         };
         r.map_err(core_error)?;
@@ -776,41 +692,6 @@ impl PyVecCore {
     /// Disabled, must be reset before it is stepped).
     fn ended<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
         each!(&self.inner, g => PyArray1::from_iter(py, g.slots.iter().map(|s| s.ended)))
-    }
-
-    /// The `prob` of each sub-env's info (toy-text envs; `final_` for the final infos).
-    #[pyo3(signature = (final_=false))]
-    fn info_prob<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v: Vec<f64> = match &self.inner {
-            Inner::FrozenLake(g) => {
-                if final_ {
-                    g.final_infos.clone()
-                } else {
-                    g.infos.clone()
-                }
-            }
-            Inner::CliffWalking(g) => {
-                if final_ {
-                    g.final_infos.clone()
-                } else {
-                    g.infos.clone()
-                }
-            }
-            Inner::Taxi(g) => (if final_ { &g.final_infos } else { &g.infos }).iter().map(|i| i.0).collect(),
-            _ => return Err(PyTypeError::new_err("this env's infos have no prob")),
-        };
-        Ok(PyArray1::from_vec(py, v))
-    }
-
-    /// Taxi's `action_mask` of each sub-env's info, `(n, 6)` int8.
-    #[pyo3(signature = (final_=false))]
-    fn info_action_mask<'py>(&self, py: Python<'py>, final_: bool) -> PyResult<Bound<'py, PyAny>> {
-        let Inner::Taxi(g) = &self.inner else {
-            return Err(PyTypeError::new_err("only Taxi's infos have an action_mask"));
-        };
-        let infos = if final_ { &g.final_infos } else { &g.infos };
-        let v: Vec<i8> = infos.iter().flat_map(|i| i.1).collect();
-        Ok(PyArray1::from_vec(py, v).reshape([self.n, taxi::N_ACTIONS])?.into_any())
     }
 
     /// The generator state of sub-env `i`, as `CoreEnv.rng_state` gives it.

@@ -9,9 +9,14 @@
 //! As FrozenLake, the env is its transition model ([`Model`], Gymnasium's `P`), and a step
 //! draws a branch of it with Gymnasium's `categorical_sample`: one `random()` per step.
 
-use super::frozen_lake::{Branch, Model};
-use super::{DiscreteEnv, Outcome};
+use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
+use super::frozen_lake::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
+use super::{Env, Outcome, Tabular};
+use crate::error::{Error, Result};
+use crate::render::cliff_walking::cliff_walking_frame;
+use crate::render::Canvas;
 use crate::rng::Generator;
+use std::sync::Arc;
 
 /// The actions, numbered as Gymnasium numbers them.
 pub const UP: usize = 0;
@@ -160,31 +165,117 @@ impl CliffWalking {
     }
 }
 
-impl DiscreteEnv for CliffWalking {
-    type State = u32;
+/// CliffWalking as an [`Env`]: the parameters are the grid (shared between a batch's rows),
+/// the state the agent's tile and the last action.
+pub struct CliffWalkingEnv;
 
-    fn n_obs(&self) -> usize {
+impl Env for CliffWalkingEnv {
+    type Params = Arc<CliffWalking>;
+    type State = GridState;
+    type Action = u8;
+    type Obs = i64;
+    type Info = ProbInfo;
+    type Options = ();
+    const OBS_LEN: usize = 1;
+
+    #[inline(always)]
+    fn reset(p: &Arc<CliffWalking>, rng: &mut Generator, _: &()) -> Result<(GridState, ProbInfo)> {
+        Ok((GridState { s: p.reset(rng), lastaction: None }, ProbInfo::RESET))
+    }
+
+    #[inline(always)]
+    fn step(p: &Arc<CliffWalking>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
+        let b = p.step(&mut state.s, usize::from(action), rng);
+        state.lastaction = Some(action);
+        let info = ProbInfo { prob: b.prob, prob_is_int: false, reward_tag: b.reward_tag };
+        (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Arc<CliffWalking>, state: &GridState, out: &mut [i64]) {
+        out[0] = i64::from(state.s);
+    }
+}
+
+impl Described for CliffWalkingEnv {
+    const NAME: &'static str = "CliffWalking";
+    const PARAMS: &'static [Field<Arc<CliffWalking>>] = &[Field {
+        name: "is_slippery",
+        get: |p| Value::Bool(p.slippery),
+        set: |p, v| {
+            *p = Arc::new(CliffWalking::new(v.to_bool("is_slippery")?));
+            Ok(())
+        },
+    }];
+    const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
+    const INFO: &'static [Field<ProbInfo>] = &[Field {
+        name: "prob",
+        get: ProbInfo::prob_value,
+        set: |_, _| Err(Error::Value("infos are read-only".into())),
+    }];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
+    const OBS: ObsSpace = ObsSpace::Discrete;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> Arc<CliffWalking> {
+        Arc::new(CliffWalking::default())
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    fn options(_v: &Value) -> Result<()> {
+        Ok(())
+    }
+
+    fn render(_p: &Arc<CliffWalking>, s: &GridState) -> Canvas {
+        cliff_walking_frame(s.s as usize)
+    }
+
+    /// Gymnasium's rewards are ints.
+    #[inline(always)]
+    fn reward_value(_p: &Arc<CliffWalking>, _info: &ProbInfo, reward: f64) -> Value {
+        Value::Int(reward as i64)
+    }
+
+    fn check_state(_p: &Arc<CliffWalking>, s: &GridState) -> Result<()> {
+        check_grid_state(s, N_STATES)
+    }
+
+    fn ansi(p: &Arc<CliffWalking>, s: &GridState) -> Option<String> {
+        Some(p.ansi(s.s))
+    }
+
+    fn model(p: &Arc<CliffWalking>) -> Option<Value> {
+        Some(model_value(&p.model, |b| (Value::Float(b.prob), Value::Int(b.reward as i64))))
+    }
+}
+
+impl Tabular for CliffWalkingEnv {
+    fn n_obs(_p: &Arc<CliffWalking>) -> usize {
         N_STATES
     }
 
-    fn n_actions(&self) -> usize {
+    fn n_actions(_p: &Arc<CliffWalking>) -> usize {
         N_ACTIONS
     }
 
     #[inline(always)]
-    fn reset(&self, rng: &mut Generator) -> u32 {
-        CliffWalking::reset(self, rng)
+    fn obs_index(_p: &Arc<CliffWalking>, s: &GridState) -> usize {
+        s.s as usize
     }
 
     #[inline(always)]
-    fn step_in_place(&self, state: &mut u32, action: usize, rng: &mut Generator) -> Outcome {
-        let b = self.step(state, action, rng);
-        Outcome { reward: b.reward, terminated: b.terminated, truncated: false }
+    fn action_of(a: usize) -> u8 {
+        a as u8
     }
 
     #[inline(always)]
-    fn obs_index(&self, state: &u32) -> usize {
-        *state as usize
+    fn reset_default(p: &Arc<CliffWalking>, rng: &mut Generator) -> GridState {
+        GridState { s: p.reset(rng), lastaction: None }
     }
 }
 
@@ -219,7 +310,7 @@ mod tests {
         let mut s = env.reset(&mut rng);
         let mut total = 0.0;
         for a in std::iter::once(UP).chain(std::iter::repeat_n(RIGHT, 11)).chain(std::iter::once(DOWN)) {
-            let o = env.step_in_place(&mut s, a, &mut rng);
+            let o = env.step(&mut s, a, &mut rng);
             total += o.reward;
             assert_eq!(o.terminated, a == DOWN);
         }

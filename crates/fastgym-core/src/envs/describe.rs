@@ -18,9 +18,52 @@ pub enum Value {
     Float(f64),
     Str(String),
     List(Vec<Value>),
+    /// A short NumPy int8 array (an action mask), held inline: at most [`Value::MAX_INT8S`].
+    Int8s {
+        len: u8,
+        items: [i8; Value::MAX_INT8S],
+    },
 }
 
 impl Value {
+    /// The longest [`Value::Int8s`].
+    pub const MAX_INT8S: usize = 16;
+
+    /// An int8 array of `items` (at most [`Value::MAX_INT8S`], the rest cut off).
+    pub fn int8s(items: &[i8]) -> Value {
+        let len = items.len().min(Value::MAX_INT8S);
+        let mut inline = [0; Value::MAX_INT8S];
+        inline[..len].copy_from_slice(&items[..len]);
+        Value::Int8s { len: len as u8, items: inline }
+    }
+
+    /// A Python number as it was given: an int as an int, anything else as a float.
+    pub fn number(v: f64, is_int: bool) -> Value {
+        if is_int {
+            Value::Int(v as i64)
+        } else {
+            Value::Float(v)
+        }
+    }
+
+    /// The value as an integer in `0..n`, or None for `Value::None`.
+    pub fn to_opt_index(&self, what: &str, n: usize) -> Result<Option<usize>> {
+        match *self {
+            Value::None => Ok(None),
+            Value::Int(v) if (0..n as i64).contains(&v) => Ok(Some(v as usize)),
+            Value::Bool(b) if n > 1 => Ok(Some(usize::from(b))),
+            _ => Err(Error::Value(format!("{what}={self} is out of range: expected None or an integer in 0..{n}"))),
+        }
+    }
+
+    /// The value as an integer in `0..n` (a state number, say).
+    pub fn to_index(&self, what: &str, n: usize) -> Result<usize> {
+        match self.to_opt_index(what, n) {
+            Ok(Some(v)) => Ok(v),
+            _ => Err(Error::Value(format!("{what}={self} is not a state: expected an integer in 0..{n}"))),
+        }
+    }
+
     /// The value as a float: a float, an int or a bool (as Python's `float()` takes them).
     pub fn to_f64(&self, what: &str) -> Result<f64> {
         match *self {
@@ -82,6 +125,7 @@ impl std::fmt::Display for Value {
             Value::Int(v) => write!(f, "{v}"),
             Value::Float(v) => write!(f, "{v:?}"),
             Value::Str(s) => write!(f, "{s:?}"),
+            Value::Int8s { len, items } => write!(f, "{:?}", &items[..usize::from(*len)]),
             Value::List(items) => {
                 f.write_str("[")?;
                 for (i, v) in items.iter().enumerate() {
@@ -206,6 +250,33 @@ pub trait Described: Env {
         _after: &Self::State,
         _terminated: bool,
     ) -> Option<(&'static str, Self::State)> {
+        None
+    }
+
+    /// The reward of a step as Python gets it (a float, or an int where Gymnasium's is).
+    #[inline(always)]
+    fn reward_value(_p: &Self::Params, _info: &Self::Info, reward: f64) -> Value {
+        Value::Float(reward)
+    }
+
+    /// Whether `state` is a state of the env with parameters `p` (checked when Python sets
+    /// a state field or a parameter, and when a pickle is loaded).
+    fn check_state(_p: &Self::Params, _state: &Self::State) -> Result<()> {
+        Ok(())
+    }
+
+    /// What drawing a frame changes in the state (an env whose picture keeps something of
+    /// the last frame drawn, such as which way a vehicle was last drawn facing).
+    fn rendered(_p: &Self::Params, _state: &mut Self::State) {}
+
+    /// The `ansi` text of `state`, for envs that have one.
+    fn ansi(_p: &Self::Params, _state: &Self::State) -> Option<String> {
+        None
+    }
+
+    /// The env's transition model, Gymnasium's `P`, for tabular envs: for each state, for
+    /// each action, the list of `[prob, next_state, reward, terminated]`.
+    fn model(_p: &Self::Params) -> Option<Value> {
         None
     }
 

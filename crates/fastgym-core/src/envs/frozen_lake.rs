@@ -14,8 +14,13 @@
 //! same seed: `size * size` tiles from `np_random.choice(["F", "H"], p=[p, 1 - p])`, the
 //! corners made `S` and `G`, again until a path joins them.
 
-use super::{DiscreteEnv, Outcome};
+use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
+use super::{Env, Outcome, Tabular};
+use crate::error::{Error, Result};
+use crate::render::frozen_lake::frozen_lake_frame;
+use crate::render::Canvas;
 use crate::rng::Generator;
+use std::sync::Arc;
 
 /// The actions, numbered as Gymnasium numbers them.
 pub const LEFT: usize = 0;
@@ -154,7 +159,7 @@ pub struct Map {
 impl Map {
     /// Reads a map from its rows of letters, checking that it is a lake one can play: rows
     /// of one length, only `S`, `F`, `H` and `G`, at least one start and one goal.
-    pub fn parse<S: AsRef<str>>(rows: &[S]) -> Result<Map, MapError> {
+    pub fn parse<S: AsRef<str>>(rows: &[S]) -> std::result::Result<Map, MapError> {
         let nrow = rows.len();
         if nrow == 0 {
             return Err(MapError::Empty);
@@ -181,7 +186,7 @@ impl Map {
     }
 
     /// A map from its tiles, row by row.
-    pub fn from_tiles(nrow: usize, ncol: usize, tiles: Vec<Tile>) -> Result<Map, MapError> {
+    pub fn from_tiles(nrow: usize, ncol: usize, tiles: Vec<Tile>) -> std::result::Result<Map, MapError> {
         if nrow == 0 {
             return Err(MapError::Empty);
         }
@@ -199,7 +204,7 @@ impl Map {
     }
 
     /// Gymnasium's predefined map called `name` (`"4x4"` or `"8x8"`).
-    pub fn named(name: &str) -> Result<Map, MapError> {
+    pub fn named(name: &str) -> std::result::Result<Map, MapError> {
         match name {
             "4x4" => Map::parse(&MAP_4X4),
             "8x8" => Map::parse(&MAP_8X8),
@@ -367,11 +372,21 @@ pub struct Config {
     pub success_rate: f64,
     /// Rewards for reaching the goal, a hole, and a frozen (or start) tile.
     pub reward_schedule: [f64; 3],
+    /// Whether Python gave `success_rate` and each reward as an int (Gymnasium hands back
+    /// the very objects it was given, in `P`, the rewards and the info's `prob`).
+    pub success_rate_is_int: bool,
+    pub reward_is_int: [bool; 3],
 }
 
 impl Default for Config {
     fn default() -> Self {
-        Config { slippery: true, success_rate: DEFAULT_SUCCESS_RATE, reward_schedule: DEFAULT_REWARD_SCHEDULE }
+        Config {
+            slippery: true,
+            success_rate: DEFAULT_SUCCESS_RATE,
+            reward_schedule: DEFAULT_REWARD_SCHEDULE,
+            success_rate_is_int: false,
+            reward_is_int: [true; 3],
+        }
     }
 }
 
@@ -397,7 +412,7 @@ pub struct FrozenLake {
 impl FrozenLake {
     /// Builds the lake's model as Gymnasium builds `P`. The success rate must lie in
     /// `[0, 1]` (also when the lake is not slippery and it goes unused).
-    pub fn new(map: Map, config: Config) -> Result<FrozenLake, SuccessRateError> {
+    pub fn new(map: Map, config: Config) -> std::result::Result<FrozenLake, SuccessRateError> {
         if !(0.0..=1.0).contains(&config.success_rate) {
             return Err(SuccessRateError(config.success_rate));
         }
@@ -516,31 +531,311 @@ impl FrozenLake {
 pub const ANSI_RED_BACKGROUND: &str = "\x1b[41m";
 pub const ANSI_RESET: &str = "\x1b[0m";
 
-impl DiscreteEnv for FrozenLake {
-    type State = u32;
+// ---------------------------------------------------------------------------------------
+// The env shape
 
-    fn n_obs(&self) -> usize {
-        self.map.n_states()
+/// The state of a grid world's episode: Gymnasium's `s` and `lastaction`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GridState {
+    pub s: u32,
+    pub lastaction: Option<u8>,
+}
+
+/// A grid world's info, `{"prob": p}`, with what the reward is besides: `prob` as an int
+/// where Gymnasium's is one (a reset's 1, an int `success_rate`), and the branch's reward
+/// tag (FrozenLake's reward objects are its schedule's).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ProbInfo {
+    pub prob: f64,
+    pub prob_is_int: bool,
+    pub reward_tag: u8,
+}
+
+impl ProbInfo {
+    /// A reset's info: the int 1.
+    pub const RESET: ProbInfo = ProbInfo { prob: 1.0, prob_is_int: true, reward_tag: 0 };
+
+    /// Gymnasium's `prob` as a value.
+    pub fn prob_value(&self) -> Value {
+        Value::number(self.prob, self.prob_is_int)
+    }
+}
+
+/// The state fields of a grid world with `n_actions` actions: `s`, then `lastaction`.
+macro_rules! grid_state_fields {
+    ($n_actions:expr) => {
+        &[
+            $crate::envs::Field {
+                name: "s",
+                get: |s| $crate::envs::Value::Int(i64::from(s.s)),
+                set: |s, v| {
+                    s.s = v.to_index("s", u32::MAX as usize)? as u32;
+                    Ok(())
+                },
+            },
+            $crate::envs::Field {
+                name: "lastaction",
+                get: |s| s.lastaction.map_or($crate::envs::Value::None, |a| $crate::envs::Value::Int(i64::from(a))),
+                set: |s, v| {
+                    s.lastaction = v.to_opt_index("lastaction", $n_actions)?.map(|a| a as u8);
+                    Ok(())
+                },
+            },
+        ]
+    };
+}
+pub(crate) use grid_state_fields;
+
+/// `s` must be a state of a grid of `n` states.
+pub fn check_grid_state(s: &GridState, n: usize) -> Result<()> {
+    if s.s as usize >= n {
+        return Err(Error::Value(format!("s={} is not a state: expected an integer in 0..{n}", s.s)));
+    }
+    Ok(())
+}
+
+/// `P` of a [`Model`] as a value, `prob` and `reward` of each branch as `value` gives them.
+pub fn model_value(model: &Model, value: impl Fn(&Branch) -> (Value, Value)) -> Value {
+    Value::List(
+        (0..model.n_states())
+            .map(|s| {
+                Value::List(
+                    (0..model.n_actions())
+                        .map(|a| {
+                            Value::List(
+                                model
+                                    .branches(s, a)
+                                    .iter()
+                                    .map(|b| {
+                                        let (prob, reward) = value(b);
+                                        Value::List(vec![
+                                            prob,
+                                            Value::Int(i64::from(b.next)),
+                                            reward,
+                                            Value::Bool(b.terminated),
+                                        ])
+                                    })
+                                    .collect(),
+                            )
+                        })
+                        .collect(),
+                )
+            })
+            .collect(),
+    )
+}
+
+/// FrozenLake as an [`Env`]: the parameters are the lake (shared, so the rows of a batch
+/// hold one model between them), the state the agent's tile and the last action.
+pub struct FrozenLakeEnv;
+
+impl FrozenLake {
+    /// The lake with `config` changed by `change`, its model built again.
+    fn rebuilt(&self, map: Map, change: impl FnOnce(&mut Config)) -> Result<FrozenLake> {
+        let mut config = self.config;
+        change(&mut config);
+        FrozenLake::new(map, config).map_err(|e| Error::Value(e.to_string()))
     }
 
-    fn n_actions(&self) -> usize {
+    /// A reward of the schedule (by tag) as Gymnasium's object: the int 0 on a hole's or
+    /// the goal's loop, else the schedule's number as it was given.
+    fn reward_value(&self, tag: u8, reward: f64) -> Value {
+        match tag {
+            REWARD_TERMINAL => Value::Int(0),
+            t => Value::number(reward, self.config.reward_is_int[t as usize]),
+        }
+    }
+
+    /// A branch's probability as Gymnasium's object (`success_rate` as given).
+    fn prob_value(&self, b: &Branch) -> Value {
+        Value::number(b.prob, b.prob_tag == PROB_SUCCESS && self.config.success_rate_is_int)
+    }
+}
+
+impl Default for FrozenLake {
+    /// Gymnasium's defaults: the 4x4 map, slippery.
+    fn default() -> Self {
+        FrozenLake::new(Map::named("4x4").expect("a predefined map"), Config::default()).expect("the default rate")
+    }
+}
+
+/// A number Python gave (for `what`) and whether it was an int.
+fn given_number(v: &Value, what: &str) -> Result<(f64, bool)> {
+    match *v {
+        Value::Int(i) => Ok((i as f64, true)),
+        Value::Float(f) => Ok((f, false)),
+        Value::Bool(b) => Ok((f64::from(u8::from(b)), false)),
+        _ => Err(Error::Value(format!("{what} must be a number, got {v}"))),
+    }
+}
+
+impl Env for FrozenLakeEnv {
+    type Params = Arc<FrozenLake>;
+    type State = GridState;
+    type Action = u8;
+    type Obs = i64;
+    type Info = ProbInfo;
+    type Options = ();
+    const OBS_LEN: usize = 1;
+
+    #[inline(always)]
+    fn reset(p: &Arc<FrozenLake>, rng: &mut Generator, _: &()) -> Result<(GridState, ProbInfo)> {
+        Ok((GridState { s: p.reset(rng), lastaction: None }, ProbInfo::RESET))
+    }
+
+    #[inline(always)]
+    fn step(p: &Arc<FrozenLake>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
+        let b = p.step(&mut state.s, usize::from(action), rng);
+        state.lastaction = Some(action);
+        let info = ProbInfo {
+            prob: b.prob,
+            prob_is_int: b.prob_tag == PROB_SUCCESS && p.config.success_rate_is_int,
+            reward_tag: b.reward_tag,
+        };
+        (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Arc<FrozenLake>, state: &GridState, out: &mut [i64]) {
+        out[0] = i64::from(state.s);
+    }
+}
+
+impl Described for FrozenLakeEnv {
+    const NAME: &'static str = "FrozenLake";
+    const PARAMS: &'static [Field<Arc<FrozenLake>>] = &[
+        Field {
+            name: "desc",
+            get: |p| Value::List(p.map.rows().into_iter().map(Value::Str).collect()),
+            set: |p, v| {
+                let rows: Vec<String> = match v {
+                    Value::List(rows) => rows
+                        .iter()
+                        .map(|r| match r {
+                            Value::Str(r) => Ok(r.clone()),
+                            _ => Err(Error::Value(format!("desc must be rows of S, F, H and G, got {v}"))),
+                        })
+                        .collect::<Result<_>>()?,
+                    _ => return Err(Error::Value(format!("desc must be rows of S, F, H and G, got {v}"))),
+                };
+                let map = Map::parse(&rows).map_err(|e| Error::Value(e.to_string()))?;
+                *p = Arc::new(p.rebuilt(map, |_| ())?);
+                Ok(())
+            },
+        },
+        Field {
+            name: "is_slippery",
+            get: |p| Value::Bool(p.config.slippery),
+            set: |p, v| {
+                let slippery = v.to_bool("is_slippery")?;
+                *p = Arc::new(p.rebuilt(p.map.clone(), |c| c.slippery = slippery)?);
+                Ok(())
+            },
+        },
+        Field {
+            name: "success_rate",
+            get: |p| Value::number(p.config.success_rate, p.config.success_rate_is_int),
+            set: |p, v| {
+                let (rate, is_int) = given_number(v, "success_rate")?;
+                *p = Arc::new(p.rebuilt(p.map.clone(), |c| (c.success_rate, c.success_rate_is_int) = (rate, is_int))?);
+                Ok(())
+            },
+        },
+        Field {
+            name: "reward_schedule",
+            get: |p| {
+                let c = &p.config;
+                Value::List((0..3).map(|k| Value::number(c.reward_schedule[k], c.reward_is_int[k])).collect())
+            },
+            set: |p, v| {
+                let items = match v {
+                    Value::List(items) if items.len() == 3 => items,
+                    _ => {
+                        return Err(Error::Value(format!(
+                            "reward_schedule must be three numbers (goal, hole, frozen), got {v}"
+                        )))
+                    }
+                };
+                let mut rewards = [(0.0, false); 3];
+                for (r, item) in rewards.iter_mut().zip(items) {
+                    *r = given_number(item, "each reward in reward_schedule")?;
+                }
+                *p = Arc::new(p.rebuilt(p.map.clone(), |c| {
+                    c.reward_schedule = rewards.map(|r| r.0);
+                    c.reward_is_int = rewards.map(|r| r.1);
+                })?);
+                Ok(())
+            },
+        },
+    ];
+    const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
+    const INFO: &'static [Field<ProbInfo>] = &[Field {
+        name: "prob",
+        get: ProbInfo::prob_value,
+        set: |_, _| Err(Error::Value("infos are read-only".into())),
+    }];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
+    const OBS: ObsSpace = ObsSpace::Discrete;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> Arc<FrozenLake> {
+        Arc::new(FrozenLake::default())
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    fn options(_v: &Value) -> Result<()> {
+        Ok(())
+    }
+
+    fn render(p: &Arc<FrozenLake>, s: &GridState) -> Canvas {
+        frozen_lake_frame(&p.map, s.s as usize)
+    }
+
+    #[inline(always)]
+    fn reward_value(p: &Arc<FrozenLake>, info: &ProbInfo, reward: f64) -> Value {
+        p.reward_value(info.reward_tag, reward)
+    }
+
+    fn check_state(p: &Arc<FrozenLake>, s: &GridState) -> Result<()> {
+        check_grid_state(s, p.map.n_states())
+    }
+
+    fn ansi(p: &Arc<FrozenLake>, s: &GridState) -> Option<String> {
+        Some(p.ansi(s.s, s.lastaction.map(usize::from)))
+    }
+
+    fn model(p: &Arc<FrozenLake>) -> Option<Value> {
+        Some(model_value(&p.model, |b| (p.prob_value(b), p.reward_value(b.reward_tag, b.reward))))
+    }
+}
+
+impl Tabular for FrozenLakeEnv {
+    fn n_obs(p: &Arc<FrozenLake>) -> usize {
+        p.map.n_states()
+    }
+
+    fn n_actions(_p: &Arc<FrozenLake>) -> usize {
         N_ACTIONS
     }
 
     #[inline(always)]
-    fn reset(&self, rng: &mut Generator) -> u32 {
-        FrozenLake::reset(self, rng)
+    fn obs_index(_p: &Arc<FrozenLake>, s: &GridState) -> usize {
+        s.s as usize
     }
 
     #[inline(always)]
-    fn step_in_place(&self, state: &mut u32, action: usize, rng: &mut Generator) -> Outcome {
-        let b = self.step(state, action, rng);
-        Outcome { reward: b.reward, terminated: b.terminated, truncated: false }
+    fn action_of(a: usize) -> u8 {
+        a as u8
     }
 
     #[inline(always)]
-    fn obs_index(&self, state: &u32) -> usize {
-        *state as usize
+    fn reset_default(p: &Arc<FrozenLake>, rng: &mut Generator) -> GridState {
+        GridState { s: p.reset(rng), lastaction: None }
     }
 }
 
@@ -579,7 +874,7 @@ impl std::fmt::Display for RandomMapError {
 impl std::error::Error for RandomMapError {}
 
 /// Checks the arguments of [`generate_random_map`] (after Gymnasium's `p = min(1, p)`).
-pub fn check_random_map_args(size: usize, p: f64) -> Result<(), RandomMapError> {
+pub fn check_random_map_args(size: usize, p: f64) -> std::result::Result<(), RandomMapError> {
     if size < 2 {
         return Err(RandomMapError::Size(size));
     }
@@ -649,7 +944,7 @@ pub fn generate_random_map_with(
     p: f64,
     rng: &mut Generator,
     mut keep_going: impl FnMut(u64) -> bool,
-) -> Result<Option<Map>, RandomMapError> {
+) -> std::result::Result<Option<Map>, RandomMapError> {
     check_random_map_args(size, p)?;
     let mut attempts = 0u64;
     loop {
@@ -666,7 +961,7 @@ pub fn generate_random_map_with(
 }
 
 /// [`generate_random_map_with`] searching until it finds a map.
-pub fn generate_random_map(size: usize, p: f64, rng: &mut Generator) -> Result<Map, RandomMapError> {
+pub fn generate_random_map(size: usize, p: f64, rng: &mut Generator) -> std::result::Result<Map, RandomMapError> {
     generate_random_map_with(size, p, rng, |_| true).map(|m| m.expect("searched until found"))
 }
 

@@ -84,6 +84,12 @@ impl<E: Tabular> Task<E> {
     }
 }
 
+impl<E: Tabular> Clone for Task<E> {
+    fn clone(&self) -> Self {
+        Task::new(self.params.clone())
+    }
+}
+
 impl<E: Tabular> DiscreteEnv for Task<E> {
     type State = E::State;
 

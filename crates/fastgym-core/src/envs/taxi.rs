@@ -13,9 +13,14 @@
 //! distribution (one `random()`) and, with a fickle passenger, one more `random()` to decide
 //! whether this passenger will change their mind.
 
-use super::{DiscreteEnv, Outcome, Transition};
+use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
+use super::{Env, Outcome, Tabular, Transition};
+use crate::error::{Error, Result};
+use crate::render::taxi::{taxi_ansi, taxi_frame, Heading};
+use crate::render::Canvas;
 use crate::rng::Generator;
 use crate::tabular::dp::{Entry, ModelError, TabularModel};
+use std::sync::Arc;
 
 /// The map Gymnasium draws and reads the walls from: `|` is a wall, `:` an opening.
 pub const MAP: [&str; 7] =
@@ -205,6 +210,9 @@ pub struct State {
     /// The passenger will change destination on the next move with them aboard.
     pub fickle_step: bool,
     pub lastaction: Option<u8>,
+    /// Gymnasium's `taxi_orientation`, the way the taxi is drawn facing (0 south, 1 north,
+    /// 2 east, 3 west): set to the last move when a frame is drawn.
+    pub heading: u8,
 }
 
 /// What a step gives besides the next state: `info["prob"]` too.
@@ -273,7 +281,7 @@ const MOVES: [[(i64, i64); 3]; 4] = [
 
 impl Taxi {
     /// Builds the transition table and the initial distribution, as `TaxiEnv.__init__` does.
-    pub fn new(params: Params) -> Result<Taxi, ParamError> {
+    pub fn new(params: Params) -> std::result::Result<Taxi, ParamError> {
         let prob_ok = |p: f64| p.is_finite() && (0.0..=1.0).contains(&p);
         if !prob_ok(params.rainy_probability) {
             return Err(ParamError::RainyProbability(params.rainy_probability));
@@ -337,7 +345,7 @@ impl Taxi {
         let i = self.initial_cumsum.partition_point(|&c| c <= u);
         let s = if i == N_STATES { 0 } else { i };
         let fickle_step = self.params.fickle_passenger && rng.random() < self.params.fickle_probability;
-        State { s: s as u16, fickle_step, lastaction: None }
+        State { s: s as u16, fickle_step, lastaction: None, heading: 0 }
     }
 
     /// The pure step: `action` in `0..6` (any other value is the caller's error).
@@ -364,13 +372,13 @@ impl Taxi {
     /// [`Taxi::step_taxi`] from a state kept by the caller.
     pub fn step(&self, state: &State, action: usize, rng: &mut Generator) -> Transition<State> {
         let mut next = *state;
-        let o = self.step_in_place(&mut next, action, rng);
-        Transition { state: next, reward: o.reward, terminated: o.terminated, truncated: false }
+        let t = self.step_taxi(&mut next, action, rng);
+        Transition { state: next, reward: f64::from(t.reward), terminated: t.terminated, truncated: false }
     }
 
     /// The transition table as a [`TabularModel`] for `fastgym`'s dynamic programming. The
     /// fickle passenger is not part of `P` (as in Gymnasium), so neither is it part of this.
-    pub fn model(&self) -> Result<TabularModel, ModelError> {
+    pub fn model(&self) -> std::result::Result<TabularModel, ModelError> {
         TabularModel::from_fn(N_STATES, N_ACTIONS, |s, a| {
             self.transitions(s, a)
                 .as_slice()
@@ -446,31 +454,228 @@ fn rainy_transitions(
     }
 }
 
-impl DiscreteEnv for Taxi {
-    type State = State;
+/// Taxi's info: `{"prob": p, "action_mask": mask}` (a reset's prob is 1.0).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Info {
+    pub prob: f64,
+    pub action_mask: [i8; N_ACTIONS],
+}
 
-    fn n_obs(&self) -> usize {
+/// Taxi as an [`Env`]: the parameters are the env with its table (shared between a batch's
+/// rows), the state Gymnasium's `s`, `fickle_step`, `lastaction` and `taxi_orientation`.
+pub struct TaxiEnv;
+
+/// A parameter of [`Params`]: the table is built again, refusing a bad probability.
+fn rebuilt(p: &mut Arc<Taxi>, change: impl FnOnce(&mut Params)) -> Result<()> {
+    let mut params = p.params;
+    change(&mut params);
+    *p = Arc::new(Taxi::new(params).map_err(|e| Error::Value(e.to_string()))?);
+    Ok(())
+}
+
+impl Default for Taxi {
+    fn default() -> Self {
+        Taxi::new(Params::default()).expect("the default probabilities")
+    }
+}
+
+impl Env for TaxiEnv {
+    type Params = Arc<Taxi>;
+    type State = State;
+    type Action = u8;
+    type Obs = i64;
+    type Info = Info;
+    type Options = ();
+    const OBS_LEN: usize = 1;
+
+    #[inline(always)]
+    fn reset(p: &Arc<Taxi>, rng: &mut Generator, _: &()) -> Result<(State, Info)> {
+        let s = p.reset(rng);
+        Ok((s, Info { prob: 1.0, action_mask: action_mask(s.s as usize) }))
+    }
+
+    #[inline(always)]
+    fn step(p: &Arc<Taxi>, state: &mut State, action: u8, rng: &mut Generator) -> (Outcome, Info) {
+        let t = p.step_taxi(state, usize::from(action), rng);
+        let out = Outcome { reward: f64::from(t.reward), terminated: t.terminated, truncated: false };
+        (out, Info { prob: t.prob, action_mask: action_mask(state.s as usize) })
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Arc<Taxi>, state: &State, out: &mut [i64]) {
+        out[0] = i64::from(state.s);
+    }
+}
+
+impl Described for TaxiEnv {
+    const NAME: &'static str = "Taxi";
+    const PARAMS: &'static [Field<Arc<Taxi>>] = &[
+        Field {
+            name: "is_rainy",
+            get: |p| Value::Bool(p.params.is_rainy),
+            set: |p, v| {
+                let b = v.to_bool("is_rainy")?;
+                rebuilt(p, |q| q.is_rainy = b)
+            },
+        },
+        Field {
+            name: "fickle_passenger",
+            get: |p| Value::Bool(p.params.fickle_passenger),
+            set: |p, v| {
+                let b = v.to_bool("fickle_passenger")?;
+                rebuilt(p, |q| q.fickle_passenger = b)
+            },
+        },
+        Field {
+            name: "rainy_probability",
+            get: |p| Value::Float(p.params.rainy_probability),
+            set: |p, v| {
+                let x = v.to_f64("rainy_probability")?;
+                rebuilt(p, |q| q.rainy_probability = x)
+            },
+        },
+        Field {
+            name: "fickle_probability",
+            get: |p| Value::Float(p.params.fickle_probability),
+            set: |p, v| {
+                let x = v.to_f64("fickle_probability")?;
+                rebuilt(p, |q| q.fickle_probability = x)
+            },
+        },
+    ];
+    const STATE: &'static [Field<State>] = &[
+        Field {
+            name: "s",
+            get: |s| Value::Int(i64::from(s.s)),
+            set: |s, v| {
+                let Ok(state) = v.to_index("s", N_STATES) else {
+                    return Err(Error::Value(format!(
+                        "s={v} is not a Taxi state: expected an integer in 0..{N_STATES}"
+                    )));
+                };
+                s.s = state as u16;
+                Ok(())
+            },
+        },
+        Field {
+            name: "fickle_step",
+            get: |s| Value::Bool(s.fickle_step),
+            set: |s, v| {
+                s.fickle_step = v.to_bool("fickle_step")?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "lastaction",
+            get: |s| s.lastaction.map_or(Value::None, |a| Value::Int(i64::from(a))),
+            set: |s, v| {
+                s.lastaction = v.to_opt_index("lastaction", N_ACTIONS)?.map(|a| a as u8);
+                Ok(())
+            },
+        },
+        Field {
+            name: "taxi_orientation",
+            get: |s| Value::Int(i64::from(s.heading)),
+            set: |s, v| {
+                s.heading = v.to_index("taxi_orientation", 4)? as u8;
+                Ok(())
+            },
+        },
+    ];
+    const INFO: &'static [Field<Info>] = &[
+        Field {
+            name: "prob",
+            get: |i| Value::Float(i.prob),
+            set: |_, _| Err(Error::Value("infos are read-only".into())),
+        },
+        Field {
+            name: "action_mask",
+            get: |i| Value::int8s(&i.action_mask),
+            set: |_, _| Err(Error::Value("infos are read-only".into())),
+        },
+    ];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
+    const OBS: ObsSpace = ObsSpace::Discrete;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> Arc<Taxi> {
+        Arc::new(Taxi::default())
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    fn options(_v: &Value) -> Result<()> {
+        Ok(())
+    }
+
+    fn render(_p: &Arc<Taxi>, s: &State) -> Canvas {
+        let heading = Heading::from_action(usize::from(s.heading)).unwrap_or_default();
+        taxi_frame(s.s as usize, heading)
+    }
+
+    /// Gymnasium's rewards are ints.
+    #[inline(always)]
+    fn reward_value(_p: &Arc<Taxi>, _info: &Info, reward: f64) -> Value {
+        Value::Int(reward as i64)
+    }
+
+    /// Gymnasium turns the taxi to face the last action, if it was a move, when it draws it.
+    fn rendered(_p: &Arc<Taxi>, s: &mut State) {
+        if let Some(a) = s.lastaction.filter(|&a| usize::from(a) <= WEST) {
+            s.heading = a;
+        }
+    }
+
+    fn ansi(_p: &Arc<Taxi>, s: &State) -> Option<String> {
+        Some(taxi_ansi(s.s as usize, s.lastaction.map(usize::from)))
+    }
+
+    fn model(p: &Arc<Taxi>) -> Option<Value> {
+        let entry = |b: &Branch| {
+            Value::List(vec![
+                Value::Float(b.prob),
+                Value::Int(i64::from(b.next)),
+                Value::Int(i64::from(b.reward)),
+                Value::Bool(b.terminated),
+            ])
+        };
+        let actions = |s| {
+            Value::List(
+                (0..N_ACTIONS)
+                    .map(|a| Value::List(p.transitions(s, a).as_slice().iter().map(entry).collect()))
+                    .collect(),
+            )
+        };
+        Some(Value::List((0..N_STATES).map(actions).collect()))
+    }
+}
+
+impl Tabular for TaxiEnv {
+    fn n_obs(_p: &Arc<Taxi>) -> usize {
         N_STATES
     }
 
-    fn n_actions(&self) -> usize {
+    fn n_actions(_p: &Arc<Taxi>) -> usize {
         N_ACTIONS
     }
 
     #[inline(always)]
-    fn reset(&self, rng: &mut Generator) -> State {
-        Taxi::reset(self, rng)
+    fn obs_index(_p: &Arc<Taxi>, s: &State) -> usize {
+        s.s as usize
     }
 
     #[inline(always)]
-    fn step_in_place(&self, state: &mut State, action: usize, rng: &mut Generator) -> Outcome {
-        let t = self.step_taxi(state, action, rng);
-        Outcome { reward: f64::from(t.reward), terminated: t.terminated, truncated: false }
+    fn action_of(a: usize) -> u8 {
+        a as u8
     }
 
     #[inline(always)]
-    fn obs_index(&self, state: &State) -> usize {
-        state.s as usize
+    fn reset_default(p: &Arc<Taxi>, rng: &mut Generator) -> State {
+        p.reset(rng)
     }
 }
 

@@ -503,17 +503,24 @@ impl<E: DiscreteEnv> TdPrediction<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::envs::cliff_walking::{self, CliffWalking};
-    use crate::envs::frozen_lake::{Config, FrozenLake, Map};
-    use crate::envs::taxi::{Params, Taxi};
+    use crate::envs::cliff_walking::{self, CliffWalking, CliffWalkingEnv};
+    use crate::envs::frozen_lake::{Config, FrozenLake, FrozenLakeEnv, Map};
+    use crate::envs::taxi::{Params, Taxi, TaxiEnv};
+    use crate::envs::Task;
     use crate::tabular::dp::{self, Entry, TabularModel};
+    use std::sync::Arc;
 
-    fn lake(slippery: bool) -> FrozenLake {
-        FrozenLake::new(Map::named("4x4").unwrap(), Config { slippery, ..Config::default() }).unwrap()
+    fn lake(slippery: bool) -> Task<FrozenLakeEnv> {
+        let lake = FrozenLake::new(Map::named("4x4").unwrap(), Config { slippery, ..Config::default() }).unwrap();
+        Task::new(Arc::new(lake))
     }
 
-    fn lake_model(env: &FrozenLake) -> TabularModel {
-        let m = env.model();
+    fn cliff() -> Task<CliffWalkingEnv> {
+        Task::new(Arc::new(CliffWalking::new(false)))
+    }
+
+    fn lake_model(env: &Task<FrozenLakeEnv>) -> TabularModel {
+        let m = env.params.model();
         TabularModel::from_fn(m.n_states(), m.n_actions(), |s, a| {
             m.branches(s, a)
                 .iter()
@@ -536,9 +543,9 @@ mod tests {
     }
 
     /// The states the greedy policy visits from the start of the cliff walk.
-    fn greedy_path(algo: &TdControl<CliffWalking>) -> Vec<usize> {
+    fn greedy_path(algo: &TdControl<Task<CliffWalkingEnv>>) -> Vec<usize> {
         let policy = algo.greedy_policy();
-        let model = algo.env.model();
+        let model = algo.env.params.model();
         let mut s = cliff_walking::START;
         let mut path = vec![s];
         while s != cliff_walking::GOAL && path.len() < 100 {
@@ -595,7 +602,7 @@ mod tests {
         algo.run(5_000);
         let policy = algo.greedy_policy();
         // Every state on the greedy path from the start has its optimal value.
-        let model = algo.env.model().clone();
+        let model = algo.env.params.model().clone();
         let (mut s, mut steps) = (0usize, 0);
         loop {
             assert!(
@@ -622,16 +629,16 @@ mod tests {
         for method in Method::ALL {
             // Optimistic initial values explore the lake systematically.
             let s = Settings { initial_value: 1.0, ..settings(0.2, 0.9, Some(100)) };
-            let mut algo = control(env.clone(), method, s, 0.1, 5);
+            let mut algo = control(lake(false), method, s, 0.1, 5);
             algo.run(3_000);
             let policy = algo.greedy_policy();
             // From the start, the greedy policy walks to the goal in the fewest steps.
             let (mut s, mut steps) = (0usize, 0);
-            while !env.model().branches(s, policy[s])[0].terminated && steps < 20 {
-                s = env.model().branches(s, policy[s])[0].next as usize;
+            while !env.params.model().branches(s, policy[s])[0].terminated && steps < 20 {
+                s = env.params.model().branches(s, policy[s])[0].next as usize;
                 steps += 1;
             }
-            assert_eq!((env.model().branches(s, policy[s])[0].reward, steps), (1.0, 5), "{method:?}");
+            assert_eq!((env.params.model().branches(s, policy[s])[0].reward, steps), (1.0, 5), "{method:?}");
             assert!((algo.q[policy[0]] - best.v[0]).abs() < 0.1, "{method:?}: {}", algo.q[policy[0]]);
         }
     }
@@ -642,11 +649,11 @@ mod tests {
             .chain((0..cliff_walking::N_COLS).map(|c| 2 * cliff_walking::N_COLS + c))
             .chain(std::iter::once(cliff_walking::GOAL))
             .collect();
-        let mut q = control(CliffWalking::new(false), Method::QLearning, settings(0.5, 1.0, None), 0.1, 6);
+        let mut q = control(cliff(), Method::QLearning, settings(0.5, 1.0, None), 0.1, 6);
         q.run(500);
         assert_eq!(greedy_path(&q), edge);
         for method in [Method::Sarsa, Method::ExpectedSarsa] {
-            let mut s = control(CliffWalking::new(false), method, settings(0.2, 1.0, None), 0.1, 6);
+            let mut s = control(cliff(), method, settings(0.2, 1.0, None), 0.1, 6);
             s.run(1_000);
             let path = greedy_path(&s);
             assert_eq!(path.last(), Some(&cliff_walking::GOAL), "{method:?}: {path:?}");
@@ -662,7 +669,7 @@ mod tests {
         let mean_return = |method| {
             let mut total = 0.0;
             for seed in 0..10 {
-                let mut a = control(CliffWalking::new(false), method, settings(0.5, 1.0, None), 0.1, 100 + seed);
+                let mut a = control(cliff(), method, settings(0.5, 1.0, None), 0.1, 100 + seed);
                 a.run(500);
                 total += a.curves.returns[100..].iter().sum::<f64>() / 400.0;
             }
@@ -677,18 +684,19 @@ mod tests {
     fn q_learning_solves_taxi() {
         let taxi = Taxi::new(Params::default()).unwrap();
         let best = optimum(&taxi.model().unwrap(), 1.0);
-        let mut algo = control(taxi, Method::QLearning, settings(0.5, 1.0, Some(200)), 0.3, 7);
+        let mut algo =
+            control(Task::<TaxiEnv>::new(Arc::new(taxi)), Method::QLearning, settings(0.5, 1.0, Some(200)), 0.3, 7);
         algo.run(50_000);
         // Dry Taxi is deterministic: from every start state the greedy policy delivers the
         // passenger with the optimal return.
         let policy = algo.greedy_policy();
-        let starts: Vec<usize> = (0..500).filter(|&s| algo.env.initial_state_distrib()[s] > 0.0).collect();
+        let starts: Vec<usize> = (0..500).filter(|&s| algo.env.params.initial_state_distrib()[s] > 0.0).collect();
         assert_eq!(starts.len(), 300);
         let mut worse = Vec::new();
         for &start in &starts {
             let (mut s, mut total, mut steps) = (start, 0.0, 0);
             loop {
-                let b = algo.env.transitions(s, policy[s]).as_slice()[0];
+                let b = algo.env.params.transitions(s, policy[s]).as_slice()[0];
                 total += f64::from(b.reward);
                 steps += 1;
                 s = b.next as usize;
@@ -746,13 +754,13 @@ mod tests {
         // Q-learning on the cliff with a one-step limit: each episode is one step from the
         // start; the step up bootstraps from the untouched row above, Q = -5 everywhere.
         let s = Settings { alpha: 1.0, gamma: 1.0, initial_value: -5.0, max_steps: Some(1) };
-        let mut algo = control(CliffWalking::new(false), Method::QLearning, s, 1.0, 10);
+        let mut algo = control(cliff(), Method::QLearning, s, 1.0, 10);
         algo.run(50);
         assert!(algo.curves.lengths.iter().all(|&l| l == 1));
         let start = cliff_walking::START * 4;
         assert_eq!(algo.q[start + cliff_walking::UP], -1.0 + -5.0);
         // Next to the goal, stepping in is terminal: the target is the reward alone.
-        let mut algo = control(CliffWalking::new(false), Method::Sarsa, Settings { max_steps: None, ..s }, 0.1, 11);
+        let mut algo = control(cliff(), Method::Sarsa, Settings { max_steps: None, ..s }, 0.1, 11);
         algo.run(300);
         let beside = (cliff_walking::GOAL - cliff_walking::N_COLS) * 4 + cliff_walking::DOWN;
         assert_eq!(algo.q[beside], -1.0);

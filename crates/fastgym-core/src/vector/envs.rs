@@ -165,68 +165,6 @@ impl VecEnv for envs::acrobot::Acrobot {
     }
 }
 
-/// The grid worlds whose state is a cell number and whose info is `prob` (a reset's is 1):
-/// their own reset and step, the same for both.
-macro_rules! grid_world {
-    ($($env:ident)::+) => {
-        impl VecEnv for $($env)::+ {
-            type State = u32;
-            type Action = u8;
-            type Obs = i64;
-            type Info = f64;
-            type Options = ();
-            const OBS_LEN: usize = 1;
-
-            #[inline(always)]
-            fn reset(&self, rng: &mut Generator, _: &()) -> (u32, f64) {
-                ($($env)::+::reset(self, rng), 1.0)
-            }
-
-            #[inline(always)]
-            fn step(&self, state: &mut u32, action: u8, rng: &mut Generator) -> (Outcome, f64) {
-                let b = $($env)::+::step(self, state, action as usize, rng);
-                (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, b.prob)
-            }
-
-            #[inline(always)]
-            fn write_obs(&self, state: &u32, out: &mut [i64]) {
-                out[0] = i64::from(*state);
-            }
-        }
-    };
-}
-
-grid_world!(envs::frozen_lake::FrozenLake);
-grid_world!(envs::cliff_walking::CliffWalking);
-
-/// Taxi: the info is `prob` and `action_mask` (a reset's prob is 1.0).
-impl VecEnv for envs::taxi::Taxi {
-    type State = envs::taxi::State;
-    type Action = u8;
-    type Obs = i64;
-    type Info = (f64, [i8; envs::taxi::N_ACTIONS]);
-    type Options = ();
-    const OBS_LEN: usize = 1;
-
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator, _: &()) -> (Self::State, Self::Info) {
-        let s = envs::taxi::Taxi::reset(self, rng);
-        (s, (1.0, envs::taxi::action_mask(s.s as usize)))
-    }
-
-    #[inline(always)]
-    fn step(&self, state: &mut Self::State, action: u8, rng: &mut Generator) -> (Outcome, Self::Info) {
-        let t = self.step_taxi(state, action as usize, rng);
-        let out = Outcome { reward: f64::from(t.reward), terminated: t.terminated, truncated: false };
-        (out, (t.prob, envs::taxi::action_mask(state.s as usize)))
-    }
-
-    #[inline(always)]
-    fn write_obs(&self, state: &Self::State, out: &mut [i64]) {
-        out[0] = i64::from(state.s);
-    }
-}
-
 /// MountainCarContinuous: the action is Gymnasium's `action[0]` with the type it has there
 /// (float32, float64 or integer, from the dtype of the actions array), which decides the
 /// precision of the step. An explicit reset's options are `(low, high)` of the start.

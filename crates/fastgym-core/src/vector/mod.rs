@@ -677,8 +677,9 @@ mod tests {
         avx2_step_is_the_portable_step::<CartPoleEnv>(CartPole::default(), |a| coin(a, 2));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::mountain_car::MountainCar::default(), |a| coin(a, 3));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::acrobot::Acrobot::default(), |a| coin(a, 3));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
+        avx2_step_is_the_portable_step::<envs::taxi::TaxiEnv>(Default::default(), |a| coin(a, 6));
+        let slippery = std::sync::Arc::new(envs::cliff_walking::CliffWalking::new(true));
+        avx2_step_is_the_portable_step::<envs::cliff_walking::CliffWalkingEnv>(slippery, |a| coin(a, 4));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::pendulum::Pendulum::default(), |a| {
             envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import fixed_size
-from fastgym.envs.toy_text._model import ModelEnv
+from fastgym.envs.toy_text._model import ModelEnv, model_param
 
 UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 
@@ -88,34 +90,30 @@ class CliffWalkingEnv(ModelEnv):
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
+    is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")
+    _s_always_numpy = True
 
     def __init__(self, render_mode: str | None = None, is_slippery: bool = False):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
+        self._init_core(_core.CliffWalkingCore(is_slippery=bool(is_slippery)), render_mode)
         self.shape = (4, 12)
         self.start_state_index = np.int64(36)
         self.nS = np.int64(48)
         self.nA = 4
-        self.is_slippery = bool(is_slippery)
         self._cliff = np.zeros(self.shape, dtype=bool)
         self._cliff[3, 1:-1] = True
-        self._isd = np.zeros(48)
-        self._isd[36] = 1.0
         self.observation_space = spaces.Discrete(self.nS)
         self.action_space = spaces.Discrete(self.nA)
-        self.render_mode = render_mode
         self.cell_size = (64, 64)
         self.window_size = (self.shape[1] * self.cell_size[1], self.shape[0] * self.cell_size[0])
-        self._core = _core.CliffWalkingCore(self.is_slippery)
         self._bind_step()
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Puts the agent on the start; ``seed`` seeds ``np_random`` first as Gymnasium does."""
-        self._seed(seed)
-        s = self._core.reset()
-        if self.render_mode == "human":
-            self.render()
-        return s, {"prob": 1}
+    def _model_entry(self, prob: Any, next_state: int, reward: Any, terminated: bool) -> tuple:
+        return (prob, np.int64(next_state), reward, terminated)  # Gymnasium's next states are NumPy ints
+
+    def _initial_state_distribution(self) -> np.ndarray:
+        isd = np.zeros(48)
+        isd[36] = 1.0
+        return isd
 
 
 __all__ = ["CliffWalkingEnv", "UP", "RIGHT", "DOWN", "LEFT"]

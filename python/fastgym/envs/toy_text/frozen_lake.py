@@ -10,7 +10,8 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import fixed_size, seed_bytes
-from fastgym.envs.toy_text._model import ModelEnv
+from fastgym.envs._shared import check_render_mode
+from fastgym.envs.toy_text._model import ModelEnv, model_param
 
 LEFT, DOWN, RIGHT, UP = 0, 1, 2, 3
 
@@ -165,6 +166,10 @@ class FrozenLakeEnv(ModelEnv):
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
+    is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")
+    success_rate = model_param(
+        "success_rate", "The chance a slippery move goes the intended way, as given (setting it rebuilds ``P``)."
+    )
 
     def __init__(
         self,
@@ -175,8 +180,7 @@ class FrozenLakeEnv(ModelEnv):
         success_rate: float = 1.0 / 3.0,
         reward_schedule: tuple[int, int, int] = (1, 0, 0),
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
+        check_render_mode(self, render_mode)
         if desc is None and map_name is None:
             rows = generate_random_map()
         elif desc is None:
@@ -187,29 +191,82 @@ class FrozenLakeEnv(ModelEnv):
             rows = MAPS[map_name]
         else:
             rows = _rows(desc)
-        self._core = _core.FrozenLakeCore(rows, bool(is_slippery), success_rate, reward_schedule)
-        self.desc = np.asarray(rows, dtype="c")
-        self.nrow, self.ncol = self.desc.shape
-        self.is_slippery = bool(is_slippery)
-        self.success_rate = success_rate
-        self.reward_schedule = tuple(reward_schedule)
-        self.reward_range = (min(self.reward_schedule), max(self.reward_schedule))
-        self._isd = np.array(self._core.initial_state_distrib(), dtype=np.float64)
+        core = _core.FrozenLakeCore(
+            desc=rows,
+            is_slippery=bool(is_slippery),
+            success_rate=_number(success_rate, "success_rate"),
+            reward_schedule=_schedule(reward_schedule),
+        )
+        self._init_core(core, render_mode)
+        self.map_name = map_name
         n_states = self.nrow * self.ncol
         self.observation_space = spaces.Discrete(n_states)
         self.action_space = spaces.Discrete(4)
-        self.render_mode = render_mode
         self.window_size = (min(64 * self.ncol, 512), min(64 * self.nrow, 512))
         self.cell_size = (self.window_size[0] // self.ncol, self.window_size[1] // self.nrow)
         self._bind_step()
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Puts the agent on a start tile; ``seed`` seeds ``np_random`` first as Gymnasium does."""
-        self._seed(seed)
-        s = self._core.reset()
-        if self.render_mode == "human":
-            self.render()
-        return s, {"prob": 1}
+    @property
+    def desc(self) -> np.ndarray:
+        """The map, as Gymnasium's ``desc``: a ``(nrow, ncol)`` array of single bytes (a
+        copy; assign a new map to change it, which rebuilds ``P``)."""
+        return np.asarray(self._core.param("desc"), dtype="c")
+
+    @desc.setter
+    def desc(self, value: Any) -> None:
+        self._core.set_param("desc", _rows(value))
+        self._P = None
+
+    @property
+    def nrow(self) -> int:
+        """The number of rows of the map."""
+        return len(self._core.param("desc"))
+
+    @property
+    def ncol(self) -> int:
+        """The number of columns of the map."""
+        return len(self._core.param("desc")[0])
+
+    @property
+    def reward_schedule(self) -> tuple:
+        """The rewards for reaching the goal, a hole and a frozen tile, as given (setting
+        them rebuilds ``P``)."""
+        return tuple(self._core.param("reward_schedule"))
+
+    @reward_schedule.setter
+    def reward_schedule(self, value: Any) -> None:
+        self._core.set_param("reward_schedule", _schedule(value))
+        self._P = None
+
+    @property
+    def reward_range(self) -> tuple:  # type: ignore[override]  # Gymnasium's attribute
+        """``(min(reward_schedule), max(reward_schedule))``, as Gymnasium sets it."""
+        return (min(self.reward_schedule), max(self.reward_schedule))
+
+    def _initial_state_distribution(self) -> np.ndarray:
+        isd = np.array(self.desc == b"S").astype("float64").ravel()
+        return isd / isd.sum()
+
+
+def _number(value: Any, name: str) -> Any:
+    """A number as the core takes it (an int stays an int, as Gymnasium keeps it), or a
+    ValueError naming ``name``."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int):
+        return float(value)
+    return value
+
+
+def _schedule(schedule: Any) -> list:
+    """Three rewards (goal, hole, frozen) as the core takes them, or a ValueError."""
+    try:
+        items = None if isinstance(schedule, (str, bytes)) else list(schedule)
+    except TypeError:
+        items = None
+    if items is None or len(items) != 3:
+        raise ValueError(f"reward_schedule must be three numbers (goal, hole, frozen), got {schedule!r}")
+    return [_number(r, "each reward in reward_schedule") for r in items]
 
 
 __all__ = ["FrozenLakeEnv", "generate_random_map", "MAPS", "LEFT", "DOWN", "RIGHT", "UP"]

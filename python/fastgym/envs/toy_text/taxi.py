@@ -10,7 +10,9 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import fixed_size
-from fastgym.envs.toy_text._model import ModelEnv
+from fastgym.envs._shared import check_render_mode, state_field
+from fastgym.envs.toy_text._model import ModelEnv, model_param
+from fastgym.error import ResetNeeded
 
 MAP = [
     "+---------+",
@@ -27,6 +29,8 @@ SOUTH, NORTH, EAST, WEST, PICKUP, DROPOFF = range(6)
 WINDOW_SIZE = (536, 456)
 #: The size of one square of the grid in the picture, ``(width, height)``.
 CELL_SIZE = (88, 56)
+#: Where the grid's top-left square is drawn in the picture, ``(x, y)``: Gymnasium's ``GRID_ORIGIN``.
+GRID_ORIGIN = (48, 128)
 
 
 def _flag(value: Any, name: str) -> bool:
@@ -39,6 +43,18 @@ def _probability(value: Any, name: str) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a number in [0, 1], got {value!r}")
     return float(value)
+
+
+def _state_field(name: str, before_reset: Any, doc: str) -> property:
+    """The core's state field ``name``, ``before_reset`` until the first reset (as Gymnasium's
+    constructor sets it)."""
+    field = state_field(name, doc)
+
+    def get(self: Any) -> Any:
+        value = field.__get__(self)
+        return before_reset if value is None else value
+
+    return property(get, field.fset, doc=doc)
 
 
 class TaxiEnv(ModelEnv):
@@ -152,7 +168,21 @@ class TaxiEnv(ModelEnv):
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
     cell_size = fixed_size("cell_size")
-    _last_action_attr = "lastaction"
+    _state_name = "Taxi state"
+    is_rainy = model_param("is_rainy", "Whether moves may drift sideways (setting it rebuilds ``P``).")
+    fickle_passenger = model_param(
+        "fickle_passenger", "Whether the passenger may change destination once (setting it rebuilds ``P``)."
+    )
+    rainy_probability = model_param(
+        "rainy_probability", "How often a rainy move goes the intended way (setting it rebuilds ``P``)."
+    )
+    fickle_probability = model_param("fickle_probability", "How often a fickle passenger changes their mind.")
+    fickle_step = _state_field(
+        "fickle_step", False, "Whether the passenger will change destination on the next move with them aboard."
+    )
+    taxi_orientation = _state_field(
+        "taxi_orientation", 0, "Which way the taxi is drawn facing (0 south, 1 north, 2 east, 3 west)."
+    )
 
     def __init__(
         self,
@@ -162,48 +192,46 @@ class TaxiEnv(ModelEnv):
         rainy_probability: float = 0.8,
         fickle_probability: float = 0.3,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
-        self.is_rainy = _flag(is_rainy, "is_rainy")
-        self.fickle_passenger = _flag(fickle_passenger, "fickle_passenger")
-        self.rainy_probability = _probability(rainy_probability, "rainy_probability")
-        self.fickle_probability = _probability(fickle_probability, "fickle_probability")
-        self._core = _core.TaxiCore(
-            self.is_rainy, self.fickle_passenger, self.rainy_probability, self.fickle_probability
+        check_render_mode(self, render_mode)
+        core = _core.TaxiCore(
+            is_rainy=_flag(is_rainy, "is_rainy"),
+            fickle_passenger=_flag(fickle_passenger, "fickle_passenger"),
+            rainy_probability=_probability(rainy_probability, "rainy_probability"),
+            fickle_probability=_probability(fickle_probability, "fickle_probability"),
         )
+        self._init_core(core, render_mode)
         self._rainy_lateral_probability = (1.0 - self.rainy_probability) / 2.0
         self.desc = np.asarray(MAP, dtype="c")
         self.locs = [(0, 0), (0, 4), (4, 0), (4, 3)]
         self.locs_colors = [(255, 0, 0), (0, 255, 0), (255, 255, 0), (0, 0, 255)]
         self.max_row = self.max_col = 4
-        self._isd = self._core.initial_state_distrib()
         self.action_space = spaces.Discrete(6)
         self.observation_space = spaces.Discrete(500)
-        self.render_mode = render_mode
         self.cell_size = CELL_SIZE
         self._bind_step()
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does."""
-        self._seed(seed)
-        result = self._core.reset()
-        if self.render_mode == "human":
-            self.render()
-        return result
-
     @property
-    def fickle_step(self) -> bool:
-        """Whether the passenger will change destination on the next move with them aboard."""
-        return self._core.fickle_step
+    def s(self) -> int:
+        """The current state number (it may be set once an episode has begun)."""
+        return ModelEnv.s.fget(self)  # type: ignore[attr-defined]  # ModelEnv.s is a property
 
-    @fickle_step.setter
-    def fickle_step(self, value: bool) -> None:
-        self._core.fickle_step = bool(value)
+    @s.setter
+    def s(self, value: int) -> None:
+        if self._core.get("s") is None:
+            raise ResetNeeded("cannot set the state before reset()")
+        ModelEnv.s.fset(self, value)  # type: ignore[attr-defined]  # ModelEnv.s is a property
 
-    @property
-    def taxi_orientation(self) -> int:
-        """Which way the taxi is drawn facing (0 south, 1 north, 2 east, 3 west)."""
-        return self._core.taxi_orientation
+    def _initial_state_distribution(self) -> np.ndarray:
+        isd = np.zeros(500)
+        for s in range(500):
+            _, _, pass_loc, dest_idx = self.decode(s)
+            if pass_loc < 4 and pass_loc != dest_idx:
+                isd[s] += 1
+        return isd / isd.sum()
+
+    def get_surf_loc(self, map_loc: tuple[int, int]) -> tuple[int, int]:
+        """The picture's ``(x, y)`` of the top-left corner of square ``(row, col)``, as Gymnasium's."""
+        return (GRID_ORIGIN[0] + map_loc[1] * self.cell_size[0], GRID_ORIGIN[1] + map_loc[0] * self.cell_size[1])
 
     def encode(self, taxi_row, taxi_col, pass_loc, dest_idx):
         """The state number of ``(taxi_row, taxi_col, pass_loc, dest_idx)``."""
@@ -224,7 +252,17 @@ class TaxiEnv(ModelEnv):
 
     def action_mask(self, state: int) -> np.ndarray:
         """An ``int8`` array of 6: 1 for each action that changes ``state``."""
-        return self._core.action_mask(int(state))
+        taxi_row, taxi_col, pass_loc, dest_idx = self.decode(state)
+        mask = np.zeros(6, dtype=np.int8)
+        mask[SOUTH] = taxi_row < 4
+        mask[NORTH] = taxi_row > 0
+        mask[EAST] = taxi_col < 4 and self.desc[taxi_row + 1, 2 * taxi_col + 2] == b":"
+        mask[WEST] = taxi_col > 0 and self.desc[taxi_row + 1, 2 * taxi_col] == b":"
+        mask[PICKUP] = pass_loc < 4 and (taxi_row, taxi_col) == self.locs[pass_loc]
+        mask[DROPOFF] = pass_loc == 4 and (
+            (taxi_row, taxi_col) == self.locs[dest_idx] or (taxi_row, taxi_col) in self.locs
+        )
+        return mask
 
 
 __all__ = ["TaxiEnv", "MAP", "SOUTH", "NORTH", "EAST", "WEST", "PICKUP", "DROPOFF"]
