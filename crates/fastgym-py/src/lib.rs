@@ -5,7 +5,6 @@ use pyo3::prelude::*;
 
 mod action;
 mod blackjack;
-mod cliff_walking;
 mod dp;
 mod env;
 mod errors;
@@ -17,7 +16,6 @@ mod registry;
 mod render;
 mod rng;
 mod slot;
-mod taxi;
 mod td;
 mod value;
 mod vector;
@@ -34,8 +32,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     render::register(m)?;
     registry::register(m)?;
     frozen_lake::register(m)?;
-    cliff_walking::register(m)?;
-    taxi::register(m)?;
     td::register(m)?;
     vector::register(m)?;
     Ok(())
