@@ -22,7 +22,7 @@ def test_the_registry_gives_each_env_a_core_and_a_batch_class():
         batch = core.batch(2, "next_step")
         assert type(batch).__name__ == name.replace("Core", "Batch")
         assert batch.num_envs == 2
-        assert core.state_fields and core.param_names
+        assert core.state_fields and isinstance(core.param_names, list)  # InfiniteVariance has no params
 
 
 def test_parameters_by_name_and_clear_errors():

@@ -156,11 +156,12 @@ def test_reset_option_refuses_unknown_options_and_the_core_checks_too():
         env.reset(options={"start": (13, 2, 1)})
     with pytest.raises(TypeError, match="options must be a dict"):
         env.reset(options=[("state", (13, 2, 1))])
-    core = env.unwrapped._core
-    with pytest.raises(ValueError, match="dealer card 12"):
-        core.reset_to(13, 12, False)
-    with pytest.raises(ValueError, match=r"at \(300, 2, 1\).*usable ace and sums to 255"):
-        core.reset_to(300, 2, True)
+    with pytest.raises(ValueError, match=r"at \(13, 12, 0\).*dealer card 12"):
+        env.reset(options={"state": (13, 12, False)})
+    with pytest.raises(ValueError, match=r"at \(300, 2, 1\).*usable ace and sums to 300"):
+        env.reset(options={"state": (300, 2, True)})
+    with pytest.raises(ValueError, match="usable_ace must be 0 or 1"):
+        env.reset(options={"state": (13, 2, 2)})
 
 
 def test_started_game_pickles_and_checks():
@@ -239,13 +240,27 @@ def test_infinite_variance_refuses_what_it_should():
         env.reset(options={"start": 0})
     while not env.step(1)[2]:
         pass
-    with pytest.raises(ResetNeeded):
-        env.step(0)
+    # After the end the episode stays ended, with nothing drawn and nothing paid.
+    before = env.np_random.bit_generator.state
+    assert env.step(0) == (1, 0.0, True, False, {})
+    assert env.np_random.bit_generator.state == before
     with pytest.raises(ValueError, match="render_mode"):
         InfiniteVarianceEnv(render_mode="human")
     text = InfiniteVarianceEnv(render_mode="ansi")
     text.reset(seed=0)
     assert "in s" in text.render()
+
+
+def test_infinite_variance_pickles_by_name_and_an_old_pickle_fails_naming_its_version():
+    env = fastgym.make("InfiniteVariance-v0")
+    env.reset(seed=2)
+    twin = pickle.loads(pickle.dumps(env))
+    assert twin.unwrapped.s == env.unwrapped.s == 0
+    for _ in range(20):
+        assert env.step(0) == twin.step(0)
+    # fastgym 0.1.0 pickled InfiniteVarianceCore as a tuple (state, done, generator).
+    with pytest.raises(ValueError, match=r"InfiniteVariance was pickled by fastgym 0\.1\.0 or earlier"):
+        fastgym._core.InfiniteVarianceCore().__setstate__((0, False, None))
 
 
 # -- native == generic, exactly ----------------------------------------------------------------
@@ -554,5 +569,9 @@ def test_the_core_refuses_bad_tables_without_panicking():
         fastgym._core.OffPolicyStateValue(
             core._core, rng, 600, np.full((704, 2), 0.5), None, True, 1.0, True, checkpoints=[0]
         )
-    with pytest.raises(TypeError, match="BlackjackCore or InfiniteVarianceCore"):
+    with pytest.raises(TypeError, match=r"marked tabular in the registry \(BlackjackCore, InfiniteVarianceCore"):
         fastgym._core.OnPolicyControl(object(), rng, 0.1, 1.0, True)
+    with pytest.raises(
+        TypeError, match=r"marked starts in the registry \(BlackjackCore, InfiniteVarianceCore\), got CartPoleCore"
+    ):
+        fastgym._core.ExploringStarts(fastgym._core.CartPoleCore(), rng, [0], 1.0, True)

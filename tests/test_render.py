@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 import fastgym
-from fastgym import _core
 
 gym = pytest.importorskip("gymnasium")
 pytest.importorskip("pygame")
@@ -143,16 +142,21 @@ def test_blackjack_frames_for_every_card_and_sum():
     theirs = gym.make("Blackjack-v1", render_mode="rgb_array").unwrapped
     ours = fastgym.make("Blackjack-v1", render_mode="rgb_array").unwrapped
     theirs.reset(seed=0)
+    ours.reset(seed=0)
+    core = ours._core  # the generic core's state fields, the hands Gymnasium's env keeps
     for rank, value in zip("A23456789JQK", [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10], strict=True):
         for suit in "CDHS":
-            for player_sum, usable in [(4, False), (13, True), (21, True), (30, False)]:
+            for player in ([2, 2], [1, 2], [1, 10], [10, 10, 10]):  # sums 4, soft 13, soft 21, 30
                 theirs.dealer_top_card_value_str, theirs.dealer_top_card_suit = rank, suit
                 theirs.dealer = [value, 5]
-                theirs.player = [1, player_sum - 11] if usable else [10, player_sum - 10]
-                obs = theirs._get_obs()
-                frame = _core.render_blackjack(int(obs[0]), int(obs[1]), bool(obs[2]), rank + suit)
-                assert_same_frame(frame, theirs.render(), f"{rank}{suit} {obs}")
-    assert ours.render_mode == "rgb_array"
+                theirs.player = player
+                core.set("dealer", theirs.dealer)
+                core.set("player", theirs.player)
+                core.set("suit", suit)
+                if value == 10:
+                    core.set("face", rank)
+                assert ours.dealer_top_card_value_str + ours.dealer_top_card_suit == rank + suit
+                assert_same_frame(ours.render(), theirs.render(), f"{rank}{suit} {theirs._get_obs()}")
 
 
 @pytest.mark.parametrize("seed", [0, 5])
@@ -201,13 +205,13 @@ def test_frame_difference_names_the_pixels():
     assert "shape" in frame_difference(a, b[:, :4])
 
 
-def test_render_blackjack_shape_dtype_and_errors():
-    frame = _core.render_blackjack(15, 10, True, "KS")
+def test_blackjack_frame_shape_dtype_and_the_refused_cards():
+    env = fastgym.make("Blackjack-v1", render_mode="rgb_array").unwrapped
+    env.reset(seed=0)
+    frame = env.render()
     assert frame.shape == (376, 384, 3) and frame.dtype == np.uint8 and frame.flags.c_contiguous
-    for bad in ["", "K", "10H", "TH", "KX", "ks", "KSS", "1S", "🂡"]:
-        with pytest.raises(ValueError, match="dealer_card") as info:
-            _core.render_blackjack(15, 10, False, bad)
-        assert repr(bad) in str(info.value) or f'"{bad}"' in str(info.value)
-    for args in [(256, 10, False, "KS"), (15, -1, False, "KS")]:
-        with pytest.raises(OverflowError):
-            _core.render_blackjack(*args)
+    for field, bad in [("suit", "X"), ("suit", "CS"), ("suit", ""), ("face", "T"), ("face", 10), ("suit", None)]:
+        with pytest.raises(ValueError, match=rf"{field}: expected one of") as info:
+            env._core.set(field, bad)
+        assert str(bad) in str(info.value)
+    assert np.array_equal(env.render(), frame)  # nothing was changed

@@ -295,7 +295,7 @@ def test_bad_envs_policies_and_counts_raise_clear_errors():
         _core.TdControl(core, rng, "sarsa", 0.0, 1.0, 0.1)
     with pytest.raises(ValueError, match="time limit"):
         _core.TdControl(core, rng, "sarsa", 0.5, 1.0, 0.1, 0.0, 0)
-    with pytest.raises(TypeError, match="native TD runs on"):
+    with pytest.raises(TypeError, match="marked tabular in the registry"):
         _core.TdControl(fastgym.make("CartPole-v1").unwrapped._core, rng, "sarsa", 0.5, 1.0, 0.1)
     with pytest.raises(ValueError, match="shape"):
         _core.TdPrediction(core, rng, None, np.full((3, 6), 1 / 6), 0.5, 1.0)

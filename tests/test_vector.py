@@ -375,11 +375,18 @@ def test_every_batched_env_renders_its_sub_envs_as_the_sync_env(env_id, mode):
     ref.close()
 
 
-def test_fallback_to_sync_for_envs_without_a_core_batch():
-    env = fastgym.make_vec("InfiniteVariance-v0", 2)
+def test_fallback_to_sync_where_the_core_batch_cannot_serve():
+    env = fastgym.make_vec("CartPole-v1", 2, render_mode="human")  # a window per sub-env
     assert isinstance(env, gymnasium.vector.SyncVectorEnv)
-    env.reset(seed=0)
-    env.step(env.action_space.sample())
+    env.close()
+
+
+@pytest.mark.parametrize("mode", list(AutoresetMode))
+def test_infinite_variance_batch_equals_sync(mode):
+    """fastgym's own env (no Gymnasium twin): its core batch against the sync env over its
+    single envs."""
+    for seed in (0, 9):
+        run_both("InfiniteVariance-v0", 5, mode, seed, 200)
 
 
 # -- Box actions: MountainCarContinuous and Pendulum ---------------------------------------

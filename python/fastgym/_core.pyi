@@ -13,9 +13,11 @@ __all__ = [
     "seed_sequence_state",
     "os_entropy",
     "BlackjackCore",
+    "BlackjackBatch",
     "InfiniteVarianceCore",
-    "BlackjackConstantAlphaControl",
-    "BlackjackMcPrediction",
+    "InfiniteVarianceBatch",
+    "ConstantAlphaControl",
+    "McPrediction",
     "ExploringStarts",
     "OnPolicyControl",
     "OffPolicyMc",
@@ -30,7 +32,6 @@ __all__ = [
     "tabular_policy_iteration",
     "tabular_policy_evaluation",
     "tabular_never_ending_states",
-    "render_blackjack",
     "CartPoleCore",
     "CartPoleBatch",
     "render_cartpole",
@@ -65,6 +66,9 @@ _TransitionModel = dict[int, dict[int, list[tuple[float, int, float, bool]]]]
 """Gymnasium's `P`: `{s: {a: [(prob, next_state, reward, terminated), ...]}}`."""
 _Mode = Literal["next_step", "same_step", "disabled"]
 _TabularOutput = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int, int, bool, float]
+_TabularCore = BlackjackCore | InfiniteVarianceCore | FrozenLakeCore | CliffWalkingCore | TaxiCore
+"""The cores the native tabular algorithms run on (the registry's `tabular` lines, and the
+envs not yet on the generic classes)."""
 _EnvCore = (
     BlackjackCore
     | InfiniteVarianceCore
@@ -117,65 +121,14 @@ def seed_sequence_state(seed: bytes, n_words: int, spawn_key: Sequence[int] = ..
 def os_entropy() -> int:
     """128 bits of OS entropy, as NumPy draws for `SeedSequence()`."""
 
-# --- blackjack.rs ---------------------------------------------------------------------
-
-_BlackjackObs = tuple[int, int, int]
-
-@final
-class BlackjackCore(_Seeded):
-    def __new__(cls, natural: bool = False, sab: bool = False) -> BlackjackCore: ...
-    @property
-    def natural(self) -> bool: ...
-    @property
-    def sab(self) -> bool: ...
-    @property
-    def done(self) -> bool: ...
-    def __getnewargs__(self) -> tuple[bool, bool]: ...
-    def __getstate__(self) -> tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None]: ...
-    def __setstate__(
-        self, saved: tuple[bool, bool, tuple[bytes, bytes, int, int] | None, bool, _RngState | None], /
-    ) -> None: ...
-    def reset(self) -> _BlackjackObs:
-        """Deals a new game and returns its observation. Seeds from OS entropy if never seeded."""
-    def reset_to(self, player_sum: int, dealer_card: int, usable_ace: bool) -> _BlackjackObs:
-        """Deals a game that starts at `(player_sum, dealer_card, usable_ace)`."""
-    def step(self, action: Any) -> tuple[_BlackjackObs, float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0 stick, 1 hit)."""
-    def obs(self) -> _BlackjackObs | None:
-        """The current observation, or None before the first reset."""
-    def hands(self) -> tuple[list[int], list[int], str] | None:
-        """`(player cards, dealer cards, face-up card name)`, or None before the first reset."""
-
-# --- infinite_variance.rs -------------------------------------------------------------
-
-@final
-class InfiniteVarianceCore(_Seeded):
-    """Sutton & Barto's one-state MDP of Example 5.5 (infinite-variance ordinary importance sampling)."""
-
-    start_state: ClassVar[int]
-    """The nonterminal state's observation."""
-    def __new__(cls) -> InfiniteVarianceCore: ...
-    @property
-    def done(self) -> bool: ...
-    def __getstate__(self) -> tuple[int | None, bool, _RngState | None]: ...
-    def __setstate__(self, saved: tuple[int | None, bool, _RngState | None], /) -> None: ...
-    def reset(self) -> int:
-        """Starts an episode in `s` (observation 0)."""
-    def step(self, action: Any) -> tuple[int, float, bool, bool, dict[str, Any]]:
-        """`(obs, reward, terminated, truncated, info)` after `action` (0 left, 1 right)."""
-    def obs(self) -> int | None:
-        """The current observation, or None before the first reset."""
-    def transitions(self, state: int, action: int) -> list[tuple[float, int, float, bool]]:
-        """`[(prob, next_state, reward, terminated), ...]` for `action` in `state`."""
-
 # --- mc.rs ----------------------------------------------------------------------------
 
 @final
-class BlackjackConstantAlphaControl:
-    """Every-visit constant-alpha MC control with decaying epsilon, on Blackjack."""
+class ConstantAlphaControl:
+    """Every-visit constant-alpha MC control with decaying epsilon, on a tabular env core."""
     def __new__(
         cls,
-        core: BlackjackCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         alpha: float,
         gamma: float,
@@ -183,7 +136,7 @@ class BlackjackConstantAlphaControl:
         epsilon_decay: float,
         epsilon_min: float,
         max_steps: int | None = None,
-    ) -> BlackjackConstantAlphaControl: ...
+    ) -> ConstantAlphaControl: ...
     def run(self, n: int) -> None:
         """Plays `n` more episodes, with the interpreter free for other threads."""
     def q(self) -> NDArray[np.float64]: ...
@@ -196,21 +149,22 @@ class BlackjackConstantAlphaControl:
     def epsilon(self) -> float: ...
 
 @final
-class BlackjackMcPrediction:
-    """First- or every-visit MC prediction of action values, on Blackjack."""
+class McPrediction:
+    """First- or every-visit MC prediction of action values, on a tabular env core."""
     def __new__(
         cls,
-        core: BlackjackCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         policy: NDArray[np.int64] | None,
         gamma: float,
         first_visit: bool,
         max_steps: int | None = None,
-    ) -> BlackjackMcPrediction: ...
+    ) -> McPrediction: ...
     def run(self, n: int) -> None: ...
     def q(self) -> NDArray[np.float64]: ...
     def counts(self) -> NDArray[np.float64]: ...
     def env_rng_state(self) -> _RngState: ...
+    def agent_rng_state(self) -> _RngState: ...
     @property
     def episodes(self) -> int: ...
 
@@ -219,7 +173,7 @@ class ExploringStarts:
     """Monte Carlo ES (the book's Figure 5.2) on a fastgym env core."""
     def __new__(
         cls,
-        core: BlackjackCore | InfiniteVarianceCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         starts: Sequence[int],
         gamma: float,
@@ -242,7 +196,7 @@ class OnPolicyControl:
     """On-policy first-visit MC control with a fixed-epsilon epsilon-greedy policy."""
     def __new__(
         cls,
-        core: BlackjackCore | InfiniteVarianceCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         epsilon: float,
         gamma: float,
@@ -264,7 +218,7 @@ class OffPolicyMc:
     """Off-policy MC prediction (`target` a probability table) or control (`target` None)."""
     def __new__(
         cls,
-        core: BlackjackCore | InfiniteVarianceCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         target: NDArray[np.float64] | None,
         behavior: NDArray[np.float64] | None,
@@ -291,7 +245,7 @@ class OffPolicyStateValue:
     """The value of the state at observation index `start` under the `target` probabilities."""
     def __new__(
         cls,
-        core: BlackjackCore | InfiniteVarianceCore,
+        core: _TabularCore,
         agent_rng: _RngState,
         start: int,
         target: NDArray[np.float64],
@@ -393,11 +347,6 @@ def tabular_policy_evaluation(
 def tabular_never_ending_states(model: TabularModel, policy: NDArray[np.float64]) -> list[int]:
     """The states from which `policy` (a `(S, A)` probability array) never reaches a terminal."""
 
-# --- render.rs ------------------------------------------------------------------------
-
-def render_blackjack(player_sum: int, dealer_value: int, usable_ace: bool, dealer_card: str) -> _Frame:
-    """Blackjack-v1's ``rgb_array`` picture for an observation."""
-
 # --- cartpole.rs ----------------------------------------------------------------------
 
 @type_check_only
@@ -473,6 +422,22 @@ class CartPoleCore(_GenericCore):
 
 @final
 class CartPoleBatch(_GenericBatch): ...
+
+# --- the toy-text envs on the generic classes -------------------------------------------
+
+@final
+class BlackjackCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> BlackjackBatch: ...
+
+@final
+class BlackjackBatch(_GenericBatch): ...
+
+@final
+class InfiniteVarianceCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> InfiniteVarianceBatch: ...
+
+@final
+class InfiniteVarianceBatch(_GenericBatch): ...
 
 def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
     """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
@@ -893,18 +858,11 @@ class VecCore:
         """How many distinct sets of parameters the sub-envs have (each is stepped as one batch)."""
     def seed(self, seeds: Sequence[bytes | None], mask: Sequence[bool] | None = None) -> list[int | None]:
         """Seeds the sub-envs: `seeds[i]` is a seed's little-endian bytes, or None to keep the generator."""
-    def check_reset(
-        self, bounds: tuple[float, float] | None = None, start: tuple[int, int, bool] | None = None
-    ) -> None:
+    def check_reset(self, bounds: tuple[float, float] | None = None) -> None:
         """Checks the options of an explicit reset as `reset` would, changing nothing."""
-    def reset(
-        self,
-        mask: Sequence[bool] | None = None,
-        bounds: tuple[float, float] | None = None,
-        start: tuple[int, int, bool] | None = None,
-    ) -> NDArray[Any] | tuple[NDArray[np.int64], ...]:
+    def reset(self, mask: Sequence[bool] | None = None, bounds: tuple[float, float] | None = None) -> NDArray[Any]:
         """Resets the sub-envs where `mask` is true (all if None), with the start bounds `bounds`
-        (Pendulum's `(x_init, y_init)`, else `(low, high)`) or Blackjack's start state `start`."""
+        (Pendulum's `(x_init, y_init)`, else `(low, high)`)."""
     def _time_core_steps(self, actions: Any, k: int) -> float: ...
     def step(
         self, actions: Any

@@ -48,6 +48,10 @@ nothing. Episodes that start at a chosen state do so with ``env.reset(options={"
 s})`` (Blackjack's option draws the dealer's hidden card, the face-up card's suit and, for a
 ten, its picture; see ``BlackjackEnv``); on Gymnasium's own Blackjack, which takes no reset
 options, the Python path sets the hands itself with those same draws.
+
+Ctrl-C stops a native run within a fraction of a second with ``KeyboardInterrupt``; the env
+is then as before the call (its generator untouched: a native run hands the generator back
+only when it completes).
 """
 
 from __future__ import annotations
@@ -333,7 +337,7 @@ def _prediction(env, num_of_episodes, episode_generator, gamma, policy, seed, pr
     table = _policy_table(policy) if native is not None else False
     if table is not False:
         native._seed(seed)
-        algo = _core.BlackjackMcPrediction(native._core, rng_state(rng), table, float(gamma), first_visit, max_steps)
+        algo = _core.McPrediction(native._core, rng_state(rng), table, float(gamma), first_visit, max_steps)
         _run_native(algo, n, progress, desc)
         native._core.set_rng_state(algo.env_rng_state())
         return _q_from_native(n_actions, algo.q(), algo.counts())
@@ -451,7 +455,7 @@ def every_visit_mc_control(
     native, max_steps = native_env(env)
     if native is not None:
         native._seed(seed)
-        algo = _core.BlackjackConstantAlphaControl(
+        algo = _core.ConstantAlphaControl(
             native._core,
             rng_state(rng),
             float(alpha),

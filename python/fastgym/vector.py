@@ -11,7 +11,7 @@ are ``SyncVectorEnv``'s; so are ``call``, ``get_attr`` and ``set_attr`` (see
 
 Envs with a batch in the core: CartPole-v0/v1, MountainCar-v0, MountainCarContinuous-v0,
 Acrobot-v1, Pendulum-v1, FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1,
-CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, with render modes ``rgb_array`` and ``ansi``
+CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, InfiniteVariance-v0, with render modes ``rgb_array`` and ``ansi``
 (the frames of the envs on the generic core classes are drawn by their batch in the core;
 the others' by the sub-envs as single envs). Any
 other env, and ``render_mode="human"``, is vectorized with Gymnasium's own ``SyncVectorEnv``
@@ -53,8 +53,8 @@ _BOUNDED = {
     "AcrobotCore": (-0.1, 0.1),
 }
 #: The cores with a batch, and the cores whose infos are empty dicts.
-_BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}
-_NO_INFO = frozenset(_BOUNDED) | {"PendulumCore", "BlackjackCore"}
+_BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore"}
+_NO_INFO = frozenset(_BOUNDED) | {"PendulumCore"}
 
 
 def _mode(value: Any) -> AutoresetMode:
@@ -241,8 +241,8 @@ class FastVectorEnv(VectorEnv):
             core_options = _base(self._template)._core_options(options) if options else None
             self._core.check_reset(core_options)  # refuses before any sub-env is seeded
         else:
-            bounds, start = self._reset_options(options)
-            self._core.check_reset(bounds, start)
+            bounds = self._reset_options(options)
+            self._core.check_reset(bounds)
         byte_seeds = [None if s is None else seed_bytes(s) for s in seeds]
         mask_list = None if mask is None else [bool(m) for m in mask]
         entropy = self._core.seed(byte_seeds, mask_list)
@@ -256,42 +256,34 @@ class FastVectorEnv(VectorEnv):
         if self._generic:
             obs = self._core.reset(mask_list, core_options)
         else:
-            obs = self._core.reset(mask_list, bounds, start)
+            obs = self._core.reset(mask_list, bounds)
         self._reset_once = True
         sel = np.ones(n, dtype=np.bool_) if mask is None else mask.copy()
         infos = self._infos(sel, np.ones(n, dtype=np.bool_), final=False)
         return obs, infos
 
-    def _reset_options(self, options: dict) -> tuple[tuple[float, float] | None, tuple[int, int, bool] | None]:
-        """The start bounds and (Blackjack) start state of the options, parsed as each
-        single env parses them."""
+    def _reset_options(self, options: dict) -> tuple[float, float] | None:
+        """The start bounds of the options, parsed as each single env parses them."""
         from gymnasium.envs.classic_control import utils
 
         kind = self._kind
         if kind in _BOUNDED:
             if "low" not in options and "high" not in options:
-                return None, None
+                return None
             low, high = utils.maybe_parse_reset_bounds(options, *_BOUNDED[kind])
             low, high = float(low), float(high)
             if not np.isfinite(high - low):
                 raise OverflowError(f"high - low range exceeds valid bounds (reset options low={low}, high={high})")
-            return (low, high), None
+            return (low, high)
         if kind == "PendulumCore":
             from fastgym.envs.classic_control.pendulum import DEFAULT_X, DEFAULT_Y
 
             if "x_init" not in options and "y_init" not in options:
-                return None, None
+                return None
             x = utils.verify_number_and_cast(options.get("x_init", DEFAULT_X))
             y = utils.verify_number_and_cast(options.get("y_init", DEFAULT_Y))
-            return (x, y), None
-        if kind == "BlackjackCore":
-            from fastgym.envs.toy_text.blackjack import start_state
-
-            state = start_state(options)
-            if state is None:
-                return None, None
-            return None, (state[0], state[1], bool(state[2]))
-        return None, None
+            return (x, y)
+        return None
 
     # -- step --------------------------------------------------------------------------
     def step(self, actions):
@@ -342,7 +334,7 @@ class FastVectorEnv(VectorEnv):
         final = self._core.final_obs()
         final_obs = np.full(self.num_envs, fill_value=None, dtype=object)
         for i in np.flatnonzero(ended):
-            if isinstance(final, tuple):  # Blackjack: the single env's tuple of ints
+            if isinstance(final, tuple):  # a Tuple space: the single env's tuple of ints
                 final_obs[i] = tuple(int(column[i]) for column in final)
             else:
                 final_obs[i] = final[i].copy() if final.ndim > 1 else int(final[i])

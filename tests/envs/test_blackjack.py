@@ -45,13 +45,48 @@ def test_dealer_card_picture_is_drawn_as_gymnasium_draws_it():
         assert ours.player == theirs.player and ours.dealer == theirs.dealer
 
 
-def test_step_after_the_end():
-    env = BlackjackEnv()
-    env.reset(seed=0)
-    env.step(0)  # sticking always ends the game
-    with pytest.raises(ResetNeeded, match="episode has ended"):
-        env.step(1)
+@pytest.mark.parametrize("rules", RULES)
+def test_steps_after_the_end_are_gymnasiums(rules):
+    """Gymnasium steps on after a game has ended (a stick scores the hands again, a hit draws
+    and busts again); so does fastgym, drawing the same cards."""
+    rng = np.random.default_rng(7)
+    for seed in range(40):
+        ours, theirs = h.pair("Blackjack-v1", **rules)
+        h.assert_same_reset(ours.reset(seed=seed), theirs.reset(seed=seed))
+        actions = [int(a) for a in rng.integers(0, 2, size=12)]
+        # The wrappers' checks aside (PassiveEnvChecker warns only), as Gymnasium's env is stepped.
+        h.play_actions(ours.unwrapped, theirs.unwrapped, actions, seed)
+        assert ours.unwrapped.player == theirs.unwrapped.player and ours.unwrapped.dealer == theirs.unwrapped.dealer
+        assert h.rng_state(ours) == h.rng_state(theirs)
+
+
+def test_step_before_reset_needs_a_reset():
+    with pytest.raises(ResetNeeded, match="before reset"):
+        BlackjackEnv().step(1)
     assert isinstance(ResetNeeded("x"), gym.error.ResetNeeded)
+
+
+def test_an_old_pickle_fails_naming_its_version():
+    """fastgym 0.1.0 pickled BlackjackCore as ``BlackjackCore(natural, sab)`` and a tuple."""
+    from fastgym import _core
+
+    old = (False, True, ([10, 6], [7, 3], 1, 0), False, None)
+    revived = _core.BlackjackCore(False, True)
+    with pytest.raises(
+        ValueError, match=r"Blackjack was pickled by fastgym 0\.1\.0 or earlier \(pickle format version 0"
+    ):
+        revived.__setstate__(old)
+
+
+def test_the_pickle_names_the_hands_and_refuses_impossible_ones():
+    env = BlackjackEnv(sab=True)
+    env.reset(seed=2, options={"state": (16, 10, 0)})
+    saved = env._core.__getstate__()
+    assert saved["env"] == "Blackjack" and saved["params"] == {"natural": False, "sab": True}
+    assert saved["state"]["player"] == (10, 6) and saved["state"]["dealer"][0] == 10 and not saved["state"]["over"]
+    saved["state"]["player"] = [11, 2]
+    with pytest.raises(ValueError, match="card values 1 to 10"):
+        env._core.__setstate__(saved)
 
 
 def test_ansi_render_shows_both_hands():
@@ -76,6 +111,22 @@ def test_rgb_array_render():
     env2.reset(seed=1)
     assert env2._core.obs() != env._core.obs()
     assert not np.array_equal(frame, env2.render())
+
+
+def test_rules_are_attributes_as_in_gymnasium():
+    env = BlackjackEnv()
+    assert (env.natural, env.sab) == (False, False)
+    env.natural = 1
+    assert env.natural is True
+    ours, theirs = h.unwrapped_pair("Blackjack-v1")
+    for env in (ours, theirs):
+        env.sab, env.natural = False, True
+    # A winning natural pays 1.5 under the changed rules, as in Gymnasium.
+    rewards = set()
+    for seed in range(300):
+        h.assert_same_reset(ours.reset(seed=seed), theirs.reset(seed=seed))
+        rewards.add(h.play_actions(ours, theirs, [0], seed)[0][1])
+    assert 1.5 in rewards
 
 
 @pytest.mark.slow

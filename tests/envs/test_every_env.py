@@ -410,16 +410,7 @@ def test_invalid_box_actions_are_refused_clearly(env_id, bad, pattern):
 
 @pytest.mark.parametrize(
     "env_id",
-    [
-        pytest.param(
-            i,
-            marks=[pytest.mark.xfail(strict=True, reason="Gymnasium's Blackjack refuses np.uint64, fastgym's takes it")]
-            if i == "Blackjack-v1"
-            else [],
-        )
-        for i in DISCRETE_IDS
-        if i in h.REFERENCE_IDS
-    ],
+    [i for i in DISCRETE_IDS if i in h.REFERENCE_IDS],
 )
 def test_an_unsigned_64_bit_action_is_refused_where_gymnasium_refuses_it(env_id):
     """``np.uint64`` does not cast to the space's int64, so it is not in the space. Gymnasium's envs

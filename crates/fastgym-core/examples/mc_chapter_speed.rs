@@ -3,7 +3,8 @@
 //! `cargo run --release -p fastgym-core --example mc_chapter_speed [episodes] [repeats] [only]`
 //! (`only`: run just the algorithms whose name contains it, e.g. `on-policy`, for profiling).
 
-use fastgym_core::envs::blackjack::{self, Blackjack};
+use fastgym_core::envs::blackjack::{self, Blackjack, BlackjackEnv};
+use fastgym_core::envs::Task;
 use fastgym_core::rng::{Generator, SeedSequence};
 use fastgym_core::tabular::blackjack_dp;
 use fastgym_core::tabular::mc::{
@@ -72,7 +73,7 @@ fn main() {
         repeats: args.next().and_then(|a| a.parse().ok()).unwrap_or(5),
         only: args.next().unwrap_or_default(),
     };
-    let game = Blackjack::new(false, true);
+    let game = || Task::<BlackjackEnv>::new(Blackjack::new(false, true));
     let common = Common { gamma: 1.0, max_steps: None };
     println!("{:<46} {:>10} {:>10}   (million episodes/s, median of {})", "", "wall", "on-CPU", settings.repeats);
     let bench = |name: &str, run: &mut dyn FnMut(u128, u64)| {
@@ -88,7 +89,7 @@ fn main() {
         bench(name, &mut |seed, n| {
             let (e, a) = rngs(seed);
             let mut algo =
-                ExploringStarts::new(game, common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
+                ExploringStarts::new(game(), common, StepSize::SampleAverage, first_visit, 0.0, book_states(), e, a)
                     .expect("valid settings");
             algo.run(n);
             std::hint::black_box(&algo.values);
@@ -96,24 +97,26 @@ fn main() {
     }
     bench("on-policy control (first visit, epsilon 0.1)", &mut |seed, n| {
         let (e, a) = rngs(seed);
-        let mut algo =
-            OnPolicyControl::new(game, common, StepSize::SampleAverage, true, 0.0, 0.1, e, a).expect("valid settings");
+        let mut algo = OnPolicyControl::new(game(), common, StepSize::SampleAverage, true, 0.0, 0.1, e, a)
+            .expect("valid settings");
         algo.run(n);
         std::hint::black_box(&algo.values);
     });
     bench("off-policy prediction (weighted, stick at 20)", &mut |seed, n| {
         let (e, a) = rngs(seed);
         let target = Target::Probs(blackjack_dp::stick_at(20));
-        let mut algo = OffPolicyMc::new(game, common, target, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a)
-            .expect("valid settings");
+        let mut algo =
+            OffPolicyMc::new(game(), common, target, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a)
+                .expect("valid settings");
         algo.run(n);
         std::hint::black_box(&algo.q);
     });
     bench("off-policy control (weighted, epsilon 0.1)", &mut |seed, n| {
         let (e, a) = rngs(seed);
         let behavior = Behavior::EpsilonGreedy(EpsilonGreedy::new(0.1, 2));
-        let mut algo = OffPolicyMc::new(game, common, Target::Greedy, behavior, Weighting::Weighted, false, 0.0, e, a)
-            .expect("valid settings");
+        let mut algo =
+            OffPolicyMc::new(game(), common, Target::Greedy, behavior, Weighting::Weighted, false, 0.0, e, a)
+                .expect("valid settings");
         algo.run(n);
         std::hint::black_box(&algo.q);
     });

@@ -1,7 +1,8 @@
 //! Episodes per second of native constant-alpha MC control on Blackjack, on one core.
 //! `cargo run --release -p fastgym-core --example mc_speed [episodes] [repeats]`
 
-use fastgym_core::envs::blackjack::Blackjack;
+use fastgym_core::envs::blackjack::{Blackjack, BlackjackEnv};
+use fastgym_core::envs::Task;
 use fastgym_core::rng::{Generator, SeedSequence};
 use fastgym_core::tabular::mc::{Common, ConstantAlphaControl};
 use std::time::Instant;
@@ -14,7 +15,7 @@ fn main() {
     for r in 0..repeats {
         let seq = SeedSequence::from_u128(r as u128);
         let mut algo = ConstantAlphaControl::new(
-            Blackjack::new(false, true),
+            Task::<BlackjackEnv>::new(Blackjack::new(false, true)),
             Common { gamma: 1.0, max_steps: None },
             0.01,
             1.0,

@@ -1,11 +1,10 @@
-//! Native Monte Carlo prediction and control on a fastgym env core.
+//! Native Monte Carlo prediction and control on any fastgym env core marked `tabular` in
+//! the registry (`starts` for the algorithms that start episodes at a chosen observation).
+//! Each class holds its algorithm behind [`Played`], built for the env by the registry.
 
-use crate::blackjack::PyBlackjack;
-use crate::infinite_variance::PyInfiniteVariance;
+use crate::registry::{on_starts, on_tabular};
 use crate::rng::{from_state, to_state, RngState};
-use fastgym_core::envs::blackjack::{Blackjack, N_ACTIONS, N_OBS};
-use fastgym_core::envs::infinite_variance::InfiniteVariance;
-use fastgym_core::envs::DiscreteEnv;
+use crate::tabular::{run_in_pieces, Discrete, OnStarts, OnTabular, Startable};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::mc::{
     Behavior, Common, ConstantAlphaControl, EpsilonGreedy, ExploringStarts, McError, McPrediction, OffPolicyMc,
@@ -13,17 +12,13 @@ use fastgym_core::tabular::mc::{
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-fn env_rng(py: Python<'_>, core: &mut PyBlackjack) -> PyResult<RngState> {
-    core.rng_state_now(py)?.ok_or_else(|| PyRuntimeError::new_err("the env has not been seeded"))
-}
-
-fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> Bound<'py, PyArray2<f64>> {
+fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
     Array2::from_shape_vec((v.len() / n_actions, n_actions), v.to_vec())
-        .expect("a table's length is a multiple of its row length")
-        .into_pyarray(py)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| PyRuntimeError::new_err(format!("a table of {} values is not rows of {n_actions}: {e}", v.len())))
 }
 
 fn common(gamma: f64, max_steps: Option<usize>) -> PyResult<Common> {
@@ -33,10 +28,141 @@ fn common(gamma: f64, max_steps: Option<usize>) -> PyResult<Common> {
     Ok(Common { gamma, max_steps })
 }
 
-/// Every-visit constant-alpha MC control with decaying epsilon, on Blackjack.
-#[pyclass(module = "fastgym._core", name = "BlackjackConstantAlphaControl")]
+fn mc_error(e: McError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The estimate of one state's value (`OffPolicyStateValue`): the recorded estimates, the
+/// current one, and the cumulative weight and number of returns averaged in.
+pub struct StateValue<'a> {
+    trajectory: &'a [f64],
+    value: f64,
+    weight: f64,
+    count: f64,
+}
+
+/// An MC algorithm as Python reads it, whichever env it plays.
+pub trait Played: Send + Sync {
+    /// Plays `n` more episodes.
+    fn run(&mut self, n: u64);
+    fn episodes(&self) -> u64;
+    fn env_rng(&self) -> &Generator;
+    fn agent_rng(&self) -> &Generator;
+    fn n_actions(&self) -> usize;
+    /// `Q[obs * n_actions + action]`.
+    fn q(&self) -> Vec<f64>;
+    fn counts(&self) -> &[f64];
+    /// `C(s, a)` of weighted importance sampling (off-policy MC).
+    fn weights(&self) -> &[f64] {
+        &[]
+    }
+    /// The current epsilon (constant-alpha control).
+    fn epsilon(&self) -> f64 {
+        0.0
+    }
+    /// The estimate of one state's value (`OffPolicyStateValue`).
+    fn state_value(&self) -> Option<StateValue<'_>> {
+        None
+    }
+}
+
+/// [`Played`] for the algorithm `$ty`, its tables read (for an algorithm `$a`) by the
+/// expressions given, and any further methods.
+macro_rules! played {
+    ($ty:ident<$d:ident: $bound:path>, $a:ident => $q:expr, $counts:expr $(, $($more:tt)*)?) => {
+        impl<$d: $bound> Played for $ty<$d> {
+            fn run(&mut self, n: u64) {
+                $ty::run(self, n)
+            }
+            fn episodes(&self) -> u64 {
+                self.episodes
+            }
+            fn env_rng(&self) -> &Generator {
+                &self.env_rng
+            }
+            fn agent_rng(&self) -> &Generator {
+                &self.agent_rng
+            }
+            fn n_actions(&self) -> usize {
+                self.env.n_actions()
+            }
+            fn q(&self) -> Vec<f64> {
+                let $a = self;
+                $q
+            }
+            fn counts(&self) -> &[f64] {
+                let $a = self;
+                $counts
+            }
+            $($($more)*)?
+        }
+    };
+}
+
+played!(ConstantAlphaControl<D: Discrete>, a => a.q.clone(), &a.counts, fn epsilon(&self) -> f64 { self.epsilon });
+played!(McPrediction<D: Discrete>, a => McPrediction::q(a), &a.counts);
+played!(ExploringStarts<D: Startable>, a => a.values.q.clone(), &a.values.counts);
+played!(OnPolicyControl<D: Discrete>, a => a.values.q.clone(), &a.values.counts);
+played!(OffPolicyMc<D: Discrete>, a => a.q.clone(), &a.counts, fn weights(&self) -> &[f64] { &self.weights });
+played!(
+    OffPolicyStateValue<D: Startable>,
+    _a => Vec::new(),
+    &[],
+    fn state_value(&self) -> Option<StateValue<'_>> {
+        Some(StateValue { trajectory: &self.trajectory, value: self.value, weight: self.weight, count: self.count })
+    }
+);
+
+/// An algorithm behind [`Played`].
+type Algorithm = Box<dyn Played>;
+
+/// The methods every algorithm class has: `run`, `episodes` and the two generators' states
+/// (`tables`: and `q` and `counts`).
+macro_rules! chapter_methods {
+    ($ty:ty, tables) => {
+        chapter_methods!($ty);
+
+        #[pymethods]
+        impl $ty {
+            fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                table(py, &self.inner.q(), self.inner.n_actions())
+            }
+
+            fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                table(py, self.inner.counts(), self.inner.n_actions())
+            }
+        }
+    };
+    ($ty:ty) => {
+        #[pymethods]
+        impl $ty {
+            /// Plays `n` more episodes, with the interpreter free for other threads; Ctrl-C
+            /// stops it within a fraction of a second, the completed episodes kept.
+            fn run(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+                let inner = &mut self.inner;
+                run_in_pieces(py, n, |k| inner.run(k))
+            }
+
+            #[getter]
+            fn episodes(&self) -> u64 {
+                self.inner.episodes()
+            }
+
+            fn env_rng_state(&self) -> RngState {
+                to_state(self.inner.env_rng())
+            }
+
+            fn agent_rng_state(&self) -> RngState {
+                to_state(self.inner.agent_rng())
+            }
+        }
+    };
+}
+
+/// Every-visit constant-alpha MC control with decaying epsilon, on a fastgym env core.
+#[pyclass(module = "fastgym._core", name = "ConstantAlphaControl")]
 pub struct PyControl {
-    inner: ConstantAlphaControl<Blackjack>,
+    inner: Algorithm,
 }
 
 #[pymethods]
@@ -46,7 +172,7 @@ impl PyControl {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        mut core: PyRefMut<'_, PyBlackjack>,
+        core: &Bound<'_, PyAny>,
         agent_rng: RngState,
         alpha: f64,
         gamma: f64,
@@ -55,190 +181,103 @@ impl PyControl {
         epsilon_min: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let env_rng = env_rng(py, &mut core)?;
-        Ok(PyControl {
-            inner: ConstantAlphaControl::new(
-                core.game,
-                common(gamma, max_steps)?,
-                alpha,
-                epsilon,
-                epsilon_decay,
-                epsilon_min,
-                from_state(env_rng),
-                from_state(agent_rng),
-            ),
-        })
-    }
-
-    /// Plays `n` more episodes, with the interpreter free for other threads.
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| inner.run(n));
-    }
-
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        table(py, &self.inner.q, N_ACTIONS)
-    }
-
-    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        table(py, &self.inner.counts, N_ACTIONS)
+        struct Make {
+            common: Common,
+            alpha: f64,
+            epsilon: (f64, f64, f64),
+            agent: Generator,
+        }
+        impl OnTabular for Make {
+            type Out = Algorithm;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let (e, decay, min) = self.epsilon;
+                Ok(Box::new(ConstantAlphaControl::new(
+                    env,
+                    self.common,
+                    self.alpha,
+                    e,
+                    decay,
+                    min,
+                    env_rng,
+                    self.agent,
+                )))
+            }
+        }
+        let make = Make {
+            common: common(gamma, max_steps)?,
+            alpha,
+            epsilon: (epsilon, epsilon_decay, epsilon_min),
+            agent: from_state(agent_rng),
+        };
+        Ok(PyControl { inner: on_tabular(py, core, make)? })
     }
 
     #[getter]
     fn epsilon(&self) -> f64 {
-        self.inner.epsilon
-    }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        self.inner.episodes
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        to_state(&self.inner.env_rng)
-    }
-
-    fn agent_rng_state(&self) -> RngState {
-        to_state(&self.inner.agent_rng)
+        self.inner.epsilon()
     }
 }
 
-/// First- or every-visit MC prediction of action values, on Blackjack.
-#[pyclass(module = "fastgym._core", name = "BlackjackMcPrediction")]
+chapter_methods!(PyControl, tables);
+
+/// First- or every-visit MC prediction of action values, on a fastgym env core.
+#[pyclass(module = "fastgym._core", name = "McPrediction")]
 pub struct PyPrediction {
-    inner: McPrediction<Blackjack>,
+    inner: Algorithm,
 }
 
 #[pymethods]
 impl PyPrediction {
-    /// `policy`: one action per observation index (int64 array of length N_OBS), or None
+    /// `policy`: one action per observation index (int64 array of length n_obs), or None
     /// for the uniformly random policy.
     #[new]
     #[pyo3(signature = (core, agent_rng, policy, gamma, first_visit, max_steps=None))]
     fn new(
         py: Python<'_>,
-        mut core: PyRefMut<'_, PyBlackjack>,
+        core: &Bound<'_, PyAny>,
         agent_rng: RngState,
         policy: Option<PyReadonlyArray1<'_, i64>>,
         gamma: f64,
         first_visit: bool,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let env_rng = env_rng(py, &mut core)?;
-        let policy = match policy {
-            None => Policy::Uniform,
-            Some(arr) => {
-                let arr = arr.as_slice()?;
-                if arr.len() != N_OBS {
-                    return Err(PyValueError::new_err(format!(
-                        "a policy table needs {N_OBS} entries, got {}",
-                        arr.len()
-                    )));
-                }
-                if let Some(bad) = arr.iter().find(|&&a| a < 0 || a as usize >= N_ACTIONS) {
-                    return Err(PyValueError::new_err(format!("policy action {bad} is not in 0..{N_ACTIONS}")));
-                }
-                Policy::Table(arr.iter().map(|&a| a as usize).collect())
+        struct Make<'a> {
+            policy: Option<&'a [i64]>,
+            common: Common,
+            first_visit: bool,
+            agent: Generator,
+        }
+        impl OnTabular for Make<'_> {
+            type Out = Algorithm;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let (n_obs, n_actions) = (env.n_obs(), env.n_actions());
+                let policy = match self.policy {
+                    None => Policy::Uniform,
+                    Some(arr) => {
+                        if arr.len() != n_obs {
+                            return Err(PyValueError::new_err(format!(
+                                "a policy table needs {n_obs} entries, got {}",
+                                arr.len()
+                            )));
+                        }
+                        if let Some(bad) = arr.iter().find(|&&a| a < 0 || a as usize >= n_actions) {
+                            return Err(PyValueError::new_err(format!("policy action {bad} is not in 0..{n_actions}")));
+                        }
+                        Policy::Table(arr.iter().map(|&a| a as usize).collect())
+                    }
+                };
+                Ok(Box::new(McPrediction::new(env, policy, self.common, self.first_visit, env_rng, self.agent)))
             }
-        };
-        Ok(PyPrediction {
-            inner: McPrediction::new(
-                core.game,
-                policy,
-                common(gamma, max_steps)?,
-                first_visit,
-                from_state(env_rng),
-                from_state(agent_rng),
-            ),
-        })
-    }
-
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| inner.run(n));
-    }
-
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        table(py, &self.inner.q(), N_ACTIONS)
-    }
-
-    fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        table(py, &self.inner.counts, N_ACTIONS)
-    }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        self.inner.episodes
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        to_state(&self.inner.env_rng)
-    }
-}
-
-// -- the book's chapter 5, on any env core with a native loop ---------------------------
-
-/// The env cores the chapter's algorithms run on natively, with the generator each holds.
-enum EnvCore {
-    Blackjack(Blackjack),
-    InfiniteVariance(InfiniteVariance),
-}
-
-/// One algorithm, built for one of the env cores (a generic algorithm needs one type per env).
-enum OnEnv<B, I> {
-    Blackjack(B),
-    InfiniteVariance(I),
-}
-
-/// Runs `$body` with `$x` bound to the algorithm, whichever env it plays.
-macro_rules! each {
-    ($e:expr, $x:ident => $body:expr) => {
-        match $e {
-            OnEnv::Blackjack($x) => $body,
-            OnEnv::InfiniteVariance($x) => $body,
         }
-    };
-}
-
-/// Builds an algorithm on the env of `core` with `$make(env)`.
-macro_rules! build {
-    ($env:expr, $g:ident => $make:expr) => {
-        match $env {
-            EnvCore::Blackjack($g) => OnEnv::Blackjack($make.map_err(mc_error)?),
-            EnvCore::InfiniteVariance($g) => OnEnv::InfiniteVariance($make.map_err(mc_error)?),
-        }
-    };
-}
-
-fn mc_error(e: McError) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
-/// The game and the current generator of a `BlackjackCore` or `InfiniteVarianceCore`.
-fn env_core(py: Python<'_>, core: &Bound<'_, PyAny>) -> PyResult<(EnvCore, Generator)> {
-    let unseeded = || PyRuntimeError::new_err("the env has not been seeded");
-    if let Ok(c) = core.cast::<PyBlackjack>() {
-        let mut c = c.try_borrow_mut()?;
-        let rng = c.rng_state_now(py)?.ok_or_else(unseeded)?;
-        return Ok((EnvCore::Blackjack(c.game), from_state(rng)));
-    }
-    if let Ok(c) = core.cast::<PyInfiniteVariance>() {
-        let mut c = c.try_borrow_mut()?;
-        let rng = c.rng_state_now(py)?.ok_or_else(unseeded)?;
-        return Ok((EnvCore::InfiniteVariance(c.game), from_state(rng)));
-    }
-    Err(PyTypeError::new_err(format!(
-        "expected a BlackjackCore or InfiniteVarianceCore, got {}",
-        core.get_type().name().map(|n| n.to_string()).unwrap_or_default()
-    )))
-}
-
-fn env_shape(env: &EnvCore) -> (usize, usize) {
-    match env {
-        EnvCore::Blackjack(g) => (g.n_obs(), g.n_actions()),
-        EnvCore::InfiniteVariance(g) => (g.n_obs(), g.n_actions()),
+        let policy = policy.as_ref().map(|p| p.as_slice()).transpose()?;
+        let make = Make { policy, common: common(gamma, max_steps)?, first_visit, agent: from_state(agent_rng) };
+        Ok(PyPrediction { inner: on_tabular(py, core, make)? })
     }
 }
+
+chapter_methods!(PyPrediction, tables);
+
+// -- the book's chapter 5 --------------------------------------------------------------
 
 /// A `(n_obs, n_actions)` float64 array of probabilities as the core's flat table.
 fn prob_table(what: &str, table: &PyReadonlyArray2<'_, f64>, n_obs: usize, n_actions: usize) -> PyResult<Vec<f64>> {
@@ -278,48 +317,12 @@ fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
     }
 }
 
-/// The methods the chapter's algorithm classes share: `run`, `q`, `counts` (read, for an
-/// algorithm `$a`, from the given expressions), `episodes` and the two generators' states.
-macro_rules! chapter_methods {
-    ($ty:ty, $a:ident => $q:expr, $counts:expr) => {
-        #[pymethods]
-        impl $ty {
-            /// Plays `n` more episodes, with the interpreter free for other threads.
-            fn run(&mut self, py: Python<'_>, n: u64) {
-                let inner = &mut self.inner;
-                py.detach(|| each!(inner, a => a.run(n)));
-            }
-
-            fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-                each!(&self.inner, $a => table(py, $q, $a.env.n_actions()))
-            }
-
-            fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-                each!(&self.inner, $a => table(py, $counts, $a.env.n_actions()))
-            }
-
-            #[getter]
-            fn episodes(&self) -> u64 {
-                each!(&self.inner, a => a.episodes)
-            }
-
-            fn env_rng_state(&self) -> RngState {
-                each!(&self.inner, a => to_state(&a.env_rng))
-            }
-
-            fn agent_rng_state(&self) -> RngState {
-                each!(&self.inner, a => to_state(&a.agent_rng))
-            }
-        }
-    };
-}
-
-/// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core: episodes start at
-/// `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the action
-/// `agent_rng.integers(0, n_actions)`, then act greedily in Q.
+/// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core marked `starts`: episodes
+/// start at `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the
+/// action `agent_rng.integers(0, n_actions)`, then act greedily in Q.
 #[pyclass(module = "fastgym._core", name = "ExploringStarts")]
 pub struct PyExploringStarts {
-    inner: OnEnv<ExploringStarts<Blackjack>, ExploringStarts<InfiniteVariance>>,
+    inner: Algorithm,
 }
 
 #[pymethods]
@@ -338,23 +341,36 @@ impl PyExploringStarts {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let (env, env_rng) = env_core(py, core)?;
+        struct Make {
+            common: Common,
+            step: StepSize,
+            first_visit: bool,
+            initial_value: f64,
+            starts: Vec<usize>,
+            agent: Generator,
+        }
+        impl OnStarts for Make {
+            type Out = Algorithm;
+            fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let Make { common, step, first_visit, initial_value, starts, agent } = self;
+                let algo = ExploringStarts::new(env, common, step, first_visit, initial_value, starts, env_rng, agent);
+                Ok(Box::new(algo.map_err(mc_error)?))
+            }
+        }
         let step = StepSize::new(alpha).map_err(mc_error)?;
         let common = Common { gamma, max_steps };
-        let agent = from_state(agent_rng);
-        let inner =
-            build!(env, g => ExploringStarts::new(g, common, step, first_visit, initial_value, starts, env_rng, agent));
-        Ok(PyExploringStarts { inner })
+        let make = Make { common, step, first_visit, initial_value, starts, agent: from_state(agent_rng) };
+        Ok(PyExploringStarts { inner: on_starts(py, core, make)? })
     }
 }
 
-chapter_methods!(PyExploringStarts, a => &a.values.q, &a.values.counts);
+chapter_methods!(PyExploringStarts, tables);
 
 /// On-policy first-visit MC control with a fixed-epsilon epsilon-greedy policy (the book's
 /// section 5.4) on a fastgym env core.
 #[pyclass(module = "fastgym._core", name = "OnPolicyControl")]
 pub struct PyOnPolicyControl {
-    inner: OnEnv<OnPolicyControl<Blackjack>, OnPolicyControl<InfiniteVariance>>,
+    inner: Algorithm,
 }
 
 #[pymethods]
@@ -373,16 +389,30 @@ impl PyOnPolicyControl {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let (env, env_rng) = env_core(py, core)?;
+        struct Make {
+            common: Common,
+            step: StepSize,
+            first_visit: bool,
+            initial_value: f64,
+            epsilon: f64,
+            agent: Generator,
+        }
+        impl OnTabular for Make {
+            type Out = Algorithm;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let Make { common, step, first_visit, initial_value, epsilon, agent } = self;
+                let algo = OnPolicyControl::new(env, common, step, first_visit, initial_value, epsilon, env_rng, agent);
+                Ok(Box::new(algo.map_err(mc_error)?))
+            }
+        }
         let step = StepSize::new(alpha).map_err(mc_error)?;
         let common = Common { gamma, max_steps };
-        let agent = from_state(agent_rng);
-        let inner = build!(env, g => OnPolicyControl::new(g, common, step, first_visit, initial_value, epsilon, env_rng, agent));
-        Ok(PyOnPolicyControl { inner })
+        let make = Make { common, step, first_visit, initial_value, epsilon, agent: from_state(agent_rng) };
+        Ok(PyOnPolicyControl { inner: on_tabular(py, core, make)? })
     }
 }
 
-chapter_methods!(PyOnPolicyControl, a => &a.values.q, &a.values.counts);
+chapter_methods!(PyOnPolicyControl, tables);
 
 /// Off-policy MC prediction (`target` a `(n_obs, n_actions)` probability table) or control
 /// (`target=None`: greedy in Q) by weighted or ordinary importance sampling (the book's
@@ -390,7 +420,7 @@ chapter_methods!(PyOnPolicyControl, a => &a.values.q, &a.values.counts);
 /// a probability table, or epsilon-greedy in Q (`behavior_epsilon`, control).
 #[pyclass(module = "fastgym._core", name = "OffPolicyMc")]
 pub struct PyOffPolicyMc {
-    inner: OnEnv<OffPolicyMc<Blackjack>, OffPolicyMc<InfiniteVariance>>,
+    inner: Algorithm,
 }
 
 #[pymethods]
@@ -412,34 +442,73 @@ impl PyOffPolicyMc {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let (env, env_rng) = env_core(py, core)?;
-        let (n_obs, n_actions) = env_shape(&env);
-        let target = match target {
-            Some(t) => Target::Probs(prob_table("target policy", &t, n_obs, n_actions)?),
-            None => Target::Greedy,
+        struct Make<'py> {
+            target: Option<PyReadonlyArray2<'py, f64>>,
+            behavior: Option<PyReadonlyArray2<'py, f64>>,
+            behavior_epsilon: Option<f64>,
+            weighting: Weighting,
+            common: Common,
+            first_visit: bool,
+            initial_value: f64,
+            agent: Generator,
+        }
+        impl OnTabular for Make<'_> {
+            type Out = Algorithm;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let (n_obs, n_actions) = (env.n_obs(), env.n_actions());
+                let target = match &self.target {
+                    Some(t) => Target::Probs(prob_table("target policy", t, n_obs, n_actions)?),
+                    None => Target::Greedy,
+                };
+                let behavior = self::behavior(self.behavior, self.behavior_epsilon, n_obs, n_actions)?;
+                let Make { weighting, common, first_visit, initial_value, agent, .. } = self;
+                let algo = OffPolicyMc::new(
+                    env,
+                    common,
+                    target,
+                    behavior,
+                    weighting,
+                    first_visit,
+                    initial_value,
+                    env_rng,
+                    agent,
+                );
+                Ok(Box::new(algo.map_err(mc_error)?))
+            }
+        }
+        let make = Make {
+            target,
+            behavior,
+            behavior_epsilon,
+            weighting: weighting(weighted, alpha)?,
+            common: Common { gamma, max_steps },
+            first_visit,
+            initial_value,
+            agent: from_state(agent_rng),
         };
-        let behavior = self::behavior(behavior, behavior_epsilon, n_obs, n_actions)?;
-        let weighting = weighting(weighted, alpha)?;
-        let common = Common { gamma, max_steps };
-        let agent = from_state(agent_rng);
-        let inner = build!(env, g => OffPolicyMc::new(g, common, target, behavior, weighting, first_visit, initial_value, env_rng, agent));
-        Ok(PyOffPolicyMc { inner })
+        Ok(PyOffPolicyMc { inner: on_tabular(py, core, make)? })
     }
 
     /// `C(s, a)`, the cumulative weights of weighted importance sampling.
-    fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        each!(&self.inner, a => table(py, &a.weights, a.env.n_actions()))
+    fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        table(py, self.inner.weights(), self.inner.n_actions())
     }
 }
 
-chapter_methods!(PyOffPolicyMc, a => &a.q, &a.counts);
+chapter_methods!(PyOffPolicyMc, tables);
 
 /// The value of the state at observation index `start` under the `target` probability
 /// table, estimated off-policy from episodes that all start there, recorded after every
 /// episode or after each of `checkpoints` (increasing episode numbers, from 1).
 #[pyclass(module = "fastgym._core", name = "OffPolicyStateValue")]
 pub struct PyOffPolicyStateValue {
-    inner: OnEnv<OffPolicyStateValue<Blackjack>, OffPolicyStateValue<InfiniteVariance>>,
+    inner: Algorithm,
+}
+
+impl PyOffPolicyStateValue {
+    fn estimate(&self) -> PyResult<StateValue<'_>> {
+        self.inner.state_value().ok_or_else(|| PyRuntimeError::new_err("not a state-value estimate (a bug in fastgym)"))
+    }
 }
 
 #[pymethods]
@@ -462,59 +531,80 @@ impl PyOffPolicyStateValue {
         checkpoints: Option<Vec<u64>>,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        let (env, env_rng) = env_core(py, core)?;
-        let (n_obs, n_actions) = env_shape(&env);
-        let target = prob_table("target policy", &target, n_obs, n_actions)?;
-        let behavior = self::behavior(behavior, None, n_obs, n_actions)?;
+        struct Make<'py> {
+            start: usize,
+            target: PyReadonlyArray2<'py, f64>,
+            behavior: Option<PyReadonlyArray2<'py, f64>>,
+            weighting: Weighting,
+            common: Common,
+            first_visit: bool,
+            initial_value: f64,
+            checkpoints: Option<Vec<u64>>,
+            agent: Generator,
+        }
+        impl OnStarts for Make<'_> {
+            type Out = Algorithm;
+            fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+                let (n_obs, n_actions) = (env.n_obs(), env.n_actions());
+                let target = prob_table("target policy", &self.target, n_obs, n_actions)?;
+                let behavior = self::behavior(self.behavior, None, n_obs, n_actions)?;
+                let Make { start, weighting, common, first_visit, initial_value, checkpoints, agent, .. } = self;
+                let algo = OffPolicyStateValue::new(
+                    env,
+                    common,
+                    start,
+                    target,
+                    behavior,
+                    weighting,
+                    first_visit,
+                    initial_value,
+                    checkpoints,
+                    env_rng,
+                    agent,
+                );
+                Ok(Box::new(algo.map_err(mc_error)?))
+            }
+        }
         let weighting = weighting(weighted, alpha)?;
         if let Some(at) = &checkpoints {
             if at.first() == Some(&0) || at.windows(2).any(|w| w[0] >= w[1]) {
                 return Err(PyValueError::new_err("checkpoints must be increasing episode numbers from 1"));
             }
         }
-        let common = Common { gamma, max_steps };
-        let agent = from_state(agent_rng);
-        let inner = build!(env, g => OffPolicyStateValue::new(
-            g, common, start, target, behavior, weighting, first_visit, initial_value, checkpoints, env_rng, agent
-        ));
-        Ok(PyOffPolicyStateValue { inner })
-    }
-
-    fn run(&mut self, py: Python<'_>, n: u64) {
-        let inner = &mut self.inner;
-        py.detach(|| each!(inner, a => a.run(n)));
+        let make = Make {
+            start,
+            target,
+            behavior,
+            weighting,
+            common: Common { gamma, max_steps },
+            first_visit,
+            initial_value,
+            checkpoints,
+            agent: from_state(agent_rng),
+        };
+        Ok(PyOffPolicyStateValue { inner: on_starts(py, core, make)? })
     }
 
     /// The estimates recorded so far, as a float64 array.
-    fn trajectory<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        each!(&self.inner, a => a.trajectory.clone().into_pyarray(py))
+    fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(PyArray1::from_slice(py, self.estimate()?.trajectory))
     }
 
     /// The current estimate.
     #[getter]
-    fn value(&self) -> f64 {
-        each!(&self.inner, a => a.value)
+    fn value(&self) -> PyResult<f64> {
+        Ok(self.estimate()?.value)
     }
 
     /// `(cumulative weight, number of returns)` averaged in so far.
     #[getter]
-    fn totals(&self) -> (f64, f64) {
-        each!(&self.inner, a => (a.weight, a.count))
-    }
-
-    #[getter]
-    fn episodes(&self) -> u64 {
-        each!(&self.inner, a => a.episodes)
-    }
-
-    fn env_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.env_rng))
-    }
-
-    fn agent_rng_state(&self) -> RngState {
-        each!(&self.inner, a => to_state(&a.agent_rng))
+    fn totals(&self) -> PyResult<(f64, f64)> {
+        let e = self.estimate()?;
+        Ok((e.weight, e.count))
     }
 }
+
+chapter_methods!(PyOffPolicyStateValue);
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyControl>()?;

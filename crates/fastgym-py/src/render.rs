@@ -4,19 +4,17 @@
 //! gymnasium package: when the module loads, [`register`] finds that package (without
 //! importing it) and hands its directory to the core.
 
-use fastgym_core::render::blackjack::try_blackjack_frame;
 use fastgym_core::render::cartpole::cartpole_frame;
-use fastgym_core::render::{set_asset_root, Canvas, Card};
+use fastgym_core::render::{set_asset_root, Canvas};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     if let Some(root) = gymnasium_dir(m.py()) {
         set_asset_root(root);
     }
-    m.add_function(wrap_pyfunction!(render_blackjack, m)?)?;
     m.add_function(wrap_pyfunction!(render_cartpole, m)?)?;
     Ok(())
 }
@@ -34,31 +32,6 @@ fn to_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, PyArray
     let array = Array3::from_shape_vec(shape, canvas.pixels)
         .map_err(|e| PyRuntimeError::new_err(format!("canvas buffer does not match its size {shape:?}: {e}")))?;
     Ok(array.into_pyarray(py))
-}
-
-/// Blackjack-v1's ``rgb_array`` picture for an observation ``(player_sum, dealer_value,
-/// usable_ace)`` and the dealer's face-up card ``dealer_card``, named as Gymnasium names it
-/// (``env.unwrapped.dealer_top_card_value_str + env.unwrapped.dealer_top_card_suit``): a
-/// rank ``A``, ``2``-``9``, ``J``, ``Q`` or ``K`` followed by a suit ``C``, ``D``, ``H`` or
-/// ``S``, e.g. ``"KS"``. The picture is Gymnasium's, pixel for pixel, drawn with the card,
-/// label and digit pictures of the installed gymnasium package.
-///
-/// Returns a ``numpy.uint8`` array of shape ``(376, 384, 3)``. Raises ``ValueError`` when
-/// ``dealer_card`` does not name a card, ``RuntimeError`` when Gymnasium's pictures cannot
-/// be read.
-#[pyfunction]
-fn render_blackjack<'py>(
-    py: Python<'py>,
-    player_sum: u8,
-    dealer_value: u8,
-    usable_ace: bool,
-    dealer_card: &str,
-) -> PyResult<Bound<'py, PyArray3<u8>>> {
-    let card = Card::parse(dealer_card).map_err(|e| PyValueError::new_err(format!("dealer_card: {e}")))?;
-    let canvas = py
-        .detach(|| try_blackjack_frame(player_sum, dealer_value, usable_ace, card))
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    to_array(py, canvas)
 }
 
 /// CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``

@@ -1,150 +1,79 @@
-//! Native TD learning (`fastgym.td`) on any fastgym env core with small-integer
-//! observations: one env enum implementing `DiscreteEnv` by match, so each algorithm of
-//! `fastgym_core::tabular::td` is instantiated once.
+//! Native TD learning (`fastgym.td`) on any fastgym env core marked `tabular` in the
+//! registry: each class holds its algorithm behind [`Learner`], built for the env (one
+//! instance of the algorithm per env, so a step is the env's own code).
 
-use crate::blackjack::PyBlackjack;
-use crate::cliff_walking::PyCliffWalking;
-use crate::frozen_lake::PyFrozenLake;
-use crate::infinite_variance::PyInfiniteVariance;
+use crate::registry::on_tabular;
 use crate::rng::{from_state, to_state, RngState};
-use crate::slot::RngSlot;
-use crate::taxi::PyTaxi;
-use fastgym_core::envs::blackjack::{self, Blackjack};
-use fastgym_core::envs::cliff_walking::CliffWalking;
-use fastgym_core::envs::frozen_lake::FrozenLake;
-use fastgym_core::envs::infinite_variance::InfiniteVariance;
-use fastgym_core::envs::taxi::{self, Taxi};
-use fastgym_core::envs::{DiscreteEnv, Outcome};
+use crate::tabular::{Discrete, OnTabular};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::td::{Curves, Method, Policy, Row, Settings, TdControl, TdError, TdPrediction};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 /// Steps between two looks at Ctrl-C while a run holds no interpreter lock.
 const STEPS_PER_SIGNAL_CHECK: u64 = 1 << 22;
 
-/// The env cores TD runs on natively.
-#[derive(Clone, Debug)]
-enum AnyEnv {
-    FrozenLake(FrozenLake),
-    CliffWalking(CliffWalking),
-    Taxi(Taxi),
-    Blackjack(Blackjack),
-    InfiniteVariance(InfiniteVariance),
+/// A TD algorithm as Python reads it, whichever env it plays.
+trait Learner: Send + Sync {
+    /// Plays at most `n` more episodes, stopping after the episode in which `max_steps`
+    /// steps have been taken; returns the episodes played.
+    fn run_for(&mut self, n: u64, max_steps: u64) -> u64;
+    fn curves(&self) -> &Curves;
+    fn episodes(&self) -> u64;
+    fn steps(&self) -> u64;
+    fn env_rng(&self) -> &Generator;
+    fn agent_rng(&self) -> &Generator;
+    fn n_actions(&self) -> usize;
+    /// Control: `Q` flat; prediction: `V`.
+    fn values(&self) -> &[f64];
+    fn counts(&self) -> &[f64];
+    /// The control method (None for prediction).
+    fn method(&self) -> Option<Method>;
 }
 
-/// The state of whichever env an [`AnyEnv`] is.
-#[derive(Clone, Copy, Debug)]
-enum AnyState {
-    /// FrozenLake's and CliffWalking's tile.
-    Cell(u32),
-    Taxi(taxi::State),
-    Blackjack(blackjack::State),
-    InfiniteVariance(usize),
-}
-
-impl DiscreteEnv for AnyEnv {
-    type State = AnyState;
-
-    fn n_obs(&self) -> usize {
-        match self {
-            AnyEnv::FrozenLake(e) => e.n_obs(),
-            AnyEnv::CliffWalking(e) => e.n_obs(),
-            AnyEnv::Taxi(e) => e.n_obs(),
-            AnyEnv::Blackjack(e) => e.n_obs(),
-            AnyEnv::InfiniteVariance(e) => e.n_obs(),
-        }
-    }
-
-    fn n_actions(&self) -> usize {
-        match self {
-            AnyEnv::FrozenLake(e) => e.n_actions(),
-            AnyEnv::CliffWalking(e) => e.n_actions(),
-            AnyEnv::Taxi(e) => e.n_actions(),
-            AnyEnv::Blackjack(e) => e.n_actions(),
-            AnyEnv::InfiniteVariance(e) => e.n_actions(),
-        }
-    }
-
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator) -> AnyState {
-        match self {
-            AnyEnv::FrozenLake(e) => AnyState::Cell(DiscreteEnv::reset(e, rng)),
-            AnyEnv::CliffWalking(e) => AnyState::Cell(DiscreteEnv::reset(e, rng)),
-            AnyEnv::Taxi(e) => AnyState::Taxi(DiscreteEnv::reset(e, rng)),
-            AnyEnv::Blackjack(e) => AnyState::Blackjack(DiscreteEnv::reset(e, rng)),
-            AnyEnv::InfiniteVariance(e) => AnyState::InfiniteVariance(DiscreteEnv::reset(e, rng)),
-        }
-    }
-
-    #[inline(always)]
-    fn step_in_place(&self, state: &mut AnyState, action: usize, rng: &mut Generator) -> Outcome {
-        match (self, state) {
-            (AnyEnv::FrozenLake(e), AnyState::Cell(s)) => e.step_in_place(s, action, rng),
-            (AnyEnv::CliffWalking(e), AnyState::Cell(s)) => e.step_in_place(s, action, rng),
-            (AnyEnv::Taxi(e), AnyState::Taxi(s)) => e.step_in_place(s, action, rng),
-            (AnyEnv::Blackjack(e), AnyState::Blackjack(s)) => e.step_in_place(s, action, rng),
-            (AnyEnv::InfiniteVariance(e), AnyState::InfiniteVariance(s)) => e.step_in_place(s, action, rng),
-            // Every state comes from its own env's reset, so this cannot happen; ending the
-            // episode keeps a broken invariant from becoming a panic.
-            _ => {
-                debug_assert!(false, "a state of one env stepped in another");
-                Outcome { reward: 0.0, terminated: true, truncated: false }
+/// [`Learner`] for `$ty`, its values in the field `$values` and its method `$method`.
+macro_rules! learner {
+    ($ty:ident, $values:ident, $a:ident => $method:expr) => {
+        impl<D: Discrete> Learner for $ty<D> {
+            fn run_for(&mut self, n: u64, max_steps: u64) -> u64 {
+                $ty::run_for(self, n, max_steps)
+            }
+            fn curves(&self) -> &Curves {
+                &self.curves
+            }
+            fn episodes(&self) -> u64 {
+                self.episodes
+            }
+            fn steps(&self) -> u64 {
+                self.steps
+            }
+            fn env_rng(&self) -> &Generator {
+                &self.env_rng
+            }
+            fn agent_rng(&self) -> &Generator {
+                &self.agent_rng
+            }
+            fn n_actions(&self) -> usize {
+                self.env.n_actions()
+            }
+            fn values(&self) -> &[f64] {
+                &self.$values
+            }
+            fn counts(&self) -> &[f64] {
+                &self.counts
+            }
+            fn method(&self) -> Option<Method> {
+                let $a = self;
+                $method
             }
         }
-    }
-
-    #[inline(always)]
-    fn obs_index(&self, state: &AnyState) -> usize {
-        match (self, state) {
-            (AnyEnv::FrozenLake(e), AnyState::Cell(s)) => e.obs_index(s),
-            (AnyEnv::CliffWalking(e), AnyState::Cell(s)) => e.obs_index(s),
-            (AnyEnv::Taxi(e), AnyState::Taxi(s)) => e.obs_index(s),
-            (AnyEnv::Blackjack(e), AnyState::Blackjack(s)) => e.obs_index(s),
-            (AnyEnv::InfiniteVariance(e), AnyState::InfiniteVariance(s)) => e.obs_index(s),
-            _ => {
-                debug_assert!(false, "a state of one env read by another");
-                0
-            }
-        }
-    }
+    };
 }
 
-/// The current generator of a core, which must have been seeded.
-fn seeded(py: Python<'_>, slot: &mut RngSlot) -> PyResult<Generator> {
-    slot.current(py)?.ok_or_else(|| PyRuntimeError::new_err("the env has not been seeded"))
-}
-
-/// The env and the current generator of a fastgym env core.
-fn env_core(py: Python<'_>, core: &Bound<'_, PyAny>) -> PyResult<(AnyEnv, Generator)> {
-    if let Ok(c) = core.cast::<PyFrozenLake>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::FrozenLake(c.env.clone()), seeded(py, &mut c.slot)?));
-    }
-    if let Ok(c) = core.cast::<PyCliffWalking>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::CliffWalking(c.env.clone()), seeded(py, &mut c.slot)?));
-    }
-    if let Ok(c) = core.cast::<PyTaxi>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::Taxi(c.env.clone()), seeded(py, &mut c.slot)?));
-    }
-    if let Ok(c) = core.cast::<PyBlackjack>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::Blackjack(c.game), seeded(py, &mut c.slot)?));
-    }
-    if let Ok(c) = core.cast::<PyInfiniteVariance>() {
-        let mut c = c.try_borrow_mut()?;
-        return Ok((AnyEnv::InfiniteVariance(c.game), seeded(py, &mut c.slot)?));
-    }
-    Err(PyTypeError::new_err(format!(
-        "native TD runs on the cores of fastgym's FrozenLake, CliffWalking, Taxi, Blackjack and \
-         InfiniteVariance, got {}",
-        core.get_type().name().map(|n| n.to_string()).unwrap_or_default()
-    )))
-}
+learner!(TdControl, q, a => Some(a.method));
+learner!(TdPrediction, v, _a => None);
 
 fn td_error(e: TdError) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -190,25 +119,25 @@ macro_rules! td_methods {
 
             /// `(returns, lengths)` of the finished episodes: float64 sums of rewards, int64 steps.
             fn curves<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>) {
-                curves(py, &self.inner.curves)
+                curves(py, self.inner.curves())
             }
 
             #[getter]
             fn episodes(&self) -> u64 {
-                self.inner.episodes
+                self.inner.episodes()
             }
 
             #[getter]
             fn steps(&self) -> u64 {
-                self.inner.steps
+                self.inner.steps()
             }
 
             fn env_rng_state(&self) -> RngState {
-                to_state(&self.inner.env_rng)
+                to_state(self.inner.env_rng())
             }
 
             fn agent_rng_state(&self) -> RngState {
-                to_state(&self.inner.agent_rng)
+                to_state(self.inner.agent_rng())
             }
         }
     };
@@ -218,7 +147,7 @@ macro_rules! td_methods {
 /// "expected_sarsa") with a fixed-epsilon epsilon-greedy policy, on a fastgym env core.
 #[pyclass(module = "fastgym._core", name = "TdControl")]
 pub struct PyTdControl {
-    inner: TdControl<AnyEnv>,
+    inner: Box<dyn Learner>,
 }
 
 #[pymethods]
@@ -241,25 +170,37 @@ impl PyTdControl {
             let names: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
             PyValueError::new_err(format!("unknown TD control method {method:?}: expected one of {names:?}"))
         })?;
-        let (env, env_rng) = env_core(py, core)?;
-        let s = settings(alpha, gamma, initial_value, max_steps);
-        let inner = TdControl::new(env, method, s, epsilon, env_rng, from_state(agent_rng)).map_err(td_error)?;
-        Ok(PyTdControl { inner })
+        struct Make {
+            method: Method,
+            settings: Settings,
+            epsilon: f64,
+            agent: Generator,
+        }
+        impl OnTabular for Make {
+            type Out = Box<dyn Learner>;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Box<dyn Learner>> {
+                let algo = TdControl::new(env, self.method, self.settings, self.epsilon, env_rng, self.agent);
+                Ok(Box::new(algo.map_err(td_error)?))
+            }
+        }
+        let settings = settings(alpha, gamma, initial_value, max_steps);
+        let make = Make { method, settings, epsilon, agent: from_state(agent_rng) };
+        Ok(PyTdControl { inner: on_tabular(py, core, make)? })
     }
 
     /// `Q[obs, action]`, float64.
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.q, self.inner.env.n_actions())
+        table(py, self.inner.values(), self.inner.n_actions())
     }
 
     /// How many updates each pair has had, float64 `(n_obs, n_actions)`.
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.counts, self.inner.env.n_actions())
+        table(py, self.inner.counts(), self.inner.n_actions())
     }
 
     #[getter]
     fn method(&self) -> &'static str {
-        self.inner.method.name()
+        self.inner.method().map_or("", |m| m.name())
     }
 }
 
@@ -312,7 +253,7 @@ fn policy(
 /// TD(0) prediction of the state values of a fixed policy on a fastgym env core.
 #[pyclass(module = "fastgym._core", name = "TdPrediction")]
 pub struct PyTdPrediction {
-    inner: TdPrediction<AnyEnv>,
+    inner: Box<dyn Learner>,
 }
 
 #[pymethods]
@@ -331,21 +272,33 @@ impl PyTdPrediction {
         initial_value: f64,
         max_steps: Option<u64>,
     ) -> PyResult<Self> {
-        let (env, env_rng) = env_core(py, core)?;
-        let policy = policy(actions, probs, env.n_obs(), env.n_actions())?;
-        let s = settings(alpha, gamma, initial_value, max_steps);
-        let inner = TdPrediction::new(env, policy, s, env_rng, from_state(agent_rng)).map_err(td_error)?;
-        Ok(PyTdPrediction { inner })
+        struct Make<'py> {
+            actions: Option<Vec<i64>>,
+            probs: Option<PyReadonlyArray2<'py, f64>>,
+            settings: Settings,
+            agent: Generator,
+        }
+        impl OnTabular for Make<'_> {
+            type Out = Box<dyn Learner>;
+            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Box<dyn Learner>> {
+                let policy = policy(self.actions, self.probs, env.n_obs(), env.n_actions())?;
+                let algo = TdPrediction::new(env, policy, self.settings, env_rng, self.agent);
+                Ok(Box::new(algo.map_err(td_error)?))
+            }
+        }
+        let settings = settings(alpha, gamma, initial_value, max_steps);
+        let make = Make { actions, probs, settings, agent: from_state(agent_rng) };
+        Ok(PyTdPrediction { inner: on_tabular(py, core, make)? })
     }
 
     /// `V[obs]`, float64.
     fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.v.clone().into_pyarray(py)
+        PyArray1::from_slice(py, self.inner.values())
     }
 
     /// How many updates each observation has had, float64.
     fn counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.counts.clone().into_pyarray(py)
+        PyArray1::from_slice(py, self.inner.counts())
     }
 }
 

@@ -13,7 +13,6 @@
 
 use crate::acrobot::PyAcrobot;
 use crate::action::{self, BoxDtype};
-use crate::blackjack::PyBlackjack;
 use crate::cliff_walking::PyCliffWalking;
 use crate::env::{autoreset_mode, obs_out, run, run_out, seed_rows, ObsLayout, StepArrays};
 use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
@@ -24,7 +23,7 @@ use crate::rng::{from_state, to_state, RngState};
 use crate::taxi::PyTaxi;
 use fastgym_core::envs::continuous_mountain_car::{self as cmc, Num};
 use fastgym_core::envs::pendulum::{self, UniformError};
-use fastgym_core::envs::{acrobot, blackjack, cliff_walking, frozen_lake, mountain_car, taxi, Env};
+use fastgym_core::envs::{acrobot, cliff_walking, frozen_lake, mountain_car, taxi, Env};
 use fastgym_core::render::taxi::Heading;
 use fastgym_core::rng::Generator;
 use fastgym_core::vector::{AutoresetMode, Batch, Legacy, Slot, VecEnv, MOUNTAIN_CAR_UNSIGNED_ZERO};
@@ -57,7 +56,7 @@ fn noop() {}
 struct Extra {
     /// FrozenLake, CliffWalking: `lastaction`.
     last_action: Option<u8>,
-    /// MountainCar: the state came from a step. Blackjack: the game is over (`done`).
+    /// MountainCar: the state came from a step.
     flag: bool,
     /// Taxi: the taxi's heading in the picture (changed only by drawing one).
     heading: usize,
@@ -268,38 +267,6 @@ impl Single for taxi::Taxi {
     }
 }
 
-/// Blackjack: `(natural, sab, (player cards, dealer cards, suit, face), done, rng)`.
-impl Single for blackjack::Blackjack {
-    const RNG: usize = 4;
-    params_in!(PyBlackjack, game);
-
-    fn put<'py>(py: Python<'py>, saved: &mut [Bound<'py, PyAny>], s: Option<&Self::State>, e: &Extra) -> PyResult<()> {
-        set_item(py, saved, 2, s.map(|s| (s.player.cards().to_vec(), s.dealer.cards().to_vec(), s.suit, s.face)))?;
-        set_item(py, saved, 3, e.flag)
-    }
-
-    fn take(saved: &[Bound<'_, PyAny>]) -> PyResult<(Option<Self::State>, Extra)> {
-        let s: Option<(Vec<u8>, Vec<u8>, u8, u8)> = item(saved, 2)?.extract()?;
-        let done: bool = item(saved, 3)?.extract()?;
-        let state = s.map(|(p, d, suit, face)| blackjack::State {
-            player: blackjack::Hand::from_cards(&p),
-            dealer: blackjack::Hand::from_cards(&d),
-            suit,
-            face,
-        });
-        Ok((state, Extra { flag: done, ..Extra::default() }))
-    }
-
-    fn extra(b: &Rows<Self>, j: usize, _: Option<u8>) -> Extra {
-        let done = from_step(b, j) && b.terminated[j];
-        Extra { flag: done, ..Extra::default() }
-    }
-
-    fn refuses_step(extra: &Extra) -> Option<&'static str> {
-        extra.flag.then_some("the episode has ended (terminated is True); call reset() before step()")
-    }
-}
-
 /// The pickled form of `core`, as a list of its items.
 fn pickled<'py>(core: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
     let saved = core.call_method0("__getstate__")?;
@@ -345,7 +312,6 @@ enum Inner {
     FrozenLake(Rows<frozen_lake::FrozenLake>),
     CliffWalking(Rows<cliff_walking::CliffWalking>),
     Taxi(Rows<taxi::Taxi>),
-    Blackjack(Rows<blackjack::Blackjack>),
 }
 
 /// Runs `$body` with `$g` bound to the groups, whichever env it is.
@@ -359,7 +325,6 @@ macro_rules! each {
             Inner::FrozenLake($g) => $body,
             Inner::CliffWalking($g) => $body,
             Inner::Taxi($g) => $body,
-            Inner::Blackjack($g) => $body,
         }
     };
 }
@@ -373,7 +338,6 @@ macro_rules! each_discrete {
             Inner::FrozenLake($g) => $body,
             Inner::CliffWalking($g) => $body,
             Inner::Taxi($g) => $body,
-            Inner::Blackjack($g) => $body,
             Inner::ContinuousMountainCar(_) | Inner::Pendulum(_) => $other,
         }
     };
@@ -450,9 +414,9 @@ impl PyVecCore {
     }
 
     /// Checks the options of an explicit reset, changing nothing: `bounds` for the envs that
-    /// take them (Pendulum's `(x_init, y_init)`, else `(low, high)`), `start` for Blackjack.
-    fn reset_options(&self, bounds: Option<(f64, f64)>, start: Option<(i64, i64, bool)>) -> PyResult<Options> {
-        let mut options = Options { bounds, start: None };
+    /// take them (Pendulum's `(x_init, y_init)`, else `(low, high)`).
+    fn reset_options(&self, bounds: Option<(f64, f64)>) -> PyResult<Options> {
+        let options = Options { bounds };
         match &self.inner {
             Inner::Pendulum(g) => {
                 if let Some((x, y)) = bounds {
@@ -470,22 +434,6 @@ impl PyVecCore {
                     g.params(0).reset(&mut scratch, low, high).map_err(core_error)?;
                 }
             }
-            Inner::Blackjack(_) => {
-                if let Some((sum, dealer, usable)) = start {
-                    let refuse = |e: blackjack::StartError| {
-                        let state = (sum, dealer, i64::from(usable));
-                        PyValueError::new_err(format!("cannot start Blackjack at {state:?}: {e}"))
-                    };
-                    // A value beyond a byte is refused as the byte nearest it would be.
-                    let byte = |v: i64| u8::try_from(v).unwrap_or(if v < 0 { 0 } else { u8::MAX });
-                    let dealer = byte(dealer);
-                    if !(1..=10).contains(&dealer) {
-                        return Err(refuse(blackjack::StartError::DealerCard(dealer)));
-                    }
-                    let hand = blackjack::start_hand(byte(sum), usable).map_err(refuse)?;
-                    options.start = Some((hand, dealer));
-                }
-            }
             _ => {}
         }
         Ok(options)
@@ -495,7 +443,6 @@ impl PyVecCore {
 /// The checked options of an explicit reset.
 struct Options {
     bounds: Option<(f64, f64)>,
-    start: Option<(blackjack::Hand, u8)>,
 }
 
 /// A Box action of one value, as a sub-env's single env reads the row it is given:
@@ -603,7 +550,7 @@ impl PyVecCore {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
         let limit = max_episode_steps;
-        use ObsLayout::{Columns, Flat, Rows};
+        use ObsLayout::{Flat, Rows};
         let (inner, n_actions, obs_len, layout) = if let Ok(c) = template.cast::<PyMountainCar>() {
             (Inner::MountainCar(Batch::new(c.try_borrow()?.env, n, mode, limit)), 3, 2, Rows)
         } else if let Ok(c) = template.cast::<PyContinuousMountainCar>() {
@@ -618,8 +565,6 @@ impl PyVecCore {
             (Inner::CliffWalking(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), 4, 1, Flat)
         } else if let Ok(c) = template.cast::<PyTaxi>() {
             (Inner::Taxi(Batch::new(c.try_borrow()?.env.clone(), n, mode, limit)), taxi::N_ACTIONS, 1, Flat)
-        } else if let Ok(c) = template.cast::<PyBlackjack>() {
-            (Inner::Blackjack(Batch::new(c.try_borrow()?.game, n, mode, limit)), blackjack::N_ACTIONS, 3, Columns)
         } else {
             return Err(PyTypeError::new_err(format!("VecCore has no batch for {}", template.get_type().name()?)));
         };
@@ -641,24 +586,22 @@ impl PyVecCore {
     }
 
     /// Checks the options of an explicit reset as `reset` would, changing nothing.
-    #[pyo3(signature = (bounds=None, start=None))]
-    fn check_reset(&self, bounds: Option<(f64, f64)>, start: Option<(i64, i64, bool)>) -> PyResult<()> {
-        self.reset_options(bounds, start).map(|_| ())
+    #[pyo3(signature = (bounds=None))]
+    fn check_reset(&self, bounds: Option<(f64, f64)>) -> PyResult<()> {
+        self.reset_options(bounds).map(|_| ())
     }
 
     /// Resets the sub-envs where `mask` is true (all if None) and returns the observations.
     /// `bounds` are the start bounds of the envs that take them (Pendulum's `(x_init,
-    /// y_init)`, else `(low, high)`); `start` is Blackjack's `(player_sum, dealer_card,
-    /// usable_ace)` to start at.
-    #[pyo3(signature = (mask=None, bounds=None, start=None))]
+    /// y_init)`, else `(low, high)`).
+    #[pyo3(signature = (mask=None, bounds=None))]
     fn reset<'py>(
         &mut self,
         py: Python<'py>,
         mask: Option<Vec<bool>>,
         bounds: Option<(f64, f64)>,
-        start: Option<(i64, i64, bool)>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let options = self.reset_options(bounds, start)?;
+        let options = self.reset_options(bounds)?;
         let m = mask.as_deref();
         let b = options.bounds;
         let r = match &mut self.inner {
@@ -669,7 +612,6 @@ impl PyVecCore {
             Inner::FrozenLake(g) => g.reset(m, &()),
             Inner::CliffWalking(g) => g.reset(m, &()),
             Inner::Taxi(g) => g.reset(m, &()),
-            Inner::Blackjack(g) => g.reset(m, &options.start),
         };
         r.map_err(core_error)?;
         if self.any_pinned {

@@ -5,7 +5,8 @@ parameters as attributes, reset, rendering and the human window.
 An env on the generic core classes (``fastgym._core.<Name>Core``, one per env in the
 extension's registry) is a declaration: its docstring, ``metadata``, spaces, a ``_params``
 table of the core's parameters (attribute name: docstring), the ``_reset_bounds`` its reset
-options ``low``/``high`` default to, and the state fields it shows (``_shared.state_field``).
+options ``low``/``high`` default to (or the ``_state_option`` it takes instead), and the
+state fields it shows (``_shared.state_field``).
 Everything else is here."""
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.error import DependencyNotInstalled
 
-from fastgym.envs._shared import check_render_mode, param
+from fastgym.envs._shared import StateOption, check_render_mode, param
 from fastgym.envs._shared import read_only as read_only
 from fastgym.error import NoDisplay
 
@@ -105,6 +106,8 @@ class CoreEnv(gym.Env):
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
     _reset_bounds: tuple[float, float] | None = None
+    #: The one reset option whose value the core reads (Blackjack's ``state``), if any.
+    _state_option: StateOption | None = None
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -121,7 +124,10 @@ class CoreEnv(gym.Env):
     # -- reset -------------------------------------------------------------------------
     def _core_options(self, options: dict | None) -> Any:
         """The core's reset options of Gymnasium's ``options``: ``(low, high)`` as
-        ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``."""
+        ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``; the
+        value of the ``_state_option``, for an env with one."""
+        if self._state_option is not None:
+            return self._state_option.read(self, options)
         if self._reset_bounds is None:
             return None
         from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds

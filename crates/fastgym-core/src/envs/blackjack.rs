@@ -7,8 +7,13 @@
 //! face-up card and, when that card counts ten, which picture it is; one card per hit; the
 //! dealer's cards after a stick.
 
-use super::{DiscreteEnv, Outcome, Transition};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Tabular, Transition, Value};
+use crate::bool_field;
+use crate::error::{Error, Result};
+use crate::render::blackjack::blackjack_frame;
+use crate::render::Canvas;
 use crate::rng::Generator;
+use crate::tabular::mc::Starts;
 
 /// The infinite deck Gymnasium draws from with `np_random.choice(deck)`: ace (1), 2 to 9,
 /// and four cards that count ten (10, jack, queen, king).
@@ -138,6 +143,8 @@ pub struct State {
     pub suit: u8,
     /// Index into [`FACES`] when the face-up card counts ten.
     pub face: u8,
+    /// Whether a step has ended the game (the dealer's hand is then shown).
+    pub over: bool,
 }
 
 impl State {
@@ -169,9 +176,9 @@ pub fn draw_card(rng: &mut Generator) -> u8 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StartError {
     /// No hand gives this sum with this ace status at a decision point.
-    PlayerSum { sum: u8, usable: bool },
+    PlayerSum { sum: i64, usable: bool },
     /// The dealer's face-up card is not 1 (ace) to 10.
-    DealerCard(u8),
+    DealerCard(i64),
 }
 
 impl std::fmt::Display for StartError {
@@ -213,7 +220,7 @@ pub const HARD_21: [u8; 3] = [10, 9, 2];
 ///
 /// A hard hand has no ace, so what follows depends on the observation alone.
 pub fn start_hand(sum: u8, usable: bool) -> Result<Hand, StartError> {
-    let bad = StartError::PlayerSum { sum, usable };
+    let bad = StartError::PlayerSum { sum: i64::from(sum), usable };
     let hand = match (usable, sum) {
         (true, BLACKJACK) => Hand::from_cards(&SOFT_21),
         (true, s) if (MIN_SOFT_SUM..BLACKJACK).contains(&s) => Hand::from_cards(&[1, s - ACE_BONUS - 1]),
@@ -256,7 +263,7 @@ impl Blackjack {
         player.push(draw_card(rng));
         let suit = rng.choice_index(SUITS.len()) as u8;
         let face = if dealer.cards[0] == 10 { rng.choice_index(FACES.len()) as u8 } else { 0 };
-        State { player, dealer, suit, face }
+        State { player, dealer, suit, face, over: false }
     }
 
     /// Deals a game that starts at the observation `(sum, dealer_card, usable)`: the player
@@ -266,7 +273,7 @@ impl Blackjack {
     /// anything is drawn.
     pub fn reset_to(&self, sum: u8, dealer_card: u8, usable: bool, rng: &mut Generator) -> Result<State, StartError> {
         if !(1..=10).contains(&dealer_card) {
-            return Err(StartError::DealerCard(dealer_card));
+            return Err(StartError::DealerCard(i64::from(dealer_card)));
         }
         let player = start_hand(sum, usable)?;
         Ok(self.deal_from(player, dealer_card, rng))
@@ -280,7 +287,7 @@ impl Blackjack {
         dealer.push(draw_card(rng));
         let suit = rng.choice_index(SUITS.len()) as u8;
         let face = if dealer_card == 10 { rng.choice_index(FACES.len()) as u8 } else { 0 };
-        State { player, dealer, suit, face }
+        State { player, dealer, suit, face, over: false }
     }
 
     /// The reward for sticking with `player` once the dealer has finished `dealer`.
@@ -335,31 +342,215 @@ pub fn obs_from_index(index: usize) -> (u8, u8, bool) {
     ((rest / OBS_DEALER) as u8, (rest % OBS_DEALER) as u8, usable)
 }
 
-impl DiscreteEnv for Blackjack {
-    type State = State;
+/// Blackjack-v1 on the generic env shape: the params are the [`Blackjack`] rules, the
+/// state a [`State`], the action 0 (stick) or 1 (hit), the observation three ints.
+pub struct BlackjackEnv;
 
-    fn n_obs(&self) -> usize {
+/// The cards of a hand as a list of ints.
+fn cards_value(h: &Hand) -> Value {
+    Value::List(h.cards().iter().map(|&c| Value::Int(i64::from(c))).collect())
+}
+
+/// A hand of card values 1 to 10 (at most [`MAX_CARDS`]).
+fn hand_of(what: &str, v: &Value) -> Result<Hand> {
+    let bad = || Error::Value(format!("{what}: expected a list of at most {MAX_CARDS} card values 1 to 10, got {v}"));
+    let Value::List(items) = v else { return Err(bad()) };
+    if items.len() > MAX_CARDS {
+        return Err(bad());
+    }
+    let mut hand = Hand::EMPTY;
+    for item in items {
+        match *item {
+            Value::Int(c @ 1..=10) => hand.push(c as u8),
+            _ => return Err(bad()),
+        }
+    }
+    Ok(hand)
+}
+
+/// The index in `letters` of the one-letter string `v`.
+fn letter_of(what: &str, letters: &[char], v: &Value) -> Result<u8> {
+    let found = match v {
+        Value::Str(s) => letters.iter().position(|&c| s.len() == 1 && s.starts_with(c)),
+        _ => None,
+    };
+    found.map(|i| i as u8).ok_or_else(|| Error::Value(format!("{what}: expected one of {letters:?}, got {v}")))
+}
+
+/// The start of `options={"state": (player_sum, dealer_card, usable_ace)}`: the player's
+/// hand ([`start_hand`]) and the dealer's face-up card, checked as [`Blackjack::reset_to`] checks.
+fn start_option(v: &Value) -> Result<(Hand, u8)> {
+    let form = || {
+        Error::Value(format!("options['state'] must be a (player_sum, dealer_card, usable_ace) tuple of ints, got {v}"))
+    };
+    let Value::List(items) = v else { return Err(form()) };
+    let [sum, dealer, usable] = items.as_slice() else { return Err(form()) };
+    let int = |x: &Value| match *x {
+        Value::Int(i) => Ok(i),
+        Value::Bool(b) => Ok(i64::from(b)),
+        _ => Err(form()),
+    };
+    let (sum, dealer, usable) = (int(sum)?, int(dealer)?, int(usable)?);
+    if !(0..=1).contains(&usable) {
+        return Err(Error::Value(format!("usable_ace must be 0 or 1 (or a bool), got {usable} in state {v}")));
+    }
+    let refuse = |e: StartError| Error::Value(format!("cannot start Blackjack at ({sum}, {dealer}, {usable}): {e}"));
+    let Ok(dealer_card @ 1..=10) = u8::try_from(dealer) else {
+        return Err(refuse(StartError::DealerCard(dealer)));
+    };
+    let bad_sum = StartError::PlayerSum { sum, usable: usable == 1 };
+    let sum = u8::try_from(sum).map_err(|_| refuse(bad_sum))?;
+    Ok((start_hand(sum, usable == 1).map_err(refuse)?, dealer_card))
+}
+
+impl Env for BlackjackEnv {
+    type Params = Blackjack;
+    type State = State;
+    type Action = u8;
+    type Obs = i64;
+    type Info = ();
+    /// The start of a game dealt at a chosen observation (the `state` reset option).
+    type Options = Option<(Hand, u8)>;
+    const OBS_LEN: usize = 3;
+
+    #[inline(always)]
+    fn reset(p: &Blackjack, rng: &mut Generator, o: &Option<(Hand, u8)>) -> Result<(State, ())> {
+        Ok((
+            match *o {
+                None => p.reset(rng),
+                Some((hand, dealer_card)) => p.deal_from(hand, dealer_card, rng),
+            },
+            (),
+        ))
+    }
+
+    /// Gymnasium's step, also after the game has ended (a hit draws and busts again, a
+    /// stick scores the hands again).
+    #[inline(always)]
+    fn step(p: &Blackjack, state: &mut State, action: u8, rng: &mut Generator) -> (Outcome, ()) {
+        let o = p.step_in_place(state, usize::from(action), rng);
+        state.over |= o.terminated;
+        (o, ())
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &Blackjack, state: &State, out: &mut [i64]) {
+        let (sum, dealer, usable) = state.obs();
+        out.copy_from_slice(&[i64::from(sum), i64::from(dealer), i64::from(usable)]);
+    }
+}
+
+impl Described for BlackjackEnv {
+    const NAME: &'static str = "Blackjack";
+    const PARAMS: &'static [Field<Blackjack>] =
+        &[bool_field!(Blackjack, "natural", rules.natural), bool_field!(Blackjack, "sab", rules.sab)];
+    const STATE: &'static [Field<State>] = &[
+        Field {
+            name: "player",
+            get: |s| cards_value(&s.player),
+            set: |s, v| {
+                s.player = hand_of("player", v)?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "dealer",
+            get: |s| cards_value(&s.dealer),
+            set: |s, v| {
+                s.dealer = hand_of("dealer", v)?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "suit",
+            get: |s| Value::Str(SUITS[s.suit as usize % SUITS.len()].to_string()),
+            set: |s, v| {
+                s.suit = letter_of("suit", &SUITS, v)?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "face",
+            get: |s| Value::Str(FACES[s.face as usize % FACES.len()].to_string()),
+            set: |s, v| {
+                s.face = letter_of("face", &FACES, v)?;
+                Ok(())
+            },
+        },
+        bool_field!(State, "over", over),
+    ];
+    const INFO: &'static [Field<()>] = &[];
+    /// Gymnasium's step asserts `action_space.contains(action)`.
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
+    const OBS: ObsSpace = ObsSpace::Tuple;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> Blackjack {
+        Blackjack::default()
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    /// `None`, or the value of the `state` option: `(player_sum, dealer_card, usable_ace)`.
+    fn options(v: &Value) -> Result<Option<(Hand, u8)>> {
+        match v {
+            Value::None => Ok(None),
+            v => start_option(v).map(Some),
+        }
+    }
+
+    fn render(_p: &Blackjack, s: &State) -> Canvas {
+        let (sum, dealer, usable) = s.obs();
+        blackjack_frame(sum, dealer, usable, &s.dealer_card_name())
+    }
+}
+
+impl Tabular for BlackjackEnv {
+    fn n_obs(_p: &Blackjack) -> usize {
         N_OBS
     }
 
-    fn n_actions(&self) -> usize {
+    fn n_actions(_p: &Blackjack) -> usize {
         N_ACTIONS
     }
 
     #[inline(always)]
-    fn reset(&self, rng: &mut Generator) -> State {
-        Blackjack::reset(self, rng)
-    }
-
-    #[inline(always)]
-    fn step_in_place(&self, state: &mut State, action: usize, rng: &mut Generator) -> Outcome {
-        Blackjack::step_in_place(self, state, action, rng)
-    }
-
-    #[inline(always)]
-    fn obs_index(&self, state: &State) -> usize {
+    fn obs_index(_p: &Blackjack, state: &State) -> usize {
         let (s, d, u) = state.obs();
         obs_index(s, d, u)
+    }
+
+    #[inline(always)]
+    fn action_of(a: usize) -> u8 {
+        a as u8
+    }
+
+    #[inline(always)]
+    fn reset_default(p: &Blackjack, rng: &mut Generator) -> State {
+        p.reset(rng)
+    }
+}
+
+impl Starts for BlackjackEnv {
+    /// The player's hand and the dealer's face-up card.
+    type Start = (Hand, u8);
+
+    fn prepare_start(_p: &Blackjack, obs: usize) -> Option<(Hand, u8)> {
+        if obs >= N_OBS {
+            return None;
+        }
+        let (sum, dealer, usable) = obs_from_index(obs);
+        let hand = start_hand(sum, usable).ok()?;
+        (1..=10).contains(&dealer).then_some((hand, dealer))
+    }
+
+    #[inline(always)]
+    fn start_from(p: &Blackjack, start: &(Hand, u8), rng: &mut Generator) -> State {
+        p.deal_from(start.0, start.1, rng)
     }
 }
 
@@ -451,5 +642,93 @@ mod tests {
             let (s, d, u) = obs_from_index(i);
             assert_eq!(obs_index(s, d, u), i);
         }
+    }
+
+    #[test]
+    fn a_batch_sub_env_is_the_single_env_and_starts_where_asked() {
+        use crate::vector::{AutoresetMode, Batch};
+        let game = Blackjack::new(false, true);
+        let mut b = Batch::<BlackjackEnv>::new(game, 3, AutoresetMode::NextStep, None);
+        for (i, r) in b.rngs.iter_mut().enumerate() {
+            *r = Some(Generator::from_seed(i as u128));
+        }
+        b.reset(None, &None).unwrap();
+        let mut rng = Generator::from_seed(2);
+        let mut s = game.reset(&mut rng);
+        for k in 0..100 {
+            let a = u8::from(k % 3 != 0);
+            b.step(&[a, a, a]).unwrap();
+            if b.info_from_reset[2] {
+                s = game.reset(&mut rng);
+            } else {
+                let (o, ()) = BlackjackEnv::step(&game, &mut s, a, &mut rng);
+                assert_eq!((b.rewards[2], b.terminated[2]), (o.reward, o.terminated));
+            }
+            assert_eq!(b.states[2], s);
+            let (sum, dealer, usable) = s.obs();
+            assert_eq!(&b.obs[6..9], &[i64::from(sum), i64::from(dealer), i64::from(usable)]);
+        }
+        let state = Value::List(vec![Value::Int(13), Value::Int(2), Value::Bool(false)]);
+        b.reset(None, &BlackjackEnv::options(&state).unwrap()).unwrap();
+        assert!(b.obs.chunks(3).all(|o| o == [13, 2, 0]));
+    }
+
+    #[test]
+    fn a_step_after_the_end_is_gymnasiums_step() {
+        let game = Blackjack::default();
+        let mut rng = Generator::from_seed(5);
+        let mut s = game.reset(&mut rng);
+        let (o, ()) = BlackjackEnv::step(&game, &mut s, STICK as u8, &mut rng);
+        assert!(o.terminated && s.over);
+        let dealer = s.dealer;
+        // Sticking again: the dealer already stands, so nothing is drawn and the score repeats.
+        let before = rng;
+        let (again, ()) = BlackjackEnv::step(&game, &mut s, STICK as u8, &mut rng);
+        assert_eq!((again, s.dealer, rng), (o, dealer, before));
+        // Hitting on: a card each time, bust and -1 once over 21.
+        for _ in 0..10 {
+            let (hit, ()) = BlackjackEnv::step(&game, &mut s, HIT as u8, &mut rng);
+            assert_eq!(hit.terminated, s.player.is_bust());
+        }
+        assert!(s.player.is_bust() && s.over);
+    }
+
+    #[test]
+    fn the_state_option_is_read_and_checked_before_anything_is_drawn() {
+        let ints = |v: &[i64]| Value::List(v.iter().map(|&i| Value::Int(i)).collect());
+        let (hand, card) = BlackjackEnv::options(&ints(&[16, 10, 0])).unwrap().unwrap();
+        assert_eq!((hand.sum(), hand.usable_ace(), card), (16, false, 10));
+        assert_eq!(BlackjackEnv::options(&Value::None), Ok(None));
+        let e = BlackjackEnv::options(&ints(&[13, 12, 0])).unwrap_err().to_string();
+        assert!(e.contains("cannot start Blackjack at (13, 12, 0)") && e.contains("dealer card 12"), "{e}");
+        let e = BlackjackEnv::options(&ints(&[300, 2, 1])).unwrap_err().to_string();
+        assert!(e.contains("at (300, 2, 1)") && e.contains("usable ace and sums to 300"), "{e}");
+        let e = BlackjackEnv::options(&ints(&[-1, 5, 0])).unwrap_err().to_string();
+        assert!(e.contains("player sum -1"), "{e}");
+        assert!(BlackjackEnv::options(&ints(&[13, 2, 2]))
+            .unwrap_err()
+            .to_string()
+            .contains("usable_ace must be 0 or 1"));
+        let float = Value::List(vec![Value::Float(15.0), Value::Int(5), Value::Int(0)]);
+        assert!(BlackjackEnv::options(&float).unwrap_err().to_string().contains("tuple of ints"));
+        assert!(BlackjackEnv::options(&Value::Str("15,5,0".into())).is_err());
+    }
+
+    #[test]
+    fn the_state_fields_round_trip_and_refuse_what_no_game_has() {
+        let game = Blackjack::default();
+        let mut rng = Generator::from_seed(9);
+        for _ in 0..50 {
+            let s = game.reset(&mut rng);
+            let mut copy = State::default();
+            for f in BlackjackEnv::STATE {
+                (f.set)(&mut copy, &(f.get)(&s)).unwrap();
+            }
+            assert_eq!(copy, s);
+        }
+        let player = &BlackjackEnv::STATE[0];
+        let mut s = State::default();
+        assert!((player.set)(&mut s, &Value::List(vec![Value::Int(11)])).is_err());
+        assert!((BlackjackEnv::STATE[2].set)(&mut s, &Value::Str("X".into())).is_err());
     }
 }

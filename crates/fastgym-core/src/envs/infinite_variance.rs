@@ -9,8 +9,11 @@
 //! Randomness, as a Gymnasium env draws it from `np_random`: one `random()` per `left`
 //! (`random() < P_STAY` stays), none for `right` or at reset.
 
-use super::{DiscreteEnv, Outcome, Transition};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Tabular, Transition, Value};
+use crate::error::{Error, Result};
+use crate::render::Canvas;
 use crate::rng::Generator;
+use crate::tabular::mc::Starts;
 
 /// The nonterminal state `s`.
 pub const S: usize = 0;
@@ -80,30 +83,115 @@ impl InfiniteVariance {
     }
 }
 
-impl DiscreteEnv for InfiniteVariance {
-    type State = usize;
+/// The MDP on the generic env shape: no parameters, the state is the observation (`s`).
+pub struct InfiniteVarianceEnv;
 
-    fn n_obs(&self) -> usize {
+impl Env for InfiniteVarianceEnv {
+    type Params = InfiniteVariance;
+    type State = usize;
+    type Action = u8;
+    type Obs = i64;
+    type Info = ();
+    /// The `state` reset option can only name `s`, where every episode starts anyway.
+    type Options = ();
+    const OBS_LEN: usize = 1;
+
+    #[inline(always)]
+    fn reset(p: &InfiniteVariance, _rng: &mut Generator, _o: &()) -> Result<(usize, ())> {
+        Ok((p.reset(), ()))
+    }
+
+    /// The step; from the terminal state (a step after the end) it stays there with
+    /// reward 0, drawing nothing.
+    #[inline(always)]
+    fn step(p: &InfiniteVariance, state: &mut usize, action: u8, rng: &mut Generator) -> (Outcome, ()) {
+        (p.step_in_place(state, usize::from(action), rng), ())
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &InfiniteVariance, state: &usize, out: &mut [i64]) {
+        out[0] = *state as i64;
+    }
+}
+
+impl Described for InfiniteVarianceEnv {
+    const NAME: &'static str = "InfiniteVariance";
+    const PARAMS: &'static [Field<InfiniteVariance>] = &[];
+    const STATE: &'static [Field<usize>] = &[Field {
+        name: "s",
+        get: |s| Value::Int(*s as i64),
+        set: |s, v| match *v {
+            Value::Int(i @ 0..=1) => {
+                *s = i as usize;
+                Ok(())
+            }
+            _ => Err(Error::Value(format!("s: expected a state 0 (s) or 1 (terminal), got {v}"))),
+        },
+    }];
+    const INFO: &'static [Field<()>] = &[];
+    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
+    const OBS: ObsSpace = ObsSpace::Discrete;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> InfiniteVariance {
+        InfiniteVariance
+    }
+
+    #[inline(always)]
+    fn action(raw: RawAction) -> Result<u8> {
+        let RawAction::Discrete { value, .. } = raw;
+        Ok(value as u8)
+    }
+
+    /// `None`, or the value of the `state` option, which must be `s` (0).
+    fn options(v: &Value) -> Result<()> {
+        match *v {
+            Value::None | Value::Int(0) => Ok(()),
+            _ => Err(Error::Value(format!("InfiniteVariance starts only in s (state 0), got state {v}"))),
+        }
+    }
+
+    /// No picture (the env draws itself only as text): an empty canvas.
+    fn render(_p: &InfiniteVariance, _s: &usize) -> Canvas {
+        Canvas::new(0, 0)
+    }
+}
+
+impl Tabular for InfiniteVarianceEnv {
+    fn n_obs(_p: &InfiniteVariance) -> usize {
         N_OBS
     }
 
-    fn n_actions(&self) -> usize {
+    fn n_actions(_p: &InfiniteVariance) -> usize {
         N_ACTIONS
     }
 
     #[inline(always)]
-    fn reset(&self, _rng: &mut Generator) -> usize {
-        InfiniteVariance::reset(self)
-    }
-
-    #[inline(always)]
-    fn step_in_place(&self, state: &mut usize, action: usize, rng: &mut Generator) -> Outcome {
-        InfiniteVariance::step_in_place(self, state, action, rng)
-    }
-
-    #[inline(always)]
-    fn obs_index(&self, state: &usize) -> usize {
+    fn obs_index(_p: &InfiniteVariance, state: &usize) -> usize {
         *state
+    }
+
+    #[inline(always)]
+    fn action_of(a: usize) -> u8 {
+        a as u8
+    }
+
+    #[inline(always)]
+    fn reset_default(p: &InfiniteVariance, _rng: &mut Generator) -> usize {
+        p.reset()
+    }
+}
+
+impl Starts for InfiniteVarianceEnv {
+    type Start = ();
+
+    fn prepare_start(_p: &InfiniteVariance, obs: usize) -> Option<()> {
+        (obs == S).then_some(())
+    }
+
+    #[inline(always)]
+    fn start_from(_p: &InfiniteVariance, _start: &(), _rng: &mut Generator) -> usize {
+        S
     }
 }
 

@@ -7,9 +7,7 @@
 //! implementation drawing from NumPy in the same order reproduces every number.
 
 use super::argmax;
-use crate::envs::blackjack::{self, Blackjack};
-use crate::envs::infinite_variance::{self, InfiniteVariance};
-use crate::envs::DiscreteEnv;
+use crate::envs::{DiscreteEnv, Tabular, Task};
 use crate::rng::Generator;
 
 /// [`argmax`] (ties to the lowest action), with two actions (Blackjack's stick and hit)
@@ -398,35 +396,27 @@ pub trait StartFrom: DiscreteEnv {
     fn start_from(&self, start: &Self::Start, rng: &mut Generator) -> Self::State;
 }
 
-impl StartFrom for Blackjack {
-    /// The player's hand and the dealer's face-up card.
-    type Start = (blackjack::Hand, u8);
-
-    fn prepare_start(&self, obs: usize) -> Option<Self::Start> {
-        if obs >= blackjack::N_OBS {
-            return None;
-        }
-        let (sum, dealer, usable) = blackjack::obs_from_index(obs);
-        let hand = blackjack::start_hand(sum, usable).ok()?;
-        (1..=10).contains(&dealer).then_some((hand, dealer))
-    }
-
-    #[inline(always)]
-    fn start_from(&self, start: &Self::Start, rng: &mut Generator) -> blackjack::State {
-        self.deal_from(start.0, start.1, rng)
-    }
+/// A [`Tabular`] env that can start an episode at a chosen observation, as its reset
+/// option does: the env implements this, and [`Task`] of it is then a [`StartFrom`].
+pub trait Starts: Tabular {
+    /// What [`Starts::start_from`] needs of a start observation, worked out once.
+    type Start: Copy + Send + Sync;
+    /// The start at observation index `obs`, or None if an episode cannot start there.
+    fn prepare_start(p: &Self::Params, obs: usize) -> Option<Self::Start>;
+    /// Starts an episode, drawing from `rng` what the env's reset option draws.
+    fn start_from(p: &Self::Params, start: &Self::Start, rng: &mut Generator) -> Self::State;
 }
 
-impl StartFrom for InfiniteVariance {
-    type Start = ();
+impl<E: Starts> StartFrom for Task<E> {
+    type Start = E::Start;
 
-    fn prepare_start(&self, obs: usize) -> Option<()> {
-        (obs == infinite_variance::S).then_some(())
+    fn prepare_start(&self, obs: usize) -> Option<E::Start> {
+        E::prepare_start(&self.params, obs)
     }
 
     #[inline(always)]
-    fn start_from(&self, _start: &(), _rng: &mut Generator) -> usize {
-        infinite_variance::S
+    fn start_from(&self, start: &E::Start, rng: &mut Generator) -> E::State {
+        E::start_from(&self.params, start, rng)
     }
 }
 
@@ -1078,6 +1068,8 @@ impl<E: StartFrom> OffPolicyStateValue<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::envs::blackjack::{self, Blackjack, BlackjackEnv};
+    use crate::envs::infinite_variance::{self, InfiniteVariance, InfiniteVarianceEnv};
 
     fn stick_at_20() -> Policy {
         Policy::Table((0..blackjack::N_OBS).map(|i| if blackjack::obs_from_index(i).0 >= 20 { 0 } else { 1 }).collect())
@@ -1088,7 +1080,7 @@ mod tests {
         let common = Common { gamma: 1.0, max_steps: None };
         let mk = || {
             ConstantAlphaControl::new(
-                Blackjack::default(),
+                Task::<BlackjackEnv>::new(Blackjack::default()),
                 common,
                 0.01,
                 1.0,
@@ -1112,7 +1104,7 @@ mod tests {
     fn prediction_of_stick_at_20_is_a_sample_average_in_range() {
         let common = Common { gamma: 1.0, max_steps: None };
         let mut p = McPrediction::new(
-            Blackjack::default(),
+            Task::<BlackjackEnv>::new(Blackjack::default()),
             stick_at_20(),
             common,
             false,
@@ -1164,7 +1156,11 @@ mod tests {
     // -- chapter 5 ----------------------------------------------------------------------
     use crate::tabular::blackjack_dp;
 
-    const SAB: Blackjack = Blackjack { rules: blackjack::Rules { natural: false, sab: true } };
+    const SAB_RULES: blackjack::Rules = blackjack::Rules { natural: false, sab: true };
+
+    fn sab() -> Task<BlackjackEnv> {
+        Task::new(Blackjack { rules: SAB_RULES })
+    }
 
     fn common() -> Common {
         Common { gamma: 1.0, max_steps: None }
@@ -1186,16 +1182,16 @@ mod tests {
         (Generator::from_seed(seed), Generator::from_seed(seed + 1_000))
     }
 
-    fn es(seed: u128, step: StepSize, first_visit: bool) -> ExploringStarts<Blackjack> {
+    fn es(seed: u128, step: StepSize, first_visit: bool) -> ExploringStarts<Task<BlackjackEnv>> {
         let (e, a) = rngs(seed);
-        ExploringStarts::new(SAB, common(), step, first_visit, 0.0, book_states(), e, a).unwrap()
+        ExploringStarts::new(sab(), common(), step, first_visit, 0.0, book_states(), e, a).unwrap()
     }
 
     #[test]
     fn exploring_starts_finds_the_optimal_policy_off_the_near_ties() {
         let mut algo = es(1, StepSize::SampleAverage, true);
         algo.run(400_000);
-        let best = blackjack_dp::optimal(SAB.rules);
+        let best = blackjack_dp::optimal(SAB_RULES);
         let mut wrong = Vec::new();
         for &obs in &book_states() {
             let q = &algo.values.q[obs * 2..obs * 2 + 2];
@@ -1235,7 +1231,7 @@ mod tests {
 
         let on = |seed| {
             let (e, g) = rngs(seed);
-            OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, 0.0, 0.1, e, g).unwrap()
+            OnPolicyControl::new(sab(), common(), StepSize::SampleAverage, true, 0.0, 0.1, e, g).unwrap()
         };
         let (mut a, mut b) = (on(4), on(4));
         a.run(5_000);
@@ -1248,7 +1244,7 @@ mod tests {
             let (e, g) = rngs(seed);
             let start = blackjack::obs_index(13, 2, true);
             OffPolicyStateValue::new(
-                SAB,
+                sab(),
                 common(),
                 start,
                 blackjack_dp::stick_at(20),
@@ -1273,9 +1269,9 @@ mod tests {
     #[test]
     fn on_policy_control_is_near_optimal() {
         let (e, a) = rngs(6);
-        let mut algo = OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, 0.0, 0.1, e, a).unwrap();
+        let mut algo = OnPolicyControl::new(sab(), common(), StepSize::SampleAverage, true, 0.0, 0.1, e, a).unwrap();
         algo.run(300_000);
-        let best = blackjack_dp::optimal(SAB.rules);
+        let best = blackjack_dp::optimal(SAB_RULES);
         let agree =
             book_states().iter().filter(|&&o| argmax(&algo.values.q[o * 2..o * 2 + 2]) == best.policy[o]).count();
         assert!(agree >= 170, "{agree} of 200");
@@ -1284,12 +1280,12 @@ mod tests {
     #[test]
     fn weighted_state_value_of_the_book_state_approaches_the_exact_value() {
         let start = blackjack::obs_index(13, 2, true);
-        let exact = blackjack_dp::evaluate(SAB.rules, &blackjack_dp::stick_at(20)).v[start];
+        let exact = blackjack_dp::evaluate(SAB_RULES, &blackjack_dp::stick_at(20)).v[start];
         assert!((exact + 0.27726).abs() < 1e-4, "{exact}");
         for weighting in [Weighting::Weighted, Weighting::Ordinary(StepSize::SampleAverage)] {
             let (e, a) = rngs(7);
             let mut algo = OffPolicyStateValue::new(
-                SAB,
+                sab(),
                 common(),
                 start,
                 blackjack_dp::stick_at(20),
@@ -1311,12 +1307,12 @@ mod tests {
 
     #[test]
     fn off_policy_prediction_of_stick_at_20_approaches_the_exact_q() {
-        let exact = blackjack_dp::evaluate(SAB.rules, &blackjack_dp::stick_at(20));
+        let exact = blackjack_dp::evaluate(SAB_RULES, &blackjack_dp::stick_at(20));
         for weighting in [Weighting::Weighted, Weighting::Ordinary(StepSize::SampleAverage)] {
             let (e, a) = rngs(8);
             let target = Target::Probs(blackjack_dp::stick_at(20));
             let mut algo =
-                OffPolicyMc::new(SAB, common(), target, Behavior::Uniform, weighting, false, 0.0, e, a).unwrap();
+                OffPolicyMc::new(sab(), common(), target, Behavior::Uniform, weighting, false, 0.0, e, a).unwrap();
             algo.run(300_000);
             // Pairs seen often: sticking on 20 against a 10, hitting 15 against a 7.
             for (s, d, u, act) in [(20, 10, false, 0), (15, 7, false, 1)] {
@@ -1339,7 +1335,7 @@ mod tests {
         let target = Target::Probs((0..blackjack::N_OBS).flat_map(|_| [1.0, 0.0]).collect());
         let mk = |w| {
             let (e, a) = rngs(9);
-            OffPolicyMc::new(SAB, common(), target.clone(), Behavior::Uniform, w, false, 0.0, e, a).unwrap()
+            OffPolicyMc::new(sab(), common(), target.clone(), Behavior::Uniform, w, false, 0.0, e, a).unwrap()
         };
         let (mut weighted, mut ordinary) = (mk(Weighting::Weighted), mk(Weighting::Ordinary(StepSize::SampleAverage)));
         weighted.run(5_000);
@@ -1353,11 +1349,11 @@ mod tests {
 
     #[test]
     fn off_policy_control_with_weighted_sampling_is_near_optimal() {
-        let best = blackjack_dp::optimal(SAB.rules);
+        let best = blackjack_dp::optimal(SAB_RULES);
         for behavior in [Behavior::EpsilonGreedy(EpsilonGreedy::new(0.3, 2)), Behavior::Uniform] {
             let (e, a) = rngs(10);
             let mut algo = OffPolicyMc::new(
-                SAB,
+                sab(),
                 common(),
                 Target::Greedy,
                 behavior.clone(),
@@ -1376,11 +1372,10 @@ mod tests {
 
     #[test]
     fn infinite_variance_weighted_estimate_is_exactly_one_once_a_left_episode_ends() {
-        let iv = InfiniteVariance;
         let left = vec![1.0, 0.0, 1.0, 0.0];
         let (e, a) = rngs(11);
         let mut w = OffPolicyStateValue::new(
-            iv,
+            Task::<InfiniteVarianceEnv>::new(InfiniteVariance),
             common(),
             0,
             left.clone(),
@@ -1398,7 +1393,7 @@ mod tests {
         assert!(w.trajectory[first..].iter().all(|&v| v == 1.0));
         let (e, a) = rngs(11);
         let mut o = OffPolicyStateValue::new(
-            iv,
+            Task::<InfiniteVarianceEnv>::new(InfiniteVariance),
             common(),
             0,
             left,
@@ -1423,26 +1418,26 @@ mod tests {
         let (e, a) = rngs(12);
         let bad_gamma = Common { gamma: 1.5, max_steps: None };
         assert_eq!(
-            ExploringStarts::new(SAB, bad_gamma, StepSize::SampleAverage, true, 0.0, book_states(), e, a).err(),
+            ExploringStarts::new(sab(), bad_gamma, StepSize::SampleAverage, true, 0.0, book_states(), e, a).err(),
             Some(McError::Gamma(1.5))
         );
         let bust = blackjack::obs_index(25, 3, false);
-        let err = ExploringStarts::new(SAB, common(), StepSize::SampleAverage, true, 0.0, vec![bust], e, a).err();
+        let err = ExploringStarts::new(sab(), common(), StepSize::SampleAverage, true, 0.0, vec![bust], e, a).err();
         assert_eq!(err, Some(McError::Start(bust)));
         assert_eq!(
-            ExploringStarts::new(SAB, common(), StepSize::SampleAverage, true, 0.0, vec![], e, a).err(),
+            ExploringStarts::new(sab(), common(), StepSize::SampleAverage, true, 0.0, vec![], e, a).err(),
             Some(McError::NoStartStates)
         );
         assert_eq!(StepSize::new(Some(0.0)), Err(McError::Alpha(0.0)));
         let short = Target::Probs(vec![0.5; 3]);
         assert!(matches!(
-            OffPolicyMc::new(SAB, common(), short, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a).err(),
+            OffPolicyMc::new(sab(), common(), short, Behavior::Uniform, Weighting::Weighted, false, 0.0, e, a).err(),
             Some(McError::TableLength { .. })
         ));
         let mut skewed = blackjack_dp::stick_at(20);
         skewed[7] = 0.7;
         let err = OffPolicyMc::new(
-            SAB,
+            sab(),
             common(),
             Target::Greedy,
             Behavior::Probs(skewed),
@@ -1454,10 +1449,10 @@ mod tests {
         )
         .err();
         assert!(matches!(err, Some(McError::Probabilities { obs: 3, .. })), "{err:?}");
-        assert!(OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, f64::NAN, 0.1, e, a).is_err());
-        assert!(OnPolicyControl::new(SAB, common(), StepSize::SampleAverage, true, 0.0, 1.1, e, a).is_err());
+        assert!(OnPolicyControl::new(sab(), common(), StepSize::SampleAverage, true, f64::NAN, 0.1, e, a).is_err());
+        assert!(OnPolicyControl::new(sab(), common(), StepSize::SampleAverage, true, 0.0, 1.1, e, a).is_err());
         let err = OffPolicyStateValue::new(
-            SAB,
+            sab(),
             common(),
             blackjack::obs_index(13, 2, true),
             blackjack_dp::stick_at(20),

@@ -306,48 +306,12 @@ impl VecEnv for envs::pendulum::Pendulum {
     }
 }
 
-/// Blackjack: the observation `(player sum, dealer's card, usable ace)` as three integers.
-/// An explicit reset may start at a given hand (`options={"state": ...}`): the player's
-/// cards and the dealer's face-up card, already checked ([`start_hand`]).
-///
-/// [`start_hand`]: envs::blackjack::start_hand
-impl VecEnv for envs::blackjack::Blackjack {
-    type State = envs::blackjack::State;
-    type Action = u8;
-    type Obs = i64;
-    type Info = ();
-    type Options = Option<(envs::blackjack::Hand, u8)>;
-    const OBS_LEN: usize = 3;
-
-    #[inline(always)]
-    fn reset(&self, rng: &mut Generator, o: &Self::Options) -> (Self::State, ()) {
-        match *o {
-            Some((player, dealer_card)) => (self.deal_from(player, dealer_card, rng), ()),
-            None => (envs::blackjack::Blackjack::reset(self, rng), ()),
-        }
-    }
-
-    #[inline(always)]
-    fn step(&self, state: &mut Self::State, action: u8, rng: &mut Generator) -> (Outcome, ()) {
-        (self.step_in_place(state, usize::from(action), rng), ())
-    }
-
-    #[inline(always)]
-    fn write_obs(&self, state: &Self::State, out: &mut [i64]) {
-        let (sum, dealer, usable) = state.obs();
-        out[0] = i64::from(sum);
-        out[1] = i64::from(dealer);
-        out[2] = i64::from(usable);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::{AutoresetMode, Batch};
     use super::*;
 
     type B<E> = Batch<Legacy<E>>;
-    use envs::blackjack::Blackjack;
     use envs::continuous_mountain_car::{ContinuousMountainCar, Num, Ty, RESET_HIGH, RESET_LOW};
     use envs::pendulum::{Pendulum, Torque, DEFAULT_X, DEFAULT_Y};
 
@@ -397,31 +361,5 @@ mod tests {
             assert_eq!(b.states[1], s);
             assert_eq!(b.rewards[1].to_bits(), t.reward.to_bits());
         }
-    }
-
-    #[test]
-    fn a_blackjack_sub_env_is_the_single_env_and_starts_where_asked() {
-        let env = Blackjack::new(false, true);
-        let mut b = batch(env, 3, None);
-        let mut rng = Generator::from_seed(2);
-        let mut s = Blackjack::reset(&env, &mut rng);
-        for k in 0..100 {
-            let a = u8::from(k % 3 != 0);
-            b.step(&[a, a, a]).unwrap();
-            if b.info_from_reset[2] {
-                s = Blackjack::reset(&env, &mut rng);
-            } else {
-                let t = env.step(&s, usize::from(a), &mut rng);
-                assert_eq!(b.rewards[2], t.reward);
-                assert_eq!(b.terminated[2], t.terminated);
-                s = t.state;
-            }
-            assert_eq!(b.states[2], s);
-            let (sum, dealer, usable) = s.obs();
-            assert_eq!(&b.obs[6..9], &[i64::from(sum), i64::from(dealer), i64::from(usable)]);
-        }
-        let hand = envs::blackjack::start_hand(13, false).unwrap();
-        b.reset(None, &Some((hand, 2))).unwrap();
-        assert!(b.obs.chunks(3).all(|o| o == [13, 2, 0]));
     }
 }

@@ -679,7 +679,10 @@ mod tests {
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::acrobot::Acrobot::default(), |a| coin(a, 3));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::taxi::Taxi::new(Default::default()).unwrap(), |a| coin(a, 6));
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::cliff_walking::CliffWalking::new(true), |a| coin(a, 4));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
+        avx2_step_is_the_portable_step::<envs::blackjack::BlackjackEnv>(
+            envs::blackjack::Blackjack::new(false, false),
+            |a| coin(a, 2),
+        );
         avx2_step_is_the_portable_step::<Legacy<_>>(envs::pendulum::Pendulum::default(), |a| {
             envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))
         });

@@ -12,7 +12,9 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, ReadOnlyList
+from fastgym.envs._shared import StateOption
 
+#: Card values' names where they are not their number (the face-up ten is named J, Q or K).
 _CARD_NAMES = {1: "A", 10: "10"}
 
 
@@ -88,7 +90,11 @@ class BlackjackEnv(CoreEnv):
 
     ## Episode End
     Termination: the player goes bust, or sticks. No truncation (no time limit is
-    registered). Stepping after the end raises `fastgym.error.ResetNeeded`.
+    registered). Stepping on after the end works as in Gymnasium: a stick scores the hands
+    again (the dealer, already standing, draws nothing), a hit draws a card (and is bust
+    again). A hand holds at most 29 cards (a game needs at most 22), so the `player` list of
+    a game hit on for long after its end stops growing where Gymnasium's would not; the
+    observation stays Gymnasium's until the player's raw total passes 255.
 
     ## Information
     An empty dict.
@@ -113,30 +119,17 @@ class BlackjackEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
+    _params = {
+        "natural": "Pay +1.5 for a winning natural (ignored when ``sab`` is set).",
+        "sab": "Sutton & Barto's rules: a natural wins unless the dealer also has one.",
+    }
+    _state_option = StateOption("state", "{'state': (13, 2, 1)}", "(player_sum, dealer_card, usable_ace)")
 
     def __init__(self, render_mode: str | None = None, natural: bool = False, sab: bool = False):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
+        self._init_core(_core.BlackjackCore(natural=bool(natural), sab=bool(sab)), render_mode)
         self.action_space = spaces.Discrete(2)
         self.observation_space = spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2)))
-        self.natural = bool(natural)
-        self.sab = bool(sab)
-        self.render_mode = render_mode
-        self._core = _core.BlackjackCore(self.natural, self.sab)
         self._bind_step()
-
-    def reset(self, seed: int | None = None, options: dict | None = None):
-        """Deals a new game; ``seed`` seeds ``np_random`` first as Gymnasium does.
-
-        ``options={"state": (player_sum, dealer_card, usable_ace)}`` starts the game at that
-        observation (see the class docstring for the hands and the draws).
-        """
-        state = start_state(options)
-        self._seed(seed)
-        obs = self._core.reset() if state is None else self._core.reset_to(state[0], state[1], bool(state[2]))
-        if self.render_mode == "human":
-            self.render()
-        return obs, {}
 
     # -- what the game looks like ------------------------------------------------------
     # The hands live in the core: they are read-only copies here. A game starts at a chosen
@@ -144,7 +137,7 @@ class BlackjackEnv(CoreEnv):
     @property
     def player(self) -> list[int]:
         """The player's cards (values 1 to 10), as Gymnasium's ``env.player`` (read-only)."""
-        return ReadOnlyList(self._hands()[0])
+        return ReadOnlyList(self._dealt("player"))
 
     @player.setter
     def player(self, value: Any) -> None:
@@ -153,7 +146,7 @@ class BlackjackEnv(CoreEnv):
     @property
     def dealer(self) -> list[int]:
         """The dealer's cards, face-up card first, as Gymnasium's ``env.dealer`` (read-only)."""
-        return ReadOnlyList(self._hands()[1])
+        return ReadOnlyList(self._dealt("dealer"))
 
     @dealer.setter
     def dealer(self, value: Any) -> None:
@@ -161,30 +154,31 @@ class BlackjackEnv(CoreEnv):
 
     @property
     def dealer_top_card_suit(self) -> str:
-        return self._hands()[2][-1]
+        """The suit of the dealer's face-up card: ``"C"``, ``"D"``, ``"H"`` or ``"S"``."""
+        return self._dealt("suit")
 
     @property
     def dealer_top_card_value_str(self) -> str:
-        return self._hands()[2][:-1]
+        """The rank of the dealer's face-up card as Gymnasium names it: ``"A"``, ``"2"`` to
+        ``"9"``, or ``"J"``, ``"Q"``, ``"K"`` for a ten."""
+        card = self._dealt("dealer")[0]
+        return self._core.get("face") if card == 10 else _CARD_NAMES.get(card, str(card))
 
-    def _hands(self):
-        hands = self._core.hands()
-        if hands is None:
+    def _dealt(self, name: str) -> Any:
+        value = self._core.get(name)
+        if value is None:
             raise gym.error.ResetNeeded("the game has not been dealt yet: call reset() first")
-        return hands
+        return list(value) if isinstance(value, tuple) else value
 
     def _frame(self):
-        card = self._hands()[2]  # raises ResetNeeded before the first deal
-        player_sum, dealer_value, usable = self._core.obs()
-        return _core.render_blackjack(player_sum, dealer_value, bool(usable), card)
+        self._dealt("dealer")  # raises ResetNeeded before the first deal
+        return self._core.render()
 
     def _ansi(self) -> str:
-        player, dealer, card = self._hands()
+        player, dealer = self.player, self.dealer
+        card = self.dealer_top_card_value_str + self.dealer_top_card_suit
         player_sum, _, usable = self._core.obs()
-        return self._table(player, dealer, card, player_sum, usable)
-
-    def _table(self, player, dealer, card, player_sum, usable) -> str:
-        if self._core.done:
+        if self._core.get("over"):
             dealer_cards = " ".join([card] + [_card(c) for c in dealer[1:]])
             dealer_total = _hand_total(dealer)
         else:

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
-
 import gymnasium as gym
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
+from fastgym.envs._base import CoreEnv, ReadOnlyDict, ReadOnlyList
+from fastgym.envs._shared import StateOption, state_field
 
 #: Action 0 goes left, action 1 goes right.
 LEFT, RIGHT = 0, 1
@@ -78,8 +76,8 @@ class InfiniteVarianceEnv(CoreEnv):
 
     ## Episode End
     Termination: going right, or going left and leaving (probability 0.1). No truncation
-    (no time limit is registered: one would change the values). Stepping after the end
-    raises `fastgym.error.ResetNeeded`.
+    (no time limit is registered: one would change the values). A step after the end
+    stays in the terminal state (reward 0, terminated), drawing nothing.
 
     ## Information
     An empty dict.
@@ -96,32 +94,20 @@ class InfiniteVarianceEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    _state_option = StateOption("state", "{'state': 0}", "0")
 
     def __init__(self, render_mode: str | None = None):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r} is not one of {self.metadata['render_modes']} or None")
+        self._init_core(_core.InfiniteVarianceCore(), render_mode)
         self.action_space = spaces.Discrete(2)
         self.observation_space = spaces.Discrete(2)
-        self.render_mode = render_mode
-        self._core = _core.InfiniteVarianceCore()
-        self.P = {s: {a: self._core.transitions(s, a) for a in (LEFT, RIGHT)} for s in (S, TERMINAL)}
+        self.P = ReadOnlyDict(
+            {s: ReadOnlyDict({a: ReadOnlyList(_model(s, a)) for a in (LEFT, RIGHT)}) for s in (S, TERMINAL)}
+        )
         self._bind_step()
 
-    def reset(self, seed: int | None = None, options: dict | None = None):
-        """Starts in ``s``; ``seed`` seeds ``np_random`` first as Gymnasium does."""
-        _check_options(options)
-        self._seed(seed)
-        return self._core.reset(), {}
+    s = state_field("s", "The state: 0 (``s``) or 1 (terminal).", needs_reset=True)
 
-    def render(self):
-        """The state as a line of text (``render_mode="ansi"``)."""
-        if self.render_mode is None:
-            gym.logger.warn(
-                "You are calling render method without specifying any render mode. "
-                'You can specify the render_mode at initialization, e.g. fastgym.make("InfiniteVariance-v0", '
-                'render_mode="ansi")'
-            )
-            return None
+    def _ansi(self) -> str:
         state = self._core.obs()
         if state is None:
             raise gym.error.ResetNeeded("the episode has not started yet: call reset() first")
@@ -129,19 +115,11 @@ class InfiniteVarianceEnv(CoreEnv):
         return f"InfiniteVariance: {where}\n"
 
 
-def _check_options(options: Any) -> None:
-    if options is None:
-        return
-    if not isinstance(options, Mapping):
-        raise TypeError(f"options must be a dict such as {{'state': 0}}, got {type(options).__name__}")
-    unknown = sorted(str(k) for k in options if k != "state")
-    if unknown:
-        raise ValueError(
-            f"InfiniteVariance's reset takes options={{'state': 0}}; unknown option(s): {', '.join(map(repr, unknown))}"
-        )
-    state = options.get("state")
-    if state is not None and (isinstance(state, bool) or state != S):
-        raise ValueError(f"InfiniteVariance starts only in s (state 0), got state {state!r}")
+def _model(state: int, action: int) -> list[tuple[float, int, float, bool]]:
+    """``P[state][action]``, Gymnasium's ``[(prob, next_state, reward, terminated), ...]``."""
+    if state == S and action == LEFT:
+        return [(P_STAY, S, 0.0, False), (1.0 - P_STAY, TERMINAL, TARGET_VALUE, True)]
+    return [(1.0, TERMINAL, 0.0, True)]
 
 
 __all__ = ["InfiniteVarianceEnv"]

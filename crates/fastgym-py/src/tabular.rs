@@ -1,0 +1,107 @@
+//! How the native tabular algorithms (mc.rs, td.rs) reach an env: through the registry.
+//! A line of `registry.rs` marked `tabular` lets the algorithms run on that env's core as
+//! `envs::Task<E>`; one marked `starts` too lets the algorithms that start episodes at a
+//! chosen observation (exploring starts, the value of one state) run on it. An algorithm's
+//! constructor is a visitor ([`OnTabular`], [`OnStarts`]): the registry hands it the
+//! env, monomorphised, and it returns the algorithm behind a trait object, so each step of
+//! a run is the env's own code with no dispatch.
+
+use crate::slot::RngSlot;
+use fastgym_core::envs::DiscreteEnv;
+use fastgym_core::rng::Generator;
+use fastgym_core::tabular::mc::StartFrom;
+use pyo3::exceptions::{PyRuntimeError, PyTypeError};
+use pyo3::prelude::*;
+
+/// An env the algorithms run on: a [`DiscreteEnv`] that can go to another thread.
+pub trait Discrete: DiscreteEnv<State: Send + Sync> + Send + Sync + 'static {}
+impl<D: DiscreteEnv<State: Send + Sync> + Send + Sync + 'static> Discrete for D {}
+
+/// An env the algorithms that start at a chosen observation run on.
+pub trait Startable: Discrete + StartFrom<Start: Send + Sync> {}
+impl<D: Discrete + StartFrom<Start: Send + Sync>> Startable for D {}
+
+/// What an algorithm's constructor does with the env of a core marked `tabular`.
+pub trait OnTabular {
+    type Out;
+    fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Self::Out>;
+}
+
+/// What an algorithm's constructor does with the env of a core marked `starts`.
+pub trait OnStarts {
+    type Out;
+    fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Self::Out>;
+}
+
+/// The current generator of a core, which must have been seeded.
+pub fn seeded(py: Python<'_>, slot: &mut RngSlot) -> PyResult<Generator> {
+    slot.current(py)?.ok_or_else(|| PyRuntimeError::new_err("the env has not been seeded"))
+}
+
+/// The error for a core none of whose registry lines has the mark.
+pub fn not_marked(core: &Bound<'_, PyAny>, mark: &str, known: &[&str]) -> PyErr {
+    let name = core.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    PyTypeError::new_err(format!(
+        "this native algorithm runs on the cores of fastgym's envs marked {mark} in the registry ({}), got {name}",
+        known.join(", ")
+    ))
+}
+
+/// The envs not yet on the generic shape that the algorithms also run on, by their old
+/// binding classes (until they move, and get a `tabular` mark in the registry instead).
+pub fn on_unmoved<V: OnTabular>(
+    py: Python<'_>,
+    core: &Bound<'_, PyAny>,
+    known: &mut Vec<&'static str>,
+    v: V,
+) -> Result<PyResult<V::Out>, V> {
+    use crate::cliff_walking::PyCliffWalking;
+    use crate::frozen_lake::PyFrozenLake;
+    use crate::taxi::PyTaxi;
+    known.extend(["FrozenLakeCore", "CliffWalkingCore", "TaxiCore"]);
+    macro_rules! unmoved {
+        ($class:ty) => {
+            if let Ok(c) = core.cast::<$class>() {
+                let run = || {
+                    let mut c = c.try_borrow_mut()?;
+                    let rng = seeded(py, &mut c.slot)?;
+                    Ok((c.env.clone(), rng))
+                };
+                return Ok(run().and_then(|(env, rng)| v.on(env, rng)));
+            }
+        };
+    }
+    unmoved!(PyFrozenLake);
+    unmoved!(PyCliffWalking);
+    unmoved!(PyTaxi);
+    Err(v)
+}
+
+/// How long a piece of a run goes between two looks at Ctrl-C (well under the 0.2 s in
+/// which an interrupted run must stop).
+const PIECE: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// Plays `n` episodes with `run(k)` (which plays `k` more, resumably: pieces give the
+/// result of one call), the interpreter free meanwhile, in pieces of about [`PIECE`]
+/// (their size learnt as it goes), looking at signals between pieces: Ctrl-C raises
+/// `KeyboardInterrupt` with the completed episodes kept, and a later run carries on.
+pub fn run_in_pieces(py: Python<'_>, n: u64, mut run: impl FnMut(u64) + Send) -> PyResult<()> {
+    let mut done = 0;
+    let mut piece: u64 = 256;
+    while done < n {
+        let k = piece.min(n - done);
+        let took = py.detach(|| {
+            let start = std::time::Instant::now();
+            run(k);
+            start.elapsed()
+        });
+        done += k;
+        py.check_signals()?;
+        if took < PIECE / 4 {
+            piece = piece.saturating_mul(2);
+        } else if took > PIECE && piece > 1 {
+            piece /= 2;
+        }
+    }
+    Ok(())
+}
