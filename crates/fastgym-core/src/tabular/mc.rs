@@ -1069,7 +1069,7 @@ impl<E: StartFrom> OffPolicyStateValue<E> {
 mod tests {
     use super::*;
     use crate::envs::blackjack::{self, Blackjack, BlackjackEnv};
-    use crate::envs::infinite_variance::{self, InfiniteVariance, InfiniteVarianceEnv};
+    use crate::envs::infinite_variance::{InfiniteVariance, InfiniteVarianceEnv};
 
     fn stick_at_20() -> Policy {
         Policy::Table((0..blackjack::N_OBS).map(|i| if blackjack::obs_from_index(i).0 >= 20 { 0 } else { 1 }).collect())
