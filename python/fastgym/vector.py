@@ -1,7 +1,7 @@
 """Vector envs: N copies of a fastgym env stepped in one call into the extension.
 
 ``fastgym.make_vec(id, num_envs)`` gives a real ``gymnasium.vector.VectorEnv`` whose
-sub-envs live in the Rust core (``fastgym._core.VecCore``): one call steps them all with the
+sub-envs live in the Rust core (the env's batch class, ``fastgym._core.<Name>Batch``): one call steps them all with the
 interpreter lock released, across threads when the batch is large. Its results equal, bit
 for bit, those of ``gymnasium.make_vec(id, num_envs, vectorization_mode="sync")``: sub-env
 ``i`` is seeded with ``seed + i``, each sub-env has the spec's time limit, and infos,
@@ -11,7 +11,7 @@ are ``SyncVectorEnv``'s; so are ``call``, ``get_attr`` and ``set_attr`` (see
 
 Envs with a batch in the core: CartPole-v0/v1, MountainCar-v0, MountainCarContinuous-v0,
 Acrobot-v1, Pendulum-v1, FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1,
-CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, with render modes ``rgb_array`` and ``ansi``
+CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, InfiniteVariance-v0, with render modes ``rgb_array`` and ``ansi``
 (the frames of the envs on the generic core classes are drawn by their batch in the core;
 the others' by the sub-envs as single envs). Any
 other env, and ``render_mode="human"``, is vectorized with Gymnasium's own ``SyncVectorEnv``
@@ -33,7 +33,6 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, TimeLimit
 
-from fastgym import _core
 from fastgym.envs._base import seed_bytes
 from fastgym.registration import NAMESPACE, check_keywords
 from fastgym.registration import spec as _spec
@@ -45,20 +44,13 @@ _MODE_NAMES: dict[AutoresetMode, Literal["next_step", "same_step", "disabled"]] 
     AutoresetMode.SAME_STEP: "same_step",
     AutoresetMode.DISABLED: "disabled",
 }
-#: The envs not yet on the generic core classes, whose batch is ``_core.VecCore``: the cores
-#: whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
-_BOUNDED = {
-}
-#: The cores with a batch, and the cores whose infos are empty dicts.
-_BATCHED = frozenset(_BOUNDED) | {"BlackjackCore"}
-_NO_INFO = frozenset(_BOUNDED) | {"BlackjackCore"}
 
 
 def _mode(value: Any) -> AutoresetMode:
     return value if isinstance(value, AutoresetMode) else AutoresetMode(value)
 
 
-def _generic(core: Any) -> bool:
+def _batched(core: Any) -> bool:
     """Whether ``core`` is one of the generic core classes, which make their own batch."""
     return hasattr(core, "batch")
 
@@ -66,9 +58,7 @@ def _generic(core: Any) -> bool:
 def _core_batchable(env: gymnasium.Env) -> bool:
     """Whether the core has a batch for this (single) env as made."""
     base = env.unwrapped
-    core = getattr(base, "_core", None)
-    name = type(core).__name__
-    if not _generic(core) and name not in _BATCHED:
+    if not _batched(getattr(base, "_core", None)):
         return False
     if env.render_mode not in (None, "rgb_array", "ansi"):
         return False  # a window per sub-env: Gymnasium's SyncVectorEnv over fastgym's envs
@@ -159,7 +149,6 @@ class FastVectorEnv(VectorEnv):
                 f"fastgym has no core batch for {key} with these arguments; use make_vec, which falls back to SyncVectorEnv"
             )
         base = _base(self._template)
-        self._kind: str = type(base._core).__name__
         self.autoreset_mode = _mode(autoreset_mode)
         self.num_envs = num_envs
         self.render_mode = render_mode
@@ -171,12 +160,7 @@ class FastVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._limit = self._template.spec.max_episode_steps if self._template.spec else None
         mode = _MODE_NAMES[self.autoreset_mode]
-        self._generic: bool = _generic(base._core)
-        self._core: Any = (
-            base._core.batch(num_envs, mode, self._limit)
-            if self._generic
-            else _core.VecCore(base._core, num_envs, mode, self._limit)
-        )
+        self._core: Any = base._core.batch(num_envs, mode, self._limit)
         self._np_random_seeds: list[int | None] = [None] * num_envs
         self._reset_once: bool = False
         self._singles: list[gymnasium.Env] | None = None
@@ -229,12 +213,8 @@ class FastVectorEnv(VectorEnv):
                 raise ValueError(
                     f"`options['reset_mask']` must contain a boolean array with at least one True value, got reset_mask={mask}"
                 )
-        if self._generic:
-            core_options = _base(self._template)._core_options(options) if options else None
-            self._core.check_reset(core_options)  # refuses before any sub-env is seeded
-        else:
-            bounds, start = self._reset_options(options)
-            self._core.check_reset(bounds, start)
+        core_options = _base(self._template)._core_options(options) if options else None
+        self._core.check_reset(core_options)  # refuses before any sub-env is seeded
         byte_seeds = [None if s is None else seed_bytes(s) for s in seeds]
         mask_list = None if mask is None else [bool(m) for m in mask]
         entropy = self._core.seed(byte_seeds, mask_list)
@@ -245,36 +225,10 @@ class FastVectorEnv(VectorEnv):
                 self._np_random_seeds[i] = seeds[i]
             elif entropy[i] is not None:
                 self._np_random_seeds[i] = entropy[i]
-        if self._generic:
-            obs = self._core.reset(mask_list, core_options)
-        else:
-            obs = self._core.reset(mask_list, bounds, start)
+        obs = self._core.reset(mask_list, core_options)
         self._reset_once = True
         infos = self._infos(None if mask is None else mask.copy(), final=False)
         return obs, infos
-
-    def _reset_options(self, options: dict) -> tuple[tuple[float, float] | None, tuple[int, int, bool] | None]:
-        """The start bounds and (Blackjack) start state of the options, parsed as each
-        single env parses them."""
-        from gymnasium.envs.classic_control import utils
-
-        kind = self._kind
-        if kind in _BOUNDED:
-            if "low" not in options and "high" not in options:
-                return None, None
-            low, high = utils.maybe_parse_reset_bounds(options, *_BOUNDED[kind])
-            low, high = float(low), float(high)
-            if not np.isfinite(high - low):
-                raise OverflowError(f"high - low range exceeds valid bounds (reset options low={low}, high={high})")
-            return (low, high), None
-        if kind == "BlackjackCore":
-            from fastgym.envs.toy_text.blackjack import start_state
-
-            state = start_state(options)
-            if state is None:
-                return None, None
-            return None, (state[0], state[1], bool(state[2]))
-        return None, None
 
     # -- step --------------------------------------------------------------------------
     def step(self, actions):
@@ -298,15 +252,13 @@ class FastVectorEnv(VectorEnv):
 
     def _no_info(self) -> bool:
         """Whether the env's infos are empty dicts."""
-        if self._generic:
-            return not self._core.info_fields
-        return self._kind in _NO_INFO
+        return not self._core.info_fields
 
     def _final_infos(self, infos: dict[str, Any], ended: np.ndarray) -> dict[str, Any]:
         final = self._core.final_obs()
         final_obs = np.full(self.num_envs, fill_value=None, dtype=object)
         for i in np.flatnonzero(ended):
-            if isinstance(final, tuple):  # Blackjack: the single env's tuple of ints
+            if isinstance(final, tuple):  # a Tuple space: the single env's tuple of ints
                 final_obs[i] = tuple(int(column[i]) for column in final)
             else:
                 final_obs[i] = final[i].copy() if final.ndim > 1 else int(final[i])
@@ -366,7 +318,7 @@ class FastVectorEnv(VectorEnv):
         if self.render_mode is None:
             frame = self._template.render()  # Gymnasium's warning, once
             return tuple(frame for _ in range(self.num_envs))
-        if self._generic and self.render_mode == "rgb_array":
+        if self.render_mode == "rgb_array":
             return tuple(self._core.frames())  # drawn in the core, without single envs
         return self.call("render")
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import fastgym
+from fastgym import _core
 from fastgym.envs.classic_control import Continuous_MountainCarEnv, MountainCarEnv
 from fastgym.error import InvalidAction
 

@@ -413,7 +413,12 @@ fn step_floor<'py>(py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Boun
     (numpy::PyArray1::from_slice(py, &[0.0f32; 4]), 1.0, false, false, pyo3::types::PyDict::new(py)).into_pyobject(py)
 }
 
+/// The cheapest call into the extension: takes nothing, does nothing (a benchmark floor).
+#[pyfunction]
+fn noop() {}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(noop, m)?)?;
     m.add_function(wrap_pyfunction!(step_floor, m)?)?;
     m.add_class::<TimeLimitStep>()?;
     m.add_class::<OrderEnforcingStep>()?;

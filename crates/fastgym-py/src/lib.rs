@@ -4,28 +4,24 @@
 use pyo3::prelude::*;
 
 mod action;
-mod blackjack;
 mod dp;
 mod env;
 mod errors;
 mod frozen_lake;
 mod fused;
-mod infinite_variance;
 mod mc;
 mod registry;
 mod render;
 mod rng;
 mod slot;
+mod tabular;
 mod td;
 mod value;
-mod vector;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     rng::register(m)?;
-    m.add_class::<blackjack::PyBlackjack>()?;
-    infinite_variance::register(m)?;
     mc::register(m)?;
     fused::register(m)?;
     dp::register(m)?;
@@ -33,6 +29,5 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     registry::register(m)?;
     frozen_lake::register(m)?;
     td::register(m)?;
-    vector::register(m)?;
     Ok(())
 }

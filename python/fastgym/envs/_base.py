@@ -5,7 +5,7 @@ parameters as attributes, reset, rendering and the human window.
 An env on the generic core classes (``fastgym._core.<Name>Core``, one per env in the
 extension's registry) is a declaration: its docstring, ``metadata``, spaces, a ``_params``
 table of the core's parameters (attribute name: docstring), the ``_reset_bounds`` its reset
-options ``low``/``high`` default to (or the ``_reset_numbers`` it takes instead), and the
+options ``low``/``high`` default to (or the ``_reset_numbers`` or ``_state_option`` it takes instead), and the
 state fields it shows (``_shared.state_field``).
 Everything else is here."""
 
@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.error import DependencyNotInstalled
 
-from fastgym.envs._shared import check_render_mode, param
+from fastgym.envs._shared import StateOption, check_render_mode, param
 from fastgym.envs._shared import read_only as read_only
 from fastgym.error import NoDisplay
 
@@ -109,6 +109,8 @@ class CoreEnv(gym.Env):
     #: Reset options that are numbers, by name, with their defaults (``{"x_init": ...}``),
     #: read by Gymnasium's ``verify_number_and_cast`` (None: none).
     _reset_numbers: dict[str, float] | None = None
+    #: The one reset option whose value the core reads (Blackjack's ``state``), if any.
+    _state_option: StateOption | None = None
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -127,7 +129,10 @@ class CoreEnv(gym.Env):
         """The core's reset options of Gymnasium's ``options``: ``(low, high)`` as
         ``maybe_parse_reset_bounds`` reads them, for an env with ``_reset_bounds``; the
         values of ``_reset_numbers`` (each option's or its default) as
-        ``verify_number_and_cast`` reads them, for an env with those, when there are options."""
+        ``verify_number_and_cast`` reads them, for an env with those, when there are options;
+        the value of the ``_state_option``, for an env with one."""
+        if self._state_option is not None:
+            return self._state_option.read(self, options)
         if self._reset_numbers is not None:
             if options is None:
                 return None

@@ -17,10 +17,8 @@
 //!   the ending step are kept as its final observation and info.
 //! - `Disabled`: nothing is reset; stepping a sub-env that has ended is refused.
 
-mod envs;
 mod pool;
 
-pub use envs::{Legacy, VecEnv};
 pub use pool::Pool;
 
 use crate::envs::{Env, Outcome};
@@ -34,7 +32,7 @@ use std::sync::Mutex;
 pub const PARALLEL_THRESHOLD: usize = 512;
 /// The smallest share of sub-envs a part of a parallel step is given.
 pub const MIN_CHUNK: usize = 256;
-/// How many sub-envs [`VecEnv::step_block`] is given at a time.
+/// How many sub-envs [`Env::step_block`] is given at a time.
 pub const BLOCK: usize = 8;
 
 /// Gymnasium's `AutoresetMode`.
@@ -680,7 +678,10 @@ mod tests {
         avx2_step_is_the_portable_step::<envs::taxi::TaxiEnv>(Default::default(), |a| coin(a, 6));
         let slippery = std::sync::Arc::new(envs::cliff_walking::CliffWalking::new(true));
         avx2_step_is_the_portable_step::<envs::cliff_walking::CliffWalkingEnv>(slippery, |a| coin(a, 4));
-        avx2_step_is_the_portable_step::<Legacy<_>>(envs::blackjack::Blackjack::new(false, false), |a| coin(a, 2));
+        avx2_step_is_the_portable_step::<envs::blackjack::BlackjackEnv>(
+            envs::blackjack::Blackjack::new(false, false),
+            |a| coin(a, 2),
+        );
         avx2_step_is_the_portable_step::<envs::pendulum::PendulumEnv>(Default::default(), |a| {
             envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))
         });
