@@ -140,9 +140,12 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _new_figure(figsize: tuple[float, float]):
+def _new_figure(figsize: tuple[float, float], layout: str | None = "constrained"):
+    """A pyplot figure of the lecture's class. The heatmap figures pass ``layout=None``: they
+    place their axes once themselves (:func:`_panel_axes`), as no layout engine needs to
+    measure their hundreds of texts again at every draw."""
     plt = _pyplot()
-    return plt.figure(FigureClass=_figure_class(), figsize=figsize, layout="constrained")
+    return plt.figure(FigureClass=_figure_class(), figsize=figsize, layout=layout)
 
 
 def _root_figure(artist):
@@ -319,7 +322,9 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
         if hasattr(ax.patch, "set_hatchcolor"):  # matplotlib >= 3.10
             ax.patch.set_hatchcolor(_MISSING_HATCH_COLOUR)
         title = f"{title}\n({missing} state{'s' if missing != 1 else ''} missing, hatched)"
-    ax.set_title(title, fontsize=11)
+    # At a fixed height (where automatic placement puts it, with no ticks on top): automatic
+    # placement measures the tick labels of the axes at every draw.
+    ax.set_title(title, fontsize=11, y=1.0)
     return mesh
 
 
@@ -335,10 +340,50 @@ def _nice_limit(x: float) -> float:
     return 10.0 ** (exponent + 1)  # pragma: no cover
 
 
-def _grid_size(n_rows: int, n_sums: int) -> tuple[float, float]:
-    width = 2 * len(DEALER_CARDS) * _CELL_INCHES + 2.6
-    height = n_rows * (n_sums * _CELL_INCHES + 1.3) + 0.5
+# The fixed layout of the heatmap figures, in inches (a cell is _CELL_INCHES square): margins
+# for the tick labels and axis labels, the gap between the two columns of panels, and per row
+# of panels the room for its title above and its tick labels and x label below.
+_LEFT, _COLUMN_GAP, _BAR_GAP, _RIGHT = 0.75, 0.8, 0.25, 1.05
+_ROW_ABOVE, _ROW_BELOW, _TOP, _BOTTOM = 0.4, 0.9, 0.5, 0.1
+_LEGEND_INCHES = 0.3  # below plot_policy's panels with a reference: the legend of its X marks
+
+
+def _grid_size(n_rows: int, n_sums: int, bottom: float = _BOTTOM) -> tuple[float, float]:
+    panel_width = len(DEALER_CARDS) * _CELL_INCHES
+    width = _LEFT + 2 * panel_width + _COLUMN_GAP + _BAR_GAP + _RIGHT
+    height = _TOP + n_rows * (n_sums * _CELL_INCHES + _ROW_ABOVE + _ROW_BELOW) + bottom
     return width, height
+
+
+def _panel_axes(fig, n_rows: int, n_sums: int, bars, bottom: float = _BOTTOM):
+    """``n_rows`` x 2 heatmap axes and one colour-bar axes per ``(first_row, last_row, shrink,
+    aspect)`` of ``bars``, placed once at fixed positions (the layout of :func:`_grid_size`'s
+    figure, as fractions of ``fig``, so a figure of another size stretches it evenly and the
+    cells stay square). The bars are as ``fig.colorbar(..., shrink=, aspect=)`` would make
+    them beside those rows. No layout engine: nothing is measured at draw time."""
+    width, height = _grid_size(n_rows, n_sums, bottom)
+    panel_w, panel_h = len(DEALER_CARDS) * _CELL_INCHES, n_sums * _CELL_INCHES
+    row_h = panel_h + _ROW_ABOVE + _ROW_BELOW
+
+    def rect(x, y_top, w, h):  # inches from the top left -> figure fractions
+        return (x / width, 1 - (y_top + h) / height, w / width, h / height)
+
+    axes = np.empty((n_rows, 2), dtype=object)
+    for row in range(n_rows):
+        y_top = _TOP + row * row_h + _ROW_ABOVE
+        for col in range(2):
+            axes[row, col] = fig.add_axes(rect(_LEFT + col * (panel_w + _COLUMN_GAP), y_top, panel_w, panel_h))
+    bar_axes = []
+    for first, last, shrink, aspect in bars:
+        span_top = _TOP + first * row_h + _ROW_ABOVE
+        span = (last - first) * row_h + panel_h
+        bar_h = shrink * span
+        bar_axes.append(
+            fig.add_axes(
+                rect(_LEFT + 2 * panel_w + _COLUMN_GAP + _BAR_GAP, span_top + (span - bar_h) / 2, bar_h / aspect, bar_h)
+            )
+        )
+    return axes, bar_axes
 
 
 # --------------------------------------------------------------------------- public API
@@ -407,9 +452,12 @@ def plot_v(
             ("Learned \u2212 reference: ", diff, _DIFF_CMAP, -limit, limit, "+.2f"),
         ]
 
+    # One colour bar for the value rows, one for the difference row.
+    value_rows = 1 if reference is None else 2
+    bars = [(0, value_rows - 1, 0.8, 25)] + ([(2, 2, 0.8, 12)] if reference is not None else [])
     if fig is None:
-        fig = _new_figure(figsize or _grid_size(len(row_specs), len(rows)))
-    axes = np.asarray(fig.subplots(len(row_specs), len(_ACE_PANELS), squeeze=False))
+        fig = _new_figure(figsize or _grid_size(len(row_specs), len(rows)), layout=None)
+    axes, bar_axes = _panel_axes(fig, len(row_specs), len(rows), bars)
     meshes = []
     for (prefix, grids, cmap, vmin, vmax, fmt), row_axes in zip(row_specs, axes):
         for (ace, name), ax in zip(_ACE_PANELS, row_axes):
@@ -425,12 +473,10 @@ def plot_v(
                 title=f"{prefix}{name.lower() if prefix else name}",
             )
         meshes.append(mesh)
-    # One colour bar for the value rows, one for the difference row.
-    value_rows = 1 if reference is None else 2
-    bar = fig.colorbar(meshes[0], ax=list(axes[:value_rows].ravel()), shrink=0.8, aspect=25)
+    bar = fig.colorbar(meshes[0], cax=bar_axes[0])
     bar.set_label("State value")
     if reference is not None:
-        bar = fig.colorbar(meshes[2], ax=list(axes[2]), shrink=0.8, aspect=12)
+        bar = fig.colorbar(meshes[2], cax=bar_axes[1])
         bar.set_label("Difference")
     if title:
         fig.suptitle(title, fontsize=13)
@@ -492,17 +538,17 @@ def plot_policy(
     learned = _grids(policy, rows, _as_action, "policy")
     exact = None if reference is None else _grids(reference, rows, _as_action, "reference")
 
+    n_rows = 1 if exact is None else len(_ACE_PANELS)
+    bottom = _BOTTOM if exact is None else _LEGEND_INCHES  # room for the legend of the X
     if fig is None:
-        if figsize is None:
-            figsize = _grid_size(1, len(rows)) if exact is None else _grid_size(2, len(rows))
-        fig = _new_figure(figsize)
+        fig = _new_figure(figsize or _grid_size(n_rows, len(rows), bottom), layout=None)
+    bar = (0, n_rows - 1, 0.5 if exact is None else 0.3, 6)
+    axes, (bar_axes,) = _panel_axes(fig, n_rows, len(rows), [bar], bottom)
     if exact is None:
-        axes = np.asarray(fig.subplots(1, len(_ACE_PANELS), squeeze=False))
         for (ace, name), ax in zip(_ACE_PANELS, axes[0]):
             mesh = _heatmap(ax, learned[ace], rows, cmap=cmap, vmin=STICK, vmax=HIT, annot=False, fmt="", title=name)
         heading = title or "Policy"
     else:
-        axes = np.asarray(fig.subplots(len(_ACE_PANELS), 2, squeeze=False))
         disagreements = compared = 0
         for (ace, name), (ax_learned, ax_exact) in zip(_ACE_PANELS, axes):
             mesh, _ = (
@@ -550,9 +596,9 @@ def plot_policy(
             markeredgecolor="white",
             label="differs from reference",
         )
-        fig.legend(handles=[marker], loc="outside lower center", frameon=False)
+        fig.legend(handles=[marker], loc="lower center", frameon=False)
 
-    bar = fig.colorbar(mesh, ax=list(axes.ravel()), shrink=0.5 if exact is None else 0.3, aspect=6, ticks=[0.25, 0.75])
+    bar = fig.colorbar(mesh, cax=bar_axes, ticks=[0.25, 0.75])
     bar.set_ticklabels(["STICK", "HIT"])
     bar.ax.tick_params(length=0, labelsize=10)
     bar.outline.set_visible(False)
