@@ -224,6 +224,46 @@ def test_plot_policy_rejects_non_actions():
         plot_policy({(15, 3, False): np.array([0.5, 0.5])})
 
 
+# --------------------------------------------------------------------------- the fixed layout
+
+
+def _assert_laid_out(fig):
+    """Every axes' decorations (tick labels, labels, titles) lie inside the figure and off every
+    other axes, and no two axes overlap: the fixed layout leaves room for what it holds."""
+    renderer = fig.canvas.get_renderer()
+    fig.canvas.draw()
+    whole = fig.bbox
+    boxes = [(ax, ax.get_window_extent(renderer), ax.get_tightbbox(renderer)) for ax in fig.axes]
+    for _, _, tight in boxes:
+        assert whole.x0 <= tight.x0 and tight.x1 <= whole.x1 and whole.y0 <= tight.y0 and tight.y1 <= whole.y1
+    for i, (a, panel_a, tight_a) in enumerate(boxes):
+        for b, panel_b, tight_b in boxes[i + 1 :]:
+            assert not tight_a.overlaps(panel_b), (a.get_title(), b.get_title())
+            assert not tight_b.overlaps(panel_a), (b.get_title(), a.get_title())
+    return [ax for ax, _, _ in boxes]
+
+
+@pytest.mark.parametrize("with_reference", [False, True])
+def test_heatmap_figures_are_laid_out_once_without_a_layout_engine(with_reference):
+    exact = {k: value(*k) for k in STATES}
+    reference = {k: optimal(*k) for k in STATES}
+    figures = [
+        plot_v({k: v + 0.03 for k, v in exact.items()}, exact if with_reference else None, title="V", annot=False),
+        plot_policy(reference, dict(reference) if with_reference else None, title="Policy"),
+    ]
+    for fig in figures:
+        assert fig.get_layout_engine() is None  # nothing re-measures the texts at each draw
+        axes = _assert_laid_out(fig)
+        heatmaps = heatmap_axes(fig)
+        bars = [ax for ax in axes if ax not in heatmaps]
+        assert bars and all(bar.get_position().x0 > max(h.get_position().x1 for h in heatmaps) for bar in bars)
+        # The suptitle sits above every panel's title.
+        top = fig.transFigure.inverted().transform(fig._suptitle.get_window_extent().p0)[1]
+        assert all(top >= fig.transFigure.inverted().transform(ax.title.get_window_extent().p1)[1] for ax in heatmaps)
+    # A taller range of sums stretches the rows, still laid out.
+    _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
+
+
 # --------------------------------------------------------------------------- plot_learning_curve
 
 

@@ -343,7 +343,8 @@ def _nice_limit(x: float) -> float:
 # The fixed layout of the heatmap figures, in inches (a cell is _CELL_INCHES square): margins
 # for the tick labels and axis labels, the gap between the two columns of panels, and per row
 # of panels the room for its title above and its tick labels and x label below.
-_LEFT, _COLUMN_GAP, _BAR_GAP, _RIGHT = 0.75, 0.8, 0.25, 1.05
+_LEFT, _COLUMN_GAP, _BAR_GAP, _RIGHT = 0.75, 0.8, 0.25, 1.2
+_BAR_MAX_WIDTH = 0.35  # a colour bar's width at most (a tall figure's would grow with its height)
 _ROW_ABOVE, _ROW_BELOW, _TOP, _BOTTOM = 0.4, 0.9, 0.5, 0.1
 _LEGEND_INCHES = 0.3  # below plot_policy's panels with a reference: the legend of its X marks
 
@@ -380,7 +381,12 @@ def _panel_axes(fig, n_rows: int, n_sums: int, bars, bottom: float = _BOTTOM):
         bar_h = shrink * span
         bar_axes.append(
             fig.add_axes(
-                rect(_LEFT + 2 * panel_w + _COLUMN_GAP + _BAR_GAP, span_top + (span - bar_h) / 2, bar_h / aspect, bar_h)
+                rect(
+                    _LEFT + 2 * panel_w + _COLUMN_GAP + _BAR_GAP,
+                    span_top + (span - bar_h) / 2,
+                    min(bar_h / aspect, _BAR_MAX_WIDTH),
+                    bar_h,
+                )
             )
         )
     return axes, bar_axes
