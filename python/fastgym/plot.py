@@ -310,8 +310,8 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
                 va="center",
                 fontsize=7.5,
             )
-            # Inside its cell, so it cannot change the layout: leaving it out of the layout
-            # spares constrained layout measuring every one of them.
+            # Inside its cell, so it cannot change the layout: out of the layout, neither a
+            # layout engine of a given figure nor savefig(bbox_inches="tight") measures it.
             label.set_in_layout(False)
     missing = int(np.isnan(data).sum())
     if missing:
