@@ -113,9 +113,15 @@ def make(id: str | EnvSpec, **kwargs: Any) -> gymnasium.Env:
     Raises:
         fastgym.error.UnknownEnv: for an unregistered id, suggesting the nearest.
         fastgym.error.BadKeyword: for a keyword the env does not take, suggesting the nearest.
+        TypeError: for a ``render_mode`` that is not a string. (A string the env does not
+            list is taken, with Gymnasium's warning, as ``gymnasium.make`` takes it.)
     """
     env_spec = id if isinstance(id, EnvSpec) else spec(id)
     check_keywords(env_spec, kwargs)
+    render_mode = kwargs.get("render_mode")
+    if render_mode is not None and not isinstance(render_mode, str):
+        # (gymnasium.make fails on it with an AttributeError of its own code.)
+        raise TypeError(f"render_mode must be None or a string such as 'rgb_array', got {render_mode!r}")
     from fastgym import wrappers
 
     return wrappers.make(env_spec, **kwargs)

@@ -10,9 +10,13 @@ import numpy as np
 
 
 def check_render_mode(env: gym.Env, render_mode: str | None) -> None:
-    """Refuses a ``render_mode`` the env's ``metadata`` does not list, as Gymnasium's envs do."""
-    if render_mode is not None and render_mode not in env.metadata["render_modes"]:
-        raise ValueError(f"render_mode={render_mode!r} is not one of {env.metadata['render_modes']} or None")
+    """Refuses a ``render_mode`` that is not a string. A string the env's ``metadata`` does
+    not list is taken, as Gymnasium's envs take it (``gymnasium.make`` warns about it, and
+    the env checker's first ``render`` refuses it)."""
+    if render_mode is not None and not isinstance(render_mode, str):
+        raise TypeError(
+            f"render_mode must be None or a string, one of {env.metadata['render_modes']}; got {render_mode!r}"
+        )
 
 
 def read_only(array: np.ndarray) -> np.ndarray:
