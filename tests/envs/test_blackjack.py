@@ -79,14 +79,14 @@ def test_rgb_array_render():
 
 
 @pytest.mark.slow
-def test_human_render_without_a_display_fails_clearly():
+def test_human_render_without_a_display_runs_as_gymnasiums():
+    # pygame falls back to an invisible window, as it does for Gymnasium's env (issue 18).
     code = (
-        "import fastgym, sys\n"
+        "import fastgym\n"
         "env = fastgym.make('Blackjack-v1', render_mode='human')\n"
-        "try:\n    env.reset(seed=0)\nexcept fastgym.error.NoDisplay as e:\n    print('NoDisplay:', e); sys.exit(0)\n"
-        "sys.exit(1)\n"
+        "env.reset(seed=0)\nenv.step(0)\nprint('rendered', env.render())\nenv.close()\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stdout + out.stderr
-    assert "needs a display" in out.stdout
+    assert "rendered None" in out.stdout

@@ -10,7 +10,6 @@ Everything else is here."""
 
 from __future__ import annotations
 
-import os
 from typing import Any, cast
 
 import gymnasium as gym
@@ -258,9 +257,6 @@ class CoreEnv(gym.Env):
             self.isopen = False
 
 
-_HEADLESS_DRIVERS = ("dummy", "offscreen")
-
-
 class TunableEnv(CoreEnv):
     """A :class:`CoreEnv` whose dynamics are plain attributes, as in Gymnasium (``env.dt =
     0.1``), mirrored in the core: setting one of ``_PARAMS`` calls ``_push_params``, and a
@@ -314,11 +310,8 @@ class HumanWindow:
         except pygame.error as e:
             pygame.display.quit()
             raise NoDisplay(f'render_mode="human" could not open a window ({e}). {advice}') from e
-        driver = pygame.display.get_driver()
-        if driver in _HEADLESS_DRIVERS and os.environ.get("SDL_VIDEODRIVER", "").lower() not in _HEADLESS_DRIVERS:
-            # SDL fell back to an invisible window on its own: nobody would see it.
-            pygame.display.quit()
-            raise NoDisplay(f'render_mode="human" found no display (SDL chose its {driver!r} driver). {advice}')
+        # Without a display, pygame falls back to an invisible (offscreen) window, as it does
+        # for Gymnasium's envs: the env runs as there, and nothing is seen.
         pygame.display.set_caption(title)
         self.clock = pygame.time.Clock()
         self.fps = fps
