@@ -128,7 +128,7 @@ def test_specs_round_trip_through_json_as_gymnasiums_do():
         spec = fastgym.spec(key)
         again = EnvSpec.from_json(spec.to_json())
         assert again == spec, key
-    env = gym.make_vec("fastgym/Taxi-v4", 2, vectorization_mode="vector_entry_point")
+    env = gym.make_vec(fastgym.spec("Taxi-v4"), 2, vectorization_mode="vector_entry_point")
     assert type(env).__name__ == "FastVectorEnv" and fastgym.spec("Taxi-v4").vector_entry_point.startswith(
         "fastgym.vector:"
     )

@@ -203,8 +203,10 @@ def test_gymnasium_make_vec_finds_the_vector_entry_point():
     same(env.reset(seed=1), ref.reset(seed=1), "reset")
     for _ in range(600):
         same(env.step(np.ones(8, dtype=np.int64)), ref.step(np.ones(8, dtype=np.int64)), "step")
+    # For the ids Gymnasium vectorizes with sync by default (all but CartPole) the fastgym/
+    # twin has no vector entry point, as Gymnasium's id has none; fastgym's own spec has it.
     env = gymnasium.make_vec(
-        "fastgym/Taxi-v4", num_envs=2, vectorization_mode="vector_entry_point", autoreset_mode="SameStep"
+        fastgym.spec("Taxi-v4"), num_envs=2, vectorization_mode="vector_entry_point", autoreset_mode="SameStep"
     )
     assert env.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
 
@@ -226,7 +228,7 @@ def test_gymnasium_make_vec_finds_the_vector_entry_point():
     ],
 )
 def test_every_batched_env_is_gymnasiums_vector_entry_point(env_id):
-    env = gymnasium.make_vec(f"fastgym/{env_id}", num_envs=3, vectorization_mode="vector_entry_point")
+    env = gymnasium.make_vec(fastgym.spec(env_id), num_envs=3, vectorization_mode="vector_entry_point")
     assert isinstance(env, FastVectorEnv) and env.num_envs == 3
     ref = gymnasium.make_vec(f"fastgym/{env_id}", num_envs=3, vectorization_mode="sync")
     same(env.reset(seed=8), ref.reset(seed=8), "reset")

@@ -9,6 +9,9 @@ pictures a course on them needs.
 import importlib as _importlib
 from typing import TYPE_CHECKING
 
+import gymnasium as _gymnasium
+from gymnasium.envs.registration import EnvSpec as _EnvSpec
+
 from fastgym import _core, atari, error, spaces  # noqa: F401 (atari: its ids register on import)
 from fastgym import vector as _vector
 from fastgym.registration import make, pprint_registry, register, registry, spec
@@ -33,92 +36,106 @@ def __dir__() -> list[str]:
 
 __version__ = _core.__version__
 
+
+def _register_own(id: str, entry_point: str, batch: bool = False, **kwargs) -> None:
+    """Registers one of fastgym's envs, as ``register`` does, with its vector entry point
+    (``batch``: the core batch, ``FastVectorEnv``) in fastgym's registry; its ``fastgym/``
+    twin in Gymnasium's registry has one only where Gymnasium's own id has one, so that
+    ``gymnasium.make_vec`` vectorizes both ids the same way by default (sync for all but
+    CartPole), and takes the same arguments (``vector_kwargs``, ``wrappers``)."""
+    own = _vector.entry_point(id) if batch else None
+    theirs = _gymnasium.registry.get(id)
+    twin = _vector.entry_point(f"fastgym/{id}") if batch and theirs and theirs.vector_entry_point else None
+    registry[id] = _EnvSpec(id=id, entry_point=entry_point, vector_entry_point=own, **kwargs)
+    _gymnasium.register(id=f"fastgym/{id}", entry_point=entry_point, vector_entry_point=twin, **kwargs)
+
+
 # The ids, time limits, thresholds and default keywords are Gymnasium 1.4's.
-register(
+_register_own(
     id="Blackjack-v1",
     entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv",
-    vector_entry_point=_vector.entry_point("Blackjack-v1"),
+    batch=True,
     kwargs={"sab": True, "natural": False},
 )
 # fastgym's own: the one-state MDP of Sutton & Barto's Example 5.5 (no time limit).
-register(
+_register_own(
     id="InfiniteVariance-v0",
     entry_point="fastgym.envs.toy_text.infinite_variance:InfiniteVarianceEnv",
 )
-register(
+_register_own(
     id="CartPole-v0",
     entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
-    vector_entry_point=_vector.entry_point("CartPole-v0"),
+    batch=True,
     max_episode_steps=200,
     reward_threshold=195.0,
 )
-register(
+_register_own(
     id="CartPole-v1",
     entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
-    vector_entry_point=_vector.entry_point("CartPole-v1"),
+    batch=True,
     max_episode_steps=500,
     reward_threshold=475.0,
 )
-register(
+_register_own(
     id="MountainCar-v0",
     entry_point="fastgym.envs.classic_control.mountain_car:MountainCarEnv",
-    vector_entry_point=_vector.entry_point("MountainCar-v0"),
+    batch=True,
     max_episode_steps=200,
     reward_threshold=-110.0,
 )
-register(
+_register_own(
     id="MountainCarContinuous-v0",
     entry_point="fastgym.envs.classic_control.continuous_mountain_car:Continuous_MountainCarEnv",
-    vector_entry_point=_vector.entry_point("MountainCarContinuous-v0"),
+    batch=True,
     max_episode_steps=999,
     reward_threshold=90.0,
 )
-register(
+_register_own(
     id="Pendulum-v1",
     entry_point="fastgym.envs.classic_control.pendulum:PendulumEnv",
-    vector_entry_point=_vector.entry_point("Pendulum-v1"),
+    batch=True,
     max_episode_steps=200,
 )
-register(
+_register_own(
     id="Acrobot-v1",
     entry_point="fastgym.envs.classic_control.acrobot:AcrobotEnv",
-    vector_entry_point=_vector.entry_point("Acrobot-v1"),
+    batch=True,
     reward_threshold=-100.0,
     max_episode_steps=500,
 )
 # Toy text: FrozenLake and CliffWalking, with Gymnasium 1.4's ids, keywords and limits.
-register(
+_register_own(
     id="FrozenLake-v1",
     entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
-    vector_entry_point=_vector.entry_point("FrozenLake-v1"),
+    batch=True,
     kwargs={"map_name": "4x4"},
     max_episode_steps=100,
     reward_threshold=0.70,
 )
-register(
+_register_own(
     id="FrozenLake8x8-v1",
     entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
-    vector_entry_point=_vector.entry_point("FrozenLake8x8-v1"),
+    batch=True,
     kwargs={"map_name": "8x8"},
     max_episode_steps=200,
     reward_threshold=0.85,
 )
-register(
+_register_own(
     id="CliffWalking-v1",
     entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
-    vector_entry_point=_vector.entry_point("CliffWalking-v1"),
+    batch=True,
 )
-register(
+_register_own(
     id="CliffWalkingSlippery-v1",
     entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
-    vector_entry_point=_vector.entry_point("CliffWalkingSlippery-v1"),
+    batch=True,
     kwargs={"is_slippery": True},
 )
 # Taxi: Gymnasium 1.4 registers only Taxi-v4 (its Taxi-v3 is deprecated).
-register(
+_register_own(
     id="Taxi-v4",
     entry_point="fastgym.envs.toy_text.taxi:TaxiEnv",
-    vector_entry_point=_vector.entry_point("Taxi-v4"),
+    batch=True,
     reward_threshold=8,
     max_episode_steps=200,
 )

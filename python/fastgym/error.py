@@ -32,6 +32,11 @@ class NoDisplay(FastgymError, RuntimeError):
     """``render_mode="human"`` with no display to show the window on."""
 
 
+class ConcurrentUse(FastgymError, RuntimeError):
+    """An env called from a second thread while another thread is inside it: an env is
+    not to be used from two threads at once."""
+
+
 def nearest(word: str, choices, n: int = 3) -> list[str]:
     """The registered names closest to ``word``, best first."""
     choices = list(choices)

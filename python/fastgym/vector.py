@@ -14,8 +14,15 @@ Acrobot-v1, Pendulum-v1, FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1,
 CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, with render modes ``rgb_array`` and ``ansi``
 (the frames of the envs on the generic core classes are drawn by their batch in the core;
 the others' by the sub-envs as single envs). Any
-other env, and ``render_mode="human"``, is vectorized with Gymnasium's own ``SyncVectorEnv``
-over fastgym's single envs.
+other env, and any other render mode (``"human"``, ``"rgb_array_list"``), is vectorized with
+Gymnasium's own ``SyncVectorEnv`` over fastgym's single envs.
+
+Through Gymnasium: fastgym's specs (``fastgym.spec(id)``) have the core batch as their
+``vector_entry_point``; the ``fastgym/`` ids registered with Gymnasium have one only where
+Gymnasium's own id has one (CartPole-v0/v1), so that ``gymnasium.make_vec("fastgym/<id>", ...)``
+defaults to the mode it defaults to for ``<id>`` and takes the same ``vector_kwargs`` and
+``wrappers``. The vector entry point gives the sync env where the core has no batch for the
+arguments (``render_mode="rgb_array_list"``, say), as ``make_vec`` does.
 """
 
 from __future__ import annotations
@@ -35,6 +42,7 @@ from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, TimeLimit
 
 from fastgym import _core
 from fastgym.envs._base import seed_bytes
+from fastgym.error import ConcurrentUse, InvalidAction
 from fastgym.registration import NAMESPACE, check_keywords
 from fastgym.registration import spec as _spec
 
@@ -45,6 +53,11 @@ _MODE_NAMES: dict[AutoresetMode, Literal["next_step", "same_step", "disabled"]] 
     AutoresetMode.SAME_STEP: "same_step",
     AutoresetMode.DISABLED: "disabled",
 }
+#: What an invalid action's error adds: the state it leaves the sub-envs in.
+_NOTHING_STEPPED = (
+    "No sub-env was stepped: the vector env checks every action before it steps any "
+    "(Gymnasium's SyncVectorEnv steps the sub-envs before the bad one, then raises)"
+)
 #: The envs not yet on the generic core classes, whose batch is ``_core.VecCore``: the cores
 #: whose reset takes ``low``/``high`` options, with Gymnasium's defaults.
 _BOUNDED = {
@@ -55,6 +68,11 @@ _BOUNDED = {
 #: The cores with a batch, and the cores whose infos are empty dicts.
 _BATCHED = frozenset(_BOUNDED) | {"PendulumCore", "FrozenLakeCore", "CliffWalkingCore", "TaxiCore", "BlackjackCore"}
 _NO_INFO = frozenset(_BOUNDED) | {"PendulumCore", "BlackjackCore"}
+
+
+class _NoCoreBatch(TypeError):
+    """The core has no batch for the env as asked (``make_vec`` and the vector entry points
+    then give ``SyncVectorEnv``)."""
 
 
 def _mode(value: Any) -> AutoresetMode:
@@ -83,6 +101,44 @@ def _core_batchable(env: gymnasium.Env) -> bool:
     return True
 
 
+def _named_spec(id: str) -> EnvSpec:
+    """The spec of ``id`` as named: fastgym's for a plain id (``"CartPole-v1"``), Gymnasium's
+    twin of it for a ``fastgym/`` id; the two differ only in their id."""
+    key = id[len(NAMESPACE) + 1 :] if id.startswith(NAMESPACE + "/") else id
+    own = _spec(key)  # clear errors for unknown ids
+    return gymnasium.registry.get(id, own) if key != id else own
+
+
+#: What pyo3 says when an object is entered while another thread is inside it.
+_BORROWED = ("Already borrowed", "Already mutably borrowed")
+
+
+def _in_use(env: Any, error: RuntimeError) -> Exception:
+    """``error``, or, where it is pyo3's borrow error, the plain-words error to raise instead."""
+    if str(error) not in _BORROWED:
+        return error
+    return ConcurrentUse(
+        f"{type(env).__name__} is in use by another thread: an env is not to be used from two threads at "
+        "once (give each thread its own env, or hold a lock around each call)"
+    )
+
+
+def _one_thread(method: Callable[..., Any]) -> Callable[..., Any]:
+    """``method``, raising ``ConcurrentUse`` when another thread is inside the env's core."""
+
+    @functools.wraps(method)
+    def guarded(self: Any, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return method(self, *args, **kwargs)
+        except RuntimeError as e:
+            error = _in_use(self, e)
+            if error is e:
+                raise
+            raise error from None
+
+    return guarded
+
+
 def _base(env: gymnasium.Env) -> Any:
     """The fastgym env under ``env``'s wrappers, with its core and seed attributes."""
     return env.unwrapped
@@ -105,7 +161,8 @@ class FastVectorEnv(VectorEnv):
             (then reset ended sub-envs with ``reset(options={"reset_mask": mask})``).
         max_episode_steps: each sub-env's time limit (default: the spec's).
         render_mode: None, ``"rgb_array"``, or ``"ansi"`` for the envs that draw text
-            (``"human"`` gives Gymnasium's ``SyncVectorEnv``, a window per sub-env).
+            (for any other mode, ``make_vec`` and the vector entry points give Gymnasium's
+            ``SyncVectorEnv``, with a window per sub-env for ``"human"``).
         **env_kwargs: the env's own keywords, as ``fastgym.make`` takes them.
 
     Everything equals ``gymnasium.make_vec(id, num_envs, vectorization_mode="sync")`` (the
@@ -118,7 +175,12 @@ class FastVectorEnv(VectorEnv):
       env reads each. Out-of-range values are clipped by the envs; NaN or infinite values,
       other shapes and dtypes raise ``fastgym.error.InvalidAction`` naming the sub-env,
       before any sub-env is stepped (fastgym's single envs refuse them too, so the sync env
-      over them would raise on that sub-env).
+      over them would raise on that sub-env, having stepped those before it). So does an
+      invalid Discrete action; the error says that no sub-env was stepped.
+    - **state** and **prev_done**, the attributes of Gymnasium's ``CartPoleVectorEnv``:
+      the sub-envs' states as columns, and which sub-envs ended on their last step.
+    - **Threads**: an env is not to be used from two threads at once; a call while another
+      thread is inside the env raises ``fastgym.error.ConcurrentUse`` (a ``RuntimeError``).
     - **call, get_attr, set_attr** work as ``SyncVectorEnv``'s, on every attribute and
       method: each sub-env is put, whole, into a real single env made as ``fastgym.make``
       makes it (its state, generator, parameters, what the env keeps besides such as toy
@@ -147,8 +209,8 @@ class FastVectorEnv(VectorEnv):
         render_mode: str | None = None,
         **env_kwargs: Any,
     ):
-        key = id[len(NAMESPACE) + 1 :] if id.startswith(NAMESPACE + "/") else id
-        env_spec: EnvSpec = _spec(key)  # clear errors for unknown ids
+        env_spec: EnvSpec = _named_spec(id)
+        key = env_spec.id[len(NAMESPACE) + 1 :] if env_spec.id.startswith(NAMESPACE + "/") else env_spec.id
         if isinstance(num_envs, bool) or not isinstance(num_envs, numbers.Integral) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive int, got {num_envs!r}")
         num_envs = int(num_envs)
@@ -156,14 +218,15 @@ class FastVectorEnv(VectorEnv):
         if max_episode_steps is not None:
             make_kwargs["max_episode_steps"] = max_episode_steps
         check_keywords(env_spec, {**make_kwargs, "render_mode": render_mode})
-        self._make_args: tuple[str, dict[str, Any]] = (
-            f"{NAMESPACE}/{key}",
-            dict(render_mode=render_mode, **make_kwargs),
-        )
+        # The sub-envs are made from the spec named (fastgym's, or the fastgym/ one Gymnasium
+        # finds), so that their spec is the one a single env or the sync env made so has.
+        if render_mode is not None:  # (unset, as gymnasium.make_vec leaves it, the spec does not name it)
+            make_kwargs["render_mode"] = render_mode
+        self._make_args: tuple[EnvSpec, dict[str, Any]] = (env_spec, make_kwargs)
         self._template: gymnasium.Env = gymnasium.make(self._make_args[0], **self._make_args[1])
         if not _core_batchable(self._template):
             self._template.close()
-            raise TypeError(
+            raise _NoCoreBatch(
                 f"fastgym has no core batch for {key} with these arguments; use make_vec, which falls back to SyncVectorEnv"
             )
         base = _base(self._template)
@@ -197,7 +260,45 @@ class FastVectorEnv(VectorEnv):
             return tuple(self.get_attr("np_random_seed"))
         return tuple(self._np_random_seeds)
 
+    # -- the attributes of Gymnasium's own vector envs (CartPoleVectorEnv) -----------------
+    @property
+    def state(self) -> np.ndarray | None:
+        """The sub-envs' states as Gymnasium's ``CartPoleVectorEnv`` has them: a float64 array
+        of shape ``(state size, num_envs)``, column ``i`` sub-env ``i``'s ``state``; None
+        before the first reset. For the envs whose single env has a ``state`` (the classic
+        control envs). A copy: assign a whole array of that shape to change the states."""
+        self._check_has_state()
+        states = self.get_attr("state")
+        if any(s is None for s in states):
+            return None
+        return np.stack([np.asarray(s, dtype=np.float64) for s in states], axis=-1)
+
+    @state.setter
+    def state(self, value: Any) -> None:
+        self._check_has_state()
+        columns = np.asarray(value, dtype=np.float64)
+        if columns.ndim != 2 or columns.shape[1] != self.num_envs:
+            raise ValueError(
+                f"state must be an array of shape (state size, num_envs={self.num_envs}), one column per "
+                f"sub-env, as CartPoleVectorEnv's; got shape {columns.shape}"
+            )
+        self.set_attr("state", [columns[:, i].copy() for i in range(self.num_envs)])
+
+    def _check_has_state(self) -> None:
+        if not hasattr(type(_base(self._template)), "state"):
+            raise AttributeError(f"{type(self).__name__} of {self._make_args[0].id} has no 'state': its env has none")
+
+    @property
+    def prev_done(self) -> np.ndarray:
+        """Which sub-envs ended (terminated or truncated) on their last step, as Gymnasium's
+        ``CartPoleVectorEnv`` keeps it: with ``NEXT_STEP`` autoreset, those the next step
+        resets instead of stepping; with ``DISABLED``, those to reset before stepping them;
+        with ``SAME_STEP``, none (they are reset in the step that ends them). All False
+        before the first step and after a reset."""
+        return self._core.ended()
+
     # -- reset -------------------------------------------------------------------------
+    @_one_thread
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         """Resets every sub-env (or those of ``options["reset_mask"]``); sub-env ``i`` is
         seeded with ``seed + i``, or ``seed[i]`` for a list of seeds. The other options are
@@ -223,10 +324,13 @@ class FastVectorEnv(VectorEnv):
             raise ValueError(
                 f"If seeds are passed as a list the length must match num_envs={n} but got length={len(seeds)}."
             )
-        options = dict(options) if options else {}
         mask = None
-        if "reset_mask" in options:
+        if options is not None and "reset_mask" in options:
+            # Taken out of the caller's dict, as SyncVectorEnv takes it (Gymnasium's vector
+            # wrappers read the dict after the call).
             mask = options.pop("reset_mask")
+        options = dict(options) if options else {}
+        if mask is not None:
             if not isinstance(mask, np.ndarray):
                 raise TypeError(f"`options['reset_mask']` must be a numpy array, got {type(mask)}")
             if mask.shape != (n,):
@@ -298,7 +402,18 @@ class FastVectorEnv(VectorEnv):
         """Steps every sub-env; returns ``(obs, rewards, terminations, truncations, infos)``."""
         if not self._reset_once:
             raise gymnasium.error.ResetNeeded("Cannot call `env.step()` before calling `env.reset()`")
-        obs, rewards, terminated, truncated = self._core.step(actions)
+        try:
+            obs, rewards, terminated, truncated = self._core.step(actions)
+        except InvalidAction as e:
+            # Checked for every sub-env before any steps (SyncVectorEnv would have stepped
+            # the sub-envs before the bad one): say so, where it cannot be missed.
+            e.args = (f"{e.args[0] if e.args else e}. {_NOTHING_STEPPED}", *e.args[1:])
+            raise
+        except RuntimeError as e:
+            error = _in_use(self, e)
+            if error is e:
+                raise
+            raise error from None
         n = self.num_envs
         if self._no_info():
             infos: dict[str, Any] = {}
@@ -397,15 +512,16 @@ class FastVectorEnv(VectorEnv):
         self._reset_once = self._reset_once or any(started)
 
     # -- the rest of VectorEnv ---------------------------------------------------------
+    @_one_thread
     def render(self) -> tuple[Any, ...] | None:
         """The sub-envs' frames, as ``SyncVectorEnv.render`` gives them."""
         if self.render_mode is None:
-            frame = self._template.render()  # Gymnasium's warning, once
-            return tuple(frame for _ in range(self.num_envs))
+            return self.call("render")  # each sub-env's warning and None, as SyncVectorEnv gives
         if self._generic and self.render_mode == "rgb_array":
             return tuple(self._core.frames())  # drawn in the core, without single envs
         return self.call("render")
 
+    @_one_thread
     def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:
         """Gets the attribute ``name`` of every sub-env (``get_wrapper_attr``) and, if it
         is callable, calls it with ``args`` and ``kwargs``, as ``SyncVectorEnv.call`` does,
@@ -424,6 +540,7 @@ class FastVectorEnv(VectorEnv):
         """The attribute ``name`` of every sub-env (``call(name)``, as in ``SyncVectorEnv``)."""
         return self.call(name)
 
+    @_one_thread
     def set_attr(self, name: str, values: Any) -> None:
         """Sets the attribute ``name`` of every sub-env (``set_wrapper_attr``): ``values``
         is a list or tuple of one value per sub-env, or one value for all. Parameters (say
@@ -459,9 +576,10 @@ def make_vec(
     """``num_envs`` copies of the fastgym env ``id`` as a ``gymnasium.vector.VectorEnv``.
 
     ``vectorization_mode`` None or ``"vector_entry_point"`` gives fastgym's core batch
-    (``FastVectorEnv``) where the core has one, else Gymnasium's ``SyncVectorEnv``;
-    ``"sync"`` and ``"async"`` give Gymnasium's. ``vector_kwargs`` may hold
-    ``autoreset_mode`` (and, for Gymnasium's modes, their other arguments). ``wrappers``
+    (``FastVectorEnv``) where the core has one for the arguments, else Gymnasium's
+    ``SyncVectorEnv``; ``"sync"`` and ``"async"`` give Gymnasium's. ``vector_kwargs`` may
+    hold ``autoreset_mode``, and for Gymnasium's modes their other arguments: in the default
+    mode those (``copy=False``, say) give ``SyncVectorEnv``, which takes them. ``wrappers``
     wrap each sub-env, as in ``gymnasium.make_vec``: the sub-envs are then single envs, so
     the default mode gives ``SyncVectorEnv``. The env's ``spec`` is set as
     ``gymnasium.make_vec`` sets it.
@@ -480,17 +598,20 @@ def make_vec(
         return atari.make_vec(key, num_envs, **vector_kwargs, **env_kwargs)
     env_spec = _spec(key)
     if vectorization_mode in (None, "vector_entry_point") and not wrappers and not is_atari:
-        unknown = set(vector_kwargs) - {"autoreset_mode"}
-        if unknown:
-            raise TypeError(f"fastgym's vector env takes only autoreset_mode in vector_kwargs, got {sorted(unknown)}")
-        try:
-            env = FastVectorEnv(key, num_envs, **vector_kwargs, **env_kwargs)
-        except TypeError as e:
-            if "no core batch" not in str(e) or vectorization_mode == "vector_entry_point":
-                raise
-        else:
-            env.spec = _vector_spec(env_spec, num_envs, env_kwargs, vector_kwargs)
-            return env
+        unknown = sorted(set(vector_kwargs) - {"autoreset_mode"})
+        if unknown and vectorization_mode == "vector_entry_point":
+            raise TypeError(f"fastgym's vector env takes only autoreset_mode in vector_kwargs, got {unknown}")
+        if not unknown:  # (SyncVectorEnv's own arguments, say copy=False, need SyncVectorEnv)
+            try:
+                env = FastVectorEnv(key, num_envs, **vector_kwargs, **env_kwargs)
+            except _NoCoreBatch:
+                if vectorization_mode == "vector_entry_point":  # what the entry point gives
+                    sync = _fast_or_sync(key, num_envs, **vector_kwargs, **env_kwargs)
+                    sync.unwrapped.spec = _vector_spec(env_spec, num_envs, env_kwargs, vector_kwargs)
+                    return sync
+            else:
+                env.spec = _vector_spec(env_spec, num_envs, env_kwargs, vector_kwargs)
+                return env
     if vectorization_mode in (None, "vector_entry_point"):
         vectorization_mode = "sync"
     check_keywords(env_spec, env_kwargs)  # (FastVectorEnv checks its own)
@@ -522,12 +643,33 @@ def _vector_spec(spec: EnvSpec, num_envs: int, env_kwargs: dict[str, Any], vecto
     return env_spec
 
 
+def _fast_or_sync(
+    id: str, num_envs: int = 1, autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP, **kwargs: Any
+) -> VectorEnv:
+    """The vector entry point of ``id``: ``FastVectorEnv`` where the core has a batch for the
+    env as asked, else (``render_mode="rgb_array_list"`` or ``"human"``, say) the
+    ``SyncVectorEnv`` that ``gymnasium.make_vec(..., vectorization_mode="sync")`` builds."""
+    try:
+        return FastVectorEnv(id, num_envs, autoreset_mode=autoreset_mode, **kwargs)
+    except _NoCoreBatch:
+        pass
+    env_spec = _named_spec(id)
+
+    def single() -> gymnasium.Env:
+        return gymnasium.make(env_spec, **kwargs)
+
+    return gymnasium.vector.SyncVectorEnv([single for _ in range(int(num_envs))], autoreset_mode=autoreset_mode)
+
+
 def entry_point(id: str) -> str:
     """The ``vector_entry_point`` of the spec ``id``: the name of what ``gymnasium.make_vec(...,
-    vectorization_mode="vector_entry_point")`` calls, ``FastVectorEnv`` with ``id``.
+    vectorization_mode="vector_entry_point")`` calls, ``FastVectorEnv`` with ``id`` (or, for
+    what the core has no batch for, the sync env; see ``_fast_or_sync``). ``id`` names the
+    spec the sub-envs are made from: ``"CartPole-v1"`` fastgym's, ``"fastgym/CartPole-v1"``
+    the one registered with Gymnasium.
 
     A name (``"fastgym.vector:make_CartPole_v1"``) rather than the callable itself, so that
     ``spec.to_json()`` works as for Gymnasium's own specs, and specs pickle."""
     attr = "make_" + "".join(c if c.isalnum() else "_" for c in id)
-    globals()[attr] = functools.partial(FastVectorEnv, id)
+    globals()[attr] = functools.partial(_fast_or_sync, id)
     return f"{__name__}:{attr}"
