@@ -89,6 +89,9 @@ def test_gymnasium_make_vec_defaults_to_the_mode_of_gymnasiums_id(env_id):
     # fastgym's own spec keeps the core batch as its vector entry point.
     assert isinstance(fastgym.make_vec(env_id, 2), FastVectorEnv)
     assert isinstance(gym.make_vec(fastgym.spec(env_id), 2), FastVectorEnv)
+    # SyncVectorEnv's own arguments get SyncVectorEnv, from fastgym.make_vec too.
+    no_copy = fastgym.make_vec(env_id, 2, vector_kwargs={"copy": False})
+    assert isinstance(no_copy, SyncVectorEnv) and no_copy.copy is False
 
 
 def _double(env):

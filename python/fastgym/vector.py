@@ -155,7 +155,9 @@ class FastVectorEnv(VectorEnv):
     """``num_envs`` copies of the fastgym env ``id`` stepped together in the Rust core.
 
     Args:
-        id: a fastgym id (``"CartPole-v1"``; the ``fastgym/`` prefix is optional).
+        id: a fastgym id: ``"CartPole-v1"`` makes the sub-envs from fastgym's spec, as
+            ``fastgym.make`` does; ``"fastgym/CartPole-v1"`` from the one registered with
+            Gymnasium, as ``gymnasium.make`` does (the sub-envs' ``spec`` is that spec).
         num_envs: the number of sub-envs.
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default), ``SAME_STEP`` or ``DISABLED``
             (then reset ended sub-envs with ``reset(options={"reset_mask": mask})``).
