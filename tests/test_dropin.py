@@ -200,6 +200,13 @@ def test_an_unlisted_render_mode_warns_and_builds_as_gymnasium(env_id, request):
         h.assert_same_step(ours.step(action), theirs.step(action), t)
     with pytest.raises(TypeError, match="render_mode must be None or a string"):
         fastgym.make(env_id, render_mode=3)
+    # The env's class takes it as Gymnasium's class does, without a word.
+    assert h.warnings_of(lambda: type(ours.unwrapped)(render_mode="video")) == []
+    assert (
+        type(ours.unwrapped)(render_mode="video").render_mode == type(theirs.unwrapped)(render_mode="video").render_mode
+    )
+    with pytest.raises(TypeError, match="render_mode must be None or a string"):
+        type(ours.unwrapped)(render_mode=3)
 
 
 # -- the CartPole vector env's state and prev_done (17.4) ------------------------------------

@@ -334,13 +334,6 @@ def test_render_without_a_mode_warns_like_gymnasium(env_id):
         assert env.unwrapped.render() is None
 
 
-@pytest.mark.parametrize("env_id", h.OWN_IDS)
-def test_bad_render_mode_is_refused(env_id):
-    cls = type(fastgym.make(env_id).unwrapped)
-    with pytest.raises(ValueError, match="render_mode='video'"):
-        cls(render_mode="video")
-
-
 # -- bad input -----------------------------------------------------------------------------------
 
 
