@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import inspect
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -186,14 +187,26 @@ def test_an_unlisted_render_mode_warns_and_builds_as_gymnasium(env_id, request):
         request.applymarker(pytest.mark.xfail(strict=True, reason="its own check; goes with its move (issue 12)"))
     theirs_warned = h.warnings_of(lambda: gym.make(env_id, render_mode="bogus"))
     ours_warned = h.warnings_of(lambda: fastgym.make(env_id, render_mode="bogus"))
-    unlisted = [w for w in theirs_warned if "not in the possible render_modes" in w]
-    assert unlisted and unlisted == [w for w in ours_warned if "not in the possible render_modes" in w]
+
+    def unlisted(warned):
+        # the modes listed are each env's own metadata (fastgym's Blackjack adds "ansi")
+        return [re.sub(r"\(\[.*?\]\)", "(...)", w) for w in warned if "not in the possible render_modes" in w]
+
+    assert unlisted(theirs_warned) and unlisted(theirs_warned) == unlisted(ours_warned)
     ours, theirs = fastgym.make(env_id, render_mode="bogus"), gym.make(env_id, render_mode="bogus")
     assert ours.render_mode == theirs.render_mode == "bogus"
     assert ours.spec.kwargs["render_mode"] == theirs.spec.kwargs["render_mode"] == "bogus"
     h.assert_same_reset(ours.reset(seed=5), theirs.reset(seed=5), "reset")
     # The env checker's first render refuses the mode, in both.
-    h.assert_raises_as_gymnasium(ours.render, theirs.render, prefix_only=False)
+    if env_id.startswith("Blackjack"):
+        # the message lists the env's modes, and fastgym's Blackjack also has "ansi"
+        with pytest.raises(Exception) as expected:
+            theirs.render()
+        with pytest.raises(type(expected.value)) as got:
+            ours.render()
+        assert str(got.value).split(" modes:")[0] == str(expected.value).split(" modes:")[0]
+    else:
+        h.assert_raises_as_gymnasium(ours.render, theirs.render, prefix_only=False)
     theirs.action_space.seed(5)
     for t in range(5):
         action = theirs.action_space.sample()

@@ -467,6 +467,7 @@ class TaxiCore(_GenericCore):
 
 @final
 class TaxiBatch(_GenericBatch): ...
+
 # --- the toy-text envs on the generic classes -------------------------------------------
 
 @final
@@ -501,7 +502,6 @@ class AcrobotCore(_GenericCore):
 class AcrobotBatch(_GenericBatch): ...
 
 # --- mountain_car.rs ------------------------------------------------------------------
-
 
 # --- frozen_lake.rs -------------------------------------------------------------------
 
@@ -577,4 +577,3 @@ class TdPrediction:
 
 def noop() -> None:
     """Does nothing: the cheapest call into the extension, for measuring the call floor."""
-
