@@ -9,12 +9,9 @@ autoreset (``AutoresetMode.NEXT_STEP``, ``SAME_STEP``, ``DISABLED``) and final o
 are ``SyncVectorEnv``'s; so are ``call``, ``get_attr`` and ``set_attr`` (see
 ``FastVectorEnv``).
 
-Envs with a batch in the core: CartPole-v0/v1, MountainCar-v0, MountainCarContinuous-v0,
-Acrobot-v1, Pendulum-v1, FrozenLake-v1, FrozenLake8x8-v1, CliffWalking-v1,
-CliffWalkingSlippery-v1, Taxi-v4, Blackjack-v1, InfiniteVariance-v0, with render modes ``rgb_array`` and ``ansi``
-(the frames of the envs on the generic core classes are drawn by their batch in the core;
-the others' by the sub-envs as single envs). Any
-other env, and any other render mode (``"human"``, ``"rgb_array_list"``), is vectorized with
+Every env of fastgym's own (each one's core has a batch class) is batched in the core, with
+render modes None, ``rgb_array`` (the frames drawn by the batch) and ``ansi``. Any other env
+(Atari's), and any other render mode (``"human"``, ``"rgb_array_list"``), is vectorized with
 Gymnasium's own ``SyncVectorEnv`` over fastgym's single envs.
 
 Through Gymnasium: fastgym's specs (``fastgym.spec(id)``) have the core batch as their

@@ -449,10 +449,7 @@ impl Described for AcrobotEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        match raw {
-            RawAction::Discrete { value, .. } => Ok(value as u8),
-            other => Err(Error::Action(format!("Acrobot's actions are Discrete(3), got {other:?}"))),
-        }
+        super::describe::discrete_u8(Self::NAME, raw)
     }
 
     fn options(v: &Value) -> Result<Option<(f64, f64)>> {

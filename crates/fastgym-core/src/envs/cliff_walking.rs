@@ -12,7 +12,7 @@
 use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
 use super::frozen_lake::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
 use super::{Env, Outcome, Tabular};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::render::cliff_walking::cliff_walking_frame;
 use crate::render::Canvas;
 use crate::rng::Generator;
@@ -208,11 +208,8 @@ impl Described for CliffWalkingEnv {
         },
     }];
     const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
-    const INFO: &'static [Field<ProbInfo>] = &[Field {
-        name: "prob",
-        get: ProbInfo::prob_value,
-        set: |_, _| Err(Error::Value("infos are read-only".into())),
-    }];
+    const INFO: &'static [Field<ProbInfo>] =
+        &[Field { name: "prob", get: ProbInfo::prob_value, set: super::describe::read_only }];
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
     const OBS: ObsSpace = ObsSpace::Discrete;
     const STEP_DRAWS: bool = true;
@@ -223,10 +220,7 @@ impl Described for CliffWalkingEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw else {
-            return Err(Error::Action(format!("{} takes Discrete actions, got {raw:?}", Self::NAME)));
-        };
-        Ok(value as u8)
+        super::describe::discrete_u8(Self::NAME, raw)
     }
 
     fn options(_v: &Value) -> Result<()> {

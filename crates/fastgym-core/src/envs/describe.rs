@@ -256,6 +256,22 @@ pub enum ObsSpace {
     Tuple,
 }
 
+/// The action of an env whose actions are `Discrete(n)` with `n` at most 256, as a `u8`
+/// (the bindings have checked it against the space); `env` names the env in the error.
+pub fn discrete_u8(env: &str, raw: RawAction) -> Result<u8> {
+    match raw {
+        RawAction::Discrete { value, .. } => {
+            u8::try_from(value).map_err(|_| Error::Action(format!("{env}'s action {value} is out of range")))
+        }
+        other => Err(Error::Action(format!("{env} takes Discrete actions, got {other:?}"))),
+    }
+}
+
+/// The setter of an info field (infos are read-only).
+pub fn read_only<T>(_: &mut T, _: &Value) -> Result<()> {
+    Err(Error::Value("infos are read-only".into()))
+}
+
 /// An env as the generic bindings describe it to Python.
 pub trait Described: Env {
     /// The env's name in messages ("CartPole").

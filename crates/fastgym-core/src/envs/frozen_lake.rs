@@ -769,11 +769,8 @@ impl Described for FrozenLakeEnv {
         },
     ];
     const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
-    const INFO: &'static [Field<ProbInfo>] = &[Field {
-        name: "prob",
-        get: ProbInfo::prob_value,
-        set: |_, _| Err(Error::Value("infos are read-only".into())),
-    }];
+    const INFO: &'static [Field<ProbInfo>] =
+        &[Field { name: "prob", get: ProbInfo::prob_value, set: super::describe::read_only }];
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
     const OBS: ObsSpace = ObsSpace::Discrete;
     const STEP_DRAWS: bool = true;
@@ -784,10 +781,7 @@ impl Described for FrozenLakeEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw else {
-            return Err(Error::Action(format!("{} takes Discrete actions, got {raw:?}", Self::NAME)));
-        };
-        Ok(value as u8)
+        super::describe::discrete_u8(Self::NAME, raw)
     }
 
     fn options(_v: &Value) -> Result<()> {

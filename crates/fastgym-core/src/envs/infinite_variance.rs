@@ -139,10 +139,7 @@ impl Described for InfiniteVarianceEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw else {
-            return Err(Error::Action(format!("{} takes Discrete actions, got {raw:?}", Self::NAME)));
-        };
-        Ok(value as u8)
+        super::describe::discrete_u8(Self::NAME, raw)
     }
 
     /// `None`, or the value of the `state` option, which must be `s` (0).

@@ -583,16 +583,8 @@ impl Described for TaxiEnv {
         },
     ];
     const INFO: &'static [Field<Info>] = &[
-        Field {
-            name: "prob",
-            get: |i| Value::Float(i.prob),
-            set: |_, _| Err(Error::Value("infos are read-only".into())),
-        },
-        Field {
-            name: "action_mask",
-            get: |i| Value::int8s(&i.action_mask),
-            set: |_, _| Err(Error::Value("infos are read-only".into())),
-        },
+        Field { name: "prob", get: |i| Value::Float(i.prob), set: super::describe::read_only },
+        Field { name: "action_mask", get: |i| Value::int8s(&i.action_mask), set: super::describe::read_only },
     ];
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
     const OBS: ObsSpace = ObsSpace::Discrete;
@@ -604,10 +596,7 @@ impl Described for TaxiEnv {
 
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, .. } = raw else {
-            return Err(Error::Action(format!("{} takes Discrete actions, got {raw:?}", Self::NAME)));
-        };
-        Ok(value as u8)
+        super::describe::discrete_u8(Self::NAME, raw)
     }
 
     fn options(_v: &Value) -> Result<()> {
