@@ -244,8 +244,9 @@ def test_infinite_variance_refuses_what_it_should():
     before = env.np_random.bit_generator.state
     assert env.step(0) == (1, 0.0, True, False, {})
     assert env.np_random.bit_generator.state == before
-    with pytest.raises(ValueError, match="render_mode"):
-        InfiniteVarianceEnv(render_mode="human")
+    # an unlisted render mode builds with Gymnasium's warning, as Gymnasium's envs do
+    with pytest.warns(UserWarning, match="not in the possible render_modes"):
+        fastgym.make("InfiniteVariance-v0", render_mode="human")
     text = InfiniteVarianceEnv(render_mode="ansi")
     text.reset(seed=0)
     assert "in s" in text.render()
@@ -569,7 +570,7 @@ def test_the_core_refuses_bad_tables_without_panicking():
         fastgym._core.OffPolicyStateValue(
             core._core, rng, 600, np.full((704, 2), 0.5), None, True, 1.0, True, checkpoints=[0]
         )
-    with pytest.raises(TypeError, match=r"marked tabular in the registry \(BlackjackCore, InfiniteVarianceCore"):
+    with pytest.raises(TypeError, match=r"marked tabular in the registry \(FrozenLakeCore, .*InfiniteVarianceCore\)"):
         fastgym._core.OnPolicyControl(object(), rng, 0.1, 1.0, True)
     with pytest.raises(
         TypeError, match=r"marked starts in the registry \(BlackjackCore, InfiniteVarianceCore\), got CartPoleCore"

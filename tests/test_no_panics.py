@@ -111,6 +111,8 @@ def test_the_generic_cores_refuse_odd_values_and_dict_pickles_without_panics(env
         core.reset()
     state = core.__getstate__()
     for part, broken in [("params", None), ("params", {}), ("state", 3), ("state", {}), ("rng", "x"), ("version", "1")]:
+        if (part, broken) == ("params", {}) and not core.param_names:
+            continue  # an env without parameters (InfiniteVariance) has nothing to miss
         d = dict(state, **{part: broken})
         with pytest.raises(Exception) as info:  # noqa: PT011 - which kind is the point
             type(core)().__setstate__(d)
