@@ -267,6 +267,14 @@ pub fn discrete_u8(env: &str, raw: RawAction) -> Result<u8> {
     }
 }
 
+/// A picture side (`screen_dim`) of 1 to `max` pixels, given as an int.
+pub fn screen_dim(v: &Value, max: usize) -> Result<usize> {
+    match *v {
+        Value::Int(d) if d >= 1 && d as u64 <= max as u64 => Ok(d as usize),
+        _ => Err(Error::Value(format!("screen_dim={v}: expected a picture side of 1 to {max} pixels"))),
+    }
+}
+
 /// The setter of an info field (infos are read-only).
 pub fn read_only<T>(_: &mut T, _: &Value) -> Result<()> {
     Err(Error::Value("infos are read-only".into()))

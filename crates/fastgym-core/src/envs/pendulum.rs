@@ -360,14 +360,9 @@ impl Described for PendulumEnv {
         Field {
             name: "screen_dim",
             get: |p| Value::Int(p.params.screen_dim as i64),
-            set: |p, v| match v.to_opt_u64("screen_dim")? {
-                Some(d) if (1..=MAX_SCREEN_DIM as u64).contains(&d) => {
-                    p.params.screen_dim = d as usize;
-                    Ok(())
-                }
-                _ => Err(Error::Value(format!(
-                    "screen_dim={v}: expected a picture side of 1 to {MAX_SCREEN_DIM} pixels"
-                ))),
+            set: |p, v| {
+                p.params.screen_dim = super::describe::screen_dim(v, MAX_SCREEN_DIM)?;
+                Ok(())
             },
         },
     ];
