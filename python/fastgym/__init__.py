@@ -139,5 +139,22 @@ _register_own(
     reward_threshold=8,
     max_episode_steps=200,
 )
+# Box2D: on fastgym's port of Box2D 2.3 (Gymnasium's LunarLanderContinuous-v3 is LunarLander-v3
+# with continuous=True).
+_register_own(
+    id="LunarLander-v3",
+    entry_point="fastgym.envs.box2d.lunar_lander:LunarLander",
+    batch=True,
+    max_episode_steps=1000,
+    reward_threshold=200,
+)
+_register_own(
+    id="LunarLanderContinuous-v3",
+    entry_point="fastgym.envs.box2d.lunar_lander:LunarLander",
+    batch=True,
+    kwargs={"continuous": True},
+    max_episode_steps=1000,
+    reward_threshold=200,
+)
 
 __all__ = ["make", "make_vec", "register", "spec", "pprint_registry", "registry", "spaces", "error", "__version__"]

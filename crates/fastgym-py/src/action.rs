@@ -2,6 +2,7 @@
 
 use crate::errors::InvalidAction;
 use fastgym_core::envs::num::{Num, Ty};
+use fastgym_core::envs::RawAction;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -397,6 +398,86 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
         .enumerate()
         .map(|(i, x)| {
             box_value(x).map_err(|e| {
+                let msg = e.value(actions.py()).to_string();
+                InvalidAction::new_err(format!("sub-env {i}: {msg}"))
+            })
+        })
+        .collect()
+}
+
+/// The values of an action of `Box(shape=(len,))` read as float64, as Gymnasium's Box2D
+/// envs read theirs (`np.clip(action, -1, 1).astype(np.float64)`): anything NumPy takes as
+/// an array of `len` numbers. Another shape, a dtype that is not a number, or a NaN or
+/// infinite value is refused, naming it.
+pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
+    let mut out = [0.0; RawAction::MAX_FLOATS];
+    if let Ok(a) = obj.cast::<PyArray1<f32>>() {
+        if let Ok(r) = a.try_readonly() {
+            if r.len() == len {
+                for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
+                    *o = f64::from(v);
+                }
+                return finite_floats(obj, out, len);
+            }
+        }
+    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        if let Ok(r) = a.try_readonly() {
+            if r.len() == len {
+                for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
+                    *o = v;
+                }
+                return finite_floats(obj, out, len);
+            }
+        }
+    }
+    let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    let expected = format!("expected an array of shape ({len},) of numbers");
+    let array = obj
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (obj,))
+        .map_err(|_| InvalidAction::new_err(format!("invalid action {}: {expected}", describe())))?;
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u" | "b") || shape != [len] {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: shape {shape:?}, dtype kind {kind:?}; {expected}",
+            describe()
+        )));
+    }
+    let values: Vec<f64> = array.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
+    out[..len].copy_from_slice(&values);
+    finite_floats(obj, out, len)
+}
+
+fn finite_floats(
+    obj: &Bound<'_, PyAny>,
+    out: [f64; RawAction::MAX_FLOATS],
+    len: usize,
+) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
+    if let Some(v) = out[..len].iter().find(|v| !v.is_finite()) {
+        let describe = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+        return Err(InvalidAction::new_err(format!("invalid action {describe}: {v} is not a finite number")));
+    }
+    Ok(out)
+}
+
+/// The actions of a batch of `n` sub-envs of `Box(shape=(len,))`: row `i` for sub-env `i`,
+/// each read by [`floats_value`]; errors name the first bad sub-env.
+pub fn floats_batch(actions: &Bound<'_, PyAny>, n: usize, len: usize) -> PyResult<Vec<[f64; RawAction::MAX_FLOATS]>> {
+    let expected = format!("expected an array of shape ({n}, {len}) (one row per sub-env)");
+    let array = actions
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (actions,))
+        .map_err(|_| InvalidAction::new_err(format!("invalid actions: {expected}")))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape.len() != 2 || shape[0] != n || shape[1] != len {
+        return Err(InvalidAction::new_err(format!("invalid actions: shape {shape:?}; {expected}")));
+    }
+    (0..n)
+        .map(|i| {
+            floats_value(&array.get_item(i)?, len).map_err(|e| {
                 let msg = e.value(actions.py()).to_string();
                 InvalidAction::new_err(format!("sub-env {i}: {msg}"))
             })

@@ -71,6 +71,7 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
             RawAction::Discrete { value, unsigned_bytes }
         }
         ActionSpace::Box => RawAction::Box { value: action::box_value(obj)? },
+        ActionSpace::Floats { len } => RawAction::Floats { len, values: action::floats_value(obj, len)? },
     };
     E::action(raw).map_err(core_error)
 }
@@ -563,6 +564,14 @@ where
                     .map_err(|e| InvalidAction::new_err(e.to_string()))?
             }
             // Every sub-env's action is read and checked before any sub-env is stepped.
+            ActionSpace::Floats { len } => action::floats_batch(actions, n, len)?
+                .into_iter()
+                .enumerate()
+                .map(|(i, values)| {
+                    E::action(RawAction::Floats { len, values })
+                        .map_err(|e| InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")))
+                })
+                .collect::<PyResult<_>>()?,
             ActionSpace::Box => action::box_batch(actions, n)?
                 .into_iter()
                 .enumerate()

@@ -66,6 +66,9 @@ registry! {
     fastgym_core::envs::acrobot::AcrobotEnv => AcrobotCore "AcrobotCore", AcrobotBatch "AcrobotBatch";
     fastgym_core::envs::continuous_mountain_car::ContinuousMountainCarEnv => ContinuousMountainCarCore "ContinuousMountainCarCore", ContinuousMountainCarBatch "ContinuousMountainCarBatch";
     fastgym_core::envs::pendulum::PendulumEnv => PendulumCore "PendulumCore", PendulumBatch "PendulumBatch";
+    fastgym_core::envs::lunar_lander::LunarLanderEnv<false> => LunarLanderCore "LunarLanderCore", LunarLanderBatch "LunarLanderBatch";
+    fastgym_core::envs::lunar_lander::LunarLanderEnv<true> =>
+        LunarLanderContinuousCore "LunarLanderContinuousCore", LunarLanderContinuousBatch "LunarLanderContinuousBatch";
     #[tabular]
     fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
     #[tabular]

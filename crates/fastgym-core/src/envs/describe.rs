@@ -233,6 +233,10 @@ pub enum ActionSpace {
     /// it has in their arithmetic (an array's dtype, or a Python number in a list). A
     /// NaN or infinite value is refused.
     Box,
+    /// `Box` of shape `(len,)` (at most [`RawAction::MAX_FLOATS`]), read as float64 values,
+    /// as Gymnasium's Box2D envs read it (`np.clip(action, -1, 1).astype(np.float64)`). A
+    /// NaN or infinite value, or another shape, is refused.
+    Floats { len: usize },
 }
 
 /// An action as the bindings read it, before the env makes its own [`Env::Action`] of it.
@@ -243,6 +247,13 @@ pub enum RawAction {
     Discrete { value: usize, unsigned_bytes: Option<u8> },
     /// A finite number with its type ([`ActionSpace::Box`]).
     Box { value: Num },
+    /// `len` finite float64 values ([`ActionSpace::Floats`]).
+    Floats { len: usize, values: [f64; RawAction::MAX_FLOATS] },
+}
+
+impl RawAction {
+    /// The longest [`RawAction::Floats`].
+    pub const MAX_FLOATS: usize = 4;
 }
 
 /// How an observation is handed to Python.

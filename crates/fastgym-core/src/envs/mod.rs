@@ -3,6 +3,7 @@
 
 pub mod acrobot;
 pub mod blackjack;
+pub mod box2d;
 pub mod cartpole;
 pub mod cliff_walking;
 pub mod continuous_mountain_car;
@@ -10,6 +11,7 @@ pub mod describe;
 pub mod frozen_lake;
 pub mod infinite_variance;
 pub mod libm;
+pub mod lunar_lander;
 pub mod mountain_car;
 pub mod num;
 pub mod pendulum;

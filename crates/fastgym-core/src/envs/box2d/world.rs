@@ -1,0 +1,1764 @@
+//! Box2D 2.3's world as pybox2d 2.3.10 runs it, in fixed-size storage (so that a world is
+//! `Copy`, as the envs' states are): bodies, fixtures, the broad phase's pairs, contacts,
+//! islands, the contact solver, revolute joints and continuous collision (time of impact).
+//!
+//! What is kept exactly as Box2D has it, because the results depend on it: the order of the
+//! body, contact and joint lists (each new one first), the order of every fixture's and
+//! body's contact edges, proxy ids as `b2DynamicTree` numbers its nodes (a leaf and, from
+//! the second, an internal node per proxy), the broad phase's sorted pair order, and every
+//! float32 operation. The dynamic tree itself is not kept: the pairs it finds are exactly
+//! the overlapping fat boxes, found here by testing them all.
+//!
+//! Not ported (the envs do not use them): destroying fixtures or joints, sensors, kinematic
+//! bodies, bullets, chain shapes, ghost vertices, polygon-polygon and polygon-circle
+//! contacts, and joints other than revolute.
+
+use super::collision::*;
+use super::math::*;
+
+pub const MAX_BODIES: usize = 8;
+pub const MAX_FIXTURES: usize = 20;
+pub const MAX_CONTACTS: usize = 48;
+pub const MAX_JOINTS: usize = 4;
+const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
+
+const AABB_EXTENSION: f32 = 0.1;
+const AABB_MULTIPLIER: f32 = 2.0;
+const MAX_SUB_STEPS: u32 = 8;
+const VELOCITY_THRESHOLD: f32 = 1.0;
+const MAX_LINEAR_CORRECTION: f32 = 0.2;
+const MAX_ANGULAR_CORRECTION: f32 = 8.0 / 180.0 * PI;
+const MAX_TRANSLATION: f32 = 2.0;
+const MAX_TRANSLATION_SQUARED: f32 = MAX_TRANSLATION * MAX_TRANSLATION;
+const MAX_ROTATION: f32 = 0.5 * PI;
+const MAX_ROTATION_SQUARED: f32 = MAX_ROTATION * MAX_ROTATION;
+const BAUMGARTE: f32 = 0.2;
+const TOI_BAUMGARTE: f32 = 0.75;
+const TIME_TO_SLEEP: f32 = 0.5;
+const LINEAR_SLEEP_TOLERANCE: f32 = 0.01;
+const ANGULAR_SLEEP_TOLERANCE: f32 = 2.0 / 180.0 * PI;
+
+/// A small list of ids, newest first where Box2D prepends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct List<const N: usize> {
+    len: u8,
+    items: [u8; N],
+}
+
+impl<const N: usize> Default for List<N> {
+    fn default() -> Self {
+        List { len: 0, items: [0; N] }
+    }
+}
+
+impl<const N: usize> List<N> {
+    #[inline(always)]
+    pub fn as_slice(&self) -> &[u8] {
+        &self.items[..usize::from(self.len)]
+    }
+
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+
+    #[inline(always)]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Prepends `v` (false when full).
+    fn push_front(&mut self, v: u8) -> bool {
+        let n = self.len();
+        if n == N {
+            return false;
+        }
+        self.items.copy_within(0..n, 1);
+        self.items[0] = v;
+        self.len += 1;
+        true
+    }
+
+    fn push_back(&mut self, v: u8) -> bool {
+        let n = self.len();
+        if n == N {
+            return false;
+        }
+        self.items[n] = v;
+        self.len += 1;
+        true
+    }
+
+    fn remove(&mut self, v: u8) {
+        let n = self.len();
+        if let Some(i) = self.items[..n].iter().position(|&x| x == v) {
+            self.items.copy_within(i + 1..n, i);
+            self.len -= 1;
+        }
+    }
+
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+}
+
+/// `b2BodyType`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BodyType {
+    #[default]
+    Static,
+    Dynamic,
+}
+
+/// `b2Body`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Body {
+    pub kind: BodyType,
+    pub awake: bool,
+    pub island: bool,
+    pub xf: Transform,
+    pub sweep: Sweep,
+    pub linear_velocity: Vec2,
+    pub angular_velocity: f32,
+    pub force: Vec2,
+    pub torque: f32,
+    pub sleep_time: f32,
+    pub mass: f32,
+    pub inv_mass: f32,
+    pub inertia: f32,
+    pub inv_i: f32,
+    island_index: usize,
+    pub fixtures: List<MAX_FIXTURES>,
+    contacts: List<MAX_CONTACTS>,
+    joints: List<MAX_JOINTS>,
+    pub used: bool,
+}
+
+/// `b2FixtureDef`'s settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FixtureDef {
+    pub shape: Shape,
+    pub density: f32,
+    pub friction: f32,
+    pub restitution: f32,
+    pub category_bits: u16,
+    pub mask_bits: u16,
+}
+
+impl FixtureDef {
+    /// Box2D's defaults (friction 0.2, category 1, mask 0xFFFF) for `shape`.
+    pub fn new(shape: Shape) -> FixtureDef {
+        FixtureDef { shape, density: 0.0, friction: 0.2, restitution: 0.0, category_bits: 1, mask_bits: 0xFFFF }
+    }
+}
+
+/// `b2Fixture`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fixture {
+    pub def: FixtureDef,
+    pub body: u8,
+    proxy: u8,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct ProxyEntry {
+    fat: Aabb,
+    fixture: u8,
+    used: bool,
+}
+
+const TOUCHING: u8 = 1;
+const ENABLED: u8 = 2;
+const ISLAND: u8 = 4;
+const TOI: u8 = 8;
+
+/// `b2Contact` (fixture A is the edge).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    pub fixture_a: u8,
+    pub fixture_b: u8,
+    flags: u8,
+    pub manifold: Manifold,
+    friction: f32,
+    restitution: f32,
+    toi_count: u32,
+    toi: f32,
+}
+
+impl Contact {
+    #[inline(always)]
+    pub fn touching(&self) -> bool {
+        self.flags & TOUCHING != 0
+    }
+}
+
+/// A contact listener's call, recorded in order: `BeginContact` (true) or `EndContact`, with
+/// the bodies of fixtures A and B.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ContactEvent {
+    pub begin: bool,
+    pub body_a: u8,
+    pub body_b: u8,
+}
+
+/// `b2RevoluteJointDef`'s settings.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RevoluteDef {
+    pub body_a: u8,
+    pub body_b: u8,
+    pub local_anchor_a: Vec2,
+    pub local_anchor_b: Vec2,
+    pub reference_angle: f32,
+    pub lower_angle: f32,
+    pub upper_angle: f32,
+    pub max_motor_torque: f32,
+    pub motor_speed: f32,
+    pub enable_limit: bool,
+    pub enable_motor: bool,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum LimitState {
+    #[default]
+    Inactive,
+    AtLower,
+    AtUpper,
+    Equal,
+}
+
+/// `b2RevoluteJoint`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Revolute {
+    pub def: RevoluteDef,
+    impulse: Vec3,
+    motor_impulse: f32,
+    limit_state: LimitState,
+    island: bool,
+    index_a: usize,
+    index_b: usize,
+    r_a: Vec2,
+    r_b: Vec2,
+    local_center_a: Vec2,
+    local_center_b: Vec2,
+    inv_mass_a: f32,
+    inv_mass_b: f32,
+    inv_i_a: f32,
+    inv_i_b: f32,
+    mass: Mat33,
+    motor_mass: f32,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct TimeStep {
+    dt: f32,
+    inv_dt: f32,
+    dt_ratio: f32,
+    velocity_iterations: u32,
+    position_iterations: u32,
+    warm_starting: bool,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Position {
+    c: Vec2,
+    a: f32,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Velocity {
+    v: Vec2,
+    w: f32,
+}
+
+/// Why a world refused to grow: its fixed storage is full.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Full(pub &'static str);
+
+/// `b2World`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct World {
+    pub gravity: Vec2,
+    pub bodies: [Body; MAX_BODIES],
+    body_list: List<MAX_BODIES>,
+    pub fixtures: [Fixture; MAX_FIXTURES],
+    fixture_count: usize,
+    pub contacts: [Contact; MAX_CONTACTS],
+    contact_used: [bool; MAX_CONTACTS],
+    contact_list: List<MAX_CONTACTS>,
+    pub joints: [Revolute; MAX_JOINTS],
+    joint_list: List<MAX_JOINTS>,
+    proxies: [ProxyEntry; MAX_PROXIES],
+    /// How many tree nodes `b2DynamicTree` has handed out (its ids).
+    node_count: usize,
+    move_buffer: List<MAX_PROXIES>,
+    new_fixture: bool,
+    inv_dt0: f32,
+    step_complete: bool,
+    /// The listener's calls of the last step, in order.
+    pub events: [Option<ContactEvent>; 32],
+    event_count: usize,
+    /// Whether the event log overflowed (the caller then refuses the step).
+    pub events_overflowed: bool,
+}
+
+impl Default for World {
+    fn default() -> Self {
+        World::new(Vec2::ZERO)
+    }
+}
+
+impl World {
+    pub fn new(gravity: Vec2) -> World {
+        World {
+            gravity,
+            bodies: [Body::default(); MAX_BODIES],
+            body_list: List::default(),
+            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0 }; MAX_FIXTURES],
+            fixture_count: 0,
+            contacts: [Contact::default(); MAX_CONTACTS],
+            contact_used: [false; MAX_CONTACTS],
+            contact_list: List::default(),
+            joints: [Revolute::default(); MAX_JOINTS],
+            joint_list: List::default(),
+            proxies: [ProxyEntry::default(); MAX_PROXIES],
+            node_count: 0,
+            move_buffer: List::default(),
+            new_fixture: false,
+            inv_dt0: 0.0,
+            step_complete: true,
+            events: [None; 32],
+            event_count: 0,
+            events_overflowed: false,
+        }
+    }
+
+    /// The listener's calls of the last [`World::step`].
+    pub fn events(&self) -> impl Iterator<Item = ContactEvent> + '_ {
+        self.events[..self.event_count].iter().flatten().copied()
+    }
+
+    fn record(&mut self, begin: bool, contact: usize) {
+        let c = &self.contacts[contact];
+        let event = ContactEvent {
+            begin,
+            body_a: self.fixtures[usize::from(c.fixture_a)].body,
+            body_b: self.fixtures[usize::from(c.fixture_b)].body,
+        };
+        if self.event_count < self.events.len() {
+            self.events[self.event_count] = Some(event);
+            self.event_count += 1;
+        } else {
+            self.events_overflowed = true;
+        }
+    }
+
+    /// `CreateBody` with a dynamic or static body at `position`, `angle` (awake, sleep allowed).
+    pub fn create_body(&mut self, kind: BodyType, position: Vec2, angle: f32) -> Result<u8, Full> {
+        let id = self.bodies.iter().position(|b| !b.used).ok_or(Full("bodies"))?;
+        let q = Rot::new(angle);
+        let dynamic = kind == BodyType::Dynamic;
+        self.bodies[id] = Body {
+            kind,
+            awake: true,
+            xf: Transform { p: position, q },
+            sweep: Sweep { local_center: Vec2::ZERO, c0: position, c: position, a0: angle, a: angle, alpha0: 0.0 },
+            mass: if dynamic { 1.0 } else { 0.0 },
+            inv_mass: if dynamic { 1.0 } else { 0.0 },
+            used: true,
+            ..Default::default()
+        };
+        self.body_list.push_front(id as u8);
+        Ok(id as u8)
+    }
+
+    /// `b2Body::CreateFixture`.
+    pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u8, Full> {
+        if self.fixture_count == MAX_FIXTURES || self.node_count + 2 > MAX_PROXIES {
+            return Err(Full("fixtures"));
+        }
+        let id = self.fixture_count;
+        self.fixture_count += 1;
+        let b = usize::from(body);
+        let aabb = def.shape.compute_aabb(&self.bodies[b].xf);
+        // b2DynamicTree::CreateProxy: a leaf node, then (from the second leaf on) a parent.
+        let proxy = self.node_count;
+        self.node_count += if proxy == 0 { 1 } else { 2 };
+        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
+        self.proxies[proxy] =
+            ProxyEntry { fat: Aabb { lower: aabb.lower - r, upper: aabb.upper + r }, fixture: id as u8, used: true };
+        self.buffer_move(proxy as u8);
+        self.fixtures[id] = Fixture { def, body, proxy: proxy as u8 };
+        self.bodies[b].fixtures.push_front(id as u8);
+        if def.density > 0.0 {
+            self.reset_mass_data(b);
+        }
+        self.new_fixture = true;
+        Ok(id as u8)
+    }
+
+    fn buffer_move(&mut self, proxy: u8) {
+        // A proxy listed twice finds the same pairs twice, which the sort then merges.
+        if !self.move_buffer.as_slice().contains(&proxy) {
+            self.move_buffer.push_back(proxy);
+        }
+    }
+
+    fn reset_mass_data(&mut self, b: usize) {
+        let fixtures = self.bodies[b].fixtures;
+        let body = &mut self.bodies[b];
+        body.mass = 0.0;
+        body.inv_mass = 0.0;
+        body.inertia = 0.0;
+        body.inv_i = 0.0;
+        body.sweep.local_center = Vec2::ZERO;
+        if body.kind == BodyType::Static {
+            body.sweep.c0 = body.xf.p;
+            body.sweep.c = body.xf.p;
+            body.sweep.a0 = body.sweep.a;
+            return;
+        }
+        let mut local_center = Vec2::ZERO;
+        for &f in fixtures.as_slice() {
+            let def = &self.fixtures[usize::from(f)].def;
+            if def.density == 0.0 {
+                continue;
+            }
+            let md = def.shape.compute_mass(def.density);
+            body.mass += md.mass;
+            local_center += md.mass * md.center;
+            body.inertia += md.i;
+        }
+        if body.mass > 0.0 {
+            body.inv_mass = 1.0 / body.mass;
+            local_center *= body.inv_mass;
+        } else {
+            body.mass = 1.0;
+            body.inv_mass = 1.0;
+        }
+        if body.inertia > 0.0 {
+            body.inertia -= body.mass * dot(local_center, local_center);
+            body.inv_i = 1.0 / body.inertia;
+        } else {
+            body.inertia = 0.0;
+            body.inv_i = 0.0;
+        }
+        let old_center = body.sweep.c;
+        body.sweep.local_center = local_center;
+        body.sweep.c = body.xf.mul(local_center);
+        body.sweep.c0 = body.sweep.c;
+        body.linear_velocity += cross_sv(body.angular_velocity, body.sweep.c - old_center);
+    }
+
+    /// `CreateJoint` of a revolute joint (`collideConnected` false).
+    pub fn create_revolute(&mut self, def: RevoluteDef) -> Result<u8, Full> {
+        let id = self.joint_list.len();
+        if id == MAX_JOINTS {
+            return Err(Full("joints"));
+        }
+        self.joints[id] = Revolute { def, ..Default::default() };
+        self.joint_list.push_front(id as u8);
+        self.bodies[usize::from(def.body_a)].joints.push_front(id as u8);
+        self.bodies[usize::from(def.body_b)].joints.push_front(id as u8);
+        // (Contacts between the two bodies would be flagged for filtering; the envs make
+        // their joints before any step, when there are no contacts.)
+        Ok(id as u8)
+    }
+
+    #[inline(always)]
+    fn wake(&mut self, b: usize) {
+        let body = &mut self.bodies[b];
+        if !body.awake {
+            body.awake = true;
+            body.sleep_time = 0.0;
+        }
+    }
+
+    fn sleep(&mut self, b: usize) {
+        let body = &mut self.bodies[b];
+        body.awake = false;
+        body.sleep_time = 0.0;
+        body.linear_velocity = Vec2::ZERO;
+        body.angular_velocity = 0.0;
+        body.force = Vec2::ZERO;
+        body.torque = 0.0;
+    }
+
+    /// `b2Body::ApplyForceToCenter(force, wake=True)`.
+    pub fn apply_force_to_center(&mut self, b: u8, force: Vec2) {
+        let b = usize::from(b);
+        if self.bodies[b].kind != BodyType::Dynamic {
+            return;
+        }
+        self.wake(b);
+        self.bodies[b].force += force;
+    }
+
+    /// `b2Body::ApplyTorque(torque, wake=True)`.
+    pub fn apply_torque(&mut self, b: u8, torque: f32) {
+        let b = usize::from(b);
+        if self.bodies[b].kind != BodyType::Dynamic {
+            return;
+        }
+        self.wake(b);
+        self.bodies[b].torque += torque;
+    }
+
+    /// `b2Body::ApplyLinearImpulse(impulse, point, wake=True)`.
+    pub fn apply_linear_impulse(&mut self, b: u8, impulse: Vec2, point: Vec2) {
+        let b = usize::from(b);
+        if self.bodies[b].kind != BodyType::Dynamic {
+            return;
+        }
+        self.wake(b);
+        let body = &mut self.bodies[b];
+        body.linear_velocity += body.inv_mass * impulse;
+        body.angular_velocity += body.inv_i * cross(point - body.sweep.c, impulse);
+    }
+
+    fn synchronize_transform(&mut self, b: usize) {
+        let body = &mut self.bodies[b];
+        body.xf.q = Rot::new(body.sweep.a);
+        body.xf.p = body.sweep.c - body.xf.q.mul(body.sweep.local_center);
+    }
+
+    fn advance(&mut self, b: usize, alpha: f32) {
+        let body = &mut self.bodies[b];
+        body.sweep.advance(alpha);
+        body.sweep.c = body.sweep.c0;
+        body.sweep.a = body.sweep.a0;
+        body.xf.q = Rot::new(body.sweep.a);
+        body.xf.p = body.sweep.c - body.xf.q.mul(body.sweep.local_center);
+    }
+
+    fn synchronize_fixtures(&mut self, b: usize) {
+        let body = &self.bodies[b];
+        let q1 = Rot::new(body.sweep.a0);
+        let xf1 = Transform { p: body.sweep.c0 - q1.mul(body.sweep.local_center), q: q1 };
+        let xf2 = body.xf;
+        let fixtures = body.fixtures;
+        for &f in fixtures.as_slice() {
+            let fx = self.fixtures[usize::from(f)];
+            let aabb1 = fx.def.shape.compute_aabb(&xf1);
+            let aabb2 = fx.def.shape.compute_aabb(&xf2);
+            let aabb = Aabb::combine(&aabb1, &aabb2);
+            let displacement = xf2.p - xf1.p;
+            self.move_proxy(fx.proxy, &aabb, displacement);
+        }
+    }
+
+    /// `b2BroadPhase::MoveProxy` (`b2DynamicTree::MoveProxy`'s fat box).
+    fn move_proxy(&mut self, proxy: u8, aabb: &Aabb, displacement: Vec2) {
+        let p = usize::from(proxy);
+        if self.proxies[p].fat.contains(aabb) {
+            return;
+        }
+        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
+        let mut b = Aabb { lower: aabb.lower - r, upper: aabb.upper + r };
+        let d = AABB_MULTIPLIER * displacement;
+        if d.x < 0.0 {
+            b.lower.x += d.x;
+        } else {
+            b.upper.x += d.x;
+        }
+        if d.y < 0.0 {
+            b.lower.y += d.y;
+        } else {
+            b.upper.y += d.y;
+        }
+        self.proxies[p].fat = b;
+        self.buffer_move(proxy);
+    }
+
+    /// `b2ContactManager::FindNewContacts` (`b2BroadPhase::UpdatePairs`).
+    fn find_new_contacts(&mut self) -> Result<(), Full> {
+        let mut pairs = [(0u8, 0u8); MAX_PROXIES * MAX_PROXIES / 2];
+        let mut n = 0;
+        for &q in self.move_buffer.as_slice() {
+            let fat = self.proxies[usize::from(q)].fat;
+            for (p, entry) in self.proxies[..self.node_count].iter().enumerate() {
+                if !entry.used || p == usize::from(q) || !test_overlap(&entry.fat, &fat) {
+                    continue;
+                }
+                if n == pairs.len() {
+                    return Err(Full("pairs"));
+                }
+                let p = p as u8;
+                pairs[n] = (p.min(q), p.max(q));
+                n += 1;
+            }
+        }
+        self.move_buffer.clear();
+        let pairs = &mut pairs[..n];
+        pairs.sort_unstable();
+        let mut i = 0;
+        while i < n {
+            let (a, b) = pairs[i];
+            self.add_pair(self.proxies[usize::from(a)].fixture, self.proxies[usize::from(b)].fixture)?;
+            i += 1;
+            while i < n && pairs[i] == (a, b) {
+                i += 1;
+            }
+        }
+        Ok(())
+    }
+
+    fn should_collide_bodies(&self, a: usize, b: usize) -> bool {
+        let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
+        if ba.kind != BodyType::Dynamic && bb.kind != BodyType::Dynamic {
+            return false;
+        }
+        // Every joint here has collideConnected false.
+        !bb.joints.as_slice().iter().any(|&j| {
+            let d = &self.joints[usize::from(j)].def;
+            (usize::from(d.body_a) == a && usize::from(d.body_b) == b)
+                || (usize::from(d.body_a) == b && usize::from(d.body_b) == a)
+        })
+    }
+
+    /// `b2ContactManager::AddPair`.
+    fn add_pair(&mut self, fa: u8, fb: u8) -> Result<(), Full> {
+        let (fxa, fxb) = (self.fixtures[usize::from(fa)], self.fixtures[usize::from(fb)]);
+        let (body_a, body_b) = (usize::from(fxa.body), usize::from(fxb.body));
+        if body_a == body_b {
+            return Ok(());
+        }
+        let exists = self.bodies[body_b].contacts.as_slice().iter().any(|&c| {
+            let c = &self.contacts[usize::from(c)];
+            (c.fixture_a == fa && c.fixture_b == fb) || (c.fixture_a == fb && c.fixture_b == fa)
+        });
+        if exists || !self.should_collide_bodies(body_b, body_a) {
+            return Ok(());
+        }
+        let (da, db) = (&fxa.def, &fxb.def);
+        if (da.mask_bits & db.category_bits) == 0 || (da.category_bits & db.mask_bits) == 0 {
+            return Ok(());
+        }
+        // b2Contact::Create's registers: edge-polygon and edge-circle, edge first.
+        let (ta, tb) = (da.shape.type_index(), db.shape.type_index());
+        let (fa, fb) = match (ta, tb) {
+            (1, 2) | (1, 0) => (fa, fb),
+            (2, 1) | (0, 1) => (fb, fa),
+            _ => return Ok(()),
+        };
+        let id = self.contact_used.iter().position(|&u| !u).ok_or(Full("contacts"))?;
+        let (dfa, dfb) = (self.fixtures[usize::from(fa)].def, self.fixtures[usize::from(fb)].def);
+        self.contacts[id] = Contact {
+            fixture_a: fa,
+            fixture_b: fb,
+            flags: ENABLED,
+            manifold: Manifold::default(),
+            friction: (dfa.friction * dfb.friction).sqrt(),
+            restitution: if dfa.restitution > dfb.restitution { dfa.restitution } else { dfb.restitution },
+            toi_count: 0,
+            toi: 0.0,
+        };
+        self.contact_used[id] = true;
+        self.contact_list.push_front(id as u8);
+        let (ba, bb) =
+            (usize::from(self.fixtures[usize::from(fa)].body), usize::from(self.fixtures[usize::from(fb)].body));
+        if !self.bodies[ba].contacts.push_front(id as u8) || !self.bodies[bb].contacts.push_front(id as u8) {
+            return Err(Full("contact edges"));
+        }
+        self.wake(ba);
+        self.wake(bb);
+        Ok(())
+    }
+
+    fn other(&self, contact: usize, body: usize) -> usize {
+        let c = &self.contacts[contact];
+        let a = usize::from(self.fixtures[usize::from(c.fixture_a)].body);
+        if a == body {
+            usize::from(self.fixtures[usize::from(c.fixture_b)].body)
+        } else {
+            a
+        }
+    }
+
+    fn contact_bodies(&self, c: usize) -> (usize, usize) {
+        let c = &self.contacts[c];
+        (
+            usize::from(self.fixtures[usize::from(c.fixture_a)].body),
+            usize::from(self.fixtures[usize::from(c.fixture_b)].body),
+        )
+    }
+
+    /// `b2ContactManager::Destroy`.
+    fn destroy_contact(&mut self, c: usize) {
+        if self.contacts[c].touching() {
+            self.record(false, c);
+        }
+        let (a, b) = self.contact_bodies(c);
+        self.contact_list.remove(c as u8);
+        self.bodies[a].contacts.remove(c as u8);
+        self.bodies[b].contacts.remove(c as u8);
+        if self.contacts[c].manifold.point_count > 0 {
+            self.wake(a);
+            self.wake(b);
+        }
+        self.contact_used[c] = false;
+    }
+
+    /// `b2Contact::Update`.
+    fn update_contact(&mut self, c: usize) {
+        let old = self.contacts[c].manifold;
+        self.contacts[c].flags |= ENABLED;
+        let was_touching = self.contacts[c].touching();
+        let (a, b) = self.contact_bodies(c);
+        let (xf_a, xf_b) = (self.bodies[a].xf, self.bodies[b].xf);
+        let (sa, sb) = (
+            self.fixtures[usize::from(self.contacts[c].fixture_a)].def.shape,
+            self.fixtures[usize::from(self.contacts[c].fixture_b)].def.shape,
+        );
+        let mut manifold = match (sa, sb) {
+            (Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, &poly, &xf_b),
+            (Shape::Edge { v1, v2 }, Shape::Circle { p, radius }) => {
+                collide_edge_circle(v1, v2, &xf_a, p, radius, &xf_b)
+            }
+            _ => Manifold::default(),
+        };
+        let touching = manifold.point_count > 0;
+        for i in 0..manifold.point_count {
+            let mp2 = &mut manifold.points[i];
+            mp2.normal_impulse = 0.0;
+            mp2.tangent_impulse = 0.0;
+            if let Some(mp1) = old.points[..old.point_count].iter().find(|p| p.id == mp2.id) {
+                mp2.normal_impulse = mp1.normal_impulse;
+                mp2.tangent_impulse = mp1.tangent_impulse;
+            }
+        }
+        self.contacts[c].manifold = manifold;
+        if touching != was_touching {
+            self.wake(a);
+            self.wake(b);
+        }
+        if touching {
+            self.contacts[c].flags |= TOUCHING;
+        } else {
+            self.contacts[c].flags &= !TOUCHING;
+        }
+        if !was_touching && touching {
+            self.record(true, c);
+        }
+        if was_touching && !touching {
+            self.record(false, c);
+        }
+    }
+
+    /// `b2ContactManager::Collide`.
+    fn collide(&mut self) {
+        let list = self.contact_list;
+        for &c in list.as_slice() {
+            let c = usize::from(c);
+            if !self.contact_used[c] {
+                continue;
+            }
+            let (a, b) = self.contact_bodies(c);
+            let active_a = self.bodies[a].awake && self.bodies[a].kind != BodyType::Static;
+            let active_b = self.bodies[b].awake && self.bodies[b].kind != BodyType::Static;
+            if !active_a && !active_b {
+                continue;
+            }
+            let pa = self.fixtures[usize::from(self.contacts[c].fixture_a)].proxy;
+            let pb = self.fixtures[usize::from(self.contacts[c].fixture_b)].proxy;
+            if !test_overlap(&self.proxies[usize::from(pa)].fat, &self.proxies[usize::from(pb)].fat) {
+                self.destroy_contact(c);
+                continue;
+            }
+            self.update_contact(c);
+        }
+    }
+
+    /// `b2World::Step(dt, velocityIterations, positionIterations)`; the listener's calls are
+    /// in [`World::events`] afterwards.
+    pub fn step(&mut self, dt: f32, velocity_iterations: u32, position_iterations: u32) -> Result<(), Full> {
+        self.event_count = 0;
+        self.events_overflowed = false;
+        if self.new_fixture {
+            self.find_new_contacts()?;
+            self.new_fixture = false;
+        }
+        let step = TimeStep {
+            dt,
+            inv_dt: if dt > 0.0 { 1.0 / dt } else { 0.0 },
+            dt_ratio: self.inv_dt0 * dt,
+            velocity_iterations,
+            position_iterations,
+            warm_starting: true,
+        };
+        self.collide();
+        if self.step_complete && step.dt > 0.0 {
+            self.solve(&step)?;
+        }
+        if step.dt > 0.0 {
+            self.solve_toi(&step)?;
+            self.inv_dt0 = step.inv_dt;
+        }
+        for b in self.bodies.iter_mut() {
+            b.force = Vec2::ZERO;
+            b.torque = 0.0;
+        }
+        Ok(())
+    }
+
+    fn solve(&mut self, step: &TimeStep) -> Result<(), Full> {
+        for b in self.bodies.iter_mut() {
+            b.island = false;
+        }
+        for c in self.contacts.iter_mut() {
+            c.flags &= !ISLAND;
+        }
+        for j in self.joints.iter_mut() {
+            j.island = false;
+        }
+        let body_list = self.body_list;
+        for &seed in body_list.as_slice() {
+            let seed = usize::from(seed);
+            let sb = &self.bodies[seed];
+            if sb.island || !sb.awake || sb.kind == BodyType::Static {
+                continue;
+            }
+            let mut island = Island::default();
+            let mut stack = [0usize; MAX_BODIES];
+            let mut stack_count = 1;
+            stack[0] = seed;
+            self.bodies[seed].island = true;
+            while stack_count > 0 {
+                stack_count -= 1;
+                let b = stack[stack_count];
+                island.add_body(self, b);
+                self.wake(b);
+                if self.bodies[b].kind == BodyType::Static {
+                    continue;
+                }
+                let edges = self.bodies[b].contacts;
+                for &c in edges.as_slice() {
+                    let c = usize::from(c);
+                    let contact = &self.contacts[c];
+                    if contact.flags & ISLAND != 0 || contact.flags & ENABLED == 0 || !contact.touching() {
+                        continue;
+                    }
+                    island.contacts.push_back(c as u8);
+                    self.contacts[c].flags |= ISLAND;
+                    let other = self.other(c, b);
+                    if self.bodies[other].island {
+                        continue;
+                    }
+                    stack[stack_count] = other;
+                    stack_count += 1;
+                    self.bodies[other].island = true;
+                }
+                let joints = self.bodies[b].joints;
+                for &j in joints.as_slice() {
+                    let j = usize::from(j);
+                    if self.joints[j].island {
+                        continue;
+                    }
+                    let d = self.joints[j].def;
+                    let other = if usize::from(d.body_a) == b { usize::from(d.body_b) } else { usize::from(d.body_a) };
+                    island.joints.push_back(j as u8);
+                    self.joints[j].island = true;
+                    if self.bodies[other].island {
+                        continue;
+                    }
+                    stack[stack_count] = other;
+                    stack_count += 1;
+                    self.bodies[other].island = true;
+                }
+            }
+            island.solve(self, step);
+            for &b in island.bodies.as_slice() {
+                let b = usize::from(b);
+                if self.bodies[b].kind == BodyType::Static {
+                    self.bodies[b].island = false;
+                }
+            }
+        }
+        for &b in body_list.as_slice() {
+            let b = usize::from(b);
+            if !self.bodies[b].island || self.bodies[b].kind == BodyType::Static {
+                continue;
+            }
+            self.synchronize_fixtures(b);
+        }
+        self.find_new_contacts()
+    }
+
+    fn solve_toi(&mut self, step: &TimeStep) -> Result<(), Full> {
+        if self.step_complete {
+            for b in self.bodies.iter_mut() {
+                b.island = false;
+                b.sweep.alpha0 = 0.0;
+            }
+            for c in self.contacts.iter_mut() {
+                c.flags &= !(TOI | ISLAND);
+                c.toi_count = 0;
+                c.toi = 1.0;
+            }
+        }
+        loop {
+            let mut min_contact = None;
+            let mut min_alpha = 1.0f32;
+            let list = self.contact_list;
+            for &c in list.as_slice() {
+                let c = usize::from(c);
+                let contact = &self.contacts[c];
+                if contact.flags & ENABLED == 0 || contact.toi_count > MAX_SUB_STEPS {
+                    continue;
+                }
+                let alpha;
+                if contact.flags & TOI != 0 {
+                    alpha = contact.toi;
+                } else {
+                    let (a, b) = self.contact_bodies(c);
+                    let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
+                    let active_a = ba.awake && ba.kind != BodyType::Static;
+                    let active_b = bb.awake && bb.kind != BodyType::Static;
+                    if !active_a && !active_b {
+                        continue;
+                    }
+                    let collide_a = ba.kind != BodyType::Dynamic;
+                    let collide_b = bb.kind != BodyType::Dynamic;
+                    if !collide_a && !collide_b {
+                        continue;
+                    }
+                    let mut alpha0 = ba.sweep.alpha0;
+                    if ba.sweep.alpha0 < bb.sweep.alpha0 {
+                        alpha0 = bb.sweep.alpha0;
+                        self.bodies[a].sweep.advance(alpha0);
+                    } else if bb.sweep.alpha0 < ba.sweep.alpha0 {
+                        alpha0 = ba.sweep.alpha0;
+                        self.bodies[b].sweep.advance(alpha0);
+                    }
+                    let pa = Proxy::of(&self.fixtures[usize::from(contact.fixture_a)].def.shape);
+                    let pb = Proxy::of(&self.fixtures[usize::from(contact.fixture_b)].def.shape);
+                    let (state, beta) = time_of_impact(&pa, self.bodies[a].sweep, &pb, self.bodies[b].sweep);
+                    alpha = if state == ToiState::Touching { min(alpha0 + (1.0 - alpha0) * beta, 1.0) } else { 1.0 };
+                    self.contacts[c].toi = alpha;
+                    self.contacts[c].flags |= TOI;
+                }
+                if alpha < min_alpha {
+                    min_contact = Some(c);
+                    min_alpha = alpha;
+                }
+            }
+            let Some(mc) = min_contact else {
+                self.step_complete = true;
+                break;
+            };
+            if 1.0 - 10.0 * EPSILON < min_alpha {
+                self.step_complete = true;
+                break;
+            }
+            let (a, b) = self.contact_bodies(mc);
+            let (backup1, backup2) = (self.bodies[a].sweep, self.bodies[b].sweep);
+            self.advance(a, min_alpha);
+            self.advance(b, min_alpha);
+            self.update_contact(mc);
+            self.contacts[mc].flags &= !TOI;
+            self.contacts[mc].toi_count += 1;
+            if self.contacts[mc].flags & ENABLED == 0 || !self.contacts[mc].touching() {
+                self.contacts[mc].flags &= !ENABLED;
+                self.bodies[a].sweep = backup1;
+                self.bodies[b].sweep = backup2;
+                self.synchronize_transform(a);
+                self.synchronize_transform(b);
+                continue;
+            }
+            self.wake(a);
+            self.wake(b);
+            let mut island = Island::default();
+            island.add_body(self, a);
+            island.add_body(self, b);
+            island.contacts.push_back(mc as u8);
+            self.bodies[a].island = true;
+            self.bodies[b].island = true;
+            self.contacts[mc].flags |= ISLAND;
+            for body in [a, b] {
+                if self.bodies[body].kind != BodyType::Dynamic {
+                    continue;
+                }
+                let edges = self.bodies[body].contacts;
+                for &c in edges.as_slice() {
+                    let c = usize::from(c);
+                    if island.bodies.len() == MAX_BODIES || island.contacts.len() == MAX_CONTACTS {
+                        break;
+                    }
+                    if self.contacts[c].flags & ISLAND != 0 {
+                        continue;
+                    }
+                    let other = self.other(c, body);
+                    if self.bodies[other].kind == BodyType::Dynamic {
+                        continue;
+                    }
+                    let backup = self.bodies[other].sweep;
+                    if !self.bodies[other].island {
+                        self.advance(other, min_alpha);
+                    }
+                    self.update_contact(c);
+                    if self.contacts[c].flags & ENABLED == 0 || !self.contacts[c].touching() {
+                        self.bodies[other].sweep = backup;
+                        self.synchronize_transform(other);
+                        continue;
+                    }
+                    self.contacts[c].flags |= ISLAND;
+                    island.contacts.push_back(c as u8);
+                    if self.bodies[other].island {
+                        continue;
+                    }
+                    self.bodies[other].island = true;
+                    if self.bodies[other].kind != BodyType::Static {
+                        self.wake(other);
+                    }
+                    island.add_body(self, other);
+                }
+            }
+            let sub_step = TimeStep {
+                dt: (1.0 - min_alpha) * step.dt,
+                inv_dt: 1.0 / ((1.0 - min_alpha) * step.dt),
+                dt_ratio: 1.0,
+                position_iterations: 20,
+                velocity_iterations: step.velocity_iterations,
+                warm_starting: false,
+            };
+            let (ia, ib) = (self.bodies[a].island_index, self.bodies[b].island_index);
+            island.solve_toi(self, &sub_step, ia, ib);
+            for &body in island.bodies.as_slice() {
+                let body = usize::from(body);
+                self.bodies[body].island = false;
+                if self.bodies[body].kind != BodyType::Dynamic {
+                    continue;
+                }
+                self.synchronize_fixtures(body);
+                let edges = self.bodies[body].contacts;
+                for &c in edges.as_slice() {
+                    self.contacts[usize::from(c)].flags &= !(TOI | ISLAND);
+                }
+            }
+            self.find_new_contacts()?;
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct Island {
+    bodies: List<MAX_BODIES>,
+    contacts: List<MAX_CONTACTS>,
+    joints: List<MAX_JOINTS>,
+}
+
+#[derive(Clone, Copy, Default)]
+struct VelocityPoint {
+    r_a: Vec2,
+    r_b: Vec2,
+    normal_impulse: f32,
+    tangent_impulse: f32,
+    normal_mass: f32,
+    tangent_mass: f32,
+    velocity_bias: f32,
+}
+
+#[derive(Clone, Copy, Default)]
+struct VelocityConstraint {
+    points: [VelocityPoint; 2],
+    normal: Vec2,
+    normal_mass: Mat22,
+    k: Mat22,
+    index_a: usize,
+    index_b: usize,
+    inv_mass_a: f32,
+    inv_mass_b: f32,
+    inv_i_a: f32,
+    inv_i_b: f32,
+    friction: f32,
+    restitution: f32,
+    point_count: usize,
+    contact: usize,
+}
+
+#[derive(Clone, Copy, Default)]
+struct PositionConstraint {
+    local_points: [Vec2; 2],
+    local_normal: Vec2,
+    local_point: Vec2,
+    index_a: usize,
+    index_b: usize,
+    inv_mass_a: f32,
+    inv_mass_b: f32,
+    local_center_a: Vec2,
+    local_center_b: Vec2,
+    inv_i_a: f32,
+    inv_i_b: f32,
+    kind: ManifoldType,
+    radius_a: f32,
+    radius_b: f32,
+    point_count: usize,
+}
+
+struct ContactSolver {
+    count: usize,
+    vcs: [VelocityConstraint; MAX_CONTACTS],
+    pcs: [PositionConstraint; MAX_CONTACTS],
+}
+
+impl ContactSolver {
+    fn new(world: &World, island: &Island, step: &TimeStep) -> ContactSolver {
+        let mut s = ContactSolver {
+            count: island.contacts.len(),
+            vcs: [VelocityConstraint::default(); MAX_CONTACTS],
+            pcs: [PositionConstraint::default(); MAX_CONTACTS],
+        };
+        for (i, &c) in island.contacts.as_slice().iter().enumerate() {
+            let contact = &world.contacts[usize::from(c)];
+            let fa = &world.fixtures[usize::from(contact.fixture_a)];
+            let fb = &world.fixtures[usize::from(contact.fixture_b)];
+            let (ba, bb) = (&world.bodies[usize::from(fa.body)], &world.bodies[usize::from(fb.body)]);
+            let manifold = &contact.manifold;
+            let vc = &mut s.vcs[i];
+            vc.friction = contact.friction;
+            vc.restitution = contact.restitution;
+            vc.index_a = ba.island_index;
+            vc.index_b = bb.island_index;
+            vc.inv_mass_a = ba.inv_mass;
+            vc.inv_mass_b = bb.inv_mass;
+            vc.inv_i_a = ba.inv_i;
+            vc.inv_i_b = bb.inv_i;
+            vc.contact = usize::from(c);
+            vc.point_count = manifold.point_count;
+            let pc = &mut s.pcs[i];
+            pc.index_a = ba.island_index;
+            pc.index_b = bb.island_index;
+            pc.inv_mass_a = ba.inv_mass;
+            pc.inv_mass_b = bb.inv_mass;
+            pc.local_center_a = ba.sweep.local_center;
+            pc.local_center_b = bb.sweep.local_center;
+            pc.inv_i_a = ba.inv_i;
+            pc.inv_i_b = bb.inv_i;
+            pc.local_normal = manifold.local_normal;
+            pc.local_point = manifold.local_point;
+            pc.point_count = manifold.point_count;
+            pc.radius_a = fa.def.shape.radius();
+            pc.radius_b = fb.def.shape.radius();
+            pc.kind = manifold.kind;
+            for j in 0..manifold.point_count {
+                let cp = &manifold.points[j];
+                let vcp = &mut vc.points[j];
+                if step.warm_starting {
+                    vcp.normal_impulse = step.dt_ratio * cp.normal_impulse;
+                    vcp.tangent_impulse = step.dt_ratio * cp.tangent_impulse;
+                }
+                pc.local_points[j] = cp.local_point;
+            }
+        }
+        s
+    }
+
+    fn initialize_velocity_constraints(&mut self, world: &World, positions: &[Position], velocities: &[Velocity]) {
+        for i in 0..self.count {
+            let vc = &mut self.vcs[i];
+            let pc = &self.pcs[i];
+            let (radius_a, radius_b) = (pc.radius_a, pc.radius_b);
+            let manifold = &world.contacts[vc.contact].manifold;
+            let (ma, mb, ia, ib) = (vc.inv_mass_a, vc.inv_mass_b, vc.inv_i_a, vc.inv_i_b);
+            let (ca, aa, va, wa) =
+                (positions[vc.index_a].c, positions[vc.index_a].a, velocities[vc.index_a].v, velocities[vc.index_a].w);
+            let (cb, ab, vb, wb) =
+                (positions[vc.index_b].c, positions[vc.index_b].a, velocities[vc.index_b].v, velocities[vc.index_b].w);
+            let qa = Rot::new(aa);
+            let qb = Rot::new(ab);
+            let xf_a = Transform { p: ca - qa.mul(pc.local_center_a), q: qa };
+            let xf_b = Transform { p: cb - qb.mul(pc.local_center_b), q: qb };
+            let (normal, points) = world_manifold(manifold, &xf_a, radius_a, &xf_b, radius_b);
+            vc.normal = normal;
+            for j in 0..vc.point_count {
+                let vcp = &mut vc.points[j];
+                vcp.r_a = points[j] - ca;
+                vcp.r_b = points[j] - cb;
+                let rn_a = cross(vcp.r_a, normal);
+                let rn_b = cross(vcp.r_b, normal);
+                let k_normal = ma + mb + ia * rn_a * rn_a + ib * rn_b * rn_b;
+                vcp.normal_mass = if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 };
+                let tangent = cross_vs(normal, 1.0);
+                let rt_a = cross(vcp.r_a, tangent);
+                let rt_b = cross(vcp.r_b, tangent);
+                let k_tangent = ma + mb + ia * rt_a * rt_a + ib * rt_b * rt_b;
+                vcp.tangent_mass = if k_tangent > 0.0 { 1.0 / k_tangent } else { 0.0 };
+                vcp.velocity_bias = 0.0;
+                let v_rel = dot(normal, vb + cross_sv(wb, vcp.r_b) - va - cross_sv(wa, vcp.r_a));
+                if v_rel < -VELOCITY_THRESHOLD {
+                    vcp.velocity_bias = -vc.restitution * v_rel;
+                }
+            }
+            if vc.point_count == 2 {
+                let (p1, p2) = (vc.points[0], vc.points[1]);
+                let rn1_a = cross(p1.r_a, normal);
+                let rn1_b = cross(p1.r_b, normal);
+                let rn2_a = cross(p2.r_a, normal);
+                let rn2_b = cross(p2.r_b, normal);
+                let k11 = ma + mb + ia * rn1_a * rn1_a + ib * rn1_b * rn1_b;
+                let k22 = ma + mb + ia * rn2_a * rn2_a + ib * rn2_b * rn2_b;
+                let k12 = ma + mb + ia * rn1_a * rn2_a + ib * rn1_b * rn2_b;
+                let k_max_condition_number = 1000.0f32;
+                if k11 * k11 < k_max_condition_number * (k11 * k22 - k12 * k12) {
+                    vc.k = Mat22 { ex: v2(k11, k12), ey: v2(k12, k22) };
+                    vc.normal_mass = vc.k.inverse();
+                } else {
+                    vc.point_count = 1;
+                }
+            }
+        }
+    }
+
+    fn warm_start(&self, velocities: &mut [Velocity]) {
+        for vc in &self.vcs[..self.count] {
+            let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
+            let (mut va, mut wa) = (velocities[vc.index_a].v, velocities[vc.index_a].w);
+            let (mut vb, mut wb) = (velocities[vc.index_b].v, velocities[vc.index_b].w);
+            let normal = vc.normal;
+            let tangent = cross_vs(normal, 1.0);
+            for vcp in &vc.points[..vc.point_count] {
+                let p = vcp.normal_impulse * normal + vcp.tangent_impulse * tangent;
+                wa -= ia * cross(vcp.r_a, p);
+                va -= ma * p;
+                wb += ib * cross(vcp.r_b, p);
+                vb += mb * p;
+            }
+            velocities[vc.index_a] = Velocity { v: va, w: wa };
+            velocities[vc.index_b] = Velocity { v: vb, w: wb };
+        }
+    }
+
+    fn solve_velocity_constraints(&mut self, velocities: &mut [Velocity]) {
+        for vc in &mut self.vcs[..self.count] {
+            let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
+            let (mut va, mut wa) = (velocities[vc.index_a].v, velocities[vc.index_a].w);
+            let (mut vb, mut wb) = (velocities[vc.index_b].v, velocities[vc.index_b].w);
+            let normal = vc.normal;
+            let tangent = cross_vs(normal, 1.0);
+            let friction = vc.friction;
+            for vcp in &mut vc.points[..vc.point_count] {
+                let dv = vb + cross_sv(wb, vcp.r_b) - va - cross_sv(wa, vcp.r_a);
+                let vt = dot(dv, tangent) - 0.0;
+                let mut lambda = vcp.tangent_mass * (-vt);
+                let max_friction = friction * vcp.normal_impulse;
+                let new_impulse = clamp(vcp.tangent_impulse + lambda, -max_friction, max_friction);
+                lambda = new_impulse - vcp.tangent_impulse;
+                vcp.tangent_impulse = new_impulse;
+                let p = lambda * tangent;
+                va -= ma * p;
+                wa -= ia * cross(vcp.r_a, p);
+                vb += mb * p;
+                wb += ib * cross(vcp.r_b, p);
+            }
+            if vc.point_count == 1 {
+                let vcp = &mut vc.points[0];
+                let dv = vb + cross_sv(wb, vcp.r_b) - va - cross_sv(wa, vcp.r_a);
+                let vn = dot(dv, normal);
+                let mut lambda = -vcp.normal_mass * (vn - vcp.velocity_bias);
+                let new_impulse = max(vcp.normal_impulse + lambda, 0.0);
+                lambda = new_impulse - vcp.normal_impulse;
+                vcp.normal_impulse = new_impulse;
+                let p = lambda * normal;
+                va -= ma * p;
+                wa -= ia * cross(vcp.r_a, p);
+                vb += mb * p;
+                wb += ib * cross(vcp.r_b, p);
+            } else {
+                let (cp1, cp2) = (vc.points[0], vc.points[1]);
+                let a = v2(cp1.normal_impulse, cp2.normal_impulse);
+                let dv1 = vb + cross_sv(wb, cp1.r_b) - va - cross_sv(wa, cp1.r_a);
+                let dv2 = vb + cross_sv(wb, cp2.r_b) - va - cross_sv(wa, cp2.r_a);
+                let vn1 = dot(dv1, normal);
+                let vn2 = dot(dv2, normal);
+                let mut b = v2(vn1 - cp1.velocity_bias, vn2 - cp2.velocity_bias);
+                b -= vc.k.mul(a);
+                // The block solver's four cases, in Box2D's order.
+                let mut chosen = None;
+                let x = -vc.normal_mass.mul(b);
+                if x.x >= 0.0 && x.y >= 0.0 {
+                    chosen = Some(x);
+                } else {
+                    let x = v2(-cp1.normal_mass * b.x, 0.0);
+                    let vn2 = vc.k.ex.y * x.x + b.y;
+                    if x.x >= 0.0 && vn2 >= 0.0 {
+                        chosen = Some(x);
+                    } else {
+                        let x = v2(0.0, -cp2.normal_mass * b.y);
+                        let vn1 = vc.k.ey.x * x.y + b.x;
+                        if x.y >= 0.0 && vn1 >= 0.0 {
+                            chosen = Some(x);
+                        } else if b.x >= 0.0 && b.y >= 0.0 {
+                            chosen = Some(v2(0.0, 0.0));
+                        }
+                    }
+                }
+                if let Some(x) = chosen {
+                    let d = x - a;
+                    let p1 = d.x * normal;
+                    let p2 = d.y * normal;
+                    va -= ma * (p1 + p2);
+                    wa -= ia * (cross(cp1.r_a, p1) + cross(cp2.r_a, p2));
+                    vb += mb * (p1 + p2);
+                    wb += ib * (cross(cp1.r_b, p1) + cross(cp2.r_b, p2));
+                    vc.points[0].normal_impulse = x.x;
+                    vc.points[1].normal_impulse = x.y;
+                }
+            }
+            velocities[vc.index_a] = Velocity { v: va, w: wa };
+            velocities[vc.index_b] = Velocity { v: vb, w: wb };
+        }
+    }
+
+    fn store_impulses(&self, world: &mut World) {
+        for vc in &self.vcs[..self.count] {
+            let manifold = &mut world.contacts[vc.contact].manifold;
+            for j in 0..vc.point_count {
+                manifold.points[j].normal_impulse = vc.points[j].normal_impulse;
+                manifold.points[j].tangent_impulse = vc.points[j].tangent_impulse;
+            }
+        }
+    }
+
+    /// `SolvePositionConstraints` (`toi`: the TOI variant, which moves only the two bodies
+    /// of the event, with its own Baumgarte factor and tolerance).
+    fn solve_position_constraints(&self, positions: &mut [Position], toi: Option<(usize, usize)>) -> bool {
+        let mut min_separation = 0.0f32;
+        for pc in &self.pcs[..self.count] {
+            let (ia_, ib_) = (pc.index_a, pc.index_b);
+            let (mut ma, mut ia, mut mb, mut ib) = (pc.inv_mass_a, pc.inv_i_a, pc.inv_mass_b, pc.inv_i_b);
+            if let Some((ta, tb)) = toi {
+                if !(ia_ == ta || ia_ == tb) {
+                    ma = 0.0;
+                    ia = 0.0;
+                }
+                if !(ib_ == ta || ib_ == tb) {
+                    mb = 0.0;
+                    ib = 0.0;
+                }
+            }
+            let (mut ca, mut aa) = (positions[ia_].c, positions[ia_].a);
+            let (mut cb, mut ab) = (positions[ib_].c, positions[ib_].a);
+            for j in 0..pc.point_count {
+                let qa = Rot::new(aa);
+                let qb = Rot::new(ab);
+                let xf_a = Transform { p: ca - qa.mul(pc.local_center_a), q: qa };
+                let xf_b = Transform { p: cb - qb.mul(pc.local_center_b), q: qb };
+                let (normal, point, separation) = match pc.kind {
+                    ManifoldType::Circles => {
+                        let point_a = xf_a.mul(pc.local_point);
+                        let point_b = xf_b.mul(pc.local_points[0]);
+                        let mut normal = point_b - point_a;
+                        normal.normalize();
+                        let point = 0.5 * (point_a + point_b);
+                        (normal, point, dot(point_b - point_a, normal) - pc.radius_a - pc.radius_b)
+                    }
+                    ManifoldType::FaceA => {
+                        let normal = xf_a.q.mul(pc.local_normal);
+                        let plane_point = xf_a.mul(pc.local_point);
+                        let clip_point = xf_b.mul(pc.local_points[j]);
+                        (normal, clip_point, dot(clip_point - plane_point, normal) - pc.radius_a - pc.radius_b)
+                    }
+                    ManifoldType::FaceB => {
+                        let normal = xf_b.q.mul(pc.local_normal);
+                        let plane_point = xf_b.mul(pc.local_point);
+                        let clip_point = xf_a.mul(pc.local_points[j]);
+                        let separation = dot(clip_point - plane_point, normal) - pc.radius_a - pc.radius_b;
+                        (-normal, clip_point, separation)
+                    }
+                };
+                let r_a = point - ca;
+                let r_b = point - cb;
+                min_separation = min(min_separation, separation);
+                let c = if toi.is_some() {
+                    clamp(TOI_BAUMGARTE * (separation + LINEAR_SLOP), -MAX_LINEAR_CORRECTION, 0.0)
+                } else {
+                    clamp(BAUMGARTE * (separation + LINEAR_SLOP), -MAX_LINEAR_CORRECTION, 0.0)
+                };
+                let rn_a = cross(r_a, normal);
+                let rn_b = cross(r_b, normal);
+                let k = ma + mb + ia * rn_a * rn_a + ib * rn_b * rn_b;
+                let impulse = if k > 0.0 { -c / k } else { 0.0 };
+                let p = impulse * normal;
+                ca -= ma * p;
+                aa -= ia * cross(r_a, p);
+                cb += mb * p;
+                ab += ib * cross(r_b, p);
+            }
+            positions[ia_] = Position { c: ca, a: aa };
+            positions[ib_] = Position { c: cb, a: ab };
+        }
+        if toi.is_some() {
+            min_separation >= -1.5 * LINEAR_SLOP
+        } else {
+            min_separation >= -3.0 * LINEAR_SLOP
+        }
+    }
+}
+
+impl Revolute {
+    fn init_velocity_constraints(
+        &mut self,
+        world: &World,
+        step: &TimeStep,
+        positions: &[Position],
+        velocities: &mut [Velocity],
+    ) {
+        let (ba, bb) = (&world.bodies[usize::from(self.def.body_a)], &world.bodies[usize::from(self.def.body_b)]);
+        self.index_a = ba.island_index;
+        self.index_b = bb.island_index;
+        self.local_center_a = ba.sweep.local_center;
+        self.local_center_b = bb.sweep.local_center;
+        self.inv_mass_a = ba.inv_mass;
+        self.inv_mass_b = bb.inv_mass;
+        self.inv_i_a = ba.inv_i;
+        self.inv_i_b = bb.inv_i;
+        let aa = positions[self.index_a].a;
+        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
+        let ab = positions[self.index_b].a;
+        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
+        let qa = Rot::new(aa);
+        let qb = Rot::new(ab);
+        self.r_a = qa.mul(self.def.local_anchor_a - self.local_center_a);
+        self.r_b = qb.mul(self.def.local_anchor_b - self.local_center_b);
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let (ra, rb) = (self.r_a, self.r_b);
+        let fixed_rotation = ia + ib == 0.0;
+        self.mass.ex.x = ma + mb + ra.y * ra.y * ia + rb.y * rb.y * ib;
+        self.mass.ey.x = -ra.y * ra.x * ia - rb.y * rb.x * ib;
+        self.mass.ez.x = -ra.y * ia - rb.y * ib;
+        self.mass.ex.y = self.mass.ey.x;
+        self.mass.ey.y = ma + mb + ra.x * ra.x * ia + rb.x * rb.x * ib;
+        self.mass.ez.y = ra.x * ia + rb.x * ib;
+        self.mass.ex.z = self.mass.ez.x;
+        self.mass.ey.z = self.mass.ez.y;
+        self.mass.ez.z = ia + ib;
+        self.motor_mass = ia + ib;
+        if self.motor_mass > 0.0 {
+            self.motor_mass = 1.0 / self.motor_mass;
+        }
+        if !self.def.enable_motor || fixed_rotation {
+            self.motor_impulse = 0.0;
+        }
+        if self.def.enable_limit && !fixed_rotation {
+            let joint_angle = ab - aa - self.def.reference_angle;
+            if abs(self.def.upper_angle - self.def.lower_angle) < 2.0 * ANGULAR_SLOP {
+                self.limit_state = LimitState::Equal;
+            } else if joint_angle <= self.def.lower_angle {
+                if self.limit_state != LimitState::AtLower {
+                    self.impulse.z = 0.0;
+                }
+                self.limit_state = LimitState::AtLower;
+            } else if joint_angle >= self.def.upper_angle {
+                if self.limit_state != LimitState::AtUpper {
+                    self.impulse.z = 0.0;
+                }
+                self.limit_state = LimitState::AtUpper;
+            } else {
+                self.limit_state = LimitState::Inactive;
+                self.impulse.z = 0.0;
+            }
+        } else {
+            self.limit_state = LimitState::Inactive;
+        }
+        if step.warm_starting {
+            self.impulse = Vec3::new(
+                self.impulse.x * step.dt_ratio,
+                self.impulse.y * step.dt_ratio,
+                self.impulse.z * step.dt_ratio,
+            );
+            self.motor_impulse *= step.dt_ratio;
+            let p = v2(self.impulse.x, self.impulse.y);
+            va -= ma * p;
+            wa -= ia * (cross(ra, p) + self.motor_impulse + self.impulse.z);
+            vb += mb * p;
+            wb += ib * (cross(rb, p) + self.motor_impulse + self.impulse.z);
+        } else {
+            self.impulse = Vec3::default();
+            self.motor_impulse = 0.0;
+        }
+        velocities[self.index_a] = Velocity { v: va, w: wa };
+        velocities[self.index_b] = Velocity { v: vb, w: wb };
+    }
+
+    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity]) {
+        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
+        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let fixed_rotation = ia + ib == 0.0;
+        if self.def.enable_motor && self.limit_state != LimitState::Equal && !fixed_rotation {
+            let cdot = wb - wa - self.def.motor_speed;
+            let mut impulse = -self.motor_mass * cdot;
+            let old_impulse = self.motor_impulse;
+            let max_impulse = step.dt * self.def.max_motor_torque;
+            self.motor_impulse = clamp(self.motor_impulse + impulse, -max_impulse, max_impulse);
+            impulse = self.motor_impulse - old_impulse;
+            wa -= ia * impulse;
+            wb += ib * impulse;
+        }
+        let (ra, rb) = (self.r_a, self.r_b);
+        if self.def.enable_limit && self.limit_state != LimitState::Inactive && !fixed_rotation {
+            let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
+            let cdot2 = wb - wa;
+            let s = self.mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
+            let mut impulse = Vec3::new(-s.x, -s.y, -s.z);
+            let add = |a: &mut Vec3, b: Vec3| {
+                a.x += b.x;
+                a.y += b.y;
+                a.z += b.z;
+            };
+            let reduce = |this: &mut Revolute, impulse: &mut Vec3| {
+                let rhs = -cdot1 + this.impulse.z * v2(this.mass.ez.x, this.mass.ez.y);
+                let reduced = this.mass.solve22(rhs);
+                impulse.x = reduced.x;
+                impulse.y = reduced.y;
+                impulse.z = -this.impulse.z;
+                this.impulse.x += reduced.x;
+                this.impulse.y += reduced.y;
+                this.impulse.z = 0.0;
+            };
+            match self.limit_state {
+                LimitState::Equal => add(&mut self.impulse, impulse),
+                LimitState::AtLower => {
+                    let new_impulse = self.impulse.z + impulse.z;
+                    if new_impulse < 0.0 {
+                        reduce(self, &mut impulse);
+                    } else {
+                        add(&mut self.impulse, impulse);
+                    }
+                }
+                LimitState::AtUpper => {
+                    let new_impulse = self.impulse.z + impulse.z;
+                    if new_impulse > 0.0 {
+                        reduce(self, &mut impulse);
+                    } else {
+                        add(&mut self.impulse, impulse);
+                    }
+                }
+                LimitState::Inactive => {}
+            }
+            let p = v2(impulse.x, impulse.y);
+            va -= ma * p;
+            wa -= ia * (cross(ra, p) + impulse.z);
+            vb += mb * p;
+            wb += ib * (cross(rb, p) + impulse.z);
+        } else {
+            let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
+            let impulse = self.mass.solve22(-cdot);
+            self.impulse.x += impulse.x;
+            self.impulse.y += impulse.y;
+            va -= ma * impulse;
+            wa -= ia * cross(ra, impulse);
+            vb += mb * impulse;
+            wb += ib * cross(rb, impulse);
+        }
+        velocities[self.index_a] = Velocity { v: va, w: wa };
+        velocities[self.index_b] = Velocity { v: vb, w: wb };
+    }
+
+    fn solve_position_constraints(&mut self, positions: &mut [Position]) -> bool {
+        let (mut ca, mut aa) = (positions[self.index_a].c, positions[self.index_a].a);
+        let (mut cb, mut ab) = (positions[self.index_b].c, positions[self.index_b].a);
+        let mut angular_error = 0.0f32;
+        let fixed_rotation = self.inv_i_a + self.inv_i_b == 0.0;
+        if self.def.enable_limit && self.limit_state != LimitState::Inactive && !fixed_rotation {
+            let angle = ab - aa - self.def.reference_angle;
+            let mut limit_impulse = 0.0f32;
+            match self.limit_state {
+                LimitState::Equal => {
+                    let c = clamp(angle - self.def.lower_angle, -MAX_ANGULAR_CORRECTION, MAX_ANGULAR_CORRECTION);
+                    limit_impulse = -self.motor_mass * c;
+                    angular_error = abs(c);
+                }
+                LimitState::AtLower => {
+                    let mut c = angle - self.def.lower_angle;
+                    angular_error = -c;
+                    c = clamp(c + ANGULAR_SLOP, -MAX_ANGULAR_CORRECTION, 0.0);
+                    limit_impulse = -self.motor_mass * c;
+                }
+                LimitState::AtUpper => {
+                    let mut c = angle - self.def.upper_angle;
+                    angular_error = c;
+                    c = clamp(c - ANGULAR_SLOP, 0.0, MAX_ANGULAR_CORRECTION);
+                    limit_impulse = -self.motor_mass * c;
+                }
+                LimitState::Inactive => {}
+            }
+            aa -= self.inv_i_a * limit_impulse;
+            ab += self.inv_i_b * limit_impulse;
+        }
+        let qa = Rot::new(aa);
+        let qb = Rot::new(ab);
+        let ra = qa.mul(self.def.local_anchor_a - self.local_center_a);
+        let rb = qb.mul(self.def.local_anchor_b - self.local_center_b);
+        let c = cb + rb - ca - ra;
+        let position_error = c.length();
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let mut k = Mat22::default();
+        k.ex.x = ma + mb + ia * ra.y * ra.y + ib * rb.y * rb.y;
+        k.ex.y = -ia * ra.x * ra.y - ib * rb.x * rb.y;
+        k.ey.x = k.ex.y;
+        k.ey.y = ma + mb + ia * ra.x * ra.x + ib * rb.x * rb.x;
+        let impulse = -k.solve(c);
+        ca -= ma * impulse;
+        aa -= ia * cross(ra, impulse);
+        cb += mb * impulse;
+        ab += ib * cross(rb, impulse);
+        positions[self.index_a] = Position { c: ca, a: aa };
+        positions[self.index_b] = Position { c: cb, a: ab };
+        position_error <= LINEAR_SLOP && angular_error <= ANGULAR_SLOP
+    }
+}
+
+impl Island {
+    fn add_body(&mut self, world: &mut World, b: usize) {
+        world.bodies[b].island_index = self.bodies.len();
+        self.bodies.push_back(b as u8);
+    }
+
+    fn solve(&self, world: &mut World, step: &TimeStep) {
+        let h = step.dt;
+        let n = self.bodies.len();
+        let mut positions = [Position::default(); MAX_BODIES];
+        let mut velocities = [Velocity::default(); MAX_BODIES];
+        for (i, &b) in self.bodies.as_slice().iter().enumerate() {
+            let body = &mut world.bodies[usize::from(b)];
+            let c = body.sweep.c;
+            let a = body.sweep.a;
+            let mut v = body.linear_velocity;
+            let mut w = body.angular_velocity;
+            body.sweep.c0 = body.sweep.c;
+            body.sweep.a0 = body.sweep.a;
+            if body.kind == BodyType::Dynamic {
+                v += h * (1.0 * world.gravity + body.inv_mass * body.force);
+                w += h * body.inv_i * body.torque;
+                v *= clamp(1.0 - h * 0.0, 0.0, 1.0);
+                w *= clamp(1.0 - h * 0.0, 0.0, 1.0);
+            }
+            positions[i] = Position { c, a };
+            velocities[i] = Velocity { v, w };
+        }
+        let mut solver = ContactSolver::new(world, self, step);
+        solver.initialize_velocity_constraints(world, &positions, &velocities);
+        if step.warm_starting {
+            solver.warm_start(&mut velocities);
+        }
+        let joints = self.joints;
+        for &j in joints.as_slice() {
+            let mut joint = world.joints[usize::from(j)];
+            joint.init_velocity_constraints(world, step, &positions, &mut velocities);
+            world.joints[usize::from(j)] = joint;
+        }
+        for _ in 0..step.velocity_iterations {
+            for &j in joints.as_slice() {
+                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities);
+            }
+            solver.solve_velocity_constraints(&mut velocities);
+        }
+        solver.store_impulses(world);
+        integrate(&mut positions[..n], &mut velocities[..n], h);
+        let mut position_solved = false;
+        for _ in 0..step.position_iterations {
+            let contacts_okay = solver.solve_position_constraints(&mut positions, None);
+            let mut joints_okay = true;
+            for &j in joints.as_slice() {
+                let joint_okay = world.joints[usize::from(j)].solve_position_constraints(&mut positions);
+                joints_okay = joints_okay && joint_okay;
+            }
+            if contacts_okay && joints_okay {
+                position_solved = true;
+                break;
+            }
+        }
+        for (i, &b) in self.bodies.as_slice().iter().enumerate() {
+            let b = usize::from(b);
+            let body = &mut world.bodies[b];
+            body.sweep.c = positions[i].c;
+            body.sweep.a = positions[i].a;
+            body.linear_velocity = velocities[i].v;
+            body.angular_velocity = velocities[i].w;
+            world.synchronize_transform(b);
+        }
+        // allowSleep
+        let mut min_sleep_time = f32::MAX;
+        let lin_tol_sqr = LINEAR_SLEEP_TOLERANCE * LINEAR_SLEEP_TOLERANCE;
+        let ang_tol_sqr = ANGULAR_SLEEP_TOLERANCE * ANGULAR_SLEEP_TOLERANCE;
+        for &b in self.bodies.as_slice() {
+            let body = &mut world.bodies[usize::from(b)];
+            if body.kind == BodyType::Static {
+                continue;
+            }
+            if body.angular_velocity * body.angular_velocity > ang_tol_sqr
+                || dot(body.linear_velocity, body.linear_velocity) > lin_tol_sqr
+            {
+                body.sleep_time = 0.0;
+                min_sleep_time = 0.0;
+            } else {
+                body.sleep_time += h;
+                min_sleep_time = min(min_sleep_time, body.sleep_time);
+            }
+        }
+        if min_sleep_time >= TIME_TO_SLEEP && position_solved {
+            for &b in self.bodies.as_slice() {
+                world.sleep(usize::from(b));
+            }
+        }
+    }
+
+    fn solve_toi(&self, world: &mut World, sub_step: &TimeStep, toi_a: usize, toi_b: usize) {
+        let n = self.bodies.len();
+        let mut positions = [Position::default(); MAX_BODIES];
+        let mut velocities = [Velocity::default(); MAX_BODIES];
+        for (i, &b) in self.bodies.as_slice().iter().enumerate() {
+            let body = &world.bodies[usize::from(b)];
+            positions[i] = Position { c: body.sweep.c, a: body.sweep.a };
+            velocities[i] = Velocity { v: body.linear_velocity, w: body.angular_velocity };
+        }
+        let mut solver = ContactSolver::new(world, self, sub_step);
+        for _ in 0..sub_step.position_iterations {
+            if solver.solve_position_constraints(&mut positions, Some((toi_a, toi_b))) {
+                break;
+            }
+        }
+        for t in [toi_a, toi_b] {
+            let body = &mut world.bodies[usize::from(self.bodies.as_slice()[t])];
+            body.sweep.c0 = positions[t].c;
+            body.sweep.a0 = positions[t].a;
+        }
+        solver.initialize_velocity_constraints(world, &positions, &velocities);
+        for _ in 0..sub_step.velocity_iterations {
+            solver.solve_velocity_constraints(&mut velocities);
+        }
+        let h = sub_step.dt;
+        integrate(&mut positions[..n], &mut velocities[..n], h);
+        for (i, &b) in self.bodies.as_slice().iter().enumerate() {
+            let b = usize::from(b);
+            let body = &mut world.bodies[b];
+            body.sweep.c = positions[i].c;
+            body.sweep.a = positions[i].a;
+            body.linear_velocity = velocities[i].v;
+            body.angular_velocity = velocities[i].w;
+            world.synchronize_transform(b);
+        }
+    }
+}
+
+/// The island's position integration, with Box2D's caps on translation and rotation.
+fn integrate(positions: &mut [Position], velocities: &mut [Velocity], h: f32) {
+    for (p, vel) in positions.iter_mut().zip(velocities.iter_mut()) {
+        let (mut c, mut a, mut v, mut w) = (p.c, p.a, vel.v, vel.w);
+        let translation = h * v;
+        if dot(translation, translation) > MAX_TRANSLATION_SQUARED {
+            let ratio = MAX_TRANSLATION / translation.length();
+            v *= ratio;
+        }
+        let rotation = h * w;
+        if rotation * rotation > MAX_ROTATION_SQUARED {
+            let ratio = MAX_ROTATION / abs(rotation);
+            w *= ratio;
+        }
+        c += h * v;
+        a += h * w;
+        *p = Position { c, a };
+        *vel = Velocity { v, w };
+    }
+}

@@ -1,0 +1,488 @@
+//! LunarLander-v3 (and LunarLanderContinuous-v3), as Gymnasium 1.4 computes it with
+//! pybox2d 2.3.10.
+//!
+//! Gymnasium's env is Python around a Box2D world: the terrain, the lander and its legs are
+//! Box2D bodies, the engines are impulses, and each step is one `world.Step(1/50, 180, 60)`.
+//! The world here is [`super::box2d`], Box2D 2.3.0's float32 physics ported operation for
+//! operation; the Python around it is reproduced in float64, as Python computes it, with
+//! every value rounded to float32 where pybox2d hands it to Box2D.
+//!
+//! Randomness, in Gymnasium's order: `reset` draws the 12 terrain heights
+//! (`uniform(0, H/2, size=12)`), the initial force (two `uniform(-1000, 1000)`), then, with
+//! wind, `wind_idx` and `torque_idx` (`integers(-9999, 9999)` each); every step (the one
+//! `reset` ends with included) draws the engines' two `uniform(-1, 1)` dispersions.
+//!
+//! Particles: Gymnasium adds a decorative Box2D body per engine firing only when a render
+//! mode is set; they never touch the lander (their mask is the ground's), so the physics
+//! here is that of an env without a render mode. With a render mode the particles would
+//! also take proxy ids and contacts; this port does not draw them (see ARCHITECTURE.md, "Box2D").
+
+use super::box2d::collision::{Polygon, Shape};
+use super::box2d::math::{v2, Vec2};
+use super::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
+use crate::error::{Error, Result};
+use crate::render::Canvas;
+use crate::rng::Generator;
+
+pub const FPS: f64 = 50.0;
+/// Pixels per metre.
+pub const SCALE: f64 = 30.0;
+pub const MAIN_ENGINE_POWER: f64 = 13.0;
+pub const SIDE_ENGINE_POWER: f64 = 0.6;
+/// The initial force on the lander is uniform in `[-INITIAL_RANDOM, INITIAL_RANDOM]²`.
+pub const INITIAL_RANDOM: f64 = 1000.0;
+/// The lander's hull, in pixels.
+pub const LANDER_POLY: [(f64, f64); 6] =
+    [(-14.0, 17.0), (-17.0, 0.0), (-17.0, -10.0), (17.0, -10.0), (17.0, 0.0), (14.0, 17.0)];
+pub const LEG_AWAY: f64 = 20.0;
+pub const LEG_DOWN: f64 = 18.0;
+pub const LEG_W: f64 = 2.0;
+pub const LEG_H: f64 = 8.0;
+pub const LEG_SPRING_TORQUE: f64 = 40.0;
+pub const SIDE_ENGINE_HEIGHT: f64 = 14.0;
+pub const SIDE_ENGINE_AWAY: f64 = 12.0;
+pub const MAIN_ENGINE_Y_LOCATION: f64 = 4.0;
+pub const VIEWPORT_W: f64 = 600.0;
+pub const VIEWPORT_H: f64 = 400.0;
+/// Terrain chunks.
+pub const CHUNKS: usize = 11;
+
+/// Gymnasium's keywords.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LunarLander {
+    pub continuous: bool,
+    pub gravity: f64,
+    pub enable_wind: bool,
+    pub wind_power: f64,
+    pub turbulence_power: f64,
+}
+
+impl Default for LunarLander {
+    fn default() -> Self {
+        LunarLander { continuous: false, gravity: -10.0, enable_wind: false, wind_power: 15.0, turbulence_power: 1.5 }
+    }
+}
+
+impl LunarLander {
+    /// Gymnasium's checks of its keywords (the warnings on the powers are the Python side's).
+    pub fn check(&self) -> Result<()> {
+        if !(-12.0 < self.gravity && self.gravity < 0.0) {
+            return Err(Error::Value(format!("gravity (current value: {}) must be between -12 and 0", self.gravity)));
+        }
+        Ok(())
+    }
+}
+
+/// An episode: the Box2D world and the Python attributes around it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    pub world: World,
+    pub lander: u8,
+    pub legs: [u8; 2],
+    pub ground_contact: [bool; 2],
+    pub game_over: bool,
+    /// `prev_shaping` (None before the first step of `reset`).
+    pub prev_shaping: Option<f64>,
+    pub wind_idx: i64,
+    pub torque_idx: i64,
+    pub helipad_x1: f64,
+    pub helipad_x2: f64,
+    pub helipad_y: f64,
+    /// The terrain's smoothed heights (`smooth_y`), for the picture.
+    pub smooth_y: [f64; CHUNKS],
+    pub obs: [f32; 8],
+}
+
+/// The action: Discrete's 0..3, or the continuous pair clipped to `[-1, 1]` in float64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    Discrete(u8),
+    Continuous([f64; 2]),
+}
+
+/// What a step reports besides the observation: nothing in Gymnasium's info, but whether the
+/// reward is Gymnasium's int (`-100` or `+100` at the end) rather than a NumPy float64.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Info {
+    pub int_reward: bool,
+}
+
+const W: f64 = VIEWPORT_W / SCALE;
+const H: f64 = VIEWPORT_H / SCALE;
+
+fn vec(x: f64, y: f64) -> Vec2 {
+    v2(x as f32, y as f32)
+}
+
+impl LunarLander {
+    /// Gymnasium's reset up to (not including) its closing step.
+    fn build(&self, rng: &mut Generator) -> State {
+        let mut world = World::new(v2(0.0, self.gravity as f32));
+        let mut height = [0.0f64; CHUNKS + 1];
+        rng.uniform_fill(0.0, H / 2.0, &mut height);
+        let chunk_x: [f64; CHUNKS] = std::array::from_fn(|i| W / (CHUNKS - 1) as f64 * i as f64);
+        let helipad_x1 = chunk_x[CHUNKS / 2 - 1];
+        let helipad_x2 = chunk_x[CHUNKS / 2 + 1];
+        let helipad_y = H / 4.0;
+        for h in &mut height[CHUNKS / 2 - 2..=CHUNKS / 2 + 2] {
+            *h = helipad_y;
+        }
+        let smooth_y: [f64; CHUNKS] = std::array::from_fn(|i| {
+            let prev = if i == 0 { height[CHUNKS] } else { height[i - 1] };
+            0.33 * (prev + height[i] + height[i + 1])
+        });
+        let expect = "the LunarLander world fits its storage";
+        let moon = world.create_body(BodyType::Static, Vec2::ZERO, 0.0).expect(expect);
+        world.create_fixture(moon, FixtureDef::new(Shape::Edge { v1: Vec2::ZERO, v2: vec(W, 0.0) })).expect(expect);
+        for i in 0..CHUNKS - 1 {
+            let edge = Shape::Edge { v1: vec(chunk_x[i], smooth_y[i]), v2: vec(chunk_x[i + 1], smooth_y[i + 1]) };
+            world.create_fixture(moon, FixtureDef { friction: 0.1, ..FixtureDef::new(edge) }).expect(expect);
+        }
+        let initial_y = VIEWPORT_H / SCALE;
+        let initial_x = VIEWPORT_W / SCALE / 2.0;
+        let lander = world.create_body(BodyType::Dynamic, vec(initial_x, initial_y), 0.0).expect(expect);
+        let hull: Vec<Vec2> = LANDER_POLY.iter().map(|&(x, y)| vec(x / SCALE, y / SCALE)).collect();
+        let lander_fixture = FixtureDef {
+            density: 5.0,
+            friction: 0.1,
+            category_bits: 0x0010,
+            mask_bits: 0x001,
+            restitution: 0.0,
+            ..FixtureDef::new(Shape::Polygon(Polygon::hull(&hull)))
+        };
+        world.create_fixture(lander, lander_fixture).expect(expect);
+        let fx = rng.uniform(-INITIAL_RANDOM, INITIAL_RANDOM);
+        let fy = rng.uniform(-INITIAL_RANDOM, INITIAL_RANDOM);
+        world.apply_force_to_center(lander, vec(fx, fy));
+        let (mut wind_idx, mut torque_idx) = (0, 0);
+        if self.enable_wind {
+            wind_idx = rng.integers(-9999, 9999);
+            torque_idx = rng.integers(-9999, 9999);
+        }
+        let mut legs = [0u8; 2];
+        for (k, i) in [-1.0f64, 1.0].into_iter().enumerate() {
+            let leg = world
+                .create_body(BodyType::Dynamic, vec(initial_x - i * LEG_AWAY / SCALE, initial_y), (i * 0.05) as f32)
+                .expect(expect);
+            let box_ = Polygon::boxed((LEG_W / SCALE) as f32, (LEG_H / SCALE) as f32);
+            let def = FixtureDef {
+                density: 1.0,
+                restitution: 0.0,
+                category_bits: 0x0020,
+                mask_bits: 0x001,
+                ..FixtureDef::new(Shape::Polygon(box_))
+            };
+            world.create_fixture(leg, def).expect(expect);
+            let (lower, upper) = if i < 0.0 { (0.9 - 0.5, 0.9) } else { (-0.9, -0.9 + 0.5) };
+            world
+                .create_revolute(RevoluteDef {
+                    body_a: lander,
+                    body_b: leg,
+                    local_anchor_a: Vec2::ZERO,
+                    local_anchor_b: vec(i * LEG_AWAY / SCALE, LEG_DOWN / SCALE),
+                    // pybox2d's revoluteJointDef sets it to bodyB.angle - bodyA.angle.
+                    reference_angle: (f64::from(world.bodies[usize::from(leg)].sweep.a)
+                        - f64::from(world.bodies[usize::from(lander)].sweep.a))
+                        as f32,
+                    lower_angle: lower as f32,
+                    upper_angle: upper as f32,
+                    max_motor_torque: LEG_SPRING_TORQUE as f32,
+                    motor_speed: (0.3 * i) as f32,
+                    enable_limit: true,
+                    enable_motor: true,
+                })
+                .expect(expect);
+            legs[k] = leg;
+        }
+        State {
+            world,
+            lander,
+            legs,
+            ground_contact: [false; 2],
+            game_over: false,
+            prev_shaping: None,
+            wind_idx,
+            torque_idx,
+            helipad_x1,
+            helipad_x2,
+            helipad_y,
+            smooth_y,
+            obs: [0.0; 8],
+        }
+    }
+
+    /// One step of Gymnasium's `step(action)`: the reward and `terminated`, and whether the
+    /// reward is Gymnasium's int.
+    pub fn step(&self, s: &mut State, action: Action, rng: &mut Generator) -> (f64, bool, bool) {
+        let lander = s.lander;
+        if self.enable_wind && !(s.ground_contact[0] || s.ground_contact[1]) {
+            let wave = |k: i64| ((0.02 * k as f64).sin() + (std::f64::consts::PI * 0.01 * k as f64).sin()).tanh();
+            let wind_mag = wave(s.wind_idx) * self.wind_power;
+            s.wind_idx += 1;
+            s.world.apply_force_to_center(lander, vec(wind_mag, 0.0));
+            let torque_mag = wave(s.torque_idx) * self.turbulence_power;
+            s.torque_idx += 1;
+            s.world.apply_torque(lander, torque_mag as f32);
+        }
+        let body = &s.world.bodies[usize::from(lander)];
+        let angle = f64::from(body.sweep.a);
+        let tip = (angle.sin(), angle.cos());
+        let side = (-tip.1, tip.0);
+        let dispersion = [rng.uniform(-1.0, 1.0) / SCALE, rng.uniform(-1.0, 1.0) / SCALE];
+        let mut m_power = 0.0;
+        let main = match action {
+            Action::Continuous(a) => a[0] > 0.0,
+            Action::Discrete(a) => a == 2,
+        };
+        if main {
+            m_power = match action {
+                Action::Continuous(a) => (a[0].clamp(0.0, 1.0) + 1.0) * 0.5,
+                Action::Discrete(_) => 1.0,
+            };
+            let ox = tip.0 * (MAIN_ENGINE_Y_LOCATION / SCALE + 2.0 * dispersion[0]) + side.0 * dispersion[1];
+            let oy = -tip.1 * (MAIN_ENGINE_Y_LOCATION / SCALE + 2.0 * dispersion[0]) - side.1 * dispersion[1];
+            let pos = s.world.bodies[usize::from(lander)].xf.p;
+            let impulse_pos = (f64::from(pos.x) + ox, f64::from(pos.y) + oy);
+            s.world.apply_linear_impulse(
+                lander,
+                vec(-ox * MAIN_ENGINE_POWER * m_power, -oy * MAIN_ENGINE_POWER * m_power),
+                vec(impulse_pos.0, impulse_pos.1),
+            );
+        }
+        let mut s_power = 0.0;
+        let side_engine = match action {
+            Action::Continuous(a) => a[1].abs() > 0.5,
+            Action::Discrete(a) => a == 1 || a == 3,
+        };
+        if side_engine {
+            let direction = match action {
+                Action::Continuous(a) => {
+                    s_power = a[1].abs().clamp(0.5, 1.0);
+                    // np.sign (a[1] is neither 0 nor NaN here)
+                    if a[1] > 0.0 {
+                        1.0
+                    } else {
+                        -1.0
+                    }
+                }
+                Action::Discrete(a) => {
+                    s_power = 1.0;
+                    f64::from(a) - 2.0
+                }
+            };
+            let ox = tip.0 * dispersion[0] + side.0 * (3.0 * dispersion[1] + direction * SIDE_ENGINE_AWAY / SCALE);
+            let oy = -tip.1 * dispersion[0] - side.1 * (3.0 * dispersion[1] + direction * SIDE_ENGINE_AWAY / SCALE);
+            let pos = s.world.bodies[usize::from(lander)].xf.p;
+            let impulse_pos = (
+                f64::from(pos.x) + ox - tip.0 * 17.0 / SCALE,
+                f64::from(pos.y) + oy + tip.1 * SIDE_ENGINE_HEIGHT / SCALE,
+            );
+            s.world.apply_linear_impulse(
+                lander,
+                vec(-ox * SIDE_ENGINE_POWER * s_power, -oy * SIDE_ENGINE_POWER * s_power),
+                vec(impulse_pos.0, impulse_pos.1),
+            );
+        }
+        // Cannot fail: the world's storage is sized for this env.
+        let _ = s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+        for e in s.world.events() {
+            if e.begin && (e.body_a == lander || e.body_b == lander) {
+                s.game_over = true;
+            }
+            for i in 0..2 {
+                if e.body_a == s.legs[i] || e.body_b == s.legs[i] {
+                    s.ground_contact[i] = e.begin;
+                }
+            }
+        }
+        let body = &s.world.bodies[usize::from(lander)];
+        let (pos, vel) = (body.xf.p, body.linear_velocity);
+        let state = [
+            (f64::from(pos.x) - VIEWPORT_W / SCALE / 2.0) / (VIEWPORT_W / SCALE / 2.0),
+            (f64::from(pos.y) - (s.helipad_y + LEG_DOWN / SCALE)) / (VIEWPORT_H / SCALE / 2.0),
+            f64::from(vel.x) * (VIEWPORT_W / SCALE / 2.0) / FPS,
+            f64::from(vel.y) * (VIEWPORT_H / SCALE / 2.0) / FPS,
+            f64::from(body.sweep.a),
+            20.0 * f64::from(body.angular_velocity) / FPS,
+            if s.ground_contact[0] { 1.0 } else { 0.0 },
+            if s.ground_contact[1] { 1.0 } else { 0.0 },
+        ];
+        let shaping = -100.0 * (state[0] * state[0] + state[1] * state[1]).sqrt()
+            - 100.0 * (state[2] * state[2] + state[3] * state[3]).sqrt()
+            - 100.0 * state[4].abs()
+            + 10.0 * state[6]
+            + 10.0 * state[7];
+        let mut reward = match s.prev_shaping {
+            Some(prev) => shaping - prev,
+            None => 0.0,
+        };
+        s.prev_shaping = Some(shaping);
+        reward -= m_power * 0.30;
+        reward -= s_power * 0.03;
+        let mut terminated = false;
+        let mut int_reward = false;
+        if s.game_over || state[0].abs() >= 1.0 {
+            terminated = true;
+            reward = -100.0;
+            int_reward = true;
+        }
+        if !body.awake {
+            terminated = true;
+            reward = 100.0;
+            int_reward = true;
+        }
+        s.obs = state.map(|v| v as f32);
+        (reward, terminated, int_reward)
+    }
+}
+
+/// LunarLander as an [`Env`]: `LunarLanderEnv<false>` with `Discrete(4)` actions,
+/// `LunarLanderEnv<true>` (`continuous=True`) with `Box(-1, 1, (2,))` actions.
+pub struct LunarLanderEnv<const CONTINUOUS: bool>;
+
+impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
+    type Params = LunarLander;
+    type State = State;
+    type Action = Action;
+    type Obs = f32;
+    type Info = Info;
+    type Options = ();
+    const OBS_LEN: usize = 8;
+
+    fn reset(p: &LunarLander, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
+        p.check()?;
+        let mut s = p.build(rng);
+        let noop = if CONTINUOUS { Action::Continuous([0.0, 0.0]) } else { Action::Discrete(0) };
+        p.step(&mut s, noop, rng);
+        Ok((s, Info::default()))
+    }
+
+    #[inline]
+    fn step(p: &LunarLander, state: &mut State, action: Action, rng: &mut Generator) -> (Outcome, Info) {
+        let (reward, terminated, int_reward) = p.step(state, action, rng);
+        (Outcome { reward, terminated, truncated: false }, Info { int_reward })
+    }
+
+    #[inline(always)]
+    fn write_obs(_p: &LunarLander, state: &State, out: &mut [f32]) {
+        out.copy_from_slice(&state.obs);
+    }
+}
+
+fn bool_field(v: &Value, what: &str) -> Result<bool> {
+    v.to_bool(what)
+}
+
+impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
+    const NAME: &'static str = if CONTINUOUS { "LunarLanderContinuous" } else { "LunarLander" };
+    const PARAMS: &'static [Field<LunarLander>] = &[
+        Field {
+            name: "gravity",
+            get: |p| Value::Float(p.gravity),
+            set: |p, v| {
+                let gravity = v.to_f64("gravity")?;
+                LunarLander { gravity, ..*p }.check()?;
+                p.gravity = gravity;
+                Ok(())
+            },
+        },
+        Field {
+            name: "enable_wind",
+            get: |p| Value::Bool(p.enable_wind),
+            set: |p, v| {
+                p.enable_wind = bool_field(v, "enable_wind")?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "wind_power",
+            get: |p| Value::Float(p.wind_power),
+            set: |p, v| {
+                p.wind_power = v.to_f64("wind_power")?;
+                Ok(())
+            },
+        },
+        Field {
+            name: "turbulence_power",
+            get: |p| Value::Float(p.turbulence_power),
+            set: |p, v| {
+                p.turbulence_power = v.to_f64("turbulence_power")?;
+                Ok(())
+            },
+        },
+    ];
+    /// The world is not exposed field by field: the state is pickled whole by the generic
+    /// binding's struct copy only where it supports that; here, `game_over` and the
+    /// observation are readable.
+    const STATE: &'static [Field<State>] = &[
+        Field { name: "game_over", get: |s| Value::Bool(s.game_over), set: super::describe::read_only },
+        Field { name: "state", get: |s| Value::floats(&s.obs.map(f64::from)), set: super::describe::read_only },
+        // The lander's and legs' `(x, y, angle, vx, vy, angular velocity, awake)`, as
+        // pybox2d's `position`, `angle`, `linearVelocity`, `angularVelocity`, `awake`.
+        Field {
+            name: "bodies",
+            get: |s| {
+                Value::List(
+                    [s.lander, s.legs[0], s.legs[1]]
+                        .iter()
+                        .map(|&b| {
+                            let b = &s.world.bodies[usize::from(b)];
+                            let mut v: Vec<Value> = [
+                                b.xf.p.x,
+                                b.xf.p.y,
+                                b.sweep.a,
+                                b.linear_velocity.x,
+                                b.linear_velocity.y,
+                                b.angular_velocity,
+                            ]
+                            .iter()
+                            .map(|&x| Value::Float(f64::from(x)))
+                            .collect();
+                            v.push(Value::Bool(b.awake));
+                            Value::List(v)
+                        })
+                        .collect(),
+                )
+            },
+            set: super::describe::read_only,
+        },
+    ];
+    const INFO: &'static [Field<Info>] = &[];
+    const ACTIONS: ActionSpace =
+        if CONTINUOUS { ActionSpace::Floats { len: 2 } } else { ActionSpace::Discrete { n: 4, strict: true } };
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = true;
+
+    fn default_params() -> LunarLander {
+        LunarLander { continuous: CONTINUOUS, ..LunarLander::default() }
+    }
+
+    /// A continuous action is clipped to `[-1, 1]` here, as Gymnasium's `np.clip`.
+    fn action(raw: RawAction) -> Result<Action> {
+        match raw {
+            RawAction::Discrete { value, .. } if !CONTINUOUS && value < 4 => Ok(Action::Discrete(value as u8)),
+            RawAction::Floats { len: 2, values } if CONTINUOUS => {
+                Ok(Action::Continuous([values[0].clamp(-1.0, 1.0), values[1].clamp(-1.0, 1.0)]))
+            }
+            other => Err(Error::Action(format!("{} cannot take the action {other:?}", Self::NAME))),
+        }
+    }
+
+    fn options(_v: &Value) -> Result<()> {
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn reward_value(_p: &LunarLander, info: &Info, reward: f64) -> Value {
+        if info.int_reward {
+            Value::Int(reward as i64)
+        } else {
+            Value::Typed(super::num::Num::new(reward, super::num::Ty::F64))
+        }
+    }
+
+    fn render(p: &LunarLander, s: &State) -> Canvas {
+        crate::render::lunar_lander::lunar_lander_frame(p, s)
+    }
+}

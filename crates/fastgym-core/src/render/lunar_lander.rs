@@ -1,0 +1,61 @@
+//! LunarLander's picture: the sky above the terrain, the lander and its legs, the flags,
+//! drawn in Gymnasium's order on a 600x400 surface and flipped. Gymnasium fills its shapes
+//! with `pygame.draw.polygon`, whose scan conversion is not ported yet: this frame uses
+//! `gfxdraw`'s, so its edges can differ from Gymnasium's by a pixel (the Python env does not
+//! offer `rgb_array` until they match; see ARCHITECTURE.md, "Box2D").
+
+use super::gfx::{aapolygon, draw_aalines, draw_line, filled_polygon, sint16_points};
+use super::{Canvas, Rgb};
+use crate::envs::lunar_lander::{LunarLander, State, CHUNKS, SCALE, VIEWPORT_H, VIEWPORT_W};
+
+const BLACK: Rgb = Rgb(0, 0, 0);
+const LANDER_FILL: Rgb = Rgb(128, 102, 230);
+const LANDER_EDGE: Rgb = Rgb(77, 77, 128);
+
+fn polygon(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    if let Some(p) = sint16_points(points) {
+        filled_polygon(c, &p, color);
+        aapolygon(c, &p, color);
+    }
+}
+
+/// The `rgb_array` frame of `s`.
+pub fn lunar_lander_frame(_p: &LunarLander, s: &State) -> Canvas {
+    let (w, h) = (VIEWPORT_W as usize, VIEWPORT_H as usize);
+    let mut c = Canvas::filled(w, h, Rgb(255, 255, 255));
+    let chunk_x: [f64; CHUNKS] = std::array::from_fn(|i| VIEWPORT_W / SCALE / (CHUNKS - 1) as f64 * i as f64);
+    let top = VIEWPORT_H / SCALE;
+    for i in 0..CHUNKS - 1 {
+        let (p1, p2) = ((chunk_x[i], s.smooth_y[i]), (chunk_x[i + 1], s.smooth_y[i + 1]));
+        let poly = [p1, p2, (p2.0, top), (p1.0, top)].map(|(x, y)| (x * SCALE, y * SCALE));
+        polygon(&mut c, &poly, BLACK);
+    }
+    for &b in [s.lander, s.legs[0], s.legs[1]].iter() {
+        let body = &s.world.bodies[usize::from(b)];
+        for &f in body.fixtures.as_slice() {
+            if let crate::envs::box2d::collision::Shape::Polygon(poly) = s.world.fixtures[usize::from(f)].def.shape {
+                let path: Vec<(f32, f32)> = poly.vertices[..poly.count]
+                    .iter()
+                    .map(|v| {
+                        let p = body.xf.mul(*v);
+                        (p.x * SCALE as f32, p.y * SCALE as f32)
+                    })
+                    .collect();
+                let path64: Vec<(f64, f64)> = path.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
+                polygon(&mut c, &path64, LANDER_FILL);
+                let mut closed = path.clone();
+                closed.push(path[0]);
+                draw_aalines(&mut c, &closed, LANDER_EDGE);
+            }
+            for x in [s.helipad_x1, s.helipad_x2] {
+                let x = x * SCALE;
+                let flagy1 = s.helipad_y * SCALE;
+                let flagy2 = flagy1 + 50.0;
+                draw_line(&mut c, (x as i32, flagy1 as i32), (x as i32, flagy2 as i32), Rgb(255, 255, 255));
+                polygon(&mut c, &[(x, flagy2), (x, flagy2 - 10.0), (x + 25.0, flagy2 - 5.0)], Rgb(204, 204, 0));
+            }
+        }
+    }
+    c.flip_vertical();
+    c
+}
