@@ -1,6 +1,7 @@
 //! fastgym's core: NumPy-compatible randomness, Gymnasium's environments as pure steps,
 //! the tabular algorithms that run on them, and the pictures they draw. No Python here.
 
+pub mod box2d;
 pub mod envs;
 pub mod error;
 pub mod render;

@@ -3,7 +3,7 @@
 //!
 //! Gymnasium's env is Python around a Box2D world: the terrain, the lander and its legs are
 //! Box2D bodies, the engines are impulses, and each step is one `world.Step(1/50, 180, 60)`.
-//! The world here is [`super::box2d`], Box2D 2.3.0's float32 physics ported operation for
+//! The world here is [`crate::box2d`], Box2D 2.3.0's float32 physics ported operation for
 //! operation; the Python around it is reproduced in float64, as Python computes it, with
 //! every value rounded to float32 where pybox2d hands it to Box2D.
 //!
@@ -17,10 +17,10 @@
 //! here is that of an env without a render mode. With a render mode the particles would
 //! also take proxy ids and contacts; this port does not draw them (see ARCHITECTURE.md, "Box2D").
 
-use super::box2d::collision::{Polygon, Shape};
-use super::box2d::math::{v2, Vec2};
-use super::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
+use crate::box2d::collision::{Polygon, Shape};
+use crate::box2d::math::{v2, Vec2};
+use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
 use crate::error::{Error, Result};
 use crate::render::Canvas;
 use crate::rng::Generator;

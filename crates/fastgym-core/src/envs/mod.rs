@@ -3,7 +3,6 @@
 
 pub mod acrobot;
 pub mod blackjack;
-pub mod box2d;
 pub mod cartpole;
 pub mod cliff_walking;
 pub mod continuous_mountain_car;

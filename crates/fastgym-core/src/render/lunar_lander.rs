@@ -33,7 +33,7 @@ pub fn lunar_lander_frame(_p: &LunarLander, s: &State) -> Canvas {
     for &b in [s.lander, s.legs[0], s.legs[1]].iter() {
         let body = &s.world.bodies[usize::from(b)];
         for &f in body.fixtures.as_slice() {
-            if let crate::envs::box2d::collision::Shape::Polygon(poly) = s.world.fixtures[usize::from(f)].def.shape {
+            if let crate::box2d::collision::Shape::Polygon(poly) = s.world.fixtures[usize::from(f)].def.shape {
                 let path: Vec<(f32, f32)> = poly.vertices[..poly.count]
                     .iter()
                     .map(|v| {
