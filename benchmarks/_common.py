@@ -43,6 +43,8 @@ ENV_IDS = [
     "CliffWalking-v1",
     "Taxi-v4",
     "Blackjack-v1",
+    "LunarLander-v3",
+    "LunarLanderContinuous-v3",
 ]
 
 
