@@ -36,6 +36,8 @@ STEP_TYPES = {
     "MountainCarContinuous-v0": (np.ndarray, float),
     "Pendulum-v1": (np.ndarray, np.float64),
     "Taxi-v4": (int, int),
+    "LunarLander-v3": (np.ndarray, np.float64),
+    "LunarLanderContinuous-v3": (np.ndarray, np.float64),
 }
 
 #: What ``check_env`` warns about for Gymnasium's own env too (fastgym's warns the same and only

@@ -97,7 +97,9 @@ pub struct State {
 /// The action: Discrete's 0..3, or the continuous pair clipped to `[-1, 1]` in float64.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Action {
-    Discrete(u8),
+    /// The action and, for a NumPy unsigned integer, its byte size: Gymnasium's
+    /// `direction = action - 2` then wraps round for action 1, and `direction * 12` with it.
+    Discrete(u8, Option<u8>),
     Continuous([f64; 2]),
 }
 
@@ -233,12 +235,12 @@ impl LunarLander {
         let mut m_power = 0.0;
         let main = match action {
             Action::Continuous(a) => a[0] > 0.0,
-            Action::Discrete(a) => a == 2,
+            Action::Discrete(a, _) => a == 2,
         };
         if main {
             m_power = match action {
                 Action::Continuous(a) => (a[0].clamp(0.0, 1.0) + 1.0) * 0.5,
-                Action::Discrete(_) => 1.0,
+                Action::Discrete(..) => 1.0,
             };
             let ox = tip.0 * (MAIN_ENGINE_Y_LOCATION / SCALE + 2.0 * dispersion[0]) + side.0 * dispersion[1];
             let oy = -tip.1 * (MAIN_ENGINE_Y_LOCATION / SCALE + 2.0 * dispersion[0]) - side.1 * dispersion[1];
@@ -253,26 +255,27 @@ impl LunarLander {
         let mut s_power = 0.0;
         let side_engine = match action {
             Action::Continuous(a) => a[1].abs() > 0.5,
-            Action::Discrete(a) => a == 1 || a == 3,
+            Action::Discrete(a, _) => a == 1 || a == 3,
         };
         if side_engine {
-            let direction = match action {
+            // `direction * SIDE_ENGINE_AWAY`, in the type Gymnasium computes it in.
+            let away = match action {
                 Action::Continuous(a) => {
                     s_power = a[1].abs().clamp(0.5, 1.0);
                     // np.sign (a[1] is neither 0 nor NaN here)
-                    if a[1] > 0.0 {
-                        1.0
-                    } else {
-                        -1.0
+                    (if a[1] > 0.0 { 1.0 } else { -1.0 }) * SIDE_ENGINE_AWAY
+                }
+                Action::Discrete(a, unsigned) => {
+                    s_power = 1.0;
+                    match unsigned {
+                        // NumPy: (1 - 2) wraps to 2**bits - 1, and times 12 to 2**bits - 12.
+                        Some(bytes) if a < 2 => 2f64.powi(8 * i32::from(bytes)) - 12.0,
+                        _ => (f64::from(a) - 2.0) * SIDE_ENGINE_AWAY,
                     }
                 }
-                Action::Discrete(a) => {
-                    s_power = 1.0;
-                    f64::from(a) - 2.0
-                }
             };
-            let ox = tip.0 * dispersion[0] + side.0 * (3.0 * dispersion[1] + direction * SIDE_ENGINE_AWAY / SCALE);
-            let oy = -tip.1 * dispersion[0] - side.1 * (3.0 * dispersion[1] + direction * SIDE_ENGINE_AWAY / SCALE);
+            let ox = tip.0 * dispersion[0] + side.0 * (3.0 * dispersion[1] + away / SCALE);
+            let oy = -tip.1 * dispersion[0] - side.1 * (3.0 * dispersion[1] + away / SCALE);
             let pos = s.world.bodies[usize::from(lander)].xf.p;
             let impulse_pos = (
                 f64::from(pos.x) + ox - tip.0 * 17.0 / SCALE,
@@ -353,7 +356,7 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     fn reset(p: &LunarLander, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
         p.check()?;
         let mut s = p.build(rng);
-        let noop = if CONTINUOUS { Action::Continuous([0.0, 0.0]) } else { Action::Discrete(0) };
+        let noop = if CONTINUOUS { Action::Continuous([0.0, 0.0]) } else { Action::Discrete(0, None) };
         p.step(&mut s, noop, rng);
         Ok((s, Info::default()))
     }
@@ -453,6 +456,7 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
         if CONTINUOUS { ActionSpace::Floats { len: 2 } } else { ActionSpace::Discrete { n: 4, strict: true } };
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = true;
+    const ACTION_MINUS: Option<usize> = if CONTINUOUS { None } else { Some(2) };
 
     fn default_params() -> LunarLander {
         LunarLander { continuous: CONTINUOUS, ..LunarLander::default() }
@@ -461,7 +465,9 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     /// A continuous action is clipped to `[-1, 1]` here, as Gymnasium's `np.clip`.
     fn action(raw: RawAction) -> Result<Action> {
         match raw {
-            RawAction::Discrete { value, .. } if !CONTINUOUS && value < 4 => Ok(Action::Discrete(value as u8)),
+            RawAction::Discrete { value, unsigned_bytes } if !CONTINUOUS && value < 4 => {
+                Ok(Action::Discrete(value as u8, unsigned_bytes))
+            }
             RawAction::Floats { len: 2, values } if CONTINUOUS => {
                 Ok(Action::Continuous([values[0].clamp(-1.0, 1.0), values[1].clamp(-1.0, 1.0)]))
             }
