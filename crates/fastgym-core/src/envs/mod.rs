@@ -10,7 +10,6 @@ pub mod describe;
 pub mod frozen_lake;
 pub mod infinite_variance;
 pub mod libm;
-pub mod lunar_lander;
 pub mod mountain_car;
 pub mod num;
 pub mod pendulum;

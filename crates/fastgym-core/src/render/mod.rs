@@ -12,7 +12,6 @@ pub mod cliff_walking;
 pub mod font;
 pub mod frozen_lake;
 pub mod gfx;
-pub mod lunar_lander;
 pub mod mountain_car;
 pub mod pendulum;
 pub mod sprite;
