@@ -9,9 +9,9 @@
 //! As FrozenLake, the env is its transition model ([`Model`], Gymnasium's `P`), and a step
 //! draws a branch of it with Gymnasium's `categorical_sample`: one `random()` per step.
 
-use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
+use super::describe::{Described, Field, Value};
 use super::frozen_lake::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
-use super::{Env, Outcome, Tabular};
+use super::{Env, Outcome};
 use crate::error::Result;
 use crate::render::cliff_walking::cliff_walking_frame;
 use crate::render::Canvas;
@@ -130,9 +130,7 @@ impl CliffWalking {
     /// and returns it. `action` must be below [`N_ACTIONS`] and `state` below [`N_STATES`].
     #[inline(always)]
     pub fn step(&self, state: &mut u32, action: usize, rng: &mut Generator) -> Branch {
-        let b = *self.model.sample(*state as usize, action, rng);
-        *state = b.next;
-        b
+        self.model.step(state, action, rng)
     }
 
     /// Gymnasium's `ansi` render: `x` the agent, `T` the goal, `C` the cliff, `o` the rest,
@@ -172,33 +170,23 @@ pub struct CliffWalkingEnv;
 impl Env for CliffWalkingEnv {
     type Params = Arc<CliffWalking>;
     type State = GridState;
-    type Action = u8;
-    type Obs = i64;
     type Info = ProbInfo;
-    type Options = ();
-    const OBS_LEN: usize = 1;
+    crate::toy_text_env_items!();
 
     #[inline(always)]
     fn reset(p: &Arc<CliffWalking>, rng: &mut Generator, _: &()) -> Result<(GridState, ProbInfo)> {
-        Ok((GridState { s: p.reset(rng), lastaction: None }, ProbInfo::RESET))
+        Ok((GridState::start(p.reset(rng)), ProbInfo::RESET))
     }
 
     #[inline(always)]
     fn step(p: &Arc<CliffWalking>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
-        let b = p.step(&mut state.s, usize::from(action), rng);
-        state.lastaction = Some(action);
-        let info = ProbInfo { prob: b.prob, prob_is_int: false, reward_tag: b.reward_tag };
-        (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
-    }
-
-    #[inline(always)]
-    fn write_obs(_p: &Arc<CliffWalking>, state: &GridState, out: &mut [i64]) {
-        out[0] = i64::from(state.s);
+        // CliffWalking's probabilities are floats (1.0, or a third).
+        state.step(&p.model, action, rng, false)
     }
 }
 
 impl Described for CliffWalkingEnv {
-    const NAME: &'static str = "CliffWalking";
+    crate::toy_text_described!("CliffWalking", N_ACTIONS);
     const PARAMS: &'static [Field<Arc<CliffWalking>>] = &[Field {
         name: "is_slippery",
         get: |p| Value::Bool(p.slippery),
@@ -208,24 +196,7 @@ impl Described for CliffWalkingEnv {
         },
     }];
     const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
-    const INFO: &'static [Field<ProbInfo>] =
-        &[Field { name: "prob", get: ProbInfo::prob_value, set: super::describe::read_only }];
-    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
-    const OBS: ObsSpace = ObsSpace::Discrete;
-    const STEP_DRAWS: bool = true;
-
-    fn default_params() -> Arc<CliffWalking> {
-        Arc::new(CliffWalking::default())
-    }
-
-    #[inline(always)]
-    fn action(raw: RawAction) -> Result<u8> {
-        super::describe::discrete_u8(Self::NAME, raw)
-    }
-
-    fn options(_v: &Value) -> Result<()> {
-        Ok(())
-    }
+    const INFO: &'static [Field<ProbInfo>] = ProbInfo::FIELDS;
 
     fn render(_p: &Arc<CliffWalking>, s: &GridState) -> Canvas {
         cliff_walking_frame(s.s as usize)
@@ -250,30 +221,12 @@ impl Described for CliffWalkingEnv {
     }
 }
 
-impl Tabular for CliffWalkingEnv {
-    fn n_obs(_p: &Arc<CliffWalking>) -> usize {
-        N_STATES
-    }
-
-    fn n_actions(_p: &Arc<CliffWalking>) -> usize {
-        N_ACTIONS
-    }
-
-    #[inline(always)]
-    fn obs_index(_p: &Arc<CliffWalking>, s: &GridState) -> usize {
-        s.s as usize
-    }
-
-    #[inline(always)]
-    fn action_of(a: usize) -> u8 {
-        a as u8
-    }
-
-    #[inline(always)]
-    fn reset_default(p: &Arc<CliffWalking>, rng: &mut Generator) -> GridState {
-        GridState { s: p.reset(rng), lastaction: None }
-    }
-}
+crate::toy_text_tabular!(
+    CliffWalkingEnv,
+    n_obs = |_p| N_STATES,
+    n_actions = N_ACTIONS,
+    reset = |p, rng| GridState::start(p.reset(rng))
+);
 
 #[cfg(test)]
 mod tests {

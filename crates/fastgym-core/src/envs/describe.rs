@@ -280,6 +280,50 @@ pub fn read_only<T>(_: &mut T, _: &Value) -> Result<()> {
     Err(Error::Value("infos are read-only".into()))
 }
 
+/// The [`Described`] items the toy-text envs with a transition model `P` share (FrozenLake,
+/// CliffWalking, Taxi), written inside their `impl Described`: the name `$name`, the action
+/// space `Discrete($n_actions)` read as a `u8` (not `strict`: Gymnasium indexes `P` with the
+/// action), a `Discrete` observation, a step that draws (the `random()` that picks a branch
+/// of `P`), the parameters `Default` gives, and no reset options.
+#[macro_export]
+macro_rules! toy_text_described {
+    ($name:literal, $n_actions:expr) => {
+        const NAME: &'static str = $name;
+        const ACTIONS: $crate::envs::ActionSpace = $crate::envs::ActionSpace::Discrete { n: $n_actions, strict: false };
+        const OBS: $crate::envs::ObsSpace = $crate::envs::ObsSpace::Discrete;
+        const STEP_DRAWS: bool = true;
+
+        fn default_params() -> Self::Params {
+            Default::default()
+        }
+
+        #[inline(always)]
+        fn action(raw: $crate::envs::RawAction) -> $crate::error::Result<Self::Action> {
+            $crate::envs::describe::discrete_u8(Self::NAME, raw)
+        }
+
+        fn options(_v: &$crate::envs::Value) -> $crate::error::Result<Self::Options> {
+            Ok(Default::default())
+        }
+    };
+}
+
+/// The `lastaction` state field of a toy-text env with `$n_actions` actions (a state type
+/// with `lastaction: Option<u8>`): None before the first step.
+#[macro_export]
+macro_rules! lastaction_field {
+    ($n_actions:expr) => {
+        $crate::envs::Field {
+            name: "lastaction",
+            get: |s| s.lastaction.map_or($crate::envs::Value::None, |a| $crate::envs::Value::Int(i64::from(a))),
+            set: |s, v| {
+                s.lastaction = v.to_opt_index("lastaction", $n_actions)?.map(|a| a as u8);
+                Ok(())
+            },
+        }
+    };
+}
+
 /// An env as the generic bindings describe it to Python.
 pub trait Described: Env {
     /// The env's name in messages ("CartPole").

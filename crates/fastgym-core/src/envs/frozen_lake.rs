@@ -14,8 +14,8 @@
 //! same seed: `size * size` tiles from `np_random.choice(["F", "H"], p=[p, 1 - p])`, the
 //! corners made `S` and `G`, again until a path joins them.
 
-use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
-use super::{Env, Outcome, Tabular};
+use super::describe::{Described, Field, Value};
+use super::{Env, Outcome};
 use crate::error::{Error, Result};
 use crate::render::frozen_lake::frozen_lake_frame;
 use crate::render::Canvas;
@@ -333,6 +333,15 @@ impl Model {
         }
         &branches[0]
     }
+
+    /// A step on the model: draws a branch of `P[state][action]` ([`Model::sample`]), moves
+    /// `state` to its next state and returns it.
+    #[inline(always)]
+    pub fn step(&self, state: &mut u32, action: usize, rng: &mut Generator) -> Branch {
+        let b = *self.sample(*state as usize, action, rng);
+        *state = b.next;
+        b
+    }
 }
 
 /// Draws a start state as Gymnasium's `categorical_sample(initial_state_distrib)` does,
@@ -494,9 +503,7 @@ impl FrozenLake {
     /// and returns it. `action` must be below [`N_ACTIONS`] and `state` a state of the map.
     #[inline(always)]
     pub fn step(&self, state: &mut u32, action: usize, rng: &mut Generator) -> Branch {
-        let b = *self.model.sample(*state as usize, action, rng);
-        *state = b.next;
-        b
+        self.model.step(state, action, rng)
     }
 
     /// Gymnasium's `ansi` render: the last action in brackets (or an empty line before any),
@@ -559,9 +566,44 @@ impl ProbInfo {
     pub fn prob_value(&self) -> Value {
         Value::number(self.prob, self.prob_is_int)
     }
+
+    /// The info's one field, `prob`.
+    pub const FIELDS: &'static [Field<ProbInfo>] =
+        &[Field { name: "prob", get: ProbInfo::prob_value, set: super::describe::read_only }];
 }
 
-/// The state fields of a grid world with `n_actions` actions: `s`, then `lastaction`.
+impl GridState {
+    /// The state of a new episode that starts at `s`.
+    #[inline(always)]
+    pub fn start(s: u32) -> GridState {
+        GridState { s, lastaction: None }
+    }
+
+    /// The step of a grid world on `model` (FrozenLake, CliffWalking): a branch of
+    /// `P[s][action]` drawn and taken, the action kept as the last. The info's `prob` is an
+    /// int where the branch's is `success_rate` ([`PROB_SUCCESS`]) and that was given as one
+    /// (`success_rate_is_int`).
+    #[inline(always)]
+    pub fn step(
+        &mut self,
+        model: &Model,
+        action: u8,
+        rng: &mut Generator,
+        success_rate_is_int: bool,
+    ) -> (Outcome, ProbInfo) {
+        let b = model.step(&mut self.s, usize::from(action), rng);
+        self.lastaction = Some(action);
+        let info = ProbInfo {
+            prob: b.prob,
+            prob_is_int: b.prob_tag == PROB_SUCCESS && success_rate_is_int,
+            reward_tag: b.reward_tag,
+        };
+        (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
+    }
+}
+
+/// The state fields of a grid world with `n_actions` actions: `s` (checked against the grid
+/// by [`check_grid_state`]), then `lastaction`.
 macro_rules! grid_state_fields {
     ($n_actions:expr) => {
         &[
@@ -573,14 +615,7 @@ macro_rules! grid_state_fields {
                     Ok(())
                 },
             },
-            $crate::envs::Field {
-                name: "lastaction",
-                get: |s| s.lastaction.map_or($crate::envs::Value::None, |a| $crate::envs::Value::Int(i64::from(a))),
-                set: |s, v| {
-                    s.lastaction = v.to_opt_index("lastaction", $n_actions)?.map(|a| a as u8);
-                    Ok(())
-                },
-            },
+            $crate::lastaction_field!($n_actions),
         ]
     };
 }
@@ -672,37 +707,22 @@ fn given_number(v: &Value, what: &str) -> Result<(f64, bool)> {
 impl Env for FrozenLakeEnv {
     type Params = Arc<FrozenLake>;
     type State = GridState;
-    type Action = u8;
-    type Obs = i64;
     type Info = ProbInfo;
-    type Options = ();
-    const OBS_LEN: usize = 1;
+    crate::toy_text_env_items!();
 
     #[inline(always)]
     fn reset(p: &Arc<FrozenLake>, rng: &mut Generator, _: &()) -> Result<(GridState, ProbInfo)> {
-        Ok((GridState { s: p.reset(rng), lastaction: None }, ProbInfo::RESET))
+        Ok((GridState::start(p.reset(rng)), ProbInfo::RESET))
     }
 
     #[inline(always)]
     fn step(p: &Arc<FrozenLake>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
-        let b = p.step(&mut state.s, usize::from(action), rng);
-        state.lastaction = Some(action);
-        let info = ProbInfo {
-            prob: b.prob,
-            prob_is_int: b.prob_tag == PROB_SUCCESS && p.config.success_rate_is_int,
-            reward_tag: b.reward_tag,
-        };
-        (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
-    }
-
-    #[inline(always)]
-    fn write_obs(_p: &Arc<FrozenLake>, state: &GridState, out: &mut [i64]) {
-        out[0] = i64::from(state.s);
+        state.step(&p.model, action, rng, p.config.success_rate_is_int)
     }
 }
 
 impl Described for FrozenLakeEnv {
-    const NAME: &'static str = "FrozenLake";
+    crate::toy_text_described!("FrozenLake", N_ACTIONS);
     const PARAMS: &'static [Field<Arc<FrozenLake>>] = &[
         Field {
             name: "desc",
@@ -769,24 +789,7 @@ impl Described for FrozenLakeEnv {
         },
     ];
     const STATE: &'static [Field<GridState>] = grid_state_fields!(N_ACTIONS);
-    const INFO: &'static [Field<ProbInfo>] =
-        &[Field { name: "prob", get: ProbInfo::prob_value, set: super::describe::read_only }];
-    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
-    const OBS: ObsSpace = ObsSpace::Discrete;
-    const STEP_DRAWS: bool = true;
-
-    fn default_params() -> Arc<FrozenLake> {
-        Arc::new(FrozenLake::default())
-    }
-
-    #[inline(always)]
-    fn action(raw: RawAction) -> Result<u8> {
-        super::describe::discrete_u8(Self::NAME, raw)
-    }
-
-    fn options(_v: &Value) -> Result<()> {
-        Ok(())
-    }
+    const INFO: &'static [Field<ProbInfo>] = ProbInfo::FIELDS;
 
     fn render(p: &Arc<FrozenLake>, s: &GridState) -> Canvas {
         frozen_lake_frame(&p.map, s.s as usize)
@@ -810,30 +813,12 @@ impl Described for FrozenLakeEnv {
     }
 }
 
-impl Tabular for FrozenLakeEnv {
-    fn n_obs(p: &Arc<FrozenLake>) -> usize {
-        p.map.n_states()
-    }
-
-    fn n_actions(_p: &Arc<FrozenLake>) -> usize {
-        N_ACTIONS
-    }
-
-    #[inline(always)]
-    fn obs_index(_p: &Arc<FrozenLake>, s: &GridState) -> usize {
-        s.s as usize
-    }
-
-    #[inline(always)]
-    fn action_of(a: usize) -> u8 {
-        a as u8
-    }
-
-    #[inline(always)]
-    fn reset_default(p: &Arc<FrozenLake>, rng: &mut Generator) -> GridState {
-        GridState { s: p.reset(rng), lastaction: None }
-    }
-}
+crate::toy_text_tabular!(
+    FrozenLakeEnv,
+    n_obs = |p| p.map.n_states(),
+    n_actions = N_ACTIONS,
+    reset = |p, rng| GridState::start(p.reset(rng))
+);
 
 /// Why [`generate_random_map`] was refused.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -118,6 +118,61 @@ impl<E: Tabular> DiscreteEnv for Task<E> {
     }
 }
 
+/// The [`Env`] items of a toy-text env whose observation is its state's number `s` (FrozenLake,
+/// CliffWalking, Taxi), written inside its `impl Env`: `u8` actions, one `i64` observation,
+/// no reset options.
+#[macro_export]
+macro_rules! toy_text_env_items {
+    () => {
+        type Action = u8;
+        type Obs = i64;
+        type Options = ();
+        const OBS_LEN: usize = 1;
+
+        #[inline(always)]
+        fn write_obs(_p: &Self::Params, state: &Self::State, out: &mut [i64]) {
+            out[0] = i64::from(state.s);
+        }
+    };
+}
+
+/// The [`Tabular`] impl of a toy-text env `$env` whose observation is its state's number
+/// `s` and whose actions are `u8`s (FrozenLake, CliffWalking, Taxi): the number of states
+/// and the default reset are given as expressions of the parameters `$p` (and generator
+/// `$rng`), as `n_obs = |p| ..., n_actions = N, reset = |p, rng| ...`.
+#[macro_export]
+macro_rules! toy_text_tabular {
+    ($env:ty, n_obs = |$p:ident| $n_obs:expr, n_actions = $n_actions:expr, reset = |$rp:ident, $rng:ident| $reset:expr) => {
+        impl $crate::envs::Tabular for $env {
+            fn n_obs($p: &<$env as $crate::envs::Env>::Params) -> usize {
+                $n_obs
+            }
+
+            fn n_actions(_p: &<$env as $crate::envs::Env>::Params) -> usize {
+                $n_actions
+            }
+
+            #[inline(always)]
+            fn obs_index(_p: &<$env as $crate::envs::Env>::Params, s: &<$env as $crate::envs::Env>::State) -> usize {
+                s.s as usize
+            }
+
+            #[inline(always)]
+            fn action_of(a: usize) -> u8 {
+                a as u8
+            }
+
+            #[inline(always)]
+            fn reset_default(
+                $rp: &<$env as $crate::envs::Env>::Params,
+                $rng: &mut $crate::rng::Generator,
+            ) -> <$env as $crate::envs::Env>::State {
+                $reset
+            }
+        }
+    };
+}
+
 /// An environment as pure functions of its parameters, its state and a generator: what the
 /// single env, the batch and the tabular algorithms share. The type implementing it is a
 /// marker; [`Env::Params`] is the data (one value per sub-env in a batch).

@@ -13,8 +13,8 @@
 //! distribution (one `random()`) and, with a fickle passenger, one more `random()` to decide
 //! whether this passenger will change their mind.
 
-use super::describe::{ActionSpace, Described, Field, ObsSpace, RawAction, Value};
-use super::{Env, Outcome, Tabular, Transition};
+use super::describe::{Described, Field, Value};
+use super::{Env, Outcome, Transition};
 use crate::error::{Error, Result};
 use crate::render::taxi::{taxi_ansi, taxi_frame, Heading};
 use crate::render::Canvas;
@@ -482,11 +482,8 @@ impl Default for Taxi {
 impl Env for TaxiEnv {
     type Params = Arc<Taxi>;
     type State = State;
-    type Action = u8;
-    type Obs = i64;
     type Info = Info;
-    type Options = ();
-    const OBS_LEN: usize = 1;
+    crate::toy_text_env_items!();
 
     #[inline(always)]
     fn reset(p: &Arc<Taxi>, rng: &mut Generator, _: &()) -> Result<(State, Info)> {
@@ -500,48 +497,30 @@ impl Env for TaxiEnv {
         let out = Outcome { reward: f64::from(t.reward), terminated: t.terminated, truncated: false };
         (out, Info { prob: t.prob, action_mask: action_mask(state.s as usize) })
     }
+}
 
-    #[inline(always)]
-    fn write_obs(_p: &Arc<Taxi>, state: &State, out: &mut [i64]) {
-        out[0] = i64::from(state.s);
-    }
+/// A parameter of [`Params`] named `$name`, a `$variant` read with `Value::$read`: setting
+/// it builds the table again.
+macro_rules! taxi_param {
+    ($name:literal, $variant:ident, $read:ident, $field:ident) => {
+        Field {
+            name: $name,
+            get: |p| Value::$variant(p.params.$field),
+            set: |p, v| {
+                let x = v.$read($name)?;
+                rebuilt(p, |q| q.$field = x)
+            },
+        }
+    };
 }
 
 impl Described for TaxiEnv {
-    const NAME: &'static str = "Taxi";
+    crate::toy_text_described!("Taxi", N_ACTIONS);
     const PARAMS: &'static [Field<Arc<Taxi>>] = &[
-        Field {
-            name: "is_rainy",
-            get: |p| Value::Bool(p.params.is_rainy),
-            set: |p, v| {
-                let b = v.to_bool("is_rainy")?;
-                rebuilt(p, |q| q.is_rainy = b)
-            },
-        },
-        Field {
-            name: "fickle_passenger",
-            get: |p| Value::Bool(p.params.fickle_passenger),
-            set: |p, v| {
-                let b = v.to_bool("fickle_passenger")?;
-                rebuilt(p, |q| q.fickle_passenger = b)
-            },
-        },
-        Field {
-            name: "rainy_probability",
-            get: |p| Value::Float(p.params.rainy_probability),
-            set: |p, v| {
-                let x = v.to_f64("rainy_probability")?;
-                rebuilt(p, |q| q.rainy_probability = x)
-            },
-        },
-        Field {
-            name: "fickle_probability",
-            get: |p| Value::Float(p.params.fickle_probability),
-            set: |p, v| {
-                let x = v.to_f64("fickle_probability")?;
-                rebuilt(p, |q| q.fickle_probability = x)
-            },
-        },
+        taxi_param!("is_rainy", Bool, to_bool, is_rainy),
+        taxi_param!("fickle_passenger", Bool, to_bool, fickle_passenger),
+        taxi_param!("rainy_probability", Float, to_f64, rainy_probability),
+        taxi_param!("fickle_probability", Float, to_f64, fickle_probability),
     ];
     const STATE: &'static [Field<State>] = &[
         Field {
@@ -557,22 +536,8 @@ impl Described for TaxiEnv {
                 Ok(())
             },
         },
-        Field {
-            name: "fickle_step",
-            get: |s| Value::Bool(s.fickle_step),
-            set: |s, v| {
-                s.fickle_step = v.to_bool("fickle_step")?;
-                Ok(())
-            },
-        },
-        Field {
-            name: "lastaction",
-            get: |s| s.lastaction.map_or(Value::None, |a| Value::Int(i64::from(a))),
-            set: |s, v| {
-                s.lastaction = v.to_opt_index("lastaction", N_ACTIONS)?.map(|a| a as u8);
-                Ok(())
-            },
-        },
+        crate::bool_field!(State, "fickle_step", fickle_step),
+        crate::lastaction_field!(N_ACTIONS),
         Field {
             name: "taxi_orientation",
             get: |s| Value::Int(i64::from(s.heading)),
@@ -586,22 +551,6 @@ impl Described for TaxiEnv {
         Field { name: "prob", get: |i| Value::Float(i.prob), set: super::describe::read_only },
         Field { name: "action_mask", get: |i| Value::int8s(&i.action_mask), set: super::describe::read_only },
     ];
-    const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: false };
-    const OBS: ObsSpace = ObsSpace::Discrete;
-    const STEP_DRAWS: bool = true;
-
-    fn default_params() -> Arc<Taxi> {
-        Arc::new(Taxi::default())
-    }
-
-    #[inline(always)]
-    fn action(raw: RawAction) -> Result<u8> {
-        super::describe::discrete_u8(Self::NAME, raw)
-    }
-
-    fn options(_v: &Value) -> Result<()> {
-        Ok(())
-    }
 
     fn render(_p: &Arc<Taxi>, s: &State) -> Canvas {
         let heading = Heading::from_action(usize::from(s.heading)).unwrap_or_default();
@@ -645,30 +594,7 @@ impl Described for TaxiEnv {
     }
 }
 
-impl Tabular for TaxiEnv {
-    fn n_obs(_p: &Arc<Taxi>) -> usize {
-        N_STATES
-    }
-
-    fn n_actions(_p: &Arc<Taxi>) -> usize {
-        N_ACTIONS
-    }
-
-    #[inline(always)]
-    fn obs_index(_p: &Arc<Taxi>, s: &State) -> usize {
-        s.s as usize
-    }
-
-    #[inline(always)]
-    fn action_of(a: usize) -> u8 {
-        a as u8
-    }
-
-    #[inline(always)]
-    fn reset_default(p: &Arc<Taxi>, rng: &mut Generator) -> State {
-        p.reset(rng)
-    }
-}
+crate::toy_text_tabular!(TaxiEnv, n_obs = |_p| N_STATES, n_actions = N_ACTIONS, reset = |p, rng| p.reset(rng));
 
 #[cfg(test)]
 mod tests {
