@@ -3,23 +3,18 @@
 //! Each class holds its algorithm behind [`Played`], built for the env by the registry.
 
 use crate::registry::{on_starts, on_tabular};
-use crate::rng::{from_state, to_state, RngState};
-use crate::tabular::{run_in_pieces, Discrete, OnStarts, OnTabular, Startable};
+use crate::rng::{from_state, RngState};
+use crate::tabular::{
+    algorithm, algorithm_methods, run_in_pieces, table, Discrete, NativeAlgorithm, OnStarts, OnTabular, Startable,
+};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::mc::{
     Behavior, Common, ConstantAlphaControl, EpsilonGreedy, ExploringStarts, McError, McPrediction, OffPolicyMc,
     OffPolicyStateValue, OnPolicyControl, Policy, StepSize, Target, Weighting,
 };
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-
-fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    Array2::from_shape_vec((v.len() / n_actions, n_actions), v.to_vec())
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| PyRuntimeError::new_err(format!("a table of {} values is not rows of {n_actions}: {e}", v.len())))
-}
 
 fn common(gamma: f64, max_steps: Option<usize>) -> PyResult<Common> {
     if !(0.0..=1.0).contains(&gamma) {
@@ -42,13 +37,9 @@ pub struct StateValue<'a> {
 }
 
 /// An MC algorithm as Python reads it, whichever env it plays.
-pub trait Played: Send + Sync {
+pub trait Played: NativeAlgorithm {
     /// Plays `n` more episodes.
     fn run(&mut self, n: u64);
-    fn episodes(&self) -> u64;
-    fn env_rng(&self) -> &Generator;
-    fn agent_rng(&self) -> &Generator;
-    fn n_actions(&self) -> usize;
     /// `Q[obs * n_actions + action]`.
     fn q(&self) -> Vec<f64>;
     fn counts(&self) -> &[f64];
@@ -70,21 +61,11 @@ pub trait Played: Send + Sync {
 /// expressions given, and any further methods.
 macro_rules! played {
     ($ty:ident<$d:ident: $bound:path>, $a:ident => $q:expr, $counts:expr $(, $($more:tt)*)?) => {
+        algorithm!($ty<$d: $bound>);
+
         impl<$d: $bound> Played for $ty<$d> {
             fn run(&mut self, n: u64) {
                 $ty::run(self, n)
-            }
-            fn episodes(&self) -> u64 {
-                self.episodes
-            }
-            fn env_rng(&self) -> &Generator {
-                &self.env_rng
-            }
-            fn agent_rng(&self) -> &Generator {
-                &self.agent_rng
-            }
-            fn n_actions(&self) -> usize {
-                self.env.n_actions()
             }
             fn q(&self) -> Vec<f64> {
                 let $a = self;
@@ -116,8 +97,8 @@ played!(
 /// An algorithm behind [`Played`].
 type Algorithm = Box<dyn Played>;
 
-/// The methods every algorithm class has: `run`, `episodes` and the two generators' states
-/// (`tables`: and `q` and `counts`).
+/// The methods every MC class has: `run` and [`algorithm_methods`] (`tables`: and `q` and
+/// `counts`).
 macro_rules! chapter_methods {
     ($ty:ty, tables) => {
         chapter_methods!($ty);
@@ -142,20 +123,9 @@ macro_rules! chapter_methods {
                 let inner = &mut self.inner;
                 run_in_pieces(py, n, |k| inner.run(k))
             }
-
-            #[getter]
-            fn episodes(&self) -> u64 {
-                self.inner.episodes()
-            }
-
-            fn env_rng_state(&self) -> RngState {
-                to_state(self.inner.env_rng())
-            }
-
-            fn agent_rng_state(&self) -> RngState {
-                to_state(self.inner.agent_rng())
-            }
         }
+
+        algorithm_methods!($ty);
     };
 }
 

@@ -10,6 +10,8 @@ use crate::slot::RngSlot;
 use fastgym_core::envs::DiscreteEnv;
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::mc::StartFrom;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 
@@ -74,4 +76,69 @@ pub fn run_in_pieces(py: Python<'_>, n: u64, mut run: impl FnMut(u64) + Send) ->
         }
     }
     Ok(())
+}
+
+/// What every native algorithm (mc.rs, td.rs) shows Python besides its own tables: the
+/// episodes played, the two generators and the number of actions (the width of its tables).
+pub trait NativeAlgorithm: Send + Sync {
+    fn episodes(&self) -> u64;
+    fn env_rng(&self) -> &Generator;
+    fn agent_rng(&self) -> &Generator;
+    fn n_actions(&self) -> usize;
+}
+
+/// [`NativeAlgorithm`] for the core's algorithm `$ty` over the env `$d` (a struct with the fields
+/// `episodes`, `env_rng`, `agent_rng` and `env`).
+macro_rules! algorithm {
+    ($ty:ident<$d:ident: $bound:path>) => {
+        impl<$d: $bound> $crate::tabular::NativeAlgorithm for $ty<$d> {
+            fn episodes(&self) -> u64 {
+                self.episodes
+            }
+            fn env_rng(&self) -> &Generator {
+                &self.env_rng
+            }
+            fn agent_rng(&self) -> &Generator {
+                &self.agent_rng
+            }
+            fn n_actions(&self) -> usize {
+                self.env.n_actions()
+            }
+        }
+    };
+}
+pub(crate) use algorithm;
+
+/// The Python methods every algorithm class `$ty` has (its field `inner` an [`NativeAlgorithm`]):
+/// `episodes` and the states of the two generators.
+macro_rules! algorithm_methods {
+    ($ty:ty) => {
+        #[pymethods]
+        impl $ty {
+            /// The episodes played.
+            #[getter]
+            fn episodes(&self) -> u64 {
+                self.inner.episodes()
+            }
+
+            /// The state of the env's generator.
+            fn env_rng_state(&self) -> $crate::rng::RngState {
+                $crate::rng::to_state(self.inner.env_rng())
+            }
+
+            /// The state of the agent's generator.
+            fn agent_rng_state(&self) -> $crate::rng::RngState {
+                $crate::rng::to_state(self.inner.agent_rng())
+            }
+        }
+    };
+}
+pub(crate) use algorithm_methods;
+
+/// A flat table of `n_actions` columns (`Q[obs * n_actions + action]`) as a float64
+/// `(n_obs, n_actions)` array.
+pub fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    Array2::from_shape_vec((v.len() / n_actions, n_actions), v.to_vec())
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| PyRuntimeError::new_err(format!("a table of {} values is not rows of {n_actions}: {e}", v.len())))
 }

@@ -3,29 +3,25 @@
 //! instance of the algorithm per env, so a step is the env's own code).
 
 use crate::registry::on_tabular;
-use crate::rng::{from_state, to_state, RngState};
-use crate::tabular::{Discrete, OnTabular};
+use crate::rng::{from_state, RngState};
+use crate::tabular::{algorithm, algorithm_methods, table, Discrete, NativeAlgorithm, OnTabular};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::td::{Curves, Method, Policy, Row, Settings, TdControl, TdError, TdPrediction};
-use numpy::ndarray::{Array1, Array2};
+use numpy::ndarray::Array1;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 /// Steps between two looks at Ctrl-C while a run holds no interpreter lock.
 const STEPS_PER_SIGNAL_CHECK: u64 = 1 << 22;
 
 /// A TD algorithm as Python reads it, whichever env it plays.
-trait Learner: Send + Sync {
+trait Learner: NativeAlgorithm {
     /// Plays at most `n` more episodes, stopping after the episode in which `max_steps`
     /// steps have been taken; returns the episodes played.
     fn run_for(&mut self, n: u64, max_steps: u64) -> u64;
     fn curves(&self) -> &Curves;
-    fn episodes(&self) -> u64;
     fn steps(&self) -> u64;
-    fn env_rng(&self) -> &Generator;
-    fn agent_rng(&self) -> &Generator;
-    fn n_actions(&self) -> usize;
     /// Control: `Q` flat; prediction: `V`.
     fn values(&self) -> &[f64];
     fn counts(&self) -> &[f64];
@@ -36,6 +32,8 @@ trait Learner: Send + Sync {
 /// [`Learner`] for `$ty`, its values in the field `$values` and its method `$method`.
 macro_rules! learner {
     ($ty:ident, $values:ident, $a:ident => $method:expr) => {
+        algorithm!($ty<D: Discrete>);
+
         impl<D: Discrete> Learner for $ty<D> {
             fn run_for(&mut self, n: u64, max_steps: u64) -> u64 {
                 $ty::run_for(self, n, max_steps)
@@ -43,20 +41,8 @@ macro_rules! learner {
             fn curves(&self) -> &Curves {
                 &self.curves
             }
-            fn episodes(&self) -> u64 {
-                self.episodes
-            }
             fn steps(&self) -> u64 {
                 self.steps
-            }
-            fn env_rng(&self) -> &Generator {
-                &self.env_rng
-            }
-            fn agent_rng(&self) -> &Generator {
-                &self.agent_rng
-            }
-            fn n_actions(&self) -> usize {
-                self.env.n_actions()
             }
             fn values(&self) -> &[f64] {
                 &self.$values
@@ -83,12 +69,6 @@ fn settings(alpha: f64, gamma: f64, initial_value: f64, max_steps: Option<u64>) 
     Settings { alpha, gamma, initial_value, max_steps }
 }
 
-fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    Array2::from_shape_vec((v.len() / n_actions, n_actions), v.to_vec())
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| PyRuntimeError::new_err(format!("a table of {} values is not rows of {n_actions}: {e}", v.len())))
-}
-
 fn curves<'py>(py: Python<'py>, c: &Curves) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>) {
     let lengths: Array1<i64> = c.lengths.iter().map(|&l| l as i64).collect();
     (c.returns.clone().into_pyarray(py), lengths.into_pyarray(py))
@@ -105,8 +85,8 @@ fn run_interruptibly(py: Python<'_>, n: u64, mut run_for: impl FnMut(u64, u64) -
     Ok(())
 }
 
-/// The methods both TD classes share: `run`, `curves`, the `episodes` and `steps` played,
-/// and the two generators' states.
+/// The methods both TD classes share: `run`, `curves`, the `steps` played, and
+/// [`algorithm_methods`].
 macro_rules! td_methods {
     ($ty:ty) => {
         #[pymethods]
@@ -123,23 +103,12 @@ macro_rules! td_methods {
             }
 
             #[getter]
-            fn episodes(&self) -> u64 {
-                self.inner.episodes()
-            }
-
-            #[getter]
             fn steps(&self) -> u64 {
                 self.inner.steps()
             }
-
-            fn env_rng_state(&self) -> RngState {
-                to_state(self.inner.env_rng())
-            }
-
-            fn agent_rng_state(&self) -> RngState {
-                to_state(self.inner.agent_rng())
-            }
         }
+
+        algorithm_methods!($ty);
     };
 }
 
