@@ -287,6 +287,53 @@ fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
     }
 }
 
+/// The arguments of the chapter-5 algorithms with a step size (`ExploringStarts`,
+/// `OnPolicyControl`) and their one more, `extra` (the starts, or epsilon).
+struct StepSized<X> {
+    common: Common,
+    step: StepSize,
+    first_visit: bool,
+    initial_value: f64,
+    extra: X,
+    agent: Generator,
+}
+
+impl<X> StepSized<X> {
+    fn new(
+        gamma: f64,
+        max_steps: Option<usize>,
+        alpha: Option<f64>,
+        first_visit: bool,
+        initial_value: f64,
+        extra: X,
+        agent_rng: RngState,
+    ) -> PyResult<Self> {
+        let step = StepSize::new(alpha).map_err(mc_error)?;
+        let common = Common { gamma, max_steps };
+        Ok(StepSized { common, step, first_visit, initial_value, extra, agent: from_state(agent_rng) })
+    }
+}
+
+/// `ExploringStarts` of the starts `extra`, built for the env.
+impl OnStarts for StepSized<Vec<usize>> {
+    type Out = Algorithm;
+    fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+        let StepSized { common, step, first_visit, initial_value, extra: starts, agent } = self;
+        let algo = ExploringStarts::new(env, common, step, first_visit, initial_value, starts, env_rng, agent);
+        Ok(Box::new(algo.map_err(mc_error)?))
+    }
+}
+
+/// `OnPolicyControl` of the epsilon `extra`, built for the env.
+impl OnTabular for StepSized<f64> {
+    type Out = Algorithm;
+    fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+        let StepSized { common, step, first_visit, initial_value, extra: epsilon, agent } = self;
+        let algo = OnPolicyControl::new(env, common, step, first_visit, initial_value, epsilon, env_rng, agent);
+        Ok(Box::new(algo.map_err(mc_error)?))
+    }
+}
+
 /// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core marked `starts`: episodes
 /// start at `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the
 /// action `agent_rng.integers(0, n_actions)`, then act greedily in Q.
@@ -311,25 +358,7 @@ impl PyExploringStarts {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        struct Make {
-            common: Common,
-            step: StepSize,
-            first_visit: bool,
-            initial_value: f64,
-            starts: Vec<usize>,
-            agent: Generator,
-        }
-        impl OnStarts for Make {
-            type Out = Algorithm;
-            fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
-                let Make { common, step, first_visit, initial_value, starts, agent } = self;
-                let algo = ExploringStarts::new(env, common, step, first_visit, initial_value, starts, env_rng, agent);
-                Ok(Box::new(algo.map_err(mc_error)?))
-            }
-        }
-        let step = StepSize::new(alpha).map_err(mc_error)?;
-        let common = Common { gamma, max_steps };
-        let make = Make { common, step, first_visit, initial_value, starts, agent: from_state(agent_rng) };
+        let make = StepSized::new(gamma, max_steps, alpha, first_visit, initial_value, starts, agent_rng)?;
         Ok(PyExploringStarts { inner: on_starts(py, core, make)? })
     }
 }
@@ -359,25 +388,7 @@ impl PyOnPolicyControl {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        struct Make {
-            common: Common,
-            step: StepSize,
-            first_visit: bool,
-            initial_value: f64,
-            epsilon: f64,
-            agent: Generator,
-        }
-        impl OnTabular for Make {
-            type Out = Algorithm;
-            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
-                let Make { common, step, first_visit, initial_value, epsilon, agent } = self;
-                let algo = OnPolicyControl::new(env, common, step, first_visit, initial_value, epsilon, env_rng, agent);
-                Ok(Box::new(algo.map_err(mc_error)?))
-            }
-        }
-        let step = StepSize::new(alpha).map_err(mc_error)?;
-        let common = Common { gamma, max_steps };
-        let make = Make { common, step, first_visit, initial_value, epsilon, agent: from_state(agent_rng) };
+        let make = StepSized::new(gamma, max_steps, alpha, first_visit, initial_value, epsilon, agent_rng)?;
         Ok(PyOnPolicyControl { inner: on_tabular(py, core, make)? })
     }
 }
