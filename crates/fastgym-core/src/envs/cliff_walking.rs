@@ -6,11 +6,11 @@
 //! and sends the agent back to the start. Every other step costs [`STEP_REWARD`]. On the
 //! slippery grid a move goes the intended way or to either side of it, a third each.
 //!
-//! As FrozenLake, the env is its transition model ([`Model`], Gymnasium's `P`), and a step
+//! As the other grid worlds, the env is its transition model ([`Model`], Gymnasium's `P`), and a step
 //! draws a branch of it with Gymnasium's `categorical_sample`: one `random()` per step.
 
 use super::describe::{Described, Field, Value};
-use super::frozen_lake::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
+use super::grid::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
 use super::{Env, Outcome};
 use crate::error::Result;
 use crate::render::cliff_walking::cliff_walking_frame;

@@ -326,7 +326,7 @@ macro_rules! lastaction_field {
 
 /// An env as the generic bindings describe it to Python.
 pub trait Described: Env {
-    /// The env's name in messages ("CartPole").
+    /// The env's name in messages (its class name without `Env`).
     const NAME: &'static str;
     /// The parameters Python reads and writes by name (Gymnasium's attribute names).
     const PARAMS: &'static [Field<Self::Params>];

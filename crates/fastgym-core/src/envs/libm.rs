@@ -5,7 +5,7 @@
 /// and NumPy float64 scalars).
 ///
 /// glibc's `pow` and `x * x` differ in the last bit for about one input in a thousand, so
-/// the product alone will not do; but calling `pow` (some 20 ns: most of an Acrobot step's
+/// the product alone will not do; but calling `pow` (some 20 ns: most of a classic-control step's
 /// cost once) is only needed near a tie. glibc's `pow` is within 0.54 ULP of the exact value (its source's bound), so
 /// where the exact square `x * x + lo` lies less than 0.46 ULP from the rounded `x * x`,
 /// `pow` must return that same `x * x`; only the rest (about one input in ten, values far

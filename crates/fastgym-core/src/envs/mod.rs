@@ -1,19 +1,13 @@
 //! The environments, one file each: constants named, and a pure step that the single env,
 //! the batch and the tabular algorithms all share.
 
-pub mod acrobot;
-pub mod blackjack;
-pub mod cartpole;
-pub mod cliff_walking;
-pub mod continuous_mountain_car;
+// The shared modules, declared here (their exported macros must not come from a macro's
+// expansion); build.rs declares every other file of this directory, one env each.
 pub mod describe;
-pub mod frozen_lake;
-pub mod infinite_variance;
+pub mod grid;
 pub mod libm;
-pub mod mountain_car;
 pub mod num;
-pub mod pendulum;
-pub mod taxi;
+include!(concat!(env!("OUT_DIR"), "/envs_mods.rs"));
 
 use crate::error::Result;
 use crate::rng::Generator;

@@ -4,19 +4,13 @@
 //! (with general-purpose shapes and a bitmap [`font`] of fastgym's own), and the scenes
 //! themselves, one module per environment.
 
-pub mod acrobot;
-pub mod blackjack;
+// The shared modules, declared here; build.rs declares every other file of this directory,
+// one env's scene each.
 pub mod canvas;
-pub mod cartpole;
-pub mod cliff_walking;
 pub mod font;
-pub mod frozen_lake;
 pub mod gfx;
-pub mod mountain_car;
-pub mod pendulum;
 pub mod sprite;
-pub mod taxi;
+include!(concat!(env!("OUT_DIR"), "/render_mods.rs"));
 
-pub use blackjack::{blackjack_frame, blackjack_frame_for_card, Card, CardNameError, Rank, Suit};
 pub use canvas::{Canvas, Edges, FillRule, Point, Rgb};
 pub use sprite::{asset_root, set_asset_root, Sprite, SpriteError};

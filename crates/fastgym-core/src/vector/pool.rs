@@ -6,7 +6,7 @@
 //! comes back to back from Python. From a thread outside its pool, rayon hands the
 //! whole job over and puts the caller to sleep until it is done, and its idle workers go to
 //! sleep within microseconds; on this project's 2-core machines the wake-ups cost more than
-//! the step, so a parallel step of 1024 CartPoles was no faster than a serial one (see
+//! the step, so a parallel step of 1024 small sub-envs was no faster than a serial one (see
 //! BENCHMARKS.md). Here the caller works too, takes back any part no helper has claimed,
 //! and a helper that was asleep only ever finds nothing left to do.
 //!
