@@ -155,7 +155,7 @@ def test_class_attributes_are_seen_from_the_next_reset(monkeypatch):
     monkeypatch.setattr(AcrobotEnv, "torque_noise_max", 0.2)
     monkeypatch.setattr(GymAcrobot, "torque_noise_max", 0.2)
     h.play(ours, theirs, 21, 2, rng=np.random.default_rng(6))
-    assert ours._core.params()["nips"] and ours._core.params()["torque_noise_max"] == 0.2
+    assert ours._core.params()["book_or_nips"] == "nips" and ours._core.params()["torque_noise_max"] == 0.2
     # A torque list changed in place is seen from the next reset too.
     for env in (ours, theirs):
         env.AVAIL_TORQUE = [-1.0, 0.0, 1.0]

@@ -4,13 +4,18 @@ parameters as attributes, reset, rendering and the human window.
 
 An env on the generic core classes (``fastgym._core.<Name>Core``, one per env in the
 extension's registry) is a declaration: its docstring, ``metadata``, spaces, a ``_params``
-table of the core's parameters (attribute name: docstring), the ``_reset_bounds`` its reset
-options ``low``/``high`` default to (or the ``_reset_numbers`` or ``_state_option`` it takes instead), and the
-state fields it shows (``_shared.state_field``).
+table of the core's parameters (attribute name: docstring; a parameter the class body gives a
+value is a Gymnasium-style class attribute, see ``CoreEnv.__init_subclass__``), the
+``_reset_bounds`` its reset options ``low``/``high`` default to (or the ``_reset_numbers`` or
+``_state_option`` it takes instead), the state fields it shows (``_shared.state_field``),
+and its ids (``_ids``, ``_renamed``, ``_legacy_ids``), which ``import fastgym`` registers.
 Everything else is here."""
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+from collections.abc import Callable
 from typing import Any, cast
 
 import gymnasium as gym
@@ -91,6 +96,23 @@ class ReadOnlyDict(dict):
         return (dict, (dict(self),))
 
 
+@dataclasses.dataclass(frozen=True)
+class LegacyId:
+    """How a Gym 0.21 id (an env's ``_legacy_ids``, made by ``fastgym.legacy.make``) is built
+    from a fastgym one."""
+
+    target: str
+    """The fastgym id that plays the game."""
+    kwargs: dict = dataclasses.field(default_factory=dict)
+    """Keywords Gym 0.21 registered (overridable by the caller)."""
+    max_episode_steps: int | None = None
+    reward_threshold: float | None = None
+    observation: Callable[[Any], Any] | None = None
+    """Converts a Gymnasium observation to the Gym 0.21 one."""
+    observation_space: Callable[[Any], gym.spaces.Space] | None = None
+    """Gym 0.21's observation space, from Gymnasium's."""
+
+
 class CoreEnv(gym.Env):
     """A ``gymnasium.Env`` whose state and randomness live in ``self._core``.
 
@@ -101,6 +123,14 @@ class CoreEnv(gym.Env):
 
     _core: Any
     _window: Any = None
+    #: The ids ``import fastgym`` registers this env under, each with the keywords of its
+    #: spec (``max_episode_steps``, ``reward_threshold``, ``kwargs``, ...) and ``batch``: whether
+    #: ``make_vec`` steps it in the core's batch (``fastgym.vector.FastVectorEnv``).
+    _ids: dict[str, dict[str, Any]] = {}
+    #: Ids retired by Gymnasium, and the id that replaced each (``make`` names it).
+    _renamed: dict[str, str] = {}
+    #: Gym 0.21's ids of this env, with that version's settings (``fastgym.legacy``).
+    _legacy_ids: dict[str, LegacyId] = {}
     #: The core's parameters shown as attributes: Gymnasium's name and a docstring.
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
@@ -111,17 +141,67 @@ class CoreEnv(gym.Env):
     #: The one reset option whose value the core reads (Blackjack's ``state``), if any.
     _state_option: StateOption | None = None
 
+    #: The parameters of ``_params`` that are plain class attributes (see ``__init_subclass__``).
+    _class_params: tuple[str, ...] = ()
+
     def __init_subclass__(cls, **kwargs: Any) -> None:
+        """Makes each parameter of ``_params`` an attribute. One the class body leaves out
+        becomes a property that reads and writes the core. One the class body gives a value
+        (``dt = 0.2``) stays a plain class attribute, as in Gymnasium: the core is given its
+        value (the instance's or the class's) when the env is made, when it is set on the
+        instance (a value the core refuses is rolled back with the error), and at each reset
+        if it changed (on the class, say)."""
         super().__init_subclass__(**kwargs)
         for name, doc in cls.__dict__.get("_params", {}).items():
             if name not in cls.__dict__:
                 setattr(cls, name, param(name, doc))
+            elif not isinstance(cls.__dict__[name], property):
+                cls._class_params = (*cls._class_params, name)
+        if cls._class_params and "__setattr__" not in cls.__dict__:
+            cls.__setattr__ = _set_pushing  # type: ignore[method-assign,assignment]
 
     def _init_core(self, core: Any, render_mode: str | None) -> None:
-        """Checks ``render_mode`` and takes ``core`` (the env's core, with its parameters)."""
+        """Checks ``render_mode`` and takes ``core`` (the env's core, with its parameters,
+        given the values of the class-attribute parameters)."""
         check_render_mode(self, render_mode)
         self._core = core
         self.render_mode = render_mode
+        if self._class_params:
+            self._push_class_params()
+
+    # -- parameters that are class attributes --------------------------------------------
+    def _class_param_values(self) -> list:
+        """The class-attribute parameters as they are now (instance or class), lists copied
+        so that a change in place is seen."""
+        return [copy.copy(getattr(self, n)) for n in self._class_params]
+
+    def _core_value(self, name: str, value: Any) -> Any:
+        """``value`` of the class-attribute parameter ``name`` as the core reads it: a float
+        (or floats) where the core's parameter is one (as Python's ``float()`` reads it), a
+        string where it is one."""
+        current = self._core.param(name)
+        try:
+            if isinstance(current, str):
+                return value if isinstance(value, str) else repr(value)
+            if isinstance(current, (list, tuple)):
+                return [float(v) for v in value]
+            return float(value)
+        except (TypeError, ValueError) as e:
+            what = f"{len(current)} numbers" if isinstance(current, (list, tuple)) else "a number"
+            raise ValueError(f"{type(self).__name__}.{name}={value!r}: expected {what}") from e
+
+    def _push_class_params(self) -> None:
+        """Gives the core the current values of the class-attribute parameters."""
+        values = self._class_param_values()
+        for name, value in zip(self._class_params, values):
+            self._core.set_param(name, self._core_value(name, value))
+        self.__dict__["_pushed"] = values
+
+    def _class_params_changed(self) -> bool:
+        try:
+            return bool(self._class_param_values() != self.__dict__.get("_pushed"))
+        except ValueError:  # an array among them, which does not compare as one bool
+            return True
 
     # -- reset -------------------------------------------------------------------------
     def _core_options(self, options: dict | None) -> Any:
@@ -148,6 +228,8 @@ class CoreEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
         ``options`` are the env's reset options (for example ``low`` and ``high``)."""
+        if self._class_params and self._class_params_changed():
+            self._push_class_params()
         self._seed(seed)
         obs, info = self._core.reset(self._core_options(options))
         if self.render_mode == "human":
@@ -274,38 +356,22 @@ class CoreEnv(gym.Env):
             self.isopen = False
 
 
-class TunableEnv(CoreEnv):
-    """A :class:`CoreEnv` whose dynamics are plain attributes, as in Gymnasium (``env.dt =
-    0.1``), mirrored in the core: setting one of ``_PARAMS`` calls ``_push_params``, and a
-    value the core refuses is rolled back with the error."""
-
-    _PARAMS: frozenset[str] = frozenset()
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name not in self._PARAMS or "_core" not in self.__dict__:
-            super().__setattr__(name, value)
-            return
-        old = self.__dict__.get(name, _MISSING)
-        super().__setattr__(name, value)
-        try:
-            self._push_params()
-        except Exception:
-            if old is _MISSING:
-                del self.__dict__[name]
-            else:
-                self.__dict__[name] = old
-            raise
-
-    def _float(self, name: str) -> float:
-        value = getattr(self, name)
-        try:
-            return float(value)
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"{type(self).__name__}.{name}={value!r}: expected a number") from e
-
-    def _push_params(self) -> None:
-        """Gives the core the current values of ``_PARAMS``."""
-        raise NotImplementedError
+def _set_pushing(self: CoreEnv, name: str, value: Any) -> None:
+    """``__setattr__`` of an env with class-attribute parameters: setting one on the instance
+    gives it to the core, and a value the core refuses is rolled back with the error."""
+    if name not in self._class_params or "_core" not in self.__dict__:
+        object.__setattr__(self, name, value)
+        return
+    old = self.__dict__.get(name, _MISSING)
+    object.__setattr__(self, name, value)
+    try:
+        self._push_class_params()
+    except Exception:
+        if old is _MISSING:
+            del self.__dict__[name]
+        else:
+            self.__dict__[name] = old
+        raise
 
 
 class HumanWindow:

@@ -384,12 +384,12 @@ impl Described for AcrobotEnv {
                 Ok(())
             },
         },
-        // `book_or_nips == "nips"`.
+        // As Gymnasium tests it: the paper's equations if `book_or_nips == "nips"`, else the book's.
         Field {
-            name: "nips",
-            get: |p| Value::Bool(p.params.dynamics == Dynamics::Nips),
+            name: "book_or_nips",
+            get: |p| Value::Str(if p.params.dynamics == Dynamics::Nips { "nips" } else { "book" }.into()),
             set: |p, v| {
-                let nips = v.to_bool("nips")?;
+                let nips = matches!(v, Value::Str(s) if s == "nips");
                 p.params.dynamics = if nips { Dynamics::Nips } else { Dynamics::Book };
                 Ok(())
             },
@@ -660,7 +660,7 @@ mod tests {
         assert!(AcrobotEnv::set_param(&mut p, "AVAIL_TORQUE", &Value::floats(&[1.0, 2.0])).is_err());
         assert!(AcrobotEnv::set_param(&mut p, "SCREEN_DIM", &Value::Int(0)).is_err());
         assert_eq!(p, Acrobot::default(), "nothing refused was kept");
-        AcrobotEnv::set_param(&mut p, "nips", &Value::Bool(true)).unwrap();
+        AcrobotEnv::set_param(&mut p, "book_or_nips", &Value::Str("nips".into())).unwrap();
         assert_eq!(p.params.dynamics, Dynamics::Nips);
         assert!(!AcrobotEnv::step_draws(&p));
         AcrobotEnv::set_param(&mut p, "torque_noise_max", &Value::Float(0.5)).unwrap();

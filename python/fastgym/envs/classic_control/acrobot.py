@@ -9,29 +9,11 @@ from gymnasium import spaces
 from numpy import pi
 
 from fastgym import _core
-from fastgym.envs._base import TunableEnv, read_only
+from fastgym.envs._base import CoreEnv, read_only
 from fastgym.error import ResetNeeded
 
-#: The dynamics attributes, in a fixed order, and those that are plain numbers.
-_PARAM_ORDER = (
-    "dt",
-    "LINK_LENGTH_1",
-    "LINK_LENGTH_2",
-    "LINK_MASS_1",
-    "LINK_MASS_2",
-    "LINK_COM_POS_1",
-    "LINK_COM_POS_2",
-    "LINK_MOI",
-    "MAX_VEL_1",
-    "MAX_VEL_2",
-    "torque_noise_max",
-    "AVAIL_TORQUE",
-    "book_or_nips",
-)
-_FLOAT_PARAMS = _PARAM_ORDER[:-2]
 
-
-class AcrobotEnv(TunableEnv):
+class AcrobotEnv(CoreEnv):
     """
     Acrobot: swing the free end of a two-link chain above a line by torquing its middle joint.
 
@@ -132,6 +114,8 @@ class AcrobotEnv(TunableEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
+    #: Gymnasium 1.4's id and spec.
+    _ids = {"Acrobot-v1": {"batch": True, "reward_threshold": -100.0, "max_episode_steps": 500}}
 
     dt = 0.2  #: integration time step [s]
 
@@ -158,8 +142,23 @@ class AcrobotEnv(TunableEnv):
     domain_fig = None
     actions_num = 3
 
-    #: The attributes the core's dynamics depend on (Gymnasium's names, the core's too).
-    _PARAMS = frozenset(_PARAM_ORDER)
+    #: The dynamics: class attributes, as in Gymnasium (set on the class or on the env), whose
+    #: values the core is given (see ``CoreEnv.__init_subclass__``).
+    _params = {
+        "dt": "integration time step [s]",
+        "LINK_LENGTH_1": "length of link 1 [m]",
+        "LINK_LENGTH_2": "length of link 2 [m]",
+        "LINK_MASS_1": "mass of link 1 [kg]",
+        "LINK_MASS_2": "mass of link 2 [kg]",
+        "LINK_COM_POS_1": "position of the centre of mass of link 1 [m]",
+        "LINK_COM_POS_2": "position of the centre of mass of link 2 [m]",
+        "LINK_MOI": "moment of inertia of each link",
+        "MAX_VEL_1": "bound on the angular velocity of link 1",
+        "MAX_VEL_2": "bound on the angular velocity of link 2",
+        "torque_noise_max": "bound of the uniform noise added to each torque",
+        "AVAIL_TORQUE": "the torque of each action",
+        "book_or_nips": '"book" or "nips": whose equations of motion',
+    }
     _reset_bounds = (-0.1, 0.1)
 
     def __init__(self, render_mode: str | None = None):
@@ -168,42 +167,7 @@ class AcrobotEnv(TunableEnv):
         high = np.array([1.0, 1.0, 1.0, 1.0, self.MAX_VEL_1, self.MAX_VEL_2], dtype=np.float32)
         self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
         self.action_space = spaces.Discrete(3)
-        self._push_params()
         self._bind_step()
-
-    # -- the dynamics' attributes --------------------------------------------------------
-    def _dynamics(self) -> list:
-        """The dynamics attributes as they are now (instance or class), lists copied."""
-        values = [getattr(self, n) for n in _PARAM_ORDER]
-        if type(values[-2]) is list:
-            values[-2] = values[-2].copy()  # so that a change in place is seen
-        return values
-
-    def _push_params(self) -> None:
-        """Gives the core the current dynamics attributes (instance or class)."""
-        for name in _FLOAT_PARAMS:
-            self._core.set_param(name, self._float(name))
-        torques = self.AVAIL_TORQUE
-        try:
-            torques = [float(t) for t in torques]
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"AcrobotEnv.AVAIL_TORQUE={torques!r}: expected 3 numbers") from e
-        self._core.set_param("AVAIL_TORQUE", torques)
-        self._core.set_param("nips", self.book_or_nips == "nips")
-        self.__dict__["_pushed"] = self._dynamics()
-
-    # -- the episode ---------------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Starts an episode; ``seed`` seeds ``np_random`` first as Gymnasium does, and
-        ``options`` may give the ``low`` and ``high`` of the starting state's draw. The
-        dynamics attributes changed on the class are taken from here on."""
-        try:
-            unchanged = self._dynamics() == self.__dict__.get("_pushed")
-        except ValueError:  # an array among them: compare by pushing
-            unchanged = False
-        if not unchanged:
-            self._push_params()
-        return super().reset(seed=seed, options=options)
 
     @property
     def state(self) -> np.ndarray | None:
