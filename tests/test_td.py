@@ -56,7 +56,7 @@ def test_fastgym_envs_run_natively(fn, monkeypatch):
     # With the Python tables gone, only the native loop can run.
     monkeypatch.setattr(td, "_Dense", None)
     monkeypatch.setattr(td, "_Sparse", None)
-    for env_id in (
+    ids = (
         "FrozenLake-v1",
         "FrozenLake8x8-v1",
         "CliffWalking-v1",
@@ -64,9 +64,12 @@ def test_fastgym_envs_run_natively(fn, monkeypatch):
         "Taxi-v4",
         "Blackjack-v1",
         "InfiniteVariance-v0",
-    ):
+    )
+    for env_id in ids:
         result = fn(fastgym.make(env_id), 20, seed=0)
         assert len(result.returns) == 20, env_id
+    # The native classes (the toy-text family) are exactly these envs', all marked tabular.
+    assert {type(fastgym.make(i).unwrapped) for i in ids} == set(td._native_classes())
     assert len(td.td0_prediction(fastgym.make("Taxi-v4"), 5, "random", seed=0).returns) == 5
     with pytest.raises(TypeError):
         fn(gym.make("FrozenLake-v1"), 1)

@@ -12,7 +12,8 @@ from typing import TYPE_CHECKING
 import gymnasium as _gymnasium
 from gymnasium.envs.registration import EnvSpec as _EnvSpec
 
-from fastgym import _core, atari, error, spaces  # noqa: F401 (atari: its ids register on import)
+from fastgym import _core, atari, error, registration, spaces  # noqa: F401 (atari: its ids register on import)
+from fastgym import envs as _envs
 from fastgym import vector as _vector
 from fastgym.registration import make, pprint_registry, register, registry, spec
 from fastgym.vector import make_vec
@@ -41,8 +42,8 @@ def _register_own(id: str, entry_point: str, batch: bool = False, **kwargs) -> N
     """Registers one of fastgym's envs, as ``register`` does, with its vector entry point
     (``batch``: the core batch, ``FastVectorEnv``) in fastgym's registry; its ``fastgym/``
     twin in Gymnasium's registry has one only where Gymnasium's own id has one, so that
-    ``gymnasium.make_vec`` vectorizes both ids the same way by default (sync for all but
-    CartPole), and takes the same arguments (``vector_kwargs``, ``wrappers``)."""
+    ``gymnasium.make_vec`` vectorizes both ids the same way by default (sync where Gymnasium's
+    id has no vector entry point), and takes the same arguments (``vector_kwargs``, ``wrappers``)."""
     own = _vector.entry_point(id) if batch else None
     theirs = _gymnasium.registry.get(id)
     twin = _vector.entry_point(f"fastgym/{id}") if batch and theirs and theirs.vector_entry_point else None
@@ -50,94 +51,17 @@ def _register_own(id: str, entry_point: str, batch: bool = False, **kwargs) -> N
     _gymnasium.register(id=f"fastgym/{id}", entry_point=entry_point, vector_entry_point=twin, **kwargs)
 
 
-# The ids, time limits, thresholds and default keywords are Gymnasium 1.4's.
-_register_own(
-    id="Blackjack-v1",
-    entry_point="fastgym.envs.toy_text.blackjack:BlackjackEnv",
-    batch=True,
-    kwargs={"sab": True, "natural": False},
-)
-# fastgym's own: the one-state MDP of Sutton & Barto's Example 5.5 (no time limit).
-_register_own(
-    id="InfiniteVariance-v0",
-    entry_point="fastgym.envs.toy_text.infinite_variance:InfiniteVarianceEnv",
-)
-_register_own(
-    id="CartPole-v0",
-    entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
-    batch=True,
-    max_episode_steps=200,
-    reward_threshold=195.0,
-)
-_register_own(
-    id="CartPole-v1",
-    entry_point="fastgym.envs.classic_control.cartpole:CartPoleEnv",
-    batch=True,
-    max_episode_steps=500,
-    reward_threshold=475.0,
-)
-_register_own(
-    id="MountainCar-v0",
-    entry_point="fastgym.envs.classic_control.mountain_car:MountainCarEnv",
-    batch=True,
-    max_episode_steps=200,
-    reward_threshold=-110.0,
-)
-_register_own(
-    id="MountainCarContinuous-v0",
-    entry_point="fastgym.envs.classic_control.continuous_mountain_car:Continuous_MountainCarEnv",
-    batch=True,
-    max_episode_steps=999,
-    reward_threshold=90.0,
-)
-_register_own(
-    id="Pendulum-v1",
-    entry_point="fastgym.envs.classic_control.pendulum:PendulumEnv",
-    batch=True,
-    max_episode_steps=200,
-)
-_register_own(
-    id="Acrobot-v1",
-    entry_point="fastgym.envs.classic_control.acrobot:AcrobotEnv",
-    batch=True,
-    reward_threshold=-100.0,
-    max_episode_steps=500,
-)
-# Toy text: FrozenLake and CliffWalking, with Gymnasium 1.4's ids, keywords and limits.
-_register_own(
-    id="FrozenLake-v1",
-    entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
-    batch=True,
-    kwargs={"map_name": "4x4"},
-    max_episode_steps=100,
-    reward_threshold=0.70,
-)
-_register_own(
-    id="FrozenLake8x8-v1",
-    entry_point="fastgym.envs.toy_text.frozen_lake:FrozenLakeEnv",
-    batch=True,
-    kwargs={"map_name": "8x8"},
-    max_episode_steps=200,
-    reward_threshold=0.85,
-)
-_register_own(
-    id="CliffWalking-v1",
-    entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
-    batch=True,
-)
-_register_own(
-    id="CliffWalkingSlippery-v1",
-    entry_point="fastgym.envs.toy_text.cliff_walking:CliffWalkingEnv",
-    batch=True,
-    kwargs={"is_slippery": True},
-)
-# Taxi: Gymnasium 1.4 registers only Taxi-v4 (its Taxi-v3 is deprecated).
-_register_own(
-    id="Taxi-v4",
-    entry_point="fastgym.envs.toy_text.taxi:TaxiEnv",
-    batch=True,
-    reward_threshold=8,
-    max_episode_steps=200,
-)
+# Every env declares its ids (``_ids``: Gymnasium 1.4's, with their time limits, thresholds
+# and default keywords), the ids Gymnasium retired for them (``_renamed``) and Gym 0.21's
+# (``_legacy_ids``); ``fastgym.envs`` finds the envs, so nothing here names one.
+def _register_envs() -> None:
+    for cls in _envs.env_classes():
+        for env_id, settings in cls._ids.items():
+            _register_own(env_id, f"{cls.__module__}:{cls.__name__}", **settings)
+        registration._OLD_IDS.update(cls._renamed)
+        registration._LEGACY_IDS.update(cls._legacy_ids)
+
+
+_register_envs()
 
 __all__ = ["make", "make_vec", "register", "spec", "pprint_registry", "registry", "spaces", "error", "__version__"]

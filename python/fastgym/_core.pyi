@@ -28,7 +28,6 @@ __all__ = [
     "tabular_policy_iteration",
     "tabular_policy_evaluation",
     "tabular_never_ending_states",
-    "render_cartpole",
     "frozen_lake_random_map",
     "frozen_lake_maps",
     "TdControl",
@@ -521,9 +520,6 @@ class InfiniteVarianceBatch(_GenericBatch): ...
 # END generated
 
 # --- render.rs ------------------------------------------------------------------------
-
-def render_cartpole(x: float, theta: float, x_threshold: float = 2.4, length: float = 0.5) -> _Frame:
-    """CartPole's ``rgb_array`` picture for cart position ``x`` and pole angle ``theta``."""
 
 # --- frozen_lake.rs -------------------------------------------------------------------
 

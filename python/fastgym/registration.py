@@ -25,14 +25,12 @@ NAMESPACE = "fastgym"
 #: Every fastgym env spec, by id.
 registry: dict[str, EnvSpec] = {}
 
-#: Ids of the Gym era (or retired by Gymnasium 1.4) and where they live now.
-_OLD_IDS = {
-    "Blackjack-v0": "Blackjack-v1",
-    "Taxi-v3": "Taxi-v4",
-}
+#: Ids of the Gym era (or retired by Gymnasium 1.4) and where they live now (filled from
+#: each env's ``_renamed`` when ``fastgym`` registers its envs).
+_OLD_IDS: dict[str, str] = {}
 
-#: Old ids that ``fastgym.legacy`` still makes.
-_LEGACY_IDS = ("Blackjack-v0",)
+#: Old ids that ``fastgym.legacy`` still makes (each env's ``_legacy_ids``).
+_LEGACY_IDS: dict[str, Any] = {}
 
 #: The keywords ``gymnasium.make`` itself takes, beside the env's own.
 _MAKE_KEYWORDS = ("max_episode_steps", "disable_env_checker")

@@ -173,9 +173,11 @@ def _dense_size(env: Any) -> int | None:
 
 
 def _native_classes() -> tuple:
-    from fastgym.envs.toy_text import BlackjackEnv, CliffWalkingEnv, FrozenLakeEnv, InfiniteVarianceEnv, TaxiEnv
+    """The envs the native loops play: the toy-text family, every env of which is marked
+    ``tabular`` in the registry (tests/test_td.py checks the two agree)."""
+    from fastgym import envs
 
-    return (FrozenLakeEnv, CliffWalkingEnv, TaxiEnv, BlackjackEnv, InfiniteVarianceEnv)
+    return tuple(envs.declared("fastgym.envs.toy_text"))
 
 
 # -- tables of the generic path ------------------------------------------------------------

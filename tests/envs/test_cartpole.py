@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 import fastgym
-from fastgym import _core
 from fastgym.envs.classic_control import CartPoleEnv
 
 pytestmark = h.QUIET
@@ -185,6 +184,14 @@ def frames():
     return [(*h.frame_pair("CartPole-v1", set_to(state)), state) for state in STATES]
 
 
+def frame_at(x, theta):
+    """fastgym's frame of the cart at ``x`` with the pole at ``theta``."""
+    env = CartPoleEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    env.state = np.array([x, 0.0, theta, 0.0])
+    return env.render()
+
+
 def test_frames_are_close_to_gymnasiums(frames):
     h.assert_frames_close(frames, h.mean_abs_diff, MAX_MEAN_ABS_DIFF, shape=(400, 600, 3))
 
@@ -192,7 +199,7 @@ def test_frames_are_close_to_gymnasiums(frames):
 def test_threshold_rejects_broken_frames(frames):
     for theirs, ours, state in frames:
         x, _, theta, _ = state
-        broken = [_core.render_cartpole(x + 0.05, theta), _core.render_cartpole(x, theta + 0.05)]
+        broken = [frame_at(x + 0.05, theta), frame_at(x, theta + 0.05)]
         # (A centred upright picture is its own mirror image.)
         broken += h.mirrored_and_blank(ours) if x != 0 or theta != 0 else h.mirrored_and_blank(ours)[:2]
         h.assert_rejected(theirs, broken, h.mean_abs_diff, MAX_MEAN_ABS_DIFF, state)

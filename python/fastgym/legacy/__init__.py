@@ -76,6 +76,7 @@ import numpy as np
 from gymnasium.envs.registration import EnvSpec
 
 from fastgym import registration
+from fastgym.envs._base import LegacyId
 from fastgym.error import UnknownEnv, suggestion
 from fastgym.legacy import spaces
 
@@ -84,47 +85,10 @@ if TYPE_CHECKING:
 
 __all__ = ["make", "LegacyEnv", "spaces", "env_ids"]
 
-_FLOAT32_MAX = float(np.finfo(np.float32).max)
-
-
 # ----------------------------------------------------------------------------- old ids
-@dataclasses.dataclass(frozen=True)
-class _OldId:
-    """How a Gym 0.21 id is built from a fastgym one."""
-
-    target: str
-    """The fastgym id that plays the game."""
-    kwargs: dict = dataclasses.field(default_factory=dict)
-    """Keywords Gym 0.21 registered (overridable by the caller)."""
-    max_episode_steps: int | None = None
-    reward_threshold: float | None = None
-    observation: Callable[[Any], Any] | None = None
-    """Converts a Gymnasium observation to the Gym 0.21 one."""
-    observation_space: Callable[[Any], spaces.Space] | None = None
-    """Gym 0.21's observation space, from Gymnasium's."""
-
-
-def _bool_ace(obs: tuple) -> tuple:
-    """Gym 0.21's Blackjack observed ``usable_ace(hand)`` as a bool; Gymnasium casts it to int."""
-    player_sum, dealer_card, usable_ace = obs
-    return (player_sum, dealer_card, bool(usable_ace))
-
-
-def _finite_bounds(space: spaces.Box) -> spaces.Box:
-    """Gym 0.21 bounded CartPole's velocities by ``np.finfo(np.float32).max``, not ``inf``."""
-    low = np.where(np.isneginf(space.low), -_FLOAT32_MAX, space.low).astype(space.dtype)
-    high = np.where(np.isposinf(space.high), _FLOAT32_MAX, space.high).astype(space.dtype)
-    return spaces.Box(low, high, dtype=space.dtype)
-
-
-#: Gym 0.21's own ids, with that version's settings (gym/envs/__init__.py of gym 0.21.0).
-_OLD_IDS: dict[str, _OldId] = {
-    "Blackjack-v0": _OldId("Blackjack-v1", kwargs={"natural": False, "sab": False}, observation=_bool_ace),
-    "CartPole-v0": _OldId(
-        "CartPole-v0", max_episode_steps=200, reward_threshold=195.0, observation_space=_finite_bounds
-    ),
-    "MountainCar-v0": _OldId("MountainCar-v0", max_episode_steps=200, reward_threshold=-110.0),
-}
+#: Gym 0.21's own ids, with that version's settings (gym/envs/__init__.py of gym 0.21.0), as
+#: each env declares them (its ``_legacy_ids``, gathered when ``fastgym`` registers its envs).
+_OLD_IDS: dict[str, LegacyId] = registration._LEGACY_IDS
 
 
 def env_ids() -> list[str]:
@@ -382,7 +346,7 @@ def make(id: str, **kwargs: Any) -> LegacyEnv:
         if id not in registration.registry and not registration.lazy_register(id):  # Atari: on demand
             message = f"fastgym.legacy has no environment {id!r}.{suggestion(id, env_ids())}"
             raise UnknownEnv(message + " fastgym.legacy.env_ids() lists them all.")
-        old = _OldId(id)
+        old = LegacyId(id)
     env_kwargs = {**old.kwargs, **kwargs}
     if old.max_episode_steps is not None:
         env_kwargs.setdefault("max_episode_steps", old.max_episode_steps)

@@ -1,9 +1,13 @@
 """Classic control: small continuous-state tasks from the RL literature."""
 
-from fastgym.envs.classic_control.acrobot import AcrobotEnv
-from fastgym.envs.classic_control.cartpole import CartPoleEnv
-from fastgym.envs.classic_control.continuous_mountain_car import Continuous_MountainCarEnv
-from fastgym.envs.classic_control.mountain_car import MountainCarEnv
-from fastgym.envs.classic_control.pendulum import PendulumEnv
+from typing import Any
 
-__all__ = ["AcrobotEnv", "CartPoleEnv", "Continuous_MountainCarEnv", "MountainCarEnv", "PendulumEnv"]
+from fastgym import envs as _envs
+
+
+def __getattr__(name: str) -> Any:  # the env classes, found in this package's modules
+    return _envs.family_attribute(__name__, name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | {c.__name__ for c in _envs.declared(__name__)})

@@ -8,13 +8,21 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, fixed_size
+from fastgym.envs._base import CoreEnv, LegacyId, fixed_size
 from fastgym.envs._shared import state_field
 
 #: Gymnasium's defaults, which the core starts from.
 X_THRESHOLD = 2.4
 THETA_THRESHOLD_RADIANS = 12 * 2 * math.pi / 360
 RESET_LOW, RESET_HIGH = -0.05, 0.05
+
+
+def _finite_bounds(space: spaces.Box) -> spaces.Box:
+    """Gym 0.21 bounded CartPole's velocities by ``np.finfo(np.float32).max``, not ``inf``."""
+    top = float(np.finfo(np.float32).max)
+    low = np.where(np.isneginf(space.low), -top, space.low).astype(space.dtype)
+    high = np.where(np.isposinf(space.high), top, space.high).astype(space.dtype)
+    return spaces.Box(low, high, dtype=space.dtype)
 
 
 class CartPoleEnv(CoreEnv):
@@ -113,6 +121,17 @@ class CartPoleEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
+    #: Gymnasium 1.4's ids and specs.
+    _ids = {
+        "CartPole-v0": {"batch": True, "max_episode_steps": 200, "reward_threshold": 195.0},
+        "CartPole-v1": {"batch": True, "max_episode_steps": 500, "reward_threshold": 475.0},
+    }
+    #: Gym 0.21's CartPole-v0 kept its time limit, and finite bounds on the velocities.
+    _legacy_ids = {
+        "CartPole-v0": LegacyId(
+            "CartPole-v0", max_episode_steps=200, reward_threshold=195.0, observation_space=_finite_bounds
+        )
+    }
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
     _params = {

@@ -103,6 +103,8 @@ class Continuous_MountainCarEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    #: Gymnasium 1.4's id and spec.
+    _ids = {"MountainCarContinuous-v0": {"batch": True, "max_episode_steps": 999, "reward_threshold": 90.0}}
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
 

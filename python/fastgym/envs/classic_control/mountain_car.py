@@ -6,7 +6,7 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, fixed_size, read_only
+from fastgym.envs._base import CoreEnv, LegacyId, fixed_size, read_only
 from fastgym.error import ResetNeeded
 
 #: The valley and the car, as Gymnasium 1.4 sets them.
@@ -102,6 +102,10 @@ class MountainCarEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    #: Gymnasium 1.4's id and spec.
+    _ids = {"MountainCar-v0": {"batch": True, "max_episode_steps": 200, "reward_threshold": -110.0}}
+    #: Gym 0.21's MountainCar-v0, with its time limit.
+    _legacy_ids = {"MountainCar-v0": LegacyId("MountainCar-v0", max_episode_steps=200, reward_threshold=-110.0)}
     screen_width = fixed_size("screen_width")
     screen_height = fixed_size("screen_height")
     _params = {

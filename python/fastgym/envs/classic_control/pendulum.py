@@ -100,6 +100,8 @@ class PendulumEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    #: Gymnasium 1.4's id and spec.
+    _ids = {"Pendulum-v1": {"batch": True, "max_episode_steps": 200}}
     _params = {
         "max_speed": "The largest angular speed, rad/s (8).",
         "max_torque": "The largest torque, N m (2.0): actions are clipped to it.",

@@ -1,9 +1,13 @@
 """Toy-text environments: small discrete tasks from the RL literature."""
 
-from fastgym.envs.toy_text.blackjack import BlackjackEnv
-from fastgym.envs.toy_text.cliff_walking import CliffWalkingEnv
-from fastgym.envs.toy_text.frozen_lake import FrozenLakeEnv
-from fastgym.envs.toy_text.infinite_variance import InfiniteVarianceEnv
-from fastgym.envs.toy_text.taxi import TaxiEnv
+from typing import Any
 
-__all__ = ["BlackjackEnv", "CliffWalkingEnv", "FrozenLakeEnv", "InfiniteVarianceEnv", "TaxiEnv"]
+from fastgym import envs as _envs
+
+
+def __getattr__(name: str) -> Any:  # the env classes, found in this package's modules
+    return _envs.family_attribute(__name__, name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | {c.__name__ for c in _envs.declared(__name__)})

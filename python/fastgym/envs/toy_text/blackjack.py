@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, ReadOnlyList
+from fastgym.envs._base import CoreEnv, LegacyId, ReadOnlyList
 from fastgym.envs._shared import StateOption
 
 #: Card values' names where they are not their number (the face-up ten is named J, Q or K).
@@ -20,6 +20,12 @@ _CARD_NAMES = {1: "A", 10: "10"}
 
 def _card(value: int) -> str:
     return _CARD_NAMES.get(value, str(value))
+
+
+def _bool_ace(obs: tuple) -> tuple:
+    """Gym 0.21's Blackjack observed ``usable_ace(hand)`` as a bool; Gymnasium casts it to int."""
+    player_sum, dealer_card, usable_ace = obs
+    return (player_sum, dealer_card, bool(usable_ace))
 
 
 class BlackjackEnv(CoreEnv):
@@ -119,6 +125,13 @@ class BlackjackEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
+    #: Gymnasium 1.4's id and spec (which plays by Sutton & Barto's rules).
+    _ids = {"Blackjack-v1": {"batch": True, "kwargs": {"sab": True, "natural": False}}}
+    _renamed = {"Blackjack-v0": "Blackjack-v1"}
+    #: Gym 0.21's Blackjack-v0: neither rule, and the usable ace observed as a bool.
+    _legacy_ids = {
+        "Blackjack-v0": LegacyId("Blackjack-v1", kwargs={"natural": False, "sab": False}, observation=_bool_ace)
+    }
     _params = {
         "natural": "Pay +1.5 for a winning natural (ignored when ``sab`` is set).",
         "sab": "Sutton & Barto's rules: a natural wins unless the dealer also has one.",

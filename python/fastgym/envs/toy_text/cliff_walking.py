@@ -88,6 +88,11 @@ class CliffWalkingEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
+    #: Gymnasium 1.4's ids and specs.
+    _ids = {
+        "CliffWalking-v1": {"batch": True},
+        "CliffWalkingSlippery-v1": {"batch": True, "kwargs": {"is_slippery": True}},
+    }
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
     is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")

@@ -164,6 +164,21 @@ class FrozenLakeEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
+    #: Gymnasium 1.4's ids and specs.
+    _ids = {
+        "FrozenLake-v1": {
+            "batch": True,
+            "kwargs": {"map_name": "4x4"},
+            "max_episode_steps": 100,
+            "reward_threshold": 0.70,
+        },
+        "FrozenLake8x8-v1": {
+            "batch": True,
+            "kwargs": {"map_name": "8x8"},
+            "max_episode_steps": 200,
+            "reward_threshold": 0.85,
+        },
+    }
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
     is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")

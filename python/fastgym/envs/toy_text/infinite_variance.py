@@ -94,6 +94,8 @@ class InfiniteVarianceEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    #: fastgym's own: the one-state MDP of Sutton & Barto's Example 5.5 (no time limit, no batch).
+    _ids: dict = {"InfiniteVariance-v0": {}}
     _state_option = StateOption("state", "{'state': 0}", "0")
 
     def __init__(self, render_mode: str | None = None):

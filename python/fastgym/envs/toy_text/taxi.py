@@ -167,6 +167,9 @@ class TaxiEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
+    #: Gymnasium 1.4 registers only Taxi-v4 (its Taxi-v3 is deprecated).
+    _ids = {"Taxi-v4": {"batch": True, "reward_threshold": 8, "max_episode_steps": 200}}
+    _renamed = {"Taxi-v3": "Taxi-v4"}
     cell_size = fixed_size("cell_size")
     _state_name = "Taxi state"
     is_rainy = model_param("is_rainy", "Whether moves may drift sideways (setting it rebuilds ``P``).")
