@@ -9,6 +9,7 @@ import os
 import re
 import subprocess
 import sys
+import textwrap
 import threading
 
 import gymnasium as gym
@@ -439,3 +440,186 @@ def test_an_invalid_action_says_that_no_sub_env_stepped():
     with pytest.raises(fastgym.error.InvalidAction, match=r"sub-env 1.*No sub-env was stepped"):
         ours.step(np.array([0, 2, 1]))
     same(ours.state, before, "state after the refused step")
+
+
+# -- actions Gymnasium takes for a Discrete space: floats, np.bool_, 0-d arrays (17.7, 18.3) ---
+
+DISCRETE_IDS = [i for i in h.REFERENCE_IDS if isinstance(gym.spec(i).make().action_space, gym.spaces.Discrete)]
+#: Ways a caller may give the Discrete action ``a``.
+DISCRETE_FORMS = {
+    "float": float,
+    "float64": np.float64,
+    "float32": np.float32,
+    "float16": np.float16,
+    "np.bool_": lambda a: np.bool_(a % 2),
+    "0-d int array": lambda a: np.array(a),
+    "0-d float array": lambda a: np.array(float(a)),
+    "int64": np.int64,
+    "half": lambda a: a + 0.5,
+    "nan": lambda a: float("nan"),
+    "out of range float": lambda a: 7.0 + a,
+    "string": str,
+    "list": lambda a: [a],
+}
+
+
+def outcome(call):
+    """``("ok", result)`` or ``("error", exception)``."""
+    try:
+        return ("ok", call())
+    except Exception as e:  # noqa: BLE001  (compared with the other side's)
+        return ("error", e)
+
+
+def assert_same_outcome(ours, theirs, where):
+    """Both stepped alike, or both raised: fastgym's exception an instance of Gymnasium's type."""
+    if theirs[0] == "error":
+        assert ours[0] == "error", f"{where}: Gymnasium raised {theirs[1]!r}, fastgym gave {ours[1]!r}"
+        assert isinstance(ours[1], type(theirs[1])), f"{where}: {ours[1]!r} is no {type(theirs[1]).__name__}"
+        assert isinstance(ours[1], (fastgym.error.InvalidAction, TypeError)), where
+    else:
+        assert ours[0] == "ok", f"{where}: Gymnasium stepped, fastgym raised {ours[1]!r}"
+        h.assert_same_step(ours[1], theirs[1], where)
+
+
+@pytest.mark.parametrize("form", list(DISCRETE_FORMS))
+@pytest.mark.parametrize("env_id", DISCRETE_IDS)
+def test_discrete_actions_of_other_types_do_what_gymnasium_does(env_id, form):
+    ours, theirs = h.unwrapped_pair(env_id)
+    convert = DISCRETE_FORMS[form]
+    n = int(theirs.action_space.n)
+    rng = np.random.default_rng(7)
+    for episode in range(3):
+        h.assert_same_reset(ours.reset(seed=episode), theirs.reset(seed=episode), (form, episode))
+        for t in range(40):
+            a = int(rng.integers(n))
+            where = (env_id, form, episode, t, a)
+            got = outcome(lambda: ours.step(convert(a)))
+            expected = outcome(lambda: theirs.step(convert(a)))
+            assert_same_outcome(got, expected, where)
+            result = expected[1]
+            if expected[0] == "error":
+                # Both refused: play on with the plain action.
+                result = theirs.step(a)
+                h.assert_same_step(ours.step(a), result, where)
+            if hasattr(theirs, "lastaction"):
+                # The last action is kept as it was given (its type too), as Gymnasium keeps it.
+                x, y = ours.lastaction, theirs.lastaction
+                assert type(x) is type(y) and x == y, (where, x, y)
+                assert type(ours.s) is type(theirs.s) and ours.s == theirs.s, where
+            if result[2] or result[3]:
+                break
+
+
+#: Batches of Discrete actions as a caller may give them to a vector env.
+BATCH_FORMS = {
+    "float64 array": lambda a: a.astype(np.float64),
+    "float32 array": lambda a: a.astype(np.float32),
+    "list of floats": lambda a: [float(x) for x in a],
+    "bool array": lambda a: (a % 2).astype(bool),
+    "list of np.bool_": lambda a: [np.bool_(x % 2) for x in a],
+    "half floats": lambda a: a + 0.5,
+    "uint8 array": lambda a: a.astype(np.uint8),
+}
+
+
+@pytest.mark.parametrize("form", list(BATCH_FORMS))
+@pytest.mark.parametrize("env_id", BATCHED)
+def test_batched_discrete_actions_of_other_types_do_what_the_sync_env_does(env_id, form):
+    if not isinstance(gym.spec(env_id).make().action_space, gym.spaces.Discrete):
+        pytest.skip("a Box action space")
+    ours = fastgym.make_vec(env_id, 3)
+    theirs = gym.make_vec(env_id, 3, vectorization_mode="sync")
+    same(ours.reset(seed=4), theirs.reset(seed=4), "reset")
+    rng = np.random.default_rng(3)
+    n = int(theirs.single_action_space.n)
+    for t in range(30):
+        a = rng.integers(n, size=3)
+        got = outcome(lambda: ours.step(BATCH_FORMS[form](a)))
+        expected = outcome(lambda: theirs.step(BATCH_FORMS[form](a)))
+        if expected[0] == "error":
+            assert got[0] == "error", (t, got)
+            assert isinstance(got[1], type(expected[1])), (t, got[1], expected[1])
+            # fastgym steps no sub-env (and says so); the sync env stepped those before the
+            # bad one (a documented difference): start both again from the same seed.
+            same(ours.reset(seed=t), theirs.reset(seed=t), ("reset", t))
+            continue
+        assert got[0] == "ok", (t, got[1])
+        same(got[1], expected[1], (form, t))
+        if env_id in ("FrozenLake-v1", "CliffWalking-v1", "Taxi-v4"):
+            # Each sub-env's last action has the type the sync env handed it.
+            x, y = ours.get_attr("lastaction"), theirs.get_attr("lastaction")
+            for i, (u, v) in enumerate(zip(x, y)):
+                assert type(u) is type(v) and u == v, (form, t, i, u, v)
+
+
+# -- reset(seed=True) is seed 1 and seed=False seed 0, as in Gymnasium (18.3) ------------------
+
+
+@pytest.mark.parametrize("seed", [True, False])
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "FrozenLake-v1", "Blackjack-v1", "Pendulum-v1"])
+def test_a_bool_seed_is_the_int_seed_as_in_gymnasium(env_id, seed):
+    ours, theirs = h.pair(env_id)
+    h.assert_same_reset(ours.reset(seed=seed), theirs.reset(seed=seed), "single")
+    assert ours.unwrapped.np_random_seed == theirs.unwrapped.np_random_seed
+    assert type(ours.unwrapped.np_random_seed) is type(theirs.unwrapped.np_random_seed)
+    action = 1 if isinstance(theirs.action_space, gym.spaces.Discrete) else np.array([1.0], dtype=np.float32)
+    h.assert_same_step(ours.step(action), theirs.step(action), "single step")
+    vec_ours = fastgym.make_vec(env_id, 2)
+    vec_theirs = gym.make_vec(env_id, 2, vectorization_mode="sync")
+    same(vec_ours.reset(seed=seed), vec_theirs.reset(seed=seed), "batch")
+    assert list(vec_ours.get_attr("np_random_seed")) == list(vec_theirs.get_attr("np_random_seed"))
+    from fastgym import legacy
+
+    old = legacy.make(env_id)
+    assert old.seed(seed) == [seed]
+    first = old.reset()
+    obs, _ = theirs.reset(seed=seed)
+    same(np.asarray(first) if isinstance(obs, np.ndarray) else first, obs, "legacy")
+
+
+# -- the pygame handles libraries read (17.11) --------------------------------------------------
+
+
+@pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
+def test_pygame_handles_exist_as_in_gymnasium_before_human_rendering(env_id):
+    ours, theirs = h.unwrapped_pair(env_id)
+    handles = [k for k, v in vars(theirs).items() if v is None and k not in ("render_mode", "state", "lastaction")]
+    handles = [k for k in handles if k != "steps_beyond_terminated"]
+    for name in handles:
+        assert hasattr(ours, name), name
+        assert getattr(ours, name) is None, name
+    for name in ("screen", "clock", "window", "window_surface"):
+        assert hasattr(ours, name) == hasattr(theirs, name), name
+
+
+@pytest.mark.slow
+def test_pygame_handles_after_human_rendering_are_gymnasiums_types():
+    code = textwrap.dedent(
+        """
+        import warnings
+        warnings.simplefilter("ignore")
+        import gymnasium as gym
+        import fastgym
+        import harness as h
+
+        for env_id in h.REFERENCE_IDS:
+            if "human" not in gym.spec(env_id).make().metadata["render_modes"]:
+                continue
+            found = []
+            for make in (gym.make, fastgym.make):
+                env = make(env_id, render_mode="human")
+                env.reset(seed=0)
+                env.step(env.action_space.sample())
+                base = env.unwrapped
+                found.append({n: type(getattr(base, n)).__name__ for n in ("screen", "window", "window_surface", "clock") if hasattr(base, n)})
+                env.close()
+            assert found[0] == found[1], (env_id, found)
+            assert "clock" in found[0] and found[0]["clock"] == "Clock", (env_id, found)
+        print("ok")
+        """
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
+    env["PYTHONPATH"] = os.path.dirname(__file__) + os.pathsep + env.get("PYTHONPATH", "")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 0 and done.stdout.strip().endswith("ok"), done.stdout + done.stderr

@@ -189,10 +189,6 @@ def test_reset_options_and_seed_list():
         fast.reset(seed=[1, 2])
     with pytest.raises(TypeError, match="seed must be an int, a list of 3 seeds"):
         fast.reset(seed=1.5)
-    with pytest.raises(gymnasium.error.Error, match="python integer.*bool"):
-        fast.reset(seed=True)
-    with pytest.raises(gymnasium.error.Error, match="python integer.*bool"):
-        fastgym.make("CartPole-v1").reset(seed=True)
 
 
 def test_gymnasium_make_vec_finds_the_vector_entry_point():

@@ -17,6 +17,19 @@ class InvalidAction(FastgymError, ValueError, AssertionError):
     ``AssertionError``, which Gymnasium's envs raise for an action their space refuses)."""
 
 
+class InvalidActionType(InvalidAction, TypeError):
+    """An action of a type the env cannot take where Gymnasium's env raises ``TypeError``
+    for it (a NumPy array given to a toy-text env, which looks the action up in ``P[s]``)."""
+
+
+class InvalidActionKey(InvalidAction, KeyError):
+    """An action outside a toy-text env's ``Discrete`` space: also the ``KeyError`` that
+    Gymnasium's env raises when it looks the action up in ``P[s]``."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
 class ResetNeeded(FastgymError, gymnasium.error.ResetNeeded):
     """``step`` before ``reset``, or after the episode ended."""
 

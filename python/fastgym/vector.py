@@ -283,10 +283,7 @@ class FastVectorEnv(VectorEnv):
         seeds: list[int | None]
         if seed is None:
             seeds = [None] * n
-        elif isinstance(seed, bool):
-            # As each single env refuses it (Gymnasium's SyncVectorEnv would take True as 1).
-            raise gymnasium.error.Error(f"Seed must be a python integer, actual type: {type(seed)}")
-        elif isinstance(seed, int):
+        elif isinstance(seed, int):  # True is 1 and False 0, as SyncVectorEnv reads them
             seeds = [seed + i for i in range(n)]
         else:
             try:

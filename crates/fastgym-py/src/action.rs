@@ -1,6 +1,6 @@
 //! Reading actions the way Gymnasium's spaces accept them, with clear errors otherwise.
 
-use crate::errors::InvalidAction;
+use crate::errors::{InvalidAction, InvalidActionKey, InvalidActionType};
 use fastgym_core::envs::num::{Num, Ty};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -81,12 +81,88 @@ pub fn discrete_index(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
     match integer_action(obj) {
         Some(v) if v >= 0 && (v as u64) < n as u64 => Ok(v as usize),
         Some(v) if v < 0 && v.unsigned_abs() <= n as u64 => Ok(n - v.unsigned_abs() as usize),
+        // Not an integer: Gymnasium's env indexes a list with it, which raises TypeError.
+        None => Err(InvalidActionType::new_err(format!(
+            "invalid action {}: expected an integer in Discrete({n}), one of 0..{} (or -{n}..-1, counted from the end)",
+            obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into()),
+            n - 1
+        ))),
         _ => Err(InvalidAction::new_err(format!(
             "invalid action {}: expected an integer in Discrete({n}), one of 0..{} (or -{n}..-1, counted from the end)",
             obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into()),
             n - 1
         ))),
     }
+}
+
+/// The integer of an action that Gymnasium's toy-text envs find in `P[s]` although it is no
+/// integer: a Python float or NumPy floating-point scalar with an integral value (`P[s][3.0]`
+/// is `P[s][3]`, as the two are equal and hash alike) or an `np.bool_`. None for anything
+/// else (a non-integral or non-finite float gives None: Gymnasium's lookup raises `KeyError`).
+fn integral_key(obj: &Bound<'_, PyAny>) -> Option<i64> {
+    static NUMPY_FLOATING: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+    static NUMPY_BOOL: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+    let py = obj.py();
+    let is = |cell: &PyOnceLock<Py<PyType>>, name: &str| {
+        cell.import(py, "numpy", name).and_then(|t| obj.is_instance(t)).unwrap_or(false)
+    };
+    if is(&NUMPY_BOOL, "bool_") {
+        return obj.is_truthy().ok().map(i64::from);
+    }
+    if !(obj.is_instance_of::<PyFloat>() || is(&NUMPY_FLOATING, "floating")) {
+        return None;
+    }
+    let v: f64 = obj.call_method0("__float__").and_then(|f| f.extract()).ok()?;
+    // Integral and within i64 (2**63 is the first float beyond it).
+    (v.fract() == 0.0 && v.abs() < 9.223_372_036_854_775_808e18).then_some(v as i64)
+}
+
+/// An action for the `Discrete(n)` of a toy-text env, read as Gymnasium's envs read it, as
+/// a key of `P[s]`: what [`discrete_unsigned`] takes (a Python int first, the fast path),
+/// and also a float with an integral value or an `np.bool_` ([`integral_key`]). A NumPy
+/// array, even of 0 dimensions, is refused with an exception that is also a `TypeError`,
+/// the error Gymnasium's lookup raises (`unhashable type: 'numpy.ndarray'`).
+#[inline(always)]
+pub fn discrete_key(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<(usize, Option<u8>)> {
+    if obj.is_exact_instance_of::<PyInt>() {
+        if let Ok(v) = obj.extract::<i64>() {
+            if v >= 0 && (v as u64) < n as u64 {
+                return Ok((v as usize, None));
+            }
+        }
+    }
+    discrete_key_slow(obj, n)
+}
+
+#[cold]
+fn discrete_key_slow(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<(usize, Option<u8>)> {
+    let py = obj.py();
+    let shown = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    if obj.hash().is_err() {
+        return Err(InvalidActionType::new_err(format!(
+            "invalid action {}: expected an integer in Discrete({n}); Gymnasium's env looks the action up in \
+             P[s], which raises TypeError for an unhashable {} (for a NumPy array, give int(a) or a.item())",
+            shown(),
+            obj.get_type().name().map(|t| t.to_string()).unwrap_or_default()
+        )));
+    }
+    let found = match integral_key(obj) {
+        Some(v) if v >= 0 && (v as u64) < n as u64 => Ok((v as usize, None)),
+        Some(_) => Err(InvalidAction::new_err(format!(
+            "invalid action {}: expected an integer in Discrete({n}), one of 0..{}",
+            shown(),
+            n - 1
+        ))),
+        None => discrete_unsigned(obj, n, false),
+    };
+    // Not in P[s]: also the KeyError Gymnasium's lookup raises.
+    found.map_err(|e| {
+        if e.is_instance_of::<InvalidAction>(py) {
+            InvalidActionKey::new_err(e.value(py).to_string())
+        } else {
+            e
+        }
+    })
 }
 
 /// An action for `Discrete(n)` as [`discrete`] reads it, and, for a NumPy unsigned integer,
@@ -122,13 +198,28 @@ pub fn discrete_batch<'py>(
     k: usize,
     strict: bool,
 ) -> PyResult<DiscreteRows<'py>> {
-    discrete_rows(actions, n, k, strict, false)
+    discrete_rows(actions, n, k, strict, false, false)
+}
+
+/// [`discrete_batch`] for a toy-text env ([`discrete_key`]): a float array with integral
+/// values and a bool array are also taken, as `SyncVectorEnv` hands each sub-env an
+/// `np.float64` or `np.bool_` that its `P[s]` finds.
+pub fn key_batch<'py>(actions: &Bound<'py, PyAny>, n: usize, k: usize) -> PyResult<DiscreteRows<'py>> {
+    let py = actions.py();
+    // An action not in P[s]: also the KeyError the sub-env's lookup raises.
+    discrete_rows(actions, n, k, false, false, true).map_err(|e| {
+        if e.is_instance_of::<InvalidAction>(py) {
+            InvalidActionKey::new_err(e.value(py).to_string())
+        } else {
+            e
+        }
+    })
 }
 
 /// [`discrete_batch`] for an env that also takes `-k..-1` ([`discrete_index`]), each read
 /// as `k + a`.
 pub fn index_batch<'py>(actions: &Bound<'py, PyAny>, n: usize, k: usize) -> PyResult<DiscreteRows<'py>> {
-    discrete_rows(actions, n, k, false, true)
+    discrete_rows(actions, n, k, false, true, false)
 }
 
 fn discrete_rows<'py>(
@@ -137,6 +228,7 @@ fn discrete_rows<'py>(
     k: usize,
     strict: bool,
     negative: bool,
+    key: bool,
 ) -> PyResult<DiscreteRows<'py>> {
     let py = actions.py();
     // The usual case, a contiguous int64 array: checked and narrowed in one pass.
@@ -157,8 +249,13 @@ fn discrete_rows<'py>(
         let a = np.call_method1("asarray", (actions,))?;
         let dtype = a.getattr("dtype")?;
         let kind: String = dtype.getattr("kind")?.extract()?;
+        if key && kind == "f" {
+            return float_keys(&a, n, k);
+        }
+        // An env that indexes a list with the action raises TypeError for a non-integer.
+        let refuse = |msg: String| if negative { InvalidActionType::new_err(msg) } else { InvalidAction::new_err(msg) };
         if kind != "i" && kind != "u" && kind != "b" {
-            return Err(InvalidAction::new_err(format!(
+            return Err(refuse(format!(
                 "invalid actions: dtype {} but the action space is MultiDiscrete({k} x {n}); expected an integer array of shape ({n},)",
                 dtype.str()?
             )));
@@ -169,10 +266,20 @@ fn discrete_rows<'py>(
                 "invalid actions: shape {shape:?} but the batch has {n} sub-envs; expected an integer array of shape ({n},)"
             )));
         }
-        if kind == "b" && actions.is_instance(&np.getattr("ndarray")?)? {
+        // A bool array, or a list holding an np.bool_, hands the sub-envs np.bool_ values.
+        let numpy_bools = kind == "b"
+            && (actions.is_instance(&np.getattr("ndarray")?)? || {
+                let bool_type = np.getattr("bool_")?;
+                let mut any = false;
+                for item in actions.try_iter()? {
+                    any |= item?.is_instance(&bool_type)?;
+                }
+                any
+            });
+        if numpy_bools && !key {
             // The sync env passes each sub-env an np.bool_, which no Discrete contains (a
             // list of Python bools, on the other hand, passes ints).
-            return Err(InvalidAction::new_err(format!(
+            return Err(refuse(format!(
                 "invalid action {} for sub-env 0: expected an integer in Discrete({k}), one of 0..{}; \
                  a bool array is not an integer array",
                 a.get_item(0)?.repr()?,
@@ -216,6 +323,30 @@ fn discrete_rows<'py>(
         out.push(v as u8);
     }
     Ok((out, unsigned))
+}
+
+/// The rows of a float array of actions for a toy-text batch: each an integer in `0..k`
+/// written as a float (what the sub-env's `P[s]` finds), else the first bad sub-env named.
+fn float_keys<'py>(a: &Bound<'py, PyAny>, n: usize, k: usize) -> PyResult<DiscreteRows<'py>> {
+    let shape: Vec<usize> = a.getattr("shape")?.extract()?;
+    if shape != [n] {
+        return Err(InvalidAction::new_err(format!(
+            "invalid actions: shape {shape:?} but the batch has {n} sub-envs; expected an array of shape ({n},)"
+        )));
+    }
+    let values: Vec<f64> = a.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
+    let mut out = Vec::with_capacity(n);
+    for (i, &v) in values.iter().enumerate() {
+        if !(v.fract() == 0.0 && v >= 0.0 && v < k as f64) {
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {v} for sub-env {i}: expected an integer in Discrete({k}), one of 0..{} \
+                 (a float with an integral value is taken)",
+                k - 1
+            )));
+        }
+        out.push(v as u8);
+    }
+    Ok((out, None))
 }
 
 /// The type NumPy gives an element of an array of this dtype (`dtype.kind`,

@@ -9,11 +9,12 @@ use crate::action;
 use crate::errors::{to_py as core_error, InvalidAction, ResetNeeded};
 use crate::rng::{from_state, seed_sequence, to_state, RngState};
 use crate::slot::RngSlot;
+use crate::tabular::Watch;
 use crate::value;
 use fastgym_core::envs::{ActionSpace, Described, Env, ObsSpace, RawAction, Value};
 use fastgym_core::render::Canvas;
 use fastgym_core::rng::{Generator, SeedSequence};
-use fastgym_core::vector::{AutoresetMode, Batch, Outputs, Pool, Slot};
+use fastgym_core::vector::{AutoresetMode, Batch, Outputs, Pool, Slot, Stop};
 use fastgym_core::Error;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
@@ -61,7 +62,9 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
             RawAction::Discrete { value: action::discrete_index(obj, n)?, unsigned_bytes: None }
         }
         ActionSpace::Discrete { n, strict } => {
-            let (value, unsigned_bytes) = action::discrete_unsigned(obj, n, strict)?;
+            // A toy-text env (neither strict nor indexing) looks the action up in `P[s]`.
+            let (value, unsigned_bytes) =
+                if strict { action::discrete_unsigned(obj, n, true)? } else { action::discrete_key(obj, n)? };
             if let (Some(_), Some(k)) = (unsigned_bytes, E::ACTION_MINUS) {
                 if value < k {
                     // NumPy's wrap-round, with its warning, as Gymnasium's step computes it.
@@ -135,11 +138,24 @@ fn read_fields<T>(
     Ok(())
 }
 
+/// The state field that keeps the last action (the toy-text envs'), which Gymnasium's envs
+/// hand back as the object they were given.
+const LAST_ACTION: &str = "lastaction";
+
+/// Whether `E` has the state field [`LAST_ACTION`].
+fn keeps_last_action<E: Described>() -> bool {
+    E::STATE.iter().any(|f| f.name == LAST_ACTION)
+}
+
 /// One env: its parameters, its state (None before the first reset) and its generator.
 pub struct Single<E: Described> {
     pub params: E::Params,
     pub state: Option<E::State>,
     pub slot: RngSlot,
+    /// The type of the last action when it was not a Python int (`np.int64`, `float`,
+    /// `np.bool_`, ...), for envs that keep it ([`LAST_ACTION`]): `lastaction` is read back
+    /// in it, as Gymnasium's env keeps the object it was given.
+    pub action_type: Option<Py<pyo3::types::PyType>>,
     /// What a step that draws nothing is given as its generator.
     scratch: Generator,
 }
@@ -159,7 +175,13 @@ where
             }
         }
         let _ = args;
-        Ok(Single { params: p, state: None, slot: RngSlot::default(), scratch: Generator::from_seed(0) })
+        Ok(Single {
+            params: p,
+            state: None,
+            slot: RngSlot::default(),
+            action_type: None,
+            scratch: Generator::from_seed(0),
+        })
     }
 
     /// The pickled form: `{"version", "env", "params", "state", "rng"}`, each part a dict of
@@ -175,6 +197,9 @@ where
         };
         d.set_item("state", state)?;
         d.set_item("rng", self.slot.current(py)?.as_ref().map(to_state))?;
+        if let Some(t) = &self.action_type {
+            d.set_item("action_type", t.bind(py))?;
+        }
         Ok(d)
     }
 
@@ -218,6 +243,10 @@ where
         self.params = params;
         self.state = state;
         self.slot = RngSlot { rng: rng.map(from_state), linked: None };
+        self.action_type = match d.get_item("action_type")? {
+            Some(t) if !t.is_none() => Some(t.cast_into::<pyo3::types::PyType>()?.unbind()),
+            _ => None,
+        };
         Ok(())
     }
 
@@ -245,9 +274,12 @@ where
     /// The state field `name`, or None before the first reset.
     pub fn get<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         let f = fastgym_core::envs::describe::field(E::NAME, "state field", E::STATE, name).map_err(core_error)?;
-        match &self.state {
-            Some(s) => value::to_py(py, &(f.get)(s)),
-            None => Ok(py.None().into_bound(py)),
+        let Some(s) = &self.state else { return Ok(py.None().into_bound(py)) };
+        let v = value::to_py(py, &(f.get)(s))?;
+        match &self.action_type {
+            // The last action in the type it was given in (`np.int64(2)`, `2.0`, `np.True_`).
+            Some(t) if name == LAST_ACTION && !v.is_none() => Ok(t.bind(py).call1((v.clone(),)).unwrap_or(v)),
+            _ => Ok(v),
         }
     }
 
@@ -266,6 +298,9 @@ where
         (f.set)(&mut next, &v).map_err(core_error)?;
         E::check_state(&self.params, &next).map_err(core_error)?;
         *s = next;
+        if name == LAST_ACTION {
+            self.action_type = None;
+        }
         Ok(())
     }
 
@@ -302,6 +337,13 @@ where
             py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
         }
         self.state = Some(s);
+        if !action.is_exact_instance_of::<pyo3::types::PyInt>() {
+            if keeps_last_action::<E>() {
+                self.action_type = Some(action.get_type().unbind());
+            }
+        } else if self.action_type.is_some() {
+            self.action_type = None;
+        }
         let obs = obs_object::<E>(py, &self.params, &s)?;
         let reward = if E::NUMPY_REWARD {
             value::numpy_scalar(py, out.reward)?
@@ -361,16 +403,35 @@ pub fn autoreset_mode(mode: &str) -> PyResult<AutoresetMode> {
     }
 }
 
-/// Steps `b` with the interpreter lock released, a panic turned into an exception.
+/// Runs `f` (a batch step or reset) with the interpreter lock released and a [`Watch`] as
+/// its stop check, so that Ctrl-C stops a step or reset over very many sub-envs within a
+/// fraction of a second with `KeyboardInterrupt` (each sub-env then stepped or untouched,
+/// see [`Batch::step_until`]); a panic is turned into an exception.
+pub fn watched<T: Send>(
+    py: Python<'_>,
+    what: &str,
+    f: impl FnOnce(Stop<'_>) -> Result<T, Error> + Send,
+) -> PyResult<T> {
+    let watch = std::sync::Mutex::new(Watch::default());
+    let stop = || watch.lock().map(|mut w| w.tick()).unwrap_or(false);
+    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&stop))));
+    match r {
+        Ok(Err(Error::Interrupted)) => Err(watch
+            .into_inner()
+            .ok()
+            .and_then(|mut w| w.take_error())
+            .unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"))),
+        Ok(r) => r.map_err(core_error),
+        Err(_) => Err(PyRuntimeError::new_err(format!("the batch {what} panicked (a bug in fastgym)"))),
+    }
+}
+
+/// Steps `b` with the interpreter lock released ([`watched`]).
 pub fn run<E: Env>(py: Python<'_>, b: &mut Batch<E>, actions: &[E::Action]) -> PyResult<()>
 where
     E::Params: Send,
 {
-    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| b.step(actions))));
-    match r {
-        Ok(r) => r.map_err(core_error),
-        Err(_) => Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
-    }
+    watched(py, "step", |stop| b.step_until(actions, Pool::global(), None, stop))
 }
 
 /// [`run`] into fresh arrays that the step fills itself, each part of a parallel step its
@@ -414,13 +475,7 @@ where
                 truncated: uninit(&tr, n),
             }
         };
-        let r = py.detach(|| {
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| b.step_into(actions, Pool::global(), Some(out))))
-        });
-        match r {
-            Ok(r) => r.map_err(core_error)?,
-            Err(_) => return Err(PyRuntimeError::new_err("the batch step panicked (a bug in fastgym)")),
-        }
+        watched(py, "step", |stop| b.step_until(actions, Pool::global(), Some(out), stop))?;
     }
     let obs = if layout == ObsLayout::Rows { obs.reshape([n, l])?.into_any() } else { obs.into_any() };
     Ok(Some((obs, rw, te, tr)))
@@ -501,6 +556,10 @@ pub fn seed_rows(
 /// N sub-envs of one env, with Gymnasium's time limit and autoreset mode.
 pub struct Many<E: Described> {
     pub batch: Batch<E>,
+    /// The actions of the last step, for envs that keep the last action: a sub-env moved
+    /// into a single env gets its `lastaction` in the type `SyncVectorEnv` would have given
+    /// it (the type of `actions[i]`, `np.int64` for an int64 array).
+    last_actions: Option<Py<PyAny>>,
 }
 
 impl<E: Described> Many<E>
@@ -512,7 +571,8 @@ where
         if n == 0 {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
-        Ok(Many { batch: Batch::new(template.params.clone(), n, autoreset_mode(mode)?, max_episode_steps) })
+        let batch = Batch::new(template.params.clone(), n, autoreset_mode(mode)?, max_episode_steps);
+        Ok(Many { batch, last_actions: None })
     }
 
     pub fn seed(&mut self, seeds: Vec<Option<Vec<u8>>>, mask: Option<Vec<bool>>) -> PyResult<Vec<Option<u128>>> {
@@ -539,7 +599,8 @@ where
         options: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let o = self.options(options)?;
-        self.batch.reset(mask.as_deref(), &o).map_err(core_error)?;
+        let batch = &mut self.batch;
+        watched(py, "reset", |stop| batch.reset_until(mask.as_deref(), &o, stop))?;
         self.obs(py, false)
     }
 
@@ -549,8 +610,10 @@ where
             ActionSpace::Discrete { n: k, strict } => {
                 let (values, unsigned) = if E::NEGATIVE_ACTIONS {
                     action::index_batch(actions, n, k)?
+                } else if strict {
+                    action::discrete_batch(actions, n, k, true)?
                 } else {
-                    action::discrete_batch(actions, n, k, strict)?
+                    action::key_batch(actions, n, k)?
                 };
                 if let (Some((_, array)), Some(minus)) = (&unsigned, E::ACTION_MINUS) {
                     self.unsigned_arithmetic(array, &values, minus)?;
@@ -573,7 +636,11 @@ where
                 .collect::<PyResult<_>>()?,
         };
         let layout = ObsLayout::of(E::OBS);
-        if let Some(arrays) = run_out(py, &mut self.batch, &a, layout)? {
+        let stepped = run_out(py, &mut self.batch, &a, layout)?;
+        if keeps_last_action::<E>() {
+            self.last_actions = Some(actions.clone().unbind());
+        }
+        if let Some(arrays) = stepped {
             return Ok(arrays);
         }
         let b = &self.batch;
@@ -721,12 +788,16 @@ where
 
     /// Puts sub-env `i` into `single`: its parameters, state and generator. Returns its
     /// `(started, elapsed steps)`.
-    pub fn export_one(&self, i: usize, single: &mut Single<E>) -> (bool, u64) {
+    pub fn export_one(&self, py: Python<'_>, i: usize, single: &mut Single<E>) -> (bool, u64) {
         let b = &self.batch;
         let slot = b.slots[i];
         single.params = b.params(i).clone();
         single.state = slot.has_state.then_some(b.states[i]);
         single.slot = RngSlot { rng: b.rngs[i], linked: None };
+        single.action_type = self.last_actions.as_ref().and_then(|a| {
+            let item = a.bind(py).get_item(i).ok()?;
+            (!item.is_exact_instance_of::<pyo3::types::PyInt>()).then(|| item.get_type().unbind())
+        });
         (slot.started, slot.elapsed)
     }
 
@@ -1097,9 +1168,13 @@ macro_rules! register_env {
 
             /// Puts each sub-env `i` into the single env core `cores[i]`: its parameters,
             /// state and generator. Returns each sub-env's `(started, elapsed steps)`.
-            fn export(&self, cores: Vec<pyo3::PyRefMut<'_, $single>>) -> pyo3::PyResult<Vec<(bool, u64)>> {
+            fn export(
+                &self,
+                py: pyo3::Python<'_>,
+                cores: Vec<pyo3::PyRefMut<'_, $single>>,
+            ) -> pyo3::PyResult<Vec<(bool, u64)>> {
                 $crate::env::check_lengths(self.0.batch.len(), cores.len(), None)?;
-                Ok(cores.into_iter().enumerate().map(|(i, mut c)| self.0.export_one(i, &mut c.0)).collect())
+                Ok(cores.into_iter().enumerate().map(|(i, mut c)| self.0.export_one(py, i, &mut c.0)).collect())
             }
 
             /// Takes each sub-env `i` back from `cores[i]` (see `export`), `started[i]`

@@ -2,10 +2,12 @@
 //! mapping of the core's [`fastgym_core::Error`] to them.
 
 use fastgym_core::Error;
-use pyo3::exceptions::{PyAttributeError, PyOverflowError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyAttributeError, PyKeyboardInterrupt, PyOverflowError, PyTypeError, PyValueError};
 use pyo3::PyErr;
 
 pyo3::import_exception!(fastgym.error, InvalidAction);
+pyo3::import_exception!(fastgym.error, InvalidActionType);
+pyo3::import_exception!(fastgym.error, InvalidActionKey);
 pyo3::import_exception!(fastgym.error, ResetNeeded);
 
 /// The Python exception of a core error: NumPy's `OverflowError` for a range `uniform`
@@ -19,6 +21,7 @@ pub fn to_py(e: Error) -> PyErr {
         Error::Action(_) | Error::Length { what: "actions", .. } => InvalidAction::new_err(msg),
         Error::ResetNeeded(_) => ResetNeeded::new_err(msg),
         Error::NoField { .. } => PyAttributeError::new_err(msg),
+        Error::Interrupted => PyKeyboardInterrupt::new_err(msg),
         Error::Value(_) | Error::Length { .. } | Error::Pickle(_) => PyValueError::new_err(msg),
     }
 }

@@ -25,8 +25,8 @@ from fastgym.error import NoDisplay
 def seed_bytes(seed: Any) -> bytes:
     """Checks a seed as ``gymnasium.utils.seeding.np_random`` does and returns its
     little-endian bytes for the core's ``SeedSequence``."""
-    if not (isinstance(seed, int) and not isinstance(seed, bool)) or seed < 0:
-        if not isinstance(seed, int) or isinstance(seed, bool):
+    if not isinstance(seed, int) or seed < 0:  # a bool is an int: True is seed 1, as in Gymnasium
+        if not isinstance(seed, int):
             raise gym.error.Error(f"Seed must be a python integer, actual type: {type(seed)}")
         raise gym.error.Error(f"Seed must be greater or equal to zero, actual value: {seed}")
     return seed.to_bytes(max(1, (seed.bit_length() + 7) // 8), "little")
@@ -101,6 +101,14 @@ class CoreEnv(gym.Env):
 
     _core: Any
     _window: Any = None
+    #: The name of Gymnasium's pygame display surface for the env (``screen``,
+    #: ``window_surface``, Taxi's ``window``), which is None, and ``clock`` too, until a
+    #: human window opens, then that window's surface and ``pygame.time.Clock``, as in
+    #: Gymnasium. None: the env has no such attributes until then (Blackjack's way).
+    _screen_attr: str | None = "screen"
+    #: Gymnasium's sprite images (pygame surfaces it loads at its first render), None here:
+    #: the core draws the frames.
+    _sprite_attrs: tuple[str, ...] = ()
     #: The core's parameters shown as attributes: Gymnasium's name and a docstring.
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
@@ -116,6 +124,12 @@ class CoreEnv(gym.Env):
         for name, doc in cls.__dict__.get("_params", {}).items():
             if name not in cls.__dict__:
                 setattr(cls, name, param(name, doc))
+        if "metadata" not in cls.__dict__:
+            return  # not an env of its own (a base class such as ModelEnv)
+        handles = (cls._screen_attr, "clock") if cls._screen_attr is not None else ()
+        for name in (*handles, *cls._sprite_attrs):
+            if not hasattr(cls, name):
+                setattr(cls, name, None)
 
     def _init_core(self, core: Any, render_mode: str | None) -> None:
         """Checks ``render_mode`` and takes ``core`` (the env's core, with its parameters)."""
@@ -201,7 +215,8 @@ class CoreEnv(gym.Env):
     _UNPICKLED: tuple[str, ...] = ("_window",)
 
     def __getstate__(self) -> dict:
-        state = {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED}
+        handles = (self._screen_attr or "screen", "clock")  # pygame objects, of the open window
+        state = {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED and k not in handles}
         if self._steps_in_core():
             del state["step"]  # the core's own, bound again on loading; a step assigned stays
         return state
@@ -264,12 +279,16 @@ class CoreEnv(gym.Env):
     def _show(self, frame: np.ndarray) -> None:
         if self._window is None:
             self._window = HumanWindow(frame.shape[1], frame.shape[0], self.metadata.get("render_fps", 30))
+            setattr(self, self._screen_attr or "screen", self._window.screen)
+            self.clock = self._window.clock
         self._window.show(frame)
 
     def close(self) -> None:
         if self._window is not None:
             self._window.close()
             self._window = None
+            for name in (self._screen_attr or "screen", "clock"):
+                self.__dict__.pop(name, None)
         if "isopen" in self.__dict__:
             self.isopen = False
 

@@ -119,6 +119,7 @@ class BlackjackEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
+    _screen_attr = None
     _params = {
         "natural": "Pay +1.5 for a winning natural (ignored when ``sab`` is set).",
         "sab": "Sutton & Barto's rules: a natural wins unless the dealer also has one.",

@@ -88,6 +88,8 @@ class CliffWalkingEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "ansi"], "render_fps": 4}
+    _screen_attr = "window_surface"
+    _sprite_attrs = ("agent_img", "start_img", "goal_img", "goal_flag_img", "cliff_imgs", "ground_img")
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
     is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")

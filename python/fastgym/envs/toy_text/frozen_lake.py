@@ -164,6 +164,16 @@ class FrozenLakeEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
+    _screen_attr = "window_surface"
+    _sprite_attrs = (
+        "ice_img",
+        "ice_crack_imgs",
+        "hole_img",
+        "agent_img",
+        "goal_flag_img",
+        "letter_s_img",
+        "letter_g_img",
+    )
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
     is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")

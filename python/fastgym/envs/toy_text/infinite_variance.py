@@ -94,6 +94,7 @@ class InfiniteVarianceEnv(CoreEnv):
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    _screen_attr = None
     _state_option = StateOption("state", "{'state': 0}", "0")
 
     def __init__(self, render_mode: str | None = None):

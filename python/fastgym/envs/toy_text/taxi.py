@@ -167,6 +167,8 @@ class TaxiEnv(ModelEnv):
     """
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 4}
+    _screen_attr = "window"
+    _sprite_attrs = ("taxi_imgs", "taxi_full_imgs", "passenger_img", "destination_img", "house_img", "background_img")
     cell_size = fixed_size("cell_size")
     _state_name = "Taxi state"
     is_rainy = model_param("is_rainy", "Whether moves may drift sideways (setting it rebuilds ``P``).")
