@@ -26,6 +26,8 @@ pub enum Error {
     Length { what: &'static str, expected: usize, got: usize },
     /// A pickled form this version cannot read (`ValueError`).
     Pickle(String),
+    /// A long run stopped by its caller's stop check (Ctrl-C: `KeyboardInterrupt`).
+    Interrupted,
 }
 
 impl fmt::Display for Error {
@@ -46,6 +48,7 @@ impl fmt::Display for Error {
             Error::Length { what, expected, got } => {
                 write!(f, "{what} has {got} entries but the batch has {expected} sub-envs")
             }
+            Error::Interrupted => f.write_str("interrupted"),
         }
     }
 }

@@ -18,6 +18,8 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
+use crate::tabular::Watch;
+
 /// The shape of a policy or action-value table.
 const TABLE_SHAPE: [usize; 4] = [OBS_SUMS, OBS_DEALER, OBS_ACE, N_ACTIONS];
 
@@ -228,6 +230,10 @@ impl PyTabularModel {
         let mut raw_next: Vec<i64> = Vec::new();
         offsets.push(0);
         for s in 0..n_states {
+            if s % 4096 == 4095 {
+                // Reading a very large P takes a while: Ctrl-C stops it too.
+                p.py().check_signals()?;
+            }
             let row = item(p, s, "P", n_states)?;
             let na = length(&row, &format!("P[{s}]"))?;
             if na != n_actions {
@@ -293,6 +299,23 @@ fn solve_error(e: SolveError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// Runs `solve` with the interpreter released and a [`Watch`] as its stop check, so that
+/// Ctrl-C stops it within a fraction of a second with `KeyboardInterrupt` (nothing is kept:
+/// a solve starts again from its first sweep).
+fn solve_watched(
+    py: Python<'_>,
+    solve: impl FnOnce(dp::Stop<'_>) -> Result<Solution, SolveError> + Send,
+) -> PyResult<Solution> {
+    let mut watch = Watch::default();
+    let r = py.detach(|| solve(&mut || watch.tick()));
+    match r {
+        Err(SolveError::Interrupted { .. }) => {
+            Err(watch.take_error().unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted")))
+        }
+        r => r.map_err(solve_error),
+    }
+}
+
 /// A `(S, A)` float64 table of action probabilities, flat.
 fn probability_table(model: &TabularModel, policy: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<f64>> {
     let shape = policy.shape();
@@ -308,7 +331,8 @@ fn probability_table(model: &TabularModel, policy: PyReadonlyArray2<'_, f64>) ->
 /// Value iteration on `model` (Sutton & Barto, section 4.4): in-place sweeps from `V = 0`
 /// until a sweep changes no value by `theta` or more, at most `max_sweeps`. Terminal
 /// entries add no future value. Returns `(v, q, policy, iterations, sweeps, converged,
-/// delta)`, `policy` greedy in `q` with ties to the lowest action. Releases the GIL.
+/// delta)`, `policy` greedy in `q` with ties to the lowest action. Releases the GIL; Ctrl-C
+/// raises `KeyboardInterrupt` within a fraction of a second (as in the two below).
 #[pyfunction]
 fn tabular_value_iteration<'py>(
     py: Python<'py>,
@@ -319,7 +343,7 @@ fn tabular_value_iteration<'py>(
 ) -> PyResult<TabularOutput<'py>> {
     let m = &model.model;
     let settings = Settings { gamma, theta, max_sweeps };
-    let sol = py.detach(|| dp::value_iteration(m, &settings)).map_err(solve_error)?;
+    let sol = solve_watched(py, |stop| dp::value_iteration_until(m, &settings, stop))?;
     tabular_output(py, m.n_actions(), sol)
 }
 
@@ -337,7 +361,7 @@ fn tabular_policy_iteration<'py>(
 ) -> PyResult<TabularOutput<'py>> {
     let m = &model.model;
     let settings = Settings { gamma, theta, max_sweeps };
-    let sol = py.detach(|| dp::policy_iteration(m, &settings, max_rounds)).map_err(solve_error)?;
+    let sol = solve_watched(py, |stop| dp::policy_iteration_until(m, &settings, max_rounds, stop))?;
     tabular_output(py, m.n_actions(), sol)
 }
 
@@ -355,7 +379,7 @@ fn tabular_policy_evaluation<'py>(
     let m = &model.model;
     let table = probability_table(m, policy)?;
     let settings = Settings { gamma, theta, max_sweeps };
-    let sol = py.detach(|| dp::policy_evaluation(m, &table, &settings)).map_err(solve_error)?;
+    let sol = solve_watched(py, |stop| dp::policy_evaluation_until(m, &table, &settings, stop))?;
     tabular_output(py, m.n_actions(), sol)
 }
 

@@ -75,3 +75,58 @@ pub fn run_in_pieces(py: Python<'_>, n: u64, mut run: impl FnMut(u64) + Send) ->
     }
     Ok(())
 }
+
+/// The stop check of a long native run that goes with the interpreter released and cannot
+/// be cut into resumable pieces (a DP solve, a batch step over very many sub-envs): the run
+/// calls [`Watch::tick`] often (every sweep, every few thousand states or sub-envs); about
+/// every [`PIECE`] of time a tick takes the interpreter back and looks at signals. The ticks
+/// between are a countdown, its length learnt as the run goes, so they cost a decrement.
+pub struct Watch {
+    left: u64,
+    stride: u64,
+    since_expiry: std::time::Instant,
+    since_check: std::time::Instant,
+    error: Option<PyErr>,
+}
+
+impl Default for Watch {
+    fn default() -> Self {
+        let now = std::time::Instant::now();
+        Watch { left: 1, stride: 1, since_expiry: now, since_check: now, error: None }
+    }
+}
+
+impl Watch {
+    /// True once a signal handler raised (Ctrl-C): the run is to stop.
+    pub fn tick(&mut self) -> bool {
+        self.left -= 1;
+        if self.left > 0 {
+            return false;
+        }
+        let now = std::time::Instant::now();
+        let gap = now - self.since_expiry;
+        self.since_expiry = now;
+        if gap < PIECE / 40 {
+            self.stride = self.stride.saturating_mul(2);
+        } else if gap > PIECE / 4 && self.stride > 1 {
+            self.stride /= 2;
+        }
+        self.left = self.stride;
+        if now - self.since_check < PIECE {
+            return false;
+        }
+        self.since_check = now;
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => false,
+            Err(e) => {
+                self.error = Some(e);
+                true
+            }
+        }
+    }
+
+    /// The exception a handler raised, if any (`KeyboardInterrupt` for Ctrl-C).
+    pub fn take_error(&mut self) -> Option<PyErr> {
+        self.error.take()
+    }
+}

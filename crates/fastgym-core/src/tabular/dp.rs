@@ -251,6 +251,10 @@ pub enum SolveError {
     Diverged {
         sweeps: u64,
     },
+    /// The caller's stop check said to stop (Ctrl-C), after this many sweeps.
+    Interrupted {
+        sweeps: u64,
+    },
 }
 
 impl std::fmt::Display for SolveError {
@@ -267,6 +271,7 @@ impl std::fmt::Display for SolveError {
                 "the values overflowed after {sweeps} sweeps: the returns are unbounded (with gamma=1, some \
                  states never end an episode); use gamma < 1"
             ),
+            SolveError::Interrupted { sweeps } => write!(f, "interrupted after {sweeps} sweeps"),
         }
     }
 }
@@ -324,6 +329,20 @@ fn finish(
     Solution { v, q, policy, iterations, sweeps, converged, delta }
 }
 
+/// A stop check for a long run: called between sweeps and every [`STATES_PER_STOP_CHECK`]
+/// states within one, true to stop (Ctrl-C).
+pub type Stop<'a> = &'a mut dyn FnMut() -> bool;
+
+/// How many states a sweep goes through between two calls of its stop check.
+pub const STATES_PER_STOP_CHECK: usize = 1 << 12;
+
+/// Whether to stop inside a sweep, at state `s` (the check asked every
+/// [`STATES_PER_STOP_CHECK`] states).
+#[inline(always)]
+fn stop_at(s: usize, stop: &mut Stop<'_>) -> bool {
+    s % STATES_PER_STOP_CHECK == STATES_PER_STOP_CHECK - 1 && (*stop)()
+}
+
 fn sweep_done(delta: f64, theta: f64, sweeps: u64) -> Result<bool, SolveError> {
     if !delta.is_finite() {
         return Err(SolveError::Diverged { sweeps });
@@ -334,6 +353,16 @@ fn sweep_done(delta: f64, theta: f64, sweeps: u64) -> Result<bool, SolveError> {
 /// Value iteration (Sutton & Barto, section 4.4): sweeps of
 /// `V[s] = max_a backup(s, a)` from `V = 0` until the largest change is below `theta`.
 pub fn value_iteration(model: &TabularModel, settings: &Settings) -> Result<Solution, SolveError> {
+    value_iteration_until(model, settings, &mut || false)
+}
+
+/// [`value_iteration`] with a stop check (see [`Stop`]): [`SolveError::Interrupted`] if it
+/// says to stop.
+pub fn value_iteration_until(
+    model: &TabularModel,
+    settings: &Settings,
+    mut stop: Stop<'_>,
+) -> Result<Solution, SolveError> {
     settings.check()?;
     let (n, gamma) = (model.n_states, settings.gamma);
     let mut v = vec![0.0; n];
@@ -341,6 +370,9 @@ pub fn value_iteration(model: &TabularModel, settings: &Settings) -> Result<Solu
     while sweeps < settings.max_sweeps {
         delta = 0.0;
         for s in 0..n {
+            if stop_at(s, &mut stop) {
+                return Err(SolveError::Interrupted { sweeps });
+            }
             let mut best = f64::NEG_INFINITY;
             for a in 0..model.n_actions {
                 best = best.max(model.backup(s, a, &v, gamma));
@@ -352,6 +384,9 @@ pub fn value_iteration(model: &TabularModel, settings: &Settings) -> Result<Solu
         if sweep_done(delta, settings.theta, sweeps)? {
             converged = true;
             break;
+        }
+        if stop() {
+            return Err(SolveError::Interrupted { sweeps });
         }
     }
     Ok(finish(model, v, gamma, sweeps, sweeps, converged, delta))
@@ -387,12 +422,16 @@ fn evaluate_in_place(
     policy: &[f64],
     settings: &Settings,
     v: &mut [f64],
+    stop: &mut Stop<'_>,
 ) -> Result<(u64, bool, f64), SolveError> {
     let na = model.n_actions;
     let (mut sweeps, mut delta) = (0, f64::INFINITY);
     while sweeps < settings.max_sweeps {
         delta = 0.0;
         for s in 0..model.n_states {
+            if stop_at(s, stop) {
+                return Err(SolveError::Interrupted { sweeps });
+            }
             let mut value = 0.0;
             for (a, &p) in policy[s * na..(s + 1) * na].iter().enumerate() {
                 if p > 0.0 {
@@ -406,6 +445,9 @@ fn evaluate_in_place(
         if sweep_done(delta, settings.theta, sweeps)? {
             return Ok((sweeps, true, delta));
         }
+        if (*stop)() {
+            return Err(SolveError::Interrupted { sweeps });
+        }
     }
     Ok((sweeps, false, delta))
 }
@@ -413,10 +455,20 @@ fn evaluate_in_place(
 /// Iterative policy evaluation (Sutton & Barto, section 4.1) of `policy`, a table of
 /// action probabilities `policy[s * n_actions + a]`, from `V = 0`.
 pub fn policy_evaluation(model: &TabularModel, policy: &[f64], settings: &Settings) -> Result<Solution, SolveError> {
+    policy_evaluation_until(model, policy, settings, &mut || false)
+}
+
+/// [`policy_evaluation`] with a stop check (see [`Stop`]).
+pub fn policy_evaluation_until(
+    model: &TabularModel,
+    policy: &[f64],
+    settings: &Settings,
+    mut stop: Stop<'_>,
+) -> Result<Solution, SolveError> {
     settings.check()?;
     check_policy(model, policy)?;
     let mut v = vec![0.0; model.n_states];
-    let (sweeps, converged, delta) = evaluate_in_place(model, policy, settings, &mut v)?;
+    let (sweeps, converged, delta) = evaluate_in_place(model, policy, settings, &mut v, &mut stop)?;
     Ok(finish(model, v, settings.gamma, sweeps, sweeps, converged, delta))
 }
 
@@ -519,6 +571,16 @@ pub fn never_ending_states(model: &TabularModel, policy: &[f64]) -> Vec<usize> {
 /// whose value is higher by more than `theta`. The returned `policy` is the greedy policy
 /// of the final `q` (ties to the lowest action), `v` the values of the last policy evaluated.
 pub fn policy_iteration(model: &TabularModel, settings: &Settings, max_rounds: u64) -> Result<Solution, SolveError> {
+    policy_iteration_until(model, settings, max_rounds, &mut || false)
+}
+
+/// [`policy_iteration`] with a stop check (see [`Stop`]).
+pub fn policy_iteration_until(
+    model: &TabularModel,
+    settings: &Settings,
+    max_rounds: u64,
+    mut stop: Stop<'_>,
+) -> Result<Solution, SolveError> {
     settings.check()?;
     let (n, na, gamma) = (model.n_states, model.n_actions, settings.gamma);
     let mut actions = ending_policy(model);
@@ -527,7 +589,10 @@ pub fn policy_iteration(model: &TabularModel, settings: &Settings, max_rounds: u
     let mut q_row = vec![0.0; na];
     let mut converged = false;
     while rounds < max_rounds {
-        let (k, evaluated, d) = evaluate_in_place(model, &one_hot(&actions, na), settings, &mut v)?;
+        let (k, evaluated, d) = match evaluate_in_place(model, &one_hot(&actions, na), settings, &mut v, &mut stop) {
+            Err(SolveError::Interrupted { sweeps: k }) => return Err(SolveError::Interrupted { sweeps: sweeps + k }),
+            r => r?,
+        };
         rounds += 1;
         sweeps += k;
         delta = d;
@@ -536,6 +601,9 @@ pub fn policy_iteration(model: &TabularModel, settings: &Settings, max_rounds: u
         }
         let mut stable = true;
         for s in 0..n {
+            if stop_at(s, &mut stop) {
+                return Err(SolveError::Interrupted { sweeps });
+            }
             for (a, q) in q_row.iter_mut().enumerate() {
                 *q = model.backup(s, a, &v, gamma);
             }

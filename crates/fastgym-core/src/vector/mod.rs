@@ -25,7 +25,7 @@ use crate::envs::{Env, Outcome};
 use crate::error::{Error, Result};
 use crate::rng::Generator;
 use std::mem::MaybeUninit;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Batches at least this large are split across threads; below it one thread is faster.
@@ -34,6 +34,14 @@ pub const PARALLEL_THRESHOLD: usize = 512;
 pub const MIN_CHUNK: usize = 256;
 /// How many sub-envs [`Env::step_block`] is given at a time.
 pub const BLOCK: usize = 8;
+/// How many sub-envs a step or reset goes through between two calls of its stop check
+/// ([`Batch::step_until`], [`Batch::reset_until`]): far apart enough to cost nothing, close
+/// enough that a check comes well within 0.2 s for any env.
+pub const ROWS_PER_STOP_CHECK: usize = 1 << 13;
+
+/// A stop check: called between runs of [`ROWS_PER_STOP_CHECK`] sub-envs by the thread that
+/// started the step, true to stop (Ctrl-C). What stepped or reset before it stays so.
+pub type Stop<'a> = &'a (dyn Fn() -> bool + Sync);
 
 /// Gymnasium's `AutoresetMode`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -274,6 +282,13 @@ impl<E: Env> Batch<E> {
     /// flags as `SyncVectorEnv` does (a full reset clears every sub-env's flags). Options
     /// any selected sub-env refuses reset none.
     pub fn reset(&mut self, mask: Option<&[bool]>, options: &E::Options) -> Result<()> {
+        self.reset_until(mask, options, &|| false)
+    }
+
+    /// [`Batch::reset`] that calls `stop` every [`ROWS_PER_STOP_CHECK`] sub-envs and
+    /// returns [`Error::Interrupted`] if it says so: the sub-envs before are reset, the
+    /// others untouched.
+    pub fn reset_until(&mut self, mask: Option<&[bool]>, options: &E::Options, stop: Stop<'_>) -> Result<()> {
         let n = self.len();
         if let Some(m) = mask {
             if m.len() != n {
@@ -291,6 +306,9 @@ impl<E: Env> Batch<E> {
         }
         let l = E::OBS_LEN;
         for i in 0..n {
+            if i % ROWS_PER_STOP_CHECK == ROWS_PER_STOP_CHECK - 1 && stop() {
+                return Err(Error::Interrupted);
+            }
             let selected = mask.is_none_or(|m| m[i]);
             if !selected {
                 continue;
@@ -327,6 +345,20 @@ impl<E: Env> Batch<E> {
     /// [`Batch::step_in`] that also writes the observations, rewards and flags into `out`
     /// (every row of it, once the step succeeds).
     pub fn step_into(&mut self, actions: &[E::Action], pool: &Pool, out: Option<Outputs<'_, E>>) -> Result<()> {
+        self.step_until(actions, pool, out, &|| false)
+    }
+
+    /// [`Batch::step_into`] that calls `stop` every [`ROWS_PER_STOP_CHECK`] sub-envs (on
+    /// the calling thread) and returns [`Error::Interrupted`] if it says so: each sub-env
+    /// is then either stepped (its state, flags and outputs those of the step) or untouched,
+    /// as if not yet reached (`out` is then not all written).
+    pub fn step_until(
+        &mut self,
+        actions: &[E::Action],
+        pool: &Pool,
+        out: Option<Outputs<'_, E>>,
+        stop: Stop<'_>,
+    ) -> Result<()> {
         let n = self.len();
         if actions.len() != n {
             return Err(Error::Length { what: "actions", expected: n, got: actions.len() });
@@ -353,10 +385,29 @@ impl<E: Env> Batch<E> {
         let limit = self.max_episode_steps;
         let rows = self.rows(actions, out);
         let threads = pool.threads();
+        let stopped = AtomicBool::new(false);
+        let caller = std::thread::current().id();
+        // Steps a run of rows in pieces of ROWS_PER_STOP_CHECK, the caller checking `stop`
+        // between them and every thread stopping once it has said so.
+        let stepped = |rows: Rows<'_, E>| -> usize {
+            if rows.slots.len() <= ROWS_PER_STOP_CHECK {
+                return step_rows(mode, limit, rows);
+            }
+            let mut ended = 0;
+            for part in rows.split(ROWS_PER_STOP_CHECK) {
+                if stopped.load(Ordering::Relaxed) {
+                    break;
+                }
+                ended += step_rows(mode, limit, part);
+                if std::thread::current().id() == caller && stop() {
+                    stopped.store(true, Ordering::Relaxed);
+                }
+            }
+            ended
+        };
         if n < PARALLEL_THRESHOLD || threads == 1 {
-            let ended = step_rows(mode, limit, rows);
-            self.ended += ended;
-            return Ok(());
+            self.ended += stepped(rows);
+            return if stopped.into_inner() { Err(Error::Interrupted) } else { Ok(()) };
         }
         // One part of whole blocks per thread: the caller claims the first and each helper
         // the next, so that a sub-env is stepped by the same thread (and its data stays in
@@ -369,11 +420,14 @@ impl<E: Env> Batch<E> {
         pool.run(pieces.len(), &|i| {
             let rows = pieces[i].lock().unwrap_or_else(|e| e.into_inner()).take();
             if let Some(rows) = rows {
-                ended.fetch_add(step_rows(mode, limit, rows), Ordering::Relaxed);
+                ended.fetch_add(stepped(rows), Ordering::Relaxed);
             }
         });
         drop(pieces);
         self.ended += ended.into_inner();
+        if stopped.into_inner() {
+            return Err(Error::Interrupted);
+        }
         Ok(())
     }
 
