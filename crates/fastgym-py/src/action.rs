@@ -114,7 +114,7 @@ fn integral_key(obj: &Bound<'_, PyAny>) -> Option<i64> {
     }
     let v: f64 = obj.call_method0("__float__").and_then(|f| f.extract()).ok()?;
     // Integral and within i64 (2**63 is the first float beyond it).
-    (v.fract() == 0.0 && v.abs() < 9.223_372_036_854_775_808e18).then_some(v as i64)
+    (v.fract() == 0.0 && v.abs() < i64::MAX as f64).then_some(v as i64)
 }
 
 /// An action for the `Discrete(n)` of a toy-text env, read as Gymnasium's envs read it, as
