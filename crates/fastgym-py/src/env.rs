@@ -560,6 +560,9 @@ pub struct Many<E: Described> {
     /// into a single env gets its `lastaction` in the type `SyncVectorEnv` would have given
     /// it (the type of `actions[i]`, `np.int64` for an int64 array).
     last_actions: Option<Py<PyAny>>,
+    /// The last action's type of the sub-envs taken back from single envs since the last
+    /// step (one stepped through `call("step", a)` keeps the type of its `a`).
+    action_types: std::collections::HashMap<usize, Option<Py<pyo3::types::PyType>>>,
 }
 
 impl<E: Described> Many<E>
@@ -572,7 +575,7 @@ where
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
         let batch = Batch::new(template.params.clone(), n, autoreset_mode(mode)?, max_episode_steps);
-        Ok(Many { batch, last_actions: None })
+        Ok(Many { batch, last_actions: None, action_types: std::collections::HashMap::new() })
     }
 
     pub fn seed(&mut self, seeds: Vec<Option<Vec<u8>>>, mask: Option<Vec<bool>>) -> PyResult<Vec<Option<u128>>> {
@@ -639,6 +642,7 @@ where
         let stepped = run_out(py, &mut self.batch, &a, layout)?;
         if keeps_last_action::<E>() {
             self.last_actions = Some(actions.clone().unbind());
+            self.action_types.clear();
         }
         if let Some(arrays) = stepped {
             return Ok(arrays);
@@ -794,11 +798,20 @@ where
         single.params = b.params(i).clone();
         single.state = slot.has_state.then_some(b.states[i]);
         single.slot = RngSlot { rng: b.rngs[i], linked: None };
-        single.action_type = self.last_actions.as_ref().and_then(|a| {
+        single.action_type = match self.action_types.get(&i) {
+            Some(t) => t.as_ref().map(|t| t.clone_ref(py)),
+            None => self.last_type(py, i),
+        };
+        (slot.started, slot.elapsed)
+    }
+
+    /// The type `SyncVectorEnv` would have handed sub-env `i` in the last step (None for a
+    /// Python int).
+    fn last_type(&self, py: Python<'_>, i: usize) -> Option<Py<pyo3::types::PyType>> {
+        self.last_actions.as_ref().and_then(|a| {
             let item = a.bind(py).get_item(i).ok()?;
             (!item.is_exact_instance_of::<pyo3::types::PyInt>()).then(|| item.get_type().unbind())
-        });
-        (slot.started, slot.elapsed)
+        })
     }
 
     /// Takes sub-env `i` back from `single` (see [`Many::export_one`]), `started` saying
@@ -813,6 +826,9 @@ where
         elapsed: u64,
     ) -> PyResult<()> {
         let rng = single.slot.current(py)?;
+        if keeps_last_action::<E>() {
+            self.action_types.insert(i, single.action_type.as_ref().map(|t| t.clone_ref(py)));
+        }
         let old = self.batch.slots[i];
         let now = started && single.state.is_some() && rng.is_some();
         let slot = Slot { started: now, ended: old.ended && now, elapsed, has_state: single.state.is_some() };
