@@ -30,8 +30,8 @@ from fastgym.error import NoDisplay
 def seed_bytes(seed: Any) -> bytes:
     """Checks a seed as ``gymnasium.utils.seeding.np_random`` does and returns its
     little-endian bytes for the core's ``SeedSequence``."""
-    if not (isinstance(seed, int) and not isinstance(seed, bool)) or seed < 0:
-        if not isinstance(seed, int) or isinstance(seed, bool):
+    if not isinstance(seed, int) or seed < 0:  # a bool is an int: True is seed 1, as in Gymnasium
+        if not isinstance(seed, int):
             raise gym.error.Error(f"Seed must be a python integer, actual type: {type(seed)}")
         raise gym.error.Error(f"Seed must be greater or equal to zero, actual value: {seed}")
     return seed.to_bytes(max(1, (seed.bit_length() + 7) // 8), "little")
@@ -131,6 +131,14 @@ class CoreEnv(gym.Env):
     _renamed: dict[str, str] = {}
     #: Gym 0.21's ids of this env, with that version's settings (``fastgym.legacy``).
     _legacy_ids: dict[str, LegacyId] = {}
+    #: The name of Gymnasium's pygame display surface for the env (``screen``,
+    #: ``window_surface``, Taxi's ``window``), which is None, and ``clock`` too, until a
+    #: human window opens, then that window's surface and ``pygame.time.Clock``, as in
+    #: Gymnasium. None: the env has no such attributes until then (Blackjack's way).
+    _screen_attr: str | None = "screen"
+    #: Gymnasium's sprite images (pygame surfaces it loads at its first render), None here:
+    #: the core draws the frames.
+    _sprite_attrs: tuple[str, ...] = ()
     #: The core's parameters shown as attributes: Gymnasium's name and a docstring.
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).
@@ -159,6 +167,12 @@ class CoreEnv(gym.Env):
                 cls._class_params = (*cls._class_params, name)
         if cls._class_params and "__setattr__" not in cls.__dict__:
             cls.__setattr__ = _set_pushing  # type: ignore[method-assign,assignment]
+        if "metadata" not in cls.__dict__:
+            return  # not an env of its own (a base class such as ModelEnv)
+        handles = (cls._screen_attr, "clock") if cls._screen_attr is not None else ()
+        for name in (*handles, *cls._sprite_attrs):
+            if not hasattr(cls, name):
+                setattr(cls, name, None)
 
     def _init_core(self, core: Any, render_mode: str | None) -> None:
         """Checks ``render_mode`` and takes ``core`` (the env's core, with its parameters,
@@ -283,7 +297,8 @@ class CoreEnv(gym.Env):
     _UNPICKLED: tuple[str, ...] = ("_window",)
 
     def __getstate__(self) -> dict:
-        state = {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED}
+        handles = (self._screen_attr or "screen", "clock")  # pygame objects, of the open window
+        state = {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED and k not in handles}
         if self._steps_in_core():
             del state["step"]  # the core's own, bound again on loading; a step assigned stays
         return state
@@ -346,12 +361,16 @@ class CoreEnv(gym.Env):
     def _show(self, frame: np.ndarray) -> None:
         if self._window is None:
             self._window = HumanWindow(frame.shape[1], frame.shape[0], self.metadata.get("render_fps", 30))
+            setattr(self, self._screen_attr or "screen", self._window.screen)
+            self.clock = self._window.clock
         self._window.show(frame)
 
     def close(self) -> None:
         if self._window is not None:
             self._window.close()
             self._window = None
+            for name in (self._screen_attr or "screen", "clock"):
+                self.__dict__.pop(name, None)
         if "isopen" in self.__dict__:
             self.isopen = False
 

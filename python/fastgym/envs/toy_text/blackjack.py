@@ -132,6 +132,7 @@ class BlackjackEnv(CoreEnv):
     _legacy_ids = {
         "Blackjack-v0": LegacyId("Blackjack-v1", kwargs={"natural": False, "sab": False}, observation=_bool_ace)
     }
+    _screen_attr = None
     _params = {
         "natural": "Pay +1.5 for a winning natural (ignored when ``sab`` is set).",
         "sab": "Sutton & Barto's rules: a natural wins unless the dealer also has one.",

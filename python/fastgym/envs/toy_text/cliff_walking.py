@@ -93,6 +93,8 @@ class CliffWalkingEnv(ModelEnv):
         "CliffWalking-v1": {"batch": True},
         "CliffWalkingSlippery-v1": {"batch": True, "kwargs": {"is_slippery": True}},
     }
+    _screen_attr = "window_surface"
+    _sprite_attrs = ("agent_img", "start_img", "goal_img", "goal_flag_img", "cliff_imgs", "ground_img")
     window_size = fixed_size("window_size")
     cell_size = fixed_size("cell_size")
     is_slippery = model_param("is_slippery", "Whether moves slip (setting it rebuilds ``P``).")
