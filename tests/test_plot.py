@@ -17,7 +17,7 @@ matplotlib.use("Agg")  # before pyplot is imported anywhere below
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from fastgym.plot import DEALER_LABELS, plot_learning_curve, plot_policy, plot_v  # noqa: E402
+from fastgym.plot import CELL_VALUES_GID, DEALER_LABELS, plot_learning_curve, plot_policy, plot_v  # noqa: E402
 
 SUMS = range(12, 22)
 STATES = [(s, d, a) for s in range(4, 22) for d in range(1, 11) for a in (False, True)]
@@ -105,14 +105,105 @@ def test_plot_v_axes_dealer_a_to_10_and_sums_increasing_upwards():
     assert labels == list(SUMS)
 
 
+def cell_values(ax, sums=SUMS):
+    """The values written on a heatmap panel: {(player_sum, dealer_card): (text, rgba)}."""
+    (values,) = [c for c in ax.collections if c.get_gid() == CELL_VALUES_GID]
+    offsets, colours = values.get_offsets(), values.get_facecolors()
+    assert len(values.strings) == len(offsets) == len(values.get_paths()) == len(colours)
+    cells = [(list(sums)[int(y - 0.5)], int(x - 0.5) + 1) for x, y in offsets]
+    np.testing.assert_array_equal(offsets, [(d - 0.5, list(sums).index(s) + 0.5) for s, d in cells])  # centres
+    return {cell: (text, tuple(rgba)) for cell, text, rgba in zip(cells, values.strings, colours)}
+
+
 def test_plot_v_annotations_show_values():
     V = {k: value(*k) for k in STATES}
     fig = plot_v(V)
-    texts = {t.get_text() for t in panel(fig, "No usable ace").texts}
-    assert f"{V[(20, 6, False)]:.2f}" in texts
-    assert len(panel(fig, "No usable ace").texts) == 100
+    written = cell_values(panel(fig, "No usable ace"))
+    assert written[(20, 6)][0] == f"{V[(20, 6, False)]:.2f}"
+    assert len(written) == 100
+    assert not panel(fig, "No usable ace").texts  # one collection, no text artist per cell
     fig = plot_v(V, annot=False)
-    assert not panel(fig, "No usable ace").texts
+    assert not [c for c in panel(fig, "No usable ace").collections if c.get_gid() == CELL_VALUES_GID]
+
+
+def _outline_of(text, prop):
+    """The outline TextPath makes of ``text`` (vertices and codes), to compare up to a shift."""
+    from matplotlib.textpath import TextPath
+
+    path = TextPath((0, 0), text, size=prop.get_size_in_points(), prop=prop)
+    return path.vertices, path.codes
+
+
+def _assert_same_outline(path, text, prop):
+    vertices, codes = _outline_of(text, prop)
+    np.testing.assert_array_equal(path.codes, codes)
+    shift = path.vertices[0] - vertices[0]
+    np.testing.assert_allclose(path.vertices - shift, vertices, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_values_written_are_V_at_their_cells_in_their_glyphs():
+    """Every panel of plot_v with a reference writes, at each cell's centre, the value of V,
+    of the reference or of their difference at that cell's state, as the outline of that very
+    string in the font of a 7.5-point text, dark on light cells and white on dark ones."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.font_manager import FontProperties
+
+    rng = np.random.default_rng(7)
+    exact = {k: value(*k) for k in STATES}
+    V = {k: v + rng.normal(0, 0.05) for k, v in exact.items()}
+    V[(14, 3, True)] = exact[(14, 3, True)] - 0.001  # a difference written "0.00", not "-0.00"
+    del V[(19, 8, False)]  # not written on the learned and difference panels
+    with pytest.warns(UserWarning, match="no value for 1 of the 200"):
+        fig = plot_v(V, exact)
+    prop = FontProperties(size=7.5)
+    light, dark = to_rgba("w"), to_rgba(".15")
+    for ace, name in ((1, "usable ace"), (0, "no usable ace")):
+        panels = {
+            "Learned: ": lambda s, d: f"{V[(s, d, ace)]:.2f}",
+            "Reference: ": lambda s, d: f"{exact[(s, d, ace)]:.2f}",
+            "Learned \u2212 reference: ": lambda s, d: f"{V[(s, d, ace)] - exact[(s, d, ace)]:+.2f}",
+        }
+        for prefix, expected in panels.items():
+            ax = panel(fig, prefix + name)
+            written = cell_values(ax)
+            states = {(s, d) for s in SUMS for d in range(1, 11) if (s, d, ace) in V or prefix == "Reference: "}
+            assert set(written) == states
+            values = ax.collections[0]
+            (cells,) = [c for c in ax.collections if c.get_gid() == CELL_VALUES_GID]
+            for (s, d), (text, rgba) in written.items():
+                want = expected(s, d)
+                assert text == ("0.00" if want.lstrip("+-") == "0.00" else want)
+                shade = np.array(values.to_rgba(values.get_array()[list(SUMS).index(s), d - 1])[:3])
+                linear = np.where(shade <= 0.03928, shade / 12.92, ((shade + 0.055) / 1.055) ** 2.4)
+                luminance = linear @ [0.2126, 0.7152, 0.0722]  # W3C relative luminance; seaborn's rule
+                assert rgba == (dark if luminance > 0.408 else light)
+            for path, text in zip(cells.get_paths(), cells.strings):
+                _assert_same_outline(path, text, prop)
+    assert cell_values(panel(fig, "Learned \u2212 reference: usable ace"))[(14, 3)][0] == "0.00"
+
+
+def test_cell_values_follow_the_font_and_fall_back_to_whole_strings_where_a_font_kerns():
+    """The outlines are those of the font a text would use (rcParams included); a string the
+    font kerns (here "AV", which DejaVu Sans kerns) is outlined whole, as TextPath does."""
+    from matplotlib.font_manager import FontProperties, findfont
+
+    from fastgym.plot import _Outlines
+
+    with matplotlib.rc_context({"font.family": "DejaVu Serif"}):
+        fig = plot_v({k: value(*k) for k in STATES})
+        prop = FontProperties(size=7.5)
+        assert "Serif" in findfont(prop)
+        (cells,) = [c for c in panel(fig, "Usable ace").collections if c.get_gid() == CELL_VALUES_GID]
+        for path, text in zip(cells.get_paths(), cells.strings):
+            _assert_same_outline(path, text, prop)
+    prop = FontProperties(family="DejaVu Sans", size=7.5)
+    outlines = _Outlines(prop, findfont(prop))
+    _assert_same_outline(outlines.path("-0.25"), "-0.25", prop)
+    assert not outlines.shaped  # digits, sign and point: put together from single glyphs
+    _assert_same_outline(outlines.path("AV"), "AV", prop)
+    assert outlines.shaped  # kerned: the whole-string outline
+    _assert_same_outline(outlines.path("+0.75"), "+0.75", prop)
 
 
 @pytest.mark.parametrize("ace_true, ace_false", [(True, False), (1, 0), (np.int64(1), np.int64(0))])
@@ -482,14 +573,27 @@ def _seaborn_panel(ax, data, sums, *, cmap, vmin, vmax, annot, fmt):
     ax.set_title("T\n(1 state missing, hatched)", fontsize=11)
 
 
+def _ink(patch, background):
+    """Ink of a text in an RGB patch: how far each pixel is from the cell's colour."""
+    weight = np.abs(patch.astype(float) - background).sum(axis=-1)
+    rows, cols = np.indices(weight.shape)
+    total = weight.sum()
+    return total, (weight * cols).sum() / total, (weight * rows).sum() / total
+
+
 @pytest.mark.parametrize(
     "cmap, vmin, vmax, annot, fmt",
     [("RdBu", -1.0, 1.0, True, ".2f"), ("PuOr_r", -0.2, 0.2, True, "+.2f"), ("RdBu", -1.0, 1.0, False, "")],
 )
 def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
-    """Differential: a panel drawn by fastgym.plot is, pixel for pixel, seaborn.heatmap's."""
+    """Differential: a panel drawn by fastgym.plot is seaborn.heatmap's. Without values, pixel
+    for pixel. With values: the same strings at the same cell centres in the same colours, and
+    the same pixels everywhere but where seaborn's texts are; there fastgym's outlines are as
+    wide as the texts (within 1.5 pixels: hinted glyphs are whole pixels wide) and put as much ink (within a fifth: shapes against
+    hinted glyph bitmaps) centred on the same spot (within 0.6 pixel)."""
     pytest.importorskip("seaborn")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import to_rgba
 
     from fastgym.plot import _heatmap
 
@@ -497,7 +601,7 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
     data = rng.uniform(vmin, vmax, size=(10, 10)).round(3)
     data[2, 3] = np.nan
     data[5, 5] = -0.001  # written "0.00" / "+0.00" without a sign
-    pictures = []
+    pictures, written, boxes = [], [], []
     for draw in ("seaborn", "fastgym"):
         fig = Figure(figsize=(5, 5), dpi=100)
         FigureCanvasAgg(fig)
@@ -508,10 +612,33 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
         else:
             _heatmap(ax, data, list(SUMS), title="T", **kw)
         fig.canvas.draw()
-        pictures.append(np.asarray(fig.canvas.buffer_rgba()).copy())
-        if annot:
-            texts = sorted((t.get_position(), t.get_text(), t.get_color()) for t in ax.texts)
-            pictures.append(texts)
-    if annot:
-        assert pictures[1] == pictures[3]  # the same texts, at the same places, in the same colours
-    np.testing.assert_array_equal(pictures[0], pictures[2] if annot else pictures[1])
+        pictures.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
+        if draw == "seaborn":
+            texts = ax.texts
+            written.append(sorted((t.get_position(), t.get_text(), to_rgba(t.get_color())) for t in texts))
+            renderer = fig.canvas.get_renderer()
+            boxes = [t.get_window_extent(renderer).padded(2) for t in texts]
+            widths = {t.get_position(): t.get_window_extent(renderer).width for t in texts}
+        elif annot:
+            assert not ax.texts
+            (values,) = [c for c in ax.collections if c.get_gid() == CELL_VALUES_GID]
+            rgba = [tuple(c) for c in values.get_facecolors()]
+            written.append(sorted((tuple(xy), t, c) for xy, t, c in zip(values.get_offsets(), values.strings, rgba)))
+            for xy, path in zip(values.get_offsets(), values.get_paths()):  # the text's size, in pixels
+                assert path.get_extents().width * fig.dpi / 72 == pytest.approx(widths[tuple(xy)], abs=1.5)
+    seaborn, ours = pictures
+    if not annot:
+        np.testing.assert_array_equal(seaborn, ours)
+        return
+    assert written[0] == written[1] and len(written[0]) == 99  # strings, places, colours
+    height = seaborn.shape[0]
+    outside = np.ones(seaborn.shape[:2], dtype=bool)
+    for box in boxes:
+        rows = slice(int(height - box.y1), int(np.ceil(height - box.y0)))
+        cols = slice(int(box.x0), int(np.ceil(box.x1)))
+        outside[rows, cols] = False
+        background = np.median(seaborn[rows, cols].reshape(-1, 3), axis=0)
+        (ink_s, x_s, y_s), (ink_o, x_o, y_o) = (_ink(p[rows, cols], background) for p in (seaborn, ours))
+        assert 0.8 < ink_o / ink_s < 1.25
+        assert abs(x_o - x_s) < 0.6 and abs(y_o - y_s) < 0.6
+    np.testing.assert_array_equal(seaborn[outside], ours[outside])

@@ -30,6 +30,7 @@ __all__ = [
     "plot_policy",
     "plot_learning_curve",
     "MissingStates",
+    "CELL_VALUES_GID",
     "DEALER_CARDS",
     "DEALER_LABELS",
     "STICK",
@@ -266,7 +267,9 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     with white edges, no spines, ticks at the cell centres, each value written in dark grey or
     white, whichever reads better on its colour), drawn directly with matplotlib: seaborn
     draws the whole figure once per heatmap to see whether tick labels overlap, which makes a
-    figure of six annotated heatmaps take tens of seconds.
+    figure of six annotated heatmaps take tens of seconds. The values are written as the
+    outlines of their text (:func:`_cell_values`), the same glyphs and places as seaborn's
+    texts, rasterised as shapes instead of hinted glyph bitmaps.
     """
     from matplotlib import colormaps
 
@@ -295,24 +298,18 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
         mesh.update_scalarmappable()
         dark = _relative_luminance(mesh.get_facecolors()) > 0.408
         zero = f"{0:{fmt.lstrip('+')}}"
+        cells, strings, colours = [], [], []
         for (row, col), value in np.ndenumerate(data):
             if np.isnan(value):
                 continue
             text = f"{value:{fmt}}"
             if text.lstrip("+-") == zero:  # "-0.00" and "+0.00" read as a sign that is not there
                 text = zero
-            label = ax.text(
-                col + 0.5,
-                row + 0.5,
-                text,
-                color=".15" if dark[row * n_cols + col] else "w",
-                ha="center",
-                va="center",
-                fontsize=7.5,
-            )
-            # Inside its cell, so it cannot change the layout: out of the layout, neither a
-            # layout engine of a given figure nor savefig(bbox_inches="tight") measures it.
-            label.set_in_layout(False)
+            cells.append((col + 0.5, row + 0.5))
+            strings.append(text)
+            colours.append(".15" if dark[row * n_cols + col] else "w")
+        if cells:
+            ax.add_collection(_cell_values(ax, cells, strings, colours), autolim=False)
     missing = int(np.isnan(data).sum())
     if missing:
         # Missing cells are not drawn; the hatched background shows through.
@@ -326,6 +323,139 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     # placement measures the tick labels of the axes at every draw.
     ax.set_title(title, fontsize=11, y=1.0)
     return mesh
+
+
+#: The ``gid`` of the collection that writes a heatmap's cell values.
+CELL_VALUES_GID = "cell-values"
+_ANNOT_FONTSIZE = 7.5  # points, as seaborn's ``annot_kws={"fontsize": 7.5}``
+
+
+class _Outlines:
+    """Text outlines of one font at one size, in points, cached per string.
+
+    A string's outline is put together from one outline per character, each placed at the sum
+    of the advances before it (the font's unhinted advance widths), which is what
+    :class:`matplotlib.textpath.TextPath` makes of the whole string when the font neither kerns
+    nor shapes those characters. That is checked once per set of characters, against
+    ``TextPath`` of a string holding every ordered pair of them; a font that does kern or
+    shape them gets ``TextPath`` of each whole string instead (slower, the same outlines).
+    """
+
+    def __init__(self, prop, font_file: str):
+        from matplotlib.font_manager import get_font
+
+        self.prop = prop
+        self.size = prop.get_size_in_points()
+        self.font = get_font(font_file)
+        self.glyphs: dict[str, tuple[Any, float]] = {}  # char -> (outline, advance)
+        self.strings: dict[str, Any] = {}  # string -> outline centred as ha=va="center" text
+        self.checked: set[str] = set()  # characters known to be placed without kerning
+        self.shaped = False  # the font kerns or shapes some of them: whole-string TextPath
+        lp = self._whole("lp").get_extents()  # the line box of matplotlib's text layout
+        self.lp_height, self.lp_descent = lp.y1 - lp.y0, max(-lp.y0, 0.0)
+
+    def _whole(self, text: str):
+        from matplotlib.textpath import TextPath
+
+        return TextPath((0, 0), text, size=self.size, prop=self.prop)
+
+    def _glyph(self, char: str):
+        glyph = self.glyphs.get(char)
+        if glyph is None:
+            from matplotlib.ft2font import LoadFlags
+
+            self.font.set_size(100.0, 72)  # TextPath's scale: 100 points at 72 dpi
+            advance = self.font.load_char(ord(char), flags=LoadFlags.NO_HINTING).horiAdvance / 64
+            glyph = self.glyphs[char] = (self._whole(char), advance * self.size / 100.0)
+        return glyph
+
+    def _composed(self, text: str) -> tuple[np.ndarray, np.ndarray]:
+        vertices, codes, x = [], [], 0.0
+        for char in text:
+            outline, advance = self._glyph(char)
+            vertices.append(outline.vertices + (x, 0.0))
+            codes.append(outline.codes)
+            x += advance
+        return np.concatenate(vertices), np.concatenate(codes)
+
+    def _check(self, chars: set[str]) -> None:
+        chars = chars | self.checked
+        probe = "".join(a + b for a in sorted(chars) for b in sorted(chars))
+        whole = self._whole(probe)
+        vertices, codes = self._composed(probe)
+        same = (
+            vertices.shape == whole.vertices.shape
+            and np.array_equal(codes, whole.codes)
+            and np.allclose(vertices, whole.vertices, rtol=0, atol=1e-6 * self.size)
+        )
+        if same:
+            self.checked = chars
+        else:
+            self.shaped = True
+
+    def path(self, text: str):
+        """The outline of ``text``, in points, its ink centred horizontally on the origin and
+        its line box (matplotlib's: at least as tall as ``"lp"``) centred vertically."""
+        path = self.strings.get(text)
+        if path is not None:
+            return path
+        from matplotlib.path import Path
+
+        if not self.shaped and not set(text) <= self.checked:
+            self._check(set(text))
+        if self.shaped:
+            whole = self._whole(text)
+            vertices, codes = whole.vertices.copy(), whole.codes
+        else:
+            vertices, codes = self._composed(text)
+        ink = Path(vertices, codes).get_extents()  # of the curves, not of their control points
+        height = max(ink.height, self.lp_height)
+        descent = max(-ink.y0, self.lp_descent)
+        path = self.strings[text] = Path(vertices - ((ink.x0 + ink.x1) / 2, height / 2 - descent), codes)
+        return path
+
+
+_OUTLINES: dict[tuple[Any, str], _Outlines] = {}
+
+
+def _cell_values(ax, cells, strings, colours):
+    """One collection that writes ``strings[i]`` centred on cell centre ``cells[i]`` (data
+    coordinates) in ``colours[i]``: the text outlines of the font an ``ax.text(...,
+    fontsize=7.5)`` would use, as filled paths. One artist for the whole panel instead of one
+    :class:`~matplotlib.text.Text` per cell: each text would be laid out with HarfBuzz and its
+    glyphs rasterised with FreeType at every draw, most of a figure's drawing time.
+
+    Sizes in points scale with the figure's dpi, as text does (``sizes=[1]`` makes a
+    :class:`~matplotlib.collections.PathCollection` scale its paths by ``dpi / 72``). The
+    collection has ``gid`` :data:`CELL_VALUES_GID` and holds the strings, in the order of its
+    offsets, as its ``strings`` attribute.
+    """
+    from matplotlib.collections import PathCollection
+    from matplotlib.font_manager import FontProperties, findfont
+    from matplotlib.transforms import IdentityTransform
+
+    prop = FontProperties(size=_ANNOT_FONTSIZE)
+    font_file = findfont(prop)
+    outlines = _OUTLINES.get((prop, font_file))
+    if outlines is None:
+        outlines = _OUTLINES[(prop, font_file)] = _Outlines(prop, font_file)
+    values = PathCollection(
+        [outlines.path(text) for text in strings],
+        sizes=[1.0],
+        offsets=np.asarray(cells, dtype=float),
+        offset_transform=ax.transData,
+        transform=IdentityTransform(),
+        facecolors=colours,
+        edgecolors="none",
+        linewidths=0.0,
+        zorder=3,  # as text: above the cells
+        gid=CELL_VALUES_GID,
+    )
+    # Inside its cells, so it cannot change the layout: out of the layout, neither a layout
+    # engine of a given figure nor savefig(bbox_inches="tight") measures it.
+    values.set_in_layout(False)
+    values.strings = tuple(strings)
+    return values
 
 
 def _nice_limit(x: float) -> float:
@@ -423,7 +553,12 @@ def plot_v(
         Player sums to show, as rows increasing upwards (Sutton & Barto, Figure 5.1, show 12..21;
         below 12 hitting is always safe).
     annot : bool, default True
-        Write each value in its cell.
+        Write each value in its cell (two decimals; the difference row with a sign), dark on
+        light cells and white on dark ones. The values of a panel are one
+        :class:`~matplotlib.collections.PathCollection` of text outlines (``gid="cell-values"``,
+        the strings in its ``strings`` attribute, in the order of its offsets, the cell
+        centres), not one text artist per cell, which makes a figure several times faster to
+        draw: in SVG and PDF files they are shapes, not selectable text.
     fig : Figure or SubFigure, optional
         Draw into this (empty) figure instead of a new pyplot figure.
     figsize : (float, float), optional
