@@ -17,11 +17,19 @@ Also: ``import fastgym`` beside ``import gymnasium`` (which it imports first), m
 ``--repeats`` fresh processes: the submodules are attributes imported on first use, so the bare
 import costs what it did before they were.
 
-Each figure is the median of ``--repeats`` runs, wall-clock and CPU seconds. The machine may be
-shared: the load average is printed with the results, and only figures of one run compare.
+The baseline, measured in the same minutes: the same jobs drawn by ``fastgym/plot.py`` as it is
+at git revision ``--baseline`` (default ``main``; ``none`` to skip), loaded from that revision's
+file in place of ``fastgym.plot``. Its runs alternate with this tree's, one of each per round,
+so both see the same load.
 
-Run: ``python benchmarks/bench_plot.py [--repeats 5] [--peer/--no-peer] [--peer-repeats N]``. Prints a table and
-writes ``benchmarks/out/plot.json``.
+Each figure is the median of ``--repeats`` runs, wall-clock and CPU seconds. The machine may be
+shared: the load average is printed with the results, and only figures of one run compare. Each
+round also times a plain ``sum(range(10**7))`` in a fresh process (about 0.15 CPU seconds on
+this machine idle): its median over the run divided by 0.15 is the machine's CPU inflation, and
+the last column divides the CPU seconds by it, an estimate of the figure on a quiet machine.
+
+Run: ``python benchmarks/bench_plot.py [--repeats 5] [--peer/--no-peer] [--peer-repeats N] [--baseline REV]``.
+Prints a table and writes ``benchmarks/out/plot.json``.
 """
 
 from __future__ import annotations
@@ -31,13 +39,16 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 from _common import median, save
 
-#: One job in a fresh process; prints {"wall": s, "cpu": s} for the drawing and saving.
+#: One job in a fresh process; prints {"wall": s, "cpu": s} for the drawing and saving. Its
+#: arguments: the job, the peer, and optionally the file to load as fastgym.plot (the baseline).
 JOB = r"""
-import json, sys, tempfile, time
+import importlib.util, json, sys, tempfile, time
 job, peer = sys.argv[1], sys.argv[2] == "seaborn"
 import numpy as np
 import fastgym
@@ -52,7 +63,13 @@ for s in ((12, 4, 0), (16, 10, 0)):
 wall, cpu = time.perf_counter(), time.process_time()
 import matplotlib
 matplotlib.use("Agg")
-from fastgym import plot
+if len(sys.argv) > 3:  # the baseline: another revision's fastgym/plot.py
+    spec = importlib.util.spec_from_file_location("fastgym_plot_baseline", sys.argv[3])
+    plot = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = plot
+    spec.loader.exec_module(plot)
+else:
+    from fastgym import plot
 if peer:
     import seaborn as sns
 
@@ -74,14 +91,21 @@ print(json.dumps({"wall": time.perf_counter() - wall, "cpu": time.process_time()
 """
 
 JOBS = ("plot_v", "plot_policy", "learn")
+#: CPU seconds of CALIBRATION in a fresh process on this machine when it is idle.
+IDLE_CALIBRATION = 0.15
+CALIBRATION = "import time; c = time.process_time(); sum(range(10**7)); print(time.process_time() - c)"
 
 
-def run_job(job: str, peer: str) -> dict:
+def run_job(job: str, peer: str, plot_file: str | None = None) -> dict:
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    out = subprocess.run(
-        [sys.executable, "-c", JOB, job, peer], capture_output=True, text=True, env=env, check=True, timeout=3600
-    )
+    argv = [sys.executable, "-c", JOB, job, peer] + ([plot_file] if plot_file else [])
+    out = subprocess.run(argv, capture_output=True, text=True, env=env, check=True, timeout=3600)
     return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def calibration_seconds() -> float:
+    out = subprocess.run([sys.executable, "-c", CALIBRATION], capture_output=True, text=True, check=True)
+    return float(out.stdout.strip())
 
 
 def import_seconds(module: str) -> float:
@@ -90,31 +114,71 @@ def import_seconds(module: str) -> float:
     return time.perf_counter() - start
 
 
+def baseline_file(revision: str, directory: str) -> str:
+    """``python/fastgym/plot.py`` as it is at git ``revision``, written into ``directory``."""
+    root = Path(__file__).resolve().parent.parent
+    text = subprocess.run(
+        ["git", "-C", str(root), "show", f"{revision}:python/fastgym/plot.py"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    path = Path(directory) / "plot_baseline.py"
+    path.write_text(text)
+    return str(path)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per figure; medians are reported")
     parser.add_argument("--peer", action=argparse.BooleanOptionalAction, default=True, help="also time seaborn")
     parser.add_argument("--peer-repeats", type=int, default=None, help="runs of the seaborn peer (default --repeats)")
+    parser.add_argument(
+        "--baseline", default="main", help="git revision whose fastgym/plot.py to time alternately ('none': skip)"
+    )
     args = parser.parse_args()
 
-    peers = ["fastgym", "seaborn"] if args.peer else ["fastgym"]
-    results: dict = {"load_before": os.getloadavg(), "jobs": {}}
-    print(f"load average before: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
-    print(f"{'job':<12} {'drawn by':<9} {'wall s (median)':>16} {'cpu s (median)':>15}   runs (wall)")
-    for job in JOBS:
-        for peer in peers:
-            repeats = args.repeats if peer == "fastgym" or args.peer_repeats is None else args.peer_repeats
-            runs = [run_job(job, peer) for _ in range(repeats)]
-            walls, cpus = [r["wall"] for r in runs], [r["cpu"] for r in runs]
-            results["jobs"][f"{job}/{peer}"] = {"wall": walls, "cpu": cpus}
-            shown = " ".join(f"{w:.2f}" for w in walls)
-            print(f"{job:<12} {peer:<9} {median(walls):>16.2f} {median(cpus):>15.2f}   {shown}", flush=True)
-    for module in ("fastgym", "gymnasium"):  # gymnasium: what importing fastgym imports first
-        imports = [import_seconds(module) for _ in range(args.repeats)]
-        results[f"import_{module}"] = imports
-        print(f"import {module}: median {median(imports):.2f} s ({' '.join(f'{s:.2f}' for s in imports)})")
+    with tempfile.TemporaryDirectory() as scratch:
+        baseline = None if args.baseline == "none" else baseline_file(args.baseline, scratch)
+        drawers = {"fastgym": ("fastgym", None)}
+        if baseline:
+            drawers[f"baseline {args.baseline}"] = ("fastgym", baseline)
+        peer_repeats = args.repeats if args.peer_repeats is None else args.peer_repeats
+        results: dict = {"load_before": os.getloadavg(), "baseline": args.baseline, "jobs": {}, "calibration": []}
+        print(f"load average before: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+        rows = []
+        for job in JOBS:
+            runs: dict[str, list[dict]] = {name: [] for name in drawers}
+            for _ in range(args.repeats):  # one run of each per round: the same load for both
+                results["calibration"].append(calibration_seconds())
+                for name, (peer, plot_file) in drawers.items():
+                    runs[name].append(run_job(job, peer, plot_file))
+            if args.peer:
+                runs["seaborn"] = [run_job(job, "seaborn") for _ in range(peer_repeats)]
+            for name, done in runs.items():
+                walls, cpus = [r["wall"] for r in done], [r["cpu"] for r in done]
+                results["jobs"][f"{job}/{name}"] = {"wall": walls, "cpu": cpus}
+                rows.append((job, name, walls, cpus))
+                print(f"{job:<12} {name:<14} wall {median(walls):7.2f}  cpu {median(cpus):6.2f}", flush=True)
+        for module in ("fastgym", "gymnasium"):  # gymnasium: what importing fastgym imports first
+            imports = [import_seconds(module) for _ in range(args.repeats)]
+            results[f"import_{module}"] = imports
+            print(f"import {module}: median {median(imports):.2f} s ({' '.join(f'{s:.2f}' for s in imports)})")
     results["load_after"] = os.getloadavg()
+    inflation = median(results["calibration"]) / IDLE_CALIBRATION
+    results["inflation"] = inflation
     print(f"load average after: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    calibration = " ".join(f"{c:.2f}" for c in results["calibration"])
+    print(
+        f"sum(range(10**7)): median {median(results['calibration']):.2f} CPU s ({calibration}); idle {IDLE_CALIBRATION}"
+    )
+    print(f"CPU inflation: {inflation:.1f}x\n")
+    print(f"{'job':<12} {'drawn by':<14} {'wall s':>7} {'cpu s':>6} {'cpu s / inflation':>18}   runs (cpu)")
+    for job, name, walls, cpus in rows:
+        shown = " ".join(f"{c:.2f}" for c in cpus)
+        print(
+            f"{job:<12} {name:<14} {median(walls):>7.2f} {median(cpus):>6.2f} {median(cpus) / inflation:>18.2f}   {shown}"
+        )
     print(f"wrote {save('plot', results)}")
 
 

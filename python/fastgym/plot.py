@@ -347,7 +347,7 @@ class _Outlines:
         self.prop = prop
         self.size = prop.get_size_in_points()
         self.font = get_font(font_file)
-        self.glyphs: dict[str, tuple[Any, float]] = {}  # char -> (outline, advance)
+        self.glyphs: dict[str, tuple[Any, float, Any]] = {}  # char -> (outline, advance, ink's box)
         self.strings: dict[str, Any] = {}  # string -> outline centred as ha=va="center" text
         self.checked: set[str] = set()  # characters known to be placed without kerning
         self.shaped = False  # the font kerns or shapes some of them: whole-string TextPath
@@ -366,23 +366,35 @@ class _Outlines:
 
             self.font.set_size(100.0, 72)  # TextPath's scale: 100 points at 72 dpi
             advance = self.font.load_char(ord(char), flags=LoadFlags.NO_HINTING).horiAdvance / 64
-            glyph = self.glyphs[char] = (self._whole(char), advance * self.size / 100.0)
+            outline = self._whole(char)
+            # The ink's box, of the curves (not of their control points): once per character,
+            # as Path.get_extents is slow.
+            ink = outline.get_extents().extents if len(outline.vertices) else None
+            glyph = self.glyphs[char] = (outline, advance * self.size / 100.0, ink)
         return glyph
 
-    def _composed(self, text: str) -> tuple[np.ndarray, np.ndarray]:
-        vertices, codes, x = [], [], 0.0
+    def _composed(self, text: str):
+        """Vertices, codes and the ink's box ``[x0, y0, x1, y1]`` of ``text``, put together."""
+        vertices, codes, boxes, x = [], [], [], 0.0
         for char in text:
-            outline, advance = self._glyph(char)
+            outline, advance, ink = self._glyph(char)
             vertices.append(outline.vertices + (x, 0.0))
             codes.append(outline.codes)
+            if ink is not None:
+                boxes.append(ink + (x, 0.0, x, 0.0))
             x += advance
-        return np.concatenate(vertices), np.concatenate(codes)
+        if boxes:
+            stacked = np.array(boxes)
+            ink = np.concatenate([stacked[:, :2].min(axis=0), stacked[:, 2:].max(axis=0)])
+        else:
+            ink = np.zeros(4)
+        return np.concatenate(vertices), np.concatenate(codes), ink
 
     def _check(self, chars: set[str]) -> None:
         chars = chars | self.checked
         probe = "".join(a + b for a in sorted(chars) for b in sorted(chars))
         whole = self._whole(probe)
-        vertices, codes = self._composed(probe)
+        vertices, codes, _ = self._composed(probe)
         same = (
             vertices.shape == whole.vertices.shape
             and np.array_equal(codes, whole.codes)
@@ -393,6 +405,13 @@ class _Outlines:
         else:
             self.shaped = True
 
+    def prepare(self, strings) -> None:
+        """Check at once every character of ``strings`` that is not checked yet (each check
+        outlines every pair of the characters so far: one check per figure, not per string)."""
+        chars = set("".join(strings))
+        if not self.shaped and not chars <= self.checked:
+            self._check(chars)
+
     def path(self, text: str):
         """The outline of ``text``, in points, its ink centred horizontally on the origin and
         its line box (matplotlib's: at least as tall as ``"lp"``) centred vertically."""
@@ -401,17 +420,16 @@ class _Outlines:
             return path
         from matplotlib.path import Path
 
-        if not self.shaped and not set(text) <= self.checked:
-            self._check(set(text))
+        self.prepare([text])
         if self.shaped:
             whole = self._whole(text)
-            vertices, codes = whole.vertices.copy(), whole.codes
+            vertices, codes, ink = whole.vertices.copy(), whole.codes, whole.get_extents().extents
         else:
-            vertices, codes = self._composed(text)
-        ink = Path(vertices, codes).get_extents()  # of the curves, not of their control points
-        height = max(ink.height, self.lp_height)
-        descent = max(-ink.y0, self.lp_descent)
-        path = self.strings[text] = Path(vertices - ((ink.x0 + ink.x1) / 2, height / 2 - descent), codes)
+            vertices, codes, ink = self._composed(text)
+        x0, y0, x1, y1 = ink
+        height = max(y1 - y0, self.lp_height)
+        descent = max(-y0, self.lp_descent)
+        path = self.strings[text] = Path(vertices - ((x0 + x1) / 2, height / 2 - descent), codes)
         return path
 
 
@@ -439,6 +457,7 @@ def _cell_values(ax, cells, strings, colours):
     outlines = _OUTLINES.get((prop, font_file))
     if outlines is None:
         outlines = _OUTLINES[(prop, font_file)] = _Outlines(prop, font_file)
+    outlines.prepare(strings)
     values = PathCollection(
         [outlines.path(text) for text in strings],
         sizes=[1.0],
