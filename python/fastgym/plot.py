@@ -286,14 +286,13 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     )
     ax.set(xlim=(0, n_cols), ylim=(0, n_rows))  # row 0 (smallest sum) at the bottom, as in the book
     ax.set_aspect("equal")
-    ax.set_xticks(np.arange(n_cols) + 0.5, labels=list(DEALER_LABELS))
-    ax.set_yticks(np.arange(n_rows) + 0.5, labels=[str(s) for s in sums])
-    for label in ax.get_yticklabels():
-        label.set_verticalalignment("center")
-    ax.set_xlabel("Dealer showing")
-    ax.set_ylabel("Player sum")
+    # The tick style first, so the ticks are made with it (restyling made ticks costs more).
     ax.tick_params(axis="both", length=0, labelsize=9)
     ax.tick_params(axis="y", labelrotation=0)
+    ax.set_xticks(np.arange(n_cols) + 0.5, labels=list(DEALER_LABELS))
+    ax.set_yticks(np.arange(n_rows) + 0.5, labels=[str(s) for s in sums], verticalalignment="center")
+    ax.set_xlabel("Dealer showing")
+    ax.set_ylabel("Player sum")
     if annot:
         mesh.update_scalarmappable()
         dark = _relative_luminance(mesh.get_facecolors()) > 0.408
