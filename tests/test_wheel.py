@@ -186,7 +186,7 @@ def test_the_wheel_installs_and_runs_without_rust(dist, tmp_path, which):
     py = str(venv / "bin" / "python")
     wheel = only(list(dist.glob("*.whl")))
     install = subprocess.run(
-        [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", f"{wheel}[plot]"],
+        [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile", f"{wheel}[plot]"],
         capture_output=True,
         text=True,
         env=env,
