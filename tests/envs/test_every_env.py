@@ -363,9 +363,26 @@ def _refused_and_untouched(env_id, bad, pattern):
     assert h.rng_state(env) == h.rng_state(twin)
 
 
+#: The envs that, as Gymnasium's toy text, look an action up as a key of ``P[s]``: they take an
+#: integral float or an ``np.bool_`` as the int it equals, and refuse an unhashable NumPy array
+#: (even of 0 dimensions) with a ``TypeError``, as Gymnasium's lookup does
+#: (tests/test_dropin.py::test_discrete_actions_of_other_types_do_what_gymnasium_does).
+KEY_LOOKUP_IDS = {
+    "FrozenLake-v1",
+    "FrozenLake8x8-v1",
+    "CliffWalking-v1",
+    "CliffWalkingSlippery-v1",
+    "Taxi-v4",
+    "InfiniteVariance-v0",
+}
+TAKEN_AS_KEYS = {"1.0", "float64", "float32", "bool_"}
+
+
 @pytest.mark.parametrize("env_id", DISCRETE_IDS)
 @pytest.mark.parametrize("bad", BAD_DISCRETE)
 def test_invalid_discrete_actions_are_refused_clearly(env_id, bad):
+    if env_id in KEY_LOOKUP_IDS and bad in TAKEN_AS_KEYS:
+        pytest.skip("taken as the int it equals, as Gymnasium's P[s] lookup takes it (test_dropin.py)")
     n = int(fastgym.make(env_id).action_space.n)
     bad = BAD_DISCRETE[bad](n)
     assert bad not in fastgym.make(env_id).action_space
@@ -382,6 +399,16 @@ def test_actions_the_space_accepts_work_as_in_gymnasium(env_id, good):
     ours, twin = _twins(env_id)
     good = GOOD_DISCRETE[good](int(ours.action_space.n))
     assert good in ours.action_space
+    if env_id in KEY_LOOKUP_IDS and isinstance(good, np.ndarray):
+        # Unhashable, so not a key of P[s]: Gymnasium's lookup raises TypeError, and so does fastgym.
+        if env_id in h.REFERENCE_IDS:
+            reference = gym.make(env_id).unwrapped
+            reference.reset(seed=0)
+            with pytest.raises(TypeError):
+                reference.step(good)
+        with pytest.raises(TypeError, match="invalid action"):
+            ours.step(good)
+        return
     if env_id in h.REFERENCE_IDS:
         twin = gym.make(env_id).unwrapped
         twin.reset(seed=0)
