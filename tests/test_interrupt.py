@@ -90,10 +90,12 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
     step ends each, a reset clears each), and both kinds are there; then the batch plays on.
     Without the stop check, the call runs to its end and the interrupt comes after it (every
     sub-env reached): the child then says so and the test fails. An interrupt that lands in
-    the Python code between two calls is tried again."""
+    the Python code around the native calls (the traceback's innermost line is not the call
+    into ``_core``) is tried again: such an interrupt cannot stop a native loop."""
     code = textwrap.dedent(
         f"""
         import sys
+        import traceback
         import numpy as np
         import fastgym
 
@@ -110,13 +112,15 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
                 env.reset()  # clears every sub-env's flag
                 phase = "step"
                 env.step(ones)  # ends every sub-env
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as e:
+            innermost = traceback.extract_tb(e.__traceback__)[-1].line
+            native = "self._core." in innermost
             done = env.prev_done
             reached = done if phase == "step" else ~done
             env.reset()
             env.step(ones)  # the batch plays on
             assert env.prev_done.all()
-            if phase != {call!r}:
+            if phase != {call!r} or not native:
                 print("another call", flush=True)
             elif 0 < reached.sum() < n:
                 print("interrupted", flush=True)
@@ -125,8 +129,8 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
             sys.exit(0)
         """
     )
-    for attempt in range(6):
-        out = _interrupt_child(code, wait=2.0 + 0.45 * attempt)
+    for attempt in range(10):
+        out = _interrupt_child(code, wait=2.0 + 0.3 * attempt)
         if out == "interrupted" or out.startswith("reached"):
             break
     assert out == "interrupted"
