@@ -3,23 +3,18 @@
 //! Each class holds its algorithm behind [`Played`], built for the env by the registry.
 
 use crate::registry::{on_starts, on_tabular};
-use crate::rng::{from_state, to_state, RngState};
-use crate::tabular::{run_in_pieces, Discrete, OnStarts, OnTabular, Startable};
+use crate::rng::{from_state, RngState};
+use crate::tabular::{
+    algorithm, algorithm_methods, run_in_pieces, table, Discrete, NativeAlgorithm, OnStarts, OnTabular, Startable,
+};
 use fastgym_core::rng::Generator;
 use fastgym_core::tabular::mc::{
     Behavior, Common, ConstantAlphaControl, EpsilonGreedy, ExploringStarts, McError, McPrediction, OffPolicyMc,
     OffPolicyStateValue, OnPolicyControl, Policy, StepSize, Target, Weighting,
 };
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-
-fn table<'py>(py: Python<'py>, v: &[f64], n_actions: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    Array2::from_shape_vec((v.len() / n_actions, n_actions), v.to_vec())
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| PyRuntimeError::new_err(format!("a table of {} values is not rows of {n_actions}: {e}", v.len())))
-}
 
 fn common(gamma: f64, max_steps: Option<usize>) -> PyResult<Common> {
     if !(0.0..=1.0).contains(&gamma) {
@@ -42,13 +37,9 @@ pub struct StateValue<'a> {
 }
 
 /// An MC algorithm as Python reads it, whichever env it plays.
-pub trait Played: Send + Sync {
+pub trait Played: NativeAlgorithm {
     /// Plays `n` more episodes.
     fn run(&mut self, n: u64);
-    fn episodes(&self) -> u64;
-    fn env_rng(&self) -> &Generator;
-    fn agent_rng(&self) -> &Generator;
-    fn n_actions(&self) -> usize;
     /// `Q[obs * n_actions + action]`.
     fn q(&self) -> Vec<f64>;
     fn counts(&self) -> &[f64];
@@ -70,21 +61,11 @@ pub trait Played: Send + Sync {
 /// expressions given, and any further methods.
 macro_rules! played {
     ($ty:ident<$d:ident: $bound:path>, $a:ident => $q:expr, $counts:expr $(, $($more:tt)*)?) => {
+        algorithm!($ty<$d: $bound>);
+
         impl<$d: $bound> Played for $ty<$d> {
             fn run(&mut self, n: u64) {
                 $ty::run(self, n)
-            }
-            fn episodes(&self) -> u64 {
-                self.episodes
-            }
-            fn env_rng(&self) -> &Generator {
-                &self.env_rng
-            }
-            fn agent_rng(&self) -> &Generator {
-                &self.agent_rng
-            }
-            fn n_actions(&self) -> usize {
-                self.env.n_actions()
             }
             fn q(&self) -> Vec<f64> {
                 let $a = self;
@@ -116,8 +97,8 @@ played!(
 /// An algorithm behind [`Played`].
 type Algorithm = Box<dyn Played>;
 
-/// The methods every algorithm class has: `run`, `episodes` and the two generators' states
-/// (`tables`: and `q` and `counts`).
+/// The methods every MC class has: `run` and [`algorithm_methods`] (`tables`: and `q` and
+/// `counts`).
 macro_rules! chapter_methods {
     ($ty:ty, tables) => {
         chapter_methods!($ty);
@@ -142,20 +123,9 @@ macro_rules! chapter_methods {
                 let inner = &mut self.inner;
                 run_in_pieces(py, n, |k| inner.run(k))
             }
-
-            #[getter]
-            fn episodes(&self) -> u64 {
-                self.inner.episodes()
-            }
-
-            fn env_rng_state(&self) -> RngState {
-                to_state(self.inner.env_rng())
-            }
-
-            fn agent_rng_state(&self) -> RngState {
-                to_state(self.inner.agent_rng())
-            }
         }
+
+        algorithm_methods!($ty);
     };
 }
 
@@ -317,6 +287,53 @@ fn weighting(weighted: bool, alpha: Option<f64>) -> PyResult<Weighting> {
     }
 }
 
+/// The arguments of the chapter-5 algorithms with a step size (`ExploringStarts`,
+/// `OnPolicyControl`) and their one more, `extra` (the starts, or epsilon).
+struct StepSized<X> {
+    common: Common,
+    step: StepSize,
+    first_visit: bool,
+    initial_value: f64,
+    extra: X,
+    agent: Generator,
+}
+
+impl<X> StepSized<X> {
+    fn new(
+        gamma: f64,
+        max_steps: Option<usize>,
+        alpha: Option<f64>,
+        first_visit: bool,
+        initial_value: f64,
+        extra: X,
+        agent_rng: RngState,
+    ) -> PyResult<Self> {
+        let step = StepSize::new(alpha).map_err(mc_error)?;
+        let common = Common { gamma, max_steps };
+        Ok(StepSized { common, step, first_visit, initial_value, extra, agent: from_state(agent_rng) })
+    }
+}
+
+/// `ExploringStarts` of the starts `extra`, built for the env.
+impl OnStarts for StepSized<Vec<usize>> {
+    type Out = Algorithm;
+    fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+        let StepSized { common, step, first_visit, initial_value, extra: starts, agent } = self;
+        let algo = ExploringStarts::new(env, common, step, first_visit, initial_value, starts, env_rng, agent);
+        Ok(Box::new(algo.map_err(mc_error)?))
+    }
+}
+
+/// `OnPolicyControl` of the epsilon `extra`, built for the env.
+impl OnTabular for StepSized<f64> {
+    type Out = Algorithm;
+    fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
+        let StepSized { common, step, first_visit, initial_value, extra: epsilon, agent } = self;
+        let algo = OnPolicyControl::new(env, common, step, first_visit, initial_value, epsilon, env_rng, agent);
+        Ok(Box::new(algo.map_err(mc_error)?))
+    }
+}
+
 /// Monte Carlo ES (the book's Figure 5.2) on a fastgym env core marked `starts`: episodes
 /// start at `starts[agent_rng.integers(0, len(starts))]` (observation indices) with the
 /// action `agent_rng.integers(0, n_actions)`, then act greedily in Q.
@@ -341,25 +358,7 @@ impl PyExploringStarts {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        struct Make {
-            common: Common,
-            step: StepSize,
-            first_visit: bool,
-            initial_value: f64,
-            starts: Vec<usize>,
-            agent: Generator,
-        }
-        impl OnStarts for Make {
-            type Out = Algorithm;
-            fn on<D: Startable>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
-                let Make { common, step, first_visit, initial_value, starts, agent } = self;
-                let algo = ExploringStarts::new(env, common, step, first_visit, initial_value, starts, env_rng, agent);
-                Ok(Box::new(algo.map_err(mc_error)?))
-            }
-        }
-        let step = StepSize::new(alpha).map_err(mc_error)?;
-        let common = Common { gamma, max_steps };
-        let make = Make { common, step, first_visit, initial_value, starts, agent: from_state(agent_rng) };
+        let make = StepSized::new(gamma, max_steps, alpha, first_visit, initial_value, starts, agent_rng)?;
         Ok(PyExploringStarts { inner: on_starts(py, core, make)? })
     }
 }
@@ -389,25 +388,7 @@ impl PyOnPolicyControl {
         initial_value: f64,
         max_steps: Option<usize>,
     ) -> PyResult<Self> {
-        struct Make {
-            common: Common,
-            step: StepSize,
-            first_visit: bool,
-            initial_value: f64,
-            epsilon: f64,
-            agent: Generator,
-        }
-        impl OnTabular for Make {
-            type Out = Algorithm;
-            fn on<D: Discrete>(self, env: D, env_rng: Generator) -> PyResult<Algorithm> {
-                let Make { common, step, first_visit, initial_value, epsilon, agent } = self;
-                let algo = OnPolicyControl::new(env, common, step, first_visit, initial_value, epsilon, env_rng, agent);
-                Ok(Box::new(algo.map_err(mc_error)?))
-            }
-        }
-        let step = StepSize::new(alpha).map_err(mc_error)?;
-        let common = Common { gamma, max_steps };
-        let make = Make { common, step, first_visit, initial_value, epsilon, agent: from_state(agent_rng) };
+        let make = StepSized::new(gamma, max_steps, alpha, first_visit, initial_value, epsilon, agent_rng)?;
         Ok(PyOnPolicyControl { inner: on_tabular(py, core, make)? })
     }
 }

@@ -1,5 +1,13 @@
 """Box2D: Gymnasium's physics-engine tasks, on a Rust port of Box2D 2.3 (no Box2D needed)."""
 
-from fastgym.envs.box2d.lunar_lander import LunarLander
+from typing import Any
 
-__all__ = ["LunarLander"]
+from fastgym import envs as _envs
+
+
+def __getattr__(name: str) -> Any:  # the env classes, found in this package's modules
+    return _envs.family_attribute(__name__, name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | {c.__name__ for c in _envs.declared(__name__)})

@@ -83,6 +83,17 @@ class LunarLander(CoreEnv):
     """
 
     metadata = {"render_modes": [], "render_fps": 50}
+    #: Gymnasium 1.4's ids and specs (its LunarLanderContinuous-v3 is LunarLander-v3 with
+    #: ``continuous=True``).
+    _ids = {
+        "LunarLander-v3": {"batch": True, "max_episode_steps": 1000, "reward_threshold": 200},
+        "LunarLanderContinuous-v3": {
+            "batch": True,
+            "kwargs": {"continuous": True},
+            "max_episode_steps": 1000,
+            "reward_threshold": 200,
+        },
+    }
     _params = {
         "gravity": "Gravitational acceleration, in (-12, 0) (-10.0).",
         "enable_wind": "Whether wind and turbulence blow while no leg touches the ground (False).",
