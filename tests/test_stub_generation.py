@@ -59,6 +59,28 @@ def test_a_new_registry_line_reaches_the_stub_with_its_marks():
     assert without == stubs.STUB.read_text()
 
 
+def test_generic_and_multi_line_entries_are_read():
+    """LunarLander's two entries register one generic core twice, one of them over two lines."""
+    stubs = _stubs()
+    body = (
+        "registry! {\n"
+        '    a::b::LEnv<false> => LCore "LCore", LBatch "LBatch";\n'
+        "    #[tabular]\n"
+        "    a::b::LEnv<true> =>\n"
+        '        LcCore "LcCore", LcBatch "LcBatch";\n'
+        "}\n"
+    )
+    assert stubs.read_registry(body) == [
+        stubs.Entry("LCore", "LBatch", frozenset()),
+        stubs.Entry("LcCore", "LcBatch", frozenset({"tabular"})),
+    ]
+    names = [e.single for e in stubs.read_registry(stubs.REGISTRY.read_text())]
+    assert "LunarLanderCore" in names and "LunarLanderContinuousCore" in names
+    # An entry the script cannot read is refused rather than left out of the stub.
+    with pytest.raises(SystemExit, match=r"2 entries but 1 readable.*a::C<\(\)>"):
+        stubs.read_registry(body.replace("a::b::LEnv<true>", "a::C<()>"))
+
+
 def test_a_stub_without_the_markers_is_refused_by_name():
     stubs = _stubs()
     entries = stubs.read_registry(stubs.REGISTRY.read_text())

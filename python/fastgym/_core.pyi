@@ -45,6 +45,10 @@ __all__ = [
     "ContinuousMountainCarBatch",
     "PendulumCore",
     "PendulumBatch",
+    "LunarLanderCore",
+    "LunarLanderBatch",
+    "LunarLanderContinuousCore",
+    "LunarLanderContinuousBatch",
     "FrozenLakeCore",
     "FrozenLakeBatch",
     "CliffWalkingCore",
@@ -481,6 +485,20 @@ class PendulumCore(_GenericCore):
 
 @final
 class PendulumBatch(_GenericBatch): ...
+
+@final
+class LunarLanderCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderBatch: ...
+
+@final
+class LunarLanderBatch(_GenericBatch): ...
+
+@final
+class LunarLanderContinuousCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderContinuousBatch: ...
+
+@final
+class LunarLanderContinuousBatch(_GenericBatch): ...
 
 @final
 class FrozenLakeCore(_GenericCore):
