@@ -7,4 +7,5 @@
 
 pub mod collision;
 pub mod math;
+pub mod snapshot;
 pub mod world;

@@ -1762,3 +1762,6 @@ fn integrate(positions: &mut [Position], velocities: &mut [Velocity], h: f32) {
         *vel = Velocity { v, w };
     }
 }
+
+// The world as words, for pickling (`world/words.rs`).
+mod words;

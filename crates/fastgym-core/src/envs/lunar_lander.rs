@@ -94,6 +94,77 @@ pub struct State {
     pub obs: [f32; 8],
 }
 
+crate::box2d::snapshot::words_struct! {
+    State {
+        world, lander, legs, ground_contact, game_over, prev_shaping, wind_idx, torque_idx, helipad_x1,
+        helipad_x2, helipad_y, smooth_y, obs,
+    } where State::ids_fit
+}
+
+impl State {
+    /// Whether the lander's and legs' body ids point into the world's storage.
+    fn ids_fit(&self) -> bool {
+        [self.lander, self.legs[0], self.legs[1]].iter().all(|&b| usize::from(b) < crate::box2d::world::MAX_BODIES)
+    }
+
+    /// The whole state as a hex string of words (what the state field `snapshot` holds).
+    fn snapshot(&self) -> String {
+        crate::box2d::snapshot::to_hex(&crate::box2d::snapshot::to_words(self))
+    }
+
+    /// The state [`State::snapshot`] wrote.
+    fn from_snapshot(v: &Value) -> Result<State> {
+        let bad = || Error::Value("snapshot: expected the string a LunarLander's state field `snapshot` gives".into());
+        let Value::Str(hex) = v else { return Err(bad()) };
+        let words = crate::box2d::snapshot::from_hex(hex).ok_or_else(bad)?;
+        crate::box2d::snapshot::from_words(&words).ok_or_else(bad)
+    }
+}
+
+fn game_over_value(s: &State) -> Value {
+    Value::Bool(s.game_over)
+}
+
+fn obs_value(s: &State) -> Value {
+    Value::floats(&s.obs.map(f64::from))
+}
+
+/// The lander's and legs' `(x, y, angle, vx, vy, angular velocity, awake)`, as pybox2d's
+/// `position`, `angle`, `linearVelocity`, `angularVelocity`, `awake`.
+fn bodies_value(s: &State) -> Value {
+    let body = |b: u8| {
+        let b = &s.world.bodies[usize::from(b)];
+        let mut v: Vec<Value> =
+            [b.xf.p.x, b.xf.p.y, b.sweep.a, b.linear_velocity.x, b.linear_velocity.y, b.angular_velocity]
+                .iter()
+                .map(|&x| Value::Float(f64::from(x)))
+                .collect();
+        v.push(Value::Bool(b.awake));
+        Value::List(v)
+    };
+    Value::List([s.lander, s.legs[0], s.legs[1]].map(body).to_vec())
+}
+
+/// The state fields that are views of the state, by name.
+const VIEWS: [(&str, fn(&State) -> Value); 3] =
+    [("game_over", game_over_value), ("state", obs_value), ("bodies", bodies_value)];
+
+/// The setter of view `K`: it takes only the value the state already has (so that a pickle,
+/// which sets every field after `snapshot`, loads), and refuses any other.
+fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
+    let (name, get) = VIEWS[K];
+    if *v == get(s) {
+        Ok(())
+    } else {
+        Err(Error::Value(format!("{name} is read-only: it is a view of the state (the whole state is `snapshot`)")))
+    }
+}
+
+fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
+    *s = State::from_snapshot(v)?;
+    Ok(())
+}
+
 /// The action: Discrete's 0..3, or the continuous pair clipped to `[-1, 1]` in float64.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Action {
@@ -415,41 +486,13 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
             },
         },
     ];
-    /// The world is not exposed field by field: the state is pickled whole by the generic
-    /// binding's struct copy only where it supports that; here, `game_over` and the
-    /// observation are readable.
+    /// `snapshot` is the whole state (the Box2D world bit for bit, and the env's attributes
+    /// around it), what a pickle or a deep copy carries; the others are read-only views.
     const STATE: &'static [Field<State>] = &[
-        Field { name: "game_over", get: |s| Value::Bool(s.game_over), set: super::describe::read_only },
-        Field { name: "state", get: |s| Value::floats(&s.obs.map(f64::from)), set: super::describe::read_only },
-        // The lander's and legs' `(x, y, angle, vx, vy, angular velocity, awake)`, as
-        // pybox2d's `position`, `angle`, `linearVelocity`, `angularVelocity`, `awake`.
-        Field {
-            name: "bodies",
-            get: |s| {
-                Value::List(
-                    [s.lander, s.legs[0], s.legs[1]]
-                        .iter()
-                        .map(|&b| {
-                            let b = &s.world.bodies[usize::from(b)];
-                            let mut v: Vec<Value> = [
-                                b.xf.p.x,
-                                b.xf.p.y,
-                                b.sweep.a,
-                                b.linear_velocity.x,
-                                b.linear_velocity.y,
-                                b.angular_velocity,
-                            ]
-                            .iter()
-                            .map(|&x| Value::Float(f64::from(x)))
-                            .collect();
-                            v.push(Value::Bool(b.awake));
-                            Value::List(v)
-                        })
-                        .collect(),
-                )
-            },
-            set: super::describe::read_only,
-        },
+        Field { name: "snapshot", get: |s| Value::Str(s.snapshot()), set: set_snapshot },
+        Field { name: VIEWS[0].0, get: VIEWS[0].1, set: set_view::<0> },
+        Field { name: VIEWS[1].0, get: VIEWS[1].1, set: set_view::<1> },
+        Field { name: VIEWS[2].0, get: VIEWS[2].1, set: set_view::<2> },
     ];
     const INFO: &'static [Field<Info>] = &[];
     const ACTIONS: ActionSpace =
