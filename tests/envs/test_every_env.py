@@ -79,24 +79,33 @@ GOOD_DISCRETE = {
     "array(1)": lambda n: np.array(1),
     "array(0)": lambda n: np.array(0),
 }
+
+
 # Actions a Box of shape (1,) refuses, with what the error says.
-BAD_BOX = [
-    (np.array([np.nan], dtype=np.float32), "NaN is not a finite number"),
-    (np.array([np.inf]), "inf is not a finite number"),
-    ([-np.inf], "inf is not a finite number"),
-    (np.array([], np.float32), r"shape \[0\] but the action space has shape \(1,\)"),
-    (np.array([[1.0]]), r"shape \[1, 1\] but the action space has shape \(1,\)"),
-    (np.array(1.0), r"shape \[\] but the action space has shape \(1,\)"),
-    (np.float32(0.5), r"shape \[\] but the action space has shape \(1,\)"),
-    (0.5, r"shape \[\] but the action space has shape \(1,\)"),
-    ([[1.0], [2.0]], r"shape \[2, 1\]"),
-    ("torque", "dtype <U6 is not supported"),
-    (None, "dtype object is not supported"),
-    (np.array([1 + 2j]), "dtype complex128 is not supported"),
-    (np.array(["x"]), "dtype <U1 is not supported"),
-    (np.array([True]), "dtype bool is not supported"),
-    (np.array([1.0], dtype=np.longdouble), "dtype float128 is not supported"),
-]
+def bad_box(n: int) -> list[tuple[object, str]]:
+    """Bad actions for a ``Box`` of shape ``(n,)``, each with the pattern of its error (for
+    ``n == 1`` the actions the shape-(1,) envs are tested with: ``np.array([np.nan])``, ...)."""
+    shape = rf"\({n},\)"
+    return [
+        (np.full(n, np.nan, dtype=np.float32), "NaN is not a finite number"),
+        (np.full(n, np.inf), "inf is not a finite number"),
+        ([-np.inf] * n, "inf is not a finite number"),
+        (np.array([], np.float32), rf"shape \[0\] but the action space has shape {shape}"),
+        (np.ones((1, n)), rf"shape \[1, {n}\] but the action space has shape {shape}"),
+        (np.array(1.0), rf"shape \[\] but the action space has shape {shape}"),
+        (np.float32(0.5), rf"shape \[\] but the action space has shape {shape}"),
+        (0.5, rf"shape \[\] but the action space has shape {shape}"),
+        ([[1.0] * n, [2.0] * n], rf"shape \[2, {n}\]"),
+        ("torque", "dtype <U6 is not supported"),
+        (None, "dtype object is not supported"),
+        (np.full(n, 1 + 2j), "dtype complex128 is not supported"),
+        (np.array(["x"] * n), "dtype <U1 is not supported"),
+        (np.full(n, True), "dtype bool is not supported"),
+        (np.ones(n, dtype=np.longdouble), "dtype float128 is not supported"),
+    ]
+
+
+BAD_BOX_CASES = len(bad_box(1))
 
 
 def _gymnasium_metadata(env_id):
@@ -426,8 +435,10 @@ def test_actions_the_space_accepts_work_as_in_gymnasium(env_id, good):
 
 
 @pytest.mark.parametrize("env_id", BOX_IDS)
-@pytest.mark.parametrize("bad, pattern", BAD_BOX, ids=[repr(b) for b, _ in BAD_BOX])
-def test_invalid_box_actions_are_refused_clearly(env_id, bad, pattern):
+@pytest.mark.parametrize("case", range(BAD_BOX_CASES), ids=[repr(b) for b, _ in bad_box(1)])
+def test_invalid_box_actions_are_refused_clearly(env_id, case):
+    (n,) = fastgym.make(env_id).action_space.shape
+    bad, pattern = bad_box(n)[case]
     _refused_and_untouched(env_id, bad, pattern)
 
 

@@ -538,8 +538,9 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
 
 /// The values of an action of `Box(shape=(len,))` read as float64, as Gymnasium's Box2D
 /// envs read theirs (`np.clip(action, -1, 1).astype(np.float64)`): anything NumPy takes as
-/// an array of `len` numbers. Another shape, a dtype that is not a number, or a NaN or
-/// infinite value is refused, naming it.
+/// an array of `len` numbers of float16, float32, float64 or integer dtype. Another shape,
+/// another dtype (bool, long double, ...: refused as [`box_value`] refuses them), or a NaN
+/// or infinite value is refused, naming it.
 pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
     let mut out = [0.0; RawAction::MAX_FLOATS];
     if let Ok(a) = obj.cast::<PyArray1<f32>>() {
@@ -568,11 +569,22 @@ pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAct
         .import("numpy")?
         .call_method1("asarray", (obj,))
         .map_err(|_| InvalidAction::new_err(format!("invalid action {}: {expected}", describe())))?;
-    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
-    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if !matches!(kind.as_str(), "f" | "i" | "u" | "b") || shape != [len] {
+    let dtype = array.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+    // The dtypes and messages of `box_value`, the shape-(1,) reader.
+    if element_ty(&kind, itemsize).is_none() {
         return Err(InvalidAction::new_err(format!(
-            "invalid action {}: shape {shape:?}, dtype kind {kind:?}; {expected}",
+            "invalid action {}: dtype {} is not supported: {}",
+            describe(),
+            dtype.str()?,
+            unsupported_dtype(&kind, itemsize)
+        )));
+    }
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape != [len] {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: shape {shape:?} but the action space has shape ({len},); {expected}",
             describe()
         )));
     }
