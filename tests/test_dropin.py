@@ -79,7 +79,9 @@ def assert_built_alike(ours, theirs, env_id):
 
 @pytest.mark.parametrize("env_id", BATCHED)
 def test_gymnasium_make_vec_defaults_to_the_mode_of_gymnasiums_id(env_id):
-    assert len(SYNC_BY_DEFAULT) == 10 and "CartPole-v1" not in SYNC_BY_DEFAULT
+    # Gymnasium batches CartPole itself (CartPoleVectorEnv); every other id it runs synchronously.
+    assert set(BATCHED) - set(SYNC_BY_DEFAULT) == {"CartPole-v0", "CartPole-v1"}
+    assert len(SYNC_BY_DEFAULT) == len(h.REFERENCE_IDS) - 2 >= 10
     ours, theirs = gym.make_vec(f"fastgym/{env_id}", 2), gym.make_vec(env_id, 2)
     assert ours.spec.kwargs["vectorization_mode"] == theirs.spec.kwargs["vectorization_mode"]
     assert ours.spec.id == f"fastgym/{env_id}"
@@ -585,7 +587,9 @@ def test_a_bool_seed_is_the_int_seed_as_in_gymnasium(env_id, seed):
 def test_pygame_handles_exist_as_in_gymnasium_before_human_rendering(env_id):
     ours, theirs = h.unwrapped_pair(env_id)
     handles = [k for k, v in vars(theirs).items() if v is None and k not in ("render_mode", "state", "lastaction")]
-    handles = [k for k in handles if k != "steps_beyond_terminated"]
+    # (and not LunarLander's Box2D bodies `moon` and `lander`, None until its reset, which
+    # fastgym's core keeps inside its own world rather than as Python objects)
+    handles = [k for k in handles if k not in ("steps_beyond_terminated", "moon", "lander")]
     for name in handles:
         assert hasattr(ours, name), name
         assert getattr(ours, name) is None, name

@@ -150,3 +150,88 @@ def test_registration_matches_gymnasiums():
             theirs.reward_threshold,
             theirs.kwargs,
         )
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("clone", h.CLONES)
+def test_a_copy_mid_landing_continues_bit_identically(env_id, clone):
+    """Pickled or deep-copied with a leg on the ground (contacts, warm-started impulses, the
+    time-of-impact state in the world), the copy plays on as the original and as Gymnasium."""
+    ours, theirs = h.pair(env_id)
+    policy = scripted(theirs)
+    obs, _ = ours.reset(seed=4, options=None)
+    theirs.reset(seed=4)
+    t = 0
+    while not obs[6] and not obs[7]:  # fly down to the first leg contact, and two steps on
+        a = policy(obs, t, {})
+        r = ours.step(a)
+        h.assert_same_step(r, theirs.step(a), t)
+        obs, t = r[0], t + 1
+        assert not (r[2] or r[3]), "the pilot ended the episode before touching down"
+    for _ in range(2):
+        a = policy(obs, t, {})
+        r = ours.step(a)
+        h.assert_same_step(r, theirs.step(a), t)
+        obs, t = r[0], t + 1
+    assert obs[6] or obs[7]
+    copy = clone(ours)
+    assert copy.unwrapped._core.get("snapshot") == ours.unwrapped._core.get("snapshot")
+    while True:
+        a = policy(obs, t, {})
+        r1, r2, r3 = copy.step(a), ours.step(a), theirs.step(a)
+        h.assert_same_step(r1, r3, t)
+        h.assert_same_step(r2, r3, t)
+        obs, t = r1[0], t + 1
+        if r1[2] or r1[3]:
+            break
+    assert h.rng_state(copy) == h.rng_state(theirs)
+
+
+def test_a_snapshot_that_is_not_one_is_refused_and_views_are_read_only():
+    env = fastgym.make("LunarLander-v3").unwrapped
+    env.reset(seed=0)
+    core = env._core
+    good = core.get("snapshot")
+    with pytest.raises(ValueError, match="snapshot"):
+        core.set("snapshot", good[:-8])  # a word short
+    with pytest.raises(ValueError, match="snapshot"):
+        core.set("snapshot", good + "00000000")  # a word over
+    corrupt = "000000ff" + good[8:]  # the gravity's x, then ids and lists beyond their storage
+    core.set("snapshot", corrupt)  # a float is any bits
+    with pytest.raises(ValueError, match="snapshot"):
+        core.set("snapshot", "ffffffff" * (len(good) // 8))
+    core.set("snapshot", good)
+    with pytest.raises(ValueError, match="read-only"):
+        core.set("game_over", True)
+    core.set("game_over", False)  # the value it has: taken (a pickle sets it so)
+    assert core.get("snapshot") == good
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("seed", [0, 1])
+def test_frames_equal_gymnasiums_without_the_particles(env_id, seed):
+    """Every ``rgb_array`` frame through random episodes (and the heuristic pilot's landings,
+    legs on the ground) is Gymnasium's pixel for pixel, once Gymnasium's engine particles
+    (which fastgym does not draw) are taken out of its world before each frame. The steps
+    stay Gymnasium's with a render mode set (its particles never touch the lander)."""
+    ours = fastgym.make(env_id, render_mode="rgb_array")
+    theirs = gym.make(env_id, render_mode="rgb_array")
+    for episode in range(2):
+        obs, _ = ours.reset(seed=seed * 100 + episode)
+        theirs.reset(seed=seed * 100 + episode)
+        rng = np.random.default_rng(seed)
+        random = h.random_policy(ours.action_space, rng)
+        pilot = scripted(theirs)
+        policy = random if episode == 0 else pilot
+        for t in range(300):
+            theirs.unwrapped._clean_particles(True)
+            a, b = ours.render(), theirs.render()
+            assert a.shape == b.shape == (400, 600, 3) and a.dtype == b.dtype == np.uint8
+            diff = np.argwhere((a != b).any(axis=2))
+            assert not len(diff), f"episode {episode} step {t}: {len(diff)} pixels differ, first {diff[:5].tolist()}"
+            action = policy(obs, t, {})
+            r1, r2 = ours.step(action), theirs.step(action)
+            h.assert_same_step(r1, r2, (episode, t))
+            obs = r1[0]
+            if r1[2] or r1[3]:
+                break

@@ -1,10 +1,15 @@
 //! LunarLander's picture: the sky above the terrain, the lander and its legs, the flags,
-//! drawn in Gymnasium's order on a 600x400 surface and flipped. Gymnasium fills its shapes
-//! with `pygame.draw.polygon`, whose scan conversion is not ported yet: this frame uses
-//! `gfxdraw`'s, so its edges can differ from Gymnasium's by a pixel (the Python env does not
-//! offer `rgb_array` until they match; see ARCHITECTURE.md, "Box2D").
+//! drawn in Gymnasium's order on a 600x400 surface and flipped, each shape as Gymnasium
+//! draws it (`pygame.draw.polygon` then `gfxdraw.aapolygon`, the lander's outline with
+//! `pygame.draw.aalines`, the flagpoles with `pygame.draw.line`), the flags once per
+//! fixture drawn as Gymnasium's loop draws them.
+//!
+//! Not drawn: the engines' particles. Gymnasium adds them to its Box2D world as bodies
+//! (circles that fall and bounce on the terrain, and that its `render()` ages and removes);
+//! this port's world cannot destroy bodies yet, so frames taken while particles live (up to
+//! seven frames after an engine fires) lack them. Everything else is Gymnasium's frame.
 
-use super::gfx::{aapolygon, draw_aalines, draw_line, filled_polygon, sint16_points};
+use super::gfx::{aapolygon, c_int_points, draw_aalines, draw_line, draw_polygon, sint16_points};
 use super::{Canvas, Rgb};
 use crate::envs::lunar_lander::{LunarLander, State, CHUNKS, SCALE, VIEWPORT_H, VIEWPORT_W};
 
@@ -12,9 +17,12 @@ const BLACK: Rgb = Rgb(0, 0, 0);
 const LANDER_FILL: Rgb = Rgb(128, 102, 230);
 const LANDER_EDGE: Rgb = Rgb(77, 77, 128);
 
+/// `pygame.draw.polygon` then `gfxdraw.aapolygon` with the same points and colour.
 fn polygon(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    if let Some(p) = c_int_points(points) {
+        draw_polygon(c, &p, color);
+    }
     if let Some(p) = sint16_points(points) {
-        filled_polygon(c, &p, color);
         aapolygon(c, &p, color);
     }
 }

@@ -10,6 +10,7 @@ from gymnasium import logger, spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv
+from fastgym.error import ResetNeeded
 
 
 class LunarLander(CoreEnv):
@@ -73,16 +74,18 @@ class LunarLander(CoreEnv):
     - `wind_power` (Gymnasium recommends 0 to 20) and `turbulence_power` (0 to 2): their
       magnitudes; values outside log Gymnasium's warning.
 
-    `render_mode` is not offered yet: Gymnasium fills the shapes with
-    `pygame.draw.polygon`, whose pixels fastgym does not reproduce exactly yet, and draws
-    the engines' particles; use Gymnasium's env to watch an episode.
+    `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
+    them: the terrain, the lander and its legs, the flags) or `"human"` (those frames in a
+    pygame window at 50 frames per second: `pip install "fastgym[human]"`). The engines'
+    particles are not drawn (the core's Box2D world cannot remove bodies yet), so a frame
+    taken while Gymnasium's would show them differs there; they never change the physics.
 
     ## Version History
     - v3: Gymnasium 1.0's version (a fresh Box2D world every reset, the wind's determinism
       fixed).
     """
 
-    metadata = {"render_modes": [], "render_fps": 50}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     #: Gymnasium 1.4's ids and specs (its LunarLanderContinuous-v3 is LunarLander-v3 with
     #: ``continuous=True``).
     _ids = {
@@ -110,11 +113,6 @@ class LunarLander(CoreEnv):
         wind_power: float = 15.0,
         turbulence_power: float = 1.5,
     ):
-        if render_mode is not None:
-            raise NotImplementedError(
-                f"LunarLander: render_mode={render_mode!r} is not available in fastgym yet (its frames are "
-                "not yet pixel-exact); use gymnasium.make('LunarLander-v3', render_mode=...) to watch episodes"
-            )
         assert -12.0 < gravity and gravity < 0.0, f"gravity (current value: {gravity}) must be between -12 and 0"
         if 0.0 > wind_power or wind_power > 20.0:
             logger.warn(f"wind_power value is recommended to be between 0.0 and 20.0, (current value: {wind_power})")
@@ -133,6 +131,8 @@ class LunarLander(CoreEnv):
             render_mode,
         )
         self.continuous = bool(continuous)
+        self.isopen = True
+        self.prev_reward = None  # Gymnasium's attribute, which its env never changes either
         low = np.array([-2.5, -2.5, -10.0, -10.0, -2 * math.pi, -10.0, -0.0, -0.0]).astype(np.float32)
         high = np.array([2.5, 2.5, 10.0, 10.0, 2 * math.pi, 10.0, 1.0, 1.0]).astype(np.float32)
         self.observation_space = spaces.Box(low, high)
@@ -141,6 +141,18 @@ class LunarLander(CoreEnv):
         else:
             self.action_space = spaces.Discrete(4)
         self._bind_step()
+
+    def _frame(self):
+        frame = self._core.render()
+        if frame is None:  # Gymnasium's render fails before reset too (it has no terrain yet)
+            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
+        return frame
+
+    def close(self) -> None:
+        # As Gymnasium's: `isopen` turns False only when a window was open.
+        isopen = self.isopen and self._window is None
+        super().close()
+        self.isopen = isopen
 
     @property
     def game_over(self) -> bool:
