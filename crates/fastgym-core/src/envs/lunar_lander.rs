@@ -145,9 +145,11 @@ fn bodies_value(s: &State) -> Value {
     Value::List([s.lander, s.legs[0], s.legs[1]].map(body).to_vec())
 }
 
+/// A state field's getter.
+type Getter = fn(&State) -> Value;
+
 /// The state fields that are views of the state, by name.
-const VIEWS: [(&str, fn(&State) -> Value); 3] =
-    [("game_over", game_over_value), ("state", obs_value), ("bodies", bodies_value)];
+const VIEWS: [(&str, Getter); 3] = [("game_over", game_over_value), ("state", obs_value), ("bodies", bodies_value)];
 
 /// The setter of view `K`: it takes only the value the state already has (so that a pickle,
 /// which sets every field after `snapshot`, loads), and refuses any other.
