@@ -355,6 +355,92 @@ def test_heatmap_figures_are_laid_out_once_without_a_layout_engine(with_referenc
     _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
 
 
+def _saved(fig, **kwargs):
+    """The bytes ``fig.savefig`` writes, and how many times it drew the figure (draw events)."""
+    import io
+
+    draws = []
+    cid = fig.canvas.mpl_connect("draw_event", lambda event: draws.append(event))
+    buffer = io.BytesIO()
+    try:
+        fig.savefig(buffer, **kwargs)
+    finally:
+        fig.canvas.mpl_disconnect(cid)
+    return buffer.getvalue(), len(draws)
+
+
+@pytest.mark.slow
+def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves():
+    """Differential: savefig(bbox_inches="tight") of a heatmap figure skips matplotlib's first,
+    measuring pass (one draw, not two) and writes the very bytes matplotlib's own two-pass
+    save writes (``fixed_layout = False`` restores it), in PNG, SVG and PDF, at any dpi."""
+    exact = {k: value(*k) for k in STATES}
+    policy = {k: optimal(*k) for k in STATES}
+    flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
+    partial = {k: v for k, v in exact.items() if k[1] != 7}
+    cases = [
+        (lambda: plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), "png", 120),
+        (lambda: plot_v({k: v + 0.03 for k, v in exact.items()}, exact), "svg", 72),
+        (lambda: plot_policy(flipped, policy), "png", 72),
+        (lambda: plot_policy(flipped, policy, title="P"), "pdf", 72),
+        (lambda: plot_v(partial, sums=range(4, 22), annot=False, figsize=(9, 12)), "png", 100),
+    ]
+    stamp = {"svg": {"Date": None}, "pdf": {"CreationDate": None}, "png": None}
+    import warnings
+
+    from fastgym.plot import MissingStates
+
+    for make, fmt, dpi in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", MissingStates)
+            fig = make()
+        assert fig.fixed_layout
+        kwargs = dict(format=fmt, dpi=dpi, bbox_inches="tight", metadata=stamp[fmt])
+        with plt.rc_context({"svg.hashsalt": "fastgym"}):  # the same ids in both SVG files
+            ours, ours_draws = _saved(fig, **kwargs)
+            fig.fixed_layout = False
+            theirs, their_draws = _saved(fig, **kwargs)
+        assert (ours_draws, their_draws) == (1, 2), (fmt, dpi)
+        assert ours == theirs, (fmt, dpi)
+    # Any other figure (a layout engine, or drawn into a given figure) keeps both passes.
+    curve = plot_learning_curve([1, 2, 3], [1, 2, 3])
+    assert not curve.fixed_layout and _saved(curve, format="png", bbox_inches="tight")[1] == 2
+
+
+def _png(data):
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGB")).astype(int)
+
+
+@pytest.mark.parametrize("tight", [True, False])
+def test_saved_heatmaps_clip_nothing(tight):
+    """Every drawn pixel of a saved heatmap figure lies inside the image, off its margin: with
+    bbox_inches="tight" a band of pad_inches around the image is blank and the crop is tight
+    (ink within two pixels of that band on every side); saved as laid out (no "tight"), the
+    fixed layout's own margins are blank. This includes the cell values, which are outside
+    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight"."""
+    exact = {k: value(*k) for k in STATES}
+    policy = {k: optimal(*k) for k in STATES}
+    flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
+    dpi, pad = 100, 0.1
+    for fig in (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy)):
+        kwargs = dict(bbox_inches="tight", pad_inches=pad) if tight else {}
+        image = _png(_saved(fig, format="png", dpi=dpi, **kwargs)[0])
+        ink = np.abs(image - 255).sum(axis=-1) > 0
+        rows, cols = np.nonzero(ink)
+        margin = int(pad * dpi) - 1 if tight else 2
+        height, width = ink.shape
+        assert rows.min() >= margin and cols.min() >= margin
+        assert rows.max() < height - margin and cols.max() < width - margin
+        if tight:
+            band = int(pad * dpi) + 2
+            assert rows.min() <= band and cols.min() <= band
+            assert rows.max() >= height - 1 - band and cols.max() >= width - 1 - band
+
+
 # --------------------------------------------------------------------------- plot_learning_curve
 
 

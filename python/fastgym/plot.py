@@ -106,7 +106,33 @@ def _figure_class():
         from matplotlib.figure import Figure
 
         class LectureFigure(Figure):
-            """A :class:`matplotlib.figure.Figure` that Jupyter displays once."""
+            """A :class:`matplotlib.figure.Figure` that Jupyter displays once.
+
+            The heatmap figures of :func:`plot_v` and :func:`plot_policy` (``fixed_layout``:
+            their axes are placed once, with no layout engine) are also drawn once, not twice,
+            by ``savefig(..., bbox_inches="tight")``: matplotlib first draws the whole figure
+            with drawing switched off so that every artist updates its position, then measures
+            it, then draws it. Nothing in a fixed layout moves at draw time (the measurement
+            updates the ticks, titles and aspect itself), so that first pass is skipped; the
+            saved file is the one matplotlib saves with it, pixel for pixel.
+            """
+
+            #: Set on the heatmap figures, whose axes :func:`_panel_axes` placed once.
+            fixed_layout = False
+            _saving = False
+
+            def savefig(self, fname, *, transparent=None, **kwargs) -> None:
+                self._saving = True
+                try:
+                    super().savefig(fname, transparent=transparent, **kwargs)
+                finally:
+                    self._saving = False
+
+            def draw(self, renderer) -> None:
+                if self._saving and self.fixed_layout and self.get_layout_engine() is None:
+                    if _drawing_disabled(renderer):
+                        return
+                super().draw(renderer)
 
             def _ipython_display_(self) -> None:
                 import io
@@ -134,6 +160,16 @@ def _figure_class():
     return _FIGURE_CLASS
 
 
+def _drawing_disabled(renderer) -> bool:
+    """Whether ``renderer`` is in the pass savefig makes before it measures a figure: its
+    draw_* methods are replaced by no-ops on the instance (``RendererBase._draw_disabled``; for
+    vector formats, on the renderer a ``MixedModeRenderer`` wraps). If matplotlib stops doing it
+    that way this is False and the figure is drawn twice, as any figure is."""
+    return any(
+        "draw_path" in getattr(each, "__dict__", {}) for each in (renderer, getattr(renderer, "_renderer", None))
+    )
+
+
 def __getattr__(name: str):
     # Lets pickle find the lazily defined figure class as ``fastgym.plot.LectureFigure``.
     if name == "LectureFigure":
@@ -146,7 +182,9 @@ def _new_figure(figsize: tuple[float, float], layout: str | None = "constrained"
     place their axes once themselves (:func:`_panel_axes`), as no layout engine needs to
     measure their hundreds of texts again at every draw."""
     plt = _pyplot()
-    return plt.figure(FigureClass=_figure_class(), figsize=figsize, layout=layout)
+    fig = plt.figure(FigureClass=_figure_class(), figsize=figsize, layout=layout)
+    fig.fixed_layout = layout is None
+    return fig
 
 
 def _root_figure(artist):
@@ -287,7 +325,7 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     ax.set(xlim=(0, n_cols), ylim=(0, n_rows))  # row 0 (smallest sum) at the bottom, as in the book
     ax.set_aspect("equal")
     # The tick style first, so the ticks are made with it (restyling made ticks costs more).
-    ax.tick_params(axis="both", length=0, labelsize=9)
+    ax.tick_params(axis="both", length=0, labelsize=9, bottom=False, left=False)
     ax.tick_params(axis="y", labelrotation=0)
     ax.set_xticks(np.arange(n_cols) + 0.5, labels=list(DEALER_LABELS))
     ax.set_yticks(np.arange(n_rows) + 0.5, labels=[str(s) for s in sums], verticalalignment="center")
