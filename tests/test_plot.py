@@ -728,3 +728,22 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
         assert 0.8 < ink_o / ink_s < 1.25
         assert abs(x_o - x_s) < 0.6 and abs(y_o - y_s) < 0.6
     np.testing.assert_array_equal(seaborn[outside], ours[outside])
+
+
+def test_figure_5_1_says_plotting_before_each_picture(tmp_path):
+    """The Figure 5.1 script says "plotting ..." before it draws each of its two pictures: first
+    thing on stdout, and again before the RMSE curve (after the runs that curve needs)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("fastgym._core")
+    script = Path(__file__).resolve().parent.parent / "examples" / "sutton_barto" / "figure_5_1.py"
+    argv = [sys.executable, str(script), "--budget", "0.001", "--rmse-episodes", "100,1000", "--out", str(tmp_path)]
+    out = subprocess.run(argv, capture_output=True, text=True, timeout=600, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0] == "plotting ..." and lines.count("plotting ...") == 2
+    second = lines.index("plotting ...", 1)
+    assert any("RMSE" in line for line in lines[1:second])  # the first picture's numbers, then the curve's
+    assert (tmp_path / "figure_5_1.png").exists() and (tmp_path / "figure_5_1_rmse.png").exists()

@@ -91,6 +91,7 @@ def main(settings: Settings) -> dict:
         Q = mc.first_visit_mc_prediction(env, n, policy=policy, seed=settings.seed)
         estimates[n] = Q.state_values(policy)
 
+    print("plotting ...", flush=True)
     # Layout as the book: one column per budget (and the exact values), a row per ace.
     columns = [(f"After {n:,} episodes", estimates[n]) for n in counts] + [("Exact (fastgym.dp)", exact.v)]
     fig, axes = plt.subplots(
@@ -133,6 +134,7 @@ def main(settings: Settings) -> dict:
         V = mc.every_visit_mc_prediction(env, n, policy=policy, seed=settings.seed).state_values(policy)
         curve.append(exact.value_error(V).rmse)
         floor.append(_rmse(V, exact.v_non_natural))
+    print("plotting ...", flush=True)
     fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
     ax.loglog(curve_counts, curve, "o-", label="against the exact values (naturals included)")
     ax.loglog(curve_counts, floor, "s--", label="against non-natural hands' values alone")
