@@ -1,32 +1,35 @@
 """How long fastgym.plot takes to draw the lecture's pictures, against seaborn's heatmaps.
 
-Three jobs, each in a fresh Python process (as ``fastgym learn`` runs it: importing matplotlib
-is part of the cost), each timed from the call to the last ``savefig``:
+Three jobs, each in a fresh Python process (as ``fastgym learn`` runs it), each timed from the
+first call to the last ``savefig``, and apart from that the imports before it (``matplotlib``
+with the Agg backend, ``matplotlib.pyplot`` and ``fastgym.plot``: a cost a user pays once per
+process, whatever is drawn):
 
 - ``plot_v``: ``plot_v(V, reference=exact)`` (6 annotated heatmaps) and ``savefig``;
 - ``plot_policy``: ``plot_policy(policy, reference=optimal)`` (4 heatmaps) and ``savefig``;
 - ``learn``: the main job's plotting, both figures saved as ``fastgym learn`` saves them
-  (``dpi=120, bbox_inches="tight"``).
+  (``dpi=120, bbox_inches="tight"``, the policy first).
 
 The peer, measured in the same run: the same figures with every panel drawn by
 ``seaborn.heatmap`` (how fastgym.plot drew them before; seaborn draws the whole figure once per
 heatmap to check its tick labels). ``V`` is the exact optimal values plus a little noise, the
 policy the exact optimum with two states flipped, as after a long ``learn``.
 
-Also: ``import fastgym`` beside ``import gymnasium`` (which it imports first), medians of
-``--repeats`` fresh processes: the submodules are attributes imported on first use, so the bare
-import costs what it did before they were.
+Also, each round: a bare ``import matplotlib.pyplot`` in a fresh process (CPU seconds of the
+import alone), what any matplotlib user pays; and at the end ``import fastgym`` beside ``import
+gymnasium`` (which it imports first), medians of ``--repeats`` fresh processes.
 
 The baseline, measured in the same minutes: the same jobs drawn by ``fastgym/plot.py`` as it is
 at git revision ``--baseline`` (default ``main``; ``none`` to skip), loaded from that revision's
 file in place of ``fastgym.plot``. Its runs alternate with this tree's, one of each per round,
 so both see the same load.
 
-Each figure is the median of ``--repeats`` runs, wall-clock and CPU seconds. The machine may be
-shared: the load average is printed with the results, and only figures of one run compare. Each
-round also times a plain ``sum(range(10**7))`` in a fresh process (about 0.15 CPU seconds on
-this machine idle): its median over the run divided by 0.15 is the machine's CPU inflation, and
-the last column divides the CPU seconds by it, an estimate of the figure on a quiet machine.
+Each figure is the median of ``--repeats`` runs, wall-clock and CPU seconds (``process_time``).
+The machine may be shared: the load average is printed with the results, and only figures of
+one run compare. Each round also times a plain ``sum(range(10**7))`` in a fresh process (about
+0.15 CPU seconds on this machine idle): its median over the run divided by 0.15 is the machine's
+CPU inflation, and the estimate columns divide CPU seconds by it, a crude estimate of the
+figure on a quiet machine.
 
 Run: ``python benchmarks/bench_plot.py [--repeats 5] [--peer/--no-peer] [--peer-repeats N] [--baseline REV]``.
 Prints a table and writes ``benchmarks/out/plot.json``.
@@ -45,7 +48,8 @@ from pathlib import Path
 
 from _common import median, save
 
-#: One job in a fresh process; prints {"wall": s, "cpu": s} for the drawing and saving. Its
+#: One job in a fresh process; prints {"wall": s, "cpu": s, "import_wall": s, "import_cpu": s}:
+#: the drawing and saving, and before it importing matplotlib, pyplot and fastgym.plot. Its
 #: arguments: the job, the peer, and optionally the file to load as fastgym.plot (the baseline).
 JOB = r"""
 import importlib.util, json, sys, tempfile, time
@@ -63,6 +67,7 @@ for s in ((12, 4, 0), (16, 10, 0)):
 wall, cpu = time.perf_counter(), time.process_time()
 import matplotlib
 matplotlib.use("Agg")
+import matplotlib.pyplot
 if len(sys.argv) > 3:  # the baseline: another revision's fastgym/plot.py
     spec = importlib.util.spec_from_file_location("fastgym_plot_baseline", sys.argv[3])
     plot = importlib.util.module_from_spec(spec)
@@ -82,18 +87,21 @@ if peer:
         return ax.collections[0]
 
     plot._heatmap = seaborn_heatmap
+imported = {"import_wall": time.perf_counter() - wall, "import_cpu": time.process_time() - cpu}
+wall, cpu = time.perf_counter(), time.process_time()
 out = tempfile.mkdtemp()
+if job in ("plot_policy", "learn"):  # fastgym learn draws the policy first
+    plot.plot_policy(policy, reference=best.policy).savefig(f"{out}/p.png", dpi=120, bbox_inches="tight")
 if job in ("plot_v", "learn"):
     plot.plot_v(V, reference=best.v).savefig(f"{out}/v.png", dpi=120, bbox_inches="tight")
-if job in ("plot_policy", "learn"):
-    plot.plot_policy(policy, reference=best.policy).savefig(f"{out}/p.png", dpi=120, bbox_inches="tight")
-print(json.dumps({"wall": time.perf_counter() - wall, "cpu": time.process_time() - cpu}))
+print(json.dumps({"wall": time.perf_counter() - wall, "cpu": time.process_time() - cpu, **imported}))
 """
 
 JOBS = ("plot_v", "plot_policy", "learn")
 #: CPU seconds of CALIBRATION in a fresh process on this machine when it is idle.
 IDLE_CALIBRATION = 0.15
 CALIBRATION = "import time; c = time.process_time(); sum(range(10**7)); print(time.process_time() - c)"
+BARE_PYPLOT = "import time; c = time.process_time(); import matplotlib.pyplot; print(time.process_time() - c)"
 
 
 def run_job(job: str, peer: str, plot_file: str | None = None) -> dict:
@@ -103,8 +111,10 @@ def run_job(job: str, peer: str, plot_file: str | None = None) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def calibration_seconds() -> float:
-    out = subprocess.run([sys.executable, "-c", CALIBRATION], capture_output=True, text=True, check=True)
+def cpu_seconds(code: str) -> float:
+    """What ``code`` (which prints its own CPU seconds) prints, run in a fresh process."""
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     return float(out.stdout.strip())
 
 
@@ -144,40 +154,57 @@ def main() -> None:
         if baseline:
             drawers[f"baseline {args.baseline}"] = ("fastgym", baseline)
         peer_repeats = args.repeats if args.peer_repeats is None else args.peer_repeats
-        results: dict = {"load_before": os.getloadavg(), "baseline": args.baseline, "jobs": {}, "calibration": []}
+        results: dict = {
+            "load_before": os.getloadavg(),
+            "baseline": args.baseline,
+            "jobs": {},
+            "calibration": [],
+            "bare_pyplot_import_cpu": [],
+        }
         print(f"load average before: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
         rows = []
         for job in JOBS:
             runs: dict[str, list[dict]] = {name: [] for name in drawers}
             for _ in range(args.repeats):  # one run of each per round: the same load for both
-                results["calibration"].append(calibration_seconds())
+                results["calibration"].append(cpu_seconds(CALIBRATION))
+                results["bare_pyplot_import_cpu"].append(cpu_seconds(BARE_PYPLOT))
                 for name, (peer, plot_file) in drawers.items():
                     runs[name].append(run_job(job, peer, plot_file))
             if args.peer:
                 runs["seaborn"] = [run_job(job, "seaborn") for _ in range(peer_repeats)]
             for name, done in runs.items():
-                walls, cpus = [r["wall"] for r in done], [r["cpu"] for r in done]
-                results["jobs"][f"{job}/{name}"] = {"wall": walls, "cpu": cpus}
-                rows.append((job, name, walls, cpus))
-                print(f"{job:<12} {name:<14} wall {median(walls):7.2f}  cpu {median(cpus):6.2f}", flush=True)
+                results["jobs"][f"{job}/{name}"] = {key: [r[key] for r in done] for key in done[0]}
+                rows.append((job, name, done))
+                cpus = [r["cpu"] for r in done]
+                imports = [r["import_cpu"] for r in done]
+                print(f"{job:<12} {name:<14} cpu {median(cpus):6.2f}  imports cpu {median(imports):6.2f}", flush=True)
         for module in ("fastgym", "gymnasium"):  # gymnasium: what importing fastgym imports first
             imports = [import_seconds(module) for _ in range(args.repeats)]
             results[f"import_{module}"] = imports
             print(f"import {module}: median {median(imports):.2f} s ({' '.join(f'{s:.2f}' for s in imports)})")
     results["load_after"] = os.getloadavg()
-    inflation = median(results["calibration"]) / IDLE_CALIBRATION
+    calibration = results["calibration"]
+    inflation = median(calibration) / IDLE_CALIBRATION
     results["inflation"] = inflation
     print(f"load average after: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
-    calibration = " ".join(f"{c:.2f}" for c in results["calibration"])
+    shown = " ".join(f"{c:.2f}" for c in calibration)
+    print(f"sum(range(10**7)): median {median(calibration):.2f} CPU s ({shown}); idle {IDLE_CALIBRATION}")
+    print(f"CPU inflation: {inflation:.1f}x")
+    bare = results["bare_pyplot_import_cpu"]
     print(
-        f"sum(range(10**7)): median {median(results['calibration']):.2f} CPU s ({calibration}); idle {IDLE_CALIBRATION}"
+        f"bare import matplotlib.pyplot: median {median(bare):.2f} CPU s "
+        f"({' '.join(f'{c:.2f}' for c in bare)}), estimate {median(bare) / inflation:.2f}\n"
     )
-    print(f"CPU inflation: {inflation:.1f}x\n")
-    print(f"{'job':<12} {'drawn by':<14} {'wall s':>7} {'cpu s':>6} {'cpu s / inflation':>18}   runs (cpu)")
-    for job, name, walls, cpus in rows:
-        shown = " ".join(f"{c:.2f}" for c in cpus)
+    print(
+        f"{'job':<12} {'drawn by':<14} {'wall s':>7} {'cpu s':>6} {'estimate':>8} "
+        f"{'imports cpu':>11} {'estimate':>8}   runs (cpu)"
+    )
+    for job, name, done in rows:
+        wall, cpu, imports = (median([r[key] for r in done]) for key in ("wall", "cpu", "import_cpu"))
+        runs_shown = " ".join(f"{r['cpu']:.2f}" for r in done)
         print(
-            f"{job:<12} {name:<14} {median(walls):>7.2f} {median(cpus):>6.2f} {median(cpus) / inflation:>18.2f}   {shown}"
+            f"{job:<12} {name:<14} {wall:>7.2f} {cpu:>6.2f} {cpu / inflation:>8.2f} "
+            f"{imports:>11.2f} {imports / inflation:>8.2f}   {runs_shown}"
         )
     print(f"wrote {save('plot', results)}")
 
