@@ -3,7 +3,10 @@
 
 Checked against every-visit Monte Carlo on Gymnasium's own Blackjack-v1, at tolerances
 derived from the standard errors of the estimates (a Bonferroni bound over the states
-checked), and by fastgym's native MC prediction converging to them on all 200 states."""
+checked), and by fastgym's native MC prediction converging to them on all 200 states.
+Gymnasium's pure-Python games are the slow part: the natural and the Sutton & Barto rules
+deal the same cards, so one module-wide sample of 150,000 StickAt(20) games, each paid by
+Gymnasium under both rule sets, serves both (``stick_at_20_on_gymnasium``)."""
 
 import math
 from statistics import NormalDist
@@ -28,26 +31,8 @@ def bonferroni_z(checks: int, alpha: float = 1e-3) -> float:
     return NormalDist().inv_cdf(1 - alpha / (2 * checks))
 
 
-def gymnasium_every_visit(policy, n: int, seed: int, **rules):
-    """Every-visit MC on Gymnasium's Blackjack-v1: per observation, the visits, the mean
-    return that followed them and its standard error."""
-    env = gym.make("Blackjack-v1", **rules).unwrapped  # Gymnasium's own env, its checks skipped for speed
-    env.reset(seed=seed)
-    count: dict = {}
-    total: dict = {}
-    squares: dict = {}
-    for _ in range(n):
-        obs, _ = env.reset()
-        seen = []
-        while True:
-            seen.append(obs)
-            obs, reward, terminated, truncated, _ = env.step(policy(obs))
-            if terminated or truncated:
-                break
-        for o in seen:  # Blackjack pays at the end: every visit's return is the game's
-            count[o] = count.get(o, 0) + 1
-            total[o] = total.get(o, 0.0) + reward
-            squares[o] = squares.get(o, 0.0) + reward * reward
+def every_visit_estimates(count: dict, total: dict, squares: dict) -> dict:
+    """Per observation: the visits, the mean return that followed them and its standard error."""
     out = {}
     for o, k in count.items():
         mean = total[o] / k
@@ -56,12 +41,68 @@ def gymnasium_every_visit(policy, n: int, seed: int, **rules):
     return out
 
 
+def gymnasium_every_visit(policy, n: int, seed: int, replay: dict | None = None, **rules):
+    """Every-visit MC on Gymnasium's Blackjack-v1: per observation, the visits, the mean
+    return that followed them and its standard error.
+
+    ``replay`` (a name: keyword dict of other rules) pays each of the same games again under
+    other rules, in Gymnasium's env for those rules: the rules change only what a finished hand
+    pays, not which cards come, so the games are the same. A stick is replayed as the stick of
+    the other env given the two final hands (the dealer's has already stood, at 17 or more, so
+    that env's step draws nothing and only scores); a bust pays -1 in Gymnasium's hit branch,
+    which reads no rule. Returns ``{None: the estimates under rules, name: ..., ...}``."""
+    env = gym.make("Blackjack-v1", **rules).unwrapped  # Gymnasium's own env, its checks skipped for speed
+    env.reset(seed=seed)
+    others = {name: gym.make("Blackjack-v1", **other).unwrapped for name, other in (replay or {}).items()}
+    for other in others.values():
+        other.reset(seed=seed)
+    count: dict = {}
+    totals: dict = {name: {} for name in [None, *others]}
+    squares: dict = {name: {} for name in [None, *others]}
+    for _ in range(n):
+        obs, _ = env.reset()
+        seen = []
+        while True:
+            seen.append(obs)
+            action = policy(obs)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        rewards = {None: reward}
+        for name, other in others.items():
+            if action == 0:  # a stick: the other rules score the same two hands
+                other.player, other.dealer = list(env.player), list(env.dealer)
+                _, rewards[name], done, _, _ = other.step(0)
+                assert done and other.dealer == env.dealer, "the replayed dealer drew a card"
+            else:
+                rewards[name] = reward
+        for o in seen:  # Blackjack pays at the end: every visit's return is the game's
+            count[o] = count.get(o, 0) + 1
+            for name, r in rewards.items():
+                totals[name][o] = totals[name].get(o, 0.0) + r
+                squares[name][o] = squares[name].get(o, 0.0) + r * r
+    return {name: every_visit_estimates(count, totals[name], squares[name]) for name in totals}
+
+
+STICK_AT_20_GAMES = 150_000
+
+
+@pytest.fixture(scope="module")
+def stick_at_20_on_gymnasium():
+    """One sample of Gymnasium games under StickAt(20), paid under the natural rules and,
+    replayed, under Sutton & Barto's: ``{(natural, sab): estimates}``."""
+    out = gymnasium_every_visit(
+        mc.StickAt(20), STICK_AT_20_GAMES, seed=7, natural=True, sab=False, replay={"sab": {"sab": True}}
+    )
+    return {(True, False): out[None], (False, True): out["sab"]}
+
+
 @pytest.mark.parametrize("natural, sab", RULES[1:])
-def test_values_are_every_visit_mc_on_gymnasium(natural, sab):
+def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natural, sab):
     stick_at_20 = mc.StickAt(20)
     exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
-    n = 150_000
-    estimates = gymnasium_every_visit(stick_at_20, n, seed=7 + sab, natural=natural, sab=sab)
+    n = STICK_AT_20_GAMES
+    estimates = stick_at_20_on_gymnasium[natural, sab]
     checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= 20]
     assert len(checked) == 200  # every state of the book is visited often enough
     z = bonferroni_z(len(checked))
@@ -80,7 +121,7 @@ def test_values_are_every_visit_mc_on_gymnasium(natural, sab):
 
 def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
     best = dp.optimal(sab=True)
-    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], 150_000, seed=11, sab=True)
+    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], 150_000, seed=11, sab=True)[None]
     z = bonferroni_z(200)
     for obs in dp.BOOK_STATES:
         k, mean, se = estimates[obs]
