@@ -16,11 +16,19 @@ follows whatever lands in the package.
 - ``benchmarks.md``: BENCHMARKS.md with its plots.
 
 ``FASTGYM_DOCS_BUDGET`` (default 0.02) scales the examples' budgets.
+
+What is slow to make (the GIFs, the executed lecture, the examples' runs) is kept between
+builds in ``target/docs-cache/`` (or ``FASTGYM_DOCS_CACHE``), under a hash of everything
+that makes it (``SOURCE_KEY``): a rebuild from the same sources replays it instead of drawing
+and running again; any change to the sources makes a new key, so it is made afresh.
+``FASTGYM_DOCS_CACHE=off`` makes everything afresh.
 """
 
 from __future__ import annotations
 
 import ast
+import hashlib
+import importlib.metadata
 import inspect
 import io
 import json
@@ -28,6 +36,7 @@ import logging
 import os
 import posixpath
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -72,14 +81,91 @@ GIF_POLICIES = {
 GIF_MAX_FRAMES = 120  # per GIF, after subsampling long episodes to every second frame
 
 
+#: What the cached steps' output depends on: the package and the cores it is built from, the
+#: lecture and the examples, this script, the budget and the libraries that run and draw them.
+#: A GIF depends on code shared between envs (the RNG, the canvas, the bindings; and
+#: MountainCarContinuous draws with mountain_car's render file), so the key is the whole tree
+#: rather than one env's files: a narrower key would have to know that graph, and a wrong one
+#: would show a stale picture without a word.
+KEY_SOURCES = ["Cargo.lock", "crates", "python/fastgym", "examples", "docs/gen_pages.py"]
+KEY_PACKAGES = ["numpy", "pillow", "matplotlib", "gymnasium", "nbclient", "nbconvert", "ipykernel"]
+
+
+def source_key() -> str:
+    digest = hashlib.sha256(f"{BUDGET} {sys.version}".encode())
+    for name in KEY_PACKAGES:
+        try:
+            digest.update(f"{name}=={importlib.metadata.version(name)}".encode())
+        except importlib.metadata.PackageNotFoundError:
+            digest.update(name.encode())
+    for name in KEY_SOURCES:
+        path = ROOT / name
+        files = [path] if path.is_file() else sorted(p for p in path.rglob("*") if p.is_file())
+        for f in files:
+            if "__pycache__" in f.parts or ".ipynb_checkpoints" in f.parts or f.suffix in (".so", ".pyd", ".pyc"):
+                continue
+            digest.update(f.relative_to(ROOT).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+CACHE_SETTING = os.environ.get("FASTGYM_DOCS_CACHE", "")
+CACHE = None if CACHE_SETTING == "off" else Path(CACHE_SETTING or ROOT / "target" / "docs-cache") / source_key()
+_recording: list[dict[str, bytes]] = []  # the files a cached step writes, while it runs
+CACHE_KEEP = 3  # source states kept: the newest by use
+
+
+def prune_cache() -> None:
+    """Touches this source state's folder and removes all but the ``CACHE_KEEP`` newest."""
+    if CACHE is None:
+        return
+    CACHE.mkdir(parents=True, exist_ok=True)
+    os.utime(CACHE)
+    states = sorted((p for p in CACHE.parent.iterdir() if p.is_dir()), key=lambda p: p.stat().st_mtime)
+    for old in states[:-CACHE_KEEP]:
+        shutil.rmtree(old, ignore_errors=True)
+
+
 def write(path: str, text: str) -> None:
-    with mkdocs_gen_files.open(path, "w") as f:
-        f.write(text)
+    write_bytes(path, text.encode())
 
 
 def write_bytes(path: str, data: bytes) -> None:
+    for files in _recording:
+        files[path] = data
     with mkdocs_gen_files.open(path, "wb") as f:
         f.write(data)
+
+
+def cached(name: str, step, *args):
+    """``step(*args)``, or, when a build from the same sources (``SOURCE_KEY``) ran it, its
+    pages written again from the cache and its result returned, without running it."""
+    if CACHE is None:
+        return step(*args)
+    folder = CACHE / name
+    done = folder / "result.json"
+    if done.is_file():
+        for f in sorted(p for p in (folder / "files").rglob("*") if p.is_file()):
+            write_bytes(f.relative_to(folder / "files").as_posix(), f.read_bytes())
+        log.info("gen_pages: %s from the cache (%s)", name, folder)
+        return json.loads(done.read_text())["result"]
+    files: dict[str, bytes] = {}
+    _recording.append(files)
+    try:
+        result = step(*args)
+    finally:
+        _recording.remove(files)
+    partial = folder.with_name(f"{name}.partial-{os.getpid()}")
+    shutil.rmtree(partial, ignore_errors=True)
+    partial.mkdir(parents=True)
+    for path, data in files.items():
+        (partial / "files" / path).parent.mkdir(parents=True, exist_ok=True)
+        (partial / "files" / path).write_bytes(data)
+    (partial / "result.json").write_text(json.dumps({"result": result}))
+    try:
+        partial.rename(folder)  # whole or not at all; a concurrent build that got there first wins
+    except OSError:
+        shutil.rmtree(partial, ignore_errors=True)
+    return result
 
 
 def readme_section(title: str) -> str:
@@ -290,6 +376,14 @@ def episode_gif(env_id: str) -> bytes | None:
     return out.getvalue()
 
 
+def env_gif(env_id: str) -> bool:
+    """Writes ``envs/<env_id>.gif`` (``episode_gif``); False for an env that draws no frames."""
+    gif = episode_gif(env_id)
+    if gif is not None:
+        write_bytes(f"envs/{env_id}.gif", gif)
+    return gif is not None
+
+
 def shift_headings(markdown: str, top: int) -> str:
     """Moves the docstring's headings so that its highest becomes level ``top``."""
     levels = [len(m) for m in re.findall(r"^(#+) ", markdown, flags=re.M)]
@@ -319,10 +413,8 @@ def env_page(env_id: str) -> str:
     env.close()
     table = "| | |\n|---|---|\n" + "\n".join(f"| {k} | {v} |" for k, v in facts)
 
-    gif = episode_gif(env_id)
     picture = ""
-    if gif is not None:
-        write_bytes(f"envs/{env_id}.gif", gif)
+    if cached(f"gif-{env_id}", env_gif, env_id):
         picture = (
             f'<figure markdown="span">\n  ![An episode of {env_id}]({env_id}.gif){{ .env-gif }}\n'
             f"  <figcaption>Seeded episodes, drawn by fastgym's core at this build.</figcaption>\n</figure>\n"
@@ -518,16 +610,18 @@ def summary(env_ids: list[str], example_pages: list[str]) -> None:
 def timed(step, *args):
     start = time.perf_counter()
     result = step(*args)
-    log.info("gen_pages: %s in %.1f s", step.__name__, time.perf_counter() - start)
+    name = args[0] if step is cached else step.__name__
+    log.info("gen_pages: %s in %.1f s", name, time.perf_counter() - start)
     return result
 
 
-running = Examples()
+prune_cache()
+running = None if CACHE is not None and (CACHE / "examples" / "result.json").is_file() else Examples()
 timed(home)
 timed(getting_started)
 env_ids = timed(gallery)
 timed(api)
-timed(lecture)
-example_pages = timed(running.pages)
+timed(cached, "lecture", lecture)
+example_pages = timed(cached, "examples", lambda: running.pages())
 timed(benchmarks)
 timed(summary, env_ids, example_pages)
