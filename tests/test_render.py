@@ -114,8 +114,27 @@ TOY_TEXT = [
 ]
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-@pytest.mark.parametrize(("env_id", "kwargs"), CLASSIC + TOY_TEXT, ids=lambda v: str(v))
+#: Entries whose frames are another entry's, state for state, for the same seed: they change only
+#: a reward or a longer time limit than these episodes reach (CartPole-v0's 200 steps, the
+#: Sutton & Barto reward, Blackjack's payouts: the same cards come), or name the same env by
+#: another id. They run one seed, which shows that their id and keywords reach the same
+#: drawing; the entry they repeat runs every seed.
+SAME_FRAMES = [
+    ("CartPole-v0", {}),
+    ("CartPole-v1", {"sutton_barto_reward": True}),
+    ("FrozenLake8x8-v1", {}),
+    ("CliffWalkingSlippery-v1", {}),
+    ("Blackjack-v1", {"natural": True}),
+    ("Blackjack-v1", {"sab": True}),
+]
+EPISODES = [
+    pytest.param(env_id, kwargs, seed, id=f"{env_id}-{kwargs}-{seed}")
+    for env_id, kwargs in CLASSIC + TOY_TEXT
+    for seed in (SEEDS[:1] if (env_id, kwargs) in SAME_FRAMES else SEEDS)
+]
+
+
+@pytest.mark.parametrize(("env_id", "kwargs", "seed"), EPISODES)
 def test_frames_equal_gymnasiums_through_random_episodes(env_id, kwargs, seed):
     assert drive(env_id, kwargs, seed) >= STEPS
 
