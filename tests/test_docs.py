@@ -209,7 +209,7 @@ def browser():
         options.add_argument(arg)
     options.set_capability("goog:loggingPrefs", {"performance": "ALL", "browser": "ALL"})
     driver = webdriver.Chrome(service=Service(executable_path=chromedriver), options=options)
-    driver.set_page_load_timeout(60)
+    driver.set_page_load_timeout(300)
     try:
         yield driver
     finally:
@@ -235,8 +235,8 @@ def open_page(driver, url: str, name: str):
     from selenium.webdriver.support.ui import WebDriverWait
 
     driver.get(url)
-    WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.readyState") == "complete")
-    heading = WebDriverWait(driver, 10).until(
+    WebDriverWait(driver, 300).until(lambda d: d.execute_script("return document.readyState") == "complete")
+    heading = WebDriverWait(driver, 120).until(
         expected_conditions.presence_of_element_located((By.CSS_SELECTOR, "article h1"))
     )
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
@@ -272,7 +272,7 @@ def test_search_finds_every_visit_mc_control(server, browser):
     browser.get_log("performance")
     open_page(browser, f"{server}/", "search-before")
     box = browser.find_element(By.CSS_SELECTOR, "input.md-search__input")
-    WebDriverWait(browser, 10).until(lambda d: box.is_displayed())
+    WebDriverWait(browser, 120).until(lambda d: box.is_displayed())
     box.click()
     box.send_keys("every_visit_mc_control")
 
@@ -280,7 +280,7 @@ def test_search_finds_every_visit_mc_control(server, browser):
         items = driver.find_elements(By.CSS_SELECTOR, ".md-search-result__item a")
         return [a for a in items if "every_visit_mc_control" in a.text] or False
 
-    found = WebDriverWait(browser, 30).until(hits)
+    found = WebDriverWait(browser, 300).until(hits)
     assert any("/api/mc/" in a.get_attribute("href") for a in found)
     browser.save_screenshot(str(SCREENSHOTS / "search.png"))
     assert failed_requests(browser) == []

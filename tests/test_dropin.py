@@ -412,9 +412,9 @@ def test_two_threads_on_one_vector_env_get_a_plain_error():
     errors: list[BaseException] = []
     actions = np.zeros(4096, dtype=np.int64)
 
-    def run():
+    def run():  # until the threads meet (at once on an idle machine; a loaded one may take longer)
         try:
-            for _ in range(400):
+            for _ in range(20_000):
                 env.step(actions)
                 if errors:
                     return

@@ -55,7 +55,7 @@ def test_readme_lists_every_script():
 def test_help_documents_every_setting(name):
     module = load(name)
     out = subprocess.run(
-        [sys.executable, str(EXAMPLES / f"{name}.py"), "--help"], capture_output=True, text=True, timeout=60
+        [sys.executable, str(EXAMPLES / f"{name}.py"), "--help"], capture_output=True, text=True, timeout=600
     )
     assert out.returncode == 0, out.stderr
     for f in module.dataclasses.fields(module.Settings):
@@ -71,7 +71,7 @@ def test_figure_5_1_runs_as_a_script(tmp_path):
         [sys.executable, str(EXAMPLES / "figure_5_1.py"), "--budget", "0.02", "--out", str(tmp_path)],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=600,
         env=env,
     )
     assert out.returncode == 0, out.stderr

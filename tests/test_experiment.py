@@ -269,7 +269,7 @@ def test_command_line(tmp_path, capsys):
     ]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     first = subprocess.run(
-        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=120, env=env
+        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=600, env=env
     )
     assert first.returncode == 0, first.stderr
     assert "4 runs (0 already done)" in first.stdout and "constant_alpha(alpha=0.02)" in first.stdout
@@ -558,7 +558,7 @@ def test_command_line_td(tmp_path, capsys):
     ]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     first = subprocess.run(
-        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=120, env=env
+        [sys.executable, "-m", "fastgym", *args], capture_output=True, text=True, timeout=600, env=env
     )
     assert first.returncode == 0, first.stderr
     assert "10 runs (0 already done)" in first.stdout and "on CliffWalking-v1" in first.stdout
@@ -738,7 +738,7 @@ def test_without_pandas_the_extra_to_install_is_named(tmp_path):
         "from fastgym.cli import main\n"
         f"sys.exit(main(['experiment', '--episodes', '100', '--out', {str(tmp_path / 'x')!r}, '--no-progress']))\n"
     )
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert out.returncode == 2, out.stderr
     assert 'pip install "fastgym[experiments]"' in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "x").exists()

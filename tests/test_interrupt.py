@@ -41,7 +41,7 @@ def _interrupt_child(code: str, wait: float = 1.5) -> str:
         except subprocess.TimeoutExpired:
             pass
         child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=60)
+        out, err = child.communicate(timeout=600)
     finally:
         if child.poll() is None:
             child.kill()

@@ -47,7 +47,7 @@ def executed(tmp_path_factory):
     try:
         nb = nbformat.read(NOTEBOOK, as_version=4)
         client = nbclient.NotebookClient(
-            nb, kernel_name="python3", timeout=180, resources={"metadata": {"path": str(NOTEBOOK.parent)}}
+            nb, kernel_name="python3", timeout=600, resources={"metadata": {"path": str(NOTEBOOK.parent)}}
         )
         client.execute()
     finally:

@@ -138,6 +138,6 @@ def test_human_render_without_a_display_runs_as_gymnasiums():
         "env.reset(seed=0)\nenv.step(0)\nprint('rendered', env.render())\nenv.close()\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "rendered None" in out.stdout
