@@ -19,7 +19,7 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 #: put these few-test, long modules last, where one of them alone bounds the run.
 LONGEST_FIRST = [
     "tests/test_wheel.py",  # 160 s: two fresh virtualenvs, pip installs, the sdist's cargo check
-    "tests/test_dp_naturals.py",  # 140 s: 450,000 games of Gymnasium's pure-Python Blackjack
+    "tests/test_dp_naturals.py",  # 90 s: 300,000 games of Gymnasium's pure-Python Blackjack
     "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
     "tests/test_render.py",  # 105 s: Gymnasium's pygame frames, compared pixel for pixel
     "tests/test_docs.py",  # 80 s: the mkdocs build (it executes the lecture and the examples)
