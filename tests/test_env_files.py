@@ -56,9 +56,9 @@ ALLOWED: dict[str, tuple[str, str]] = {
     "python/fastgym/cli.py": ("Blackjack", "fastgym learn: the main job learns Blackjack"),
     "python/fastgym/experiment.py": ("Blackjack", "the lecture's Blackjack experiments"),
     "scripts/main": ("Blackjack", "the main job learns Blackjack"),
-    # FrozenLake's generate_random_map and maps (functions of its Python module, not its binding).
-    "crates/fastgym-py/src/frozen_lake.rs": ("FrozenLake", "generate_random_map and the maps"),
-    "crates/fastgym-py/src/lib.rs": ("FrozenLake", "adds frozen_lake.rs's two functions"),
+    # FrozenLake's generate_random_map and maps: functions of its Python module beside its
+    # classes, which its registry line's #[functions] mark adds.
+    "crates/fastgym-py/src/registry/frozen_lake.rs": ("FrozenLake", "generate_random_map and the maps"),
 }
 
 _RUST_STRING = re.compile(r'b?"(?:\\.|[^"\\])*"')

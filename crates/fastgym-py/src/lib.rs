@@ -7,7 +7,6 @@ mod action;
 mod dp;
 mod env;
 mod errors;
-mod frozen_lake;
 mod fused;
 mod mc;
 mod registry;
@@ -27,7 +26,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dp::register(m)?;
     render::register(m)?;
     registry::register(m)?;
-    frozen_lake::register(m)?;
     td::register(m)?;
     Ok(())
 }

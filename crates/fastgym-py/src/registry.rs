@@ -2,7 +2,9 @@
 //! its single-env class and its batch class (as envpool's `REGISTER`). A line's marks say
 //! what else reaches the env through it: `#[tabular]` the native tabular algorithms (the env
 //! implements `envs::Tabular`), `#[starts]` those that start episodes at a chosen
-//! observation (it implements `tabular::mc::Starts`); see `tabular.rs`.
+//! observation (it implements `tabular::mc::Starts`); see `tabular.rs`. `#[functions]` adds
+//! the module functions an env has besides its classes (Gymnasium's functions of its module),
+//! which its file under `registry/` defines as its single class's `add_functions`.
 
 use crate::tabular::{seeded, OnStarts, OnTabular};
 use fastgym_core::envs::Task;
@@ -19,6 +21,7 @@ macro_rules! registry {
                 m.add_class::<$single>()?;
                 m.add_class::<$many>()?;
             )*
+            $(functions!([$($mark)*] $single, m);)*
             crate::env::DirectStep::register(m.py(), vec![$($single::direct_step(m.py())?),*]);
             Ok(())
         }
@@ -60,21 +63,24 @@ macro_rules! marked {
     };
 }
 
+/// In `register`: adds `$single`'s module functions if its line has the mark `functions`.
+macro_rules! functions {
+    ([] $single:ident, $m:ident) => {};
+    ([functions $($more:ident)*] $single:ident, $m:ident) => { $single::add_functions($m)?; };
+    ([$other:ident $($more:ident)*] $single:ident, $m:ident) => { functions!([$($more)*] $single, $m); };
+}
+
+mod frozen_lake;
+
 registry! {
     fastgym_core::envs::cartpole::CartPoleEnv => CartPoleCore "CartPoleCore", CartPoleBatch "CartPoleBatch";
     fastgym_core::envs::mountain_car::MountainCarEnv => MountainCarCore "MountainCarCore", MountainCarBatch "MountainCarBatch";
     fastgym_core::envs::acrobot::AcrobotEnv => AcrobotCore "AcrobotCore", AcrobotBatch "AcrobotBatch";
     fastgym_core::envs::continuous_mountain_car::ContinuousMountainCarEnv => ContinuousMountainCarCore "ContinuousMountainCarCore", ContinuousMountainCarBatch "ContinuousMountainCarBatch";
     fastgym_core::envs::pendulum::PendulumEnv => PendulumCore "PendulumCore", PendulumBatch "PendulumBatch";
-    #[tabular]
-    fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
-    #[tabular]
-    fastgym_core::envs::cliff_walking::CliffWalkingEnv => CliffWalkingCore "CliffWalkingCore", CliffWalkingBatch "CliffWalkingBatch";
-    #[tabular]
-    fastgym_core::envs::taxi::TaxiEnv => TaxiCore "TaxiCore", TaxiBatch "TaxiBatch";
-    #[tabular] #[starts]
-    fastgym_core::envs::blackjack::BlackjackEnv => BlackjackCore "BlackjackCore", BlackjackBatch "BlackjackBatch";
-    #[tabular] #[starts]
-    fastgym_core::envs::infinite_variance::InfiniteVarianceEnv =>
-        InfiniteVarianceCore "InfiniteVarianceCore", InfiniteVarianceBatch "InfiniteVarianceBatch";
+    #[tabular] #[functions] fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
+    #[tabular] fastgym_core::envs::cliff_walking::CliffWalkingEnv => CliffWalkingCore "CliffWalkingCore", CliffWalkingBatch "CliffWalkingBatch";
+    #[tabular] fastgym_core::envs::taxi::TaxiEnv => TaxiCore "TaxiCore", TaxiBatch "TaxiBatch";
+    #[tabular] #[starts] fastgym_core::envs::blackjack::BlackjackEnv => BlackjackCore "BlackjackCore", BlackjackBatch "BlackjackBatch";
+    #[tabular] #[starts] fastgym_core::envs::infinite_variance::InfiniteVarianceEnv => InfiniteVarianceCore "InfiniteVarianceCore", InfiniteVarianceBatch "InfiniteVarianceBatch";
 }

@@ -1,3 +1,4 @@
+//! FrozenLake's module functions (its registry line's `#[functions]` mark):
 //! `frozen_lake_random_map`, Gymnasium's `generate_random_map`, and `frozen_lake_maps`, its
 //! predefined maps (the env itself is on the generic classes of `env.rs`).
 
@@ -7,10 +8,12 @@ use fastgym_core::rng::{Generator, SeedSequence};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(frozen_lake_random_map, m)?)?;
-    m.add_function(wrap_pyfunction!(frozen_lake_maps, m)?)?;
-    Ok(())
+impl super::FrozenLakeCore {
+    pub(super) fn add_functions(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add_function(wrap_pyfunction!(frozen_lake_random_map, m)?)?;
+        m.add_function(wrap_pyfunction!(frozen_lake_maps, m)?)?;
+        Ok(())
+    }
 }
 
 /// Gymnasium's predefined maps by name.
