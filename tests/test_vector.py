@@ -910,3 +910,39 @@ def test_bool_actions_are_refused_where_the_sync_env_refuses_them():
             env.step(bools)
     # A list of Python bools reaches each sub-env as an int, which Discrete takes.
     same(fast.step([True, False, True]), ref.step([True, False, True]), "list of bools")
+
+
+@pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
+@pytest.mark.parametrize(
+    "env_id", ["CartPole-v1", "MountainCar-v0", "MountainCarContinuous-v0", "Acrobot-v1", "Pendulum-v1"]
+)
+def test_vector_state_is_read_in_one_core_call_and_equals_each_sub_env(env_id, mode):
+    """``FastVectorEnv.state`` comes from the core batch in one call (``field_columns``),
+    not through ``get_attr``: it equals the sub-envs' own ``state`` (as single envs),
+    stacked as columns in float64, through steps, autoresets and a state assigned to a
+    sub-env as a single env."""
+    env = fastgym.make_vec(env_id, 6, vector_kwargs={"autoreset_mode": mode}, max_episode_steps=9)
+    assert env.state is None  # before the first reset (MountainCar's single env has none)
+    env.reset(seed=4)
+    rng = np.random.default_rng(7)
+    first = None
+    for t in range(25):
+        if t == 5:  # sub-env 0 given sub-env 1's state through a single env
+            states = list(env.get_attr("state"))
+            env.set_attr("state", [states[1]] + states[1:])
+            first = env.state
+            assert np.array_equal(first[:, 0], first[:, 1])
+        state = env.state
+        per_env = np.stack([np.asarray(s, dtype=np.float64) for s in env.get_attr("state")], axis=-1)
+        assert state.dtype == np.float64 and state.shape == per_env.shape == (per_env.shape[0], 6), t
+        same(state, per_env, ("state", t))
+        actions = random_actions(env, rng)
+        if mode == AutoresetMode.DISABLED and env.prev_done.any():
+            env.reset(options={"reset_mask": env.prev_done})
+        else:
+            env.step(actions)
+    assert first is not None
+    # A fresh batch part-reset: any sub-env without a state makes it None, as before.
+    partial = fastgym.make_vec(env_id, 2, vector_kwargs={"autoreset_mode": AutoresetMode.DISABLED})
+    partial.reset(seed=1, options={"reset_mask": np.array([True, False])})
+    assert partial.state is None

@@ -423,6 +423,9 @@ class _GenericBatch:
         """Whether each sub-env's info came from a reset rather than a step."""
     def ended(self) -> NDArray[np.bool_]:
         """Whether each sub-env ended on its last step."""
+    def field_columns(self, name: str) -> NDArray[np.float64] | None:
+        """The numeric state field ``name`` of every sub-env, one column each (None before
+        every sub-env has been reset)."""
     def infos(self, final_: bool = False) -> dict[str, list[Any]]:
         """Each info field's values, one per sub-env, by name (`final_`: the final infos)."""
     def sync_infos(self, sel: NDArray[np.bool_] | None = None, final_: bool = False) -> dict[str, Any]:

@@ -241,12 +241,10 @@ class FastVectorEnv(VectorEnv):
         """The sub-envs' states as Gymnasium's ``CartPoleVectorEnv`` has them: a float64 array
         of shape ``(state size, num_envs)``, column ``i`` sub-env ``i``'s ``state``; None
         before the first reset. For the envs whose single env has a ``state`` (the classic
-        control envs). A copy: assign a whole array of that shape to change the states."""
+        control envs). A copy, read from the core batch in one call: assign a whole array of
+        that shape to change the states."""
         self._check_has_state()
-        states = self.get_attr("state")
-        if any(s is None for s in states):
-            return None
-        return np.stack([np.asarray(s, dtype=np.float64) for s in states], axis=-1)
+        return self._core.field_columns("state")
 
     @state.setter
     def state(self, value: Any) -> None:

@@ -17,7 +17,7 @@ use fastgym_core::rng::{Generator, SeedSequence};
 use fastgym_core::vector::{AutoresetMode, Batch, Outputs, Pool, Slot, Stop};
 use fastgym_core::Error;
 use numpy::ndarray::Array3;
-use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -685,6 +685,37 @@ where
         PyArray1::from_iter(py, self.batch.slots.iter().map(|s| s.ended))
     }
 
+    /// The numeric state field `name` of every sub-env as one float64 array of shape
+    /// `(field size, n)`, column `i` sub-env `i`'s (as Gymnasium's `CartPoleVectorEnv` holds
+    /// its `state`); None if a sub-env has not been reset.
+    pub fn field_columns<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        let f = fastgym_core::envs::describe::field(E::NAME, "state field", E::STATE, name).map_err(core_error)?;
+        let b = &self.batch;
+        let n = b.len();
+        let mut columns: Vec<f64> = Vec::new();
+        let mut size = 0;
+        for i in 0..n {
+            let Some(s) = b.state(i) else { return Ok(None) };
+            let v = (f.get)(s);
+            let items = match &v {
+                Value::List(items) => items.as_slice(),
+                one => std::slice::from_ref(one),
+            };
+            if i == 0 {
+                size = items.len();
+                columns = vec![0.0; size * n];
+            } else if items.len() != size {
+                return Err(PyValueError::new_err(format!("state field {name} has no fixed size")));
+            }
+            for (j, item) in items.iter().enumerate() {
+                columns[j * n + i] = item.to_f64(name).map_err(core_error)?;
+            }
+        }
+        let array = numpy::ndarray::Array2::from_shape_vec((size, n), columns)
+            .map_err(|e| PyRuntimeError::new_err(format!("state field {name}: {e}")))?;
+        Ok(Some(array.into_pyarray(py)))
+    }
+
     /// The infos of the sub-envs where `sel` is true, as Gymnasium's `SyncVectorEnv` gathers
     /// them (`final_`: the final infos): for each info field an array whose type is that of
     /// the first such sub-env's value (an int, a float, a bool, an int8 array; an object
@@ -1136,6 +1167,16 @@ macro_rules! register_env {
             /// next; Disabled: it must be reset before it is stepped).
             fn ended<'py>(&self, py: pyo3::Python<'py>) -> pyo3::Bound<'py, numpy::PyArray1<bool>> {
                 self.0.ended(py)
+            }
+
+            /// The numeric state field `name` of every sub-env, one column each (None
+            /// before every sub-env has been reset).
+            fn field_columns<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+                name: &str,
+            ) -> pyo3::PyResult<Option<pyo3::Bound<'py, numpy::PyArray2<f64>>>> {
+                self.0.field_columns(py, name)
             }
 
             /// Each info field's values, one per sub-env, by name (`final_`: the final infos).
