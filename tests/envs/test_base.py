@@ -91,3 +91,28 @@ def test_picture_sizes_refuse_a_new_value_the_core_would_not_draw_at(env_id, nam
     with pytest.raises(AttributeError, match=f"{name} is .*cannot be changed"):
         setattr(base, name, bigger)
     assert getattr(base, name) == size and getattr(pickle.loads(pickle.dumps(base)), name) == size
+
+
+@pytest.mark.parametrize("render_mode", [None, "rgb_array"])
+@pytest.mark.parametrize("env_id", STATE_ENVS)
+def test_close_leaves_isopen_and_render_before_reset_as_gymnasiums(env_id, render_mode):
+    """``close`` sets ``isopen`` False only once the env has drawn (Gymnasium's envs have a
+    screen to close from their first render on); a render before the first reset raises
+    ``ResetNeeded`` where Gymnasium's env fails on its missing state, else returns None."""
+    import gymnasium
+
+    from fastgym.error import ResetNeeded
+
+    ours, theirs = fastgym.make(env_id, render_mode=render_mode), gymnasium.make(env_id, render_mode=render_mode)
+    if render_mode is not None:
+        try:
+            theirs.unwrapped.render()
+        except Exception:
+            with pytest.raises(ResetNeeded, match="reset"):
+                ours.unwrapped.render()
+        else:
+            assert ours.unwrapped.render() is None
+    for env in (ours, theirs):
+        env.reset(seed=0)
+        env.close()
+    assert ours.unwrapped.isopen == theirs.unwrapped.isopen == (render_mode is None)

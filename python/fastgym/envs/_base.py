@@ -24,7 +24,7 @@ from gymnasium.error import DependencyNotInstalled
 
 from fastgym.envs._shared import StateOption, check_render_mode, param
 from fastgym.envs._shared import read_only as read_only
-from fastgym.error import NoDisplay
+from fastgym.error import NoDisplay, ResetNeeded
 
 
 def seed_bytes(seed: Any) -> bytes:
@@ -148,6 +148,11 @@ class CoreEnv(gym.Env):
     _reset_numbers: dict[str, float] | None = None
     #: The one reset option whose value the core reads (Blackjack's ``state``), if any.
     _state_option: StateOption | None = None
+    #: The message of the ``ResetNeeded`` a render before the first reset raises (None: it
+    #: returns None, as Gymnasium's CartPole does).
+    _no_frame: str | None = None
+    #: Whether ``render`` has drawn (or tried to) in ``rgb_array`` or ``human`` mode.
+    _drawn = False
 
     #: The parameters of ``_params`` that are plain class attributes (see ``__init_subclass__``).
     _class_params: tuple[str, ...] = ()
@@ -343,6 +348,7 @@ class CoreEnv(gym.Env):
             return None
         if self.render_mode == "ansi":
             return self._ansi()
+        self._drawn = True  # (Gymnasium's envs make their screen here, which close then closes)
         frame = self._frame()
         if frame is None or self.render_mode != "human":
             return frame
@@ -351,7 +357,10 @@ class CoreEnv(gym.Env):
 
     def _frame(self) -> np.ndarray | None:
         """The ``rgb_array`` frame of the current state (each env's core draws it)."""
-        return self._core.render()
+        frame = self._core.render()
+        if frame is None and self._no_frame is not None:
+            raise ResetNeeded(self._no_frame)
+        return frame
 
     def _ansi(self) -> str:
         """The ``ansi`` text of the current state, for envs that have one."""
@@ -371,7 +380,7 @@ class CoreEnv(gym.Env):
             self._window = None
             for name in (self._screen_attr or "screen", "clock"):
                 self.__dict__.pop(name, None)
-        if "isopen" in self.__dict__:
+        if "isopen" in self.__dict__ and self._drawn:  # as Gymnasium's: once it has a screen
             self.isopen = False
 
 

@@ -206,10 +206,5 @@ class AcrobotEnv(CoreEnv):
         self._core.set_param("SCREEN_DIM", int(self.SCREEN_DIM))
         return self._core.render()
 
-    def close(self) -> None:
-        if self._window is not None:
-            self.isopen = False
-        super().close()
-
 
 __all__ = ["AcrobotEnv"]

@@ -8,7 +8,6 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, fixed_size, read_only
-from fastgym.error import ResetNeeded
 
 #: Gymnasium's bounds (those of MountainCar-v0) and the default start.
 MIN_POSITION, MAX_POSITION, MAX_SPEED = -1.2, 0.6, 0.07
@@ -118,6 +117,7 @@ class Continuous_MountainCarEnv(CoreEnv):
         "power": "What a unit of force adds to the velocity (0.0015).",
     }
     _reset_bounds = (RESET_LOW, RESET_HIGH)
+    _no_frame = "there is nothing to draw yet: call reset() before render()"
 
     def __init__(self, render_mode: str | None = None, goal_velocity=0):
         self._init_core(_core.ContinuousMountainCarCore(goal_velocity=goal_velocity), render_mode)
@@ -158,16 +158,6 @@ class Continuous_MountainCarEnv(CoreEnv):
     def state(self, value) -> None:
         position, velocity = value
         self._core.set("state", (position, velocity))
-
-    def _frame(self):
-        frame = self._core.render()
-        if frame is None:
-            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
-        return frame
-
-    def close(self) -> None:
-        super().close()
-        self.isopen = False
 
 
 __all__ = ["Continuous_MountainCarEnv"]

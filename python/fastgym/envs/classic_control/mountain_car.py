@@ -7,7 +7,6 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId, fixed_size, read_only
-from fastgym.error import ResetNeeded
 
 #: The valley and the car, as Gymnasium 1.4 sets them.
 MIN_POSITION = -1.2
@@ -117,6 +116,7 @@ class MountainCarEnv(CoreEnv):
         "gravity": "Gravity's pull along the slope, per unit of slope (0.0025).",
     }
     _reset_bounds = (RESET_LOW, RESET_HIGH)
+    _no_frame = "there is nothing to draw yet: call reset() before render()"
 
     def __init__(self, render_mode: str | None = None, goal_velocity=0):
         self._init_core(_core.MountainCarCore(goal_velocity=float(goal_velocity)), render_mode)
@@ -156,12 +156,6 @@ class MountainCarEnv(CoreEnv):
     @state.setter
     def state(self, value) -> None:
         self._core.set("state", np.asarray(value, dtype=np.float64).reshape(2).tolist())
-
-    def _frame(self):
-        frame = self._core.render()
-        if frame is None:
-            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
-        return frame
 
     def get_keys_to_action(self):
         """Left and right arrow keys (pygame key codes 276 and 275), as in Gymnasium."""

@@ -102,6 +102,7 @@ class PendulumEnv(CoreEnv):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
     #: Gymnasium 1.4's id and spec.
     _ids = {"Pendulum-v1": {"batch": True, "max_episode_steps": 200}}
+    _no_frame = "Call reset before rendering PendulumEnv."
     _params = {
         "max_speed": "The largest angular speed, rad/s (8).",
         "max_torque": "The largest torque, N m (2.0): actions are clipped to it.",
@@ -139,17 +140,6 @@ class PendulumEnv(CoreEnv):
         if obs is None:
             raise ResetNeeded("Call reset before using PendulumEnv object.")
         return obs
-
-    def _frame(self):
-        frame = self._core.render()
-        if frame is None:
-            raise ResetNeeded("Call reset before rendering PendulumEnv.")
-        return frame
-
-    def close(self) -> None:
-        if self._window is not None:
-            self.isopen = False
-        super().close()
 
 
 def angle_normalize(x):

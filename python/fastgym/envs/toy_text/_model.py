@@ -52,6 +52,7 @@ class ModelEnv(CoreEnv):
 
     _P = None
     _UNPICKLED = CoreEnv._UNPICKLED + ("_P",)  # rebuilt from the core on demand
+    _no_frame = "cannot render before reset()"  # (Gymnasium's env reads a state it has not got)
 
     def _model_entry(self, prob: Any, next_state: int, reward: Any, terminated: bool) -> tuple:
         """An entry of ``P`` with Gymnasium's types (each env may change them)."""
@@ -119,12 +120,6 @@ class ModelEnv(CoreEnv):
         if self._core.get("s") is None and value is None:
             return
         self._core.set("lastaction", None if value is None else int(value))
-
-    def _frame(self) -> np.ndarray:
-        frame = self._core.render()
-        if frame is None:  # Gymnasium's env reads a state it has not got
-            raise ResetNeeded("cannot render before reset()")
-        return frame
 
     def _ansi(self) -> str:
         return self._core.ansi()
