@@ -394,14 +394,7 @@ impl Described for AcrobotEnv {
                 Ok(())
             },
         },
-        Field {
-            name: "SCREEN_DIM",
-            get: |p| Value::Int(p.params.screen_dim as i64),
-            set: |p, v| {
-                p.params.screen_dim = super::describe::screen_dim(v, MAX_SCREEN_DIM)?;
-                Ok(())
-            },
-        },
+        crate::screen_dim_field!(Acrobot, "SCREEN_DIM", MAX_SCREEN_DIM, params.screen_dim),
     ];
     const STATE: &'static [Field<State>] = &[
         // An assigned state is float64 until `float32` says otherwise.

@@ -647,11 +647,7 @@ mod tests {
     fn a_batch_sub_env_is_the_single_env_and_starts_where_asked() {
         use crate::vector::{AutoresetMode, Batch};
         let game = Blackjack::new(false, true);
-        let mut b = Batch::<BlackjackEnv>::new(game, 3, AutoresetMode::NextStep, None);
-        for (i, r) in b.rngs.iter_mut().enumerate() {
-            *r = Some(Generator::from_seed(i as u128));
-        }
-        b.reset(None, &None).unwrap();
+        let mut b = Batch::<BlackjackEnv>::seeded(game, 3, AutoresetMode::NextStep, None);
         let mut rng = Generator::from_seed(2);
         let mut s = game.reset(&mut rng);
         for k in 0..100 {

@@ -352,11 +352,7 @@ mod tests {
     fn a_sub_env_of_a_batch_is_the_single_env() {
         use crate::vector::{AutoresetMode, Batch};
         let env = ContinuousMountainCar::default();
-        let mut b = Batch::<ContinuousMountainCarEnv>::new(env, 2, AutoresetMode::NextStep, Some(999));
-        for (i, r) in b.rngs.iter_mut().enumerate() {
-            *r = Some(Generator::from_seed(i as u128));
-        }
-        b.reset(None, &None).unwrap();
+        let mut b = Batch::<ContinuousMountainCarEnv>::seeded(env, 2, AutoresetMode::NextStep, Some(999));
         let mut rng = Generator::from_seed(1);
         let mut s = env.reset(&mut rng, RESET_LOW, RESET_HIGH).unwrap();
         for k in 0..200 {

@@ -275,6 +275,22 @@ pub fn screen_dim(v: &Value, max: usize) -> Result<usize> {
     }
 }
 
+/// A picture-side field `$($path).+` of `$t` (1 to `$max` pixels, [`screen_dim`]), named
+/// `$name`.
+#[macro_export]
+macro_rules! screen_dim_field {
+    ($t:ty, $name:literal, $max:expr, $($path:ident).+) => {
+        $crate::envs::Field::<$t> {
+            name: $name,
+            get: |p| $crate::envs::Value::Int(p.$($path).+ as i64),
+            set: |p, v| {
+                p.$($path).+ = $crate::envs::describe::screen_dim(v, $max)?;
+                Ok(())
+            },
+        }
+    };
+}
+
 /// The setter of an info field (infos are read-only).
 pub fn read_only<T>(_: &mut T, _: &Value) -> Result<()> {
     Err(Error::Value("infos are read-only".into()))

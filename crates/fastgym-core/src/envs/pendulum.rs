@@ -357,14 +357,7 @@ impl Described for PendulumEnv {
         num_field!(Pendulum, "g", params.g),
         num_field!(Pendulum, "m", params.m),
         num_field!(Pendulum, "l", params.l),
-        Field {
-            name: "screen_dim",
-            get: |p| Value::Int(p.params.screen_dim as i64),
-            set: |p, v| {
-                p.params.screen_dim = super::describe::screen_dim(v, MAX_SCREEN_DIM)?;
-                Ok(())
-            },
-        },
+        crate::screen_dim_field!(Pendulum, "screen_dim", MAX_SCREEN_DIM, params.screen_dim),
     ];
     const STATE: &'static [Field<State>] = &[
         Field {
@@ -499,11 +492,7 @@ mod tests {
     fn a_sub_env_of_a_batch_is_the_single_env_in_both_precisions() {
         use crate::vector::{AutoresetMode, Batch};
         let env = Pendulum::default();
-        let mut b = Batch::<PendulumEnv>::new(env, 2, AutoresetMode::NextStep, Some(200));
-        for (i, r) in b.rngs.iter_mut().enumerate() {
-            *r = Some(Generator::from_seed(i as u128));
-        }
-        b.reset(None, &None).unwrap();
+        let mut b = Batch::<PendulumEnv>::seeded(env, 2, AutoresetMode::NextStep, Some(200));
         let mut rng = Generator::from_seed(1);
         let mut s = env.reset(&mut rng, DEFAULT_X, DEFAULT_Y).unwrap();
         assert_eq!(b.states[1], s);

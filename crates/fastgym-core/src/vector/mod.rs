@@ -204,6 +204,18 @@ impl<E: Env> Batch<E> {
         }
     }
 
+    /// The tests' start: [`Batch::new`]'s sub-envs, sub-env `i` seeded with
+    /// `Generator::from_seed(i)`, all reset with the default options.
+    #[cfg(test)]
+    pub(crate) fn seeded(params: E::Params, n: usize, mode: AutoresetMode, max_episode_steps: Option<u64>) -> Self {
+        let mut b = Batch::new(params, n, mode, max_episode_steps);
+        for (i, r) in b.rngs.iter_mut().enumerate() {
+            *r = Some(Generator::from_seed(i as u128));
+        }
+        b.reset(None, &E::Options::default()).expect("the default reset");
+        b
+    }
+
     pub fn len(&self) -> usize {
         self.slots.len()
     }

@@ -6,11 +6,7 @@ use crate::envs::cartpole::{CartPole, CartPoleEnv};
 fn run(n: usize, threads: usize, mode: AutoresetMode) -> (Vec<f32>, Vec<f64>, Vec<bool>, Vec<bool>) {
     let pool = Pool::new(threads - 1);
     {
-        let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), n, mode, Some(50));
-        for (i, r) in b.rngs.iter_mut().enumerate() {
-            *r = Some(Generator::from_seed(i as u128));
-        }
-        b.reset(None, &None).unwrap();
+        let mut b = Batch::<CartPoleEnv>::seeded(CartPole::default(), n, mode, Some(50));
         let mut acc = (vec![], vec![], vec![], vec![]);
         let mut a = Generator::from_seed(99);
         for _ in 0..120 {
@@ -41,13 +37,7 @@ where
 {
     for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep, AutoresetMode::Disabled] {
         let n = 37; // four full blocks and a short one
-        let mut batches: Vec<Batch<E>> = (0..2).map(|_| Batch::new(env.clone(), n, mode, Some(30))).collect();
-        for b in &mut batches {
-            for (i, r) in b.rngs.iter_mut().enumerate() {
-                *r = Some(Generator::from_seed(i as u128));
-            }
-            b.reset(None, &E::Options::default()).unwrap();
-        }
+        let mut batches: Vec<Batch<E>> = (0..2).map(|_| Batch::seeded(env.clone(), n, mode, Some(30))).collect();
         let mut a = Generator::from_seed(3);
         for step in 0..200 {
             let actions: Vec<E::Action> = (0..n).map(|_| action(&mut a)).collect();
@@ -119,11 +109,7 @@ fn results_do_not_depend_on_the_number_of_threads() {
 #[test]
 fn a_sub_env_of_a_batch_is_the_single_env() {
     let env = CartPole::default();
-    let mut b = Batch::<CartPoleEnv>::new(env, 3, AutoresetMode::NextStep, Some(500));
-    for (i, r) in b.rngs.iter_mut().enumerate() {
-        *r = Some(Generator::from_seed(i as u128));
-    }
-    b.reset(None, &None).unwrap();
+    let mut b = Batch::<CartPoleEnv>::seeded(env, 3, AutoresetMode::NextStep, Some(500));
     let mut rng = Generator::from_seed(1);
     let mut s = env.reset(&mut rng, -0.05, 0.05).unwrap();
     assert_eq!(&b.obs[4..8], &s.obs());
@@ -155,11 +141,7 @@ fn stepping_before_reset_or_after_an_end_is_refused() {
 fn sub_envs_with_their_own_parameters_step_as_alone() {
     let n = 21; // two full blocks and a short one
     for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep, AutoresetMode::Disabled] {
-        let mut b = Batch::<CartPoleEnv>::new(CartPole::default(), n, mode, Some(40));
-        for (i, r) in b.rngs.iter_mut().enumerate() {
-            *r = Some(Generator::from_seed(i as u128));
-        }
-        b.reset(None, &None).unwrap();
+        let mut b = Batch::<CartPoleEnv>::seeded(CartPole::default(), n, mode, Some(40));
         // Odd sub-envs get a lower gravity.
         let mut moon = CartPole::default();
         moon.params.gravity = 1.6;
