@@ -65,15 +65,9 @@ def _mode(value: Any) -> AutoresetMode:
     return value if isinstance(value, AutoresetMode) else AutoresetMode(value)
 
 
-def _batched(core: Any) -> bool:
-    """Whether ``core`` is one of the generic core classes, which make their own batch."""
-    return hasattr(core, "batch")
-
-
 def _core_batchable(env: gymnasium.Env) -> bool:
     """Whether the core has a batch for this (single) env as made."""
-    base = env.unwrapped
-    if not _batched(getattr(base, "_core", None)):
+    if not hasattr(getattr(env.unwrapped, "_core", None), "batch"):  # (the generic core classes)
         return False
     if env.render_mode not in (None, "rgb_array", "ansi"):
         return False  # a window per sub-env: Gymnasium's SyncVectorEnv over fastgym's envs
@@ -355,13 +349,9 @@ class FastVectorEnv(VectorEnv):
     def _infos(self, sel: np.ndarray | None, final: bool) -> dict[str, Any]:
         """The infos ``SyncVectorEnv._add_info`` gathers from the sub-envs in ``sel`` (None:
         all), built by the core from the env's info fields."""
-        if self._no_info():
+        if not self._core.info_fields:  # the env's infos are empty dicts
             return {}
         return self._core.sync_infos(sel, final)
-
-    def _no_info(self) -> bool:
-        """Whether the env's infos are empty dicts."""
-        return not self._core.info_fields
 
     def _final_infos(self, infos: dict[str, Any], ended: np.ndarray) -> dict[str, Any]:
         final = self._core.final_obs()
