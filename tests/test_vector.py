@@ -9,6 +9,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import fastgym
+from fastgym import atari
 from fastgym.error import InvalidAction
 from fastgym.vector import FastVectorEnv
 
@@ -208,20 +209,7 @@ def test_gymnasium_make_vec_finds_the_vector_entry_point():
 
 
 @pytest.mark.parametrize(
-    "env_id",
-    [
-        "CartPole-v0",
-        "MountainCar-v0",
-        "MountainCarContinuous-v0",
-        "Acrobot-v1",
-        "Pendulum-v1",
-        "FrozenLake-v1",
-        "FrozenLake8x8-v1",
-        "CliffWalking-v1",
-        "CliffWalkingSlippery-v1",
-        "Taxi-v4",
-        "Blackjack-v1",
-    ],
+    "env_id", [i for i, s in fastgym.registry.items() if s.vector_entry_point and not atari._is_atari_spec(s)]
 )
 def test_every_batched_env_is_gymnasiums_vector_entry_point(env_id):
     env = gymnasium.make_vec(fastgym.spec(env_id), num_envs=3, vectorization_mode="vector_entry_point")
