@@ -290,3 +290,195 @@ def test_s_has_gymnasiums_type_and_a_bad_state_is_gymnasiums_key_error(env_id):
         with pytest.raises(KeyError, match="is not a"):
             ours.s = bad
     assert ours.s == before  # a refused state leaves the state as it was
+
+
+# -- success_rate of any number type, and states set by hand, as Gymnasium has them (17.8) --
+
+#: Success rates of each type Gymnasium computes with: Python numbers give float64
+#: probabilities; a NumPy float32 or float16 gives probabilities of that type, which
+#: Gymnasium's ``categorical_sample`` sums (``np.cumsum``) and compares with the draw in that
+#: type; a NumPy float64 or int gives NumPy float64 fail rates.
+RATES = [
+    1 / 3,
+    0.1,
+    0.7,
+    0.9999,
+    0.5 + 2**-25,  # halfway between two float32s: as a Python float, float64 throughout
+    1,
+    0,
+    np.float32(1 / 3),
+    np.float32(0.1),
+    np.float32(0.7),
+    np.float32(0.9999),
+    np.float32(0.5 + 2**-23),
+    np.nextafter(np.float32(1 / 3), np.float32(0)),
+    np.float64(1 / 3),
+    np.float16(1 / 3),
+    np.float16(0.1),
+    np.float16(0.9999),  # rounds to 1.0 in float16
+    np.int64(1),
+]
+RATE_IDS = [f"{type(r).__name__}({r!r})" for r in RATES]
+#: PCG64's LCG multiplier (NumPy's PCG_DEFAULT_MULTIPLIER_128).
+PCG64_MULTIPLIER = 0x2360ED051FC65DA44385DF649FCCF645
+
+
+def generator_drawing(u: float) -> np.random.Generator:
+    """A NumPy Generator whose next ``random()`` is ``u`` (a multiple of 2**-53, as every
+    draw is): PCG64 one LCG step before a state whose output is ``u``'s bits (a state with
+    its top 64 bits zero outputs its low 64 bits unrotated). A seed whose draw lands within
+    a float32 rounding of a running total would take some 10**8 tries to find."""
+    bits = int(u * 2**53)
+    assert bits / 2**53 == u, u
+    state = ((bits << 11) - 1) * pow(PCG64_MULTIPLIER, -1, 2**128) % 2**128
+    bit_generator = np.random.PCG64()
+    bit_generator.state = {
+        "bit_generator": "PCG64",
+        "state": {"state": state, "inc": 1},
+        "has_uint32": 0,
+        "uinteger": 0,
+    }
+    probe = np.random.Generator(np.random.PCG64())
+    probe.bit_generator.state = bit_generator.state
+    assert probe.random() == u
+    return np.random.Generator(bit_generator)
+
+
+def draws_at_the_totals(probs: list) -> list[float]:
+    """Draws on and around each running total of ``probs`` as Gymnasium's sampling sums
+    them (in the probabilities' dtype): the float64 neighbours of each total, the edges of
+    the interval of draws that round to it in that dtype, and draws above the last total."""
+    totals = np.cumsum(np.asarray(probs))
+    grid = 2.0**-53
+    out = set()
+    for t in totals:
+        t64 = float(t)
+        half_ulp = float(np.spacing(t)) / 2 if t != 0 else 0.0
+        for centre in (t64, t64 - half_ulp, t64 + half_ulp):
+            for k in (-2, -1, 0, 1, 2):
+                out.add(np.floor((centre + k * grid) / grid) * grid)
+    out.update({1 - grid, 1 - 2.0**-25, 1 - 2.0**-12, 0.0})
+    return sorted(u for u in out if 0 <= u < 1)
+
+
+def pick(probs: list, u: float, dtype: type | None = None) -> int:
+    """Gymnasium's ``categorical_sample`` pick for the draw ``u`` (sums in ``dtype``)."""
+    return int(np.argmax(np.cumsum(np.asarray(probs, dtype=dtype)) > u))
+
+
+@pytest.mark.parametrize("rate", RATES, ids=RATE_IDS)
+def test_success_rates_of_every_type_build_gymnasiums_model(rate):
+    ours, theirs = FrozenLakeEnv(success_rate=rate), gym.make("FrozenLake-v1", success_rate=rate).unwrapped
+    h.assert_same_value(ours.P, theirs.P)  # the probabilities' types and values
+    h.assert_same_value(ours.success_rate, rate)
+
+
+@pytest.mark.parametrize("rate", RATES, ids=RATE_IDS)
+def test_success_rates_of_every_type_play_as_gymnasiums(rate):
+    action_rng = np.random.default_rng(4)
+    ours, theirs = h.pair("FrozenLake8x8-v1", success_rate=rate)
+    for seed in (0, 7, 2**40 + 3):
+        h.play(ours, theirs, seed, None, rng=action_rng, steps=400)
+
+
+@pytest.mark.parametrize("rate", RATES, ids=RATE_IDS)
+def test_draws_at_the_running_totals_pick_the_branch_gymnasium_picks(rate):
+    ours, theirs = h.unwrapped_pair("FrozenLake-v1", success_rate=rate)
+    ours.reset(seed=0)
+    theirs.reset(seed=0)
+    unlike_float64 = 0
+    for s, a in [(6, 0), (6, 1), (9, 2), (0, 3), (14, 2)]:
+        probs = [t[0] for t in theirs.P[s][a]]
+        for u in draws_at_the_totals(probs):
+            ours.np_random, theirs.np_random = generator_drawing(u), generator_drawing(u)
+            ours.s = theirs.s = s
+            h.assert_same_step(ours.step(a), theirs.step(a), (s, a, u))
+            assert ours.np_random.bit_generator.state == theirs.np_random.bit_generator.state
+            unlike_float64 += pick(probs, u) != pick(probs, u, np.float64)
+    # The draws reach where float32 (float16) sums pick another branch than float64 sums.
+    assert unlike_float64 > 0 if isinstance(rate, (np.float32, np.float16)) else unlike_float64 == 0
+
+
+@pytest.mark.parametrize("rate", [np.float32(1 / 3), np.float16(1 / 3), 1 / 3, np.float64(0.7)], ids=repr)
+def test_the_batch_draws_as_the_sync_env_at_the_running_totals(rate):
+    probs = [t[0] for t in FrozenLakeEnv(success_rate=rate).P[6][1]]
+    draws = draws_at_the_totals(probs)
+    n = len(draws)
+    ours = fastgym.make_vec("FrozenLake-v1", n, success_rate=rate)
+    theirs = gym.make_vec("FrozenLake-v1", n, vectorization_mode="sync", success_rate=rate)
+    h.assert_same_value(ours.reset(seed=1), theirs.reset(seed=1))
+    for env in (ours, theirs):
+        env.set_attr("np_random", [generator_drawing(u) for u in draws])
+        env.set_attr("s", [6] * n)
+    actions = np.full(n, 1)
+    h.assert_same_value(ours.step(actions), theirs.step(actions))  # info["prob"] of the probabilities' dtype
+    # On: seeded draws, autoresets and all.
+    for t in range(300):
+        actions = np.arange(n) * 7 % 4 if t % 2 else np.full(n, t % 4)
+        h.assert_same_value(ours.step(actions), theirs.step(actions), t)
+
+
+def same_run(a, b):
+    """Two tabular results alike bit for bit: Q tables (by key) and arrays."""
+    if hasattr(a, "keys"):
+        assert set(a) == set(b)
+        for k in a:
+            h.assert_same_value(np.asarray(a[k]), np.asarray(b[k]), k)
+    elif isinstance(a, tuple):
+        for x, y in zip(a, b, strict=True):
+            same_run(x, y)
+    else:
+        h.assert_same_value(np.asarray(a), np.asarray(b))
+
+
+@pytest.mark.parametrize("rate", [np.float16(1 / 3), np.float32(0.1), np.float64(0.7)], ids=repr)
+def test_native_tabular_runs_use_the_probabilities_of_the_rates_type(rate):
+    # float16 sums differ from float64 sums by about 2e-4 at the running totals, so a run
+    # that summed in float64 would part from Gymnasium's within a few thousand steps.
+    from fastgym import mc, td
+
+    for run in (
+        lambda env: td.q_learning(env, 3000, alpha=0.3, gamma=0.95, epsilon=0.2, seed=7),
+        lambda env: mc.every_visit_mc_control(env, 2000, alpha=0.1, gamma=0.95, epsilon=0.3, seed=3),
+    ):
+        native_env, gym_env = (
+            fastgym.make("FrozenLake-v1", success_rate=rate),
+            gym.make("FrozenLake-v1", success_rate=rate),
+        )
+        same_run(run(native_env), run(gym_env))
+        assert native_env.unwrapped.np_random.bit_generator.state == gym_env.unwrapped.np_random.bit_generator.state
+
+
+def test_dp_solves_the_lake_of_a_float32_rate_from_its_probabilities():
+    from fastgym import dp
+
+    rate = np.float32(1 / 3)
+    ours, theirs = FrozenLakeEnv(success_rate=rate), gym.make("FrozenLake-v1", success_rate=rate).unwrapped
+    solved = dp.value_iteration(ours, gamma=0.9)
+    h.assert_same_value(solved.v, dp.value_iteration(theirs, gamma=0.9).v)
+    np.testing.assert_allclose(solved.v, dp.value_iteration(FrozenLakeEnv(), gamma=0.9).v, atol=1e-6)
+
+
+def test_a_long_double_rate_is_refused_naming_it():
+    with pytest.raises(ValueError, match="long double"):
+        FrozenLakeEnv(success_rate=np.longdouble(1 / 3))
+
+
+@pytest.mark.parametrize(
+    "s", [np.int64(3), np.uint8(3), np.float32(3.0), np.float64(3.0), 3.0, True, np.True_, np.int32(14)], ids=repr
+)
+@pytest.mark.parametrize("rate", [np.float32(1 / 3), 1 / 3], ids=repr)
+def test_states_set_by_hand_step_as_gymnasiums(s, rate):
+    ours, theirs = h.unwrapped_pair("FrozenLake-v1", success_rate=rate)
+    ours.reset(seed=2)
+    theirs.reset(seed=2)
+    for a in range(4):
+        ours.s = theirs.s = s
+        h.assert_same_step(ours.step(a), theirs.step(a), (s, a))
+        assert type(ours.s) is type(theirs.s) and ours.s == theirs.s
+    for bad in (np.float32(2.5), np.int64(-1), np.int64(16), "3", np.array([3])):
+        theirs.s = bad
+        with pytest.raises((KeyError, TypeError)) as theirs_error:
+            theirs.step(0)
+        with pytest.raises(theirs_error.type, match="is not a"):
+            ours.s = bad

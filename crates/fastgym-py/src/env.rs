@@ -11,6 +11,7 @@ use crate::rng::{from_state, seed_sequence, to_state, RngState};
 use crate::slot::RngSlot;
 use crate::tabular::Watch;
 use crate::value;
+use fastgym_core::envs::num::Ty;
 use fastgym_core::envs::{ActionSpace, Described, Env, ObsSpace, RawAction, Value};
 use fastgym_core::render::Canvas;
 use fastgym_core::rng::{Generator, SeedSequence};
@@ -727,6 +728,20 @@ where
                         out[k] = (f.get)(&infos[k]).to_bool(f.name).unwrap_or(true);
                     }
                     PyArray1::from_vec(py, out).into_any()
+                }
+                // A NumPy scalar (FrozenLake's float32 `prob`): an array of its dtype.
+                Value::Typed(num) => {
+                    let mut out = vec![0f64; n];
+                    for &k in &on {
+                        out[k] = (f.get)(&infos[k]).to_f64(f.name).unwrap_or(0.0);
+                    }
+                    let dtype = match num.ty {
+                        Ty::F16 => "float16",
+                        Ty::F32 => "float32",
+                        Ty::Int | Ty::PyInt => "int64",
+                        Ty::F64 | Ty::PyFloat => "float64",
+                    };
+                    PyArray1::from_vec(py, out).into_any().call_method1("astype", (dtype,))?
                 }
                 Value::Int8s { len, .. } => {
                     let len = usize::from(len);

@@ -10,7 +10,9 @@
 //! draws a branch of it with Gymnasium's `categorical_sample`: one `random()` per step.
 
 use super::describe::{Described, Field, Value};
-use super::grid::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
+use super::grid::{
+    check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo, PYTHON_FLOAT_PROBS,
+};
 use super::{Env, Outcome};
 use crate::error::Result;
 use crate::render::cliff_walking::cliff_walking_frame;
@@ -181,7 +183,7 @@ impl Env for CliffWalkingEnv {
     #[inline(always)]
     fn step(p: &Arc<CliffWalking>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
         // CliffWalking's probabilities are floats (1.0, or a third).
-        state.step(&p.model, action, rng, false)
+        state.step(&p.model, action, rng, &PYTHON_FLOAT_PROBS)
     }
 }
 

@@ -10,12 +10,19 @@
 //! step, also on a hole or the goal, where the only branch loops back). [`Model`] and the
 //! grid's state and info are the grid worlds' shared pieces (`grid.rs`).
 //!
+//! The numbers keep the types they are given in, as in Gymnasium's Python ([`Num`]): a
+//! `success_rate` given as a NumPy float32 makes float32 probabilities, which Gymnasium's
+//! `categorical_sample` sums in float32 (`np.cumsum` of a float32 array, compared with the
+//! draw rounded to float32), and so does the model here ([`Model::summed_in`]); `P`, the
+//! rewards and the info's `prob` hand back numbers of those types.
+//!
 //! [`generate_random_map`] draws the maps Gymnasium's `generate_random_map` draws for the
 //! same seed: `size * size` tiles from `np_random.choice(["F", "H"], p=[p, 1 - p])`, the
 //! corners made `S` and `G`, again until a path joins them.
 
 use super::describe::{Described, Field, Value};
 use super::grid::{check_grid_state, grid_state_fields, model_value, Branch, GridState, Model, ProbInfo};
+use super::num::{Num, Ty};
 use super::{Env, Outcome};
 use crate::error::{Error, Result};
 use crate::render::frozen_lake::frozen_lake_frame;
@@ -282,37 +289,45 @@ impl std::fmt::Display for SuccessRateError {
 
 impl std::error::Error for SuccessRateError {}
 
-/// The keywords besides the map.
+/// The keywords besides the map, each number with the type Python gave it in (Gymnasium
+/// computes with, and hands back in `P`, the rewards and the info's `prob`, the very
+/// objects it was given).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
     pub slippery: bool,
     /// The chance a slippery move goes the intended way.
-    pub success_rate: f64,
+    pub success_rate: Num,
     /// Rewards for reaching the goal, a hole, and a frozen (or start) tile.
-    pub reward_schedule: [f64; 3],
-    /// Whether Python gave `success_rate` and each reward as an int (Gymnasium hands back
-    /// the very objects it was given, in `P`, the rewards and the info's `prob`).
-    pub success_rate_is_int: bool,
-    pub reward_is_int: [bool; 3],
+    pub reward_schedule: [Num; 3],
 }
 
 impl Default for Config {
     fn default() -> Self {
         Config {
             slippery: true,
-            success_rate: DEFAULT_SUCCESS_RATE,
-            reward_schedule: DEFAULT_REWARD_SCHEDULE,
-            success_rate_is_int: false,
-            reward_is_int: [true; 3],
+            success_rate: Num::py(DEFAULT_SUCCESS_RATE),
+            reward_schedule: DEFAULT_REWARD_SCHEDULE.map(|r| Num::new(r, Ty::PyInt)),
         }
     }
 }
 
 impl Config {
-    /// `(1 - success_rate) / 2`: the chance a slippery move goes to one given side.
+    /// Gymnasium's `(1.0 - success_rate) / 2.0`: the chance a slippery move goes to one
+    /// given side, in the type that arithmetic gives (a Python float for a Python number,
+    /// a float32 for a float32, a float64 for a NumPy int).
     #[inline(always)]
-    pub fn fail_rate(&self) -> f64 {
-        (1.0 - self.success_rate) / 2.0
+    pub fn fail_rate(&self) -> Num {
+        (Num::py(1.0) - self.success_rate) / Num::py(2.0)
+    }
+
+    /// The dtype of `np.asarray([fail, success, fail])`, in which Gymnasium sums a slippery
+    /// move's probabilities: float32 or float16 for NumPy floats of those types, else
+    /// float64.
+    pub fn sums(&self) -> Ty {
+        match self.success_rate.ty {
+            Ty::F32 | Ty::F16 => self.success_rate.ty,
+            _ => Ty::F64,
+        }
     }
 }
 
@@ -325,17 +340,19 @@ pub struct FrozenLake {
     /// The start tiles, ascending, and the weight `1 / count` of each.
     starts: Vec<u32>,
     start_weight: f64,
+    /// The type of each kind of probability, by [`Branch::prob_tag`].
+    prob_types: [Ty; 3],
 }
 
 impl FrozenLake {
     /// Builds the lake's model as Gymnasium builds `P`. The success rate must lie in
     /// `[0, 1]` (also when the lake is not slippery and it goes unused).
     pub fn new(map: Map, config: Config) -> std::result::Result<FrozenLake, SuccessRateError> {
-        if !(0.0..=1.0).contains(&config.success_rate) {
-            return Err(SuccessRateError(config.success_rate));
+        if !(0.0..=1.0).contains(&config.success_rate.value) {
+            return Err(SuccessRateError(config.success_rate.value));
         }
         let fail = config.fail_rate();
-        let rewards = config.reward_schedule;
+        let rewards = config.reward_schedule.map(|r| r.value);
         let outcome = |row: usize, col: usize, a: usize, prob: f64, prob_tag: u8| {
             let (r, c) = map.neighbour(row, col, a);
             let tile = map.tile(r, c);
@@ -364,15 +381,19 @@ impl FrozenLake {
             } else if config.slippery {
                 for b in [(a + N_ACTIONS - 1) % N_ACTIONS, a, (a + 1) % N_ACTIONS] {
                     let (p, tag) = if b == a { (config.success_rate, PROB_SUCCESS) } else { (fail, PROB_FAIL) };
-                    out.push(outcome(row, col, b, p, tag));
+                    out.push(outcome(row, col, b, p.value, tag));
                 }
             } else {
                 out.push(outcome(row, col, a, 1.0, PROB_CERTAIN));
             }
-        });
+        })
+        .summed_in(if config.slippery { config.sums() } else { Ty::F64 });
+        let mut prob_types = [Ty::PyFloat; 3];
+        prob_types[usize::from(PROB_SUCCESS)] = config.success_rate.ty;
+        prob_types[usize::from(PROB_FAIL)] = fail.ty;
         let starts: Vec<u32> = (0..map.n_states()).filter(|&s| map.tiles[s] == Tile::Start).map(|s| s as u32).collect();
         let start_weight = 1.0 / starts.len() as f64;
-        Ok(FrozenLake { map, config, model, starts, start_weight })
+        Ok(FrozenLake { map, config, model, starts, start_weight, prob_types })
     }
 
     pub fn map(&self) -> &Map {
@@ -464,16 +485,17 @@ impl FrozenLake {
 
     /// A reward of the schedule (by tag) as Gymnasium's object: the int 0 on a hole's or
     /// the goal's loop, else the schedule's number as it was given.
-    fn reward_value(&self, tag: u8, reward: f64) -> Value {
+    fn reward_value(&self, tag: u8) -> Value {
         match tag {
             REWARD_TERMINAL => Value::Int(0),
-            t => Value::number(reward, self.config.reward_is_int[t as usize]),
+            t => self.config.reward_schedule[usize::from(t).min(2)].to_value(),
         }
     }
 
-    /// A branch's probability as Gymnasium's object (`success_rate` as given).
+    /// A branch's probability as Gymnasium's object (`success_rate` as given, the fail
+    /// rate of the type Gymnasium's arithmetic gives it).
     fn prob_value(&self, b: &Branch) -> Value {
-        Value::number(b.prob, b.prob_tag == PROB_SUCCESS && self.config.success_rate_is_int)
+        Num::new(b.prob, self.prob_types[usize::from(b.prob_tag).min(2)]).to_value()
     }
 }
 
@@ -484,12 +506,11 @@ impl Default for FrozenLake {
     }
 }
 
-/// A number Python gave (for `what`) and whether it was an int.
-fn given_number(v: &Value, what: &str) -> Result<(f64, bool)> {
+/// A number Python gave (for `what`), with its type.
+fn given_number(v: &Value, what: &str) -> Result<Num> {
     match *v {
-        Value::Int(i) => Ok((i as f64, true)),
-        Value::Float(f) => Ok((f, false)),
-        Value::Bool(b) => Ok((f64::from(u8::from(b)), false)),
+        Value::Int(_) | Value::Float(_) | Value::Typed(_) => Num::from_value(v, what),
+        Value::Bool(b) => Ok(Num::py(f64::from(u8::from(b)))),
         _ => Err(Error::Value(format!("{what} must be a number, got {v}"))),
     }
 }
@@ -507,12 +528,14 @@ impl Env for FrozenLakeEnv {
 
     #[inline(always)]
     fn step(p: &Arc<FrozenLake>, state: &mut GridState, action: u8, rng: &mut Generator) -> (Outcome, ProbInfo) {
-        state.step(&p.model, action, rng, p.config.success_rate_is_int)
+        state.step(&p.model, action, rng, &p.prob_types)
     }
 }
 
 impl Described for FrozenLakeEnv {
     crate::toy_text_described!("FrozenLake", N_ACTIONS);
+    // A NumPy `success_rate` or reward keeps its type (and so its arithmetic).
+    const TYPED: bool = true;
     const PARAMS: &'static [Field<Arc<FrozenLake>>] = &[
         Field {
             name: "desc",
@@ -544,19 +567,16 @@ impl Described for FrozenLakeEnv {
         },
         Field {
             name: "success_rate",
-            get: |p| Value::number(p.config.success_rate, p.config.success_rate_is_int),
+            get: |p| p.config.success_rate.to_value(),
             set: |p, v| {
-                let (rate, is_int) = given_number(v, "success_rate")?;
-                *p = Arc::new(p.rebuilt(p.map.clone(), |c| (c.success_rate, c.success_rate_is_int) = (rate, is_int))?);
+                let rate = given_number(v, "success_rate")?;
+                *p = Arc::new(p.rebuilt(p.map.clone(), |c| c.success_rate = rate)?);
                 Ok(())
             },
         },
         Field {
             name: "reward_schedule",
-            get: |p| {
-                let c = &p.config;
-                Value::List((0..3).map(|k| Value::number(c.reward_schedule[k], c.reward_is_int[k])).collect())
-            },
+            get: |p| Value::List(p.config.reward_schedule.iter().map(|r| r.to_value()).collect()),
             set: |p, v| {
                 let items = match v {
                     Value::List(items) if items.len() == 3 => items,
@@ -566,14 +586,11 @@ impl Described for FrozenLakeEnv {
                         )))
                     }
                 };
-                let mut rewards = [(0.0, false); 3];
+                let mut rewards = [Num::default(); 3];
                 for (r, item) in rewards.iter_mut().zip(items) {
                     *r = given_number(item, "each reward in reward_schedule")?;
                 }
-                *p = Arc::new(p.rebuilt(p.map.clone(), |c| {
-                    c.reward_schedule = rewards.map(|r| r.0);
-                    c.reward_is_int = rewards.map(|r| r.1);
-                })?);
+                *p = Arc::new(p.rebuilt(p.map.clone(), |c| c.reward_schedule = rewards)?);
                 Ok(())
             },
         },
@@ -586,8 +603,8 @@ impl Described for FrozenLakeEnv {
     }
 
     #[inline(always)]
-    fn reward_value(p: &Arc<FrozenLake>, info: &ProbInfo, reward: f64) -> Value {
-        p.reward_value(info.reward_tag, reward)
+    fn reward_value(p: &Arc<FrozenLake>, info: &ProbInfo, _reward: f64) -> Value {
+        p.reward_value(info.reward_tag)
     }
 
     fn check_state(p: &Arc<FrozenLake>, s: &GridState) -> Result<()> {
@@ -599,7 +616,7 @@ impl Described for FrozenLakeEnv {
     }
 
     fn model(p: &Arc<FrozenLake>) -> Option<Value> {
-        Some(model_value(&p.model, |b| (p.prob_value(b), p.reward_value(b.reward_tag, b.reward))))
+        Some(model_value(&p.model, |b| (p.prob_value(b), p.reward_value(b.reward_tag))))
     }
 }
 
@@ -739,6 +756,10 @@ pub fn generate_random_map(size: usize, p: f64, rng: &mut Generator) -> std::res
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::Pcg64;
+
+    /// PCG64's LCG multiplier (NumPy's `PCG_DEFAULT_MULTIPLIER_128`).
+    const MULTIPLIER: u128 = 0x2360_ED05_1FC6_5DA4_4385_DF64_9FCC_F645;
 
     fn lake(rows: &[&str], slippery: bool) -> FrozenLake {
         FrozenLake::new(Map::parse(rows).unwrap(), Config { slippery, ..Config::default() }).unwrap()
@@ -811,9 +832,65 @@ mod tests {
     #[test]
     fn bad_success_rates_are_refused() {
         for bad in [-0.1, 1.5, f64::NAN] {
-            let c = Config { success_rate: bad, ..Config::default() };
+            let c = Config { success_rate: Num::py(bad), ..Config::default() };
             assert!(FrozenLake::new(Map::named("4x4").unwrap(), c).is_err());
         }
+    }
+
+    #[test]
+    fn a_float32_success_rate_makes_float32_probabilities_summed_in_float32() {
+        let rate = Num::new(f64::from(1.0f32 / 3.0), Ty::F32);
+        let c = Config { success_rate: rate, ..Config::default() };
+        assert_eq!(c.fail_rate(), Num::new(f64::from((1.0 - 1.0f32 / 3.0) / 2.0), Ty::F32));
+        let env = FrozenLake::new(Map::named("4x4").unwrap(), c).unwrap();
+        assert_eq!(env.model().sums(), Ty::F32);
+        // float32 sums of P[0][0]: 0.3333333, 0.6666666, 0.99999994 (NumPy's cumsum).
+        let fail = (1.0 - 1.0f32 / 3.0) / 2.0;
+        let totals = [fail, fail + 1.0 / 3.0, fail + 1.0 / 3.0 + fail];
+        assert_eq!(totals[2], 1.0 - f32::EPSILON / 2.0);
+        let b = env.model().branches(0, LEFT);
+        // A draw just below the first total in float64 that rounds up to it in float32 is
+        // not below it: the second branch, where float64 sums would take the first.
+        let u = f64::from(totals[0]) - 1e-9;
+        assert_eq!(u as f32, totals[0]);
+        assert_eq!(first_branch_for(&env, 0, LEFT, u), b[1]);
+        // A draw that rounds to the last total exceeds no total: the first branch.
+        assert_eq!(first_branch_for(&env, 0, LEFT, f64::from(totals[2]) + 1e-9), b[0]);
+        // The same lake in float64 takes the first, then the third.
+        let wide = FrozenLake::new(Map::named("4x4").unwrap(), Config { success_rate: Num::py(rate.value), ..c });
+        let wide = wide.unwrap();
+        assert_eq!(first_branch_for(&wide, 0, LEFT, u), wide.model().branches(0, LEFT)[0]);
+        assert_eq!(first_branch_for(&wide, 0, LEFT, f64::from(totals[2]) + 1e-9), wide.model().branches(0, LEFT)[2]);
+    }
+
+    /// The branch [`FrozenLake::step`] takes from `s` with action `a` when the draw is `u`
+    /// (rounded down to a multiple of 2^-53, the values `random()` gives).
+    fn first_branch_for(env: &FrozenLake, s: u32, a: usize, u: f64) -> Branch {
+        let mut rng = generator_drawing(u);
+        let mut state = s;
+        let b = env.step(&mut state, a, &mut rng);
+        assert_eq!(state, b.next);
+        b
+    }
+
+    /// A generator whose next `random()` is `u` rounded down to a multiple of 2^-53 (a
+    /// seed that draws a given float32's neighbourhood takes some 10^8 tries to find): the
+    /// PCG64 state whose next output is that draw's bits, one LCG step back.
+    fn generator_drawing(u: f64) -> Generator {
+        let bits = (u * 9_007_199_254_740_992.0) as u64;
+        // A state with its top six bits 0 (no rotation) and its high half 0 outputs its low half.
+        let next = u128::from(bits << 11);
+        let mut inverse = MULTIPLIER;
+        for _ in 0..7 {
+            inverse = inverse.wrapping_mul(2u128.wrapping_sub(MULTIPLIER.wrapping_mul(inverse)));
+        }
+        let inc = 1;
+        let state = next.wrapping_sub(inc).wrapping_mul(inverse);
+        let mut rng = Generator::new(Pcg64 { state, inc, has_uint32: false, uinteger: 0 });
+        let mut probe = rng;
+        assert_eq!(probe.random(), bits as f64 / 9_007_199_254_740_992.0);
+        rng.bit_generator.has_uint32 = false;
+        rng
     }
 
     #[test]

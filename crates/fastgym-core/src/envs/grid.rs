@@ -3,6 +3,7 @@
 //! bindings read them.
 
 use super::describe::{Field, Value};
+use super::num::{Num, Ty};
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::rng::Generator;
@@ -35,6 +36,8 @@ pub struct Model {
     /// Branches of `(s, a)` are `branches[offsets[s * n_actions + a]..offsets[.. + 1]]`.
     offsets: Vec<u32>,
     branches: Vec<Branch>,
+    /// The float type a draw sums the probabilities in ([`Model::summed_in`]).
+    sums: Ty,
 }
 
 impl Model {
@@ -52,7 +55,26 @@ impl Model {
                 offsets.push(branches.len() as u32);
             }
         }
-        Model { n_states, n_actions, offsets, branches }
+        Model { n_states, n_actions, offsets, branches, sums: Ty::F64 }
+    }
+
+    /// The model with its draws summing the probabilities in `ty` (`Ty::F32` or `Ty::F16`;
+    /// anything else is float64, the default): the dtype of Gymnasium's
+    /// `np.asarray(probs)` when the probabilities are NumPy floats of that type, in which
+    /// `np.cumsum` adds them and NumPy compares the running totals with the draw (the
+    /// Python float drawn is rounded to that type first, as NEP 50 has it). The branches'
+    /// probabilities must already be values of that type.
+    pub fn summed_in(mut self, ty: Ty) -> Model {
+        self.sums = match ty {
+            Ty::F32 | Ty::F16 => ty,
+            _ => Ty::F64,
+        };
+        self
+    }
+
+    /// The float type draws sum the probabilities in.
+    pub fn sums(&self) -> Ty {
+        self.sums
     }
 
     pub fn n_states(&self) -> usize {
@@ -77,11 +99,15 @@ impl Model {
 
     /// Draws a branch of `(s, a)` as Gymnasium's `categorical_sample` does:
     /// `np.argmax(np.cumsum(probs) > np_random.random())`, the first branch whose running
-    /// total exceeds one `random()` draw, or the first branch when none does.
+    /// total exceeds one `random()` draw, or the first branch when none does (the sums and
+    /// the comparison in float64, or in the type of [`Model::summed_in`]).
     #[inline(always)]
     pub fn sample(&self, s: usize, a: usize, rng: &mut Generator) -> &Branch {
         let branches = self.branches(s, a);
         let u = rng.random();
+        if self.sums != Ty::F64 {
+            return first_above_narrow(branches, u, self.sums);
+        }
         let mut acc = 0.0;
         for b in branches {
             acc += b.prob;
@@ -102,6 +128,21 @@ impl Model {
     }
 }
 
+/// [`Model::sample`]'s choice when NumPy sums the probabilities in float32 or float16
+/// (`ty`): each running total rounded to `ty` (a half's sum is computed in float32 and
+/// rounded, as NumPy adds halves), compared with the draw `u` rounded to `ty`.
+#[cold]
+fn first_above_narrow(branches: &[Branch], u: f64, ty: Ty) -> &Branch {
+    let (u, mut acc) = (Num::new(u, Ty::PyFloat), Num::new(0.0, ty));
+    for b in branches {
+        acc = acc + Num::new(b.prob, ty);
+        if acc.gt(u) {
+            return b;
+        }
+    }
+    &branches[0]
+}
+
 /// The state of a grid world's episode: Gymnasium's `s` and `lastaction`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GridState {
@@ -109,23 +150,28 @@ pub struct GridState {
     pub lastaction: Option<u8>,
 }
 
-/// A grid world's info, `{"prob": p}`, with what the reward is besides: `prob` as an int
-/// where Gymnasium's is one (a reset's 1, an int `success_rate`), and the branch's reward
-/// tag (an env whose rewards are objects of its own says which by it).
+/// A grid world's info, `{"prob": p}`, with what the reward is besides: `prob` in the type
+/// Gymnasium's has (a reset's int 1, a Python float, or the type of a `success_rate` and
+/// what it computes: an int, a NumPy float32, ...), and the branch's reward tag (an env
+/// whose rewards are objects of its own says which by it).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ProbInfo {
     pub prob: f64,
-    pub prob_is_int: bool,
+    pub prob_ty: Ty,
     pub reward_tag: u8,
 }
 
+/// The types of the probabilities of an env whose probabilities are all Python floats, by
+/// [`Branch::prob_tag`] ([`GridState::step`]'s `prob_types`).
+pub const PYTHON_FLOAT_PROBS: [Ty; 3] = [Ty::PyFloat; 3];
+
 impl ProbInfo {
     /// A reset's info: the int 1.
-    pub const RESET: ProbInfo = ProbInfo { prob: 1.0, prob_is_int: true, reward_tag: 0 };
+    pub const RESET: ProbInfo = ProbInfo { prob: 1.0, prob_ty: Ty::PyInt, reward_tag: 0 };
 
     /// Gymnasium's `prob` as a value.
     pub fn prob_value(&self) -> Value {
-        Value::number(self.prob, self.prob_is_int)
+        Num::new(self.prob, self.prob_ty).to_value()
     }
 
     /// The info's one field, `prob`.
@@ -141,24 +187,21 @@ impl GridState {
     }
 
     /// The step of a grid world on `model`: a branch of
-    /// `P[s][action]` drawn and taken, the action kept as the last. The info's `prob` is an
-    /// int where the branch's is `success_rate` ([`PROB_SUCCESS`]) and that was given as one
-    /// (`success_rate_is_int`).
+    /// `P[s][action]` drawn and taken, the action kept as the last. The info's `prob` has
+    /// the type `prob_types` gives the branch's [`Branch::prob_tag`] ([`PROB_CERTAIN`],
+    /// [`PROB_SUCCESS`], [`PROB_FAIL`]).
     #[inline(always)]
     pub fn step(
         &mut self,
         model: &Model,
         action: u8,
         rng: &mut Generator,
-        success_rate_is_int: bool,
+        prob_types: &[Ty; 3],
     ) -> (Outcome, ProbInfo) {
         let b = model.step(&mut self.s, usize::from(action), rng);
         self.lastaction = Some(action);
-        let info = ProbInfo {
-            prob: b.prob,
-            prob_is_int: b.prob_tag == PROB_SUCCESS && success_rate_is_int,
-            reward_tag: b.reward_tag,
-        };
+        let info =
+            ProbInfo { prob: b.prob, prob_ty: prob_types[usize::from(b.prob_tag).min(2)], reward_tag: b.reward_tag };
         (Outcome { reward: b.reward, terminated: b.terminated, truncated: false }, info)
     }
 }

@@ -17,8 +17,10 @@
 
 use super::argmax;
 
-/// How far the probabilities of one `P[s][a]` may sum from 1.
-pub const PROB_SUM_TOLERANCE: f64 = 1e-9;
+/// How far the probabilities of one `P[s][a]` may sum from 1. Float32 probabilities (those
+/// of a FrozenLake with a NumPy float32 `success_rate`, in Gymnasium's `P` as in fastgym's)
+/// sum to 1 only within float32's rounding, a few 1e-8, which this takes.
+pub const PROB_SUM_TOLERANCE: f64 = 1e-6;
 
 /// One entry of `P[s][a]`: `(prob, next_state, reward, terminated)`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -36,9 +36,20 @@ class InvalidState(KeyError, ValueError):
         return str(self.args[0]) if self.args else ""
 
 
+class InvalidStateType(TypeError, ValueError):
+    """A state ``s`` that cannot be a key of ``P`` (a NumPy array, say): the ``TypeError``
+    Gymnasium's env raises when it looks the unhashable state up (and a ``ValueError``)."""
+
+
 def state_number(value: Any, n: int, what: str = "state") -> int:
     """``value`` as a state of an env of ``n`` states: an integer, or a number with an
-    integral value (Gymnasium's ``P`` finds ``P[3.0]``), else :class:`InvalidState`."""
+    integral value (Gymnasium's ``P`` finds ``P[3.0]``), else :class:`InvalidState`
+    (:class:`InvalidStateType` for an unhashable value, which ``P`` cannot look up)."""
+    if getattr(type(value), "__hash__", None) is None:
+        raise InvalidStateType(
+            f"s={value!r} is not a {what}: expected an integer in 0..{n - 1}, not an unhashable "
+            f"{type(value).__name__} (for a NumPy array, give int(a) or a.item())"
+        )
     if isinstance(value, (numbers.Real, np.bool_)) and not isinstance(value, str):
         number = float(value)
         if number.is_integer() and 0 <= number < n:

@@ -274,10 +274,20 @@ class FrozenLakeEnv(ModelEnv):
 
 
 def _number(value: Any, name: str) -> Any:
-    """A number as the core takes it (an int stays an int, as Gymnasium keeps it), or a
-    ValueError naming ``name``."""
+    """A number as the core takes it, or a ValueError naming ``name``. Gymnasium computes
+    with the object it is given, so the type stays: an int stays an int and a NumPy
+    float16, float32, float64 or integer scalar stays one (a float32 ``success_rate`` makes
+    float32 probabilities, summed in float32 as Gymnasium's ``categorical_sample`` sums
+    them); other numbers are read as Python floats."""
     if isinstance(value, (str, bytes)) or not isinstance(value, numbers.Real):
         raise ValueError(f"{name} must be a number, got {value!r}")
+    if isinstance(value, np.generic):
+        if isinstance(value, np.floating) and value.dtype.itemsize > 8:
+            raise ValueError(
+                f"{name}={value!r} is a {value.dtype} (long double): fastgym computes in float16, float32 or "
+                "float64, not in the C long double's extended precision Gymnasium would use; give a float"
+            )
+        return value
     if isinstance(value, bool) or not isinstance(value, int):
         return float(value)
     return value
