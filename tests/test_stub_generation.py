@@ -44,7 +44,7 @@ def test_every_registered_class_is_in_the_extension_and_the_stub():
 def test_a_new_registry_line_reaches_the_stub_with_its_marks():
     stubs = _stubs()
     registry = stubs.REGISTRY.read_text()
-    line = '    fastgym_core::envs::taxi::TaxiEnv => TaxiCore "TaxiCore", TaxiBatch "TaxiBatch";\n'
+    line = '    #[tabular] fastgym_core::envs::taxi::TaxiEnv => TaxiCore "TaxiCore", TaxiBatch "TaxiBatch";\n'
     assert line in registry
     extra = '    #[tabular] #[starts]\n    fastgym_core::envs::x::XEnv => XCore "XCore", XBatch "XBatch";\n'
     entries = stubs.read_registry(registry.replace(line, line + extra))

@@ -129,7 +129,7 @@ RENDER_CASES = [pytest.param(i, mode) for i in h.OWN_IDS for mode in render_mode
 def test_the_registry_is_covered():
     assert set(STEP_TYPES) == set(h.OWN_IDS), "a newly registered env needs its step types here"
     assert set(h.OWN_IDS) - set(h.REFERENCE_IDS) == {"InfiniteVariance-v0"}, "an env with no Gymnasium twin"
-    assert len(DISCRETE_IDS) >= 9 and BOX_IDS == ["MountainCarContinuous-v0", "Pendulum-v1"]
+    assert len(DISCRETE_IDS) >= 9 and BOX_IDS == ["LunarLanderContinuous-v3", "MountainCarContinuous-v0", "Pendulum-v1"]
 
 
 # -- play against Gymnasium -----------------------------------------------------------------------
