@@ -91,7 +91,8 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
     Without the stop check, the call runs to its end and the interrupt comes after it (every
     sub-env reached): the child then says so and the test fails. An interrupt that lands in
     the Python code around the native calls (the traceback's innermost line is not the call
-    into ``_core``) is tried again: such an interrupt cannot stop a native loop."""
+    into ``_core``, or it is but no sub-env was reached: Python raised it on that line before
+    the native loop began) is tried again: such an interrupt cannot stop a native loop."""
     code = textwrap.dedent(
         f"""
         import sys
@@ -113,7 +114,7 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
                 phase = "step"
                 env.step(ones)  # ends every sub-env
         except KeyboardInterrupt as e:
-            innermost = traceback.extract_tb(e.__traceback__)[-1].line
+            innermost = traceback.extract_tb(e.__traceback__)[-1].line or ""  # None: no source line
             native = "self._core." in innermost
             done = env.prev_done
             reached = done if phase == "step" else ~done
@@ -124,6 +125,8 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
                 print("another call", flush=True)
             elif 0 < reached.sum() < n:
                 print("interrupted", flush=True)
+            elif reached.sum() == 0:  # raised on the call's line before the native loop began
+                print("another call", flush=True)
             else:
                 print(f"reached {{reached.sum()}} of {{n}}", flush=True)
             sys.exit(0)
