@@ -134,6 +134,6 @@ def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
     )
     for attempt in range(10):
         out = _interrupt_child(code, wait=2.0 + 0.3 * attempt)
-        if out == "interrupted" or out.startswith("reached"):
+        if out == "interrupted":  # a signal in the call's last piece lets it finish: try again
             break
     assert out == "interrupted"
