@@ -206,11 +206,9 @@ def test_ansi_text_is_gymnasiums(kwargs):
 
 # -- pictures ----------------------------------------------------------------------------
 
-# Mean absolute difference, in grey levels over the whole frame, between fastgym's frame and
-# Gymnasium's. The drawings are alike but not the same (holes, cracks, letters and the
-# agent are drawn differently), which costs 0.6 to 1.6 levels; a blank frame is 40 or more
-# away, and one mirrored or upside down 4.7 or more.
-MAX_MEAN_ABS_DIFF = 2.5
+# Scenes set by hand, which test_render.py's random episodes need not reach: the agent in a
+# hole, a map of nine starts with 51-pixel tiles and a black margin, tiles 51 x 64. Their
+# frames are Gymnasium's, pixel for pixel.
 SCENES = [
     (dict(map_name="4x4"), 6),
     (dict(map_name="4x4"), 5),  # in a hole: no agent
@@ -229,14 +227,10 @@ def frames():
     return [(*h.frame_pair("FrozenLake-v1", set_s(s), **kwargs), (kwargs, s)) for kwargs, s in SCENES]
 
 
-def test_frames_are_close_to_gymnasiums(frames):
-    h.assert_frames_close(frames, h.mean_abs_diff, MAX_MEAN_ABS_DIFF)
-
-
-def test_threshold_rejects_broken_frames(frames):
+def test_frames_of_hand_set_scenes_are_gymnasiums(frames):
     for theirs, ours, scene in frames:
-        broken = h.mirrored_and_blank(ours) + [np.zeros_like(ours)]
-        h.assert_rejected(theirs, broken, h.mean_abs_diff, MAX_MEAN_ABS_DIFF, scene)
+        assert ours.dtype == np.uint8, scene
+        np.testing.assert_array_equal(ours, theirs, err_msg=str(scene))
 
 
 def test_the_agent_is_drawn_where_it_is():
