@@ -446,10 +446,6 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     }
 }
 
-fn bool_field(v: &Value, what: &str) -> Result<bool> {
-    v.to_bool(what)
-}
-
 impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     const NAME: &'static str = if CONTINUOUS { "LunarLanderContinuous" } else { "LunarLander" };
     const PARAMS: &'static [Field<LunarLander>] = &[
@@ -463,30 +459,9 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
                 Ok(())
             },
         },
-        Field {
-            name: "enable_wind",
-            get: |p| Value::Bool(p.enable_wind),
-            set: |p, v| {
-                p.enable_wind = bool_field(v, "enable_wind")?;
-                Ok(())
-            },
-        },
-        Field {
-            name: "wind_power",
-            get: |p| Value::Float(p.wind_power),
-            set: |p, v| {
-                p.wind_power = v.to_f64("wind_power")?;
-                Ok(())
-            },
-        },
-        Field {
-            name: "turbulence_power",
-            get: |p| Value::Float(p.turbulence_power),
-            set: |p, v| {
-                p.turbulence_power = v.to_f64("turbulence_power")?;
-                Ok(())
-            },
-        },
+        crate::bool_field!(LunarLander, "enable_wind", enable_wind),
+        crate::float_field!(LunarLander, "wind_power", wind_power),
+        crate::float_field!(LunarLander, "turbulence_power", turbulence_power),
     ];
     /// `snapshot` is the whole state (the Box2D world bit for bit, and the env's attributes
     /// around it), what a pickle or a deep copy carries; the others are read-only views.
