@@ -587,9 +587,12 @@ def test_a_bool_seed_is_the_int_seed_as_in_gymnasium(env_id, seed):
 def test_pygame_handles_exist_as_in_gymnasium_before_human_rendering(env_id):
     ours, theirs = h.unwrapped_pair(env_id)
     handles = [k for k, v in vars(theirs).items() if v is None and k not in ("render_mode", "state", "lastaction")]
-    # (and not LunarLander's Box2D bodies `moon` and `lander`, None until its reset, which
-    # fastgym's core keeps inside its own world rather than as Python objects)
-    handles = [k for k in handles if k not in ("steps_beyond_terminated", "moon", "lander")]
+    # (and not the physics engine's objects the env declares it keeps in its core, which
+    # Gymnasium has, as None before its reset, and the env has not)
+    engine = type(ours)._engine_attrs
+    for name in engine:
+        assert name in handles and not hasattr(ours, name), name
+    handles = [k for k in handles if k != "steps_beyond_terminated" and k not in engine]
     for name in handles:
         assert hasattr(ours, name), name
         assert getattr(ours, name) is None, name

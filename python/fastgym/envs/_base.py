@@ -139,6 +139,10 @@ class CoreEnv(gym.Env):
     #: Gymnasium's sprite images (pygame surfaces it loads at its first render), None here:
     #: the core draws the frames.
     _sprite_attrs: tuple[str, ...] = ()
+    #: Gymnasium's attributes that hold its physics engine's Python objects (LunarLander's
+    #: Box2D bodies ``moon`` and ``lander``, None until its first reset), which this env does
+    #: not have: fastgym's core keeps them inside its own world.
+    _engine_attrs: tuple[str, ...] = ()
     #: The core's parameters shown as attributes: Gymnasium's name and a docstring.
     _params: dict[str, str] = {}
     #: The defaults of the reset options ``low`` and ``high`` (None: the reset takes none).

@@ -10,7 +10,6 @@ from gymnasium import logger, spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv
-from fastgym.error import ResetNeeded
 
 
 class LunarLander(CoreEnv):
@@ -97,6 +96,9 @@ class LunarLander(CoreEnv):
             "reward_threshold": 200,
         },
     }
+    _engine_attrs = ("moon", "lander")
+    # (Gymnasium's render fails before reset too: it has no terrain yet)
+    _no_frame = "there is nothing to draw yet: call reset() before render()"
     _params = {
         "gravity": "Gravitational acceleration, in (-12, 0) (-10.0).",
         "enable_wind": "Whether wind and turbulence blow while no leg touches the ground (False).",
@@ -141,12 +143,6 @@ class LunarLander(CoreEnv):
         else:
             self.action_space = spaces.Discrete(4)
         self._bind_step()
-
-    def _frame(self):
-        frame = self._core.render()
-        if frame is None:  # Gymnasium's render fails before reset too (it has no terrain yet)
-            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
-        return frame
 
     def close(self) -> None:
         # As Gymnasium's: `isopen` turns False only when a window was open.
