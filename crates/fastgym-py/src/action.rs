@@ -401,85 +401,45 @@ fn unsupported_dtype(kind: &str, itemsize: usize) -> &'static str {
     }
 }
 
-/// How a Box reader takes the action's shape: what it accepts and how many values it reads.
-#[derive(Clone, Copy)]
-enum BoxShape {
-    /// `(1,)` read as Gymnasium's envs read it, `action[0]`: any array of one dimension and
-    /// at least one value gives its first (Gymnasium ignores the others), and a list or
-    /// tuple of Python floats and ints its first Python number.
-    First,
-    /// Exactly `(len,)`, every value read (at most [`RawAction::MAX_FLOATS`]).
-    Exactly(usize),
-}
-
-impl BoxShape {
-    /// How many values are read.
-    fn len(self) -> usize {
-        match self {
-            BoxShape::First => 1,
-            BoxShape::Exactly(len) => len,
-        }
+fn refuse_non_finite(obj: &Bound<'_, PyAny>, n: Num) -> PyResult<Num> {
+    if n.value.is_finite() {
+        return Ok(n);
     }
+    let shown = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    Err(InvalidAction::new_err(format!("invalid action {shown}: {} is not a finite number", n.value)))
 }
 
-/// Fills `out` with `get(0)`, `get(1)`, ...; false if one of them is None.
+/// Reads an action for a `Box` of shape `(1,)` as Gymnasium's envs read it, `action[0]`
+/// with the type it has in their arithmetic: a NumPy array (or anything `np.asarray` turns
+/// into one) of shape `(k,)`, `k >= 1` (Gymnasium reads the first element and ignores the
+/// others), of float16, float32, float64 or integer dtype gives its first element in that
+/// dtype; a list or tuple of Python floats and ints gives the first Python number. The
+/// value must be finite. Range is not checked: the envs clip as Gymnasium does.
 #[inline(always)]
-fn fill(out: &mut [f64], get: impl Fn(usize) -> Option<f64>) -> bool {
-    for (i, o) in out.iter_mut().enumerate() {
-        match get(i) {
-            Some(v) => *o = v,
-            None => return false,
-        }
-    }
-    true
-}
-
-/// The values of a Box action read as `shape` says, as float64, and the type the first has
-/// in Gymnasium's arithmetic: a NumPy array (or anything `np.asarray` turns into one) of
-/// float16, float32, float64 or integer dtype gives that dtype; a list or tuple of Python
-/// numbers ([`BoxShape::First`] only) the first one's Python type. Every value read must be
-/// finite. Range is not checked: the envs clip as Gymnasium does.
-#[inline(always)]
-fn box_numbers(obj: &Bound<'_, PyAny>, shape: BoxShape) -> PyResult<(Ty, [f64; RawAction::MAX_FLOATS])> {
-    let len = shape.len();
-    let mut out = [0.0; RawAction::MAX_FLOATS];
-    // The common case first: a float32 or float64 array of `len` values (what
+pub fn box_value(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
+    // The common case first: a float32 or float64 array of one value (what
     // `action_space.sample()` and most agents give), read without Python calls.
     let fast = if let Ok(a) = obj.cast::<PyArray1<f32>>() {
-        (a.len() == len && fill(&mut out[..len], |i| a.get_owned(i).map(f64::from))).then_some(Ty::F32)
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(f64::from(v), Ty::F32))
     } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
-        (a.len() == len && fill(&mut out[..len], |i| a.get_owned(i))).then_some(Ty::F64)
+        a.get_owned(0).filter(|_| a.len() == 1).map(|v| Num::new(v, Ty::F64))
     } else {
         None
     };
-    match fast {
-        Some(ty) => finite_numbers(obj, ty, out, len),
-        None => box_numbers_slow(obj, shape),
+    if let Some(n) = fast {
+        return refuse_non_finite(obj, n);
     }
-}
-
-#[cold]
-fn box_numbers_slow(obj: &Bound<'_, PyAny>, shape: BoxShape) -> PyResult<(Ty, [f64; RawAction::MAX_FLOATS])> {
-    let len = shape.len();
-    let mut out = [0.0; RawAction::MAX_FLOATS];
-    if let BoxShape::First = shape {
-        if let Some(n) = python_number_item(obj)? {
-            out[0] = n.value;
-            return finite_numbers(obj, n.ty, out, len);
-        }
+    if let Some(n) = python_number_item(obj)? {
+        return refuse_non_finite(obj, n);
     }
+    let py = obj.py();
     let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
-    let expected = match shape {
-        BoxShape::First => "expected an array of 1 float".to_string(),
-        BoxShape::Exactly(len) => format!("expected an array of shape ({len},) of numbers"),
-    };
-    let array = if matches!(shape, BoxShape::First) && obj.hasattr("dtype")? && obj.hasattr("shape")? {
+    let array = if obj.hasattr("dtype")? && obj.hasattr("shape")? {
         obj.clone()
     } else {
-        obj.py()
-            .import("numpy")?
-            .call_method1("asarray", (obj,))
-            .map_err(|_| InvalidAction::new_err(format!("invalid action {}: {expected}", describe())))?
+        py.import("numpy")?.call_method1("asarray", (obj,)).map_err(|_| {
+            InvalidAction::new_err(format!("invalid action {}: expected an array of 1 float", describe()))
+        })?
     };
     let dtype = array.getattr("dtype")?;
     let kind: String = dtype.getattr("kind")?.extract()?;
@@ -492,52 +452,16 @@ fn box_numbers_slow(obj: &Bound<'_, PyAny>, shape: BoxShape) -> PyResult<(Ty, [f
             unsupported_dtype(&kind, itemsize)
         )));
     };
-    let dims: Vec<usize> = array.getattr("shape")?.extract()?;
-    let (fits, why) = match shape {
-        BoxShape::First => (
-            dims.len() == 1 && dims[0] > 0,
-            " (an array of one dimension is read as Gymnasium reads it, its first element)".to_string(),
-        ),
-        BoxShape::Exactly(len) => (dims == [len], format!("; {expected}")),
-    };
-    if !fits {
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape.len() != 1 || shape[0] == 0 {
         return Err(InvalidAction::new_err(format!(
-            "invalid action {}: shape {dims:?} but the action space has shape ({len},){why}",
+            "invalid action {}: shape {shape:?} but the action space has shape (1,) (an array of \
+             one dimension is read as Gymnasium reads it, its first element)",
             describe()
         )));
     }
-    for (i, o) in out[..len].iter_mut().enumerate() {
-        *o = array.get_item(i)?.call_method0("__float__")?.extract()?;
-    }
-    finite_numbers(obj, ty, out, len)
-}
-
-/// `(ty, out)` if the first `len` values of `out` are finite, else the error naming the first
-/// that is not.
-fn finite_numbers(
-    obj: &Bound<'_, PyAny>,
-    ty: Ty,
-    out: [f64; RawAction::MAX_FLOATS],
-    len: usize,
-) -> PyResult<(Ty, [f64; RawAction::MAX_FLOATS])> {
-    if let Some(v) = out[..len].iter().find(|v| !v.is_finite()) {
-        let shown = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
-        return Err(InvalidAction::new_err(format!("invalid action {shown}: {v} is not a finite number")));
-    }
-    Ok((ty, out))
-}
-
-/// Reads an action for a `Box` of shape `(1,)` as Gymnasium's envs read it, `action[0]`
-/// with the type it has in their arithmetic ([`BoxShape::First`], [`box_numbers`]).
-#[inline(always)]
-pub fn box_value(obj: &Bound<'_, PyAny>) -> PyResult<Num> {
-    let (ty, values) = box_numbers(obj, BoxShape::First)?;
-    Ok(Num::new(values[0], ty))
-}
-
-/// `e`, the error of sub-env `i`'s action in a batch, naming the sub-env.
-fn in_sub_env(py: Python<'_>, i: usize, e: PyErr) -> PyErr {
-    InvalidAction::new_err(format!("sub-env {i}: {}", e.value(py)))
+    let first: f64 = array.get_item(0)?.call_method0("__float__")?.extract()?;
+    refuse_non_finite(obj, Num::new(first, ty))
 }
 
 /// Reads the actions of a batch of `n` sub-envs of `Box(shape=(1,))`: sub-env `i` gets row
@@ -600,16 +524,85 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
             items.len()
         )));
     }
-    items.iter().enumerate().map(|(i, x)| box_value(x).map_err(|e| in_sub_env(actions.py(), i, e))).collect()
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            box_value(x).map_err(|e| {
+                let msg = e.value(actions.py()).to_string();
+                InvalidAction::new_err(format!("sub-env {i}: {msg}"))
+            })
+        })
+        .collect()
 }
 
 /// The values of an action of `Box(shape=(len,))` read as float64, as Gymnasium's Box2D
 /// envs read theirs (`np.clip(action, -1, 1).astype(np.float64)`): anything NumPy takes as
-/// an array of `len` numbers of float16, float32, float64 or integer dtype
-/// ([`BoxShape::Exactly`], [`box_numbers`]). Another shape, another dtype (bool, long
-/// double, ...), or a NaN or infinite value is refused, naming it.
+/// an array of `len` numbers of float16, float32, float64 or integer dtype. Another shape,
+/// another dtype (bool, long double, ...: refused as [`box_value`] refuses them), or a NaN
+/// or infinite value is refused, naming it.
 pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
-    box_numbers(obj, BoxShape::Exactly(len)).map(|(_, values)| values)
+    let mut out = [0.0; RawAction::MAX_FLOATS];
+    if let Ok(a) = obj.cast::<PyArray1<f32>>() {
+        if let Ok(r) = a.try_readonly() {
+            if r.len() == len {
+                for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
+                    *o = f64::from(v);
+                }
+                return finite_floats(obj, out, len);
+            }
+        }
+    } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        if let Ok(r) = a.try_readonly() {
+            if r.len() == len {
+                for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
+                    *o = v;
+                }
+                return finite_floats(obj, out, len);
+            }
+        }
+    }
+    let describe = || obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    let expected = format!("expected an array of shape ({len},) of numbers");
+    let array = obj
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (obj,))
+        .map_err(|_| InvalidAction::new_err(format!("invalid action {}: {expected}", describe())))?;
+    let dtype = array.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+    // The dtypes and messages of `box_value`, the shape-(1,) reader.
+    if element_ty(&kind, itemsize).is_none() {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: dtype {} is not supported: {}",
+            describe(),
+            dtype.str()?,
+            unsupported_dtype(&kind, itemsize)
+        )));
+    }
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape != [len] {
+        return Err(InvalidAction::new_err(format!(
+            "invalid action {}: shape {shape:?} but the action space has shape ({len},); {expected}",
+            describe()
+        )));
+    }
+    let values: Vec<f64> = array.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
+    out[..len].copy_from_slice(&values);
+    finite_floats(obj, out, len)
+}
+
+fn finite_floats(
+    obj: &Bound<'_, PyAny>,
+    out: [f64; RawAction::MAX_FLOATS],
+    len: usize,
+) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
+    if let Some(v) = out[..len].iter().find(|v| !v.is_finite()) {
+        let describe = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+        return Err(InvalidAction::new_err(format!("invalid action {describe}: {v} is not a finite number")));
+    }
+    Ok(out)
 }
 
 /// The actions of a batch of `n` sub-envs of `Box(shape=(len,))`: row `i` for sub-env `i`,
@@ -625,5 +618,12 @@ pub fn floats_batch(actions: &Bound<'_, PyAny>, n: usize, len: usize) -> PyResul
     if shape.len() != 2 || shape[0] != n || shape[1] != len {
         return Err(InvalidAction::new_err(format!("invalid actions: shape {shape:?}; {expected}")));
     }
-    (0..n).map(|i| floats_value(&array.get_item(i)?, len).map_err(|e| in_sub_env(actions.py(), i, e))).collect()
+    (0..n)
+        .map(|i| {
+            floats_value(&array.get_item(i)?, len).map_err(|e| {
+                let msg = e.value(actions.py()).to_string();
+                InvalidAction::new_err(format!("sub-env {i}: {msg}"))
+            })
+        })
+        .collect()
 }
