@@ -1,5 +1,6 @@
 """Tests for fastgym.plot: figures built from Blackjack value and policy dicts (Agg backend)."""
 
+import io
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -405,6 +406,50 @@ def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves
     # Any other figure (a layout engine, or drawn into a given figure) keeps both passes.
     curve = plot_learning_curve([1, 2, 3], [1, 2, 3])
     assert not curve.fixed_layout and _saved(curve, format="png", bbox_inches="tight")[1] == 2
+
+
+@pytest.mark.slow
+def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
+    """Differential: the PNG a heatmap figure saves (one draw, each text laid out once per
+    string and font, zlib's fastest level) decodes to the very pixels that matplotlib's own
+    ``Figure.savefig`` of that figure writes (two passes for "tight", every text laid out each
+    time it is measured or drawn, PIL's default level), with "tight" or without, at several
+    dpi; with the user's own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards no text
+    keeps the remembered layout (the figure pickles and draws as before)."""
+    from matplotlib.text import Text
+
+    exact = {k: value(*k) for k in STATES}
+    policy = {k: optimal(*k) for k in STATES}
+    flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)], (18, 9, 1): 1 - policy[(18, 9, 1)]}
+    partial = {k: v + 0.02 for k, v in exact.items() if k != (15, 6, 1)}
+    import warnings
+
+    from fastgym.plot import MissingStates
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MissingStates)
+        figures = [plot_v(partial, exact, title="V"), plot_policy(flipped, policy), plot_policy(flipped, title="P")]
+    for fig in figures:
+        for kwargs in (dict(dpi=120, bbox_inches="tight"), dict(dpi=72), dict(dpi=100, bbox_inches="tight")):
+            ours, draws = _saved(fig, format="png", **kwargs)
+            buffer = io.BytesIO()
+            Figure.savefig(fig, buffer, format="png", **kwargs)  # matplotlib's savefig, not the lecture's
+            theirs = buffer.getvalue()
+            assert draws == 1 and ours != theirs  # another zlib level, the same image:
+            mine, native = (plt.imread(io.BytesIO(data), format="png") for data in (ours, theirs))
+            assert mine.shape == native.shape
+            np.testing.assert_array_equal(mine, native)
+        chosen = dict(format="png", dpi=90, bbox_inches="tight", pil_kwargs={"compress_level": 9})
+        buffer = io.BytesIO()
+        Figure.savefig(fig, buffer, **chosen)
+        assert _saved(fig, **chosen)[0] == buffer.getvalue()
+        assert not [t for t in fig.findobj(Text) if "_get_layout" in t.__dict__]
+        pickle.loads(pickle.dumps(fig))
+    # The format comes from the file name, as matplotlib finds it: no PNG options for a PDF.
+    figures[1].savefig(tmp_path / "policy.pdf")
+    assert (tmp_path / "policy.pdf").read_bytes()[:5] == b"%PDF-"
+    figures[1].savefig(tmp_path / "policy")  # no extension: rcParams["savefig.format"], PNG
+    assert (tmp_path / "policy.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def _png(data):

@@ -18,7 +18,10 @@ the compiled ``fastgym._core`` extension.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
+import os
 import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
@@ -115,6 +118,14 @@ def _figure_class():
             it, then draws it. Nothing in a fixed layout moves at draw time (the measurement
             updates the ticks, titles and aspect itself), so that first pass is skipped; the
             saved file is the one matplotlib saves with it, pixel for pixel.
+
+            While such a figure is saved, each of its texts is laid out once per string, font,
+            alignment and resolution (:class:`_RememberedLayouts`): matplotlib lays a tick label
+            out five times in a "tight" save (measuring the figure, placing the axis label, twice
+            each, then drawing it), and the layout, which does not depend on where the text is,
+            is a large part of the save. PNG files are compressed with zlib's fastest level (the
+            same pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
+            colours of :func:`plot_policy`) unless ``pil_kwargs`` says otherwise.
             """
 
             #: Set on the heatmap figures, whose axes :func:`_panel_axes` placed once.
@@ -122,9 +133,13 @@ def _figure_class():
             _saving = False
 
             def savefig(self, fname, *, transparent=None, **kwargs) -> None:
+                if "pil_kwargs" not in kwargs and _saves_png(fname, kwargs.get("format")):
+                    kwargs["pil_kwargs"] = {"compress_level": _PNG_COMPRESS_LEVEL}
+                fixed = self.fixed_layout and self.get_layout_engine() is None
                 self._saving = True
                 try:
-                    super().savefig(fname, transparent=transparent, **kwargs)
+                    with _RememberedLayouts(self) if fixed else contextlib.nullcontext():
+                        super().savefig(fname, transparent=transparent, **kwargs)
                 finally:
                     self._saving = False
 
@@ -168,6 +183,106 @@ def _drawing_disabled(renderer) -> bool:
     return any(
         "draw_path" in getattr(each, "__dict__", {}) for each in (renderer, getattr(renderer, "_renderer", None))
     )
+
+
+#: zlib's level for the PNG files of the lecture's figures: the fastest. The pixels are the same
+#: at any level; PIL's default (6) takes a third to a half longer for a file 8-25% smaller.
+_PNG_COMPRESS_LEVEL = 1
+
+
+def _saves_png(fname, fmt: str | None) -> bool:
+    """Whether ``savefig(fname, format=fmt)`` writes a PNG file, by matplotlib's rule: the
+    format given, else the file name's extension, else ``rcParams["savefig.format"]``."""
+    if fmt is None:
+        import matplotlib
+
+        if isinstance(fname, (str, os.PathLike)) and os.path.splitext(os.fspath(fname))[1]:
+            fmt = os.path.splitext(os.fspath(fname))[1][1:]
+        else:
+            fmt = matplotlib.rcParams["savefig.format"]
+    return str(fmt).lower() == "png"
+
+
+class _RememberedLayouts:
+    """While a fixed-layout figure is saved, lay each of its texts out once per layout input.
+
+    ``Text._get_layout`` (the text's box and its lines' offsets, relative to the text's
+    position) depends on the string, the font, the alignment, the rotation, the line spacing
+    and the resolution, not on where the text is; matplotlib computes it each time a text is
+    measured or drawn. Inside this context the figure's texts (titles, axis labels, the tick
+    labels made so far, legend texts) get, on the instance, a ``_get_layout`` that returns the
+    result matplotlib computed for the same inputs before, and lose it on exit. Texts that wrap
+    or use TeX are laid out every time, as are texts made during the save (a colour bar's tick
+    labels). The key holds every input of the layout, the font as matplotlib's own text
+    metrics cache holds it (``FontProperties`` compare by their hash) and the renderer by its
+    type and resolution (a text's metrics depend on nothing else of it).
+    """
+
+    def __init__(self, fig):
+        self.fig = fig
+        self.texts: list = []
+        self.memo: dict = {}
+
+    def __enter__(self):
+        from matplotlib.text import Text
+
+        original = Text._get_layout
+        memo = self.memo
+        root = self.fig
+
+        def remembered(text, renderer):
+            if text.get_wrap() or text.get_usetex():
+                return original(text, renderer)
+            key = (
+                type(renderer),
+                getattr(renderer, "dpi", None),
+                text.get_figure(root=True).dpi,
+                text.get_text(),
+                hash(text._fontproperties),
+                text.get_parse_math(),
+                text._linespacing,
+                text.get_rotation(),
+                text.get_rotation_mode(),
+                text._horizontalalignment,
+                text._verticalalignment,
+                text._multialignment,
+            )
+            layout = memo.get(key)
+            if layout is None:
+                layout = memo[key] = original(text, renderer)
+            return layout
+
+        for text in _figure_texts(root):
+            if "_get_layout" not in text.__dict__:
+                text._get_layout = functools.partial(remembered, text)
+                self.texts.append(text)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for text in self.texts:
+            text.__dict__.pop("_get_layout", None)
+        self.texts.clear()
+        self.memo.clear()
+
+
+def _figure_texts(fig) -> list:
+    """The texts of ``fig`` that exist before it is drawn: its own and its legends', and per
+    axes the titles, texts, axis labels and the tick labels made so far (not making any)."""
+    texts = list(fig.texts)
+    for legend in fig.legends:
+        texts.extend(legend.texts)
+    for ax in fig.axes:
+        texts.extend((ax.title, ax._left_title, ax._right_title, *ax.texts))
+        if ax.get_legend() is not None:
+            texts.extend(ax.get_legend().texts)
+        for axis in (ax.xaxis, ax.yaxis):
+            texts.extend((axis.label, axis.offsetText))
+            for name in ("majorTicks", "minorTicks"):
+                ticks = axis.__dict__.get(name)  # a list once made; absent while still lazy
+                if isinstance(ticks, list):
+                    for tick in ticks:
+                        texts.extend((tick.label1, tick.label2))
+    return texts
 
 
 def __getattr__(name: str):
