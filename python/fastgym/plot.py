@@ -218,7 +218,7 @@ class _RememberedLayouts:
     type and resolution (a text's metrics depend on nothing else of it).
     """
 
-    def __init__(self, fig):
+    def __init__(self, fig) -> None:
         self.fig = fig
         self.texts: list = []
         self.memo: dict = {}
