@@ -123,7 +123,8 @@ def _figure_class():
             alignment and resolution (:class:`_RememberedLayouts`): matplotlib lays a tick label
             out five times in a "tight" save (measuring the figure, placing the axis label, twice
             each, then drawing it), and the layout, which does not depend on where the text is,
-            is a large part of the save. PNG files are compressed with zlib's fastest level (the
+            is a large part of the save. Every lecture figure (the learning curves too) writes PNG
+            files of an Agg canvas at zlib's fastest level (the
             same pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
             colours of :func:`plot_policy`) unless ``pil_kwargs`` says otherwise.
             """
@@ -133,7 +134,7 @@ def _figure_class():
             _saving = False
 
             def savefig(self, fname, *, transparent=None, **kwargs) -> None:
-                if "pil_kwargs" not in kwargs and _saves_png(fname, kwargs.get("format")):
+                if "pil_kwargs" not in kwargs and _agg_saves_png(self, fname, kwargs):
                     kwargs["pil_kwargs"] = {"compress_level": _PNG_COMPRESS_LEVEL}
                 fixed = self.fixed_layout and self.get_layout_engine() is None
                 self._saving = True
@@ -190,9 +191,17 @@ def _drawing_disabled(renderer) -> bool:
 _PNG_COMPRESS_LEVEL = 1
 
 
-def _saves_png(fname, fmt: str | None) -> bool:
-    """Whether ``savefig(fname, format=fmt)`` writes a PNG file, by matplotlib's rule: the
-    format given, else the file name's extension, else ``rcParams["savefig.format"]``."""
+def _agg_saves_png(fig, fname, kwargs) -> bool:
+    """Whether ``fig.savefig(fname, **kwargs)`` writes a PNG file with the Agg canvas (whose
+    ``print_png`` takes ``pil_kwargs``; a cairo canvas's does not): the figure's canvas is Agg's
+    (pyplot's Agg, QtAgg, TkAgg, the notebook's inline backend) and no ``backend`` is asked for.
+    The format by matplotlib's rule: the format given, else the file name's extension, else
+    ``rcParams["savefig.format"]``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if kwargs.get("backend") is not None or not isinstance(fig.canvas, FigureCanvasAgg):
+        return False
+    fmt = kwargs.get("format")
     if fmt is None:
         import matplotlib
 
