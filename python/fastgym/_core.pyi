@@ -114,6 +114,9 @@ def seed_sequence_state(seed: bytes, n_words: int, spawn_key: Sequence[int] = ..
 def os_entropy() -> int:
     """128 bits of OS entropy, as NumPy draws for `SeedSequence()`."""
 
+def np_trig_f32(x: NDArray[np.float32], cos: bool) -> NDArray[np.float32]:
+    """The core's `np.cos` (`cos=True`) or `np.sin` of float32 values (for tests)."""
+
 # --- tabular.rs, mc.rs, td.rs: the native algorithms ----------------------------------
 
 @type_check_only

@@ -243,7 +243,9 @@ class FastVectorEnv(VectorEnv):
     @state.setter
     def state(self, value: Any) -> None:
         self._check_has_state()
-        columns = np.asarray(value, dtype=np.float64)
+        columns = np.asarray(value)
+        if columns.dtype not in (np.float32, np.float16):  # kept, as each sub-env's state keeps them
+            columns = np.asarray(value, dtype=np.float64)
         if columns.ndim != 2 or columns.shape[1] != self.num_envs:
             raise ValueError(
                 f"state must be an array of shape (state size, num_envs={self.num_envs}), one column per "

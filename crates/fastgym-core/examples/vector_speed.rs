@@ -58,12 +58,12 @@ fn pieces(repeats: usize) {
     // The physics alone on a state that stays in the usual range.
     let mut runs = Vec::new();
     for _ in 0..repeats {
-        let mut s = State { physics: [0.01, 0.02, 0.03, 0.04], steps_beyond_terminated: None };
+        let mut s = State { physics: [0.01, 0.02, 0.03, 0.04], ..State::default() };
         let t = Instant::now();
         for k in 0..iters {
             let next = env.step(black_box(&s), (k & 1) as usize);
             s = if next.terminated {
-                State { physics: [0.01, 0.02, 0.03, 0.04], steps_beyond_terminated: None }
+                State { physics: [0.01, 0.02, 0.03, 0.04], ..State::default() }
             } else {
                 next.state
             };

@@ -18,6 +18,7 @@ use crate::render::Canvas;
 use crate::rng::Generator;
 use crate::vector::BLOCK;
 use crate::{bool_field, float_field};
+use super::num::{Num, Real, Ty};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.8;
@@ -100,12 +101,19 @@ impl Default for Params {
     }
 }
 
-/// An episode's state: `(x, x_dot, theta, theta_dot)` in float64, and how many steps have
-/// been taken since the episode terminated (`None` until it does), which decides the reward
-/// and the warning of steps taken after the end.
+/// An episode's state: `(x, x_dot, theta, theta_dot)`, the dtype of Gymnasium's state
+/// array, and how many steps have been taken since the episode terminated (`None` until it
+/// does), which decides the reward and the warning of steps taken after the end.
+///
+/// The dtype is float64 after every reset and step. A float32 or float16 array assigned by
+/// hand keeps its dtype ([`Ty::F32`], [`Ty::F16`]; `physics` then holds its values
+/// exactly) until the next step, which computes in that precision as Gymnasium's does
+/// (NumPy's float32 `np.cos`/`np.sin` included) and stores float64 again
+/// (`np.array(..., dtype=np.float64)`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
     pub physics: [f64; 4],
+    pub ty: Ty,
     pub steps_beyond_terminated: Option<u64>,
 }
 
@@ -151,7 +159,7 @@ impl CartPole {
         }
         let mut physics = [0.0; 4];
         rng.uniform_fill(low, high, &mut physics);
-        Ok(State { physics, steps_beyond_terminated: None })
+        Ok(State { physics, ty: Ty::F64, steps_beyond_terminated: None })
     }
 
     /// One integration step of the physics with the cart pushed right (action 1) or left
@@ -160,6 +168,20 @@ impl CartPole {
     pub fn physics_step(&self, s: [f64; 4], action: usize) -> [f64; 4] {
         let theta = s[2];
         self.integrate(s, action == PUSH_RIGHT, theta.sin(), theta.cos())
+    }
+
+    /// [`CartPole::step`] from a state of another dtype than float64 (a float32 or float16
+    /// array assigned by hand): the same equations with each value a [`Num`] of that
+    /// dtype, so that every operation has the precision Gymnasium's has (the parameters
+    /// are Python floats there, which take the state's precision), and termination
+    /// compared in it; the next state is float64, as Gymnasium stores it.
+    #[inline(never)]
+    pub fn step_typed(&self, state: &State, action: usize) -> Transition<State> {
+        let s = state.physics.map(|v| Num::new(v, state.ty));
+        let theta = s[2];
+        let next = self.integrate(s, action == PUSH_RIGHT, theta.np_sin(), theta.np_cos());
+        let terminated = self.is_terminal(&next);
+        self.finish_with(state, next.map(Num::value), terminated)
     }
 
     /// [`CartPole::physics_step`] of a block of states at once: first every pole angle's
@@ -180,37 +202,37 @@ impl CartPole {
     }
 
     /// The equations of motion and the integrator, given the pole angle's sine and cosine.
+    /// Written once for both kinds of number ([`Real`]): `f64` for a float64 state, [`Num`]
+    /// for a state of another dtype (each parameter entering as a Python float).
     #[inline(always)]
-    fn integrate(&self, s: [f64; 4], push_right: bool, sintheta: f64, costheta: f64) -> [f64; 4] {
+    fn integrate<T: Real>(&self, s: [T; 4], push_right: bool, sintheta: T, costheta: T) -> [T; 4] {
         let p = &self.params;
+        let py = T::py;
         let [x, x_dot, theta, theta_dot] = s;
-        let force = if push_right { p.force_mag } else { -p.force_mag };
-        let temp = (force + p.polemass_length * (theta_dot * theta_dot) * sintheta) / p.total_mass;
-        let thetaacc = (p.gravity * sintheta - costheta * temp)
-            / (p.length * (4.0 / 3.0 - p.masspole * (costheta * costheta) / p.total_mass));
-        let xacc = temp - p.polemass_length * thetaacc * costheta / p.total_mass;
+        let force = py(if push_right { p.force_mag } else { -p.force_mag });
+        let (polemass_length, total_mass, tau) = (py(p.polemass_length), py(p.total_mass), py(p.tau));
+        let temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
+        let thetaacc = (py(p.gravity) * sintheta - costheta * temp)
+            / (py(p.length) * (py(4.0 / 3.0) - py(p.masspole) * (costheta * costheta) / total_mass));
+        let xacc = temp - polemass_length * thetaacc * costheta / total_mass;
         match p.kinematics_integrator {
-            Integrator::Euler => {
-                [x + p.tau * x_dot, x_dot + p.tau * xacc, theta + p.tau * theta_dot, theta_dot + p.tau * thetaacc]
-            }
+            Integrator::Euler => [x + tau * x_dot, x_dot + tau * xacc, theta + tau * theta_dot, theta_dot + tau * thetaacc],
             Integrator::SemiImplicitEuler => {
-                let x_dot = x_dot + p.tau * xacc;
-                let theta_dot = theta_dot + p.tau * thetaacc;
-                [x + p.tau * x_dot, x_dot, theta + p.tau * theta_dot, theta_dot]
+                let x_dot = x_dot + tau * xacc;
+                let theta_dot = theta_dot + tau * thetaacc;
+                [x + tau * x_dot, x_dot, theta + tau * theta_dot, theta_dot]
             }
         }
     }
 
     /// Whether the cart has left the track or the pole has fallen (NaN counts as neither,
-    /// as in Gymnasium's comparisons).
+    /// as in Gymnasium's comparisons, which are in the state's precision).
     #[inline(always)]
-    pub fn is_terminal(&self, s: &[f64; 4]) -> bool {
+    pub fn is_terminal<T: Real>(&self, s: &[T; 4]) -> bool {
         let p = &self.params;
         let [x, _, theta, _] = *s;
-        x < -p.x_threshold
-            || x > p.x_threshold
-            || theta < -p.theta_threshold_radians
-            || theta > p.theta_threshold_radians
+        let (x_max, theta_max) = (T::py(p.x_threshold), T::py(p.theta_threshold_radians));
+        x.less(-x_max) || x_max.less(x) || theta.less(-theta_max) || theta_max.less(theta)
     }
 
     /// The pure step. Stepping on after termination goes on integrating, as Gymnasium does:
@@ -218,6 +240,9 @@ impl CartPole {
     /// [`State::warns_if_terminated`] tells when Gymnasium would warn.
     #[inline(always)]
     pub fn step(&self, state: &State, action: usize) -> Transition<State> {
+        if state.ty != Ty::F64 {
+            return self.step_typed(state, action);
+        }
         self.finish(state, self.physics_step(state.physics, action))
     }
 
@@ -225,7 +250,12 @@ impl CartPole {
     /// the reward, and the count of steps since termination.
     #[inline(always)]
     pub fn finish(&self, state: &State, physics: [f64; 4]) -> Transition<State> {
-        let terminated = self.is_terminal(&physics);
+        self.finish_with(state, physics, self.is_terminal(&physics))
+    }
+
+    /// [`CartPole::finish`] once termination is known.
+    #[inline(always)]
+    fn finish_with(&self, state: &State, physics: [f64; 4], terminated: bool) -> Transition<State> {
         let sb = self.sutton_barto_reward;
         let mut steps_beyond_terminated = state.steps_beyond_terminated;
         let reward = if !terminated {
@@ -249,7 +279,7 @@ impl CartPole {
                 1.0
             }
         };
-        Transition { state: State { physics, steps_beyond_terminated }, reward, terminated, truncated: false }
+        Transition { state: State { physics, ty: Ty::F64, steps_beyond_terminated }, reward, terminated, truncated: false }
     }
 }
 
@@ -299,8 +329,11 @@ impl Env for CartPoleEnv {
         _rngs: &mut [Option<Generator>],
         out: &mut [(Outcome, ())],
     ) {
-        let (true, Ok(actions)) = (uniform, <&[u8; BLOCK]>::try_from(actions)) else {
-            // A short last block, or sub-envs with parameters of their own: one by one.
+        let (true, Ok(actions), true) =
+            (uniform, <&[u8; BLOCK]>::try_from(actions), states.iter().all(|s| s.ty == Ty::F64))
+        else {
+            // A short last block, sub-envs with parameters of their own, or a state of
+            // another dtype: one by one.
             for j in 0..states.len() {
                 if live[j] {
                     let t = params[j].step(&states[j], usize::from(actions[j]));
@@ -365,6 +398,16 @@ impl Described for CartPoleEnv {
                 Ok(())
             },
         },
+        // The dtype of the state array: float64, or float32/float16 as assigned by hand
+        // (set after `state`, whose values must then be of that dtype).
+        Field {
+            name: "state_dtype",
+            get: |s| s.ty.dtype_value(),
+            set: |s, v| {
+                s.ty = Ty::state_dtype(v, &s.physics)?;
+                Ok(())
+            },
+        },
         Field {
             name: "steps_beyond_terminated",
             get: |s| Value::opt_u64(s.steps_beyond_terminated),
@@ -407,7 +450,7 @@ impl Described for CartPoleEnv {
     fn step_warning(_p: &CartPole, before: &State, after: &State, terminated: bool) -> Option<(&'static str, State)> {
         (terminated && before.warns_if_terminated()).then_some((
             STEP_AFTER_TERMINATED_WARNING,
-            State { physics: after.physics, steps_beyond_terminated: before.steps_beyond_terminated },
+            State { steps_beyond_terminated: before.steps_beyond_terminated, ..*after },
         ))
     }
 }
@@ -441,7 +484,7 @@ mod tests {
     #[test]
     fn pushing_right_accelerates_right() {
         let env = CartPole::default();
-        let s = State { physics: [0.0; 4], steps_beyond_terminated: None };
+        let s = State { physics: [0.0; 4], ..State::default() };
         let right = env.step(&s, PUSH_RIGHT);
         let right2 = env.step(&right.state, PUSH_RIGHT);
         assert!(right2.state.physics[1] > 0.0 && right2.state.physics[0] > 0.0);
@@ -452,7 +495,7 @@ mod tests {
     #[test]
     fn steps_after_termination_count_and_pay_nothing() {
         let env = CartPole::default();
-        let mut s = State { physics: [0.0, 0.0, 0.3, 0.0], steps_beyond_terminated: None };
+        let mut s = State { physics: [0.0, 0.0, 0.3, 0.0], ..State::default() };
         let mut rewards = vec![];
         for _ in 0..4 {
             let t = env.step(&s, PUSH_LEFT);
@@ -463,9 +506,28 @@ mod tests {
         assert_eq!(rewards, [1.0, 0.0, 0.0, 0.0]);
         assert_eq!(s.steps_beyond_terminated, Some(3));
         let sb = CartPole::new(true);
-        let t = sb.step(&State { physics: [0.0, 0.0, 0.3, 0.0], steps_beyond_terminated: None }, 0);
+        let t = sb.step(&State { physics: [0.0, 0.0, 0.3, 0.0], ..State::default() }, 0);
         assert_eq!(t.reward, -1.0);
         assert!(t.state.warns_if_terminated());
+    }
+
+    #[test]
+    fn a_float32_state_steps_in_float32_and_is_stored_in_float64() {
+        let env = CartPole::default();
+        let physics = [0.3f32, -1.1, 0.17, 2.3].map(f64::from);
+        let typed = env.step(&State { physics, ty: Ty::F32, ..State::default() }, 1);
+        let plain = env.step(&State { physics, ..State::default() }, 1);
+        assert_eq!(typed.state.ty, Ty::F64);
+        assert!(typed.state.physics.iter().all(|&v| v == f64::from(v as f32)), "float32 values");
+        assert_ne!(typed.state.physics, plain.state.physics);
+        // The next step is float64 again.
+        assert_eq!(env.step(&typed.state, 0), env.step(&State { ty: Ty::F64, ..typed.state }, 0));
+        // A block holding such a state steps it as the single env does.
+        use crate::vector::{AutoresetMode, Batch};
+        let mut b = Batch::<CartPoleEnv>::seeded(env, BLOCK, AutoresetMode::NextStep, Some(1));
+        b.states[3] = State { physics, ty: Ty::F32, ..State::default() };
+        b.step(&[1; BLOCK]).unwrap();
+        assert_eq!(b.states[3], typed.state);
     }
 
     #[test]

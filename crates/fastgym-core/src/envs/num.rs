@@ -5,6 +5,7 @@
 //! a parameter set to a `np.float32`) computes with [`Num`]s, whose operations follow
 //! those rules, and the bindings carry the type across ([`super::Value::Typed`]).
 
+use super::libm::{np_trig_f32, Trig};
 use super::Value;
 use crate::error::{Error, Result};
 
@@ -40,6 +41,35 @@ impl Ty {
             (F16, F32) | (F32, F16) => F32,
             // Two different NumPy types (int64, float32, float64): float64.
             _ => F64,
+        }
+    }
+}
+
+impl Ty {
+    /// The name of a float dtype a state array can have, as the bindings carry it.
+    pub fn dtype_value(self) -> Value {
+        Value::Str(
+            match self {
+                Ty::F16 => "float16",
+                Ty::F32 => "float32",
+                _ => "float64",
+            }
+            .into(),
+        )
+    }
+
+    /// The dtype `v` names for a state array holding `values`: `"float64"`, or
+    /// `"float32"`/`"float16"` when every value is one of that type (refused otherwise).
+    pub fn state_dtype(v: &Value, values: &[f64]) -> Result<Ty> {
+        let ty = match v {
+            Value::Str(s) if s == "float64" => return Ok(Ty::F64),
+            Value::Str(s) if s == "float32" => Ty::F32,
+            Value::Str(s) if s == "float16" => Ty::F16,
+            _ => return Err(Error::Value(format!("state_dtype: expected 'float64', 'float32' or 'float16', got {v}"))),
+        };
+        match values.iter().find(|&&x| Num::in_ty(x, ty).to_bits() != x.to_bits() && !x.is_nan()) {
+            Some(x) => Err(Error::Value(format!("state_dtype: {x} is not a {v} value"))),
+            None => Ok(ty),
         }
     }
 }
@@ -155,6 +185,99 @@ impl std::ops::Mul for Num {
     #[inline(always)]
     fn mul(self, other: Num) -> Num {
         self.binary(other, |a, b| a * b, |a, b| a * b)
+    }
+}
+
+/// The arithmetic a step is written once in, for two kinds of numbers: plain `f64` (the
+/// float64 path every seeded episode takes, compiled as if written with `f64` alone) and
+/// [`Num`] (a state assigned by hand in float32 or float16, each operation in the
+/// precision NumPy 2 gives it). An env's step generic over `Real` is one piece of code;
+/// the env instance's state type picks which kind it runs with.
+pub trait Real:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    /// A Python float (a literal or a float attribute): weak, it takes the other
+    /// operand's precision.
+    fn py(v: f64) -> Self;
+    /// `np.sin` of the value, in its precision.
+    fn np_sin(self) -> Self;
+    /// `np.cos` of the value, in its precision.
+    fn np_cos(self) -> Self;
+    /// `self < other`, compared in the precision NumPy compares them in.
+    fn less(self, other: Self) -> bool;
+    /// The value, exactly.
+    fn value(self) -> f64;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn py(v: f64) -> f64 {
+        v
+    }
+    #[inline(always)]
+    fn np_sin(self) -> f64 {
+        self.sin()
+    }
+    #[inline(always)]
+    fn np_cos(self) -> f64 {
+        self.cos()
+    }
+    #[inline(always)]
+    fn less(self, other: f64) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self
+    }
+}
+
+impl Num {
+    /// `np.sin`/`np.cos` of the value: float32 as NumPy's float32 loop computes it
+    /// ([`np_trig_f32`]), float16 that rounded to half (what NumPy's half loop gives for
+    /// a scalar: measured equal on every finite half), anything else the C library's
+    /// float64 function, as a `np.float64`.
+    #[inline]
+    pub fn np_trig(self, f: Trig) -> Num {
+        match self.ty {
+            Ty::F32 => Num::new(f64::from(np_trig_f32(self.value as f32, f)), Ty::F32),
+            Ty::F16 => Num::new(f16_round(f64::from(np_trig_f32(self.value as f32, f))), Ty::F16),
+            _ => Num::new(
+                match f {
+                    Trig::Sin => self.value.sin(),
+                    Trig::Cos => self.value.cos(),
+                },
+                Ty::F64,
+            ),
+        }
+    }
+}
+
+impl Real for Num {
+    #[inline(always)]
+    fn py(v: f64) -> Num {
+        Num::py(v)
+    }
+    #[inline(always)]
+    fn np_sin(self) -> Num {
+        self.np_trig(Trig::Sin)
+    }
+    #[inline(always)]
+    fn np_cos(self) -> Num {
+        self.np_trig(Trig::Cos)
+    }
+    #[inline(always)]
+    fn less(self, other: Num) -> bool {
+        self.lt(other)
+    }
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.value
     }
 }
 

@@ -10,6 +10,7 @@ from gymnasium import spaces
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId, fixed_size
 from fastgym.envs._shared import state_field
+from fastgym.envs.classic_control._typed import typed_state
 
 #: Gymnasium's defaults, which the core starts from.
 X_THRESHOLD = 2.4
@@ -106,14 +107,10 @@ class CartPoleEnv(CoreEnv):
     else for semi-implicit Euler), `theta_threshold_radians` and `x_threshold`. As in
     Gymnasium, derived ones are not recomputed: setting `masspole` leaves `total_mass` and
     `polemass_length` as they were. `state` is the float64 state `(x, x_dot, theta,
-    theta_dot)`; a state assigned to it is stored in float64.
-
-    The one case that is not bit for bit: if you assign a float32 array to Gymnasium's
-    `env.unwrapped.state` (an observation, say), Gymnasium's next steps run in float32, with
-    NumPy's own float32 `cos`/`sin`. Those are not correctly rounded: measured over 2 million
-    inputs they differ from the correctly rounded value by 1 ulp on 33,642 of them (never
-    more). fastgym keeps such a state in float64 instead. Seeded resets and steps, the normal
-    use, are exact.
+    theta_dot)`. A float32 or float16 array assigned to it (an observation, say) keeps its
+    dtype, and the next step computes in that precision, as Gymnasium's does under NumPy 2
+    (NumPy's own float32 `np.cos`/`np.sin`, which are not the C library's, included), then
+    stores float64 again; any other array is stored in float64.
 
     ## Version History
     - v1: `max_episode_steps` raised to 500; Gymnasium 1.0.0a2 added `sutton_barto_reward`.
@@ -173,11 +170,10 @@ class CartPoleEnv(CoreEnv):
         self._kinematics_integrator = value
         self._core.set_param("semi_implicit", value != "euler")
 
-    state = state_field(
-        "state",
-        "The float64 state ``(x, x_dot, theta, theta_dot)`` (a read-only copy: assign a new state "
-        "to change it), None before reset.",
-        np.float64,
+    state = typed_state(
+        "The state ``(x, x_dot, theta, theta_dot)`` (a read-only copy: assign a new state to change "
+        "it), None before reset: float64, or the float32 or float16 array assigned until the next step.",
+        4,
     )
     steps_beyond_terminated = state_field(
         "steps_beyond_terminated", "Steps taken since the episode terminated (0 on the terminating step), or None."
