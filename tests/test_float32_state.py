@@ -33,6 +33,7 @@ def _float32_inputs(n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 @pytest.mark.parametrize("cos", [False, True], ids=["sin", "cos"])
+@pytest.mark.filterwarnings("ignore:invalid value encountered")  # infinities and NaN among the inputs
 def test_the_cores_float32_trig_is_numpys(cos):
     """Millions of float32 inputs: the core's sine and cosine are NumPy's bit for bit, in
     the polynomial's range and in the C library fallback beyond it."""
