@@ -12,6 +12,7 @@ __all__ = [
     "Generator",
     "seed_sequence_state",
     "os_entropy",
+    "np_trig_f32",
     "ConstantAlphaControl",
     "McPrediction",
     "ExploringStarts",

@@ -11,6 +11,7 @@
 //! Randomness: `reset` draws the four state variables with one
 //! `np_random.uniform(low, high, size=(4,))`; `step` draws nothing.
 
+use super::num::{Num, Real, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::render::cartpole::cartpole_frame;
@@ -18,7 +19,6 @@ use crate::render::Canvas;
 use crate::rng::Generator;
 use crate::vector::BLOCK;
 use crate::{bool_field, float_field};
-use super::num::{Num, Real, Ty};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.8;
@@ -216,7 +216,9 @@ impl CartPole {
             / (py(p.length) * (py(4.0 / 3.0) - py(p.masspole) * (costheta * costheta) / total_mass));
         let xacc = temp - polemass_length * thetaacc * costheta / total_mass;
         match p.kinematics_integrator {
-            Integrator::Euler => [x + tau * x_dot, x_dot + tau * xacc, theta + tau * theta_dot, theta_dot + tau * thetaacc],
+            Integrator::Euler => {
+                [x + tau * x_dot, x_dot + tau * xacc, theta + tau * theta_dot, theta_dot + tau * thetaacc]
+            }
             Integrator::SemiImplicitEuler => {
                 let x_dot = x_dot + tau * xacc;
                 let theta_dot = theta_dot + tau * thetaacc;
@@ -279,7 +281,12 @@ impl CartPole {
                 1.0
             }
         };
-        Transition { state: State { physics, ty: Ty::F64, steps_beyond_terminated }, reward, terminated, truncated: false }
+        Transition {
+            state: State { physics, ty: Ty::F64, steps_beyond_terminated },
+            reward,
+            terminated,
+            truncated: false,
+        }
     }
 }
 
