@@ -4,7 +4,8 @@ without Rust, and an sdist that holds everything a build needs.
 ``scripts/wheel`` builds both once per source state: the fixture keeps them in
 ``target/dist-cache/<hash of the sources>/`` and builds only when that folder is missing, so
 a rerun on the same sources packs nothing. The install test makes a fresh virtualenv with
-``python -m venv``, takes every directory holding ``cargo`` or ``rustc`` off ``PATH``,
+``python -m venv --without-pip`` (that interpreter's own pip, run inside it, installs: see
+``venv_without_pip``), takes every directory holding ``cargo`` or ``rustc`` off ``PATH``,
 installs the wheel from the file with pip and runs the README's tour and the lecture's import
 lines in it: once with this interpreter and once with another CPython version when one is
 installed here (pyenv's or ``python3.X`` on ``PATH``).
@@ -164,6 +165,24 @@ def lecture_import_lines() -> list[str]:
     raise AssertionError("tests/test_lecture.py has no IMPORTS table")
 
 
+def venv_without_pip(python: str, venv: Path, env: dict[str, str]) -> tuple[str, dict[str, str]]:
+    """A fresh virtualenv of ``python`` made without ensurepip (which installs pip into it from
+    its bundled wheel, the slow part of ``python -m venv``), and the environment that runs
+    ``python``'s own pip inside it: ``PYTHONPATH`` names a folder holding only the ``pip``
+    package (a link), so that pip, run by the venv's interpreter, installs into the venv and
+    sees nothing else installed there. Where ``python`` has no pip, the venv gets its own."""
+    subprocess.run([python, "-m", "venv", "--without-pip", str(venv)], check=True, env=env, timeout=300)
+    py = str(venv / "bin" / "python")
+    found = subprocess.run([python, "-c", "import os, pip; print(os.path.dirname(pip.__file__))"], capture_output=True, text=True, env=env, timeout=120)  # fmt: skip
+    if found.returncode != 0:
+        subprocess.run([py, "-m", "ensurepip", "--default-pip"], check=True, env=env, timeout=300)
+        return py, env
+    only_pip = venv.parent / "only-pip"
+    only_pip.mkdir(exist_ok=True)
+    (only_pip / "pip").symlink_to(found.stdout.strip(), target_is_directory=True)
+    return py, dict(env, PYTHONPATH=str(only_pip))
+
+
 LEGACY_RUN = """
 env = gym.make("CartPole-v0")
 env.seed(0)
@@ -182,17 +201,18 @@ def test_the_wheel_installs_and_runs_without_rust(dist, tmp_path, which):
     env = without_rust()
     assert shutil.which("cargo", path=env["PATH"]) is None and shutil.which("rustc", path=env["PATH"]) is None
     venv = tmp_path / "venv"
-    subprocess.run([python, "-m", "venv", str(venv)], check=True, env=env, timeout=300)
-    py = str(venv / "bin" / "python")
+    py, pip_env = venv_without_pip(python, venv, env)
     wheel = only(list(dist.glob("*.whl")))
     install = subprocess.run(
         [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile", f"{wheel}[plot]"],
         capture_output=True,
         text=True,
-        env=env,
+        env=pip_env,
         timeout=900,
     )
     assert install.returncode == 0, install.stderr[-4000:]
+    listed = subprocess.run([py, "-c", "import importlib.metadata as m; print(sorted(d.metadata['Name'].lower() for d in m.distributions()))"], capture_output=True, text=True, env=env, timeout=120)  # fmt: skip
+    assert "'fastgym'" in listed.stdout and "'pip'" not in listed.stdout, listed.stdout + listed.stderr
 
     blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
     tour = (
