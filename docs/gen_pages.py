@@ -11,7 +11,8 @@ follows whatever lands in the package.
   with a GIF of an episode rendered by fastgym's own core and the differential tests that
   prove it equal to Gymnasium's.
 - ``api/``: mkdocstrings pages for the public modules.
-- ``lecture.md``: ``examples/lecture.ipynb`` executed in a Jupyter kernel, with its figures.
+- ``lecture.md``: ``examples/lecture.ipynb`` executed in a Jupyter kernel, with its figures
+  (docs/executions.py: the one execution that tests/test_notebook.py reads too).
 - ``examples/``: each Sutton & Barto script run at a small budget, its output and figures.
 - ``benchmarks.md``: BENCHMARKS.md with its plots.
 
@@ -27,6 +28,7 @@ and running again; any change to the sources makes a new key, so it is made afre
 from __future__ import annotations
 
 import ast
+import concurrent.futures
 import hashlib
 import importlib.metadata
 import inspect
@@ -37,9 +39,7 @@ import os
 import posixpath
 import re
 import shutil
-import subprocess
 import sys
-import tempfile
 import textwrap
 import time
 from pathlib import Path
@@ -54,6 +54,9 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
 import fastgym  # noqa: E402  (after the headless settings)
+
+sys.path.insert(0, str(ROOT / "docs"))
+import executions  # noqa: E402  (docs/executions.py: the runs the tests read too)
 
 #: The API reference: page name, title, what it documents (mkdocstrings identifiers).
 API_PAGES = [
@@ -479,42 +482,13 @@ def api() -> None:
 
 
 def lecture() -> None:
-    import nbclient
-    import nbformat
     from nbconvert import MarkdownExporter
 
-    notebook = ROOT / "examples" / "lecture.ipynb"
-    nb = nbformat.read(notebook, as_version=4)
-    scaled = []
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            cell.source = LARGE_COUNT.sub(lambda m: scale_count(m, scaled), cell.source)
-    with tempfile.TemporaryDirectory() as kernels:
-        spec_dir = Path(kernels) / "kernels" / "python3"
-        spec_dir.mkdir(parents=True)
-        (spec_dir / "kernel.json").write_text(
-            json.dumps({"argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-                        "display_name": "Python 3 (fastgym docs)", "language": "python"})
-        )  # fmt: skip
-        saved = {k: os.environ.get(k) for k in ("JUPYTER_PATH", "MPLBACKEND")}
-        os.environ["JUPYTER_PATH"] = kernels
-        os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
-        try:
-            client = nbclient.NotebookClient(
-                nb, kernel_name="python3", timeout=600, resources={"metadata": {"path": str(notebook.parent)}}
-            )
-            client.execute()
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
+    # The execution tests/test_notebook.py reads too (docs/executions.py): one per source state.
+    nb = executions.executed()
     note = (
-        f'!!! note "Run at this build"\n    `examples/lecture.ipynb`, executed while the site was built, with '
-        f"every count of 100,000 or more scaled by {BUDGET} to keep the build quick "
-        f"({', '.join(scaled) or 'none'}): the figures are noisier, and the numbers differ from "
-        "those the text quotes for the full counts.\n\n"
+        '!!! note "Run at this build"\n    `examples/lecture.ipynb`, executed top to bottom in a Jupyter '
+        "kernel while the site was built, at the lecture's own counts.\n\n"
     )
     body, resources = MarkdownExporter().from_notebook_node(nb, resources={"output_files_dir": "lecture_files"})
     for name, data in resources.get("outputs", {}).items():
@@ -523,54 +497,31 @@ def lecture() -> None:
     write("lecture.md", f"{title}\n\n{note}{rest}" if title.startswith("# ") else note + body)
 
 
-LARGE_COUNT = re.compile(r"(?<![\w.])(\d{1,3}(?:_\d{3})+|\d{6,})(?![\w.])")
-
-
-def scale_count(match: re.Match, scaled: list[str]) -> str:
-    """A count of 100,000 or more in the lecture's code, multiplied by ``BUDGET``."""
-    value = int(match.group(1).replace("_", ""))
-    if value < 100_000:
-        return match.group(0)
-    new = f"{max(1_000, round(value * BUDGET)):_}"
-    if f"{match.group(1)} → {new}" not in scaled:
-        scaled.append(f"{match.group(1)} → {new}")
-    return new
-
-
 def script_docstring(path: Path) -> str:
     return ast.get_docstring(ast.parse(path.read_text())) or ""
 
 
 class Examples:
-    """The Sutton & Barto scripts, each run at ``BUDGET`` in its own process, started before
-    the lecture runs and read after it (two cores share the work)."""
+    """The Sutton & Barto scripts, each run at ``BUDGET`` in its own process (the run
+    tests/test_examples.py reads too: docs/executions.py), started in threads before the
+    lecture runs and read after it (two cores share the work)."""
 
     def __init__(self) -> None:
         self.folder = ROOT / "examples" / "sutton_barto"
         self.scripts = sorted(self.folder.glob("*.py"))
-        self.outs = [tempfile.TemporaryDirectory() for _ in self.scripts]
-        self.runs = [
-            subprocess.Popen(
-                [sys.executable, str(script), "--budget", str(BUDGET), "--out", out.name],
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                text=True,
-                cwd=ROOT,
-            )
-            for script, out in zip(self.scripts, self.outs)
-        ]
+        self.pool = concurrent.futures.ThreadPoolExecutor(max_workers=len(self.scripts))
+        self.runs = [self.pool.submit(executions.script_run, s, ["--budget", BUDGET]) for s in self.scripts]
 
     def pages(self) -> list[str]:
         pages = []
-        for script, out, run in zip(self.scripts, self.outs, self.runs):
-            stdout, stderr = run.communicate(timeout=900)
+        for script, future in zip(self.scripts, self.runs):
+            run = future.result()
             if run.returncode != 0:
-                raise RuntimeError(f"{script.name} --budget {BUDGET} failed:\n{stderr}")
+                raise RuntimeError(f"{script.name} --budget {BUDGET} failed:\n{run.stderr}")
             figures = []
-            for png in sorted(Path(out.name).rglob("*.png")):
-                write_bytes(f"examples/{png.name}", png.read_bytes())
-                figures.append(f"![{png.stem}]({png.name})")
-            out.cleanup()
+            for name, data in run.figures.items():
+                write_bytes(f"examples/{name}", data)
+                figures.append(f"![{Path(name).stem}]({name})")
             title, _, rest = script_docstring(script).partition("\n\n")
             name = script.stem
             write(
@@ -579,13 +530,14 @@ class Examples:
                 f"{textwrap.dedent(rest)}\n\n"
                 f"## This build's run\n\n`python examples/sutton_barto/{script.name} --budget {BUDGET}` "
                 "(a small budget: the figures are noisier than the book's)\n\n"
-                f"```text\n{stdout.strip()}\n```\n\n" + "\n\n".join(figures) + "\n",
+                f"```text\n{run.stdout.strip()}\n```\n\n" + "\n\n".join(figures) + "\n",
             )
             pages.append(name)
         known = dict(KNOWN_LINKS)
         known.update({f"examples/sutton_barto/{s.name}": f"examples/{s.stem}.md" for s in self.scripts})
         readme = (self.folder / "README.md").read_text()
         write("examples/index.md", relink(readme, "examples/sutton_barto", "examples/index.md", known))
+        self.pool.shutdown()
         return pages
 
 

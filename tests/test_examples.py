@@ -1,8 +1,10 @@
 """examples/sutton_barto: every figure script runs with a tiny budget, writes its PNG and finds
-the numbers the book reports (CleanRL-style smoke tests)."""
+the numbers the book reports (CleanRL-style smoke tests).
+
+The runs as scripts at the docs build's budget are the docs build's own (docs/executions.py
+makes each once per state of its inputs, for whichever of the two asks first)."""
 
 import importlib.util
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +16,13 @@ pytest.importorskip("matplotlib")
 
 from fastgym import dp, mc  # noqa: E402
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "sutton_barto"
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples" / "sutton_barto"
+#: The budget the docs build runs each script at (FASTGYM_DOCS_BUDGET's default in docs/gen_pages.py).
+DOCS_BUDGET = "0.02"
+sys.path.insert(0, str(ROOT / "docs"))
+import executions  # noqa: E402  (docs/executions.py)
+
 SCRIPTS = ["figure_5_1", "figure_5_2", "figure_5_3", "figure_5_4"]
 #: The fastgym.mc functions each script needs (part 1 of the Monte Carlo chapter).
 NEEDS = {
@@ -34,6 +42,12 @@ def load(name):
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     return module
+
+
+def docs_run(name):
+    """``name``'s run as a script at the docs build's budget: the run the docs build shows,
+    made once for both (docs/executions.py), in its own process with ``MPLBACKEND=Agg``."""
+    return executions.script_run(EXAMPLES / f"{name}.py", ["--budget", DOCS_BUDGET])
 
 
 def run(name, tmp_path, *args):
@@ -64,19 +78,12 @@ def test_help_documents_every_setting(name):
 
 
 @pytest.mark.slow
-def test_figure_5_1_runs_as_a_script(tmp_path):
+def test_figure_5_1_runs_as_a_script():
     load("figure_5_1")
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    out = subprocess.run(
-        [sys.executable, str(EXAMPLES / "figure_5_1.py"), "--budget", "0.02", "--out", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env=env,
-    )
+    out = docs_run("figure_5_1")
     assert out.returncode == 0, out.stderr
     assert "After 200 episodes" in out.stdout and "After 10,000 episodes" in out.stdout
-    assert (tmp_path / "figure_5_1.png").stat().st_size > 20_000
+    assert len(out.figures["figure_5_1.png"]) > 20_000
 
 
 @pytest.mark.slow
@@ -125,24 +132,13 @@ def test_figure_5_4_ordinary_wanders_weighted_is_exact(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "name, args, bar",
-    [
-        ("figure_5_2", ["--budget", "0.004", "--seeds", "1", "--checkpoints", "4"], "Monte Carlo ES runs"),
-        ("figure_5_4", ["--budget", "0.0005", "--runs", "2", "--points", "20"], "importance-sampling runs"),
-    ],
+    "name, bar", [("figure_5_2", "Monte Carlo ES runs"), ("figure_5_4", "importance-sampling runs")]
 )
-def test_long_scripts_show_progress_then_say_they_are_plotting(name, args, bar, tmp_path):
+def test_long_scripts_show_progress_then_say_they_are_plotting(name, bar):
     load(name)  # skips if this build lacks what the script needs
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    out = subprocess.run(
-        [sys.executable, str(EXAMPLES / f"{name}.py"), *args, "--out", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=env,
-    )
+    out = docs_run(name)
     assert out.returncode == 0, out.stderr
     assert bar in out.stderr and "100%" in out.stderr  # tqdm's bar, on stderr as learn's
     lines = out.stdout.splitlines()
     assert lines[0] == "plotting ..."  # said before the drawing, first thing on stdout
-    assert (tmp_path / f"{name}.png").stat().st_size > 20_000
+    assert len(out.figures[f"{name}.png"]) > 20_000

@@ -1,11 +1,12 @@
 """examples/lecture.ipynb runs top to bottom in a real Jupyter kernel and shows what it says.
 
 The kernel is this interpreter (``sys.executable``, so this venv's fastgym), started from a
-kernelspec written for the test into a temporary ``JUPYTER_PATH``: no installed kernelspec is
-needed or changed. Figures use the notebook's inline backend, so they appear as PNG outputs.
+kernelspec written into a temporary ``JUPYTER_PATH``: no installed kernelspec is needed or
+changed. Figures use the notebook's inline backend, so they appear as PNG outputs. The
+execution is docs/executions.py's, shared with the docs build: one per state of the notebook,
+the package and the installed distributions (``FASTGYM_RUN_CACHE=off`` executes afresh).
 """
 
-import json
 import re
 import sys
 from pathlib import Path
@@ -16,7 +17,10 @@ nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 pytest.importorskip("ipykernel")
 
-NOTEBOOK = Path(__file__).resolve().parents[1] / "examples" / "lecture.ipynb"
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOK = ROOT / "examples" / "lecture.ipynb"
+sys.path.insert(0, str(ROOT / "docs"))
+import executions  # noqa: E402  (docs/executions.py)
 
 
 def test_committed_notebook_has_no_outputs():
@@ -28,30 +32,10 @@ def test_committed_notebook_has_no_outputs():
 
 
 @pytest.fixture(scope="module")
-def executed(tmp_path_factory):
-    kernels = tmp_path_factory.mktemp("jupyter")
-    spec_dir = kernels / "kernels" / "python3"
-    spec_dir.mkdir(parents=True)
-    (spec_dir / "kernel.json").write_text(
-        json.dumps(
-            {
-                "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-                "display_name": "Python 3 (fastgym tests)",
-                "language": "python",
-            }
-        )
-    )
-    mp = pytest.MonkeyPatch()
-    mp.setenv("JUPYTER_PATH", str(kernels))
-    mp.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
-    try:
-        nb = nbformat.read(NOTEBOOK, as_version=4)
-        client = nbclient.NotebookClient(
-            nb, kernel_name="python3", timeout=600, resources={"metadata": {"path": str(NOTEBOOK.parent)}}
-        )
-        client.execute()
-    finally:
-        mp.undo()
+def executed():
+    """The notebook's code cells, executed: docs/executions.py runs it once per state of its
+    inputs for this module and the docs build alike (whichever comes first)."""
+    nb = executions.executed(NOTEBOOK)
     return [c for c in nb.cells if c.cell_type == "code"]
 
 
