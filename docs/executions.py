@@ -99,15 +99,18 @@ def _locked(path: Path):
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
+def _uncached() -> bool:
+    return os.environ.get("FASTGYM_RUN_CACHE", "") == "off"
+
+
 def cached_run(name: str, key: str, make: Callable[[Path], None]) -> Path:
     """The folder holding run ``name`` for ``key``: made by ``make(folder)`` under a lock the
     first time, read as it is after that."""
-    setting = os.environ.get("FASTGYM_RUN_CACHE", "")
-    if setting == "off":
+    if _uncached():  # a temporary folder, which the reader removes
         folder = Path(tempfile.mkdtemp(prefix=f"{name}-"))
         make(folder)
         return folder
-    cache = Path(setting or ROOT / "target" / "run-cache")
+    cache = Path(os.environ.get("FASTGYM_RUN_CACHE") or ROOT / "target" / "run-cache")
     cache.mkdir(parents=True, exist_ok=True)
     folder = cache / f"{name}-{key}"
     with _locked(cache / f"{folder.name}.lock"):
@@ -133,7 +136,11 @@ def executed(notebook: Path = NOTEBOOK, timeout: float = 600):
     def make(folder: Path) -> None:
         nbformat.write(execute(notebook, timeout), folder / notebook.name)
 
-    return nbformat.read(cached_run(notebook.stem, input_key([notebook]), make) / notebook.name, as_version=4)
+    folder = cached_run(notebook.stem, input_key([notebook]), make)
+    nb = nbformat.read(folder / notebook.name, as_version=4)
+    if _uncached():
+        shutil.rmtree(folder, ignore_errors=True)
+    return nb
 
 
 @dataclass
@@ -164,4 +171,6 @@ def script_run(script: Path, args: list[str], timeout: float = 900) -> ScriptRun
     folder = cached_run(script.stem, input_key([script.parent], json.dumps(args)), make)
     run = json.loads((folder / "run.json").read_text())
     figures = {p.name: p.read_bytes() for p in sorted((folder / "out").rglob("*.png"))}
+    if run["returncode"] != 0 or _uncached():  # a failure is reported, not kept: the next reader runs it again
+        shutil.rmtree(folder, ignore_errors=True)
     return ScriptRun(run["returncode"], run["stdout"], run["stderr"], figures)
