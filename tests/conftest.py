@@ -18,11 +18,13 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 #: in the end of the run (longest job first). xdist's own reordering, by number of tests, would
 #: put these few-test, long modules last, where one of them alone bounds the run.
 LONGEST_FIRST = [
-    "tests/test_wheel.py",  # 160 s: two fresh virtualenvs, pip installs, the sdist's cargo check
+    "tests/test_wheel.py",  # 90 s: two fresh virtualenvs' pip installs, the sdist's cargo check
     "tests/test_dp_naturals.py",  # 90 s: 300,000 games of Gymnasium's pure-Python Blackjack
     "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
     "tests/test_render.py",  # 105 s: Gymnasium's pygame frames, compared pixel for pixel
-    "tests/test_docs.py",  # 80 s: the mkdocs build (it executes the lecture and the examples)
+    "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
+    # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
+    # late, so that the build has made those runs before they ask and no worker waits on them.
     "tests/test_atari.py",
     "tests/test_vector.py",
     "tests/test_plot.py",
@@ -34,7 +36,6 @@ LONGEST_FIRST = [
     "tests/test_td.py",
     "tests/test_mc_chapter.py",
     "tests/test_dp.py",
-    "tests/test_notebook.py",
     "tests/envs/test_taxi.py",
     "tests/envs/test_every_env.py",
     "tests/envs/test_mountain_car.py",
