@@ -65,7 +65,7 @@ def test_the_pickle_is_a_named_versioned_dict_and_round_trips_mid_episode():
     saved = env.unwrapped._core.__getstate__()
     assert saved["version"] == 1 and saved["env"] == "CartPole"
     assert saved["params"]["gravity"] == 3.0 and saved["params"]["sutton_barto_reward"] is True
-    assert set(saved["state"]) == {"state", "steps_beyond_terminated"}
+    assert set(saved["state"]) == {"state", "state_dtype", "steps_beyond_terminated"}
     copy = pickle.loads(pickle.dumps(env))
     for _ in range(30):
         a, b = env.step(0), copy.step(0)
