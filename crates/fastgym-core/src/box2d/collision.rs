@@ -249,17 +249,17 @@ pub struct Manifold {
     pub point_count: usize,
 }
 
-const VERTEX: u8 = 0;
-const FACE: u8 = 1;
+pub(super) const VERTEX: u8 = 0;
+pub(super) const FACE: u8 = 1;
 
 /// `b2ContactFeature` as its key.
 #[inline(always)]
-fn feature(index_a: u8, index_b: u8, type_a: u8, type_b: u8) -> u32 {
+pub(super) fn feature(index_a: u8, index_b: u8, type_a: u8, type_b: u8) -> u32 {
     u32::from(index_a) | u32::from(index_b) << 8 | u32::from(type_a) << 16 | u32::from(type_b) << 24
 }
 
 #[inline(always)]
-fn feature_parts(id: u32) -> (u8, u8, u8, u8) {
+pub(super) fn feature_parts(id: u32) -> (u8, u8, u8, u8) {
     (id as u8, (id >> 8) as u8, (id >> 16) as u8, (id >> 24) as u8)
 }
 
@@ -324,13 +324,13 @@ pub fn collide_edge_circle(
 }
 
 #[derive(Clone, Copy)]
-struct ClipVertex {
-    v: Vec2,
-    id: u32,
+pub(super) struct ClipVertex {
+    pub(super) v: Vec2,
+    pub(super) id: u32,
 }
 
 /// `b2ClipSegmentToLine`.
-fn clip_segment_to_line(
+pub(super) fn clip_segment_to_line(
     v_in: &[ClipVertex; 2],
     normal: Vec2,
     offset: f32,

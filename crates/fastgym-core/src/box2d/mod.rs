@@ -5,6 +5,8 @@
 // The port indexes Box2D's parallel arrays (manifold points, constraints) as Box2D does.
 #![allow(clippy::needless_range_loop)]
 
+pub mod collide_polygons;
 pub mod collision;
 pub mod math;
+pub mod ray_cast;
 pub mod world;

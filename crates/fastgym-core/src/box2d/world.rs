@@ -9,9 +9,11 @@
 //! float32 operation. The dynamic tree itself is not kept: the pairs it finds are exactly
 //! the overlapping fat boxes, found here by testing them all.
 //!
+//! The storage's sizes are the type's parameters; `World` with the defaults is LunarLander's.
+//!
 //! Not ported (the envs do not use them): destroying fixtures or joints, sensors, kinematic
-//! bodies, bullets, chain shapes, ghost vertices, polygon-polygon and polygon-circle
-//! contacts, and joints other than revolute.
+//! bodies, bullets, chain shapes, ghost vertices, polygon-circle contacts, and joints other
+//! than revolute.
 
 use super::collision::*;
 use super::math::*;
@@ -20,8 +22,10 @@ pub const MAX_BODIES: usize = 8;
 pub const MAX_FIXTURES: usize = 20;
 pub const MAX_CONTACTS: usize = 48;
 pub const MAX_JOINTS: usize = 4;
-const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
+pub const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
 
+/// The broad phase's pair buffer (pairs of two static bodies are not buffered).
+const PAIR_CAPACITY: usize = 512;
 const AABB_EXTENSION: f32 = 0.1;
 const AABB_MULTIPLIER: f32 = 2.0;
 const MAX_SUB_STEPS: u32 = 8;
@@ -41,8 +45,8 @@ const ANGULAR_SLEEP_TOLERANCE: f32 = 2.0 / 180.0 * PI;
 /// A small list of ids, newest first where Box2D prepends.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct List<const N: usize> {
-    len: u8,
-    items: [u8; N],
+    len: u16,
+    items: [u16; N],
 }
 
 impl<const N: usize> Default for List<N> {
@@ -53,7 +57,7 @@ impl<const N: usize> Default for List<N> {
 
 impl<const N: usize> List<N> {
     #[inline(always)]
-    pub fn as_slice(&self) -> &[u8] {
+    pub fn as_slice(&self) -> &[u16] {
         &self.items[..usize::from(self.len)]
     }
 
@@ -68,7 +72,7 @@ impl<const N: usize> List<N> {
     }
 
     /// Prepends `v` (false when full).
-    fn push_front(&mut self, v: u8) -> bool {
+    fn push_front(&mut self, v: u16) -> bool {
         let n = self.len();
         if n == N {
             return false;
@@ -79,7 +83,7 @@ impl<const N: usize> List<N> {
         true
     }
 
-    fn push_back(&mut self, v: u8) -> bool {
+    fn push_back(&mut self, v: u16) -> bool {
         let n = self.len();
         if n == N {
             return false;
@@ -89,7 +93,7 @@ impl<const N: usize> List<N> {
         true
     }
 
-    fn remove(&mut self, v: u8) {
+    fn remove(&mut self, v: u16) {
         let n = self.len();
         if let Some(i) = self.items[..n].iter().position(|&x| x == v) {
             self.items.copy_within(i + 1..n, i);
@@ -157,13 +161,13 @@ impl FixtureDef {
 pub struct Fixture {
     pub def: FixtureDef,
     pub body: u8,
-    proxy: u8,
+    proxy: u16,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct ProxyEntry {
     fat: Aabb,
-    fixture: u8,
+    fixture: u16,
     used: bool,
 }
 
@@ -175,8 +179,8 @@ const TOI: u8 = 8;
 /// `b2Contact` (fixture A is the edge).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contact {
-    pub fixture_a: u8,
-    pub fixture_b: u8,
+    pub fixture_a: u16,
+    pub fixture_b: u16,
     flags: u8,
     pub manifold: Manifold,
     friction: f32,
@@ -276,21 +280,27 @@ pub struct Full(pub &'static str);
 
 /// `b2World`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct World {
+pub struct World<
+    const NB: usize = MAX_BODIES,
+    const NF: usize = MAX_FIXTURES,
+    const NC: usize = MAX_CONTACTS,
+    const NJ: usize = MAX_JOINTS,
+    const NP: usize = MAX_PROXIES,
+> {
     pub gravity: Vec2,
-    pub bodies: [Body; MAX_BODIES],
-    body_list: List<MAX_BODIES>,
-    pub fixtures: [Fixture; MAX_FIXTURES],
+    pub bodies: [Body; NB],
+    body_list: List<NB>,
+    pub fixtures: [Fixture; NF],
     fixture_count: usize,
-    pub contacts: [Contact; MAX_CONTACTS],
-    contact_used: [bool; MAX_CONTACTS],
-    contact_list: List<MAX_CONTACTS>,
-    pub joints: [Revolute; MAX_JOINTS],
-    joint_list: List<MAX_JOINTS>,
-    proxies: [ProxyEntry; MAX_PROXIES],
+    pub contacts: [Contact; NC],
+    contact_used: [bool; NC],
+    contact_list: List<NC>,
+    pub joints: [Revolute; NJ],
+    joint_list: List<NJ>,
+    proxies: [ProxyEntry; NP],
     /// How many tree nodes `b2DynamicTree` has handed out (its ids).
     node_count: usize,
-    move_buffer: List<MAX_PROXIES>,
+    move_buffer: List<NP>,
     new_fixture: bool,
     inv_dt0: f32,
     step_complete: bool,
@@ -301,26 +311,28 @@ pub struct World {
     pub events_overflowed: bool,
 }
 
-impl Default for World {
+impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize> Default
+    for World<NB, NF, NC, NJ, NP>
+{
     fn default() -> Self {
         World::new(Vec2::ZERO)
     }
 }
 
-impl World {
-    pub fn new(gravity: Vec2) -> World {
+impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize> World<NB, NF, NC, NJ, NP> {
+    pub fn new(gravity: Vec2) -> Self {
         World {
             gravity,
-            bodies: [Body::default(); MAX_BODIES],
+            bodies: [Body::default(); NB],
             body_list: List::default(),
-            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0 }; MAX_FIXTURES],
+            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0 }; NF],
             fixture_count: 0,
-            contacts: [Contact::default(); MAX_CONTACTS],
-            contact_used: [false; MAX_CONTACTS],
+            contacts: [Contact::default(); NC],
+            contact_used: [false; NC],
             contact_list: List::default(),
-            joints: [Revolute::default(); MAX_JOINTS],
+            joints: [Revolute::default(); NJ],
             joint_list: List::default(),
-            proxies: [ProxyEntry::default(); MAX_PROXIES],
+            proxies: [ProxyEntry::default(); NP],
             node_count: 0,
             move_buffer: List::default(),
             new_fixture: false,
@@ -330,6 +342,11 @@ impl World {
             event_count: 0,
             events_overflowed: false,
         }
+    }
+
+    /// The fixtures created so far (`fixtures[..fixture_count()]`).
+    pub fn fixture_count(&self) -> usize {
+        self.fixture_count
     }
 
     /// The listener's calls of the last [`World::step`].
@@ -367,13 +384,13 @@ impl World {
             used: true,
             ..Default::default()
         };
-        self.body_list.push_front(id as u8);
+        self.body_list.push_front(id as u16);
         Ok(id as u8)
     }
 
     /// `b2Body::CreateFixture`.
-    pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u8, Full> {
-        if self.fixture_count == MAX_FIXTURES || self.node_count + 2 > MAX_PROXIES {
+    pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u16, Full> {
+        if self.fixture_count == NF || self.node_count + 2 > NP {
             return Err(Full("fixtures"));
         }
         let id = self.fixture_count;
@@ -385,18 +402,18 @@ impl World {
         self.node_count += if proxy == 0 { 1 } else { 2 };
         let r = v2(AABB_EXTENSION, AABB_EXTENSION);
         self.proxies[proxy] =
-            ProxyEntry { fat: Aabb { lower: aabb.lower - r, upper: aabb.upper + r }, fixture: id as u8, used: true };
-        self.buffer_move(proxy as u8);
-        self.fixtures[id] = Fixture { def, body, proxy: proxy as u8 };
-        self.bodies[b].fixtures.push_front(id as u8);
+            ProxyEntry { fat: Aabb { lower: aabb.lower - r, upper: aabb.upper + r }, fixture: id as u16, used: true };
+        self.buffer_move(proxy as u16);
+        self.fixtures[id] = Fixture { def, body, proxy: proxy as u16 };
+        self.bodies[b].fixtures.push_front(id as u16);
         if def.density > 0.0 {
             self.reset_mass_data(b);
         }
         self.new_fixture = true;
-        Ok(id as u8)
+        Ok(id as u16)
     }
 
-    fn buffer_move(&mut self, proxy: u8) {
+    fn buffer_move(&mut self, proxy: u16) {
         // A proxy listed twice finds the same pairs twice, which the sort then merges.
         if !self.move_buffer.as_slice().contains(&proxy) {
             self.move_buffer.push_back(proxy);
@@ -452,13 +469,13 @@ impl World {
     /// `CreateJoint` of a revolute joint (`collideConnected` false).
     pub fn create_revolute(&mut self, def: RevoluteDef) -> Result<u8, Full> {
         let id = self.joint_list.len();
-        if id == MAX_JOINTS {
+        if id == NJ {
             return Err(Full("joints"));
         }
         self.joints[id] = Revolute { def, ..Default::default() };
-        self.joint_list.push_front(id as u8);
-        self.bodies[usize::from(def.body_a)].joints.push_front(id as u8);
-        self.bodies[usize::from(def.body_b)].joints.push_front(id as u8);
+        self.joint_list.push_front(id as u16);
+        self.bodies[usize::from(def.body_a)].joints.push_front(id as u16);
+        self.bodies[usize::from(def.body_b)].joints.push_front(id as u16);
         // (Contacts between the two bodies would be flagged for filtering; the envs make
         // their joints before any step, when there are no contacts.)
         Ok(id as u8)
@@ -547,7 +564,7 @@ impl World {
     }
 
     /// `b2BroadPhase::MoveProxy` (`b2DynamicTree::MoveProxy`'s fat box).
-    fn move_proxy(&mut self, proxy: u8, aabb: &Aabb, displacement: Vec2) {
+    fn move_proxy(&mut self, proxy: u16, aabb: &Aabb, displacement: Vec2) {
         let p = usize::from(proxy);
         if self.proxies[p].fat.contains(aabb) {
             return;
@@ -571,18 +588,24 @@ impl World {
 
     /// `b2ContactManager::FindNewContacts` (`b2BroadPhase::UpdatePairs`).
     fn find_new_contacts(&mut self) -> Result<(), Full> {
-        let mut pairs = [(0u8, 0u8); MAX_PROXIES * MAX_PROXIES / 2];
+        let mut pairs = [(0u16, 0u16); PAIR_CAPACITY];
         let mut n = 0;
         for &q in self.move_buffer.as_slice() {
             let fat = self.proxies[usize::from(q)].fat;
+            let q_static = self.proxy_is_static(q);
             for (p, entry) in self.proxies[..self.node_count].iter().enumerate() {
                 if !entry.used || p == usize::from(q) || !test_overlap(&entry.fat, &fat) {
+                    continue;
+                }
+                // AddPair refuses a pair of two static bodies (ShouldCollide) without any
+                // other effect, so such pairs are not buffered.
+                let p = p as u16;
+                if q_static && self.proxy_is_static(p) {
                     continue;
                 }
                 if n == pairs.len() {
                     return Err(Full("pairs"));
                 }
-                let p = p as u8;
                 pairs[n] = (p.min(q), p.max(q));
                 n += 1;
             }
@@ -602,6 +625,11 @@ impl World {
         Ok(())
     }
 
+    fn proxy_is_static(&self, proxy: u16) -> bool {
+        let fixture = self.proxies[usize::from(proxy)].fixture;
+        self.bodies[usize::from(self.fixtures[usize::from(fixture)].body)].kind == BodyType::Static
+    }
+
     fn should_collide_bodies(&self, a: usize, b: usize) -> bool {
         let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
         if ba.kind != BodyType::Dynamic && bb.kind != BodyType::Dynamic {
@@ -616,7 +644,7 @@ impl World {
     }
 
     /// `b2ContactManager::AddPair`.
-    fn add_pair(&mut self, fa: u8, fb: u8) -> Result<(), Full> {
+    fn add_pair(&mut self, fa: u16, fb: u16) -> Result<(), Full> {
         let (fxa, fxb) = (self.fixtures[usize::from(fa)], self.fixtures[usize::from(fb)]);
         let (body_a, body_b) = (usize::from(fxa.body), usize::from(fxb.body));
         if body_a == body_b {
@@ -633,10 +661,11 @@ impl World {
         if (da.mask_bits & db.category_bits) == 0 || (da.category_bits & db.mask_bits) == 0 {
             return Ok(());
         }
-        // b2Contact::Create's registers: edge-polygon and edge-circle, edge first.
+        // b2Contact::Create's registers: edge-polygon and edge-circle, edge first;
+        // polygon-polygon in the pair's order.
         let (ta, tb) = (da.shape.type_index(), db.shape.type_index());
         let (fa, fb) = match (ta, tb) {
-            (1, 2) | (1, 0) => (fa, fb),
+            (1, 2) | (1, 0) | (2, 2) => (fa, fb),
             (2, 1) | (0, 1) => (fb, fa),
             _ => return Ok(()),
         };
@@ -653,10 +682,10 @@ impl World {
             toi: 0.0,
         };
         self.contact_used[id] = true;
-        self.contact_list.push_front(id as u8);
+        self.contact_list.push_front(id as u16);
         let (ba, bb) =
             (usize::from(self.fixtures[usize::from(fa)].body), usize::from(self.fixtures[usize::from(fb)].body));
-        if !self.bodies[ba].contacts.push_front(id as u8) || !self.bodies[bb].contacts.push_front(id as u8) {
+        if !self.bodies[ba].contacts.push_front(id as u16) || !self.bodies[bb].contacts.push_front(id as u16) {
             return Err(Full("contact edges"));
         }
         self.wake(ba);
@@ -688,9 +717,9 @@ impl World {
             self.record(false, c);
         }
         let (a, b) = self.contact_bodies(c);
-        self.contact_list.remove(c as u8);
-        self.bodies[a].contacts.remove(c as u8);
-        self.bodies[b].contacts.remove(c as u8);
+        self.contact_list.remove(c as u16);
+        self.bodies[a].contacts.remove(c as u16);
+        self.bodies[b].contacts.remove(c as u16);
         if self.contacts[c].manifold.point_count > 0 {
             self.wake(a);
             self.wake(b);
@@ -713,6 +742,9 @@ impl World {
             (Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, &poly, &xf_b),
             (Shape::Edge { v1, v2 }, Shape::Circle { p, radius }) => {
                 collide_edge_circle(v1, v2, &xf_a, p, radius, &xf_b)
+            }
+            (Shape::Polygon(pa), Shape::Polygon(pb)) => {
+                super::collide_polygons::collide_polygons(&pa, &xf_a, &pb, &xf_b)
             }
             _ => Manifold::default(),
         };
@@ -817,8 +849,8 @@ impl World {
             if sb.island || !sb.awake || sb.kind == BodyType::Static {
                 continue;
             }
-            let mut island = Island::default();
-            let mut stack = [0usize; MAX_BODIES];
+            let mut island = Island::<NB, NC, NJ>::default();
+            let mut stack = [0usize; NB];
             let mut stack_count = 1;
             stack[0] = seed;
             self.bodies[seed].island = true;
@@ -837,7 +869,7 @@ impl World {
                     if contact.flags & ISLAND != 0 || contact.flags & ENABLED == 0 || !contact.touching() {
                         continue;
                     }
-                    island.contacts.push_back(c as u8);
+                    island.contacts.push_back(c as u16);
                     self.contacts[c].flags |= ISLAND;
                     let other = self.other(c, b);
                     if self.bodies[other].island {
@@ -855,7 +887,7 @@ impl World {
                     }
                     let d = self.joints[j].def;
                     let other = if usize::from(d.body_a) == b { usize::from(d.body_b) } else { usize::from(d.body_a) };
-                    island.joints.push_back(j as u8);
+                    island.joints.push_back(j as u16);
                     self.joints[j].island = true;
                     if self.bodies[other].island {
                         continue;
@@ -966,10 +998,10 @@ impl World {
             }
             self.wake(a);
             self.wake(b);
-            let mut island = Island::default();
+            let mut island = Island::<NB, NC, NJ>::default();
             island.add_body(self, a);
             island.add_body(self, b);
-            island.contacts.push_back(mc as u8);
+            island.contacts.push_back(mc as u16);
             self.bodies[a].island = true;
             self.bodies[b].island = true;
             self.contacts[mc].flags |= ISLAND;
@@ -980,7 +1012,7 @@ impl World {
                 let edges = self.bodies[body].contacts;
                 for &c in edges.as_slice() {
                     let c = usize::from(c);
-                    if island.bodies.len() == MAX_BODIES || island.contacts.len() == MAX_CONTACTS {
+                    if island.bodies.len() == NB || island.contacts.len() == NC {
                         break;
                     }
                     if self.contacts[c].flags & ISLAND != 0 {
@@ -1001,7 +1033,7 @@ impl World {
                         continue;
                     }
                     self.contacts[c].flags |= ISLAND;
-                    island.contacts.push_back(c as u8);
+                    island.contacts.push_back(c as u16);
                     if self.bodies[other].island {
                         continue;
                     }
@@ -1041,10 +1073,10 @@ impl World {
 }
 
 #[derive(Clone, Copy, Default)]
-struct Island {
-    bodies: List<MAX_BODIES>,
-    contacts: List<MAX_CONTACTS>,
-    joints: List<MAX_JOINTS>,
+struct Island<const NB: usize, const NC: usize, const NJ: usize> {
+    bodies: List<NB>,
+    contacts: List<NC>,
+    joints: List<NJ>,
 }
 
 #[derive(Clone, Copy, Default)]
@@ -1095,18 +1127,22 @@ struct PositionConstraint {
     point_count: usize,
 }
 
-struct ContactSolver {
+struct ContactSolver<const NC: usize> {
     count: usize,
-    vcs: [VelocityConstraint; MAX_CONTACTS],
-    pcs: [PositionConstraint; MAX_CONTACTS],
+    vcs: [VelocityConstraint; NC],
+    pcs: [PositionConstraint; NC],
 }
 
-impl ContactSolver {
-    fn new(world: &World, island: &Island, step: &TimeStep) -> ContactSolver {
+impl<const NC: usize> ContactSolver<NC> {
+    fn new<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        world: &World<NB, NF, NC, NJ, NP>,
+        island: &Island<NB, NC, NJ>,
+        step: &TimeStep,
+    ) -> Self {
         let mut s = ContactSolver {
             count: island.contacts.len(),
-            vcs: [VelocityConstraint::default(); MAX_CONTACTS],
-            pcs: [PositionConstraint::default(); MAX_CONTACTS],
+            vcs: [VelocityConstraint::default(); NC],
+            pcs: [PositionConstraint::default(); NC],
         };
         for (i, &c) in island.contacts.as_slice().iter().enumerate() {
             let contact = &world.contacts[usize::from(c)];
@@ -1153,7 +1189,12 @@ impl ContactSolver {
         s
     }
 
-    fn initialize_velocity_constraints(&mut self, world: &World, positions: &[Position], velocities: &[Velocity]) {
+    fn initialize_velocity_constraints<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        &mut self,
+        world: &World<NB, NF, NC, NJ, NP>,
+        positions: &[Position],
+        velocities: &[Velocity],
+    ) {
         for i in 0..self.count {
             let vc = &mut self.vcs[i];
             let pc = &self.pcs[i];
@@ -1309,7 +1350,10 @@ impl ContactSolver {
         }
     }
 
-    fn store_impulses(&self, world: &mut World) {
+    fn store_impulses<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+    ) {
         for vc in &self.vcs[..self.count] {
             let manifold = &mut world.contacts[vc.contact].manifold;
             for j in 0..vc.point_count {
@@ -1396,9 +1440,15 @@ impl ContactSolver {
 }
 
 impl Revolute {
-    fn init_velocity_constraints(
+    fn init_velocity_constraints<
+        const NB: usize,
+        const NF: usize,
+        const NC: usize,
+        const NJ: usize,
+        const NP: usize,
+    >(
         &mut self,
-        world: &World,
+        world: &World<NB, NF, NC, NJ, NP>,
         step: &TimeStep,
         positions: &[Position],
         velocities: &mut [Velocity],
@@ -1609,17 +1659,17 @@ impl Revolute {
     }
 }
 
-impl Island {
-    fn add_body(&mut self, world: &mut World, b: usize) {
+impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
+    fn add_body<const NF: usize, const NP: usize>(&mut self, world: &mut World<NB, NF, NC, NJ, NP>, b: usize) {
         world.bodies[b].island_index = self.bodies.len();
-        self.bodies.push_back(b as u8);
+        self.bodies.push_back(b as u16);
     }
 
-    fn solve(&self, world: &mut World, step: &TimeStep) {
+    fn solve<const NF: usize, const NP: usize>(&self, world: &mut World<NB, NF, NC, NJ, NP>, step: &TimeStep) {
         let h = step.dt;
         let n = self.bodies.len();
-        let mut positions = [Position::default(); MAX_BODIES];
-        let mut velocities = [Velocity::default(); MAX_BODIES];
+        let mut positions = [Position::default(); NB];
+        let mut velocities = [Velocity::default(); NB];
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &mut world.bodies[usize::from(b)];
             let c = body.sweep.c;
@@ -1704,10 +1754,16 @@ impl Island {
         }
     }
 
-    fn solve_toi(&self, world: &mut World, sub_step: &TimeStep, toi_a: usize, toi_b: usize) {
+    fn solve_toi<const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        sub_step: &TimeStep,
+        toi_a: usize,
+        toi_b: usize,
+    ) {
         let n = self.bodies.len();
-        let mut positions = [Position::default(); MAX_BODIES];
-        let mut velocities = [Velocity::default(); MAX_BODIES];
+        let mut positions = [Position::default(); NB];
+        let mut velocities = [Velocity::default(); NB];
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &world.bodies[usize::from(b)];
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };

@@ -1,0 +1,107 @@
+//! Ray casts (Box2D 2.3.0's `b2EdgeShape::RayCast`, `b2PolygonShape::RayCast` and the
+//! world's `RayCast` with a callback that clips the ray to each hit), for BipedalWalker's
+//! lidar.
+//!
+//! `b2World::RayCast` walks the broad phase's tree and reports every fixture the ray (as
+//! clipped so far) hits; a callback that returns the hit's fraction clips the ray there, so
+//! later fixtures are hit only nearer. Gymnasium's lidar callback does that for fixtures
+//! in category 1 (and returns -1, "ignore", for others): what it keeps is the nearest hit.
+//! Each shape's test takes the current clip (`maxFraction`) and its fraction does not
+//! depend on it, so testing the fixtures in any order with the same clipping keeps the
+//! same nearest fraction; the tree's own order is not needed.
+
+use super::collision::{Polygon, Shape};
+use super::math::*;
+
+/// `b2EdgeShape::RayCast`: the fraction along `p1 -> p2` where the ray crosses the edge, if
+/// it does at a fraction in `[0, max_fraction]`.
+pub fn ray_cast_edge(v1: Vec2, v2_: Vec2, xf: &Transform, p1: Vec2, p2: Vec2, max_fraction: f32) -> Option<f32> {
+    let p1 = xf.q.mul_t(p1 - xf.p);
+    let p2 = xf.q.mul_t(p2 - xf.p);
+    let d = p2 - p1;
+    let e = v2_ - v1;
+    let mut normal = v2(e.y, -e.x);
+    normal.normalize();
+    let numerator = dot(normal, v1 - p1);
+    let denominator = dot(normal, d);
+    if denominator == 0.0 {
+        return None;
+    }
+    let t = numerator / denominator;
+    if t < 0.0 || max_fraction < t {
+        return None;
+    }
+    let q = p1 + t * d;
+    let r = v2_ - v1;
+    let rr = dot(r, r);
+    if rr == 0.0 {
+        return None;
+    }
+    let s = dot(q - v1, r) / rr;
+    if s < 0.0 || 1.0 < s {
+        return None;
+    }
+    Some(t)
+}
+
+/// `b2PolygonShape::RayCast`: the fraction where the ray enters the polygon, if it does in
+/// `[0, max_fraction]` (a ray starting inside reports nothing).
+pub fn ray_cast_polygon(poly: &Polygon, xf: &Transform, p1: Vec2, p2: Vec2, max_fraction: f32) -> Option<f32> {
+    let p1 = xf.q.mul_t(p1 - xf.p);
+    let p2 = xf.q.mul_t(p2 - xf.p);
+    let d = p2 - p1;
+    let mut lower = 0.0f32;
+    let mut upper = max_fraction;
+    let mut entered = false;
+    for i in 0..poly.count {
+        let numerator = dot(poly.normals[i], poly.vertices[i] - p1);
+        let denominator = dot(poly.normals[i], d);
+        if denominator == 0.0 {
+            if numerator < 0.0 {
+                return None;
+            }
+        } else if denominator < 0.0 && numerator < lower * denominator {
+            lower = numerator / denominator;
+            entered = true;
+        } else if denominator > 0.0 && numerator < upper * denominator {
+            upper = numerator / denominator;
+        }
+        if upper < lower {
+            return None;
+        }
+    }
+    entered.then_some(lower)
+}
+
+/// A shape's ray cast (circles are not needed by the envs and report nothing).
+pub fn ray_cast_shape(shape: &Shape, xf: &Transform, p1: Vec2, p2: Vec2, max_fraction: f32) -> Option<f32> {
+    match shape {
+        Shape::Edge { v1, v2 } => ray_cast_edge(*v1, *v2, xf, p1, p2, max_fraction),
+        Shape::Polygon(poly) => ray_cast_polygon(poly, xf, p1, p2, max_fraction),
+        Shape::Circle { .. } => None,
+    }
+}
+
+impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize>
+    super::world::World<NB, NF, NC, NJ, NP>
+{
+    /// `b2World::RayCast(callback, p1, p2)` with Gymnasium's lidar callback: the fraction of
+    /// the nearest hit on a fixture whose category has a bit of `category_mask` (1.0 if none).
+    pub fn ray_cast_nearest(&self, p1: Vec2, p2: Vec2, category_mask: u16) -> f32 {
+        let mut fraction = 1.0f32;
+        for f in &self.fixtures[..self.fixture_count()] {
+            if f.def.category_bits & category_mask == 0 {
+                continue;
+            }
+            let xf = &self.bodies[usize::from(f.body)].xf;
+            if let Some(t) = ray_cast_shape(&f.def.shape, xf, p1, p2, fraction) {
+                fraction = t;
+                if t == 0.0 {
+                    // The tree stops at a callback's 0.
+                    break;
+                }
+            }
+        }
+        fraction
+    }
+}
