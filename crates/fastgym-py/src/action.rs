@@ -536,11 +536,22 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
         .collect()
 }
 
+/// The [`RawAction`] of values read by [`floats_typed`]: [`RawAction::Floats32`] for float32
+/// values if the env asks for it (`float32_actions`), else [`RawAction::Floats`].
+pub fn floats_raw(typed: ([f64; RawAction::MAX_FLOATS], bool), len: usize, float32_actions: bool) -> RawAction {
+    match typed {
+        (values, true) if float32_actions => RawAction::Floats32 { len, values },
+        (values, _) => RawAction::Floats { len, values },
+    }
+}
+
 /// The values of an action of `Box(shape=(len,))` read as float64, as Gymnasium's Box2D
 /// envs read theirs (`np.clip(action, -1, 1).astype(np.float64)`): anything NumPy takes as
 /// an array of `len` numbers. Another shape, a dtype that is not a number, or a NaN or
 /// infinite value is refused, naming it.
-pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAction::MAX_FLOATS]> {
+/// Also says whether the values are float32 (a float32 array, or a sequence NumPy makes a
+/// float32 array of, such as one of `np.float32` scalars).
+pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAction::MAX_FLOATS], bool)> {
     let mut out = [0.0; RawAction::MAX_FLOATS];
     if let Ok(a) = obj.cast::<PyArray1<f32>>() {
         if let Ok(r) = a.try_readonly() {
@@ -548,7 +559,7 @@ pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAct
                 for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
                     *o = f64::from(v);
                 }
-                return finite_floats(obj, out, len);
+                return Ok((finite_floats(obj, out, len)?, true));
             }
         }
     } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
@@ -557,7 +568,7 @@ pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAct
                 for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
                     *o = v;
                 }
-                return finite_floats(obj, out, len);
+                return Ok((finite_floats(obj, out, len)?, false));
             }
         }
     }
@@ -576,9 +587,10 @@ pub fn floats_value(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<[f64; RawAct
             describe()
         )));
     }
+    let single = kind == "f" && array.getattr("dtype")?.getattr("itemsize")?.extract::<usize>()? == 4;
     let values: Vec<f64> = array.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
     out[..len].copy_from_slice(&values);
-    finite_floats(obj, out, len)
+    Ok((finite_floats(obj, out, len)?, single))
 }
 
 fn finite_floats(
@@ -594,8 +606,12 @@ fn finite_floats(
 }
 
 /// The actions of a batch of `n` sub-envs of `Box(shape=(len,))`: row `i` for sub-env `i`,
-/// each read by [`floats_value`]; errors name the first bad sub-env.
-pub fn floats_batch(actions: &Bound<'_, PyAny>, n: usize, len: usize) -> PyResult<Vec<[f64; RawAction::MAX_FLOATS]>> {
+/// each read by [`floats_typed`]; errors name the first bad sub-env.
+pub fn floats_batch(
+    actions: &Bound<'_, PyAny>,
+    n: usize,
+    len: usize,
+) -> PyResult<Vec<([f64; RawAction::MAX_FLOATS], bool)>> {
     let expected = format!("expected an array of shape ({n}, {len}) (one row per sub-env)");
     let array = actions
         .py()
@@ -608,7 +624,7 @@ pub fn floats_batch(actions: &Bound<'_, PyAny>, n: usize, len: usize) -> PyResul
     }
     (0..n)
         .map(|i| {
-            floats_value(&array.get_item(i)?, len).map_err(|e| {
+            floats_typed(&array.get_item(i)?, len).map_err(|e| {
                 let msg = e.value(actions.py()).to_string();
                 InvalidAction::new_err(format!("sub-env {i}: {msg}"))
             })

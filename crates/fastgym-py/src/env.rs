@@ -27,7 +27,7 @@ use std::mem::MaybeUninit;
 /// before it (version 0, fastgym 0.1.0) were tuples read by position.
 pub const PICKLE_VERSION: i64 = 1;
 /// The longest observation of any env (the single env's scratch buffer).
-const MAX_OBS: usize = 16;
+const MAX_OBS: usize = 24;
 
 /// An observation element as Python gets it.
 pub trait PyObs: numpy::Element + Copy + Default {
@@ -74,7 +74,7 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
             RawAction::Discrete { value, unsigned_bytes }
         }
         ActionSpace::Box => RawAction::Box { value: action::box_value(obj)? },
-        ActionSpace::Floats { len } => RawAction::Floats { len, values: action::floats_value(obj, len)? },
+        ActionSpace::Floats { len } => action::floats_raw(action::floats_typed(obj, len)?, len, E::FLOAT32_ACTIONS),
     };
     E::action(raw).map_err(core_error)
 }
@@ -633,8 +633,8 @@ where
             ActionSpace::Floats { len } => action::floats_batch(actions, n, len)?
                 .into_iter()
                 .enumerate()
-                .map(|(i, values)| {
-                    E::action(RawAction::Floats { len, values })
+                .map(|(i, typed)| {
+                    E::action(action::floats_raw(typed, len, E::FLOAT32_ACTIONS))
                         .map_err(|e| InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")))
                 })
                 .collect::<PyResult<_>>()?,

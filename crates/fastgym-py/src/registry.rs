@@ -69,6 +69,7 @@ registry! {
     fastgym_core::envs::lunar_lander::LunarLanderEnv<false> => LunarLanderCore "LunarLanderCore", LunarLanderBatch "LunarLanderBatch";
     fastgym_core::envs::lunar_lander::LunarLanderEnv<true> =>
         LunarLanderContinuousCore "LunarLanderContinuousCore", LunarLanderContinuousBatch "LunarLanderContinuousBatch";
+    fastgym_core::envs::bipedal_walker::BipedalWalkerEnv => BipedalWalkerCore "BipedalWalkerCore", BipedalWalkerBatch "BipedalWalkerBatch";
     #[tabular]
     fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
     #[tabular]

@@ -249,6 +249,9 @@ pub enum RawAction {
     Box { value: Num },
     /// `len` finite float64 values ([`ActionSpace::Floats`]).
     Floats { len: usize, values: [f64; RawAction::MAX_FLOATS] },
+    /// `len` finite values that came as float32 ([`ActionSpace::Floats`], given only to
+    /// envs with [`Described::FLOAT32_ACTIONS`], whose arithmetic follows the action's type).
+    Floats32 { len: usize, values: [f64; RawAction::MAX_FLOATS] },
 }
 
 impl RawAction {
@@ -360,6 +363,10 @@ pub trait Described: Env {
     /// that its overflow warning (or error, under `np.errstate`) comes as in Gymnasium. The
     /// env's arithmetic gets the wrapped value from [`RawAction::Discrete`]'s `unsigned_bytes`.
     const ACTION_MINUS: Option<usize> = None;
+    /// Whether a [`ActionSpace::Floats`] action that is float32 (a float32 array, or a
+    /// sequence of `np.float32`) comes as [`RawAction::Floats32`]: Gymnasium's step then
+    /// computes in float32 (NumPy's NEP 50), where it computes in float64 for others.
+    const FLOAT32_ACTIONS: bool = false;
 
     /// Whether a step with these parameters draws from the generator ([`Described::STEP_DRAWS`]
     /// unless the parameters decide it, such as a noise that is off at 0).

@@ -1,0 +1,122 @@
+"""BipedalWalker-v3 and BipedalWalkerHardcore-v3 with a Rust core (a port of Box2D 2.3),
+identical to Gymnasium's (with pybox2d 2.3.10) for the same seed and actions."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from gymnasium import spaces
+
+from fastgym import _core
+from fastgym.envs._base import CoreEnv
+
+
+class BipedalWalker(CoreEnv):
+    """
+    Bipedal walker: drive the four joints of a two-legged robot to walk across a terrain.
+
+    ## Description
+    A 4-joint walker robot on a terrain 200 steps long: slightly uneven grass, or, with
+    `hardcore=True`, grass with stumps, stairs and pits. To solve the normal version, get
+    300 points in 1600 time steps; the hardcore one, 300 points in 2000 time steps.
+
+    The physics is Box2D's: fastgym's core runs a Rust port of the part of Box2D 2.3.0 the
+    env uses (the version pybox2d 2.3.10 bundles), in float32 and in Box2D's order of
+    operations (contacts of polygons with edges and with polygons, motored revolute joints
+    with limits, the lidar's ray casts), with the Python around it (terrain, motors,
+    observation, reward) in float64 as Gymnasium computes it. A seeded episode of a new
+    env is bit for bit the episode Gymnasium plays: observations, rewards, flags and the
+    NumPy generator. Later episodes of the same env are not yet: Gymnasium keeps one Box2D
+    world for the env's life, whose broad phase numbers a new episode's bodies from the
+    nodes the last one freed, and fastgym builds a fresh world at each reset.
+
+    ## Action Space
+    `Box(-1, +1, (4,), float32)`: the motor commands of the hips and knees (left hip, left
+    knee, right hip, right knee). Each joint's motor turns at its top speed (4 rad/s for a
+    hip, 6 for a knee) in the direction of the command's sign, with a torque of
+    `80 * clip(|a|, 0, 1)`. A NaN or infinite value, or an action of another shape, is
+    refused (`fastgym.error.InvalidAction`).
+
+    ## Observation Space
+    A float32 `ndarray` of shape `(24,)`: the hull's angle, angular velocity and horizontal
+    and vertical speeds; for each leg the hip's angle and speed, the knee's angle and speed,
+    and whether the lower leg touches the ground (1.0 or 0.0); and ten lidar fractions (the
+    distance to the terrain along ten rays from the hull, over 160/30 metres). There are no
+    coordinates.
+
+    ## Rewards
+    Moving forward earns about 300 points in all up to the far end; keeping the hull level
+    is rewarded (5 times the angle is subtracted from the shaping); each step's motor use
+    costs `0.028 * clip(|a|, 0, 1)` per joint. Falling (the hull touching the ground) ends
+    the episode with -100 (an int, as in Gymnasium). As in Gymnasium, a float32 action gives
+    a `np.float32` reward (NumPy computes the motor costs in float32); other actions a
+    `np.float64` one (fastgym's core computes the float32 way for an action given as a
+    float32 array).
+
+    ## Starting State
+    Standing at the left end of the terrain, hull level, pushed by a random horizontal
+    force of up to 5.
+
+    ## Episode End
+    1. Termination: the hull touches the ground (-100), or the walker goes off the left end.
+    2. Termination: the walker reaches the far end of the terrain.
+    3. Truncation: 1600 steps (2000 hardcore) (the `TimeLimit` of `make`).
+
+    ## Arguments
+    ```python
+    import fastgym
+    env = fastgym.make("BipedalWalker-v3", hardcore=False)
+    ```
+    - `hardcore`: the terrain with stumps, stairs and pits; `BipedalWalkerHardcore-v3` is
+      `BipedalWalker-v3` with `hardcore=True`.
+
+    `render_mode` is not offered yet: Gymnasium fills the shapes with
+    `pygame.draw.polygon`, whose pixels fastgym does not reproduce exactly yet; use
+    Gymnasium's env to watch an episode.
+
+    ## Version History
+    - v3: returns the closest lidar trace instead of the furthest; faster video recording.
+    """
+
+    metadata = {"render_modes": [], "render_fps": 50}
+    #: Gymnasium 1.4's ids and specs (its BipedalWalkerHardcore-v3 is BipedalWalker-v3 with
+    #: ``hardcore=True``).
+    _ids = {
+        "BipedalWalker-v3": {"batch": True, "max_episode_steps": 1600, "reward_threshold": 300},
+        "BipedalWalkerHardcore-v3": {
+            "batch": True,
+            "kwargs": {"hardcore": True},
+            "max_episode_steps": 2000,
+            "reward_threshold": 300,
+        },
+    }
+    _params = {"hardcore": "Whether the terrain has stumps, stairs and pits (False)."}
+
+    def __init__(self, render_mode: str | None = None, hardcore: bool = False):
+        if render_mode is not None:
+            raise NotImplementedError(
+                f"BipedalWalker: render_mode={render_mode!r} is not available in fastgym yet (its frames are "
+                "not yet pixel-exact); use gymnasium.make('BipedalWalker-v3', render_mode=...) to watch episodes"
+            )
+        self._init_core(_core.BipedalWalkerCore(hardcore=bool(hardcore)), render_mode)
+        low = np.array(
+            [-math.pi, -5.0, -5.0, -5.0, -math.pi, -5.0, -math.pi, -5.0, -0.0, -math.pi, -5.0, -math.pi, -5.0, -0.0]
+            + [-1.0] * 10
+        ).astype(np.float32)
+        high = np.array(
+            [math.pi, 5.0, 5.0, 5.0, math.pi, 5.0, math.pi, 5.0, 5.0, math.pi, 5.0, math.pi, 5.0, 5.0] + [1.0] * 10
+        ).astype(np.float32)
+        self.action_space = spaces.Box(
+            np.array([-1, -1, -1, -1]).astype(np.float32), np.array([1, 1, 1, 1]).astype(np.float32)
+        )
+        self.observation_space = spaces.Box(low, high)
+        self._bind_step()
+
+    @property
+    def game_over(self) -> bool:
+        """Whether the hull has touched the ground this episode."""
+        return bool(self._core.get("game_over"))
+
+
+__all__ = ["BipedalWalker"]

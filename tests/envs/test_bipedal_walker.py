@@ -1,0 +1,145 @@
+"""BipedalWalker-v3 and BipedalWalkerHardcore-v3 against Gymnasium 1.4's (with pybox2d 2.3.10),
+bit for bit: random and scripted (walking) episodes of new envs, normal and hardcore, float32
+and float64 actions (the reward's type follows the action's), the NumPy generator, batches
+against ``SyncVectorEnv``, and the actions refused.
+
+Each episode here is the first of a new pair of envs: Gymnasium keeps its Box2D world across
+resets (its broad phase then numbers a new episode's bodies from the nodes the last one freed),
+which fastgym does not reproduce yet (see the env's docstring)."""
+
+import gymnasium as gym
+import harness as h
+import numpy as np
+import pytest
+from gymnasium.envs.box2d.bipedal_walker import BipedalWalkerHeuristics
+
+import fastgym
+from fastgym.error import InvalidAction
+
+pytestmark = h.QUIET
+
+IDS = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3"]
+
+
+def walker(dtype=np.float64):
+    """Gymnasium's own heuristic (a walking gait), on the observation; its actions are float64
+    arrays, or cast to ``dtype``."""
+    heuristic = BipedalWalkerHeuristics()
+    return lambda obs, t, info: np.asarray(heuristic.step_heuristic(obs), dtype=dtype)
+
+
+def first_episode(env_id, seed, policy, max_steps=None, **kwargs):
+    """One seeded episode of a new pair of envs, asserted identical step by step; returns how
+    it ended, its length and the observations."""
+    ours, theirs = h.pair(env_id, **kwargs)
+    ends = h.play(ours, theirs, seed, 1, policy, max_episode_steps=max_steps)
+    return ends[0], ours
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_random_episodes_equal_gymnasiums_over_many_seeds(env_id):
+    ends = []
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        ours, theirs = h.pair(env_id)
+        ends += h.play(ours, theirs, seed * 7919, 1, h.random_policy(ours.action_space, rng, spread=1.5))
+    assert set(ends) <= {"terminated", "truncated"}, ends
+    assert "terminated" in ends  # some random walkers fall (the hull's contact, -100)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_float64_and_list_actions_give_gymnasiums_float64_rewards(env_id):
+    for seed, make in [(3, lambda a: a.astype(np.float64)), (4, lambda a: [float(x) for x in a])]:
+        rng = np.random.default_rng(seed)
+        ours, theirs = h.pair(env_id)
+        draw = h.random_policy(ours.action_space, rng)
+        h.play(ours, theirs, seed, 1, lambda obs, t, info: make(draw(obs, t, info)), max_episode_steps=300)
+    obs, _ = ours.reset(seed=0)
+    r32 = ours.step(np.full(4, 0.3, np.float32))[1]
+    r64 = ours.step(np.full(4, 0.3, np.float64))[1]
+    assert (type(r32), type(r64)) == (np.float32, np.float64)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_the_heuristic_walks_as_in_gymnasium(env_id, dtype):
+    """The scripted gait puts each leg down and lifts it again (both contact flags change
+    often) and moves the walker forward, step for step as in Gymnasium."""
+    for seed in range(2):
+        ours, theirs = h.pair(env_id)
+        contacts, xs = [], []
+
+        def check(o, t, where):
+            state = o.unwrapped._core.get("state")
+            contacts.append((state[8], state[13]))
+            xs.append(o.unwrapped._core.get("bodies")[0][0])
+
+        h.play(ours, theirs, seed, 1, walker(dtype), max_episode_steps=400, check=check)
+        flips = sum(a != b for a, b in zip(contacts, contacts[1:]))
+        assert flips >= 4, (seed, flips)
+        assert xs[-1] > xs[0] + 2.0, (seed, xs[0], xs[-1])
+
+
+def test_the_heuristic_reaches_the_far_end_as_in_gymnasium():
+    end, ours = first_episode("BipedalWalker-v3", 1, walker())
+    assert end == "terminated"
+    assert ours.unwrapped._core.get("bodies")[0][0] > (200 - 10) * 14 / 30
+
+
+def test_hardcore_terrain_has_obstacles_and_the_walker_meets_them():
+    """Hardcore's stumps, stairs and pit walls are polygons: walking into them exercises the
+    polygon-polygon contacts, exact as the rest."""
+    ends = []
+    for seed in range(4):
+        end, _ = first_episode("BipedalWalkerHardcore-v3", 100 + seed, walker(), max_steps=1200)
+        ends.append(end)
+    assert "terminated" in ends, ends
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_a_batch_equals_gymnasiums_sync_vector_env_up_to_the_first_end(env_id):
+    n = 4
+    fast = fastgym.make_vec(env_id, n)
+    ref = gym.make_vec(env_id, n, vectorization_mode="sync")
+    o1, _ = fast.reset(seed=3)
+    o2, _ = ref.reset(seed=3)
+    assert o1.tobytes() == o2.tobytes()
+    rng = np.random.default_rng(0)
+    for t in range(300):
+        a = rng.uniform(-1.2, 1.2, (n, 4)).astype(np.float32)
+        r1, r2 = fast.step(a), ref.step(a)
+        for k in range(4):
+            assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
+        if np.any(r1[2]) or np.any(r1[3]):
+            break  # a sub-env's next episode would reuse Gymnasium's world (see the module's docstring)
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [np.array([np.nan, 0.0, 0.0, 0.0], np.float32), [0.0, np.inf, 0.0, 0.0], [1.0], np.zeros(5), "left", [[0.0] * 4]],
+    ids=["nan", "inf", "shape1", "shape5", "str", "2d"],
+)
+def test_bad_actions_are_refused(bad):
+    env = fastgym.make("BipedalWalker-v3")
+    env.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        env.step(bad)
+    vec = fastgym.make_vec("BipedalWalker-v3", 2)
+    vec.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        vec.step(np.array([bad, bad], dtype=object) if isinstance(bad, str) else [bad, [0.0] * 4])
+
+
+def test_registration_and_spaces_match_gymnasiums():
+    for env_id in IDS:
+        ours, theirs = fastgym.spec(env_id), gym.spec(env_id)
+        assert (ours.max_episode_steps, ours.reward_threshold, ours.kwargs) == (
+            theirs.max_episode_steps,
+            theirs.reward_threshold,
+            theirs.kwargs,
+        )
+        a, b = fastgym.make(env_id), gym.make(env_id)
+        assert (a.observation_space, a.action_space) == (b.observation_space, b.action_space)
+        assert a.unwrapped.hardcore == b.unwrapped.hardcore
+    with pytest.raises(NotImplementedError, match="render_mode"):
+        fastgym.make("BipedalWalker-v3", render_mode="rgb_array")
