@@ -45,6 +45,8 @@ __all__ = [
     "ContinuousMountainCarBatch",
     "PendulumCore",
     "PendulumBatch",
+    "BipedalWalkerCore",
+    "BipedalWalkerBatch",
     "FrozenLakeCore",
     "FrozenLakeBatch",
     "CliffWalkingCore",
@@ -481,6 +483,13 @@ class PendulumCore(_GenericCore):
 
 @final
 class PendulumBatch(_GenericBatch): ...
+
+@final
+class BipedalWalkerCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> BipedalWalkerBatch: ...
+
+@final
+class BipedalWalkerBatch(_GenericBatch): ...
 
 @final
 class FrozenLakeCore(_GenericCore):

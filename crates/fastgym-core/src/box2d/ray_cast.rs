@@ -15,6 +15,8 @@ use super::math::*;
 
 /// `b2EdgeShape::RayCast`: the fraction along `p1 -> p2` where the ray crosses the edge, if
 /// it does at a fraction in `[0, max_fraction]`.
+// Box2D's comparisons as written (a range's `contains` would differ for a NaN).
+#[allow(clippy::manual_range_contains)]
 pub fn ray_cast_edge(v1: Vec2, v2_: Vec2, xf: &Transform, p1: Vec2, p2: Vec2, max_fraction: f32) -> Option<f32> {
     let p1 = xf.q.mul_t(p1 - xf.p);
     let p2 = xf.q.mul_t(p2 - xf.p);

@@ -148,7 +148,13 @@ impl BipedalWalker {
 
     /// `_generate_terrain`: the heights, the obstacles' polygons (made as they are drawn),
     /// then the edges.
-    fn terrain(&self, world: &mut World, rng: &mut Generator, xs: &mut [f64; TERRAIN_LENGTH], ys: &mut [f64; TERRAIN_LENGTH]) {
+    fn terrain(
+        &self,
+        world: &mut World,
+        rng: &mut Generator,
+        xs: &mut [f64; TERRAIN_LENGTH],
+        ys: &mut [f64; TERRAIN_LENGTH],
+    ) {
         const GRASS: i64 = 0;
         const STUMP: i64 = 1;
         const STAIRS: i64 = 2;
@@ -225,7 +231,9 @@ impl BipedalWalker {
         for i in 0..TERRAIN_LENGTH - 1 {
             let edge = Shape::Edge { v1: vec(xs[i], ys[i]), v2: vec(xs[i + 1], ys[i + 1]) };
             let body = world.create_body(BodyType::Static, Vec2::ZERO, 0.0).expect(EXPECT);
-            world.create_fixture(body, FixtureDef { friction: FRICTION as f32, ..FixtureDef::new(edge) }).expect(EXPECT);
+            world
+                .create_fixture(body, FixtureDef { friction: FRICTION as f32, ..FixtureDef::new(edge) })
+                .expect(EXPECT);
         }
     }
 
@@ -330,7 +338,9 @@ impl BipedalWalker {
             joint.def.motor_speed = (speeds[k] * sign(a)) as f32;
             joint.def.max_motor_torque = (MOTORS_TORQUE * a.abs().clamp(0.0, 1.0)) as f32;
         }
-        s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30).map_err(|e| Error::Value(format!("BipedalWalker: {}", e.0)))?;
+        s.world
+            .step((1.0 / FPS) as f32, 6 * 30, 2 * 30)
+            .map_err(|e| Error::Value(format!("BipedalWalker: {}", e.0)))?;
         if s.world.events_overflowed {
             return Err(Error::Value("BipedalWalker: too many contact events in one step".into()));
         }
@@ -468,11 +478,7 @@ impl Described for BipedalWalkerEnv {
         Field { name: "state", get: |s| Value::floats(&s.obs.map(f64::from)), set: super::describe::read_only },
         Field {
             name: "terrain",
-            get: |s| {
-                Value::List(
-                    s.terrain_x.iter().zip(&s.terrain_y).map(|(&x, &y)| Value::floats(&[x, y])).collect(),
-                )
-            },
+            get: |s| Value::List(s.terrain_x.iter().zip(&s.terrain_y).map(|(&x, &y)| Value::floats(&[x, y])).collect()),
             set: super::describe::read_only,
         },
         // The hull's and legs' `(x, y, angle, vx, vy, angular velocity)`, as pybox2d's
