@@ -17,8 +17,8 @@
 //!
 //! The reward's type follows the action's, as NumPy computes it: the motor costs
 //! `0.028 * clip(|a|, 0, 1)` of a float32 action are float32 and make the reward float32
-//! (NEP 50), those of a float64 action float64. The core computes the float32 way
-//! ([`BipedalWalker::float32_costs`]) unless told the action was float64.
+//! (NEP 50), those of a float64 action float64. The bindings say which
+//! ([`RawAction::Floats32`], as [`Described::FLOAT32_ACTIONS`] asks).
 //!
 //! One difference is known and kept: Gymnasium keeps one Box2D world for the env's life,
 //! and the broad phase's tree numbers the proxies of a new episode's bodies from the nodes
@@ -64,7 +64,7 @@ pub const FRICTION: f64 = 2.5;
 /// nodes.
 pub type World = World_<256, 256, 64, 4, 512>;
 
-/// Gymnasium's keyword (`hardcore`), and whether the motor costs are float32.
+/// Gymnasium's keyword (`hardcore`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BipedalWalker {
     pub hardcore: bool,
