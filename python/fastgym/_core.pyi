@@ -45,6 +45,10 @@ __all__ = [
     "ContinuousMountainCarBatch",
     "PendulumCore",
     "PendulumBatch",
+    "LunarLanderCore",
+    "LunarLanderBatch",
+    "LunarLanderContinuousCore",
+    "LunarLanderContinuousBatch",
     "BipedalWalkerCore",
     "BipedalWalkerBatch",
     "FrozenLakeCore",
@@ -425,6 +429,9 @@ class _GenericBatch:
         """Whether each sub-env's info came from a reset rather than a step."""
     def ended(self) -> NDArray[np.bool_]:
         """Whether each sub-env ended on its last step."""
+    def field_columns(self, name: str) -> NDArray[np.float64] | None:
+        """The numeric state field ``name`` of every sub-env, one column each (None before
+        every sub-env has been reset)."""
     def infos(self, final_: bool = False) -> dict[str, list[Any]]:
         """Each info field's values, one per sub-env, by name (`final_`: the final infos)."""
     def sync_infos(self, sel: NDArray[np.bool_] | None = None, final_: bool = False) -> dict[str, Any]:
@@ -483,6 +490,20 @@ class PendulumCore(_GenericCore):
 
 @final
 class PendulumBatch(_GenericBatch): ...
+
+@final
+class LunarLanderCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderBatch: ...
+
+@final
+class LunarLanderBatch(_GenericBatch): ...
+
+@final
+class LunarLanderContinuousCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderContinuousBatch: ...
+
+@final
+class LunarLanderContinuousBatch(_GenericBatch): ...
 
 @final
 class BipedalWalkerCore(_GenericCore):

@@ -9,4 +9,5 @@ pub mod collide_polygons;
 pub mod collision;
 pub mod math;
 pub mod ray_cast;
+pub mod snapshot;
 pub mod world;
