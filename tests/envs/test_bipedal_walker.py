@@ -1,11 +1,13 @@
 """BipedalWalker-v3 and BipedalWalkerHardcore-v3 against Gymnasium 1.4's (with pybox2d 2.3.10),
-bit for bit: random and scripted (walking) episodes of new envs, normal and hardcore, float32
-and float64 actions (the reward's type follows the action's), the NumPy generator, batches
-against ``SyncVectorEnv``, and the actions refused.
+bit for bit: random and scripted (walking) episodes, normal and hardcore, float32 and float64
+actions (the reward's type follows the action's), the NumPy generator, batches against
+``SyncVectorEnv``, pickles, and the actions refused.
 
-Each episode here is the first of a new pair of envs: Gymnasium keeps its Box2D world across
-resets (its broad phase then numbers a new episode's bodies from the nodes the last one freed),
-which fastgym does not reproduce yet (see the env's docstring)."""
+Gymnasium keeps its Box2D world across resets: its broad phase then numbers a new episode's
+bodies from the nodes the last one freed, which orders the contacts. Many consecutive episodes
+on one env (reset with and without seeds) check that fastgym's world does the same."""
+
+import pickle
 
 import gymnasium as gym
 import harness as h
@@ -99,7 +101,7 @@ def test_hardcore_terrain_has_obstacles_and_the_walker_meets_them():
 
 
 @pytest.mark.parametrize("env_id", IDS)
-def test_a_batch_equals_gymnasiums_sync_vector_env_up_to_the_first_end(env_id):
+def test_a_batch_equals_gymnasiums_sync_vector_env_through_autoresets(env_id):
     n = 4
     fast = fastgym.make_vec(env_id, n)
     ref = gym.make_vec(env_id, n, vectorization_mode="sync")
@@ -107,13 +109,63 @@ def test_a_batch_equals_gymnasiums_sync_vector_env_up_to_the_first_end(env_id):
     o2, _ = ref.reset(seed=3)
     assert o1.tobytes() == o2.tobytes()
     rng = np.random.default_rng(0)
-    for t in range(300):
+    ends = 0
+    for t in range(700):
         a = rng.uniform(-1.2, 1.2, (n, 4)).astype(np.float32)
         r1, r2 = fast.step(a), ref.step(a)
         for k in range(4):
             assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
-        if np.any(r1[2]) or np.any(r1[3]):
-            break  # a sub-env's next episode would reuse Gymnasium's world (see the module's docstring)
+        ends += int(np.sum(r1[2] | r1[3]))
+    assert ends >= 2, ends  # sub-envs went on in their reused worlds
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_consecutive_random_episodes_on_one_env_equal_gymnasiums(env_id):
+    """Episodes after the first reuse the world (its dynamic tree's freed nodes): many on one
+    pair of envs, resets going on from the generator, falls and cut episodes mixed."""
+    ends = []
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        ours, theirs = h.pair(env_id)
+        policy = h.random_policy(ours.action_space, rng, spread=1.5)
+        ends += h.play(ours, theirs, 31 * seed + 5, 6, policy, max_episode_steps=150 + 40 * seed)
+    assert "terminated" in ends and "cut" in ends, ends
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_consecutive_seeded_episodes_on_one_env_equal_gymnasiums(env_id):
+    """A reset with a seed keeps the world too (the same seed twice on one env need not give the
+    same contact order as on a new env: Gymnasium's does not either)."""
+    ours, theirs = h.pair(env_id)
+    for k, seed in enumerate([7, 7, 123, 0, 7, 99, 5, 5]):
+        rng = np.random.default_rng(k)
+        h.play(ours, theirs, seed, 1, h.random_policy(ours.action_space, rng, spread=1.5), max_episode_steps=200)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_consecutive_heuristic_episodes_on_one_env_equal_gymnasiums(env_id):
+    """The walking gait's many leg contacts, episode after episode on one env."""
+    for seed in range(3):
+        ours, theirs = h.pair(env_id)
+        h.play(ours, theirs, seed, 4, walker(), max_episode_steps=350)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_a_pickle_of_a_later_episode_continues_as_gymnasium(env_id):
+    """A pickle mid-episode of a third episode carries the world (tree and free list included):
+    the copy goes on as Gymnasium's env, through that episode and the next ones."""
+    ours, theirs = h.pair(env_id)
+    rng = np.random.default_rng(1)
+    policy = h.random_policy(ours.action_space, rng)
+    h.play(ours, theirs, 11, 2, policy, max_episode_steps=120)
+    r1, r2 = ours.reset(), theirs.reset()
+    h.assert_same_reset(r1, r2, "third reset")
+    h.play_actions(ours, theirs, [policy(None, t, {}) for t in range(40)], "before")
+    twin = pickle.loads(pickle.dumps(ours))
+    actions = [policy(None, t, {}) for t in range(60)]
+    h.play_actions(twin, theirs, actions, "after")
+    h.play(twin, theirs, None, 3, policy, max_episode_steps=150)
+    assert twin.unwrapped._core.get("snapshot") != ours.unwrapped._core.get("snapshot")
 
 
 @pytest.mark.parametrize(

@@ -315,7 +315,8 @@ where
             self.slot.seed_from_entropy()?;
         }
         let p = &self.params;
-        let (s, info) = self.slot.draw(py, |rng| E::reset(p, rng, &options))?.map_err(core_error)?;
+        let previous = self.state.as_ref();
+        let (s, info) = self.slot.draw(py, |rng| E::reset_after(p, previous, rng, &options))?.map_err(core_error)?;
         self.state = Some(s);
         (obs_object::<E>(py, &self.params, &s)?, info_dict::<E>(py, &info)?).into_pyobject(py)
     }

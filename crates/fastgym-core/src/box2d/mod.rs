@@ -10,4 +10,5 @@ pub mod collision;
 pub mod math;
 pub mod ray_cast;
 pub mod snapshot;
+pub mod tree;
 pub mod world;

@@ -92,7 +92,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     pub fn ray_cast_nearest(&self, p1: Vec2, p2: Vec2, category_mask: u16) -> f32 {
         let mut fraction = 1.0f32;
         for f in &self.fixtures[..self.fixture_count()] {
-            if f.def.category_bits & category_mask == 0 {
+            if !f.used || f.def.category_bits & category_mask == 0 {
                 continue;
             }
             let xf = &self.bodies[usize::from(f.body)].xf;

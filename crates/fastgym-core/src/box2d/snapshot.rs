@@ -72,6 +72,38 @@ pub fn from_hex(s: &str) -> Option<Vec<u32>> {
     (0..s.len() / 8).map(|i| u32::from_str_radix(&s[8 * i..8 * i + 8], 16).ok()).collect()
 }
 
+/// `value` as the hex string of its words: an env's state field `snapshot`, the whole state.
+pub fn to_snapshot<T: Words>(value: &T) -> String {
+    to_hex(&to_words(value))
+}
+
+/// The value [`to_snapshot`] wrote (`env` names the env in the error).
+pub fn from_snapshot<T: Words>(v: &crate::envs::Value, env: &str) -> crate::error::Result<T> {
+    let bad =
+        || crate::error::Error::Value(format!("snapshot: expected the string a {env}'s state field `snapshot` gives"));
+    let crate::envs::Value::Str(hex) = v else { return Err(bad()) };
+    let words = from_hex(hex).ok_or_else(bad)?;
+    from_words(&words).ok_or_else(bad)
+}
+
+/// The setter of `name`, a read-only view of a state beside its `snapshot`: it takes only the
+/// value `get` gives already (so that a pickle, which sets every field after `snapshot`,
+/// loads) and refuses any other.
+pub fn keep_view<S>(
+    s: &S,
+    v: &crate::envs::Value,
+    name: &str,
+    get: fn(&S) -> crate::envs::Value,
+) -> crate::error::Result<()> {
+    if *v == get(s) {
+        Ok(())
+    } else {
+        Err(crate::error::Error::Value(format!(
+            "{name} is read-only: it is a view of the state (the whole state is `snapshot`)"
+        )))
+    }
+}
+
 macro_rules! small_uint {
     ($($t:ty),*) => {$(
         impl Words for $t {

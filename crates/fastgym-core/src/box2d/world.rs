@@ -4,19 +4,24 @@
 //!
 //! What is kept exactly as Box2D has it, because the results depend on it: the order of the
 //! body, contact and joint lists (each new one first), the order of every fixture's and
-//! body's contact edges, proxy ids as `b2DynamicTree` numbers its nodes (a leaf and, from
-//! the second, an internal node per proxy), the broad phase's sorted pair order, and every
-//! float32 operation. The dynamic tree itself is not kept: the pairs it finds are exactly
-//! the overlapping fat boxes, found here by testing them all.
+//! body's contact edges, proxy ids as `b2DynamicTree` hands out its nodes (the tree is
+//! kept node for node, free list, costs and rotations included: [`super::tree`]), the
+//! broad phase's sorted pair order, and every float32 operation. The tree is not queried:
+//! the pairs it would find are exactly the overlapping fat boxes, found by testing them all.
+//! Bodies are destroyed as `b2World::DestroyBody` destroys them (joints, contacts with
+//! their `EndContact`, fixtures and proxies, in Box2D's order), so one world can serve
+//! many episodes as Gymnasium's does.
 //!
 //! The storage's sizes are the type's parameters; `World` with the defaults is LunarLander's.
 //!
-//! Not ported (the envs do not use them): destroying fixtures or joints, sensors, kinematic
+//! Not ported (the envs do not use them): destroying a fixture or a joint alone, the
+//! filtering flag a destroyed joint sets on its bodies' contacts, sensors, kinematic
 //! bodies, bullets, chain shapes, ghost vertices, polygon-circle contacts, and joints other
 //! than revolute.
 
 use super::collision::*;
 use super::math::*;
+use super::tree::Tree;
 
 pub const MAX_BODIES: usize = 8;
 pub const MAX_FIXTURES: usize = 20;
@@ -26,8 +31,6 @@ pub const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
 
 /// The broad phase's pair buffer (pairs of two static bodies are not buffered).
 const PAIR_CAPACITY: usize = 512;
-const AABB_EXTENSION: f32 = 0.1;
-const AABB_MULTIPLIER: f32 = 2.0;
 const MAX_SUB_STEPS: u32 = 8;
 const VELOCITY_THRESHOLD: f32 = 1.0;
 const MAX_LINEAR_CORRECTION: f32 = 0.2;
@@ -162,13 +165,8 @@ pub struct Fixture {
     pub def: FixtureDef,
     pub body: u8,
     proxy: u16,
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct ProxyEntry {
-    fat: Aabb,
-    fixture: u16,
-    used: bool,
+    /// Whether the slot holds a fixture (a destroyed body's are freed).
+    pub used: bool,
 }
 
 const TOUCHING: u8 = 1;
@@ -297,9 +295,8 @@ pub struct World<
     contact_list: List<NC>,
     pub joints: [Revolute; NJ],
     joint_list: List<NJ>,
-    proxies: [ProxyEntry; NP],
-    /// How many tree nodes `b2DynamicTree` has handed out (its ids).
-    node_count: usize,
+    /// The broad phase's `b2DynamicTree` (node ids are proxy ids).
+    tree: Tree<NP>,
     move_buffer: List<NP>,
     new_fixture: bool,
     inv_dt0: f32,
@@ -325,15 +322,14 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             gravity,
             bodies: [Body::default(); NB],
             body_list: List::default(),
-            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0 }; NF],
+            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0, used: false }; NF],
             fixture_count: 0,
             contacts: [Contact::default(); NC],
             contact_used: [false; NC],
             contact_list: List::default(),
             joints: [Revolute::default(); NJ],
             joint_list: List::default(),
-            proxies: [ProxyEntry::default(); NP],
-            node_count: 0,
+            tree: Tree::default(),
             move_buffer: List::default(),
             new_fixture: false,
             inv_dt0: 0.0,
@@ -344,9 +340,15 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         }
     }
 
-    /// The fixtures created so far (`fixtures[..fixture_count()]`).
+    /// The fixture slots used so far (`fixtures[..fixture_count()]`; those of destroyed
+    /// bodies are not [`Fixture::used`]).
     pub fn fixture_count(&self) -> usize {
         self.fixture_count
+    }
+
+    /// The bodies, newest first (`b2World::GetBodyList`'s order).
+    pub fn body_list(&self) -> &[u16] {
+        self.body_list.as_slice()
     }
 
     /// The listener's calls of the last [`World::step`].
@@ -390,21 +392,16 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
     /// `b2Body::CreateFixture`.
     pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u16, Full> {
-        if self.fixture_count == NF || self.node_count + 2 > NP {
-            return Err(Full("fixtures"));
+        let id = self.fixtures.iter().position(|f| !f.used).ok_or(Full("fixtures"))?;
+        if !self.tree.has_room(1) {
+            return Err(Full("tree nodes"));
         }
-        let id = self.fixture_count;
-        self.fixture_count += 1;
+        self.fixture_count = self.fixture_count.max(id + 1);
         let b = usize::from(body);
         let aabb = def.shape.compute_aabb(&self.bodies[b].xf);
-        // b2DynamicTree::CreateProxy: a leaf node, then (from the second leaf on) a parent.
-        let proxy = self.node_count;
-        self.node_count += if proxy == 0 { 1 } else { 2 };
-        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
-        self.proxies[proxy] =
-            ProxyEntry { fat: Aabb { lower: aabb.lower - r, upper: aabb.upper + r }, fixture: id as u16, used: true };
-        self.buffer_move(proxy as u16);
-        self.fixtures[id] = Fixture { def, body, proxy: proxy as u16 };
+        let proxy = self.tree.create_proxy(&aabb, id as u16);
+        self.buffer_move(proxy);
+        self.fixtures[id] = Fixture { def, body, proxy, used: true };
         self.bodies[b].fixtures.push_front(id as u16);
         if def.density > 0.0 {
             self.reset_mass_data(b);
@@ -468,10 +465,8 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
     /// `CreateJoint` of a revolute joint (`collideConnected` false).
     pub fn create_revolute(&mut self, def: RevoluteDef) -> Result<u8, Full> {
-        let id = self.joint_list.len();
-        if id == NJ {
-            return Err(Full("joints"));
-        }
+        let id = (0..NJ as u16).find(|j| !self.joint_list.as_slice().contains(j)).ok_or(Full("joints"))?;
+        let id = usize::from(id);
         self.joints[id] = Revolute { def, ..Default::default() };
         self.joint_list.push_front(id as u16);
         self.bodies[usize::from(def.body_a)].joints.push_front(id as u16);
@@ -565,25 +560,9 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
     /// `b2BroadPhase::MoveProxy` (`b2DynamicTree::MoveProxy`'s fat box).
     fn move_proxy(&mut self, proxy: u16, aabb: &Aabb, displacement: Vec2) {
-        let p = usize::from(proxy);
-        if self.proxies[p].fat.contains(aabb) {
-            return;
+        if self.tree.move_proxy(proxy, aabb, displacement) {
+            self.buffer_move(proxy);
         }
-        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
-        let mut b = Aabb { lower: aabb.lower - r, upper: aabb.upper + r };
-        let d = AABB_MULTIPLIER * displacement;
-        if d.x < 0.0 {
-            b.lower.x += d.x;
-        } else {
-            b.upper.x += d.x;
-        }
-        if d.y < 0.0 {
-            b.lower.y += d.y;
-        } else {
-            b.upper.y += d.y;
-        }
-        self.proxies[p].fat = b;
-        self.buffer_move(proxy);
     }
 
     /// `b2ContactManager::FindNewContacts` (`b2BroadPhase::UpdatePairs`).
@@ -591,10 +570,10 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let mut pairs = [(0u16, 0u16); PAIR_CAPACITY];
         let mut n = 0;
         for &q in self.move_buffer.as_slice() {
-            let fat = self.proxies[usize::from(q)].fat;
+            let fat = self.tree.nodes[usize::from(q)].aabb;
             let q_static = self.proxy_is_static(q);
-            for (p, entry) in self.proxies[..self.node_count].iter().enumerate() {
-                if !entry.used || p == usize::from(q) || !test_overlap(&entry.fat, &fat) {
+            for (p, node) in self.tree.nodes().iter().enumerate() {
+                if !node.is_leaf() || p == usize::from(q) || !test_overlap(&node.aabb, &fat) {
                     continue;
                 }
                 // AddPair refuses a pair of two static bodies (ShouldCollide) without any
@@ -616,7 +595,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let mut i = 0;
         while i < n {
             let (a, b) = pairs[i];
-            self.add_pair(self.proxies[usize::from(a)].fixture, self.proxies[usize::from(b)].fixture)?;
+            self.add_pair(self.tree.nodes[usize::from(a)].fixture, self.tree.nodes[usize::from(b)].fixture)?;
             i += 1;
             while i < n && pairs[i] == (a, b) {
                 i += 1;
@@ -626,7 +605,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     }
 
     fn proxy_is_static(&self, proxy: u16) -> bool {
-        let fixture = self.proxies[usize::from(proxy)].fixture;
+        let fixture = self.tree.nodes[usize::from(proxy)].fixture;
         self.bodies[usize::from(self.fixtures[usize::from(fixture)].body)].kind == BodyType::Static
     }
 
@@ -711,6 +690,41 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         )
     }
 
+    /// `b2World::DestroyBody`: its joints (`DestroyJoint`, waking both bodies), its
+    /// contacts (`b2ContactManager::Destroy`: an `EndContact` in [`World::events`] for
+    /// each touching one, waking both bodies if it had points), its fixtures with their
+    /// proxies (`b2BroadPhase::DestroyProxy`), then the body, each list in Box2D's order.
+    /// The event log is the next step's (its listener calls replace these), as Gymnasium's
+    /// envs unset the listener before destroying.
+    pub fn destroy_body(&mut self, body: u8) {
+        let b = usize::from(body);
+        if !self.bodies[b].used {
+            return;
+        }
+        let joints = self.bodies[b].joints;
+        for &j in joints.as_slice() {
+            let d = self.joints[usize::from(j)].def;
+            self.joint_list.remove(j);
+            for other in [d.body_a, d.body_b] {
+                self.wake(usize::from(other));
+                self.bodies[usize::from(other)].joints.remove(j);
+            }
+        }
+        let contacts = self.bodies[b].contacts;
+        for &c in contacts.as_slice() {
+            self.destroy_contact(usize::from(c));
+        }
+        let fixtures = self.bodies[b].fixtures;
+        for &f in fixtures.as_slice() {
+            let proxy = self.fixtures[usize::from(f)].proxy;
+            self.move_buffer.remove(proxy);
+            self.tree.destroy_proxy(proxy);
+            self.fixtures[usize::from(f)].used = false;
+        }
+        self.body_list.remove(body.into());
+        self.bodies[b] = Body::default();
+    }
+
     /// `b2ContactManager::Destroy`.
     fn destroy_contact(&mut self, c: usize) {
         if self.contacts[c].touching() {
@@ -792,7 +806,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             }
             let pa = self.fixtures[usize::from(self.contacts[c].fixture_a)].proxy;
             let pb = self.fixtures[usize::from(self.contacts[c].fixture_b)].proxy;
-            if !test_overlap(&self.proxies[usize::from(pa)].fat, &self.proxies[usize::from(pb)].fat) {
+            if !test_overlap(&self.tree.nodes[usize::from(pa)].aabb, &self.tree.nodes[usize::from(pb)].aabb) {
                 self.destroy_contact(c);
                 continue;
             }

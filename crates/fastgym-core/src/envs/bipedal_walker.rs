@@ -20,12 +20,12 @@
 //! (NEP 50), those of a float64 action float64. The bindings say which
 //! ([`RawAction::Floats32`], as [`Described::FLOAT32_ACTIONS`] asks).
 //!
-//! One difference is known and kept: Gymnasium keeps one Box2D world for the env's life,
-//! and the broad phase's tree numbers the proxies of a new episode's bodies from the nodes
-//! the last episode freed, which changes the order in which simultaneous contacts are
-//! made. This port builds a fresh world (numbered from 0) every reset, which is the
-//! world of a new env's first episode: episodes after the first on one env are not
-//! bit-identical (see ARCHITECTURE.md, "Box2D").
+//! Gymnasium keeps one Box2D world for the env's life: each reset's `_destroy()` destroys
+//! the terrain (newest first: its list is reversed), the hull and the legs, and the new
+//! episode's bodies get their broad-phase proxies from the nodes the dynamic tree freed,
+//! which decides the order of contacts made in one step. So does this port
+//! ([`Env::reset_after`] destroys the last episode's bodies in that order, in the same
+//! world), so every episode of one env is Gymnasium's, not only the first.
 
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
@@ -103,6 +103,50 @@ impl Default for State {
             obs: [0.0; 24],
         }
     }
+}
+
+crate::box2d::snapshot::words_struct! {
+    State { world, hull, legs, ground_contact, game_over, prev_shaping, terrain_x, terrain_y, obs } where State::ids_fit
+}
+
+impl State {
+    /// Whether the hull's and legs' body ids point into the world's storage.
+    fn ids_fit(&self) -> bool {
+        std::iter::once(self.hull).chain(self.legs).all(|b| usize::from(b) < self.world.bodies.len())
+    }
+}
+
+/// A state field's getter.
+type Getter = fn(&State) -> Value;
+
+/// The state fields that are views of the state, by name.
+const VIEWS: [(&str, Getter); 4] =
+    [("game_over", |s| Value::Bool(s.game_over)), ("state", |s| Value::floats(&s.obs.map(f64::from))), ("terrain", terrain_value), ("bodies", bodies_value)];
+
+/// The terrain's points `(x, y)`.
+fn terrain_value(s: &State) -> Value {
+    Value::List(s.terrain_x.iter().zip(&s.terrain_y).map(|(&x, &y)| Value::floats(&[x, y])).collect())
+}
+
+/// The hull's and legs' `(x, y, angle, vx, vy, angular velocity)`, as pybox2d's `position`,
+/// `angle`, `linearVelocity`, `angularVelocity`.
+fn bodies_value(s: &State) -> Value {
+    let body = |b: u8| {
+        let b = &s.world.bodies[usize::from(b)];
+        let v = [b.xf.p.x, b.xf.p.y, b.sweep.a, b.linear_velocity.x, b.linear_velocity.y, b.angular_velocity];
+        Value::floats(&v.map(f64::from))
+    };
+    Value::List(std::iter::once(s.hull).chain(s.legs).map(body).collect())
+}
+
+/// The setter of view `K` ([`crate::box2d::snapshot::keep_view`]).
+fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
+    crate::box2d::snapshot::keep_view(s, v, VIEWS[K].0, VIEWS[K].1)
+}
+
+fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
+    *s = crate::box2d::snapshot::from_snapshot(v, "BipedalWalker")?;
+    Ok(())
 }
 
 /// The four motor commands (finite), and whether they came as float32 (Gymnasium's
@@ -237,9 +281,27 @@ impl BipedalWalker {
         }
     }
 
-    /// Gymnasium's reset up to (not including) its closing step.
-    fn build(&self, rng: &mut Generator) -> State {
-        let mut s = State { world: World::new(v2(0.0, -10.0)), ..State::default() };
+    /// The world of `previous` (a fresh one before the first episode) with its bodies
+    /// destroyed as Gymnasium's `_destroy()` destroys them: the terrain in its reversed
+    /// list's order (newest first, as the world lists bodies), the hull, the legs.
+    fn emptied(previous: Option<&State>) -> World {
+        let Some(prev) = previous.filter(|p| !p.world.body_list().is_empty()) else {
+            return World::new(v2(0.0, -10.0));
+        };
+        let mut world = prev.world;
+        let walker = [prev.hull, prev.legs[0], prev.legs[1], prev.legs[2], prev.legs[3]];
+        let terrain: Vec<u8> =
+            world.body_list().iter().map(|&b| b as u8).filter(|b| !walker.contains(b)).collect();
+        for b in terrain.into_iter().chain(walker) {
+            world.destroy_body(b);
+        }
+        world
+    }
+
+    /// Gymnasium's reset up to (not including) its closing step, in the world of
+    /// `previous` (see [`BipedalWalker::emptied`]).
+    fn build(&self, rng: &mut Generator, previous: Option<&State>) -> State {
+        let mut s = State { world: Self::emptied(previous), ..State::default() };
         let world = &mut s.world;
         self.terrain(world, rng, &mut s.terrain_x, &mut s.terrain_y);
         // _generate_clouds: drawn, not kept (no picture yet).
@@ -435,8 +497,12 @@ impl Env for BipedalWalkerEnv {
     type Options = ();
     const OBS_LEN: usize = 24;
 
-    fn reset(p: &BipedalWalker, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
-        let mut s = p.build(rng);
+    fn reset(p: &BipedalWalker, rng: &mut Generator, o: &()) -> Result<(State, Info)> {
+        Self::reset_after(p, None, rng, o)
+    }
+
+    fn reset_after(p: &BipedalWalker, previous: Option<&State>, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
+        let mut s = p.build(rng, previous);
         // Gymnasium's closing `step(np.array([0, 0, 0, 0]))` (an int64 action).
         p.step(&mut s, Action { a: [0.0; 4], float32: false })?;
         Ok((s, Info::default()))
@@ -473,41 +539,15 @@ impl Described for BipedalWalkerEnv {
             Ok(())
         },
     }];
+    /// `snapshot` is the whole state (the Box2D world bit for bit, its dynamic tree
+    /// included, and the env's attributes around it), what a pickle or a deep copy carries;
+    /// the others are read-only views.
     const STATE: &'static [Field<State>] = &[
-        Field { name: "game_over", get: |s| Value::Bool(s.game_over), set: super::describe::read_only },
-        Field { name: "state", get: |s| Value::floats(&s.obs.map(f64::from)), set: super::describe::read_only },
-        Field {
-            name: "terrain",
-            get: |s| Value::List(s.terrain_x.iter().zip(&s.terrain_y).map(|(&x, &y)| Value::floats(&[x, y])).collect()),
-            set: super::describe::read_only,
-        },
-        // The hull's and legs' `(x, y, angle, vx, vy, angular velocity)`, as pybox2d's
-        // `position`, `angle`, `linearVelocity`, `angularVelocity`.
-        Field {
-            name: "bodies",
-            get: |s| {
-                Value::List(
-                    std::iter::once(s.hull)
-                        .chain(s.legs)
-                        .map(|b| {
-                            let b = &s.world.bodies[usize::from(b)];
-                            Value::floats(
-                                &[
-                                    b.xf.p.x,
-                                    b.xf.p.y,
-                                    b.sweep.a,
-                                    b.linear_velocity.x,
-                                    b.linear_velocity.y,
-                                    b.angular_velocity,
-                                ]
-                                .map(f64::from),
-                            )
-                        })
-                        .collect(),
-                )
-            },
-            set: super::describe::read_only,
-        },
+        Field { name: "snapshot", get: |s| Value::Str(crate::box2d::snapshot::to_snapshot(s)), set: set_snapshot },
+        Field { name: VIEWS[0].0, get: VIEWS[0].1, set: set_view::<0> },
+        Field { name: VIEWS[1].0, get: VIEWS[1].1, set: set_view::<1> },
+        Field { name: VIEWS[2].0, get: VIEWS[2].1, set: set_view::<2> },
+        Field { name: VIEWS[3].0, get: VIEWS[3].1, set: set_view::<3> },
     ];
     const INFO: &'static [Field<Info>] = &[];
     const ACTIONS: ActionSpace = ActionSpace::Floats { len: 4 };

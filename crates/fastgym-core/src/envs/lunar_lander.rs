@@ -109,15 +109,7 @@ impl State {
 
     /// The whole state as a hex string of words (what the state field `snapshot` holds).
     fn snapshot(&self) -> String {
-        crate::box2d::snapshot::to_hex(&crate::box2d::snapshot::to_words(self))
-    }
-
-    /// The state [`State::snapshot`] wrote.
-    fn from_snapshot(v: &Value) -> Result<State> {
-        let bad = || Error::Value("snapshot: expected the string a LunarLander's state field `snapshot` gives".into());
-        let Value::Str(hex) = v else { return Err(bad()) };
-        let words = crate::box2d::snapshot::from_hex(hex).ok_or_else(bad)?;
-        crate::box2d::snapshot::from_words(&words).ok_or_else(bad)
+        crate::box2d::snapshot::to_snapshot(self)
     }
 }
 
@@ -151,19 +143,14 @@ type Getter = fn(&State) -> Value;
 /// The state fields that are views of the state, by name.
 const VIEWS: [(&str, Getter); 3] = [("game_over", game_over_value), ("state", obs_value), ("bodies", bodies_value)];
 
-/// The setter of view `K`: it takes only the value the state already has (so that a pickle,
-/// which sets every field after `snapshot`, loads), and refuses any other.
+/// The setter of view `K` ([`crate::box2d::snapshot::keep_view`]).
 fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
     let (name, get) = VIEWS[K];
-    if *v == get(s) {
-        Ok(())
-    } else {
-        Err(Error::Value(format!("{name} is read-only: it is a view of the state (the whole state is `snapshot`)")))
-    }
+    crate::box2d::snapshot::keep_view(s, v, name, get)
 }
 
 fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
-    *s = State::from_snapshot(v)?;
+    *s = crate::box2d::snapshot::from_snapshot(v, "LunarLander")?;
     Ok(())
 }
 

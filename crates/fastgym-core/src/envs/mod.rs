@@ -193,6 +193,18 @@ pub trait Env: 'static {
     }
     /// A new episode. Refuses (drawing nothing) what [`Env::check_options`] refuses.
     fn reset(p: &Self::Params, rng: &mut Generator, options: &Self::Options) -> Result<(Self::State, Self::Info)>;
+    /// A new episode after `previous`, the env's last state (None before its first episode):
+    /// [`Env::reset`], unless the env carries something from one episode into the next as
+    /// Gymnasium's does (BipedalWalker keeps its Box2D world, whose broad phase numbers
+    /// the new bodies from the nodes the last episode's freed).
+    fn reset_after(
+        p: &Self::Params,
+        _previous: Option<&Self::State>,
+        rng: &mut Generator,
+        options: &Self::Options,
+    ) -> Result<(Self::State, Self::Info)> {
+        Self::reset(p, rng, options)
+    }
     /// The pure step, writing the next state over `state`.
     fn step(
         p: &Self::Params,

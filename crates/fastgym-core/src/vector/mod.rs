@@ -327,7 +327,8 @@ impl<E: Env> Batch<E> {
             }
             let slot = &mut self.slots[i];
             let rng = self.rngs[i].get_or_insert_with(|| Generator::from_seed(0));
-            let (state, info) = E::reset(&self.params[i], rng, options)?;
+            let previous = slot.has_state.then_some(&self.states[i]);
+            let (state, info) = E::reset_after(&self.params[i], previous, rng, options)?;
             self.states[i] = state;
             self.unstarted -= usize::from(!slot.started);
             self.ended -= usize::from(slot.ended && self.mode == AutoresetMode::Disabled);
@@ -595,7 +596,7 @@ fn step_rows_body<E: Env>(mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E
                     continue;
                 };
                 // The default options always pass (the contract of `Env::reset`).
-                let Ok((s, info)) = E::reset(&params[j], rng, &default_options) else {
+                let Ok((s, info)) = E::reset_after(&params[j], Some(&*state), rng, &default_options) else {
                     continue;
                 };
                 *state = s;
@@ -627,7 +628,7 @@ fn step_rows_body<E: Env>(mode: AutoresetMode, limit: Option<u64>, r: Rows<'_, E
                     let Some(rng) = rngs[j].as_mut() else {
                         continue;
                     };
-                    let Ok((s, info)) = E::reset(&params[j], rng, &default_options) else {
+                    let Ok((s, info)) = E::reset_after(&params[j], Some(&*state), rng, &default_options) else {
                         continue;
                     };
                     *state = s;

@@ -26,8 +26,7 @@ words_struct! {
         inv_mass, inertia, inv_i, island_index, fixtures, contacts, joints, used,
     };
     FixtureDef { shape, density, friction, restitution, category_bits, mask_bits };
-    Fixture { def, body, proxy };
-    ProxyEntry { fat, fixture, used };
+    Fixture { def, body, proxy, used };
     Contact { fixture_a, fixture_b, flags, manifold, friction, restitution, toi_count, toi };
     ContactEvent { begin, body_a, body_b };
     RevoluteDef {
@@ -56,8 +55,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             contact_list,
             joints,
             joint_list,
-            proxies,
-            node_count,
+            tree,
             move_buffer,
             new_fixture,
             inv_dt0,
@@ -76,8 +74,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         contact_list.put(out);
         joints.put(out);
         joint_list.put(out);
-        proxies.put(out);
-        node_count.put(out);
+        tree.put(out);
         move_buffer.put(out);
         new_fixture.put(out);
         inv_dt0.put(out);
@@ -98,8 +95,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             contact_list: Words::take(r)?,
             joints: Words::take(r)?,
             joint_list: Words::take(r)?,
-            proxies: Words::take(r)?,
-            node_count: Words::take(r)?,
+            tree: Words::take(r)?,
             move_buffer: Words::take(r)?,
             new_fixture: Words::take(r)?,
             inv_dt0: Words::take(r)?,
@@ -135,12 +131,16 @@ fn indices_fit<const NB: usize, const NF: usize, const NC: usize, const NJ: usiz
         && contacts_ok
         && joints_ok
         && events_ok
-        && w.proxies.iter().all(|p| usize::from(p.fixture) < NF)
+        && w.tree.nodes().iter().all(|n| !n.is_leaf() || usize::from(n.fixture) < NF)
+        && w.fixtures.iter().enumerate().all(|(i, f)| {
+            !f.used
+                || w.tree.nodes().get(usize::from(f.proxy)).is_some_and(|n| n.is_leaf() && usize::from(n.fixture) == i)
+        })
+        && w.move_buffer.as_slice().iter().all(|&p| w.tree.nodes().get(usize::from(p)).is_some_and(|n| n.is_leaf()))
         && below(w.body_list.as_slice(), NB)
         && below(w.contact_list.as_slice(), NC)
         && below(w.joint_list.as_slice(), NJ)
         && below(w.move_buffer.as_slice(), NP)
         && w.fixture_count <= NF
-        && w.node_count <= NP
         && w.event_count <= w.events.len()
 }
