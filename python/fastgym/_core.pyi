@@ -50,6 +50,8 @@ __all__ = [
     "LunarLanderBatch",
     "LunarLanderContinuousCore",
     "LunarLanderContinuousBatch",
+    "BipedalWalkerCore",
+    "BipedalWalkerBatch",
     "FrozenLakeCore",
     "FrozenLakeBatch",
     "CliffWalkingCore",
@@ -506,6 +508,13 @@ class LunarLanderContinuousCore(_GenericCore):
 
 @final
 class LunarLanderContinuousBatch(_GenericBatch): ...
+
+@final
+class BipedalWalkerCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> BipedalWalkerBatch: ...
+
+@final
+class BipedalWalkerBatch(_GenericBatch): ...
 
 @final
 class FrozenLakeCore(_GenericCore):
