@@ -58,6 +58,8 @@ pub const TERRAIN_HEIGHT: f64 = VIEWPORT_H / SCALE / 4.0;
 pub const TERRAIN_GRASS: i64 = 10;
 pub const TERRAIN_STARTPAD: i64 = 20;
 pub const FRICTION: f64 = 2.5;
+/// Clouds (`TERRAIN_LENGTH // 20`).
+pub const CLOUDS: usize = TERRAIN_LENGTH / 20;
 
 /// The world's storage: up to 256 bodies and fixtures (199 edges, the hardcore obstacles'
 /// polygons, which stay under 50, and the walker's 5), 64 contacts, 4 joints and 512 tree
@@ -87,6 +89,10 @@ pub struct State {
     pub terrain_x: [f64; TERRAIN_LENGTH],
     pub terrain_y: [f64; TERRAIN_LENGTH],
     pub obs: [f32; 24],
+    /// The clouds' polygons (`cloud_poly`, drawn only).
+    pub clouds: [[(f64, f64); 5]; CLOUDS],
+    /// Gymnasium's `lidar_render`: frames drawn since the reset, modulo 100.
+    pub lidar_render: u8,
 }
 
 impl Default for State {
@@ -101,6 +107,8 @@ impl Default for State {
             terrain_x: [0.0; TERRAIN_LENGTH],
             terrain_y: [0.0; TERRAIN_LENGTH],
             obs: [0.0; 24],
+            clouds: [[(0.0, 0.0); 5]; CLOUDS],
+            lidar_render: 0,
         }
     }
 }
@@ -242,12 +250,15 @@ impl BipedalWalker {
         let mut s = State { world: World::new(v2(0.0, -10.0)), ..State::default() };
         let world = &mut s.world;
         self.terrain(world, rng, &mut s.terrain_x, &mut s.terrain_y);
-        // _generate_clouds: drawn, not kept (no picture yet).
-        for _ in 0..TERRAIN_LENGTH / 20 {
-            rng.uniform(0.0, TERRAIN_LENGTH as f64);
-            for _ in 0..5 {
-                rng.uniform(0.0, 5.0 * TERRAIN_STEP);
-                rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+        // _generate_clouds.
+        for cloud in s.clouds.iter_mut() {
+            let x = rng.uniform(0.0, TERRAIN_LENGTH as f64) * TERRAIN_STEP;
+            let y = VIEWPORT_H / SCALE * 3.0 / 4.0;
+            for (a, p) in cloud.iter_mut().enumerate() {
+                let turn = 3.14 * 2.0 * a as f64 / 5.0;
+                let px = x + 15.0 * TERRAIN_STEP * turn.sin() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+                let py = y + 5.0 * TERRAIN_STEP * turn.cos() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+                *p = (px, py);
             }
         }
         let init_x = TERRAIN_STEP * TERRAIN_STARTPAD as f64 / 2.0;
@@ -475,6 +486,15 @@ impl Described for BipedalWalkerEnv {
     }];
     const STATE: &'static [Field<State>] = &[
         Field { name: "game_over", get: |s| Value::Bool(s.game_over), set: super::describe::read_only },
+        // Which lidar ray the next frame draws follows it (0..100: frames since the reset).
+        Field {
+            name: "lidar_render",
+            get: |s| Value::Int(i64::from(s.lidar_render)),
+            set: |s, v| {
+                s.lidar_render = v.to_index("lidar_render", 100)? as u8;
+                Ok(())
+            },
+        },
         Field { name: "state", get: |s| Value::floats(&s.obs.map(f64::from)), set: super::describe::read_only },
         Field {
             name: "terrain",
@@ -543,8 +563,11 @@ impl Described for BipedalWalkerEnv {
         }
     }
 
-    fn render(_p: &BipedalWalker, _s: &State) -> Canvas {
-        // No picture yet (the Python env offers no render mode).
-        Canvas::new(VIEWPORT_W as usize, VIEWPORT_H as usize)
+    fn render(p: &BipedalWalker, s: &State) -> Canvas {
+        crate::render::bipedal_walker::bipedal_walker_frame(p, s)
+    }
+
+    fn rendered(_p: &BipedalWalker, s: &mut State) {
+        crate::render::bipedal_walker::rendered(s);
     }
 }

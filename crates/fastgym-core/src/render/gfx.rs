@@ -794,6 +794,74 @@ pub fn circle_pair(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
     filled_circle(c, x, y, r, color);
 }
 
+/// `pygame.draw.polygon(surface, color, points)` (filled, pygame 2.6's `draw_fillpoly`) of
+/// points already read as pygame reads them (C `int`s, see [`c_int`]): scanning each row
+/// from the top vertex to the bottom one, an edge that spans the row (its lower end excluded,
+/// but included on the last row) crosses it at `x1 + floor((y - y1) * (x2 - x1) / (y2 - y1))`;
+/// the sorted crossings are filled in pairs, ends included, then horizontal edges strictly
+/// between the top and bottom rows are drawn again; a polygon one row high is a line.
+/// Checked against pygame 2.6.1 on thousands of random polygons on the surface. Not
+/// reproduced: a span that ends just left of the surface (at `x = -1`, say) makes pygame
+/// set the pixel at `x = 0`, which is left blank here.
+pub fn draw_polygon(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
+    let Some(&(x0, y0)) = points.first() else { return };
+    let hspan = |c: &mut Canvas, a: i32, b: i32, y: i32| {
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        if y < 0 || y as usize >= c.height || b < 0 || a as i64 >= c.width as i64 {
+            return;
+        }
+        for x in a.max(0)..=b.min(c.width as i32 - 1) {
+            set_pixel(c, x, y, color);
+        }
+    };
+    let (mut miny, mut maxy) = (y0, y0);
+    for &(_, y) in points {
+        miny = miny.min(y);
+        maxy = maxy.max(y);
+    }
+    if miny == maxy {
+        let minx = points.iter().map(|p| p.0).min().unwrap_or(x0);
+        let maxx = points.iter().map(|p| p.0).max().unwrap_or(x0);
+        hspan(c, minx, maxx, miny);
+        return;
+    }
+    let n = points.len();
+    let mut crossings: Vec<i32> = Vec::with_capacity(n);
+    // Rows off the surface draw nothing, so only those on it are scanned.
+    for y in miny.max(0)..=maxy.min(c.height as i32 - 1) {
+        crossings.clear();
+        for i in 0..n {
+            let prev = if i == 0 { n - 1 } else { i - 1 };
+            let ((xa, ya), (xb, yb)) = (points[prev], points[i]);
+            let ((x1, y1), (x2, y2)) = match ya.cmp(&yb) {
+                std::cmp::Ordering::Less => ((xa, ya), (xb, yb)),
+                std::cmp::Ordering::Greater => ((xb, yb), (xa, ya)),
+                std::cmp::Ordering::Equal => continue,
+            };
+            if (y >= y1 && y < y2) || (y == maxy && y2 == maxy) {
+                let num = i64::from(y - y1) * (i64::from(x2) - i64::from(x1));
+                crossings.push((num.div_euclid(i64::from(y2 - y1)) + i64::from(x1)) as i32);
+            }
+        }
+        crossings.sort_unstable();
+        for pair in crossings.chunks_exact(2) {
+            hspan(c, pair[0], pair[1], y);
+        }
+    }
+    for i in 0..n {
+        let prev = if i == 0 { n - 1 } else { i - 1 };
+        let y = points[i].1;
+        if miny < y && points[prev].1 == y && y < maxy {
+            hspan(c, points[i].0, points[prev].0, y);
+        }
+    }
+}
+
+/// Points as `pygame.draw` reads them (see [`c_int`]); `None` if any cannot be read.
+pub fn c_int_points(points: &[(f64, f64)]) -> Option<Vec<(i32, i32)>> {
+    points.iter().map(|&(x, y)| Some((c_int(x)?, c_int(y)?))).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv
+from fastgym.error import ResetNeeded
 
 
 class BipedalWalker(CoreEnv):
@@ -71,15 +72,16 @@ class BipedalWalker(CoreEnv):
     - `hardcore`: the terrain with stumps, stairs and pits; `BipedalWalkerHardcore-v3` is
       `BipedalWalker-v3` with `hardcore=True`.
 
-    `render_mode` is not offered yet: Gymnasium fills the shapes with
-    `pygame.draw.polygon`, whose pixels fastgym does not reproduce exactly yet; use
-    Gymnasium's env to watch an episode.
+    `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
+    them, pixel for pixel: the sky and clouds, the terrain scrolling with the walker, the
+    walker, one lidar ray of the sweep, the flag) or `"human"` (those frames in a pygame
+    window at 50 frames per second: `pip install "fastgym[human]"`).
 
     ## Version History
     - v3: returns the closest lidar trace instead of the furthest; faster video recording.
     """
 
-    metadata = {"render_modes": [], "render_fps": 50}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     #: Gymnasium 1.4's ids and specs (its BipedalWalkerHardcore-v3 is BipedalWalker-v3 with
     #: ``hardcore=True``).
     _ids = {
@@ -94,11 +96,6 @@ class BipedalWalker(CoreEnv):
     _params = {"hardcore": "Whether the terrain has stumps, stairs and pits (False)."}
 
     def __init__(self, render_mode: str | None = None, hardcore: bool = False):
-        if render_mode is not None:
-            raise NotImplementedError(
-                f"BipedalWalker: render_mode={render_mode!r} is not available in fastgym yet (its frames are "
-                "not yet pixel-exact); use gymnasium.make('BipedalWalker-v3', render_mode=...) to watch episodes"
-            )
         self._init_core(_core.BipedalWalkerCore(hardcore=bool(hardcore)), render_mode)
         low = np.array(
             [-math.pi, -5.0, -5.0, -5.0, -math.pi, -5.0, -math.pi, -5.0, -0.0, -math.pi, -5.0, -math.pi, -5.0, -0.0]
@@ -111,7 +108,28 @@ class BipedalWalker(CoreEnv):
             np.array([-1, -1, -1, -1]).astype(np.float32), np.array([1, 1, 1, 1]).astype(np.float32)
         )
         self.observation_space = spaces.Box(low, high)
+        self.isopen = True
         self._bind_step()
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        result = super().reset(seed=seed, options=options)
+        if self.render_mode == "human":
+            # Gymnasium's human reset shows two frames, one before its closing step and one
+            # after; both count in the lidar's sweep, so the next frames draw the same ray.
+            self.render()
+        return result
+
+    def _frame(self):
+        frame = self._core.render()
+        if frame is None:  # Gymnasium's render fails before reset too (it has no terrain yet)
+            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
+        return frame
+
+    def close(self) -> None:
+        # As Gymnasium's: `isopen` turns False only when a window was open.
+        isopen = self.isopen and self._window is None
+        super().close()
+        self.isopen = isopen
 
     @property
     def game_over(self) -> bool:
