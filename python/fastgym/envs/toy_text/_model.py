@@ -36,9 +36,20 @@ class InvalidState(KeyError, ValueError):
         return str(self.args[0]) if self.args else ""
 
 
+class InvalidStateType(TypeError, ValueError):
+    """A state ``s`` that cannot be a key of ``P`` (a NumPy array, say): the ``TypeError``
+    Gymnasium's env raises when it looks the unhashable state up (and a ``ValueError``)."""
+
+
 def state_number(value: Any, n: int, what: str = "state") -> int:
     """``value`` as a state of an env of ``n`` states: an integer, or a number with an
-    integral value (Gymnasium's ``P`` finds ``P[3.0]``), else :class:`InvalidState`."""
+    integral value (Gymnasium's ``P`` finds ``P[3.0]``), else :class:`InvalidState`
+    (:class:`InvalidStateType` for an unhashable value, which ``P`` cannot look up)."""
+    if getattr(type(value), "__hash__", None) is None:
+        raise InvalidStateType(
+            f"s={value!r} is not a {what}: expected an integer in 0..{n - 1}, not an unhashable "
+            f"{type(value).__name__} (for a NumPy array, give int(a) or a.item())"
+        )
     if isinstance(value, (numbers.Real, np.bool_)) and not isinstance(value, str):
         number = float(value)
         if number.is_integer() and 0 <= number < n:
@@ -52,6 +63,7 @@ class ModelEnv(CoreEnv):
 
     _P = None
     _UNPICKLED = CoreEnv._UNPICKLED + ("_P",)  # rebuilt from the core on demand
+    _no_frame = "cannot render before reset()"  # (Gymnasium's env reads a state it has not got)
 
     def _model_entry(self, prob: Any, next_state: int, reward: Any, terminated: bool) -> tuple:
         """An entry of ``P`` with Gymnasium's types (each env may change them)."""
@@ -119,12 +131,6 @@ class ModelEnv(CoreEnv):
         if self._core.get("s") is None and value is None:
             return
         self._core.set("lastaction", None if value is None else int(value))
-
-    def _frame(self) -> np.ndarray:
-        frame = self._core.render()
-        if frame is None:  # Gymnasium's env reads a state it has not got
-            raise ResetNeeded("cannot render before reset()")
-        return frame
 
     def _ansi(self) -> str:
         return self._core.ansi()
