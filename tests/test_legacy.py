@@ -519,3 +519,39 @@ def test_assigning_max_episode_steps_changes_the_limit_as_in_gym_0_21():
     env.reset(seed=0)
     dones = [env.step(i % 2)[2] for i in range(3)]
     assert dones == [False, False, True] and env._max_episode_steps == 3
+
+
+# ----------------------------------------------------------------------------- BipedalWalker
+BIPEDAL_IDS = [("BipedalWalker-v3", 1600), ("BipedalWalkerHardcore-v3", 2000)]
+
+
+@pytest.mark.parametrize(("env_id", "limit"), BIPEDAL_IDS)
+def test_bipedal_walker_ids_are_gym_021s(env_id, limit):
+    """Gym 0.21's ids: its time limits and threshold, its unbounded observation space (Gymnasium
+    bounds the angles, speeds and lidar now), and the episode Gymnasium plays for the seed."""
+    env = gym.make(env_id)
+    assert env.spec.id == env_id and env.spec.max_episode_steps == limit and env.spec.reward_threshold == 300
+    space = env.observation_space
+    assert space.shape == (24,) and space.dtype == np.float32
+    assert np.all(space.high == np.inf) and np.all(space.low == -np.inf)
+    assert repr(space) == "Box(-inf, inf, (24,), float32)"
+    ref = gymnasium.make(env_id, render_mode="rgb_array")
+    assert not np.all(ref.observation_space.high == np.inf)  # the difference is Gym 0.21's
+    assert env.action_space == ref.action_space
+    assert env.seed(5) == [5]
+    obs = env.reset()
+    np.testing.assert_array_equal(obs, ref.reset(seed=5)[0])
+    rng = np.random.default_rng(5)
+    for _ in range(120):
+        action = rng.uniform(-1, 1, 4).astype(np.float32)
+        obs, reward, done, info = env.step(action)
+        r_obs, r_reward, terminated, truncated, _ = ref.step(action)
+        np.testing.assert_array_equal(obs, r_obs)
+        assert reward == r_reward and type(reward) is type(r_reward)
+        assert done == (terminated or truncated)
+        if done:
+            break
+    frame = env.render(mode="rgb_array")  # Gymnasium's frame of the same state
+    assert frame.shape == (400, 600, 3) and frame.dtype == np.uint8
+    np.testing.assert_array_equal(frame, ref.render())
+    env.close()

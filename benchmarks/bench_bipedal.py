@@ -1,0 +1,92 @@
+"""BipedalWalker-v3 and BipedalWalkerHardcore-v3 in one run: a single step through ``make``
+(fastgym against Gymnasium, the same pre-drawn random actions, resets timed apart), then
+batches of N sub-envs (fastgym's ``make_vec`` against Gymnasium's ``SyncVectorEnv``, and
+EnvPool's where it is installed and has the id).
+
+The two sides of each comparison are measured back to back, interleaved run by run, so that
+both see the same load; each figure is the median of ``--repeats`` runs. ``--clock cpu``
+times a single step with the thread's CPU time (the batches run threads, so they are timed
+on the wall clock). Writes ``benchmarks/out/bipedal.json``.
+
+Run: ``python benchmarks/bench_bipedal.py [--repeats 3] [--steps 3000] [--ns 64,1024] [--seconds 1]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import bench_step
+import bench_vector
+import gymnasium as gym
+from _common import median, save
+
+import fastgym
+
+IDS = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3"]
+
+
+def single(env_id: str, steps: int, repeats: int) -> dict:
+    ours, theirs = fastgym.make(env_id), gym.make(env_id)
+    actions = bench_step.actions_for(theirs, steps)
+    runs: dict[str, list[float]] = {"fastgym": [], "gymnasium": []}
+    for _ in range(repeats):  # interleaved: each pair of runs sees the same machine
+        for name, env in (("fastgym", ours), ("gymnasium", theirs)):
+            step_s, _, _ = bench_step.run(env, actions)
+            runs[name].append(step_s / len(actions))
+    ours_s, theirs_s = median(runs["fastgym"]), median(runs["gymnasium"])
+    print(
+        f"{env_id:26s} step: fastgym {ours_s * 1e6:8.1f} µs  Gymnasium {theirs_s * 1e6:8.1f} µs  {theirs_s / ours_s:5.1f}x"
+    )
+    return {"fastgym_s": ours_s, "gymnasium_s": theirs_s, "ratio": theirs_s / ours_s, "runs": runs}
+
+
+def batch(env_id: str, n: int, seconds: float, repeats: int) -> dict:
+    s = bench_vector.Settings(envs=[env_id], ns=[n], seconds=seconds, repeats=1)
+    actions = bench_vector.draw_actions(env_id, n)
+    makers = {"fastgym": bench_vector.bench_fastgym, "gymnasium_sync": bench_vector.bench_gym_sync}
+    if bench_vector.not_importable("envpool") is None:
+        makers["envpool"] = bench_vector.bench_envpool
+    benches = {}
+    for name, make in makers.items():
+        try:
+            benches[name] = make(env_id, n, actions, s)
+        except bench_vector.Skip as e:
+            print(f"{env_id:26s} N={n}: {name} skipped: {e}")
+    runs: dict[str, list[float]] = {name: [] for name in benches}
+    for _ in range(repeats):
+        for name, bench in benches.items():
+            runs[name] += bench_vector.steps_per_second(bench, n, seconds, 1)
+    for bench in benches.values():
+        bench.close()
+    out = {name: median(r) for name, r in runs.items()}
+    ratio = out["fastgym"] / out["gymnasium_sync"]
+    print(
+        f"{env_id:26s} N={n:5d}: fastgym {out['fastgym'] / 1e3:8.1f} k steps/s  SyncVectorEnv "
+        f"{out['gymnasium_sync'] / 1e3:7.2f} k steps/s  {ratio:5.1f}x"
+        + (f"  EnvPool {out['envpool'] / 1e3:8.1f} k" if "envpool" in out else "")
+    )
+    return {"steps_per_s": out, "ratio": ratio, "runs": runs}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("ids", nargs="*", default=IDS)
+    p.add_argument("--repeats", type=int, default=3, help="runs per figure (the median is reported)")
+    p.add_argument("--steps", type=int, default=3000, help="single steps per run, on each side")
+    p.add_argument("--ns", default="64,1024", help="comma-separated numbers of sub-envs")
+    p.add_argument("--seconds", type=float, default=1.0, help="rough seconds per batch run")
+    p.add_argument("--clock", choices=["wall", "cpu"], default="wall", help="clock of the single steps")
+    args = p.parse_args()
+    if args.clock == "cpu":
+        bench_step.clock = time.thread_time
+    results = {}
+    for env_id in args.ids:
+        results[env_id] = {"single": single(env_id, args.steps, args.repeats)}
+        for n in map(int, args.ns.split(",")):
+            results[env_id][f"N={n}"] = batch(env_id, n, args.seconds, args.repeats)
+    save("bipedal", {"settings": vars(args), "results": results})
+
+
+if __name__ == "__main__":
+    main()
