@@ -255,6 +255,7 @@ impl BipedalWalker {
             let x = rng.uniform(0.0, TERRAIN_LENGTH as f64) * TERRAIN_STEP;
             let y = VIEWPORT_H / SCALE * 3.0 / 4.0;
             for (a, p) in cloud.iter_mut().enumerate() {
+                #[allow(clippy::approx_constant)] // Gymnasium's own 3.14, not pi
                 let turn = 3.14 * 2.0 * a as f64 / 5.0;
                 let px = x + 15.0 * TERRAIN_STEP * turn.sin() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);
                 let py = y + 5.0 * TERRAIN_STEP * turn.cos() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);

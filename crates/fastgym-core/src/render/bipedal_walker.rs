@@ -141,8 +141,9 @@ pub fn bipedal_walker_frame(_p: &BipedalWalker, s: &State) -> Canvas {
     // The terrain's bodies, last made first (Gymnasium reverses its list): each has one
     // fixture, an edge (coloured by its index among the edges) or an obstacle's polygon.
     let count = s.world.fixture_count();
-    let terrain: Vec<usize> =
-        (0..count).filter(|&f| s.world.bodies[usize::from(s.world.fixtures[f].body)].kind == BodyType::Static).collect();
+    let terrain: Vec<usize> = (0..count)
+        .filter(|&f| s.world.bodies[usize::from(s.world.fixtures[f].body)].kind == BodyType::Static)
+        .collect();
     let mut edge = terrain.iter().filter(|&&f| matches!(s.world.fixtures[f].def.shape, Shape::Edge { .. })).count();
     for &f in terrain.iter().rev() {
         let fixture = &s.world.fixtures[f];
