@@ -195,5 +195,4 @@ def test_registration_and_spaces_match_gymnasiums():
         a, b = fastgym.make(env_id), gym.make(env_id)
         assert (a.observation_space, a.action_space) == (b.observation_space, b.action_space)
         assert a.unwrapped.hardcore == b.unwrapped.hardcore
-    with pytest.raises(NotImplementedError, match="render_mode"):
-        fastgym.make("BipedalWalker-v3", render_mode="rgb_array")
+        assert a.metadata == b.unwrapped.metadata

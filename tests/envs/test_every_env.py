@@ -38,6 +38,9 @@ STEP_TYPES = {
     "Taxi-v4": (int, int),
     "LunarLander-v3": (np.ndarray, np.float64),
     "LunarLanderContinuous-v3": (np.ndarray, np.float64),
+    # (Gymnasium's reward has the action's float type: a sampled action is float32)
+    "BipedalWalker-v3": (np.ndarray, np.float32),
+    "BipedalWalkerHardcore-v3": (np.ndarray, np.float32),
 }
 
 #: What ``check_env`` warns about for Gymnasium's own env too (fastgym's warns the same and only
@@ -129,7 +132,13 @@ RENDER_CASES = [pytest.param(i, mode) for i in h.OWN_IDS for mode in render_mode
 def test_the_registry_is_covered():
     assert set(STEP_TYPES) == set(h.OWN_IDS), "a newly registered env needs its step types here"
     assert set(h.OWN_IDS) - set(h.REFERENCE_IDS) == {"InfiniteVariance-v0"}, "an env with no Gymnasium twin"
-    assert len(DISCRETE_IDS) >= 9 and BOX_IDS == ["LunarLanderContinuous-v3", "MountainCarContinuous-v0", "Pendulum-v1"]
+    assert len(DISCRETE_IDS) >= 9 and BOX_IDS == [
+        "BipedalWalker-v3",
+        "BipedalWalkerHardcore-v3",
+        "LunarLanderContinuous-v3",
+        "MountainCarContinuous-v0",
+        "Pendulum-v1",
+    ]
 
 
 # -- play against Gymnasium -----------------------------------------------------------------------

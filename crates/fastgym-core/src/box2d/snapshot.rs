@@ -218,6 +218,16 @@ impl<T: Words, const N: usize> Words for [T; N] {
     }
 }
 
+impl<A: Words, B: Words> Words for (A, B) {
+    fn put(&self, out: &mut Vec<u32>) {
+        self.0.put(out);
+        self.1.put(out);
+    }
+    fn take(r: &mut Reader) -> Option<Self> {
+        Some((A::take(r)?, B::take(r)?))
+    }
+}
+
 /// `impl Words` for a struct, naming every field: `words_struct!(Vec2 { x, y });`, or with
 /// a check of the value read: `words_struct!(World { ... } where check);` (`check(&World) -> bool`).
 macro_rules! words_struct {

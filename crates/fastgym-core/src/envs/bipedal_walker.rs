@@ -58,6 +58,8 @@ pub const TERRAIN_HEIGHT: f64 = VIEWPORT_H / SCALE / 4.0;
 pub const TERRAIN_GRASS: i64 = 10;
 pub const TERRAIN_STARTPAD: i64 = 20;
 pub const FRICTION: f64 = 2.5;
+/// Clouds (`TERRAIN_LENGTH // 20`).
+pub const CLOUDS: usize = TERRAIN_LENGTH / 20;
 
 /// The world's storage: up to 256 bodies and fixtures (199 edges, the hardcore obstacles'
 /// polygons, which stay under 50, and the walker's 5), 64 contacts, 4 joints and 512 tree
@@ -87,6 +89,10 @@ pub struct State {
     pub terrain_x: [f64; TERRAIN_LENGTH],
     pub terrain_y: [f64; TERRAIN_LENGTH],
     pub obs: [f32; 24],
+    /// The clouds' polygons (`cloud_poly`, drawn only).
+    pub clouds: [[(f64, f64); 5]; CLOUDS],
+    /// Gymnasium's `lidar_render`: frames drawn since the reset, modulo 100.
+    pub lidar_render: u8,
 }
 
 impl Default for State {
@@ -101,18 +107,23 @@ impl Default for State {
             terrain_x: [0.0; TERRAIN_LENGTH],
             terrain_y: [0.0; TERRAIN_LENGTH],
             obs: [0.0; 24],
+            clouds: [[(0.0, 0.0); 5]; CLOUDS],
+            lidar_render: 0,
         }
     }
 }
 
 crate::box2d::snapshot::words_struct! {
-    State { world, hull, legs, ground_contact, game_over, prev_shaping, terrain_x, terrain_y, obs } where State::ids_fit
+    State { world, hull, legs, ground_contact, game_over, prev_shaping, terrain_x, terrain_y, obs, clouds, lidar_render }
+        where State::ids_fit
 }
 
 impl State {
-    /// Whether the hull's and legs' body ids point into the world's storage.
+    /// Whether the hull's and legs' body ids point into the world's storage, and the lidar's
+    /// frame count is one Gymnasium can have.
     fn ids_fit(&self) -> bool {
-        std::iter::once(self.hull).chain(self.legs).all(|b| usize::from(b) < self.world.bodies.len())
+        self.lidar_render < 100
+            && std::iter::once(self.hull).chain(self.legs).all(|b| usize::from(b) < self.world.bodies.len())
     }
 }
 
@@ -120,8 +131,13 @@ impl State {
 type Getter = fn(&State) -> Value;
 
 /// The state fields that are views of the state, by name.
-const VIEWS: [(&str, Getter); 4] =
-    [("game_over", |s| Value::Bool(s.game_over)), ("state", |s| Value::floats(&s.obs.map(f64::from))), ("terrain", terrain_value), ("bodies", bodies_value)];
+const VIEWS: [(&str, Getter); 5] = [
+    ("game_over", |s| Value::Bool(s.game_over)),
+    ("state", |s| Value::floats(&s.obs.map(f64::from))),
+    ("terrain", terrain_value),
+    ("bodies", bodies_value),
+    ("prev_shaping", |s| s.prev_shaping.map_or(Value::None, Value::Float)),
+];
 
 /// The terrain's points `(x, y)`.
 fn terrain_value(s: &State) -> Value {
@@ -290,8 +306,7 @@ impl BipedalWalker {
         };
         let mut world = prev.world;
         let walker = [prev.hull, prev.legs[0], prev.legs[1], prev.legs[2], prev.legs[3]];
-        let terrain: Vec<u8> =
-            world.body_list().iter().map(|&b| b as u8).filter(|b| !walker.contains(b)).collect();
+        let terrain: Vec<u8> = world.body_list().iter().map(|&b| b as u8).filter(|b| !walker.contains(b)).collect();
         for b in terrain.into_iter().chain(walker) {
             world.destroy_body(b);
         }
@@ -304,12 +319,16 @@ impl BipedalWalker {
         let mut s = State { world: Self::emptied(previous), ..State::default() };
         let world = &mut s.world;
         self.terrain(world, rng, &mut s.terrain_x, &mut s.terrain_y);
-        // _generate_clouds: drawn, not kept (no picture yet).
-        for _ in 0..TERRAIN_LENGTH / 20 {
-            rng.uniform(0.0, TERRAIN_LENGTH as f64);
-            for _ in 0..5 {
-                rng.uniform(0.0, 5.0 * TERRAIN_STEP);
-                rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+        // _generate_clouds.
+        for cloud in s.clouds.iter_mut() {
+            let x = rng.uniform(0.0, TERRAIN_LENGTH as f64) * TERRAIN_STEP;
+            let y = VIEWPORT_H / SCALE * 3.0 / 4.0;
+            for (a, p) in cloud.iter_mut().enumerate() {
+                #[allow(clippy::approx_constant)] // Gymnasium's own 3.14, not pi
+                let turn = 3.14 * 2.0 * a as f64 / 5.0;
+                let px = x + 15.0 * TERRAIN_STEP * turn.sin() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+                let py = y + 5.0 * TERRAIN_STEP * turn.cos() + rng.uniform(0.0, 5.0 * TERRAIN_STEP);
+                *p = (px, py);
             }
         }
         let init_x = TERRAIN_STEP * TERRAIN_STARTPAD as f64 / 2.0;
@@ -548,6 +567,16 @@ impl Described for BipedalWalkerEnv {
         Field { name: VIEWS[1].0, get: VIEWS[1].1, set: set_view::<1> },
         Field { name: VIEWS[2].0, get: VIEWS[2].1, set: set_view::<2> },
         Field { name: VIEWS[3].0, get: VIEWS[3].1, set: set_view::<3> },
+        Field { name: VIEWS[4].0, get: VIEWS[4].1, set: set_view::<4> },
+        // Which lidar ray the next frame draws follows it (0..100: frames since the reset).
+        Field {
+            name: "lidar_render",
+            get: |s| Value::Int(i64::from(s.lidar_render)),
+            set: |s, v| {
+                s.lidar_render = v.to_index("lidar_render", 100)? as u8;
+                Ok(())
+            },
+        },
     ];
     const INFO: &'static [Field<Info>] = &[];
     const ACTIONS: ActionSpace = ActionSpace::Floats { len: 4 };
@@ -583,8 +612,11 @@ impl Described for BipedalWalkerEnv {
         }
     }
 
-    fn render(_p: &BipedalWalker, _s: &State) -> Canvas {
-        // No picture yet (the Python env offers no render mode).
-        Canvas::new(VIEWPORT_W as usize, VIEWPORT_H as usize)
+    fn render(p: &BipedalWalker, s: &State) -> Canvas {
+        crate::render::bipedal_walker::bipedal_walker_frame(p, s)
+    }
+
+    fn rendered(_p: &BipedalWalker, s: &mut State) {
+        crate::render::bipedal_walker::rendered(s);
     }
 }

@@ -9,7 +9,15 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
+from fastgym.envs._base import CoreEnv, LegacyId
+from fastgym.envs._shared import state_field
+from fastgym.error import ResetNeeded
+
+
+def _unbounded(space: spaces.Box) -> spaces.Box:
+    """Gym 0.21's observation space: every element within ``±inf`` (Gymnasium has bounds)."""
+    high = np.array([np.inf] * 24).astype(np.float32)
+    return spaces.Box(-high, high)
 
 
 class BipedalWalker(CoreEnv):
@@ -27,9 +35,9 @@ class BipedalWalker(CoreEnv):
     with limits, the lidar's ray casts), with the Python around it (terrain, motors,
     observation, reward) in float64 as Gymnasium computes it. A seeded episode of a new
     env is bit for bit the episode Gymnasium plays: observations, rewards, flags and the
-    NumPy generator. Later episodes of the same env are not yet: Gymnasium keeps one Box2D
-    world for the env's life, whose broad phase numbers a new episode's bodies from the
-    nodes the last one freed, and fastgym builds a fresh world at each reset.
+    NumPy generator. So is every later episode of the same env: as Gymnasium does, it keeps
+    one Box2D world for the env's life, emptied at each reset, whose broad phase numbers a
+    new episode's bodies from the tree nodes the last one freed.
 
     ## Action Space
     `Box(-1, +1, (4,), float32)`: the motor commands of the hips and knees (left hip, left
@@ -71,15 +79,16 @@ class BipedalWalker(CoreEnv):
     - `hardcore`: the terrain with stumps, stairs and pits; `BipedalWalkerHardcore-v3` is
       `BipedalWalker-v3` with `hardcore=True`.
 
-    `render_mode` is not offered yet: Gymnasium fills the shapes with
-    `pygame.draw.polygon`, whose pixels fastgym does not reproduce exactly yet; use
-    Gymnasium's env to watch an episode.
+    `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
+    them, pixel for pixel: the sky and clouds, the terrain scrolling with the walker, the
+    walker, one lidar ray of the sweep, the flag) or `"human"` (those frames in a pygame
+    window at 50 frames per second: `pip install "fastgym[human]"`).
 
     ## Version History
     - v3: returns the closest lidar trace instead of the furthest; faster video recording.
     """
 
-    metadata = {"render_modes": [], "render_fps": 50}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     #: Gymnasium 1.4's ids and specs (its BipedalWalkerHardcore-v3 is BipedalWalker-v3 with
     #: ``hardcore=True``).
     _ids = {
@@ -91,14 +100,23 @@ class BipedalWalker(CoreEnv):
             "reward_threshold": 300,
         },
     }
+    #: Gym 0.21's ids: the same time limits and thresholds, its unbounded observation space.
+    _legacy_ids = {
+        "BipedalWalker-v3": LegacyId(
+            "BipedalWalker-v3", max_episode_steps=1600, reward_threshold=300, observation_space=_unbounded
+        ),
+        "BipedalWalkerHardcore-v3": LegacyId(
+            "BipedalWalkerHardcore-v3", max_episode_steps=2000, reward_threshold=300, observation_space=_unbounded
+        ),
+    }
     _params = {"hardcore": "Whether the terrain has stumps, stairs and pits (False)."}
+    _engine_attrs = ("hull",)
+
+    prev_shaping = state_field(
+        "prev_shaping", "The shaping part of the last step's reward (None before the first reset's step); read-only."
+    )
 
     def __init__(self, render_mode: str | None = None, hardcore: bool = False):
-        if render_mode is not None:
-            raise NotImplementedError(
-                f"BipedalWalker: render_mode={render_mode!r} is not available in fastgym yet (its frames are "
-                "not yet pixel-exact); use gymnasium.make('BipedalWalker-v3', render_mode=...) to watch episodes"
-            )
         self._init_core(_core.BipedalWalkerCore(hardcore=bool(hardcore)), render_mode)
         low = np.array(
             [-math.pi, -5.0, -5.0, -5.0, -math.pi, -5.0, -math.pi, -5.0, -0.0, -math.pi, -5.0, -math.pi, -5.0, -0.0]
@@ -111,7 +129,28 @@ class BipedalWalker(CoreEnv):
             np.array([-1, -1, -1, -1]).astype(np.float32), np.array([1, 1, 1, 1]).astype(np.float32)
         )
         self.observation_space = spaces.Box(low, high)
+        self.isopen = True
         self._bind_step()
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        result = super().reset(seed=seed, options=options)
+        if self.render_mode == "human":
+            # Gymnasium's human reset shows two frames, one before its closing step and one
+            # after; both count in the lidar's sweep, so the next frames draw the same ray.
+            self.render()
+        return result
+
+    def _frame(self):
+        frame = self._core.render()
+        if frame is None:  # Gymnasium's render fails before reset too (it has no terrain yet)
+            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
+        return frame
+
+    def close(self) -> None:
+        # As Gymnasium's: `isopen` turns False only when a window was open.
+        isopen = self.isopen and self._window is None
+        super().close()
+        self.isopen = isopen
 
     @property
     def game_over(self) -> bool:
