@@ -4,26 +4,33 @@
 //!
 //! What is kept exactly as Box2D has it, because the results depend on it: the order of the
 //! body, contact and joint lists (each new one first), the order of every fixture's and
-//! body's contact edges, proxy ids as `b2DynamicTree` numbers its nodes (a leaf and, from
-//! the second, an internal node per proxy), the broad phase's sorted pair order, and every
-//! float32 operation. The dynamic tree itself is not kept: the pairs it finds are exactly
-//! the overlapping fat boxes, found here by testing them all.
+//! body's contact edges, proxy ids as `b2DynamicTree` hands out its nodes (the tree is
+//! kept node for node, free list, costs and rotations included: [`super::tree`]), the
+//! broad phase's sorted pair order, and every float32 operation. The tree is not queried:
+//! the pairs it would find are exactly the overlapping fat boxes, found by testing them all.
+//! Bodies are destroyed as `b2World::DestroyBody` destroys them (joints, contacts with
+//! their `EndContact`, fixtures and proxies, in Box2D's order), so one world can serve
+//! many episodes as Gymnasium's does.
 //!
-//! Not ported (the envs do not use them): destroying fixtures or joints, sensors, kinematic
-//! bodies, bullets, chain shapes, ghost vertices, polygon-polygon and polygon-circle
-//! contacts, and joints other than revolute.
+//! The storage's sizes are the type's parameters; `World` with the defaults is LunarLander's.
+//!
+//! Not ported (the envs do not use them): destroying a fixture or a joint alone, the
+//! filtering flag a destroyed joint sets on its bodies' contacts, sensors, kinematic
+//! bodies, bullets, chain shapes, ghost vertices, polygon-circle contacts, and joints other
+//! than revolute.
 
 use super::collision::*;
 use super::math::*;
+use super::tree::Tree;
 
 pub const MAX_BODIES: usize = 8;
 pub const MAX_FIXTURES: usize = 20;
 pub const MAX_CONTACTS: usize = 48;
 pub const MAX_JOINTS: usize = 4;
-const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
+pub const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
 
-const AABB_EXTENSION: f32 = 0.1;
-const AABB_MULTIPLIER: f32 = 2.0;
+/// The broad phase's pair buffer (pairs of two static bodies are not buffered).
+const PAIR_CAPACITY: usize = 512;
 const MAX_SUB_STEPS: u32 = 8;
 const VELOCITY_THRESHOLD: f32 = 1.0;
 const MAX_LINEAR_CORRECTION: f32 = 0.2;
@@ -41,8 +48,8 @@ const ANGULAR_SLEEP_TOLERANCE: f32 = 2.0 / 180.0 * PI;
 /// A small list of ids, newest first where Box2D prepends.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct List<const N: usize> {
-    len: u8,
-    items: [u8; N],
+    len: u16,
+    items: [u16; N],
 }
 
 impl<const N: usize> Default for List<N> {
@@ -53,7 +60,7 @@ impl<const N: usize> Default for List<N> {
 
 impl<const N: usize> List<N> {
     #[inline(always)]
-    pub fn as_slice(&self) -> &[u8] {
+    pub fn as_slice(&self) -> &[u16] {
         &self.items[..usize::from(self.len)]
     }
 
@@ -68,7 +75,7 @@ impl<const N: usize> List<N> {
     }
 
     /// Prepends `v` (false when full).
-    fn push_front(&mut self, v: u8) -> bool {
+    fn push_front(&mut self, v: u16) -> bool {
         let n = self.len();
         if n == N {
             return false;
@@ -79,7 +86,7 @@ impl<const N: usize> List<N> {
         true
     }
 
-    fn push_back(&mut self, v: u8) -> bool {
+    fn push_back(&mut self, v: u16) -> bool {
         let n = self.len();
         if n == N {
             return false;
@@ -89,7 +96,7 @@ impl<const N: usize> List<N> {
         true
     }
 
-    fn remove(&mut self, v: u8) {
+    fn remove(&mut self, v: u16) {
         let n = self.len();
         if let Some(i) = self.items[..n].iter().position(|&x| x == v) {
             self.items.copy_within(i + 1..n, i);
@@ -157,14 +164,9 @@ impl FixtureDef {
 pub struct Fixture {
     pub def: FixtureDef,
     pub body: u8,
-    proxy: u8,
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct ProxyEntry {
-    fat: Aabb,
-    fixture: u8,
-    used: bool,
+    proxy: u16,
+    /// Whether the slot holds a fixture (a destroyed body's are freed).
+    pub used: bool,
 }
 
 const TOUCHING: u8 = 1;
@@ -175,8 +177,8 @@ const TOI: u8 = 8;
 /// `b2Contact` (fixture A is the edge).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contact {
-    pub fixture_a: u8,
-    pub fixture_b: u8,
+    pub fixture_a: u16,
+    pub fixture_b: u16,
     flags: u8,
     pub manifold: Manifold,
     friction: f32,
@@ -276,21 +278,26 @@ pub struct Full(pub &'static str);
 
 /// `b2World`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct World {
+pub struct World<
+    const NB: usize = MAX_BODIES,
+    const NF: usize = MAX_FIXTURES,
+    const NC: usize = MAX_CONTACTS,
+    const NJ: usize = MAX_JOINTS,
+    const NP: usize = MAX_PROXIES,
+> {
     pub gravity: Vec2,
-    pub bodies: [Body; MAX_BODIES],
-    body_list: List<MAX_BODIES>,
-    pub fixtures: [Fixture; MAX_FIXTURES],
+    pub bodies: [Body; NB],
+    body_list: List<NB>,
+    pub fixtures: [Fixture; NF],
     fixture_count: usize,
-    pub contacts: [Contact; MAX_CONTACTS],
-    contact_used: [bool; MAX_CONTACTS],
-    contact_list: List<MAX_CONTACTS>,
-    pub joints: [Revolute; MAX_JOINTS],
-    joint_list: List<MAX_JOINTS>,
-    proxies: [ProxyEntry; MAX_PROXIES],
-    /// How many tree nodes `b2DynamicTree` has handed out (its ids).
-    node_count: usize,
-    move_buffer: List<MAX_PROXIES>,
+    pub contacts: [Contact; NC],
+    contact_used: [bool; NC],
+    contact_list: List<NC>,
+    pub joints: [Revolute; NJ],
+    joint_list: List<NJ>,
+    /// The broad phase's `b2DynamicTree` (node ids are proxy ids).
+    tree: Tree<NP>,
+    move_buffer: List<NP>,
     new_fixture: bool,
     inv_dt0: f32,
     step_complete: bool,
@@ -301,27 +308,28 @@ pub struct World {
     pub events_overflowed: bool,
 }
 
-impl Default for World {
+impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize> Default
+    for World<NB, NF, NC, NJ, NP>
+{
     fn default() -> Self {
         World::new(Vec2::ZERO)
     }
 }
 
-impl World {
-    pub fn new(gravity: Vec2) -> World {
+impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize> World<NB, NF, NC, NJ, NP> {
+    pub fn new(gravity: Vec2) -> Self {
         World {
             gravity,
-            bodies: [Body::default(); MAX_BODIES],
+            bodies: [Body::default(); NB],
             body_list: List::default(),
-            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0 }; MAX_FIXTURES],
+            fixtures: [Fixture { def: FixtureDef::new(Shape::default()), body: 0, proxy: 0, used: false }; NF],
             fixture_count: 0,
-            contacts: [Contact::default(); MAX_CONTACTS],
-            contact_used: [false; MAX_CONTACTS],
+            contacts: [Contact::default(); NC],
+            contact_used: [false; NC],
             contact_list: List::default(),
-            joints: [Revolute::default(); MAX_JOINTS],
+            joints: [Revolute::default(); NJ],
             joint_list: List::default(),
-            proxies: [ProxyEntry::default(); MAX_PROXIES],
-            node_count: 0,
+            tree: Tree::default(),
             move_buffer: List::default(),
             new_fixture: false,
             inv_dt0: 0.0,
@@ -330,6 +338,17 @@ impl World {
             event_count: 0,
             events_overflowed: false,
         }
+    }
+
+    /// The fixture slots used so far (`fixtures[..fixture_count()]`; those of destroyed
+    /// bodies are not [`Fixture::used`]).
+    pub fn fixture_count(&self) -> usize {
+        self.fixture_count
+    }
+
+    /// The bodies, newest first (`b2World::GetBodyList`'s order).
+    pub fn body_list(&self) -> &[u16] {
+        self.body_list.as_slice()
     }
 
     /// The listener's calls of the last [`World::step`].
@@ -367,36 +386,31 @@ impl World {
             used: true,
             ..Default::default()
         };
-        self.body_list.push_front(id as u8);
+        self.body_list.push_front(id as u16);
         Ok(id as u8)
     }
 
     /// `b2Body::CreateFixture`.
-    pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u8, Full> {
-        if self.fixture_count == MAX_FIXTURES || self.node_count + 2 > MAX_PROXIES {
-            return Err(Full("fixtures"));
+    pub fn create_fixture(&mut self, body: u8, def: FixtureDef) -> Result<u16, Full> {
+        let id = self.fixtures.iter().position(|f| !f.used).ok_or(Full("fixtures"))?;
+        if !self.tree.has_room(1) {
+            return Err(Full("tree nodes"));
         }
-        let id = self.fixture_count;
-        self.fixture_count += 1;
+        self.fixture_count = self.fixture_count.max(id + 1);
         let b = usize::from(body);
         let aabb = def.shape.compute_aabb(&self.bodies[b].xf);
-        // b2DynamicTree::CreateProxy: a leaf node, then (from the second leaf on) a parent.
-        let proxy = self.node_count;
-        self.node_count += if proxy == 0 { 1 } else { 2 };
-        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
-        self.proxies[proxy] =
-            ProxyEntry { fat: Aabb { lower: aabb.lower - r, upper: aabb.upper + r }, fixture: id as u8, used: true };
-        self.buffer_move(proxy as u8);
-        self.fixtures[id] = Fixture { def, body, proxy: proxy as u8 };
-        self.bodies[b].fixtures.push_front(id as u8);
+        let proxy = self.tree.create_proxy(&aabb, id as u16);
+        self.buffer_move(proxy);
+        self.fixtures[id] = Fixture { def, body, proxy, used: true };
+        self.bodies[b].fixtures.push_front(id as u16);
         if def.density > 0.0 {
             self.reset_mass_data(b);
         }
         self.new_fixture = true;
-        Ok(id as u8)
+        Ok(id as u16)
     }
 
-    fn buffer_move(&mut self, proxy: u8) {
+    fn buffer_move(&mut self, proxy: u16) {
         // A proxy listed twice finds the same pairs twice, which the sort then merges.
         if !self.move_buffer.as_slice().contains(&proxy) {
             self.move_buffer.push_back(proxy);
@@ -451,14 +465,12 @@ impl World {
 
     /// `CreateJoint` of a revolute joint (`collideConnected` false).
     pub fn create_revolute(&mut self, def: RevoluteDef) -> Result<u8, Full> {
-        let id = self.joint_list.len();
-        if id == MAX_JOINTS {
-            return Err(Full("joints"));
-        }
+        let id = (0..NJ as u16).find(|j| !self.joint_list.as_slice().contains(j)).ok_or(Full("joints"))?;
+        let id = usize::from(id);
         self.joints[id] = Revolute { def, ..Default::default() };
-        self.joint_list.push_front(id as u8);
-        self.bodies[usize::from(def.body_a)].joints.push_front(id as u8);
-        self.bodies[usize::from(def.body_b)].joints.push_front(id as u8);
+        self.joint_list.push_front(id as u16);
+        self.bodies[usize::from(def.body_a)].joints.push_front(id as u16);
+        self.bodies[usize::from(def.body_b)].joints.push_front(id as u16);
         // (Contacts between the two bodies would be flagged for filtering; the envs make
         // their joints before any step, when there are no contacts.)
         Ok(id as u8)
@@ -547,42 +559,32 @@ impl World {
     }
 
     /// `b2BroadPhase::MoveProxy` (`b2DynamicTree::MoveProxy`'s fat box).
-    fn move_proxy(&mut self, proxy: u8, aabb: &Aabb, displacement: Vec2) {
-        let p = usize::from(proxy);
-        if self.proxies[p].fat.contains(aabb) {
-            return;
+    fn move_proxy(&mut self, proxy: u16, aabb: &Aabb, displacement: Vec2) {
+        if self.tree.move_proxy(proxy, aabb, displacement) {
+            self.buffer_move(proxy);
         }
-        let r = v2(AABB_EXTENSION, AABB_EXTENSION);
-        let mut b = Aabb { lower: aabb.lower - r, upper: aabb.upper + r };
-        let d = AABB_MULTIPLIER * displacement;
-        if d.x < 0.0 {
-            b.lower.x += d.x;
-        } else {
-            b.upper.x += d.x;
-        }
-        if d.y < 0.0 {
-            b.lower.y += d.y;
-        } else {
-            b.upper.y += d.y;
-        }
-        self.proxies[p].fat = b;
-        self.buffer_move(proxy);
     }
 
     /// `b2ContactManager::FindNewContacts` (`b2BroadPhase::UpdatePairs`).
     fn find_new_contacts(&mut self) -> Result<(), Full> {
-        let mut pairs = [(0u8, 0u8); MAX_PROXIES * MAX_PROXIES / 2];
+        let mut pairs = [(0u16, 0u16); PAIR_CAPACITY];
         let mut n = 0;
         for &q in self.move_buffer.as_slice() {
-            let fat = self.proxies[usize::from(q)].fat;
-            for (p, entry) in self.proxies[..self.node_count].iter().enumerate() {
-                if !entry.used || p == usize::from(q) || !test_overlap(&entry.fat, &fat) {
+            let fat = self.tree.nodes[usize::from(q)].aabb;
+            let q_static = self.proxy_is_static(q);
+            for (p, node) in self.tree.nodes().iter().enumerate() {
+                if !node.is_leaf() || p == usize::from(q) || !test_overlap(&node.aabb, &fat) {
+                    continue;
+                }
+                // AddPair refuses a pair of two static bodies (ShouldCollide) without any
+                // other effect, so such pairs are not buffered.
+                let p = p as u16;
+                if q_static && self.proxy_is_static(p) {
                     continue;
                 }
                 if n == pairs.len() {
                     return Err(Full("pairs"));
                 }
-                let p = p as u8;
                 pairs[n] = (p.min(q), p.max(q));
                 n += 1;
             }
@@ -593,13 +595,18 @@ impl World {
         let mut i = 0;
         while i < n {
             let (a, b) = pairs[i];
-            self.add_pair(self.proxies[usize::from(a)].fixture, self.proxies[usize::from(b)].fixture)?;
+            self.add_pair(self.tree.nodes[usize::from(a)].fixture, self.tree.nodes[usize::from(b)].fixture)?;
             i += 1;
             while i < n && pairs[i] == (a, b) {
                 i += 1;
             }
         }
         Ok(())
+    }
+
+    fn proxy_is_static(&self, proxy: u16) -> bool {
+        let fixture = self.tree.nodes[usize::from(proxy)].fixture;
+        self.bodies[usize::from(self.fixtures[usize::from(fixture)].body)].kind == BodyType::Static
     }
 
     fn should_collide_bodies(&self, a: usize, b: usize) -> bool {
@@ -616,7 +623,7 @@ impl World {
     }
 
     /// `b2ContactManager::AddPair`.
-    fn add_pair(&mut self, fa: u8, fb: u8) -> Result<(), Full> {
+    fn add_pair(&mut self, fa: u16, fb: u16) -> Result<(), Full> {
         let (fxa, fxb) = (self.fixtures[usize::from(fa)], self.fixtures[usize::from(fb)]);
         let (body_a, body_b) = (usize::from(fxa.body), usize::from(fxb.body));
         if body_a == body_b {
@@ -633,10 +640,11 @@ impl World {
         if (da.mask_bits & db.category_bits) == 0 || (da.category_bits & db.mask_bits) == 0 {
             return Ok(());
         }
-        // b2Contact::Create's registers: edge-polygon and edge-circle, edge first.
+        // b2Contact::Create's registers: edge-polygon and edge-circle, edge first;
+        // polygon-polygon in the pair's order.
         let (ta, tb) = (da.shape.type_index(), db.shape.type_index());
         let (fa, fb) = match (ta, tb) {
-            (1, 2) | (1, 0) => (fa, fb),
+            (1, 2) | (1, 0) | (2, 2) => (fa, fb),
             (2, 1) | (0, 1) => (fb, fa),
             _ => return Ok(()),
         };
@@ -653,10 +661,10 @@ impl World {
             toi: 0.0,
         };
         self.contact_used[id] = true;
-        self.contact_list.push_front(id as u8);
+        self.contact_list.push_front(id as u16);
         let (ba, bb) =
             (usize::from(self.fixtures[usize::from(fa)].body), usize::from(self.fixtures[usize::from(fb)].body));
-        if !self.bodies[ba].contacts.push_front(id as u8) || !self.bodies[bb].contacts.push_front(id as u8) {
+        if !self.bodies[ba].contacts.push_front(id as u16) || !self.bodies[bb].contacts.push_front(id as u16) {
             return Err(Full("contact edges"));
         }
         self.wake(ba);
@@ -682,15 +690,50 @@ impl World {
         )
     }
 
+    /// `b2World::DestroyBody`: its joints (`DestroyJoint`, waking both bodies), its
+    /// contacts (`b2ContactManager::Destroy`: an `EndContact` in [`World::events`] for
+    /// each touching one, waking both bodies if it had points), its fixtures with their
+    /// proxies (`b2BroadPhase::DestroyProxy`), then the body, each list in Box2D's order.
+    /// The event log is the next step's (its listener calls replace these), as Gymnasium's
+    /// envs unset the listener before destroying.
+    pub fn destroy_body(&mut self, body: u8) {
+        let b = usize::from(body);
+        if !self.bodies[b].used {
+            return;
+        }
+        let joints = self.bodies[b].joints;
+        for &j in joints.as_slice() {
+            let d = self.joints[usize::from(j)].def;
+            self.joint_list.remove(j);
+            for other in [d.body_a, d.body_b] {
+                self.wake(usize::from(other));
+                self.bodies[usize::from(other)].joints.remove(j);
+            }
+        }
+        let contacts = self.bodies[b].contacts;
+        for &c in contacts.as_slice() {
+            self.destroy_contact(usize::from(c));
+        }
+        let fixtures = self.bodies[b].fixtures;
+        for &f in fixtures.as_slice() {
+            let proxy = self.fixtures[usize::from(f)].proxy;
+            self.move_buffer.remove(proxy);
+            self.tree.destroy_proxy(proxy);
+            self.fixtures[usize::from(f)].used = false;
+        }
+        self.body_list.remove(body.into());
+        self.bodies[b] = Body::default();
+    }
+
     /// `b2ContactManager::Destroy`.
     fn destroy_contact(&mut self, c: usize) {
         if self.contacts[c].touching() {
             self.record(false, c);
         }
         let (a, b) = self.contact_bodies(c);
-        self.contact_list.remove(c as u8);
-        self.bodies[a].contacts.remove(c as u8);
-        self.bodies[b].contacts.remove(c as u8);
+        self.contact_list.remove(c as u16);
+        self.bodies[a].contacts.remove(c as u16);
+        self.bodies[b].contacts.remove(c as u16);
         if self.contacts[c].manifold.point_count > 0 {
             self.wake(a);
             self.wake(b);
@@ -713,6 +756,9 @@ impl World {
             (Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, &poly, &xf_b),
             (Shape::Edge { v1, v2 }, Shape::Circle { p, radius }) => {
                 collide_edge_circle(v1, v2, &xf_a, p, radius, &xf_b)
+            }
+            (Shape::Polygon(pa), Shape::Polygon(pb)) => {
+                super::collide_polygons::collide_polygons(&pa, &xf_a, &pb, &xf_b)
             }
             _ => Manifold::default(),
         };
@@ -760,7 +806,7 @@ impl World {
             }
             let pa = self.fixtures[usize::from(self.contacts[c].fixture_a)].proxy;
             let pb = self.fixtures[usize::from(self.contacts[c].fixture_b)].proxy;
-            if !test_overlap(&self.proxies[usize::from(pa)].fat, &self.proxies[usize::from(pb)].fat) {
+            if !test_overlap(&self.tree.nodes[usize::from(pa)].aabb, &self.tree.nodes[usize::from(pb)].aabb) {
                 self.destroy_contact(c);
                 continue;
             }
@@ -817,8 +863,8 @@ impl World {
             if sb.island || !sb.awake || sb.kind == BodyType::Static {
                 continue;
             }
-            let mut island = Island::default();
-            let mut stack = [0usize; MAX_BODIES];
+            let mut island = Island::<NB, NC, NJ>::default();
+            let mut stack = [0usize; NB];
             let mut stack_count = 1;
             stack[0] = seed;
             self.bodies[seed].island = true;
@@ -837,7 +883,7 @@ impl World {
                     if contact.flags & ISLAND != 0 || contact.flags & ENABLED == 0 || !contact.touching() {
                         continue;
                     }
-                    island.contacts.push_back(c as u8);
+                    island.contacts.push_back(c as u16);
                     self.contacts[c].flags |= ISLAND;
                     let other = self.other(c, b);
                     if self.bodies[other].island {
@@ -855,7 +901,7 @@ impl World {
                     }
                     let d = self.joints[j].def;
                     let other = if usize::from(d.body_a) == b { usize::from(d.body_b) } else { usize::from(d.body_a) };
-                    island.joints.push_back(j as u8);
+                    island.joints.push_back(j as u16);
                     self.joints[j].island = true;
                     if self.bodies[other].island {
                         continue;
@@ -966,10 +1012,10 @@ impl World {
             }
             self.wake(a);
             self.wake(b);
-            let mut island = Island::default();
+            let mut island = Island::<NB, NC, NJ>::default();
             island.add_body(self, a);
             island.add_body(self, b);
-            island.contacts.push_back(mc as u8);
+            island.contacts.push_back(mc as u16);
             self.bodies[a].island = true;
             self.bodies[b].island = true;
             self.contacts[mc].flags |= ISLAND;
@@ -980,7 +1026,7 @@ impl World {
                 let edges = self.bodies[body].contacts;
                 for &c in edges.as_slice() {
                     let c = usize::from(c);
-                    if island.bodies.len() == MAX_BODIES || island.contacts.len() == MAX_CONTACTS {
+                    if island.bodies.len() == NB || island.contacts.len() == NC {
                         break;
                     }
                     if self.contacts[c].flags & ISLAND != 0 {
@@ -1001,7 +1047,7 @@ impl World {
                         continue;
                     }
                     self.contacts[c].flags |= ISLAND;
-                    island.contacts.push_back(c as u8);
+                    island.contacts.push_back(c as u16);
                     if self.bodies[other].island {
                         continue;
                     }
@@ -1041,10 +1087,10 @@ impl World {
 }
 
 #[derive(Clone, Copy, Default)]
-struct Island {
-    bodies: List<MAX_BODIES>,
-    contacts: List<MAX_CONTACTS>,
-    joints: List<MAX_JOINTS>,
+struct Island<const NB: usize, const NC: usize, const NJ: usize> {
+    bodies: List<NB>,
+    contacts: List<NC>,
+    joints: List<NJ>,
 }
 
 #[derive(Clone, Copy, Default)]
@@ -1095,18 +1141,22 @@ struct PositionConstraint {
     point_count: usize,
 }
 
-struct ContactSolver {
+struct ContactSolver<const NC: usize> {
     count: usize,
-    vcs: [VelocityConstraint; MAX_CONTACTS],
-    pcs: [PositionConstraint; MAX_CONTACTS],
+    vcs: [VelocityConstraint; NC],
+    pcs: [PositionConstraint; NC],
 }
 
-impl ContactSolver {
-    fn new(world: &World, island: &Island, step: &TimeStep) -> ContactSolver {
+impl<const NC: usize> ContactSolver<NC> {
+    fn new<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        world: &World<NB, NF, NC, NJ, NP>,
+        island: &Island<NB, NC, NJ>,
+        step: &TimeStep,
+    ) -> Self {
         let mut s = ContactSolver {
             count: island.contacts.len(),
-            vcs: [VelocityConstraint::default(); MAX_CONTACTS],
-            pcs: [PositionConstraint::default(); MAX_CONTACTS],
+            vcs: [VelocityConstraint::default(); NC],
+            pcs: [PositionConstraint::default(); NC],
         };
         for (i, &c) in island.contacts.as_slice().iter().enumerate() {
             let contact = &world.contacts[usize::from(c)];
@@ -1153,7 +1203,12 @@ impl ContactSolver {
         s
     }
 
-    fn initialize_velocity_constraints(&mut self, world: &World, positions: &[Position], velocities: &[Velocity]) {
+    fn initialize_velocity_constraints<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        &mut self,
+        world: &World<NB, NF, NC, NJ, NP>,
+        positions: &[Position],
+        velocities: &[Velocity],
+    ) {
         for i in 0..self.count {
             let vc = &mut self.vcs[i];
             let pc = &self.pcs[i];
@@ -1309,7 +1364,10 @@ impl ContactSolver {
         }
     }
 
-    fn store_impulses(&self, world: &mut World) {
+    fn store_impulses<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+    ) {
         for vc in &self.vcs[..self.count] {
             let manifold = &mut world.contacts[vc.contact].manifold;
             for j in 0..vc.point_count {
@@ -1396,9 +1454,15 @@ impl ContactSolver {
 }
 
 impl Revolute {
-    fn init_velocity_constraints(
+    fn init_velocity_constraints<
+        const NB: usize,
+        const NF: usize,
+        const NC: usize,
+        const NJ: usize,
+        const NP: usize,
+    >(
         &mut self,
-        world: &World,
+        world: &World<NB, NF, NC, NJ, NP>,
         step: &TimeStep,
         positions: &[Position],
         velocities: &mut [Velocity],
@@ -1609,17 +1673,17 @@ impl Revolute {
     }
 }
 
-impl Island {
-    fn add_body(&mut self, world: &mut World, b: usize) {
+impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
+    fn add_body<const NF: usize, const NP: usize>(&mut self, world: &mut World<NB, NF, NC, NJ, NP>, b: usize) {
         world.bodies[b].island_index = self.bodies.len();
-        self.bodies.push_back(b as u8);
+        self.bodies.push_back(b as u16);
     }
 
-    fn solve(&self, world: &mut World, step: &TimeStep) {
+    fn solve<const NF: usize, const NP: usize>(&self, world: &mut World<NB, NF, NC, NJ, NP>, step: &TimeStep) {
         let h = step.dt;
         let n = self.bodies.len();
-        let mut positions = [Position::default(); MAX_BODIES];
-        let mut velocities = [Velocity::default(); MAX_BODIES];
+        let mut positions = [Position::default(); NB];
+        let mut velocities = [Velocity::default(); NB];
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &mut world.bodies[usize::from(b)];
             let c = body.sweep.c;
@@ -1704,10 +1768,16 @@ impl Island {
         }
     }
 
-    fn solve_toi(&self, world: &mut World, sub_step: &TimeStep, toi_a: usize, toi_b: usize) {
+    fn solve_toi<const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        sub_step: &TimeStep,
+        toi_a: usize,
+        toi_b: usize,
+    ) {
         let n = self.bodies.len();
-        let mut positions = [Position::default(); MAX_BODIES];
-        let mut velocities = [Velocity::default(); MAX_BODIES];
+        let mut positions = [Position::default(); NB];
+        let mut velocities = [Velocity::default(); NB];
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &world.bodies[usize::from(b)];
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };
