@@ -196,3 +196,28 @@ def test_registration_and_spaces_match_gymnasiums():
         assert (a.observation_space, a.action_space) == (b.observation_space, b.action_space)
         assert a.unwrapped.hardcore == b.unwrapped.hardcore
         assert a.metadata == b.unwrapped.metadata
+
+
+def test_a_float16_action_is_refused_where_gymnasium_computes_in_float16():
+    """Gymnasium's reward then has float16 arithmetic (and type), which the core does not
+    reproduce: refused, naming float16, single and batched, where float32 and float64 step."""
+    action = np.array([0.5, -0.25, 1.0, 0.0], np.float16)
+    theirs = gym.make("BipedalWalker-v3")
+    theirs.reset(seed=0)
+    assert type(theirs.step(action)[1]) is np.float16  # what fastgym would not give
+    env = fastgym.make("BipedalWalker-v3")
+    env.reset(seed=0)
+    for bad in (action, list(action)):
+        with pytest.raises(InvalidAction, match="float16"):
+            env.step(bad)
+    for good in (action.astype(np.float32), action.astype(np.float64)):
+        env.step(good)
+    vec = fastgym.make_vec("BipedalWalker-v3", 2)
+    vec.reset(seed=0)
+    with pytest.raises(InvalidAction, match="sub-env 0: .*float16"):
+        vec.step(np.stack([action, action]))
+    vec.step(np.stack([action, action]).astype(np.float32))
+    # LunarLanderContinuous, whose Gymnasium env casts the action to float64, still takes it.
+    lander = fastgym.make("LunarLanderContinuous-v3")
+    lander.reset(seed=0)
+    lander.step(np.array([0.5, 0.5], np.float16))

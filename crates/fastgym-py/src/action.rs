@@ -536,13 +536,37 @@ pub fn box_batch(actions: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Num>> {
         .collect()
 }
 
+/// The float type of the values [`floats_typed`] read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FloatWidth {
+    /// float32 (a float32 array, or a sequence NumPy makes a float32 array of).
+    Single,
+    /// float16: an env whose arithmetic follows the action's type computes in float16.
+    Half,
+    /// float64, or integers.
+    Other,
+}
+
 /// The [`RawAction`] of values read by [`floats_typed`]: [`RawAction::Floats32`] for float32
-/// values if the env asks for it (`float32_actions`), else [`RawAction::Floats`].
-pub fn floats_raw(typed: ([f64; RawAction::MAX_FLOATS], bool), len: usize, float32_actions: bool) -> RawAction {
-    match typed {
-        (values, true) if float32_actions => RawAction::Floats32 { len, values },
+/// values if the env asks for it (`float32_actions`), else [`RawAction::Floats`]. Such an
+/// env refuses float16 values: Gymnasium's computes with them in float16 (BipedalWalker's
+/// reward), which the core does not reproduce.
+pub fn floats_raw(
+    typed: ([f64; RawAction::MAX_FLOATS], FloatWidth),
+    len: usize,
+    float32_actions: bool,
+) -> PyResult<RawAction> {
+    Ok(match typed {
+        (values, FloatWidth::Half) if float32_actions => {
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {:?}: a float16 action, with which Gymnasium computes this env's \
+                 reward in float16, which fastgym does not reproduce; expected float32 or float64",
+                &values[..len]
+            )))
+        }
+        (values, FloatWidth::Single) if float32_actions => RawAction::Floats32 { len, values },
         (values, _) => RawAction::Floats { len, values },
-    }
+    })
 }
 
 /// The values of an action of `Box(shape=(len,))` read as float64, as Gymnasium's Box2D
@@ -552,7 +576,7 @@ pub fn floats_raw(typed: ([f64; RawAction::MAX_FLOATS], bool), len: usize, float
 /// or infinite value is refused, naming it.
 /// Also says whether the values are float32 (a float32 array, or a sequence NumPy makes a
 /// float32 array of, such as one of `np.float32` scalars).
-pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAction::MAX_FLOATS], bool)> {
+pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAction::MAX_FLOATS], FloatWidth)> {
     let mut out = [0.0; RawAction::MAX_FLOATS];
     if let Ok(a) = obj.cast::<PyArray1<f32>>() {
         if let Ok(r) = a.try_readonly() {
@@ -560,7 +584,7 @@ pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAc
                 for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
                     *o = f64::from(v);
                 }
-                return Ok((finite_floats(obj, out, len)?, true));
+                return Ok((finite_floats(obj, out, len)?, FloatWidth::Single));
             }
         }
     } else if let Ok(a) = obj.cast::<PyArray1<f64>>() {
@@ -569,7 +593,7 @@ pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAc
                 for (o, &v) in out.iter_mut().zip(r.as_array().iter()) {
                     *o = v;
                 }
-                return Ok((finite_floats(obj, out, len)?, false));
+                return Ok((finite_floats(obj, out, len)?, FloatWidth::Other));
             }
         }
     }
@@ -599,10 +623,14 @@ pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAc
             describe()
         )));
     }
-    let single = kind == "f" && array.getattr("dtype")?.getattr("itemsize")?.extract::<usize>()? == 4;
+    let width = match (kind.as_str(), itemsize) {
+        ("f", 4) => FloatWidth::Single,
+        ("f", 2) => FloatWidth::Half,
+        _ => FloatWidth::Other,
+    };
     let values: Vec<f64> = array.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
     out[..len].copy_from_slice(&values);
-    Ok((finite_floats(obj, out, len)?, single))
+    Ok((finite_floats(obj, out, len)?, width))
 }
 
 fn finite_floats(
@@ -623,7 +651,7 @@ pub fn floats_batch(
     actions: &Bound<'_, PyAny>,
     n: usize,
     len: usize,
-) -> PyResult<Vec<([f64; RawAction::MAX_FLOATS], bool)>> {
+) -> PyResult<Vec<([f64; RawAction::MAX_FLOATS], FloatWidth)>> {
     let expected = format!("expected an array of shape ({n}, {len}) (one row per sub-env)");
     let array = actions
         .py()

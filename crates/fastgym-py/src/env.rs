@@ -75,7 +75,7 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
             RawAction::Discrete { value, unsigned_bytes }
         }
         ActionSpace::Box => RawAction::Box { value: action::box_value(obj)? },
-        ActionSpace::Floats { len } => action::floats_raw(action::floats_typed(obj, len)?, len, E::FLOAT32_ACTIONS),
+        ActionSpace::Floats { len } => action::floats_raw(action::floats_typed(obj, len)?, len, E::FLOAT32_ACTIONS)?,
     };
     E::action(raw).map_err(core_error)
 }
@@ -636,8 +636,9 @@ where
                 .into_iter()
                 .enumerate()
                 .map(|(i, typed)| {
-                    E::action(action::floats_raw(typed, len, E::FLOAT32_ACTIONS))
-                        .map_err(|e| InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")))
+                    let raw = action::floats_raw(typed, len, E::FLOAT32_ACTIONS)
+                        .map_err(|e| InvalidAction::new_err(format!("sub-env {i}: {}", e.value(actions.py()))))?;
+                    E::action(raw).map_err(|e| InvalidAction::new_err(format!("invalid action for sub-env {i}: {e}")))
                 })
                 .collect::<PyResult<_>>()?,
             ActionSpace::Box => action::box_batch(actions, n)?
