@@ -22,6 +22,7 @@ LONGEST_FIRST = [
     "tests/test_dp_naturals.py",  # 90 s: 300,000 games of Gymnasium's pure-Python Blackjack
     "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
     "tests/test_render.py",  # 105 s: Gymnasium's pygame frames, compared pixel for pixel
+    "tests/test_lint_checks.py",  # 120 s cold: clippy, mypy and stubtest (warm: seconds)
     "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
     # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
     # late, so that the build has made those runs before they ask and no worker waits on them.
