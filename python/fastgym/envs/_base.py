@@ -157,6 +157,9 @@ class CoreEnv(gym.Env):
     _no_frame: str | None = None
     #: Whether ``render`` has drawn (or tried to) in ``rgb_array`` or ``human`` mode.
     _drawn = False
+    #: Whether Gymnasium's env makes its pygame screen only for a human window (its Box2D
+    #: envs), so that ``close`` turns ``isopen`` False only when a window was open.
+    _screen_only_in_human_mode = False
 
     #: The parameters of ``_params`` that are plain class attributes (see ``__init_subclass__``).
     _class_params: tuple[str, ...] = ()
@@ -379,12 +382,14 @@ class CoreEnv(gym.Env):
         self._window.show(frame)
 
     def close(self) -> None:
+        had_window = self._window is not None
         if self._window is not None:
             self._window.close()
             self._window = None
             for name in (self._screen_attr or "screen", "clock"):
                 self.__dict__.pop(name, None)
-        if "isopen" in self.__dict__ and self._drawn:  # as Gymnasium's: once it has a screen
+        made_screen = had_window if self._screen_only_in_human_mode else self._drawn
+        if "isopen" in self.__dict__ and made_screen:  # as Gymnasium's: once it has a screen
             self.isopen = False
 
 

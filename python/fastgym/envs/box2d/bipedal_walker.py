@@ -11,7 +11,6 @@ from gymnasium import spaces
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId
 from fastgym.envs._shared import state_field
-from fastgym.error import ResetNeeded
 
 
 def _unbounded(space: spaces.Box) -> spaces.Box:
@@ -111,6 +110,9 @@ class BipedalWalker(CoreEnv):
     }
     _params = {"hardcore": "Whether the terrain has stumps, stairs and pits (False)."}
     _engine_attrs = ("hull",)
+    # Gymnasium's render fails before reset too (it has no terrain yet).
+    _no_frame = "there is nothing to draw yet: call reset() before render()"
+    _screen_only_in_human_mode = True
 
     prev_shaping = state_field(
         "prev_shaping", "The shaping part of the last step's reward (None before the first reset's step); read-only."
@@ -139,18 +141,6 @@ class BipedalWalker(CoreEnv):
             # after; both count in the lidar's sweep, so the next frames draw the same ray.
             self.render()
         return result
-
-    def _frame(self):
-        frame = self._core.render()
-        if frame is None:  # Gymnasium's render fails before reset too (it has no terrain yet)
-            raise ResetNeeded("there is nothing to draw yet: call reset() before render()")
-        return frame
-
-    def close(self) -> None:
-        # As Gymnasium's: `isopen` turns False only when a window was open.
-        isopen = self.isopen and self._window is None
-        super().close()
-        self.isopen = isopen
 
     @property
     def game_over(self) -> bool:

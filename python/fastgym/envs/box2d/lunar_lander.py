@@ -99,6 +99,7 @@ class LunarLander(CoreEnv):
     _engine_attrs = ("moon", "lander")
     # (Gymnasium's render fails before reset too: it has no terrain yet)
     _no_frame = "there is nothing to draw yet: call reset() before render()"
+    _screen_only_in_human_mode = True
     _params = {
         "gravity": "Gravitational acceleration, in (-12, 0) (-10.0).",
         "enable_wind": "Whether wind and turbulence blow while no leg touches the ground (False).",
@@ -143,12 +144,6 @@ class LunarLander(CoreEnv):
         else:
             self.action_space = spaces.Discrete(4)
         self._bind_step()
-
-    def close(self) -> None:
-        # As Gymnasium's: `isopen` turns False only when a window was open.
-        isopen = self.isopen and self._window is None
-        super().close()
-        self.isopen = isopen
 
     @property
     def game_over(self) -> bool:
