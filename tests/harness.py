@@ -414,3 +414,18 @@ def save_side_by_side(theirs: np.ndarray, ours: np.ndarray, path: Any, axis: int
     picture = np.concatenate([theirs, np.zeros(gap_shape, np.uint8), ours], axis=axis)
     pygame.image.save(pygame.surfarray.make_surface(np.ascontiguousarray(picture).transpose(1, 0, 2)), str(path))
     assert path.stat().st_size > 0
+
+
+def assert_refused_single_and_batched(env_id: str, bad: Any, good: Any) -> None:
+    """``bad`` raises ``InvalidAction`` from a made env's step, and from a batch of two's step as
+    its first row beside ``good`` (both rows, as an object array, for a string)."""
+    from fastgym.error import InvalidAction
+
+    env = fastgym.make(env_id)
+    env.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        env.step(bad)
+    vec = fastgym.make_vec(env_id, 2)
+    vec.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        vec.step(np.array([bad, bad], dtype=object) if isinstance(bad, str) else [bad, good])

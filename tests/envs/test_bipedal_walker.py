@@ -174,14 +174,7 @@ def test_a_pickle_of_a_later_episode_continues_as_gymnasium(env_id):
     ids=["nan", "inf", "shape1", "shape5", "str", "2d"],
 )
 def test_bad_actions_are_refused(bad):
-    env = fastgym.make("BipedalWalker-v3")
-    env.reset(seed=0)
-    with pytest.raises(InvalidAction):
-        env.step(bad)
-    vec = fastgym.make_vec("BipedalWalker-v3", 2)
-    vec.reset(seed=0)
-    with pytest.raises(InvalidAction):
-        vec.step(np.array([bad, bad], dtype=object) if isinstance(bad, str) else [bad, [0.0] * 4])
+    h.assert_refused_single_and_batched("BipedalWalker-v3", bad, good=[0.0] * 4)
 
 
 def test_registration_and_spaces_match_gymnasiums():

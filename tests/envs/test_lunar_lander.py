@@ -114,14 +114,7 @@ def test_continuous_actions_are_clipped_as_gymnasium_clips_them():
     ids=["nan", "inf", "shape1", "shape3", "str", "2d"],
 )
 def test_bad_continuous_actions_are_refused(bad):
-    env = fastgym.make("LunarLanderContinuous-v3")
-    env.reset(seed=0)
-    with pytest.raises(InvalidAction):
-        env.step(bad)
-    vec = fastgym.make_vec("LunarLanderContinuous-v3", 2)
-    vec.reset(seed=0)
-    with pytest.raises(InvalidAction):
-        vec.step(np.array([bad, bad], dtype=object) if isinstance(bad, str) else [bad, [0.0, 0.0]])
+    h.assert_refused_single_and_batched("LunarLanderContinuous-v3", bad, good=[0.0, 0.0])
 
 
 @pytest.mark.parametrize("bad", [4, -1, 1.5, "2"])
