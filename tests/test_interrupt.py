@@ -32,7 +32,11 @@ RUNS = {
 
 def _interrupt_child(code: str, wait: float = 1.5) -> str:
     """Runs ``code`` in a child, which prints "running" just before its long native call;
-    sends SIGINT ``wait`` seconds later and returns the child's output (it must exit 0)."""
+    sends SIGINT ``wait`` seconds later and returns the child's output (it must exit 0).
+    The child first takes SIGINT as Python's KeyboardInterrupt even if this process was
+    started with SIGINT ignored (a background job of a script, as some CI runners start
+    it): Python installs its handler only when it starts with the default disposition."""
+    code = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n" + code
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert child.stdout is not None and child.stdout.readline().strip() == "running"
