@@ -122,7 +122,9 @@ def test_plot_v_annotations_show_values():
     written = cell_values(panel(fig, "No usable ace"))
     assert written[(20, 6)][0] == f"{V[(20, 6, False)]:.2f}"
     assert len(written) == 100
-    assert not panel(fig, "No usable ace").texts  # one collection, no text artist per cell
+    ax = panel(fig, "No usable ace")
+    # One collection, no text artist per cell: the panel's only texts are its 20 tick labels.
+    assert list(ax.texts) == [*ax.tick_texts[0], *ax.tick_texts[1]] and len(ax.texts) == 20
     fig = plot_v(V, annot=False)
     assert not [c for c in panel(fig, "No usable ace").collections if c.get_gid() == CELL_VALUES_GID]
 
@@ -452,6 +454,73 @@ def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
     assert (tmp_path / "policy.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def _with_matplotlib_ticks(fig):
+    """``fig`` with each heatmap's tick labels made as matplotlib ``Tick``s, the way
+    ``_heatmap`` made them before they were plain texts (``tick_params`` of length 0, then
+    ``set_xticks``/``set_yticks`` with labels), and its axis labels placed by matplotlib's own
+    ``Axis`` layout again."""
+    for ax in heatmap_axes(fig):
+        xs, ys = ax.tick_texts
+        x_at, y_at = ax.get_xticks(), ax.get_yticks()
+        x_labels, y_labels = [t.get_text() for t in xs], [t.get_text() for t in ys]
+        for text in (*xs, *ys):
+            text.remove()
+        ax.tick_texts = ((), ())
+        ax.tick_params(axis="both", length=0, labelsize=9, bottom=False, left=False)
+        ax.tick_params(axis="y", labelrotation=0)
+        ax.set_xticks(x_at, labels=x_labels)
+        ax.set_yticks(y_at, labels=y_labels, verticalalignment="center")
+        # The labels' transforms are matplotlib's defaults; let the Axis place them again.
+        ax.xaxis._autolabelpos = ax.yaxis._autolabelpos = True
+        assert len(ax.xaxis.get_major_ticks()) == len(x_labels)
+    return fig
+
+
+@pytest.mark.slow
+def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
+    """Differential: a heatmap's tick labels are plain texts (no ``Tick`` is made for them)
+    and its axis labels are placed by ``HeatmapAxes``, and the saved PNG decodes to the very
+    pixels of the same figure with matplotlib's ``Tick``s and ``Axis`` label layout instead,
+    tight or not, at several dpi, with one- and two-digit sums (labels of different widths)
+    and a two-line title. ``get_xticklabels``/``get_yticklabels`` and ``get_xticks``/
+    ``get_yticks`` give the same strings, positions and text properties as the Ticks'."""
+    import warnings
+
+    from fastgym.plot import MissingStates
+
+    exact = {k: value(*k) for k in STATES}
+    policy = {k: optimal(*k) for k in STATES}
+    flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)], (18, 9, 1): 1 - policy[(18, 9, 1)]}
+    partial = {k: v + 0.02 for k, v in exact.items() if k != (15, 6, 1)}
+    makers = [
+        lambda: plot_v(partial, exact, title="V"),
+        lambda: plot_v(exact, sums=range(4, 22)),
+        lambda: plot_policy(flipped, policy),
+        lambda: plot_policy(flipped, title="P"),
+    ]
+    props = ("fontsize", "color", "horizontalalignment", "verticalalignment", "rotation", "fontfamily")
+    for make in makers:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", MissingStates)
+            ours, native = make(), _with_matplotlib_ticks(make())
+        for ax, theirs in zip(heatmap_axes(ours), heatmap_axes(native)):
+            assert ax.xaxis.get_majorticklocs().size == 0 and ax.yaxis.get_majorticklocs().size == 0
+            for mine, tick in (
+                (ax.get_xticklabels(), theirs.get_xticklabels()),
+                (ax.get_yticklabels(), theirs.get_yticklabels()),
+            ):
+                assert [t.get_text() for t in mine] == [t.get_text() for t in tick]
+                for a, b in zip(mine, tick):
+                    assert [a.properties()[k] for k in props] == [b.properties()[k] for k in props]
+            np.testing.assert_array_equal(ax.get_xticks(), theirs.get_xticks())
+            np.testing.assert_array_equal(ax.get_yticks(), theirs.get_yticks())
+            assert (ax.get_xlabel(), ax.get_ylabel()) == ("Dealer showing", "Player sum")
+        for kwargs in (dict(dpi=120, bbox_inches="tight"), dict(dpi=100, bbox_inches="tight"), dict(dpi=72)):
+            mine, theirs = (plt.imread(io.BytesIO(_saved(fig, format="png", **kwargs)[0])) for fig in (ours, native))
+            assert mine.shape == theirs.shape, kwargs
+            np.testing.assert_array_equal(mine, theirs, err_msg=str(kwargs))
+
+
 def _png(data):
     import io
 
@@ -726,7 +795,7 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.colors import to_rgba
 
-    from fastgym.plot import _heatmap
+    from fastgym.plot import HeatmapAxes, _heatmap
 
     rng = np.random.default_rng(3)
     data = rng.uniform(vmin, vmax, size=(10, 10)).round(3)
@@ -736,7 +805,7 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
     for draw in ("seaborn", "fastgym"):
         fig = Figure(figsize=(5, 5), dpi=100)
         FigureCanvasAgg(fig)
-        ax = fig.add_axes((0.15, 0.15, 0.8, 0.8))
+        ax = fig.add_axes((0.15, 0.15, 0.8, 0.8), axes_class=HeatmapAxes if draw == "fastgym" else None)
         kw = dict(cmap=cmap, vmin=vmin, vmax=vmax, annot=annot, fmt=fmt)
         if draw == "seaborn":
             _seaborn_panel(ax, data, SUMS, **kw)
@@ -751,7 +820,7 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
             boxes = [t.get_window_extent(renderer).padded(2) for t in texts]
             widths = {t.get_position(): t.get_window_extent(renderer).width for t in texts}
         elif annot:
-            assert not ax.texts
+            assert list(ax.texts) == [*ax.tick_texts[0], *ax.tick_texts[1]]  # no text per cell
             (values,) = [c for c in ax.collections if c.get_gid() == CELL_VALUES_GID]
             rgba = [tuple(c) for c in values.get_facecolors()]
             written.append(sorted((tuple(xy), t, c) for xy, t, c in zip(values.get_offsets(), values.strings, rgba)))

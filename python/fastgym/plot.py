@@ -8,7 +8,9 @@ Blackjack observations ``(player_sum, dealer_card, usable_ace)``::
 
 ``usable_ace`` may be ``0``/``1`` or ``False``/``True`` (they hash equal); sums, cards and actions
 may be Python or NumPy integers. Every function returns a :class:`matplotlib.figure.Figure` and
-never calls ``plt.show()`` or changes the matplotlib backend.
+never calls ``plt.show()`` or changes the matplotlib backend. The heatmap panels are
+``HeatmapAxes``, matplotlib's Axes whose tick labels are plain texts (``ax.get_xticklabels()``
+and ``ax.get_xticks()`` return them and their places) rather than ``Tick`` objects.
 
 matplotlib is an optional extra, ``pip install "fastgym[plot]"`` (which also brings seaborn, the
 lecture's own import; this module draws its heatmaps with matplotlib alone). It is imported when a
@@ -298,6 +300,8 @@ def __getattr__(name: str):
     # Lets pickle find the lazily defined figure class as ``fastgym.plot.LectureFigure``.
     if name == "LectureFigure":
         return _figure_class()
+    if name == "HeatmapAxes":
+        return _heatmap_axes_class()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -431,7 +435,9 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     draws the whole figure once per heatmap to see whether tick labels overlap, which makes a
     figure of six annotated heatmaps take tens of seconds. The values are written as the
     outlines of their text (:func:`_cell_values`), the same glyphs and places as seaborn's
-    texts, rasterised as shapes instead of hinted glyph bitmaps.
+    texts, rasterised as shapes instead of hinted glyph bitmaps. The tick labels are plain
+    texts at the tick labels' places, with no ``Tick`` made (:func:`_tick_labels`): the same
+    pixels as ticks of length 0 with labels.
     """
     from matplotlib import colormaps
 
@@ -448,11 +454,7 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     )
     ax.set(xlim=(0, n_cols), ylim=(0, n_rows))  # row 0 (smallest sum) at the bottom, as in the book
     ax.set_aspect("equal")
-    # The tick style first, so the ticks are made with it (restyling made ticks costs more).
-    ax.tick_params(axis="both", length=0, labelsize=9, bottom=False, left=False)
-    ax.tick_params(axis="y", labelrotation=0)
-    ax.set_xticks(np.arange(n_cols) + 0.5, labels=list(DEALER_LABELS))
-    ax.set_yticks(np.arange(n_rows) + 0.5, labels=[str(s) for s in sums], verticalalignment="center")
+    _tick_labels(ax, list(DEALER_LABELS), [str(s) for s in sums])
     ax.set_xlabel("Dealer showing")
     ax.set_ylabel("Player sum")
     if annot:
@@ -484,6 +486,148 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     # placement measures the tick labels of the axes at every draw.
     ax.set_title(title, fontsize=11, y=1.0)
     return mesh
+
+
+#: Size of a heatmap's tick labels, in points.
+_TICK_LABEL_SIZE = 9
+
+
+def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
+    """Label the columns and rows of heatmap axes ``ax`` (a :func:`_heatmap_axes_class`; other
+    axes get matplotlib's ticks) at the cell centres, as ``ax.set_xticks(centres, labels=...)`` with ticks of length 0 would,
+    but with one plain :class:`~matplotlib.text.Text` per label instead of a ``Tick`` (three
+    lines and two texts each, made, copied and updated at every draw; most of the time it takes
+    to build a heatmap figure). Each text has a tick label's properties (size, colour, pad,
+    alignment, transform) and so the same pixels; the axis labels are placed where matplotlib
+    places them, below (left of) the labels' boxes and the spine by ``labelpad``, at every
+    draw and measurement (:meth:`HeatmapAxes._place_axis_labels`). ``ax.get_xticklabels()``,
+    ``get_yticklabels()``, ``get_xticks()`` and ``get_yticks()`` return these labels and their
+    positions."""
+    import matplotlib as mpl
+    from matplotlib.text import Text
+    from matplotlib.transforms import IdentityTransform, blended_transform_factory
+
+    if not isinstance(ax, _heatmap_axes_class()):  # other axes: matplotlib's ticks
+        ax.tick_params(axis="both", length=0, labelsize=_TICK_LABEL_SIZE, bottom=False, left=False)
+        ax.tick_params(axis="y", labelrotation=0)
+        ax.set_xticks(np.arange(len(x_labels)) + 0.5, labels=x_labels)
+        ax.set_yticks(np.arange(len(y_labels)) + 0.5, labels=y_labels, verticalalignment="center")
+        return
+    ax.set_xticks([])
+    ax.set_yticks([])
+    rc: Any = mpl.rcParams  # looked up by computed names
+    made = []
+    for name, labels in (("xtick", x_labels), ("ytick", y_labels)):
+        pad = rc[f"{name}.major.pad"]  # plus the tick's length (0) times its direction's factor
+        colour = rc[f"{name}.labelcolor"]
+        if isinstance(colour, str) and colour == "inherit":
+            colour = rc[f"{name}.color"]
+        if name == "xtick":
+            transform, va, ha = ax.get_xaxis_text1_transform(pad)
+        else:
+            transform, _, ha = ax.get_yaxis_text1_transform(pad)
+            va = "center"
+        texts = []
+        for i, label in enumerate(labels):
+            x, y = (i + 0.5, 0) if name == "xtick" else (0, i + 0.5)
+            text = Text(
+                x,
+                y,
+                label,
+                fontsize=_TICK_LABEL_SIZE,
+                color=colour,
+                rotation=0,
+                verticalalignment=va,
+                horizontalalignment=ha,
+                transform=transform,
+                clip_on=False,
+            )
+            ax._add_text(text)
+            texts.append(text)
+        made.append(texts)
+    ax.tick_texts = (tuple(made[0]), tuple(made[1]))
+    # The axis labels keep matplotlib's transforms; their positions are set at each draw.
+    ax.xaxis.set_label_coords(0.5, 0, transform=blended_transform_factory(ax.transAxes, IdentityTransform()))
+    ax.yaxis.set_label_coords(0, 0.5, transform=blended_transform_factory(IdentityTransform(), ax.transAxes))
+
+
+_HEATMAP_AXES = None
+
+
+def _heatmap_axes_class():
+    """The Axes class of the heatmap panels: matplotlib's, with tick labels that are plain
+    texts (:func:`_tick_labels`)."""
+    global _HEATMAP_AXES
+    if _HEATMAP_AXES is None:
+        from matplotlib.artist import allow_rasterization
+        from matplotlib.axes import Axes
+        from matplotlib.transforms import Bbox
+
+        class HeatmapAxes(Axes):
+            """Axes of one heatmap panel. Its tick labels are :class:`~matplotlib.text.Text`
+            artists in ``tick_texts`` (x, y), not ``Tick``s; the ``get_*ticklabels`` and
+            ``get_*ticks`` methods return them and their positions. Before it is drawn or
+            measured, the axis labels are placed as matplotlib places them: ``labelpad``
+            points below (left of) the union of the tick labels' boxes and the spine."""
+
+            tick_texts: tuple[tuple, tuple] = ((), ())
+
+            def get_xticklabels(self, minor=False, which=None):
+                if minor or not self.tick_texts[0]:
+                    return super().get_xticklabels(minor=minor, which=which)
+                return [text for text in self.tick_texts[0] if text.get_visible()]
+
+            def get_yticklabels(self, minor=False, which=None):
+                if minor or not self.tick_texts[1]:
+                    return super().get_yticklabels(minor=minor, which=which)
+                return [text for text in self.tick_texts[1] if text.get_visible()]
+
+            def get_xticks(self, *, minor=False):
+                if minor or not self.tick_texts[0]:
+                    return super().get_xticks(minor=minor)
+                return np.array([text.get_position()[0] for text in self.tick_texts[0]])
+
+            def get_yticks(self, *, minor=False):
+                if minor or not self.tick_texts[1]:
+                    return super().get_yticks(minor=minor)
+                return np.array([text.get_position()[1] for text in self.tick_texts[1]])
+
+            def _place_axis_labels(self, renderer) -> None:
+                dpi = _root_figure(self).dpi
+                xs, ys = self.tick_texts
+                if xs:
+                    boxes = [text.get_window_extent(renderer) for text in xs if text.get_visible()]
+                    bbox = Bbox.union([*boxes, self.spines["bottom"].get_window_extent()])
+                    x, _ = self.xaxis.label.get_position()
+                    self.xaxis.label.set_position((x, bbox.y0 - self.xaxis.labelpad * dpi / 72))
+                if ys:
+                    boxes = [text.get_window_extent(renderer) for text in ys if text.get_visible()]
+                    bbox = Bbox.union([*boxes, self.spines["left"].get_window_extent()])
+                    _, y = self.yaxis.label.get_position()
+                    self.yaxis.label.set_position((bbox.x0 - self.yaxis.labelpad * dpi / 72, y))
+
+            def _placed(self, renderer, call_axes_locator=True) -> None:
+                # Where matplotlib places them: after the aspect has fixed the axes' position
+                # (as Axes.draw and Axes.get_tightbbox do first; doing it again is a no-op).
+                locator = self.get_axes_locator()
+                self.apply_aspect(locator(self, renderer) if locator is not None and call_axes_locator else None)
+                self._place_axis_labels(renderer)
+
+            @allow_rasterization
+            def draw(self, renderer) -> None:
+                self._placed(renderer)
+                super().draw(renderer)
+
+            def get_tightbbox(self, renderer=None, *, call_axes_locator=True, **kwargs):
+                if renderer is None:
+                    renderer = self.get_figure(root=True)._get_renderer()
+                self._placed(renderer, call_axes_locator)
+                return super().get_tightbbox(renderer, call_axes_locator=call_axes_locator, **kwargs)
+
+        HeatmapAxes.__module__ = __name__
+        HeatmapAxes.__qualname__ = "HeatmapAxes"
+        _HEATMAP_AXES = HeatmapAxes
+    return _HEATMAP_AXES
 
 
 #: The ``gid`` of the collection that writes a heatmap's cell values.
@@ -683,7 +827,9 @@ def _panel_axes(fig, n_rows: int, n_sums: int, bars, bottom: float = _BOTTOM):
     for row in range(n_rows):
         y_top = _TOP + row * row_h + _ROW_ABOVE
         for col in range(2):
-            axes[row, col] = fig.add_axes(rect(_LEFT + col * (panel_w + _COLUMN_GAP), y_top, panel_w, panel_h))
+            axes[row, col] = fig.add_axes(
+                rect(_LEFT + col * (panel_w + _COLUMN_GAP), y_top, panel_w, panel_h), axes_class=_heatmap_axes_class()
+            )
     bar_axes = []
     for first, last, shrink, aspect in bars:
         span_top = _TOP + first * row_h + _ROW_ABOVE
