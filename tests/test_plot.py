@@ -521,6 +521,31 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
             np.testing.assert_array_equal(mine, theirs, err_msg=str(kwargs))
 
 
+def test_a_tight_save_lays_each_text_out_once():
+    """While plot_v's figure (with a reference: two colour bars with automatic ticks) is saved
+    with bbox_inches="tight", matplotlib lays out each string of each size once: also the colour
+    bars' tick labels, whose ticks are made with the figure, not during the save."""
+    import collections
+
+    from matplotlib.text import Text
+
+    fig = plot_v({k: value(*k) for k in STATES}, reference={k: value(*k) + 0.01 for k in STATES})
+    calls: collections.Counter = collections.Counter()
+    original = Text._get_layout
+
+    def counted(text, renderer):
+        calls[(text.get_text(), text.get_fontsize())] += 1
+        return original(text, renderer)
+
+    Text._get_layout = counted
+    try:
+        fig.savefig(io.BytesIO(), format="png", dpi=120, bbox_inches="tight")
+    finally:
+        Text._get_layout = original
+    assert ("1.00", 10.0) in calls  # a colour bar's tick label
+    assert max(calls.values()) == 1, [key for key, n in calls.items() if n > 1]
+
+
 def _png(data):
     import io
 

@@ -494,10 +494,10 @@ _TICK_LABEL_SIZE = 9
 
 def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
     """Label the columns and rows of heatmap axes ``ax`` (a :func:`_heatmap_axes_class`; other
-    axes get matplotlib's ticks) at the cell centres, as ``ax.set_xticks(centres, labels=...)`` with ticks of length 0 would,
-    but with one plain :class:`~matplotlib.text.Text` per label instead of a ``Tick`` (three
-    lines and two texts each, made, copied and updated at every draw; most of the time it takes
-    to build a heatmap figure). Each text has a tick label's properties (size, colour, pad,
+    axes get matplotlib's ticks) at the cell centres, as ``ax.set_xticks(centres, labels=...)``
+    with ticks of length 0 would, but with one plain :class:`~matplotlib.text.Text` per label
+    instead of a ``Tick`` (three lines and two texts each, made, copied and updated at every
+    draw; most of the time it takes to build a heatmap figure). Each text has a tick label's properties (size, colour, pad,
     alignment, transform) and so the same pixels; the axis labels are placed where matplotlib
     places them, below (left of) the labels' boxes and the spine by ``labelpad``, at every
     draw and measurement (:meth:`HeatmapAxes._place_axis_labels`). ``ax.get_xticklabels()``,
@@ -554,6 +554,20 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
 _HEATMAP_AXES = None
 
 
+def _lowest_box(texts, renderer, edge: str) -> list:
+    """The window box of the visible text of ``texts`` (tick labels of one axis) whose box
+    reaches lowest along ``edge`` ("y0": the x tick labels' bottoms, "x0": the y tick labels'
+    left sides), as a list of at most one box. The texts share their anchor's coordinate across
+    the axis (one transform, one ``y`` or ``x``, no rotation), so their boxes' ``edge`` is that
+    coordinate plus their layout's own ``edge``: only the text with the lowest layout edge is
+    measured, and the union with it is the union with them all (the same floats)."""
+    shown = [text for text in texts if text.get_visible()]
+    if not shown:
+        return []
+    lowest = min(shown, key=lambda text: getattr(text._get_layout(renderer)[0], edge))
+    return [lowest.get_window_extent(renderer)]
+
+
 def _heatmap_axes_class():
     """The Axes class of the heatmap panels: matplotlib's, with tick labels that are plain
     texts (:func:`_tick_labels`)."""
@@ -596,12 +610,12 @@ def _heatmap_axes_class():
                 dpi = _root_figure(self).dpi
                 xs, ys = self.tick_texts
                 if xs:
-                    boxes = [text.get_window_extent(renderer) for text in xs if text.get_visible()]
+                    boxes = _lowest_box(xs, renderer, "y0")
                     bbox = Bbox.union([*boxes, self.spines["bottom"].get_window_extent()])
                     x, _ = self.xaxis.label.get_position()
                     self.xaxis.label.set_position((x, bbox.y0 - self.xaxis.labelpad * dpi / 72))
                 if ys:
-                    boxes = [text.get_window_extent(renderer) for text in ys if text.get_visible()]
+                    boxes = _lowest_box(ys, renderer, "x0")
                     bbox = Bbox.union([*boxes, self.spines["left"].get_window_extent()])
                     _, y = self.yaxis.label.get_position()
                     self.yaxis.label.set_position((bbox.x0 - self.yaxis.labelpad * dpi / 72, y))
@@ -945,6 +959,10 @@ def plot_v(
     if reference is not None:
         bar = fig.colorbar(meshes[2], cax=bar_axes[1])
         bar.set_label("Difference")
+    for cax in bar_axes:
+        # Make the colour bars' ticks now (matplotlib would make them at the first draw), so
+        # that a save lays their labels out once each, as the other texts (_RememberedLayouts).
+        cax.get_yticklabels()
     if title:
         fig.suptitle(title, fontsize=13)
     return _root_figure(fig)
