@@ -325,21 +325,37 @@ where
     #[inline(always)]
     pub fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
         let a = read_action::<E>(action)?;
-        let Some(before) = self.state else {
+        let p = &self.params;
+        let (out, info) = if E::STEP_WARNS {
+            let Some(before) = self.state else {
+                return Err(ResetNeeded::new_err("cannot call step() before reset()"));
+            };
+            let mut s = before;
+            let stepped = if E::step_draws(p) {
+                self.slot.draw(py, |rng| E::step(p, &mut s, a, rng))?
+            } else {
+                E::step(p, &mut s, a, &mut self.scratch)
+            };
+            if let Some((message, during)) = E::step_warning(p, &before, &s, stepped.0.terminated) {
+                self.state = Some(during);
+                py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
+            }
+            self.state = Some(s);
+            stepped
+        } else {
+            // No warning to compare against the state before: the state steps in place.
+            let Some(s) = self.state.as_mut() else {
+                return Err(ResetNeeded::new_err("cannot call step() before reset()"));
+            };
+            if E::step_draws(p) {
+                self.slot.draw(py, |rng| E::step(p, s, a, rng))?
+            } else {
+                E::step(p, s, a, &mut self.scratch)
+            }
+        };
+        let Some(s) = self.state.as_ref() else {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };
-        let mut s = before;
-        let p = &self.params;
-        let (out, info) = if E::step_draws(p) {
-            self.slot.draw(py, |rng| E::step(p, &mut s, a, rng))?
-        } else {
-            E::step(p, &mut s, a, &mut self.scratch)
-        };
-        if let Some((message, during)) = E::step_warning(p, &before, &s, out.terminated) {
-            self.state = Some(during);
-            py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
-        }
-        self.state = Some(s);
         if !action.is_exact_instance_of::<pyo3::types::PyInt>() {
             if keeps_last_action::<E>() {
                 self.action_type = Some(action.get_type().unbind());
@@ -347,7 +363,7 @@ where
         } else if self.action_type.is_some() {
             self.action_type = None;
         }
-        let obs = obs_object::<E>(py, &self.params, &s)?;
+        let obs = obs_object::<E>(py, &self.params, s)?;
         let reward = if E::NUMPY_REWARD {
             value::numpy_scalar(py, out.reward)?
         } else {

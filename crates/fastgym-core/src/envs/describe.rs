@@ -397,6 +397,10 @@ pub trait Described: Env {
     /// Whether the step's reward is a NumPy float64 (Gymnasium computes it with NumPy)
     /// rather than a Python float.
     const NUMPY_REWARD: bool = false;
+    /// Whether [`Described::step_warning`] may warn. An env that never warns says false, and
+    /// the single env's binding then steps its state in place instead of stepping a copy
+    /// it compares with the state before (the Box2D envs' states are large to copy).
+    const STEP_WARNS: bool = true;
 
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;
