@@ -90,17 +90,73 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     /// `b2World::RayCast(callback, p1, p2)` with Gymnasium's lidar callback: the fraction of
     /// the nearest hit on a fixture whose category has a bit of `category_mask` (1.0 if none).
     pub fn ray_cast_nearest(&self, p1: Vec2, p2: Vec2, category_mask: u16) -> f32 {
+        self.ray_casts_nearest(p1, &[p2], category_mask)[0]
+    }
+
+    /// [`Self::ray_cast_nearest`] from `p1` to each of `ends` (the lidar's rays share their
+    /// start), each the same fraction as the ray alone.
+    ///
+    /// Like `b2World::RayCast`, which walks only the tree's boxes the ray crosses, a fixture
+    /// is tested only if its fat box (the broad phase's, which holds the fixture's shape
+    /// where its body is) overlaps the ray's bounding box. That test is looser than Box2D's
+    /// (a box, not the segment against the box) and the fat box has a 0.1 m margin, so it
+    /// drops only fixtures the ray cannot hit; the fraction kept is the nearest hit whatever
+    /// the order (see the module docs), so it is the same as testing every fixture.
+    pub fn ray_casts_nearest<const R: usize>(&self, p1: Vec2, ends: &[Vec2; R], category_mask: u16) -> [f32; R] {
+        let finite = |v: Vec2| v.x.is_finite() && v.y.is_finite();
+        if !(finite(p1) && ends.iter().all(|&e| finite(e))) {
+            // The boxes below assume ordered coordinates; a NaN ray tests every fixture.
+            return std::array::from_fn(|r| self.nearest_hit(p1, ends[r], category_mask, None));
+        }
+        // The fixtures whose fat box meets the box around all the rays.
+        let all = ends
+            .iter()
+            .fold(Aabb { lower: p1, upper: p1 }, |b, &e| Aabb { lower: vmin(b.lower, e), upper: vmax(b.upper, e) });
+        let mut near = [0u16; NF];
+        let mut count = 0;
+        for (i, f) in self.fixtures[..self.fixture_count()].iter().enumerate() {
+            if f.used && f.def.category_bits & category_mask != 0 && test_overlap(self.fat_aabb(i), &all) {
+                near[count] = i as u16;
+                count += 1;
+            }
+        }
+        let near = &near[..count];
+        std::array::from_fn(|r| self.nearest_hit(p1, ends[r], category_mask, Some(near)))
+    }
+
+    /// One ray's nearest hit among `candidates` (every fixture if None).
+    fn nearest_hit(&self, p1: Vec2, p2: Vec2, category_mask: u16, candidates: Option<&[u16]>) -> f32 {
+        let ray = Aabb { lower: vmin(p1, p2), upper: vmax(p1, p2) };
         let mut fraction = 1.0f32;
-        for f in &self.fixtures[..self.fixture_count()] {
+        let mut test = |i: usize| {
+            let f = &self.fixtures[i];
             if !f.used || f.def.category_bits & category_mask == 0 {
-                continue;
+                return false;
+            }
+            if candidates.is_some() && !test_overlap(self.fat_aabb(i), &ray) {
+                return false;
             }
             let xf = &self.bodies[usize::from(f.body)].xf;
             if let Some(t) = ray_cast_shape(&f.def.shape, xf, p1, p2, fraction) {
                 fraction = t;
-                if t == 0.0 {
-                    // The tree stops at a callback's 0.
-                    break;
+                // The tree stops at a callback's 0.
+                return t == 0.0;
+            }
+            false
+        };
+        match candidates {
+            Some(near) => {
+                for &i in near {
+                    if test(usize::from(i)) {
+                        break;
+                    }
+                }
+            }
+            None => {
+                for i in 0..self.fixture_count() {
+                    if test(i) {
+                        break;
+                    }
                 }
             }
         }

@@ -346,6 +346,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         self.fixture_count
     }
 
+    /// The broad phase's fat box of fixture `f` (it holds the fixture's shape where its body
+    /// is now: Box2D's tree keeps it so).
+    #[inline(always)]
+    pub(crate) fn fat_aabb(&self, f: usize) -> &Aabb {
+        &self.tree.nodes[usize::from(self.fixtures[f].proxy)].aabb
+    }
+
     /// The bodies, newest first (`b2World::GetBodyList`'s order).
     pub fn body_list(&self) -> &[u16] {
         self.body_list.as_slice()

@@ -439,12 +439,11 @@ impl BipedalWalker {
         let body = &s.world.bodies[usize::from(hull)];
         let (pos, vel) = (body.xf.p, body.linear_velocity);
         let (px, py) = (f64::from(pos.x), f64::from(pos.y));
-        let mut lidar = [0.0f32; 10];
-        for (i, l) in lidar.iter_mut().enumerate() {
+        let ends: [Vec2; 10] = std::array::from_fn(|i| {
             let t = 1.5 * i as f64 / 10.0;
-            let p2 = vec(px + t.sin() * LIDAR_RANGE, py - t.cos() * LIDAR_RANGE);
-            *l = s.world.ray_cast_nearest(pos, p2, 1);
-        }
+            vec(px + t.sin() * LIDAR_RANGE, py - t.cos() * LIDAR_RANGE)
+        });
+        let lidar = s.world.ray_casts_nearest(pos, &ends, 1);
         let joints: [(f64, f64); 4] = std::array::from_fn(|k| Self::joint(&s.world, joint_ids[k]));
         let state: [f64; 14] = [
             f64::from(body.sweep.a),
