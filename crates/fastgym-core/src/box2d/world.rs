@@ -556,12 +556,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let xf2 = body.xf;
         let fixtures = body.fixtures;
         for &f in fixtures.as_slice() {
-            let fx = self.fixtures[usize::from(f)];
+            let fx = &self.fixtures[usize::from(f)];
             let aabb1 = fx.def.shape.compute_aabb(&xf1);
             let aabb2 = fx.def.shape.compute_aabb(&xf2);
             let aabb = Aabb::combine(&aabb1, &aabb2);
             let displacement = xf2.p - xf1.p;
-            self.move_proxy(fx.proxy, &aabb, displacement);
+            let proxy = fx.proxy;
+            self.move_proxy(proxy, &aabb, displacement);
         }
     }
 
@@ -755,18 +756,17 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let was_touching = self.contacts[c].touching();
         let (a, b) = self.contact_bodies(c);
         let (xf_a, xf_b) = (self.bodies[a].xf, self.bodies[b].xf);
+        // The shapes by reference: a polygon is large to copy.
         let (sa, sb) = (
-            self.fixtures[usize::from(self.contacts[c].fixture_a)].def.shape,
-            self.fixtures[usize::from(self.contacts[c].fixture_b)].def.shape,
+            &self.fixtures[usize::from(self.contacts[c].fixture_a)].def.shape,
+            &self.fixtures[usize::from(self.contacts[c].fixture_b)].def.shape,
         );
         let mut manifold = match (sa, sb) {
-            (Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, &poly, &xf_b),
-            (Shape::Edge { v1, v2 }, Shape::Circle { p, radius }) => {
+            (&Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, poly, &xf_b),
+            (&Shape::Edge { v1, v2 }, &Shape::Circle { p, radius }) => {
                 collide_edge_circle(v1, v2, &xf_a, p, radius, &xf_b)
             }
-            (Shape::Polygon(pa), Shape::Polygon(pb)) => {
-                super::collide_polygons::collide_polygons(&pa, &xf_a, &pb, &xf_b)
-            }
+            (Shape::Polygon(pa), Shape::Polygon(pb)) => super::collide_polygons::collide_polygons(pa, &xf_a, pb, &xf_b),
             _ => Manifold::default(),
         };
         let touching = manifold.point_count > 0;
@@ -846,7 +846,9 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             self.solve_toi(&step)?;
             self.inv_dt0 = step.inv_dt;
         }
-        for b in self.bodies.iter_mut() {
+        // (Only listed bodies have forces: a free slot is a default body.)
+        for &b in self.body_list.as_slice() {
+            let b = &mut self.bodies[usize::from(b)];
             b.force = Vec2::ZERO;
             b.torque = 0.0;
         }
@@ -854,14 +856,16 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     }
 
     fn solve(&mut self, step: &TimeStep) -> Result<(), Full> {
-        for b in self.bodies.iter_mut() {
-            b.island = false;
+        // The flags of the listed bodies, contacts and joints: a free slot's are set afresh
+        // when it is taken.
+        for &b in self.body_list.as_slice() {
+            self.bodies[usize::from(b)].island = false;
         }
-        for c in self.contacts.iter_mut() {
-            c.flags &= !ISLAND;
+        for &c in self.contact_list.as_slice() {
+            self.contacts[usize::from(c)].flags &= !ISLAND;
         }
-        for j in self.joints.iter_mut() {
-            j.island = false;
+        for &j in self.joint_list.as_slice() {
+            self.joints[usize::from(j)].island = false;
         }
         let body_list = self.body_list;
         for &seed in body_list.as_slice() {
@@ -938,11 +942,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
     fn solve_toi(&mut self, step: &TimeStep) -> Result<(), Full> {
         if self.step_complete {
-            for b in self.bodies.iter_mut() {
+            for &b in self.body_list.as_slice() {
+                let b = &mut self.bodies[usize::from(b)];
                 b.island = false;
                 b.sweep.alpha0 = 0.0;
             }
-            for c in self.contacts.iter_mut() {
+            for &c in self.contact_list.as_slice() {
+                let c = &mut self.contacts[usize::from(c)];
                 c.flags &= !(TOI | ISLAND);
                 c.toi_count = 0;
                 c.toi = 1.0;
