@@ -265,6 +265,46 @@ impl Mat33 {
     }
 }
 
+/// `Solve33` and `Solve22` of one matrix solved many times (a joint's mass in the velocity
+/// iterations): what they compute from the matrix alone (`ey x ez` and the inverses of the
+/// determinants) is worked out once. The same operations on the same values as
+/// [`Mat33::solve33`] and [`Mat33::solve22`], so the same bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Mat33Solver {
+    m: Mat33,
+    yz: Vec3,
+    inv_det33: f32,
+    inv_det22: f32,
+}
+
+impl Mat33Solver {
+    pub fn new(m: &Mat33) -> Mat33Solver {
+        let yz = cross3(m.ey, m.ez);
+        let mut inv_det33 = dot3(m.ex, yz);
+        if inv_det33 != 0.0 {
+            inv_det33 = 1.0 / inv_det33;
+        }
+        let mut inv_det22 = m.ex.x * m.ey.y - m.ey.x * m.ex.y;
+        if inv_det22 != 0.0 {
+            inv_det22 = 1.0 / inv_det22;
+        }
+        Mat33Solver { m: *m, yz, inv_det33, inv_det22 }
+    }
+
+    #[inline(always)]
+    pub fn solve33(&self, b: Vec3) -> Vec3 {
+        let (m, det) = (&self.m, self.inv_det33);
+        Vec3::new(det * dot3(b, self.yz), det * dot3(m.ex, cross3(b, m.ez)), det * dot3(m.ex, cross3(m.ey, b)))
+    }
+
+    #[inline(always)]
+    pub fn solve22(&self, b: Vec2) -> Vec2 {
+        let (a11, a12, a21, a22) = (self.m.ex.x, self.m.ey.x, self.m.ex.y, self.m.ey.y);
+        let det = self.inv_det22;
+        v2(det * (a22 * b.x - a12 * b.y), det * (a11 * b.y - a21 * b.x))
+    }
+}
+
 /// `b2Rot`: sine and cosine of an angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rot {

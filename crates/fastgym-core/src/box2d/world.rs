@@ -1557,7 +1557,9 @@ impl Revolute {
         velocities[self.index_b] = Velocity { v: vb, w: wb };
     }
 
-    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity]) {
+    /// `SolveVelocityConstraints` (`mass`: this step's [`Revolute::mass`], prepared to be
+    /// solved many times).
+    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity], mass: &Mat33Solver) {
         let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
         let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
@@ -1576,7 +1578,7 @@ impl Revolute {
         if self.def.enable_limit && self.limit_state != LimitState::Inactive && !fixed_rotation {
             let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let cdot2 = wb - wa;
-            let s = self.mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
+            let s = mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
             let mut impulse = Vec3::new(-s.x, -s.y, -s.z);
             let add = |a: &mut Vec3, b: Vec3| {
                 a.x += b.x;
@@ -1585,7 +1587,7 @@ impl Revolute {
             };
             let reduce = |this: &mut Revolute, impulse: &mut Vec3| {
                 let rhs = -cdot1 + this.impulse.z * v2(this.mass.ez.x, this.mass.ez.y);
-                let reduced = this.mass.solve22(rhs);
+                let reduced = mass.solve22(rhs);
                 impulse.x = reduced.x;
                 impulse.y = reduced.y;
                 impulse.z = -this.impulse.z;
@@ -1620,7 +1622,7 @@ impl Revolute {
             wb += ib * (cross(rb, p) + impulse.z);
         } else {
             let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
-            let impulse = self.mass.solve22(-cdot);
+            let impulse = mass.solve22(-cdot);
             self.impulse.x += impulse.x;
             self.impulse.y += impulse.y;
             va -= ma * impulse;
@@ -1720,14 +1722,16 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             solver.warm_start(&mut velocities);
         }
         let joints = self.joints;
-        for &j in joints.as_slice() {
+        let mut masses = [Mat33Solver::default(); NJ];
+        for (k, &j) in joints.as_slice().iter().enumerate() {
             let mut joint = world.joints[usize::from(j)];
             joint.init_velocity_constraints(world, step, &positions, &mut velocities);
+            masses[k] = Mat33Solver::new(&joint.mass);
             world.joints[usize::from(j)] = joint;
         }
         for _ in 0..step.velocity_iterations {
-            for &j in joints.as_slice() {
-                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities);
+            for (k, &j) in joints.as_slice().iter().enumerate() {
+                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities, &masses[k]);
             }
             solver.solve_velocity_constraints(&mut velocities);
         }
