@@ -163,3 +163,47 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         fraction
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::math::{v2, Vec2};
+    use crate::envs::bipedal_walker::{BipedalWalker, BipedalWalkerEnv};
+    use crate::envs::Env;
+    use crate::rng::Generator;
+
+    /// The pruned casts keep the fraction that testing every fixture gives, bit for bit: rays
+    /// from points along BipedalWalker's terrain (normal and hardcore) in every direction.
+    #[test]
+    fn pruned_ray_casts_equal_testing_every_fixture() {
+        for hardcore in [false, true] {
+            for seed in 0..3 {
+                let p = BipedalWalker { hardcore };
+                let (s, _) = BipedalWalkerEnv::reset(&p, &mut Generator::from_seed(seed), &()).unwrap();
+                let w = &s.world;
+                let (mut hits, mut misses) = (0, 0);
+                for i in 0..200 {
+                    let p1 = v2(i as f32 * 0.45, 3.0 + (i % 9) as f32 * 0.5);
+                    let ends: [Vec2; 16] = std::array::from_fn(|k| {
+                        let t = k as f32 * 0.4;
+                        p1 + 6.0 * v2(t.sin(), -t.cos())
+                    });
+                    let pruned = w.ray_casts_nearest(p1, &ends, 1);
+                    for (k, &end) in ends.iter().enumerate() {
+                        let every = w.nearest_hit(p1, end, 1, None);
+                        assert_eq!(
+                            pruned[k].to_bits(),
+                            every.to_bits(),
+                            "hardcore {hardcore}, seed {seed}, ray {i}/{k}"
+                        );
+                        if every < 1.0 {
+                            hits += 1;
+                        } else {
+                            misses += 1;
+                        }
+                    }
+                }
+                assert!(hits > 500 && misses > 100, "hits {hits}, misses {misses}");
+            }
+        }
+    }
+}
