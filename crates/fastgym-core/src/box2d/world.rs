@@ -346,6 +346,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         self.fixture_count
     }
 
+    /// The broad phase's fat box of fixture `f` (it holds the fixture's shape where its body
+    /// is now: Box2D's tree keeps it so).
+    #[inline(always)]
+    pub(crate) fn fat_aabb(&self, f: usize) -> &Aabb {
+        &self.tree.nodes[usize::from(self.fixtures[f].proxy)].aabb
+    }
+
     /// The bodies, newest first (`b2World::GetBodyList`'s order).
     pub fn body_list(&self) -> &[u16] {
         self.body_list.as_slice()
@@ -549,12 +556,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let xf2 = body.xf;
         let fixtures = body.fixtures;
         for &f in fixtures.as_slice() {
-            let fx = self.fixtures[usize::from(f)];
+            let fx = &self.fixtures[usize::from(f)];
             let aabb1 = fx.def.shape.compute_aabb(&xf1);
             let aabb2 = fx.def.shape.compute_aabb(&xf2);
             let aabb = Aabb::combine(&aabb1, &aabb2);
             let displacement = xf2.p - xf1.p;
-            self.move_proxy(fx.proxy, &aabb, displacement);
+            let proxy = fx.proxy;
+            self.move_proxy(proxy, &aabb, displacement);
         }
     }
 
@@ -748,18 +756,17 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         let was_touching = self.contacts[c].touching();
         let (a, b) = self.contact_bodies(c);
         let (xf_a, xf_b) = (self.bodies[a].xf, self.bodies[b].xf);
+        // The shapes by reference: a polygon is large to copy.
         let (sa, sb) = (
-            self.fixtures[usize::from(self.contacts[c].fixture_a)].def.shape,
-            self.fixtures[usize::from(self.contacts[c].fixture_b)].def.shape,
+            &self.fixtures[usize::from(self.contacts[c].fixture_a)].def.shape,
+            &self.fixtures[usize::from(self.contacts[c].fixture_b)].def.shape,
         );
         let mut manifold = match (sa, sb) {
-            (Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, &poly, &xf_b),
-            (Shape::Edge { v1, v2 }, Shape::Circle { p, radius }) => {
+            (&Shape::Edge { v1, v2 }, Shape::Polygon(poly)) => collide_edge_polygon(v1, v2, &xf_a, poly, &xf_b),
+            (&Shape::Edge { v1, v2 }, &Shape::Circle { p, radius }) => {
                 collide_edge_circle(v1, v2, &xf_a, p, radius, &xf_b)
             }
-            (Shape::Polygon(pa), Shape::Polygon(pb)) => {
-                super::collide_polygons::collide_polygons(&pa, &xf_a, &pb, &xf_b)
-            }
+            (Shape::Polygon(pa), Shape::Polygon(pb)) => super::collide_polygons::collide_polygons(pa, &xf_a, pb, &xf_b),
             _ => Manifold::default(),
         };
         let touching = manifold.point_count > 0;
@@ -839,7 +846,9 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             self.solve_toi(&step)?;
             self.inv_dt0 = step.inv_dt;
         }
-        for b in self.bodies.iter_mut() {
+        // (Only listed bodies have forces: a free slot is a default body.)
+        for &b in self.body_list.as_slice() {
+            let b = &mut self.bodies[usize::from(b)];
             b.force = Vec2::ZERO;
             b.torque = 0.0;
         }
@@ -847,14 +856,16 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     }
 
     fn solve(&mut self, step: &TimeStep) -> Result<(), Full> {
-        for b in self.bodies.iter_mut() {
-            b.island = false;
+        // The flags of the listed bodies, contacts and joints: a free slot's are set afresh
+        // when it is taken.
+        for &b in self.body_list.as_slice() {
+            self.bodies[usize::from(b)].island = false;
         }
-        for c in self.contacts.iter_mut() {
-            c.flags &= !ISLAND;
+        for &c in self.contact_list.as_slice() {
+            self.contacts[usize::from(c)].flags &= !ISLAND;
         }
-        for j in self.joints.iter_mut() {
-            j.island = false;
+        for &j in self.joint_list.as_slice() {
+            self.joints[usize::from(j)].island = false;
         }
         let body_list = self.body_list;
         for &seed in body_list.as_slice() {
@@ -931,11 +942,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
     fn solve_toi(&mut self, step: &TimeStep) -> Result<(), Full> {
         if self.step_complete {
-            for b in self.bodies.iter_mut() {
+            for &b in self.body_list.as_slice() {
+                let b = &mut self.bodies[usize::from(b)];
                 b.island = false;
                 b.sweep.alpha0 = 0.0;
             }
-            for c in self.contacts.iter_mut() {
+            for &c in self.contact_list.as_slice() {
+                let c = &mut self.contacts[usize::from(c)];
                 c.flags &= !(TOI | ISLAND);
                 c.toi_count = 0;
                 c.toi = 1.0;
@@ -1544,7 +1557,9 @@ impl Revolute {
         velocities[self.index_b] = Velocity { v: vb, w: wb };
     }
 
-    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity]) {
+    /// `SolveVelocityConstraints` (`mass`: this step's [`Revolute::mass`], prepared to be
+    /// solved many times).
+    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity], mass: &Mat33Solver) {
         let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
         let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
@@ -1563,7 +1578,7 @@ impl Revolute {
         if self.def.enable_limit && self.limit_state != LimitState::Inactive && !fixed_rotation {
             let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let cdot2 = wb - wa;
-            let s = self.mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
+            let s = mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
             let mut impulse = Vec3::new(-s.x, -s.y, -s.z);
             let add = |a: &mut Vec3, b: Vec3| {
                 a.x += b.x;
@@ -1572,7 +1587,7 @@ impl Revolute {
             };
             let reduce = |this: &mut Revolute, impulse: &mut Vec3| {
                 let rhs = -cdot1 + this.impulse.z * v2(this.mass.ez.x, this.mass.ez.y);
-                let reduced = this.mass.solve22(rhs);
+                let reduced = mass.solve22(rhs);
                 impulse.x = reduced.x;
                 impulse.y = reduced.y;
                 impulse.z = -this.impulse.z;
@@ -1607,7 +1622,7 @@ impl Revolute {
             wb += ib * (cross(rb, p) + impulse.z);
         } else {
             let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
-            let impulse = self.mass.solve22(-cdot);
+            let impulse = mass.solve22(-cdot);
             self.impulse.x += impulse.x;
             self.impulse.y += impulse.y;
             va -= ma * impulse;
@@ -1707,14 +1722,16 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             solver.warm_start(&mut velocities);
         }
         let joints = self.joints;
-        for &j in joints.as_slice() {
+        let mut masses = [Mat33Solver::default(); NJ];
+        for (k, &j) in joints.as_slice().iter().enumerate() {
             let mut joint = world.joints[usize::from(j)];
             joint.init_velocity_constraints(world, step, &positions, &mut velocities);
+            masses[k] = Mat33Solver::new(&joint.mass);
             world.joints[usize::from(j)] = joint;
         }
         for _ in 0..step.velocity_iterations {
-            for &j in joints.as_slice() {
-                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities);
+            for (k, &j) in joints.as_slice().iter().enumerate() {
+                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities, &masses[k]);
             }
             solver.solve_velocity_constraints(&mut velocities);
         }
