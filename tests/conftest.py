@@ -9,31 +9,42 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
-#: The modules that take longest, longest first, by their CPU time in a whole run (user + system
-#: of the test process and the subprocesses it waits for: ``FASTGYM_TEST_CPU`` below), which a
-#: loaded machine does not skew as it skews wall times; test_experiment_ray.py, mostly waiting
-#: on Ray's own processes, by its wall time. scripts/test runs pytest-xdist with ``--dist
-#: loadscope --no-loadscope-reorder``: whole modules go to the two workers in collection order,
-#: so these are collected first and the workers start on them while the many short modules fill
-#: in the end of the run (longest job first). xdist's own reordering, by number of tests, would
-#: put these few-test, long modules last, where one of them alone bounds the run.
+#: The longest work units first, by their CPU time in a whole run (user + system of the test
+#: process and the subprocesses it waits for: ``FASTGYM_TEST_CPU`` below), which a loaded machine
+#: does not skew as it skews wall times; test_experiment_ray.py, mostly waiting on Ray's own
+#: processes, by its wall time. scripts/test runs pytest-xdist with ``--dist loadscope
+#: --no-loadscope-reorder``: whole work units (a module, or one test function of a module in
+#: SPLIT_BY_FUNCTION) go to the two workers in collection order, so these are collected first
+#: and the workers start on them while the many short modules fill in the end of the run
+#: (longest job first). xdist's own reordering, by number of tests, would put these few-test,
+#: long units last, where one of them alone bounds the run. An entry is a module or a module's
+#: test function (``path::name``, all its parameters).
 LONGEST_FIRST = [
-    "tests/test_wheel.py",  # 90 s: two fresh virtualenvs' pip installs, the sdist's cargo check
-    "tests/test_dp_naturals.py",  # 90 s: 300,000 games of Gymnasium's pure-Python Blackjack
-    "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
-    "tests/test_render.py",  # 105 s: Gymnasium's pygame frames, compared pixel for pixel
-    "tests/test_lint_checks.py",  # 120 s cold: clippy, mypy and stubtest (warm: seconds)
+    "tests/test_lint_checks.py::test_clippy_finds_nothing_to_warn_of",  # 60 s cold: every dependency checked
     "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
     # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
     # late, so that the build has made those runs before they ask and no worker waits on them.
+    "tests/test_wheel.py",  # 60 s: two fresh virtualenvs' pip installs, the sdist's cargo check
+    "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
+    "tests/test_render.py",  # Gymnasium's pygame frames, compared pixel for pixel
+    "tests/test_dp_naturals.py::test_values_are_every_visit_mc_on_gymnasium",  # Gymnasium's Blackjack
+    "tests/envs/test_bipedal_walker_render.py::test_frames_of_walking_episodes_equal_gymnasiums",
+    "tests/test_dp_naturals.py::test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy",
+    "tests/test_lint_checks.py::test_mypy_passes_over_the_package",
+    "tests/test_lint_checks.py::test_stubtest_passes_on_the_extensions_stub",
+    "tests/envs/test_bipedal_walker_render.py",
+    "tests/envs/test_bipedal_walker.py",
     "tests/test_atari.py",
     "tests/test_vector.py",
     "tests/test_plot.py",
+    "tests/test_dropin.py",
     "tests/test_mc.py",
+    "tests/test_dp_naturals.py",
     "tests/test_examples.py",
     "tests/test_cli.py",
     "tests/test_experiment.py",
-    "tests/test_dropin.py",
+    "tests/envs/test_frozen_lake.py",
+    "tests/envs/test_lunar_lander.py",
     "tests/test_td.py",
     "tests/test_mc_chapter.py",
     "tests/test_dp.py",
@@ -43,16 +54,53 @@ LONGEST_FIRST = [
     "tests/test_lecture.py",
 ]
 
+#: Modules whose test functions are separate work units: their long tests share no
+#: module-scoped fixture with another function (test_dp_naturals.py's sample of Gymnasium games
+#: serves the parameters of one function), so the workers can run them side by side instead
+#: of one worker running the whole module while the other runs out of work.
+SPLIT_BY_FUNCTION = {
+    "tests/test_lint_checks.py",
+    "tests/test_dp_naturals.py",
+    "tests/envs/test_bipedal_walker_render.py",
+}
+
+
+def _function_of(nodeid: str) -> str:
+    """``path::name`` of a node id, without its parameters."""
+    return nodeid.split("[", 1)[0]
+
+
+def _unit_of(nodeid: str) -> str:
+    """The work unit of a test: its function in a SPLIT_BY_FUNCTION module, else its module
+    (or class), as xdist's loadscope groups."""
+    module = nodeid.split("::", 1)[0]
+    return _function_of(nodeid) if module in SPLIT_BY_FUNCTION else nodeid.rsplit("::", 1)[0]
+
 
 def pytest_collection_modifyitems(session, config, items):
-    rank = {path: i for i, path in enumerate(LONGEST_FIRST)}
+    rank = {entry: i for i, entry in enumerate(LONGEST_FIRST)}
     root = config.rootpath
 
     def key(item):
         path = item.path.relative_to(root).as_posix() if item.path.is_relative_to(root) else str(item.path)
-        return rank.get(path, len(rank))
+        function = f"{path}::{_function_of(item.name)}"
+        return rank.get(function, rank.get(path, len(rank)))
 
     items.sort(key=key)  # stable: the order within a module and among the rest is kept
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """loadscope's scheduling, with the work units of ``_unit_of``."""
+    if config.getvalue("dist") != "loadscope":
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class Scheduling(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return _unit_of(nodeid)
+
+    return Scheduling(config, log)
 
 
 def _cpu_seconds() -> tuple[float, float]:
