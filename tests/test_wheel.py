@@ -103,26 +103,34 @@ def test_one_abi3_wheel_with_the_single_sourced_version(dist):
         assert f"Provides-Extra: {extra}" in metadata
 
 
-def test_the_sdist_holds_the_workspace_and_compiles(dist, tmp_path):
+def test_the_sdist_holds_the_workspace_and_compiles(dist):
     version = cargo_version()
     sdist = only(list(dist.glob("*.tar.gz")))
     assert sdist.name == f"fastgym-{version}.tar.gz"
+    # Unpacked in one place under target/, so cargo keeps one set of check results for the
+    # unpacked crates (a fresh path each run would add another set each time).
+    unpacked = ROOT / "target" / "sdist-unpacked"
+    shutil.rmtree(unpacked, ignore_errors=True)
     with tarfile.open(sdist) as tar:
-        tar.extractall(tmp_path, filter="data")
-    src = tmp_path / f"fastgym-{version}"
+        tar.extractall(unpacked, filter="data")
+    src = unpacked / f"fastgym-{version}"
     for needed in ("pyproject.toml", "Cargo.toml", "Cargo.lock", "README.md", "python/fastgym/__init__.py"):
         assert (src / needed).is_file(), needed
     for crate in ("fastgym-core", "fastgym-py"):
         assert (src / "crates" / crate / "Cargo.toml").is_file() and (src / "crates" / crate / "src").is_dir()
     # It compiles from the unpacked sources alone, with the lock file, from crates already
-    # fetched (a shared target folder keeps the dependencies' check results between runs).
+    # fetched. The target folder is the tree's own, where tests/test_lint_checks.py's clippy
+    # checks the same dependencies with the same features: whichever of the two runs first
+    # checks them (cargo's lock on the folder makes the other wait), the other reuses them, so
+    # a fresh clone checks pyo3 and the rest once, not twice. Only the unpacked crates, at
+    # their own path, are checked here.
     result = subprocess.run(
         ["cargo", "check", "--offline", "--locked", "--quiet", "-p", "fastgym-py"],
         cwd=src,
         capture_output=True,
         text=True,
         timeout=1200,
-        env=dict(os.environ, CARGO_TARGET_DIR=str(ROOT / "target" / "sdist-check")),
+        env=dict(os.environ, CARGO_TARGET_DIR=os.environ.get("CARGO_TARGET_DIR", str(ROOT / "target"))),
     )
     assert result.returncode == 0, result.stderr[-4000:]
 
