@@ -119,9 +119,20 @@ def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natura
     assert len(off) >= 8
 
 
+#: Games of the optimal-policy check; its power, worked out from the exact values and visits
+#: (a return in [-1, 1] with mean v has a variance of at most (1 - v)(1 + v),
+#: Bhatia-Davis). Values that left the naturals out (``v_non_natural``) would sit, in expectation,
+#: 6.8 to 10.2 standard errors off at 8 of the 10 naturals' states, where the bound is 4.56: they
+#: would pass in under 1e-40 of samples. The rarest of the 200 states, (12, d, 1) for d != 10,
+#: expect 45 visits, so ``k >= 20`` fails in under 1e-4 of samples. The StickAt(20) sample above
+#: keeps its 150,000 games: its ``len(off) >= 8`` under Sutton & Barto's rules needs them (that
+#: power, by the same bound, is 0.9993 at 150,000 games and 0.94 at 100,000).
+OPTIMAL_GAMES = 100_000
+
+
 def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
     best = dp.optimal(sab=True)
-    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], 150_000, seed=11, sab=True)[None]
+    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], OPTIMAL_GAMES, seed=11, sab=True)[None]
     z = bonferroni_z(200)
     for obs in dp.BOOK_STATES:
         k, mean, se = estimates[obs]
