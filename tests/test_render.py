@@ -48,11 +48,41 @@ def assert_same_frame(ours, theirs, context: str) -> None:
     assert problem is None, f"{context}: {problem}"
 
 
+#: Gymnasium's envs whose frame is a function of one attribute of the env, by id prefix: in
+#: Gymnasium 1.4's source, FrozenLake's and CliffWalking's drawing reads only the agent's cell
+#: ``s`` besides the map, fixed per env. ``drive`` has Gymnasium draw such a frame once per value
+#: (its pygame blits are most of this module's time) and compares each of fastgym's frames, every
+#: step, against Gymnasium's for that state; the first repeated state is drawn again by Gymnasium
+#: and must come out the same, which checks that nothing else moves the picture.
+FRAME_OF = {"FrozenLake": "s", "CliffWalking": "s"}
+
+
+def gymnasium_frames(env_id: str, theirs):
+    """``frame()``: Gymnasium's frame of ``theirs``'s current state (see FRAME_OF)."""
+    attr = next((a for prefix, a in FRAME_OF.items() if env_id.startswith(prefix)), None)
+    if attr is None:
+        return theirs.render
+    drawn: dict[int, np.ndarray] = {}
+    redrawn: list[int] = []
+
+    def frame():
+        key = int(getattr(theirs.unwrapped, attr))
+        if key not in drawn:
+            drawn[key] = theirs.render()
+        elif not redrawn:
+            redrawn.append(key)
+            assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {attr}={key}")
+        return drawn[key]
+
+    return frame
+
+
 def drive(env_id: str, kwargs: dict, seed: int, steps: int = STEPS, setup=None) -> int:
     """Steps fastgym's and Gymnasium's env through the same random episodes, comparing
     the frame of every state; returns how many frames were compared."""
     ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
     theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
+    their_frame = gymnasium_frames(env_id, theirs)
     if setup is not None:
         setup(ours.unwrapped)
         setup(theirs.unwrapped)
@@ -63,14 +93,14 @@ def drive(env_id: str, kwargs: dict, seed: int, steps: int = STEPS, setup=None) 
     compared = 0
     for t in range(steps):
         context = f"{env_id} {kwargs} seed {seed}, step {t} (episode {episode})"
-        assert_same_frame(ours.render(), theirs.render(), context)
+        assert_same_frame(ours.render(), their_frame(), context)
         compared += 1
         action = theirs.action_space.sample()
         _, _, term_o, trunc_o, _ = ours.step(action)
         _, _, term_t, trunc_t, _ = theirs.step(action)
         assert (term_o, trunc_o) == (term_t, trunc_t), context
         if term_t or trunc_t:
-            assert_same_frame(ours.render(), theirs.render(), context + ", last state")
+            assert_same_frame(ours.render(), their_frame(), context + ", last state")
             compared += 1
             episode += 1
             ours.reset(seed=seed * 1000 + episode)
