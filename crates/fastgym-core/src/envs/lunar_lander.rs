@@ -13,14 +13,23 @@
 //! `reset` ends with included) draws the engines' two `uniform(-1, 1)` dispersions.
 //!
 //! Particles: Gymnasium adds a decorative Box2D body per engine firing only when a render
-//! mode is set; they never touch the lander (their mask is the ground's), so the physics
-//! here is that of an env without a render mode. With a render mode the particles would
-//! also take proxy ids and contacts; this port does not draw them (see ARCHITECTURE.md, "Box2D").
+//! mode is set (a circle that falls and bounces on the terrain), ages them in `render()`
+//! (`ttl -= 0.15`) and destroys the dead ones. [`LunarLanderEnv`] is the env without a render
+//! mode, which has none; [`LunarLanderDrawnEnv`] (what a render mode makes) adds them. A
+//! particle's mask is the ground's only (not the lander's, nor another particle's), so in
+//! Gymnasium's one world each particle is an island of its own with the static terrain: its
+//! contacts with the terrain are made in the order of the terrain's proxies, whatever ids
+//! the broad phase gives the particle, and a time-of-impact event of one body moves no other
+//! dynamic body. So each particle here runs in a world of its own (a copy of the terrain and
+//! the particle), step for step with the lander's world, which stays the world of an env
+//! without a render mode: the lander's trajectory, its contacts and the generator are the
+//! same with or without a render mode, as they are in Gymnasium (tests/envs/test_lunar_lander.py
+//! shows both, and frames equal to Gymnasium's with its particles).
 
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
 use crate::box2d::math::{v2, Vec2};
-use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
+use crate::box2d::world::{BodyType, FixtureDef, Full, RevoluteDef, World, World as World_};
 use crate::error::{Error, Result};
 use crate::render::Canvas;
 use crate::rng::Generator;
@@ -177,13 +186,45 @@ fn vec(x: f64, y: f64) -> Vec2 {
     v2(x as f32, y as f32)
 }
 
+/// The terrain's x coordinates (`chunk_x`).
+fn chunk_x() -> [f64; CHUNKS] {
+    std::array::from_fn(|i| W / (CHUNKS - 1) as f64 * i as f64)
+}
+
+/// Gymnasium's `moon`: the static body with the bottom edge and the terrain's edges, in
+/// their order (the first body of a world, so its proxies are the same in any world).
+fn create_moon<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize>(
+    world: &mut World_<NB, NF, NC, NJ, NP>,
+    smooth_y: &[f64; CHUNKS],
+) -> std::result::Result<u8, Full> {
+    let chunk_x = chunk_x();
+    let moon = world.create_body(BodyType::Static, Vec2::ZERO, 0.0)?;
+    world.create_fixture(moon, FixtureDef::new(Shape::Edge { v1: Vec2::ZERO, v2: vec(W, 0.0) }))?;
+    for i in 0..CHUNKS - 1 {
+        let edge = Shape::Edge { v1: vec(chunk_x[i], smooth_y[i]), v2: vec(chunk_x[i + 1], smooth_y[i + 1]) };
+        world.create_fixture(moon, FixtureDef { friction: 0.1, ..FixtureDef::new(edge) })?;
+    }
+    Ok(moon)
+}
+
+/// An engine's firing, as Gymnasium's `_create_particle` gets it: the particle's density
+/// (`mass`), where it starts (the impulse's point), its `ttl` (the engine's power) and the
+/// impulse it gets (the opposite of the lander's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Firing {
+    pub mass: f64,
+    pub pos: (f64, f64),
+    pub ttl: f64,
+    pub impulse: (f64, f64),
+}
+
 impl LunarLander {
     /// Gymnasium's reset up to (not including) its closing step.
     fn build(&self, rng: &mut Generator) -> State {
         let mut world = World::new(v2(0.0, self.gravity as f32));
         let mut height = [0.0f64; CHUNKS + 1];
         rng.uniform_fill(0.0, H / 2.0, &mut height);
-        let chunk_x: [f64; CHUNKS] = std::array::from_fn(|i| W / (CHUNKS - 1) as f64 * i as f64);
+        let chunk_x = chunk_x();
         let helipad_x1 = chunk_x[CHUNKS / 2 - 1];
         let helipad_x2 = chunk_x[CHUNKS / 2 + 1];
         let helipad_y = H / 4.0;
@@ -195,12 +236,7 @@ impl LunarLander {
             0.33 * (prev + height[i] + height[i + 1])
         });
         let expect = "the LunarLander world fits its storage";
-        let moon = world.create_body(BodyType::Static, Vec2::ZERO, 0.0).expect(expect);
-        world.create_fixture(moon, FixtureDef::new(Shape::Edge { v1: Vec2::ZERO, v2: vec(W, 0.0) })).expect(expect);
-        for i in 0..CHUNKS - 1 {
-            let edge = Shape::Edge { v1: vec(chunk_x[i], smooth_y[i]), v2: vec(chunk_x[i + 1], smooth_y[i + 1]) };
-            world.create_fixture(moon, FixtureDef { friction: 0.1, ..FixtureDef::new(edge) }).expect(expect);
-        }
+        create_moon(&mut world, &smooth_y).expect(expect);
         let initial_y = VIEWPORT_H / SCALE;
         let initial_x = VIEWPORT_W / SCALE / 2.0;
         let lander = world.create_body(BodyType::Dynamic, vec(initial_x, initial_y), 0.0).expect(expect);
@@ -276,7 +312,21 @@ impl LunarLander {
 
     /// One step of Gymnasium's `step(action)`: the reward and `terminated`, and whether the
     /// reward is Gymnasium's int.
+    #[inline(always)]
     pub fn step(&self, s: &mut State, action: Action, rng: &mut Generator) -> (f64, bool, bool) {
+        self.step_firing(s, action, rng, |_| {})
+    }
+
+    /// [`LunarLander::step`], handing each engine's firing to `fire` (main engine first)
+    /// before the world steps, where Gymnasium creates its particles when it renders.
+    #[inline(always)]
+    pub fn step_firing<F: FnMut(Firing)>(
+        &self,
+        s: &mut State,
+        action: Action,
+        rng: &mut Generator,
+        mut fire: F,
+    ) -> (f64, bool, bool) {
         let lander = s.lander;
         if self.enable_wind && !(s.ground_contact[0] || s.ground_contact[1]) {
             let wave = |k: i64| ((0.02 * k as f64).sin() + (std::f64::consts::PI * 0.01 * k as f64).sin()).tanh();
@@ -306,6 +356,8 @@ impl LunarLander {
             let oy = -tip.1 * (MAIN_ENGINE_Y_LOCATION / SCALE + 2.0 * dispersion[0]) - side.1 * dispersion[1];
             let pos = s.world.bodies[usize::from(lander)].xf.p;
             let impulse_pos = (f64::from(pos.x) + ox, f64::from(pos.y) + oy);
+            let impulse = (ox * MAIN_ENGINE_POWER * m_power, oy * MAIN_ENGINE_POWER * m_power);
+            fire(Firing { mass: 3.5, pos: impulse_pos, ttl: m_power, impulse });
             s.world.apply_linear_impulse(
                 lander,
                 vec(-ox * MAIN_ENGINE_POWER * m_power, -oy * MAIN_ENGINE_POWER * m_power),
@@ -341,6 +393,8 @@ impl LunarLander {
                 f64::from(pos.x) + ox - tip.0 * 17.0 / SCALE,
                 f64::from(pos.y) + oy + tip.1 * SIDE_ENGINE_HEIGHT / SCALE,
             );
+            let impulse = (ox * SIDE_ENGINE_POWER * s_power, oy * SIDE_ENGINE_POWER * s_power);
+            fire(Firing { mass: 0.7, pos: impulse_pos, ttl: s_power, impulse });
             s.world.apply_linear_impulse(
                 lander,
                 vec(-ox * SIDE_ENGINE_POWER * s_power, -oy * SIDE_ENGINE_POWER * s_power),
@@ -496,6 +550,253 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     }
 
     fn render(p: &LunarLander, s: &State) -> Canvas {
-        crate::render::lunar_lander::lunar_lander_frame(p, s)
+        crate::render::lunar_lander::lunar_lander_frame(p, s, &[])
+    }
+}
+
+
+/// The world of one particle: the terrain (Gymnasium's `moon`) and the particle.
+pub type ParticleWorld = World_<2, { CHUNKS + 1 }, 4, 1, { 2 * (CHUNKS + 1) }>;
+
+/// How many particles a drawn env holds at once. Gymnasium ages them only when it renders,
+/// so an env rendered every step holds at most 16 (two engines, seven frames each); one
+/// stepped long without `render()` holds more, and past this many the newest are not made
+/// ([`Particles::dropped`]: the frames then lack them until the next reset, the physics
+/// never changes).
+pub const MAX_PARTICLES: usize = 40;
+
+/// A particle: its world, its body there and its `ttl` (Gymnasium's attribute).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Particle {
+    pub world: ParticleWorld,
+    pub body: u8,
+    pub ttl: f64,
+}
+
+impl Particle {
+    fn fits(&self) -> bool {
+        usize::from(self.body) < 2
+    }
+
+    /// The particle's position, `(x, y)` in metres.
+    pub fn position(&self) -> crate::box2d::math::Vec2 {
+        self.world.bodies[usize::from(self.body)].xf.p
+    }
+}
+
+/// Gymnasium's `particles` list, oldest first (a ring of [`MAX_PARTICLES`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particles {
+    ring: [Particle; MAX_PARTICLES],
+    head: u8,
+    len: u8,
+    /// Whether a particle was not made for want of room this episode.
+    pub dropped: bool,
+}
+
+impl Default for Particles {
+    fn default() -> Self {
+        Particles { ring: [Particle::default(); MAX_PARTICLES], head: 0, len: 0, dropped: false }
+    }
+}
+
+impl Particles {
+    fn fits(&self) -> bool {
+        usize::from(self.head) < MAX_PARTICLES && usize::from(self.len) <= MAX_PARTICLES
+    }
+
+    fn slot(&self, k: usize) -> usize {
+        (usize::from(self.head) + k) % MAX_PARTICLES
+    }
+
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The particles, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &Particle> + '_ {
+        (0..self.len()).map(|k| &self.ring[self.slot(k)])
+    }
+
+    /// `_clean_particles(False)`: destroys the oldest while its `ttl` is below 0.
+    fn clean(&mut self) {
+        while self.len > 0 && self.ring[usize::from(self.head)].ttl < 0.0 {
+            self.head = ((usize::from(self.head) + 1) % MAX_PARTICLES) as u8;
+            self.len -= 1;
+        }
+    }
+
+    /// `_create_particle(mass, x, y, ttl)` and the particle's `ApplyLinearImpulse`. (Gymnasium
+    /// appends and then cleans; the new one is never cleaned, so cleaning first is the same.)
+    fn fire(&mut self, gravity: f32, smooth_y: &[f64; CHUNKS], f: Firing) {
+        self.clean();
+        if self.len() == MAX_PARTICLES {
+            self.dropped = true;
+            return;
+        }
+        let mut world = ParticleWorld::new(v2(0.0, gravity));
+        let expect = "a particle's world fits its storage";
+        create_moon(&mut world, smooth_y).expect(expect);
+        let body = world.create_body(BodyType::Dynamic, vec(f.pos.0, f.pos.1), 0.0).expect(expect);
+        let def = FixtureDef {
+            density: f.mass as f32,
+            friction: 0.1,
+            category_bits: 0x0100,
+            mask_bits: 0x001,
+            restitution: 0.3,
+            ..FixtureDef::new(Shape::Circle { p: Vec2::ZERO, radius: (2.0 / SCALE) as f32 })
+        };
+        world.create_fixture(body, def).expect(expect);
+        world.apply_linear_impulse(body, vec(f.impulse.0, f.impulse.1), vec(f.pos.0, f.pos.1));
+        let at = self.slot(self.len());
+        self.ring[at] = Particle { world, body, ttl: f.ttl };
+        self.len += 1;
+    }
+
+    /// Their part of `world.Step(1/50, 180, 60)`.
+    fn step(&mut self) {
+        for k in 0..self.len() {
+            let at = self.slot(k);
+            // Cannot fail: a particle's world has room for its few contacts.
+            let _ = self.ring[at].world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+        }
+    }
+
+    /// What Gymnasium's `render()` does to them before it draws: `ttl -= 0.15` each, then
+    /// `_clean_particles(False)`.
+    pub fn age(&mut self) {
+        for k in 0..self.len() {
+            let at = self.slot(k);
+            self.ring[at].ttl -= 0.15;
+        }
+        self.clean();
+    }
+}
+
+crate::box2d::snapshot::words_struct! { Particle { world, body, ttl } where Particle::fits }
+crate::box2d::snapshot::words_struct! { Particles { ring, head, len, dropped } where Particles::fits }
+
+/// A drawn env's state: the lander's (the state of an env without a render mode) and the
+/// particles.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DrawnState {
+    pub lander: State,
+    pub particles: Particles,
+}
+
+crate::box2d::snapshot::words_struct! { DrawnState { lander, particles } }
+
+/// The particles' `(x, y, ttl)`, oldest first.
+fn particles_value(s: &DrawnState) -> Value {
+    let one = |p: &Particle| {
+        let at = p.position();
+        Value::List(vec![Value::Float(f64::from(at.x)), Value::Float(f64::from(at.y)), Value::Float(p.ttl)])
+    };
+    Value::List(s.particles.iter().map(one).collect())
+}
+
+fn dropped_value(s: &DrawnState) -> Value {
+    Value::Bool(s.particles.dropped)
+}
+
+/// A view of a drawn state: its lander's view `K`, or `particles`, `particles_dropped`.
+fn drawn_view<const K: usize>(s: &DrawnState) -> Value {
+    match K {
+        0..=2 => (VIEWS[K].1)(&s.lander),
+        3 => particles_value(s),
+        _ => dropped_value(s),
+    }
+}
+
+fn set_drawn_view<const K: usize>(s: &mut DrawnState, v: &Value) -> Result<()> {
+    let name = [VIEWS[0].0, VIEWS[1].0, VIEWS[2].0, "particles", "particles_dropped"][K];
+    crate::box2d::snapshot::keep_view(s, v, name, drawn_view::<K>)
+}
+
+fn set_drawn_snapshot(s: &mut DrawnState, v: &Value) -> Result<()> {
+    *s = crate::box2d::snapshot::from_snapshot(v, "LunarLander")?;
+    Ok(())
+}
+
+/// LunarLander with a render mode: [`LunarLanderEnv`] and the engines' particles, which
+/// its frames draw (see the module's docs).
+pub struct LunarLanderDrawnEnv<const CONTINUOUS: bool>;
+
+impl<const CONTINUOUS: bool> Env for LunarLanderDrawnEnv<CONTINUOUS> {
+    type Params = LunarLander;
+    type State = DrawnState;
+    type Action = Action;
+    type Obs = f32;
+    type Info = Info;
+    type Options = ();
+    const OBS_LEN: usize = 8;
+
+    fn reset(p: &LunarLander, rng: &mut Generator, o: &()) -> Result<(DrawnState, Info)> {
+        let (lander, info) = LunarLanderEnv::<CONTINUOUS>::reset(p, rng, o)?;
+        Ok((DrawnState { lander, particles: Particles::default() }, info))
+    }
+
+    fn step(p: &LunarLander, state: &mut DrawnState, action: Action, rng: &mut Generator) -> (Outcome, Info) {
+        let DrawnState { lander, particles } = state;
+        let (gravity, smooth_y) = (p.gravity as f32, lander.smooth_y);
+        let (reward, terminated, int_reward) =
+            p.step_firing(lander, action, rng, |f| particles.fire(gravity, &smooth_y, f));
+        particles.step();
+        (Outcome { reward, terminated, truncated: false }, Info { int_reward })
+    }
+
+    fn write_obs(_p: &LunarLander, state: &DrawnState, out: &mut [f32]) {
+        out.copy_from_slice(&state.lander.obs);
+    }
+}
+
+impl<const CONTINUOUS: bool> Described for LunarLanderDrawnEnv<CONTINUOUS> {
+    const NAME: &'static str = <LunarLanderEnv<CONTINUOUS> as Described>::NAME;
+    const PARAMS: &'static [Field<LunarLander>] = <LunarLanderEnv<CONTINUOUS> as Described>::PARAMS;
+    /// As [`LunarLanderEnv`]'s, and the read-only views `particles` (each one's `[x, y,
+    /// ttl]`, oldest first) and `particles_dropped`.
+    const STATE: &'static [Field<DrawnState>] = &[
+        Field { name: "snapshot", get: |s| Value::Str(crate::box2d::snapshot::to_snapshot(s)), set: set_drawn_snapshot },
+        Field { name: VIEWS[0].0, get: drawn_view::<0>, set: set_drawn_view::<0> },
+        Field { name: VIEWS[1].0, get: drawn_view::<1>, set: set_drawn_view::<1> },
+        Field { name: VIEWS[2].0, get: drawn_view::<2>, set: set_drawn_view::<2> },
+        Field { name: "particles", get: drawn_view::<3>, set: set_drawn_view::<3> },
+        Field { name: "particles_dropped", get: drawn_view::<4>, set: set_drawn_view::<4> },
+    ];
+    const INFO: &'static [Field<Info>] = &[];
+    const ACTIONS: ActionSpace = <LunarLanderEnv<CONTINUOUS> as Described>::ACTIONS;
+    const OBS: ObsSpace = ObsSpace::Box;
+    const STEP_DRAWS: bool = true;
+    const ACTION_MINUS: Option<usize> = <LunarLanderEnv<CONTINUOUS> as Described>::ACTION_MINUS;
+
+    fn default_params() -> LunarLander {
+        LunarLanderEnv::<CONTINUOUS>::default_params()
+    }
+
+    fn action(raw: RawAction) -> Result<Action> {
+        LunarLanderEnv::<CONTINUOUS>::action(raw)
+    }
+
+    fn options(v: &Value) -> Result<()> {
+        LunarLanderEnv::<CONTINUOUS>::options(v)
+    }
+
+    #[inline(always)]
+    fn reward_value(p: &LunarLander, info: &Info, reward: f64) -> Value {
+        LunarLanderEnv::<CONTINUOUS>::reward_value(p, info, reward)
+    }
+
+    fn render(p: &LunarLander, s: &DrawnState) -> Canvas {
+        let particles: Vec<(Vec2, f64)> = s.particles.iter().map(|q| (q.position(), q.ttl)).collect();
+        crate::render::lunar_lander::lunar_lander_frame(p, &s.lander, &particles)
+    }
+
+    /// Gymnasium's `render()` ages the particles (and destroys the dead) before it draws.
+    fn rendered(_p: &LunarLander, s: &mut DrawnState) {
+        s.particles.age();
     }
 }

@@ -9,7 +9,13 @@ import numpy as np
 from gymnasium import logger, spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv
+from fastgym.envs._base import CoreEnv, LegacyId
+
+
+def _unbounded(space: spaces.Box) -> spaces.Box:
+    """Gym 0.21's observation space: every element within ``±inf`` (Gymnasium has bounds)."""
+    high = np.array([np.inf] * 8).astype(np.float32)
+    return spaces.Box(-high, high)
 
 
 class LunarLander(CoreEnv):
@@ -74,12 +80,19 @@ class LunarLander(CoreEnv):
       magnitudes; values outside log Gymnasium's warning.
 
     `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
-    them: the terrain, the lander and its legs, the flags) or `"human"` (those frames in a
-    pygame window at 50 frames per second: `pip install "fastgym[human]"`). The engines'
-    particles are not drawn (the core's Box2D world cannot remove bodies yet), so a frame
-    taken while Gymnasium's would show them differs there; they never change the physics.
+    them, pixel for pixel: the terrain, the engines' particles, the lander and its legs, the
+    flags) or `"human"` (those frames in a pygame window at 50 frames per second:
+    `pip install "fastgym[human]"`). With a render mode, as in Gymnasium, each engine firing
+    throws a particle (a small Box2D body that falls and bounces on the terrain) which each
+    `render()` ages, and removes after seven frames; they never touch the lander, so the
+    observations, rewards and generator are those of the env without a render mode. An env
+    holds at most 40 live particles: one stepped long without `render()` (Gymnasium ages them
+    only there) makes no more past that, warns at its next frame, and its frames lack them
+    until the next reset.
 
     ## Version History
+    - v2 (Gym 0.21; `fastgym.legacy.make("LunarLander-v2")` and
+      `LunarLanderContinuous-v2`): no wind, an unbounded observation space.
     - v3: Gymnasium 1.0's version (a fresh Box2D world every reset, the wind's determinism
       fixed).
     """
@@ -95,6 +108,19 @@ class LunarLander(CoreEnv):
             "max_episode_steps": 1000,
             "reward_threshold": 200,
         },
+    }
+    #: Gym 0.21's ids: the same time limits and thresholds, its unbounded observation space.
+    #: Its env had no wind and Gymnasium's defaults leave it off; the observation, reward
+    #: and termination rules are the same. (Gym 0.21 kept one Box2D world across resets and
+    #: made its particles whether or not it rendered; the legacy env plays Gymnasium's
+    #: episodes, a fresh world each reset, as every fastgym.legacy id plays Gymnasium's.)
+    _legacy_ids = {
+        "LunarLander-v2": LegacyId(
+            "LunarLander-v3", max_episode_steps=1000, reward_threshold=200, observation_space=_unbounded
+        ),
+        "LunarLanderContinuous-v2": LegacyId(
+            "LunarLanderContinuous-v3", max_episode_steps=1000, reward_threshold=200, observation_space=_unbounded
+        ),
     }
     _engine_attrs = ("moon", "lander")
     # (Gymnasium's render fails before reset too: it has no terrain yet)
@@ -123,7 +149,12 @@ class LunarLander(CoreEnv):
             logger.warn(
                 f"turbulence_power value is recommended to be between 0.0 and 2.0, (current value: {turbulence_power})"
             )
-        core = _core.LunarLanderContinuousCore if continuous else _core.LunarLanderCore
+        # With a render mode, Gymnasium's world also holds the engines' particles: the drawn
+        # cores keep them (the lander's physics is the same, see the core's docs).
+        if render_mode is None:
+            core = _core.LunarLanderContinuousCore if continuous else _core.LunarLanderCore
+        else:
+            core = _core.LunarLanderContinuousDrawnCore if continuous else _core.LunarLanderDrawnCore
         self._init_core(
             core(
                 gravity=float(gravity),
@@ -135,6 +166,7 @@ class LunarLander(CoreEnv):
         )
         self.continuous = bool(continuous)
         self.isopen = True
+        self._warned_dropped = False
         self.prev_reward = None  # Gymnasium's attribute, which its env never changes either
         low = np.array([-2.5, -2.5, -10.0, -10.0, -2 * math.pi, -10.0, -0.0, -0.0]).astype(np.float32)
         high = np.array([2.5, 2.5, 10.0, 10.0, 2 * math.pi, 10.0, 1.0, 1.0]).astype(np.float32)
@@ -144,6 +176,17 @@ class LunarLander(CoreEnv):
         else:
             self.action_space = spaces.Discrete(4)
         self._bind_step()
+
+    def _frame(self) -> np.ndarray | None:
+        frame = super()._frame()
+        if frame is not None and not self._warned_dropped and self._core.get("particles_dropped"):
+            self._warned_dropped = True
+            logger.warn(
+                "LunarLander holds at most 40 engine particles and made no more this episode "
+                "(Gymnasium ages them only in render(): render after each step to keep them few); "
+                "frames lack them until the next reset"
+            )
+        return frame
 
     @property
     def game_over(self) -> bool:
