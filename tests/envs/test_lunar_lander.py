@@ -200,31 +200,314 @@ def test_a_snapshot_that_is_not_one_is_refused_and_views_are_read_only():
     assert core.get("snapshot") == good
 
 
+def their_particles(env):
+    """Gymnasium's particles as fastgym's core shows them: ``(x, y, ttl)``, oldest first."""
+    return tuple((float(p.position[0]), float(p.position[1]), float(p.ttl)) for p in env.unwrapped.particles)
+
+
+def assert_same_frame(ours, theirs, where):
+    a, b = ours.render(), theirs.render()
+    assert a.shape == b.shape == (400, 600, 3) and a.dtype == b.dtype == np.uint8
+    diff = np.argwhere((a != b).any(axis=2))
+    assert not len(diff), f"{where}: {len(diff)} pixels differ, first {diff[:5].tolist()}"
+    return a
+
+
+def touched(env):
+    """Whether one of Gymnasium's particles has reached the terrain (has a contact with it)."""
+    return any(len(p.contacts) for p in env.unwrapped.particles)
+
+
+def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, until_touch=True):
+    """One episode on both envs, drawing a frame every ``every`` steps (Gymnasium ages its
+    particles only then): each step and each frame equal, the particles (position and ttl)
+    equal after every step, until the episode ends or (``until_touch``) a particle first
+    touches the terrain, where the port is not yet exact. Returns Gymnasium's particle bodies
+    seen and the frames drawn."""
+    obs, _ = ours.reset(seed=seed)
+    h.assert_same_value(obs, theirs.reset(seed=seed)[0], (where, "reset"))
+    seen, frames = {}, 0
+    for t in range(steps):
+        if t % every == 0:
+            assert_same_frame(ours, theirs, (where, t))
+            frames += 1
+        a = policy(obs, t, {})
+        r1, r2 = ours.step(a), theirs.step(a)
+        h.assert_same_step(r1, r2, (where, t))
+        if until_touch and touched(theirs):
+            return seen, frames
+        assert ours.unwrapped._core.get("particles") == their_particles(theirs), (where, t)
+        for p in theirs.unwrapped.particles:
+            seen.setdefault(id(p), []).append(float(p.linearVelocity[1]))
+        obs = r1[0]
+        if r1[2] or r1[3]:
+            break
+    assert_same_frame(ours, theirs, (where, "end"))
+    assert h.rng_state(ours) == h.rng_state(theirs), where
+    return seen, frames
+
+
 @pytest.mark.parametrize("env_id", IDS)
-@pytest.mark.parametrize("seed", [0, 1])
-def test_frames_equal_gymnasiums_without_the_particles(env_id, seed):
-    """Every ``rgb_array`` frame through random episodes (and the heuristic pilot's landings,
-    legs on the ground) is Gymnasium's pixel for pixel, once Gymnasium's engine particles
-    (which fastgym does not draw) are taken out of its world before each frame. The steps
-    stay Gymnasium's with a render mode set (its particles never touch the lander)."""
+@pytest.mark.parametrize("kwargs", [{}, {"enable_wind": True}], ids=["calm", "wind"])
+def test_frames_equal_gymnasiums_with_its_particles(env_id, kwargs):
+    """Every ``rgb_array`` frame of random-action episodes (both side engines and the main
+    one) is Gymnasium's pixel for pixel, its engine particles included: made at each
+    firing, flying and falling, aged at each frame and
+    removed as Gymnasium removes them; until a particle first touches the terrain (see
+    test_particles_on_the_terrain_are_not_yet_exact)."""
+    ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
+    theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
+    seen_all, frames = {}, 0
+    for episode in range(6):
+        rng = np.random.default_rng(episode)
+        policy = h.random_policy(ours.action_space, rng, spread=1.5)
+        seen, n = fly_and_draw(ours, theirs, 50 + episode, policy, where=(episode,))
+        seen_all.update(seen)
+        frames += n
+    assert frames > 50
+    assert len(seen_all) > 100  # particles were made (and compared) all along
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("every", [2, 5])
+def test_particles_age_only_when_a_frame_is_drawn(env_id, every):
+    """Gymnasium ages its particles in ``render()``, so a frame every few steps keeps each
+    longer (more of them live, and more reach the ground): the same here, frame for frame."""
     ours = fastgym.make(env_id, render_mode="rgb_array")
     theirs = gym.make(env_id, render_mode="rgb_array")
-    for episode in range(2):
-        obs, _ = ours.reset(seed=seed * 100 + episode)
-        theirs.reset(seed=seed * 100 + episode)
+    seen = {}
+    for seed in range(3):
         rng = np.random.default_rng(seed)
-        random = h.random_policy(ours.action_space, rng)
-        pilot = scripted(theirs)
-        policy = random if episode == 0 else pilot
-        for t in range(300):
-            theirs.unwrapped._clean_particles(True)
-            a, b = ours.render(), theirs.render()
-            assert a.shape == b.shape == (400, 600, 3) and a.dtype == b.dtype == np.uint8
-            diff = np.argwhere((a != b).any(axis=2))
-            assert not len(diff), f"episode {episode} step {t}: {len(diff)} pixels differ, first {diff[:5].tolist()}"
-            action = policy(obs, t, {})
-            r1, r2 = ours.step(action), theirs.step(action)
+        more, _ = fly_and_draw(ours, theirs, 7 + seed, h.random_policy(ours.action_space, rng), every, where=every)
+        seen.update(more)
+    assert len(seen) > 20
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_observations_are_the_same_with_and_without_a_render_mode(env_id):
+    """Gymnasium's particles live in the lander's Box2D world but never touch the lander: its
+    episodes with a render mode (particles) are those without one, and so are fastgym's,
+    over long episodes of random and landing actions with wind."""
+    kwargs = {"enable_wind": True}
+    plain, drawn = fastgym.make(env_id, **kwargs), fastgym.make(env_id, render_mode="rgb_array", **kwargs)
+    theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
+    assert "Drawn" in type(drawn.unwrapped._core).__name__ and "Drawn" not in type(plain.unwrapped._core).__name__
+    pilot = scripted(theirs)
+    for episode in range(6):
+        rng = np.random.default_rng(episode)
+        random = h.random_policy(plain.action_space, rng)
+        obs, _ = plain.reset(seed=episode)
+        h.assert_same_reset(drawn.reset(seed=episode), theirs.reset(seed=episode))
+        for t in range(1000):
+            a = pilot(obs, t, {}) if (episode % 2 and t % 4) else random(obs, t, {})
+            r0, r1, r2 = plain.step(a), drawn.step(a), theirs.step(a)
+            h.assert_same_step(r0, r2, (episode, t))
             h.assert_same_step(r1, r2, (episode, t))
-            obs = r1[0]
-            if r1[2] or r1[3]:
+            if t % 3 == 0:
+                drawn.render(), theirs.render()
+            obs = r0[0]
+            if r0[2] or r0[3]:
                 break
+        assert h.rng_state(plain) == h.rng_state(drawn) == h.rng_state(theirs)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("clone", h.CLONES)
+def test_a_copy_taken_while_particles_live_draws_the_same_later_frames(env_id, clone):
+    ours = fastgym.make(env_id, render_mode="rgb_array")
+    theirs = gym.make(env_id, render_mode="rgb_array")
+    policy = h.random_policy(ours.action_space, np.random.default_rng(11))
+    obs, _ = ours.reset(seed=11)
+    theirs.reset(seed=11)
+    t = 0
+    while len(theirs.unwrapped.particles) < 3:
+        assert_same_frame(ours, theirs, t)
+        a = policy(obs, t, {})
+        r = ours.step(a)
+        h.assert_same_step(r, theirs.step(a), t)
+        obs, t = r[0], t + 1
+        assert not (r[2] or r[3]) and t < 1000 and not touched(theirs)
+    copy = clone(ours)
+    assert copy.unwrapped._core.get("particles") == ours.unwrapped._core.get("particles") == their_particles(theirs)
+    later = 0
+    while True:
+        later += 1
+        frame = assert_same_frame(copy, theirs, t)
+        np.testing.assert_array_equal(frame, ours.render())
+        a = policy(obs, t, {})
+        r1, r2, r3 = copy.step(a), ours.step(a), theirs.step(a)
+        h.assert_same_step(r1, r3, t)
+        h.assert_same_step(r2, r3, t)
+        if touched(theirs):
+            break
+        obs, t = r1[0], t + 1
+        if r1[2] or r1[3]:
+            break
+    assert later > 3
+
+
+def test_too_many_particles_warn_and_never_change_the_episode():
+    """Stepped without frames, Gymnasium's particles pile up (it ages them only in render):
+    fastgym holds 40, warns at the next frame, and plays the episode on unchanged."""
+    ours = fastgym.make("LunarLander-v3", render_mode="rgb_array")
+    theirs = gym.make("LunarLander-v3", render_mode="rgb_array")
+    h.assert_same_reset(ours.reset(seed=3), theirs.reset(seed=3))
+    for t in range(60):
+        h.assert_same_step(ours.step(2), theirs.step(2), t)
+    assert len(theirs.unwrapped.particles) == 60
+    core = ours.unwrapped._core
+    assert len(core.get("particles")) == 40 and core.get("particles_dropped")
+    assert core.get("particles") == their_particles(theirs)[:40]
+    warned = h.warnings_of(ours.render)
+    assert len(warned) == 1 and "at most 40 engine particles" in warned[0]
+    assert h.warnings_of(ours.render) == []  # once
+    for t in range(60, 200):
+        r = ours.step(t % 4)
+        h.assert_same_step(r, theirs.step(t % 4), t)
+        if r[2] or r[3]:
+            break
+    ours.reset(seed=4), theirs.reset(seed=4)  # a reset empties the particles: exact again
+    assert not core.get("particles_dropped")
+    for t in range(30):
+        h.assert_same_step(ours.step(t % 4), theirs.step(t % 4), t)
+        if touched(theirs):
+            break
+        assert_same_frame(ours, theirs, t)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_a_batch_with_a_render_mode_draws_each_sub_envs_frame_with_its_particles(env_id):
+    n = 3
+    fast = fastgym.make_vec(env_id, n, render_mode="rgb_array")
+    refs = [gym.make(env_id, render_mode="rgb_array") for _ in range(n)]
+    fast.reset(seed=[20, 21, 22])
+    for i, ref in enumerate(refs):
+        ref.reset(seed=20 + i)
+    rng = np.random.default_rng(1)
+    for t in range(150):
+        if env_id.startswith("LunarLanderContinuous"):
+            a = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        else:
+            a = rng.integers(0, 4, n)
+        fast.step(a)
+        done = [ref.step(a[i])[2] for i, ref in enumerate(refs)]
+        if any(touched(ref) for ref in refs):  # (see test_particles_on_the_terrain_are_not_yet_exact)
+            break
+        frames = fast.render()
+        for i, ref in enumerate(refs):
+            np.testing.assert_array_equal(frames[i], ref.render(), err_msg=f"sub-env {i}, step {t}")
+        if any(done):
+            break
+
+
+@pytest.mark.parametrize("env_id", ["LunarLander-v2", "LunarLanderContinuous-v2"])
+def test_gym_021s_ids_in_fastgym_legacy(env_id):
+    """Gym 0.21's ids (gym v0.21.0's ``envs/__init__.py`` and ``box2d/lunar_lander.py``): 1000
+    steps, threshold 200, the observation space ``Box(-inf, inf, (8,), float32)``, no wind
+    (it did not exist); the observation, reward and termination rules are v3's, so a seeded
+    episode is the one Gymnasium's v3 plays with its defaults, frames too."""
+    from fastgym import legacy
+
+    env = legacy.make(env_id)
+    assert env.spec.id == env_id and env.spec.max_episode_steps == 1000 and env.spec.reward_threshold == 200
+    space = env.observation_space
+    assert space.shape == (8,) and space.dtype == np.float32
+    assert np.all(space.high == np.inf) and np.all(space.low == -np.inf)
+    assert repr(space) == "Box(-inf, inf, (8,), float32)"
+    ref = gym.make(env_id.replace("-v2", "-v3"), render_mode="rgb_array")
+    assert not ref.unwrapped.enable_wind and not env.unwrapped.enable_wind
+    assert env.action_space == ref.action_space
+    assert env.seed(5) == [5]
+    obs = env.reset()
+    np.testing.assert_array_equal(obs, ref.reset(seed=5)[0])
+    pilot = scripted(ref)
+    for t in range(1000):
+        action = pilot(obs, t, {})
+        obs, reward, done, info = env.step(action)
+        r_obs, r_reward, terminated, truncated, _ = ref.step(action)
+        np.testing.assert_array_equal(obs, r_obs)
+        assert reward == r_reward and type(reward) is type(r_reward) and info == {}
+        assert done == (terminated or truncated)
+        if done:
+            break
+    assert done and reward in (100, -100)
+    ref.unwrapped._clean_particles(True)  # the legacy env renders for one call, without a render mode
+    np.testing.assert_array_equal(env.render(mode="rgb_array"), ref.render())
+    env.close()
+
+
+def test_gymnasiums_particles_move_as_in_a_world_of_their_own():
+    """The premise of fastgym's drawn env, checked on Box2D itself: each of Gymnasium's
+    particles, copied before its first step into a pybox2d world holding only the terrain and
+    it, moves there bit for bit as in Gymnasium's world (with the lander, its legs and the
+    other particles), through the heuristic pilot's landings."""
+    import Box2D
+    from Box2D.b2 import circleShape, edgeShape, fixtureDef
+
+    env = gym.make("LunarLander-v3", render_mode="rgb_array").unwrapped
+    copies, compared = {}, [0]
+
+    def copy_of(p):
+        world = Box2D.b2World(gravity=(0, env.gravity))
+        moon = world.CreateStaticBody(shapes=edgeShape(vertices=[(0, 0), (600 / 30.0, 0)]))
+        for poly in env.sky_polys:
+            moon.CreateEdgeFixture(vertices=[poly[0], poly[1]], density=0, friction=0.1)
+        fixture = fixtureDef(
+            shape=circleShape(radius=2 / 30.0, pos=(0, 0)),
+            density=p.fixtures[0].density,
+            friction=0.1,
+            categoryBits=0x0100,
+            maskBits=0x001,
+            restitution=0.3,
+        )
+        q = world.CreateDynamicBody(position=p.position, angle=0.0, fixtures=fixture)
+        q.linearVelocity, q.angularVelocity = p.linearVelocity, p.angularVelocity
+        return world, q
+
+    class Stepping:
+        """Gymnasium's world, whose Step also steps each particle's copy and compares."""
+
+        def __init__(self, world):
+            self.__dict__["world"] = world
+
+        def __getattr__(self, name):
+            return getattr(self.world, name)
+
+        def __setattr__(self, name, value):
+            setattr(self.world, name, value)
+
+        def Step(self, *args):
+            for p in env.particles:
+                copies.setdefault(id(p), (p, *copy_of(p)))
+            self.world.Step(*args)
+            for key, (p, world, q) in list(copies.items()):
+                if not any(p is r for r in env.particles):
+                    del copies[key]
+                    continue
+                world.Step(*args)
+                assert tuple(q.position) == tuple(p.position) and tuple(q.linearVelocity) == tuple(p.linearVelocity)
+                compared[0] += 1
+
+    landed = 0
+    for seed in range(3):
+        obs, _ = env.reset(seed=50 + seed)
+        copies.clear()
+        env.world = Stepping(env.world)
+        for _ in range(1000):
+            env.render()
+            obs, reward, terminated, _, _ = env.step(heuristic(env, obs))
+            if terminated:
+                landed += reward == 100
+                break
+    assert compared[0] > 1000 and landed >= 2
+
+
+@pytest.mark.xfail(strict=True, reason="the Box2D port's circle-terrain contacts differ from Box2D (known)")
+def test_particles_on_the_terrain_are_not_yet_exact():
+    """Known gap: a particle that touches the terrain leaves Gymnasium's path (by a few float32
+    ulps, then more), though Box2D itself moves it as in a world of its own (the test above):
+    the port's circle-edge contact (or its time of impact) differs from Box2D 2.3. The
+    lander's own episode stays exact (test_observations_are_the_same_with_and_without_a_render_mode)."""
+    ours = fastgym.make("LunarLander-v3", render_mode="rgb_array")
+    theirs = gym.make("LunarLander-v3", render_mode="rgb_array")
+    fly_and_draw(ours, theirs, 51, scripted(theirs), where="landing", until_touch=False)
