@@ -179,7 +179,8 @@ class LunarLander(CoreEnv):
 
     def _frame(self) -> np.ndarray | None:
         frame = super()._frame()
-        if frame is not None and not self._warned_dropped and self._core.get("particles_dropped"):
+        drawn_core = "Drawn" in type(self._core).__name__  # (fastgym.legacy draws a plain core's frame)
+        if frame is not None and drawn_core and not self._warned_dropped and self._core.get("particles_dropped"):
             self._warned_dropped = True
             logger.warn(
                 "LunarLander holds at most 40 engine particles and made no more this episode "
