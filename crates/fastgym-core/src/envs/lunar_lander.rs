@@ -555,7 +555,6 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     }
 }
 
-
 /// The world of one particle: the terrain (Gymnasium's `moon`) and the particle.
 pub type ParticleWorld = World_<2, { CHUNKS + 1 }, 4, 1, { 2 * (CHUNKS + 1) }>;
 
@@ -761,7 +760,11 @@ impl<const CONTINUOUS: bool> Described for LunarLanderDrawnEnv<CONTINUOUS> {
     /// As [`LunarLanderEnv`]'s, and the read-only views `particles` (each one's `[x, y,
     /// ttl]`, oldest first) and `particles_dropped`.
     const STATE: &'static [Field<DrawnState>] = &[
-        Field { name: "snapshot", get: |s| Value::Str(crate::box2d::snapshot::to_snapshot(s)), set: set_drawn_snapshot },
+        Field {
+            name: "snapshot",
+            get: |s| Value::Str(crate::box2d::snapshot::to_snapshot(s)),
+            set: set_drawn_snapshot,
+        },
         Field { name: VIEWS[0].0, get: drawn_view::<0>, set: set_drawn_view::<0> },
         Field { name: VIEWS[1].0, get: drawn_view::<1>, set: set_drawn_view::<1> },
         Field { name: VIEWS[2].0, get: drawn_view::<2>, set: set_drawn_view::<2> },
