@@ -60,7 +60,7 @@ pub fn frame_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, 
 fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
     let raw = match E::ACTIONS {
         ActionSpace::Discrete { n, .. } if E::NEGATIVE_ACTIONS => {
-            RawAction::Discrete { value: action::discrete_index(obj, n)?, unsigned_bytes: None }
+            RawAction::Discrete { value: action::discrete_index(obj, n)?, unsigned_bytes: None, numpy: false }
         }
         ActionSpace::Discrete { n, strict } => {
             // A toy-text env (neither strict nor indexing) looks the action up in `P[s]`.
@@ -72,7 +72,7 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
                     obj.call_method1("__sub__", (k,))?;
                 }
             }
-            RawAction::Discrete { value, unsigned_bytes }
+            RawAction::Discrete { value, unsigned_bytes, numpy: !obj.is_instance_of::<pyo3::types::PyInt>() }
         }
         ActionSpace::Box => RawAction::Box { value: action::box_value(obj)? },
         ActionSpace::Floats { len } => action::floats_raw(action::floats_typed(obj, len)?, len, E::FLOAT32_ACTIONS)?,
@@ -348,11 +348,7 @@ where
             self.action_type = None;
         }
         let obs = obs_object::<E>(py, &self.params, &s)?;
-        let reward = if E::NUMPY_REWARD {
-            value::numpy_scalar(py, out.reward)?
-        } else {
-            value::to_py(py, &E::reward_value(&self.params, &info, out.reward))?
-        };
+        let reward = value::to_py(py, &E::reward_value(&self.params, &info, out.reward))?;
         (obs, reward, out.terminated, out.truncated, info_dict::<E>(py, &info)?).into_pyobject(py)
     }
 
@@ -627,7 +623,9 @@ where
                 let unsigned_bytes = unsigned.map(|(size, _)| size as u8);
                 values
                     .iter()
-                    .map(|&value| E::action(RawAction::Discrete { value: usize::from(value), unsigned_bytes }))
+                    .map(|&value| {
+                        E::action(RawAction::Discrete { value: usize::from(value), unsigned_bytes, numpy: true })
+                    })
                     .collect::<Result<_, Error>>()
                     .map_err(|e| InvalidAction::new_err(e.to_string()))?
             }

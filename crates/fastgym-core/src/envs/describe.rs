@@ -242,9 +242,11 @@ pub enum ActionSpace {
 /// An action as the bindings read it, before the env makes its own [`Env::Action`] of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RawAction {
-    /// An integer in `0..n`, and for a NumPy unsigned integer its byte size (arithmetic on
-    /// those wraps round in NumPy).
-    Discrete { value: usize, unsigned_bytes: Option<u8> },
+    /// An integer in `0..n`, for a NumPy unsigned integer its byte size (arithmetic on
+    /// those wraps round in NumPy), and whether it is a NumPy integer rather than a Python
+    /// int (which NumPy 2's promotion treats as weak: `(action - 1) * x` keeps a float32
+    /// `x`'s precision for a Python int, is float64 for a NumPy one).
+    Discrete { value: usize, unsigned_bytes: Option<u8>, numpy: bool },
     /// A finite number with its type ([`ActionSpace::Box`]).
     Box { value: Num },
     /// `len` finite float64 values ([`ActionSpace::Floats`]).
@@ -394,10 +396,6 @@ pub trait Described: Env {
     /// (NumPy scalars arrive as [`Value::Typed`]), which decides its arithmetic as in
     /// Gymnasium; the others are given Python values.
     const TYPED: bool = false;
-    /// Whether the step's reward is a NumPy float64 (Gymnasium computes it with NumPy)
-    /// rather than a Python float.
-    const NUMPY_REWARD: bool = false;
-
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;
     /// The env's action of what the bindings read.

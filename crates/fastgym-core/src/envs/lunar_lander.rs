@@ -472,7 +472,7 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     /// A continuous action is clipped to `[-1, 1]` here, as Gymnasium's `np.clip`.
     fn action(raw: RawAction) -> Result<Action> {
         match raw {
-            RawAction::Discrete { value, unsigned_bytes } if !CONTINUOUS && value < 4 => {
+            RawAction::Discrete { value, unsigned_bytes, .. } if !CONTINUOUS && value < 4 => {
                 Ok(Action::Discrete(value as u8, unsigned_bytes))
             }
             RawAction::Floats { len: 2, values } if CONTINUOUS => {

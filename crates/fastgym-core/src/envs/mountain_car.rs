@@ -6,10 +6,16 @@
 //! [`f64::cos`] is), in the order written below; the observation is the state cast to
 //! float32.
 //!
+//! A float32 or float16 state assigned by hand keeps its type, as Gymnasium's does, and
+//! the step from it computes as NumPy 2 does ([`MountainCar::step_typed`]): the type of
+//! `(action - 1) * force` then matters, a Python int action being weak (the velocity update
+//! stays float32) and a NumPy one strong (float64, and the state float64 from then on).
+//!
 //! Randomness: `reset` draws the position with one `np_random.uniform(low, high)`; `step`
 //! draws nothing.
 
 use super::describe::{bounds, check_uniform};
+use super::num::{Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::float_field;
@@ -52,13 +58,28 @@ pub fn height(x: f64) -> f64 {
     (HILL_FREQUENCY * x).sin() * 0.45 + 0.55
 }
 
-/// `(position, velocity)`, in float64, and whether it came from a step (Gymnasium then
-/// holds a tuple of NumPy floats, after a reset an array).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// The flag of a [`MountainCarEnv`] action code that the action was a NumPy integer (not
+/// a Python int), which decides the precision of a step from a float32 state.
+pub const NUMPY_ACTION: u8 = 0x80;
+
+/// `(position, velocity)`, whether it came from a step (Gymnasium then holds a tuple of
+/// NumPy scalars, after a reset an array), and the type of each as Gymnasium holds it.
+///
+/// The types are float64 after a reset; at the left wall a step sets the velocity to the
+/// Python int 0 ([`Ty::PyInt`]). A float32 or float16 array assigned by hand gives both its
+/// dtype; the steps from it keep the types NumPy 2's arithmetic gives them.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub position: f64,
     pub velocity: f64,
     pub from_step: bool,
+    pub ty: [Ty; 2],
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State { position: 0.0, velocity: 0.0, from_step: false, ty: [Ty::F64; 2] }
+    }
 }
 
 impl State {
@@ -66,6 +87,13 @@ impl State {
     #[inline(always)]
     pub fn obs(&self) -> [f32; 2] {
         [self.position as f32, self.velocity as f32]
+    }
+
+    /// Whether the step from here is float64 arithmetic throughout (a float64 position,
+    /// and a float64 velocity or the wall's int 0, which the step turns into a float64).
+    #[inline(always)]
+    pub fn is_float64(&self) -> bool {
+        self.ty[0] == Ty::F64 && matches!(self.ty[1], Ty::F64 | Ty::PyInt)
     }
 }
 
@@ -118,7 +146,7 @@ impl MountainCar {
     pub fn reset(&self, rng: &mut Generator, low: f64, high: f64) -> Result<State> {
         check_uniform(low, high)?;
         check_start(low, high)?;
-        Ok(State { position: rng.uniform(low, high), velocity: 0.0, from_step: false })
+        Ok(State { position: rng.uniform(low, high), ..State::default() })
     }
 
     /// The pure step for `action` in `0..3`.
@@ -132,17 +160,47 @@ impl MountainCar {
     /// `np.uint8(0)` pushes 255 units right); callers pass what that gives.
     #[inline(always)]
     pub fn step_push(&self, state: &State, push: f64) -> Transition<State> {
+        if !state.is_float64() {
+            return self.step_typed(state, Num::new(push, Ty::PyInt));
+        }
         let mut velocity = state.velocity;
         velocity += push * self.force + (HILL_FREQUENCY * state.position).cos() * (-self.gravity);
         velocity = clip(velocity, -self.max_speed, self.max_speed);
         let mut position = state.position + velocity;
         position = clip(position, self.min_position, self.max_position);
+        let mut ty = [Ty::F64; 2];
         if position == self.min_position && velocity < 0.0 {
-            velocity = 0.0;
+            (velocity, ty[1]) = (0.0, Ty::PyInt);
         }
         let terminated = position >= self.goal_position && velocity >= self.goal_velocity;
         Transition {
-            state: State { position, velocity, from_step: true },
+            state: State { position, velocity, from_step: true, ty },
+            reward: STEP_REWARD,
+            terminated,
+            truncated: false,
+        }
+    }
+
+    /// [`MountainCar::step_push`] from a state that is not float64 (a float32 or float16
+    /// array assigned by hand, or what the steps from one left), `push` being `action - 1`
+    /// with the action's type: Gymnasium's step with each value a [`Num`] of its type, the
+    /// attributes Python floats. `3 * position` is in the position's precision, `math.cos`
+    /// of it a Python float; `np.clip` makes a NumPy scalar of a Python number.
+    #[inline(never)]
+    pub fn step_typed(&self, state: &State, push: Num) -> Transition<State> {
+        let py = Num::py;
+        let position = Num::new(state.position, state.ty[0]);
+        let velocity = Num::new(state.velocity, state.ty[1]);
+        let slope = py((Num::new(HILL_FREQUENCY, Ty::PyInt) * position).value.cos());
+        let velocity = velocity + (push * py(self.force) + slope * -py(self.gravity));
+        let mut velocity = velocity.clip(-py(self.max_speed), py(self.max_speed));
+        let position = (position + velocity).clip(py(self.min_position), py(self.max_position));
+        if position.equals(py(self.min_position)) && velocity.lt(Num::new(0.0, Ty::PyInt)) {
+            velocity = Num::new(0.0, Ty::PyInt);
+        }
+        let terminated = position.ge(py(self.goal_position)) && velocity.ge(py(self.goal_velocity));
+        Transition {
+            state: State { position: position.value, velocity: velocity.value, from_step: true, ty: [position.ty, velocity.ty] },
             reward: STEP_REWARD,
             terminated,
             truncated: false,
@@ -152,13 +210,18 @@ impl MountainCar {
     /// The step for one of [`MountainCarEnv`]'s action codes.
     #[inline(always)]
     pub fn step_code(&self, state: &State, action: u8) -> Transition<State> {
-        let push = match action {
+        let push = match action & !NUMPY_ACTION {
             3 => f64::from(u8::MAX),
             4 => f64::from(u16::MAX),
             5 => f64::from(u32::MAX),
             6 => u64::MAX as f64,
             a => f64::from(a) - 1.0,
         };
+        if !state.is_float64() {
+            // A NumPy integer's `action - 1` is a NumPy integer (strong), a Python int's weak.
+            let numpy = action & NUMPY_ACTION != 0 || UNSIGNED_ZERO.contains(&action);
+            return self.step_typed(state, Num::new(push, if numpy { Ty::Int } else { Ty::PyInt }));
+        }
         self.step_push(state, push)
     }
 }
@@ -229,7 +292,8 @@ impl Described for MountainCarEnv {
         float_field!(MountainCar, "gravity", gravity),
     ];
     const STATE: &'static [Field<State>] = &[
-        // An assigned state is held as a float64 array, as after a reset.
+        // An assigned state is held as an array (float64 unless `state_dtype` says
+        // otherwise), as after a reset.
         Field {
             name: "state",
             get: |s| Value::floats(&[s.position, s.velocity]),
@@ -241,11 +305,45 @@ impl Described for MountainCarEnv {
                          undefined (Gymnasium's step raises ValueError: math domain error)"
                     )));
                 }
-                *s = State { position, velocity, from_step: false };
+                *s = State { position, velocity, ..State::default() };
                 Ok(())
             },
         },
         crate::bool_field!(State, "from_step", from_step),
+        // The dtype of an assigned state array: float64, or float32/float16 (set after
+        // `state`, whose values must then be of that dtype).
+        Field {
+            name: "state_dtype",
+            get: |s| s.ty[0].dtype_value(),
+            set: |s, v| {
+                let ty = Ty::state_dtype(v, &[s.position, s.velocity])?;
+                s.ty = [ty; 2];
+                Ok(())
+            },
+        },
+        // The type of each of `(position, velocity)`: a NumPy float's dtype name, or "int"
+        // for the Python int 0 the left wall sets the velocity to (set last: it overrides
+        // `state_dtype`).
+        Field {
+            name: "state_types",
+            get: |s| {
+                let name = |t: Ty| if t == Ty::PyInt { Value::Str("int".into()) } else { t.dtype_value() };
+                Value::List(vec![name(s.ty[0]), name(s.ty[1])])
+            },
+            set: |s, v| {
+                let ty = |t: &Value| match t {
+                    Value::Str(n) if n == "int" => Ok(Ty::PyInt),
+                    t => Ty::state_dtype(t, &[]),
+                };
+                match v {
+                    Value::List(items) if items.len() == 2 => {
+                        s.ty = [ty(&items[0])?, ty(&items[1])?];
+                        Ok(())
+                    }
+                    _ => Err(Error::Value(format!("state_types: expected two type names, got {v}"))),
+                }
+            },
+        },
     ];
     const INFO: &'static [Field<()>] = &[];
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
@@ -257,10 +355,11 @@ impl Described for MountainCarEnv {
         MountainCar::default()
     }
 
-    /// The action, or for a NumPy unsigned zero the code of its wrapped-round push.
+    /// The action, or for a NumPy unsigned zero the code of its wrapped-round push; a
+    /// NumPy integer's code has [`NUMPY_ACTION`] set.
     #[inline(always)]
     fn action(raw: RawAction) -> Result<u8> {
-        let RawAction::Discrete { value, unsigned_bytes } = raw else {
+        let RawAction::Discrete { value, unsigned_bytes, numpy } = raw else {
             return Err(Error::Action(format!("MountainCar's actions are Discrete(3), got {raw:?}")));
         };
         Ok(match (value, unsigned_bytes) {
@@ -268,6 +367,7 @@ impl Described for MountainCarEnv {
             (0, Some(2)) => UNSIGNED_ZERO[1],
             (0, Some(4)) => UNSIGNED_ZERO[2],
             (0, Some(_)) => UNSIGNED_ZERO[3],
+            (v, _) if numpy => v as u8 | NUMPY_ACTION,
             (v, _) => v as u8,
         })
     }
@@ -288,8 +388,8 @@ mod tests {
     #[test]
     fn the_left_wall_stops_the_car() {
         let env = MountainCar::default();
-        let t = env.step(&State { position: MIN_POSITION, velocity: -MAX_SPEED, from_step: false }, 0);
-        assert_eq!(t.state, State { position: MIN_POSITION, velocity: 0.0, from_step: true });
+        let t = env.step(&State { position: MIN_POSITION, velocity: -MAX_SPEED, ..State::default() }, 0);
+        assert_eq!(t.state, State { position: MIN_POSITION, velocity: 0.0, from_step: true, ty: [Ty::F64, Ty::PyInt] });
         assert!(!t.terminated);
         assert_eq!(t.reward, -1.0);
     }
@@ -297,32 +397,32 @@ mod tests {
     #[test]
     fn speed_is_clipped_and_the_flag_ends_the_episode() {
         let env = MountainCar::default();
-        let t = env.step(&State { position: 0.45, velocity: 0.5, from_step: false }, 2);
+        let t = env.step(&State { position: 0.45, velocity: 0.5, ..State::default() }, 2);
         assert_eq!(t.state.velocity, MAX_SPEED);
         assert!(t.terminated);
         let picky = MountainCar::new(0.08);
-        assert!(!picky.step(&State { position: 0.45, velocity: 0.5, from_step: false }, 2).terminated);
+        assert!(!picky.step(&State { position: 0.45, velocity: 0.5, ..State::default() }, 2).terminated);
     }
 
     #[test]
     fn doing_nothing_at_the_bottom_stays_put() {
         // At the bottom of the valley (3x = -pi/2) gravity has no pull along the slope.
         let bottom = -std::f64::consts::FRAC_PI_6;
-        let t = MountainCar::default().step(&State { position: bottom, velocity: 0.0, from_step: false }, 1);
+        let t = MountainCar::default().step(&State { position: bottom, velocity: 0.0, ..State::default() }, 1);
         assert!(t.state.velocity.abs() < 1e-15);
     }
 
     #[test]
     fn the_physics_follow_the_parameters() {
-        let s = State { position: -0.5, velocity: 0.01, from_step: false };
+        let s = State { position: -0.5, velocity: 0.01, ..State::default() };
         let strong = MountainCar { force: 0.004, ..MountainCar::default() };
         let (weak, strong) = (MountainCar::default().step(&s, 2), strong.step(&s, 2));
         assert!((strong.state.velocity - weak.state.velocity - 0.003).abs() < 1e-15);
         let near = MountainCar { goal_position: -0.495, ..MountainCar::default() };
         assert!(near.step(&s, 2).terminated && !MountainCar::default().step(&s, 2).terminated);
         let walled = MountainCar { min_position: -0.4, ..MountainCar::default() };
-        let t = walled.step(&State { position: -0.4, velocity: -0.01, from_step: false }, 0);
-        assert_eq!(t.state, State { position: -0.4, velocity: 0.0, from_step: true });
+        let t = walled.step(&State { position: -0.4, velocity: -0.01, ..State::default() }, 0);
+        assert_eq!(t.state, State { position: -0.4, velocity: 0.0, from_step: true, ty: [Ty::F64, Ty::PyInt] });
     }
 
     #[test]
@@ -344,15 +444,15 @@ mod tests {
     #[test]
     fn unsigned_zeros_wrap_round_and_other_actions_push_by_one() {
         let env = MountainCar::default();
-        let s = State { position: -0.5, velocity: 0.0, from_step: false };
+        let s = State { position: -0.5, velocity: 0.0, ..State::default() };
         for (bytes, push) in [(1, 255.0), (2, 65535.0), (4, 4294967295.0), (8, u64::MAX as f64)] {
-            let code = MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes) }).unwrap();
+            let code = MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes), numpy: true }).unwrap();
             assert_eq!(env.step_code(&s, code), env.step_push(&s, push));
         }
         for a in 0..3u8 {
             let unsigned = if a == 0 { None } else { Some(1) }; // an unsigned 1 or 2 does not wrap
             let code =
-                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned }).unwrap();
+                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned, numpy: false }).unwrap();
             assert_eq!(code, a);
             assert_eq!(env.step_code(&s, a), env.step(&s, a.into()));
         }

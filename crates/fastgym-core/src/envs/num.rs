@@ -147,6 +147,101 @@ impl Num {
     }
 }
 
+impl Num {
+    /// `np.clip(self, low, high)`: in the type the three promote to (each rounded to it),
+    /// NumPy's `min(max(x, low), high)`, NaN passing through; a NumPy scalar even of Python
+    /// numbers (float64, or int64 of ints).
+    #[inline]
+    pub fn clip(self, low: Num, high: Num) -> Num {
+        let ty = match Ty::promote(Ty::promote(self.ty, low.ty), high.ty) {
+            Ty::PyFloat => Ty::F64,
+            Ty::PyInt => Ty::Int,
+            ty => ty,
+        };
+        let (x, low, high) = (Num::in_ty(self.value, ty), Num::in_ty(low.value, ty), Num::in_ty(high.value, ty));
+        let v = if x.is_nan() || x > low { x } else { low };
+        Num::new(if v.is_nan() || v < high { v } else { high }, ty)
+    }
+
+    /// `self ** 2`: an int's exact square, a float's the C library's `pow(x, 2)` in its
+    /// precision (`powf` for float32; for float16 that, rounded to half, as NumPy's half
+    /// power computes it).
+    #[inline]
+    pub fn square(self) -> Num {
+        let value = match self.ty {
+            Ty::PyInt | Ty::Int => self.value * self.value,
+            Ty::F32 => f64::from(powf_2(self.value as f32)),
+            Ty::F16 => f16_round(f64::from(powf_2(self.value as f32))),
+            Ty::PyFloat | Ty::F64 => super::libm::py_square(self.value),
+        };
+        Num::new(value, self.ty)
+    }
+
+    /// `self % other` on floats (Python's and NumPy's floored remainder): the C `fmod` in
+    /// the promoted precision (float16 through float32, as NumPy's half loop does), moved
+    /// into the sign of `other`.
+    #[inline]
+    pub fn remainder(self, other: Num) -> Num {
+        let ty = Ty::promote(self.ty, other.ty);
+        let value = match ty {
+            Ty::F32 => f64::from(floored_rem(self.value as f32, other.value as f32)),
+            Ty::F16 => {
+                let (a, b) = (Num::in_ty(self.value, ty) as f32, Num::in_ty(other.value, ty) as f32);
+                f16_round(f64::from(floored_rem(a, b)))
+            }
+            _ => floored_rem(self.value, other.value),
+        };
+        Num::new(value, ty)
+    }
+}
+
+/// `powf(x, 2.0f)`, not folded into `x * x`.
+#[inline(always)]
+pub fn powf_2(x: f32) -> f32 {
+    x.powf(std::hint::black_box(2.0))
+}
+
+/// NumPy's (and Python's) float `a % b`: `fmod(a, b)` moved into the sign of `b` by adding
+/// `b` once, a zero taking the sign of `b`; a zero `b` gives `fmod`'s NaN.
+#[inline(always)]
+pub fn floored_rem<F>(a: F, b: F) -> F
+where
+    F: Copy + PartialOrd + std::ops::Rem<Output = F> + std::ops::Add<Output = F> + From<i8> + Signed,
+{
+    let zero = F::from(0);
+    let m = a % b;
+    if b == zero {
+        m
+    } else if m != zero {
+        if (b < zero) != (m < zero) {
+            m + b
+        } else {
+            m
+        }
+    } else {
+        zero.copy_sign(b)
+    }
+}
+
+/// `copysign` for [`floored_rem`]'s two float types.
+pub trait Signed {
+    fn copy_sign(self, sign: Self) -> Self;
+}
+
+impl Signed for f32 {
+    #[inline(always)]
+    fn copy_sign(self, sign: f32) -> f32 {
+        self.copysign(sign)
+    }
+}
+
+impl Signed for f64 {
+    #[inline(always)]
+    fn copy_sign(self, sign: f64) -> f64 {
+        self.copysign(sign)
+    }
+}
+
 impl std::ops::Add for Num {
     type Output = Num;
     #[inline(always)]
@@ -204,6 +299,9 @@ pub trait Real:
     /// A Python float (a literal or a float attribute): weak, it takes the other
     /// operand's precision.
     fn py(v: f64) -> Self;
+    /// A parameter as the env holds it (a Python float, or the NumPy scalar it was set to):
+    /// its value for `f64`, which the float64 state's arithmetic promotes it to anyway.
+    fn param(n: Num) -> Self;
     /// `np.sin` of the value, in its precision.
     fn np_sin(self) -> Self;
     /// `np.cos` of the value, in its precision.
@@ -218,6 +316,10 @@ impl Real for f64 {
     #[inline(always)]
     fn py(v: f64) -> f64 {
         v
+    }
+    #[inline(always)]
+    fn param(n: Num) -> f64 {
+        n.value
     }
     #[inline(always)]
     fn np_sin(self) -> f64 {
@@ -262,6 +364,10 @@ impl Real for Num {
     #[inline(always)]
     fn py(v: f64) -> Num {
         Num::py(v)
+    }
+    #[inline(always)]
+    fn param(n: Num) -> Num {
+        n
     }
     #[inline(always)]
     fn np_sin(self) -> Num {
@@ -377,6 +483,24 @@ mod tests {
         let h = Num::new(f16_round(0.7), Ty::F16) * Num::py(0.0015);
         assert_eq!(h.ty, Ty::F16);
         assert_eq!(h.value, f16_round(f64::from(f16_round(0.7) as f32 * f16_round(0.0015) as f32)));
+    }
+
+    #[test]
+    fn clip_square_and_remainder_keep_numpys_types() {
+        let x = Num::new(f64::from(7.3f32), Ty::F32);
+        let c = x.clip(Num::new(-8.0, Ty::PyInt), Num::new(1.5, Ty::PyFloat));
+        assert_eq!(c, Num::new(1.5, Ty::F32));
+        // np.clip of Python numbers is a NumPy scalar; a float64 bound promotes.
+        assert_eq!(Num::py(3.0).clip(Num::py(0.0), Num::py(1.0)).ty, Ty::F64);
+        assert_eq!(x.clip(Num::new(0.0, Ty::F64), Num::py(9.0)).ty, Ty::F64);
+        assert_eq!(x.square(), Num::new(f64::from(7.3f32.powf(2.0)), Ty::F32));
+        assert_eq!(Num::new(3.0, Ty::PyInt).square(), Num::new(9.0, Ty::PyInt));
+        // Floored: the sign of the divisor, in float32 for a float32 operand.
+        let r = Num::new(-1.0, Ty::F32).remainder(Num::py(std::f64::consts::TAU));
+        assert_eq!(r, Num::new(f64::from(-1.0f32 + std::f64::consts::TAU as f32), Ty::F32));
+        assert_eq!(floored_rem(-3.0f64, 3.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(floored_rem(3.0f64, -3.0).to_bits(), (-0.0f64).to_bits());
+        assert!(floored_rem(1.0f32, 0.0).is_nan());
     }
 
     #[test]

@@ -24,7 +24,8 @@
 //!
 //! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
 
-use super::num::{f16_round, Num, Ty};
+use super::num::{f16_round, floored_rem, Num, Ty};
+use super::libm::Trig;
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::num_field;
@@ -58,33 +59,26 @@ pub const OBS_DIM: usize = 3;
 pub use super::libm::py_square;
 
 /// `np.float32 ** 2`: the C library's `powf(x, 2.0f)`.
-#[inline(always)]
-pub fn py_square_f32(x: f32) -> f32 {
-    x.powf(std::hint::black_box(2.0))
-}
+pub use super::num::powf_2 as py_square_f32;
 
 /// NumPy's `a % b` on floats: the C `fmod`, moved into the sign of `b` (a zero takes the
 /// sign of `b`).
 #[inline(always)]
 pub fn np_remainder(a: f64, b: f64) -> f64 {
-    let m = a % b;
-    if b == 0.0 {
-        m
-    } else if m != 0.0 {
-        if (b < 0.0) != (m < 0.0) {
-            m + b
-        } else {
-            m
-        }
-    } else {
-        0.0f64.copysign(b)
-    }
+    floored_rem(a, b)
 }
 
 /// Gymnasium's `angle_normalize`: `((x + pi) % (2 pi)) - pi`, in `[-pi, pi)`.
 #[inline(always)]
 pub fn angle_normalize(x: f64) -> f64 {
     np_remainder(x + PI, TAU) - PI
+}
+
+/// [`angle_normalize`] of a value of any type, in its precision (`np.pi` and `2 * np.pi`
+/// are Python floats, which a float32 angle rounds to float32).
+#[inline]
+pub fn angle_normalize_num(x: Num) -> Num {
+    (x + Num::py(PI)).remainder(Num::py(TAU)) - Num::py(PI)
 }
 
 /// `np.clip(x, low, high)` on one value, as NumPy's float loop computes it:
@@ -119,21 +113,42 @@ impl Torque {
             Torque::F64(u) => u,
         }
     }
+
+    /// The torque as the NumPy scalar Gymnasium holds.
+    pub fn num(self) -> Num {
+        match self {
+            Torque::F16(u) => Num::new(f64::from(u), Ty::F16),
+            Torque::F32(u) => Num::new(f64::from(u), Ty::F32),
+            Torque::F64(u) => Num::new(u, Ty::F64),
+        }
+    }
 }
 
-/// `[th, thdot]`, a float64 array in Gymnasium, and the last clipped torque (Gymnasium's
-/// `last_u`, None after a reset), which the picture shows.
+/// `[th, thdot]`, the dtype of Gymnasium's state array, and the last clipped torque
+/// (Gymnasium's `last_u`, None after a reset), which the picture shows.
+///
+/// The dtype is float64 after a reset. A float32 or float16 array assigned by hand keeps
+/// its dtype ([`Ty::F32`], [`Ty::F16`]; `th` and `thdot` then hold its values exactly), and
+/// so does every step from it whose arithmetic stays in that precision (a float32 state
+/// stepped with float32 actions stays float32 for the whole episode, as in Gymnasium); a
+/// float64 action or parameter makes the next state float64.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
     pub th: f64,
     pub thdot: f64,
+    pub ty: Ty,
     pub last_u: Option<Torque>,
 }
 
 impl State {
-    /// `np.array([np.cos(th), np.sin(th), thdot], dtype=np.float32)`.
+    /// `np.array([np.cos(th), np.sin(th), thdot], dtype=np.float32)`, the cosine and sine
+    /// in the state's precision (NumPy's own float32 ones for a float32 state).
     #[inline]
     pub fn obs(&self) -> [f32; OBS_DIM] {
+        if self.ty != Ty::F64 {
+            let th = Num::new(self.th, self.ty);
+            return [th.np_trig(Trig::Cos).value as f32, th.np_trig(Trig::Sin).value as f32, self.thdot as f32];
+        }
         [self.th.cos() as f32, self.th.sin() as f32, self.thdot as f32]
     }
 }
@@ -186,6 +201,18 @@ pub struct Params {
     pub screen_dim: usize,
 }
 
+impl Params {
+    /// Whether a parameter other than `g` is a NumPy scalar, whose type Gymnasium's
+    /// arithmetic keeps (the float64 step takes those as Python floats):
+    /// [`Pendulum::step_typed`] then computes the step.
+    #[inline(always)]
+    pub fn has_numpy_types(&self) -> bool {
+        // Python ints and floats are the two smallest `Ty`s.
+        let any = self.max_speed.ty as u8 | self.max_torque.ty as u8 | self.dt.ty as u8 | self.m.ty as u8 | self.l.ty as u8;
+        any > Ty::PyFloat as u8
+    }
+}
+
 impl Default for Params {
     fn default() -> Self {
         Params {
@@ -219,7 +246,7 @@ impl Pendulum {
         let range = Self::check_bounds(x, y)?;
         let th = -x + range[0] * rng.random();
         let thdot = -y + range[1] * rng.random();
-        Ok(State { th, thdot, last_u: None })
+        Ok(State { th, thdot, ty: Ty::F64, last_u: None })
     }
 
     /// The ranges `high - low` of the reset's draws, or what NumPy refuses of them.
@@ -261,7 +288,8 @@ impl Pendulum {
         }
     }
 
-    /// The pure step for a torque already clipped by [`Pendulum::clip`].
+    /// The pure step for a torque already clipped by [`Pendulum::clip`], from a float64
+    /// state (one of another dtype: [`Pendulum::step_typed`]).
     #[inline(always)]
     pub fn step_clipped(&self, state: &State, u: Torque) -> Transition<State> {
         let p = &self.params;
@@ -288,8 +316,30 @@ impl Pendulum {
         let newthdot = thdot + (gravity_coef * th.sin() + torque_term) * dt;
         let newthdot = np_clip(newthdot, -p.max_speed.value, p.max_speed.value);
         let newth = th + newthdot * dt;
-        let state = State { th: newth, thdot: newthdot, last_u: Some(u) };
+        let state = State { th: newth, thdot: newthdot, ty: Ty::F64, last_u: Some(u) };
         Transition { state, reward: -costs, terminated: false, truncated: false }
+    }
+
+    /// [`Pendulum::step_clipped`] from a state of another dtype than float64 (a float32 or
+    /// float16 array assigned by hand, or kept by the steps since), or with parameters that
+    /// are NumPy scalars ([`Params::has_numpy_types`]): Gymnasium's step with
+    /// each value a [`Num`] of its type (the state's dtype, the torque's, the parameters'
+    /// as given), so every operation has NumPy 2's precision; also the reward's type
+    /// (`-costs`: a `np.float32` where all of the cost is float32).
+    #[inline(never)]
+    pub fn step_typed(&self, state: &State, u: Torque) -> (Transition<State>, Ty) {
+        let p = &self.params;
+        let (th, thdot, torque) = (Num::new(state.th, state.ty), Num::new(state.thdot, state.ty), u.num());
+        let (py, int) = (Num::py, |v: f64| Num::new(v, Ty::PyInt));
+        let costs = angle_normalize_num(th).square() + py(SPEED_COST) * thdot.square() + py(TORQUE_COST) * torque.square();
+        let gravity_term = int(3.0) * p.g / (int(2.0) * p.l) * th.np_trig(Trig::Sin);
+        let torque_term = py(3.0) / (p.m * p.l.square()) * torque;
+        let newthdot = (thdot + (gravity_term + torque_term) * p.dt).clip(-p.max_speed, p.max_speed);
+        let newth = th + newthdot * p.dt;
+        // `np.array([newth, newthdot])`: the dtype both promote to.
+        let ty = Ty::promote(newth.ty, newthdot.ty);
+        let state = State { th: newth.value, thdot: newthdot.value, ty, last_u: Some(u) };
+        (Transition { state, reward: -costs.value, terminated: false, truncated: false }, costs.ty)
     }
 
     /// The pure step: the action `u` (in the precision of its dtype) clipped as Gymnasium
@@ -297,7 +347,20 @@ impl Pendulum {
     /// as `last_u`, as Gymnasium does for the picture.
     #[inline(always)]
     pub fn step(&self, state: &State, u: Torque) -> Transition<State> {
-        self.step_clipped(state, self.clip_torque(u))
+        self.step_with_reward_type(state, u).0
+    }
+
+    /// [`Pendulum::step`] and the type of the reward (float64 unless the state's dtype
+    /// makes the whole cost float32 or float16). A state of another dtype than float64, or
+    /// NumPy parameters, take [`Pendulum::step_typed`], the clip of the action then in the
+    /// type the action and `max_torque` promote to, as `np.clip` computes it.
+    #[inline(always)]
+    pub fn step_with_reward_type(&self, state: &State, u: Torque) -> (Transition<State>, Ty) {
+        if state.ty != Ty::F64 || self.params.has_numpy_types() {
+            let bound = self.params.max_torque;
+            return self.step_typed(state, torque_of(u.num().clip(-bound, bound)));
+        }
+        (self.step_clipped(state, self.clip_torque(u)), Ty::F64)
     }
 }
 
@@ -310,7 +373,8 @@ impl Env for PendulumEnv {
     type State = State;
     type Action = Torque;
     type Obs = f32;
-    type Info = ();
+    /// The type of the step's reward.
+    type Info = Ty;
     type Options = Option<(f64, f64)>;
     const OBS_LEN: usize = OBS_DIM;
 
@@ -321,16 +385,16 @@ impl Env for PendulumEnv {
         }
     }
 
-    fn reset(p: &Pendulum, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, ())> {
+    fn reset(p: &Pendulum, rng: &mut Generator, o: &Option<(f64, f64)>) -> Result<(State, Ty)> {
         let (x, y) = o.unwrap_or((DEFAULT_X, DEFAULT_Y));
-        Ok((p.reset(rng, x, y)?, ()))
+        Ok((p.reset(rng, x, y)?, Ty::F64))
     }
 
     #[inline(always)]
-    fn step(p: &Pendulum, state: &mut State, u: Torque, _rng: &mut Generator) -> (Outcome, ()) {
-        let t = p.step(state, u);
+    fn step(p: &Pendulum, state: &mut State, u: Torque, _rng: &mut Generator) -> (Outcome, Ty) {
+        let (t, reward_type) = p.step_with_reward_type(state, u);
         *state = t.state;
-        (t.outcome(), ())
+        (t.outcome(), reward_type)
     }
 
     #[inline(always)]
@@ -369,6 +433,16 @@ impl Described for PendulumEnv {
                 Ok(())
             },
         },
+        // The dtype of the state array: float64, or float32/float16 as assigned by hand
+        // and kept by the steps (set after `state`, whose values must then be of that dtype).
+        Field {
+            name: "state_dtype",
+            get: |s| s.ty.dtype_value(),
+            set: |s, v| {
+                s.ty = Ty::state_dtype(v, &[s.th, s.thdot])?;
+                Ok(())
+            },
+        },
         Field {
             name: "last_u",
             get: |s| match s.last_u {
@@ -386,12 +460,11 @@ impl Described for PendulumEnv {
             },
         },
     ];
-    const INFO: &'static [Field<()>] = &[];
+    const INFO: &'static [Field<Ty>] = &[];
     const ACTIONS: ActionSpace = ActionSpace::Box;
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = false;
     const TYPED: bool = true;
-    const NUMPY_REWARD: bool = true;
 
     fn default_params() -> Pendulum {
         Pendulum::default()
@@ -414,6 +487,12 @@ impl Described for PendulumEnv {
                 Ok(Some((x, y)))
             }
         }
+    }
+
+    /// A NumPy scalar of the reward's type: float64, or float32/float16 from such a state.
+    #[inline(always)]
+    fn reward_value(_p: &Pendulum, reward_type: &Ty, reward: f64) -> Value {
+        Value::Typed(Num::new(reward, *reward_type))
     }
 
     fn render(p: &Pendulum, s: &State) -> Canvas {
@@ -451,23 +530,23 @@ mod tests {
     #[test]
     fn upright_and_still_costs_nothing_and_stays() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: 0.0, thdot: 0.0, last_u: None }, Torque::F32(0.0));
+        let t = env.step(&State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: None }, Torque::F32(0.0));
         assert_eq!(t.reward, 0.0);
-        assert_eq!(t.state, State { th: 0.0, thdot: 0.0, last_u: Some(Torque::F32(0.0)) });
+        assert_eq!(t.state, State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: Some(Torque::F32(0.0)) });
         assert!(!t.terminated && !t.truncated);
     }
 
     #[test]
     fn worst_cost_is_gymnasiums_bound() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED, last_u: None }, Torque::F64(2.0));
+        let t = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED, ..State::default() }, Torque::F64(2.0));
         assert!((t.reward + 16.273_604_4).abs() < 1e-6, "{}", t.reward);
     }
 
     #[test]
     fn velocity_is_clipped() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: 1.0, thdot: 7.9, last_u: None }, Torque::F64(2.0));
+        let t = env.step(&State { th: 1.0, thdot: 7.9, ..State::default() }, Torque::F64(2.0));
         assert_eq!(t.state.thdot, MAX_SPEED);
         assert_eq!(t.state.th, 1.0 + MAX_SPEED * DT);
     }
@@ -486,6 +565,19 @@ mod tests {
         assert!(matches!(env.reset(&mut rng, -1.0, 1.0), Err(UniformError::Negative { .. })));
         assert!(matches!(env.reset(&mut rng, -0.0, 1.0), Err(UniformError::Negative { .. })));
         assert_eq!(rng, before);
+    }
+
+    #[test]
+    fn a_float32_state_stays_float32_with_float32_torques_only() {
+        let env = Pendulum::default();
+        let s = State { th: f64::from(2.5f32), thdot: f64::from(-3.25f32), ty: Ty::F32, last_u: None };
+        let (t, reward_type) = env.step_with_reward_type(&s, Torque::F32(1.5));
+        assert_eq!((t.state.ty, reward_type), (Ty::F32, Ty::F32));
+        assert!([t.state.th, t.state.thdot, t.reward].iter().all(|&v| v == f64::from(v as f32)));
+        assert_ne!(t.state.th, env.step(&State { ty: Ty::F64, ..s }, Torque::F32(1.5)).state.th);
+        // A float64 torque makes the next state float64, and the cost with it.
+        let (t, reward_type) = env.step_with_reward_type(&s, Torque::F64(1.5));
+        assert_eq!((t.state.ty, reward_type), (Ty::F64, Ty::F64));
     }
 
     #[test]

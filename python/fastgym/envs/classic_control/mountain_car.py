@@ -7,6 +7,7 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId, fixed_size, read_only
+from fastgym.envs.classic_control._typed import KEPT
 
 #: The valley and the car, as Gymnasium 1.4 sets them.
 MIN_POSITION = -1.2
@@ -89,7 +90,10 @@ class MountainCarEnv(CoreEnv):
       undefined, and Gymnasium's first step raises instead (`math domain error`).
 
     `state` is `(position, velocity)` in float64 (an array after `reset`, a tuple after a
-    step, as in Gymnasium); a state assigned to it is stored in float64.
+    step, as in Gymnasium). A float32 or float16 state assigned to it keeps its dtype, and
+    the next steps compute as Gymnasium's do under NumPy 2: with Python int actions the
+    velocity update stays float32 (the Python numbers are weak) and so does the state; a
+    NumPy integer action (`np.int64(2)`) makes the update, and the state, float64.
 
     The physics are attributes, as in Gymnasium, used from the next step on: `force`,
     `gravity`, `max_speed`, `min_position`, `max_position` and `goal_position` (stored as
@@ -143,19 +147,25 @@ class MountainCarEnv(CoreEnv):
     @property
     def state(self):
         """``(position, velocity)``: a float64 array after reset, a tuple of NumPy float64
-        after a step, as Gymnasium holds it (a read-only copy: assign a new state to change
-        it). Absent before the first reset."""
+        after a step (the velocity the int 0 at the left wall), as Gymnasium holds it (a
+        read-only copy: assign a new state to change it). A float32 or float16 array
+        assigned keeps its dtype, and the steps from it the types NumPy 2 gives them.
+        Absent before the first reset."""
         state = self._core.get("state")
         if state is None:
             raise AttributeError("'MountainCarEnv' has no state before the first reset()")
-        position, velocity = state
         if self._core.get("from_step"):
-            return (np.float64(position), np.float64(velocity))
-        return read_only(np.array([position, velocity], dtype=np.float64))
+            return tuple(
+                int(v) if t == "int" else np.dtype(t).type(v) for v, t in zip(state, self._core.get("state_types"))
+            )
+        return read_only(np.array(state, dtype=np.float64).astype(self._core.get("state_dtype")))
 
     @state.setter
     def state(self, value) -> None:
-        self._core.set("state", np.asarray(value, dtype=np.float64).reshape(2).tolist())
+        array = np.asarray(value)
+        dtype = array.dtype if array.dtype in KEPT else np.dtype(np.float64)
+        self._core.set("state", np.asarray(array, dtype=np.float64).reshape(2).tolist())
+        self._core.set("state_dtype", dtype.name)
 
     def get_keys_to_action(self):
         """Left and right arrow keys (pygame key codes 276 and 275), as in Gymnasium."""

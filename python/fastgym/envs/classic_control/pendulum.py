@@ -8,6 +8,7 @@ from gymnasium import spaces
 from fastgym import _core
 from fastgym.envs._base import CoreEnv
 from fastgym.envs._shared import state_field
+from fastgym.envs.classic_control._typed import typed_state
 from fastgym.error import ResetNeeded
 
 #: Gymnasium's defaults of ``max_speed`` and ``max_torque``, which the spaces are made from.
@@ -57,11 +58,15 @@ class PendulumEnv(CoreEnv):
     | 2   | Angular Velocity | -8.0 | 8.0 |
 
     The underlying state `[theta, theta_dot]` (float64) is `env.unwrapped.state` (a copy;
-    set it by assignment), and the last clipped torque `env.unwrapped.last_u`.
+    set it by assignment), and the last clipped torque `env.unwrapped.last_u`. A float32 or
+    float16 state assigned by hand keeps its dtype, and the steps from it compute in it as
+    Gymnasium's do: with float32 actions a float32 state stays float32 for the whole
+    episode and each reward is a `numpy.float32`; a float64 action makes the next state
+    float64.
 
     ## Rewards
     `r = -(theta² + 0.1 * theta_dt² + 0.001 * torque²)`, a `numpy.float64` as in
-    Gymnasium, where `theta` is the angle normalised to `[-pi, pi)` (0 upright). The least
+    Gymnasium (a `numpy.float32` from a float32 state with a float32 action), where `theta` is the angle normalised to `[-pi, pi)` (0 upright). The least
     reward is `-(pi² + 0.1 * 8² + 0.001 * 2²) = -16.2736044`, the greatest 0 (upright, at
     rest, no torque).
 
@@ -123,11 +128,11 @@ class PendulumEnv(CoreEnv):
         self.observation_space = spaces.Box(low=-high, high=high, dtype=np.float32)
         self._bind_step()
 
-    state = state_field(
-        "state",
-        "``[theta, theta_dot]`` as a float64 array (a read-only copy: assign a new state to change it), "
-        "None before the first reset.",
-        np.float64,
+    state = typed_state(
+        "``[theta, theta_dot]`` (a read-only copy: assign a new state to change it), None before the first "
+        "reset: float64, or float32/float16 as assigned, kept by the steps that compute in that precision "
+        "(float32 actions on a float32 state), as in Gymnasium.",
+        2,
     )
     last_u = state_field(
         "last_u",
