@@ -22,7 +22,8 @@
 //! when the torque noise `n` is positive.
 
 use super::describe::{bounds, check_uniform};
-use super::libm::{np_cos_f32, np_sin_f32, py_square};
+use super::libm::{np_cos_f32, np_sin_f32, py_square, Trig};
+use super::num::{Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::float_field;
@@ -125,9 +126,11 @@ impl Default for Params {
 pub struct State {
     /// The values, exactly (float32 values are held exactly as f64).
     pub values: [f64; 4],
-    /// Whether Gymnasium's array is float32 (straight after `reset`) rather than float64
-    /// (after a step): its `cos` and `sin` are then NumPy's float32 ones.
-    pub float32: bool,
+    /// The dtype of Gymnasium's array: float32 straight after `reset`, float64 after a
+    /// step, or float16 if assigned so; its `cos` and `sin` are NumPy's ones of that dtype.
+    /// The step does not depend on it: `np.append` of the torque (a Python float, which
+    /// `np.append` makes a float64 array) promotes any state to float64 first.
+    pub ty: Ty,
 }
 
 impl State {
@@ -136,11 +139,16 @@ impl State {
     #[inline]
     pub fn obs(&self) -> [f32; OBS_DIM] {
         let [t1, t2, v1, v2] = self.values;
-        if self.float32 {
-            let (t1, t2) = (t1 as f32, t2 as f32);
-            [np_cos_f32(t1), np_sin_f32(t1), np_cos_f32(t2), np_sin_f32(t2), v1 as f32, v2 as f32]
-        } else {
-            [t1.cos() as f32, t1.sin() as f32, t2.cos() as f32, t2.sin() as f32, v1 as f32, v2 as f32]
+        match self.ty {
+            Ty::F32 => {
+                let (t1, t2) = (t1 as f32, t2 as f32);
+                [np_cos_f32(t1), np_sin_f32(t1), np_cos_f32(t2), np_sin_f32(t2), v1 as f32, v2 as f32]
+            }
+            Ty::F16 => {
+                let trig = |x: f64, f: Trig| Num::new(x, Ty::F16).np_trig(f).value as f32;
+                [trig(t1, Trig::Cos), trig(t1, Trig::Sin), trig(t2, Trig::Cos), trig(t2, Trig::Sin), v1 as f32, v2 as f32]
+            }
+            _ => [t1.cos() as f32, t1.sin() as f32, t2.cos() as f32, t2.sin() as f32, v1 as f32, v2 as f32],
         }
     }
 
@@ -215,7 +223,7 @@ impl Acrobot {
         check_uniform(low, high)?;
         let mut values = [0.0; 4];
         rng.uniform_fill(low, high, &mut values);
-        Ok(State { values: values.map(|v| f64::from(v as f32)), float32: true })
+        Ok(State { values: values.map(|v| f64::from(v as f32)), ty: Ty::F32 })
     }
 
     /// `_dsdt`: the time derivative of `[θ1, θ2, θ1', θ2', torque]`.
@@ -287,7 +295,7 @@ impl Acrobot {
                 bound(ns[2], -p.max_vel_1, p.max_vel_1),
                 bound(ns[3], -p.max_vel_2, p.max_vel_2),
             ],
-            float32: false,
+            ty: Ty::F64,
         };
         let terminated = next.is_terminal();
         Transition {
@@ -397,24 +405,22 @@ impl Described for AcrobotEnv {
         crate::screen_dim_field!(Acrobot, "SCREEN_DIM", MAX_SCREEN_DIM, params.screen_dim),
     ];
     const STATE: &'static [Field<State>] = &[
-        // An assigned state is float64 until `float32` says otherwise.
+        // An assigned state is float64 until `state_dtype` says otherwise.
         Field {
             name: "state",
             get: |s| Value::floats(&s.values),
             set: |s, v| {
-                *s = State { values: v.to_f64s("state")?, float32: false };
+                *s = State { values: v.to_f64s("state")?, ty: Ty::F64 };
                 Ok(())
             },
         },
-        // Whether Gymnasium's state array is float32 (its values are then rounded to it).
+        // The dtype of Gymnasium's state array: float64, float32 or float16 (set after
+        // `state`, whose values must then be of that dtype).
         Field {
-            name: "float32",
-            get: |s| Value::Bool(s.float32),
+            name: "state_dtype",
+            get: |s| s.ty.dtype_value(),
             set: |s, v| {
-                s.float32 = v.to_bool("float32")?;
-                if s.float32 {
-                    s.values = s.values.map(|x| f64::from(x as f32));
-                }
+                s.ty = Ty::state_dtype(v, &s.values)?;
                 Ok(())
             },
         },
@@ -474,7 +480,7 @@ mod tests {
         let mut rng = Generator::from_seed(0);
         for _ in 0..100 {
             let s = env.reset(&mut rng, RESET_LOW, RESET_HIGH).unwrap();
-            assert!(s.float32);
+            assert_eq!(s.ty, Ty::F32);
             for v in s.values {
                 assert_eq!(v, f64::from(v as f32));
                 assert!((-0.1..=0.1).contains(&v));
@@ -488,7 +494,7 @@ mod tests {
     fn hanging_still_stays_still_and_swinging_terminates_eventually() {
         let env = Acrobot::default();
         let mut rng = Generator::from_seed(1);
-        let rest = State { values: [0.0; 4], float32: false };
+        let rest = State { values: [0.0; 4], ty: Ty::F64 };
         let t = env.step(&rest, 1, &mut rng);
         // cos(-pi/2) is 6e-17, not 0: the links stay down to within 1e-16.
         assert!(t.state.values.iter().all(|v| v.abs() < 1e-15), "{:?}", t.state.values);
