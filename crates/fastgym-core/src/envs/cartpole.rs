@@ -18,7 +18,7 @@ use crate::render::cartpole::cartpole_frame;
 use crate::render::Canvas;
 use crate::rng::Generator;
 use crate::vector::BLOCK;
-use crate::{bool_field, float_field};
+use crate::{bool_field, num_field};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.8;
@@ -65,38 +65,41 @@ pub enum Integrator {
     SemiImplicitEuler,
 }
 
-/// The physical parameters, one field per attribute of Gymnasium's env. They are separate
-/// fields, derived ones included: as in Gymnasium, changing `masspole` after construction
-/// does not change `total_mass` or `polemass_length`.
+/// The physical parameters, one field per attribute of Gymnasium's env, each with the type
+/// it was given (a Python float by default; a NumPy scalar such as `np.float64(9.8)` or
+/// `np.float32(9.8)` keeps its type, which decides the precision of a step from a float32
+/// or float16 state, as NumPy 2 promotes). They are separate fields, derived ones
+/// included: as in Gymnasium, changing `masspole` after construction does not change
+/// `total_mass` or `polemass_length`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    pub gravity: f64,
-    pub masscart: f64,
-    pub masspole: f64,
-    pub total_mass: f64,
-    pub length: f64,
-    pub polemass_length: f64,
-    pub force_mag: f64,
-    pub tau: f64,
+    pub gravity: Num,
+    pub masscart: Num,
+    pub masspole: Num,
+    pub total_mass: Num,
+    pub length: Num,
+    pub polemass_length: Num,
+    pub force_mag: Num,
+    pub tau: Num,
     pub kinematics_integrator: Integrator,
-    pub theta_threshold_radians: f64,
-    pub x_threshold: f64,
+    pub theta_threshold_radians: Num,
+    pub x_threshold: Num,
 }
 
 impl Default for Params {
     fn default() -> Self {
         Params {
-            gravity: GRAVITY,
-            masscart: MASS_CART,
-            masspole: MASS_POLE,
-            total_mass: TOTAL_MASS,
-            length: HALF_LENGTH,
-            polemass_length: POLE_MASS_LENGTH,
-            force_mag: FORCE_MAG,
-            tau: TAU,
+            gravity: Num::py(GRAVITY),
+            masscart: Num::py(MASS_CART),
+            masspole: Num::py(MASS_POLE),
+            total_mass: Num::py(TOTAL_MASS),
+            length: Num::py(HALF_LENGTH),
+            polemass_length: Num::py(POLE_MASS_LENGTH),
+            force_mag: Num::py(FORCE_MAG),
+            tau: Num::py(TAU),
             kinematics_integrator: Integrator::Euler,
-            theta_threshold_radians: THETA_THRESHOLD_RADIANS,
-            x_threshold: X_THRESHOLD,
+            theta_threshold_radians: Num::py(THETA_THRESHOLD_RADIANS),
+            x_threshold: Num::py(X_THRESHOLD),
         }
     }
 }
@@ -172,9 +175,11 @@ impl CartPole {
 
     /// [`CartPole::step`] from a state of another dtype than float64 (a float32 or float16
     /// array assigned by hand): the same equations with each value a [`Num`] of that
-    /// dtype, so that every operation has the precision Gymnasium's has (the parameters
-    /// are Python floats there, which take the state's precision), and termination
-    /// compared in it; the next state is float64, as Gymnasium stores it.
+    /// dtype, so that every operation has the precision Gymnasium's has (a parameter that
+    /// is a Python float takes the state's precision, a NumPy one promotes it as NumPy 2
+    /// does: a float64 or integer one to float64, a float32 one a float16 state to
+    /// float32), and termination compared in it; the next state is float64, as Gymnasium
+    /// stores it.
     #[inline(never)]
     pub fn step_typed(&self, state: &State, action: usize) -> Transition<State> {
         let s = state.physics.map(|v| Num::new(v, state.ty));
@@ -203,17 +208,17 @@ impl CartPole {
 
     /// The equations of motion and the integrator, given the pole angle's sine and cosine.
     /// Written once for both kinds of number ([`Real`]): `f64` for a float64 state, [`Num`]
-    /// for a state of another dtype (each parameter entering as a Python float).
+    /// for a state of another dtype (each parameter entering with its type).
     #[inline(always)]
     fn integrate<T: Real>(&self, s: [T; 4], push_right: bool, sintheta: T, costheta: T) -> [T; 4] {
         let p = &self.params;
-        let py = T::py;
+        let param = T::param;
         let [x, x_dot, theta, theta_dot] = s;
-        let force = py(if push_right { p.force_mag } else { -p.force_mag });
-        let (polemass_length, total_mass, tau) = (py(p.polemass_length), py(p.total_mass), py(p.tau));
+        let force = if push_right { param(p.force_mag) } else { -param(p.force_mag) };
+        let (polemass_length, total_mass, tau) = (param(p.polemass_length), param(p.total_mass), param(p.tau));
         let temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
-        let thetaacc = (py(p.gravity) * sintheta - costheta * temp)
-            / (py(p.length) * (py(4.0 / 3.0) - py(p.masspole) * (costheta * costheta) / total_mass));
+        let thetaacc = (param(p.gravity) * sintheta - costheta * temp)
+            / (param(p.length) * (T::py(4.0 / 3.0) - param(p.masspole) * (costheta * costheta) / total_mass));
         let xacc = temp - polemass_length * thetaacc * costheta / total_mass;
         match p.kinematics_integrator {
             Integrator::Euler => {
@@ -233,7 +238,7 @@ impl CartPole {
     pub fn is_terminal<T: Real>(&self, s: &[T; 4]) -> bool {
         let p = &self.params;
         let [x, _, theta, _] = *s;
-        let (x_max, theta_max) = (T::py(p.x_threshold), T::py(p.theta_threshold_radians));
+        let (x_max, theta_max) = (T::param(p.x_threshold), T::param(p.theta_threshold_radians));
         x.less(-x_max) || x_max.less(x) || theta.less(-theta_max) || theta_max.less(theta)
     }
 
@@ -374,16 +379,16 @@ impl Env for CartPoleEnv {
 impl Described for CartPoleEnv {
     const NAME: &'static str = "CartPole";
     const PARAMS: &'static [Field<CartPole>] = &[
-        float_field!(CartPole, "gravity", params.gravity),
-        float_field!(CartPole, "masscart", params.masscart),
-        float_field!(CartPole, "masspole", params.masspole),
-        float_field!(CartPole, "total_mass", params.total_mass),
-        float_field!(CartPole, "length", params.length),
-        float_field!(CartPole, "polemass_length", params.polemass_length),
-        float_field!(CartPole, "force_mag", params.force_mag),
-        float_field!(CartPole, "tau", params.tau),
-        float_field!(CartPole, "theta_threshold_radians", params.theta_threshold_radians),
-        float_field!(CartPole, "x_threshold", params.x_threshold),
+        num_field!(CartPole, "gravity", params.gravity),
+        num_field!(CartPole, "masscart", params.masscart),
+        num_field!(CartPole, "masspole", params.masspole),
+        num_field!(CartPole, "total_mass", params.total_mass),
+        num_field!(CartPole, "length", params.length),
+        num_field!(CartPole, "polemass_length", params.polemass_length),
+        num_field!(CartPole, "force_mag", params.force_mag),
+        num_field!(CartPole, "tau", params.tau),
+        num_field!(CartPole, "theta_threshold_radians", params.theta_threshold_radians),
+        num_field!(CartPole, "x_threshold", params.x_threshold),
         bool_field!(CartPole, "sutton_barto_reward", sutton_barto_reward),
         // Any `kinematics_integrator` other than "euler".
         Field {
@@ -428,6 +433,7 @@ impl Described for CartPoleEnv {
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = false;
+    const TYPED: bool = true;
 
     fn default_params() -> CartPole {
         CartPole::default()
@@ -449,7 +455,7 @@ impl Described for CartPoleEnv {
     }
 
     fn render(p: &CartPole, s: &State) -> Canvas {
-        cartpole_frame(s.physics[0], s.physics[2], p.params.x_threshold, p.params.length)
+        cartpole_frame(s.physics[0], s.physics[2], p.params.x_threshold.value, p.params.length.value)
     }
 
     /// Gymnasium warns on the first step after the terminating one, if it ends terminated

@@ -144,7 +144,7 @@ fn sub_envs_with_their_own_parameters_step_as_alone() {
         let mut b = Batch::<CartPoleEnv>::seeded(CartPole::default(), n, mode, Some(40));
         // Odd sub-envs get a lower gravity.
         let mut moon = CartPole::default();
-        moon.params.gravity = 1.6;
+        moon.params.gravity = crate::envs::num::Num::py(1.6);
         for i in (1..n).step_by(2) {
             b.set_params(i, moon);
         }
