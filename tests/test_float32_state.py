@@ -150,3 +150,254 @@ def test_cartpole_vector_state_assignment_keeps_float32():
         for x, y in zip(r1[:4], r2[:4]):
             assert np.array_equal(x, y) and x.dtype == y.dtype, t
         assert np.array_equal(ours.state, np.stack(theirs.get_attr("state"), axis=1))
+
+
+def _pair(env_id: str, **attrs):
+    ours, theirs = fastgym.make(env_id).unwrapped, gym.make(env_id).unwrapped
+    for k, v in attrs.items():
+        setattr(ours, k, v)
+        setattr(theirs, k, v)
+    return ours, theirs
+
+
+#: Pendulum actions of each dtype a caller might give (the dtype decides the precision).
+_PENDULUM_ACTIONS = {
+    "float32": lambda v: np.array([v], np.float32),
+    "float64": lambda v: np.array([v], np.float64),
+    "float16": lambda v: np.array([v], np.float16),
+    "int64": lambda v: np.array([round(v)], np.int64),
+    "mixed": lambda v: np.array([v], [np.float32, np.float64][int(abs(v) * 1000) % 2]),
+}
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float16, np.float64])
+@pytest.mark.parametrize("action", list(_PENDULUM_ACTIONS))
+@pytest.mark.parametrize(
+    "attrs",
+    [
+        {},
+        {"g": np.float32(9.81)},
+        {"l": np.float32(1.3), "m": 0.7},
+        {"max_torque": np.float64(1.5), "dt": np.float32(0.05)},
+        {"max_speed": np.float32(6), "m": np.float16(1.5)},
+    ],
+    ids=["plain", "g32", "ml", "torque64-dt32", "speed32-m16"],
+)
+def test_pendulum_keeps_an_assigned_states_dtype_for_the_episode(dtype, action, attrs):
+    """A float32/float16 state assigned by hand, then whole episodes of steps: every step is
+    Gymnasium's (observation bits, the reward's value and NumPy type, `np.float32` while
+    the arithmetic stays float32) and the state keeps Gymnasium's dtype after each step;
+    assigned again every so often, at angles of every size."""
+    rng = np.random.default_rng(hash((str(dtype), action, len(attrs))) % 2**32)
+    form = _PENDULUM_ACTIONS[action]
+    reward_types = set()
+    for seed in range(4):
+        ours, theirs = _pair("Pendulum-v1", **attrs)
+        ours.reset(seed=seed)
+        theirs.reset(seed=seed)
+        for t in range(200):
+            if t % 50 == 0:
+                scale = [1.0, 4.0, 100.0, 3000.0][(t // 50 + seed) % 4]
+                state = (rng.uniform(-1, 1, 2) * [scale, 8.0]).astype(dtype)
+                ours.state, theirs.state = state, state.copy()
+                h.assert_same_value(ours.state, theirs.state, (seed, t))
+                h.assert_same_value(ours._get_obs(), theirs._get_obs(), (seed, t))
+            a = form(rng.uniform(-2.5, 2.5))
+            r1, r2 = ours.step(a), theirs.step(a.copy())
+            h.assert_same_step(r1, r2, (seed, t, a))
+            h.assert_same_value(ours.state, theirs.state, (seed, t))
+            h.assert_same_value(ours.last_u, theirs.last_u, (seed, t))
+            reward_types.add(type(r2[1]))
+    if action in ("float32", "float16") and dtype == np.float32 and not attrs:
+        assert reward_types == {np.float32}, reward_types
+
+
+def test_pendulum_float32_state_through_make():
+    """Through ``make``'s wrappers, with the action space's float32 samples."""
+    ours, theirs = fastgym.make("Pendulum-v1"), gym.make("Pendulum-v1")
+    ours.reset(seed=4)
+    theirs.reset(seed=4)
+    state = np.float32([2.5, -3.0])
+    ours.unwrapped.state, theirs.unwrapped.state = state, state.copy()
+    for t in range(250):
+        a = ours.action_space.sample()
+        r1, r2 = ours.step(a), theirs.step(a)
+        h.assert_same_step(r1, r2, t)
+        if r1[3]:
+            break
+
+
+#: MountainCar actions as a caller might give them: a Python int, or a NumPy integer (whose
+#: `action - 1` NumPy 2 treats as strong, where a Python int's is weak).
+_MC_ACTIONS = {
+    "int": int,
+    "int64": np.int64,
+    "int8": np.int8,
+    "uint8": np.uint8,
+    "mixed": lambda a: [int, np.int64][a % 2](a),
+}
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float16, np.float64])
+@pytest.mark.parametrize("form", list(_MC_ACTIONS))
+@pytest.mark.filterwarnings("ignore:overflow encountered")  # np.uint8(0) - 1, as in Gymnasium
+def test_mountain_car_steps_an_assigned_state_as_gymnasium(dtype, form):
+    """Float32/float16 states assigned by hand, over whole episodes: each step is
+    Gymnasium's (observation, reward, flags) and so is the state after it, a tuple whose
+    items keep NumPy 2's types (float32 with Python int actions, float64 once a NumPy int
+    has promoted it, the int 0 at the left wall)."""
+    rng = np.random.default_rng(hash((str(dtype), form)) % 2**32)
+    make = _MC_ACTIONS[form]
+    kinds = set()
+    for seed in range(8):
+        ours, theirs = _pair("MountainCar-v0")
+        ours.reset(seed=seed)
+        theirs.reset(seed=seed)
+        for t in range(200):
+            if t % 40 == 0:
+                # Near the left wall, the goal, and anywhere.
+                centre = [-1.19, 0.49, rng.uniform(-1.2, 0.6)][(t // 40 + seed) % 3]
+                state = np.array([centre + rng.uniform(-0.02, 0.02), rng.uniform(-0.07, 0.07)]).astype(dtype)
+                ours.state, theirs.state = state, state.copy()
+                h.assert_same_value(ours.state, theirs.state, (seed, t))
+            a = make(int(rng.integers(3)))
+            r1, r2 = ours.step(a), theirs.step(a)
+            h.assert_same_step(r1, r2, (seed, t, a))
+            h.assert_same_value(ours.state, theirs.state, (seed, t))
+            kinds.add(tuple(type(v).__name__ for v in theirs.state))
+            if r1[2]:
+                break
+    if dtype == np.float32 and form == "int":
+        assert ("float32", "float32") in kinds and ("float32", "int") in kinds, kinds
+
+
+def test_mountain_car_float32_state_promotes_with_a_numpy_action():
+    """The difference the action's type makes: the same float32 state stepped with ``1`` and
+    with ``np.int64(1)`` gives other bits, each Gymnasium's."""
+    state = np.float32([-0.52, 0.0123])
+    results = []
+    for a in (2, np.int64(2)):
+        ours, theirs = _pair("MountainCar-v0")
+        ours.reset(seed=0)
+        theirs.reset(seed=0)
+        ours.state, theirs.state = state, state.copy()
+        h.assert_same_step(ours.step(a), theirs.step(a))
+        h.assert_same_value(ours.state, theirs.state)
+        results.append(theirs.state)
+    assert type(results[0][1]) is np.float32 and type(results[1][1]) is np.float64
+
+
+@pytest.mark.parametrize("dtype", [np.float16, np.float32, np.float64])
+def test_acrobot_assigned_state_keeps_its_dtype_until_the_step(dtype):
+    """A float16 (or float32) state assigned by hand reads back with its dtype, and its
+    observation (``_get_ob``: NumPy's cosine and sine of that dtype) and termination test
+    are Gymnasium's; the step from it is float64 (``np.append`` of the Python float torque
+    promotes), also as Gymnasium's, over whole episodes."""
+    rng = np.random.default_rng(7)
+    differs = 0
+    for seed in range(10):
+        ours, theirs = _pair("Acrobot-v1")
+        ours.reset(seed=seed)
+        theirs.reset(seed=seed)
+        for t in range(150):
+            if t % 10 == 0:
+                scale = [0.1, 3.0, 12.0][t % 3]
+                state = (rng.uniform(-1, 1, 4) * [scale, scale, 4.0, 9.0]).astype(dtype)
+                ours.state, theirs.state = state, state.copy()
+                h.assert_same_value(ours.state, theirs.state, (seed, t))
+                obs = theirs._get_ob()
+                h.assert_same_value(ours._get_ob(), obs, (seed, t))
+                assert ours._terminal() == theirs._terminal(), (seed, t)
+                wide = np.array([np.cos(state[0].astype(np.float64)), np.sin(state[0].astype(np.float64))], np.float32)
+                differs += not np.array_equal(obs[:2], wide)
+            a = int(rng.integers(3))
+            h.assert_same_step(ours.step(a), theirs.step(a), (seed, t))
+            h.assert_same_value(ours.state, theirs.state, (seed, t))
+    if dtype != np.float64:
+        assert differs > 5, differs  # the dtype's own trig is not the float64 one's
+
+
+@pytest.mark.parametrize(
+    ("dtype", "attrs"),
+    [
+        (np.float32, {"gravity": np.float64(9.8)}),
+        (np.float32, {"gravity": np.int64(10)}),
+        (np.float32, {"force_mag": np.float64(10.0), "tau": np.float64(0.02)}),
+        (np.float32, {"x_threshold": np.float64(0.3)}),
+        (np.float32, {"masspole": np.float32(0.2), "length": np.float64(0.6)}),
+        (np.float16, {"gravity": np.float32(9.8)}),
+        (np.float16, {"tau": np.float32(0.02), "polemass_length": np.float32(0.05)}),
+        (np.float16, {"theta_threshold_radians": np.float32(0.1)}),
+        (np.float16, {"gravity": np.float16(9.8), "total_mass": 1.1}),
+        (np.float64, {"gravity": np.float32(9.8), "tau": np.int64(1)}),
+    ],
+    ids=lambda v: "-".join(f"{k}={type(x).__name__}" for k, x in v.items()) if isinstance(v, dict) else v.__name__,
+)
+def test_cartpole_numpy_parameters_promote_an_assigned_states_step(dtype, attrs):
+    """NumPy scalar parameters keep their type, as Gymnasium's attributes do, and promote
+    the step from a float32/float16 state as NumPy 2 does (a float64 or integer parameter
+    to float64, a float32 one a float16 state to float32): bits, types, termination."""
+    rng = np.random.default_rng(len(attrs) * 31 + dtype(0).itemsize)
+    ours, theirs = _cartpole_pair(**attrs)
+    for k in attrs:
+        h.assert_same_value(getattr(ours, k), getattr(theirs, k), k)
+    ours.reset(seed=1)
+    theirs.reset(seed=1)
+    differs = 0
+    for k in range(2000):
+        scale = [0.05, 0.3, 3.0][k % 3]
+        state = (rng.uniform(-1, 1, 4) * scale * [2.4, 2.0, 0.21, 3.0]).astype(dtype)
+        ours.state, theirs.state = state, state.copy()
+        a = int(rng.integers(2))
+        h.assert_same_step(ours.step(a), theirs.step(a), k)
+        h.assert_same_value(ours.state, theirs.state, k)
+        # Python floats of the same values would give other bits: the types matter.
+        plain = fastgym.make("CartPole-v1").unwrapped
+        for name, v in attrs.items():
+            setattr(plain, name, float(v))
+        plain.reset(seed=0)
+        plain.state = state
+        plain.step(a)
+        differs += not np.array_equal(plain.state, theirs.state)
+    # Where a parameter widens the arithmetic (not the thresholds, which only compare).
+    widening = [
+        k
+        for k, v in attrs.items()
+        if "threshold" not in k and isinstance(v, np.generic) and np.result_type(v, dtype) != dtype
+    ]
+    if widening:
+        assert differs > 100, (widening, differs)
+
+
+@pytest.mark.parametrize(
+    ("env_id", "dtype", "scale", "actions"),
+    [
+        ("Pendulum-v1", np.float32, [3, 8], lambda rng, n: rng.uniform(-2, 2, (n, 1)).astype(np.float32)),
+        ("Pendulum-v1", np.float16, [3, 8], lambda rng, n: rng.uniform(-2, 2, (n, 1)).astype(np.float16)),
+        ("MountainCar-v0", np.float32, [1.2, 0.07], lambda rng, n: rng.integers(3, size=n)),
+        ("Acrobot-v1", np.float16, [3, 3, 4, 9], lambda rng, n: rng.integers(3, size=n)),
+    ],
+    ids=lambda v: v.__name__ if isinstance(v, type) else None,
+)
+def test_vector_env_set_attr_keeps_the_states_dtype(env_id, dtype, scale, actions):
+    """States assigned through the vector env's ``set_attr`` step each sub-env as Gymnasium's
+    sync vector env steps its own (rewards a float64 array there), and read back alike."""
+    n = 3
+    ours = fastgym.make_vec(env_id, n, vectorization_mode="vector_entry_point")
+    theirs = gym.make_vec(env_id, n, vectorization_mode="sync")
+    ours.reset(seed=5)
+    theirs.reset(seed=5)
+    rng = np.random.default_rng(2)
+    for t in range(60):
+        if t % 15 == 0:
+            states = [(rng.uniform(-1, 1, len(scale)) * scale).astype(dtype) for _ in range(n)]
+            ours.set_attr("state", states)
+            theirs.set_attr("state", [s.copy() for s in states])
+        a = actions(rng, n)
+        r1, r2 = ours.step(a), theirs.step(a)
+        for x, y in zip(r1[:4], r2[:4]):
+            h.assert_same_value(x, y, t)
+        for x, y in zip(ours.get_attr("state"), theirs.get_attr("state")):
+            h.assert_same_value(x, y, t)
+    ours.close()
+    theirs.close()
