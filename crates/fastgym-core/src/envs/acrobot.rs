@@ -146,7 +146,14 @@ impl State {
             }
             Ty::F16 => {
                 let trig = |x: f64, f: Trig| Num::new(x, Ty::F16).np_trig(f).value as f32;
-                [trig(t1, Trig::Cos), trig(t1, Trig::Sin), trig(t2, Trig::Cos), trig(t2, Trig::Sin), v1 as f32, v2 as f32]
+                [
+                    trig(t1, Trig::Cos),
+                    trig(t1, Trig::Sin),
+                    trig(t2, Trig::Cos),
+                    trig(t2, Trig::Sin),
+                    v1 as f32,
+                    v2 as f32,
+                ]
             }
             _ => [t1.cos() as f32, t1.sin() as f32, t2.cos() as f32, t2.sin() as f32, v1 as f32, v2 as f32],
         }

@@ -200,7 +200,12 @@ impl MountainCar {
         }
         let terminated = position.ge(py(self.goal_position)) && velocity.ge(py(self.goal_velocity));
         Transition {
-            state: State { position: position.value, velocity: velocity.value, from_step: true, ty: [position.ty, velocity.ty] },
+            state: State {
+                position: position.value,
+                velocity: velocity.value,
+                from_step: true,
+                ty: [position.ty, velocity.ty],
+            },
             reward: STEP_REWARD,
             terminated,
             truncated: false,
@@ -446,13 +451,16 @@ mod tests {
         let env = MountainCar::default();
         let s = State { position: -0.5, velocity: 0.0, ..State::default() };
         for (bytes, push) in [(1, 255.0), (2, 65535.0), (4, 4294967295.0), (8, u64::MAX as f64)] {
-            let code = MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes), numpy: true }).unwrap();
+            let code =
+                MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes), numpy: true })
+                    .unwrap();
             assert_eq!(env.step_code(&s, code), env.step_push(&s, push));
         }
         for a in 0..3u8 {
             let unsigned = if a == 0 { None } else { Some(1) }; // an unsigned 1 or 2 does not wrap
             let code =
-                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned, numpy: false }).unwrap();
+                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned, numpy: false })
+                    .unwrap();
             assert_eq!(code, a);
             assert_eq!(env.step_code(&s, a), env.step(&s, a.into()));
         }

@@ -24,8 +24,8 @@
 //!
 //! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
 
-use super::num::{f16_round, floored_rem, Num, Ty};
 use super::libm::Trig;
+use super::num::{f16_round, floored_rem, Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::num_field;
@@ -208,7 +208,8 @@ impl Params {
     #[inline(always)]
     pub fn has_numpy_types(&self) -> bool {
         // Python ints and floats are the two smallest `Ty`s.
-        let any = self.max_speed.ty as u8 | self.max_torque.ty as u8 | self.dt.ty as u8 | self.m.ty as u8 | self.l.ty as u8;
+        let any =
+            self.max_speed.ty as u8 | self.max_torque.ty as u8 | self.dt.ty as u8 | self.m.ty as u8 | self.l.ty as u8;
         any > Ty::PyFloat as u8
     }
 }
@@ -331,7 +332,8 @@ impl Pendulum {
         let p = &self.params;
         let (th, thdot, torque) = (Num::new(state.th, state.ty), Num::new(state.thdot, state.ty), u.num());
         let (py, int) = (Num::py, |v: f64| Num::new(v, Ty::PyInt));
-        let costs = angle_normalize_num(th).square() + py(SPEED_COST) * thdot.square() + py(TORQUE_COST) * torque.square();
+        let costs =
+            angle_normalize_num(th).square() + py(SPEED_COST) * thdot.square() + py(TORQUE_COST) * torque.square();
         let gravity_term = int(3.0) * p.g / (int(2.0) * p.l) * th.np_trig(Trig::Sin);
         let torque_term = py(3.0) / (p.m * p.l.square()) * torque;
         let newthdot = (thdot + (gravity_term + torque_term) * p.dt).clip(-p.max_speed, p.max_speed);
