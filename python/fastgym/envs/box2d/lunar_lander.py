@@ -151,6 +151,12 @@ class LunarLander(CoreEnv):
             )
         # With a render mode, Gymnasium's world also holds the engines' particles: the drawn
         # cores keep them (the lander's physics is the same, see the core's docs).
+        core: type[
+            _core.LunarLanderCore
+            | _core.LunarLanderContinuousCore
+            | _core.LunarLanderDrawnCore
+            | _core.LunarLanderContinuousDrawnCore
+        ]
         if render_mode is None:
             core = _core.LunarLanderContinuousCore if continuous else _core.LunarLanderCore
         else:
