@@ -375,6 +375,8 @@ def test_cartpole_numpy_parameters_promote_an_assigned_states_step(dtype, attrs)
         ("Pendulum-v1", np.float32, [3, 8], lambda rng, n: rng.uniform(-2, 2, (n, 1)).astype(np.float32)),
         ("Pendulum-v1", np.float16, [3, 8], lambda rng, n: rng.uniform(-2, 2, (n, 1)).astype(np.float16)),
         ("MountainCar-v0", np.float32, [1.2, 0.07], lambda rng, n: rng.integers(3, size=n)),
+        # A list of Python ints: each sub-env gets a Python int (weak), so the state stays float32.
+        ("MountainCar-v0", np.float32, [1.2, 0.07], lambda rng, n: rng.integers(3, size=n).tolist()),
         ("Acrobot-v1", np.float16, [3, 3, 4, 9], lambda rng, n: rng.integers(3, size=n)),
     ],
     ids=lambda v: v.__name__ if isinstance(v, type) else None,

@@ -517,6 +517,21 @@ impl ObsLayout {
     }
 }
 
+/// For discrete actions given as a list or tuple, whether each item is a NumPy scalar rather
+/// than a Python int (or bool): Gymnasium's `SyncVectorEnv` hands each sub-env its item as
+/// given, and a Python int is weak in NumPy 2's promotion (MountainCar's step from a float32
+/// state stays float32 with it). `None` for an array, whose items are NumPy ints.
+fn numpy_items(actions: &Bound<'_, PyAny>) -> Option<Vec<bool>> {
+    let numpy = |item: Bound<'_, PyAny>| !item.is_instance_of::<pyo3::types::PyInt>();
+    if let Ok(list) = actions.cast::<pyo3::types::PyList>() {
+        Some(list.iter().map(numpy).collect())
+    } else if let Ok(tuple) = actions.cast::<PyTuple>() {
+        Some(tuple.iter().map(numpy).collect())
+    } else {
+        None
+    }
+}
+
 pub fn obs_out<'py, T: numpy::Element + Copy>(
     py: Python<'py>,
     buf: &[T],
@@ -637,10 +652,13 @@ where
                     self.unsigned_arithmetic(array, &values, minus)?;
                 }
                 let unsigned_bytes = unsigned.map(|(size, _)| size as u8);
+                let numpy = numpy_items(actions);
                 values
                     .iter()
-                    .map(|&value| {
-                        E::action(RawAction::Discrete { value: usize::from(value), unsigned_bytes, numpy: true })
+                    .enumerate()
+                    .map(|(i, &value)| {
+                        let numpy = numpy.as_ref().is_none_or(|items| items.get(i).copied().unwrap_or(true));
+                        E::action(RawAction::Discrete { value: usize::from(value), unsigned_bytes, numpy })
                     })
                     .collect::<Result<_, Error>>()
                     .map_err(|e| InvalidAction::new_err(e.to_string()))?
