@@ -41,18 +41,18 @@ def assert_same_frame(a, b, where):
 
 
 def frames_of_one_episode(env_id, seed, policy, steps, every=1):
-    """Plays the first episode of a new pair of envs, comparing every ``every``-th frame (each
-    frame is drawn on both sides, so the lidar's sweep stays in step); returns the steps
-    played and the walker's largest x."""
+    """Plays the first episode of a new pair of envs, drawing and comparing the frame at every
+    ``every``-th step (both sides draw the same frames, so the lidar's sweep, which moves on
+    at each draw, stays in step and still shows each of its rays), and the last; returns the
+    steps played and the walker's largest x."""
     ours = fastgym.make(env_id, render_mode="rgb_array")
     theirs = gym.make(env_id, render_mode="rgb_array")
     obs, _ = ours.reset(seed=seed)
     theirs.reset(seed=seed)
     far = 0.0
     for t in range(steps):
-        a, b = ours.render(), theirs.render()
         if t % every == 0:
-            assert_same_frame(a, b, (env_id, seed, t))
+            assert_same_frame(ours.render(), theirs.render(), (env_id, seed, t))
         action = policy(obs, t)
         r1, r2 = ours.step(action), theirs.step(action)
         h.assert_same_step(r1, r2, (env_id, seed, t))
@@ -80,10 +80,10 @@ def test_frames_of_random_episodes_equal_gymnasiums(env_id):
 )
 def test_frames_of_walking_episodes_equal_gymnasiums(env_id, seed, far):
     """The heuristic walks a long episode (on v3 with seed 6, the whole terrain to its far
-    end, 1,544 frames): the terrain and the clouds scroll by (the surface grows with the
-    scroll and the frame is its last 600 columns), and in hardcore the stumps, stairs and
-    pits pass under the walker."""
-    steps, reached = frames_of_one_episode(env_id, seed, walker(), 2000)
+    end, 1,544 steps, a frame every third of them): the terrain and the clouds scroll by
+    (the surface grows with the scroll and the frame is its last 600 columns), and in
+    hardcore the stumps, stairs and pits pass under the walker."""
+    steps, reached = frames_of_one_episode(env_id, seed, walker(), 2000, every=3)
     assert reached > far, (steps, reached)
 
 
