@@ -81,7 +81,8 @@ class LunarLander(CoreEnv):
 
     `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
     them, pixel for pixel: the terrain, the engines' particles, the lander and its legs, the
-    flags) or `"human"` (those frames in a pygame window at 50 frames per second:
+    flags; a particle that has touched the terrain can drift from Gymnasium's, see the
+    README's differences) or `"human"` (those frames in a pygame window at 50 frames per second:
     `pip install "fastgym[human]"`). With a render mode, as in Gymnasium, each engine firing
     throws a particle (a small Box2D body that falls and bounces on the terrain) which each
     `render()` ages, and removes after seven frames; they never touch the lander, so the
