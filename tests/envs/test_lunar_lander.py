@@ -238,7 +238,8 @@ def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, un
             return seen, frames
         assert ours.unwrapped._core.get("particles") == their_particles(theirs), (where, t)
         for p in theirs.unwrapped.particles:
-            seen.setdefault(id(p), []).append(float(p.linearVelocity[1]))
+            # Holding each body keeps its id from being reused by a later particle's.
+            seen.setdefault(id(p), p)
         obs = r1[0]
         if r1[2] or r1[3]:
             break
