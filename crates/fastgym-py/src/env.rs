@@ -326,33 +326,25 @@ where
     pub fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
         let a = read_action::<E>(action)?;
         let p = &self.params;
-        let (out, info) = if E::STEP_WARNS {
-            let Some(before) = self.state else {
-                return Err(ResetNeeded::new_err("cannot call step() before reset()"));
-            };
-            let mut s = before;
-            let stepped = if E::step_draws(p) {
-                self.slot.draw(py, |rng| E::step(p, &mut s, a, rng))?
-            } else {
-                E::step(p, &mut s, a, &mut self.scratch)
-            };
-            if let Some((message, during)) = E::step_warning(p, &before, &s, stepped.0.terminated) {
+        let Some(s) = self.state.as_mut() else {
+            return Err(ResetNeeded::new_err("cannot call step() before reset()"));
+        };
+        // The state steps in place; a copy of it before the step is kept only where the env
+        // may warn about that step.
+        let before = E::may_warn(p, s).then_some(*s);
+        let (out, info) = if E::step_draws(p) {
+            self.slot.draw(py, |rng| E::step(p, s, a, rng))?
+        } else {
+            E::step(p, s, a, &mut self.scratch)
+        };
+        if let Some(before) = before {
+            let after = *s;
+            if let Some((message, during)) = E::step_warning(p, &before, &after, out.terminated) {
                 self.state = Some(during);
                 py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
+                self.state = Some(after);
             }
-            self.state = Some(s);
-            stepped
-        } else {
-            // No warning to compare against the state before: the state steps in place.
-            let Some(s) = self.state.as_mut() else {
-                return Err(ResetNeeded::new_err("cannot call step() before reset()"));
-            };
-            if E::step_draws(p) {
-                self.slot.draw(py, |rng| E::step(p, s, a, rng))?
-            } else {
-                E::step(p, s, a, &mut self.scratch)
-            }
-        };
+        }
         let Some(s) = self.state.as_ref() else {
             return Err(ResetNeeded::new_err("cannot call step() before reset()"));
         };

@@ -581,7 +581,6 @@ impl Described for BipedalWalkerEnv {
     const ACTIONS: ActionSpace = ActionSpace::Floats { len: 4 };
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = false;
-    const STEP_WARNS: bool = false;
     const FLOAT32_ACTIONS: bool = true;
 
     fn default_params() -> BipedalWalker {

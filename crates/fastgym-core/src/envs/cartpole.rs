@@ -458,6 +458,10 @@ impl Described for CartPoleEnv {
         cartpole_frame(s.physics[0], s.physics[2], p.params.x_threshold.value, p.params.length.value)
     }
 
+    fn may_warn(_p: &CartPole, before: &State) -> bool {
+        before.warns_if_terminated()
+    }
+
     /// Gymnasium warns on the first step after the terminating one, if it ends terminated
     /// too, having stored the new state but not yet counted the step.
     fn step_warning(_p: &CartPole, before: &State, after: &State, terminated: bool) -> Option<(&'static str, State)> {

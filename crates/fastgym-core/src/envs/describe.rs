@@ -396,10 +396,6 @@ pub trait Described: Env {
     /// (NumPy scalars arrive as [`Value::Typed`]), which decides its arithmetic as in
     /// Gymnasium; the others are given Python values.
     const TYPED: bool = false;
-    /// Whether [`Described::step_warning`] may warn. An env that never warns says false, and
-    /// the single env's binding then steps its state in place instead of stepping a copy
-    /// it compares with the state before (the Box2D envs' states are large to copy).
-    const STEP_WARNS: bool = true;
 
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;
@@ -409,8 +405,16 @@ pub trait Described: Env {
     fn options(v: &Value) -> Result<Self::Options>;
     /// The `rgb_array` frame of `state`.
     fn render(p: &Self::Params, state: &Self::State) -> Canvas;
-    /// A warning Gymnasium logs on the step from `before` to `after`, and the state the env
-    /// holds when it logs it, if it logs one.
+    /// Whether the step from `before` may log a warning. Only then does the single env's
+    /// binding keep a copy of the state before the step, for [`Described::step_warning`];
+    /// otherwise the state steps in place (the Box2D envs' states are large to copy).
+    #[inline(always)]
+    fn may_warn(_p: &Self::Params, _before: &Self::State) -> bool {
+        false
+    }
+    /// A warning Gymnasium logs on the step from `before` to `after` (asked only where
+    /// [`Described::may_warn`] said so), and the state the env holds when it logs it, if it
+    /// logs one.
     fn step_warning(
         _p: &Self::Params,
         _before: &Self::State,

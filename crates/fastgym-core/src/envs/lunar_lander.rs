@@ -517,7 +517,6 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
         if CONTINUOUS { ActionSpace::Floats { len: 2 } } else { ActionSpace::Discrete { n: 4, strict: true } };
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = true;
-    const STEP_WARNS: bool = false;
     const ACTION_MINUS: Option<usize> = if CONTINUOUS { None } else { Some(2) };
 
     fn default_params() -> LunarLander {

@@ -182,16 +182,7 @@ impl Num {
     /// into the sign of `other`.
     #[inline]
     pub fn remainder(self, other: Num) -> Num {
-        let ty = Ty::promote(self.ty, other.ty);
-        let value = match ty {
-            Ty::F32 => f64::from(floored_rem(self.value as f32, other.value as f32)),
-            Ty::F16 => {
-                let (a, b) = (Num::in_ty(self.value, ty) as f32, Num::in_ty(other.value, ty) as f32);
-                f16_round(f64::from(floored_rem(a, b)))
-            }
-            _ => floored_rem(self.value, other.value),
-        };
-        Num::new(value, ty)
+        self.binary(other, floored_rem, floored_rem)
     }
 }
 
