@@ -3,8 +3,8 @@
 stubtest takes about half a minute (it forces mypy's incremental mode off), so after a pass the
 hash of its inputs (the stub, the installed extension, the allowlist and mypy's version) is kept
 in ``target/stubtest.stamp``, and a run with the same inputs is skipped with a printed line.
-``FASTGYM_LINT_STUBTEST=always`` runs it regardless. ``scripts/lint`` and
-``tests/test_lint_checks.py`` both call this, so the suite's pass leaves lint a skip.
+``FASTGYM_LINT_STUBTEST=always`` runs it regardless. ``scripts/lint`` calls this (the suite
+does not: its slow static checks run in lint only).
 
 Run: ``python scripts/stubtest.py`` from the repository's root, in the built .venv.
 """

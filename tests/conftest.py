@@ -20,7 +20,6 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 #: long units last, where one of them alone bounds the run. An entry is a module or a module's
 #: test function (``path::name``, all its parameters).
 LONGEST_FIRST = [
-    "tests/test_lint_checks.py::test_clippy_finds_nothing_to_warn_of",  # 60 s cold: every dependency checked
     "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
     # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
     # late, so that the build has made those runs before they ask and no worker waits on them.
@@ -30,8 +29,6 @@ LONGEST_FIRST = [
     "tests/test_dp_naturals.py::test_values_are_every_visit_mc_on_gymnasium",  # Gymnasium's Blackjack
     "tests/envs/test_bipedal_walker_render.py::test_frames_of_walking_episodes_equal_gymnasiums",
     "tests/test_dp_naturals.py::test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy",
-    "tests/test_lint_checks.py::test_mypy_passes_over_the_package",
-    "tests/test_lint_checks.py::test_stubtest_passes_on_the_extensions_stub",
     "tests/envs/test_bipedal_walker_render.py",
     "tests/envs/test_bipedal_walker.py",
     "tests/test_atari.py",
@@ -59,7 +56,6 @@ LONGEST_FIRST = [
 #: serves the parameters of one function), so the workers can run them side by side instead
 #: of one worker running the whole module while the other runs out of work.
 SPLIT_BY_FUNCTION = {
-    "tests/test_lint_checks.py",
     "tests/test_dp_naturals.py",
     "tests/envs/test_bipedal_walker_render.py",
 }

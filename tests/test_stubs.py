@@ -114,5 +114,5 @@ def test_class_members_match_runtime(name):
     assert members & CHECKED_DUNDERS == set(runtime_dict) & CHECKED_DUNDERS
 
 
-# stubtest and mypy over the package run in tests/test_lint_checks.py (and scripts/lint), with
-# caches that persist between runs.
+# stubtest and mypy over the package run in scripts/lint (after scripts/test in CI), not in the
+# suite: they keep caches that persist between runs, which a test would rebuild from scratch.

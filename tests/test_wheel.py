@@ -119,11 +119,10 @@ def test_the_sdist_holds_the_workspace_and_compiles(dist):
     for crate in ("fastgym-core", "fastgym-py"):
         assert (src / "crates" / crate / "Cargo.toml").is_file() and (src / "crates" / crate / "src").is_dir()
     # It compiles from the unpacked sources alone, with the lock file, from crates already
-    # fetched. The target folder is the tree's own, where tests/test_lint_checks.py's clippy
-    # checks the same dependencies with the same features: whichever of the two runs first
-    # checks them (cargo's lock on the folder makes the other wait), the other reuses them, so
-    # a fresh clone checks pyo3 and the rest once, not twice. Only the unpacked crates, at
-    # their own path, are checked here.
+    # fetched. The target folder is the tree's own, where scripts/lint's clippy checks the same
+    # dependencies with the same features: in CI (scripts/test, then scripts/lint) this check
+    # fills them and clippy reuses them, so a fresh clone checks pyo3 and the rest once, not
+    # twice. Only the unpacked crates, at their own path, are checked here.
     result = subprocess.run(
         ["cargo", "check", "--offline", "--locked", "--quiet", "-p", "fastgym-py"],
         cwd=src,
