@@ -23,7 +23,7 @@ LONGEST_FIRST = [
     "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
     # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
     # late, so that the build has made those runs before they ask and no worker waits on them.
-    "tests/test_wheel.py",  # 60 s: two fresh virtualenvs' pip installs, the sdist's cargo check
+    "tests/test_wheel.py",  # two fresh virtualenvs' pip installs of the wheel
     "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
     "tests/test_render.py",  # Gymnasium's pygame frames, compared pixel for pixel
     "tests/test_dp_naturals.py::test_values_are_every_visit_mc_on_gymnasium",  # Gymnasium's Blackjack

@@ -16,6 +16,7 @@ from __future__ import annotations
 import ast
 import glob
 import hashlib
+import json
 import os
 import re
 import shutil
@@ -103,14 +104,53 @@ def test_one_abi3_wheel_with_the_single_sourced_version(dist):
         assert f"Provides-Extra: {extra}" in metadata
 
 
-def test_the_sdist_holds_the_workspace_and_compiles(dist):
+def target_dir() -> Path:
+    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+
+
+def built_sources() -> list[Path]:
+    """The tree's files that the extension's release build read, from cargo's dep-info of it
+    (``target/release/<lib>.d``, written by the build scripts/bootstrap.sh ran): every source
+    of the two crates, each file an ``include!`` or a build script reads, the manifests' build
+    scripts themselves; not what the build wrote into the target folder."""
+    (dep_info,) = glob.glob(str(target_dir() / "release" / "*_core.d"))
+    _, _, listed = Path(dep_info).read_text().partition(": ")
+    paths = [Path(p.replace("\\ ", " ")) for p in re.split(r"(?<!\\)\s+", listed.strip()) if p]
+    return [p for p in paths if p.is_relative_to(ROOT) and not p.is_relative_to(target_dir())]
+
+
+def resolved(workspace: Path) -> dict:
+    """``cargo metadata --offline --locked`` of ``workspace``: each package of the resolved graph
+    (path packages without their path) with its enabled features and its dependencies."""
+    result = subprocess.run(
+        ["cargo", "metadata", "--offline", "--locked", "--format-version", "1"],
+        cwd=workspace,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, CARGO_TARGET_DIR=str(target_dir())),
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    meta = json.loads(result.stdout)
+    name = {p["id"]: (p["name"], p["version"], p["source"]) for p in meta["packages"]}
+    graph = {
+        name[node["id"]]: (sorted(node["features"]), sorted(name[d["pkg"]] for d in node["deps"]))
+        for node in meta["resolve"]["nodes"]
+    }
+    return {"members": sorted(name[m] for m in meta["workspace_members"]), "graph": graph}
+
+
+def test_the_sdist_holds_every_file_the_build_reads_and_resolves_locked(dist, tmp_path):
+    """The sdist builds as the tree does: it holds, byte for byte, every file of the tree that
+    the extension's release build read (cargo's dep-info of the build scripts/bootstrap.sh
+    made), and its manifests with its lock file resolve offline, without changing the lock, to
+    the tree's very packages, features and dependency edges. Together that is what a build of
+    the unpacked sdist reads; compiling it again here would check pyo3 and the rest from
+    scratch (no check of them is cached before scripts/lint's clippy)."""
     version = cargo_version()
     sdist = only(list(dist.glob("*.tar.gz")))
     assert sdist.name == f"fastgym-{version}.tar.gz"
-    # Unpacked in one place under target/, so cargo keeps one set of check results for the
-    # unpacked crates (a fresh path each run would add another set each time).
-    unpacked = ROOT / "target" / "sdist-unpacked"
-    shutil.rmtree(unpacked, ignore_errors=True)
+    unpacked = tmp_path / "sdist"  # this test's own: two runs on one tree share nothing here
     with tarfile.open(sdist) as tar:
         tar.extractall(unpacked, filter="data")
     src = unpacked / f"fastgym-{version}"
@@ -118,20 +158,25 @@ def test_the_sdist_holds_the_workspace_and_compiles(dist):
         assert (src / needed).is_file(), needed
     for crate in ("fastgym-core", "fastgym-py"):
         assert (src / "crates" / crate / "Cargo.toml").is_file() and (src / "crates" / crate / "src").is_dir()
-    # It compiles from the unpacked sources alone, with the lock file, from crates already
-    # fetched. The target folder is the tree's own, where scripts/lint's clippy checks the same
-    # dependencies with the same features: in CI (scripts/test, then scripts/lint) this check
-    # fills them and clippy reuses them, so a fresh clone checks pyo3 and the rest once, not
-    # twice. Only the unpacked crates, at their own path, are checked here.
-    result = subprocess.run(
-        ["cargo", "check", "--offline", "--locked", "--quiet", "-p", "fastgym-py"],
-        cwd=src,
-        capture_output=True,
-        text=True,
-        timeout=1200,
-        env=dict(os.environ, CARGO_TARGET_DIR=os.environ.get("CARGO_TARGET_DIR", str(ROOT / "target"))),
+    read = built_sources()
+    assert (
+        ROOT / "crates" / "fastgym-py" / "src" / "lib.rs" in read
+        and ROOT / "crates" / "fastgym-core" / "build.rs" in read
     )
-    assert result.returncode == 0, result.stderr[-4000:]
+    assert len(read) > 20, read
+    for path in read:
+        rel = path.relative_to(ROOT)
+        if path.is_dir():  # a folder a build script watches (and lists): the same files in it
+            files = sorted(p.relative_to(path) for p in path.rglob("*") if p.is_file())
+            assert files and sorted(p.relative_to(src / rel) for p in (src / rel).rglob("*") if p.is_file()) == files, (
+                rel
+            )
+            continue
+        assert (src / rel).is_file(), f"the build reads {rel}, which the sdist lacks"
+        assert (src / rel).read_bytes() == path.read_bytes(), f"{rel} differs in the sdist"
+    ours, tree = resolved(src), resolved(ROOT)
+    assert ours["members"] == tree["members"]
+    assert ours["graph"] == tree["graph"]
 
 
 def other_python() -> str | None:
