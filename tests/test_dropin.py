@@ -130,8 +130,14 @@ def test_gymnasium_make_vec_takes_every_argument_it_takes_for_gymnasiums_id(env_
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("context", [None, "spawn"])
-@pytest.mark.parametrize("env_id", ["Pendulum-v1", "FrozenLake-v1", "Blackjack-v1"])
+@pytest.mark.parametrize(
+    ("env_id", "context"),
+    # Each observation kind (a Box, a Discrete, a Tuple in the workers' shared memory) with the
+    # default context; spawn once, for the Tuple: a spawned worker imports fastgym afresh, the
+    # same for every id (and test_a_spawned_process_finds_the_id_without_importing_fastgym
+    # covers it for another), where each spawn of the two envs' workers costs an interpreter.
+    [("Pendulum-v1", None), ("FrozenLake-v1", None), ("Blackjack-v1", None), ("Blackjack-v1", "spawn")],
+)
 def test_gymnasium_make_vec_async_equals_gymnasiums(env_id, context):
     vector_kwargs = {"autoreset_mode": "SameStep"} if context is None else {"context": context}
     make = {"vectorization_mode": "async", "vector_kwargs": vector_kwargs, "wrappers": [_double]}
