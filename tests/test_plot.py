@@ -511,7 +511,8 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
             ):
                 assert [t.get_text() for t in mine] == [t.get_text() for t in tick]
                 for a, b in zip(mine, tick):
-                    assert [a.properties()[k] for k in props] == [b.properties()[k] for k in props]
+                    ours_props, their_props = a.properties(), b.properties()  # each measures the text: once
+                    assert [ours_props[k] for k in props] == [their_props[k] for k in props]
             np.testing.assert_array_equal(ax.get_xticks(), theirs.get_xticks())
             np.testing.assert_array_equal(ax.get_yticks(), theirs.get_yticks())
             assert (ax.get_xlabel(), ax.get_ylabel()) == ("Dealer showing", "Player sum")
