@@ -156,10 +156,13 @@ def test_strict_mode_fails_on_a_broken_link_or_cross_reference(tmp_path):
         "# Probe\n\n[mc](#probe) and [every_visit_mc_control][fastgym.mc.every_visit_mc_control]\n\n::: fastgym.mc.every_visit_mc_control\n",
     )
     assert good.returncode == 0, good.stderr[-3000:]
-    broken_link = strict_probe(tmp_path / "link", "# Probe\n\n[gone](missing-page.md)\n")
-    assert broken_link.returncode != 0 and "missing-page.md" in broken_link.stderr
-    broken_ref = strict_probe(tmp_path / "ref", "# Probe\n\n[gone][fastgym.mc.no_such_function]\n")
-    assert broken_ref.returncode != 0 and "fastgym.mc.no_such_function" in broken_ref.stderr
+    # One build for both faults: strict mode reports every warning of the build before it
+    # aborts, so each must be named (a check that lets either pass leaves its name out).
+    broken = strict_probe(
+        tmp_path / "broken", "# Probe\n\n[gone](missing-page.md)\n\n[gone][fastgym.mc.no_such_function]\n"
+    )
+    assert broken.returncode != 0, broken.stderr[-3000:]
+    assert "missing-page.md" in broken.stderr and "fastgym.mc.no_such_function" in broken.stderr, broken.stderr[-3000:]
 
 
 # -- in a real browser -------------------------------------------------------------------------
