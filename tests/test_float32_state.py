@@ -2,6 +2,8 @@
 NumPy's types, so its next step computes in that precision (NEP 50), with NumPy's own
 float32 ``np.sin``/``np.cos``; fastgym's must give the same bits and the same types."""
 
+import zlib
+
 import gymnasium as gym
 import harness as h
 import numpy as np
@@ -188,7 +190,7 @@ def test_pendulum_keeps_an_assigned_states_dtype_for_the_episode(dtype, action, 
     Gymnasium's (observation bits, the reward's value and NumPy type, `np.float32` while
     the arithmetic stays float32) and the state keeps Gymnasium's dtype after each step;
     assigned again every so often, at angles of every size."""
-    rng = np.random.default_rng(hash((str(dtype), action, len(attrs))) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(f"pendulum {np.dtype(dtype)} {action} {sorted(attrs)}".encode()))
     form = _PENDULUM_ACTIONS[action]
     reward_types = set()
     for seed in range(4):
@@ -246,7 +248,7 @@ def test_mountain_car_steps_an_assigned_state_as_gymnasium(dtype, form):
     Gymnasium's (observation, reward, flags) and so is the state after it, a tuple whose
     items keep NumPy 2's types (float32 with Python int actions, float64 once a NumPy int
     has promoted it, the int 0 at the left wall)."""
-    rng = np.random.default_rng(hash((str(dtype), form)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(f"mountain car {np.dtype(dtype)} {form}".encode()))
     make = _MC_ACTIONS[form]
     kinds = set()
     for seed in range(8):
