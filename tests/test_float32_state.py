@@ -405,3 +405,53 @@ def test_vector_env_set_attr_keeps_the_states_dtype(env_id, dtype, scale, action
             h.assert_same_value(x, y, t)
     ours.close()
     theirs.close()
+
+
+@pytest.mark.parametrize(
+    ("env_id", "shape"),
+    [("CartPole-v1", 4), ("Pendulum-v1", 2), ("Acrobot-v1", 4), ("MountainCar-v0", 2)],
+)
+def test_a_state_of_another_shape_is_refused_naming_the_expected_one(env_id, shape):
+    """An assigned state must have the state's shape: another length (or a 2-d array) is
+    refused, naming the shape expected, and leaves the state as it was."""
+    env = fastgym.make(env_id).unwrapped
+    env.reset(seed=0)
+    before = env.state
+    for bad in (np.zeros(shape + 1, np.float32), np.zeros(shape - 1), np.zeros((1, shape))):
+        with pytest.raises(ValueError, match=rf"expected {shape} numbers .*\(shape \({shape},\)\)"):
+            env.state = bad
+        h.assert_same_value(env.state, before)
+
+
+def test_mountain_car_pickles_each_state_value_with_its_type():
+    """One state field carries the types (a float32 position, the wall's int 0): a pickle
+    taken there goes on as the env does, types and all."""
+    import pickle
+
+    ours, theirs = _pair("MountainCar-v0")
+    ours.reset(seed=0)
+    theirs.reset(seed=0)
+    state = np.float32([-1.19, -0.05])
+    ours.state, theirs.state = state, state.copy()
+    h.assert_same_step(ours.step(0), theirs.step(0))
+    assert [type(v) for v in theirs.state] == [np.float32, int]
+    twin = pickle.loads(pickle.dumps(ours))
+    h.assert_same_value(twin.state, theirs.state)
+    for t in range(30):
+        h.assert_same_step(twin.step(2), theirs.step(2), t)
+        h.assert_same_value(twin.state, theirs.state, t)
+    with pytest.raises(ValueError, match="integral Python int|float64, float32 or float16"):
+        ours._core.set("state", [np.int64(1), 0.0])
+
+
+@pytest.mark.parametrize("core", ["AcrobotCore", "MountainCarCore"])
+def test_pickles_from_before_the_state_changed_fail_naming_their_version(core):
+    """Acrobot's `float32` field became `state_dtype`, MountainCar's dtype fields went into
+    its state's values: their pickles are format version 2, and a version 1 one is refused
+    naming its version (rather than loading a float32 state as float64)."""
+    env = getattr(_core, core)()
+    saved = env.__getstate__()
+    assert saved["version"] == 2
+    saved["version"] = 1
+    with pytest.raises(ValueError, match="pickled in format version 1; .* reads version 2"):
+        env.__setstate__(saved)

@@ -24,9 +24,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::mem::MaybeUninit;
 
-/// The version of the pickled form of an env core (a dict naming its fields). Pickles made
-/// before it (version 0, fastgym 0.1.0) were tuples read by position.
-pub const PICKLE_VERSION: i64 = 1;
 /// The longest observation of any env (the single env's scratch buffer).
 const MAX_OBS: usize = 24;
 
@@ -190,7 +187,7 @@ where
     /// named fields (the state None before the first reset, the generator None if never seeded).
     pub fn getstate<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("version", PICKLE_VERSION)?;
+        d.set_item("version", E::PICKLE_VERSION)?;
         d.set_item("env", E::NAME)?;
         d.set_item("params", fields_dict(py, E::PARAMS, &self.params)?)?;
         let state = match &self.state {
@@ -210,21 +207,23 @@ where
         let Ok(d) = saved.cast::<PyDict>() else {
             return Err(PyValueError::new_err(format!(
                 "this {} was pickled by fastgym 0.1.0 or earlier (pickle format version 0, a tuple read by \
-                 position), which this fastgym ({}) cannot read: it reads format version {PICKLE_VERSION}. \
+                 position), which this fastgym ({}) cannot read: it reads format version {}. \
                  Make the env again instead of loading it",
                 E::NAME,
-                env!("CARGO_PKG_VERSION")
+                env!("CARGO_PKG_VERSION"),
+                E::PICKLE_VERSION
             )));
         };
         let version: i64 = match d.get_item("version")? {
             Some(v) => v.extract()?,
             None => return Err(PyValueError::new_err(format!("the pickled {} has no format version", E::NAME))),
         };
-        if version != PICKLE_VERSION {
+        if version != E::PICKLE_VERSION {
             return Err(PyValueError::new_err(format!(
-                "this {} was pickled in format version {version}; this fastgym ({}) reads version {PICKLE_VERSION}",
+                "this {} was pickled in format version {version}; this fastgym ({}) reads version {}",
                 E::NAME,
-                env!("CARGO_PKG_VERSION")
+                env!("CARGO_PKG_VERSION"),
+                E::PICKLE_VERSION
             )));
         }
         let part = |name: &str| -> PyResult<Bound<'_, PyAny>> {

@@ -437,6 +437,9 @@ impl Described for AcrobotEnv {
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = true;
     const NEGATIVE_ACTIONS: bool = true;
+    /// 2: the state's dtype is `state_dtype` (version 1's `float32` said only whether it
+    /// was float32).
+    const PICKLE_VERSION: i64 = 2;
 
     /// Only a positive torque noise draws.
     #[inline(always)]

@@ -254,6 +254,8 @@ pub enum RawAction {
     /// `len` finite values that came as float32 ([`ActionSpace::Floats`], given only to
     /// envs with [`Described::FLOAT32_ACTIONS`], whose arithmetic follows the action's type).
     Floats32 { len: usize, values: [f64; RawAction::MAX_FLOATS] },
+    /// `len` finite values that came as float16 (likewise).
+    Floats16 { len: usize, values: [f64; RawAction::MAX_FLOATS] },
 }
 
 impl RawAction {
@@ -382,8 +384,9 @@ pub trait Described: Env {
     /// env's arithmetic gets the wrapped value from [`RawAction::Discrete`]'s `unsigned_bytes`.
     const ACTION_MINUS: Option<usize> = None;
     /// Whether a [`ActionSpace::Floats`] action that is float32 (a float32 array, or a
-    /// sequence of `np.float32`) comes as [`RawAction::Floats32`]: Gymnasium's step then
-    /// computes in float32 (NumPy's NEP 50), where it computes in float64 for others.
+    /// sequence of `np.float32`) comes as [`RawAction::Floats32`], a float16 one as
+    /// [`RawAction::Floats16`]: Gymnasium's step then computes in that precision (NumPy's
+    /// NEP 50), where it computes in float64 for others.
     const FLOAT32_ACTIONS: bool = false;
 
     /// Whether a step with these parameters draws from the generator ([`Described::STEP_DRAWS`]
@@ -396,6 +399,10 @@ pub trait Described: Env {
     /// (NumPy scalars arrive as [`Value::Typed`]), which decides its arithmetic as in
     /// Gymnasium; the others are given Python values.
     const TYPED: bool = false;
+    /// The version of the env's pickled form (`fastgym-py`'s dict of named fields): raised
+    /// when a field is renamed or changes meaning, so that an older pickle fails naming its
+    /// version rather than loading wrong.
+    const PICKLE_VERSION: i64 = 1;
 
     /// Gymnasium's default parameters.
     fn default_params() -> Self::Params;

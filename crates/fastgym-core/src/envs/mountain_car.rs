@@ -7,15 +7,16 @@
 //! float32.
 //!
 //! A float32 or float16 state assigned by hand keeps its type, as Gymnasium's does, and
-//! the step from it computes as NumPy 2 does ([`MountainCar::step_typed`]): the type of
-//! `(action - 1) * force` then matters, a Python int action being weak (the velocity update
-//! stays float32) and a NumPy one strong (float64, and the state float64 from then on).
+//! the step from it computes as NumPy 2 does (the one step, [`MountainCar::step_in`], with
+//! [`Num`]s): the type of `(action - 1) * force` then matters, a Python int action being
+//! weak (the velocity update stays float32) and a NumPy one strong (float64, and the state
+//! float64 from then on). The action is that push, `action - 1` with its type ([`Num`]).
 //!
 //! Randomness: `reset` draws the position with one `np_random.uniform(low, high)`; `step`
 //! draws nothing.
 
 use super::describe::{bounds, check_uniform};
-use super::num::{Num, Ty};
+use super::num::{Num, Real, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::float_field;
@@ -44,10 +45,6 @@ pub const RESET_HIGH: f64 = -0.4;
 pub const STEP_REWARD: f64 = -1.0;
 /// Action 0 accelerates left, 1 does nothing, 2 accelerates right.
 pub const N_ACTIONS: usize = 3;
-/// The action codes of [`MountainCarEnv`] beyond `0..=2`: a NumPy unsigned zero of 1, 2, 4
-/// or 8 bytes, whose `action - 1` Gymnasium computes in the action's own type, so that it
-/// wraps round to the type's largest value (a `np.uint8(0)` pushes 255 units right).
-pub const UNSIGNED_ZERO: [u8; 4] = [3, 4, 5, 6];
 /// The largest start position whose `3 * position` is finite: from further out Gymnasium's
 /// step fails (`math.cos` of an infinite argument: `ValueError: math domain error`).
 pub const MAX_START: f64 = f64::MAX / HILL_FREQUENCY;
@@ -57,10 +54,6 @@ pub const MAX_START: f64 = f64::MAX / HILL_FREQUENCY;
 pub fn height(x: f64) -> f64 {
     (HILL_FREQUENCY * x).sin() * 0.45 + 0.55
 }
-
-/// The flag of a [`MountainCarEnv`] action code that the action was a NumPy integer (not
-/// a Python int), which decides the precision of a step from a float32 state.
-pub const NUMPY_ACTION: u8 = 0x80;
 
 /// `(position, velocity)`, whether it came from a step (Gymnasium then holds a tuple of
 /// NumPy scalars, after a reset an array), and the type of each as Gymnasium holds it.
@@ -94,16 +87,6 @@ impl State {
     #[inline(always)]
     pub fn is_float64(&self) -> bool {
         self.ty[0] == Ty::F64 && matches!(self.ty[1], Ty::F64 | Ty::PyInt)
-    }
-}
-
-/// `np.clip(v, lo, hi)` of a float64 scalar (NaN stays NaN).
-#[inline(always)]
-fn clip(v: f64, lo: f64, hi: f64) -> f64 {
-    if v.is_nan() {
-        v
-    } else {
-        v.max(lo).min(hi)
     }
 }
 
@@ -149,85 +132,50 @@ impl MountainCar {
         Ok(State { position: rng.uniform(low, high), ..State::default() })
     }
 
-    /// The pure step for `action` in `0..3`.
+    /// The pure step for a Python int `action` in `0..3`.
     #[inline(always)]
     pub fn step(&self, state: &State, action: usize) -> Transition<State> {
-        self.step_push(state, action as f64 - 1.0)
+        self.step_push(state, Num::new(action as f64 - 1.0, Ty::PyInt))
     }
 
-    /// The step for a push of `push` units (Gymnasium's `action - 1`). Gymnasium computes
-    /// `action - 1` in the action's own type, so an unsigned NumPy zero wraps round (a
-    /// `np.uint8(0)` pushes 255 units right); callers pass what that gives.
+    /// The step for a push of `push` units: Gymnasium's `action - 1`, with its type (a
+    /// Python int's weak, a NumPy integer's strong; an unsigned NumPy zero's wrapped round,
+    /// `np.uint8(0) - 1` pushing 255 units right). A float64 state (its velocity possibly
+    /// the wall's int 0) computes with `f64`, any other with [`Num`]s.
     #[inline(always)]
-    pub fn step_push(&self, state: &State, push: f64) -> Transition<State> {
-        if !state.is_float64() {
-            return self.step_typed(state, Num::new(push, Ty::PyInt));
-        }
-        let mut velocity = state.velocity;
-        velocity += push * self.force + (HILL_FREQUENCY * state.position).cos() * (-self.gravity);
-        velocity = clip(velocity, -self.max_speed, self.max_speed);
-        let mut position = state.position + velocity;
-        position = clip(position, self.min_position, self.max_position);
-        let mut ty = [Ty::F64; 2];
-        if position == self.min_position && velocity < 0.0 {
-            (velocity, ty[1]) = (0.0, Ty::PyInt);
-        }
-        let terminated = position >= self.goal_position && velocity >= self.goal_velocity;
-        Transition {
-            state: State { position, velocity, from_step: true, ty },
-            reward: STEP_REWARD,
-            terminated,
-            truncated: false,
+    pub fn step_push(&self, state: &State, push: Num) -> Transition<State> {
+        if state.is_float64() {
+            self.step_in(state.position, state.velocity, push.value)
+        } else {
+            let position = Num::new(state.position, state.ty[0]);
+            self.step_in(position, Num::new(state.velocity, state.ty[1]), push)
         }
     }
 
-    /// [`MountainCar::step_push`] from a state that is not float64 (a float32 or float16
-    /// array assigned by hand, or what the steps from one left), `push` being `action - 1`
-    /// with the action's type: Gymnasium's step with each value a [`Num`] of its type, the
-    /// attributes Python floats. `3 * position` is in the position's precision, `math.cos`
-    /// of it a Python float; `np.clip` makes a NumPy scalar of a Python number.
-    #[inline(never)]
-    pub fn step_typed(&self, state: &State, push: Num) -> Transition<State> {
-        let py = Num::py;
-        let position = Num::new(state.position, state.ty[0]);
-        let velocity = Num::new(state.velocity, state.ty[1]);
-        let slope = py((Num::new(HILL_FREQUENCY, Ty::PyInt) * position).value.cos());
+    /// Gymnasium's step, written once for every kind of number ([`Real`]), the attributes
+    /// Python floats: `3 * position` is in the position's precision, `math.cos` of it a
+    /// Python float; `np.clip` makes a NumPy scalar of a Python number; at the left wall
+    /// the velocity becomes the Python int 0.
+    #[inline(always)]
+    pub fn step_in<T: Real>(&self, position: T, velocity: T, push: T) -> Transition<State> {
+        let py = T::py;
+        let slope = py((T::int(HILL_FREQUENCY) * position).value().cos());
         let velocity = velocity + (push * py(self.force) + slope * -py(self.gravity));
         let mut velocity = velocity.clip(-py(self.max_speed), py(self.max_speed));
         let position = (position + velocity).clip(py(self.min_position), py(self.max_position));
-        if position.equals(py(self.min_position)) && velocity.lt(Num::new(0.0, Ty::PyInt)) {
-            velocity = Num::new(0.0, Ty::PyInt);
+        let walled = position.equals(py(self.min_position)) && velocity.less(T::int(0.0));
+        if walled {
+            velocity = T::int(0.0);
         }
-        let terminated = position.ge(py(self.goal_position)) && velocity.ge(py(self.goal_velocity));
+        let terminated = position.at_least(py(self.goal_position)) && velocity.at_least(py(self.goal_velocity));
+        let (position, velocity) = (position.num(), velocity.num());
+        let ty = [position.ty, if walled { Ty::PyInt } else { velocity.ty }];
         Transition {
-            state: State {
-                position: position.value,
-                velocity: velocity.value,
-                from_step: true,
-                ty: [position.ty, velocity.ty],
-            },
+            state: State { position: position.value, velocity: velocity.value, from_step: true, ty },
             reward: STEP_REWARD,
             terminated,
             truncated: false,
         }
-    }
-
-    /// The step for one of [`MountainCarEnv`]'s action codes.
-    #[inline(always)]
-    pub fn step_code(&self, state: &State, action: u8) -> Transition<State> {
-        let push = match action & !NUMPY_ACTION {
-            3 => f64::from(u8::MAX),
-            4 => f64::from(u16::MAX),
-            5 => f64::from(u32::MAX),
-            6 => u64::MAX as f64,
-            a => f64::from(a) - 1.0,
-        };
-        if !state.is_float64() {
-            // A NumPy integer's `action - 1` is a NumPy integer (strong), a Python int's weak.
-            let numpy = action & NUMPY_ACTION != 0 || UNSIGNED_ZERO.contains(&action);
-            return self.step_typed(state, Num::new(push, if numpy { Ty::Int } else { Ty::PyInt }));
-        }
-        self.step_push(state, push)
     }
 }
 
@@ -245,15 +193,29 @@ pub fn check_start(low: f64, high: f64) -> Result<()> {
     Ok(())
 }
 
-/// MountainCar-v0 as an [`Env`]: its parameters are a [`MountainCar`], its actions `0..=2`
-/// or one of [`UNSIGNED_ZERO`], its reset options the `(low, high)` of the uniform start
+/// A number of an assigned state with the type it keeps: a NumPy float's, a Python float
+/// as float64 (what an array of it holds), a Python int only if integral (the wall's 0).
+fn state_number(v: &Value) -> Result<Num> {
+    let n = Num::from_value(v, "state")?;
+    match n.ty {
+        Ty::F64 | Ty::F32 | Ty::F16 => Ok(n),
+        Ty::PyFloat => Ok(Num::new(n.value, Ty::F64)),
+        Ty::PyInt if n.value.fract() == 0.0 => Ok(n),
+        _ => Err(Error::Value(format!(
+            "state: {v} is not a float64, float32 or float16 value, nor an integral Python int"
+        ))),
+    }
+}
+
+/// MountainCar-v0 as an [`Env`]: its parameters are a [`MountainCar`], its action the push
+/// `action - 1` with its type, its reset options the `(low, high)` of the uniform start
 /// position (None: Gymnasium's defaults).
 pub struct MountainCarEnv;
 
 impl Env for MountainCarEnv {
     type Params = MountainCar;
     type State = State;
-    type Action = u8;
+    type Action = Num;
     type Obs = f32;
     type Info = ();
     type Options = Option<(f64, f64)>;
@@ -273,8 +235,8 @@ impl Env for MountainCarEnv {
     }
 
     #[inline(always)]
-    fn step(p: &MountainCar, state: &mut State, action: u8, _rng: &mut Generator) -> (Outcome, ()) {
-        let t = p.step_code(state, action);
+    fn step(p: &MountainCar, state: &mut State, push: Num, _rng: &mut Generator) -> (Outcome, ()) {
+        let t = p.step_push(state, push);
         *state = t.state;
         (t.outcome(), ())
     }
@@ -297,84 +259,60 @@ impl Described for MountainCarEnv {
         float_field!(MountainCar, "gravity", gravity),
     ];
     const STATE: &'static [Field<State>] = &[
-        // An assigned state is held as an array (float64 unless `state_dtype` says
-        // otherwise), as after a reset.
+        // `(position, velocity)`, each with its type: a NumPy float (float64, or float32 or
+        // float16 as assigned by hand and kept by the steps), or the Python int 0 the left
+        // wall sets the velocity to. An assigned state is held as an array, as after a reset.
         Field {
             name: "state",
-            get: |s| Value::floats(&[s.position, s.velocity]),
+            get: |s| {
+                Value::List(vec![Num::new(s.position, s.ty[0]).to_value(), Num::new(s.velocity, s.ty[1]).to_value()])
+            },
             set: |s, v| {
-                let [position, velocity] = v.to_f64s("state")?;
-                if position.abs() > MAX_START {
+                let [position, velocity] = match v {
+                    Value::List(items) if items.len() == 2 => [state_number(&items[0])?, state_number(&items[1])?],
+                    _ => return Err(Error::Value(format!("state: expected (position, velocity), got {v}"))),
+                };
+                if position.value.abs() > MAX_START {
                     return Err(Error::Value(format!(
-                        "state position {position:e}: beyond ±{MAX_START:e} the step's cos(3 * position) is \
-                         undefined (Gymnasium's step raises ValueError: math domain error)"
+                        "state position {:e}: beyond ±{MAX_START:e} the step's cos(3 * position) is \
+                         undefined (Gymnasium's step raises ValueError: math domain error)",
+                        position.value
                     )));
                 }
-                *s = State { position, velocity, ..State::default() };
+                let ty = [position.ty, velocity.ty];
+                *s = State { position: position.value, velocity: velocity.value, from_step: false, ty };
                 Ok(())
             },
         },
+        // Set after `state` (which makes the state an assigned array).
         crate::bool_field!(State, "from_step", from_step),
-        // The dtype of an assigned state array: float64, or float32/float16 (set after
-        // `state`, whose values must then be of that dtype).
-        Field {
-            name: "state_dtype",
-            get: |s| s.ty[0].dtype_value(),
-            set: |s, v| {
-                let ty = Ty::state_dtype(v, &[s.position, s.velocity])?;
-                s.ty = [ty; 2];
-                Ok(())
-            },
-        },
-        // The type of each of `(position, velocity)`: a NumPy float's dtype name, or "int"
-        // for the Python int 0 the left wall sets the velocity to (set last: it overrides
-        // `state_dtype`).
-        Field {
-            name: "state_types",
-            get: |s| {
-                let name = |t: Ty| if t == Ty::PyInt { Value::Str("int".into()) } else { t.dtype_value() };
-                Value::List(vec![name(s.ty[0]), name(s.ty[1])])
-            },
-            set: |s, v| {
-                let ty = |t: &Value| match t {
-                    Value::Str(n) if n == "int" => Ok(Ty::PyInt),
-                    t => Ty::state_dtype(t, &[]),
-                };
-                match v {
-                    Value::List(items) if items.len() == 2 => {
-                        s.ty = [ty(&items[0])?, ty(&items[1])?];
-                        Ok(())
-                    }
-                    _ => Err(Error::Value(format!("state_types: expected two type names, got {v}"))),
-                }
-            },
-        },
     ];
     const INFO: &'static [Field<()>] = &[];
     const ACTIONS: ActionSpace = ActionSpace::Discrete { n: N_ACTIONS, strict: true };
     const OBS: ObsSpace = ObsSpace::Box;
     const STEP_DRAWS: bool = false;
     const ACTION_MINUS: Option<usize> = Some(1);
+    const TYPED: bool = true;
+    /// 2: the state's types are carried by its values (version 1 had `state_dtype` and
+    /// `state_types` fields).
+    const PICKLE_VERSION: i64 = 2;
 
     fn default_params() -> MountainCar {
         MountainCar::default()
     }
 
-    /// The action, or for a NumPy unsigned zero the code of its wrapped-round push; a
-    /// NumPy integer's code has [`NUMPY_ACTION`] set.
+    /// The push `action - 1` in the action's type: a NumPy integer's strong ([`Ty::Int`]),
+    /// a Python int's weak; a NumPy unsigned zero's wraps round to the type's largest value.
     #[inline(always)]
-    fn action(raw: RawAction) -> Result<u8> {
+    fn action(raw: RawAction) -> Result<Num> {
         let RawAction::Discrete { value, unsigned_bytes, numpy } = raw else {
             return Err(Error::Action(format!("MountainCar's actions are Discrete(3), got {raw:?}")));
         };
-        Ok(match (value, unsigned_bytes) {
-            (0, Some(1)) => UNSIGNED_ZERO[0],
-            (0, Some(2)) => UNSIGNED_ZERO[1],
-            (0, Some(4)) => UNSIGNED_ZERO[2],
-            (0, Some(_)) => UNSIGNED_ZERO[3],
-            (v, _) if numpy => v as u8 | NUMPY_ACTION,
-            (v, _) => v as u8,
-        })
+        let push = match unsigned_bytes {
+            Some(bytes) if value == 0 => 2f64.powi(8 * i32::from(bytes)) - 1.0,
+            _ => value as f64 - 1.0,
+        };
+        Ok(Num::new(push, if numpy || unsigned_bytes.is_some() { Ty::Int } else { Ty::PyInt }))
     }
 
     fn options(v: &Value) -> Result<Option<(f64, f64)>> {
@@ -448,21 +386,22 @@ mod tests {
 
     #[test]
     fn unsigned_zeros_wrap_round_and_other_actions_push_by_one() {
-        let env = MountainCar::default();
-        let s = State { position: -0.5, velocity: 0.0, ..State::default() };
-        for (bytes, push) in [(1, 255.0), (2, 65535.0), (4, 4294967295.0), (8, u64::MAX as f64)] {
-            let code =
-                MountainCarEnv::action(RawAction::Discrete { value: 0, unsigned_bytes: Some(bytes), numpy: true })
-                    .unwrap();
-            assert_eq!(env.step_code(&s, code), env.step_push(&s, push));
+        let push = |value, unsigned_bytes, numpy| {
+            MountainCarEnv::action(RawAction::Discrete { value, unsigned_bytes, numpy }).unwrap()
+        };
+        for (bytes, wrapped) in [(1, 255.0), (2, 65535.0), (4, 4294967295.0), (8, u64::MAX as f64)] {
+            assert_eq!(push(0, Some(bytes), true), Num::new(wrapped, Ty::Int));
         }
-        for a in 0..3u8 {
+        for a in 0..3 {
             let unsigned = if a == 0 { None } else { Some(1) }; // an unsigned 1 or 2 does not wrap
-            let code =
-                MountainCarEnv::action(RawAction::Discrete { value: a.into(), unsigned_bytes: unsigned, numpy: false })
-                    .unwrap();
-            assert_eq!(code, a);
-            assert_eq!(env.step_code(&s, a), env.step(&s, a.into()));
+            assert_eq!(push(a, unsigned, true), Num::new(a as f64 - 1.0, Ty::Int));
+            assert_eq!(push(a, None, false), Num::new(a as f64 - 1.0, Ty::PyInt));
         }
+        // A float32 state: a Python int's push keeps the velocity float32, a NumPy one's not.
+        let env = MountainCar::default();
+        let s =
+            State { position: f64::from(-0.52f32), velocity: f64::from(0.0123f32), ty: [Ty::F32; 2], from_step: false };
+        assert_eq!(env.step_push(&s, push(2, None, false)).state.ty, [Ty::F32; 2]);
+        assert_eq!(env.step_push(&s, push(2, None, true)).state.ty, [Ty::F64; 2]);
     }
 }

@@ -149,8 +149,7 @@ impl Num {
 
 impl Num {
     /// `np.clip(self, low, high)`: in the type the three promote to (each rounded to it),
-    /// NumPy's `min(max(x, low), high)`, NaN passing through; a NumPy scalar even of Python
-    /// numbers (float64, or int64 of ints).
+    /// [`np_clip`]; a NumPy scalar even of Python numbers (float64, or int64 of ints).
     #[inline]
     pub fn clip(self, low: Num, high: Num) -> Num {
         let ty = match Ty::promote(Ty::promote(self.ty, low.ty), high.ty) {
@@ -158,9 +157,7 @@ impl Num {
             Ty::PyInt => Ty::Int,
             ty => ty,
         };
-        let (x, low, high) = (Num::in_ty(self.value, ty), Num::in_ty(low.value, ty), Num::in_ty(high.value, ty));
-        let v = if x.is_nan() || x > low { x } else { low };
-        Num::new(if v.is_nan() || v < high { v } else { high }, ty)
+        Num::new(np_clip(Num::in_ty(self.value, ty), Num::in_ty(low.value, ty), Num::in_ty(high.value, ty)), ty)
     }
 
     /// `self ** 2`: an int's exact square, a float's the C library's `pow(x, 2)` in its
@@ -183,6 +180,20 @@ impl Num {
     #[inline]
     pub fn remainder(self, other: Num) -> Num {
         self.binary(other, floored_rem, floored_rem)
+    }
+}
+
+/// `np.clip(x, low, high)` of one value, as NumPy's float loop computes it:
+/// `min(max(x, low), high)` where `max(a, b)` is `a` if `a` is NaN or `a > b`, else `b`
+/// (and `min` likewise), so NaN passes through and `high` wins when `low > high`.
+#[inline(always)]
+#[allow(clippy::eq_op)] // `x != x`: NaN, for any float type
+pub fn np_clip<F: Copy + PartialOrd>(x: F, low: F, high: F) -> F {
+    let v = if x != x || x > low { x } else { low };
+    if v != v || v < high {
+        v
+    } else {
+        high
     }
 }
 
@@ -274,11 +285,12 @@ impl std::ops::Mul for Num {
     }
 }
 
-/// The arithmetic a step is written once in, for two kinds of numbers: plain `f64` (the
-/// float64 path every seeded episode takes, compiled as if written with `f64` alone) and
-/// [`Num`] (a state assigned by hand in float32 or float16, each operation in the
-/// precision NumPy 2 gives it). An env's step generic over `Real` is one piece of code;
-/// the env instance's state type picks which kind it runs with.
+/// The arithmetic a step is written once in, for three kinds of numbers: plain `f64` (the
+/// float64 path every seeded episode takes, compiled as if written with `f64` alone), `f32`
+/// (a float32 value among Python floats, such as Pendulum's float32 torque) and [`Num`]
+/// (a state assigned by hand in float32 or float16, NumPy parameters: each operation in
+/// the precision NumPy 2 gives it). An env's step generic over `Real` is one piece of code;
+/// what it is given picks which kind it runs with.
 pub trait Real:
     Copy
     + std::ops::Add<Output = Self>
@@ -290,8 +302,13 @@ pub trait Real:
     /// A Python float (a literal or a float attribute): weak, it takes the other
     /// operand's precision.
     fn py(v: f64) -> Self;
-    /// A parameter as the env holds it (a Python float, or the NumPy scalar it was set to):
-    /// its value for `f64`, which the float64 state's arithmetic promotes it to anyway.
+    /// A Python int literal: weak, as a Python float, but an int to an int.
+    fn int(v: f64) -> Self;
+    /// A parameter as the env holds it (a Python number, or the NumPy scalar it was set
+    /// to), or a value computed from parameters, as this kind of number meets it: for
+    /// `f64`, its value, which float64 arithmetic promotes it to anyway; for `f32`, its
+    /// value in float32 (exact for a Python number meeting a float32, or a float32 or
+    /// float16 scalar: the caller keeps float64 and integer scalars away).
     fn param(n: Num) -> Self;
     /// `np.sin` of the value, in its precision.
     fn np_sin(self) -> Self;
@@ -299,13 +316,32 @@ pub trait Real:
     fn np_cos(self) -> Self;
     /// `self < other`, compared in the precision NumPy compares them in.
     fn less(self, other: Self) -> bool;
+    /// `self >= other`, likewise.
+    fn at_least(self, other: Self) -> bool;
+    /// `self == other`, likewise.
+    fn equals(self, other: Self) -> bool;
+    /// `self ** 2` ([`Num::square`]).
+    fn square(self) -> Self;
+    /// `np.clip(self, low, high)` ([`Num::clip`]).
+    fn clip(self, low: Self, high: Self) -> Self;
+    /// `self % other` on floats ([`Num::remainder`]).
+    fn remainder(self, other: Self) -> Self;
+    /// The value and its type.
+    fn num(self) -> Num;
     /// The value, exactly.
-    fn value(self) -> f64;
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.num().value
+    }
 }
 
 impl Real for f64 {
     #[inline(always)]
     fn py(v: f64) -> f64 {
+        v
+    }
+    #[inline(always)]
+    fn int(v: f64) -> f64 {
         v
     }
     #[inline(always)]
@@ -325,8 +361,80 @@ impl Real for f64 {
         self < other
     }
     #[inline(always)]
-    fn value(self) -> f64 {
-        self
+    fn at_least(self, other: f64) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn equals(self, other: f64) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn square(self) -> f64 {
+        super::libm::py_square(self)
+    }
+    #[inline(always)]
+    fn clip(self, low: f64, high: f64) -> f64 {
+        np_clip(self, low, high)
+    }
+    #[inline(always)]
+    fn remainder(self, other: f64) -> f64 {
+        floored_rem(self, other)
+    }
+    #[inline(always)]
+    fn num(self) -> Num {
+        Num::new(self, Ty::F64)
+    }
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn py(v: f64) -> f32 {
+        v as f32
+    }
+    #[inline(always)]
+    fn int(v: f64) -> f32 {
+        v as f32
+    }
+    #[inline(always)]
+    fn param(n: Num) -> f32 {
+        debug_assert!(!matches!(n.ty, Ty::F64 | Ty::Int), "{n:?} would promote a float32 to float64");
+        n.value as f32
+    }
+    #[inline(always)]
+    fn np_sin(self) -> f32 {
+        np_trig_f32(self, Trig::Sin)
+    }
+    #[inline(always)]
+    fn np_cos(self) -> f32 {
+        np_trig_f32(self, Trig::Cos)
+    }
+    #[inline(always)]
+    fn less(self, other: f32) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn at_least(self, other: f32) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn equals(self, other: f32) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn square(self) -> f32 {
+        powf_2(self)
+    }
+    #[inline(always)]
+    fn clip(self, low: f32, high: f32) -> f32 {
+        np_clip(self, low, high)
+    }
+    #[inline(always)]
+    fn remainder(self, other: f32) -> f32 {
+        floored_rem(self, other)
+    }
+    #[inline(always)]
+    fn num(self) -> Num {
+        Num::new(f64::from(self), Ty::F32)
     }
 }
 
@@ -357,6 +465,10 @@ impl Real for Num {
         Num::py(v)
     }
     #[inline(always)]
+    fn int(v: f64) -> Num {
+        Num::new(v, Ty::PyInt)
+    }
+    #[inline(always)]
     fn param(n: Num) -> Num {
         n
     }
@@ -373,8 +485,28 @@ impl Real for Num {
         self.lt(other)
     }
     #[inline(always)]
-    fn value(self) -> f64 {
-        self.value
+    fn at_least(self, other: Num) -> bool {
+        self.ge(other)
+    }
+    #[inline(always)]
+    fn equals(self, other: Num) -> bool {
+        Num::equals(self, other)
+    }
+    #[inline(always)]
+    fn square(self) -> Num {
+        Num::square(self)
+    }
+    #[inline(always)]
+    fn clip(self, low: Num, high: Num) -> Num {
+        Num::clip(self, low, high)
+    }
+    #[inline(always)]
+    fn remainder(self, other: Num) -> Num {
+        Num::remainder(self, other)
+    }
+    #[inline(always)]
+    fn num(self) -> Num {
+        self
     }
 }
 

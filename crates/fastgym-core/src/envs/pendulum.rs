@@ -20,12 +20,18 @@
 //!
 //! `np.sin`/`np.cos` on float64 scalars, `x**2` and Python's `l**2` are the C library's
 //! `sin`, `cos` and `pow(x, 2.0)`, which [`f64::sin`], [`f64::cos`] and [`py_square`] call
-//! too. `angle_normalize` is NumPy's floored remainder ([`np_remainder`]).
+//! too. `angle_normalize` is NumPy's floored remainder ([`floored_rem`]).
+//!
+//! The step is written once ([`Pendulum::step_in`]) over [`Real`]: `f64` (with an `f32`
+//! torque for a float32 action) for a float64 state, [`Num`] for any other (a float32 or
+//! float16 state assigned by hand, a float16 action), each value then of its NumPy type.
 //!
 //! Randomness: `reset` draws two doubles (angle, then velocity); `step` draws nothing.
 
 use super::libm::Trig;
-use super::num::{f16_round, floored_rem, Num, Ty};
+#[cfg(doc)]
+use super::num::floored_rem;
+use super::num::{Num, Real, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Transition, Value};
 use crate::error::{Error, Result};
 use crate::num_field;
@@ -58,74 +64,16 @@ pub const OBS_DIM: usize = 3;
 
 pub use super::libm::py_square;
 
-/// `np.float32 ** 2`: the C library's `powf(x, 2.0f)`.
-pub use super::num::powf_2 as py_square_f32;
-
-/// NumPy's `a % b` on floats: the C `fmod`, moved into the sign of `b` (a zero takes the
-/// sign of `b`).
+/// Gymnasium's `angle_normalize`: `((x + pi) % (2 pi)) - pi`, in `[-pi, pi)`, in the
+/// precision of `x` (`np.pi` and `2 * np.pi` are Python floats, which a float32 angle
+/// rounds to float32).
 #[inline(always)]
-pub fn np_remainder(a: f64, b: f64) -> f64 {
-    floored_rem(a, b)
+pub fn angle_normalize<T: Real>(x: T) -> T {
+    (x + T::py(PI)).remainder(T::py(TAU)) - T::py(PI)
 }
 
-/// Gymnasium's `angle_normalize`: `((x + pi) % (2 pi)) - pi`, in `[-pi, pi)`.
-#[inline(always)]
-pub fn angle_normalize(x: f64) -> f64 {
-    np_remainder(x + PI, TAU) - PI
-}
-
-/// [`angle_normalize`] of a value of any type, in its precision (`np.pi` and `2 * np.pi`
-/// are Python floats, which a float32 angle rounds to float32).
-#[inline]
-pub fn angle_normalize_num(x: Num) -> Num {
-    (x + Num::py(PI)).remainder(Num::py(TAU)) - Num::py(PI)
-}
-
-/// `np.clip(x, low, high)` on one value, as NumPy's float loop computes it:
-/// `min(max(x, low), high)` where `max(a, b)` is `a` if `a` is NaN or `a > b`, else `b`
-/// (and `min` likewise), so NaN passes through and `high` wins when `low > high`.
-#[inline(always)]
-pub fn np_clip(x: f64, low: f64, high: f64) -> f64 {
-    let v = if x.is_nan() || x > low { x } else { low };
-    if v.is_nan() || v < high {
-        v
-    } else {
-        high
-    }
-}
-
-/// The torque in the precision Gymnasium computes with it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Torque {
-    /// From a float16 action: `np.float16` (held exactly in an `f32`).
-    F16(f32),
-    /// From a float32 action: `np.float32`.
-    F32(f32),
-    /// From a float64 or integer action: `np.float64`.
-    F64(f64),
-}
-
-impl Torque {
-    /// The value, exactly.
-    pub fn value(self) -> f64 {
-        match self {
-            Torque::F16(u) | Torque::F32(u) => f64::from(u),
-            Torque::F64(u) => u,
-        }
-    }
-
-    /// The torque as the NumPy scalar Gymnasium holds.
-    pub fn num(self) -> Num {
-        match self {
-            Torque::F16(u) => Num::new(f64::from(u), Ty::F16),
-            Torque::F32(u) => Num::new(f64::from(u), Ty::F32),
-            Torque::F64(u) => Num::new(u, Ty::F64),
-        }
-    }
-}
-
-/// `[th, thdot]`, the dtype of Gymnasium's state array, and the last clipped torque
-/// (Gymnasium's `last_u`, None after a reset), which the picture shows.
+/// `[th, thdot]`, the dtype of Gymnasium's state array, and the last clipped torque with
+/// its NumPy type (Gymnasium's `last_u`, None after a reset), which the picture shows.
 ///
 /// The dtype is float64 after a reset. A float32 or float16 array assigned by hand keeps
 /// its dtype ([`Ty::F32`], [`Ty::F16`]; `th` and `thdot` then hold its values exactly), and
@@ -137,7 +85,7 @@ pub struct State {
     pub th: f64,
     pub thdot: f64,
     pub ty: Ty,
-    pub last_u: Option<Torque>,
+    pub last_u: Option<Num>,
 }
 
 impl State {
@@ -201,19 +149,6 @@ pub struct Params {
     pub screen_dim: usize,
 }
 
-impl Params {
-    /// Whether a parameter other than `g` is a NumPy scalar, whose type Gymnasium's
-    /// arithmetic keeps (the float64 step takes those as Python floats):
-    /// [`Pendulum::step_typed`] then computes the step.
-    #[inline(always)]
-    pub fn has_numpy_types(&self) -> bool {
-        // Python ints and floats are the two smallest `Ty`s.
-        let any =
-            self.max_speed.ty as u8 | self.max_torque.ty as u8 | self.dt.ty as u8 | self.m.ty as u8 | self.l.ty as u8;
-        any > Ty::PyFloat as u8
-    }
-}
-
 impl Default for Params {
     fn default() -> Self {
         Params {
@@ -262,118 +197,84 @@ impl Pendulum {
         Ok(range)
     }
 
-    /// `np.clip(u, -max_torque, max_torque)[0]` for an action of one value: a float32
-    /// action is clipped in float32 against the bounds rounded to float32 (a float16 one in
-    /// float16).
+    /// Gymnasium's step from `th`, `thdot` with the action `u`, written once for every
+    /// kind of number ([`Real`]): the state's (`T`) and the action's (`U`, which `T`
+    /// promotes). `np.clip(u, -max_torque, max_torque)` is in the action's precision, and
+    /// so are `0.001 * (u**2)` and `3.0 / (m * l**2) * u`, promoted where they meet the
+    /// state's terms; `3 * g / (2 * l)` and `3.0 / (m * l**2)` are in the parameters' own
+    /// types (a float32 `g` keeps that coefficient float32). Gives the next `th`, `thdot`,
+    /// the costs (minus the reward) and the clipped torque.
     #[inline(always)]
-    pub fn clip(&self, u: f64, float32: bool) -> Torque {
-        let bound = self.params.max_torque.value;
-        if float32 {
-            let (low, high) = ((-bound) as f32, bound as f32);
-            Torque::F32(np_clip(u, f64::from(low), f64::from(high)) as f32)
-        } else {
-            Torque::F64(np_clip(u, -bound, bound))
-        }
-    }
-
-    /// [`Pendulum::clip`] of a torque, in its precision.
-    #[inline(always)]
-    pub fn clip_torque(&self, u: Torque) -> Torque {
-        match u {
-            Torque::F16(v) => {
-                let bound = self.params.max_torque.value;
-                Torque::F16(np_clip(f64::from(v), f16_round(-bound), f16_round(bound)) as f32)
-            }
-            Torque::F32(v) => self.clip(f64::from(v), true),
-            Torque::F64(v) => self.clip(v, false),
-        }
-    }
-
-    /// The pure step for a torque already clipped by [`Pendulum::clip`], from a float64
-    /// state (one of another dtype: [`Pendulum::step_typed`]).
-    #[inline(always)]
-    pub fn step_clipped(&self, state: &State, u: Torque) -> Transition<State> {
+    pub fn step_in<T: Real, U: Real + Into<T>>(&self, th: T, thdot: T, u: U) -> (T, T, T, U) {
         let p = &self.params;
-        let State { th, thdot, .. } = *state;
-        let (m, l, dt) = (p.m.value, p.l.value, p.dt.value);
-        // `3 * g / (2 * l)` in the precision of `g`'s type (a float32 `g` keeps it float32),
-        // promoted to float64 where it meets `np.sin(th)`.
-        let int = |v: f64| Num::new(v, Ty::PyInt);
-        let gravity_coef = ((int(3.0) * p.g) / (int(2.0) * p.l)).value;
-        let torque_coef = 3.0 / (m * py_square(l));
-        // `0.001 * (u**2)` and `3.0 / (m * l**2) * u` in the torque's precision.
-        let (torque_cost, torque_term) = match u {
-            // NumPy's half arithmetic: each operation in float32, rounded to half.
-            Torque::F16(u) => {
-                let half = |x: f32| f16_round(f64::from(x)) as f32;
-                let square = half(py_square_f32(u));
-                let cost = half(f16_round(TORQUE_COST) as f32 * square);
-                (f64::from(cost), f64::from(half(f16_round(torque_coef) as f32 * u)))
-            }
-            Torque::F32(u) => (f64::from(TORQUE_COST as f32 * py_square_f32(u)), f64::from(torque_coef as f32 * u)),
-            Torque::F64(u) => (TORQUE_COST * py_square(u), torque_coef * u),
-        };
-        let costs = py_square(angle_normalize(th)) + SPEED_COST * py_square(thdot) + torque_cost;
-        let newthdot = thdot + (gravity_coef * th.sin() + torque_term) * dt;
-        let newthdot = np_clip(newthdot, -p.max_speed.value, p.max_speed.value);
+        let max_torque = U::param(p.max_torque);
+        let u = u.clip(-max_torque, max_torque);
+        let torque_cost: T = (U::py(TORQUE_COST) * u.square()).into();
+        let costs = angle_normalize(th).square() + T::py(SPEED_COST) * thdot.square() + torque_cost;
+        let gravity_coef = T::param(Num::new(3.0, Ty::PyInt) * p.g / (Num::new(2.0, Ty::PyInt) * p.l));
+        let torque_term: T = (U::param(Num::py(3.0) / (p.m * p.l.square())) * u).into();
+        let (dt, max_speed) = (T::param(p.dt), T::param(p.max_speed));
+        let newthdot = (thdot + (gravity_coef * th.np_sin() + torque_term) * dt).clip(-max_speed, max_speed);
         let newth = th + newthdot * dt;
-        let state = State { th: newth, thdot: newthdot, ty: Ty::F64, last_u: Some(u) };
-        Transition { state, reward: -costs, terminated: false, truncated: false }
+        (newth, newthdot, costs, u)
     }
 
-    /// [`Pendulum::step_clipped`] from a state of another dtype than float64 (a float32 or
-    /// float16 array assigned by hand, or kept by the steps since), or with parameters that
-    /// are NumPy scalars ([`Params::has_numpy_types`]): Gymnasium's step with
-    /// each value a [`Num`] of its type (the state's dtype, the torque's, the parameters'
-    /// as given), so every operation has NumPy 2's precision; also the reward's type
-    /// (`-costs`: a `np.float32` where all of the cost is float32).
-    #[inline(never)]
-    pub fn step_typed(&self, state: &State, u: Torque) -> (Transition<State>, Ty) {
-        let p = &self.params;
-        let (th, thdot, torque) = (Num::new(state.th, state.ty), Num::new(state.thdot, state.ty), u.num());
-        let (py, int) = (Num::py, |v: f64| Num::new(v, Ty::PyInt));
-        let costs =
-            angle_normalize_num(th).square() + py(SPEED_COST) * thdot.square() + py(TORQUE_COST) * torque.square();
-        let gravity_term = int(3.0) * p.g / (int(2.0) * p.l) * th.np_trig(Trig::Sin);
-        let torque_term = py(3.0) / (p.m * p.l.square()) * torque;
-        let newthdot = (thdot + (gravity_term + torque_term) * p.dt).clip(-p.max_speed, p.max_speed);
-        let newth = th + newthdot * p.dt;
-        // `np.array([newth, newthdot])`: the dtype both promote to.
-        let ty = Ty::promote(newth.ty, newthdot.ty);
-        let state = State { th: newth.value, thdot: newthdot.value, ty, last_u: Some(u) };
-        (Transition { state, reward: -costs.value, terminated: false, truncated: false }, costs.ty)
-    }
-
-    /// The pure step: the action `u` (in the precision of its dtype) clipped as Gymnasium
-    /// clips it, then [`Pendulum::step_clipped`]. The next state keeps the clipped torque
-    /// as `last_u`, as Gymnasium does for the picture.
+    /// Whether a float32 torque's arithmetic stays float32 with these parameters (none of
+    /// `max_torque` and `3.0 / (m * l**2)` is a float64 or integer NumPy scalar, which
+    /// would promote it to float64).
     #[inline(always)]
-    pub fn step(&self, state: &State, u: Torque) -> Transition<State> {
+    fn float32_torque_stays(&self) -> bool {
+        let p = &self.params;
+        // `3.0 / (m * l**2)` is of such a type exactly when `m` or `l` is.
+        let promotes = |n: Num| matches!(n.ty, Ty::F64 | Ty::Int);
+        !(promotes(p.max_torque) || promotes(p.m) || promotes(p.l))
+    }
+
+    /// The pure step: the action `u` (in the precision of its type) clipped as Gymnasium
+    /// clips it, then the dynamics ([`Pendulum::step_in`]). The next state keeps the
+    /// clipped torque as `last_u`, as Gymnasium does for the picture.
+    #[inline(always)]
+    pub fn step(&self, state: &State, u: Num) -> Transition<State> {
         self.step_with_reward_type(state, u).0
     }
 
     /// [`Pendulum::step`] and the type of the reward (float64 unless the state's dtype
-    /// makes the whole cost float32 or float16). A state of another dtype than float64, or
-    /// NumPy parameters, take [`Pendulum::step_typed`], the clip of the action then in the
-    /// type the action and `max_torque` promote to, as `np.clip` computes it.
+    /// makes the whole cost float32 or float16). A float64 state computes with `f64` (a
+    /// float32 action's torque terms with `f32`); any other state, or a float16 action,
+    /// with [`Num`]s.
     #[inline(always)]
-    pub fn step_with_reward_type(&self, state: &State, u: Torque) -> (Transition<State>, Ty) {
-        if state.ty != Ty::F64 || self.params.has_numpy_types() {
-            let bound = self.params.max_torque;
-            return self.step_typed(state, torque_of(u.num().clip(-bound, bound)));
+    pub fn step_with_reward_type(&self, state: &State, u: Num) -> (Transition<State>, Ty) {
+        if state.ty == Ty::F64 {
+            match u.ty {
+                Ty::F64 => return Self::finish(self.step_in(state.th, state.thdot, u.value)),
+                Ty::F32 if self.float32_torque_stays() => {
+                    return Self::finish(self.step_in(state.th, state.thdot, u.value as f32))
+                }
+                _ => {}
+            }
         }
-        (self.step_clipped(state, self.clip_torque(u)), Ty::F64)
+        let (th, thdot) = (Num::new(state.th, state.ty), Num::new(state.thdot, state.ty));
+        Self::finish(self.step_in(th, thdot, u))
+    }
+
+    /// The next state and the reward, and its type, from what [`Pendulum::step_in`] gives:
+    /// the state's dtype is the one `np.array([newth, newthdot])` gives.
+    #[inline(always)]
+    fn finish<T: Real, U: Real>((th, thdot, costs, u): (T, T, T, U)) -> (Transition<State>, Ty) {
+        let (th, thdot, costs) = (th.num(), thdot.num(), costs.num());
+        let state = State { th: th.value, thdot: thdot.value, ty: Ty::promote(th.ty, thdot.ty), last_u: Some(u.num()) };
+        (Transition { state, reward: -costs.value, terminated: false, truncated: false }, costs.ty)
     }
 }
 
-/// Pendulum as an [`Env`]: its parameters are a [`Pendulum`], its action the torque in the
-/// precision of the action's dtype, its reset options `(x_init, y_init)` (None: pi and 1).
+/// Pendulum as an [`Env`]: its parameters are a [`Pendulum`], its action the torque with
+/// the action's NumPy type, its reset options `(x_init, y_init)` (None: pi and 1).
 pub struct PendulumEnv;
 
 impl Env for PendulumEnv {
     type Params = Pendulum;
     type State = State;
-    type Action = Torque;
+    type Action = Num;
     type Obs = f32;
     /// The type of the step's reward.
     type Info = Ty;
@@ -393,7 +294,7 @@ impl Env for PendulumEnv {
     }
 
     #[inline(always)]
-    fn step(p: &Pendulum, state: &mut State, u: Torque, _rng: &mut Generator) -> (Outcome, Ty) {
+    fn step(p: &Pendulum, state: &mut State, u: Num, _rng: &mut Generator) -> (Outcome, Ty) {
         let (t, reward_type) = p.step_with_reward_type(state, u);
         *state = t.state;
         (t.outcome(), reward_type)
@@ -402,15 +303,6 @@ impl Env for PendulumEnv {
     #[inline(always)]
     fn write_obs(_p: &Pendulum, state: &State, out: &mut [f32]) {
         out.copy_from_slice(&state.obs());
-    }
-}
-
-/// The torque of a value: `np.float32` stays float32, anything else is float64.
-fn torque_of(n: Num) -> Torque {
-    match n.ty {
-        Ty::F16 => Torque::F16(f16_round(n.value) as f32),
-        Ty::F32 => Torque::F32(n.value as f32),
-        _ => Torque::F64(n.value),
     }
 }
 
@@ -447,16 +339,11 @@ impl Described for PendulumEnv {
         },
         Field {
             name: "last_u",
-            get: |s| match s.last_u {
-                None => Value::None,
-                Some(Torque::F16(u)) => Value::Typed(Num::new(f64::from(u), Ty::F16)),
-                Some(Torque::F32(u)) => Value::Typed(Num::new(f64::from(u), Ty::F32)),
-                Some(Torque::F64(u)) => Value::Typed(Num::new(u, Ty::F64)),
-            },
+            get: |s| s.last_u.map_or(Value::None, Num::to_value),
             set: |s, v| {
                 s.last_u = match v {
                     Value::None => None,
-                    v => Some(torque_of(Num::from_value(v, "last_u")?)),
+                    v => Some(Num::from_value(v, "last_u")?),
                 };
                 Ok(())
             },
@@ -472,11 +359,11 @@ impl Described for PendulumEnv {
         Pendulum::default()
     }
 
-    /// `np.clip(u, ...)` keeps a float32 action float32 and makes anything else float64.
+    /// The action's value with its type, which `np.clip(u, ...)` keeps.
     #[inline(always)]
-    fn action(raw: RawAction) -> Result<Torque> {
+    fn action(raw: RawAction) -> Result<Num> {
         match raw {
-            RawAction::Box { value } => Ok(torque_of(value)),
+            RawAction::Box { value } => Ok(value),
             other => Err(Error::Action(format!("Pendulum's actions are a Box of shape (1,), got {other:?}"))),
         }
     }
@@ -498,7 +385,7 @@ impl Described for PendulumEnv {
     }
 
     fn render(p: &Pendulum, s: &State) -> Canvas {
-        frame(s.th, s.last_u.map(Torque::value), p.params.screen_dim)
+        frame(s.th, s.last_u.map(|u| u.value), p.params.screen_dim)
     }
 }
 
@@ -514,41 +401,45 @@ mod tests {
             assert!((-PI..PI).contains(&a), "{x} -> {a}");
             assert!(((x - a) / TAU - ((x - a) / TAU).round()).abs() < 1e-9);
         }
-        assert_eq!(np_remainder(-1.0, 3.0), 2.0);
-        assert_eq!(np_remainder(1.0, -3.0), -2.0);
-        assert_eq!(np_remainder(-3.0, 3.0).to_bits(), 0.0f64.to_bits());
+        let a32 = angle_normalize(Num::new(f64::from(7.5f32), Ty::F32));
+        assert_eq!(a32, Num::new(f64::from(angle_normalize(7.5f32)), Ty::F32));
     }
 
     #[test]
-    fn clip_keeps_the_precision() {
+    fn the_clipped_torque_keeps_the_actions_precision() {
         let env = Pendulum::default();
-        assert_eq!(env.clip(3.5, true), Torque::F32(2.0));
-        assert_eq!(env.clip(-3.5, false), Torque::F64(-2.0));
-        assert_eq!(env.clip(0.5, false), Torque::F64(0.5));
+        let state = State::default();
+        let last_u = |u: Num| env.step(&state, u).state.last_u.unwrap();
+        assert_eq!(last_u(Num::new(3.5, Ty::F32)), Num::new(2.0, Ty::F32));
+        assert_eq!(last_u(Num::new(-3.5, Ty::F64)), Num::new(-2.0, Ty::F64));
+        assert_eq!(last_u(Num::new(0.5, Ty::F64)), Num::new(0.5, Ty::F64));
         let odd = Pendulum::new(Params { max_torque: Num::py(0.1), ..Params::default() });
-        assert_eq!(odd.clip(1.0, true), Torque::F32(0.1f32));
+        assert_eq!(odd.step(&state, Num::new(1.0, Ty::F32)).state.last_u, Some(Num::new(f64::from(0.1f32), Ty::F32)));
+        // A float64 bound makes the float32 torque float64, as `np.clip` promotes it.
+        let wide = Pendulum::new(Params { max_torque: Num::new(0.1, Ty::F64), ..Params::default() });
+        assert_eq!(wide.step(&state, Num::new(1.0, Ty::F32)).state.last_u, Some(Num::new(0.1, Ty::F64)));
     }
 
     #[test]
     fn upright_and_still_costs_nothing_and_stays() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: None }, Torque::F32(0.0));
+        let t = env.step(&State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: None }, Num::new(0.0, Ty::F32));
         assert_eq!(t.reward, 0.0);
-        assert_eq!(t.state, State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: Some(Torque::F32(0.0)) });
+        assert_eq!(t.state, State { th: 0.0, thdot: 0.0, ty: Ty::F64, last_u: Some(Num::new(0.0, Ty::F32)) });
         assert!(!t.terminated && !t.truncated);
     }
 
     #[test]
     fn worst_cost_is_gymnasiums_bound() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED, ..State::default() }, Torque::F64(2.0));
+        let t = env.step(&State { th: PI - 1e-12, thdot: MAX_SPEED, ..State::default() }, Num::new(2.0, Ty::F64));
         assert!((t.reward + 16.273_604_4).abs() < 1e-6, "{}", t.reward);
     }
 
     #[test]
     fn velocity_is_clipped() {
         let env = Pendulum::default();
-        let t = env.step(&State { th: 1.0, thdot: 7.9, ..State::default() }, Torque::F64(2.0));
+        let t = env.step(&State { th: 1.0, thdot: 7.9, ..State::default() }, Num::new(2.0, Ty::F64));
         assert_eq!(t.state.thdot, MAX_SPEED);
         assert_eq!(t.state.th, 1.0 + MAX_SPEED * DT);
     }
@@ -573,12 +464,12 @@ mod tests {
     fn a_float32_state_stays_float32_with_float32_torques_only() {
         let env = Pendulum::default();
         let s = State { th: f64::from(2.5f32), thdot: f64::from(-3.25f32), ty: Ty::F32, last_u: None };
-        let (t, reward_type) = env.step_with_reward_type(&s, Torque::F32(1.5));
+        let (t, reward_type) = env.step_with_reward_type(&s, Num::new(1.5, Ty::F32));
         assert_eq!((t.state.ty, reward_type), (Ty::F32, Ty::F32));
         assert!([t.state.th, t.state.thdot, t.reward].iter().all(|&v| v == f64::from(v as f32)));
-        assert_ne!(t.state.th, env.step(&State { ty: Ty::F64, ..s }, Torque::F32(1.5)).state.th);
+        assert_ne!(t.state.th, env.step(&State { ty: Ty::F64, ..s }, Num::new(1.5, Ty::F32)).state.th);
         // A float64 torque makes the next state float64, and the cost with it.
-        let (t, reward_type) = env.step_with_reward_type(&s, Torque::F64(1.5));
+        let (t, reward_type) = env.step_with_reward_type(&s, Num::new(1.5, Ty::F64));
         assert_eq!((t.state.ty, reward_type), (Ty::F64, Ty::F64));
     }
 
@@ -592,7 +483,7 @@ mod tests {
         assert_eq!(b.states[1], s);
         for k in 0..50 {
             let u = (k as f64 * 0.37).sin() * 3.0;
-            let a = if k % 2 == 0 { Torque::F32(u as f32) } else { Torque::F64(u) };
+            let a = if k % 2 == 0 { Num::new(f64::from(u as f32), Ty::F32) } else { Num::new(u, Ty::F64) };
             b.step(&[a, a]).unwrap();
             let t = env.step(&s, a);
             s = t.state;

@@ -78,7 +78,9 @@ fn the_avx2_step_loop_gives_the_portable_ones_bits() {
     }
     let coin = |a: &mut Generator, k: u8| (a.uniform(0.0, f64::from(k)) as u8).min(k - 1);
     avx2_step_is_the_portable_step::<CartPoleEnv>(CartPole::default(), |a| coin(a, 2));
-    avx2_step_is_the_portable_step::<envs::mountain_car::MountainCarEnv>(Default::default(), |a| coin(a, 3));
+    avx2_step_is_the_portable_step::<envs::mountain_car::MountainCarEnv>(Default::default(), |a| {
+        envs::num::Num::new(f64::from(coin(a, 3)) - 1.0, envs::num::Ty::PyInt)
+    });
     avx2_step_is_the_portable_step::<envs::acrobot::AcrobotEnv>(Default::default(), |a| coin(a, 3));
     avx2_step_is_the_portable_step::<envs::taxi::TaxiEnv>(Default::default(), |a| coin(a, 6));
     let slippery = std::sync::Arc::new(envs::cliff_walking::CliffWalking::new(true));
@@ -88,7 +90,7 @@ fn the_avx2_step_loop_gives_the_portable_ones_bits() {
         |a| coin(a, 2),
     );
     avx2_step_is_the_portable_step::<envs::pendulum::PendulumEnv>(Default::default(), |a| {
-        envs::pendulum::Torque::F64(a.uniform(-2.0, 2.0))
+        envs::num::Num::new(a.uniform(-2.0, 2.0), envs::num::Ty::F64)
     });
     avx2_step_is_the_portable_step::<envs::continuous_mountain_car::ContinuousMountainCarEnv>(
         Default::default(),

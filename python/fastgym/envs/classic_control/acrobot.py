@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 from gymnasium import spaces
 from numpy import pi
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, read_only
-from fastgym.envs.classic_control._typed import KEPT
+from fastgym.envs._base import CoreEnv
+from fastgym.envs.classic_control._typed import typed_state
 from fastgym.error import ResetNeeded
 
 
@@ -170,24 +168,13 @@ class AcrobotEnv(CoreEnv):
         self.action_space = spaces.Discrete(3)
         self._bind_step()
 
-    @property
-    def state(self) -> np.ndarray | None:
-        """``[theta1, theta2, dtheta1, dtheta2]`` (a read-only copy: assign a new state to
-        change it): float32 straight after ``reset``, float64 after a step, None before the
-        first reset. A float32 or float16 array assigned keeps its dtype until the next
-        step (which, as Gymnasium's ``np.append`` of the torque, computes in float64)."""
-        values = self._core.get("state")
-        if values is None:
-            return None
-        return read_only(np.array(values, dtype=np.float64).astype(self._core.get("state_dtype")))
-
-    @state.setter
-    def state(self, value: Any) -> None:
-        array = np.asarray(value)
-        if array.shape != (4,) or array.dtype.kind not in "fiu":
-            raise ValueError(f"state={value!r}: expected 4 numbers [theta1, theta2, dtheta1, dtheta2]")
-        self._core.set("state", [float(v) for v in array.astype(np.float64)])
-        self._core.set("state_dtype", array.dtype.name if array.dtype in KEPT else "float64")
+    state = typed_state(
+        "``[theta1, theta2, dtheta1, dtheta2]`` (a read-only copy: assign a new state to change it): "
+        "float32 straight after ``reset``, float64 after a step, None before the first reset. A float32 or "
+        "float16 array assigned keeps its dtype until the next step (which, as Gymnasium's ``np.append`` "
+        "of the torque, computes in float64).",
+        ("theta1", "theta2", "dtheta1", "dtheta2"),
+    )
 
     def _get_ob(self) -> np.ndarray:
         obs = self._core.obs()

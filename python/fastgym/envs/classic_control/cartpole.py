@@ -173,7 +173,7 @@ class CartPoleEnv(CoreEnv):
     state = typed_state(
         "The state ``(x, x_dot, theta, theta_dot)`` (a read-only copy: assign a new state to change "
         "it), None before reset: float64, or the float32 or float16 array assigned until the next step.",
-        4,
+        ("x", "x_dot", "theta", "theta_dot"),
     )
     steps_beyond_terminated = state_field(
         "steps_beyond_terminated", "Steps taken since the episode terminated (0 on the terminating step), or None."

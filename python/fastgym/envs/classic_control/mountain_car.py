@@ -6,8 +6,8 @@ import numpy as np
 from gymnasium import spaces
 
 from fastgym import _core
-from fastgym.envs._base import CoreEnv, LegacyId, fixed_size, read_only
-from fastgym.envs.classic_control._typed import KEPT
+from fastgym.envs._base import CoreEnv, LegacyId, fixed_size
+from fastgym.envs.classic_control._typed import typed_state
 
 #: The valley and the car, as Gymnasium 1.4 sets them.
 MIN_POSITION = -1.2
@@ -144,28 +144,15 @@ class MountainCarEnv(CoreEnv):
         self._core.set_param("goal_velocity", float(value))
         self._goal_velocity = value
 
-    @property
-    def state(self):
-        """``(position, velocity)``: a float64 array after reset, a tuple of NumPy float64
-        after a step (the velocity the int 0 at the left wall), as Gymnasium holds it (a
-        read-only copy: assign a new state to change it). A float32 or float16 array
-        assigned keeps its dtype, and the steps from it the types NumPy 2 gives them.
-        Absent before the first reset."""
-        state = self._core.get("state")
-        if state is None:
-            raise AttributeError("'MountainCarEnv' has no state before the first reset()")
-        if self._core.get("from_step"):
-            return tuple(
-                int(v) if t == "int" else np.dtype(t).type(v) for v, t in zip(state, self._core.get("state_types"))
-            )
-        return read_only(np.array(state, dtype=np.float64).astype(self._core.get("state_dtype")))
-
-    @state.setter
-    def state(self, value) -> None:
-        array = np.asarray(value)
-        dtype = array.dtype if array.dtype in KEPT else np.dtype(np.float64)
-        self._core.set("state", np.asarray(array, dtype=np.float64).reshape(2).tolist())
-        self._core.set("state_dtype", dtype.name)
+    state = typed_state(
+        "``(position, velocity)``: a float64 array after reset, a tuple of NumPy float64 after a step (the "
+        "velocity the int 0 at the left wall), as Gymnasium holds it (a read-only copy: assign a new state to "
+        "change it). A float32 or float16 array assigned keeps its dtype, and the steps from it the types "
+        "NumPy 2 gives them. Absent before the first reset.",
+        ("position", "velocity"),
+        typed_values=True,
+        absent="'MountainCarEnv' has no state before the first reset()",
+    )
 
     def get_keys_to_action(self):
         """Left and right arrow keys (pygame key codes 276 and 275), as in Gymnasium."""

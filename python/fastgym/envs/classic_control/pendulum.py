@@ -132,7 +132,7 @@ class PendulumEnv(CoreEnv):
         "``[theta, theta_dot]`` (a read-only copy: assign a new state to change it), None before the first "
         "reset: float64, or float32/float16 as assigned, kept by the steps that compute in that precision "
         "(float32 actions on a float32 state), as in Gymnasium.",
-        2,
+        ("theta", "theta_dot"),
     )
     last_u = state_field(
         "last_u",
