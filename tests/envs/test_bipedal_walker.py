@@ -1,6 +1,6 @@
 """BipedalWalker-v3 and BipedalWalkerHardcore-v3 against Gymnasium 1.4's (with pybox2d 2.3.10),
 bit for bit: random and scripted (walking) episodes, normal and hardcore, float32 and float64
-actions (the reward's type follows the action's), the NumPy generator, batches against
+actions (the reward's type follows the action's, float16 too), the NumPy generator, batches against
 ``SyncVectorEnv``, pickles, and the actions refused.
 
 Gymnasium keeps its Box2D world across resets: its broad phase then numbers a new episode's
@@ -8,6 +8,7 @@ bodies from the nodes the last one freed, which orders the contacts. Many consec
 on one env (reset with and without seeds) check that fastgym's world does the same."""
 
 import pickle
+import zlib
 
 import gymnasium as gym
 import harness as h
@@ -191,26 +192,43 @@ def test_registration_and_spaces_match_gymnasiums():
         assert a.metadata == b.unwrapped.metadata
 
 
-def test_a_float16_action_is_refused_where_gymnasium_computes_in_float16():
-    """Gymnasium's reward then has float16 arithmetic (and type), which the core does not
-    reproduce: refused, naming float16, single and batched, where float32 and float64 step."""
-    action = np.array([0.5, -0.25, 1.0, 0.0], np.float16)
-    theirs = gym.make("BipedalWalker-v3")
+def test_float16_actions_step_as_gymnasiums_in_float16():
+    """Gymnasium computes a float16 action's motor torques (``80 * clip(|a|, 0, 1)``) and
+    costs in float16, and so its reward (NEP 50: the Python floats take the half's type):
+    whole episodes of them, with their bits and ``np.float16`` rewards, single and batched
+    (each sub-env as the single env)."""
+    rng = np.random.default_rng(zlib.crc32(b"bipedal float16"))
+    ours, theirs = h.pair("BipedalWalker-v3")
+    policy = h.random_policy(ours.action_space, rng, spread=1.3)
+
+    def half(obs, t, info):
+        return policy(obs, t, info).astype(np.float16)
+
+    h.play(ours, theirs, 5, 2, half, max_episode_steps=300)
     theirs.reset(seed=0)
-    assert type(theirs.step(action)[1]) is np.float16  # what fastgym would not give
-    env = fastgym.make("BipedalWalker-v3")
-    env.reset(seed=0)
-    for bad in (action, list(action)):
-        with pytest.raises(InvalidAction, match="float16"):
-            env.step(bad)
-    for good in (action.astype(np.float32), action.astype(np.float64)):
-        env.step(good)
+    assert type(theirs.step(half(None, 0, {}))[1]) is np.float16
+    single = fastgym.make("BipedalWalker-v3")
     vec = fastgym.make_vec("BipedalWalker-v3", 2)
+    single.reset(seed=0)
     vec.reset(seed=0)
-    with pytest.raises(InvalidAction, match="sub-env 0: .*float16"):
-        vec.step(np.stack([action, action]))
-    vec.step(np.stack([action, action]).astype(np.float32))
-    # LunarLanderContinuous, whose Gymnasium env casts the action to float64, still takes it.
+    for t in range(60):
+        actions = np.stack([half(None, t, {}), half(None, t, {})])
+        _, rewards, *_ = vec.step(actions)
+        _, reward, *_ = single.step(actions[0])
+        assert rewards[0] == reward and type(reward) is np.float16, t
+    # LunarLanderContinuous, whose Gymnasium env casts the action to float64, takes it too.
     lander = fastgym.make("LunarLanderContinuous-v3")
     lander.reset(seed=0)
     lander.step(np.array([0.5, 0.5], np.float16))
+
+
+def test_a_long_double_action_is_refused():
+    """Gymnasium would compute with a float128 action in the C long double's precision,
+    which fastgym's core does not have: refused, naming it, not computed in float64."""
+    if np.dtype(np.longdouble).itemsize <= 8:
+        pytest.skip("long double is float64 here")
+    action = np.array([0.5, -0.25, 1.0, 0.0], np.longdouble)
+    env = fastgym.make("BipedalWalker-v3")
+    env.reset(seed=0)
+    with pytest.raises(InvalidAction, match="long double"):
+        env.step(action)

@@ -548,22 +548,16 @@ pub enum FloatWidth {
 }
 
 /// The [`RawAction`] of values read by [`floats_typed`]: [`RawAction::Floats32`] for float32
-/// values if the env asks for it (`float32_actions`), else [`RawAction::Floats`]. Such an
-/// env refuses float16 values: Gymnasium's computes with them in float16 (BipedalWalker's
-/// reward), which the core does not reproduce.
+/// values and [`RawAction::Floats16`] for float16 ones if the env asks for it
+/// (`float32_actions`: its Gymnasium step computes in the action's precision), else
+/// [`RawAction::Floats`].
 pub fn floats_raw(
     typed: ([f64; RawAction::MAX_FLOATS], FloatWidth),
     len: usize,
     float32_actions: bool,
 ) -> PyResult<RawAction> {
     Ok(match typed {
-        (values, FloatWidth::Half) if float32_actions => {
-            return Err(InvalidAction::new_err(format!(
-                "invalid action {:?}: a float16 action, with which Gymnasium computes this env's \
-                 reward in float16, which fastgym does not reproduce; expected float32 or float64",
-                &values[..len]
-            )))
-        }
+        (values, FloatWidth::Half) if float32_actions => RawAction::Floats16 { len, values },
         (values, FloatWidth::Single) if float32_actions => RawAction::Floats32 { len, values },
         (values, _) => RawAction::Floats { len, values },
     })
@@ -608,14 +602,19 @@ pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAc
     let kind: String = dtype.getattr("kind")?.extract()?;
     let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
     // The dtypes and messages of `box_value`, the shape-(1,) reader.
-    if element_ty(&kind, itemsize).is_none() {
-        return Err(InvalidAction::new_err(format!(
-            "invalid action {}: dtype {} is not supported: {}",
-            describe(),
-            dtype.str()?,
-            unsupported_dtype(&kind, itemsize)
-        )));
-    }
+    let width = match element_ty(&kind, itemsize) {
+        Some(Ty::F32) => FloatWidth::Single,
+        Some(Ty::F16) => FloatWidth::Half,
+        Some(_) => FloatWidth::Other,
+        None => {
+            return Err(InvalidAction::new_err(format!(
+                "invalid action {}: dtype {} is not supported: {}",
+                describe(),
+                dtype.str()?,
+                unsupported_dtype(&kind, itemsize)
+            )))
+        }
+    };
     let shape: Vec<usize> = array.getattr("shape")?.extract()?;
     if shape != [len] {
         return Err(InvalidAction::new_err(format!(
@@ -623,11 +622,6 @@ pub fn floats_typed(obj: &Bound<'_, PyAny>, len: usize) -> PyResult<([f64; RawAc
             describe()
         )));
     }
-    let width = match (kind.as_str(), itemsize) {
-        ("f", 4) => FloatWidth::Single,
-        ("f", 2) => FloatWidth::Half,
-        _ => FloatWidth::Other,
-    };
     let values: Vec<f64> = array.call_method1("astype", ("float64",))?.call_method0("tolist")?.extract()?;
     out[..len].copy_from_slice(&values);
     Ok((finite_floats(obj, out, len)?, width))

@@ -17,8 +17,10 @@
 //!
 //! The reward's type follows the action's, as NumPy computes it: the motor costs
 //! `0.028 * clip(|a|, 0, 1)` of a float32 action are float32 and make the reward float32
-//! (NEP 50), those of a float64 action float64. The bindings say which
-//! ([`RawAction::Floats32`], as [`Described::FLOAT32_ACTIONS`] asks).
+//! (NEP 50), those of a float16 action float16 (and so is `80 * clip(|a|, 0, 1)`, the
+//! motors' torque), those of a float64 action float64. The bindings say which
+//! ([`RawAction::Floats32`], [`RawAction::Floats16`], as [`Described::FLOAT32_ACTIONS`]
+//! asks).
 //!
 //! Gymnasium keeps one Box2D world for the env's life: each reset's `_destroy()` destroys
 //! the terrain (newest first: its list is reversed), the hull and the legs, and the new
@@ -27,6 +29,7 @@
 //! ([`Env::reset_after`] destroys the last episode's bodies in that order, in the same
 //! world), so every episode of one env is Gymnasium's, not only the first.
 
+use super::num::{f16_round, Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
 use crate::box2d::math::{v2, Vec2};
@@ -165,20 +168,20 @@ fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
     Ok(())
 }
 
-/// The four motor commands (finite), and whether they came as float32 (Gymnasium's
-/// reward is then float32).
+/// The four motor commands (finite), and their type: float64, or float32 or float16
+/// (Gymnasium's reward is then of that type).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Action {
     pub a: [f64; 4],
-    pub float32: bool,
+    pub ty: Ty,
 }
 
-/// Whether the step's reward is Gymnasium's int (`-100` at a fall) and whether it is
-/// float32.
+/// Whether the step's reward is Gymnasium's int (`-100` at a fall), and its type
+/// otherwise (the action's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Info {
     pub int_reward: bool,
-    pub float32: bool,
+    pub ty: Ty,
 }
 
 fn vec(x: f64, y: f64) -> Vec2 {
@@ -417,7 +420,9 @@ impl BipedalWalker {
             let a = action.a[k];
             let joint = &mut s.world.joints[joint_ids[k]];
             joint.def.motor_speed = (speeds[k] * sign(a)) as f32;
-            joint.def.max_motor_torque = (MOTORS_TORQUE * a.abs().clamp(0.0, 1.0)) as f32;
+            let torque = MOTORS_TORQUE * a.abs().clamp(0.0, 1.0);
+            // A float16 product is rounded to half (float32's is rounded once, by `as`).
+            joint.def.max_motor_torque = if action.ty == Ty::F16 { f16_round(torque) } else { torque } as f32;
         }
         s.world
             .step((1.0 / FPS) as f32, 6 * 30, 2 * 30)
@@ -468,7 +473,15 @@ impl BipedalWalker {
             None => 0.0,
         };
         s.prev_shaping = Some(shaping);
-        if action.float32 {
+        if action.ty == Ty::F16 {
+            // NEP 50: the Python floats take the float16 costs' type, NumPy's half
+            // arithmetic each operation in float32 rounded to half.
+            let mut r = Num::py(reward);
+            for a in action.a {
+                r = r - Num::py(0.00035 * MOTORS_TORQUE) * Num::new(a.abs().clamp(0.0, 1.0), Ty::F16);
+            }
+            reward = r.value;
+        } else if action.ty == Ty::F32 {
             // NEP 50: the Python floats take the float32 costs' type.
             let mut r = reward as f32;
             for a in action.a {
@@ -522,7 +535,7 @@ impl Env for BipedalWalkerEnv {
     fn reset_after(p: &BipedalWalker, previous: Option<&State>, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
         let mut s = p.build(rng, previous);
         // Gymnasium's closing `step(np.array([0, 0, 0, 0]))` (an int64 action).
-        p.step(&mut s, Action { a: [0.0; 4], float32: false })?;
+        p.step(&mut s, Action { a: [0.0; 4], ty: Ty::F64 })?;
         Ok((s, Info::default()))
     }
 
@@ -530,13 +543,13 @@ impl Env for BipedalWalkerEnv {
     fn step(p: &BipedalWalker, state: &mut State, action: Action, _rng: &mut Generator) -> (Outcome, Info) {
         match p.step(state, action) {
             Ok((reward, terminated, int_reward)) => {
-                (Outcome { reward, terminated, truncated: false }, Info { int_reward, float32: action.float32 })
+                (Outcome { reward, terminated, truncated: false }, Info { int_reward, ty: action.ty })
             }
             // The storage is sized for any terrain Gymnasium draws; should it ever
             // overflow, the episode ends (the error is not silent: the info says so).
             Err(_) => (
                 Outcome { reward: -100.0, terminated: true, truncated: false },
-                Info { int_reward: true, float32: action.float32 },
+                Info { int_reward: true, ty: action.ty },
             ),
         }
     }
@@ -591,8 +604,9 @@ impl Described for BipedalWalkerEnv {
     /// takes the sign for the speeds.
     fn action(raw: RawAction) -> Result<Action> {
         match raw {
-            RawAction::Floats { len: 4, values } => Ok(Action { a: values, float32: false }),
-            RawAction::Floats32 { len: 4, values } => Ok(Action { a: values, float32: true }),
+            RawAction::Floats { len: 4, values } => Ok(Action { a: values, ty: Ty::F64 }),
+            RawAction::Floats32 { len: 4, values } => Ok(Action { a: values, ty: Ty::F32 }),
+            RawAction::Floats16 { len: 4, values } => Ok(Action { a: values, ty: Ty::F16 }),
             other => Err(Error::Action(format!("{} cannot take the action {other:?}", Self::NAME))),
         }
     }
@@ -606,8 +620,7 @@ impl Described for BipedalWalkerEnv {
         if info.int_reward {
             Value::Int(reward as i64)
         } else {
-            let ty = if info.float32 { super::num::Ty::F32 } else { super::num::Ty::F64 };
-            Value::Typed(super::num::Num::new(reward, ty))
+            Value::Typed(Num::new(reward, info.ty))
         }
     }
 
