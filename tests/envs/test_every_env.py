@@ -356,6 +356,32 @@ def test_render_without_a_mode_warns_like_gymnasium(env_id):
 # -- bad input -----------------------------------------------------------------------------------
 
 
+def _float_params(env_id):
+    """The names of an env's parameters (its ``_params`` table) whose value is a float."""
+    env = fastgym.make(env_id).unwrapped
+    return [n for n in type(env)._params if isinstance(getattr(env, n), (float, np.floating))]
+
+
+#: Every env with a float parameter, with those parameters.
+FLOAT_PARAMS = {i: names for i in h.REFERENCE_IDS if (names := _float_params(i))}
+
+
+@pytest.mark.parametrize("env_id", list(FLOAT_PARAMS))
+def test_a_nan_parameter_is_refused_naming_it(env_id):
+    """Gymnasium takes a NaN parameter and steps to NaN states; fastgym refuses it where it
+    is set, naming it, and keeps the value it had (the env goes on playing Gymnasium's
+    trajectory)."""
+    assert len(FLOAT_PARAMS) >= 6, FLOAT_PARAMS  # the classic-control and Box2D envs
+    ours, theirs = h.pair(env_id)
+    for name in FLOAT_PARAMS[env_id]:
+        before = getattr(ours.unwrapped, name)
+        for nan in (float("nan"), np.float32("nan")):
+            with pytest.raises(ValueError, match=rf"{name}=nan is not a number"):
+                setattr(ours.unwrapped, name, nan)
+            h.assert_same_value(getattr(ours.unwrapped, name), before, name)
+    h.play(ours, theirs, 3, steps=40)
+
+
 @pytest.mark.parametrize("env_id", h.OWN_IDS)
 def test_step_before_reset(env_id):
     env = fastgym.make(env_id)

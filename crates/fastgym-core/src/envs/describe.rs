@@ -79,6 +79,16 @@ impl Value {
         }
     }
 
+    /// The value as a parameter's number: [`Value::to_f64`], refusing NaN, which would make
+    /// every step that reads the parameter NaN (Gymnasium takes it and computes NaN states).
+    pub fn to_param_f64(&self, what: &str) -> Result<f64> {
+        let v = self.to_f64(what)?;
+        if v.is_nan() {
+            return Err(Error::Value(format!("{what}=nan is not a number: expected a number, not NaN")));
+        }
+        Ok(v)
+    }
+
     /// The value as a bool (a bool, or an int 0 or 1).
     pub fn to_bool(&self, what: &str) -> Result<bool> {
         match *self {
@@ -180,11 +190,11 @@ macro_rules! value_field {
     };
 }
 
-/// A float field `$($path).+` of `$t`, named `$name`.
+/// A float parameter `$($path).+` of `$t`, named `$name` (NaN refused).
 #[macro_export]
 macro_rules! float_field {
     ($t:ty, $name:literal, $($path:ident).+) => {
-        $crate::value_field!($t, $name, Float, to_f64, $($path).+)
+        $crate::value_field!($t, $name, Float, to_param_f64, $($path).+)
     };
 }
 

@@ -550,7 +550,8 @@ impl Num {
     }
 }
 
-/// A [`Num`] field `$($path).+` of `$t`, named `$name`, keeping the type it is given.
+/// A [`Num`] parameter `$($path).+` of `$t`, named `$name`, keeping the type it is given
+/// (NaN refused, as [`crate::envs::Value::to_param_f64`] refuses it).
 #[macro_export]
 macro_rules! num_field {
     ($t:ty, $name:literal, $($path:ident).+) => {
@@ -558,6 +559,7 @@ macro_rules! num_field {
             name: $name,
             get: |p| p.$($path).+.to_value(),
             set: |p, v| {
+                v.to_param_f64($name)?;
                 p.$($path).+ = $crate::envs::num::Num::from_value(v, $name)?;
                 Ok(())
             },
