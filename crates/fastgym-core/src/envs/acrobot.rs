@@ -388,7 +388,7 @@ impl Described for AcrobotEnv {
             name: "torque_noise_max",
             get: |p| Value::Float(p.params.torque_noise_max),
             set: |p, v| {
-                let n = v.to_f64("torque_noise_max")?;
+                let n = v.to_param_f64("torque_noise_max")?;
                 if n == f64::INFINITY {
                     return Err(Error::Value(format!(
                         "torque_noise_max={n}: each step would draw uniform(-{n}, {n}), which NumPy refuses \
