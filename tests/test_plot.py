@@ -219,36 +219,6 @@ def test_every_pair_stands_side_by_side_in_the_probe():
         assert len(probe) == (n * n + 1 if n else 0)  # each pair once: the shortest such string
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("family", ["DejaVu Sans", "DejaVu Serif", "DejaVu Sans Mono"])
-def test_a_glyphs_ink_box_is_the_box_matplotlib_finds(family):
-    """Differential: ``_extents`` of a glyph's or string's outline is ``Path.get_extents`` of it,
-    bit for bit, for every eleventh character of the font (round, straight, accented and
-    symbol glyphs, at two sizes) and a few strings; paths it does not handle get matplotlib's."""
-    from matplotlib.font_manager import FontProperties, findfont, get_font
-    from matplotlib.path import Path
-    from matplotlib.textpath import TextPath
-
-    from fastgym.plot import _extents
-
-    checked = 0
-    for size in (7.5, 11):
-        prop = FontProperties(family=family, size=size)
-        font = get_font(findfont(prop))
-        chars = sorted(chr(code) for code in font.get_charmap() if chr(code).isprintable() and chr(code) != "$")
-        for text in [*chars[::11], "0.25", "-1.00", "lp", "AV", "fi"]:
-            try:
-                path = TextPath((0, 0), text, size=size, prop=prop)
-            except AttributeError:  # matplotlib 3.11 cannot outline a glyph without contours
-                continue
-            if len(path.vertices):
-                np.testing.assert_array_equal(_extents(path), path.get_extents().extents, err_msg=repr(text))
-                checked += 1
-    assert checked > 100
-    cubic = Path([(0, 0), (1, 2), (2, -1), (3, 0)], [Path.MOVETO, Path.CURVE4, Path.CURVE4, Path.CURVE4])
-    np.testing.assert_array_equal(_extents(cubic), cubic.get_extents().extents)
-
-
 @pytest.mark.parametrize("family", ["DejaVu Sans", "DejaVu Serif", "DejaVu Sans Mono"])
 def test_the_layout_check_says_what_comparing_whole_outlines_says(family):
     """Differential: ``_Outlines._composable`` (the layout of a probe string) is true exactly when

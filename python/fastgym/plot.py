@@ -222,7 +222,7 @@ def _remembered_glyphs(renderer):
     from matplotlib.backends.backend_agg import RendererAgg
 
     if type(renderer) is RendererAgg and _agg_draws_glyph_by_glyph():
-        return _on_instance(renderer, "draw_text", functools.partial(_draw_text, renderer, {}))
+        return _on_instance(renderer, "draw_text", functools.partial(_draw_text, renderer))
     return contextlib.nullcontext()
 
 
@@ -243,31 +243,24 @@ def _agg_draws_glyph_by_glyph() -> bool:
     )
 
 
-def _draw_text(renderer, fonts: dict, gc, x, y, s, prop, angle, ismath=False, mtext=None):
+def _draw_text(renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
     """``RendererAgg.draw_text`` (matplotlib 3.11) with remembered layouts and glyph bitmaps
     (:func:`_remembered_glyphs`): the same calls for what it does not remember, the same
-    pixels. ``fonts`` holds, for the draw, the font that ``RendererAgg._prepare_font`` finds for
-    each font property (by its hash, as matplotlib's font cache keeps them), which is then
-    prepared as it prepares it."""
+    pixels."""
     from matplotlib.backends.backend_agg import get_hinting_flag
     from matplotlib.ft2font import RenderMode
 
     if ismath:
         return type(renderer).draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
     flags = get_hinting_flag()
-    font = fonts.get(hash(prop))
-    if font is None:
-        font = fonts[hash(prop)] = renderer._prepare_font(prop)
-    else:  # as _prepare_font prepares it
-        font.clear()
-        font.set_size(prop.get_size_in_points(), renderer.dpi)
+    font = renderer._prepare_font(prop)
     features = mtext.get_fontfeatures() if mtext is not None else None
     language = mtext.get_language() if mtext is not None else None
     size, dpi = prop.get_size_in_points(), renderer.dpi
     if len(_TEXT_LAYOUTS) >= _REMEMBERED_AT_MOST or len(_GLYPH_BITMAPS) >= _REMEMBERED_AT_MOST:
         _TEXT_LAYOUTS.clear()
         _GLYPH_BITMAPS.clear()
-    key: tuple | None = (font, size, dpi, s, flags, features, language)
+    key = (font, size, dpi, s, flags, features, language)
     try:
         items = _TEXT_LAYOUTS.get(key)
     except TypeError:  # unhashable features or language: not remembered
@@ -385,7 +378,7 @@ def _png_bytes(rgba: np.ndarray, dpi: float, texts: Mapping) -> bytes:
         (b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)),  # 8-bit RGBA, not interlaced
         *((chunk[0], chunk[1]) for chunk in info.chunks),
         (b"pHYs", struct.pack(">IIB", resolution, resolution, 1)),  # pixels per metre
-        (b"IDAT", zlib.compress(filtered.data, _PNG_COMPRESS_LEVEL)),
+        (b"IDAT", zlib.compress(filtered, _PNG_COMPRESS_LEVEL)),
         (b"IEND", b""),
     ]
     parts = [b"\x89PNG\r\n\x1a\n"]
@@ -868,12 +861,12 @@ class _Outlines:
         self.prop = prop
         self.size = prop.get_size_in_points()
         self.font = get_font(font_file)
-        self.glyphs: dict[str, tuple[Any, Any, float, Any]] = {}  # char -> _glyph's (vertices, codes, advance, ink)
+        self.glyphs: dict[str, tuple[Any, float, Any]] = {}  # char -> (outline, advance, ink's box)
         self.strings: dict[str, Any] = {}  # string -> outline centred as ha=va="center" text
         self.checked: set[str] = set()  # characters known to be placed without kerning
         self.shaped = False  # the font kerns or shapes some of them: whole-string TextPath
-        _, lp_y0, _, lp_y1 = _extents(self._whole("lp"))  # the line box of matplotlib's text layout
-        self.lp_height, self.lp_descent = lp_y1 - lp_y0, max(-lp_y0, 0.0)
+        lp = self._whole("lp").get_extents()  # the line box of matplotlib's text layout
+        self.lp_height, self.lp_descent = lp.y1 - lp.y0, max(-lp.y0, 0.0)
 
     def _whole(self, text: str):
         from matplotlib.textpath import TextPath
@@ -881,8 +874,6 @@ class _Outlines:
         return TextPath((0, 0), text, size=self.size, prop=self.prop)
 
     def _glyph(self, char: str):
-        """``(vertices, codes, advance, ink)`` of ``char``: its outline (``TextPath``'s), its
-        advance width and the box ``(x0, y0, x1, y1)`` of its ink (None for a blank), in points."""
         glyph = self.glyphs.get(char)
         if glyph is None:
             from matplotlib.ft2font import LoadFlags
@@ -890,26 +881,28 @@ class _Outlines:
             self.font.set_size(100.0, 72)  # TextPath's scale: 100 points at 72 dpi
             advance = self.font.load_char(ord(char), flags=LoadFlags.NO_HINTING).horiAdvance / 64
             outline = self._whole(char)
-            # The ink's box, of the curves (not of their control points): once per character.
-            ink = tuple(_extents(outline).tolist()) if len(outline.vertices) else None
-            glyph = self.glyphs[char] = (outline.vertices, outline.codes, advance * self.size / 100.0, ink)
+            # The ink's box, of the curves (not of their control points): once per character,
+            # as Path.get_extents is slow.
+            ink = outline.get_extents().extents if len(outline.vertices) else None
+            glyph = self.glyphs[char] = (outline, advance * self.size / 100.0, ink)
         return glyph
 
     def _composed(self, text: str):
         """Vertices, codes and the ink's box ``[x0, y0, x1, y1]`` of ``text``, put together."""
-        vertices, codes, x = [], [], 0.0
-        x0 = y0 = math.inf
-        x1 = y1 = -math.inf
+        vertices, codes, boxes, x = [], [], [], 0.0
         for char in text:
-            glyph_vertices, glyph_codes, advance, ink = self._glyph(char)
-            vertices.append(glyph_vertices + (x, 0.0))
-            codes.append(glyph_codes)
+            outline, advance, ink = self._glyph(char)
+            vertices.append(outline.vertices + (x, 0.0))
+            codes.append(outline.codes)
             if ink is not None:
-                x0, y0 = min(x0, ink[0] + x), min(y0, ink[1])
-                x1, y1 = max(x1, ink[2] + x), max(y1, ink[3])
+                boxes.append(ink + (x, 0.0, x, 0.0))
             x += advance
-        box = (x0, y0, x1, y1) if x0 <= x1 else (0.0, 0.0, 0.0, 0.0)
-        return np.concatenate(vertices), np.concatenate(codes), box
+        if boxes:
+            stacked = np.array(boxes)
+            ink = np.concatenate([stacked[:, :2].min(axis=0), stacked[:, 2:].max(axis=0)])
+        else:
+            ink = np.zeros(4)
+        return np.concatenate(vertices), np.concatenate(codes), ink
 
     def _check(self, chars: set[str]) -> None:
         chars = chars | self.checked
@@ -931,11 +924,8 @@ class _Outlines:
         if "$" in probe:
             return False
         try:
-            from matplotlib.textpath import text_to_path
-
-            font = text_to_path._get_font(self.prop)  # type: ignore[attr-defined]
-            alone = {char: _laid_out(font, char) for char in set(probe)}
-            whole = _laid_out(font, probe)
+            alone = {char: _laid_out(self.prop, char) for char in set(probe)}
+            whole = _laid_out(self.prop, probe)
         except (AttributeError, TypeError, ValueError):  # another matplotlib's layout: outline whole strings
             return False
         if len(whole) != len(probe) or any(len(glyphs) != 1 for glyphs in alone.values()):
@@ -945,7 +935,7 @@ class _Outlines:
             font_alone, glyph_alone, x_alone, y_alone = alone[char][0]
             if font is not font_alone or glyph != glyph_alone or max(abs(gx - x_alone - x), abs(gy - y_alone)) > 1e-4:
                 return False
-            x += self._glyph(char)[2] * 100.0 / self.size
+            x += self._glyph(char)[1] * 100.0 / self.size
         return True
 
     def prepare(self, strings) -> None:
@@ -966,7 +956,7 @@ class _Outlines:
         self.prepare([text])
         if self.shaped:
             whole = self._whole(text)
-            vertices, codes, ink = whole.vertices.copy(), whole.codes, _extents(whole)
+            vertices, codes, ink = whole.vertices.copy(), whole.codes, whole.get_extents().extents
         else:
             vertices, codes, ink = self._composed(text)
         x0, y0, x1, y1 = ink
@@ -987,19 +977,13 @@ def _every_pair(chars: list[str]) -> str:
     return cycle + chars[0]
 
 
-def _laid_out(font, text: str) -> list[tuple[Any, Any, float, float]]:
-    """The glyphs that ``TextPath`` outlines for ``text`` in ``font`` (the font of its
-    ``TextToPath``, at its size): ``(font, glyph index, x, y)`` per glyph of the layout, in its
-    units. The layout of ``matplotlib._text_helpers.layout``, which also loads each glyph to be
-    outlined: with matplotlib 3.11 its layout alone (``FT2Font._layout`` with the same flags)."""
-    from matplotlib.ft2font import LoadFlags
+def _laid_out(prop, text: str) -> list[tuple[Any, int, float, float]]:
+    """The glyphs that ``TextPath(..., text, prop=prop)`` outlines: ``(font, glyph index, x,
+    y)`` per glyph of the layout, in its units (matplotlib's ``TextToPath``)."""
+    from matplotlib import _text_helpers
+    from matplotlib.textpath import text_to_path
 
-    if hasattr(font, "_layout"):
-        items = font._layout(text, LoadFlags.NO_HINTING, features=None, language=None)
-    else:
-        from matplotlib import _text_helpers
-
-        items = _text_helpers.layout(text, font)
+    font = text_to_path._get_font(prop)
     return [
         (
             item.ft_object,
@@ -1007,46 +991,8 @@ def _laid_out(font, text: str) -> list[tuple[Any, Any, float, float]]:
             item.x,
             getattr(item, "y", 0.0),
         )
-        for item in items
+        for item in _text_helpers.layout(text, font)
     ]
-
-
-def _extents(path) -> np.ndarray:
-    """``path.get_extents().extents`` (the box of its curves, not of their control points) for
-    the outline of a glyph, to the bit, about ten times faster: the box of its points on the
-    curves, and of the exact extrema that matplotlib finds (``BezierSegment``) of each
-    quadratic curve whose control point lies outside its ends' box (only such a curve has an
-    extremum between its ends). Paths with cubic curves or other codes get ``get_extents``."""
-    from matplotlib.bezier import BezierSegment
-    from matplotlib.path import Path
-
-    vertices, codes = path.vertices, path.codes
-    if codes is None or not len(codes):
-        return path.get_extents().extents
-    on_curve = np.zeros(len(codes), dtype=bool)
-    extrema = []
-    i, previous = 0, None
-    while i < len(codes):
-        code = codes[i]
-        if code in (Path.MOVETO, Path.LINETO):
-            on_curve[i] = True
-            previous = vertices[i]
-            i += 1
-        elif code == Path.CURVE3 and previous is not None and i + 1 < len(codes):
-            control, end = vertices[i], vertices[i + 1]
-            on_curve[i + 1] = True
-            if ((control < np.minimum(previous, end)) | (control > np.maximum(previous, end))).any():
-                curve = BezierSegment(np.array([previous, control, end]))
-                extrema.append(curve([0, *curve.axis_aligned_extrema()[1], 1]))
-            previous = end
-            i += 2
-        elif code == Path.CLOSEPOLY:
-            previous = vertices[i]
-            i += 1
-        else:  # a cubic curve, STOP, or a malformed path: matplotlib's own
-            return path.get_extents().extents
-    points = np.concatenate([vertices[on_curve], *extrema])
-    return np.concatenate([points.min(axis=0), points.max(axis=0)])
 
 
 _OUTLINES: dict[tuple[Any, str], _Outlines] = {}
