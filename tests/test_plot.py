@@ -453,10 +453,9 @@ def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves
 @pytest.mark.slow
 def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
     """Differential: the PNG a heatmap figure saves (one draw, each text laid out once per
-    string and font, rows filtered "Up" at zlib's fastest level) decodes to the very pixels
-    that matplotlib's own ``Figure.savefig`` of that figure writes (two passes for "tight",
-    every text laid out each time it is measured or drawn, PIL's encoder at its default
-    level), with "tight" or without, at several
+    string and font, zlib's fastest level) decodes to the very pixels that matplotlib's own
+    ``Figure.savefig`` of that figure writes (two passes for "tight", every text laid out each
+    time it is measured or drawn, PIL's default level), with "tight" or without, at several
     dpi; with the user's own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards no text
     keeps the remembered layout (the figure pickles and draws as before)."""
     from matplotlib.text import Text
@@ -493,38 +492,6 @@ def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
     assert (tmp_path / "policy.pdf").read_bytes()[:5] == b"%PDF-"
     figures[1].savefig(tmp_path / "policy")  # no extension: rcParams["savefig.format"], PNG
     assert (tmp_path / "policy.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-@pytest.mark.slow
-def test_saved_png_files_hold_matplotlibs_pixels_texts_and_resolution(tmp_path):
-    """Differential: a lecture figure's PNG (written by ``_png_bytes``, not PIL's encoder) is a
-    valid file that decodes to the pixels of matplotlib's own save, with the same texts (the
-    default ``Software``, the caller's latin-1 and other text, a None leaving a key out) and the
-    same resolution, to a path or a file object, transparent or not."""
-    from PIL import Image
-
-    policy = {k: optimal(*k) for k in STATES}
-    fig = plot_policy({**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}, policy)
-    cases = [
-        dict(dpi=120, bbox_inches="tight"),
-        dict(dpi=73.5, metadata={"Title": "Blackjack", "Author": "Ł. Ó", "Software": None}),
-        dict(dpi=100, transparent=True, metadata={"Description": "x" * 2000}),
-    ]
-    for i, kwargs in enumerate(cases):
-        ours = tmp_path / f"ours{i}.png"
-        fig.savefig(ours, **kwargs)
-        theirs = io.BytesIO()
-        Figure.savefig(fig, theirs, format="png", **kwargs)
-        Image.open(ours).verify()  # chunk CRCs and structure
-        mine, native = Image.open(ours), Image.open(io.BytesIO(theirs.getvalue()))
-        assert (mine.mode, mine.size) == (native.mode, native.size) == ("RGBA", native.size)
-        assert mine.info == native.info, kwargs
-        np.testing.assert_array_equal(np.asarray(mine), np.asarray(native))
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", **kwargs)
-        assert buffer.getvalue() == ours.read_bytes()
-    assert "Software" not in Image.open(tmp_path / "ours1.png").info
-    assert Image.open(tmp_path / "ours1.png").info["Author"] == "Ł. Ó"  # an iTXt chunk, as PIL writes it
 
 
 def _with_matplotlib_ticks(fig):
@@ -611,7 +578,7 @@ class _CountedBitmaps(dict):
 def test_saved_texts_remember_their_glyphs_and_keep_matplotlibs_pixels(monkeypatch, antialiased):
     """Differential: a lecture figure's save draws its texts with each string laid out once and
     each glyph's bitmap rendered once per font, size, rotation and fraction of a pixel
-    (``_remembered_glyphs``), and the PNG decodes to the pixels of matplotlib's own save, where
+    (``_RememberedGlyphs``), and the PNG decodes to the pixels of matplotlib's own save, where
     FreeType renders every glyph: heatmaps (most glyphs from memory), a learning curve with
     rotated, kerned, mathematical and blank-containing texts, antialiased or not, at 72, 100 and
     120 dpi, a second save entirely from memory."""

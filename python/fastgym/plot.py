@@ -127,12 +127,10 @@ def _figure_class():
             each, then drawing it), and the layout, which does not depend on where the text is,
             is a large part of the save. Every lecture figure (the learning curves too) draws its
             texts on an Agg canvas with each string laid out and each glyph's bitmap rendered
-            once per 1/64-pixel fraction it is placed at (:func:`_remembered_glyphs`; the same
-            pixels), and writes PNG files of an Agg canvas with each row filtered "Up" and zlib's
-            fastest level (:func:`_quick_png`: the same pixels, texts and resolution in a third
-            of the time of PIL's encoder; a file about 10% larger for :func:`plot_v`, a third
-            larger for the flat colours of :func:`plot_policy`) unless ``pil_kwargs`` says
-            otherwise (then the file is matplotlib's).
+            once per 1/64-pixel fraction it is placed at (:class:`_RememberedGlyphs`; the same
+            pixels), and writes PNG files of an Agg canvas at zlib's fastest level (the same
+            pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
+            colours of :func:`plot_policy`) unless ``pil_kwargs`` says otherwise.
             """
 
             #: Set on the heatmap figures, whose axes :func:`_panel_axes` placed once.
@@ -140,15 +138,12 @@ def _figure_class():
             _saving = False
 
             def savefig(self, fname, *, transparent=None, **kwargs) -> None:
-                quick_png = "pil_kwargs" not in kwargs and _agg_saves_png(self, fname, kwargs)
+                if "pil_kwargs" not in kwargs and _agg_saves_png(self, fname, kwargs):
+                    kwargs["pil_kwargs"] = {"compress_level": _PNG_COMPRESS_LEVEL}
                 fixed = self.fixed_layout and self.get_layout_engine() is None
                 self._saving = True
                 try:
-                    with contextlib.ExitStack() as stack:
-                        if fixed:
-                            stack.enter_context(_RememberedLayouts(self))
-                        if quick_png:
-                            stack.enter_context(_quick_png(self.canvas))
+                    with _RememberedLayouts(self) if fixed else contextlib.nullcontext():
                         super().savefig(fname, transparent=transparent, **kwargs)
                 finally:
                     self._saving = False
@@ -157,7 +152,7 @@ def _figure_class():
                 if self._saving and self.fixed_layout and self.get_layout_engine() is None:
                     if _drawing_disabled(renderer):
                         return
-                with _remembered_glyphs(renderer) if self._saving else contextlib.nullcontext():
+                with _RememberedGlyphs(renderer) if self._saving else contextlib.nullcontext():
                     super().draw(renderer)
 
             def _ipython_display_(self) -> None:
@@ -196,13 +191,13 @@ def _drawing_disabled(renderer) -> bool:
     )
 
 
-#: Layouts and glyph bitmaps that :func:`_remembered_glyphs` keeps between texts and saves.
+#: Layouts and glyph bitmaps that :class:`_RememberedGlyphs` keeps between texts and saves.
 _TEXT_LAYOUTS: dict = {}
 _GLYPH_BITMAPS: dict = {}
 _REMEMBERED_AT_MOST = 20_000  # entries of each; both are emptied when one is full
 
 
-def _remembered_glyphs(renderer):
+class _RememberedGlyphs:
     """While a lecture figure is saved with matplotlib 3.11's Agg renderer, draw its texts as
     that renderer does, with each string's layout and each glyph's bitmap made once.
 
@@ -219,11 +214,24 @@ def _remembered_glyphs(renderer):
     context the renderer has that ``draw_text`` on the instance; other renderers, mathematics
     and other matplotlib versions are drawn by matplotlib itself.
     """
-    from matplotlib.backends.backend_agg import RendererAgg
 
-    if type(renderer) is RendererAgg and _agg_draws_glyph_by_glyph():
-        return _on_instance(renderer, "draw_text", functools.partial(_draw_text, renderer))
-    return contextlib.nullcontext()
+    def __init__(self, renderer) -> None:
+        self.renderer = renderer
+        self.installed = False
+
+    def __enter__(self):
+        from matplotlib.backends.backend_agg import RendererAgg
+
+        renderer = self.renderer
+        if type(renderer) is RendererAgg and _agg_draws_glyph_by_glyph() and "draw_text" not in vars(renderer):
+            renderer.draw_text = functools.partial(_draw_text, renderer)
+            self.installed = True
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.installed:
+            del self.renderer.draw_text
+            self.installed = False
 
 
 @functools.lru_cache(maxsize=1)
@@ -245,7 +253,7 @@ def _agg_draws_glyph_by_glyph() -> bool:
 
 def _draw_text(renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
     """``RendererAgg.draw_text`` (matplotlib 3.11) with remembered layouts and glyph bitmaps
-    (:func:`_remembered_glyphs`): the same calls for what it does not remember, the same
+    (:class:`_RememberedGlyphs`): the same calls for what it does not remember, the same
     pixels."""
     from matplotlib.backends.backend_agg import get_hinting_flag
     from matplotlib.ft2font import RenderMode
@@ -309,87 +317,9 @@ def _draw_text(renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
 _PNG_COMPRESS_LEVEL = 1
 
 
-def _quick_png(canvas):
-    """While a lecture figure is saved as PNG by an Agg canvas, write the file as matplotlib
-    does (``print_png``: draw the canvas, then its RGBA pixels with the ``Software`` text of
-    ``imsave``, the caller's ``metadata`` as PIL's ``PngInfo`` encodes them, and the resolution as
-    PIL writes it), with the pixels filtered and compressed by :func:`_png_bytes` instead of
-    PIL's encoder. Inside this context the canvas has that ``print_png`` on the instance."""
-    return _on_instance(canvas, "print_png", functools.partial(_print_png, canvas))
-
-
-@contextlib.contextmanager
-def _on_instance(obj, name: str, value):
-    """Inside, ``obj.name`` is ``value``, set on the instance (over its class's attribute) and
-    deleted on exit; an instance that has its own ``name`` already keeps it."""
-    if name in vars(obj):
-        yield
-        return
-    setattr(obj, name, value)
-    try:
-        yield
-    finally:
-        delattr(obj, name)
-
-
-def _print_png(canvas, filename_or_obj, *, metadata=None, pil_kwargs=None, **_print_options) -> None:
-    """``FigureCanvasAgg.print_png`` with :func:`_png_bytes` (the other options of a save, such
-    as ``dpi``, are already in the figure, as matplotlib's ``print_png`` ignores them)."""
-    import matplotlib
-    from matplotlib import cbook
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    if pil_kwargs is not None:  # the caller's own PIL options: matplotlib's encoder
-        FigureCanvasAgg.print_png(canvas, filename_or_obj, metadata=metadata, pil_kwargs=pil_kwargs)
-        return
-    FigureCanvasAgg.draw(canvas)
-    texts = {"Software": f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/", **(metadata or {})}
-    data = _png_bytes(np.asarray(canvas.buffer_rgba()), canvas.figure.dpi, texts)
-    with cbook.open_file_cm(filename_or_obj, "wb") as fh:
-        fh.write(data)
-
-
-def _png_bytes(rgba: np.ndarray, dpi: float, texts: Mapping) -> bytes:
-    """A PNG file of 8-bit RGBA pixels ``rgba`` (rows from the top), its ``texts`` (a value of
-    None: left out) in the chunks PIL's ``PngInfo.add_text`` makes of them (tEXt, or iTXt for
-    text that is not latin-1) and its resolution in a pHYs chunk as PIL writes ``dpi``, in PIL's
-    order. Each row is filtered with the PNG filter "Up" (its difference from the row above,
-    which is a fraction of PIL's adaptive choice of filter per row and compresses flat figures as
-    well) and the rows are compressed at zlib's level :data:`_PNG_COMPRESS_LEVEL`."""
-    import struct
-    import zlib
-
-    from PIL.PngImagePlugin import PngInfo
-
-    height, width, channels = rgba.shape
-    if channels != 4 or rgba.dtype != np.uint8:
-        raise ValueError(f"expected 8-bit RGBA pixels, got shape {rgba.shape} of {rgba.dtype}")
-    rows = rgba.reshape(height, width * 4)
-    filtered = np.empty((height, 1 + width * 4), dtype=np.uint8)
-    filtered[:, 0] = 2  # filter type "Up"; the row above the first is zeros
-    filtered[:1, 1:] = rows[:1]
-    np.subtract(rows[1:], rows[:-1], out=filtered[1:, 1:])
-    info = PngInfo()
-    for key, value in texts.items():
-        if value is not None:
-            info.add_text(key, value)
-    resolution = int(dpi / 0.0254 + 0.5)
-    chunks = [
-        (b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)),  # 8-bit RGBA, not interlaced
-        *((chunk[0], chunk[1]) for chunk in info.chunks),
-        (b"pHYs", struct.pack(">IIB", resolution, resolution, 1)),  # pixels per metre
-        (b"IDAT", zlib.compress(filtered, _PNG_COMPRESS_LEVEL)),
-        (b"IEND", b""),
-    ]
-    parts = [b"\x89PNG\r\n\x1a\n"]
-    for kind, body in chunks:
-        parts += [struct.pack(">I", len(body)), kind, body, struct.pack(">I", zlib.crc32(body, zlib.crc32(kind)))]
-    return b"".join(parts)
-
-
 def _agg_saves_png(fig, fname, kwargs) -> bool:
     """Whether ``fig.savefig(fname, **kwargs)`` writes a PNG file with the Agg canvas (whose
-    ``print_png`` :func:`_quick_png` replaces; a cairo canvas's is cairo's): the figure's canvas is Agg's
+    ``print_png`` takes ``pil_kwargs``; a cairo canvas's does not): the figure's canvas is Agg's
     (pyplot's Agg, QtAgg, TkAgg, the notebook's inline backend) and no ``backend`` is asked for.
     The format by matplotlib's rule: the format given, else the file name's extension, else
     ``rcParams["savefig.format"]``."""
