@@ -561,63 +561,6 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
             np.testing.assert_array_equal(mine, theirs, err_msg=str(kwargs))
 
 
-class _CountedBitmaps(dict):
-    """A glyph-bitmap memory that counts the lookups that found a bitmap."""
-
-    hits = lookups = 0
-
-    def get(self, key, default=None):
-        found = super().get(key, default)
-        self.hits += found is not None
-        self.lookups += 1
-        return found
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("antialiased", [True, False])
-def test_saved_texts_remember_their_glyphs_and_keep_matplotlibs_pixels(monkeypatch, antialiased):
-    """Differential: a lecture figure's save draws its texts with each string laid out once and
-    each glyph's bitmap rendered once per font, size, rotation and fraction of a pixel
-    (``_RememberedGlyphs``), and the PNG decodes to the pixels of matplotlib's own save, where
-    FreeType renders every glyph: heatmaps (most glyphs from memory), a learning curve with
-    rotated, kerned, mathematical and blank-containing texts, antialiased or not, at 72, 100 and
-    120 dpi, a second save entirely from memory."""
-    from fastgym import plot
-
-    if not plot._agg_draws_glyph_by_glyph():
-        pytest.skip("matplotlib draws text another way than 3.11's Agg: its own drawing is used")
-    bitmaps = _CountedBitmaps()
-    monkeypatch.setattr(plot, "_GLYPH_BITMAPS", bitmaps)
-    monkeypatch.setattr(plot, "_TEXT_LAYOUTS", {})
-    exact = {k: value(*k) for k in STATES}
-    policy = {k: optimal(*k) for k in STATES}
-    flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
-    with matplotlib.rc_context({"text.antialiased": antialiased}):
-        curve = plot_learning_curve([1, 2, 3], [[1, 2, 3], [2, 2, 4]], label="AV Tôkyo", ylabel="$\\alpha$ return")
-        curve.axes[0].text(1.5, 2.5, "slanted  text, 1.25", rotation=30)
-        figures = [
-            plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"),
-            plot_policy(flipped, policy),
-            curve,
-        ]
-        for fig in figures:
-            for kwargs in (dict(dpi=120, bbox_inches="tight"), dict(dpi=72), dict(dpi=100, bbox_inches="tight")):
-                before = bitmaps.hits, bitmaps.lookups
-                ours = _saved(fig, format="png", **kwargs)[0]
-                buffer = io.BytesIO()
-                Figure.savefig(fig, buffer, format="png", **kwargs)  # matplotlib's draw_text
-                mine, native = (plt.imread(io.BytesIO(data), format="png") for data in (ours, buffer.getvalue()))
-                np.testing.assert_array_equal(mine, native, err_msg=str(kwargs))
-                hits, lookups = bitmaps.hits - before[0], bitmaps.lookups - before[1]
-                assert hits > (lookups / 2 if fig is not curve else 0), kwargs  # heatmaps: mostly remembered
-        drawn = len(bitmaps)
-        again = _saved(figures[0], format="png", dpi=120, bbox_inches="tight")[0]
-        assert len(bitmaps) == drawn  # nothing new to render
-        buffer = io.BytesIO()
-        Figure.savefig(figures[0], buffer, format="png", dpi=120, bbox_inches="tight")
-        np.testing.assert_array_equal(plt.imread(io.BytesIO(again)), plt.imread(io.BytesIO(buffer.getvalue())))
-
-
 def test_a_tight_save_lays_each_text_out_once():
     """While plot_v's figure (with a reference: two colour bars with automatic ticks) is saved
     with bbox_inches="tight", matplotlib lays out each string of each size once: also the colour

@@ -125,11 +125,9 @@ def _figure_class():
             alignment and resolution (:class:`_RememberedLayouts`): matplotlib lays a tick label
             out five times in a "tight" save (measuring the figure, placing the axis label, twice
             each, then drawing it), and the layout, which does not depend on where the text is,
-            is a large part of the save. Every lecture figure (the learning curves too) draws its
-            texts on an Agg canvas with each string laid out and each glyph's bitmap rendered
-            once per 1/64-pixel fraction it is placed at (:class:`_RememberedGlyphs`; the same
-            pixels), and writes PNG files of an Agg canvas at zlib's fastest level (the same
-            pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
+            is a large part of the save. Every lecture figure (the learning curves too) writes PNG
+            files of an Agg canvas at zlib's fastest level (the
+            same pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
             colours of :func:`plot_policy`) unless ``pil_kwargs`` says otherwise.
             """
 
@@ -152,8 +150,7 @@ def _figure_class():
                 if self._saving and self.fixed_layout and self.get_layout_engine() is None:
                     if _drawing_disabled(renderer):
                         return
-                with _RememberedGlyphs(renderer) if self._saving else contextlib.nullcontext():
-                    super().draw(renderer)
+                super().draw(renderer)
 
             def _ipython_display_(self) -> None:
                 import io
@@ -189,127 +186,6 @@ def _drawing_disabled(renderer) -> bool:
     return any(
         "draw_path" in getattr(each, "__dict__", {}) for each in (renderer, getattr(renderer, "_renderer", None))
     )
-
-
-#: Layouts and glyph bitmaps that :class:`_RememberedGlyphs` keeps between texts and saves.
-_TEXT_LAYOUTS: dict = {}
-_GLYPH_BITMAPS: dict = {}
-_REMEMBERED_AT_MOST = 20_000  # entries of each; both are emptied when one is full
-
-
-class _RememberedGlyphs:
-    """While a lecture figure is saved with matplotlib 3.11's Agg renderer, draw its texts as
-    that renderer does, with each string's layout and each glyph's bitmap made once.
-
-    ``RendererAgg.draw_text`` lays the string out (HarfBuzz), then for each glyph of the layout
-    has FreeType render it at its place, to 1/64 pixel, and blends the bitmap into the canvas.
-    The layout depends on the string, the font (its size at the renderer's resolution), the
-    hinting flags, font features and language, not on where the text is. A glyph's bitmap moved
-    by whole pixels is the same bitmap, moved by those pixels (FreeType renders the outline
-    shifted by its 26.6 offset), so it is kept per font, size, resolution, glyph, rotation,
-    flags, render mode and fraction of a pixel, with its corner relative to the whole pixels of
-    the offset; a blank bitmap (a space) is rendered each time, as its corner does not move with
-    it. A heatmap figure draws its tick labels' glyphs at a handful of fractions. Each font is
-    left as matplotlib leaves it (size and transform of the text's last glyph). Inside this
-    context the renderer has that ``draw_text`` on the instance; other renderers, mathematics
-    and other matplotlib versions are drawn by matplotlib itself.
-    """
-
-    def __init__(self, renderer) -> None:
-        self.renderer = renderer
-        self.installed = False
-
-    def __enter__(self):
-        from matplotlib.backends.backend_agg import RendererAgg
-
-        renderer = self.renderer
-        if type(renderer) is RendererAgg and _agg_draws_glyph_by_glyph() and "draw_text" not in vars(renderer):
-            renderer.draw_text = functools.partial(_draw_text, renderer)
-            self.installed = True
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if self.installed:
-            del self.renderer.draw_text
-            self.installed = False
-
-
-@functools.lru_cache(maxsize=1)
-def _agg_draws_glyph_by_glyph() -> bool:
-    """Whether matplotlib's Agg renderer draws text as :func:`_draw_text` does (matplotlib 3.11:
-    a layout, then one FreeType bitmap per glyph at its 26.6 offset)."""
-    import matplotlib
-    from matplotlib.backends.backend_agg import RendererAgg
-    from matplotlib.ft2font import FT2Font
-
-    version = tuple(int(part) for part in matplotlib.__version__.split(".")[:2] if part.isdigit())
-    needed = ("_layout", "_set_transform", "_render_glyph", "set_size")
-    return (
-        version == (3, 11)
-        and hasattr(RendererAgg, "_draw_text_glyphs_and_boxes")
-        and all(hasattr(FT2Font, name) for name in needed)
-    )
-
-
-def _draw_text(renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
-    """``RendererAgg.draw_text`` (matplotlib 3.11) with remembered layouts and glyph bitmaps
-    (:class:`_RememberedGlyphs`): the same calls for what it does not remember, the same
-    pixels."""
-    from matplotlib.backends.backend_agg import get_hinting_flag
-    from matplotlib.ft2font import RenderMode
-
-    if ismath:
-        return type(renderer).draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
-    flags = get_hinting_flag()
-    font = renderer._prepare_font(prop)
-    features = mtext.get_fontfeatures() if mtext is not None else None
-    language = mtext.get_language() if mtext is not None else None
-    size, dpi = prop.get_size_in_points(), renderer.dpi
-    if len(_TEXT_LAYOUTS) >= _REMEMBERED_AT_MOST or len(_GLYPH_BITMAPS) >= _REMEMBERED_AT_MOST:
-        _TEXT_LAYOUTS.clear()
-        _GLYPH_BITMAPS.clear()
-    key = (font, size, dpi, s, flags, features, language)
-    try:
-        items = _TEXT_LAYOUTS.get(key)
-    except TypeError:  # unhashable features or language: not remembered
-        key, items = None, None
-    if items is None:
-        laid_out = font._layout(s, flags=flags, features=features, language=language)
-        items = [(item.ft_object, item.glyph_index, item.x, item.y) for item in laid_out]
-        if key is not None:
-            _TEXT_LAYOUTS[key] = items
-    # As RendererAgg._draw_text_glyphs_and_boxes, for a text (no slant, no extension, no boxes).
-    cos, sin = math.cos(math.radians(angle)), math.sin(math.radians(angle))
-    matrix = (0x10000 * np.array([[cos, -sin], [sin, cos]]) @ [[1, 0], [0, 1]]).round().astype(int)
-    rotation = tuple(matrix.ravel().tolist())
-    antialiased = gc.get_antialiased()
-    mode = RenderMode.NORMAL if antialiased else RenderMode.MONO
-    height = renderer.height
-    draw_image = renderer._renderer.draw_text_image
-    unset: dict = {}  # font -> the offset of its last glyph, when that glyph was remembered
-    for ft_object, glyph, dx, dy in items:  # dy is upwards
-        offset = [round(0x40 * (x + dx * cos - dy * sin)), round(0x40 * (height - y + dx * sin + dy * cos))]
-        glyph_key = (ft_object, size, dpi, glyph, rotation, flags, mode, offset[0] & 63, offset[1] & 63)
-        kept = _GLYPH_BITMAPS.get(glyph_key)
-        if kept is None:
-            ft_object.set_size(size, dpi)
-            ft_object._set_transform(matrix, offset)
-            bitmap = ft_object._render_glyph(glyph, flags, mode)
-            buffer, left, top = bitmap.buffer, bitmap.left, bitmap.top
-            if not antialiased:
-                buffer *= 0xFF
-            if buffer.any():
-                _GLYPH_BITMAPS[glyph_key] = (buffer.copy(), left - (offset[0] >> 6), top - (offset[1] >> 6))
-            unset.pop(ft_object, None)
-        else:
-            buffer, left, top = kept[0], kept[1] + (offset[0] >> 6), kept[2] + (offset[1] >> 6)
-            unset[ft_object] = offset
-        # draw_text_image's y is downwards & the bitmap bottom side.
-        draw_image(buffer, left, int(height) - top + buffer.shape[0], 0, gc)
-    for ft_object, offset in unset.items():
-        ft_object.set_size(size, dpi)
-        ft_object._set_transform(matrix, offset)
-    return None
 
 
 #: zlib's level for the PNG files of the lecture's figures: the fastest. The pixels are the same
