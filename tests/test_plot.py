@@ -209,46 +209,6 @@ def test_cell_values_follow_the_font_and_fall_back_to_whole_strings_where_a_font
     _assert_same_outline(outlines.path("+0.75"), "+0.75", prop)
 
 
-def test_every_pair_stands_side_by_side_in_the_probe():
-    from fastgym.plot import _every_pair
-
-    for n in range(15):
-        chars = [chr(ord("A") + i) for i in range(n)]
-        probe = _every_pair(chars)
-        assert {probe[i : i + 2] for i in range(len(probe) - 1)} == {a + b for a in chars for b in chars}
-        assert len(probe) == (n * n + 1 if n else 0)  # each pair once: the shortest such string
-
-
-@pytest.mark.parametrize("family", ["DejaVu Sans", "DejaVu Serif", "DejaVu Sans Mono"])
-def test_the_layout_check_says_what_comparing_whole_outlines_says(family):
-    """Differential: ``_Outlines._composable`` (the layout of a probe string) is true exactly when
-    the probe's ``TextPath`` is the outline put together glyph by glyph, as found by outlining
-    both, for digits (put together), kerned capitals and a ligature-prone "fi". A "$" is never
-    put together (a string with two is mathematics to ``TextPath``)."""
-    from matplotlib.font_manager import FontProperties, findfont
-    from matplotlib.textpath import TextPath
-
-    from fastgym.plot import _every_pair, _Outlines
-
-    prop = FontProperties(family=family, size=7.5)
-    for chars in ("0123456789.-+", "AVTo", "fil"):
-        outlines = _Outlines(prop, findfont(prop))
-        probe = _every_pair(sorted(set(chars)))
-        whole = TextPath((0, 0), probe, size=7.5, prop=prop)
-        vertices, codes, _ = outlines._composed(probe)
-        same = (
-            vertices.shape == whole.vertices.shape
-            and np.array_equal(codes, whole.codes)
-            and np.allclose(vertices, whole.vertices, rtol=0, atol=1e-6 * 7.5)
-        )
-        assert outlines._composable(probe) == same, (family, chars)
-        if chars[0] == "0":
-            assert same  # digits are put together in every DejaVu font
-        if chars == "AVTo" and family != "DejaVu Sans Mono":
-            assert not same  # kerned
-    assert not _Outlines(prop, findfont(prop))._composable(_every_pair(["$", "1"]))
-
-
 @pytest.mark.parametrize("ace_true, ace_false", [(True, False), (1, 0), (np.int64(1), np.int64(0))])
 def test_plot_v_bool_and_int_usable_ace_keys(ace_true, ace_false):
     V = {(np.int64(s), d, ace_true if a else ace_false): value(s, d, a) for s, d, a in STATES}

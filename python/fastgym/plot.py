@@ -655,10 +655,9 @@ class _Outlines:
     A string's outline is put together from one outline per character, each placed at the sum
     of the advances before it (the font's unhinted advance widths), which is what
     :class:`matplotlib.textpath.TextPath` makes of the whole string when the font neither kerns
-    nor shapes those characters. That is checked once per set of characters, against the
-    layout ``TextPath`` makes of a string holding every ordered pair of them
-    (:meth:`_composable`); a font that does kern or shape them gets ``TextPath`` of each whole
-    string instead (slower, the same outlines).
+    nor shapes those characters. That is checked once per set of characters, against
+    ``TextPath`` of a string holding every ordered pair of them; a font that does kern or
+    shape them gets ``TextPath`` of each whole string instead (slower, the same outlines).
     """
 
     def __init__(self, prop, font_file: str):
@@ -712,41 +711,22 @@ class _Outlines:
 
     def _check(self, chars: set[str]) -> None:
         chars = chars | self.checked
-        if self._composable(_every_pair(sorted(chars))):
+        probe = "".join(a + b for a in sorted(chars) for b in sorted(chars))
+        whole = self._whole(probe)
+        vertices, codes, _ = self._composed(probe)
+        same = (
+            vertices.shape == whole.vertices.shape
+            and np.array_equal(codes, whole.codes)
+            and np.allclose(vertices, whole.vertices, rtol=0, atol=1e-6 * self.size)
+        )
+        if same:
             self.checked = chars
         else:
             self.shaped = True
 
-    def _composable(self, probe: str) -> bool:
-        """Whether ``TextPath`` of ``probe`` is the outline :meth:`_composed` puts together.
-
-        ``TextPath`` outlines a string as the outline of each glyph of its layout (the glyph of
-        a font, at a place; ``matplotlib.textpath.TextToPath.get_glyphs_with_font``), so the
-        two are the same when the layout of ``probe`` has one glyph per character, each the
-        glyph of that character laid out alone, at the place it has alone plus the advances
-        before it (to 1e-6 of the size, as the outlines were compared before). Laying the
-        string out is a fraction of outlining it. Mathematics (``$``) is never composed.
-        """
-        if "$" in probe:
-            return False
-        try:
-            alone = {char: _laid_out(self.prop, char) for char in set(probe)}
-            whole = _laid_out(self.prop, probe)
-        except (AttributeError, TypeError, ValueError):  # another matplotlib's layout: outline whole strings
-            return False
-        if len(whole) != len(probe) or any(len(glyphs) != 1 for glyphs in alone.values()):
-            return False
-        x = 0.0  # in TextPath's units, 100 points at 72 dpi (as _glyph's advance before scaling)
-        for char, (font, glyph, gx, gy) in zip(probe, whole):
-            font_alone, glyph_alone, x_alone, y_alone = alone[char][0]
-            if font is not font_alone or glyph != glyph_alone or max(abs(gx - x_alone - x), abs(gy - y_alone)) > 1e-4:
-                return False
-            x += self._glyph(char)[1] * 100.0 / self.size
-        return True
-
     def prepare(self, strings) -> None:
         """Check at once every character of ``strings`` that is not checked yet (each check
-        lays out every pair of the characters so far: one check per figure, not per string)."""
+        outlines every pair of the characters so far: one check per figure, not per string)."""
         chars = set("".join(strings))
         if not self.shaped and not chars <= self.checked:
             self._check(chars)
@@ -770,35 +750,6 @@ class _Outlines:
         descent = max(-y0, self.lp_descent)
         path = self.strings[text] = Path(vertices - ((x0 + x1) / 2, height / 2 - descent), codes)
         return path
-
-
-def _every_pair(chars: list[str]) -> str:
-    """A shortest string in which each ordered pair of ``chars`` (distinct) stands side by side:
-    a de Bruijn sequence of order 2 (each character, then it before each later one, for each
-    character in turn: the Lyndon words of length 1 and 2 in order), and its first character
-    again to close the cycle. ``len(chars) ** 2 + 1`` characters."""
-    if not chars:
-        return ""
-    cycle = "".join(a + "".join(a + b for b in chars[i + 1 :]) for i, a in enumerate(chars))
-    return cycle + chars[0]
-
-
-def _laid_out(prop, text: str) -> list[tuple[Any, int, float, float]]:
-    """The glyphs that ``TextPath(..., text, prop=prop)`` outlines: ``(font, glyph index, x,
-    y)`` per glyph of the layout, in its units (matplotlib's ``TextToPath``)."""
-    from matplotlib import _text_helpers
-    from matplotlib.textpath import text_to_path
-
-    font = text_to_path._get_font(prop)
-    return [
-        (
-            item.ft_object,
-            getattr(item, "glyph_index", getattr(item, "glyph_idx", None)),
-            item.x,
-            getattr(item, "y", 0.0),
-        )
-        for item in _text_helpers.layout(text, font)
-    ]
 
 
 _OUTLINES: dict[tuple[Any, str], _Outlines] = {}
