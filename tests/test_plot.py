@@ -209,6 +209,16 @@ def test_cell_values_follow_the_font_and_fall_back_to_whole_strings_where_a_font
     _assert_same_outline(outlines.path("+0.75"), "+0.75", prop)
 
 
+def test_every_pair_stands_side_by_side_in_the_probe():
+    from fastgym.plot import _every_pair
+
+    for n in range(15):
+        chars = [chr(ord("A") + i) for i in range(n)]
+        probe = _every_pair(chars)
+        assert {probe[i : i + 2] for i in range(len(probe) - 1)} == {a + b for a in chars for b in chars}
+        assert len(probe) == (n * n + 1 if n else 0)  # each pair once: the shortest such string
+
+
 @pytest.mark.parametrize("ace_true, ace_false", [(True, False), (1, 0), (np.int64(1), np.int64(0))])
 def test_plot_v_bool_and_int_usable_ace_keys(ace_true, ace_false):
     V = {(np.int64(s), d, ace_true if a else ace_false): value(s, d, a) for s, d, a in STATES}

@@ -656,7 +656,8 @@ class _Outlines:
     of the advances before it (the font's unhinted advance widths), which is what
     :class:`matplotlib.textpath.TextPath` makes of the whole string when the font neither kerns
     nor shapes those characters. That is checked once per set of characters, against
-    ``TextPath`` of a string holding every ordered pair of them; a font that does kern or
+    ``TextPath`` of a string in which every ordered pair of them stands side by side
+    (:func:`_every_pair`); a font that does kern or
     shape them gets ``TextPath`` of each whole string instead (slower, the same outlines).
     """
 
@@ -711,7 +712,7 @@ class _Outlines:
 
     def _check(self, chars: set[str]) -> None:
         chars = chars | self.checked
-        probe = "".join(a + b for a in sorted(chars) for b in sorted(chars))
+        probe = _every_pair(sorted(chars))
         whole = self._whole(probe)
         vertices, codes, _ = self._composed(probe)
         same = (
@@ -750,6 +751,18 @@ class _Outlines:
         descent = max(-y0, self.lp_descent)
         path = self.strings[text] = Path(vertices - ((x0 + x1) / 2, height / 2 - descent), codes)
         return path
+
+
+def _every_pair(chars: list[str]) -> str:
+    """A shortest string in which each ordered pair of ``chars`` (distinct) stands side by side:
+    a de Bruijn sequence of order 2 (each character, then it before each later one, for each
+    character in turn: the Lyndon words of length 1 and 2 in order), and its first character
+    again to close the cycle. ``len(chars) ** 2 + 1`` characters, half of all pairs written
+    out, so the check outlines half as many glyphs."""
+    if not chars:
+        return ""
+    cycle = "".join(a + "".join(a + b for b in chars[i + 1 :]) for i, a in enumerate(chars))
+    return cycle + chars[0]
 
 
 _OUTLINES: dict[tuple[Any, str], _Outlines] = {}
