@@ -237,7 +237,9 @@ class _RememberedLayouts:
     def __enter__(self):
         from matplotlib.text import Text
 
-        original = Text._get_layout
+        original = getattr(Text, "_get_layout", None)
+        if original is None:  # a matplotlib without this private method: every text laid out each time
+            return self
         memo = self.memo
         root = self.fig
 
@@ -542,7 +544,7 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
                 transform=transform,
                 clip_on=False,
             )
-            ax._add_text(text)
+            ax.add_artist(text)  # clip_on=False: the axes' clip path it gets does not clip it
             texts.append(text)
         made.append(texts)
     ax.tick_texts = (tuple(made[0]), tuple(made[1]))
@@ -564,6 +566,8 @@ def _lowest_box(texts, renderer, edge: str) -> list:
     shown = [text for text in texts if text.get_visible()]
     if not shown:
         return []
+    if not all(hasattr(text, "_get_layout") for text in shown):  # another matplotlib: measure them all
+        return [text.get_window_extent(renderer) for text in shown]
     lowest = min(shown, key=lambda text: getattr(text._get_layout(renderer)[0], edge))
     return [lowest.get_window_extent(renderer)]
 
