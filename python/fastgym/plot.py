@@ -237,7 +237,9 @@ class _RememberedLayouts:
     def __enter__(self):
         from matplotlib.text import Text
 
-        original = Text._get_layout
+        original = getattr(Text, "_get_layout", None)
+        if original is None:  # a matplotlib without this private method: every text laid out each time
+            return self
         memo = self.memo
         root = self.fig
 
@@ -542,7 +544,7 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
                 transform=transform,
                 clip_on=False,
             )
-            ax._add_text(text)
+            ax.add_artist(text)  # clip_on=False: the axes' clip path it gets does not clip it
             texts.append(text)
         made.append(texts)
     ax.tick_texts = (tuple(made[0]), tuple(made[1]))
@@ -564,6 +566,8 @@ def _lowest_box(texts, renderer, edge: str) -> list:
     shown = [text for text in texts if text.get_visible()]
     if not shown:
         return []
+    if not all(hasattr(text, "_get_layout") for text in shown):  # another matplotlib: measure them all
+        return [text.get_window_extent(renderer) for text in shown]
     lowest = min(shown, key=lambda text: getattr(text._get_layout(renderer)[0], edge))
     return [lowest.get_window_extent(renderer)]
 
@@ -656,7 +660,8 @@ class _Outlines:
     of the advances before it (the font's unhinted advance widths), which is what
     :class:`matplotlib.textpath.TextPath` makes of the whole string when the font neither kerns
     nor shapes those characters. That is checked once per set of characters, against
-    ``TextPath`` of a string holding every ordered pair of them; a font that does kern or
+    ``TextPath`` of a string in which every ordered pair of them stands side by side
+    (:func:`_every_pair`); a font that does kern or
     shape them gets ``TextPath`` of each whole string instead (slower, the same outlines).
     """
 
@@ -711,7 +716,7 @@ class _Outlines:
 
     def _check(self, chars: set[str]) -> None:
         chars = chars | self.checked
-        probe = "".join(a + b for a in sorted(chars) for b in sorted(chars))
+        probe = _every_pair(sorted(chars))
         whole = self._whole(probe)
         vertices, codes, _ = self._composed(probe)
         same = (
@@ -750,6 +755,18 @@ class _Outlines:
         descent = max(-y0, self.lp_descent)
         path = self.strings[text] = Path(vertices - ((x0 + x1) / 2, height / 2 - descent), codes)
         return path
+
+
+def _every_pair(chars: list[str]) -> str:
+    """A shortest string in which each ordered pair of ``chars`` (distinct) stands side by side:
+    a de Bruijn sequence of order 2 (each character, then it before each later one, for each
+    character in turn: the Lyndon words of length 1 and 2 in order), and its first character
+    again to close the cycle. ``len(chars) ** 2 + 1`` characters, half of all pairs written
+    out, so the check outlines half as many glyphs."""
+    if not chars:
+        return ""
+    cycle = "".join(a + "".join(a + b for b in chars[i + 1 :]) for i, a in enumerate(chars))
+    return cycle + chars[0]
 
 
 _OUTLINES: dict[tuple[Any, str], _Outlines] = {}
