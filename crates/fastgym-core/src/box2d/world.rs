@@ -32,6 +32,8 @@ pub const MAX_PROXIES: usize = 2 * MAX_FIXTURES;
 /// The broad phase's pair buffer (pairs of two static bodies are not buffered).
 const PAIR_CAPACITY: usize = 512;
 const MAX_SUB_STEPS: u32 = 8;
+/// `b2_maxTOIContacts`.
+const MAX_TOI_CONTACTS: usize = 32;
 const VELOCITY_THRESHOLD: f32 = 1.0;
 const MAX_LINEAR_CORRECTION: f32 = 0.2;
 const MAX_ANGULAR_CORRECTION: f32 = 8.0 / 180.0 * PI;
@@ -1039,7 +1041,10 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
                 let edges = self.bodies[body].contacts;
                 for &c in edges.as_slice() {
                     let c = usize::from(c);
-                    if island.bodies.len() == NB || island.contacts.len() == NC {
+                    // Box2D's TOI island holds 2 * b2_maxTOIContacts bodies and b2_maxTOIContacts
+                    // contacts, whatever the world's size (a world of two bodies, a particle's,
+                    // still adds the particle's other contacts with the terrain).
+                    if island.bodies.len() == 2 * MAX_TOI_CONTACTS || island.contacts.len() == MAX_TOI_CONTACTS {
                         break;
                     }
                     if self.contacts[c].flags & ISLAND != 0 {
