@@ -226,6 +226,31 @@ def same_render(ours: gym.Env, theirs: gym.Env, where: Any) -> None:
     assert ours.render() == theirs.render(), where
 
 
+def frame_difference(ours: np.ndarray, theirs: np.ndarray) -> str | None:
+    """None when the frames are equal; otherwise what differs, and where."""
+    if ours.shape != theirs.shape or ours.dtype != theirs.dtype:
+        return f"shape/dtype {ours.shape} {ours.dtype} vs Gymnasium's {theirs.shape} {theirs.dtype}"
+    if np.array_equal(ours, theirs):
+        return None
+    differ = (ours != theirs).any(axis=-1)
+    ys, xs = np.nonzero(differ)
+    y, x = int(ys[0]), int(xs[0])
+    return (
+        f"{len(ys)} of {differ.size} pixels differ, within x {xs.min()}..{xs.max()}, "
+        f"y {ys.min()}..{ys.max()}; first at (x={x}, y={y}): ours {ours[y, x].tolist()}, "
+        f"Gymnasium's {theirs[y, x].tolist()}"
+    )
+
+
+def assert_same_frame(ours: Any, theirs: Any, where: Any) -> np.ndarray:
+    """Asserts two ``rgb_array`` frames (uint8, height x width x 3) equal pixel for pixel,
+    naming what differs and where; returns ours."""
+    assert isinstance(ours, np.ndarray) and ours.dtype == np.uint8 and ours.ndim == 3, where
+    problem = frame_difference(ours, theirs)
+    assert problem is None, f"{where}: {problem}"
+    return ours
+
+
 def play_actions(ours: gym.Env, theirs: gym.Env, actions: Iterable[Any], where: Any = None) -> list[tuple]:
     """Steps both envs through ``actions`` (no reset), asserting each step identical; returns
     fastgym's results."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 
+import harness as h
 import numpy as np
 import pytest
 
@@ -24,28 +25,6 @@ from gymnasium.envs.toy_text.frozen_lake import generate_random_map  # noqa: E40
 # States per (env, keyword set, seed): resets start a new episode inside the same run.
 STEPS = int(os.environ.get("FASTGYM_RENDER_STEPS", "100"))
 SEEDS = (0, 1, 2)
-
-
-def frame_difference(ours: np.ndarray, theirs: np.ndarray) -> str | None:
-    """None when the frames are equal; otherwise what differs, and where."""
-    if ours.shape != theirs.shape or ours.dtype != theirs.dtype:
-        return f"shape/dtype {ours.shape} {ours.dtype} vs Gymnasium's {theirs.shape} {theirs.dtype}"
-    if np.array_equal(ours, theirs):
-        return None
-    differ = (ours != theirs).any(axis=-1)
-    ys, xs = np.nonzero(differ)
-    y, x = int(ys[0]), int(xs[0])
-    return (
-        f"{len(ys)} of {differ.size} pixels differ, within x {xs.min()}..{xs.max()}, "
-        f"y {ys.min()}..{ys.max()}; first at (x={x}, y={y}): ours {ours[y, x].tolist()}, "
-        f"Gymnasium's {theirs[y, x].tolist()}"
-    )
-
-
-def assert_same_frame(ours, theirs, context: str) -> None:
-    assert isinstance(ours, np.ndarray) and ours.dtype == np.uint8 and ours.ndim == 3, context
-    problem = frame_difference(ours, theirs)
-    assert problem is None, f"{context}: {problem}"
 
 
 #: Gymnasium's envs whose frame is a function of one attribute of the env, by id prefix: in
@@ -71,7 +50,7 @@ def gymnasium_frames(env_id: str, theirs):
             drawn[key] = theirs.render()
         elif not redrawn:
             redrawn.append(key)
-            assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {attr}={key}")
+            h.assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {attr}={key}")
         return drawn[key]
 
     return frame
@@ -93,14 +72,14 @@ def drive(env_id: str, kwargs: dict, seed: int, steps: int = STEPS, setup=None) 
     compared = 0
     for t in range(steps):
         context = f"{env_id} {kwargs} seed {seed}, step {t} (episode {episode})"
-        assert_same_frame(ours.render(), their_frame(), context)
+        h.assert_same_frame(ours.render(), their_frame(), context)
         compared += 1
         action = theirs.action_space.sample()
         _, _, term_o, trunc_o, _ = ours.step(action)
         _, _, term_t, trunc_t, _ = theirs.step(action)
         assert (term_o, trunc_o) == (term_t, trunc_t), context
         if term_t or trunc_t:
-            assert_same_frame(ours.render(), their_frame(), context + ", last state")
+            h.assert_same_frame(ours.render(), their_frame(), context + ", last state")
             compared += 1
             episode += 1
             ours.reset(seed=seed * 1000 + episode)
@@ -205,7 +184,7 @@ def test_blackjack_frames_for_every_card_and_sum():
                 if value == 10:
                     core.set("face", rank)
                 assert ours.dealer_top_card_value_str + ours.dealer_top_card_suit == rank + suit
-                assert_same_frame(ours.render(), theirs.render(), f"{rank}{suit} {theirs._get_obs()}")
+                h.assert_same_frame(ours.render(), theirs.render(), f"{rank}{suit} {theirs._get_obs()}")
 
 
 @pytest.mark.parametrize("seed", [0, 5])
@@ -220,7 +199,7 @@ def test_vector_cartpole_frames_equal_gymnasiums(seed):
     rng = np.random.default_rng(seed)
     for t in range(60):
         for k, (a, b) in enumerate(zip(ours.render(), theirs.render(), strict=True)):
-            assert_same_frame(a, b, f"sub-env {k}, step {t}")
+            h.assert_same_frame(a, b, f"sub-env {k}, step {t}")
         actions = rng.integers(0, 2, size=n)
         ours.step(actions)
         theirs.step(actions)
@@ -239,19 +218,19 @@ def test_hand_set_states_far_off_the_picture_clip_as_gymnasium():
         state = np.array([x, 0.0, theta, 0.0])
         ours.state = state
         theirs.state = state
-        assert_same_frame(ours.render(), theirs.render(), f"x={x}, theta={theta}")
+        h.assert_same_frame(ours.render(), theirs.render(), f"x={x}, theta={theta}")
 
 
 def test_frame_difference_names_the_pixels():
     a = np.zeros((4, 5, 3), dtype=np.uint8)
     b = a.copy()
-    assert frame_difference(a, b) is None
+    assert h.frame_difference(a, b) is None
     b[1, 3] = (9, 8, 7)
     b[2, 4, 0] = 1
-    message = frame_difference(a, b)
+    message = h.frame_difference(a, b)
     assert message.startswith("2 of 20 pixels differ, within x 3..4, y 1..2")
     assert "(x=3, y=1): ours [0, 0, 0], Gymnasium's [9, 8, 7]" in message
-    assert "shape" in frame_difference(a, b[:, :4])
+    assert "shape" in h.frame_difference(a, b[:, :4])
 
 
 def test_blackjack_frame_shape_dtype_and_the_refused_cards():

@@ -34,12 +34,6 @@ def random_actions(seed):
     return lambda obs, t: rng.uniform(-1, 1, 4).astype(np.float32)
 
 
-def assert_same_frame(a, b, where):
-    assert a.shape == b.shape == (400, 600, 3) and a.dtype == b.dtype == np.uint8, (where, a.shape, b.shape)
-    differ = np.argwhere((a != b).any(axis=2))
-    assert not len(differ), f"{where}: {len(differ)} pixels differ, first {differ[:5].tolist()}"
-
-
 def frames_of_one_episode(env_id, seed, policy, steps, every=1):
     """Plays the first episode of a new pair of envs, drawing and comparing the frame at every
     ``every``-th step (both sides draw the same frames, so the lidar's sweep, which moves on
@@ -52,14 +46,14 @@ def frames_of_one_episode(env_id, seed, policy, steps, every=1):
     far = 0.0
     for t in range(steps):
         if t % every == 0:
-            assert_same_frame(ours.render(), theirs.render(), (env_id, seed, t))
+            h.assert_same_frame(ours.render(), theirs.render(), (env_id, seed, t))
         action = policy(obs, t)
         r1, r2 = ours.step(action), theirs.step(action)
         h.assert_same_step(r1, r2, (env_id, seed, t))
         obs = r1[0]
         far = max(far, theirs.unwrapped.hull.position.x)
         if r1[2] or r1[3]:
-            assert_same_frame(ours.render(), theirs.render(), (env_id, seed, t, "last"))
+            h.assert_same_frame(ours.render(), theirs.render(), (env_id, seed, t, "last"))
             break
     return t + 1, far
 
@@ -98,7 +92,7 @@ def test_batched_frames_equal_gymnasiums_sync_vector_env():
         mine, gyms = ours.render(), theirs.render()
         assert len(mine) == len(gyms) == n
         for k, (a, b) in enumerate(zip(mine, gyms, strict=True)):
-            assert_same_frame(a, b, (k, t))
+            h.assert_same_frame(a, b, (k, t))
         actions = rng.uniform(-1, 1, (n, 4)).astype(np.float32)
         r1, r2 = ours.step(actions), theirs.step(actions)
         assert np.array_equal(r1[0], r2[0]), t

@@ -21,6 +21,13 @@ def check_render_mode(env: gym.Env, render_mode: str | None) -> None:
         )
 
 
+def unbounded(space: gym.spaces.Box) -> gym.spaces.Box:
+    """Gym 0.21's observation space for a Gymnasium ``Box`` that has bounds (its Box2D envs):
+    the same shape and dtype, every element within ``±inf``."""
+    high = np.full(space.shape, np.inf, dtype=space.dtype)
+    return gym.spaces.Box(-high, high, dtype=space.dtype)
+
+
 def read_only(array: np.ndarray) -> np.ndarray:
     """``array``, flagged read-only (a fresh copy of the core's state)."""
     array.flags.writeable = False

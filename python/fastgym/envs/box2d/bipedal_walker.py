@@ -10,13 +10,7 @@ from gymnasium import spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId
-from fastgym.envs._shared import state_field
-
-
-def _unbounded(space: spaces.Box) -> spaces.Box:
-    """Gym 0.21's observation space: every element within ``±inf`` (Gymnasium has bounds)."""
-    high = np.array([np.inf] * 24).astype(np.float32)
-    return spaces.Box(-high, high)
+from fastgym.envs._shared import state_field, unbounded
 
 
 class BipedalWalker(CoreEnv):
@@ -102,10 +96,10 @@ class BipedalWalker(CoreEnv):
     #: Gym 0.21's ids: the same time limits and thresholds, its unbounded observation space.
     _legacy_ids = {
         "BipedalWalker-v3": LegacyId(
-            "BipedalWalker-v3", max_episode_steps=1600, reward_threshold=300, observation_space=_unbounded
+            "BipedalWalker-v3", max_episode_steps=1600, reward_threshold=300, observation_space=unbounded
         ),
         "BipedalWalkerHardcore-v3": LegacyId(
-            "BipedalWalkerHardcore-v3", max_episode_steps=2000, reward_threshold=300, observation_space=_unbounded
+            "BipedalWalkerHardcore-v3", max_episode_steps=2000, reward_threshold=300, observation_space=unbounded
         ),
     }
     _params = {"hardcore": "Whether the terrain has stumps, stairs and pits (False)."}
