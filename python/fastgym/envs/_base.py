@@ -111,6 +111,9 @@ class LegacyId:
     """Converts a Gymnasium observation to the Gym 0.21 one."""
     observation_space: Callable[[Any], gym.spaces.Space] | None = None
     """Gym 0.21's observation space, from Gymnasium's."""
+    core_params: dict = dataclasses.field(default_factory=dict)
+    """Core parameters set where Gym 0.21's env behaved otherwise than the target's made
+    without a render mode (the legacy env renders only for one call at a time)."""
 
 
 class CoreEnv(gym.Env):

@@ -354,6 +354,8 @@ def make(id: str, **kwargs: Any) -> LegacyEnv:
         # Asking for an old version is the point here: no "out of date" warning.
         warnings.filterwarnings("ignore", message=".*is out of date.*")
         env = registration.make(old.target, **env_kwargs)
+    for name, value in old.core_params.items():
+        env.unwrapped._core.set_param(name, value)  # type: ignore[attr-defined]
     spec = env.spec
     if spec is not None and (spec.id != id or old.reward_threshold is not None):
         spec = dataclasses.replace(
