@@ -50,10 +50,6 @@ __all__ = [
     "LunarLanderBatch",
     "LunarLanderContinuousCore",
     "LunarLanderContinuousBatch",
-    "LunarLanderDrawnCore",
-    "LunarLanderDrawnBatch",
-    "LunarLanderContinuousDrawnCore",
-    "LunarLanderContinuousDrawnBatch",
     "BipedalWalkerCore",
     "BipedalWalkerBatch",
     "FrozenLakeCore",
@@ -512,20 +508,6 @@ class LunarLanderContinuousCore(_GenericCore):
 
 @final
 class LunarLanderContinuousBatch(_GenericBatch): ...
-
-@final
-class LunarLanderDrawnCore(_GenericCore):
-    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderDrawnBatch: ...
-
-@final
-class LunarLanderDrawnBatch(_GenericBatch): ...
-
-@final
-class LunarLanderContinuousDrawnCore(_GenericCore):
-    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> LunarLanderContinuousDrawnBatch: ...
-
-@final
-class LunarLanderContinuousDrawnBatch(_GenericBatch): ...
 
 @final
 class BipedalWalkerCore(_GenericCore):

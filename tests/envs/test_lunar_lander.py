@@ -82,6 +82,13 @@ def test_long_episodes_and_later_unseeded_resets():
     h.play(ours, theirs, 12345, 12, policy)
 
 
+def batch_actions(env_id, rng, n, spread):
+    """Random actions for ``n`` sub-envs: uniform in ``±spread`` (continuous), or 0..3."""
+    if env_id.startswith("LunarLanderContinuous"):
+        return rng.uniform(-spread, spread, (n, 2)).astype(np.float32)
+    return rng.integers(0, 4, n)
+
+
 @pytest.mark.parametrize("env_id", IDS)
 def test_a_batch_equals_gymnasiums_sync_vector_env(env_id):
     n = 5
@@ -92,10 +99,7 @@ def test_a_batch_equals_gymnasiums_sync_vector_env(env_id):
     assert o1.tobytes() == o2.tobytes()
     rng = np.random.default_rng(0)
     for t in range(400):
-        if env_id.startswith("LunarLanderContinuous"):
-            a = rng.uniform(-1.2, 1.2, (n, 2)).astype(np.float32)
-        else:
-            a = rng.integers(0, 4, n)
+        a = batch_actions(env_id, rng, n, 1.2)
         r1, r2 = fast.step(a), ref.step(a)
         for k in range(4):
             assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
@@ -193,6 +197,10 @@ def test_a_snapshot_that_is_not_one_is_refused_and_views_are_read_only():
     core.set("snapshot", corrupt)  # a float is any bits
     with pytest.raises(ValueError, match="snapshot"):
         core.set("snapshot", "ffffffff" * (len(good) // 8))
+    # An earlier core's snapshot ended before the particles (two words: none, none dropped).
+    assert good.endswith("0" * 16)
+    core.set("snapshot", good[:-16])
+    assert core.get("snapshot") == good and len(core.get("particles")) == 0
     core.set("snapshot", good)
     with pytest.raises(ValueError, match="read-only"):
         core.set("game_over", True)
@@ -205,11 +213,10 @@ def their_particles(env):
     return tuple((float(p.position[0]), float(p.position[1]), float(p.ttl)) for p in env.unwrapped.particles)
 
 
-def assert_same_frame(ours, theirs, where):
-    a, b = ours.render(), theirs.render()
-    assert a.shape == b.shape == (400, 600, 3) and a.dtype == b.dtype == np.uint8
-    diff = np.argwhere((a != b).any(axis=2))
-    assert not len(diff), f"{where}: {len(diff)} pixels differ, first {diff[:5].tolist()}"
+def same_frame(ours, theirs, where):
+    """Both envs' next frames, equal pixel for pixel (600x400); returns ours."""
+    a = h.assert_same_frame(ours.render(), theirs.render(), where)
+    assert a.shape == (400, 600, 3), where
     return a
 
 
@@ -218,24 +225,34 @@ def touched(env):
     return any(len(p.contacts) for p in env.unwrapped.particles)
 
 
-def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, until_touch=True):
+def at_the_edge(obs):
+    """Whether the lander may reach the screen's left or right edge (its hull and legs lie
+    within 1 m, a tenth of the half-width, of its centre), where one border pixel of its
+    picture is not yet Gymnasium's (test_frames_with_the_lander_at_the_screen_edge_are_not_yet_exact)."""
+    return abs(float(obs[0])) > 0.9
+
+
+def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, edge_frames=False):
     """One episode on both envs, drawing a frame every ``every`` steps (Gymnasium ages its
-    particles only then): each step and each frame equal, the particles (position and ttl)
-    equal after every step, until the episode ends or (``until_touch``) a particle first
-    touches the terrain, where the port is not yet exact. Returns Gymnasium's particle bodies
-    seen and the frames drawn."""
+    particles only then): each step and each frame equal (drawn on both sides always, but
+    compared at the screen's edge only with ``edge_frames``), and the particles (position
+    and ttl) equal after every step, in flight and on the terrain. Returns Gymnasium's
+    particle bodies seen, the frames drawn and the number of steps after which a particle
+    touched the terrain."""
     obs, _ = ours.reset(seed=seed)
     h.assert_same_value(obs, theirs.reset(seed=seed)[0], (where, "reset"))
-    seen, frames = {}, 0
+    seen, frames, touching = {}, 0, 0
     for t in range(steps):
         if t % every == 0:
-            assert_same_frame(ours, theirs, (where, t))
+            if edge_frames or not at_the_edge(obs):
+                same_frame(ours, theirs, (where, t))
+            else:
+                ours.render(), theirs.render()
             frames += 1
         a = policy(obs, t, {})
         r1, r2 = ours.step(a), theirs.step(a)
         h.assert_same_step(r1, r2, (where, t))
-        if until_touch and touched(theirs):
-            return seen, frames
+        touching += touched(theirs)
         assert ours.unwrapped._core.get("particles") == their_particles(theirs), (where, t)
         for p in theirs.unwrapped.particles:
             # Holding each body keeps its id from being reused by a later particle's.
@@ -243,9 +260,10 @@ def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, un
         obs = r1[0]
         if r1[2] or r1[3]:
             break
-    assert_same_frame(ours, theirs, (where, "end"))
+    if edge_frames or not at_the_edge(obs):
+        same_frame(ours, theirs, (where, "end"))
     assert h.rng_state(ours) == h.rng_state(theirs), where
-    return seen, frames
+    return seen, frames, touching
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -253,20 +271,20 @@ def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, un
 def test_frames_equal_gymnasiums_with_its_particles(env_id, kwargs):
     """Every ``rgb_array`` frame of random-action episodes (both side engines and the main
     one) is Gymnasium's pixel for pixel, its engine particles included: made at each
-    firing, flying and falling, aged at each frame and
-    removed as Gymnasium removes them; until a particle first touches the terrain (see
-    test_particles_on_the_terrain_are_not_yet_exact)."""
+    firing, flying, falling and bouncing on the terrain, aged at each frame and removed as
+    Gymnasium removes them."""
     ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
     theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
-    seen_all, frames = {}, 0
+    seen_all, frames, touching = {}, 0, 0
     for episode in range(6):
         rng = np.random.default_rng(episode)
         policy = h.random_policy(ours.action_space, rng, spread=1.5)
-        seen, n = fly_and_draw(ours, theirs, 50 + episode, policy, where=(episode,))
+        seen, n, touches = fly_and_draw(ours, theirs, 50 + episode, policy, where=(episode,))
         seen_all.update(seen)
-        frames += n
+        frames, touching = frames + n, touching + touches
     assert frames > 50
     assert len(seen_all) > 100  # particles were made (and compared) all along
+    assert touching > 0  # and some reached the terrain
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -276,12 +294,14 @@ def test_particles_age_only_when_a_frame_is_drawn(env_id, every):
     longer (more of them live, and more reach the ground): the same here, frame for frame."""
     ours = fastgym.make(env_id, render_mode="rgb_array")
     theirs = gym.make(env_id, render_mode="rgb_array")
-    seen = {}
+    seen, touching = {}, 0
     for seed in range(3):
         rng = np.random.default_rng(seed)
-        more, _ = fly_and_draw(ours, theirs, 7 + seed, h.random_policy(ours.action_space, rng), every, where=every)
+        policy = h.random_policy(ours.action_space, rng)
+        more, _, touches = fly_and_draw(ours, theirs, 7 + seed, policy, every, where=every)
         seen.update(more)
-    assert len(seen) > 20
+        touching += touches
+    assert len(seen) > 20 and touching > 0
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -292,7 +312,9 @@ def test_observations_are_the_same_with_and_without_a_render_mode(env_id):
     kwargs = {"enable_wind": True}
     plain, drawn = fastgym.make(env_id, **kwargs), fastgym.make(env_id, render_mode="rgb_array", **kwargs)
     theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
-    assert "Drawn" in type(drawn.unwrapped._core).__name__ and "Drawn" not in type(plain.unwrapped._core).__name__
+    # One core for both; the render mode sets whether it makes particles.
+    assert type(drawn.unwrapped._core) is type(plain.unwrapped._core)
+    assert drawn.unwrapped._core.param("make_particles") and not plain.unwrapped._core.param("make_particles")
     pilot = scripted(theirs)
     for episode in range(6):
         rng = np.random.default_rng(episode)
@@ -322,47 +344,47 @@ def test_a_copy_taken_while_particles_live_draws_the_same_later_frames(env_id, c
     theirs.reset(seed=11)
     t = 0
     while len(theirs.unwrapped.particles) < 3:
-        assert_same_frame(ours, theirs, t)
+        same_frame(ours, theirs, t)
         a = policy(obs, t, {})
         r = ours.step(a)
         h.assert_same_step(r, theirs.step(a), t)
         obs, t = r[0], t + 1
-        assert not (r[2] or r[3]) and t < 1000 and not touched(theirs)
+        assert not (r[2] or r[3]) and t < 1000
     copy = clone(ours)
     assert copy.unwrapped._core.get("particles") == ours.unwrapped._core.get("particles") == their_particles(theirs)
-    later = 0
+    later, touching = 0, 0
     while True:
         later += 1
-        frame = assert_same_frame(copy, theirs, t)
+        frame = same_frame(copy, theirs, t)
         np.testing.assert_array_equal(frame, ours.render())
         a = policy(obs, t, {})
         r1, r2, r3 = copy.step(a), ours.step(a), theirs.step(a)
         h.assert_same_step(r1, r3, t)
         h.assert_same_step(r2, r3, t)
-        if touched(theirs):
-            break
+        assert copy.unwrapped._core.get("particles") == their_particles(theirs), t
+        touching += touched(theirs)
         obs, t = r1[0], t + 1
         if r1[2] or r1[3]:
             break
-    assert later > 3
+    assert later > 3 and touching > 0
 
 
 def test_too_many_particles_warn_and_never_change_the_episode():
     """Stepped without frames, Gymnasium's particles pile up (it ages them only in render):
-    fastgym holds 40, warns at the next frame, and plays the episode on unchanged."""
+    fastgym holds 128, warns at the next frame, and plays the episode on unchanged."""
     ours = fastgym.make("LunarLander-v3", render_mode="rgb_array")
     theirs = gym.make("LunarLander-v3", render_mode="rgb_array")
     h.assert_same_reset(ours.reset(seed=3), theirs.reset(seed=3))
-    for t in range(60):
+    for t in range(150):
         h.assert_same_step(ours.step(2), theirs.step(2), t)
-    assert len(theirs.unwrapped.particles) == 60
+    assert len(theirs.unwrapped.particles) == 150
     core = ours.unwrapped._core
-    assert len(core.get("particles")) == 40 and core.get("particles_dropped")
-    assert core.get("particles") == their_particles(theirs)[:40]
+    assert len(core.get("particles")) == 128 and core.get("particles_dropped")
+    assert core.get("particles") == their_particles(theirs)[:128]
     warned = h.warnings_of(ours.render)
-    assert len(warned) == 1 and "at most 40 engine particles" in warned[0]
+    assert len(warned) == 1 and "at most 128 engine particles" in warned[0]
     assert h.warnings_of(ours.render) == []  # once
-    for t in range(60, 200):
+    for t in range(150, 300):
         r = ours.step(t % 4)
         h.assert_same_step(r, theirs.step(t % 4), t)
         if r[2] or r[3]:
@@ -371,9 +393,11 @@ def test_too_many_particles_warn_and_never_change_the_episode():
     assert not core.get("particles_dropped")
     for t in range(30):
         h.assert_same_step(ours.step(t % 4), theirs.step(t % 4), t)
-        if touched(theirs):
-            break
-        assert_same_frame(ours, theirs, t)
+        same_frame(ours, theirs, t)
+    ours.reset(seed=5)
+    for _ in range(135):
+        ours.step(2)
+    assert len(h.warnings_of(ours.render)) == 1  # once an episode
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -385,15 +409,12 @@ def test_a_batch_with_a_render_mode_draws_each_sub_envs_frame_with_its_particles
     for i, ref in enumerate(refs):
         ref.reset(seed=20 + i)
     rng = np.random.default_rng(1)
+    touching = 0
     for t in range(150):
-        if env_id.startswith("LunarLanderContinuous"):
-            a = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
-        else:
-            a = rng.integers(0, 4, n)
+        a = batch_actions(env_id, rng, n, 1.0)
         fast.step(a)
         done = [ref.step(a[i])[2] for i, ref in enumerate(refs)]
-        if any(touched(ref) for ref in refs):  # (see test_particles_on_the_terrain_are_not_yet_exact)
-            break
+        touching += any(touched(ref) for ref in refs)
         frames = fast.render()
         for i, ref in enumerate(refs):
             np.testing.assert_array_equal(frames[i], ref.render(), err_msg=f"sub-env {i}, step {t}")
@@ -406,7 +427,9 @@ def test_gym_021s_ids_in_fastgym_legacy(env_id):
     """Gym 0.21's ids (gym v0.21.0's ``envs/__init__.py`` and ``box2d/lunar_lander.py``): 1000
     steps, threshold 200, the observation space ``Box(-inf, inf, (8,), float32)``, no wind
     (it did not exist); the observation, reward and termination rules are v3's, so a seeded
-    episode is the one Gymnasium's v3 plays with its defaults, frames too."""
+    episode is the one Gymnasium's v3 plays with its defaults, frames too. Gym 0.21 made its
+    engine particles at every firing, rendering or not, and drew them (aged at each
+    ``render()``): the legacy env's frames have them, as Gymnasium's with a render mode."""
     from fastgym import legacy
 
     env = legacy.make(env_id)
@@ -422,18 +445,23 @@ def test_gym_021s_ids_in_fastgym_legacy(env_id):
     obs = env.reset()
     np.testing.assert_array_equal(obs, ref.reset(seed=5)[0])
     pilot = scripted(ref)
+    made = 0
     for t in range(1000):
+        if t % 3 == 0:  # (a frame ages the particles, on both sides)
+            h.assert_same_frame(env.render(mode="rgb_array"), ref.render(), (env_id, t))
         action = pilot(obs, t, {})
         obs, reward, done, info = env.step(action)
         r_obs, r_reward, terminated, truncated, _ = ref.step(action)
         np.testing.assert_array_equal(obs, r_obs)
         assert reward == r_reward and type(reward) is type(r_reward) and info == {}
         assert done == (terminated or truncated)
+        assert env.unwrapped._core.get("particles") == their_particles(ref), t
+        made = max(made, len(ref.unwrapped.particles))
         if done:
             break
     assert done and reward in (100, -100)
-    ref.unwrapped._clean_particles(True)  # the legacy env renders for one call, without a render mode
-    np.testing.assert_array_equal(env.render(mode="rgb_array"), ref.render())
+    assert made > 3  # made without a render mode, as Gym 0.21 made them
+    h.assert_same_frame(env.render(mode="rgb_array"), ref.render(), (env_id, "end"))
     env.close()
 
 
@@ -503,12 +531,27 @@ def test_gymnasiums_particles_move_as_in_a_world_of_their_own():
     assert compared[0] > 1000 and landed >= 2
 
 
-@pytest.mark.xfail(strict=True, reason="the Box2D port's circle-terrain contacts differ from Box2D (known)")
-def test_particles_on_the_terrain_are_not_yet_exact():
-    """Known gap: a particle that touches the terrain leaves Gymnasium's path (by a few float32
-    ulps, then more), though Box2D itself moves it as in a world of its own (the test above):
-    the port's circle-edge contact (or its time of impact) differs from Box2D 2.3. The
-    lander's own episode stays exact (test_observations_are_the_same_with_and_without_a_render_mode)."""
+@pytest.mark.parametrize("env_id", IDS)
+def test_particles_on_the_terrain_equal_gymnasiums(env_id):
+    """A particle that reaches the terrain bounces, slides and comes to rest there as in
+    Gymnasium, bit for bit, through the heuristic pilot's landings (its side engines throw
+    particles onto the terrain near the pad, several at once against two edges or a vertex,
+    some fast enough for Box2D's time of impact)."""
+    ours = fastgym.make(env_id, render_mode="rgb_array")
+    theirs = gym.make(env_id, render_mode="rgb_array")
+    touching = 0
+    for seed in (51, 52):
+        touching += fly_and_draw(ours, theirs, seed, scripted(theirs), every=2, where=("landing", seed))[2]
+    assert touching > 100
+
+
+@pytest.mark.xfail(strict=True, reason="one border pixel of the lander's picture at the screen's edge (known)")
+def test_frames_with_the_lander_at_the_screen_edge_are_not_yet_exact():
+    """Known gap, not the particles': when the lander leaves the screen sideways, one pixel
+    of the column x=0 (the clipped edge of its polygon, filled and anti-aliased) is not
+    Gymnasium's. The episode, the particles and every other pixel are."""
     ours = fastgym.make("LunarLander-v3", render_mode="rgb_array")
     theirs = gym.make("LunarLander-v3", render_mode="rgb_array")
-    fly_and_draw(ours, theirs, 51, scripted(theirs), where="landing", until_touch=False)
+    for seed in range(3):
+        policy = h.random_policy(ours.action_space, np.random.default_rng(seed))
+        fly_and_draw(ours, theirs, 7 + seed, policy, 2, where=seed, edge_frames=True)

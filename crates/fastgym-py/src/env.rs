@@ -296,7 +296,7 @@ where
             None if E::STATE.first().is_some_and(|first| first.name == name) => self.state.insert(E::State::default()),
             None => return Err(ResetNeeded::new_err("there is no episode yet: call reset() first")),
         };
-        let mut next = *s;
+        let mut next = s.clone();
         (f.set)(&mut next, &v).map_err(core_error)?;
         E::check_state(&self.params, &next).map_err(core_error)?;
         *s = next;
@@ -317,8 +317,9 @@ where
         let p = &self.params;
         let previous = self.state.as_ref();
         let (s, info) = self.slot.draw(py, |rng| E::reset_after(p, previous, rng, &options))?.map_err(core_error)?;
+        let obs = obs_object::<E>(py, &self.params, &s)?;
         self.state = Some(s);
-        (obs_object::<E>(py, &self.params, &s)?, info_dict::<E>(py, &info)?).into_pyobject(py)
+        (obs, info_dict::<E>(py, &info)?).into_pyobject(py)
     }
 
     /// `(obs, reward, terminated, truncated, info)` after `action`.
@@ -331,14 +332,14 @@ where
         };
         // The state steps in place; a copy of it before the step is kept only where the env
         // may warn about that step.
-        let before = E::may_warn(p, s).then_some(*s);
+        let before = E::may_warn(p, s).then(|| s.clone());
         let (out, info) = if E::step_draws(p) {
             self.slot.draw(py, |rng| E::step(p, s, a, rng))?
         } else {
             E::step(p, s, a, &mut self.scratch)
         };
         if let Some(before) = before {
-            let after = *s;
+            let after = s.clone();
             if let Some((message, during)) = E::step_warning(p, &before, &after, out.terminated) {
                 self.state = Some(during);
                 py.import("gymnasium.logger")?.call_method1("warn", (message,))?;
@@ -369,7 +370,7 @@ where
     pub fn render<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
         let Some(s) = self.state.as_mut() else { return Ok(None) };
         E::rendered(&self.params, s);
-        let (p, s) = (self.params.clone(), *s);
+        let (p, s) = (self.params.clone(), s.clone());
         let canvas = py.detach(|| E::render(&p, &s));
         frame_array(py, canvas).map(Some)
     }
@@ -864,7 +865,7 @@ where
                 }
                 let p = b.params(i).clone();
                 E::rendered(&p, &mut b.states[i]);
-                let s = b.states[i];
+                let s = b.states[i].clone();
                 let canvas = py.detach(|| E::render(&p, &s));
                 frame_array(py, canvas).map(Some)
             })
@@ -877,7 +878,7 @@ where
         let b = &self.batch;
         let slot = b.slots[i];
         single.params = b.params(i).clone();
-        single.state = slot.has_state.then_some(b.states[i]);
+        single.state = slot.has_state.then(|| b.states[i].clone());
         single.slot = RngSlot { rng: b.rngs[i], linked: None };
         single.action_type = match self.action_types.get(&i) {
             Some(t) => t.as_ref().map(|t| t.clone_ref(py)),
@@ -916,7 +917,7 @@ where
         if *self.batch.params(i) != single.params {
             self.batch.set_params(i, single.params.clone());
         }
-        self.batch.put(i, slot, rng, single.state);
+        self.batch.put(i, slot, rng, single.state.clone());
         Ok(())
     }
 }

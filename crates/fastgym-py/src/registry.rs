@@ -80,8 +80,6 @@ registry! {
     fastgym_core::envs::pendulum::PendulumEnv => PendulumCore "PendulumCore", PendulumBatch "PendulumBatch";
     fastgym_core::envs::lunar_lander::LunarLanderEnv<false> => LunarLanderCore "LunarLanderCore", LunarLanderBatch "LunarLanderBatch";
     fastgym_core::envs::lunar_lander::LunarLanderEnv<true> => LunarLanderContinuousCore "LunarLanderContinuousCore", LunarLanderContinuousBatch "LunarLanderContinuousBatch";
-    fastgym_core::envs::lunar_lander::LunarLanderDrawnEnv<false> => LunarLanderDrawnCore "LunarLanderDrawnCore", LunarLanderDrawnBatch "LunarLanderDrawnBatch";
-    fastgym_core::envs::lunar_lander::LunarLanderDrawnEnv<true> => LunarLanderContinuousDrawnCore "LunarLanderContinuousDrawnCore", LunarLanderContinuousDrawnBatch "LunarLanderContinuousDrawnBatch";
     fastgym_core::envs::bipedal_walker::BipedalWalkerEnv => BipedalWalkerCore "BipedalWalkerCore", BipedalWalkerBatch "BipedalWalkerBatch";
     #[tabular] #[functions] fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
     #[tabular] fastgym_core::envs::cliff_walking::CliffWalkingEnv => CliffWalkingCore "CliffWalkingCore", CliffWalkingBatch "CliffWalkingBatch";

@@ -14,17 +14,18 @@
 //!
 //! Particles: Gymnasium adds a decorative Box2D body per engine firing only when a render
 //! mode is set (a circle that falls and bounces on the terrain), ages them in `render()`
-//! (`ttl -= 0.15`) and destroys the dead ones. [`LunarLanderEnv`] is the env without a render
-//! mode, which has none; [`LunarLanderDrawnEnv`] (what a render mode makes) adds them. A
+//! (`ttl -= 0.15`) and destroys the dead ones. Here the param
+//! [`LunarLander::make_particles`] (which the Python env sets from its render mode) makes
+//! them, and they live in the [`State`] (an empty list, and no storage, without it). A
 //! particle's mask is the ground's only (not the lander's, nor another particle's), so in
 //! Gymnasium's one world each particle is an island of its own with the static terrain: its
 //! contacts with the terrain are made in the order of the terrain's proxies, whatever ids
 //! the broad phase gives the particle, and a time-of-impact event of one body moves no other
 //! dynamic body. So each particle here runs in a world of its own (a copy of the terrain and
-//! the particle), step for step with the lander's world, which stays the world of an env
-//! without a render mode: the lander's trajectory, its contacts and the generator are the
-//! same with or without a render mode, as they are in Gymnasium (tests/envs/test_lunar_lander.py
-//! shows both, and frames equal to Gymnasium's with its particles).
+//! the particle), step for step with the lander's world, which is the same with or without
+//! particles: the lander's trajectory, its contacts and the generator are the same with or
+//! without a render mode, as they are in Gymnasium (tests/envs/test_lunar_lander.py shows
+//! both, and frames equal to Gymnasium's with its particles).
 
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
@@ -65,11 +66,21 @@ pub struct LunarLander {
     pub enable_wind: bool,
     pub wind_power: f64,
     pub turbulence_power: f64,
+    /// Whether each engine firing makes a particle (Gymnasium makes them only when a render
+    /// mode is set; the Python env sets this from its `render_mode`).
+    pub make_particles: bool,
 }
 
 impl Default for LunarLander {
     fn default() -> Self {
-        LunarLander { continuous: false, gravity: -10.0, enable_wind: false, wind_power: 15.0, turbulence_power: 1.5 }
+        LunarLander {
+            continuous: false,
+            gravity: -10.0,
+            enable_wind: false,
+            wind_power: 15.0,
+            turbulence_power: 1.5,
+            make_particles: false,
+        }
     }
 }
 
@@ -83,8 +94,9 @@ impl LunarLander {
     }
 }
 
-/// An episode: the Box2D world and the Python attributes around it.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// An episode: the Box2D world, the Python attributes around it and the particles (none,
+/// and no storage for them, unless the params make them).
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct State {
     pub world: World,
     pub lander: u8,
@@ -101,12 +113,14 @@ pub struct State {
     /// The terrain's smoothed heights (`smooth_y`), for the picture.
     pub smooth_y: [f64; CHUNKS],
     pub obs: [f32; 8],
+    /// Gymnasium's `particles`.
+    pub particles: Particles,
 }
 
 crate::box2d::snapshot::words_struct! {
     State {
         world, lander, legs, ground_contact, game_over, prev_shaping, wind_idx, torque_idx, helipad_x1,
-        helipad_x2, helipad_y, smooth_y, obs,
+        helipad_x2, helipad_y, smooth_y, obs, particles,
     } where State::ids_fit
 }
 
@@ -150,7 +164,13 @@ fn bodies_value(s: &State) -> Value {
 type Getter = fn(&State) -> Value;
 
 /// The state fields that are views of the state, by name.
-const VIEWS: [(&str, Getter); 3] = [("game_over", game_over_value), ("state", obs_value), ("bodies", bodies_value)];
+const VIEWS: [(&str, Getter); 5] = [
+    ("game_over", game_over_value),
+    ("state", obs_value),
+    ("bodies", bodies_value),
+    ("particles", particles_value),
+    ("particles_dropped", dropped_value),
+];
 
 /// The setter of view `K` ([`crate::box2d::snapshot::keep_view`]).
 fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
@@ -158,8 +178,20 @@ fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
     crate::box2d::snapshot::keep_view(s, v, name, get)
 }
 
+/// Takes a snapshot, or one of an earlier plain core's, which ended before the particles
+/// (it had none: read as none, none dropped).
 fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
-    *s = crate::box2d::snapshot::from_snapshot(v, "LunarLander")?;
+    use crate::box2d::snapshot::{from_hex, from_snapshot, from_words};
+    let without_particles = |hex: &str| {
+        let mut words = from_hex(hex)?;
+        words.extend([0, 0]);
+        from_words::<State>(&words)
+    };
+    *s = match (from_snapshot(v, "LunarLander"), v) {
+        (Ok(state), _) => state,
+        (Err(e), Value::Str(hex)) => without_particles(hex).ok_or(e)?,
+        (Err(e), _) => return Err(e),
+    };
     Ok(())
 }
 
@@ -187,7 +219,7 @@ fn vec(x: f64, y: f64) -> Vec2 {
 }
 
 /// The terrain's x coordinates (`chunk_x`).
-fn chunk_x() -> [f64; CHUNKS] {
+pub fn chunk_x() -> [f64; CHUNKS] {
     std::array::from_fn(|i| W / (CHUNKS - 1) as f64 * i as f64)
 }
 
@@ -216,6 +248,15 @@ pub struct Firing {
     pub pos: (f64, f64),
     pub ttl: f64,
     pub impulse: (f64, f64),
+}
+
+/// An engine's firing: `fire` gets the particle's (Gymnasium's `p.ApplyLinearImpulse`), and
+/// the lander gets the opposite impulse at the same point (`-ox * POWER * power` is the
+/// negation of `ox * POWER * power`, bit for bit).
+#[inline(always)]
+fn fire_engine<F: FnMut(Firing)>(world: &mut World, lander: u8, f: Firing, fire: &mut F) {
+    fire(f);
+    world.apply_linear_impulse(lander, vec(-f.impulse.0, -f.impulse.1), vec(f.pos.0, f.pos.1));
 }
 
 impl LunarLander {
@@ -307,20 +348,37 @@ impl LunarLander {
             helipad_y,
             smooth_y,
             obs: [0.0; 8],
+            particles: Particles::default(),
         }
     }
 
     /// One step of Gymnasium's `step(action)`: the reward and `terminated`, and whether the
-    /// reward is Gymnasium's int.
+    /// reward is Gymnasium's int. With [`LunarLander::make_particles`], each engine firing
+    /// makes a particle, and the particles step with the lander's world.
     #[inline(always)]
     pub fn step(&self, s: &mut State, action: Action, rng: &mut Generator) -> (f64, bool, bool) {
-        self.step_firing(s, action, rng, |_| {})
+        let mut firings = [None; 2];
+        let mut fired = 0;
+        let make = self.make_particles;
+        let out = self.step_firing(s, action, rng, |f| {
+            if make {
+                firings[fired] = Some(f);
+                fired += 1;
+            }
+        });
+        for f in firings.into_iter().flatten() {
+            s.particles.fire(self.gravity as f32, &s.smooth_y, f);
+        }
+        if !s.particles.is_empty() {
+            s.particles.step();
+        }
+        out
     }
 
-    /// [`LunarLander::step`], handing each engine's firing to `fire` (main engine first)
-    /// before the world steps, where Gymnasium creates its particles when it renders.
+    /// The lander's part of [`LunarLander::step`], handing each engine's firing to `fire`
+    /// (main engine first), where Gymnasium creates its particles when it renders.
     #[inline(always)]
-    pub fn step_firing<F: FnMut(Firing)>(
+    fn step_firing<F: FnMut(Firing)>(
         &self,
         s: &mut State,
         action: Action,
@@ -357,12 +415,8 @@ impl LunarLander {
             let pos = s.world.bodies[usize::from(lander)].xf.p;
             let impulse_pos = (f64::from(pos.x) + ox, f64::from(pos.y) + oy);
             let impulse = (ox * MAIN_ENGINE_POWER * m_power, oy * MAIN_ENGINE_POWER * m_power);
-            fire(Firing { mass: 3.5, pos: impulse_pos, ttl: m_power, impulse });
-            s.world.apply_linear_impulse(
-                lander,
-                vec(-ox * MAIN_ENGINE_POWER * m_power, -oy * MAIN_ENGINE_POWER * m_power),
-                vec(impulse_pos.0, impulse_pos.1),
-            );
+            let firing = Firing { mass: 3.5, pos: impulse_pos, ttl: m_power, impulse };
+            fire_engine(&mut s.world, lander, firing, &mut fire);
         }
         let mut s_power = 0.0;
         let side_engine = match action {
@@ -394,12 +448,8 @@ impl LunarLander {
                 f64::from(pos.y) + oy + tip.1 * SIDE_ENGINE_HEIGHT / SCALE,
             );
             let impulse = (ox * SIDE_ENGINE_POWER * s_power, oy * SIDE_ENGINE_POWER * s_power);
-            fire(Firing { mass: 0.7, pos: impulse_pos, ttl: s_power, impulse });
-            s.world.apply_linear_impulse(
-                lander,
-                vec(-ox * SIDE_ENGINE_POWER * s_power, -oy * SIDE_ENGINE_POWER * s_power),
-                vec(impulse_pos.0, impulse_pos.1),
-            );
+            let firing = Firing { mass: 0.7, pos: impulse_pos, ttl: s_power, impulse };
+            fire_engine(&mut s.world, lander, firing, &mut fire);
         }
         // Cannot fail: the world's storage is sized for this env.
         let _ = s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
@@ -503,14 +553,18 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
         crate::bool_field!(LunarLander, "enable_wind", enable_wind),
         crate::float_field!(LunarLander, "wind_power", wind_power),
         crate::float_field!(LunarLander, "turbulence_power", turbulence_power),
+        crate::bool_field!(LunarLander, "make_particles", make_particles),
     ];
-    /// `snapshot` is the whole state (the Box2D world bit for bit, and the env's attributes
-    /// around it), what a pickle or a deep copy carries; the others are read-only views.
+    /// `snapshot` is the whole state (the Box2D world bit for bit, the env's attributes
+    /// around it and the particles' worlds), what a pickle or a deep copy carries; the others
+    /// are read-only views (`particles`: each one's `[x, y, ttl]`, oldest first).
     const STATE: &'static [Field<State>] = &[
         Field { name: "snapshot", get: |s| Value::Str(s.snapshot()), set: set_snapshot },
         Field { name: VIEWS[0].0, get: VIEWS[0].1, set: set_view::<0> },
         Field { name: VIEWS[1].0, get: VIEWS[1].1, set: set_view::<1> },
         Field { name: VIEWS[2].0, get: VIEWS[2].1, set: set_view::<2> },
+        Field { name: VIEWS[3].0, get: VIEWS[3].1, set: set_view::<3> },
+        Field { name: VIEWS[4].0, get: VIEWS[4].1, set: set_view::<4> },
     ];
     const INFO: &'static [Field<Info>] = &[];
     const ACTIONS: ActionSpace =
@@ -550,19 +604,27 @@ impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     }
 
     fn render(p: &LunarLander, s: &State) -> Canvas {
-        crate::render::lunar_lander::lunar_lander_frame(p, s, &[])
+        crate::render::lunar_lander::lunar_lander_frame(p, s)
+    }
+
+    /// Gymnasium's `render()` ages the particles (and destroys the dead) before it draws.
+    fn rendered(_p: &LunarLander, s: &mut State) {
+        s.particles.age();
     }
 }
 
-/// The world of one particle: the terrain (Gymnasium's `moon`) and the particle.
-pub type ParticleWorld = World_<2, { CHUNKS + 1 }, 4, 1, { 2 * (CHUNKS + 1) }>;
+/// The world of one particle: the terrain (Gymnasium's `moon`, `CHUNKS` edges) and the
+/// particle, with room for a contact with every edge (a fast particle's moved box can
+/// overlap several).
+pub type ParticleWorld = World_<2, { CHUNKS + 1 }, CHUNKS, 1, { 2 * (CHUNKS + 1) }>;
 
-/// How many particles a drawn env holds at once. Gymnasium ages them only when it renders,
-/// so an env rendered every step holds at most 16 (two engines, seven frames each); one
-/// stepped long without `render()` holds more, and past this many the newest are not made
-/// ([`Particles::dropped`]: the frames then lack them until the next reset, the physics
-/// never changes).
-pub const MAX_PARTICLES: usize = 40;
+/// How many particles a state holds at once. Gymnasium ages them only when it renders,
+/// so an env rendered every step holds at most 16 (two engines, seven frames each), one
+/// rendered every `k` steps at most `14 k` (room here for a frame every 9 steps); one
+/// stepped long without `render()` holds more, and past this many no more are made
+/// ([`Particles::dropped`]: the frames lack those for as long as they would have lived;
+/// the physics never changes).
+pub const MAX_PARTICLES: usize = 128;
 
 /// A particle: its world, its body there and its `ttl` (Gymnasium's attribute).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -583,50 +645,33 @@ impl Particle {
     }
 }
 
-/// Gymnasium's `particles` list, oldest first (a ring of [`MAX_PARTICLES`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Gymnasium's `particles` list, oldest first: empty (no storage) until a firing makes one,
+/// so an env that makes none carries only the empty list.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Particles {
-    ring: [Particle; MAX_PARTICLES],
-    head: u8,
-    len: u8,
+    list: Vec<Particle>,
     /// Whether a particle was not made for want of room this episode.
     pub dropped: bool,
 }
 
-impl Default for Particles {
-    fn default() -> Self {
-        Particles { ring: [Particle::default(); MAX_PARTICLES], head: 0, len: 0, dropped: false }
-    }
-}
-
 impl Particles {
-    fn fits(&self) -> bool {
-        usize::from(self.head) < MAX_PARTICLES && usize::from(self.len) <= MAX_PARTICLES
-    }
-
-    fn slot(&self, k: usize) -> usize {
-        (usize::from(self.head) + k) % MAX_PARTICLES
-    }
-
     pub fn len(&self) -> usize {
-        usize::from(self.len)
+        self.list.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.list.is_empty()
     }
 
     /// The particles, oldest first.
     pub fn iter(&self) -> impl Iterator<Item = &Particle> + '_ {
-        (0..self.len()).map(|k| &self.ring[self.slot(k)])
+        self.list.iter()
     }
 
     /// `_clean_particles(False)`: destroys the oldest while its `ttl` is below 0.
     fn clean(&mut self) {
-        while self.len > 0 && self.ring[usize::from(self.head)].ttl < 0.0 {
-            self.head = ((usize::from(self.head) + 1) % MAX_PARTICLES) as u8;
-            self.len -= 1;
-        }
+        let dead = self.list.iter().take_while(|p| p.ttl < 0.0).count();
+        self.list.drain(..dead);
     }
 
     /// `_create_particle(mass, x, y, ttl)` and the particle's `ApplyLinearImpulse`. (Gymnasium
@@ -651,46 +696,51 @@ impl Particles {
         };
         world.create_fixture(body, def).expect(expect);
         world.apply_linear_impulse(body, vec(f.impulse.0, f.impulse.1), vec(f.pos.0, f.pos.1));
-        let at = self.slot(self.len());
-        self.ring[at] = Particle { world, body, ttl: f.ttl };
-        self.len += 1;
+        self.list.push(Particle { world, body, ttl: f.ttl });
     }
 
     /// Their part of `world.Step(1/50, 180, 60)`.
     fn step(&mut self) {
-        for k in 0..self.len() {
-            let at = self.slot(k);
+        for p in &mut self.list {
             // Cannot fail: a particle's world has room for its few contacts.
-            let _ = self.ring[at].world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+            let _ = p.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
         }
     }
 
     /// What Gymnasium's `render()` does to them before it draws: `ttl -= 0.15` each, then
     /// `_clean_particles(False)`.
     pub fn age(&mut self) {
-        for k in 0..self.len() {
-            let at = self.slot(k);
-            self.ring[at].ttl -= 0.15;
+        for p in &mut self.list {
+            p.ttl -= 0.15;
         }
         self.clean();
     }
 }
 
 crate::box2d::snapshot::words_struct! { Particle { world, body, ttl } where Particle::fits }
-crate::box2d::snapshot::words_struct! { Particles { ring, head, len, dropped } where Particles::fits }
 
-/// A drawn env's state: the lander's (the state of an env without a render mode) and the
-/// particles.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DrawnState {
-    pub lander: State,
-    pub particles: Particles,
+/// The count, the particles oldest first, and `dropped`.
+impl crate::box2d::snapshot::Words for Particles {
+    fn put(&self, out: &mut Vec<u32>) {
+        self.len().put(out);
+        for p in &self.list {
+            p.put(out);
+        }
+        self.dropped.put(out);
+    }
+
+    fn take(r: &mut crate::box2d::snapshot::Reader) -> Option<Self> {
+        let n = usize::take(r)?;
+        if n > MAX_PARTICLES {
+            return None;
+        }
+        let list = (0..n).map(|_| Particle::take(r)).collect::<Option<Vec<_>>>()?;
+        Some(Particles { list, dropped: bool::take(r)? })
+    }
 }
 
-crate::box2d::snapshot::words_struct! { DrawnState { lander, particles } }
-
 /// The particles' `(x, y, ttl)`, oldest first.
-fn particles_value(s: &DrawnState) -> Value {
+fn particles_value(s: &State) -> Value {
     let one = |p: &Particle| {
         let at = p.position();
         Value::List(vec![Value::Float(f64::from(at.x)), Value::Float(f64::from(at.y)), Value::Float(p.ttl)])
@@ -698,108 +748,6 @@ fn particles_value(s: &DrawnState) -> Value {
     Value::List(s.particles.iter().map(one).collect())
 }
 
-fn dropped_value(s: &DrawnState) -> Value {
+fn dropped_value(s: &State) -> Value {
     Value::Bool(s.particles.dropped)
-}
-
-/// A view of a drawn state: its lander's view `K`, or `particles`, `particles_dropped`.
-fn drawn_view<const K: usize>(s: &DrawnState) -> Value {
-    match K {
-        0..=2 => (VIEWS[K].1)(&s.lander),
-        3 => particles_value(s),
-        _ => dropped_value(s),
-    }
-}
-
-fn set_drawn_view<const K: usize>(s: &mut DrawnState, v: &Value) -> Result<()> {
-    let name = [VIEWS[0].0, VIEWS[1].0, VIEWS[2].0, "particles", "particles_dropped"][K];
-    crate::box2d::snapshot::keep_view(s, v, name, drawn_view::<K>)
-}
-
-fn set_drawn_snapshot(s: &mut DrawnState, v: &Value) -> Result<()> {
-    *s = crate::box2d::snapshot::from_snapshot(v, "LunarLander")?;
-    Ok(())
-}
-
-/// LunarLander with a render mode: [`LunarLanderEnv`] and the engines' particles, which
-/// its frames draw (see the module's docs).
-pub struct LunarLanderDrawnEnv<const CONTINUOUS: bool>;
-
-impl<const CONTINUOUS: bool> Env for LunarLanderDrawnEnv<CONTINUOUS> {
-    type Params = LunarLander;
-    type State = DrawnState;
-    type Action = Action;
-    type Obs = f32;
-    type Info = Info;
-    type Options = ();
-    const OBS_LEN: usize = 8;
-
-    fn reset(p: &LunarLander, rng: &mut Generator, o: &()) -> Result<(DrawnState, Info)> {
-        let (lander, info) = LunarLanderEnv::<CONTINUOUS>::reset(p, rng, o)?;
-        Ok((DrawnState { lander, particles: Particles::default() }, info))
-    }
-
-    fn step(p: &LunarLander, state: &mut DrawnState, action: Action, rng: &mut Generator) -> (Outcome, Info) {
-        let DrawnState { lander, particles } = state;
-        let (gravity, smooth_y) = (p.gravity as f32, lander.smooth_y);
-        let (reward, terminated, int_reward) =
-            p.step_firing(lander, action, rng, |f| particles.fire(gravity, &smooth_y, f));
-        particles.step();
-        (Outcome { reward, terminated, truncated: false }, Info { int_reward })
-    }
-
-    fn write_obs(_p: &LunarLander, state: &DrawnState, out: &mut [f32]) {
-        out.copy_from_slice(&state.lander.obs);
-    }
-}
-
-impl<const CONTINUOUS: bool> Described for LunarLanderDrawnEnv<CONTINUOUS> {
-    const NAME: &'static str = <LunarLanderEnv<CONTINUOUS> as Described>::NAME;
-    const PARAMS: &'static [Field<LunarLander>] = <LunarLanderEnv<CONTINUOUS> as Described>::PARAMS;
-    /// As [`LunarLanderEnv`]'s, and the read-only views `particles` (each one's `[x, y,
-    /// ttl]`, oldest first) and `particles_dropped`.
-    const STATE: &'static [Field<DrawnState>] = &[
-        Field {
-            name: "snapshot",
-            get: |s| Value::Str(crate::box2d::snapshot::to_snapshot(s)),
-            set: set_drawn_snapshot,
-        },
-        Field { name: VIEWS[0].0, get: drawn_view::<0>, set: set_drawn_view::<0> },
-        Field { name: VIEWS[1].0, get: drawn_view::<1>, set: set_drawn_view::<1> },
-        Field { name: VIEWS[2].0, get: drawn_view::<2>, set: set_drawn_view::<2> },
-        Field { name: "particles", get: drawn_view::<3>, set: set_drawn_view::<3> },
-        Field { name: "particles_dropped", get: drawn_view::<4>, set: set_drawn_view::<4> },
-    ];
-    const INFO: &'static [Field<Info>] = &[];
-    const ACTIONS: ActionSpace = <LunarLanderEnv<CONTINUOUS> as Described>::ACTIONS;
-    const OBS: ObsSpace = ObsSpace::Box;
-    const STEP_DRAWS: bool = true;
-    const ACTION_MINUS: Option<usize> = <LunarLanderEnv<CONTINUOUS> as Described>::ACTION_MINUS;
-
-    fn default_params() -> LunarLander {
-        LunarLanderEnv::<CONTINUOUS>::default_params()
-    }
-
-    fn action(raw: RawAction) -> Result<Action> {
-        LunarLanderEnv::<CONTINUOUS>::action(raw)
-    }
-
-    fn options(v: &Value) -> Result<()> {
-        LunarLanderEnv::<CONTINUOUS>::options(v)
-    }
-
-    #[inline(always)]
-    fn reward_value(p: &LunarLander, info: &Info, reward: f64) -> Value {
-        LunarLanderEnv::<CONTINUOUS>::reward_value(p, info, reward)
-    }
-
-    fn render(p: &LunarLander, s: &DrawnState) -> Canvas {
-        let particles: Vec<(Vec2, f64)> = s.particles.iter().map(|q| (q.position(), q.ttl)).collect();
-        crate::render::lunar_lander::lunar_lander_frame(p, &s.lander, &particles)
-    }
-
-    /// Gymnasium's `render()` ages the particles (and destroys the dead) before it draws.
-    fn rendered(_p: &LunarLander, s: &mut DrawnState) {
-        s.particles.age();
-    }
 }

@@ -85,7 +85,10 @@ impl<E: Tabular> Clone for Task<E> {
     }
 }
 
-impl<E: Tabular> DiscreteEnv for Task<E> {
+impl<E: Tabular> DiscreteEnv for Task<E>
+where
+    E::State: Copy,
+{
     type State = E::State;
 
     fn n_obs(&self) -> usize {
@@ -175,7 +178,9 @@ pub trait Env: 'static {
     /// the sub-envs of a batch all share one).
     type Params: Clone + PartialEq + Send + Sync;
     /// The state of one episode (`Default` only fills the rows of sub-envs not yet reset).
-    type State: Copy + Default + Send + Sync;
+    /// `Clone`, not `Copy`: a state may own storage that is empty in most episodes
+    /// (LunarLander's particles, which only a render mode makes).
+    type State: Clone + Default + Send + Sync;
     /// The action of one step, already checked against the action space.
     type Action: Copy + Send + Sync;
     /// The element type of the observation (`f32` for boxes, `i64` for discrete).

@@ -10,7 +10,6 @@
 
 use super::gfx::{aapolygon, c_int_points, draw_aalines, draw_line, draw_polygon, set_pixel, sint16_points};
 use super::{Canvas, Rgb};
-use crate::box2d::math::Vec2;
 use crate::envs::lunar_lander::{LunarLander, State, CHUNKS, SCALE, VIEWPORT_H, VIEWPORT_W};
 
 const BLACK: Rgb = Rgb(0, 0, 0);
@@ -58,19 +57,19 @@ fn flags(c: &mut Canvas, s: &State) {
     }
 }
 
-/// The `rgb_array` frame of `s` with the engines' `particles` (each one's position in
-/// metres and its `ttl`, oldest first, as Gymnasium's `render()` has aged them).
-pub fn lunar_lander_frame(_p: &LunarLander, s: &State, particles: &[(Vec2, f64)]) -> Canvas {
+/// The `rgb_array` frame of `s`, with its engines' particles (oldest first, as Gymnasium's
+/// `render()` has aged them).
+pub fn lunar_lander_frame(_p: &LunarLander, s: &State) -> Canvas {
     let (w, h) = (VIEWPORT_W as usize, VIEWPORT_H as usize);
     let mut c = Canvas::filled(w, h, Rgb(255, 255, 255));
-    let chunk_x: [f64; CHUNKS] = std::array::from_fn(|i| VIEWPORT_W / SCALE / (CHUNKS - 1) as f64 * i as f64);
+    let chunk_x = crate::envs::lunar_lander::chunk_x();
     let top = VIEWPORT_H / SCALE;
     for i in 0..CHUNKS - 1 {
         let (p1, p2) = ((chunk_x[i], s.smooth_y[i]), (chunk_x[i + 1], s.smooth_y[i + 1]));
         let poly = [p1, p2, (p2.0, top), (p1.0, top)].map(|(x, y)| (x * SCALE, y * SCALE));
         polygon(&mut c, &poly, BLACK);
     }
-    for &(at, ttl) in particles {
+    for (at, ttl) in s.particles.iter().map(|q| (q.position(), q.ttl)) {
         // `trans * f.shape.pos * SCALE`: the body's position (the circle is at its centre)
         // times SCALE in float32, as pybox2d's b2Vec2 computes it.
         let center = (at.x * SCALE as f32, at.y * SCALE as f32);

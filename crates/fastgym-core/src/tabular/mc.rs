@@ -407,7 +407,10 @@ pub trait Starts: Tabular {
     fn start_from(p: &Self::Params, start: &Self::Start, rng: &mut Generator) -> Self::State;
 }
 
-impl<E: Starts> StartFrom for Task<E> {
+impl<E: Starts> StartFrom for Task<E>
+where
+    E::State: Copy,
+{
     type Start = E::Start;
 
     fn prepare_start(&self, obs: usize) -> Option<E::Start> {

@@ -329,6 +329,7 @@ impl<E: Env> Batch<E> {
             let rng = self.rngs[i].get_or_insert_with(|| Generator::from_seed(0));
             let previous = slot.has_state.then_some(&self.states[i]);
             let (state, info) = E::reset_after(&self.params[i], previous, rng, options)?;
+            E::write_obs(&self.params[i], &state, &mut self.obs[i * l..(i + 1) * l]);
             self.states[i] = state;
             self.unstarted -= usize::from(!slot.started);
             self.ended -= usize::from(slot.ended && self.mode == AutoresetMode::Disabled);
@@ -336,7 +337,6 @@ impl<E: Env> Batch<E> {
             slot.has_state = true;
             slot.elapsed = 0;
             slot.ended = false;
-            E::write_obs(&self.params[i], &state, &mut self.obs[i * l..(i + 1) * l]);
             self.infos[i] = info;
             self.info_from_reset[i] = true;
             self.terminated[i] = false;

@@ -10,12 +10,7 @@ from gymnasium import logger, spaces
 
 from fastgym import _core
 from fastgym.envs._base import CoreEnv, LegacyId
-
-
-def _unbounded(space: spaces.Box) -> spaces.Box:
-    """Gym 0.21's observation space: every element within ``±inf`` (Gymnasium has bounds)."""
-    high = np.array([np.inf] * 8).astype(np.float32)
-    return spaces.Box(-high, high)
+from fastgym.envs._shared import unbounded
 
 
 class LunarLander(CoreEnv):
@@ -81,19 +76,21 @@ class LunarLander(CoreEnv):
 
     `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
     them, pixel for pixel: the terrain, the engines' particles, the lander and its legs, the
-    flags; a particle that has touched the terrain can drift from Gymnasium's, see the
-    README's differences) or `"human"` (those frames in a pygame window at 50 frames per second:
+    flags) or `"human"` (those frames in a pygame window at 50 frames per second:
     `pip install "fastgym[human]"`). With a render mode, as in Gymnasium, each engine firing
     throws a particle (a small Box2D body that falls and bounces on the terrain) which each
     `render()` ages, and removes after seven frames; they never touch the lander, so the
     observations, rewards and generator are those of the env without a render mode. An env
-    holds at most 40 live particles: one stepped long without `render()` (Gymnasium ages them
-    only there) makes no more past that, warns at its next frame, and its frames lack them
-    until the next reset.
+    holds at most 128 live particles (room for a frame every 9 steps): one stepped long
+    without `render()` (Gymnasium ages them only there, and holds any number) makes none
+    while it holds 128, warns at its next frame (once an episode), and its frames lack the
+    particles it did not make for as long as Gymnasium's would have lived.
 
     ## Version History
     - v2 (Gym 0.21; `fastgym.legacy.make("LunarLander-v2")` and
-      `LunarLanderContinuous-v2`): no wind, an unbounded observation space.
+      `LunarLanderContinuous-v2`): no wind, an unbounded observation space, and particles
+      made at every engine firing whether or not the env renders (`env.render(mode=...)`
+      draws them).
     - v3: Gymnasium 1.0's version (a fresh Box2D world every reset, the wind's determinism
       fixed).
     """
@@ -112,16 +109,22 @@ class LunarLander(CoreEnv):
     }
     #: Gym 0.21's ids: the same time limits and thresholds, its unbounded observation space.
     #: Its env had no wind and Gymnasium's defaults leave it off; the observation, reward
-    #: and termination rules are the same. (Gym 0.21 kept one Box2D world across resets and
-    #: made its particles whether or not it rendered; the legacy env plays Gymnasium's
-    #: episodes, a fresh world each reset, as every fastgym.legacy id plays Gymnasium's.)
+    #: and termination rules are the same. Gym 0.21 made its particles whether or not it
+    #: rendered (and drew them, aged at each ``render()``): so does the legacy env. (Gym
+    #: 0.21 kept one Box2D world across resets; the legacy env plays Gymnasium's episodes, a
+    #: fresh world each reset, as every fastgym.legacy id plays Gymnasium's.)
     _legacy_ids = {
-        "LunarLander-v2": LegacyId(
-            "LunarLander-v3", max_episode_steps=1000, reward_threshold=200, observation_space=_unbounded
-        ),
-        "LunarLanderContinuous-v2": LegacyId(
-            "LunarLanderContinuous-v3", max_episode_steps=1000, reward_threshold=200, observation_space=_unbounded
-        ),
+        id: LegacyId(
+            target,
+            max_episode_steps=1000,
+            reward_threshold=200,
+            observation_space=unbounded,
+            core_params={"make_particles": True},
+        )
+        for id, target in [
+            ("LunarLander-v2", "LunarLander-v3"),
+            ("LunarLanderContinuous-v2", "LunarLanderContinuous-v3"),
+        ]
     }
     _engine_attrs = ("moon", "lander")
     # (Gymnasium's render fails before reset too: it has no terrain yet)
@@ -150,24 +153,16 @@ class LunarLander(CoreEnv):
             logger.warn(
                 f"turbulence_power value is recommended to be between 0.0 and 2.0, (current value: {turbulence_power})"
             )
-        # With a render mode, Gymnasium's world also holds the engines' particles: the drawn
-        # cores keep them (the lander's physics is the same, see the core's docs).
-        core: type[
-            _core.LunarLanderCore
-            | _core.LunarLanderContinuousCore
-            | _core.LunarLanderDrawnCore
-            | _core.LunarLanderContinuousDrawnCore
-        ]
-        if render_mode is None:
-            core = _core.LunarLanderContinuousCore if continuous else _core.LunarLanderCore
-        else:
-            core = _core.LunarLanderContinuousDrawnCore if continuous else _core.LunarLanderDrawnCore
+        # With a render mode, Gymnasium's world also holds the engines' particles: the core
+        # makes them then (the lander's physics is the same, see the core's docs).
+        core = _core.LunarLanderContinuousCore if continuous else _core.LunarLanderCore
         self._init_core(
             core(
                 gravity=float(gravity),
                 enable_wind=bool(enable_wind),
                 wind_power=float(wind_power),
                 turbulence_power=float(turbulence_power),
+                make_particles=render_mode is not None,
             ),
             render_mode,
         )
@@ -184,15 +179,18 @@ class LunarLander(CoreEnv):
             self.action_space = spaces.Discrete(4)
         self._bind_step()
 
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self._warned_dropped = False  # (the warning is once per episode)
+        return super().reset(seed=seed, options=options)
+
     def _frame(self) -> np.ndarray | None:
         frame = super()._frame()
-        drawn_core = "Drawn" in type(self._core).__name__  # (fastgym.legacy draws a plain core's frame)
-        if frame is not None and drawn_core and not self._warned_dropped and self._core.get("particles_dropped"):
+        if frame is not None and not self._warned_dropped and self._core.get("particles_dropped"):
             self._warned_dropped = True
             logger.warn(
-                "LunarLander holds at most 40 engine particles and made no more this episode "
+                "LunarLander holds at most 128 engine particles and made no more this episode "
                 "(Gymnasium ages them only in render(): render after each step to keep them few); "
-                "frames lack them until the next reset"
+                "the frames lack the particles it did not make, as long as Gymnasium's would live"
             )
         return frame
 
