@@ -105,6 +105,21 @@ def test_a_batch_equals_gymnasiums_sync_vector_env(env_id):
             assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
 
 
+@pytest.mark.parametrize("name, value", [("wind_power", np.inf), ("turbulence_power", -np.inf)])
+def test_infinite_wind_or_turbulence_is_refused(name, value):
+    """Gymnasium takes an infinite power (after its warning) and steps to NaN states; fastgym
+    refuses it, at make and when the attribute is assigned."""
+    message = f"{name} \\(current value: -?inf\\) must be finite"
+    with pytest.raises(ValueError, match=message):
+        fastgym.make("LunarLander-v3", enable_wind=True, **{name: value})
+    env = fastgym.make("LunarLander-v3", enable_wind=True)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        setattr(env.unwrapped, name, value)
+    assert getattr(env.unwrapped, name) == {"wind_power": 15.0, "turbulence_power": 1.5}[name]  # unchanged
+    env.step(0)
+
+
 def test_continuous_actions_are_clipped_as_gymnasium_clips_them():
     ours, theirs = h.pair("LunarLanderContinuous-v3")
     h.assert_same_reset(ours.reset(seed=9), theirs.reset(seed=9))

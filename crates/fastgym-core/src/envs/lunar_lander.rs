@@ -85,10 +85,19 @@ impl Default for LunarLander {
 }
 
 impl LunarLander {
-    /// Gymnasium's checks of its keywords (the warnings on the powers are the Python side's).
+    /// Gymnasium's checks of its keywords (the warnings on the powers are the Python side's),
+    /// and finite powers: Gymnasium takes an infinite one (with its warning) and steps to
+    /// NaN observations and rewards.
     pub fn check(&self) -> Result<()> {
         if !(-12.0 < self.gravity && self.gravity < 0.0) {
             return Err(Error::Value(format!("gravity (current value: {}) must be between -12 and 0", self.gravity)));
+        }
+        for (name, power) in [("wind_power", self.wind_power), ("turbulence_power", self.turbulence_power)] {
+            if power.is_infinite() {
+                return Err(Error::Value(format!(
+                    "{name} (current value: {power}) must be finite: an infinite one makes the lander's state NaN"
+                )));
+            }
         }
         Ok(())
     }
@@ -537,22 +546,29 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     }
 }
 
+/// The field of float parameter `$f`, whose new value must pass [`LunarLander::check`].
+macro_rules! checked_float_field {
+    ($name:literal, $f:ident) => {
+        Field {
+            name: $name,
+            get: |p| Value::Float(p.$f),
+            set: |p, v| {
+                let x = v.to_f64($name)?;
+                LunarLander { $f: x, ..*p }.check()?;
+                p.$f = x;
+                Ok(())
+            },
+        }
+    };
+}
+
 impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     const NAME: &'static str = if CONTINUOUS { "LunarLanderContinuous" } else { "LunarLander" };
     const PARAMS: &'static [Field<LunarLander>] = &[
-        Field {
-            name: "gravity",
-            get: |p| Value::Float(p.gravity),
-            set: |p, v| {
-                let gravity = v.to_f64("gravity")?;
-                LunarLander { gravity, ..*p }.check()?;
-                p.gravity = gravity;
-                Ok(())
-            },
-        },
+        checked_float_field!("gravity", gravity),
         crate::bool_field!(LunarLander, "enable_wind", enable_wind),
-        crate::float_field!(LunarLander, "wind_power", wind_power),
-        crate::float_field!(LunarLander, "turbulence_power", turbulence_power),
+        checked_float_field!("wind_power", wind_power),
+        checked_float_field!("turbulence_power", turbulence_power),
         crate::bool_field!(LunarLander, "make_particles", make_particles),
     ];
     /// `snapshot` is the whole state (the Box2D world bit for bit, the env's attributes
