@@ -105,11 +105,11 @@ def test_a_batch_equals_gymnasiums_sync_vector_env(env_id):
             assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
 
 
-@pytest.mark.parametrize("name, value", [("wind_power", np.inf), ("turbulence_power", -np.inf)])
+@pytest.mark.parametrize("name, value", [("wind_power", np.inf), ("turbulence_power", -np.inf), ("wind_power", np.nan)])
 def test_infinite_wind_or_turbulence_is_refused(name, value):
     """Gymnasium takes an infinite power (after its warning) and steps to NaN states; fastgym
     refuses it, at make and when the attribute is assigned."""
-    message = f"{name} \\(current value: -?inf\\) must be finite"
+    message = f"{name} \\(current value: (-?inf|NaN)\\) must be finite"
     with pytest.raises(ValueError, match=message):
         fastgym.make("LunarLander-v3", enable_wind=True, **{name: value})
     env = fastgym.make("LunarLander-v3", enable_wind=True)

@@ -86,16 +86,16 @@ impl Default for LunarLander {
 
 impl LunarLander {
     /// Gymnasium's checks of its keywords (the warnings on the powers are the Python side's),
-    /// and finite powers: Gymnasium takes an infinite one (with its warning) and steps to
-    /// NaN observations and rewards.
+    /// and finite powers: Gymnasium takes an infinite or NaN one (an infinite one with its
+    /// warning) and steps to NaN observations and rewards.
     pub fn check(&self) -> Result<()> {
         if !(-12.0 < self.gravity && self.gravity < 0.0) {
             return Err(Error::Value(format!("gravity (current value: {}) must be between -12 and 0", self.gravity)));
         }
         for (name, power) in [("wind_power", self.wind_power), ("turbulence_power", self.turbulence_power)] {
-            if power.is_infinite() {
+            if !power.is_finite() {
                 return Err(Error::Value(format!(
-                    "{name} (current value: {power}) must be finite: an infinite one makes the lander's state NaN"
+                    "{name} (current value: {power}) must be finite: an infinite or NaN one makes the lander's state NaN"
                 )));
             }
         }
