@@ -108,8 +108,8 @@ def test_a_batch_equals_gymnasiums_sync_vector_env(env_id):
 @pytest.mark.parametrize("name, value", [("wind_power", np.inf), ("turbulence_power", -np.inf), ("wind_power", np.nan)])
 def test_infinite_wind_or_turbulence_is_refused(name, value):
     """Gymnasium takes an infinite power (after its warning) and steps to NaN states; fastgym
-    refuses it, at make and when the attribute is assigned."""
-    message = f"{name} \\(current value: (-?inf|NaN)\\) must be finite"
+    refuses it, at make and when the attribute is assigned (NaN as every parameter's NaN)."""
+    message = f"{name}=nan is not a number" if np.isnan(value) else f"{name} \\(current value: -?inf\\) must be finite"
     with pytest.raises(ValueError, match=message):
         fastgym.make("LunarLander-v3", enable_wind=True, **{name: value})
     env = fastgym.make("LunarLander-v3", enable_wind=True)

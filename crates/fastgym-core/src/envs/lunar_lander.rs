@@ -553,7 +553,7 @@ macro_rules! checked_float_field {
             name: $name,
             get: |p| Value::Float(p.$f),
             set: |p, v| {
-                let x = v.to_f64($name)?;
+                let x = v.to_param_f64($name)?;
                 LunarLander { $f: x, ..*p }.check()?;
                 p.$f = x;
                 Ok(())
