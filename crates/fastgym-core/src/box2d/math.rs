@@ -246,29 +246,10 @@ pub struct Mat33 {
     pub ez: Vec3,
 }
 
-impl Mat33 {
-    pub fn solve33(&self, b: Vec3) -> Vec3 {
-        let mut det = dot3(self.ex, cross3(self.ey, self.ez));
-        if det != 0.0 {
-            det = 1.0 / det;
-        }
-        Vec3::new(
-            det * dot3(b, cross3(self.ey, self.ez)),
-            det * dot3(self.ex, cross3(b, self.ez)),
-            det * dot3(self.ex, cross3(self.ey, b)),
-        )
-    }
-
-    /// `Solve22`: the upper-left 2x2 block's solve, which is [`Mat22::solve`]'s arithmetic.
-    pub fn solve22(&self, b: Vec2) -> Vec2 {
-        Mat22 { ex: v2(self.ex.x, self.ex.y), ey: v2(self.ey.x, self.ey.y) }.solve(b)
-    }
-}
-
 /// `Solve33` and `Solve22` of one matrix solved many times (a joint's mass in the velocity
 /// iterations): what they compute from the matrix alone (`ey x ez` and the inverses of the
 /// determinants) is worked out once. The same operations on the same values as
-/// [`Mat33::solve33`] and [`Mat33::solve22`], so the same bits.
+/// Box2D's `b2Mat33::Solve33` and `Solve22`, so the same bits (see the tests).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Mat33Solver {
     m: Mat33,
@@ -436,4 +417,77 @@ pub fn test_overlap(a: &Aabb, b: &Aabb) -> bool {
     let d1 = b.lower - a.upper;
     let d2 = a.lower - b.upper;
     !(d1.x > 0.0 || d1.y > 0.0 || d2.x > 0.0 || d2.y > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Generator;
+
+    /// `b2Mat33::Solve33` as Box2D 2.3 writes it.
+    fn box2d_solve33(m: &Mat33, b: Vec3) -> Vec3 {
+        let mut det = dot3(m.ex, cross3(m.ey, m.ez));
+        if det != 0.0 {
+            det = 1.0 / det;
+        }
+        Vec3::new(
+            det * dot3(b, cross3(m.ey, m.ez)),
+            det * dot3(m.ex, cross3(b, m.ez)),
+            det * dot3(m.ex, cross3(m.ey, b)),
+        )
+    }
+
+    /// `b2Mat33::Solve22` as Box2D 2.3 writes it.
+    fn box2d_solve22(m: &Mat33, b: Vec2) -> Vec2 {
+        let (a11, a12, a21, a22) = (m.ex.x, m.ey.x, m.ex.y, m.ey.y);
+        let mut det = a11 * a22 - a12 * a21;
+        if det != 0.0 {
+            det = 1.0 / det;
+        }
+        v2(det * (a22 * b.x - a12 * b.y), det * (a11 * b.y - a21 * b.x))
+    }
+
+    fn bits3(v: Vec3) -> [u32; 3] {
+        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+    }
+
+    /// The solver prepared once gives Box2D's `Solve33` and `Solve22` bit for bit: random
+    /// matrices (general, symmetric as a revolute joint's mass, and singular ones, whose
+    /// determinant Box2D leaves at 0) against random right-hand sides over many magnitudes.
+    #[test]
+    fn mat33_solver_gives_box2d_solves() {
+        let mut g = Generator::from_seed(14);
+        let f = |g: &mut Generator| {
+            let scale = 10f64.powi(g.integers(-4, 5) as i32);
+            (g.uniform(-1.0, 1.0) * scale) as f32
+        };
+        let (mut singular33, mut singular22) = (0, 0);
+        for case in 0..20_000 {
+            let mut m = Mat33 {
+                ex: Vec3::new(f(&mut g), f(&mut g), f(&mut g)),
+                ey: Vec3::new(f(&mut g), f(&mut g), f(&mut g)),
+                ez: Vec3::new(f(&mut g), f(&mut g), f(&mut g)),
+            };
+            match case % 4 {
+                1 => {
+                    (m.ey.x, m.ez.x, m.ez.y) = (m.ex.y, m.ex.z, m.ey.z);
+                }
+                2 => m.ex = Vec3::new(0.0, 0.0, 0.0),
+                3 => (m.ex.x, m.ey.x, m.ex.y, m.ey.y) = (0.0, 0.0, 0.0, 0.0),
+                _ => {}
+            }
+            let solver = Mat33Solver::new(&m);
+            singular33 += usize::from(solver.inv_det33 == 0.0);
+            singular22 += usize::from(solver.inv_det22 == 0.0);
+            for _ in 0..4 {
+                let b = Vec3::new(f(&mut g), f(&mut g), f(&mut g));
+                assert_eq!(bits3(solver.solve33(b)), bits3(box2d_solve33(&m, b)), "{m:?} {b:?}");
+                let b2 = v2(b.x, b.y);
+                let (got, want) = (solver.solve22(b2), box2d_solve22(&m, b2));
+                assert_eq!([got.x.to_bits(), got.y.to_bits()], [want.x.to_bits(), want.y.to_bits()], "{m:?} {b2:?}");
+            }
+        }
+        // Both zero-determinant branches were taken.
+        assert!(singular33 >= 5_000 && singular22 >= 5_000, "{singular33} {singular22}");
+    }
 }
