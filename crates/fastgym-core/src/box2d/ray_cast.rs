@@ -166,44 +166,78 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
 
 #[cfg(test)]
 mod tests {
+    use super::super::collision::{Polygon, Shape};
     use super::super::math::{v2, Vec2};
-    use crate::envs::bipedal_walker::{BipedalWalker, BipedalWalkerEnv};
-    use crate::envs::Env;
-    use crate::rng::Generator;
+    use super::super::world::{BodyType, FixtureDef, World};
 
-    /// The pruned casts keep the fraction that testing every fixture gives, bit for bit: rays
-    /// from points along BipedalWalker's terrain (normal and hardcore) in every direction.
+    /// A world built here: static ground edges and boxes, and dynamic boxes and circles
+    /// dropped onto them (some in category 2), so that the dynamic fixtures move and their
+    /// fat boxes lag behind them as the broad phase keeps them.
+    fn falling_world(seed: u32) -> (World<16, 32, 64, 4, 64>, Vec<u8>) {
+        let mut w = World::<16, 32, 64, 4, 64>::new(v2(0.0, -10.0));
+        let ground = w.create_body(BodyType::Static, Vec2::ZERO, 0.0).unwrap();
+        for i in 0..10 {
+            let (x0, x1) = (i as f32 * 2.0, (i + 1) as f32 * 2.0);
+            let (y0, y1) =
+                (((i * 7 + seed as usize) % 5) as f32 * 0.3, (((i + 1) * 7 + seed as usize) % 5) as f32 * 0.3);
+            w.create_fixture(ground, FixtureDef::new(Shape::Edge { v1: v2(x0, y0), v2: v2(x1, y1) })).unwrap();
+        }
+        let post = w.create_body(BodyType::Static, v2(9.0, 2.0), 0.3).unwrap();
+        w.create_fixture(post, FixtureDef::new(Shape::Polygon(Polygon::boxed(0.4, 1.2)))).unwrap();
+        let mut dynamic = Vec::new();
+        for k in 0..6u32 {
+            let x = 1.5 + 3.0 * k as f32 + 0.1 * seed as f32;
+            let b = w.create_body(BodyType::Dynamic, v2(x, 4.0 + k as f32 * 0.7), 0.2 * k as f32).unwrap();
+            let shape = if k % 3 == 2 {
+                Shape::Circle { p: Vec2::ZERO, radius: 0.5 }
+            } else {
+                Shape::Polygon(Polygon::boxed(0.6, 0.3 + 0.1 * k as f32))
+            };
+            let def =
+                FixtureDef { density: 1.0, category_bits: if k % 2 == 0 { 1 } else { 2 }, ..FixtureDef::new(shape) };
+            w.create_fixture(b, def).unwrap();
+            dynamic.push(b);
+        }
+        (w, dynamic)
+    }
+
+    /// The pruned casts keep the fraction that testing every fixture gives, bit for bit:
+    /// rays in every direction, from points along the ground and from above each dynamic
+    /// body, at every step of the bodies' fall, for each category mask (mask 2 sees only
+    /// dynamic boxes, so its hits are on fixtures that moved).
     #[test]
     fn pruned_ray_casts_equal_testing_every_fixture() {
-        for hardcore in [false, true] {
-            for seed in 0..3 {
-                let p = BipedalWalker { hardcore };
-                let (s, _) = BipedalWalkerEnv::reset(&p, &mut Generator::from_seed(seed), &()).unwrap();
-                let w = &s.world;
-                let (mut hits, mut misses) = (0, 0);
-                for i in 0..200 {
-                    let p1 = v2(i as f32 * 0.45, 3.0 + (i % 9) as f32 * 0.5);
+        let (mut hits, mut misses, mut dynamic_hits) = (0, 0, 0);
+        for seed in 0..3 {
+            let (mut w, dynamic) = falling_world(seed);
+            for step in 0..90 {
+                w.step(1.0 / 50.0, 8, 3).unwrap();
+                let mut starts: Vec<Vec2> = (0..12).map(|i| v2(i as f32 * 1.7, 2.5 + (i % 4) as f32 * 0.6)).collect();
+                starts.extend(dynamic.iter().map(|&b| w.bodies[usize::from(b)].xf.p + v2(0.3, 2.0)));
+                for (i, &p1) in starts.iter().enumerate() {
                     let ends: [Vec2; 16] = std::array::from_fn(|k| {
-                        let t = k as f32 * 0.4;
+                        let t = k as f32 * 0.4 + 0.05 * step as f32;
                         p1 + 6.0 * v2(t.sin(), -t.cos())
                     });
-                    let pruned = w.ray_casts_nearest(p1, &ends, 1);
-                    for (k, &end) in ends.iter().enumerate() {
-                        let every = w.nearest_hit(p1, end, 1, None);
-                        assert_eq!(
-                            pruned[k].to_bits(),
-                            every.to_bits(),
-                            "hardcore {hardcore}, seed {seed}, ray {i}/{k}"
-                        );
-                        if every < 1.0 {
-                            hits += 1;
-                        } else {
-                            misses += 1;
+                    for mask in [1u16, 2, 3] {
+                        let pruned = w.ray_casts_nearest(p1, &ends, mask);
+                        for (k, &end) in ends.iter().enumerate() {
+                            let every = w.nearest_hit(p1, end, mask, None);
+                            assert_eq!(pruned[k].to_bits(), every.to_bits(), "seed {seed}, step {step}, ray {i}/{k}");
+                            if every < 1.0 {
+                                hits += 1;
+                                // Only the dynamic boxes are in category 2.
+                                if mask == 2 {
+                                    dynamic_hits += 1;
+                                }
+                            } else {
+                                misses += 1;
+                            }
                         }
                     }
                 }
-                assert!(hits > 500 && misses > 100, "hits {hits}, misses {misses}");
             }
         }
+        assert!(hits > 5_000 && misses > 5_000 && dynamic_hits > 500, "{hits} {misses} {dynamic_hits}");
     }
 }
