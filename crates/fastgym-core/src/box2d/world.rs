@@ -1154,23 +1154,39 @@ struct PositionConstraint {
     point_count: usize,
 }
 
-struct ContactSolver<const NC: usize> {
-    count: usize,
-    vcs: [VelocityConstraint; NC],
-    pcs: [PositionConstraint; NC],
+/// The contact solver's constraints, kept between solves on each thread so that a solve
+/// writes only the constraints of its island's contacts, rather than zeroing (and moving)
+/// arrays sized for the most contacts a world can hold.
+#[derive(Default)]
+struct ContactScratch {
+    vcs: Vec<VelocityConstraint>,
+    pcs: Vec<PositionConstraint>,
 }
 
-impl<const NC: usize> ContactSolver<NC> {
-    fn new<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+thread_local! {
+    static CONTACT_SCRATCH: std::cell::RefCell<ContactScratch> = std::cell::RefCell::new(ContactScratch::default());
+}
+
+/// `b2ContactSolver`: the constraints of an island's contacts (each written whole by
+/// [`ContactSolver::new`], so what a slot held before does not matter).
+struct ContactSolver<'s> {
+    vcs: &'s mut [VelocityConstraint],
+    pcs: &'s mut [PositionConstraint],
+}
+
+impl<'s> ContactSolver<'s> {
+    fn new<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize>(
         world: &World<NB, NF, NC, NJ, NP>,
         island: &Island<NB, NC, NJ>,
         step: &TimeStep,
+        scratch: &'s mut ContactScratch,
     ) -> Self {
-        let mut s = ContactSolver {
-            count: island.contacts.len(),
-            vcs: [VelocityConstraint::default(); NC],
-            pcs: [PositionConstraint::default(); NC],
-        };
+        let count = island.contacts.len();
+        if scratch.vcs.len() < count {
+            scratch.vcs.resize(count, VelocityConstraint::default());
+            scratch.pcs.resize(count, PositionConstraint::default());
+        }
+        let s = ContactSolver { vcs: &mut scratch.vcs[..count], pcs: &mut scratch.pcs[..count] };
         for (i, &c) in island.contacts.as_slice().iter().enumerate() {
             let contact = &world.contacts[usize::from(c)];
             let fa = &world.fixtures[usize::from(contact.fixture_a)];
@@ -1178,6 +1194,7 @@ impl<const NC: usize> ContactSolver<NC> {
             let (ba, bb) = (&world.bodies[usize::from(fa.body)], &world.bodies[usize::from(fb.body)]);
             let manifold = &contact.manifold;
             let vc = &mut s.vcs[i];
+            *vc = VelocityConstraint::default();
             vc.friction = contact.friction;
             vc.restitution = contact.restitution;
             vc.index_a = ba.island_index;
@@ -1189,6 +1206,7 @@ impl<const NC: usize> ContactSolver<NC> {
             vc.contact = usize::from(c);
             vc.point_count = manifold.point_count;
             let pc = &mut s.pcs[i];
+            *pc = PositionConstraint::default();
             pc.index_a = ba.island_index;
             pc.index_b = bb.island_index;
             pc.inv_mass_a = ba.inv_mass;
@@ -1216,13 +1234,19 @@ impl<const NC: usize> ContactSolver<NC> {
         s
     }
 
-    fn initialize_velocity_constraints<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+    fn initialize_velocity_constraints<
+        const NB: usize,
+        const NF: usize,
+        const NC: usize,
+        const NJ: usize,
+        const NP: usize,
+    >(
         &mut self,
         world: &World<NB, NF, NC, NJ, NP>,
         positions: &[Position],
         velocities: &[Velocity],
     ) {
-        for i in 0..self.count {
+        for i in 0..self.vcs.len() {
             let vc = &mut self.vcs[i];
             let pc = &self.pcs[i];
             let (radius_a, radius_b) = (pc.radius_a, pc.radius_b);
@@ -1278,7 +1302,7 @@ impl<const NC: usize> ContactSolver<NC> {
     }
 
     fn warm_start(&self, velocities: &mut [Velocity]) {
-        for vc in &self.vcs[..self.count] {
+        for vc in self.vcs.iter() {
             let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
             let (mut va, mut wa) = (velocities[vc.index_a].v, velocities[vc.index_a].w);
             let (mut vb, mut wb) = (velocities[vc.index_b].v, velocities[vc.index_b].w);
@@ -1297,7 +1321,7 @@ impl<const NC: usize> ContactSolver<NC> {
     }
 
     fn solve_velocity_constraints(&mut self, velocities: &mut [Velocity]) {
-        for vc in &mut self.vcs[..self.count] {
+        for vc in self.vcs.iter_mut() {
             let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
             let (mut va, mut wa) = (velocities[vc.index_a].v, velocities[vc.index_a].w);
             let (mut vb, mut wb) = (velocities[vc.index_b].v, velocities[vc.index_b].w);
@@ -1377,11 +1401,11 @@ impl<const NC: usize> ContactSolver<NC> {
         }
     }
 
-    fn store_impulses<const NB: usize, const NF: usize, const NJ: usize, const NP: usize>(
+    fn store_impulses<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const NP: usize>(
         &self,
         world: &mut World<NB, NF, NC, NJ, NP>,
     ) {
-        for vc in &self.vcs[..self.count] {
+        for vc in self.vcs.iter() {
             let manifold = &mut world.contacts[vc.contact].manifold;
             for j in 0..vc.point_count {
                 manifold.points[j].normal_impulse = vc.points[j].normal_impulse;
@@ -1394,7 +1418,7 @@ impl<const NC: usize> ContactSolver<NC> {
     /// of the event, with its own Baumgarte factor and tolerance).
     fn solve_position_constraints(&self, positions: &mut [Position], toi: Option<(usize, usize)>) -> bool {
         let mut min_separation = 0.0f32;
-        for pc in &self.pcs[..self.count] {
+        for pc in self.pcs.iter() {
             let (ia_, ib_) = (pc.index_a, pc.index_b);
             let (mut ma, mut ia, mut mb, mut ib) = (pc.inv_mass_a, pc.inv_i_a, pc.inv_mass_b, pc.inv_i_b);
             if let Some((ta, tb)) = toi {
@@ -1557,83 +1581,6 @@ impl Revolute {
         velocities[self.index_b] = Velocity { v: vb, w: wb };
     }
 
-    /// `SolveVelocityConstraints` (`mass`: this step's [`Revolute::mass`], prepared to be
-    /// solved many times).
-    fn solve_velocity_constraints(&mut self, step: &TimeStep, velocities: &mut [Velocity], mass: &Mat33Solver) {
-        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
-        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
-        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
-        let fixed_rotation = ia + ib == 0.0;
-        if self.def.enable_motor && self.limit_state != LimitState::Equal && !fixed_rotation {
-            let cdot = wb - wa - self.def.motor_speed;
-            let mut impulse = -self.motor_mass * cdot;
-            let old_impulse = self.motor_impulse;
-            let max_impulse = step.dt * self.def.max_motor_torque;
-            self.motor_impulse = clamp(self.motor_impulse + impulse, -max_impulse, max_impulse);
-            impulse = self.motor_impulse - old_impulse;
-            wa -= ia * impulse;
-            wb += ib * impulse;
-        }
-        let (ra, rb) = (self.r_a, self.r_b);
-        if self.def.enable_limit && self.limit_state != LimitState::Inactive && !fixed_rotation {
-            let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
-            let cdot2 = wb - wa;
-            let s = mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
-            let mut impulse = Vec3::new(-s.x, -s.y, -s.z);
-            let add = |a: &mut Vec3, b: Vec3| {
-                a.x += b.x;
-                a.y += b.y;
-                a.z += b.z;
-            };
-            let reduce = |this: &mut Revolute, impulse: &mut Vec3| {
-                let rhs = -cdot1 + this.impulse.z * v2(this.mass.ez.x, this.mass.ez.y);
-                let reduced = mass.solve22(rhs);
-                impulse.x = reduced.x;
-                impulse.y = reduced.y;
-                impulse.z = -this.impulse.z;
-                this.impulse.x += reduced.x;
-                this.impulse.y += reduced.y;
-                this.impulse.z = 0.0;
-            };
-            match self.limit_state {
-                LimitState::Equal => add(&mut self.impulse, impulse),
-                LimitState::AtLower => {
-                    let new_impulse = self.impulse.z + impulse.z;
-                    if new_impulse < 0.0 {
-                        reduce(self, &mut impulse);
-                    } else {
-                        add(&mut self.impulse, impulse);
-                    }
-                }
-                LimitState::AtUpper => {
-                    let new_impulse = self.impulse.z + impulse.z;
-                    if new_impulse > 0.0 {
-                        reduce(self, &mut impulse);
-                    } else {
-                        add(&mut self.impulse, impulse);
-                    }
-                }
-                LimitState::Inactive => {}
-            }
-            let p = v2(impulse.x, impulse.y);
-            va -= ma * p;
-            wa -= ia * (cross(ra, p) + impulse.z);
-            vb += mb * p;
-            wb += ib * (cross(rb, p) + impulse.z);
-        } else {
-            let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
-            let impulse = mass.solve22(-cdot);
-            self.impulse.x += impulse.x;
-            self.impulse.y += impulse.y;
-            va -= ma * impulse;
-            wa -= ia * cross(ra, impulse);
-            vb += mb * impulse;
-            wb += ib * cross(rb, impulse);
-        }
-        velocities[self.index_a] = Velocity { v: va, w: wa };
-        velocities[self.index_b] = Velocity { v: vb, w: wb };
-    }
-
     fn solve_position_constraints(&mut self, positions: &mut [Position]) -> bool {
         let (mut ca, mut aa) = (positions[self.index_a].c, positions[self.index_a].a);
         let (mut cb, mut ab) = (positions[self.index_b].c, positions[self.index_b].a);
@@ -1688,6 +1635,135 @@ impl Revolute {
     }
 }
 
+/// A revolute joint as its velocity iterations use it: what `SolveVelocityConstraints`
+/// reads, with what is fixed for the step settled once (which of its parts run, the
+/// motor's impulse bound `dt * maxMotorTorque`, the mass prepared to be solved), and the
+/// impulses it accumulates, stored back into the joint after the iterations.
+#[derive(Clone, Copy, Default)]
+struct JointIterate {
+    index_a: usize,
+    index_b: usize,
+    inv_mass_a: f32,
+    inv_mass_b: f32,
+    inv_i_a: f32,
+    inv_i_b: f32,
+    r_a: Vec2,
+    r_b: Vec2,
+    /// Whether the motor's part runs (`enableMotor`, not `e_equalLimits`, not fixed rotation).
+    motor: bool,
+    motor_speed: f32,
+    motor_mass: f32,
+    max_impulse: f32,
+    /// The limit's state if its part runs (`enableLimit`, not fixed rotation), else `Inactive`.
+    limit: LimitState,
+    mass: Mat33Solver,
+    /// The mass's `ez.x`, `ez.y`.
+    ez: Vec2,
+    impulse: Vec3,
+    motor_impulse: f32,
+}
+
+impl JointIterate {
+    fn new(j: &Revolute, step: &TimeStep) -> JointIterate {
+        let fixed_rotation = j.inv_i_a + j.inv_i_b == 0.0;
+        JointIterate {
+            index_a: j.index_a,
+            index_b: j.index_b,
+            inv_mass_a: j.inv_mass_a,
+            inv_mass_b: j.inv_mass_b,
+            inv_i_a: j.inv_i_a,
+            inv_i_b: j.inv_i_b,
+            r_a: j.r_a,
+            r_b: j.r_b,
+            motor: j.def.enable_motor && j.limit_state != LimitState::Equal && !fixed_rotation,
+            motor_speed: j.def.motor_speed,
+            motor_mass: j.motor_mass,
+            max_impulse: step.dt * j.def.max_motor_torque,
+            limit: if j.def.enable_limit && !fixed_rotation { j.limit_state } else { LimitState::Inactive },
+            mass: Mat33Solver::new(&j.mass),
+            ez: v2(j.mass.ez.x, j.mass.ez.y),
+            impulse: j.impulse,
+            motor_impulse: j.motor_impulse,
+        }
+    }
+
+    /// `b2RevoluteJoint::SolveVelocityConstraints`.
+    #[inline(always)]
+    fn solve(&mut self, velocities: &mut [Velocity]) {
+        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
+        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        if self.motor {
+            let cdot = wb - wa - self.motor_speed;
+            let mut impulse = -self.motor_mass * cdot;
+            let old_impulse = self.motor_impulse;
+            let max_impulse = self.max_impulse;
+            self.motor_impulse = clamp(self.motor_impulse + impulse, -max_impulse, max_impulse);
+            impulse = self.motor_impulse - old_impulse;
+            wa -= ia * impulse;
+            wb += ib * impulse;
+        }
+        let (ra, rb) = (self.r_a, self.r_b);
+        if self.limit != LimitState::Inactive {
+            let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
+            let cdot2 = wb - wa;
+            let s = self.mass.solve33(Vec3::new(cdot1.x, cdot1.y, cdot2));
+            let mut impulse = Vec3::new(-s.x, -s.y, -s.z);
+            let add = |a: &mut Vec3, b: Vec3| {
+                a.x += b.x;
+                a.y += b.y;
+                a.z += b.z;
+            };
+            let reduce = |this: &mut JointIterate, impulse: &mut Vec3| {
+                let rhs = -cdot1 + this.impulse.z * this.ez;
+                let reduced = this.mass.solve22(rhs);
+                impulse.x = reduced.x;
+                impulse.y = reduced.y;
+                impulse.z = -this.impulse.z;
+                this.impulse.x += reduced.x;
+                this.impulse.y += reduced.y;
+                this.impulse.z = 0.0;
+            };
+            match self.limit {
+                LimitState::AtLower => {
+                    let new_impulse = self.impulse.z + impulse.z;
+                    if new_impulse < 0.0 {
+                        reduce(self, &mut impulse);
+                    } else {
+                        add(&mut self.impulse, impulse);
+                    }
+                }
+                LimitState::AtUpper => {
+                    let new_impulse = self.impulse.z + impulse.z;
+                    if new_impulse > 0.0 {
+                        reduce(self, &mut impulse);
+                    } else {
+                        add(&mut self.impulse, impulse);
+                    }
+                }
+                // Equal (Inactive does not come here).
+                _ => add(&mut self.impulse, impulse),
+            }
+            let p = v2(impulse.x, impulse.y);
+            va -= ma * p;
+            wa -= ia * (cross(ra, p) + impulse.z);
+            vb += mb * p;
+            wb += ib * (cross(rb, p) + impulse.z);
+        } else {
+            let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
+            let impulse = self.mass.solve22(-cdot);
+            self.impulse.x += impulse.x;
+            self.impulse.y += impulse.y;
+            va -= ma * impulse;
+            wa -= ia * cross(ra, impulse);
+            vb += mb * impulse;
+            wb += ib * cross(rb, impulse);
+        }
+        velocities[self.index_a] = Velocity { v: va, w: wa };
+        velocities[self.index_b] = Velocity { v: vb, w: wb };
+    }
+}
+
 impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     fn add_body<const NF: usize, const NP: usize>(&mut self, world: &mut World<NB, NF, NC, NJ, NP>, b: usize) {
         world.bodies[b].island_index = self.bodies.len();
@@ -1695,6 +1771,15 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     }
 
     fn solve<const NF: usize, const NP: usize>(&self, world: &mut World<NB, NF, NC, NJ, NP>, step: &TimeStep) {
+        CONTACT_SCRATCH.with_borrow_mut(|scratch| self.solve_with(world, step, scratch));
+    }
+
+    fn solve_with<const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        step: &TimeStep,
+        scratch: &mut ContactScratch,
+    ) {
         let h = step.dt;
         let n = self.bodies.len();
         let mut positions = [Position::default(); NB];
@@ -1716,24 +1801,30 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             positions[i] = Position { c, a };
             velocities[i] = Velocity { v, w };
         }
-        let mut solver = ContactSolver::new(world, self, step);
+        let mut solver = ContactSolver::new(world, self, step, scratch);
         solver.initialize_velocity_constraints(world, &positions, &velocities);
         if step.warm_starting {
             solver.warm_start(&mut velocities);
         }
         let joints = self.joints;
-        let mut masses = [Mat33Solver::default(); NJ];
+        let mut iterates = [JointIterate::default(); NJ];
         for (k, &j) in joints.as_slice().iter().enumerate() {
             let mut joint = world.joints[usize::from(j)];
             joint.init_velocity_constraints(world, step, &positions, &mut velocities);
-            masses[k] = Mat33Solver::new(&joint.mass);
+            iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
+        let iterates = &mut iterates[..joints.len()];
         for _ in 0..step.velocity_iterations {
-            for (k, &j) in joints.as_slice().iter().enumerate() {
-                world.joints[usize::from(j)].solve_velocity_constraints(step, &mut velocities, &masses[k]);
+            for joint in iterates.iter_mut() {
+                joint.solve(&mut velocities);
             }
             solver.solve_velocity_constraints(&mut velocities);
+        }
+        for (joint, &j) in iterates.iter().zip(joints.as_slice()) {
+            let j = &mut world.joints[usize::from(j)];
+            j.impulse = joint.impulse;
+            j.motor_impulse = joint.motor_impulse;
         }
         solver.store_impulses(world);
         integrate(&mut positions[..n], &mut velocities[..n], h);
@@ -1792,6 +1883,17 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         toi_a: usize,
         toi_b: usize,
     ) {
+        CONTACT_SCRATCH.with_borrow_mut(|scratch| self.solve_toi_with(world, sub_step, toi_a, toi_b, scratch));
+    }
+
+    fn solve_toi_with<const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        sub_step: &TimeStep,
+        toi_a: usize,
+        toi_b: usize,
+        scratch: &mut ContactScratch,
+    ) {
         let n = self.bodies.len();
         let mut positions = [Position::default(); NB];
         let mut velocities = [Velocity::default(); NB];
@@ -1800,7 +1902,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };
             velocities[i] = Velocity { v: body.linear_velocity, w: body.angular_velocity };
         }
-        let mut solver = ContactSolver::new(world, self, sub_step);
+        let mut solver = ContactSolver::new(world, self, sub_step, scratch);
         for _ in 0..sub_step.position_iterations {
             if solver.solve_position_constraints(&mut positions, Some((toi_a, toi_b))) {
                 break;
