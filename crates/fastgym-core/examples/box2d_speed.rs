@@ -1,0 +1,121 @@
+//! The Box2D envs' cores without Python: `steps` steps of seeded random actions (resetting at
+//! each episode's end and at Gymnasium's time limit), printing a checksum of every
+//! observation and reward (bit for bit: two builds that print the same checksum stepped the
+//! same) and the thread CPU nanoseconds per step (so a loaded machine's waits for a core
+//! are not counted). Small enough to run under callgrind.
+//! `cargo run --release -p fastgym-core --example box2d_speed [env] [steps] [repeats]`
+//! (env: lunar, lunarcont, bipedal, hardcore or all).
+
+use fastgym_core::envs::bipedal_walker::{self, BipedalWalker, BipedalWalkerEnv};
+use fastgym_core::envs::lunar_lander::{self, LunarLander, LunarLanderEnv};
+use fastgym_core::envs::Env;
+use fastgym_core::rng::Generator;
+
+/// `struct timespec` of Linux x86-64.
+#[repr(C)]
+struct Timespec {
+    sec: i64,
+    nsec: i64,
+}
+
+extern "C" {
+    fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
+}
+
+/// This thread's CPU time in nanoseconds (`CLOCK_THREAD_CPUTIME_ID`).
+fn thread_ns() -> f64 {
+    let mut t = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { clock_gettime(3, &mut t) };
+    assert_eq!(rc, 0);
+    t.sec as f64 * 1e9 + t.nsec as f64
+}
+
+/// FNV-1a over 64-bit words.
+struct Sum(u64);
+
+impl Sum {
+    fn add(&mut self, word: u64) {
+        for byte in word.to_le_bytes() {
+            self.0 = (self.0 ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+}
+
+/// Runs `steps` steps of `E`; returns the checksum and the nanoseconds spent in steps.
+fn run<E: Env<Obs = f32>>(
+    p: &E::Params,
+    steps: usize,
+    limit: usize,
+    action: &mut dyn FnMut(&mut Generator) -> E::Action,
+) -> (u64, f64) {
+    let mut rng = Generator::from_seed(0);
+    let mut actions = Generator::from_seed(1);
+    let (mut s, _) = E::reset(p, &mut rng, &Default::default()).expect("reset");
+    let mut obs = vec![E::Obs::default(); E::OBS_LEN];
+    let mut sum = Sum(0xcbf2_9ce4_8422_2325);
+    let mut spent = 0.0;
+    let mut t = 0;
+    for _ in 0..steps {
+        let a = action(&mut actions);
+        let start = thread_ns();
+        let (out, _) = E::step(p, &mut s, a, &mut rng);
+        spent += thread_ns() - start;
+        E::write_obs(p, &s, &mut obs);
+        for &o in &obs {
+            sum.add(u64::from(o.to_bits()));
+        }
+        sum.add(out.reward.to_bits());
+        t += 1;
+        if out.terminated || t == limit {
+            sum.add(u64::from(out.terminated));
+            let (next, _) = E::reset_after(p, Some(&s), &mut rng, &Default::default()).expect("reset");
+            s = next;
+            t = 0;
+        }
+    }
+    (sum.0, spent / steps as f64)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let which = std::env::args().nth(1).unwrap_or_else(|| "all".into());
+    let steps: usize = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let repeats: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    for name in ["lunar", "lunarcont", "bipedal", "hardcore"] {
+        if which != "all" && which != name {
+            continue;
+        }
+        let mut sums = Vec::new();
+        let mut times = Vec::new();
+        for _ in 0..repeats {
+            let (sum, ns) = match name {
+                "lunar" => run::<LunarLanderEnv<false>>(&LunarLander::default(), steps, 1000, &mut |g| {
+                    lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
+                }),
+                "lunarcont" => {
+                    let p = LunarLander { continuous: true, ..LunarLander::default() };
+                    run::<LunarLanderEnv<true>>(&p, steps, 1000, &mut |g| {
+                        lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)])
+                    })
+                }
+                _ => {
+                    let p = BipedalWalker { hardcore: name == "hardcore" };
+                    let limit = if p.hardcore { 2000 } else { 1600 };
+                    run::<BipedalWalkerEnv>(&p, steps, limit, &mut |g| bipedal_walker::Action {
+                        a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
+                        float32: true,
+                    })
+                }
+            };
+            sums.push(sum);
+            times.push(ns);
+        }
+        assert!(sums.iter().all(|&s| s == sums[0]), "the runs differ");
+        println!("{name:<10} {steps} steps  checksum {:016x}  {:8.0} ns/step", sums[0], median(times));
+    }
+}
