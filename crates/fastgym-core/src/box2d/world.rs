@@ -1154,17 +1154,41 @@ struct PositionConstraint {
     point_count: usize,
 }
 
-/// The contact solver's constraints, kept between solves on each thread so that a solve
-/// writes only the constraints of its island's contacts, rather than zeroing (and moving)
-/// arrays sized for the most contacts a world can hold.
+/// An island solve's arrays (the bodies' positions and velocities, the contact solver's
+/// constraints), kept between solves on each thread so that a solve writes only its
+/// island's entries, rather than zeroing (and moving) arrays sized for the most bodies and
+/// contacts a world can hold.
 #[derive(Default)]
-struct ContactScratch {
+struct Scratch {
+    positions: Vec<Position>,
+    velocities: Vec<Velocity>,
     vcs: Vec<VelocityConstraint>,
     pcs: Vec<PositionConstraint>,
 }
 
+impl Scratch {
+    /// The island's arrays: `n` positions and velocities (to be written, each whole, before
+    /// they are read), and the constraints for `count` contacts.
+    #[allow(clippy::type_complexity)]
+    fn take(
+        &mut self,
+        n: usize,
+        count: usize,
+    ) -> (&mut [Position], &mut [Velocity], &mut [VelocityConstraint], &mut [PositionConstraint]) {
+        if self.positions.len() < n {
+            self.positions.resize(n, Position::default());
+            self.velocities.resize(n, Velocity::default());
+        }
+        if self.vcs.len() < count {
+            self.vcs.resize(count, VelocityConstraint::default());
+            self.pcs.resize(count, PositionConstraint::default());
+        }
+        (&mut self.positions[..n], &mut self.velocities[..n], &mut self.vcs[..count], &mut self.pcs[..count])
+    }
+}
+
 thread_local! {
-    static CONTACT_SCRATCH: std::cell::RefCell<ContactScratch> = std::cell::RefCell::new(ContactScratch::default());
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
 /// `b2ContactSolver`: the constraints of an island's contacts (each written whole by
@@ -1179,14 +1203,10 @@ impl<'s> ContactSolver<'s> {
         world: &World<NB, NF, NC, NJ, NP>,
         island: &Island<NB, NC, NJ>,
         step: &TimeStep,
-        scratch: &'s mut ContactScratch,
+        vcs: &'s mut [VelocityConstraint],
+        pcs: &'s mut [PositionConstraint],
     ) -> Self {
-        let count = island.contacts.len();
-        if scratch.vcs.len() < count {
-            scratch.vcs.resize(count, VelocityConstraint::default());
-            scratch.pcs.resize(count, PositionConstraint::default());
-        }
-        let s = ContactSolver { vcs: &mut scratch.vcs[..count], pcs: &mut scratch.pcs[..count] };
+        let s = ContactSolver { vcs, pcs };
         for (i, &c) in island.contacts.as_slice().iter().enumerate() {
             let contact = &world.contacts[usize::from(c)];
             let fa = &world.fixtures[usize::from(contact.fixture_a)];
@@ -1771,19 +1791,18 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     }
 
     fn solve<const NF: usize, const NP: usize>(&self, world: &mut World<NB, NF, NC, NJ, NP>, step: &TimeStep) {
-        CONTACT_SCRATCH.with_borrow_mut(|scratch| self.solve_with(world, step, scratch));
+        SCRATCH.with_borrow_mut(|scratch| self.solve_with(world, step, scratch));
     }
 
     fn solve_with<const NF: usize, const NP: usize>(
         &self,
         world: &mut World<NB, NF, NC, NJ, NP>,
         step: &TimeStep,
-        scratch: &mut ContactScratch,
+        scratch: &mut Scratch,
     ) {
         let h = step.dt;
         let n = self.bodies.len();
-        let mut positions = [Position::default(); NB];
-        let mut velocities = [Velocity::default(); NB];
+        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &mut world.bodies[usize::from(b)];
             let c = body.sweep.c;
@@ -1801,25 +1820,25 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             positions[i] = Position { c, a };
             velocities[i] = Velocity { v, w };
         }
-        let mut solver = ContactSolver::new(world, self, step, scratch);
-        solver.initialize_velocity_constraints(world, &positions, &velocities);
+        let mut solver = ContactSolver::new(world, self, step, vcs, pcs);
+        solver.initialize_velocity_constraints(world, positions, velocities);
         if step.warm_starting {
-            solver.warm_start(&mut velocities);
+            solver.warm_start(velocities);
         }
         let joints = self.joints;
         let mut iterates = [JointIterate::default(); NJ];
         for (k, &j) in joints.as_slice().iter().enumerate() {
             let mut joint = world.joints[usize::from(j)];
-            joint.init_velocity_constraints(world, step, &positions, &mut velocities);
+            joint.init_velocity_constraints(world, step, positions, velocities);
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
         let iterates = &mut iterates[..joints.len()];
         for _ in 0..step.velocity_iterations {
             for joint in iterates.iter_mut() {
-                joint.solve(&mut velocities);
+                joint.solve(velocities);
             }
-            solver.solve_velocity_constraints(&mut velocities);
+            solver.solve_velocity_constraints(velocities);
         }
         for (joint, &j) in iterates.iter().zip(joints.as_slice()) {
             let j = &mut world.joints[usize::from(j)];
@@ -1827,13 +1846,13 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             j.motor_impulse = joint.motor_impulse;
         }
         solver.store_impulses(world);
-        integrate(&mut positions[..n], &mut velocities[..n], h);
+        integrate(positions, velocities, h);
         let mut position_solved = false;
         for _ in 0..step.position_iterations {
-            let contacts_okay = solver.solve_position_constraints(&mut positions, None);
+            let contacts_okay = solver.solve_position_constraints(positions, None);
             let mut joints_okay = true;
             for &j in joints.as_slice() {
-                let joint_okay = world.joints[usize::from(j)].solve_position_constraints(&mut positions);
+                let joint_okay = world.joints[usize::from(j)].solve_position_constraints(positions);
                 joints_okay = joints_okay && joint_okay;
             }
             if contacts_okay && joints_okay {
@@ -1883,7 +1902,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         toi_a: usize,
         toi_b: usize,
     ) {
-        CONTACT_SCRATCH.with_borrow_mut(|scratch| self.solve_toi_with(world, sub_step, toi_a, toi_b, scratch));
+        SCRATCH.with_borrow_mut(|scratch| self.solve_toi_with(world, sub_step, toi_a, toi_b, scratch));
     }
 
     fn solve_toi_with<const NF: usize, const NP: usize>(
@@ -1892,19 +1911,18 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         sub_step: &TimeStep,
         toi_a: usize,
         toi_b: usize,
-        scratch: &mut ContactScratch,
+        scratch: &mut Scratch,
     ) {
         let n = self.bodies.len();
-        let mut positions = [Position::default(); NB];
-        let mut velocities = [Velocity::default(); NB];
+        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &world.bodies[usize::from(b)];
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };
             velocities[i] = Velocity { v: body.linear_velocity, w: body.angular_velocity };
         }
-        let mut solver = ContactSolver::new(world, self, sub_step, scratch);
+        let mut solver = ContactSolver::new(world, self, sub_step, vcs, pcs);
         for _ in 0..sub_step.position_iterations {
-            if solver.solve_position_constraints(&mut positions, Some((toi_a, toi_b))) {
+            if solver.solve_position_constraints(positions, Some((toi_a, toi_b))) {
                 break;
             }
         }
@@ -1913,12 +1931,12 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             body.sweep.c0 = positions[t].c;
             body.sweep.a0 = positions[t].a;
         }
-        solver.initialize_velocity_constraints(world, &positions, &velocities);
+        solver.initialize_velocity_constraints(world, positions, velocities);
         for _ in 0..sub_step.velocity_iterations {
-            solver.solve_velocity_constraints(&mut velocities);
+            solver.solve_velocity_constraints(velocities);
         }
         let h = sub_step.dt;
-        integrate(&mut positions[..n], &mut velocities[..n], h);
+        integrate(positions, velocities, h);
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let b = usize::from(b);
             let body = &mut world.bodies[b];
