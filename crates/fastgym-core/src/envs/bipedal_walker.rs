@@ -527,6 +527,8 @@ impl Env for BipedalWalkerEnv {
     type Info = Info;
     type Options = ();
     const OBS_LEN: usize = 24;
+    /// A step is a Box2D world step (tens of microseconds): a few sub-envs pay for a thread.
+    const PARALLEL_CHUNK: usize = 4;
 
     fn reset(p: &BipedalWalker, rng: &mut Generator, o: &()) -> Result<(State, Info)> {
         Self::reset_after(p, None, rng, o)

@@ -466,6 +466,8 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     type Info = Info;
     type Options = ();
     const OBS_LEN: usize = 8;
+    /// A step is a Box2D world step (tens of microseconds): a few sub-envs pay for a thread.
+    const PARALLEL_CHUNK: usize = 4;
 
     fn reset(p: &LunarLander, rng: &mut Generator, _o: &()) -> Result<(State, Info)> {
         p.check()?;

@@ -186,6 +186,11 @@ pub trait Env: 'static {
     type Options: Copy + Default + Send + Sync;
     /// Number of observation elements.
     const OBS_LEN: usize;
+    /// The fewest sub-envs a thread of a split batch step is given (a batch smaller than
+    /// twice this is stepped by one thread): a part must take far longer to step than to
+    /// hand to a thread. The default suits steps of tens of nanoseconds; an env whose step
+    /// takes microseconds (the Box2D envs) sets a few.
+    const PARALLEL_CHUNK: usize = crate::vector::MIN_CHUNK;
 
     /// Whether `reset` would accept `options`, drawing nothing (the default options always pass).
     fn check_options(_p: &Self::Params, _options: &Self::Options) -> Result<()> {

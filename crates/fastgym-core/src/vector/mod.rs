@@ -28,9 +28,9 @@ use std::mem::MaybeUninit;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// Batches at least this large are split across threads; below it one thread is faster.
-pub const PARALLEL_THRESHOLD: usize = 512;
-/// The smallest share of sub-envs a part of a parallel step is given.
+/// The smallest share of sub-envs a part of a parallel step is given by default
+/// ([`Env::PARALLEL_CHUNK`]); batches smaller than twice an env's share are stepped by one
+/// thread, which is faster for them.
 pub const MIN_CHUNK: usize = 256;
 /// How many sub-envs [`Env::step_block`] is given at a time.
 pub const BLOCK: usize = 8;
@@ -418,14 +418,15 @@ impl<E: Env> Batch<E> {
             }
             ended
         };
-        if n < PARALLEL_THRESHOLD || threads == 1 {
+        let min_chunk = E::PARALLEL_CHUNK.max(1);
+        if n < 2 * min_chunk || threads == 1 {
             self.ended += stepped(rows);
             return if stopped.into_inner() { Err(Error::Interrupted) } else { Ok(()) };
         }
         // One part of whole blocks per thread: the caller claims the first and each helper
         // the next, so that a sub-env is stepped by the same thread (and its data stays in
         // that core's cache) from one step to the next.
-        let parts = threads.min(n / MIN_CHUNK).clamp(1, pool::MAX_PARTS);
+        let parts = threads.min(n / min_chunk).clamp(1, pool::MAX_PARTS);
         let chunk = n.div_ceil(parts).next_multiple_of(BLOCK);
         let pieces: Vec<Mutex<Option<Rows<'_, E>>>> =
             rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();

@@ -108,6 +108,34 @@ fn results_do_not_depend_on_the_number_of_threads() {
     }
 }
 
+/// A LunarLander batch of 24 (split across threads from 8 sub-envs: its
+/// `PARALLEL_CHUNK` is 4) gives the same bits on one thread and on three, each thread
+/// solving its worlds with its own solver scratch.
+#[test]
+fn a_box2d_batch_does_not_depend_on_the_number_of_threads() {
+    use crate::envs::lunar_lander::{Action, LunarLander, LunarLanderEnv};
+    let n = 24;
+    let run = |threads: usize| {
+        let pool = Pool::new(threads - 1);
+        let mut b =
+            Batch::<LunarLanderEnv<false>>::seeded(LunarLander::default(), n, AutoresetMode::NextStep, Some(40));
+        let mut a = Generator::from_seed(5);
+        let mut acc = (vec![], vec![], vec![], vec![]);
+        for _ in 0..100 {
+            let actions: Vec<Action> = (0..n).map(|_| Action::Discrete(a.integers(0, 4) as u8, None)).collect();
+            b.step_in(&actions, &pool).unwrap();
+            acc.0.extend(b.obs.iter().map(|o| o.to_bits()));
+            acc.1.extend(b.rewards.iter().map(|r| r.to_bits()));
+            acc.2.extend_from_slice(&b.terminated);
+            acc.3.extend_from_slice(&b.truncated);
+        }
+        acc
+    };
+    let one = run(1);
+    assert_eq!(one, run(3));
+    assert!(one.3.iter().any(|&t| t), "the time limit truncates (and the sub-envs reset)");
+}
+
 #[test]
 fn a_sub_env_of_a_batch_is_the_single_env() {
     let env = CartPole::default();
