@@ -108,7 +108,7 @@ fn main() {
                     let limit = if p.hardcore { 2000 } else { 1600 };
                     run::<BipedalWalkerEnv>(&p, steps, limit, &mut |g| bipedal_walker::Action {
                         a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
-                        float32: true,
+                        ty: fastgym_core::envs::num::Ty::F32,
                     })
                 }
             };
