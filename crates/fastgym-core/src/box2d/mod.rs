@@ -9,6 +9,7 @@ pub mod collide_polygons;
 pub mod collision;
 pub mod math;
 pub mod ray_cast;
+pub mod sensor;
 pub mod snapshot;
 pub mod tree;
 pub mod world;

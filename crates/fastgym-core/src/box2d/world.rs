@@ -502,6 +502,19 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         body.torque = 0.0;
     }
 
+    /// The fat box of `fixture`'s proxy in the broad phase (`b2BroadPhase::GetFatAABB`).
+    pub fn fat_box(&self, fixture: u8) -> Aabb {
+        self.proxies[usize::from(self.fixtures[usize::from(fixture)].proxy)].fat
+    }
+
+    /// `b2RevoluteJoint::SetMotorSpeed`: wakes both bodies, then sets the speed.
+    pub fn set_motor_speed(&mut self, joint: u8, speed: f32) {
+        let def = self.joints[usize::from(joint)].def;
+        self.wake(usize::from(def.body_a));
+        self.wake(usize::from(def.body_b));
+        self.joints[usize::from(joint)].def.motor_speed = speed;
+    }
+
     /// `b2Body::ApplyForceToCenter(force, wake=True)`.
     pub fn apply_force_to_center(&mut self, b: u8, force: Vec2) {
         let b = usize::from(b);
