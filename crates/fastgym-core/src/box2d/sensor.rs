@@ -17,7 +17,7 @@
 //! where the sensors were made first: sensor `i` before every world fixture, in order. This
 //! is what a world gets whose bodies were never destroyed.
 
-use super::collision::{distance_cores, Polygon, Proxy, Shape, SimplexCache, POLYGON_RADIUS};
+use super::collision::{distance_cores, Polygon, Proxy, Shape, SimplexCache};
 use super::math::{test_overlap as boxes_overlap, v2, Aabb, Transform, EPSILON};
 use super::world::World;
 
@@ -154,6 +154,7 @@ impl<const N: usize> SensorContacts<N> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::collision::POLYGON_RADIUS;
     use super::*;
 
     #[test]

@@ -1,0 +1,972 @@
+//! CarRacing-v3's track, as Gymnasium 1.4's `car_racing.py` generates it: the checkpoints,
+//! the track points, the red-white borders, the tiles' polygons and colours (`road_poly`),
+//! every draw of the generator in order (the domain randomisation's colours first), and the
+//! retry of a track that does not close.
+//!
+//! Gymnasium computes all of this in Python floats (float64) with `math.cos`, `math.sin`,
+//! `math.atan2` (the C library's, which `f64::cos`, `f64::sin`, `f64::atan2` call too),
+//! NumPy's `np.sqrt`, `np.square` (a product) and `np.sign`; each expression below keeps its
+//! order of operations.
+//!
+//! The car is `car_dynamics.py`'s: a hull of four polygons and four wheels on revolute joints
+//! (motors and limits) in the core's Box2D world, and the wheels' friction forces computed
+//! in float64 from the tiles under each wheel. The tiles are static sensor polygons kept
+//! beside the world ([`crate::box2d::sensor`]); their begin and end contacts do what
+//! Gymnasium's `FrictionDetector` does.
+//!
+//! Not here yet: the frame (`state_pixels`, the observation, and `rgb_array`), the skid
+//! particles it draws, and the [`crate::envs::Env`] shape; so CarRacing is not registered.
+//! The tests replay Gymnasium's episodes (run by the `python` on PATH) value for value.
+
+use crate::box2d::collision::{Polygon, Shape};
+use crate::box2d::math::{v2, Aabb, Vec2};
+use crate::box2d::sensor::{static_fat_box, SensorContacts, SensorEvent};
+use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
+use crate::error::{Error, Result};
+use crate::rng::Generator;
+
+pub const SCALE: f64 = 6.0;
+pub const TRACK_RAD: f64 = 900.0 / SCALE;
+pub const PLAYFIELD: f64 = 2000.0 / SCALE;
+pub const TRACK_DETAIL_STEP: f64 = 21.0 / SCALE;
+pub const TRACK_TURN_RATE: f64 = 0.31;
+pub const TRACK_WIDTH: f64 = 40.0 / SCALE;
+pub const BORDER: f64 = 8.0 / SCALE;
+pub const BORDER_MIN_COUNT: usize = 4;
+pub const CHECKPOINTS: usize = 12;
+/// The points the track walk takes at most (`no_freeze`).
+pub const NO_FREEZE: usize = 2500;
+
+/// The default colours (`_init_colors` without domain randomisation).
+pub const ROAD_COLOR: [f64; 3] = [102.0, 102.0, 102.0];
+pub const BG_COLOR: [f64; 3] = [102.0, 204.0, 102.0];
+pub const GRASS_COLOR: [f64; 3] = [102.0, 230.0, 102.0];
+
+/// A point of the track: `(alpha, beta, x, y)` as Gymnasium's `track` holds it.
+pub type TrackPoint = [f64; 4];
+
+/// A polygon of `road_poly`: four `(x, y)` corners and its colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoadPoly {
+    pub points: [[f64; 2]; 4],
+    pub color: [f64; 3],
+    /// The tile this polygon is (`Some(i)`: `road[i]`, whose colour the car's contacts reset
+    /// to the road colour) or a border's (`None`).
+    pub tile: Option<usize>,
+}
+
+/// The episode's colours: `road_color`, `bg_color`, `grass_color`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Colors {
+    pub road: [f64; 3],
+    pub bg: [f64; 3],
+    pub grass: [f64; 3],
+}
+
+impl Default for Colors {
+    fn default() -> Self {
+        Colors { road: ROAD_COLOR, bg: BG_COLOR, grass: GRASS_COLOR }
+    }
+}
+
+impl Colors {
+    /// `_init_colors` / `_reinit_colors(True)` with domain randomisation: three draws of
+    /// `uniform(0, 210, size=3)`-style fills and one `integers(3)`.
+    pub fn randomized(rng: &mut Generator) -> Colors {
+        let mut road = [0.0; 3];
+        rng.uniform_fill(0.0, 210.0, &mut road);
+        let mut bg = [0.0; 3];
+        rng.uniform_fill(0.0, 210.0, &mut bg);
+        let mut grass = bg;
+        let idx = rng.integers(0, 3) as usize;
+        grass[idx] += 20.0;
+        Colors { road, bg, grass }
+    }
+}
+
+/// A generated track: `track`, `road_poly` and `start_alpha`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    pub points: Vec<TrackPoint>,
+    pub road_poly: Vec<RoadPoly>,
+    pub start_alpha: f64,
+}
+
+/// Python's `np.sign` on a float: -1.0, 0.0 or 1.0 (NaN stays NaN).
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x
+    }
+}
+
+/// Python's `seq[i]` for an index that may be negative (from the end).
+#[inline]
+fn wrap(i: isize, n: usize) -> usize {
+    if i < 0 {
+        (i + n as isize) as usize
+    } else {
+        i as usize
+    }
+}
+
+/// One attempt of `_create_track`: the track, or `None` where Gymnasium's returns False
+/// (then `reset` draws a new set of checkpoints).
+// The walk indexes the track by position, with Python's wrap-round, as Gymnasium's does.
+#[allow(clippy::needless_range_loop)]
+pub fn create_track(rng: &mut Generator, road_color: [f64; 3]) -> Option<Track> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut checkpoints = [(0.0f64, 0.0f64, 0.0f64); CHECKPOINTS];
+    let mut start_alpha = 0.0;
+    for (c, cp) in checkpoints.iter_mut().enumerate() {
+        let noise = rng.uniform(0.0, two_pi * 1.0 / CHECKPOINTS as f64);
+        let mut alpha = two_pi * c as f64 / CHECKPOINTS as f64 + noise;
+        let mut rad = rng.uniform(TRACK_RAD / 3.0, TRACK_RAD);
+        if c == 0 {
+            alpha = 0.0;
+            rad = 1.5 * TRACK_RAD;
+        }
+        if c == CHECKPOINTS - 1 {
+            alpha = two_pi * c as f64 / CHECKPOINTS as f64;
+            start_alpha = two_pi * (-0.5) / CHECKPOINTS as f64;
+            rad = 1.5 * TRACK_RAD;
+        }
+        *cp = (alpha, rad * alpha.cos(), rad * alpha.sin());
+    }
+
+    // Go from one checkpoint to another.
+    let (mut x, mut y, mut beta) = (1.5 * TRACK_RAD, 0.0f64, 0.0f64);
+    let mut dest_i = 0usize;
+    let mut laps = 0;
+    let mut track: Vec<TrackPoint> = Vec::with_capacity(NO_FREEZE);
+    let mut no_freeze = NO_FREEZE;
+    let mut visited_other_side = false;
+    loop {
+        let mut alpha = y.atan2(x);
+        if visited_other_side && alpha > 0.0 {
+            laps += 1;
+            visited_other_side = false;
+        }
+        if alpha < 0.0 {
+            visited_other_side = true;
+            alpha += two_pi;
+        }
+        let (dest_x, dest_y) = loop {
+            let mut found = None;
+            loop {
+                let (dest_alpha, dx, dy) = checkpoints[dest_i % CHECKPOINTS];
+                if alpha <= dest_alpha {
+                    found = Some((dx, dy));
+                    break;
+                }
+                dest_i += 1;
+                if dest_i.is_multiple_of(CHECKPOINTS) {
+                    break;
+                }
+            }
+            if let Some(d) = found {
+                break d;
+            }
+            alpha -= two_pi;
+        };
+        let r1x = beta.cos();
+        let r1y = beta.sin();
+        let p1x = -r1y;
+        let p1y = r1x;
+        let dest_dx = dest_x - x;
+        let dest_dy = dest_y - y;
+        let mut proj = r1x * dest_dx + r1y * dest_dy;
+        while beta - alpha > 1.5 * std::f64::consts::PI {
+            beta -= two_pi;
+        }
+        while beta - alpha < -1.5 * std::f64::consts::PI {
+            beta += two_pi;
+        }
+        let prev_beta = beta;
+        proj *= SCALE;
+        if proj > 0.3 {
+            beta -= TRACK_TURN_RATE.min((0.001 * proj).abs());
+        }
+        if proj < -0.3 {
+            beta += TRACK_TURN_RATE.min((0.001 * proj).abs());
+        }
+        x += p1x * TRACK_DETAIL_STEP;
+        y += p1y * TRACK_DETAIL_STEP;
+        track.push([alpha, prev_beta * 0.5 + beta * 0.5, x, y]);
+        if laps > 4 {
+            break;
+        }
+        no_freeze -= 1;
+        if no_freeze == 0 {
+            break;
+        }
+    }
+
+    // The closed loop i1..i2: the first pass through the start is ignored, the second is kept.
+    let (mut i1, mut i2) = (None, None);
+    let mut i = track.len();
+    loop {
+        i -= 1;
+        if i == 0 {
+            return None;
+        }
+        let pass_through_start = track[i][0] > start_alpha && track[i - 1][0] <= start_alpha;
+        if pass_through_start && i2.is_none() {
+            i2 = Some(i);
+        } else if pass_through_start && i1.is_none() {
+            i1 = Some(i);
+            break;
+        }
+    }
+    let (i1, i2) = (i1?, i2?);
+    // `track[i1 : i2 - 1]` (empty when i2 - 1 <= i1).
+    let track: Vec<TrackPoint> = if i2 - 1 > i1 { track[i1..i2 - 1].to_vec() } else { Vec::new() };
+    let n = track.len();
+    if n == 0 {
+        // Python's `track[0]` would raise here; a walk of 2500 points never gets here.
+        return None;
+    }
+
+    let first_beta = track[0][1];
+    let first_perp_x = first_beta.cos();
+    let first_perp_y = first_beta.sin();
+    let gx = first_perp_x * (track[0][2] - track[n - 1][2]);
+    let gy = first_perp_y * (track[0][3] - track[n - 1][3]);
+    let well_glued_together = (gx * gx + gy * gy).sqrt();
+    if well_glued_together > TRACK_DETAIL_STEP {
+        return None;
+    }
+
+    // Red-white border on hard turns.
+    let mut border = vec![false; n];
+    for (i, b) in border.iter_mut().enumerate() {
+        let mut good = true;
+        let mut oneside = 0.0f64;
+        for neg in 0..BORDER_MIN_COUNT {
+            let beta1 = track[wrap(i as isize - neg as isize, n)][1];
+            let beta2 = track[wrap(i as isize - neg as isize - 1, n)][1];
+            good &= (beta1 - beta2).abs() > TRACK_TURN_RATE * 0.2;
+            oneside += sign(beta1 - beta2);
+        }
+        good &= oneside.abs() == BORDER_MIN_COUNT as f64;
+        *b = good;
+    }
+    for i in 0..n {
+        for neg in 0..BORDER_MIN_COUNT {
+            let j = wrap(i as isize - neg as isize, n);
+            border[j] |= border[i];
+        }
+    }
+
+    // The tiles, each followed by its border where there is one.
+    let mut road_poly = Vec::with_capacity(2 * n);
+    for i in 0..n {
+        let c = 0.01 * (i % 3) as f64 * 255.0;
+        road_poly.push(RoadPoly { points: tile_corners(&track, i), color: road_color.map(|r| r + c), tile: Some(i) });
+        if border[i] {
+            road_poly.push(border_poly(&track, i));
+        }
+    }
+    Some(Track { points: track, road_poly, start_alpha })
+}
+
+/// `reset`'s loop: `_create_track` until one closes.
+pub fn generate_track(rng: &mut Generator, road_color: [f64; 3]) -> Track {
+    loop {
+        if let Some(t) = create_track(rng, road_color) {
+            return t;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The car (car_dynamics.py).
+
+pub const SIZE: f64 = 0.02;
+pub const ENGINE_POWER: f64 = 100000000.0 * SIZE * SIZE;
+pub const WHEEL_MOMENT_OF_INERTIA: f64 = 4000.0 * SIZE * SIZE;
+pub const FRICTION_LIMIT: f64 = 1000000.0 * SIZE * SIZE;
+pub const WHEEL_R: f64 = 27.0;
+pub const WHEEL_W: f64 = 14.0;
+pub const WHEELPOS: [(f64, f64); 4] = [(-55.0, 80.0), (55.0, 80.0), (-55.0, -82.0), (55.0, -82.0)];
+pub const HULL_POLY1: [(f64, f64); 4] = [(-60.0, 130.0), (60.0, 130.0), (60.0, 110.0), (-60.0, 110.0)];
+pub const HULL_POLY2: [(f64, f64); 4] = [(-15.0, 120.0), (15.0, 120.0), (20.0, 20.0), (-20.0, 20.0)];
+pub const HULL_POLY3: [(f64, f64); 8] = [
+    (25.0, 20.0),
+    (50.0, -10.0),
+    (50.0, -40.0),
+    (20.0, -90.0),
+    (-20.0, -90.0),
+    (-50.0, -40.0),
+    (-50.0, -10.0),
+    (-25.0, 20.0),
+];
+pub const HULL_POLY4: [(f64, f64); 4] = [(-50.0, -120.0), (50.0, -120.0), (50.0, -90.0), (-50.0, -90.0)];
+pub const WHEEL_POLY: [(f64, f64); 4] =
+    [(-WHEEL_W, WHEEL_R), (WHEEL_W, WHEEL_R), (WHEEL_W, -WHEEL_R), (-WHEEL_W, -WHEEL_R)];
+pub const FPS: f64 = 50.0;
+
+/// The tiles a track can have here (Gymnasium's have some 220 to 370).
+pub const MAX_TILES: usize = 640;
+/// The sensor contacts kept at once (fixtures of the car over tiles' fat boxes).
+pub const MAX_SENSOR_CONTACTS: usize = 256;
+
+/// A wheel's Python attributes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wheel {
+    pub gas: f64,
+    pub brake: f64,
+    pub steer: f64,
+    pub phase: f64,
+    pub omega: f64,
+    /// How many tiles are in the wheel's `tiles` set.
+    pub tiles: u16,
+}
+
+/// A Box2D polygon from Python's float corners (`polygonShape(vertices=...)`: each rounded
+/// to float32, then `b2PolygonShape::Set`).
+fn polygon_of(points: &[[f64; 2]]) -> Polygon {
+    let v: Vec<Vec2> = points.iter().map(|p| v2(p[0] as f32, p[1] as f32)).collect();
+    Polygon::hull(&v)
+}
+
+fn scaled(points: &[(f64, f64)]) -> Vec<[f64; 2]> {
+    points.iter().map(|&(x, y)| [x * SIZE, y * SIZE]).collect()
+}
+
+/// The car's bodies in the world: the hull, the wheels, their joints.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Car {
+    pub hull: u8,
+    pub wheels: [u8; 4],
+    pub joints: [u8; 4],
+    /// The world's fixtures, in the order they were made (the hull's four, then a wheel's each).
+    pub fixtures: [u8; 8],
+    pub wheel: [Wheel; 4],
+}
+
+impl Car {
+    /// `Car(world, init_angle, init_x, init_y)`.
+    pub fn new(world: &mut World, init_angle: f64, init_x: f64, init_y: f64) -> Car {
+        let mut car = Car::default();
+        let full = "the car fits the world's storage";
+        car.hull =
+            world.create_body(BodyType::Dynamic, v2(init_x as f32, init_y as f32), init_angle as f32).expect(full);
+        let hull_polys: [&[(f64, f64)]; 4] = [&HULL_POLY1, &HULL_POLY2, &HULL_POLY3, &HULL_POLY4];
+        for (k, poly) in hull_polys.iter().enumerate() {
+            let mut def = FixtureDef::new(Shape::Polygon(polygon_of(&scaled(poly))));
+            def.density = 1.0;
+            car.fixtures[k] = world.create_fixture(car.hull, def).expect(full);
+        }
+        let wheel_poly: Vec<[f64; 2]> = WHEEL_POLY.iter().map(|&(x, y)| [x * 1.0 * SIZE, y * 1.0 * SIZE]).collect();
+        for (k, &(wx, wy)) in WHEELPOS.iter().enumerate() {
+            let position = v2((init_x + wx * SIZE) as f32, (init_y + wy * SIZE) as f32);
+            let w = world.create_body(BodyType::Dynamic, position, init_angle as f32).expect(full);
+            let mut def = FixtureDef::new(Shape::Polygon(polygon_of(&wheel_poly)));
+            def.density = 0.1;
+            def.category_bits = 0x0020;
+            def.mask_bits = 0x001;
+            def.restitution = 0.0;
+            car.fixtures[4 + k] = world.create_fixture(w, def).expect(full);
+            car.joints[k] = world
+                .create_revolute(RevoluteDef {
+                    body_a: car.hull,
+                    body_b: w,
+                    local_anchor_a: v2((wx * SIZE) as f32, (wy * SIZE) as f32),
+                    local_anchor_b: Vec2::ZERO,
+                    reference_angle: 0.0,
+                    lower_angle: -0.4,
+                    upper_angle: 0.4,
+                    max_motor_torque: (180.0 * 900.0 * SIZE * SIZE) as f32,
+                    motor_speed: 0.0,
+                    enable_limit: true,
+                    enable_motor: true,
+                })
+                .expect(full);
+            car.wheels[k] = w;
+        }
+        car
+    }
+
+    /// `gas(gas)`: rear wheel drive, rising by at most 0.1 a step.
+    pub fn gas(&mut self, gas: f64) {
+        let gas = gas.clamp(0.0, 1.0);
+        for w in &mut self.wheel[2..4] {
+            let mut diff = gas - w.gas;
+            if diff > 0.1 {
+                diff = 0.1;
+            }
+            w.gas += diff;
+        }
+    }
+
+    pub fn brake(&mut self, b: f64) {
+        for w in &mut self.wheel {
+            w.brake = b;
+        }
+    }
+
+    pub fn steer(&mut self, s: f64) {
+        self.wheel[0].steer = s;
+        self.wheel[1].steer = s;
+    }
+
+    /// `GetJointAngle` of wheel `k`'s joint, in float32.
+    pub fn joint_angle(&self, world: &World, k: usize) -> f32 {
+        let j = &world.joints[usize::from(self.joints[k])];
+        let (a, b) = (&world.bodies[usize::from(j.def.body_a)], &world.bodies[usize::from(j.def.body_b)]);
+        b.sweep.a - a.sweep.a - j.def.reference_angle
+    }
+
+    /// `step(dt)`: steering motors, and each wheel's engine, brake and friction force.
+    pub fn step(&mut self, world: &mut World, dt: f64) {
+        for k in 0..4 {
+            let angle = f64::from(self.joint_angle(world, k));
+            let w = &mut self.wheel[k];
+            let dir = sign(w.steer - angle);
+            let val = (w.steer - angle).abs();
+            world.set_motor_speed(self.joints[k], (dir * (50.0 * val).min(3.0)) as f32);
+
+            let friction_limit = if w.tiles > 0 { FRICTION_LIMIT * 1.0 } else { FRICTION_LIMIT * 0.6 };
+
+            let body = &world.bodies[usize::from(self.wheels[k])];
+            let forw = body.xf.q.mul(v2(0.0, 1.0));
+            let side = body.xf.q.mul(v2(1.0, 0.0));
+            let (forw, side) = ([f64::from(forw.x), f64::from(forw.y)], [f64::from(side.x), f64::from(side.y)]);
+            let v = [f64::from(body.linear_velocity.x), f64::from(body.linear_velocity.y)];
+            let vf = forw[0] * v[0] + forw[1] * v[1];
+            let vs = side[0] * v[0] + side[1] * v[1];
+
+            w.omega += dt * ENGINE_POWER * w.gas / WHEEL_MOMENT_OF_INERTIA / (w.omega.abs() + 5.0);
+            if w.brake >= 0.9 {
+                w.omega = 0.0;
+            } else if w.brake > 0.0 {
+                let dir = -sign(w.omega);
+                let mut val = 15.0 * w.brake;
+                if val.abs() > w.omega.abs() {
+                    val = w.omega.abs();
+                }
+                w.omega += dir * val;
+            }
+            w.phase += w.omega * dt;
+
+            let wheel_rad = 1.0 * WHEEL_R * SIZE;
+            let vr = w.omega * wheel_rad;
+            let mut f_force = -vf + vr;
+            let mut p_force = -vs;
+            f_force *= 205000.0 * SIZE * SIZE;
+            p_force *= 205000.0 * SIZE * SIZE;
+            let mut force = (f_force * f_force + p_force * p_force).sqrt();
+            if force.abs() > friction_limit {
+                f_force /= force;
+                p_force /= force;
+                force = friction_limit;
+                f_force *= force;
+                p_force *= force;
+            }
+            w.omega -= dt * f_force * wheel_rad / WHEEL_MOMENT_OF_INERTIA;
+            let fx = p_force * side[0] + f_force * forw[0];
+            let fy = p_force * side[1] + f_force * forw[1];
+            world.apply_force_to_center(self.wheels[k], v2(fx as f32, fy as f32));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The env.
+
+/// Gymnasium's keywords.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CarRacing {
+    pub continuous: bool,
+    pub domain_randomize: bool,
+    pub lap_complete_percent: f64,
+}
+
+impl Default for CarRacing {
+    fn default() -> Self {
+        CarRacing { continuous: true, domain_randomize: false, lap_complete_percent: 0.95 }
+    }
+}
+
+/// An action: `Continuous([steer, gas, brake])` in float64, or `Discrete(0..5)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    Continuous([f64; 3]),
+    Discrete(u8),
+}
+
+/// An episode: the track, the world with the car, the sensor contacts and the Python
+/// attributes around them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    pub world: World,
+    pub car: Car,
+    pub n_tiles: usize,
+    pub track: [TrackPoint; MAX_TILES],
+    /// Whether tile `i` has its red-white border.
+    pub border: [bool; MAX_TILES],
+    /// `road_visited` of each tile.
+    pub visited: [bool; MAX_TILES],
+    /// Whether a contact reset tile `i`'s colour to the road colour (`tile.color[:] = ...`).
+    pub recolored: [bool; MAX_TILES],
+    pub tile_fat: [Aabb; MAX_TILES],
+    pub contacts: SensorContacts<MAX_SENSOR_CONTACTS>,
+    pub colors: Colors,
+    pub start_alpha: f64,
+    pub reward: f64,
+    pub prev_reward: f64,
+    pub tile_visited_count: usize,
+    pub t: f64,
+    pub new_lap: bool,
+    /// Whether the world's first step (which makes every contact) is still to come.
+    pub first_step: bool,
+    /// Whether a sensor contact was not kept for want of storage ([`MAX_SENSOR_CONTACTS`]):
+    /// the episode is then no longer Gymnasium's, and the env must refuse to go on.
+    pub overflowed: bool,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            world: World::default(),
+            car: Car::default(),
+            n_tiles: 0,
+            track: [[0.0; 4]; MAX_TILES],
+            border: [false; MAX_TILES],
+            visited: [false; MAX_TILES],
+            recolored: [false; MAX_TILES],
+            tile_fat: [Aabb::default(); MAX_TILES],
+            contacts: SensorContacts::default(),
+            colors: Colors::default(),
+            start_alpha: 0.0,
+            reward: 0.0,
+            prev_reward: 0.0,
+            tile_visited_count: 0,
+            t: 0.0,
+            new_lap: false,
+            first_step: true,
+            overflowed: false,
+        }
+    }
+}
+
+/// The four corners of tile `i` (`road1_l, road1_r, road2_r, road2_l`).
+pub fn tile_corners(track: &[TrackPoint], i: usize) -> [[f64; 2]; 4] {
+    let n = track.len();
+    let [_, beta1, x1, y1] = track[i];
+    let [_, beta2, x2, y2] = track[wrap(i as isize - 1, n)];
+    let (c1, s1, c2, s2) = (beta1.cos(), beta1.sin(), beta2.cos(), beta2.sin());
+    [
+        [x1 - TRACK_WIDTH * c1, y1 - TRACK_WIDTH * s1],
+        [x1 + TRACK_WIDTH * c1, y1 + TRACK_WIDTH * s1],
+        [x2 + TRACK_WIDTH * c2, y2 + TRACK_WIDTH * s2],
+        [x2 - TRACK_WIDTH * c2, y2 - TRACK_WIDTH * s2],
+    ]
+}
+
+/// What a step reports besides the observation: Gymnasium's `info["lap_finished"]` (set
+/// when the episode terminates), and whether the reward is the int `-100`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Info {
+    pub lap_finished: Option<bool>,
+    pub int_reward: bool,
+}
+
+impl State {
+    pub fn track(&self) -> &[TrackPoint] {
+        &self.track[..self.n_tiles]
+    }
+
+    /// Tile `i`'s sensor polygon.
+    pub fn tile_polygon(&self, i: usize) -> Polygon {
+        polygon_of(&tile_corners(self.track(), i))
+    }
+
+    /// The `road_poly` list: each tile (its colour the road's once a contact touched it), and
+    /// after it its border where it has one.
+    pub fn road_poly(&self) -> Vec<RoadPoly> {
+        let track = self.track();
+        let mut out = Vec::with_capacity(2 * track.len());
+        for i in 0..track.len() {
+            let c = 0.01 * (i % 3) as f64 * 255.0;
+            let color = if self.recolored[i] { self.colors.road } else { self.colors.road.map(|r| r + c) };
+            out.push(RoadPoly { points: tile_corners(track, i), color, tile: Some(i) });
+            if self.border[i] {
+                out.push(border_poly(track, i));
+            }
+        }
+        out
+    }
+
+    /// The world's first step and `Collide` of the sensors, before `World::step`.
+    fn sensors_before_step(&mut self, lap_complete_percent: f64) {
+        let n = self.n_tiles;
+        if self.first_step {
+            self.first_step = false;
+            let moved = [true; 8];
+            if self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n]).is_err() {
+                self.overflowed = true;
+            }
+        }
+        let mut contacts = self.contacts;
+        let mut events: Vec<SensorEvent> = Vec::new();
+        contacts.collide(&self.world, &self.tile_fat[..n], |i| self.tile_polygon(usize::from(i)), |e| events.push(e));
+        self.contacts = contacts;
+        for e in events {
+            self.on_contact(e, lap_complete_percent);
+        }
+    }
+
+    /// `FrictionDetector._contact`.
+    fn on_contact(&mut self, e: SensorEvent, lap_complete_percent: f64) {
+        let tile = usize::from(e.sensor);
+        self.recolored[tile] = true;
+        let Some(k) = self.car.fixtures[4..].iter().position(|&f| f == e.fixture) else {
+            return; // the hull's fixtures: no `tiles` attribute
+        };
+        let n = self.n_tiles;
+        let w = &mut self.car.wheel[k];
+        if e.begin {
+            w.tiles += 1;
+            if !self.visited[tile] {
+                self.visited[tile] = true;
+                self.reward += 1000.0 / n as f64;
+                self.tile_visited_count += 1;
+                if tile == 0 && self.tile_visited_count as f64 / n as f64 > lap_complete_percent {
+                    self.new_lap = true;
+                }
+            }
+        } else {
+            w.tiles -= 1;
+        }
+    }
+}
+
+/// Tile `i`'s red-white border polygon and colour.
+fn border_poly(track: &[TrackPoint], i: usize) -> RoadPoly {
+    let n = track.len();
+    let [_, beta1, x1, y1] = track[i];
+    let [_, beta2, x2, y2] = track[wrap(i as isize - 1, n)];
+    let (c1, s1, c2, s2) = (beta1.cos(), beta1.sin(), beta2.cos(), beta2.sin());
+    let side = sign(beta2 - beta1);
+    let wb = TRACK_WIDTH + BORDER;
+    let b1_l = [x1 + side * TRACK_WIDTH * c1, y1 + side * TRACK_WIDTH * s1];
+    let b1_r = [x1 + side * wb * c1, y1 + side * wb * s1];
+    let b2_l = [x2 + side * TRACK_WIDTH * c2, y2 + side * TRACK_WIDTH * s2];
+    let b2_r = [x2 + side * wb * c2, y2 + side * wb * s2];
+    let color = if i.is_multiple_of(2) { [255.0, 255.0, 255.0] } else { [255.0, 0.0, 0.0] };
+    RoadPoly { points: [b1_l, b1_r, b2_r, b2_l], color, tile: None }
+}
+
+impl CarRacing {
+    /// Gymnasium's checks of its keywords.
+    pub fn check(&self) -> Result<()> {
+        if !self.lap_complete_percent.is_finite() {
+            return Err(Error::Value(format!(
+                "lap_complete_percent={}: expected a finite fraction of the track",
+                self.lap_complete_percent
+            )));
+        }
+        Ok(())
+    }
+
+    /// `reset()`: colours, track (with its retries), car, and the first step (no action).
+    pub fn build(&self, rng: &mut Generator, randomize: bool, previous: Colors) -> Result<State> {
+        let colors = if self.domain_randomize && randomize { Colors::randomized(rng) } else { previous };
+        let mut s = State { colors, ..State::default() };
+        let track = generate_track(rng, s.colors.road);
+        let n = track.points.len();
+        if n > MAX_TILES {
+            return Err(Error::Value(format!(
+                "this seed's track has {n} tiles, more than the {MAX_TILES} fastgym's CarRacing holds"
+            )));
+        }
+        s.n_tiles = n;
+        s.track[..n].copy_from_slice(&track.points);
+        s.start_alpha = track.start_alpha;
+        let mut i = 0;
+        for p in &track.road_poly {
+            match p.tile {
+                Some(t) => i = t,
+                None => s.border[i] = true,
+            }
+        }
+        for i in 0..n {
+            s.tile_fat[i] = static_fat_box(&s.tile_polygon(i));
+        }
+        let [_, beta, x, y] = s.track[0];
+        s.world = World::new(Vec2::ZERO);
+        s.car = Car::new(&mut s.world, beta, x, y);
+        self.step(&mut s, None);
+        Ok(s)
+    }
+
+    /// Gymnasium's `step(action)` (`None`: the step `reset` takes): the reward and the info.
+    pub fn step(&self, s: &mut State, action: Option<Action>) -> (f64, bool, Info) {
+        match action {
+            Some(Action::Continuous(a)) => {
+                s.car.steer(-a[0]);
+                s.car.gas(a[1]);
+                s.car.brake(a[2]);
+            }
+            Some(Action::Discrete(a)) => {
+                let b = |x: bool| if x { 1.0 } else { 0.0 };
+                s.car.steer(-0.6 * b(a == 1) + 0.6 * b(a == 2));
+                s.car.gas(0.2 * b(a == 3));
+                s.car.brake(0.8 * b(a == 4));
+            }
+            None => {}
+        }
+        s.car.step(&mut s.world, 1.0 / FPS);
+        let before: [Aabb; 8] = s.car.fixtures.map(|f| s.world.fat_box(f));
+        s.sensors_before_step(self.lap_complete_percent);
+        if s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30).is_err() {
+            s.overflowed = true;
+        }
+        let moved: [bool; 8] = std::array::from_fn(|k| s.world.fat_box(s.car.fixtures[k]) != before[k]);
+        let n = s.n_tiles;
+        if s.contacts.find_new(&s.world, &s.car.fixtures, &moved, &s.tile_fat[..n]).is_err() {
+            s.overflowed = true;
+        }
+        s.t += 1.0 / FPS;
+
+        let mut info = Info::default();
+        let mut step_reward = 0.0;
+        let mut terminated = false;
+        if action.is_some() {
+            s.reward -= 0.1;
+            step_reward = s.reward - s.prev_reward;
+            s.prev_reward = s.reward;
+            if s.tile_visited_count == n || s.new_lap {
+                terminated = true;
+                info.lap_finished = Some(true);
+            }
+            let p = s.world.bodies[usize::from(s.car.hull)].xf.p;
+            let (x, y) = (f64::from(p.x), f64::from(p.y));
+            if x.abs() > PLAYFIELD || y.abs() > PLAYFIELD {
+                terminated = true;
+                info.lap_finished = Some(false);
+                step_reward = -100.0;
+                info.int_reward = true;
+            }
+        }
+        (step_reward, terminated, info)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_track_closes_and_every_tile_has_its_polygon() {
+        let mut rng = Generator::from_seed(0);
+        let t = generate_track(&mut rng, ROAD_COLOR);
+        let tiles = t.road_poly.iter().filter(|p| p.tile.is_some()).count();
+        assert_eq!(tiles, t.points.len());
+        assert!(t.points.len() > 100);
+    }
+
+    /// Gymnasium's CarRacing-v3 (with pybox2d) run by the `python` on PATH (the `.venv`'s
+    /// under `scripts/test`), printing what each reset and step gives.
+    const GYMNASIUM: &str = r#"
+import sys
+import numpy as np
+import gymnasium as gym
+seeds, steps, dr, cont = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4] != "0"
+drive = sys.argv[4] == "2"
+def driver(env):
+    # Steer towards the track a few tiles ahead of the nearest one, at a moderate speed.
+    e = env.unwrapped
+    h = e.car.hull
+    x, y = h.position
+    near = int(np.argmin([(p[2] - x) ** 2 + (p[3] - y) ** 2 for p in e.track]))
+    tx, ty = e.track[(near + 4) % len(e.track)][2:4]
+    fx, fy = -np.sin(h.angle), np.cos(h.angle)
+    cross = (fx * (ty - y) - fy * (tx - x)) / max(np.hypot(tx - x, ty - y), 1e-6)
+    speed = np.hypot(*h.linearVelocity)
+    return [float(np.clip(-3.0 * cross, -1, 1)), 0.3 if speed < 30 else 0.0, 0.0]
+r = lambda v: repr(float(v))
+def car(env):
+    c = env.unwrapped.car
+    out = []
+    for b in [c.hull] + c.wheels:
+        out += [b.position[0], b.position[1], b.angle, b.linearVelocity[0], b.linearVelocity[1], b.angularVelocity]
+    for w in c.wheels:
+        out += [w.omega, w.phase, w.joint.angle]
+    return " ".join(map(r, out))
+for seed in range(seeds):
+    env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
+    env.reset(seed=seed)
+    st = env.np_random.bit_generator.state
+    print("seed", seed, st["state"]["state"], st["state"]["inc"], int(st["has_uint32"]), st["uinteger"])
+    print("colors", *map(r, list(env.road_color) + list(env.bg_color) + list(env.grass_color)))
+    print("track", len(env.track))
+    for p in env.track:
+        print(*map(r, p))
+    print("poly", len(env.road_poly))
+    for pts, col in env.road_poly:
+        print(*[r(v) for pt in pts for v in pt], *map(r, col))
+    print("car", car(env))
+    rng = np.random.default_rng(seed + 1000)
+    for t in range(steps):
+        if drive:
+            a = np.array(driver(env), dtype=np.float32)
+            print("act", *map(r, a))
+        elif cont:
+            a = np.array([rng.uniform(-1, 1), rng.uniform(0, 1) if rng.random() < 0.7 else 0.0,
+                          rng.uniform(0, 1) if rng.random() < 0.1 else 0.0], dtype=np.float32)
+            print("act", *map(r, a))
+        else:
+            a = int(rng.choice(5, p=[0.1, 0.15, 0.15, 0.5, 0.1]))
+            print("act", a)
+        _, rew, term, trunc, info = env.step(a)
+        print("step", repr(rew), int(term), env.unwrapped.tile_visited_count, info.get("lap_finished"))
+        print("car", car(env))
+        if term:
+            break
+    print("end")
+"#;
+
+    /// Actions: random discrete ones, random continuous ones, or a driver's (continuous).
+    #[derive(Clone, Copy, PartialEq)]
+    enum Policy {
+        Discrete,
+        Continuous,
+        Driver,
+    }
+
+    fn run_gymnasium(seeds: usize, steps: usize, dr: bool, policy: Policy) -> String {
+        let out = std::process::Command::new("python")
+            .args(["-c", GYMNASIUM, &seeds.to_string(), &steps.to_string(), if dr { "1" } else { "0" }])
+            .arg(match policy {
+                Policy::Discrete => "0",
+                Policy::Continuous => "1",
+                Policy::Driver => "2",
+            })
+            .output()
+            .expect("python (with gymnasium and box2d, the .venv's) on PATH");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).expect("utf-8")
+    }
+
+    fn floats(line: &str, skip: usize) -> Vec<f64> {
+        line.split_whitespace().skip(skip).map(|w| w.parse().unwrap_or_else(|_| panic!("a float: {w}"))).collect()
+    }
+
+    fn car_values(s: &State) -> Vec<f64> {
+        let mut out = Vec::new();
+        let c = &s.car;
+        for b in std::iter::once(c.hull).chain(c.wheels) {
+            let b = &s.world.bodies[usize::from(b)];
+            out.extend(
+                [b.xf.p.x, b.xf.p.y, b.sweep.a, b.linear_velocity.x, b.linear_velocity.y, b.angular_velocity]
+                    .map(f64::from),
+            );
+        }
+        for k in 0..4 {
+            out.extend([c.wheel[k].omega, c.wheel[k].phase, f64::from(c.joint_angle(&s.world, k))]);
+        }
+        out
+    }
+
+    /// Replays Gymnasium's episodes, asserting every value it printed.
+    fn differential(seeds: usize, steps: usize, dr: bool, policy: Policy) {
+        let text = run_gymnasium(seeds, steps, dr, policy);
+        let cont = policy != Policy::Discrete;
+        let env = CarRacing { continuous: cont, domain_randomize: dr, lap_complete_percent: 0.95 };
+        let mut lines = text.lines();
+        let mut next = || lines.next().expect("more output");
+        let mut stepped = 0;
+        for seed in 0..seeds {
+            let head: Vec<&str> = next().split_whitespace().collect();
+            assert_eq!(head[..2], ["seed", &seed.to_string()]);
+            let mut rng = Generator::from_seed(seed as u128);
+            let mut s = env.build(&mut rng, true, Colors::default()).expect("a track");
+            let g = rng.bit_generator;
+            assert_eq!(
+                (g.state.to_string(), g.inc.to_string(), u8::from(g.has_uint32).to_string(), g.uinteger.to_string()),
+                (head[2].into(), head[3].into(), head[4].into(), head[5].into()),
+                "generator, seed {seed}"
+            );
+            let c = s.colors;
+            let colors: Vec<f64> = c.road.iter().chain(&c.bg).chain(&c.grass).copied().collect();
+            assert_eq!(floats(next(), 1), colors, "colours, seed {seed}");
+            let n: usize = next()[6..].parse().expect("track length");
+            assert_eq!(s.n_tiles, n, "track length, seed {seed}");
+            for i in 0..n {
+                assert_eq!(floats(next(), 0), s.track[i].to_vec(), "track[{i}], seed {seed}");
+            }
+            let road_poly = s.road_poly();
+            let m: usize = next()[5..].parse().expect("road_poly length");
+            assert_eq!(road_poly.len(), m, "road_poly length, seed {seed}");
+            for (i, p) in road_poly.iter().enumerate() {
+                let mut want: Vec<f64> = p.points.iter().flatten().copied().collect();
+                want.extend(p.color);
+                assert_eq!(floats(next(), 0), want, "road_poly[{i}], seed {seed}");
+            }
+            assert_eq!(floats(next(), 1), car_values(&s), "car after reset, seed {seed}");
+            loop {
+                let line = next();
+                if line == "end" {
+                    break;
+                }
+                let action = if cont {
+                    let a = floats(line, 1);
+                    Action::Continuous([a[0], a[1], a[2]])
+                } else {
+                    Action::Discrete(line[4..].parse().expect("a discrete action"))
+                };
+                let (reward, terminated, info) = env.step(&mut s, Some(action));
+                stepped += 1;
+                let w: Vec<&str> = next().split_whitespace().collect();
+                let shown = if info.int_reward { format!("{}", reward as i64) } else { format!("{reward:?}") };
+                let lap = match info.lap_finished {
+                    None => "None",
+                    Some(true) => "True",
+                    Some(false) => "False",
+                };
+                let got = [shown, u8::from(terminated).to_string(), s.tile_visited_count.to_string(), lap.into()];
+                assert_eq!(w[1..], got, "step {stepped}, seed {seed}");
+                assert_eq!(floats(next(), 1), car_values(&s), "car, step {stepped}, seed {seed}");
+                assert!(!s.overflowed);
+            }
+        }
+    }
+
+    #[test]
+    fn tracks_match_gymnasium() {
+        differential(60, 0, false, Policy::Continuous);
+    }
+
+    #[test]
+    fn domain_randomized_tracks_match_gymnasium() {
+        differential(30, 0, true, Policy::Continuous);
+    }
+
+    #[test]
+    fn random_episodes_match_gymnasium() {
+        differential(4, 250, false, Policy::Continuous);
+        differential(4, 250, false, Policy::Discrete);
+    }
+
+    #[test]
+    fn a_driven_episode_matches_gymnasium() {
+        differential(2, 400, true, Policy::Driver);
+    }
+
+    /// The long run (`cargo test -p fastgym-core car_racing -- --ignored`): 24 seeds of each
+    /// policy over 1000 steps (the `TimeLimit` of `make`).
+    #[test]
+    #[ignore]
+    fn long_episodes_match_gymnasium() {
+        differential(24, 1000, false, Policy::Continuous);
+        differential(24, 1000, false, Policy::Discrete);
+        differential(24, 1000, false, Policy::Driver);
+    }
+}
