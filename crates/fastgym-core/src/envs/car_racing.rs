@@ -961,12 +961,15 @@ for seed in range(seeds):
     }
 
     /// The long run (`cargo test -p fastgym-core car_racing -- --ignored`): 24 seeds of each
-    /// policy over 1000 steps (the `TimeLimit` of `make`).
+    /// policy over 1000 steps (the `TimeLimit` of `make`), or `FASTGYM_CARRACING_SEEDS` and
+    /// `FASTGYM_CARRACING_STEPS`.
     #[test]
     #[ignore]
     fn long_episodes_match_gymnasium() {
-        differential(24, 1000, false, Policy::Continuous);
-        differential(24, 1000, false, Policy::Discrete);
-        differential(24, 1000, false, Policy::Driver);
+        let var = |name: &str, default: usize| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
+        let (seeds, steps) = (var("FASTGYM_CARRACING_SEEDS", 24), var("FASTGYM_CARRACING_STEPS", 1000));
+        differential(seeds, steps, false, Policy::Continuous);
+        differential(seeds, steps, false, Policy::Discrete);
+        differential(seeds, steps, false, Policy::Driver);
     }
 }
