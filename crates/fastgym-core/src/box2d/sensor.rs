@@ -13,21 +13,78 @@
 //!   the others are updated: touching is `b2TestOverlap` of the two shapes (GJK with the
 //!   polygons' radii), and a change of it is a `BeginContact` or an `EndContact`.
 //!
-//! The proxy ids that order the pairs of one call are those of a fresh `b2DynamicTree`
-//! where the sensors were made first: sensor `i` before every world fixture, in order. This
-//! is what a world gets whose bodies were never destroyed.
+//! The proxy ids that order the pairs of one call are those of the broad phase of the world
+//! the sensors would share with the fixtures: [`ProxyIds`] keeps that `b2DynamicTree` (the
+//! sensors' leaves and the fixtures', made, moved and destroyed in the reference's order),
+//! so the ids are the reference's whatever the world's history (a world kept across
+//! episodes hands new proxies the nodes the last episode freed).
 
 use super::collision::{distance_cores, Polygon, Proxy, Shape, SimplexCache};
-use super::math::{test_overlap as boxes_overlap, v2, Aabb, Transform, EPSILON};
+use super::math::{test_overlap as boxes_overlap, Aabb, Rot, Transform, EPSILON};
+use super::tree::Tree;
 use super::world::World;
 
-const AABB_EXTENSION: f32 = 0.1;
+/// The proxy ids of a broad phase holding `S` sensors and `F` world fixtures (`N` tree
+/// nodes: twice the proxies), as the reference's one world numbers them. The world keeps its
+/// own tree for its own pairs; this one only numbers the proxies, which orders the pairs of
+/// one `FindNewContacts`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProxyIds<const N: usize, const S: usize, const F: usize> {
+    tree: Tree<N>,
+    sensors: [u16; S],
+    fixtures: [u16; F],
+}
 
-/// The fat box of a sensor's polygon on a static body at the origin (its proxy's box).
-pub fn static_fat_box(polygon: &Polygon) -> Aabb {
-    let aabb = Shape::Polygon(*polygon).compute_aabb(&Transform::default());
-    let r = v2(AABB_EXTENSION, AABB_EXTENSION);
-    Aabb { lower: aabb.lower - r, upper: aabb.upper + r }
+impl<const N: usize, const S: usize, const F: usize> Default for ProxyIds<N, S, F> {
+    fn default() -> Self {
+        ProxyIds { tree: Tree::default(), sensors: [0; S], fixtures: [0; F] }
+    }
+}
+
+impl<const N: usize, const S: usize, const F: usize> ProxyIds<N, S, F> {
+    /// `CreateProxy` for sensor `i`'s polygon on a static body at the origin; its fat box.
+    pub fn create_sensor(&mut self, i: usize, polygon: &Polygon) -> Aabb {
+        assert!(self.tree.has_room(1), "N holds S + F proxies");
+        let aabb = Shape::Polygon(*polygon).compute_aabb(&Transform::default());
+        let id = self.tree.create_proxy(&aabb, i as u16);
+        self.sensors[i] = id;
+        self.tree.nodes[usize::from(id)].aabb
+    }
+
+    /// `CreateProxy` for the world's `fixture`, the `k`-th of `F` (its body where it is now).
+    pub fn create_fixture(&mut self, k: usize, world: &World, fixture: u16) {
+        assert!(self.tree.has_room(1), "N holds S + F proxies");
+        let fx = &world.fixtures[usize::from(fixture)];
+        let aabb = fx.def.shape.compute_aabb(&world.bodies[usize::from(fx.body)].xf);
+        self.fixtures[k] = self.tree.create_proxy(&aabb, (S + k) as u16);
+    }
+
+    /// `b2Body::SynchronizeFixtures`' `MoveProxy` of the world's `fixture`, the `k`-th,
+    /// after a step: whether its proxy moved (the world's own proxy moved alike).
+    pub fn synchronize(&mut self, k: usize, world: &World, fixture: u16) -> bool {
+        let fx = &world.fixtures[usize::from(fixture)];
+        let body = &world.bodies[usize::from(fx.body)];
+        let q1 = Rot::new(body.sweep.a0);
+        let xf1 = Transform { p: body.sweep.c0 - q1.mul(body.sweep.local_center), q: q1 };
+        let aabb = Aabb::combine(&fx.def.shape.compute_aabb(&xf1), &fx.def.shape.compute_aabb(&body.xf));
+        self.tree.move_proxy(self.fixtures[k], &aabb, body.xf.p - xf1.p)
+    }
+
+    /// `DestroyProxy` of sensor `i`.
+    pub fn destroy_sensor(&mut self, i: usize) {
+        self.tree.destroy_proxy(self.sensors[i]);
+    }
+
+    /// `DestroyProxy` of the `k`-th fixture.
+    pub fn destroy_fixture(&mut self, k: usize) {
+        self.tree.destroy_proxy(self.fixtures[k]);
+    }
+
+    /// The pair of sensor `i` and fixture `k` as `UpdatePairs` sorts it: (lower id, higher).
+    pub fn pair(&self, i: usize, k: usize) -> (u16, u16) {
+        let (a, b) = (self.sensors[i], self.fixtures[k]);
+        (a.min(b), a.max(b))
+    }
 }
 
 /// `b2TestOverlap(shapeA, 0, shapeB, 0, xfA, xfB)`: whether two shapes, with their radii,
@@ -48,7 +105,7 @@ pub fn shapes_overlap(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) 
 /// A contact between a world fixture and a sensor.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SensorContact {
-    pub fixture: u8,
+    pub fixture: u16,
     pub sensor: u16,
     pub touching: bool,
 }
@@ -56,7 +113,7 @@ pub struct SensorContact {
 /// A listener's call: `BeginContact` (`begin`) or `EndContact` between `fixture` and `sensor`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SensorEvent {
-    pub fixture: u8,
+    pub fixture: u16,
     pub sensor: u16,
     pub begin: bool,
 }
@@ -83,34 +140,43 @@ impl<const N: usize> SensorContacts<N> {
         &self.items[..self.len]
     }
 
-    fn exists(&self, fixture: u8, sensor: u16) -> bool {
+    fn exists(&self, fixture: u16, sensor: u16) -> bool {
         self.as_slice().iter().any(|c| c.fixture == fixture && c.sensor == sensor)
     }
 
     /// `FindNewContacts` for the pairs of the world fixtures `moved` (or, `all`, every
     /// fixture of the world: the first step after fixtures were made) with the sensors whose
-    /// fat boxes `sensor_fat` holds.
-    pub fn find_new(
+    /// fat boxes `sensor_fat` holds, made in the order of their proxy ids (`ids`).
+    pub fn find_new<const NT: usize, const S: usize, const F: usize>(
         &mut self,
         world: &World,
-        fixtures: &[u8],
-        moved: &[bool],
+        fixtures: &[u16; F],
+        moved: &[bool; F],
         sensor_fat: &[Aabb],
+        ids: &ProxyIds<NT, S, F>,
     ) -> Result<(), TooManyContacts> {
-        // Sensor proxies come before every fixture's, so pairs sort by sensor, then fixture.
+        let mut pairs = [((0u16, 0u16), 0u16, 0u16); N];
+        let mut n = 0;
         for (s, fat) in sensor_fat.iter().enumerate() {
             for (k, &f) in fixtures.iter().enumerate() {
                 if !moved[k] || !boxes_overlap(&world.fat_box(f), fat) || self.exists(f, s as u16) {
                     continue;
                 }
-                if self.len == N {
+                if self.len + n == N {
                     return Err(TooManyContacts);
                 }
-                self.items.copy_within(0..self.len, 1);
-                self.items[0] = SensorContact { fixture: f, sensor: s as u16, touching: false };
-                self.len += 1;
+                pairs[n] = (ids.pair(s, k), f, s as u16);
+                n += 1;
             }
         }
+        let pairs = &mut pairs[..n];
+        pairs.sort_unstable_by_key(|p| p.0);
+        // Each is put first: the list begins with the last pair, backwards.
+        self.items.copy_within(0..self.len, n);
+        for (j, &(_, f, s)) in pairs.iter().rev().enumerate() {
+            self.items[j] = SensorContact { fixture: f, sensor: s, touching: false };
+        }
+        self.len += n;
         Ok(())
     }
 
@@ -155,6 +221,7 @@ impl<const N: usize> SensorContacts<N> {
 #[cfg(test)]
 mod tests {
     use super::super::collision::POLYGON_RADIUS;
+    use super::super::math::v2;
     use super::*;
 
     #[test]

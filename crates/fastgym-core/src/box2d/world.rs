@@ -503,8 +503,8 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     }
 
     /// The fat box of `fixture`'s proxy in the broad phase (`b2BroadPhase::GetFatAABB`).
-    pub fn fat_box(&self, fixture: u8) -> Aabb {
-        self.proxies[usize::from(self.fixtures[usize::from(fixture)].proxy)].fat
+    pub fn fat_box(&self, fixture: u16) -> Aabb {
+        self.tree.nodes[usize::from(self.fixtures[usize::from(fixture)].proxy)].aabb
     }
 
     /// `b2RevoluteJoint::SetMotorSpeed`: wakes both bodies, then sets the speed.
