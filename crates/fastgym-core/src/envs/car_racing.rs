@@ -14,13 +14,18 @@
 //! beside the world ([`crate::box2d::sensor`]); their begin and end contacts do what
 //! Gymnasium's `FrictionDetector` does.
 //!
-//! Not here yet: the frame (`state_pixels`, the observation, and `rgb_array`), the skid
-//! particles it draws, and the [`crate::envs::Env`] shape; so CarRacing is not registered.
-//! The tests replay Gymnasium's episodes (run by the `python` on PATH) value for value.
+//! The tiles' proxies and the car's share one broad phase in Gymnasium's world, kept for the
+//! env's life; [`ProxyIds`] numbers them as it does (across resets too), which orders the
+//! contacts one step makes. The frame is [`crate::render::car_racing`]'s.
+//!
+//! Not here yet: the skid particles `rgb_array` frames draw, and the [`crate::envs::Env`]
+//! shape; so CarRacing is not registered. The replay of Gymnasium's episodes (run by the
+//! `python` on PATH) value for value, observations included, is an ignored test that
+//! `tests/envs/test_car_racing.py` runs.
 
 use crate::box2d::collision::{Polygon, Shape};
 use crate::box2d::math::{v2, Aabb, Vec2};
-use crate::box2d::sensor::{static_fat_box, SensorContacts, SensorEvent};
+use crate::box2d::sensor::{ProxyIds, SensorContacts, SensorEvent};
 use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
 use crate::error::{Error, Result};
 use crate::rng::Generator;
@@ -94,7 +99,7 @@ pub struct Track {
 
 /// Python's `np.sign` on a float: -1.0, 0.0 or 1.0 (NaN stays NaN).
 #[inline]
-fn sign(x: f64) -> f64 {
+pub(crate) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -314,6 +319,11 @@ pub const FPS: f64 = 50.0;
 pub const MAX_TILES: usize = 640;
 /// The sensor contacts kept at once (fixtures of the car over tiles' fat boxes).
 pub const MAX_SENSOR_CONTACTS: usize = 256;
+/// The broad phase's tree nodes: a leaf and a parent for each tile and each car fixture.
+pub const TREE_NODES: usize = 2 * (MAX_TILES + 8);
+/// The order in which a step's `SynchronizeFixtures` moves the car's proxies: the bodies
+/// newest first (the wheels from the last, then the hull), each body's fixtures newest first.
+const SYNC_ORDER: [usize; 8] = [7, 6, 5, 4, 3, 2, 1, 0];
 
 /// A wheel's Python attributes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -345,7 +355,7 @@ pub struct Car {
     pub wheels: [u8; 4],
     pub joints: [u8; 4],
     /// The world's fixtures, in the order they were made (the hull's four, then a wheel's each).
-    pub fixtures: [u8; 8],
+    pub fixtures: [u16; 8],
     pub wheel: [Wheel; 4],
 }
 
@@ -515,10 +525,14 @@ pub struct State {
     /// Whether a contact reset tile `i`'s colour to the road colour (`tile.color[:] = ...`).
     pub recolored: [bool; MAX_TILES],
     pub tile_fat: [Aabb; MAX_TILES],
+    /// The proxy ids of Gymnasium's world (tiles and car), kept from episode to episode.
+    pub proxies: ProxyIds<TREE_NODES, MAX_TILES, 8>,
     pub contacts: SensorContacts<MAX_SENSOR_CONTACTS>,
     pub colors: Colors,
     pub start_alpha: f64,
     pub reward: f64,
+    /// The reward the step's `_render("state_pixels")` showed (before the step's `-0.1`).
+    pub shown_reward: f64,
     pub prev_reward: f64,
     pub tile_visited_count: usize,
     pub t: f64,
@@ -541,10 +555,12 @@ impl Default for State {
             visited: [false; MAX_TILES],
             recolored: [false; MAX_TILES],
             tile_fat: [Aabb::default(); MAX_TILES],
+            proxies: ProxyIds::default(),
             contacts: SensorContacts::default(),
             colors: Colors::default(),
             start_alpha: 0.0,
             reward: 0.0,
+            shown_reward: 0.0,
             prev_reward: 0.0,
             tile_visited_count: 0,
             t: 0.0,
@@ -609,7 +625,8 @@ impl State {
         if self.first_step {
             self.first_step = false;
             let moved = [true; 8];
-            if self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n]).is_err() {
+            let found = self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n], &self.proxies);
+            if found.is_err() {
                 self.overflowed = true;
             }
         }
@@ -675,10 +692,28 @@ impl CarRacing {
         Ok(())
     }
 
-    /// `reset()`: colours, track (with its retries), car, and the first step (no action).
-    pub fn build(&self, rng: &mut Generator, randomize: bool, previous: Colors) -> Result<State> {
-        let colors = if self.domain_randomize && randomize { Colors::randomized(rng) } else { previous };
-        let mut s = State { colors, ..State::default() };
+    /// `reset()` after the episode `previous` (None: the env's first): `_destroy()` (the
+    /// tiles, then the hull and the wheels leave the broad phase), colours, track (with its
+    /// retries), car, and the first step (no action).
+    pub fn build(&self, rng: &mut Generator, randomize: bool, previous: Option<&State>) -> Result<State> {
+        let mut proxies = ProxyIds::default();
+        let mut colors = Colors::default();
+        if let Some(p) = previous {
+            proxies = p.proxies;
+            colors = p.colors;
+            if p.n_tiles > 0 {
+                for i in 0..p.n_tiles {
+                    proxies.destroy_sensor(i);
+                }
+                for k in [3, 2, 1, 0, 4, 5, 6, 7] {
+                    proxies.destroy_fixture(k);
+                }
+            }
+        }
+        if self.domain_randomize && randomize {
+            colors = Colors::randomized(rng);
+        }
+        let mut s = State { colors, proxies, ..State::default() };
         let track = generate_track(rng, s.colors.road);
         let n = track.points.len();
         if n > MAX_TILES {
@@ -697,11 +732,14 @@ impl CarRacing {
             }
         }
         for i in 0..n {
-            s.tile_fat[i] = static_fat_box(&s.tile_polygon(i));
+            s.tile_fat[i] = s.proxies.create_sensor(i, &s.tile_polygon(i));
         }
         let [_, beta, x, y] = s.track[0];
         s.world = World::new(Vec2::ZERO);
         s.car = Car::new(&mut s.world, beta, x, y);
+        for k in 0..8 {
+            s.proxies.create_fixture(k, &s.world, s.car.fixtures[k]);
+        }
         self.step(&mut s, None);
         Ok(s)
     }
@@ -723,17 +761,20 @@ impl CarRacing {
             None => {}
         }
         s.car.step(&mut s.world, 1.0 / FPS);
-        let before: [Aabb; 8] = s.car.fixtures.map(|f| s.world.fat_box(f));
         s.sensors_before_step(self.lap_complete_percent);
         if s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30).is_err() {
             s.overflowed = true;
         }
-        let moved: [bool; 8] = std::array::from_fn(|k| s.world.fat_box(s.car.fixtures[k]) != before[k]);
+        let mut moved = [false; 8];
+        for k in SYNC_ORDER {
+            moved[k] = s.proxies.synchronize(k, &s.world, s.car.fixtures[k]);
+        }
         let n = s.n_tiles;
-        if s.contacts.find_new(&s.world, &s.car.fixtures, &moved, &s.tile_fat[..n]).is_err() {
+        if s.contacts.find_new(&s.world, &s.car.fixtures, &moved, &s.tile_fat[..n], &s.proxies).is_err() {
             s.overflowed = true;
         }
         s.t += 1.0 / FPS;
+        s.shown_reward = s.reward;
 
         let mut info = Info::default();
         let mut step_reward = 0.0;
@@ -779,7 +820,7 @@ import sys
 import numpy as np
 import gymnasium as gym
 seeds, steps, dr, cont = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4] != "0"
-drive = sys.argv[4] == "2"
+drive, kept = sys.argv[4] == "2", sys.argv[5] == "1"
 def driver(env):
     # Steer towards the track a few tiles ahead of the nearest one, at a moderate speed.
     e = env.unwrapped
@@ -800,9 +841,11 @@ def car(env):
     for w in c.wheels:
         out += [w.omega, w.phase, w.joint.angle]
     return " ".join(map(r, out))
+env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
 for seed in range(seeds):
-    env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
-    env.reset(seed=seed)
+    if not kept:
+        env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
+    obs, _ = env.reset(seed=seed)
     st = env.np_random.bit_generator.state
     print("seed", seed, st["state"]["state"], st["state"]["inc"], int(st["has_uint32"]), st["uinteger"])
     print("colors", *map(r, list(env.road_color) + list(env.bg_color) + list(env.grass_color)))
@@ -813,6 +856,7 @@ for seed in range(seeds):
     for pts, col in env.road_poly:
         print(*[r(v) for pt in pts for v in pt], *map(r, col))
     print("car", car(env))
+    print("obs", obs.tobytes().hex())
     rng = np.random.default_rng(seed + 1000)
     for t in range(steps):
         if drive:
@@ -825,9 +869,10 @@ for seed in range(seeds):
         else:
             a = int(rng.choice(5, p=[0.1, 0.15, 0.15, 0.5, 0.1]))
             print("act", a)
-        _, rew, term, trunc, info = env.step(a)
+        obs, rew, term, trunc, info = env.step(a)
         print("step", repr(rew), int(term), env.unwrapped.tile_visited_count, info.get("lap_finished"))
         print("car", car(env))
+        print("obs", obs.tobytes().hex())
         if term:
             break
     print("end")
@@ -841,7 +886,7 @@ for seed in range(seeds):
         Driver,
     }
 
-    fn run_gymnasium(seeds: usize, steps: usize, dr: bool, policy: Policy) -> String {
+    fn run_gymnasium(seeds: usize, steps: usize, dr: bool, policy: Policy, kept: bool) -> String {
         let out = std::process::Command::new("python")
             .args(["-c", GYMNASIUM, &seeds.to_string(), &steps.to_string(), if dr { "1" } else { "0" }])
             .arg(match policy {
@@ -849,6 +894,7 @@ for seed in range(seeds):
                 Policy::Continuous => "1",
                 Policy::Driver => "2",
             })
+            .arg(if kept { "1" } else { "0" })
             .output()
             .expect("python (with gymnasium and box2d, the .venv's) on PATH");
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -857,6 +903,26 @@ for seed in range(seeds):
 
     fn floats(line: &str, skip: usize) -> Vec<f64> {
         line.split_whitespace().skip(skip).map(|w| w.parse().unwrap_or_else(|_| panic!("a float: {w}"))).collect()
+    }
+
+    /// Asserts the frame equals Gymnasium's observation, given as `obs <hex of its bytes>`.
+    fn same_frame(line: &str, frame: &crate::render::Canvas, what: &str) {
+        let hex = line.strip_prefix("obs ").expect("an observation");
+        let want: Vec<u8> = (0..hex.len()).step_by(2).map(|i| u8::from_str_radix(&hex[i..i + 2], 16).expect("hex")).collect();
+        assert_eq!(want.len(), frame.pixels.len(), "observation size, {what}");
+        let bad: Vec<usize> = (0..want.len()).filter(|&i| want[i] != frame.pixels[i]).collect();
+        if let Some(&i) = bad.first() {
+            let (p, w) = (i / 3, frame.width);
+            panic!(
+                "observation, {what}: {} bytes differ, the first at row {} column {} channel {} ({} here, {} in Gymnasium)",
+                bad.len(),
+                p / w,
+                p % w,
+                i % 3,
+                frame.pixels[i],
+                want[i]
+            );
+        }
     }
 
     fn car_values(s: &State) -> Vec<f64> {
@@ -875,19 +941,22 @@ for seed in range(seeds):
         out
     }
 
-    /// Replays Gymnasium's episodes, asserting every value it printed.
-    fn differential(seeds: usize, steps: usize, dr: bool, policy: Policy) {
-        let text = run_gymnasium(seeds, steps, dr, policy);
+    /// Replays Gymnasium's episodes, asserting every value it printed: a new env for each
+    /// seed, or (`kept`) one env reset with each seed in turn.
+    fn differential(seeds: usize, steps: usize, dr: bool, policy: Policy, kept: bool) {
+        let text = run_gymnasium(seeds, steps, dr, policy, kept);
         let cont = policy != Policy::Discrete;
         let env = CarRacing { continuous: cont, domain_randomize: dr, lap_complete_percent: 0.95 };
         let mut lines = text.lines();
         let mut next = || lines.next().expect("more output");
         let mut stepped = 0;
+        let mut last: Option<State> = None;
         for seed in 0..seeds {
             let head: Vec<&str> = next().split_whitespace().collect();
             assert_eq!(head[..2], ["seed", &seed.to_string()]);
             let mut rng = Generator::from_seed(seed as u128);
-            let mut s = env.build(&mut rng, true, Colors::default()).expect("a track");
+            let previous = if kept { last.as_ref() } else { None };
+            let mut s = env.build(&mut rng, true, previous).expect("a track");
             let g = rng.bit_generator;
             assert_eq!(
                 (g.state.to_string(), g.inc.to_string(), u8::from(g.has_uint32).to_string(), g.uinteger.to_string()),
@@ -911,6 +980,7 @@ for seed in range(seeds):
                 assert_eq!(floats(next(), 0), want, "road_poly[{i}], seed {seed}");
             }
             assert_eq!(floats(next(), 1), car_values(&s), "car after reset, seed {seed}");
+            same_frame(next(), &crate::render::car_racing::state_pixels(&s), &format!("reset, seed {seed}"));
             loop {
                 let line = next();
                 if line == "end" {
@@ -934,42 +1004,30 @@ for seed in range(seeds):
                 let got = [shown, u8::from(terminated).to_string(), s.tile_visited_count.to_string(), lap.into()];
                 assert_eq!(w[1..], got, "step {stepped}, seed {seed}");
                 assert_eq!(floats(next(), 1), car_values(&s), "car, step {stepped}, seed {seed}");
+                let frame = crate::render::car_racing::state_pixels(&s);
+                same_frame(next(), &frame, &format!("step {stepped}, seed {seed}"));
                 assert!(!s.overflowed);
             }
+            last = Some(s);
         }
     }
 
-    #[test]
-    fn tracks_match_gymnasium() {
-        differential(60, 0, false, Policy::Continuous);
-    }
-
-    #[test]
-    fn domain_randomized_tracks_match_gymnasium() {
-        differential(30, 0, true, Policy::Continuous);
-    }
-
-    #[test]
-    fn random_episodes_match_gymnasium() {
-        differential(4, 250, false, Policy::Continuous);
-        differential(4, 250, false, Policy::Discrete);
-    }
-
-    #[test]
-    fn a_driven_episode_matches_gymnasium() {
-        differential(2, 400, true, Policy::Driver);
-    }
-
-    /// The long run (`cargo test -p fastgym-core car_racing -- --ignored`): 24 seeds of each
-    /// policy over 1000 steps (the `TimeLimit` of `make`), or `FASTGYM_CARRACING_SEEDS` and
-    /// `FASTGYM_CARRACING_STEPS`.
+    /// The differential run `tests/envs/test_car_racing.py` asks for (so `cargo test` runs
+    /// no Python): `FASTGYM_CARRACING` is `seeds,steps,dr,policy,kept` (`dr` and `kept` 0 or
+    /// 1, `policy` one of `discrete`, `continuous`, `driver`).
     #[test]
     #[ignore]
-    fn long_episodes_match_gymnasium() {
-        let var = |name: &str, default: usize| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
-        let (seeds, steps) = (var("FASTGYM_CARRACING_SEEDS", 24), var("FASTGYM_CARRACING_STEPS", 1000));
-        differential(seeds, steps, false, Policy::Continuous);
-        differential(seeds, steps, false, Policy::Discrete);
-        differential(seeds, steps, false, Policy::Driver);
+    fn replays_gymnasium() {
+        let spec = std::env::var("FASTGYM_CARRACING").expect("FASTGYM_CARRACING=seeds,steps,dr,policy,kept");
+        let w: Vec<&str> = spec.split(',').collect();
+        assert_eq!(w.len(), 5, "FASTGYM_CARRACING={spec}: expected seeds,steps,dr,policy,kept");
+        let number = |x: &str| x.parse::<usize>().unwrap_or_else(|_| panic!("FASTGYM_CARRACING={spec}: {x} is not a count"));
+        let policy = match w[3] {
+            "discrete" => Policy::Discrete,
+            "continuous" => Policy::Continuous,
+            "driver" => Policy::Driver,
+            other => panic!("FASTGYM_CARRACING={spec}: policy {other}, expected discrete, continuous or driver"),
+        };
+        differential(number(w[0]), number(w[1]), w[2] == "1", policy, w[4] == "1");
     }
 }
