@@ -144,9 +144,10 @@ impl<const N: usize> SensorContacts<N> {
         self.as_slice().iter().any(|c| c.fixture == fixture && c.sensor == sensor)
     }
 
-    /// `FindNewContacts` for the pairs of the world fixtures `moved` (or, `all`, every
-    /// fixture of the world: the first step after fixtures were made) with the sensors whose
-    /// fat boxes `sensor_fat` holds, made in the order of their proxy ids (`ids`).
+    /// `FindNewContacts` for the pairs of the world fixtures whose proxies `moved` (all of
+    /// them in the first step after they were made) with the sensors whose fat boxes
+    /// `sensor_fat` holds: those not in contact yet are made in the order of their proxy ids
+    /// (`ids`), each put first.
     pub fn find_new<const NT: usize, const S: usize, const F: usize>(
         &mut self,
         world: &World,
