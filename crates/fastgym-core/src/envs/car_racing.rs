@@ -625,7 +625,8 @@ impl State {
         if self.first_step {
             self.first_step = false;
             let moved = [true; 8];
-            let found = self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n], &self.proxies);
+            let found =
+                self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n], &self.proxies);
             if found.is_err() {
                 self.overflowed = true;
             }
@@ -908,7 +909,8 @@ for seed in range(seeds):
     /// Asserts the frame equals Gymnasium's observation, given as `obs <hex of its bytes>`.
     fn same_frame(line: &str, frame: &crate::render::Canvas, what: &str) {
         let hex = line.strip_prefix("obs ").expect("an observation");
-        let want: Vec<u8> = (0..hex.len()).step_by(2).map(|i| u8::from_str_radix(&hex[i..i + 2], 16).expect("hex")).collect();
+        let want: Vec<u8> =
+            (0..hex.len()).step_by(2).map(|i| u8::from_str_radix(&hex[i..i + 2], 16).expect("hex")).collect();
         assert_eq!(want.len(), frame.pixels.len(), "observation size, {what}");
         let bad: Vec<usize> = (0..want.len()).filter(|&i| want[i] != frame.pixels[i]).collect();
         if let Some(&i) = bad.first() {
@@ -1021,7 +1023,8 @@ for seed in range(seeds):
         let spec = std::env::var("FASTGYM_CARRACING").expect("FASTGYM_CARRACING=seeds,steps,dr,policy,kept");
         let w: Vec<&str> = spec.split(',').collect();
         assert_eq!(w.len(), 5, "FASTGYM_CARRACING={spec}: expected seeds,steps,dr,policy,kept");
-        let number = |x: &str| x.parse::<usize>().unwrap_or_else(|_| panic!("FASTGYM_CARRACING={spec}: {x} is not a count"));
+        let number =
+            |x: &str| x.parse::<usize>().unwrap_or_else(|_| panic!("FASTGYM_CARRACING={spec}: {x} is not a count"));
         let policy = match w[3] {
             "discrete" => Policy::Discrete,
             "continuous" => Policy::Continuous,

@@ -82,9 +82,7 @@ impl View {
 fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View, clip: bool) {
     let poly = view.place(poly);
     let m = max_shape_dim();
-    let near = |&(x, y): &(f64, f64)| {
-        (-m <= x && x <= WINDOW_W as f64 + m) && (-m <= y && y <= WINDOW_H as f64 + m)
-    };
+    let near = |&(x, y): &(f64, f64)| (-m <= x && x <= WINDOW_W as f64 + m) && (-m <= y && y <= WINDOW_H as f64 + m);
     if !clip || poly.iter().any(near) {
         polygon_pair(c, &poly, color);
     }
