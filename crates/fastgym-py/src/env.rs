@@ -47,6 +47,13 @@ impl PyObs for i64 {
     }
 }
 
+/// The element of image observations ([`ObsSpace::Image`]).
+impl PyObs for u8 {
+    fn to_object<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.into_pyobject(py)?.into_any())
+    }
+}
+
 /// A canvas as a `(height, width, 3)` uint8 array, handing its buffer over without a copy.
 pub fn frame_array<'py>(py: Python<'py>, canvas: Canvas) -> PyResult<Bound<'py, PyArray3<u8>>> {
     let shape = (canvas.height, canvas.width, 3);
@@ -81,16 +88,23 @@ fn read_action<E: Described>(obj: &Bound<'_, PyAny>) -> PyResult<E::Action> {
 }
 
 /// The observation of `state` as Python gets it: a float32 (or int64) array for a Box, an
-/// int for a Discrete, a tuple of ints for a Tuple.
+/// int for a Discrete, a tuple of ints for a Tuple, a `(height, width, 3)` array for an Image.
 fn obs_object<'py, E: Described>(py: Python<'py>, p: &E::Params, state: &E::State) -> PyResult<Bound<'py, PyAny>>
 where
     E::Obs: PyObs,
 {
+    if let ObsSpace::Image { height, width } = E::OBS {
+        // Written straight into a fresh array (an image is too long for the scratch buffer).
+        let a = PyArray1::<E::Obs>::zeros(py, [E::OBS_LEN], false);
+        // SAFETY: the array is fresh and contiguous, and no Python code has seen it yet.
+        E::write_obs(p, state, unsafe { a.as_slice_mut()? });
+        return Ok(a.reshape([height, width, 3])?.into_any());
+    }
     let mut buf = [E::Obs::default(); MAX_OBS];
     let buf = &mut buf[..E::OBS_LEN];
     E::write_obs(p, state, buf);
     match E::OBS {
-        ObsSpace::Box => Ok(PyArray1::from_slice(py, buf).into_any()),
+        ObsSpace::Box | ObsSpace::Image { .. } => Ok(PyArray1::from_slice(py, buf).into_any()),
         ObsSpace::Discrete => buf[0].to_object(py),
         ObsSpace::Tuple => {
             let items: Vec<Bound<'py, PyAny>> = buf.iter().map(|v| v.to_object(py)).collect::<PyResult<_>>()?;
@@ -99,11 +113,15 @@ where
     }
 }
 
-/// The info dict of `info`, from the env's info fields.
+/// The info dict of `info`, from the env's info fields: a field whose value is None is left
+/// out (a key Gymnasium's env adds only on some steps, CarRacing's `lap_finished`).
 fn info_dict<'py, E: Described>(py: Python<'py>, info: &E::Info) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for f in E::INFO {
-        d.set_item(f.name, value::to_py(py, &(f.get)(info))?)?;
+        let v = (f.get)(info);
+        if v != Value::None {
+            d.set_item(f.name, value::to_py(py, &v)?)?;
+        }
     }
     Ok(d)
 }
@@ -492,7 +510,11 @@ where
         };
         watched(py, "step", |stop| b.step_until(actions, Pool::global(), Some(out), stop))?;
     }
-    let obs = if layout == ObsLayout::Rows { obs.reshape([n, l])?.into_any() } else { obs.into_any() };
+    let obs = match layout {
+        ObsLayout::Rows => obs.reshape([n, l])?.into_any(),
+        ObsLayout::Images { height, width } => obs.reshape([n, height, width, 3])?.into_any(),
+        _ => obs.into_any(),
+    };
     Ok(Some((obs, rw, te, tr)))
 }
 
@@ -505,6 +527,8 @@ pub enum ObsLayout {
     Flat,
     /// A Tuple of Discrete: a tuple of `len` arrays of shape `(n,)`.
     Columns,
+    /// An Image: an `(n, height, width, 3)` array.
+    Images { height: usize, width: usize },
 }
 
 impl ObsLayout {
@@ -513,6 +537,7 @@ impl ObsLayout {
             ObsSpace::Box => ObsLayout::Rows,
             ObsSpace::Discrete => ObsLayout::Flat,
             ObsSpace::Tuple => ObsLayout::Columns,
+            ObsSpace::Image { height, width } => ObsLayout::Images { height, width },
         }
     }
 }
@@ -542,6 +567,9 @@ pub fn obs_out<'py, T: numpy::Element + Copy>(
     match layout {
         ObsLayout::Flat => Ok(PyArray1::from_slice(py, buf).into_any()),
         ObsLayout::Rows => Ok(PyArray1::from_slice(py, buf).reshape([n, len])?.into_any()),
+        ObsLayout::Images { height, width } => {
+            Ok(PyArray1::from_slice(py, buf).reshape([n, height, width, 3])?.into_any())
+        }
         ObsLayout::Columns => {
             let columns: Vec<Bound<'py, PyArray1<T>>> =
                 (0..len).map(|k| PyArray1::from_iter(py, buf.chunks_exact(len).map(|row| row[k]))).collect();
@@ -773,9 +801,10 @@ where
             return Err(PyValueError::new_err(format!("a mask of {} for {n} sub-envs", sel.len())));
         }
         let d = PyDict::new(py);
-        let Some(first) = sel.iter().position(|&x| x) else { return Ok(d) };
-        let on: Vec<usize> = (0..n).filter(|&k| sel[k]).collect();
         for f in E::INFO {
+            // The sub-envs whose info has the key (a None value is a key left out).
+            let on: Vec<usize> = (0..n).filter(|&k| sel[k] && (f.get)(&infos[k]) != Value::None).collect();
+            let Some(&first) = on.first() else { continue };
             let array = match (f.get)(&infos[first]) {
                 Value::Int(_) => {
                     let mut out = vec![0i64; n];
@@ -837,7 +866,11 @@ where
                 }
             };
             d.set_item(f.name, array)?;
-            d.set_item(format!("_{}", f.name), PyArray1::from_slice(py, sel))?;
+            let mut mask = vec![false; n];
+            for &k in &on {
+                mask[k] = true;
+            }
+            d.set_item(format!("_{}", f.name), PyArray1::from_vec(py, mask))?;
         }
         Ok(d)
     }

@@ -196,6 +196,25 @@ macro_rules! bool_field {
     };
 }
 
+/// A float field `$f` of the `Copy` parameters `$t`, named `$name`, whose new value the
+/// parameters' `check()` must accept (the value is refused, and the parameters unchanged,
+/// otherwise).
+#[macro_export]
+macro_rules! checked_float_field {
+    ($t:ident, $name:literal, $f:ident) => {
+        $crate::envs::Field::<$t> {
+            name: $name,
+            get: |p| $crate::envs::Value::Float(p.$f),
+            set: |p, v| {
+                let $f = v.to_f64($name)?;
+                $t { $f, ..*p }.check()?;
+                p.$f = $f;
+                Ok(())
+            },
+        }
+    };
+}
+
 /// The reset options `(low, high)` of the envs whose start is a uniform draw between two
 /// bounds: None for `Value::None` (the env's defaults), else the two numbers of `v`.
 pub fn bounds(v: &Value, what: &str) -> Result<Option<(f64, f64)>> {
@@ -270,6 +289,10 @@ pub enum ObsSpace {
     Discrete,
     /// A `Tuple` of `Discrete`s: a tuple of `OBS_LEN` ints.
     Tuple,
+    /// A `Box` of RGB images (an Atari-like frame): an array of shape `(height, width, 3)`
+    /// of the env's element type (uint8), `OBS_LEN` being `height * width * 3`, written row
+    /// by row.
+    Image { height: usize, width: usize },
 }
 
 /// The action of an env whose actions are `Discrete(n)` with `n` at most 256, as a `u8`
