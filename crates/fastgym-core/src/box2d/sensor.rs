@@ -21,6 +21,7 @@
 
 use super::collision::{distance_cores, Polygon, Proxy, Shape, SimplexCache};
 use super::math::{test_overlap as boxes_overlap, Aabb, Rot, Transform, EPSILON};
+use super::snapshot::{Reader, Words};
 use super::tree::Tree;
 use super::world::World;
 
@@ -216,6 +217,35 @@ impl<const N: usize> SensorContacts<N> {
             }
             i += 1;
         }
+    }
+}
+
+// The snapshot (an env's pickle) of the sensors' state, word for word.
+
+crate::box2d::snapshot::words_struct!(SensorContact { fixture, sensor, touching });
+
+impl<const N: usize, const S: usize, const F: usize> Words for ProxyIds<N, S, F> {
+    fn put(&self, out: &mut Vec<u32>) {
+        let ProxyIds { tree, sensors, fixtures } = self;
+        tree.put(out);
+        sensors.put(out);
+        fixtures.put(out);
+    }
+    fn take(r: &mut Reader) -> Option<Self> {
+        let p = ProxyIds { tree: Words::take(r)?, sensors: Words::take(r)?, fixtures: Words::take(r)? };
+        p.sensors.iter().chain(&p.fixtures).all(|&id| usize::from(id) < N || id == super::tree::NULL).then_some(p)
+    }
+}
+
+impl<const N: usize> Words for SensorContacts<N> {
+    fn put(&self, out: &mut Vec<u32>) {
+        let SensorContacts { len, items } = self;
+        len.put(out);
+        items.put(out);
+    }
+    fn take(r: &mut Reader) -> Option<Self> {
+        let c = SensorContacts { len: Words::take(r)?, items: Words::take(r)? };
+        (c.len <= N).then_some(c)
     }
 }
 

@@ -18,16 +18,19 @@
 //! env's life; [`ProxyIds`] numbers them as it does (across resets too), which orders the
 //! contacts one step makes. The frame is [`crate::render::car_racing`]'s.
 //!
-//! Not here yet: the skid particles `rgb_array` frames draw, and the [`crate::envs::Env`]
-//! shape; so CarRacing is not registered. The replay of Gymnasium's episodes (run by the
-//! `python` on PATH) value for value, observations included, is an ignored test that
-//! `tests/envs/test_car_racing.py` runs.
+//! [`CarRacingEnv`] is the env in the [`Env`] shape: its observation the 96x96 frame as
+//! uint8 (`(96, 96, 3)`), its `rgb_array` frame the 600x400 one. Not here: the skid
+//! particles `rgb_array` frames draw (so such a frame is Gymnasium's only while the car has
+//! made none; the observation never shows them). `tests/envs/test_car_racing.py` plays
+//! Gymnasium's episodes beside `fastgym.make`'s and compares every value.
 
+use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
 use crate::box2d::math::{v2, Aabb, Vec2};
 use crate::box2d::sensor::{ProxyIds, SensorContacts, SensorEvent};
 use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World};
 use crate::error::{Error, Result};
+use crate::render::Canvas;
 use crate::rng::Generator;
 
 pub const SCALE: f64 = 6.0;
@@ -801,6 +804,190 @@ impl CarRacing {
     }
 }
 
+// The env in the generic bindings' shape.
+
+crate::box2d::snapshot::words_struct! {
+    Wheel { gas, brake, steer, phase, omega, tiles };
+    Car { hull, wheels, joints, fixtures, wheel };
+    Colors { road, bg, grass };
+}
+
+crate::box2d::snapshot::words_struct! {
+    State {
+        world, car, n_tiles, track, border, visited, recolored, tile_fat, proxies, contacts, colors, start_alpha,
+        reward, shown_reward, prev_reward, tile_visited_count, t, new_lap, first_step, overflowed,
+    } where State::fits
+}
+
+impl State {
+    /// Whether the tile count and the car's ids fit their storage (a snapshot read back).
+    fn fits(&self) -> bool {
+        let bodies = std::iter::once(self.car.hull).chain(self.car.wheels);
+        self.n_tiles <= MAX_TILES
+            && self.tile_visited_count <= self.n_tiles
+            && bodies.into_iter().all(|b| usize::from(b) < crate::box2d::world::MAX_BODIES)
+            && self.contacts.as_slice().iter().all(|c| usize::from(c.sensor) < self.n_tiles)
+    }
+}
+
+/// The options of an explicit reset: Gymnasium's `options["randomize"]` (read only with
+/// `domain_randomize`), as whether to keep the last episode's colours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ResetOptions {
+    pub keep_colors: bool,
+}
+
+/// CarRacing-v3 as an [`Env`]: `CarRacingEnv<true>` with `Box(3)` actions (steer, gas,
+/// brake), `CarRacingEnv<false>` (`continuous=False`) with `Discrete(5)`; the observation is
+/// the 96x96 frame (`state_pixels`), uint8, row by row.
+pub struct CarRacingEnv<const CONTINUOUS: bool>;
+
+/// The observation's length: 96 rows of 96 RGB pixels.
+pub const OBS_LEN: usize = crate::render::car_racing::STATE_H * crate::render::car_racing::STATE_W * 3;
+
+impl<const CONTINUOUS: bool> Env for CarRacingEnv<CONTINUOUS> {
+    type Params = CarRacing;
+    type State = State;
+    type Action = Action;
+    type Obs = u8;
+    type Info = Info;
+    type Options = ResetOptions;
+    const OBS_LEN: usize = OBS_LEN;
+
+    fn reset(p: &CarRacing, rng: &mut Generator, o: &ResetOptions) -> Result<(State, Info)> {
+        Self::reset_after(p, None, rng, o)
+    }
+
+    /// Gymnasium keeps one world for the env's life: the new episode's proxies take the
+    /// nodes the last one's freed, and `randomize=False` keeps its colours.
+    fn reset_after(
+        p: &CarRacing,
+        previous: Option<&State>,
+        rng: &mut Generator,
+        o: &ResetOptions,
+    ) -> Result<(State, Info)> {
+        p.check()?;
+        Ok((p.build(rng, !o.keep_colors, previous)?, Info::default()))
+    }
+
+    fn step(p: &CarRacing, state: &mut State, action: Action, _rng: &mut Generator) -> (Outcome, Info) {
+        let (reward, terminated, info) = p.step(state, Some(action));
+        // A contact list past its storage would make the episode another than Gymnasium's.
+        assert!(
+            !state.overflowed,
+            "CarRacing: more than {MAX_SENSOR_CONTACTS} tile contacts at once; the episode cannot go on exactly"
+        );
+        (Outcome { reward, terminated, truncated: false }, info)
+    }
+
+    fn write_obs(_p: &CarRacing, state: &State, out: &mut [u8]) {
+        out.copy_from_slice(&crate::render::car_racing::state_pixels(state).pixels);
+    }
+}
+
+/// The whole state as a hex string of words (the state field `snapshot`).
+fn snapshot_value(s: &State) -> Value {
+    Value::Str(crate::box2d::snapshot::to_snapshot(s))
+}
+
+fn set_snapshot(s: &mut State, v: &Value) -> Result<()> {
+    *s = crate::box2d::snapshot::from_snapshot(v, "CarRacing")?;
+    Ok(())
+}
+
+/// A state field's getter.
+type Getter = fn(&State) -> Value;
+
+/// The read-only views of the state beside `snapshot`: Gymnasium's attributes of the same
+/// names (`track` as its `[alpha, beta, x, y]` rows).
+const VIEWS: [(&str, Getter); 6] = [
+    ("reward", |s| Value::Float(s.reward)),
+    ("prev_reward", |s| Value::Float(s.prev_reward)),
+    ("tile_visited_count", |s| Value::Int(s.tile_visited_count as i64)),
+    ("t", |s| Value::Float(s.t)),
+    ("new_lap", |s| Value::Bool(s.new_lap)),
+    ("track", |s| Value::List(s.track().iter().map(|p| Value::floats(p)).collect())),
+];
+
+/// The setter of view `K` ([`crate::box2d::snapshot::keep_view`]).
+fn set_view<const K: usize>(s: &mut State, v: &Value) -> Result<()> {
+    let (name, get) = VIEWS[K];
+    crate::box2d::snapshot::keep_view(s, v, name, get)
+}
+
+/// `info["lap_finished"]`, absent (None) until the episode terminates.
+fn lap_finished_value(i: &Info) -> Value {
+    i.lap_finished.map_or(Value::None, Value::Bool)
+}
+
+impl<const CONTINUOUS: bool> Described for CarRacingEnv<CONTINUOUS> {
+    const NAME: &'static str = if CONTINUOUS { "CarRacing" } else { "CarRacingDiscrete" };
+    const PARAMS: &'static [Field<CarRacing>] = &[
+        crate::bool_field!(CarRacing, "domain_randomize", domain_randomize),
+        crate::checked_float_field!(CarRacing, "lap_complete_percent", lap_complete_percent),
+    ];
+    const STATE: &'static [Field<State>] = &[
+        Field { name: "snapshot", get: snapshot_value, set: set_snapshot },
+        Field { name: VIEWS[0].0, get: VIEWS[0].1, set: set_view::<0> },
+        Field { name: VIEWS[1].0, get: VIEWS[1].1, set: set_view::<1> },
+        Field { name: VIEWS[2].0, get: VIEWS[2].1, set: set_view::<2> },
+        Field { name: VIEWS[3].0, get: VIEWS[3].1, set: set_view::<3> },
+        Field { name: VIEWS[4].0, get: VIEWS[4].1, set: set_view::<4> },
+        Field { name: VIEWS[5].0, get: VIEWS[5].1, set: set_view::<5> },
+    ];
+    const INFO: &'static [Field<Info>] =
+        &[Field { name: "lap_finished", get: lap_finished_value, set: super::describe::read_only }];
+    /// Gymnasium's discrete step checks `action_space.contains(action)`.
+    const ACTIONS: ActionSpace =
+        if CONTINUOUS { ActionSpace::Floats { len: 3 } } else { ActionSpace::Discrete { n: 5, strict: true } };
+    const OBS: ObsSpace =
+        ObsSpace::Image { height: crate::render::car_racing::STATE_H, width: crate::render::car_racing::STATE_W };
+    const STEP_DRAWS: bool = false;
+    const STEP_WARNS: bool = false;
+
+    fn default_params() -> CarRacing {
+        CarRacing { continuous: CONTINUOUS, ..CarRacing::default() }
+    }
+
+    /// Gymnasium's `action.astype(np.float64)`, unclipped (the car clips gas and brake).
+    fn action(raw: RawAction) -> Result<Action> {
+        match raw {
+            RawAction::Floats { len: 3, values } if CONTINUOUS => {
+                Ok(Action::Continuous([values[0], values[1], values[2]]))
+            }
+            RawAction::Discrete { value, .. } if !CONTINUOUS && value < 5 => Ok(Action::Discrete(value as u8)),
+            other => Err(Error::Action(format!("{} cannot take the action {other:?}", Self::NAME))),
+        }
+    }
+
+    /// `{"randomize": bool}` as the Python class reads it: `Value::Bool(false)` keeps the
+    /// colours, anything else (None included) draws new ones.
+    fn options(v: &Value) -> Result<ResetOptions> {
+        Ok(ResetOptions { keep_colors: *v == Value::Bool(false) })
+    }
+
+    #[inline(always)]
+    fn reward_value(_p: &CarRacing, info: &Info, reward: f64) -> Value {
+        if info.int_reward {
+            Value::Int(reward as i64)
+        } else {
+            Value::Float(reward)
+        }
+    }
+
+    fn check_state(_p: &CarRacing, s: &State) -> Result<()> {
+        if s.fits() {
+            Ok(())
+        } else {
+            Err(Error::Value("not a CarRacing state".into()))
+        }
+    }
+
+    fn render(_p: &CarRacing, s: &State) -> Canvas {
+        crate::render::car_racing::rgb_array(s)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -814,223 +1001,41 @@ mod tests {
         assert!(t.points.len() > 100);
     }
 
-    /// Gymnasium's CarRacing-v3 (with pybox2d) run by the `python` on PATH (the `.venv`'s
-    /// under `scripts/test`), printing what each reset and step gives.
-    const GYMNASIUM: &str = r#"
-import sys
-import numpy as np
-import gymnasium as gym
-seeds, steps, dr, cont = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4] != "0"
-drive, kept = sys.argv[4] == "2", sys.argv[5] == "1"
-def driver(env):
-    # Steer towards the track a few tiles ahead of the nearest one, at a moderate speed.
-    e = env.unwrapped
-    h = e.car.hull
-    x, y = h.position
-    near = int(np.argmin([(p[2] - x) ** 2 + (p[3] - y) ** 2 for p in e.track]))
-    tx, ty = e.track[(near + 4) % len(e.track)][2:4]
-    fx, fy = -np.sin(h.angle), np.cos(h.angle)
-    cross = (fx * (ty - y) - fy * (tx - x)) / max(np.hypot(tx - x, ty - y), 1e-6)
-    speed = np.hypot(*h.linearVelocity)
-    return [float(np.clip(-3.0 * cross, -1, 1)), 0.3 if speed < 30 else 0.0, 0.0]
-r = lambda v: repr(float(v))
-def car(env):
-    c = env.unwrapped.car
-    out = []
-    for b in [c.hull] + c.wheels:
-        out += [b.position[0], b.position[1], b.angle, b.linearVelocity[0], b.linearVelocity[1], b.angularVelocity]
-    for w in c.wheels:
-        out += [w.omega, w.phase, w.joint.angle]
-    return " ".join(map(r, out))
-env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
-for seed in range(seeds):
-    if not kept:
-        env = gym.make("CarRacing-v3", continuous=cont, domain_randomize=dr).unwrapped
-    obs, _ = env.reset(seed=seed)
-    st = env.np_random.bit_generator.state
-    print("seed", seed, st["state"]["state"], st["state"]["inc"], int(st["has_uint32"]), st["uinteger"])
-    print("colors", *map(r, list(env.road_color) + list(env.bg_color) + list(env.grass_color)))
-    print("track", len(env.track))
-    for p in env.track:
-        print(*map(r, p))
-    print("poly", len(env.road_poly))
-    for pts, col in env.road_poly:
-        print(*[r(v) for pt in pts for v in pt], *map(r, col))
-    print("car", car(env))
-    print("obs", obs.tobytes().hex())
-    rng = np.random.default_rng(seed + 1000)
-    for t in range(steps):
-        if drive:
-            a = np.array(driver(env), dtype=np.float32)
-            print("act", *map(r, a))
-        elif cont:
-            a = np.array([rng.uniform(-1, 1), rng.uniform(0, 1) if rng.random() < 0.7 else 0.0,
-                          rng.uniform(0, 1) if rng.random() < 0.1 else 0.0], dtype=np.float32)
-            print("act", *map(r, a))
-        else:
-            a = int(rng.choice(5, p=[0.1, 0.15, 0.15, 0.5, 0.1]))
-            print("act", a)
-        obs, rew, term, trunc, info = env.step(a)
-        print("step", repr(rew), int(term), env.unwrapped.tile_visited_count, info.get("lap_finished"))
-        print("car", car(env))
-        print("obs", obs.tobytes().hex())
-        if term:
-            break
-    print("end")
-"#;
-
-    /// Actions: random discrete ones, random continuous ones, or a driver's (continuous).
-    #[derive(Clone, Copy, PartialEq)]
-    enum Policy {
-        Discrete,
-        Continuous,
-        Driver,
-    }
-
-    fn run_gymnasium(seeds: usize, steps: usize, dr: bool, policy: Policy, kept: bool) -> String {
-        let out = std::process::Command::new("python")
-            .args(["-c", GYMNASIUM, &seeds.to_string(), &steps.to_string(), if dr { "1" } else { "0" }])
-            .arg(match policy {
-                Policy::Discrete => "0",
-                Policy::Continuous => "1",
-                Policy::Driver => "2",
-            })
-            .arg(if kept { "1" } else { "0" })
-            .output()
-            .expect("python (with gymnasium and box2d, the .venv's) on PATH");
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        String::from_utf8(out.stdout).expect("utf-8")
-    }
-
-    fn floats(line: &str, skip: usize) -> Vec<f64> {
-        line.split_whitespace().skip(skip).map(|w| w.parse().unwrap_or_else(|_| panic!("a float: {w}"))).collect()
-    }
-
-    /// Asserts the frame equals Gymnasium's observation, given as `obs <hex of its bytes>`.
-    fn same_frame(line: &str, frame: &crate::render::Canvas, what: &str) {
-        let hex = line.strip_prefix("obs ").expect("an observation");
-        let want: Vec<u8> =
-            (0..hex.len()).step_by(2).map(|i| u8::from_str_radix(&hex[i..i + 2], 16).expect("hex")).collect();
-        assert_eq!(want.len(), frame.pixels.len(), "observation size, {what}");
-        let bad: Vec<usize> = (0..want.len()).filter(|&i| want[i] != frame.pixels[i]).collect();
-        if let Some(&i) = bad.first() {
-            let (p, w) = (i / 3, frame.width);
-            panic!(
-                "observation, {what}: {} bytes differ, the first at row {} column {} channel {} ({} here, {} in Gymnasium)",
-                bad.len(),
-                p / w,
-                p % w,
-                i % 3,
-                frame.pixels[i],
-                want[i]
-            );
-        }
-    }
-
-    fn car_values(s: &State) -> Vec<f64> {
-        let mut out = Vec::new();
-        let c = &s.car;
-        for b in std::iter::once(c.hull).chain(c.wheels) {
-            let b = &s.world.bodies[usize::from(b)];
-            out.extend(
-                [b.xf.p.x, b.xf.p.y, b.sweep.a, b.linear_velocity.x, b.linear_velocity.y, b.angular_velocity]
-                    .map(f64::from),
-            );
-        }
-        for k in 0..4 {
-            out.extend([c.wheel[k].omega, c.wheel[k].phase, f64::from(c.joint_angle(&s.world, k))]);
-        }
-        out
-    }
-
-    /// Replays Gymnasium's episodes, asserting every value it printed: a new env for each
-    /// seed, or (`kept`) one env reset with each seed in turn.
-    fn differential(seeds: usize, steps: usize, dr: bool, policy: Policy, kept: bool) {
-        let text = run_gymnasium(seeds, steps, dr, policy, kept);
-        let cont = policy != Policy::Discrete;
-        let env = CarRacing { continuous: cont, domain_randomize: dr, lap_complete_percent: 0.95 };
-        let mut lines = text.lines();
-        let mut next = || lines.next().expect("more output");
-        let mut stepped = 0;
-        let mut last: Option<State> = None;
-        for seed in 0..seeds {
-            let head: Vec<&str> = next().split_whitespace().collect();
-            assert_eq!(head[..2], ["seed", &seed.to_string()]);
-            let mut rng = Generator::from_seed(seed as u128);
-            let previous = if kept { last.as_ref() } else { None };
-            let mut s = env.build(&mut rng, true, previous).expect("a track");
-            let g = rng.bit_generator;
-            assert_eq!(
-                (g.state.to_string(), g.inc.to_string(), u8::from(g.has_uint32).to_string(), g.uinteger.to_string()),
-                (head[2].into(), head[3].into(), head[4].into(), head[5].into()),
-                "generator, seed {seed}"
-            );
-            let c = s.colors;
-            let colors: Vec<f64> = c.road.iter().chain(&c.bg).chain(&c.grass).copied().collect();
-            assert_eq!(floats(next(), 1), colors, "colours, seed {seed}");
-            let n: usize = next()[6..].parse().expect("track length");
-            assert_eq!(s.n_tiles, n, "track length, seed {seed}");
-            for i in 0..n {
-                assert_eq!(floats(next(), 0), s.track[i].to_vec(), "track[{i}], seed {seed}");
-            }
-            let road_poly = s.road_poly();
-            let m: usize = next()[5..].parse().expect("road_poly length");
-            assert_eq!(road_poly.len(), m, "road_poly length, seed {seed}");
-            for (i, p) in road_poly.iter().enumerate() {
-                let mut want: Vec<f64> = p.points.iter().flatten().copied().collect();
-                want.extend(p.color);
-                assert_eq!(floats(next(), 0), want, "road_poly[{i}], seed {seed}");
-            }
-            assert_eq!(floats(next(), 1), car_values(&s), "car after reset, seed {seed}");
-            same_frame(next(), &crate::render::car_racing::state_pixels(&s), &format!("reset, seed {seed}"));
-            loop {
-                let line = next();
-                if line == "end" {
-                    break;
-                }
-                let action = if cont {
-                    let a = floats(line, 1);
-                    Action::Continuous([a[0], a[1], a[2]])
-                } else {
-                    Action::Discrete(line[4..].parse().expect("a discrete action"))
-                };
-                let (reward, terminated, info) = env.step(&mut s, Some(action));
-                stepped += 1;
-                let w: Vec<&str> = next().split_whitespace().collect();
-                let shown = if info.int_reward { format!("{}", reward as i64) } else { format!("{reward:?}") };
-                let lap = match info.lap_finished {
-                    None => "None",
-                    Some(true) => "True",
-                    Some(false) => "False",
-                };
-                let got = [shown, u8::from(terminated).to_string(), s.tile_visited_count.to_string(), lap.into()];
-                assert_eq!(w[1..], got, "step {stepped}, seed {seed}");
-                assert_eq!(floats(next(), 1), car_values(&s), "car, step {stepped}, seed {seed}");
-                let frame = crate::render::car_racing::state_pixels(&s);
-                same_frame(next(), &frame, &format!("step {stepped}, seed {seed}"));
-                assert!(!s.overflowed);
-            }
-            last = Some(s);
-        }
-    }
-
-    /// The differential run `tests/envs/test_car_racing.py` asks for (so `cargo test` runs
-    /// no Python): `FASTGYM_CARRACING` is `seeds,steps,dr,policy,kept` (`dr` and `kept` 0 or
-    /// 1, `policy` one of `discrete`, `continuous`, `driver`).
     #[test]
-    #[ignore]
-    fn replays_gymnasium() {
-        let spec = std::env::var("FASTGYM_CARRACING").expect("FASTGYM_CARRACING=seeds,steps,dr,policy,kept");
-        let w: Vec<&str> = spec.split(',').collect();
-        assert_eq!(w.len(), 5, "FASTGYM_CARRACING={spec}: expected seeds,steps,dr,policy,kept");
-        let number =
-            |x: &str| x.parse::<usize>().unwrap_or_else(|_| panic!("FASTGYM_CARRACING={spec}: {x} is not a count"));
-        let policy = match w[3] {
-            "discrete" => Policy::Discrete,
-            "continuous" => Policy::Continuous,
-            "driver" => Policy::Driver,
-            other => panic!("FASTGYM_CARRACING={spec}: policy {other}, expected discrete, continuous or driver"),
-        };
-        differential(number(w[0]), number(w[1]), w[2] == "1", policy, w[4] == "1");
+    fn a_snapshot_reads_back_and_the_copy_steps_as_the_original() {
+        let p = CarRacing::default();
+        let mut rng = Generator::from_seed(3);
+        let (mut s, _) = CarRacingEnv::<true>::reset(&p, &mut rng, &ResetOptions::default()).expect("a track");
+        for _ in 0..30 {
+            p.step(&mut s, Some(Action::Continuous([0.3, 0.5, 0.0])));
+        }
+        let words = crate::box2d::snapshot::to_words(&s);
+        let mut copy: State = crate::box2d::snapshot::from_words(&words).expect("the snapshot reads back");
+        assert_eq!(copy, s);
+        for _ in 0..30 {
+            let a = Some(Action::Continuous([-0.5, 0.2, 0.1]));
+            assert_eq!(p.step(&mut copy, a), p.step(&mut s, a));
+        }
+        assert_eq!(copy, s);
+        assert!(crate::box2d::snapshot::from_words::<State>(&words[1..]).is_none());
+    }
+
+    #[test]
+    fn the_observation_is_the_96x96_frame_and_actions_are_checked_against_the_space() {
+        let p = CarRacing::default();
+        let mut rng = Generator::from_seed(0);
+        let (s, _) = CarRacingEnv::<true>::reset(&p, &mut rng, &ResetOptions::default()).expect("a track");
+        let mut obs = vec![0u8; OBS_LEN];
+        CarRacingEnv::<true>::write_obs(&p, &s, &mut obs);
+        assert_eq!(obs, crate::render::car_racing::state_pixels(&s).pixels);
+        assert!(
+            CarRacingEnv::<true>::action(RawAction::Discrete { value: 1, unsigned_bytes: None, numpy: false }).is_err()
+        );
+        assert!(CarRacingEnv::<false>::action(RawAction::Discrete { value: 5, unsigned_bytes: None, numpy: false })
+            .is_err());
+        assert_eq!(
+            CarRacingEnv::<false>::action(RawAction::Discrete { value: 4, unsigned_bytes: None, numpy: false }),
+            Ok(Action::Discrete(4))
+        );
     }
 }
