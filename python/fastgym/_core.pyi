@@ -56,6 +56,10 @@ __all__ = [
     "LunarLanderContinuousDrawnBatch",
     "BipedalWalkerCore",
     "BipedalWalkerBatch",
+    "CarRacingCore",
+    "CarRacingBatch",
+    "CarRacingDiscreteCore",
+    "CarRacingDiscreteBatch",
     "FrozenLakeCore",
     "FrozenLakeBatch",
     "CliffWalkingCore",
@@ -533,6 +537,20 @@ class BipedalWalkerCore(_GenericCore):
 
 @final
 class BipedalWalkerBatch(_GenericBatch): ...
+
+@final
+class CarRacingCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CarRacingBatch: ...
+
+@final
+class CarRacingBatch(_GenericBatch): ...
+
+@final
+class CarRacingDiscreteCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CarRacingDiscreteBatch: ...
+
+@final
+class CarRacingDiscreteBatch(_GenericBatch): ...
 
 @final
 class FrozenLakeCore(_GenericCore):

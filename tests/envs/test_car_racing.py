@@ -1,84 +1,264 @@
-"""CarRacing-v3's core against Gymnasium 1.4's (with pybox2d 2.3.10), value for value: the
-tracks (``track``, ``road_poly`` with its colours, the generator after ``reset``), the
-domain randomisation's colours, the car's bodies, wheels and joints, rewards, flags,
-``tile_visited_count`` and the observation (the 96x96 ``state_pixels`` frame, byte for byte) over random continuous, random discrete and driven episodes, each seed
-on a new env or all on one env reset again and again (Gymnasium keeps its Box2D world, so a
-new episode's proxies take the nodes the last one freed, which orders the tiles' contacts).
+"""CarRacing-v3 against Gymnasium 1.4's (with pybox2d 2.3.10), bit for bit: every byte of
+every observation (the 96x96 frame), rewards (and their types), flags, infos and the NumPy
+generator, over random continuous and discrete episodes, a driver that goes round the track
+(so that tiles are visited and laps end), domain randomisation and its ``randomize`` option,
+many episodes of one env (Gymnasium keeps its Box2D world: a new episode's proxies take the
+nodes the last one freed, which orders the tiles' contacts), pickles, batches against
+``SyncVectorEnv``, ``rgb_array`` frames and the actions refused.
 
-CarRacing is not registered yet (its frame, the observation, is not drawn), so there is no
-``fastgym.make`` to pair with Gymnasium's: the replay is the core's Rust test
-``envs::car_racing::tests::replays_gymnasium`` (ignored by a plain ``cargo test``, which runs
-no Python), run here in a real ``cargo test`` subprocess with this interpreter's Gymnasium on
-``PATH``; it plays the episodes in Gymnasium, replays them in the core and asserts every value.
-"""
+Gymnasium's CarRacing draws a 1000x800 surface each step (milliseconds a step), so the
+tests play few but long episodes; the longest are marked ``slow``."""
 
-from __future__ import annotations
+import pickle
 
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
+import gymnasium as gym
+import harness as h
+import numpy as np
 import pytest
 
-pytest.importorskip("Box2D")
+import fastgym
+from fastgym.error import InvalidAction
 
-ROOT = Path(__file__).resolve().parents[2]
-TEST = "envs::car_racing::tests::replays_gymnasium"
+pytestmark = h.QUIET
 
-
-def replay(seeds: int, steps: int, policy: str, dr: bool = False, kept: bool = False) -> str:
-    """Runs the core's replay of ``seeds`` Gymnasium episodes of up to ``steps`` steps; returns
-    cargo's output (the assertion that failed is in it if the run fails)."""
-    cargo = shutil.which("cargo")
-    assert cargo is not None, "cargo (the Rust toolchain that builds fastgym) is not on PATH"
-    env = dict(os.environ)
-    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
-    env["FASTGYM_CARRACING"] = f"{seeds},{steps},{int(dr)},{policy},{int(kept)}"
-    # Optimised (the frames are many polygons on a 1000x800 surface), without the release
-    # profile's link-time optimisation, which only slows the build.
-    env["CARGO_PROFILE_RELEASE_LTO"] = "false"
-    env["CARGO_PROFILE_RELEASE_CODEGEN_UNITS"] = "16"
-    argv = [cargo, "test", "--release", "--quiet", "-p", "fastgym-core", "--lib", TEST, "--", "--ignored", "--exact"]
-    result = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, timeout=3600)
-    out = result.stdout + result.stderr
-    assert result.returncode == 0, out
-    assert "1 passed" in out, out  # the test ran (not filtered out)
-    return out
+ID = "CarRacing-v3"
 
 
-def test_tracks_and_their_generators_equal_gymnasiums():
-    replay(6, 0, "continuous")
+def continuous_policy(seed):
+    """Random continuous actions: mostly gas, sometimes brake, any steering (float32)."""
+    rng = np.random.default_rng(seed)
+
+    def act(obs, t, info):
+        gas = rng.uniform(0, 1) if rng.random() < 0.7 else 0.0
+        brake = rng.uniform(0, 1) if rng.random() < 0.1 else 0.0
+        return np.array([rng.uniform(-1, 1), gas, brake], dtype=np.float32)
+
+    return act
 
 
-def test_domain_randomized_tracks_equal_gymnasiums():
-    replay(4, 0, "continuous", dr=True)
+def discrete_policy(seed):
+    """Random discrete actions, gas the likeliest (so the car moves)."""
+    rng = np.random.default_rng(seed)
+    return lambda obs, t, info: int(rng.choice(5, p=[0.1, 0.15, 0.15, 0.5, 0.1]))
 
 
-@pytest.mark.parametrize("policy", ["continuous", "discrete"])
-def test_random_episodes_equal_gymnasiums(policy):
-    replay(1, 100, policy)
+def driver(theirs, discrete=False):
+    """Steers Gymnasium's car towards the track a few tiles ahead of the nearest one, at a
+    moderate speed, so that it visits tile after tile (its actions go to both envs)."""
+
+    def act(obs, t, info):
+        e = theirs.unwrapped
+        hull = e.car.hull
+        x, y = hull.position
+        near = int(np.argmin([(p[2] - x) ** 2 + (p[3] - y) ** 2 for p in e.track]))
+        tx, ty = e.track[(near + 4) % len(e.track)][2:4]
+        fx, fy = -np.sin(hull.angle), np.cos(hull.angle)
+        cross = (fx * (ty - y) - fy * (tx - x)) / max(np.hypot(tx - x, ty - y), 1e-6)
+        speed = np.hypot(*hull.linearVelocity)
+        steer, gas = float(np.clip(-3.0 * cross, -1, 1)), 0.3 if speed < 30 else 0.0
+        if discrete:
+            return 2 if steer < -0.3 else 1 if steer > 0.3 else 3 if gas else 0
+        return np.array([steer, gas, 0.0], dtype=np.float32)
+
+    return act
 
 
-def test_a_driven_lap_equals_gymnasiums():
-    # A driver visits tiles in order, so the rewards and the tiles' contacts are exercised.
-    replay(1, 150, "driver", dr=True)
+def same_state(ours, theirs, where):
+    """A ``play`` check: the attributes around the frame are Gymnasium's too."""
+    a, b = ours.unwrapped, theirs.unwrapped
+    assert (a.reward, a.prev_reward, a.tile_visited_count, a.t, a.new_lap) == (
+        b.reward,
+        b.prev_reward,
+        b.tile_visited_count,
+        b.t,
+        b.new_lap,
+    ), where
+
+
+def test_tracks_and_first_frames_equal_gymnasiums_over_many_seeds():
+    ours, theirs = h.pair(ID)
+    for seed in range(8):
+        h.assert_same_reset(ours.reset(seed=seed), theirs.reset(seed=seed), seed)
+        assert h.rng_state(ours) == h.rng_state(theirs), seed
+        assert ours.unwrapped.track.tolist() == [list(map(float, p)) for p in theirs.unwrapped.track], seed
+
+
+@pytest.mark.parametrize("continuous", [True, False])
+def test_random_episodes_equal_gymnasiums(continuous):
+    policy = continuous_policy if continuous else discrete_policy
+    ours, theirs = h.pair(ID, continuous=continuous)
+    h.play(ours, theirs, 0, 1, policy(0), max_episode_steps=100, check=same_state)
+
+
+def test_a_driven_lap_equals_gymnasiums_with_domain_randomization():
+    ours, theirs = h.pair(ID, domain_randomize=True)
+    ends = h.play(ours, theirs, 1, 1, driver(theirs), max_episode_steps=150, check=same_state)
+    assert ours.unwrapped.tile_visited_count > 10, ends  # the driver visited tiles in order
 
 
 def test_episodes_of_one_env_equal_gymnasiums():
-    # One env reset with each seed: the broad phase keeps the freed nodes of the last episode.
-    replay(3, 60, "driver", kept=True)
+    """One env reset again and again, seeded and not: its broad phase keeps the freed nodes."""
+    ours, theirs = h.pair(ID)
+    for k, seed in enumerate([5, 5, None, 2]):
+        h.play(ours, theirs, seed, 1, driver(theirs), max_episode_steps=25 + 10 * k)
+
+
+def test_the_randomize_option_keeps_or_draws_colours_as_gymnasiums():
+    ours, theirs = h.pair(ID, domain_randomize=True)
+    h.assert_same_reset(ours.reset(seed=4), theirs.reset(seed=4))
+    for options in [{"randomize": False}, {"randomize": True}, {"randomize": 0}, {}, None]:
+        h.play(ours, theirs, None, 1, continuous_policy(1), options=options, max_episode_steps=5)
+    plain = fastgym.make(ID)
+    first = plain.reset(seed=4)[0]
+    assert plain.reset(seed=4, options={"randomize": False})[0].tobytes() == first.tobytes()
+
+
+def test_a_finished_lap_and_other_steps_give_gymnasiums_infos():
+    """A finished lap gives ``lap_finished`` True; other steps an empty info and a float."""
+    ours, theirs = h.pair(ID)
+    ours.reset(seed=2), theirs.reset(seed=2)
+    r = h.play_actions(ours, theirs, [np.array([0.0, 1.0, 0.0], np.float32)] * 5)
+    assert r[-1][4] == {} and type(r[-1][1]) is float
+    # With lap_complete_percent=0, the first contact with tile 0 ends the lap.
+    ours, theirs = h.pair(ID, lap_complete_percent=0.0)
+    assert h.play(ours, theirs, 0, 1, driver(theirs)) == ["terminated"]
+    assert ours.unwrapped.new_lap and ours.unwrapped.t == theirs.unwrapped.t
 
 
 @pytest.mark.slow
-def test_many_tracks_equal_gymnasiums():
-    replay(60, 0, "continuous")
-    replay(30, 0, "continuous", dr=True)
+def test_leaving_the_playfield_gives_gymnasiums_int_reward_and_info():
+    ours, theirs = h.pair(ID)
+    ours.reset(seed=2), theirs.reset(seed=2)
+    for t in range(400):  # straight on: off the track, then off the playfield (262 steps)
+        r1, r2 = ours.step([0.0, 0.6, 0.0]), theirs.step(np.array([0.0, 0.6, 0.0]))
+        h.assert_same_step(r1, r2, t)
+        if r1[2]:
+            break
+    assert r1[4] == {"lap_finished": False} and r1[1] == -100 and type(r1[1]) is int
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"lap_complete_percent": 0.0, "continuous": False}])
+def test_a_batch_equals_gymnasiums_sync_vector_env(kwargs):
+    """Random episodes; with ``lap_complete_percent=0`` each episode ends at its first step
+    (``lap_finished`` in the infos), so the sub-envs reset again and again in their worlds."""
+    n = 3
+    fast = fastgym.make_vec(ID, n, **kwargs)
+    ref = gym.make_vec(ID, n, vectorization_mode="sync", **kwargs)
+    o1, i1 = fast.reset(seed=3)
+    o2, i2 = ref.reset(seed=3)
+    assert o1.shape == (n, 96, 96, 3) and o1.dtype == np.uint8
+    assert o1.tobytes() == o2.tobytes() and i1 == i2 == {}
+    fast.action_space.seed(0)
+    ends = 0
+    for t in range(30):
+        a = fast.action_space.sample()
+        r1, r2 = fast.step(a), ref.step(a)
+        for k in range(4):
+            assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
+        h.assert_same_value(r1[4], r2[4], (t, "infos"))
+        ends += int(np.sum(r1[2] | r1[3]))
+    assert ends >= (10 if kwargs else 0), ends
+
+
+def test_a_pickle_mid_episode_continues_as_gymnasium():
+    ours, theirs = h.pair(ID)
+    policy = driver(theirs)
+    h.play(ours, theirs, 11, 1, policy, max_episode_steps=20)
+    h.play_actions(ours, theirs, [policy(None, t, {}) for t in range(20)], "before")
+    twin = pickle.loads(pickle.dumps(ours))
+    h.play_actions(twin, theirs, [policy(None, t, {}) for t in range(20)], "after")
+    h.play(twin, theirs, None, 1, policy, max_episode_steps=15)
+
+
+def test_rgb_array_frames_equal_gymnasiums_until_a_wheel_skids():
+    """The 600x400 frame, drawn as Gymnasium draws it but without the skid marks: equal
+    while Gymnasium's car has made none (gentle gas, no brake)."""
+    ours, theirs = h.pair(ID, render_mode="rgb_array")
+    ours.reset(seed=6), theirs.reset(seed=6)
+    assert ours.render().tobytes() == theirs.render().tobytes()
+    a = np.array([0.1, 0.05, 0.0], np.float32)
+    for t in range(25):
+        h.assert_same_step(ours.step(a), theirs.step(a), t)
+        assert len(theirs.unwrapped.car.particles) == 0
+        frame = ours.render()
+        assert frame.shape == (400, 600, 3)
+        assert frame.tobytes() == theirs.render().tobytes(), t
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [np.array([np.nan, 0.0, 0.0], np.float32), [0.0, np.inf, 0.0], [1.0], np.zeros(4), "left", [[0.0] * 3]],
+    ids=["nan", "inf", "shape1", "shape4", "str", "2d"],
+)
+def test_bad_continuous_actions_are_refused(bad):
+    h.assert_refused_single_and_batched(ID, bad, good=[0.0] * 3)
+
+
+@pytest.mark.parametrize("bad", [5, -1, 2.5, np.array([1, 2]), "gas"])
+def test_bad_discrete_actions_are_refused_as_gymnasium_refuses_them(bad):
+    theirs = gym.make(ID, continuous=False)
+    theirs.reset(seed=0)
+    with pytest.raises(gym.error.InvalidAction):
+        theirs.step(bad)
+    env = fastgym.make(ID, continuous=False)
+    env.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        env.step(bad)
+    vec = fastgym.make_vec(ID, 2, continuous=False)
+    vec.reset(seed=0)
+    with pytest.raises(InvalidAction):
+        vec.step(np.array([bad, 0], dtype=object) if isinstance(bad, (str, np.ndarray)) else [bad, 0])
+
+
+def test_an_out_of_range_continuous_action_is_taken_as_gymnasium_takes_it():
+    """Gymnasium's env does not clip the action to its space (the car clips the gas)."""
+    ours, theirs = h.pair(ID)
+    h.assert_same_reset(ours.reset(seed=8), theirs.reset(seed=8))
+    h.play_actions(ours, theirs, [np.array([-3.0, 2.0, 0.0], np.float32), np.array([2.0, -1.0, 5.0])] * 10)
+
+
+def test_registration_spaces_and_keywords_match_gymnasiums():
+    ours, theirs = fastgym.spec(ID), gym.spec(ID)
+    assert (ours.max_episode_steps, ours.reward_threshold, ours.kwargs) == (
+        theirs.max_episode_steps,
+        theirs.reward_threshold,
+        theirs.kwargs,
+    )
+    for kwargs in [{}, {"continuous": False}]:
+        a, b = fastgym.make(ID, **kwargs), gym.make(ID, **kwargs)
+        assert (a.observation_space, a.action_space) == (b.observation_space, b.action_space)
+        for name in ("continuous", "domain_randomize", "lap_complete_percent", "verbose"):
+            assert getattr(a.unwrapped, name) == getattr(b.unwrapped, name), name
+    env = fastgym.make(ID, lap_complete_percent=0.5)
+    assert env.unwrapped.lap_complete_percent == 0.5
+    with pytest.raises(ValueError):
+        fastgym.make(ID, lap_complete_percent=float("nan"))
+
+
+def test_gym_021s_id_in_fastgym_legacy():
+    from fastgym import legacy
+
+    env = legacy.make("CarRacing-v0")
+    assert env.spec.max_episode_steps == 1000 and env.spec.reward_threshold == 900
+    env.seed(3)
+    obs = env.reset()
+    theirs = gym.make(ID)
+    assert np.asarray(obs).tobytes() == theirs.reset(seed=3)[0].tobytes()
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("policy", ["continuous", "discrete", "driver"])
-def test_long_episodes_equal_gymnasiums(policy):
-    # The TimeLimit of Gymnasium's make is 1000 steps.
-    replay(8, 1000, policy, kept=True)
+@pytest.mark.parametrize("continuous", [True, False])
+def test_long_episodes_equal_gymnasiums(continuous):
+    """Whole episodes (1000 steps, the time limit) on one env, then more from its generator."""
+    ours, theirs = h.pair(ID, continuous=continuous, domain_randomize=not continuous)
+    policy = driver(theirs, discrete=not continuous)
+    ends = h.play(ours, theirs, 21, 3, policy, check=same_state)
+    assert set(ends) <= {"terminated", "truncated"}, ends
+
+
+@pytest.mark.slow
+def test_long_random_episodes_equal_gymnasiums():
+    for seed in range(3):
+        ours, theirs = h.pair(ID, continuous=seed != 1)
+        policy = continuous_policy(seed) if seed != 1 else discrete_policy(seed)
+        h.play(ours, theirs, 100 + seed, 1, policy)

@@ -41,6 +41,7 @@ STEP_TYPES = {
     # (Gymnasium's reward has the action's float type: a sampled action is float32)
     "BipedalWalker-v3": (np.ndarray, np.float32),
     "BipedalWalkerHardcore-v3": (np.ndarray, np.float32),
+    "CarRacing-v3": (np.ndarray, float),
 }
 
 #: What ``check_env`` warns about for Gymnasium's own env too (fastgym's warns the same and only

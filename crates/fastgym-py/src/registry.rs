@@ -83,6 +83,8 @@ registry! {
     fastgym_core::envs::lunar_lander::LunarLanderDrawnEnv<false> => LunarLanderDrawnCore "LunarLanderDrawnCore", LunarLanderDrawnBatch "LunarLanderDrawnBatch";
     fastgym_core::envs::lunar_lander::LunarLanderDrawnEnv<true> => LunarLanderContinuousDrawnCore "LunarLanderContinuousDrawnCore", LunarLanderContinuousDrawnBatch "LunarLanderContinuousDrawnBatch";
     fastgym_core::envs::bipedal_walker::BipedalWalkerEnv => BipedalWalkerCore "BipedalWalkerCore", BipedalWalkerBatch "BipedalWalkerBatch";
+    fastgym_core::envs::car_racing::CarRacingEnv<true> => CarRacingCore "CarRacingCore", CarRacingBatch "CarRacingBatch";
+    fastgym_core::envs::car_racing::CarRacingEnv<false> => CarRacingDiscreteCore "CarRacingDiscreteCore", CarRacingDiscreteBatch "CarRacingDiscreteBatch";
     #[tabular] #[functions] fastgym_core::envs::frozen_lake::FrozenLakeEnv => FrozenLakeCore "FrozenLakeCore", FrozenLakeBatch "FrozenLakeBatch";
     #[tabular] fastgym_core::envs::cliff_walking::CliffWalkingEnv => CliffWalkingCore "CliffWalkingCore", CliffWalkingBatch "CliffWalkingBatch";
     #[tabular] fastgym_core::envs::taxi::TaxiEnv => TaxiCore "TaxiCore", TaxiBatch "TaxiBatch";
