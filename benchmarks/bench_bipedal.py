@@ -1,4 +1,5 @@
-"""BipedalWalker-v3 and BipedalWalkerHardcore-v3 in one run: a single step through ``make``
+"""The Box2D envs' step benchmark: BipedalWalker-v3 and BipedalWalkerHardcore-v3 by default
+(or the ids given: ``CarRacing-v3``, whose steps each draw the 96x96 observation), in one run: a single step through ``make``
 (fastgym against Gymnasium, the same pre-drawn random actions, resets timed apart), then
 batches of N sub-envs (fastgym's ``make_vec`` against Gymnasium's ``SyncVectorEnv``, and
 EnvPool's where it is installed and has the id).
@@ -6,9 +7,9 @@ EnvPool's where it is installed and has the id).
 The two sides of each comparison are measured back to back, interleaved run by run, so that
 both see the same load; each figure is the median of ``--repeats`` runs. ``--clock cpu``
 times a single step with the thread's CPU time (the batches run threads, so they are timed
-on the wall clock). Writes ``benchmarks/out/bipedal.json``.
+on the wall clock). Writes ``benchmarks/out/<--out>.json`` (``bipedal`` by default).
 
-Run: ``python benchmarks/bench_bipedal.py [--repeats 3] [--steps 3000] [--ns 64,1024] [--seconds 1]``.
+Run: ``python benchmarks/bench_bipedal.py [ids] [--repeats 3] [--steps 3000] [--ns 64,1024] [--seconds 1] [--out name]``.
 """
 
 from __future__ import annotations
@@ -77,6 +78,7 @@ def main() -> None:
     p.add_argument("--ns", default="64,1024", help="comma-separated numbers of sub-envs")
     p.add_argument("--seconds", type=float, default=1.0, help="rough seconds per batch run")
     p.add_argument("--clock", choices=["wall", "cpu"], default="wall", help="clock of the single steps")
+    p.add_argument("--out", default="bipedal", help="the name of the JSON file written in benchmarks/out/")
     args = p.parse_args()
     if args.clock == "cpu":
         bench_step.clock = time.thread_time
@@ -85,7 +87,7 @@ def main() -> None:
         results[env_id] = {"single": single(env_id, args.steps, args.repeats)}
         for n in map(int, args.ns.split(",")):
             results[env_id][f"N={n}"] = batch(env_id, n, args.seconds, args.repeats)
-    save("bipedal", {"settings": vars(args), "results": results})
+    save(args.out, {"settings": vars(args), "results": results})
 
 
 if __name__ == "__main__":
