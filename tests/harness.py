@@ -32,6 +32,21 @@ OWN_IDS = sorted(i for i, s in fastgym.registry.items() if not atari._is_atari_s
 #: Those Gymnasium 1.4 registers too: the differential tests run on these.
 REFERENCE_IDS = [i for i in OWN_IDS if i in gym.registry]
 
+
+def frames_observed(env_id: str) -> bool:
+    """Whether the env's observation is an image (a uint8 ``(height, width, 3)`` Box): its
+    steps each draw a frame, on both sides (CarRacing's take milliseconds in Gymnasium), so
+    the checks every env gets play it shorter (``steps``)."""
+    space = fastgym.make(env_id).observation_space
+    return isinstance(space, gym.spaces.Box) and space.dtype == np.uint8 and len(space.shape) == 3
+
+
+def steps(env_id: str, n: int) -> int:
+    """``n`` steps (or episodes, seeds), a tenth of them (at least one) for an env whose
+    observations are frames (``frames_observed``)."""
+    return max(1, n // 10) if frames_observed(env_id) else n
+
+
 #: A policy: ``policy(obs, t, info)`` gives the action at step ``t`` of an episode.
 Policy = Callable[[Any, int, dict], Any]
 

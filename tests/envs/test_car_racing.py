@@ -185,6 +185,19 @@ def test_rgb_array_frames_equal_gymnasiums_until_a_wheel_skids():
         assert frame.tobytes() == theirs.render().tobytes(), t
 
 
+def test_state_pixels_frames_equal_gymnasiums():
+    """``render()`` in ``state_pixels`` mode shows the reward after the step (the observation
+    the one before its -0.1): Gymnasium's 96x96 frame, byte for byte."""
+    ours, theirs = h.pair(ID, render_mode="state_pixels")
+    ours.reset(seed=9), theirs.reset(seed=9)
+    policy = continuous_policy(9)
+    for t in range(12):
+        frame = ours.render()
+        assert frame.shape == (96, 96, 3) and frame.tobytes() == theirs.render().tobytes(), t
+        a = policy(None, t, {})
+        h.assert_same_step(ours.step(a), theirs.step(a), t)
+
+
 @pytest.mark.parametrize(
     "bad",
     [np.array([np.nan, 0.0, 0.0], np.float32), [0.0, np.inf, 0.0], [1.0], np.zeros(4), "left", [[0.0] * 3]],

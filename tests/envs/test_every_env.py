@@ -151,14 +151,15 @@ def test_random_play_equals_gymnasiums(env_id):
     only the first of several episodes."""
     ours, theirs = h.pair(env_id)
     rng = np.random.default_rng(12)
-    for seed in range(8):
-        h.play(ours, theirs, seed, 3, h.random_policy(ours.action_space, rng, spread=1.5), max_episode_steps=300)
+    for seed in range(h.steps(env_id, 8)):
+        policy = h.random_policy(ours.action_space, rng, spread=1.5)
+        h.play(ours, theirs, seed, 3, policy, max_episode_steps=h.steps(env_id, 300))
 
 
 @pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
 def test_big_seeds(env_id):
     for seed in h.BIG_SEEDS:
-        h.play(*h.pair(env_id), seed, 2, rng=np.random.default_rng(seed % 97), max_episode_steps=200)
+        h.play(*h.pair(env_id), seed, 2, rng=np.random.default_rng(seed % 97), max_episode_steps=h.steps(env_id, 200))
 
 
 @pytest.mark.parametrize("env_id", h.OWN_IDS)
@@ -222,7 +223,7 @@ def test_the_registration_is_gymnasiums(env_id):
 def test_gymnasium_make_with_the_namespace(env_id):
     env = gym.make(f"fastgym/{env_id}")
     assert isinstance(env.unwrapped, type(fastgym.make(env_id).unwrapped))
-    h.play(env, gym.make(env_id), 3, 2, rng=np.random.default_rng(0), max_episode_steps=300)
+    h.play(env, gym.make(env_id), 3, 2, rng=np.random.default_rng(0), max_episode_steps=h.steps(env_id, 300))
 
 
 @pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
@@ -273,7 +274,7 @@ def test_pickle_and_deepcopy_continue_the_same_trajectory(env_id, clone, where):
             if r[2] or r[3]:
                 env.reset()
                 taken = 0
-    h.assert_clone_continues(env, clone, 300, policy)
+    h.assert_clone_continues(env, clone, h.steps(env_id, 300), policy)
 
 
 # -- rendering -----------------------------------------------------------------------------------
@@ -294,7 +295,7 @@ def test_render_in_each_mode(env_id, render_mode):
             env.reset()
         frames.append(env.render())
     env.close()
-    if render_mode == "rgb_array":
+    if render_mode not in ("ansi", "human"):  # rgb_array, or another frame (state_pixels)
         for frame in frames:
             assert isinstance(frame, np.ndarray) and frame.dtype == np.uint8 and frame.ndim == 3
             assert frame.shape == frames[0].shape and frame.shape[2] == 3
@@ -308,7 +309,7 @@ def test_render_in_each_mode(env_id, render_mode):
         theirs.reset(seed=0)
         frame = theirs.render()
         theirs.close()
-        if render_mode == "rgb_array":
+        if render_mode not in ("ansi", "human"):
             assert frame.shape == frames[0].shape
         assert getattr(env.unwrapped, "isopen", None) == getattr(theirs.unwrapped, "isopen", None)
 

@@ -400,6 +400,15 @@ where
         frame_array(py, canvas).map(Some)
     }
 
+    /// The frame of the render mode `mode` besides `rgb_array` (None before the first reset).
+    pub fn render_mode<'py>(&self, py: Python<'py>, mode: &str) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        let Some(s) = self.state.as_ref() else { return Ok(None) };
+        let (p, s) = (self.params.clone(), *s);
+        let canvas = py.detach(|| E::render_mode(&p, &s, mode));
+        let canvas = canvas.ok_or_else(|| PyValueError::new_err(format!("{} has no render mode {mode:?}", E::NAME)))?;
+        frame_array(py, canvas).map(Some)
+    }
+
     /// The `ansi` text of the current state.
     pub fn ansi(&self) -> PyResult<String> {
         let Some(s) = &self.state else {
@@ -1149,6 +1158,16 @@ macro_rules! register_env {
                 py: pyo3::Python<'py>,
             ) -> pyo3::PyResult<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>> {
                 self.0.render(py)
+            }
+
+            /// The frame of the render mode `mode` besides `rgb_array` (CarRacing's
+            /// `state_pixels`), None before the first reset.
+            fn render_mode<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+                mode: &str,
+            ) -> pyo3::PyResult<Option<pyo3::Bound<'py, numpy::PyArray3<u8>>>> {
+                self.0.render_mode(py, mode)
             }
 
             /// The `ansi` text of the current state.

@@ -986,6 +986,12 @@ impl<const CONTINUOUS: bool> Described for CarRacingEnv<CONTINUOUS> {
     fn render(_p: &CarRacing, s: &State) -> Canvas {
         crate::render::car_racing::rgb_array(s)
     }
+
+    /// `render()` in `state_pixels` mode: the 96x96 frame showing the reward after the step
+    /// (the observation shows it before the step's -0.1).
+    fn render_mode(_p: &CarRacing, s: &State, mode: &str) -> Option<Canvas> {
+        (mode == "state_pixels").then(|| crate::render::car_racing::state_pixels_now(s))
+    }
 }
 
 #[cfg(test)]

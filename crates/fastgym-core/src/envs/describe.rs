@@ -432,6 +432,11 @@ pub trait Described: Env {
     fn options(v: &Value) -> Result<Self::Options>;
     /// The `rgb_array` frame of `state`.
     fn render(p: &Self::Params, state: &Self::State) -> Canvas;
+    /// The frame of another render mode `mode` the env draws besides `rgb_array` (None: the
+    /// env has no such mode), as CarRacing's `state_pixels`.
+    fn render_mode(_p: &Self::Params, _state: &Self::State, _mode: &str) -> Option<Canvas> {
+        None
+    }
     /// A warning Gymnasium logs on the step from `before` to `after`, and the state the env
     /// holds when it logs it, if it logs one.
     fn step_warning(

@@ -335,6 +335,11 @@ pub fn state_pixels(s: &State) -> Canvas {
     scaled(&surface(s, s.shown_reward), STATE_W, STATE_H)
 }
 
+/// A `state_pixels` frame drawn by `render()` after the step (its reward).
+pub fn state_pixels_now(s: &State) -> Canvas {
+    scaled(&surface(s, s.reward), STATE_W, STATE_H)
+}
+
 /// An `rgb_array` frame (600x400), drawn after the step (its reward).
 pub fn rgb_array(s: &State) -> Canvas {
     scaled(&surface(s, s.reward), VIDEO_W, VIDEO_H)

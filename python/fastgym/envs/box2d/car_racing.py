@@ -85,8 +85,9 @@ class CarRacing(CoreEnv):
     - `verbose`: taken, as Gymnasium takes it; fastgym prints nothing.
 
     `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
-    them, without the skid marks: the same pixels until the car's wheels first skid) or
-    `"human"` (those frames in a pygame window at 50 frames per second:
+    them, without the skid marks: the same pixels until the car's wheels first skid),
+    `"state_pixels"` (the 96x96 frame, pixel for pixel Gymnasium's) or `"human"` (the
+    600x400 frames in a pygame window at 50 frames per second:
     `pip install "fastgym[human]"`).
 
     ## Version History
@@ -97,7 +98,7 @@ class CarRacing(CoreEnv):
     - v0: original version.
     """
 
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
+    metadata = {"render_modes": ["human", "rgb_array", "state_pixels"], "render_fps": 50}
     #: Gymnasium 1.4's id and spec.
     _ids = {"CarRacing-v3": {"batch": True, "max_episode_steps": 1000, "reward_threshold": 900}}
     #: Gym 0.21's id: the same time limit and threshold. (Its CarRacing-v0 ended a lap only
@@ -151,6 +152,13 @@ class CarRacing(CoreEnv):
             self.action_space = spaces.Discrete(5)
         self.observation_space = spaces.Box(low=0, high=255, shape=(STATE_H, STATE_W, 3), dtype=np.uint8)
         self._bind_step()
+
+    def _frame(self) -> np.ndarray | None:
+        """The frame of ``render()``: in ``state_pixels`` mode the 96x96 one (showing the
+        reward after the step, as Gymnasium's draws it), else the 600x400 ``rgb_array`` one."""
+        if self.render_mode == "state_pixels":
+            return self._core.render_mode("state_pixels")
+        return super()._frame()
 
     def _core_options(self, options: dict | None) -> Any:
         """Gymnasium's ``options["randomize"]``, read only with ``domain_randomize``: False
