@@ -163,7 +163,7 @@ class CarRacing(CoreEnv):
     def _core_options(self, options: dict | None) -> Any:
         """Gymnasium's ``options["randomize"]``, read only with ``domain_randomize``: False
         (any false value) keeps the last episode's colours."""
-        if self.domain_randomize and isinstance(options, dict) and "randomize" in options:
+        if self._core.param("domain_randomize") and isinstance(options, dict) and "randomize" in options:
             return bool(options["randomize"])
         return None
 
