@@ -52,6 +52,10 @@ __all__ = [
     "LunarLanderContinuousBatch",
     "BipedalWalkerCore",
     "BipedalWalkerBatch",
+    "CarRacingCore",
+    "CarRacingBatch",
+    "CarRacingDiscreteCore",
+    "CarRacingDiscreteBatch",
     "FrozenLakeCore",
     "FrozenLakeBatch",
     "CliffWalkingCore",
@@ -407,6 +411,9 @@ class _GenericCore(_Seeded):
         """The current observation, or None before the first reset."""
     def render(self) -> _Frame | None:
         """The `rgb_array` frame of the current state (None before the first reset)."""
+    def render_mode(self, mode: str) -> _Frame | None:
+        """The frame of the render mode `mode` besides `rgb_array` (CarRacing's
+        `state_pixels`), None before the first reset."""
     def ansi(self) -> str:
         """The `ansi` text of the current state."""
     def transition_model(self) -> Any:
@@ -515,6 +522,20 @@ class BipedalWalkerCore(_GenericCore):
 
 @final
 class BipedalWalkerBatch(_GenericBatch): ...
+
+@final
+class CarRacingCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CarRacingBatch: ...
+
+@final
+class CarRacingBatch(_GenericBatch): ...
+
+@final
+class CarRacingDiscreteCore(_GenericCore):
+    def batch(self, n: int, mode: _Mode, max_episode_steps: int | None = None) -> CarRacingDiscreteBatch: ...
+
+@final
+class CarRacingDiscreteBatch(_GenericBatch): ...
 
 @final
 class FrozenLakeCore(_GenericCore):

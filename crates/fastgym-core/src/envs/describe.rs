@@ -206,6 +206,25 @@ macro_rules! bool_field {
     };
 }
 
+/// A float field `$f` of the `Copy` parameters `$t`, named `$name`, whose new value the
+/// parameters' `check()` must accept (the value is refused, and the parameters unchanged,
+/// otherwise).
+#[macro_export]
+macro_rules! checked_float_field {
+    ($t:ident, $name:literal, $f:ident) => {
+        $crate::envs::Field::<$t> {
+            name: $name,
+            get: |p| $crate::envs::Value::Float(p.$f),
+            set: |p, v| {
+                let $f = v.to_param_f64($name)?;
+                $t { $f, ..*p }.check()?;
+                p.$f = $f;
+                Ok(())
+            },
+        }
+    };
+}
+
 /// The reset options `(low, high)` of the envs whose start is a uniform draw between two
 /// bounds: None for `Value::None` (the env's defaults), else the two numbers of `v`.
 pub fn bounds(v: &Value, what: &str) -> Result<Option<(f64, f64)>> {
@@ -282,6 +301,10 @@ pub enum ObsSpace {
     Discrete,
     /// A `Tuple` of `Discrete`s: a tuple of `OBS_LEN` ints.
     Tuple,
+    /// A `Box` of RGB images (an Atari-like frame): an array of shape `(height, width, 3)`
+    /// of the env's element type (uint8), `OBS_LEN` being `height * width * 3`, written row
+    /// by row.
+    Image { height: usize, width: usize },
 }
 
 /// The action of an env whose actions are `Discrete(n)` with `n` at most 256, as a `u8`
@@ -428,6 +451,11 @@ pub trait Described: Env {
     #[inline(always)]
     fn may_warn(_p: &Self::Params, _before: &Self::State) -> bool {
         false
+    }
+    /// The frame of another render mode `mode` the env draws besides `rgb_array` (None: the
+    /// env has no such mode), as CarRacing's `state_pixels`.
+    fn render_mode(_p: &Self::Params, _state: &Self::State, _mode: &str) -> Option<Canvas> {
+        None
     }
     /// A warning Gymnasium logs on the step from `before` to `after` (asked only where
     /// [`Described::may_warn`] said so), and the state the env holds when it logs it, if it

@@ -548,29 +548,13 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     }
 }
 
-/// The field of float parameter `$f`, whose new value must pass [`LunarLander::check`].
-macro_rules! checked_float_field {
-    ($name:literal, $f:ident) => {
-        Field {
-            name: $name,
-            get: |p| Value::Float(p.$f),
-            set: |p, v| {
-                let x = v.to_param_f64($name)?;
-                LunarLander { $f: x, ..*p }.check()?;
-                p.$f = x;
-                Ok(())
-            },
-        }
-    };
-}
-
 impl<const CONTINUOUS: bool> Described for LunarLanderEnv<CONTINUOUS> {
     const NAME: &'static str = if CONTINUOUS { "LunarLanderContinuous" } else { "LunarLander" };
     const PARAMS: &'static [Field<LunarLander>] = &[
-        checked_float_field!("gravity", gravity),
+        crate::checked_float_field!(LunarLander, "gravity", gravity),
         crate::bool_field!(LunarLander, "enable_wind", enable_wind),
-        checked_float_field!("wind_power", wind_power),
-        checked_float_field!("turbulence_power", turbulence_power),
+        crate::checked_float_field!(LunarLander, "wind_power", wind_power),
+        crate::checked_float_field!(LunarLander, "turbulence_power", turbulence_power),
         crate::bool_field!(LunarLander, "make_particles", make_particles),
     ];
     /// `snapshot` is the whole state (the Box2D world bit for bit, the env's attributes
