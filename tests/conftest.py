@@ -20,6 +20,8 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 #: long units last, where one of them alone bounds the run. An entry is a module or a module's
 #: test function (``path::name``, all its parameters).
 LONGEST_FIRST = [
+    "tests/envs/test_car_racing.py::test_long_episodes_equal_gymnasiums",  # Gymnasium's ms steps
+    "tests/envs/test_car_racing.py::test_long_random_episodes_equal_gymnasiums",
     "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
     # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
     # late, so that the build has made those runs before they ask and no worker waits on them.
@@ -56,6 +58,7 @@ LONGEST_FIRST = [
 #: serves the parameters of one function), so the workers can run them side by side instead
 #: of one worker running the whole module while the other runs out of work.
 SPLIT_BY_FUNCTION = {
+    "tests/envs/test_car_racing.py",
     "tests/test_dp_naturals.py",
     "tests/envs/test_bipedal_walker_render.py",
 }

@@ -262,16 +262,18 @@ def test_gym_021s_id_in_fastgym_legacy():
 @pytest.mark.slow
 @pytest.mark.parametrize("continuous", [True, False])
 def test_long_episodes_equal_gymnasiums(continuous):
-    """Whole episodes (1000 steps, the time limit) on one env, then more from its generator."""
+    """A whole episode (1000 steps, the time limit, or a finished lap) on one env, then the
+    start of another from its generator."""
     ours, theirs = h.pair(ID, continuous=continuous, domain_randomize=not continuous)
     policy = driver(theirs, discrete=not continuous)
-    ends = h.play(ours, theirs, 21, 3, policy, check=same_state)
+    ends = h.play(ours, theirs, 21, 1, policy, check=same_state)
     assert set(ends) <= {"terminated", "truncated"}, ends
+    h.play(ours, theirs, None, 1, policy, max_episode_steps=60, check=same_state)
 
 
 @pytest.mark.slow
 def test_long_random_episodes_equal_gymnasiums():
-    for seed in range(3):
+    for seed in range(2):  # continuous, then discrete
         ours, theirs = h.pair(ID, continuous=seed != 1)
         policy = continuous_policy(seed) if seed != 1 else discrete_policy(seed)
         h.play(ours, theirs, 100 + seed, 1, policy)

@@ -136,6 +136,7 @@ def test_the_registry_is_covered():
     assert len(DISCRETE_IDS) >= 9 and BOX_IDS == [
         "BipedalWalker-v3",
         "BipedalWalkerHardcore-v3",
+        "CarRacing-v3",
         "LunarLanderContinuous-v3",
         "MountainCarContinuous-v0",
         "Pendulum-v1",
