@@ -53,12 +53,23 @@ def test_the_cores_float32_trig_is_numpys(cos):
         assert _bits_equal(np.array([f(v)]), _core.np_trig_f32(np.array([v]), cos)).all()
 
 
-def _cartpole_pair(**attrs):
-    ours, theirs = fastgym.make("CartPole-v1").unwrapped, gym.make("CartPole-v1").unwrapped
+def _pair(env_id: str, seed: int | None, **attrs):
+    """fastgym's and Gymnasium's unwrapped env, given ``attrs``, each reset with ``seed``
+    (unless it is None)."""
+    ours, theirs = fastgym.make(env_id).unwrapped, gym.make(env_id).unwrapped
     for k, v in attrs.items():
         setattr(ours, k, v)
         setattr(theirs, k, v)
+    if seed is not None:
+        ours.reset(seed=seed)
+        theirs.reset(seed=seed)
     return ours, theirs
+
+
+def _assign_state(ours, theirs, state: np.ndarray, where) -> None:
+    """Assign ``state`` by hand to both envs; each reads it back as the other does."""
+    ours.state, theirs.state = state, state.copy()
+    h.assert_same_value(ours.state, theirs.state, where)
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float16])
@@ -68,15 +79,12 @@ def test_cartpole_steps_an_assigned_state_in_its_dtype(dtype, integrator):
     trig in every quadrant, are reached): each next step is Gymnasium's, bits, types and
     the state's dtype before and after (float64 again, as Gymnasium stores it)."""
     rng = np.random.default_rng(11)
-    ours, theirs = _cartpole_pair(kinematics_integrator=integrator)
-    ours.reset(seed=3)
-    theirs.reset(seed=3)
+    ours, theirs = _pair("CartPole-v1", 3, kinematics_integrator=integrator)
     differs = 0
     for k in range(3000):
         scale = [0.05, 0.3, 3.0, 40.0][k % 4]
         state = (rng.uniform(-1, 1, 4) * scale * [2.4, 2.0, 0.21, 3.0]).astype(dtype)
-        ours.state, theirs.state = state, state.copy()
-        h.assert_same_value(ours.state, theirs.state, k)
+        _assign_state(ours, theirs, state, k)
         a = int(rng.integers(2))
         h.assert_same_step(ours.step(a), theirs.step(a), k)
         h.assert_same_value(ours.state, theirs.state, k)
@@ -98,7 +106,7 @@ def test_cartpole_observation_assigned_back_continues_as_gymnasium():
     single env and through the vector env's set_attr and state."""
     rng = np.random.default_rng(2)
     for seed in range(20):
-        ours, theirs = _cartpole_pair()
+        ours, theirs = _pair("CartPole-v1", None)
         obs, _ = ours.reset(seed=seed)
         theirs.reset(seed=seed)
         for t in range(200):
@@ -154,14 +162,6 @@ def test_cartpole_vector_state_assignment_keeps_float32():
         assert np.array_equal(ours.state, np.stack(theirs.get_attr("state"), axis=1))
 
 
-def _pair(env_id: str, **attrs):
-    ours, theirs = fastgym.make(env_id).unwrapped, gym.make(env_id).unwrapped
-    for k, v in attrs.items():
-        setattr(ours, k, v)
-        setattr(theirs, k, v)
-    return ours, theirs
-
-
 #: Pendulum actions of each dtype a caller might give (the dtype decides the precision).
 _PENDULUM_ACTIONS = {
     "float32": lambda v: np.array([v], np.float32),
@@ -194,15 +194,12 @@ def test_pendulum_keeps_an_assigned_states_dtype_for_the_episode(dtype, action, 
     form = _PENDULUM_ACTIONS[action]
     reward_types = set()
     for seed in range(4):
-        ours, theirs = _pair("Pendulum-v1", **attrs)
-        ours.reset(seed=seed)
-        theirs.reset(seed=seed)
+        ours, theirs = _pair("Pendulum-v1", seed, **attrs)
         for t in range(200):
             if t % 50 == 0:
                 scale = [1.0, 4.0, 100.0, 3000.0][(t // 50 + seed) % 4]
                 state = (rng.uniform(-1, 1, 2) * [scale, 8.0]).astype(dtype)
-                ours.state, theirs.state = state, state.copy()
-                h.assert_same_value(ours.state, theirs.state, (seed, t))
+                _assign_state(ours, theirs, state, (seed, t))
                 h.assert_same_value(ours._get_obs(), theirs._get_obs(), (seed, t))
             a = form(rng.uniform(-2.5, 2.5))
             r1, r2 = ours.step(a), theirs.step(a.copy())
@@ -252,16 +249,13 @@ def test_mountain_car_steps_an_assigned_state_as_gymnasium(dtype, form):
     make = _MC_ACTIONS[form]
     kinds = set()
     for seed in range(8):
-        ours, theirs = _pair("MountainCar-v0")
-        ours.reset(seed=seed)
-        theirs.reset(seed=seed)
+        ours, theirs = _pair("MountainCar-v0", seed)
         for t in range(200):
             if t % 40 == 0:
                 # Near the left wall, the goal, and anywhere.
                 centre = [-1.19, 0.49, rng.uniform(-1.2, 0.6)][(t // 40 + seed) % 3]
                 state = np.array([centre + rng.uniform(-0.02, 0.02), rng.uniform(-0.07, 0.07)]).astype(dtype)
-                ours.state, theirs.state = state, state.copy()
-                h.assert_same_value(ours.state, theirs.state, (seed, t))
+                _assign_state(ours, theirs, state, (seed, t))
             a = make(int(rng.integers(3)))
             r1, r2 = ours.step(a), theirs.step(a)
             h.assert_same_step(r1, r2, (seed, t, a))
@@ -279,9 +273,7 @@ def test_mountain_car_float32_state_promotes_with_a_numpy_action():
     state = np.float32([-0.52, 0.0123])
     results = []
     for a in (2, np.int64(2)):
-        ours, theirs = _pair("MountainCar-v0")
-        ours.reset(seed=0)
-        theirs.reset(seed=0)
+        ours, theirs = _pair("MountainCar-v0", 0)
         ours.state, theirs.state = state, state.copy()
         h.assert_same_step(ours.step(a), theirs.step(a))
         h.assert_same_value(ours.state, theirs.state)
@@ -298,15 +290,12 @@ def test_acrobot_assigned_state_keeps_its_dtype_until_the_step(dtype):
     rng = np.random.default_rng(7)
     differs = 0
     for seed in range(10):
-        ours, theirs = _pair("Acrobot-v1")
-        ours.reset(seed=seed)
-        theirs.reset(seed=seed)
+        ours, theirs = _pair("Acrobot-v1", seed)
         for t in range(150):
             if t % 10 == 0:
                 scale = [0.1, 3.0, 12.0][t % 3]
                 state = (rng.uniform(-1, 1, 4) * [scale, scale, 4.0, 9.0]).astype(dtype)
-                ours.state, theirs.state = state, state.copy()
-                h.assert_same_value(ours.state, theirs.state, (seed, t))
+                _assign_state(ours, theirs, state, (seed, t))
                 obs = theirs._get_ob()
                 h.assert_same_value(ours._get_ob(), obs, (seed, t))
                 assert ours._terminal() == theirs._terminal(), (seed, t)
@@ -340,11 +329,9 @@ def test_cartpole_numpy_parameters_promote_an_assigned_states_step(dtype, attrs)
     the step from a float32/float16 state as NumPy 2 does (a float64 or integer parameter
     to float64, a float32 one a float16 state to float32): bits, types, termination."""
     rng = np.random.default_rng(len(attrs) * 31 + dtype(0).itemsize)
-    ours, theirs = _cartpole_pair(**attrs)
+    ours, theirs = _pair("CartPole-v1", 1, **attrs)
     for k in attrs:
         h.assert_same_value(getattr(ours, k), getattr(theirs, k), k)
-    ours.reset(seed=1)
-    theirs.reset(seed=1)
     differs = 0
     for k in range(2000):
         scale = [0.05, 0.3, 3.0][k % 3]
@@ -428,9 +415,7 @@ def test_mountain_car_pickles_each_state_value_with_its_type():
     taken there goes on as the env does, types and all."""
     import pickle
 
-    ours, theirs = _pair("MountainCar-v0")
-    ours.reset(seed=0)
-    theirs.reset(seed=0)
+    ours, theirs = _pair("MountainCar-v0", 0)
     state = np.float32([-1.19, -0.05])
     ours.state, theirs.state = state, state.copy()
     h.assert_same_step(ours.step(0), theirs.step(0))
