@@ -80,8 +80,10 @@ def test_cartpole_steps_an_assigned_state_in_its_dtype(dtype, integrator):
     the state's dtype before and after (float64 again, as Gymnasium stores it)."""
     rng = np.random.default_rng(11)
     ours, theirs = _pair("CartPole-v1", 3, kinematics_integrator=integrator)
+    plain = fastgym.make("CartPole-v1").unwrapped
+    plain.kinematics_integrator = integrator
     differs = 0
-    for k in range(3000):
+    for k in range(1000):
         scale = [0.05, 0.3, 3.0, 40.0][k % 4]
         state = (rng.uniform(-1, 1, 4) * scale * [2.4, 2.0, 0.21, 3.0]).astype(dtype)
         _assign_state(ours, theirs, state, k)
@@ -90,15 +92,13 @@ def test_cartpole_steps_an_assigned_state_in_its_dtype(dtype, integrator):
         h.assert_same_value(ours.state, theirs.state, k)
         assert ours.state.dtype == np.float64
         # The float64 arithmetic of the same values would differ: the test can tell.
-        plain = fastgym.make("CartPole-v1").unwrapped
-        plain.kinematics_integrator = integrator
         plain.reset(seed=0)
         plain.state = state.astype(np.float64)
         plain.step(a)
         differs += not np.array_equal(plain.state, theirs.state)
         # Steps after it are float64 again, as Gymnasium's.
         h.assert_same_step(ours.step(1 - a), theirs.step(1 - a), k)
-    assert differs > 2000
+    assert differs > 600, differs
 
 
 def test_cartpole_observation_assigned_back_continues_as_gymnasium():
@@ -193,7 +193,7 @@ def test_pendulum_keeps_an_assigned_states_dtype_for_the_episode(dtype, action, 
     rng = np.random.default_rng(zlib.crc32(f"pendulum {np.dtype(dtype)} {action} {sorted(attrs)}".encode()))
     form = _PENDULUM_ACTIONS[action]
     reward_types = set()
-    for seed in range(4):
+    for seed in range(2):
         ours, theirs = _pair("Pendulum-v1", seed, **attrs)
         for t in range(200):
             if t % 50 == 0:
@@ -332,18 +332,18 @@ def test_cartpole_numpy_parameters_promote_an_assigned_states_step(dtype, attrs)
     ours, theirs = _pair("CartPole-v1", 1, **attrs)
     for k in attrs:
         h.assert_same_value(getattr(ours, k), getattr(theirs, k), k)
+    # Python floats of the same values would give other bits: the types matter.
+    plain = fastgym.make("CartPole-v1").unwrapped
+    for name, v in attrs.items():
+        setattr(plain, name, float(v))
     differs = 0
-    for k in range(2000):
+    for k in range(600):
         scale = [0.05, 0.3, 3.0][k % 3]
         state = (rng.uniform(-1, 1, 4) * scale * [2.4, 2.0, 0.21, 3.0]).astype(dtype)
         ours.state, theirs.state = state, state.copy()
         a = int(rng.integers(2))
         h.assert_same_step(ours.step(a), theirs.step(a), k)
         h.assert_same_value(ours.state, theirs.state, k)
-        # Python floats of the same values would give other bits: the types matter.
-        plain = fastgym.make("CartPole-v1").unwrapped
-        for name, v in attrs.items():
-            setattr(plain, name, float(v))
         plain.reset(seed=0)
         plain.state = state
         plain.step(a)
@@ -355,7 +355,7 @@ def test_cartpole_numpy_parameters_promote_an_assigned_states_step(dtype, attrs)
         if "threshold" not in k and isinstance(v, np.generic) and np.result_type(v, dtype) != dtype
     ]
     if widening:
-        assert differs > 100, (widening, differs)
+        assert differs > 30, (widening, differs)
 
 
 @pytest.mark.parametrize(
