@@ -1,7 +1,10 @@
+import ast
+import functools
 import json
 import os
 import resource
 import time
+from pathlib import Path
 
 import pytest
 
@@ -9,95 +12,105 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
-#: The longest work units first, by their CPU time in a whole run (user + system of the test
-#: process and the subprocesses it waits for: ``FASTGYM_TEST_CPU`` below), which a loaded machine
-#: does not skew as it skews wall times; test_experiment_ray.py, mostly waiting on Ray's own
-#: processes, by its wall time. scripts/test runs pytest-xdist with ``--dist loadscope
-#: --no-loadscope-reorder``: whole work units (a module, or one test function of a module in
-#: SPLIT_BY_FUNCTION) go to the two workers in collection order, so these are collected first
-#: and the workers start on them while the many short modules fill in the end of the run
-#: (longest job first). xdist's own reordering, by number of tests, would put these few-test,
-#: long units last, where one of them alone bounds the run. An entry is a module or a module's
-#: test function (``path::name``, all its parameters).
-LONGEST_FIRST = [
-    "tests/envs/test_car_racing.py::test_long_episodes_equal_gymnasiums",  # Gymnasium's ms steps
-    "tests/envs/test_car_racing.py::test_long_random_episodes_equal_gymnasiums",
-    "tests/test_docs.py",  # 80 s: the mkdocs build; it executes the lecture and the examples, the
-    # runs that test_notebook.py and test_examples.py read too (docs/executions.py): they come
-    # late, so that the build has made those runs before they ask and no worker waits on them.
-    "tests/test_wheel.py",  # two fresh virtualenvs' pip installs of the wheel
-    "tests/test_experiment_ray.py",  # 25 s of CPU, but a Ray cluster's start-ups and kills
-    "tests/test_render.py",  # Gymnasium's pygame frames, compared pixel for pixel
-    "tests/test_dp_naturals.py::test_values_are_every_visit_mc_on_gymnasium",  # Gymnasium's Blackjack
-    "tests/envs/test_bipedal_walker_render.py::test_frames_of_walking_episodes_equal_gymnasiums",
-    "tests/test_dp_naturals.py::test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy",
-    "tests/envs/test_bipedal_walker_render.py",
-    "tests/envs/test_bipedal_walker.py",
-    "tests/test_atari.py",
-    "tests/test_vector.py",
-    "tests/test_plot.py",
-    "tests/test_dropin.py",
-    "tests/test_mc.py",
-    "tests/test_dp_naturals.py",
-    "tests/test_examples.py",
-    "tests/test_cli.py",
-    "tests/test_experiment.py",
-    "tests/envs/test_frozen_lake.py",
-    "tests/envs/test_lunar_lander.py",
-    "tests/test_td.py",
-    "tests/test_mc_chapter.py",
-    "tests/test_dp.py",
-    "tests/envs/test_taxi.py",
-    "tests/envs/test_every_env.py",
-    "tests/envs/test_mountain_car.py",
-    "tests/test_lecture.py",
-]
+#: The recorded time of each work unit's tests (``path::name`` of a test function or class, its
+#: parameters summed: seconds), written by ``scripts/record-durations`` from a run's
+#: ``--durations=0`` log or ``FASTGYM_TEST_CPU`` files. It is data: the schedule below reads it
+#: and no test writes it; re-record it when tests change much.
+DURATIONS = Path(__file__).with_name("durations.json")
+#: The time given a unit (or a module) the file does not know: a new test, a renamed one.
+DEFAULT_SECONDS = 1.0
+#: A module recorded as longer than this is split into work units of one test function (or
+#: class) each, so that the two workers can share it out (unless it defines a module- or
+#: session-scoped fixture, which every unit would build again: such a module stays whole).
+SPLIT_SECONDS = 30.0
 
-#: Modules whose test functions are separate work units: their long tests share no
-#: module-scoped fixture with another function (test_dp_naturals.py's sample of Gymnasium games
-#: serves the parameters of one function), so the workers can run them side by side instead
-#: of one worker running the whole module while the other runs out of work.
-SPLIT_BY_FUNCTION = {
-    "tests/envs/test_car_racing.py",
-    "tests/test_dp_naturals.py",
-    "tests/envs/test_bipedal_walker_render.py",
-}
+# scripts/test runs pytest-xdist with ``--dist loadscope --no-loadscope-reorder``: whole work
+# units (a module, or in a split module one test function or class) go to the two workers in
+# collection order. Collection is reordered here, longest recorded unit first, so that the
+# workers start on the long units and the many short ones fill in the end of the run (longest
+# job first); xdist's own reordering, by number of tests, would put the few-test, long units
+# last, where one of them alone bounds the run.
 
 
-def _function_of(nodeid: str) -> str:
-    """``path::name`` of a node id, without its parameters."""
-    return nodeid.split("[", 1)[0]
+@functools.cache
+def _recorded() -> dict[str, float]:
+    """``path::name`` -> seconds, from DURATIONS (empty without the file)."""
+    try:
+        return {str(k): float(v) for k, v in json.loads(DURATIONS.read_text()).items()}
+    except FileNotFoundError:
+        return {}
 
 
-def _unit_of(nodeid: str) -> str:
-    """The work unit of a test: its function in a SPLIT_BY_FUNCTION module, else its module
-    (or class), as xdist's loadscope groups."""
-    module = nodeid.split("::", 1)[0]
-    return _function_of(nodeid) if module in SPLIT_BY_FUNCTION else nodeid.rsplit("::", 1)[0]
+@functools.cache
+def _module_seconds() -> dict[str, float]:
+    totals: dict[str, float] = {}
+    for unit, seconds in _recorded().items():
+        module = unit.split("::", 1)[0]
+        totals[module] = totals.get(module, 0.0) + seconds
+    return totals
+
+
+@functools.cache
+def _shares_fixtures(module: str) -> bool:
+    """Whether the module (a path from the root) defines a fixture of a scope wider than a
+    class: split into units, it would be built once per unit."""
+    try:
+        tree = ast.parse((DURATIONS.parent.parent / module).read_text())
+    except (OSError, SyntaxError):
+        return False
+    for node in ast.walk(tree):
+        if isinstance(node, ast.keyword) and node.arg == "scope":
+            if isinstance(node.value, ast.Constant) and node.value.value in ("module", "package", "session"):
+                return True
+    return False
+
+
+def _split(module: str) -> bool:
+    return _module_seconds().get(module, 0.0) > SPLIT_SECONDS and not _shares_fixtures(module)
+
+
+def unit_of(nodeid: str) -> str:
+    """The work unit of a test: in a split module, its first-level name (the test function,
+    all its parameters, or its class); otherwise its module (or class), as xdist's loadscope
+    groups."""
+    base = nodeid.split("[", 1)[0]  # (a parameter may hold "::")
+    module, _, rest = base.partition("::")
+    if _split(module):
+        return f"{module}::{rest.split('::', 1)[0]}"
+    return base.rsplit("::", 1)[0]
+
+
+def unit_seconds(unit: str) -> float:
+    """A unit's recorded seconds: a split module's unit its own, a whole module (or a class
+    in one) its module's, DEFAULT_SECONDS where nothing is recorded."""
+    module = unit.split("::", 1)[0]
+    if _split(module):
+        return _recorded().get(unit, DEFAULT_SECONDS)
+    return _module_seconds().get(module, DEFAULT_SECONDS)
 
 
 def pytest_collection_modifyitems(session, config, items):
-    rank = {entry: i for i, entry in enumerate(LONGEST_FIRST)}
-    root = config.rootpath
+    first: dict[str, int] = {}
+    for k, item in enumerate(items):
+        first.setdefault(unit_of(item.nodeid), k)
 
     def key(item):
-        path = item.path.relative_to(root).as_posix() if item.path.is_relative_to(root) else str(item.path)
-        function = f"{path}::{_function_of(item.name)}"
-        return rank.get(function, rank.get(path, len(rank)))
+        unit = unit_of(item.nodeid)
+        return (-unit_seconds(unit), first[unit])
 
-    items.sort(key=key)  # stable: the order within a module and among the rest is kept
+    items.sort(key=key)  # stable: a unit's tests stay together and in their order
 
 
 @pytest.hookimpl(optionalhook=True)
 def pytest_xdist_make_scheduler(config, log):
-    """loadscope's scheduling, with the work units of ``_unit_of``."""
+    """loadscope's scheduling, with the work units of ``unit_of``."""
     if config.getvalue("dist") != "loadscope":
         return None
     from xdist.scheduler import LoadScopeScheduling
 
     class Scheduling(LoadScopeScheduling):
         def _split_scope(self, nodeid: str) -> str:
-            return _unit_of(nodeid)
+            return unit_of(nodeid)
 
     return Scheduling(config, log)
 
@@ -113,7 +126,7 @@ def _cpu_seconds() -> tuple[float, float]:
 def pytest_runtest_protocol(item, nextitem):
     """With ``FASTGYM_TEST_CPU=PREFIX``, each test's CPU time (its setup, call and teardown, in
     this process and in the subprocesses it ran) and wall time go to ``PREFIX.<worker>.jsonl``,
-    one line a test: the figures LONGEST_FIRST is ordered by, steady on a loaded machine where
+    one line a test: figures for ``scripts/record-durations``, steady on a loaded machine where
     wall times are not."""
     prefix = os.environ.get("FASTGYM_TEST_CPU")
     if not prefix:
