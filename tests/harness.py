@@ -187,6 +187,8 @@ def play(
     max_episode_steps: int | None = None,
     rng: np.random.Generator | None = None,
     check: Callable[[gym.Env, gym.Env, Any], None] | None = None,
+    same_reset: Callable[[tuple, tuple, Any], None] | None = None,
+    same_step: Callable[[tuple, tuple, Any], None] | None = None,
 ) -> list[str]:
     """Plays ``ours`` and ``theirs`` side by side, seeding only the first reset (later episodes go
     on from the generator's state, as a training loop does), with ``options`` at every reset, and
@@ -195,18 +197,21 @@ def play(
     ``episodes`` episodes are played, or (with ``steps``) that many steps in all, resetting at each
     episode's end; ``max_episode_steps`` cuts an episode short. ``policy(obs, t, info)`` gives the
     actions (by default uniform random ones from ``rng``); ``check(ours, theirs, where)``, if given,
-    runs after every reset and step. Returns how each episode ended: ``"terminated"``,
+    runs after every reset and step; ``same_reset`` and ``same_step`` (by default
+    ``assert_same_reset`` and ``assert_same_step``) compare the results. Returns how each episode ended: ``"terminated"``,
     ``"truncated"``, ``"cut"`` (by ``max_episode_steps``) or ``"unfinished"`` (by ``steps``)."""
     assert episodes is not None or steps is not None
     if policy is None:
         policy = random_policy(ours.action_space, rng if rng is not None else np.random.default_rng(seed or 0))
+    same_reset = same_reset or assert_same_reset
+    same_step = same_step or assert_same_step
     ends: list[str] = []
     total = 0
     episode = 0
     while (episodes is None or episode < episodes) and (steps is None or total < steps):
         s = seed if episode == 0 else None
         r1, r2 = ours.reset(seed=s, options=options), theirs.reset(seed=s, options=options)
-        assert_same_reset(r1, r2, (seed, episode, "reset"))
+        same_reset(r1, r2, (seed, episode, "reset"))
         assert_in_space(r1[0], theirs.observation_space, (seed, episode, "reset"))
         if check is not None:
             check(ours, theirs, (seed, episode, "reset"))
@@ -219,7 +224,7 @@ def play(
             action = policy(obs, t, info)
             where = (seed, episode, t, action)
             r1, r2 = ours.step(action), theirs.step(action)
-            assert_same_step(r1, r2, where)
+            same_step(r1, r2, where)
             if check is not None:
                 check(ours, theirs, where)
             obs, info = r1[0], r1[4]

@@ -6,8 +6,12 @@ many episodes of one env (Gymnasium keeps its Box2D world: a new episode's proxi
 nodes the last one freed, which orders the tiles' contacts), pickles, batches against
 ``SyncVectorEnv``, ``rgb_array`` frames and the actions refused.
 
-Gymnasium's CarRacing draws a 1000x800 surface each step (milliseconds a step), so the
-tests play few but long episodes; the longest are marked ``slow``."""
+Both envs draw the observation on a 1000x800 surface each step (some 15-30 ms of CPU a step on
+either side, nearly all of it: Gymnasium's physics takes a quarter of a millisecond), so the
+tests play few episodes. Most have Gymnasium draw its frame only where it is compared
+(``SparseFrames``): after each reset, at each step a tile is visited, at each episode's end and
+every few steps, all else (rewards, flags, infos, the env's counters) at every step; a few
+short runs compare every frame. The longest is marked ``slow``."""
 
 import pickle
 
@@ -63,6 +67,12 @@ def driver(theirs, discrete=False):
     return act
 
 
+def play_actions_sparse(ours, theirs, sparse, actions, where):
+    """``h.play_actions`` with ``sparse``'s comparison."""
+    for t, a in enumerate(actions):
+        sparse.same_step(ours.step(a), theirs.step(a), (where, t, a))
+
+
 def same_state(ours, theirs, where):
     """A ``play`` check: the attributes around the frame are Gymnasium's too."""
     a, b = ours.unwrapped, theirs.unwrapped
@@ -75,6 +85,96 @@ def same_state(ours, theirs, where):
     ), where
 
 
+class SparseFrames:
+    """Gymnasium's CarRacing made to draw its observation only where a test compares it.
+
+    Gymnasium's step draws the observation (``_render("state_pixels")``) after its physics, and
+    only its score then changes (the step's -0.1); so the frame a step returned is drawn
+    afterwards, from the same state, by putting back the score it showed. Here Gymnasium's
+    step draws nothing (its observation is None); ``same_reset`` and ``same_step``, the
+    comparisons ``h.play`` takes, compare every other part of each result at every step and
+    fastgym's frame, byte for byte, against the one Gymnasium then draws: after each reset, at
+    each of the first ``first`` steps, at each step a tile is visited or the episode ends, and
+    at every ``every``-th step."""
+
+    def __init__(self, theirs, every=10, first=0):
+        self.env = theirs.unwrapped
+        self.every, self.first = every, first
+        self._draw = self.env._render
+        self.env._render = self._skip  # (an instance attribute: the env's own step calls it)
+        self.shown = None  # the score the skipped frame showed
+        self.steps = self.frames = 0
+        self.tiles = None
+
+    def _skip(self, mode):
+        if mode != "state_pixels":
+            return self._draw(mode)
+        self.shown = self.env.reward
+        return None
+
+    def frame(self):
+        """The frame Gymnasium's last step (or reset) would have returned."""
+        now, self.env.reward = self.env.reward, self.shown
+        try:
+            return self._draw("state_pixels")
+        finally:
+            self.env.reward = now
+
+    def _compare_frame(self, obs, where):
+        h.assert_same_value(obs, self.frame(), (where, "obs"))
+        self.frames += 1
+
+    def same_reset(self, r1, r2, where):
+        assert r2[0] is None, where
+        h.assert_same_reset(r1, (r1[0], r2[1]), where)
+        self._compare_frame(r1[0], where)
+        self.tiles = self.env.tile_visited_count
+
+    def same_step(self, r1, r2, where):
+        assert r2[0] is None, where
+        h.assert_same_step(r1, (r1[0], *r2[1:]), where)
+        self.steps += 1
+        tiles = self.env.tile_visited_count
+        if self.steps <= self.first or self.steps % self.every == 0 or tiles != self.tiles or r1[2] or r1[3]:
+            self._compare_frame(r1[0], where)
+        self.tiles = tiles
+
+
+def sparse_pair(first=0, **kwargs):
+    """fastgym's env and Gymnasium's (without its env checker, which reads the observation)
+    with its ``SparseFrames``."""
+    ours = fastgym.make(ID, **kwargs)
+    theirs = gym.make(ID, disable_env_checker=True, **kwargs)
+    return ours, theirs, SparseFrames(theirs, first=first)
+
+
+def play_sparse(ours, theirs, sparse, seed, policy, **kwargs):
+    """``h.play`` with ``sparse``'s comparisons and ``same_state``."""
+    kwargs.setdefault("check", same_state)
+    return h.play(ours, theirs, seed, 1, policy, same_reset=sparse.same_reset, same_step=sparse.same_step, **kwargs)
+
+
+def test_sparse_frames_compare_gymnasiums_own_frames():
+    """``SparseFrames`` redraws the very frames Gymnasium's step returns (its score included),
+    and a wrong frame fails its comparison."""
+    plain, theirs = gym.make(ID), gym.make(ID, disable_env_checker=True)
+    sparse = SparseFrames(theirs, every=1)
+    first = plain.reset(seed=3)
+    sparse.same_reset(first, theirs.reset(seed=3), "reset")
+    policy = continuous_policy(3)
+    for t in range(8):
+        a = policy(None, t, {})
+        r1 = plain.step(a)
+        sparse.same_step(r1, theirs.step(a), t)
+    assert sparse.frames == 9 and theirs.unwrapped.reward != 0
+    broken = r1[0].copy()
+    broken[40, 40] ^= 1
+    with pytest.raises(AssertionError):
+        sparse.same_step((broken, *r1[1:]), (None, *r1[1:]), "broken")
+    with pytest.raises(AssertionError):
+        sparse.same_reset((first[0], first[1]), (None, {}), "reset's frame now")
+
+
 def test_tracks_and_first_frames_equal_gymnasiums_over_many_seeds():
     ours, theirs = h.pair(ID)
     for seed in range(8):
@@ -84,23 +184,35 @@ def test_tracks_and_first_frames_equal_gymnasiums_over_many_seeds():
 
 
 @pytest.mark.parametrize("continuous", [True, False])
-def test_random_episodes_equal_gymnasiums(continuous):
-    policy = continuous_policy if continuous else discrete_policy
-    ours, theirs = h.pair(ID, continuous=continuous)
-    h.play(ours, theirs, 0, 1, policy(0), max_episode_steps=100, check=same_state)
+def test_random_and_driven_episodes_equal_gymnasiums(continuous):
+    """Random actions, every frame of the first 100 steps compared (the zoom of the first second,
+    the car leaving the road), then on over the grass; then (from the generator) the driver,
+    with domain randomisation for the discrete actions."""
+    ours, theirs, sparse = sparse_pair(first=100, continuous=continuous, domain_randomize=not continuous)
+    play_sparse(
+        ours,
+        theirs,
+        sparse,
+        100 + (not continuous),
+        (continuous_policy if continuous else discrete_policy)(0),
+        max_episode_steps=250,
+    )
+    assert sparse.frames > 100, sparse.frames
+    sparse.first = 0
+    play_sparse(ours, theirs, sparse, None, driver(theirs, discrete=not continuous), max_episode_steps=150)
 
 
 def test_a_driven_lap_equals_gymnasiums_with_domain_randomization():
-    ours, theirs = h.pair(ID, domain_randomize=True)
-    ends = h.play(ours, theirs, 1, 1, driver(theirs), max_episode_steps=150, check=same_state)
+    ours, theirs, sparse = sparse_pair(domain_randomize=True)
+    ends = play_sparse(ours, theirs, sparse, 1, driver(theirs), max_episode_steps=150)
     assert ours.unwrapped.tile_visited_count > 10, ends  # the driver visited tiles in order
 
 
 def test_episodes_of_one_env_equal_gymnasiums():
     """One env reset again and again, seeded and not: its broad phase keeps the freed nodes."""
-    ours, theirs = h.pair(ID)
+    ours, theirs, sparse = sparse_pair()
     for k, seed in enumerate([5, 5, None, 2]):
-        h.play(ours, theirs, seed, 1, driver(theirs), max_episode_steps=25 + 10 * k)
+        play_sparse(ours, theirs, sparse, seed, driver(theirs), max_episode_steps=25 + 10 * k)
 
 
 def test_the_randomize_option_keeps_or_draws_colours_as_gymnasiums():
@@ -125,13 +237,12 @@ def test_a_finished_lap_and_other_steps_give_gymnasiums_infos():
     assert ours.unwrapped.new_lap and ours.unwrapped.t == theirs.unwrapped.t
 
 
-@pytest.mark.slow
 def test_leaving_the_playfield_gives_gymnasiums_int_reward_and_info():
-    ours, theirs = h.pair(ID)
-    ours.reset(seed=2), theirs.reset(seed=2)
+    ours, theirs, sparse = sparse_pair()
+    sparse.same_reset(ours.reset(seed=2), theirs.reset(seed=2), "reset")
     for t in range(400):  # straight on: off the track, then off the playfield (262 steps)
         r1, r2 = ours.step([0.0, 0.6, 0.0]), theirs.step(np.array([0.0, 0.6, 0.0]))
-        h.assert_same_step(r1, r2, t)
+        sparse.same_step(r1, r2, t)
         if r1[2]:
             break
     assert r1[4] == {"lap_finished": False} and r1[1] == -100 and type(r1[1]) is int
@@ -161,13 +272,12 @@ def test_a_batch_equals_gymnasiums_sync_vector_env(kwargs):
 
 
 def test_a_pickle_mid_episode_continues_as_gymnasium():
-    ours, theirs = h.pair(ID)
+    ours, theirs, sparse = sparse_pair()
     policy = driver(theirs)
-    h.play(ours, theirs, 11, 1, policy, max_episode_steps=20)
-    h.play_actions(ours, theirs, [policy(None, t, {}) for t in range(20)], "before")
+    play_sparse(ours, theirs, sparse, 11, policy, max_episode_steps=40)
     twin = pickle.loads(pickle.dumps(ours))
-    h.play_actions(twin, theirs, [policy(None, t, {}) for t in range(20)], "after")
-    h.play(twin, theirs, None, 1, policy, max_episode_steps=15)
+    play_actions_sparse(twin, theirs, sparse, [policy(None, t, {}) for t in range(20)], "after")
+    play_sparse(twin, theirs, sparse, None, policy, max_episode_steps=15)
 
 
 def test_rgb_array_frames_equal_gymnasiums_until_a_wheel_skids():
@@ -260,20 +370,13 @@ def test_gym_021s_id_in_fastgym_legacy():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("continuous", [True, False])
-def test_long_episodes_equal_gymnasiums(continuous):
-    """A whole episode (1000 steps, the time limit, or a finished lap) on one env, then the
-    start of another from its generator."""
-    ours, theirs = h.pair(ID, continuous=continuous, domain_randomize=not continuous)
-    policy = driver(theirs, discrete=not continuous)
-    ends = h.play(ours, theirs, 21, 1, policy, check=same_state)
+def test_a_whole_driven_episode_equals_gymnasiums():
+    """A whole episode on one env, to its time limit (1000 steps) or a finished lap, the driver
+    visiting tile after tile, then the start of another from its generator."""
+    ours, theirs, sparse = sparse_pair()
+    policy = driver(theirs)
+    ends = play_sparse(ours, theirs, sparse, 21, policy)
     assert set(ends) <= {"terminated", "truncated"}, ends
-    h.play(ours, theirs, None, 1, policy, max_episode_steps=60, check=same_state)
-
-
-@pytest.mark.slow
-def test_long_random_episodes_equal_gymnasiums():
-    for seed in range(2):  # continuous, then discrete
-        ours, theirs = h.pair(ID, continuous=seed != 1)
-        policy = continuous_policy(seed) if seed != 1 else discrete_policy(seed)
-        h.play(ours, theirs, 100 + seed, 1, policy)
+    assert ours.unwrapped.tile_visited_count > 50, ours.unwrapped.tile_visited_count
+    play_sparse(ours, theirs, sparse, None, policy, max_episode_steps=60)
+    assert sparse.frames > 150, sparse.frames
