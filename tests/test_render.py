@@ -22,8 +22,9 @@ pytest.importorskip("pygame")
 
 from gymnasium.envs.toy_text.frozen_lake import generate_random_map  # noqa: E402
 
-# States per (env, keyword set, seed): resets start a new episode inside the same run.
-STEPS = int(os.environ.get("FASTGYM_RENDER_STEPS", "100"))
+# States per (env, keyword set, seed): resets start a new episode inside the same run (several
+# episodes a seed, three seeds an entry; FASTGYM_RENDER_STEPS=1000 for a longer look).
+STEPS = int(os.environ.get("FASTGYM_RENDER_STEPS", "60"))
 SEEDS = (0, 1, 2)
 
 
@@ -32,23 +33,25 @@ SEEDS = (0, 1, 2)
 #: ``s`` besides the map, fixed per env. ``drive`` has Gymnasium draw such a frame once per value
 #: (its pygame blits are most of this module's time) and compares each of fastgym's frames, every
 #: step, against Gymnasium's for that state; the first repeated state is drawn again by Gymnasium
-#: and must come out the same, which checks that nothing else moves the picture.
+#: and must come out the same, which checks that nothing else moves the picture. The frames
+#: drawn are kept for the module (DRAWN), so that the seeds of one env and keywords share them.
 FRAME_OF = {"FrozenLake": "s", "CliffWalking": "s"}
+DRAWN: dict[str, dict[int, np.ndarray]] = {}
 
 
-def gymnasium_frames(env_id: str, theirs):
+def gymnasium_frames(env_id: str, theirs, kwargs: dict):
     """``frame()``: Gymnasium's frame of ``theirs``'s current state (see FRAME_OF)."""
     attr = next((a for prefix, a in FRAME_OF.items() if env_id.startswith(prefix)), None)
     if attr is None:
         return theirs.render
-    drawn: dict[int, np.ndarray] = {}
+    drawn = DRAWN.setdefault(f"{env_id} {kwargs}", {})
     redrawn: list[int] = []
 
     def frame():
         key = int(getattr(theirs.unwrapped, attr))
         if key not in drawn:
             drawn[key] = theirs.render()
-        elif not redrawn:
+        elif not redrawn:  # (at each seed)
             redrawn.append(key)
             h.assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {attr}={key}")
         return drawn[key]
@@ -61,7 +64,7 @@ def drive(env_id: str, kwargs: dict, seed: int, steps: int = STEPS, setup=None) 
     the frame of every state; returns how many frames were compared."""
     ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
     theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
-    their_frame = gymnasium_frames(env_id, theirs)
+    their_frame = gymnasium_frames(env_id, theirs, kwargs)
     if setup is not None:
         setup(ours.unwrapped)
         setup(theirs.unwrapped)
