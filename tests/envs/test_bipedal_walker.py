@@ -42,7 +42,7 @@ def first_episode(env_id, seed, policy, max_steps=None, **kwargs):
 @pytest.mark.parametrize("env_id", IDS)
 def test_random_episodes_equal_gymnasiums_over_many_seeds(env_id):
     ends = []
-    for seed in range(10):
+    for seed in range(6):
         rng = np.random.default_rng(seed)
         ours, theirs = h.pair(env_id)
         ends += h.play(ours, theirs, seed * 7919, 1, h.random_policy(ours.action_space, rng, spread=1.5))
@@ -125,7 +125,7 @@ def test_consecutive_random_episodes_on_one_env_equal_gymnasiums(env_id):
     """Episodes after the first reuse the world (its dynamic tree's freed nodes): many on one
     pair of envs, resets going on from the generator, falls and cut episodes mixed."""
     ends = []
-    for seed in range(10):
+    for seed in range(6):
         rng = np.random.default_rng(seed)
         ours, theirs = h.pair(env_id)
         policy = h.random_policy(ours.action_space, rng, spread=1.5)

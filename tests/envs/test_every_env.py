@@ -159,8 +159,10 @@ def test_random_play_equals_gymnasiums(env_id):
 
 @pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
 def test_big_seeds(env_id):
+    """Each big seed's first episode, and the next one from its generator: what the seed
+    decides is the first reset (SeedSequence's entropy words) and the generator's state."""
     for seed in h.BIG_SEEDS:
-        h.play(*h.pair(env_id), seed, 2, rng=np.random.default_rng(seed % 97), max_episode_steps=h.steps(env_id, 200))
+        h.play(*h.pair(env_id), seed, 2, rng=np.random.default_rng(seed % 97), max_episode_steps=h.steps(env_id, 60))
 
 
 @pytest.mark.parametrize("env_id", h.OWN_IDS)

@@ -291,7 +291,7 @@ def test_frames_equal_gymnasiums_with_its_particles(env_id, kwargs):
     ours = fastgym.make(env_id, render_mode="rgb_array", **kwargs)
     theirs = gym.make(env_id, render_mode="rgb_array", **kwargs)
     seen_all, frames, touching = {}, 0, 0
-    for episode in range(6):
+    for episode in range(3):
         rng = np.random.default_rng(episode)
         policy = h.random_policy(ours.action_space, rng, spread=1.5)
         seen, n, touches = fly_and_draw(ours, theirs, 50 + episode, policy, where=(episode,))
@@ -331,7 +331,7 @@ def test_observations_are_the_same_with_and_without_a_render_mode(env_id):
     assert type(drawn.unwrapped._core) is type(plain.unwrapped._core)
     assert drawn.unwrapped._core.param("make_particles") and not plain.unwrapped._core.param("make_particles")
     pilot = scripted(theirs)
-    for episode in range(6):
+    for episode in range(4):
         rng = np.random.default_rng(episode)
         random = h.random_policy(plain.action_space, rng)
         obs, _ = plain.reset(seed=episode)

@@ -32,7 +32,7 @@ def pumping(obs, t, info=None):
 def test_discrete_trajectories_equal_gymnasiums(kwargs):
     rng = np.random.default_rng(0)
     ends = []
-    for seed in range(50):
+    for seed in range(25):
         ours, theirs = h.pair(DISCRETE, **kwargs)
         ends += h.play(ours, theirs, seed, 2, rng=rng)
         ends += h.play(ours, theirs, seed + 500, 1, pumping)

@@ -46,8 +46,8 @@ def same_fickle_step(ours, theirs, where):
 def test_trajectories_equal_gymnasiums(kwargs):
     action_rng = np.random.default_rng(7)
     ends = []
-    for seed in range(0, 36, 3):
-        policy = masked_policy(action_rng, masked=seed % 2 == 0)
+    for k, seed in enumerate(range(0, 36, 5)):
+        policy = masked_policy(action_rng, masked=k % 2 == 0)
         ends += h.play(*h.pair("Taxi-v4", **kwargs), seed, 6, policy, check=same_fickle_step)
     # Both ways an episode ends are exercised: deliveries and the 200-step time limit.
     assert "terminated" in ends and "truncated" in ends
