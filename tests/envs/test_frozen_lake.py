@@ -428,15 +428,17 @@ def same_run(a, b):
 @pytest.mark.parametrize("rate", [np.float16(1 / 3), np.float32(0.1), np.float64(0.7)], ids=repr)
 def test_native_tabular_runs_use_the_probabilities_of_the_rates_type(rate):
     # float16 sums differ from float64 sums by about 2e-4 at the running totals, so a run
-    # that summed in float64 would part from Gymnasium's within a few thousand steps: the
-    # float16 rate's runs are long. A float32 total is 1e-8 from a float64 one, a difference
-    # no run of this length would draw: those runs are shorter.
+    # that summed in float64 would part from Gymnasium's: on Gymnasium's float16 lake, a float64
+    # total first picks another branch at step 7,661 of this Q-learning run (about episode 450)
+    # and at step 157 of this MC run, and a few times more in the episodes played here. A
+    # float32 total is 1e-8 from a float64 one, a difference no run of this length would draw:
+    # those runs are shorter.
     from fastgym import mc, td
 
     long = np.dtype(type(rate)) == np.float16
     for run in (
-        lambda env: td.q_learning(env, 3000 if long else 500, alpha=0.3, gamma=0.95, epsilon=0.2, seed=7),
-        lambda env: mc.every_visit_mc_control(env, 2000 if long else 300, alpha=0.1, gamma=0.95, epsilon=0.3, seed=3),
+        lambda env: td.q_learning(env, 1000 if long else 500, alpha=0.3, gamma=0.95, epsilon=0.2, seed=7),
+        lambda env: mc.every_visit_mc_control(env, 600 if long else 300, alpha=0.1, gamma=0.95, epsilon=0.3, seed=3),
     ):
         native_env, gym_env = (
             fastgym.make("FrozenLake-v1", success_rate=rate),
