@@ -30,13 +30,17 @@ RUNS = {
 }
 
 
+#: The child's first lines: SIGINT raises KeyboardInterrupt (see ``_interrupt_child``).
+TAKE_SIGINT = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+
+
 def _interrupt_child(code: str, wait: float = 1.5) -> str:
     """Runs ``code`` in a child, which prints "running" just before its long native call;
     sends SIGINT ``wait`` seconds later and returns the child's output (it must exit 0).
     The child first takes SIGINT as Python's KeyboardInterrupt even if this process was
     started with SIGINT ignored (a background job of a script, as some CI runners start
     it): Python installs its handler only when it starts with the default disposition."""
-    code = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n" + code
+    code = TAKE_SIGINT + code
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert child.stdout is not None and child.stdout.readline().strip() == "running"
@@ -86,58 +90,101 @@ def test_ctrl_c_stops_a_native_run_and_leaves_the_env_usable(env_id, run, untouc
     assert _interrupt_child(code) == "interrupted"
 
 
+#: The child of the batch test. Its main thread plays 250,000 Acrobot sub-envs, each reset
+#: then stepped (with a time limit of one step, each step ends every sub-env), while a helper
+#: thread watches it and sends SIGINT to the process (as Ctrl-C does) only once it sees
+#: that thread inside the native loop of the call under test: its innermost frame is on the
+#: line of vector.py that calls ``self._core.<call>`` and the batch is borrowed (``prev_done``
+#: refuses: another thread is inside the core). The helper runs only while the main thread has
+#: released the interpreter, and holds it while it looks, so the main thread cannot leave the
+#: call meanwhile; the batch releases it for the whole loop. A signal timed from outside
+#: (the parent waiting a while) landed mostly in the Python around the calls or in the other
+#: call: a native reset is a small part of a cycle (the step and the Python loops over the
+#: sub-envs' seeds take most), so under load ten such tries could all miss it. What is left to
+#: chance is only the end of the call outrunning its next stop check (one about every 20 ms;
+#: the reset's native loop takes tens of milliseconds on a quiet machine, which is why there
+#: are this many sub-envs): the child then says so and tries again in the same process.
+BATCH_CHILD = """
+import linecache
+import os
+import signal
+import sys
+import threading
+import time
+import traceback
+
+import numpy as np
+
+import fastgym
+
+CALL = sys.argv[1]
+n = 250_000
+env = fastgym.make_vec("Acrobot-v1", n, max_episode_steps=1)
+env.reset()
+ones = np.ones(n, dtype=np.int64)
+env.step(ones)  # every sub-env ends (truncated)
+main = threading.main_thread().ident
+
+
+def inside_the_call():
+    frame = sys._current_frames().get(main)
+    line = frame and frame.f_lineno and linecache.getline(frame.f_code.co_filename, frame.f_lineno)
+    if not line or "self._core." + CALL + "(" not in line:
+        return False
+    try:
+        env.prev_done
+    except RuntimeError:  # ConcurrentUse: the main thread is inside the batch's core
+        return True
+    return False  # on the line, the call just returned
+
+
+def interrupt_inside_the_call():
+    while not inside_the_call():
+        time.sleep(0.0002)
+    os.kill(os.getpid(), signal.SIGINT)
+
+
+outcomes = []
+for attempt in range(10):
+    helper = threading.Thread(target=interrupt_inside_the_call, daemon=True)
+    helper.start()
+    phase = None
+    try:
+        while helper.is_alive():  # (a helper that failed has said why on stderr)
+            phase = "reset"
+            env.reset()  # clears every sub-env's flag
+            phase = "step"
+            env.step(ones)  # ends every sub-env
+    except KeyboardInterrupt as e:
+        helper.join()
+        innermost = traceback.extract_tb(e.__traceback__)[-1].line or ""  # None: no source line
+        native = "self._core." + CALL + "(" in innermost
+        done = env.prev_done
+        reached = int((done if phase == "step" else ~done).sum())
+        env.reset()
+        env.step(ones)  # the batch plays on
+        assert env.prev_done.all()
+        if phase == CALL and native and 0 < reached < n:
+            print("interrupted", flush=True)
+            sys.exit(0)
+        outcomes.append((phase, innermost.strip(), reached))
+    else:
+        sys.exit(4)
+print(f"never interrupted inside the {CALL}: {outcomes}", flush=True)
+"""
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("call", ["step", "reset"])
 def test_ctrl_c_stops_a_batch_step_over_very_many_sub_envs(call):
-    """A step (or reset) of a million Acrobot sub-envs is cut short by Ctrl-C: with a time
+    """A step (or reset) of 250,000 Acrobot sub-envs is cut short by Ctrl-C: with a time
     limit of one step, ``prev_done`` shows which sub-envs the interrupted call reached (a
     step ends each, a reset clears each), and both kinds are there; then the batch plays on.
     Without the stop check, the call runs to its end and the interrupt comes after it (every
-    sub-env reached): the child then says so and the test fails. An interrupt that lands in
-    the Python code around the native calls (the traceback's innermost line is not the call
-    into ``_core``, or it is but no sub-env was reached: Python raised it on that line before
-    the native loop began) is tried again: such an interrupt cannot stop a native loop."""
-    code = textwrap.dedent(
-        f"""
-        import sys
-        import traceback
-        import numpy as np
-        import fastgym
-
-        n = 1_000_000
-        env = fastgym.make_vec("Acrobot-v1", n, max_episode_steps=1)
-        env.reset()
-        ones = np.ones(n, dtype=np.int64)
-        env.step(ones)  # every sub-env ends (truncated)
-        phase = None
-        print("running", flush=True)
-        try:
-            while True:  # each call takes a second or so; one of them is interrupted
-                phase = "reset"
-                env.reset()  # clears every sub-env's flag
-                phase = "step"
-                env.step(ones)  # ends every sub-env
-        except KeyboardInterrupt as e:
-            innermost = traceback.extract_tb(e.__traceback__)[-1].line or ""  # None: no source line
-            native = "self._core." in innermost
-            done = env.prev_done
-            reached = done if phase == "step" else ~done
-            env.reset()
-            env.step(ones)  # the batch plays on
-            assert env.prev_done.all()
-            if phase != {call!r} or not native:
-                print("another call", flush=True)
-            elif 0 < reached.sum() < n:
-                print("interrupted", flush=True)
-            elif reached.sum() == 0:  # raised on the call's line before the native loop began
-                print("another call", flush=True)
-            else:
-                print(f"reached {{reached.sum()}} of {{n}}", flush=True)
-            sys.exit(0)
-        """
-    )
-    for attempt in range(10):
-        out = _interrupt_child(code, wait=2.0 + 0.3 * attempt)
-        if out == "interrupted":  # a signal in the call's last piece lets it finish: try again
-            break
-    assert out == "interrupted"
+    sub-env reached), in every try: the child then says so and the test fails. The signal is
+    sent from inside the child, once its main thread is inside the call's native loop
+    (``BATCH_CHILD``), not at a guessed time."""
+    code = TAKE_SIGINT + BATCH_CHILD
+    child = subprocess.run([sys.executable, "-c", code, call], capture_output=True, text=True, timeout=300)
+    assert child.returncode == 0, child.stdout + child.stderr
+    assert child.stdout.strip() == "interrupted"
