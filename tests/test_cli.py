@@ -1,5 +1,8 @@
-"""The fastgym command line."""
+"""The fastgym command line: run in this process (``cli.main``, what ``python -m fastgym``
+calls), its exit code and output as a process's; one test runs it as a process."""
 
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -11,13 +14,26 @@ from fastgym import cli, dp
 
 
 def run(*args, check=True):
-    out = subprocess.run([sys.executable, "-m", "fastgym.cli", *args], capture_output=True, text=True, timeout=300)
+    """``fastgym *args``, run by ``cli.main`` here (a process each took a second of imports):
+    its exit code (argparse's ``SystemExit`` included) and what it wrote to stdout and stderr."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = cli.main(list(args))
+        except SystemExit as e:
+            code = e.code
+    done = subprocess.CompletedProcess(["fastgym", *args], code or 0, out.getvalue(), err.getvalue())
     if check:
-        assert out.returncode == 0, out.stderr
-    return out
+        assert done.returncode == 0, done.stderr
+    return done
 
 
 @pytest.mark.slow
+def test_the_module_runs_as_a_command():
+    out = subprocess.run([sys.executable, "-m", "fastgym.cli", "--help"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout == run("--help").stdout, out.stderr
+
+
 def test_help_names_every_option():
     assert "learn" in run("--help").stdout
     text = run("learn", "--help").stdout
