@@ -77,27 +77,50 @@ def _hit_probability(obs):
     return 0.1
 
 
-@pytest.mark.parametrize("natural, sab", RULES)
-@pytest.mark.slow
-def test_evaluate_matches_gymnasium_games(natural, sab):
-    env = gym.make("Blackjack-v1", natural=natural, sab=sab)
-    policy = {obs: [1 - _hit_probability(obs), _hit_probability(obs)] for obs in dp.DECISION_STATES}
-    exact = dp.evaluate(env, policy).start_value
+GAMES = 30_000
 
-    seed = 2024 + 10 * natural + sab
-    rng = np.random.default_rng(seed)
-    env.reset(seed=seed)
-    n = 30_000
-    returns = np.empty(n)
-    for i in range(n):
+
+@pytest.fixture(scope="module")
+def gymnasium_returns():
+    """The returns of one sample of ``GAMES`` games of Gymnasium's own Blackjack-v1 under the
+    stochastic policy, paid under each rule set: ``{(natural, sab): returns}``. The rules change
+    only what a finished hand pays, not which cards come or what the player sees (so not what
+    the policy does), so the games are played once, under the plain rules, and each stick is
+    scored again by the env of the other rules given the two final hands (the dealer's has
+    already stood, at 17 or more, so that env's step draws nothing); a bust pays -1 in
+    Gymnasium's hit branch, which reads no rule. Each rule set still gets ``GAMES`` games,
+    in a third of the time (Gymnasium's pure-Python games are the slow part)."""
+    rules = [(False, False), (True, False), (False, True)]
+    envs = {r: gym.make("Blackjack-v1", natural=r[0], sab=r[1]).unwrapped for r in rules}
+    env = envs[False, False]  # unwrapped: the checker wrappers change nothing but the speed
+    rng = np.random.default_rng(2024)
+    env.reset(seed=2024)
+    returns = {r: np.empty(GAMES) for r in rules}
+    for i in range(GAMES):
         obs, _ = env.reset()
         while True:
             action = int(rng.random() < _hit_probability(obs))
             obs, reward, terminated, truncated, _ = env.step(action)
             if terminated or truncated:
                 break
-        returns[i] = reward
-    se = returns.std(ddof=1) / math.sqrt(n)
+        for r, other in envs.items():
+            if action == 0 and other is not env:  # a stick: the other rules score the same two hands
+                other.player, other.dealer = list(env.player), list(env.dealer)
+                _, returns[r][i], done, _, _ = other.step(0)
+                assert done and other.dealer == env.dealer, "the replayed dealer drew a card"
+            else:
+                returns[r][i] = reward
+    return returns
+
+
+@pytest.mark.parametrize("natural, sab", RULES)
+@pytest.mark.slow
+def test_evaluate_matches_gymnasium_games(gymnasium_returns, natural, sab):
+    env = gym.make("Blackjack-v1", natural=natural, sab=sab)
+    policy = {obs: [1 - _hit_probability(obs), _hit_probability(obs)] for obs in dp.DECISION_STATES}
+    exact = dp.evaluate(env, policy).start_value
+    returns = gymnasium_returns[natural, sab]
+    se = returns.std(ddof=1) / math.sqrt(len(returns))
     assert abs(returns.mean() - exact) < 4 * se, (returns.mean(), se, exact)
 
 
