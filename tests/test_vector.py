@@ -142,29 +142,16 @@ def digest(env):
 """
 
 
-@pytest.mark.parametrize("threads", ["1", "4"])
-@pytest.mark.slow
-def test_the_number_of_threads_does_not_change_the_results(threads):
-    """FASTGYM_NUM_THREADS sets the batch's threads (read once per process, so each count
-    runs in a process of its own); any count gives the sync env's results."""
-    import subprocess
-    import sys
+_THREAD_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
 
-    modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
-    script = _DIGEST + (
-        "import fastgym\n"
-        "from gymnasium.vector import AutoresetMode\n"
-        f"for mode in ({', '.join(f'AutoresetMode.{m.name}' for m in modes)}):\n"
-        "    kwargs = {'autoreset_mode': mode}\n"
-        "    print(digest(fastgym.make_vec('CartPole-v1', 2500, vector_kwargs=kwargs, max_episode_steps=40)))\n"
-    )
-    env = {**os.environ, "FASTGYM_NUM_THREADS": threads}
-    out = subprocess.run(
-        [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
-    ).stdout.split()
+
+@pytest.fixture(scope="module")
+def sync_digests():
+    """``_DIGEST`` of the sync env of 2500 CartPoles in each of ``_THREAD_MODES``: the slow
+    half of the thread-count test (Python steps each sub-env), made once for both counts."""
     local: dict = {}
     exec(_DIGEST, local)
-    expected = [
+    return [
         local["digest"](
             gymnasium.make_vec(
                 "fastgym/CartPole-v1",
@@ -174,9 +161,30 @@ def test_the_number_of_threads_does_not_change_the_results(threads):
                 max_episode_steps=40,
             )
         )
-        for mode in modes
+        for mode in _THREAD_MODES
     ]
-    assert len(out) == 2 and out == expected
+
+
+@pytest.mark.parametrize("threads", ["1", "4"])
+@pytest.mark.slow
+def test_the_number_of_threads_does_not_change_the_results(threads, sync_digests):
+    """FASTGYM_NUM_THREADS sets the batch's threads (read once per process, so each count
+    runs in a process of its own); any count gives the sync env's results."""
+    import subprocess
+    import sys
+
+    script = _DIGEST + (
+        "import fastgym\n"
+        "from gymnasium.vector import AutoresetMode\n"
+        f"for mode in ({', '.join(f'AutoresetMode.{m.name}' for m in _THREAD_MODES)}):\n"
+        "    kwargs = {'autoreset_mode': mode}\n"
+        "    print(digest(fastgym.make_vec('CartPole-v1', 2500, vector_kwargs=kwargs, max_episode_steps=40)))\n"
+    )
+    env = {**os.environ, "FASTGYM_NUM_THREADS": threads}
+    out = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert len(out) == 2 and out == sync_digests
 
 
 def test_reset_options_and_seed_list():
