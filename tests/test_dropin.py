@@ -123,7 +123,10 @@ def test_gymnasium_make_vec_takes_every_argument_it_takes_for_gymnasiums_id(env_
     assert ours.spec.kwargs["vectorization_mode"] == theirs.spec.kwargs["vectorization_mode"]
     if isinstance(theirs, SyncVectorEnv):
         assert isinstance(ours, SyncVectorEnv)
-        play_vec(ours, theirs, steps=12)
+        # An image-observed env (CarRacing: each of Gymnasium's steps draws a frame, the slow
+        # part here) plays 3 steps, as no episode of it ends within 12 anyway; the time limit's
+        # case keeps 12, as it ends every episode at step 7 and autoresets after.
+        play_vec(ours, theirs, steps=3 if call != "limit" and h.frames_observed(env_id) else 12)
     else:  # CartPole's own vector env: the same kind of env, not the same streams
         assert isinstance(ours, FastVectorEnv) and ours.num_envs == theirs.num_envs
         assert ours.observation_space == theirs.observation_space and ours.action_space == theirs.action_space
