@@ -289,15 +289,16 @@ def test_make_vec_runs_ale_pys_vector_engine(mode):
     envs = fastgym.make_vec("ALE/Pong-v5", 2, vector_kwargs=vector_kwargs, num_threads=1)
     assert isinstance(envs, VectorEnv)
     assert envs.metadata["autoreset_mode"] == AutoresetMode[mode or "NEXT_STEP"]
-    obs, _ = envs.reset(seed=0)
-    assert obs.shape == (2, 4, 84, 84)
+    first, _ = envs.reset(seed=0)
+    assert first.shape == (2, 4, 84, 84)
     obs, reward, terminated, truncated, _ = envs.step(np.array([0, 1]))
     assert reward.shape == terminated.shape == truncated.shape == (2,)
     envs.close()
-    # The same seed gives the same batch.
-    again = fastgym.make_vec("ALE/Pong-v5", 2, vector_kwargs=vector_kwargs, num_threads=1)
-    assert np.array_equal(again.reset(seed=0)[0], fastgym.make_vec("ALE/Pong-v5", 2, num_threads=1).reset(seed=0)[0])
-    again.close()
+    # The same seed gives the same batch (in another engine, of the default mode: each engine
+    # made costs a second or more, so the first reset above is the one compared).
+    other = fastgym.make_vec("ALE/Pong-v5", 2, num_threads=1)
+    assert np.array_equal(first, other.reset(seed=0)[0])
+    other.close()
 
 
 @needs_ale
