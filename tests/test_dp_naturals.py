@@ -97,6 +97,7 @@ def stick_at_20_on_gymnasium():
     return {(True, False): out[None], (False, True): out["sab"]}
 
 
+@pytest.mark.slow  # 150,000 of Gymnasium's pure-Python games (the module fixture)
 @pytest.mark.parametrize("natural, sab", RULES[1:])
 def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natural, sab):
     stick_at_20 = mc.StickAt(20)
@@ -130,6 +131,7 @@ def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natura
 OPTIMAL_GAMES = 100_000
 
 
+@pytest.mark.slow  # 100,000 of Gymnasium's pure-Python games
 def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
     best = dp.optimal(sab=True)
     estimates = gymnasium_every_visit(lambda obs: best.policy[obs], OPTIMAL_GAMES, seed=11, sab=True)[None]
