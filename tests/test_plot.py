@@ -384,9 +384,10 @@ def _saved(fig, **kwargs):
 
 @pytest.mark.slow
 def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves():
-    """Differential: savefig(bbox_inches="tight") of a heatmap figure skips matplotlib's first,
-    measuring pass (one draw, not two) and writes the very bytes matplotlib's own two-pass
-    save writes (``fixed_layout = False`` restores it), in PNG, SVG and PDF, at any dpi."""
+    """Differential: savefig(bbox_inches="tight") of a heatmap figure to PNG skips matplotlib's
+    first, measuring pass (one draw, not two) and writes the very bytes matplotlib's own
+    two-pass save writes (``fixed_layout = False`` restores it), at any dpi; SVG and PDF files
+    keep both passes and are matplotlib's bytes too."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
@@ -413,7 +414,7 @@ def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves
             ours, ours_draws = _saved(fig, **kwargs)
             fig.fixed_layout = False
             theirs, their_draws = _saved(fig, **kwargs)
-        assert (ours_draws, their_draws) == (1, 2), (fmt, dpi)
+        assert (ours_draws, their_draws) == (1 if fmt == "png" else 2, 2), (fmt, dpi)
         assert ours == theirs, (fmt, dpi)
     # Any other figure (a layout engine, or drawn into a given figure) keeps both passes.
     curve = plot_learning_curve([1, 2, 3], [1, 2, 3])
@@ -422,14 +423,12 @@ def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves
 
 @pytest.mark.slow
 def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
-    """Differential: the PNG a heatmap figure saves (one draw, each text laid out once per
-    string and font, zlib's fastest level) decodes to the very pixels that matplotlib's own
-    ``Figure.savefig`` of that figure writes (two passes for "tight", every text laid out each
-    time it is measured or drawn, PIL's default level), with "tight" or without, at several
-    dpi; with the user's own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards no text
-    keeps the remembered layout (the figure pickles and draws as before)."""
-    from matplotlib.text import Text
-
+    """Differential: the PNG a heatmap figure saves (one draw, each tick label measured once
+    per string and font, zlib's fastest level) decodes to the very pixels that matplotlib's
+    own ``Figure.savefig`` of that figure writes (two passes for "tight", every text measured
+    each time, PIL's default level), with "tight" or without, at several dpi; with the user's
+    own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards the figure keeps no
+    measurement (it pickles and draws as before)."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)], (18, 9, 1): 1 - policy[(18, 9, 1)]}
@@ -455,7 +454,7 @@ def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
         buffer = io.BytesIO()
         Figure.savefig(fig, buffer, **chosen)
         assert _saved(fig, **chosen)[0] == buffer.getvalue()
-        assert not [t for t in fig.findobj(Text) if "_get_layout" in t.__dict__]
+        assert fig.text_boxes is None
         pickle.loads(pickle.dumps(fig))
     # The format comes from the file name, as matplotlib finds it: no PNG options for a PDF.
     figures[1].savefig(tmp_path / "policy.pdf")
@@ -532,29 +531,29 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
             np.testing.assert_array_equal(mine, theirs, err_msg=str(kwargs))
 
 
-def test_a_tight_save_lays_each_text_out_once():
-    """While plot_v's figure (with a reference: two colour bars with automatic ticks) is saved
-    with bbox_inches="tight", matplotlib lays out each string of each size once: also the colour
-    bars' tick labels, whose ticks are made with the figure, not during the save."""
-    import collections
-
+def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_them():
+    """While a heatmap figure is saved (``text_boxes`` set), its tick labels' window extents
+    are the very boxes matplotlib's ``Text.get_window_extent`` gives, at 72, 100 and 120 dpi,
+    from one layout per string and font (20 strings: A..10 and the sums), not per label."""
+    from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.text import Text
 
     fig = plot_v({k: value(*k) for k in STATES}, reference={k: value(*k) + 0.01 for k in STATES})
-    calls: collections.Counter = collections.Counter()
-    original = Text._get_layout
-
-    def counted(text, renderer):
-        calls[(text.get_text(), text.get_fontsize())] += 1
-        return original(text, renderer)
-
-    Text._get_layout = counted
-    try:
-        fig.savefig(io.BytesIO(), format="png", dpi=120, bbox_inches="tight")
-    finally:
-        Text._get_layout = original
-    assert ("1.00", 10.0) in calls  # a colour bar's tick label
-    assert max(calls.values()) == 1, [key for key, n in calls.items() if n > 1]
+    labels = [text for ax in heatmap_axes(fig) for texts in ax.tick_texts for text in texts]
+    assert len(labels) == 6 * 20
+    for dpi in (72, 100, 120):
+        fig.dpi = dpi
+        renderer = RendererAgg(int(fig.bbox.width), int(fig.bbox.height), dpi)
+        fig.text_boxes = {}
+        try:
+            ours = [label.get_window_extent(renderer).extents for label in labels]
+            assert len(fig.text_boxes) == 20
+        finally:
+            del fig.text_boxes
+        theirs = [Text.get_window_extent(label, renderer).extents for label in labels]
+        np.testing.assert_array_equal(ours, theirs)
+        # Outside a save every call measures the text, as matplotlib does.
+        np.testing.assert_array_equal([label.get_window_extent(renderer).extents for label in labels], theirs)
 
 
 def _png(data):

@@ -20,8 +20,6 @@ the compiled ``fastgym._core`` extension.
 
 from __future__ import annotations
 
-import contextlib
-import functools
 import math
 import os
 import warnings
@@ -113,44 +111,43 @@ def _figure_class():
         class LectureFigure(Figure):
             """A :class:`matplotlib.figure.Figure` that Jupyter displays once.
 
+            While such a figure is saved, a heatmap's tick labels (:class:`TickLabel`) are
+            measured once per string, font, alignment and resolution, not each time the save
+            asks for their boxes (twice each: the tight box, and the axis labels beside them).
+
             The heatmap figures of :func:`plot_v` and :func:`plot_policy` (``fixed_layout``:
             their axes are placed once, with no layout engine) are also drawn once, not twice,
-            by ``savefig(..., bbox_inches="tight")``: matplotlib first draws the whole figure
-            with drawing switched off so that every artist updates its position, then measures
-            it, then draws it. Nothing in a fixed layout moves at draw time (the measurement
-            updates the ticks, titles and aspect itself), so that first pass is skipped; the
-            saved file is the one matplotlib saves with it, pixel for pixel.
-
-            While such a figure is saved, each of its texts is laid out once per string, font,
-            alignment and resolution (:class:`_RememberedLayouts`): matplotlib lays a tick label
-            out five times in a "tight" save (measuring the figure, placing the axis label, twice
-            each, then drawing it), and the layout, which does not depend on where the text is,
-            is a large part of the save. Every lecture figure (the learning curves too) writes PNG
-            files of an Agg canvas at zlib's fastest level (the
+            by ``savefig(..., bbox_inches="tight")`` to a PNG file of a plain Agg canvas (the
+            pyplot Agg backend, the notebook's inline backend) at a given dpi: matplotlib first
+            draws the whole figure with drawing switched off so that every artist updates its
+            position, then measures it, then draws it. Nothing in a fixed layout moves at draw
+            time (measuring the figure updates the ticks, titles and aspect itself), so this
+            class measures it with the public ``Figure.get_tightbbox`` at the save's dpi, pads
+            the box by ``pad_inches`` as matplotlib does, and saves that box: the same file,
+            byte for byte, with one draw (:func:`_tight_box`). Every lecture figure (the
+            learning curves too) writes PNG files of an Agg canvas at zlib's fastest level (the
             same pixels; a file about 8% larger for :func:`plot_v`, a third larger for the flat
             colours of :func:`plot_policy`) unless ``pil_kwargs`` says otherwise.
             """
 
             #: Set on the heatmap figures, whose axes :func:`_panel_axes` placed once.
             fixed_layout = False
-            _saving = False
+            #: While the figure is saved, the layout boxes of its :class:`TickLabel` texts.
+            text_boxes: dict | None = None
 
             def savefig(self, fname, *, transparent=None, **kwargs) -> None:
-                if "pil_kwargs" not in kwargs and _agg_saves_png(self, fname, kwargs):
+                png = _agg_saves_png(self, fname, kwargs)
+                if "pil_kwargs" not in kwargs and png:
                     kwargs["pil_kwargs"] = {"compress_level": _PNG_COMPRESS_LEVEL}
-                fixed = self.fixed_layout and self.get_layout_engine() is None
-                self._saving = True
+                self.text_boxes = {}  # while saving: TickLabel's layout boxes (nothing moves meanwhile)
                 try:
-                    with _RememberedLayouts(self) if fixed else contextlib.nullcontext():
-                        super().savefig(fname, transparent=transparent, **kwargs)
+                    if png and self.fixed_layout and self.get_layout_engine() is None:
+                        box = _tight_box(self, kwargs)
+                        if box is not None:
+                            kwargs["bbox_inches"] = box
+                    super().savefig(fname, transparent=transparent, **kwargs)
                 finally:
-                    self._saving = False
-
-            def draw(self, renderer) -> None:
-                if self._saving and self.fixed_layout and self.get_layout_engine() is None:
-                    if _drawing_disabled(renderer):
-                        return
-                super().draw(renderer)
+                    del self.text_boxes
 
             def _ipython_display_(self) -> None:
                 import io
@@ -158,10 +155,10 @@ def _figure_class():
                 import matplotlib
                 import matplotlib.pyplot as plt
                 from IPython.display import display
-                from matplotlib import _pylab_helpers
 
+                # pyplot's: closing a figure takes its manager from its canvas.
                 manager = getattr(self.canvas, "manager", None)
-                managed = manager is not None and _pylab_helpers.Gcf.figs.get(manager.num) is manager
+                managed = manager is not None and plt.fignum_exists(manager.num)
                 if managed:
                     if "inline" in str(matplotlib.get_backend()):
                         plt.close(self)  # else the end-of-cell flush would draw it again
@@ -176,16 +173,6 @@ def _figure_class():
         LectureFigure.__qualname__ = "LectureFigure"
         _FIGURE_CLASS = LectureFigure
     return _FIGURE_CLASS
-
-
-def _drawing_disabled(renderer) -> bool:
-    """Whether ``renderer`` is in the pass savefig makes before it measures a figure: its
-    draw_* methods are replaced by no-ops on the instance (``RendererBase._draw_disabled``; for
-    vector formats, on the renderer a ``MixedModeRenderer`` wraps). If matplotlib stops doing it
-    that way this is False and the figure is drawn twice, as any figure is."""
-    return any(
-        "draw_path" in getattr(each, "__dict__", {}) for each in (renderer, getattr(renderer, "_renderer", None))
-    )
 
 
 #: zlib's level for the PNG files of the lecture's figures: the fastest. The pixels are the same
@@ -214,88 +201,38 @@ def _agg_saves_png(fig, fname, kwargs) -> bool:
     return str(fmt).lower() == "png"
 
 
-class _RememberedLayouts:
-    """While a fixed-layout figure is saved, lay each of its texts out once per layout input.
+def _tight_box(fig, kwargs):
+    """The box ``fig.savefig(**kwargs)`` saves for ``bbox_inches="tight"`` (``kwargs`` also
+    holding a numeric ``dpi``, or ``rcParams["savefig.dpi"]`` one), in inches: the figure's
+    tight box measured by the public ``Figure.get_tightbbox`` with the Agg renderer of the
+    save's resolution (``FigureCanvasAgg.get_renderer``), padded by ``pad_inches`` (default
+    ``rcParams["savefig.pad_inches"]``), as matplotlib's ``savefig`` documents it. None (the
+    save then measures the figure itself, after its first pass) for any other save: no
+    "tight", a canvas that is not exactly Agg's (a GUI canvas, whose window the dpi change
+    would resize), or ``dpi="figure"``, whose resolution matplotlib may take from elsewhere."""
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    ``Text._get_layout`` (the text's box and its lines' offsets, relative to the text's
-    position) depends on the string, the font, the alignment, the rotation, the line spacing
-    and the resolution, not on where the text is; matplotlib computes it each time a text is
-    measured or drawn. Inside this context the figure's texts (titles, axis labels, the tick
-    labels made so far, legend texts) get, on the instance, a ``_get_layout`` that returns the
-    result matplotlib computed for the same inputs before, and lose it on exit. Texts that wrap
-    or use TeX are laid out every time, as are texts made during the save (a colour bar's tick
-    labels). The key holds every input of the layout, the font as matplotlib's own text
-    metrics cache holds it (``FontProperties`` compare by their hash) and the renderer by its
-    type and resolution (a text's metrics depend on nothing else of it).
-    """
-
-    def __init__(self, fig) -> None:
-        self.fig = fig
-        self.texts: list = []
-        self.memo: dict = {}
-
-    def __enter__(self):
-        from matplotlib.text import Text
-
-        original = getattr(Text, "_get_layout", None)
-        if original is None:  # a matplotlib without this private method: every text laid out each time
-            return self
-        memo = self.memo
-        root = self.fig
-
-        def remembered(text, renderer):
-            if text.get_wrap() or text.get_usetex():
-                return original(text, renderer)
-            key = (
-                type(renderer),
-                getattr(renderer, "dpi", None),
-                text.get_figure(root=True).dpi,
-                text.get_text(),
-                hash(text._fontproperties),
-                text.get_parse_math(),
-                text._linespacing,
-                text.get_rotation(),
-                text.get_rotation_mode(),
-                text._horizontalalignment,
-                text._verticalalignment,
-                text._multialignment,
-            )
-            layout = memo.get(key)
-            if layout is None:
-                layout = memo[key] = original(text, renderer)
-            return layout
-
-        for text in _figure_texts(root):
-            if "_get_layout" not in text.__dict__:
-                text._get_layout = functools.partial(remembered, text)
-                self.texts.append(text)
-        return self
-
-    def __exit__(self, *exc) -> None:
-        for text in self.texts:
-            text.__dict__.pop("_get_layout", None)
-        self.texts.clear()
-        self.memo.clear()
-
-
-def _figure_texts(fig) -> list:
-    """The texts of ``fig`` that exist before it is drawn: its own and its legends', and per
-    axes the titles, texts, axis labels and the tick labels made so far (not making any)."""
-    texts = list(fig.texts)
-    for legend in fig.legends:
-        texts.extend(legend.texts)
-    for ax in fig.axes:
-        texts.extend((ax.title, ax._left_title, ax._right_title, *ax.texts))
-        if ax.get_legend() is not None:
-            texts.extend(ax.get_legend().texts)
-        for axis in (ax.xaxis, ax.yaxis):
-            texts.extend((axis.label, axis.offsetText))
-            for name in ("majorTicks", "minorTicks"):
-                ticks = axis.__dict__.get(name)  # a list once made; absent while still lazy
-                if isinstance(ticks, list):
-                    for tick in ticks:
-                        texts.extend((tick.label1, tick.label2))
-    return texts
+    bbox = kwargs.get("bbox_inches")
+    if bbox is None:
+        bbox = matplotlib.rcParams["savefig.bbox"]
+    if not (isinstance(bbox, str) and bbox == "tight") or type(fig.canvas) is not FigureCanvasAgg:
+        return None
+    dpi = kwargs.get("dpi")
+    if dpi is None:
+        dpi = matplotlib.rcParams["savefig.dpi"]
+    if isinstance(dpi, str):
+        return None
+    pad = kwargs.get("pad_inches")
+    if pad is None or (isinstance(pad, str) and pad == "layout"):  # "layout": no layout engine here
+        pad = matplotlib.rcParams["savefig.pad_inches"]
+    original = fig.dpi
+    fig.dpi = dpi
+    try:
+        box = fig.get_tightbbox(fig.canvas.get_renderer(), bbox_extra_artists=kwargs.get("bbox_extra_artists"))
+    finally:
+        fig.dpi = original
+    return box.padded(pad)
 
 
 def __getattr__(name: str):
@@ -304,6 +241,8 @@ def __getattr__(name: str):
         return _figure_class()
     if name == "HeatmapAxes":
         return _heatmap_axes_class()
+    if name == "TickLabel":
+        return _tick_label_class()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -506,7 +445,6 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
     ``get_yticklabels()``, ``get_xticks()`` and ``get_yticks()`` return these labels and their
     positions."""
     import matplotlib as mpl
-    from matplotlib.text import Text
     from matplotlib.transforms import IdentityTransform, blended_transform_factory
 
     if not isinstance(ax, _heatmap_axes_class()):  # other axes: matplotlib's ticks
@@ -532,7 +470,7 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
         texts = []
         for i, label in enumerate(labels):
             x, y = (i + 0.5, 0) if name == "xtick" else (0, i + 0.5)
-            text = Text(
+            text = _tick_label_class()(
                 x,
                 y,
                 label,
@@ -553,23 +491,99 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
     ax.yaxis.set_label_coords(0, 0.5, transform=blended_transform_factory(IdentityTransform(), ax.transAxes))
 
 
+_TICK_LABEL = None
+
+
+def _tick_label_class():
+    """The Text class of a heatmap's tick labels (:func:`_tick_labels`)."""
+    global _TICK_LABEL
+    if _TICK_LABEL is None:
+        from matplotlib.text import Text
+        from matplotlib.transforms import IdentityTransform
+
+        class TickLabel(Text):
+            """A :class:`~matplotlib.text.Text` (a heatmap's tick label) that, while its
+            figure is saved (``LectureFigure.text_boxes``), is laid out once per string,
+            font, alignment, rotation and resolution: its window extent is that layout's box,
+            measured by ``Text.get_window_extent`` of a copy at the display origin, moved to
+            the text's display position, as ``Text.get_window_extent`` moves it (the same
+            floats). Outside a save, and for texts that wrap, use TeX or have several lines,
+            it is measured as any text."""
+
+            def get_window_extent(self, renderer=None, dpi=None):
+                fig = self.get_figure(root=True)
+                boxes = getattr(fig, "text_boxes", None)
+                text = self.get_text()
+                if (
+                    boxes is None
+                    or renderer is None
+                    or dpi is not None
+                    or not self.get_visible()
+                    or not text
+                    or "\n" in text
+                    or self.get_wrap()
+                    or self.get_usetex()
+                ):
+                    return super().get_window_extent(renderer, dpi)
+                prop = self.get_fontproperties()
+                key = (
+                    type(renderer),
+                    getattr(renderer, "dpi", None),
+                    fig.dpi,
+                    text,
+                    prop,
+                    self.get_parse_math(),
+                    self.get_linespacing(),
+                    self.get_rotation(),
+                    self.get_rotation_mode(),
+                    self.get_horizontalalignment(),
+                    self.get_verticalalignment(),
+                )
+                layout = boxes.get(key)
+                if layout is None:
+                    origin = Text(
+                        0,
+                        0,
+                        text,
+                        fontproperties=prop,
+                        parse_math=self.get_parse_math(),
+                        linespacing=self.get_linespacing(),
+                        rotation=self.get_rotation(),
+                        rotation_mode=self.get_rotation_mode(),
+                        horizontalalignment=self.get_horizontalalignment(),
+                        verticalalignment=self.get_verticalalignment(),
+                        transform=IdentityTransform(),
+                    )
+                    origin.set_figure(fig)
+                    layout = boxes[key] = origin.get_window_extent(renderer)
+                x, y = self.get_transform().transform(self.get_unitless_position())
+                return layout.translated(x, y)
+
+        TickLabel.__module__ = __name__
+        TickLabel.__qualname__ = "TickLabel"
+        _TICK_LABEL = TickLabel
+    return _TICK_LABEL
+
+
 _HEATMAP_AXES = None
 
 
-def _lowest_box(texts, renderer, edge: str) -> list:
-    """The window box of the visible text of ``texts`` (tick labels of one axis) whose box
-    reaches lowest along ``edge`` ("y0": the x tick labels' bottoms, "x0": the y tick labels'
-    left sides), as a list of at most one box. The texts share their anchor's coordinate across
-    the axis (one transform, one ``y`` or ``x``, no rotation), so their boxes' ``edge`` is that
-    coordinate plus their layout's own ``edge``: only the text with the lowest layout edge is
-    measured, and the union with it is the union with them all (the same floats)."""
-    shown = [text for text in texts if text.get_visible()]
-    if not shown:
-        return []
-    if not all(hasattr(text, "_get_layout") for text in shown):  # another matplotlib: measure them all
-        return [text.get_window_extent(renderer) for text in shown]
-    lowest = min(shown, key=lambda text: getattr(text._get_layout(renderer)[0], edge))
-    return [lowest.get_window_extent(renderer)]
+def _label_boxes(texts, renderer) -> list:
+    """The window boxes of the visible texts of ``texts`` (the tick labels of one axis), whose
+    union with the spine's is where matplotlib's ``Axis`` places its label beside."""
+    return [text.get_window_extent(renderer) for text in texts if text.get_visible()]
+
+
+def _measuring_renderer(fig):
+    """The renderer that measures ``fig`` when none is given: its canvas's (Agg, cairo), else an
+    Agg renderer of the figure's size and dpi, the one matplotlib measures a figure with whose
+    canvas has none (it saves PNG, with Agg, by default)."""
+    get_renderer = getattr(fig.canvas, "get_renderer", None)
+    if get_renderer is not None:
+        return get_renderer()
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    return RendererAgg(int(fig.bbox.width), int(fig.bbox.height), fig.dpi)
 
 
 def _heatmap_axes_class():
@@ -614,12 +628,12 @@ def _heatmap_axes_class():
                 dpi = _root_figure(self).dpi
                 xs, ys = self.tick_texts
                 if xs:
-                    boxes = _lowest_box(xs, renderer, "y0")
+                    boxes = _label_boxes(xs, renderer)
                     bbox = Bbox.union([*boxes, self.spines["bottom"].get_window_extent()])
                     x, _ = self.xaxis.label.get_position()
                     self.xaxis.label.set_position((x, bbox.y0 - self.xaxis.labelpad * dpi / 72))
                 if ys:
-                    boxes = _lowest_box(ys, renderer, "x0")
+                    boxes = _label_boxes(ys, renderer)
                     bbox = Bbox.union([*boxes, self.spines["left"].get_window_extent()])
                     _, y = self.yaxis.label.get_position()
                     self.yaxis.label.set_position((bbox.x0 - self.yaxis.labelpad * dpi / 72, y))
@@ -638,7 +652,7 @@ def _heatmap_axes_class():
 
             def get_tightbbox(self, renderer=None, *, call_axes_locator=True, **kwargs):
                 if renderer is None:
-                    renderer = self.get_figure(root=True)._get_renderer()
+                    renderer = _measuring_renderer(_root_figure(self))
                 self._placed(renderer, call_axes_locator)
                 return super().get_tightbbox(renderer, call_axes_locator=call_axes_locator, **kwargs)
 
@@ -976,10 +990,6 @@ def plot_v(
     if reference is not None:
         bar = fig.colorbar(meshes[2], cax=bar_axes[1])
         bar.set_label("Difference")
-    for cax in bar_axes:
-        # Make the colour bars' ticks now (matplotlib would make them at the first draw), so
-        # that a save lays their labels out once each, as the other texts (_RememberedLayouts).
-        cax.get_yticklabels()
     if title:
         fig.suptitle(title, fontsize=13)
     return _root_figure(fig)
