@@ -133,7 +133,7 @@ def _figure_class():
             #: Set on the heatmap figures, whose axes :func:`_panel_axes` placed once.
             fixed_layout = False
             #: While the figure is saved, the layout boxes of its :class:`TickLabel` texts.
-            text_boxes: dict | None = None
+            text_boxes = None
 
             def savefig(self, fname, *, transparent=None, **kwargs) -> None:
                 png = _agg_saves_png(self, fname, kwargs)
