@@ -1,12 +1,14 @@
 //! The Box2D envs' cores without Python: `steps` steps of seeded random actions (resetting at
 //! each episode's end and at Gymnasium's time limit), printing a checksum of every
 //! observation and reward (bit for bit: two builds that print the same checksum stepped the
-//! same) and the thread CPU nanoseconds per step (so a loaded machine's waits for a core
-//! are not counted). Small enough to run under callgrind.
+//! same) and the thread CPU nanoseconds per step and per observation (`write_obs`, for
+//! CarRacing the 96x96 frame) (so a loaded machine's waits for a core are not counted).
+//! Small enough to run under callgrind.
 //! `cargo run --release -p fastgym-core --example box2d_speed [env] [steps] [repeats]`
-//! (env: lunar, lunarcont, bipedal, hardcore or all).
+//! (env: lunar, lunarcont, bipedal, hardcore, car or all).
 
 use fastgym_core::envs::bipedal_walker::{self, BipedalWalker, BipedalWalkerEnv};
+use fastgym_core::envs::car_racing::{self, CarRacing, CarRacingEnv};
 use fastgym_core::envs::lunar_lander::{self, LunarLander, LunarLanderEnv};
 use fastgym_core::envs::Env;
 use fastgym_core::rng::Generator;
@@ -42,28 +44,52 @@ impl Sum {
     }
 }
 
-/// Runs `steps` steps of `E`; returns the checksum and the nanoseconds spent in steps.
-fn run<E: Env<Obs = f32>>(
+/// An observation's element as the word the checksum adds.
+trait Word: Copy + Default {
+    fn word(self) -> u64;
+}
+
+impl Word for f32 {
+    fn word(self) -> u64 {
+        u64::from(self.to_bits())
+    }
+}
+
+impl Word for u8 {
+    fn word(self) -> u64 {
+        u64::from(self)
+    }
+}
+
+/// Runs `steps` steps of `E`; returns the checksum and the nanoseconds spent in steps and
+/// in writing observations, per step.
+fn run<E: Env>(
     p: &E::Params,
     steps: usize,
     limit: usize,
     action: &mut dyn FnMut(&mut Generator) -> E::Action,
-) -> (u64, f64) {
+) -> (u64, f64, f64)
+where
+    E::Obs: Word,
+{
     let mut rng = Generator::from_seed(0);
     let mut actions = Generator::from_seed(1);
     let (mut s, _) = E::reset(p, &mut rng, &Default::default()).expect("reset");
     let mut obs = vec![E::Obs::default(); E::OBS_LEN];
     let mut sum = Sum(0xcbf2_9ce4_8422_2325);
     let mut spent = 0.0;
+    let mut spent_obs = 0.0;
     let mut t = 0;
     for _ in 0..steps {
         let a = action(&mut actions);
         let start = thread_ns();
         let (out, _) = E::step(p, &mut s, a, &mut rng);
-        spent += thread_ns() - start;
+        let mid = thread_ns();
+        spent += mid - start;
         E::write_obs(p, &s, &mut obs);
+        spent_obs += thread_ns() - mid;
         for &o in &obs {
-            sum.add(u64::from(o.to_bits()));
+            sum.add(o.word());
         }
         sum.add(out.reward.to_bits());
         t += 1;
@@ -74,7 +100,7 @@ fn run<E: Env<Obs = f32>>(
             t = 0;
         }
     }
-    (sum.0, spent / steps as f64)
+    (sum.0, spent / steps as f64, spent_obs / steps as f64)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -86,14 +112,15 @@ fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "all".into());
     let steps: usize = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
     let repeats: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1);
-    for name in ["lunar", "lunarcont", "bipedal", "hardcore"] {
+    for name in ["lunar", "lunarcont", "bipedal", "hardcore", "car"] {
         if which != "all" && which != name {
             continue;
         }
         let mut sums = Vec::new();
         let mut times = Vec::new();
+        let mut obs_times = Vec::new();
         for _ in 0..repeats {
-            let (sum, ns) = match name {
+            let (sum, ns, obs_ns) = match name {
                 "lunar" => run::<LunarLanderEnv<false>>(&LunarLander::default(), steps, 1000, &mut |g| {
                     lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
                 }),
@@ -103,6 +130,9 @@ fn main() {
                         lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)])
                     })
                 }
+                "car" => run::<CarRacingEnv<true>>(&CarRacing::default(), steps, 1000, &mut |g| {
+                    car_racing::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(0.0, 1.0), g.uniform(0.0, 1.0)])
+                }),
                 _ => {
                     let p = BipedalWalker { hardcore: name == "hardcore" };
                     let limit = if p.hardcore { 2000 } else { 1600 };
@@ -114,8 +144,14 @@ fn main() {
             };
             sums.push(sum);
             times.push(ns);
+            obs_times.push(obs_ns);
         }
         assert!(sums.iter().all(|&s| s == sums[0]), "the runs differ");
-        println!("{name:<10} {steps} steps  checksum {:016x}  {:8.0} ns/step", sums[0], median(times));
+        println!(
+            "{name:<10} {steps} steps  checksum {:016x}  {:8.0} ns/step  {:8.0} ns/obs",
+            sums[0],
+            median(times),
+            median(obs_times)
+        );
     }
 }
