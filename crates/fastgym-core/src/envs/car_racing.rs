@@ -881,7 +881,7 @@ impl<const CONTINUOUS: bool> Env for CarRacingEnv<CONTINUOUS> {
     }
 
     fn write_obs(_p: &CarRacing, state: &State, out: &mut [u8]) {
-        out.copy_from_slice(&crate::render::car_racing::state_pixels(state).pixels);
+        crate::render::car_racing::write_state_pixels(state, out);
     }
 }
 

@@ -18,7 +18,7 @@
 //! when a wheel slides); an `rgb_array` frame is Gymnasium's while the car has made none.
 
 use super::gfx::{c_int_points, draw_polygon, polygon_pair, rotate_rad};
-use super::sprite::Sprite;
+use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
 use crate::box2d::math::{v2, Transform};
 use crate::envs::car_racing::{sign, State, PLAYFIELD, SCALE, SIZE, TRACK_DETAIL_STEP, TRACK_WIDTH, WHEEL_R, WHEEL_W};
@@ -307,42 +307,65 @@ fn draw_reward(c: &mut Canvas, reward: f64) {
 /// The 1000x800 surface before scaling, showing `reward` in its text.
 pub fn surface(s: &State, reward: f64) -> Canvas {
     let mut c = Canvas::new(WINDOW_W, WINDOW_H);
-    let view = View::of(s);
-    draw_road(&mut c, s, &view);
-    draw_car(&mut c, s, &view);
-    c.flip_vertical();
-    draw_indicators(&mut c, s);
-    draw_reward(&mut c, reward);
+    draw_surface(&mut c, s, reward);
     c
+}
+
+/// [`surface`] drawn on `c` (a 1000x800 canvas, whatever it held).
+fn draw_surface(c: &mut Canvas, s: &State, reward: f64) {
+    c.pixels.fill(0);
+    let view = View::of(s);
+    draw_road(c, s, &view);
+    draw_car(c, s, &view);
+    c.flip_vertical();
+    draw_indicators(c, s);
+    draw_reward(c, reward);
 }
 
 /// `_create_image_array(surface, (width, height))`: `smoothscale`, rows of RGB.
 pub fn scaled(c: &Canvas, width: usize, height: usize) -> Canvas {
-    let mut rgba = Vec::with_capacity(c.width * c.height * 4);
-    for p in c.pixels.chunks_exact(3) {
-        rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
-    }
-    let sprite = Sprite { width: c.width, height: c.height, rgba }.smoothscaled(width, height);
     let mut out = Canvas::new(width, height);
-    for (o, p) in out.pixels.chunks_exact_mut(3).zip(sprite.rgba.chunks_exact(4)) {
-        o.copy_from_slice(&p[..3]);
+    smoothscale_rgb(c, width, height, &mut out.pixels);
+    out
+}
+
+/// The surface `reward` shows, scaled to `width` x `height` into `out`, drawn on this
+/// thread's own 1000x800 canvas (kept from frame to frame rather than allocated anew).
+fn scaled_into(s: &State, reward: f64, width: usize, height: usize, out: &mut [u8]) {
+    thread_local! {
+        static SURFACE: std::cell::RefCell<Canvas> = std::cell::RefCell::new(Canvas::new(WINDOW_W, WINDOW_H));
     }
+    SURFACE.with(|c| {
+        let c = &mut *c.borrow_mut();
+        draw_surface(c, s, reward);
+        smoothscale_rgb(c, width, height, out);
+    });
+}
+
+fn scaled_frame(s: &State, reward: f64, width: usize, height: usize) -> Canvas {
+    let mut out = Canvas::new(width, height);
+    scaled_into(s, reward, width, height, &mut out.pixels);
     out
 }
 
 /// The observation (`state_pixels`): the reward shown is the one the step's render saw.
 pub fn state_pixels(s: &State) -> Canvas {
-    scaled(&surface(s, s.shown_reward), STATE_W, STATE_H)
+    scaled_frame(s, s.shown_reward, STATE_W, STATE_H)
+}
+
+/// [`state_pixels`] written into `out` (96 rows of 96 RGB pixels).
+pub fn write_state_pixels(s: &State, out: &mut [u8]) {
+    scaled_into(s, s.shown_reward, STATE_W, STATE_H, out);
 }
 
 /// A `state_pixels` frame drawn by `render()` after the step (its reward).
 pub fn state_pixels_now(s: &State) -> Canvas {
-    scaled(&surface(s, s.reward), STATE_W, STATE_H)
+    scaled_frame(s, s.reward, STATE_W, STATE_H)
 }
 
 /// An `rgb_array` frame (600x400), drawn after the step (its reward).
 pub fn rgb_array(s: &State) -> Canvas {
-    scaled(&surface(s, s.reward), VIDEO_W, VIDEO_H)
+    scaled_frame(s, s.reward, VIDEO_W, VIDEO_H)
 }
 
 #[cfg(test)]

@@ -163,47 +163,154 @@ impl Sprite {
     }
 }
 
-/// pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` over `lines` lines of a
-/// 4-channel buffer, from `src_len` to `dst_len` pixels along the lines (`along_x`: the
-/// lines are rows; otherwise columns). The arithmetic is the MMX code's, in 16-bit lanes.
-fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
-    let space = (0x4000 * src_len / dst_len) as u32;
-    let recip = (0x4000_0000 / space) as u16;
-    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
-    let mut out = vec![0u8; width * height * 4];
-    let src_width = if along_x { src_len } else { lines };
-    let index = |line: usize, k: usize, w: usize| if along_x { (line * w + k) * 4 } else { (k * w + line) * 4 };
-    let mulhi = |a: u16, b: u16| ((a as u32 * b as u32) >> 16) as u16;
-    let pack = |v: u16| -> u8 { (v as i16).clamp(0, 255) as u8 };
-    for line in 0..lines {
+/// The steps of pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` from `src_len` to
+/// `dst_len` (fewer) pixels along a line, which are the same for every line: each source
+/// pixel either adds whole to the output pixel being summed, or ends it, weighted by its
+/// part `cut` (in 2^-14), the rest of it starting the next. The arithmetic is the MMX
+/// code's, in 16-bit lanes, channel by channel.
+struct Shrink {
+    recip: u16,
+    dst_len: usize,
+    /// Per source pixel: 0 if it adds whole, else its part in the output pixel it ends.
+    cut: Vec<u16>,
+}
+
+fn mulhi(a: u16, b: u16) -> u16 {
+    ((a as u32 * b as u32) >> 16) as u16
+}
+
+fn pack(v: u16) -> u8 {
+    (v as i16).clamp(0, 255) as u8
+}
+
+impl Shrink {
+    fn new(src_len: usize, dst_len: usize) -> Shrink {
+        let space = (0x4000 * src_len / dst_len) as u32;
+        let recip = (0x4000_0000 / space) as u16;
         let mut counter = space;
-        let mut acc = [0u16; 4];
-        let mut k_out = 0;
-        for k in 0..src_len {
-            let s = &src[index(line, k, src_width)..][..4];
+        let mut cut = Vec::with_capacity(src_len);
+        for _ in 0..src_len {
             if counter > 0x4000 {
-                for ch in 0..4 {
-                    acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
-                }
+                cut.push(0);
                 counter -= 0x4000;
             } else {
-                let c = counter as u16;
-                let frac = 0x4000u16.wrapping_sub(c);
-                if k_out < dst_len {
-                    let o = index(line, k_out, width);
-                    for ch in 0..4 {
-                        let v = (s[ch] as u16) << 2;
-                        let here = mulhi(v, c).wrapping_add(acc[ch]);
-                        acc[ch] = mulhi(v, frac);
-                        out[o + ch] = pack(mulhi(here, recip));
-                    }
-                }
-                k_out += 1;
+                cut.push(counter as u16);
                 counter = counter.wrapping_add(space).wrapping_sub(0x4000);
             }
         }
+        Shrink { recip, dst_len, cut }
+    }
+
+    /// Source pixel `k` (`s`, one lane per value) into the running sums `acc`; when it
+    /// ends an output pixel, that pixel's values go to `out` and the sums restart.
+    #[inline(always)]
+    fn step(&self, cut: u16, s: &[u8], acc: &mut [u16], out: Option<&mut [u8]>) {
+        if cut == 0 {
+            for (a, &v) in acc.iter_mut().zip(s) {
+                *a = a.wrapping_add(v as u16);
+            }
+            return;
+        }
+        let frac = 0x4000u16.wrapping_sub(cut);
+        match out {
+            Some(out) => {
+                for ((a, &v), o) in acc.iter_mut().zip(s).zip(out) {
+                    let v = (v as u16) << 2;
+                    *o = pack(mulhi(mulhi(v, cut).wrapping_add(*a), self.recip));
+                    *a = mulhi(v, frac);
+                }
+            }
+            None => {
+                for (a, &v) in acc.iter_mut().zip(s) {
+                    *a = mulhi((v as u16) << 2, frac);
+                }
+            }
+        }
+    }
+
+    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
+    fn line<const N: usize>(&self, src: &[u8], out: &mut [u8]) {
+        let mut acc = [0u16; N];
+        let mut k_out = 0;
+        for (s, &cut) in src.chunks_exact(N).zip(&self.cut) {
+            let o = if cut != 0 && k_out < self.dst_len { Some(&mut out[k_out * N..][..N]) } else { None };
+            self.step(cut, s, &mut acc, o);
+            k_out += usize::from(cut != 0);
+        }
+    }
+}
+
+/// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
+/// and each output row is written to `out` as it is ended.
+struct ShrinkRows {
+    steps: Shrink,
+    acc: Vec<u16>,
+    k: usize,
+    k_out: usize,
+}
+
+impl ShrinkRows {
+    fn new(src_len: usize, dst_len: usize, row_len: usize) -> ShrinkRows {
+        ShrinkRows { steps: Shrink::new(src_len, dst_len), acc: vec![0; row_len], k: 0, k_out: 0 }
+    }
+
+    fn push(&mut self, row: &[u8], out: &mut [u8]) {
+        let cut = self.steps.cut[self.k];
+        let n = self.acc.len();
+        let o = if cut != 0 && self.k_out < self.steps.dst_len { Some(&mut out[self.k_out * n..][..n]) } else { None };
+        self.steps.step(cut, row, &mut self.acc, o);
+        self.k += 1;
+        self.k_out += usize::from(cut != 0);
+    }
+}
+
+/// pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` over `lines` lines of a
+/// 4-channel buffer, from `src_len` to `dst_len` pixels along the lines (`along_x`: the
+/// lines are rows; otherwise columns).
+fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
+    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
+    let mut out = vec![0u8; width * height * 4];
+    if along_x {
+        let steps = Shrink::new(src_len, dst_len);
+        for (s, o) in src.chunks_exact(src_len * 4).zip(out.chunks_exact_mut(dst_len * 4)) {
+            steps.line::<4>(s, o);
+        }
+    } else {
+        let mut rows = ShrinkRows::new(src_len, dst_len, lines * 4);
+        for row in src.chunks_exact(lines * 4) {
+            rows.push(row, &mut out);
+        }
     }
     out
+}
+
+/// `smoothscale` of an opaque RGB canvas to `width` x `height` pixels into `out` (RGB, row
+/// by row), computing what [`Sprite::smoothscaled`] computes for the canvas as an opaque
+/// sprite, without the alpha lane. A shrink along both axes (CarRacing's frames) runs
+/// row by row, each row shrunk and at once folded into the column sums.
+pub fn smoothscale_rgb(c: &Canvas, width: usize, height: usize, out: &mut [u8]) {
+    assert_eq!(out.len(), width * height * 3, "smoothscale_rgb: the output's size");
+    if width == 0 || height == 0 {
+        return;
+    }
+    if !(width < c.width && height < c.height) {
+        let mut rgba = Vec::with_capacity(c.width * c.height * 4);
+        for p in c.pixels.chunks_exact(3) {
+            rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
+        }
+        let sprite = Sprite { width: c.width, height: c.height, rgba }.smoothscaled(width, height);
+        for (o, p) in out.chunks_exact_mut(3).zip(sprite.rgba.chunks_exact(4)) {
+            o.copy_from_slice(&p[..3]);
+        }
+        return;
+    }
+    let steps = Shrink::new(c.width, width);
+    let mut rows = ShrinkRows::new(c.height, height, width * 3);
+    let mut line = vec![0u8; width * 3];
+    for src in c.pixels.chunks_exact(c.width * 3) {
+        steps.line::<3>(src, &mut line);
+        rows.push(&line, out);
+    }
 }
 
 /// pygame's `filter_expand_X` / `filter_expand_Y` (bilinear, 16.16 fixed point).
