@@ -141,12 +141,30 @@ impl Canvas {
         let x1 = x.saturating_add(w.max(0)).clamp(0, self.width as i64) as usize;
         let y1 = y.saturating_add(h.max(0)).clamp(0, self.height as i64) as usize;
         for row in y0..y1 {
-            let start = (row * self.width + x0) * 3;
-            let end = (row * self.width + x1) * 3;
-            for p in self.pixels[start..end].chunks_exact_mut(3) {
-                p.copy_from_slice(&[color.0, color.1, color.2]);
-            }
+            self.fill_span(row, x0, x1, color);
         }
+    }
+
+    /// Sets the pixels `x0..x1` of row `y` (all on the canvas: panics otherwise).
+    pub fn fill_span(&mut self, y: usize, x0: usize, x1: usize, color: Rgb) {
+        if x1 <= x0 {
+            return;
+        }
+        assert!(y < self.height && x1 <= self.width, "fill_span: off the canvas");
+        let start = (y * self.width + x0) * 3;
+        let span = &mut self.pixels[start..start + (x1 - x0) * 3];
+        // Eight pixels at a time (24 bytes, a whole number of words), then the rest.
+        let mut block = [0u8; 24];
+        for p in block.chunks_exact_mut(3) {
+            p.copy_from_slice(&[color.0, color.1, color.2]);
+        }
+        let mut blocks = span.chunks_exact_mut(24);
+        for b in &mut blocks {
+            b.copy_from_slice(&block);
+        }
+        let rest = blocks.into_remainder();
+        let n = rest.len();
+        rest.copy_from_slice(&block[..n]);
     }
 
     /// Fills the rectangle `[x, x + w) x [y, y + h)` with its corners rounded to `radius`

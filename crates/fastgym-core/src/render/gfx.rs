@@ -82,8 +82,9 @@ fn pixel_weight(c: &mut Canvas, x: i32, y: i32, color: Rgb, weight: u32) {
 
 /// `gfxdraw.hline`: the pixels from `x1` to `x2` (either order, both included) on row `y`.
 pub fn hline(c: &mut Canvas, x1: i16, x2: i16, y: i16, color: Rgb) {
-    for x in span(x1, x2, c.width, y, c.height) {
-        set_pixel(c, x, y as i32, color);
+    let xs = span(x1, x2, c.width, y, c.height);
+    if !xs.is_empty() {
+        c.fill_span(y as usize, xs.start as usize, xs.end as usize, color);
     }
 }
 
@@ -810,9 +811,7 @@ pub fn draw_polygon(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
         if y < 0 || y as usize >= c.height || b < 0 || a as i64 >= c.width as i64 {
             return;
         }
-        for x in a.max(0)..=b.min(c.width as i32 - 1) {
-            set_pixel(c, x, y, color);
-        }
+        c.fill_span(y as usize, a.max(0) as usize, (b as usize + 1).min(c.width), color);
     };
     let (mut miny, mut maxy) = (y0, y0);
     for &(_, y) in points {
