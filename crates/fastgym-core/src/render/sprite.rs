@@ -173,6 +173,9 @@ struct Shrink {
     dst_len: usize,
     /// Per source pixel: 0 if it adds whole, else its part in the output pixel it ends.
     cut: Vec<u16>,
+    /// Per output pixel, the source pixel that ends it and its part (the source ends at
+    /// least `dst_len` output pixels; what follows the last of them is never written).
+    ends: Vec<(usize, u16)>,
 }
 
 fn mulhi(a: u16, b: u16) -> u16 {
@@ -189,28 +192,27 @@ impl Shrink {
         let recip = (0x4000_0000 / space) as u16;
         let mut counter = space;
         let mut cut = Vec::with_capacity(src_len);
-        for _ in 0..src_len {
+        let mut ends = Vec::with_capacity(dst_len);
+        for k in 0..src_len {
             if counter > 0x4000 {
                 cut.push(0);
                 counter -= 0x4000;
             } else {
                 cut.push(counter as u16);
+                if ends.len() < dst_len {
+                    ends.push((k, counter as u16));
+                }
                 counter = counter.wrapping_add(space).wrapping_sub(0x4000);
             }
         }
-        Shrink { recip, dst_len, cut }
+        Shrink { recip, dst_len, cut, ends }
     }
 
-    /// Source pixel `k` (`s`, one lane per value) into the running sums `acc`; when it
-    /// ends an output pixel, that pixel's values go to `out` and the sums restart.
+    /// The source pixel `s` (one lane per value) that ends an output pixel: that pixel's
+    /// values from the running sums `acc` go to `out` (if any), and `acc` restarts with
+    /// the rest of `s`.
     #[inline(always)]
-    fn step(&self, cut: u16, s: &[u8], acc: &mut [u16], out: Option<&mut [u8]>) {
-        if cut == 0 {
-            for (a, &v) in acc.iter_mut().zip(s) {
-                *a = a.wrapping_add(v as u16);
-            }
-            return;
-        }
+    fn end(&self, cut: u16, s: &[u8], acc: &mut [u16], out: Option<&mut [u8]>) {
         let frac = 0x4000u16.wrapping_sub(cut);
         match out {
             Some(out) => {
@@ -231,11 +233,15 @@ impl Shrink {
     /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
     fn line<const N: usize>(&self, src: &[u8], out: &mut [u8]) {
         let mut acc = [0u16; N];
-        let mut k_out = 0;
-        for (s, &cut) in src.chunks_exact(N).zip(&self.cut) {
-            let o = if cut != 0 && k_out < self.dst_len { Some(&mut out[k_out * N..][..N]) } else { None };
-            self.step(cut, s, &mut acc, o);
-            k_out += usize::from(cut != 0);
+        let mut k = 0;
+        for (&(end, cut), o) in self.ends.iter().zip(out.chunks_exact_mut(N)) {
+            for s in src[k * N..end * N].chunks_exact(N) {
+                for ch in 0..N {
+                    acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
+                }
+            }
+            self.end(cut, &src[end * N..][..N], &mut acc, Some(o));
+            k = end + 1;
         }
     }
 }
@@ -256,11 +262,17 @@ impl ShrinkRows {
 
     fn push(&mut self, row: &[u8], out: &mut [u8]) {
         let cut = self.steps.cut[self.k];
-        let n = self.acc.len();
-        let o = if cut != 0 && self.k_out < self.steps.dst_len { Some(&mut out[self.k_out * n..][..n]) } else { None };
-        self.steps.step(cut, row, &mut self.acc, o);
         self.k += 1;
-        self.k_out += usize::from(cut != 0);
+        if cut == 0 {
+            for (a, &v) in self.acc.iter_mut().zip(row) {
+                *a = a.wrapping_add(v as u16);
+            }
+            return;
+        }
+        let n = self.acc.len();
+        let o = if self.k_out < self.steps.dst_len { Some(&mut out[self.k_out * n..][..n]) } else { None };
+        self.steps.end(cut, row, &mut self.acc, o);
+        self.k_out += 1;
     }
 }
 
