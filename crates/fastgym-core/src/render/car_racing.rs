@@ -17,7 +17,9 @@
 //! Not drawn: the skid marks `rgb_array` frames show (`car.particles`, which the car makes
 //! when a wheel slides); an `rgb_array` frame is Gymnasium's while the car has made none.
 
-use super::gfx::{c_int_points, draw_polygon, polygon_pair, rotate_rad};
+use super::gfx::{
+    c_int_points, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair, rotate_rad, sint16_points,
+};
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
 use crate::box2d::math::{v2, Transform};
@@ -88,9 +90,24 @@ fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View,
     }
 }
 
-fn draw_road(c: &mut Canvas, s: &State, view: &View) {
+/// The field on the black surface: `_draw_colored_polygon` of the whole playfield,
+/// unclipped. When its fill sets every pixel (whenever the view is not near the field's
+/// edge), neither the black nor the field's outline can show, and the surface is filled
+/// with its colour at once, whatever it held.
+fn draw_field(c: &mut Canvas, s: &State, view: &View) {
     let b = PLAYFIELD;
-    colored_polygon(c, &[(b, b), (b, -b), (-b, -b), (-b, b)], rgb(s.colors.bg), view, false);
+    let field = [(b, b), (b, -b), (-b, -b), (-b, b)];
+    let color = rgb(s.colors.bg);
+    if sint16_points(&view.place(&field)).is_some_and(|p| filled_polygon_covers(c, &p)) {
+        c.fill(color);
+        return;
+    }
+    c.pixels.fill(0);
+    colored_polygon(c, &field, color, view, false);
+}
+
+fn draw_road(c: &mut Canvas, s: &State, view: &View) {
+    draw_field(c, s, view);
     let grass = rgb(s.colors.grass);
     for x in (-20..20).step_by(2) {
         for y in (-20..20).step_by(2) {
@@ -114,6 +131,13 @@ fn draw_road(c: &mut Canvas, s: &State, view: &View) {
 fn filled(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
     if let Some(p) = c_int_points(points) {
         draw_polygon(c, &p, color);
+    }
+}
+
+/// [`filled`] on the surface turned the other way up (see [`draw_upside_down`]).
+fn filled_upside_down(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    if let Some(p) = c_int_points(points) {
+        draw_polygon_upside_down(c, &p, color);
     }
 }
 
@@ -169,12 +193,13 @@ fn draw_car(c: &mut Canvas, s: &State, view: &View) {
     }
 }
 
-/// `_render_indicators(W, H)` on the flipped surface.
+/// `_render_indicators(W, H)` on the flipped surface, drawn the other way up onto the
+/// upside-down one (see [`draw_upside_down`]).
 fn draw_indicators(c: &mut Canvas, s: &State) {
     let (w, h) = (WINDOW_W as f64, WINDOW_H as f64);
     let sx = w / 40.0;
     let hh = h / 40.0;
-    filled(c, &[(w, h), (w, h - 5.0 * hh), (0.0, h - 5.0 * hh), (0.0, h)], Rgb(0, 0, 0));
+    filled_upside_down(c, &[(w, h), (w, h - 5.0 * hh), (0.0, h - 5.0 * hh), (0.0, h)], Rgb(0, 0, 0));
     let vertical = |place: f64, val: f64| {
         [
             (place * sx, h - (hh + hh * val)),
@@ -197,7 +222,7 @@ fn draw_indicators(c: &mut Canvas, s: &State) {
     let true_speed = (vx * vx + vy * vy).sqrt();
     let mut if_min = |value: f64, points: [(f64, f64); 4], color: Rgb| {
         if value.abs() > 1e-4 {
-            filled(c, &points, color);
+            filled_upside_down(c, &points, color);
         }
     };
     if_min(true_speed, vertical(5.0, 0.02 * true_speed), Rgb(255, 255, 255));
@@ -289,7 +314,8 @@ pub fn text_coverage(text: &str) -> Option<(usize, usize, Vec<u8>)> {
     Some((width, f.height, out))
 }
 
-/// The text blitted with its rectangle's centre at `(60, 750)`.
+/// The text blitted with its rectangle's centre at `(60, 750)` of the flipped surface,
+/// drawn the other way up onto the upside-down one (see [`draw_upside_down`]).
 fn draw_reward(c: &mut Canvas, reward: f64) {
     let Some((w, h, grey)) = text_coverage(&reward_text(reward)) else { return };
     let x0 = 60 - (w / 2) as i64;
@@ -297,7 +323,7 @@ fn draw_reward(c: &mut Canvas, reward: f64) {
     for row in 0..h {
         for col in 0..w {
             let v = grey[row * w + col];
-            c.set_pixel(x0 + col as i64, y0 + row as i64, Rgb(v, v, v));
+            c.set_pixel(x0 + col as i64, WINDOW_H as i64 - 1 - (y0 + row as i64), Rgb(v, v, v));
         }
     }
 }
@@ -307,17 +333,19 @@ fn draw_reward(c: &mut Canvas, reward: f64) {
 /// The 1000x800 surface before scaling, showing `reward` in its text.
 pub fn surface(s: &State, reward: f64) -> Canvas {
     let mut c = Canvas::new(WINDOW_W, WINDOW_H);
-    draw_surface(&mut c, s, reward);
+    draw_upside_down(&mut c, s, reward);
+    c.flip_vertical();
     c
 }
 
-/// [`surface`] drawn on `c` (a 1000x800 canvas, whatever it held).
-fn draw_surface(c: &mut Canvas, s: &State, reward: f64) {
-    c.pixels.fill(0);
+/// [`surface`] upside down on `c` (a 1000x800 canvas, whatever it held): the road and the
+/// car as `_render` draws them before its flip, then what it draws after the flip (the
+/// indicators and the text) drawn the other way up, so that no flip is needed before the
+/// picture is read bottom row first.
+fn draw_upside_down(c: &mut Canvas, s: &State, reward: f64) {
     let view = View::of(s);
     draw_road(c, s, &view);
     draw_car(c, s, &view);
-    c.flip_vertical();
     draw_indicators(c, s);
     draw_reward(c, reward);
 }
@@ -325,7 +353,7 @@ fn draw_surface(c: &mut Canvas, s: &State, reward: f64) {
 /// `_create_image_array(surface, (width, height))`: `smoothscale`, rows of RGB.
 pub fn scaled(c: &Canvas, width: usize, height: usize) -> Canvas {
     let mut out = Canvas::new(width, height);
-    smoothscale_rgb(c, width, height, &mut out.pixels);
+    smoothscale_rgb(c, false, width, height, &mut out.pixels);
     out
 }
 
@@ -337,8 +365,8 @@ fn scaled_into(s: &State, reward: f64, width: usize, height: usize, out: &mut [u
     }
     SURFACE.with(|c| {
         let c = &mut *c.borrow_mut();
-        draw_surface(c, s, reward);
-        smoothscale_rgb(c, width, height, out);
+        draw_upside_down(c, s, reward);
+        smoothscale_rgb(c, true, width, height, out);
     });
 }
 

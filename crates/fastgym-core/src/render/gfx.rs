@@ -257,8 +257,41 @@ pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
 /// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
 /// and each span rounded inwards.
 pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    if c.width == 0 || c.height == 0 {
+        return;
+    }
+    filled_polygon_spans(points, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
+}
+
+/// Whether [`filled_polygon`] of `points` sets every pixel of `c` (so that what was
+/// drawn before it cannot show).
+pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
+    if c.width == 0 || c.height == 0 {
+        return true;
+    }
+    // Rows left with no span, and spans short of a whole row: none may be.
+    let mut rows = 0usize;
+    let mut short = false;
+    let mut last_row = -1;
+    filled_polygon_spans(points, c.height, |y, xa, xb| {
+        let xs = span(xa, xb, c.width, y, c.height);
+        if xs.start <= 0 && xs.end >= c.width as i32 {
+            if y as i32 != last_row {
+                rows += 1;
+                last_row = y as i32;
+            }
+        } else if !xs.is_empty() {
+            short = true;
+        }
+    });
+    !short && rows == c.height
+}
+
+/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `0..height`, in the
+/// order it draws them (`hline`'s arguments).
+fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnMut(i16, i16, i16)) {
     let n = points.len();
-    if n < 3 || c.width == 0 || c.height == 0 {
+    if n < 3 {
         return;
     }
     let mut miny = points[0].1 as i32;
@@ -274,7 +307,7 @@ pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
     // Rows off the canvas draw nothing: skip them (the crossings of a row do not depend
     // on the rows before it).
     let first = miny.max(0);
-    let last = maxy.min(c.height as i32 - 1);
+    let last = maxy.min(height as i32 - 1);
     let mut ints: Vec<i32> = Vec::with_capacity(n);
     for y in first..=last {
         ints.clear();
@@ -306,7 +339,7 @@ pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
             let xa = (xa >> 16) + ((xa & 32768) >> 15);
             let xb = pair[1].wrapping_sub(1);
             let xb = (xb >> 16) + ((xb & 32768) >> 15);
-            hline(c, xa as i16, xb as i16, y as i16, color);
+            span(y as i16, xa as i16, xb as i16);
         }
     }
 }
@@ -805,13 +838,24 @@ pub fn circle_pair(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
 /// reproduced: a span that ends just left of the surface (at `x = -1`, say) makes pygame
 /// set the pixel at `x = 0`, which is left blank here.
 pub fn draw_polygon(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
+    fill_poly(c, points, color, false);
+}
+
+/// [`draw_polygon`] on the canvas turned upside down and back: what it draws on row `y`
+/// goes to row `height - 1 - y` (for a picture kept upside down until it is read).
+pub fn draw_polygon_upside_down(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
+    fill_poly(c, points, color, true);
+}
+
+fn fill_poly(c: &mut Canvas, points: &[(i32, i32)], color: Rgb, upside_down: bool) {
     let Some(&(x0, y0)) = points.first() else { return };
     let hspan = |c: &mut Canvas, a: i32, b: i32, y: i32| {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         if y < 0 || y as usize >= c.height || b < 0 || a as i64 >= c.width as i64 {
             return;
         }
-        c.fill_span(y as usize, a.max(0) as usize, (b as usize + 1).min(c.width), color);
+        let row = if upside_down { c.height - 1 - y as usize } else { y as usize };
+        c.fill_span(row, a.max(0) as usize, (b as usize + 1).min(c.width), color);
     };
     let (mut miny, mut maxy) = (y0, y0);
     for &(_, y) in points {

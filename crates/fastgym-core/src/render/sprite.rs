@@ -298,16 +298,23 @@ fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: boo
 
 /// `smoothscale` of an opaque RGB canvas to `width` x `height` pixels into `out` (RGB, row
 /// by row), computing what [`Sprite::smoothscaled`] computes for the canvas as an opaque
-/// sprite, without the alpha lane. A shrink along both axes (CarRacing's frames) runs
-/// row by row, each row shrunk and at once folded into the column sums.
-pub fn smoothscale_rgb(c: &Canvas, width: usize, height: usize, out: &mut [u8]) {
+/// sprite, without the alpha lane; `upside_down`: the canvas holds the picture upside
+/// down (its last row is the picture's first). A shrink along both axes (CarRacing's
+/// frames) runs row by row, each row shrunk and at once folded into the column sums.
+pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usize, out: &mut [u8]) {
     assert_eq!(out.len(), width * height * 3, "smoothscale_rgb: the output's size");
     if width == 0 || height == 0 {
         return;
     }
+    if c.width == 0 || c.height == 0 {
+        out.fill(0);
+        return;
+    }
+    let lines = c.pixels.chunks_exact(c.width * 3);
+    let lines: Box<dyn Iterator<Item = &[u8]>> = if upside_down { Box::new(lines.rev()) } else { Box::new(lines) };
     if !(width < c.width && height < c.height) {
         let mut rgba = Vec::with_capacity(c.width * c.height * 4);
-        for p in c.pixels.chunks_exact(3) {
+        for p in lines.flat_map(|r| r.chunks_exact(3)) {
             rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
         }
         let sprite = Sprite { width: c.width, height: c.height, rgba }.smoothscaled(width, height);
@@ -319,7 +326,7 @@ pub fn smoothscale_rgb(c: &Canvas, width: usize, height: usize, out: &mut [u8]) 
     let steps = Shrink::new(c.width, width);
     let mut rows = ShrinkRows::new(c.height, height, width * 3);
     let mut line = vec![0u8; width * 3];
-    for src in c.pixels.chunks_exact(c.width * 3) {
+    for src in lines {
         steps.line::<3>(src, &mut line);
         rows.push(&line, out);
     }
