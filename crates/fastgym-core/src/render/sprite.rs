@@ -229,19 +229,57 @@ impl Shrink {
             }
         }
     }
+}
+
+/// The row pass of [`Shrink`] for `N`-channel pixels, with its buffers: each row's whole
+/// pixels are summed run by run, then every output pixel is ended at once, lane by lane
+/// (the sum carried into an output pixel is the part the pixel before it left over).
+struct ShrinkLine<const N: usize> {
+    steps: Shrink,
+    /// Per lane (output pixel and channel): the ending pixel's part, and the rest.
+    cut: Vec<u16>,
+    frac: Vec<u16>,
+    /// Per lane, for the row at hand: the whole pixels' sum, the ending pixel's value
+    /// (times 4) and its part left over.
+    sums: Vec<u16>,
+    ends: Vec<u16>,
+    rest: Vec<u16>,
+}
+
+impl<const N: usize> ShrinkLine<N> {
+    fn new(src_len: usize, dst_len: usize) -> ShrinkLine<N> {
+        let steps = Shrink::new(src_len, dst_len);
+        let cut: Vec<u16> = steps.ends.iter().flat_map(|&(_, c)| [c; N]).collect();
+        let frac = cut.iter().map(|&c| 0x4000u16.wrapping_sub(c)).collect();
+        let lanes = cut.len();
+        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes] }
+    }
 
     /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
-    fn line<const N: usize>(&self, src: &[u8], out: &mut [u8]) {
-        let mut acc = [0u16; N];
+    fn line(&mut self, src: &[u8], out: &mut [u8]) {
         let mut k = 0;
-        for (&(end, cut), o) in self.ends.iter().zip(out.chunks_exact_mut(N)) {
+        for (j, &(end, _)) in self.steps.ends.iter().enumerate() {
+            let mut acc = [0u16; N];
             for s in src[k * N..end * N].chunks_exact(N) {
                 for ch in 0..N {
                     acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
                 }
             }
-            self.end(cut, &src[end * N..][..N], &mut acc, Some(o));
+            for ch in 0..N {
+                self.sums[j * N + ch] = acc[ch];
+                self.ends[j * N + ch] = (src[end * N + ch] as u16) << 2;
+            }
             k = end + 1;
+        }
+        for ((r, &v), &f) in self.rest.iter_mut().zip(&self.ends).zip(&self.frac) {
+            *r = mulhi(v, f);
+        }
+        let recip = self.steps.recip;
+        let lanes = self.sums.len();
+        for i in 0..lanes.min(out.len()) {
+            let carried = if i >= N { self.rest[i - N] } else { 0 };
+            let here = mulhi(self.ends[i], self.cut[i]).wrapping_add(carried.wrapping_add(self.sums[i]));
+            out[i] = pack(mulhi(here, recip));
         }
     }
 }
@@ -283,9 +321,9 @@ fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: boo
     let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
     let mut out = vec![0u8; width * height * 4];
     if along_x {
-        let steps = Shrink::new(src_len, dst_len);
+        let mut steps = ShrinkLine::<4>::new(src_len, dst_len);
         for (s, o) in src.chunks_exact(src_len * 4).zip(out.chunks_exact_mut(dst_len * 4)) {
-            steps.line::<4>(s, o);
+            steps.line(s, o);
         }
     } else {
         let mut rows = ShrinkRows::new(src_len, dst_len, lines * 4);
@@ -323,11 +361,11 @@ pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usiz
         }
         return;
     }
-    let steps = Shrink::new(c.width, width);
+    let mut steps = ShrinkLine::<3>::new(c.width, width);
     let mut rows = ShrinkRows::new(c.height, height, width * 3);
     let mut line = vec![0u8; width * 3];
     for src in lines {
-        steps.line::<3>(src, &mut line);
+        steps.line(src, &mut line);
         rows.push(&line, out);
     }
 }
