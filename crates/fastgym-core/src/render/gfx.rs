@@ -986,6 +986,46 @@ mod tests {
     }
 
     #[test]
+    fn a_fill_covers_the_canvas_only_when_every_pixel_is_set() {
+        let c = Canvas::new(10, 6);
+        let covers = |p: &[(i16, i16)]| filled_polygon_covers(&c, p);
+        assert!(covers(&[(-5, -5), (20, -5), (20, 20), (-5, 20)]));
+        assert!(covers(&[(-1, -1), (10, -1), (10, 6), (-1, 6)]));
+        assert!(covers(&[(0, 0), (9, 0), (9, 5), (0, 5)]));
+        assert!(!covers(&[(1, -1), (10, -1), (10, 6), (1, 6)]));
+        assert!(!covers(&[(-5, 1), (20, 1), (20, 20), (-5, 20)]));
+        // A turned square whose corner cuts the canvas's corner.
+        assert!(!covers(&[(5, -3), (13, 5), (5, 13), (-3, 5)]));
+        assert!(covers(&[(5, -30), (40, 5), (5, 40), (-30, 5)]));
+        let cases = [
+            [(-5i16, -5i16), (20, -5), (20, 20), (-5, 20)],
+            [(5, -3), (13, 5), (5, 13), (-3, 5)],
+            [(5, -10), (20, 5), (5, 20), (-10, 5)],
+            [(0, 0), (9, 0), (9, 5), (0, 5)],
+            [(0, 0), (8, 0), (9, 5), (0, 5)],
+            [(1, -1), (10, -1), (10, 6), (1, 6)],
+            [(-9, -3), (14, -1), (12, 8), (-2, 9)],
+        ];
+        for p in cases {
+            let mut f = Canvas::new(10, 6);
+            filled_polygon(&mut f, &p, RED);
+            assert_eq!(painted(&f, Rgb::BLACK).len() == 60, covers(&p));
+        }
+    }
+
+    #[test]
+    fn polygons_drawn_upside_down_are_the_flipped_ones() {
+        let p = [(1, -2), (8, 3), (6, 9), (-3, 5), (2, 4)];
+        let mut c = Canvas::new(10, 7);
+        draw_polygon(&mut c, &p, RED);
+        let mut up = Canvas::new(10, 7);
+        draw_polygon_upside_down(&mut up, &p, RED);
+        up.flip_vertical();
+        assert_eq!(up, c);
+        assert!(painted(&c, Rgb::BLACK).len() > 20);
+    }
+
+    #[test]
     fn circles_are_symmetric_and_radius_zero_is_a_point() {
         let mut c = Canvas::new(21, 21);
         filled_circle(&mut c, 10, 10, 6, RED);

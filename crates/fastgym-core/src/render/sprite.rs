@@ -554,6 +554,28 @@ mod tests {
     }
 
     #[test]
+    fn smoothscale_of_a_canvas_is_that_of_the_opaque_sprite_either_way_up() {
+        let mut c = Canvas::new(203, 171);
+        for (i, p) in c.pixels.iter_mut().enumerate() {
+            *p = (i.wrapping_mul(2_654_435_761) >> 13) as u8;
+        }
+        let rgba: Vec<u8> = c.pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+        let sprite = Sprite { width: c.width, height: c.height, rgba };
+        let mut flipped = c.clone();
+        flipped.flip_vertical();
+        for (w, h) in [(96, 96), (31, 170), (203, 50), (250, 80), (7, 300)] {
+            let want: Vec<u8> =
+                sprite.smoothscaled(w, h).rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+            let mut out = vec![1u8; w * h * 3];
+            smoothscale_rgb(&c, false, w, h, &mut out);
+            assert_eq!(out, want, "{w}x{h}");
+            out.fill(1);
+            smoothscale_rgb(&flipped, true, w, h, &mut out);
+            assert_eq!(out, want, "{w}x{h} upside down");
+        }
+    }
+
+    #[test]
     fn blit_blends_by_alpha_and_clips() {
         let mut c = Canvas::filled(3, 2, Rgb(100, 100, 100));
         let mut s = Sprite::new(2, 2);
