@@ -258,16 +258,27 @@ impl<const N: usize> ShrinkLine<N> {
     /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
     fn line(&mut self, src: &[u8], out: &mut [u8]) {
         let mut k = 0;
-        for (j, &(end, _)) in self.steps.ends.iter().enumerate() {
-            let mut acc = [0u16; N];
-            for s in src[k * N..end * N].chunks_exact(N) {
-                for ch in 0..N {
-                    acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
+        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N));
+        for (&(end, _), (sums, ends)) in self.steps.ends.iter().zip(lanes) {
+            let run = &src[k * N..end * N];
+            // A run of one colour (most of a frame's) sums as its count times the colour,
+            // which in 16 wrapping bits is the same.
+            if run.len() > N && run[N..] == run[..run.len() - N] {
+                let n = (end - k) as u16;
+                for (a, &v) in sums.iter_mut().zip(run) {
+                    *a = (v as u16).wrapping_mul(n);
                 }
+            } else {
+                let mut acc = [0u16; N];
+                for s in run.chunks_exact(N) {
+                    for ch in 0..N {
+                        acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
+                    }
+                }
+                sums.copy_from_slice(&acc);
             }
-            for ch in 0..N {
-                self.sums[j * N + ch] = acc[ch];
-                self.ends[j * N + ch] = (src[end * N + ch] as u16) << 2;
+            for (e, &v) in ends.iter_mut().zip(&src[end * N..(end + 1) * N]) {
+                *e = (v as u16) << 2;
             }
             k = end + 1;
         }
