@@ -18,7 +18,8 @@
 //! when a wheel slides); an `rgb_array` frame is Gymnasium's while the car has made none.
 
 use super::gfx::{
-    c_int_points, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair, rotate_rad, sint16_points,
+    c_int_points, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair, rotate_rad,
+    sint16_points,
 };
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
