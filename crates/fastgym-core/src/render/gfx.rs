@@ -82,8 +82,9 @@ fn pixel_weight(c: &mut Canvas, x: i32, y: i32, color: Rgb, weight: u32) {
 
 /// `gfxdraw.hline`: the pixels from `x1` to `x2` (either order, both included) on row `y`.
 pub fn hline(c: &mut Canvas, x1: i16, x2: i16, y: i16, color: Rgb) {
-    for x in span(x1, x2, c.width, y, c.height) {
-        set_pixel(c, x, y as i32, color);
+    let xs = span(x1, x2, c.width, y, c.height);
+    if !xs.is_empty() {
+        c.fill_span(y as usize, xs.start as usize, xs.end as usize, color);
     }
 }
 
@@ -256,8 +257,41 @@ pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
 /// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
 /// and each span rounded inwards.
 pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    if c.width == 0 || c.height == 0 {
+        return;
+    }
+    filled_polygon_spans(points, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
+}
+
+/// Whether [`filled_polygon`] of `points` sets every pixel of `c` (so that what was
+/// drawn before it cannot show).
+pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
+    if c.width == 0 || c.height == 0 {
+        return true;
+    }
+    // Rows left with no span, and spans short of a whole row: none may be.
+    let mut rows = 0usize;
+    let mut short = false;
+    let mut last_row = -1;
+    filled_polygon_spans(points, c.height, |y, xa, xb| {
+        let xs = span(xa, xb, c.width, y, c.height);
+        if xs.start <= 0 && xs.end >= c.width as i32 {
+            if y as i32 != last_row {
+                rows += 1;
+                last_row = y as i32;
+            }
+        } else if !xs.is_empty() {
+            short = true;
+        }
+    });
+    !short && rows == c.height
+}
+
+/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `0..height`, in the
+/// order it draws them (`hline`'s arguments).
+fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnMut(i16, i16, i16)) {
     let n = points.len();
-    if n < 3 || c.width == 0 || c.height == 0 {
+    if n < 3 {
         return;
     }
     let mut miny = points[0].1 as i32;
@@ -273,7 +307,7 @@ pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
     // Rows off the canvas draw nothing: skip them (the crossings of a row do not depend
     // on the rows before it).
     let first = miny.max(0);
-    let last = maxy.min(c.height as i32 - 1);
+    let last = maxy.min(height as i32 - 1);
     let mut ints: Vec<i32> = Vec::with_capacity(n);
     for y in first..=last {
         ints.clear();
@@ -305,7 +339,7 @@ pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
             let xa = (xa >> 16) + ((xa & 32768) >> 15);
             let xb = pair[1].wrapping_sub(1);
             let xb = (xb >> 16) + ((xb & 32768) >> 15);
-            hline(c, xa as i16, xb as i16, y as i16, color);
+            span(y as i16, xa as i16, xb as i16);
         }
     }
 }
@@ -804,15 +838,24 @@ pub fn circle_pair(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
 /// reproduced: a span that ends just left of the surface (at `x = -1`, say) makes pygame
 /// set the pixel at `x = 0`, which is left blank here.
 pub fn draw_polygon(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
+    fill_poly(c, points, color, false);
+}
+
+/// [`draw_polygon`] on the canvas turned upside down and back: what it draws on row `y`
+/// goes to row `height - 1 - y` (for a picture kept upside down until it is read).
+pub fn draw_polygon_upside_down(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
+    fill_poly(c, points, color, true);
+}
+
+fn fill_poly(c: &mut Canvas, points: &[(i32, i32)], color: Rgb, upside_down: bool) {
     let Some(&(x0, y0)) = points.first() else { return };
     let hspan = |c: &mut Canvas, a: i32, b: i32, y: i32| {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         if y < 0 || y as usize >= c.height || b < 0 || a as i64 >= c.width as i64 {
             return;
         }
-        for x in a.max(0)..=b.min(c.width as i32 - 1) {
-            set_pixel(c, x, y, color);
-        }
+        let row = if upside_down { c.height - 1 - y as usize } else { y as usize };
+        c.fill_span(row, a.max(0) as usize, (b as usize + 1).min(c.width), color);
     };
     let (mut miny, mut maxy) = (y0, y0);
     for &(_, y) in points {
@@ -940,6 +983,46 @@ mod tests {
         aaline_open(&mut c, 1, 1, 7, 4, RED);
         assert_eq!(c.pixel(1, 1), Some(RED));
         assert_eq!(c.pixel(7, 4), Some(Rgb::BLACK));
+    }
+
+    #[test]
+    fn a_fill_covers_the_canvas_only_when_every_pixel_is_set() {
+        let c = Canvas::new(10, 6);
+        let covers = |p: &[(i16, i16)]| filled_polygon_covers(&c, p);
+        assert!(covers(&[(-5, -5), (20, -5), (20, 20), (-5, 20)]));
+        assert!(covers(&[(-1, -1), (10, -1), (10, 6), (-1, 6)]));
+        assert!(covers(&[(0, 0), (9, 0), (9, 5), (0, 5)]));
+        assert!(!covers(&[(1, -1), (10, -1), (10, 6), (1, 6)]));
+        assert!(!covers(&[(-5, 1), (20, 1), (20, 20), (-5, 20)]));
+        // A turned square whose corner cuts the canvas's corner.
+        assert!(!covers(&[(5, -3), (13, 5), (5, 13), (-3, 5)]));
+        assert!(covers(&[(5, -30), (40, 5), (5, 40), (-30, 5)]));
+        let cases = [
+            [(-5i16, -5i16), (20, -5), (20, 20), (-5, 20)],
+            [(5, -3), (13, 5), (5, 13), (-3, 5)],
+            [(5, -10), (20, 5), (5, 20), (-10, 5)],
+            [(0, 0), (9, 0), (9, 5), (0, 5)],
+            [(0, 0), (8, 0), (9, 5), (0, 5)],
+            [(1, -1), (10, -1), (10, 6), (1, 6)],
+            [(-9, -3), (14, -1), (12, 8), (-2, 9)],
+        ];
+        for p in cases {
+            let mut f = Canvas::new(10, 6);
+            filled_polygon(&mut f, &p, RED);
+            assert_eq!(painted(&f, Rgb::BLACK).len() == 60, covers(&p));
+        }
+    }
+
+    #[test]
+    fn polygons_drawn_upside_down_are_the_flipped_ones() {
+        let p = [(1, -2), (8, 3), (6, 9), (-3, 5), (2, 4)];
+        let mut c = Canvas::new(10, 7);
+        draw_polygon(&mut c, &p, RED);
+        let mut up = Canvas::new(10, 7);
+        draw_polygon_upside_down(&mut up, &p, RED);
+        up.flip_vertical();
+        assert_eq!(up, c);
+        assert!(painted(&c, Rgb::BLACK).len() > 20);
     }
 
     #[test]

@@ -163,47 +163,222 @@ impl Sprite {
     }
 }
 
-/// pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` over `lines` lines of a
-/// 4-channel buffer, from `src_len` to `dst_len` pixels along the lines (`along_x`: the
-/// lines are rows; otherwise columns). The arithmetic is the MMX code's, in 16-bit lanes.
-fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
-    let space = (0x4000 * src_len / dst_len) as u32;
-    let recip = (0x4000_0000 / space) as u16;
-    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
-    let mut out = vec![0u8; width * height * 4];
-    let src_width = if along_x { src_len } else { lines };
-    let index = |line: usize, k: usize, w: usize| if along_x { (line * w + k) * 4 } else { (k * w + line) * 4 };
-    let mulhi = |a: u16, b: u16| ((a as u32 * b as u32) >> 16) as u16;
-    let pack = |v: u16| -> u8 { (v as i16).clamp(0, 255) as u8 };
-    for line in 0..lines {
+/// The steps of pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` from `src_len` to
+/// `dst_len` (fewer) pixels along a line, which are the same for every line: each source
+/// pixel either adds whole to the output pixel being summed, or ends it, weighted by its
+/// part `cut` (in 2^-14), the rest of it starting the next. The arithmetic is the MMX
+/// code's, in 16-bit lanes, channel by channel.
+struct Shrink {
+    recip: u16,
+    dst_len: usize,
+    /// Per source pixel: 0 if it adds whole, else its part in the output pixel it ends.
+    cut: Vec<u16>,
+    /// Per output pixel, the source pixel that ends it and its part (the source ends at
+    /// least `dst_len` output pixels; what follows the last of them is never written).
+    ends: Vec<(usize, u16)>,
+}
+
+fn mulhi(a: u16, b: u16) -> u16 {
+    ((a as u32 * b as u32) >> 16) as u16
+}
+
+fn pack(v: u16) -> u8 {
+    (v as i16).clamp(0, 255) as u8
+}
+
+impl Shrink {
+    fn new(src_len: usize, dst_len: usize) -> Shrink {
+        let space = (0x4000 * src_len / dst_len) as u32;
+        let recip = (0x4000_0000 / space) as u16;
         let mut counter = space;
-        let mut acc = [0u16; 4];
-        let mut k_out = 0;
+        let mut cut = Vec::with_capacity(src_len);
+        let mut ends = Vec::with_capacity(dst_len);
         for k in 0..src_len {
-            let s = &src[index(line, k, src_width)..][..4];
             if counter > 0x4000 {
-                for ch in 0..4 {
-                    acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
-                }
+                cut.push(0);
                 counter -= 0x4000;
             } else {
-                let c = counter as u16;
-                let frac = 0x4000u16.wrapping_sub(c);
-                if k_out < dst_len {
-                    let o = index(line, k_out, width);
-                    for ch in 0..4 {
-                        let v = (s[ch] as u16) << 2;
-                        let here = mulhi(v, c).wrapping_add(acc[ch]);
-                        acc[ch] = mulhi(v, frac);
-                        out[o + ch] = pack(mulhi(here, recip));
-                    }
+                cut.push(counter as u16);
+                if ends.len() < dst_len {
+                    ends.push((k, counter as u16));
                 }
-                k_out += 1;
                 counter = counter.wrapping_add(space).wrapping_sub(0x4000);
             }
         }
+        Shrink { recip, dst_len, cut, ends }
+    }
+
+    /// The source pixel `s` (one lane per value) that ends an output pixel: that pixel's
+    /// values from the running sums `acc` go to `out` (if any), and `acc` restarts with
+    /// the rest of `s`.
+    #[inline(always)]
+    fn end(&self, cut: u16, s: &[u8], acc: &mut [u16], out: Option<&mut [u8]>) {
+        let frac = 0x4000u16.wrapping_sub(cut);
+        match out {
+            Some(out) => {
+                for ((a, &v), o) in acc.iter_mut().zip(s).zip(out) {
+                    let v = (v as u16) << 2;
+                    *o = pack(mulhi(mulhi(v, cut).wrapping_add(*a), self.recip));
+                    *a = mulhi(v, frac);
+                }
+            }
+            None => {
+                for (a, &v) in acc.iter_mut().zip(s) {
+                    *a = mulhi((v as u16) << 2, frac);
+                }
+            }
+        }
+    }
+}
+
+/// The row pass of [`Shrink`] for `N`-channel pixels, with its buffers: each row's whole
+/// pixels are summed run by run, then every output pixel is ended at once, lane by lane
+/// (the sum carried into an output pixel is the part the pixel before it left over).
+struct ShrinkLine<const N: usize> {
+    steps: Shrink,
+    /// Per lane (output pixel and channel): the ending pixel's part, and the rest.
+    cut: Vec<u16>,
+    frac: Vec<u16>,
+    /// Per lane, for the row at hand: the whole pixels' sum, the ending pixel's value
+    /// (times 4) and its part left over.
+    sums: Vec<u16>,
+    ends: Vec<u16>,
+    rest: Vec<u16>,
+}
+
+impl<const N: usize> ShrinkLine<N> {
+    fn new(src_len: usize, dst_len: usize) -> ShrinkLine<N> {
+        let steps = Shrink::new(src_len, dst_len);
+        let cut: Vec<u16> = steps.ends.iter().flat_map(|&(_, c)| [c; N]).collect();
+        let frac = cut.iter().map(|&c| 0x4000u16.wrapping_sub(c)).collect();
+        let lanes = cut.len();
+        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes] }
+    }
+
+    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
+    fn line(&mut self, src: &[u8], out: &mut [u8]) {
+        let mut k = 0;
+        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N));
+        for (&(end, _), (sums, ends)) in self.steps.ends.iter().zip(lanes) {
+            let run = &src[k * N..end * N];
+            // A run of one colour (most of a frame's) sums as its count times the colour,
+            // which in 16 wrapping bits is the same.
+            if run.len() > N && run[N..] == run[..run.len() - N] {
+                let n = (end - k) as u16;
+                for (a, &v) in sums.iter_mut().zip(run) {
+                    *a = (v as u16).wrapping_mul(n);
+                }
+            } else {
+                let mut acc = [0u16; N];
+                for s in run.chunks_exact(N) {
+                    for ch in 0..N {
+                        acc[ch] = acc[ch].wrapping_add(s[ch] as u16);
+                    }
+                }
+                sums.copy_from_slice(&acc);
+            }
+            for (e, &v) in ends.iter_mut().zip(&src[end * N..(end + 1) * N]) {
+                *e = (v as u16) << 2;
+            }
+            k = end + 1;
+        }
+        for ((r, &v), &f) in self.rest.iter_mut().zip(&self.ends).zip(&self.frac) {
+            *r = mulhi(v, f);
+        }
+        let recip = self.steps.recip;
+        let lanes = self.sums.len();
+        for i in 0..lanes.min(out.len()) {
+            let carried = if i >= N { self.rest[i - N] } else { 0 };
+            let here = mulhi(self.ends[i], self.cut[i]).wrapping_add(carried.wrapping_add(self.sums[i]));
+            out[i] = pack(mulhi(here, recip));
+        }
+    }
+}
+
+/// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
+/// and each output row is written to `out` as it is ended.
+struct ShrinkRows {
+    steps: Shrink,
+    acc: Vec<u16>,
+    k: usize,
+    k_out: usize,
+}
+
+impl ShrinkRows {
+    fn new(src_len: usize, dst_len: usize, row_len: usize) -> ShrinkRows {
+        ShrinkRows { steps: Shrink::new(src_len, dst_len), acc: vec![0; row_len], k: 0, k_out: 0 }
+    }
+
+    fn push(&mut self, row: &[u8], out: &mut [u8]) {
+        let cut = self.steps.cut[self.k];
+        self.k += 1;
+        if cut == 0 {
+            for (a, &v) in self.acc.iter_mut().zip(row) {
+                *a = a.wrapping_add(v as u16);
+            }
+            return;
+        }
+        let n = self.acc.len();
+        let o = if self.k_out < self.steps.dst_len { Some(&mut out[self.k_out * n..][..n]) } else { None };
+        self.steps.end(cut, row, &mut self.acc, o);
+        self.k_out += 1;
+    }
+}
+
+/// pygame's `filter_shrink_X_SSE` / `filter_shrink_Y_SSE` over `lines` lines of a
+/// 4-channel buffer, from `src_len` to `dst_len` pixels along the lines (`along_x`: the
+/// lines are rows; otherwise columns).
+fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: bool) -> Vec<u8> {
+    let (width, height) = if along_x { (dst_len, lines) } else { (lines, dst_len) };
+    let mut out = vec![0u8; width * height * 4];
+    if along_x {
+        let mut steps = ShrinkLine::<4>::new(src_len, dst_len);
+        for (s, o) in src.chunks_exact(src_len * 4).zip(out.chunks_exact_mut(dst_len * 4)) {
+            steps.line(s, o);
+        }
+    } else {
+        let mut rows = ShrinkRows::new(src_len, dst_len, lines * 4);
+        for row in src.chunks_exact(lines * 4) {
+            rows.push(row, &mut out);
+        }
     }
     out
+}
+
+/// `smoothscale` of an opaque RGB canvas to `width` x `height` pixels into `out` (RGB, row
+/// by row), computing what [`Sprite::smoothscaled`] computes for the canvas as an opaque
+/// sprite, without the alpha lane; `upside_down`: the canvas holds the picture upside
+/// down (its last row is the picture's first). A shrink along both axes (CarRacing's
+/// frames) runs row by row, each row shrunk and at once folded into the column sums.
+pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usize, out: &mut [u8]) {
+    assert_eq!(out.len(), width * height * 3, "smoothscale_rgb: the output's size");
+    if width == 0 || height == 0 {
+        return;
+    }
+    if c.width == 0 || c.height == 0 {
+        out.fill(0);
+        return;
+    }
+    let lines = c.pixels.chunks_exact(c.width * 3);
+    let lines: Box<dyn Iterator<Item = &[u8]>> = if upside_down { Box::new(lines.rev()) } else { Box::new(lines) };
+    if !(width < c.width && height < c.height) {
+        let mut rgba = Vec::with_capacity(c.width * c.height * 4);
+        for p in lines.flat_map(|r| r.chunks_exact(3)) {
+            rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
+        }
+        let sprite = Sprite { width: c.width, height: c.height, rgba }.smoothscaled(width, height);
+        for (o, p) in out.chunks_exact_mut(3).zip(sprite.rgba.chunks_exact(4)) {
+            o.copy_from_slice(&p[..3]);
+        }
+        return;
+    }
+    let mut steps = ShrinkLine::<3>::new(c.width, width);
+    let mut rows = ShrinkRows::new(c.height, height, width * 3);
+    let mut line = vec![0u8; width * 3];
+    for src in lines {
+        steps.line(src, &mut line);
+        rows.push(&line, out);
+    }
 }
 
 /// pygame's `filter_expand_X` / `filter_expand_Y` (bilinear, 16.16 fixed point).
@@ -387,6 +562,28 @@ mod tests {
         assert_eq!((t.width, t.height), (57, 57));
         // Area averaging in 2^-14 fixed point loses at most a grey level or two.
         assert!(t.rgba.chunks_exact(4).all(|p| (p[0] as i32 - 200).abs() <= 2 && p[3] >= 253));
+    }
+
+    #[test]
+    fn smoothscale_of_a_canvas_is_that_of_the_opaque_sprite_either_way_up() {
+        let mut c = Canvas::new(203, 171);
+        for (i, p) in c.pixels.iter_mut().enumerate() {
+            *p = (i.wrapping_mul(2_654_435_761) >> 13) as u8;
+        }
+        let rgba: Vec<u8> = c.pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+        let sprite = Sprite { width: c.width, height: c.height, rgba };
+        let mut flipped = c.clone();
+        flipped.flip_vertical();
+        for (w, h) in [(96, 96), (31, 170), (203, 50), (250, 80), (7, 300)] {
+            let want: Vec<u8> =
+                sprite.smoothscaled(w, h).rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+            let mut out = vec![1u8; w * h * 3];
+            smoothscale_rgb(&c, false, w, h, &mut out);
+            assert_eq!(out, want, "{w}x{h}");
+            out.fill(1);
+            smoothscale_rgb(&flipped, true, w, h, &mut out);
+            assert_eq!(out, want, "{w}x{h} upside down");
+        }
     }
 
     #[test]
