@@ -1,8 +1,16 @@
 """The Box2D envs' step benchmark: BipedalWalker-v3 and BipedalWalkerHardcore-v3 by default
 (or the ids given: ``CarRacing-v3``, whose steps each draw the 96x96 observation), in one run: a single step through ``make``
-(fastgym against Gymnasium, the same pre-drawn random actions, resets timed apart), then
-batches of N sub-envs (fastgym's ``make_vec`` against Gymnasium's ``SyncVectorEnv``, and
-EnvPool's where it is installed and has the id).
+(fastgym against Gymnasium, the same pre-drawn random actions, resets timed apart, and
+EnvPool's ``num_envs=1`` env where it is installed), then batches of N sub-envs (fastgym's
+``make_vec`` against Gymnasium's ``SyncVectorEnv``, and EnvPool's where it is installed and
+has the id). LunarLander's ids work too.
+
+EnvPool steps on its own worker thread while the calling thread waits (its episode ends are
+not timed apart: it resets a sub-env on the step after the episode ends, inside that step).
+With ``--clock cpu`` its single step is the process's CPU time less the calling thread's (its
+worker's work), and the batches of every library are also timed on the process's CPU clock
+(all threads: fastgym's pool, EnvPool's worker and its caller's waiting), which a loaded
+machine's waits for a core do not inflate; ``--clock wall`` times everything on the wall clock.
 
 The two sides of each comparison are measured back to back, interleaved run by run, so that
 both see the same load; each figure is the median of ``--repeats`` runs. ``--clock cpu``
@@ -20,6 +28,7 @@ import time
 import bench_step
 import bench_vector
 import gymnasium as gym
+import numpy as np
 from _common import median, save
 
 import fastgym
@@ -27,19 +36,75 @@ import fastgym
 IDS = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3"]
 
 
+def envpool_single(env_id: str):
+    """A run of EnvPool's one-sub-env ``env_id`` over the given actions (seconds per step: its
+    worker thread's CPU with ``--clock cpu``, else the wall clock), or None without EnvPool or
+    the id."""
+    if bench_vector.not_importable("envpool") is not None:
+        return None
+    import envpool
+
+    task = bench_vector.ENVPOOL_IDS.get(env_id, env_id)
+    if task not in envpool.list_all_envs():
+        return None
+    env = envpool.make_gymnasium(task, num_envs=1, batch_size=1, num_threads=1, seed=0)
+
+    def run(actions: list) -> float:
+        env.reset()
+        batched = [np.asarray([a]) for a in actions]
+        step = env.step
+        wall, process, caller = time.perf_counter(), time.process_time(), time.thread_time()
+        for a in batched:
+            step(a)
+        if bench_step.clock is time.thread_time:  # the worker's CPU: the process's less the caller's
+            return ((time.process_time() - process) - (time.thread_time() - caller)) / len(batched)
+        return (time.perf_counter() - wall) / len(batched)
+
+    return run
+
+
 def single(env_id: str, steps: int, repeats: int) -> dict:
     ours, theirs = fastgym.make(env_id), gym.make(env_id)
     actions = bench_step.actions_for(theirs, steps)
     runs: dict[str, list[float]] = {"fastgym": [], "gymnasium": []}
-    for _ in range(repeats):  # interleaved: each pair of runs sees the same machine
+    peer = envpool_single(env_id)
+    if peer is not None:
+        runs["envpool"] = []
+    for _ in range(repeats):  # interleaved: each run of one side sees the machine the others see
         for name, env in (("fastgym", ours), ("gymnasium", theirs)):
             step_s, _, _ = bench_step.run(env, actions)
             runs[name].append(step_s / len(actions))
-    ours_s, theirs_s = median(runs["fastgym"]), median(runs["gymnasium"])
+        if peer is not None:
+            runs["envpool"].append(peer(actions))
+    out = {name: median(r) for name, r in runs.items()}
+    ours_s, theirs_s = out["fastgym"], out["gymnasium"]
     print(
         f"{env_id:26s} step: fastgym {ours_s * 1e6:8.1f} µs  Gymnasium {theirs_s * 1e6:8.1f} µs  {theirs_s / ours_s:5.1f}x"
+        + (f"  EnvPool {out['envpool'] * 1e6:8.1f} µs" if "envpool" in out else "")
     )
-    return {"fastgym_s": ours_s, "gymnasium_s": theirs_s, "ratio": theirs_s / ours_s, "runs": runs}
+    return {
+        "fastgym_s": ours_s,
+        "gymnasium_s": theirs_s,
+        "envpool_s": out.get("envpool"),
+        "ratio": theirs_s / ours_s,
+        "runs": runs,
+    }
+
+
+def rates(bench: bench_vector.Bench, n: int, seconds: float) -> tuple[float, float]:
+    """Sub-env steps per second of a run of about ``seconds`` (after a first step, which may
+    allocate): per wall second, and per CPU second of the whole process."""
+    bench.step(bench.actions[0])
+    step, actions = bench.step, bench.actions
+    steps = 0
+    wall, process = time.perf_counter(), time.process_time()
+    end = wall + seconds
+    while True:
+        step(actions[steps % len(actions)])
+        steps += 1
+        if time.perf_counter() >= end:
+            break
+    return steps * n / (time.perf_counter() - wall), steps * n / (time.process_time() - process)
 
 
 def batch(env_id: str, n: int, seconds: float, repeats: int) -> dict:
@@ -55,19 +120,25 @@ def batch(env_id: str, n: int, seconds: float, repeats: int) -> dict:
         except bench_vector.Skip as e:
             print(f"{env_id:26s} N={n}: {name} skipped: {e}")
     runs: dict[str, list[float]] = {name: [] for name in benches}
+    cpu_runs: dict[str, list[float]] = {name: [] for name in benches}
     for _ in range(repeats):
         for name, bench in benches.items():
-            runs[name] += bench_vector.steps_per_second(bench, n, seconds, 1)
+            wall, cpu_rate = rates(bench, n, seconds)
+            runs[name].append(wall)
+            cpu_runs[name].append(cpu_rate)
     for bench in benches.values():
         bench.close()
     out = {name: median(r) for name, r in runs.items()}
+    cpu = {name: median(r) for name, r in cpu_runs.items()}
     ratio = out["fastgym"] / out["gymnasium_sync"]
     print(
         f"{env_id:26s} N={n:5d}: fastgym {out['fastgym'] / 1e3:8.1f} k steps/s  SyncVectorEnv "
         f"{out['gymnasium_sync'] / 1e3:7.2f} k steps/s  {ratio:5.1f}x"
         + (f"  EnvPool {out['envpool'] / 1e3:8.1f} k" if "envpool" in out else "")
+        + "  per CPU second: "
+        + "  ".join(f"{name} {v / 1e3:.1f} k" for name, v in cpu.items())
     )
-    return {"steps_per_s": out, "ratio": ratio, "runs": runs}
+    return {"steps_per_s": out, "steps_per_cpu_s": cpu, "ratio": ratio, "runs": runs, "cpu_runs": cpu_runs}
 
 
 def main() -> None:
