@@ -839,6 +839,83 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     /// `b2World::Step(dt, velocityIterations, positionIterations)`; the listener's calls are
     /// in [`World::events`] afterwards.
     pub fn step(&mut self, dt: f32, velocity_iterations: u32, position_iterations: u32) -> Result<(), Full> {
+        let step = self.step_start(dt, velocity_iterations, position_iterations)?;
+        if self.step_complete && step.dt > 0.0 {
+            self.solve(&step)?;
+        }
+        self.step_finish(&step)
+    }
+
+    /// [`World::step`] for several worlds at once (`None`: a lane left out), each world's
+    /// operations the same, in the same order, as its own step's: only the velocity
+    /// iterations of their islands run in lock step, one joint (or one island's contacts) of
+    /// each world in turn, so that the worlds' serial chains of float operations overlap on
+    /// one core. A world that runs out of storage stops where its own step would; the first
+    /// such error is returned.
+    pub fn step_lanes(
+        worlds: &mut [Option<&mut Self>],
+        dt: f32,
+        velocity_iterations: u32,
+        position_iterations: u32,
+    ) -> Result<(), Full> {
+        assert!(worlds.len() <= LANES, "at most {LANES} worlds step in lock step");
+        let mut result = Ok(());
+        let mut steps = [TimeStep::default(); LANES];
+        // Lanes still building and solving islands, and where each is in its body list.
+        let mut solving = [false; LANES];
+        let mut cursors = [0usize; LANES];
+        for (i, lane) in worlds.iter_mut().enumerate() {
+            let Some(w) = lane else { continue };
+            match w.step_start(dt, velocity_iterations, position_iterations) {
+                Ok(step) => {
+                    steps[i] = step;
+                    if w.step_complete && step.dt > 0.0 {
+                        w.solve_start();
+                        solving[i] = true;
+                    } else if let Err(e) = w.step_finish(&step) {
+                        result = result.and(Err(e));
+                    }
+                }
+                Err(e) => {
+                    result = result.and(Err(e));
+                    *lane = None;
+                }
+            }
+        }
+        LANE_SCRATCH.with_borrow_mut(|scratches| loop {
+            let mut islands: [Option<Island<NB, NC, NJ>>; LANES] = [None; LANES];
+            for (i, lane) in worlds.iter_mut().enumerate() {
+                let Some(w) = lane.as_deref_mut().filter(|_| solving[i]) else { continue };
+                islands[i] = w.next_island(&mut cursors[i]);
+                if islands[i].is_none() {
+                    solving[i] = false;
+                    if let Err(e) = w.solve_end().and_then(|()| w.step_finish(&steps[i])) {
+                        result = result.and(Err(e));
+                    }
+                }
+            }
+            if islands.iter().all(Option::is_none) {
+                return;
+            }
+            let mut solves: [Option<IslandSolve<'_, NJ>>; LANES] = std::array::from_fn(|_| None);
+            for (i, (lane, scratch)) in worlds.iter_mut().zip(scratches.iter_mut()).enumerate() {
+                if let (Some(w), Some(island)) = (lane.as_deref_mut(), &islands[i]) {
+                    solves[i] = Some(island.solve_begin(w, &steps[i], scratch));
+                }
+            }
+            IslandSolve::iterate_lanes(&mut solves, velocity_iterations);
+            for (i, (lane, solve)) in worlds.iter_mut().zip(solves).enumerate() {
+                if let (Some(w), Some(island), Some(solve)) = (lane.as_deref_mut(), &islands[i], solve) {
+                    island.solve_finish(w, &steps[i], solve);
+                    w.island_solved(island);
+                }
+            }
+        });
+        result
+    }
+
+    /// The part of [`World::step`] before the islands are solved.
+    fn step_start(&mut self, dt: f32, velocity_iterations: u32, position_iterations: u32) -> Result<TimeStep, Full> {
         self.event_count = 0;
         self.events_overflowed = false;
         if self.new_fixture {
@@ -854,11 +931,13 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
             warm_starting: true,
         };
         self.collide();
-        if self.step_complete && step.dt > 0.0 {
-            self.solve(&step)?;
-        }
+        Ok(step)
+    }
+
+    /// The part of [`World::step`] after the islands are solved.
+    fn step_finish(&mut self, step: &TimeStep) -> Result<(), Full> {
         if step.dt > 0.0 {
-            self.solve_toi(&step)?;
+            self.solve_toi(step)?;
             self.inv_dt0 = step.inv_dt;
         }
         // (Only listed bodies have forces: a free slot is a default body.)
@@ -871,8 +950,18 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     }
 
     fn solve(&mut self, step: &TimeStep) -> Result<(), Full> {
-        // The flags of the listed bodies, contacts and joints: a free slot's are set afresh
-        // when it is taken.
+        self.solve_start();
+        let mut cursor = 0;
+        while let Some(island) = self.next_island(&mut cursor) {
+            island.solve(self, step);
+            self.island_solved(&island);
+        }
+        self.solve_end()
+    }
+
+    /// `b2World::Solve`'s start: the flags of the listed bodies, contacts and joints cleared
+    /// (a free slot's are set afresh when it is taken).
+    fn solve_start(&mut self) {
         for &b in self.body_list.as_slice() {
             self.bodies[usize::from(b)].island = false;
         }
@@ -882,9 +971,15 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         for &j in self.joint_list.as_slice() {
             self.joints[usize::from(j)].island = false;
         }
-        let body_list = self.body_list;
-        for &seed in body_list.as_slice() {
-            let seed = usize::from(seed);
+    }
+
+    /// The next island of `b2World::Solve`, grown from the first seed at or after `cursor`
+    /// in the body list (which a solve does not change), `cursor` moved past it; None when
+    /// no seed is left.
+    fn next_island(&mut self, cursor: &mut usize) -> Option<Island<NB, NC, NJ>> {
+        while *cursor < self.body_list.len() {
+            let seed = usize::from(self.body_list.as_slice()[*cursor]);
+            *cursor += 1;
             let sb = &self.bodies[seed];
             if sb.island || !sb.awake || sb.kind == BodyType::Static {
                 continue;
@@ -937,14 +1032,24 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
                     self.bodies[other].island = true;
                 }
             }
-            island.solve(self, step);
-            for &b in island.bodies.as_slice() {
-                let b = usize::from(b);
-                if self.bodies[b].kind == BodyType::Static {
-                    self.bodies[b].island = false;
-                }
+            return Some(island);
+        }
+        None
+    }
+
+    /// After an island's solve: its static bodies may join the next island too.
+    fn island_solved(&mut self, island: &Island<NB, NC, NJ>) {
+        for &b in island.bodies.as_slice() {
+            let b = usize::from(b);
+            if self.bodies[b].kind == BodyType::Static {
+                self.bodies[b].island = false;
             }
         }
+    }
+
+    /// `b2World::Solve`'s end: the moved bodies' fixtures synchronized, new contacts found.
+    fn solve_end(&mut self) -> Result<(), Full> {
+        let body_list = self.body_list;
         for &b in body_list.as_slice() {
             let b = usize::from(b);
             if !self.bodies[b].island || self.bodies[b].kind == BodyType::Static {
@@ -1205,8 +1310,13 @@ impl Scratch {
     }
 }
 
+/// How many worlds [`World::step_lanes`] steps in lock step.
+pub const LANES: usize = crate::vector::BLOCK;
+
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+    /// [`World::step_lanes`]'s: one scratch for each world.
+    static LANE_SCRATCH: std::cell::RefCell<[Scratch; LANES]> = std::cell::RefCell::new(Default::default());
 }
 
 /// `b2ContactSolver`: the constraints of an island's contacts (each written whole by
@@ -1802,6 +1912,47 @@ impl JointIterate {
     }
 }
 
+/// An island solve between [`Island::solve_begin`] and [`Island::solve_finish`]: its
+/// bodies' positions and velocities, its contacts' constraints and its joints'.
+struct IslandSolve<'s, const NJ: usize> {
+    positions: &'s mut [Position],
+    velocities: &'s mut [Velocity],
+    solver: ContactSolver<'s>,
+    iterates: [JointIterate; NJ],
+    joint_count: usize,
+}
+
+impl<const NJ: usize> IslandSolve<'_, NJ> {
+    /// One velocity iteration: the joints in order, then the contacts.
+    #[inline(always)]
+    fn iterate(&mut self) {
+        for joint in &mut self.iterates[..self.joint_count] {
+            joint.solve(self.velocities);
+        }
+        self.solver.solve_velocity_constraints(self.velocities);
+    }
+
+    /// `iterations` velocity iterations of each solve, in lock step: each solve's operations
+    /// are [`IslandSolve::iterate`]'s in its order, but its joint `k` runs beside the other
+    /// solves' joint `k`, and its contacts beside theirs. The solves share no data, so each
+    /// one's chain of dependent operations runs while the others' wait on their latencies.
+    fn iterate_lanes(solves: &mut [Option<Self>], iterations: u32) {
+        let joints = solves.iter().flatten().map(|s| s.joint_count).max().unwrap_or(0);
+        for _ in 0..iterations {
+            for k in 0..joints {
+                for s in solves.iter_mut().flatten() {
+                    if k < s.joint_count {
+                        s.iterates[k].solve(s.velocities);
+                    }
+                }
+            }
+            for s in solves.iter_mut().flatten() {
+                s.solver.solve_velocity_constraints(s.velocities);
+            }
+        }
+    }
+}
+
 impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     fn add_body<const NF: usize, const NP: usize>(&mut self, world: &mut World<NB, NF, NC, NJ, NP>, b: usize) {
         world.bodies[b].island_index = self.bodies.len();
@@ -1818,6 +1969,20 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         step: &TimeStep,
         scratch: &mut Scratch,
     ) {
+        let mut solve = self.solve_begin(world, step, scratch);
+        for _ in 0..step.velocity_iterations {
+            solve.iterate();
+        }
+        self.solve_finish(world, step, solve);
+    }
+
+    /// `b2Island::Solve` up to its velocity iterations.
+    fn solve_begin<'s, const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        step: &TimeStep,
+        scratch: &'s mut Scratch,
+    ) -> IslandSolve<'s, NJ> {
         let h = step.dt;
         let n = self.bodies.len();
         let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
@@ -1851,14 +2016,20 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        let iterates = &mut iterates[..joints.len()];
-        for _ in 0..step.velocity_iterations {
-            for joint in iterates.iter_mut() {
-                joint.solve(velocities);
-            }
-            solver.solve_velocity_constraints(velocities);
-        }
-        for (joint, &j) in iterates.iter().zip(joints.as_slice()) {
+        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len() }
+    }
+
+    /// `b2Island::Solve` after its velocity iterations.
+    fn solve_finish<const NF: usize, const NP: usize>(
+        &self,
+        world: &mut World<NB, NF, NC, NJ, NP>,
+        step: &TimeStep,
+        solve: IslandSolve<'_, NJ>,
+    ) {
+        let h = step.dt;
+        let IslandSolve { positions, velocities, solver, iterates, joint_count } = solve;
+        let joints = self.joints;
+        for (joint, &j) in iterates[..joint_count].iter().zip(joints.as_slice()) {
             let j = &mut world.joints[usize::from(j)];
             j.impulse = joint.impulse;
             j.motor_impulse = joint.motor_impulse;
