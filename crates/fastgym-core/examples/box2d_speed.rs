@@ -3,13 +3,17 @@
 //! observation and reward (bit for bit: two builds that print the same checksum stepped the
 //! same) and the thread CPU nanoseconds per step (so a loaded machine's waits for a core
 //! are not counted). Small enough to run under callgrind.
-//! `cargo run --release -p fastgym-core --example box2d_speed [env] [steps] [repeats]`
-//! (env: lunar, lunarcont, bipedal, hardcore or all).
+//! `cargo run --release -p fastgym-core --example box2d_speed [env] [steps] [repeats] [mode]`
+//! (env: lunar, lunarcont, bipedal, hardcore or all; mode: `single`, the default, one env;
+//! `block`, a batch's block of eight sub-envs stepped together by `Env::step_block`, `steps`
+//! steps of each; `serial`, the same eight sub-envs stepped one by one by `Env::step`, which
+//! must print `block`'s checksum). In the batch modes the time is per sub-env step.
 
 use fastgym_core::envs::bipedal_walker::{self, BipedalWalker, BipedalWalkerEnv};
 use fastgym_core::envs::lunar_lander::{self, LunarLander, LunarLanderEnv};
 use fastgym_core::envs::Env;
 use fastgym_core::rng::Generator;
+use fastgym_core::vector::BLOCK;
 
 /// `struct timespec` of Linux x86-64.
 #[repr(C)]
@@ -39,6 +43,20 @@ impl Sum {
         for byte in word.to_le_bytes() {
             self.0 = (self.0 ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
         }
+    }
+}
+
+/// [`run`] or [`run_block`], as `mode` says.
+fn run_mode<E: Env<Obs = f32>>(
+    mode: &str,
+    p: &E::Params,
+    steps: usize,
+    limit: usize,
+    action: &mut dyn FnMut(&mut Generator) -> E::Action,
+) -> (u64, f64) {
+    match mode {
+        "single" => run::<E>(p, steps, limit, action),
+        _ => run_block::<E>(p, steps, limit, mode == "block", action),
     }
 }
 
@@ -77,6 +95,63 @@ fn run<E: Env<Obs = f32>>(
     (sum.0, spent / steps as f64)
 }
 
+/// [`run`] for a block of [`BLOCK`] sub-envs (sub-env `j` seeded `j`, its actions from a
+/// generator seeded `100 + j`), stepped together by `Env::step_block` (`together`) or one by
+/// one by `Env::step`; the nanoseconds are per sub-env step.
+fn run_block<E: Env<Obs = f32>>(
+    p: &E::Params,
+    steps: usize,
+    limit: usize,
+    together: bool,
+    action: &mut dyn FnMut(&mut Generator) -> E::Action,
+) -> (u64, f64) {
+    let params = vec![p.clone(); BLOCK];
+    let mut rngs: Vec<Option<Generator>> = (0..BLOCK as u128).map(|j| Some(Generator::from_seed(j))).collect();
+    let mut action_rngs: Vec<Generator> = (0..BLOCK as u128).map(|j| Generator::from_seed(100 + j)).collect();
+    let mut states: Vec<E::State> = rngs
+        .iter_mut()
+        .map(|r| E::reset(p, r.as_mut().expect("seeded"), &Default::default()).expect("reset").0)
+        .collect();
+    let live = [true; BLOCK];
+    let mut out =
+        vec![
+            (fastgym_core::envs::Outcome { reward: 0.0, terminated: false, truncated: false }, Default::default());
+            BLOCK
+        ];
+    let mut obs = vec![E::Obs::default(); E::OBS_LEN];
+    let mut sum = Sum(0xcbf2_9ce4_8422_2325);
+    let mut spent = 0.0;
+    let mut t = [0usize; BLOCK];
+    for _ in 0..steps {
+        let actions: Vec<E::Action> = action_rngs.iter_mut().map(|g| action(g)).collect();
+        let start = thread_ns();
+        if together {
+            E::step_block(&params, true, &mut states, &actions, &live, &mut rngs, &mut out);
+        } else {
+            for j in 0..BLOCK {
+                out[j] = E::step(p, &mut states[j], actions[j], rngs[j].as_mut().expect("seeded"));
+            }
+        }
+        spent += thread_ns() - start;
+        for j in 0..BLOCK {
+            let (o, _) = out[j];
+            E::write_obs(p, &states[j], &mut obs);
+            for &x in &obs {
+                sum.add(u64::from(x.to_bits()));
+            }
+            sum.add(o.reward.to_bits());
+            t[j] += 1;
+            if o.terminated || t[j] == limit {
+                sum.add(u64::from(o.terminated));
+                let rng = rngs[j].as_mut().expect("seeded");
+                states[j] = E::reset_after(p, Some(&states[j]), rng, &Default::default()).expect("reset").0;
+                t[j] = 0;
+            }
+        }
+    }
+    (sum.0, spent / (steps * BLOCK) as f64)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -86,6 +161,8 @@ fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "all".into());
     let steps: usize = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
     let repeats: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let mode = std::env::args().nth(4).unwrap_or_else(|| "single".into());
+    assert!(["single", "block", "serial"].contains(&mode.as_str()), "mode: single, block or serial");
     for name in ["lunar", "lunarcont", "bipedal", "hardcore"] {
         if which != "all" && which != name {
             continue;
@@ -94,19 +171,19 @@ fn main() {
         let mut times = Vec::new();
         for _ in 0..repeats {
             let (sum, ns) = match name {
-                "lunar" => run::<LunarLanderEnv<false>>(&LunarLander::default(), steps, 1000, &mut |g| {
+                "lunar" => run_mode::<LunarLanderEnv<false>>(&mode, &LunarLander::default(), steps, 1000, &mut |g| {
                     lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
                 }),
                 "lunarcont" => {
                     let p = LunarLander { continuous: true, ..LunarLander::default() };
-                    run::<LunarLanderEnv<true>>(&p, steps, 1000, &mut |g| {
+                    run_mode::<LunarLanderEnv<true>>(&mode, &p, steps, 1000, &mut |g| {
                         lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)])
                     })
                 }
                 _ => {
                     let p = BipedalWalker { hardcore: name == "hardcore" };
                     let limit = if p.hardcore { 2000 } else { 1600 };
-                    run::<BipedalWalkerEnv>(&p, steps, limit, &mut |g| bipedal_walker::Action {
+                    run_mode::<BipedalWalkerEnv>(&mode, &p, steps, limit, &mut |g| bipedal_walker::Action {
                         a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
                         ty: fastgym_core::envs::num::Ty::F32,
                     })
@@ -116,6 +193,6 @@ fn main() {
             times.push(ns);
         }
         assert!(sums.iter().all(|&s| s == sums[0]), "the runs differ");
-        println!("{name:<10} {steps} steps  checksum {:016x}  {:8.0} ns/step", sums[0], median(times));
+        println!("{name:<10} {mode:<6} {steps} steps  checksum {:016x}  {:8.0} ns/step", sums[0], median(times));
     }
 }

@@ -248,6 +248,18 @@ fn create_moon<const NB: usize, const NF: usize, const NC: usize, const NJ: usiz
     Ok(moon)
 }
 
+/// `world.Step(1/FPS, 6*30, 2*30)`'s arguments.
+const WORLD_STEP: (f32, u32, u32) = ((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+
+/// What a step's engines did: their powers, and the firings that make particles.
+#[derive(Clone, Copy, Default)]
+struct Fired {
+    m_power: f64,
+    s_power: f64,
+    firings: [Option<Firing>; 2],
+    count: usize,
+}
+
 /// An engine's firing, as Gymnasium's `_create_particle` gets it: the particle's density
 /// (`mass`), where it starts (the impulse's point), its `ttl` (the engine's power) and the
 /// impulse it gets (the opposite of the lander's).
@@ -366,16 +378,65 @@ impl LunarLander {
     /// makes a particle, and the particles step with the lander's world.
     #[inline(always)]
     pub fn step(&self, s: &mut State, action: Action, rng: &mut Generator) -> (f64, bool, bool) {
-        let mut firings = [None; 2];
-        let mut fired = 0;
+        let fired = self.step_engines(s, action, rng);
+        // Cannot fail: the world's storage is sized for this env.
+        let _ = s.world.step(WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
+        self.step_end(s, &fired)
+    }
+
+    /// [`LunarLander::step`] for several sub-envs at once (`None`: a lane left out), their
+    /// worlds stepped in lock step ([`World::step_lanes`]); each sub-env's result is its own
+    /// step's, bit for bit.
+    pub fn step_lanes(
+        &self,
+        states: &mut [Option<&mut State>],
+        actions: &[Action],
+        rngs: &mut [Option<&mut Generator>],
+        out: &mut [(f64, bool, bool)],
+    ) {
+        let mut fired = [Fired::default(); crate::box2d::world::LANES];
+        for (i, (s, rng)) in states.iter_mut().zip(rngs.iter_mut()).enumerate() {
+            if let (Some(s), Some(rng)) = (s, rng) {
+                fired[i] = self.step_engines(s, actions[i], rng);
+            }
+        }
+        let n = states.len();
+        let mut worlds: [Option<&mut World>; crate::box2d::world::LANES] = std::array::from_fn(|_| None);
+        for (w, s) in worlds.iter_mut().zip(states.iter_mut()) {
+            *w = s.as_deref_mut().map(|s| &mut s.world);
+        }
+        // Cannot fail: the worlds' storage is sized for this env.
+        let _ = World::step_lanes(&mut worlds[..n], WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
+        for (i, s) in states.iter_mut().enumerate() {
+            if let Some(s) = s {
+                out[i] = self.step_end(s, &fired[i]);
+            }
+        }
+    }
+
+    /// The part of a step before the world's: wind and engines (their particles' firings
+    /// kept, main engine first, if particles are made).
+    #[inline(always)]
+    fn step_engines(&self, s: &mut State, action: Action, rng: &mut Generator) -> Fired {
+        let mut fired = Fired::default();
         let make = self.make_particles;
-        let out = self.step_firing(s, action, rng, |f| {
+        let (m_power, s_power) = self.engines(s, action, rng, |f| {
             if make {
-                firings[fired] = Some(f);
-                fired += 1;
+                fired.firings[fired.count] = Some(f);
+                fired.count += 1;
             }
         });
-        for f in firings.into_iter().flatten() {
+        fired.m_power = m_power;
+        fired.s_power = s_power;
+        fired
+    }
+
+    /// The part of a step after the world's: contacts, observation and reward, then the
+    /// particles.
+    #[inline(always)]
+    fn step_end(&self, s: &mut State, fired: &Fired) -> (f64, bool, bool) {
+        let out = self.landed(s, fired.m_power, fired.s_power);
+        for f in fired.firings.into_iter().flatten() {
             s.particles.fire(self.gravity as f32, &s.smooth_y, f);
         }
         if !s.particles.is_empty() {
@@ -384,16 +445,11 @@ impl LunarLander {
         out
     }
 
-    /// The lander's part of [`LunarLander::step`], handing each engine's firing to `fire`
-    /// (main engine first), where Gymnasium creates its particles when it renders.
+    /// The lander's part of a step before the world's, handing each engine's firing to
+    /// `fire` (main engine first), where Gymnasium creates its particles when it renders:
+    /// the main and side engines' powers.
     #[inline(always)]
-    fn step_firing<F: FnMut(Firing)>(
-        &self,
-        s: &mut State,
-        action: Action,
-        rng: &mut Generator,
-        mut fire: F,
-    ) -> (f64, bool, bool) {
+    fn engines<F: FnMut(Firing)>(&self, s: &mut State, action: Action, rng: &mut Generator, mut fire: F) -> (f64, f64) {
         let lander = s.lander;
         if self.enable_wind && !(s.ground_contact[0] || s.ground_contact[1]) {
             let wave = |k: i64| ((0.02 * k as f64).sin() + (std::f64::consts::PI * 0.01 * k as f64).sin()).tanh();
@@ -460,8 +516,13 @@ impl LunarLander {
             let firing = Firing { mass: 0.7, pos: impulse_pos, ttl: s_power, impulse };
             fire_engine(&mut s.world, lander, firing, &mut fire);
         }
-        // Cannot fail: the world's storage is sized for this env.
-        let _ = s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+        (m_power, s_power)
+    }
+
+    /// The lander's part of a step after the world's, given the engines' powers.
+    #[inline(always)]
+    fn landed(&self, s: &mut State, m_power: f64, s_power: f64) -> (f64, bool, bool) {
+        let lander = s.lander;
         for e in s.world.events() {
             if e.begin && (e.body_a == lander || e.body_b == lander) {
                 s.game_over = true;
@@ -545,6 +606,45 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
     #[inline(always)]
     fn write_obs(_p: &LunarLander, state: &State, out: &mut [f32]) {
         out.copy_from_slice(&state.obs);
+    }
+
+    /// The block's worlds step in lock step ([`LunarLander::step_lanes`]) when the sub-envs
+    /// share their parameters; otherwise one by one.
+    fn step_block(
+        params: &[LunarLander],
+        uniform: bool,
+        states: &mut [State],
+        actions: &[Action],
+        live: &[bool],
+        rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, Info)],
+    ) {
+        if !uniform {
+            for i in 0..states.len() {
+                if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
+                    out[i] = Self::step(&params[i], &mut states[i], actions[i], rng);
+                }
+            }
+            return;
+        }
+        const LANES: usize = crate::box2d::world::LANES;
+        let k = states.len();
+        let mut lanes: [Option<&mut State>; LANES] = std::array::from_fn(|_| None);
+        let mut lane_rngs: [Option<&mut Generator>; LANES] = std::array::from_fn(|_| None);
+        for (i, (s, rng)) in states.iter_mut().zip(rngs.iter_mut()).enumerate() {
+            if let (true, Some(rng)) = (live[i], rng.as_mut()) {
+                lanes[i] = Some(s);
+                lane_rngs[i] = Some(rng);
+            }
+        }
+        let mut stepped = [(0.0, false, false); LANES];
+        params[0].step_lanes(&mut lanes[..k], actions, &mut lane_rngs[..k], &mut stepped);
+        for i in 0..k {
+            if lanes[i].is_some() {
+                let (reward, terminated, int_reward) = stepped[i];
+                out[i] = (Outcome { reward, terminated, truncated: false }, Info { int_reward });
+            }
+        }
     }
 }
 
@@ -705,7 +805,7 @@ impl Particles {
     fn step(&mut self) {
         for p in &mut self.list {
             // Cannot fail: a particle's world has room for its few contacts.
-            let _ = p.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+            let _ = p.world.step(WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
         }
     }
 
@@ -752,4 +852,62 @@ fn particles_value(s: &State) -> Value {
 
 fn dropped_value(s: &State) -> Value {
     Value::Bool(s.particles.dropped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vector::BLOCK;
+
+    /// Steps a block of sub-envs with `Env::step_block` (some lanes left out at times) and a
+    /// copy of each with `Env::step`, resetting both at episode ends: observations, rewards
+    /// and flags must agree bit for bit at every step, and the whole states (as snapshots)
+    /// every 50 steps and at episode ends.
+    fn check_block_equals_single_steps<const C: bool>(p: LunarLander, steps: usize) {
+        let params = vec![p; BLOCK];
+        let mut rngs: Vec<Option<Generator>> = (0..BLOCK as u128).map(|j| Some(Generator::from_seed(j))).collect();
+        let mut states: Vec<State> =
+            rngs.iter_mut().map(|r| LunarLanderEnv::<C>::reset(&p, r.as_mut().unwrap(), &()).unwrap().0).collect();
+        let (mut alone, mut alone_rngs) = (states.clone(), rngs.clone());
+        let mut draw = Generator::from_seed(99);
+        let mut out = [(Outcome { reward: 0.0, terminated: false, truncated: false }, Info::default()); BLOCK];
+        for t in 0..steps {
+            let live: [bool; BLOCK] = std::array::from_fn(|j| (t + j) % 7 != 0);
+            let actions: Vec<Action> = (0..BLOCK)
+                .map(|_| {
+                    if C {
+                        Action::Continuous([draw.uniform(-1.0, 1.0), draw.uniform(-1.0, 1.0)])
+                    } else {
+                        Action::Discrete(draw.integers(0, 4) as u8, None)
+                    }
+                })
+                .collect();
+            LunarLanderEnv::<C>::step_block(&params, true, &mut states, &actions, &live, &mut rngs, &mut out);
+            for j in (0..BLOCK).filter(|&j| live[j]) {
+                let (o, info) =
+                    LunarLanderEnv::<C>::step(&p, &mut alone[j], actions[j], alone_rngs[j].as_mut().unwrap());
+                assert_eq!(out[j].0.reward.to_bits(), o.reward.to_bits(), "step {t}, sub-env {j}");
+                assert_eq!((out[j].0.terminated, out[j].1), (o.terminated, info), "step {t}, sub-env {j}");
+                assert_eq!(states[j].obs.map(f32::to_bits), alone[j].obs.map(f32::to_bits), "step {t}, sub-env {j}");
+                if t % 50 == 0 || o.terminated {
+                    assert_eq!(states[j].snapshot(), alone[j].snapshot(), "step {t}, sub-env {j}");
+                }
+                if o.terminated {
+                    let r = rngs[j].as_mut().unwrap();
+                    states[j] = LunarLanderEnv::<C>::reset_after(&p, Some(&states[j]), r, &()).unwrap().0;
+                    let r = alone_rngs[j].as_mut().unwrap();
+                    alone[j] = LunarLanderEnv::<C>::reset_after(&p, Some(&alone[j]), r, &()).unwrap().0;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_block_in_lock_step_steps_each_sub_env_as_its_own_step_does() {
+        check_block_equals_single_steps::<false>(LunarLander::default(), 400);
+        let wind = LunarLander { continuous: true, enable_wind: true, ..LunarLander::default() };
+        check_block_equals_single_steps::<true>(wind, 400);
+        let particles = LunarLander { make_particles: true, ..LunarLander::default() };
+        check_block_equals_single_steps::<false>(particles, 150);
+    }
 }
