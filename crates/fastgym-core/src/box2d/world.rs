@@ -850,16 +850,16 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
     /// operations the same, in the same order, as its own step's: only the velocity
     /// iterations of their islands run in lock step, one joint (or one island's contacts) of
     /// each world in turn, so that the worlds' serial chains of float operations overlap on
-    /// one core. A world that runs out of storage stops where its own step would; the first
-    /// such error is returned.
+    /// one core. A world that runs out of storage stops where its own step would, with its
+    /// step's error in its lane of the result.
     pub fn step_lanes(
         worlds: &mut [Option<&mut Self>],
         dt: f32,
         velocity_iterations: u32,
         position_iterations: u32,
-    ) -> Result<(), Full> {
+    ) -> [Result<(), Full>; LANES] {
         assert!(worlds.len() <= LANES, "at most {LANES} worlds step in lock step");
-        let mut result = Ok(());
+        let mut result = [Ok(()); LANES];
         let mut steps = [TimeStep::default(); LANES];
         // Lanes still building and solving islands, and where each is in its body list.
         let mut solving = [false; LANES];
@@ -872,12 +872,12 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
                     if w.step_complete && step.dt > 0.0 {
                         w.solve_start();
                         solving[i] = true;
-                    } else if let Err(e) = w.step_finish(&step) {
-                        result = result.and(Err(e));
+                    } else {
+                        result[i] = w.step_finish(&step);
                     }
                 }
                 Err(e) => {
-                    result = result.and(Err(e));
+                    result[i] = Err(e);
                     *lane = None;
                 }
             }
@@ -889,9 +889,7 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
                 islands[i] = w.next_island(&mut cursors[i]);
                 if islands[i].is_none() {
                     solving[i] = false;
-                    if let Err(e) = w.solve_end().and_then(|()| w.step_finish(&steps[i])) {
-                        result = result.and(Err(e));
-                    }
+                    result[i] = w.solve_end().and_then(|()| w.step_finish(&steps[i]));
                 }
             }
             if islands.iter().all(Option::is_none) {

@@ -33,7 +33,7 @@ use super::num::{f16_round, Num, Ty};
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
 use crate::box2d::math::{v2, Vec2};
-use crate::box2d::world::{BodyType, FixtureDef, RevoluteDef, World as World_};
+use crate::box2d::world::{BodyType, FixtureDef, Full, RevoluteDef, World as World_};
 use crate::error::{Error, Result};
 use crate::render::Canvas;
 use crate::rng::Generator;
@@ -68,6 +68,9 @@ pub const CLOUDS: usize = TERRAIN_LENGTH / 20;
 /// polygons, which stay under 50, and the walker's 5), 64 contacts, 4 joints and 512 tree
 /// nodes.
 pub type World = World_<256, 256, 64, 4, 512>;
+
+/// `world.Step(1/FPS, 6*30, 2*30)`'s arguments.
+const WORLD_STEP: (f32, u32, u32) = ((1.0 / FPS) as f32, 6 * 30, 2 * 30);
 
 /// Gymnasium's keyword (`hardcore`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -413,6 +416,14 @@ impl BipedalWalker {
     /// One step of Gymnasium's `step(action)`: the reward and `terminated`, and whether the
     /// reward is Gymnasium's int. Errors only if the world's storage overflows.
     pub fn step(&self, s: &mut State, action: Action) -> Result<(f64, bool, bool)> {
+        Self::motors(s, action);
+        let stepped = s.world.step(WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
+        self.step_end(s, action, stepped)
+    }
+
+    /// The part of a step before the world's: the motors' speeds and torques.
+    #[inline(always)]
+    fn motors(s: &mut State, action: Action) {
         // The joints were created hip, knee, hip, knee; the world lists each new one first.
         let joint_ids = Self::joint_ids(s);
         let speeds = [SPEED_HIP, SPEED_KNEE, SPEED_HIP, SPEED_KNEE];
@@ -424,9 +435,13 @@ impl BipedalWalker {
             // A float16 product is rounded to half (float32's is rounded once, by `as`).
             joint.def.max_motor_torque = if action.ty == Ty::F16 { f16_round(torque) } else { torque } as f32;
         }
-        s.world
-            .step((1.0 / FPS) as f32, 6 * 30, 2 * 30)
-            .map_err(|e| Error::Value(format!("BipedalWalker: {}", e.0)))?;
+    }
+
+    /// The part of a step after the world's (`stepped`: how the world's step went).
+    #[inline(always)]
+    fn step_end(&self, s: &mut State, action: Action, stepped: Result<(), Full>) -> Result<(f64, bool, bool)> {
+        stepped.map_err(|e| Error::Value(format!("BipedalWalker: {}", e.0)))?;
+        let joint_ids = Self::joint_ids(s);
         if s.world.events_overflowed {
             return Err(Error::Value("BipedalWalker: too many contact events in one step".into()));
         }
@@ -516,6 +531,20 @@ impl BipedalWalker {
     }
 }
 
+/// A step's outcome and info: the storage is sized for any terrain Gymnasium draws; should
+/// it ever overflow, the episode ends (the error is not silent: the info says so).
+#[inline(always)]
+fn outcome(stepped: Result<(f64, bool, bool)>, action: Action) -> (Outcome, Info) {
+    match stepped {
+        Ok((reward, terminated, int_reward)) => {
+            (Outcome { reward, terminated, truncated: false }, Info { int_reward, ty: action.ty })
+        }
+        Err(_) => {
+            (Outcome { reward: -100.0, terminated: true, truncated: false }, Info { int_reward: true, ty: action.ty })
+        }
+    }
+}
+
 /// BipedalWalker as an [`Env`] (`hardcore` a parameter).
 pub struct BipedalWalkerEnv;
 
@@ -543,16 +572,39 @@ impl Env for BipedalWalkerEnv {
 
     #[inline]
     fn step(p: &BipedalWalker, state: &mut State, action: Action, _rng: &mut Generator) -> (Outcome, Info) {
-        match p.step(state, action) {
-            Ok((reward, terminated, int_reward)) => {
-                (Outcome { reward, terminated, truncated: false }, Info { int_reward, ty: action.ty })
+        outcome(p.step(state, action), action)
+    }
+
+    /// The block's worlds step in lock step ([`World_::step_lanes`]) when the sub-envs share
+    /// their parameters; otherwise one by one.
+    fn step_block(
+        params: &[BipedalWalker],
+        uniform: bool,
+        states: &mut [State],
+        actions: &[Action],
+        live: &[bool],
+        rngs: &mut [Option<Generator>],
+        out: &mut [(Outcome, Info)],
+    ) {
+        let k = states.len();
+        let stepped: [bool; crate::box2d::world::LANES] =
+            std::array::from_fn(|i| i < k && live[i] && rngs[i].is_some());
+        if !uniform {
+            for i in (0..k).filter(|&i| stepped[i]) {
+                out[i] = outcome(params[i].step(&mut states[i], actions[i]), actions[i]);
             }
-            // The storage is sized for any terrain Gymnasium draws; should it ever
-            // overflow, the episode ends (the error is not silent: the info says so).
-            Err(_) => (
-                Outcome { reward: -100.0, terminated: true, truncated: false },
-                Info { int_reward: true, ty: action.ty },
-            ),
+            return;
+        }
+        let mut worlds: [Option<&mut World>; crate::box2d::world::LANES] = std::array::from_fn(|_| None);
+        for (i, (w, s)) in worlds.iter_mut().zip(states.iter_mut()).enumerate() {
+            if stepped[i] {
+                BipedalWalker::motors(s, actions[i]);
+                *w = Some(&mut s.world);
+            }
+        }
+        let results = World::step_lanes(&mut worlds[..k], WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
+        for i in (0..k).filter(|&i| stepped[i]) {
+            out[i] = outcome(params[0].step_end(&mut states[i], actions[i], results[i]), actions[i]);
         }
     }
 
