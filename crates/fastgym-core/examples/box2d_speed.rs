@@ -123,7 +123,7 @@ fn run_block<E: Env<Obs = f32>>(
     let mut spent = 0.0;
     let mut t = [0usize; BLOCK];
     for _ in 0..steps {
-        let actions: Vec<E::Action> = action_rngs.iter_mut().map(|g| action(g)).collect();
+        let actions: Vec<E::Action> = action_rngs.iter_mut().map(&mut *action).collect();
         let start = thread_ns();
         if together {
             E::step_block(&params, true, &mut states, &actions, &live, &mut rngs, &mut out);
