@@ -119,30 +119,20 @@ pub struct SensorEvent {
     pub begin: bool,
 }
 
-/// The sensor contacts, newest first, in fixed storage.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorContacts<const N: usize> {
-    len: usize,
-    items: [SensorContact; N],
+/// The sensor contacts, newest first. The list grows as contacts are made: a world
+/// fixture can touch every sensor at once, so no fixed bound would hold every case.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SensorContacts {
+    items: Vec<SensorContact>,
 }
 
-impl<const N: usize> Default for SensorContacts<N> {
-    fn default() -> Self {
-        SensorContacts { len: 0, items: [SensorContact::default(); N] }
-    }
-}
-
-/// Why the contacts cannot be kept: more than the storage holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TooManyContacts;
-
-impl<const N: usize> SensorContacts<N> {
+impl SensorContacts {
     pub fn as_slice(&self) -> &[SensorContact] {
-        &self.items[..self.len]
+        &self.items
     }
 
     fn exists(&self, fixture: u16, sensor: u16) -> bool {
-        self.as_slice().iter().any(|c| c.fixture == fixture && c.sensor == sensor)
+        self.items.iter().any(|c| c.fixture == fixture && c.sensor == sensor)
     }
 
     /// `FindNewContacts` for the pairs of the world fixtures whose proxies `moved` (all of
@@ -156,30 +146,24 @@ impl<const N: usize> SensorContacts<N> {
         moved: &[bool; F],
         sensor_fat: &[Aabb],
         ids: &ProxyIds<NT, S, F>,
-    ) -> Result<(), TooManyContacts> {
-        let mut pairs = [((0u16, 0u16), 0u16, 0u16); N];
-        let mut n = 0;
+    ) {
+        // Empty (no allocation) in the steps that make no contact, most of them.
+        let mut pairs: Vec<((u16, u16), u16, u16)> = Vec::new();
         for (s, fat) in sensor_fat.iter().enumerate() {
             for (k, &f) in fixtures.iter().enumerate() {
                 if !moved[k] || !boxes_overlap(&world.fat_box(f), fat) || self.exists(f, s as u16) {
                     continue;
                 }
-                if self.len + n == N {
-                    return Err(TooManyContacts);
-                }
-                pairs[n] = (ids.pair(s, k), f, s as u16);
-                n += 1;
+                pairs.push((ids.pair(s, k), f, s as u16));
             }
         }
-        let pairs = &mut pairs[..n];
+        if pairs.is_empty() {
+            return;
+        }
         pairs.sort_unstable_by_key(|p| p.0);
         // Each is put first: the list begins with the last pair, backwards.
-        self.items.copy_within(0..self.len, n);
-        for (j, &(_, f, s)) in pairs.iter().rev().enumerate() {
-            self.items[j] = SensorContact { fixture: f, sensor: s, touching: false };
-        }
-        self.len += n;
-        Ok(())
+        let made = pairs.iter().rev().map(|&(_, f, s)| SensorContact { fixture: f, sensor: s, touching: false });
+        self.items.splice(0..0, made);
     }
 
     /// `Collide` over the sensor contacts: `sensor_fat` and `sensor_polygon` give each
@@ -193,7 +177,7 @@ impl<const N: usize> SensorContacts<N> {
         mut on_event: impl FnMut(SensorEvent),
     ) {
         let mut i = 0;
-        while i < self.len {
+        while i < self.items.len() {
             let c = self.items[i];
             let fx = &world.fixtures[usize::from(c.fixture)];
             let body = &world.bodies[usize::from(fx.body)];
@@ -205,8 +189,7 @@ impl<const N: usize> SensorContacts<N> {
                 if c.touching {
                     on_event(SensorEvent { fixture: c.fixture, sensor: c.sensor, begin: false });
                 }
-                self.items.copy_within(i + 1..self.len, i);
-                self.len -= 1;
+                self.items.remove(i);
                 continue;
             }
             let tile = Shape::Polygon(sensor_polygon(c.sensor));
@@ -237,15 +220,14 @@ impl<const N: usize, const S: usize, const F: usize> Words for ProxyIds<N, S, F>
     }
 }
 
-impl<const N: usize> Words for SensorContacts<N> {
+/// The count, then the contacts newest first (only those made).
+impl Words for SensorContacts {
     fn put(&self, out: &mut Vec<u32>) {
-        let SensorContacts { len, items } = self;
-        len.put(out);
+        let SensorContacts { items } = self;
         items.put(out);
     }
     fn take(r: &mut Reader) -> Option<Self> {
-        let c = SensorContacts { len: Words::take(r)?, items: Words::take(r)? };
-        (c.len <= N).then_some(c)
+        Some(SensorContacts { items: Words::take(r)? })
     }
 }
 

@@ -218,6 +218,22 @@ impl<T: Words, const N: usize> Words for [T; N] {
     }
 }
 
+/// A list of any length: its count, then its items (only those it holds).
+impl<T: Words> Words for Vec<T> {
+    fn put(&self, out: &mut Vec<u32>) {
+        self.len().put(out);
+        for v in self {
+            v.put(out);
+        }
+    }
+    fn take(r: &mut Reader) -> Option<Self> {
+        // Items are read one by one (no allocation sized by the count read): a count past
+        // the words left fails at the end of the words.
+        let n = usize::take(r)?;
+        (0..n).map(|_| T::take(r)).collect()
+    }
+}
+
 impl<A: Words, B: Words> Words for (A, B) {
     fn put(&self, out: &mut Vec<u32>) {
         self.0.put(out);

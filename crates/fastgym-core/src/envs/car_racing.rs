@@ -320,13 +320,19 @@ pub const FPS: f64 = 50.0;
 
 /// The tiles a track can have here (Gymnasium's have some 220 to 370).
 pub const MAX_TILES: usize = 640;
-/// The sensor contacts kept at once (fixtures of the car over tiles' fat boxes).
-pub const MAX_SENSOR_CONTACTS: usize = 256;
 /// The broad phase's tree nodes: a leaf and a parent for each tile and each car fixture.
 pub const TREE_NODES: usize = 2 * (MAX_TILES + 8);
 /// The order in which a step's `SynchronizeFixtures` moves the car's proxies: the bodies
 /// newest first (the wheels from the last, then the hull), each body's fixtures newest first.
 const SYNC_ORDER: [usize; 8] = [7, 6, 5, 4, 3, 2, 1, 0];
+// The world's storage holds whatever the car's 5 bodies and 8 fixtures make: at most 28
+// contacts (a pair each), 7 in each body's list, and a step's pairs (8 moved proxies, 7
+// others each) are far fewer than its pair buffer's 512.
+const _: () = assert!(
+    5 <= crate::box2d::world::MAX_BODIES
+        && 8 <= crate::box2d::world::MAX_FIXTURES
+        && 8 * 7 / 2 <= crate::box2d::world::MAX_CONTACTS
+);
 
 /// A wheel's Python attributes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -515,7 +521,7 @@ pub enum Action {
 
 /// An episode: the track, the world with the car, the sensor contacts and the Python
 /// attributes around them.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct State {
     pub world: World,
     pub car: Car,
@@ -530,7 +536,9 @@ pub struct State {
     pub tile_fat: [Aabb; MAX_TILES],
     /// The proxy ids of Gymnasium's world (tiles and car), kept from episode to episode.
     pub proxies: ProxyIds<TREE_NODES, MAX_TILES, 8>,
-    pub contacts: SensorContacts<MAX_SENSOR_CONTACTS>,
+    /// The contacts of the car's fixtures with the tiles: as many as there are (at most
+    /// the 8 fixtures times the tiles), the list growing as they are made.
+    pub contacts: SensorContacts,
     pub colors: Colors,
     pub start_alpha: f64,
     pub reward: f64,
@@ -542,9 +550,6 @@ pub struct State {
     pub new_lap: bool,
     /// Whether the world's first step (which makes every contact) is still to come.
     pub first_step: bool,
-    /// Whether a sensor contact was not kept for want of storage ([`MAX_SENSOR_CONTACTS`]):
-    /// the episode is then no longer Gymnasium's, and the env must refuse to go on.
-    pub overflowed: bool,
 }
 
 impl Default for State {
@@ -569,7 +574,6 @@ impl Default for State {
             t: 0.0,
             new_lap: false,
             first_step: true,
-            overflowed: false,
         }
     }
 }
@@ -628,13 +632,9 @@ impl State {
         if self.first_step {
             self.first_step = false;
             let moved = [true; 8];
-            let found =
-                self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n], &self.proxies);
-            if found.is_err() {
-                self.overflowed = true;
-            }
+            self.contacts.find_new(&self.world, &self.car.fixtures, &moved, &self.tile_fat[..n], &self.proxies);
         }
-        let mut contacts = self.contacts;
+        let mut contacts = std::mem::take(&mut self.contacts);
         let mut events: Vec<SensorEvent> = Vec::new();
         contacts.collide(&self.world, &self.tile_fat[..n], |i| self.tile_polygon(usize::from(i)), |e| events.push(e));
         self.contacts = contacts;
@@ -717,8 +717,13 @@ impl CarRacing {
         if self.domain_randomize && randomize {
             colors = Colors::randomized(rng);
         }
-        let mut s = State { colors, proxies, ..State::default() };
-        let track = generate_track(rng, s.colors.road);
+        let track = generate_track(rng, colors.road);
+        self.start(State { colors, proxies, ..State::default() }, &track)
+    }
+
+    /// The episode on `track` from `s` (its colours and proxies): the tiles, the car at
+    /// the first point, and the first step.
+    fn start(&self, mut s: State, track: &Track) -> Result<State> {
         let n = track.points.len();
         if n > MAX_TILES {
             return Err(Error::Value(format!(
@@ -766,17 +771,16 @@ impl CarRacing {
         }
         s.car.step(&mut s.world, 1.0 / FPS);
         s.sensors_before_step(self.lap_complete_percent);
-        if s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30).is_err() {
-            s.overflowed = true;
-        }
+        // The world holds the car alone (the tiles are beside it), whose 8 fixtures cannot
+        // fill its storage (the assertion beside `SYNC_ORDER`): the step cannot fail.
+        let stepped = s.world.step((1.0 / FPS) as f32, 6 * 30, 2 * 30);
+        debug_assert!(stepped.is_ok(), "the car's world is full: {stepped:?}");
         let mut moved = [false; 8];
         for k in SYNC_ORDER {
             moved[k] = s.proxies.synchronize(k, &s.world, s.car.fixtures[k]);
         }
         let n = s.n_tiles;
-        if s.contacts.find_new(&s.world, &s.car.fixtures, &moved, &s.tile_fat[..n], &s.proxies).is_err() {
-            s.overflowed = true;
-        }
+        s.contacts.find_new(&s.world, &s.car.fixtures, &moved, &s.tile_fat[..n], &s.proxies);
         s.t += 1.0 / FPS;
         s.shown_reward = s.reward;
 
@@ -815,7 +819,7 @@ crate::box2d::snapshot::words_struct! {
 crate::box2d::snapshot::words_struct! {
     State {
         world, car, n_tiles, track, border, visited, recolored, tile_fat, proxies, contacts, colors, start_alpha,
-        reward, shown_reward, prev_reward, tile_visited_count, t, new_lap, first_step, overflowed,
+        reward, shown_reward, prev_reward, tile_visited_count, t, new_lap, first_step,
     } where State::fits
 }
 
@@ -872,11 +876,6 @@ impl<const CONTINUOUS: bool> Env for CarRacingEnv<CONTINUOUS> {
 
     fn step(p: &CarRacing, state: &mut State, action: Action, _rng: &mut Generator) -> (Outcome, Info) {
         let (reward, terminated, info) = p.step(state, Some(action));
-        // A contact list past its storage would make the episode another than Gymnasium's.
-        assert!(
-            !state.overflowed,
-            "CarRacing: more than {MAX_SENSOR_CONTACTS} tile contacts at once; the episode cannot go on exactly"
-        );
         (Outcome { reward, terminated, truncated: false }, info)
     }
 
@@ -996,6 +995,7 @@ impl<const CONTINUOUS: bool> Described for CarRacingEnv<CONTINUOUS> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::box2d::math::test_overlap;
 
     #[test]
     fn a_track_closes_and_every_tile_has_its_polygon() {
@@ -1023,6 +1023,56 @@ mod tests {
         }
         assert_eq!(copy, s);
         assert!(crate::box2d::snapshot::from_words::<State>(&words[1..]).is_none());
+    }
+
+    /// A track whose tiles all lie under the car: `[M, A, B, A, B, ...]` (tile `i` spans
+    /// points `i - 1` and `i`), the car at M between A and B, 3 m ahead and behind.
+    fn piled_track(pairs: usize) -> Track {
+        let mut points = vec![[0.0, 0.0, 0.0, 0.0]];
+        for _ in 0..pairs {
+            points.extend([[0.0, 0.0, 0.0, 3.0], [0.0, 0.0, 0.0, -3.0]]);
+        }
+        let road_poly =
+            (0..points.len()).map(|i| RoadPoly { points: tile_corners(&points, i), color: ROAD_COLOR, tile: Some(i) });
+        Track { road_poly: road_poly.collect(), points, start_alpha: 0.0 }
+    }
+
+    #[test]
+    fn a_car_over_hundreds_of_tiles_keeps_every_contact_and_its_snapshot() {
+        let p = CarRacing::default();
+        let track = piled_track(20);
+        let n = track.points.len();
+        let mut s = p.start(State::default(), &track).expect("41 tiles fit");
+        // Every pair of a car fixture and a tile whose fat boxes overlap has its contact:
+        // far more than the 256 the list once held.
+        let overlapping = |s: &State| {
+            let boxes = s.car.fixtures.map(|f| s.world.fat_box(f));
+            let pairs = s.tile_fat[..n].iter().map(|t| boxes.iter().filter(|b| test_overlap(b, t)).count());
+            pairs.sum::<usize>()
+        };
+        assert!(overlapping(&s) >= 8 * (n - 2), "{}", overlapping(&s));
+        assert_eq!(s.contacts.as_slice().len(), overlapping(&s));
+        for _ in 0..5 {
+            p.step(&mut s, Some(Action::Continuous([0.0, 0.0, 1.0])));
+        }
+        assert_eq!(s.contacts.as_slice().len(), overlapping(&s));
+        // Each wheel is over the n - 2 whole tiles and one of the two half ones.
+        assert!(s.car.wheel.iter().all(|w| usize::from(w.tiles) == n - 1));
+        assert_eq!(s.tile_visited_count, n);
+        // The snapshot holds the contacts made (three words each), and its copy steps on
+        // as the original.
+        let words = crate::box2d::snapshot::to_words(&s);
+        let mut fewer = s.clone();
+        fewer.contacts = SensorContacts::default();
+        let without = crate::box2d::snapshot::to_words(&fewer).len();
+        assert_eq!(words.len(), without + 3 * s.contacts.as_slice().len());
+        let mut copy: State = crate::box2d::snapshot::from_words(&words).expect("the snapshot reads back");
+        assert_eq!(copy, s);
+        for _ in 0..20 {
+            let a = Some(Action::Continuous([0.8, 1.0, 0.0]));
+            assert_eq!(p.step(&mut copy, a), p.step(&mut s, a));
+        }
+        assert_eq!(copy, s);
     }
 
     #[test]
