@@ -170,19 +170,69 @@ def test_a_pickle_mid_episode_continues_as_gymnasium():
     h.play(twin, theirs, None, 1, policy, max_episode_steps=15)
 
 
-def test_rgb_array_frames_equal_gymnasiums_until_a_wheel_skids():
-    """The 600x400 frame, drawn as Gymnasium draws it but without the skid marks: equal
-    while Gymnasium's car has made none (gentle gas, no brake)."""
+def skidding_actions():
+    """Full gas from rest (the rear wheels spin), locked wheels while turning, the car off
+    the road (mud-coloured marks), then gas and brakes in turn: more than the 30 marks
+    Gymnasium's car keeps, some 30 points long."""
+    start = [[0, 1, 0]] * 30 + [[-1, 0, 1]] * 10 + [[1, 1, 0]] * 30 + [[0, 0, 1]] * 10 + [[-1, 1, 0]] * 40
+    return [np.array(a, np.float32) for a in start + ([[0.5, 1, 0]] * 6 + [[-0.8, 0, 1]] * 3) * 14]
+
+
+@pytest.mark.slow
+def test_rgb_array_frames_with_skid_marks_equal_gymnasiums():
+    """The 600x400 frame with the skid marks (``car.particles``, ``pygame.draw.lines`` 2
+    pixels wide) as Gymnasium draws them, every step of an episode that skids, on the road
+    and off it; a pickle taken mid-skid draws on as Gymnasium's."""
     ours, theirs = h.pair(ID, render_mode="rgb_array")
     ours.reset(seed=6), theirs.reset(seed=6)
     assert ours.render().tobytes() == theirs.render().tobytes()
-    a = np.array([0.1, 0.05, 0.0], np.float32)
-    for t in range(25):
+    marks, muddy, longest = set(), 0, 0
+    for t, a in enumerate(skidding_actions()):
+        if t == 100:
+            ours = pickle.loads(pickle.dumps(ours))
         h.assert_same_step(ours.step(a), theirs.step(a), t)
-        assert len(theirs.unwrapped.car.particles) == 0
         frame = ours.render()
         assert frame.shape == (400, 600, 3)
         assert frame.tobytes() == theirs.render().tobytes(), t
+        marks |= {id(p) for p in theirs.unwrapped.car.particles}
+        muddy += sum(p.grass for p in theirs.unwrapped.car.particles)
+        longest = max([longest] + [len(p.poly) for p in theirs.unwrapped.car.particles])
+    # The episode made what the test is about: marks on grass and more than the deque holds.
+    assert len(marks) > 30 and muddy > 0 and longest == 30, (len(marks), muddy, longest)
+
+
+def test_skid_marks_are_not_in_the_observation():
+    """The observation (``state_pixels``) is drawn without the marks, as Gymnasium's is."""
+    ours, theirs = h.pair(ID)
+    h.assert_same_reset(ours.reset(seed=6), theirs.reset(seed=6))
+    h.play_actions(ours, theirs, skidding_actions()[:45])
+    assert len(theirs.unwrapped.car.particles) > 0
+
+
+def test_human_mode_shows_gymnasiums_1000x800_surface(monkeypatch):
+    """``human`` draws Gymnasium's whole 1000x800 surface (skid marks included) into a
+    pygame window (SDL's dummy driver here) at reset and every step: the display, read
+    after each env's step (the two share pygame's one display), is Gymnasium's."""
+    pygame = pytest.importorskip("pygame")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    ours, theirs = h.pair(ID, render_mode="human")
+
+    def shown():
+        return np.array(pygame.surfarray.pixels3d(pygame.display.get_surface())).transpose(1, 0, 2)
+
+    ours.reset(seed=6)
+    assert ours.unwrapped.screen is not None and ours.unwrapped.clock is not None
+    mine = shown()
+    theirs.reset(seed=6)
+    assert mine.shape == (800, 1000, 3) and mine.tobytes() == shown().tobytes()
+    for t, a in enumerate(skidding_actions()[:40]):
+        r1 = ours.step(a)
+        mine = shown()
+        h.assert_same_step(r1, theirs.step(a), t)
+        assert mine.tobytes() == shown().tobytes(), t
+    assert len(theirs.unwrapped.car.particles) > 0
+    ours.close()
+    theirs.close()
 
 
 def test_state_pixels_frames_equal_gymnasiums():

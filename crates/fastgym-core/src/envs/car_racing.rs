@@ -18,11 +18,13 @@
 //! env's life; [`ProxyIds`] numbers them as it does (across resets too), which orders the
 //! contacts one step makes. The frame is [`crate::render::car_racing`]'s.
 //!
+//! The car also keeps Gymnasium's skid marks (`car.particles`, made while a wheel slides),
+//! which the `rgb_array` and `human` frames show (the observation never does).
+//!
 //! [`CarRacingEnv`] is the env in the [`Env`] shape: its observation the 96x96 frame as
-//! uint8 (`(96, 96, 3)`), its `rgb_array` frame the 600x400 one. Not here: the skid
-//! particles `rgb_array` frames draw (so such a frame is Gymnasium's only while the car has
-//! made none; the observation never shows them). `tests/envs/test_car_racing.py` plays
-//! Gymnasium's episodes beside `fastgym.make`'s and compares every value.
+//! uint8 (`(96, 96, 3)`), its `rgb_array` frame the 600x400 one, its `human` frame the
+//! 1000x800 surface. `tests/envs/test_car_racing.py` plays Gymnasium's episodes beside
+//! `fastgym.make`'s and compares every value.
 
 use super::{ActionSpace, Described, Env, Field, ObsSpace, Outcome, RawAction, Value};
 use crate::box2d::collision::{Polygon, Shape};
@@ -344,6 +346,37 @@ pub struct Wheel {
     pub omega: f64,
     /// How many tiles are in the wheel's `tiles` set.
     pub tiles: u16,
+    /// Whether `skid_start` is set. Gymnasium's holds `w.position`, pybox2d's live view of
+    /// the body's position, so the mark it starts begins where the wheel is then: only
+    /// whether it is set matters.
+    pub skid_start: bool,
+    /// `skid_particle`: the mark the wheel is drawing, if any.
+    pub skid: Option<Skid>,
+}
+
+/// The skid marks kept (`car.particles`, a `deque(maxlen=30)`), and the points a mark
+/// grows to while its wheel slides.
+pub const MAX_PARTICLES: usize = 30;
+pub const MAX_SKID_POINTS: usize = 30;
+
+/// A skid mark (Gymnasium's `Particle`): the wheel's positions (float32, as pybox2d gives
+/// them), black, or mud-coloured when made off the road (`grass`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particle {
+    /// Which mark this is (the car's count of marks when it was made): a wheel's
+    /// [`Skid`] names it.
+    pub id: u32,
+    pub grass: bool,
+    pub points: Vec<[f32; 2]>,
+}
+
+/// A wheel's `skid_particle`, held by the mark's id, with what the wheel reads of it (its
+/// `grass` and its length), which it keeps even after the deque drops the mark.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Skid {
+    pub id: u32,
+    pub grass: bool,
+    pub len: u8,
 }
 
 /// A Box2D polygon from Python's float corners (`polygonShape(vertices=...)`: each rounded
@@ -357,8 +390,8 @@ fn scaled(points: &[(f64, f64)]) -> Vec<[f64; 2]> {
     points.iter().map(|&(x, y)| [x * SIZE, y * SIZE]).collect()
 }
 
-/// The car's bodies in the world: the hull, the wheels, their joints.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// The car's bodies in the world: the hull, the wheels, their joints; and its skid marks.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Car {
     pub hull: u8,
     pub wheels: [u8; 4],
@@ -366,6 +399,10 @@ pub struct Car {
     /// The world's fixtures, in the order they were made (the hull's four, then a wheel's each).
     pub fixtures: [u16; 8],
     pub wheel: [Wheel; 4],
+    /// `particles`, oldest first (at most [`MAX_PARTICLES`]).
+    pub particles: Vec<Particle>,
+    /// The marks made so far (the next one's id).
+    pub marks: u32,
 }
 
 impl Car {
@@ -480,6 +517,35 @@ impl Car {
             f_force *= 205000.0 * SIZE * SIZE;
             p_force *= 205000.0 * SIZE * SIZE;
             let mut force = (f_force * f_force + p_force * p_force).sqrt();
+
+            // Skid trace.
+            let grass = w.tiles == 0;
+            let at = [body.xf.p.x, body.xf.p.y];
+            if force.abs() > 2.0 * friction_limit {
+                match w.skid {
+                    Some(ref mut skid) if skid.grass == grass && usize::from(skid.len) < MAX_SKID_POINTS => {
+                        skid.len += 1;
+                        if let Some(p) = self.particles.iter_mut().find(|p| p.id == skid.id) {
+                            p.points.push(at);
+                        }
+                    }
+                    _ if !w.skid_start => w.skid_start = true,
+                    _ => {
+                        let id = self.marks;
+                        self.marks = self.marks.wrapping_add(1);
+                        self.particles.push(Particle { id, grass, points: vec![at, at] });
+                        if self.particles.len() > MAX_PARTICLES {
+                            self.particles.remove(0);
+                        }
+                        w.skid = Some(Skid { id, grass, len: 2 });
+                        w.skid_start = false;
+                    }
+                }
+            } else {
+                w.skid_start = false;
+                w.skid = None;
+            }
+
             if force.abs() > friction_limit {
                 f_force /= force;
                 p_force /= force;
@@ -811,8 +877,10 @@ impl CarRacing {
 // The env in the generic bindings' shape.
 
 crate::box2d::snapshot::words_struct! {
-    Wheel { gas, brake, steer, phase, omega, tiles };
-    Car { hull, wheels, joints, fixtures, wheel };
+    Wheel { gas, brake, steer, phase, omega, tiles, skid_start, skid };
+    Skid { id, grass, len };
+    Particle { id, grass, points };
+    Car { hull, wheels, joints, fixtures, wheel, particles, marks };
     Colors { road, bg, grass };
 }
 
@@ -830,6 +898,8 @@ impl State {
         self.n_tiles <= MAX_TILES
             && self.tile_visited_count <= self.n_tiles
             && bodies.into_iter().all(|b| usize::from(b) < crate::box2d::world::MAX_BODIES)
+            && self.car.particles.len() <= MAX_PARTICLES
+            && self.car.particles.iter().all(|p| (2..=MAX_SKID_POINTS).contains(&p.points.len()))
             && self.contacts.as_slice().iter().all(|c| usize::from(c.sensor) < self.n_tiles)
     }
 }
@@ -986,9 +1056,14 @@ impl<const CONTINUOUS: bool> Described for CarRacingEnv<CONTINUOUS> {
     }
 
     /// `render()` in `state_pixels` mode: the 96x96 frame showing the reward after the step
-    /// (the observation shows it before the step's -0.1).
+    /// (the observation shows it before the step's -0.1); in `human` mode the 1000x800
+    /// surface Gymnasium's window shows.
     fn render_mode(_p: &CarRacing, s: &State, mode: &str) -> Option<Canvas> {
-        (mode == "state_pixels").then(|| crate::render::car_racing::state_pixels_now(s))
+        match mode {
+            "state_pixels" => Some(crate::render::car_racing::state_pixels_now(s)),
+            "human" => Some(crate::render::car_racing::human(s)),
+            _ => None,
+        }
     }
 }
 

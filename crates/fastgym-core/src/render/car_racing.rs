@@ -7,19 +7,21 @@
 //! `pygame.draw.polygon`); the vertical flip; the indicators (speed, the wheels' spins, the
 //! steering and the hull's turning, `pygame.draw.polygon`); the reward `f"{reward:04.0f}"` in
 //! pygame's default font at size 42 (white on black, centred at `(60, 750)`); and
-//! `smoothscale` to 96x96 (`state_pixels`, the observation) or 600x400 (`rgb_array`).
+//! `smoothscale` to 96x96 (`state_pixels`, the observation) or 600x400 (`rgb_array`); the
+//! `human` window shows the surface unscaled.
 //!
 //! The text is composed from `car_racing_glyphs.bin`, the glyphs `-` and `0`-`9` as
 //! pygame 2.6's SDL_ttf renders them (written and checked against pygame by
 //! `scripts/car_racing_glyphs.py`): each glyph's coverage at the pen position rounded down,
 //! the pen moving by the hinted advance plus the pair's kerning in 1/64 pixel.
 //!
-//! Not drawn: the skid marks `rgb_array` frames show (`car.particles`, which the car makes
-//! when a wheel slides); an `rgb_array` frame is Gymnasium's while the car has made none.
+//! The `rgb_array` and `human` frames (not `state_pixels`) also show the skid marks
+//! (`car.particles`, which the car makes while a wheel slides), drawn before the car with
+//! `pygame.draw.lines(..., width=2)`.
 
 use super::gfx::{
-    c_int_points, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair, rotate_rad,
-    sint16_points,
+    c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair,
+    rotate_rad, sint16_points,
 };
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
@@ -37,6 +39,7 @@ const GRASS_DIM: f64 = PLAYFIELD / 20.0;
 const HULL: Rgb = Rgb(204, 0, 0);
 const WHEEL: Rgb = Rgb(0, 0, 0);
 const WHEEL_WHITE: Rgb = Rgb(77, 77, 77);
+const MUD: Rgb = Rgb(102, 102, 0);
 
 fn max_shape_dim() -> f64 {
     GRASS_DIM.max(TRACK_WIDTH).max(TRACK_DETAIL_STEP) * 2f64.sqrt() * ZOOM * SCALE
@@ -150,6 +153,17 @@ fn transformed(xf: &Transform, points: impl Iterator<Item = (f64, f64)>) -> Vec<
             (f64::from(p.x), f64::from(p.y))
         })
         .collect()
+}
+
+/// `car.draw(..., draw_particles=True)`'s particles: each mark's points turned, zoomed and
+/// moved, then `pygame.draw.lines` 2 pixels wide, black on the road and mud on the grass.
+fn draw_particles(c: &mut Canvas, s: &State, view: &View) {
+    for p in &s.car.particles {
+        let points: Vec<(f64, f64)> = p.points.iter().map(|q| (f64::from(q[0]), f64::from(q[1]))).collect();
+        if let Some(points) = c_int_points(&view.place(&points)) {
+            draw_lines_width(c, &points, 2, if p.grass { MUD } else { WHEEL });
+        }
+    }
 }
 
 /// `car.draw(...)` without the particles: the wheels (each with its white stripe) then the
@@ -331,21 +345,25 @@ fn draw_reward(c: &mut Canvas, reward: f64) {
 
 // ---------------------------------------------------------------------------------------
 
-/// The 1000x800 surface before scaling, showing `reward` in its text.
-pub fn surface(s: &State, reward: f64) -> Canvas {
+/// The 1000x800 surface before scaling, showing `reward` in its text, and the skid marks
+/// with `particles` (every mode but `state_pixels`).
+pub fn surface(s: &State, reward: f64, particles: bool) -> Canvas {
     let mut c = Canvas::new(WINDOW_W, WINDOW_H);
-    draw_upside_down(&mut c, s, reward);
+    draw_upside_down(&mut c, s, reward, particles);
     c.flip_vertical();
     c
 }
 
-/// [`surface`] upside down on `c` (a 1000x800 canvas, whatever it held): the road and the
-/// car as `_render` draws them before its flip, then what it draws after the flip (the
-/// indicators and the text) drawn the other way up, so that no flip is needed before the
-/// picture is read bottom row first.
-fn draw_upside_down(c: &mut Canvas, s: &State, reward: f64) {
+/// [`surface`] upside down on `c` (a 1000x800 canvas, whatever it held): the road, the skid
+/// marks (with `particles`) and the car as `_render` draws them before its flip, then what
+/// it draws after the flip (the indicators and the text) drawn the other way up, so that no
+/// flip is needed before the picture is read bottom row first.
+fn draw_upside_down(c: &mut Canvas, s: &State, reward: f64, particles: bool) {
     let view = View::of(s);
     draw_road(c, s, &view);
+    if particles {
+        draw_particles(c, s, &view);
+    }
     draw_car(c, s, &view);
     draw_indicators(c, s);
     draw_reward(c, reward);
@@ -358,43 +376,49 @@ pub fn scaled(c: &Canvas, width: usize, height: usize) -> Canvas {
     out
 }
 
-/// The surface `reward` shows, scaled to `width` x `height` into `out`, drawn on this
-/// thread's own 1000x800 canvas (kept from frame to frame rather than allocated anew).
-fn scaled_into(s: &State, reward: f64, width: usize, height: usize, out: &mut [u8]) {
+/// The surface `reward` shows (with the skid marks if `particles`), scaled to `width` x
+/// `height` into `out`, drawn on this thread's own 1000x800 canvas (kept from frame to
+/// frame rather than allocated anew).
+fn scaled_into(s: &State, reward: f64, particles: bool, width: usize, height: usize, out: &mut [u8]) {
     thread_local! {
         static SURFACE: std::cell::RefCell<Canvas> = std::cell::RefCell::new(Canvas::new(WINDOW_W, WINDOW_H));
     }
     SURFACE.with(|c| {
         let c = &mut *c.borrow_mut();
-        draw_upside_down(c, s, reward);
+        draw_upside_down(c, s, reward, particles);
         smoothscale_rgb(c, true, width, height, out);
     });
 }
 
-fn scaled_frame(s: &State, reward: f64, width: usize, height: usize) -> Canvas {
+fn scaled_frame(s: &State, reward: f64, particles: bool, width: usize, height: usize) -> Canvas {
     let mut out = Canvas::new(width, height);
-    scaled_into(s, reward, width, height, &mut out.pixels);
+    scaled_into(s, reward, particles, width, height, &mut out.pixels);
     out
 }
 
 /// The observation (`state_pixels`): the reward shown is the one the step's render saw.
 pub fn state_pixels(s: &State) -> Canvas {
-    scaled_frame(s, s.shown_reward, STATE_W, STATE_H)
+    scaled_frame(s, s.shown_reward, false, STATE_W, STATE_H)
 }
 
 /// [`state_pixels`] written into `out` (96 rows of 96 RGB pixels).
 pub fn write_state_pixels(s: &State, out: &mut [u8]) {
-    scaled_into(s, s.shown_reward, STATE_W, STATE_H, out);
+    scaled_into(s, s.shown_reward, false, STATE_W, STATE_H, out);
 }
 
 /// A `state_pixels` frame drawn by `render()` after the step (its reward).
 pub fn state_pixels_now(s: &State) -> Canvas {
-    scaled_frame(s, s.reward, STATE_W, STATE_H)
+    scaled_frame(s, s.reward, false, STATE_W, STATE_H)
 }
 
-/// An `rgb_array` frame (600x400), drawn after the step (its reward).
+/// An `rgb_array` frame (600x400), drawn after the step (its reward), skid marks included.
 pub fn rgb_array(s: &State) -> Canvas {
-    scaled_frame(s, s.reward, VIDEO_W, VIDEO_H)
+    scaled_frame(s, s.reward, true, VIDEO_W, VIDEO_H)
+}
+
+/// The `human` window's picture: the 1000x800 surface itself (Gymnasium blits it unscaled).
+pub fn human(s: &State) -> Canvas {
+    surface(s, s.reward, true)
 }
 
 #[cfg(test)]

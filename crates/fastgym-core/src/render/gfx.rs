@@ -622,6 +622,103 @@ pub fn draw_line(c: &mut Canvas, start: (i32, i32), end: (i32, i32), color: Rgb)
     set_pixel(c, x2, y2, color);
 }
 
+/// `pygame.draw.lines(surface, color, False, points, width)` of points already read as C
+/// ints: each segment by pygame 2.6's `draw_line_width`.
+pub fn draw_lines_width(c: &mut Canvas, points: &[(i32, i32)], width: i32, color: Rgb) {
+    for pair in points.windows(2) {
+        draw_line_width(c, pair[0], pair[1], width, color);
+    }
+}
+
+/// pygame 2.6's `draw_line_width`: Bresenham's steps from the clipped start (the error
+/// term and steps set from the unclipped ends), each drawing a run of `width` pixels
+/// across the line's major direction (`(width - 1) / 2` before the centre, `width / 2`
+/// after); past the clipped end the runs go on towards the unclipped end while either
+/// end of a run is on the surface, and the last run is drawn where that stops.
+pub fn draw_line_width(c: &mut Canvas, start: (i32, i32), end: (i32, i32), width: i32, color: Rgb) {
+    if width < 1 {
+        return;
+    }
+    if width == 1 {
+        draw_line(c, start, end, color);
+        return;
+    }
+    let (end_x, end_y) = end;
+    let xinc = (start.0.wrapping_sub(end_x)).wrapping_abs() <= (start.1.wrapping_sub(end_y)).wrapping_abs();
+    let (dx, sx) = ((i64::from(end_x) - i64::from(start.0)).abs(), if start.0 < end_x { 1 } else { -1 });
+    let (dy, sy) = ((i64::from(end_y) - i64::from(start.1)).abs(), if start.1 < end_y { 1 } else { -1 });
+    let mut err = (if dx > dy { dx } else { -dy }) / 2;
+    let mut p = [start.0, start.1, end_x, end_y];
+    if !draw_clip_line(c, &mut p) {
+        return;
+    }
+    let [mut x1, mut y1, x2, y2] = p;
+    let (w, h) = (c.width as i32, c.height as i32);
+    let inside = |x: i32, y: i32| x >= 0 && x < w && y >= 0 && y < h;
+    // `drawhorzlineclipbounding`, and the vertical run of the other direction.
+    let run = |c: &mut Canvas, x: i32, y: i32, lt: i32, rb: i32| {
+        if xinc {
+            if y < 0 || y >= h {
+                return;
+            }
+            let (a, b) = (lt.min(rb).max(0), lt.max(rb).min(w - 1));
+            for x in a..=b {
+                set_pixel(c, x, y, color);
+            }
+        } else {
+            for y in lt..=rb {
+                set_pixel(c, x, y, color);
+            }
+        }
+    };
+    let centre = if xinc { x1 } else { y1 };
+    let (mut lt, mut rb) = (centre - (width - 1) / 2, centre + width / 2);
+    let sign = |v: i32, s: i32| {
+        if v > 0 {
+            1
+        } else if v < 0 {
+            -1
+        } else {
+            s
+        }
+    };
+    let mut advance = |x1: &mut i32, y1: &mut i32, lt: &mut i32, rb: &mut i32| {
+        let e2 = err;
+        if e2 > -dx {
+            err -= dy;
+            *x1 += sx;
+            if xinc {
+                *lt += sx;
+                *rb += sx;
+            }
+        }
+        if e2 < dy {
+            err += dx;
+            *y1 += sy;
+            if !xinc {
+                *lt += sy;
+                *rb += sy;
+            }
+        }
+    };
+    while sign(x1 - x2, sx) != sx || sign(y1 - y2, sy) != sy {
+        run(c, x1, y1, lt, rb);
+        advance(&mut x1, &mut y1, &mut lt, &mut rb);
+    }
+    if xinc {
+        while y1 != end_y && (inside(lt, y1) || inside(rb, y1)) {
+            run(c, x1, y1, lt, rb);
+            advance(&mut x1, &mut y1, &mut lt, &mut rb);
+        }
+    } else {
+        while x1 != end_x && (inside(x1, lt) || inside(x1, rb)) {
+            run(c, x1, y1, lt, rb);
+            advance(&mut x1, &mut y1, &mut lt, &mut rb);
+        }
+    }
+    run(c, x1, y1, lt, rb);
+}
+
 /// pygame's `get_antialiased_color` with blending: `brightness` of the colour over what
 /// the pixel holds, each channel truncated.
 fn aa_set(c: &mut Canvas, x: i32, y: i32, color: Rgb, brightness: f32) {
@@ -965,6 +1062,90 @@ mod tests {
         let mut c = Canvas::new(10, 10);
         draw_line(&mut c, (0, 0), (9, 9), RED);
         assert_eq!(painted(&c, Rgb::BLACK), (0..10).map(|x| (x, x)).collect::<Vec<_>>());
+    }
+
+    /// The canvas as rows of `#` (painted) and `.` (black).
+    fn rows(c: &Canvas) -> Vec<String> {
+        (0..c.height)
+            .map(|y| (0..c.width).map(|x| if c.pixel(x, y) == Some(Rgb::BLACK) { '.' } else { '#' }).collect())
+            .collect()
+    }
+
+    #[test]
+    fn wide_lines_are_pygames_clipped_and_joined() {
+        // pygame 2.6.1's `pygame.draw.lines(surface, white, False, points, 2)` on a 12x8 surface.
+        let cases: [(&[(i32, i32)], [&str; 8]); 5] = [
+            (
+                &[(-3, 2), (14, 6)],
+                [
+                    "............",
+                    "............",
+                    "............",
+                    "###.........",
+                    "#######.....",
+                    "...########.",
+                    ".......#####",
+                    "...........#",
+                ],
+            ),
+            (
+                &[(3, -2), (5, 11)],
+                [
+                    "...##.......",
+                    "...##.......",
+                    "...##.......",
+                    "...##.......",
+                    "....##......",
+                    "....##......",
+                    "....##......",
+                    "....##......",
+                ],
+            ),
+            (
+                &[(1, 1), (1, 1)],
+                [
+                    "............",
+                    ".##.........",
+                    "............",
+                    "............",
+                    "............",
+                    "............",
+                    "............",
+                    "............",
+                ],
+            ),
+            (
+                &[(10, 7), (2, 0), (-1, 5)],
+                [
+                    "..##........",
+                    ".###........",
+                    ".####.......",
+                    "##..##......",
+                    "##...###....",
+                    "#.....###...",
+                    "........##..",
+                    ".........##.",
+                ],
+            ),
+            (
+                &[(6, 3), (6, 3), (8, 3)],
+                [
+                    "............",
+                    "............",
+                    "............",
+                    "......###...",
+                    "......###...",
+                    "............",
+                    "............",
+                    "............",
+                ],
+            ),
+        ];
+        for (points, want) in cases {
+            let mut c = Canvas::new(12, 8);
+            draw_lines_width(&mut c, points, 2, RED);
+            assert_eq!(rows(&c), want, "{points:?}");
+        }
     }
 
     #[test]

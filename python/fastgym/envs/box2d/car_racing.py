@@ -85,10 +85,9 @@ class CarRacing(CoreEnv):
     - `verbose`: taken, as Gymnasium takes it; fastgym prints nothing.
 
     `render_mode`: `"rgb_array"` (600x400 frames drawn by fastgym's core as Gymnasium draws
-    them, without the skid marks: the same pixels until the car's wheels first skid),
-    `"state_pixels"` (the 96x96 frame, pixel for pixel Gymnasium's) or `"human"` (the
-    600x400 frames in a pygame window at 50 frames per second:
-    `pip install "fastgym[human]"`).
+    them, the skid marks included), `"state_pixels"` (the 96x96 frame) or `"human"` (the
+    1000x800 surface in a pygame window at 50 frames per second, as Gymnasium's shows it:
+    `pip install "fastgym[human]"`); every frame is Gymnasium's, pixel for pixel.
 
     ## Version History
     - v3: the domain randomisation's colours drawn at reset from the seeded generator; the
@@ -155,9 +154,10 @@ class CarRacing(CoreEnv):
 
     def _frame(self) -> np.ndarray | None:
         """The frame of ``render()``: in ``state_pixels`` mode the 96x96 one (showing the
-        reward after the step, as Gymnasium's draws it), else the 600x400 ``rgb_array`` one."""
-        if self.render_mode == "state_pixels":
-            return self._core.render_mode("state_pixels")
+        reward after the step, as Gymnasium's draws it), in ``human`` mode the 1000x800
+        surface Gymnasium's window shows, else the 600x400 ``rgb_array`` one."""
+        if self.render_mode in ("state_pixels", "human"):
+            return self._core.render_mode(self.render_mode)
         return super()._frame()
 
     def _core_options(self, options: dict | None) -> Any:
