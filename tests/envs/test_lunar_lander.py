@@ -240,29 +240,18 @@ def touched(env):
     return any(len(p.contacts) for p in env.unwrapped.particles)
 
 
-def at_the_edge(obs):
-    """Whether the lander may reach the screen's left or right edge (its hull and legs lie
-    within 1 m, a tenth of the half-width, of its centre), where one border pixel of its
-    picture is not yet Gymnasium's (test_frames_with_the_lander_at_the_screen_edge_are_not_yet_exact)."""
-    return abs(float(obs[0])) > 0.9
-
-
-def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, edge_frames=False):
+def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None):
     """One episode on both envs, drawing a frame every ``every`` steps (Gymnasium ages its
-    particles only then): each step and each frame equal (drawn on both sides always, but
-    compared at the screen's edge only with ``edge_frames``), and the particles (position
-    and ttl) equal after every step, in flight and on the terrain. Returns Gymnasium's
-    particle bodies seen, the frames drawn and the number of steps after which a particle
-    touched the terrain."""
+    particles only then): each step and each frame equal, and the particles (position and
+    ttl) equal after every step, in flight and on the terrain. Returns Gymnasium's particle
+    bodies seen, the frames drawn and the number of steps after which a particle touched
+    the terrain."""
     obs, _ = ours.reset(seed=seed)
     h.assert_same_value(obs, theirs.reset(seed=seed)[0], (where, "reset"))
     seen, frames, touching = {}, 0, 0
     for t in range(steps):
         if t % every == 0:
-            if edge_frames or not at_the_edge(obs):
-                same_frame(ours, theirs, (where, t))
-            else:
-                ours.render(), theirs.render()
+            same_frame(ours, theirs, (where, t))
             frames += 1
         a = policy(obs, t, {})
         r1, r2 = ours.step(a), theirs.step(a)
@@ -275,8 +264,7 @@ def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, ed
         obs = r1[0]
         if r1[2] or r1[3]:
             break
-    if edge_frames or not at_the_edge(obs):
-        same_frame(ours, theirs, (where, "end"))
+    same_frame(ours, theirs, (where, "end"))
     assert h.rng_state(ours) == h.rng_state(theirs), where
     return seen, frames, touching
 
@@ -560,13 +548,19 @@ def test_particles_on_the_terrain_equal_gymnasiums(env_id):
     assert touching > 100
 
 
-@pytest.mark.xfail(strict=True, reason="one border pixel of the lander's picture at the screen's edge (known)")
-def test_frames_with_the_lander_at_the_screen_edge_are_not_yet_exact():
-    """Known gap, not the particles': when the lander leaves the screen sideways, one pixel
-    of the column x=0 (the clipped edge of its polygon, filled and anti-aliased) is not
-    Gymnasium's. The episode, the particles and every other pixel are."""
+def test_frames_with_the_lander_at_the_screen_edge_equal_gymnasiums():
+    """The lander leaving the screen sideways: its polygons clipped at x=0 as pygame's
+    ``draw.polygon`` clips them (a row's crossing between -1 and 0 is truncated to 0, so
+    that column's pixel is filled, then anti-aliased over). Every frame is Gymnasium's."""
     ours = fastgym.make("LunarLander-v3", render_mode="rgb_array")
     theirs = gym.make("LunarLander-v3", render_mode="rgb_array")
+    xs = []
     for seed in range(3):
         policy = h.random_policy(ours.action_space, np.random.default_rng(seed))
-        fly_and_draw(ours, theirs, 7 + seed, policy, 2, where=seed, edge_frames=True)
+
+        def watched(obs, t, info, policy=policy):
+            xs.append(float(obs[0]))
+            return policy(obs, t, info)
+
+        fly_and_draw(ours, theirs, 7 + seed, watched, every=2, where=seed)
+    assert min(xs) < -0.95  # the lander's centre came within 15 pixels of the left edge

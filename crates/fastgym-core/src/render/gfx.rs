@@ -928,12 +928,11 @@ pub fn circle_pair(c: &mut Canvas, x: i16, y: i16, r: i16, color: Rgb) {
 /// `pygame.draw.polygon(surface, color, points)` (filled, pygame 2.6's `draw_fillpoly`) of
 /// points already read as pygame reads them (C `int`s, see [`c_int`]): scanning each row
 /// from the top vertex to the bottom one, an edge that spans the row (its lower end excluded,
-/// but included on the last row) crosses it at `x1 + floor((y - y1) * (x2 - x1) / (y2 - y1))`;
-/// the sorted crossings are filled in pairs, ends included, then horizontal edges strictly
-/// between the top and bottom rows are drawn again; a polygon one row high is a line.
-/// Checked against pygame 2.6.1 on thousands of random polygons on the surface. Not
-/// reproduced: a span that ends just left of the surface (at `x = -1`, say) makes pygame
-/// set the pixel at `x = 0`, which is left blank here.
+/// but included on the last row) crosses it at `(int)((y - y1) * (x2 - x1) / (y2 - y1) + x1)`
+/// in doubles, truncated toward zero (so a crossing between -1 and 0, left of the surface,
+/// is at 0 and fills that pixel); the sorted crossings are filled in pairs, ends included,
+/// then horizontal edges strictly between the top and bottom rows are drawn again; a polygon
+/// one row high is a line. Checked against pygame 2.6.1 on thousands of random polygons.
 pub fn draw_polygon(c: &mut Canvas, points: &[(i32, i32)], color: Rgb) {
     fill_poly(c, points, color, false);
 }
@@ -979,8 +978,8 @@ fn fill_poly(c: &mut Canvas, points: &[(i32, i32)], color: Rgb, upside_down: boo
                 std::cmp::Ordering::Equal => continue,
             };
             if (y >= y1 && y < y2) || (y == maxy && y2 == maxy) {
-                let num = i64::from(y - y1) * (i64::from(x2) - i64::from(x1));
-                crossings.push((num.div_euclid(i64::from(y2 - y1)) + i64::from(x1)) as i32);
+                let (y, y1, y2, x1, x2) = (f64::from(y), f64::from(y1), f64::from(y2), f64::from(x1), f64::from(x2));
+                crossings.push(((y - y1) * (x2 - x1) / (y2 - y1) + x1) as i32);
             }
         }
         crossings.sort_unstable();
@@ -1146,6 +1145,17 @@ mod tests {
             draw_lines_width(&mut c, points, 2, RED);
             assert_eq!(rows(&c), want, "{points:?}");
         }
+    }
+
+    #[test]
+    fn a_polygon_edge_just_left_of_the_surface_fills_column_0_as_pygame() {
+        // pygame 2.6.1: the right edge runs from x = -1 to 0, its crossings between -1 and 0
+        // truncated to 0 (rows 1 to 10, not row 0 where it is at -1).
+        let mut c = Canvas::new(8, 12);
+        draw_polygon(&mut c, &[(-1, 0), (0, 10), (-20, 10), (-20, 0)], RED);
+        let column: Vec<bool> = (0..12).map(|y| c.pixel(0, y) == Some(RED)).collect();
+        assert_eq!(column, (0..12).map(|y| (1..=10).contains(&y)).collect::<Vec<_>>());
+        assert!((0..12).all(|y| c.pixel(1, y) == Some(Rgb::BLACK)));
     }
 
     #[test]
