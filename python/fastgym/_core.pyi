@@ -413,7 +413,8 @@ class _GenericCore(_Seeded):
         """The `rgb_array` frame of the current state (None before the first reset)."""
     def render_mode(self, mode: str) -> _Frame | None:
         """The frame of the render mode `mode` besides `rgb_array` (CarRacing's
-        `state_pixels`), None before the first reset."""
+        `state_pixels`, and its `human` window's 1000x800 surface), None before the first
+        reset."""
     def ansi(self) -> str:
         """The `ansi` text of the current state."""
     def transition_model(self) -> Any:
