@@ -1073,7 +1073,9 @@ mod tests {
     #[test]
     fn wide_lines_are_pygames_clipped_and_joined() {
         // pygame 2.6.1's `pygame.draw.lines(surface, white, False, points, 2)` on a 12x8 surface.
-        let cases: [(&[(i32, i32)], [&str; 8]); 5] = [
+        // The points, and the surface's rows after.
+        type Case = (&'static [(i32, i32)], [&'static str; 8]);
+        let cases: [Case; 5] = [
             (
                 &[(-3, 2), (14, 6)],
                 [
