@@ -4,7 +4,8 @@ generator, over random continuous and discrete episodes, a driver that goes roun
 (so that tiles are visited and laps end), domain randomisation and its ``randomize`` option,
 many episodes of one env (Gymnasium keeps its Box2D world: a new episode's proxies take the
 nodes the last one freed, which orders the tiles' contacts), pickles, batches against
-``SyncVectorEnv``, ``rgb_array`` frames and the actions refused.
+``SyncVectorEnv``, ``rgb_array`` frames (skid marks included), the ``human`` window and the
+actions refused.
 
 Gymnasium's CarRacing draws a 1000x800 surface each step (milliseconds a step), so the
 tests play few but long episodes; the longest are marked ``slow``."""
