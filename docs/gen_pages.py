@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import ast
 import concurrent.futures
+import functools
 import hashlib
 import importlib.metadata
 import inspect
@@ -328,20 +329,32 @@ def env_class(env_id: str) -> type:
     return getattr(__import__(module, fromlist=[name]), name)
 
 
-def differential_tests(env_id: str) -> list[tuple[str, str]]:
-    """The tests that compare the env with Gymnasium's: (``file::test``, its first line)."""
-    found = []
+@functools.cache
+def _test_files() -> list[tuple[str, str, list[tuple[str, str]]]]:
+    """Each test file: its path from the root, its source and its differential tests
+    (``name``, the docstring's first line), read and parsed once for every env's page."""
+    files = []
     for path in sorted((ROOT / "tests").rglob("test_*.py")):
         source = path.read_text()
-        if f'"{env_id}"' not in source and f"'{env_id}'" not in source:
-            continue
+        tests = []
         for node in ast.parse(source).body:
             if not isinstance(node, ast.FunctionDef) or not node.name.startswith("test_"):
                 continue
             if re.search(r"(trajector|model).*(equal|gymnasium)|equals?_sync", node.name):
-                doc = (ast.get_docstring(node) or "").split("\n")[0]
-                found.append((f"{path.relative_to(ROOT).as_posix()}::{node.name}", doc))
-    return found
+                tests.append((node.name, (ast.get_docstring(node) or "").split("\n")[0]))
+        files.append((path.relative_to(ROOT).as_posix(), source, tests))
+    return files
+
+
+def differential_tests(env_id: str) -> list[tuple[str, str]]:
+    """The tests that compare the env with Gymnasium's, in the test files that name the env:
+    (``file::test``, its first line)."""
+    return [
+        (f"{path}::{name}", doc)
+        for path, source, tests in _test_files()
+        if f'"{env_id}"' in source or f"'{env_id}'" in source
+        for name, doc in tests
+    ]
 
 
 def episode_gif(env_id: str) -> bytes | None:
