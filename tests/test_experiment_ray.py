@@ -2,6 +2,7 @@
 the test itself; the same table as the local backend, a worker killed mid-run, a driver
 killed mid-experiment and resumed, and resuming across backends."""
 
+import importlib.util
 import json
 import os
 import secrets
@@ -17,7 +18,10 @@ from pathlib import Path
 import pytest
 
 pd = pytest.importorskip("pandas")
-ray = pytest.importorskip("ray", reason="the ray package is missing (pip install 'fastgym[experiments-ray]')")
+# Whether Ray is installed, without importing it (a second of start-up on each pytest worker,
+# which collects every module but runs this one on one worker only): the fixtures import it.
+if importlib.util.find_spec("ray") is None:
+    pytest.skip("the ray package is missing (pip install 'fastgym[experiments-ray]')", allow_module_level=True)
 
 from test_experiment import COLUMNS_AFTER_PARAMS  # noqa: E402
 
@@ -41,6 +45,8 @@ def cluster():
     """A Ray head on the loopback address with two CPUs, with a token of its own (Ray's token
     authentication; the driver and the CLI's subprocesses read it from the environment);
     stopped after the module."""
+    import ray
+
     saved = os.environ.get("RAY_AUTH_TOKEN")
     os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
     port = _free_port()
@@ -70,6 +76,22 @@ def cluster():
             os.environ["RAY_AUTH_TOKEN"] = saved
 
 
+@pytest.fixture(scope="module")
+def driver(cluster):
+    """This process joined to ``cluster`` once for the module's in-process runs: one Ray job,
+    whose worker processes, started once, run the tasks of every run, where each
+    ``run_experiment`` call would otherwise join the cluster, start its own workers and leave
+    again (``ray.init`` inside ``run_experiment`` is the CLI test's, whose runs join on their
+    own). Yields the cluster's address."""
+    import ray
+
+    ray.init(address=cluster, log_to_driver=False)
+    try:
+        yield cluster
+    finally:
+        ray.shutdown()
+
+
 def grid(**kw):
     base = dict(
         algorithms=["constant_alpha"], params={"alpha": [0.02, 0.005]}, seeds=[0, 1, 2], episodes=20_000, checkpoints=3
@@ -82,10 +104,10 @@ def rows(table):
     return table[DETERMINISTIC].sort_values(["label", "seed", "episodes"]).reset_index(drop=True)
 
 
-def test_ray_gives_the_local_table_and_resumes_across_backends(cluster, tmp_path):
+def test_ray_gives_the_local_table_and_resumes_across_backends(driver, tmp_path):
     config = grid()
     local = ex.run_experiment(config, tmp_path / "local", workers=0, progress=False)
-    on_ray = ex.run_experiment(config, tmp_path / "ray", backend="ray", address=cluster, progress=False)
+    on_ray = ex.run_experiment(config, tmp_path / "ray", backend="ray", address=driver, progress=False)
     pd.testing.assert_frame_equal(rows(on_ray), rows(local))
     assert sorted(on_ray.attrs["ran"]) == sorted(u.key for u in config.units())
     # the unit files are the same, value for value, whichever backend wrote them
@@ -97,7 +119,7 @@ def test_ray_gives_the_local_table_and_resumes_across_backends(cluster, tmp_path
     # a grid begun locally and grown on Ray runs only the new units, in one task each
     bigger = grid(seeds=[0, 1, 2, 3])
     resumed = ex.run_experiment(
-        bigger, tmp_path / "local", backend="ray", address=cluster, batch=1, resume=True, progress=False
+        bigger, tmp_path / "local", backend="ray", address=driver, batch=1, resume=True, progress=False
     )
     new = {u.key for u in bigger.units()} - {u.key for u in config.units()}
     assert set(resumed.attrs["ran"]) == new and len(new) == 2
@@ -117,14 +139,14 @@ def _kill_first_task(name: str, killed: list[int], stop: threading.Event) -> Non
         time.sleep(0.05)
 
 
-def test_a_worker_killed_mid_run_is_retried_and_no_row_is_lost_or_doubled(cluster, tmp_path):
+def test_a_worker_killed_mid_run_is_retried_and_no_row_is_lost_or_doubled(driver, tmp_path):
     config = grid(episodes=1_000_000, checkpoints=2, seeds=[0, 1])
     killed: list[int] = []
     stop = threading.Event()
     killer = threading.Thread(target=_kill_first_task, args=("_run_batch", killed, stop), daemon=True)
     killer.start()
     try:
-        table = ex.run_experiment(config, tmp_path / "ray", backend="ray", address=cluster, batch=1, progress=False)
+        table = ex.run_experiment(config, tmp_path / "ray", backend="ray", address=driver, batch=1, progress=False)
     finally:
         stop.set()
         killer.join(5)
