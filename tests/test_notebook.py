@@ -7,15 +7,18 @@ execution is docs/executions.py's, shared with the docs build: one per state of 
 the package and the installed distributions (``FASTGYM_RUN_CACHE=off`` executes afresh).
 """
 
+import importlib.util
 import re
 import sys
 from pathlib import Path
 
 import pytest
 
-nbformat = pytest.importorskip("nbformat")
-nbclient = pytest.importorskip("nbclient")
-pytest.importorskip("ipykernel")
+# Whether Jupyter's packages are installed, without importing them (half a second on each
+# pytest worker, which collects every module but runs this one on one worker only).
+for _package in ("nbformat", "nbclient", "ipykernel"):
+    if importlib.util.find_spec(_package) is None:
+        pytest.skip(f"{_package} is missing (pip install 'fastgym[notebook]')", allow_module_level=True)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK = ROOT / "examples" / "lecture.ipynb"
@@ -24,6 +27,8 @@ import executions  # noqa: E402  (docs/executions.py)
 
 
 def test_committed_notebook_has_no_outputs():
+    import nbformat
+
     nb = nbformat.read(NOTEBOOK, as_version=4)
     nbformat.validate(nb)
     code = [c for c in nb.cells if c.cell_type == "code"]
