@@ -359,6 +359,13 @@ def test_a_spawned_process_finds_the_id_without_importing_fastgym():
 # -- check_env and human rendering with no display (18.2) -------------------------------------
 
 
+#: A line of the human-mode children: the env's frames unpaced. A human window's clock waits
+#: ``1 / render_fps`` after each frame (a quarter second for the toy-text envs' 4 fps, on either
+#: side), which those tests do not look at: an instance's own ``metadata`` with a high rate,
+#: read by both sides' windows, leaves every drawing call as it is and skips the waits.
+UNPACED = "        env.unwrapped.metadata = {**env.unwrapped.metadata, 'render_fps': 10_000}\n"
+
+
 def _headless() -> dict:
     return {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
 
@@ -378,6 +385,7 @@ def test_check_env_and_human_rendering_pass_headless_as_gymnasiums():
         "        print(env_id, None, None); continue\n"
         "    ours, theirs = fastgym.make(env_id, render_mode='human'), gym.make(env_id, render_mode='human')\n"
         "    for env in (ours, theirs):\n"
+        f"{UNPACED}"
         "        env.reset(seed=0)\n"
         "        env.step(env.action_space.sample())\n"
         "    print(env_id, ours.render(), theirs.render())\n"
@@ -625,6 +633,7 @@ def test_pygame_handles_after_human_rendering_are_gymnasiums_types():
             found = []
             for make in (gym.make, fastgym.make):
                 env = make(env_id, render_mode="human")
+                env.unwrapped.metadata = {**env.unwrapped.metadata, "render_fps": 10_000}  # unpaced (UNPACED)
                 env.reset(seed=0)
                 env.step(env.action_space.sample())
                 base = env.unwrapped
