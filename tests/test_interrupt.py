@@ -3,10 +3,12 @@ a batch step or reset over very many sub-envs), gets SIGINT while inside the nat
 must raise KeyboardInterrupt there, the env and the process usable. The env's generator is as documented: untouched by an MC run (``fastgym.mc`` hands it
 back only when a run completes), where the completed episodes left it after a TD run."""
 
+import os
 import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import pytest
 
@@ -34,20 +36,48 @@ RUNS = {
 TAKE_SIGINT = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
 
 
-def _interrupt_child(code: str, wait: float = 1.5) -> str:
+def _cpu_seconds(pid: int) -> float | None:
+    """The CPU time (user + system) process ``pid`` has used, from /proc; None without it."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rpartition(")")[2].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime
+
+
+def _wait_in_the_call(child: subprocess.Popen, cpu: float, wall: float) -> None:
+    """Returns once ``child`` has used ``cpu`` seconds of CPU more than when called (or has
+    exited); where /proc cannot tell, once ``wall`` seconds have passed."""
+    start = _cpu_seconds(child.pid)
+    if start is None:
+        try:
+            child.wait(timeout=wall)
+        except subprocess.TimeoutExpired:
+            pass
+        return
+    deadline = time.monotonic() + 600
+    while child.poll() is None and time.monotonic() < deadline:
+        used = _cpu_seconds(child.pid)
+        if used is None or used - start >= cpu:
+            return
+        time.sleep(0.02)
+
+
+def _interrupt_child(code: str, cpu: float = 0.1, wall: float = 1.5) -> str:
     """Runs ``code`` in a child, which prints "running" just before its long native call;
-    sends SIGINT ``wait`` seconds later and returns the child's output (it must exit 0).
-    The child first takes SIGINT as Python's KeyboardInterrupt even if this process was
-    started with SIGINT ignored (a background job of a script, as some CI runners start
-    it): Python installs its handler only when it starts with the default disposition."""
+    sends SIGINT once the child has spent ``cpu`` seconds of CPU after that line (so it is in
+    the native loop, whatever the machine's load: the Python between the print and the loop
+    takes a few milliseconds at most), or after ``wall`` seconds where /proc cannot tell, and returns the
+    child's output (it must exit 0). The child first takes SIGINT as Python's
+    KeyboardInterrupt even if this process was started with SIGINT ignored (a background job
+    of a script, as some CI runners start it): Python installs its handler only when it
+    starts with the default disposition."""
     code = TAKE_SIGINT + code
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert child.stdout is not None and child.stdout.readline().strip() == "running"
-        try:
-            child.wait(timeout=wait)
-        except subprocess.TimeoutExpired:
-            pass
+        _wait_in_the_call(child, cpu, wall)
         child.send_signal(signal.SIGINT)
         out, err = child.communicate(timeout=600)
     finally:
