@@ -253,12 +253,16 @@ def run_lecture(lines: list[str]) -> list[Result]:
             exec(compile(ast.Module(body=imports, type_ignores=[]), "<lecture>", "exec"), namespace)
             results.append(Result(skipped=missing))
             continue
-        # Count the frames human windows show (the harness watches; the lecture is unchanged).
+        # Count the frames human windows show (the harness watches; the lecture is unchanged),
+        # unpaced: a window's clock waits 1 / fps after each frame (6.7 s for the MountainCar
+        # cell's 200 frames at 30 fps), a pace benchmarks/bench_lecture.py measures and no
+        # test asserts (see test_mountain_car_renders_200_frames_and_closes).
         shown = [0]
         original = HumanWindow.show
 
         def counting_show(self, frame, _original=original):
             shown[0] += 1
+            self.fps = 0  # pygame's Clock.tick(0) waits for nothing
             return _original(self, frame)
 
         HumanWindow.show = counting_show
