@@ -1,12 +1,14 @@
 """fastgym.dp's Blackjack values are what Monte Carlo estimates, naturals included: at
 (21, d, 1), the visit-weighted average of a natural and a soft 21 reached by hitting.
 
-Checked against every-visit Monte Carlo on Gymnasium's own Blackjack-v1, at tolerances
-derived from the standard errors of the estimates (a Bonferroni bound over the states
-checked), and by fastgym's native MC prediction converging to them on all 200 states.
-Gymnasium's pure-Python games are the slow part: the natural and the Sutton & Barto rules
-deal the same cards, so one module-wide sample of 150,000 StickAt(20) games, each paid by
-Gymnasium under both rule sets, serves both (``stick_at_20_on_gymnasium``)."""
+Checked against every-visit Monte Carlo, written here in NumPy (independent of fastgym.mc and
+fastgym.dp), at tolerances derived from the standard errors of the estimates (a Bonferroni
+bound over the states checked), and by fastgym's native MC prediction converging to them on
+all 200 states. The games are Gymnasium's: most are played by fastgym's Blackjack batch, whose
+sub-env ``i`` plays, game for game, Gymnasium's Blackjack-v1 seeded ``seed + i`` (the env tests
+prove the env bit-identical; here some rows are replayed on Gymnasium's own env and must give
+the same games), many more games than Gymnasium's pure-Python env plays in the time; and a
+small sample is played on Gymnasium's own env, checked the same way."""
 
 import math
 from statistics import NormalDist
@@ -84,35 +86,150 @@ def gymnasium_every_visit(policy, n: int, seed: int, replay: dict | None = None,
     return {name: every_visit_estimates(count, totals[name], squares[name]) for name in totals}
 
 
-STICK_AT_20_GAMES = 150_000
+def policy_table(policy) -> np.ndarray:
+    """``policy(obs)`` at every observation of the space (``dp.OBS_SHAPE``), as an array; 0
+    (stick) where the player never decides."""
+    decide = set(dp.DECISION_STATES)
+    table = np.zeros(dp.OBS_SHAPE, dtype=np.int64)
+    for obs in np.ndindex(*dp.OBS_SHAPE):
+        if obs in decide:
+            table[obs] = int(policy(obs))
+    return table
 
 
-@pytest.fixture(scope="module")
-def stick_at_20_on_gymnasium():
-    """One sample of Gymnasium games under StickAt(20), paid under the natural rules and,
-    replayed, under Sutton & Barto's: ``{(natural, sab): estimates}``."""
-    out = gymnasium_every_visit(
-        mc.StickAt(20), STICK_AT_20_GAMES, seed=7, natural=True, sab=False, replay={"sab": {"sab": True}}
+def batch_every_visit(table: np.ndarray, rows: int, games: int, seed: int, traced=(), **rules):
+    """Every-visit MC over ``games`` games on each of ``rows`` sub-envs of fastgym's Blackjack
+    batch (seeded ``seed``: sub-env ``i`` is Gymnasium's env seeded ``seed + i``), the policy a
+    table over the observations: per observation, the visits, the mean return that followed
+    them and its standard error; and, for each row in ``traced``, its games as
+    ``(observations decided at, reward)``.
+
+    Each row plays games back to back (the batch's default autoreset: the step after a game's
+    last resets that row, its action unused) and stops counting at ``games``, so the sample is
+    ``rows * games`` whole, independent games, none cut short."""
+    env = fastgym.make_vec("Blackjack-v1", rows, **rules)
+    obs, _ = env.reset(seed=seed)
+    size = int(np.prod(dp.OBS_SHAPE))
+    count, total, squares = np.zeros(size), np.zeros(size), np.zeros(size)
+    longest = 12  # decisions in a game: a hand past 21 ends it, so at most 11 hits and a stick
+    seen = np.zeros((rows, longest), dtype=np.int64)  # the current game's observations, by index
+    length = np.zeros(rows, dtype=np.int64)
+    played = np.zeros(rows, dtype=np.int64)
+    resetting = np.zeros(rows, dtype=bool)
+    traces: dict = {row: [] for row in traced}
+    while (played < games).any():
+        index = np.ravel_multi_index(obs, dp.OBS_SHAPE)
+        live = ~resetting & (played < games)
+        seen[live, length[live]] = index[live]
+        length[live] += 1
+        obs, reward, terminated, truncated, _ = env.step(table.ravel()[index])
+        ended = np.nonzero(live & (terminated | truncated))[0]
+        taken = np.arange(longest) < length[ended, None]
+        states = seen[ended][taken]
+        returns = np.repeat(np.asarray(reward, dtype=np.float64)[ended], length[ended])
+        count += np.bincount(states, minlength=size)
+        total += np.bincount(states, weights=returns, minlength=size)
+        squares += np.bincount(states, weights=returns * returns, minlength=size)
+        for row in set(traced) & set(ended.tolist()):
+            visited = tuple(np.unravel_index(seen[row, : length[row]], dp.OBS_SHAPE))
+            traces[row].append((list(zip(*(v.tolist() for v in visited))), float(reward[row])))
+        length[ended] = 0
+        played[ended] += 1
+        resetting = terminated | truncated
+    env.close()
+    flat = np.nonzero(count)[0]
+    keys = [tuple(int(x) for x in np.unravel_index(i, dp.OBS_SHAPE)) for i in flat]
+    estimates = every_visit_estimates(
+        dict(zip(keys, count[flat].tolist())),
+        dict(zip(keys, total[flat].tolist())),
+        dict(zip(keys, squares[flat].tolist())),
     )
-    return {(True, False): out[None], (False, True): out["sab"]}
+    return estimates, traces
 
 
-@pytest.mark.slow  # 150,000 of Gymnasium's pure-Python games (the module fixture)
-@pytest.mark.parametrize("natural, sab", RULES[1:])
-def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natural, sab):
-    stick_at_20 = mc.StickAt(20)
-    exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
-    n = STICK_AT_20_GAMES
-    estimates = stick_at_20_on_gymnasium[natural, sab]
-    checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= 20]
-    assert len(checked) == 200  # every state of the book is visited often enough
-    z = bonferroni_z(len(checked))
+def gymnasium_games(table: np.ndarray, seed: int, games: int, **rules) -> list:
+    """``games`` games of the table's policy on Gymnasium's own Blackjack-v1, seeded at the
+    first reset only (as a sub-env of a batch is), each as ``(observations decided at, reward)``."""
+    env = gym.make("Blackjack-v1", **rules).unwrapped
+    out = []
+    for k in range(games):
+        obs, _ = env.reset(seed=seed if k == 0 else None)
+        seen = []
+        while True:
+            seen.append(obs)
+            obs, reward, terminated, truncated, _ = env.step(int(table[obs]))
+            if terminated or truncated:
+                break
+        out.append(([tuple(int(x) for x in o) for o in seen], float(reward)))
+    return out
+
+
+def assert_traces_are_gymnasiums(traces: dict, table: np.ndarray, seed: int, games: int, **rules) -> None:
+    """The traced rows of a batch played Gymnasium's games, game for game."""
+    assert traces
+    for row, played in traces.items():
+        assert len(played) == games, (row, len(played))
+        assert played == gymnasium_games(table, seed + row, games, **rules), row
+
+
+def assert_every_visit_agrees(estimates: dict, n: int, exact, z: float, min_visits: int, returns=None) -> list:
+    """Every book state seen at least ``min_visits`` times has a mean return within ``z``
+    standard errors of ``exact.v`` and was visited, out of ``n`` games, within ``z`` binomial
+    standard errors of ``exact.visits``. Returns the states checked.
+
+    With ``returns``, the bounds ``(lo, hi)`` of a game's return, the standard error is the
+    largest a return in them with mean ``exact.v`` can have, ``sqrt((hi - v)(v - lo) / k)``
+    (Bhatia-Davis), not the sample's: a few dozen visits of a natural's state, nearly all paid
+    1.5, would understate it."""
+    checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= min_visits]
     for obs in checked:
         k, mean, se = estimates[obs]
+        if returns is not None:
+            lo, hi = returns
+            se = math.sqrt((hi - exact.v[obs]) * (exact.v[obs] - lo) / k)
         assert abs(mean - exact.v[obs]) <= z * se, (obs, k, mean, se, exact.v[obs])
         # The visits are the exact ones too: a binomial count out of n games.
         p = exact.visits[obs]
         assert abs(k / n - p) <= z * math.sqrt(p * (1 - p) / n), (obs, k / n, p)
+    return checked
+
+
+#: The batch samples: ROWS sub-envs play GAMES games each (500,000 in all); the TRACED rows are
+#: replayed on Gymnasium's own env. Their power, worked out from the exact values and visits (a
+#: return in [lo, hi] with mean v has a variance of at most (hi - v)(v - lo), Bhatia-Davis;
+#: ``z`` is 4.56 for 200 states): under StickAt(20), values that left the naturals out
+#: (``v_non_natural``) would sit, in expectation, 11 to 44 standard errors off at the ten
+#: naturals' states under the natural rules and 14 to 20 at eight of them under Sutton &
+#: Barto's, so ``len(off) >= 8`` fails in well under 1e-12 of samples (at the 150,000 games
+#: Gymnasium's env could play in the time it was 0.9993 under Sutton & Barto's). The rarest
+#: of the 200 states, (12, d, 1) for d != 10, expect 227 visits under either policy, so
+#: ``k >= 20`` fails in under 1e-60 of samples.
+ROWS, GAMES = 10_000, 50
+TRACED = (0, 1, ROWS - 1)
+
+
+@pytest.fixture(scope="module")
+def stick_at_20_on_the_batch():
+    """StickAt(20)'s every-visit estimates on the batch, for each rule set: ``{(natural, sab):
+    (estimates, traces)}``. The rules change only what a finished hand pays, so the same seed
+    deals the same cards under each."""
+    table = policy_table(mc.StickAt(20))
+    return {
+        (natural, sab): batch_every_visit(table, ROWS, GAMES, seed=7, traced=TRACED, natural=natural, sab=sab)
+        for natural, sab in [(True, False), (False, True)]
+    }
+
+
+@pytest.mark.parametrize("natural, sab", RULES[1:])
+def test_values_are_every_visit_mc_on_gymnasiums_games(stick_at_20_on_the_batch, natural, sab):
+    stick_at_20 = mc.StickAt(20)
+    table = policy_table(stick_at_20)
+    exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
+    estimates, traces = stick_at_20_on_the_batch[natural, sab]
+    assert_traces_are_gymnasiums(traces, table, 7, GAMES, natural=natural, sab=sab)
+    z = bonferroni_z(len(dp.BOOK_STATES))
+    checked = assert_every_visit_agrees(estimates, ROWS * GAMES, exact, z, min_visits=20)
+    assert len(checked) == 200  # every state of the book is visited often enough
     # The values of a non-natural hand alone are not what MC sees at the naturals' states.
     off = [
         obs for obs in dp.NATURAL_STATES if abs(estimates[obs][1] - exact.v_non_natural[obs]) > z * estimates[obs][2]
@@ -120,21 +237,36 @@ def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natura
     assert len(off) >= 8
 
 
-#: Games of the optimal-policy check; its power, worked out from the exact values and visits
-#: (a return in [-1, 1] with mean v has a variance of at most (1 - v)(1 + v),
-#: Bhatia-Davis). Values that left the naturals out (``v_non_natural``) would sit, in expectation,
-#: 6.8 to 10.2 standard errors off at 8 of the 10 naturals' states, where the bound is 4.56: they
-#: would pass in under 1e-40 of samples. The rarest of the 200 states, (12, d, 1) for d != 10,
-#: expect 45 visits, so ``k >= 20`` fails in under 1e-4 of samples. The StickAt(20) sample above
-#: keeps its 150,000 games: its ``len(off) >= 8`` under Sutton & Barto's rules needs them (that
-#: power, by the same bound, is 0.9993 at 150,000 games and 0.94 at 100,000).
-OPTIMAL_GAMES = 100_000
+#: Games of Gymnasium's own env: StickAt(20) under the natural rules, replayed under Sutton &
+#: Barto's (``gymnasium_every_visit``). Few, for time; the checks above have the power.
+GYMNASIUM_GAMES = 10_000
+#: The book states it expects 60 visits or more (from the exact visits, under both rule sets),
+#: all but surely (a Poisson count of mean 60 is below 20 with a chance of 1e-10) checked.
+MIN_CHECKED_ON_GYMNASIUM = 104
 
 
-@pytest.mark.slow  # 100,000 of Gymnasium's pure-Python games
-def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
+def test_values_are_every_visit_mc_on_gymnasiums_own_env():
+    out = gymnasium_every_visit(
+        mc.StickAt(20), GYMNASIUM_GAMES, seed=7, natural=True, sab=False, replay={"sab": {"sab": True}}
+    )
+    for (natural, sab), estimates in [((True, False), out[None]), ((False, True), out["sab"])]:
+        exact = dp.evaluate(None, mc.StickAt(20), natural=natural, sab=sab)
+        z, returns = bonferroni_z(200), (-1.0, 1.5 if natural else 1.0)
+        checked = assert_every_visit_agrees(estimates, GYMNASIUM_GAMES, exact, z, min_visits=20, returns=returns)
+        assert len(checked) >= MIN_CHECKED_ON_GYMNASIUM, len(checked)
+
+
+#: The optimal-policy check's sample, as large: values that left the naturals out would sit
+#: 15 to 23 standard errors off, in expectation, at 8 of the 10 naturals' states (at the
+#: 100,000 of Gymnasium's games it played before, 6.8 to 10.2).
+OPTIMAL_ROWS, OPTIMAL_GAMES = ROWS, GAMES
+
+
+def test_optimal_values_are_every_visit_mc_on_gymnasiums_games_under_the_optimal_policy():
     best = dp.optimal(sab=True)
-    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], OPTIMAL_GAMES, seed=11, sab=True)[None]
+    table = policy_table(lambda obs: best.policy[obs])
+    estimates, traces = batch_every_visit(table, OPTIMAL_ROWS, OPTIMAL_GAMES, seed=11, traced=TRACED, sab=True)
+    assert_traces_are_gymnasiums(traces, table, 11, OPTIMAL_GAMES, sab=True)
     z = bonferroni_z(200)
     for obs in dp.BOOK_STATES:
         k, mean, se = estimates[obs]
