@@ -1,8 +1,10 @@
 """fastgym.dp: exact dynamic programming for Blackjack, checked against Sutton & Barto's
-published results and against games played in Gymnasium's own Blackjack-v1."""
+published results and against Gymnasium's Blackjack-v1 games (played by fastgym's batch, some
+replayed on Gymnasium's own env: tests/blackjack_games.py)."""
 
 import math
 
+import blackjack_games as bj
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -77,49 +79,36 @@ def _hit_probability(obs):
     return 0.1
 
 
-GAMES = 30_000
+#: The sample of each rule set: ROWS sub-envs of fastgym's Blackjack batch play GAMES games each
+#: (300,000 in all); TRACED rows are replayed on Gymnasium's own env (tests/blackjack_games.py).
+#: The standard error of the mean return is then 0.0017: the natural rules' value, 0.0177 above
+#: the plain rules', would be 10 standard errors off (at the 30,000 of Gymnasium's games played
+#: before, 3.2, inside the bound).
+ROWS, GAMES = 10_000, 30
+TRACED = (0, ROWS - 1)
 
 
 @pytest.fixture(scope="module")
-def gymnasium_returns():
-    """The returns of one sample of ``GAMES`` games of Gymnasium's own Blackjack-v1 under the
-    stochastic policy, paid under each rule set: ``{(natural, sab): returns}``. The rules change
-    only what a finished hand pays, not which cards come or what the player sees (so not what
-    the policy does), so the games are played once, under the plain rules, and each stick is
-    scored again by the env of the other rules given the two final hands (the dealer's has
-    already stood, at 17 or more, so that env's step draws nothing); a bust pays -1 in
-    Gymnasium's hit branch, which reads no rule. Each rule set still gets ``GAMES`` games,
-    in a third of the time (Gymnasium's pure-Python games are the slow part)."""
-    rules = [(False, False), (True, False), (False, True)]
-    envs = {r: gym.make("Blackjack-v1", natural=r[0], sab=r[1]).unwrapped for r in rules}
-    env = envs[False, False]  # unwrapped: the checker wrappers change nothing but the speed
-    rng = np.random.default_rng(2024)
-    env.reset(seed=2024)
-    returns = {r: np.empty(GAMES) for r in rules}
-    for i in range(GAMES):
-        obs, _ = env.reset()
-        while True:
-            action = int(rng.random() < _hit_probability(obs))
-            obs, reward, terminated, truncated, _ = env.step(action)
-            if terminated or truncated:
-                break
-        for r, other in envs.items():
-            if action == 0 and other is not env:  # a stick: the other rules score the same two hands
-                other.player, other.dealer = list(env.player), list(env.dealer)
-                _, returns[r][i], done, _, _ = other.step(0)
-                assert done and other.dealer == env.dealer, "the replayed dealer drew a card"
-            else:
-                returns[r][i] = reward
-    return returns
+def batch_returns():
+    """The returns of ``ROWS * GAMES`` of Gymnasium's games under the stochastic policy, for each
+    rule set: ``{(natural, sab): returns}``. The same seed deals the same cards and draws the
+    same actions under each (the rules change only what a finished hand pays)."""
+    table = bj.hit_table(_hit_probability)
+    out = {}
+    for natural, sab in [(False, False), (True, False), (False, True)]:
+        sample = bj.play_batch(table, ROWS, GAMES, seed=2024, traced=TRACED, natural=natural, sab=sab)
+        bj.assert_traces_are_gymnasiums(sample, 2024, GAMES, natural=natural, sab=sab)
+        out[natural, sab] = sample.returns
+    return out
 
 
 @pytest.mark.parametrize("natural, sab", RULES)
-@pytest.mark.slow
-def test_evaluate_matches_gymnasium_games(gymnasium_returns, natural, sab):
+def test_evaluate_matches_gymnasium_games(batch_returns, natural, sab):
     env = gym.make("Blackjack-v1", natural=natural, sab=sab)
     policy = {obs: [1 - _hit_probability(obs), _hit_probability(obs)] for obs in dp.DECISION_STATES}
     exact = dp.evaluate(env, policy).start_value
-    returns = gymnasium_returns[natural, sab]
+    returns = batch_returns[natural, sab]
+    assert len(returns) == ROWS * GAMES
     se = returns.std(ddof=1) / math.sqrt(len(returns))
     assert abs(returns.mean() - exact) < 4 * se, (returns.mean(), se, exact)
 

@@ -1,7 +1,7 @@
 """fastgym.dp's Blackjack values are what Monte Carlo estimates, naturals included: at
 (21, d, 1), the visit-weighted average of a natural and a soft 21 reached by hitting.
 
-Checked against every-visit Monte Carlo, written here in NumPy (independent of fastgym.mc and
+Checked against every-visit Monte Carlo, written in NumPy (tests/blackjack_games.py, independent of fastgym.mc and
 fastgym.dp), at tolerances derived from the standard errors of the estimates (a Bonferroni
 bound over the states checked), and by fastgym's native MC prediction converging to them on
 all 200 states. The games are Gymnasium's: most are played by fastgym's Blackjack batch, whose
@@ -13,6 +13,7 @@ small sample is played on Gymnasium's own env, checked the same way."""
 import math
 from statistics import NormalDist
 
+import blackjack_games as bj
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -86,92 +87,6 @@ def gymnasium_every_visit(policy, n: int, seed: int, replay: dict | None = None,
     return {name: every_visit_estimates(count, totals[name], squares[name]) for name in totals}
 
 
-def policy_table(policy) -> np.ndarray:
-    """``policy(obs)`` at every observation of the space (``dp.OBS_SHAPE``), as an array; 0
-    (stick) where the player never decides."""
-    decide = set(dp.DECISION_STATES)
-    table = np.zeros(dp.OBS_SHAPE, dtype=np.int64)
-    for obs in np.ndindex(*dp.OBS_SHAPE):
-        if obs in decide:
-            table[obs] = int(policy(obs))
-    return table
-
-
-def batch_every_visit(table: np.ndarray, rows: int, games: int, seed: int, traced=(), **rules):
-    """Every-visit MC over ``games`` games on each of ``rows`` sub-envs of fastgym's Blackjack
-    batch (seeded ``seed``: sub-env ``i`` is Gymnasium's env seeded ``seed + i``), the policy a
-    table over the observations: per observation, the visits, the mean return that followed
-    them and its standard error; and, for each row in ``traced``, its games as
-    ``(observations decided at, reward)``.
-
-    Each row plays games back to back (the batch's default autoreset: the step after a game's
-    last resets that row, its action unused) and stops counting at ``games``, so the sample is
-    ``rows * games`` whole, independent games, none cut short."""
-    env = fastgym.make_vec("Blackjack-v1", rows, **rules)
-    obs, _ = env.reset(seed=seed)
-    size = int(np.prod(dp.OBS_SHAPE))
-    count, total, squares = np.zeros(size), np.zeros(size), np.zeros(size)
-    longest = 12  # decisions in a game: a hand past 21 ends it, so at most 11 hits and a stick
-    seen = np.zeros((rows, longest), dtype=np.int64)  # the current game's observations, by index
-    length = np.zeros(rows, dtype=np.int64)
-    played = np.zeros(rows, dtype=np.int64)
-    resetting = np.zeros(rows, dtype=bool)
-    traces: dict = {row: [] for row in traced}
-    while (played < games).any():
-        index = np.ravel_multi_index(obs, dp.OBS_SHAPE)
-        live = ~resetting & (played < games)
-        seen[live, length[live]] = index[live]
-        length[live] += 1
-        obs, reward, terminated, truncated, _ = env.step(table.ravel()[index])
-        ended = np.nonzero(live & (terminated | truncated))[0]
-        taken = np.arange(longest) < length[ended, None]
-        states = seen[ended][taken]
-        returns = np.repeat(np.asarray(reward, dtype=np.float64)[ended], length[ended])
-        count += np.bincount(states, minlength=size)
-        total += np.bincount(states, weights=returns, minlength=size)
-        squares += np.bincount(states, weights=returns * returns, minlength=size)
-        for row in set(traced) & set(ended.tolist()):
-            visited = tuple(np.unravel_index(seen[row, : length[row]], dp.OBS_SHAPE))
-            traces[row].append((list(zip(*(v.tolist() for v in visited))), float(reward[row])))
-        length[ended] = 0
-        played[ended] += 1
-        resetting = terminated | truncated
-    env.close()
-    flat = np.nonzero(count)[0]
-    keys = [tuple(int(x) for x in np.unravel_index(i, dp.OBS_SHAPE)) for i in flat]
-    estimates = every_visit_estimates(
-        dict(zip(keys, count[flat].tolist())),
-        dict(zip(keys, total[flat].tolist())),
-        dict(zip(keys, squares[flat].tolist())),
-    )
-    return estimates, traces
-
-
-def gymnasium_games(table: np.ndarray, seed: int, games: int, **rules) -> list:
-    """``games`` games of the table's policy on Gymnasium's own Blackjack-v1, seeded at the
-    first reset only (as a sub-env of a batch is), each as ``(observations decided at, reward)``."""
-    env = gym.make("Blackjack-v1", **rules).unwrapped
-    out = []
-    for k in range(games):
-        obs, _ = env.reset(seed=seed if k == 0 else None)
-        seen = []
-        while True:
-            seen.append(obs)
-            obs, reward, terminated, truncated, _ = env.step(int(table[obs]))
-            if terminated or truncated:
-                break
-        out.append(([tuple(int(x) for x in o) for o in seen], float(reward)))
-    return out
-
-
-def assert_traces_are_gymnasiums(traces: dict, table: np.ndarray, seed: int, games: int, **rules) -> None:
-    """The traced rows of a batch played Gymnasium's games, game for game."""
-    assert traces
-    for row, played in traces.items():
-        assert len(played) == games, (row, len(played))
-        assert played == gymnasium_games(table, seed + row, games, **rules), row
-
-
 def assert_every_visit_agrees(estimates: dict, n: int, exact, z: float, min_visits: int, returns=None) -> list:
     """Every book state seen at least ``min_visits`` times has a mean return within ``z``
     standard errors of ``exact.v`` and was visited, out of ``n`` games, within ``z`` binomial
@@ -211,22 +126,21 @@ TRACED = (0, 1, ROWS - 1)
 @pytest.fixture(scope="module")
 def stick_at_20_on_the_batch():
     """StickAt(20)'s every-visit estimates on the batch, for each rule set: ``{(natural, sab):
-    (estimates, traces)}``. The rules change only what a finished hand pays, so the same seed
+    sample}``. The rules change only what a finished hand pays, so the same seed
     deals the same cards under each."""
-    table = policy_table(mc.StickAt(20))
+    table = bj.hit_table(mc.StickAt(20))
     return {
-        (natural, sab): batch_every_visit(table, ROWS, GAMES, seed=7, traced=TRACED, natural=natural, sab=sab)
+        (natural, sab): bj.play_batch(table, ROWS, GAMES, seed=7, traced=TRACED, natural=natural, sab=sab)
         for natural, sab in [(True, False), (False, True)]
     }
 
 
 @pytest.mark.parametrize("natural, sab", RULES[1:])
 def test_values_are_every_visit_mc_on_gymnasiums_games(stick_at_20_on_the_batch, natural, sab):
-    stick_at_20 = mc.StickAt(20)
-    table = policy_table(stick_at_20)
-    exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
-    estimates, traces = stick_at_20_on_the_batch[natural, sab]
-    assert_traces_are_gymnasiums(traces, table, 7, GAMES, natural=natural, sab=sab)
+    exact = dp.evaluate(None, mc.StickAt(20), natural=natural, sab=sab)
+    sample = stick_at_20_on_the_batch[natural, sab]
+    bj.assert_traces_are_gymnasiums(sample, 7, GAMES, natural=natural, sab=sab)
+    estimates = sample.every_visit()
     z = bonferroni_z(len(dp.BOOK_STATES))
     checked = assert_every_visit_agrees(estimates, ROWS * GAMES, exact, z, min_visits=20)
     assert len(checked) == 200  # every state of the book is visited often enough
@@ -264,9 +178,10 @@ OPTIMAL_ROWS, OPTIMAL_GAMES = ROWS, GAMES
 
 def test_optimal_values_are_every_visit_mc_on_gymnasiums_games_under_the_optimal_policy():
     best = dp.optimal(sab=True)
-    table = policy_table(lambda obs: best.policy[obs])
-    estimates, traces = batch_every_visit(table, OPTIMAL_ROWS, OPTIMAL_GAMES, seed=11, traced=TRACED, sab=True)
-    assert_traces_are_gymnasiums(traces, table, 11, OPTIMAL_GAMES, sab=True)
+    table = bj.hit_table(lambda obs: best.policy[obs])
+    sample = bj.play_batch(table, OPTIMAL_ROWS, OPTIMAL_GAMES, seed=11, traced=TRACED, sab=True)
+    bj.assert_traces_are_gymnasiums(sample, 11, OPTIMAL_GAMES, sab=True)
+    estimates = sample.every_visit()
     z = bonferroni_z(200)
     for obs in dp.BOOK_STATES:
         k, mean, se = estimates[obs]
