@@ -95,12 +95,12 @@ class SparseFrames:
     step draws nothing (its observation is None); ``same_reset`` and ``same_step``, the
     comparisons ``h.play`` takes, compare every other part of each result at every step and
     fastgym's frame, byte for byte, against the one Gymnasium then draws: after each reset, at
-    each of the first ``first`` steps, at each step a tile is visited or the episode ends, and
-    at every ``every``-th step."""
+    each of the first ``first`` steps, at each step a tile is visited (unless ``tiles`` is
+    False) or the episode ends, and at every ``every``-th step."""
 
-    def __init__(self, theirs, every=10, first=0):
+    def __init__(self, theirs, every=10, first=0, tiles=True):
         self.env = theirs.unwrapped
-        self.every, self.first = every, first
+        self.every, self.first, self.at_tiles = every, first, tiles
         self._draw = self.env._render
         self.env._render = self._skip  # (an instance attribute: the env's own step calls it)
         self.shown = None  # the score the skipped frame showed
@@ -136,17 +136,18 @@ class SparseFrames:
         h.assert_same_step(r1, (r1[0], *r2[1:]), where)
         self.steps += 1
         tiles = self.env.tile_visited_count
-        if self.steps <= self.first or self.steps % self.every == 0 or tiles != self.tiles or r1[2] or r1[3]:
+        visited = self.at_tiles and tiles != self.tiles
+        if self.steps <= self.first or self.steps % self.every == 0 or visited or r1[2] or r1[3]:
             self._compare_frame(r1[0], where)
         self.tiles = tiles
 
 
-def sparse_pair(first=0, **kwargs):
+def sparse_pair(first=0, every=10, tiles=True, **kwargs):
     """fastgym's env and Gymnasium's (without its env checker, which reads the observation)
     with its ``SparseFrames``."""
     ours = fastgym.make(ID, **kwargs)
     theirs = gym.make(ID, disable_env_checker=True, **kwargs)
-    return ours, theirs, SparseFrames(theirs, first=first)
+    return ours, theirs, SparseFrames(theirs, every=every, first=first, tiles=tiles)
 
 
 def play_sparse(ours, theirs, sparse, seed, policy, **kwargs):
@@ -186,10 +187,10 @@ def test_tracks_and_first_frames_equal_gymnasiums_over_many_seeds():
 
 @pytest.mark.parametrize("continuous", [True, False])
 def test_random_and_driven_episodes_equal_gymnasiums(continuous):
-    """Random actions, every frame of the first 100 steps compared (the zoom of the first second,
-    the car leaving the road), then on over the grass; then (from the generator) the driver,
-    with domain randomisation for the discrete actions."""
-    ours, theirs, sparse = sparse_pair(first=100, continuous=continuous, domain_randomize=not continuous)
+    """Random actions, every frame of the first 60 steps compared (the zoom of the first second,
+    50 steps, the car leaving the road), then on over the grass; then (from the generator) the
+    driver, with domain randomisation for the discrete actions."""
+    ours, theirs, sparse = sparse_pair(first=60, continuous=continuous, domain_randomize=not continuous)
     play_sparse(
         ours,
         theirs,
@@ -198,7 +199,7 @@ def test_random_and_driven_episodes_equal_gymnasiums(continuous):
         (continuous_policy if continuous else discrete_policy)(0),
         max_episode_steps=250,
     )
-    assert sparse.frames > 100, sparse.frames
+    assert sparse.frames > 60, sparse.frames
     sparse.first = 0
     play_sparse(ours, theirs, sparse, None, driver(theirs, discrete=not continuous), max_episode_steps=150)
 
@@ -292,19 +293,24 @@ def skidding_actions():
 @pytest.mark.slow
 def test_rgb_array_frames_with_skid_marks_equal_gymnasiums():
     """The 600x400 frame with the skid marks (``car.particles``, ``pygame.draw.lines`` 2
-    pixels wide) as Gymnasium draws them, every step of an episode that skids, on the road
-    and off it; a pickle taken mid-skid draws on as Gymnasium's."""
-    ours, theirs = h.pair(ID, render_mode="rgb_array")
-    ours.reset(seed=6), theirs.reset(seed=6)
+    pixels wide) as Gymnasium draws them, every other step of an episode that skids (a mark
+    lasts 30 of them), on the road and off it; a pickle taken mid-skid draws on as
+    Gymnasium's. Every step's results are compared, the observation sparsely
+    (``SparseFrames``: Gymnasium's draws are the time)."""
+    ours = fastgym.make(ID, render_mode="rgb_array")
+    theirs = gym.make(ID, render_mode="rgb_array", disable_env_checker=True)
+    sparse = SparseFrames(theirs)
+    sparse.same_reset(ours.reset(seed=6), theirs.reset(seed=6), "reset")
     assert ours.render().tobytes() == theirs.render().tobytes()
     marks, muddy, longest = set(), 0, 0
     for t, a in enumerate(skidding_actions()):
         if t == 100:
             ours = pickle.loads(pickle.dumps(ours))
-        h.assert_same_step(ours.step(a), theirs.step(a), t)
-        frame = ours.render()
-        assert frame.shape == (400, 600, 3)
-        assert frame.tobytes() == theirs.render().tobytes(), t
+        sparse.same_step(ours.step(a), theirs.step(a), t)
+        if t % 2 == 0:
+            frame = ours.render()
+            assert frame.shape == (400, 600, 3)
+            assert frame.tobytes() == theirs.render().tobytes(), t
         marks |= {id(p) for p in theirs.unwrapped.car.particles}
         muddy += sum(p.grass for p in theirs.unwrapped.car.particles)
         longest = max([longest] + [len(p.poly) for p in theirs.unwrapped.car.particles])
@@ -326,20 +332,22 @@ def test_human_mode_shows_gymnasiums_1000x800_surface(monkeypatch):
     after each env's step (the two share pygame's one display), is Gymnasium's."""
     pygame = pytest.importorskip("pygame")
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
-    ours, theirs = h.pair(ID, render_mode="human")
+    ours = fastgym.make(ID, render_mode="human")
+    theirs = gym.make(ID, render_mode="human", disable_env_checker=True)
+    sparse = SparseFrames(theirs)  # (Gymnasium's observation, drawn besides the window, sparsely)
 
     def shown():
         return np.array(pygame.surfarray.pixels3d(pygame.display.get_surface())).transpose(1, 0, 2)
 
-    ours.reset(seed=6)
+    first = ours.reset(seed=6)
     assert ours.unwrapped.screen is not None and ours.unwrapped.clock is not None
     mine = shown()
-    theirs.reset(seed=6)
+    sparse.same_reset(first, theirs.reset(seed=6), "reset")
     assert mine.shape == (800, 1000, 3) and mine.tobytes() == shown().tobytes()
     for t, a in enumerate(skidding_actions()[:40]):
         r1 = ours.step(a)
         mine = shown()
-        h.assert_same_step(r1, theirs.step(a), t)
+        sparse.same_step(r1, theirs.step(a), t)
         assert mine.tobytes() == shown().tobytes(), t
     assert len(theirs.unwrapped.car.particles) > 0
     ours.close()
@@ -423,11 +431,14 @@ def test_gym_021s_id_in_fastgym_legacy():
 @pytest.mark.slow
 def test_a_whole_driven_episode_equals_gymnasiums():
     """A whole episode on one env, to its time limit (1000 steps) or a finished lap, the driver
-    visiting tile after tile, then the start of another from its generator."""
-    ours, theirs, sparse = sparse_pair()
+    visiting tile after tile, then the start of another from its generator. Every step's
+    rewards, flags, infos and counters are compared; Gymnasium draws the frame (most of the
+    time) only every 40th step and at each reset and end: the frames at tile visits are
+    compared by the shorter driven tests."""
+    ours, theirs, sparse = sparse_pair(every=40, tiles=False)
     policy = driver(theirs)
     ends = play_sparse(ours, theirs, sparse, 21, policy)
     assert set(ends) <= {"terminated", "truncated"}, ends
     assert ours.unwrapped.tile_visited_count > 50, ours.unwrapped.tile_visited_count
     play_sparse(ours, theirs, sparse, None, policy, max_episode_steps=60)
-    assert sparse.frames > 150, sparse.frames
+    assert sparse.frames > 25, sparse.frames
