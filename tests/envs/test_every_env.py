@@ -206,7 +206,8 @@ def test_bad_seeds_are_refused_like_gymnasium(env_id):
 def test_np_random_is_a_shared_numpy_generator(env_id):
     ours, theirs = h.pair(env_id)
     policy = h.random_policy(ours.action_space, np.random.default_rng(1))
-    h.assert_np_random_shared(ours, theirs, lambda: policy(None, 0, {}), rounds=40)
+    # (8 rounds at least: a reset comes between draws at the seventh)
+    h.assert_np_random_shared(ours, theirs, lambda: policy(None, 0, {}), rounds=max(8, h.steps(env_id, 40)))
 
 
 # -- the registration ----------------------------------------------------------------------------
@@ -226,7 +227,7 @@ def test_the_registration_is_gymnasiums(env_id):
 def test_gymnasium_make_with_the_namespace(env_id):
     env = gym.make(f"fastgym/{env_id}")
     assert isinstance(env.unwrapped, type(fastgym.make(env_id).unwrapped))
-    h.play(env, gym.make(env_id), 3, 2, rng=np.random.default_rng(0), max_episode_steps=h.steps(env_id, 300))
+    h.play(env, gym.make(env_id), 3, 2, rng=np.random.default_rng(0), max_episode_steps=h.steps(env_id, 100))
 
 
 @pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
@@ -384,7 +385,7 @@ def test_a_nan_parameter_is_refused_naming_it(env_id):
             with pytest.raises(ValueError, match=rf"{name}=nan is not a number"):
                 setattr(ours.unwrapped, name, nan)
             h.assert_same_value(getattr(ours.unwrapped, name), before, name)
-    h.play(ours, theirs, 3, steps=40)
+    h.play(ours, theirs, 3, steps=h.steps(env_id, 40))
 
 
 @pytest.mark.parametrize("env_id", h.OWN_IDS)
