@@ -28,32 +28,54 @@ STEPS = int(os.environ.get("FASTGYM_RENDER_STEPS", "60"))
 SEEDS = (0, 1, 2)
 
 
-#: Gymnasium's envs whose frame is a function of one attribute of the env, by id prefix: in
+def _taxi_heading(env) -> int:
+    """The way Gymnasium's taxi faces in its next frame: its draw turns it to the last move
+    (actions 0-3), and keeps it otherwise (pickup, drop-off, reset)."""
+    return env.lastaction if env.lastaction in (0, 1, 2, 3) else env.taxi_orientation
+
+
+def _taxi_turned(env, key) -> None:
+    """What Gymnasium's taxi draw changes besides the picture: the heading it keeps."""
+    env.taxi_orientation = key[1]
+
+
+#: Gymnasium's envs whose frame is a function of a little of their state, by id prefix: the key
+#: of that state, and what a draw changes in the env that the next draws read (or None). In
 #: Gymnasium 1.4's source, FrozenLake's and CliffWalking's drawing reads only the agent's cell
-#: ``s`` besides the map, fixed per env. ``drive`` has Gymnasium draw such a frame once per value
-#: (its pygame blits are most of this module's time) and compares each of fastgym's frames, every
-#: step, against Gymnasium's for that state; the first repeated state is drawn again by Gymnasium
-#: and must come out the same, which checks that nothing else moves the picture. The frames
-#: drawn are kept for the module (DRAWN), so that the seeds of one env and keywords share them.
-FRAME_OF = {"FrozenLake": "s", "CliffWalking": "s"}
-DRAWN: dict[str, dict[int, np.ndarray]] = {}
+#: ``s`` besides the map, fixed per env; Taxi's reads ``s`` (the taxi's cell, the passenger and
+#: the destination) and the taxi's heading, which the draw itself turns to the last move and
+#: keeps. ``drive`` has Gymnasium draw such a frame once per key (its pygame blits are most of
+#: this module's time) and compares each of fastgym's frames, every step, against Gymnasium's
+#: for that state (putting back what the skipped draw would have changed); the first repeated
+#: key is drawn again by Gymnasium and must come out the same, which checks that nothing else
+#: moves the picture. The frames drawn are kept for the module (DRAWN), so that the seeds of
+#: one env and keywords share them.
+FRAME_OF = {
+    "FrozenLake": (lambda env: int(env.s), None),
+    "CliffWalking": (lambda env: int(env.s), None),
+    "Taxi": (lambda env: (int(env.s), _taxi_heading(env)), _taxi_turned),
+}
+DRAWN: dict[str, dict] = {}
 
 
 def gymnasium_frames(env_id: str, theirs, kwargs: dict):
     """``frame()``: Gymnasium's frame of ``theirs``'s current state (see FRAME_OF)."""
-    attr = next((a for prefix, a in FRAME_OF.items() if env_id.startswith(prefix)), None)
-    if attr is None:
+    found = next((f for prefix, f in FRAME_OF.items() if env_id.startswith(prefix)), None)
+    if found is None:
         return theirs.render
+    key_of, drawn_changes = found
     drawn = DRAWN.setdefault(f"{env_id} {kwargs}", {})
-    redrawn: list[int] = []
+    redrawn: list = []
 
     def frame():
-        key = int(getattr(theirs.unwrapped, attr))
+        key = key_of(theirs.unwrapped)
         if key not in drawn:
             drawn[key] = theirs.render()
         elif not redrawn:  # (at each seed)
             redrawn.append(key)
-            h.assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {attr}={key}")
+            h.assert_same_frame(theirs.render(), drawn[key], f"Gymnasium's own frame, drawn again at {key}")
+        elif drawn_changes is not None:
+            drawn_changes(theirs.unwrapped, key)
         return drawn[key]
 
     return frame
