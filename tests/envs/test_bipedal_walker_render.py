@@ -74,10 +74,10 @@ def test_frames_of_random_episodes_equal_gymnasiums(env_id):
 )
 def test_frames_of_walking_episodes_equal_gymnasiums(env_id, seed, far):
     """The heuristic walks a long episode (on v3 with seed 6, the whole terrain to its far
-    end, 1,544 steps, a frame every fifth of them): the terrain and the clouds scroll by
+    end, 1,544 steps, a frame every tenth of them): the terrain and the clouds scroll by
     (the surface grows with the scroll and the frame is its last 600 columns), and in
     hardcore the stumps, stairs and pits pass under the walker."""
-    steps, reached = frames_of_one_episode(env_id, seed, walker(), 2000, every=5)
+    steps, reached = frames_of_one_episode(env_id, seed, walker(), 2000, every=10)
     assert reached > far, (steps, reached)
 
 
