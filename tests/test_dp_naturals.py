@@ -1,16 +1,19 @@
 """fastgym.dp's Blackjack values are what Monte Carlo estimates, naturals included: at
 (21, d, 1), the visit-weighted average of a natural and a soft 21 reached by hitting.
 
-Checked against every-visit Monte Carlo on Gymnasium's own Blackjack-v1, at tolerances
-derived from the standard errors of the estimates (a Bonferroni bound over the states
-checked), and by fastgym's native MC prediction converging to them on all 200 states.
-Gymnasium's pure-Python games are the slow part: the natural and the Sutton & Barto rules
-deal the same cards, so one module-wide sample of 150,000 StickAt(20) games, each paid by
-Gymnasium under both rule sets, serves both (``stick_at_20_on_gymnasium``)."""
+Checked against every-visit Monte Carlo, written in NumPy (tests/blackjack_games.py, independent of fastgym.mc and
+fastgym.dp), at tolerances derived from the standard errors of the estimates (a Bonferroni
+bound over the states checked), and by fastgym's native MC prediction converging to them on
+all 200 states. The games are Gymnasium's: most are played by fastgym's Blackjack batch, whose
+sub-env ``i`` plays, game for game, Gymnasium's Blackjack-v1 seeded ``seed + i`` (the env tests
+prove the env bit-identical; here some rows are replayed on Gymnasium's own env and must give
+the same games), many more games than Gymnasium's pure-Python env plays in the time; and a
+small sample is played on Gymnasium's own env, checked the same way."""
 
 import math
 from statistics import NormalDist
 
+import blackjack_games as bj
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -84,35 +87,63 @@ def gymnasium_every_visit(policy, n: int, seed: int, replay: dict | None = None,
     return {name: every_visit_estimates(count, totals[name], squares[name]) for name in totals}
 
 
-STICK_AT_20_GAMES = 150_000
+def assert_every_visit_agrees(estimates: dict, n: int, exact, z: float, min_visits: int, returns=None) -> list:
+    """Every book state seen at least ``min_visits`` times has a mean return within ``z``
+    standard errors of ``exact.v`` and was visited, out of ``n`` games, within ``z`` binomial
+    standard errors of ``exact.visits``. Returns the states checked.
 
-
-@pytest.fixture(scope="module")
-def stick_at_20_on_gymnasium():
-    """One sample of Gymnasium games under StickAt(20), paid under the natural rules and,
-    replayed, under Sutton & Barto's: ``{(natural, sab): estimates}``."""
-    out = gymnasium_every_visit(
-        mc.StickAt(20), STICK_AT_20_GAMES, seed=7, natural=True, sab=False, replay={"sab": {"sab": True}}
-    )
-    return {(True, False): out[None], (False, True): out["sab"]}
-
-
-@pytest.mark.slow  # 150,000 of Gymnasium's pure-Python games (the module fixture)
-@pytest.mark.parametrize("natural, sab", RULES[1:])
-def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natural, sab):
-    stick_at_20 = mc.StickAt(20)
-    exact = dp.evaluate(None, stick_at_20, natural=natural, sab=sab)
-    n = STICK_AT_20_GAMES
-    estimates = stick_at_20_on_gymnasium[natural, sab]
-    checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= 20]
-    assert len(checked) == 200  # every state of the book is visited often enough
-    z = bonferroni_z(len(checked))
+    With ``returns``, the bounds ``(lo, hi)`` of a game's return, the standard error is the
+    largest a return in them with mean ``exact.v`` can have, ``sqrt((hi - v)(v - lo) / k)``
+    (Bhatia-Davis), not the sample's: a few dozen visits of a natural's state, nearly all paid
+    1.5, would understate it."""
+    checked = [obs for obs in dp.BOOK_STATES if estimates.get(obs, (0,))[0] >= min_visits]
     for obs in checked:
         k, mean, se = estimates[obs]
+        if returns is not None:
+            lo, hi = returns
+            se = math.sqrt((hi - exact.v[obs]) * (exact.v[obs] - lo) / k)
         assert abs(mean - exact.v[obs]) <= z * se, (obs, k, mean, se, exact.v[obs])
         # The visits are the exact ones too: a binomial count out of n games.
         p = exact.visits[obs]
         assert abs(k / n - p) <= z * math.sqrt(p * (1 - p) / n), (obs, k / n, p)
+    return checked
+
+
+#: The batch samples: ROWS sub-envs play GAMES games each (500,000 in all); the TRACED rows are
+#: replayed on Gymnasium's own env. Their power, worked out from the exact values and visits (a
+#: return in [lo, hi] with mean v has a variance of at most (hi - v)(v - lo), Bhatia-Davis;
+#: ``z`` is 4.56 for 200 states): under StickAt(20), values that left the naturals out
+#: (``v_non_natural``) would sit, in expectation, 11 to 44 standard errors off at the ten
+#: naturals' states under the natural rules and 14 to 20 at eight of them under Sutton &
+#: Barto's, so ``len(off) >= 8`` fails in well under 1e-12 of samples (at the 150,000 games
+#: Gymnasium's env could play in the time it was 0.9993 under Sutton & Barto's). The rarest
+#: of the 200 states, (12, d, 1) for d != 10, expect 227 visits under either policy, so
+#: ``k >= 20`` fails in under 1e-60 of samples.
+ROWS, GAMES = 10_000, 50
+TRACED = (0, 1, ROWS - 1)
+
+
+@pytest.fixture(scope="module")
+def stick_at_20_on_the_batch():
+    """StickAt(20)'s every-visit estimates on the batch, for each rule set: ``{(natural, sab):
+    sample}``. The rules change only what a finished hand pays, so the same seed
+    deals the same cards under each."""
+    table = bj.hit_table(mc.StickAt(20))
+    return {
+        (natural, sab): bj.play_batch(table, ROWS, GAMES, seed=7, traced=TRACED, natural=natural, sab=sab)
+        for natural, sab in [(True, False), (False, True)]
+    }
+
+
+@pytest.mark.parametrize("natural, sab", RULES[1:])
+def test_values_are_every_visit_mc_on_gymnasiums_games(stick_at_20_on_the_batch, natural, sab):
+    exact = dp.evaluate(None, mc.StickAt(20), natural=natural, sab=sab)
+    sample = stick_at_20_on_the_batch[natural, sab]
+    bj.assert_traces_are_gymnasiums(sample, 7, GAMES, natural=natural, sab=sab)
+    estimates = sample.every_visit()
+    z = bonferroni_z(len(dp.BOOK_STATES))
+    checked = assert_every_visit_agrees(estimates, ROWS * GAMES, exact, z, min_visits=20)
+    assert len(checked) == 200  # every state of the book is visited often enough
     # The values of a non-natural hand alone are not what MC sees at the naturals' states.
     off = [
         obs for obs in dp.NATURAL_STATES if abs(estimates[obs][1] - exact.v_non_natural[obs]) > z * estimates[obs][2]
@@ -120,21 +151,37 @@ def test_values_are_every_visit_mc_on_gymnasium(stick_at_20_on_gymnasium, natura
     assert len(off) >= 8
 
 
-#: Games of the optimal-policy check; its power, worked out from the exact values and visits
-#: (a return in [-1, 1] with mean v has a variance of at most (1 - v)(1 + v),
-#: Bhatia-Davis). Values that left the naturals out (``v_non_natural``) would sit, in expectation,
-#: 6.8 to 10.2 standard errors off at 8 of the 10 naturals' states, where the bound is 4.56: they
-#: would pass in under 1e-40 of samples. The rarest of the 200 states, (12, d, 1) for d != 10,
-#: expect 45 visits, so ``k >= 20`` fails in under 1e-4 of samples. The StickAt(20) sample above
-#: keeps its 150,000 games: its ``len(off) >= 8`` under Sutton & Barto's rules needs them (that
-#: power, by the same bound, is 0.9993 at 150,000 games and 0.94 at 100,000).
-OPTIMAL_GAMES = 100_000
+#: Games of Gymnasium's own env: StickAt(20) under the natural rules, replayed under Sutton &
+#: Barto's (``gymnasium_every_visit``). Few, for time; the checks above have the power.
+GYMNASIUM_GAMES = 10_000
+#: The book states it expects 60 visits or more (from the exact visits, under both rule sets),
+#: all but surely (a Poisson count of mean 60 is below 20 with a chance of 1e-10) checked.
+MIN_CHECKED_ON_GYMNASIUM = 104
 
 
-@pytest.mark.slow  # 100,000 of Gymnasium's pure-Python games
-def test_optimal_values_are_every_visit_mc_on_gymnasium_under_the_optimal_policy():
+def test_values_are_every_visit_mc_on_gymnasiums_own_env():
+    out = gymnasium_every_visit(
+        mc.StickAt(20), GYMNASIUM_GAMES, seed=7, natural=True, sab=False, replay={"sab": {"sab": True}}
+    )
+    for (natural, sab), estimates in [((True, False), out[None]), ((False, True), out["sab"])]:
+        exact = dp.evaluate(None, mc.StickAt(20), natural=natural, sab=sab)
+        z, returns = bonferroni_z(200), (-1.0, 1.5 if natural else 1.0)
+        checked = assert_every_visit_agrees(estimates, GYMNASIUM_GAMES, exact, z, min_visits=20, returns=returns)
+        assert len(checked) >= MIN_CHECKED_ON_GYMNASIUM, len(checked)
+
+
+#: The optimal-policy check's sample, as large: values that left the naturals out would sit
+#: 15 to 23 standard errors off, in expectation, at 8 of the 10 naturals' states (at the
+#: 100,000 of Gymnasium's games it played before, 6.8 to 10.2).
+OPTIMAL_ROWS, OPTIMAL_GAMES = ROWS, GAMES
+
+
+def test_optimal_values_are_every_visit_mc_on_gymnasiums_games_under_the_optimal_policy():
     best = dp.optimal(sab=True)
-    estimates = gymnasium_every_visit(lambda obs: best.policy[obs], OPTIMAL_GAMES, seed=11, sab=True)[None]
+    table = bj.hit_table(lambda obs: best.policy[obs])
+    sample = bj.play_batch(table, OPTIMAL_ROWS, OPTIMAL_GAMES, seed=11, traced=TRACED, sab=True)
+    bj.assert_traces_are_gymnasiums(sample, 11, OPTIMAL_GAMES, sab=True)
+    estimates = sample.every_visit()
     z = bonferroni_z(200)
     for obs in dp.BOOK_STATES:
         k, mean, se = estimates[obs]
