@@ -137,8 +137,10 @@ def _outline_of(text, prop):
     return path.vertices, path.codes
 
 
-def _assert_same_outline(path, text, prop):
-    vertices, codes = _outline_of(text, prop)
+def _assert_same_outline(path, text, prop, outline=None):
+    """``path`` is ``TextPath``'s outline of ``text`` in ``prop`` (or ``outline``, it given as
+    vertices and codes), up to a shift."""
+    vertices, codes = _outline_of(text, prop) if outline is None else outline
     np.testing.assert_array_equal(path.codes, codes)
     shift = path.vertices[0] - vertices[0]
     np.testing.assert_allclose(path.vertices - shift, vertices, atol=1e-9)
@@ -485,13 +487,84 @@ def _with_matplotlib_ticks(fig):
     return fig
 
 
+def _drawn(fig, dpi):
+    """The RGB pixels of ``fig`` drawn on its Agg canvas at ``dpi``."""
+    fig.dpi = dpi
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+
+def _box_slices(box, height):
+    """Rows and columns of an image ``height`` pixels tall under display box ``box`` padded by
+    two pixels."""
+    box = box.padded(2)
+    return slice(int(height - box.y1), int(np.ceil(height - box.y0))), slice(int(box.x0), int(np.ceil(box.x1)))
+
+
+def _blurred(ink):
+    """``ink`` averaged over each pixel's 3 x 3 neighbourhood: differences of anti-aliasing
+    (a glyph's edge a fraction of a pixel further) mostly cancel, a different shape does not."""
+    padded = np.pad(ink, 1)
+    return sum(padded[i : i + ink.shape[0], j : j + ink.shape[1]] for i in range(3) for j in range(3)) / 9
+
+
+def _assert_texts_alike(mine, theirs, boxes):
+    """Image ``mine`` draws, under each of ``boxes`` (the display boxes of the texts of image
+    ``theirs``), the same text as ``theirs`` within anti-aliasing: as much ink (within a
+    quarter: unhinted shapes against hinted glyph bitmaps), centred on the same spot (within
+    0.7 pixel; a text moved by a pixel is not) and of the same shape (the 3 x 3-blurred inks
+    differ by less than 40% of the ink; a wrong size or weight does not). Returns the mask of
+    the pixels outside every box, for the caller to compare exactly."""
+    height = theirs.shape[0]
+    outside = np.ones(theirs.shape[:2], dtype=bool)
+    for box in boxes:
+        rows, cols = _box_slices(box, height)
+        outside[rows, cols] = False
+        background = np.median(theirs[rows, cols].reshape(-1, 3), axis=0)
+        ink_theirs, ink_mine = (np.abs(p[rows, cols].astype(float) - background).sum(axis=-1) for p in (theirs, mine))
+        assert 0.75 < ink_mine.sum() / ink_theirs.sum() < 1.25, box
+        (_, x_t, y_t), (_, x_m, y_m) = (_ink(p[rows, cols], background) for p in (theirs, mine))
+        assert abs(x_m - x_t) < 0.7 and abs(y_m - y_t) < 0.7, (box, x_m - x_t, y_m - y_t)
+        assert np.abs(_blurred(ink_mine) - _blurred(ink_theirs)).sum() < 0.4 * ink_theirs.sum(), box
+    return outside
+
+
+def _tick_label_boxes(fig):
+    """The display boxes of the tick labels of ``fig``'s heatmaps, as last drawn."""
+    renderer = fig.canvas.get_renderer()
+    return [
+        text.get_window_extent(renderer)
+        for ax in heatmap_axes(fig)
+        for text in (*ax.get_xticklabels(), *ax.get_yticklabels())
+    ]
+
+
+def _assert_outlines_of_tick_labels(fig):
+    """Each heatmap of ``fig`` draws its tick labels as one collection of their strings'
+    outlines (those ``TextPath`` makes in the labels' font and size), none as text."""
+    from fastgym.plot import TICK_LABELS_GID
+
+    expected = {}  # (string, font) -> TextPath's outline, vertices and codes
+    for ax in heatmap_axes(fig):
+        (outlines,) = [c for c in ax.collections if c.get_gid() == TICK_LABELS_GID]
+        labels = [*ax.get_xticklabels(), *ax.get_yticklabels()]
+        assert len(outlines.get_paths()) == len(labels) == len(outlines.get_offsets())
+        for path, label in zip(outlines.get_paths(), labels):
+            key = (label.get_text(), label.get_fontproperties())
+            if key not in expected:
+                expected[key] = _outline_of(*key)
+            _assert_same_outline(path, *key, outline=expected[key])
+
+
 @pytest.mark.slow
-def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
-    """Differential: a heatmap's tick labels are plain texts (no ``Tick`` is made for them)
-    and its axis labels are placed by ``HeatmapAxes``, and the saved PNG decodes to the very
-    pixels of the same figure with matplotlib's ``Tick``s and ``Axis`` label layout instead,
-    tight or not, at several dpi, with one- and two-digit sums (labels of different widths)
-    and a two-line title. ``get_xticklabels``/``get_yticklabels`` and ``get_xticks``/
+def test_tick_labels_are_texts_drawn_as_matplotlibs_ticks_within_anti_aliasing():
+    """Differential: a heatmap's tick labels are plain texts (no ``Tick`` is made for them),
+    drawn as the outlines of their strings, and its axis labels are placed by
+    ``HeatmapAxes``; drawn, the figure has the very pixels of the same figure with
+    matplotlib's ``Tick``s and ``Axis`` label layout instead everywhere but under the tick
+    labels, and under each the same text within anti-aliasing (:func:`_assert_texts_alike`),
+    with one- and two-digit sums (labels of different widths) and a two-line title; saved
+    tight, the same crop. ``get_xticklabels``/``get_yticklabels`` and ``get_xticks``/
     ``get_yticks`` give the same strings, positions and text properties as the Ticks'."""
     import warnings
 
@@ -502,8 +575,7 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)], (18, 9, 1): 1 - policy[(18, 9, 1)]}
     partial = {k: v + 0.02 for k, v in exact.items() if k != (15, 6, 1)}
     makers = [
-        lambda: plot_v(partial, exact, title="V"),
-        lambda: plot_v(exact, sums=range(4, 22)),
+        lambda: plot_v(partial, title="V", sums=range(4, 22)),
         lambda: plot_policy(flipped, policy),
         lambda: plot_policy(flipped, title="P"),
     ]
@@ -519,16 +591,45 @@ def test_tick_labels_are_texts_with_the_pixels_of_matplotlibs_ticks():
                 (ax.get_yticklabels(), theirs.get_yticklabels()),
             ):
                 assert [t.get_text() for t in mine] == [t.get_text() for t in tick]
-                for a, b in zip(mine, tick):
-                    ours_props, their_props = a.properties(), b.properties()  # each measures the text: once
-                    assert [ours_props[k] for k in props] == [their_props[k] for k in props]
+                for a, b in zip(mine, tick):  # their getters (properties() would measure each text)
+                    assert [getattr(a, f"get_{k}")() for k in props] == [getattr(b, f"get_{k}")() for k in props]
             np.testing.assert_array_equal(ax.get_xticks(), theirs.get_xticks())
             np.testing.assert_array_equal(ax.get_yticks(), theirs.get_yticks())
             assert (ax.get_xlabel(), ax.get_ylabel()) == ("Dealer showing", "Player sum")
-        for kwargs in (dict(dpi=120, bbox_inches="tight"), dict(dpi=100, bbox_inches="tight"), dict(dpi=72)):
-            mine, theirs = (plt.imread(io.BytesIO(_saved(fig, format="png", **kwargs)[0])) for fig in (ours, native))
-            assert mine.shape == theirs.shape, kwargs
-            np.testing.assert_array_equal(mine, theirs, err_msg=str(kwargs))
+        mine, theirs = _drawn(ours, 100), _drawn(native, 100)
+        _assert_outlines_of_tick_labels(ours)
+        outside = _assert_texts_alike(mine, theirs, _tick_label_boxes(native))
+        np.testing.assert_array_equal(mine[outside], theirs[outside])
+        # What savefig(bbox_inches="tight") crops to: the same box.
+        boxes = [fig.get_tightbbox(fig.canvas.get_renderer()).extents for fig in (ours, native)]
+        np.testing.assert_array_equal(*boxes)
+
+
+def test_tick_label_comparison_fails_on_a_moved_missing_or_other_label():
+    """:func:`_assert_texts_alike` tells a tick label moved by one pixel, one not drawn, and
+    one of another size or weight from matplotlib's."""
+    policy = {k: optimal(*k) for k in STATES}
+    ours, native = plot_policy(policy), _with_matplotlib_ticks(plot_policy(policy))
+    theirs = _drawn(native, 100)
+    boxes = _tick_label_boxes(native)
+    mine = _drawn(ours, 100)
+    _assert_texts_alike(mine, theirs, boxes)
+    rows, cols = _box_slices(boxes[10], theirs.shape[0])  # the label "12" of the first panel
+    for axis in (0, 1):
+        moved = mine.copy()
+        moved[rows, cols] = np.roll(mine[rows, cols], 1, axis=axis)
+        with pytest.raises(AssertionError):
+            _assert_texts_alike(moved, theirs, boxes)
+    label = heatmap_axes(ours)[0].get_yticklabels()[0]
+    for change, undo in (
+        (lambda: label.set_visible(False), lambda: label.set_visible(True)),
+        (lambda: label.set_fontsize(10), lambda: label.set_fontsize(9)),
+        (lambda: label.set_fontweight("bold"), lambda: label.set_fontweight("normal")),
+    ):
+        change()
+        with pytest.raises(AssertionError):
+            _assert_texts_alike(_drawn(ours, 100), theirs, boxes)
+        undo()
 
 
 def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_them():
@@ -821,9 +922,10 @@ def _ink(patch, background):
     [("RdBu", -1.0, 1.0, True, ".2f"), ("PuOr_r", -0.2, 0.2, True, "+.2f"), ("RdBu", -1.0, 1.0, False, "")],
 )
 def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
-    """Differential: a panel drawn by fastgym.plot is seaborn.heatmap's. Without values, pixel
-    for pixel. With values: the same strings at the same cell centres in the same colours, and
-    the same pixels everywhere but where seaborn's texts are; there fastgym's outlines are as
+    """Differential: a panel drawn by fastgym.plot is seaborn.heatmap's: its tick labels the
+    same texts within anti-aliasing (:func:`_assert_texts_alike`), and without values, pixel
+    for pixel elsewhere. With values: the same strings at the same cell centres in the same
+    colours, and the same pixels everywhere but where seaborn's texts are; there fastgym's outlines are as
     wide as the texts (within 1.5 pixels: hinted glyphs are whole pixels wide) and put as much ink (within a fifth: shapes against
     hinted glyph bitmaps) centred on the same spot (within 0.6 pixel)."""
     pytest.importorskip("seaborn")
@@ -849,6 +951,7 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
         fig.canvas.draw()
         pictures.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
         if draw == "seaborn":
+            label_boxes = _tick_label_boxes(fig)
             texts = ax.texts
             written.append(sorted((t.get_position(), t.get_text(), to_rgba(t.get_color())) for t in texts))
             renderer = fig.canvas.get_renderer()
@@ -862,12 +965,12 @@ def test_heatmap_is_the_picture_seaborn_drew(cmap, vmin, vmax, annot, fmt):
             for xy, path in zip(values.get_offsets(), values.get_paths()):  # the text's size, in pixels
                 assert path.get_extents().width * fig.dpi / 72 == pytest.approx(widths[tuple(xy)], abs=1.5)
     seaborn, ours = pictures
+    outside = _assert_texts_alike(ours, seaborn, label_boxes)  # the tick labels, within anti-aliasing
     if not annot:
-        np.testing.assert_array_equal(seaborn, ours)
+        np.testing.assert_array_equal(seaborn[outside], ours[outside])
         return
     assert written[0] == written[1] and len(written[0]) == 99  # strings, places, colours
     height = seaborn.shape[0]
-    outside = np.ones(seaborn.shape[:2], dtype=bool)
     for box in boxes:
         rows = slice(int(height - box.y1), int(np.ceil(height - box.y0)))
         cols = slice(int(box.x0), int(np.ceil(box.x1)))

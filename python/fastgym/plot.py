@@ -10,7 +10,9 @@ Blackjack observations ``(player_sum, dealer_card, usable_ace)``::
 may be Python or NumPy integers. Every function returns a :class:`matplotlib.figure.Figure` and
 never calls ``plt.show()`` or changes the matplotlib backend. The heatmap panels are
 ``HeatmapAxes``, matplotlib's Axes whose tick labels are plain texts (``ax.get_xticklabels()``
-and ``ax.get_xticks()`` return them and their places) rather than ``Tick`` objects.
+and ``ax.get_xticks()`` return them and their places) rather than ``Tick`` objects, drawn as
+the outlines of their strings (one collection per panel, ``gid="tick-labels"``), as the cell
+values are.
 
 matplotlib is an optional extra, ``pip install "fastgym[plot]"`` (which also brings seaborn, the
 lecture's own import; this module draws its heatmaps with matplotlib alone). It is imported when a
@@ -377,8 +379,9 @@ def _heatmap(ax, data: np.ndarray, sums: list[int], *, cmap, vmin, vmax, annot, 
     figure of six annotated heatmaps take tens of seconds. The values are written as the
     outlines of their text (:func:`_cell_values`), the same glyphs and places as seaborn's
     texts, rasterised as shapes instead of hinted glyph bitmaps. The tick labels are plain
-    texts at the tick labels' places, with no ``Tick`` made (:func:`_tick_labels`): the same
-    pixels as ticks of length 0 with labels.
+    texts at the tick labels' places, with no ``Tick`` made (:func:`_tick_labels`), drawn as
+    outlines too: the same strings and places as ticks of length 0 with labels, differing
+    within anti-aliasing.
     """
     from matplotlib import colormaps
 
@@ -438,13 +441,17 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
     axes get matplotlib's ticks) at the cell centres, as ``ax.set_xticks(centres, labels=...)``
     with ticks of length 0 would, but with one plain :class:`~matplotlib.text.Text` per label
     instead of a ``Tick`` (three lines and two texts each, made, copied and updated at every
-    draw; most of the time it takes to build a heatmap figure). Each text has a tick label's properties (size, colour, pad,
-    alignment, transform) and so the same pixels; the axis labels are placed where matplotlib
+    draw; most of the time it takes to build a heatmap figure). Each text has a tick label's
+    properties (size, colour, pad, alignment, transform) and so the same box; the axes draws
+    them as their outlines, in one collection (:func:`_outline_tick_labels`: a text drawn by
+    FreeType is laid out and rasterised at every draw, about a millisecond a text here, most
+    of a save's time); the axis labels are placed where matplotlib
     places them, below (left of) the labels' boxes and the spine by ``labelpad``, at every
     draw and measurement (:meth:`HeatmapAxes._place_axis_labels`). ``ax.get_xticklabels()``,
     ``get_yticklabels()``, ``get_xticks()`` and ``get_yticks()`` return these labels and their
     positions."""
     import matplotlib as mpl
+    from matplotlib.collections import PathCollection
     from matplotlib.transforms import IdentityTransform, blended_transform_factory
 
     if not isinstance(ax, _heatmap_axes_class()):  # other axes: matplotlib's ticks
@@ -486,6 +493,23 @@ def _tick_labels(ax, x_labels: list[str], y_labels: list[str]) -> None:
             texts.append(text)
         made.append(texts)
     ax.tick_texts = (tuple(made[0]), tuple(made[1]))
+    # Drawn, as outlines, by one collection (filled at each draw from the labels' boxes); the
+    # texts stay the labels, measured as before, and draw nothing themselves.
+    outlines = PathCollection(
+        [],
+        sizes=[1.0],  # paths in points, scaled by dpi / 72 as text is
+        offsets=np.zeros((0, 2)),
+        offset_transform=IdentityTransform(),
+        transform=IdentityTransform(),
+        edgecolors="none",
+        linewidths=0.0,
+        zorder=3,  # as text
+        gid=TICK_LABELS_GID,
+        clip_on=False,
+    )
+    outlines.set_in_layout(False)  # the texts are measured in its place
+    ax.add_collection(outlines, autolim=False)
+    ax.tick_outlines = outlines
     # The axis labels keep matplotlib's transforms; their positions are set at each draw.
     ax.xaxis.set_label_coords(0.5, 0, transform=blended_transform_factory(ax.transAxes, IdentityTransform()))
     ax.yaxis.set_label_coords(0, 0.5, transform=blended_transform_factory(IdentityTransform(), ax.transAxes))
@@ -498,6 +522,7 @@ def _tick_label_class():
     """The Text class of a heatmap's tick labels (:func:`_tick_labels`)."""
     global _TICK_LABEL
     if _TICK_LABEL is None:
+        from matplotlib.artist import allow_rasterization
         from matplotlib.text import Text
         from matplotlib.transforms import IdentityTransform
 
@@ -508,7 +533,8 @@ def _tick_label_class():
             measured by ``Text.get_window_extent`` of a copy at the display origin, moved to
             the text's display position, as ``Text.get_window_extent`` moves it (the same
             floats). Outside a save, and for texts that wrap, use TeX or have several lines,
-            it is measured as any text."""
+            it is measured as any text. A label that its axes draws as an outline
+            (:func:`_outlined`) draws nothing itself."""
 
             def get_window_extent(self, renderer=None, dpi=None):
                 fig = self.get_figure(root=True)
@@ -559,6 +585,13 @@ def _tick_label_class():
                 x, y = self.get_transform().transform(self.get_unitless_position())
                 return layout.translated(x, y)
 
+            @allow_rasterization
+            def draw(self, renderer) -> None:
+                if _outlined(self):  # drawn by its axes' tick-label outlines
+                    self.stale = False
+                    return
+                super().draw(renderer)
+
         TickLabel.__module__ = __name__
         TickLabel.__qualname__ = "TickLabel"
         _TICK_LABEL = TickLabel
@@ -569,9 +602,78 @@ _HEATMAP_AXES = None
 
 
 def _label_boxes(texts, renderer) -> list:
-    """The window boxes of the visible texts of ``texts`` (the tick labels of one axis), whose
-    union with the spine's is where matplotlib's ``Axis`` places its label beside."""
-    return [text.get_window_extent(renderer) for text in texts if text.get_visible()]
+    """The visible texts of ``texts`` (the tick labels of one axis) and their window boxes,
+    whose union with the spine's is where matplotlib's ``Axis`` places its label beside."""
+    return [(text, text.get_window_extent(renderer)) for text in texts if text.get_visible()]
+
+
+#: The ``gid`` of the collection that draws a heatmap's tick labels.
+TICK_LABELS_GID = "tick-labels"
+
+
+def _outlined(text) -> bool:
+    """Whether ``text`` is a heatmap tick label that its axes draws as an outline (the
+    collection ``HeatmapAxes.tick_outlines``) rather than as a text: a visible, one-line, plain
+    (no TeX, no ``$`` math, no wrapping), unrotated label in the axes' ``tick_texts``. Any
+    other label is drawn as the :class:`~matplotlib.text.Text` it is."""
+    ax = text.axes
+    if not isinstance(ax, _heatmap_axes_class()) or ax.tick_outlines is None:
+        return False
+    string = text.get_text()
+    return (
+        text.get_visible()
+        and bool(string)
+        and "\n" not in string
+        and not ("$" in string and text.get_parse_math())
+        and not text.get_usetex()
+        and not text.get_wrap()
+        and text.get_rotation() == 0
+        and any(text in texts for texts in ax.tick_texts)
+    )
+
+
+def _outlines_for(prop) -> _Outlines:
+    """The cached :class:`_Outlines` of the font a text of FontProperties ``prop`` uses, at
+    ``TextPath``'s own scale (100 points; ``path(text, size)`` scales them), one for every size:
+    the cell values and the tick labels share their digits' outlines and one kerning check."""
+    from matplotlib.font_manager import findfont
+
+    font_file = findfont(prop)
+    unit = prop.copy()
+    unit.set_size(_OUTLINE_SCALE)
+    outlines = _OUTLINES.get((unit, font_file))
+    if outlines is None:
+        outlines = _OUTLINES[(unit, font_file)] = _Outlines(unit, font_file)
+    return outlines
+
+
+#: The size, in points, at which :func:`_outlines_for` outlines (TextPath's FONT_SCALE).
+_OUTLINE_SCALE = 100.0
+
+
+def _outline_tick_labels(ax, placed) -> None:
+    """Fill ``ax.tick_outlines`` with the outline of each tick label of ``placed`` (pairs of a
+    label and its window box, this draw's) that :func:`_outlined` says the axes draws: the
+    label's string in its font and size, its ink centred horizontally and its line box
+    vertically on the centre of the label's box (the box matplotlib lays the text out in), in
+    the label's colour. The glyphs are unhinted shapes instead of hinted bitmaps: the same
+    strings at the same places, differing within anti-aliasing."""
+    from matplotlib.colors import to_rgba
+
+    chosen = [(text, box) for text, box in placed if _outlined(text)]
+    by_font: dict[Any, list[str]] = {}
+    for text, _ in chosen:
+        by_font.setdefault(text.get_fontproperties(), []).append(text.get_text())
+    for prop, strings in by_font.items():
+        _outlines_for(prop).prepare(strings)  # one kerning check per font for all its strings
+    ax.tick_outlines.set_paths(
+        [
+            _outlines_for(prop).path(text.get_text(), prop.get_size_in_points())
+            for text, prop in ((text, text.get_fontproperties()) for text, _ in chosen)
+        ]
+    )
+    ax.tick_outlines.set_offsets(np.reshape([((b.x0 + b.x1) / 2, (b.y0 + b.y1) / 2) for _, b in chosen], (-1, 2)))
+    ax.tick_outlines.set_facecolor([to_rgba(text.get_color(), text.get_alpha()) for text, _ in chosen])
 
 
 def _measuring_renderer(fig):
@@ -624,30 +726,40 @@ def _heatmap_axes_class():
                     return super().get_yticks(minor=minor)
                 return np.array([text.get_position()[1] for text in self.tick_texts[1]])
 
-            def _place_axis_labels(self, renderer) -> None:
+            #: The collection that draws the tick labels as outlines (:func:`_outlined`).
+            tick_outlines = None
+
+            def _place_axis_labels(self, renderer) -> list:
+                """Place the axis labels; the visible tick labels and their boxes."""
                 dpi = _root_figure(self).dpi
                 xs, ys = self.tick_texts
+                placed = []
                 if xs:
                     boxes = _label_boxes(xs, renderer)
-                    bbox = Bbox.union([*boxes, self.spines["bottom"].get_window_extent()])
+                    bbox = Bbox.union([*(box for _, box in boxes), self.spines["bottom"].get_window_extent()])
                     x, _ = self.xaxis.label.get_position()
                     self.xaxis.label.set_position((x, bbox.y0 - self.xaxis.labelpad * dpi / 72))
+                    placed += boxes
                 if ys:
                     boxes = _label_boxes(ys, renderer)
-                    bbox = Bbox.union([*boxes, self.spines["left"].get_window_extent()])
+                    bbox = Bbox.union([*(box for _, box in boxes), self.spines["left"].get_window_extent()])
                     _, y = self.yaxis.label.get_position()
                     self.yaxis.label.set_position((bbox.x0 - self.yaxis.labelpad * dpi / 72, y))
+                    placed += boxes
+                return placed
 
-            def _placed(self, renderer, call_axes_locator=True) -> None:
+            def _placed(self, renderer, call_axes_locator=True) -> list:
                 # Where matplotlib places them: after the aspect has fixed the axes' position
                 # (as Axes.draw and Axes.get_tightbbox do first; doing it again is a no-op).
                 locator = self.get_axes_locator()
                 self.apply_aspect(locator(self, renderer) if locator is not None and call_axes_locator else None)
-                self._place_axis_labels(renderer)
+                return self._place_axis_labels(renderer)
 
             @allow_rasterization
             def draw(self, renderer) -> None:
-                self._placed(renderer)
+                placed = self._placed(renderer)
+                if self.tick_outlines is not None:
+                    _outline_tick_labels(self, placed)
                 super().draw(renderer)
 
             def get_tightbbox(self, renderer=None, *, call_axes_locator=True, **kwargs):
@@ -668,7 +780,8 @@ _ANNOT_FONTSIZE = 7.5  # points, as seaborn's ``annot_kws={"fontsize": 7.5}``
 
 
 class _Outlines:
-    """Text outlines of one font at one size, in points, cached per string.
+    """Text outlines of one font at one size, in points, cached per string (and scaled to
+    other sizes: :meth:`path`).
 
     A string's outline is put together from one outline per character, each placed at the sum
     of the advances before it (the font's unhinted advance widths), which is what
@@ -687,6 +800,7 @@ class _Outlines:
         self.font = get_font(font_file)
         self.glyphs: dict[str, tuple[Any, float, Any]] = {}  # char -> (outline, advance, ink's box)
         self.strings: dict[str, Any] = {}  # string -> outline centred as ha=va="center" text
+        self.scaled: dict[tuple[str, float], Any] = {}  # (string, other size) -> that outline scaled
         self.checked: set[str] = set()  # characters known to be placed without kerning
         self.shaped = False  # the font kerns or shapes some of them: whole-string TextPath
         lp = self._whole("lp").get_extents()  # the line box of matplotlib's text layout
@@ -750,9 +864,19 @@ class _Outlines:
         if not self.shaped and not chars <= self.checked:
             self._check(chars)
 
-    def path(self, text: str):
-        """The outline of ``text``, in points, its ink centred horizontally on the origin and
-        its line box (matplotlib's: at least as tall as ``"lp"``) centred vertically."""
+    def path(self, text: str, size: float | None = None):
+        """The outline of ``text`` at ``size`` points (default this font's size), in points,
+        its ink centred horizontally on the origin and its line box (matplotlib's: at least as
+        tall as ``"lp"``) centred vertically. Another size scales this size's outline, as
+        ``TextPath`` scales one outline of the font to every size."""
+        if size is not None and size != self.size:
+            scaled = self.scaled.get((text, size))
+            if scaled is None:
+                from matplotlib.path import Path
+
+                unit = self.path(text)
+                scaled = self.scaled[(text, size)] = Path(unit.vertices * (size / self.size), unit.codes)
+            return scaled
         path = self.strings.get(text)
         if path is not None:
             return path
@@ -799,17 +923,13 @@ def _cell_values(ax, cells, strings, colours):
     offsets, as its ``strings`` attribute.
     """
     from matplotlib.collections import PathCollection
-    from matplotlib.font_manager import FontProperties, findfont
+    from matplotlib.font_manager import FontProperties
     from matplotlib.transforms import IdentityTransform
 
-    prop = FontProperties(size=_ANNOT_FONTSIZE)
-    font_file = findfont(prop)
-    outlines = _OUTLINES.get((prop, font_file))
-    if outlines is None:
-        outlines = _OUTLINES[(prop, font_file)] = _Outlines(prop, font_file)
+    outlines = _outlines_for(FontProperties(size=_ANNOT_FONTSIZE))
     outlines.prepare(strings)
     values = PathCollection(
-        [outlines.path(text) for text in strings],
+        [outlines.path(text, _ANNOT_FONTSIZE) for text in strings],
         sizes=[1.0],
         offsets=np.asarray(cells, dtype=float),
         offset_transform=ax.transData,
