@@ -211,6 +211,36 @@ def test_cell_values_follow_the_font_and_fall_back_to_whole_strings_where_a_font
     _assert_same_outline(outlines.path("+0.75"), "+0.75", prop)
 
 
+def test_outline_ink_boxes_and_one_kerning_check_per_kind_of_string():
+    """The ink box of an outline is that of its curves (``Path.get_extents``), read off its
+    end points when no control point lies outside them, as in the glyphs of the figures, and
+    else measured; the kerning check takes the characters of one ``prepare`` (a panel's
+    values, a panel's tick labels) as a set of its own, and one-character strings need none."""
+    from matplotlib.font_manager import FontProperties, findfont
+    from matplotlib.path import Path
+    from matplotlib.textpath import TextPath
+
+    from fastgym.plot import _ink_box, _Outlines
+
+    prop = FontProperties(family="DejaVu Sans", size=100)
+    for char in "0123456789.+-\u2212Alp":
+        outline = TextPath((0, 0), char, size=100, prop=prop)
+        np.testing.assert_allclose(_ink_box(outline), outline.get_extents().extents, atol=1e-9)
+    bulge = Path([(0, 0), (5, 10), (10, 0)], [Path.MOVETO, Path.CURVE3, Path.CURVE3])  # the control point above
+    np.testing.assert_allclose(_ink_box(bulge), [0, 0, 10, 5])
+    assert _ink_box(Path(np.zeros((0, 2)))) is None
+    outlines = _Outlines(prop, findfont(prop))
+    outlines.prepare(["A", "2", "10", "12"])
+    outlines.prepare(["+0.25", "-0.50"])
+    assert outlines.placed == [frozenset("102"), frozenset("+0.25-")] and not outlines.kerned
+    outlines.prepare(["AA"])  # DejaVu Sans kerns "AA"
+    assert outlines.kerned == {frozenset("A")}
+    _assert_same_outline(outlines.path("A"), "A", prop)  # alone, its glyph
+    assert not outlines.shaped
+    _assert_same_outline(outlines.path("AA"), "AA", prop)
+    assert outlines.shaped  # the whole string's outline
+
+
 def test_every_pair_stands_side_by_side_in_the_probe():
     from fastgym.plot import _every_pair
 

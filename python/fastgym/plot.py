@@ -786,10 +786,13 @@ class _Outlines:
     A string's outline is put together from one outline per character, each placed at the sum
     of the advances before it (the font's unhinted advance widths), which is what
     :class:`matplotlib.textpath.TextPath` makes of the whole string when the font neither kerns
-    nor shapes those characters. That is checked once per set of characters, against
+    nor shapes those characters. That is checked once per set of characters (those of the
+    strings of one :meth:`prepare`: a panel's values, a panel's tick labels), against
     ``TextPath`` of a string in which every ordered pair of them stands side by side
-    (:func:`_every_pair`); a font that does kern or
-    shape them gets ``TextPath`` of each whole string instead (slower, the same outlines).
+    (:func:`_every_pair`); a string whose characters no set that passed holds, and which does
+    not pass itself (the font kerns or shapes some pair of it), gets ``TextPath`` of the whole
+    string instead (slower, the same outlines). The sets are kept apart: DejaVu Sans kerns
+    some pairs of the tick labels' and the values' characters taken together.
     """
 
     def __init__(self, prop, font_file: str):
@@ -801,10 +804,11 @@ class _Outlines:
         self.glyphs: dict[str, tuple[Any, float, Any]] = {}  # char -> (outline, advance, ink's box)
         self.strings: dict[str, Any] = {}  # string -> outline centred as ha=va="center" text
         self.scaled: dict[tuple[str, float], Any] = {}  # (string, other size) -> that outline scaled
-        self.checked: set[str] = set()  # characters known to be placed without kerning
-        self.shaped = False  # the font kerns or shapes some of them: whole-string TextPath
-        lp = self._whole("lp").get_extents()  # the line box of matplotlib's text layout
-        self.lp_height, self.lp_descent = lp.y1 - lp.y0, max(-lp.y0, 0.0)
+        self.placed: list[frozenset[str]] = []  # sets of characters placed without kerning
+        self.kerned: set[frozenset[str]] = set()  # sets of characters that the font kerns or shapes
+        self.shaped = False  # some string is outlined whole (its font kerns or shapes it)
+        _, lp_y0, _, lp_y1 = _ink_box(self._whole("lp"))  # the line box of matplotlib's text layout
+        self.lp_height, self.lp_descent = lp_y1 - lp_y0, max(-lp_y0, 0.0)
 
     def _whole(self, text: str):
         from matplotlib.textpath import TextPath
@@ -819,9 +823,7 @@ class _Outlines:
             self.font.set_size(100.0, 72)  # TextPath's scale: 100 points at 72 dpi
             advance = self.font.load_char(ord(char), flags=LoadFlags.NO_HINTING).horiAdvance / 64
             outline = self._whole(char)
-            # The ink's box, of the curves (not of their control points): once per character,
-            # as Path.get_extents is slow.
-            ink = outline.get_extents().extents if len(outline.vertices) else None
+            ink = _ink_box(outline)  # once per character
             glyph = self.glyphs[char] = (outline, advance * self.size / 100.0, ink)
         return glyph
 
@@ -842,8 +844,16 @@ class _Outlines:
             ink = np.zeros(4)
         return np.concatenate(vertices), np.concatenate(codes), ink
 
-    def _check(self, chars: set[str]) -> None:
-        chars = chars | self.checked
+    def _composable(self, chars: frozenset[str]) -> bool:
+        return any(chars <= placed for placed in self.placed)
+
+    def prepare(self, strings) -> None:
+        """Check at once the characters of those of ``strings`` that have several, unless a
+        set already checked holds them (one check per kind of string, not per string; a
+        one-character string is its character's outline, which needs no check)."""
+        chars = frozenset("".join(text for text in strings if len(text) > 1))
+        if not chars or chars in self.kerned or self._composable(chars):
+            return
         probe = _every_pair(sorted(chars))
         whole = self._whole(probe)
         vertices, codes, _ = self._composed(probe)
@@ -853,16 +863,9 @@ class _Outlines:
             and np.allclose(vertices, whole.vertices, rtol=0, atol=1e-6 * self.size)
         )
         if same:
-            self.checked = chars
+            self.placed.append(chars)
         else:
-            self.shaped = True
-
-    def prepare(self, strings) -> None:
-        """Check at once every character of ``strings`` that is not checked yet (each check
-        outlines every pair of the characters so far: one check per figure, not per string)."""
-        chars = set("".join(strings))
-        if not self.shaped and not chars <= self.checked:
-            self._check(chars)
+            self.kerned.add(chars)
 
     def path(self, text: str, size: float | None = None):
         """The outline of ``text`` at ``size`` points (default this font's size), in points,
@@ -883,9 +886,12 @@ class _Outlines:
         from matplotlib.path import Path
 
         self.prepare([text])
-        if self.shaped:
+        if len(text) > 1 and not self._composable(frozenset(text)):
+            self.shaped = True
             whole = self._whole(text)
-            vertices, codes, ink = whole.vertices.copy(), whole.codes, whole.get_extents().extents
+            vertices, codes, ink = whole.vertices.copy(), whole.codes, _ink_box(whole)
+            if ink is None:
+                ink = np.zeros(4)
         else:
             vertices, codes, ink = self._composed(text)
         x0, y0, x1, y1 = ink
@@ -893,6 +899,33 @@ class _Outlines:
         descent = max(-y0, self.lp_descent)
         path = self.strings[text] = Path(vertices - ((x0 + x1) / 2, height / 2 - descent), codes)
         return path
+
+
+def _ink_box(path):
+    """The box ``[x0, y0, x1, y1]`` of the curves of ``path`` (not of their control points),
+    None for a path with no segment. Each segment passes through its end point and lies within
+    the hull of its control points, so when every control point lies within the box of the
+    end points, that box is the curves' (fonts put a point at each extreme of a glyph, so it
+    mostly is); otherwise ``Path.get_extents``, exact and slow (a Bezier object per segment,
+    several milliseconds a glyph here)."""
+    from matplotlib.path import Path
+
+    ends, controls = [], []
+    for vertices, code in path.iter_segments(simplify=False, curves=True):
+        if code == Path.CLOSEPOLY:
+            continue
+        ends.append(vertices[-2:])
+        if len(vertices) > 2:
+            controls.append(vertices[:-2].reshape(-1, 2))
+    if not ends:
+        return None
+    points = np.array(ends)
+    box = np.concatenate([points.min(axis=0), points.max(axis=0)])
+    if controls:
+        off = np.concatenate(controls)
+        if (off < box[:2]).any() or (off > box[2:]).any():
+            return path.get_extents().extents
+    return box
 
 
 def _every_pair(chars: list[str]) -> str:
