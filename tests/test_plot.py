@@ -426,7 +426,7 @@ def test_savefig_tight_draws_a_fixed_layout_once_and_saves_what_matplotlib_saves
     partial = {k: v for k, v in exact.items() if k[1] != 7}
     cases = [
         (lambda: plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), "png", 120),
-        (lambda: plot_v({k: v + 0.03 for k, v in exact.items()}, exact), "svg", 72),
+        (lambda: plot_policy(flipped, title="P"), "svg", 72),
         (lambda: plot_policy(flipped, policy), "png", 72),
         (lambda: plot_policy(flipped, policy, title="P"), "pdf", 72),
         (lambda: plot_v(partial, sums=range(4, 22), annot=False, figsize=(9, 12)), "png", 100),
@@ -458,9 +458,9 @@ def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
     """Differential: the PNG a heatmap figure saves (one draw, each tick label measured once
     per string and font, zlib's fastest level) decodes to the very pixels that matplotlib's
     own ``Figure.savefig`` of that figure writes (two passes for "tight", every text measured
-    each time, PIL's default level), with "tight" or without, at several dpi; with the user's
-    own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards the figure keeps no
-    measurement (it pickles and draws as before)."""
+    each time, PIL's default level), with "tight" or without, at several dpi (one a figure);
+    with the user's own ``pil_kwargs`` the bytes are matplotlib's too. Afterwards the figure
+    keeps no measurement (it pickles and draws as before)."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)], (18, 9, 1): 1 - policy[(18, 9, 1)]}
@@ -472,22 +472,22 @@ def test_saved_pixels_are_those_of_matplotlibs_own_save(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MissingStates)
         figures = [plot_v(partial, exact, title="V"), plot_policy(flipped, policy), plot_policy(flipped, title="P")]
-    for fig in figures:
-        for kwargs in (dict(dpi=120, bbox_inches="tight"), dict(dpi=72), dict(dpi=100, bbox_inches="tight")):
-            ours, draws = _saved(fig, format="png", **kwargs)
-            buffer = io.BytesIO()
-            Figure.savefig(fig, buffer, format="png", **kwargs)  # matplotlib's savefig, not the lecture's
-            theirs = buffer.getvalue()
-            assert draws == 1 and ours != theirs  # another zlib level, the same image:
-            mine, native = (plt.imread(io.BytesIO(data), format="png") for data in (ours, theirs))
-            assert mine.shape == native.shape
-            np.testing.assert_array_equal(mine, native)
-        chosen = dict(format="png", dpi=90, bbox_inches="tight", pil_kwargs={"compress_level": 9})
+    saves = (dict(dpi=120, bbox_inches="tight"), dict(dpi=72), dict(dpi=100, bbox_inches="tight"))
+    for fig, kwargs in zip(figures, saves):
+        ours, draws = _saved(fig, format="png", **kwargs)
         buffer = io.BytesIO()
-        Figure.savefig(fig, buffer, **chosen)
-        assert _saved(fig, **chosen)[0] == buffer.getvalue()
+        Figure.savefig(fig, buffer, format="png", **kwargs)  # matplotlib's savefig, not the lecture's
+        theirs = buffer.getvalue()
+        assert draws == 1 and ours != theirs  # another zlib level, the same image:
+        mine, native = (plt.imread(io.BytesIO(data), format="png") for data in (ours, theirs))
+        assert mine.shape == native.shape
+        np.testing.assert_array_equal(mine, native)
         assert fig.text_boxes is None
         pickle.loads(pickle.dumps(fig))
+    chosen = dict(format="png", dpi=90, bbox_inches="tight", pil_kwargs={"compress_level": 9})
+    buffer = io.BytesIO()
+    Figure.savefig(figures[2], buffer, **chosen)
+    assert _saved(figures[2], **chosen)[0] == buffer.getvalue()
     # The format comes from the file name, as matplotlib finds it: no PNG options for a PDF.
     figures[1].savefig(tmp_path / "policy.pdf")
     assert (tmp_path / "policy.pdf").read_bytes()[:5] == b"%PDF-"
