@@ -36,6 +36,7 @@ __all__ = [
     "plot_learning_curve",
     "MissingStates",
     "CELL_VALUES_GID",
+    "TICK_LABELS_GID",
     "DEALER_CARDS",
     "DEALER_LABELS",
     "STICK",
