@@ -705,7 +705,7 @@ def _heatmap_axes_class():
             measured, the axis labels are placed as matplotlib places them: ``labelpad``
             points below (left of) the union of the tick labels' boxes and the spine."""
 
-            tick_texts: tuple[tuple, tuple] = ((), ())
+            tick_texts = ((), ())  # (x labels, y labels)
 
             def get_xticklabels(self, minor=False, which=None):
                 if minor or not self.tick_texts[0]:
