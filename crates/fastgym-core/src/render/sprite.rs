@@ -257,9 +257,11 @@ impl<const N: usize> ShrinkLine<N> {
 
     /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
     fn line(&mut self, src: &[u8], out: &mut [u8]) {
-        let mut k = 0;
-        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N));
-        for (&(end, _), (sums, ends)) in self.steps.ends.iter().zip(lanes) {
+        // Short RGB runs first, in a few vector instructions each, then the rest.
+        let (done, mut k) =
+            if N == 3 { short_runs_rgb(&self.steps.ends, src, &mut self.sums, &mut self.ends) } else { (0, 0) };
+        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N)).skip(done);
+        for (&(end, _), (sums, ends)) in self.steps.ends[done..].iter().zip(lanes) {
             let run = &src[k * N..end * N];
             // A run of one colour (most of a frame's) sums as its count times the colour,
             // which in 16 wrapping bits is the same.
@@ -293,6 +295,79 @@ impl<const N: usize> ShrinkLine<N> {
             out[i] = pack(mulhi(here, recip));
         }
     }
+}
+
+/// Per run length of 0 to 10 RGB pixels, the masks [`short_runs_rgb`] reads 32 bytes
+/// with: the run's red bytes, its green bytes, and all its bytes.
+#[cfg(target_arch = "x86_64")]
+#[repr(C, align(16))]
+struct RunMasks([[[u8; 32]; 3]; 11]);
+
+#[cfg(target_arch = "x86_64")]
+static RUN_MASKS: RunMasks = {
+    let mut m = [[[0u8; 32]; 3]; 11];
+    let mut n = 0;
+    while n < 11 {
+        let mut b = 0;
+        while b < 3 * n {
+            if b % 3 < 2 {
+                m[n][b % 3][b] = 0xff;
+            }
+            m[n][2][b] = 0xff;
+            b += 1;
+        }
+        n += 1;
+    }
+    RunMasks(m)
+};
+
+/// The row pass's runs of RGB pixels (`ends`: each output pixel's ending source pixel)
+/// from the first, as long as each is at most 10 pixels and 32 bytes from its start are
+/// in `src`: the run's channel sums into `sums` (exact, so the wrapping ones: each is
+/// below 2^13) and its ending pixel times 4 into `end_values`. Each channel's bytes of the
+/// 32 are masked and summed by `psadbw`, blue as all the run's bytes less red and green.
+/// Returns how many runs it did and the source pixel after the last.
+#[cfg(target_arch = "x86_64")]
+fn short_runs_rgb(ends: &[(usize, u16)], src: &[u8], sums: &mut [u16], end_values: &mut [u16]) -> (usize, usize) {
+    use std::arch::x86_64::*;
+    let mut k = 0;
+    let mut done = 0;
+    let lanes = sums.chunks_exact_mut(3).zip(end_values.chunks_exact_mut(3));
+    for (&(end, _), (sums, end_values)) in ends.iter().zip(lanes) {
+        let (Some(bytes), Some(masks), Some(last)) =
+            (src.get(k * 3..k * 3 + 32), RUN_MASKS.0.get(end.wrapping_sub(k)), src.get(end * 3..end * 3 + 3))
+        else {
+            break;
+        };
+        // SAFETY: SSE2 is part of x86-64, and every load reads 16 of the 32 bytes the
+        // slice (checked above) and the mask arrays hold.
+        let v = unsafe {
+            let lo = _mm_loadu_si128(bytes.as_ptr().cast());
+            let hi = _mm_loadu_si128(bytes.as_ptr().add(16).cast());
+            let zero = _mm_setzero_si128();
+            let sum = |m: &[u8; 32]| {
+                let (ml, mh) = (_mm_load_si128(m.as_ptr().cast()), _mm_load_si128(m.as_ptr().add(16).cast()));
+                _mm_add_epi64(_mm_sad_epu8(_mm_and_si128(lo, ml), zero), _mm_sad_epu8(_mm_and_si128(hi, mh), zero))
+            };
+            // Red, green and all of them side by side in one word.
+            let (r, g, all) = (sum(&masks[0]), sum(&masks[1]), sum(&masks[2]));
+            let t = _mm_or_si128(r, _mm_or_si128(_mm_slli_epi64(g, 16), _mm_slli_epi64(all, 32)));
+            _mm_cvtsi128_si64(_mm_add_epi64(t, _mm_unpackhi_epi64(t, t))) as u64
+        };
+        let (r, g, all) = (v as u16, (v >> 16) as u16, (v >> 32) as u16);
+        sums.copy_from_slice(&[r, g, all - r - g]);
+        for (e, &v) in end_values.iter_mut().zip(last) {
+            *e = (v as u16) << 2;
+        }
+        k = end + 1;
+        done += 1;
+    }
+    (done, k)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn short_runs_rgb(_ends: &[(usize, u16)], _src: &[u8], _sums: &mut [u16], _end_values: &mut [u16]) -> (usize, usize) {
+    (0, 0)
 }
 
 /// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
