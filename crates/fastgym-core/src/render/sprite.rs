@@ -255,11 +255,12 @@ impl<const N: usize> ShrinkLine<N> {
         ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes] }
     }
 
-    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
-    fn line(&mut self, src: &[u8], out: &mut [u8]) {
+    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels); `prev`, if
+    /// given, must be the line of the call before (whose sums the buffers still hold).
+    fn line(&mut self, src: &[u8], prev: Option<&[u8]>, out: &mut [u8]) {
         // Short RGB runs first, in a few vector instructions each, then the rest.
         let (done, mut k) =
-            if N == 3 { short_runs_rgb(&self.steps.ends, src, &mut self.sums, &mut self.ends) } else { (0, 0) };
+            if N == 3 { short_runs_rgb(&self.steps.ends, src, prev, &mut self.sums, &mut self.ends) } else { (0, 0) };
         let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N)).skip(done);
         for (&(end, _), (sums, ends)) in self.steps.ends[done..].iter().zip(lanes) {
             let run = &src[k * N..end * N];
@@ -326,21 +327,47 @@ static RUN_MASKS: RunMasks = {
 /// in `src`: the run's channel sums into `sums` (exact, so the wrapping ones: each is
 /// below 2^13) and its ending pixel times 4 into `end_values`. Each channel's bytes of the
 /// 32 are masked and summed by `psadbw`, blue as all the run's bytes less red and green.
-/// Returns how many runs it did and the source pixel after the last.
+/// A run whose 33 bytes from its start are those of the line before (`prev`, whose sums
+/// `sums` and `end_values` hold) keeps them. Returns how many runs it did and the source
+/// pixel after the last.
 #[cfg(target_arch = "x86_64")]
-fn short_runs_rgb(ends: &[(usize, u16)], src: &[u8], sums: &mut [u16], end_values: &mut [u16]) -> (usize, usize) {
+fn short_runs_rgb(
+    ends: &[(usize, u16)],
+    src: &[u8],
+    prev: Option<&[u8]>,
+    sums: &mut [u16],
+    end_values: &mut [u16],
+) -> (usize, usize) {
     use std::arch::x86_64::*;
     let mut k = 0;
     let mut done = 0;
+    let prev = prev.filter(|p| p.len() == src.len());
     let lanes = sums.chunks_exact_mut(3).zip(end_values.chunks_exact_mut(3));
     for (&(end, _), (sums, end_values)) in ends.iter().zip(lanes) {
         let (Some(bytes), Some(masks), Some(last)) =
-            (src.get(k * 3..k * 3 + 32), RUN_MASKS.0.get(end.wrapping_sub(k)), src.get(end * 3..end * 3 + 3))
+            (src.get(k * 3..k * 3 + 33), RUN_MASKS.0.get(end.wrapping_sub(k)), src.get(end * 3..end * 3 + 3))
         else {
             break;
         };
-        // SAFETY: SSE2 is part of x86-64, and every load reads 16 of the 32 bytes the
-        // slice (checked above) and the mask arrays hold.
+        if let Some(prev) = prev {
+            let before = &prev[k * 3..k * 3 + 33];
+            // SAFETY: SSE2 is part of x86-64; the loads read bytes 0..16 and 16..32 of the
+            // two 33-byte slices.
+            let same = bytes[32] == before[32]
+                && unsafe {
+                    let (a, b) = (bytes.as_ptr(), before.as_ptr());
+                    let lo = _mm_cmpeq_epi8(_mm_loadu_si128(a.cast()), _mm_loadu_si128(b.cast()));
+                    let hi = _mm_cmpeq_epi8(_mm_loadu_si128(a.add(16).cast()), _mm_loadu_si128(b.add(16).cast()));
+                    _mm_movemask_epi8(_mm_and_si128(lo, hi)) == 0xffff
+                };
+            if same {
+                k = end + 1;
+                done += 1;
+                continue;
+            }
+        }
+        // SAFETY: SSE2 is part of x86-64, and every load reads 16 of the 33 bytes the
+        // slice (checked above) holds or of the mask arrays.
         let v = unsafe {
             let lo = _mm_loadu_si128(bytes.as_ptr().cast());
             let hi = _mm_loadu_si128(bytes.as_ptr().add(16).cast());
@@ -366,7 +393,13 @@ fn short_runs_rgb(ends: &[(usize, u16)], src: &[u8], sums: &mut [u16], end_value
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn short_runs_rgb(_ends: &[(usize, u16)], _src: &[u8], _sums: &mut [u16], _end_values: &mut [u16]) -> (usize, usize) {
+fn short_runs_rgb(
+    _ends: &[(usize, u16)],
+    _src: &[u8],
+    _prev: Option<&[u8]>,
+    _sums: &mut [u16],
+    _end_values: &mut [u16],
+) -> (usize, usize) {
     (0, 0)
 }
 
@@ -409,7 +442,7 @@ fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: boo
     if along_x {
         let mut steps = ShrinkLine::<4>::new(src_len, dst_len);
         for (s, o) in src.chunks_exact(src_len * 4).zip(out.chunks_exact_mut(dst_len * 4)) {
-            steps.line(s, o);
+            steps.line(s, None, o);
         }
     } else {
         let mut rows = ShrinkRows::new(src_len, dst_len, lines * 4);
@@ -450,9 +483,11 @@ pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usiz
     let mut steps = ShrinkLine::<3>::new(c.width, width);
     let mut rows = ShrinkRows::new(c.height, height, width * 3);
     let mut line = vec![0u8; width * 3];
+    let mut prev = None;
     for src in lines {
-        steps.line(src, &mut line);
+        steps.line(src, prev, &mut line);
         rows.push(&line, out);
+        prev = Some(src);
     }
 }
 
