@@ -244,6 +244,10 @@ struct ShrinkLine<const N: usize> {
     sums: Vec<u16>,
     ends: Vec<u16>,
     rest: Vec<u16>,
+    /// For RGB lines (`N` = 3): the first byte and the length in pixels of each of the
+    /// first runs that [`short_runs_rgb`] sums (at most 10 pixels, 33 bytes from the
+    /// first within the line).
+    short: Vec<(usize, usize)>,
 }
 
 impl<const N: usize> ShrinkLine<N> {
@@ -252,15 +256,27 @@ impl<const N: usize> ShrinkLine<N> {
         let cut: Vec<u16> = steps.ends.iter().flat_map(|&(_, c)| [c; N]).collect();
         let frac = cut.iter().map(|&c| 0x4000u16.wrapping_sub(c)).collect();
         let lanes = cut.len();
-        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes] }
+        let mut short = Vec::new();
+        let mut k = 0;
+        for &(end, _) in &steps.ends {
+            if !(N == 3 && cfg!(target_arch = "x86_64") && end - k <= 10 && k * 3 + 33 <= src_len * 3) {
+                break;
+            }
+            short.push((k * 3, end - k));
+            k = end + 1;
+        }
+        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes], short }
     }
 
     /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels); `prev`, if
     /// given, must be the line of the call before (whose sums the buffers still hold).
     fn line(&mut self, src: &[u8], prev: Option<&[u8]>, out: &mut [u8]) {
         // Short RGB runs first, in a few vector instructions each, then the rest.
-        let (done, mut k) =
-            if N == 3 { short_runs_rgb(&self.steps.ends, src, prev, &mut self.sums, &mut self.ends) } else { (0, 0) };
+        assert_eq!(src.len(), self.steps.cut.len() * N, "ShrinkLine: the line's length");
+        let prev = prev.filter(|p| p.len() == src.len());
+        let done = self.short.len();
+        let mut k = self.short.last().map_or(0, |&(b, n)| b / 3 + n + 1);
+        short_runs_rgb(&self.short, src, prev, &mut self.sums, &mut self.ends);
         let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N)).skip(done);
         for (&(end, _), (sums, ends)) in self.steps.ends[done..].iter().zip(lanes) {
             let run = &src[k * N..end * N];
@@ -322,55 +338,37 @@ static RUN_MASKS: RunMasks = {
     RunMasks(m)
 };
 
-/// The row pass's runs of RGB pixels (`ends`: each output pixel's ending source pixel)
-/// from the first, as long as each is at most 10 pixels and 32 bytes from its start are
-/// in `src`: the run's channel sums into `sums` (exact, so the wrapping ones: each is
-/// below 2^13) and its ending pixel times 4 into `end_values`. Each channel's bytes of the
-/// 32 are masked and summed by `psadbw`, blue as all the run's bytes less red and green.
-/// A run whose 33 bytes from its start are those of the line before (`prev`, whose sums
-/// `sums` and `end_values` hold) keeps them. Returns how many runs it did and the source
-/// pixel after the last.
+/// The row pass's first runs of RGB pixels, `runs` (each run's first byte in `src` and
+/// its length in pixels, at most 10, 33 bytes from its first in `src`): each run's
+/// channel sums into `sums` (exact, so the wrapping ones: each is below 2^13) and its
+/// ending pixel times 4 into `end_values`. Each channel's bytes of the 32 from the run's
+/// first are masked and summed by `psadbw`, blue as all the run's bytes less red and
+/// green. A run whose 33 bytes are those of the line before (`prev`, whose sums the
+/// buffers hold) keeps them.
 #[cfg(target_arch = "x86_64")]
-fn short_runs_rgb(
-    ends: &[(usize, u16)],
-    src: &[u8],
-    prev: Option<&[u8]>,
-    sums: &mut [u16],
-    end_values: &mut [u16],
-) -> (usize, usize) {
+fn short_runs_rgb(runs: &[(usize, usize)], src: &[u8], prev: Option<&[u8]>, sums: &mut [u16], end_values: &mut [u16]) {
     use std::arch::x86_64::*;
-    let mut k = 0;
-    let mut done = 0;
-    let prev = prev.filter(|p| p.len() == src.len());
+    assert!(prev.is_none_or(|p| p.len() == src.len()));
     let lanes = sums.chunks_exact_mut(3).zip(end_values.chunks_exact_mut(3));
-    for (&(end, _), (sums, end_values)) in ends.iter().zip(lanes) {
-        let (Some(bytes), Some(masks), Some(last)) =
-            (src.get(k * 3..k * 3 + 33), RUN_MASKS.0.get(end.wrapping_sub(k)), src.get(end * 3..end * 3 + 3))
-        else {
-            break;
-        };
-        if let Some(prev) = prev {
-            let before = &prev[k * 3..k * 3 + 33];
-            // SAFETY: SSE2 is part of x86-64; the loads read bytes 0..16 and 16..32 of the
-            // two 33-byte slices.
-            let same = bytes[32] == before[32]
-                && unsafe {
-                    let (a, b) = (bytes.as_ptr(), before.as_ptr());
-                    let lo = _mm_cmpeq_epi8(_mm_loadu_si128(a.cast()), _mm_loadu_si128(b.cast()));
-                    let hi = _mm_cmpeq_epi8(_mm_loadu_si128(a.add(16).cast()), _mm_loadu_si128(b.add(16).cast()));
-                    _mm_movemask_epi8(_mm_and_si128(lo, hi)) == 0xffff
-                };
-            if same {
-                k = end + 1;
-                done += 1;
-                continue;
+    for (&(b, n), (sums, end_values)) in runs.iter().zip(lanes) {
+        assert!(b + 33 <= src.len());
+        let masks = &RUN_MASKS.0[n];
+        // SAFETY: SSE2 is part of x86-64. Every load reads 16 of the 33 bytes from `b`,
+        // which (asserted above) are within `src` and `prev`, or of a mask array; `n` is
+        // at most 10 (a mask's index), so the ending pixel's bytes `3 n .. 3 n + 3` are
+        // among the 33.
+        unsafe {
+            let a = src.as_ptr().add(b);
+            let lo = _mm_loadu_si128(a.cast());
+            let hi = _mm_loadu_si128(a.add(16).cast());
+            if let Some(prev) = prev {
+                let p = prev.as_ptr().add(b);
+                let same_lo = _mm_cmpeq_epi8(lo, _mm_loadu_si128(p.cast()));
+                let same_hi = _mm_cmpeq_epi8(hi, _mm_loadu_si128(p.add(16).cast()));
+                if *a.add(32) == *p.add(32) && _mm_movemask_epi8(_mm_and_si128(same_lo, same_hi)) == 0xffff {
+                    continue;
+                }
             }
-        }
-        // SAFETY: SSE2 is part of x86-64, and every load reads 16 of the 33 bytes the
-        // slice (checked above) holds or of the mask arrays.
-        let v = unsafe {
-            let lo = _mm_loadu_si128(bytes.as_ptr().cast());
-            let hi = _mm_loadu_si128(bytes.as_ptr().add(16).cast());
             let zero = _mm_setzero_si128();
             let sum = |m: &[u8; 32]| {
                 let (ml, mh) = (_mm_load_si128(m.as_ptr().cast()), _mm_load_si128(m.as_ptr().add(16).cast()));
@@ -379,29 +377,17 @@ fn short_runs_rgb(
             // Red, green and all of them side by side in one word.
             let (r, g, all) = (sum(&masks[0]), sum(&masks[1]), sum(&masks[2]));
             let t = _mm_or_si128(r, _mm_or_si128(_mm_slli_epi64(g, 16), _mm_slli_epi64(all, 32)));
-            _mm_cvtsi128_si64(_mm_add_epi64(t, _mm_unpackhi_epi64(t, t))) as u64
-        };
-        let (r, g, all) = (v as u16, (v >> 16) as u16, (v >> 32) as u16);
-        sums.copy_from_slice(&[r, g, all - r - g]);
-        for (e, &v) in end_values.iter_mut().zip(last) {
-            *e = (v as u16) << 2;
+            let v = _mm_cvtsi128_si64(_mm_add_epi64(t, _mm_unpackhi_epi64(t, t))) as u64;
+            let (r, g, all) = (v as u16, (v >> 16) as u16, (v >> 32) as u16);
+            sums.copy_from_slice(&[r, g, all - r - g]);
+            let e = a.add(3 * n);
+            end_values.copy_from_slice(&[(*e as u16) << 2, (*e.add(1) as u16) << 2, (*e.add(2) as u16) << 2]);
         }
-        k = end + 1;
-        done += 1;
     }
-    (done, k)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn short_runs_rgb(
-    _ends: &[(usize, u16)],
-    _src: &[u8],
-    _prev: Option<&[u8]>,
-    _sums: &mut [u16],
-    _end_values: &mut [u16],
-) -> (usize, usize) {
-    (0, 0)
-}
+fn short_runs_rgb(_runs: &[(usize, usize)], _src: &[u8], _prev: Option<&[u8]>, _sums: &mut [u16], _end: &mut [u16]) {}
 
 /// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
 /// and each output row is written to `out` as it is ended.
