@@ -35,6 +35,7 @@ pub fn c_int(v: f64) -> Option<i32> {
     Some(v.trunc() as i32)
 }
 
+#[cfg(test)]
 fn pack(c: Rgb) -> u32 {
     (c.0 as u32) << 16 | (c.1 as u32) << 8 | c.2 as u32
 }
@@ -57,22 +58,23 @@ fn get_pixel(c: &Canvas, x: i32, y: i32) -> Rgb {
 }
 
 /// SDL_gfx's `_putPixelAlpha` on a 32-bit surface: alpha 255 stores the colour, anything
-/// less blends each channel of the packed pixel in unsigned 32-bit arithmetic.
+/// less blends each channel of the packed pixel in unsigned 32-bit arithmetic,
+/// `d + ((c - d) * a >> 8)` under its masks, which (the wrapped high bits masked off)
+/// is each channel's `d + floor((c - d) * a / 256)`, computed so here.
 fn put_pixel_alpha(c: &mut Canvas, x: i32, y: i32, color: Rgb, alpha: u8) {
     if !in_bounds(c, x, y) {
         return;
     }
+    let i = (y as usize * c.width + x as usize) * 3;
+    let Some(p) = c.pixels.get_mut(i..i + 3) else { return };
     if alpha == 255 {
-        set_pixel(c, x, y, color);
+        p.copy_from_slice(&[color.0, color.1, color.2]);
         return;
     }
-    let (dc, col, a) = (pack(get_pixel(c, x, y)), pack(color), alpha as u32);
-    let mut out = 0u32;
-    for (mask, shift) in [(0xff_0000u32, 16u32), (0xff00, 8), (0xff, 0)] {
-        let diff = (col & mask).wrapping_sub(dc & mask) >> shift;
-        out |= (dc & mask).wrapping_add((diff.wrapping_mul(a) >> 8) << shift) & mask;
+    let a = i32::from(alpha);
+    for (d, s) in p.iter_mut().zip([color.0, color.1, color.2]) {
+        *d = (i32::from(*d) + ((i32::from(s) - i32::from(*d)) * a >> 8)) as u8;
     }
-    set_pixel(c, x, y, Rgb((out >> 16) as u8, (out >> 8) as u8, out as u8));
 }
 
 /// SDL_gfx's `pixelColorWeightNolock` for an opaque colour: alpha `(255 * weight) >> 8`.
@@ -1043,6 +1045,31 @@ mod tests {
         assert_eq!(c.pixel(2, 0), Some(Rgb(227, 176, 151)));
         pixel_weight(&mut c, -1, 0, RED, 255);
         pixel_weight(&mut c, 3, 0, RED, 255);
+    }
+
+    #[test]
+    fn blending_is_sdl_gfx_packed_pixel_arithmetic() {
+        // SDL_gfx's `_putPixelAlpha` on the packed pixel, channel by channel.
+        let packed = |d: u32, col: u32, a: u32| {
+            let mut out = 0u32;
+            for (mask, shift) in [(0xff_0000u32, 16u32), (0xff00, 8), (0xff, 0)] {
+                let diff = (col & mask).wrapping_sub(d & mask) >> shift;
+                out |= (d & mask).wrapping_add((diff.wrapping_mul(a) >> 8) << shift) & mask;
+            }
+            out
+        };
+        for alpha in (0..=254u8).step_by(3).chain([1, 127, 128, 253, 254]) {
+            for d in 0..=255u8 {
+                let mut c = Canvas::filled(256, 1, Rgb(d, 255 - d, d / 2));
+                for x in 0..=255u8 {
+                    put_pixel_alpha(&mut c, x as i32, 0, Rgb(x, x / 3, 255 - x), alpha);
+                }
+                for x in 0..=255u8 {
+                    let want = packed(pack(Rgb(d, 255 - d, d / 2)), pack(Rgb(x, x / 3, 255 - x)), alpha as u32);
+                    assert_eq!(c.pixel(x as usize, 0).map(pack), Some(want), "{d} {x} {alpha}");
+                }
+            }
+        }
     }
 
     #[test]
