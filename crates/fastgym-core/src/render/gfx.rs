@@ -291,6 +291,13 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
 
 /// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `0..height`, in the
 /// order it draws them (`hline`'s arguments).
+///
+/// SDL_gfx scans each row's edges, dividing for each edge that spans the row; here each
+/// edge steps down its rows instead, its quotient `65536 (y - y1) / (y2 - y1)` carried
+/// with its remainder from row to row, which is the same integer while `65536 (y - y1)`
+/// does not overflow (edges less than 32768 rows high; taller ones divide on each row,
+/// wrapping as C's arithmetic does on x86-64). The crossings of each row are then sorted
+/// and paired as SDL_gfx pairs them.
 fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnMut(i16, i16, i16)) {
     let n = points.len();
     if n < 3 {
@@ -310,33 +317,64 @@ fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnM
     // on the rows before it).
     let first = miny.max(0);
     let last = maxy.min(height as i32 - 1);
-    let mut ints: Vec<i32> = Vec::with_capacity(n);
-    for y in first..=last {
-        ints.clear();
-        for i in 0..n {
-            let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
-            let (mut y1, mut y2) = (points[ind1].1 as i32, points[ind2].1 as i32);
-            let (x1, x2);
-            if y1 < y2 {
-                x1 = points[ind1].0 as i32;
-                x2 = points[ind2].0 as i32;
-            } else if y1 > y2 {
-                y2 = points[ind1].1 as i32;
-                y1 = points[ind2].1 as i32;
-                x2 = points[ind1].0 as i32;
-                x1 = points[ind2].0 as i32;
-            } else {
-                continue;
+    if first > last {
+        return;
+    }
+    let rows = (last - first + 1) as usize;
+    // Each row's crossings, at most `n`, and how many.
+    let mut ints = vec![0i32; rows * n];
+    let mut count = vec![0usize; rows];
+    for i in 0..n {
+        let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
+        let (a, b) = (points[ind1], points[ind2]);
+        let ((x1, y1), (x2, y2)) = match a.1.cmp(&b.1) {
+            std::cmp::Ordering::Less => (a, b),
+            std::cmp::Ordering::Greater => (b, a),
+            std::cmp::Ordering::Equal => continue,
+        };
+        let (x1, y1, x2, y2) = (x1 as i32, y1 as i32, x2 as i32, y2 as i32);
+        // The rows `y1 .. y2`, and `y2` itself when it is the last row of the polygon.
+        let end = if y2 == maxy { y2 } else { y2 - 1 };
+        let (lo, hi) = (y1.max(first), end.min(last));
+        if lo > hi {
+            continue;
+        }
+        let (d, dx, base) = (y2 - y1, x2 - x1, 65536i32.wrapping_mul(x1));
+        let mut push = |y: i32, q: i32| {
+            let r = (y - first) as usize;
+            ints[r * n + count[r]] = q.wrapping_mul(dx).wrapping_add(base);
+            count[r] += 1;
+        };
+        if d < 32768 {
+            let (step_q, step_r) = (65536 / d, 65536 % d);
+            let t = 65536 * (lo - y1);
+            let (mut q, mut rem) = (t / d, t % d);
+            for y in lo..=hi {
+                push(y, q);
+                q += step_q;
+                rem += step_r;
+                if rem >= d {
+                    q += 1;
+                    rem -= d;
+                }
             }
-            if (y >= y1 && y < y2) || (y == maxy && y > y1 && y <= y2) {
-                let v = ((65536i32.wrapping_mul(y - y1)) / (y2 - y1))
-                    .wrapping_mul(x2 - x1)
-                    .wrapping_add(65536i32.wrapping_mul(x1));
-                ints.push(v);
+        } else {
+            for y in lo..=hi {
+                push(y, 65536i32.wrapping_mul(y - y1) / d);
             }
         }
-        ints.sort_unstable();
-        for pair in ints.chunks_exact(2) {
+    }
+    for (r, (xs, &k)) in ints.chunks_exact_mut(n).zip(&count).enumerate() {
+        let xs = &mut xs[..k];
+        if k == 2 {
+            if xs[0] > xs[1] {
+                xs.swap(0, 1);
+            }
+        } else {
+            xs.sort_unstable();
+        }
+        let y = first + r as i32;
+        for pair in xs.chunks_exact(2) {
             let xa = pair[0].wrapping_add(1);
             let xa = (xa >> 16) + ((xa & 32768) >> 15);
             let xb = pair[1].wrapping_sub(1);
