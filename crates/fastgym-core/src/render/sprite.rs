@@ -471,7 +471,11 @@ pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usiz
     let mut line = vec![0u8; width * 3];
     let mut prev = None;
     for src in lines {
-        steps.line(src, prev, &mut line);
+        // A row the same as the one before shrinks to the same line (and leaves the
+        // buffers as they were).
+        if prev != Some(src) {
+            steps.line(src, prev, &mut line);
+        }
         rows.push(&line, out);
         prev = Some(src);
     }
