@@ -20,7 +20,7 @@
 //! `pygame.draw.lines(..., width=2)`.
 
 use super::gfx::{
-    c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair,
+    c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair_below,
     rotate_rad, sint16_points,
 };
 use super::sprite::smoothscale_rgb;
@@ -83,14 +83,19 @@ impl View {
     }
 }
 
+/// The rows of the upside-down surface that the indicators' black band (`_render_indicators`'
+/// first polygon, the flipped surface's rows `H - 5 H / 40 .. H`, the whole width) covers:
+/// the road's fills there never show, and are not drawn.
+const BAND_ROWS: usize = WINDOW_H * 5 / 40;
+
 /// `_draw_colored_polygon`: turned, zoomed, moved, skipped when clipped and no corner is
-/// within `MAX_SHAPE_DIM` of the surface.
+/// within `MAX_SHAPE_DIM` of the surface; its fill not drawn on the [`BAND_ROWS`].
 fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View, clip: bool) {
     let poly = view.place(poly);
     let m = max_shape_dim();
     let near = |&(x, y): &(f64, f64)| (-m <= x && x <= WINDOW_W as f64 + m) && (-m <= y && y <= WINDOW_H as f64 + m);
     if !clip || poly.iter().any(near) {
-        polygon_pair(c, &poly, color);
+        polygon_pair_below(c, &poly, color, BAND_ROWS);
     }
 }
 

@@ -259,10 +259,16 @@ pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
 /// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
 /// and each span rounded inwards.
 pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    filled_polygon_below(c, points, color, 0);
+}
+
+/// [`filled_polygon`] on the rows from `top` down only (what it draws above them is left
+/// undrawn: for pictures that cover those rows later).
+pub fn filled_polygon_below(c: &mut Canvas, points: &[(i16, i16)], color: Rgb, top: usize) {
     if c.width == 0 || c.height == 0 {
         return;
     }
-    filled_polygon_spans(points, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
+    filled_polygon_spans(points, top, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
 }
 
 /// Whether [`filled_polygon`] of `points` sets every pixel of `c` (so that what was
@@ -275,7 +281,7 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
     let mut rows = 0usize;
     let mut short = false;
     let mut last_row = -1;
-    filled_polygon_spans(points, c.height, |y, xa, xb| {
+    filled_polygon_spans(points, 0, c.height, |y, xa, xb| {
         let xs = span(xa, xb, c.width, y, c.height);
         if xs.start <= 0 && xs.end >= c.width as i32 {
             if y as i32 != last_row {
@@ -289,7 +295,7 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
     !short && rows == c.height
 }
 
-/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `0..height`, in the
+/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `top..height`, in the
 /// order it draws them (`hline`'s arguments).
 ///
 /// SDL_gfx scans each row's edges, dividing for each edge that spans the row; here each
@@ -298,7 +304,7 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
 /// does not overflow (edges less than 32768 rows high; taller ones divide on each row,
 /// wrapping as C's arithmetic does on x86-64). The crossings of each row are then sorted
 /// and paired as SDL_gfx pairs them.
-fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnMut(i16, i16, i16)) {
+fn filled_polygon_spans(points: &[(i16, i16)], top: usize, height: usize, mut span: impl FnMut(i16, i16, i16)) {
     let n = points.len();
     if n < 3 {
         return;
@@ -315,7 +321,7 @@ fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnM
     }
     // Rows off the canvas draw nothing: skip them (the crossings of a row do not depend
     // on the rows before it).
-    let first = miny.max(0);
+    let first = miny.max(top.min(height) as i32);
     let last = maxy.min(height as i32 - 1);
     if first > last {
         return;
@@ -953,9 +959,15 @@ pub fn sint16_points(points: &[(f64, f64)]) -> Option<Vec<(i16, i16)>> {
 /// `gfxdraw.aapolygon` then `gfxdraw.filled_polygon` with the same points and colour, as
 /// every Gymnasium scene draws its shapes.
 pub fn polygon_pair(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    polygon_pair_below(c, points, color, 0);
+}
+
+/// [`polygon_pair`] with the fill on the rows from `top` down only (see
+/// [`filled_polygon_below`]).
+pub fn polygon_pair_below(c: &mut Canvas, points: &[(f64, f64)], color: Rgb, top: usize) {
     if let Some(p) = sint16_points(points) {
         aapolygon(c, &p, color);
-        filled_polygon(c, &p, color);
+        filled_polygon_below(c, &p, color, top);
     }
 }
 
