@@ -73,7 +73,7 @@ fn put_pixel_alpha(c: &mut Canvas, x: i32, y: i32, color: Rgb, alpha: u8) {
     }
     let a = i32::from(alpha);
     for (d, s) in p.iter_mut().zip([color.0, color.1, color.2]) {
-        *d = (i32::from(*d) + ((i32::from(s) - i32::from(*d)) * a >> 8)) as u8;
+        *d = (i32::from(*d) + (((i32::from(s) - i32::from(*d)) * a) >> 8)) as u8;
     }
 }
 
