@@ -35,6 +35,7 @@ pub fn c_int(v: f64) -> Option<i32> {
     Some(v.trunc() as i32)
 }
 
+#[cfg(test)]
 fn pack(c: Rgb) -> u32 {
     (c.0 as u32) << 16 | (c.1 as u32) << 8 | c.2 as u32
 }
@@ -57,22 +58,23 @@ fn get_pixel(c: &Canvas, x: i32, y: i32) -> Rgb {
 }
 
 /// SDL_gfx's `_putPixelAlpha` on a 32-bit surface: alpha 255 stores the colour, anything
-/// less blends each channel of the packed pixel in unsigned 32-bit arithmetic.
+/// less blends each channel of the packed pixel in unsigned 32-bit arithmetic,
+/// `d + ((c - d) * a >> 8)` under its masks, which (the wrapped high bits masked off)
+/// is each channel's `d + floor((c - d) * a / 256)`, computed so here.
 fn put_pixel_alpha(c: &mut Canvas, x: i32, y: i32, color: Rgb, alpha: u8) {
     if !in_bounds(c, x, y) {
         return;
     }
+    let i = (y as usize * c.width + x as usize) * 3;
+    let Some(p) = c.pixels.get_mut(i..i + 3) else { return };
     if alpha == 255 {
-        set_pixel(c, x, y, color);
+        p.copy_from_slice(&[color.0, color.1, color.2]);
         return;
     }
-    let (dc, col, a) = (pack(get_pixel(c, x, y)), pack(color), alpha as u32);
-    let mut out = 0u32;
-    for (mask, shift) in [(0xff_0000u32, 16u32), (0xff00, 8), (0xff, 0)] {
-        let diff = (col & mask).wrapping_sub(dc & mask) >> shift;
-        out |= (dc & mask).wrapping_add((diff.wrapping_mul(a) >> 8) << shift) & mask;
+    let a = i32::from(alpha);
+    for (d, s) in p.iter_mut().zip([color.0, color.1, color.2]) {
+        *d = (i32::from(*d) + (((i32::from(s) - i32::from(*d)) * a) >> 8)) as u8;
     }
-    set_pixel(c, x, y, Rgb((out >> 16) as u8, (out >> 8) as u8, out as u8));
 }
 
 /// SDL_gfx's `pixelColorWeightNolock` for an opaque colour: alpha `(255 * weight) >> 8`.
@@ -257,10 +259,16 @@ pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
 /// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
 /// and each span rounded inwards.
 pub fn filled_polygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    filled_polygon_below(c, points, color, 0);
+}
+
+/// [`filled_polygon`] on the rows from `top` down only (what it draws above them is left
+/// undrawn: for pictures that cover those rows later).
+pub fn filled_polygon_below(c: &mut Canvas, points: &[(i16, i16)], color: Rgb, top: usize) {
     if c.width == 0 || c.height == 0 {
         return;
     }
-    filled_polygon_spans(points, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
+    filled_polygon_spans(points, top, c.height, |y, xa, xb| hline(c, xa, xb, y, color));
 }
 
 /// Whether [`filled_polygon`] of `points` sets every pixel of `c` (so that what was
@@ -273,7 +281,7 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
     let mut rows = 0usize;
     let mut short = false;
     let mut last_row = -1;
-    filled_polygon_spans(points, c.height, |y, xa, xb| {
+    filled_polygon_spans(points, 0, c.height, |y, xa, xb| {
         let xs = span(xa, xb, c.width, y, c.height);
         if xs.start <= 0 && xs.end >= c.width as i32 {
             if y as i32 != last_row {
@@ -287,9 +295,16 @@ pub fn filled_polygon_covers(c: &Canvas, points: &[(i16, i16)]) -> bool {
     !short && rows == c.height
 }
 
-/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `0..height`, in the
+/// The spans `(y, x1, x2)` of SDL_gfx's scanline fill on the rows `top..height`, in the
 /// order it draws them (`hline`'s arguments).
-fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnMut(i16, i16, i16)) {
+///
+/// SDL_gfx scans each row's edges, dividing for each edge that spans the row; here each
+/// edge steps down its rows instead, its quotient `65536 (y - y1) / (y2 - y1)` carried
+/// with its remainder from row to row, which is the same integer while `65536 (y - y1)`
+/// does not overflow (edges less than 32768 rows high; taller ones divide on each row,
+/// wrapping as C's arithmetic does on x86-64). The crossings of each row are then sorted
+/// and paired as SDL_gfx pairs them.
+fn filled_polygon_spans(points: &[(i16, i16)], top: usize, height: usize, mut span: impl FnMut(i16, i16, i16)) {
     let n = points.len();
     if n < 3 {
         return;
@@ -306,35 +321,66 @@ fn filled_polygon_spans(points: &[(i16, i16)], height: usize, mut span: impl FnM
     }
     // Rows off the canvas draw nothing: skip them (the crossings of a row do not depend
     // on the rows before it).
-    let first = miny.max(0);
+    let first = miny.max(top.min(height) as i32);
     let last = maxy.min(height as i32 - 1);
-    let mut ints: Vec<i32> = Vec::with_capacity(n);
-    for y in first..=last {
-        ints.clear();
-        for i in 0..n {
-            let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
-            let (mut y1, mut y2) = (points[ind1].1 as i32, points[ind2].1 as i32);
-            let (x1, x2);
-            if y1 < y2 {
-                x1 = points[ind1].0 as i32;
-                x2 = points[ind2].0 as i32;
-            } else if y1 > y2 {
-                y2 = points[ind1].1 as i32;
-                y1 = points[ind2].1 as i32;
-                x2 = points[ind1].0 as i32;
-                x1 = points[ind2].0 as i32;
-            } else {
-                continue;
+    if first > last {
+        return;
+    }
+    let rows = (last - first + 1) as usize;
+    // Each row's crossings, at most `n`, and how many.
+    let mut ints = vec![0i32; rows * n];
+    let mut count = vec![0usize; rows];
+    for i in 0..n {
+        let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
+        let (a, b) = (points[ind1], points[ind2]);
+        let ((x1, y1), (x2, y2)) = match a.1.cmp(&b.1) {
+            std::cmp::Ordering::Less => (a, b),
+            std::cmp::Ordering::Greater => (b, a),
+            std::cmp::Ordering::Equal => continue,
+        };
+        let (x1, y1, x2, y2) = (x1 as i32, y1 as i32, x2 as i32, y2 as i32);
+        // The rows `y1 .. y2`, and `y2` itself when it is the last row of the polygon.
+        let end = if y2 == maxy { y2 } else { y2 - 1 };
+        let (lo, hi) = (y1.max(first), end.min(last));
+        if lo > hi {
+            continue;
+        }
+        let (d, dx, base) = (y2 - y1, x2 - x1, 65536i32.wrapping_mul(x1));
+        let mut push = |y: i32, q: i32| {
+            let r = (y - first) as usize;
+            ints[r * n + count[r]] = q.wrapping_mul(dx).wrapping_add(base);
+            count[r] += 1;
+        };
+        if d < 32768 {
+            let (step_q, step_r) = (65536 / d, 65536 % d);
+            let t = 65536 * (lo - y1);
+            let (mut q, mut rem) = (t / d, t % d);
+            for y in lo..=hi {
+                push(y, q);
+                q += step_q;
+                rem += step_r;
+                if rem >= d {
+                    q += 1;
+                    rem -= d;
+                }
             }
-            if (y >= y1 && y < y2) || (y == maxy && y > y1 && y <= y2) {
-                let v = ((65536i32.wrapping_mul(y - y1)) / (y2 - y1))
-                    .wrapping_mul(x2 - x1)
-                    .wrapping_add(65536i32.wrapping_mul(x1));
-                ints.push(v);
+        } else {
+            for y in lo..=hi {
+                push(y, 65536i32.wrapping_mul(y - y1) / d);
             }
         }
-        ints.sort_unstable();
-        for pair in ints.chunks_exact(2) {
+    }
+    for (r, (xs, &k)) in ints.chunks_exact_mut(n).zip(&count).enumerate() {
+        let xs = &mut xs[..k];
+        if k == 2 {
+            if xs[0] > xs[1] {
+                xs.swap(0, 1);
+            }
+        } else {
+            xs.sort_unstable();
+        }
+        let y = first + r as i32;
+        for pair in xs.chunks_exact(2) {
             let xa = pair[0].wrapping_add(1);
             let xa = (xa >> 16) + ((xa & 32768) >> 15);
             let xb = pair[1].wrapping_sub(1);
@@ -913,9 +959,15 @@ pub fn sint16_points(points: &[(f64, f64)]) -> Option<Vec<(i16, i16)>> {
 /// `gfxdraw.aapolygon` then `gfxdraw.filled_polygon` with the same points and colour, as
 /// every Gymnasium scene draws its shapes.
 pub fn polygon_pair(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+    polygon_pair_below(c, points, color, 0);
+}
+
+/// [`polygon_pair`] with the fill on the rows from `top` down only (see
+/// [`filled_polygon_below`]).
+pub fn polygon_pair_below(c: &mut Canvas, points: &[(f64, f64)], color: Rgb, top: usize) {
     if let Some(p) = sint16_points(points) {
         aapolygon(c, &p, color);
-        filled_polygon(c, &p, color);
+        filled_polygon_below(c, &p, color, top);
     }
 }
 
@@ -1043,6 +1095,31 @@ mod tests {
         assert_eq!(c.pixel(2, 0), Some(Rgb(227, 176, 151)));
         pixel_weight(&mut c, -1, 0, RED, 255);
         pixel_weight(&mut c, 3, 0, RED, 255);
+    }
+
+    #[test]
+    fn blending_is_sdl_gfx_packed_pixel_arithmetic() {
+        // SDL_gfx's `_putPixelAlpha` on the packed pixel, channel by channel.
+        let packed = |d: u32, col: u32, a: u32| {
+            let mut out = 0u32;
+            for (mask, shift) in [(0xff_0000u32, 16u32), (0xff00, 8), (0xff, 0)] {
+                let diff = (col & mask).wrapping_sub(d & mask) >> shift;
+                out |= (d & mask).wrapping_add((diff.wrapping_mul(a) >> 8) << shift) & mask;
+            }
+            out
+        };
+        for alpha in (0..=254u8).step_by(3).chain([1, 127, 128, 253, 254]) {
+            for d in 0..=255u8 {
+                let mut c = Canvas::filled(256, 1, Rgb(d, 255 - d, d / 2));
+                for x in 0..=255u8 {
+                    put_pixel_alpha(&mut c, x as i32, 0, Rgb(x, x / 3, 255 - x), alpha);
+                }
+                for x in 0..=255u8 {
+                    let want = packed(pack(Rgb(d, 255 - d, d / 2)), pack(Rgb(x, x / 3, 255 - x)), alpha as u32);
+                    assert_eq!(c.pixel(x as usize, 0).map(pack), Some(want), "{d} {x} {alpha}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -244,6 +244,10 @@ struct ShrinkLine<const N: usize> {
     sums: Vec<u16>,
     ends: Vec<u16>,
     rest: Vec<u16>,
+    /// For RGB lines (`N` = 3): the first byte and the length in pixels of each of the
+    /// first runs that [`short_runs_rgb`] sums (at most 10 pixels, 33 bytes from the
+    /// first within the line).
+    short: Vec<(usize, usize)>,
 }
 
 impl<const N: usize> ShrinkLine<N> {
@@ -252,14 +256,29 @@ impl<const N: usize> ShrinkLine<N> {
         let cut: Vec<u16> = steps.ends.iter().flat_map(|&(_, c)| [c; N]).collect();
         let frac = cut.iter().map(|&c| 0x4000u16.wrapping_sub(c)).collect();
         let lanes = cut.len();
-        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes] }
+        let mut short = Vec::new();
+        let mut k = 0;
+        for &(end, _) in &steps.ends {
+            if !(N == 3 && cfg!(target_arch = "x86_64") && end - k <= 10 && k * 3 + 33 <= src_len * 3) {
+                break;
+            }
+            short.push((k * 3, end - k));
+            k = end + 1;
+        }
+        ShrinkLine { steps, cut, frac, sums: vec![0; lanes], ends: vec![0; lanes], rest: vec![0; lanes], short }
     }
 
-    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels).
-    fn line(&mut self, src: &[u8], out: &mut [u8]) {
-        let mut k = 0;
-        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N));
-        for (&(end, _), (sums, ends)) in self.steps.ends.iter().zip(lanes) {
+    /// One line of `N`-channel pixels, contiguous, into `out` (`dst_len` pixels); `prev`, if
+    /// given, must be the line of the call before (whose sums the buffers still hold).
+    fn line(&mut self, src: &[u8], prev: Option<&[u8]>, out: &mut [u8]) {
+        // Short RGB runs first, in a few vector instructions each, then the rest.
+        assert_eq!(src.len(), self.steps.cut.len() * N, "ShrinkLine: the line's length");
+        let prev = prev.filter(|p| p.len() == src.len());
+        let done = self.short.len();
+        let mut k = self.short.last().map_or(0, |&(b, n)| b / 3 + n + 1);
+        short_runs_rgb(&self.short, src, prev, &mut self.sums, &mut self.ends);
+        let lanes = self.sums.chunks_exact_mut(N).zip(self.ends.chunks_exact_mut(N)).skip(done);
+        for (&(end, _), (sums, ends)) in self.steps.ends[done..].iter().zip(lanes) {
             let run = &src[k * N..end * N];
             // A run of one colour (most of a frame's) sums as its count times the colour,
             // which in 16 wrapping bits is the same.
@@ -294,6 +313,81 @@ impl<const N: usize> ShrinkLine<N> {
         }
     }
 }
+
+/// Per run length of 0 to 10 RGB pixels, the masks [`short_runs_rgb`] reads 32 bytes
+/// with: the run's red bytes, its green bytes, and all its bytes.
+#[cfg(target_arch = "x86_64")]
+#[repr(C, align(16))]
+struct RunMasks([[[u8; 32]; 3]; 11]);
+
+#[cfg(target_arch = "x86_64")]
+static RUN_MASKS: RunMasks = {
+    let mut m = [[[0u8; 32]; 3]; 11];
+    let mut n = 0;
+    while n < 11 {
+        let mut b = 0;
+        while b < 3 * n {
+            if b % 3 < 2 {
+                m[n][b % 3][b] = 0xff;
+            }
+            m[n][2][b] = 0xff;
+            b += 1;
+        }
+        n += 1;
+    }
+    RunMasks(m)
+};
+
+/// The row pass's first runs of RGB pixels, `runs` (each run's first byte in `src` and
+/// its length in pixels, at most 10, 33 bytes from its first in `src`): each run's
+/// channel sums into `sums` (exact, so the wrapping ones: each is below 2^13) and its
+/// ending pixel times 4 into `end_values`. Each channel's bytes of the 32 from the run's
+/// first are masked and summed by `psadbw`, blue as all the run's bytes less red and
+/// green. A run whose 33 bytes are those of the line before (`prev`, whose sums the
+/// buffers hold) keeps them.
+#[cfg(target_arch = "x86_64")]
+fn short_runs_rgb(runs: &[(usize, usize)], src: &[u8], prev: Option<&[u8]>, sums: &mut [u16], end_values: &mut [u16]) {
+    use std::arch::x86_64::*;
+    assert!(prev.is_none_or(|p| p.len() == src.len()));
+    let lanes = sums.chunks_exact_mut(3).zip(end_values.chunks_exact_mut(3));
+    for (&(b, n), (sums, end_values)) in runs.iter().zip(lanes) {
+        assert!(b + 33 <= src.len());
+        let masks = &RUN_MASKS.0[n];
+        // SAFETY: SSE2 is part of x86-64. Every load reads 16 of the 33 bytes from `b`,
+        // which (asserted above) are within `src` and `prev`, or of a mask array; `n` is
+        // at most 10 (a mask's index), so the ending pixel's bytes `3 n .. 3 n + 3` are
+        // among the 33.
+        unsafe {
+            let a = src.as_ptr().add(b);
+            let lo = _mm_loadu_si128(a.cast());
+            let hi = _mm_loadu_si128(a.add(16).cast());
+            if let Some(prev) = prev {
+                let p = prev.as_ptr().add(b);
+                let same_lo = _mm_cmpeq_epi8(lo, _mm_loadu_si128(p.cast()));
+                let same_hi = _mm_cmpeq_epi8(hi, _mm_loadu_si128(p.add(16).cast()));
+                if *a.add(32) == *p.add(32) && _mm_movemask_epi8(_mm_and_si128(same_lo, same_hi)) == 0xffff {
+                    continue;
+                }
+            }
+            let zero = _mm_setzero_si128();
+            let sum = |m: &[u8; 32]| {
+                let (ml, mh) = (_mm_load_si128(m.as_ptr().cast()), _mm_load_si128(m.as_ptr().add(16).cast()));
+                _mm_add_epi64(_mm_sad_epu8(_mm_and_si128(lo, ml), zero), _mm_sad_epu8(_mm_and_si128(hi, mh), zero))
+            };
+            // Red, green and all of them side by side in one word.
+            let (r, g, all) = (sum(&masks[0]), sum(&masks[1]), sum(&masks[2]));
+            let t = _mm_or_si128(r, _mm_or_si128(_mm_slli_epi64(g, 16), _mm_slli_epi64(all, 32)));
+            let v = _mm_cvtsi128_si64(_mm_add_epi64(t, _mm_unpackhi_epi64(t, t))) as u64;
+            let (r, g, all) = (v as u16, (v >> 16) as u16, (v >> 32) as u16);
+            sums.copy_from_slice(&[r, g, all - r - g]);
+            let e = a.add(3 * n);
+            end_values.copy_from_slice(&[(*e as u16) << 2, (*e.add(1) as u16) << 2, (*e.add(2) as u16) << 2]);
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn short_runs_rgb(_runs: &[(usize, usize)], _src: &[u8], _prev: Option<&[u8]>, _sums: &mut [u16], _end: &mut [u16]) {}
 
 /// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
 /// and each output row is written to `out` as it is ended.
@@ -334,7 +428,7 @@ fn shrink(src: &[u8], src_len: usize, dst_len: usize, lines: usize, along_x: boo
     if along_x {
         let mut steps = ShrinkLine::<4>::new(src_len, dst_len);
         for (s, o) in src.chunks_exact(src_len * 4).zip(out.chunks_exact_mut(dst_len * 4)) {
-            steps.line(s, o);
+            steps.line(s, None, o);
         }
     } else {
         let mut rows = ShrinkRows::new(src_len, dst_len, lines * 4);
@@ -375,9 +469,15 @@ pub fn smoothscale_rgb(c: &Canvas, upside_down: bool, width: usize, height: usiz
     let mut steps = ShrinkLine::<3>::new(c.width, width);
     let mut rows = ShrinkRows::new(c.height, height, width * 3);
     let mut line = vec![0u8; width * 3];
+    let mut prev = None;
     for src in lines {
-        steps.line(src, &mut line);
+        // A row the same as the one before shrinks to the same line (and leaves the
+        // buffers as they were).
+        if prev != Some(src) {
+            steps.line(src, prev, &mut line);
+        }
         rows.push(&line, out);
+        prev = Some(src);
     }
 }
 
