@@ -912,6 +912,44 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         result
     }
 
+    /// A Box2D env's `Env::step_block` for the sub-envs `stepping` marks (see [`stepping`]):
+    /// each sub-env's step is `before` (the env's part before its world's step, whatever it
+    /// hands on), the world's step (`world`: the sub-env's), then `after` (with `before`'s
+    /// hand-over and how the world's step went). With `uniform` parameters the worlds step
+    /// in lock step ([`World::step_lanes`]): every `before` first, then the worlds, then every
+    /// `after`; otherwise each sub-env steps whole, one after the other. Either way each
+    /// sub-env's operations are its own step's, in its order.
+    pub fn step_block<S, B>(
+        (uniform, stepping, (dt, velocity_iterations, position_iterations)): (bool, &[bool; LANES], (f32, u32, u32)),
+        states: &mut [S],
+        world: fn(&mut S) -> &mut Self,
+        mut before: impl FnMut(usize, &mut S) -> B,
+        mut after: impl FnMut(usize, &mut S, B, Result<(), Full>),
+    ) {
+        let k = states.len();
+        let stepping = |i: usize| stepping[i];
+        if !uniform {
+            for (i, s) in states.iter_mut().enumerate().filter(|&(i, _)| stepping(i)) {
+                let handed = before(i, s);
+                let stepped = world(s).step(dt, velocity_iterations, position_iterations);
+                after(i, s, handed, stepped);
+            }
+            return;
+        }
+        let mut handed: [Option<B>; LANES] = std::array::from_fn(|_| None);
+        let mut worlds: [Option<&mut Self>; LANES] = std::array::from_fn(|_| None);
+        for (i, (s, w)) in states.iter_mut().zip(worlds.iter_mut()).enumerate().filter(|&(i, _)| stepping(i)) {
+            handed[i] = Some(before(i, s));
+            *w = Some(world(s));
+        }
+        let results = Self::step_lanes(&mut worlds[..k], dt, velocity_iterations, position_iterations);
+        for (i, s) in states.iter_mut().enumerate() {
+            if let Some(h) = handed[i].take() {
+                after(i, s, h, results[i]);
+            }
+        }
+    }
+
     /// The part of [`World::step`] before the islands are solved.
     fn step_start(&mut self, dt: f32, velocity_iterations: u32, position_iterations: u32) -> Result<TimeStep, Full> {
         self.event_count = 0;
@@ -1310,6 +1348,12 @@ impl Scratch {
 
 /// How many worlds [`World::step_lanes`] steps in lock step.
 pub const LANES: usize = crate::vector::BLOCK;
+
+/// Which of a block's `k` sub-envs step ([`World::step_block`]): the live ones with a
+/// generator.
+pub fn stepping(k: usize, live: &[bool], rngs: &[Option<crate::rng::Generator>]) -> [bool; LANES] {
+    std::array::from_fn(|i| i < k && live[i] && rngs[i].is_some())
+}
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());

@@ -575,8 +575,8 @@ impl Env for BipedalWalkerEnv {
         outcome(p.step(state, action), action)
     }
 
-    /// The block's worlds step in lock step ([`World_::step_lanes`]) when the sub-envs share
-    /// their parameters; otherwise one by one.
+    /// The block's worlds step in lock step when the sub-envs share their parameters;
+    /// otherwise one by one ([`World_::step_block`]).
     fn step_block(
         params: &[BipedalWalker],
         uniform: bool,
@@ -586,26 +586,14 @@ impl Env for BipedalWalkerEnv {
         rngs: &mut [Option<Generator>],
         out: &mut [(Outcome, Info)],
     ) {
-        let k = states.len();
-        let stepped: [bool; crate::box2d::world::LANES] =
-            std::array::from_fn(|i| i < k && live[i] && rngs[i].is_some());
-        if !uniform {
-            for i in (0..k).filter(|&i| stepped[i]) {
-                out[i] = outcome(params[i].step(&mut states[i], actions[i]), actions[i]);
-            }
-            return;
-        }
-        let mut worlds: [Option<&mut World>; crate::box2d::world::LANES] = std::array::from_fn(|_| None);
-        for (i, (w, s)) in worlds.iter_mut().zip(states.iter_mut()).enumerate() {
-            if stepped[i] {
-                BipedalWalker::motors(s, actions[i]);
-                *w = Some(&mut s.world);
-            }
-        }
-        let results = World::step_lanes(&mut worlds[..k], WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
-        for i in (0..k).filter(|&i| stepped[i]) {
-            out[i] = outcome(params[0].step_end(&mut states[i], actions[i], results[i]), actions[i]);
-        }
+        let stepping = crate::box2d::world::stepping(states.len(), live, rngs);
+        World::step_block(
+            (uniform, &stepping, WORLD_STEP),
+            states,
+            |s| &mut s.world,
+            |i, s| BipedalWalker::motors(s, actions[i]),
+            |i, s, (), stepped| out[i] = outcome(params[i].step_end(s, actions[i], stepped), actions[i]),
+        );
     }
 
     #[inline(always)]

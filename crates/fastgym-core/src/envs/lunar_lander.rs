@@ -384,36 +384,6 @@ impl LunarLander {
         self.step_end(s, &fired)
     }
 
-    /// [`LunarLander::step`] for several sub-envs at once (`None`: a lane left out), their
-    /// worlds stepped in lock step ([`World::step_lanes`]); each sub-env's result is its own
-    /// step's, bit for bit.
-    pub fn step_lanes(
-        &self,
-        states: &mut [Option<&mut State>],
-        actions: &[Action],
-        rngs: &mut [Option<&mut Generator>],
-        out: &mut [(f64, bool, bool)],
-    ) {
-        let mut fired = [Fired::default(); crate::box2d::world::LANES];
-        for (i, (s, rng)) in states.iter_mut().zip(rngs.iter_mut()).enumerate() {
-            if let (Some(s), Some(rng)) = (s, rng) {
-                fired[i] = self.step_engines(s, actions[i], rng);
-            }
-        }
-        let n = states.len();
-        let mut worlds: [Option<&mut World>; crate::box2d::world::LANES] = std::array::from_fn(|_| None);
-        for (w, s) in worlds.iter_mut().zip(states.iter_mut()) {
-            *w = s.as_deref_mut().map(|s| &mut s.world);
-        }
-        // Cannot fail: the worlds' storage is sized for this env.
-        let _ = World::step_lanes(&mut worlds[..n], WORLD_STEP.0, WORLD_STEP.1, WORLD_STEP.2);
-        for (i, s) in states.iter_mut().enumerate() {
-            if let Some(s) = s {
-                out[i] = self.step_end(s, &fired[i]);
-            }
-        }
-    }
-
     /// The part of a step before the world's: wind and engines (their particles' firings
     /// kept, main engine first, if particles are made).
     #[inline(always)]
@@ -608,8 +578,8 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
         out.copy_from_slice(&state.obs);
     }
 
-    /// The block's worlds step in lock step ([`LunarLander::step_lanes`]) when the sub-envs
-    /// share their parameters; otherwise one by one.
+    /// The block's worlds step in lock step when the sub-envs share their parameters;
+    /// otherwise one by one ([`World::step_block`]).
     fn step_block(
         params: &[LunarLander],
         uniform: bool,
@@ -619,32 +589,18 @@ impl<const CONTINUOUS: bool> Env for LunarLanderEnv<CONTINUOUS> {
         rngs: &mut [Option<Generator>],
         out: &mut [(Outcome, Info)],
     ) {
-        if !uniform {
-            for i in 0..states.len() {
-                if let (true, Some(rng)) = (live[i], rngs[i].as_mut()) {
-                    out[i] = Self::step(&params[i], &mut states[i], actions[i], rng);
-                }
-            }
-            return;
-        }
-        const LANES: usize = crate::box2d::world::LANES;
-        let k = states.len();
-        let mut lanes: [Option<&mut State>; LANES] = std::array::from_fn(|_| None);
-        let mut lane_rngs: [Option<&mut Generator>; LANES] = std::array::from_fn(|_| None);
-        for (i, (s, rng)) in states.iter_mut().zip(rngs.iter_mut()).enumerate() {
-            if let (true, Some(rng)) = (live[i], rng.as_mut()) {
-                lanes[i] = Some(s);
-                lane_rngs[i] = Some(rng);
-            }
-        }
-        let mut stepped = [(0.0, false, false); LANES];
-        params[0].step_lanes(&mut lanes[..k], actions, &mut lane_rngs[..k], &mut stepped);
-        for i in 0..k {
-            if lanes[i].is_some() {
-                let (reward, terminated, int_reward) = stepped[i];
+        let stepping = crate::box2d::world::stepping(states.len(), live, rngs);
+        World::step_block(
+            (uniform, &stepping, WORLD_STEP),
+            states,
+            |s| &mut s.world,
+            |i, s| params[i].step_engines(s, actions[i], rngs[i].as_mut().expect("a stepping sub-env is seeded")),
+            // Cannot fail: the worlds' storage is sized for this env.
+            |i, s, fired, _| {
+                let (reward, terminated, int_reward) = params[i].step_end(s, &fired);
                 out[i] = (Outcome { reward, terminated, truncated: false }, Info { int_reward });
-            }
-        }
+            },
+        );
     }
 }
 
