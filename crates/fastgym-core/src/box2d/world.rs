@@ -1880,8 +1880,19 @@ impl JointIterate {
     /// `b2RevoluteJoint::SolveVelocityConstraints`.
     #[inline(always)]
     fn solve(&mut self, velocities: &mut [Velocity]) {
-        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
-        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
+        self.solve_probed::<false>(velocities);
+    }
+
+    /// [`JointIterate::solve`], and with `PROBE` whether this solve was a [`Drift`]: if so,
+    /// what it added to the impulses.
+    #[inline(always)]
+    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Option<Drift> {
+        let read = (velocities[self.index_a], velocities[self.index_b]);
+        let (mut va, mut wa) = (read.0.v, read.0.w);
+        let (mut vb, mut wb) = (read.1.v, read.1.w);
+        let old_motor_impulse = self.motor_impulse;
+        let old_z = self.impulse.z;
+        let mut reduced = false;
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
         if self.motor {
             let cdot = wb - wa - self.motor_speed;
@@ -1894,6 +1905,7 @@ impl JointIterate {
             wb += ib * impulse;
         }
         let (ra, rb) = (self.r_a, self.r_b);
+        let mut drift = Vec3::new(0.0, 0.0, 0.0);
         if self.limit != LimitState::Inactive {
             let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let cdot2 = wb - wa;
@@ -1904,7 +1916,8 @@ impl JointIterate {
                 a.y += b.y;
                 a.z += b.z;
             };
-            let reduce = |this: &mut JointIterate, impulse: &mut Vec3| {
+            let reduce = |this: &mut JointIterate, impulse: &mut Vec3, reduced: &mut bool| {
+                *reduced = true;
                 let rhs = -cdot1 + this.impulse.z * this.ez;
                 let reduced = this.mass.solve22(rhs);
                 impulse.x = reduced.x;
@@ -1918,7 +1931,7 @@ impl JointIterate {
                 LimitState::AtLower => {
                     let new_impulse = self.impulse.z + impulse.z;
                     if new_impulse < 0.0 {
-                        reduce(self, &mut impulse);
+                        reduce(self, &mut impulse, &mut reduced);
                     } else {
                         add(&mut self.impulse, impulse);
                     }
@@ -1926,13 +1939,16 @@ impl JointIterate {
                 LimitState::AtUpper => {
                     let new_impulse = self.impulse.z + impulse.z;
                     if new_impulse > 0.0 {
-                        reduce(self, &mut impulse);
+                        reduce(self, &mut impulse, &mut reduced);
                     } else {
                         add(&mut self.impulse, impulse);
                     }
                 }
                 // Equal (Inactive does not come here).
                 _ => add(&mut self.impulse, impulse),
+            }
+            if PROBE {
+                drift = Vec3::new(impulse.x, impulse.y, impulse.z);
             }
             let p = v2(impulse.x, impulse.y);
             va -= ma * p;
@@ -1942,6 +1958,9 @@ impl JointIterate {
         } else {
             let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let impulse = self.mass.solve22(-cdot);
+            if PROBE {
+                drift = Vec3::new(impulse.x, impulse.y, 0.0);
+            }
             self.impulse.x += impulse.x;
             self.impulse.y += impulse.y;
             va -= ma * impulse;
@@ -1951,18 +1970,74 @@ impl JointIterate {
         }
         velocities[self.index_a] = Velocity { v: va, w: wa };
         velocities[self.index_b] = Velocity { v: vb, w: wb };
+        if !PROBE {
+            return None;
+        }
+        // Its next solve repeats this one (so does every later one, while the velocities it
+        // reads stay the same): its velocities were left as they were, bit for bit, its motor
+        // impulse too, and a reduced limit impulse started from +0 as the next one will.
+        let same = |a: Velocity, b: Velocity| {
+            [a.v.x.to_bits(), a.v.y.to_bits(), a.w.to_bits()] == [b.v.x.to_bits(), b.v.y.to_bits(), b.w.to_bits()]
+        };
+        let still = same(read.0, velocities[self.index_a])
+            && same(read.1, velocities[self.index_b])
+            && old_motor_impulse.to_bits() == self.motor_impulse.to_bits()
+            && (!reduced || old_z.to_bits() == 0);
+        still.then_some(Drift { impulse: drift, reduced })
+    }
+
+    /// Whether its next solve repeats the [`Drift`] `d`: not if its limit's impulse would
+    /// cross zero (and the limit's branch change).
+    #[inline(always)]
+    // `!(a < b)`: a NaN impulse adds, as in the solve's branch.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn drifts(&self, d: &Drift) -> bool {
+        let new_impulse = self.impulse.z + d.impulse.z;
+        d.reduced
+            || match self.limit {
+                LimitState::AtLower => !(new_impulse < 0.0),
+                LimitState::AtUpper => !(new_impulse > 0.0),
+                _ => true,
+            }
+    }
+
+    /// Its next solve, as the [`Drift`] `d` (which [`JointIterate::drifts`] allows).
+    #[inline(always)]
+    fn drift(&mut self, d: &Drift) {
+        self.impulse.x += d.impulse.x;
+        self.impulse.y += d.impulse.y;
+        if d.reduced {
+            self.impulse.z = 0.0;
+        } else if self.limit != LimitState::Inactive {
+            self.impulse.z += d.impulse.z;
+        }
     }
 }
 
+/// A joint's solve that changed only its impulses: it left its bodies' velocities as they
+/// were, so each later solve reads what it read and repeats it, adding `impulse` to the
+/// joint's (its limit's part set to zero where `reduced`), for as long as the limit's
+/// branch stays the same.
+#[derive(Clone, Copy)]
+struct Drift {
+    impulse: Vec3,
+    reduced: bool,
+}
+
 /// An island solve between [`Island::solve_begin`] and [`Island::solve_finish`]: its
-/// bodies' positions and velocities, its contacts' constraints and its joints'.
+/// bodies' positions and velocities, its contacts' constraints and its joints', and how
+/// many of its velocity iterations are done.
 struct IslandSolve<'s, const NJ: usize> {
     positions: &'s mut [Position],
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
     iterates: [JointIterate; NJ],
     joint_count: usize,
+    done: u32,
 }
+
+/// How often (in velocity iterations) a contact-free island's solve looks for a drift.
+const PROBE_EVERY: u32 = 4;
 
 impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// One velocity iteration: the joints in order, then the contacts.
@@ -1972,24 +2047,102 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             joint.solve(self.velocities);
         }
         self.solver.solve_velocity_constraints(self.velocities);
+        self.done += 1;
     }
 
-    /// `iterations` velocity iterations of each solve, in lock step: each solve's operations
-    /// are [`IslandSolve::iterate`]'s in its order, but its joint `k` runs beside the other
-    /// solves' joint `k`, and its contacts beside theirs. The solves share no data, so each
-    /// one's chain of dependent operations runs while the others' wait on their latencies.
+    /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
+    /// of an island without contacts (whose friction and normal impulses do not drift).
+    #[inline(always)]
+    fn probe_due(&self) -> bool {
+        #[cfg(test)]
+        if tests::NO_DRIFTS.get() {
+            return false;
+        }
+        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == PROBE_EVERY - 1
+    }
+
+    /// One velocity iteration, as [`IslandSolve::iterate`]'s; if every joint's solve in it
+    /// was a [`Drift`], the velocities are the same all through the iteration (there are no
+    /// contacts), so every later iteration repeats it: up to `iterations` in all are done
+    /// as drifts, each adding to the joints' impulses what this one added, while no limit's
+    /// branch changes. Bit for bit what the iterations would have done.
+    fn probe(&mut self, iterations: u32) {
+        let mut drifts = [None; NJ];
+        for (d, joint) in drifts.iter_mut().zip(&mut self.iterates[..self.joint_count]) {
+            *d = joint.solve_probed::<true>(self.velocities);
+        }
+        self.solver.solve_velocity_constraints(self.velocities);
+        self.done += 1;
+        if drifts[..self.joint_count].iter().any(Option::is_none) {
+            return;
+        }
+        let joints = &mut self.iterates[..self.joint_count];
+        while self.done < iterations {
+            if !joints.iter().zip(&drifts).all(|(j, d)| d.is_some_and(|d| j.drifts(&d))) {
+                return;
+            }
+            for (j, d) in joints.iter_mut().zip(drifts.iter().flatten()) {
+                j.drift(d);
+            }
+            self.done += 1;
+            #[cfg(test)]
+            tests::DRIFTS.set(tests::DRIFTS.get() + 1);
+        }
+    }
+
+    /// The solve's velocity iterations, up to `iterations` in all.
+    #[inline(always)]
+    fn iterate_all(&mut self, iterations: u32) {
+        if !self.solver.vcs.is_empty() {
+            while self.done < iterations {
+                self.iterate();
+            }
+            return;
+        }
+        while self.done < iterations {
+            if self.probe_due() {
+                self.probe(iterations);
+            } else {
+                self.iterate();
+            }
+        }
+    }
+
+    /// [`IslandSolve::iterate_all`] of each solve, in lock step: each solve's operations
+    /// are its own in its order, but its joint `k` runs beside the other solves' joint `k`,
+    /// and its contacts beside theirs (a solve's probing iteration, and its drifts, run
+    /// alone). The solves share no data, so each one's chain of dependent operations runs
+    /// while the others' wait on their latencies.
     fn iterate_lanes(solves: &mut [Option<Self>], iterations: u32) {
         let joints = solves.iter().flatten().map(|s| s.joint_count).max().unwrap_or(0);
-        for _ in 0..iterations {
+        loop {
+            // The solves that take a plain iteration in this round.
+            let mut plain = [false; LANES];
+            let mut any = false;
+            for (i, s) in solves.iter_mut().enumerate() {
+                let Some(s) = s.as_mut().filter(|s| s.done < iterations) else { continue };
+                any = true;
+                if s.probe_due() {
+                    s.probe(iterations);
+                } else {
+                    plain[i] = true;
+                }
+            }
+            if !any {
+                return;
+            }
             for k in 0..joints {
-                for s in solves.iter_mut().flatten() {
+                for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
+                    let s = s.as_mut().expect("a plain solve is there");
                     if k < s.joint_count {
                         s.iterates[k].solve(s.velocities);
                     }
                 }
             }
-            for s in solves.iter_mut().flatten() {
+            for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
+                let s = s.as_mut().expect("a plain solve is there");
                 s.solver.solve_velocity_constraints(s.velocities);
+                s.done += 1;
             }
         }
     }
@@ -2012,9 +2165,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         scratch: &mut Scratch,
     ) {
         let mut solve = self.solve_begin(world, step, scratch);
-        for _ in 0..step.velocity_iterations {
-            solve.iterate();
-        }
+        solve.iterate_all(step.velocity_iterations);
         self.solve_finish(world, step, solve);
     }
 
@@ -2058,7 +2209,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len() }
+        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len(), done: 0 }
     }
 
     /// `b2Island::Solve` after its velocity iterations.
@@ -2069,7 +2220,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         solve: IslandSolve<'_, NJ>,
     ) {
         let h = step.dt;
-        let IslandSolve { positions, velocities, solver, iterates, joint_count } = solve;
+        let IslandSolve { positions, velocities, solver, iterates, joint_count, .. } = solve;
         let joints = self.joints;
         for (joint, &j) in iterates[..joint_count].iter().zip(joints.as_slice()) {
             let j = &mut world.joints[usize::from(j)];
@@ -2203,3 +2354,6 @@ fn integrate(positions: &mut [Position], velocities: &mut [Velocity], h: f32) {
 
 // The world as words, for pickling (`world/words.rs`).
 mod words;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,113 @@
+//! The drifts' shortcut ([`super::IslandSolve::probe`]) against every velocity iteration
+//! run in full: the envs' whole states must stay the same bit for bit.
+
+use std::cell::Cell;
+
+use crate::envs::bipedal_walker::{self, BipedalWalker, BipedalWalkerEnv};
+use crate::envs::lunar_lander::{self, LunarLander, LunarLanderEnv};
+use crate::envs::num::Ty;
+use crate::envs::{Env, Outcome};
+use crate::rng::Generator;
+use crate::vector::BLOCK;
+
+thread_local! {
+    /// Set: no island solve looks for drifts, every velocity iteration runs in full.
+    pub(super) static NO_DRIFTS: Cell<bool> = const { Cell::new(false) };
+    /// How many velocity iterations were done as drifts.
+    pub(super) static DRIFTS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Steps a block of sub-envs with `Env::step_block` (in lock step, some lanes left out at
+/// times) and copies of them with `Env::step`, both with drifts, and other copies with
+/// `Env::step` and every iteration in full, resetting them all at episode ends (or after
+/// `limit` steps): the three states must be the same (as `words`) after every step, and
+/// some iterations must have been drifts.
+fn check<E: Env>(
+    p: &E::Params,
+    steps: usize,
+    limit: usize,
+    words: fn(&E::State) -> Vec<u32>,
+    action: fn(&mut Generator) -> E::Action,
+) where
+    E::Params: Clone,
+    E::State: Clone,
+    E::Info: Default + Clone,
+{
+    let params = vec![p.clone(); BLOCK];
+    let mut rngs: Vec<Option<Generator>> = (0..BLOCK as u128).map(|j| Some(Generator::from_seed(j))).collect();
+    let mut block: Vec<E::State> =
+        rngs.iter_mut().map(|r| E::reset(p, r.as_mut().unwrap(), &Default::default()).unwrap().0).collect();
+    let (mut alone, mut alone_rngs) = (block.clone(), rngs.clone());
+    let (mut full, mut full_rngs) = (block.clone(), rngs.clone());
+    let mut draw = Generator::from_seed(7);
+    let mut out = vec![(Outcome { reward: 0.0, terminated: false, truncated: false }, E::Info::default()); BLOCK];
+    let mut t = [0usize; BLOCK];
+    let before = DRIFTS.get();
+    for step in 0..steps {
+        let live: [bool; BLOCK] = std::array::from_fn(|j| (step + j) % 11 != 0);
+        let actions: Vec<E::Action> = (0..BLOCK).map(|_| action(&mut draw)).collect();
+        E::step_block(&params, true, &mut block, &actions, &live, &mut rngs, &mut out);
+        for j in (0..BLOCK).filter(|&j| live[j]) {
+            let (o, _) = E::step(p, &mut alone[j], actions[j], alone_rngs[j].as_mut().unwrap());
+            NO_DRIFTS.set(true);
+            let (f, _) = E::step(p, &mut full[j], actions[j], full_rngs[j].as_mut().unwrap());
+            NO_DRIFTS.set(false);
+            let want = words(&full[j]);
+            assert_eq!(words(&alone[j]), want, "step {step}, sub-env {j}: a step with drifts");
+            assert_eq!(words(&block[j]), want, "step {step}, sub-env {j}: a lock step with drifts");
+            assert_eq!((o.reward.to_bits(), o.terminated), (f.reward.to_bits(), f.terminated));
+            assert_eq!((out[j].0.reward.to_bits(), out[j].0.terminated), (f.reward.to_bits(), f.terminated));
+            t[j] += 1;
+            if f.terminated || t[j] == limit {
+                t[j] = 0;
+                for (s, r) in [
+                    (&mut block[j], &mut rngs[j]),
+                    (&mut alone[j], &mut alone_rngs[j]),
+                    (&mut full[j], &mut full_rngs[j]),
+                ] {
+                    *s = E::reset_after(p, Some(s), r.as_mut().unwrap(), &Default::default()).unwrap().0;
+                }
+            }
+        }
+    }
+    assert!(DRIFTS.get() - before > 1000, "only {} drifts", DRIFTS.get() - before);
+}
+
+#[test]
+fn drifts_step_lunar_lander_as_every_iteration_does() {
+    check::<LunarLanderEnv<false>>(
+        &LunarLander::default(),
+        300,
+        1000,
+        |s| crate::box2d::snapshot::to_words(s),
+        |g| lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None),
+    );
+    let wind = LunarLander { continuous: true, enable_wind: true, ..LunarLander::default() };
+    check::<LunarLanderEnv<true>>(
+        &wind,
+        300,
+        1000,
+        |s| crate::box2d::snapshot::to_words(s),
+        |g| lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)]),
+    );
+}
+
+#[test]
+fn drifts_step_bipedal_walker_as_every_iteration_does() {
+    // (BipedalWalker's states are large for an unoptimized build's stack.)
+    let run = || {
+        for hardcore in [false, true] {
+            check::<BipedalWalkerEnv>(
+                &BipedalWalker { hardcore },
+                200,
+                1600,
+                |s| crate::box2d::snapshot::to_words(s),
+                |g| bipedal_walker::Action {
+                    a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
+                    ty: Ty::F32,
+                },
+            );
+        }
+    };
+    std::thread::Builder::new().stack_size(256 << 20).spawn(run).unwrap().join().unwrap();
+}
