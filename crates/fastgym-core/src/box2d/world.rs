@@ -2115,6 +2115,25 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// while the others' wait on their latencies.
     fn iterate_lanes(solves: &mut [Option<Self>], iterations: u32) {
         let joints = solves.iter().flatten().map(|s| s.joint_count).max().unwrap_or(0);
+        if solves.iter().flatten().all(|s| !s.solver.vcs.is_empty()) {
+            // No solve probes: plain iterations, all in lock step.
+            for _ in 0..iterations {
+                for k in 0..joints {
+                    for s in solves.iter_mut().flatten() {
+                        if k < s.joint_count {
+                            s.iterates[k].solve(s.velocities);
+                        }
+                    }
+                }
+                for s in solves.iter_mut().flatten() {
+                    s.solver.solve_velocity_constraints(s.velocities);
+                }
+            }
+            for s in solves.iter_mut().flatten() {
+                s.done = iterations;
+            }
+            return;
+        }
         loop {
             // The solves that take a plain iteration in this round.
             let mut plain = [false; LANES];
