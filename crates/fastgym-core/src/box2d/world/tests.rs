@@ -3,6 +3,7 @@
 
 use std::cell::Cell;
 
+use crate::box2d::snapshot::{to_words as words, Words};
 use crate::envs::bipedal_walker::{self, BipedalWalker, BipedalWalkerEnv};
 use crate::envs::lunar_lander::{self, LunarLander, LunarLanderEnv};
 use crate::envs::num::Ty;
@@ -20,17 +21,12 @@ thread_local! {
 /// Steps a block of sub-envs with `Env::step_block` (in lock step, some lanes left out at
 /// times) and copies of them with `Env::step`, both with drifts, and other copies with
 /// `Env::step` and every iteration in full, resetting them all at episode ends (or after
-/// `limit` steps): the three states must be the same (as `words`) after every step, and
-/// some iterations must have been drifts.
-fn check<E: Env>(
-    p: &E::Params,
-    steps: usize,
-    limit: usize,
-    words: fn(&E::State) -> Vec<u32>,
-    action: fn(&mut Generator) -> E::Action,
-) where
+/// `limit` steps): the three states must be the same (as their snapshots' words) after
+/// every step, and some iterations must have been drifts.
+fn check<E: Env>(p: &E::Params, steps: usize, limit: usize, action: fn(&mut Generator) -> E::Action)
+where
     E::Params: Clone,
-    E::State: Clone,
+    E::State: Clone + Words,
     E::Info: Default + Clone,
 {
     let params = vec![p.clone(); BLOCK];
@@ -75,21 +71,13 @@ fn check<E: Env>(
 
 #[test]
 fn drifts_step_lunar_lander_as_every_iteration_does() {
-    check::<LunarLanderEnv<false>>(
-        &LunarLander::default(),
-        300,
-        1000,
-        |s| crate::box2d::snapshot::to_words(s),
-        |g| lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None),
-    );
+    check::<LunarLanderEnv<false>>(&LunarLander::default(), 300, 1000, |g| {
+        lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
+    });
     let wind = LunarLander { continuous: true, enable_wind: true, ..LunarLander::default() };
-    check::<LunarLanderEnv<true>>(
-        &wind,
-        300,
-        1000,
-        |s| crate::box2d::snapshot::to_words(s),
-        |g| lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)]),
-    );
+    check::<LunarLanderEnv<true>>(&wind, 300, 1000, |g| {
+        lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)])
+    });
 }
 
 #[test]
@@ -97,16 +85,10 @@ fn drifts_step_bipedal_walker_as_every_iteration_does() {
     // (BipedalWalker's states are large for an unoptimized build's stack.)
     let run = || {
         for hardcore in [false, true] {
-            check::<BipedalWalkerEnv>(
-                &BipedalWalker { hardcore },
-                200,
-                1600,
-                |s| crate::box2d::snapshot::to_words(s),
-                |g| bipedal_walker::Action {
-                    a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
-                    ty: Ty::F32,
-                },
-            );
+            check::<BipedalWalkerEnv>(&BipedalWalker { hardcore }, 200, 1600, |g| bipedal_walker::Action {
+                a: std::array::from_fn(|_| g.uniform(-1.0, 1.0) as f32 as f64),
+                ty: Ty::F32,
+            });
         }
     };
     std::thread::Builder::new().stack_size(256 << 20).spawn(run).unwrap().join().unwrap();
