@@ -19,10 +19,11 @@ thread_local! {
 }
 
 /// Steps a block of sub-envs with `Env::step_block` (in lock step, some lanes left out at
-/// times) and copies of them with `Env::step`, both with drifts, and other copies with
-/// `Env::step` and every iteration in full, resetting them all at episode ends (or after
-/// `limit` steps): the three states must be the same (as their snapshots' words) after
-/// every step, and some iterations must have been drifts.
+/// times, or every third step one by one as for mixed parameters) and copies of them with
+/// `Env::step`, both with drifts, and other copies with `Env::step` and every iteration in
+/// full, resetting them all at episode ends (or after `limit` steps): the three states must
+/// be the same (as their snapshots' words) after every step, and some iterations must have
+/// been drifts.
 fn check<E: Env>(p: &E::Params, steps: usize, limit: usize, action: fn(&mut Generator) -> E::Action)
 where
     E::Params: Clone,
@@ -42,7 +43,8 @@ where
     for step in 0..steps {
         let live: [bool; BLOCK] = std::array::from_fn(|j| (step + j) % 11 != 0);
         let actions: Vec<E::Action> = (0..BLOCK).map(|_| action(&mut draw)).collect();
-        E::step_block(&params, true, &mut block, &actions, &live, &mut rngs, &mut out);
+        // Every third step through the fallback for mixed parameters (each sub-env alone).
+        E::step_block(&params, step % 3 != 0, &mut block, &actions, &live, &mut rngs, &mut out);
         for j in (0..BLOCK).filter(|&j| live[j]) {
             let (o, _) = E::step(p, &mut alone[j], actions[j], alone_rngs[j].as_mut().unwrap());
             NO_DRIFTS.set(true);
