@@ -912,6 +912,44 @@ impl<const NB: usize, const NF: usize, const NC: usize, const NJ: usize, const N
         result
     }
 
+    /// A Box2D env's `Env::step_block` for the sub-envs `stepping` marks (see [`stepping`]):
+    /// each sub-env's step is `before` (the env's part before its world's step, whatever it
+    /// hands on), the world's step (`world`: the sub-env's), then `after` (with `before`'s
+    /// hand-over and how the world's step went). With `uniform` parameters the worlds step
+    /// in lock step ([`World::step_lanes`]): every `before` first, then the worlds, then every
+    /// `after`; otherwise each sub-env steps whole, one after the other. Either way each
+    /// sub-env's operations are its own step's, in its order.
+    pub fn step_block<S, B>(
+        (uniform, stepping, (dt, velocity_iterations, position_iterations)): (bool, &[bool; LANES], (f32, u32, u32)),
+        states: &mut [S],
+        world: fn(&mut S) -> &mut Self,
+        mut before: impl FnMut(usize, &mut S) -> B,
+        mut after: impl FnMut(usize, &mut S, B, Result<(), Full>),
+    ) {
+        let k = states.len();
+        let stepping = |i: usize| stepping[i];
+        if !uniform {
+            for (i, s) in states.iter_mut().enumerate().filter(|&(i, _)| stepping(i)) {
+                let handed = before(i, s);
+                let stepped = world(s).step(dt, velocity_iterations, position_iterations);
+                after(i, s, handed, stepped);
+            }
+            return;
+        }
+        let mut handed: [Option<B>; LANES] = std::array::from_fn(|_| None);
+        let mut worlds: [Option<&mut Self>; LANES] = std::array::from_fn(|_| None);
+        for (i, (s, w)) in states.iter_mut().zip(worlds.iter_mut()).enumerate().filter(|&(i, _)| stepping(i)) {
+            handed[i] = Some(before(i, s));
+            *w = Some(world(s));
+        }
+        let results = Self::step_lanes(&mut worlds[..k], dt, velocity_iterations, position_iterations);
+        for (i, s) in states.iter_mut().enumerate() {
+            if let Some(h) = handed[i].take() {
+                after(i, s, h, results[i]);
+            }
+        }
+    }
+
     /// The part of [`World::step`] before the islands are solved.
     fn step_start(&mut self, dt: f32, velocity_iterations: u32, position_iterations: u32) -> Result<TimeStep, Full> {
         self.event_count = 0;
@@ -1310,6 +1348,12 @@ impl Scratch {
 
 /// How many worlds [`World::step_lanes`] steps in lock step.
 pub const LANES: usize = crate::vector::BLOCK;
+
+/// Which of a block's `k` sub-envs step ([`World::step_block`]): the live ones with a
+/// generator.
+pub fn stepping(k: usize, live: &[bool], rngs: &[Option<crate::rng::Generator>]) -> [bool; LANES] {
+    std::array::from_fn(|i| i < k && live[i] && rngs[i].is_some())
+}
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
@@ -1836,8 +1880,19 @@ impl JointIterate {
     /// `b2RevoluteJoint::SolveVelocityConstraints`.
     #[inline(always)]
     fn solve(&mut self, velocities: &mut [Velocity]) {
-        let (mut va, mut wa) = (velocities[self.index_a].v, velocities[self.index_a].w);
-        let (mut vb, mut wb) = (velocities[self.index_b].v, velocities[self.index_b].w);
+        self.solve_probed::<false>(velocities);
+    }
+
+    /// [`JointIterate::solve`], and with `PROBE` whether this solve was a [`Drift`]: if so,
+    /// what it added to the impulses.
+    #[inline(always)]
+    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Option<Drift> {
+        let read = (velocities[self.index_a], velocities[self.index_b]);
+        let (mut va, mut wa) = (read.0.v, read.0.w);
+        let (mut vb, mut wb) = (read.1.v, read.1.w);
+        let old_motor_impulse = self.motor_impulse;
+        let old_z = self.impulse.z;
+        let mut reduced = false;
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
         if self.motor {
             let cdot = wb - wa - self.motor_speed;
@@ -1850,6 +1905,7 @@ impl JointIterate {
             wb += ib * impulse;
         }
         let (ra, rb) = (self.r_a, self.r_b);
+        let mut drift = Vec3::new(0.0, 0.0, 0.0);
         if self.limit != LimitState::Inactive {
             let cdot1 = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let cdot2 = wb - wa;
@@ -1860,7 +1916,8 @@ impl JointIterate {
                 a.y += b.y;
                 a.z += b.z;
             };
-            let reduce = |this: &mut JointIterate, impulse: &mut Vec3| {
+            let reduce = |this: &mut JointIterate, impulse: &mut Vec3, reduced: &mut bool| {
+                *reduced = true;
                 let rhs = -cdot1 + this.impulse.z * this.ez;
                 let reduced = this.mass.solve22(rhs);
                 impulse.x = reduced.x;
@@ -1874,7 +1931,7 @@ impl JointIterate {
                 LimitState::AtLower => {
                     let new_impulse = self.impulse.z + impulse.z;
                     if new_impulse < 0.0 {
-                        reduce(self, &mut impulse);
+                        reduce(self, &mut impulse, &mut reduced);
                     } else {
                         add(&mut self.impulse, impulse);
                     }
@@ -1882,13 +1939,16 @@ impl JointIterate {
                 LimitState::AtUpper => {
                     let new_impulse = self.impulse.z + impulse.z;
                     if new_impulse > 0.0 {
-                        reduce(self, &mut impulse);
+                        reduce(self, &mut impulse, &mut reduced);
                     } else {
                         add(&mut self.impulse, impulse);
                     }
                 }
                 // Equal (Inactive does not come here).
                 _ => add(&mut self.impulse, impulse),
+            }
+            if PROBE {
+                drift = Vec3::new(impulse.x, impulse.y, impulse.z);
             }
             let p = v2(impulse.x, impulse.y);
             va -= ma * p;
@@ -1898,6 +1958,9 @@ impl JointIterate {
         } else {
             let cdot = vb + cross_sv(wb, rb) - va - cross_sv(wa, ra);
             let impulse = self.mass.solve22(-cdot);
+            if PROBE {
+                drift = Vec3::new(impulse.x, impulse.y, 0.0);
+            }
             self.impulse.x += impulse.x;
             self.impulse.y += impulse.y;
             va -= ma * impulse;
@@ -1907,18 +1970,74 @@ impl JointIterate {
         }
         velocities[self.index_a] = Velocity { v: va, w: wa };
         velocities[self.index_b] = Velocity { v: vb, w: wb };
+        if !PROBE {
+            return None;
+        }
+        // Its next solve repeats this one (so does every later one, while the velocities it
+        // reads stay the same): its velocities were left as they were, bit for bit, its motor
+        // impulse too, and a reduced limit impulse started from +0 as the next one will.
+        let same = |a: Velocity, b: Velocity| {
+            [a.v.x.to_bits(), a.v.y.to_bits(), a.w.to_bits()] == [b.v.x.to_bits(), b.v.y.to_bits(), b.w.to_bits()]
+        };
+        let still = same(read.0, velocities[self.index_a])
+            && same(read.1, velocities[self.index_b])
+            && old_motor_impulse.to_bits() == self.motor_impulse.to_bits()
+            && (!reduced || old_z.to_bits() == 0);
+        still.then_some(Drift { impulse: drift, reduced })
+    }
+
+    /// Whether its next solve repeats the [`Drift`] `d`: not if its limit's impulse would
+    /// cross zero (and the limit's branch change).
+    #[inline(always)]
+    // `!(a < b)`: a NaN impulse adds, as in the solve's branch.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn drifts(&self, d: &Drift) -> bool {
+        let new_impulse = self.impulse.z + d.impulse.z;
+        d.reduced
+            || match self.limit {
+                LimitState::AtLower => !(new_impulse < 0.0),
+                LimitState::AtUpper => !(new_impulse > 0.0),
+                _ => true,
+            }
+    }
+
+    /// Its next solve, as the [`Drift`] `d` (which [`JointIterate::drifts`] allows).
+    #[inline(always)]
+    fn drift(&mut self, d: &Drift) {
+        self.impulse.x += d.impulse.x;
+        self.impulse.y += d.impulse.y;
+        if d.reduced {
+            self.impulse.z = 0.0;
+        } else if self.limit != LimitState::Inactive {
+            self.impulse.z += d.impulse.z;
+        }
     }
 }
 
+/// A joint's solve that changed only its impulses: it left its bodies' velocities as they
+/// were, so each later solve reads what it read and repeats it, adding `impulse` to the
+/// joint's (its limit's part set to zero where `reduced`), for as long as the limit's
+/// branch stays the same.
+#[derive(Clone, Copy)]
+struct Drift {
+    impulse: Vec3,
+    reduced: bool,
+}
+
 /// An island solve between [`Island::solve_begin`] and [`Island::solve_finish`]: its
-/// bodies' positions and velocities, its contacts' constraints and its joints'.
+/// bodies' positions and velocities, its contacts' constraints and its joints', and how
+/// many of its velocity iterations are done.
 struct IslandSolve<'s, const NJ: usize> {
     positions: &'s mut [Position],
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
     iterates: [JointIterate; NJ],
     joint_count: usize,
+    done: u32,
 }
+
+/// How often (in velocity iterations) a contact-free island's solve looks for a drift.
+const PROBE_EVERY: u32 = 4;
 
 impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// One velocity iteration: the joints in order, then the contacts.
@@ -1928,24 +2047,121 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             joint.solve(self.velocities);
         }
         self.solver.solve_velocity_constraints(self.velocities);
+        self.done += 1;
     }
 
-    /// `iterations` velocity iterations of each solve, in lock step: each solve's operations
-    /// are [`IslandSolve::iterate`]'s in its order, but its joint `k` runs beside the other
-    /// solves' joint `k`, and its contacts beside theirs. The solves share no data, so each
-    /// one's chain of dependent operations runs while the others' wait on their latencies.
+    /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
+    /// of an island without contacts (whose friction and normal impulses do not drift).
+    #[inline(always)]
+    fn probe_due(&self) -> bool {
+        #[cfg(test)]
+        if tests::NO_DRIFTS.get() {
+            return false;
+        }
+        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == PROBE_EVERY - 1
+    }
+
+    /// One velocity iteration, as [`IslandSolve::iterate`]'s; if every joint's solve in it
+    /// was a [`Drift`], the velocities are the same all through the iteration (there are no
+    /// contacts), so every later iteration repeats it: up to `iterations` in all are done
+    /// as drifts, each adding to the joints' impulses what this one added, while no limit's
+    /// branch changes. Bit for bit what the iterations would have done.
+    fn probe(&mut self, iterations: u32) {
+        let mut drifts = [None; NJ];
+        for (d, joint) in drifts.iter_mut().zip(&mut self.iterates[..self.joint_count]) {
+            *d = joint.solve_probed::<true>(self.velocities);
+        }
+        self.solver.solve_velocity_constraints(self.velocities);
+        self.done += 1;
+        if drifts[..self.joint_count].iter().any(Option::is_none) {
+            return;
+        }
+        let joints = &mut self.iterates[..self.joint_count];
+        while self.done < iterations {
+            if !joints.iter().zip(&drifts).all(|(j, d)| d.is_some_and(|d| j.drifts(&d))) {
+                return;
+            }
+            for (j, d) in joints.iter_mut().zip(drifts.iter().flatten()) {
+                j.drift(d);
+            }
+            self.done += 1;
+            #[cfg(test)]
+            tests::DRIFTS.set(tests::DRIFTS.get() + 1);
+        }
+    }
+
+    /// The solve's velocity iterations, up to `iterations` in all.
+    #[inline(always)]
+    fn iterate_all(&mut self, iterations: u32) {
+        if !self.solver.vcs.is_empty() {
+            while self.done < iterations {
+                self.iterate();
+            }
+            return;
+        }
+        while self.done < iterations {
+            if self.probe_due() {
+                self.probe(iterations);
+            } else {
+                self.iterate();
+            }
+        }
+    }
+
+    /// [`IslandSolve::iterate_all`] of each solve, in lock step: each solve's operations
+    /// are its own in its order, but its joint `k` runs beside the other solves' joint `k`,
+    /// and its contacts beside theirs (a solve's probing iteration, and its drifts, run
+    /// alone). The solves share no data, so each one's chain of dependent operations runs
+    /// while the others' wait on their latencies.
     fn iterate_lanes(solves: &mut [Option<Self>], iterations: u32) {
         let joints = solves.iter().flatten().map(|s| s.joint_count).max().unwrap_or(0);
-        for _ in 0..iterations {
-            for k in 0..joints {
+        if solves.iter().flatten().all(|s| !s.solver.vcs.is_empty()) {
+            // No solve probes: plain iterations, all in lock step.
+            for _ in 0..iterations {
+                for k in 0..joints {
+                    for s in solves.iter_mut().flatten() {
+                        if k < s.joint_count {
+                            s.iterates[k].solve(s.velocities);
+                        }
+                    }
+                }
                 for s in solves.iter_mut().flatten() {
+                    s.solver.solve_velocity_constraints(s.velocities);
+                }
+            }
+            for s in solves.iter_mut().flatten() {
+                s.done = iterations;
+            }
+            return;
+        }
+        loop {
+            // The solves that take a plain iteration in this round.
+            let mut plain = [false; LANES];
+            let mut any = false;
+            for (i, s) in solves.iter_mut().enumerate() {
+                let Some(s) = s.as_mut().filter(|s| s.done < iterations) else { continue };
+                any = true;
+                if s.probe_due() {
+                    s.probe(iterations);
+                } else {
+                    plain[i] = true;
+                }
+            }
+            if !any {
+                return;
+            }
+            for k in 0..joints {
+                for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
+                    let s = s.as_mut().expect("a plain solve is there");
                     if k < s.joint_count {
                         s.iterates[k].solve(s.velocities);
                     }
                 }
             }
-            for s in solves.iter_mut().flatten() {
+            for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
+                let s = s.as_mut().expect("a plain solve is there");
                 s.solver.solve_velocity_constraints(s.velocities);
+                s.done += 1;
             }
         }
     }
@@ -1968,9 +2184,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         scratch: &mut Scratch,
     ) {
         let mut solve = self.solve_begin(world, step, scratch);
-        for _ in 0..step.velocity_iterations {
-            solve.iterate();
-        }
+        solve.iterate_all(step.velocity_iterations);
         self.solve_finish(world, step, solve);
     }
 
@@ -2014,7 +2228,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len() }
+        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len(), done: 0 }
     }
 
     /// `b2Island::Solve` after its velocity iterations.
@@ -2025,7 +2239,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         solve: IslandSolve<'_, NJ>,
     ) {
         let h = step.dt;
-        let IslandSolve { positions, velocities, solver, iterates, joint_count } = solve;
+        let IslandSolve { positions, velocities, solver, iterates, joint_count, .. } = solve;
         let joints = self.joints;
         for (joint, &j) in iterates[..joint_count].iter().zip(joints.as_slice()) {
             let j = &mut world.joints[usize::from(j)];
@@ -2159,3 +2373,6 @@ fn integrate(positions: &mut [Position], velocities: &mut [Velocity], h: f32) {
 
 // The world as words, for pickling (`world/words.rs`).
 mod words;
+
+#[cfg(test)]
+mod tests;
