@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import pickle
 import subprocess
@@ -189,10 +190,16 @@ def test_legacy_make_plays_atari_with_the_old_api():
 
 
 # ----------------------------------------------------------------------------- actions
+@functools.cache
+def _pong():
+    """One ``ALE/Pong-v5`` for the action tests (each one made loads the ROM, a second)."""
+    return fastgym.make("ALE/Pong-v5")
+
+
 @needs_ale
 @pytest.mark.parametrize("action", [6, -1, 1.5, "FIRE", None])
 def test_bad_actions_name_the_valid_range(action):
-    env = fastgym.make("ALE/Pong-v5")
+    env = _pong()
     env.reset(seed=0)
     with pytest.raises(InvalidAction, match=r"0\.\.5 \(0 NOOP, 1 FIRE"):
         env.step(action)
@@ -295,10 +302,19 @@ def test_make_vec_runs_ale_pys_vector_engine(mode):
     assert reward.shape == terminated.shape == truncated.shape == (2,)
     envs.close()
     # The same seed gives the same batch (in another engine, of the default mode: each engine
-    # made costs a second or more, so the first reset above is the one compared).
+    # made costs a second or more, so the first reset above is the one compared, with one
+    # engine's made once for the three modes).
+    assert np.array_equal(first, _default_engines_first_batch())
+
+
+@functools.cache
+def _default_engines_first_batch():
+    """The first batch (seed 0) of an engine of ``ALE/Pong-v5``'s in the default mode."""
     other = fastgym.make_vec("ALE/Pong-v5", 2, num_threads=1)
-    assert np.array_equal(first, other.reset(seed=0)[0])
-    other.close()
+    try:
+        return np.array(other.reset(seed=0)[0])
+    finally:
+        other.close()
 
 
 @needs_ale
