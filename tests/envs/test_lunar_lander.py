@@ -228,8 +228,22 @@ def their_particles(env):
     return tuple((float(p.position[0]), float(p.position[1]), float(p.ttl)) for p in env.unwrapped.particles)
 
 
-def same_frame(ours, theirs, where):
-    """Both envs' next frames, equal pixel for pixel (600x400); returns ours."""
+def age_their_particles(env):
+    """What Gymnasium's ``render()`` does to its particles, without drawing the frame (its
+    pygame drawing is most of a test's time): each one's ttl down by 0.15, then the oldest
+    past their time removed from the world (``test_aging_without_a_frame_is_gymnasiums``)."""
+    env = env.unwrapped
+    for p in env.particles:
+        p.ttl -= 0.15
+    env._clean_particles(False)
+
+
+def same_frame(ours, theirs, where, compare=True):
+    """Both envs' next frames, equal pixel for pixel (600x400); returns ours. Not
+    ``compare``d, Gymnasium's frame is not drawn: its particles are only aged."""
+    if not compare:
+        age_their_particles(theirs)
+        return ours.render()
     a = h.assert_same_frame(ours.render(), theirs.render(), where)
     assert a.shape == (400, 600, 3), where
     return a
@@ -240,19 +254,21 @@ def touched(env):
     return any(len(p.contacts) for p in env.unwrapped.particles)
 
 
-def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None):
-    """One episode on both envs, drawing a frame every ``every`` steps (Gymnasium ages its
-    particles only then): each step and each frame equal, and the particles (position and
-    ttl) equal after every step, in flight and on the terrain. Returns Gymnasium's particle
-    bodies seen, the frames drawn and the number of steps after which a particle touched
-    the terrain."""
+def fly_and_draw(ours, theirs, seed, policy, every=1, steps=1000, where=None, compare=3):
+    """One episode on both envs, a frame every ``every`` steps (Gymnasium ages its particles
+    only then): each step equal, and the particles (position and ttl) equal after every step,
+    in flight and on the terrain; every ``compare``-th frame, and each with the lander near
+    a side edge, equal pixel for pixel (Gymnasium's other frames only age its particles, as
+    its ``render()`` does, undrawn). Returns Gymnasium's particle bodies seen, the frames
+    compared and the number of steps after which a particle touched the terrain."""
     obs, _ = ours.reset(seed=seed)
     h.assert_same_value(obs, theirs.reset(seed=seed)[0], (where, "reset"))
     seen, frames, touching = {}, 0, 0
     for t in range(steps):
         if t % every == 0:
-            same_frame(ours, theirs, (where, t))
-            frames += 1
+            drawn = t // every % compare == 0 or abs(obs[0]) > 0.9
+            same_frame(ours, theirs, (where, t), drawn)
+            frames += drawn
         a = policy(obs, t, {})
         r1, r2 = ours.step(a), theirs.step(a)
         h.assert_same_step(r1, r2, (where, t))
@@ -330,11 +346,31 @@ def test_observations_are_the_same_with_and_without_a_render_mode(env_id):
             h.assert_same_step(r0, r2, (episode, t))
             h.assert_same_step(r1, r2, (episode, t))
             if t % 3 == 0:
-                drawn.render(), theirs.render()
+                drawn.render(), age_their_particles(theirs)
             obs = r0[0]
             if r0[2] or r0[3]:
                 break
         assert h.rng_state(plain) == h.rng_state(drawn) == h.rng_state(theirs)
+
+
+def test_aging_without_a_frame_is_gymnasiums():
+    """The tests' ``age_their_particles`` does to Gymnasium's particles what its ``render()``
+    does: the same particles (positions and ttl) after each of many frames, made by both
+    side engines and the main one, as some die and others are made."""
+    drawn = gym.make("LunarLanderContinuous-v3", render_mode="rgb_array")
+    aged = gym.make("LunarLanderContinuous-v3", render_mode="rgb_array")
+    drawn.reset(seed=2), aged.reset(seed=2)
+    rng = np.random.default_rng(2)
+    removed = 0
+    for t in range(60):
+        a = rng.uniform(-1, 1, 2).astype(np.float32)
+        drawn.step(a), aged.step(a)
+        if t % 2:
+            before = len(aged.unwrapped.particles)
+            drawn.render(), age_their_particles(aged)
+            removed += before - len(aged.unwrapped.particles)
+            assert their_particles(aged) == their_particles(drawn), t
+    assert removed > 0 and len(aged.unwrapped.particles) > 3
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -358,7 +394,7 @@ def test_a_copy_taken_while_particles_live_draws_the_same_later_frames(env_id, c
     later, touching = 0, 0
     while True:
         later += 1
-        frame = same_frame(copy, theirs, t)
+        frame = same_frame(copy, theirs, t, later % 3 == 1)  # (Gymnasium's every third frame)
         np.testing.assert_array_equal(frame, ours.render())
         a = policy(obs, t, {})
         r1, r2, r3 = copy.step(a), ours.step(a), theirs.step(a)
@@ -420,7 +456,10 @@ def test_a_batch_with_a_render_mode_draws_each_sub_envs_frame_with_its_particles
         touching += any(touched(ref) for ref in refs)
         frames = fast.render()
         for i, ref in enumerate(refs):
-            np.testing.assert_array_equal(frames[i], ref.render(), err_msg=f"sub-env {i}, step {t}")
+            if t % 3:  # Gymnasium draws every third frame, and ages its particles at each
+                age_their_particles(ref)
+            else:
+                np.testing.assert_array_equal(frames[i], ref.render(), err_msg=f"sub-env {i}, step {t}")
         if any(done):
             break
 
@@ -450,8 +489,10 @@ def test_gym_021s_ids_in_fastgym_legacy(env_id):
     pilot = scripted(ref)
     made = 0
     for t in range(1000):
-        if t % 3 == 0:  # (a frame ages the particles, on both sides)
+        if t % 6 == 0:  # (a frame ages the particles, on both sides)
             h.assert_same_frame(env.render(mode="rgb_array"), ref.render(), (env_id, t))
+        elif t % 3 == 0:  # (Gymnasium's particles aged, its frame not drawn)
+            env.render(mode="rgb_array"), age_their_particles(ref)
         action = pilot(obs, t, {})
         obs, reward, done, info = env.step(action)
         r_obs, r_reward, terminated, truncated, _ = ref.step(action)
@@ -526,7 +567,7 @@ def test_gymnasiums_particles_move_as_in_a_world_of_their_own():
         copies.clear()
         env.world = Stepping(env.world)
         for _ in range(1000):
-            env.render()
+            age_their_particles(env)
             obs, reward, terminated, _, _ = env.step(heuristic(env, obs))
             if terminated:
                 landed += reward == 100
