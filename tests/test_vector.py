@@ -143,11 +143,14 @@ def digest(env):
 
 
 _THREAD_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
+#: The CartPoles of the thread-count test: enough for four threads' parts (the core gives a part
+#: at least 256 sub-envs, in whole blocks of 8), uneven ones (280, 280, 280 and 260).
+_THREAD_BATCH = 1100
 
 
 @pytest.fixture(scope="module")
 def sync_digests():
-    """``_DIGEST`` of the sync env of 2500 CartPoles in each of ``_THREAD_MODES``: the slow
+    """``_DIGEST`` of the sync env of ``_THREAD_BATCH`` CartPoles in each of ``_THREAD_MODES``: the slow
     half of the thread-count test (Python steps each sub-env), made once for both counts."""
     local: dict = {}
     exec(_DIGEST, local)
@@ -155,7 +158,7 @@ def sync_digests():
         local["digest"](
             gymnasium.make_vec(
                 "fastgym/CartPole-v1",
-                2500,
+                _THREAD_BATCH,
                 vectorization_mode="sync",
                 vector_kwargs={"autoreset_mode": mode},
                 max_episode_steps=40,
@@ -178,7 +181,7 @@ def test_the_number_of_threads_does_not_change_the_results(threads, sync_digests
         "from gymnasium.vector import AutoresetMode\n"
         f"for mode in ({', '.join(f'AutoresetMode.{m.name}' for m in _THREAD_MODES)}):\n"
         "    kwargs = {'autoreset_mode': mode}\n"
-        "    print(digest(fastgym.make_vec('CartPole-v1', 2500, vector_kwargs=kwargs, max_episode_steps=40)))\n"
+        f"    print(digest(fastgym.make_vec('CartPole-v1', {_THREAD_BATCH}, vector_kwargs=kwargs, max_episode_steps=40)))\n"
     )
     env = {**os.environ, "FASTGYM_NUM_THREADS": threads}
     out = subprocess.run(
