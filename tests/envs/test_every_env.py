@@ -3,8 +3,10 @@ env tests are from its registry: random play against Gymnasium 1.4's env bit for
 NumPy generator, the registration, ``check_env``, pickling and copying mid-episode, rendering in
 each mode and refusing bad actions. Each env's own file tests what is particular to it."""
 
+import functools
 import re
 import warnings
+from pathlib import Path
 
 import gymnasium as gym
 import harness as h
@@ -112,6 +114,7 @@ def bad_box(n: int) -> list[tuple[object, str]]:
 BAD_BOX_CASES = len(bad_box(1))
 
 
+@functools.cache
 def _gymnasium_metadata(env_id):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # (an old id's deprecation)
@@ -146,13 +149,31 @@ def test_the_registry_is_covered():
 # -- play against Gymnasium -----------------------------------------------------------------------
 
 
+#: Envs whose own module plays this at length (random actions beyond the bounds, many seeds,
+#: several episodes from each): here one seed's episodes, not eight.
+PLAYED_AT_LENGTH = {
+    "Acrobot-v1": "test_acrobot.py::test_trajectories_equal_gymnasiums_over_many_seeds",
+    "BipedalWalker-v3": "test_bipedal_walker.py::test_consecutive_random_episodes_on_one_env_equal_gymnasiums",
+    "BipedalWalkerHardcore-v3": "test_bipedal_walker.py::test_consecutive_random_episodes_on_one_env_equal_gymnasiums",
+    "LunarLander-v3": "test_lunar_lander.py::test_random_episodes_equal_gymnasiums_over_many_seeds",
+    "LunarLanderContinuous-v3": "test_lunar_lander.py::test_random_episodes_equal_gymnasiums_over_many_seeds",
+}
+
+
+def test_the_envs_played_at_length_are_played_there():
+    for env_id, where in PLAYED_AT_LENGTH.items():
+        module, name = where.split("::")
+        text = (Path(__file__).parent / module).read_text()
+        assert f"def {name}(" in text and f'"{env_id}"' in text, where
+
+
 @pytest.mark.parametrize("env_id", h.REFERENCE_IDS)
 def test_random_play_equals_gymnasiums(env_id):
     """Uniform random actions (for a Box, also beyond its bounds), over several seeds, each seeding
     only the first of several episodes."""
     ours, theirs = h.pair(env_id)
     rng = np.random.default_rng(12)
-    for seed in range(h.steps(env_id, 8)):
+    for seed in range(1 if env_id in PLAYED_AT_LENGTH else h.steps(env_id, 8)):
         policy = h.random_policy(ours.action_space, rng, spread=1.5)
         h.play(ours, theirs, seed, 3, policy, max_episode_steps=h.steps(env_id, 300))
 
@@ -308,7 +329,7 @@ def test_render_in_each_mode(env_id, render_mode):
     else:
         assert render_mode == "human" and frames == [None, None, None]
         assert getattr(env.unwrapped, "isopen", False) is False
-    if env_id in h.REFERENCE_IDS and render_mode in gym.make(env_id).metadata["render_modes"]:
+    if env_id in h.REFERENCE_IDS and render_mode in _gymnasium_metadata(env_id)["render_modes"]:
         theirs = gym.make(env_id, render_mode=render_mode)
         theirs.reset(seed=0)
         frame = theirs.render()
