@@ -111,13 +111,13 @@ def test_a_batch_equals_gymnasiums_sync_vector_env_through_autoresets(env_id):
     assert o1.tobytes() == o2.tobytes()
     rng = np.random.default_rng(0)
     ends = 0
-    for t in range(700):
+    for t in range(300):  # (eight ends in each: three sub-envs reset, one of them four times)
         a = rng.uniform(-1.2, 1.2, (n, 4)).astype(np.float32)
         r1, r2 = fast.step(a), ref.step(a)
         for k in range(4):
             assert np.asarray(r1[k]).tobytes() == np.asarray(r2[k]).tobytes(), (t, k)
         ends += int(np.sum(r1[2] | r1[3]))
-    assert ends >= 2, ends  # sub-envs went on in their reused worlds
+    assert ends >= 6, ends  # sub-envs went on in their reused worlds, again and again
 
 
 @pytest.mark.parametrize("env_id", IDS)
