@@ -395,7 +395,7 @@ def test_a_copy_taken_while_particles_live_draws_the_same_later_frames(env_id, c
     while True:
         later += 1
         frame = same_frame(copy, theirs, t, later % 3 == 1)  # (Gymnasium's every third frame)
-        np.testing.assert_array_equal(frame, ours.render())
+        h.assert_same_frame(frame, ours.render(), ("copy vs original", t))
         a = policy(obs, t, {})
         r1, r2, r3 = copy.step(a), ours.step(a), theirs.step(a)
         h.assert_same_step(r1, r3, t)
@@ -459,7 +459,7 @@ def test_a_batch_with_a_render_mode_draws_each_sub_envs_frame_with_its_particles
             if t % 3:  # Gymnasium draws every third frame, and ages its particles at each
                 age_their_particles(ref)
             else:
-                np.testing.assert_array_equal(frames[i], ref.render(), err_msg=f"sub-env {i}, step {t}")
+                h.assert_same_frame(frames[i], ref.render(), f"sub-env {i}, step {t}")
         if any(done):
             break
 
