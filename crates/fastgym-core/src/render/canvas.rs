@@ -120,15 +120,21 @@ impl Canvas {
 
     /// Fills the whole canvas with `color`.
     pub fn fill(&mut self, color: Rgb) {
+        self.fill_below(0, color);
+    }
+
+    /// Fills the rows from `top` down with `color`.
+    pub fn fill_below(&mut self, top: usize, color: Rgb) {
         let row = self.width * 3;
-        if row == 0 || self.height == 0 {
+        if row == 0 || top >= self.height {
             return;
         }
         // One row pixel by pixel, then the others copied from it.
-        for p in self.pixels[..row].chunks_exact_mut(3) {
+        let pixels = &mut self.pixels[top * row..];
+        for p in pixels[..row].chunks_exact_mut(3) {
             p.copy_from_slice(&[color.0, color.1, color.2]);
         }
-        let (first, rest) = self.pixels.split_at_mut(row);
+        let (first, rest) = pixels.split_at_mut(row);
         for r in rest.chunks_exact_mut(row) {
             r.copy_from_slice(first);
         }

@@ -85,11 +85,12 @@ impl View {
 
 /// The rows of the upside-down surface that the indicators' black band (`_render_indicators`'
 /// first polygon, the flipped surface's rows `H - 5 H / 40 .. H`, the whole width) covers:
-/// the road's fills there never show, and are not drawn.
+/// what the field, the grass and the road draw there (plain or blended) never shows, and
+/// is not drawn.
 const BAND_ROWS: usize = WINDOW_H * 5 / 40;
 
 /// `_draw_colored_polygon`: turned, zoomed, moved, skipped when clipped and no corner is
-/// within `MAX_SHAPE_DIM` of the surface; its fill not drawn on the [`BAND_ROWS`].
+/// within `MAX_SHAPE_DIM` of the surface; not drawn on the [`BAND_ROWS`].
 fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View, clip: bool) {
     let poly = view.place(poly);
     let m = max_shape_dim();
@@ -102,16 +103,19 @@ fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View,
 /// The field on the black surface: `_draw_colored_polygon` of the whole playfield,
 /// unclipped. When its fill sets every pixel (whenever the view is not near the field's
 /// edge), neither the black nor the field's outline can show, and the surface is filled
-/// with its colour at once, whatever it held.
+/// with its colour at once, whatever it held. The [`BAND_ROWS`] are left as they were
+/// (the band covers them).
 fn draw_field(c: &mut Canvas, s: &State, view: &View) {
     let b = PLAYFIELD;
     let field = [(b, b), (b, -b), (-b, -b), (-b, b)];
     let color = rgb(s.colors.bg);
     if sint16_points(&view.place(&field)).is_some_and(|p| filled_polygon_covers(c, &p)) {
-        c.fill(color);
+        c.fill_below(BAND_ROWS, color);
         return;
     }
-    c.pixels.fill(0);
+    let row = c.width * 3;
+    let from = (BAND_ROWS * row).min(c.pixels.len());
+    c.pixels[from..].fill(0);
     colored_polygon(c, &field, color, view, false);
 }
 

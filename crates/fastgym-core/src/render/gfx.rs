@@ -176,8 +176,9 @@ fn gfx_clip_line(c: &Canvas, p: &mut [i16; 4]) -> bool {
 }
 
 /// SDL_gfx's `_aalineColor` without its end point (as `aapolygon` draws each edge): Wu's
-/// line with an 8-bit error accumulator, after clipping.
-fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb) {
+/// line with an 8-bit error accumulator, after clipping; only its pixels on the rows from
+/// `top` down are drawn (see [`aapolygon_below`]).
+fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb, top: usize) {
     if c.width == 0 || c.height == 0 {
         return;
     }
@@ -191,23 +192,35 @@ fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb) {
         std::mem::swap(&mut yy0, &mut yy1);
         std::mem::swap(&mut xx0, &mut xx1);
     }
+    // Clipped, the line's rows are `yy0..=yy1` (and the row below, for the pixels paired
+    // beyond a shallow line's): all above `top`, nothing shows.
+    let top = top.min(c.height) as i32;
+    if yy1 + 1 < top {
+        return;
+    }
     let mut dx = xx1 - xx0;
     let dy = yy1 - yy0;
     if dx == 0 {
         if dy > 0 {
-            vline(c, x1, yy0 as i16, (yy0 + dy) as i16, color);
-        } else {
+            if yy1 >= top {
+                vline(c, x1, yy0.max(top) as i16, yy1 as i16, color);
+            }
+        } else if y1 as i32 >= top {
             set_pixel(c, x1 as i32, y1 as i32, color);
         }
         return;
     }
     if dy == 0 {
-        hline(c, xx0 as i16, (xx0 + dx) as i16, y1, color);
+        if y1 as i32 >= top {
+            hline(c, xx0 as i16, (xx0 + dx) as i16, y1, color);
+        }
         return;
     }
     let xdir = if dx >= 0 { 1 } else { -1 };
     dx = dx.abs();
-    set_pixel(c, x1 as i32, y1 as i32, color);
+    if y1 as i32 >= top {
+        set_pixel(c, x1 as i32, y1 as i32, color);
+    }
     // Along the major axis one pixel a step; along the minor one, a pixel each time the
     // 32-bit error accumulator rolls over, the paired pixel beyond taking the remainder.
     let y_major = dy > dx;
@@ -215,8 +228,19 @@ fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb) {
     let erradj = (((minor_delta << 16) / steps) as u32) << 16;
     let (major_dir, minor_dir) = if y_major { (1, xdir) } else { (xdir, 1) };
     let (mut major, mut minor) = if y_major { (yy0, xx0) } else { (xx0, yy0) };
-    let mut minor_next = minor + minor_dir;
     let mut erracc: u32 = 0;
+    // A steep line's steps on the rows above `top` skipped at once: after `i` steps the
+    // accumulator holds `i * erradj` mod 2^32, having rolled over `i * erradj >> 32` times
+    // (`erradj` is not 0: the minor delta is at least 1 and less than the steps).
+    if y_major && major + 1 < top {
+        let skip = (top - 1 - major).min(steps - 1);
+        let total = skip as u64 * u64::from(erradj);
+        erracc = total as u32;
+        minor += (total >> 32) as i32 * minor_dir;
+        major += skip;
+        steps -= skip;
+    }
+    let mut minor_next = minor + minor_dir;
     let at = |major: i32, minor: i32| {
         let (x, y) = if y_major { (minor, major) } else { (major, minor) };
         (x as i16 as i32, y as i16 as i32)
@@ -235,25 +259,35 @@ fn aaline_open(c: &mut Canvas, x1: i16, y1: i16, x2: i16, y2: i16, color: Rgb) {
         major += major_dir;
         let wgt = (erracc >> 24) & 255;
         let (x, y) = at(major, minor);
-        pixel_weight(c, x, y, color, 255 - wgt);
+        if y >= top {
+            pixel_weight(c, x, y, color, 255 - wgt);
+        }
         let (x, y) = at(major, minor_next);
-        pixel_weight(c, x, y, color, wgt);
+        if y >= top {
+            pixel_weight(c, x, y, color, wgt);
+        }
     }
 }
 
 /// `gfxdraw.aapolygon`: each edge as an anti-aliased line without its last pixel, the
 /// closing edge last. Fewer than three points draw nothing, as in SDL_gfx.
 pub fn aapolygon(c: &mut Canvas, points: &[(i16, i16)], color: Rgb) {
+    aapolygon_below(c, points, color, 0);
+}
+
+/// [`aapolygon`] on the rows from `top` down only (what it draws above them is left
+/// undrawn: for pictures that cover those rows later).
+pub fn aapolygon_below(c: &mut Canvas, points: &[(i16, i16)], color: Rgb, top: usize) {
     let n = points.len();
     if n < 3 || c.width == 0 || c.height == 0 {
         return;
     }
     for k in 1..n {
         let (a, b) = (points[k - 1], points[k]);
-        aaline_open(c, a.0, a.1, b.0, b.1, color);
+        aaline_open(c, a.0, a.1, b.0, b.1, color, top);
     }
     let (a, b) = (points[n - 1], points[0]);
-    aaline_open(c, a.0, a.1, b.0, b.1, color);
+    aaline_open(c, a.0, a.1, b.0, b.1, color, top);
 }
 
 /// `gfxdraw.filled_polygon`: SDL_gfx's scanline fill, each crossing in 16.16 fixed point
@@ -962,11 +996,10 @@ pub fn polygon_pair(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
     polygon_pair_below(c, points, color, 0);
 }
 
-/// [`polygon_pair`] with the fill on the rows from `top` down only (see
-/// [`filled_polygon_below`]).
+/// [`polygon_pair`] on the rows from `top` down only (see [`filled_polygon_below`]).
 pub fn polygon_pair_below(c: &mut Canvas, points: &[(f64, f64)], color: Rgb, top: usize) {
     if let Some(p) = sint16_points(points) {
-        aapolygon(c, &p, color);
+        aapolygon_below(c, &p, color, top);
         filled_polygon_below(c, &p, color, top);
     }
 }
@@ -1250,9 +1283,45 @@ mod tests {
         assert_eq!(painted(&c, Rgb::BLACK).len(), 2 * 5 + 2 * 2);
         // A diagonal edge starts at its first point and stops short of its last.
         let mut c = Canvas::new(10, 10);
-        aaline_open(&mut c, 1, 1, 7, 4, RED);
+        aaline_open(&mut c, 1, 1, 7, 4, RED, 0);
         assert_eq!(c.pixel(1, 1), Some(RED));
         assert_eq!(c.pixel(7, 4), Some(Rgb::BLACK));
+    }
+
+    #[test]
+    fn outlines_below_a_row_are_the_whole_outlines_there() {
+        // Steep, shallow, straight and one-pixel edges, on and off the canvas, drawn over
+        // a picture (so that the blends show), against each row limit.
+        let mut seed = 12345u64;
+        let mut next = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 33) as i64 % m) as i16
+        };
+        let (w, h) = (23usize, 31usize);
+        let mut base = Canvas::new(w, h);
+        for (i, p) in base.pixels.iter_mut().enumerate() {
+            *p = (i * 37 % 251) as u8;
+        }
+        for case in 0..400 {
+            let n = 3 + case % 3;
+            let points: Vec<(i16, i16)> = (0..n)
+                .map(|k| match (case / 3 % 4, k) {
+                    (0, 1) => (5, 2),
+                    (0, _) => (5, next(40) - 4),
+                    (1, 1) => (next(30) - 3, 7),
+                    _ => (next(34) - 5, next(44) - 6),
+                })
+                .collect();
+            let mut whole = base.clone();
+            aapolygon(&mut whole, &points, Rgb(10, 200, 90));
+            for top in [0, 1, 5, 12, 30, 31, 40] {
+                let mut below = base.clone();
+                aapolygon_below(&mut below, &points, Rgb(10, 200, 90), top);
+                let cut = top.min(h) * w * 3;
+                assert_eq!(below.pixels[..cut], base.pixels[..cut], "{points:?} from row {top}");
+                assert_eq!(below.pixels[cut..], whole.pixels[cut..], "{points:?} from row {top}");
+            }
+        }
     }
 
     #[test]
