@@ -2118,16 +2118,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         if solves.iter().flatten().all(|s| !s.solver.vcs.is_empty()) {
             // No solve probes: plain iterations, all in lock step.
             for _ in 0..iterations {
-                for k in 0..joints {
-                    for s in solves.iter_mut().flatten() {
-                        if k < s.joint_count {
-                            s.iterates[k].solve(s.velocities);
-                        }
-                    }
-                }
-                for s in solves.iter_mut().flatten() {
-                    s.solver.solve_velocity_constraints(s.velocities);
-                }
+                Self::plain_round(solves, joints, [true; LANES]);
             }
             for s in solves.iter_mut().flatten() {
                 s.done = iterations;
@@ -2150,19 +2141,26 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             if !any {
                 return;
             }
-            for k in 0..joints {
-                for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
-                    let s = s.as_mut().expect("a plain solve is there");
-                    if k < s.joint_count {
-                        s.iterates[k].solve(s.velocities);
-                    }
+            Self::plain_round(solves, joints, plain);
+            for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
+                s.as_mut().expect("a plain solve is there").done += 1;
+            }
+        }
+    }
+
+    /// One plain velocity iteration of each solve `chosen` marks, in lock step: joint `k`
+    /// of each beside the others' joint `k`, then each one's contacts.
+    #[inline(always)]
+    fn plain_round(solves: &mut [Option<Self>], joints: usize, chosen: [bool; LANES]) {
+        for k in 0..joints {
+            for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
+                if k < s.joint_count {
+                    s.iterates[k].solve(s.velocities);
                 }
             }
-            for (s, _) in solves.iter_mut().zip(plain).filter(|&(_, p)| p) {
-                let s = s.as_mut().expect("a plain solve is there");
-                s.solver.solve_velocity_constraints(s.velocities);
-                s.done += 1;
-            }
+        }
+        for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
+            s.solver.solve_velocity_constraints(s.velocities);
         }
     }
 }
