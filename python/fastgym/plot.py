@@ -534,8 +534,8 @@ def _tick_label_class():
             measured by ``Text.get_window_extent`` of a copy at the display origin, moved to
             the text's display position, as ``Text.get_window_extent`` moves it (the same
             floats). Outside a save, and for texts that wrap, use TeX or have several lines,
-            it is measured as any text. A label that its axes draws as an outline
-            (:func:`_outlined`) draws nothing itself."""
+            it is measured as any text. A label that its axes' draw outlined
+            (``HeatmapAxes.outlined_labels``, :func:`_outlined`) draws nothing itself."""
 
             def get_window_extent(self, renderer=None, dpi=None):
                 fig = self.get_figure(root=True)
@@ -588,7 +588,7 @@ def _tick_label_class():
 
             @allow_rasterization
             def draw(self, renderer) -> None:
-                if _outlined(self):  # drawn by its axes' tick-label outlines
+                if self in getattr(self.axes, "outlined_labels", ()):  # drawn by its axes' outlines
                     self.stale = False
                     return
                 super().draw(renderer)
@@ -612,24 +612,22 @@ def _label_boxes(texts, renderer) -> list:
 TICK_LABELS_GID = "tick-labels"
 
 
-def _outlined(text) -> bool:
-    """Whether ``text`` is a heatmap tick label that its axes draws as an outline (the
-    collection ``HeatmapAxes.tick_outlines``) rather than as a text: a visible, one-line, plain
-    (no TeX, no ``$`` math, no wrapping), unrotated label in the axes' ``tick_texts``. Any
-    other label is drawn as the :class:`~matplotlib.text.Text` it is."""
-    ax = text.axes
-    if not isinstance(ax, _heatmap_axes_class()) or ax.tick_outlines is None:
-        return False
+def _outlined(text, labels) -> bool:
+    """Whether ``text``, a heatmap tick label, is drawn as an outline (by the collection
+    ``HeatmapAxes.tick_outlines``) rather than as a text: one of ``labels`` (the set of its
+    axes' ``tick_texts``, built once per draw) that is visible, one-line, plain (no TeX, no
+    ``$`` math, no wrapping) and unrotated. Any other label is drawn as the
+    :class:`~matplotlib.text.Text` it is."""
     string = text.get_text()
     return (
-        text.get_visible()
+        text in labels
+        and text.get_visible()
         and bool(string)
         and "\n" not in string
         and not ("$" in string and text.get_parse_math())
         and not text.get_usetex()
         and not text.get_wrap()
         and text.get_rotation() == 0
-        and any(text in texts for texts in ax.tick_texts)
     )
 
 
@@ -654,14 +652,17 @@ _OUTLINE_SCALE = 100.0
 
 def _outline_tick_labels(ax, placed) -> None:
     """Fill ``ax.tick_outlines`` with the outline of each tick label of ``placed`` (pairs of a
-    label and its window box, this draw's) that :func:`_outlined` says the axes draws: the
+    label and its window box, this draw's) that :func:`_outlined` says the axes draws, and
+    set ``ax.outlined_labels`` to those labels (which then draw nothing themselves): the
     label's string in its font and size, its ink centred horizontally and its line box
     vertically on the centre of the label's box (the box matplotlib lays the text out in), in
     the label's colour. The glyphs are unhinted shapes instead of hinted bitmaps: the same
     strings at the same places, differing within anti-aliasing."""
     from matplotlib.colors import to_rgba
 
-    chosen = [(text, box) for text, box in placed if _outlined(text)]
+    labels = {text for texts in ax.tick_texts for text in texts}  # once per draw, not per label
+    chosen = [(text, box) for text, box in placed if _outlined(text, labels)]
+    ax.outlined_labels = frozenset(text for text, _ in chosen)
     by_font: dict[Any, list[str]] = {}
     for text, _ in chosen:
         by_font.setdefault(text.get_fontproperties(), []).append(text.get_text())
@@ -729,9 +730,15 @@ def _heatmap_axes_class():
 
             #: The collection that draws the tick labels as outlines (:func:`_outlined`).
             tick_outlines = None
+            #: The tick labels that the last draw drew as outlines (they draw nothing then).
+            outlined_labels = frozenset()
 
-            def _place_axis_labels(self, renderer) -> list:
-                """Place the axis labels; the visible tick labels and their boxes."""
+            def _place_axis_labels(self, renderer, call_axes_locator=True) -> list:
+                """Place the axis labels where matplotlib places them, after the aspect has
+                fixed the axes' position (as ``Axes.draw`` and ``Axes.get_tightbbox`` do
+                first; doing it again is a no-op); the visible tick labels and their boxes."""
+                locator = self.get_axes_locator()
+                self.apply_aspect(locator(self, renderer) if locator is not None and call_axes_locator else None)
                 dpi = _root_figure(self).dpi
                 xs, ys = self.tick_texts
                 placed = []
@@ -749,16 +756,9 @@ def _heatmap_axes_class():
                     placed += boxes
                 return placed
 
-            def _placed(self, renderer, call_axes_locator=True) -> list:
-                # Where matplotlib places them: after the aspect has fixed the axes' position
-                # (as Axes.draw and Axes.get_tightbbox do first; doing it again is a no-op).
-                locator = self.get_axes_locator()
-                self.apply_aspect(locator(self, renderer) if locator is not None and call_axes_locator else None)
-                return self._place_axis_labels(renderer)
-
             @allow_rasterization
             def draw(self, renderer) -> None:
-                placed = self._placed(renderer)
+                placed = self._place_axis_labels(renderer)
                 if self.tick_outlines is not None:
                     _outline_tick_labels(self, placed)
                 super().draw(renderer)
@@ -766,7 +766,7 @@ def _heatmap_axes_class():
             def get_tightbbox(self, renderer=None, *, call_axes_locator=True, **kwargs):
                 if renderer is None:
                     renderer = _measuring_renderer(_root_figure(self))
-                self._placed(renderer, call_axes_locator)
+                self._place_axis_labels(renderer, call_axes_locator)
                 return super().get_tightbbox(renderer, call_axes_locator=call_axes_locator, **kwargs)
 
         HeatmapAxes.__module__ = __name__
