@@ -396,8 +396,8 @@ def test_heatmap_figures_are_laid_out_once_without_a_layout_engine(with_referenc
         # The suptitle sits above every panel's title.
         top = fig.transFigure.inverted().transform(fig._suptitle.get_window_extent().p0)[1]
         assert all(top >= fig.transFigure.inverted().transform(ax.title.get_window_extent().p1)[1] for ax in heatmaps)
-    # A taller range of sums stretches the rows, still laid out.
-    _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
+    if with_reference:  # once: a taller range of sums stretches the rows, still laid out
+        _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
 
 
 def _saved(fig, **kwargs):
@@ -695,18 +695,19 @@ def _png(data):
     return np.asarray(Image.open(io.BytesIO(data)).convert("RGB")).astype(int)
 
 
-@pytest.mark.parametrize("tight", [True, False])
-def test_saved_heatmaps_clip_nothing(tight):
+def test_saved_heatmaps_clip_nothing():
     """Every drawn pixel of a saved heatmap figure lies inside the image, off its margin: with
     bbox_inches="tight" a band of pad_inches around the image is blank and the crop is tight
     (ink within two pixels of that band on every side); saved as laid out (no "tight"), the
     fixed layout's own margins are blank. This includes the cell values, which are outside
-    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight"."""
+    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight". Each figure
+    is saved both ways (nothing a save does stays on the figure)."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
     dpi, pad = 100, 0.1
-    for fig in (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy)):
+    figures = (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy))
+    for fig, tight in ((fig, tight) for fig in figures for tight in (True, False)):
         kwargs = dict(bbox_inches="tight", pad_inches=pad) if tight else {}
         image = _png(_saved(fig, format="png", dpi=dpi, **kwargs)[0])
         ink = np.abs(image - 255).sum(axis=-1) > 0
@@ -788,19 +789,14 @@ def _all_figures():
 
 
 @pytest.mark.slow
-def test_figures_save_to_png(tmp_path):
+def test_figures_are_pyplot_figures_that_save_to_png_and_pickle(tmp_path):
     for i, fig in enumerate(_all_figures()):
-        path = tmp_path / f"figure{i}.png"
-        fig.savefig(path)
-        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-@pytest.mark.slow
-def test_figures_are_pyplot_figures_that_pickle():
-    for fig in _all_figures():
         assert plt.fignum_exists(fig.number)  # so plt.show() shows them in a script
         clone = pickle.loads(pickle.dumps(fig))
         assert len(clone.axes) == len(fig.axes)
+        path = tmp_path / f"figure{i}.png"
+        fig.savefig(path)
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_draws_into_given_figure():
