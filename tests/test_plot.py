@@ -665,7 +665,10 @@ def test_tick_label_comparison_fails_on_a_moved_missing_or_other_label():
 def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_them():
     """While a heatmap figure is saved (``text_boxes`` set), its tick labels' window extents
     are the very boxes matplotlib's ``Text.get_window_extent`` gives, at 72, 100 and 120 dpi,
-    from one layout per string and font (20 strings: A..10 and the sums), not per label."""
+    from one layout per string and font (20 strings: A..10 and the sums), not per label; and
+    each heatmap's tight box (which does not measure its tick labels again) is the very box
+    of matplotlib's ``Axes.get_tightbbox``, which measures every child."""
+    from matplotlib.axes import Axes
     from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.text import Text
 
@@ -685,6 +688,17 @@ def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_t
         np.testing.assert_array_equal(ours, theirs)
         # Outside a save every call measures the text, as matplotlib does.
         np.testing.assert_array_equal([label.get_window_extent(renderer).extents for label in labels], theirs)
+        long = heatmap_axes(fig)[0].get_xticklabels()[-1]
+        long.set_text("10, and a label that sticks out")  # so the labels' boxes count
+        fig.text_boxes = {}
+        try:
+            for ax in heatmap_axes(fig):
+                mine = ax.get_tightbbox(renderer).extents  # places the axis labels first
+                np.testing.assert_array_equal(mine, Axes.get_tightbbox(ax, renderer).extents)
+            assert heatmap_axes(fig)[0].get_tightbbox(renderer).x1 == long.get_window_extent(renderer).x1
+        finally:
+            del fig.text_boxes
+            long.set_text("10")
 
 
 def _png(data):

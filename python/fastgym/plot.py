@@ -608,6 +608,12 @@ def _label_boxes(texts, renderer) -> list:
     return [(text, text.get_window_extent(renderer)) for text in texts if text.get_visible()]
 
 
+def _least(boxes, coordinate: int) -> float:
+    """The least x (``coordinate`` 0) or y (1) of the corners of ``boxes``: the x0 (y0) of
+    ``Bbox.union(boxes)``, the same float, without its four reductions per box."""
+    return float(np.min([box.get_points()[:, coordinate] for box in boxes]))
+
+
 #: The ``gid`` of the collection that draws a heatmap's tick labels.
 TICK_LABELS_GID = "tick-labels"
 
@@ -744,15 +750,15 @@ def _heatmap_axes_class():
                 placed = []
                 if xs:
                     boxes = _label_boxes(xs, renderer)
-                    bbox = Bbox.union([*(box for _, box in boxes), self.spines["bottom"].get_window_extent()])
+                    y0 = _least([*(box for _, box in boxes), self.spines["bottom"].get_window_extent()], 1)
                     x, _ = self.xaxis.label.get_position()
-                    self.xaxis.label.set_position((x, bbox.y0 - self.xaxis.labelpad * dpi / 72))
+                    self.xaxis.label.set_position((x, y0 - self.xaxis.labelpad * dpi / 72))
                     placed += boxes
                 if ys:
                     boxes = _label_boxes(ys, renderer)
-                    bbox = Bbox.union([*(box for _, box in boxes), self.spines["left"].get_window_extent()])
+                    x0 = _least([*(box for _, box in boxes), self.spines["left"].get_window_extent()], 0)
                     _, y = self.yaxis.label.get_position()
-                    self.yaxis.label.set_position((bbox.x0 - self.yaxis.labelpad * dpi / 72, y))
+                    self.yaxis.label.set_position((x0 - self.yaxis.labelpad * dpi / 72, y))
                     placed += boxes
                 return placed
 
@@ -763,11 +769,28 @@ def _heatmap_axes_class():
                     _outline_tick_labels(self, placed)
                 super().draw(renderer)
 
-            def get_tightbbox(self, renderer=None, *, call_axes_locator=True, **kwargs):
+            def get_tightbbox(self, renderer=None, *, call_axes_locator=True, bbox_extra_artists=None, **kwargs):
+                """Matplotlib's tight box of the axes, after placing the axis labels. The tick
+                labels just measured to place them (unclipped, in the layout, on linear
+                scales: those whose tight box is their window box) are not measured again:
+                the box of the other artists, as ``Axes.get_tightbbox`` measures them,
+                united with theirs (the same floats: a union is a minimum and a maximum)."""
                 if renderer is None:
                     renderer = _measuring_renderer(_root_figure(self))
-                self._place_axis_labels(renderer, call_axes_locator)
-                return super().get_tightbbox(renderer, call_axes_locator=call_axes_locator, **kwargs)
+                placed = self._place_axis_labels(renderer, call_axes_locator)
+                kwargs["call_axes_locator"] = call_axes_locator
+                if (
+                    bbox_extra_artists is not None
+                    or not self.get_visible()
+                    or (self.get_xscale(), self.get_yscale()) != ("linear", "linear")
+                ):
+                    return super().get_tightbbox(renderer, bbox_extra_artists=bbox_extra_artists, **kwargs)
+                measured = [(text, box) for text, box in placed if text.get_in_layout() and not text.get_clip_on()]
+                known = {text for text, _ in measured}
+                others = [artist for artist in self.get_default_bbox_extra_artists() if artist not in known]
+                box = super().get_tightbbox(renderer, bbox_extra_artists=others, **kwargs)
+                boxes = [b for _, b in measured if (b.width != 0 or b.height != 0) and np.isfinite(b.extents).all()]
+                return Bbox.union([box, *boxes]) if boxes else box
 
         HeatmapAxes.__module__ = __name__
         HeatmapAxes.__qualname__ = "HeatmapAxes"
