@@ -396,8 +396,8 @@ def test_heatmap_figures_are_laid_out_once_without_a_layout_engine(with_referenc
         # The suptitle sits above every panel's title.
         top = fig.transFigure.inverted().transform(fig._suptitle.get_window_extent().p0)[1]
         assert all(top >= fig.transFigure.inverted().transform(ax.title.get_window_extent().p1)[1] for ax in heatmaps)
-    # A taller range of sums stretches the rows, still laid out.
-    _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
+    if with_reference:  # once: a taller range of sums stretches the rows, still laid out
+        _assert_laid_out(plot_v(exact, exact, sums=range(4, 22), annot=False))
 
 
 def _saved(fig, **kwargs):
@@ -665,7 +665,10 @@ def test_tick_label_comparison_fails_on_a_moved_missing_or_other_label():
 def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_them():
     """While a heatmap figure is saved (``text_boxes`` set), its tick labels' window extents
     are the very boxes matplotlib's ``Text.get_window_extent`` gives, at 72, 100 and 120 dpi,
-    from one layout per string and font (20 strings: A..10 and the sums), not per label."""
+    from one layout per string and font (20 strings: A..10 and the sums), not per label; and
+    each heatmap's tight box (which does not measure its tick labels again) is the very box
+    of matplotlib's ``Axes.get_tightbbox``, which measures every child."""
+    from matplotlib.axes import Axes
     from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.text import Text
 
@@ -685,6 +688,17 @@ def test_tick_labels_measured_once_per_string_in_a_save_as_matplotlib_measures_t
         np.testing.assert_array_equal(ours, theirs)
         # Outside a save every call measures the text, as matplotlib does.
         np.testing.assert_array_equal([label.get_window_extent(renderer).extents for label in labels], theirs)
+        long = heatmap_axes(fig)[0].get_xticklabels()[-1]
+        long.set_text("10, and a label that sticks out")  # so the labels' boxes count
+        fig.text_boxes = {}
+        try:
+            for ax in heatmap_axes(fig):
+                mine = ax.get_tightbbox(renderer).extents  # places the axis labels first
+                np.testing.assert_array_equal(mine, Axes.get_tightbbox(ax, renderer).extents)
+            assert heatmap_axes(fig)[0].get_tightbbox(renderer).x1 == long.get_window_extent(renderer).x1
+        finally:
+            del fig.text_boxes
+            long.set_text("10")
 
 
 def _png(data):
@@ -695,18 +709,19 @@ def _png(data):
     return np.asarray(Image.open(io.BytesIO(data)).convert("RGB")).astype(int)
 
 
-@pytest.mark.parametrize("tight", [True, False])
-def test_saved_heatmaps_clip_nothing(tight):
+def test_saved_heatmaps_clip_nothing():
     """Every drawn pixel of a saved heatmap figure lies inside the image, off its margin: with
     bbox_inches="tight" a band of pad_inches around the image is blank and the crop is tight
     (ink within two pixels of that band on every side); saved as laid out (no "tight"), the
     fixed layout's own margins are blank. This includes the cell values, which are outside
-    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight"."""
+    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight". Each figure
+    is saved both ways (nothing a save does stays on the figure)."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
     dpi, pad = 100, 0.1
-    for fig in (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy)):
+    figures = (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy))
+    for fig, tight in ((fig, tight) for fig in figures for tight in (True, False)):
         kwargs = dict(bbox_inches="tight", pad_inches=pad) if tight else {}
         image = _png(_saved(fig, format="png", dpi=dpi, **kwargs)[0])
         ink = np.abs(image - 255).sum(axis=-1) > 0
@@ -788,19 +803,14 @@ def _all_figures():
 
 
 @pytest.mark.slow
-def test_figures_save_to_png(tmp_path):
+def test_figures_are_pyplot_figures_that_save_to_png_and_pickle(tmp_path):
     for i, fig in enumerate(_all_figures()):
-        path = tmp_path / f"figure{i}.png"
-        fig.savefig(path)
-        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-@pytest.mark.slow
-def test_figures_are_pyplot_figures_that_pickle():
-    for fig in _all_figures():
         assert plt.fignum_exists(fig.number)  # so plt.show() shows them in a script
         clone = pickle.loads(pickle.dumps(fig))
         assert len(clone.axes) == len(fig.axes)
+        path = tmp_path / f"figure{i}.png"
+        fig.savefig(path)
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_draws_into_given_figure():
