@@ -8,7 +8,9 @@ a rerun on the same sources packs nothing. The install test makes a fresh virtua
 ``venv_without_pip``), takes every directory holding ``cargo`` or ``rustc`` off ``PATH``,
 installs the wheel from the file with pip and runs the README's tour and the lecture's import
 lines in it: once with this interpreter and once with another CPython version when one is
-installed here (pyenv's or ``python3.X`` on ``PATH``).
+installed here (pyenv's or ``python3.X`` on ``PATH``). pip takes the wheel's dependencies, with
+no index, from the wheels scripts/bootstrap.sh downloaded once into ``.venv/wheelhouse/<X.Y>/``
+(scripts/wheelhouse), or from PyPI where that folder is missing or stale.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from __future__ import annotations
 import ast
 import glob
 import hashlib
+import importlib.util
 import json
 import os
 import re
@@ -24,6 +27,7 @@ import subprocess
 import sys
 import tarfile
 import zipfile
+from importlib.machinery import SourceFileLoader
 from pathlib import Path
 
 import pytest
@@ -179,22 +183,16 @@ def test_the_sdist_holds_every_file_the_build_reads_and_resolves_locked(dist, tm
     assert ours["graph"] == tree["graph"]
 
 
-def other_python() -> str | None:
-    """A CPython 3.10+ of another minor version than this one, if one is installed here."""
-    here = sys.version_info[:2]
-    pyenv = os.environ.get("PYENV_ROOT", os.path.expanduser("~/.pyenv"))
-    candidates = sorted(glob.glob(os.path.join(pyenv, "versions", "3.*", "bin", "python3")), reverse=True)
-    candidates += [p for m in range(14, 9, -1) if (p := shutil.which(f"python3.{m}"))]
-    for candidate in candidates:
-        try:
-            out = subprocess.run([candidate, "-c", "import sys; print(*sys.version_info[:2])"], capture_output=True, text=True, timeout=30)  # fmt: skip
-        except (OSError, subprocess.TimeoutExpired):
-            continue
-        if out.returncode == 0:
-            version = tuple(int(x) for x in out.stdout.split())
-            if version >= (3, 10) and version != here:
-                return candidate
-    return None
+def wheelhouse():
+    """scripts/wheelhouse, which also picks the other CPython (``other_python``) and knows
+    the folder of downloaded dependencies it filled for each version (``fresh``)."""
+    path = str(ROOT / "scripts" / "wheelhouse")  # (no .py: the loader is named)
+    spec = importlib.util.spec_from_file_location(
+        "fastgym_wheelhouse", path, loader=SourceFileLoader("fastgym_wheelhouse", path)
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def without_rust() -> dict[str, str]:
@@ -247,7 +245,8 @@ print("lecture imports ok", spaces.Discrete(8))
 
 @pytest.mark.parametrize("which", ["this-python", "another-python"])
 def test_the_wheel_installs_and_runs_without_rust(dist, tmp_path, which):
-    python = getattr(sys, "_base_executable", sys.executable) if which == "this-python" else other_python()
+    house = wheelhouse()
+    python = getattr(sys, "_base_executable", sys.executable) if which == "this-python" else house.other_python()
     if python is None:
         pytest.skip("no second CPython 3.10+ is installed here (pyenv or python3.X on PATH)")
     env = without_rust()
@@ -255,8 +254,11 @@ def test_the_wheel_installs_and_runs_without_rust(dist, tmp_path, which):
     venv = tmp_path / "venv"
     py, pip_env = venv_without_pip(python, venv, env)
     wheel = only(list(dist.glob("*.whl")))
+    local = house.fresh(python)
+    index = ["--no-index", "--find-links", str(local)] if local is not None else []
+    args = ["--quiet", "--disable-pip-version-check", "--no-compile", *index, f"{wheel}[plot]"]
     install = subprocess.run(
-        [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile", f"{wheel}[plot]"],
+        [py, "-m", "pip", "install", *args],
         capture_output=True,
         text=True,
         env=pip_env,
