@@ -5,11 +5,11 @@ same results. Each test plays Gymnasium's own env beside fastgym's."""
 from __future__ import annotations
 
 import inspect
+import json
 import os
 import re
 import subprocess
 import sys
-import textwrap
 import threading
 
 import gymnasium as gym
@@ -370,11 +370,20 @@ def _headless() -> dict:
     return {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
 
 
+#: What the child below prints for each env with a human mode on Gymnasium's side: the type of
+#: each pygame handle Gymnasium's env and fastgym's hold once a human-mode step has drawn
+#: (17.11: the handles libraries read), read before ``render`` and ``close``.
+HANDLES = "        found.append({n: type(getattr(env.unwrapped, n)).__name__ for n in ('screen', 'window', 'window_surface', 'clock') if hasattr(env.unwrapped, n)})\n"
+
+
 @pytest.mark.slow
 def test_check_env_and_human_rendering_pass_headless_as_gymnasiums():
+    """check_env passes on each env of both sides, a human-mode step and render run with no
+    display, and the pygame handles that step leaves are of Gymnasium's types (17.11): one
+    child draws the human windows for both checks."""
     pytest.importorskip("pygame")
     code = (
-        "import warnings; warnings.simplefilter('ignore')\n"
+        "import json, warnings; warnings.simplefilter('ignore')\n"
         "import gymnasium as gym, fastgym\n"
         "from gymnasium.utils.env_checker import check_env\n"
         f"for env_id in {h.OWN_IDS!r}:\n"
@@ -384,10 +393,13 @@ def test_check_env_and_human_rendering_pass_headless_as_gymnasiums():
         "    if 'human' not in fastgym.make(env_id).metadata['render_modes']:\n"
         "        print(env_id, None, None); continue\n"
         "    ours, theirs = fastgym.make(env_id, render_mode='human'), gym.make(env_id, render_mode='human')\n"
+        "    found = []\n"
         "    for env in (ours, theirs):\n"
         f"{UNPACED}"
         "        env.reset(seed=0)\n"
         "        env.step(env.action_space.sample())\n"
+        f"{HANDLES}"
+        "    print('HANDLES', env_id, json.dumps(found))\n"
         "    print(env_id, ours.render(), theirs.render())\n"
         "    ours.close(); theirs.close()\n"
     )
@@ -396,6 +408,14 @@ def test_check_env_and_human_rendering_pass_headless_as_gymnasiums():
     lines = out.stdout.split("\n")
     for env_id in h.OWN_IDS:
         assert f"{env_id} None None" in lines, out.stdout
+    handles = {line.split()[1]: json.loads(line.split(maxsplit=2)[2]) for line in lines if line.startswith("HANDLES ")}
+    for env_id in h.REFERENCE_IDS:
+        if "human" not in gym.spec(env_id).make().metadata["render_modes"]:
+            continue
+        assert env_id in handles, (env_id, out.stdout)
+        ours, theirs = handles[env_id]
+        assert theirs == ours, (env_id, handles[env_id])
+        assert "clock" in theirs and theirs["clock"] == "Clock", (env_id, handles[env_id])
 
 
 # -- the vector env's render, spec, threads and invalid actions (18.3) ------------------------
@@ -617,34 +637,6 @@ def test_pygame_handles_exist_as_in_gymnasium_before_human_rendering(env_id):
         assert hasattr(ours, name) == hasattr(theirs, name), name
 
 
-@pytest.mark.slow
-def test_pygame_handles_after_human_rendering_are_gymnasiums_types():
-    code = textwrap.dedent(
-        """
-        import warnings
-        warnings.simplefilter("ignore")
-        import gymnasium as gym
-        import fastgym
-        import harness as h
-
-        for env_id in h.REFERENCE_IDS:
-            if "human" not in gym.spec(env_id).make().metadata["render_modes"]:
-                continue
-            found = []
-            for make in (gym.make, fastgym.make):
-                env = make(env_id, render_mode="human")
-                env.unwrapped.metadata = {**env.unwrapped.metadata, "render_fps": 10_000}  # unpaced (UNPACED)
-                env.reset(seed=0)
-                env.step(env.action_space.sample())
-                base = env.unwrapped
-                found.append({n: type(getattr(base, n)).__name__ for n in ("screen", "window", "window_surface", "clock") if hasattr(base, n)})
-                env.close()
-            assert found[0] == found[1], (env_id, found)
-            assert "clock" in found[0] and found[0]["clock"] == "Clock", (env_id, found)
-        print("ok")
-        """
-    )
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
-    env["PYTHONPATH"] = os.path.dirname(__file__) + os.pathsep + env.get("PYTHONPATH", "")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
-    assert done.returncode == 0 and done.stdout.strip().endswith("ok"), done.stdout + done.stderr
+# Their types once a human-mode step has drawn are checked by
+# test_check_env_and_human_rendering_pass_headless_as_gymnasiums, whose child has both sides'
+# human windows open anyway.
