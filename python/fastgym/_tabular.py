@@ -160,6 +160,35 @@ def progress_bar(total: int, progress: bool, desc: str):
 
 
 def epsilon_greedy(epsilon: float, n: int, q: np.ndarray, rng: np.random.Generator) -> int:
-    policy = np.ones(n) * epsilon / n
-    policy[np.argmax(q)] = 1 - epsilon + (epsilon / n)
-    return int(rng.choice(n, p=policy))
+    """The lecture's epsilon-greedy draw: the action ``rng.choice(n, p=policy)`` picks, where
+    ``policy = np.ones(n) * epsilon / n`` with ``1 - epsilon + (epsilon / n)`` on ``np.argmax(q)``."""
+    return epsilon_greedy_with_prob(epsilon, n, q, rng)[0]
+
+
+def epsilon_greedy_with_prob(epsilon: float, n: int, q: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
+    """:func:`epsilon_greedy`'s action and its probability under the epsilon-greedy policy.
+
+    For a Python float ``epsilon`` it reproduces ``Generator.choice(n, p=policy)`` without
+    building arrays: the same one double from ``rng`` (``random()``), compared, as NumPy does,
+    with the running sum of the probabilities in order divided by the sum's last entry, the
+    first action whose share exceeds it chosen (NumPy's right-sided search of that cumulative
+    sum). The sums and divisions are the same float64 operations, so the action is the same
+    bit for bit; another type of ``epsilon`` (a NumPy scalar) takes NumPy's own call."""
+    best = int(np.argmax(q))
+    if type(epsilon) is not float:
+        policy = np.ones(n) * epsilon / n
+        policy[best] = 1 - epsilon + (epsilon / n)
+        action = int(rng.choice(n, p=policy))
+        return action, float(policy[action])
+    low = epsilon / n
+    high = 1 - epsilon + low
+    cumulative: list[float] = []
+    total = 0.0
+    for a in range(n):
+        total += high if a == best else low
+        cumulative.append(total)
+    u = rng.random()
+    for a, c in enumerate(cumulative):
+        if c / total > u:
+            return a, high if a == best else low
+    raise AssertionError("a uniform draw below 1 is always below the last share")  # pragma: no cover

@@ -74,6 +74,7 @@ from fastgym._tabular import (
     check_seed,
     discrete_actions,
     epsilon_greedy,
+    epsilon_greedy_with_prob,
     is_blackjack,
     native_env,
     obs_shape,
@@ -586,13 +587,6 @@ def _behaviour_act(policy: Policy, obs: Observation, rng: np.random.Generator) -
     row = policy.row(obs)
     a = int(rng.choice(n, p=row))
     return a, float(row[a])
-
-
-def _epsilon_greedy_with_prob(epsilon: float, n: int, q: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
-    policy = np.ones(n) * epsilon / n
-    policy[np.argmax(q)] = 1 - epsilon + (epsilon / n)
-    a = int(rng.choice(n, p=policy))
-    return a, float(policy[a])
 
 
 def _blackjack_state(state: Any) -> tuple[int, int, int]:
@@ -1147,7 +1141,7 @@ def _off_policy(
     if epsilon is None:
         choose = lambda t, o: _behaviour_act(behavior, o, rng)  # noqa: E731
     else:
-        choose = lambda t, o: _epsilon_greedy_with_prob(epsilon, n_actions, values.row(o), rng)  # noqa: E731
+        choose = lambda t, o: epsilon_greedy_with_prob(epsilon, n_actions, values.row(o), rng)  # noqa: E731
 
     def episode() -> None:
         obs = _reset(env, pending[0])
