@@ -1269,6 +1269,9 @@ struct Island<const NB: usize, const NC: usize, const NJ: usize> {
 struct VelocityPoint {
     r_a: Vec2,
     r_b: Vec2,
+    /// With a [`Fixed`] body, its constant part of the relative velocity at the point (see
+    /// [`VelocityConstraint::fixed`]).
+    fixed_dv: Vec2,
     normal_impulse: f32,
     tangent_impulse: f32,
     normal_mass: f32,
@@ -1292,6 +1295,36 @@ struct VelocityConstraint {
     restitution: f32,
     point_count: usize,
     contact: usize,
+    /// Which of the two bodies is fixed: static, without mass, at rest (`+0.0` velocities,
+    /// bit for bit) when the velocity constraints are initialized.
+    fixed: Fixed,
+}
+
+/// A contact's body whose velocity the solve cannot change: a static body at rest. Box2D
+/// still applies each impulse to it, `v - 0 * p` and `w - 0 * cross(r, p)`, which for
+/// finite impulses (all a finite state makes) leave `+0.0` as it is, bit for bit; and the
+/// relative velocity it reads through `- v_a` (`x - +0.0` is `x`, every `x`) and
+/// `- cross(w_a, r_a)` (a constant while `w_a` stays `+0.0`) or through `v_b + cross(w_b,
+/// r_b)` (a constant) is then the same with those parts computed once. So the solve skips
+/// the fixed body's updates and reads its constants: the same float32 operations on the
+/// moving body, in Box2D's order, without the fixed body's chain between the contacts.
+#[derive(Clone, Copy, Default, PartialEq, Eq)]
+enum Fixed {
+    #[default]
+    Neither,
+    A,
+    B,
+}
+
+/// `body` as a [`Fixed`] body candidate: static and without mass (its velocities are
+/// checked where the constraints are initialized).
+fn massless_static(body: &Body) -> bool {
+    body.kind == BodyType::Static && body.inv_mass == 0.0 && body.inv_i == 0.0
+}
+
+/// Whether `v` is at rest bit for bit (`+0.0` components), as a [`Fixed`] body must be.
+fn at_rest(v: &Velocity) -> bool {
+    v.v.x.to_bits() == 0 && v.v.y.to_bits() == 0 && v.w.to_bits() == 0
 }
 
 #[derive(Clone, Copy, Default)]
@@ -1395,6 +1428,13 @@ impl<'s> ContactSolver<'s> {
             vc.inv_i_b = bb.inv_i;
             vc.contact = usize::from(c);
             vc.point_count = manifold.point_count;
+            vc.fixed = if massless_static(ba) {
+                Fixed::A
+            } else if massless_static(bb) {
+                Fixed::B
+            } else {
+                Fixed::Neither
+            };
             let pc = &mut s.pcs[i];
             *pc = PositionConstraint::default();
             pc.index_a = ba.island_index;
@@ -1452,10 +1492,23 @@ impl<'s> ContactSolver<'s> {
             let xf_b = Transform { p: cb - qb.mul(pc.local_center_b), q: qb };
             let (normal, points) = world_manifold(manifold, &xf_a, radius_a, &xf_b, radius_b);
             vc.normal = normal;
+            let resting = match vc.fixed {
+                Fixed::Neither => true,
+                Fixed::A => at_rest(&velocities[vc.index_a]),
+                Fixed::B => at_rest(&velocities[vc.index_b]),
+            };
+            if !resting {
+                vc.fixed = Fixed::Neither;
+            }
             for j in 0..vc.point_count {
                 let vcp = &mut vc.points[j];
                 vcp.r_a = points[j] - ca;
                 vcp.r_b = points[j] - cb;
+                vcp.fixed_dv = match vc.fixed {
+                    Fixed::Neither => Vec2::default(),
+                    Fixed::A => cross_sv(wa, vcp.r_a),
+                    Fixed::B => vb + cross_sv(wb, vcp.r_b),
+                };
                 let rn_a = cross(vcp.r_a, normal);
                 let rn_b = cross(vcp.r_b, normal);
                 let k_normal = ma + mb + ia * rn_a * rn_a + ib * rn_b * rn_b;
@@ -1505,89 +1558,23 @@ impl<'s> ContactSolver<'s> {
                 wb += ib * cross(vcp.r_b, p);
                 vb += mb * p;
             }
-            velocities[vc.index_a] = Velocity { v: va, w: wa };
-            velocities[vc.index_b] = Velocity { v: vb, w: wb };
+            // (A fixed body's updates leave it as it was: see [`Fixed`].)
+            if vc.fixed != Fixed::A {
+                velocities[vc.index_a] = Velocity { v: va, w: wa };
+            }
+            if vc.fixed != Fixed::B {
+                velocities[vc.index_b] = Velocity { v: vb, w: wb };
+            }
         }
     }
 
     fn solve_velocity_constraints(&mut self, velocities: &mut [Velocity]) {
         for vc in self.vcs.iter_mut() {
-            let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
-            let (mut va, mut wa) = (velocities[vc.index_a].v, velocities[vc.index_a].w);
-            let (mut vb, mut wb) = (velocities[vc.index_b].v, velocities[vc.index_b].w);
-            let normal = vc.normal;
-            let tangent = cross_vs(normal, 1.0);
-            let friction = vc.friction;
-            for vcp in &mut vc.points[..vc.point_count] {
-                let dv = vb + cross_sv(wb, vcp.r_b) - va - cross_sv(wa, vcp.r_a);
-                let vt = dot(dv, tangent) - 0.0;
-                let mut lambda = vcp.tangent_mass * (-vt);
-                let max_friction = friction * vcp.normal_impulse;
-                let new_impulse = clamp(vcp.tangent_impulse + lambda, -max_friction, max_friction);
-                lambda = new_impulse - vcp.tangent_impulse;
-                vcp.tangent_impulse = new_impulse;
-                let p = lambda * tangent;
-                va -= ma * p;
-                wa -= ia * cross(vcp.r_a, p);
-                vb += mb * p;
-                wb += ib * cross(vcp.r_b, p);
+            match vc.fixed {
+                Fixed::Neither => solve_contact::<0>(vc, velocities),
+                Fixed::A => solve_contact::<1>(vc, velocities),
+                Fixed::B => solve_contact::<2>(vc, velocities),
             }
-            if vc.point_count == 1 {
-                let vcp = &mut vc.points[0];
-                let dv = vb + cross_sv(wb, vcp.r_b) - va - cross_sv(wa, vcp.r_a);
-                let vn = dot(dv, normal);
-                let mut lambda = -vcp.normal_mass * (vn - vcp.velocity_bias);
-                let new_impulse = max(vcp.normal_impulse + lambda, 0.0);
-                lambda = new_impulse - vcp.normal_impulse;
-                vcp.normal_impulse = new_impulse;
-                let p = lambda * normal;
-                va -= ma * p;
-                wa -= ia * cross(vcp.r_a, p);
-                vb += mb * p;
-                wb += ib * cross(vcp.r_b, p);
-            } else {
-                let (cp1, cp2) = (vc.points[0], vc.points[1]);
-                let a = v2(cp1.normal_impulse, cp2.normal_impulse);
-                let dv1 = vb + cross_sv(wb, cp1.r_b) - va - cross_sv(wa, cp1.r_a);
-                let dv2 = vb + cross_sv(wb, cp2.r_b) - va - cross_sv(wa, cp2.r_a);
-                let vn1 = dot(dv1, normal);
-                let vn2 = dot(dv2, normal);
-                let mut b = v2(vn1 - cp1.velocity_bias, vn2 - cp2.velocity_bias);
-                b -= vc.k.mul(a);
-                // The block solver's four cases, in Box2D's order.
-                let mut chosen = None;
-                let x = -vc.normal_mass.mul(b);
-                if x.x >= 0.0 && x.y >= 0.0 {
-                    chosen = Some(x);
-                } else {
-                    let x = v2(-cp1.normal_mass * b.x, 0.0);
-                    let vn2 = vc.k.ex.y * x.x + b.y;
-                    if x.x >= 0.0 && vn2 >= 0.0 {
-                        chosen = Some(x);
-                    } else {
-                        let x = v2(0.0, -cp2.normal_mass * b.y);
-                        let vn1 = vc.k.ey.x * x.y + b.x;
-                        if x.y >= 0.0 && vn1 >= 0.0 {
-                            chosen = Some(x);
-                        } else if b.x >= 0.0 && b.y >= 0.0 {
-                            chosen = Some(v2(0.0, 0.0));
-                        }
-                    }
-                }
-                if let Some(x) = chosen {
-                    let d = x - a;
-                    let p1 = d.x * normal;
-                    let p2 = d.y * normal;
-                    va -= ma * (p1 + p2);
-                    wa -= ia * (cross(cp1.r_a, p1) + cross(cp2.r_a, p2));
-                    vb += mb * (p1 + p2);
-                    wb += ib * (cross(cp1.r_b, p1) + cross(cp2.r_b, p2));
-                    vc.points[0].normal_impulse = x.x;
-                    vc.points[1].normal_impulse = x.y;
-                }
-            }
-            velocities[vc.index_a] = Velocity { v: va, w: wa };
-            velocities[vc.index_b] = Velocity { v: vb, w: wb };
         }
     }
 
@@ -2345,6 +2332,124 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             body.angular_velocity = velocities[i].w;
             world.synchronize_transform(b);
         }
+    }
+}
+
+/// The relative velocity `v_b + w_b x r_b - v_a - w_a x r_a` at a contact point, in Box2D's
+/// order; with a [`Fixed`] body (`FIX` 1: a, 2: b) its constant part read instead.
+#[inline(always)]
+fn relative_velocity<const FIX: u8>(vcp: &VelocityPoint, r_a: Vec2, r_b: Vec2, a: Velocity, b: Velocity) -> Vec2 {
+    match FIX {
+        // `- v_a` with `v_a` `+0.0` is the identity.
+        1 => b.v + cross_sv(b.w, r_b) - vcp.fixed_dv,
+        2 => vcp.fixed_dv - a.v - cross_sv(a.w, r_a),
+        _ => b.v + cross_sv(b.w, r_b) - a.v - cross_sv(a.w, r_a),
+    }
+}
+
+/// The impulse `p` at a contact point applied to its two bodies (`mass`: their inverse
+/// masses and inertias, a's then b's), but not to a [`Fixed`] body (`FIX` 1: a, 2: b).
+#[inline(always)]
+fn apply_impulse<const FIX: u8>(
+    mass: (f32, f32, f32, f32),
+    vcp: &VelocityPoint,
+    p: Vec2,
+    a: &mut Velocity,
+    b: &mut Velocity,
+) {
+    let (ma, ia, mb, ib) = mass;
+    if FIX != 1 {
+        a.v -= ma * p;
+        a.w -= ia * cross(vcp.r_a, p);
+    }
+    if FIX != 2 {
+        b.v += mb * p;
+        b.w += ib * cross(vcp.r_b, p);
+    }
+}
+
+/// `b2ContactSolver::SolveVelocityConstraints` for one contact (`FIX`: its [`Fixed`] body,
+/// 0 none, 1 a, 2 b, whose updates are left out).
+#[inline(always)]
+fn solve_contact<const FIX: u8>(vc: &mut VelocityConstraint, velocities: &mut [Velocity]) {
+    let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
+    let vc_mass = (ma, ia, mb, ib);
+    let mut a = velocities[vc.index_a];
+    let mut b = velocities[vc.index_b];
+    let normal = vc.normal;
+    let tangent = cross_vs(normal, 1.0);
+    let friction = vc.friction;
+    for vcp in &mut vc.points[..vc.point_count] {
+        let dv = relative_velocity::<FIX>(vcp, vcp.r_a, vcp.r_b, a, b);
+        let vt = dot(dv, tangent) - 0.0;
+        let mut lambda = vcp.tangent_mass * (-vt);
+        let max_friction = friction * vcp.normal_impulse;
+        let new_impulse = clamp(vcp.tangent_impulse + lambda, -max_friction, max_friction);
+        lambda = new_impulse - vcp.tangent_impulse;
+        vcp.tangent_impulse = new_impulse;
+        let p = lambda * tangent;
+        apply_impulse::<FIX>(vc_mass, vcp, p, &mut a, &mut b);
+    }
+    if vc.point_count == 1 {
+        let vcp = &mut vc.points[0];
+        let dv = relative_velocity::<FIX>(vcp, vcp.r_a, vcp.r_b, a, b);
+        let vn = dot(dv, normal);
+        let mut lambda = -vcp.normal_mass * (vn - vcp.velocity_bias);
+        let new_impulse = max(vcp.normal_impulse + lambda, 0.0);
+        lambda = new_impulse - vcp.normal_impulse;
+        vcp.normal_impulse = new_impulse;
+        let p = lambda * normal;
+        apply_impulse::<FIX>(vc_mass, vcp, p, &mut a, &mut b);
+    } else {
+        let (cp1, cp2) = (vc.points[0], vc.points[1]);
+        let a0 = v2(cp1.normal_impulse, cp2.normal_impulse);
+        let dv1 = relative_velocity::<FIX>(&cp1, cp1.r_a, cp1.r_b, a, b);
+        let dv2 = relative_velocity::<FIX>(&cp2, cp2.r_a, cp2.r_b, a, b);
+        let vn1 = dot(dv1, normal);
+        let vn2 = dot(dv2, normal);
+        let mut rhs = v2(vn1 - cp1.velocity_bias, vn2 - cp2.velocity_bias);
+        rhs -= vc.k.mul(a0);
+        // The block solver's four cases, in Box2D's order.
+        let mut chosen = None;
+        let x = -vc.normal_mass.mul(rhs);
+        if x.x >= 0.0 && x.y >= 0.0 {
+            chosen = Some(x);
+        } else {
+            let x = v2(-cp1.normal_mass * rhs.x, 0.0);
+            let vn2 = vc.k.ex.y * x.x + rhs.y;
+            if x.x >= 0.0 && vn2 >= 0.0 {
+                chosen = Some(x);
+            } else {
+                let x = v2(0.0, -cp2.normal_mass * rhs.y);
+                let vn1 = vc.k.ey.x * x.y + rhs.x;
+                if x.y >= 0.0 && vn1 >= 0.0 {
+                    chosen = Some(x);
+                } else if rhs.x >= 0.0 && rhs.y >= 0.0 {
+                    chosen = Some(v2(0.0, 0.0));
+                }
+            }
+        }
+        if let Some(x) = chosen {
+            let d = x - a0;
+            let p1 = d.x * normal;
+            let p2 = d.y * normal;
+            if FIX != 1 {
+                a.v -= ma * (p1 + p2);
+                a.w -= ia * (cross(cp1.r_a, p1) + cross(cp2.r_a, p2));
+            }
+            if FIX != 2 {
+                b.v += mb * (p1 + p2);
+                b.w += ib * (cross(cp1.r_b, p1) + cross(cp2.r_b, p2));
+            }
+            vc.points[0].normal_impulse = x.x;
+            vc.points[1].normal_impulse = x.y;
+        }
+    }
+    if FIX != 1 {
+        velocities[vc.index_a] = a;
+    }
+    if FIX != 2 {
+        velocities[vc.index_b] = b;
     }
 }
 
