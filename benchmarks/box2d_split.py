@@ -87,14 +87,21 @@ def core_group(path: str) -> str:
     return "unknown: " + path
 
 
+# NumPy's OpenBLAS starts threads that spin while idle: what they count depends on how
+# valgrind schedules them, not on the step, so their instructions (the function and what it
+# calls) are left out; the loop also runs with OPENBLAS_NUM_THREADS=1.
+IDLE = "blas_thread_server"
+
+
 def parse(path: str) -> tuple[collections.Counter, collections.Counter]:
     """Exclusive instructions by shared object, and those of ``_core`` by the source file of
     the code (inlined code counted in its own file: needs the extension's line tables)."""
     by_obj: collections.Counter = collections.Counter()
     by_core_file: collections.Counter = collections.Counter()
     names: dict[str, dict[str, str]] = {"ob": {}, "fn": {}, "fl": {}}
-    ob = fl = cur = ""
-    skip_next = False
+    ob = fl = cur = fn = ""
+    call_ob = ""
+    in_call = False
 
     def name(kind: str, value: str) -> str:
         m = NAME.match(value)
@@ -108,33 +115,39 @@ def parse(path: str) -> tuple[collections.Counter, collections.Counter]:
         for line in f:
             c = line[:1]
             if c.isdigit() or c in "+-*":
-                if skip_next:  # a call's inclusive cost, not this function's own
-                    skip_next = False
-                    continue
                 parts = line.split()
                 if len(parts) < 2:
                     continue
                 ir = int(parts[1])
+                if in_call:  # a call's inclusive cost, not this function's own
+                    in_call = False
+                    if fn == IDLE:  # what the idle thread called is left out of its callee
+                        by_obj[call_ob] -= ir
+                    call_ob = ob
+                    continue
+                if fn == IDLE:
+                    continue
                 by_obj[ob] += ir
                 if os.path.basename(ob).startswith("_core"):
                     by_core_file[cur] += ir
             elif line.startswith("ob="):
-                ob = name("ob", line[3:].strip())
+                ob = call_ob = name("ob", line[3:].strip())
             elif line.startswith("fl="):
                 fl = cur = name("fl", line[3:].strip())
             elif line.startswith(("fi=", "fe=")):
                 cur = name("fl", line[3:].strip())
             elif line.startswith("fn="):
-                name("fn", line[3:].strip())
+                fn = name("fn", line[3:].strip())
                 cur = fl
+                call_ob = ob
             elif line.startswith("cob="):
-                name("ob", line[4:].strip())
-            elif line.startswith("cfi=") or line.startswith("cfl="):
+                call_ob = name("ob", line[4:].strip())
+            elif line.startswith(("cfi=", "cfl=")):
                 name("fl", line[4:].strip())
             elif line.startswith("cfn="):
                 name("fn", line[4:].strip())
             elif line.startswith("calls="):
-                skip_next = True
+                in_call = True
     return by_obj, by_core_file
 
 
@@ -149,6 +162,7 @@ def run(
             capture_output=True,
             text=True,
             check=True,
+            env={**os.environ, "OPENBLAS_NUM_THREADS": "1"},
         )
         return parse(out)
 
@@ -211,6 +225,7 @@ def main() -> None:
     ap.add_argument("--more", type=int, default=500, help="steps the longer run adds (500)")
     ap.add_argument("--keep", help="a directory to keep callgrind's output files in")
     ap.add_argument("--files", dest="functions", type=int, default=16, help="largest parts of _core shown (16)")
+    ap.add_argument("--parse", help="only read the files --keep kept in this directory")
     ap.add_argument("--time", type=int, default=0, help="time R runs instead of counting (0: count)")
     args = ap.parse_args()
     if args.time:
@@ -226,8 +241,12 @@ def main() -> None:
     most = args.steps + args.more
     for env_id in args.env_ids:
         for lib in args.libs:
-            obj0, fn0 = run(lib, env_id, args.steps, most, args.keep)
-            obj1, fn1 = run(lib, env_id, most, most, args.keep)
+            if args.parse:
+                obj0, fn0 = parse(os.path.join(args.parse, f"callgrind.{lib}.{env_id}.{args.steps}"))
+                obj1, fn1 = parse(os.path.join(args.parse, f"callgrind.{lib}.{env_id}.{most}"))
+            else:
+                obj0, fn0 = run(lib, env_id, args.steps, most, args.keep)
+                obj1, fn1 = run(lib, env_id, most, most, args.keep)
             groups: collections.Counter = collections.Counter()
             for ob in set(obj0) | set(obj1):
                 groups[group(ob)] += obj1[ob] - obj0[ob]
