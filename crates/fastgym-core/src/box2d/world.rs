@@ -1500,6 +1500,12 @@ impl<'s> ContactSolver<'s> {
             if !resting {
                 vc.fixed = Fixed::Neither;
             }
+            #[cfg(test)]
+            if tests::LITERAL.get() {
+                vc.fixed = Fixed::Neither;
+            } else if vc.fixed != Fixed::Neither {
+                tests::FIXED.set(tests::FIXED.get() + 1);
+            }
             for j in 0..vc.point_count {
                 let vcp = &mut vc.points[j];
                 vcp.r_a = points[j] - ca;
@@ -2042,7 +2048,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     #[inline(always)]
     fn probe_due(&self) -> bool {
         #[cfg(test)]
-        if tests::NO_DRIFTS.get() {
+        if tests::LITERAL.get() {
             return false;
         }
         self.solver.vcs.is_empty() && self.done % PROBE_EVERY == PROBE_EVERY - 1

@@ -1,5 +1,6 @@
-//! The drifts' shortcut ([`super::IslandSolve::probe`]) against every velocity iteration
-//! run in full: the envs' whole states must stay the same bit for bit.
+//! The solver's exact shortcuts, the drifts ([`super::IslandSolve::probe`]) and the contacts'
+//! fixed bodies ([`super::Fixed`]), against every velocity iteration run in full with every
+//! impulse applied to both bodies: the envs' whole states must stay the same bit for bit.
 
 use std::cell::Cell;
 
@@ -12,18 +13,21 @@ use crate::rng::Generator;
 use crate::vector::BLOCK;
 
 thread_local! {
-    /// Set: no island solve looks for drifts, every velocity iteration runs in full.
-    pub(super) static NO_DRIFTS: Cell<bool> = const { Cell::new(false) };
+    /// Set: Box2D's solve as it is written: no island solve looks for drifts, every velocity
+    /// iteration runs in full, and no contact's body is taken as fixed.
+    pub(super) static LITERAL: Cell<bool> = const { Cell::new(false) };
     /// How many velocity iterations were done as drifts.
     pub(super) static DRIFTS: Cell<u64> = const { Cell::new(0) };
+    /// How many contact constraints were solved with a fixed body.
+    pub(super) static FIXED: Cell<u64> = const { Cell::new(0) };
 }
 
 /// Steps a block of sub-envs with `Env::step_block` (in lock step, some lanes left out at
 /// times, or every third step one by one as for mixed parameters) and copies of them with
-/// `Env::step`, both with drifts, and other copies with `Env::step` and every iteration in
-/// full, resetting them all at episode ends (or after `limit` steps): the three states must
-/// be the same (as their snapshots' words) after every step, and some iterations must have
-/// been drifts.
+/// `Env::step`, both with the shortcuts, and other copies with `Env::step` and Box2D's solve
+/// as written ([`LITERAL`]), resetting them all at episode ends (or after `limit` steps):
+/// the three states must be the same (as their snapshots' words) after every step, and some
+/// iterations must have been drifts and some contacts solved with a fixed body.
 fn check<E: Env>(p: &E::Params, steps: usize, limit: usize, action: fn(&mut Generator) -> E::Action)
 where
     E::Params: Clone,
@@ -39,7 +43,7 @@ where
     let mut draw = Generator::from_seed(7);
     let mut out = vec![(Outcome { reward: 0.0, terminated: false, truncated: false }, E::Info::default()); BLOCK];
     let mut t = [0usize; BLOCK];
-    let before = DRIFTS.get();
+    let (before, fixed_before) = (DRIFTS.get(), FIXED.get());
     for step in 0..steps {
         let live: [bool; BLOCK] = std::array::from_fn(|j| (step + j) % 11 != 0);
         let actions: Vec<E::Action> = (0..BLOCK).map(|_| action(&mut draw)).collect();
@@ -47,9 +51,9 @@ where
         E::step_block(&params, step % 3 != 0, &mut block, &actions, &live, &mut rngs, &mut out);
         for j in (0..BLOCK).filter(|&j| live[j]) {
             let (o, _) = E::step(p, &mut alone[j], actions[j], alone_rngs[j].as_mut().unwrap());
-            NO_DRIFTS.set(true);
+            LITERAL.set(true);
             let (f, _) = E::step(p, &mut full[j], actions[j], full_rngs[j].as_mut().unwrap());
-            NO_DRIFTS.set(false);
+            LITERAL.set(false);
             let want = words(&full[j]);
             assert_eq!(words(&alone[j]), want, "step {step}, sub-env {j}: a step with drifts");
             assert_eq!(words(&block[j]), want, "step {step}, sub-env {j}: a lock step with drifts");
@@ -69,6 +73,7 @@ where
         }
     }
     assert!(DRIFTS.get() - before > 1000, "only {} drifts", DRIFTS.get() - before);
+    assert!(FIXED.get() - fixed_before > 100, "only {} contacts with a fixed body", FIXED.get() - fixed_before);
 }
 
 #[test]
