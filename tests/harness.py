@@ -60,6 +60,26 @@ CLONES = [
 BIG_SEEDS = [2**32, 2**64 + 1, 2**127, 2**300 + 5]
 
 
+#: A frame rate at which a ``human`` window's clock never waits.
+UNPACED_FPS = 10_000
+
+
+def unpace(monkeypatch: pytest.MonkeyPatch, env_id: str) -> None:
+    """Until the test ends, the ``human`` windows of ``env_id``'s envs, fastgym's and
+    Gymnasium's, made from now on (by the test or by ``check_env``), skip their clock's wait
+    after each frame: both classes' ``render_fps`` is ``UNPACED_FPS``, which each side's
+    ``clock.tick`` reads (the toy text's 4 fps wait a quarter second a frame; no test asserts
+    a pace, which benchmarks/ measures). Every drawing call stays as it was."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (an old id's deprecation, at make)
+        classes = [type(fastgym.make(env_id).unwrapped)]
+        if env_id in gym.registry:
+            classes.append(type(gym.make(env_id, disable_env_checker=True).unwrapped))
+    for cls in classes:
+        if "render_fps" in cls.metadata:
+            monkeypatch.setitem(cls.metadata, "render_fps", UNPACED_FPS)
+
+
 def rng_state(env: gym.Env) -> dict:
     return env.unwrapped.np_random.bit_generator.state
 
