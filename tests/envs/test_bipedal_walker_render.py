@@ -126,6 +126,7 @@ def test_human_mode_opens_a_window_and_keeps_the_lidar_in_step(monkeypatch):
     stepped beside it draws the same ray as Gymnasium's window shows."""
     pytest.importorskip("pygame")
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    h.unpace(monkeypatch, "BipedalWalker-v3")  # (both windows' clocks skip their 20 ms waits)
     ours = fastgym.make("BipedalWalker-v3", render_mode="human")
     theirs = gym.make("BipedalWalker-v3", render_mode="human")
     ours.reset(seed=2)

@@ -332,6 +332,7 @@ def test_human_mode_shows_gymnasiums_1000x800_surface(monkeypatch):
     after each env's step (the two share pygame's one display), is Gymnasium's."""
     pygame = pytest.importorskip("pygame")
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    h.unpace(monkeypatch, ID)  # (both windows' clocks skip their 20 ms waits)
     ours = fastgym.make(ID, render_mode="human")
     theirs = gym.make(ID, render_mode="human", disable_env_checker=True)
     sparse = SparseFrames(theirs)  # (Gymnasium's observation, drawn besides the window, sparsely)

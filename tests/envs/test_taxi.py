@@ -148,7 +148,8 @@ def test_np_random_is_shared_in_the_rain():
     h.assert_np_random_shared(*h.pair("Taxi-v4", is_rainy=True), lambda: next(actions) % 6, rounds=60)
 
 
-def test_check_env_passes_without_warnings_in_the_rain_with_a_fickle_passenger():
+def test_check_env_passes_without_warnings_in_the_rain_with_a_fickle_passenger(monkeypatch):
+    h.unpace(monkeypatch, "Taxi-v4")  # (check_env draws in human mode too)
     kwargs = {"is_rainy": True, "fickle_passenger": True}
     assert h.warnings_of(lambda: check_env(fastgym.make("Taxi-v4", **kwargs).unwrapped)) == []
 
