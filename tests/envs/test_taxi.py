@@ -251,13 +251,21 @@ def test_rgb_array_looks_like_gymnasiums():
     u = ours.unwrapped
     rng = np.random.default_rng(0)
     ratios = []
+    drawn = {}  # Gymnasium's frame of each (state, heading): a state's headings are each other's nearby
+
+    def gymnasiums(s, heading):
+        if (s, heading) not in drawn:
+            drawn[s, heading] = _frame(theirs, s, heading)
+        return drawn[s, heading]
+
     for s in rng.choice(500, size=8, replace=False):
         r, c, p, d = u.decode(int(s))
         for heading in (0, 1, 2, 3):
-            mine, ref = _frame(ours, int(s), heading), _frame(theirs, int(s), heading)
+            mine, ref = _frame(ours, int(s), heading), gymnasiums(int(s), heading)
             assert mine.shape == ref.shape == (456, 536, 3) and ours.render().dtype == np.uint8
             # The whole picture is close: the same background, pads and walls.
-            assert np.abs(mine - ref).mean() < 3.0, (s, heading)
+            off = np.abs(mine - ref)
+            assert off.mean() < 3.0, (s, heading)
             nearby = [
                 (u.encode(min(r + 1, 4), c, p, d), heading),
                 (u.encode(r, (c + 1) % 5, p, d), heading),
@@ -267,11 +275,11 @@ def test_rgb_array_looks_like_gymnasiums():
                 (int(s), (heading + 2) % 4),
             ]
             for s2, h2 in nearby:
-                other = _frame(theirs, s2, h2)
+                other = gymnasiums(s2, h2)
                 region = np.any(other != ref, axis=-1)
                 if region.sum() < 50:
                     continue
-                right = np.abs(mine - ref)[region].mean()
+                right = off[region].mean()
                 wrong = np.abs(mine - other)[region].mean()
                 # (A taxi on a pad, facing east or west, is the closest call: about 0.83.)
                 assert right < 0.9 * wrong, (u.decode(int(s)), heading, u.decode(s2), h2, right, wrong)
