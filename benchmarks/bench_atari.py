@@ -105,7 +105,7 @@ def main(argv=None) -> dict:
     args = parser.parse_args(argv)
     s = Settings(num_envs=args.num_envs, out=args.out)
     if args.quick:
-        s.single_steps, s.batch_steps, s.runs = 200, 50, 2
+        s.single_steps, s.batch_steps, s.runs = 50, 10, 1
 
     import ale_py
     import gymnasium
