@@ -271,15 +271,18 @@ CHECK_ENV_CASES = [(i, mode) for i in h.OWN_IDS for mode in (None, "rgb_array") 
 @pytest.mark.parametrize("env_id, render_mode", CHECK_ENV_CASES)
 def test_check_env_warns_only_what_it_warns_for_gymnasiums_own(env_id, render_mode, monkeypatch):
     h.unpace(monkeypatch, env_id)  # (check_env draws in each mode, human too)
+    # Its render check makes and draws an env in each declared mode, the same loop whatever
+    # the env's own mode: the None case leaves it to the rgb_array case, where there is one.
+    skip = render_mode is None and (env_id, "rgb_array") in CHECK_ENV_CASES
     env = fastgym.make(env_id, render_mode=render_mode).unwrapped
-    ours = h.warnings_of(lambda: check_env(env))
+    ours = h.warnings_of(lambda: check_env(env, skip_render_check=skip))
     count, about = CHECK_ENV_WARNS.get(env_id, (0, ""))
     assert len(ours) == count and all(about in m for m in ours), ours
     if env_id in h.REFERENCE_IDS:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # (an old id's deprecation, at make)
             theirs = gym.make(env_id, render_mode=render_mode).unwrapped
-        assert ours == h.warnings_of(lambda: check_env(theirs))
+        assert ours == h.warnings_of(lambda: check_env(theirs, skip_render_check=skip))
 
 
 # -- copies --------------------------------------------------------------------------------------
