@@ -100,10 +100,27 @@ def _container(x: Any) -> type | None:
     return None
 
 
+#: Leaf types compared with ``==`` (as the last branch below does), taken on the fast path.
+_PLAIN = frozenset({int, bool, str, type(None)})
+
+
 def assert_same_value(a: Any, b: Any, where: Any = None) -> None:
     """``a`` and ``b`` are the same: the same Python type, and for arrays the same dtype, shape
     and bytes, for floats the same bits (so -0.0 is not 0.0), recursively through tuples, lists
     and dicts (which may be read-only subclasses, as fastgym's copies of its model are)."""
+    # The leaves of nearly every step (an array, a float, an int or bool), of one exact type,
+    # pass here on the checks the walk below makes for them; anything else, or a difference,
+    # goes to the walk, which asserts it with its message.
+    leaf = type(a)
+    if leaf is type(b):
+        if leaf is np.ndarray:
+            if a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes():
+                return
+        elif leaf is float:
+            if _float_bits(a) == _float_bits(b):
+                return
+        elif leaf in _PLAIN and a == b:
+            return
     kind = _container(a)
     if kind is not None:
         assert _container(b) is kind, (where, _short(a), _short(b))
