@@ -60,6 +60,26 @@ CLONES = [
 BIG_SEEDS = [2**32, 2**64 + 1, 2**127, 2**300 + 5]
 
 
+#: A frame rate at which a ``human`` window's clock never waits.
+UNPACED_FPS = 10_000
+
+
+def unpace(monkeypatch: pytest.MonkeyPatch, env_id: str) -> None:
+    """Until the test ends, the ``human`` windows of ``env_id``'s envs, fastgym's and
+    Gymnasium's, made from now on (by the test or by ``check_env``), skip their clock's wait
+    after each frame: both classes' ``render_fps`` is ``UNPACED_FPS``, which each side's
+    ``clock.tick`` reads (the toy text's 4 fps wait a quarter second a frame; no test asserts
+    a pace, which benchmarks/ measures). Every drawing call stays as it was."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (an old id's deprecation, at make)
+        classes = [type(fastgym.make(env_id).unwrapped)]
+        if env_id in gym.registry:
+            classes.append(type(gym.make(env_id, disable_env_checker=True).unwrapped))
+    for cls in classes:
+        if "render_fps" in cls.metadata:
+            monkeypatch.setitem(cls.metadata, "render_fps", UNPACED_FPS)
+
+
 def rng_state(env: gym.Env) -> dict:
     return env.unwrapped.np_random.bit_generator.state
 
@@ -80,10 +100,27 @@ def _container(x: Any) -> type | None:
     return None
 
 
+#: Leaf types compared with ``==`` (as the last branch below does), taken on the fast path.
+_PLAIN = frozenset({int, bool, str, type(None)})
+
+
 def assert_same_value(a: Any, b: Any, where: Any = None) -> None:
     """``a`` and ``b`` are the same: the same Python type, and for arrays the same dtype, shape
     and bytes, for floats the same bits (so -0.0 is not 0.0), recursively through tuples, lists
     and dicts (which may be read-only subclasses, as fastgym's copies of its model are)."""
+    # The leaves of nearly every step (an array, a float, an int or bool), of one exact type,
+    # pass here on the checks the walk below makes for them; anything else, or a difference,
+    # goes to the walk, which asserts it with its message.
+    leaf = type(a)
+    if leaf is type(b):
+        if leaf is np.ndarray:
+            if a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes():
+                return
+        elif leaf is float:
+            if _float_bits(a) == _float_bits(b):
+                return
+        elif leaf in _PLAIN and a == b:
+            return
     kind = _container(a)
     if kind is not None:
         assert _container(b) is kind, (where, _short(a), _short(b))
