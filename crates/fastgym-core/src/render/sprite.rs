@@ -259,7 +259,7 @@ impl<const N: usize> ShrinkLine<N> {
         let mut short = Vec::new();
         let mut k = 0;
         for &(end, _) in &steps.ends {
-            if !(N == 3 && cfg!(target_arch = "x86_64") && end - k <= 10 && k * 3 + 33 <= src_len * 3) {
+            if !(N == 3 && SHORT_RUNS_BY_SIMD && end - k <= 10 && k * 3 + 33 <= src_len * 3) {
                 break;
             }
             short.push((k * 3, end - k));
@@ -313,6 +313,11 @@ impl<const N: usize> ShrinkLine<N> {
         }
     }
 }
+
+/// Whether [`short_runs_rgb`] sums a line's first short RGB runs (SSE2, on x86-64 only).
+/// Elsewhere [`ShrinkLine::new`] gives it no runs, so the run loop sums every run, and the
+/// function only checks that it was given none.
+const SHORT_RUNS_BY_SIMD: bool = cfg!(target_arch = "x86_64");
 
 /// Per run length of 0 to 10 RGB pixels, the masks [`short_runs_rgb`] reads 32 bytes
 /// with: the run's red bytes, its green bytes, and all its bytes.
@@ -386,8 +391,11 @@ fn short_runs_rgb(runs: &[(usize, usize)], src: &[u8], prev: Option<&[u8]>, sums
     }
 }
 
+/// Off x86-64 no run is summed here ([`SHORT_RUNS_BY_SIMD`]): `runs` is always empty.
 #[cfg(not(target_arch = "x86_64"))]
-fn short_runs_rgb(_runs: &[(usize, usize)], _src: &[u8], _prev: Option<&[u8]>, _sums: &mut [u16], _end: &mut [u16]) {}
+fn short_runs_rgb(runs: &[(usize, usize)], _src: &[u8], _prev: Option<&[u8]>, _sums: &mut [u16], _end: &mut [u16]) {
+    assert!(runs.is_empty(), "short_runs_rgb: no SIMD sums on this target (SHORT_RUNS_BY_SIMD)");
+}
 
 /// The column pass of [`Shrink`] over whole rows at once: rows are pushed top to bottom
 /// and each output row is written to `out` as it is ended.
@@ -684,6 +692,15 @@ mod tests {
             smoothscale_rgb(&flipped, true, w, h, &mut out);
             assert_eq!(out, want, "{w}x{h} upside down");
         }
+    }
+
+    #[test]
+    fn short_runs_are_given_to_the_simd_sums_only_where_they_exist() {
+        // CarRacing's rows (1000 pixels to 96): runs of 10 or 11 pixels, the short ones first.
+        let rgb = ShrinkLine::<3>::new(1000, 96);
+        assert_eq!(!rgb.short.is_empty(), SHORT_RUNS_BY_SIMD);
+        assert!(rgb.short.iter().all(|&(b, n)| n <= 10 && b + 33 <= 3000));
+        assert!(ShrinkLine::<4>::new(1000, 96).short.is_empty());
     }
 
     #[test]
