@@ -927,6 +927,10 @@ impl<const CONTINUOUS: bool> Env for CarRacingEnv<CONTINUOUS> {
     type Info = Info;
     type Options = ResetOptions;
     const OBS_LEN: usize = OBS_LEN;
+    /// A step draws the frame (milliseconds): a batch of two is worth splitting, one
+    /// sub-env at a time to whichever thread is free.
+    const PARALLEL_CHUNK: usize = 1;
+    const PARALLEL_PART: Option<usize> = Some(1);
 
     fn reset(p: &CarRacing, rng: &mut Generator, o: &ResetOptions) -> Result<(State, Info)> {
         Self::reset_after(p, None, rng, o)

@@ -196,6 +196,13 @@ pub trait Env: 'static {
     /// hand to a thread. The default suits steps of tens of nanoseconds; an env whose step
     /// takes microseconds (the Box2D envs) sets a few.
     const PARALLEL_CHUNK: usize = crate::vector::MIN_CHUNK;
+    /// How a split batch step is cut into parts. `None` (the default): one part of whole
+    /// [`crate::vector::BLOCK`]s per thread, each thread stepping the same sub-envs from one
+    /// step to the next (their data stays in its core's cache). `Some(k)`: parts of `k`
+    /// sub-envs, each claimed by whichever thread is free, for an env whose sub-env step
+    /// takes milliseconds (CarRacing's frame): the threads share the work however the
+    /// machine's load delays one of them, and even a batch of 8 uses every thread.
+    const PARALLEL_PART: Option<usize> = None;
 
     /// Whether `reset` would accept `options`, drawing nothing (the default options always pass).
     fn check_options(_p: &Self::Params, _options: &Self::Options) -> Result<()> {

@@ -423,11 +423,17 @@ impl<E: Env> Batch<E> {
             self.ended += stepped(rows);
             return if stopped.into_inner() { Err(Error::Interrupted) } else { Ok(()) };
         }
-        // One part of whole blocks per thread: the caller claims the first and each helper
-        // the next, so that a sub-env is stepped by the same thread (and its data stays in
-        // that core's cache) from one step to the next.
-        let parts = threads.min(n / min_chunk).clamp(1, pool::MAX_PARTS);
-        let chunk = n.div_ceil(parts).next_multiple_of(BLOCK);
+        // By default one part of whole blocks per thread: the caller claims the first and
+        // each helper the next, so that a sub-env is stepped by the same thread (and its data
+        // stays in that core's cache) from one step to the next. An env with slow steps asks
+        // for small parts, claimed in turn by whichever thread is free.
+        let chunk = match E::PARALLEL_PART {
+            Some(k) => k.max(1).max(n.div_ceil(pool::MAX_PARTS)),
+            None => {
+                let parts = threads.min(n / min_chunk).clamp(1, pool::MAX_PARTS);
+                n.div_ceil(parts).next_multiple_of(BLOCK)
+            }
+        };
         let pieces: Vec<Mutex<Option<Rows<'_, E>>>> =
             rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();
         let ended = AtomicUsize::new(0);

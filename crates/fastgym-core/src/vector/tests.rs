@@ -136,6 +136,32 @@ fn a_box2d_batch_does_not_depend_on_the_number_of_threads() {
     assert!(one.3.iter().any(|&t| t), "the time limit truncates (and the sub-envs reset)");
 }
 
+/// A CarRacing batch (`PARALLEL_PART`: parts of one sub-env, claimed by whichever thread
+/// is free) gives the same observations and rewards on one thread and on three.
+#[test]
+fn a_batch_cut_in_parts_of_one_does_not_depend_on_the_number_of_threads() {
+    use crate::envs::car_racing::{Action, CarRacing, CarRacingEnv};
+    let n = 5;
+    let run = |threads: usize| {
+        let pool = Pool::new(threads - 1);
+        let mut b = Batch::<CarRacingEnv<true>>::seeded(CarRacing::default(), n, AutoresetMode::NextStep, Some(3));
+        let mut a = Generator::from_seed(5);
+        let mut acc = (vec![], vec![]);
+        for _ in 0..4 {
+            let actions: Vec<Action> = (0..n)
+                .map(|_| Action::Continuous([a.uniform(-1.0, 1.0), a.uniform(0.0, 1.0), a.uniform(0.0, 1.0)]))
+                .collect();
+            b.step_in(&actions, &pool).unwrap();
+            acc.0.extend_from_slice(&b.obs);
+            acc.1.extend(b.rewards.iter().map(|r| r.to_bits()));
+        }
+        acc
+    };
+    let one = run(1);
+    assert!(one.0.iter().any(|&v| v != one.0[0]), "the frames are drawn");
+    assert_eq!(one, run(3));
+}
+
 #[test]
 fn a_sub_env_of_a_batch_is_the_single_env() {
     let env = CartPole::default();
