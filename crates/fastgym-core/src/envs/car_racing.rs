@@ -679,17 +679,18 @@ impl State {
     /// The `road_poly` list: each tile (its colour the road's once a contact touched it), and
     /// after it its border where it has one.
     pub fn road_poly(&self) -> Vec<RoadPoly> {
+        self.road_polys().collect()
+    }
+
+    /// [`State::road_poly`]'s polygons in its order, made as they are asked for.
+    pub fn road_polys(&self) -> impl Iterator<Item = RoadPoly> + '_ {
         let track = self.track();
-        let mut out = Vec::with_capacity(2 * track.len());
-        for i in 0..track.len() {
+        (0..track.len()).flat_map(move |i| {
             let c = 0.01 * (i % 3) as f64 * 255.0;
             let color = if self.recolored[i] { self.colors.road } else { self.colors.road.map(|r| r + c) };
-            out.push(RoadPoly { points: tile_corners(track, i), color, tile: Some(i) });
-            if self.border[i] {
-                out.push(border_poly(track, i));
-            }
-        }
-        out
+            let tile = RoadPoly { points: tile_corners(track, i), color, tile: Some(i) };
+            std::iter::once(tile).chain(self.border[i].then(|| border_poly(track, i)))
+        })
     }
 
     /// The world's first step and `Collide` of the sensors, before `World::step`.

@@ -20,8 +20,8 @@
 //! `pygame.draw.lines(..., width=2)`.
 
 use super::gfx::{
-    c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair_below,
-    rotate_rad, sint16_points,
+    aapolygon_below, c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_below,
+    filled_polygon_covers, rotate_rad, sint16, sint16_points, Turn,
 };
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
@@ -54,11 +54,11 @@ fn rgb(c: [f64; 3]) -> Rgb {
     Rgb(channel(c[0]), channel(c[1]), channel(c[2]))
 }
 
-/// The view: `zoom`, `translation` and `angle` of `_render`.
+/// The view: `zoom`, `translation` and `angle` of `_render` (its turn found once).
 struct View {
     zoom: f64,
     trans: (f64, f64),
-    angle: f64,
+    turn: Turn,
 }
 
 impl View {
@@ -69,17 +69,17 @@ impl View {
         let scroll_x = -f64::from(hull.xf.p.x) * zoom;
         let scroll_y = -f64::from(hull.xf.p.y) * zoom;
         let t = rotate_rad((scroll_x, scroll_y), angle);
-        View { zoom, trans: (WINDOW_W as f64 / 2.0 + t.0, WINDOW_H as f64 / 4.0 + t.1), angle }
+        View { zoom, trans: (WINDOW_W as f64 / 2.0 + t.0, WINDOW_H as f64 / 4.0 + t.1), turn: Turn::new(angle) }
+    }
+
+    /// A point turned (`rotate_rad`), zoomed and moved.
+    fn at(&self, p: (f64, f64)) -> (f64, f64) {
+        let c = self.turn.apply(p);
+        (c.0 * self.zoom + self.trans.0, c.1 * self.zoom + self.trans.1)
     }
 
     fn place(&self, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-        points
-            .iter()
-            .map(|&p| {
-                let c = rotate_rad(p, self.angle);
-                (c.0 * self.zoom + self.trans.0, c.1 * self.zoom + self.trans.1)
-            })
-            .collect()
+        points.iter().map(|&p| self.at(p)).collect()
     }
 }
 
@@ -91,12 +91,20 @@ const BAND_ROWS: usize = WINDOW_H * 5 / 40;
 
 /// `_draw_colored_polygon`: turned, zoomed, moved, skipped when clipped and no corner is
 /// within `MAX_SHAPE_DIM` of the surface; not drawn on the [`BAND_ROWS`].
-fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64)], color: Rgb, view: &View, clip: bool) {
-    let poly = view.place(poly);
+/// (Every polygon it is given has four corners, kept in arrays: a frame draws some thousand.)
+fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64); 4], color: Rgb, view: &View, clip: bool) {
+    let poly = poly.map(|p| view.at(p));
     let m = max_shape_dim();
     let near = |&(x, y): &(f64, f64)| (-m <= x && x <= WINDOW_W as f64 + m) && (-m <= y && y <= WINDOW_H as f64 + m);
     if !clip || poly.iter().any(near) {
-        polygon_pair_below(c, &poly, color, BAND_ROWS);
+        // `polygon_pair_below`: both read the points as Sint16, drawing nothing if one cannot be.
+        let mut p = [(0i16, 0i16); 4];
+        for (q, &(x, y)) in p.iter_mut().zip(&poly) {
+            let (Some(x), Some(y)) = (sint16(x), sint16(y)) else { return };
+            *q = (x, y);
+        }
+        aapolygon_below(c, &p, color, BAND_ROWS);
+        filled_polygon_below(c, &p, color, BAND_ROWS);
     }
 }
 
@@ -134,9 +142,8 @@ fn draw_road(c: &mut Canvas, s: &State, view: &View) {
             colored_polygon(c, &poly, grass, view, true);
         }
     }
-    for p in s.road_poly() {
-        let poly: Vec<(f64, f64)> = p.points.iter().map(|q| (q[0], q[1])).collect();
-        colored_polygon(c, &poly, rgb(p.color), view, true);
+    for p in s.road_polys() {
+        colored_polygon(c, &p.points.map(|q| (q[0], q[1])), rgb(p.color), view, true);
     }
 }
 

@@ -361,9 +361,22 @@ fn filled_polygon_spans(points: &[(i16, i16)], top: usize, height: usize, mut sp
         return;
     }
     let rows = (last - first + 1) as usize;
-    // Each row's crossings, at most `n`, and how many.
-    let mut ints = vec![0i32; rows * n];
-    let mut count = vec![0usize; rows];
+    // Each row's crossings, at most `n`, and how many: in this thread's buffers, kept from
+    // call to call (taken out while in use, so that a call within `span` finds new ones).
+    // A crossing is read only once written (`count`), so `ints` is not cleared.
+    thread_local! {
+        static CROSSINGS: std::cell::Cell<(Vec<i32>, Vec<usize>)> = const { std::cell::Cell::new((Vec::new(), Vec::new())) };
+    }
+    let (mut ints_buf, mut count_buf) = CROSSINGS.take();
+    if ints_buf.len() < rows * n {
+        ints_buf.resize(rows * n, 0);
+    }
+    if count_buf.len() < rows {
+        count_buf.resize(rows, 0);
+    }
+    let ints = &mut ints_buf[..rows * n];
+    let count = &mut count_buf[..rows];
+    count.fill(0);
     for i in 0..n {
         let (ind1, ind2) = if i == 0 { (n - 1, 0) } else { (i - 1, i) };
         let (a, b) = (points[ind1], points[ind2]);
@@ -404,7 +417,7 @@ fn filled_polygon_spans(points: &[(i16, i16)], top: usize, height: usize, mut sp
             }
         }
     }
-    for (r, (xs, &k)) in ints.chunks_exact_mut(n).zip(&count).enumerate() {
+    for (r, (xs, &k)) in ints.chunks_exact_mut(n).zip(&*count).enumerate() {
         let xs = &mut xs[..k];
         if k == 2 {
             if xs[0] > xs[1] {
@@ -422,6 +435,7 @@ fn filled_polygon_spans(points: &[(i16, i16)], top: usize, height: usize, mut sp
             span(y as i16, xa as i16, xb as i16);
         }
     }
+    CROSSINGS.set((ints_buf, count_buf));
 }
 
 /// Whether the box `x - rx ..= x + rx` by `y - ry ..= y + ry` (in `Sint16`, as SDL_gfx
@@ -953,24 +967,46 @@ pub fn draw_rect_outline(c: &mut Canvas, x: i32, y: i32, w: i32, h: i32, color: 
 
 /// `pygame.math.Vector2(p).rotate_rad(angle)`: anticlockwise with y up, the angle first
 /// brought into `[0, 2 pi)`, and turns within 1e-6 of a quarter turn made exactly.
-pub fn rotate_rad((x, y): (f64, f64), angle: f64) -> (f64, f64) {
-    const EPSILON: f64 = 1e-6;
-    let tau = 2.0 * std::f64::consts::PI;
-    let quarter = std::f64::consts::FRAC_PI_2;
-    let mut angle = angle % tau;
-    if angle < 0.0 {
-        angle += tau;
-    }
-    if (angle + EPSILON) % quarter < 2.0 * EPSILON {
-        match ((angle + EPSILON) / quarter) as i32 {
-            1 => (-y, x),
-            2 => (-x, -y),
-            3 => (y, -x),
-            _ => (x, y),
+pub fn rotate_rad(p: (f64, f64), angle: f64) -> (f64, f64) {
+    Turn::new(angle).apply(p)
+}
+
+/// [`rotate_rad`] by one angle, for many points: the angle brought into range, and its
+/// quarter turn or its sine and cosine, found once (the same values for every point).
+#[derive(Clone, Copy, Debug)]
+pub struct Turn {
+    /// The whole quarter turns of a turn within 1e-6 of one, else `None`.
+    quarters: Option<i32>,
+    sin: f64,
+    cos: f64,
+}
+
+impl Turn {
+    pub fn new(angle: f64) -> Turn {
+        const EPSILON: f64 = 1e-6;
+        let tau = 2.0 * std::f64::consts::PI;
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let mut angle = angle % tau;
+        if angle < 0.0 {
+            angle += tau;
         }
-    } else {
-        let (s, c) = (angle.sin(), angle.cos());
-        (c * x - s * y, s * x + c * y)
+        if (angle + EPSILON) % quarter < 2.0 * EPSILON {
+            Turn { quarters: Some(((angle + EPSILON) / quarter) as i32), sin: 0.0, cos: 1.0 }
+        } else {
+            Turn { quarters: None, sin: angle.sin(), cos: angle.cos() }
+        }
+    }
+
+    /// The point `(x, y)` turned.
+    #[inline]
+    pub fn apply(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        match self.quarters {
+            Some(1) => (-y, x),
+            Some(2) => (-x, -y),
+            Some(3) => (y, -x),
+            Some(_) => (x, y),
+            None => (self.cos * x - self.sin * y, self.sin * x + self.cos * y),
+        }
     }
 }
 
