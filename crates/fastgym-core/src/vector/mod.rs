@@ -437,12 +437,18 @@ impl<E: Env> Batch<E> {
         let pieces: Vec<Mutex<Option<Rows<'_, E>>>> =
             rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();
         let ended = AtomicUsize::new(0);
-        pool.run(pieces.len(), &|i| {
+        let piece = |i: usize| {
             let rows = pieces[i].lock().unwrap_or_else(|e| e.into_inner()).take();
             if let Some(rows) = rows {
                 ended.fetch_add(stepped(rows), Ordering::Relaxed);
             }
-        });
+        };
+        // Small parts are asked for by envs whose sub-env steps take milliseconds.
+        if E::PARALLEL_PART.is_some() {
+            pool.run_long(pieces.len(), &piece);
+        } else {
+            pool.run(pieces.len(), &piece);
+        }
         drop(pieces);
         self.ended += ended.into_inner();
         if stopped.into_inner() {

@@ -163,6 +163,18 @@ impl Pool {
     /// Runs `part(0)`, ..., `part(parts - 1)`, each once, across the caller and the
     /// helpers, and returns when all are done. A panic in a part is raised again here.
     pub fn run(&self, parts: usize, part: &(dyn Fn(usize) + Sync)) {
+        self.run_waiting(parts, part, false);
+    }
+
+    /// [`Pool::run`] for parts that take milliseconds: a caller out of parts to claim
+    /// sleeps while the helpers finish theirs (in steps of [`SPIN`]), rather than spin or
+    /// yield for those milliseconds, which on a loaded machine takes the core's time from
+    /// the very helper it waits for.
+    pub fn run_long(&self, parts: usize, part: &(dyn Fn(usize) + Sync)) {
+        self.run_waiting(parts, part, true);
+    }
+
+    fn run_waiting(&self, parts: usize, part: &(dyn Fn(usize) + Sync), sleep: bool) {
         let alone = self.helpers == 0 || parts <= 1 || std::process::id() != self.pid;
         let busy = match self.busy.try_lock() {
             _ if alone => None,
@@ -197,7 +209,9 @@ impl Pool {
         // preempted mid-part, give it the core rather than spin out the time slice.
         let mut spins = 0u32;
         while s.done.load(SeqCst) < parts {
-            if spins < 1 << 16 {
+            if sleep {
+                std::thread::sleep(SPIN);
+            } else if spins < 1 << 16 {
                 spins += 1;
                 std::hint::spin_loop();
             } else {
@@ -240,9 +254,14 @@ mod tests {
             for round in 0..2000 {
                 let parts = 1 + round % 9;
                 let counts: Vec<AtomicU32> = (0..parts).map(|_| AtomicU32::new(0)).collect();
-                pool.run(parts, &|i| {
+                let part = |i: usize| {
                     counts[i].fetch_add(1, SeqCst);
-                });
+                };
+                if round % 2 == 0 {
+                    pool.run(parts, &part);
+                } else {
+                    pool.run_long(parts, &part);
+                }
                 assert!(counts.iter().all(|c| c.load(SeqCst) == 1), "helpers {helpers}, round {round}");
                 if round % 500 == 0 {
                     // Let the helpers fall asleep, so that waking them is tested too.
