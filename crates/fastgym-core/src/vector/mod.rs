@@ -423,20 +423,32 @@ impl<E: Env> Batch<E> {
             self.ended += stepped(rows);
             return if stopped.into_inner() { Err(Error::Interrupted) } else { Ok(()) };
         }
-        // One part of whole blocks per thread: the caller claims the first and each helper
-        // the next, so that a sub-env is stepped by the same thread (and its data stays in
-        // that core's cache) from one step to the next.
-        let parts = threads.min(n / min_chunk).clamp(1, pool::MAX_PARTS);
-        let chunk = n.div_ceil(parts).next_multiple_of(BLOCK);
+        // By default one part of whole blocks per thread: the caller claims the first and
+        // each helper the next, so that a sub-env is stepped by the same thread (and its data
+        // stays in that core's cache) from one step to the next. An env with slow steps asks
+        // for small parts, claimed in turn by whichever thread is free.
+        let chunk = match E::PARALLEL_PART {
+            Some(k) => k.max(1).max(n.div_ceil(pool::MAX_PARTS)),
+            None => {
+                let parts = threads.min(n / min_chunk).clamp(1, pool::MAX_PARTS);
+                n.div_ceil(parts).next_multiple_of(BLOCK)
+            }
+        };
         let pieces: Vec<Mutex<Option<Rows<'_, E>>>> =
             rows.split(chunk).into_iter().map(|r| Mutex::new(Some(r))).collect();
         let ended = AtomicUsize::new(0);
-        pool.run(pieces.len(), &|i| {
+        let piece = |i: usize| {
             let rows = pieces[i].lock().unwrap_or_else(|e| e.into_inner()).take();
             if let Some(rows) = rows {
                 ended.fetch_add(stepped(rows), Ordering::Relaxed);
             }
-        });
+        };
+        // Small parts are asked for by envs whose sub-env steps take milliseconds.
+        if E::PARALLEL_PART.is_some() {
+            pool.run_long(pieces.len(), &piece);
+        } else {
+            pool.run(pieces.len(), &piece);
+        }
         drop(pieces);
         self.ended += ended.into_inner();
         if stopped.into_inner() {
