@@ -33,7 +33,7 @@ echo "[fastgym] installing dependencies"
 python -m pip install --quiet --disable-pip-version-check -r requirements/dev.txt
 # The wheel test's dependencies, downloaded once into .venv/wheelhouse (kept while pyproject's
 # requirements stay the same), so that its installs need no index.
-python scripts/wheelhouse
+python scripts/wheelhouse || echo "[fastgym] no wheelhouse: the wheel test will install from the index"
 echo "[fastgym] building the extension (release)"
 # The extension is one abi3 module (_core.abi3.so); an older per-version build left beside it
 # would be imported first (Python prefers the version-tagged name), so it goes.
