@@ -789,7 +789,8 @@ def _heatmap_axes_class():
                 known = {text for text, _ in measured}
                 others = [artist for artist in self.get_default_bbox_extra_artists() if artist not in known]
                 box = super().get_tightbbox(renderer, bbox_extra_artists=others, **kwargs)
-                boxes = [b for _, b in measured if (b.width != 0 or b.height != 0) and np.isfinite(b.extents).all()]
+                # Kept as Axes.get_tightbbox keeps its artists' boxes.
+                boxes = [b for _, b in measured if 0 < b.width < np.inf and 0 < b.height < np.inf]
                 return Bbox.union([box, *boxes]) if boxes else box
 
         HeatmapAxes.__module__ = __name__
