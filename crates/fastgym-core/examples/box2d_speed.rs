@@ -17,36 +17,8 @@ use fastgym_core::envs::Env;
 use fastgym_core::rng::Generator;
 use fastgym_core::vector::BLOCK;
 
-/// `struct timespec` of Linux x86-64.
-#[repr(C)]
-struct Timespec {
-    sec: i64,
-    nsec: i64,
-}
-
-extern "C" {
-    fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
-}
-
-/// This thread's CPU time in nanoseconds (`CLOCK_THREAD_CPUTIME_ID`).
-fn thread_ns() -> f64 {
-    let mut t = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec through a valid pointer.
-    let rc = unsafe { clock_gettime(3, &mut t) };
-    assert_eq!(rc, 0);
-    t.sec as f64 * 1e9 + t.nsec as f64
-}
-
-/// FNV-1a over 64-bit words.
-struct Sum(u64);
-
-impl Sum {
-    fn add(&mut self, word: u64) {
-        for byte in word.to_le_bytes() {
-            self.0 = (self.0 ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-}
+mod common;
+use common::{median, thread_ns, Sum};
 
 /// An observation's element as the word the checksum adds.
 trait Word: Copy + Default {
@@ -97,7 +69,7 @@ where
     let mut actions = Generator::from_seed(1);
     let (mut s, _) = E::reset(p, &mut rng, &Default::default()).expect("reset");
     let mut obs = vec![E::Obs::default(); E::OBS_LEN];
-    let mut sum = Sum(0xcbf2_9ce4_8422_2325);
+    let mut sum = Sum::new();
     let mut spent = 0.0;
     let mut spent_obs = 0.0;
     let mut t = 0;
@@ -151,7 +123,7 @@ where
             BLOCK
         ];
     let mut obs = vec![E::Obs::default(); E::OBS_LEN];
-    let mut sum = Sum(0xcbf2_9ce4_8422_2325);
+    let mut sum = Sum::new();
     let mut spent = 0.0;
     let mut spent_obs = 0.0;
     let mut t = [0usize; BLOCK];
@@ -185,11 +157,6 @@ where
         }
     }
     (sum.0, spent / (steps * BLOCK) as f64, spent_obs / (steps * BLOCK) as f64)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn main() {

@@ -10,30 +10,8 @@ use fastgym_core::rng::Generator;
 use fastgym_core::vector::{AutoresetMode, Batch, Pool};
 use std::time::Instant;
 
-/// `struct timespec` of Linux x86-64.
-#[repr(C)]
-struct Timespec {
-    sec: i64,
-    nsec: i64,
-}
-
-extern "C" {
-    fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
-}
-
-/// The process's CPU time in nanoseconds (`CLOCK_PROCESS_CPUTIME_ID`: every thread).
-fn process_ns() -> f64 {
-    let mut t = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec through a valid pointer.
-    let rc = unsafe { clock_gettime(2, &mut t) };
-    assert_eq!(rc, 0);
-    t.sec as f64 * 1e9 + t.nsec as f64
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod common;
+use common::{median, process_ns, Sum};
 
 /// One run: (checksum, CPU ns and wall ns per sub-env step).
 fn run(n: usize, steps: usize, pool: &Pool) -> (u64, f64, f64) {
@@ -43,12 +21,7 @@ fn run(n: usize, steps: usize, pool: &Pool) -> (u64, f64, f64) {
     }
     b.reset(None, &Default::default()).expect("reset");
     let mut g = Generator::from_seed(7);
-    let mut sum = 0xcbf2_9ce4_8422_2325u64;
-    let mut add = |word: u64| {
-        for byte in word.to_le_bytes() {
-            sum = (sum ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
-        }
-    };
+    let mut sum = Sum::new();
     let mut cpu = 0.0;
     let mut wall = 0.0;
     for _ in 0..steps {
@@ -60,14 +33,14 @@ fn run(n: usize, steps: usize, pool: &Pool) -> (u64, f64, f64) {
         wall += w.elapsed().as_nanos() as f64;
         cpu += process_ns() - c;
         for &r in &b.rewards {
-            add(r.to_bits());
+            sum.add(r.to_bits());
         }
     }
     for &o in &b.obs {
-        add(u64::from(o));
+        sum.add(u64::from(o));
     }
     let per = (steps * n) as f64;
-    (sum, cpu / per, wall / per)
+    (sum.0, cpu / per, wall / per)
 }
 
 fn main() {

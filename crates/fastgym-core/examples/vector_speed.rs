@@ -10,10 +10,8 @@ use fastgym_core::vector::{AutoresetMode, Batch};
 use std::hint::black_box;
 use std::time::Instant;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod common;
+use common::median;
 
 /// The median ns per sub-env step of a CartPole batch of `n`, over `repeats` runs.
 fn batch_ns(n: usize, repeats: usize) -> f64 {
