@@ -618,17 +618,15 @@ def _least(boxes, coordinate: int) -> float:
 TICK_LABELS_GID = "tick-labels"
 
 
-def _outlined(text, labels) -> bool:
-    """Whether ``text``, a heatmap tick label, is drawn as an outline (by the collection
-    ``HeatmapAxes.tick_outlines``) rather than as a text: one of ``labels`` (the set of its
-    axes' ``tick_texts``, built once per draw) that is visible, one-line, plain (no TeX, no
-    ``$`` math, no wrapping) and unrotated. Any other label is drawn as the
+def _outlined(text) -> bool:
+    """Whether ``text``, a visible heatmap tick label (one of its axes' ``tick_texts``, as
+    ``HeatmapAxes._place_axis_labels`` returns them), is drawn as an outline (by the collection
+    ``HeatmapAxes.tick_outlines``) rather than as a text: one that is one-line, plain (no TeX,
+    no ``$`` math, no wrapping) and unrotated. Any other label is drawn as the
     :class:`~matplotlib.text.Text` it is."""
     string = text.get_text()
     return (
-        text in labels
-        and text.get_visible()
-        and bool(string)
+        bool(string)
         and "\n" not in string
         and not ("$" in string and text.get_parse_math())
         and not text.get_usetex()
@@ -666,8 +664,7 @@ def _outline_tick_labels(ax, placed) -> None:
     strings at the same places, differing within anti-aliasing."""
     from matplotlib.colors import to_rgba
 
-    labels = {text for texts in ax.tick_texts for text in texts}  # once per draw, not per label
-    chosen = [(text, box) for text, box in placed if _outlined(text, labels)]
+    chosen = [(text, box) for text, box in placed if _outlined(text)]
     ax.outlined_labels = frozenset(text for text, _ in chosen)
     by_font: dict[Any, list[str]] = {}
     for text, _ in chosen:
