@@ -14,6 +14,7 @@ the harness does not depend on how the cores and bindings are built.
 from __future__ import annotations
 
 import copy
+import functools
 import pickle
 import reprlib
 import warnings
@@ -70,14 +71,27 @@ def unpace(monkeypatch: pytest.MonkeyPatch, env_id: str) -> None:
     after each frame: both classes' ``render_fps`` is ``UNPACED_FPS``, which each side's
     ``clock.tick`` reads (the toy text's 4 fps wait a quarter second a frame; no test asserts
     a pace, which benchmarks/ measures). Every drawing call stays as it was."""
+    for cls in _env_classes(env_id):
+        if "render_fps" in cls.metadata:
+            monkeypatch.setitem(cls.metadata, "render_fps", UNPACED_FPS)
+
+
+def unpaced_line(indent: int = 0) -> str:
+    """A line of a child process's source (after its ``env`` is made, ``indent`` spaces in)
+    that unpaces that one instance as :func:`unpace` does its classes: the instance's own
+    ``metadata`` with ``UNPACED_FPS``, which both sides' windows read."""
+    return " " * indent + f"env.unwrapped.metadata = {{**env.unwrapped.metadata, 'render_fps': {UNPACED_FPS:_}}}\n"
+
+
+@functools.cache
+def _env_classes(env_id: str) -> tuple[type, ...]:
+    """The env classes of ``env_id``, fastgym's and (where it has the id) Gymnasium's."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # (an old id's deprecation, at make)
         classes = [type(fastgym.make(env_id).unwrapped)]
         if env_id in gym.registry:
             classes.append(type(gym.make(env_id, disable_env_checker=True).unwrapped))
-    for cls in classes:
-        if "render_fps" in cls.metadata:
-            monkeypatch.setitem(cls.metadata, "render_fps", UNPACED_FPS)
+    return tuple(classes)
 
 
 def rng_state(env: gym.Env) -> dict:

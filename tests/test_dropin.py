@@ -363,7 +363,7 @@ def test_a_spawned_process_finds_the_id_without_importing_fastgym():
 #: ``1 / render_fps`` after each frame (a quarter second for the toy-text envs' 4 fps, on either
 #: side), which those tests do not look at: an instance's own ``metadata`` with a high rate,
 #: read by both sides' windows, leaves every drawing call as it is and skips the waits.
-UNPACED = "        env.unwrapped.metadata = {**env.unwrapped.metadata, 'render_fps': 10_000}\n"
+UNPACED = h.unpaced_line(8)
 
 
 def _headless() -> dict:

@@ -136,8 +136,8 @@ def test_human_render_without_a_display_runs_as_gymnasiums():
         "import fastgym\n"
         "env = fastgym.make('Blackjack-v1', render_mode='human')\n"
         # Unpaced: the window's clock would wait a quarter second a frame (4 fps); no pace is checked.
-        "env.unwrapped.metadata = {**env.unwrapped.metadata, 'render_fps': 10_000}\n"
-        "env.reset(seed=0)\nenv.step(0)\nprint('rendered', env.render())\nenv.close()\n"
+        + h.unpaced_line()
+        + "env.reset(seed=0)\nenv.step(0)\nprint('rendered', env.render())\nenv.close()\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER")}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)

@@ -270,10 +270,11 @@ CHECK_ENV_CASES = [(i, mode) for i in h.OWN_IDS for mode in (None, "rgb_array") 
 
 @pytest.mark.parametrize("env_id, render_mode", CHECK_ENV_CASES)
 def test_check_env_warns_only_what_it_warns_for_gymnasiums_own(env_id, render_mode, monkeypatch):
-    h.unpace(monkeypatch, env_id)  # (check_env draws in each mode, human too)
     # Its render check makes and draws an env in each declared mode, the same loop whatever
     # the env's own mode: the None case leaves it to the rgb_array case, where there is one.
     skip = render_mode is None and (env_id, "rgb_array") in CHECK_ENV_CASES
+    if not skip:
+        h.unpace(monkeypatch, env_id)  # (the render check draws in each mode, human too)
     env = fastgym.make(env_id, render_mode=render_mode).unwrapped
     ours = h.warnings_of(lambda: check_env(env, skip_render_check=skip))
     count, about = CHECK_ENV_WARNS.get(env_id, (0, ""))
@@ -313,7 +314,8 @@ def test_pickle_and_deepcopy_continue_the_same_trajectory(env_id, clone, where):
 def test_render_in_each_mode(env_id, render_mode, monkeypatch):
     """Frames (or text) after reset and after steps, of Gymnasium's size; ``close`` leaves the env
     as Gymnasium's (``isopen``)."""
-    h.unpace(monkeypatch, env_id)
+    if render_mode == "human":
+        h.unpace(monkeypatch, env_id)
     env = fastgym.make(env_id, render_mode=render_mode)
     assert env.render_mode == env.unwrapped.render_mode == render_mode
     env.reset(seed=0)
