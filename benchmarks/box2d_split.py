@@ -33,6 +33,9 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
+
+from _common import median
 
 LOOP = """
 import sys
@@ -170,8 +173,6 @@ def run(
 def timed(lib: str, env_id: str, steps: int) -> tuple[float, float]:
     """Seconds of thread CPU per step of the loop (resets not timed), and for Gymnasium those
     spent in ``world.Step``."""
-    import time
-
     if lib == "fastgym":
         import fastgym as gym
     else:
@@ -224,18 +225,16 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=100, help="steps of the shorter run (100)")
     ap.add_argument("--more", type=int, default=500, help="steps the longer run adds (500)")
     ap.add_argument("--keep", help="a directory to keep callgrind's output files in")
-    ap.add_argument("--files", dest="functions", type=int, default=16, help="largest parts of _core shown (16)")
+    ap.add_argument("--files", type=int, default=16, help="largest parts of _core shown (16)")
     ap.add_argument("--parse", help="only read the files --keep kept in this directory")
     ap.add_argument("--time", type=int, default=0, help="time R runs instead of counting (0: count)")
     args = ap.parse_args()
     if args.time:
-        import statistics
-
         for env_id in args.env_ids:
             for lib in args.libs:
                 runs = [timed(lib, env_id, args.steps + args.more) for _ in range(args.time)]
-                step = statistics.median(r[0] for r in runs) * 1e6
-                physics = statistics.median(r[1] for r in runs) * 1e6
+                step = median([r[0] for r in runs]) * 1e6
+                physics = median([r[1] for r in runs]) * 1e6
                 print(f"{env_id} {lib}: step {step:.1f} us, world.Step {physics:.1f} us (thread CPU)", flush=True)
         return
     most = args.steps + args.more
@@ -258,7 +257,7 @@ def main() -> None:
                 parts: collections.Counter = collections.Counter()
                 for f in set(fn0) | set(fn1):
                     parts[core_group(f)] += fn1[f] - fn0[f]
-                for g, n in parts.most_common(args.functions):
+                for g, n in parts.most_common(args.files):
                     print(f"    {g:<48} {n / args.more:>10,.0f}  {100 * n / total:5.1f}%")
             sys.stdout.flush()
 
