@@ -2344,7 +2344,8 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
 /// The relative velocity `v_b + w_b x r_b - v_a - w_a x r_a` at a contact point, in Box2D's
 /// order; with a [`Fixed`] body (`FIX` 1: a, 2: b) its constant part read instead.
 #[inline(always)]
-fn relative_velocity<const FIX: u8>(vcp: &VelocityPoint, r_a: Vec2, r_b: Vec2, a: Velocity, b: Velocity) -> Vec2 {
+fn relative_velocity<const FIX: u8>(vcp: &VelocityPoint, a: Velocity, b: Velocity) -> Vec2 {
+    let (r_a, r_b) = (vcp.r_a, vcp.r_b);
     match FIX {
         // `- v_a` with `v_a` `+0.0` is the identity.
         1 => b.v + cross_sv(b.w, r_b) - vcp.fixed_dv,
@@ -2378,15 +2379,15 @@ fn apply_impulse<const FIX: u8>(
 /// 0 none, 1 a, 2 b, whose updates are left out).
 #[inline(always)]
 fn solve_contact<const FIX: u8>(vc: &mut VelocityConstraint, velocities: &mut [Velocity]) {
-    let (ma, ia, mb, ib) = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
-    let vc_mass = (ma, ia, mb, ib);
+    let vc_mass = (vc.inv_mass_a, vc.inv_i_a, vc.inv_mass_b, vc.inv_i_b);
+    let (ma, ia, mb, ib) = vc_mass;
     let mut a = velocities[vc.index_a];
     let mut b = velocities[vc.index_b];
     let normal = vc.normal;
     let tangent = cross_vs(normal, 1.0);
     let friction = vc.friction;
     for vcp in &mut vc.points[..vc.point_count] {
-        let dv = relative_velocity::<FIX>(vcp, vcp.r_a, vcp.r_b, a, b);
+        let dv = relative_velocity::<FIX>(vcp, a, b);
         let vt = dot(dv, tangent) - 0.0;
         let mut lambda = vcp.tangent_mass * (-vt);
         let max_friction = friction * vcp.normal_impulse;
@@ -2398,7 +2399,7 @@ fn solve_contact<const FIX: u8>(vc: &mut VelocityConstraint, velocities: &mut [V
     }
     if vc.point_count == 1 {
         let vcp = &mut vc.points[0];
-        let dv = relative_velocity::<FIX>(vcp, vcp.r_a, vcp.r_b, a, b);
+        let dv = relative_velocity::<FIX>(vcp, a, b);
         let vn = dot(dv, normal);
         let mut lambda = -vcp.normal_mass * (vn - vcp.velocity_bias);
         let new_impulse = max(vcp.normal_impulse + lambda, 0.0);
@@ -2409,8 +2410,8 @@ fn solve_contact<const FIX: u8>(vc: &mut VelocityConstraint, velocities: &mut [V
     } else {
         let (cp1, cp2) = (vc.points[0], vc.points[1]);
         let a0 = v2(cp1.normal_impulse, cp2.normal_impulse);
-        let dv1 = relative_velocity::<FIX>(&cp1, cp1.r_a, cp1.r_b, a, b);
-        let dv2 = relative_velocity::<FIX>(&cp2, cp2.r_a, cp2.r_b, a, b);
+        let dv1 = relative_velocity::<FIX>(&cp1, a, b);
+        let dv2 = relative_velocity::<FIX>(&cp2, a, b);
         let vn1 = dot(dv1, normal);
         let vn2 = dot(dv2, normal);
         let mut rhs = v2(vn1 - cp1.velocity_bias, vn2 - cp2.velocity_bias);

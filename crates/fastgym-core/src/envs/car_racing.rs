@@ -676,13 +676,8 @@ impl State {
         polygon_of(&tile_corners(self.track(), i))
     }
 
-    /// The `road_poly` list: each tile (its colour the road's once a contact touched it), and
-    /// after it its border where it has one.
-    pub fn road_poly(&self) -> Vec<RoadPoly> {
-        self.road_polys().collect()
-    }
-
-    /// [`State::road_poly`]'s polygons in its order, made as they are asked for.
+    /// The `road_poly` list, its polygons made as they are asked for: each tile (its colour
+    /// the road's once a contact touched it), and after it its border where it has one.
     pub fn road_polys(&self) -> impl Iterator<Item = RoadPoly> + '_ {
         let track = self.track();
         (0..track.len()).flat_map(move |i| {

@@ -21,7 +21,7 @@
 
 use super::gfx::{
     aapolygon_below, c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_below,
-    filled_polygon_covers, rotate_rad, sint16, sint16_points, Turn,
+    filled_polygon_covers, sint16, sint16_points, Turn,
 };
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
@@ -68,8 +68,9 @@ impl View {
         let zoom = 0.1 * SCALE * (1.0 - s.t).max(0.0) + ZOOM * SCALE * s.t.min(1.0);
         let scroll_x = -f64::from(hull.xf.p.x) * zoom;
         let scroll_y = -f64::from(hull.xf.p.y) * zoom;
-        let t = rotate_rad((scroll_x, scroll_y), angle);
-        View { zoom, trans: (WINDOW_W as f64 / 2.0 + t.0, WINDOW_H as f64 / 4.0 + t.1), turn: Turn::new(angle) }
+        let turn = Turn::new(angle);
+        let t = turn.apply((scroll_x, scroll_y)); // `rotate_rad`
+        View { zoom, trans: (WINDOW_W as f64 / 2.0 + t.0, WINDOW_H as f64 / 4.0 + t.1), turn }
     }
 
     /// A point turned (`rotate_rad`), zoomed and moved.
@@ -121,9 +122,7 @@ fn draw_field(c: &mut Canvas, s: &State, view: &View) {
         c.fill_below(BAND_ROWS, color);
         return;
     }
-    let row = c.width * 3;
-    let from = (BAND_ROWS * row).min(c.pixels.len());
-    c.pixels[from..].fill(0);
+    c.fill_below(BAND_ROWS, Rgb::BLACK);
     colored_polygon(c, &field, color, view, false);
 }
 
