@@ -77,7 +77,7 @@ where
 }
 
 #[test]
-fn drifts_step_lunar_lander_as_every_iteration_does() {
+fn shortcuts_step_lunar_lander_as_the_literal_solve_does() {
     check::<LunarLanderEnv<false>>(&LunarLander::default(), 300, 1000, |g| {
         lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
     });
@@ -88,7 +88,7 @@ fn drifts_step_lunar_lander_as_every_iteration_does() {
 }
 
 #[test]
-fn drifts_step_bipedal_walker_as_every_iteration_does() {
+fn shortcuts_step_bipedal_walker_as_the_literal_solve_does() {
     // (BipedalWalker's states are large for an unoptimized build's stack.)
     let run = || {
         for hardcore in [false, true] {
