@@ -20,8 +20,8 @@
 //! `pygame.draw.lines(..., width=2)`.
 
 use super::gfx::{
-    aapolygon_below, c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_below,
-    filled_polygon_covers, sint16, sint16_points, Turn,
+    c_int_points, draw_lines_width, draw_polygon, draw_polygon_upside_down, filled_polygon_covers, polygon_pair_below,
+    sint16_array, Turn,
 };
 use super::sprite::smoothscale_rgb;
 use super::{Canvas, Rgb};
@@ -98,14 +98,7 @@ fn colored_polygon(c: &mut Canvas, poly: &[(f64, f64); 4], color: Rgb, view: &Vi
     let m = max_shape_dim();
     let near = |&(x, y): &(f64, f64)| (-m <= x && x <= WINDOW_W as f64 + m) && (-m <= y && y <= WINDOW_H as f64 + m);
     if !clip || poly.iter().any(near) {
-        // `polygon_pair_below`: both read the points as Sint16, drawing nothing if one cannot be.
-        let mut p = [(0i16, 0i16); 4];
-        for (q, &(x, y)) in p.iter_mut().zip(&poly) {
-            let (Some(x), Some(y)) = (sint16(x), sint16(y)) else { return };
-            *q = (x, y);
-        }
-        aapolygon_below(c, &p, color, BAND_ROWS);
-        filled_polygon_below(c, &p, color, BAND_ROWS);
+        polygon_pair_below(c, &poly, color, BAND_ROWS);
     }
 }
 
@@ -118,7 +111,7 @@ fn draw_field(c: &mut Canvas, s: &State, view: &View) {
     let b = PLAYFIELD;
     let field = [(b, b), (b, -b), (-b, -b), (-b, b)];
     let color = rgb(s.colors.bg);
-    if sint16_points(&view.place(&field)).is_some_and(|p| filled_polygon_covers(c, &p)) {
+    if sint16_array(&field.map(|p| view.at(p))).is_some_and(|p| filled_polygon_covers(c, &p)) {
         c.fill_below(BAND_ROWS, color);
         return;
     }

@@ -44,8 +44,7 @@ pub fn cartpole_frame(x: f64, theta: f64, x_threshold: f64, length: f64) -> Canv
 
     let cart_x = x * scale + width / 2.0;
     let (l, r, t, b) = (-CART_WIDTH / 2.0, CART_WIDTH / 2.0, CART_HEIGHT / 2.0, -CART_HEIGHT / 2.0);
-    let cart: Vec<(f64, f64)> =
-        [(l, b), (l, t), (r, t), (r, b)].iter().map(|&(px, py)| (px + cart_x, py + CART_Y)).collect();
+    let cart = [(l, b), (l, t), (r, t), (r, b)].map(|(px, py)| (px + cart_x, py + CART_Y));
     polygon_pair(&mut canvas, &cart, CART_COLOR);
 
     let sides = (-POLE_WIDTH / 2.0, POLE_WIDTH / 2.0, pole_len - POLE_WIDTH / 2.0, -POLE_WIDTH / 2.0);

@@ -1016,25 +1016,40 @@ pub fn turned_rect(
     (l, r, t, b): (f64, f64, f64, f64),
     angle: f64,
     place: impl Fn((f64, f64)) -> (f64, f64),
-) -> Vec<(f64, f64)> {
-    [(l, b), (l, t), (r, t), (r, b)].into_iter().map(|p| place(rotate_rad(p, angle))).collect()
+) -> [(f64, f64); 4] {
+    [(l, b), (l, t), (r, t), (r, b)].map(|p| place(rotate_rad(p, angle)))
+}
+
+/// A point as `pygame.gfxdraw` reads it (see [`sint16`]).
+fn sint16_point(&(x, y): &(f64, f64)) -> Option<(i16, i16)> {
+    Some((sint16(x)?, sint16(y)?))
 }
 
 /// Points as `pygame.gfxdraw` reads them (see [`sint16`]); `None` if any cannot be read,
 /// where Gymnasium's own call would raise.
 pub fn sint16_points(points: &[(f64, f64)]) -> Option<Vec<(i16, i16)>> {
-    points.iter().map(|&(x, y)| Some((sint16(x)?, sint16(y)?))).collect()
+    points.iter().map(sint16_point).collect()
+}
+
+/// [`sint16_points`] of a fixed number of points, into an array (nothing allocated).
+pub fn sint16_array<const N: usize>(points: &[(f64, f64); N]) -> Option<[(i16, i16); N]> {
+    let mut out = [(0, 0); N];
+    for (q, p) in out.iter_mut().zip(points) {
+        *q = sint16_point(p)?;
+    }
+    Some(out)
 }
 
 /// `gfxdraw.aapolygon` then `gfxdraw.filled_polygon` with the same points and colour, as
-/// every Gymnasium scene draws its shapes.
-pub fn polygon_pair(c: &mut Canvas, points: &[(f64, f64)], color: Rgb) {
+/// every Gymnasium scene draws its shapes; nothing if a point cannot be read as `Sint16`
+/// (see [`sint16_points`]).
+pub fn polygon_pair<const N: usize>(c: &mut Canvas, points: &[(f64, f64); N], color: Rgb) {
     polygon_pair_below(c, points, color, 0);
 }
 
 /// [`polygon_pair`] on the rows from `top` down only (see [`filled_polygon_below`]).
-pub fn polygon_pair_below(c: &mut Canvas, points: &[(f64, f64)], color: Rgb, top: usize) {
-    if let Some(p) = sint16_points(points) {
+pub fn polygon_pair_below<const N: usize>(c: &mut Canvas, points: &[(f64, f64); N], color: Rgb, top: usize) {
+    if let Some(p) = sint16_array(points) {
         aapolygon_below(c, &p, color, top);
         filled_polygon_below(c, &p, color, top);
     }
