@@ -192,7 +192,8 @@ def test_legacy_make_plays_atari_with_the_old_api():
 # ----------------------------------------------------------------------------- actions
 @functools.cache
 def _pong():
-    """One ``ALE/Pong-v5`` for the action tests (each one made loads the ROM, a second)."""
+    """One ``ALE/Pong-v5`` for the action tests and the sync make_vec one, which reset it with
+    a seed before use (each one made loads the ROM, a second)."""
     return fastgym.make("ALE/Pong-v5")
 
 
@@ -357,7 +358,7 @@ def test_benchmark_smoke(tmp_path):
 @needs_ale
 def test_make_vec_sync_mode_works_for_namespaced_atari_ids():
     envs = fastgym.make_vec("ALE/Pong-v5", 2, vectorization_mode="sync")
-    ref = fastgym.make("ALE/Pong-v5")
+    ref = _pong()  # a seeded reset reloads the game: as a fresh env's
     obs, _ = envs.reset(seed=4)
     assert isinstance(envs, gym.vector.SyncVectorEnv)
     np.testing.assert_array_equal(obs[0], ref.reset(seed=4)[0])
