@@ -714,16 +714,22 @@ def test_saved_heatmaps_clip_nothing():
     bbox_inches="tight" a band of pad_inches around the image is blank and the crop is tight
     (ink within two pixels of that band on every side); saved as laid out (no "tight"), the
     fixed layout's own margins are blank. This includes the cell values, which are outside
-    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight". Each figure
-    is saved both ways (nothing a save does stays on the figure)."""
+    matplotlib's layout (``set_in_layout(False)``) and so not measured by "tight". Each kind
+    of figure is saved both ways, each save of a figure of its own built alike (so that what
+    one save might leave on a figure cannot hide a fault of the other)."""
     exact = {k: value(*k) for k in STATES}
     policy = {k: optimal(*k) for k in STATES}
     flipped = {**policy, (12, 4, 0): 1 - policy[(12, 4, 0)]}
     dpi, pad = 100, 0.1
-    figures = (plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"), plot_policy(flipped, policy))
-    for fig, tight in ((fig, tight) for fig in figures for tight in (True, False)):
+    makers = (
+        lambda: plot_v({k: v + 0.03 for k, v in exact.items()}, exact, title="V"),
+        lambda: plot_policy(flipped, policy),
+    )
+    for make, tight in ((make, tight) for make in makers for tight in (True, False)):
         kwargs = dict(bbox_inches="tight", pad_inches=pad) if tight else {}
+        fig = make()  # (a build costs about a third of a save)
         image = _png(_saved(fig, format="png", dpi=dpi, **kwargs)[0])
+        plt.close(fig)
         ink = np.abs(image - 255).sum(axis=-1) > 0
         rows, cols = np.nonzero(ink)
         margin = int(pad * dpi) - 1 if tight else 2
