@@ -17,7 +17,7 @@ both see the same load; each figure is the median of ``--repeats`` runs. ``--clo
 times a single step with the thread's CPU time (the batches run threads, so they are timed
 on the wall clock). Writes ``benchmarks/out/<--out>.json`` (``bipedal`` by default).
 
-Run: ``python benchmarks/bench_bipedal.py [ids] [--repeats 3] [--steps 3000] [--ns 64,1024] [--seconds 1] [--out name]``.
+Run: ``python benchmarks/bench_bipedal.py [ids] [--repeats 3] [--steps 3000] [--ns 64,1024] [--seconds 1 | --batch-steps K] [--out name]``.
 """
 
 from __future__ import annotations
@@ -91,23 +91,25 @@ def single(env_id: str, steps: int, repeats: int) -> dict:
     }
 
 
-def rates(bench: bench_vector.Bench, n: int, seconds: float) -> tuple[float, float]:
-    """Sub-env steps per second of a run of about ``seconds`` (after a first step, which may
-    allocate): per wall second, and per CPU second of the whole process."""
+def rates(bench: bench_vector.Bench, n: int, seconds: float, steps: int | None = None) -> tuple[float, float]:
+    """Sub-env steps per second of a run (after a first step, which may allocate): per wall
+    second, and per CPU second of the whole process. The run is ``steps`` batch steps when
+    given (every library then covers the same steps of its sub-envs' episodes, run after run),
+    else about ``seconds``."""
     bench.step(bench.actions[0])
     step, actions = bench.step, bench.actions
-    steps = 0
+    done = 0
     wall, process = time.perf_counter(), time.process_time()
     end = wall + seconds
     while True:
-        step(actions[steps % len(actions)])
-        steps += 1
-        if time.perf_counter() >= end:
+        step(actions[done % len(actions)])
+        done += 1
+        if (done >= steps) if steps is not None else (time.perf_counter() >= end):
             break
-    return steps * n / (time.perf_counter() - wall), steps * n / (time.process_time() - process)
+    return done * n / (time.perf_counter() - wall), done * n / (time.process_time() - process)
 
 
-def batch(env_id: str, n: int, seconds: float, repeats: int) -> dict:
+def batch(env_id: str, n: int, seconds: float, repeats: int, steps: int | None = None) -> dict:
     s = bench_vector.Settings(envs=[env_id], ns=[n], seconds=seconds, repeats=1)
     actions = bench_vector.draw_actions(env_id, n)
     makers = {"fastgym": bench_vector.bench_fastgym, "gymnasium_sync": bench_vector.bench_gym_sync}
@@ -123,7 +125,7 @@ def batch(env_id: str, n: int, seconds: float, repeats: int) -> dict:
     cpu_runs: dict[str, list[float]] = {name: [] for name in benches}
     for _ in range(repeats):
         for name, bench in benches.items():
-            wall, cpu_rate = rates(bench, n, seconds)
+            wall, cpu_rate = rates(bench, n, seconds, steps)
             runs[name].append(wall)
             cpu_runs[name].append(cpu_rate)
     for bench in benches.values():
@@ -148,6 +150,13 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=3000, help="single steps per run, on each side")
     p.add_argument("--ns", default="64,1024", help="comma-separated numbers of sub-envs")
     p.add_argument("--seconds", type=float, default=1.0, help="rough seconds per batch run")
+    p.add_argument(
+        "--batch-steps",
+        type=int,
+        default=None,
+        help="batch steps per run instead of --seconds: every library then times the same steps of its "
+        "sub-envs' episodes (with --seconds a large batch is timed over its first, costlier steps)",
+    )
     p.add_argument("--clock", choices=["wall", "cpu"], default="wall", help="clock of the single steps")
     p.add_argument("--out", default="bipedal", help="the name of the JSON file written in benchmarks/out/")
     args = p.parse_args()
@@ -157,7 +166,7 @@ def main() -> None:
     for env_id in args.ids:
         results[env_id] = {"single": single(env_id, args.steps, args.repeats)}
         for n in map(int, args.ns.split(",")):
-            results[env_id][f"N={n}"] = batch(env_id, n, args.seconds, args.repeats)
+            results[env_id][f"N={n}"] = batch(env_id, n, args.seconds, args.repeats, args.batch_steps)
     save(args.out, {"settings": vars(args), "results": results})
 
 
