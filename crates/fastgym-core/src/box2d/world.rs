@@ -1356,26 +1356,47 @@ struct Scratch {
     velocities: Vec<Velocity>,
     vcs: Vec<VelocityConstraint>,
     pcs: Vec<PositionConstraint>,
+    history: Vec<Velocity>,
+    phases: Vec<Drift>,
 }
+
+/// A contact-free island solve's record for its periodic drifts ([`IslandSolve::probe`]):
+/// its velocities at each of the last [`HISTORY`] iteration boundaries (boundary `t` at
+/// `t % HISTORY`, `n` velocities each), and what each joint's solve did in each iteration
+/// of the cycle it recorded last.
+struct Cycle<'s> {
+    history: &'s mut [Velocity],
+    phases: &'s mut [Drift],
+}
+
+/// How many iteration boundaries back a periodic drift's cycle may reach: its longest period.
+const HISTORY: usize = 16;
 
 impl Scratch {
     /// The island's arrays: `n` positions and velocities (to be written, each whole, before
     /// they are read), and the constraints for `count` contacts.
+    /// and a [`Cycle`] for `joints` joints.
     #[allow(clippy::type_complexity)]
     fn take(
         &mut self,
         n: usize,
         count: usize,
-    ) -> (&mut [Position], &mut [Velocity], &mut [VelocityConstraint], &mut [PositionConstraint]) {
+        joints: usize,
+    ) -> (&mut [Position], &mut [Velocity], &mut [VelocityConstraint], &mut [PositionConstraint], Cycle<'_>) {
         if self.positions.len() < n {
             self.positions.resize(n, Position::default());
             self.velocities.resize(n, Velocity::default());
+            self.history.resize(HISTORY * n, Velocity::default());
         }
         if self.vcs.len() < count {
             self.vcs.resize(count, VelocityConstraint::default());
             self.pcs.resize(count, PositionConstraint::default());
         }
-        (&mut self.positions[..n], &mut self.velocities[..n], &mut self.vcs[..count], &mut self.pcs[..count])
+        if self.phases.len() < HISTORY * joints {
+            self.phases.resize(HISTORY * joints, Drift::default());
+        }
+        let cycle = Cycle { history: &mut self.history[..HISTORY * n], phases: &mut self.phases[..HISTORY * joints] };
+        (&mut self.positions[..n], &mut self.velocities[..n], &mut self.vcs[..count], &mut self.pcs[..count], cycle)
     }
 }
 
@@ -1876,14 +1897,13 @@ impl JointIterate {
         self.solve_probed::<false>(velocities);
     }
 
-    /// [`JointIterate::solve`], and with `PROBE` whether this solve was a [`Drift`]: if so,
-    /// what it added to the impulses.
+    /// [`JointIterate::solve`], and with `PROBE` what it did to the impulses: a [`Drift`]
+    /// (see [`Phase`]).
     #[inline(always)]
-    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Option<Drift> {
+    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Drift {
         let read = (velocities[self.index_a], velocities[self.index_b]);
         let (mut va, mut wa) = (read.0.v, read.0.w);
         let (mut vb, mut wb) = (read.1.v, read.1.w);
-        let old_motor_impulse = self.motor_impulse;
         let old_z = self.impulse.z;
         let mut reduced = false;
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
@@ -1963,38 +1983,30 @@ impl JointIterate {
         }
         velocities[self.index_a] = Velocity { v: va, w: wa };
         velocities[self.index_b] = Velocity { v: vb, w: wb };
-        if !PROBE {
-            return None;
-        }
-        // Its next solve repeats this one (so does every later one, while the velocities it
-        // reads stay the same): its velocities were left as they were, bit for bit, its motor
-        // impulse too, and a reduced limit impulse started from +0 as the next one will.
-        let same = |a: Velocity, b: Velocity| {
-            [a.v.x.to_bits(), a.v.y.to_bits(), a.w.to_bits()] == [b.v.x.to_bits(), b.v.y.to_bits(), b.w.to_bits()]
-        };
-        let still = same(read.0, velocities[self.index_a])
-            && same(read.1, velocities[self.index_b])
-            && old_motor_impulse.to_bits() == self.motor_impulse.to_bits()
-            && (!reduced || old_z.to_bits() == 0);
-        still.then_some(Drift { impulse: drift, reduced })
+        Drift { impulse: drift, reduced, old_z: old_z.to_bits(), motor_impulse: self.motor_impulse }
     }
 
-    /// Whether its next solve repeats the [`Drift`] `d`: not if its limit's impulse would
-    /// cross zero (and the limit's branch change).
+    /// Whether a solve now, reading the velocities and the motor impulse that the solve
+    /// which made `d` read, makes `d` again: if its limit takes the same branch (a reduce
+    /// starting from the same impulse, bit for bit; an addition while its impulse does not
+    /// cross zero).
     #[inline(always)]
     // `!(a < b)`: a NaN impulse adds, as in the solve's branch.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn drifts(&self, d: &Drift) -> bool {
+        if d.reduced {
+            return self.impulse.z.to_bits() == d.old_z;
+        }
         let new_impulse = self.impulse.z + d.impulse.z;
-        d.reduced
-            || match self.limit {
-                LimitState::AtLower => !(new_impulse < 0.0),
-                LimitState::AtUpper => !(new_impulse > 0.0),
-                _ => true,
-            }
+        match self.limit {
+            LimitState::AtLower => !(new_impulse < 0.0),
+            LimitState::AtUpper => !(new_impulse > 0.0),
+            _ => true,
+        }
     }
 
-    /// Its next solve, as the [`Drift`] `d` (which [`JointIterate::drifts`] allows).
+    /// The solve that makes `d` again (which [`JointIterate::drifts`] allows), without its
+    /// velocity updates: the same float32 additions to the impulses.
     #[inline(always)]
     fn drift(&mut self, d: &Drift) {
         self.impulse.x += d.impulse.x;
@@ -2004,17 +2016,20 @@ impl JointIterate {
         } else if self.limit != LimitState::Inactive {
             self.impulse.z += d.impulse.z;
         }
+        self.motor_impulse = d.motor_impulse;
     }
 }
 
-/// A joint's solve that changed only its impulses: it left its bodies' velocities as they
-/// were, so each later solve reads what it read and repeats it, adding `impulse` to the
-/// joint's (its limit's part set to zero where `reduced`), for as long as the limit's
-/// branch stays the same.
-#[derive(Clone, Copy)]
+/// What a joint's solve did to its impulses: it added `impulse` to them (its limit's part
+/// set to zero where `reduced`, from the limit impulse `old_z`, as bits), and left its motor
+/// impulse `motor_impulse`. A solve that reads the same velocities and motor impulse and
+/// takes the same branch does the same (see [`JointIterate::drifts`]).
+#[derive(Clone, Copy, Default)]
 struct Drift {
     impulse: Vec3,
     reduced: bool,
+    old_z: u32,
+    motor_impulse: f32,
 }
 
 /// An island solve between [`Island::solve_begin`] and [`Island::solve_finish`]: its
@@ -2024,6 +2039,7 @@ struct IslandSolve<'s, const NJ: usize> {
     positions: &'s mut [Position],
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
+    cycle: Cycle<'s>,
     iterates: [JointIterate; NJ],
     joint_count: usize,
     done: u32,
@@ -2033,14 +2049,26 @@ struct IslandSolve<'s, const NJ: usize> {
 const PROBE_EVERY: u32 = 4;
 
 impl<const NJ: usize> IslandSolve<'_, NJ> {
-    /// One velocity iteration: the joints in order, then the contacts.
+    /// One velocity iteration: the joints in order, then the contacts; with `REMEMBER`
+    /// (a contact-free island), its velocities before it kept in the [`Cycle`]'s history.
     #[inline(always)]
-    fn iterate(&mut self) {
+    fn iterate<const REMEMBER: bool>(&mut self) {
+        if REMEMBER {
+            self.remember();
+        }
         for joint in &mut self.iterates[..self.joint_count] {
             joint.solve(self.velocities);
         }
         self.solver.solve_velocity_constraints(self.velocities);
         self.done += 1;
+    }
+
+    /// Keeps the velocities at this iteration boundary in the [`Cycle`]'s history.
+    #[inline(always)]
+    fn remember(&mut self) {
+        let n = self.velocities.len();
+        let slot = (self.done as usize % HISTORY) * n;
+        self.cycle.history[slot..slot + n].copy_from_slice(self.velocities);
     }
 
     /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
@@ -2051,35 +2079,80 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         if tests::LITERAL.get() {
             return false;
         }
-        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == PROBE_EVERY - 1
+        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == 0
     }
 
-    /// One velocity iteration, as [`IslandSolve::iterate`]'s; if every joint's solve in it
-    /// was a [`Drift`], the velocities are the same all through the iteration (there are no
-    /// contacts), so every later iteration repeats it: up to `iterations` in all are done
-    /// as drifts, each adding to the joints' impulses what this one added, while no limit's
-    /// branch changes. Bit for bit what the iterations would have done.
+    /// Periodic drifts. An iteration's velocity updates depend only on the velocities at
+    /// its start, the joints' motor impulses and, through their limits' branches, their
+    /// limit impulses (there are no contacts). So if the velocities came back, bit for bit,
+    /// to those of `p` iterations before (`p` at most [`HISTORY`]), the next `p` iterations
+    /// are run as a cycle, recording what each joint's solve did; if they too bring the
+    /// velocities and the motor impulses back to where the cycle started, each later
+    /// iteration repeats the one `p` before it, as long as each joint takes the branch it
+    /// took then ([`JointIterate::drifts`]): those iterations, up to `iterations` in all,
+    /// are done as drifts (only the recorded impulse additions), and the velocities left
+    /// are those the cycle had at that phase. Bit for bit what the iterations would do.
+    /// Without such a period, one plain iteration.
     fn probe(&mut self, iterations: u32) {
-        let mut drifts = [None; NJ];
-        for (d, joint) in drifts.iter_mut().zip(&mut self.iterates[..self.joint_count]) {
-            *d = joint.solve_probed::<true>(self.velocities);
-        }
-        self.solver.solve_velocity_constraints(self.velocities);
-        self.done += 1;
-        if drifts[..self.joint_count].iter().any(Option::is_none) {
+        let n = self.velocities.len();
+        let nj = self.joint_count;
+        let t = self.done as usize;
+        let same = |a: &[Velocity], b: &[Velocity]| {
+            a.iter().zip(b).all(|(x, y)| {
+                [x.v.x.to_bits(), x.v.y.to_bits(), x.w.to_bits()] == [y.v.x.to_bits(), y.v.y.to_bits(), y.w.to_bits()]
+            })
+        };
+        let history = &self.cycle.history;
+        let period = (1..=HISTORY.min(t)).find(|&p| {
+            let slot = ((t - p) % HISTORY) * n;
+            same(&history[slot..slot + n], self.velocities)
+        });
+        let Some(p) = period else {
+            self.iterate::<true>();
             return;
-        }
-        let joints = &mut self.iterates[..self.joint_count];
-        while self.done < iterations {
-            if !joints.iter().zip(&drifts).all(|(j, d)| d.is_some_and(|d| j.drifts(&d))) {
+        };
+        let motors: [f32; NJ] = std::array::from_fn(|k| self.iterates[k].motor_impulse);
+        for i in 0..p {
+            if self.done == iterations {
                 return;
             }
-            for (j, d) in joints.iter_mut().zip(drifts.iter().flatten()) {
+            self.remember();
+            let phase = &mut self.cycle.phases[i * nj..(i + 1) * nj];
+            for (d, joint) in phase.iter_mut().zip(&mut self.iterates[..nj]) {
+                *d = joint.solve_probed::<true>(self.velocities);
+            }
+            self.solver.solve_velocity_constraints(self.velocities);
+            self.done += 1;
+        }
+        let start = (t % HISTORY) * n;
+        let back = same(&self.cycle.history[start..start + n], self.velocities)
+            && motors.iter().zip(&self.iterates).all(|(m, j)| m.to_bits() == j.motor_impulse.to_bits());
+        if !back {
+            return;
+        }
+        let joints = &mut self.iterates[..nj];
+        let mut i = 0;
+        while self.done < iterations {
+            let phase = &self.cycle.phases[i * nj..(i + 1) * nj];
+            if !joints.iter().zip(phase).all(|(j, d)| j.drifts(d)) {
+                break;
+            }
+            for (j, d) in joints.iter_mut().zip(phase) {
                 j.drift(d);
             }
             self.done += 1;
+            i = if i + 1 == p { 0 } else { i + 1 };
             #[cfg(test)]
-            tests::DRIFTS.set(tests::DRIFTS.get() + 1);
+            {
+                tests::DRIFTS.set(tests::DRIFTS.get() + 1);
+                if p > 1 {
+                    tests::CYCLES.set(tests::CYCLES.get() + 1);
+                }
+            }
+        }
+        if i != 0 {
+            let slot = ((t + i) % HISTORY) * n;
+            self.velocities.copy_from_slice(&self.cycle.history[slot..slot + n]);
         }
     }
 
@@ -2088,7 +2161,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     fn iterate_all(&mut self, iterations: u32) {
         if !self.solver.vcs.is_empty() {
             while self.done < iterations {
-                self.iterate();
+                self.iterate::<false>();
             }
             return;
         }
@@ -2096,7 +2169,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             if self.probe_due() {
                 self.probe(iterations);
             } else {
-                self.iterate();
+                self.iterate::<true>();
             }
         }
     }
@@ -2145,6 +2218,11 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// of each beside the others' joint `k`, then each one's contacts.
     #[inline(always)]
     fn plain_round(solves: &mut [Option<Self>], joints: usize, chosen: [bool; LANES]) {
+        for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
+            if s.solver.vcs.is_empty() {
+                s.remember();
+            }
+        }
         for k in 0..joints {
             for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
                 if k < s.joint_count {
@@ -2188,7 +2266,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     ) -> IslandSolve<'s, NJ> {
         let h = step.dt;
         let n = self.bodies.len();
-        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
+        let (positions, velocities, vcs, pcs, cycle) = scratch.take(n, self.contacts.len(), self.joints.len());
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &mut world.bodies[usize::from(b)];
             let c = body.sweep.c;
@@ -2219,7 +2297,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len(), done: 0 }
+        IslandSolve { positions, velocities, solver, cycle, iterates, joint_count: joints.len(), done: 0 }
     }
 
     /// `b2Island::Solve` after its velocity iterations.
@@ -2306,7 +2384,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         scratch: &mut Scratch,
     ) {
         let n = self.bodies.len();
-        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
+        let (positions, velocities, vcs, pcs, _) = scratch.take(n, self.contacts.len(), 0);
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &world.bodies[usize::from(b)];
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };

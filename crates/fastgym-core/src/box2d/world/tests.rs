@@ -18,6 +18,8 @@ thread_local! {
     pub(super) static LITERAL: Cell<bool> = const { Cell::new(false) };
     /// How many velocity iterations were done as drifts.
     pub(super) static DRIFTS: Cell<u64> = const { Cell::new(0) };
+    /// How many of them were drifts of a cycle longer than one iteration.
+    pub(super) static CYCLES: Cell<u64> = const { Cell::new(0) };
     /// How many contact constraints were solved with a fixed body.
     pub(super) static FIXED: Cell<u64> = const { Cell::new(0) };
 }
@@ -43,7 +45,7 @@ where
     let mut draw = Generator::from_seed(7);
     let mut out = vec![(Outcome { reward: 0.0, terminated: false, truncated: false }, E::Info::default()); BLOCK];
     let mut t = [0usize; BLOCK];
-    let (before, fixed_before) = (DRIFTS.get(), FIXED.get());
+    let (before, cycles_before, fixed_before) = (DRIFTS.get(), CYCLES.get(), FIXED.get());
     for step in 0..steps {
         let live: [bool; BLOCK] = std::array::from_fn(|j| (step + j) % 11 != 0);
         let actions: Vec<E::Action> = (0..BLOCK).map(|_| action(&mut draw)).collect();
@@ -73,6 +75,8 @@ where
         }
     }
     assert!(DRIFTS.get() - before > 1000, "only {} drifts", DRIFTS.get() - before);
+    let cycles = CYCLES.get() - cycles_before;
+    assert!(cycles > 100, "only {cycles} drifts with a period of more than one iteration");
     assert!(FIXED.get() - fixed_before > 100, "only {} contacts with a fixed body", FIXED.get() - fixed_before);
 }
 
