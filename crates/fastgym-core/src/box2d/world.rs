@@ -2092,8 +2092,8 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// took then ([`JointIterate::drifts`]): those iterations, up to `iterations` in all,
     /// are done as drifts (only the recorded impulse additions), and the velocities left
     /// are those the cycle had at that phase. Bit for bit what the iterations would do.
-    /// Without such a period, one plain iteration.
-    fn probe(&mut self, iterations: u32) {
+    /// Whether it found such a period (and ran iterations): if not, it did nothing.
+    fn probe(&mut self, iterations: u32) -> bool {
         let n = self.velocities.len();
         let nj = self.joint_count;
         let t = self.done as usize;
@@ -2108,13 +2108,12 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             same(&history[slot..slot + n], self.velocities)
         });
         let Some(p) = period else {
-            self.iterate::<true>();
-            return;
+            return false;
         };
         let motors: [f32; NJ] = std::array::from_fn(|k| self.iterates[k].motor_impulse);
         for i in 0..p {
             if self.done == iterations {
-                return;
+                return true;
             }
             self.remember();
             let phase = &mut self.cycle.phases[i * nj..(i + 1) * nj];
@@ -2128,7 +2127,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         let back = same(&self.cycle.history[start..start + n], self.velocities)
             && motors.iter().zip(&self.iterates).all(|(m, j)| m.to_bits() == j.motor_impulse.to_bits());
         if !back {
-            return;
+            return true;
         }
         let joints = &mut self.iterates[..nj];
         let mut i = 0;
@@ -2154,6 +2153,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             let slot = ((t + i) % HISTORY) * n;
             self.velocities.copy_from_slice(&self.cycle.history[slot..slot + n]);
         }
+        true
     }
 
     /// The solve's velocity iterations, up to `iterations` in all.
@@ -2166,9 +2166,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             return;
         }
         while self.done < iterations {
-            if self.probe_due() {
-                self.probe(iterations);
-            } else {
+            if !(self.probe_due() && self.probe(iterations)) {
                 self.iterate::<true>();
             }
         }
@@ -2198,11 +2196,8 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             for (i, s) in solves.iter_mut().enumerate() {
                 let Some(s) = s.as_mut().filter(|s| s.done < iterations) else { continue };
                 any = true;
-                if s.probe_due() {
-                    s.probe(iterations);
-                } else {
-                    plain[i] = true;
-                }
+                // (A probe that finds no period leaves the iteration to the plain round.)
+                plain[i] = !(s.probe_due() && s.probe(iterations));
             }
             if !any {
                 return;
