@@ -1360,17 +1360,33 @@ struct Scratch {
     phases: Vec<Drift>,
 }
 
-/// A contact-free island solve's record for its periodic drifts ([`IslandSolve::probe`]):
-/// its velocities at each of the last [`HISTORY`] iteration boundaries (boundary `t` at
-/// `t % HISTORY`, `n` velocities each), and what each joint's solve did in each iteration
-/// of the cycle it recorded last.
+/// The cycle a contact-free island solve recorded last ([`IslandSolve::probe`]): its
+/// velocities at the start of each of its iterations (`n` each), and what each joint's solve
+/// did in each.
 struct Cycle<'s> {
     history: &'s mut [Velocity],
     phases: &'s mut [Drift],
 }
 
-/// How many iteration boundaries back a periodic drift's cycle may reach: its longest period.
+/// How many iteration boundaries back a periodic drift's cycle may reach: its longest period
+/// (the prints' ring is a `u16` mask's bits).
 const HISTORY: usize = 16;
+
+/// A print of an island's velocities, bit for bit: equal velocities, equal prints.
+#[inline(always)]
+fn print(velocities: &[Velocity]) -> u32 {
+    velocities
+        .iter()
+        .fold(0, |h, v| h ^ v.v.x.to_bits() ^ v.v.y.to_bits().rotate_left(11) ^ v.w.to_bits().rotate_left(22))
+}
+
+/// Whether two islands' velocities are the same, bit for bit.
+#[inline(always)]
+fn same_velocities(a: &[Velocity], b: &[Velocity]) -> bool {
+    a.iter().zip(b).all(|(x, y)| {
+        (x.v.x.to_bits() ^ y.v.x.to_bits()) | (x.v.y.to_bits() ^ y.v.y.to_bits()) | (x.w.to_bits() ^ y.w.to_bits()) == 0
+    })
+}
 
 impl Scratch {
     /// The island's arrays: `n` positions and velocities (to be written, each whole, before
@@ -2040,6 +2056,9 @@ struct IslandSolve<'s, const NJ: usize> {
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
     cycle: Cycle<'s>,
+    /// A contact-free island's [`print`]s of its velocities at the last [`HISTORY`]
+    /// iteration boundaries, boundary `t` at `HISTORY - 1 - t % HISTORY`.
+    prints: [u32; HISTORY],
     iterates: [JointIterate; NJ],
     joint_count: usize,
     done: u32,
@@ -2063,12 +2082,10 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         self.done += 1;
     }
 
-    /// Keeps the velocities at this iteration boundary in the [`Cycle`]'s history.
+    /// Keeps the [`print`] of the velocities at this iteration boundary.
     #[inline(always)]
     fn remember(&mut self) {
-        let n = self.velocities.len();
-        let slot = (self.done as usize % HISTORY) * n;
-        self.cycle.history[slot..slot + n].copy_from_slice(self.velocities);
+        self.prints[HISTORY - 1 - self.done as usize % HISTORY] = print(self.velocities);
     }
 
     /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
@@ -2084,38 +2101,42 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
 
     /// Periodic drifts. An iteration's velocity updates depend only on the velocities at
     /// its start, the joints' motor impulses and, through their limits' branches, their
-    /// limit impulses (there are no contacts). So if the velocities came back, bit for bit,
-    /// to those of `p` iterations before (`p` at most [`HISTORY`]), the next `p` iterations
-    /// are run as a cycle, recording what each joint's solve did; if they too bring the
-    /// velocities and the motor impulses back to where the cycle started, each later
-    /// iteration repeats the one `p` before it, as long as each joint takes the branch it
-    /// took then ([`JointIterate::drifts`]): those iterations, up to `iterations` in all,
-    /// are done as drifts (only the recorded impulse additions), and the velocities left
-    /// are those the cycle had at that phase. Bit for bit what the iterations would do.
-    /// Whether it found such a period (and ran iterations): if not, it did nothing.
+    /// limit impulses (there are no contacts). So if the velocities seem to have come back
+    /// to those of `p` iterations before (their [`print`]s are equal; `p` at most
+    /// [`HISTORY`]), the next `p` iterations are run as a cycle, recording what each joint's
+    /// solve did; if they bring the velocities and the motor impulses back, bit for bit, to
+    /// where the cycle started, each later iteration repeats the one `p` before it, as long
+    /// as each joint takes the branch it took then ([`JointIterate::drifts`]): those
+    /// iterations, up to `iterations` in all, are done as drifts (only the recorded impulse
+    /// additions), and the velocities left are those the cycle had at that phase. Bit for
+    /// bit what the iterations would do. Whether it ran iterations: not without a period.
     fn probe(&mut self, iterations: u32) -> bool {
         let n = self.velocities.len();
         let nj = self.joint_count;
         let t = self.done as usize;
-        let same = |a: &[Velocity], b: &[Velocity]| {
-            a.iter().zip(b).all(|(x, y)| {
-                [x.v.x.to_bits(), x.v.y.to_bits(), x.w.to_bits()] == [y.v.x.to_bits(), y.v.y.to_bits(), y.w.to_bits()]
-            })
-        };
-        let history = &self.cycle.history;
-        let period = (1..=HISTORY.min(t)).find(|&p| {
-            let slot = ((t - p) % HISTORY) * n;
-            same(&history[slot..slot + n], self.velocities)
-        });
-        let Some(p) = period else {
+        let now = print(self.velocities);
+        let mut slots = 0u16;
+        for (s, &q) in self.prints.iter().enumerate() {
+            slots |= u16::from(q == now) << s;
+        }
+        // Boundary `t - p`'s slot is `(c + p) % HISTORY`: bit `p` of `periods` (bit 0 moved
+        // to 16), those up to `t`.
+        let c = (HISTORY - 1 - t % HISTORY) as u32;
+        let periods = u32::from(slots.rotate_right(c));
+        let periods = ((periods & !1) | ((periods & 1) << HISTORY)) & ((2 << HISTORY.min(t)) - 2);
+        if periods == 0 {
             return false;
-        };
+        }
+        let p = periods.trailing_zeros() as usize;
         let motors: [f32; NJ] = std::array::from_fn(|k| self.iterates[k].motor_impulse);
         for i in 0..p {
             if self.done == iterations {
                 return true;
             }
             self.remember();
+            for (h, v) in self.cycle.history[i * n..(i + 1) * n].iter_mut().zip(self.velocities.iter()) {
+                *h = *v;
+            }
             let phase = &mut self.cycle.phases[i * nj..(i + 1) * nj];
             for (d, joint) in phase.iter_mut().zip(&mut self.iterates[..nj]) {
                 *d = joint.solve_probed::<true>(self.velocities);
@@ -2123,35 +2144,37 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             self.solver.solve_velocity_constraints(self.velocities);
             self.done += 1;
         }
-        let start = (t % HISTORY) * n;
-        let back = same(&self.cycle.history[start..start + n], self.velocities)
+        let back = same_velocities(&self.cycle.history[..n], self.velocities)
             && motors.iter().zip(&self.iterates).all(|(m, j)| m.to_bits() == j.motor_impulse.to_bits());
         if !back {
             return true;
         }
         let joints = &mut self.iterates[..nj];
         let mut i = 0;
-        while self.done < iterations {
-            let phase = &self.cycle.phases[i * nj..(i + 1) * nj];
-            if !joints.iter().zip(phase).all(|(j, d)| j.drifts(d)) {
-                break;
-            }
-            for (j, d) in joints.iter_mut().zip(phase) {
-                j.drift(d);
-            }
-            self.done += 1;
-            i = if i + 1 == p { 0 } else { i + 1 };
-            #[cfg(test)]
-            {
-                tests::DRIFTS.set(tests::DRIFTS.get() + 1);
-                if p > 1 {
-                    tests::CYCLES.set(tests::CYCLES.get() + 1);
+        'cycles: loop {
+            for phase in self.cycle.phases[..p * nj].chunks_exact(nj) {
+                if self.done == iterations || !joints.iter().zip(phase).all(|(j, d)| j.drifts(d)) {
+                    break 'cycles;
+                }
+                for (j, d) in joints.iter_mut().zip(phase) {
+                    j.drift(d);
+                }
+                self.done += 1;
+                i += 1;
+                #[cfg(test)]
+                {
+                    tests::DRIFTS.set(tests::DRIFTS.get() + 1);
+                    if p > 1 {
+                        tests::CYCLES.set(tests::CYCLES.get() + 1);
+                    }
                 }
             }
+            i = 0;
         }
         if i != 0 {
-            let slot = ((t + i) % HISTORY) * n;
-            self.velocities.copy_from_slice(&self.cycle.history[slot..slot + n]);
+            for (v, h) in self.velocities.iter_mut().zip(&self.cycle.history[i * n..(i + 1) * n]) {
+                *v = *h;
+            }
         }
         true
     }
@@ -2292,7 +2315,16 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        IslandSolve { positions, velocities, solver, cycle, iterates, joint_count: joints.len(), done: 0 }
+        IslandSolve {
+            positions,
+            velocities,
+            solver,
+            cycle,
+            prints: [0; HISTORY],
+            iterates,
+            joint_count: joints.len(),
+            done: 0,
+        }
     }
 
     /// `b2Island::Solve` after its velocity iterations.
