@@ -29,7 +29,8 @@ thread_local! {
 /// `Env::step`, both with the shortcuts, and other copies with `Env::step` and Box2D's solve
 /// as written ([`LITERAL`]), resetting them all at episode ends (or after `limit` steps):
 /// the three states must be the same (as their snapshots' words) after every step, and some
-/// iterations must have been drifts and some contacts solved with a fixed body.
+/// iterations must have been drifts (some of them of cycles longer than one iteration) and
+/// some contacts solved with a fixed body.
 fn check<E: Env>(p: &E::Params, steps: usize, limit: usize, action: fn(&mut Generator) -> E::Action)
 where
     E::Params: Clone,
