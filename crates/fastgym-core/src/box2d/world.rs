@@ -2113,6 +2113,11 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     fn probe(&mut self, iterations: u32) -> bool {
         let n = self.velocities.len();
         let nj = self.joint_count;
+        if nj == 0 {
+            // Without joints and contacts an iteration does nothing.
+            self.done = iterations;
+            return true;
+        }
         let t = self.done as usize;
         let now = print(self.velocities);
         let mut slots = 0u16;

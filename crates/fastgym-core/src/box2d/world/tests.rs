@@ -86,6 +86,11 @@ fn drifts_step_lunar_lander_as_every_iteration_does() {
     check::<LunarLanderEnv<false>>(&LunarLander::default(), 300, 1000, |g| {
         lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
     });
+    // (The particles are islands of one body, without joints or contacts in the air.)
+    let particles = LunarLander { make_particles: true, ..LunarLander::default() };
+    check::<LunarLanderEnv<false>>(&particles, 200, 1000, |g| {
+        lunar_lander::Action::Discrete(g.integers(0, 4) as u8, None)
+    });
     let wind = LunarLander { continuous: true, enable_wind: true, ..LunarLander::default() };
     check::<LunarLanderEnv<true>>(&wind, 300, 1000, |g| {
         lunar_lander::Action::Continuous([g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)])
