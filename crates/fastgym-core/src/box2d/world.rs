@@ -2096,7 +2096,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         if tests::LITERAL.get() {
             return false;
         }
-        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == 0
+        self.solver.vcs.is_empty() && self.done.is_multiple_of(PROBE_EVERY)
     }
 
     /// Periodic drifts. An iteration's velocity updates depend only on the velocities at
