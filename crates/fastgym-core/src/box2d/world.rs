@@ -2002,26 +2002,7 @@ impl JointIterate {
         Drift { impulse: drift, reduced, old_z: old_z.to_bits(), motor_impulse: self.motor_impulse }
     }
 
-    /// Whether a solve now, reading the velocities and the motor impulse that the solve
-    /// which made `d` read, makes `d` again: if its limit takes the same branch (a reduce
-    /// starting from the same impulse, bit for bit; an addition while its impulse does not
-    /// cross zero).
-    #[inline(always)]
-    // `!(a < b)`: a NaN impulse adds, as in the solve's branch.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    fn drifts(&self, d: &Drift) -> bool {
-        if d.reduced {
-            return self.impulse.z.to_bits() == d.old_z;
-        }
-        let new_impulse = self.impulse.z + d.impulse.z;
-        match self.limit {
-            LimitState::AtLower => !(new_impulse < 0.0),
-            LimitState::AtUpper => !(new_impulse > 0.0),
-            _ => true,
-        }
-    }
-
-    /// The solve that makes `d` again (which [`JointIterate::drifts`] allows), without its
+    /// The solve that makes `d` again (which [`limit_drifts`] allows), without its
     /// velocity updates: the same float32 additions to the impulses.
     #[inline(always)]
     fn drift(&mut self, d: &Drift) {
@@ -2036,10 +2017,29 @@ impl JointIterate {
     }
 }
 
+/// Whether a joint's solve now, reading the velocities and the motor impulse that the solve
+/// which made `d` read, makes `d` again, its limit being `limit` and its limit impulse `z`: if
+/// the limit takes the same branch (a reduce starting from the same impulse, bit for bit; an
+/// addition while its impulse does not cross zero).
+#[inline(always)]
+// `!(a < b)`: a NaN impulse adds, as in the solve's branch.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn limit_drifts(limit: LimitState, z: f32, d: &Drift) -> bool {
+    if d.reduced {
+        return z.to_bits() == d.old_z;
+    }
+    let new_impulse = z + d.impulse.z;
+    match limit {
+        LimitState::AtLower => !(new_impulse < 0.0),
+        LimitState::AtUpper => !(new_impulse > 0.0),
+        _ => true,
+    }
+}
+
 /// What a joint's solve did to its impulses: it added `impulse` to them (its limit's part
 /// set to zero where `reduced`, from the limit impulse `old_z`, as bits), and left its motor
 /// impulse `motor_impulse`. A solve that reads the same velocities and motor impulse and
-/// takes the same branch does the same (see [`JointIterate::drifts`]).
+/// takes the same branch does the same (see [`limit_drifts`]).
 #[derive(Clone, Copy, Default)]
 struct Drift {
     impulse: Vec3,
@@ -2106,7 +2106,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// [`HISTORY`]), the next `p` iterations are run as a cycle, recording what each joint's
     /// solve did; if they bring the velocities and the motor impulses back, bit for bit, to
     /// where the cycle started, each later iteration repeats the one `p` before it, as long
-    /// as each joint takes the branch it took then ([`JointIterate::drifts`]): those
+    /// as each joint takes the branch it took then ([`limit_drifts`]): those
     /// iterations, up to `iterations` in all, are done as drifts (only the recorded impulse
     /// additions), and the velocities left are those the cycle had at that phase. Bit for
     /// bit what the iterations would do. Whether it ran iterations: not without a period.
@@ -2154,28 +2154,51 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         if !back {
             return true;
         }
-        let joints = &mut self.iterates[..nj];
-        let mut i = 0;
-        'cycles: loop {
-            for phase in self.cycle.phases[..p * nj].chunks_exact(nj) {
-                if self.done == iterations || !joints.iter().zip(phase).all(|(j, d)| j.drifts(d)) {
-                    break 'cycles;
+        // A joint's drifts read and change only its own impulses: how many iterations every
+        // joint's branches allow (its limit impulse followed alone), then each joint's
+        // additions for that many.
+        let phases = &self.cycle.phases[..p * nj];
+        let next = |ph: usize| if ph + 1 == p { 0 } else { ph + 1 };
+        let mut m = (iterations - self.done) as usize;
+        for (k, j) in self.iterates[..nj].iter().enumerate() {
+            if matches!(j.limit, LimitState::Inactive | LimitState::Equal) {
+                continue;
+            }
+            let mut z = j.impulse.z;
+            let mut ph = 0;
+            for s in 0..m {
+                let d = &phases[ph * nj + k];
+                if !limit_drifts(j.limit, z, d) {
+                    m = s;
+                    break;
                 }
-                for (j, d) in joints.iter_mut().zip(phase) {
-                    j.drift(d);
+                z = if d.reduced { 0.0 } else { z + d.impulse.z };
+                ph = next(ph);
+            }
+        }
+        for (k, j) in self.iterates[..nj].iter_mut().enumerate() {
+            if p == 1 {
+                let d = phases[k];
+                for _ in 0..m {
+                    j.drift(&d);
                 }
-                self.done += 1;
-                i += 1;
-                #[cfg(test)]
-                {
-                    tests::DRIFTS.set(tests::DRIFTS.get() + 1);
-                    if p > 1 {
-                        tests::CYCLES.set(tests::CYCLES.get() + 1);
-                    }
+            } else {
+                let mut ph = 0;
+                for _ in 0..m {
+                    j.drift(&phases[ph * nj + k]);
+                    ph = next(ph);
                 }
             }
-            i = 0;
         }
+        self.done += m as u32;
+        #[cfg(test)]
+        {
+            tests::DRIFTS.set(tests::DRIFTS.get() + m as u64);
+            if p > 1 {
+                tests::CYCLES.set(tests::CYCLES.get() + m as u64);
+            }
+        }
+        let i = m % p;
         if i != 0 {
             for (v, h) in self.velocities.iter_mut().zip(&self.cycle.history[i * n..(i + 1) * n]) {
                 *v = *h;
