@@ -110,3 +110,70 @@ fn drifts_step_bipedal_walker_as_every_iteration_does() {
     };
     std::thread::Builder::new().stack_size(256 << 20).spawn(run).unwrap().join().unwrap();
 }
+
+/// Runs `iterations` velocity iterations of an island of two bodies and one revolute joint
+/// at its limit (`limit`, its impulse starting at `z`), with drifts unless `literal`;
+/// returns the velocities' and the impulses' bits.
+fn limit_island(limit: super::LimitState, z: f32, iterations: u32, literal: bool) -> Vec<u32> {
+    use super::*;
+    // Velocities of 1e4 (an ulp: 2^-10): the joint's impulses, about an ulp times a tenth,
+    // leave them as they are, bit for bit, while its limit impulse changes by an ulp each
+    // iteration and so crosses zero after about `z / 2^-10` iterations.
+    let ulp = (-10f32).exp2();
+    let sign = if limit == LimitState::AtLower { 1.0 } else { -1.0 };
+    let mut velocities =
+        [Velocity { v: v2(1e4, 1e4), w: 1e4 }, Velocity { v: v2(1e4 + sign * ulp, 1e4), w: 1e4 + sign * ulp }];
+    let mut positions = [Position::default(); 2];
+    let mut history = [Velocity::default(); HISTORY * 2];
+    let mut phases = [Drift::default(); HISTORY];
+    // (A reduce's impulse depends on the limit impulse it starts from through `ez`.)
+    let mass = Mat33 { ex: Vec3::new(1.0, 0.0, 0.5), ey: Vec3::new(0.0, 1.0, 0.5), ez: Vec3::new(0.5, 0.5, 1.0) };
+    let joint = JointIterate {
+        index_a: 0,
+        index_b: 1,
+        inv_mass_a: 0.1,
+        inv_mass_b: 0.1,
+        inv_i_a: 0.1,
+        inv_i_b: 0.1,
+        limit,
+        mass: Mat33Solver::new(&mass),
+        ez: v2(mass.ez.x, mass.ez.y),
+        impulse: Vec3::new(0.0, 0.0, z),
+        ..JointIterate::default()
+    };
+    let mut solve = IslandSolve::<1> {
+        positions: &mut positions,
+        velocities: &mut velocities,
+        solver: ContactSolver { vcs: &mut [], pcs: &mut [] },
+        cycle: Cycle { history: &mut history, phases: &mut phases },
+        prints: [0; HISTORY],
+        iterates: [joint],
+        joint_count: 1,
+        done: 0,
+    };
+    LITERAL.set(literal);
+    solve.iterate_all(iterations);
+    LITERAL.set(false);
+    let j = solve.iterates[0];
+    let mut bits: Vec<u32> =
+        solve.velocities.iter().flat_map(|v| [v.v.x.to_bits(), v.v.y.to_bits(), v.w.to_bits()]).collect();
+    bits.extend([j.impulse.x, j.impulse.y, j.impulse.z, j.motor_impulse].map(f32::to_bits));
+    bits
+}
+
+/// A drift stops where a limit's impulse would cross zero (and its branch change from an
+/// addition to a reduce), against every iteration run in full, at either limit, the crossing
+/// at many points before and inside the iterations' first drift. (The envs' own runs in the
+/// tests above never cross there.)
+#[test]
+fn drifts_stop_where_a_limit_changes_its_branch() {
+    for limit in [super::LimitState::AtLower, super::LimitState::AtUpper] {
+        for crossing in (1..=48).map(|c| c as f32).chain([100.0, 300.0]) {
+            let z = if limit == super::LimitState::AtLower { crossing } else { -crossing } * (-10f32).exp2();
+            let before = DRIFTS.get();
+            let drifted = limit_island(limit, z, 180, false);
+            assert!(DRIFTS.get() - before > 100, "only {} drifts", DRIFTS.get() - before);
+            assert_eq!(drifted, limit_island(limit, z, 180, true), "{limit:?}, crossing after {crossing} iterations");
+        }
+    }
+}
