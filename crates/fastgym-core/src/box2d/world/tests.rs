@@ -162,14 +162,17 @@ fn limit_island(limit: super::LimitState, z: f32, iterations: u32, literal: bool
 }
 
 /// A drift stops where a limit's impulse would cross zero (and its branch change from an
-/// addition to a reduce), against every iteration run in full, at either limit, the crossing
-/// at many points before and inside the iterations' first drift. (The envs' own runs in the
-/// tests above never cross there.)
+/// addition to a reduce), and a reduce drifts only from the limit impulse it was recorded
+/// from, against every iteration run in full, at either limit, the crossing at many points
+/// before and inside the iterations' first drift. (The envs' own runs in the tests above
+/// never stop a drift there.)
 #[test]
 fn drifts_stop_where_a_limit_changes_its_branch() {
     for limit in [super::LimitState::AtLower, super::LimitState::AtUpper] {
         for crossing in (1..=48).map(|c| c as f32).chain([100.0, 300.0]) {
-            let z = if limit == super::LimitState::AtLower { crossing } else { -crossing } * (-10f32).exp2();
+            // (Half an ulp more, so that the reduce starts from a non-zero impulse.)
+            let sign = if limit == super::LimitState::AtLower { 1.0 } else { -1.0 };
+            let z = sign * (crossing + 0.5) * (-10f32).exp2();
             let before = DRIFTS.get();
             let drifted = limit_island(limit, z, 180, false);
             assert!(DRIFTS.get() - before > 100, "only {} drifts", DRIFTS.get() - before);
