@@ -1374,7 +1374,7 @@ const HISTORY: usize = 16;
 
 /// A print of an island's velocities, bit for bit: equal velocities, equal prints.
 #[inline(always)]
-fn print(velocities: &[Velocity]) -> u32 {
+fn velocity_print(velocities: &[Velocity]) -> u32 {
     velocities
         .iter()
         .fold(0, |h, v| h ^ v.v.x.to_bits() ^ v.v.y.to_bits().rotate_left(11) ^ v.w.to_bits().rotate_left(22))
@@ -1913,8 +1913,7 @@ impl JointIterate {
         self.solve_probed::<false>(velocities);
     }
 
-    /// [`JointIterate::solve`], and with `PROBE` what it did to the impulses: a [`Drift`]
-    /// (see [`Phase`]).
+    /// [`JointIterate::solve`], and with `PROBE` what it did to the impulses (a [`Drift`]).
     #[inline(always)]
     fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Drift {
         let read = (velocities[self.index_a], velocities[self.index_b]);
@@ -2056,7 +2055,7 @@ struct IslandSolve<'s, const NJ: usize> {
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
     cycle: Cycle<'s>,
-    /// A contact-free island's [`print`]s of its velocities at the last [`HISTORY`]
+    /// A contact-free island's [`velocity_print`]s of its velocities at the last [`HISTORY`]
     /// iteration boundaries, boundary `t` at `HISTORY - 1 - t % HISTORY`.
     prints: [u32; HISTORY],
     iterates: [JointIterate; NJ],
@@ -2069,7 +2068,8 @@ const PROBE_EVERY: u32 = 4;
 
 impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// One velocity iteration: the joints in order, then the contacts; with `REMEMBER`
-    /// (a contact-free island), its velocities before it kept in the [`Cycle`]'s history.
+    /// (a contact-free island), the [`velocity_print`] of its velocities before it kept
+    /// ([`IslandSolve::remember`]).
     #[inline(always)]
     fn iterate<const REMEMBER: bool>(&mut self) {
         if REMEMBER {
@@ -2082,10 +2082,10 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         self.done += 1;
     }
 
-    /// Keeps the [`print`] of the velocities at this iteration boundary.
+    /// Keeps the [`velocity_print`] of the velocities at this iteration boundary.
     #[inline(always)]
     fn remember(&mut self) {
-        self.prints[HISTORY - 1 - self.done as usize % HISTORY] = print(self.velocities);
+        self.prints[HISTORY - 1 - self.done as usize % HISTORY] = velocity_print(self.velocities);
     }
 
     /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
@@ -2102,7 +2102,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// Periodic drifts. An iteration's velocity updates depend only on the velocities at
     /// its start, the joints' motor impulses and, through their limits' branches, their
     /// limit impulses (there are no contacts). So if the velocities seem to have come back
-    /// to those of `p` iterations before (their [`print`]s are equal; `p` at most
+    /// to those of `p` iterations before (their [`velocity_print`]s are equal; `p` at most
     /// [`HISTORY`]), the next `p` iterations are run as a cycle, recording what each joint's
     /// solve did; if they bring the velocities and the motor impulses back, bit for bit, to
     /// where the cycle started, each later iteration repeats the one `p` before it, as long
@@ -2119,7 +2119,7 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             return true;
         }
         let t = self.done as usize;
-        let now = print(self.velocities);
+        let now = velocity_print(self.velocities);
         let mut slots = 0u16;
         for (s, &q) in self.prints.iter().enumerate() {
             slots |= u16::from(q == now) << s;
