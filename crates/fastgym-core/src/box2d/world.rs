@@ -1356,26 +1356,63 @@ struct Scratch {
     velocities: Vec<Velocity>,
     vcs: Vec<VelocityConstraint>,
     pcs: Vec<PositionConstraint>,
+    history: Vec<Velocity>,
+    phases: Vec<Drift>,
+}
+
+/// The cycle a contact-free island solve recorded last ([`IslandSolve::probe`]): its
+/// velocities at the start of each of its iterations (`n` each), and what each joint's solve
+/// did in each.
+struct Cycle<'s> {
+    history: &'s mut [Velocity],
+    phases: &'s mut [Drift],
+}
+
+/// How many iteration boundaries back a periodic drift's cycle may reach: its longest period
+/// (the prints' ring is a `u16` mask's bits).
+const HISTORY: usize = 16;
+
+/// A print of an island's velocities, bit for bit: equal velocities, equal prints.
+#[inline(always)]
+fn velocity_print(velocities: &[Velocity]) -> u32 {
+    velocities
+        .iter()
+        .fold(0, |h, v| h ^ v.v.x.to_bits() ^ v.v.y.to_bits().rotate_left(11) ^ v.w.to_bits().rotate_left(22))
+}
+
+/// Whether two islands' velocities are the same, bit for bit.
+#[inline(always)]
+fn same_velocities(a: &[Velocity], b: &[Velocity]) -> bool {
+    a.iter().zip(b).all(|(x, y)| {
+        (x.v.x.to_bits() ^ y.v.x.to_bits()) | (x.v.y.to_bits() ^ y.v.y.to_bits()) | (x.w.to_bits() ^ y.w.to_bits()) == 0
+    })
 }
 
 impl Scratch {
     /// The island's arrays: `n` positions and velocities (to be written, each whole, before
     /// they are read), and the constraints for `count` contacts.
+    /// and a [`Cycle`] for `joints` joints.
     #[allow(clippy::type_complexity)]
     fn take(
         &mut self,
         n: usize,
         count: usize,
-    ) -> (&mut [Position], &mut [Velocity], &mut [VelocityConstraint], &mut [PositionConstraint]) {
+        joints: usize,
+    ) -> (&mut [Position], &mut [Velocity], &mut [VelocityConstraint], &mut [PositionConstraint], Cycle<'_>) {
         if self.positions.len() < n {
             self.positions.resize(n, Position::default());
             self.velocities.resize(n, Velocity::default());
+            self.history.resize(HISTORY * n, Velocity::default());
         }
         if self.vcs.len() < count {
             self.vcs.resize(count, VelocityConstraint::default());
             self.pcs.resize(count, PositionConstraint::default());
         }
-        (&mut self.positions[..n], &mut self.velocities[..n], &mut self.vcs[..count], &mut self.pcs[..count])
+        if self.phases.len() < HISTORY * joints {
+            self.phases.resize(HISTORY * joints, Drift::default());
+        }
+        let cycle = Cycle { history: &mut self.history[..HISTORY * n], phases: &mut self.phases[..HISTORY * joints] };
+        (&mut self.positions[..n], &mut self.velocities[..n], &mut self.vcs[..count], &mut self.pcs[..count], cycle)
     }
 }
 
@@ -1876,14 +1913,12 @@ impl JointIterate {
         self.solve_probed::<false>(velocities);
     }
 
-    /// [`JointIterate::solve`], and with `PROBE` whether this solve was a [`Drift`]: if so,
-    /// what it added to the impulses.
+    /// [`JointIterate::solve`], and with `PROBE` what it did to the impulses (a [`Drift`]).
     #[inline(always)]
-    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Option<Drift> {
+    fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Drift {
         let read = (velocities[self.index_a], velocities[self.index_b]);
         let (mut va, mut wa) = (read.0.v, read.0.w);
         let (mut vb, mut wb) = (read.1.v, read.1.w);
-        let old_motor_impulse = self.motor_impulse;
         let old_z = self.impulse.z;
         let mut reduced = false;
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
@@ -1963,38 +1998,11 @@ impl JointIterate {
         }
         velocities[self.index_a] = Velocity { v: va, w: wa };
         velocities[self.index_b] = Velocity { v: vb, w: wb };
-        if !PROBE {
-            return None;
-        }
-        // Its next solve repeats this one (so does every later one, while the velocities it
-        // reads stay the same): its velocities were left as they were, bit for bit, its motor
-        // impulse too, and a reduced limit impulse started from +0 as the next one will.
-        let same = |a: Velocity, b: Velocity| {
-            [a.v.x.to_bits(), a.v.y.to_bits(), a.w.to_bits()] == [b.v.x.to_bits(), b.v.y.to_bits(), b.w.to_bits()]
-        };
-        let still = same(read.0, velocities[self.index_a])
-            && same(read.1, velocities[self.index_b])
-            && old_motor_impulse.to_bits() == self.motor_impulse.to_bits()
-            && (!reduced || old_z.to_bits() == 0);
-        still.then_some(Drift { impulse: drift, reduced })
+        Drift { impulse: drift, reduced, old_z: old_z.to_bits(), motor_impulse: self.motor_impulse }
     }
 
-    /// Whether its next solve repeats the [`Drift`] `d`: not if its limit's impulse would
-    /// cross zero (and the limit's branch change).
-    #[inline(always)]
-    // `!(a < b)`: a NaN impulse adds, as in the solve's branch.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    fn drifts(&self, d: &Drift) -> bool {
-        let new_impulse = self.impulse.z + d.impulse.z;
-        d.reduced
-            || match self.limit {
-                LimitState::AtLower => !(new_impulse < 0.0),
-                LimitState::AtUpper => !(new_impulse > 0.0),
-                _ => true,
-            }
-    }
-
-    /// Its next solve, as the [`Drift`] `d` (which [`JointIterate::drifts`] allows).
+    /// The solve that makes `d` again (which [`limit_drifts`] allows), without its
+    /// velocity updates: the same float32 additions to the impulses.
     #[inline(always)]
     fn drift(&mut self, d: &Drift) {
         self.impulse.x += d.impulse.x;
@@ -2004,17 +2012,39 @@ impl JointIterate {
         } else if self.limit != LimitState::Inactive {
             self.impulse.z += d.impulse.z;
         }
+        self.motor_impulse = d.motor_impulse;
     }
 }
 
-/// A joint's solve that changed only its impulses: it left its bodies' velocities as they
-/// were, so each later solve reads what it read and repeats it, adding `impulse` to the
-/// joint's (its limit's part set to zero where `reduced`), for as long as the limit's
-/// branch stays the same.
-#[derive(Clone, Copy)]
+/// Whether a joint's solve now, reading the velocities and the motor impulse that the solve
+/// which made `d` read, makes `d` again, its limit being `limit` and its limit impulse `z`: if
+/// the limit takes the same branch (a reduce starting from the same impulse, bit for bit; an
+/// addition while its impulse does not cross zero).
+#[inline(always)]
+// `!(a < b)`: a NaN impulse adds, as in the solve's branch.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn limit_drifts(limit: LimitState, z: f32, d: &Drift) -> bool {
+    if d.reduced {
+        return z.to_bits() == d.old_z;
+    }
+    let new_impulse = z + d.impulse.z;
+    match limit {
+        LimitState::AtLower => !(new_impulse < 0.0),
+        LimitState::AtUpper => !(new_impulse > 0.0),
+        _ => true,
+    }
+}
+
+/// What a joint's solve did to its impulses: it added `impulse` to them (its limit's part
+/// set to zero where `reduced`, from the limit impulse `old_z`, as bits), and left its motor
+/// impulse `motor_impulse`. A solve that reads the same velocities and motor impulse and
+/// takes the same branch does the same (see [`limit_drifts`]).
+#[derive(Clone, Copy, Default)]
 struct Drift {
     impulse: Vec3,
     reduced: bool,
+    old_z: u32,
+    motor_impulse: f32,
 }
 
 /// An island solve between [`Island::solve_begin`] and [`Island::solve_finish`]: its
@@ -2024,6 +2054,10 @@ struct IslandSolve<'s, const NJ: usize> {
     positions: &'s mut [Position],
     velocities: &'s mut [Velocity],
     solver: ContactSolver<'s>,
+    cycle: Cycle<'s>,
+    /// A contact-free island's [`velocity_print`]s of its velocities at the last [`HISTORY`]
+    /// iteration boundaries, boundary `t` at `HISTORY - 1 - t % HISTORY`.
+    prints: [u32; HISTORY],
     iterates: [JointIterate; NJ],
     joint_count: usize,
     done: u32,
@@ -2033,14 +2067,25 @@ struct IslandSolve<'s, const NJ: usize> {
 const PROBE_EVERY: u32 = 4;
 
 impl<const NJ: usize> IslandSolve<'_, NJ> {
-    /// One velocity iteration: the joints in order, then the contacts.
+    /// One velocity iteration: the joints in order, then the contacts; with `REMEMBER`
+    /// (a contact-free island), the [`velocity_print`] of its velocities before it kept
+    /// ([`IslandSolve::remember`]).
     #[inline(always)]
-    fn iterate(&mut self) {
+    fn iterate<const REMEMBER: bool>(&mut self) {
+        if REMEMBER {
+            self.remember();
+        }
         for joint in &mut self.iterates[..self.joint_count] {
             joint.solve(self.velocities);
         }
         self.solver.solve_velocity_constraints(self.velocities);
         self.done += 1;
+    }
+
+    /// Keeps the [`velocity_print`] of the velocities at this iteration boundary.
+    #[inline(always)]
+    fn remember(&mut self) {
+        self.prints[HISTORY - 1 - self.done as usize % HISTORY] = velocity_print(self.velocities);
     }
 
     /// Whether the next iteration is [`IslandSolve::probe`]'s: every [`PROBE_EVERY`]th
@@ -2051,36 +2096,115 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
         if tests::LITERAL.get() {
             return false;
         }
-        self.solver.vcs.is_empty() && self.done % PROBE_EVERY == PROBE_EVERY - 1
+        self.solver.vcs.is_empty() && self.done.is_multiple_of(PROBE_EVERY)
     }
 
-    /// One velocity iteration, as [`IslandSolve::iterate`]'s; if every joint's solve in it
-    /// was a [`Drift`], the velocities are the same all through the iteration (there are no
-    /// contacts), so every later iteration repeats it: up to `iterations` in all are done
-    /// as drifts, each adding to the joints' impulses what this one added, while no limit's
-    /// branch changes. Bit for bit what the iterations would have done.
-    fn probe(&mut self, iterations: u32) {
-        let mut drifts = [None; NJ];
-        for (d, joint) in drifts.iter_mut().zip(&mut self.iterates[..self.joint_count]) {
-            *d = joint.solve_probed::<true>(self.velocities);
+    /// Periodic drifts. An iteration's velocity updates depend only on the velocities at
+    /// its start, the joints' motor impulses and, through their limits' branches, their
+    /// limit impulses (there are no contacts). So if the velocities seem to have come back
+    /// to those of `p` iterations before (their [`velocity_print`]s are equal; `p` at most
+    /// [`HISTORY`]), the next `p` iterations are run as a cycle, recording what each joint's
+    /// solve did; if they bring the velocities and the motor impulses back, bit for bit, to
+    /// where the cycle started, each later iteration repeats the one `p` before it, as long
+    /// as each joint takes the branch it took then ([`limit_drifts`]): those
+    /// iterations, up to `iterations` in all, are done as drifts (only the recorded impulse
+    /// additions), and the velocities left are those the cycle had at that phase. Bit for
+    /// bit what the iterations would do. Whether it ran iterations: not without a period.
+    fn probe(&mut self, iterations: u32) -> bool {
+        let n = self.velocities.len();
+        let nj = self.joint_count;
+        if nj == 0 {
+            // Without joints and contacts an iteration does nothing.
+            self.done = iterations;
+            return true;
         }
-        self.solver.solve_velocity_constraints(self.velocities);
-        self.done += 1;
-        if drifts[..self.joint_count].iter().any(Option::is_none) {
-            return;
+        let t = self.done as usize;
+        let now = velocity_print(self.velocities);
+        let mut slots = 0u16;
+        for (s, &q) in self.prints.iter().enumerate() {
+            slots |= u16::from(q == now) << s;
         }
-        let joints = &mut self.iterates[..self.joint_count];
-        while self.done < iterations {
-            if !joints.iter().zip(&drifts).all(|(j, d)| d.is_some_and(|d| j.drifts(&d))) {
-                return;
+        // Boundary `t - p`'s slot is `(c + p) % HISTORY`: bit `p` of `periods` (bit 0 moved
+        // to 16), those up to `t`.
+        let c = (HISTORY - 1 - t % HISTORY) as u32;
+        let periods = u32::from(slots.rotate_right(c));
+        let periods = ((periods & !1) | ((periods & 1) << HISTORY)) & ((2 << HISTORY.min(t)) - 2);
+        if periods == 0 {
+            return false;
+        }
+        let p = periods.trailing_zeros() as usize;
+        let motors: [f32; NJ] = std::array::from_fn(|k| self.iterates[k].motor_impulse);
+        for i in 0..p {
+            if self.done == iterations {
+                return true;
             }
-            for (j, d) in joints.iter_mut().zip(drifts.iter().flatten()) {
-                j.drift(d);
+            self.remember();
+            for (h, v) in self.cycle.history[i * n..(i + 1) * n].iter_mut().zip(self.velocities.iter()) {
+                *h = *v;
             }
+            let phase = &mut self.cycle.phases[i * nj..(i + 1) * nj];
+            for (d, joint) in phase.iter_mut().zip(&mut self.iterates[..nj]) {
+                *d = joint.solve_probed::<true>(self.velocities);
+            }
+            self.solver.solve_velocity_constraints(self.velocities);
             self.done += 1;
-            #[cfg(test)]
-            tests::DRIFTS.set(tests::DRIFTS.get() + 1);
         }
+        let back = same_velocities(&self.cycle.history[..n], self.velocities)
+            && motors.iter().zip(&self.iterates).all(|(m, j)| m.to_bits() == j.motor_impulse.to_bits());
+        if !back {
+            return true;
+        }
+        // A joint's drifts read and change only its own impulses: how many iterations every
+        // joint's branches allow (its limit impulse followed alone), then each joint's
+        // additions for that many.
+        let phases = &self.cycle.phases[..p * nj];
+        let next = |ph: usize| if ph + 1 == p { 0 } else { ph + 1 };
+        let mut m = (iterations - self.done) as usize;
+        for (k, j) in self.iterates[..nj].iter().enumerate() {
+            if matches!(j.limit, LimitState::Inactive | LimitState::Equal) {
+                continue;
+            }
+            let mut z = j.impulse.z;
+            let mut ph = 0;
+            for s in 0..m {
+                let d = &phases[ph * nj + k];
+                if !limit_drifts(j.limit, z, d) {
+                    m = s;
+                    break;
+                }
+                z = if d.reduced { 0.0 } else { z + d.impulse.z };
+                ph = next(ph);
+            }
+        }
+        for (k, j) in self.iterates[..nj].iter_mut().enumerate() {
+            if p == 1 {
+                let d = phases[k];
+                for _ in 0..m {
+                    j.drift(&d);
+                }
+            } else {
+                let mut ph = 0;
+                for _ in 0..m {
+                    j.drift(&phases[ph * nj + k]);
+                    ph = next(ph);
+                }
+            }
+        }
+        self.done += m as u32;
+        #[cfg(test)]
+        {
+            tests::DRIFTS.set(tests::DRIFTS.get() + m as u64);
+            if p > 1 {
+                tests::CYCLES.set(tests::CYCLES.get() + m as u64);
+            }
+        }
+        let i = m % p;
+        if i != 0 {
+            for (v, h) in self.velocities.iter_mut().zip(&self.cycle.history[i * n..(i + 1) * n]) {
+                *v = *h;
+            }
+        }
+        true
     }
 
     /// The solve's velocity iterations, up to `iterations` in all.
@@ -2088,15 +2212,13 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     fn iterate_all(&mut self, iterations: u32) {
         if !self.solver.vcs.is_empty() {
             while self.done < iterations {
-                self.iterate();
+                self.iterate::<false>();
             }
             return;
         }
         while self.done < iterations {
-            if self.probe_due() {
-                self.probe(iterations);
-            } else {
-                self.iterate();
+            if !(self.probe_due() && self.probe(iterations)) {
+                self.iterate::<true>();
             }
         }
     }
@@ -2125,11 +2247,8 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             for (i, s) in solves.iter_mut().enumerate() {
                 let Some(s) = s.as_mut().filter(|s| s.done < iterations) else { continue };
                 any = true;
-                if s.probe_due() {
-                    s.probe(iterations);
-                } else {
-                    plain[i] = true;
-                }
+                // (A probe that finds no period leaves the iteration to the plain round.)
+                plain[i] = !(s.probe_due() && s.probe(iterations));
             }
             if !any {
                 return;
@@ -2145,6 +2264,11 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// of each beside the others' joint `k`, then each one's contacts.
     #[inline(always)]
     fn plain_round(solves: &mut [Option<Self>], joints: usize, chosen: [bool; LANES]) {
+        for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
+            if s.solver.vcs.is_empty() {
+                s.remember();
+            }
+        }
         for k in 0..joints {
             for s in solves.iter_mut().zip(chosen).filter_map(|(s, c)| s.as_mut().filter(|_| c)) {
                 if k < s.joint_count {
@@ -2188,7 +2312,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
     ) -> IslandSolve<'s, NJ> {
         let h = step.dt;
         let n = self.bodies.len();
-        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
+        let (positions, velocities, vcs, pcs, cycle) = scratch.take(n, self.contacts.len(), self.joints.len());
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &mut world.bodies[usize::from(b)];
             let c = body.sweep.c;
@@ -2219,7 +2343,16 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
             iterates[k] = JointIterate::new(&joint, step);
             world.joints[usize::from(j)] = joint;
         }
-        IslandSolve { positions, velocities, solver, iterates, joint_count: joints.len(), done: 0 }
+        IslandSolve {
+            positions,
+            velocities,
+            solver,
+            cycle,
+            prints: [0; HISTORY],
+            iterates,
+            joint_count: joints.len(),
+            done: 0,
+        }
     }
 
     /// `b2Island::Solve` after its velocity iterations.
@@ -2306,7 +2439,7 @@ impl<const NB: usize, const NC: usize, const NJ: usize> Island<NB, NC, NJ> {
         scratch: &mut Scratch,
     ) {
         let n = self.bodies.len();
-        let (positions, velocities, vcs, pcs) = scratch.take(n, self.contacts.len());
+        let (positions, velocities, vcs, pcs, _) = scratch.take(n, self.contacts.len(), 0);
         for (i, &b) in self.bodies.as_slice().iter().enumerate() {
             let body = &world.bodies[usize::from(b)];
             positions[i] = Position { c: body.sweep.c, a: body.sweep.a };
