@@ -1390,8 +1390,8 @@ fn same_velocities(a: &[Velocity], b: &[Velocity]) -> bool {
 
 impl Scratch {
     /// The island's arrays: `n` positions and velocities (to be written, each whole, before
-    /// they are read), and the constraints for `count` contacts.
-    /// and a [`Cycle`] for `joints` joints.
+    /// they are read), the constraints for `count` contacts, and a [`Cycle`] for `joints`
+    /// joints.
     #[allow(clippy::type_complexity)]
     fn take(
         &mut self,
@@ -1913,7 +1913,8 @@ impl JointIterate {
         self.solve_probed::<false>(velocities);
     }
 
-    /// [`JointIterate::solve`], and with `PROBE` what it did to the impulses (a [`Drift`]).
+    /// [`JointIterate::solve`], returning what it did to the impulses (a [`Drift`]; its
+    /// `impulse` is recorded only with `PROBE`).
     #[inline(always)]
     fn solve_probed<const PROBE: bool>(&mut self, velocities: &mut [Velocity]) -> Drift {
         let read = (velocities[self.index_a], velocities[self.index_b]);
@@ -2109,7 +2110,8 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
     /// as each joint takes the branch it took then ([`limit_drifts`]): those
     /// iterations, up to `iterations` in all, are done as drifts (only the recorded impulse
     /// additions), and the velocities left are those the cycle had at that phase. Bit for
-    /// bit what the iterations would do. Whether it ran iterations: not without a period.
+    /// bit what the iterations would do. Whether it did iterations (ran or drifted them, or
+    /// ended a joint-less island's, which do nothing): not without a period.
     fn probe(&mut self, iterations: u32) -> bool {
         let n = self.velocities.len();
         let nj = self.joint_count;
