@@ -2179,17 +2179,10 @@ impl<const NJ: usize> IslandSolve<'_, NJ> {
             }
         }
         for (k, j) in self.iterates[..nj].iter_mut().enumerate() {
-            if p == 1 {
-                let d = phases[k];
-                for _ in 0..m {
-                    j.drift(&d);
-                }
-            } else {
-                let mut ph = 0;
-                for _ in 0..m {
-                    j.drift(&phases[ph * nj + k]);
-                    ph = next(ph);
-                }
+            let mut ph = 0;
+            for _ in 0..m {
+                j.drift(&phases[ph * nj + k]);
+                ph = next(ph);
             }
         }
         self.done += m as u32;
